@@ -1,0 +1,34 @@
+#pragma once
+// Shared pieces of the `mop` command-line tool. Each subcommand lives in its own cmd_<name>.cpp
+// and registers itself from main.cpp through a register<Name>Command function declared below.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "mop/core/json.hpp"
+#include "mop/core/progress.hpp"
+
+namespace mop::cli {
+
+//! Options every subcommand sees.
+struct GlobalOptions {
+  bool quiet = false;  //!< --quiet: no progress output
+  ProgressOptions progress() const {
+    ProgressOptions p;
+    p.quiet = quiet;
+    return p;
+  }
+};
+
+//! Thrown by a subcommand for a usage problem that CLI11 cannot see (exit status 2).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+//! Prints JSON to stdout (one document, pretty, newline-terminated).
+void printJson(const Json& j);
+
+// One registration function per subcommand (keep alphabetical).
+void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
+
+}  // namespace mop::cli

@@ -1,0 +1,50 @@
+// mop: the command-line tool. Exit status: 0 ok, 1 bad data or failed run, 2 bad usage.
+
+#include <cstdio>
+#include <iostream>
+
+#include "cli.hpp"
+#include "mop/core/error.hpp"
+#include "mop/core/version.hpp"
+
+namespace mop::cli {
+void printJson(const Json& j) { std::cout << j.dump(2) << std::endl; }
+}  // namespace mop::cli
+
+int main(int argc, char** argv) {
+  using namespace mop::cli;
+  CLI::App app{"mop - multimodal object perception for robotics (colour + depth categorisation, "
+               "active in-hand recognition)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("mop ") + mop::versionString());
+  GlobalOptions g;
+  app.add_flag("-q,--quiet", g.quiet, "no progress output on stderr");
+
+  registerInfoCommand(app, g);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "mop: " << e.what() << "\n";
+    return 2;
+  } catch (const mop::InvalidArgument& e) {
+    std::cerr << "mop: invalid argument: " << e.what() << "\n";
+    return 2;
+  } catch (const mop::Error& e) {
+    std::cerr << "mop: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "mop: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

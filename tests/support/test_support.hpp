@@ -1,0 +1,60 @@
+#pragma once
+// Helpers shared by the test suites: paths to ../shared, the CLI binary, running it.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace mop::test {
+
+//! ../shared next to the source tree (CI lays it beside the clone).
+inline std::string sharedDir() { return MOP_SHARED_DIR; }
+inline std::string sharedData(const std::string& rel) { return sharedDir() + "/data/" + rel; }
+inline bool haveSharedData() { return std::filesystem::exists(sharedDir() + "/data"); }
+
+//! Skips the current test with a message when ../shared/data is absent.
+#define MOP_REQUIRE_SHARED_DATA()                                               \
+  do {                                                                          \
+    if (!::mop::test::haveSharedData())                                         \
+      GTEST_SKIP() << "../shared/data not found next to the source tree; skipping real-data test"; \
+  } while (0)
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  //!< stdout
+  std::string err;  //!< stderr
+};
+
+//! Runs `mop <args>` (args are passed to /bin/sh, quote as needed) and captures both streams.
+inline CommandResult runMop(const std::string& args) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path();
+  static int counter = 0;
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string out = (dir / ("mop_out_" + tag)).string();
+  const std::string err = (dir / ("mop_err_" + tag)).string();
+  const std::string cmd =
+      std::string(MOP_CLI_PATH) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto slurp = [](const std::string& p) {
+    std::string s;
+    if (FILE* f = std::fopen(p.c_str(), "rb")) {
+      char buf[4096];
+      size_t n;
+      while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
+      std::fclose(f);
+    }
+    return s;
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+}  // namespace mop::test
