@@ -1,0 +1,71 @@
+#pragma once
+//! \file recognition_trial.hpp
+//! The recognition loop of sec. 3.5–3.6 against an abstract in-hand environment: observe, plan
+//! (or pick a random view), turn the object, update the belief, repeat. The conditions of the
+//! dissertation's evaluation — particle filter vs kNN, planned vs random, with and without
+//! boosting — are options of one trial.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "mop/active/action_planner.hpp"
+#include "mop/active/appearance_clusters.hpp"
+#include "mop/active/knn_recognizer.hpp"
+#include "mop/active/particle_filter.hpp"
+
+namespace mop::active {
+
+//! A robot holding one object in front of its eye. Implemented by the analytic BoxWorld
+//! environment and by the rendered in-hand simulator.
+class InHandEnvironment {
+ public:
+  virtual ~InHandEnvironment() = default;
+  virtual int objectCount() const = 0;
+  //! Puts object `object` into the hand at a random reachable viewpoint (seeded).
+  virtual void reset(int object, std::uint64_t seed) = 0;
+  //! The viewpoint the robot measures through proprioception (Eq. 11–12) [rad].
+  virtual Viewpoint measuredViewpoint() const = 0;
+  //! Appearance feature of the current view.
+  virtual Eigen::VectorXf observe() = 0;
+  //! Turns the object so that the measured viewpoint becomes `target` (as near as the arm can).
+  virtual void moveTo(const Viewpoint& target) = 0;
+  virtual ViewRegion reachable() const = 0;
+};
+
+enum class Recognizer { kParticleFilter, kKnn };
+
+struct TrialOptions {
+  Recognizer recognizer = Recognizer::kParticleFilter;
+  bool planned = true;   //!< next-best-view planning; false = random reachable viewpoints
+  bool boosting = false; //!< global appearance clusters (sec. 3.5.3)
+  int iterations = 15;   //!< views after the first one
+  ParticleFilterOptions filter;
+  ActionPlannerOptions planner;
+};
+
+struct TrialStep {
+  Viewpoint viewpoint;            //!< measured viewpoint of the observation
+  Eigen::VectorXd probabilities;  //!< object probabilities after it
+  double entropy = 0;             //!< [nats]
+  int decision = -1;              //!< most probable object
+};
+
+struct TrialResult {
+  int true_object = -1;
+  std::vector<TrialStep> steps;  //!< iterations + 1 entries (the first view included)
+};
+
+//! Shared per-memory state: the view estimate map and (when boosting) the appearance clusters.
+struct RecognitionModel {
+  RecognitionModel(const ObjectMemory& memory, const ViewEstimateOptions& view_options,
+                   const AppearanceClusterOptions& cluster_options);
+  const ObjectMemory& memory;
+  ViewEstimateMap map;
+  AppearanceClusters clusters;
+};
+
+TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int object,
+                     const TrialOptions& options, std::uint64_t seed);
+
+}  // namespace mop::active

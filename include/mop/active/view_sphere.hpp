@@ -1,0 +1,54 @@
+#pragma once
+//! \file view_sphere.hpp
+//! The view sphere of a held object (sec. 3.3.1, Fig. 38). A viewpoint ϕ = (θ, φ): elevation
+//! θ = acos(G·N_z) (Eq. 11) and azimuth φ = acos(G·N'_x) (Eq. 12), with G the gaze vector and
+//! N the hand frame. Angles are in radians throughout the API.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "mop/core/rng.hpp"
+
+namespace mop::active {
+
+constexpr double kPi = 3.14159265358979323846;
+inline double deg2rad(double d) { return d * kPi / 180.0; }
+inline double rad2deg(double r) { return r * 180.0 / kPi; }
+
+struct Viewpoint {
+  double theta = 0;  //!< elevation from the hand's z axis [rad], 0..π
+  double phi = 0;    //!< azimuth about the hand's z axis [rad]
+
+  //! Unit direction in the hand frame: (sinθ cosφ, sinθ sinφ, cosθ).
+  Eigen::Vector3d direction() const;
+  static Viewpoint fromDirection(const Eigen::Vector3d& d);
+  //! Viewpoint shifted by an action (Δθ, Δφ) in angle coordinates (Eq. 20 without noise).
+  Viewpoint moved(double dtheta, double dphi) const { return {theta + dtheta, phi + dphi}; }
+};
+
+//! Φ⟨a, b⟩: the angle between the two viewing directions [rad] (Eq. 14, 16, 17).
+double angleBetween(const Viewpoint& a, const Viewpoint& b);
+
+//! Wraps an angle to (-π, π].
+double wrapAngle(double a);
+
+//! A rectangular part of the view sphere in (θ, φ). Default: the region the dissertation's
+//! robot reached, elevation 0–90°, azimuth 160–270° (sec. 3.6).
+struct ViewRegion {
+  double theta_min = 0.0;
+  double theta_max = kPi / 2;
+  double phi_min = deg2rad(160);
+  double phi_max = deg2rad(270);
+
+  void validate() const;
+  //! φ is compared modulo 2π.
+  bool contains(const Viewpoint& v) const;
+  //! Uniform on the sphere's surface within the region (area-uniform in cos θ).
+  Viewpoint sample(Rng& rng) const;
+  //! Grid with the given spacing [rad] in θ and φ, inclusive of the borders.
+  std::vector<Viewpoint> grid(double step) const;
+  //! Clamps a viewpoint into the region.
+  Viewpoint clamp(const Viewpoint& v) const;
+};
+
+}  // namespace mop::active

@@ -1,0 +1,73 @@
+#include "mop/active/recognition_trial.hpp"
+
+#include "mop/core/error.hpp"
+
+namespace mop::active {
+
+RecognitionModel::RecognitionModel(const ObjectMemory& mem, const ViewEstimateOptions& vo,
+                                   const AppearanceClusterOptions& co)
+    : memory(mem), map(mem, vo), clusters(mem, co) {}
+
+TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int object,
+                     const TrialOptions& options, std::uint64_t seed) {
+  if (env.objectCount() != static_cast<int>(model.memory.size()))
+    throw InvalidArgument("runTrial: the environment has " + std::to_string(env.objectCount()) +
+                          " objects, the memory " + std::to_string(model.memory.size()));
+  env.reset(object, deriveSeed(seed, 1));
+  ParticleFilterOptions fo = options.filter;
+  fo.seed = deriveSeed(seed, 2);
+  ActionPlannerOptions po = options.planner;
+  po.seed = deriveSeed(seed, 3);
+  if (!options.planned) po.criterion = PlanningCriterion::kRandom;
+  ParticleFilter filter(model.map, fo);
+  KnnRecognizer knn(model.memory);
+  ActionPlanner planner(po);
+  const bool pf = options.recognizer == Recognizer::kParticleFilter;
+
+  TrialResult result;
+  result.true_object = object;
+  Eigen::VectorXd knn_boost = Eigen::VectorXd::Ones(model.memory.size());
+  auto record = [&]() {
+    TrialStep s;
+    s.viewpoint = env.measuredViewpoint();
+    if (pf) {
+      s.probabilities = filter.objectProbabilities();
+    } else {
+      Eigen::VectorXd p = knn.objectProbabilities().cwiseProduct(knn_boost);
+      s.probabilities = p / p.sum();
+    }
+    s.entropy = entropyOf(s.probabilities);
+    s.probabilities.maxCoeff(&s.decision);
+    result.steps.push_back(s);
+  };
+  auto observe = [&](bool first, double dt, double dp) {
+    const Eigen::VectorXf z = env.observe();
+    if (pf) {
+      if (first) filter.initialize(z);
+      else filter.update(dt, dp, z);
+      if (options.boosting) filter.reweightObjects(model.clusters.objectProbabilities(z));
+    } else {
+      knn.observe(z);
+      if (options.boosting) knn_boost = knn_boost.cwiseProduct(model.clusters.objectProbabilities(z));
+      knn_boost /= knn_boost.maxCoeff();
+    }
+    record();
+  };
+
+  observe(true, 0, 0);
+  for (int it = 0; it < options.iterations; ++it) {
+    const Viewpoint before = env.measuredViewpoint();
+    // Planning needs a belief over viewpoints: a kNN trial that plans keeps a particle filter
+    // in the background for that alone, so kNN and PF trials differ only in the recogniser.
+    if (options.planned && !pf && filter.particles().empty()) filter.initialize(env.observe());
+    const Viewpoint target = planner.plan(filter, before, env.reachable()).target;
+    env.moveTo(target);
+    const Viewpoint after = env.measuredViewpoint();
+    const double dt = after.theta - before.theta, dp = wrapAngle(after.phi - before.phi);
+    if (options.planned && !pf) filter.update(dt, dp, env.observe());
+    observe(false, dt, dp);
+  }
+  return result;
+}
+
+}  // namespace mop::active
