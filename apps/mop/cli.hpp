@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "mop/core/json.hpp"
 #include "mop/core/progress.hpp"
@@ -28,7 +29,12 @@ struct UsageError : std::runtime_error {
 //! Prints JSON to stdout (one document, pretty, newline-terminated).
 void printJson(const Json& j);
 
+//! Runs `mop ARGS…` in this process (a fresh command tree each call) and returns its exit
+//! status; `mop demo` uses it to chain the other subcommands.
+int runMop(const std::vector<std::string>& args);
+
 // One registration function per subcommand (keep alphabetical).
+void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "mop/core/error.hpp"
@@ -11,19 +13,25 @@ namespace mop::cli {
 void printJson(const Json& j) { std::cout << j.dump(2) << std::endl; }
 }  // namespace mop::cli
 
-int main(int argc, char** argv) {
-  using namespace mop::cli;
+namespace mop::cli {
+
+void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
+  registerDemoCommand(app, g);
+  registerInfoCommand(app, g);
+}
+
+int runMop(const std::vector<std::string>& args) {
   CLI::App app{"mop - multimodal object perception for robotics (colour + depth categorisation, "
                "active in-hand recognition)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("mop ") + mop::versionString());
   GlobalOptions g;
   app.add_flag("-q,--quiet", g.quiet, "no progress output on stderr");
+  registerAllCommands(app, g);
 
-  registerInfoCommand(app, g);
-
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
   try {
-    app.parse(argc, argv);
+    app.parse(reversed);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -47,4 +55,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace mop::cli
+
+int main(int argc, char** argv) {
+  return mop::cli::runMop(std::vector<std::string>(argv + 1, argv + argc));
 }
