@@ -1,0 +1,163 @@
+#pragma once
+//! \file inhand_segmenter.hpp
+//! Figure/ground segmentation of an object held in the robot's hand (sec. 3.1.2, Fig. 26).
+//!
+//! The hand pose (forward kinematics) plus an offset gives the expected object centre; a 3D box
+//! around it, projected into the eye image, bounds the object. Per image, a background GMM is
+//! trained on the pixels between the projected outer box and the image border, an object GMM
+//! on a smaller inner box (CIE L*a*b* pixels, EM). The two per-pixel log-likelihoods, with the
+//! object side raised for pixels that the stereo disparity puts at the box's depth, are the
+//! unary terms of an 8-connected, contrast-sensitive graph cut inside the outer box, whose
+//! minimum cut (Boykov–Kolmogorov max-flow) is the object mask.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+
+#include "mop/core/camera.hpp"
+#include "mop/segment/color_gmm.hpp"
+#include "mop/segment/graph_cut.hpp"
+
+namespace mop::segment {
+
+//! The expected object: an oriented 3D box in the eye-camera frame.
+struct ObjectBox {
+  //! Box centre and axes in the (left) eye-camera frame (x right, y down, z forward).
+  Eigen::Isometry3d T_object_in_camera = Eigen::Isometry3d::Identity();
+  //! Edge lengths along the box's x, y, z axes [m]: the largest object expected (sec. 3.1.2:
+  //! "object sizes do not exceed certain limits").
+  Eigen::Vector3d size = Eigen::Vector3d(0.16, 0.16, 0.16);
+
+  //! Throws InvalidArgument for non-finite poses or edge lengths <= 0.
+  void validate() const;
+};
+
+//! The box of sec. 3.1.2: palm pose from forward kinematics, plus an offset given in the hand
+//! frame [m] to the expected object centre; the box axes are the hand axes.
+ObjectBox boxFromHandPose(const Eigen::Isometry3d& T_hand_in_camera,
+                          const Eigen::Vector3d& offset_in_hand, const Eigen::Vector3d& size);
+
+//! Where a box lands in an image.
+struct BoxProjection {
+  bool in_front = false;  //!< all eight corners have z > 0 in the camera frame
+  cv::Rect2d bounds;      //!< bounding rectangle of the projected corners [px], unclipped
+  cv::Rect rect;          //!< pixels covered by `bounds`, clipped to the image (may be empty)
+  double z_min = 0, z_max = 0;  //!< depth range of the corners [m]
+};
+
+//! Projects the eight corners of a box of edge lengths `size` at `T_object_in_camera`.
+BoxProjection projectBox(const PinholeCamera& camera, const Eigen::Isometry3d& T_object_in_camera,
+                         const Eigen::Vector3d& size);
+
+enum class StereoMatcher {
+  kBlockMatching,  //!< cv::StereoBM (fast)
+  kSemiGlobal      //!< cv::StereoSGBM (denser, slower)
+};
+
+struct InHandSegmenterOptions {
+  //! Inner (object-model) box edges as a fraction of the outer box edges, same centre; the
+  //! inner box "is supposed to contain little or no background" (sec. 3.1.2).
+  double inner_box_scale = 0.5;
+  ColorGmmOptions object_gmm = {3};      //!< K for the object model
+  ColorGmmOptions background_gmm = {5};  //!< K for the background model
+  //! Training pixels drawn at random (seeded) from each region at most. cv::ml::EM costs about
+  //! 45 µs of CPU per sample for K = 5, full Σ, 10 iterations, so this bounds the training time
+  //! (sec. 3.1.2 reports ≈ 50 ms for training).
+  int max_training_samples = 300;
+  //! A region with fewer pixels than this cannot train its model: the result is an empty mask
+  //! with a message.
+  int min_region_pixels = 30;
+  //! Unary costs: the log-likelihood ratio log P_obj − log P_bg clamped to ± this [nats].
+  double max_unary = 20.0;
+  //! λ of the contrast-sensitive pairwise term (graph_cut.hpp) [nats].
+  double lambda = 10.0;
+  Connectivity connectivity = Connectivity::k8;  //!< sec. 3.1.2: 8-connected
+  //! Pixels on the edge of the outer box (where it is not the image border) are background:
+  //! the box bounds the object by construction.
+  bool outer_edge_is_background = true;
+  //! Graph cut (and likelihoods) on the outer-box crop resized by this factor (≤ 1); the mask
+  //! is scaled back up. 1 = full resolution.
+  double cut_scale = 1.0;
+  //! Keep only the 8-connected object component with the largest area (beyond the
+  //! dissertation; false reproduces sec. 3.1.2 exactly).
+  bool keep_largest_component = true;
+
+  // Disparity cue (sec. 3.1.2): near pixels get their object probability raised.
+  bool use_disparity = true;
+  //! Added to log P_obj of pixels whose stereo depth lies within the box's depth range widened
+  //! by depth_margin [nats].
+  double disparity_bonus = 1.5;
+  //! Subtracted from log P_obj of pixels whose stereo depth is clearly behind the box (beyond
+  //! the far corner + depth_margin) [nats] (beyond the dissertation; 0 = only its near-pixel
+  //! boost).
+  double far_penalty = 3.0;
+  double depth_margin = 0.05;  //!< [m]
+  //! Inner-box pixels whose disparity puts them behind the box do not train the object model
+  //! (beyond the dissertation: the inner box of a small object holds background too).
+  bool exclude_far_from_object_model = true;
+  StereoMatcher matcher = StereoMatcher::kBlockMatching;
+  int block_size = 9;  //!< stereo matching window [px], odd
+
+  std::uint64_t seed = 0;  //!< training-pixel sampling and EM initialisation
+  bool keep_maps = false;  //!< return the probability maps (Fig. 26) in the result
+
+  //! Throws InvalidArgument naming the field and its value.
+  void validate() const;
+};
+
+//! Optional second eye. The pair must be rectified with the right camera displaced by
+//! `baseline` along +x of the left camera and the same intrinsics (a point at depth z [m]
+//! appears d = fx · baseline / z pixels further left in the right image).
+struct StereoInput {
+  cv::Mat right;      //!< CV_8UC3 BGR right-eye image, the size of the left image; or empty
+  cv::Mat disparity;  //!< or a precomputed CV_32FC1 left-image disparity [px] (≤ 0/NaN invalid)
+  double baseline = 0;  //!< [m]
+  bool empty() const { return right.empty() && disparity.empty(); }
+};
+
+struct InHandSegmentation {
+  //! CV_8UC1, the image size: 255 object, 0 background. All zero when !ok.
+  cv::Mat mask;
+  bool ok = false;      //!< false: nothing segmented, `message` says why
+  std::string message;  //!< why !ok, or notes (e.g. "disparity ignored: …")
+  cv::Rect outer;       //!< projected outer box, clipped to the image
+  cv::Rect inner;       //!< projected inner box, clipped
+  int object_pixels = 0;
+  double energy = 0;  //!< graph-cut energy of the mask (in the cut's resolution)
+  //! With keep_maps: log P_obj, log P_bg (CV_32F over `outer`, before the disparity cue) and
+  //! the disparity over `outer` [px] (empty without stereo).
+  cv::Mat object_log_likelihood, background_log_likelihood, disparity;
+  struct Timing {
+    double lab_ms = 0, train_ms = 0, likelihood_ms = 0, disparity_ms = 0, cut_ms = 0,
+           total_ms = 0;
+  } timing;  //!< wall-clock per stage [ms]
+};
+
+class InHandSegmenter {
+ public:
+  explicit InHandSegmenter(InHandSegmenterOptions options = {});
+  const InHandSegmenterOptions& options() const { return options_; }
+
+  //! Segments the object in `bgr` (CV_8UC3, the camera's image size). Unusable geometry (box
+  //! behind the camera or outside the image, regions too small to train a model) gives
+  //! ok = false, an all-zero mask and a message. Wrong image type/size or invalid stereo input
+  //! throws DataError.
+  InHandSegmentation segment(const cv::Mat& bgr, const PinholeCamera& camera,
+                             const ObjectBox& box, const StereoInput& stereo = {}) const;
+
+ private:
+  InHandSegmenterOptions options_;
+};
+
+//! Disparity of a rectified pair (cv::StereoBM or cv::StereoSGBM) over `roi` of the left image
+//! [px], CV_32FC1 of roi's size; invalid pixels are NaN. `max_disparity` [px] bounds the search.
+cv::Mat computeDisparity(const cv::Mat& left_bgr, const cv::Mat& right_bgr, const cv::Rect& roi,
+                         int max_disparity, StereoMatcher matcher, int block_size);
+
+//! Intersection over union of two binary masks (non-zero = set) of equal size; 1 when both
+//! are empty. Throws DataError on size/type mismatch.
+double maskIoU(const cv::Mat& a, const cv::Mat& b);
+
+}  // namespace mop::segment

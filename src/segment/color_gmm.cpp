@@ -1,0 +1,291 @@
+#include "mop/segment/color_gmm.hpp"
+
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ml.hpp>
+#include <string>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+
+namespace mop::segment {
+
+namespace {
+
+constexpr double kLog2Pi = 1.8378770664093453;  // log(2π)
+
+const char* shapeName(CovarianceShape s) {
+  switch (s) {
+    case CovarianceShape::kFull: return "full";
+    case CovarianceShape::kDiagonal: return "diagonal";
+    case CovarianceShape::kSpherical: return "spherical";
+  }
+  return "?";
+}
+
+int emCovType(CovarianceShape s) {
+  switch (s) {
+    case CovarianceShape::kFull: return cv::ml::EM::COV_MAT_GENERIC;
+    case CovarianceShape::kDiagonal: return cv::ml::EM::COV_MAT_DIAGONAL;
+    case CovarianceShape::kSpherical: return cv::ml::EM::COV_MAT_SPHERICAL;
+  }
+  return cv::ml::EM::COV_MAT_GENERIC;
+}
+
+// Restores OpenCV's thread-local RNG when it goes out of scope, so seeding EM's k-means++
+// initialisation does not leak into the caller's random state.
+class ScopedCvRng {
+ public:
+  explicit ScopedCvRng(std::uint64_t seed) : saved_(cv::theRNG().state) {
+    // cv::RNG treats state 0 as "use the default"; any other value is taken as is.
+    cv::theRNG().state = seed == 0 ? 0x9e3779b97f4a7c15ULL : seed;
+  }
+  ~ScopedCvRng() { cv::theRNG().state = saved_; }
+  ScopedCvRng(const ScopedCvRng&) = delete;
+  ScopedCvRng& operator=(const ScopedCvRng&) = delete;
+
+ private:
+  std::uint64_t saved_;
+};
+
+}  // namespace
+
+void ColorGmmOptions::validate() const {
+  requireField(components >= 1 && components <= 64, "ColorGmmOptions.components", components,
+               "must be in [1, 64]");
+  requireField(max_iterations >= 1, "ColorGmmOptions.max_iterations", max_iterations,
+               "must be >= 1");
+  requireField(std::isfinite(epsilon) && epsilon > 0, "ColorGmmOptions.epsilon", epsilon,
+               "must be > 0");
+  requireField(std::isfinite(min_variance) && min_variance >= 0, "ColorGmmOptions.min_variance",
+               min_variance, "must be >= 0");
+  (void)shapeName(covariance);
+}
+
+ColorGmm::Component ColorGmm::prepare(double weight, const cv::Vec3d& mean,
+                                      const cv::Matx33d& cov) {
+  // Cholesky Σ = L Lᵀ of the symmetric 3×3 matrix (explicit, it is tiny).
+  const cv::Matx33d& S = cov;
+  cv::Matx33d L = cv::Matx33d::zeros();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      double s = 0.5 * (S(i, j) + S(j, i));
+      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
+      if (i == j) {
+        if (!(s > 0) || !std::isfinite(s))
+          throw InvalidArgument("ColorGmm: covariance is not positive definite");
+        L(i, i) = std::sqrt(s);
+      } else {
+        L(i, j) = s / L(j, j);
+      }
+    }
+  }
+  // Inverse of the lower-triangular L by forward substitution.
+  cv::Matx33d Li = cv::Matx33d::zeros();
+  for (int c = 0; c < 3; ++c) {
+    for (int r = c; r < 3; ++r) {
+      double s = (r == c) ? 1.0 : 0.0;
+      for (int k = c; k < r; ++k) s -= L(r, k) * Li(k, c);
+      Li(r, c) = s / L(r, r);
+    }
+  }
+  Component comp;
+  comp.weight = weight;
+  comp.mean = mean;
+  comp.cov = cov;
+  comp.inv_chol = Li;
+  // log(w_k / sqrt|2πΣ_k|) with |Σ_k| = (L00 L11 L22)², Eq. (4).
+  const double log_det = 2.0 * (std::log(L(0, 0)) + std::log(L(1, 1)) + std::log(L(2, 2)));
+  comp.log_norm = std::log(weight) - 0.5 * (3.0 * kLog2Pi + log_det);
+  return comp;
+}
+
+ColorGmm ColorGmm::fromParameters(const std::vector<double>& weights,
+                                  const std::vector<cv::Vec3d>& means,
+                                  const std::vector<cv::Matx33d>& covariances) {
+  if (weights.empty() || weights.size() != means.size() || weights.size() != covariances.size())
+    throw InvalidArgument("ColorGmm::fromParameters: weights, means and covariances must be "
+                          "non-empty and of equal length (got " +
+                          std::to_string(weights.size()) + ", " + std::to_string(means.size()) +
+                          ", " + std::to_string(covariances.size()) + ")");
+  double sum = 0;
+  for (double w : weights) {
+    requireField(std::isfinite(w) && w > 0, "ColorGmm weight", w, "must be > 0");
+    sum += w;
+  }
+  requireField(std::abs(sum - 1.0) < 1e-6, "ColorGmm sum of weights", sum, "must be 1");
+  ColorGmm g;
+  for (std::size_t k = 0; k < weights.size(); ++k)
+    g.components_.push_back(prepare(weights[k], means[k], covariances[k]));
+  return g;
+}
+
+ColorGmm ColorGmm::train(const cv::Mat& samples, const ColorGmmOptions& options,
+                         std::uint64_t seed) {
+  options.validate();
+  if (samples.empty() || samples.rows == 0)
+    throw DataError("ColorGmm::train: no samples");
+  if (samples.cols != 3 || samples.channels() != 1 ||
+      (samples.type() != CV_32F && samples.type() != CV_64F))
+    throw DataError("ColorGmm::train: samples must be N×3 CV_32F or CV_64F (got " +
+                    std::to_string(samples.rows) + "×" + std::to_string(samples.cols) +
+                    ", type " + std::to_string(samples.type()) + ")");
+  cv::Mat data;
+  samples.convertTo(data, CV_64F);
+  if (!cv::checkRange(data))
+    throw DataError("ColorGmm::train: samples contain NaN or infinite values");
+
+  const int n = data.rows;
+  const int k = std::min(options.components, n);
+  std::vector<double> weights;
+  std::vector<cv::Vec3d> means;
+  std::vector<cv::Matx33d> covs;
+  bool trained = false;
+  if (k > 1) {
+    auto em = cv::ml::EM::create();
+    em->setClustersNumber(k);
+    em->setCovarianceMatrixType(emCovType(options.covariance));
+    em->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
+                                         options.max_iterations, options.epsilon));
+    try {
+      ScopedCvRng rng(seed);
+      trained = em->trainEM(data, cv::noArray(), cv::noArray(), cv::noArray());
+    } catch (const cv::Exception&) {
+      trained = false;  // e.g. k-means could not form k distinct clusters
+    }
+    if (trained) {
+      const cv::Mat w = em->getWeights();
+      const cv::Mat m = em->getMeans();
+      std::vector<cv::Mat> c;
+      em->getCovs(c);
+      for (int i = 0; i < k; ++i) {
+        const double wi = w.at<double>(0, i);
+        if (!(wi > 0)) continue;  // a component EM emptied
+        weights.push_back(wi);
+        means.emplace_back(m.at<double>(i, 0), m.at<double>(i, 1), m.at<double>(i, 2));
+        cv::Matx33d ci;
+        c[i].convertTo(cv::Mat(3, 3, CV_64F, ci.val), CV_64F);
+        covs.push_back(ci);
+      }
+    }
+  }
+  if (!trained || weights.empty()) {
+    // One component (K = 1 requested, a single sample, or samples so degenerate that EM's
+    // k-means initialisation cannot split them): the maximum-likelihood Gaussian, which is
+    // what EM converges to for K = 1.
+    weights.assign(1, 1.0);
+    cv::Mat cov, mu;
+    cv::calcCovarMatrix(data, cov, mu, cv::COVAR_NORMAL | cv::COVAR_ROWS | cv::COVAR_SCALE,
+                        CV_64F);
+    means.assign(1, cv::Vec3d(mu.at<double>(0), mu.at<double>(1), mu.at<double>(2)));
+    cv::Matx33d ci;
+    cov.copyTo(cv::Mat(3, 3, CV_64F, ci.val));
+    if (options.covariance != CovarianceShape::kFull) {
+      const double tr = (ci(0, 0) + ci(1, 1) + ci(2, 2)) / 3.0;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          if (r != c) ci(r, c) = 0;
+      if (options.covariance == CovarianceShape::kSpherical)
+        for (int r = 0; r < 3; ++r) ci(r, r) = tr;
+    }
+    covs.assign(1, ci);
+  }
+  double wsum = 0;
+  for (double w : weights) wsum += w;
+  ColorGmm g;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    cv::Matx33d c = covs[i];
+    for (int d = 0; d < 3; ++d) c(d, d) += options.min_variance;
+    // A flat region with min_variance = 0 would leave Σ singular; the smallest regulariser
+    // that keeps the Cholesky factor finite.
+    const double floor_var = 1e-6;
+    for (int d = 0; d < 3; ++d) c(d, d) = std::max(c(d, d), floor_var);
+    g.components_.push_back(prepare(weights[i] / wsum, means[i], c));
+  }
+  return g;
+}
+
+double ColorGmm::logLikelihood(const cv::Vec3f& lab) const {
+  if (components_.empty()) throw DataError("ColorGmm::logLikelihood: model is not trained");
+  double terms[64];
+  double best = -std::numeric_limits<double>::infinity();
+  const int K = components();
+  for (int k = 0; k < K; ++k) {
+    const Component& c = components_[k];
+    const double d0 = lab[0] - c.mean[0], d1 = lab[1] - c.mean[1], d2 = lab[2] - c.mean[2];
+    const cv::Matx33d& A = c.inv_chol;
+    const double y0 = A(0, 0) * d0;
+    const double y1 = A(1, 0) * d0 + A(1, 1) * d1;
+    const double y2 = A(2, 0) * d0 + A(2, 1) * d1 + A(2, 2) * d2;
+    // Eq. (4): log w_k - ½ log|2πΣ_k| - ½ (I-μ_k)ᵀ Σ_k⁻¹ (I-μ_k).
+    terms[k] = c.log_norm - 0.5 * (y0 * y0 + y1 * y1 + y2 * y2);
+    best = std::max(best, terms[k]);
+  }
+  double s = 0;
+  for (int k = 0; k < K; ++k) s += std::exp(terms[k] - best);
+  return best + std::log(s);
+}
+
+cv::Mat ColorGmm::logLikelihood(const cv::Mat& lab) const {
+  if (components_.empty()) throw DataError("ColorGmm::logLikelihood: model is not trained");
+  if (lab.type() != CV_32FC3)
+    throw DataError("ColorGmm::logLikelihood: image must be CV_32FC3 L*a*b* (got type " +
+                    std::to_string(lab.type()) + ")");
+  cv::Mat out(lab.size(), CV_32F);
+  const int K = components();
+  // Component constants as floats, laid out for the inner loop.
+  struct FC {
+    float m0, m1, m2, a00, a10, a11, a20, a21, a22, ln;
+  };
+  std::vector<FC> fc(K);
+  for (int k = 0; k < K; ++k) {
+    const Component& c = components_[k];
+    const cv::Matx33d& A = c.inv_chol;
+    fc[k] = {float(c.mean[0]), float(c.mean[1]), float(c.mean[2]), float(A(0, 0)),
+             float(A(1, 0)),   float(A(1, 1)),   float(A(2, 0)),   float(A(2, 1)),
+             float(A(2, 2)),   float(c.log_norm)};
+  }
+  float terms[64];
+  for (int r = 0; r < lab.rows; ++r) {
+    const cv::Vec3f* in = lab.ptr<cv::Vec3f>(r);
+    float* o = out.ptr<float>(r);
+    for (int x = 0; x < lab.cols; ++x) {
+      const cv::Vec3f p = in[x];
+      float best = -std::numeric_limits<float>::infinity();
+      for (int k = 0; k < K; ++k) {
+        const FC& c = fc[k];
+        const float d0 = p[0] - c.m0, d1 = p[1] - c.m1, d2 = p[2] - c.m2;
+        const float y0 = c.a00 * d0;
+        const float y1 = c.a10 * d0 + c.a11 * d1;
+        const float y2 = c.a20 * d0 + c.a21 * d1 + c.a22 * d2;
+        terms[k] = c.ln - 0.5f * (y0 * y0 + y1 * y1 + y2 * y2);  // Eq. (4), log domain
+        best = std::max(best, terms[k]);
+      }
+      float s = 0;
+      for (int k = 0; k < K; ++k) s += std::exp(terms[k] - best);
+      o[x] = best + std::log(s);
+    }
+  }
+  return out;
+}
+
+cv::Mat bgrToLab(const cv::Mat& bgr) {
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    throw DataError("bgrToLab: image must be a non-empty CV_8UC3 BGR image (got type " +
+                    std::to_string(bgr.type()) + ", " + std::to_string(bgr.cols) + "×" +
+                    std::to_string(bgr.rows) + ")");
+  cv::Mat lab8;
+  cv::cvtColor(bgr, lab8, cv::COLOR_BGR2Lab);
+  // OpenCV's 8-bit Lab: L·255/100, a + 128, b + 128.
+  cv::Mat lab(bgr.size(), CV_32FC3);
+  for (int r = 0; r < bgr.rows; ++r) {
+    const cv::Vec3b* in = lab8.ptr<cv::Vec3b>(r);
+    cv::Vec3f* o = lab.ptr<cv::Vec3f>(r);
+    for (int x = 0; x < bgr.cols; ++x)
+      o[x] = cv::Vec3f(in[x][0] * (100.0f / 255.0f), in[x][1] - 128.0f, in[x][2] - 128.0f);
+  }
+  return lab;
+}
+
+}  // namespace mop::segment

@@ -1,0 +1,454 @@
+#include "mop/segment/inhand_segmenter.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+#include "mop/core/rng.hpp"
+
+namespace mop::segment {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+bool finiteIsometry(const Eigen::Isometry3d& T) { return T.matrix().allFinite(); }
+
+// Pixels of `rect` that are drawn as training samples: all of them when few, else a seeded
+// random subset of `max_samples` (with replacement, uniform over the region).
+cv::Mat sampleRect(const cv::Mat& lab, const cv::Rect& rect, int max_samples, Rng& rng) {
+  const int n = rect.area();
+  const int m = std::min(n, max_samples);
+  cv::Mat s(m, 3, CV_32F);
+  for (int i = 0; i < m; ++i) {
+    const int idx = (n <= max_samples) ? i : static_cast<int>(rng.uniformInt(0, n - 1));
+    const int x = rect.x + idx % rect.width, y = rect.y + idx / rect.width;
+    const cv::Vec3f& p = lab.at<cv::Vec3f>(y, x);
+    s.at<float>(i, 0) = p[0];
+    s.at<float>(i, 1) = p[1];
+    s.at<float>(i, 2) = p[2];
+  }
+  return s;
+}
+
+// Samples from the image minus `hole` (the background region of Fig. 26).
+cv::Mat sampleOutside(const cv::Mat& lab, const cv::Rect& hole, int max_samples, Rng& rng) {
+  const int W = lab.cols, H = lab.rows;
+  const int n = W * H - hole.area();
+  const int m = std::min(n, max_samples);
+  cv::Mat s(m, 3, CV_32F);
+  auto put = [&](int i, int x, int y) {
+    const cv::Vec3f& p = lab.at<cv::Vec3f>(y, x);
+    s.at<float>(i, 0) = p[0];
+    s.at<float>(i, 1) = p[1];
+    s.at<float>(i, 2) = p[2];
+  };
+  // Map index k ∈ [0, n) to the k-th pixel outside the hole in row-major order.
+  auto pixel = [&](int k, int& x, int& y) {
+    const int above = hole.y * W;
+    if (k < above) {
+      x = k % W;
+      y = k / W;
+      return;
+    }
+    k -= above;
+    const int side = W - hole.width;
+    const int middle = hole.height * side;
+    if (k < middle) {
+      y = hole.y + k / side;
+      const int c = k % side;
+      x = c < hole.x ? c : c + hole.width;
+      return;
+    }
+    k -= middle;
+    x = k % W;
+    y = hole.y + hole.height + k / W;
+  };
+  for (int i = 0; i < m; ++i) {
+    const int k = (n <= max_samples) ? i : static_cast<int>(rng.uniformInt(0, n - 1));
+    int x, y;
+    pixel(k, x, y);
+    put(i, x, y);
+  }
+  return s;
+}
+
+// Keeps the largest 8-connected non-zero component of a CV_8U mask.
+void keepLargestComponent(cv::Mat& labels) {
+  cv::Mat cc, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(labels, cc, stats, centroids, 8, CV_32S);
+  if (n <= 2) return;
+  int best = 1;
+  for (int i = 2; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  labels = (cc == best) / 255;
+}
+
+}  // namespace
+
+void ObjectBox::validate() const {
+  if (!finiteIsometry(T_object_in_camera))
+    throw InvalidArgument("ObjectBox.T_object_in_camera: must be finite");
+  for (int i = 0; i < 3; ++i)
+    requireField(std::isfinite(size[i]) && size[i] > 0,
+                 "ObjectBox.size[" + std::to_string(i) + "]", size[i], "must be > 0 [m]");
+}
+
+ObjectBox boxFromHandPose(const Eigen::Isometry3d& T_hand_in_camera,
+                          const Eigen::Vector3d& offset_in_hand, const Eigen::Vector3d& size) {
+  ObjectBox b;
+  b.T_object_in_camera = T_hand_in_camera * Eigen::Translation3d(offset_in_hand);
+  b.size = size;
+  return b;
+}
+
+BoxProjection projectBox(const PinholeCamera& camera, const Eigen::Isometry3d& T_object_in_camera,
+                         const Eigen::Vector3d& size) {
+  BoxProjection p;
+  p.in_front = true;
+  double u0 = std::numeric_limits<double>::infinity(), v0 = u0, u1 = -u0, v1 = -u0;
+  p.z_min = std::numeric_limits<double>::infinity();
+  p.z_max = -p.z_min;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner(((c & 1) ? 0.5 : -0.5) * size.x(),
+                                 ((c & 2) ? 0.5 : -0.5) * size.y(),
+                                 ((c & 4) ? 0.5 : -0.5) * size.z());
+    const Eigen::Vector3d pc = T_object_in_camera * corner;
+    p.z_min = std::min(p.z_min, pc.z());
+    p.z_max = std::max(p.z_max, pc.z());
+    const auto px = camera.project(pc);
+    if (!px || !px->allFinite()) {
+      p.in_front = false;
+      continue;
+    }
+    u0 = std::min(u0, px->x());
+    u1 = std::max(u1, px->x());
+    v0 = std::min(v0, px->y());
+    v1 = std::max(v1, px->y());
+  }
+  if (!p.in_front) return p;
+  p.bounds = cv::Rect2d(u0, v0, u1 - u0, v1 - v0);
+  // Pixel centres are integers; pixel i covers [i - 0.5, i + 0.5).
+  const double W = camera.width(), H = camera.height();
+  const int x0 = static_cast<int>(std::floor(std::clamp(u0 + 0.5, 0.0, W)));
+  const int x1 = static_cast<int>(std::ceil(std::clamp(u1 + 0.5, 0.0, W)));
+  const int y0 = static_cast<int>(std::floor(std::clamp(v0 + 0.5, 0.0, H)));
+  const int y1 = static_cast<int>(std::ceil(std::clamp(v1 + 0.5, 0.0, H)));
+  p.rect = cv::Rect(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
+  return p;
+}
+
+void InHandSegmenterOptions::validate() const {
+  requireField(std::isfinite(inner_box_scale) && inner_box_scale > 0 && inner_box_scale < 1,
+               "InHandSegmenterOptions.inner_box_scale", inner_box_scale, "must be in (0, 1)");
+  object_gmm.validate();
+  background_gmm.validate();
+  requireField(max_training_samples >= 10, "InHandSegmenterOptions.max_training_samples",
+               max_training_samples, "must be >= 10");
+  requireField(min_region_pixels >= 1, "InHandSegmenterOptions.min_region_pixels",
+               min_region_pixels, "must be >= 1");
+  requireField(std::isfinite(max_unary) && max_unary > 0, "InHandSegmenterOptions.max_unary",
+               max_unary, "must be > 0");
+  requireField(std::isfinite(lambda) && lambda >= 0, "InHandSegmenterOptions.lambda", lambda,
+               "must be >= 0");
+  requireField(connectivity == Connectivity::k4 || connectivity == Connectivity::k8,
+               "InHandSegmenterOptions.connectivity", static_cast<int>(connectivity),
+               "must be 4 or 8");
+  requireField(std::isfinite(cut_scale) && cut_scale > 0 && cut_scale <= 1,
+               "InHandSegmenterOptions.cut_scale", cut_scale, "must be in (0, 1]");
+  requireField(std::isfinite(disparity_bonus) && disparity_bonus >= 0,
+               "InHandSegmenterOptions.disparity_bonus", disparity_bonus, "must be >= 0");
+  requireField(std::isfinite(far_penalty) && far_penalty >= 0,
+               "InHandSegmenterOptions.far_penalty", far_penalty, "must be >= 0");
+  requireField(std::isfinite(depth_margin) && depth_margin >= 0,
+               "InHandSegmenterOptions.depth_margin", depth_margin, "must be >= 0 [m]");
+  requireField(block_size >= 5 && block_size <= 51 && block_size % 2 == 1,
+               "InHandSegmenterOptions.block_size", block_size, "must be odd in [5, 51]");
+}
+
+cv::Mat computeDisparity(const cv::Mat& left_bgr, const cv::Mat& right_bgr, const cv::Rect& roi,
+                         int max_disparity, StereoMatcher matcher, int block_size) {
+  if (left_bgr.empty() || left_bgr.type() != CV_8UC3 || right_bgr.type() != CV_8UC3 ||
+      right_bgr.size() != left_bgr.size())
+    throw DataError("computeDisparity: left and right images must be CV_8UC3 of equal size");
+  const cv::Rect img(0, 0, left_bgr.cols, left_bgr.rows);
+  if ((roi & img) != roi || roi.empty())
+    throw DataError("computeDisparity: roi must be a non-empty rectangle inside the image");
+  requireField(max_disparity >= 1, "computeDisparity max_disparity", max_disparity, "must be >= 1");
+  const int num = std::min(((max_disparity + 15) / 16) * 16, 16 * 16);
+  // Crop so that every roi pixel can search `num` pixels to the left in the right image, plus
+  // half a matching window around the roi. Where the crop would leave the image on the left,
+  // both images are padded (edge pixels repeated): the matcher then still evaluates pixels near
+  // the left border for the disparities that stay inside the image, instead of marking the
+  // whole first `num` columns invalid.
+  const int half = block_size / 2;
+  const int want_x0 = roi.x - num - half;
+  const int cx0 = std::max(0, want_x0), cx1 = std::min(img.width, roi.br().x + half);
+  const int cy0 = std::max(0, roi.y - half), cy1 = std::min(img.height, roi.br().y + half);
+  const cv::Rect crop(cx0, cy0, cx1 - cx0, cy1 - cy0);
+  const int pad = cx0 - want_x0;  // columns added on the left
+  cv::Mat gl, gr;
+  cv::cvtColor(left_bgr(crop), gl, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(right_bgr(crop), gr, cv::COLOR_BGR2GRAY);
+  if (pad > 0) {
+    cv::copyMakeBorder(gl, gl, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+    cv::copyMakeBorder(gr, gr, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+  }
+  cv::Mat d16;
+  const bool tiny = gl.cols <= num + block_size || gl.rows < block_size;
+  if (tiny) {
+    d16 = cv::Mat(gl.size(), CV_16S, cv::Scalar(-16));
+  } else if (matcher == StereoMatcher::kBlockMatching) {
+    auto bm = cv::StereoBM::create(num, block_size);
+    bm->setUniquenessRatio(10);
+    bm->setTextureThreshold(10);
+    bm->compute(gl, gr, d16);
+  } else {
+    auto sgbm = cv::StereoSGBM::create(0, num, block_size, 8 * block_size * block_size,
+                                       32 * block_size * block_size, 1, 0, 10, 0, 0,
+                                       cv::StereoSGBM::MODE_SGBM);
+    sgbm->compute(gl, gr, d16);
+  }
+  cv::Mat out(roi.size(), CV_32F);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int y = 0; y < roi.height; ++y) {
+    const short* s = d16.ptr<short>(roi.y + y - cy0);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < roi.width; ++x) {
+      const short v = s[roi.x + x - cx0 + pad];
+      // CV_16S disparities carry 4 fractional bits; a match reaching into the padding (x − d
+      // left of the image) is not a measurement.
+      const float d = v / 16.0f;
+      o[x] = (v > 0 && roi.x + x - d >= 0) ? d : nan;
+    }
+  }
+  return out;
+}
+
+InHandSegmenter::InHandSegmenter(InHandSegmenterOptions options) : options_(std::move(options)) {
+  options_.validate();
+}
+
+InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCamera& camera,
+                                            const ObjectBox& box,
+                                            const StereoInput& stereo) const {
+  const auto t_start = Clock::now();
+  const InHandSegmenterOptions& o = options_;
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    throw DataError("InHandSegmenter: image must be a non-empty CV_8UC3 BGR image (got " +
+                    std::to_string(bgr.cols) + "×" + std::to_string(bgr.rows) + ", type " +
+                    std::to_string(bgr.type()) + ")");
+  if (bgr.cols != camera.width() || bgr.rows != camera.height())
+    throw DataError("InHandSegmenter: image is " + std::to_string(bgr.cols) + "×" +
+                    std::to_string(bgr.rows) + " but the camera is " +
+                    std::to_string(camera.width()) + "×" + std::to_string(camera.height()));
+  box.validate();
+  const bool have_right = !stereo.right.empty(), have_disp = !stereo.disparity.empty();
+  if (have_right && (stereo.right.type() != CV_8UC3 || stereo.right.size() != bgr.size()))
+    throw DataError("InHandSegmenter: right image must be CV_8UC3 of the left image's size");
+  if (have_disp && (stereo.disparity.type() != CV_32FC1 || stereo.disparity.size() != bgr.size()))
+    throw DataError("InHandSegmenter: disparity must be CV_32FC1 of the image size");
+  if ((have_right || have_disp) && !(std::isfinite(stereo.baseline) && stereo.baseline > 0))
+    throw DataError("InHandSegmenter: stereo baseline = " + std::to_string(stereo.baseline) +
+                    " [m]: must be > 0");
+
+  InHandSegmentation r;
+  r.mask = cv::Mat::zeros(bgr.size(), CV_8U);
+  auto fail = [&](const std::string& why) {
+    r.ok = false;
+    r.message = why;
+    r.timing.total_ms = msSince(t_start);
+    return r;
+  };
+
+  // Outer and inner boxes (Fig. 26, left).
+  const BoxProjection outer = projectBox(camera, box.T_object_in_camera, box.size);
+  if (!outer.in_front) return fail("object box is (partly) behind the camera");
+  r.outer = outer.rect;
+  if (outer.rect.area() == 0) return fail("object box projects outside the image");
+  const BoxProjection inner =
+      projectBox(camera, box.T_object_in_camera, box.size * o.inner_box_scale);
+  r.inner = inner.rect & outer.rect;
+  if (r.inner.area() < o.min_region_pixels)
+    return fail("inner (object) box covers " + std::to_string(r.inner.area()) +
+                " pixels in the image, fewer than min_region_pixels = " +
+                std::to_string(o.min_region_pixels));
+  const int background_pixels = bgr.cols * bgr.rows - outer.rect.area();
+  if (background_pixels < o.min_region_pixels)
+    return fail("only " + std::to_string(background_pixels) +
+                " pixels lie outside the object box, fewer than min_region_pixels = " +
+                std::to_string(o.min_region_pixels));
+
+  // L*a*b* pixels: all of the outer box, and the background samples.
+  auto t0 = Clock::now();
+  const cv::Mat lab = bgrToLab(bgr);
+  r.timing.lab_ms = msSince(t0);
+
+  // Disparity over the outer box (sec. 3.1.2): the box's depth range [z_near, z_far] maps
+  // to the disparity interval [d_far, d_near] of "near" pixels.
+  t0 = Clock::now();
+  const cv::Rect roi = outer.rect;
+  const bool stereo_cue = o.use_disparity && (have_right || have_disp);
+  cv::Mat disp;  // CV_32F over roi, NaN = invalid
+  double d_near = 0, d_far = 0;
+  if (stereo_cue) {
+    const double fx = camera.intrinsics().fx;
+    const double z_near = std::max(1e-3, outer.z_min - o.depth_margin);
+    const double z_far = outer.z_max + o.depth_margin;
+    d_near = fx * stereo.baseline / z_near;  // largest disparity inside the box [px]
+    d_far = fx * stereo.baseline / z_far;
+    if (have_disp) {
+      disp = stereo.disparity(roi).clone();
+    } else {
+      const int max_d = static_cast<int>(std::ceil(d_near)) + 2;
+      disp = computeDisparity(bgr, stereo.right, roi, max_d, o.matcher, o.block_size);
+    }
+    if (o.keep_maps) r.disparity = disp.clone();
+  } else if (have_right || have_disp) {
+    r.message = "disparity given but use_disparity is off";
+  }
+  r.timing.disparity_ms = msSince(t0);
+
+  // Per-image GMMs, trained on seeded random subsets of each region. With the stereo cue and
+  // exclude_far_from_object_model, inner-box pixels that the disparity puts behind the box are
+  // left out of the object model's training set.
+  t0 = Clock::now();
+  Rng rng(deriveSeed(o.seed, 1));
+  const cv::Mat bg_samples = sampleOutside(lab, outer.rect, o.max_training_samples, rng);
+  cv::Mat obj_samples;
+  if (stereo_cue && o.exclude_far_from_object_model) {
+    std::vector<int> keep;  // indices into r.inner, row-major
+    keep.reserve(r.inner.area());
+    for (int y = 0; y < r.inner.height; ++y)
+      for (int x = 0; x < r.inner.width; ++x) {
+        const float d = disp.at<float>(r.inner.y - roi.y + y, r.inner.x - roi.x + x);
+        if (!(d > 0 && d < d_far)) keep.push_back(y * r.inner.width + x);
+      }
+    if (static_cast<int>(keep.size()) >= o.min_region_pixels) {
+      const int m = std::min<int>(static_cast<int>(keep.size()), o.max_training_samples);
+      obj_samples.create(m, 3, CV_32F);
+      for (int i = 0; i < m; ++i) {
+        const int k = static_cast<int>(keep.size()) <= o.max_training_samples
+                          ? keep[i]
+                          : keep[rng.uniformInt(0, static_cast<int>(keep.size()) - 1)];
+        const cv::Vec3f& p =
+            lab.at<cv::Vec3f>(r.inner.y + k / r.inner.width, r.inner.x + k % r.inner.width);
+        for (int c = 0; c < 3; ++c) obj_samples.at<float>(i, c) = p[c];
+      }
+    }
+  }
+  if (obj_samples.empty()) obj_samples = sampleRect(lab, r.inner, o.max_training_samples, rng);
+  const ColorGmm bg_gmm = ColorGmm::train(bg_samples, o.background_gmm, deriveSeed(o.seed, 2));
+  const ColorGmm obj_gmm = ColorGmm::train(obj_samples, o.object_gmm, deriveSeed(o.seed, 3));
+  r.timing.train_ms = msSince(t0);
+
+  // Likelihood maps over the outer box, Eq. (4), optionally at reduced resolution.
+  t0 = Clock::now();
+  cv::Mat lab_roi = lab(roi);
+  const bool scaled = o.cut_scale < 1.0;
+  cv::Size cut_size = roi.size();
+  if (scaled) {
+    cut_size = cv::Size(std::max(1, int(std::lround(roi.width * o.cut_scale))),
+                        std::max(1, int(std::lround(roi.height * o.cut_scale))));
+    cv::Mat small;
+    cv::resize(lab_roi, small, cut_size, 0, 0, cv::INTER_AREA);
+    lab_roi = small;
+  } else {
+    lab_roi = lab_roi.clone();  // continuous memory for the per-pixel loops
+  }
+  const cv::Mat ll_obj = obj_gmm.logLikelihood(lab_roi);
+  const cv::Mat ll_bg = bg_gmm.logLikelihood(lab_roi);
+  cv::Mat ratio = ll_obj - ll_bg;  // log P_obj − log P_bg
+  // Disparity cue: raise the object log-likelihood of near pixels (and, with far_penalty,
+  // lower it for pixels clearly behind the box).
+  if (stereo_cue) {
+    if (scaled) {
+      cv::Mat small;
+      cv::resize(disp, small, cut_size, 0, 0, cv::INTER_NEAREST);
+      disp = small;
+    }
+    for (int y = 0; y < ratio.rows; ++y) {
+      float* q = ratio.ptr<float>(y);
+      const float* d = disp.ptr<float>(y);
+      for (int x = 0; x < ratio.cols; ++x) {
+        if (!(d[x] > 0)) continue;  // invalid disparity: no cue
+        if (d[x] >= d_far && d[x] <= d_near)
+          q[x] += static_cast<float>(o.disparity_bonus);
+        else if (d[x] < d_far)
+          q[x] -= static_cast<float>(o.far_penalty);
+      }
+    }
+  }
+  r.timing.likelihood_ms = msSince(t0);
+
+  // Unary costs from the clamped log-likelihood ratio; outer-box edge forced to background.
+  t0 = Clock::now();
+  const float cap = static_cast<float>(o.max_unary);
+  cv::Mat cost_obj(cut_size, CV_32F), cost_bg(cut_size, CV_32F);
+  for (int y = 0; y < cut_size.height; ++y) {
+    const float* q = ratio.ptr<float>(y);
+    float* co = cost_obj.ptr<float>(y);
+    float* cb = cost_bg.ptr<float>(y);
+    for (int x = 0; x < cut_size.width; ++x) {
+      const float v = std::clamp(q[x], -cap, cap);
+      co[x] = v < 0 ? -v : 0.0f;  // −log P_obj + log P_bg when positive
+      cb[x] = v > 0 ? v : 0.0f;
+    }
+  }
+  if (o.outer_edge_is_background) {
+    const float hard = 1e4f;
+    const int W = cut_size.width, H = cut_size.height;
+    const bool left = roi.x > 0, top = roi.y > 0;
+    const bool right = roi.br().x < bgr.cols, bottom = roi.br().y < bgr.rows;
+    for (int y = 0; y < H; ++y) {
+      if (left) cost_obj.at<float>(y, 0) = hard;
+      if (right) cost_obj.at<float>(y, W - 1) = hard;
+    }
+    for (int x = 0; x < W; ++x) {
+      if (top) cost_obj.at<float>(0, x) = hard;
+      if (bottom) cost_obj.at<float>(H - 1, x) = hard;
+    }
+  }
+  const PairwiseWeights w = contrastWeights(lab_roi, o.lambda, o.connectivity);
+  GraphCutResult cut = graphCut(cost_obj, cost_bg, w);
+  r.energy = cut.energy;
+  cv::Mat labels = cut.labels;
+  if (scaled) {
+    cv::Mat up;
+    cv::resize(labels * 255, up, roi.size(), 0, 0, cv::INTER_LINEAR);
+    labels = up > 127;
+    labels /= 255;
+  }
+  if (o.keep_largest_component) keepLargestComponent(labels);
+  r.mask(roi).setTo(255, labels);
+  r.timing.cut_ms = msSince(t0);
+
+  if (o.keep_maps) {
+    r.object_log_likelihood = ll_obj;
+    r.background_log_likelihood = ll_bg;
+  }
+  r.object_pixels = cv::countNonZero(r.mask);
+  r.ok = true;
+  if (r.object_pixels == 0 && r.message.empty()) r.message = "no pixel labelled object";
+  r.timing.total_ms = msSince(t_start);
+  return r;
+}
+
+double maskIoU(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != CV_8UC1 || b.type() != CV_8UC1)
+    throw DataError("maskIoU: masks must be CV_8UC1 of equal size");
+  const int inter = cv::countNonZero(a & b);
+  const int uni = cv::countNonZero(a | b);
+  return uni == 0 ? 1.0 : double(inter) / double(uni);
+}
+
+}  // namespace mop::segment
