@@ -1,0 +1,67 @@
+#include "mop/features/registry.hpp"
+
+#include <set>
+
+#include "mop/core/error.hpp"
+#include "mop/features/options_json.hpp"
+
+namespace mop::features {
+
+void rejectUnknownOptions(const Json& obj, std::initializer_list<const char*> allowed,
+                          const std::string& where) {
+  if (!obj.is_object()) throw InvalidArgument(where + " = " + obj.dump() + ": expected an object");
+  const std::set<std::string> ok(allowed.begin(), allowed.end());
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    if (ok.count(it.key())) continue;
+    std::string known;
+    for (const char* a : allowed) known += std::string(known.empty() ? "" : ", ") + a;
+    throw InvalidArgument(where + "." + it.key() + " = " + it.value().dump() +
+                          ": unknown option (known: " + known + ")");
+  }
+}
+
+int DescriptorInstance::dim() const {
+  if (local) return local->localDim();
+  if (global) return global->dim();
+  throw InvalidArgument("descriptor '" + name + "' has neither a global nor a local part");
+}
+
+void DescriptorRegistry::add(const std::string& name, DescriptorFactory factory) {
+  if (contains(name)) throw InvalidArgument("descriptor name '" + name + "': already registered");
+  if (!factory) throw InvalidArgument("descriptor '" + name + "': empty factory");
+  entries_.emplace_back(name, std::move(factory));
+}
+
+bool DescriptorRegistry::contains(const std::string& name) const {
+  for (const auto& e : entries_)
+    if (e.first == name) return true;
+  return false;
+}
+
+DescriptorInstance DescriptorRegistry::create(const std::string& name, const Json& options) const {
+  for (const auto& e : entries_) {
+    if (e.first != name) continue;
+    DescriptorInstance d = e.second(options.is_null() ? Json::object() : options);
+    if (d.name != name || (!d.global == !d.local))
+      throw InvalidArgument("descriptor '" + name + "': factory returned an inconsistent instance");
+    return d;
+  }
+  std::string known;
+  for (const auto& e : entries_) known += (known.empty() ? "" : ", ") + e.first;
+  throw InvalidArgument("descriptor = '" + name + "': unknown descriptor (known: " + known + ")");
+}
+
+std::vector<std::string> DescriptorRegistry::names() const {
+  std::vector<std::string> n;
+  for (const auto& e : entries_) n.push_back(e.first);
+  return n;
+}
+
+DescriptorRegistry builtinRegistry() {
+  DescriptorRegistry r;
+  register2dDescriptors(r);
+  register3dDescriptors(r);
+  return r;
+}
+
+}  // namespace mop::features
