@@ -150,6 +150,78 @@ GraphCutResult graphCut(const cv::Mat& cost_object, const cv::Mat& cost_backgrou
   return r;
 }
 
+GraphCutResult graphCut(const cv::Mat& cost_object, const cv::Mat& cost_background,
+                        const PairwiseWeights& weights, const cv::Mat& fixed_labels,
+                        const cv::Mat& free) {
+  checkInputs(cost_object, cost_background, weights, "graphCut");
+  if (fixed_labels.type() != CV_8UC1 || fixed_labels.size() != cost_object.size() ||
+      free.type() != CV_8UC1 || free.size() != cost_object.size())
+    throw DataError("graphCut: fixed_labels and free must be CV_8UC1 of the grid size");
+  const int W = cost_object.cols, H = cost_object.rows;
+  const int nd = directionCount(weights);
+  // Node ids of the free pixels.
+  cv::Mat id(H, W, CV_32S, cv::Scalar(-1));
+  int n = 0;
+  for (int y = 0; y < H; ++y) {
+    const std::uint8_t* f = free.ptr<std::uint8_t>(y);
+    int* i = id.ptr<int>(y);
+    for (int x = 0; x < W; ++x)
+      if (f[x]) i[x] = n++;
+  }
+  GraphCutResult r;
+  r.labels = fixed_labels.clone();
+  for (int y = 0; y < H; ++y) {
+    std::uint8_t* l = r.labels.ptr<std::uint8_t>(y);
+    for (int x = 0; x < W; ++x) l[x] = l[x] ? 1 : 0;
+  }
+  if (n == 0) {
+    r.energy = labelingEnergy(r.labels, cost_object, cost_background, weights);
+    return r;
+  }
+  Graph g(n, n * nd, maxflowError);
+  g.add_node(n);
+  for (int y = 0; y < H; ++y) {
+    const float* co = cost_object.ptr<float>(y);
+    const float* cb = cost_background.ptr<float>(y);
+    const int* i = id.ptr<int>(y);
+    for (int x = 0; x < W; ++x)
+      if (i[x] >= 0) g.add_tweights(i[x], cb[x], co[x]);
+  }
+  for (int d = 0; d < nd; ++d) {
+    const Dir dir = kDirs[d];
+    const cv::Mat& m = dirMap(weights, d);
+    for (int y = 0; y + dir.dy < H; ++y) {
+      const float* w = m.ptr<float>(y);
+      const int* ia = id.ptr<int>(y);
+      const int* ib = id.ptr<int>(y + dir.dy);
+      const std::uint8_t* la = r.labels.ptr<std::uint8_t>(y);
+      const std::uint8_t* lb = r.labels.ptr<std::uint8_t>(y + dir.dy);
+      const int x0 = std::max(0, -dir.dx), x1 = std::min(W, W - dir.dx);
+      for (int x = x0; x < x1; ++x) {
+        if (!(w[x] > 0)) continue;
+        const int a = ia[x], b = ib[x + dir.dx];
+        if (a >= 0 && b >= 0) {
+          g.add_edge(a, b, w[x], w[x]);
+        } else if (a >= 0) {
+          // Neighbour fixed: disagreeing with it costs w, a terminal term of the free node.
+          if (lb[x + dir.dx]) g.add_tweights(a, w[x], 0); else g.add_tweights(a, 0, w[x]);
+        } else if (b >= 0) {
+          if (la[x]) g.add_tweights(b, w[x], 0); else g.add_tweights(b, 0, w[x]);
+        }
+      }
+    }
+  }
+  r.flow = g.maxflow();
+  for (int y = 0; y < H; ++y) {
+    std::uint8_t* l = r.labels.ptr<std::uint8_t>(y);
+    const int* i = id.ptr<int>(y);
+    for (int x = 0; x < W; ++x)
+      if (i[x] >= 0) l[x] = g.what_segment(i[x], Graph::SINK) == Graph::SOURCE ? 1 : 0;
+  }
+  r.energy = labelingEnergy(r.labels, cost_object, cost_background, weights);
+  return r;
+}
+
 double labelingEnergy(const cv::Mat& labels, const cv::Mat& cost_object,
                       const cv::Mat& cost_background, const PairwiseWeights& weights) {
   checkInputs(cost_object, cost_background, weights, "labelingEnergy");

@@ -165,6 +165,8 @@ void InHandSegmenterOptions::validate() const {
                "must be 4 or 8");
   requireField(std::isfinite(cut_scale) && cut_scale > 0 && cut_scale <= 1,
                "InHandSegmenterOptions.cut_scale", cut_scale, "must be in (0, 1]");
+  requireField(refine_band >= 0 && refine_band <= 16, "InHandSegmenterOptions.refine_band",
+               refine_band, "must be in [0, 16] [px]");
   requireField(std::isfinite(disparity_bonus) && disparity_bonus >= 0,
                "InHandSegmenterOptions.disparity_bonus", disparity_bonus, "must be >= 0");
   requireField(std::isfinite(far_penalty) && far_penalty >= 0,
@@ -351,41 +353,34 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   const ColorGmm obj_gmm = ColorGmm::train(obj_samples, o.object_gmm, deriveSeed(o.seed, 3));
   r.timing.train_ms = msSince(t0);
 
-  // Likelihood maps over the outer box, Eq. (4), optionally at reduced resolution.
+  // Likelihood maps over the outer box, Eq. (4), at the (coarse) cut resolution.
   t0 = Clock::now();
-  cv::Mat lab_roi = lab(roi);
+  const cv::Mat lab_full = lab(roi).clone();  // continuous memory for the per-pixel loops
   const bool scaled = o.cut_scale < 1.0;
   cv::Size cut_size = roi.size();
+  cv::Mat lab_cut = lab_full, disp_cut = disp;
   if (scaled) {
     cut_size = cv::Size(std::max(1, int(std::lround(roi.width * o.cut_scale))),
                         std::max(1, int(std::lround(roi.height * o.cut_scale))));
-    cv::Mat small;
-    cv::resize(lab_roi, small, cut_size, 0, 0, cv::INTER_AREA);
-    lab_roi = small;
-  } else {
-    lab_roi = lab_roi.clone();  // continuous memory for the per-pixel loops
+    cv::resize(lab_full, lab_cut, cut_size, 0, 0, cv::INTER_AREA);
+    if (stereo_cue) cv::resize(disp, disp_cut, cut_size, 0, 0, cv::INTER_NEAREST);
   }
-  const cv::Mat ll_obj = obj_gmm.logLikelihood(lab_roi);
-  const cv::Mat ll_bg = bg_gmm.logLikelihood(lab_roi);
+  const cv::Mat ll_obj = obj_gmm.logLikelihood(lab_cut);
+  const cv::Mat ll_bg = bg_gmm.logLikelihood(lab_cut);
   cv::Mat ratio = ll_obj - ll_bg;  // log P_obj − log P_bg
   // Disparity cue: raise the object log-likelihood of near pixels (and, with far_penalty,
   // lower it for pixels clearly behind the box).
+  auto disparityCue = [&](float d) -> float {
+    if (!(d > 0)) return 0.0f;  // invalid disparity: no cue
+    if (d >= d_far && d <= d_near) return static_cast<float>(o.disparity_bonus);
+    if (d < d_far) return -static_cast<float>(o.far_penalty);
+    return 0.0f;
+  };
   if (stereo_cue) {
-    if (scaled) {
-      cv::Mat small;
-      cv::resize(disp, small, cut_size, 0, 0, cv::INTER_NEAREST);
-      disp = small;
-    }
     for (int y = 0; y < ratio.rows; ++y) {
       float* q = ratio.ptr<float>(y);
-      const float* d = disp.ptr<float>(y);
-      for (int x = 0; x < ratio.cols; ++x) {
-        if (!(d[x] > 0)) continue;  // invalid disparity: no cue
-        if (d[x] >= d_far && d[x] <= d_near)
-          q[x] += static_cast<float>(o.disparity_bonus);
-        else if (d[x] < d_far)
-          q[x] -= static_cast<float>(o.far_penalty);
-      }
+      const float* d = disp_cut.ptr<float>(y);
+      for (int x = 0; x < ratio.cols; ++x) q[x] += disparityCue(d[x]);
     }
   }
   r.timing.likelihood_ms = msSince(t0);
@@ -393,40 +388,71 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   // Unary costs from the clamped log-likelihood ratio; outer-box edge forced to background.
   t0 = Clock::now();
   const float cap = static_cast<float>(o.max_unary);
-  cv::Mat cost_obj(cut_size, CV_32F), cost_bg(cut_size, CV_32F);
-  for (int y = 0; y < cut_size.height; ++y) {
-    const float* q = ratio.ptr<float>(y);
-    float* co = cost_obj.ptr<float>(y);
-    float* cb = cost_bg.ptr<float>(y);
-    for (int x = 0; x < cut_size.width; ++x) {
-      const float v = std::clamp(q[x], -cap, cap);
-      co[x] = v < 0 ? -v : 0.0f;  // −log P_obj + log P_bg when positive
-      cb[x] = v > 0 ? v : 0.0f;
+  const bool edge_left = roi.x > 0, edge_top = roi.y > 0;
+  const bool edge_right = roi.br().x < bgr.cols, edge_bottom = roi.br().y < bgr.rows;
+  auto unaries = [&](const cv::Mat& q_map, cv::Mat& cost_obj, cv::Mat& cost_bg) {
+    cost_obj.create(q_map.size(), CV_32F);
+    cost_bg.create(q_map.size(), CV_32F);
+    for (int y = 0; y < q_map.rows; ++y) {
+      const float* q = q_map.ptr<float>(y);
+      float* co = cost_obj.ptr<float>(y);
+      float* cb = cost_bg.ptr<float>(y);
+      for (int x = 0; x < q_map.cols; ++x) {
+        const float v = std::clamp(q[x], -cap, cap);
+        co[x] = v < 0 ? -v : 0.0f;  // −log P_obj + log P_bg when positive
+        cb[x] = v > 0 ? v : 0.0f;
+      }
     }
-  }
-  if (o.outer_edge_is_background) {
+    if (!o.outer_edge_is_background) return;
     const float hard = 1e4f;
-    const int W = cut_size.width, H = cut_size.height;
-    const bool left = roi.x > 0, top = roi.y > 0;
-    const bool right = roi.br().x < bgr.cols, bottom = roi.br().y < bgr.rows;
+    const int W = q_map.cols, H = q_map.rows;
     for (int y = 0; y < H; ++y) {
-      if (left) cost_obj.at<float>(y, 0) = hard;
-      if (right) cost_obj.at<float>(y, W - 1) = hard;
+      if (edge_left) cost_obj.at<float>(y, 0) = hard;
+      if (edge_right) cost_obj.at<float>(y, W - 1) = hard;
     }
     for (int x = 0; x < W; ++x) {
-      if (top) cost_obj.at<float>(0, x) = hard;
-      if (bottom) cost_obj.at<float>(H - 1, x) = hard;
+      if (edge_top) cost_obj.at<float>(0, x) = hard;
+      if (edge_bottom) cost_obj.at<float>(H - 1, x) = hard;
     }
-  }
-  const PairwiseWeights w = contrastWeights(lab_roi, o.lambda, o.connectivity);
-  GraphCutResult cut = graphCut(cost_obj, cost_bg, w);
+  };
+  cv::Mat cost_obj, cost_bg;
+  unaries(ratio, cost_obj, cost_bg);
+  GraphCutResult cut = graphCut(cost_obj, cost_bg, contrastWeights(lab_cut, o.lambda, o.connectivity));
   r.energy = cut.energy;
   cv::Mat labels = cut.labels;
   if (scaled) {
     cv::Mat up;
-    cv::resize(labels * 255, up, roi.size(), 0, 0, cv::INTER_LINEAR);
-    labels = up > 127;
-    labels /= 255;
+    cv::resize(labels, up, roi.size(), 0, 0, cv::INTER_NEAREST);
+    labels = up;
+    if (o.refine_band > 0) {
+      // Coarse-to-fine: re-solve at full resolution in a band around the coarse boundary,
+      // every other pixel keeping its coarse label.
+      const cv::Mat k = cv::getStructuringElement(
+          cv::MORPH_RECT, cv::Size(2 * o.refine_band + 1, 2 * o.refine_band + 1));
+      cv::Mat grown, shrunk;
+      cv::dilate(labels, grown, k);
+      cv::erode(labels, shrunk, k);
+      const cv::Mat band = grown != shrunk;
+      cv::Mat q_full(roi.size(), CV_32F, cv::Scalar(0));
+      for (int y = 0; y < roi.height; ++y) {
+        const std::uint8_t* bm = band.ptr<std::uint8_t>(y);
+        const cv::Vec3f* px = lab_full.ptr<cv::Vec3f>(y);
+        float* q = q_full.ptr<float>(y);
+        const float* d = stereo_cue ? disp.ptr<float>(y) : nullptr;
+        for (int x = 0; x < roi.width; ++x) {
+          if (!bm[x]) continue;
+          q[x] = static_cast<float>(obj_gmm.logLikelihood(px[x]) - bg_gmm.logLikelihood(px[x]));
+          if (d) q[x] += disparityCue(d[x]);
+        }
+      }
+      cv::Mat co_full, cb_full;
+      unaries(q_full, co_full, cb_full);
+      GraphCutResult fine = graphCut(co_full, cb_full,
+                                     contrastWeights(lab_full, o.lambda, o.connectivity),
+                                     labels, band);
+      labels = fine.labels;
+      r.energy = fine.energy;
+    }
   }
   if (o.keep_largest_component) keepLargestComponent(labels);
   r.mask(roi).setTo(255, labels);

@@ -1,5 +1,4 @@
 mop_add_test(segment
   SOURCES graph_cut_test.cpp color_gmm_test.cpp inhand_segmenter_test.cpp
   DEPENDS mop::segment opencv_imgproc opencv_ml)
-target_include_directories(test_segment PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
-                                                ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_segment PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

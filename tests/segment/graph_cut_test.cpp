@@ -80,6 +80,37 @@ TEST(GraphCut, MatchesBruteForceMinimumOnTinyGrids) {
   }
 }
 
+// With some pixels fixed, the restricted cut reaches the minimum over all labellings that keep
+// the fixed pixels' labels (brute force over the free pixels only).
+TEST(GraphCut, FixedPixelsMatchBruteForce) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    Rng rng(1000 + seed);
+    const int H = 3, W = 4;
+    const cv::Mat co = randomMap(rng, H, W, -2.0, 3.0), cb = randomMap(rng, H, W, -2.0, 3.0);
+    PairwiseWeights w{randomMap(rng, H, W, 0, 2), randomMap(rng, H, W, 0, 2),
+                      randomMap(rng, H, W, 0, 2), randomMap(rng, H, W, 0, 2)};
+    cv::Mat fixed(H, W, CV_8U), free(H, W, CV_8U);
+    unsigned fixed_bits = 0, free_bits = 0;
+    for (int i = 0; i < H * W; ++i) {
+      const bool is_free = rng.bernoulli(0.6);
+      const bool lab = rng.bernoulli(0.5);
+      free.at<uchar>(i / W, i % W) = is_free;
+      fixed.at<uchar>(i / W, i % W) = lab;
+      if (is_free) free_bits |= 1u << i;
+      else if (lab) fixed_bits |= 1u << i;
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (unsigned b = 0; b < (1u << (H * W)); ++b) {
+      if ((b & ~free_bits) != fixed_bits) continue;
+      best = std::min(best, bruteEnergy(b, co, cb, w, true));
+    }
+    const GraphCutResult r = graphCut(co, cb, w, fixed, free);
+    const unsigned got = toBits(r.labels);
+    EXPECT_EQ(got & ~free_bits, fixed_bits) << "fixed pixels changed, seed " << seed;
+    EXPECT_NEAR(bruteEnergy(got, co, cb, w, true), best, 1e-4) << "seed " << seed;
+  }
+}
+
 // Without pairwise terms each pixel independently takes its cheaper label.
 TEST(GraphCut, ZeroWeightsGivePixelwiseMinimum) {
   Rng rng(5);

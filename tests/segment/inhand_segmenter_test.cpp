@@ -5,14 +5,14 @@
 
 #include "mop/core/error.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
-#include "synthetic_inhand.hpp"
+#include "mop/segment/synthetic_scene.hpp"
 
 using namespace mop;
 using namespace mop::segment;
 
 namespace {
 
-ObjectBox expectedBox(const test::SyntheticInHandScene& s) {
+ObjectBox expectedBox(const SyntheticInHandScene& s) {
   ObjectBox b;
   b.T_object_in_camera = s.T_expected_in_camera;
   b.size = Eigen::Vector3d(0.19, 0.19, 0.19);  // bounds every object of the generator
@@ -57,7 +57,7 @@ TEST(ProjectBox, BoxFromHandPoseAddsOffsetInHandFrame) {
 
 // The stereo matcher recovers the object's disparity d = fx·B/z on the constructed pair.
 TEST(Disparity, MatchesGeometryOnConstructedPair) {
-  const test::SyntheticInHandScene s = test::makeSyntheticInHandScene(3);
+  const SyntheticInHandScene s = makeSyntheticInHandScene(3);
   const BoxProjection p = projectBox(s.camera, s.T_object_in_camera, s.object_size);
   const cv::Mat d = computeDisparity(s.left, s.right, p.rect, 80, StereoMatcher::kBlockMatching, 9);
   ASSERT_EQ(d.size(), p.rect.size());
@@ -87,7 +87,7 @@ TEST(InHandSegmenter, SegmentsConstructedScenes) {
   InHandSegmenter mono(mono_opt);
   const int n = 6;
   for (int i = 0; i < n; ++i) {
-    const test::SyntheticInHandScene s = test::makeSyntheticInHandScene(100 + i);
+    const SyntheticInHandScene s = makeSyntheticInHandScene(100 + i);
     StereoInput st;
     st.right = s.right;
     st.baseline = s.baseline;
@@ -106,7 +106,7 @@ TEST(InHandSegmenter, SegmentsConstructedScenes) {
 }
 
 TEST(InHandSegmenter, SameSeedSameMask) {
-  const test::SyntheticInHandScene s = test::makeSyntheticInHandScene(7);
+  const SyntheticInHandScene s = makeSyntheticInHandScene(7);
   InHandSegmenter seg;
   const auto a = seg.segment(s.left, s.camera, expectedBox(s));
   const auto b = seg.segment(s.left, s.camera, expectedBox(s));
@@ -117,7 +117,7 @@ TEST(InHandSegmenter, SameSeedSameMask) {
 // segmenter the exact disparity of the ground truth lifts the object probability on the
 // object's pixels only.
 TEST(InHandSegmenter, PrecomputedDisparityIsUsed) {
-  const test::SyntheticInHandScene s = test::makeSyntheticInHandScene(8);
+  const SyntheticInHandScene s = makeSyntheticInHandScene(8);
   cv::Mat disp(s.left.size(), CV_32F, cv::Scalar(1.0f));  // far background everywhere
   const BoxProjection p = projectBox(s.camera, s.T_object_in_camera, s.object_size);
   const float d_obj = static_cast<float>(s.camera.intrinsics().fx * s.baseline /
@@ -141,7 +141,7 @@ TEST(InHandSegmenter, DownsampledCutStaysClose) {
   InHandSegmenter half(opt), full;
   double a = 0, b = 0;
   for (int i = 0; i < 3; ++i) {
-    const auto s = test::makeSyntheticInHandScene(200 + i);
+    const auto s = makeSyntheticInHandScene(200 + i);
     StereoInput st{s.right, {}, s.baseline};
     a += maskIoU(half.segment(s.left, s.camera, expectedBox(s), st).mask, s.mask);
     b += maskIoU(full.segment(s.left, s.camera, expectedBox(s), st).mask, s.mask);
@@ -151,7 +151,7 @@ TEST(InHandSegmenter, DownsampledCutStaysClose) {
 
 // Geometry that leaves nothing to segment gives a defined result, never a crash.
 TEST(InHandSegmenter, UnusableBoxGivesEmptyMaskAndMessage) {
-  const test::SyntheticInHandScene s = test::makeSyntheticInHandScene(1);
+  const SyntheticInHandScene s = makeSyntheticInHandScene(1);
   InHandSegmenter seg;
   ObjectBox box = expectedBox(s);
   auto check = [&](const ObjectBox& b, const std::string& words) {
@@ -175,7 +175,7 @@ TEST(InHandSegmenter, UnusableBoxGivesEmptyMaskAndMessage) {
 }
 
 TEST(InHandSegmenter, BadInputIsAClearError) {
-  const test::SyntheticInHandScene s = test::makeSyntheticInHandScene(2);
+  const SyntheticInHandScene s = makeSyntheticInHandScene(2);
   InHandSegmenter seg;
   const ObjectBox box = expectedBox(s);
   EXPECT_THROW(seg.segment(cv::Mat(), s.camera, box), DataError);

@@ -45,6 +45,14 @@ struct GraphCutResult {
 GraphCutResult graphCut(const cv::Mat& cost_object, const cv::Mat& cost_background,
                         const PairwiseWeights& weights);
 
+//! The same minimisation with some pixels' labels fixed: only pixels where `free` (CV_8UC1) is
+//! non-zero get a node; every other pixel keeps its label from `fixed_labels` (CV_8UC1, 1 =
+//! object), and its edges to free pixels enter the free pixels' terminal capacities. Exact for
+//! the restricted problem; used to refine a coarse cut in a band around its boundary.
+GraphCutResult graphCut(const cv::Mat& cost_object, const cv::Mat& cost_background,
+                        const PairwiseWeights& weights, const cv::Mat& fixed_labels,
+                        const cv::Mat& free);
+
 //! E(labels) of the energy above, for checking a labelling (double precision).
 double labelingEnergy(const cv::Mat& labels, const cv::Mat& cost_object,
                       const cv::Mat& cost_background, const PairwiseWeights& weights);

@@ -60,12 +60,15 @@ struct InHandSegmenterOptions {
   //! Inner (object-model) box edges as a fraction of the outer box edges, same centre; the
   //! inner box "is supposed to contain little or no background" (sec. 3.1.2).
   double inner_box_scale = 0.5;
-  ColorGmmOptions object_gmm = {3};      //!< K for the object model
-  ColorGmmOptions background_gmm = {5};  //!< K for the background model
+  //! Object and background models: K = 3 and 5; diagonal Σ_k (a special case of Eq. (4)) is
+  //! 4–5× faster to train with cv::ml::EM than full Σ_k and segmented as well in our
+  //! measurements (docs/segment.md); CovarianceShape::kFull gives Eq. (4) in full.
+  ColorGmmOptions object_gmm = {3, CovarianceShape::kDiagonal};
+  ColorGmmOptions background_gmm = {5, CovarianceShape::kDiagonal};
   //! Training pixels drawn at random (seeded) from each region at most. cv::ml::EM costs about
-  //! 45 µs of CPU per sample for K = 5, full Σ, 10 iterations, so this bounds the training time
-  //! (sec. 3.1.2 reports ≈ 50 ms for training).
-  int max_training_samples = 300;
+  //! 25 µs of CPU per sample for K = 5, full Σ, 10 iterations (9 µs diagonal), so this bounds
+  //! the training time (sec. 3.1.2 reports ≈ 50 ms for training).
+  int max_training_samples = 200;
   //! A region with fewer pixels than this cannot train its model: the result is an empty mask
   //! with a message.
   int min_region_pixels = 30;
@@ -79,7 +82,11 @@ struct InHandSegmenterOptions {
   bool outer_edge_is_background = true;
   //! Graph cut (and likelihoods) on the outer-box crop resized by this factor (≤ 1); the mask
   //! is scaled back up. 1 = full resolution.
-  double cut_scale = 1.0;
+  double cut_scale = 0.5;
+  //! With cut_scale < 1: the cut is solved again at full resolution in a band of this many
+  //! pixels on each side of the coarse boundary, all other pixels keeping their coarse label
+  //! (coarse-to-fine). 0 = plain upsampling.
+  int refine_band = 2;
   //! Keep only the 8-connected object component with the largest area (beyond the
   //! dissertation; false reproduces sec. 3.1.2 exactly).
   bool keep_largest_component = true;
@@ -125,9 +132,9 @@ struct InHandSegmentation {
   cv::Rect outer;       //!< projected outer box, clipped to the image
   cv::Rect inner;       //!< projected inner box, clipped
   int object_pixels = 0;
-  double energy = 0;  //!< graph-cut energy of the mask (in the cut's resolution)
-  //! With keep_maps: log P_obj, log P_bg (CV_32F over `outer`, before the disparity cue) and
-  //! the disparity over `outer` [px] (empty without stereo).
+  double energy = 0;  //!< graph-cut energy of the mask (of the last cut solved)
+  //! With keep_maps: log P_obj, log P_bg (CV_32F over `outer` at the coarse cut resolution,
+  //! before the disparity cue) and the disparity over `outer` [px] (empty without stereo).
   cv::Mat object_log_likelihood, background_log_likelihood, disparity;
   struct Timing {
     double lab_ms = 0, train_ms = 0, likelihood_ms = 0, disparity_ms = 0, cut_ms = 0,

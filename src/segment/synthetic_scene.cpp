@@ -1,43 +1,19 @@
-#pragma once
-// A small ray-cast test scene for the in-hand segmenter: a textured box (the held object), an
-// optional grey "hand" slab below it, and a textured background plane, seen by a rectified
-// stereo pair. Ground truth (mask, depth) is exact. Test and benchmark support only; the real
-// renderer is mop::sim.
+#include "mop/segment/synthetic_scene.hpp"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <opencv2/core.hpp>
 #include <vector>
 
-#include "mop/core/camera.hpp"
 #include "mop/core/rng.hpp"
 
-namespace mop::test {
+namespace mop::segment {
 
-struct SyntheticInHandScene {
-  PinholeCamera camera;               // left eye, 320×240
-  double baseline = 0.068;            // [m], right eye at +x
-  cv::Mat left, right;                // CV_8UC3
-  cv::Mat mask;                       // CV_8UC1 ground truth of the object (255)
-  Eigen::Isometry3d T_object_in_camera = Eigen::Isometry3d::Identity();  // true box
-  Eigen::Vector3d object_size;        // [m]
-  Eigen::Isometry3d T_expected_in_camera = Eigen::Isometry3d::Identity();  // hand + offset
-};
+namespace {
 
-struct SyntheticInHandOptions {
-  int width = 320, height = 240;
-  double fx = 257.0;  // about the iCub eye cameras at 320×240
-  bool hand = true;   // a grey slab touching the object from below
-  double noise_sigma = 3.0;  // pixel noise [8-bit levels]
-  double expected_offset_error = 0.01;  // [m] error of the forward-kinematics estimate
-};
-
-namespace detail {
 
 // Ray / oriented-box intersection (slab method). Returns t of entry and the hit face (0..5).
-inline bool rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+bool rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                    const Eigen::Isometry3d& T_cam_in_box, const Eigen::Vector3d& size,
                    double& t_hit, int& face, Eigen::Vector3d& local) {
   const Eigen::Vector3d lo = T_cam_in_box * o, ld = T_cam_in_box.linear() * d;
@@ -69,7 +45,7 @@ inline bool rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   return true;
 }
 
-inline cv::Vec3d hsvToBgr(double h, double s, double v) {
+cv::Vec3d hsvToBgr(double h, double s, double v) {
   const double c = v * s, hp = std::fmod(h / 60.0, 6.0), x = c * (1 - std::abs(std::fmod(hp, 2) - 1));
   double r = 0, g = 0, b = 0;
   if (hp < 1) r = c, g = x;
@@ -82,10 +58,10 @@ inline cv::Vec3d hsvToBgr(double h, double s, double v) {
   return cv::Vec3d(255 * (b + m), 255 * (g + m), 255 * (r + m));
 }
 
-}  // namespace detail
 
-inline SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed,
-                                                     const SyntheticInHandOptions& opt = {}) {
+}  // namespace
+
+SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed, const SyntheticInHandOptions& opt) {
   Rng rng(seed);
   SyntheticInHandScene s;
   Intrinsics k{opt.fx, opt.fx, (opt.width - 1) / 2.0, (opt.height - 1) / 2.0, opt.width,
@@ -113,9 +89,9 @@ inline SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed,
   std::vector<Face> faces(6);
   const double base_hue = rng.uniform(0, 360);
   for (auto& f : faces) {
-    f.a = detail::hsvToBgr(std::fmod(base_hue + rng.uniform(-40, 40) + 360, 360),
+    f.a = hsvToBgr(std::fmod(base_hue + rng.uniform(-40, 40) + 360, 360),
                            rng.uniform(0.6, 0.9), rng.uniform(0.6, 0.95));
-    f.b = detail::hsvToBgr(std::fmod(base_hue + rng.uniform(-60, 60) + 360, 360),
+    f.b = hsvToBgr(std::fmod(base_hue + rng.uniform(-60, 60) + 360, 360),
                            rng.uniform(0.3, 0.9), rng.uniform(0.3, 0.9));
     f.period = rng.uniform(0.01, 0.03);
     f.angle = rng.uniform(0, M_PI);
@@ -130,7 +106,7 @@ inline SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed,
   const int tiles = 12;
   std::vector<cv::Vec3d> tile_colors(tiles * tiles);
   for (auto& c : tile_colors)
-    c = detail::hsvToBgr(rng.uniform(0, 360), rng.uniform(0.0, 0.35), rng.uniform(0.25, 0.9));
+    c = hsvToBgr(rng.uniform(0, 360), rng.uniform(0.0, 0.35), rng.uniform(0.25, 0.9));
   const double tile = rng.uniform(0.05, 0.12);  // [m]
 
   const Eigen::Isometry3d T_cam_in_obj = s.T_object_in_camera.inverse();
@@ -140,9 +116,9 @@ inline SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed,
     double t_obj = std::numeric_limits<double>::infinity(), t_hand = t_obj;
     int face = 0, hface = 0;
     Eigen::Vector3d lp, hp;
-    const bool hit_obj = detail::rayBox(origin, dir, T_cam_in_obj, s.object_size, t_obj, face, lp);
+    const bool hit_obj = rayBox(origin, dir, T_cam_in_obj, s.object_size, t_obj, face, lp);
     const bool hit_hand =
-        opt.hand && detail::rayBox(origin, dir, T_cam_in_hand, hand_size, t_hand, hface, hp);
+        opt.hand && rayBox(origin, dir, T_cam_in_hand, hand_size, t_hand, hface, hp);
     if (hit_obj && (!hit_hand || t_obj < t_hand)) {
       is_obj = true;
       const Face& f = faces[face];
@@ -200,4 +176,4 @@ inline SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed,
   return s;
 }
 
-}  // namespace mop::test
+}  // namespace mop::segment

@@ -1,0 +1,171 @@
+// Speed of the in-hand figure/ground segmentation (sec. 3.1.2) per 320×240 eye image, whole
+// pipeline and per stage, on procedural in-hand scenes (mop::segment::makeSyntheticInHandScene).
+// Peer: OpenCV's GrabCut (GMMs + graph cut too) initialised with the same outer rectangle.
+//   build/bench/bench_segment --benchmark_format=json
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "mop/core/rng.hpp"
+#include "mop/segment/color_gmm.hpp"
+#include "mop/segment/graph_cut.hpp"
+#include "mop/segment/inhand_segmenter.hpp"
+#include "mop/segment/synthetic_scene.hpp"
+
+using namespace mop;
+using namespace mop::segment;
+
+namespace {
+
+struct Scenes {
+  std::vector<SyntheticInHandScene> s;
+  Scenes() {
+    for (int i = 0; i < 8; ++i) s.push_back(makeSyntheticInHandScene(500 + i));
+  }
+};
+
+const Scenes& scenes() {
+  static const Scenes sc;
+  return sc;
+}
+
+ObjectBox boxOf(const SyntheticInHandScene& s) {
+  ObjectBox b;
+  b.T_object_in_camera = s.T_expected_in_camera;
+  b.size = Eigen::Vector3d(0.19, 0.19, 0.19);
+  return b;
+}
+
+void runSegmenter(benchmark::State& state, const InHandSegmenterOptions& o, bool stereo) {
+  const InHandSegmenter seg(o);
+  const auto& sc = scenes().s;
+  std::size_t i = 0;
+  double iou = 0, train = 0, cut = 0, disp = 0, ll = 0;
+  int n = 0;
+  for (auto _ : state) {
+    const auto& s = sc[i++ % sc.size()];
+    StereoInput st;
+    if (stereo) st = StereoInput{s.right, {}, s.baseline};
+    const InHandSegmentation r = seg.segment(s.left, s.camera, boxOf(s), st);
+    benchmark::DoNotOptimize(r.mask.data);
+    state.PauseTiming();
+    iou += maskIoU(r.mask, s.mask);
+    train += r.timing.train_ms;
+    cut += r.timing.cut_ms;
+    disp += r.timing.disparity_ms;
+    ll += r.timing.likelihood_ms;
+    ++n;
+    state.ResumeTiming();
+  }
+  state.counters["mean_iou"] = iou / n;
+  state.counters["train_ms"] = train / n;
+  state.counters["likelihood_ms"] = ll / n;
+  state.counters["disparity_ms"] = disp / n;
+  state.counters["cut_ms"] = cut / n;
+}
+
+void BM_InHandSegment_Stereo(benchmark::State& state) { runSegmenter(state, {}, true); }
+void BM_InHandSegment_Mono(benchmark::State& state) {
+  InHandSegmenterOptions o;
+  o.use_disparity = false;
+  runSegmenter(state, o, false);
+}
+// The cut at full resolution instead of coarse-to-fine (half resolution + 2 px band).
+void BM_InHandSegment_FullResCut(benchmark::State& state) {
+  InHandSegmenterOptions o;
+  o.cut_scale = 1.0;
+  runSegmenter(state, o, true);
+}
+// The dissertation's configuration as far as it is stated: more training pixels, no
+// post-processing, only the near-pixel disparity boost.
+void BM_InHandSegment_ThesisLike(benchmark::State& state) {
+  InHandSegmenterOptions o;
+  o.max_training_samples = 2000;
+  o.keep_largest_component = false;
+  o.far_penalty = 0;
+  o.exclude_far_from_object_model = false;
+  runSegmenter(state, o, true);
+}
+
+// EM training alone (cv::ml::EM), K components, full (0) or diagonal (1) covariance, on
+// `samples` L*a*b* pixels: args K, samples, diagonal.
+void BM_GmmTrain(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
+  const auto& s = scenes().s[0];
+  const cv::Mat lab = bgrToLab(s.left).reshape(1, s.left.rows * s.left.cols);
+  Rng rng(1);
+  cv::Mat samples(n, 3, CV_32F);
+  for (int i = 0; i < n; ++i) lab.row(static_cast<int>(rng.uniformInt(0, lab.rows - 1))).copyTo(samples.row(i));
+  ColorGmmOptions o;
+  o.components = k;
+  if (state.range(2)) o.covariance = CovarianceShape::kDiagonal;
+  for (auto _ : state) benchmark::DoNotOptimize(ColorGmm::train(samples, o, 3).components());
+}
+
+// Per-pixel Eq. (4) over a 160×160 crop, K = 5.
+void BM_GmmLikelihood(benchmark::State& state) {
+  const auto& s = scenes().s[0];
+  const cv::Mat lab = bgrToLab(s.left);
+  ColorGmmOptions o;
+  o.components = 5;
+  const cv::Mat samples = lab(cv::Rect(0, 0, 320, 40)).clone().reshape(1, 320 * 40);
+  const ColorGmm g = ColorGmm::train(samples, o, 1);
+  const cv::Mat crop = lab(cv::Rect(80, 40, 160, 160)).clone();
+  for (auto _ : state) benchmark::DoNotOptimize(g.logLikelihood(crop).data);
+}
+
+// The 8-connected graph cut alone on an N×N crop with GMM-like unaries.
+void BM_GraphCut(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto& s = scenes().s[0];
+  InHandSegmenterOptions o;
+  o.keep_maps = true;
+  const auto r = InHandSegmenter(o).segment(s.left, s.camera, boxOf(s));
+  cv::Mat ratio = r.object_log_likelihood - r.background_log_likelihood;
+  cv::resize(ratio, ratio, cv::Size(n, n));
+  cv::Mat co = cv::max(-ratio, 0.0), cb = cv::max(ratio, 0.0);
+  cv::Mat lab = bgrToLab(s.left)(r.outer).clone();
+  cv::resize(lab, lab, cv::Size(n, n));
+  const PairwiseWeights w = contrastWeights(lab, 10.0, Connectivity::k8);
+  for (auto _ : state) benchmark::DoNotOptimize(graphCut(co, cb, w).energy);
+}
+
+// Peer: cv::grabCut from the same outer rectangle (its own 5-component GMMs + graph cut),
+// with `iterations` iterations.
+void BM_Peer_OpenCvGrabCut(benchmark::State& state) {
+  const int iters = static_cast<int>(state.range(0));
+  const auto& sc = scenes().s;
+  std::size_t i = 0;
+  double iou = 0;
+  int n = 0;
+  for (auto _ : state) {
+    const auto& s = sc[i++ % sc.size()];
+    const BoxProjection p = projectBox(s.camera, boxOf(s).T_object_in_camera, boxOf(s).size);
+    cv::Mat mask, bgd, fgd;
+    cv::grabCut(s.left, mask, p.rect, bgd, fgd, iters, cv::GC_INIT_WITH_RECT);
+    state.PauseTiming();
+    const cv::Mat fg = (mask == cv::GC_FGD) | (mask == cv::GC_PR_FGD);
+    iou += maskIoU(fg, s.mask);
+    ++n;
+    state.ResumeTiming();
+  }
+  state.counters["mean_iou"] = iou / n;
+}
+
+}  // namespace
+
+BENCHMARK(BM_InHandSegment_Stereo)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InHandSegment_Mono)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InHandSegment_FullResCut)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InHandSegment_ThesisLike)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GmmTrain)
+    ->Args({3, 200, 0})->Args({5, 200, 0})->Args({3, 200, 1})->Args({5, 200, 1})
+    ->Args({5, 1000, 0})->Args({5, 2000, 0})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GmmLikelihood)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GraphCut)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Peer_OpenCvGrabCut)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
