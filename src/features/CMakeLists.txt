@@ -9,7 +9,12 @@ set(MOP_FEATURES_SOURCES_2D
   registry_2d.cpp
   object_image.cpp
   color_histogram.cpp
+  surf.cpp
+  phog.cpp
+  self_similarity.cpp
 )
+# The dense inner loops of SURF and self-similarity vectorise at -O3.
+set_source_files_properties(surf.cpp self_similarity.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 set(MOP_FEATURES_SOURCES_3D
   # 3D descriptors (features-3d)
   registry_3d.cpp

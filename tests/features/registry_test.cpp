@@ -10,7 +10,8 @@ using namespace mop::features;
 
 TEST(Registry, Knows2dDescriptorsWithTable2Dims) {
   const auto r = builtinRegistry();
-  const std::vector<std::pair<std::string, int>> expected = {{"color", 225}};
+  const std::vector<std::pair<std::string, int>> expected = {
+      {"surf", 64}, {"phog", 150}, {"selfsim", 91}, {"color", 225}};
   for (const auto& [name, dim] : expected) {
     ASSERT_TRUE(r.contains(name)) << name;
     const auto d = r.create(name);
