@@ -4,6 +4,8 @@
 set(MOP_FEATURES_SOURCES_COMMON
   registry.cpp
   bag_of_words.cpp
+  feature_file.cpp
+  extraction.cpp
 )
 set(MOP_FEATURES_SOURCES_2D
   registry_2d.cpp

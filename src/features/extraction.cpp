@@ -1,0 +1,98 @@
+#include "mop/features/extraction.hpp"
+
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <opencv2/core.hpp>
+#include <thread>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+
+namespace mop::features {
+
+void ExtractionOptions::validate() const {
+  requireField(threads >= 0 && threads <= 256, "ExtractionOptions.threads", threads, "must be in [0, 256]");
+}
+
+FeatureFileHeader featureHeader(const std::string& dataset,
+                                const std::vector<DescriptorInstance>& descriptors) {
+  FeatureFileHeader h;
+  h.dataset = dataset;
+  for (const auto& d : descriptors)
+    h.columns.push_back({d.name, d.modality, d.isBagOfWords(), d.dim(), d.options});
+  return h;
+}
+
+std::vector<cv::Mat> computeDescriptors(const ObjectView& view,
+                                        const std::vector<DescriptorInstance>& descriptors) {
+  std::vector<cv::Mat> values;
+  values.reserve(descriptors.size());
+  for (const auto& d : descriptors) {
+    if (d.local) {
+      values.push_back(d.local->computeLocal(view));
+    } else {
+      const std::vector<float> v = d.global->compute(view);
+      values.push_back(cv::Mat(1, static_cast<int>(v.size()), CV_32F, const_cast<float*>(v.data())).clone());
+    }
+  }
+  return values;
+}
+
+ExtractionResult extractFeatures(const ViewSource& source,
+                                 const std::vector<DescriptorInstance>& descriptors,
+                                 const std::string& dataset, const std::string& out,
+                                 const ExtractionOptions& options, const ProgressOptions& progress) {
+  options.validate();
+  if (descriptors.empty()) throw InvalidArgument("extractFeatures: no descriptors selected");
+  FeatureFileWriter writer(out, featureHeader(dataset, descriptors), options.resume);
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < source.size(); ++i)
+    if (!writer.has(source.id(i).key())) todo.push_back(i);
+  ExtractionResult result;
+  result.resumed = writer.size();
+  Progress bar("features", todo.size(), progress);
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{0};
+  std::mutex write_mutex;
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+  auto worker = [&]() {
+    // One view per thread at a time: keep OpenCV from spawning its own pool inside.
+    cv::setNumThreads(1);
+    while (!failed) {
+      const std::size_t t = next++;
+      if (t >= todo.size()) break;
+      const std::size_t i = todo[t];
+      ViewFeatures v = source.id(i);
+      try {
+        v.values = computeDescriptors(source.load(i), descriptors);
+        std::lock_guard<std::mutex> lock(write_mutex);
+        writer.append(v);
+      } catch (const Error& e) {
+        std::lock_guard<std::mutex> lock(write_mutex);
+        if (!error) error = std::make_exception_ptr(DataError("view " + v.key() + ": " + e.what()));
+        failed = true;
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(write_mutex);
+        if (!error) error = std::make_exception_ptr(Error("view " + v.key() + ": " + e.what()));
+        failed = true;
+      }
+      bar.advance();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  bar.finish();
+  result.computed = todo.size();
+  result.views = writer.size();
+  writer.finish();
+  return result;
+}
+
+}  // namespace mop::features
