@@ -33,7 +33,14 @@ void printJson(const Json& j);
 //! status; `mop demo` uses it to chain the other subcommands.
 int runMop(const std::vector<std::string>& args);
 
+//! The shared `mop experiment` / `mop bench` commands: every experiment or benchmark adds its
+//! own sub-subcommand to the one returned here (created on first use), e.g.
+//! `auto* cmd = experimentCommand(app)->add_subcommand("active", "...")`.
+CLI::App* experimentCommand(CLI::App& app);
+CLI::App* benchCommand(CLI::App& app);
+
 // One registration function per subcommand (keep alphabetical).
+void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);

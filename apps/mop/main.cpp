@@ -15,8 +15,26 @@ void printJson(const Json& j) { std::cout << j.dump(2) << std::endl; }
 
 namespace mop::cli {
 
+namespace {
+CLI::App* sharedCommand(CLI::App& app, const std::string& name, const std::string& help) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    if (sub->get_name() == name) return sub;
+  CLI::App* cmd = app.add_subcommand(name, help);
+  cmd->require_subcommand(1);
+  return cmd;
+}
+}  // namespace
+
+CLI::App* experimentCommand(CLI::App& app) {
+  return sharedCommand(app, "experiment", "reproduce the dissertation's experiments");
+}
+CLI::App* benchCommand(CLI::App& app) {
+  return sharedCommand(app, "bench", "speed, with peer libraries on the same input in the same run");
+}
+
 void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerDemoCommand(app, g);
+  registerExperimentActiveCommands(app, g);
   registerFeaturesCommand(app, g);
   registerInfoCommand(app, g);
 }

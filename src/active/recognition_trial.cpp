@@ -26,14 +26,17 @@ TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int 
 
   TrialResult result;
   result.true_object = object;
-  Eigen::VectorXd knn_boost = Eigen::VectorXd::Ones(model.memory.size());
+  // kNN boosting: the cluster estimate P(o|z) of every view adds soft votes (k per view, the
+  // weight of the view's k nearest-keyframe votes).
+  Eigen::VectorXd knn_boost = Eigen::VectorXd::Zero(model.memory.size());
   auto record = [&]() {
     TrialStep s;
     s.viewpoint = env.measuredViewpoint();
     if (pf) {
       s.probabilities = filter.objectProbabilities();
     } else {
-      Eigen::VectorXd p = knn.objectProbabilities().cwiseProduct(knn_boost);
+      Eigen::VectorXd p = knn.objectProbabilities() * static_cast<double>(knn.votesCast() + knn.objects());
+      p += knn_boost;
       s.probabilities = p / p.sum();
     }
     s.entropy = entropyOf(s.probabilities);
@@ -48,8 +51,7 @@ TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int 
       if (options.boosting) filter.reweightObjects(model.clusters.objectProbabilities(z));
     } else {
       knn.observe(z);
-      if (options.boosting) knn_boost = knn_boost.cwiseProduct(model.clusters.objectProbabilities(z));
-      knn_boost /= knn_boost.maxCoeff();
+      if (options.boosting) knn_boost += knn.k() * model.clusters.objectProbabilities(z);
     }
     record();
   };

@@ -18,6 +18,10 @@ class KnnRecognizer {
   //! Vote shares (+1 pseudo-count per object so that unseen objects keep a small probability).
   Eigen::VectorXd objectProbabilities() const;
   int mostProbableObject() const;
+  int k() const { return k_; }
+  int objects() const { return static_cast<int>(votes_.size()); }
+  //! Votes cast so far (k per observation).
+  double votesCast() const { return votes_.sum(); }
 
  private:
   int k_;

@@ -31,6 +31,12 @@ class InHandEnvironment {
   //! Turns the object so that the measured viewpoint becomes `target` (as near as the arm can).
   virtual void moveTo(const Viewpoint& target) = 0;
   virtual ViewRegion reachable() const = 0;
+  //! Joint state (for View-Transition-Maps, which act in joint space) and its limits [rad].
+  virtual Eigen::VectorXd joints() const = 0;
+  //! Moves the arm to a joint configuration within limits(); the measured viewpoint follows.
+  virtual void moveJoints(const Eigen::VectorXd& q) = 0;
+  virtual Eigen::VectorXd jointMin() const = 0;
+  virtual Eigen::VectorXd jointMax() const = 0;
 };
 
 enum class Recognizer { kParticleFilter, kKnn };

@@ -1,0 +1,87 @@
+#pragma once
+//! \file experiment.hpp
+//! The evaluations of chapter 3, run against any InHandEnvironment: learning objects by
+//! exploration (sec. 3.4), recognition trials under the dissertation's conditions (sec. 3.6:
+//! particle filter or kNN, planned or random views, with or without boosting), View-Transition-
+//! Map recognition (sec. 3.2.4.1), and the grasp-change study (sec. 3.6.1.2).
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mop/active/exploration.hpp"
+#include "mop/active/recognition_trial.hpp"
+#include "mop/active/view_transition_map.hpp"
+#include "mop/core/json.hpp"
+#include "mop/core/progress.hpp"
+
+namespace mop::active {
+
+//! Makes a fresh environment (one per worker thread; rendering contexts are not shareable).
+using EnvironmentFactory = std::function<std::unique_ptr<InHandEnvironment>()>;
+
+struct LearningOptions {
+  int views = 120;                   //!< exploration steps per object
+  double keyframe_threshold = 0.05;  //!< feature distance that makes a new keyframe (sec. 3.2.1)
+  ExplorationOptions exploration;
+  std::uint64_t seed = 3;
+  void validate() const;
+};
+
+//! Explores every object of the environment (Eq. 15–17) and keeps keyframes (sec. 3.2.1) with
+//! their measured viewpoints and joint states, in exploration order (usable for VTMs too).
+ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
+                          const LearningOptions& options, const ProgressOptions& progress = {});
+
+struct Condition {
+  std::string name;  //!< e.g. "pf+planned+boost"
+  TrialOptions trial;
+};
+//! The eight conditions: {pf, knn} × {planned, random} × {boosting off, on}.
+std::vector<Condition> dissertationConditions(int iterations, const ParticleFilterOptions& filter,
+                                              const ActionPlannerOptions& planner);
+
+struct ConditionResult {
+  std::string name;
+  int trials = 0;
+  std::vector<double> accuracy;      //!< per iteration (index 0 = first view)
+  std::vector<double> mean_entropy;  //!< per iteration [nats]
+  Eigen::MatrixXi confusion;         //!< true object × decision after the last iteration
+  std::vector<std::vector<Viewpoint>> viewpoints;  //!< visited viewpoints of each trial
+};
+
+struct RecognitionExperimentOptions {
+  int trials_per_object = 10;  //!< per condition (the dissertation: 10)
+  std::uint64_t seed = 5;
+  void validate() const;
+};
+
+std::vector<ConditionResult> runRecognitionExperiment(
+    const RecognitionModel& model, const EnvironmentFactory& make_env,
+    const std::vector<Condition>& conditions, const RecognitionExperimentOptions& options,
+    const ProgressOptions& progress = {});
+
+struct VtmOptions {
+  double match_threshold = 0.25;   //!< max distance (Eq. 7) for a keyframe match
+  double verify_threshold = 0.15;  //!< max distance between reached and expected keyframe
+  double alpha = 5.0;              //!< normalisation of Eq. (10)
+  double min_motion = 0.2;         //!< minimum transition length (joint-space norm) [rad]
+  int verifications = 15;          //!< successful verifications per trial (sec. 3.2.4.1)
+  int max_steps = 60;              //!< give up after this many motions
+  void validate() const;
+};
+
+struct VtmTrialResult {
+  int decision = -1;               //!< object with the highest accumulated score (-1: none)
+  Eigen::VectorXd scores;          //!< Σ V per object (Eq. 10)
+  int verified = 0, failed = 0, steps = 0;
+};
+
+VtmTrialResult runVtmTrial(const std::vector<ViewTransitionMap>& maps, InHandEnvironment& env,
+                           int object, const VtmOptions& options, std::uint64_t seed);
+
+//! Results as JSON (curves and confusion matrices with object names).
+Json toJson(const ConditionResult& r, const std::vector<std::string>& names);
+
+}  // namespace mop::active

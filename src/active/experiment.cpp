@@ -1,0 +1,225 @@
+#include "mop/active/experiment.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+
+namespace mop::active {
+
+void LearningOptions::validate() const {
+  requireField(views >= 1, "LearningOptions.views", views, "must be >= 1");
+  requireField(keyframe_threshold >= 0, "LearningOptions.keyframe_threshold", keyframe_threshold,
+               "must be >= 0");
+  exploration.validate();
+}
+
+void RecognitionExperimentOptions::validate() const {
+  requireField(trials_per_object >= 1, "RecognitionExperimentOptions.trials_per_object",
+               trials_per_object, "must be >= 1");
+}
+
+void VtmOptions::validate() const {
+  requireField(match_threshold > 0, "VtmOptions.match_threshold", match_threshold, "must be > 0");
+  requireField(verify_threshold > 0, "VtmOptions.verify_threshold", verify_threshold, "must be > 0");
+  requireField(verifications >= 1, "VtmOptions.verifications", verifications, "must be >= 1");
+  requireField(max_steps >= verifications, "VtmOptions.max_steps", max_steps,
+               "must be >= verifications");
+}
+
+ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
+                          const LearningOptions& options, const ProgressOptions& progress) {
+  options.validate();
+  const int K = static_cast<int>(names.size());
+  std::vector<ObjectModel> models(K);
+  Progress bar("learning objects", K, progress);
+  std::exception_ptr failure;
+#pragma omp parallel
+  {
+    std::unique_ptr<InHandEnvironment> env;
+    try {
+      env = make_env();
+    } catch (...) {
+#pragma omp critical
+      failure = std::current_exception();
+    }
+#pragma omp for schedule(dynamic)
+    for (int o = 0; o < K; ++o) {
+      if (!env) continue;
+      try {
+        env->reset(o, deriveSeed(options.seed, o));
+        ViewSphereExplorer explorer(options.exploration);
+        KeyframeSelector selector(options.keyframe_threshold);
+        ObjectModel m;
+        m.name = names[o];
+        for (int v = 0; v < options.views; ++v) {
+          const Viewpoint at = env->measuredViewpoint();
+          explorer.visit(at);
+          const Eigen::VectorXf f = env->observe();
+          if (selector.offer(f)) m.keyframes.push_back({f, at, env->joints()});
+          env->moveTo(explorer.next(at));
+        }
+        models[o] = std::move(m);
+      } catch (...) {
+#pragma omp critical
+        failure = std::current_exception();
+      }
+      bar.advance();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  ObjectMemory memory;
+  for (auto& m : models) memory.add(std::move(m));
+  return memory;
+}
+
+std::vector<Condition> dissertationConditions(int iterations, const ParticleFilterOptions& filter,
+                                              const ActionPlannerOptions& planner) {
+  std::vector<Condition> c;
+  for (auto rec : {Recognizer::kParticleFilter, Recognizer::kKnn})
+    for (bool planned : {true, false})
+      for (bool boost : {false, true}) {
+        Condition k;
+        k.name = std::string(rec == Recognizer::kParticleFilter ? "pf" : "knn") +
+                 (planned ? "+planned" : "+random") + (boost ? "+boost" : "");
+        k.trial.recognizer = rec;
+        k.trial.planned = planned;
+        k.trial.boosting = boost;
+        k.trial.iterations = iterations;
+        k.trial.filter = filter;
+        k.trial.planner = planner;
+        c.push_back(k);
+      }
+  return c;
+}
+
+std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& model,
+                                                      const EnvironmentFactory& make_env,
+                                                      const std::vector<Condition>& conditions,
+                                                      const RecognitionExperimentOptions& options,
+                                                      const ProgressOptions& progress) {
+  options.validate();
+  const int K = static_cast<int>(model.memory.size());
+  const int C = static_cast<int>(conditions.size());
+  const int T = options.trials_per_object;
+  // All trials of all conditions, each identified by (condition, object, repetition).
+  std::vector<TrialResult> results(static_cast<std::size_t>(C) * K * T);
+  Progress bar("recognition trials", results.size(), progress);
+  std::exception_ptr failure;
+#pragma omp parallel
+  {
+    std::unique_ptr<InHandEnvironment> env;
+    try {
+      env = make_env();
+    } catch (...) {
+#pragma omp critical
+      failure = std::current_exception();
+    }
+#pragma omp for schedule(dynamic)
+    for (long n = 0; n < static_cast<long>(results.size()); ++n) {
+      if (!env) continue;
+      const int c = static_cast<int>(n / (K * T)), o = static_cast<int>((n / T) % K),
+                r = static_cast<int>(n % T);
+      try {
+        // The same seed for every condition: conditions start from the same random view.
+        results[n] = runTrial(model, *env, o, conditions[c].trial,
+                              deriveSeed(options.seed, static_cast<std::uint64_t>(o) * 1000003 + r));
+      } catch (...) {
+#pragma omp critical
+        failure = std::current_exception();
+      }
+      bar.advance();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  std::vector<ConditionResult> out;
+  for (int c = 0; c < C; ++c) {
+    ConditionResult cr;
+    cr.name = conditions[c].name;
+    const int steps = conditions[c].trial.iterations + 1;
+    cr.accuracy.assign(steps, 0.0);
+    cr.mean_entropy.assign(steps, 0.0);
+    cr.confusion = Eigen::MatrixXi::Zero(K, K);
+    for (int o = 0; o < K; ++o)
+      for (int r = 0; r < T; ++r) {
+        const TrialResult& tr = results[(static_cast<std::size_t>(c) * K + o) * T + r];
+        std::vector<Viewpoint> vps;
+        for (int s = 0; s < steps; ++s) {
+          cr.accuracy[s] += tr.steps[s].decision == o ? 1.0 : 0.0;
+          cr.mean_entropy[s] += tr.steps[s].entropy;
+          vps.push_back(tr.steps[s].viewpoint);
+        }
+        cr.confusion(o, tr.steps.back().decision) += 1;
+        cr.viewpoints.push_back(std::move(vps));
+        ++cr.trials;
+      }
+    for (int s = 0; s < steps; ++s) {
+      cr.accuracy[s] /= cr.trials;
+      cr.mean_entropy[s] /= cr.trials;
+    }
+    out.push_back(std::move(cr));
+  }
+  return out;
+}
+
+VtmTrialResult runVtmTrial(const std::vector<ViewTransitionMap>& maps, InHandEnvironment& env,
+                           int object, const VtmOptions& options, std::uint64_t seed) {
+  options.validate();
+  env.reset(object, deriveSeed(seed, 1));
+  Rng rng(deriveSeed(seed, 2));
+  const JointLimits limits{env.jointMin(), env.jointMax()};
+  VtmTrialResult res;
+  res.scores = Eigen::VectorXd::Zero(maps.size());
+  int exclude = -1;  // after a failed verification: look for another object (sec. 3.2.4.1)
+  while (res.verified < options.verifications && res.steps < options.max_steps) {
+    const Eigen::VectorXf z = env.observe();
+    auto q = queryVtm(maps, z, env.joints(), limits, options.match_threshold, options.min_motion,
+                      rng, exclude);
+    ++res.steps;
+    if (!q) {
+      // No candidate: continue the exploration sequence (a random reachable view).
+      env.moveTo(env.reachable().sample(rng));
+      exclude = -1;
+      continue;
+    }
+    env.moveJoints(env.joints() + q->motion);  // Eq. (9)
+    const Eigen::VectorXf reached = env.observe();
+    const double d_t = (reached - maps[q->object].keyframe(q->target).feature).norm();
+    if (d_t <= options.verify_threshold) {
+      res.scores[q->object] += vtmScore(q->match_distance, d_t, options.alpha);
+      ++res.verified;
+      exclude = -1;
+    } else {
+      ++res.failed;
+      exclude = q->object;
+    }
+  }
+  if (res.scores.maxCoeff() > 0) {
+    Eigen::Index k = 0;
+    res.scores.maxCoeff(&k);
+    res.decision = static_cast<int>(k);
+  }
+  return res;
+}
+
+Json toJson(const ConditionResult& r, const std::vector<std::string>& names) {
+  Json conf = Json::array();
+  for (int i = 0; i < r.confusion.rows(); ++i) {
+    Json row = Json::array();
+    for (int j = 0; j < r.confusion.cols(); ++j) row.push_back(r.confusion(i, j));
+    conf.push_back(row);
+  }
+  Json vps = Json::array();
+  for (const auto& trial : r.viewpoints) {
+    Json t = Json::array();
+    for (const auto& v : trial) t.push_back({rad2deg(v.theta), rad2deg(v.phi)});
+    vps.push_back(t);
+  }
+  return {{"name", r.name},         {"trials", r.trials},         {"accuracy", r.accuracy},
+          {"entropy", r.mean_entropy}, {"objects", names},        {"confusion", conf},
+          {"viewpoints_deg", vps}};
+}
+
+}  // namespace mop::active

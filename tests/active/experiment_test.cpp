@@ -1,0 +1,101 @@
+#include <gtest/gtest.h>
+
+#include "mop/active/box_world.hpp"
+#include "mop/active/experiment.hpp"
+#include "mop/core/error.hpp"
+
+using namespace mop;
+using namespace mop::active;
+
+namespace {
+struct Learned {
+  BoxWorld world{10, 6, 17};
+  std::vector<std::string> names;
+  ObjectMemory memory;
+  EnvironmentFactory factory(double offset = 0.0) const {
+    return [this, offset]() { return std::make_unique<BoxWorldEnvironment>(world, ViewRegion{}, 0.01, offset); };
+  }
+  Learned() {
+    for (int o = 0; o < world.objectCount(); ++o) names.push_back("box" + std::to_string(o));
+    LearningOptions lo;
+    lo.views = 80;
+    ProgressOptions quiet;
+    quiet.quiet = true;
+    memory = learnObjects(factory(), names, lo, quiet);
+  }
+};
+}  // namespace
+
+TEST(ActiveExperiment, ExplorationLearnsKeyframesSpreadOverTheSphere) {
+  const Learned l;
+  ASSERT_EQ(l.memory.size(), 10u);
+  for (const auto& m : l.memory.objects()) {
+    EXPECT_GE(m.keyframes.size(), 10u) << m.name;
+    EXPECT_LE(m.keyframes.size(), 80u);
+    // Keyframes differ from their predecessor by more than the selection threshold.
+    for (std::size_t i = 1; i < m.keyframes.size(); ++i)
+      EXPECT_GT((m.keyframes[i].feature - m.keyframes[i - 1].feature).norm(), 0.05);
+    double spread = 0;
+    for (const auto& k : m.keyframes) spread = std::max(spread, angleBetween(k.viewpoint, m.keyframes[0].viewpoint));
+    EXPECT_GT(rad2deg(spread), 60.0);
+  }
+}
+
+TEST(ActiveExperiment, ConditionsReportCurvesAndConfusion) {
+  const Learned l;
+  const RecognitionModel model(l.memory, {}, {});
+  RecognitionExperimentOptions eo;
+  eo.trials_per_object = 2;
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  auto conds = dissertationConditions(6, {}, {});
+  ASSERT_EQ(conds.size(), 8u);
+  const auto rs = runRecognitionExperiment(model, l.factory(), conds, eo, quiet);
+  ASSERT_EQ(rs.size(), 8u);
+  for (const auto& r : rs) {
+    EXPECT_EQ(r.trials, 20);
+    EXPECT_EQ(r.accuracy.size(), 7u);
+    EXPECT_EQ(r.confusion.sum(), 20);
+    EXPECT_NEAR(r.confusion.diagonal().sum() / 20.0, r.accuracy.back(), 1e-12);
+  }
+  // The particle filter with planning identifies (nearly) every box after six actions.
+  EXPECT_GE(rs[0].accuracy.back(), 0.9) << rs[0].name;
+  const Json j = toJson(rs[0], l.names);
+  EXPECT_EQ(j["confusion"].size(), 10u);
+}
+
+TEST(ActiveExperiment, GraspRotationHurtsRecognition) {
+  // The dissertation's finding (Fig. 34, 45): objects rotated in the hand after learning are
+  // recognised less reliably. Compare the mean probability of the true object.
+  const Learned l;
+  const RecognitionModel model(l.memory, {}, {});
+  RecognitionExperimentOptions eo;
+  eo.trials_per_object = 2;
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  std::vector<Condition> conds{dissertationConditions(4, {}, {})[2]};  // pf+random
+  const double acc0 = runRecognitionExperiment(model, l.factory(0.0), conds, eo, quiet)[0].accuracy.back();
+  const double acc60 = runRecognitionExperiment(model, l.factory(deg2rad(60)), conds, eo, quiet)[0].accuracy.back();
+  EXPECT_GT(acc0, acc60);
+}
+
+TEST(ActiveExperiment, VtmRecognisesLearnedBoxesAndSuffersFromLargeRotation) {
+  const Learned l;
+  std::vector<ViewTransitionMap> maps;
+  for (const auto& m : l.memory.objects()) maps.emplace_back(m);
+  auto accuracy = [&](double offset) {
+    BoxWorldEnvironment env(l.world, ViewRegion{}, 0.01, offset);
+    int correct = 0;
+    for (int o = 0; o < 10; ++o)
+      for (int t = 0; t < 3; ++t)
+        if (runVtmTrial(maps, env, o, {}, 100 * o + t).decision == o) ++correct;
+    return correct / 30.0;
+  };
+  // A 90° turn in the hand leaves only 20° of the learned 110° azimuth range visible.
+  const double a0 = accuracy(0.0), a90 = accuracy(deg2rad(90));
+  EXPECT_GE(a0, 0.6);
+  EXPECT_GT(a0, a90);
+  VtmOptions bad;
+  bad.verifications = 0;
+  EXPECT_THROW(bad.validate(), InvalidArgument);
+}
