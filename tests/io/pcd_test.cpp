@@ -1,0 +1,207 @@
+// PCD reading: every real cloud cross-checked against PCL's own reader; truncated and corrupt
+// files give IoError naming the file.
+
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "mop/core/error.hpp"
+#include "mop/core/files.hpp"
+#include "mop/io/pcd.hpp"
+#include "test_support.hpp"
+
+using namespace mop;
+using namespace mop::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> realClouds() {
+  std::vector<std::string> out;
+  for (const char* sub : {"mosd/learn", "pcl-scenes"}) {
+    const std::string dir = test::sharedData(sub);
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".pcd") out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string slurp(const std::string& p) { return readTextFile(p); }
+
+void expectIoError(const std::string& path, const std::string& needle) {
+  try {
+    readPcd(path);
+    ADD_FAILURE() << "readPcd accepted " << path << " (expected '" << needle << "')";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(summarizePcd(path), IoError);
+}
+
+CloudXYZRGBA smallCloud(std::uint32_t w, std::uint32_t h) {
+  CloudXYZRGBA c(w, h);
+  for (std::uint32_t v = 0; v < h; ++v)
+    for (std::uint32_t u = 0; u < w; ++u) {
+      auto& p = c(u, v);
+      p.x = 0.01f * u;
+      p.y = 0.02f * v;
+      p.z = 1.0f + 0.001f * (u + v);
+      p.r = static_cast<std::uint8_t>(u);
+      p.g = static_cast<std::uint8_t>(v);
+      p.b = 7;
+      p.a = 255;
+    }
+  c(0, 0).x = c(0, 0).y = c(0, 0).z = std::numeric_limits<float>::quiet_NaN();
+  c.is_dense = false;
+  return c;
+}
+
+}  // namespace
+
+TEST(Pcd, RealCloudsMatchPclReader) {
+  MOP_REQUIRE_SHARED_DATA();
+  const auto files = realClouds();
+  ASSERT_EQ(files.size(), 48u) << "45 mOSD + 3 pcl-scenes clouds expected";
+  for (const auto& f : files) {
+    SCOPED_TRACE(f);
+    const LabelledCloud ours = readPcd(f);
+    const CloudSummary sum = summarizePcd(f);
+    pcl::PointCloud<pcl::PointXYZRGBL> peer;  // PCL's reader, no validation by mop
+    ASSERT_EQ(pcl::io::loadPCDFile(f, peer), 0);
+    ASSERT_EQ(ours.cloud->width, peer.width);
+    ASSERT_EQ(ours.cloud->height, peer.height);
+    ASSERT_EQ(ours.cloud->size(), peer.size());
+    EXPECT_EQ(sum.points, peer.size());
+    EXPECT_EQ(sum.width, peer.width);
+    EXPECT_EQ(sum.height, peer.height);
+    std::size_t finite = 0, mismatch = 0;
+    std::map<std::uint32_t, std::size_t> hist;
+    for (std::size_t i = 0; i < peer.size(); ++i) {
+      const auto& q = peer.points[i];
+      const auto& p = ours.cloud->points[i];
+      const bool fin = std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+      finite += fin;
+      if (fin && (p.x != q.x || p.y != q.y || p.z != q.z || p.rgba != q.rgba)) ++mismatch;
+      if (!fin && std::isfinite(p.z)) ++mismatch;
+      ++hist[q.label];
+    }
+    EXPECT_EQ(mismatch, 0u);
+    EXPECT_EQ(sum.valid_points, finite);
+    EXPECT_EQ(countFinite(*ours.cloud), finite);
+    const bool labelled = f.find("mosd") != std::string::npos;
+    EXPECT_EQ(sum.labelled, labelled);
+    EXPECT_EQ(ours.hasLabels(), labelled);
+    if (labelled) {
+      EXPECT_EQ(sum.labels, hist);
+      for (std::size_t i = 0; i < peer.size(); ++i)
+        if (ours.labels[i] != peer.points[i].label) {
+          ADD_FAILURE() << "label mismatch at " << i;
+          break;
+        }
+      // mOSD scheme: label 0 exactly for the invalid points.
+      EXPECT_EQ(sum.labels.count(0) ? sum.labels.at(0) : 0u, peer.size() - finite);
+      EXPECT_EQ(sum.fields, (std::vector<std::string>{"label", "x", "y", "z", "rgba"}));
+    } else {
+      EXPECT_TRUE(sum.labels.empty());
+    }
+  }
+}
+
+TEST(Pcd, TruncatedRealCloudIsIoError) {
+  MOP_REQUIRE_SHARED_DATA();
+  const std::string src = test::sharedData("mosd/learn/learn0.pcd");
+  const std::string bytes = slurp(src);
+  TempDir dir;
+  const std::string f = dir.path() + "/learn0_truncated.pcd";
+  // PCL pads its files after the compressed block (3889 bytes here); cut into the block itself.
+  for (std::size_t keep : {bytes.size() - 5000, bytes.size() / 2, std::size_t{300}}) {
+    writeTextAtomic(f, bytes.substr(0, keep));
+    expectIoError(f, "truncated");
+  }
+  const auto data = bytes.find("DATA binary_compressed\n") + 23;
+  writeTextAtomic(f, bytes.substr(0, data));  // header only
+  expectIoError(f, "truncated");
+  writeTextAtomic(f, bytes.substr(0, 120));  // cut inside the header
+  expectIoError(f, "header");
+  // Corrupt compressed payload: LZF has no checksum, so it is either rejected or decodes to a
+  // cloud of the announced size; it must never crash or return a short cloud.
+  std::string corrupt = bytes;
+  for (std::size_t i = data + 100; i < corrupt.size(); i += 997) corrupt[i] = static_cast<char>(~corrupt[i]);
+  writeTextAtomic(f, corrupt);
+  try {
+    EXPECT_EQ(readPcd(f).cloud->size(), 307200u);
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.path(), f);
+  }
+}
+
+TEST(Pcd, AllEncodingsRoundTripAndTruncationIsCaught) {
+  TempDir dir;
+  const CloudXYZRGBA c = smallCloud(16, 12);
+  std::vector<std::uint32_t> labels(c.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<std::uint32_t>(i % 5) * 10;
+  const std::string comp = dir.path() + "/c.pcd";
+  writePcd(comp, c, labels);
+  const LabelledCloud back = readPcd(comp);
+  EXPECT_EQ(back.cloud->width, 16u);
+  EXPECT_EQ(back.cloud->height, 12u);
+  EXPECT_EQ(back.labels, labels);
+  EXPECT_EQ((*back.cloud)(5, 7).z, c(5, 7).z);
+  EXPECT_EQ((*back.cloud)(5, 7).rgba, c(5, 7).rgba);
+  EXPECT_EQ(countFinite(*back.cloud), c.size() - 1);
+
+  pcl::PCDWriter w;
+  const std::string ascii = dir.path() + "/a.pcd", binary = dir.path() + "/b.pcd";
+  ASSERT_EQ(w.writeASCII(ascii, c), 0);
+  ASSERT_EQ(w.writeBinary(binary, c), 0);
+  for (const auto& f : {ascii, binary}) {
+    const LabelledCloud r = readPcd(f);
+    EXPECT_EQ(r.cloud->size(), c.size());
+    EXPECT_FALSE(r.hasLabels());
+    EXPECT_NEAR((*r.cloud)(3, 4).y, c(3, 4).y, 1e-6);
+  }
+  const std::string b = slurp(binary);
+  writeTextAtomic(binary, b.substr(0, b.size() - 10));
+  expectIoError(binary, "truncated");
+  const std::string a = slurp(ascii);
+  writeTextAtomic(ascii, a.substr(0, a.size() * 2 / 3));
+  EXPECT_THROW(readPcd(ascii), IoError);
+
+  // xyz-only cloud: colour defaults to white.
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  xyz.push_back({1, 2, 3});
+  const std::string xf = dir.path() + "/xyz.pcd";
+  ASSERT_EQ(w.writeBinary(xf, xyz), 0);
+  const auto x = readPcd(xf);
+  EXPECT_EQ(x.cloud->points[0].z, 3.0f);
+  EXPECT_EQ(x.cloud->points[0].r, 255);
+}
+
+TEST(Pcd, BadHeadersAndEmptyClouds) {
+  TempDir dir;
+  const std::string f = dir.path() + "/bad.pcd";
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  writeTextAtomic(f, head + "WIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
+  expectIoError(f, "empty cloud");
+  writeTextAtomic(f, head + "WIDTH 3\nHEIGHT 2\nPOINTS 5\nDATA ascii\n");
+  expectIoError(f, "POINTS 5");
+  writeTextAtomic(f, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  expectIoError(f, "SIZE");
+  writeTextAtomic(f, head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA lzma\n");
+  expectIoError(f, "DATA");
+  writeTextAtomic(f, "this is not a point cloud\n");
+  expectIoError(f, "not a PCD file");
+  writeTextAtomic(f, "");
+  expectIoError(f, "empty file");
+  writeTextAtomic(f, "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  expectIoError(f, "'x'");
+  expectIoError(dir.path() + "/missing.pcd", "no such file");
+  EXPECT_THROW(writePcd(f, CloudXYZRGBA()), DataError);
+}
