@@ -1,0 +1,37 @@
+#pragma once
+// The kinds of files and directories `mop info` describes. Each kind is a pair of functions:
+// `matches` (cheap, by name or a header peek) and `describe` (reads and validates; returns the
+// JSON printed by --json; throws mop::Error, e.g. IoError naming the file). To add a kind
+// (a model file, an object memory, ...), define the two functions in your cmd_<name>.cpp,
+// declare them below, and add one line to infoKinds() in cmd_info.cpp.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mop/core/json.hpp"
+
+namespace mop::cli {
+
+struct InfoKind {
+  std::string name;
+  std::function<bool(const std::string& path)> matches;
+  std::function<Json(const std::string& path)> describe;
+};
+
+//! All kinds in dispatch order: the first whose matches() is true describes the path.
+std::vector<InfoKind> infoKinds();
+
+// Kinds defined in cmd_info.cpp (mop::io formats).
+bool isPcdPath(const std::string& path);
+Json describeCloud(const std::string& path);  //!< {"kind": "cloud", "points", ...}
+bool isKinectFramePath(const std::string& path);
+Json describeKinectFrame(const std::string& path);  //!< {"kind": "rgbd_frame", ...}
+bool isMopDatasetPath(const std::string& path);
+Json describeMopDataset(const std::string& path);  //!< {"kind": "mop_dataset", ...}
+bool isWashingtonPath(const std::string& path);
+Json describeWashington(const std::string& path);  //!< {"kind": "washington_dataset", ...}
+bool isCloudDirectory(const std::string& path);
+Json describeCloudDirectory(const std::string& path);  //!< {"kind": "cloud_directory", ...}
+
+}  // namespace mop::cli

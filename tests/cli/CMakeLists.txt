@@ -1,0 +1,13 @@
+# CLI integration tests: one executable running the `mop` binary (tests/support runMop()).
+# Files are named <area>_*_test.cpp; every module library is linked so tests can build fixtures.
+file(GLOB MOP_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+set(MOP_CLI_TEST_DEPENDS)
+foreach(m IN LISTS MOP_MODULES)
+  if(TARGET mop_${m})
+    list(APPEND MOP_CLI_TEST_DEPENDS mop::${m})
+  endif()
+endforeach()
+mop_add_test(cli SOURCES ${MOP_CLI_TEST_SOURCES}
+  DEPENDS ${MOP_CLI_TEST_DEPENDS} opencv_imgcodecs opencv_imgproc)
+target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+add_dependencies(test_cli mop)
