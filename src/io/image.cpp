@@ -72,6 +72,14 @@ cv::Mat readDepth16(const std::string& path) {
   return img;
 }
 
+cv::Mat readDepthMetres(const std::string& path, double metres_per_count) {
+  cv::Mat img = decode(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+  if (img.type() == CV_16UC1) return depthCountsToMetres(img, metres_per_count);
+  if (img.type() == CV_32FC1) return img;
+  throw IoError(path, "expected 16-bit or 32-bit float single-channel depth, got " +
+                          describeType(img.type()));
+}
+
 cv::Mat readMask(const std::string& path) {
   cv::Mat img = decode(path, cv::IMREAD_UNCHANGED);
   if (img.type() != CV_8UC1)

@@ -18,6 +18,9 @@ cv::Mat readColorImage(const std::string& path);
 //! Raw 16-bit single-channel depth image (CV_16UC1) exactly as stored. An 8-bit or
 //! multi-channel file is an IoError ("expected 16-bit single-channel depth ...").
 cv::Mat readDepth16(const std::string& path);
+//! Metric depth CV_32FC1 [m] from a 16-bit file (count × metres_per_count) or a 32-bit float
+//! file (already metres). 8-bit or multi-channel files are an IoError naming the file.
+cv::Mat readDepthMetres(const std::string& path, double metres_per_count);
 //! 8-bit single-channel mask (CV_8UC1); nonzero = object. Other types are an IoError.
 cv::Mat readMask(const std::string& path);
 
