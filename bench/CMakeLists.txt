@@ -13,3 +13,6 @@ foreach(src IN LISTS MOP_BENCH_SOURCES)
   endforeach()
   mop_strict_warnings(${name})
 endforeach()
+if(TARGET bench_fusion)
+  target_link_libraries(bench_fusion PRIVATE opencv_rgbd)  # peer: cv::rgbd::registerDepth
+endif()
