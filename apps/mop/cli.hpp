@@ -43,6 +43,7 @@ CLI::App* benchCommand(CLI::App& app);
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g);
+void registerFuseCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

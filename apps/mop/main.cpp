@@ -36,6 +36,7 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerDemoCommand(app, g);
   registerExperimentActiveCommands(app, g);
   registerFeaturesCommand(app, g);
+  registerFuseCommand(app, g);
   registerInfoCommand(app, g);
 }
 
