@@ -15,3 +15,6 @@ if(NOT TARGET mop_pcl)
     INTERFACE_INCLUDE_DIRECTORIES "${PCL_INCLUDE_DIRS}"
     INTERFACE_LINK_LIBRARIES "${PCL_LIBRARIES}")
 endif()
+# mop::sim: offscreen OpenGL through EGL, mesh import.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(assimp REQUIRED)
