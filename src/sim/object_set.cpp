@@ -375,11 +375,16 @@ ObjectEntry objectFromJsonCached(const Json& oj, const std::string& where_in, co
   if (!oj.is_object()) throw IoError(where_in, "object must be a JSON object");
   const std::string oname = requireJson<std::string>(oj, "name", where_in);
   const std::string where = where_in + ": object '" + oname + "'";
-  rejectUnknownFields(oj, {"name", "category", "description", "parts", "markers"}, where);
+  rejectUnknownFields(oj, {"name", "category", "description", "support", "parts", "markers"}, where);
   ObjectEntry e;
   e.name = oname;
   if (oname.empty()) throw IoError(where_in, "object name is empty");
   e.category = oj.contains("category") ? requireJson<std::string>(oj, "category", where) : oname;
+  if (oj.contains("support")) {
+    e.support = requireJson<std::string>(oj, "support", where);
+    if (e.support != "none" && e.support != "stand")
+      throw IoError(where, "field 'support' = '" + e.support + "': expected \"none\" or \"stand\"");
+  }
   if (!oj.contains("parts") || !oj["parts"].is_array() || oj["parts"].empty())
     throw IoError(where, "field 'parts': expected a non-empty array");
   auto model = std::make_shared<Model>();

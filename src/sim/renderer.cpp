@@ -232,7 +232,7 @@ struct Renderer::Impl {
   int fb_w = 0, fb_h = 0;
   std::unordered_map<const Mesh*, GpuMesh> meshes;
   std::unordered_map<const Texture*, GpuTexture> textures;
-  std::unique_ptr<DistortionMap> dmap;
+  std::vector<std::unique_ptr<DistortionMap>> dmaps;  // a few cameras (stereo pair, ToF)
   // uniform locations
   GLint u_part_to_cam, u_normal_to_cam, u_proj, u_diffuse, u_specular, u_shininess, u_opacity,
       u_tof_reflectance, u_tof_specularity, u_has_texture, u_texture, u_num_lights, u_light_vec,
@@ -511,7 +511,8 @@ struct Renderer::Impl {
   }
 
   const DistortionMap& distortionMap(const Intrinsics& k, const Distortion& d) {
-    if (dmap && sameIntrinsics(dmap->k, k) && sameDistortion(dmap->d, d)) return *dmap;
+    for (const auto& m : dmaps)
+      if (sameIntrinsics(m->k, k) && sameDistortion(m->d, d)) return *m;
     auto m = std::make_unique<DistortionMap>();
     m->k = k;
     m->d = d;
@@ -552,8 +553,9 @@ struct Renderer::Impl {
         const bool in = iu >= 0 && iv >= 0 && iu < m->ideal.width && iv < m->ideal.height;
         m->nearest[static_cast<std::size_t>(v) * W + u] = in ? iv * m->ideal.width + iu : -1;
       }
-    dmap = std::move(m);
-    return *dmap;
+    if (dmaps.size() >= 6) dmaps.erase(dmaps.begin());
+    dmaps.push_back(std::move(m));
+    return *dmaps.back();
   }
 
   RenderResult renderIdeal(const Scene& scene, const Intrinsics& k, const Eigen::Isometry3d& T_world_in_camera,

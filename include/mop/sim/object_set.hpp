@@ -22,6 +22,9 @@ constexpr const char* kObjectSetFormatName = "mop-object-set";
 struct ObjectEntry {
   std::string name;      //!< unique within the set
   std::string category;  //!< class label (defaults to the name)
+  //! How the object is placed on the turntable: "none" (rests on its base, the default) or
+  //! "stand" (propped up on a stand, as the dissertation's silverware and scissors).
+  std::string support = "none";
   std::shared_ptr<const Model> model;
 };
 
