@@ -33,8 +33,14 @@ void printJson(const Json& j);
 //! status; `mop demo` uses it to chain the other subcommands.
 int runMop(const std::vector<std::string>& args);
 
+//! The shared `mop synth` command (created on first use); `turntable` and `inhand` add their
+//! sub-subcommands to it (apps/mop/cmd_synth.cpp).
+CLI::App* synthCommand(CLI::App& app);
+
 // One registration function per subcommand (keep alphabetical).
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
+void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& g);
+void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

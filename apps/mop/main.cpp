@@ -18,6 +18,8 @@ namespace mop::cli {
 void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerDemoCommand(app, g);
   registerInfoCommand(app, g);
+  registerBenchRenderCommand(app, g);
+  registerSynthTurntableCommand(app, g);
 }
 
 int runMop(const std::vector<std::string>& args) {

@@ -258,7 +258,7 @@ std::shared_ptr<Mesh> primitiveFromJson(const std::string& kind, const Json& g, 
 void partsFromJson(const Json& pj, const std::string& where, const std::string& base_dir, MeshCache& cache,
                    Model& model) {
   rejectUnknownFields(pj, {"name", "box", "cylinder", "ellipsoid", "revolve", "extrude", "flat", "tube", "rect", "mesh",
-                           "transform", "material", "face_materials", "markers"},
+                           "scale", "transform", "material", "face_materials", "markers"},
                       where);
   std::string kind;
   for (const char* k : kGeometryKeys)
@@ -276,6 +276,8 @@ void partsFromJson(const Json& pj, const std::string& where, const std::string& 
   const Material material = has_material ? materialFromJson(pj["material"], where + ".material", base_dir) : Material{};
   const std::size_t first = model.parts.size();
   if (pj.contains("face_materials") && kind != "box") throw IoError(where, "'face_materials' is only for box parts");
+  if (pj.contains("scale") && (kind == "mesh" || pj.contains("face_materials")))
+    throw IoError(where, "'scale' is for primitives (a mesh has its own 'scale'; scale a box through its size)");
   if (kind == "mesh") {
     const Json& g = pj["mesh"];
     const std::string gw = where + ".mesh";
@@ -326,7 +328,13 @@ void partsFromJson(const Json& pj, const std::string& where, const std::string& 
   } else {
     Part p;
     p.name = name;
-    p.mesh = primitiveFromJson(kind, pj[kind], where + "." + kind);
+    auto mesh = primitiveFromJson(kind, pj[kind], where + "." + kind);
+    if (pj.contains("scale")) {  // per-axis scale of a primitive (e.g. an oval bottle from a revolve)
+      const Eigen::Vector3f s = vec3(pj["scale"], where + ".scale");
+      if (!(s.minCoeff() > 0)) throw IoError(where, "field 'scale': every factor must be > 0");
+      mesh->transform(Eigen::Affine3f(Eigen::Scaling(s)));
+    }
+    p.mesh = mesh;
     p.material = material;
     p.T_part_in_model = T;
     model.parts.push_back(std::move(p));

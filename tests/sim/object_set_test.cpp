@@ -256,3 +256,15 @@ TEST(ObjectSet, BadInputNamesObjectFileAndField) {
   EXPECT_THROW(writeObjectSet(d + "/bad.json", bad), IoError);
   EXPECT_FALSE(fs::exists(d + "/bad.json"));
 }
+
+TEST(ObjectSet, PrimitiveScale) {
+  Json doc = minimalSet();
+  doc["objects"][0]["parts"].push_back(Json::parse(R"({"cylinder": {"radius": 0.04, "height": 0.1}, "scale": [1, 0.5, 2]})"));
+  const ObjectSet set = objectSetFromJson(doc, "s.json");
+  const auto b = set.objects[0].model->parts[1].mesh->bounds();
+  EXPECT_NEAR(b.max().x(), 0.04f, 1e-6f);
+  EXPECT_NEAR(b.max().y(), 0.02f, 1e-6f);
+  EXPECT_NEAR(b.max().z(), 0.2f, 1e-6f);
+  doc["objects"][0]["parts"][1]["scale"] = {1, 0, 1};
+  EXPECT_NE(expectIoError(doc).find("scale"), std::string::npos);
+}

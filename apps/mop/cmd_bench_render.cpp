@@ -1,0 +1,45 @@
+// mop bench render [--json]: rendering speed of the simulator (in-hand and turntable views).
+
+#include <iostream>
+
+#include "cli.hpp"
+#include "mop/sim/render_bench.hpp"
+
+namespace mop::cli {
+
+namespace {
+// `mop bench` is shared by several benchmarks: find it or create it.
+CLI::App* benchParent(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    if (sub->get_name() == "bench") return sub;
+  CLI::App* cmd = app.add_subcommand("bench", "speed, with peer libraries on the same input in the same run");
+  cmd->require_subcommand(1);
+  return cmd;
+}
+}  // namespace
+
+void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& /*g*/) {
+  auto* cmd = benchParent(app)->add_subcommand(
+      "render", "simulator rendering speed: 320x240 in-hand views/s and full turntable views/s (llvmpipe or GPU)");
+  auto o = std::make_shared<sim::RenderBenchOptions>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("--inhand-views", o->inhand_views, "timed in-hand renders")->check(CLI::PositiveNumber);
+  cmd->add_option("--turntable-views", o->turntable_views, "timed turntable views")->check(CLI::PositiveNumber);
+  cmd->add_option("--turntable-scale", o->turntable_scale, "image size factor of the turntable sensors (1 = thesis)")
+      ->check(CLI::Range(0.02, 4.0));
+  cmd->add_flag("--json", *json, "print JSON on stdout");
+  cmd->callback([o, json]() {
+    const Json r = sim::measureRenderSpeed(*o);
+    if (*json) {
+      printJson(r);
+    } else {
+      std::cout << "renderer: " << r["renderer"].get<std::string>() << "\n"
+                << "in-hand " << r["inhand_width"] << "x" << r["inhand_height"] << ": "
+                << r["inhand_views_per_s"].get<double>() << " views/s (" << r["inhand_triangles"] << " triangles)\n"
+                << "turntable (scale " << r["turntable_scale"] << "): " << r["turntable_views_per_s"].get<double>()
+                << " views/s (" << r["turntable_triangles"] << " triangles)\n";
+    }
+  });
+}
+
+}  // namespace mop::cli

@@ -1,0 +1,35 @@
+#pragma once
+//! \file render_bench.hpp
+//! The scenes and the measurement behind `mop bench render` and bench/bench_render.cpp:
+//! views per second for a 320×240 in-hand-like view of a small object (colour, depth and object
+//! ids read back) and for a full turntable view (both 1388×1038 colour cameras + the 204×204
+//! time-of-flight camera with its 3×3 sub-rays), with the triangle counts.
+
+#include <memory>
+
+#include "mop/core/json.hpp"
+#include "mop/sim/renderer.hpp"
+
+namespace mop::sim {
+
+//! A held cup (household library, instance 0) 0.3 m in front of a 320×240 eye camera
+//! (fx = fy = 257 px), a table and a wall behind, two lights.
+struct InHandBenchScene {
+  Scene scene;
+  PinholeCamera camera;
+};
+InHandBenchScene makeInHandBenchScene();
+
+struct RenderBenchOptions {
+  int inhand_views = 400;    //!< timed in-hand renders
+  int turntable_views = 6;   //!< timed turntable views
+  double turntable_scale = 1.0;
+  void validate() const;
+};
+
+//! Runs both measurements (after one untimed warm-up each) and returns
+//! {"inhand_views_per_s", "inhand_triangles", "inhand_width", "inhand_height",
+//!  "turntable_views_per_s", "turntable_triangles", "turntable_scale", "renderer"}.
+Json measureRenderSpeed(const RenderBenchOptions& options = {});
+
+}  // namespace mop::sim

@@ -1,0 +1,108 @@
+#pragma once
+//! \file turntable.hpp
+//! The turntable rig of sec. 2.3 (the MPI-IPA dataset): a Care-O-bot 3-like sensor head with a
+//! stereo pair of colour cameras (1388×1038) and a time-of-flight camera (204×204, PMD
+//! CamCube 2.0-like, its own intrinsics and a known extrinsic calibration to the left colour
+//! camera), looking down at a step-motor turntable. Objects stand on the turntable in their
+//! default orientation (objects with support "stand" are propped up on a stand) and are
+//! recorded every 360°/views (10° → 36 views). Writes mop's dataset layout.
+//!
+//! World frame = turntable frame: origin at the centre of the turntable's top surface, z up
+//! along the rotation axis; the head looks along +y at view 0.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "mop/core/camera.hpp"
+#include "mop/core/json.hpp"
+#include "mop/core/progress.hpp"
+#include "mop/io/dataset.hpp"
+#include "mop/sim/object_set.hpp"
+#include "mop/sim/renderer.hpp"
+#include "mop/sim/tof_model.hpp"
+
+namespace mop::sim {
+
+struct TurntableRigOptions {
+  //! Colour cameras (both; AVT Pike-like, ~50° horizontal field of view) at scale 1.
+  Intrinsics color_intrinsics{1500.0, 1500.0, 696.8, 515.3, 1388, 1038};
+  Distortion color_distortion{-0.12, 0.09, 0.0004, -0.0003, 0.0};
+  //! Time-of-flight camera (CamCube 2.0-like, ~40° field of view) at scale 1.
+  Intrinsics tof_intrinsics{280.0, 280.0, 101.1, 102.4, 204, 204};
+  Distortion tof_distortion{-0.07, 0.02, 0.0, 0.0, 0.0};
+  double stereo_baseline_m = 0.12;  //!< right camera along the left camera's +x [m]
+  //! Known extrinsic calibration: the ToF camera in the left colour camera's frame (Eq. 1's
+  //! R_tof^col, T_tof^col): translation [m] and rotation R = Rz·Ry·Rx [deg].
+  Eigen::Vector3d tof_translation_in_left{0.06, -0.045, 0.005};
+  Eigen::Vector3d tof_rotation_deg_in_left{0.8, -1.2, 0.5};
+  double camera_distance_m = 0.95;  //!< horizontal distance of the left camera from the axis [m]
+  double camera_height_m = 0.45;    //!< height of the left camera above the turntable [m]
+  double target_height_m = 0.1;     //!< point on the axis the head looks at [m]
+  int views = 36;                   //!< views per object, evenly spaced (36 → every 10°)
+  double scale = 1.0;               //!< image size factor for every sensor (1 = thesis size)
+  double color_noise = 2.0;         //!< σ of additive colour sensor noise [8-bit counts]
+  TofOptions tof;
+  void validate() const;
+};
+
+//! One view of the rig.
+struct TurntableView {
+  int index = 0;
+  double angle_deg = 0;  //!< turntable angle [deg]
+  Eigen::Isometry3d T_object_in_world = Eigen::Isometry3d::Identity();
+  cv::Mat left, right;                //!< CV_8UC3 BGR colour images
+  cv::Mat left_mask, right_mask;      //!< CV_8UC1, 255 = object
+  TofImage tof;                       //!< ToF depth (z, m), amplitude, ids
+  cv::Mat tof_mask;                   //!< CV_8UC1, 255 = object (ground truth, centre sub-ray)
+  std::size_t triangles = 0;          //!< triangles in the scene
+};
+
+class TurntableRig {
+ public:
+  //! Throws InvalidArgument for bad options, UnavailableError when there is no EGL device.
+  explicit TurntableRig(const TurntableRigOptions& options = {}, const RendererOptions& renderer = {});
+  ~TurntableRig();
+  TurntableRig(const TurntableRig&) = delete;
+  TurntableRig& operator=(const TurntableRig&) = delete;
+
+  const TurntableRigOptions& options() const { return options_; }
+  //! Sensors at the rig's scale with their poses in the turntable frame.
+  PinholeCamera leftCamera() const;
+  PinholeCamera rightCamera() const;
+  PinholeCamera tofCamera() const;
+  //! Sensors ("left", "right", "tof"), fusion pair (left, tof), rig "turntable"; no categories.
+  io::DatasetInfo datasetInfo(const std::string& name) const;
+  //! Resting pose of an object on the turntable at angle 0 (identity, or propped up on the
+  //! stand for support "stand").
+  Eigen::Isometry3d restingPose(const ObjectEntry& object) const;
+  //! Renders view `index` (0 … views-1) of `object`; `seed` drives the sensor noise.
+  TurntableView renderView(const ObjectEntry& object, int index, std::uint64_t seed);
+  Renderer& renderer();
+
+ private:
+  struct Props;
+  TurntableRigOptions options_;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<Props> props_;
+};
+
+struct TurntableRunSummary {
+  std::size_t objects = 0;
+  std::size_t views_written = 0;
+  std::size_t views_skipped = 0;  //!< already complete on disk (resumed run)
+  double seconds = 0;
+  Json toJson() const;
+};
+
+//! Renders every object of an object-set document (built one at a time) and writes a mop
+//! dataset to `out_dir`: per view left/right colour + masks, ToF depth + mask, the object pose
+//! and turntable angle; per instance the object's JSON description. Views already complete on
+//! disk are skipped, so an interrupted run resumes; a view is never half-written. `base_dir`
+//! resolves relative mesh/texture files of the document.
+TurntableRunSummary writeTurntableDataset(const Json& object_set, const std::string& base_dir,
+                                          const std::string& out_dir, const TurntableRigOptions& rig,
+                                          std::uint64_t seed, const ProgressOptions& progress = {});
+
+}  // namespace mop::sim

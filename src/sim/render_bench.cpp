@@ -1,0 +1,90 @@
+#include "mop/sim/render_bench.hpp"
+
+#include <chrono>
+
+#include "mop/core/check.hpp"
+#include "mop/sim/household.hpp"
+#include "mop/sim/object_set.hpp"
+#include "mop/sim/turntable.hpp"
+
+namespace mop::sim {
+
+void RenderBenchOptions::validate() const {
+  requireField(inhand_views >= 1, "RenderBenchOptions.inhand_views", inhand_views, "must be >= 1");
+  requireField(turntable_views >= 1, "RenderBenchOptions.turntable_views", turntable_views, "must be >= 1");
+  requireField(turntable_scale > 0.01 && turntable_scale <= 4, "RenderBenchOptions.turntable_scale", turntable_scale,
+               "must be in (0.01, 4]");
+}
+
+InHandBenchScene makeInHandBenchScene() {
+  InHandBenchScene b;
+  const ObjectEntry cup = objectFromJson(householdObject("cups", 0, 1), "bench");
+  // Eye camera at the origin looking along +y (world z up), the cup 0.3 m ahead, tilted.
+  Eigen::Isometry3d T_cam = Eigen::Isometry3d::Identity();
+  T_cam.linear() << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // camera x = world x, y = -z, z = +y
+  b.camera = PinholeCamera(Intrinsics{257.0, 257.0, 159.5, 119.5, 320, 240}, {}, T_cam);
+  Eigen::Isometry3d T_obj = Eigen::Isometry3d::Identity();
+  T_obj.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 0.3, 0).normalized()).toRotationMatrix();
+  T_obj.translation() = Eigen::Vector3d(0.0, 0.3, -0.04);
+  b.scene.objects.push_back({cup.model, T_obj, 1});
+  auto plane = [](const Eigen::Vector3f& size, const Rgb& c) {
+    auto m = std::make_shared<Model>();
+    Part p;
+    p.mesh = std::make_shared<Mesh>(makeBox(size));
+    p.material.diffuse = c;
+    m->parts.push_back(p);
+    return m;
+  };
+  b.scene.objects.push_back({plane({1.5f, 1.0f, 0.02f}, Rgb(0.6f, 0.5f, 0.4f)),
+                             Eigen::Isometry3d(Eigen::Translation3d(0, 0.6, -0.25)), 2});
+  b.scene.objects.push_back({plane({2.0f, 0.02f, 1.5f}, Rgb(0.8f, 0.8f, 0.82f)),
+                             Eigen::Isometry3d(Eigen::Translation3d(0, 1.2, 0.2)), 3});
+  Light fill;
+  fill.vector = Eigen::Vector3d(-0.5, 0.5, -0.3);
+  fill.intensity = 0.3f;
+  b.scene.lights.push_back(fill);
+  return b;
+}
+
+Json measureRenderSpeed(const RenderBenchOptions& o) {
+  o.validate();
+  using clock = std::chrono::steady_clock;
+  Json out;
+  {
+    Renderer renderer;
+    const InHandBenchScene b = makeInHandBenchScene();
+    renderer.render(b.scene, b.camera);  // warm-up: uploads meshes, compiles shaders
+    const auto t0 = clock::now();
+    std::size_t checksum = 0;
+    for (int i = 0; i < o.inhand_views; ++i) {
+      const RenderResult r = renderer.render(b.scene, b.camera);
+      checksum += r.object_id.at<int>(120, 160);
+    }
+    const double s = std::chrono::duration<double>(clock::now() - t0).count();
+    out["inhand_views_per_s"] = o.inhand_views / s;
+    out["inhand_triangles"] = b.scene.triangleCount();
+    out["inhand_width"] = b.camera.width();
+    out["inhand_height"] = b.camera.height();
+    out["inhand_views"] = o.inhand_views;
+    out["renderer"] = renderer.description();
+    (void)checksum;
+  }
+  {
+    TurntableRigOptions ro;
+    ro.scale = o.turntable_scale;
+    TurntableRig rig(ro);
+    const ObjectEntry obj = objectFromJson(householdObject("coffee_pots", 0, 1), "bench");
+    std::size_t triangles = rig.renderView(obj, 0, 1).triangles;  // warm-up
+    const auto t0 = clock::now();
+    for (int i = 0; i < o.turntable_views; ++i) triangles = rig.renderView(obj, i % ro.views, i).triangles;
+    const double s = std::chrono::duration<double>(clock::now() - t0).count();
+    out["turntable_views_per_s"] = o.turntable_views / s;
+    out["turntable_triangles"] = triangles;
+    out["turntable_scale"] = o.turntable_scale;
+    out["turntable_views"] = o.turntable_views;
+    out["turntable_sensors"] = Json::array({"left 1388x1038", "right 1388x1038", "tof 204x204 (3x3 sub-rays)"});
+  }
+  return out;
+}
+
+}  // namespace mop::sim

@@ -1,0 +1,351 @@
+#include "mop/sim/turntable.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <opencv2/core.hpp>
+
+#include "mop/core/check.hpp"
+#include "mop/core/rng.hpp"
+#include "mop/sim/texture.hpp"
+
+namespace mop::sim {
+
+namespace {
+
+constexpr std::int32_t kObjectId = 1, kTurntableId = 2, kStandId = 3, kTableId = 4, kBackdropId = 5;
+constexpr double kStandBaseHeight = 0.02;  // [m]
+
+Eigen::Isometry3d rotationDeg(const Eigen::Vector3d& r) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(r.z() * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(r.y() * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(r.x() * M_PI / 180, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return T;
+}
+
+Eigen::Isometry3d rotZ(double deg) { return rotationDeg({0, 0, deg}); }
+
+//! Camera pose looking from `eye` at `target` with world z up (camera x right, y down, z forward).
+Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = y;
+  T.linear().col(2) = z;
+  T.translation() = eye;
+  return T;
+}
+
+std::shared_ptr<Model> singlePart(const std::string& name, Mesh mesh, const Material& m,
+                                  const Eigen::Isometry3d& T = Eigen::Isometry3d::Identity()) {
+  auto model = std::make_shared<Model>();
+  model->name = name;
+  Part p;
+  p.name = name;
+  p.mesh = std::make_shared<Mesh>(std::move(mesh));
+  p.material = m;
+  p.T_part_in_model = T;
+  model->parts.push_back(std::move(p));
+  return model;
+}
+
+std::shared_ptr<Texture> noiseTexture(const Rgb& c, float amplitude, float scale, std::uint64_t seed, int size = 256) {
+  auto t = std::make_shared<Texture>();
+  t->image = cv::Mat(size, size, CV_8UC3, cv::Scalar(c[2] * 255, c[1] * 255, c[0] * 255));
+  drawNoise(t->image, amplitude, scale, seed);
+  return t;
+}
+
+void addColorNoise(cv::Mat& img, double sigma, std::uint64_t seed) {
+  if (sigma <= 0) return;
+  cv::Mat noise(img.size(), CV_16SC3);
+  cv::RNG rng(seed | 1);
+  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(sigma));
+  cv::Mat wide;
+  img.convertTo(wide, CV_16SC3);
+  wide += noise;
+  wide.convertTo(img, CV_8UC3);
+}
+
+cv::Mat maskOf(const cv::Mat& ids, std::int32_t id) {
+  cv::Mat m;
+  cv::compare(ids, cv::Scalar(id), m, cv::CMP_EQ);
+  return m;
+}
+
+std::uint64_t nameHash(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+}  // namespace
+
+void TurntableRigOptions::validate() const {
+  auto check = [](const Intrinsics& k, const std::string& name) {
+    try {
+      k.validate();
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument("TurntableRigOptions." + name + ": " + e.what());
+    }
+  };
+  check(color_intrinsics, "color_intrinsics");
+  check(tof_intrinsics, "tof_intrinsics");
+  requireField(stereo_baseline_m > 0 && stereo_baseline_m < 2, "TurntableRigOptions.stereo_baseline_m",
+               stereo_baseline_m, "must be in (0, 2) m");
+  requireField(tof_translation_in_left.allFinite() && tof_translation_in_left.norm() < 1,
+               "TurntableRigOptions.tof_translation_in_left", tof_translation_in_left.norm(), "must be finite, < 1 m");
+  requireField(tof_rotation_deg_in_left.allFinite() && tof_rotation_deg_in_left.cwiseAbs().maxCoeff() < 30,
+               "TurntableRigOptions.tof_rotation_deg_in_left", tof_rotation_deg_in_left.cwiseAbs().maxCoeff(),
+               "must be finite, |angle| < 30 deg");
+  requireField(camera_distance_m > 0.2 && camera_distance_m < 5, "TurntableRigOptions.camera_distance_m",
+               camera_distance_m, "must be in (0.2, 5) m");
+  requireField(camera_height_m > -1 && camera_height_m < 3, "TurntableRigOptions.camera_height_m", camera_height_m,
+               "must be in (-1, 3) m");
+  requireField(std::isfinite(target_height_m), "TurntableRigOptions.target_height_m", target_height_m, "must be finite");
+  requireField(views >= 1 && views <= 3600, "TurntableRigOptions.views", views, "must be in 1..3600");
+  requireField(scale > 0.01 && scale <= 4, "TurntableRigOptions.scale", scale, "must be in (0.01, 4]");
+  requireField(std::lround(tof_intrinsics.width * scale) >= 8 && std::lround(color_intrinsics.height * scale) >= 8,
+               "TurntableRigOptions.scale", scale, "gives images smaller than 8 pixels");
+  requireField(color_noise >= 0 && color_noise < 64, "TurntableRigOptions.color_noise", color_noise, "must be in [0, 64)");
+  tof.validate();
+}
+
+struct TurntableRig::Props {
+  std::shared_ptr<Model> turntable, table, backdrop, stand_base, stand_post;
+  Eigen::Isometry3d T_left_in_world, T_right_in_world, T_tof_in_world;
+  std::vector<Light> lights;
+  std::unique_ptr<TofSensor> tof;
+};
+
+TurntableRig::TurntableRig(const TurntableRigOptions& options, const RendererOptions& renderer)
+    : options_(options), props_(std::make_unique<Props>()) {
+  options_.validate();
+  renderer_ = std::make_unique<Renderer>(renderer);
+  Props& p = *props_;
+  Material disc;
+  disc.diffuse = Rgb(0.22f, 0.22f, 0.24f);
+  disc.specular = Rgb(0.05f, 0.05f, 0.05f);
+  disc.texture = noiseTexture(Rgb(1, 1, 1), 0.25f, 0.04f, 11);
+  p.turntable = singlePart("turntable", makeCylinder(0.2f, 0.03f, 64), disc,
+                           Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.03)));
+  Material wood;
+  wood.diffuse = Rgb(0.75f, 0.62f, 0.45f);
+  wood.texture = noiseTexture(Rgb(1, 1, 1), 0.15f, 0.1f, 12);
+  p.table = singlePart("table", makeBox({1.6f, 1.6f, 0.04f}), wood,
+                       Eigen::Isometry3d(Eigen::Translation3d(0, 0.1, -0.05)));
+  Material wall;
+  wall.diffuse = Rgb(0.72f, 0.74f, 0.78f);
+  wall.specular = Rgb(0, 0, 0);
+  wall.texture = noiseTexture(Rgb(1, 1, 1), 0.06f, 0.2f, 13);
+  Eigen::Isometry3d T_wall = rotationDeg({90, 0, 0});
+  T_wall.translation() = Eigen::Vector3d(0, 0.75, 0.5);
+  p.backdrop = singlePart("backdrop", makeRect(2.4f, 1.8f), wall, T_wall);
+  Material stand;
+  stand.diffuse = Rgb(0.12f, 0.12f, 0.13f);
+  p.stand_base = singlePart("stand_base", makeBox({0.06f, 0.05f, static_cast<float>(kStandBaseHeight)}), stand,
+                            Eigen::Isometry3d(Eigen::Translation3d(0, 0, kStandBaseHeight / 2)));
+  p.stand_post = singlePart("stand_post", makeCylinder(0.004f, 1.0f, 16), stand);
+  // Sensor head: left camera looks from (0, -d, h) at the target on the axis.
+  p.T_left_in_world = lookAt(Eigen::Vector3d(0, -options_.camera_distance_m, options_.camera_height_m),
+                             Eigen::Vector3d(0, 0, options_.target_height_m));
+  Eigen::Isometry3d T_right_in_left = rotationDeg({0.0, -0.3, 0.1});  // a real pair is never exactly parallel
+  T_right_in_left.translation() = Eigen::Vector3d(options_.stereo_baseline_m, 0, 0);
+  p.T_right_in_world = p.T_left_in_world * T_right_in_left;
+  Eigen::Isometry3d T_tof_in_left = rotationDeg(options_.tof_rotation_deg_in_left);
+  T_tof_in_left.translation() = options_.tof_translation_in_left;
+  p.T_tof_in_world = p.T_left_in_world * T_tof_in_left;
+  Light key;
+  key.vector = Eigen::Vector3d(0.4, 0.6, -0.7);
+  key.intensity = 0.65f;
+  Light fill;
+  fill.vector = Eigen::Vector3d(-0.6, 0.3, -0.4);
+  fill.intensity = 0.3f;
+  fill.color = Rgb(0.95f, 0.97f, 1.0f);
+  p.lights = {key, fill};
+  p.tof = std::make_unique<TofSensor>(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion, options_.tof);
+}
+
+TurntableRig::~TurntableRig() = default;
+
+Renderer& TurntableRig::renderer() { return *renderer_; }
+
+PinholeCamera TurntableRig::leftCamera() const {
+  return PinholeCamera(options_.color_intrinsics.scaled(options_.scale), options_.color_distortion, props_->T_left_in_world);
+}
+PinholeCamera TurntableRig::rightCamera() const {
+  return PinholeCamera(options_.color_intrinsics.scaled(options_.scale), options_.color_distortion, props_->T_right_in_world);
+}
+PinholeCamera TurntableRig::tofCamera() const {
+  return PinholeCamera(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion, props_->T_tof_in_world);
+}
+
+io::DatasetInfo TurntableRig::datasetInfo(const std::string& name) const {
+  io::DatasetInfo info;
+  info.name = name;
+  info.rig = "turntable";
+  io::SensorSpec left, right, tof;
+  left.camera = leftCamera();
+  right.camera = rightCamera();
+  tof.kind = io::SensorKind::kDepth;
+  tof.camera = tofCamera();
+  tof.depth_scale = 2e-4;  // 0.2 mm counts: the whole 7.5 m unambiguous range fits 16 bits
+  info.sensors = {{"left", left}, {"right", right}, {"tof", tof}};
+  info.fusion_color = "left";
+  info.fusion_depth = "tof";
+  info.extra = {{"generator", "mop::sim::TurntableRig"},
+                {"views_per_object", options_.views},
+                {"scale", options_.scale},
+                {"tof", {{"relative_noise", options_.tof.relative_noise},
+                         {"min_amplitude", options_.tof.min_amplitude},
+                         {"modulation_frequency_hz", options_.tof.modulation_frequency_hz},
+                         {"supersample", options_.tof.supersample}}},
+                {"color_noise", options_.color_noise}};
+  return info;
+}
+
+Eigen::Isometry3d TurntableRig::restingPose(const ObjectEntry& object) const {
+  if (object.support != "stand") return Eigen::Isometry3d::Identity();
+  // Long axis (model x) tilted 75° up, leaning away from the head (+y at angle 0), the flat side
+  // (model z) facing the head; lowest point on the stand's base, above the axis.
+  const Eigen::Isometry3d R = rotationDeg({0, 0, 90}) * rotationDeg({0, -75, 0});
+  Eigen::Vector3d lowest(0, 0, std::numeric_limits<double>::infinity());
+  for (const auto& part : object.model->parts)
+    for (const auto& v : part.mesh->positions) {
+      const Eigen::Vector3d q = R * (part.T_part_in_model * v.cast<double>());
+      if (q.z() < lowest.z()) lowest = q;
+    }
+  Eigen::Isometry3d T = R;
+  T.translation() = Eigen::Vector3d(-lowest.x(), -lowest.y() - 0.01, kStandBaseHeight - lowest.z());
+  return T;
+}
+
+TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std::uint64_t seed) {
+  if (!object.model) throw InvalidArgument("TurntableRig::renderView: object '" + object.name + "' has no model");
+  requireField(index >= 0 && index < options_.views, "TurntableRig::renderView index", index,
+               "must be in 0..views-1");
+  const Props& p = *props_;
+  TurntableView view;
+  view.index = index;
+  view.angle_deg = 360.0 * index / options_.views;
+  const Eigen::Isometry3d T_table_rot = rotZ(view.angle_deg);
+  const Eigen::Isometry3d T_rest = restingPose(object);
+  view.T_object_in_world = T_table_rot * T_rest;
+  Scene scene;
+  scene.lights = p.lights;
+  scene.ambient = Rgb(0.32f, 0.32f, 0.33f);
+  scene.background.color = Rgb(0.5f, 0.5f, 0.5f);
+  scene.objects.push_back({object.model, view.T_object_in_world, kObjectId});
+  scene.objects.push_back({p.turntable, T_table_rot, kTurntableId});
+  scene.objects.push_back({p.table, Eigen::Isometry3d::Identity(), kTableId});
+  scene.objects.push_back({p.backdrop, Eigen::Isometry3d::Identity(), kBackdropId});
+  if (object.support == "stand") {
+    // Base under the lowest point (restingPose puts it at (0, -0.01, base top)); a post behind
+    // the object up to 60 % of its height, where the leaning object rests against it.
+    const double h = object.model->bounds().sizes().x() * std::sin(75 * M_PI / 180);
+    scene.objects.push_back({p.stand_base, T_table_rot, kStandId});
+    auto post = std::make_shared<Model>(*p.stand_post);
+    Mesh m = *post->parts[0].mesh;
+    m.transform(Eigen::Affine3f(Eigen::Scaling(1.0f, 1.0f, static_cast<float>(0.6 * h))));
+    post->parts[0].mesh = std::make_shared<Mesh>(std::move(m));
+    Eigen::Isometry3d T_post = Eigen::Isometry3d::Identity();
+    T_post.translation() = Eigen::Vector3d(0, -0.01 + 0.6 * h / std::tan(75 * M_PI / 180) + 0.012, 0);
+    scene.objects.push_back({post, T_table_rot * T_post, kStandId});
+  }
+  view.triangles = scene.triangleCount();
+  RenderOutputs color_out;
+  color_out.depth = false;
+  const RenderResult L = renderer_->render(scene, leftCamera(), color_out);
+  const RenderResult R = renderer_->render(scene, rightCamera(), color_out);
+  view.left = L.color;
+  view.right = R.color;
+  addColorNoise(view.left, options_.color_noise, deriveSeed(seed, 1));
+  addColorNoise(view.right, options_.color_noise, deriveSeed(seed, 2));
+  view.left_mask = maskOf(L.object_id, kObjectId);
+  view.right_mask = maskOf(R.object_id, kObjectId);
+  view.tof = p.tof->render(*renderer_, scene, p.T_tof_in_world, deriveSeed(seed, 3));
+  view.tof_mask = maskOf(view.tof.object_id, kObjectId);
+  return view;
+}
+
+Json TurntableRunSummary::toJson() const {
+  return {{"objects", objects}, {"views_written", views_written}, {"views_skipped", views_skipped}, {"seconds", seconds}};
+}
+
+TurntableRunSummary writeTurntableDataset(const Json& doc, const std::string& base_dir, const std::string& out_dir,
+                                          const TurntableRigOptions& rig_options, std::uint64_t seed,
+                                          const ProgressOptions& progress_options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  rig_options.validate();
+  // Validate the whole document (structure) before touching the output directory.
+  if (!doc.is_object() || !doc.contains("objects") || !doc["objects"].is_array() || doc["objects"].empty())
+    throw IoError(base_dir.empty() ? "object set" : base_dir, "object set has no 'objects'");
+  {
+    const ObjectSet check = objectSetFromJson(doc, "object set '" + doc.value("name", std::string("?")) + "'", base_dir);
+    (void)check;
+  }
+  TurntableRig rig(rig_options);
+  io::DatasetInfo info = rig.datasetInfo(doc.value("name", std::string("turntable")));
+  info.extra["seed"] = seed;
+  for (const auto& oj : doc["objects"]) {
+    const std::string name = oj.at("name").get<std::string>();
+    const std::string category = oj.value("category", name);
+    io::CategorySpec* cat = nullptr;
+    for (auto& c : info.categories)
+      if (c.name == category) cat = &c;
+    if (!cat) {
+      info.categories.push_back({category, {}});
+      cat = &info.categories.back();
+    }
+    cat->instances.push_back({name, Json{{"object", oj}}});
+  }
+  io::DatasetWriter writer(out_dir, info);
+  TurntableRunSummary summary;
+  const int V = rig_options.views;
+  Progress progress("turntable views", doc["objects"].size() * static_cast<std::size_t>(V), progress_options);
+  std::future<void> pending;
+  for (const auto& oj : doc["objects"]) {
+    const std::string name = oj.at("name").get<std::string>();
+    const std::string category = oj.value("category", name);
+    std::vector<int> todo;
+    for (int v = 0; v < V; ++v)
+      if (!writer.hasView({category, name, v})) todo.push_back(v);
+    summary.views_skipped += static_cast<std::size_t>(V) - todo.size();
+    progress.advance(static_cast<std::size_t>(V) - todo.size());
+    ++summary.objects;
+    if (todo.empty()) continue;
+    const ObjectEntry object = objectFromJson(oj, "object set", base_dir);
+    for (int v : todo) {
+      const std::uint64_t view_seed = deriveSeed(seed, nameHash(category + "/" + name) * 4099 + static_cast<std::uint64_t>(v));
+      TurntableView tv = rig.renderView(object, v, view_seed);
+      io::ViewRecord rec;
+      rec.key = {category, name, v};
+      rec.color["left"] = std::move(tv.left);
+      rec.color["right"] = std::move(tv.right);
+      rec.mask["left"] = std::move(tv.left_mask);
+      rec.mask["right"] = std::move(tv.right_mask);
+      rec.depth["tof"] = std::move(tv.tof.depth);
+      rec.mask["tof"] = std::move(tv.tof_mask);
+      rec.T_object_in_world = tv.T_object_in_world;
+      rec.turntable_angle_deg = tv.angle_deg;
+      rec.extra = {{"seed", view_seed}, {"triangles", tv.triangles}};
+      // Encode and write on a second thread while the next view renders.
+      if (pending.valid()) pending.get();
+      pending = std::async(std::launch::async, [&writer, &progress, r = std::move(rec)]() {
+        writer.writeView(r);
+        progress.advance();
+      });
+      ++summary.views_written;
+    }
+  }
+  if (pending.valid()) pending.get();
+  progress.finish();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace mop::sim
