@@ -38,6 +38,9 @@ int runMop(const std::vector<std::string>& args);
 //! `auto* cmd = experimentCommand(app)->add_subcommand("active", "...")`.
 CLI::App* experimentCommand(CLI::App& app);
 CLI::App* benchCommand(CLI::App& app);
+//! The shared `mop synth` command (created on first use); `turntable` and `inhand` add their
+//! sub-subcommands to it (apps/mop/cmd_synth.cpp).
+CLI::App* synthCommand(CLI::App& app);
 
 // One registration function per subcommand (keep alphabetical).
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
@@ -45,5 +48,7 @@ void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g);
 void registerFuseCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
+void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& g);
+void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

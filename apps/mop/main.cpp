@@ -38,6 +38,8 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerFeaturesCommand(app, g);
   registerFuseCommand(app, g);
   registerInfoCommand(app, g);
+  registerBenchRenderCommand(app, g);
+  registerSynthTurntableCommand(app, g);
 }
 
 int runMop(const std::vector<std::string>& args) {
