@@ -34,6 +34,7 @@ void printJson(const Json& j);
 int runMop(const std::vector<std::string>& args);
 
 // One registration function per subcommand (keep alphabetical).
+void registerBenchCommand(CLI::App& app, const GlobalOptions& g);
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
 

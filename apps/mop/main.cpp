@@ -16,6 +16,7 @@ void printJson(const Json& j) { std::cout << j.dump(2) << std::endl; }
 namespace mop::cli {
 
 void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
+  registerBenchCommand(app, g);
   registerDemoCommand(app, g);
   registerInfoCommand(app, g);
 }

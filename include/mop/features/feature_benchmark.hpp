@@ -1,0 +1,61 @@
+#pragma once
+//! \file feature_benchmark.hpp
+//! The speed benchmark of the descriptors (issue 4, `mop bench features`): milliseconds per
+//! descriptor for one 612 × 612 fused view on one and on two cores, with the peers users would
+//! otherwise pick run on the same view in the same process:
+//!   opencv_sift — OpenCV SIFT detect + compute on the masked grey image (beside surf);
+//!   pcl_3dsc    — PCL ShapeContext3DEstimation on SC3D's own support points, keypoints and
+//!                 normals, same radius (0.05 m) and minimal radius (5 mm), PCL's fixed
+//!                 12 azimuth × 11 elevation × 15 radial bins (its bin counts cannot be set),
+//!                 point-density radius = radius / 5 (beside sc3d; PCL's time excludes normals,
+//!                 ours includes them);
+//!   pcl_esf     — PCL ESFEstimation on all object points (a reference global 3D descriptor);
+//!   opencv_hog  — OpenCV HOGDescriptor (8 px cells, 16 px blocks, 9 bins) with one window
+//!                 covering the object's bounding box (cropped to a multiple of 8 px) (beside phog).
+//! Each time is the median of `repetitions` runs after one warm-up run. Peers run with one
+//! thread (cv::setNumThreads(1); PCL's 3DSC and ESF are single-threaded).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mop/core/json.hpp"
+#include "mop/core/progress.hpp"
+#include "mop/features/descriptor.hpp"
+
+namespace mop::features {
+
+//! One timed item: a name and the work it does on a view.
+struct BenchItem {
+  std::string name;
+  std::function<void(const ObjectView&)> run;
+};
+
+struct FeatureBenchmarkOptions {
+  int repetitions = 7;  //!< timed runs per measurement (median reported)
+  void validate() const;
+};
+
+//! The descriptors under test: every descriptor of the built-in registry (bag-of-words ones as
+//! local descriptors + quantisation against a vocabulary built, untimed, from this view).
+std::vector<BenchItem> descriptorBenchItems(const ObjectView& view);
+//! The peers listed in the file comment, keyed opencv_sift, pcl_3dsc, pcl_esf, opencv_hog.
+std::vector<BenchItem> peerBenchItems(const ObjectView& view);
+
+struct ItemTiming {
+  double ms = 0;      //!< median wall time [ms]
+  double min_ms = 0;  //!< fastest run's wall time [ms] (least disturbed by other processes)
+  double cpu_ms = 0;  //!< median process CPU time [ms] (all threads)
+};
+
+//! Times item.run(view) with `threads` OpenMP/OpenCV threads (after one warm-up run).
+ItemTiming timeItem(const BenchItem& item, const ObjectView& view, int threads, int repetitions);
+
+//! {"descriptors": {name: {"ms_1core", "ms_2core", "min_ms_1core", "min_ms_2core",
+//!  "cpu_ms_1core", "cpu_ms_2core"}}, "total_ms_1core", "total_ms_2core", "total_cpu_ms_1core",
+//!  "peers": {name: {"ms", "min_ms", "cpu_ms", "threads"}}, "view": {...}, "repetitions"}.
+//! `ms*` are median wall times; on a shared, loaded machine compare `min_ms*` and `cpu_ms*`.
+Json runFeatureBenchmark(const ObjectView& view, const FeatureBenchmarkOptions& options = {},
+                         const ProgressOptions& progress = {});
+
+}  // namespace mop::features

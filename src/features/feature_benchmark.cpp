@@ -1,0 +1,209 @@
+#include "mop/features/feature_benchmark.hpp"
+
+#include <omp.h>
+#include <pcl/features/3dsc.h>
+#include <pcl/features/esf.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include "mop/core/check.hpp"
+#include "mop/features/d2_shape_distribution.hpp"
+#include "mop/features/depth_buffer.hpp"
+#include "mop/features/shape_context_3d.hpp"
+#include "mop/features/shape_index_histogram.hpp"
+#include "surface_points.hpp"
+
+namespace mop::features {
+
+void FeatureBenchmarkOptions::validate() const {
+  requireField(repetitions >= 1, "FeatureBenchmarkOptions.repetitions", repetitions,
+               "must be >= 1");
+}
+
+namespace {
+
+//! Keeps the optimiser from dropping a result.
+template <typename T>
+void keep(const T& x) {
+  static volatile std::size_t sink;
+  sink = sink + reinterpret_cast<std::uintptr_t>(&x);
+}
+
+}  // namespace
+
+std::vector<BenchItem> descriptorBenchItems(const ObjectView& /*view*/) {
+  std::vector<BenchItem> items;
+  auto global = [&items](std::shared_ptr<const Descriptor> d) {
+    items.push_back({d->name(), [d](const ObjectView& v) { keep(d->compute(v)); }});
+  };
+  global(std::make_shared<D2ShapeDistribution>());
+  global(std::make_shared<ShapeIndexHistogram>());
+  auto sc3d = std::make_shared<ShapeContext3D>();
+  items.push_back({"sc3d", [sc3d](const ObjectView& v) { keep(sc3d->computeLocal(v)); }});
+  global(std::make_shared<DepthBuffer>());
+  return items;
+}
+
+std::vector<BenchItem> peerBenchItems(const ObjectView& view) {
+  std::vector<BenchItem> items;
+  if (!view.color.empty()) {
+    cv::Mat grey;
+    cv::cvtColor(view.color, grey, cv::COLOR_BGR2GRAY);
+    const cv::Mat mask = view.mask.clone();
+    auto sift = cv::SIFT::create();
+    items.push_back({"opencv_sift", [grey, mask, sift](const ObjectView&) {
+                       std::vector<cv::KeyPoint> kp;
+                       cv::Mat desc;
+                       sift->detectAndCompute(grey, mask, kp, desc);
+                       keep(desc);
+                     }});
+    cv::Rect box = mask.empty() ? cv::Rect(0, 0, grey.cols, grey.rows) : cv::boundingRect(mask);
+    box.width = std::max(16, box.width / 8 * 8);
+    box.height = std::max(16, box.height / 8 * 8);
+    box &= cv::Rect(0, 0, grey.cols, grey.rows);
+    if (box.width >= 16 && box.height >= 16) {
+      box.width = box.width / 8 * 8;
+      box.height = box.height / 8 * 8;
+      const cv::Mat crop = grey(box).clone();
+      auto hog = std::make_shared<cv::HOGDescriptor>(cv::Size(box.width, box.height),
+                                                     cv::Size(16, 16), cv::Size(8, 8),
+                                                     cv::Size(8, 8), 9);
+      items.push_back({"opencv_hog", [crop, hog](const ObjectView&) {
+                         std::vector<float> d;
+                         hog->compute(crop, d);
+                         keep(d);
+                       }});
+    }
+  }
+
+  // PCL 3DSC on SC3D's support points, keypoints and normals.
+  const ShapeContext3D sc3d;
+  const ShapeContext3DInput in = sc3d.prepare(view);
+  if (!in.keypoints.empty()) {
+    auto surface = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (const auto& p : in.support) {
+      surface->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+      normals->push_back(pcl::Normal(nan, nan, nan));
+    }
+    for (std::size_t k = 0; k < in.keypoints.size(); ++k) {
+      pcl::Normal& n = (*normals)[static_cast<std::size_t>(in.keypoints[k])];
+      n.normal_x = in.normals[k].x();
+      n.normal_y = in.normals[k].y();
+      n.normal_z = in.normals[k].z();
+    }
+    auto indices = std::make_shared<pcl::Indices>(in.keypoints.begin(), in.keypoints.end());
+    const double radius = sc3d.options().radius, min_radius = sc3d.options().min_radius;
+    items.push_back({"pcl_3dsc", [surface, normals, indices, radius, min_radius](const ObjectView&) {
+                       pcl::ShapeContext3DEstimation<pcl::PointXYZ, pcl::Normal,
+                                                     pcl::ShapeContext1980>
+                           est;
+                       est.setInputCloud(surface);
+                       est.setInputNormals(normals);
+                       est.setIndices(indices);
+                       est.setRadiusSearch(radius);
+                       est.setMinimalRadius(min_radius);
+                       est.setPointDensityRadius(radius / 5.0);
+                       pcl::PointCloud<pcl::ShapeContext1980> out;
+                       est.compute(out);
+                       keep(out);
+                     }});
+  }
+
+  const std::vector<Eigen::Vector3f> pts = detail::collectObjectPoints(view, 1);
+  if (pts.size() >= 3) {
+    auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    for (const auto& p : pts) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    items.push_back({"pcl_esf", [cloud](const ObjectView&) {
+                       pcl::ESFEstimation<pcl::PointXYZ, pcl::ESFSignature640> est;
+                       est.setInputCloud(cloud);
+                       pcl::PointCloud<pcl::ESFSignature640> out;
+                       est.compute(out);
+                       keep(out);
+                     }});
+  }
+  return items;
+}
+
+ItemTiming timeItem(const BenchItem& item, const ObjectView& view, int threads, int repetitions) {
+  const int omp_before = omp_get_max_threads();
+  const int cv_before = cv::getNumThreads();
+  omp_set_num_threads(threads);
+  cv::setNumThreads(threads);
+  std::vector<double> ms, cpu;
+  try {
+    item.run(view);  // warm-up
+    for (int i = 0; i < repetitions; ++i) {
+      const std::clock_t c0 = std::clock();
+      const auto t0 = std::chrono::steady_clock::now();
+      item.run(view);
+      const auto t1 = std::chrono::steady_clock::now();
+      const std::clock_t c1 = std::clock();
+      ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      cpu.push_back(1000.0 * static_cast<double>(c1 - c0) / CLOCKS_PER_SEC);
+    }
+  } catch (...) {
+    omp_set_num_threads(omp_before);
+    cv::setNumThreads(cv_before);
+    throw;
+  }
+  omp_set_num_threads(omp_before);
+  cv::setNumThreads(cv_before);
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  ItemTiming t;
+  t.min_ms = *std::min_element(ms.begin(), ms.end());
+  t.ms = median(ms);
+  t.cpu_ms = median(cpu);
+  return t;
+}
+
+Json runFeatureBenchmark(const ObjectView& view, const FeatureBenchmarkOptions& options,
+                         const ProgressOptions& progress) {
+  options.validate();
+  const std::vector<BenchItem> ours = descriptorBenchItems(view);
+  const std::vector<BenchItem> peers = peerBenchItems(view);
+  Progress bar("bench features", 2 * ours.size() + peers.size(), progress);
+  Json j;
+  j["descriptors"] = Json::object();
+  double total1 = 0, total2 = 0, cpu1 = 0;
+  for (const BenchItem& item : ours) {
+    const ItemTiming t1 = timeItem(item, view, 1, options.repetitions);
+    bar.advance();
+    const ItemTiming t2 = timeItem(item, view, 2, options.repetitions);
+    bar.advance();
+    j["descriptors"][item.name] = {{"ms_1core", t1.ms},         {"ms_2core", t2.ms},
+                                   {"min_ms_1core", t1.min_ms}, {"min_ms_2core", t2.min_ms},
+                                   {"cpu_ms_1core", t1.cpu_ms}, {"cpu_ms_2core", t2.cpu_ms}};
+    total1 += t1.ms;
+    total2 += t2.ms;
+    cpu1 += t1.cpu_ms;
+  }
+  j["total_ms_1core"] = total1;
+  j["total_ms_2core"] = total2;
+  j["total_cpu_ms_1core"] = cpu1;
+  j["peers"] = Json::object();
+  for (const BenchItem& item : peers) {
+    const ItemTiming t = timeItem(item, view, 1, options.repetitions);
+    j["peers"][item.name] = {{"ms", t.ms}, {"min_ms", t.min_ms}, {"cpu_ms", t.cpu_ms},
+                             {"threads", 1}};
+    bar.advance();
+  }
+  bar.finish();
+  std::size_t object_pixels = detail::collectObjectPoints(view, 1).size();
+  j["view"] = {{"width", view.points.cols}, {"height", view.points.rows},
+               {"object_points", object_pixels}};
+  j["repetitions"] = options.repetitions;
+  return j;
+}
+
+}  // namespace mop::features
