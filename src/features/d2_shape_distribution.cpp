@@ -7,6 +7,7 @@
 #include <random>
 
 #include "mop/core/check.hpp"
+#include "mop/features/options_json.hpp"
 #include "mop/core/rng.hpp"
 #include "surface_points.hpp"
 
@@ -17,6 +18,20 @@ void D2Options::validate() const {
   requireField(std::isfinite(max_distance) && max_distance > 0, "D2Options.max_distance",
                max_distance, "must be a finite distance > 0 [m]");
   requireField(num_pairs >= 1, "D2Options.num_pairs", num_pairs, "must be >= 1");
+}
+
+Json D2Options::toJson() const {
+  return {{"bins", bins}, {"max_distance", max_distance}, {"num_pairs", num_pairs}};
+}
+
+D2Options D2Options::fromJson(const Json& j, const std::string& where) {
+  rejectUnknownOptions(j, {"bins", "max_distance", "num_pairs"}, where);
+  D2Options o;
+  readOption(j, "bins", o.bins, where);
+  readOption(j, "max_distance", o.max_distance, where);
+  readOption(j, "num_pairs", o.num_pairs, where);
+  o.validate();
+  return o;
 }
 
 D2ShapeDistribution::D2ShapeDistribution(D2Options options) : options_(options) {

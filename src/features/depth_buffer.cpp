@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/check.hpp"
+#include "mop/features/options_json.hpp"
 #include "surface_points.hpp"
 
 namespace mop::features {
@@ -66,6 +67,19 @@ cv::Mat renderDepthBuffer(const ObjectView& view, const DepthBufferOptions& opti
   cv::morphologyEx(img, closed, cv::MORPH_CLOSE, cv::Mat::ones(3, 3, CV_8U));
   closed.copyTo(img, filled == 0);
   return img;
+}
+
+Json DepthBufferOptions::toJson() const {
+  return {{"image_size", image_size}, {"window", window}};
+}
+
+DepthBufferOptions DepthBufferOptions::fromJson(const Json& j, const std::string& where) {
+  rejectUnknownOptions(j, {"image_size", "window"}, where);
+  DepthBufferOptions o;
+  readOption(j, "image_size", o.image_size, where);
+  readOption(j, "window", o.window, where);
+  o.validate();
+  return o;
 }
 
 DepthBuffer::DepthBuffer(DepthBufferOptions options) : options_(options) { options_.validate(); }

@@ -13,10 +13,9 @@
 #include <opencv2/objdetect.hpp>
 
 #include "mop/core/check.hpp"
-#include "mop/features/d2_shape_distribution.hpp"
-#include "mop/features/depth_buffer.hpp"
+#include "mop/features/bag_of_words.hpp"
+#include "mop/features/registry.hpp"
 #include "mop/features/shape_context_3d.hpp"
-#include "mop/features/shape_index_histogram.hpp"
 #include "surface_points.hpp"
 
 namespace mop::features {
@@ -37,16 +36,31 @@ void keep(const T& x) {
 
 }  // namespace
 
-std::vector<BenchItem> descriptorBenchItems(const ObjectView& /*view*/) {
+std::vector<BenchItem> descriptorBenchItems(const ObjectView& view) {
   std::vector<BenchItem> items;
-  auto global = [&items](std::shared_ptr<const Descriptor> d) {
-    items.push_back({d->name(), [d](const ObjectView& v) { keep(d->compute(v)); }});
-  };
-  global(std::make_shared<D2ShapeDistribution>());
-  global(std::make_shared<ShapeIndexHistogram>());
-  auto sc3d = std::make_shared<ShapeContext3D>();
-  items.push_back({"sc3d", [sc3d](const ObjectView& v) { keep(sc3d->computeLocal(v)); }});
-  global(std::make_shared<DepthBuffer>());
+  const DescriptorRegistry registry = builtinRegistry();
+  for (const std::string& name : registry.names()) {
+    const DescriptorInstance d = registry.create(name);
+    if (d.global) {
+      auto g = d.global;
+      items.push_back({name, [g](const ObjectView& v) { keep(g->compute(v)); }});
+      continue;
+    }
+    // Bag of words: local descriptors + quantisation. The vocabulary (untimed) comes from this
+    // view's own local descriptors, k = min(50, their number).
+    const cv::Mat locals = d.local->computeLocal(view);
+    if (locals.rows == 0) {
+      auto l = d.local;
+      items.push_back({name, [l](const ObjectView& v) { keep(l->computeLocal(v)); }});
+      continue;
+    }
+    VocabularyOptions vo;
+    vo.words = std::min(vo.words, locals.rows);
+    vo.attempts = 1;
+    auto bow = std::make_shared<BowDescriptor>(
+        d.local, Vocabulary::build({locals}, vo, name, d.options));
+    items.push_back({name, [bow](const ObjectView& v) { keep(bow->compute(v)); }});
+  }
   return items;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "mop/core/check.hpp"
+#include "mop/features/options_json.hpp"
 #include "mop/core/error.hpp"
 #include "point_kdtree.hpp"
 #include "surface_points.hpp"
@@ -29,6 +30,25 @@ void ShapeContext3DOptions::validate() const {
                "must be a positive multiple of support_step");
   requireField(min_neighbours >= 1, "ShapeContext3DOptions.min_neighbours", min_neighbours,
                "must be >= 1");
+}
+
+Json ShapeContext3DOptions::toJson() const {
+  return {{"radius", radius}, {"min_radius", min_radius}, {"elevation_bins", elevation_bins}, {"radial_bins", radial_bins}, {"normal_radius", normal_radius}, {"support_step", support_step}, {"keypoint_step", keypoint_step}, {"min_neighbours", min_neighbours}};
+}
+
+ShapeContext3DOptions ShapeContext3DOptions::fromJson(const Json& j, const std::string& where) {
+  rejectUnknownOptions(j, {"radius", "min_radius", "elevation_bins", "radial_bins", "normal_radius", "support_step", "keypoint_step", "min_neighbours"}, where);
+  ShapeContext3DOptions o;
+  readOption(j, "radius", o.radius, where);
+  readOption(j, "min_radius", o.min_radius, where);
+  readOption(j, "elevation_bins", o.elevation_bins, where);
+  readOption(j, "radial_bins", o.radial_bins, where);
+  readOption(j, "normal_radius", o.normal_radius, where);
+  readOption(j, "support_step", o.support_step, where);
+  readOption(j, "keypoint_step", o.keypoint_step, where);
+  readOption(j, "min_neighbours", o.min_neighbours, where);
+  o.validate();
+  return o;
 }
 
 ShapeContext3D::ShapeContext3D(ShapeContext3DOptions options) : options_(options) {

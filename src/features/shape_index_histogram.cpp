@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "mop/core/check.hpp"
+#include "mop/features/options_json.hpp"
 #include "mop/core/error.hpp"
 #include "surface_points.hpp"
 
@@ -134,6 +135,23 @@ cv::Mat principalCurvatures(const ObjectView& view, const ShapeIndexOptions& opt
     }
   }
   return out;
+}
+
+Json ShapeIndexOptions::toJson() const {
+  return {{"bins", bins}, {"radius", radius}, {"sample_step", sample_step}, {"window_samples", window_samples}, {"min_neighbours", min_neighbours}, {"min_curvedness", min_curvedness}};
+}
+
+ShapeIndexOptions ShapeIndexOptions::fromJson(const Json& j, const std::string& where) {
+  rejectUnknownOptions(j, {"bins", "radius", "sample_step", "window_samples", "min_neighbours", "min_curvedness"}, where);
+  ShapeIndexOptions o;
+  readOption(j, "bins", o.bins, where);
+  readOption(j, "radius", o.radius, where);
+  readOption(j, "sample_step", o.sample_step, where);
+  readOption(j, "window_samples", o.window_samples, where);
+  readOption(j, "min_neighbours", o.min_neighbours, where);
+  readOption(j, "min_curvedness", o.min_curvedness, where);
+  o.validate();
+  return o;
 }
 
 ShapeIndexHistogram::ShapeIndexHistogram(ShapeIndexOptions options) : options_(options) {

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "mop/core/json.hpp"
 #include "mop/features/descriptor.hpp"
 
 namespace mop::features {
@@ -25,6 +26,10 @@ struct D2Options {
   double max_distance = 0.5;       //!< upper end of the histogram range [m]
   int num_pairs = 1 << 17;         //!< random point pairs drawn per view
   void validate() const;           //!< throws InvalidArgument naming the field
+  Json toJson() const;  //!< every field
+  //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
+  //! InvalidArgument naming the field.
+  static D2Options fromJson(const Json& j, const std::string& where = "d2");
 };
 
 class D2ShapeDistribution : public Descriptor {

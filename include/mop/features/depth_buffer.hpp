@@ -17,6 +17,7 @@
 
 #include <vector>
 
+#include "mop/core/json.hpp"
 #include "mop/features/descriptor.hpp"
 
 namespace mop::features {
@@ -25,6 +26,10 @@ struct DepthBufferOptions {
   int image_size = 64;  //!< side of the rendered depth image [px] (even)
   int window = 16;      //!< side of the low-frequency window (16 × 16 = 256, Table 2) (even)
   void validate() const;  //!< throws InvalidArgument naming the field
+  Json toJson() const;  //!< every field
+  //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
+  //! InvalidArgument naming the field.
+  static DepthBufferOptions fromJson(const Json& j, const std::string& where = "depth_buffer");
 };
 
 //! The rendered depth image (CV_32F, image_size²; values in [0, 1], 0 = no object); all zeros

@@ -36,8 +36,9 @@ struct FeatureBenchmarkOptions {
   void validate() const;
 };
 
-//! The descriptors under test: every descriptor of the built-in registry (bag-of-words ones as
-//! local descriptors + quantisation against a vocabulary built, untimed, from this view).
+//! The descriptors under test: every descriptor of the built-in registry with default options
+//! (bag-of-words ones time local descriptors + quantisation, against a vocabulary of
+//! min(50, n) words built untimed from this view's own n local descriptors).
 std::vector<BenchItem> descriptorBenchItems(const ObjectView& view);
 //! The peers listed in the file comment, keyed opencv_sift, pcl_3dsc, pcl_esf, opencv_hog.
 std::vector<BenchItem> peerBenchItems(const ObjectView& view);

@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "mop/core/json.hpp"
 #include "mop/features/descriptor.hpp"
 
 namespace mop::features {
@@ -39,6 +40,10 @@ struct ShapeContext3DOptions {
   int keypoint_step = 12;       //!< keypoint grid spacing [px]; a multiple of support_step
   int min_neighbours = 5;       //!< keypoints with fewer neighbours are dropped
   void validate() const;        //!< throws InvalidArgument naming the field
+  Json toJson() const;  //!< every field
+  //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
+  //! InvalidArgument naming the field.
+  static ShapeContext3DOptions fromJson(const Json& j, const std::string& where = "sc3d");
 };
 
 //! The points SC3D works on, exposed so peers (PCL's 3DSC) can be run on identical input.

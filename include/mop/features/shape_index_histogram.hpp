@@ -25,6 +25,7 @@
 
 #include <vector>
 
+#include "mop/core/json.hpp"
 #include "mop/features/descriptor.hpp"
 
 namespace mop::features {
@@ -37,6 +38,10 @@ struct ShapeIndexOptions {
   int min_neighbours = 8;      //!< fewer object neighbours → the point is skipped
   double min_curvedness = 1.0; //!< points with curvedness below this are planar [1/m]
   void validate() const;       //!< throws InvalidArgument naming the field
+  Json toJson() const;  //!< every field
+  //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
+  //! InvalidArgument naming the field.
+  static ShapeIndexOptions fromJson(const Json& j, const std::string& where = "shape_index");
 };
 
 //! Signed principal curvatures (κ1 ≤ κ2 [1/m]) at every sample_step-th object pixel, as a
