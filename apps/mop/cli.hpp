@@ -44,6 +44,7 @@ CLI::App* synthCommand(CLI::App& app);
 
 // One registration function per subcommand (keep alphabetical).
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
+void registerBenchCommand(CLI::App& app, const GlobalOptions& g);
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g);
 void registerFuseCommand(CLI::App& app, const GlobalOptions& g);

@@ -33,6 +33,7 @@ CLI::App* benchCommand(CLI::App& app) {
 }
 
 void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
+  registerBenchCommand(app, g);
   registerDemoCommand(app, g);
   registerExperimentActiveCommands(app, g);
   registerFeaturesCommand(app, g);
