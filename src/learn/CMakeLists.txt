@@ -1,0 +1,20 @@
+# libsvm: linked statically and as a whole archive. PCL's libpcl_ml.so exports its own, older
+# copy of libsvm (svm_train, svm_predict_values, ... with a different svm_model layout); with the
+# shared libsvm, whichever library the dynamic linker meets first wins and mop would silently
+# call PCL's copy with our structs (observed: garbage sv_indices, crash). Symbols defined in the
+# executable itself always win, so the archive's members are pulled into every binary that
+# links mop::learn.
+find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
+find_library(LIBSVM_STATIC_LIBRARY NAMES libsvm.a REQUIRED)
+if(NOT TARGET mop_libsvm)
+  add_library(mop_libsvm STATIC IMPORTED GLOBAL)
+  set_target_properties(mop_libsvm PROPERTIES
+    IMPORTED_LOCATION ${LIBSVM_STATIC_LIBRARY}
+    INTERFACE_INCLUDE_DIRECTORIES ${LIBSVM_INCLUDE_DIR})
+endif()
+mop_add_module(learn
+  SOURCES archive.cpp types.cpp scaling.cpp cross_validation.cpp svm.cpp mlp.cpp knn.cpp
+          metrics.cpp
+  PUBLIC_DEPENDS mop::core opencv_core
+  PRIVATE_DEPENDS "$<LINK_LIBRARY:WHOLE_ARCHIVE,mop_libsvm>" opencv_ml OpenMP::OpenMP_CXX)
+target_include_directories(mop_learn SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})

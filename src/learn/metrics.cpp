@@ -1,0 +1,206 @@
+#include "mop/learn/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+
+namespace mop::learn {
+
+ConfusionMatrix::ConfusionMatrix(int classes) {
+  requireField(classes >= 0, "ConfusionMatrix.classes", classes, "must be >= 0");
+  counts_ = Eigen::MatrixXd::Zero(classes, classes);
+}
+
+void ConfusionMatrix::add(int truth, int predicted, double weight) {
+  if (truth < 0 || truth >= classes() || predicted < 0 || predicted >= classes())
+    throw InvalidArgument("ConfusionMatrix::add: class index out of range (truth " +
+                          std::to_string(truth) + ", predicted " + std::to_string(predicted) +
+                          ", " + std::to_string(classes()) + " classes)");
+  counts_(truth, predicted) += weight;
+}
+
+void ConfusionMatrix::merge(const ConfusionMatrix& other) {
+  if (other.classes() != classes())
+    throw InvalidArgument("ConfusionMatrix::merge: different class counts");
+  counts_ += other.counts_;
+}
+
+double ConfusionMatrix::support(int truth) const { return counts_.row(truth).sum(); }
+double ConfusionMatrix::total() const { return counts_.sum(); }
+
+std::vector<double> ConfusionMatrix::perClassAccuracy() const {
+  std::vector<double> r(static_cast<std::size_t>(classes()));
+  for (int c = 0; c < classes(); ++c) {
+    const double s = support(c);
+    r[static_cast<std::size_t>(c)] = s > 0 ? counts_(c, c) / s : std::nan("");
+  }
+  return r;
+}
+
+double ConfusionMatrix::normalizedAccuracy() const {
+  double sum = 0;
+  int n = 0;
+  for (double a : perClassAccuracy())
+    if (!std::isnan(a)) {
+      sum += a;
+      ++n;
+    }
+  return n > 0 ? sum / n : std::nan("");
+}
+
+double ConfusionMatrix::overallAccuracy() const {
+  const double t = total();
+  return t > 0 ? counts_.trace() / t : std::nan("");
+}
+
+Eigen::MatrixXd ConfusionMatrix::rowNormalized() const {
+  Eigen::MatrixXd r = counts_;
+  for (int c = 0; c < classes(); ++c) {
+    const double s = support(c);
+    if (s > 0) r.row(c) /= s;
+  }
+  return r;
+}
+
+Json ConfusionMatrix::toJson(const std::vector<std::string>& names) const {
+  if (static_cast<int>(names.size()) != classes())
+    throw InvalidArgument("ConfusionMatrix::toJson: " + std::to_string(names.size()) +
+                          " names for " + std::to_string(classes()) + " classes");
+  Json j;
+  j["classes"] = names;
+  Json rows = Json::array();
+  for (int i = 0; i < classes(); ++i) {
+    Json row = Json::array();
+    for (int k = 0; k < classes(); ++k) row.push_back(counts_(i, k));
+    rows.push_back(row);
+  }
+  j["counts"] = rows;
+  Json acc = Json::object();
+  const auto pc = perClassAccuracy();
+  for (int i = 0; i < classes(); ++i)
+    acc[names[static_cast<std::size_t>(i)]] =
+        std::isnan(pc[static_cast<std::size_t>(i)]) ? Json(nullptr) : Json(pc[static_cast<std::size_t>(i)]);
+  j["per_class_accuracy"] = acc;
+  const double na = normalizedAccuracy();
+  j["normalized_accuracy"] = std::isnan(na) ? Json(nullptr) : Json(na);
+  return j;
+}
+
+std::string ConfusionMatrix::toCsv(const std::vector<std::string>& names) const {
+  std::ostringstream s;
+  s << "true\\predicted";
+  for (const auto& n : names) s << "," << n;
+  s << "\n";
+  for (int i = 0; i < classes(); ++i) {
+    s << names[static_cast<std::size_t>(i)];
+    for (int k = 0; k < classes(); ++k) s << "," << counts_(i, k);
+    s << "\n";
+  }
+  return s.str();
+}
+
+double equalErrorRate(const std::vector<RocPoint>& pts) {
+  if (pts.empty()) return std::nan("");
+  // d = FNR − FPR falls from 1 at (0,0) to −1 at (1,1); interpolate where it crosses 0.
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const double d0 = (1.0 - pts[i].tpr) - pts[i].fpr;
+    const double d1 = (1.0 - pts[i + 1].tpr) - pts[i + 1].fpr;
+    if (d0 >= 0 && d1 <= 0) {
+      const double t = (d0 - d1) > 0 ? d0 / (d0 - d1) : 0.0;
+      return pts[i].fpr + t * (pts[i + 1].fpr - pts[i].fpr);
+    }
+  }
+  return std::nan("");
+}
+
+RocCurve rocCurve(const std::vector<double>& scores, const std::vector<bool>& positive) {
+  if (scores.size() != positive.size())
+    throw DataError("rocCurve: " + std::to_string(scores.size()) + " scores for " +
+                    std::to_string(positive.size()) + " labels");
+  double P = 0, N = 0;
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    if (!std::isfinite(scores[i])) throw DataError("rocCurve: non-finite score");
+    (positive[i] ? P : N) += 1;
+  }
+  if (P == 0 || N == 0) throw DataError("rocCurve: needs both positive and negative samples");
+  std::vector<std::size_t> order(scores.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scores[a] > scores[b]; });
+  RocCurve roc;
+  roc.points.push_back({std::numeric_limits<double>::infinity(), 0.0, 0.0});
+  double tp = 0, fp = 0;
+  for (std::size_t i = 0; i < order.size();) {
+    const double s = scores[order[i]];
+    // all samples with the same score enter together (one threshold)
+    while (i < order.size() && scores[order[i]] == s) {
+      (positive[order[i]] ? tp : fp) += 1;
+      ++i;
+    }
+    roc.points.push_back({s, fp / N, tp / P});
+  }
+  for (std::size_t i = 1; i < roc.points.size(); ++i)
+    roc.auc += (roc.points[i].fpr - roc.points[i - 1].fpr) *
+               0.5 * (roc.points[i].tpr + roc.points[i - 1].tpr);
+  roc.eer = equalErrorRate(roc.points);
+  return roc;
+}
+
+RocCurve pooledOneVsRestRoc(const Eigen::MatrixXd& scores, const std::vector<int>& labels) {
+  if (static_cast<std::size_t>(scores.rows()) != labels.size())
+    throw DataError("pooledOneVsRestRoc: score rows and labels differ in number");
+  std::vector<double> s;
+  std::vector<bool> t;
+  s.reserve(static_cast<std::size_t>(scores.size()));
+  t.reserve(static_cast<std::size_t>(scores.size()));
+  for (Eigen::Index i = 0; i < scores.rows(); ++i)
+    for (Eigen::Index c = 0; c < scores.cols(); ++c) {
+      s.push_back(scores(i, c));
+      t.push_back(labels[static_cast<std::size_t>(i)] == c);
+    }
+  return rocCurve(s, t);
+}
+
+Json RocCurve::toJson() const {
+  Json j;
+  Json fpr = Json::array(), tpr = Json::array();
+  for (const auto& p : points) {
+    fpr.push_back(p.fpr);
+    tpr.push_back(p.tpr);
+  }
+  j["fpr"] = fpr;
+  j["tpr"] = tpr;
+  j["auc"] = auc;
+  j["eer"] = std::isnan(eer) ? Json(nullptr) : Json(eer);
+  return j;
+}
+
+std::string RocCurve::toCsv() const {
+  std::ostringstream s;
+  s.precision(10);
+  s << "threshold,fpr,tpr\n";
+  for (const auto& p : points) s << p.threshold << "," << p.fpr << "," << p.tpr << "\n";
+  return s.str();
+}
+
+MeanStd meanStd(const std::vector<double>& v) {
+  MeanStd r;
+  r.n = static_cast<int>(v.size());
+  if (v.empty()) {
+    r.mean = std::nan("");
+    return r;
+  }
+  r.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  if (v.size() > 1) {
+    double ss = 0;
+    for (double x : v) ss += (x - r.mean) * (x - r.mean);
+    r.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  }
+  return r;
+}
+
+}  // namespace mop::learn

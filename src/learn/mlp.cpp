@@ -1,0 +1,220 @@
+#include "mop/learn/mlp.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/ml.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+#include "mop/learn/cross_validation.hpp"
+
+namespace mop::learn {
+
+struct Mlp::Impl {
+  cv::Ptr<cv::ml::ANN_MLP> net;
+};
+
+Mlp::Mlp() : impl_(std::make_unique<Impl>()) {}
+Mlp::~Mlp() = default;
+Mlp::Mlp(Mlp&&) noexcept = default;
+Mlp& Mlp::operator=(Mlp&&) noexcept = default;
+Mlp::Mlp(const Mlp& o) : impl_(std::make_unique<Impl>()), hidden_(o.hidden_) {
+  // ANN_MLP has no clone; a serialised copy is exact (weights are written with 17 digits).
+  if (!o.empty()) {
+    ArchiveWriter w;
+    o.save(w);
+    ArchiveReader r(w.bytes(), "Mlp copy");
+    *this = load(r);
+  }
+}
+Mlp& Mlp::operator=(const Mlp& o) {
+  if (this != &o) *this = Mlp(o);
+  return *this;
+}
+
+void MlpOptions::validate() const {
+  for (std::size_t i = 0; i < hidden.size(); ++i)
+    requireField(hidden[i] >= 1, "MlpOptions.hidden[" + std::to_string(i) + "]", hidden[i],
+                 "must be >= 1");
+  requireField(max_iterations >= 1, "MlpOptions.max_iterations", max_iterations, "must be >= 1");
+  requireField(epsilon >= 0, "MlpOptions.epsilon", epsilon, "must be >= 0");
+}
+
+namespace {
+
+cv::Mat asMat(const FeatureMatrix& x) {
+  // FeatureMatrix is row-major float: wrap without copying (callers keep x alive), then clone.
+  return cv::Mat(static_cast<int>(x.rows()), static_cast<int>(x.cols()), CV_32F,
+                 const_cast<float*>(x.data()))
+      .clone();
+}
+
+//! Per-sample weights making positives and negatives of output 0 weigh the same in total.
+cv::Mat balancedWeights(const FeatureMatrix& y) {
+  double pos = 0, neg = 0;
+  for (Eigen::Index i = 0; i < y.rows(); ++i) (y(i, 0) > 0 ? pos : neg) += 1;
+  cv::Mat w(static_cast<int>(y.rows()), 1, CV_32F);
+  for (Eigen::Index i = 0; i < y.rows(); ++i) {
+    const bool p = y(i, 0) > 0;
+    const double n = p ? pos : neg;
+    w.at<float>(static_cast<int>(i)) =
+        static_cast<float>(static_cast<double>(y.rows()) / (2.0 * std::max(1.0, n)));
+  }
+  return w;
+}
+
+}  // namespace
+
+Mlp Mlp::train(const FeatureMatrix& x, const FeatureMatrix& y, const MlpOptions& options) {
+  options.validate();
+  if (x.rows() == 0 || x.cols() == 0 || y.cols() == 0)
+    throw DataError("Mlp::train: empty training data");
+  if (x.rows() != y.rows())
+    throw DataError("Mlp::train: " + std::to_string(x.rows()) + " inputs but " +
+                    std::to_string(y.rows()) + " targets");
+  if (!x.allFinite() || !y.allFinite()) throw DataError("Mlp::train: non-finite values");
+  if (y.maxCoeff() > 1.0f || y.minCoeff() < -1.0f)
+    throw DataError("Mlp::train: targets must lie in [-1, 1]");
+  Mlp m;
+  m.hidden_ = options.hidden;
+  auto net = cv::ml::ANN_MLP::create();
+  std::vector<int> layers;
+  layers.push_back(static_cast<int>(x.cols()));
+  for (int h : options.hidden) layers.push_back(h);
+  layers.push_back(static_cast<int>(y.cols()));
+  net->setLayerSizes(cv::Mat(layers, true));
+  net->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, 1.0, 1.0);  // outputs in (−1, 1)
+  net->setTrainMethod(cv::ml::ANN_MLP::RPROP);
+  net->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS,
+                                        options.max_iterations, options.epsilon));
+  const cv::Mat weights = options.balance_classes ? balancedWeights(y) : cv::Mat();
+  auto data = cv::ml::TrainData::create(asMat(x), cv::ml::ROW_SAMPLE, asMat(y), cv::noArray(),
+                                        cv::noArray(), weights);
+  if (!net->train(data, cv::ml::ANN_MLP::NO_OUTPUT_SCALE))
+    throw DataError("Mlp::train: OpenCV ANN_MLP training failed");
+  m.impl_->net = net;
+  return m;
+}
+
+bool Mlp::empty() const { return !impl_ || !impl_->net || !impl_->net->isTrained(); }
+
+int Mlp::inputs() const {
+  if (empty()) return 0;
+  return impl_->net->getLayerSizes().at<int>(0);
+}
+int Mlp::outputs() const {
+  if (empty()) return 0;
+  const cv::Mat l = impl_->net->getLayerSizes();
+  return l.at<int>(static_cast<int>(l.total()) - 1);
+}
+
+std::vector<float> Mlp::predict(const float* x) const {
+  if (empty()) throw DataError("Mlp::predict: untrained network");
+  const cv::Mat in(1, inputs(), CV_32F, const_cast<float*>(x));
+  cv::Mat out;
+  impl_->net->predict(in, out);
+  return std::vector<float>(out.ptr<float>(0), out.ptr<float>(0) + out.cols);
+}
+
+FeatureMatrix Mlp::predict(const FeatureMatrix& x) const {
+  if (empty()) throw DataError("Mlp::predict: untrained network");
+  if (x.cols() != inputs())
+    throw DataError("Mlp::predict: " + std::to_string(x.cols()) + " inputs, network has " +
+                    std::to_string(inputs()));
+  cv::Mat out;
+  impl_->net->predict(asMat(x), out);
+  FeatureMatrix y(out.rows, out.cols);
+  for (int i = 0; i < out.rows; ++i)
+    for (int j = 0; j < out.cols; ++j) y(i, j) = out.at<float>(i, j);
+  return y;
+}
+
+void Mlp::save(ArchiveWriter& w) const {
+  w.tag("mlp");
+  w.ints(hidden_);
+  if (empty()) {
+    w.str("");
+    return;
+  }
+  cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fs << "ann_mlp" << "{";
+  impl_->net->write(fs);
+  fs << "}";
+  w.str(fs.releaseAndGetString());
+}
+
+Mlp Mlp::load(ArchiveReader& r) {
+  r.expect("mlp");
+  Mlp m;
+  m.hidden_ = r.ints();
+  const std::string text = r.str();
+  if (text.empty()) return m;
+  try {
+    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    auto net = cv::ml::ANN_MLP::create();
+    net->read(fs["ann_mlp"]);
+    if (!net->isTrained()) r.fail("mlp: stored network has no weights");
+    m.impl_->net = net;
+  } catch (const cv::Exception& e) {
+    r.fail(std::string("mlp: cannot read the stored network: ") + e.what());
+  }
+  return m;
+}
+
+std::vector<std::vector<int>> defaultMlpCandidates() {
+  return {{2}, {4}, {8}, {16}, {4, 4}, {8, 4}};
+}
+
+MlpSelection selectMlpStructure(const FeatureMatrix& x, const FeatureMatrix& y,
+                                const std::vector<int>& groups,
+                                const std::vector<std::vector<int>>& candidates,
+                                const MlpOptions& base, int folds, std::uint64_t seed) {
+  requireField(!candidates.empty(), "selectMlpStructure.candidates.size", 0, "must be >= 1");
+  requireField(folds >= 2, "selectMlpStructure.folds", folds, "must be >= 2");
+  if (x.rows() != y.rows() || x.rows() == 0)
+    throw DataError("selectMlpStructure: empty or mismatched training data");
+  std::vector<int> labels(static_cast<std::size_t>(y.rows()));
+  for (Eigen::Index i = 0; i < y.rows(); ++i) labels[static_cast<std::size_t>(i)] = y(i, 0) > 0 ? 1 : 0;
+  const std::vector<int> f = groups.empty() ? stratifiedKFold(labels, folds, seed)
+                                            : stratifiedGroupKFold(labels, groups, folds, seed);
+  const cv::Mat w = balancedWeights(y);
+  MlpSelection sel;
+  sel.candidates = candidates;
+  sel.cv_error.assign(candidates.size(), 0.0);
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    MlpOptions o = base;
+    o.hidden = candidates[c];
+    double err = 0, wsum = 0;
+    for (int k = 0; k < folds; ++k) {
+      const auto test = foldMembers(f, k, true);
+      const auto train = foldMembers(f, k, false);
+      if (test.empty() || train.empty()) continue;
+      const Mlp m = Mlp::train(selectRows(x, train), selectRows(y, train), o);
+      const FeatureMatrix yt = selectRows(y, test);
+      const FeatureMatrix pred = m.predict(selectRows(x, test));
+      for (Eigen::Index i = 0; i < yt.rows(); ++i) {
+        const double wi = base.balance_classes ? w.at<float>(test[static_cast<std::size_t>(i)]) : 1.0;
+        err += wi * static_cast<double>((pred.row(i) - yt.row(i)).squaredNorm()) /
+               static_cast<double>(yt.cols());
+        wsum += wi;
+      }
+    }
+    sel.cv_error[c] = wsum > 0 ? err / wsum : std::numeric_limits<double>::infinity();
+  }
+  auto size = [](const std::vector<int>& h) {
+    int s = 0;
+    for (int v : h) s += v;
+    return s;
+  };
+  std::size_t best = 0;
+  for (std::size_t c = 1; c < candidates.size(); ++c) {
+    const double d = sel.cv_error[c] - sel.cv_error[best];
+    if (d < -1e-12 || (std::abs(d) <= 1e-12 && size(candidates[c]) < size(candidates[best]))) best = c;
+  }
+  sel.hidden = candidates[best];
+  return sel;
+}
+
+}  // namespace mop::learn

@@ -1,0 +1,81 @@
+#include <gtest/gtest.h>
+
+#include "mop/core/error.hpp"
+#include "mop/core/rng.hpp"
+#include "mop/learn/mlp.hpp"
+
+using namespace mop;
+using namespace mop::learn;
+
+namespace {
+//! XOR-like data: four noisy clusters at (±1, ±1); positive when the signs differ.
+void xorData(int n, std::uint64_t seed, FeatureMatrix& x, FeatureMatrix& y) {
+  Rng rng(seed);
+  x.resize(n, 2);
+  y.resize(n, 1);
+  for (int i = 0; i < n; ++i) {
+    const int a = i % 2 ? 1 : -1, b = (i / 2) % 2 ? 1 : -1;
+    x(i, 0) = static_cast<float>(a + rng.normal(0, 0.25));
+    x(i, 1) = static_cast<float>(b + rng.normal(0, 0.25));
+    y(i, 0) = a != b ? 1.0f : -1.0f;
+  }
+}
+}  // namespace
+
+TEST(Mlp, LearnsXorAndOutputsStayInMinusOneOne) {
+  FeatureMatrix x, y, xt, yt;
+  xorData(200, 1, x, y);
+  xorData(400, 2, xt, yt);
+  MlpOptions o;
+  o.hidden = {4};
+  o.max_iterations = 1000;
+  const Mlp m = Mlp::train(x, y, o);
+  const FeatureMatrix p = m.predict(xt);
+  int right = 0;
+  for (int i = 0; i < p.rows(); ++i) {
+    EXPECT_GT(p(i, 0), -1.0f);
+    EXPECT_LT(p(i, 0), 1.0f);
+    right += (p(i, 0) > 0) == (yt(i, 0) > 0);
+  }
+  EXPECT_GE(right, 390) << "XOR test accuracy " << right / 4.0 << "%";
+  // deterministic for given data
+  EXPECT_EQ(Mlp::train(x, y, o).predict(xt), p);
+}
+
+TEST(Mlp, StructureSelectionPrefersAHiddenLayerForXor) {
+  FeatureMatrix x, y;
+  xorData(160, 3, x, y);
+  MlpOptions o;
+  o.max_iterations = 500;
+  // A network without hidden units is linear in its inputs and cannot represent XOR.
+  const MlpSelection s = selectMlpStructure(x, y, {}, {{}, {4}}, o, 4, 1);
+  ASSERT_EQ(s.cv_error.size(), 2u);
+  EXPECT_LT(s.cv_error[1], s.cv_error[0]);
+  EXPECT_EQ(s.hidden, std::vector<int>{4});
+}
+
+TEST(Mlp, SaveLoadRoundTripAndBadInput) {
+  FeatureMatrix x, y;
+  xorData(80, 4, x, y);
+  const Mlp m = Mlp::train(x, y, {});
+  ArchiveWriter w;
+  m.save(w);
+  ArchiveReader r(w.bytes(), "memory");
+  const Mlp back = Mlp::load(r);
+  r.expectEnd();
+  EXPECT_EQ(back.inputs(), 2);
+  EXPECT_EQ(back.outputs(), 1);
+  EXPECT_EQ(back.hidden(), m.hidden());
+  const FeatureMatrix a = m.predict(x), b = back.predict(x);
+  for (int i = 0; i < a.rows(); ++i) EXPECT_NEAR(a(i, 0), b(i, 0), 1e-6);
+  const Mlp copy = m;  // copies are deep and equal
+  EXPECT_NEAR(copy.predict(x)(5, 0), a(5, 0), 1e-6);
+  EXPECT_THROW(m.predict(FeatureMatrix(2, 3)), DataError);
+  FeatureMatrix bad = y;
+  bad(0, 0) = 2;
+  EXPECT_THROW(Mlp::train(x, bad, {}), DataError);
+  MlpOptions o;
+  o.hidden = {0};
+  EXPECT_THROW(Mlp::train(x, y, o), InvalidArgument);
+  EXPECT_THROW(Mlp().predict(x), DataError);
+}
