@@ -35,6 +35,7 @@ int runMop(const std::vector<std::string>& args);
 
 // One registration function per subcommand (keep alphabetical).
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
+void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

@@ -17,6 +17,7 @@ namespace mop::cli {
 
 void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerDemoCommand(app, g);
+  registerExperimentSegmentationCommand(app, g);
   registerInfoCommand(app, g);
 }
 

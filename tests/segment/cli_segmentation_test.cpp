@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "mop/core/json.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using mop::test::runMop;
+
+namespace {
+std::string tmpDir(const std::string& name) {
+  const char* base = std::getenv("MOP_TEST_TMP");
+  const fs::path p = fs::path(base ? base : fs::temp_directory_path().string()) / name;
+  fs::remove_all(p);
+  return p.string();
+}
+}  // namespace
+
+TEST(CliExperimentSegmentation, HelpExitsZero) {
+  const auto r = runMop("experiment segmentation --help");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("--views"), std::string::npos);
+}
+
+TEST(CliExperimentSegmentation, RunsAndWritesJson) {
+  const std::string out = tmpDir("seg_cli_run");
+  const auto r = runMop("--quiet experiment segmentation --views 2 --json --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mop::Json j = mop::Json::parse(r.out);
+  ASSERT_TRUE(j.contains("inhand"));
+  EXPECT_EQ(j["inhand"]["views"].get<int>(), 6);  // 3 groups × 2 views
+  const double iou = j["inhand"]["mean_iou"].get<double>();
+  EXPECT_GE(iou, 0.0);
+  EXPECT_LE(iou, 1.0);
+  // The file carries the same document.
+  const mop::Json f = mop::readJsonFile(out + "/segmentation_inhand.json");
+  EXPECT_EQ(f["inhand"]["views"], j["inhand"]["views"]);
+  EXPECT_TRUE(fs::exists(out + "/segmentation_inhand_examples.png"));
+  EXPECT_TRUE(r.err.empty()) << "--quiet must silence progress: " << r.err;
+}
+
+TEST(CliExperimentSegmentation, BadUsageExitsTwoWithoutOutput) {
+  const std::string out = tmpDir("seg_cli_bad");
+  auto r = runMop("experiment segmentation --views 0 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--views"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/segmentation_inhand.json"));
+  r = runMop("experiment segmentation --views 2");  // no --out
+  EXPECT_EQ(r.exit_code, 2);
+  r = runMop("experiment segmentation --source nowhere --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  r = runMop("experiment segmentation --box-size -1 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(out + "/segmentation_inhand.json"));
+}
