@@ -2,10 +2,12 @@
 // pipeline and per stage, on procedural in-hand scenes (mop::segment::makeSyntheticInHandScene).
 // Peer: OpenCV's GrabCut (GMMs + graph cut too) initialised with the same outer rectangle.
 //   build/bench/bench_segment --benchmark_format=json
+// Times are per image; OpenCV is single-threaded (see main), so CPU time is the one-core cost.
 
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -168,4 +170,13 @@ BENCHMARK(BM_GmmTrain)
 BENCHMARK(BM_GmmLikelihood)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GraphCut)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Peer_OpenCvGrabCut)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+// OpenCV runs single-threaded here so that the reported CPU time (of the benchmark thread) is
+// all the work one image costs on one core.
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
