@@ -38,6 +38,7 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerExperimentActiveCommands(app, g);
   registerFeaturesCommand(app, g);
   registerFuseCommand(app, g);
+  registerExperimentSegmentationCommand(app, g);
   registerInfoCommand(app, g);
   registerBenchRenderCommand(app, g);
   registerSynthTurntableCommand(app, g);
