@@ -35,7 +35,9 @@ int runMop(const std::vector<std::string>& args);
 
 // One registration function per subcommand (keep alphabetical).
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
+void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g);
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
+void registerSceneCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

@@ -17,8 +17,10 @@ namespace mop::cli {
 
 void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerDemoCommand(app, g);
+  registerEvalSegCommand(app, g);
   registerFeaturesCommand(app, g);
   registerInfoCommand(app, g);
+  registerSceneCommand(app, g);
 }
 
 int runMop(const std::vector<std::string>& args) {

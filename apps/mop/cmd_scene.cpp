@@ -1,0 +1,337 @@
+// mop scene CLOUD [--json] [--out DIR]: object candidates in a table-top scene (sec. 2.6.4).
+// mop eval-seg DIR [--json]: the scene pipeline and two PCL peers scored on labelled mOSD clouds.
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <regex>
+#include <sstream>
+
+#include "cli.hpp"
+#include "mop/core/error.hpp"
+#include "mop/core/files.hpp"
+#include "mop/scene/candidate_view.hpp"
+#include "mop/scene/peers.hpp"
+#include "mop/scene/segmentation_eval.hpp"
+#include "mop/scene/table_top.hpp"
+
+namespace mop::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using scene::TableTopOptions;
+
+// A cloud read from a PCD file, with its per-point labels when it has a 'label' field.
+struct LoadedCloud {
+  CloudXYZRGBA cloud;
+  std::vector<std::uint32_t> labels;  // empty when the file has no label field
+};
+
+LoadedCloud loadPcd(const std::string& path) {
+  requireFile(path);
+  pcl::PCLPointCloud2 blob;
+  pcl::PCDReader reader;
+  if (reader.read(path, blob) < 0) throw IoError(path, "not a readable PCD file");
+  bool has_x = false, has_label = false;
+  for (const auto& f : blob.fields) {
+    has_x |= f.name == "x";
+    has_label |= f.name == "label";
+  }
+  if (!has_x) throw IoError(path, "PCD file has no x y z fields");
+  LoadedCloud out;
+  pcl::fromPCLPointCloud2(blob, out.cloud);
+  if (has_label) {
+    pcl::PointCloud<pcl::Label> labels;
+    pcl::fromPCLPointCloud2(blob, labels);
+    out.labels.reserve(labels.size());
+    for (const auto& l : labels.points) out.labels.push_back(l.label);
+  }
+  return out;
+}
+
+// Options shared by `scene` and `eval-seg`.
+void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
+  cmd->add_option("--bandwidth", o.mean_shift.bandwidth, "mean-shift bandwidth [m]")
+      ->capture_default_str();
+  cmd->add_option("--kernel", kernel, "mean-shift kernel: flat or gaussian")->capture_default_str();
+  cmd->add_option("--bin-size", o.mean_shift.bin_size, "mean-shift voxel bin [m] (0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--seed-spacing", o.mean_shift.seed_spacing,
+                  "mean-shift seed grid [m] (0 = every bin)")
+      ->capture_default_str();
+  cmd->add_option("--min-points", o.min_cluster_points, "drop clusters with fewer points")
+      ->capture_default_str();
+  cmd->add_option("--plane-threshold", o.plane.distance_threshold, "RANSAC inlier distance [m]")
+      ->capture_default_str();
+  cmd->add_option("--roi-x", o.roi.size_x, "region of interest along the table x [m]")
+      ->capture_default_str();
+  cmd->add_option("--roi-y", o.roi.size_y, "region of interest along the table y [m]")
+      ->capture_default_str();
+  cmd->add_option("--roi-min-height", o.roi.min_height, "lowest point above the table [m]")
+      ->capture_default_str();
+  cmd->add_option("--roi-height", o.roi.max_height, "region of interest height [m]")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.plane.seed, "RANSAC seed")->capture_default_str();
+}
+
+Json optionsJson(const TableTopOptions& o) {
+  return {{"bandwidth", o.mean_shift.bandwidth},
+          {"kernel", scene::toString(o.mean_shift.kernel)},
+          {"bin_size", o.mean_shift.bin_size},
+          {"seed_spacing", o.mean_shift.seed_spacing},
+          {"min_points", o.min_cluster_points},
+          {"plane_threshold", o.plane.distance_threshold},
+          {"roi", {o.roi.size_x, o.roi.size_y, o.roi.min_height, o.roi.max_height}},
+          {"seed", o.plane.seed}};
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Json vec3(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+// ---------------------------------------------------------------------------------------------
+// mop scene
+
+void runScene(const std::string& path, const TableTopOptions& o, bool json, const std::string& out,
+              const std::string& model) {
+  if (!model.empty())
+    throw UsageError("--model: classifying candidates needs the classifier (mop::classify), "
+                     "which is not available in this build yet");
+  o.validate();
+  const LoadedCloud in = loadPcd(path);
+  const auto t0 = std::chrono::steady_clock::now();
+  const scene::TableTopScene s = scene::segmentTableTop(in.cloud, o);
+  const double ms = msSince(t0);
+  if (!s.message.empty()) std::cerr << "mop scene: " << path << ": " << s.message << "\n";
+
+  Json cands = Json::array();
+  for (const auto& c : s.candidates) {
+    const auto corners = scene::boxCornersInCamera(c, s.plane.T_table_in_camera);
+    Json box = Json::array();
+    for (const auto& q : corners) box.push_back(vec3(q));
+    Json j = {{"points", c.indices.size()},
+              {"centroid", vec3(c.centroid)},
+              {"mode", vec3(c.mode)},
+              {"box_in_table", {{"min", vec3(c.box_in_table.min())},
+                                {"max", vec3(c.box_in_table.max())}}},
+              {"box_corners", box},
+              {"label", nullptr},
+              {"confidence", nullptr}};
+    if (!c.image_box.empty())
+      j["image_box"] = {c.image_box.x, c.image_box.y, c.image_box.width, c.image_box.height};
+    cands.push_back(j);
+  }
+  Json doc = {{"file", path},
+              {"candidates", cands},
+              {"plane_found", s.plane.found},
+              {"plane", s.plane.found ? Json(std::vector<double>(s.plane.coefficients.data(),
+                                                                 s.plane.coefficients.data() + 4))
+                                      : Json(nullptr)},
+              {"valid_points", s.valid_points},
+              {"roi_points", s.roi_points},
+              {"message", s.message},
+              {"ms", ms},
+              {"options", optionsJson(o)}};
+
+  if (!out.empty()) {
+    const bool organized = in.cloud.height > 1;
+    if (!organized) {
+      std::cerr << "mop scene: " << path << ": unorganized cloud, no annotated image written\n";
+    } else {
+      const PinholeCamera cam = scene::estimateCamera(in.cloud);
+      const cv::Mat img = scene::drawCandidates(scene::cloudColorImage(in.cloud), cam, s);
+      const std::string stem = fs::path(path).stem().string();
+      const std::string img_path = (fs::path(out) / (stem + "_scene.png")).string();
+      scene::writePngAtomic(img_path, img);
+      writeJsonFile((fs::path(out) / (stem + "_scene.json")).string(), doc);
+      doc["image"] = img_path;
+    }
+  }
+  if (json) {
+    printJson(doc);
+    return;
+  }
+  std::cout << path << ": " << s.candidates.size() << " candidates (" << std::fixed
+            << std::setprecision(1) << ms << " ms)\n";
+  for (std::size_t k = 0; k < s.candidates.size(); ++k) {
+    const auto& c = s.candidates[k];
+    std::cout << "  #" << k << "  " << std::setw(6) << c.indices.size() << " points  centroid ["
+              << std::setprecision(3) << c.centroid.x() << ", " << c.centroid.y() << ", "
+              << c.centroid.z() << "] m  size " << c.box_in_table.sizes().x() << " x "
+              << c.box_in_table.sizes().y() << " x " << c.box_in_table.sizes().z() << " m\n";
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// mop eval-seg
+
+int cloudNumber(const std::string& name) {
+  static const std::regex re(R"((\d+))");
+  std::smatch m;
+  return std::regex_search(name, m, re) ? std::stoi(m[1]) : -1;
+}
+
+std::vector<std::string> listClouds(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec)) return {path};
+  requireDirectory(path);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(path))
+    if (e.is_regular_file() && e.path().extension() == ".pcd") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end(), [](const std::string& a, const std::string& b) {
+    const std::string fa = fs::path(a).filename().string(), fb = fs::path(b).filename().string();
+    const int na = cloudNumber(fa), nb = cloudNumber(fb);
+    return na != nb ? na < nb : fa < fb;
+  });
+  if (files.empty()) throw IoError(path, "no .pcd clouds in this directory");
+  return files;
+}
+
+struct MethodTally {
+  Json clouds = Json::array();
+  std::map<std::string, scene::SegmentationScore> subsets;
+  void add(const std::string& file, const std::string& subset, const scene::SegmentationScore& s) {
+    Json j = scene::toJson(s);
+    j["file"] = file;
+    j["subset"] = subset;
+    clouds.push_back(j);
+    subsets[subset] += s;
+    subsets["all"] += s;
+  }
+  Json summary() const {
+    Json j = Json::object();
+    for (const auto& [name, s] : subsets) j[name] = scene::toJson(s, true);
+    return j;
+  }
+};
+
+void runEvalSeg(const std::string& path, const TableTopOptions& o, bool json, bool peers,
+                const GlobalOptions& g) {
+  o.validate();
+  const std::vector<std::string> files = listClouds(path);
+  // Load every cloud first: a file without labels is an error before any output is produced.
+  MethodTally ours, euclid, lccp;
+  Progress progress("eval-seg", files.size(), g.progress());
+  for (const std::string& file : files) {
+    const LoadedCloud in = loadPcd(file);
+    if (in.labels.empty())
+      throw IoError(file, "no 'label' field: not a labelled (mOSD) cloud");
+    const std::vector<int> ids = scene::mosdObjectIds(in.labels);
+    const std::string name = fs::path(file).filename().string();
+    const std::string subset = scene::mosdSubset(name);
+
+    auto t0 = std::chrono::steady_clock::now();
+    const scene::TableTopScene s = scene::segmentTableTop(in.cloud, o);
+    const double ms = msSince(t0);
+    std::vector<std::vector<int>> cand;
+    for (const auto& c : s.candidates) cand.push_back(c.indices);
+    scene::SegmentationScore score = scene::scoreSegmentation(ids, cand);
+    score.ms = ms;
+    ours.add(name, subset, score);
+
+    if (peers) {
+      t0 = std::chrono::steady_clock::now();
+      const auto ce = scene::pclEuclideanSegmentation(in.cloud);
+      score = scene::scoreSegmentation(ids, ce);
+      score.ms = msSince(t0);
+      euclid.add(name, subset, score);
+      t0 = std::chrono::steady_clock::now();
+      const auto cl = scene::pclLccpSegmentation(in.cloud);
+      score = scene::scoreSegmentation(ids, cl);
+      score.ms = msSince(t0);
+      lccp.add(name, subset, score);
+    }
+    progress.advance();
+  }
+  progress.finish();
+
+  Json doc = {{"clouds", ours.clouds}, {"summary", ours.summary()}, {"options", optionsJson(o)}};
+  doc["peers"] = Json::object();
+  if (peers) {
+    doc["peers"]["pcl_euclidean"] = {{"clouds", euclid.clouds}, {"summary", euclid.summary()}};
+    doc["peers"]["pcl_lccp"] = {{"clouds", lccp.clouds}, {"summary", lccp.summary()}};
+  }
+  if (json) {
+    printJson(doc);
+    return;
+  }
+  std::vector<std::string> order = scene::mosdSubsets();
+  order.push_back("other");
+  order.push_back("all");
+  std::cout << std::left << std::setw(12) << "subset" << std::setw(15) << "method" << std::right
+            << std::setw(8) << "objects" << std::setw(7) << "found" << std::setw(8) << "recall"
+            << std::setw(8) << "prec." << std::setw(6) << "over" << std::setw(6) << "under"
+            << std::setw(8) << "mIoU" << std::setw(9) << "ms" << "\n";
+  auto row = [&](const std::string& subset, const char* method, const MethodTally& t) {
+    auto it = t.subsets.find(subset);
+    if (it == t.subsets.end()) return;
+    const auto& s = it->second;
+    std::cout << std::left << std::setw(12) << subset << std::setw(15) << method << std::right
+              << std::setw(8) << s.objects << std::setw(7) << s.found << std::fixed
+              << std::setprecision(3) << std::setw(8) << s.recall() << std::setw(8)
+              << s.precision() << std::setw(6) << s.over_segmented << std::setw(6)
+              << s.under_segmented << std::setw(8) << s.meanIou() << std::setprecision(1)
+              << std::setw(9) << s.msPerCloud() << "\n";
+  };
+  for (const auto& sub : order) {
+    row(sub, "mop_meanshift", ours);
+    if (peers) {
+      row(sub, "pcl_euclidean", euclid);
+      row(sub, "pcl_lccp", lccp);
+    }
+  }
+}
+
+}  // namespace
+
+void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
+  auto* cmd = app.add_subcommand("scene", "object candidates in a table-top scene: plane RANSAC, "
+                                          "region of interest, mean-shift clustering (sec. 2.6.4)");
+  struct Args {
+    std::string path, out, model, kernel = "flat";
+    bool json = false;
+    TableTopOptions o;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("CLOUD", a->path, "point cloud (.pcd, organized or not)")->required();
+  cmd->add_option("--model", a->model, "classifier model to label the candidates");
+  cmd->add_option("--out", a->out, "directory for the annotated image and candidates JSON");
+  cmd->add_flag("--json", a->json, "print JSON on stdout");
+  addSceneOptions(cmd, a->o, a->kernel);
+  cmd->callback([a]() {
+    TableTopOptions o = a->o;
+    o.mean_shift.kernel = scene::meanShiftKernelFromString(a->kernel);
+    runScene(a->path, o, a->json, a->out, a->model);
+  });
+}
+
+void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g) {
+  auto* cmd = app.add_subcommand(
+      "eval-seg", "score the scene segmentation and PCL peers on labelled mOSD clouds");
+  struct Args {
+    std::string path, kernel = "flat";
+    bool json = false, no_peers = false;
+    TableTopOptions o;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("DIR", a->path, "folder of labelled .pcd clouds (or one cloud)")->required();
+  cmd->add_flag("--json", a->json, "print JSON on stdout");
+  cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
+  addSceneOptions(cmd, a->o, a->kernel);
+  cmd->callback([a, &g]() {
+    TableTopOptions o = a->o;
+    o.mean_shift.kernel = scene::meanShiftKernelFromString(a->kernel);
+    runEvalSeg(a->path, o, a->json, !a->no_peers, g);
+  });
+}
+
+}  // namespace mop::cli

@@ -1,0 +1,66 @@
+#pragma once
+//! \file mean_shift.hpp
+//! Mean-shift clustering of 3D points in Euclidean space (sec. 2.6.4: "mean shift clustering of
+//! the remaining points in Euclidean space was performed with the resulting modes being regarded
+//! as object candidates").
+//!
+//! For speed the points are first binned into small voxels (`bin_size`); mean shift then runs on
+//! the voxel centroids weighted by their point counts, which for the flat kernel equals mean
+//! shift on the points up to the voxel quantisation. Seeds are the bins themselves (exact basins
+//! of attraction) or the centroids of a coarser seed grid (`seed_spacing`), whose bins inherit
+//! the seed's mode. Neighbourhoods come from a k-d tree (nanoflann). Converged modes closer than
+//! `merge_distance` are merged (the mode with more support is kept). Deterministic: no random
+//! choices.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace mop::scene {
+
+enum class MeanShiftKernel {
+  kFlat,      //!< uniform weight inside the ball of radius `bandwidth`
+  kGaussian,  //!< exp(-d^2 / (2 bandwidth^2)), truncated at `gaussian_support` bandwidths
+};
+const char* toString(MeanShiftKernel k);
+//! "flat" or "gaussian"; throws InvalidArgument otherwise.
+MeanShiftKernel meanShiftKernelFromString(const std::string& s);
+
+struct MeanShiftOptions {
+  //! Kernel radius (flat) or standard deviation (Gaussian) [m]. The dissertation gives no value;
+  //! 8 cm is the best flat-kernel value on mOSD (docs/scene.md).
+  double bandwidth = 0.08;
+  MeanShiftKernel kernel = MeanShiftKernel::kFlat;
+  double gaussian_support = 2.5;  //!< Gaussian kernel truncation radius [bandwidths]
+  //! Points are binned into cubic voxels of this edge [m]; mean shift runs on the weighted
+  //! voxel centroids. 0 = no binning (every point is its own bin; exact but slow).
+  double bin_size = 0.01;
+  //! Seeds: 0 = every bin is a seed (exact basin assignment); > 0 = one seed per cubic cell of
+  //! this edge [m] (centroid of its bins), must be ≤ bandwidth.
+  double seed_spacing = 0.02;
+  int max_iterations = 100;   //!< per seed
+  double convergence = 1e-4;  //!< stop when a shift is shorter than this [m]
+  //! Modes closer than this are merged [m]; < 0 means bandwidth / 2 (the default).
+  double merge_distance = -1.0;
+
+  //! Throws InvalidArgument naming the field and value.
+  void validate() const;
+  double effectiveMergeDistance() const { return merge_distance < 0 ? bandwidth / 2 : merge_distance; }
+};
+
+struct MeanShiftResult {
+  std::vector<Eigen::Vector3d> modes;  //!< after merging, ordered by decreasing support
+  std::vector<int> labels;             //!< per input point: index into `modes`
+  std::vector<std::size_t> sizes;      //!< input points per mode
+  std::size_t bins = 0;                //!< number of voxel bins the points fell into
+  std::size_t seeds = 0;               //!< number of mean-shift trajectories run
+  int max_iterations_used = 0;         //!< longest trajectory [iterations]
+};
+
+//! Mean shift on `points` [m]. Every point must be finite (DataError otherwise). An empty input
+//! gives an empty result.
+MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points,
+                          const MeanShiftOptions& options = {});
+
+}  // namespace mop::scene

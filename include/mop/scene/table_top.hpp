@@ -1,0 +1,76 @@
+#pragma once
+//! \file table_top.hpp
+//! Object candidates in a table-top scene, the pipeline of sec. 2.6.4: remove the supporting
+//! plane (RANSAC), keep a 3D region of interest given in table coordinates (100 × 120 cm in the
+//! dissertation), cluster the remaining points with mean shift in Euclidean space, the modes
+//! being object candidates; clusters below a size are dropped.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "mop/core/point_cloud.hpp"
+#include "mop/scene/mean_shift.hpp"
+#include "mop/scene/supporting_plane.hpp"
+
+namespace mop::scene {
+
+//! The region of interest: a box standing on the table, in table coordinates (x = camera x
+//! projected on the table, y away from the camera along the table, z up). Its centre on the
+//! table is the table frame's origin (the centroid of the plane inliers) plus `center`.
+struct RegionOfInterest {
+  double size_x = 1.0;       //!< extent along table x [m] (sec. 2.6.4: 100 cm)
+  double size_y = 1.2;       //!< extent along table y [m] (sec. 2.6.4: 120 cm)
+  double min_height = 0.01;  //!< points closer to the plane than this are the table [m]
+  double max_height = 0.5;   //!< points higher above the table are ignored [m]
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();  //!< offset of the box centre on the table [m]
+
+  void validate() const;
+  //! True when the table-frame point lies inside the box.
+  bool contains(const Eigen::Vector3d& p_in_table) const;
+};
+
+struct TableTopOptions {
+  PlaneOptions plane;
+  RegionOfInterest roi;
+  MeanShiftOptions mean_shift;
+  std::size_t min_cluster_points = 300;  //!< smaller clusters are dropped [points]
+
+  //! Throws InvalidArgument naming the field and value.
+  void validate() const;
+};
+
+//! One object candidate (a mean-shift mode and the points assigned to it).
+struct SceneCandidate {
+  std::vector<int> indices;  //!< into the input cloud
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  //!< mean of the points, camera frame [m]
+  Eigen::Vector3d mode = Eigen::Vector3d::Zero();      //!< mean-shift mode, camera frame [m]
+  Eigen::AlignedBox3d box_in_table;  //!< axis-aligned bounds in table coordinates [m]
+  //! Pixel bounds for organized clouds (u = column, v = row); empty for unorganized clouds.
+  cv::Rect image_box;
+};
+
+struct TableTopScene {
+  SupportingPlane plane;
+  std::vector<SceneCandidate> candidates;  //!< ordered by decreasing size
+  std::size_t valid_points = 0;            //!< finite points in the cloud
+  std::size_t above_table_points = 0;      //!< valid points higher than roi.min_height
+  std::size_t roi_points = 0;              //!< points clustered (above the table, in the ROI)
+  std::size_t clusters = 0;                //!< mean-shift modes before the size filter
+  std::size_t dropped_clusters = 0;        //!< modes below min_cluster_points
+  //! Why there are no candidates (no valid points, no plane, nothing above the plane, empty
+  //! region of interest, all clusters too small); empty when there are candidates.
+  std::string message;
+};
+
+//! Runs the pipeline. Unusable data never throws: it gives zero candidates and a message.
+//! Throws InvalidArgument for bad options.
+TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& options = {});
+
+//! Corners of a candidate's box in the camera frame [m] (the 8 corners of box_in_table).
+std::vector<Eigen::Vector3d> boxCornersInCamera(const SceneCandidate& c,
+                                                const Eigen::Isometry3d& T_table_in_camera);
+
+}  // namespace mop::scene

@@ -1,0 +1,5 @@
+mop_add_module(scene
+  SOURCES mean_shift.cpp supporting_plane.cpp table_top.cpp segmentation_eval.cpp peers.cpp
+          candidate_view.cpp
+  PUBLIC_DEPENDS mop::core opencv_core
+  PRIVATE_DEPENDS opencv_imgproc opencv_imgcodecs)

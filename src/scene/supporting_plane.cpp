@@ -1,0 +1,123 @@
+#include "mop/scene/supporting_plane.hpp"
+
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
+
+#include <cmath>
+
+#include "mop/core/check.hpp"
+
+namespace mop::scene {
+
+void PlaneOptions::validate() const {
+  requireField(std::isfinite(distance_threshold) && distance_threshold > 0,
+               "PlaneOptions.distance_threshold", distance_threshold, "must be > 0 [m]");
+  requireField(max_iterations >= 1, "PlaneOptions.max_iterations", max_iterations, "must be >= 1");
+  requireField(probability > 0 && probability < 1, "PlaneOptions.probability", probability,
+               "must be in (0, 1)");
+  requireField(max_sample_points >= 3, "PlaneOptions.max_sample_points", max_sample_points,
+               "must be >= 3");
+  requireField(min_inlier_fraction >= 0 && min_inlier_fraction <= 1,
+               "PlaneOptions.min_inlier_fraction", min_inlier_fraction, "must be in [0, 1]");
+  requireField(min_inliers >= 3, "PlaneOptions.min_inliers", min_inliers, "must be >= 3");
+}
+
+namespace {
+
+//! PCL's plane model with its sampler seeded from our seed (PCL otherwise uses a fixed seed or
+//! the clock).
+class SeededPlaneModel : public pcl::SampleConsensusModelPlane<PointXYZRGBA> {
+ public:
+  SeededPlaneModel(const CloudXYZRGBA::ConstPtr& cloud, const pcl::Indices& indices,
+                   std::uint64_t seed)
+      : pcl::SampleConsensusModelPlane<PointXYZRGBA>(cloud, indices) {
+    rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
+  }
+};
+
+bool finite(const PointXYZRGBA& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+}  // namespace
+
+SupportingPlane findSupportingPlane(const CloudXYZRGBA& cloud, const PlaneOptions& o) {
+  o.validate();
+  SupportingPlane result;
+  pcl::Indices valid;
+  valid.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (finite(cloud[i])) valid.push_back(static_cast<pcl::index_t>(i));
+  if (valid.size() < 3) {
+    result.message = "cloud has no valid points (" + std::to_string(valid.size()) + " finite)";
+    return result;
+  }
+  // RANSAC on a uniform stride of the valid points.
+  pcl::Indices sample;
+  const std::size_t stride = (valid.size() + o.max_sample_points - 1) / o.max_sample_points;
+  for (std::size_t i = 0; i < valid.size(); i += stride) sample.push_back(valid[i]);
+
+  // PCL's model keeps a shared pointer; wrap the caller's cloud without copying.
+  CloudXYZRGBA::ConstPtr view(&cloud, [](const CloudXYZRGBA*) {});
+  auto model = std::make_shared<SeededPlaneModel>(view, sample, o.seed);
+  pcl::RandomSampleConsensus<PointXYZRGBA> ransac(model, o.distance_threshold);
+  ransac.setMaxIterations(o.max_iterations);
+  ransac.setProbability(o.probability);
+  if (!ransac.computeModel()) {
+    result.message = "RANSAC found no plane among " + std::to_string(valid.size()) + " points";
+    return result;
+  }
+  Eigen::VectorXf coeff;
+  ransac.getModelCoefficients(coeff);
+  if (coeff.size() != 4) {
+    result.message = "RANSAC returned no plane model";
+    return result;
+  }
+  // Inliers over all valid points, then an optional least-squares refit on them.
+  model->setIndices(valid);
+  pcl::Indices inliers;
+  model->selectWithinDistance(coeff, o.distance_threshold, inliers);
+  if (o.refine && inliers.size() >= 3) {
+    Eigen::VectorXf refined;
+    model->optimizeModelCoefficients(inliers, coeff, refined);
+    if (refined.size() == 4 && refined.allFinite()) {
+      coeff = refined;
+      model->selectWithinDistance(coeff, o.distance_threshold, inliers);
+    }
+  }
+  const double need = std::max<double>(static_cast<double>(o.min_inliers),
+                                       o.min_inlier_fraction * static_cast<double>(valid.size()));
+  if (static_cast<double>(inliers.size()) < need) {
+    result.message = "no supporting plane: the largest plane has " +
+                     std::to_string(inliers.size()) + " inliers of " +
+                     std::to_string(valid.size()) + " valid points (need " +
+                     std::to_string(static_cast<std::size_t>(std::ceil(need))) + ")";
+    return result;
+  }
+
+  Eigen::Vector4d c = coeff.cast<double>();
+  c /= c.head<3>().norm();
+  if (c[3] < 0) c = -c;  // the camera (origin) lies on the positive side
+  result.found = true;
+  result.coefficients = c;
+  result.inliers.assign(inliers.begin(), inliers.end());
+
+  // Table frame.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i : result.inliers) centroid += cloud[i].getVector3fMap().cast<double>();
+  centroid /= static_cast<double>(result.inliers.size());
+  const Eigen::Vector3d n = c.head<3>();
+  const Eigen::Vector3d origin = centroid - result.signedDistance(centroid) * n;
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - n * n.x();
+  if (x.norm() < 1e-3) x = Eigen::Vector3d::UnitZ() - n * n.z();
+  x.normalize();
+  const Eigen::Vector3d y = n.cross(x);
+  result.T_table_in_camera.setIdentity();
+  result.T_table_in_camera.linear().col(0) = x;
+  result.T_table_in_camera.linear().col(1) = y;
+  result.T_table_in_camera.linear().col(2) = n;
+  result.T_table_in_camera.translation() = origin;
+  return result;
+}
+
+}  // namespace mop::scene

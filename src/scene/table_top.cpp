@@ -1,0 +1,136 @@
+#include "mop/scene/table_top.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "mop/core/check.hpp"
+
+namespace mop::scene {
+
+void RegionOfInterest::validate() const {
+  requireField(std::isfinite(size_x) && size_x > 0, "RegionOfInterest.size_x", size_x,
+               "must be > 0 [m]");
+  requireField(std::isfinite(size_y) && size_y > 0, "RegionOfInterest.size_y", size_y,
+               "must be > 0 [m]");
+  requireField(std::isfinite(min_height) && min_height >= 0, "RegionOfInterest.min_height",
+               min_height, "must be >= 0 [m]");
+  requireField(std::isfinite(max_height) && max_height > min_height,
+               "RegionOfInterest.max_height", max_height, "must be > min_height [m]");
+  requireField(center.allFinite(), "RegionOfInterest.center", center.transpose(),
+               "must be finite [m]");
+}
+
+bool RegionOfInterest::contains(const Eigen::Vector3d& p) const {
+  return std::abs(p.x() - center.x()) <= size_x / 2 && std::abs(p.y() - center.y()) <= size_y / 2 &&
+         p.z() > min_height && p.z() <= max_height;
+}
+
+void TableTopOptions::validate() const {
+  plane.validate();
+  roi.validate();
+  mean_shift.validate();
+  requireField(min_cluster_points >= 1, "TableTopOptions.min_cluster_points", min_cluster_points,
+               "must be >= 1");
+}
+
+namespace {
+bool finite(const PointXYZRGBA& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+}  // namespace
+
+TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& o) {
+  o.validate();
+  TableTopScene s;
+  for (const auto& p : cloud.points)
+    if (finite(p)) ++s.valid_points;
+  if (s.valid_points == 0) {
+    s.message = "cloud has no valid points";
+    return s;
+  }
+  // 1. Supporting plane (RANSAC).
+  s.plane = findSupportingPlane(cloud, o.plane);
+  if (!s.plane.found) {
+    s.message = s.plane.message;
+    return s;
+  }
+  // 2. Points above the plane and inside the region of interest (table coordinates).
+  const Eigen::Isometry3d T_camera_in_table = s.plane.T_table_in_camera.inverse();
+  std::vector<int> roi_index;
+  std::vector<Eigen::Vector3f> roi_points;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
+    if (!finite(p)) continue;
+    const Eigen::Vector3d q = T_camera_in_table * p.getVector3fMap().cast<double>();
+    if (q.z() <= o.roi.min_height) continue;
+    ++s.above_table_points;
+    if (!o.roi.contains(q)) continue;
+    roi_index.push_back(static_cast<int>(i));
+    roi_points.push_back(p.getVector3fMap());
+  }
+  s.roi_points = roi_points.size();
+  if (s.above_table_points == 0) {
+    s.message = "no points above the supporting plane (everything lies on the plane)";
+    return s;
+  }
+  if (roi_points.empty()) {
+    s.message = "the region of interest is empty (" + std::to_string(s.above_table_points) +
+                " points above the table, none inside the box)";
+    return s;
+  }
+  // 3. Mean shift in Euclidean space; every mode is a candidate.
+  const MeanShiftResult ms = meanShift(roi_points, o.mean_shift);
+  s.clusters = ms.modes.size();
+  std::vector<std::vector<int>> members(ms.modes.size());
+  for (std::size_t k = 0; k < roi_index.size(); ++k) members[ms.labels[k]].push_back(roi_index[k]);
+  const bool organized = cloud.height > 1;
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    if (members[m].size() < o.min_cluster_points) {
+      ++s.dropped_clusters;
+      continue;
+    }
+    SceneCandidate c;
+    c.indices = std::move(members[m]);
+    c.mode = ms.modes[m];
+    int u0 = 1 << 30, v0 = 1 << 30, u1 = -1, v1 = -1;
+    for (int i : c.indices) {
+      const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
+      c.centroid += p;
+      c.box_in_table.extend(T_camera_in_table * p);
+      if (organized) {
+        const int u = i % static_cast<int>(cloud.width), v = i / static_cast<int>(cloud.width);
+        u0 = std::min(u0, u);
+        v0 = std::min(v0, v);
+        u1 = std::max(u1, u);
+        v1 = std::max(v1, v);
+      }
+    }
+    c.centroid /= static_cast<double>(c.indices.size());
+    if (organized) c.image_box = cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1);
+    s.candidates.push_back(std::move(c));
+  }
+  std::stable_sort(s.candidates.begin(), s.candidates.end(),
+                   [](const SceneCandidate& a, const SceneCandidate& b) {
+                     return a.indices.size() > b.indices.size();
+                   });
+  if (s.candidates.empty())
+    s.message = "all " + std::to_string(s.clusters) + " clusters have fewer than " +
+                std::to_string(o.min_cluster_points) + " points";
+  return s;
+}
+
+std::vector<Eigen::Vector3d> boxCornersInCamera(const SceneCandidate& c,
+                                                const Eigen::Isometry3d& T_table_in_camera) {
+  std::vector<Eigen::Vector3d> out;
+  if (c.box_in_table.isEmpty()) return out;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d q((k & 1) ? c.box_in_table.max().x() : c.box_in_table.min().x(),
+                            (k & 2) ? c.box_in_table.max().y() : c.box_in_table.min().y(),
+                            (k & 4) ? c.box_in_table.max().z() : c.box_in_table.min().z());
+    out.push_back(T_table_in_camera * q);
+  }
+  return out;
+}
+
+}  // namespace mop::scene

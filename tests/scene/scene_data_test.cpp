@@ -1,0 +1,216 @@
+// Real-data and CLI tests: mOSD clouds and PCL scenes from ../shared/data (skipped when absent).
+
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "mop/core/files.hpp"
+#include "mop/core/json.hpp"
+#include "mop/core/point_cloud.hpp"
+#include "mop/core/rng.hpp"
+#include "mop/scene/candidate_view.hpp"
+#include "mop/scene/peers.hpp"
+#include "mop/scene/segmentation_eval.hpp"
+#include "mop/scene/table_top.hpp"
+#include "test_support.hpp"
+
+using namespace mop;
+using namespace mop::scene;
+namespace fs = std::filesystem;
+
+namespace {
+struct Labelled {
+  CloudXYZRGBA cloud;
+  std::vector<int> ids;
+};
+Labelled loadMosd(const std::string& name) {
+  Labelled l;
+  pcl::PointCloud<pcl::PointXYZRGBL> raw;
+  const std::string path = test::sharedData("mosd/learn/" + name);
+  EXPECT_EQ(pcl::io::loadPCDFile(path, raw), 0) << path;
+  pcl::copyPointCloud(raw, l.cloud);
+  std::vector<std::uint32_t> labels;
+  for (const auto& p : raw.points) labels.push_back(p.label);
+  l.ids = mosdObjectIds(labels);
+  return l;
+}
+}  // namespace
+
+TEST(SceneData, MosdPlaneIsTheLabelledTable) {
+  MOP_REQUIRE_SHARED_DATA();
+  for (const char* name : {"learn0.pcd", "learn20.pcd", "learn40.pcd"}) {
+    const Labelled l = loadMosd(name);
+    ASSERT_EQ(l.cloud.height, 480u);
+    const TableTopScene s = segmentTableTop(l.cloud);
+    ASSERT_TRUE(s.plane.found) << name << ": " << s.plane.message;
+    // Independent check: the RANSAC inliers are the points annotated as table.
+    std::size_t table = 0;
+    for (int i : s.plane.inliers) table += l.ids[i] == 0;
+    EXPECT_GT(double(table) / s.plane.inliers.size(), 0.95) << name;
+    // The candidates' points are annotated object points.
+    std::size_t obj = 0, total = 0;
+    for (const auto& c : s.candidates) {
+      total += c.indices.size();
+      for (int i : c.indices) obj += l.ids[i] >= 1;
+    }
+    ASSERT_GT(total, 0u) << name;
+    EXPECT_GT(double(obj) / total, 0.9) << name;
+    const SegmentationScore score = scoreSegmentation(l.ids, [&] {
+      std::vector<std::vector<int>> v;
+      for (const auto& c : s.candidates) v.push_back(c.indices);
+      return v;
+    }());
+    EXPECT_GE(score.found, 1) << name;
+  }
+}
+
+TEST(SceneData, CandidateViewsAndCamera) {
+  MOP_REQUIRE_SHARED_DATA();
+  const Labelled l = loadMosd("learn33.pcd");
+  const PinholeCamera cam = estimateCamera(l.cloud);
+  EXPECT_NEAR(cam.intrinsics().fx, 525, 30);  // a Kinect
+  EXPECT_NEAR(cam.intrinsics().cx, 320, 20);
+  const TableTopScene s = segmentTableTop(l.cloud);
+  ASSERT_FALSE(s.candidates.empty());
+  for (const auto& c : s.candidates) {
+    const CandidateView v = makeCandidateView(l.cloud, cam, c);
+    v.frame.validate("candidate view");
+    EXPECT_EQ(static_cast<std::size_t>(cv::countNonZero(v.frame.mask)), c.indices.size());
+    EXPECT_EQ(v.points.size(), v.frame.color.size());
+    // The crop's camera projects the candidate's centroid inside the crop.
+    const auto px = v.frame.camera.project(c.centroid);
+    ASSERT_TRUE(px);
+    EXPECT_TRUE(v.frame.camera.inImage(*px));
+  }
+  const cv::Mat img = drawCandidates(cloudColorImage(l.cloud), cam, s);
+  EXPECT_EQ(img.size(), cv::Size(640, 480));
+  EXPECT_GT(cv::norm(img, cloudColorImage(l.cloud), cv::NORM_L1), 0.0);
+}
+
+TEST(SceneData, EstimateCameraRecoversIntrinsics) {
+  RgbdFrame f;
+  f.camera = PinholeCamera({500, 510, 160.5, 118.0, 320, 240});
+  f.color = cv::Mat(240, 320, CV_8UC3, cv::Scalar(1, 2, 3));
+  f.depth = cv::Mat(240, 320, CV_32FC1);
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u) f.depth.at<float>(v, u) = 1.0f + 0.002f * u;
+  const PinholeCamera c = estimateCamera(*toOrganizedCloud(f));
+  EXPECT_NEAR(c.intrinsics().fx, 500, 0.05);
+  EXPECT_NEAR(c.intrinsics().fy, 510, 0.05);
+  EXPECT_NEAR(c.intrinsics().cx, 160.5, 0.02);
+  EXPECT_NEAR(c.intrinsics().cy, 118.0, 0.02);
+  CloudXYZRGBA flat(100, 1);
+  EXPECT_THROW(estimateCamera(flat), DataError);
+}
+
+TEST(SceneData, PeersRunOnMosd) {
+  MOP_REQUIRE_SHARED_DATA();
+  const Labelled l = loadMosd("learn1.pcd");
+  for (const auto& cands : {pclEuclideanSegmentation(l.cloud), pclLccpSegmentation(l.cloud)}) {
+    ASSERT_FALSE(cands.empty());
+    const SegmentationScore s = scoreSegmentation(l.ids, cands);
+    EXPECT_GE(s.found, 1);
+  }
+  EXPECT_TRUE(pclEuclideanSegmentation(CloudXYZRGBA()).empty());
+  EXPECT_TRUE(pclLccpSegmentation(CloudXYZRGBA()).empty());
+}
+
+TEST(SceneCli, SceneJsonOnMosdAndPclScenes) {
+  MOP_REQUIRE_SHARED_DATA();
+  TempDir tmp("mop_scene_cli");
+  const auto r = test::runMop("scene " + test::sharedData("mosd/learn/learn34.pcd") +
+                              " --json --out " + tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  ASSERT_TRUE(j["candidates"].is_array());
+  ASSERT_FALSE(j["candidates"].empty());
+  for (const auto& c : j["candidates"]) {
+    EXPECT_GT(c["points"].get<int>(), 0);
+    EXPECT_EQ(c["centroid"].size(), 3u);
+    EXPECT_TRUE(c.contains("label"));
+    EXPECT_TRUE(c.contains("confidence"));
+  }
+  EXPECT_TRUE(fs::exists(tmp.path() + "/learn34_scene.png"));
+  EXPECT_TRUE(fs::exists(tmp.path() + "/learn34_scene.json"));
+  for (const char* f : {"pcl-scenes/table_scene_mug_stereo_textured.pcd",
+                        "pcl-scenes/milk_cartoon_all_small_clorox.pcd",
+                        "pcl-scenes/milk_color.pcd"}) {
+    const auto s = test::runMop("scene " + test::sharedData(f) + " --json");
+    EXPECT_EQ(s.exit_code, 0) << f << ": " << s.err;
+    EXPECT_TRUE(Json::parse(s.out)["candidates"].is_array()) << f;
+  }
+}
+
+TEST(SceneCli, EvalSegJsonInterface) {
+  MOP_REQUIRE_SHARED_DATA();
+  TempDir tmp("mop_evalseg_cli");
+  for (const char* n : {"learn2.pcd", "learn36.pcd"})
+    fs::create_symlink(test::sharedData(std::string("mosd/learn/") + n), tmp.path() + "/" + n);
+  const auto r = test::runMop("-q eval-seg " + tmp.path() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  ASSERT_EQ(j["clouds"].size(), 2u);
+  EXPECT_EQ(j["clouds"][0]["file"], "learn2.pcd");
+  for (const char* k : {"objects", "found", "candidates", "precision", "recall", "mean_iou", "ms"})
+    EXPECT_TRUE(j["clouds"][1].contains(k)) << k;
+  EXPECT_TRUE(j["summary"].contains("boxes"));
+  EXPECT_TRUE(j["summary"].contains("cylindrical"));
+  for (const char* p : {"pcl_euclidean", "pcl_lccp"}) {
+    ASSERT_TRUE(j["peers"].contains(p)) << p;
+    EXPECT_EQ(j["peers"][p]["clouds"].size(), 2u);
+    EXPECT_TRUE(j["peers"][p]["clouds"][0].contains("recall"));
+  }
+}
+
+TEST(SceneCli, BadInput) {
+  TempDir tmp("mop_scene_bad");
+  // Missing file, truncated file, bad option, unlabelled cloud, empty directory.
+  auto r = test::runMop("scene " + tmp.path() + "/missing.pcd --json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("missing.pcd"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  const std::string bad = tmp.path() + "/truncated.pcd";
+  {
+    std::ofstream f(bad);
+    f << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary\nabc";
+  }
+  r = test::runMop("scene " + bad + " --out " + tmp.path() + "/out");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("truncated.pcd"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp.path() + "/out"));
+  r = test::runMop("scene " + bad + " --bandwidth -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bandwidth"), std::string::npos) << r.err;
+  r = test::runMop("eval-seg " + tmp.path() + "/empty_dir_missing");
+  EXPECT_EQ(r.exit_code, 1);
+  fs::create_directory(tmp.path() + "/empty");
+  r = test::runMop("eval-seg " + tmp.path() + "/empty --json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no .pcd clouds"), std::string::npos) << r.err;
+  if (test::haveSharedData()) {
+    const std::string unl = test::sharedData("pcl-scenes/table_scene_mug_stereo_textured.pcd");
+    r = test::runMop("-q eval-seg " + unl + " --json");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("table_scene_mug_stereo_textured.pcd"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("no 'label' field"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  // A valid cloud without a plane: zero candidates, a message, exit 0.
+  const std::string noise = tmp.path() + "/noise.pcd";
+  {
+    pcl::PointCloud<pcl::PointXYZ> c;
+    Rng rng(3);
+    for (int i = 0; i < 5000; ++i)
+      c.push_back(pcl::PointXYZ(static_cast<float>(rng.uniform(-0.5, 0.5)),
+                                static_cast<float>(rng.uniform(-0.5, 0.5)),
+                                static_cast<float>(rng.uniform(0.5, 1.5))));
+    pcl::io::savePCDFileBinary(noise, c);
+  }
+  r = test::runMop("scene " + noise + " --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Json::parse(r.out)["candidates"].empty());
+  EXPECT_FALSE(r.err.empty());
+}

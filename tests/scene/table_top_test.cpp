@@ -1,0 +1,190 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "mop/core/error.hpp"
+#include "mop/core/rng.hpp"
+#include "mop/scene/table_top.hpp"
+
+using namespace mop;
+using namespace mop::scene;
+
+namespace {
+
+// A constructed scene: a 1 m × 1 m table sampled every 5 mm and three 10 cm boxes standing on
+// it (sides and top sampled every 5 mm), seen by a camera 1 m away looking down at 35°.
+// Known answer: the object points above 1 cm belong to their box.
+struct ConstructedScene {
+  CloudXYZRGBA cloud;
+  std::vector<int> box_of_point;  // -1 table, else box index; -2 box point below min_height
+  Eigen::Isometry3d T_table_in_camera;
+};
+
+ConstructedScene makeScene(int boxes = 3, bool with_table = true, double noise = 0.0003) {
+  ConstructedScene s;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  // camera looks along +z; table normal points back towards the camera and up (−y).
+  T.linear() = Eigen::AngleAxisd(-(M_PI / 2 + 0.6), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.05, 0.3, 1.0);
+  s.T_table_in_camera = T;
+  Rng rng(42);
+  auto add = [&](const Eigen::Vector3d& q, int label) {
+    const Eigen::Vector3d p = T * q + noise * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+    PointXYZRGBA pt;
+    pt.x = static_cast<float>(p.x());
+    pt.y = static_cast<float>(p.y());
+    pt.z = static_cast<float>(p.z());
+    pt.r = pt.g = pt.b = 128;
+    pt.a = 255;
+    s.cloud.push_back(pt);
+    s.box_of_point.push_back(label);
+  };
+  const double step = 0.005;
+  if (with_table)
+    for (double x = -0.5; x <= 0.5; x += step)
+      for (double y = -0.5; y <= 0.5; y += step) add({x, y, 0.0}, -1);
+  const std::vector<Eigen::Vector3d> centres = {{-0.3, 0.0, 0}, {0.05, 0.25, 0}, {0.3, -0.2, 0}};
+  const double a = 0.1;  // box edge [m]
+  for (int k = 0; k < boxes; ++k) {
+    const Eigen::Vector3d c = centres[k];
+    auto label = [&](double z) { return z > 0.01 ? k : -2; };
+    for (double u = step / 2; u < a; u += step)
+      for (double z = step / 2; z < a; z += step) {  // four sides
+        add({c.x() - a / 2 + u, c.y() - a / 2, z}, label(z));
+        add({c.x() - a / 2 + u, c.y() + a / 2, z}, label(z));
+        add({c.x() - a / 2, c.y() - a / 2 + u, z}, label(z));
+        add({c.x() + a / 2, c.y() - a / 2 + u, z}, label(z));
+      }
+    for (double u = step / 2; u < a; u += step)
+      for (double v = step / 2; v < a; v += step) add({c.x() - a / 2 + u, c.y() - a / 2 + v, a}, k);
+  }
+  s.cloud.width = static_cast<std::uint32_t>(s.cloud.size());
+  s.cloud.height = 1;
+  s.cloud.is_dense = true;
+  return s;
+}
+
+std::set<int> truthOf(const ConstructedScene& s, int box) {
+  std::set<int> out;
+  for (std::size_t i = 0; i < s.box_of_point.size(); ++i)
+    if (s.box_of_point[i] == box) out.insert(static_cast<int>(i));
+  return out;
+}
+
+}  // namespace
+
+TEST(TableTop, PlanePlusThreeBoxesGivesThreeExactClusters) {
+  const ConstructedScene s = makeScene();
+  const TableTopScene r = segmentTableTop(s.cloud);
+  ASSERT_TRUE(r.plane.found) << r.plane.message;
+  // Plane normal = table z axis (up, towards the camera).
+  const Eigen::Vector3d n_true = s.T_table_in_camera.linear().col(2);
+  EXPECT_GT(r.plane.coefficients.head<3>().dot(n_true), std::cos(0.5 * M_PI / 180));
+  EXPECT_NEAR(r.plane.signedDistance(s.T_table_in_camera.translation()), 0.0, 0.001);
+  ASSERT_EQ(r.candidates.size(), 3u) << r.message;
+  EXPECT_TRUE(r.message.empty());
+  std::set<int> matched;
+  for (const SceneCandidate& c : r.candidates) {
+    const int box = s.box_of_point[c.indices.front()];
+    ASSERT_GE(box, 0);
+    EXPECT_TRUE(matched.insert(box).second);
+    const std::set<int> got(c.indices.begin(), c.indices.end());
+    EXPECT_EQ(got, truthOf(s, box)) << "box " << box;
+    // Box bounds in table coordinates: 10 cm cube above 1 cm.
+    EXPECT_NEAR(c.box_in_table.sizes().z(), 0.09, 0.004);
+    EXPECT_NEAR(c.box_in_table.max().z(), 0.1, 0.002);
+    EXPECT_TRUE(c.image_box.empty());  // unorganized cloud
+  }
+}
+
+TEST(TableTop, SameSeedSameResult) {
+  const ConstructedScene s = makeScene();
+  TableTopOptions o;
+  o.plane.seed = 99;
+  const TableTopScene a = segmentTableTop(s.cloud, o), b = segmentTableTop(s.cloud, o);
+  EXPECT_EQ(a.plane.coefficients, b.plane.coefficients);
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (std::size_t i = 0; i < a.candidates.size(); ++i)
+    EXPECT_EQ(a.candidates[i].indices, b.candidates[i].indices);
+}
+
+TEST(TableTop, NoValidPoints) {
+  CloudXYZRGBA cloud(16, 8);
+  for (auto& p : cloud.points) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  const TableTopScene r = segmentTableTop(cloud);
+  EXPECT_TRUE(r.candidates.empty());
+  EXPECT_FALSE(r.plane.found);
+  EXPECT_NE(r.message.find("no valid points"), std::string::npos) << r.message;
+  EXPECT_NE(segmentTableTop(CloudXYZRGBA()).message.find("no valid points"), std::string::npos);
+}
+
+TEST(TableTop, NoPlaneInUniformNoise) {
+  CloudXYZRGBA cloud;
+  Rng rng(1);
+  for (int i = 0; i < 20000; ++i) {
+    PointXYZRGBA p;
+    p.x = static_cast<float>(rng.uniform(-0.5, 0.5));
+    p.y = static_cast<float>(rng.uniform(-0.5, 0.5));
+    p.z = static_cast<float>(rng.uniform(0.5, 1.5));
+    cloud.push_back(p);
+  }
+  const TableTopScene r = segmentTableTop(cloud);
+  EXPECT_FALSE(r.plane.found);
+  EXPECT_TRUE(r.candidates.empty());
+  EXPECT_NE(r.message.find("no supporting plane"), std::string::npos) << r.message;
+}
+
+TEST(TableTop, EverythingOnThePlane) {
+  const ConstructedScene s = makeScene(0);
+  const TableTopScene r = segmentTableTop(s.cloud);
+  EXPECT_TRUE(r.plane.found);
+  EXPECT_TRUE(r.candidates.empty());
+  EXPECT_NE(r.message.find("everything lies on the plane"), std::string::npos) << r.message;
+}
+
+TEST(TableTop, EmptyRegionOfInterest) {
+  const ConstructedScene s = makeScene();
+  TableTopOptions o;
+  o.roi.size_x = o.roi.size_y = 0.05;  // a 5 cm square between the boxes
+  o.roi.center = Eigen::Vector2d(-0.1, -0.3);
+  const TableTopScene r = segmentTableTop(s.cloud, o);
+  EXPECT_TRUE(r.candidates.empty());
+  EXPECT_GT(r.above_table_points, 0u);
+  EXPECT_NE(r.message.find("region of interest is empty"), std::string::npos) << r.message;
+}
+
+TEST(TableTop, RegionOfInterestKeepsOnlyBoxesInside) {
+  const ConstructedScene s = makeScene();
+  TableTopOptions o;
+  o.roi.size_x = 0.4;  // |x| <= 0.2 around the centroid of the table: only the middle box
+  o.roi.size_y = 2.0;
+  const TableTopScene r = segmentTableTop(s.cloud, o);
+  ASSERT_EQ(r.candidates.size(), 1u) << r.message;
+  EXPECT_EQ(s.box_of_point[r.candidates[0].indices.front()], 1);
+}
+
+TEST(TableTop, SmallClustersDropped) {
+  const ConstructedScene s = makeScene();
+  TableTopOptions o;
+  o.min_cluster_points = 100000;
+  const TableTopScene r = segmentTableTop(s.cloud, o);
+  EXPECT_TRUE(r.candidates.empty());
+  EXPECT_EQ(r.dropped_clusters, 3u);
+  EXPECT_NE(r.message.find("fewer than 100000 points"), std::string::npos) << r.message;
+}
+
+TEST(TableTop, OptionsValidateNamesTheField) {
+  TableTopOptions o;
+  o.roi.max_height = 0.0;
+  try {
+    segmentTableTop(CloudXYZRGBA(), o);
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("RegionOfInterest.max_height"), std::string::npos);
+  }
+  o = {};
+  o.plane.distance_threshold = 0;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+}
