@@ -79,6 +79,16 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
   cmd->add_option("--roi-height", o.roi.max_height, "region of interest height [m]")
       ->capture_default_str();
   cmd->add_option("--seed", o.plane.seed, "RANSAC seed")->capture_default_str();
+  cmd->add_flag("--convex-merge", o.convex_merge.enabled,
+                "beyond the dissertation: split clusters into connected fragments and re-merge "
+                "them across convex boundaries (normal cue)");
+  cmd->add_option("--connect-radius", o.convex_merge.connect_radius,
+                  "--convex-merge: neighbour distance of voxel bins [m]")
+      ->capture_default_str();
+  cmd->add_option("--color-tolerance", o.convex_merge.color_tolerance,
+                  "--convex-merge: colour cue, concave boundaries of similar RGB (distance below "
+                  "this, 0 = off) merge too")
+      ->capture_default_str();
 }
 
 Json optionsJson(const TableTopOptions& o) {
@@ -89,7 +99,9 @@ Json optionsJson(const TableTopOptions& o) {
           {"min_points", o.min_cluster_points},
           {"plane_threshold", o.plane.distance_threshold},
           {"roi", {o.roi.size_x, o.roi.size_y, o.roi.min_height, o.roi.max_height}},
-          {"seed", o.plane.seed}};
+          {"seed", o.plane.seed},
+          {"convex_merge", o.convex_merge.enabled},
+          {"color_tolerance", o.convex_merge.color_tolerance}};
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -130,7 +142,9 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
       j["image_box"] = {c.image_box.x, c.image_box.y, c.image_box.width, c.image_box.height};
     cands.push_back(j);
   }
-  Json doc = {{"file", path},
+  Json doc = {{"format", "mop-scene-candidates"},
+              {"version", 1},
+              {"file", path},
               {"candidates", cands},
               {"plane_found", s.plane.found},
               {"plane", s.plane.found ? Json(std::vector<double>(s.plane.coefficients.data(),
@@ -140,6 +154,8 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               {"roi_points", s.roi_points},
               {"message", s.message},
               {"ms", ms},
+              {"stage_ms", {{"plane", s.plane_ms}, {"roi", s.roi_ms}, {"cluster", s.cluster_ms},
+                            {"candidates", s.candidates_ms}}},
               {"options", optionsJson(o)}};
 
   if (!out.empty()) {

@@ -191,7 +191,9 @@ MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points, const Mean
     mode_of_seed[s] = found;
   }
 
-  // 5. Points inherit the mode of their bin's seed.
+  // 5. Bins and points inherit the mode of their seed.
+  r.bin_labels.resize(bins.pts.size());
+  for (std::size_t b = 0; b < bins.pts.size(); ++b) r.bin_labels[b] = mode_of_seed[seed_of_bin[b]];
   r.labels.resize(points.size());
   r.sizes.assign(r.modes.size(), 0);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -199,6 +201,9 @@ MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points, const Mean
     r.labels[i] = m;
     ++r.sizes[m];
   }
+  r.bin_centres = std::move(bins.pts);
+  r.bin_weights = std::move(bins.weight);
+  r.bin_of_point = bin_of_point;
   return r;
 }
 

@@ -1,6 +1,7 @@
 #include "mop/scene/table_top.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 
@@ -30,6 +31,7 @@ void TableTopOptions::validate() const {
   plane.validate();
   roi.validate();
   mean_shift.validate();
+  convex_merge.validate();
   requireField(min_cluster_points >= 1, "TableTopOptions.min_cluster_points", min_cluster_points,
                "must be >= 1");
 }
@@ -37,6 +39,13 @@ void TableTopOptions::validate() const {
 namespace {
 bool finite(const PointXYZRGBA& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point& t) {
+  const auto now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
 }
 }  // namespace
 
@@ -49,8 +58,10 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     s.message = "cloud has no valid points";
     return s;
   }
+  auto t = Clock::now();
   // 1. Supporting plane (RANSAC).
   s.plane = findSupportingPlane(cloud, o.plane);
+  s.plane_ms = msSince(t);
   if (!s.plane.found) {
     s.message = s.plane.message;
     return s;
@@ -70,6 +81,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     roi_points.push_back(p.getVector3fMap());
   }
   s.roi_points = roi_points.size();
+  s.roi_ms = msSince(t);
   if (s.above_table_points == 0) {
     s.message = "no points above the supporting plane (everything lies on the plane)";
     return s;
@@ -81,18 +93,53 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
   }
   // 3. Mean shift in Euclidean space; every mode is a candidate.
   const MeanShiftResult ms = meanShift(roi_points, o.mean_shift);
-  s.clusters = ms.modes.size();
-  std::vector<std::vector<int>> members(ms.modes.size());
-  for (std::size_t k = 0; k < roi_index.size(); ++k) members[ms.labels[k]].push_back(roi_index[k]);
+  std::vector<int> label = ms.labels;
+  std::vector<Eigen::Vector3d> mode = ms.modes;
+  if (o.convex_merge.enabled) {  // optional: fragments re-merged across convex boundaries
+    const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
+    std::vector<Eigen::Vector3f> rgb;
+    if (o.convex_merge.color_tolerance > 0) {  // mean colour of every bin
+      rgb.assign(ms.bin_centres.size(), Eigen::Vector3f::Zero());
+      for (std::size_t k = 0; k < roi_index.size(); ++k) {
+        const auto& p = cloud[roi_index[k]];
+        rgb[ms.bin_of_point[k]] += Eigen::Vector3f(p.r, p.g, p.b);
+      }
+      for (std::size_t b = 0; b < rgb.size(); ++b) rgb[b] /= ms.bin_weights[b];
+    }
+    const std::vector<int> merged = mergeConvexFragments(
+        ms.bin_centres, ms.bin_weights, ms.bin_labels, viewpoint, o.convex_merge, rgb);
+    int k = 0;
+    for (int m : merged) k = std::max(k, m + 1);
+    // A merged cluster's mode: the point-weighted mean of the modes of its points.
+    std::vector<Eigen::Vector3d> sum(k, Eigen::Vector3d::Zero());
+    std::vector<double> cnt(k, 0);
+    for (std::size_t i = 0; i < label.size(); ++i) {
+      const int m = merged[ms.bin_of_point[i]];
+      sum[m] += ms.modes[label[i]];
+      cnt[m] += 1;
+      label[i] = m;
+    }
+    mode.assign(k, Eigen::Vector3d::Zero());
+    for (int m = 0; m < k; ++m)
+      if (cnt[m] > 0) mode[m] = sum[m] / cnt[m];
+  }
+  s.clusters = mode.size();
+  std::vector<std::vector<int>> members(mode.size());
+  for (std::size_t k = 0; k < roi_index.size(); ++k) members[label[k]].push_back(roi_index[k]);
+  std::size_t empty = 0;
+  for (const auto& m : members) empty += m.empty();
+  s.clusters -= empty;
+  s.cluster_ms = msSince(t);
   const bool organized = cloud.height > 1;
   for (std::size_t m = 0; m < members.size(); ++m) {
+    if (members[m].empty()) continue;
     if (members[m].size() < o.min_cluster_points) {
       ++s.dropped_clusters;
       continue;
     }
     SceneCandidate c;
     c.indices = std::move(members[m]);
-    c.mode = ms.modes[m];
+    c.mode = mode[m];
     int u0 = 1 << 30, v0 = 1 << 30, u1 = -1, v1 = -1;
     for (int i : c.indices) {
       const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
@@ -114,6 +161,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
                    [](const SceneCandidate& a, const SceneCandidate& b) {
                      return a.indices.size() > b.indices.size();
                    });
+  s.candidates_ms = msSince(t);
   if (s.candidates.empty())
     s.message = "all " + std::to_string(s.clusters) + " clusters have fewer than " +
                 std::to_string(o.min_cluster_points) + " points";

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "mop/core/error.hpp"
@@ -187,4 +188,84 @@ TEST(TableTop, OptionsValidateNamesTheField) {
   o = {};
   o.plane.distance_threshold = 0;
   EXPECT_THROW(o.validate(), InvalidArgument);
+}
+
+namespace {
+// Samples the visible faces (four sides and top) of an axis-aligned box [lo, hi] in table
+// coordinates every `step` metres, mapped into the camera frame by T.
+void addBox(CloudXYZRGBA& cloud, std::vector<int>& truth, int id, const Eigen::Vector3d& lo,
+            const Eigen::Vector3d& hi, const Eigen::Isometry3d& T, double step = 0.005) {
+  auto add = [&](double x, double y, double z) {
+    const Eigen::Vector3d p = T * Eigen::Vector3d(x, y, z);
+    PointXYZRGBA pt;
+    pt.x = static_cast<float>(p.x());
+    pt.y = static_cast<float>(p.y());
+    pt.z = static_cast<float>(p.z());
+    cloud.push_back(pt);
+    truth.push_back(z > 0.01 ? id : -2);
+  };
+  for (double u = lo.x() + step / 2; u < hi.x(); u += step)
+    for (double z = lo.z() + step / 2; z < hi.z(); z += step) {
+      add(u, lo.y(), z);
+      add(u, hi.y(), z);
+    }
+  for (double u = lo.y() + step / 2; u < hi.y(); u += step)
+    for (double z = lo.z() + step / 2; z < hi.z(); z += step) {
+      add(lo.x(), u, z);
+      add(hi.x(), u, z);
+    }
+  for (double u = lo.x() + step / 2; u < hi.x(); u += step)
+    for (double v = lo.y() + step / 2; v < hi.y(); v += step) add(u, v, hi.z());
+}
+
+Eigen::Isometry3d tableInCamera() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(-(M_PI / 2 + 0.6), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.05, 0.3, 1.0);
+  return T;
+}
+
+void addTable(CloudXYZRGBA& cloud, std::vector<int>& truth, const Eigen::Isometry3d& T) {
+  for (double x = -0.5; x <= 0.5; x += 0.005)
+    for (double y = -0.5; y <= 0.5; y += 0.005) {
+      const Eigen::Vector3d p = T * Eigen::Vector3d(x, y, 0);
+      PointXYZRGBA pt;
+      pt.x = static_cast<float>(p.x());
+      pt.y = static_cast<float>(p.y());
+      pt.z = static_cast<float>(p.z());
+      cloud.push_back(pt);
+      truth.push_back(-1);
+    }
+}
+
+}  // namespace
+
+TEST(TableTopConvexMerge, LargeBoxSplitByMeanShiftIsJoined) {
+  // A 40 × 30 × 12 cm box: a 4 cm flat kernel leaves several modes on its faces; the fragments
+  // meet at convex edges or flat seams, so the convex merge joins them into one candidate.
+  CloudXYZRGBA cloud;
+  std::vector<int> truth;
+  const Eigen::Isometry3d T = tableInCamera();
+  addTable(cloud, truth, T);
+  addBox(cloud, truth, 0, {-0.2, -0.15, 0}, {0.2, 0.15, 0.12}, T);
+  TableTopOptions o;
+  o.mean_shift.bandwidth = 0.04;
+  o.mean_shift.seed_spacing = 0.01;
+  const TableTopScene plain = segmentTableTop(cloud, o);
+  EXPECT_GT(plain.clusters, 1u);  // the dissertation's pipeline over-segments here
+  o.convex_merge.enabled = true;
+  const TableTopScene merged = segmentTableTop(cloud, o);
+  ASSERT_EQ(merged.candidates.size(), 1u) << merged.message;
+  std::size_t expected = 0;
+  for (int t : truth) expected += t == 0;
+  EXPECT_EQ(merged.candidates[0].indices.size(), expected);
+}
+
+TEST(TableTopConvexMerge, OptionsValidate) {
+  ConvexMergeOptions o;
+  o.flat_tolerance_deg = 95;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  EXPECT_THROW(mergeConvexFragments({Eigen::Vector3f::Zero()}, {}, {0}, Eigen::Vector3f::Zero(), {}),
+               InvalidArgument);
+  EXPECT_TRUE(mergeConvexFragments({}, {}, {}, Eigen::Vector3f::Zero(), {}).empty());
 }

@@ -56,6 +56,11 @@ struct MeanShiftResult {
   std::size_t bins = 0;                //!< number of voxel bins the points fell into
   std::size_t seeds = 0;               //!< number of mean-shift trajectories run
   int max_iterations_used = 0;         //!< longest trajectory [iterations]
+  // The voxel bins mean shift ran on (for refinements that work on bins, e.g. table_top.hpp).
+  std::vector<Eigen::Vector3f> bin_centres;  //!< weighted centroid of each bin [m]
+  std::vector<float> bin_weights;            //!< points per bin
+  std::vector<int> bin_labels;               //!< mode of each bin (index into `modes`)
+  std::vector<int> bin_of_point;             //!< per input point: its bin
 };
 
 //! Mean shift on `points` [m]. Every point must be finite (DataError otherwise). An empty input

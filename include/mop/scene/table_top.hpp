@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mop/core/point_cloud.hpp"
+#include "mop/scene/convex_merge.hpp"
 #include "mop/scene/mean_shift.hpp"
 #include "mop/scene/supporting_plane.hpp"
 
@@ -36,6 +37,9 @@ struct TableTopOptions {
   PlaneOptions plane;
   RegionOfInterest roi;
   MeanShiftOptions mean_shift;
+  //! Beyond the dissertation, off by default: split clusters into connected fragments and
+  //! re-merge fragments across convex boundaries (convex_merge.hpp).
+  ConvexMergeOptions convex_merge;
   std::size_t min_cluster_points = 300;  //!< smaller clusters are dropped [points]
 
   //! Throws InvalidArgument naming the field and value.
@@ -63,6 +67,9 @@ struct TableTopScene {
   //! Why there are no candidates (no valid points, no plane, nothing above the plane, empty
   //! region of interest, all clusters too small); empty when there are candidates.
   std::string message;
+  //! Wall time of the stages [ms]: plane RANSAC, region of interest, clustering (mean shift and
+  //! the optional merge), candidates (boxes, size filter).
+  double plane_ms = 0, roi_ms = 0, cluster_ms = 0, candidates_ms = 0;
 };
 
 //! Runs the pipeline. Unusable data never throws: it gives zero candidates and a message.

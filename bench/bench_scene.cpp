@@ -1,0 +1,73 @@
+// Speed of the table-top scene segmentation (sec. 2.6.4) on real 640×480 Kinect clouds (mOSD
+// learn set, one cloud per subset), with the PCL peers on the same clouds in the same process:
+// plane RANSAC + EuclideanClusterExtraction (PCL tutorial recipe) and LCCP on supervoxels.
+//   build/bench/bench_scene --benchmark_format=json
+// Skips (with a message) when ../shared/data is absent.
+
+#include <benchmark/benchmark.h>
+#include <pcl/io/pcd_io.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "mop/scene/peers.hpp"
+#include "mop/scene/table_top.hpp"
+
+using namespace mop;
+using namespace mop::scene;
+
+namespace {
+
+const char* kClouds[] = {"learn0.pcd", "learn20.pcd", "learn28.pcd", "learn38.pcd"};
+
+const CloudXYZRGBA* cloud(int i) {
+  static std::map<int, std::unique_ptr<CloudXYZRGBA>> cache;
+  auto& c = cache[i];
+  if (!c) {
+    // ../shared beside the source tree (as the tests use it).
+    const auto shared = std::filesystem::path(__FILE__).parent_path().parent_path() / ".." / "shared";
+    const std::string path = (shared / "data/mosd/learn" / kClouds[i]).string();
+    if (!std::filesystem::exists(path)) return nullptr;
+    c = std::make_unique<CloudXYZRGBA>();
+    if (pcl::io::loadPCDFile(path, *c) != 0) return nullptr;
+  }
+  return c.get();
+}
+
+template <typename F>
+void run(benchmark::State& state, F&& segment) {
+  const CloudXYZRGBA* c = cloud(static_cast<int>(state.range(0)));
+  if (!c) {
+    state.SkipWithError("../shared/data/mosd not found");
+    return;
+  }
+  state.SetLabel(kClouds[state.range(0)]);
+  std::size_t n = 0;
+  for (auto _ : state) n = segment(*c);
+  state.counters["candidates"] = static_cast<double>(n);
+}
+
+void BM_MeanShiftPipeline(benchmark::State& state) {
+  run(state, [](const CloudXYZRGBA& c) { return segmentTableTop(c).candidates.size(); });
+}
+void BM_MeanShiftConvexMerge(benchmark::State& state) {
+  TableTopOptions o;
+  o.convex_merge.enabled = true;
+  o.mean_shift.bandwidth = 0.05;
+  run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
+}
+void BM_PclEuclidean(benchmark::State& state) {
+  run(state, [](const CloudXYZRGBA& c) { return pclEuclideanSegmentation(c).size(); });
+}
+void BM_PclLccp(benchmark::State& state) {
+  run(state, [](const CloudXYZRGBA& c) { return pclLccpSegmentation(c).size(); });
+}
+
+}  // namespace
+
+BENCHMARK(BM_MeanShiftPipeline)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeanShiftConvexMerge)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclEuclidean)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclLccp)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();

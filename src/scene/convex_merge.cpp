@@ -1,0 +1,155 @@
+#include "mop/scene/convex_merge.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <nanoflann.hpp>
+#include <numeric>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+
+namespace mop::scene {
+
+void ConvexMergeOptions::validate() const {
+  requireField(std::isfinite(connect_radius) && connect_radius > 0,
+               "ConvexMergeOptions.connect_radius", connect_radius, "must be > 0 [m]");
+  requireField(std::isfinite(normal_radius) && normal_radius > 0,
+               "ConvexMergeOptions.normal_radius", normal_radius, "must be > 0 [m]");
+  requireField(flat_tolerance_deg >= 0 && flat_tolerance_deg < 90,
+               "ConvexMergeOptions.flat_tolerance_deg", flat_tolerance_deg, "must be in [0, 90)");
+  requireField(std::isfinite(color_tolerance) && color_tolerance >= 0,
+               "ConvexMergeOptions.color_tolerance", color_tolerance, "must be >= 0");
+  requireField(min_convex_fraction >= 0 && min_convex_fraction <= 1,
+               "ConvexMergeOptions.min_convex_fraction", min_convex_fraction, "must be in [0, 1]");
+}
+
+namespace {
+
+struct Points {
+  const std::vector<Eigen::Vector3f>* pts;
+  std::size_t kdtree_get_point_count() const { return pts->size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][static_cast<int>(d)]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>,
+                                                 Points, 3, std::uint32_t>;
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
+                                      const std::vector<float>& w,
+                                      const std::vector<int>& label,
+                                      const Eigen::Vector3f& viewpoint,
+                                      const ConvexMergeOptions& o,
+                                      const std::vector<Eigen::Vector3f>& rgb) {
+  o.validate();
+  const std::size_t n = c.size();
+  if (w.size() != n || label.size() != n)
+    throw InvalidArgument("mergeConvexFragments: bin centres, weights and labels differ in size");
+  if (!rgb.empty() && rgb.size() != n)
+    throw InvalidArgument("mergeConvexFragments: bin colours and centres differ in size");
+  const bool colour_cue = !rgb.empty() && o.color_tolerance > 0;
+  const float col2 = static_cast<float>(o.color_tolerance * o.color_tolerance);
+  std::vector<int> out(n, 0);
+  if (n == 0) return out;
+  Points adaptor{&c};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  nanoflann::SearchParams params;
+  params.sorted = false;
+  std::vector<std::pair<std::uint32_t, float>> hits;
+
+  // 1. Normals of the bins: smallest-eigenvalue direction of the weighted neighbourhood
+  //    covariance, oriented towards the viewpoint; zero when undetermined.
+  std::vector<Eigen::Vector3f> normal(n, Eigen::Vector3f::Zero());
+  const float nr2 = static_cast<float>(o.normal_radius * o.normal_radius);
+  for (std::size_t i = 0; i < n; ++i) {
+    hits.clear();
+    tree.radiusSearch(c[i].data(), nr2, hits, params);
+    if (hits.size() < 3) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double sw = 0;
+    for (const auto& h : hits) {
+      mean += w[h.first] * c[h.first].cast<double>();
+      sw += w[h.first];
+    }
+    mean /= sw;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& h : hits) {
+      const Eigen::Vector3d d = c[h.first].cast<double>() - mean;
+      cov += w[h.first] * d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    Eigen::Vector3f nrm = es.eigenvectors().col(0).cast<float>();
+    if (nrm.dot(viewpoint - c[i]) < 0) nrm = -nrm;
+    normal[i] = nrm;
+  }
+
+  // 2. Fragments: connected components of each mean-shift cluster.
+  const float cr2 = static_cast<float>(o.connect_radius * o.connect_radius);
+  std::vector<std::vector<std::uint32_t>> neighbours(n);
+  UnionFind frag(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    hits.clear();
+    tree.radiusSearch(c[i].data(), cr2, hits, params);
+    for (const auto& h : hits) {
+      if (h.first <= i) continue;
+      neighbours[i].push_back(h.first);
+      if (label[h.first] == label[i]) frag.unite(static_cast<int>(i), static_cast<int>(h.first));
+    }
+  }
+
+  // 3. Votes on the boundary between adjacent fragments: convex / flat vs concave.
+  const float cos_flat = static_cast<float>(std::cos(o.flat_tolerance_deg * M_PI / 180.0));
+  std::map<std::pair<int, int>, std::pair<double, double>> votes;  // (convex, total) weights
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t j : neighbours[i]) {
+      const int fi = frag.find(static_cast<int>(i)), fj = frag.find(static_cast<int>(j));
+      if (fi == fj) continue;
+      auto& v = votes[{std::min(fi, fj), std::max(fi, fj)}];
+      const double wt = std::min(w[i], w[j]);
+      v.second += wt;
+      const Eigen::Vector3f &ni = normal[i], &nj = normal[j];
+      if (ni.isZero() || nj.isZero()) continue;  // undetermined: counts against merging
+      const bool flat = ni.dot(nj) >= cos_flat;
+      const bool convex = (ni - nj).dot(c[i] - c[j]) > 0;
+      const bool same_colour = colour_cue && (rgb[i] - rgb[j]).squaredNorm() < col2;
+      if (flat || convex || same_colour) v.first += wt;
+    }
+
+  // 4. Merge fragments whose boundary is mostly convex.
+  UnionFind merged(n);
+  for (std::size_t i = 0; i < n; ++i) merged.unite(static_cast<int>(i), frag.find(static_cast<int>(i)));
+  for (const auto& [pair, v] : votes)
+    if (v.second > 0 && v.first >= o.min_convex_fraction * v.second)
+      merged.unite(pair.first, pair.second);
+
+  std::map<int, int> dense;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int root = merged.find(static_cast<int>(i));
+    auto it = dense.emplace(root, static_cast<int>(dense.size())).first;
+    out[i] = it->second;
+  }
+  return out;
+}
+
+}  // namespace mop::scene
