@@ -46,11 +46,13 @@ CLI::App* synthCommand(CLI::App& app);
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
 void registerBenchCommand(CLI::App& app, const GlobalOptions& g);
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
+void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g);
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g);
 void registerFuseCommand(CLI::App& app, const GlobalOptions& g);
 void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
 void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& g);
 void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g);
+void registerSceneCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

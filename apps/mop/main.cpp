@@ -36,12 +36,14 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerBenchCommand(app, g);
   registerDemoCommand(app, g);
   registerExperimentActiveCommands(app, g);
+  registerEvalSegCommand(app, g);
   registerFeaturesCommand(app, g);
   registerFuseCommand(app, g);
   registerExperimentSegmentationCommand(app, g);
   registerInfoCommand(app, g);
   registerBenchRenderCommand(app, g);
   registerSynthTurntableCommand(app, g);
+  registerSceneCommand(app, g);
 }
 
 int runMop(const std::vector<std::string>& args) {
