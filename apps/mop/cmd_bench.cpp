@@ -51,9 +51,7 @@ void registerBenchFeatures(CLI::App& bench, const GlobalOptions& g) {
 }  // namespace
 
 void registerBenchCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* bench = app.add_subcommand("bench", "speed benchmarks, with peers in the same run");
-  bench->require_subcommand(1);
-  registerBenchFeatures(*bench, g);
+  registerBenchFeatures(*benchCommand(app), g);
 }
 
 }  // namespace mop::cli

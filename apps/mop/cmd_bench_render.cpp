@@ -7,19 +7,8 @@
 
 namespace mop::cli {
 
-namespace {
-// `mop bench` is shared by several benchmarks: find it or create it.
-CLI::App* benchParent(CLI::App& app) {
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
-    if (sub->get_name() == "bench") return sub;
-  CLI::App* cmd = app.add_subcommand("bench", "speed, with peer libraries on the same input in the same run");
-  cmd->require_subcommand(1);
-  return cmd;
-}
-}  // namespace
-
 void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& /*g*/) {
-  auto* cmd = benchParent(app)->add_subcommand(
+  auto* cmd = benchCommand(app)->add_subcommand(
       "render", "simulator rendering speed: 320x240 in-hand views/s and full turntable views/s (llvmpipe or GPU)");
   auto o = std::make_shared<sim::RenderBenchOptions>();
   auto json = std::make_shared<bool>(false);

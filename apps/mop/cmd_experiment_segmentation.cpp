@@ -24,15 +24,6 @@ namespace mop::cli {
 
 namespace {
 
-// The shared `mop experiment` command: found when another experiment created it, else added.
-CLI::App* experimentParent(CLI::App& app) {
-  auto found = app.get_subcommands([](CLI::App* a) { return a->get_name() == "experiment"; });
-  if (!found.empty()) return found.front();
-  auto* e = app.add_subcommand("experiment", "reproduce the dissertation's experiments");
-  e->require_subcommand(1);
-  return e;
-}
-
 struct SegArgs {
   std::string out;
   std::string source = "synthetic";
@@ -197,7 +188,7 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
 }  // namespace
 
 void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = experimentParent(app)->add_subcommand(
+  auto* cmd = experimentCommand(app)->add_subcommand(
       "segmentation", "in-hand figure/ground segmentation (sec. 3.1.2): mean IoU and ms/image");
   auto a = std::make_shared<SegArgs>();
   cmd->add_option("--out", a->out, "output directory")->required();
