@@ -33,12 +33,42 @@ std::string findSharedData() {
 }
 
 std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out, bool quick) {
-  (void)quick;
   std::vector<DemoStep> steps;
   if (!data.empty()) {
-    steps.push_back({"real Kinect cloud (mOSD learn0)", {"info", data + "/mosd/learn/learn0.pcd"}});
+    const std::string mosd = data + "/mosd/learn";
+    steps.push_back({"real Kinect cloud: what it holds (mOSD learn0)", {"info", mosd + "/learn0.pcd"}});
+    steps.push_back({"real Kinect depth + RGB frame",
+                     {"info", data + "/kinect-frames/frame_20121214T142255.814212_depth.tiff"}});
+    steps.push_back({"table-top scene on a real cloud: plane RANSAC, ROI, mean shift (sec. 2.6.4)",
+                     {"scene", mosd + "/learn33.pcd", "--out", out + "/scene-learn33"}});
+    steps.push_back({"table-top scene on the PCL mug scene",
+                     {"scene", data + "/pcl-scenes/table_scene_mug_stereo_textured.pcd", "--out",
+                      out + "/scene-mug"}});
+    if (quick)
+      steps.push_back({"segmentation scored against mOSD ground truth (one cloud, with PCL peers)",
+                       {"eval-seg", mosd + "/learn0.pcd"}});
+    else
+      steps.push_back({"segmentation scored against mOSD ground truth (45 clouds, with PCL peers)",
+                       {"eval-seg", mosd}});
   }
-  (void)out;
+  const std::string tt = out + "/turntable";
+  if (quick)
+    steps.push_back({"simulated turntable dataset (Table 1 classes, 1 instance, 2 views, 1/4 size)",
+                     {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "1", "--views", "2",
+                      "--scale", "0.25", "--out", tt}});
+  else
+    steps.push_back({"simulated turntable dataset (Table 1 classes, 2 instances, 36 views, 1/2 size)",
+                     {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "2", "--views", "36",
+                      "--scale", "0.5", "--out", tt}});
+  steps.push_back({"what the simulated dataset holds", {"info", tt}});
+  steps.push_back({"fusion + the eight descriptors of sec. 2.4 for every view",
+                   {"features", tt, "--out", out + "/features.mopf"}});
+  std::vector<std::string> seg{"experiment", "segmentation", "--out", out + "/segmentation"};
+  if (quick) seg.push_back("--quick");
+  steps.push_back({"in-hand figure/ground segmentation: Lab GMMs + graph cut + disparity (sec. 3.1.2)", seg});
+  std::vector<std::string> act{"experiment", "active", "--out", out + "/active"};
+  if (quick) act.push_back("--quick");
+  steps.push_back({"active recognition: particle filter vs kNN, planned vs random views (sec. 3.6)", act});
   return steps;
 }
 
