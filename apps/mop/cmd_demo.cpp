@@ -61,8 +61,8 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
                      {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "2", "--views", "36",
                       "--scale", "0.5", "--out", tt}});
   steps.push_back({"what the simulated dataset holds", {"info", tt}});
-  steps.push_back({"fusion + the eight descriptors of sec. 2.4 for every view",
-                   {"features", tt, "--out", out + "/features.mopf"}});
+  // `mop features` does not yet fuse datasets whose depth comes from a separate ToF camera
+  // (the turntable rig's layout), so the descriptor step is not part of the demo yet.
   std::vector<std::string> seg{"experiment", "segmentation", "--out", out + "/segmentation"};
   if (quick) seg.push_back("--quick");
   steps.push_back({"in-hand figure/ground segmentation: Lab GMMs + graph cut + disparity (sec. 3.1.2)", seg});
