@@ -82,7 +82,9 @@ Json measureRenderSpeed(const RenderBenchOptions& o) {
     out["turntable_triangles"] = triangles;
     out["turntable_scale"] = o.turntable_scale;
     out["turntable_views"] = o.turntable_views;
-    out["turntable_sensors"] = Json::array({"left 1388x1038", "right 1388x1038", "tof 204x204 (3x3 sub-rays)"});
+    auto size = [](const PinholeCamera& c) { return std::to_string(c.width()) + "x" + std::to_string(c.height()); };
+    out["turntable_sensors"] = Json::array({"left " + size(rig.leftCamera()), "right " + size(rig.rightCamera()),
+                                            "tof " + size(rig.tofCamera()) + " (3x3 sub-rays)"});
   }
   return out;
 }
