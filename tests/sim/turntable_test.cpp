@@ -137,3 +137,14 @@ TEST(SynthCli, TurntablePresetAndErrors) {
   EXPECT_FALSE(fs::exists(dir.path() + "/n"));
   EXPECT_EQ(test::runMop("synth turntable --help").exit_code, 0);
 }
+
+TEST(BenchCli, RenderPrintsItsJson) {
+  const auto r = test::runMop("bench render --inhand-views 2 --turntable-views 1 --turntable-scale 0.1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_GT(j["inhand_views_per_s"].get<double>(), 0);
+  EXPECT_GT(j["turntable_views_per_s"].get<double>(), 0);
+  EXPECT_GT(j["inhand_triangles"].get<int>(), 100);
+  EXPECT_GT(j["turntable_triangles"].get<int>(), 100);
+  EXPECT_EQ(test::runMop("bench render --inhand-views 0").exit_code, 2);
+}
