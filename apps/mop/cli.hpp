@@ -43,8 +43,10 @@ CLI::App* benchCommand(CLI::App& app);
 CLI::App* synthCommand(CLI::App& app);
 
 // One registration function per subcommand (keep alphabetical).
+void registerClassifyCommand(CLI::App& app, const GlobalOptions& g);
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
 void registerBenchCommand(CLI::App& app, const GlobalOptions& g);
+void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions& g);
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g);
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g);
@@ -54,5 +56,6 @@ void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
 void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& g);
 void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g);
 void registerSceneCommand(CLI::App& app, const GlobalOptions& g);
+void registerTrainCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

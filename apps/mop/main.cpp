@@ -37,6 +37,8 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerDemoCommand(app, g);
   registerExperimentActiveCommands(app, g);
   registerEvalSegCommand(app, g);
+  registerClassifyCommand(app, g);
+  registerExperimentCategorizationCommand(app, g);
   registerFeaturesCommand(app, g);
   registerFuseCommand(app, g);
   registerExperimentSegmentationCommand(app, g);
@@ -44,6 +46,7 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerBenchRenderCommand(app, g);
   registerSynthTurntableCommand(app, g);
   registerSceneCommand(app, g);
+  registerTrainCommand(app, g);
 }
 
 int runMop(const std::vector<std::string>& args) {

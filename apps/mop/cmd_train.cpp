@@ -1,0 +1,154 @@
+// mop train FEATURES|DATASET --out MODEL: the composite classifier of sec. 2.5 on every view.
+// mop classify MODEL FEATURES [--json]: label, confidence and per-class scores of every view.
+
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "mop/classify/model_file.hpp"
+#include "mop/classify/protocol.hpp"
+#include "mop/core/error.hpp"
+#include "mop/core/files.hpp"
+#include "mop/core/version.hpp"
+
+namespace mop::cli {
+
+namespace {
+
+//! A feature file, or a dataset directory whose features are extracted first (`mop features`).
+classify::FeatureTable featuresOf(const std::string& input, const std::string& scratch_dir) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(input, ec)) {
+    const std::string feat = scratch_dir + "/features.mopfeat";
+    if (!std::filesystem::exists(feat)) {
+      const int rc = runMop({"features", input, "--out", feat});
+      if (rc != 0) throw DataError(input + ": feature extraction failed (mop features exit " + std::to_string(rc) + ")");
+    }
+    return classify::loadFeatureTable(feat);
+  }
+  return classify::loadFeatureTable(input);
+}
+
+}  // namespace
+
+void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
+  auto* cmd = app.add_subcommand("train", "train the composite 2D+3D classifier (sec. 2.5) on every view of a "
+                                          "feature file (mop features) or a dataset");
+  struct Args {
+    std::string input, out;
+    bool quick = false, json = false, thesis_classes = false;
+    std::uint64_t seed = 1;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("INPUT", a->input, "feature file or mop dataset directory")->required();
+  cmd->add_option("--out", a->out, "model file to write")->required();
+  cmd->add_flag("--quick", a->quick, "coarse C/gamma grid (step 2^4), 3 folds: minutes instead of hours");
+  cmd->add_flag("--thesis-classes", a->thesis_classes,
+                "exclude perforators/phones, merge forks/knives/spoons into silverware (sec. 2.6.1)");
+  cmd->add_option("--seed", a->seed, "seed of folds and vocabularies");
+  cmd->add_flag("--json", a->json, "print the model summary as JSON");
+  cmd->callback([a, &g]() {
+    const std::string scratch = std::filesystem::path(a->out).parent_path().string();
+    const classify::FeatureTable table = featuresOf(a->input, scratch.empty() ? "." : scratch);
+    table.validate();
+    const classify::ClassMapping mapping =
+        a->thesis_classes ? classify::ClassMapping::thesisMpiIpa() : classify::ClassMapping{};
+    std::vector<int> views;
+    std::vector<std::string> names;
+    std::map<std::string, int> label_of;
+    for (std::size_t i = 0; i < table.views.size(); ++i) {
+      const std::string c = mapping.apply(table.views[i].category);
+      if (c.empty()) continue;
+      label_of.emplace(c, 0);
+      views.push_back(static_cast<int>(i));
+    }
+    for (auto& [c, l] : label_of) {
+      l = static_cast<int>(names.size());
+      names.push_back(c);
+    }
+    if (names.size() < 2) throw DataError(a->input + ": fewer than 2 classes to train on");
+    features::VocabularyOptions vo;
+    vo.seed = a->seed;
+    const auto vocab = classify::buildVocabularies(table, views, vo);
+    classify::TrainingSet ts;
+    ts.class_names = names;
+    std::map<std::string, std::string> modality;
+    for (const auto& c : table.columns) {
+      ts.descriptor_names.push_back(c.name);
+      modality[c.name] = c.modality;
+    }
+    ts.features = classify::descriptorMatrices(table, views, vocab);
+    std::map<std::string, int> object_id;
+    for (int v : views) {
+      const auto& vf = table.views[static_cast<std::size_t>(v)];
+      ts.labels.push_back(label_of.at(mapping.apply(vf.category)));
+      ts.groups.push_back(object_id.emplace(vf.category + "/" + vf.instance, static_cast<int>(object_id.size())).first->second);
+    }
+    classify::SvmBankOptions bo;
+    bo.seed = a->seed;
+    if (a->quick) {
+      bo.grid.log2c_step = bo.grid.log2g_step = 4;
+      bo.grid.fine = false;
+      bo.grid.folds = bo.oof_folds = 3;
+    }
+    classify::FusionOptions fo;
+    fo.seed = a->seed;
+    Progress progress("train: SVMs", names.size() * table.columns.size(), g.progress());
+    classify::ModelFile m;
+    m.columns = table.columns;
+    m.vocabularies = vocab;
+    m.classifier = classify::CompositeClassifier::train(ts, modality, {}, bo, fo, &progress);
+    progress.finish();
+    m.training = {{"source", table.source}, {"views", views.size()}, {"objects", object_id.size()},
+                  {"quick", a->quick}, {"seed", a->seed}, {"thesis_classes", a->thesis_classes}};
+    classify::saveModel(a->out, m);
+    if (a->json) printJson(classify::modelInfo(classify::loadModel(a->out)));
+  });
+}
+
+void registerClassifyCommand(CLI::App& app, const GlobalOptions& /*g*/) {
+  auto* cmd = app.add_subcommand("classify", "classify every view of a feature file with a trained model");
+  struct Args {
+    std::string model, mode;
+    std::vector<std::string> inputs;
+    bool json = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("MODEL", a->model, "model file (mop train)")->required();
+  cmd->add_option("VIEWS", a->inputs, "feature files (mop features) whose views are classified")->required();
+  cmd->add_option("--mode", a->mode, "2d, 3d or 2d+3d (default: the model's largest mode)");
+  cmd->add_flag("--json", a->json, "print JSON on stdout");
+  cmd->callback([a]() {
+    const classify::ModelFile m = classify::loadModel(a->model);
+    const std::string mode = a->mode.empty() ? m.classifier.defaultMode() : a->mode;
+    if (!m.classifier.hasMode(mode)) throw UsageError("--mode " + mode + ": not in the model");
+    Json out = Json::array();
+    for (const auto& in : a->inputs) {
+      const classify::FeatureTable t = classify::loadFeatureTable(in);
+      classify::requireCompatibleColumns(m.columns, t.columns, in);
+      std::vector<int> col_of;  // model column -> table column
+      for (const auto& c : m.columns) col_of.push_back(t.columnIndex(c.name));
+      for (const auto& v : t.views) {
+        std::vector<std::vector<float>> values(m.columns.size());
+        std::vector<const float*> raw;
+        for (std::size_t k = 0; k < m.columns.size(); ++k) {
+          const auto tc = static_cast<std::size_t>(col_of[k]);
+          values[k] = m.columns[k].bow ? m.vocabularies[k].histogram(v.local[tc]) : v.global[tc];
+          raw.push_back(values[k].data());
+        }
+        const classify::Prediction p = m.classifier.predict(mode, raw);
+        Json scores = Json::object();
+        for (std::size_t c = 0; c < p.scores.size(); ++c) scores[m.classifier.bank().classNames()[c]] = p.scores[c];
+        const std::string label = m.classifier.bank().classNames()[static_cast<std::size_t>(p.label)];
+        out.push_back({{"view", v.category + "/" + v.instance + "/" + std::to_string(v.view)},
+                       {"label", label}, {"confidence", p.confidence}, {"scores", scores}});
+        if (!a->json)
+          std::cout << v.category << "/" << v.instance << "/" << v.view << "\t" << label << " ("
+                    << p.confidence << ")\n";
+      }
+    }
+    if (a->json) printJson(Json{{"mode", mode}, {"views", out}});
+  });
+}
+
+}  // namespace mop::cli

@@ -1,0 +1,176 @@
+#pragma once
+//! \file composite.hpp
+//! The composite classifier of sec. 2.5 (Fig. 15).
+//!
+//! Layer 1 (SvmBank): one RBF SVM per descriptor and per class, one-vs-rest (n × d SVMs),
+//! features scaled to [−1, 1] per dimension, C and γ chosen per SVM by the libsvm-guide grid
+//! search with object-wise k-fold cross-validation on the training set only (sec. 2.5.1).
+//!
+//! Layer 2 (FusionLayer): one multilayer perceptron per class that takes that class's SVM
+//! outputs of the descriptors of a mode (4 for 2D or 3D, 8 for 2D + 3D, or any subset) and
+//! outputs a confidence in [−1, 1]; the hidden structure is chosen per class by
+//! cross-validation (sec. 2.5.2). The SVM outputs that train the MLPs are out-of-fold: each
+//! comes from an SVM trained without the object the sample belongs to.
+//!
+//! Decision: the class whose MLP output is highest; that output is the confidence.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mop/core/json.hpp"
+#include "mop/core/progress.hpp"
+#include "mop/learn/archive.hpp"
+#include "mop/learn/mlp.hpp"
+#include "mop/learn/scaling.hpp"
+#include "mop/learn/svm.hpp"
+
+namespace mop::classify {
+
+using learn::FeatureMatrix;
+
+//! Training data for the composite classifier: d descriptor matrices over the same samples.
+struct TrainingSet {
+  std::vector<std::string> class_names;       //!< n classes; labels index this
+  std::vector<std::string> descriptor_names;  //!< d descriptors; features index this
+  std::vector<FeatureMatrix> features;        //!< d matrices, samples × dim (unscaled)
+  std::vector<int> labels;                    //!< class index per sample
+  std::vector<int> groups;                    //!< object id per sample (object-wise CV folds)
+  //! DataError naming the problem: sizes, non-finite values, classes without samples.
+  void validate() const;
+  std::size_t samples() const { return labels.size(); }
+};
+
+struct SvmBankOptions {
+  learn::GridSearchOptions grid;  //!< the libsvm guide's grid by default
+  int oof_folds = 5;              //!< folds of the out-of-fold SVM outputs for layer 2
+  std::uint64_t seed = 1;
+  int threads = 0;  //!< OpenMP threads over (descriptor, class) pairs; 0 = all
+  void validate() const;
+};
+
+//! Layer 1: n × d one-vs-rest RBF SVMs. Per descriptor the support vectors of all classes are
+//! pooled, so a prediction computes each distance ‖x − s‖² once.
+class SvmBank {
+ public:
+  struct ClassSvm {
+    std::vector<int> pool_index;  //!< rows of the descriptor's pool
+    std::vector<double> coef;     //!< α_i y_i (positive = member)
+    double rho = 0, C = 0, gamma = 0;
+    double cv_balanced_accuracy = 0;  //!< grid-search score of the chosen (C, γ)
+  };
+  struct DescriptorSvms {
+    std::string name;
+    learn::FeatureScaler scaler;
+    FeatureMatrix pool;           //!< scaled support vectors
+    std::vector<ClassSvm> classes;
+  };
+
+  //! Trains the bank; `oof` receives per descriptor a samples × classes matrix of out-of-fold
+  //! decision values (for layer 2). `progress` (optional) advances once per SVM.
+  static SvmBank train(const TrainingSet& data, const SvmBankOptions& options,
+                       std::vector<Eigen::MatrixXd>* oof, Progress* progress = nullptr);
+
+  //! Decision values of every class for descriptor `d` on one raw (unscaled) vector.
+  std::vector<double> decisions(int d, const float* raw) const;
+  //! samples × classes decision values for descriptor `d`.
+  Eigen::MatrixXd decisions(int d, const FeatureMatrix& raw) const;
+
+  int classes() const { return static_cast<int>(class_names_.size()); }
+  int descriptors() const { return static_cast<int>(descriptors_.size()); }
+  const std::vector<std::string>& classNames() const { return class_names_; }
+  const DescriptorSvms& descriptor(int d) const { return descriptors_[static_cast<std::size_t>(d)]; }
+  //! Index of a descriptor by name, −1 when absent.
+  int descriptorIndex(const std::string& name) const;
+  //! Chosen parameters and SV counts as JSON (for `mop info`).
+  Json summary() const;
+
+  void save(learn::ArchiveWriter& w) const;
+  static SvmBank load(learn::ArchiveReader& r);
+
+ private:
+  std::vector<std::string> class_names_;
+  std::vector<DescriptorSvms> descriptors_;
+};
+
+struct FusionOptions {
+  //! Candidate hidden structures; the best by per-class CV is used (sec. 2.5.2).
+  std::vector<std::vector<int>> candidates = learn::defaultMlpCandidates();
+  int folds = 3;  //!< CV folds of the structure selection
+  learn::MlpOptions mlp;
+  std::uint64_t seed = 1;
+  int threads = 0;  //!< OpenMP threads over classes; 0 = all
+  void validate() const;
+};
+
+//! Layer 2 for one mode: per class an MLP over the class's SVM outputs of `descriptors`.
+class FusionLayer {
+ public:
+  //! `descriptors` index the bank; `oof` as produced by SvmBank::train.
+  static FusionLayer train(const std::vector<Eigen::MatrixXd>& oof, const std::vector<int>& labels,
+                           const std::vector<int>& groups, const std::vector<int>& descriptors,
+                           int classes, const FusionOptions& options);
+  //! Per-class outputs in [−1, 1] given all bank decisions (`svm[d][c]`, all descriptors).
+  std::vector<float> scores(const std::vector<std::vector<double>>& svm) const;
+  const std::vector<int>& descriptors() const { return descriptors_; }
+  //! Hidden structure chosen per class.
+  std::vector<std::vector<int>> structures() const;
+  void save(learn::ArchiveWriter& w) const;
+  static FusionLayer load(learn::ArchiveReader& r);
+
+ private:
+  std::vector<int> descriptors_;
+  std::vector<learn::Mlp> mlps_;  // one per class
+};
+
+//! One classified view.
+struct Prediction {
+  int label = -1;                 //!< argmax of scores
+  float confidence = 0;           //!< scores[label], in [−1, 1]
+  std::vector<float> scores;      //!< MLP output per class
+};
+
+//! The whole classifier: a bank plus one fusion layer per mode ("2d", "3d", "2d+3d", or a
+//! custom name for a descriptor subset).
+class CompositeClassifier {
+ public:
+  //! Modality of each descriptor in `data`, "2d" or "3d", selects the descriptors of the
+  //! standard modes; `modes` maps mode names to descriptor-name lists (empty map = the modes
+  //! that the descriptors allow: "2d", "3d" and "2d+3d").
+  static CompositeClassifier train(const TrainingSet& data,
+                                   const std::map<std::string, std::string>& modality,
+                                   std::map<std::string, std::vector<std::string>> modes,
+                                   const SvmBankOptions& bank_options,
+                                   const FusionOptions& fusion_options,
+                                   Progress* progress = nullptr);
+  //! Standard modes for descriptor modalities: "2d", "3d", "2d+3d" where non-empty.
+  static std::map<std::string, std::vector<std::string>> standardModes(
+      const std::vector<std::string>& descriptor_names,
+      const std::map<std::string, std::string>& modality);
+
+  //! `raw[d]` points at descriptor d's vector (bank order; only the mode's are read).
+  Prediction predict(const std::string& mode, const std::vector<const float*>& raw) const;
+  //! All bank decisions `svm[d][c]` for one view.
+  std::vector<std::vector<double>> bankDecisions(const std::vector<const float*>& raw) const;
+  //! Fusion of precomputed bank decisions.
+  Prediction fuse(const std::string& mode, const std::vector<std::vector<double>>& svm) const;
+
+  const SvmBank& bank() const { return bank_; }
+  const std::map<std::string, FusionLayer>& modes() const { return modes_; }
+  bool hasMode(const std::string& m) const { return modes_.count(m) > 0; }
+  //! The mode with the most descriptors ("2d+3d" when present).
+  std::string defaultMode() const;
+  Json summary() const;
+
+  void save(learn::ArchiveWriter& w) const;
+  static CompositeClassifier load(learn::ArchiveReader& r);
+
+ private:
+  SvmBank bank_;
+  std::map<std::string, FusionLayer> modes_;
+};
+
+}  // namespace mop::classify

@@ -1,0 +1,44 @@
+#pragma once
+//! \file model_file.hpp
+//! The model file of `mop train` (docs/formats.md, "mop model"): a checked binary archive
+//! (magic "mop-model", format version kModelFormatVersion) holding a JSON header — the
+//! descriptors with their options and modalities, the bag-of-words vocabularies, the training
+//! summary, the mop version — followed by the composite classifier. Written atomically; a
+//! model from another format version or a file of another kind is rejected with an IoError
+//! naming the file.
+
+#include <string>
+#include <vector>
+
+#include "mop/classify/composite.hpp"
+#include "mop/classify/feature_table.hpp"
+#include "mop/features/bag_of_words.hpp"
+
+namespace mop::classify {
+
+inline constexpr std::uint32_t kModelFormatVersion = 1;
+inline constexpr const char* kModelMagic = "mop-model";
+
+struct ModelFile {
+  std::vector<DescriptorColumn> columns;          //!< bank order
+  std::vector<features::Vocabulary> vocabularies;  //!< per column; empty for global columns
+  CompositeClassifier classifier;
+  Json training = Json::object();  //!< free-form: source, views, objects, options
+  std::string mop_version;
+};
+
+void saveModel(const std::string& path, const ModelFile& model);
+ModelFile loadModel(const std::string& path);
+//! True when `path` starts with the model magic (for `mop info`).
+bool looksLikeModel(const std::string& path);
+//! `mop info MODEL --json` content: kind, version, classes, descriptors, modes, training.
+Json modelInfo(const ModelFile& model);
+
+//! Checks that a view's descriptor columns match the model's (names, dims, options): the
+//! feature file must come from the same descriptor configuration. DataError naming the
+//! column and the difference.
+void requireCompatibleColumns(const std::vector<DescriptorColumn>& model,
+                              const std::vector<DescriptorColumn>& features,
+                              const std::string& where);
+
+}  // namespace mop::classify

@@ -1,0 +1,116 @@
+#pragma once
+//! \file protocol.hpp
+//! The evaluation protocol of sec. 2.6.1–2.6.3: object-wise random splits (6 training objects
+//! per class, fewer where a class is small, at least one object always tested), 18 training and
+//! 18 test views per object (alternate turntable steps, one every 20°), class exclusion and
+//! merging, repeated over seeded random splits; accuracy normalised by class size per class and
+//! overall for every single descriptor and for 2D / 3D / 2D+3D, confusion matrices, ROC + EER.
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "mop/classify/composite.hpp"
+#include "mop/classify/feature_table.hpp"
+#include "mop/features/bag_of_words.hpp"
+#include "mop/learn/metrics.hpp"
+
+namespace mop::classify {
+
+//! Which classes take part and under which name.
+struct ClassMapping {
+  std::set<std::string> exclude;               //!< categories left out
+  std::map<std::string, std::string> merge;    //!< category → merged class name
+  //! The dissertation's choice for MPI-IPA (sec. 2.6.1, footnote 4): perforators and phones
+  //! excluded; forks, knives and spoons merged into silverware.
+  static ClassMapping thesisMpiIpa();
+  //! The class a category maps to; empty when excluded.
+  std::string apply(const std::string& category) const;
+};
+
+struct SplitOptions {
+  int train_objects = 6;     //!< training objects per class (sec. 2.6.1)
+  int min_test_objects = 1;  //!< objects that always stay in the test set
+  //! Training views per training object, equally spaced among the training views (the even
+  //! turntable steps); 0 = all of them (18 of 36 in the dissertation).
+  int train_views = 0;
+  //! Classes with fewer than train_objects + min_test_objects objects: train on fewer (the
+  //! dissertation's rule) when true; otherwise they are excluded and reported.
+  bool allow_fewer = true;
+  void validate() const;
+};
+
+//! One split: view indices into a FeatureTable, and the objects on each side.
+struct Split {
+  std::vector<int> train_views, test_views;
+  std::vector<std::string> class_names;  //!< after mapping; labels index this
+  std::vector<int> view_label;           //!< per table view: class index, −1 = not used
+  std::vector<int> view_object;          //!< per table view: object id (category/instance)
+  std::set<std::string> train_objects, test_objects;  //!< "category/instance"
+  std::vector<std::string> excluded_classes;          //!< with the reason
+  int excluded_failed_views = 0;  //!< views dropped because a descriptor failed
+};
+
+//! Draws a split. Objects are assigned per class at random with `seed`; views: even positions
+//! (by view index) for training objects, odd positions for test objects.
+Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
+                const SplitOptions& options, std::uint64_t seed);
+
+struct ProtocolOptions {
+  SplitOptions split;
+  ClassMapping mapping;
+  int splits = 5;  //!< random splits (seeded)
+  std::uint64_t seed = 1;
+  SvmBankOptions bank;
+  FusionOptions fusion;
+  features::VocabularyOptions vocabulary;  //!< 50 words (sec. 2.4)
+  void validate() const;
+};
+
+//! Results of one split.
+struct SplitResult {
+  std::map<std::string, learn::ConfusionMatrix> descriptor;  //!< single descriptors (SVM argmax)
+  std::map<std::string, learn::ConfusionMatrix> mode;        //!< 2d, 3d, 2d+3d
+  std::map<std::string, Eigen::MatrixXd> mode_scores;        //!< test views × classes
+  std::vector<int> test_labels;
+  Split split;
+  double train_seconds = 0;
+};
+
+//! Bag-of-words vocabularies from the training views' local descriptors (sec. 2.4: training
+//! objects only); an empty Vocabulary for global columns.
+std::vector<features::Vocabulary> buildVocabularies(const FeatureTable& table,
+                                                    const std::vector<int>& train_views,
+                                                    const features::VocabularyOptions& options);
+
+//! Per column the views × dim matrix of `views`; bag-of-words columns become histograms over
+//! `vocabularies`.
+std::vector<FeatureMatrix> descriptorMatrices(const FeatureTable& table,
+                                              const std::vector<int>& views,
+                                              const std::vector<features::Vocabulary>& vocabularies);
+
+//! Trains on one split and scores its test views.
+SplitResult runSplit(const FeatureTable& table, const Split& split, const ProtocolOptions& options,
+                     std::uint64_t seed, Progress* progress = nullptr);
+
+//! Aggregate over splits: mean ± std of the normalised accuracy per mode and descriptor, the
+//! per-class accuracies, pooled confusion matrices, ROC curves and EERs.
+struct ProtocolReport {
+  std::vector<std::string> class_names;
+  std::map<std::string, learn::MeanStd> mode_accuracy, descriptor_accuracy;
+  std::map<std::string, std::map<std::string, double>> mode_per_class;  //!< mean over splits
+  std::map<std::string, learn::ConfusionMatrix> mode_confusion, descriptor_confusion;
+  std::map<std::string, learn::RocCurve> mode_roc;
+  std::vector<std::string> excluded_classes;
+  int excluded_failed_views = 0;
+  int splits = 0;
+  double train_seconds_mean = 0;
+  Json toJson() const;
+};
+
+ProtocolReport runProtocol(const FeatureTable& table, const ProtocolOptions& options,
+                           Progress* progress = nullptr);
+
+}  // namespace mop::classify

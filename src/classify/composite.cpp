@@ -1,0 +1,464 @@
+#include "mop/classify/composite.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+#include "mop/core/rng.hpp"
+
+namespace mop::classify {
+
+void TrainingSet::validate() const {
+  if (class_names.empty()) throw DataError("training set: no classes");
+  if (descriptor_names.empty() || descriptor_names.size() != features.size())
+    throw DataError("training set: " + std::to_string(descriptor_names.size()) +
+                    " descriptor names for " + std::to_string(features.size()) + " matrices");
+  if (labels.size() != groups.size())
+    throw DataError("training set: " + std::to_string(labels.size()) + " labels but " +
+                    std::to_string(groups.size()) + " object ids");
+  for (std::size_t d = 0; d < features.size(); ++d) {
+    if (static_cast<std::size_t>(features[d].rows()) != labels.size())
+      throw DataError("training set: descriptor '" + descriptor_names[d] + "' has " +
+                      std::to_string(features[d].rows()) + " rows for " +
+                      std::to_string(labels.size()) + " samples");
+    if (features[d].cols() == 0)
+      throw DataError("training set: descriptor '" + descriptor_names[d] + "' has dimension 0");
+    if (!features[d].allFinite())
+      throw DataError("training set: descriptor '" + descriptor_names[d] +
+                      "' has non-finite values");
+  }
+  std::vector<int> count(class_names.size(), 0);
+  for (int l : labels) {
+    if (l < 0 || l >= static_cast<int>(class_names.size()))
+      throw DataError("training set: label " + std::to_string(l) + " out of range");
+    ++count[static_cast<std::size_t>(l)];
+  }
+  for (std::size_t c = 0; c < count.size(); ++c)
+    if (count[c] == 0) throw DataError("training set: class '" + class_names[c] + "' has no samples");
+  if (class_names.size() < 2) throw DataError("training set: needs at least 2 classes");
+}
+
+void SvmBankOptions::validate() const {
+  grid.validate();
+  requireField(oof_folds >= 2, "SvmBankOptions.oof_folds", oof_folds, "must be >= 2");
+  requireField(threads >= 0, "SvmBankOptions.threads", threads, "must be >= 0");
+}
+
+void FusionOptions::validate() const {
+  requireField(!candidates.empty(), "FusionOptions.candidates.size", 0, "must be >= 1");
+  requireField(folds >= 2, "FusionOptions.folds", folds, "must be >= 2");
+  requireField(threads >= 0, "FusionOptions.threads", threads, "must be >= 0");
+  mlp.validate();
+}
+
+// ---------------------------------------------------------------------------------- SvmBank
+
+SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
+                       std::vector<Eigen::MatrixXd>* oof, Progress* progress) {
+  data.validate();
+  options.validate();
+  const int n = static_cast<int>(data.class_names.size());
+  const int d = static_cast<int>(data.features.size());
+  const auto N = static_cast<Eigen::Index>(data.samples());
+  SvmBank bank;
+  bank.class_names_ = data.class_names;
+  bank.descriptors_.resize(static_cast<std::size_t>(d));
+  std::vector<FeatureMatrix> scaled(static_cast<std::size_t>(d));
+  for (int k = 0; k < d; ++k) {
+    auto& ds = bank.descriptors_[static_cast<std::size_t>(k)];
+    ds.name = data.descriptor_names[static_cast<std::size_t>(k)];
+    ds.scaler = learn::FeatureScaler::fit(data.features[static_cast<std::size_t>(k)]);
+    scaled[static_cast<std::size_t>(k)] = ds.scaler.transform(data.features[static_cast<std::size_t>(k)]);
+    ds.classes.resize(static_cast<std::size_t>(n));
+  }
+  if (oof) oof->assign(static_cast<std::size_t>(d), Eigen::MatrixXd::Zero(N, n));
+
+  std::vector<learn::BinarySvm> svms(static_cast<std::size_t>(n * d));
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  std::string error;
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+  for (int job = 0; job < n * d; ++job) {
+    try {
+      const int k = job / n, c = job % n;
+      std::vector<bool> positive(data.labels.size());
+      for (std::size_t i = 0; i < positive.size(); ++i) positive[i] = data.labels[i] == c;
+      learn::GridSearchOptions g = options.grid;
+      g.seed = deriveSeed(options.seed, static_cast<std::uint64_t>(job));
+      const learn::GridSearchResult gs =
+          learn::gridSearchRbf(scaled[static_cast<std::size_t>(k)], positive, data.groups, g);
+      learn::RbfSvmOptions o = options.grid.svm;
+      o.C = gs.C;
+      o.gamma = gs.gamma;
+      // Out-of-fold outputs with folds independent of the grid search's.
+      const std::vector<double> held = learn::crossValidatedDecision(
+          scaled[static_cast<std::size_t>(k)], positive, data.groups, o, options.oof_folds,
+          deriveSeed(options.seed, 1000003ULL + static_cast<std::uint64_t>(job)));
+      if (oof)
+        for (Eigen::Index i = 0; i < N; ++i) (*oof)[static_cast<std::size_t>(k)](i, c) = held[static_cast<std::size_t>(i)];
+      svms[static_cast<std::size_t>(job)] = learn::BinarySvm::train(scaled[static_cast<std::size_t>(k)], positive, o);
+      bank.descriptors_[static_cast<std::size_t>(k)].classes[static_cast<std::size_t>(c)].cv_balanced_accuracy =
+          gs.best.balanced_accuracy;
+      if (progress) progress->advance();
+    } catch (const std::exception& e) {
+#pragma omp critical(mop_bank_error)
+      if (error.empty()) error = e.what();
+    }
+  }
+  if (!error.empty()) throw DataError("training the SVM bank: " + error);
+
+  // Pool the support vectors of each descriptor (they are rows of the same scaled matrix).
+  for (int k = 0; k < d; ++k) {
+    auto& ds = bank.descriptors_[static_cast<std::size_t>(k)];
+    std::vector<int> row_to_pool(static_cast<std::size_t>(N), -1);
+    std::vector<int> pool_rows;
+    for (int c = 0; c < n; ++c)
+      for (int r : svms[static_cast<std::size_t>(k * n + c)].supportIndices())
+        if (row_to_pool[static_cast<std::size_t>(r)] < 0) {
+          row_to_pool[static_cast<std::size_t>(r)] = static_cast<int>(pool_rows.size());
+          pool_rows.push_back(r);
+        }
+    ds.pool = learn::selectRows(scaled[static_cast<std::size_t>(k)], pool_rows);
+    for (int c = 0; c < n; ++c) {
+      const auto& s = svms[static_cast<std::size_t>(k * n + c)];
+      auto& cs = ds.classes[static_cast<std::size_t>(c)];
+      cs.coef = s.coefficients();
+      cs.rho = s.rho();
+      cs.C = s.C();
+      cs.gamma = s.gamma();
+      cs.pool_index.clear();
+      for (int r : s.supportIndices()) cs.pool_index.push_back(row_to_pool[static_cast<std::size_t>(r)]);
+    }
+  }
+  return bank;
+}
+
+std::vector<double> SvmBank::decisions(int d, const float* raw) const {
+  const auto& ds = descriptors_.at(static_cast<std::size_t>(d));
+  Eigen::RowVectorXf x(ds.scaler.dim());
+  ds.scaler.transformRow(raw, x.data());
+  // ‖x − s‖² for every pooled support vector, shared by the classes' kernels.
+  const Eigen::VectorXf d2 = (ds.pool.rowwise() - x).rowwise().squaredNorm();
+  std::vector<double> out(ds.classes.size());
+  for (std::size_t c = 0; c < ds.classes.size(); ++c) {
+    const auto& cs = ds.classes[c];
+    double f = 0;
+    for (std::size_t i = 0; i < cs.coef.size(); ++i)
+      f += cs.coef[i] * std::exp(-cs.gamma * static_cast<double>(d2[cs.pool_index[i]]));
+    out[c] = f - cs.rho;  // f(x) = Σ α_i y_i K(s_i, x) − ρ
+  }
+  return out;
+}
+
+Eigen::MatrixXd SvmBank::decisions(int d, const FeatureMatrix& raw) const {
+  const auto& ds = descriptors_.at(static_cast<std::size_t>(d));
+  if (raw.cols() != ds.scaler.dim())
+    throw DataError("descriptor '" + ds.name + "': " + std::to_string(raw.cols()) +
+                    " values per view, the model was trained on " +
+                    std::to_string(ds.scaler.dim()));
+  Eigen::MatrixXd out(raw.rows(), classes());
+  for (Eigen::Index i = 0; i < raw.rows(); ++i) {
+    const auto v = decisions(d, raw.row(i).data());
+    for (int c = 0; c < classes(); ++c) out(i, c) = v[static_cast<std::size_t>(c)];
+  }
+  return out;
+}
+
+int SvmBank::descriptorIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < descriptors_.size(); ++i)
+    if (descriptors_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+Json SvmBank::summary() const {
+  Json j = Json::object();
+  for (const auto& ds : descriptors_) {
+    Json dj;
+    dj["dim"] = ds.scaler.dim();
+    dj["pooled_support_vectors"] = ds.pool.rows();
+    Json cls = Json::object();
+    for (std::size_t c = 0; c < ds.classes.size(); ++c) {
+      const auto& cs = ds.classes[c];
+      cls[class_names_[c]] = {{"log2_C", std::log2(cs.C)},
+                              {"log2_gamma", std::log2(cs.gamma)},
+                              {"support_vectors", cs.coef.size()},
+                              {"cv_balanced_accuracy", cs.cv_balanced_accuracy}};
+    }
+    dj["classes"] = cls;
+    j[ds.name] = dj;
+  }
+  return j;
+}
+
+void SvmBank::save(learn::ArchiveWriter& w) const {
+  w.tag("svm_bank");
+  w.u64(class_names_.size());
+  for (const auto& c : class_names_) w.str(c);
+  w.u64(descriptors_.size());
+  for (const auto& ds : descriptors_) {
+    w.str(ds.name);
+    ds.scaler.save(w);
+    w.u64(static_cast<std::uint64_t>(ds.pool.rows()));
+    w.u64(static_cast<std::uint64_t>(ds.pool.cols()));
+    w.floats(ds.pool.data(), static_cast<std::size_t>(ds.pool.size()));
+    for (const auto& cs : ds.classes) {
+      w.ints(cs.pool_index);
+      w.doubles(cs.coef);
+      w.f64(cs.rho);
+      w.f64(cs.C);
+      w.f64(cs.gamma);
+      w.f64(cs.cv_balanced_accuracy);
+    }
+  }
+}
+
+SvmBank SvmBank::load(learn::ArchiveReader& r) {
+  r.expect("svm_bank");
+  SvmBank b;
+  const auto n = r.u64();
+  if (n > 100000) r.fail("svm_bank: implausible class count");
+  for (std::uint64_t i = 0; i < n; ++i) b.class_names_.push_back(r.str());
+  const auto d = r.u64();
+  if (d > 1000) r.fail("svm_bank: implausible descriptor count");
+  for (std::uint64_t k = 0; k < d; ++k) {
+    DescriptorSvms ds;
+    ds.name = r.str();
+    ds.scaler = learn::FeatureScaler::load(r);
+    const auto rows = r.u64(), cols = r.u64();
+    const auto pool = r.floats();
+    if (pool.size() != rows * cols || (rows > 0 && cols != static_cast<std::uint64_t>(ds.scaler.dim())))
+      r.fail("svm_bank: support-vector pool of descriptor '" + ds.name + "' has the wrong size");
+    ds.pool = Eigen::Map<const FeatureMatrix>(pool.data(), static_cast<Eigen::Index>(rows),
+                                              static_cast<Eigen::Index>(cols));
+    ds.classes.resize(n);
+    for (auto& cs : ds.classes) {
+      cs.pool_index = r.ints();
+      cs.coef = r.doubles();
+      cs.rho = r.f64();
+      cs.C = r.f64();
+      cs.gamma = r.f64();
+      cs.cv_balanced_accuracy = r.f64();
+      if (cs.pool_index.size() != cs.coef.size()) r.fail("svm_bank: index/coefficient mismatch");
+      for (int p : cs.pool_index)
+        if (p < 0 || static_cast<std::uint64_t>(p) >= rows) r.fail("svm_bank: pool index out of range");
+    }
+    b.descriptors_.push_back(std::move(ds));
+  }
+  return b;
+}
+
+// ------------------------------------------------------------------------------ FusionLayer
+
+FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
+                               const std::vector<int>& labels, const std::vector<int>& groups,
+                               const std::vector<int>& descriptors, int classes,
+                               const FusionOptions& options) {
+  options.validate();
+  if (descriptors.empty()) throw InvalidArgument("FusionLayer: no descriptors in the mode");
+  for (int k : descriptors)
+    if (k < 0 || k >= static_cast<int>(oof.size()))
+      throw InvalidArgument("FusionLayer: descriptor index " + std::to_string(k) + " out of range");
+  const auto N = static_cast<Eigen::Index>(labels.size());
+  FusionLayer f;
+  f.descriptors_ = descriptors;
+  f.mlps_.resize(static_cast<std::size_t>(classes));
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  std::string error;
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+  for (int c = 0; c < classes; ++c) {
+    try {
+      FeatureMatrix x(N, static_cast<Eigen::Index>(descriptors.size()));
+      FeatureMatrix y(N, 1);
+      for (Eigen::Index i = 0; i < N; ++i) {
+        for (std::size_t k = 0; k < descriptors.size(); ++k)
+          x(i, static_cast<Eigen::Index>(k)) = static_cast<float>(oof[static_cast<std::size_t>(descriptors[k])](i, c));
+        y(i, 0) = labels[static_cast<std::size_t>(i)] == c ? 1.0f : -1.0f;
+      }
+      const learn::MlpSelection sel = learn::selectMlpStructure(
+          x, y, groups, options.candidates, options.mlp, options.folds,
+          deriveSeed(options.seed, static_cast<std::uint64_t>(c)));
+      learn::MlpOptions o = options.mlp;
+      o.hidden = sel.hidden;
+      f.mlps_[static_cast<std::size_t>(c)] = learn::Mlp::train(x, y, o);
+    } catch (const std::exception& e) {
+#pragma omp critical(mop_fusion_error)
+      if (error.empty()) error = e.what();
+    }
+  }
+  if (!error.empty()) throw DataError("training the fusion MLPs: " + error);
+  return f;
+}
+
+std::vector<float> FusionLayer::scores(const std::vector<std::vector<double>>& svm) const {
+  std::vector<float> out(mlps_.size());
+  std::vector<float> in(descriptors_.size());
+  for (std::size_t c = 0; c < mlps_.size(); ++c) {
+    for (std::size_t k = 0; k < descriptors_.size(); ++k)
+      in[k] = static_cast<float>(svm.at(static_cast<std::size_t>(descriptors_[k])).at(c));
+    out[c] = mlps_[c].predict(in.data())[0];
+  }
+  return out;
+}
+
+std::vector<std::vector<int>> FusionLayer::structures() const {
+  std::vector<std::vector<int>> s;
+  for (const auto& m : mlps_) s.push_back(m.hidden());
+  return s;
+}
+
+void FusionLayer::save(learn::ArchiveWriter& w) const {
+  w.tag("fusion_layer");
+  w.ints(descriptors_);
+  w.u64(mlps_.size());
+  for (const auto& m : mlps_) m.save(w);
+}
+
+FusionLayer FusionLayer::load(learn::ArchiveReader& r) {
+  r.expect("fusion_layer");
+  FusionLayer f;
+  f.descriptors_ = r.ints();
+  const auto n = r.u64();
+  if (n > 100000) r.fail("fusion_layer: implausible class count");
+  for (std::uint64_t c = 0; c < n; ++c) f.mlps_.push_back(learn::Mlp::load(r));
+  return f;
+}
+
+// ----------------------------------------------------------------------- CompositeClassifier
+
+std::map<std::string, std::vector<std::string>> CompositeClassifier::standardModes(
+    const std::vector<std::string>& names, const std::map<std::string, std::string>& modality) {
+  std::map<std::string, std::vector<std::string>> modes;
+  std::vector<std::string> d2, d3;
+  for (const auto& n : names) {
+    const auto it = modality.find(n);
+    if (it == modality.end()) throw InvalidArgument("descriptor '" + n + "': modality unknown");
+    (it->second == "2d" ? d2 : d3).push_back(n);
+  }
+  if (!d2.empty()) modes["2d"] = d2;
+  if (!d3.empty()) modes["3d"] = d3;
+  if (!d2.empty() && !d3.empty()) modes["2d+3d"] = names;
+  return modes;
+}
+
+CompositeClassifier CompositeClassifier::train(
+    const TrainingSet& data, const std::map<std::string, std::string>& modality,
+    std::map<std::string, std::vector<std::string>> modes, const SvmBankOptions& bank_options,
+    const FusionOptions& fusion_options, Progress* progress) {
+  if (modes.empty()) modes = standardModes(data.descriptor_names, modality);
+  CompositeClassifier cc;
+  std::vector<Eigen::MatrixXd> oof;
+  cc.bank_ = SvmBank::train(data, bank_options, &oof, progress);
+  for (const auto& [mode, names] : modes) {
+    std::vector<int> idx;
+    for (const auto& n : names) {
+      const int k = cc.bank_.descriptorIndex(n);
+      if (k < 0) throw InvalidArgument("mode '" + mode + "': descriptor '" + n + "' not in the training set");
+      idx.push_back(k);
+    }
+    FusionOptions fo = fusion_options;
+    fo.seed = deriveSeed(fusion_options.seed, std::hash<std::string>{}(mode));
+    cc.modes_.emplace(mode, FusionLayer::train(oof, data.labels, data.groups, idx,
+                                               static_cast<int>(data.class_names.size()), fo));
+  }
+  return cc;
+}
+
+std::vector<std::vector<double>> CompositeClassifier::bankDecisions(
+    const std::vector<const float*>& raw) const {
+  if (static_cast<int>(raw.size()) != bank_.descriptors())
+    throw DataError(std::to_string(raw.size()) + " descriptor vectors, the model has " +
+                    std::to_string(bank_.descriptors()));
+  std::vector<std::vector<double>> svm(raw.size());
+  for (std::size_t k = 0; k < raw.size(); ++k)
+    if (raw[k]) svm[k] = bank_.decisions(static_cast<int>(k), raw[k]);
+  return svm;
+}
+
+Prediction CompositeClassifier::fuse(const std::string& mode,
+                                     const std::vector<std::vector<double>>& svm) const {
+  const auto it = modes_.find(mode);
+  if (it == modes_.end()) throw InvalidArgument("mode '" + mode + "' is not in the model");
+  for (int k : it->second.descriptors())
+    if (svm.at(static_cast<std::size_t>(k)).empty())
+      throw DataError("mode '" + mode + "' needs descriptor '" + bank_.descriptor(k).name + "'");
+  Prediction p;
+  p.scores = it->second.scores(svm);
+  p.label = static_cast<int>(std::max_element(p.scores.begin(), p.scores.end()) - p.scores.begin());
+  p.confidence = p.scores[static_cast<std::size_t>(p.label)];
+  return p;
+}
+
+Prediction CompositeClassifier::predict(const std::string& mode,
+                                        const std::vector<const float*>& raw) const {
+  const auto it = modes_.find(mode);
+  if (it == modes_.end()) throw InvalidArgument("mode '" + mode + "' is not in the model");
+  std::vector<const float*> needed(raw.size(), nullptr);
+  for (int k : it->second.descriptors()) needed.at(static_cast<std::size_t>(k)) = raw.at(static_cast<std::size_t>(k));
+  return fuse(mode, bankDecisions(needed));
+}
+
+std::string CompositeClassifier::defaultMode() const {
+  if (modes_.count("2d+3d")) return "2d+3d";
+  std::string best;
+  std::size_t most = 0;
+  for (const auto& [m, f] : modes_)
+    if (f.descriptors().size() > most) {
+      most = f.descriptors().size();
+      best = m;
+    }
+  return best;
+}
+
+Json CompositeClassifier::summary() const {
+  Json j;
+  j["classes"] = bank_.classNames();
+  Json names = Json::array();
+  for (int k = 0; k < bank_.descriptors(); ++k) names.push_back(bank_.descriptor(k).name);
+  j["descriptors"] = names;
+  Json modes = Json::object();
+  for (const auto& [m, f] : modes_) {
+    Json mj;
+    Json dn = Json::array();
+    for (int k : f.descriptors()) dn.push_back(bank_.descriptor(k).name);
+    mj["descriptors"] = dn;
+    Json st = Json::object();
+    const auto s = f.structures();
+    for (std::size_t c = 0; c < s.size(); ++c) st[bank_.classNames()[c]] = s[c];
+    mj["mlp_hidden"] = st;
+    modes[m] = mj;
+  }
+  j["modes"] = modes;
+  j["svm"] = bank_.summary();
+  return j;
+}
+
+void CompositeClassifier::save(learn::ArchiveWriter& w) const {
+  w.tag("composite_classifier");
+  bank_.save(w);
+  w.u64(modes_.size());
+  for (const auto& [m, f] : modes_) {
+    w.str(m);
+    f.save(w);
+  }
+}
+
+CompositeClassifier CompositeClassifier::load(learn::ArchiveReader& r) {
+  r.expect("composite_classifier");
+  CompositeClassifier cc;
+  cc.bank_ = SvmBank::load(r);
+  const auto n = r.u64();
+  if (n > 1000) r.fail("composite_classifier: implausible mode count");
+  for (std::uint64_t i = 0; i < n; ++i) {
+    std::string m = r.str();
+    FusionLayer f = FusionLayer::load(r);
+    for (int k : f.descriptors())
+      if (k < 0 || k >= cc.bank_.descriptors()) r.fail("mode '" + m + "': descriptor index out of range");
+    cc.modes_.emplace(std::move(m), std::move(f));
+  }
+  return cc;
+}
+
+}  // namespace mop::classify

@@ -1,0 +1,116 @@
+#include "mop/classify/model_file.hpp"
+
+#include <fstream>
+
+#include "mop/core/error.hpp"
+#include "mop/core/version.hpp"
+
+namespace mop::classify {
+
+namespace {
+Json columnJson(const DescriptorColumn& c) {
+  return {{"name", c.name}, {"modality", c.modality}, {"bow", c.bow}, {"dim", c.dim}, {"options", c.options}};
+}
+}  // namespace
+
+void saveModel(const std::string& path, const ModelFile& m) {
+  if (m.vocabularies.size() != m.columns.size())
+    throw InvalidArgument("saveModel: one vocabulary slot per descriptor column required");
+  Json header;
+  header["columns"] = Json::array();
+  for (const auto& c : m.columns) header["columns"].push_back(columnJson(c));
+  header["vocabularies"] = Json::array();
+  for (const auto& v : m.vocabularies) header["vocabularies"].push_back(v.empty() ? Json(nullptr) : v.toJson());
+  header["training"] = m.training;
+  header["mop_version"] = versionString();
+  learn::ArchiveWriter w;
+  w.tag("header");
+  w.str(header.dump());
+  m.classifier.save(w);
+  w.save(path, kModelMagic, kModelFormatVersion);
+}
+
+ModelFile loadModel(const std::string& path) {
+  learn::ArchiveReader r = learn::ArchiveReader::open(path, kModelMagic, kModelFormatVersion);
+  r.expect("header");
+  Json h;
+  try {
+    h = Json::parse(r.str());
+  } catch (const nlohmann::json::exception& e) {
+    r.fail(std::string("header is not JSON: ") + e.what());
+  }
+  ModelFile m;
+  try {
+    for (const auto& c : h.at("columns")) {
+      DescriptorColumn col;
+      col.name = c.at("name").get<std::string>();
+      col.modality = c.at("modality").get<std::string>();
+      col.bow = c.at("bow").get<bool>();
+      col.dim = c.at("dim").get<int>();
+      col.options = c.at("options");
+      m.columns.push_back(col);
+    }
+    for (const auto& v : h.at("vocabularies"))
+      m.vocabularies.push_back(v.is_null() ? features::Vocabulary() : features::Vocabulary::fromJson(v, path));
+    m.training = h.value("training", Json::object());
+    m.mop_version = h.value("mop_version", std::string());
+  } catch (const nlohmann::json::exception& e) {
+    r.fail(std::string("header: ") + e.what());
+  }
+  m.classifier = CompositeClassifier::load(r);
+  r.expectEnd();
+  if (m.columns.size() != m.vocabularies.size() ||
+      static_cast<int>(m.columns.size()) != m.classifier.bank().descriptors())
+    r.fail("descriptor columns, vocabularies and SVM bank disagree in number");
+  for (std::size_t c = 0; c < m.columns.size(); ++c) {
+    if (m.classifier.bank().descriptor(static_cast<int>(c)).name != m.columns[c].name)
+      r.fail("descriptor " + std::to_string(c) + " named differently in header and bank");
+    if (m.columns[c].bow && m.vocabularies[c].empty())
+      r.fail("bag-of-words descriptor '" + m.columns[c].name + "' has no vocabulary");
+  }
+  return m;
+}
+
+bool looksLikeModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::uint64_t n = 0;
+  in.read(reinterpret_cast<char*>(&n), sizeof n);
+  if (!in || n != std::string(kModelMagic).size()) return false;
+  std::string magic(n, '\0');
+  in.read(magic.data(), static_cast<std::streamsize>(n));
+  return in && magic == kModelMagic;
+}
+
+Json modelInfo(const ModelFile& m) {
+  Json j = m.classifier.summary();
+  j["kind"] = "model";
+  j["format_version"] = kModelFormatVersion;
+  j["mop_version"] = m.mop_version;
+  j["default_mode"] = m.classifier.defaultMode();
+  Json cols = Json::array();
+  for (const auto& c : m.columns) cols.push_back(columnJson(c));
+  j["columns"] = cols;
+  j["training"] = m.training;
+  return j;
+}
+
+void requireCompatibleColumns(const std::vector<DescriptorColumn>& model,
+                              const std::vector<DescriptorColumn>& feats, const std::string& where) {
+  for (const auto& mc : model) {
+    const DescriptorColumn* f = nullptr;
+    for (const auto& fc : feats)
+      if (fc.name == mc.name) f = &fc;
+    if (!f) throw DataError(where + ": descriptor '" + mc.name + "' required by the model is missing");
+    if (f->bow != mc.bow || f->dim != mc.dim)
+      throw DataError(where + ": descriptor '" + mc.name + "' has dimension " + std::to_string(f->dim) +
+                      (f->bow ? " (local)" : "") + ", the model expects " + std::to_string(mc.dim) +
+                      (mc.bow ? " (local)" : "") + " — another descriptor configuration");
+    if (f->options != mc.options)
+      throw DataError(where + ": descriptor '" + mc.name + "' was computed with options " +
+                      f->options.dump() + ", the model was trained with " + mc.options.dump() +
+                      " — another descriptor configuration");
+  }
+}
+
+}  // namespace mop::classify

@@ -1,0 +1,348 @@
+#include "mop/classify/protocol.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+#include "mop/core/rng.hpp"
+
+namespace mop::classify {
+
+namespace {
+//! FNV-1a: a hash of a name that is the same on every platform (seeds per class).
+std::uint64_t nameHash(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+}  // namespace
+
+// ----------------------------------------------------------------------------- FeatureTable
+
+void FeatureTable::validate() const {
+  if (columns.empty()) throw DataError(source + ": no descriptors");
+  for (const auto& v : views) {
+    const std::string where = source + ": view " + v.category + "/" + v.instance + "/" + std::to_string(v.view);
+    if (v.global.size() != columns.size() || v.local.size() != columns.size() ||
+        v.failed.size() != columns.size())
+      throw DataError(where + ": descriptor count differs from the table's " +
+                      std::to_string(columns.size()));
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (v.failed[c]) continue;
+      const auto& col = columns[c];
+      if (col.bow) {
+        if (!v.local[c].empty() && (v.local[c].type() != CV_32F || v.local[c].cols != col.dim))
+          throw DataError(where + ": local '" + col.name + "' descriptors are not n × " +
+                          std::to_string(col.dim) + " floats");
+        if (!v.local[c].empty() && !cv::checkRange(v.local[c]))
+          throw DataError(where + ": local '" + col.name + "' descriptors not finite");
+      } else {
+        if (static_cast<int>(v.global[c].size()) != col.dim)
+          throw DataError(where + ": '" + col.name + "' has " + std::to_string(v.global[c].size()) +
+                          " values, the table declares " + std::to_string(col.dim));
+        for (float x : v.global[c])
+          if (!std::isfinite(x)) throw DataError(where + ": '" + col.name + "' has non-finite values");
+      }
+    }
+  }
+}
+
+int FeatureTable::columnIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+// ----------------------------------------------------------------------------------- splits
+
+ClassMapping ClassMapping::thesisMpiIpa() {
+  ClassMapping m;
+  m.exclude = {"perforators", "phones"};
+  m.merge = {{"forks", "silverware"}, {"knives", "silverware"}, {"spoons", "silverware"}};
+  return m;
+}
+
+std::string ClassMapping::apply(const std::string& category) const {
+  if (exclude.count(category)) return {};
+  const auto it = merge.find(category);
+  return it == merge.end() ? category : it->second;
+}
+
+void SplitOptions::validate() const {
+  requireField(train_objects >= 1, "SplitOptions.train_objects", train_objects, "must be >= 1");
+  requireField(min_test_objects >= 1, "SplitOptions.min_test_objects", min_test_objects,
+               "must be >= 1 (at least one object is always tested)");
+  requireField(train_views >= 0, "SplitOptions.train_views", train_views, "must be >= 0");
+}
+
+void ProtocolOptions::validate() const {
+  split.validate();
+  requireField(splits >= 1, "ProtocolOptions.splits", splits, "must be >= 1");
+  bank.validate();
+  fusion.validate();
+  vocabulary.validate();
+}
+
+Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
+                const SplitOptions& options, std::uint64_t seed) {
+  options.validate();
+  Split s;
+  const std::size_t V = table.views.size();
+  s.view_label.assign(V, -1);
+  s.view_object.assign(V, -1);
+  // class → object key → views (sorted by view index later)
+  std::map<std::string, std::map<std::string, std::vector<int>>> objects;
+  for (std::size_t i = 0; i < V; ++i) {
+    const auto& v = table.views[i];
+    const std::string cls = mapping.apply(v.category);
+    if (cls.empty()) continue;
+    if (std::any_of(v.failed.begin(), v.failed.end(), [](bool f) { return f; })) {
+      ++s.excluded_failed_views;
+      continue;
+    }
+    objects[cls][v.category + "/" + v.instance].push_back(static_cast<int>(i));
+  }
+  std::map<std::string, int> object_id;
+  for (auto& [cls, objs] : objects) {
+    const int n = static_cast<int>(objs.size());
+    const int n_train = std::min(options.train_objects, n - options.min_test_objects);
+    if (n_train < 1 || (n_train < options.train_objects && !options.allow_fewer)) {
+      s.excluded_classes.push_back(cls + ": " + std::to_string(n) + " objects, needs at least " +
+                                   std::to_string((options.allow_fewer ? 1 : options.train_objects) +
+                                                  options.min_test_objects));
+      continue;
+    }
+    const int label = static_cast<int>(s.class_names.size());
+    s.class_names.push_back(cls);
+    std::vector<std::string> keys;
+    for (auto& [k, views] : objs) keys.push_back(k);
+    Rng rng(deriveSeed(seed, nameHash(cls)));
+    std::shuffle(keys.begin(), keys.end(), rng.engine());
+    for (int o = 0; o < n; ++o) {
+      const std::string& key = keys[static_cast<std::size_t>(o)];
+      const bool train = o < n_train;
+      (train ? s.train_objects : s.test_objects).insert(key);
+      const int id = object_id.emplace(key, static_cast<int>(object_id.size())).first->second;
+      std::vector<int> views = objs[key];
+      std::sort(views.begin(), views.end(), [&](int a, int b) {
+        return table.views[static_cast<std::size_t>(a)].view < table.views[static_cast<std::size_t>(b)].view;
+      });
+      // Alternate turntable steps: even positions train, odd positions test (one every 20°
+      // each when the object has 36 views 10° apart).
+      std::vector<int> side;
+      for (std::size_t p = train ? 0 : 1; p < views.size(); p += 2) side.push_back(views[p]);
+      if (train && options.train_views > 0 && options.train_views < static_cast<int>(side.size())) {
+        std::vector<int> sub;
+        const int m = static_cast<int>(side.size());
+        for (int k = 0; k < options.train_views; ++k) sub.push_back(side[static_cast<std::size_t>(k * m / options.train_views)]);
+        side = sub;
+      }
+      for (int v : side) {
+        s.view_label[static_cast<std::size_t>(v)] = label;
+        s.view_object[static_cast<std::size_t>(v)] = id;
+        (train ? s.train_views : s.test_views).push_back(v);
+      }
+    }
+  }
+  if (s.class_names.size() < 2)
+    throw DataError(table.source + ": fewer than 2 classes left for the split (" +
+                    std::to_string(s.excluded_classes.size()) + " excluded for too few objects)");
+  return s;
+}
+
+// ------------------------------------------------------------------------ bag of words etc.
+
+std::vector<features::Vocabulary> buildVocabularies(const FeatureTable& table,
+                                                    const std::vector<int>& train_views,
+                                                    const features::VocabularyOptions& options) {
+  std::vector<features::Vocabulary> vocab(table.columns.size());
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    if (!table.columns[c].bow) continue;
+    std::vector<cv::Mat> sets;
+    for (int v : train_views) sets.push_back(table.views[static_cast<std::size_t>(v)].local[c]);
+    vocab[c] = features::Vocabulary::build(sets, options, table.columns[c].name, table.columns[c].options);
+  }
+  return vocab;
+}
+
+std::vector<FeatureMatrix> descriptorMatrices(const FeatureTable& table,
+                                              const std::vector<int>& views,
+                                              const std::vector<features::Vocabulary>& vocab) {
+  std::vector<FeatureMatrix> out(table.columns.size());
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    const bool bow = table.columns[c].bow;
+    if (bow && (c >= vocab.size() || vocab[c].empty()))
+      throw DataError("descriptor '" + table.columns[c].name + "': no vocabulary");
+    const int dim = bow ? vocab[c].size() : table.columns[c].dim;
+    out[c].resize(static_cast<Eigen::Index>(views.size()), dim);
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      const auto& v = table.views[static_cast<std::size_t>(views[i])];
+      const std::vector<float> h = bow ? vocab[c].histogram(v.local[c]) : v.global[c];
+      for (int j = 0; j < dim; ++j) out[c](static_cast<Eigen::Index>(i), j) = h[static_cast<std::size_t>(j)];
+    }
+  }
+  return out;
+}
+
+// -------------------------------------------------------------------------------- one split
+
+SplitResult runSplit(const FeatureTable& table, const Split& split, const ProtocolOptions& options,
+                     std::uint64_t seed, Progress* progress) {
+  options.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  features::VocabularyOptions vo = options.vocabulary;
+  vo.seed = deriveSeed(seed, 77);
+  const auto vocab = buildVocabularies(table, split.train_views, vo);
+  TrainingSet ts;
+  ts.class_names = split.class_names;
+  std::map<std::string, std::string> modality;
+  for (const auto& c : table.columns) {
+    ts.descriptor_names.push_back(c.name);
+    modality[c.name] = c.modality;
+  }
+  ts.features = descriptorMatrices(table, split.train_views, vocab);
+  for (int v : split.train_views) {
+    ts.labels.push_back(split.view_label[static_cast<std::size_t>(v)]);
+    ts.groups.push_back(split.view_object[static_cast<std::size_t>(v)]);
+  }
+  SvmBankOptions bo = options.bank;
+  bo.seed = deriveSeed(seed, 1);
+  FusionOptions fo = options.fusion;
+  fo.seed = deriveSeed(seed, 2);
+  const CompositeClassifier cc = CompositeClassifier::train(ts, modality, {}, bo, fo, progress);
+  SplitResult r;
+  r.split = split;
+  r.train_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const std::vector<FeatureMatrix> test = descriptorMatrices(table, split.test_views, vocab);
+  const int n = static_cast<int>(split.class_names.size());
+  for (const auto& c : table.columns) r.descriptor.emplace(c.name, learn::ConfusionMatrix(n));
+  for (const auto& [m, f] : cc.modes()) {
+    r.mode.emplace(m, learn::ConfusionMatrix(n));
+    r.mode_scores[m] = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(split.test_views.size()), n);
+  }
+  for (std::size_t i = 0; i < split.test_views.size(); ++i) {
+    const int truth = split.view_label[static_cast<std::size_t>(split.test_views[i])];
+    r.test_labels.push_back(truth);
+    std::vector<const float*> raw;
+    for (const auto& m : test) raw.push_back(m.row(static_cast<Eigen::Index>(i)).data());
+    const auto svm = cc.bankDecisions(raw);
+    for (std::size_t k = 0; k < table.columns.size(); ++k) {
+      // Single descriptor (Fig. 17): the class whose SVM answers most strongly.
+      const int pred = static_cast<int>(std::max_element(svm[k].begin(), svm[k].end()) - svm[k].begin());
+      r.descriptor.at(table.columns[k].name).add(truth, pred);
+    }
+    for (const auto& [m, f] : cc.modes()) {
+      const Prediction p = cc.fuse(m, svm);
+      r.mode.at(m).add(truth, p.label);
+      for (int c = 0; c < n; ++c) r.mode_scores[m](static_cast<Eigen::Index>(i), c) = p.scores[static_cast<std::size_t>(c)];
+    }
+  }
+  return r;
+}
+
+// ------------------------------------------------------------------------------- aggregate
+
+ProtocolReport runProtocol(const FeatureTable& table, const ProtocolOptions& options,
+                           Progress* progress) {
+  options.validate();
+  table.validate();
+  ProtocolReport rep;
+  std::map<std::string, std::vector<double>> mode_acc, desc_acc;
+  std::map<std::string, std::map<std::string, std::vector<double>>> per_class;
+  std::map<std::string, std::vector<Eigen::MatrixXd>> scores;
+  std::vector<int> all_labels;
+  double train_s = 0;
+  for (int s = 0; s < options.splits; ++s) {
+    const std::uint64_t seed = deriveSeed(options.seed, static_cast<std::uint64_t>(s));
+    const Split split = makeSplit(table, options.mapping, options.split, seed);
+    if (s == 0) {
+      rep.class_names = split.class_names;
+      rep.excluded_classes = split.excluded_classes;
+      rep.excluded_failed_views = split.excluded_failed_views;
+    } else if (split.class_names != rep.class_names) {
+      throw DataError(table.source + ": splits disagree on the classes");
+    }
+    const SplitResult r = runSplit(table, split, options, seed, progress);
+    train_s += r.train_seconds;
+    for (const auto& [m, cm] : r.mode) {
+      mode_acc[m].push_back(cm.normalizedAccuracy());
+      const auto pc = cm.perClassAccuracy();
+      for (std::size_t c = 0; c < pc.size(); ++c)
+        if (!std::isnan(pc[c])) per_class[m][rep.class_names[c]].push_back(pc[c]);
+      auto it = rep.mode_confusion.find(m);
+      if (it == rep.mode_confusion.end()) rep.mode_confusion.emplace(m, cm);
+      else it->second.merge(cm);
+      scores[m].push_back(r.mode_scores.at(m));
+    }
+    for (const auto& [d, cm] : r.descriptor) {
+      desc_acc[d].push_back(cm.normalizedAccuracy());
+      auto it = rep.descriptor_confusion.find(d);
+      if (it == rep.descriptor_confusion.end()) rep.descriptor_confusion.emplace(d, cm);
+      else it->second.merge(cm);
+    }
+    all_labels.insert(all_labels.end(), r.test_labels.begin(), r.test_labels.end());
+  }
+  rep.splits = options.splits;
+  rep.train_seconds_mean = train_s / options.splits;
+  for (auto& [m, v] : mode_acc) rep.mode_accuracy[m] = learn::meanStd(v);
+  for (auto& [d, v] : desc_acc) rep.descriptor_accuracy[d] = learn::meanStd(v);
+  for (auto& [m, pcs] : per_class)
+    for (auto& [c, v] : pcs) rep.mode_per_class[m][c] = learn::meanStd(v).mean;
+  for (auto& [m, list] : scores) {
+    Eigen::Index rows = 0;
+    for (const auto& s : list) rows += s.rows();
+    Eigen::MatrixXd all(rows, static_cast<Eigen::Index>(rep.class_names.size()));
+    Eigen::Index at = 0;
+    for (const auto& s : list) {
+      all.middleRows(at, s.rows()) = s;
+      at += s.rows();
+    }
+    rep.mode_roc[m] = learn::pooledOneVsRestRoc(all, all_labels);
+  }
+  return rep;
+}
+
+Json ProtocolReport::toJson() const {
+  Json j;
+  Json modes = Json::object();
+  for (const auto& [m, a] : mode_accuracy) {
+    Json mj = {{"accuracy", a.mean}, {"std", a.std}};
+    const auto roc = mode_roc.find(m);
+    if (roc != mode_roc.end()) {
+      mj["eer"] = roc->second.eer;
+      mj["auc"] = roc->second.auc;
+    }
+    const auto pc = mode_per_class.find(m);
+    if (pc != mode_per_class.end()) mj["per_class"] = pc->second;
+    modes[m] = mj;
+  }
+  j["modes"] = modes;
+  Json desc = Json::object();
+  for (const auto& [d, a] : descriptor_accuracy) {
+    Json dj = {{"accuracy", a.mean}, {"std", a.std}};
+    const auto cm = descriptor_confusion.find(d);
+    if (cm != descriptor_confusion.end()) {
+      Json pc = Json::object();
+      const auto acc = cm->second.perClassAccuracy();
+      for (std::size_t c = 0; c < acc.size(); ++c) pc[class_names[c]] = std::isnan(acc[c]) ? Json(nullptr) : Json(acc[c]);
+      dj["per_class_pooled"] = pc;
+    }
+    desc[d] = dj;
+  }
+  j["descriptors"] = desc;
+  j["classes"] = class_names;
+  j["splits"] = splits;
+  j["excluded_classes"] = excluded_classes;
+  j["excluded_failed_views"] = excluded_failed_views;
+  j["train_seconds_per_split"] = train_seconds_mean;
+  return j;
+}
+
+}  // namespace mop::classify

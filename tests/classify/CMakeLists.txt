@@ -1,0 +1,4 @@
+mop_add_test(classify
+  SOURCES split_test.cpp composite_test.cpp
+  DEPENDS mop::classify)
+target_include_directories(test_classify PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "mop/classify/protocol.hpp"
+#include "mop/core/error.hpp"
+#include "synthetic_table.hpp"
+
+using namespace mop;
+using namespace mop::classify;
+
+TEST(Split, NoObjectOnBothSidesAndViewsAlternate) {
+  test::SyntheticTableOptions so;
+  so.objects = 8;
+  so.views = 36;
+  so.with_bow = false;
+  const FeatureTable t = test::syntheticTable(so);
+  SplitOptions opt;  // 6 training objects per class
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Split s = makeSplit(t, {}, opt, seed);
+    for (const auto& o : s.train_objects) EXPECT_EQ(s.test_objects.count(o), 0u) << o;
+    EXPECT_EQ(s.train_objects.size(), 4u * 6u);
+    EXPECT_EQ(s.test_objects.size(), 4u * 2u);
+    EXPECT_EQ(s.train_views.size(), 24u * 18u);  // 18 training views per object
+    EXPECT_EQ(s.test_views.size(), 8u * 18u);
+    std::set<int> train_v(s.train_views.begin(), s.train_views.end());
+    for (int v : s.test_views) EXPECT_EQ(train_v.count(v), 0u);
+    for (int v : s.train_views) EXPECT_EQ(t.views[static_cast<std::size_t>(v)].view % 2, 0);  // 0°, 20°, ...
+    for (int v : s.test_views) EXPECT_EQ(t.views[static_cast<std::size_t>(v)].view % 2, 1);   // 10°, 30°, ...
+    for (int v : s.train_views) {
+      const auto& vf = t.views[static_cast<std::size_t>(v)];
+      EXPECT_TRUE(s.train_objects.count(vf.category + "/" + vf.instance));
+    }
+  }
+  const Split a = makeSplit(t, {}, opt, 5), b = makeSplit(t, {}, opt, 5), c = makeSplit(t, {}, opt, 6);
+  EXPECT_EQ(a.train_objects, b.train_objects);
+  EXPECT_NE(a.train_objects, c.train_objects);
+}
+
+TEST(Split, SmallClassesKeepATestObjectAndTrainingViewsSubsample) {
+  test::SyntheticTableOptions so;
+  so.objects = 3;
+  so.views = 36;
+  so.with_bow = false;
+  const FeatureTable t = test::syntheticTable(so);
+  SplitOptions opt;
+  opt.train_views = 3;  // one every 120°
+  const Split s = makeSplit(t, {}, opt, 1);
+  EXPECT_EQ(s.train_objects.size(), 4u * 2u);  // 3 objects: 2 train, 1 test
+  EXPECT_EQ(s.test_objects.size(), 4u * 1u);
+  EXPECT_EQ(s.train_views.size(), 8u * 3u);
+  std::set<int> angles;
+  for (int v : s.train_views) angles.insert(t.views[static_cast<std::size_t>(v)].view);
+  EXPECT_EQ(angles, (std::set<int>{0, 12, 24}));  // 0°, 120°, 240°
+  opt.allow_fewer = false;  // now classes with < 7 objects are excluded, and too few remain
+  EXPECT_THROW(makeSplit(t, {}, opt, 1), DataError);
+}
+
+TEST(Split, ExclusionMergingAndFailedViewsAreReported) {
+  test::SyntheticTableOptions so;
+  so.classes = 4;
+  so.objects = 3;
+  so.with_bow = false;
+  FeatureTable t = test::syntheticTable(so);
+  // class3 has only one object left: it cannot keep a test object and train.
+  t.views.erase(std::remove_if(t.views.begin(), t.views.end(),
+                               [](const ViewFeatures& v) { return v.category == "class3" && v.instance != "obj0"; }),
+                t.views.end());
+  t.views[0].failed[1] = true;  // a view whose descriptor failed
+  ClassMapping m;
+  m.merge = {{"class1", "merged"}, {"class2", "merged"}};
+  const Split s = makeSplit(t, m, {}, 3);
+  EXPECT_EQ(s.class_names, (std::vector<std::string>{"class0", "merged"}));
+  ASSERT_EQ(s.excluded_classes.size(), 1u);
+  EXPECT_NE(s.excluded_classes[0].find("class3"), std::string::npos);
+  EXPECT_EQ(s.excluded_failed_views, 1);
+  EXPECT_EQ(s.view_label[0], -1);
+  // merged class: 6 objects → 5 train, 1 test
+  int merged_test = 0;
+  for (const auto& o : s.test_objects) merged_test += o.rfind("class0", 0) != 0;
+  EXPECT_EQ(merged_test, 1);
+  m.exclude = {"class0"};
+  EXPECT_EQ(m.apply("class0"), "");
+  EXPECT_EQ(ClassMapping::thesisMpiIpa().apply("knives"), "silverware");
+  EXPECT_EQ(ClassMapping::thesisMpiIpa().apply("phones"), "");
+}
