@@ -2,7 +2,7 @@
 //! \file mlp.hpp
 //! Multilayer perceptrons through OpenCV ml ANN_MLP (sec. 2.5.2): symmetric sigmoid units
 //! f(x) = (1 − e^{−x}) / (1 + e^{−x}) (ANN_MLP::SIGMOID_SYM with α = β = 1), so every output
-//! lies in (−1, 1), trained by RPROP on targets ±1 without output rescaling. Inputs are
+//! lies in [−1, 1], trained by RPROP on targets ±1 without output rescaling. Inputs are
 //! standardised by OpenCV from the training data. The number of hidden layers and nodes is
 //! chosen by cross-validation (selectMlpStructure).
 
@@ -39,7 +39,7 @@ class Mlp {
 
   //! Trains on rows of `x` with targets `y` (rows × outputs, values in [−1, 1]).
   static Mlp train(const FeatureMatrix& x, const FeatureMatrix& y, const MlpOptions& options);
-  //! Outputs for one input row (inputs() values), each in (−1, 1).
+  //! Outputs for one input row (inputs() values), each in [−1, 1].
   std::vector<float> predict(const float* x) const;
   FeatureMatrix predict(const FeatureMatrix& x) const;
   int inputs() const;
