@@ -54,5 +54,6 @@ void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
 void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& g);
 void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g);
 void registerSceneCommand(CLI::App& app, const GlobalOptions& g);
+void registerSynthInhandCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

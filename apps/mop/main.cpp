@@ -44,6 +44,7 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerBenchRenderCommand(app, g);
   registerSynthTurntableCommand(app, g);
   registerSceneCommand(app, g);
+  registerSynthInhandCommand(app, g);
 }
 
 int runMop(const std::vector<std::string>& args) {

@@ -145,7 +145,7 @@ Eigen::VectorXd InHandGeometry::homePose() const {
   // Torso upright, upper arm lowered and turned in, elbow bent ~80°, forearm turned so that the
   // palm faces the eyes (checked by the tests: visible, θ < 45°).
   Eigen::VectorXd q(kIcubArmJoints);
-  q << 0, 0, 0, -65, 40, 20, 100, -70, -10, 30;
+  q << 0, 0, 0, -30, 28, -3, 83, -65, -2, 0;
   return q * kDeg;
 }
 

@@ -36,7 +36,7 @@ struct InHandGeometryOptions {
   //! Eye camera intrinsics (iCub dragonfly cameras at 320×240).
   Intrinsics intrinsics = defaultEyeIntrinsics();
   //! A configuration shows the object only when the eye–object distance lies in this range [m].
-  double min_view_distance_m = 0.12;
+  double min_view_distance_m = 0.20;
   double max_view_distance_m = 0.65;
   //! … and when the object lies within this angle of the head's forward direction [deg]
   //! (neck yaw ±55° plus eye version ±50° would allow more; the gaze controller keeps well inside).
