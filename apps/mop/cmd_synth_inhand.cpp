@@ -44,6 +44,7 @@ struct SynthInhandArgs {
   std::string out;
   std::string dump_set;
   std::string contact_sheet;
+  std::size_t reachability = 0;
   bool json = false;
 };
 
@@ -113,13 +114,29 @@ void writeContactSheet(const std::string& dataset_dir, const std::string& path) 
     for (std::size_t k = 0; k < s.size() && k < per; ++k)
       s[k].copyTo(sheet(cv::Rect(x0 + static_cast<int>(k) * 160, y0 + 18, 160, 120)));
   }
+  // Format from the extension (.png, .jpg); written under a temporary name and renamed.
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+    throw IoError(path, "contact sheet must be .png or .jpg");
   writeFileAtomic(path, [&](const std::string& tmp) {
-    if (!cv::imwrite(tmp + ".png", sheet)) throw IoError(path, "could not write the contact sheet");
-    std::filesystem::rename(tmp + ".png", tmp);
+    const std::vector<int> params = {cv::IMWRITE_JPEG_QUALITY, 88};
+    if (!cv::imwrite(tmp + ext, sheet, params)) throw IoError(path, "could not write the contact sheet");
+    std::filesystem::rename(tmp + ext, tmp);
   });
 }
 
 void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
+  if (a.reachability > 0) {
+    // The reachable part of the view sphere (sec. 3.6): uniform joint samples within the limits.
+    sim::InHandGeometryOptions go;
+    go.grasp_rotation_deg = Eigen::Vector3d(a.grasp.at(0), a.grasp.at(1), a.grasp.at(2));
+    const sim::ReachabilityReport r = sim::measureReachability(sim::InHandGeometry(go), a.reachability, a.seed);
+    Json j = r.toJson();
+    if (!a.json) j.erase("counts");
+    printJson(j);
+    if (a.out.empty() && a.dump_set.empty()) return;
+  }
+  if (a.set.empty()) throw UsageError("synth inhand: --set NAME is required");
   // Everything is checked before the first file is written.
   const bool is_file = !sim::isInHandPreset(a.set) && std::filesystem::exists(a.set);
   if (!is_file && !sim::isInHandPreset(a.set)) sim::inHandPresetJson(a.set);  // InvalidArgument naming the presets
@@ -273,8 +290,8 @@ void registerSynthInhandCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = synth->add_subcommand(
       "inhand", "render the iCub in-hand rig holding each object of a set (sec. 3.1, 3.3.1)");
   cmd->add_option("--set", a->set,
-                  "object set: boxes24, cups-dots, brown-cups, teaboxes, office8, or a mop-object-set JSON file")
-      ->required();
+                  "object set: boxes24, cups-dots, brown-cups, teaboxes, office8, or a mop-object-set JSON file "
+                  "(required unless --reachability)");
   cmd->add_option("--objects", a->objects, "comma-separated subset of the set's objects");
   cmd->add_option("--viewpoints", a->viewpoints, "viewpoints per object, area-uniform on the band (default 12)");
   cmd->add_option("--theta-min", a->theta_min, "lower elevation of the band [deg] (default 0)");
@@ -293,7 +310,9 @@ void registerSynthInhandCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--table-samples", a->table_samples, "joint samples of the viewpoint->joint table (default 20000)");
   cmd->add_option("--out", a->out, "output dataset directory");
   cmd->add_option("--dump-set", a->dump_set, "write the object set as mop-object-set JSON");
-  cmd->add_option("--contact-sheet", a->contact_sheet, "also write a PNG mosaic of the left-eye views");
+  cmd->add_option("--contact-sheet", a->contact_sheet, "also write a mosaic of the left-eye views (.png or .jpg)");
+  cmd->add_option("--reachability", a->reachability,
+                  "sample N joint configurations and print the reachable part of the view sphere");
   cmd->add_flag("--json", a->json, "print a JSON summary on stdout");
   cmd->callback([a, &g]() { runSynthInhand(*a, g); });
 }
