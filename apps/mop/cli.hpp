@@ -57,5 +57,6 @@ void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& g);
 void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g);
 void registerSceneCommand(CLI::App& app, const GlobalOptions& g);
 void registerTrainCommand(CLI::App& app, const GlobalOptions& g);
+void registerSynthInhandCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

@@ -47,6 +47,7 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerSynthTurntableCommand(app, g);
   registerSceneCommand(app, g);
   registerTrainCommand(app, g);
+  registerSynthInhandCommand(app, g);
 }
 
 int runMop(const std::vector<std::string>& args) {
