@@ -63,6 +63,9 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
   steps.push_back({"what the simulated dataset holds", {"info", tt}});
   // `mop features` does not yet fuse datasets whose depth comes from a separate ToF camera
   // (the turntable rig's layout), so the descriptor step is not part of the demo yet.
+  steps.push_back({"simulated iCub holding the cups-dots set (sec. 3.2.5): eye images at sampled viewpoints",
+                   {"synth", "inhand", "--set", "cups-dots", "--viewpoints", quick ? "4" : "40", "--out",
+                    out + "/inhand"}});
   std::vector<std::string> seg{"experiment", "segmentation", "--out", out + "/segmentation"};
   if (quick) seg.push_back("--quick");
   steps.push_back({"in-hand figure/ground segmentation: Lab GMMs + graph cut + disparity (sec. 3.1.2)", seg});
