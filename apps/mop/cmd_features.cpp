@@ -11,6 +11,7 @@
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/features/extraction.hpp"
 #include "mop/features/registry.hpp"
+#include "mop/fusion/tof_to_color.hpp"
 #include "mop/io/dataset.hpp"
 
 namespace mop::cli {
@@ -35,10 +36,11 @@ class DatasetViewSource : public features::ViewSource {
           s.camera.intrinsics() == cam.intrinsics() &&
           s.camera.T_camera_in_world().isApprox(cam.T_camera_in_world(), 1e-9))
         depth_ = name;
-    if (depth_.empty() && !info.fusion_depth.empty())
-      throw IoError(dir, "depth sensor '" + info.fusion_depth + "' is not registered to colour sensor '" +
-                             color_ + "'; ToF-to-colour fusion (mop::fusion) is not available to "
-                             "`mop features` in this build");
+    if (depth_.empty() && !info.fusion_depth.empty()) {
+      // A separate ToF camera: fuse it into the colour camera (sec. 2.3.1, Eq. 1-2).
+      fusion_ = std::make_shared<fusion::TofToColorRegistration>(info.fusionCalibration());
+      depth_ = info.fusion_depth;
+    }
   }
   std::size_t size() const override { return keys_.size(); }
   features::ViewFeatures id(std::size_t i) const override {
@@ -51,10 +53,32 @@ class DatasetViewSource : public features::ViewSource {
   features::ObjectView load(std::size_t i) const override {
     const io::ViewRecord r = reader_.readView(keys_[i]);
     features::ObjectView v;
+    v.seed = std::hash<std::string>{}(keys_[i].str());
+    if (fusion_) {
+      if (!r.depth.count(depth_) || !r.color.count(color_))
+        throw DataError(keys_[i].str() + ": no '" + depth_ + "' depth or '" + color_ + "' colour image");
+      const fusion::FusedView f = fusion_->fuse(r.color.at(color_), r.depth.at(depth_));
+      v.color = f.color;
+      v.points = f.points;
+      v.camera = f.camera;
+      // The object mask on the fused grid: the colour mask where each fused pixel lands.
+      v.mask = f.valid.clone();
+      if (r.mask.count(color_)) {
+        const cv::Mat& m = r.mask.at(color_);
+        for (int y = 0; y < v.mask.rows; ++y)
+          for (int x = 0; x < v.mask.cols; ++x) {
+            if (!v.mask.at<std::uint8_t>(y, x)) continue;
+            const cv::Vec2f u = f.color_coords.at<cv::Vec2f>(y, x);
+            const int ux = static_cast<int>(std::lround(u[0])), uy = static_cast<int>(std::lround(u[1]));
+            const bool in = ux >= 0 && uy >= 0 && ux < m.cols && uy < m.rows && m.at<std::uint8_t>(uy, ux);
+            if (!in) v.mask.at<std::uint8_t>(y, x) = 0;
+          }
+      }
+      return v;
+    }
     v.color = r.color.at(color_);
     if (r.mask.count(color_)) v.mask = r.mask.at(color_);
     v.camera = r.camera(reader_.info(), color_);
-    v.seed = std::hash<std::string>{}(keys_[i].str());
     v.points = cv::Mat(v.color.size(), CV_32FC3, cv::Scalar::all(std::nanf("")));
     if (!depth_.empty() && r.depth.count(depth_)) {
       const cv::Mat& z = r.depth.at(depth_);
@@ -74,6 +98,7 @@ class DatasetViewSource : public features::ViewSource {
   io::DatasetReader reader_;
   std::vector<io::ViewKey> keys_;
   std::string color_, depth_;
+  std::shared_ptr<fusion::TofToColorRegistration> fusion_;  // set for ToF + colour rigs
 };
 
 std::vector<std::string> splitList(const std::string& s) {
