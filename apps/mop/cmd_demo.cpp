@@ -61,8 +61,8 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
                      {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "2", "--views", "36",
                       "--scale", "0.5", "--out", tt}});
   steps.push_back({"what the simulated dataset holds", {"info", tt}});
-  // `mop features` does not yet fuse datasets whose depth comes from a separate ToF camera
-  // (the turntable rig's layout), so the descriptor step is not part of the demo yet.
+  steps.push_back({"fusion (sec. 2.3.1) + the eight descriptors of sec. 2.4 for every view",
+                   {"features", tt, "--out", out + "/features.mopf"}});
   steps.push_back({"simulated iCub holding the cups-dots set (sec. 3.2.5): eye images at sampled viewpoints",
                    {"synth", "inhand", "--set", "cups-dots", "--viewpoints", quick ? "4" : "40", "--out",
                     out + "/inhand"}});
