@@ -29,12 +29,11 @@ void VtmOptions::validate() const {
                "must be >= verifications");
 }
 
-ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
-                          const LearningOptions& options, const ProgressOptions& progress) {
-  options.validate();
-  const int K = static_cast<int>(names.size());
-  std::vector<ObjectModel> models(K);
-  Progress bar("learning objects", K, progress);
+namespace {
+// Runs fn(env, i) for i in [0, n) on OpenMP threads, each with its own environment from
+// make_env; the first exception from any thread is rethrown after the loop.
+template <typename Fn>
+void parallelWithEnvironments(const EnvironmentFactory& make_env, long n, Progress& bar, Fn fn) {
   std::exception_ptr failure;
 #pragma omp parallel
   {
@@ -46,22 +45,10 @@ ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<
       failure = std::current_exception();
     }
 #pragma omp for schedule(dynamic)
-    for (int o = 0; o < K; ++o) {
+    for (long i = 0; i < n; ++i) {
       if (!env) continue;
       try {
-        env->reset(o, deriveSeed(options.seed, o));
-        ViewSphereExplorer explorer(options.exploration);
-        KeyframeSelector selector(options.keyframe_threshold);
-        ObjectModel m;
-        m.name = names[o];
-        for (int v = 0; v < options.views; ++v) {
-          const Viewpoint at = env->measuredViewpoint();
-          explorer.visit(at);
-          const Eigen::VectorXf f = env->observe();
-          if (selector.offer(f)) m.keyframes.push_back({f, at, env->joints()});
-          env->moveTo(explorer.next(at));
-        }
-        models[o] = std::move(m);
+        fn(*env, i);
       } catch (...) {
 #pragma omp critical
         failure = std::current_exception();
@@ -70,6 +57,30 @@ ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<
     }
   }
   if (failure) std::rethrow_exception(failure);
+}
+}  // namespace
+
+ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
+                          const LearningOptions& options, const ProgressOptions& progress) {
+  options.validate();
+  const int K = static_cast<int>(names.size());
+  std::vector<ObjectModel> models(K);
+  Progress bar("learning objects", K, progress);
+  parallelWithEnvironments(make_env, K, bar, [&](InHandEnvironment& env, long o) {
+    env.reset(static_cast<int>(o), deriveSeed(options.seed, o));
+    ViewSphereExplorer explorer(options.exploration);
+    KeyframeSelector selector(options.keyframe_threshold);
+    ObjectModel m;
+    m.name = names[o];
+    for (int v = 0; v < options.views; ++v) {
+      const Viewpoint at = env.measuredViewpoint();
+      explorer.visit(at);
+      const Eigen::VectorXf f = env.observe();
+      if (selector.offer(f)) m.keyframes.push_back({f, at, env.joints()});
+      env.moveTo(explorer.next(at));
+    }
+    models[o] = std::move(m);
+  });
   ObjectMemory memory;
   for (auto& m : models) memory.add(std::move(m));
   return memory;
@@ -107,33 +118,14 @@ std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& mo
   // All trials of all conditions, each identified by (condition, object, repetition).
   std::vector<TrialResult> results(static_cast<std::size_t>(C) * K * T);
   Progress bar("recognition trials", results.size(), progress);
-  std::exception_ptr failure;
-#pragma omp parallel
-  {
-    std::unique_ptr<InHandEnvironment> env;
-    try {
-      env = make_env();
-    } catch (...) {
-#pragma omp critical
-      failure = std::current_exception();
-    }
-#pragma omp for schedule(dynamic)
-    for (long n = 0; n < static_cast<long>(results.size()); ++n) {
-      if (!env) continue;
-      const int c = static_cast<int>(n / (K * T)), o = static_cast<int>((n / T) % K),
-                r = static_cast<int>(n % T);
-      try {
-        // The same seed for every condition: conditions start from the same random view.
-        results[n] = runTrial(model, *env, o, conditions[c].trial,
-                              deriveSeed(options.seed, static_cast<std::uint64_t>(o) * 1000003 + r));
-      } catch (...) {
-#pragma omp critical
-        failure = std::current_exception();
-      }
-      bar.advance();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
+  parallelWithEnvironments(make_env, static_cast<long>(results.size()), bar,
+                           [&](InHandEnvironment& env, long n) {
+    const int c = static_cast<int>(n / (K * T)), o = static_cast<int>((n / T) % K),
+              r = static_cast<int>(n % T);
+    // The same seed for every condition: conditions start from the same random view.
+    results[n] = runTrial(model, env, o, conditions[c].trial,
+                          deriveSeed(options.seed, static_cast<std::uint64_t>(o) * 1000003 + r));
+  });
   std::vector<ConditionResult> out;
   for (int c = 0; c < C; ++c) {
     ConditionResult cr;
