@@ -11,6 +11,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <map>
 #include <unordered_map>
 
 #include "mop/core/check.hpp"
@@ -43,71 +44,105 @@ void main() {
 }
 )";
 
-const char* kFragmentShader = R"(#version 330 core
+// The fragment shader is compiled in variants (macros set by Renderer::Impl::program):
+// OUT_COLOR/OUT_DEPTH/OUT_ID/OUT_SURFACE — a pass computes only what it writes (the
+// time-of-flight pass needs no lighting, colour passes no surface attributes); HAS_TEXTURE,
+// NUM_MARKERS and NUM_LIGHTS with LIGHT_IS_POINT — constant loop counts and light types, so the
+// loops unroll and no per-fragment work is spent on loop control or on the light type (llvmpipe
+// runs dynamic loops over uniforms several times slower). Every variant evaluates the same
+// expressions in the same order for the outputs it has, so its pixels equal those of a shader
+// with uniform loop counts.
+const char* kFragmentShader = R"(
 in vec3 v_pos_cam;
 in vec3 v_nrm_cam;
 in vec3 v_pos_part;
 in vec3 v_nrm_part;
 in vec2 v_uv;
+#if OUT_COLOR
 layout(location = 0) out vec4 o_color;
+#endif
+#if OUT_DEPTH
 layout(location = 1) out float o_depth;
+#endif
+#if OUT_ID
 layout(location = 2) out int o_id;
+#endif
+#if OUT_SURFACE
 layout(location = 3) out vec4 o_surface;
+#endif
 uniform vec3 u_diffuse;
 uniform vec3 u_specular;
 uniform float u_shininess;
 uniform float u_opacity;
 uniform float u_tof_reflectance;
 uniform float u_tof_specularity;
-uniform int u_has_texture;
 uniform sampler2D u_texture;
-uniform int u_num_lights;
 uniform vec4 u_light_vec[4];
 uniform vec3 u_light_color[4];
 uniform vec3 u_ambient;
-uniform int u_num_markers;
 uniform vec4 u_marker_pos[8];
 uniform vec4 u_marker_nrm[8];
 uniform vec4 u_marker_dir[8];
 uniform vec3 u_marker_color[8];
 uniform int u_id;
 void main() {
+#if OUT_COLOR || OUT_SURFACE
   vec3 n = normalize(v_nrm_cam);
   vec3 v = normalize(-v_pos_cam);
   if (dot(n, v) < 0.0) n = -n;  // two-sided lighting
+#endif
+#if OUT_COLOR || OUT_SURFACE
   vec3 base = u_diffuse;
-  if (u_has_texture != 0) base *= texture(u_texture, v_uv).rgb;
-  vec3 np = normalize(v_nrm_part);
-  for (int i = 0; i < u_num_markers; ++i) {
-    vec3 d = v_pos_part - u_marker_pos[i].xyz;
-    vec3 mn = u_marker_nrm[i].xyz;
-    float h = dot(d, mn);
-    vec3 t = d - h * mn;
-    bool tape = u_marker_dir[i].w > 0.5;
-    float reach = tape ? max(u_marker_pos[i].w, u_marker_nrm[i].w) : u_marker_pos[i].w;
-    if (abs(h) > 0.5 * reach + 0.001 || dot(np, mn) < 0.5) continue;
-    bool inside;
-    if (tape) {
-      vec3 dir = u_marker_dir[i].xyz;
-      inside = abs(dot(t, dir)) <= u_marker_pos[i].w && abs(dot(t, cross(mn, dir))) <= u_marker_nrm[i].w;
-    } else {
-      inside = length(t) <= u_marker_pos[i].w;
+#if HAS_TEXTURE
+  base *= texture(u_texture, v_uv).rgb;
+#endif
+#if NUM_MARKERS > 0
+  {
+    vec3 np = normalize(v_nrm_part);
+    for (int i = 0; i < NUM_MARKERS; ++i) {
+      vec3 d = v_pos_part - u_marker_pos[i].xyz;
+      vec3 mn = u_marker_nrm[i].xyz;
+      float h = dot(d, mn);
+      vec3 t = d - h * mn;
+      bool tape = u_marker_dir[i].w > 0.5;
+      float reach = tape ? max(u_marker_pos[i].w, u_marker_nrm[i].w) : u_marker_pos[i].w;
+      if (abs(h) > 0.5 * reach + 0.001 || dot(np, mn) < 0.5) continue;
+      bool inside;
+      if (tape) {
+        vec3 dir = u_marker_dir[i].xyz;
+        inside = abs(dot(t, dir)) <= u_marker_pos[i].w && abs(dot(t, cross(mn, dir))) <= u_marker_nrm[i].w;
+      } else {
+        inside = length(t) <= u_marker_pos[i].w;
+      }
+      if (inside) base = u_marker_color[i];
     }
-    if (inside) base = u_marker_color[i];
   }
+#endif
+#endif
+#if OUT_COLOR
   vec3 c = u_ambient * base;
-  for (int i = 0; i < u_num_lights; ++i) {
-    vec3 l = u_light_vec[i].w > 0.5 ? normalize(u_light_vec[i].xyz - v_pos_cam) : u_light_vec[i].xyz;
+#if NUM_LIGHTS > 0
+  const bool kPointLight[NUM_LIGHTS] = bool[NUM_LIGHTS](LIGHT_IS_POINT);
+  for (int i = 0; i < NUM_LIGHTS; ++i) {
+    vec3 l = kPointLight[i] ? normalize(u_light_vec[i].xyz - v_pos_cam) : u_light_vec[i].xyz;
     float ndl = dot(n, l);
     if (ndl <= 0.0) continue;
     vec3 hv = normalize(l + v);
     c += u_light_color[i] * (base * ndl + u_specular * pow(max(dot(n, hv), 0.0), u_shininess));
   }
+#endif
   o_color = vec4(clamp(c, 0.0, 1.0), u_opacity);
+#endif
+#if OUT_DEPTH
   o_depth = v_pos_cam.z;
+#endif
+#if OUT_ID
   o_id = u_id;
+#endif
+#if OUT_SURFACE
   float ir = u_tof_reflectance >= 0.0 ? u_tof_reflectance : dot(base, vec3(0.299, 0.587, 0.114));
   o_surface = vec4(ir, abs(dot(n, v)), u_tof_specularity, u_opacity);
+#endif
 }
 )";
 
@@ -133,9 +168,15 @@ std::string eglErrorString(EGLint e) {
   return s.str();
 }
 
-GLuint compileShader(GLenum type, const char* src) {
+GLuint compileShader(GLenum type, const char* src, const std::string& prefix = "") {
   GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
+  const std::string head = "#version 330 core\n" + prefix;
+  const bool has_version = std::strncmp(src, "#version", 8) == 0;
+  const char* srcs[2] = {head.c_str(), src};
+  if (has_version)
+    glShaderSource(s, 1, &src, nullptr);
+  else
+    glShaderSource(s, 2, srcs, nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -148,8 +189,8 @@ GLuint compileShader(GLenum type, const char* src) {
   return s;
 }
 
-GLuint linkProgram(const char* vs, const char* fs) {
-  GLuint v = compileShader(GL_VERTEX_SHADER, vs), f = compileShader(GL_FRAGMENT_SHADER, fs);
+GLuint linkProgram(const char* vs, const char* fs, const std::string& fs_prefix = "") {
+  GLuint v = compileShader(GL_VERTEX_SHADER, vs), f = compileShader(GL_FRAGMENT_SHADER, fs, fs_prefix);
   GLuint p = glCreateProgram();
   glAttachShader(p, v);
   glAttachShader(p, f);
@@ -166,6 +207,15 @@ GLuint linkProgram(const char* vs, const char* fs) {
   }
   return p;
 }
+
+//! One variant of the scene shader (see kFragmentShader) with its uniform locations.
+struct ShadingProgram {
+  GLuint prog = 0;
+  GLint u_part_to_cam, u_normal_to_cam, u_proj, u_diffuse, u_specular, u_shininess, u_opacity,
+      u_tof_reflectance, u_tof_specularity, u_texture, u_light_vec, u_light_color, u_ambient,
+      u_marker_pos, u_marker_nrm, u_marker_dir, u_marker_color, u_id;
+  std::uint64_t frame = 0;  // last frame whose per-frame uniforms were set
+};
 
 struct GpuMesh {
   std::weak_ptr<const Mesh> owner;
@@ -227,17 +277,16 @@ struct Renderer::Impl {
   EGLDisplay dpy = EGL_NO_DISPLAY;
   EGLContext ctx = EGL_NO_CONTEXT;
   std::string desc;
-  GLuint prog = 0, bg_prog = 0, bg_vao = 0, bg_tex = 0;
+  std::map<std::string, ShadingProgram> programs;  // by variant macros, compiled on first use
+  std::uint64_t frame = 0;                          // render passes so far
+  GLuint bg_prog = 0, bg_vao = 0, bg_tex = 0;
   GLuint fbo = 0, rb_depth = 0, att[4] = {0, 0, 0, 0};
   int fb_w = 0, fb_h = 0;
   std::unordered_map<const Mesh*, GpuMesh> meshes;
   std::unordered_map<const Texture*, GpuTexture> textures;
   std::vector<std::unique_ptr<DistortionMap>> dmaps;  // a few cameras (stereo pair, ToF)
-  // uniform locations
-  GLint u_part_to_cam, u_normal_to_cam, u_proj, u_diffuse, u_specular, u_shininess, u_opacity,
-      u_tof_reflectance, u_tof_specularity, u_has_texture, u_texture, u_num_lights, u_light_vec,
-      u_light_color, u_ambient, u_num_markers, u_marker_pos, u_marker_nrm, u_marker_dir,
-      u_marker_color, u_id, u_bg_texture;
+  GLint u_bg_texture = -1;
+  cv::Mat bgra;  // colour read-back buffer, reused between frames
 
   void makeCurrent() {
     if (eglGetCurrentContext() != ctx && !eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
@@ -330,36 +379,57 @@ struct Renderer::Impl {
     d << "OpenGL " << reinterpret_cast<const char*>(glGetString(GL_VERSION)) << " / "
       << reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     desc = d.str();
-    prog = linkProgram(kVertexShader, kFragmentShader);
+    program(variantDefines(RenderOutputs{}, "", false, 0));  // fails early when GLSL does not compile
     bg_prog = linkProgram(kBackgroundVertexShader, kBackgroundFragmentShader);
-    auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
-    u_part_to_cam = loc("u_part_to_cam");
-    u_normal_to_cam = loc("u_normal_to_cam");
-    u_proj = loc("u_proj");
-    u_diffuse = loc("u_diffuse");
-    u_specular = loc("u_specular");
-    u_shininess = loc("u_shininess");
-    u_opacity = loc("u_opacity");
-    u_tof_reflectance = loc("u_tof_reflectance");
-    u_tof_specularity = loc("u_tof_specularity");
-    u_has_texture = loc("u_has_texture");
-    u_texture = loc("u_texture");
-    u_num_lights = loc("u_num_lights");
-    u_light_vec = loc("u_light_vec");
-    u_light_color = loc("u_light_color");
-    u_ambient = loc("u_ambient");
-    u_num_markers = loc("u_num_markers");
-    u_marker_pos = loc("u_marker_pos");
-    u_marker_nrm = loc("u_marker_nrm");
-    u_marker_dir = loc("u_marker_dir");
-    u_marker_color = loc("u_marker_color");
-    u_id = loc("u_id");
     u_bg_texture = glGetUniformLocation(bg_prog, "u_texture");
     glGenVertexArrays(1, &bg_vao);
     glGenTextures(1, &bg_tex);
     glGenFramebuffers(1, &fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  }
+
+  //! The macros of one shader variant; `light_types` holds one 'P' (point) or 'D' per light.
+  static std::string variantDefines(const RenderOutputs& out, const std::string& light_types, bool texture,
+                                    int markers) {
+    std::string d;
+    d += std::string("#define OUT_COLOR ") + (out.color ? "1" : "0") + "\n";
+    d += std::string("#define OUT_DEPTH ") + (out.depth ? "1" : "0") + "\n";
+    d += std::string("#define OUT_ID ") + (out.object_id ? "1" : "0") + "\n";
+    d += std::string("#define OUT_SURFACE ") + (out.surface ? "1" : "0") + "\n";
+    d += std::string("#define HAS_TEXTURE ") + (texture ? "1" : "0") + "\n";
+    d += "#define NUM_MARKERS " + std::to_string(markers) + "\n";
+    d += "#define NUM_LIGHTS " + std::to_string(light_types.size()) + "\n";
+    d += "#define LIGHT_IS_POINT ";
+    for (std::size_t i = 0; i < light_types.size(); ++i) d += std::string(i ? ", " : "") + (light_types[i] == 'P' ? "true" : "false");
+    d += "\n";
+    return d;
+  }
+
+  ShadingProgram& program(const std::string& defs) {
+    ShadingProgram& p = programs[defs];
+    if (p.prog) return p;
+    p.prog = linkProgram(kVertexShader, kFragmentShader, defs);
+    auto loc = [&](const char* name) { return glGetUniformLocation(p.prog, name); };
+    p.u_part_to_cam = loc("u_part_to_cam");
+    p.u_normal_to_cam = loc("u_normal_to_cam");
+    p.u_proj = loc("u_proj");
+    p.u_diffuse = loc("u_diffuse");
+    p.u_specular = loc("u_specular");
+    p.u_shininess = loc("u_shininess");
+    p.u_opacity = loc("u_opacity");
+    p.u_tof_reflectance = loc("u_tof_reflectance");
+    p.u_tof_specularity = loc("u_tof_specularity");
+    p.u_texture = loc("u_texture");
+    p.u_light_vec = loc("u_light_vec");
+    p.u_light_color = loc("u_light_color");
+    p.u_ambient = loc("u_ambient");
+    p.u_marker_pos = loc("u_marker_pos");
+    p.u_marker_nrm = loc("u_marker_nrm");
+    p.u_marker_dir = loc("u_marker_dir");
+    p.u_marker_color = loc("u_marker_color");
+    p.u_id = loc("u_id");
+    return p;
   }
 
   void destroy() {
@@ -376,7 +446,8 @@ struct Renderer::Impl {
       glDeleteFramebuffers(1, &fbo);
       glDeleteTextures(1, &bg_tex);
       glDeleteVertexArrays(1, &bg_vao);
-      glDeleteProgram(prog);
+      for (auto& [k, p] : programs)
+        if (p.prog) glDeleteProgram(p.prog);
       glDeleteProgram(bg_prog);
       eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     }
@@ -592,10 +663,11 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
   const float one = 1.0f;
   glDepthMask(GL_TRUE);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glClearBufferfv(GL_COLOR, 0, bg);
-  glClearBufferfv(GL_COLOR, 1, zero);
-  glClearBufferiv(GL_COLOR, 2, izero);
-  glClearBufferfv(GL_COLOR, 3, zero);
+  // Only the attachments this pass writes and reads back are cleared.
+  if (out.color) glClearBufferfv(GL_COLOR, 0, bg);
+  if (out.depth) glClearBufferfv(GL_COLOR, 1, zero);
+  if (out.object_id) glClearBufferiv(GL_COLOR, 2, izero);
+  if (out.surface) glClearBufferfv(GL_COLOR, 3, zero);
   glClearBufferfv(GL_DEPTH, 0, &one);
 
   if (!scene.background.image.empty() && out.color) {
@@ -623,17 +695,16 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
                          out.surface ? GLenum(GL_COLOR_ATTACHMENT3) : none};
   glDrawBuffers(4, sel);
 
-  glUseProgram(prog);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glFrontFace(GL_CW);  // the projection keeps image rows top-down, which mirrors the winding
   const Eigen::Matrix4f P = projectionMatrix(k, opt.near_m, opt.far_m).cast<float>();
-  glUniformMatrix4fv(u_proj, 1, GL_FALSE, P.data());
   const int nl = std::min<int>(kMaxLights, static_cast<int>(scene.lights.size()));
   if (static_cast<int>(scene.lights.size()) > kMaxLights)
     throw InvalidArgument("Scene.lights: " + std::to_string(scene.lights.size()) + " lights, at most " +
                           std::to_string(kMaxLights));
   float lv[16] = {0}, lc[12] = {0};
+  std::string light_types;
   const Eigen::Matrix3d R = T_world_in_camera.linear();
   for (int i = 0; i < nl; ++i) {
     const Light& L = scene.lights[i];
@@ -641,21 +712,38 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
     if (L.type == Light::Type::Directional) {
       v = -(R * L.vector).normalized();  // towards the light
       lv[4 * i + 3] = 0;
+      light_types += 'D';
     } else {
       v = T_world_in_camera * L.vector;
       lv[4 * i + 3] = 1;
+      light_types += 'P';
     }
     for (int c = 0; c < 3; ++c) {
       lv[4 * i + c] = static_cast<float>(v[c]);
       lc[3 * i + c] = L.color[c] * L.intensity;
     }
   }
-  glUniform1i(u_num_lights, nl);
-  glUniform4fv(u_light_vec, kMaxLights, lv);
-  glUniform3fv(u_light_color, kMaxLights, lc);
-  glUniform3f(u_ambient, scene.ambient[0], scene.ambient[1], scene.ambient[2]);
-  glUniform1i(u_texture, 0);
   glActiveTexture(GL_TEXTURE0);
+  ++frame;
+  // The variant for a part (its texture and marker count); per-frame uniforms are set the first
+  // time a variant is used in this pass.
+  const ShadingProgram* current = nullptr;
+  auto use = [&](bool texture, int markers) -> const ShadingProgram& {
+    ShadingProgram& S = program(variantDefines(out, light_types, texture, markers));
+    if (&S != current) {
+      glUseProgram(S.prog);
+      current = &S;
+    }
+    if (S.frame != frame) {
+      glUniformMatrix4fv(S.u_proj, 1, GL_FALSE, P.data());
+      glUniform4fv(S.u_light_vec, kMaxLights, lv);
+      glUniform3fv(S.u_light_color, kMaxLights, lc);
+      glUniform3f(S.u_ambient, scene.ambient[0], scene.ambient[1], scene.ambient[2]);
+      glUniform1i(S.u_texture, 0);
+      S.frame = frame;
+    }
+    return S;
+  };
 
   struct Draw {
     const Part* part;
@@ -685,25 +773,21 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
     const Part& part = *d.part;
     const Material& m = part.material;
     const GpuMesh& g = gpuMesh(part.mesh);
-    glUniformMatrix4fv(u_part_to_cam, 1, GL_FALSE, d.part_to_cam.data());
-    glUniformMatrix3fv(u_normal_to_cam, 1, GL_FALSE, d.normal_to_cam.data());
-    glUniform3f(u_diffuse, m.diffuse[0], m.diffuse[1], m.diffuse[2]);
-    glUniform3f(u_specular, m.specular[0], m.specular[1], m.specular[2]);
-    glUniform1f(u_shininess, m.shininess);
-    glUniform1f(u_opacity, m.opacity);
-    glUniform1f(u_tof_reflectance, m.tof_reflectance);
-    glUniform1f(u_tof_specularity, m.tof_specularity);
-    glUniform1i(u_id, d.id);
-    if (m.texture) {
-      glBindTexture(GL_TEXTURE_2D, gpuTexture(m.texture));
-      glUniform1i(u_has_texture, 1);
-    } else {
-      glUniform1i(u_has_texture, 0);
-    }
     const int nm = static_cast<int>(part.markers.size());
     if (nm > kMaxMarkersPerPart)
       throw InvalidArgument("Part '" + part.name + "': " + std::to_string(nm) + " markers, at most " +
                             std::to_string(kMaxMarkersPerPart));
+    const ShadingProgram& S = use(m.texture != nullptr, nm);
+    glUniformMatrix4fv(S.u_part_to_cam, 1, GL_FALSE, d.part_to_cam.data());
+    glUniformMatrix3fv(S.u_normal_to_cam, 1, GL_FALSE, d.normal_to_cam.data());
+    glUniform3f(S.u_diffuse, m.diffuse[0], m.diffuse[1], m.diffuse[2]);
+    glUniform3f(S.u_specular, m.specular[0], m.specular[1], m.specular[2]);
+    glUniform1f(S.u_shininess, m.shininess);
+    glUniform1f(S.u_opacity, m.opacity);
+    glUniform1f(S.u_tof_reflectance, m.tof_reflectance);
+    glUniform1f(S.u_tof_specularity, m.tof_specularity);
+    glUniform1i(S.u_id, d.id);
+    if (m.texture) glBindTexture(GL_TEXTURE_2D, gpuTexture(m.texture));
     float mp[32] = {0}, mn[32] = {0}, md[32] = {0}, mc[24] = {0};
     for (int i = 0; i < nm; ++i) {
       const Marker& mk = part.markers[i];
@@ -718,12 +802,11 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
       mn[4 * i + 3] = tape ? mk.width / 2 : 0;
       md[4 * i + 3] = tape ? 1.0f : 0.0f;
     }
-    glUniform1i(u_num_markers, nm);
     if (nm > 0) {
-      glUniform4fv(u_marker_pos, kMaxMarkersPerPart, mp);
-      glUniform4fv(u_marker_nrm, kMaxMarkersPerPart, mn);
-      glUniform4fv(u_marker_dir, kMaxMarkersPerPart, md);
-      glUniform3fv(u_marker_color, kMaxMarkersPerPart, mc);
+      glUniform4fv(S.u_marker_pos, kMaxMarkersPerPart, mp);
+      glUniform4fv(S.u_marker_nrm, kMaxMarkersPerPart, mn);
+      glUniform4fv(S.u_marker_dir, kMaxMarkersPerPart, md);
+      glUniform3fv(S.u_marker_color, kMaxMarkersPerPart, mc);
     }
     glBindVertexArray(g.vao);
     glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
@@ -751,9 +834,12 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
   RenderResult r;
   const int W = k.width, H = k.height;
   if (out.color) {
-    r.color.create(H, W, CV_8UC3);
+    // BGRA matches the RGBA8 attachment's 4-byte layout, which Mesa copies without a per-pixel
+    // repack; dropping alpha with OpenCV's vectorised conversion is cheaper than GL_BGR.
+    bgra.create(H, W, CV_8UC4);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glReadPixels(0, 0, W, H, GL_BGR, GL_UNSIGNED_BYTE, r.color.data);
+    glReadPixels(0, 0, W, H, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data);
+    cv::cvtColor(bgra, r.color, cv::COLOR_BGRA2BGR);
   }
   if (out.depth) {
     r.depth.create(H, W, CV_32FC1);
