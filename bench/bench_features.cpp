@@ -1,7 +1,8 @@
-// Speed of the descriptors of sec. 2.4 on one 612x612 fused view (a textured can-like cylinder,
-// mop::features::householdObjectViewOptions), on 1 and 2 threads, with the peers on the same
-// view in the same process (OpenCV SIFT, PCL 3DSC, PCL ESF, OpenCV HOG; see
-// feature_benchmark.hpp for how each is set up). Run:
+// Speed of the descriptors of sec. 2.4 on one 612x612 fused view of a household object (the
+// simulator's turntable rig renders household-library coffee pot 0 at thesis resolution;
+// mop::fusion registers its ToF depth to the colour image; fusedBenchView cuts 612x612 around
+// the object), on 1 and 2 threads, with the peers on the same view in the same process (OpenCV
+// SIFT, PCL 3DSC, PCL ESF, OpenCV HOG; see feature_benchmark.hpp for how each is set up). Run:
 //   build/bench/bench_features --benchmark_format=json
 // `mop bench features --json` reports the same measurements in the JSON layout.
 
@@ -11,7 +12,10 @@
 #include <opencv2/core/utility.hpp>
 
 #include "mop/features/feature_benchmark.hpp"
-#include "mop/features/synthetic_view.hpp"
+#include "mop/io/calibration.hpp"
+#include "mop/sim/household.hpp"
+#include "mop/sim/object_set.hpp"
+#include "mop/sim/turntable.hpp"
 
 namespace {
 
@@ -19,8 +23,13 @@ using mop::features::BenchItem;
 using mop::features::ObjectView;
 
 const ObjectView& benchView() {
-  static const ObjectView view =
-      mop::features::renderSyntheticView(mop::features::householdObjectViewOptions(1));
+  static const ObjectView view = [] {
+    mop::sim::TurntableRig rig;  // thesis resolution: 1388x1038 colour, 204x204 ToF
+    const auto object = mop::sim::objectFromJson(mop::sim::householdObject("coffee_pots", 0, 1), "bench");
+    const mop::sim::TurntableView tv = rig.renderView(object, 0, 1);
+    return mop::features::fusedBenchView(tv.left, tv.left_mask, tv.tof.depth,
+                                         rig.datasetInfo("bench").fusionCalibration(), 612, 1);
+  }();
   return view;
 }
 

@@ -7,11 +7,26 @@
 
 #include "cli.hpp"
 #include "mop/features/feature_benchmark.hpp"
-#include "mop/features/synthetic_view.hpp"
+#include "mop/io/calibration.hpp"
+#include "mop/sim/household.hpp"
+#include "mop/sim/object_set.hpp"
+#include "mop/sim/turntable.hpp"
 
 namespace mop::cli {
 
 namespace {
+
+// The benchmark's input (issue 4: one 612x612 fused view of a household object): the turntable
+// rig renders one household-library object at thesis resolution, mop::fusion registers the ToF
+// depth to the left colour image, and a 612x612 window around the object is cut out.
+features::ObjectView householdBenchView(const std::string& category, int instance, std::uint64_t seed) {
+  sim::TurntableRig rig;  // defaults: 1388x1038 colour, 204x204 ToF (-> 612x612 fused)
+  const sim::ObjectEntry object =
+      sim::objectFromJson(sim::householdObject(category, instance, seed), "bench features");
+  const sim::TurntableView tv = rig.renderView(object, 0, seed);
+  return features::fusedBenchView(tv.left, tv.left_mask, tv.tof.depth,
+                                  rig.datasetInfo("bench").fusionCalibration(), 612, seed);
+}
 
 void registerBenchFeatures(CLI::App& bench, const GlobalOptions& g) {
   auto* cmd = bench.add_subcommand(
@@ -21,17 +36,23 @@ void registerBenchFeatures(CLI::App& bench, const GlobalOptions& g) {
   auto json = std::make_shared<bool>(false);
   auto reps = std::make_shared<int>(7);
   auto seed = std::make_shared<std::uint64_t>(1);
+  auto category = std::make_shared<std::string>("coffee_pots");
+  auto instance = std::make_shared<int>(0);
   cmd->add_flag("--json", *json, "print JSON on stdout");
   cmd->add_option("--repetitions", *reps, "timed runs per measurement (median reported)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", *seed, "seed of the synthetic view (texture, noise, D2 pairs)");
-  cmd->callback([json, reps, seed, &g]() {
-    // The input: a textured can-like cylinder ray-cast into a 612x612 fused view.
-    const features::ObjectView view =
-        features::renderSyntheticView(features::householdObjectViewOptions(*seed));
+  cmd->add_option("--seed", *seed, "seed of the object draw, sensor noise and D2 pairs");
+  cmd->add_option("--category", *category,
+                  "household-library class of the rendered object (Table 1 names, e.g. coffee_pots, cups)");
+  cmd->add_option("--instance", *instance, "instance of that class")->check(CLI::NonNegativeNumber);
+  cmd->callback([json, reps, seed, category, instance, &g]() {
+    const features::ObjectView view = householdBenchView(*category, *instance, *seed);
     features::FeatureBenchmarkOptions o;
     o.repetitions = *reps;
-    const Json j = features::runFeatureBenchmark(view, o, g.progress());
+    Json j = features::runFeatureBenchmark(view, o, g.progress());
+    j["view"]["source"] = "mop::sim turntable rig, household " + *category + " instance " +
+                          std::to_string(*instance) + " (seed " + std::to_string(*seed) +
+                          "), view 0, ToF 204x204 fused into colour 1388x1038, 612x612 around the object";
     if (*json) {
       printJson(j);
       return;

@@ -28,4 +28,5 @@ set(MOP_FEATURES_SOURCES_3D
 mop_add_module(features
   SOURCES ${MOP_FEATURES_SOURCES_COMMON} ${MOP_FEATURES_SOURCES_2D} ${MOP_FEATURES_SOURCES_3D}
   PUBLIC_DEPENDS mop::core opencv_core opencv_imgproc
-  PRIVATE_DEPENDS OpenMP::OpenMP_CXX opencv_features2d opencv_objdetect)
+  # mop::fusion: the benchmark builds its fused view (feature_benchmark.cpp, fusedBenchView)
+  PRIVATE_DEPENDS OpenMP::OpenMP_CXX opencv_features2d opencv_objdetect mop::fusion)

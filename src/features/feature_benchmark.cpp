@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
@@ -13,6 +14,9 @@
 #include <opencv2/objdetect.hpp>
 
 #include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+#include "mop/fusion/tof_to_color.hpp"
+#include "mop/io/calibration.hpp"
 #include "mop/features/bag_of_words.hpp"
 #include "mop/features/registry.hpp"
 #include "mop/features/shape_context_3d.hpp"
@@ -23,6 +27,48 @@ namespace mop::features {
 void FeatureBenchmarkOptions::validate() const {
   requireField(repetitions >= 1, "FeatureBenchmarkOptions.repetitions", repetitions,
                "must be >= 1");
+}
+
+ObjectView fusedBenchView(const cv::Mat& color, const cv::Mat& color_mask, const cv::Mat& tof_depth,
+                          const io::TofColorCalibration& calibration, int size, std::uint64_t seed) {
+  requireField(size >= 16, "fusedBenchView size", size, "must be >= 16 px");
+  if (color_mask.type() != CV_8UC1 || color_mask.size() != color.size())
+    throw DataError("fusedBenchView: the object mask must be CV_8UC1 of the colour image's size");
+  const fusion::TofToColorRegistration reg(calibration);
+  const fusion::FusedView f = reg.fuse(color, tof_depth);
+  if (f.points.cols < size || f.points.rows < size)
+    throw DataError("fusedBenchView: the fused view is " + std::to_string(f.points.cols) + "x" +
+                    std::to_string(f.points.rows) + ", smaller than the " + std::to_string(size) +
+                    " px window (render the ToF camera at full resolution)");
+  // The object mask on the fused grid: valid fused pixels whose colour pixel is on the object.
+  cv::Mat mask = f.valid.clone();
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      if (!mask.at<std::uint8_t>(y, x)) continue;
+      const cv::Vec2f u = f.color_coords.at<cv::Vec2f>(y, x);
+      const int ux = static_cast<int>(std::lround(u[0])), uy = static_cast<int>(std::lround(u[1]));
+      const bool in = ux >= 0 && uy >= 0 && ux < color_mask.cols && uy < color_mask.rows &&
+                      color_mask.at<std::uint8_t>(uy, ux);
+      if (!in) mask.at<std::uint8_t>(y, x) = 0;
+    }
+  if (cv::countNonZero(mask) == 0)
+    throw DataError("fusedBenchView: no fused pixel lies on the object");
+  const cv::Rect box = cv::boundingRect(mask);
+  const int x0 = std::clamp(box.x + box.width / 2 - size / 2, 0, mask.cols - size);
+  const int y0 = std::clamp(box.y + box.height / 2 - size / 2, 0, mask.rows - size);
+  const cv::Rect win(x0, y0, size, size);
+  ObjectView v;
+  v.color = f.color(win).clone();
+  v.mask = mask(win).clone();
+  v.points = f.points(win).clone();
+  Intrinsics k = f.camera.intrinsics();
+  k.cx -= x0;
+  k.cy -= y0;
+  k.width = size;
+  k.height = size;
+  v.camera = PinholeCamera(k, f.camera.distortion(), f.camera.T_camera_in_world());
+  v.seed = seed;
+  return v;
 }
 
 namespace {

@@ -36,4 +36,15 @@ TEST(BenchFeaturesCli, JsonLayout) {
   }
   EXPECT_EQ(j["view"]["width"].get<int>(), 612);
   EXPECT_EQ(j["view"]["height"].get<int>(), 612);
+  // The input is a simulated household object, fused (issue 4: the dissertation's setting).
+  EXPECT_GT(j["view"]["object_points"].get<int>(), 2000);
+  EXPECT_NE(j["view"]["source"].get<std::string>().find("turntable"), std::string::npos);
+  EXPECT_EQ(j["repetitions"].get<int>(), 1);
+}
+
+TEST(BenchFeaturesCli, UnknownCategoryIsBadUsage) {
+  const auto r = mop::test::runMop("--quiet bench features --json --repetitions 1 --category nosuchclass");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("nosuchclass"), std::string::npos) << r.err;
 }

@@ -2,7 +2,10 @@
 //! \file feature_benchmark.hpp
 //! The speed benchmark of the descriptors (issue 4, `mop bench features`): milliseconds per
 //! descriptor for one 612 × 612 fused view on one and on two cores, with the peers users would
-//! otherwise pick run on the same view in the same process:
+//! otherwise pick run on the same view in the same process. The view is the dissertation's
+//! setting: the CLI and bench/bench_features.cpp render one household-library object with the
+//! simulator's turntable rig at full resolution (1388×1038 colour, 204×204 ToF) and build the
+//! view with fusedBenchView() (mop::fusion ToF → colour, 612 × 612 around the object). Peers:
 //!   opencv_sift — OpenCV SIFT detect + compute on the masked grey image (beside surf);
 //!   pcl_3dsc    — PCL ShapeContext3DEstimation on SC3D's own support points, keypoints and
 //!                 normals, same radius (0.05 m) and minimal radius (5 mm), PCL's fixed
@@ -23,7 +26,21 @@
 #include "mop/core/progress.hpp"
 #include "mop/features/descriptor.hpp"
 
+namespace mop::io {
+struct TofColorCalibration;
+}
+
 namespace mop::features {
+
+//! A fused view as in sec. 2.3.1: `tof_depth` (CV_32FC1 z [m] at the ToF camera's native
+//! resolution) registered to `color` with mop::fusion::TofToColorRegistration (3× bilinear
+//! upsampling, Eq. 1-2), the object mask taken from `color_mask` (CV_8UC1, 255 = object) where
+//! each fused pixel lands in the colour image, then a size × size window centred on the object's
+//! bounding box (clamped to the fused grid; the camera's principal point shifted with it).
+//! DataError when the fused grid is smaller than `size` or no fused pixel is on the object.
+ObjectView fusedBenchView(const cv::Mat& color, const cv::Mat& color_mask, const cv::Mat& tof_depth,
+                          const io::TofColorCalibration& calibration, int size = 612,
+                          std::uint64_t seed = 1);
 
 //! One timed item: a name and the work it does on a view.
 struct BenchItem {
