@@ -1,9 +1,12 @@
 #include "mop/sim/render_bench.hpp"
 
 #include <chrono>
+#include <ctime>
 
 #include "mop/core/check.hpp"
 #include "mop/sim/household.hpp"
+#include "mop/sim/inhand_presets.hpp"
+#include "mop/sim/inhand_rig.hpp"
 #include "mop/sim/object_set.hpp"
 #include "mop/sim/turntable.hpp"
 
@@ -11,6 +14,7 @@ namespace mop::sim {
 
 void RenderBenchOptions::validate() const {
   requireField(inhand_views >= 1, "RenderBenchOptions.inhand_views", inhand_views, "must be >= 1");
+  requireField(inhand_rig_views >= 0, "RenderBenchOptions.inhand_rig_views", inhand_rig_views, "must be >= 0");
   requireField(turntable_views >= 1, "RenderBenchOptions.turntable_views", turntable_views, "must be >= 1");
   requireField(turntable_scale > 0.01 && turntable_scale <= 4, "RenderBenchOptions.turntable_scale", turntable_scale,
                "must be in (0.01, 4]");
@@ -46,6 +50,11 @@ InHandBenchScene makeInHandBenchScene() {
   return b;
 }
 
+namespace {
+//! Process CPU time [s] (every thread, so llvmpipe's rasteriser threads count too).
+double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+}  // namespace
+
 Json measureRenderSpeed(const RenderBenchOptions& o) {
   o.validate();
   using clock = std::chrono::steady_clock;
@@ -54,6 +63,7 @@ Json measureRenderSpeed(const RenderBenchOptions& o) {
     Renderer renderer;
     const InHandBenchScene b = makeInHandBenchScene();
     renderer.render(b.scene, b.camera);  // warm-up: uploads meshes, compiles shaders
+    const double c0 = cpuSeconds();
     const auto t0 = clock::now();
     std::size_t checksum = 0;
     for (int i = 0; i < o.inhand_views; ++i) {
@@ -62,6 +72,7 @@ Json measureRenderSpeed(const RenderBenchOptions& o) {
     }
     const double s = std::chrono::duration<double>(clock::now() - t0).count();
     out["inhand_views_per_s"] = o.inhand_views / s;
+    out["inhand_cpu_ms_per_view"] = 1000.0 * (cpuSeconds() - c0) / o.inhand_views;
     out["inhand_triangles"] = b.scene.triangleCount();
     out["inhand_width"] = b.camera.width();
     out["inhand_height"] = b.camera.height();
@@ -69,16 +80,36 @@ Json measureRenderSpeed(const RenderBenchOptions& o) {
     out["renderer"] = renderer.description();
     (void)checksum;
   }
+  if (o.inhand_rig_views > 0) {
+    // The whole in-hand rig view (InHandRig::render): robot, table and wall, both eyes (colour,
+    // main eye also depth + ids -> mask), optics blur and sensor noise; cups-dots object 0.
+    InHandRig rig;
+    rig.setObject(loadInHandPreset("cups-dots").objects.at(0).model);
+    const Eigen::VectorXd q = rig.geometry().homePose();
+    rig.render(q, 1);  // warm-up
+    const double c0 = cpuSeconds();
+    const auto t0 = clock::now();
+    std::size_t pixels = 0;
+    for (int i = 0; i < o.inhand_rig_views; ++i) pixels += rig.render(q, static_cast<std::uint64_t>(i)).object_pixels;
+    const double s = std::chrono::duration<double>(clock::now() - t0).count();
+    out["inhand_rig_views_per_s"] = o.inhand_rig_views / s;
+    out["inhand_rig_cpu_ms_per_view"] = 1000.0 * (cpuSeconds() - c0) / o.inhand_rig_views;
+    out["inhand_rig_triangles"] = rig.triangleCount();
+    out["inhand_rig_views"] = o.inhand_rig_views;
+    (void)pixels;
+  }
   {
     TurntableRigOptions ro;
     ro.scale = o.turntable_scale;
     TurntableRig rig(ro);
     const ObjectEntry obj = objectFromJson(householdObject("coffee_pots", 0, 1), "bench");
     std::size_t triangles = rig.renderView(obj, 0, 1).triangles;  // warm-up
+    const double c0 = cpuSeconds();
     const auto t0 = clock::now();
     for (int i = 0; i < o.turntable_views; ++i) triangles = rig.renderView(obj, i % ro.views, i).triangles;
     const double s = std::chrono::duration<double>(clock::now() - t0).count();
     out["turntable_views_per_s"] = o.turntable_views / s;
+    out["turntable_cpu_ms_per_view"] = 1000.0 * (cpuSeconds() - c0) / o.turntable_views;
     out["turntable_triangles"] = triangles;
     out["turntable_scale"] = o.turntable_scale;
     out["turntable_views"] = o.turntable_views;

@@ -303,7 +303,12 @@ TurntableRunSummary writeTurntableDataset(const Json& doc, const std::string& ba
     }
     cat->instances.push_back({name, Json{{"object", oj}}});
   }
-  io::DatasetWriter writer(out_dir, info);
+  // PNG level 1: lossless like every level, and encoding the noisy colour images at the default
+  // level 3 took more CPU than rendering them (zlib was ~45 % of a run's profile); level 1
+  // files are ~5 % larger.
+  io::DatasetWriterOptions write_options;
+  write_options.png_compression = 1;
+  io::DatasetWriter writer(out_dir, info, write_options);
   TurntableRunSummary summary;
   const int V = rig_options.views;
   Progress progress("turntable views", doc["objects"].size() * static_cast<std::size_t>(V), progress_options);

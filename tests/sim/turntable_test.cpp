@@ -139,12 +139,17 @@ TEST(SynthCli, TurntablePresetAndErrors) {
 }
 
 TEST(BenchCli, RenderPrintsItsJson) {
-  const auto r = test::runMop("bench render --inhand-views 2 --turntable-views 1 --turntable-scale 0.1 --json");
+  const auto r = test::runMop("bench render --inhand-views 2 --inhand-rig-views 1 --turntable-views 1 --turntable-scale 0.1 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = Json::parse(r.out);
   EXPECT_GT(j["inhand_views_per_s"].get<double>(), 0);
   EXPECT_GT(j["turntable_views_per_s"].get<double>(), 0);
   EXPECT_GT(j["inhand_triangles"].get<int>(), 100);
   EXPECT_GT(j["turntable_triangles"].get<int>(), 100);
+  EXPECT_GT(j["inhand_rig_views_per_s"].get<double>(), 0);
+  EXPECT_GT(j["inhand_rig_triangles"].get<int>(), j["inhand_triangles"].get<int>());  // robot + environment
+  EXPECT_GE(j["inhand_cpu_ms_per_view"].get<double>(), 0);
+  EXPECT_GE(j["turntable_cpu_ms_per_view"].get<double>(), 0);
   EXPECT_EQ(test::runMop("bench render --inhand-views 0").exit_code, 2);
+  EXPECT_EQ(test::runMop("bench render --inhand-rig-views -1").exit_code, 2);
 }

@@ -23,13 +23,18 @@ InHandBenchScene makeInHandBenchScene();
 struct RenderBenchOptions {
   int inhand_views = 400;    //!< timed in-hand renders
   int turntable_views = 6;   //!< timed turntable views
+  //! Timed whole in-hand rig views (InHandRig::render: both eyes, mask, blur, noise); 0 = skip.
+  int inhand_rig_views = 100;
   double turntable_scale = 1.0;
   void validate() const;
 };
 
-//! Runs both measurements (after one untimed warm-up each) and returns
-//! {"inhand_views_per_s", "inhand_triangles", "inhand_width", "inhand_height",
-//!  "turntable_views_per_s", "turntable_triangles", "turntable_scale", "renderer"}.
+//! Runs the measurements (after one untimed warm-up each) and returns
+//! {"inhand_views_per_s", "inhand_cpu_ms_per_view", "inhand_triangles", "inhand_width",
+//!  "inhand_height", "inhand_rig_views_per_s", "inhand_rig_cpu_ms_per_view",
+//!  "inhand_rig_triangles", "turntable_views_per_s", "turntable_cpu_ms_per_view",
+//!  "turntable_triangles", "turntable_scale", "renderer"}. `*_cpu_ms_per_view` is process CPU
+//! time (all threads) per view: on a shared machine views/s depend on the load, CPU time much less.
 Json measureRenderSpeed(const RenderBenchOptions& options = {});
 
 }  // namespace mop::sim
