@@ -215,10 +215,12 @@ std::vector<std::string> listClouds(const std::string& path) {
 struct MethodTally {
   Json clouds = Json::array();
   std::map<std::string, scene::SegmentationScore> subsets;
-  void add(const std::string& file, const std::string& subset, const scene::SegmentationScore& s) {
+  void add(const std::string& file, const std::string& subset, const scene::SegmentationScore& s,
+           Json details = nullptr) {
     Json j = scene::toJson(s);
     j["file"] = file;
     j["subset"] = subset;
+    if (!details.is_null()) j["object_details"] = std::move(details);
     clouds.push_back(j);
     subsets[subset] += s;
     subsets["all"] += s;
@@ -230,8 +232,15 @@ struct MethodTally {
   }
 };
 
+// Per-object verdicts (found / over / under / partial / missed) of one method on one cloud.
+Json objectDetails(const std::vector<int>& ids, const std::vector<std::vector<int>>& cand) {
+  Json d = Json::array();
+  for (const auto& m : scene::matchObjects(ids, cand)) d.push_back(scene::toJson(m));
+  return d;
+}
+
 void runEvalSeg(const std::string& path, const TableTopOptions& o, bool json, bool peers,
-                const GlobalOptions& g) {
+                bool details, const GlobalOptions& g) {
   o.validate();
   const std::vector<std::string> files = listClouds(path);
   // Load every cloud first: a file without labels is an error before any output is produced.
@@ -252,19 +261,19 @@ void runEvalSeg(const std::string& path, const TableTopOptions& o, bool json, bo
     for (const auto& c : s.candidates) cand.push_back(c.indices);
     scene::SegmentationScore score = scene::scoreSegmentation(ids, cand);
     score.ms = ms;
-    ours.add(name, subset, score);
+    ours.add(name, subset, score, details ? objectDetails(ids, cand) : Json(nullptr));
 
     if (peers) {
       t0 = std::chrono::steady_clock::now();
       const auto ce = scene::pclEuclideanSegmentation(in.cloud);
       score = scene::scoreSegmentation(ids, ce);
       score.ms = msSince(t0);
-      euclid.add(name, subset, score);
+      euclid.add(name, subset, score, details ? objectDetails(ids, ce) : Json(nullptr));
       t0 = std::chrono::steady_clock::now();
       const auto cl = scene::pclLccpSegmentation(in.cloud);
       score = scene::scoreSegmentation(ids, cl);
       score.ms = msSince(t0);
-      lccp.add(name, subset, score);
+      lccp.add(name, subset, score, details ? objectDetails(ids, cl) : Json(nullptr));
     }
     progress.advance();
   }
@@ -335,18 +344,21 @@ void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g) {
       "eval-seg", "score the scene segmentation and PCL peers on labelled mOSD clouds");
   struct Args {
     std::string path, kernel = "flat";
-    bool json = false, no_peers = false;
+    bool json = false, no_peers = false, details = false;
     TableTopOptions o;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("DIR", a->path, "folder of labelled .pcd clouds (or one cloud)")->required();
+  cmd->add_flag("--details", a->details,
+                "--json: per cloud, every object's verdict (found, over, under, partial, missed), "
+                "best IoU, coverage and pieces");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
   addSceneOptions(cmd, a->o, a->kernel);
   cmd->callback([a, &g]() {
     TableTopOptions o = a->o;
     o.mean_shift.kernel = scene::meanShiftKernelFromString(a->kernel);
-    runEvalSeg(a->path, o, a->json, !a->no_peers, g);
+    runEvalSeg(a->path, o, a->json, !a->no_peers, a->details, g);
   });
 }
 

@@ -103,6 +103,61 @@ SegmentationScore scoreSegmentation(const std::vector<int>& ids,
   return s;
 }
 
+std::vector<ObjectMatch> matchObjects(const std::vector<int>& ids,
+                                      const std::vector<std::vector<int>>& candidates,
+                                      double iou_threshold) {
+  std::map<int, std::size_t> size;
+  for (int id : ids)
+    if (id >= 1) ++size[id];
+  std::vector<std::map<int, std::size_t>> overlap(candidates.size());
+  std::map<int, std::size_t> inside;
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    for (int i : candidates[c]) {
+      if (i < 0 || static_cast<std::size_t>(i) >= ids.size())
+        throw InvalidArgument("matchObjects: candidate " + std::to_string(c) +
+                              " holds point index " + std::to_string(i) + " outside [0, " +
+                              std::to_string(ids.size()) + ")");
+      if (ids[i] >= 1) {
+        ++overlap[c][ids[i]];
+        ++inside[ids[i]];
+      }
+    }
+  std::vector<ObjectMatch> out;
+  for (const auto& [id, n] : size) {
+    ObjectMatch m;
+    m.id = id;
+    m.points = n;
+    m.covered = static_cast<double>(inside[id]) / static_cast<double>(n);
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      const auto it = overlap[c].find(id);
+      if (it == overlap[c].end()) continue;
+      const double inter = static_cast<double>(it->second);
+      const double iou = inter / (static_cast<double>(candidates[c].size() + n) - inter);
+      if (10 * it->second >= n) ++m.pieces;
+      if (iou > m.best_iou) {
+        m.best_iou = iou;
+        m.best_candidate = static_cast<int>(c);
+      }
+    }
+    if (m.best_candidate >= 0)
+      for (const auto& [other, k] : overlap[static_cast<std::size_t>(m.best_candidate)])
+        if (other != id && 2 * k >= size[other]) m.merged_with.push_back(other);
+    m.verdict = m.best_iou >= iou_threshold ? "found"
+                : m.covered < 0.1           ? "missed"
+                : !m.merged_with.empty()    ? "under"
+                : m.pieces >= 2             ? "over"
+                                            : "partial";
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+Json toJson(const ObjectMatch& m) {
+  return {{"id", m.id},           {"points", m.points}, {"best_iou", m.best_iou},
+          {"covered", m.covered}, {"pieces", m.pieces}, {"merged_with", m.merged_with},
+          {"verdict", m.verdict}};
+}
+
 Json toJson(const SegmentationScore& s, bool with_clouds) {
   Json j = {{"objects", s.objects},
             {"found", s.found},

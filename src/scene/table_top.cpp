@@ -93,8 +93,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
   }
   // 3. Mean shift in Euclidean space; every mode is a candidate.
   const MeanShiftResult ms = meanShift(roi_points, o.mean_shift);
-  std::vector<int> label = ms.labels;
-  std::vector<Eigen::Vector3d> mode = ms.modes;
+  std::vector<int> bin_label = ms.bin_labels;  // cluster of every voxel bin
   if (o.convex_merge.enabled) {  // optional: fragments re-merged across convex boundaries
     const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
     std::vector<Eigen::Vector3f> rgb;
@@ -106,15 +105,19 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
       }
       for (std::size_t b = 0; b < rgb.size(); ++b) rgb[b] /= ms.bin_weights[b];
     }
-    const std::vector<int> merged = mergeConvexFragments(
-        ms.bin_centres, ms.bin_weights, ms.bin_labels, viewpoint, o.convex_merge, rgb);
+    bin_label = mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
+                                     o.convex_merge, rgb);
+  }
+  std::vector<int> label = ms.labels;
+  std::vector<Eigen::Vector3d> mode = ms.modes;
+  if (o.convex_merge.enabled) {
     int k = 0;
-    for (int m : merged) k = std::max(k, m + 1);
+    for (int m : bin_label) k = std::max(k, m + 1);
     // A merged cluster's mode: the point-weighted mean of the modes of its points.
     std::vector<Eigen::Vector3d> sum(k, Eigen::Vector3d::Zero());
     std::vector<double> cnt(k, 0);
     for (std::size_t i = 0; i < label.size(); ++i) {
-      const int m = merged[ms.bin_of_point[i]];
+      const int m = bin_label[ms.bin_of_point[i]];
       sum[m] += ms.modes[label[i]];
       cnt[m] += 1;
       label[i] = m;

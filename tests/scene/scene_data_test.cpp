@@ -162,6 +162,15 @@ TEST(SceneCli, EvalSegJsonInterface) {
     EXPECT_EQ(j["peers"][p]["clouds"].size(), 2u);
     EXPECT_TRUE(j["peers"][p]["clouds"][0].contains("recall"));
   }
+  // --details: one verdict per ground-truth object, consistent with the counts.
+  const auto d = test::runMop("-q eval-seg " + tmp.path() + " --json --details --no-peers");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  for (const auto& c : Json::parse(d.out)["clouds"]) {
+    ASSERT_EQ(c["object_details"].size(), c["objects"].get<std::size_t>());
+    int found = 0;
+    for (const auto& o : c["object_details"]) found += o["verdict"] == "found";
+    EXPECT_EQ(found, c["found"].get<int>());
+  }
 }
 
 TEST(SceneCli, BadInput) {

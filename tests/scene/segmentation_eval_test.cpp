@@ -86,3 +86,36 @@ TEST(SegmentationEval, EmptyAndBadInput) {
                         "over_segmented", "under_segmented", "clouds"})
     EXPECT_TRUE(j.contains(k)) << k;
 }
+
+TEST(SegmentationEval, ObjectVerdicts) {
+  // Object 2 (points 10-29) split 12 + 8: over; object 3 (30-39) found exactly.
+  auto m = matchObjects(ids(), {range(10, 22), range(22, 30), range(30, 40)});
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m[0].id, 2);
+  EXPECT_EQ(m[0].points, 20u);
+  EXPECT_EQ(m[0].pieces, 2);
+  EXPECT_NEAR(m[0].best_iou, 0.6, 1e-12);
+  EXPECT_EQ(m[0].verdict, "found");  // 0.6 >= 0.5 although split
+  EXPECT_EQ(m[1].verdict, "found");
+  // Split 8 + 8 + 4: best IoU 0.4, three pieces: over.
+  m = matchObjects(ids(), {range(10, 18), range(18, 26), range(26, 30)});
+  EXPECT_EQ(m[0].verdict, "over");
+  EXPECT_EQ(m[0].pieces, 3);
+  EXPECT_EQ(m[1].verdict, "missed");
+  EXPECT_DOUBLE_EQ(m[1].covered, 0.0);
+  // Objects 2 and 3 plus 20 table points in one candidate: IoU 20/50 and 10/50, under.
+  m = matchObjects(ids(), {[] {
+                      auto r = range(0, 40);
+                      r.push_back(41);
+                      return r;
+                    }()});
+  EXPECT_EQ(m[0].verdict, "under");
+  EXPECT_EQ(m[0].merged_with, std::vector<int>{3});
+  EXPECT_EQ(m[1].merged_with, std::vector<int>{2});
+  // One piece with half of object 3 only: partial.
+  m = matchObjects(ids(), {range(30, 34)});
+  EXPECT_EQ(m[1].verdict, "partial");
+  EXPECT_NEAR(m[1].covered, 0.4, 1e-12);
+  EXPECT_THROW(matchObjects(ids(), {{-1}}), InvalidArgument);
+  EXPECT_EQ(toJson(m[1])["verdict"], "partial");
+}

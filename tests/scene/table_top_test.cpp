@@ -16,7 +16,7 @@ namespace {
 
 // A constructed scene: a 1 m × 1 m table sampled every 5 mm and three 10 cm boxes standing on
 // it (sides and top sampled every 5 mm), seen by a camera 1 m away looking down at 35°.
-// Known answer: the object points above 1 cm belong to their box.
+// Known answer: the object points above the default min_height belong to their box.
 struct ConstructedScene {
   CloudXYZRGBA cloud;
   std::vector<int> box_of_point;  // -1 table, else box index; -2 box point below min_height
@@ -50,7 +50,7 @@ ConstructedScene makeScene(int boxes = 3, bool with_table = true, double noise =
   const double a = 0.1;  // box edge [m]
   for (int k = 0; k < boxes; ++k) {
     const Eigen::Vector3d c = centres[k];
-    auto label = [&](double z) { return z > 0.01 ? k : -2; };
+    auto label = [&](double z) { return z > RegionOfInterest().min_height ? k : -2; };
     for (double u = step / 2; u < a; u += step)
       for (double z = step / 2; z < a; z += step) {  // four sides
         add({c.x() - a / 2 + u, c.y() - a / 2, z}, label(z));
@@ -93,8 +93,9 @@ TEST(TableTop, PlanePlusThreeBoxesGivesThreeExactClusters) {
     EXPECT_TRUE(matched.insert(box).second);
     const std::set<int> got(c.indices.begin(), c.indices.end());
     EXPECT_EQ(got, truthOf(s, box)) << "box " << box;
-    // Box bounds in table coordinates: 10 cm cube above 1 cm.
-    EXPECT_NEAR(c.box_in_table.sizes().z(), 0.09, 0.004);
+    // Box bounds in table coordinates: 10 cm cube above min_height (the lowest sample row
+    // kept lies within one 5 mm sampling step of it).
+    EXPECT_NEAR(c.box_in_table.min().z(), RegionOfInterest().min_height, 0.005 + 0.001);
     EXPECT_NEAR(c.box_in_table.max().z(), 0.1, 0.002);
     EXPECT_TRUE(c.image_box.empty());  // unorganized cloud
   }
@@ -202,7 +203,7 @@ void addBox(CloudXYZRGBA& cloud, std::vector<int>& truth, int id, const Eigen::V
     pt.y = static_cast<float>(p.y());
     pt.z = static_cast<float>(p.z());
     cloud.push_back(pt);
-    truth.push_back(z > 0.01 ? id : -2);
+    truth.push_back(z > RegionOfInterest().min_height ? id : -2);
   };
   for (double u = lo.x() + step / 2; u < hi.x(); u += step)
     for (double z = lo.z() + step / 2; z < hi.z(); z += step) {

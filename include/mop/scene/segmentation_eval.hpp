@@ -13,6 +13,7 @@
 //!  - under-segmented: candidates holding >= 50 % of each of >= 2 objects
 //!  - mean IoU: mean over objects of the best candidate IoU (0 when nothing overlaps)
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,6 +57,24 @@ struct SegmentationScore {
 SegmentationScore scoreSegmentation(const std::vector<int>& object_ids,
                                     const std::vector<std::vector<int>>& candidates,
                                     double iou_threshold = 0.5);
+
+//! Per ground-truth object: how the candidates cover it (for failure analysis).
+struct ObjectMatch {
+  int id = 0;                   //!< object id (label / 10 for mOSD)
+  std::size_t points = 0;       //!< ground-truth points
+  double best_iou = 0.0;        //!< IoU of the best-overlap candidate
+  int best_candidate = -1;      //!< its index (-1 when no candidate overlaps)
+  double covered = 0.0;         //!< share of the object's points inside any candidate
+  int pieces = 0;               //!< candidates holding >= 10 % of the object
+  std::vector<int> merged_with; //!< other objects with >= 50 % of their points in the best candidate
+  //! "found", "over" (split into >= 2 pieces), "under" (merged with other objects), "partial"
+  //! (one piece, too small or with extra points), "missed" (< 10 % covered).
+  std::string verdict;
+};
+std::vector<ObjectMatch> matchObjects(const std::vector<int>& object_ids,
+                                      const std::vector<std::vector<int>>& candidates,
+                                      double iou_threshold = 0.5);
+Json toJson(const ObjectMatch& m);
 
 //! {"objects", "found", "candidates", "precision", "recall", "over_segmented",
 //!  "under_segmented", "mean_iou", "ms"} (+ "clouds" when `with_clouds`). ms is per cloud.

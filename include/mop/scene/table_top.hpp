@@ -24,7 +24,10 @@ namespace mop::scene {
 struct RegionOfInterest {
   double size_x = 1.0;       //!< extent along table x [m] (sec. 2.6.4: 100 cm)
   double size_y = 1.2;       //!< extent along table y [m] (sec. 2.6.4: 120 cm)
-  double min_height = 0.01;  //!< points closer to the plane than this are the table [m]
+  //! Points closer to the plane than this are the table [m]. The dissertation gives no value;
+  //! 5 mm keeps the low parts of objects (a bowl's inner bottom, the visible feet of occluded
+  //! objects) and is better than 1 cm on every mOSD subset (docs/scene.md).
+  double min_height = 0.005;
   double max_height = 0.5;   //!< points higher above the table are ignored [m]
   Eigen::Vector2d center = Eigen::Vector2d::Zero();  //!< offset of the box centre on the table [m]
 
