@@ -1,4 +1,5 @@
-// mop scene CLOUD [--json] [--out DIR]: object candidates in a table-top scene (sec. 2.6.4).
+// mop scene CLOUD|FRAME [--model MODEL] [--json] [--out DIR]: object candidates in a table-top
+// scene (sec. 2.6.4), labelled by a classifier model when one is given (Fig. 23).
 // mop eval-seg DIR [--json]: the scene pipeline and two PCL peers scored on labelled mOSD clouds.
 
 #include <pcl/PCLPointCloud2.h>
@@ -11,12 +12,18 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <regex>
 #include <sstream>
 
 #include "cli.hpp"
 #include "mop/core/error.hpp"
+#include "mop/classify/model_file.hpp"
 #include "mop/core/files.hpp"
+#include "mop/features/extraction.hpp"
+#include "mop/features/registry.hpp"
+#include "mop/io/kinect.hpp"
 #include "mop/scene/candidate_view.hpp"
 #include "mop/scene/peers.hpp"
 #include "mop/scene/segmentation_eval.hpp"
@@ -55,6 +62,87 @@ LoadedCloud loadPcd(const std::string& path) {
   }
   return out;
 }
+
+// The input of `mop scene`: a PCD cloud, or a Kinect frame (<stem>_depth.tiff, <stem>_rgb.tiff,
+// <stem>.xml; any of them or the stem names it) turned into an organized cloud. A frame carries
+// its camera; for PCD clouds it is fitted (estimateCamera) when needed.
+struct SceneInput {
+  CloudXYZRGBA cloud;
+  std::optional<PinholeCamera> camera;
+  std::string stem;  // output file names
+};
+
+SceneInput loadSceneInput(const std::string& path) {
+  SceneInput in;
+  std::error_code ec;
+  bool kinect = io::looksLikeKinectFrame(path);
+  if (!kinect && fs::path(path).extension() != ".pcd") {  // the frame's .xml or its stem
+    try {
+      kinect = fs::exists(io::kinectFramePaths(path).depth, ec);
+    } catch (const IoError&) {
+    }
+  }
+  if (kinect) {
+    const RgbdFrame f = io::readKinectFrame(path);
+    in.cloud = *toOrganizedCloud(f);
+    in.camera = f.camera;
+    in.stem = fs::path(io::kinectFramePaths(path).xml).stem().string();
+    return in;
+  }
+  in.cloud = loadPcd(path).cloud;
+  in.stem = fs::path(path).stem().string();
+  return in;
+}
+
+// Labels candidates with a classifier model (mop train): every candidate becomes an object view
+// (colour crop, mask, organized points, camera), the model's descriptors of the chosen mode are
+// computed on it with the options recorded in the model, bag-of-words descriptors quantised
+// with the model's vocabularies, and the composite classifier gives label and confidence.
+struct CandidateClassifier {
+  classify::ModelFile model;
+  std::string mode;
+  std::vector<int> used;  // model columns the mode reads
+  std::vector<features::DescriptorInstance> descriptors;  // one per used column
+
+  CandidateClassifier(const std::string& path, const std::string& mode_name)
+      : model(classify::loadModel(path)) {
+    mode = mode_name.empty() ? model.classifier.defaultMode() : mode_name;
+    if (!model.classifier.hasMode(mode))
+      throw UsageError("--mode " + mode + ": not in the model " + path);
+    used = model.classifier.modes().at(mode).descriptors();
+    const features::DescriptorRegistry registry = features::builtinRegistry();
+    for (int k : used) {
+      const auto& col = model.columns.at(static_cast<std::size_t>(k));
+      descriptors.push_back(registry.create(col.name, col.options));
+    }
+  }
+
+  classify::Prediction classify(const scene::CandidateView& v, std::uint64_t seed) const {
+    features::ObjectView ov;
+    ov.color = v.frame.color;
+    ov.mask = v.frame.mask;
+    ov.points = v.points;
+    ov.camera = v.frame.camera;
+    ov.seed = seed;
+    const std::vector<cv::Mat> values = features::computeDescriptors(ov, descriptors);
+    std::vector<std::vector<float>> vec(model.columns.size());
+    std::vector<const float*> raw(model.columns.size(), nullptr);
+    for (std::size_t j = 0; j < used.size(); ++j) {
+      const auto k = static_cast<std::size_t>(used[j]);
+      if (model.columns[k].bow) {
+        vec[k] = model.vocabularies[k].histogram(values[j]);
+      } else {
+        const cv::Mat row = values[j].reshape(1, 1);
+        vec[k].assign(row.ptr<float>(0), row.ptr<float>(0) + row.cols);
+      }
+      raw[k] = vec[k].data();
+    }
+    return model.classifier.predict(mode, raw);
+  }
+  const std::string& className(int label) const {
+    return model.classifier.bank().classNames().at(static_cast<std::size_t>(label));
+  }
+};
 
 // Options shared by `scene` and `eval-seg`.
 void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
@@ -114,16 +202,44 @@ Json vec3(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()});
 // mop scene
 
 void runScene(const std::string& path, const TableTopOptions& o, bool json, const std::string& out,
-              const std::string& model) {
-  if (!model.empty())
-    throw UsageError("--model: classifying candidates needs the classifier (mop::classify), "
-                     "which is not available in this build yet");
+              const std::string& model_path, const std::string& mode) {
   o.validate();
-  const LoadedCloud in = loadPcd(path);
+  // The model first: a bad model is reported before any work or output.
+  std::unique_ptr<CandidateClassifier> classifier;
+  if (!model_path.empty()) classifier = std::make_unique<CandidateClassifier>(model_path, mode);
+  SceneInput in = loadSceneInput(path);
   const auto t0 = std::chrono::steady_clock::now();
   const scene::TableTopScene s = scene::segmentTableTop(in.cloud, o);
   const double ms = msSince(t0);
   if (!s.message.empty()) std::cerr << "mop scene: " << path << ": " << s.message << "\n";
+  const bool organized = in.cloud.height > 1;
+  if ((classifier || !out.empty()) && organized && !in.camera && !s.candidates.empty())
+    in.camera = scene::estimateCamera(in.cloud);
+  if (classifier && !organized)
+    throw DataError(path + ": unorganized cloud: candidates cannot become image views to classify");
+
+  // Labels (Fig. 23: "class (confidence)").
+  std::vector<scene::CandidateLabel> labels;
+  std::vector<Json> label_json(s.candidates.size(), Json(nullptr));
+  std::vector<Json> conf_json(s.candidates.size(), Json(nullptr)), scores_json(s.candidates.size());
+  double classify_ms = 0;
+  if (classifier) {
+    const auto tc = std::chrono::steady_clock::now();
+    for (std::size_t k = 0; k < s.candidates.size(); ++k) {
+      const scene::CandidateView v = scene::makeCandidateView(in.cloud, *in.camera, s.candidates[k]);
+      const classify::Prediction p = classifier->classify(v, o.plane.seed + k);
+      const std::string& name = classifier->className(p.label);
+      std::ostringstream text;
+      text << name << " (" << std::fixed << std::setprecision(2) << p.confidence << ")";
+      labels.push_back({text.str()});
+      label_json[k] = name;
+      conf_json[k] = p.confidence;
+      Json sc = Json::object();
+      for (std::size_t c = 0; c < p.scores.size(); ++c) sc[classifier->className(static_cast<int>(c))] = p.scores[c];
+      scores_json[k] = sc;
+    }
+    classify_ms = msSince(tc);
+  }
 
   Json cands = Json::array();
   for (const auto& c : s.candidates) {
@@ -136,8 +252,9 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               {"box_in_table", {{"min", vec3(c.box_in_table.min())},
                                 {"max", vec3(c.box_in_table.max())}}},
               {"box_corners", box},
-              {"label", nullptr},
-              {"confidence", nullptr}};
+              {"label", label_json[cands.size()]},
+              {"confidence", conf_json[cands.size()]}};
+    if (classifier) j["scores"] = scores_json[cands.size()];
     if (!c.image_box.empty())
       j["image_box"] = {c.image_box.x, c.image_box.y, c.image_box.width, c.image_box.height};
     cands.push_back(j);
@@ -157,19 +274,23 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               {"stage_ms", {{"plane", s.plane_ms}, {"roi", s.roi_ms}, {"cluster", s.cluster_ms},
                             {"candidates", s.candidates_ms}}},
               {"options", optionsJson(o)}};
+  if (classifier) {
+    doc["model"] = model_path;
+    doc["mode"] = classifier->mode;
+    doc["classify_ms"] = classify_ms;
+  }
 
   if (!out.empty()) {
-    const bool organized = in.cloud.height > 1;
     if (!organized) {
       std::cerr << "mop scene: " << path << ": unorganized cloud, no annotated image written\n";
     } else {
-      const PinholeCamera cam = scene::estimateCamera(in.cloud);
-      const cv::Mat img = scene::drawCandidates(scene::cloudColorImage(in.cloud), cam, s);
-      const std::string stem = fs::path(path).stem().string();
-      const std::string img_path = (fs::path(out) / (stem + "_scene.png")).string();
-      scene::writePngAtomic(img_path, img);
-      writeJsonFile((fs::path(out) / (stem + "_scene.json")).string(), doc);
+      const PinholeCamera cam = in.camera ? *in.camera : scene::estimateCamera(in.cloud);
+      const cv::Mat img = scene::drawCandidates(scene::cloudColorImage(in.cloud), cam, s, labels);
+      fs::create_directories(out);
+      const std::string img_path = (fs::path(out) / (in.stem + "_scene.png")).string();
       doc["image"] = img_path;
+      scene::writePngAtomic(img_path, img);
+      writeJsonFile((fs::path(out) / (in.stem + "_scene.json")).string(), doc);
     }
   }
   if (json) {
@@ -183,7 +304,9 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
     std::cout << "  #" << k << "  " << std::setw(6) << c.indices.size() << " points  centroid ["
               << std::setprecision(3) << c.centroid.x() << ", " << c.centroid.y() << ", "
               << c.centroid.z() << "] m  size " << c.box_in_table.sizes().x() << " x "
-              << c.box_in_table.sizes().y() << " x " << c.box_in_table.sizes().z() << " m\n";
+              << c.box_in_table.sizes().y() << " x " << c.box_in_table.sizes().z() << " m";
+    if (classifier) std::cout << "  " << labels[k].text;
+    std::cout << "\n";
   }
 }
 
@@ -322,20 +445,26 @@ void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
   auto* cmd = app.add_subcommand("scene", "object candidates in a table-top scene: plane RANSAC, "
                                           "region of interest, mean-shift clustering (sec. 2.6.4)");
   struct Args {
-    std::string path, out, model, kernel = "flat";
+    std::string path, out, model, mode, kernel = "flat";
     bool json = false;
     TableTopOptions o;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("CLOUD", a->path, "point cloud (.pcd, organized or not)")->required();
-  cmd->add_option("--model", a->model, "classifier model to label the candidates");
+  cmd->add_option("CLOUD", a->path,
+                  "point cloud (.pcd, organized or not) or Kinect frame (<stem>_depth.tiff, "
+                  "<stem>_rgb.tiff, <stem>.xml or the stem)")
+      ->required();
+  cmd->add_option("--model", a->model,
+                  "classifier model (mop train) labelling every candidate: label, confidence in "
+                  "[-1, 1], per-class scores; the image shows 'label (confidence)' (Fig. 23)");
+  cmd->add_option("--mode", a->mode, "--model: 2d, 3d or 2d+3d (default: the model's largest)");
   cmd->add_option("--out", a->out, "directory for the annotated image and candidates JSON");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
   addSceneOptions(cmd, a->o, a->kernel);
   cmd->callback([a]() {
     TableTopOptions o = a->o;
     o.mean_shift.kernel = scene::meanShiftKernelFromString(a->kernel);
-    runScene(a->path, o, a->json, a->out, a->model);
+    runScene(a->path, o, a->json, a->out, a->model, a->mode);
   });
 }
 

@@ -223,3 +223,58 @@ TEST(SceneCli, BadInput) {
   EXPECT_TRUE(Json::parse(r.out)["candidates"].empty());
   EXPECT_FALSE(r.err.empty());
 }
+
+TEST(SceneData, BoxesProjectingOutsideTheImageAreClipped) {
+  // A candidate whose box lies partly behind the camera and far outside the image: the
+  // annotated image keeps its size and only the visible edges are drawn — never a crash.
+  TableTopScene s;
+  s.plane.T_table_in_camera = Eigen::Isometry3d::Identity();
+  SceneCandidate far, behind;
+  far.box_in_table = Eigen::AlignedBox3d(Eigen::Vector3d(50, 50, 1), Eigen::Vector3d(60, 70, 2));
+  behind.box_in_table = Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.1, -1), Eigen::Vector3d(0.1, 0.1, 1));
+  far.indices = {0};
+  behind.indices = {1};
+  s.candidates = {far, behind};
+  const PinholeCamera cam({525, 525, 319.5, 239.5, 640, 480});
+  const cv::Mat color(480, 640, CV_8UC3, cv::Scalar(10, 20, 30));
+  cv::Mat img;
+  ASSERT_NO_THROW(img = drawCandidates(color, cam, s, {{"cup (0.50)"}, {"book (-0.20)"}}));
+  EXPECT_EQ(img.size(), color.size());
+  EXPECT_THROW(drawCandidates(color, cam, s, {{"one label for two candidates"}}), InvalidArgument);
+}
+
+TEST(SceneCli, KinectFrames) {
+  MOP_REQUIRE_SHARED_DATA();
+  const std::string stem = test::sharedData("kinect-frames/frame_20121214T142255.814212");
+  TempDir tmp("mop_scene_kinect");
+  // The frame named by its stem, its colour TIFF or its XML: the same candidates.
+  std::vector<std::size_t> counts;
+  for (const std::string& p : {stem, stem + "_rgb.tiff", stem + ".xml"}) {
+    const auto r = test::runMop("-q scene " + p + " --json --out " + tmp.path());
+    ASSERT_EQ(r.exit_code, 0) << p << ": " << r.err;
+    const Json j = Json::parse(r.out);
+    ASSERT_TRUE(j["plane_found"].get<bool>()) << p;
+    counts.push_back(j["candidates"].size());
+    EXPECT_GT(j["valid_points"].get<int>(), 100000) << p;  // a 640x480 depth map
+  }
+  EXPECT_GT(counts[0], 0u);
+  EXPECT_EQ(counts[1], counts[0]);
+  EXPECT_EQ(counts[2], counts[0]);
+  EXPECT_TRUE(fs::exists(tmp.path() + "/frame_20121214T142255.814212_scene.png"));
+  // A truncated depth image: exit 1 naming the file, nothing written.
+  const std::string bad = tmp.path() + "/bad/frame_1";
+  fs::create_directories(tmp.path() + "/bad");
+  fs::copy_file(stem + "_rgb.tiff", bad + "_rgb.tiff");
+  fs::copy_file(stem + ".xml", bad + ".xml");
+  {
+    std::ifstream in(stem + "_depth.tiff", std::ios::binary);
+    std::string head(2000, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    std::ofstream(bad + "_depth.tiff", std::ios::binary) << head;
+  }
+  const auto r = test::runMop("-q scene " + bad + " --json --out " + tmp.path() + "/bad_out");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("frame_1_depth.tiff"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_FALSE(fs::exists(tmp.path() + "/bad_out"));
+}
