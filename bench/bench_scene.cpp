@@ -1,5 +1,6 @@
 // Speed of the table-top scene segmentation (sec. 2.6.4) on real 640×480 Kinect clouds (mOSD
-// learn set, one cloud per subset), with the PCL peers on the same clouds in the same process:
+// learn set, one cloud per subset, and one uncropped Kinect frame of ../shared/data/kinect-frames
+// read with mop::io), with the PCL peers on the same clouds in the same process:
 // plane RANSAC + EuclideanClusterExtraction (PCL tutorial recipe) and LCCP on supervoxels.
 //   build/bench/bench_scene --benchmark_format=json
 // Skips (with a message) when ../shared/data is absent.
@@ -11,6 +12,7 @@
 #include <map>
 #include <memory>
 
+#include "mop/io/kinect.hpp"
 #include "mop/scene/peers.hpp"
 #include "mop/scene/table_top.hpp"
 
@@ -19,7 +21,8 @@ using namespace mop::scene;
 
 namespace {
 
-const char* kClouds[] = {"learn0.pcd", "learn20.pcd", "learn28.pcd", "learn38.pcd"};
+const char* kClouds[] = {"learn0.pcd", "learn20.pcd", "learn28.pcd", "learn38.pcd",
+                         "frame_20121214T142255.814212"};
 
 const CloudXYZRGBA* cloud(int i) {
   static std::map<int, std::unique_ptr<CloudXYZRGBA>> cache;
@@ -27,6 +30,12 @@ const CloudXYZRGBA* cloud(int i) {
   if (!c) {
     // ../shared beside the source tree (as the tests use it).
     const auto shared = std::filesystem::path(__FILE__).parent_path().parent_path() / ".." / "shared";
+    if (i == 4) {  // the Kinect frame (depth + rgb TIFF, intrinsics XML)
+      const std::string stem = (shared / "data/kinect-frames" / kClouds[i]).string();
+      if (!std::filesystem::exists(stem + ".xml")) return nullptr;
+      c = std::make_unique<CloudXYZRGBA>(*toOrganizedCloud(io::readKinectFrame(stem)));
+      return c.get();
+    }
     const std::string path = (shared / "data/mosd/learn" / kClouds[i]).string();
     if (!std::filesystem::exists(path)) return nullptr;
     c = std::make_unique<CloudXYZRGBA>();
@@ -39,7 +48,7 @@ template <typename F>
 void run(benchmark::State& state, F&& segment) {
   const CloudXYZRGBA* c = cloud(static_cast<int>(state.range(0)));
   if (!c) {
-    state.SkipWithError("../shared/data/mosd not found");
+    state.SkipWithError("../shared/data (mosd, kinect-frames) not found");
     return;
   }
   state.SetLabel(kClouds[state.range(0)]);
@@ -54,7 +63,7 @@ void BM_MeanShiftPipeline(benchmark::State& state) {
 void BM_MeanShiftConvexMerge(benchmark::State& state) {
   TableTopOptions o;
   o.convex_merge.enabled = true;
-  o.mean_shift.bandwidth = 0.05;
+  o.mean_shift.bandwidth = 0.06;  // the variant of docs/scene.md
   run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
 }
 void BM_PclEuclidean(benchmark::State& state) {
@@ -66,8 +75,8 @@ void BM_PclLccp(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_MeanShiftPipeline)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MeanShiftConvexMerge)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclEuclidean)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PclLccp)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeanShiftPipeline)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeanShiftConvexMerge)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclEuclidean)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclLccp)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -162,7 +162,9 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
       ->capture_default_str();
   cmd->add_option("--roi-y", o.roi.size_y, "region of interest along the table y [m]")
       ->capture_default_str();
-  cmd->add_option("--roi-min-height", o.roi.min_height, "lowest point above the table [m]")
+  cmd->add_option("--roi-min-height", o.roi.min_height,
+                  "lowest point above the table [m] (default changed from 1 cm to 5 mm: higher "
+                  "recall on mOSD, docs/scene.md)")
       ->capture_default_str();
   cmd->add_option("--roi-height", o.roi.max_height, "region of interest height [m]")
       ->capture_default_str();
