@@ -878,8 +878,22 @@ RenderResult Renderer::render(const Scene& scene, const PinholeCamera& camera, c
     if (src.empty()) return;
     dst = cv::Mat::zeros(camera.height(), camera.width(), src.type());
     const std::size_t es = src.elemSize();
-    for (std::size_t i = 0; i < dm.nearest.size(); ++i)
-      if (dm.nearest[i] >= 0) std::memcpy(dst.data + i * es, src.data + static_cast<std::size_t>(dm.nearest[i]) * es, es);
+    // Typed copies for the 4- and 16-byte pixels (depth, ids, surface): a fixed-size copy per
+    // pixel instead of a memcpy call.
+    auto copy = [&](auto tag) {
+      using T = decltype(tag);
+      const T* in = reinterpret_cast<const T*>(src.data);
+      T* o = reinterpret_cast<T*>(dst.data);
+      for (std::size_t i = 0; i < dm.nearest.size(); ++i)
+        if (dm.nearest[i] >= 0) o[i] = in[dm.nearest[i]];
+    };
+    if (es == sizeof(std::uint32_t))
+      copy(std::uint32_t{});
+    else if (es == sizeof(cv::Vec4f))
+      copy(cv::Vec4f{});
+    else
+      for (std::size_t i = 0; i < dm.nearest.size(); ++i)
+        if (dm.nearest[i] >= 0) std::memcpy(dst.data + i * es, src.data + static_cast<std::size_t>(dm.nearest[i]) * es, es);
   };
   gather(ideal.depth, r.depth);
   gather(ideal.object_id, r.object_id);
