@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "dataset_views.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/features/extraction.hpp"
@@ -111,6 +112,10 @@ std::vector<std::string> splitList(const std::string& s) {
 }
 
 }  // namespace
+
+std::unique_ptr<features::ViewSource> datasetViewSource(const std::string& dir) {
+  return std::make_unique<DatasetViewSource>(dir);
+}
 
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = app.add_subcommand(

@@ -24,6 +24,7 @@ std::vector<InfoKind> infoKinds() {
       {"mop_dataset", isMopDatasetPath, describeMopDataset},
       {"washington_dataset", isWashingtonPath, describeWashington},
       {"cloud_directory", isCloudDirectory, describeCloudDirectory},
+      {"model", isModelPath, describeModel},
   };
 }
 

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "info_kinds.hpp"
 #include "mop/classify/model_file.hpp"
 #include "mop/classify/protocol.hpp"
 #include "mop/core/error.hpp"
@@ -30,6 +31,15 @@ classify::FeatureTable featuresOf(const std::string& input, const std::string& s
 }
 
 }  // namespace
+
+bool isModelPath(const std::string& path) { return classify::looksLikeModel(path); }
+
+Json describeModel(const std::string& path) {
+  Json j = classify::modelInfo(classify::loadModel(path));
+  j["kind"] = "model";
+  j["path"] = path;
+  return j;
+}
 
 void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = app.add_subcommand("train", "train the composite 2D+3D classifier (sec. 2.5) on every view of a "

@@ -34,4 +34,8 @@ Json describeWashington(const std::string& path);  //!< {"kind": "washington_dat
 bool isCloudDirectory(const std::string& path);
 Json describeCloudDirectory(const std::string& path);  //!< {"kind": "cloud_directory", ...}
 
+// Defined in cmd_train.cpp (mop::classify model files).
+bool isModelPath(const std::string& path);
+Json describeModel(const std::string& path);  //!< {"kind": "model", classes, descriptors, modes, ...}
+
 }  // namespace mop::cli

@@ -1,4 +1,4 @@
 mop_add_module(classify
-  SOURCES composite.cpp protocol.cpp model_file.cpp feature_table.cpp
+  SOURCES composite.cpp protocol.cpp model_file.cpp feature_table.cpp peers.cpp
   PUBLIC_DEPENDS mop::learn mop::features
   PRIVATE_DEPENDS OpenMP::OpenMP_CXX)

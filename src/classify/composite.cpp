@@ -94,11 +94,12 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
       o.C = gs.C;
       o.gamma = gs.gamma;
       // Out-of-fold outputs with folds independent of the grid search's.
-      const std::vector<double> held = learn::crossValidatedDecision(
-          scaled[static_cast<std::size_t>(k)], positive, data.groups, o, options.oof_folds,
-          deriveSeed(options.seed, 1000003ULL + static_cast<std::uint64_t>(job)));
-      if (oof)
+      if (oof) {
+        const std::vector<double> held = learn::crossValidatedDecision(
+            scaled[static_cast<std::size_t>(k)], positive, data.groups, o, options.oof_folds,
+            deriveSeed(options.seed, 1000003ULL + static_cast<std::uint64_t>(job)));
         for (Eigen::Index i = 0; i < N; ++i) (*oof)[static_cast<std::size_t>(k)](i, c) = held[static_cast<std::size_t>(i)];
+      }
       svms[static_cast<std::size_t>(job)] = learn::BinarySvm::train(scaled[static_cast<std::size_t>(k)], positive, o);
       bank.descriptors_[static_cast<std::size_t>(k)].classes[static_cast<std::size_t>(c)].cv_balanced_accuracy =
           gs.best.balanced_accuracy;

@@ -8,6 +8,7 @@
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/classify/peers.hpp"
 
 namespace mop::classify {
 
@@ -87,6 +88,7 @@ void ProtocolOptions::validate() const {
   bank.validate();
   fusion.validate();
   vocabulary.validate();
+  peer_knn.validate();
 }
 
 Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
@@ -249,13 +251,53 @@ SplitResult runSplit(const FeatureTable& table, const Split& split, const Protoc
 
 // ------------------------------------------------------------------------------- aggregate
 
+namespace {
+
+//! Per-split accuracies of named confusion matrices, collected into mean ± std.
+struct AccuracyCollector {
+  std::map<std::string, std::vector<double>> overall;
+  std::map<std::string, std::map<std::string, std::vector<double>>> per_class;
+  std::map<std::string, learn::ConfusionMatrix> pooled;
+
+  void add(const std::map<std::string, learn::ConfusionMatrix>& cms,
+           const std::vector<std::string>& class_names) {
+    for (const auto& [name, cm] : cms) {
+      overall[name].push_back(cm.normalizedAccuracy());
+      const auto pc = cm.perClassAccuracy();
+      for (std::size_t c = 0; c < pc.size(); ++c)
+        if (!std::isnan(pc[c])) per_class[name][class_names[c]].push_back(pc[c]);
+      auto it = pooled.find(name);
+      if (it == pooled.end()) pooled.emplace(name, cm);
+      else it->second.merge(cm);
+    }
+  }
+  void finish(std::map<std::string, learn::MeanStd>& acc,
+              std::map<std::string, std::map<std::string, learn::MeanStd>>& pc,
+              std::map<std::string, learn::ConfusionMatrix>* confusion) const {
+    for (const auto& [n, v] : overall) acc[n] = learn::meanStd(v);
+    for (const auto& [n, classes] : per_class)
+      for (const auto& [c, v] : classes) pc[n][c] = learn::meanStd(v);
+    if (confusion) *confusion = pooled;
+  }
+};
+
+Json meanStdJson(const learn::MeanStd& m) { return {{"accuracy", m.mean}, {"std", m.std}, {"n", m.n}}; }
+
+Json perClassJson(const std::map<std::string, learn::MeanStd>& pc) {
+  Json j = Json::object();
+  for (const auto& [c, m] : pc) j[c] = {{"accuracy", m.mean}, {"std", m.std}};
+  return j;
+}
+
+}  // namespace
+
 ProtocolReport runProtocol(const FeatureTable& table, const ProtocolOptions& options,
-                           Progress* progress) {
+                           Progress* progress, const FeatureTable* peers) {
   options.validate();
   table.validate();
+  if (peers) peers->validate();
   ProtocolReport rep;
-  std::map<std::string, std::vector<double>> mode_acc, desc_acc;
-  std::map<std::string, std::map<std::string, std::vector<double>>> per_class;
+  AccuracyCollector modes, descs, peer_acc;
   std::map<std::string, std::vector<Eigen::MatrixXd>> scores;
   std::vector<int> all_labels;
   double train_s = 0;
@@ -271,38 +313,30 @@ ProtocolReport runProtocol(const FeatureTable& table, const ProtocolOptions& opt
     }
     const SplitResult r = runSplit(table, split, options, seed, progress);
     train_s += r.train_seconds;
-    for (const auto& [m, cm] : r.mode) {
-      mode_acc[m].push_back(cm.normalizedAccuracy());
-      const auto pc = cm.perClassAccuracy();
-      for (std::size_t c = 0; c < pc.size(); ++c)
-        if (!std::isnan(pc[c])) per_class[m][rep.class_names[c]].push_back(pc[c]);
-      auto it = rep.mode_confusion.find(m);
-      if (it == rep.mode_confusion.end()) rep.mode_confusion.emplace(m, cm);
-      else it->second.merge(cm);
-      scores[m].push_back(r.mode_scores.at(m));
-    }
-    for (const auto& [d, cm] : r.descriptor) {
-      desc_acc[d].push_back(cm.normalizedAccuracy());
-      auto it = rep.descriptor_confusion.find(d);
-      if (it == rep.descriptor_confusion.end()) rep.descriptor_confusion.emplace(d, cm);
-      else it->second.merge(cm);
-    }
+    modes.add(r.mode, rep.class_names);
+    descs.add(r.descriptor, rep.class_names);
+    for (const auto& [m, sc] : r.mode_scores) scores[m].push_back(sc);
     all_labels.insert(all_labels.end(), r.test_labels.begin(), r.test_labels.end());
+    if (peers) {
+      PeerOptions po;
+      po.svm = options.bank;
+      po.knn = options.peer_knn;
+      peer_acc.add(runPeerSplit(table, *peers, split, po, seed).peer, rep.class_names);
+    }
   }
   rep.splits = options.splits;
   rep.train_seconds_mean = train_s / options.splits;
-  for (auto& [m, v] : mode_acc) rep.mode_accuracy[m] = learn::meanStd(v);
-  for (auto& [d, v] : desc_acc) rep.descriptor_accuracy[d] = learn::meanStd(v);
-  for (auto& [m, pcs] : per_class)
-    for (auto& [c, v] : pcs) rep.mode_per_class[m][c] = learn::meanStd(v).mean;
+  modes.finish(rep.mode_accuracy, rep.mode_per_class, &rep.mode_confusion);
+  descs.finish(rep.descriptor_accuracy, rep.descriptor_per_class, &rep.descriptor_confusion);
+  peer_acc.finish(rep.peer_accuracy, rep.peer_per_class, &rep.peer_confusion);
   for (auto& [m, list] : scores) {
     Eigen::Index rows = 0;
-    for (const auto& s : list) rows += s.rows();
+    for (const auto& sc : list) rows += sc.rows();
     Eigen::MatrixXd all(rows, static_cast<Eigen::Index>(rep.class_names.size()));
     Eigen::Index at = 0;
-    for (const auto& s : list) {
-      all.middleRows(at, s.rows()) = s;
-      at += s.rows();
+    for (const auto& sc : list) {
+      all.middleRows(at, sc.rows()) = sc;
+      at += sc.rows();
     }
     rep.mode_roc[m] = learn::pooledOneVsRestRoc(all, all_labels);
   }
@@ -313,36 +347,129 @@ Json ProtocolReport::toJson() const {
   Json j;
   Json modes = Json::object();
   for (const auto& [m, a] : mode_accuracy) {
-    Json mj = {{"accuracy", a.mean}, {"std", a.std}};
+    Json mj = meanStdJson(a);
     const auto roc = mode_roc.find(m);
     if (roc != mode_roc.end()) {
       mj["eer"] = roc->second.eer;
       mj["auc"] = roc->second.auc;
     }
     const auto pc = mode_per_class.find(m);
-    if (pc != mode_per_class.end()) mj["per_class"] = pc->second;
+    if (pc != mode_per_class.end()) mj["per_class"] = perClassJson(pc->second);
     modes[m] = mj;
   }
   j["modes"] = modes;
-  Json desc = Json::object();
-  for (const auto& [d, a] : descriptor_accuracy) {
-    Json dj = {{"accuracy", a.mean}, {"std", a.std}};
-    const auto cm = descriptor_confusion.find(d);
-    if (cm != descriptor_confusion.end()) {
-      Json pc = Json::object();
-      const auto acc = cm->second.perClassAccuracy();
-      for (std::size_t c = 0; c < acc.size(); ++c) pc[class_names[c]] = std::isnan(acc[c]) ? Json(nullptr) : Json(acc[c]);
-      dj["per_class_pooled"] = pc;
+  auto named = [](const std::map<std::string, learn::MeanStd>& acc,
+                  const std::map<std::string, std::map<std::string, learn::MeanStd>>& pcs) {
+    Json out = Json::object();
+    for (const auto& [d, a] : acc) {
+      Json dj = meanStdJson(a);
+      const auto pc = pcs.find(d);
+      if (pc != pcs.end()) dj["per_class"] = perClassJson(pc->second);
+      out[d] = dj;
     }
-    desc[d] = dj;
-  }
-  j["descriptors"] = desc;
+    return out;
+  };
+  j["descriptors"] = named(descriptor_accuracy, descriptor_per_class);
+  j["peers"] = named(peer_accuracy, peer_per_class);
   j["classes"] = class_names;
   j["splits"] = splits;
   j["excluded_classes"] = excluded_classes;
   j["excluded_failed_views"] = excluded_failed_views;
   j["train_seconds_per_split"] = train_seconds_mean;
   return j;
+}
+
+std::string ProtocolReport::accuracyCsv() const {
+  std::string out = "kind,name,accuracy,std";
+  for (const auto& c : class_names) out += "," + c;
+  out += "\n";
+  auto rows = [&](const char* kind, const std::map<std::string, learn::MeanStd>& acc,
+                  const std::map<std::string, std::map<std::string, learn::MeanStd>>& pcs) {
+    for (const auto& [n, a] : acc) {
+      out += std::string(kind) + "," + n + "," + std::to_string(a.mean) + "," + std::to_string(a.std);
+      const auto pc = pcs.find(n);
+      for (const auto& c : class_names) {
+        out += ",";
+        if (pc != pcs.end() && pc->second.count(c)) out += std::to_string(pc->second.at(c).mean);
+      }
+      out += "\n";
+    }
+  };
+  rows("mode", mode_accuracy, mode_per_class);
+  rows("descriptor", descriptor_accuracy, descriptor_per_class);
+  rows("peer", peer_accuracy, peer_per_class);
+  return out;
+}
+
+// ------------------------------------------------------------------------- learning curves
+
+std::string LearningCurve::parameterName() const {
+  return parameter == Parameter::kTrainObjects ? "train_objects" : "train_views";
+}
+
+Json LearningCurve::toJson() const {
+  Json pts = Json::array();
+  for (const auto& p : points) {
+    Json modes = Json::object();
+    for (const auto& [m, a] : p.mode_accuracy) {
+      Json mj = meanStdJson(a);
+      const auto pc = p.mode_per_class.find(m);
+      if (pc != p.mode_per_class.end()) mj["per_class"] = perClassJson(pc->second);
+      modes[m] = mj;
+    }
+    pts.push_back({{"value", p.value}, {"repetitions", p.repetitions}, {"modes", modes}});
+  }
+  return {{"parameter", parameterName()}, {"classes", class_names}, {"points", pts}};
+}
+
+std::string LearningCurve::toCsv() const {
+  std::string out = parameterName() + ",mode,class,accuracy,std,n\n";
+  for (const auto& p : points)
+    for (const auto& [m, a] : p.mode_accuracy) {
+      out += std::to_string(p.value) + "," + m + ",all," + std::to_string(a.mean) + "," +
+             std::to_string(a.std) + "," + std::to_string(a.n) + "\n";
+      const auto pc = p.mode_per_class.find(m);
+      if (pc == p.mode_per_class.end()) continue;
+      for (const auto& [c, cm] : pc->second)
+        out += std::to_string(p.value) + "," + m + "," + c + "," + std::to_string(cm.mean) + "," +
+               std::to_string(cm.std) + "," + std::to_string(cm.n) + "\n";
+    }
+  return out;
+}
+
+LearningCurve runLearningCurve(const FeatureTable& table, const ProtocolOptions& options,
+                               LearningCurve::Parameter parameter, const std::vector<int>& values,
+                               int repetitions, Progress* progress) {
+  options.validate();
+  table.validate();
+  requireField(!values.empty(), "LearningCurve.values.size", 0, "must be >= 1");
+  requireField(repetitions >= 1, "LearningCurve.repetitions", repetitions, "must be >= 1");
+  LearningCurve curve;
+  curve.parameter = parameter;
+  for (int value : values) {
+    requireField(value >= 1, "LearningCurve.value", value, "must be >= 1");
+    ProtocolOptions o = options;
+    if (parameter == LearningCurve::Parameter::kTrainObjects) o.split.train_objects = value;
+    else o.split.train_views = value;
+    AccuracyCollector acc;
+    for (int r = 0; r < repetitions; ++r) {
+      // Seeds differ from the main protocol's and between values and repetitions.
+      const std::uint64_t seed = deriveSeed(
+          options.seed, 0x10000ULL * (parameter == LearningCurve::Parameter::kTrainObjects ? 1 : 2) +
+                            0x100ULL * static_cast<std::uint64_t>(value) + static_cast<std::uint64_t>(r));
+      const Split split = makeSplit(table, o.mapping, o.split, seed);
+      if (curve.class_names.empty()) curve.class_names = split.class_names;
+      else if (split.class_names != curve.class_names)
+        throw DataError(table.source + ": learning-curve splits disagree on the classes");
+      acc.add(runSplit(table, split, o, seed, progress).mode, curve.class_names);
+    }
+    LearningCurve::Point p;
+    p.value = value;
+    p.repetitions = repetitions;
+    acc.finish(p.mode_accuracy, p.mode_per_class, nullptr);
+    curve.points.push_back(std::move(p));
+  }
+  return curve;
 }
 
 }  // namespace mop::classify

@@ -14,6 +14,7 @@
 
 #include "mop/classify/composite.hpp"
 #include "mop/classify/feature_table.hpp"
+#include "mop/learn/knn.hpp"
 #include "mop/features/bag_of_words.hpp"
 #include "mop/learn/metrics.hpp"
 
@@ -66,6 +67,7 @@ struct ProtocolOptions {
   SvmBankOptions bank;
   FusionOptions fusion;
   features::VocabularyOptions vocabulary;  //!< 50 words (sec. 2.4)
+  learn::KnnOptions peer_knn;  //!< the VFH peer: 1-NN under χ² (peers.hpp)
   void validate() const;
 };
 
@@ -95,22 +97,55 @@ std::vector<FeatureMatrix> descriptorMatrices(const FeatureTable& table,
 SplitResult runSplit(const FeatureTable& table, const Split& split, const ProtocolOptions& options,
                      std::uint64_t seed, Progress* progress = nullptr);
 
-//! Aggregate over splits: mean ± std of the normalised accuracy per mode and descriptor, the
-//! per-class accuracies, pooled confusion matrices, ROC curves and EERs.
+//! Aggregate over splits: mean ± std of the normalised accuracy per mode, descriptor and PCL
+//! peer (overall and per class), pooled confusion matrices, ROC curves and EERs.
 struct ProtocolReport {
   std::vector<std::string> class_names;
-  std::map<std::string, learn::MeanStd> mode_accuracy, descriptor_accuracy;
-  std::map<std::string, std::map<std::string, double>> mode_per_class;  //!< mean over splits
-  std::map<std::string, learn::ConfusionMatrix> mode_confusion, descriptor_confusion;
+  std::map<std::string, learn::MeanStd> mode_accuracy, descriptor_accuracy, peer_accuracy;
+  //! name → class → mean ± std over splits of the class's accuracy (Table 4).
+  std::map<std::string, std::map<std::string, learn::MeanStd>> mode_per_class,
+      descriptor_per_class, peer_per_class;
+  std::map<std::string, learn::ConfusionMatrix> mode_confusion, descriptor_confusion, peer_confusion;
   std::map<std::string, learn::RocCurve> mode_roc;
   std::vector<std::string> excluded_classes;
   int excluded_failed_views = 0;
   int splits = 0;
   double train_seconds_mean = 0;
   Json toJson() const;
+  //! Table 3/4 shapes as CSV: one row per name (modes, descriptors, peers), columns overall
+  //! mean, std, then the per-class means.
+  std::string accuracyCsv() const;
 };
 
+//! `peers` (optional): the PCL peer descriptors of the same views (peers.hpp); the peers are
+//! then trained and scored on every split too, with the bank's grid-search options.
 ProtocolReport runProtocol(const FeatureTable& table, const ProtocolOptions& options,
-                           Progress* progress = nullptr);
+                           Progress* progress = nullptr, const FeatureTable* peers = nullptr);
+
+//! A learning curve (Fig. 19–22): accuracy vs the number of training objects per class or vs
+//! the number of training views per object, each value repeated over random splits.
+struct LearningCurve {
+  enum class Parameter { kTrainObjects, kTrainViews };
+  Parameter parameter = Parameter::kTrainObjects;
+  struct Point {
+    int value = 0;
+    int repetitions = 0;
+    std::map<std::string, learn::MeanStd> mode_accuracy;
+    std::map<std::string, std::map<std::string, learn::MeanStd>> mode_per_class;
+  };
+  std::vector<std::string> class_names;
+  std::vector<Point> points;
+  std::string parameterName() const;  //!< "train_objects" or "train_views"
+  Json toJson() const;
+  //! Long format: parameter value, mode, class ("all" = normalised accuracy), mean, std, n.
+  std::string toCsv() const;
+};
+
+//! Runs `repetitions` seeded random splits per value (objects: SplitOptions::train_objects, the
+//! test side keeps at least one object; views: SplitOptions::train_views with the other split
+//! options as given). InvalidArgument for an empty value list or values < 1.
+LearningCurve runLearningCurve(const FeatureTable& table, const ProtocolOptions& options,
+                               LearningCurve::Parameter parameter, const std::vector<int>& values,
+                               int repetitions, Progress* progress = nullptr);
 
 }  // namespace mop::classify
