@@ -231,7 +231,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     std::string dataset, features, peer_features, out, real_mosd;
     std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
     bool quick = false, json = false, thesis_classes = false, no_peers = false, no_curves = false;
-    int splits = 0, train_objects = 6, curve_repetitions = 0;
+    int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50;
     std::uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
@@ -247,6 +247,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
   cmd->add_option("--curve-repetitions", a->curve_repetitions,
                   "random splits per learning-curve point (default 30, --quick 1)")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
+      ->check(CLI::Range(2, 100000));
   cmd->add_flag("--no-curves", a->no_curves, "skip the learning curves (Fig. 19-22)");
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
   cmd->add_option("--seed", a->seed, "seed of the splits");
@@ -294,6 +296,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     classify::ProtocolOptions po;
     po.seed = a->seed;
     po.split.train_objects = a->train_objects;
+    po.vocabulary.words = a->words;
     if (a->thesis_classes) po.mapping = classify::ClassMapping::thesisMpiIpa();
     po.splits = a->splits > 0 ? a->splits : (a->quick ? 2 : 5);
     if (a->quick) {

@@ -48,8 +48,11 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
     std::string input, out;
     bool quick = false, json = false, thesis_classes = false;
     std::uint64_t seed = 1;
+    int words = 50;
   };
   auto a = std::make_shared<Args>();
+  cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
+      ->check(CLI::Range(2, 100000));
   cmd->add_option("INPUT", a->input, "feature file or mop dataset directory")->required();
   cmd->add_option("--out", a->out, "model file to write")->required();
   cmd->add_flag("--quick", a->quick, "coarse C/gamma grid (step 2^4), 3 folds: minutes instead of hours");
@@ -79,6 +82,7 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
     if (names.size() < 2) throw DataError(a->input + ": fewer than 2 classes to train on");
     features::VocabularyOptions vo;
     vo.seed = a->seed;
+    vo.words = a->words;
     const auto vocab = classify::buildVocabularies(table, views, vo);
     classify::TrainingSet ts;
     ts.class_names = names;

@@ -31,7 +31,7 @@ class ClassifyCli : public ::testing::Test {
     mop::writeJsonFile(dir_->path() + "/set.json", set);
     dataset_ = dir_->path() + "/tt";
     features_ = dir_->path() + "/tt.mopfeat";
-    const auto s = mop::test::runMop("-q synth turntable --set " + dir_->path() + "/set.json --views 4 --scale 0.3 --out " + dataset_);
+    const auto s = mop::test::runMop("-q synth turntable --set " + dir_->path() + "/set.json --views 4 --scale 0.5 --out " + dataset_);
     ASSERT_EQ(s.exit_code, 0) << s.err;
     const auto f = mop::test::runMop("-q features " + dataset_ + " --out " + features_);
     ASSERT_EQ(f.exit_code, 0) << f.err;
@@ -50,7 +50,7 @@ std::string ClassifyCli::dataset_, ClassifyCli::features_;
 
 TEST_F(ClassifyCli, TrainInfoAndClassify) {
   const std::string model = dir_->path() + "/m.mopmodel";
-  const auto t = mop::test::runMop("-q train " + features_ + " --quick --out " + model);
+  const auto t = mop::test::runMop("-q train " + features_ + " --quick --words 8 --out " + model);
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const auto i = mop::test::runMop("info " + model + " --json");
   ASSERT_EQ(i.exit_code, 0) << i.err;
@@ -83,7 +83,7 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
   fs::create_directories(out);
   fs::copy_file(features_, out + "/features.mopfeat");  // reused: no second extraction
   const auto r = mop::test::runMop("-q experiment categorization --dataset " + dataset_ +
-                                   " --quick --train-objects 2 --out " + out + " --json");
+                                   " --quick --words 8 --train-objects 2 --out " + out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = Json::parse(r.out);
   for (const char* m : {"2d", "3d", "2d+3d"}) {
@@ -142,7 +142,7 @@ TEST_F(ClassifyCli, RealMosdSegmentsAreClassified) {
   }
   const std::string out = dir_->path() + "/real-out";
   const auto r = mop::test::runMop("-q experiment categorization --features " + features_ +
-                                   " --quick --splits 1 --train-objects 2 --no-curves --no-peers --real-mosd " +
+                                   " --quick --words 8 --splits 1 --train-objects 2 --no-curves --no-peers --real-mosd " +
                                    real + " --real-classes 'boxes=books;cylinders=cans,cups' --out " + out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = Json::parse(r.out);
