@@ -3,7 +3,10 @@
 // The table-top half (mOSD) is `mop eval-seg` (mop::scene).
 
 #include <algorithm>
+#include <array>
 #include <map>
+#include <memory>
+#include <sstream>
 #include <filesystem>
 #include <iostream>
 #include <numeric>
@@ -17,6 +20,9 @@
 #include "mop/core/rng.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
 #include "mop/segment/synthetic_scene.hpp"
+#include "mop/sim/inhand_geometry.hpp"
+#include "mop/sim/inhand_presets.hpp"
+#include "mop/sim/inhand_rig.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,10 +37,18 @@ struct SegArgs {
   std::uint64_t seed = 1;
   bool quick = false;
   bool json = false;
-  double box_size = 0.19;  // [m]
+  double box_size = 0;  // [m]; 0 = 0.19 for synthetic, from the set's objects for sim
   bool mono = false;
   int examples = 6;
+  // --source sim
+  std::string sets;                 // comma-separated preset names; empty = all five
+  double encoder_noise_deg = 0.5;   // noise of the joints the box is computed from [deg]
+  std::size_t table_samples = 20000;
+  bool self_model = false;
+  double inner_scale = 0;  // 0 = the segmenter's default
 };
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct Sample {
   std::string group;
@@ -42,10 +56,15 @@ struct Sample {
   PinholeCamera camera;
   double baseline = 0;
   segment::ObjectBox box;
+  std::string object;                  // sim: the held object
+  cv::Mat self_mask;                   // sim --self-model: predicted robot body
+  cv::Mat robot_truth;                 // sim: rendered robot body (for the IoU without it)
+  std::array<double, 2> viewpoint{};   // sim: true (θ, φ) [deg]
 };
 
 struct Scores {
   std::vector<double> iou, ms;
+  std::vector<double> iou_no_robot;  // sim: IoU with the robot's own pixels left out of both masks
   int failed = 0;
 };
 
@@ -64,6 +83,9 @@ Json summarize(const Scores& s) {
       double(std::count_if(s.iou.begin(), s.iou.end(), [](double v) { return v >= 0.9; })) /
       double(n);
   j["mean_ms"] = std::accumulate(s.ms.begin(), s.ms.end(), 0.0) / double(n);
+  if (!s.iou_no_robot.empty())
+    j["mean_iou_ignoring_robot"] =
+        std::accumulate(s.iou_no_robot.begin(), s.iou_no_robot.end(), 0.0) / double(s.iou_no_robot.size());
   return j;
 }
 
@@ -93,6 +115,116 @@ Sample syntheticSample(const std::string& group, const segment::SyntheticInHandO
   return x;
 }
 
+// The rendered in-hand rig (mop::sim::InHandRig): for each preset, its objects in turn in the
+// robot's hand, at viewpoints drawn area-uniformly from the band the dissertation's robot
+// reached (θ 0–90°, φ 160–270°, sec. 3.6) and turned into joints by the viewpoint table
+// (Eq. 13-14). The expected-object box comes from forward kinematics of the *reported* joints
+// (encoder noise), as on the robot; the ground truth is the rig's visible-object mask.
+class SimSampler {
+ public:
+  SimSampler(const SegArgs& a, bool stereo) : a_(a) {
+    sim::InHandRigOptions ro;
+    ro.encoder_noise_deg = a.encoder_noise_deg;
+    ro.render_second_eye = stereo;
+    ro.validate();
+    rig_ = std::make_unique<sim::InHandRig>(ro);  // UnavailableError without EGL
+  }
+
+  static std::vector<std::string> groups(const std::string& sets) {
+    if (sets.empty()) return sim::inHandPresetNames();
+    std::vector<std::string> out;
+    std::stringstream ss(sets);
+    for (std::string n; std::getline(ss, n, ',');) {
+      if (n.empty()) continue;
+      if (!sim::isInHandPreset(n)) sim::inHandPresetJson(n);  // throws, listing the names
+      out.push_back(n);
+    }
+    requireField(!out.empty(), "--sets", sets, "names no in-hand preset");
+    return out;
+  }
+
+  //! Views of one preset: object `v % objects` at the v-th viewpoint.
+  void beginGroup(const std::string& preset, std::uint64_t seed) {
+    preset_ = preset;
+    set_ = sim::loadInHandPreset(preset);
+    seed_ = seed;
+    current_ = static_cast<std::size_t>(-1);
+    Rng rng(deriveSeed(seed, 0x5e9));
+    targets_.clear();
+    const double c0 = std::cos(90.0 * kDeg), c1 = std::cos(0.0 * kDeg);
+    for (int i = 0; i < a_.views; ++i)
+      targets_.push_back({std::acos(rng.uniform(c0, c1)) / kDeg, rng.uniform(160.0, 270.0)});
+    // The robot knows the size limit of the objects it is handed (sec. 3.1.2): the box edge is
+    // the largest bounding-box edge of the set's objects plus a margin for the grasp and the
+    // forward-kinematics error, unless --box-size fixes it.
+    box_edge_ = a_.box_size;
+    if (box_edge_ <= 0) {
+      double e = 0;
+      for (const auto& o : set_.objects) e = std::max(e, o.model->bounds().sizes().maxCoeff());
+      box_edge_ = 1.15 * e + 0.02;
+    }
+  }
+
+  int replacedViews() const { return replaced_; }
+
+  Sample sample(int v) {
+    const std::size_t oi = static_cast<std::size_t>(v) % set_.objects.size();
+    if (oi != current_) {
+      rig_->setObject(set_.objects[oi].model);
+      sim::ViewpointTableOptions to;
+      to.samples = a_.table_samples;
+      to.seed = deriveSeed(seed_, 0x7ab);
+      table_ = std::make_unique<sim::ViewpointJointTable>(rig_->geometry(), to);
+      current_ = oi;
+    }
+    // A configuration can put the hand behind the table top or the palm between eye and object;
+    // such views (fewer than kMinVisible object pixels) are replaced by a fresh viewpoint.
+    constexpr int kMinVisible = 200;
+    sim::Viewpoint target = targets_[static_cast<std::size_t>(v)];
+    sim::InHandView view;
+    for (int attempt = 0;; ++attempt) {
+      const sim::JointSolution sol = table_->solve(target);
+      view = rig_->render(sol.q, deriveSeed(seed_, 1000 + v + 100000 * attempt));
+      if (static_cast<int>(view.object_pixels) >= kMinVisible) break;
+      ++replaced_;
+      if (attempt == 50) throw DataError("in-hand rig: object '" + set_.objects[oi].name + "' not visible in 50 viewpoints");
+      const double c0 = std::cos(90.0 * kDeg);
+      target = {std::acos(retry_rng_.uniform(c0, 1.0)) / kDeg, retry_rng_.uniform(160.0, 270.0)};
+    }
+    // Encoder noise may push a reading just past a limit; the robot's FK would still use it.
+    const sim::InHandState believed =
+        rig_->geometry().evaluate(rig_->geometry().arm().clampToLimits(view.q_reported));
+    Sample x;
+    x.group = "sim-" + preset_;
+    x.left = view.color;
+    x.right = view.second_color;
+    x.truth = view.mask;
+    x.camera = view.state.main_camera;
+    x.baseline = rig_->geometry().options().baseline_m;
+    // N's origin is the object centre (InHandRig::setObject), its axes the hand's.
+    x.box.T_object_in_camera = view.state.main_camera.T_camera_in_world().inverse() * believed.T_N_in_root;
+    x.box.size = Eigen::Vector3d::Constant(box_edge_);
+    x.object = set_.objects[oi].name;
+    if (a_.self_model) x.self_mask = rig_->selfMask(rig_->geometry().arm().clampToLimits(view.q_reported));
+    x.robot_truth = view.robot_mask;
+    x.viewpoint = {view.state.viewpoint.theta_deg, view.state.viewpoint.phi_deg};
+    return x;
+  }
+
+ private:
+  const SegArgs& a_;
+  std::unique_ptr<sim::InHandRig> rig_;
+  std::unique_ptr<sim::ViewpointJointTable> table_;
+  sim::ObjectSet set_;
+  std::string preset_;
+  std::uint64_t seed_ = 0;
+  double box_edge_ = 0;
+  int replaced_ = 0;
+  Rng retry_rng_{0x4e7};
+  std::size_t current_ = static_cast<std::size_t>(-1);
+  std::vector<sim::Viewpoint> targets_;
+};
+
 // Fig. 26-style example: image with both boxes, ground truth and mask outlines.
 cv::Mat exampleTile(const Sample& x, const segment::InHandSegmentation& r) {
   cv::Mat vis = x.left.clone();
@@ -113,40 +245,73 @@ cv::Mat exampleTile(const Sample& x, const segment::InHandSegmentation& r) {
 
 void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   requireField(a.views >= 1, "--views", a.views, "must be >= 1");
-  requireField(a.box_size > 0 && a.box_size < 2, "--box-size", a.box_size, "must be in (0, 2) [m]");
-  if (a.source != "synthetic")
-    throw UsageError("--source " + a.source + ": only 'synthetic' is available in this build");
-  fs::create_directories(a.out);
+  requireField(a.box_size == 0 || (a.box_size > 0 && a.box_size < 2), "--box-size", a.box_size,
+               "must be 0 (default) or in (0, 2) [m]");
+  requireField(a.encoder_noise_deg >= 0 && a.encoder_noise_deg <= 10, "--encoder-noise",
+               a.encoder_noise_deg, "must be in [0, 10] [deg]");
+  requireField(a.table_samples >= 100, "--table-samples", a.table_samples, "must be >= 100");
   const int views = a.quick ? std::min(a.views, 12) : a.views;
+  SegArgs args = a;
+  args.views = views;
 
   segment::InHandSegmenterOptions opt;
   opt.use_disparity = !a.mono;
   opt.seed = a.seed;
+  if (a.inner_scale > 0) opt.inner_box_scale = a.inner_scale;
+  opt.validate();
   const segment::InHandSegmenter seg(opt);
-  const auto groups = syntheticGroups();
+  const bool sim_source = a.source == "sim";
+  std::vector<std::string> group_names;
+  std::vector<std::pair<std::string, segment::SyntheticInHandOptions>> synthetic;
+  std::unique_ptr<SimSampler> sampler;
+  if (sim_source) {
+    group_names = SimSampler::groups(a.sets);
+    sampler = std::make_unique<SimSampler>(args, !a.mono);
+  } else {
+    synthetic = syntheticGroups();
+    for (const auto& gr : synthetic) group_names.push_back(gr.first);
+  }
+  fs::create_directories(a.out);
 
   std::map<std::string, Scores> by_group;
   Scores all;
   std::vector<cv::Mat> tiles;
-  Progress progress("segmentation (in-hand)", groups.size() * views, g.progress());
-  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+  Json per_view = Json::array();
+  std::map<std::string, double> box_edges;
+  Progress progress("segmentation (in-hand, " + a.source + ")", group_names.size() * views,
+                    g.progress());
+  for (std::size_t gi = 0; gi < group_names.size(); ++gi) {
+    if (sim_source) sampler->beginGroup(group_names[gi], deriveSeed(a.seed, gi));
     for (int v = 0; v < views; ++v) {
-      const Sample x = syntheticSample(groups[gi].first, groups[gi].second,
-                                       deriveSeed(a.seed, gi * 100000 + v), a.box_size);
+      const Sample x = sim_source ? sampler->sample(v)
+                                  : syntheticSample(synthetic[gi].first, synthetic[gi].second,
+                                                    deriveSeed(a.seed, gi * 100000 + v),
+                                                    a.box_size > 0 ? a.box_size : 0.19);
       segment::StereoInput st;
       if (!a.mono) st = segment::StereoInput{x.right, {}, x.baseline};
-      const segment::InHandSegmentation r = seg.segment(x.left, x.camera, x.box, st);
+      const segment::InHandSegmentation r = seg.segment(x.left, x.camera, x.box, st, x.self_mask);
       Scores& gs = by_group[x.group];
+      box_edges[x.group] = x.box.size.x();
       if (!r.ok) {
         ++gs.failed;
         ++all.failed;
       }
       const double iou = segment::maskIoU(r.mask, x.truth);
       gs.iou.push_back(iou);
+      if (!x.robot_truth.empty()) {
+        const cv::Mat keep = x.robot_truth == 0;
+        const double iou_nr = segment::maskIoU(r.mask & keep, x.truth & keep);
+        gs.iou_no_robot.push_back(iou_nr);
+        all.iou_no_robot.push_back(iou_nr);
+      }
       gs.ms.push_back(r.timing.total_ms);
       all.iou.push_back(iou);
       all.ms.push_back(r.timing.total_ms);
-      if (v < a.examples / int(groups.size()) + 1 && int(tiles.size()) < a.examples)
+      if (sim_source)
+        per_view.push_back({{"group", x.group}, {"object", x.object}, {"theta_deg", x.viewpoint[0]},
+                            {"phi_deg", x.viewpoint[1]}, {"iou", iou}, {"ok", r.ok}, {"message", r.message},
+                            {"truth_pixels", cv::countNonZero(x.truth)}, {"ms", r.timing.total_ms}});
+      if (v < a.examples / int(group_names.size()) + 1 && int(tiles.size()) < a.examples)
         tiles.push_back(exampleTile(x, r));
       progress.advance();
     }
@@ -158,12 +323,24 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   Json inhand = summarize(all);
   inhand["source"] = a.source;
   inhand["stereo"] = !a.mono;
-  inhand["box_size_m"] = a.box_size;
+  inhand["box_size_m"] = box_edges;
   inhand["seed"] = a.seed;
   inhand["image_size"] = {320, 240};
-  inhand["note"] =
-      "synthetic: procedural ray-cast scenes (mop::segment::makeSyntheticInHandScene), not the "
-      "mop::sim in-hand rig; mean_ms is wall-clock per image in this run (speed: bench_segment)";
+  if (sim_source) {
+    inhand["encoder_noise_deg"] = a.encoder_noise_deg;
+    inhand["self_model"] = a.self_model;
+    inhand["views_replaced_object_hidden"] = sampler->replacedViews();
+    inhand["viewpoint_band_deg"] = {{"theta", {0, 90}}, {"phi", {160, 270}}};
+    inhand["note"] =
+        "sim: the rendered in-hand rig (mop::sim::InHandRig: table, wall, robot arm and hand), "
+        "box from forward kinematics of the noisy reported joints; mean_ms is wall-clock per "
+        "image in this run (speed: bench_segment)";
+    inhand["views_detail"] = per_view;
+  } else {
+    inhand["note"] =
+        "synthetic: procedural ray-cast scenes (mop::segment::makeSyntheticInHandScene); "
+        "mean_ms is wall-clock per image in this run (speed: bench_segment)";
+  }
   for (const auto& [name, s] : by_group) inhand["groups"][name] = summarize(s);
   j["inhand"] = inhand;
   writeJsonFile((fs::path(a.out) / "segmentation_inhand.json").string(), j);
@@ -192,12 +369,25 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
       "segmentation", "in-hand figure/ground segmentation (sec. 3.1.2): mean IoU and ms/image");
   auto a = std::make_shared<SegArgs>();
   cmd->add_option("--out", a->out, "output directory")->required();
-  cmd->add_option("--source", a->source, "where the views come from")
-      ->check(CLI::IsMember({"synthetic"}))
+  cmd->add_option("--source", a->source, "where the views come from: synthetic (procedural ray-cast scenes) or sim (the rendered iCub rig)")
+      ->check(CLI::IsMember({"synthetic", "sim"}))
+      ->capture_default_str();
+  cmd->add_option("--sets", a->sets,
+                  "--source sim: comma-separated in-hand presets (default: all five)");
+  cmd->add_option("--encoder-noise", a->encoder_noise_deg,
+                  "--source sim: noise of the joint readings the box is computed from [deg]")
+      ->capture_default_str();
+  cmd->add_option("--inner-scale", a->inner_scale,
+                  "inner (object-model) box edges as a fraction of the outer box (default 0.5)");
+  cmd->add_flag("--self-model", a->self_model,
+                "--source sim: the robot predicts its own hand and arm (self mask from the encoder "
+                "readings) for the colour models (beyond the dissertation)");
+  cmd->add_option("--table-samples", a->table_samples,
+                  "--source sim: joint samples of the viewpoint table")
       ->capture_default_str();
   cmd->add_option("--views", a->views, "views per group")->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of scenes and segmenter")->capture_default_str();
-  cmd->add_option("--box-size", a->box_size, "edge of the expected-object box [m]")
+  cmd->add_option("--box-size", a->box_size, "edge of the expected-object box [m] (default: 0.19 for synthetic; for sim 1.15 x the largest object edge of the set + 2 cm)")
       ->capture_default_str();
   cmd->add_flag("--mono", a->mono, "no stereo disparity cue");
   cmd->add_flag("--quick", a->quick, "at most 12 views per group");

@@ -152,6 +152,10 @@ void InHandSegmenterOptions::validate() const {
                "InHandSegmenterOptions.inner_box_scale", inner_box_scale, "must be in (0, 1)");
   object_gmm.validate();
   background_gmm.validate();
+  requireField(border_fallback >= 0 && border_fallback < 0.5, "InHandSegmenterOptions.border_fallback",
+               border_fallback, "must be in [0, 0.5)");
+  requireField(self_training_samples >= 0, "InHandSegmenterOptions.self_training_samples",
+               self_training_samples, "must be >= 0");
   requireField(max_training_samples >= 10, "InHandSegmenterOptions.max_training_samples",
                max_training_samples, "must be >= 10");
   requireField(min_region_pixels >= 1, "InHandSegmenterOptions.min_region_pixels",
@@ -242,7 +246,8 @@ InHandSegmenter::InHandSegmenter(InHandSegmenterOptions options) : options_(std:
 
 InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCamera& camera,
                                             const ObjectBox& box,
-                                            const StereoInput& stereo) const {
+                                            const StereoInput& stereo,
+                                            const cv::Mat& self_mask) const {
   const auto t_start = Clock::now();
   const InHandSegmenterOptions& o = options_;
   if (bgr.empty() || bgr.type() != CV_8UC3)
@@ -259,6 +264,9 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     throw DataError("InHandSegmenter: right image must be CV_8UC3 of the left image's size");
   if (have_disp && (stereo.disparity.type() != CV_32FC1 || stereo.disparity.size() != bgr.size()))
     throw DataError("InHandSegmenter: disparity must be CV_32FC1 of the image size");
+  const bool have_self = !self_mask.empty();
+  if (have_self && (self_mask.type() != CV_8UC1 || self_mask.size() != bgr.size()))
+    throw DataError("InHandSegmenter: self mask must be CV_8UC1 of the image size");
   if ((have_right || have_disp) && !(std::isfinite(stereo.baseline) && stereo.baseline > 0))
     throw DataError("InHandSegmenter: stereo baseline = " + std::to_string(stereo.baseline) +
                     " [m]: must be > 0");
@@ -284,7 +292,18 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     return fail("inner (object) box covers " + std::to_string(r.inner.area()) +
                 " pixels in the image, fewer than min_region_pixels = " +
                 std::to_string(o.min_region_pixels));
-  const int background_pixels = bgr.cols * bgr.rows - outer.rect.area();
+  // An object held close to the eye: the box covers (nearly) the whole image. The gaze keeps
+  // the object in the image centre, so a strip along the image border is background instead
+  // (beyond the dissertation; border_fallback = 0 fails as before).
+  const cv::Rect image_rect(0, 0, bgr.cols, bgr.rows);
+  int background_pixels = bgr.cols * bgr.rows - outer.rect.area();
+  if (background_pixels < o.min_region_pixels * 20 && o.border_fallback > 0) {
+    const int b = std::max(2, static_cast<int>(std::lround(o.border_fallback * std::min(bgr.cols, bgr.rows))));
+    r.outer = outer.rect & cv::Rect(b, b, bgr.cols - 2 * b, bgr.rows - 2 * b);
+    r.inner &= r.outer;
+    background_pixels = bgr.cols * bgr.rows - r.outer.area();
+    r.message = "object box exceeds the image: border strip of " + std::to_string(b) + " px is background";
+  }
   if (background_pixels < o.min_region_pixels)
     return fail("only " + std::to_string(background_pixels) +
                 " pixels lie outside the object box, fewer than min_region_pixels = " +
@@ -298,7 +317,7 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   // Disparity over the outer box (sec. 3.1.2): the box's depth range [z_near, z_far] maps
   // to the disparity interval [d_far, d_near] of "near" pixels.
   t0 = Clock::now();
-  const cv::Rect roi = outer.rect;
+  const cv::Rect roi = r.outer;
   const bool stereo_cue = o.use_disparity && (have_right || have_disp);
   cv::Mat disp;  // CV_32F over roi, NaN = invalid
   double d_near = 0, d_far = 0;
@@ -325,15 +344,41 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   // left out of the object model's training set.
   t0 = Clock::now();
   Rng rng(deriveSeed(o.seed, 1));
-  const cv::Mat bg_samples = sampleOutside(lab, outer.rect, o.max_training_samples, rng);
+  cv::Mat bg_samples = sampleOutside(lab, r.outer, o.max_training_samples, rng);
+  if (have_self && o.self_training_samples > 0) {
+    // The robot's predicted body outside the inner box: its colours belong to the background.
+    std::vector<cv::Point> body;
+    for (int y = 0; y < self_mask.rows; ++y) {
+      const std::uint8_t* m = self_mask.ptr<std::uint8_t>(y);
+      for (int x = 0; x < self_mask.cols; ++x)
+        if (m[x] && !r.inner.contains(cv::Point(x, y))) body.emplace_back(x, y);
+    }
+    const int m = std::min<int>(static_cast<int>(body.size()), o.self_training_samples);
+    if (m > 0) {
+      cv::Mat extra(m, 3, CV_32F);
+      for (int i = 0; i < m; ++i) {
+        const cv::Point& pt = static_cast<int>(body.size()) <= o.self_training_samples
+                                  ? body[static_cast<std::size_t>(i)]
+                                  : body[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(body.size()) - 1))];
+        const cv::Vec3f& p = lab.at<cv::Vec3f>(pt);
+        for (int c = 0; c < 3; ++c) extra.at<float>(i, c) = p[c];
+      }
+      cv::vconcat(bg_samples, extra, bg_samples);
+    }
+  }
   cv::Mat obj_samples;
-  if (stereo_cue && o.exclude_far_from_object_model) {
+  const bool drop_far = stereo_cue && o.exclude_far_from_object_model;
+  if (drop_far || have_self) {
     std::vector<int> keep;  // indices into r.inner, row-major
     keep.reserve(r.inner.area());
     for (int y = 0; y < r.inner.height; ++y)
       for (int x = 0; x < r.inner.width; ++x) {
-        const float d = disp.at<float>(r.inner.y - roi.y + y, r.inner.x - roi.x + x);
-        if (!(d > 0 && d < d_far)) keep.push_back(y * r.inner.width + x);
+        if (drop_far) {
+          const float d = disp.at<float>(r.inner.y - roi.y + y, r.inner.x - roi.x + x);
+          if (d > 0 && d < d_far) continue;  // behind the box
+        }
+        if (have_self && self_mask.at<std::uint8_t>(r.inner.y + y, r.inner.x + x)) continue;
+        keep.push_back(y * r.inner.width + x);
       }
     if (static_cast<int>(keep.size()) >= o.min_region_pixels) {
       const int m = std::min<int>(static_cast<int>(keep.size()), o.max_training_samples);

@@ -208,6 +208,36 @@ std::size_t InHandRig::triangleCount() const {
   return n;
 }
 
+void InHandRig::addRobot(Scene& scene, const InHandState& s) const {
+  const auto& P = s.link_poses;
+  scene.objects.push_back({impl_->hand, s.T_palm_in_root, kRobotId});
+  scene.objects.push_back({impl_->upper_arm, along(P[5].translation(), P[6].translation()), kRobotId});
+  scene.objects.push_back({impl_->forearm, along(P[7].translation(), P[9].translation()), kRobotId});
+  scene.objects.push_back({impl_->shoulder, at(P[4].translation().x(), P[4].translation().y(), P[4].translation().z()),
+                           kRobotId});
+  scene.objects.push_back({impl_->elbow, at(P[6].translation().x(), P[6].translation().y(), P[6].translation().z()),
+                           kRobotId});
+  scene.objects.push_back({impl_->torso, s.T_head_in_root * impl_->T_head0_in_root.inverse(), kRobotId});
+}
+
+cv::Mat InHandRig::selfMask(const Eigen::VectorXd& q) {
+  if (!impl_->object) throw DataError("in-hand rig: no object in the hand (call setObject first)");
+  const InHandState s = geometry_->evaluate(q);  // checks the joint limits
+  Scene scene;
+  addRobot(scene, s);
+  RenderOutputs ids;
+  ids.color = false;
+  ids.depth = false;
+  const RenderResult r = impl_->renderer->render(scene, s.main_camera, ids);
+  cv::Mat mask(r.object_id.size(), CV_8UC1);
+  for (int y = 0; y < r.object_id.rows; ++y) {
+    const std::int32_t* id = r.object_id.ptr<std::int32_t>(y);
+    std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < r.object_id.cols; ++x) m[x] = id[x] == kRobotId ? 255 : 0;
+  }
+  return mask;
+}
+
 InHandView InHandRig::render(const Eigen::VectorXd& q, std::uint64_t seed) {
   if (!impl_->object) throw DataError("in-hand rig: no object in the hand (call setObject first)");
   InHandView v;
@@ -218,17 +248,7 @@ InHandView InHandRig::render(const Eigen::VectorXd& q, std::uint64_t seed) {
 
   Scene scene;
   scene.objects.push_back({impl_->object, v.T_model_in_root, kObjectId});
-  if (options_.draw_robot) {
-    const auto& P = s.link_poses;
-    scene.objects.push_back({impl_->hand, s.T_palm_in_root, kRobotId});
-    scene.objects.push_back({impl_->upper_arm, along(P[5].translation(), P[6].translation()), kRobotId});
-    scene.objects.push_back({impl_->forearm, along(P[7].translation(), P[9].translation()), kRobotId});
-    scene.objects.push_back({impl_->shoulder, at(P[4].translation().x(), P[4].translation().y(), P[4].translation().z()),
-                             kRobotId});
-    scene.objects.push_back({impl_->elbow, at(P[6].translation().x(), P[6].translation().y(), P[6].translation().z()),
-                             kRobotId});
-    scene.objects.push_back({impl_->torso, s.T_head_in_root * impl_->T_head0_in_root.inverse(), kRobotId});
-  }
+  if (options_.draw_robot) addRobot(scene, s);
   if (impl_->environment) scene.objects.push_back({impl_->environment, Eigen::Isometry3d::Identity(), kEnvironmentId});
   // Ceiling light from above and behind the robot plus a weaker fill from its left.
   scene.lights.clear();
@@ -246,10 +266,15 @@ InHandView InHandRig::render(const Eigen::VectorXd& q, std::uint64_t seed) {
   const RenderResult r = impl_->renderer->render(scene, s.main_camera, main_out);
   v.depth = r.depth;
   v.mask = cv::Mat(r.object_id.size(), CV_8UC1);
+  v.robot_mask = cv::Mat(r.object_id.size(), CV_8UC1);
   for (int y = 0; y < r.object_id.rows; ++y) {
     const std::int32_t* id = r.object_id.ptr<std::int32_t>(y);
     std::uint8_t* m = v.mask.ptr<std::uint8_t>(y);
-    for (int x = 0; x < r.object_id.cols; ++x) m[x] = id[x] == kObjectId ? 255 : 0;
+    std::uint8_t* b = v.robot_mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < r.object_id.cols; ++x) {
+      m[x] = id[x] == kObjectId ? 255 : 0;
+      b[x] = id[x] == kRobotId ? 255 : 0;
+    }
   }
   v.object_pixels = static_cast<std::size_t>(cv::countNonZero(v.mask));
 

@@ -54,3 +54,38 @@ TEST(CliExperimentSegmentation, BadUsageExitsTwoWithoutOutput) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(fs::exists(out + "/segmentation_inhand.json"));
 }
+
+// --source sim: the rendered iCub rig (mop::sim::InHandRig) with the presets' objects in hand;
+// the truth is the renderer's own object mask, independent of the segmenter.
+TEST(CliExperimentSegmentation, SimSourceSegmentsRenderedRigViews) {
+  const std::string out = tmpDir("seg_cli_sim");
+  const auto r = runMop(
+      "--quiet experiment segmentation --source sim --sets boxes24,cups-dots --views 3 "
+      "--table-samples 3000 --self-model --inner-scale 0.35 --json --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mop::Json j = mop::Json::parse(r.out);
+  const mop::Json& in = j["inhand"];
+  EXPECT_EQ(in["source"], "sim");
+  EXPECT_EQ(in["views"].get<int>(), 6);  // 2 sets × 3 views
+  ASSERT_TRUE(in["groups"].contains("sim-boxes24"));
+  ASSERT_TRUE(in["groups"].contains("sim-cups-dots"));
+  ASSERT_EQ(in["views_detail"].size(), 6u);
+  for (const auto& v : in["views_detail"]) {
+    EXPECT_GT(v["truth_pixels"].get<int>(), 100) << v.dump();  // the object is in view
+    EXPECT_GE(v["theta_deg"].get<double>(), -1.0);
+  }
+  // The segmenter finds the held object on these views (measured 0.90 / 0.86 on 12 views of
+  // each set, docs/segment.md); the hand-free IoU is reported beside it.
+  EXPECT_GT(in["mean_iou"].get<double>(), 0.6);
+  EXPECT_TRUE(in.contains("mean_iou_ignoring_robot"));
+  EXPECT_EQ(in["self_model"], true);
+  EXPECT_TRUE(fs::exists(out + "/segmentation_inhand.json"));
+}
+
+TEST(CliExperimentSegmentation, SimSourceUnknownSetIsUsageError) {
+  const std::string out = tmpDir("seg_cli_sim_bad");
+  const auto r = runMop("experiment segmentation --source sim --sets nosuchset --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("nosuchset"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}

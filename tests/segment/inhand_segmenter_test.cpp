@@ -167,6 +167,18 @@ TEST(InHandSegmenter, UnusableBoxGivesEmptyMaskAndMessage) {
   check(box, "behind the camera");
   box.T_object_in_camera = Eigen::Translation3d(0, 0, 0.12);  // fills the whole image
   box.size = Eigen::Vector3d(0.2, 0.2, 0.02);
+  {
+    // Default: the image border strip becomes the background region.
+    const InHandSegmentation r = seg.segment(s.left, s.camera, box);
+    EXPECT_TRUE(r.ok) << r.message;
+    EXPECT_NE(r.message.find("border strip"), std::string::npos) << r.message;
+    const int b = static_cast<int>(std::lround(0.06 * std::min(s.left.cols, s.left.rows)));
+    EXPECT_EQ(r.outer, cv::Rect(b, b, s.left.cols - 2 * b, s.left.rows - 2 * b));
+    EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(0, 0, s.left.cols, b))), 0);  // strip stays background
+  }
+  InHandSegmenterOptions no_fallback;
+  no_fallback.border_fallback = 0;
+  seg = InHandSegmenter(no_fallback);
   check(box, "outside the object box");
   box = expectedBox(s);
   // Only a sliver of the outer box at the right border is visible, the inner box is not.

@@ -104,6 +104,12 @@ struct InHandSegmenterOptions {
   //! Inner-box pixels whose disparity puts them behind the box do not train the object model
   //! (beyond the dissertation: the inner box of a small object holds background too).
   bool exclude_far_from_object_model = true;
+  //! When the projected outer box leaves fewer than 20 × min_region_pixels of the image (an
+  //! object held close to the eye), a strip of this fraction of the shorter image side along
+  //! the border becomes the background region (beyond the dissertation; 0 = fail instead).
+  double border_fallback = 0.06;
+  //! Background training samples drawn from the self mask (see segment()) at most.
+  int self_training_samples = 150;
   StereoMatcher matcher = StereoMatcher::kBlockMatching;
   int block_size = 9;  //!< stereo matching window [px], odd
 
@@ -151,8 +157,16 @@ class InHandSegmenter {
   //! behind the camera or outside the image, regions too small to train a model) gives
   //! ok = false, an all-zero mask and a message. Wrong image type/size or invalid stereo input
   //! throws DataError.
+  //!
+  //! `self_mask` (optional, CV_8UC1 of the image size, non-zero = pixel the robot's own body is
+  //! predicted at: its model rendered at the forward kinematics of the encoder readings, beyond
+  //! the dissertation) tells the robot's hand and arm apart from the object without hard
+  //! constraints: predicted body pixels do not train the object model, and those outside the
+  //! inner box train the background model too (up to self_training_samples). Body pixels that
+  //! the object occludes are still free to be labelled object by the cut.
   InHandSegmentation segment(const cv::Mat& bgr, const PinholeCamera& camera,
-                             const ObjectBox& box, const StereoInput& stereo = {}) const;
+                             const ObjectBox& box, const StereoInput& stereo = {},
+                             const cv::Mat& self_mask = {}) const;
 
  private:
   InHandSegmenterOptions options_;

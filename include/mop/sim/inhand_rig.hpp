@@ -19,6 +19,7 @@
 namespace mop::sim {
 
 class Renderer;
+struct Scene;
 
 struct InHandRigOptions {
   InHandGeometryOptions geometry;  //!< object_offset_m is set per object (see setObject)
@@ -39,6 +40,7 @@ struct InHandView {
   cv::Mat second_color;  //!< stereo partner (empty unless render_second_eye)
   cv::Mat depth;         //!< main eye, CV_32FC1 z [m], ground truth; 0 = nothing
   cv::Mat mask;          //!< main eye, CV_8UC1, 255 = held object (visible pixels)
+  cv::Mat robot_mask;    //!< main eye, CV_8UC1, 255 = the robot's own body (visible pixels)
   Eigen::VectorXd q;           //!< commanded (true) joints [rad]
   Eigen::VectorXd q_reported;  //!< encoder readings [rad] (q plus encoder noise)
   InHandState state;           //!< geometry at q (cameras, frames, true viewpoint)
@@ -71,10 +73,17 @@ class InHandRig {
   //! limits; DataError without an object. `seed` drives noise (same seed → same images).
   InHandView render(const Eigen::VectorXd& q, std::uint64_t seed);
 
+  //! What the robot predicts of its own body in its main eye at joints q [rad] (e.g. the
+  //! encoder readings): its hand and arm models rendered at the forward kinematics of q, seen
+  //! from the eye camera of q, without the object or the environment (a self-filter as on a
+  //! real robot). CV_8UC1, 255 = body. InvalidArgument for q outside the limits.
+  cv::Mat selfMask(const Eigen::VectorXd& q);
+
   //! Triangles in the current scene (object + robot + environment).
   std::size_t triangleCount() const;
 
  private:
+  void addRobot(Scene& scene, const InHandState& state) const;
   struct Impl;
   InHandRigOptions options_;
   std::unique_ptr<InHandGeometry> geometry_;
