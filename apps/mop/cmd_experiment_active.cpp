@@ -1,7 +1,10 @@
 // mop experiment active|vtm|rotation: the evaluations of chapter 3 (sec. 3.2.5, 3.6).
-// The in-hand world is the analytic box world (mop::active::BoxWorld: boxes with coloured
-// sides, single views ambiguous as in the dissertation's boxes24 set).
+// The in-hand world is either the analytic box world (--world box, mop::active::BoxWorld: boxes
+// with coloured sides, single views ambiguous as in the dissertation's boxes24 set) or the
+// rendered iCub rig (--world sim --set PRESET, mop::active::SimInHandEnvironment: rendered eye
+// images, in-hand segmentation, colour histograms, noisy proprioception).
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -9,6 +12,9 @@
 #include "cli.hpp"
 #include "mop/active/box_world.hpp"
 #include "mop/active/experiment.hpp"
+#include "mop/active/sim_environment.hpp"
+#include "mop/sim/inhand_presets.hpp"
+#include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 
 namespace mop::cli {
@@ -18,42 +24,103 @@ namespace {
 using namespace mop::active;
 
 struct WorldArgs {
+  std::string world = "box";
   int objects = 24;
   int palette = 6;
   double noise = 0.01;
   std::uint64_t seed = 1;
-  int keyframes = 0;  // 0: learn by exploration (sec. 3.4)
+  // --world sim
+  std::string set = "office8";
+  bool truth_mask = false;
+  double encoder_noise_deg = 0.5;
+  std::size_t table_samples = 20000;
 };
 
 void addWorldOptions(CLI::App* cmd, WorldArgs& w) {
-  cmd->add_option("--objects", w.objects, "number of boxes in the box world")
+  cmd->add_option("--world", w.world,
+                  "box: analytic coloured boxes; sim: the rendered iCub rig with a preset set")
+      ->check(CLI::IsMember({"box", "sim"}))->capture_default_str();
+  cmd->add_option("--objects", w.objects, "box: number of boxes; sim: at most this many objects of the set")
       ->check(CLI::Range(2, 2000))->capture_default_str();
-  cmd->add_option("--palette", w.palette, "number of side colours")
+  cmd->add_option("--palette", w.palette, "box: number of side colours")
       ->check(CLI::Range(2, 64))->capture_default_str();
-  cmd->add_option("--noise", w.noise, "observation noise (std. dev. per histogram bin)")
+  cmd->add_option("--noise", w.noise, "box: observation noise (std. dev. per histogram bin)")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  cmd->add_option("--set", w.set, "sim: in-hand preset (boxes24, cups-dots, brown-cups, teaboxes, office8)")
+      ->capture_default_str();
+  cmd->add_flag("--truth-mask", w.truth_mask,
+                "sim: describe the renderer's object mask instead of segmenting the eye image");
+  cmd->add_option("--encoder-noise", w.encoder_noise_deg, "sim: joint encoder noise [deg]")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--table-samples", w.table_samples, "sim: joint samples of each viewpoint table")
+      ->check(CLI::Range(std::size_t{100}, std::size_t{10000000}))->capture_default_str();
   cmd->add_option("--seed", w.seed, "seed of the world, the learning and the trials")
       ->capture_default_str();
 }
 
-struct Learned {
-  std::unique_ptr<BoxWorld> world;
+// An in-hand world: object names and a factory of environments (one per worker thread), with
+// the object rotated in the hand by a grasp offset about the hand's z axis [deg].
+struct World {
+  std::string kind;
   std::vector<std::string> names;
-  ObjectMemory memory;
+  std::unique_ptr<BoxWorld> box;  // --world box
+  sim::ObjectSet set;             // --world sim
+  SimEnvironmentOptions sim_options;
+  double noise = 0;
+
+  EnvironmentFactory factory(double grasp_deg) const {
+    if (kind == "box") {
+      const BoxWorld* b = box.get();
+      const double n = noise, rad = deg2rad(grasp_deg);
+      return [b, n, rad]() { return std::make_unique<BoxWorldEnvironment>(*b, ViewRegion{}, n, rad); };
+    }
+    SimEnvironmentOptions o = sim_options;
+    o.grasp_rotation_deg = Eigen::Vector3d(0, 0, grasp_deg);
+    const sim::ObjectSet* s = &set;
+    return [s, o]() { return std::make_unique<SimInHandEnvironment>(*s, o); };
+  }
+  Json describe() const {
+    Json j = {{"world", kind}, {"objects", names.size()}, {"object_names", names}};
+    if (kind == "sim")
+      j["sim"] = {{"set", set.name}, {"segmented", sim_options.segment},
+                  {"encoder_noise_deg", sim_options.encoder_noise_deg},
+                  {"histogram_bins", sim_options.histogram_bins}};
+    return j;
+  }
 };
 
-Learned learnBoxWorld(const WorldArgs& w, const GlobalOptions& g, int views) {
+World makeWorld(const WorldArgs& w) {
+  World world;
+  world.kind = w.world;
+  world.noise = w.noise;
+  if (w.world == "box") {
+    world.box = std::make_unique<BoxWorld>(w.objects, w.palette, w.seed);
+    for (int o = 0; o < w.objects; ++o) world.names.push_back("box" + std::to_string(o));
+    return world;
+  }
+  world.set = sim::loadInHandPreset(w.set);  // InvalidArgument listing the presets
+  if (static_cast<int>(world.set.objects.size()) > w.objects) world.set.objects.resize(static_cast<std::size_t>(w.objects));
+  for (const auto& o : world.set.objects) world.names.push_back(o.name);
+  world.sim_options.segment = !w.truth_mask;
+  world.sim_options.encoder_noise_deg = w.encoder_noise_deg;
+  world.sim_options.table_samples = w.table_samples;
+  world.sim_options.validate();
+  return world;
+}
+
+struct Learned {
+  World world;
+  ObjectMemory memory;
+  const std::vector<std::string>& names() const { return world.names; }
+};
+
+Learned learnWorld(const WorldArgs& w, const GlobalOptions& g, int views) {
   Learned l;
-  l.world = std::make_unique<BoxWorld>(w.objects, w.palette, w.seed);
-  for (int o = 0; o < w.objects; ++o) l.names.push_back("box" + std::to_string(o));
-  const BoxWorld& world = *l.world;
-  const double noise = w.noise;
+  l.world = makeWorld(w);
   LearningOptions lo;
   lo.views = views;
   lo.seed = deriveSeed(w.seed, 10);
-  l.memory = learnObjects(
-      [&world, noise]() { return std::make_unique<BoxWorldEnvironment>(world, ViewRegion{}, noise); },
-      l.names, lo, g.progress());
+  l.memory = learnObjects(l.world.factory(0.0), l.world.names, lo, g.progress());
   return l;
 }
 
@@ -92,29 +159,28 @@ void registerActive(CLI::App& app, const GlobalOptions& g) {
   cmd->callback([a, &g]() {
     Args args = *a;
     if (args.quick) {
-      args.world.objects = std::min(args.world.objects, 8);
+      args.world.objects = std::min(args.world.objects, args.world.world == "sim" ? 4 : 8);
       args.trials = std::min(args.trials, 2);
       args.iterations = std::min(args.iterations, 8);
-      args.views = std::min(args.views, 60);
+      args.views = std::min(args.views, args.world.world == "sim" ? 30 : 60);
     }
-    const Learned l = learnBoxWorld(args.world, g, args.views);
+    const Learned l = learnWorld(args.world, g, args.views);
     const RecognitionModel model(l.memory, {}, {});
-    const BoxWorld& world = *l.world;
-    const double noise = args.world.noise;
     RecognitionExperimentOptions eo;
     eo.trials_per_object = args.trials;
     eo.seed = deriveSeed(args.world.seed, 20);
     const auto results = runRecognitionExperiment(
-        model, [&world, noise]() { return std::make_unique<BoxWorldEnvironment>(world, ViewRegion{}, noise); },
-        dissertationConditions(args.iterations, {}, {}), eo, g.progress());
-    Json full = {{"experiment", "active"}, {"world", "box"}, {"objects", args.world.objects},
-                 {"keyframes", l.memory.keyframeCount()}, {"trials_per_object", args.trials},
-                 {"iterations", args.iterations}, {"conditions", Json::array()}};
-    Json summary = {{"objects", args.world.objects}, {"keyframes", l.memory.keyframeCount()},
+        model, l.world.factory(0.0), dissertationConditions(args.iterations, {}, {}), eo, g.progress());
+    Json full = l.world.describe();
+    full.update({{"experiment", "active"}, {"keyframes", l.memory.keyframeCount()},
+                 {"trials_per_object", args.trials}, {"iterations", args.iterations},
+                 {"conditions", Json::array()}});
+    Json summary = {{"world", l.world.kind}, {"objects", l.names().size()},
+                    {"keyframes", l.memory.keyframeCount()},
                     {"trials_per_object", args.trials}, {"iterations", args.iterations},
                     {"conditions", Json::object()}};
     for (const auto& r : results) {
-      full["conditions"].push_back(toJson(r, l.names));
+      full["conditions"].push_back(toJson(r, l.names()));
       summary["conditions"][r.name] = {{"final_accuracy", r.accuracy.back()},
                                        {"final_entropy", r.mean_entropy.back()},
                                        {"accuracy", r.accuracy}};
@@ -152,20 +218,19 @@ void registerRotation(CLI::App& app, const GlobalOptions& g) {
   cmd->callback([a, &g]() {
     Args args = *a;
     if (args.quick) {
-      args.world.objects = std::min(args.world.objects, 8);
+      args.world.objects = std::min(args.world.objects, args.world.world == "sim" ? 4 : 8);
       args.trials = 1;
       args.iterations = std::min(args.iterations, 6);
-      args.views = 60;
+      args.views = args.world.world == "sim" ? 30 : 60;
       args.offsets = {-30, 0, 60};
     }
-    const Learned l = learnBoxWorld(args.world, g, args.views);
+    const Learned l = learnWorld(args.world, g, args.views);
     const RecognitionModel model(l.memory, {}, {});
-    const BoxWorld& world = *l.world;
-    const double noise = args.world.noise;
     std::vector<Condition> conds;
     for (const auto& c : dissertationConditions(args.iterations, {}, {}))
       if (!c.trial.boosting) conds.push_back(c);
-    Json summary = {{"offsets_deg", args.offsets}, {"conditions", Json::object()}};
+    Json summary = {{"world", l.world.kind}, {"objects", l.names().size()},
+                    {"offsets_deg", args.offsets}, {"conditions", Json::object()}};
     std::ostringstream csv;
     csv << "offset_deg";
     for (const auto& c : conds) csv << "," << c.name;
@@ -174,11 +239,7 @@ void registerRotation(CLI::App& app, const GlobalOptions& g) {
       RecognitionExperimentOptions eo;
       eo.trials_per_object = args.trials;
       eo.seed = deriveSeed(args.world.seed, 30);
-      const double rad = deg2rad(off);
-      const auto rs = runRecognitionExperiment(
-          model,
-          [&world, noise, rad]() { return std::make_unique<BoxWorldEnvironment>(world, ViewRegion{}, noise, rad); },
-          conds, eo, g.progress());
+      const auto rs = runRecognitionExperiment(model, l.world.factory(off), conds, eo, g.progress());
       csv << off;
       for (const auto& r : rs) {
         summary["conditions"][r.name].push_back(r.accuracy.back());
@@ -213,17 +274,18 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
   cmd->callback([a, &g]() {
     Args args = *a;
     if (args.quick) {
-      args.world.objects = std::min(args.world.objects, 8);
+      args.world.objects = std::min(args.world.objects, args.world.world == "sim" ? 4 : 8);
       args.trials = 2;
-      args.views = 60;
+      args.views = args.world.world == "sim" ? 30 : 60;
     }
-    const Learned l = learnBoxWorld(args.world, g, args.views);
+    const Learned l = learnWorld(args.world, g, args.views);
     std::vector<ViewTransitionMap> maps;
     for (const auto& m : l.memory.objects()) maps.emplace_back(m);
-    Json summary = {{"objects", args.world.objects}, {"offsets", Json::array()}};
-    const int K = args.world.objects;
+    Json summary = {{"world", l.world.kind}, {"objects", l.names().size()}, {"offsets", Json::array()}};
+    const int K = static_cast<int>(l.names().size());
     for (double off : args.offsets) {
-      BoxWorldEnvironment env(*l.world, ViewRegion{}, args.world.noise, deg2rad(off));
+      const auto env_ptr = l.world.factory(off)();
+      InHandEnvironment& env = *env_ptr;
       Eigen::MatrixXi confusion = Eigen::MatrixXi::Zero(K, K + 1);  // last column: no decision
       int correct = 0;
       for (int o = 0; o < K; ++o)
@@ -242,12 +304,111 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
                                     {"accuracy", static_cast<double>(correct) / (K * args.trials)},
                                     {"confusion", conf}});
     }
-    summary["objects_names"] = l.names;
+    summary["objects_names"] = l.names();
     writeJsonFile(args.out + "/vtm.json", summary);
     if (args.json) printJson(summary);
     else
       for (const auto& o : summary["offsets"])
         std::cout << "offset " << o["offset_deg"] << " deg: accuracy " << o["accuracy"] << "\n";
+  });
+}
+
+// mop active learn|recognize: the chapter-3 pieces on their own — explore the objects and keep
+// an object memory (sec. 3.4), then recognise one held object by turning it (sec. 3.5).
+void registerActiveTools(CLI::App& app, const GlobalOptions& g) {
+  auto* group = app.add_subcommand("active", "chapter 3 pieces: learn objects by exploration, "
+                                             "recognise a held object by turning it");
+  group->require_subcommand(1);
+
+  struct LearnArgs {
+    WorldArgs world;
+    int views = 120;
+    bool json = false;
+    std::string out;
+  };
+  auto la = std::make_shared<LearnArgs>();
+  auto* learn = group->add_subcommand(
+      "learn", "explore every object of the world (sec. 3.4) and write the object memory");
+  addWorldOptions(learn, la->world);
+  learn->add_option("--views", la->views, "exploration views per object")
+      ->check(CLI::Range(5, 5000))->capture_default_str();
+  learn->add_option("--out", la->out, "object memory file to write (JSON)")->required();
+  learn->add_flag("--json", la->json, "print a summary as JSON on stdout");
+  learn->callback([la, &g]() {
+    const Learned l = learnWorld(la->world, g, la->views);
+    l.memory.save(la->out);
+    Json j = l.world.describe();
+    j["memory"] = la->out;
+    j["keyframes"] = l.memory.keyframeCount();
+    j["feature_dim"] = l.memory.featureDim();
+    for (const auto& m : l.memory.objects()) j["keyframes_per_object"][m.name] = m.keyframes.size();
+    if (la->json) printJson(j);
+    else
+      std::cout << "learned " << l.memory.size() << " objects, " << l.memory.keyframeCount()
+                << " keyframes -> " << la->out << "\n";
+  });
+
+  struct RecArgs {
+    WorldArgs world;
+    std::string memory, object, recognizer = "pf";
+    bool random = false, boost = false, json = false;
+    int iterations = 15;
+    std::uint64_t trial_seed = 1;
+  };
+  auto ra = std::make_shared<RecArgs>();
+  auto* rec = group->add_subcommand(
+      "recognize", "put one object into the hand and recognise it by turning it (sec. 3.5)");
+  rec->add_option("MEMORY", ra->memory, "object memory written by mop active learn")->required();
+  addWorldOptions(rec, ra->world);
+  rec->add_option("--object", ra->object, "the object to hold (name in the memory)")->required();
+  rec->add_option("--recognizer", ra->recognizer, "pf: particle filter (sec. 3.5.1); knn: kNN on keyframes")
+      ->check(CLI::IsMember({"pf", "knn"}))->capture_default_str();
+  rec->add_flag("--random", ra->random, "random reachable views instead of planned ones");
+  rec->add_flag("--boost", ra->boost, "boosting by global appearance clusters (sec. 3.5.3)");
+  rec->add_option("--iterations", ra->iterations, "views after the first one")
+      ->check(CLI::Range(1, 200))->capture_default_str();
+  rec->add_option("--trial-seed", ra->trial_seed, "seed of the trial (start pose, noise)")->capture_default_str();
+  rec->add_flag("--json", ra->json, "print the trial as JSON on stdout");
+  rec->callback([ra]() {
+    const ObjectMemory memory = ObjectMemory::load(ra->memory);  // IoError names the file
+    World world = makeWorld(ra->world);
+    std::vector<std::string> mem_names;
+    for (const auto& m : memory.objects()) mem_names.push_back(m.name);
+    if (mem_names != world.names)
+      throw DataError(ra->memory + ": its objects do not match the world given (learn and "
+                      "recognize need the same --world/--set/--objects options)");
+    const auto it = std::find(mem_names.begin(), mem_names.end(), ra->object);
+    if (it == mem_names.end()) throw UsageError("--object " + ra->object + ": not in " + ra->memory);
+    const int object = static_cast<int>(it - mem_names.begin());
+    const RecognitionModel model(memory, {}, {});
+    TrialOptions to;
+    to.recognizer = ra->recognizer == "knn" ? Recognizer::kKnn : Recognizer::kParticleFilter;
+    to.planned = !ra->random;
+    to.boosting = ra->boost;
+    to.iterations = ra->iterations;
+    const auto env = world.factory(0.0)();
+    const TrialResult r = runTrial(model, *env, object, to, ra->trial_seed);
+    Json steps = Json::array();
+    for (const auto& st : r.steps) {
+      Json p = Json::object();
+      for (Eigen::Index k = 0; k < st.probabilities.size(); ++k) p[mem_names[static_cast<std::size_t>(k)]] = st.probabilities[k];
+      steps.push_back({{"theta_deg", st.viewpoint.theta * 180 / kPi}, {"phi_deg", st.viewpoint.phi * 180 / kPi},
+                       {"decision", st.decision >= 0 ? mem_names[static_cast<std::size_t>(st.decision)] : ""},
+                       {"entropy", st.entropy}, {"probabilities", p}});
+    }
+    const std::string decision =
+        r.steps.back().decision >= 0 ? mem_names[static_cast<std::size_t>(r.steps.back().decision)] : "";
+    Json j = {{"object", ra->object}, {"decision", decision}, {"correct", decision == ra->object},
+              {"recognizer", ra->recognizer}, {"planned", !ra->random}, {"boosting", ra->boost},
+              {"steps", steps}};
+    if (ra->json) printJson(j);
+    else {
+      for (std::size_t i = 0; i < r.steps.size(); ++i)
+        std::cout << "view " << i << ": theta " << steps[i]["theta_deg"].get<double>() << " phi "
+                  << steps[i]["phi_deg"].get<double>() << " -> " << steps[i]["decision"].get<std::string>()
+                  << " (entropy " << r.steps[i].entropy << ")\n";
+      std::cout << "decision: " << decision << (decision == ra->object ? " (correct)" : " (wrong)") << "\n";
+    }
   });
 }
 
@@ -257,6 +418,7 @@ void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g) {
   registerActive(app, g);
   registerRotation(app, g);
   registerVtm(app, g);
+  registerActiveTools(app, g);
 }
 
 }  // namespace mop::cli
