@@ -2,8 +2,8 @@
 // per view excluding feature extraction (goal <= 1 ms), with the PCL peers' classifiers on the
 // same input (ESF + SVM bank argmax, VFH + 1-NN under chi-square).
 //
-//   MOP_BENCH_FEATURES=OUT/features.mopfeat MOP_BENCH_PEERS=OUT/peers.mopfeat \
-//     build/bench/bench_classify --benchmark_format=json
+//   MOP_BENCH_FEATURES=OUT/features.mopfeat MOP_BENCH_PEERS=OUT/peers.mopfeat
+//     build/bench/bench_classify --benchmark_format=json   (one command line)
 //
 // With MOP_BENCH_FEATURES the table is a real feature file (mop features), split like the
 // protocol's first split (6 training objects per class, thesis classes when the file has the
