@@ -108,6 +108,10 @@ World makeWorld(const WorldArgs& w) {
   return world;
 }
 
+// --quick: fewer objects (rendering makes the sim world the slow one) and exploration views.
+void capQuickObjects(WorldArgs& w) { w.objects = std::min(w.objects, w.world == "sim" ? 4 : 8); }
+int quickViews(const WorldArgs& w) { return w.world == "sim" ? 30 : 60; }
+
 struct Learned {
   World world;
   ObjectMemory memory;
@@ -159,10 +163,10 @@ void registerActive(CLI::App& app, const GlobalOptions& g) {
   cmd->callback([a, &g]() {
     Args args = *a;
     if (args.quick) {
-      args.world.objects = std::min(args.world.objects, args.world.world == "sim" ? 4 : 8);
+      capQuickObjects(args.world);
       args.trials = std::min(args.trials, 2);
       args.iterations = std::min(args.iterations, 8);
-      args.views = std::min(args.views, args.world.world == "sim" ? 30 : 60);
+      args.views = std::min(args.views, quickViews(args.world));
     }
     const Learned l = learnWorld(args.world, g, args.views);
     const RecognitionModel model(l.memory, {}, {});
@@ -218,10 +222,10 @@ void registerRotation(CLI::App& app, const GlobalOptions& g) {
   cmd->callback([a, &g]() {
     Args args = *a;
     if (args.quick) {
-      args.world.objects = std::min(args.world.objects, args.world.world == "sim" ? 4 : 8);
+      capQuickObjects(args.world);
       args.trials = 1;
       args.iterations = std::min(args.iterations, 6);
-      args.views = args.world.world == "sim" ? 30 : 60;
+      args.views = quickViews(args.world);
       args.offsets = {-30, 0, 60};
     }
     const Learned l = learnWorld(args.world, g, args.views);
@@ -274,9 +278,9 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
   cmd->callback([a, &g]() {
     Args args = *a;
     if (args.quick) {
-      args.world.objects = std::min(args.world.objects, args.world.world == "sim" ? 4 : 8);
+      capQuickObjects(args.world);
       args.trials = 2;
-      args.views = args.world.world == "sim" ? 30 : 60;
+      args.views = quickViews(args.world);
     }
     const Learned l = learnWorld(args.world, g, args.views);
     std::vector<ViewTransitionMap> maps;

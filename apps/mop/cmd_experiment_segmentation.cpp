@@ -19,6 +19,7 @@
 #include "mop/core/files.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
+#include "mop/active/sim_environment.hpp"
 #include "mop/segment/synthetic_scene.hpp"
 #include "mop/sim/inhand_geometry.hpp"
 #include "mop/sim/inhand_presets.hpp"
@@ -154,15 +155,9 @@ class SimSampler {
     const double c0 = std::cos(90.0 * kDeg), c1 = std::cos(0.0 * kDeg);
     for (int i = 0; i < a_.views; ++i)
       targets_.push_back({std::acos(rng.uniform(c0, c1)) / kDeg, rng.uniform(160.0, 270.0)});
-    // The robot knows the size limit of the objects it is handed (sec. 3.1.2): the box edge is
-    // the largest bounding-box edge of the set's objects plus a margin for the grasp and the
-    // forward-kinematics error, unless --box-size fixes it.
-    box_edge_ = a_.box_size;
-    if (box_edge_ <= 0) {
-      double e = 0;
-      for (const auto& o : set_.objects) e = std::max(e, o.model->bounds().sizes().maxCoeff());
-      box_edge_ = 1.15 * e + 0.02;
-    }
+    box_edge_ = a_.box_size > 0 ? a_.box_size : active::expectedBoxEdge(set_);  // unless --box-size
+    tables_.clear();
+    tables_.resize(set_.objects.size());
   }
 
   int replacedViews() const { return replaced_; }
@@ -171,19 +166,22 @@ class SimSampler {
     const std::size_t oi = static_cast<std::size_t>(v) % set_.objects.size();
     if (oi != current_) {
       rig_->setObject(set_.objects[oi].model);
+      current_ = oi;
+    }
+    if (!tables_[oi]) {  // one table per object: its palm offset depends on the object
       sim::ViewpointTableOptions to;
       to.samples = a_.table_samples;
       to.seed = deriveSeed(seed_, 0x7ab);
-      table_ = std::make_unique<sim::ViewpointJointTable>(rig_->geometry(), to);
-      current_ = oi;
+      tables_[oi] = std::make_unique<sim::ViewpointJointTable>(rig_->geometry(), to);
     }
+    const sim::ViewpointJointTable& table = *tables_[oi];
     // A configuration can put the hand behind the table top or the palm between eye and object;
     // such views (fewer than kMinVisible object pixels) are replaced by a fresh viewpoint.
     constexpr int kMinVisible = 200;
     sim::Viewpoint target = targets_[static_cast<std::size_t>(v)];
     sim::InHandView view;
     for (int attempt = 0;; ++attempt) {
-      const sim::JointSolution sol = table_->solve(target);
+      const sim::JointSolution sol = table.solve(target);
       view = rig_->render(sol.q, deriveSeed(seed_, 1000 + v + 100000 * attempt));
       if (static_cast<int>(view.object_pixels) >= kMinVisible) break;
       ++replaced_;
@@ -214,7 +212,7 @@ class SimSampler {
  private:
   const SegArgs& a_;
   std::unique_ptr<sim::InHandRig> rig_;
-  std::unique_ptr<sim::ViewpointJointTable> table_;
+  std::vector<std::unique_ptr<sim::ViewpointJointTable>> tables_;
   sim::ObjectSet set_;
   std::string preset_;
   std::uint64_t seed_ = 0;

@@ -39,6 +39,12 @@ void SimEnvironmentOptions::validate() const {
   region.validate();
 }
 
+double expectedBoxEdge(const sim::ObjectSet& set) {
+  double e = 0;
+  for (const auto& o : set.objects) e = std::max(e, o.model->bounds().sizes().maxCoeff());
+  return 1.15 * e + 0.02;
+}
+
 Eigen::VectorXf abHistogram(const cv::Mat& bgr, const cv::Mat& mask, int bins) {
   features::ColorHistogramOptions o;
   o.bins = bins;
@@ -55,9 +61,6 @@ struct SimInHandEnvironment::Impl {
   std::unique_ptr<sim::InHandRig> rig;
   std::unique_ptr<segment::InHandSegmenter> segmenter;
   // One viewpoint table per object (the palm offset, hence the geometry, depends on the object).
-  // A table refers to the geometry it was built from, and the rig replaces its geometry with
-  // every setObject, so each table gets its own copy.
-  std::vector<std::unique_ptr<sim::InHandGeometry>> geometries;
   std::vector<std::unique_ptr<sim::ViewpointJointTable>> tables;
   int object = -1;
   Eigen::VectorXd q;           // commanded (true) joints [rad]
@@ -73,9 +76,7 @@ struct SimInHandEnvironment::Impl {
       sim::ViewpointTableOptions to;
       to.samples = o.table_samples;
       to.seed = o.table_seed;
-      auto& geo = geometries[static_cast<std::size_t>(object)];
-      geo = std::make_unique<sim::InHandGeometry>(rig->geometry().options());
-      t = std::make_unique<sim::ViewpointJointTable>(*geo, to);
+      t = std::make_unique<sim::ViewpointJointTable>(rig->geometry(), to);
     }
     return *t;
   }
@@ -109,13 +110,7 @@ SimInHandEnvironment::SimInHandEnvironment(sim::ObjectSet set, const SimEnvironm
   so.inner_box_scale = options_.inner_box_scale;
   impl_->segmenter = std::make_unique<segment::InHandSegmenter>(so);
   impl_->tables.resize(impl_->set.objects.size());
-  impl_->geometries.resize(impl_->set.objects.size());
-  impl_->box_edge = options_.box_size_m;
-  if (impl_->box_edge <= 0) {
-    double e = 0;
-    for (const auto& o : impl_->set.objects) e = std::max(e, o.model->bounds().sizes().maxCoeff());
-    impl_->box_edge = 1.15 * e + 0.02;
-  }
+  impl_->box_edge = options_.box_size_m > 0 ? options_.box_size_m : expectedBoxEdge(impl_->set);
 }
 
 SimInHandEnvironment::~SimInHandEnvironment() = default;

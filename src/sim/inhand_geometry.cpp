@@ -182,7 +182,7 @@ struct ViewpointJointTable::Impl {
 
 ViewpointJointTable::ViewpointJointTable(const InHandGeometry& geometry,
                                          const ViewpointTableOptions& options)
-    : geometry_(&geometry), options_(options), impl_(std::make_unique<Impl>()) {
+    : geometry_(geometry), options_(options), impl_(std::make_unique<Impl>()) {
   options_.validate();
   Rng rng(deriveSeed(options_.seed, 0x7ab1e));
   const DhChain& arm = geometry.arm();
@@ -217,7 +217,7 @@ JointSolution ViewpointJointTable::solve(const Viewpoint& target,
   std::vector<double> d2(k);
   const double query[3] = {g.x(), g.y(), g.z()};
   const std::size_t found = impl_->tree->knnSearch(query, k, idx.data(), d2.data());
-  const DhChain& arm = geometry_->arm();
+  const DhChain& arm = geometry_.arm();
 
   // Eq. (14) is a cost (angle, joint change); Eq. (13) averages with normalised inverse costs.
   std::vector<double> w(found);
@@ -235,31 +235,31 @@ JointSolution ViewpointJointTable::solve(const Viewpoint& target,
   q = arm.clampToLimits(q);
 
   auto errorDeg = [&](const Eigen::VectorXd& qq) {
-    return std::acos(std::min(1.0, std::max(-1.0, geometry_->gazeInHand(qq).dot(g)))) / kDeg;
+    return std::acos(std::min(1.0, std::max(-1.0, geometry_.gazeInHand(qq).dot(g)))) / kDeg;
   };
   // The average of neighbours may be worse than the best neighbour; start from the better one.
   const Eigen::VectorXd& best = impl_->q[idx[0]];
-  if (errorDeg(best) < errorDeg(q) || !geometry_->evaluate(q).visible) q = best;
+  if (errorDeg(best) < errorDeg(q) || !geometry_.evaluate(q).visible) q = best;
 
   // Damped least squares on G(q) - g with a numerical Jacobian, clamped to the joint limits,
   // accepting only steps that reduce the error and keep the object visible.
   double err = errorDeg(q);
   double lambda = 0.05;
   for (int it = 0; it < options_.refine_iterations && err > options_.tolerance_deg; ++it) {
-    const Eigen::Vector3d G0 = geometry_->gazeInHand(q);
+    const Eigen::Vector3d G0 = geometry_.gazeInHand(q);
     Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, q.size());
     const double h = 1e-5;
     for (Eigen::Index j = 0; j < q.size(); ++j) {
       Eigen::VectorXd qh = q;
       qh[j] += h;
-      J.col(j) = (geometry_->gazeInHand(qh) - G0) / h;
+      J.col(j) = (geometry_.gazeInHand(qh) - G0) / h;
     }
     const Eigen::Vector3d r = g - G0;
     const Eigen::MatrixXd JJt = J * J.transpose() + lambda * lambda * Eigen::Matrix3d::Identity();
     const Eigen::VectorXd dq = J.transpose() * JJt.ldlt().solve(r);
     const Eigen::VectorXd qn = arm.clampToLimits(q + dq);
     const double en = errorDeg(qn);
-    if (en < err && geometry_->evaluate(qn).visible) {
+    if (en < err && geometry_.evaluate(qn).visible) {
       q = qn;
       err = en;
       lambda = std::max(1e-3, lambda * 0.5);
@@ -270,7 +270,7 @@ JointSolution ViewpointJointTable::solve(const Viewpoint& target,
   }
   JointSolution sol;
   sol.q = q;
-  const InHandState s = geometry_->evaluate(q);
+  const InHandState s = geometry_.evaluate(q);
   sol.achieved = s.viewpoint;
   sol.error_deg = viewpointAngleDeg(s.viewpoint, target);
   sol.visible = s.visible;

@@ -82,6 +82,11 @@ class SimInHandEnvironment : public InHandEnvironment {
   std::unique_ptr<Impl> impl_;
 };
 
+//! Edge of the expected-object box for a set [m]: 1.15 × the largest bounding-box edge of its
+//! objects + 2 cm (room for the grasp and the forward-kinematics error). The robot knows the
+//! size limit of the objects it is handed (sec. 3.1.2).
+double expectedBoxEdge(const sim::ObjectSet& set);
+
 //! Colour histogram of the masked pixels of a BGR image (mop::features::ColorHistogram: CIE
 //! L*a*b*, bins × bins over a*, b* ∈ [-110, 110]), normalised to sum 1 (all zero for an
 //! empty mask). Shared by the rendered environment and the learning of real recordings.

@@ -129,7 +129,7 @@ class ViewpointJointTable {
 
  private:
   struct Impl;
-  const InHandGeometry* geometry_;
+  InHandGeometry geometry_;  // a copy: the rig replaces its geometry with every setObject
   ViewpointTableOptions options_;
   std::unique_ptr<Impl> impl_;
 };
