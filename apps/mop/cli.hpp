@@ -26,6 +26,9 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+//! Items of a comma-separated option value ("a,b,,c" → a, b, c).
+std::vector<std::string> splitList(const std::string& s);
+
 //! Prints JSON to stdout (one document, pretty, newline-terminated).
 void printJson(const Json& j);
 

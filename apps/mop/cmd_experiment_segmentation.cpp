@@ -6,7 +6,6 @@
 #include <array>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <filesystem>
 #include <iostream>
 #include <numeric>
@@ -133,13 +132,9 @@ class SimSampler {
 
   static std::vector<std::string> groups(const std::string& sets) {
     if (sets.empty()) return sim::inHandPresetNames();
-    std::vector<std::string> out;
-    std::stringstream ss(sets);
-    for (std::string n; std::getline(ss, n, ',');) {
-      if (n.empty()) continue;
+    const std::vector<std::string> out = splitList(sets);
+    for (const auto& n : out)
       if (!sim::isInHandPreset(n)) sim::inHandPresetJson(n);  // throws, listing the names
-      out.push_back(n);
-    }
     requireField(!out.empty(), "--sets", sets, "names no in-hand preset");
     return out;
   }

@@ -102,15 +102,6 @@ class DatasetViewSource : public features::ViewSource {
   std::shared_ptr<fusion::TofToColorRegistration> fusion_;  // set for ToF + colour rigs
 };
 
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 }  // namespace
 
 std::unique_ptr<features::ViewSource> datasetViewSource(const std::string& dir) {

@@ -48,15 +48,6 @@ struct SynthInhandArgs {
   bool json = false;
 };
 
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 //! Joint vectors [rad] from a JSON file: {"joints_deg": [[10 numbers], …]} or a bare list.
 std::vector<Eigen::VectorXd> readJoints(const std::string& path, std::size_t n) {
   const Json j = readJsonFile(path);
