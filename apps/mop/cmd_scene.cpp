@@ -175,6 +175,15 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
   cmd->add_option("--connect-radius", o.convex_merge.connect_radius,
                   "--convex-merge: neighbour distance of voxel bins [m]")
       ->capture_default_str();
+  cmd->add_option("--normal-radius", o.convex_merge.normal_radius,
+                  "--convex-merge: PCA radius of the bin normals [m]")
+      ->capture_default_str();
+  cmd->add_option("--flat-tolerance", o.convex_merge.flat_tolerance_deg,
+                  "--convex-merge: normals closer than this count as flat [deg]")
+      ->capture_default_str();
+  cmd->add_option("--convex-fraction", o.convex_merge.min_convex_fraction,
+                  "--convex-merge: merge when this share of the boundary is convex or flat")
+      ->capture_default_str();
   cmd->add_option("--color-tolerance", o.convex_merge.color_tolerance,
                   "--convex-merge: colour cue, concave boundaries of similar RGB (distance below "
                   "this, 0 = off) merge too")
@@ -191,7 +200,11 @@ Json optionsJson(const TableTopOptions& o) {
           {"roi", {o.roi.size_x, o.roi.size_y, o.roi.min_height, o.roi.max_height}},
           {"seed", o.plane.seed},
           {"convex_merge", o.convex_merge.enabled},
-          {"color_tolerance", o.convex_merge.color_tolerance}};
+          {"color_tolerance", o.convex_merge.color_tolerance},
+          {"connect_radius", o.convex_merge.connect_radius},
+          {"normal_radius", o.convex_merge.normal_radius},
+          {"flat_tolerance_deg", o.convex_merge.flat_tolerance_deg},
+          {"min_convex_fraction", o.convex_merge.min_convex_fraction}};
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {

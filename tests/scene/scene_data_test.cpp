@@ -193,6 +193,11 @@ TEST(SceneCli, BadInput) {
   r = test::runMop("scene " + bad + " --bandwidth -1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bandwidth"), std::string::npos) << r.err;
+  for (const char* opt : {"--flat-tolerance 95", "--normal-radius 0", "--convex-fraction 1.5"}) {
+    r = test::runMop("scene " + bad + " --convex-merge " + opt);
+    EXPECT_EQ(r.exit_code, 2) << opt;
+    EXPECT_NE(r.err.find("ConvexMergeOptions"), std::string::npos) << opt << ": " << r.err;
+  }
   r = test::runMop("eval-seg " + tmp.path() + "/empty_dir_missing");
   EXPECT_EQ(r.exit_code, 1);
   fs::create_directory(tmp.path() + "/empty");
