@@ -184,6 +184,20 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
   cmd->add_option("--convex-fraction", o.convex_merge.min_convex_fraction,
                   "--convex-merge: merge when this share of the boundary is convex or flat")
       ->capture_default_str();
+  cmd->add_flag_callback(
+      "--cues",
+      [&o] {
+        o.convex_merge.enabled = true;
+        o.support_split.enabled = true;
+      },
+      "beyond the dissertation, the best combination on mOSD (docs/scene.md): --convex-merge "
+      "--support-split (normal cues; bandwidth unchanged)");
+  cmd->add_flag("--support-split", o.support_split.enabled,
+                "beyond the dissertation: split objects standing on others at the visible top "
+                "face below them");
+  cmd->add_option("--support-min-height", o.support_split.min_support_height,
+                  "--support-split: lowest support face above the table [m]")
+      ->capture_default_str();
   cmd->add_option("--color-tolerance", o.convex_merge.color_tolerance,
                   "--convex-merge: colour cue, concave boundaries of similar RGB (distance below "
                   "this, 0 = off) merge too")
@@ -204,7 +218,9 @@ Json optionsJson(const TableTopOptions& o) {
           {"connect_radius", o.convex_merge.connect_radius},
           {"normal_radius", o.convex_merge.normal_radius},
           {"flat_tolerance_deg", o.convex_merge.flat_tolerance_deg},
-          {"min_convex_fraction", o.convex_merge.min_convex_fraction}};
+          {"min_convex_fraction", o.convex_merge.min_convex_fraction},
+          {"support_split", o.support_split.enabled},
+          {"support_min_height", o.support_split.min_support_height}};
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {

@@ -55,6 +55,48 @@ struct UnionFind {
 
 }  // namespace
 
+std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& c,
+                                        const std::vector<float>& w,
+                                        const Eigen::Vector3f& viewpoint, double radius) {
+  requireField(std::isfinite(radius) && radius > 0, "binNormals radius", radius, "must be > 0 [m]");
+  if (w.size() != c.size())
+    throw InvalidArgument("binNormals: bin centres and weights differ in size");
+  const std::size_t n = c.size();
+  std::vector<Eigen::Vector3f> normal(n, Eigen::Vector3f::Zero());
+  if (n == 0) return normal;
+  Points adaptor{&c};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  nanoflann::SearchParams params;
+  params.sorted = false;
+  std::vector<std::pair<std::uint32_t, float>> hits;
+  // Smallest-eigenvalue direction of the weighted neighbourhood covariance, oriented towards
+  // the viewpoint; zero when undetermined.
+  const float nr2 = static_cast<float>(radius * radius);
+  for (std::size_t i = 0; i < n; ++i) {
+    hits.clear();
+    tree.radiusSearch(c[i].data(), nr2, hits, params);
+    if (hits.size() < 3) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double sw = 0;
+    for (const auto& h : hits) {
+      mean += w[h.first] * c[h.first].cast<double>();
+      sw += w[h.first];
+    }
+    mean /= sw;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& h : hits) {
+      const Eigen::Vector3d d = c[h.first].cast<double>() - mean;
+      cov += w[h.first] * d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    Eigen::Vector3f nrm = es.eigenvectors().col(0).cast<float>();
+    if (nrm.dot(viewpoint - c[i]) < 0) nrm = -nrm;
+    normal[i] = nrm;
+  }
+  return normal;
+}
+
 std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
                                       const std::vector<float>& w,
                                       const std::vector<int>& label,
@@ -78,31 +120,8 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
   params.sorted = false;
   std::vector<std::pair<std::uint32_t, float>> hits;
 
-  // 1. Normals of the bins: smallest-eigenvalue direction of the weighted neighbourhood
-  //    covariance, oriented towards the viewpoint; zero when undetermined.
-  std::vector<Eigen::Vector3f> normal(n, Eigen::Vector3f::Zero());
-  const float nr2 = static_cast<float>(o.normal_radius * o.normal_radius);
-  for (std::size_t i = 0; i < n; ++i) {
-    hits.clear();
-    tree.radiusSearch(c[i].data(), nr2, hits, params);
-    if (hits.size() < 3) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    double sw = 0;
-    for (const auto& h : hits) {
-      mean += w[h.first] * c[h.first].cast<double>();
-      sw += w[h.first];
-    }
-    mean /= sw;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& h : hits) {
-      const Eigen::Vector3d d = c[h.first].cast<double>() - mean;
-      cov += w[h.first] * d * d.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    Eigen::Vector3f nrm = es.eigenvectors().col(0).cast<float>();
-    if (nrm.dot(viewpoint - c[i]) < 0) nrm = -nrm;
-    normal[i] = nrm;
-  }
+  // 1. Normals of the bins.
+  const std::vector<Eigen::Vector3f> normal = binNormals(c, w, viewpoint, o.normal_radius);
 
   // 2. Fragments: connected components of each mean-shift cluster.
   const float cr2 = static_cast<float>(o.connect_radius * o.connect_radius);

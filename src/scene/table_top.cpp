@@ -32,6 +32,7 @@ void TableTopOptions::validate() const {
   roi.validate();
   mean_shift.validate();
   convex_merge.validate();
+  support_split.validate();
   requireField(min_cluster_points >= 1, "TableTopOptions.min_cluster_points", min_cluster_points,
                "must be >= 1");
 }
@@ -108,9 +109,20 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     bin_label = mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
                                      o.convex_merge, rgb);
   }
+  if (o.support_split.enabled) {  // optional: support faces, in table coordinates
+    const std::size_t nb = ms.bin_centres.size();
+    const Eigen::Affine3f T = T_camera_in_table.cast<float>();
+    std::vector<Eigen::Vector3f> c_table(nb);
+    for (std::size_t b = 0; b < nb; ++b) c_table[b] = T * ms.bin_centres[b];
+    std::vector<Eigen::Vector3f> n_table = binNormals(
+        ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), o.support_split.normal_radius);
+    for (auto& nrm : n_table) nrm = T.linear() * nrm;
+    bin_label = splitAtSupportFaces(c_table, n_table, ms.bin_weights, bin_label, o.support_split);
+  }
+  const bool relabelled = o.convex_merge.enabled || o.support_split.enabled;
   std::vector<int> label = ms.labels;
   std::vector<Eigen::Vector3d> mode = ms.modes;
-  if (o.convex_merge.enabled) {
+  if (relabelled) {
     int k = 0;
     for (int m : bin_label) k = std::max(k, m + 1);
     // A merged cluster's mode: the point-weighted mean of the modes of its points.

@@ -193,6 +193,9 @@ TEST(SceneCli, BadInput) {
   r = test::runMop("scene " + bad + " --bandwidth -1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bandwidth"), std::string::npos) << r.err;
+  r = test::runMop("scene " + bad + " --cues --support-min-height -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("SupportSplitOptions.min_support_height"), std::string::npos) << r.err;
   for (const char* opt : {"--flat-tolerance 95", "--normal-radius 0", "--convex-fraction 1.5"}) {
     r = test::runMop("scene " + bad + " --convex-merge " + opt);
     EXPECT_EQ(r.exit_code, 2) << opt;

@@ -270,3 +270,104 @@ TEST(TableTopConvexMerge, OptionsValidate) {
                InvalidArgument);
   EXPECT_TRUE(mergeConvexFragments({}, {}, {}, Eigen::Vector3f::Zero(), {}).empty());
 }
+
+namespace {
+
+// Best IoU of `id`'s points (truth) with any candidate, and the candidate index.
+std::pair<double, int> bestIou(const TableTopScene& s, const std::vector<int>& truth, int id) {
+  std::size_t n_truth = 0;
+  for (int t : truth) n_truth += t == id;
+  double best = 0;
+  int arg = -1;
+  for (std::size_t k = 0; k < s.candidates.size(); ++k) {
+    std::size_t inter = 0;
+    for (int i : s.candidates[k].indices) inter += truth[i] == id;
+    const double iou = static_cast<double>(inter) /
+                       static_cast<double>(n_truth + s.candidates[k].indices.size() - inter);
+    if (iou > best) {
+      best = iou;
+      arg = static_cast<int>(k);
+    }
+  }
+  return {best, arg};
+}
+
+}  // namespace
+
+TEST(TableTopSupportSplit, BoxStandingOnABoxBecomesItsOwnCandidate) {
+  // A 12 cm cube standing in the middle of a 36 × 36 × 10 cm box. Mean shift (8 cm) cuts this
+  // densely sampled scene into many modes; the convex merge joins them again, the cube with
+  // the box (their crease looks flat to normals blurred over 2.5 cm). The visible top face of
+  // the lower box (a horizontal ring at 10 cm) is a support and the cube rises above it inside
+  // its hull, so the support split gives two candidates, each its own box.
+  CloudXYZRGBA cloud;
+  std::vector<int> truth;
+  const Eigen::Isometry3d T = tableInCamera();
+  addTable(cloud, truth, T);
+  addBox(cloud, truth, 0, {-0.18, -0.18, 0}, {0.18, 0.18, 0.10}, T);
+  addBox(cloud, truth, 1, {-0.06, -0.06, 0.10}, {0.06, 0.06, 0.22}, T);
+  TableTopOptions o;
+  o.convex_merge.enabled = true;
+  const TableTopScene merged = segmentTableTop(cloud, o);
+  EXPECT_LT(bestIou(merged, truth, 1).first, 0.5);  // without the split: one candidate for both
+  o.support_split.enabled = true;  // = the --cues preset
+  const TableTopScene split = segmentTableTop(cloud, o);
+  ASSERT_EQ(split.candidates.size(), 2u) << split.message;
+  const auto lower = bestIou(split, truth, 0), upper = bestIou(split, truth, 1);
+  EXPECT_GT(lower.first, 0.95);
+  EXPECT_GT(upper.first, 0.95);
+  EXPECT_NE(lower.second, upper.second);
+  // The lower object keeps nothing higher than the face plus the clearance.
+  EXPECT_LE(split.candidates[lower.second].box_in_table.max().z(),
+            0.10 + SupportSplitOptions().clearance + 0.002);
+}
+
+TEST(TableTopSupportSplit, TallBoxBesideALowBoxIsNotCut) {
+  // A 10 × 10 × 25 cm box touching a 20 × 20 × 5 cm box (beside it, not on it) and a single
+  // box: the low box's top face is a horizontal patch, but the tall box's upper part lies
+  // outside its hull, so nothing is split: the support split leaves the convex merge's
+  // clusters as they are.
+  CloudXYZRGBA cloud;
+  std::vector<int> truth;
+  const Eigen::Isometry3d T = tableInCamera();
+  addTable(cloud, truth, T);
+  addBox(cloud, truth, 0, {-0.20, -0.10, 0}, {0.0, 0.10, 0.05}, T);
+  addBox(cloud, truth, 1, {0.0, -0.05, 0}, {0.10, 0.05, 0.25}, T);
+  addBox(cloud, truth, 2, {0.25, 0.2, 0}, {0.40, 0.35, 0.12}, T);
+  TableTopOptions o;
+  o.convex_merge.enabled = true;
+  const TableTopScene plain = segmentTableTop(cloud, o);
+  o.support_split.enabled = true;
+  const TableTopScene split = segmentTableTop(cloud, o);
+  ASSERT_EQ(split.candidates.size(), plain.candidates.size());
+  for (std::size_t k = 0; k < plain.candidates.size(); ++k)
+    EXPECT_EQ(split.candidates[k].indices, plain.candidates[k].indices) << k;
+  EXPECT_GT(bestIou(split, truth, 2).first, 0.95);
+}
+
+TEST(TableTopSupportSplit, BadInput) {
+  SupportSplitOptions o;
+  o.min_face_bins = 2;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  o = {};
+  o.horizontal_tolerance_deg = 90;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  o = {};
+  o.clearance = std::numeric_limits<double>::quiet_NaN();
+  try {
+    o.validate();
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("SupportSplitOptions.clearance"), std::string::npos);
+  }
+  TableTopOptions t;
+  t.support_split.min_inside_fraction = 0;
+  EXPECT_THROW(segmentTableTop(CloudXYZRGBA(), t), InvalidArgument);
+  // Per-bin inputs of different sizes; no bins at all.
+  const std::vector<Eigen::Vector3f> one{Eigen::Vector3f::Zero()};
+  EXPECT_THROW(splitAtSupportFaces(one, {}, {1.f}, {0}, {}), InvalidArgument);
+  EXPECT_THROW(splitAtSupportFaces(one, one, {1.f}, {0, 1}, {}), InvalidArgument);
+  EXPECT_TRUE(splitAtSupportFaces({}, {}, {}, {}, {}).empty());
+  // A single bin is left alone (label renumbered from 0).
+  EXPECT_EQ(splitAtSupportFaces(one, one, {1.f}, {5}, {}), std::vector<int>{0});
+}

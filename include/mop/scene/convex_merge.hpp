@@ -30,6 +30,12 @@ struct ConvexMergeOptions {
   void validate() const;
 };
 
+//! Normal of every bin [unit]: smallest-eigenvalue direction of the weight-weighted covariance of
+//! the bins within `radius` [m], oriented towards `viewpoint`; zero with fewer than 3 neighbours.
+std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& bin_centres,
+                                        const std::vector<float>& bin_weights,
+                                        const Eigen::Vector3f& viewpoint, double radius);
+
 //! New cluster label (0..k-1, ordered by first bin) for every bin. `bin_labels` are the
 //! mean-shift modes of the bins; `viewpoint` [m] (the camera, in the bins' frame) orients the
 //! normals. `bin_colors` (mean RGB per bin, 0-255) may be empty (no colour cue).

@@ -14,6 +14,7 @@
 #include "mop/core/point_cloud.hpp"
 #include "mop/scene/convex_merge.hpp"
 #include "mop/scene/mean_shift.hpp"
+#include "mop/scene/refine.hpp"
 #include "mop/scene/supporting_plane.hpp"
 
 namespace mop::scene {
@@ -43,6 +44,9 @@ struct TableTopOptions {
   //! Beyond the dissertation, off by default: split clusters into connected fragments and
   //! re-merge fragments across convex boundaries (convex_merge.hpp).
   ConvexMergeOptions convex_merge;
+  //! Beyond the dissertation, off by default (refine.hpp): split objects standing on others at
+  //! the visible top face below them. Applied after the convex merge.
+  SupportSplitOptions support_split;
   std::size_t min_cluster_points = 300;  //!< smaller clusters are dropped [points]
 
   //! Throws InvalidArgument naming the field and value.

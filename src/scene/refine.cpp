@@ -1,0 +1,203 @@
+#include "mop/scene/refine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <map>
+#include <nanoflann.hpp>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+
+namespace mop::scene {
+
+void SupportSplitOptions::validate() const {
+  requireField(std::isfinite(min_support_height) && min_support_height >= 0,
+               "SupportSplitOptions.min_support_height", min_support_height, "must be >= 0 [m]");
+  requireField(horizontal_tolerance_deg > 0 && horizontal_tolerance_deg < 90,
+               "SupportSplitOptions.horizontal_tolerance_deg", horizontal_tolerance_deg,
+               "must be in (0, 90) [deg]");
+  requireField(std::isfinite(face_thickness) && face_thickness > 0,
+               "SupportSplitOptions.face_thickness", face_thickness, "must be > 0 [m]");
+  requireField(std::isfinite(connect_radius) && connect_radius > 0,
+               "SupportSplitOptions.connect_radius", connect_radius, "must be > 0 [m]");
+  requireField(std::isfinite(normal_radius) && normal_radius > 0,
+               "SupportSplitOptions.normal_radius", normal_radius, "must be > 0 [m]");
+  requireField(std::isfinite(clearance) && clearance >= 0, "SupportSplitOptions.clearance",
+               clearance, "must be >= 0 [m]");
+  requireField(min_face_bins >= 3, "SupportSplitOptions.min_face_bins", min_face_bins,
+               "must be >= 3");
+  requireField(min_part_bins >= 1, "SupportSplitOptions.min_part_bins", min_part_bins,
+               "must be >= 1");
+  requireField(min_inside_fraction > 0 && min_inside_fraction <= 1,
+               "SupportSplitOptions.min_inside_fraction", min_inside_fraction, "must be in (0, 1]");
+}
+
+namespace {
+
+struct Points {
+  const std::vector<Eigen::Vector3f>* pts;
+  std::size_t kdtree_get_point_count() const { return pts->size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][static_cast<int>(d)]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>,
+                                                 Points, 3, std::uint32_t>;
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+//! Labels renumbered 0..k-1 in order of first appearance.
+std::vector<int> dense(const std::vector<int>& labels) {
+  std::map<int, int> id;
+  std::vector<int> out(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    out[i] = id.emplace(labels[i], static_cast<int>(id.size())).first->second;
+  return out;
+}
+
+//! Neighbours (j != i) of every bin closer than `radius`.
+std::vector<std::vector<std::uint32_t>> neighbourLists(const std::vector<Eigen::Vector3f>& c,
+                                                       double radius) {
+  std::vector<std::vector<std::uint32_t>> nb(c.size());
+  if (c.empty()) return nb;
+  Points adaptor{&c};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  nanoflann::SearchParams params;
+  params.sorted = false;
+  std::vector<std::pair<std::uint32_t, float>> hits;
+  const float r2 = static_cast<float>(radius * radius);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    hits.clear();
+    tree.radiusSearch(c[i].data(), r2, hits, params);
+    for (const auto& h : hits)
+      if (h.first != i) nb[i].push_back(h.first);
+  }
+  return nb;
+}
+
+void checkSizes(const char* fn, std::size_t n, std::size_t a, std::size_t b) {
+  if (a != n || b != n)
+    throw InvalidArgument(std::string(fn) + ": per-bin inputs differ in size (" +
+                          std::to_string(n) + " centres, " + std::to_string(a) + ", " +
+                          std::to_string(b) + ")");
+}
+
+}  // namespace
+
+std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
+                                     const std::vector<Eigen::Vector3f>& normal,
+                                     const std::vector<float>& w, const std::vector<int>& labels,
+                                     const SupportSplitOptions& o) {
+  o.validate();
+  const std::size_t n = c.size();
+  checkSizes("splitAtSupportFaces", n, normal.size(), w.size());
+  checkSizes("splitAtSupportFaces", n, labels.size(), n);
+  std::vector<int> out = labels;
+  if (n == 0) return out;
+  const auto nb = neighbourLists(c, o.connect_radius);
+  const float cos_h = static_cast<float>(std::cos(o.horizontal_tolerance_deg * M_PI / 180.0));
+  std::vector<char> horizontal(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    horizontal[i] = !normal[i].isZero() && std::abs(normal[i].z()) >= cos_h &&
+                    c[i].z() >= o.min_support_height;
+
+  // 1. Support faces: connected horizontal bins of one cluster at one height.
+  UnionFind face(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (horizontal[i])
+      for (std::uint32_t j : nb[i])
+        if (horizontal[j] && labels[j] == labels[i] &&
+            std::abs(c[j].z() - c[i].z()) <= o.face_thickness)
+          face.unite(static_cast<int>(i), static_cast<int>(j));
+  std::map<int, std::vector<int>> faces;
+  for (std::size_t i = 0; i < n; ++i)
+    if (horizontal[i]) faces[face.find(static_cast<int>(i))].push_back(static_cast<int>(i));
+  struct Face {
+    double height;
+    std::vector<int> bins;
+  };
+  std::vector<Face> list;
+  for (auto& [root, bins] : faces) {
+    if (static_cast<int>(bins.size()) < o.min_face_bins) continue;
+    double zw = 0, sw = 0;
+    for (int b : bins) {
+      zw += w[b] * c[b].z();
+      sw += w[b];
+    }
+    list.push_back({zw / sw, std::move(bins)});
+  }
+  // Highest first: a stack of three splits off its top object, then the middle one.
+  std::stable_sort(list.begin(), list.end(),
+                   [](const Face& a, const Face& b) { return a.height > b.height; });
+
+  int next_label = *std::max_element(out.begin(), out.end()) + 1;
+  for (std::size_t f = 0; f < list.size(); ++f) {
+    const Face& F = list[f];
+    const int L = out[F.bins.front()];
+    std::vector<cv::Point2f> xy, hull;
+    for (int b : F.bins) xy.emplace_back(c[b].x(), c[b].y());
+    cv::convexHull(xy, hull);
+    // 2. Connected parts of the cluster above the face.
+    std::vector<int> upper;
+    for (std::size_t i = 0; i < n; ++i)
+      if (out[i] == L && c[i].z() > F.height + o.clearance) upper.push_back(static_cast<int>(i));
+    if (upper.empty()) continue;
+    UnionFind part(n);
+    std::vector<char> is_upper(n, 0);
+    for (int i : upper) is_upper[i] = 1;
+    for (int i : upper)
+      for (std::uint32_t j : nb[i])
+        if (is_upper[j]) part.unite(i, static_cast<int>(j));
+    std::map<int, std::vector<int>> parts;
+    for (int i : upper) parts[part.find(i)].push_back(i);
+    for (auto& [root, bins] : parts) {
+      if (static_cast<int>(bins.size()) < o.min_part_bins) continue;
+      // 3. Mostly over the face (its convex hull, widened by one neighbour distance)?
+      double inside = 0, total = 0;
+      for (int b : bins) {
+        total += w[b];
+        if (cv::pointPolygonTest(hull, cv::Point2f(c[b].x(), c[b].y()), true) >= -o.connect_radius)
+          inside += w[b];
+      }
+      if (inside < o.min_inside_fraction * total) continue;
+      const int id = next_label++;
+      for (int b : bins) out[b] = id;
+      // 4. Its lowest part: non-horizontal bins between the face and the clearance, reached from
+      //    the part through neighbours.
+      std::vector<int> frontier = bins;
+      while (!frontier.empty()) {
+        std::vector<int> next;
+        for (int i : frontier)
+          for (std::uint32_t j : nb[i])
+            if (out[j] == L && !horizontal[j] && c[j].z() > F.height + o.face_thickness / 2 &&
+                c[j].z() <= F.height + o.clearance) {
+              out[j] = id;
+              next.push_back(static_cast<int>(j));
+            }
+        frontier.swap(next);
+      }
+    }
+  }
+  return dense(out);
+}
+
+}  // namespace mop::scene
