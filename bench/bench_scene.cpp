@@ -67,9 +67,18 @@ void BM_MeanShiftConvexMerge(benchmark::State& state) {
   run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
 }
 void BM_MeanShiftCues(benchmark::State& state) {
-  TableTopOptions o;  // the --cues preset: convex merge + support split, 8 cm
+  TableTopOptions o;  // the --cues preset: convex merge + support split + container merge, 8 cm
   o.convex_merge.enabled = true;
   o.support_split.enabled = true;
+  o.container_merge.enabled = true;
+  run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
+}
+void BM_MeanShiftCues6cm(benchmark::State& state) {
+  TableTopOptions o;  // --cues --bandwidth 0.06
+  o.convex_merge.enabled = true;
+  o.support_split.enabled = true;
+  o.container_merge.enabled = true;
+  o.mean_shift.bandwidth = 0.06;
   run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
 }
 void BM_PclEuclidean(benchmark::State& state) {
@@ -84,6 +93,7 @@ void BM_PclLccp(benchmark::State& state) {
 BENCHMARK(BM_MeanShiftPipeline)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeanShiftConvexMerge)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeanShiftCues)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeanShiftCues6cm)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PclEuclidean)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PclLccp)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -189,12 +189,22 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
       [&o] {
         o.convex_merge.enabled = true;
         o.support_split.enabled = true;
+        o.container_merge.enabled = true;
       },
       "beyond the dissertation, the best combination on mOSD (docs/scene.md): --convex-merge "
-      "--support-split (normal cues; bandwidth unchanged)");
+      "--support-split --container-merge (normal cues; bandwidth unchanged)");
   cmd->add_flag("--support-split", o.support_split.enabled,
                 "beyond the dissertation: split objects standing on others at the visible top "
                 "face below them");
+  cmd->add_flag("--container-merge", o.container_merge.enabled,
+                "beyond the dissertation: join a concave cluster (a bowl's inside) with the "
+                "cluster of the same height next to it (its outside)");
+  cmd->add_option("--container-gap", o.container_merge.bridge_radius,
+                  "--container-merge: largest gap between inside and outside [m]")
+      ->capture_default_str();
+  cmd->add_option("--container-concave", o.container_merge.min_concave_fraction,
+                  "--container-merge: concave share of the curved surface of an inside")
+      ->capture_default_str();
   cmd->add_option("--support-min-height", o.support_split.min_support_height,
                   "--support-split: lowest support face above the table [m]")
       ->capture_default_str();
@@ -220,7 +230,9 @@ Json optionsJson(const TableTopOptions& o) {
           {"flat_tolerance_deg", o.convex_merge.flat_tolerance_deg},
           {"min_convex_fraction", o.convex_merge.min_convex_fraction},
           {"support_split", o.support_split.enabled},
-          {"support_min_height", o.support_split.min_support_height}};
+          {"support_min_height", o.support_split.min_support_height},
+          {"container_merge", o.container_merge.enabled},
+          {"container_gap", o.container_merge.bridge_radius}};
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <map>
 #include <nanoflann.hpp>
@@ -34,6 +35,32 @@ void SupportSplitOptions::validate() const {
                "must be >= 1");
   requireField(min_inside_fraction > 0 && min_inside_fraction <= 1,
                "SupportSplitOptions.min_inside_fraction", min_inside_fraction, "must be in (0, 1]");
+}
+
+void ContainerMergeOptions::validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  requireField(positive(connect_radius), "ContainerMergeOptions.connect_radius", connect_radius,
+               "must be > 0 [m]");
+  requireField(positive(normal_radius), "ContainerMergeOptions.normal_radius", normal_radius,
+               "must be > 0 [m]");
+  requireField(flat_tolerance_deg >= 0 && flat_tolerance_deg < 90,
+               "ContainerMergeOptions.flat_tolerance_deg", flat_tolerance_deg,
+               "must be in [0, 90) [deg]");
+  requireField(min_concave_fraction > 0 && min_concave_fraction <= 1,
+               "ContainerMergeOptions.min_concave_fraction", min_concave_fraction,
+               "must be in (0, 1]");
+  requireField(min_curved_pairs >= 1, "ContainerMergeOptions.min_curved_pairs", min_curved_pairs,
+               "must be >= 1");
+  requireField(positive(bridge_radius), "ContainerMergeOptions.bridge_radius", bridge_radius,
+               "must be > 0 [m]");
+  requireField(min_bridge_pairs >= 1, "ContainerMergeOptions.min_bridge_pairs", min_bridge_pairs,
+               "must be >= 1");
+  requireField(positive(rim_tolerance), "ContainerMergeOptions.rim_tolerance", rim_tolerance,
+               "must be > 0 [m]");
+  requireField(std::isfinite(span_tolerance) && span_tolerance >= 0,
+               "ContainerMergeOptions.span_tolerance", span_tolerance, "must be >= 0 [m]");
+  requireField(std::isfinite(min_points) && min_points >= 0, "ContainerMergeOptions.min_points",
+               min_points, "must be >= 0 [points]");
 }
 
 namespace {
@@ -197,6 +224,69 @@ std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
       }
     }
   }
+  return dense(out);
+}
+
+std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
+                                     const std::vector<Eigen::Vector3f>& normal,
+                                     const std::vector<float>& w, const std::vector<int>& labels,
+                                     const ContainerMergeOptions& o) {
+  o.validate();
+  const std::size_t n = c.size();
+  checkSizes("mergeContainerParts", n, normal.size(), w.size());
+  checkSizes("mergeContainerParts", n, labels.size(), n);
+  if (n == 0) return {};
+  const std::vector<int> l = dense(labels);
+  const int k = *std::max_element(l.begin(), l.end()) + 1;
+  std::vector<float> top(k, -std::numeric_limits<float>::infinity());
+  std::vector<float> xmin(k, std::numeric_limits<float>::infinity()),
+      xmax(k, -std::numeric_limits<float>::infinity());
+  std::vector<double> size(k, 0), concave(k, 0), convex(k, 0), ysum(k, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    top[l[i]] = std::max(top[l[i]], c[i].z());
+    xmin[l[i]] = std::min(xmin[l[i]], c[i].x());
+    xmax[l[i]] = std::max(xmax[l[i]], c[i].x());
+    size[l[i]] += w[i];
+    ysum[l[i]] += w[i] * c[i].y();
+  }
+  // 1. Curvature sign of every cluster: concave vs convex non-flat neighbour pairs.
+  const float cos_flat = static_cast<float>(std::cos(o.flat_tolerance_deg * M_PI / 180.0));
+  const auto near = neighbourLists(c, o.connect_radius);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t j : near[i]) {
+      if (j <= i || l[j] != l[i] || normal[i].isZero() || normal[j].isZero()) continue;
+      if (normal[i].dot(normal[j]) >= cos_flat) continue;
+      ((normal[i] - normal[j]).dot(c[i] - c[j]) < 0 ? concave : convex)[l[i]] += 1;
+    }
+  // 2. Bin pairs across the gap between clusters.
+  const auto bridge = neighbourLists(c, o.bridge_radius);
+  std::map<std::pair<int, int>, int> across;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t j : bridge[i])
+      if (l[j] != l[i]) ++across[{l[i], l[j]}];  // both orders: (inside, outside) lookups
+  UnionFind merged(static_cast<std::size_t>(k));
+  for (int a = 0; a < k; ++a) {
+    const double curved = concave[a] + convex[a];
+    if (size[a] < o.min_points || curved < o.min_curved_pairs ||
+        concave[a] < o.min_concave_fraction * curved)
+      continue;
+    int best = -1, best_pairs = o.min_bridge_pairs - 1;
+    for (const auto& [ab, count] : across) {
+      if (ab.first != a || size[ab.second] < o.min_points) continue;
+      const int b = ab.second;
+      if (std::abs(top[b] - top[a]) > o.rim_tolerance) continue;
+      // The outside is in front (smaller table y) and spans the inside across the view.
+      if (ysum[b] / size[b] >= ysum[a] / size[a]) continue;
+      if (xmin[b] > xmin[a] + o.span_tolerance || xmax[b] < xmax[a] - o.span_tolerance) continue;
+      if (count > best_pairs) {
+        best = ab.second;
+        best_pairs = count;
+      }
+    }
+    if (best >= 0) merged.unite(a, best);
+  }
+  std::vector<int> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = merged.find(l[i]);
   return dense(out);
 }
 

@@ -33,6 +33,7 @@ void TableTopOptions::validate() const {
   mean_shift.validate();
   convex_merge.validate();
   support_split.validate();
+  container_merge.validate();
   requireField(min_cluster_points >= 1, "TableTopOptions.min_cluster_points", min_cluster_points,
                "must be >= 1");
 }
@@ -109,17 +110,32 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     bin_label = mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
                                      o.convex_merge, rgb);
   }
-  if (o.support_split.enabled) {  // optional: support faces, in table coordinates
+  if (o.support_split.enabled || o.container_merge.enabled) {  // optional, in table coordinates
     const std::size_t nb = ms.bin_centres.size();
     const Eigen::Affine3f T = T_camera_in_table.cast<float>();
     std::vector<Eigen::Vector3f> c_table(nb);
     for (std::size_t b = 0; b < nb; ++b) c_table[b] = T * ms.bin_centres[b];
-    std::vector<Eigen::Vector3f> n_table = binNormals(
-        ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), o.support_split.normal_radius);
-    for (auto& nrm : n_table) nrm = T.linear() * nrm;
-    bin_label = splitAtSupportFaces(c_table, n_table, ms.bin_weights, bin_label, o.support_split);
+    const auto normalsInTable = [&](double radius) {
+      std::vector<Eigen::Vector3f> n_table = binNormals(
+          ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), radius);
+      for (auto& nrm : n_table) nrm = T.linear() * nrm;
+      return n_table;
+    };
+    std::vector<Eigen::Vector3f> n_table;
+    double n_radius = -1;
+    if (o.support_split.enabled) {
+      n_table = normalsInTable(n_radius = o.support_split.normal_radius);
+      bin_label = splitAtSupportFaces(c_table, n_table, ms.bin_weights, bin_label, o.support_split);
+    }
+    if (o.container_merge.enabled) {
+      if (n_radius != o.container_merge.normal_radius)
+        n_table = normalsInTable(o.container_merge.normal_radius);
+      bin_label = mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label,
+                                      o.container_merge);
+    }
   }
-  const bool relabelled = o.convex_merge.enabled || o.support_split.enabled;
+  const bool relabelled =
+      o.convex_merge.enabled || o.support_split.enabled || o.container_merge.enabled;
   std::vector<int> label = ms.labels;
   std::vector<Eigen::Vector3d> mode = ms.modes;
   if (relabelled) {

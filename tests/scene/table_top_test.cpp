@@ -371,3 +371,117 @@ TEST(TableTopSupportSplit, BadInput) {
   // A single bin is left alone (label renumbered from 0).
   EXPECT_EQ(splitAtSupportFaces(one, one, {1.f}, {5}, {}), std::vector<int>{0});
 }
+
+namespace {
+
+// Bins (5 mm apart, weight 10) on a bowl in table coordinates: a hemisphere of radius R
+// (bottom at the table, rim at z = R). The inside is seen over the rim where y > y_in (the back
+// wall and the bottom; normals towards the centre), the outside where y < y_out (the front
+// wall; normals away from the centre): between them the rim gives no depth.
+struct Bins {
+  std::vector<Eigen::Vector3f> c, n;
+  std::vector<float> w;
+  std::vector<int> label;
+  void add(const Eigen::Vector3f& p, const Eigen::Vector3f& nrm, int l) {
+    c.push_back(p);
+    n.push_back(nrm.normalized());
+    w.push_back(10.f);
+    label.push_back(l);
+  }
+};
+
+void addBowl(Bins& b, const Eigen::Vector3f& centre, float R, int inside, int outside,
+             float y_in = -0.01f, float y_out = -0.035f, float outside_top = 1.f) {
+  const Eigen::Vector3f o = centre + Eigen::Vector3f(0, 0, R);  // sphere centre at rim height
+  const int steps = static_cast<int>(std::lround(R / 0.005f));
+  for (int i = -steps; i <= steps; ++i)
+    for (int j = -steps; j <= steps; ++j) {
+      const float x = 0.005f * static_cast<float>(i), y = 0.005f * static_cast<float>(j);
+      const float r2 = x * x + y * y;
+      if (r2 > R * R) continue;
+      const float depth = std::sqrt(R * R - r2);  // below the rim plane
+      const Eigen::Vector3f p = o + Eigen::Vector3f(x, y, -depth);
+      if (y > y_in) b.add(p, o - p, inside);  // inner surface, concave
+      if (y < y_out && p.z() <= outside_top) b.add(p, p - o, outside);  // outer surface, convex
+    }
+}
+
+// The outside of an upright box [lo, hi] (four walls and the top), normals outwards.
+void addBoxBins(Bins& b, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, int l) {
+  for (float z = lo.z() + 0.005f; z < hi.z(); z += 0.01f) {
+    for (float x = lo.x(); x <= hi.x(); x += 0.01f) {
+      b.add({x, lo.y(), z}, {0, -1, 0}, l);
+      b.add({x, hi.y(), z}, {0, 1, 0}, l);
+    }
+    for (float y = lo.y() + 0.01f; y < hi.y(); y += 0.01f) {
+      b.add({lo.x(), y, z}, {-1, 0, 0}, l);
+      b.add({hi.x(), y, z}, {1, 0, 0}, l);
+    }
+  }
+  for (float x = lo.x(); x <= hi.x(); x += 0.01f)
+    for (float y = lo.y(); y <= hi.y(); y += 0.01f) b.add({x, y, hi.z()}, {0, 0, 1}, l);
+}
+
+}  // namespace
+
+// New label of every old label (fails when an old label was cut in two).
+std::map<int, int> labelMap(const std::vector<int>& before, const std::vector<int>& after) {
+  std::map<int, std::set<int>> m;
+  for (std::size_t i = 0; i < before.size(); ++i) m[before[i]].insert(after[i]);
+  std::map<int, int> out;
+  for (const auto& [l, s] : m) {
+    EXPECT_EQ(s.size(), 1u) << "label " << l << " was cut";
+    out[l] = *s.begin();
+  }
+  return out;
+}
+
+TEST(ContainerMerge, BowlInsideAndOutsideBecomeOneCluster) {
+  // Known answer: the two surfaces of a 16 cm bowl (labels 0, 1; 2.5 cm gap between them) are
+  // one object; a box of the same height 3 cm beside it (label 2) and a second box touching
+  // that one (label 3) stay apart: neither is concave.
+  Bins b;
+  addBowl(b, {0, 0, 0}, 0.08f, 0, 1);
+  addBoxBins(b, {0.11f, -0.05f, 0}, {0.21f, 0.05f, 0.08f}, 2);
+  addBoxBins(b, {0.22f, -0.05f, 0}, {0.32f, 0.05f, 0.08f}, 3);
+  ContainerMergeOptions o;
+  o.enabled = true;
+  o.min_points = 0;
+  auto m = labelMap(b.label, mergeContainerParts(b.c, b.n, b.w, b.label, o));
+  EXPECT_EQ(m[0], m[1]);
+  EXPECT_NE(m[0], m[2]);
+  EXPECT_NE(m[2], m[3]);
+  // A gap wider than the bridge radius, or an outside that does not reach the inside's height
+  // (no common rim: a concave surface behind a lower object), keeps them apart.
+  Bins far;
+  addBowl(far, {0, 0, 0}, 0.08f, 0, 1, 0.02f, -0.03f);
+  for (auto& p : far.c)
+    if (p.y() < -0.029f) p.y() -= 0.03f;  // move the outside 3 cm further away
+  m = labelMap(far.label, mergeContainerParts(far.c, far.n, far.w, far.label, o));
+  EXPECT_NE(m[0], m[1]);
+  Bins low;
+  addBowl(low, {0, 0, 0}, 0.08f, 0, 1, -0.01f, -0.035f, 0.04f);
+  m = labelMap(low.label, mergeContainerParts(low.c, low.n, low.w, low.label, o));
+  EXPECT_NE(m[0], m[1]);
+}
+
+TEST(ContainerMerge, BadInput) {
+  ContainerMergeOptions o;
+  o.bridge_radius = 0;
+  try {
+    o.validate();
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("ContainerMergeOptions.bridge_radius"), std::string::npos);
+  }
+  o = {};
+  o.min_concave_fraction = 1.5;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  TableTopOptions t;
+  t.container_merge.flat_tolerance_deg = -1;
+  EXPECT_THROW(segmentTableTop(CloudXYZRGBA(), t), InvalidArgument);
+  const std::vector<Eigen::Vector3f> one{Eigen::Vector3f::Zero()};
+  EXPECT_THROW(mergeContainerParts(one, {}, {1.f}, {0}, {}), InvalidArgument);
+  EXPECT_THROW(mergeContainerParts(one, one, {1.f, 2.f}, {0}, {}), InvalidArgument);
+  EXPECT_TRUE(mergeContainerParts({}, {}, {}, {}, {}).empty());
+}

@@ -32,6 +32,39 @@ struct SupportSplitOptions {
   void validate() const;
 };
 
+//! Container merge: the inside of an open container (a bowl) seen over its rim is a concave
+//! surface, its outside in front of it a convex one, and the thin rim between them often gives
+//! no depth, leaving a gap of a few centimetres. A cluster whose surface is mostly concave (of
+//! the neighbouring bin pairs whose normals differ by more than `flat_tolerance_deg`, at least
+//! `min_concave_fraction` are concave, (n_a - n_b) · (p_a - p_b) < 0) is merged with the
+//! cluster nearest to it (most bin pairs closer than `bridge_radius`) that reaches the same
+//! height (their common rim, within `rim_tolerance`), lies in front of it (smaller mean table
+//! y: nearer the camera) and spans it across the view (its table-x extent covers the inside's,
+//! within `span_tolerance`): the outside wall frames the opening the inside is seen through.
+struct ContainerMergeOptions {
+  bool enabled = false;
+  double connect_radius = 0.018;      //!< neighbouring bins inside a cluster [m]
+  double normal_radius = 0.025;       //!< PCA radius of the bin normals [m]
+  double flat_tolerance_deg = 10.0;   //!< smaller normal differences are flat [deg]
+  double min_concave_fraction = 0.6;  //!< concave share of the non-flat pairs
+  int min_curved_pairs = 50;          //!< fewer non-flat pairs: not curved enough to judge
+  double bridge_radius = 0.04;        //!< gap bridged between inside and outside [m]
+  int min_bridge_pairs = 3;           //!< fewer bin pairs across the gap: not neighbours
+  double rim_tolerance = 0.015;       //!< tops of inside and outside agree within this [m]
+  double span_tolerance = 0.02;       //!< x extent of the outside covers the inside's [m]
+  double min_points = 300;            //!< smaller clusters take no part [points]
+
+  //! Throws InvalidArgument naming the field and value.
+  void validate() const;
+};
+
+//! New cluster labels (0..k-1) of the bins after the container merge (inputs as for the split).
+std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& centres_in_table,
+                                     const std::vector<Eigen::Vector3f>& normals_in_table,
+                                     const std::vector<float>& weights,
+                                     const std::vector<int>& labels,
+                                     const ContainerMergeOptions& options);
+
 //! New cluster labels (0..k-1) of the bins after the support split. `centres_in_table` [m] and
 //! `normals_in_table` (unit, zero = unknown) are per bin, `labels` the current clusters.
 std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& centres_in_table,

@@ -47,6 +47,9 @@ struct TableTopOptions {
   //! Beyond the dissertation, off by default (refine.hpp): split objects standing on others at
   //! the visible top face below them. Applied after the convex merge.
   SupportSplitOptions support_split;
+  //! Beyond the dissertation, off by default (refine.hpp): join a container's concave inside
+  //! with its outside across the rim. Applied after the support split.
+  ContainerMergeOptions container_merge;
   std::size_t min_cluster_points = 300;  //!< smaller clusters are dropped [points]
 
   //! Throws InvalidArgument naming the field and value.
