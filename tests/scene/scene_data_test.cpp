@@ -162,6 +162,13 @@ TEST(SceneCli, EvalSegJsonInterface) {
     EXPECT_EQ(j["peers"][p]["clouds"].size(), 2u);
     EXPECT_TRUE(j["peers"][p]["clouds"][0].contains("recall"));
   }
+  // --cues records the cues it turned on.
+  const auto q = test::runMop("-q eval-seg " + tmp.path() + " --json --no-peers --cues");
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  const Json qo = Json::parse(q.out)["options"];
+  for (const char* k : {"convex_merge", "support_split", "container_merge"})
+    EXPECT_TRUE(qo[k].get<bool>()) << k;
+  EXPECT_FALSE(j["options"]["container_merge"].get<bool>());  // the default: off
   // --details: one verdict per ground-truth object, consistent with the counts.
   const auto d = test::runMop("-q eval-seg " + tmp.path() + " --json --details --no-peers");
   ASSERT_EQ(d.exit_code, 0) << d.err;
@@ -193,6 +200,9 @@ TEST(SceneCli, BadInput) {
   r = test::runMop("scene " + bad + " --bandwidth -1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bandwidth"), std::string::npos) << r.err;
+  r = test::runMop("scene " + bad + " --cues --container-gap 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ContainerMergeOptions.bridge_radius"), std::string::npos) << r.err;
   r = test::runMop("scene " + bad + " --cues --support-min-height -1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("SupportSplitOptions.min_support_height"), std::string::npos) << r.err;
@@ -285,4 +295,26 @@ TEST(SceneCli, KinectFrames) {
   EXPECT_NE(r.err.find("frame_1_depth.tiff"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
   EXPECT_FALSE(fs::exists(tmp.path() + "/bad_out"));
+}
+
+TEST(SceneData, CuesJoinTheBowlAndSeparateTheContainerOnTheJar) {
+  // Real Kinect data with mOSD's annotation as the independent answer: the default pipeline
+  // splits the large bowl of learn37 into inside and outside and merges learn42's container with
+  // the jar it stands on; the container merge and the support split (--cues) repair them
+  // without losing any other object of these clouds.
+  MOP_REQUIRE_SHARED_DATA();
+  TableTopOptions cues;
+  cues.convex_merge.enabled = cues.support_split.enabled = cues.container_merge.enabled = true;
+  for (const char* name : {"learn37.pcd", "learn42.pcd"}) {
+    const Labelled l = loadMosd(name);
+    const auto candidates = [&](const TableTopOptions& o) {
+      std::vector<std::vector<int>> v;
+      for (const auto& c : segmentTableTop(l.cloud, o).candidates) v.push_back(c.indices);
+      return v;
+    };
+    const SegmentationScore plain = scoreSegmentation(l.ids, candidates({}));
+    const SegmentationScore with = scoreSegmentation(l.ids, candidates(cues));
+    EXPECT_EQ(plain.found, plain.objects - 1) << name;
+    EXPECT_EQ(with.found, with.objects) << name;
+  }
 }
