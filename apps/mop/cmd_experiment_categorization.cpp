@@ -252,7 +252,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
   cmd->add_flag("--no-curves", a->no_curves, "skip the learning curves (Fig. 19-22)");
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
   cmd->add_option("--seed", a->seed, "seed of the splits");
-  cmd->add_flag("--quick", a->quick, "coarse grid (2^4 steps, 3 folds), 2 splits, 1 repetition per curve point");
+  cmd->add_flag("--quick", a->quick, "coarse grid (2^4 steps, 3 grid folds), 2 splits, 1 repetition per curve point");
   cmd->add_flag("--thesis-classes", a->thesis_classes,
                 "exclude perforators/phones, merge forks/knives/spoons (sec. 2.6.1)");
   cmd->add_option("--real-mosd", a->real_mosd,
@@ -302,7 +302,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     if (a->quick) {
       po.bank.grid.log2c_step = po.bank.grid.log2g_step = 4;
       po.bank.grid.fine = false;
-      po.bank.grid.folds = po.bank.oof_folds = 3;
+      po.bank.grid.folds = 3;
+      po.bank.oof_folds = 5;  // the committee (layer 2 inputs): cheap next to the grid
       po.fusion.candidates = {{4}, {8}};
       po.fusion.mlp.max_iterations = 200;
     }

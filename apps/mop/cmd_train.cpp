@@ -55,7 +55,7 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
       ->check(CLI::Range(2, 100000));
   cmd->add_option("INPUT", a->input, "feature file or mop dataset directory")->required();
   cmd->add_option("--out", a->out, "model file to write")->required();
-  cmd->add_flag("--quick", a->quick, "coarse C/gamma grid (step 2^4), 3 folds: minutes instead of hours");
+  cmd->add_flag("--quick", a->quick, "coarse C/gamma grid (step 2^4), 3 grid folds: minutes instead of hours");
   cmd->add_flag("--thesis-classes", a->thesis_classes,
                 "exclude perforators/phones, merge forks/knives/spoons into silverware (sec. 2.6.1)");
   cmd->add_option("--seed", a->seed, "seed of folds and vocabularies");
@@ -103,7 +103,8 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
     if (a->quick) {
       bo.grid.log2c_step = bo.grid.log2g_step = 4;
       bo.grid.fine = false;
-      bo.grid.folds = bo.oof_folds = 3;
+      bo.grid.folds = 3;
+      bo.oof_folds = 5;  // the committee (layer 2 inputs): cheap next to the grid
     }
     classify::FusionOptions fo;
     fo.seed = a->seed;

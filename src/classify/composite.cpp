@@ -9,6 +9,7 @@
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/learn/cross_validation.hpp"
 
 namespace mop::classify {
 
@@ -77,30 +78,69 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
   }
   if (oof) oof->assign(static_cast<std::size_t>(d), Eigen::MatrixXd::Zero(N, n));
 
+  // One object-wise fold assignment (stratified by class) for every SVM of the bank, so that a
+  // sample's out-of-fold outputs of all classes and descriptors come from SVMs that did not see
+  // its object, and fold f's SVMs form committee member f.
+  std::vector<int> folds;
+  if (oof)
+    folds = learn::stratifiedGroupKFold(data.labels, data.groups, options.oof_folds,
+                                        deriveSeed(options.seed, 1000003ULL));
+
   std::vector<learn::BinarySvm> svms(static_cast<std::size_t>(n * d));
+  // Committee per job: coefficient per training row (summed over members), ρ sum, members.
+  struct Committee {
+    std::vector<double> coef_by_row;
+    double rho_sum = 0;
+    int members = 0;
+  };
+  std::vector<Committee> committees(oof ? static_cast<std::size_t>(n * d) : 0);
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   std::string error;
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (int job = 0; job < n * d; ++job) {
     try {
       const int k = job / n, c = job % n;
+      const FeatureMatrix& xk = scaled[static_cast<std::size_t>(k)];
       std::vector<bool> positive(data.labels.size());
       for (std::size_t i = 0; i < positive.size(); ++i) positive[i] = data.labels[i] == c;
       learn::GridSearchOptions g = options.grid;
       g.seed = deriveSeed(options.seed, static_cast<std::uint64_t>(job));
-      const learn::GridSearchResult gs =
-          learn::gridSearchRbf(scaled[static_cast<std::size_t>(k)], positive, data.groups, g);
+      const learn::GridSearchResult gs = learn::gridSearchRbf(xk, positive, data.groups, g);
       learn::RbfSvmOptions o = options.grid.svm;
       o.C = gs.C;
       o.gamma = gs.gamma;
-      // Out-of-fold outputs with folds independent of the grid search's.
       if (oof) {
-        const std::vector<double> held = learn::crossValidatedDecision(
-            scaled[static_cast<std::size_t>(k)], positive, data.groups, o, options.oof_folds,
-            deriveSeed(options.seed, 1000003ULL + static_cast<std::uint64_t>(job)));
-        for (Eigen::Index i = 0; i < N; ++i) (*oof)[static_cast<std::size_t>(k)](i, c) = held[static_cast<std::size_t>(i)];
+        Committee& cm = committees[static_cast<std::size_t>(job)];
+        cm.coef_by_row.assign(static_cast<std::size_t>(N), 0.0);
+        for (int f = 0; f < options.oof_folds; ++f) {
+          const std::vector<int> held = learn::foldMembers(folds, f, true);
+          const std::vector<int> train = learn::foldMembers(folds, f, false);
+          if (held.empty() || train.empty()) continue;
+          std::vector<bool> pos;
+          bool has_pos = false, has_neg = false;
+          for (int r : train) {
+            pos.push_back(positive[static_cast<std::size_t>(r)]);
+            (pos.back() ? has_pos : has_neg) = true;
+          }
+          // A fold without both classes on its training side trains no member; its held-out
+          // samples keep the out-of-fold value 0 (never an SVM that saw them).
+          if (!has_pos || !has_neg) continue;
+          const learn::BinarySvm m = learn::BinarySvm::train(learn::selectRows(xk, train), pos, o);
+          const std::vector<double> h = m.decision(learn::selectRows(xk, held));
+          for (std::size_t i = 0; i < held.size(); ++i)
+            (*oof)[static_cast<std::size_t>(k)](held[i], c) = h[i];
+          const auto& sv = m.supportIndices();
+          for (std::size_t j = 0; j < sv.size(); ++j)
+            cm.coef_by_row[static_cast<std::size_t>(train[static_cast<std::size_t>(sv[j])])] += m.coefficients()[j];
+          cm.rho_sum += m.rho();
+          ++cm.members;
+        }
+        if (cm.members == 0)
+          throw DataError("descriptor '" + data.descriptor_names[static_cast<std::size_t>(k)] +
+                          "', class '" + data.class_names[static_cast<std::size_t>(c)] +
+                          "': no out-of-fold SVM could be trained (too few objects)");
       }
-      svms[static_cast<std::size_t>(job)] = learn::BinarySvm::train(scaled[static_cast<std::size_t>(k)], positive, o);
+      svms[static_cast<std::size_t>(job)] = learn::BinarySvm::train(xk, positive, o);
       bank.descriptors_[static_cast<std::size_t>(k)].classes[static_cast<std::size_t>(c)].cv_balanced_accuracy =
           gs.best.balanced_accuracy;
       if (progress) progress->advance();
@@ -111,18 +151,19 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
   }
   if (!error.empty()) throw DataError("training the SVM bank: " + error);
 
-  // Pool the support vectors of each descriptor (they are rows of the same scaled matrix).
+  // Pool the support vectors of each descriptor (they are rows of the same scaled matrix), those
+  // of the full SVMs and of the committees.
   for (int k = 0; k < d; ++k) {
     auto& ds = bank.descriptors_[static_cast<std::size_t>(k)];
     std::vector<int> row_to_pool(static_cast<std::size_t>(N), -1);
     std::vector<int> pool_rows;
-    for (int c = 0; c < n; ++c)
-      for (int r : svms[static_cast<std::size_t>(k * n + c)].supportIndices())
-        if (row_to_pool[static_cast<std::size_t>(r)] < 0) {
-          row_to_pool[static_cast<std::size_t>(r)] = static_cast<int>(pool_rows.size());
-          pool_rows.push_back(r);
-        }
-    ds.pool = learn::selectRows(scaled[static_cast<std::size_t>(k)], pool_rows);
+    auto pooled = [&](int r) {
+      if (row_to_pool[static_cast<std::size_t>(r)] < 0) {
+        row_to_pool[static_cast<std::size_t>(r)] = static_cast<int>(pool_rows.size());
+        pool_rows.push_back(r);
+      }
+      return row_to_pool[static_cast<std::size_t>(r)];
+    };
     for (int c = 0; c < n; ++c) {
       const auto& s = svms[static_cast<std::size_t>(k * n + c)];
       auto& cs = ds.classes[static_cast<std::size_t>(c)];
@@ -131,26 +172,70 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
       cs.C = s.C();
       cs.gamma = s.gamma();
       cs.pool_index.clear();
-      for (int r : s.supportIndices()) cs.pool_index.push_back(row_to_pool[static_cast<std::size_t>(r)]);
+      for (int r : s.supportIndices()) cs.pool_index.push_back(pooled(r));
+      cs.committee_pool_index.clear();
+      cs.committee_coef.clear();
+      if (oof) {
+        const Committee& cm = committees[static_cast<std::size_t>(k * n + c)];
+        for (Eigen::Index r = 0; r < N; ++r)
+          if (cm.coef_by_row[static_cast<std::size_t>(r)] != 0.0) {
+            cs.committee_pool_index.push_back(pooled(static_cast<int>(r)));
+            cs.committee_coef.push_back(cm.coef_by_row[static_cast<std::size_t>(r)] / cm.members);
+          }
+        cs.committee_rho = cm.rho_sum / cm.members;
+        cs.committee_members = cm.members;
+      }
     }
+    ds.pool = learn::selectRows(scaled[static_cast<std::size_t>(k)], pool_rows);
   }
   return bank;
 }
 
-std::vector<double> SvmBank::decisions(int d, const float* raw) const {
+bool SvmBank::hasCommittees() const {
+  for (const auto& ds : descriptors_)
+    for (const auto& cs : ds.classes)
+      if (cs.committee_members == 0) return false;
+  return !descriptors_.empty();
+}
+
+void SvmBank::evaluate(int d, const float* raw, std::vector<double>* full,
+                       std::vector<double>* committee) const {
   const auto& ds = descriptors_.at(static_cast<std::size_t>(d));
   Eigen::RowVectorXf x(ds.scaler.dim());
   ds.scaler.transformRow(raw, x.data());
   // ‖x − s‖² for every pooled support vector, shared by the classes' kernels.
   const Eigen::VectorXf d2 = (ds.pool.rowwise() - x).rowwise().squaredNorm();
-  std::vector<double> out(ds.classes.size());
+  // exp(−γ‖x − s‖²) over the whole pool once per distinct γ (the grid has few values).
+  std::vector<std::pair<double, Eigen::VectorXd>> kernels;
+  auto kernel = [&](double gamma) -> const Eigen::VectorXd& {
+    for (const auto& kv : kernels)
+      if (kv.first == gamma) return kv.second;
+    kernels.emplace_back(gamma, (-gamma * d2.cast<double>().array()).exp().matrix());
+    return kernels.back().second;
+  };
+  const bool with_committee = committee && hasCommittees();
+  if (full) full->assign(ds.classes.size(), 0.0);
+  if (committee) committee->assign(with_committee ? ds.classes.size() : 0, 0.0);
   for (std::size_t c = 0; c < ds.classes.size(); ++c) {
     const auto& cs = ds.classes[c];
-    double f = 0;
-    for (std::size_t i = 0; i < cs.coef.size(); ++i)
-      f += cs.coef[i] * std::exp(-cs.gamma * static_cast<double>(d2[cs.pool_index[i]]));
-    out[c] = f - cs.rho;  // f(x) = Σ α_i y_i K(s_i, x) − ρ
+    const Eigen::VectorXd& K = kernel(cs.gamma);
+    if (full) {
+      double f = 0;
+      for (std::size_t i = 0; i < cs.coef.size(); ++i) f += cs.coef[i] * K[cs.pool_index[i]];
+      (*full)[c] = f - cs.rho;  // f(x) = Σ α_i y_i K(s_i, x) − ρ
+    }
+    if (with_committee) {
+      double f = 0;
+      for (std::size_t i = 0; i < cs.committee_coef.size(); ++i)
+        f += cs.committee_coef[i] * K[cs.committee_pool_index[i]];
+      (*committee)[c] = f - cs.committee_rho;  // mean of the members' f(x)
+    }
   }
+}
+
+std::vector<double> SvmBank::decisions(int d, const float* raw) const {
+  std::vector<double> out;
+  evaluate(d, raw, &out, nullptr);
   return out;
 }
 
@@ -186,6 +271,8 @@ Json SvmBank::summary() const {
       cls[class_names_[c]] = {{"log2_C", std::log2(cs.C)},
                               {"log2_gamma", std::log2(cs.gamma)},
                               {"support_vectors", cs.coef.size()},
+                              {"committee_members", cs.committee_members},
+                              {"committee_support_vectors", cs.committee_coef.size()},
                               {"cv_balanced_accuracy", cs.cv_balanced_accuracy}};
     }
     dj["classes"] = cls;
@@ -212,6 +299,10 @@ void SvmBank::save(learn::ArchiveWriter& w) const {
       w.f64(cs.C);
       w.f64(cs.gamma);
       w.f64(cs.cv_balanced_accuracy);
+      w.ints(cs.committee_pool_index);
+      w.doubles(cs.committee_coef);
+      w.f64(cs.committee_rho);
+      w.u64(static_cast<std::uint64_t>(cs.committee_members));
     }
   }
 }
@@ -242,9 +333,18 @@ SvmBank SvmBank::load(learn::ArchiveReader& r) {
       cs.C = r.f64();
       cs.gamma = r.f64();
       cs.cv_balanced_accuracy = r.f64();
-      if (cs.pool_index.size() != cs.coef.size()) r.fail("svm_bank: index/coefficient mismatch");
-      for (int p : cs.pool_index)
-        if (p < 0 || static_cast<std::uint64_t>(p) >= rows) r.fail("svm_bank: pool index out of range");
+      cs.committee_pool_index = r.ints();
+      cs.committee_coef = r.doubles();
+      cs.committee_rho = r.f64();
+      const auto members = r.u64();
+      if (members > 1000) r.fail("svm_bank: implausible committee size");
+      cs.committee_members = static_cast<int>(members);
+      if (cs.pool_index.size() != cs.coef.size() ||
+          cs.committee_pool_index.size() != cs.committee_coef.size())
+        r.fail("svm_bank: index/coefficient mismatch");
+      for (const auto* idx : {&cs.pool_index, &cs.committee_pool_index})
+        for (int p : *idx)
+          if (p < 0 || static_cast<std::uint64_t>(p) >= rows) r.fail("svm_bank: pool index out of range");
     }
     b.descriptors_.push_back(std::move(ds));
   }
@@ -367,26 +467,28 @@ CompositeClassifier CompositeClassifier::train(
   return cc;
 }
 
-std::vector<std::vector<double>> CompositeClassifier::bankDecisions(
+CompositeClassifier::BankDecisions CompositeClassifier::bankDecisions(
     const std::vector<const float*>& raw) const {
   if (static_cast<int>(raw.size()) != bank_.descriptors())
     throw DataError(std::to_string(raw.size()) + " descriptor vectors, the model has " +
                     std::to_string(bank_.descriptors()));
-  std::vector<std::vector<double>> svm(raw.size());
+  BankDecisions out;
+  out.full.resize(raw.size());
+  out.committee.resize(raw.size());
   for (std::size_t k = 0; k < raw.size(); ++k)
-    if (raw[k]) svm[k] = bank_.decisions(static_cast<int>(k), raw[k]);
-  return svm;
+    if (raw[k]) bank_.evaluate(static_cast<int>(k), raw[k], &out.full[k], &out.committee[k]);
+  return out;
 }
 
-Prediction CompositeClassifier::fuse(const std::string& mode,
-                                     const std::vector<std::vector<double>>& svm) const {
+Prediction CompositeClassifier::fuse(const std::string& mode, const BankDecisions& svm) const {
   const auto it = modes_.find(mode);
   if (it == modes_.end()) throw InvalidArgument("mode '" + mode + "' is not in the model");
   for (int k : it->second.descriptors())
-    if (svm.at(static_cast<std::size_t>(k)).empty())
-      throw DataError("mode '" + mode + "' needs descriptor '" + bank_.descriptor(k).name + "'");
+    if (svm.committee.at(static_cast<std::size_t>(k)).empty())
+      throw DataError("mode '" + mode + "' needs descriptor '" + bank_.descriptor(k).name +
+                      "' (and a bank trained with its out-of-fold committees)");
   Prediction p;
-  p.scores = it->second.scores(svm);
+  p.scores = it->second.scores(svm.committee);
   p.label = static_cast<int>(std::max_element(p.scores.begin(), p.scores.end()) - p.scores.begin());
   p.confidence = p.scores[static_cast<std::size_t>(p.label)];
   return p;

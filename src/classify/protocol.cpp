@@ -237,7 +237,8 @@ SplitResult runSplit(const FeatureTable& table, const Split& split, const Protoc
     const auto svm = cc.bankDecisions(raw);
     for (std::size_t k = 0; k < table.columns.size(); ++k) {
       // Single descriptor (Fig. 17): the class whose SVM answers most strongly.
-      const int pred = static_cast<int>(std::max_element(svm[k].begin(), svm[k].end()) - svm[k].begin());
+      const auto& dk = svm.full[k];
+      const int pred = static_cast<int>(std::max_element(dk.begin(), dk.end()) - dk.begin());
       r.descriptor.at(table.columns[k].name).add(truth, pred);
     }
     for (const auto& [m, f] : cc.modes()) {

@@ -4,6 +4,8 @@
 #include "mop/classify/protocol.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/core/rng.hpp"
+#include "mop/learn/cross_validation.hpp"
 #include "synthetic_table.hpp"
 
 using namespace mop;
@@ -73,6 +75,80 @@ TEST(Composite, OutOfFoldOutputsComeFromSvmsThatDidNotSeeTheSample) {
   }
   EXPECT_GE(in_right, 115);
   EXPECT_LE(oof_right, 80);  // chance is 60 ± 5.5
+}
+
+TEST(Composite, CommitteeIsTheMeanOfTheOutOfFoldSvms) {
+  // Three classes of Gaussian blobs, 4 objects each. The committee of a (descriptor, class)
+  // must equal the mean decision of k SVMs trained here with libsvm on the same object-wise
+  // folds and the grid search's C and γ, and each out-of-fold value must be the decision of the
+  // member that did not see the sample.
+  Rng rng(11);
+  TrainingSet ts;
+  ts.class_names = {"a", "b", "c"};
+  ts.descriptor_names = {"x"};
+  ts.features.resize(1);
+  const int objects = 12, views = 6;
+  ts.features[0].resize(objects * views, 3);
+  for (int o = 0; o < objects; ++o)
+    for (int v = 0; v < views; ++v) {
+      const int i = o * views + v;
+      for (int j = 0; j < 3; ++j)
+        ts.features[0](i, j) = static_cast<float>((j == o % 3 ? 1.5 : 0.0) + rng.normal());
+      ts.labels.push_back(o % 3);
+      ts.groups.push_back(o);
+    }
+  SvmBankOptions bo;
+  bo.grid.log2c_step = bo.grid.log2g_step = 4;
+  bo.grid.fine = false;
+  bo.grid.folds = 3;
+  bo.oof_folds = 4;
+  bo.seed = 5;
+  std::vector<Eigen::MatrixXd> oof;
+  const SvmBank bank = SvmBank::train(ts, bo, &oof);
+  ASSERT_TRUE(bank.hasCommittees());
+  // The bank's fold assignment (documented: object-wise, stratified, seed derived from the
+  // bank's seed); recomputed independently of the bank's code path.
+  const std::vector<int> folds =
+      learn::stratifiedGroupKFold(ts.labels, ts.groups, bo.oof_folds, deriveSeed(bo.seed, 1000003ULL));
+  const auto& ds = bank.descriptor(0);
+  const FeatureMatrix xs = ds.scaler.transform(ts.features[0]);
+  FeatureMatrix probe(20, 3);
+  for (Eigen::Index i = 0; i < probe.rows(); ++i)
+    for (int j = 0; j < 3; ++j) probe(i, j) = static_cast<float>(2.0 * rng.normal());
+  const FeatureMatrix ps = ds.scaler.transform(probe);
+  std::vector<double> full, committee;
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(ds.classes[static_cast<std::size_t>(c)].committee_members, bo.oof_folds);
+    learn::RbfSvmOptions o = bo.grid.svm;
+    o.C = ds.classes[static_cast<std::size_t>(c)].C;
+    o.gamma = ds.classes[static_cast<std::size_t>(c)].gamma;
+    std::vector<double> mean(static_cast<std::size_t>(probe.rows()), 0.0);
+    for (int f = 0; f < bo.oof_folds; ++f) {
+      const auto train = learn::foldMembers(folds, f, false), held = learn::foldMembers(folds, f, true);
+      std::vector<bool> pos;
+      for (int r : train) pos.push_back(ts.labels[static_cast<std::size_t>(r)] == c);
+      const learn::BinarySvm m = learn::BinarySvm::train(learn::selectRows(xs, train), pos, o);
+      // BinarySvm::decision is checked against libsvm's own evaluation in svm_test.
+      for (int r : held) {
+        const double ref = m.decision(xs.row(r).data());
+        EXPECT_NEAR(oof[0](r, c), ref, 1e-9 * (1 + std::abs(ref)));
+      }
+      for (Eigen::Index i = 0; i < probe.rows(); ++i)
+        mean[static_cast<std::size_t>(i)] += m.decision(ps.row(i).data()) / bo.oof_folds;
+    }
+    for (Eigen::Index i = 0; i < probe.rows(); ++i) {
+      bank.evaluate(0, probe.row(i).data(), &full, &committee);
+      const double ref = mean[static_cast<std::size_t>(i)];
+      EXPECT_NEAR(committee[static_cast<std::size_t>(c)], ref, 1e-7 * (1 + std::abs(ref)));
+      EXPECT_EQ(full, bank.decisions(0, probe.row(i).data()));
+    }
+  }
+  // Without out-of-fold outputs there is no committee, and fusion refuses such a bank.
+  const SvmBank plain = SvmBank::train(ts, bo, nullptr);
+  EXPECT_FALSE(plain.hasCommittees());
+  plain.evaluate(0, probe.row(0).data(), &full, &committee);
+  EXPECT_TRUE(committee.empty());
+  EXPECT_EQ(full.size(), 3u);
 }
 
 TEST(Composite, ModelFileRoundTripAndVersionCheck) {

@@ -12,6 +12,15 @@
 //! cross-validation (sec. 2.5.2). The SVM outputs that train the MLPs are out-of-fold: each
 //! comes from an SVM trained without the object the sample belongs to.
 //!
+//! The MLPs see at prediction time the same kind of SVM output they were trained on: per
+//! descriptor and class the k SVMs of the out-of-fold folds (each trained on (k−1)/k of the
+//! training objects with the grid search's C and γ) form a committee whose mean decision value
+//! feeds layer 2. Because the members share γ, the mean is itself one kernel expansion (the
+//! members' α_i y_i averaged per training sample), so it costs about one SVM. An SVM trained
+//! on all training samples would answer unseen objects on another scale than the out-of-fold
+//! SVMs did (measured in docs/categorization.md: the fused accuracy fell below the single
+//! descriptors'); it is still trained and is the single-descriptor classifier (Fig. 17).
+//!
 //! Decision: the class whose MLP output is highest; that output is the confidence.
 
 #include <cstdint>
@@ -46,7 +55,9 @@ struct TrainingSet {
 
 struct SvmBankOptions {
   learn::GridSearchOptions grid;  //!< the libsvm guide's grid by default
-  int oof_folds = 5;              //!< folds of the out-of-fold SVM outputs for layer 2
+  //! Folds (object-wise, stratified by class, shared by all SVMs of the bank) of the
+  //! out-of-fold SVM outputs for layer 2; their SVMs form the committee.
+  int oof_folds = 5;
   std::uint64_t seed = 1;
   int threads = 0;  //!< OpenMP threads over (descriptor, class) pairs; 0 = all
   void validate() const;
@@ -61,6 +72,12 @@ class SvmBank {
     std::vector<double> coef;     //!< α_i y_i (positive = member)
     double rho = 0, C = 0, gamma = 0;
     double cv_balanced_accuracy = 0;  //!< grid-search score of the chosen (C, γ)
+    //! The committee of the out-of-fold SVMs (same C, γ): mean decision value
+    //! Σ_i committee_coef_i K(s_i, x) − committee_rho. Empty when trained without `oof`.
+    std::vector<int> committee_pool_index;
+    std::vector<double> committee_coef;
+    double committee_rho = 0;
+    int committee_members = 0;  //!< folds whose SVM could be trained
   };
   struct DescriptorSvms {
     std::string name;
@@ -70,12 +87,20 @@ class SvmBank {
   };
 
   //! Trains the bank; `oof` receives per descriptor a samples × classes matrix of out-of-fold
-  //! decision values (for layer 2). `progress` (optional) advances once per SVM.
+  //! decision values (for layer 2) and the committees are kept (without `oof` neither is
+  //! computed). `progress` (optional) advances once per SVM.
   static SvmBank train(const TrainingSet& data, const SvmBankOptions& options,
                        std::vector<Eigen::MatrixXd>* oof, Progress* progress = nullptr);
 
-  //! Decision values of every class for descriptor `d` on one raw (unscaled) vector.
+  //! Decision values of every class for descriptor `d` on one raw (unscaled) vector (the SVMs
+  //! trained on all samples).
   std::vector<double> decisions(int d, const float* raw) const;
+  //! Both outputs at once: the full SVMs' decisions and, when the bank has committees, the
+  //! committees' mean decisions (else `committee` is cleared). Kernel values are shared.
+  void evaluate(int d, const float* raw, std::vector<double>* full,
+                std::vector<double>* committee) const;
+  //! True when every SVM has a committee (trained with `oof`).
+  bool hasCommittees() const;
   //! samples × classes decision values for descriptor `d`.
   Eigen::MatrixXd decisions(int d, const FeatureMatrix& raw) const;
 
@@ -113,7 +138,8 @@ class FusionLayer {
   static FusionLayer train(const std::vector<Eigen::MatrixXd>& oof, const std::vector<int>& labels,
                            const std::vector<int>& groups, const std::vector<int>& descriptors,
                            int classes, const FusionOptions& options);
-  //! Per-class outputs in [−1, 1] given all bank decisions (`svm[d][c]`, all descriptors).
+  //! Per-class outputs in [−1, 1] given the committee decisions of the bank (`svm[d][c]`, all
+  //! descriptors).
   std::vector<float> scores(const std::vector<std::vector<double>>& svm) const;
   const std::vector<int>& descriptors() const { return descriptors_; }
   //! Hidden structure chosen per class.
@@ -153,10 +179,14 @@ class CompositeClassifier {
 
   //! `raw[d]` points at descriptor d's vector (bank order; only the mode's are read).
   Prediction predict(const std::string& mode, const std::vector<const float*>& raw) const;
-  //! All bank decisions `svm[d][c]` for one view.
-  std::vector<std::vector<double>> bankDecisions(const std::vector<const float*>& raw) const;
-  //! Fusion of precomputed bank decisions.
-  Prediction fuse(const std::string& mode, const std::vector<std::vector<double>>& svm) const;
+  //! All bank outputs for one view: `full[d][c]` (single-descriptor SVMs) and
+  //! `committee[d][c]` (layer 2's inputs); descriptors whose `raw` is null stay empty.
+  struct BankDecisions {
+    std::vector<std::vector<double>> full, committee;
+  };
+  BankDecisions bankDecisions(const std::vector<const float*>& raw) const;
+  //! Fusion of precomputed bank outputs (reads `committee`).
+  Prediction fuse(const std::string& mode, const BankDecisions& svm) const;
 
   const SvmBank& bank() const { return bank_; }
   const std::map<std::string, FusionLayer>& modes() const { return modes_; }
