@@ -220,6 +220,27 @@ std::vector<int> curveValues(const std::vector<int>& candidates, int max_value) 
   return out;
 }
 
+//! Parses a comma-separated list of positive, increasing integers (empty = none given).
+std::vector<int> curvePoints(const std::string& text, const std::string& option) {
+  std::vector<int> out;
+  if (text.empty()) return out;
+  for (const std::string& item : splitList(text)) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || v < 1)
+      throw UsageError(option + ": '" + item + "' is not a positive integer");
+    if (!out.empty() && v <= out.back()) throw UsageError(option + ": values must increase");
+    out.push_back(v);
+  }
+  if (out.empty()) throw UsageError(option + ": no values");
+  return out;
+}
+
 }  // namespace
 
 void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions& g) {
@@ -230,6 +251,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
   struct Args {
     std::string dataset, features, peer_features, out, real_mosd;
     std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
+    std::string curve_objects, curve_views;  // comma-separated curve points (empty = defaults)
     bool quick = false, json = false, thesis_classes = false, no_peers = false, no_curves = false;
     int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50;
     std::uint64_t seed = 1;
@@ -249,6 +271,12 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
       ->check(CLI::Range(2, 100000));
+  cmd->add_option("--curve-objects", a->curve_objects,
+                  "training objects per class of the Fig. 19 curve, e.g. 1,2,4,6 (default 1-10 up to "
+                  "--train-objects; --quick: 1 and --train-objects)");
+  cmd->add_option("--curve-views", a->curve_views,
+                  "training views per object of the Fig. 20-22 curves, e.g. 1,3,6 (default 1,2,3,4,6,9,"
+                  "12,18 up to half the views; --quick: 1,3)");
   cmd->add_flag("--no-curves", a->no_curves, "skip the learning curves (Fig. 19-22)");
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
   cmd->add_option("--seed", a->seed, "seed of the splits");
@@ -264,6 +292,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
   cmd->callback([a, &g]() {
     if (a->dataset.empty() == a->features.empty())
       throw UsageError("give exactly one of --dataset DIR and --features FILE");
+    const std::vector<int> curve_objects = curvePoints(a->curve_objects, "--curve-objects");
+    const std::vector<int> curve_views = curvePoints(a->curve_views, "--curve-views");
     std::map<std::string, std::vector<std::string>> real_classes;
     if (!a->real_mosd.empty()) {
       real_classes = parseRealClasses(a->real_classes);
@@ -324,11 +354,13 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       int max_views = 0;
       for (const auto& [o, n] : views_per_object) max_views = std::max(max_views, n);
       const std::vector<int> objects =
-          a->quick ? curveValues({1, a->train_objects}, a->train_objects)
-                   : curveValues({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, a->train_objects);
+          !curve_objects.empty() ? curveValues(curve_objects, a->train_objects)
+          : a->quick             ? curveValues({1, a->train_objects}, a->train_objects)
+                                 : curveValues({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, a->train_objects);
       const std::vector<int> views =
-          a->quick ? curveValues({1, 3}, (max_views + 1) / 2)
-                   : curveValues({1, 2, 3, 4, 6, 9, 12, 18}, (max_views + 1) / 2);
+          !curve_views.empty() ? curveValues(curve_views, (max_views + 1) / 2)
+          : a->quick           ? curveValues({1, 3}, (max_views + 1) / 2)
+                               : curveValues({1, 2, 3, 4, 6, 9, 12, 18}, (max_views + 1) / 2);
       const std::size_t svms = (objects.size() + views.size()) * static_cast<std::size_t>(reps) * classes *
                                table.columns.size();
       Progress cp("categorization: learning curves", svms, g.progress());

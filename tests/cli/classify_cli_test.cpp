@@ -83,7 +83,8 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
   fs::create_directories(out);
   fs::copy_file(features_, out + "/features.mopfeat");  // reused: no second extraction
   const auto r = mop::test::runMop("-q experiment categorization --dataset " + dataset_ +
-                                   " --quick --words 8 --train-objects 2 --out " + out + " --json");
+                                   " --quick --words 8 --train-objects 2 --curve-objects 2 --out " + out +
+                                   " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = Json::parse(r.out);
   for (const char* m : {"2d", "3d", "2d+3d"}) {
@@ -102,7 +103,9 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
                         "peers.mopfeat"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   const Json full = mop::readJsonFile(out + "/categorization.json");
-  EXPECT_EQ(full["learning_curves"]["train_objects"]["points"].size(), 2u);  // 1 and 2 objects
+  // --curve-objects 2: one point (the --quick default would be 1 and 2 objects)
+  ASSERT_EQ(full["learning_curves"]["train_objects"]["points"].size(), 1u);
+  EXPECT_EQ(full["learning_curves"]["train_objects"]["points"][0]["value"], 2);
   EXPECT_TRUE(full["modes"]["2d"]["per_class"].contains("cans"));
 }
 
@@ -121,6 +124,12 @@ TEST_F(ClassifyCli, BadInputExitsWithoutOutput) {
   r = mop::test::runMop("experiment categorization --features " + features_ + " --out " + out +
                         " --real-mosd " + dir_->path() + " --real-classes boxes");
   EXPECT_EQ(r.exit_code, 2);
+  for (const char* bad : {"--curve-objects 3,2", "--curve-views x", "--curve-objects 0"}) {
+    r = mop::test::runMop("experiment categorization --features " + features_ + " --out " + out + " " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+  }
   EXPECT_FALSE(fs::exists(out + "/summary.json"));
 }
 
