@@ -3,6 +3,7 @@
 // The table-top half (mOSD) is `mop eval-seg` (mop::scene).
 
 #include <algorithm>
+#include <cstdio>
 #include <array>
 #include <map>
 #include <memory>
@@ -40,12 +41,24 @@ struct SegArgs {
   double box_size = 0;  // [m]; 0 = 0.19 for synthetic, from the set's objects for sim
   bool mono = false;
   int examples = 6;
+  int worst = 0;  // views with the lowest IoU drawn to segmentation_inhand_worst_NN.png (5 per page)
   // --source sim
   std::string sets;                 // comma-separated preset names; empty = all five
   double encoder_noise_deg = 0.5;   // noise of the joints the box is computed from [deg]
   std::size_t table_samples = 20000;
   bool self_model = false;
   double inner_scale = 0;  // 0 = the segmenter's default
+  // Options beyond the dissertation (segment::InHandSegmenterOptions); negative = default.
+  int iterations = 0;
+  std::string matcher = "bm";
+  double object_prior = 0;
+  double outlier = 0;
+  bool near_only = false;
+  double inner_depth_margin = -1;
+  bool by_evidence = false;
+  bool self_color = false;
+  int self_margin = -1;
+  double disparity_bonus = -1, far_penalty = -1, depth_margin = -1;
 };
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -236,6 +249,42 @@ cv::Mat exampleTile(const Sample& x, const segment::InHandSegmentation& r) {
   return tile;
 }
 
+// Diagnostic tile of one view: the example tile, then log P_obj − log P_bg before the
+// disparity cue (grey, 128 = 0, ±8 nats full scale), the disparity over the outer box, and the
+// predicted self mask (blue) with the true robot pixels (red).
+cv::Mat diagnosticTile(const Sample& x, const segment::InHandSegmentation& r, double iou) {
+  cv::Mat tile = exampleTile(x, r);
+  cv::Mat ratio(x.left.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::Mat disp(x.left.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  if (!r.object_log_likelihood.empty() && r.outer.area() > 0) {
+    cv::Mat q = r.object_log_likelihood - r.background_log_likelihood, q8, up;
+    q.convertTo(q8, CV_8U, 16.0, 128.0);
+    cv::resize(q8, up, r.outer.size(), 0, 0, cv::INTER_NEAREST);
+    cv::cvtColor(up, ratio(r.outer), cv::COLOR_GRAY2BGR);
+  }
+  if (!r.disparity.empty()) {
+    cv::Mat d = r.disparity.clone(), d8;
+    cv::patchNaNs(d, 0.0);
+    double mx = 1;
+    cv::minMaxLoc(d, nullptr, &mx);
+    d.convertTo(d8, CV_8U, 255.0 / std::max(1.0, mx));
+    cv::cvtColor(d8, disp(r.outer), cv::COLOR_GRAY2BGR);
+  }
+  cv::Mat self(x.left.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  if (!x.self_mask.empty()) self.setTo(cv::Scalar(255, 0, 0), x.self_mask);
+  if (!x.robot_truth.empty()) {
+    std::vector<cv::Mat> ch;
+    cv::split(self, ch);
+    ch[2].setTo(255, x.robot_truth);
+    cv::merge(ch, self);
+  }
+  cv::Mat out;
+  cv::hconcat(std::vector<cv::Mat>{tile, ratio, disp, self}, out);
+  cv::putText(out, x.group + " " + x.object + " IoU " + std::to_string(iou).substr(0, 5),
+              cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 255, 255), 1);
+  return out;
+}
+
 void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   requireField(a.views >= 1, "--views", a.views, "must be >= 1");
   requireField(a.box_size == 0 || (a.box_size > 0 && a.box_size < 2), "--box-size", a.box_size,
@@ -251,8 +300,24 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   opt.use_disparity = !a.mono;
   opt.seed = a.seed;
   if (a.inner_scale > 0) opt.inner_box_scale = a.inner_scale;
+  opt.reestimate_iterations = a.iterations;
+  opt.object_log_prior = a.object_prior;
+  opt.background_outlier_log_density = a.outlier;
+  opt.object_model_near_only = a.near_only;
+  if (a.inner_depth_margin >= 0) opt.inner_depth_margin = a.inner_depth_margin;
+  opt.component_by_evidence = a.by_evidence;
+  opt.self_color_model = a.self_color;
+  if (a.self_margin >= 0) opt.self_margin = a.self_margin;
+  opt.matcher = a.matcher == "sgbm" ? segment::StereoMatcher::kSemiGlobal
+                                    : segment::StereoMatcher::kBlockMatching;
+  if (a.disparity_bonus >= 0) opt.disparity_bonus = a.disparity_bonus;
+  if (a.far_penalty >= 0) opt.far_penalty = a.far_penalty;
+  if (a.depth_margin >= 0) opt.depth_margin = a.depth_margin;
+  opt.keep_maps = a.worst > 0;  // maps for the diagnostic tiles; the masks do not change
   opt.validate();
   const segment::InHandSegmenter seg(opt);
+  requireField(a.worst >= 0 && a.worst <= 100, "--worst", a.worst, "must be in [0, 100]");
+  std::vector<std::pair<double, cv::Mat>> worst;  // (IoU, diagnostic tile), the lowest IoUs
   const bool sim_source = a.source == "sim";
   std::vector<std::string> group_names;
   std::vector<std::pair<std::string, segment::SyntheticInHandOptions>> synthetic;
@@ -306,6 +371,14 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
                             {"truth_pixels", cv::countNonZero(x.truth)}, {"ms", r.timing.total_ms}});
       if (v < a.examples / int(group_names.size()) + 1 && int(tiles.size()) < a.examples)
         tiles.push_back(exampleTile(x, r));
+      if (a.worst > 0) {
+        auto top = std::max_element(worst.begin(), worst.end(),
+                                    [](const auto& p, const auto& q) { return p.first < q.first; });
+        if (int(worst.size()) < a.worst)
+          worst.emplace_back(iou, diagnosticTile(x, r, iou));
+        else if (iou < top->first)
+          *top = {iou, diagnosticTile(x, r, iou)};
+      }
       progress.advance();
     }
   }
@@ -345,6 +418,24 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
     if (!cv::imencode(".png", mosaic, bytes)) throw IoError(png, "could not encode PNG");
     writeTextAtomic(png, std::string(bytes.begin(), bytes.end()));
   }
+  if (!worst.empty()) {
+    std::sort(worst.begin(), worst.end(),
+              [](const auto& p, const auto& q) { return p.first < q.first; });
+    constexpr std::size_t kPerPage = 5;  // views per PNG (pages stay viewable)
+    for (std::size_t page = 0; page * kPerPage < worst.size(); ++page) {
+      std::vector<cv::Mat> rows;
+      for (std::size_t i = page * kPerPage; i < std::min(worst.size(), (page + 1) * kPerPage); ++i)
+        rows.push_back(worst[i].second);
+      cv::Mat mosaic;
+      cv::vconcat(rows, mosaic);
+      char name[64];
+      std::snprintf(name, sizeof name, "segmentation_inhand_worst_%02zu.png", page);
+      const std::string png = (fs::path(a.out) / name).string();
+      std::vector<uchar> bytes;
+      if (!cv::imencode(".png", mosaic, bytes)) throw IoError(png, "could not encode PNG");
+      writeTextAtomic(png, std::string(bytes.begin(), bytes.end()));
+    }
+  }
   if (a.json) {
     printJson(j);
   } else {
@@ -383,6 +474,41 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
   cmd->add_option("--box-size", a->box_size, "edge of the expected-object box [m] (default: 0.19 for synthetic; for sim 1.15 x the largest object edge of the set + 2 cm)")
       ->capture_default_str();
   cmd->add_flag("--mono", a->mono, "no stereo disparity cue");
+  cmd->add_option("--iterations", a->iterations,
+                  "re-estimate both colour models from the cut and cut again this many times "
+                  "(GrabCut-style, beyond the dissertation; 0 = its single pass)")
+      ->capture_default_str();
+  cmd->add_option("--matcher", a->matcher, "stereo matcher: bm (cv::StereoBM) or sgbm (cv::StereoSGBM)")
+      ->check(CLI::IsMember({"bm", "sgbm"}))
+      ->capture_default_str();
+  cmd->add_option("--object-prior", a->object_prior,
+                  "log P(object) - log P(background) added to every box pixel's unary [nats] "
+                  "(beyond the dissertation; 0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--bg-outlier", a->outlier,
+                  "log density of a uniform outlier component added to the background model "
+                  "[nats], e.g. -16 (beyond the dissertation; 0 = off)")
+      ->capture_default_str();
+  cmd->add_flag("--near-object-model", a->near_only,
+                "train the object model only on inner-box pixels at the box's depth (stereo)");
+  cmd->add_option("--inner-depth-margin", a->inner_depth_margin,
+                  "with --near-object-model: margin around the inner box's depth range [m] (default 0.02)");
+  cmd->add_flag("--component-by-evidence", a->by_evidence,
+                "keep the mask component with the most object evidence instead of the largest");
+  cmd->add_flag("--self-color-model", a->self_color,
+                "with --self-model: a colour model of the robot's body, used only near its predicted pixels");
+  cmd->add_option("--self-margin", a->self_margin,
+                  "with --self-color-model: where the body model applies, px around the predicted body (default 6)");
+  cmd->add_option("--disparity-bonus", a->disparity_bonus,
+                  "nats added to log P_obj of pixels at the box's depth (default 1.5)");
+  cmd->add_option("--far-penalty", a->far_penalty,
+                  "nats subtracted from log P_obj of pixels behind the box (default 3)");
+  cmd->add_option("--depth-margin", a->depth_margin,
+                  "margin around the box's depth range for the disparity cue [m] (default 0.05)");
+  cmd->add_option("--worst", a->worst,
+                  "draw the N views with the lowest IoU (image, boxes, truth and mask outlines, "
+                  "cut-out, likelihood ratio, disparity, self mask) to segmentation_inhand_worst_NN.png (5 per page)")
+      ->capture_default_str();
   cmd->add_flag("--quick", a->quick, "at most 12 views per group");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
   cmd->callback([a, &g]() { runSegmentationExperiment(*a, g); });

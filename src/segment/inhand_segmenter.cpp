@@ -41,7 +41,10 @@ cv::Mat sampleRect(const cv::Mat& lab, const cv::Rect& rect, int max_samples, Rn
 }
 
 // Samples from the image minus `hole` (the background region of Fig. 26).
-cv::Mat sampleOutside(const cv::Mat& lab, const cv::Rect& hole, int max_samples, Rng& rng) {
+// Pixels where `exclude` (CV_8UC1, optional) is non-zero are not drawn (redrawn up to 8 times,
+// skipped when the region is enumerated).
+cv::Mat sampleOutside(const cv::Mat& lab, const cv::Rect& hole, int max_samples, Rng& rng,
+                      const cv::Mat& exclude = {}) {
   const int W = lab.cols, H = lab.rows;
   const int n = W * H - hole.area();
   const int m = std::min(n, max_samples);
@@ -73,13 +76,23 @@ cv::Mat sampleOutside(const cv::Mat& lab, const cv::Rect& hole, int max_samples,
     x = k % W;
     y = hole.y + hole.height + k / W;
   };
+  int filled = 0;
   for (int i = 0; i < m; ++i) {
-    const int k = (n <= max_samples) ? i : static_cast<int>(rng.uniformInt(0, n - 1));
     int x, y;
-    pixel(k, x, y);
-    put(i, x, y);
+    if (n <= max_samples) {
+      pixel(i, x, y);
+      if (!exclude.empty() && exclude.at<std::uint8_t>(y, x)) continue;
+    } else {
+      bool found = false;
+      for (int attempt = 0; attempt < 8 && !found; ++attempt) {
+        pixel(static_cast<int>(rng.uniformInt(0, n - 1)), x, y);
+        found = exclude.empty() || !exclude.at<std::uint8_t>(y, x);
+      }
+      if (!found) continue;
+    }
+    put(filled++, x, y);
   }
-  return s;
+  return s.rowRange(0, filled).clone();
 }
 
 // Keeps the largest 8-connected non-zero component of a CV_8U mask.
@@ -90,6 +103,29 @@ void keepLargestComponent(cv::Mat& labels) {
   int best = 1;
   for (int i = 2; i < n; ++i)
     if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  labels = (cc == best) / 255;
+}
+
+// Keeps the 8-connected non-zero component of `labels` with the largest summed evidence: the
+// log-likelihood ratio `q` (CV_32F, the cut grid, clamped to ±cap), looked up at the pixel's
+// place in q's grid when labels is finer.
+void keepMostEvidentComponent(cv::Mat& labels, const cv::Mat& q, float cap) {
+  cv::Mat cc;
+  const int n = cv::connectedComponents(labels, cc, 8, CV_32S);
+  if (n <= 2) return;
+  std::vector<double> sum(static_cast<std::size_t>(n), 0.0);
+  const double sx = double(q.cols) / labels.cols, sy = double(q.rows) / labels.rows;
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* c = cc.ptr<int>(y);
+    const float* qr = q.ptr<float>(std::min(q.rows - 1, static_cast<int>(y * sy)));
+    for (int x = 0; x < labels.cols; ++x)
+      if (c[x] > 0)
+        sum[static_cast<std::size_t>(c[x])] +=
+            std::clamp(qr[std::min(q.cols - 1, static_cast<int>(x * sx))], -cap, cap);
+  }
+  int best = 1;
+  for (int i = 2; i < n; ++i)
+    if (sum[static_cast<std::size_t>(i)] > sum[static_cast<std::size_t>(best)]) best = i;
   labels = (cc == best) / 255;
 }
 
@@ -156,6 +192,18 @@ void InHandSegmenterOptions::validate() const {
                border_fallback, "must be in [0, 0.5)");
   requireField(self_training_samples >= 0, "InHandSegmenterOptions.self_training_samples",
                self_training_samples, "must be >= 0");
+  requireField(reestimate_iterations >= 0 && reestimate_iterations <= 10,
+               "InHandSegmenterOptions.reestimate_iterations", reestimate_iterations,
+               "must be in [0, 10]");
+  requireField(std::isfinite(object_log_prior) && std::abs(object_log_prior) <= 20,
+               "InHandSegmenterOptions.object_log_prior", object_log_prior, "must be in [-20, 20]");
+  requireField(std::isfinite(background_outlier_log_density) && background_outlier_log_density <= 0,
+               "InHandSegmenterOptions.background_outlier_log_density",
+               background_outlier_log_density, "must be <= 0 [nats] (0 = off)");
+  requireField(std::isfinite(inner_depth_margin) && inner_depth_margin >= 0,
+               "InHandSegmenterOptions.inner_depth_margin", inner_depth_margin, "must be >= 0 [m]");
+  requireField(self_margin >= 0 && self_margin <= 50, "InHandSegmenterOptions.self_margin",
+               self_margin, "must be in [0, 50] [px]");
   requireField(max_training_samples >= 10, "InHandSegmenterOptions.max_training_samples",
                max_training_samples, "must be >= 10");
   requireField(min_region_pixels >= 1, "InHandSegmenterOptions.min_region_pixels",
@@ -344,7 +392,12 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   // left out of the object model's training set.
   t0 = Clock::now();
   Rng rng(deriveSeed(o.seed, 1));
-  cv::Mat bg_samples = sampleOutside(lab, r.outer, o.max_training_samples, rng);
+  const bool body_model = have_self && o.self_color_model;
+  cv::Mat bg_samples = sampleOutside(lab, r.outer, o.max_training_samples, rng,
+                                     body_model ? self_mask : cv::Mat());
+  if (bg_samples.rows < o.min_region_pixels)  // (nearly) all of the outside is the robot
+    bg_samples = sampleOutside(lab, r.outer, o.max_training_samples, rng);
+  cv::Mat body_samples;
   if (have_self && o.self_training_samples > 0) {
     // The robot's predicted body outside the inner box: its colours belong to the background.
     std::vector<cv::Point> body;
@@ -363,23 +416,36 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
         const cv::Vec3f& p = lab.at<cv::Vec3f>(pt);
         for (int c = 0; c < 3; ++c) extra.at<float>(i, c) = p[c];
       }
-      cv::vconcat(bg_samples, extra, bg_samples);
+      if (body_model)
+        body_samples = extra;
+      else
+        cv::vconcat(bg_samples, extra, bg_samples);
     }
   }
   cv::Mat obj_samples;
   const bool drop_far = stereo_cue && o.exclude_far_from_object_model;
-  if (drop_far || have_self) {
-    std::vector<int> keep;  // indices into r.inner, row-major
+  const bool near_only = stereo_cue && o.object_model_near_only;
+  // The inner box's own depth range, widened by inner_depth_margin: pixels in its projection
+  // but in front of or behind it are not inside the 3D inner box.
+  double d_inner_near = 0, d_inner_far = 0;
+  if (near_only) {
+    const double fx = camera.intrinsics().fx;
+    d_inner_near = fx * stereo.baseline / std::max(1e-3, inner.z_min - o.inner_depth_margin);
+    d_inner_far = fx * stereo.baseline / (inner.z_max + o.inner_depth_margin);
+  }
+  if (drop_far || have_self || near_only) {
+    std::vector<int> keep, near;  // indices into r.inner, row-major
     keep.reserve(r.inner.area());
     for (int y = 0; y < r.inner.height; ++y)
       for (int x = 0; x < r.inner.width; ++x) {
-        if (drop_far) {
-          const float d = disp.at<float>(r.inner.y - roi.y + y, r.inner.x - roi.x + x);
-          if (d > 0 && d < d_far) continue;  // behind the box
-        }
+        float d = 0;
+        if (stereo_cue) d = disp.at<float>(r.inner.y - roi.y + y, r.inner.x - roi.x + x);
+        if (drop_far && d > 0 && d < d_far) continue;  // behind the box
         if (have_self && self_mask.at<std::uint8_t>(r.inner.y + y, r.inner.x + x)) continue;
         keep.push_back(y * r.inner.width + x);
+        if (near_only && d >= d_inner_far && d <= d_inner_near) near.push_back(keep.back());
       }
+    if (near_only && static_cast<int>(near.size()) >= o.min_region_pixels) keep.swap(near);
     if (static_cast<int>(keep.size()) >= o.min_region_pixels) {
       const int m = std::min<int>(static_cast<int>(keep.size()), o.max_training_samples);
       obj_samples.create(m, 3, CV_32F);
@@ -394,8 +460,13 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     }
   }
   if (obj_samples.empty()) obj_samples = sampleRect(lab, r.inner, o.max_training_samples, rng);
-  const ColorGmm bg_gmm = ColorGmm::train(bg_samples, o.background_gmm, deriveSeed(o.seed, 2));
-  const ColorGmm obj_gmm = ColorGmm::train(obj_samples, o.object_gmm, deriveSeed(o.seed, 3));
+  ColorGmm bg_gmm = ColorGmm::train(bg_samples, o.background_gmm, deriveSeed(o.seed, 2));
+  ColorGmm obj_gmm = ColorGmm::train(obj_samples, o.object_gmm, deriveSeed(o.seed, 3));
+  // The robot's own colour model (self_color_model): trained on its predicted body pixels,
+  // it explains background only near where the body is predicted.
+  ColorGmm body_gmm;
+  if (body_samples.rows >= o.min_region_pixels)
+    body_gmm = ColorGmm::train(body_samples, o.object_gmm, deriveSeed(o.seed, 4));
   r.timing.train_ms = msSince(t0);
 
   // Likelihood maps over the outer box, Eq. (4), at the (coarse) cut resolution.
@@ -410,9 +481,16 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     cv::resize(lab_full, lab_cut, cut_size, 0, 0, cv::INTER_AREA);
     if (stereo_cue) cv::resize(disp, disp_cut, cut_size, 0, 0, cv::INTER_NEAREST);
   }
-  const cv::Mat ll_obj = obj_gmm.logLikelihood(lab_cut);
-  const cv::Mat ll_bg = bg_gmm.logLikelihood(lab_cut);
-  cv::Mat ratio = ll_obj - ll_bg;  // log P_obj − log P_bg
+  cv::Mat ll_obj, ll_bg, ratio;
+  // Where the body model applies: the predicted body dilated by self_margin (forward-kinematics
+  // error), at full and at cut resolution.
+  cv::Mat body_zone, body_zone_cut;
+  if (!body_gmm.empty()) {
+    const int k = 2 * o.self_margin + 1;
+    cv::dilate(self_mask(roi), body_zone, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+    body_zone_cut = body_zone;
+    if (scaled) cv::resize(body_zone, body_zone_cut, cut_size, 0, 0, cv::INTER_NEAREST);
+  }
   // Disparity cue: raise the object log-likelihood of near pixels (and, with far_penalty,
   // lower it for pixels clearly behind the box).
   auto disparityCue = [&](float d) -> float {
@@ -421,13 +499,46 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     if (d < d_far) return -static_cast<float>(o.far_penalty);
     return 0.0f;
   };
-  if (stereo_cue) {
+  auto ratioMap = [&]() {
+    ll_obj = obj_gmm.logLikelihood(lab_cut);
+    ll_bg = bg_gmm.logLikelihood(lab_cut);
+    if (!body_gmm.empty()) {
+      // Near the predicted body the background is the scene or the robot (equal weights).
+      const cv::Mat ll_body = body_gmm.logLikelihood(lab_cut);
+      for (int y = 0; y < ll_bg.rows; ++y) {
+        float* b = ll_bg.ptr<float>(y);
+        const float* h = ll_body.ptr<float>(y);
+        const std::uint8_t* z = body_zone_cut.ptr<std::uint8_t>(y);
+        for (int x = 0; x < ll_bg.cols; ++x) {
+          if (!z[x]) continue;
+          const float m = std::max(b[x], h[x]);
+          b[x] = m + std::log(0.5f * std::exp(b[x] - m) + 0.5f * std::exp(h[x] - m));
+        }
+      }
+    }
+    if (o.background_outlier_log_density < 0) {
+      // log(p_bg + e^c) in log-sum-exp form.
+      const float c = static_cast<float>(o.background_outlier_log_density);
+      for (int y = 0; y < ll_bg.rows; ++y) {
+        float* b = ll_bg.ptr<float>(y);
+        for (int x = 0; x < ll_bg.cols; ++x) {
+          const float m = std::max(b[x], c);
+          b[x] = m + std::log(std::exp(b[x] - m) + std::exp(c - m));
+        }
+      }
+    }
+    ratio = ll_obj - ll_bg;  // log P_obj − log P_bg
+    if (o.object_log_prior != 0) ratio += o.object_log_prior;
+    if (!stereo_cue) return;
     for (int y = 0; y < ratio.rows; ++y) {
       float* q = ratio.ptr<float>(y);
       const float* d = disp_cut.ptr<float>(y);
       for (int x = 0; x < ratio.cols; ++x) q[x] += disparityCue(d[x]);
     }
-  }
+  };
+  ratioMap();
+  // Kept for keep_maps: the maps of the first (dissertation) pass.
+  const cv::Mat ll_obj_first = ll_obj, ll_bg_first = ll_bg;
   r.timing.likelihood_ms = msSince(t0);
 
   // Unary costs from the clamped log-likelihood ratio; outer-box edge forced to background.
@@ -460,11 +571,87 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       if (edge_bottom) cost_obj.at<float>(H - 1, x) = hard;
     }
   };
+  // The component kept: the largest, or the one with the most evidence for the object.
+  auto keepComponent = [&](cv::Mat& l) {
+    if (o.component_by_evidence)
+      keepMostEvidentComponent(l, ratio, cap);
+    else
+      keepLargestComponent(l);
+  };
+  const PairwiseWeights weights_cut = contrastWeights(lab_cut, o.lambda, o.connectivity);
   cv::Mat cost_obj, cost_bg;
   unaries(ratio, cost_obj, cost_bg);
-  GraphCutResult cut = graphCut(cost_obj, cost_bg, contrastWeights(lab_cut, o.lambda, o.connectivity));
+  GraphCutResult cut = graphCut(cost_obj, cost_bg, weights_cut);
   r.energy = cut.energy;
   cv::Mat labels = cut.labels;
+  r.timing.cut_ms = msSince(t0);
+
+  // Iterated re-estimation (GrabCut-style, beyond the dissertation): both models are trained
+  // again from the current labelling of the outer box and the box is cut again. The object
+  // model learns the pixels labelled object (minus predicted body pixels and pixels the stereo
+  // puts behind the box); the background model half from its first training set (outside the
+  // box, body), half from the pixels inside the box labelled background — which teaches it the
+  // table and wall that a box larger than the object encloses.
+  if (o.reestimate_iterations > 0) {
+    cv::Mat self_cut;
+    if (have_self) cv::resize(self_mask(roi), self_cut, cut_size, 0, 0, cv::INTER_NEAREST);
+    for (int it = 0; it < o.reestimate_iterations; ++it) {
+      t0 = Clock::now();
+      if (o.keep_largest_component) keepComponent(labels);
+      std::vector<int> fg, bg;  // row-major indices into the cut grid
+      for (int y = 0; y < labels.rows; ++y) {
+        const std::uint8_t* l = labels.ptr<std::uint8_t>(y);
+        const float* d = stereo_cue ? disp_cut.ptr<float>(y) : nullptr;
+        const std::uint8_t* sm = have_self ? self_cut.ptr<std::uint8_t>(y) : nullptr;
+        for (int x = 0; x < labels.cols; ++x) {
+          if (!l[x]) {
+            bg.push_back(y * labels.cols + x);
+            continue;
+          }
+          if (sm && sm[x]) continue;
+          if (drop_far && d[x] > 0 && d[x] < d_far) continue;
+          fg.push_back(y * labels.cols + x);
+        }
+      }
+      if (static_cast<int>(fg.size()) < o.min_region_pixels) break;  // nothing left to learn
+      auto draw = [&](const std::vector<int>& idx, int m) {
+        m = std::min<int>(m, static_cast<int>(idx.size()));
+        cv::Mat out(m, 3, CV_32F);
+        for (int i = 0; i < m; ++i) {
+          const int k = static_cast<int>(idx.size()) <= m
+                            ? idx[static_cast<std::size_t>(i)]
+                            : idx[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(idx.size()) - 1))];
+          const cv::Vec3f& p = lab_cut.at<cv::Vec3f>(k / labels.cols, k % labels.cols);
+          for (int c = 0; c < 3; ++c) out.at<float>(i, c) = p[c];
+        }
+        return out;
+      };
+      const int half = o.max_training_samples / 2;
+      cv::Mat bg_new;
+      {
+        cv::Mat keep(std::min(half, bg_samples.rows), 3, CV_32F);
+        for (int i = 0; i < keep.rows; ++i)
+          bg_samples.row(bg_samples.rows <= half ? i : static_cast<int>(rng.uniformInt(0, bg_samples.rows - 1)))
+              .copyTo(keep.row(i));
+        bg_new = keep;
+        if (!bg.empty()) cv::vconcat(bg_new, draw(bg, o.max_training_samples - keep.rows), bg_new);
+      }
+      bg_gmm = ColorGmm::train(bg_new, o.background_gmm, deriveSeed(o.seed, 10 + 2 * it));
+      obj_gmm = ColorGmm::train(draw(fg, o.max_training_samples), o.object_gmm,
+                                deriveSeed(o.seed, 11 + 2 * it));
+      r.timing.train_ms += msSince(t0);
+      t0 = Clock::now();
+      ratioMap();
+      r.timing.likelihood_ms += msSince(t0);
+      t0 = Clock::now();
+      unaries(ratio, cost_obj, cost_bg);
+      cut = graphCut(cost_obj, cost_bg, weights_cut);
+      r.energy = cut.energy;
+      labels = cut.labels;
+      r.timing.cut_ms += msSince(t0);
+    }
+  }
+  t0 = Clock::now();
   if (scaled) {
     cv::Mat up;
     cv::resize(labels, up, roi.size(), 0, 0, cv::INTER_NEAREST);
@@ -486,7 +673,16 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
         const float* d = stereo_cue ? disp.ptr<float>(y) : nullptr;
         for (int x = 0; x < roi.width; ++x) {
           if (!bm[x]) continue;
-          q[x] = static_cast<float>(obj_gmm.logLikelihood(px[x]) - bg_gmm.logLikelihood(px[x]));
+          double lb = bg_gmm.logLikelihood(px[x]);
+          if (!body_gmm.empty() && body_zone.at<std::uint8_t>(y, x)) {
+            const double h = body_gmm.logLikelihood(px[x]), m = std::max(lb, h);
+            lb = m + std::log(0.5 * std::exp(lb - m) + 0.5 * std::exp(h - m));
+          }
+          if (o.background_outlier_log_density < 0) {
+            const double c = o.background_outlier_log_density, m = std::max(lb, c);
+            lb = m + std::log(std::exp(lb - m) + std::exp(c - m));
+          }
+          q[x] = static_cast<float>(obj_gmm.logLikelihood(px[x]) - lb + o.object_log_prior);
           if (d) q[x] += disparityCue(d[x]);
         }
       }
@@ -499,13 +695,13 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       r.energy = fine.energy;
     }
   }
-  if (o.keep_largest_component) keepLargestComponent(labels);
+  if (o.keep_largest_component) keepComponent(labels);
   r.mask(roi).setTo(255, labels);
-  r.timing.cut_ms = msSince(t0);
+  r.timing.cut_ms += msSince(t0);
 
   if (o.keep_maps) {
-    r.object_log_likelihood = ll_obj;
-    r.background_log_likelihood = ll_bg;
+    r.object_log_likelihood = ll_obj_first;
+    r.background_log_likelihood = ll_bg_first;
   }
   r.object_pixels = cv::countNonZero(r.mask);
   r.ok = true;

@@ -90,6 +90,31 @@ struct InHandSegmenterOptions {
   //! Keep only the 8-connected object component with the largest area (beyond the
   //! dissertation; false reproduces sec. 3.1.2 exactly).
   bool keep_largest_component = true;
+  //! Iterated re-estimation (GrabCut-style, beyond the dissertation; 0 = its single pass):
+  //! after each cut both colour models are trained again from the labelling — the object model
+  //! on the pixels labelled object (minus predicted body pixels and, with the stereo cue,
+  //! pixels behind the box), the background model half on its first training set, half on the
+  //! outer-box pixels labelled background — and the outer box is cut again.
+  int reestimate_iterations = 0;
+  //! Log prior ratio log P(object) − log P(background) of an outer-box pixel, added to every
+  //! unary [nats] (beyond the dissertation, which has none: 0). Negative: pixels neither colour
+  //! model explains (a surface seen only inside the box) go to the background.
+  double object_log_prior = 0.0;
+  //! The background is open (beyond the dissertation): its mixture gets one more component, a
+  //! uniform density of this log value over L*a*b* [nats; the L*a*b* cube 100 × 255 × 255 is
+  //! ≈ e^14.7, so −14.7 is "uniform with weight 1"], so that a colour the object model explains
+  //! worse than this is background even when no background training pixel had it (a surface
+  //! seen only inside the box). 0 = off (the dissertation's closed background model).
+  double background_outlier_log_density = 0.0;
+  //! With the stereo cue: the object model trains only on inner-box pixels whose disparity puts
+  //! them inside the 3D inner box (its depth range widened by inner_depth_margin), when at least
+  //! min_region_pixels such pixels exist (beyond the dissertation: the projected inner box of a
+  //! small object holds table and wall).
+  bool object_model_near_only = false;
+  double inner_depth_margin = 0.02;  //!< [m]
+  //! With keep_largest_component: keep the component with the largest summed log-likelihood
+  //! ratio instead of the largest area (beyond the dissertation).
+  bool component_by_evidence = false;
 
   // Disparity cue (sec. 3.1.2): near pixels get their object probability raised.
   bool use_disparity = true;
@@ -110,6 +135,14 @@ struct InHandSegmenterOptions {
   double border_fallback = 0.06;
   //! Background training samples drawn from the self mask (see segment()) at most.
   int self_training_samples = 150;
+  //! With a self mask: the robot's body gets a colour model of its own (trained on the predicted
+  //! body pixels outside the inner box, K and Σ as object_gmm) that explains background only
+  //! within self_margin pixels of the predicted body; the scene background model then trains
+  //! on outside pixels off the body (beyond the dissertation; false: the body pixels join the
+  //! background model's training set). A white object away from a white arm is then not
+  //! explained by the background.
+  bool self_color_model = false;
+  int self_margin = 6;  //!< [px] at full resolution
   StereoMatcher matcher = StereoMatcher::kBlockMatching;
   int block_size = 9;  //!< stereo matching window [px], odd
 
