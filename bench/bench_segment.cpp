@@ -16,6 +16,11 @@
 #include "mop/segment/graph_cut.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
 #include "mop/segment/synthetic_scene.hpp"
+#include "mop/active/sim_environment.hpp"
+#include "mop/core/error.hpp"
+#include "mop/sim/inhand_geometry.hpp"
+#include "mop/sim/inhand_presets.hpp"
+#include "mop/sim/inhand_rig.hpp"
 
 using namespace mop;
 using namespace mop::segment;
@@ -92,6 +97,110 @@ void BM_InHandSegment_ThesisLike(benchmark::State& state) {
   runSegmenter(state, o, true);
 }
 
+// Rendered iCub rig views (mop::sim::InHandRig): 4 objects of each of the five presets, one
+// viewpoint each from the dissertation's band, box from forward kinematics of the noisy
+// (0.5°) encoder readings with the set's box edge, the self mask at those readings — the
+// views of `mop experiment segmentation --source sim`, fewer of them. Empty without EGL.
+struct RigView {
+  cv::Mat left, right, truth, self;
+  PinholeCamera camera;
+  double baseline = 0;
+  ObjectBox box;
+};
+struct RigViews {
+  std::vector<RigView> v;
+  std::string error;
+  RigViews() try {
+    sim::InHandRigOptions ro;
+    ro.encoder_noise_deg = 0.5;
+    sim::InHandRig rig(ro);
+    const std::vector<sim::Viewpoint> targets = {{30, 190}, {55, 220}, {70, 250}, {80, 175}};
+    int k = 0;
+    for (const std::string& preset : sim::inHandPresetNames()) {
+      const sim::ObjectSet set = sim::loadInHandPreset(preset);
+      const double edge = active::expectedBoxEdge(set);
+      for (std::size_t i = 0; i < 4 && i < set.objects.size(); ++i, ++k) {
+        rig.setObject(set.objects[i].model);
+        sim::ViewpointTableOptions to;
+        to.samples = 4000;
+        to.seed = 7;
+        const sim::ViewpointJointTable table(rig.geometry(), to);
+        const sim::InHandView view = rig.render(table.solve(targets[i]).q, 100 + k);
+        if (view.object_pixels < 200) continue;  // hidden object, as the experiment skips it
+        const Eigen::VectorXd q = rig.geometry().arm().clampToLimits(view.q_reported);
+        const sim::InHandState believed = rig.geometry().evaluate(q);
+        RigView x;
+        x.left = view.color;
+        x.right = view.second_color;
+        x.truth = view.mask;
+        x.self = rig.selfMask(q);
+        x.camera = view.state.main_camera;
+        x.baseline = rig.geometry().options().baseline_m;
+        x.box.T_object_in_camera =
+            view.state.main_camera.T_camera_in_world().inverse() * believed.T_N_in_root;
+        x.box.size = Eigen::Vector3d::Constant(edge);
+        v.push_back(x);
+      }
+    }
+  } catch (const mop::Error& e) {
+    error = e.what();
+  }
+};
+const RigViews& rigViews() {
+  static const RigViews r;
+  return r;
+}
+
+void runRig(benchmark::State& state, const InHandSegmenterOptions& o, bool self) {
+  const RigViews& rv = rigViews();
+  if (rv.v.empty()) {
+    state.SkipWithError(("no rendered views: " + rv.error).c_str());
+    return;
+  }
+  const InHandSegmenter seg(o);
+  std::size_t i = 0;
+  double iou = 0, lab = 0, train = 0, cut = 0, disp = 0, ll = 0, px = 0;
+  int n = 0;
+  for (auto _ : state) {
+    const RigView& x = rv.v[i++ % rv.v.size()];
+    const InHandSegmentation r =
+        seg.segment(x.left, x.camera, x.box, StereoInput{x.right, {}, x.baseline}, self ? x.self : cv::Mat());
+    benchmark::DoNotOptimize(r.mask.data);
+    state.PauseTiming();
+    iou += maskIoU(r.mask, x.truth);
+    lab += r.timing.lab_ms;
+    train += r.timing.train_ms;
+    cut += r.timing.cut_ms;
+    disp += r.timing.disparity_ms;
+    ll += r.timing.likelihood_ms;
+    px += r.outer.area();
+    ++n;
+    state.ResumeTiming();
+  }
+  state.counters["mean_iou"] = iou / n;
+  state.counters["views"] = static_cast<double>(rv.v.size());
+  state.counters["outer_px"] = px / n;
+  state.counters["lab_ms"] = lab / n;
+  state.counters["train_ms"] = train / n;
+  state.counters["likelihood_ms"] = ll / n;
+  state.counters["disparity_ms"] = disp / n;
+  state.counters["cut_ms"] = cut / n;
+}
+// The dissertation's pipeline (mop's defaults) on rendered views.
+void BM_Rig_Default(benchmark::State& state) { runRig(state, {}, false); }
+// + self mask, inner box 0.35 (the configuration of the earlier rig results).
+void BM_Rig_SelfModel(benchmark::State& state) {
+  InHandSegmenterOptions o;
+  o.inner_box_scale = 0.35;
+  runRig(state, o, true);
+}
+// + the options beyond it (docs/segment.md, "rendered rig"): arg = re-estimation iterations.
+void BM_Rig_Extended(benchmark::State& state) {
+  InHandSegmenterOptions o = extendedOptions();
+  o.reestimate_iterations = static_cast<int>(state.range(0));
+  runRig(state, o, true);
+}
+
 // EM training alone (cv::ml::EM), K components, full (0) or diagonal (1) covariance, on
 // `samples` L*a*b* pixels: args K, samples, diagonal.
 void BM_GmmTrain(benchmark::State& state) {
@@ -163,6 +272,9 @@ BENCHMARK(BM_InHandSegment_Stereo)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InHandSegment_Mono)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InHandSegment_FullResCut)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InHandSegment_ThesisLike)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rig_Default)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rig_SelfModel)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rig_Extended)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GmmTrain)
     ->Args({3, 200, 0})->Args({5, 200, 0})->Args({3, 200, 1})->Args({5, 200, 1})
     ->Args({5, 1000, 0})->Args({5, 2000, 0})

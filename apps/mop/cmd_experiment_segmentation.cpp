@@ -49,9 +49,13 @@ struct SegArgs {
   bool self_model = false;
   double inner_scale = 0;  // 0 = the segmenter's default
   // Options beyond the dissertation (segment::InHandSegmenterOptions); negative = default.
+  bool extended = false;  // segment::extendedOptions() as the base
   int iterations = 0;
   std::string matcher = "bm";
   double object_prior = 0;
+  int max_cut_nodes = -1;
+  int train_samples = 0;
+  double disparity_scale = 0;
   double outlier = 0;
   bool near_only = false;
   double inner_depth_margin = -1;
@@ -296,20 +300,24 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   SegArgs args = a;
   args.views = views;
 
-  segment::InHandSegmenterOptions opt;
+  segment::InHandSegmenterOptions opt = a.extended ? segment::extendedOptions()
+                                                   : segment::InHandSegmenterOptions{};
   opt.use_disparity = !a.mono;
   opt.seed = a.seed;
   if (a.inner_scale > 0) opt.inner_box_scale = a.inner_scale;
-  opt.reestimate_iterations = a.iterations;
-  opt.object_log_prior = a.object_prior;
-  opt.background_outlier_log_density = a.outlier;
-  opt.object_model_near_only = a.near_only;
+  // Flags only switch options on (they add to --extended's set, never remove from it).
+  if (a.iterations > 0) opt.reestimate_iterations = a.iterations;
+  if (a.object_prior != 0) opt.object_log_prior = a.object_prior;
+  if (a.outlier != 0) opt.background_outlier_log_density = a.outlier;
+  if (a.near_only) opt.object_model_near_only = true;
   if (a.inner_depth_margin >= 0) opt.inner_depth_margin = a.inner_depth_margin;
-  opt.component_by_evidence = a.by_evidence;
-  opt.self_color_model = a.self_color;
+  if (a.by_evidence) opt.component_by_evidence = true;
+  if (a.self_color) opt.self_color_model = true;
+  if (a.max_cut_nodes >= 0) opt.max_cut_nodes = a.max_cut_nodes;
+  if (a.train_samples > 0) opt.max_training_samples = a.train_samples;
+  if (a.disparity_scale > 0) opt.disparity_scale = a.disparity_scale;
   if (a.self_margin >= 0) opt.self_margin = a.self_margin;
-  opt.matcher = a.matcher == "sgbm" ? segment::StereoMatcher::kSemiGlobal
-                                    : segment::StereoMatcher::kBlockMatching;
+  if (a.matcher == "sgbm") opt.matcher = segment::StereoMatcher::kSemiGlobal;
   if (a.disparity_bonus >= 0) opt.disparity_bonus = a.disparity_bonus;
   if (a.far_penalty >= 0) opt.far_penalty = a.far_penalty;
   if (a.depth_margin >= 0) opt.depth_margin = a.depth_margin;
@@ -462,7 +470,8 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
                   "--source sim: noise of the joint readings the box is computed from [deg]")
       ->capture_default_str();
   cmd->add_option("--inner-scale", a->inner_scale,
-                  "inner (object-model) box edges as a fraction of the outer box (default 0.5)");
+                  "inner (object-model) box edges as a fraction of the outer box (default 0.5; "
+                  "0.35 with --extended)");
   cmd->add_flag("--self-model", a->self_model,
                 "--source sim: the robot predicts its own hand and arm (self mask from the encoder "
                 "readings) for the colour models (beyond the dissertation)");
@@ -474,6 +483,10 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
   cmd->add_option("--box-size", a->box_size, "edge of the expected-object box [m] (default: 0.19 for synthetic; for sim 1.15 x the largest object edge of the set + 2 cm)")
       ->capture_default_str();
   cmd->add_flag("--mono", a->mono, "no stereo disparity cue");
+  cmd->add_flag("--extended", a->extended,
+                "start from segment::extendedOptions() (beyond the dissertation: inner box 0.35, "
+                "object model from the inner box's depth, body colour model, component by "
+                "evidence); the other flags still apply");
   cmd->add_option("--iterations", a->iterations,
                   "re-estimate both colour models from the cut and cut again this many times "
                   "(GrabCut-style, beyond the dissertation; 0 = its single pass)")
@@ -499,6 +512,12 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
                 "with --self-model: a colour model of the robot's body, used only near its predicted pixels");
   cmd->add_option("--self-margin", a->self_margin,
                   "with --self-color-model: where the body model applies, px around the predicted body (default 6)");
+  cmd->add_option("--train-samples", a->train_samples,
+                  "training pixels per colour model at most (default 200)");
+  cmd->add_option("--max-cut-nodes", a->max_cut_nodes,
+                  "cap on the coarse cut grid's nodes (0 = none, the default; 4096 with --extended)");
+  cmd->add_option("--disparity-scale", a->disparity_scale,
+                  "match the stereo pair at this fraction of the image size (default 1; 0.5 with --extended)");
   cmd->add_option("--disparity-bonus", a->disparity_bonus,
                   "nats added to log P_obj of pixels at the box's depth (default 1.5)");
   cmd->add_option("--far-penalty", a->far_penalty,

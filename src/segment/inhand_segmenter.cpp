@@ -106,29 +106,6 @@ void keepLargestComponent(cv::Mat& labels) {
   labels = (cc == best) / 255;
 }
 
-// Keeps the 8-connected non-zero component of `labels` with the largest summed evidence: the
-// log-likelihood ratio `q` (CV_32F, the cut grid, clamped to ±cap), looked up at the pixel's
-// place in q's grid when labels is finer.
-void keepMostEvidentComponent(cv::Mat& labels, const cv::Mat& q, float cap) {
-  cv::Mat cc;
-  const int n = cv::connectedComponents(labels, cc, 8, CV_32S);
-  if (n <= 2) return;
-  std::vector<double> sum(static_cast<std::size_t>(n), 0.0);
-  const double sx = double(q.cols) / labels.cols, sy = double(q.rows) / labels.rows;
-  for (int y = 0; y < labels.rows; ++y) {
-    const int* c = cc.ptr<int>(y);
-    const float* qr = q.ptr<float>(std::min(q.rows - 1, static_cast<int>(y * sy)));
-    for (int x = 0; x < labels.cols; ++x)
-      if (c[x] > 0)
-        sum[static_cast<std::size_t>(c[x])] +=
-            std::clamp(qr[std::min(q.cols - 1, static_cast<int>(x * sx))], -cap, cap);
-  }
-  int best = 1;
-  for (int i = 2; i < n; ++i)
-    if (sum[static_cast<std::size_t>(i)] > sum[static_cast<std::size_t>(best)]) best = i;
-  labels = (cc == best) / 255;
-}
-
 }  // namespace
 
 void ObjectBox::validate() const {
@@ -204,6 +181,10 @@ void InHandSegmenterOptions::validate() const {
                "InHandSegmenterOptions.inner_depth_margin", inner_depth_margin, "must be >= 0 [m]");
   requireField(self_margin >= 0 && self_margin <= 50, "InHandSegmenterOptions.self_margin",
                self_margin, "must be in [0, 50] [px]");
+  requireField(max_cut_nodes >= 0, "InHandSegmenterOptions.max_cut_nodes", max_cut_nodes,
+               "must be >= 0 (0 = no cap)");
+  requireField(std::isfinite(disparity_scale) && disparity_scale >= 0.25 && disparity_scale <= 1,
+               "InHandSegmenterOptions.disparity_scale", disparity_scale, "must be in [0.25, 1]");
   requireField(max_training_samples >= 10, "InHandSegmenterOptions.max_training_samples",
                max_training_samples, "must be >= 10");
   requireField(min_region_pixels >= 1, "InHandSegmenterOptions.min_region_pixels",
@@ -227,6 +208,17 @@ void InHandSegmenterOptions::validate() const {
                "InHandSegmenterOptions.depth_margin", depth_margin, "must be >= 0 [m]");
   requireField(block_size >= 5 && block_size <= 51 && block_size % 2 == 1,
                "InHandSegmenterOptions.block_size", block_size, "must be odd in [5, 51]");
+}
+
+InHandSegmenterOptions extendedOptions() {
+  InHandSegmenterOptions o;
+  o.inner_box_scale = 0.35;
+  o.object_model_near_only = true;
+  o.inner_depth_margin = 0.05;
+  o.self_color_model = true;
+  o.component_by_evidence = true;
+  o.max_cut_nodes = 4096;
+  return o;
 }
 
 cv::Mat computeDisparity(const cv::Mat& left_bgr, const cv::Mat& right_bgr, const cv::Rect& roi,
@@ -379,7 +371,32 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       disp = stereo.disparity(roi).clone();
     } else {
       const int max_d = static_cast<int>(std::ceil(d_near)) + 2;
-      disp = computeDisparity(bgr, stereo.right, roi, max_d, o.matcher, o.block_size);
+      if (o.disparity_scale < 1.0) {
+        // Matched on both eyes resized by disparity_scale (disparities shrink with them),
+        // then brought back to the roi's size and pixel units.
+        const double f = o.disparity_scale;
+        cv::Mat l, rr;
+        cv::resize(bgr, l, cv::Size(), f, f, cv::INTER_AREA);
+        cv::resize(stereo.right, rr, cv::Size(), f, f, cv::INTER_AREA);
+        const cv::Rect img_s(0, 0, l.cols, l.rows);
+        const cv::Rect roi_s =
+            cv::Rect(cv::Point(int(std::floor(roi.x * f)), int(std::floor(roi.y * f))),
+                     cv::Point(int(std::ceil(roi.br().x * f)), int(std::ceil(roi.br().y * f)))) & img_s;
+        const int max_ds = static_cast<int>(std::ceil(d_near * f)) + 2;
+        cv::Mat ds = computeDisparity(l, rr, roi_s, max_ds, o.matcher, o.block_size);
+        ds /= f;  // back to full-resolution pixels (NaN stays NaN)
+        cv::Mat full_s;  // the roi's region of the resized grid, resampled to the roi
+        const cv::Rect2d want(roi.x * f - roi_s.x, roi.y * f - roi_s.y, roi.width * f, roi.height * f);
+        cv::Mat map_x(roi.size(), CV_32F), map_y(roi.size(), CV_32F);
+        for (int y = 0; y < roi.height; ++y)
+          for (int x = 0; x < roi.width; ++x) {
+            map_x.at<float>(y, x) = static_cast<float>(std::clamp(want.x + (x + 0.5) * f - 0.5, 0.0, ds.cols - 1.0));
+            map_y.at<float>(y, x) = static_cast<float>(std::clamp(want.y + (y + 0.5) * f - 0.5, 0.0, ds.rows - 1.0));
+          }
+        cv::remap(ds, disp, map_x, map_y, cv::INTER_NEAREST);
+      } else {
+        disp = computeDisparity(bgr, stereo.right, roi, max_d, o.matcher, o.block_size);
+      }
     }
     if (o.keep_maps) r.disparity = disp.clone();
   } else if (have_right || have_disp) {
@@ -472,12 +489,15 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   // Likelihood maps over the outer box, Eq. (4), at the (coarse) cut resolution.
   t0 = Clock::now();
   const cv::Mat lab_full = lab(roi).clone();  // continuous memory for the per-pixel loops
-  const bool scaled = o.cut_scale < 1.0;
+  double cut_scale = o.cut_scale;
+  if (o.max_cut_nodes > 0 && cut_scale * cut_scale * roi.area() > o.max_cut_nodes)
+    cut_scale = std::sqrt(double(o.max_cut_nodes) / roi.area());
+  const bool scaled = cut_scale < 1.0;
   cv::Size cut_size = roi.size();
   cv::Mat lab_cut = lab_full, disp_cut = disp;
   if (scaled) {
-    cut_size = cv::Size(std::max(1, int(std::lround(roi.width * o.cut_scale))),
-                        std::max(1, int(std::lround(roi.height * o.cut_scale))));
+    cut_size = cv::Size(std::max(1, int(std::lround(roi.width * cut_scale))),
+                        std::max(1, int(std::lround(roi.height * cut_scale))));
     cv::resize(lab_full, lab_cut, cut_size, 0, 0, cv::INTER_AREA);
     if (stereo_cue) cv::resize(disp, disp_cut, cut_size, 0, 0, cv::INTER_NEAREST);
   }
@@ -708,6 +728,31 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   if (r.object_pixels == 0 && r.message.empty()) r.message = "no pixel labelled object";
   r.timing.total_ms = msSince(t_start);
   return r;
+}
+
+// Keeps the 8-connected non-zero component of `labels` with the largest summed evidence: the
+// log-likelihood ratio `q` (CV_32F, the cut grid, clamped to ±cap), looked up at the pixel's
+// place in q's grid when labels is finer.
+void keepMostEvidentComponent(cv::Mat& labels, const cv::Mat& q, float cap) {
+  if (labels.type() != CV_8UC1 || q.type() != CV_32FC1 || q.empty())
+    throw DataError("keepMostEvidentComponent: labels must be CV_8UC1, evidence non-empty CV_32FC1");
+  cv::Mat cc;
+  const int n = cv::connectedComponents(labels, cc, 8, CV_32S);
+  if (n <= 2) return;
+  std::vector<double> sum(static_cast<std::size_t>(n), 0.0);
+  const double sx = double(q.cols) / labels.cols, sy = double(q.rows) / labels.rows;
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* c = cc.ptr<int>(y);
+    const float* qr = q.ptr<float>(std::min(q.rows - 1, static_cast<int>(y * sy)));
+    for (int x = 0; x < labels.cols; ++x)
+      if (c[x] > 0)
+        sum[static_cast<std::size_t>(c[x])] +=
+            std::clamp(qr[std::min(q.cols - 1, static_cast<int>(x * sx))], -cap, cap);
+  }
+  int best = 1;
+  for (int i = 2; i < n; ++i)
+    if (sum[static_cast<std::size_t>(i)] > sum[static_cast<std::size_t>(best)]) best = i;
+  labels = (cc == best) / 255;
 }
 
 double maskIoU(const cv::Mat& a, const cv::Mat& b) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <opencv2/imgproc.hpp>
 
 #include "mop/core/error.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
@@ -237,4 +238,172 @@ TEST(MaskIoU, Analytic) {
   b(cv::Rect(4, 0, 6, 10)).setTo(255);
   EXPECT_DOUBLE_EQ(maskIoU(a, b), 20.0 / 100.0);
   EXPECT_DOUBLE_EQ(maskIoU(cv::Mat::zeros(3, 3, CV_8U), cv::Mat::zeros(3, 3, CV_8U)), 1.0);
+}
+
+// ---- Options beyond the dissertation (docs/segment.md, "rendered rig") ----
+
+namespace {
+
+// A constructed 320×240 view for the extended options: camera fx = 257 px, an expected box of
+// edge 16 cm at 35 cm straight ahead, a seeded colour-noise texture (σ = 3 levels) on flat
+// colours. Colours are BGR.
+struct Constructed {
+  PinholeCamera camera{Intrinsics{257, 257, 159.5, 119.5, 320, 240}};
+  ObjectBox box;
+  cv::Mat image, truth, self, disparity;
+  double baseline = 0.068;
+  Constructed() {
+    box.T_object_in_camera = Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.35));
+    box.size = Eigen::Vector3d::Constant(0.16);
+    image = cv::Mat(240, 320, CV_8UC3);
+    truth = cv::Mat::zeros(240, 320, CV_8U);
+    self = cv::Mat::zeros(240, 320, CV_8U);
+    disparity = cv::Mat(240, 320, CV_32F, cv::Scalar(257 * 0.068 / 1.5));  // wall 1.5 m away
+  }
+  void addNoise(std::uint64_t seed) {
+    cv::Mat n(image.size(), CV_16SC3);
+    cv::theRNG().state = seed;
+    cv::randn(n, 0, 3);
+    cv::Mat f;
+    image.convertTo(f, CV_16SC3);
+    f += n;
+    f.convertTo(image, CV_8UC3);
+  }
+  float disparityAt(double z) const { return static_cast<float>(257 * baseline / z); }
+};
+
+}  // namespace
+
+// The robot's own colour model: a white object held away from a white arm. Without it the arm's
+// pixels (outside the inner box) teach the background model white, so the object's pixels are
+// only weakly object; with it, white is background only near the predicted body, so the
+// object's evidence rises by several nats. The arm has the object's colour, so by colour alone
+// its pixels stay ambiguous (evidence about log 2 for an equal-weight scene/body mixture), and
+// the mask must still leave them out.
+TEST(InHandSegmenterExtended, BodyColourModelSeparatesWhiteObjectFromWhiteArm) {
+  Constructed c;
+  c.image.setTo(cv::Scalar(150, 110, 60));  // blue-grey wall
+  const cv::Rect object(135, 95, 50, 50);
+  c.image(object).setTo(cv::Scalar(235, 235, 235));
+  c.truth(object).setTo(255);
+  // The arm: a white bar from the object's lower right to the image border.
+  std::vector<cv::Point> arm = {{185, 140}, {200, 125}, {320, 215}, {320, 240}, {300, 240}};
+  cv::fillConvexPoly(c.image, arm, cv::Scalar(235, 235, 235));
+  cv::fillConvexPoly(c.self, arm, cv::Scalar(255));
+  c.image(object).setTo(cv::Scalar(235, 235, 235));
+  c.addNoise(11);
+  const StereoInput st{{}, c.disparity, c.baseline};
+
+  auto evidence = [&](bool body_model, cv::Mat* mask) {
+    InHandSegmenterOptions o;
+    o.inner_box_scale = 0.35;
+    o.self_color_model = body_model;
+    o.keep_maps = true;
+    o.cut_scale = 1.0;  // maps on the full-resolution grid of the outer box
+    const InHandSegmentation r = InHandSegmenter(o).segment(c.image, c.camera, c.box, st, c.self);
+    EXPECT_TRUE(r.ok) << r.message;
+    const cv::Mat q = r.object_log_likelihood - r.background_log_likelihood;
+    auto meanOver = [&](const cv::Mat& m) {
+      return cv::mean(q, m(r.outer))[0];
+    };
+    cv::Mat arm_far = c.self.clone();
+    arm_far(cv::Rect(0, 0, 215, 240)).setTo(0);  // arm pixels well away from the object
+    if (mask) *mask = r.mask & arm_far;
+    return std::make_pair(meanOver(c.truth), meanOver(arm_far));
+  };
+  cv::Mat arm_in_mask;
+  const auto without = evidence(false, nullptr);
+  const auto with = evidence(true, &arm_in_mask);
+  EXPECT_GT(with.first, without.first + 3.0);  // object pixels: more evidence for the object
+  EXPECT_LT(with.second, std::log(2.0) + 0.5);  // arm pixels: no more than colour allows
+  EXPECT_EQ(cv::countNonZero(arm_in_mask), 0);
+}
+
+// Object model from the 3D inner box: a small red object whose projected inner box also holds a
+// table surface 10 cm behind it — inside the outer box's depth range (so the dissertation's
+// "far" exclusion keeps it) but outside the inner box's. Trained on all inner-box pixels the
+// object model learns the table and the cut takes it; trained on the pixels inside the 3D inner
+// box only, the mask is the object.
+TEST(InHandSegmenterExtended, ObjectModelFromInnerBoxDepthDropsTableBehind) {
+  Constructed c;
+  c.image.setTo(cv::Scalar(150, 110, 60));  // wall outside the box
+  const BoxProjection outer = projectBox(c.camera, c.box.T_object_in_camera, c.box.size);
+  const cv::Rect table = outer.rect & cv::Rect(0, 60, 320, 180);
+  c.image(table).setTo(cv::Scalar(150, 150, 140));  // grey table behind the object
+  c.disparity(table).setTo(c.disparityAt(0.45));
+  const cv::Rect object(145, 105, 30, 30);
+  c.image(object).setTo(cv::Scalar(40, 40, 200));
+  c.truth(object).setTo(255);
+  c.disparity(object).setTo(c.disparityAt(0.34));
+  c.addNoise(12);
+  const StereoInput st{{}, c.disparity, c.baseline};
+  InHandSegmenterOptions o;
+  o.inner_box_scale = 0.35;
+  const double plain = maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
+  o.object_model_near_only = true;
+  const double near = maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
+  EXPECT_LT(plain, 0.5);
+  EXPECT_GT(near, 0.9);
+}
+
+// keepMostEvidentComponent against a direct count: of two blobs, the one with the larger
+// summed (clamped) evidence survives, even when it is the smaller one.
+TEST(InHandSegmenterExtended, MostEvidentComponentIsKept) {
+  cv::Mat labels = cv::Mat::zeros(40, 60, CV_8U);
+  labels(cv::Rect(2, 2, 20, 20)).setTo(1);   // large, weak evidence: 400 × 0.5 = 200
+  labels(cv::Rect(40, 10, 10, 10)).setTo(1); // small, strong: 100 × min(30, cap 5) = 500
+  cv::Mat ev(20, 30, CV_32F, cv::Scalar(0.5f));  // a coarser grid: 2 × 2 pixels per entry
+  ev(cv::Rect(20, 5, 5, 5)).setTo(30.0f);
+  cv::Mat keep = labels.clone();
+  keepMostEvidentComponent(keep, ev, 5.0f);
+  EXPECT_EQ(cv::countNonZero(keep), 100);
+  EXPECT_EQ(keep.at<uchar>(15, 45), 1);
+  // With the cap at 1, the strong blob sums to 100 < 200: the large one wins.
+  keep = labels.clone();
+  keepMostEvidentComponent(keep, ev, 1.0f);
+  EXPECT_EQ(cv::countNonZero(keep), 400);
+  cv::Mat bad(3, 3, CV_32F);
+  EXPECT_THROW(keepMostEvidentComponent(bad, ev, 1.0f), DataError);
+}
+
+// Iterated re-estimation: the result is deterministic and stays at the single pass's quality on
+// the procedural scenes (a weak property: no constructed case where it must recover a missed
+// object is checked — on the rendered rig it did not raise the IoU, docs/segment.md).
+TEST(InHandSegmenterExtended, ReestimationIsDeterministicAndKeepsQuality) {
+  InHandSegmenterOptions o0, o2;
+  o2.reestimate_iterations = 2;
+  double a = 0, b = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto s = makeSyntheticInHandScene(300 + i);
+    const StereoInput st{s.right, {}, s.baseline};
+    const auto r0 = InHandSegmenter(o0).segment(s.left, s.camera, expectedBox(s), st);
+    const auto r2 = InHandSegmenter(o2).segment(s.left, s.camera, expectedBox(s), st);
+    const auto r2b = InHandSegmenter(o2).segment(s.left, s.camera, expectedBox(s), st);
+    EXPECT_EQ(cv::countNonZero(r2.mask != r2b.mask), 0);
+    a += maskIoU(r0.mask, s.mask);
+    b += maskIoU(r2.mask, s.mask);
+  }
+  EXPECT_GT(b / 3, 0.85);
+  EXPECT_GT(b / 3, a / 3 - 0.05);
+  InHandSegmenterOptions bad;
+  bad.reestimate_iterations = -1;
+  EXPECT_THROW(bad.validate(), InvalidArgument);
+  bad = extendedOptions();
+  EXPECT_NO_THROW(bad.validate());
+  bad.max_cut_nodes = -5;
+  EXPECT_THROW(bad.validate(), InvalidArgument);
+}
+
+// A cap on the coarse cut's nodes keeps the mask close to the uncapped one.
+TEST(InHandSegmenterExtended, CutNodeCapStaysClose) {
+  InHandSegmenterOptions capped;
+  capped.max_cut_nodes = 1500;
+  double a = 0, b = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto s = makeSyntheticInHandScene(400 + i);
+    const StereoInput st{s.right, {}, s.baseline};
+    a += maskIoU(InHandSegmenter().segment(s.left, s.camera, expectedBox(s), st).mask, s.mask);
+    b += maskIoU(InHandSegmenter(capped).segment(s.left, s.camera, expectedBox(s), st).mask, s.mask);
+  }
+  EXPECT_GT(b / 3, a / 3 - 0.05);
 }

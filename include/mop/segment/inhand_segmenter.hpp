@@ -87,6 +87,10 @@ struct InHandSegmenterOptions {
   //! pixels on each side of the coarse boundary, all other pixels keeping their coarse label
   //! (coarse-to-fine). 0 = plain upsampling.
   int refine_band = 2;
+  //! The coarse cut grid holds at most this many nodes: for a large projected box the cut
+  //! scale drops below cut_scale (beyond the dissertation; 0 = no cap). Bounds the time of the
+  //! cut, which grows faster than linearly with the nodes.
+  int max_cut_nodes = 0;
   //! Keep only the 8-connected object component with the largest area (beyond the
   //! dissertation; false reproduces sec. 3.1.2 exactly).
   bool keep_largest_component = true;
@@ -143,6 +147,9 @@ struct InHandSegmenterOptions {
   //! explained by the background.
   bool self_color_model = false;
   int self_margin = 6;  //!< [px] at full resolution
+  //! The stereo pair is matched at this fraction of the image size (disparities scaled back;
+  //! beyond the dissertation; 1 = full resolution). The cut is coarse anyway.
+  double disparity_scale = 1.0;
   StereoMatcher matcher = StereoMatcher::kBlockMatching;
   int block_size = 9;  //!< stereo matching window [px], odd
 
@@ -152,6 +159,13 @@ struct InHandSegmenterOptions {
   //! Throws InvalidArgument naming the field and its value.
   void validate() const;
 };
+
+//! The options beyond the dissertation that segmented the rendered iCub rig best in mop's
+//! measurements (docs/segment.md, "rendered rig"): the defaults (the dissertation's pipeline)
+//! plus inner box 0.35, object model from the 3D inner box's depth, the body colour model near
+//! the self mask and the component with the most evidence. The self-mask options act only when
+//! segment() gets a self mask, the depth ones only with stereo.
+InHandSegmenterOptions extendedOptions();
 
 //! Optional second eye. The pair must be rectified with the right camera displaced by
 //! `baseline` along +x of the left camera and the same intrinsics (a point at depth z [m]
@@ -209,6 +223,11 @@ class InHandSegmenter {
 //! [px], CV_32FC1 of roi's size; invalid pixels are NaN. `max_disparity` [px] bounds the search.
 cv::Mat computeDisparity(const cv::Mat& left_bgr, const cv::Mat& right_bgr, const cv::Rect& roi,
                          int max_disparity, StereoMatcher matcher, int block_size);
+
+//! Keeps the 8-connected non-zero component of `labels` (CV_8UC1, set to 0/1) with the largest
+//! sum of `evidence` (CV_32FC1, each value clamped to ±cap; it may be a coarser grid than
+//! labels, looked up at the pixel's relative position). Used with component_by_evidence.
+void keepMostEvidentComponent(cv::Mat& labels, const cv::Mat& evidence, float cap);
 
 //! Intersection over union of two binary masks (non-zero = set) of equal size; 1 when both
 //! are empty. Throws DataError on size/type mismatch.
