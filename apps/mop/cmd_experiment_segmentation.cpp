@@ -400,6 +400,20 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   inhand["box_size_m"] = box_edges;
   inhand["seed"] = a.seed;
   inhand["image_size"] = {320, 240};
+  // The segmenter's options that differ between the dissertation's pipeline and the extensions.
+  inhand["segmenter"] = {{"extended", a.extended},
+                         {"inner_box_scale", opt.inner_box_scale},
+                         {"reestimate_iterations", opt.reestimate_iterations},
+                         {"object_model_near_only", opt.object_model_near_only},
+                         {"inner_depth_margin_m", opt.inner_depth_margin},
+                         {"self_color_model", opt.self_color_model},
+                         {"component_by_evidence", opt.component_by_evidence},
+                         {"max_cut_nodes", opt.max_cut_nodes},
+                         {"max_training_samples", opt.max_training_samples},
+                         {"object_log_prior", opt.object_log_prior},
+                         {"background_outlier_log_density", opt.background_outlier_log_density},
+                         {"disparity_scale", opt.disparity_scale},
+                         {"matcher", opt.matcher == segment::StereoMatcher::kSemiGlobal ? "sgbm" : "bm"}};
   if (sim_source) {
     inhand["encoder_noise_deg"] = a.encoder_noise_deg;
     inhand["self_model"] = a.self_model;

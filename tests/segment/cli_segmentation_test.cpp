@@ -55,6 +55,33 @@ TEST(CliExperimentSegmentation, BadUsageExitsTwoWithoutOutput) {
   EXPECT_FALSE(fs::exists(out + "/segmentation_inhand.json"));
 }
 
+// --extended and --worst: the options are recorded, the worst views drawn (5 per page).
+TEST(CliExperimentSegmentation, ExtendedOptionsAndWorstPages) {
+  const std::string out = tmpDir("seg_cli_ext");
+  const auto r = runMop("--quiet experiment segmentation --views 2 --extended --iterations 1 "
+                        "--worst 6 --json --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mop::Json j = mop::Json::parse(r.out);
+  const mop::Json& sg = j["inhand"]["segmenter"];
+  EXPECT_EQ(sg["extended"], true);
+  EXPECT_EQ(sg["object_model_near_only"], true);
+  EXPECT_EQ(sg["reestimate_iterations"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(sg["inner_box_scale"].get<double>(), 0.35);
+  EXPECT_TRUE(fs::exists(out + "/segmentation_inhand_worst_00.png"));  // views 1-5 of 6
+  EXPECT_TRUE(fs::exists(out + "/segmentation_inhand_worst_01.png"));  // view 6
+  EXPECT_FALSE(fs::exists(out + "/segmentation_inhand_worst_02.png"));
+}
+
+TEST(CliExperimentSegmentation, BadExtendedOptionsExitTwoWithoutOutput) {
+  const std::string out = tmpDir("seg_cli_ext_bad");
+  for (const std::string bad : {"--worst -1", "--worst 101", "--matcher foo", "--iterations 11",
+                                "--disparity-scale 0.1", "--object-prior 30"}) {
+    const auto r = runMop("experiment segmentation --views 1 " + bad + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out + "/segmentation_inhand.json")) << bad;
+  }
+}
+
 // --source sim: the rendered iCub rig (mop::sim::InHandRig) with the presets' objects in hand;
 // the truth is the renderer's own object mask, independent of the segmenter.
 TEST(CliExperimentSegmentation, SimSourceSegmentsRenderedRigViews) {
