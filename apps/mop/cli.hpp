@@ -56,6 +56,7 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g);
 void registerFuseCommand(CLI::App& app, const GlobalOptions& g);
 void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g);
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
+void registerReportCommand(CLI::App& app, const GlobalOptions& g);
 void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& g);
 void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g);
 void registerSceneCommand(CLI::App& app, const GlobalOptions& g);

@@ -53,6 +53,7 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerFuseCommand(app, g);
   registerExperimentSegmentationCommand(app, g);
   registerInfoCommand(app, g);
+  registerReportCommand(app, g);
   registerBenchRenderCommand(app, g);
   registerSynthTurntableCommand(app, g);
   registerSceneCommand(app, g);

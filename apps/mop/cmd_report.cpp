@@ -1,0 +1,56 @@
+// mop report DIR [--out OUTDIR] [--json]: figures + report.html from experiment outputs
+// (mop::report; docs/report.md).
+
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "mop/core/error.hpp"
+#include "mop/report/report.hpp"
+
+namespace mop::cli {
+
+void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
+  auto* cmd = app.add_subcommand(
+      "report",
+      "figures + report.html from experiment outputs: finds the outputs of mop experiment "
+      "categorization|active|rotation|vtm|segmentation, mop eval-seg --json and mop scene --out in "
+      "DIR and its subfolders, draws the dissertation's figures (Table 3/4, Fig. 16-22, 26, 32-34, "
+      "43-45, 49) with Debian's python3 + matplotlib and writes OUTDIR/report.html");
+  struct Args {
+    std::string dir, out;
+    bool json = false;
+    report::ReportOptions options;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("DIR", a->dir, "folder with experiment outputs (searched with its subfolders)")->required();
+  cmd->add_option("--out", a->out, "report folder (default DIR/report); replaced only if it holds a mop report");
+  cmd->add_option("--depth", a->options.max_depth, "subfolder levels searched below DIR")
+      ->check(CLI::Range(0, 4))->capture_default_str();
+  cmd->add_option("--dpi", a->options.dpi, "PNG resolution")->check(CLI::Range(30, 600))->capture_default_str();
+  cmd->add_option("--python", a->options.python,
+                  "Python interpreter with matplotlib (Debian's python3-matplotlib)")->capture_default_str();
+  cmd->add_flag("--json", a->json, "print the report index (report.json) on stdout");
+  cmd->callback([a, &g]() {
+    if (!std::filesystem::is_directory(a->dir)) throw IoError(a->dir, "not a directory");
+    const std::string out = a->out.empty() ? (std::filesystem::path(a->dir) / "report").string() : a->out;
+    if (!g.quiet) std::cerr << "mop report: reading " << a->dir << ", rendering figures ...\n";
+    const report::Report r = report::writeReport(a->dir, out, a->options);
+    std::size_t figures = 0, tables = 0;
+    for (const auto& s : r.sections) {
+      figures += s.figures.size();
+      tables += s.tables.size();
+    }
+    if (a->json) {
+      Json j = r.toJson();
+      j["out"] = std::filesystem::absolute(out).lexically_normal().string();
+      j["html"] = (std::filesystem::absolute(out).lexically_normal() / "report.html").string();
+      printJson(j);
+    } else {
+      std::cout << r.sections.size() << " experiment output(s), " << figures << " figures, " << tables
+                << " tables -> " << (std::filesystem::path(out) / "report.html").string() << "\n";
+    }
+  });
+}
+
+}  // namespace mop::cli

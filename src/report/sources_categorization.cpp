@@ -1,0 +1,731 @@
+// The output of `mop experiment categorization` (docs/categorization.md) → Table 3, Table 4,
+// Fig. 16 (ROC), Fig. 17-18 (confusion matrices), Fig. 19-22 (learning curves), the real mOSD
+// results of sec. 2.6.4.
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "sources.hpp"
+
+namespace mop::report::detail {
+
+namespace {
+
+const char* kCommand = "mop experiment categorization";
+
+// Descriptor names of mop::features and the dissertation's names and values (Table 3, MPI-IPA
+// column; accuracies in %).
+struct ThesisDescriptor {
+  const char* name;
+  const char* thesis_name;
+  double thesis_single;
+};
+const std::vector<ThesisDescriptor> k2d = {
+    {"surf", "SURF", 42.4}, {"phog", "PHOG", 69.9}, {"selfsim", "Self-Similarity", 41.7}, {"color", "Color", 26.6}};
+const std::vector<ThesisDescriptor> k3d = {{"d2", "Shape Distributions", 25.4},
+                                           {"shape_index", "Shape Index", 34.6},
+                                           {"sc3d", "Shape Context 3D", 55.2},
+                                           {"depth_buffer", "Depth Buffer", 72.9}};
+// Table 3 combined accuracies and the EERs of sec. 2.6.2 [%].
+const std::map<std::string, std::pair<double, double>> kThesisModes = {
+    {"2d", {66.6, 12.0}}, {"3d", {74.6, 8.7}}, {"2d+3d", {82.8, 6.2}}};
+// Table 4 (2D only, 3D only, combined [%]) under mop's class names.
+const std::map<std::string, std::vector<double>> kThesisTable4 = {
+    {"binders", {81.9, 92.5, 94.2}},      {"books", {60.9, 90.4, 89.1}},
+    {"bottles", {36.9, 73.9, 80.8}},      {"cans", {52.2, 84.7, 62.5}},
+    {"coffee_pots", {72.8, 68.3, 80.6}},  {"cups", {76.0, 77.5, 94.6}},
+    {"plates", {98.1, 93.9, 97.5}},       {"dish_liquids", {44.8, 47.4, 62.2}},
+    {"mice", {88.9, 100.0, 98.3}},        {"pens", {54.2, 68.2, 75.3}},
+    {"scissors", {80.0, 53.3, 70.0}},     {"screens", {78.9, 84.4, 92.2}},
+    {"silverware", {75.6, 63.0, 80.8}},   {"drink_cartons", {12.2, 55.6, 81.9}}};
+
+const std::vector<std::string> kModeOrder = {"2d", "3d", "2d+3d"};
+
+std::string modeLabel(const std::string& m) {
+  if (m == "2d") return "2D only";
+  if (m == "3d") return "3D only";
+  if (m == "2d+3d") return "2D+3D";
+  return m;
+}
+std::string modeColor(const std::string& m) {
+  if (m == "2d") return "tab:blue";
+  if (m == "3d") return "tab:orange";
+  if (m == "2d+3d") return "tab:green";
+  return "";
+}
+
+// Modes of a results object in the thesis order first, then any others.
+std::vector<std::string> orderedKeys(const Json& obj, const std::vector<std::string>& first) {
+  std::vector<std::string> out;
+  for (const auto& k : first)
+    if (obj.contains(k)) out.push_back(k);
+  for (const auto& [k, v] : obj.items())
+    if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+  return out;
+}
+
+struct Acc {
+  double mean = std::nan(""), sd = std::nan(""), eer = std::nan("");
+};
+Acc accOf(const Json& obj, const std::string& where) {
+  Acc a;
+  a.mean = number(obj, "accuracy", where);
+  a.sd = optionalNumber(obj, "std");
+  a.eer = optionalNumber(obj, "eer");
+  return a;
+}
+
+Table table3(const Json& res, const std::string& where, const std::string& source) {
+  Table t;
+  t.id = "categorization_table3";
+  t.title = "Classification performance: normalised accuracy per descriptor and per mode";
+  t.thesis = "Table 3";
+  t.sources = {source};
+  t.command = kCommand;
+  t.caption =
+      "Accuracy normalised by class size (mean per-class recall), mean ± std over the random "
+      "object-wise splits, in %; EER of the pooled one-vs-rest ROC (Fig. 16). 'Thesis' columns: "
+      "the dissertation's MPI-IPA values (Table 3; EERs from sec. 2.6.2).";
+  t.header = {"modality", "descriptor", "single [%]", "combined [%]", "EER [%]",
+              "thesis single [%]", "thesis combined [%]", "thesis EER [%]"};
+  const Json& modes = object(res, "modes", where);
+  const Json& descs = object(res, "descriptors", where);
+  std::set<std::string> listed;
+  auto block = [&](const std::string& modality, const std::vector<ThesisDescriptor>& known,
+                   const std::string& mode) {
+    bool first = true;
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& d : known) {
+      if (!descs.contains(d.name)) continue;
+      listed.insert(d.name);
+      const Acc a = accOf(descs.at(d.name), where + ": descriptors." + d.name);
+      rows.push_back({first ? modality : "", d.name, percentPm(a.mean, a.sd), "", "", fixed(d.thesis_single, 1), "", ""});
+      first = false;
+    }
+    if (modes.contains(mode)) {
+      const Acc a = accOf(modes.at(mode), where + ": modes." + mode);
+      const auto th = kThesisModes.at(mode);
+      if (rows.empty()) rows.push_back({modality, "", "", "", "", "", "", ""});
+      rows[0][3] = percentPm(a.mean, a.sd);
+      rows[0][4] = percent(a.eer);
+      rows[0][6] = fixed(th.first, 1);
+      rows[0][7] = fixed(th.second, 1);
+    }
+    for (auto& r : rows) t.rows.push_back(r);
+  };
+  block("2D", k2d, "2d");
+  block("3D", k3d, "3d");
+  if (modes.contains("2d+3d")) {
+    const Acc a = accOf(modes.at("2d+3d"), where + ": modes.2d+3d");
+    t.rows.push_back({"2D+3D", "all", "", percentPm(a.mean, a.sd), percent(a.eer), "", "82.8", "6.2"});
+  }
+  for (const auto& [d, v] : descs.items()) {
+    if (listed.count(d)) continue;
+    const Acc a = accOf(v, where + ": descriptors." + d);
+    t.rows.push_back({"other", d, percentPm(a.mean, a.sd), "", "", "", "", ""});
+  }
+  for (const auto& [m, v] : modes.items()) {
+    if (kThesisModes.count(m)) continue;
+    const Acc a = accOf(v, where + ": modes." + m);
+    t.rows.push_back({"mode", m, "", percentPm(a.mean, a.sd), percent(a.eer), "", "", ""});
+  }
+  if (res.contains("peers"))
+    for (const auto& [p, v] : object(res, "peers", where).items()) {
+      const Acc a = accOf(v, where + ": peers." + p);
+      t.rows.push_back({"peer", p, percentPm(a.mean, a.sd), "", "", "", "", ""});
+    }
+  return t;
+}
+
+// Table 3 as bars, next to the dissertation's values.
+Figure table3Bars(const Json& res, const std::string& where, const std::string& source) {
+  const Json& modes = object(res, "modes", where);
+  const Json& descs = object(res, "descriptors", where);
+  std::vector<std::string> cats;
+  std::vector<double> ours, ours_sd, thesis;
+  auto add = [&](const std::string& label, const Json& obj, const std::string& w, double th) {
+    const Acc a = accOf(obj, w);
+    cats.push_back(label);
+    ours.push_back(100 * a.mean);
+    ours_sd.push_back(std::isnan(a.sd) ? 0.0 : 100 * a.sd);
+    thesis.push_back(th);
+  };
+  for (const auto* known : {&k2d, &k3d})
+    for (const auto& d : *known)
+      if (descs.contains(d.name)) add(d.name, descs.at(d.name), where + ": descriptors." + d.name, d.thesis_single);
+  for (const auto& [d, v] : descs.items()) {
+    const bool known = std::any_of(k2d.begin(), k2d.end(), [&](const auto& x) { return d == x.name; }) ||
+                       std::any_of(k3d.begin(), k3d.end(), [&](const auto& x) { return d == x.name; });
+    if (!known) add(d, v, where + ": descriptors." + d, std::nan(""));
+  }
+  for (const auto& m : orderedKeys(modes, kModeOrder)) {
+    const auto th = kThesisModes.find(m);
+    add("mode " + m, modes.at(m), where + ": modes." + m, th == kThesisModes.end() ? std::nan("") : th->second.first);
+  }
+  if (res.contains("peers"))
+    for (const auto& [p, v] : object(res, "peers", where).items()) add(p, v, where + ": peers." + p, std::nan(""));
+  Figure f;
+  f.id = "categorization_table3_bars";
+  f.title = "Normalised accuracy per descriptor, mode and peer";
+  f.thesis = "Table 3";
+  f.caption = "Table 3 as a chart: this run's mean ± std over splits (blue) beside the "
+              "dissertation's MPI-IPA values (grey; none for the PCL peers and unknown names).";
+  f.sources = {source};
+  f.command = kCommand;
+  f.spec = figureSpec({barsPanel("", "normalised accuracy [%]", cats,
+                                 {{"this run", ours}, {"thesis (MPI-IPA)", thesis}},
+                                 {ours_sd, {}}, std::make_pair(0.0, 100.0))},
+                      1, 1, std::max(6.5, 0.55 * static_cast<double>(cats.size()) + 2), 4.8,
+                      "Table 3: normalised accuracy");
+  f.spec["panels"][0]["groups"][1]["color"] = "0.7";
+  return f;
+}
+
+// Per-class accuracy of a results object: name → class → mean.
+std::map<std::string, double> perClass(const Json& obj, const std::string& where) {
+  std::map<std::string, double> out;
+  for (const auto& [c, v] : object(obj, "per_class", where).items())
+    out[c] = number(v, "accuracy", where + ".per_class." + c);
+  return out;
+}
+
+Table table4(const Json& cat, const std::vector<std::string>& classes, const std::string& where,
+             const std::string& source) {
+  Table t;
+  t.id = "categorization_table4";
+  t.title = "Results by class";
+  t.thesis = "Table 4";
+  t.sources = {source};
+  t.command = kCommand;
+  t.caption = "Per-class accuracy [%], mean over splits. Of the three modes, the best is marked "
+              "green, the second yellow, the worst red (as in the dissertation). 'Thesis' columns: "
+              "Table 4 of the dissertation for the classes it has.";
+  const Json& modes = object(cat, "modes", where);
+  std::vector<std::string> ms;
+  for (const auto& m : kModeOrder)
+    if (modes.contains(m)) ms.push_back(m);
+  std::map<std::string, std::map<std::string, double>> mode_pc, desc_pc;
+  for (const auto& m : ms) mode_pc[m] = perClass(modes.at(m), where + ": modes." + m);
+  if (cat.contains("descriptors"))
+    for (const auto& [d, v] : object(cat, "descriptors", where).items())
+      desc_pc[d] = perClass(v, where + ": descriptors." + d);
+  t.header = {"class"};
+  for (const auto& m : ms) t.header.push_back(modeLabel(m) + " [%]");
+  t.header.push_back("best single descriptor [%]");
+  for (const char* h : {"thesis 2D [%]", "thesis 3D [%]", "thesis combined [%]"}) t.header.push_back(h);
+  for (const auto& c : classes) {
+    std::vector<std::string> row = {c}, mark = {""};
+    std::vector<double> vals;
+    for (const auto& m : ms) {
+      const auto it = mode_pc[m].find(c);
+      vals.push_back(it == mode_pc[m].end() ? std::nan("") : it->second);
+      row.push_back(percent(vals.back()));
+    }
+    // Marks: rank the (finite) mode values of this row.
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < vals.size(); ++i)
+      if (!std::isnan(vals[i])) idx.push_back(i);
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return vals[a] > vals[b]; });
+    std::vector<std::string> marks(vals.size());
+    if (idx.size() >= 2) {
+      marks[idx.front()] = "best";
+      marks[idx.back()] = "worst";
+      if (idx.size() >= 3) marks[idx[1]] = "second";
+    }
+    for (const auto& m : marks) mark.push_back(m);
+    std::string best;
+    double best_v = -1;
+    for (const auto& [d, pc] : desc_pc) {
+      const auto it = pc.find(c);
+      if (it != pc.end() && it->second > best_v) {
+        best_v = it->second;
+        best = d;
+      }
+    }
+    row.push_back(best.empty() ? "–" : best + " " + percent(best_v));
+    mark.push_back("");
+    const auto th = kThesisTable4.find(c);
+    for (int k = 0; k < 3; ++k) {
+      row.push_back(th == kThesisTable4.end() ? "–" : fixed(th->second[static_cast<std::size_t>(k)], 1));
+      mark.push_back("");
+    }
+    t.rows.push_back(row);
+    t.marks.push_back(mark);
+  }
+  return t;
+}
+
+struct Confusion {
+  std::vector<std::string> classes;
+  std::vector<std::vector<double>> counts;
+};
+Confusion confusionOf(const Json& obj, const std::string& where) {
+  Confusion c;
+  c.classes = strings(obj, "classes", where);
+  if (c.classes.empty()) throw IoError(where, "field 'classes': empty");
+  c.counts = countMatrix(array(obj, "counts", where), c.classes.size(), c.classes.size(), where + ".counts");
+  return c;
+}
+
+Json confusionPanelOf(const std::string& title, const Confusion& c, bool annotate, bool colorbar) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " (normalised accuracy %.1f %%)", 100 * normalisedAccuracy(c.counts));
+  Json p = confusionPanel(title + buf, c.counts, c.classes, c.classes, annotate, colorbar);
+  p["xlabel"] = "predicted class";
+  p["ylabel"] = "true class";
+  return p;
+}
+
+double panelWidth(std::size_t classes) { return std::max(4.0, 0.33 * static_cast<double>(classes) + 2.2); }
+
+void confusionFigures(Section& s, Folder& f) {
+  const std::string name = "confusion.json";
+  if (!f.has(name)) {
+    s.skipped.push_back("confusion matrices (Fig. 17, 18): confusion.json not in " + f.display());
+    return;
+  }
+  const Json j = f.json(name);
+  const std::string where = f.path(name);
+  if (!j.is_object()) throw IoError(where, "expected a JSON object");
+  // Fig. 18: the modes, combined cues left, 3D middle, 2D right.
+  if (j.contains("modes")) {
+    const Json& modes = object(j, "modes", where);
+    std::vector<Json> panels;
+    std::size_t n = 0;
+    for (const auto& m : {std::string("2d+3d"), std::string("3d"), std::string("2d")}) {
+      if (!modes.contains(m)) continue;
+      const Confusion c = confusionOf(modes.at(m), where + ": modes." + m);
+      n = c.classes.size();
+      panels.push_back(confusionPanelOf(modeLabel(m), c, true, false));
+    }
+    for (const auto& [m, v] : modes.items())
+      if (m != "2d" && m != "3d" && m != "2d+3d") {
+        const Confusion c = confusionOf(v, where + ": modes." + m);
+        panels.push_back(confusionPanelOf(m, c, true, false));
+      }
+    if (!panels.empty()) {
+      panels.back()["colorbar"] = "fraction of the true class";
+      Figure fig;
+      fig.id = "categorization_confusion_modes";
+      fig.title = "Confusion matrices: combined cues, 3D only, 2D only";
+      fig.thesis = "Fig. 18";
+      fig.caption = "Composite classifier (MLP fusion) decisions on the test views, pooled over all "
+                    "splits; rows are the true class, each row normalised to 1; numbers are row "
+                    "percentages.";
+      fig.sources = {f.relPath(name)};
+      fig.command = kCommand;
+      fig.spec = figureSpec(panels, 1, static_cast<int>(panels.size()),
+                            panelWidth(n) * static_cast<double>(panels.size()) + 1, panelWidth(n) - 0.3);
+      s.figures.push_back(fig);
+    } else {
+      s.skipped.push_back("Fig. 18: confusion.json has no mode matrices");
+    }
+  } else {
+    s.skipped.push_back("Fig. 18: confusion.json has no 'modes'");
+  }
+  // Fig. 17: single descriptors (their SVM bank's argmax), 2D top row, 3D bottom row.
+  if (j.contains("descriptors")) {
+    const Json& d = object(j, "descriptors", where);
+    std::vector<std::string> names;
+    for (const auto* known : {&k2d, &k3d})
+      for (const auto& x : *known)
+        if (d.contains(x.name)) names.push_back(x.name);
+    for (const auto& [k, v] : d.items())
+      if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
+    if (!names.empty()) {
+      std::vector<Json> panels;
+      std::size_t n = 0;
+      for (const auto& k : names) {
+        const Confusion c = confusionOf(d.at(k), where + ": descriptors." + k);
+        n = c.classes.size();
+        panels.push_back(confusionPanelOf(k, c, false, false));
+      }
+      const int cols = std::min<int>(4, static_cast<int>(panels.size()));
+      const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+      Figure fig;
+      fig.id = "categorization_confusion_descriptors";
+      fig.title = "Output of SVM classification per descriptor";
+      fig.thesis = "Fig. 17";
+      fig.caption = "Each descriptor's one-vs-rest SVM bank alone (argmax of the SVM outputs), pooled "
+                    "over splits, rows normalised; 2D descriptors first (top row), then 3D.";
+      fig.sources = {f.relPath(name)};
+      fig.command = kCommand;
+      fig.spec = figureSpec(panels, rows, cols, panelWidth(n) * cols, (panelWidth(n) - 0.3) * rows);
+      s.figures.push_back(fig);
+    }
+  } else {
+    s.skipped.push_back("Fig. 17: confusion.json has no 'descriptors'");
+  }
+  if (j.contains("peers") && !object(j, "peers", where).empty()) {
+    std::vector<Json> panels;
+    std::size_t n = 0;
+    for (const auto& [k, v] : object(j, "peers", where).items()) {
+      const Confusion c = confusionOf(v, where + ": peers." + k);
+      n = c.classes.size();
+      panels.push_back(confusionPanelOf(k, c, true, false));
+    }
+    Figure fig;
+    fig.id = "categorization_confusion_peers";
+    fig.title = "Confusion matrices of the PCL peers";
+    fig.caption = "Beyond the dissertation: PCL ESF + SVM bank and PCL VFH + 1-NN on the same splits "
+                  "(docs/categorization.md), pooled, rows normalised.";
+    fig.sources = {f.relPath(name)};
+    fig.command = kCommand;
+    fig.spec = figureSpec(panels, 1, static_cast<int>(panels.size()),
+                          panelWidth(n) * static_cast<double>(panels.size()) + 1, panelWidth(n) - 0.3);
+    s.figures.push_back(fig);
+  }
+}
+
+void rocFigure(Section& s, Folder& f) {
+  const std::string name = "roc.json";
+  if (!f.has(name)) {
+    s.skipped.push_back("ROC curves (Fig. 16): roc.json not in " + f.display());
+    return;
+  }
+  const Json j = f.json(name);
+  const std::string where = f.path(name);
+  if (!j.is_object() || j.empty()) throw IoError(where, "expected a JSON object with one ROC per mode");
+  std::vector<Series> series;
+  for (const auto& m : orderedKeys(j, kModeOrder)) {
+    const std::string w = where + ": " + m;
+    const auto fpr = numbers(j.at(m), "fpr", w), tpr = numbers(j.at(m), "tpr", w);
+    if (fpr.size() != tpr.size() || fpr.empty())
+      throw IoError(w, "fpr and tpr must be non-empty and of equal length (" + std::to_string(fpr.size()) +
+                           " vs " + std::to_string(tpr.size()) + ")");
+    for (std::size_t i = 0; i < fpr.size(); ++i)
+      if (!(fpr[i] >= 0 && fpr[i] <= 1 && tpr[i] >= 0 && tpr[i] <= 1))
+        throw IoError(w, "ROC point " + std::to_string(i) + " outside [0, 1]");
+    const double auc = optionalNumber(j.at(m), "auc"), eer = optionalNumber(j.at(m), "eer");
+    Series c;
+    c.label = modeLabel(m) + " (AUC " + fixed(auc, 3) + ", EER " + percent(eer) + " %)";
+    c.x = fpr;
+    c.y = tpr;
+    c.color = modeColor(m);
+    series.push_back(c);
+    if (!std::isnan(eer)) {
+      Series e;
+      e.x = {eer};
+      e.y = {1 - eer};
+      e.marker = "o";
+      e.linestyle = "none";
+      e.color = c.color;
+      series.push_back(e);
+    }
+  }
+  Series chance;
+  chance.label = "chance";
+  chance.x = {0, 1};
+  chance.y = {0, 1};
+  chance.color = "0.6";
+  chance.linestyle = ":";
+  Series eer_line;
+  eer_line.label = "EER line (FPR = 1 − TPR)";
+  eer_line.x = {0, 1};
+  eer_line.y = {1, 0};
+  eer_line.color = "0.8";
+  eer_line.linestyle = "--";
+  series.push_back(chance);
+  series.push_back(eer_line);
+  Figure fig;
+  fig.id = "categorization_roc";
+  fig.title = "ROC curves for both modalities separately and combined";
+  fig.thesis = "Fig. 16";
+  fig.caption = "One-vs-rest ROC of every (test view, class) score of a mode, pooled over splits; "
+                "dots mark the equal-error rate. The dissertation's EERs: 2D 12.0 %, 3D 8.7 %, "
+                "combined 6.2 %.";
+  fig.sources = {f.relPath(name)};
+  fig.command = kCommand;
+  Json p = linesPanel("", "false positive rate", "true positive rate", series, std::make_pair(0.0, 1.0),
+                      "lower right");
+  p["xlim"] = {0.0, 1.0};
+  fig.spec = figureSpec({p}, 1, 1, 6.0, 5.6, "ROC curves (one-vs-rest, pooled)");
+  s.figures.push_back(fig);
+}
+
+// Learning curves: value → mode → (mean, std) and per class.
+struct Curve {
+  std::string parameter;
+  std::vector<std::string> classes;
+  std::vector<double> values;
+  std::map<std::string, std::vector<double>> mean, sd;  // mode → per value
+  std::map<std::string, std::map<std::string, std::vector<double>>> cls_mean, cls_sd;  // mode → class
+  std::vector<int> repetitions;
+};
+
+Curve curveOf(const Json& j, const std::string& where) {
+  Curve c;
+  c.parameter = requireJson<std::string>(j, "parameter", where);
+  if (j.contains("classes")) c.classes = strings(j, "classes", where);
+  const Json& pts = array(j, "points", where);
+  if (pts.empty()) throw IoError(where, "field 'points': empty");
+  std::set<std::string> modes;
+  for (const auto& p : pts)
+    for (const auto& [m, v] : object(p, "modes", where + ": points").items()) modes.insert(m);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const std::string w = where + ": points[" + std::to_string(i) + "]";
+    c.values.push_back(number(pts[i], "value", w));
+    c.repetitions.push_back(pts[i].contains("repetitions") ? static_cast<int>(number(pts[i], "repetitions", w)) : 0);
+    const Json& ms = object(pts[i], "modes", w);
+    for (const auto& m : modes) {
+      const bool has = ms.contains(m);
+      c.mean[m].push_back(has ? number(ms.at(m), "accuracy", w + "." + m) : std::nan(""));
+      c.sd[m].push_back(has ? optionalNumber(ms.at(m), "std") : std::nan(""));
+      if (has && ms.at(m).contains("per_class"))
+        for (const auto& [cls, v] : object(ms.at(m), "per_class", w + "." + m).items()) {
+          auto& cm = c.cls_mean[m][cls];
+          auto& cs = c.cls_sd[m][cls];
+          cm.resize(i, std::nan(""));
+          cs.resize(i, std::nan(""));
+          cm.push_back(number(v, "accuracy", w + "." + m + ".per_class." + cls));
+          cs.push_back(optionalNumber(v, "std"));
+        }
+    }
+  }
+  for (auto& [m, cl] : c.cls_mean)
+    for (auto& [cls, v] : cl) v.resize(pts.size(), std::nan(""));
+  for (auto& [m, cl] : c.cls_sd)
+    for (auto& [cls, v] : cl) v.resize(pts.size(), std::nan(""));
+  return c;
+}
+
+std::vector<double> scaled(const std::vector<double>& v, double k) {
+  std::vector<double> out;
+  for (double x : v) out.push_back(std::isnan(x) ? x : k * x);
+  return out;
+}
+
+std::vector<Series> curveSeries(const Curve& c, const std::string* cls) {
+  std::vector<Series> out;
+  std::vector<std::string> ms;
+  for (const auto& m : kModeOrder)
+    if (c.mean.count(m)) ms.push_back(m);
+  for (const auto& [m, v] : c.mean)
+    if (std::find(ms.begin(), ms.end(), m) == ms.end()) ms.push_back(m);
+  for (const auto& m : ms) {
+    Series s;
+    s.label = modeLabel(m);
+    s.x = c.values;
+    if (cls) {
+      const auto it = c.cls_mean.find(m);
+      if (it == c.cls_mean.end() || !it->second.count(*cls)) continue;
+      s.y = scaled(it->second.at(*cls), 100);
+      s.band = scaled(c.cls_sd.at(m).at(*cls), 100);
+    } else {
+      s.y = scaled(c.mean.at(m), 100);
+      s.band = scaled(c.sd.at(m), 100);
+    }
+    for (double& b : s.band)
+      if (std::isnan(b)) b = 0;
+    s.color = modeColor(m);
+    s.marker = "o";
+    out.push_back(s);
+  }
+  return out;
+}
+
+void curveFigures(Section& s, Folder& f, const Json* cat) {
+  struct Which {
+    const char* parameter;
+    const char* file;
+    const char* thesis;
+    const char* id;
+    const char* title;
+    const char* xlabel;
+  };
+  const Which which[] = {
+      {"train_objects", "curve_train_objects.json", "Fig. 19", "categorization_curve_train_objects",
+       "Classification results for increasing number of training objects per class", "training objects per class"},
+      {"train_views", "curve_train_views.json", "Fig. 20", "categorization_curve_train_views",
+       "Classification rates for increasing number of training views per object", "training views per object"}};
+  for (const auto& w : which) {
+    Json j;
+    std::string where, source;
+    if (f.has(w.file)) {
+      j = f.json(w.file);
+      where = f.path(w.file);
+      source = f.relPath(w.file);
+    } else if (cat && cat->contains("learning_curves") && (*cat)["learning_curves"].contains(w.parameter)) {
+      j = (*cat)["learning_curves"][w.parameter];
+      where = f.path("categorization.json") + ": learning_curves." + w.parameter;
+      source = f.relPath("categorization.json");
+    } else {
+      s.skipped.push_back(std::string("learning curve ") + w.thesis + (w.parameter == std::string("train_views") ? " and Fig. 21-22" : "") +
+                          ": " + w.file + " not in " + f.display() +
+                          " (the run used --no-curves or predates the curves)");
+      continue;
+    }
+    const Curve c = curveOf(j, where);
+    int reps = c.repetitions.empty() ? 0 : *std::min_element(c.repetitions.begin(), c.repetitions.end());
+    Figure fig;
+    fig.id = w.id;
+    fig.title = w.title;
+    fig.thesis = w.thesis;
+    fig.caption = std::string("Normalised accuracy vs ") + w.xlabel + ", mean ± std (band) over " +
+                  std::to_string(reps) + " random split(s) per point (the dissertation: 30).";
+    fig.sources = {source};
+    fig.command = kCommand;
+    Json p = linesPanel("", w.xlabel, "normalised accuracy [%]", curveSeries(c, nullptr), std::make_pair(0.0, 100.0),
+                        "lower right");
+    p["xticks"] = c.values;
+    fig.spec = figureSpec({p}, 1, 1, 6.4, 4.6, w.thesis + std::string(": accuracy vs ") + w.xlabel);
+    s.figures.push_back(fig);
+    if (std::string(w.parameter) != "train_views") continue;
+    // Fig. 21 (symmetrical: cups, bottles) and Fig. 22 (asymmetrical: binders, drink cartons).
+    const std::vector<std::tuple<const char*, const char*, std::vector<std::string>, const char*>> per = {
+        {"Fig. 21", "categorization_curve_views_symmetric", {"cups", "bottles"},
+         "Classification rates for two symmetrical object classes"},
+        {"Fig. 22", "categorization_curve_views_asymmetric", {"binders", "drink_cartons"},
+         "Classification rates for two asymmetrical object classes"}};
+    for (const auto& [thesis, id, classes, title] : per) {
+      std::vector<Json> panels;
+      std::string missing;
+      for (const auto& cls : classes) {
+        const auto series = curveSeries(c, &cls);
+        if (series.empty()) {
+          missing += (missing.empty() ? "" : ", ") + cls;
+          continue;
+        }
+        Json p2 = linesPanel(cls, w.xlabel, "accuracy [%]", series, std::make_pair(0.0, 100.0), "lower right");
+        p2["xticks"] = c.values;
+        panels.push_back(p2);
+      }
+      if (!missing.empty()) {
+        s.skipped.push_back(std::string(thesis) + " (" + title + "): class(es) " + missing +
+                            " not in the learning curve of " + source);
+        continue;
+      }
+      Figure g;
+      g.id = id;
+      g.title = title;
+      g.thesis = thesis;
+      g.caption = "Per-class accuracy vs training views per object, mean ± std over the repetitions.";
+      g.sources = {source};
+      g.command = kCommand;
+      g.spec = figureSpec(panels, 1, static_cast<int>(panels.size()), 5.2 * static_cast<double>(panels.size()), 4.2, title);
+      s.figures.push_back(g);
+    }
+  }
+}
+
+void realSection(Section& s, Folder& f, const Json& cat) {
+  const std::string where = f.path("categorization.json") + ": real";
+  const Json& real = cat.at("real");
+  const std::vector<std::string> classes = strings(real, "classes", where);
+  const Json& modes = object(real, "modes", where);
+  Table t;
+  t.id = "categorization_real_mosd";
+  t.title = "Real mOSD segments classified by a model trained on synthetic views";
+  t.caption = "Normalised accuracy [%] per mode and per class on " + jsonScalar(real.value("views", Json())) +
+              " labelled real objects (sec. 2.6.4 runs this qualitatively; Fig. 23 shows examples). "
+              "Training categories: " + jsonScalar(real.value("training_categories", Json())) + ".";
+  t.sources = {f.relPath("categorization.json")};
+  t.command = std::string(kCommand) + " --real-mosd DIR";
+  t.header = {"mode", "accuracy [%]"};
+  for (const auto& c : classes) t.header.push_back(c + " [%]");
+  std::vector<Json> panels;
+  for (const auto& m : orderedKeys(modes, {"2d+3d", "3d", "2d"})) {
+    const std::string w = where + ".modes." + m;
+    std::vector<std::string> row = {m, percent(number(modes.at(m), "accuracy", w))};
+    const Json& pc = object(modes.at(m), "per_class", w);
+    for (const auto& c : classes) row.push_back(pc.contains(c) && pc.at(c).is_number() ? percent(pc.at(c).get<double>()) : "–");
+    t.rows.push_back(row);
+    if (modes.at(m).contains("confusion"))
+      panels.push_back(confusionPanelOf(modeLabel(m), confusionOf(modes.at(m).at("confusion"), w + ".confusion"), true, false));
+  }
+  s.tables.push_back(t);
+  if (!panels.empty()) {
+    Figure fig;
+    fig.id = "categorization_real_confusion";
+    fig.title = "Real mOSD segments: confusion matrices";
+    fig.caption = "Beyond the dissertation's qualitative Fig. 23: every labelled object of the real "
+                  "clouds is one test view; rows normalised.";
+    fig.sources = {f.relPath("categorization.json")};
+    fig.command = t.command;
+    const double n = static_cast<double>(panels.size());
+    fig.spec = figureSpec(panels, 1, static_cast<int>(panels.size()), 4.2 * n + 0.5, 3.8);
+    s.figures.push_back(fig);
+  } else {
+    s.skipped.push_back("real mOSD confusion matrices: categorization.json real.modes has no 'confusion'");
+  }
+}
+
+}  // namespace
+
+std::optional<Section> readCategorization(Folder& f) {
+  Json summary, cat;
+  const bool has_cat = f.has("categorization.json");
+  if (has_cat) {
+    cat = f.json("categorization.json");
+    const std::string w = f.path("categorization.json");
+    if (!cat.is_object()) throw IoError(w, "expected a JSON object");
+    const std::string exp = requireJson<std::string>(cat, "experiment", w);
+    if (exp != "categorization") throw IoError(w, "field 'experiment' is '" + exp + "', expected 'categorization'");
+  }
+  if (f.has("summary.json")) {
+    Json j = readJsonFile(f.path("summary.json"));
+    if (j.is_object() && j.contains("modes") && j.contains("descriptors")) {
+      summary = j;
+      f.used.insert("summary.json");
+    } else if (has_cat) {
+      throw IoError(f.path("summary.json"), "not the summary of the categorization experiment next to it "
+                                           "(no 'modes' and 'descriptors')");
+    }
+  }
+  if (!has_cat && summary.is_null()) return std::nullopt;
+
+  Section s;
+  s.experiment = "categorization";
+  s.dir = f.rel;
+  s.title = "Categorization (chapter 2, sec. 2.6): " + f.display();
+  const Json& res = summary.is_null() ? cat : summary;
+  const std::string res_name = summary.is_null() ? "categorization.json" : "summary.json";
+  const std::string res_where = f.path(res_name);
+  std::vector<std::string> classes;
+  if (res.contains("classes")) classes = strings(res, "classes", res_where);
+  else if (has_cat) classes = strings(cat, "classes", f.path("categorization.json"));
+  s.provenance.push_back(std::string("written by `") + kCommand + "`" +
+                         (has_cat ? " (categorization.json: experiment = categorization)" : ""));
+  if (res.contains("splits")) s.provenance.push_back("random object-wise splits: " + jsonScalar(res["splits"]));
+  s.provenance.push_back(std::to_string(classes.size()) + " classes" +
+                         (classes.empty() ? std::string() : ": " + jsonScalar(Json(classes))));
+  if (has_cat) {
+    for (const char* k : {"quick", "features", "peer_features", "excluded_classes", "excluded_failed_views",
+                          "train_seconds_per_split"})
+      if (cat.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(cat[k]));
+  }
+  s.tables.push_back(table3(res, res_where, f.relPath(res_name)));
+  s.figures.push_back(table3Bars(res, res_where, f.relPath(res_name)));
+  if (has_cat) {
+    s.tables.push_back(table4(cat, classes, f.path("categorization.json"), f.relPath("categorization.json")));
+  } else {
+    s.skipped.push_back("Table 4 (results by class): categorization.json not in " + f.display() +
+                        " (summary.json has no per-class values)");
+  }
+  rocFigure(s, f);
+  confusionFigures(s, f);
+  curveFigures(s, f, has_cat ? &cat : nullptr);
+  if (has_cat && cat.contains("real") && !cat["real"].is_null()) realSection(s, f, cat);
+  else s.skipped.push_back("real mOSD segments (sec. 2.6.4): not in this run (no --real-mosd)");
+
+  // The CSV twins of the JSON files and the feature files belong to this output.
+  std::vector<std::string> twins;
+  for (const auto& name : f.files) {
+    const bool twin = name == "accuracy.csv" || (name.rfind("confusion_", 0) == 0 && name.size() > 4 &&
+                                                 name.substr(name.size() - 4) == ".csv") ||
+                      (name.rfind("roc_", 0) == 0 && name.substr(name.size() - 4) == ".csv") ||
+                      name == "curve_train_objects.csv" || name == "curve_train_views.csv";
+    const bool feat = name == "features.mopfeat" || name == "peers.mopfeat";
+    if ((twin || feat) && !f.used.count(name)) {
+      twins.push_back(name);
+      f.used.insert(name);
+    }
+  }
+  if (!twins.empty())
+    s.provenance.push_back("also in this output (the same data as CSV, and the feature files): " +
+                           jsonScalar(Json(twins)));
+  return s;
+}
+
+}  // namespace mop::report::detail

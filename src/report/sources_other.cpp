@@ -1,0 +1,543 @@
+// The outputs of `mop experiment active|rotation|vtm|segmentation` (docs/active.md,
+// docs/segment.md), `mop eval-seg --json` and `mop scene --out` (docs/scene.md).
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sources.hpp"
+
+namespace mop::report::detail {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string worldText(const Json& j) {
+  std::string s = "world: " + jsonScalar(j.value("world", Json("?")));
+  if (j.contains("sim") && j["sim"].is_object()) s += ", set " + jsonScalar(j["sim"].value("set", Json("?")));
+  if (j.contains("objects")) s += ", " + jsonScalar(j["objects"]) + " objects";
+  return s;
+}
+
+std::vector<double> iota(std::size_t n) {
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(i);
+  return x;
+}
+
+}  // namespace
+
+std::optional<Section> readActive(Folder& f) {
+  const std::string name = "active.json";
+  if (!f.has(name)) return std::nullopt;
+  const Json j = f.json(name);
+  const std::string where = f.path(name);
+  if (!j.is_object()) throw IoError(where, "expected a JSON object");
+  const std::string exp = requireJson<std::string>(j, "experiment", where);
+  if (exp != "active") throw IoError(where, "field 'experiment' is '" + exp + "', expected 'active'");
+  const Json& conds = array(j, "conditions", where);
+  if (conds.empty()) throw IoError(where, "field 'conditions': empty");
+  Section s;
+  s.experiment = "active";
+  s.dir = f.rel;
+  s.title = "Active in-hand recognition (chapter 3, sec. 3.6.1): " + f.display();
+  s.provenance.push_back("written by `mop experiment active` (active.json: experiment = active)");
+  s.provenance.push_back(worldText(j));
+  for (const char* k : {"keyframes", "trials_per_object", "iterations"})
+    if (j.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(j[k]));
+  for (const char* csv : {"active_accuracy.csv", "active_entropy.csv"})
+    if (f.has(csv)) f.used.insert(csv);
+
+  std::vector<Series> acc, ent;
+  std::size_t n_iter = 0;
+  struct Row {
+    std::string name;
+    std::vector<double> acc, ent;
+    int trials;
+  };
+  std::vector<Row> rows;
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    const std::string w = where + ": conditions[" + std::to_string(i) + "]";
+    Row r;
+    r.name = requireJson<std::string>(conds[i], "name", w);
+    r.acc = numbers(conds[i], "accuracy", w);
+    r.ent = numbers(conds[i], "entropy", w);
+    r.trials = conds[i].contains("trials") ? static_cast<int>(number(conds[i], "trials", w)) : 0;
+    if (r.acc.empty() || r.acc.size() != r.ent.size())
+      throw IoError(w, "accuracy and entropy must be non-empty and of equal length");
+    if (n_iter != 0 && r.acc.size() != n_iter) throw IoError(w, "conditions have different iteration counts");
+    n_iter = r.acc.size();
+    Series a = conditionStyle(r.name);
+    a.label = r.name;
+    a.x = iota(n_iter);
+    a.y = r.acc;
+    acc.push_back(a);
+    Series e = a;
+    e.y = r.ent;
+    ent.push_back(e);
+    rows.push_back(r);
+  }
+  Figure fa;
+  fa.id = "active_accuracy";
+  fa.title = "Iteration accuracy";
+  fa.thesis = "Fig. 43";
+  fa.caption = "Fraction of trials whose decision is the held object after each view (iteration 0 = "
+               "the first view), per condition: particle filter (pf) or kNN on keyframes, planned or "
+               "random views, squares = boosting. " + worldText(j) + ".";
+  fa.sources = {f.relPath(name)};
+  fa.command = "mop experiment active";
+  Json pa = linesPanel("", "iteration", "accuracy", acc, std::make_pair(0.0, 1.02), "lower right");
+  pa["legend_columns"] = 2;
+  fa.spec = figureSpec({pa}, 1, 1, 6.8, 4.8, "Fig. 43 counterpart: iteration accuracy");
+  s.figures.push_back(fa);
+  Figure fe = fa;
+  fe.id = "active_entropy";
+  fe.title = "Iteration entropy";
+  fe.thesis = "Fig. 44";
+  fe.caption = "Mean entropy of the object distribution after each view [nats] (H = −Σ p log p), "
+               "per condition. " + worldText(j) + ".";
+  Json pe = linesPanel("", "iteration", "entropy [nats]", ent, std::nullopt, "upper right");
+  pe["legend_columns"] = 2;
+  fe.spec = figureSpec({pe}, 1, 1, 6.8, 4.8, "Fig. 44 counterpart: iteration entropy");
+  s.figures.push_back(fe);
+
+  Table t;
+  t.id = "active_table";
+  t.title = "Accuracy after the first view and after k actions, entropy at the end";
+  t.thesis = "Fig. 43, 44";
+  t.caption = "Values of Fig. 43/44 at selected iterations.";
+  t.sources = {f.relPath(name)};
+  t.command = "mop experiment active";
+  std::vector<std::size_t> its;
+  for (std::size_t k : {0, 1, 2, 3, 5, 10, 15, 20, 30, 50})
+    if (k < n_iter) its.push_back(k);
+  if (its.empty() || its.back() != n_iter - 1) its.push_back(n_iter - 1);
+  t.header = {"condition", "trials"};
+  for (auto k : its) t.header.push_back("acc. @" + std::to_string(k));
+  t.header.push_back("entropy @" + std::to_string(n_iter - 1) + " [nats]");
+  for (const auto& r : rows) {
+    std::vector<std::string> row = {r.name, std::to_string(r.trials)};
+    for (auto k : its) row.push_back(fixed(r.acc[k], 2));
+    row.push_back(fixed(r.ent.back(), 3));
+    t.rows.push_back(row);
+  }
+  s.tables.push_back(t);
+
+  // Fig. 49: the viewpoints visited during the trials (dot size = iteration).
+  std::vector<Json> panels;
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    const std::string cname = rows[i].name;
+    if (cname != "pf+planned" && cname != "pf+random") continue;
+    if (!conds[i].contains("viewpoints_deg")) continue;
+    const std::string w = where + ": conditions[" + std::to_string(i) + "].viewpoints_deg";
+    const Json& trials = array(conds[i], "viewpoints_deg", where + ": conditions[" + std::to_string(i) + "]");
+    Json xs = Json::array(), ys = Json::array(), ss = Json::array(), cs = Json::array();
+    const std::size_t shown = std::min<std::size_t>(trials.size(), 10);
+    for (std::size_t t2 = 0; t2 < shown; ++t2) {
+      if (!trials[t2].is_array()) throw IoError(w, "expected an array of [theta, phi] per trial");
+      for (std::size_t k = 0; k < trials[t2].size(); ++k) {
+        const Json& vp = trials[t2][k];
+        if (!vp.is_array() || vp.size() != 2 || !vp[0].is_number() || !vp[1].is_number())
+          throw IoError(w, "expected [theta, phi] pairs [deg]");
+        xs.push_back(vp[1].get<double>());
+        ys.push_back(vp[0].get<double>());
+        ss.push_back(8.0 + 6.0 * static_cast<double>(k));
+        cs.push_back(static_cast<double>(k));
+      }
+    }
+    Json p = {{"type", "scatter"},
+              {"title", cname + " (" + std::to_string(shown) + " trials)"},
+              {"xlabel", "azimuth φ [deg]"},
+              {"ylabel", "elevation θ [deg]"},
+              {"x", xs},
+              {"y", ys},
+              {"sizes", ss},
+              {"colors", cs},
+              {"colorbar", "iteration"}};
+    panels.push_back(p);
+  }
+  if (!panels.empty()) {
+    Figure fv;
+    fv.id = "active_viewpoints";
+    fv.title = "Viewpoints visited during recognition trials";
+    fv.thesis = "Fig. 49";
+    fv.caption = "Viewpoints (θ, φ) of the first 10 trials of the particle-filter conditions, dot size "
+                 "and colour = iteration; planned views versus random ones.";
+    fv.sources = {f.relPath(name)};
+    fv.command = "mop experiment active";
+    fv.spec = figureSpec(panels, 1, static_cast<int>(panels.size()), 5.5 * static_cast<double>(panels.size()), 4.4);
+    s.figures.push_back(fv);
+  } else {
+    s.skipped.push_back("Fig. 49 (viewpoints of the trials): no pf+planned / pf+random viewpoints in active.json");
+  }
+  return s;
+}
+
+std::optional<Section> readRotation(Folder& f) {
+  const std::string name = "rotation.json";
+  if (!f.has(name)) return std::nullopt;
+  const Json j = f.json(name);
+  const std::string where = f.path(name);
+  const std::vector<double> offsets = numbers(j, "offsets_deg", where);
+  const Json& conds = object(j, "conditions", where);
+  if (offsets.empty() || conds.empty()) throw IoError(where, "no offsets or no conditions");
+  Section s;
+  s.experiment = "rotation";
+  s.dir = f.rel;
+  s.title = "Sensitivity to grasp changes (sec. 3.6.1.2): " + f.display();
+  s.provenance.push_back("written by `mop experiment rotation` (file name rotation.json; the file "
+                         "does not record the command)");
+  s.provenance.push_back(worldText(j));
+  if (f.has("rotation.csv")) f.used.insert("rotation.csv");
+  std::vector<Series> series;
+  Table t;
+  t.id = "rotation_table";
+  t.title = "Accuracy after the last iteration per grasp rotation";
+  t.thesis = "Fig. 45";
+  t.sources = {f.relPath(name)};
+  t.command = "mop experiment rotation";
+  t.header = {"condition"};
+  for (double o : offsets) t.header.push_back(fixed(o, 0) + "°");
+  for (const auto& [c, v] : conds.items()) {
+    if (!v.is_array() || v.size() != offsets.size())
+      throw IoError(where, "conditions." + c + ": expected " + std::to_string(offsets.size()) +
+                               " accuracies (one per offset)");
+    Series sr = conditionStyle(c);
+    sr.label = c;
+    sr.x = offsets;
+    std::vector<std::string> row = {c};
+    for (const auto& a : v) {
+      if (!a.is_number()) throw IoError(where, "conditions." + c + ": expected numbers");
+      sr.y.push_back(a.get<double>());
+      row.push_back(fixed(a.get<double>(), 2));
+    }
+    series.push_back(sr);
+    t.rows.push_back(row);
+  }
+  Figure fig;
+  fig.id = "rotation_accuracy";
+  fig.title = "Accuracy after the last iteration for different amounts of object rotation";
+  fig.thesis = "Fig. 45";
+  fig.caption = "The object turned in the hand about the hand's z axis by the offset after learning; "
+                "accuracy after the last view per condition. " + worldText(j) + ".";
+  fig.sources = {f.relPath(name)};
+  fig.command = "mop experiment rotation";
+  Json p = linesPanel("", "grasp rotation [deg]", "accuracy", series, std::make_pair(0.0, 1.02), "lower left");
+  p["xticks"] = offsets;
+  fig.spec = figureSpec({p}, 1, 1, 6.4, 4.6, "Fig. 45 counterpart: accuracy vs grasp rotation");
+  s.figures.push_back(fig);
+  s.tables.push_back(t);
+  return s;
+}
+
+std::optional<Section> readVtm(Folder& f) {
+  const std::string name = "vtm.json";
+  if (!f.has(name)) return std::nullopt;
+  const Json j = f.json(name);
+  const std::string where = f.path(name);
+  const std::vector<std::string> objects = strings(j, "objects_names", where);
+  const Json& offs = array(j, "offsets", where);
+  if (objects.empty() || offs.empty()) throw IoError(where, "no objects or no offsets");
+  Section s;
+  s.experiment = "vtm";
+  s.dir = f.rel;
+  s.title = "View-Transition-Map recognition (sec. 3.2.5): " + f.display();
+  s.provenance.push_back("written by `mop experiment vtm` (file name vtm.json; the file does not "
+                         "record the command)");
+  s.provenance.push_back(worldText(j));
+  std::vector<double> xs, ys;
+  Table t;
+  t.id = "vtm_table";
+  t.title = "VTM recognition accuracy per grasp rotation";
+  t.thesis = "Fig. 34";
+  t.sources = {f.relPath(name)};
+  t.command = "mop experiment vtm";
+  t.header = {"grasp rotation [deg]", "accuracy", "trials without decision"};
+  std::vector<std::string> cols = objects;
+  cols.push_back("(none)");
+  for (std::size_t i = 0; i < offs.size(); ++i) {
+    const std::string w = where + ": offsets[" + std::to_string(i) + "]";
+    const double off = number(offs[i], "offset_deg", w), acc = number(offs[i], "accuracy", w);
+    const auto conf = countMatrix(array(offs[i], "confusion", w), objects.size(), objects.size() + 1, w + ".confusion");
+    double none = 0;
+    for (const auto& r : conf) none += r.back();
+    xs.push_back(off);
+    ys.push_back(acc);
+    t.rows.push_back({fixed(off, 0), fixed(acc, 3), fixed(none, 0)});
+    Figure fig;
+    char id[64];
+    std::snprintf(id, sizeof id, "vtm_confusion_%+.0f", off);
+    fig.id = id;
+    for (char& c : fig.id)
+      if (c == '+') c = 'p';
+      else if (c == '-') c = 'm';
+    fig.thesis = std::abs(off) < 1e-9 ? "Fig. 32" : (std::abs(off - 30) < 1e-9 ? "Fig. 33" : "");
+    fig.title = "Confusion matrix for VTM recognition, object rotated by " + fixed(off, 0) + "°";
+    fig.caption = "Rows: the held object; columns: the decision after the trial ('(none)': no "
+                  "decision); rows normalised. Accuracy " + fixed(acc, 3) + ". " + worldText(j) + ".";
+    fig.sources = {f.relPath(name)};
+    fig.command = "mop experiment vtm";
+    const bool annotate = objects.size() <= 30;
+    Json p = confusionPanel("", conf, objects, cols, annotate, true);
+    p["xlabel"] = "decision";
+    p["ylabel"] = "held object";
+    p["cmap"] = "Reds";
+    const double side = std::max(4.5, 0.3 * static_cast<double>(objects.size()) + 2.5);
+    fig.spec = figureSpec({p}, 1, 1, side + 1, side, fig.title);
+    s.figures.push_back(fig);
+  }
+  s.tables.push_back(t);
+  if (xs.size() >= 2) {
+    Series sr;
+    sr.label = "VTM";
+    sr.x = xs;
+    sr.y = ys;
+    sr.marker = "o";
+    Figure fig;
+    fig.id = "vtm_accuracy_vs_rotation";
+    fig.title = "VTM recognition performance for different amounts of object rotation";
+    fig.thesis = "Fig. 34";
+    fig.caption = "Accuracy of View-Transition-Map recognition with the object turned in the hand. " + worldText(j) + ".";
+    fig.sources = {f.relPath(name)};
+    fig.command = "mop experiment vtm";
+    Json p = linesPanel("", "grasp rotation [deg]", "accuracy", {sr}, std::make_pair(0.0, 1.02), "lower left");
+    p["xticks"] = xs;
+    fig.spec = figureSpec({p}, 1, 1, 6.0, 4.4, "Fig. 34 counterpart: VTM accuracy vs rotation");
+    s.figures.push_back(fig);
+  } else {
+    s.skipped.push_back("Fig. 34 (accuracy vs rotation): vtm.json has a single offset (run with --offsets)");
+  }
+  return s;
+}
+
+std::optional<Section> readSegmentation(Folder& f) {
+  const std::string name = "segmentation_inhand.json";
+  if (!f.has(name)) return std::nullopt;
+  const Json j = f.json(name);
+  const std::string where = f.path(name);
+  const std::string exp = requireJson<std::string>(j, "experiment", where);
+  if (exp != "segmentation") throw IoError(where, "field 'experiment' is '" + exp + "', expected 'segmentation'");
+  const Json& in = object(j, "inhand", where);
+  Section s;
+  s.experiment = "segmentation";
+  s.dir = f.rel;
+  s.title = "In-hand figure/ground segmentation (sec. 3.1.2): " + f.display();
+  s.provenance.push_back("written by `mop experiment segmentation` (segmentation_inhand.json: experiment = segmentation)");
+  for (const char* k : {"source", "stereo", "self_model", "seed", "encoder_noise_deg", "views_replaced_object_hidden", "note"})
+    if (in.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(in[k]));
+  Table t;
+  t.id = "segmentation_table";
+  t.title = "Mask quality against the exact mask";
+  t.caption = "IoU of the segmented mask with the true object mask per view group; mean_ms is the "
+              "wall time per image in that run (the speed figure is bench_segment's).";
+  t.sources = {f.relPath(name)};
+  t.command = "mop experiment segmentation";
+  t.header = {"group", "views", "failed", "mean IoU", "median IoU", "min IoU", "views ≥ 0.9", "IoU w/o robot",
+              "ms/image"};
+  std::vector<std::string> cats;
+  std::vector<double> mean, median;
+  auto row = [&](const std::string& g, const Json& v, const std::string& w) {
+    const double views = number(v, "views", w);
+    std::vector<std::string> r = {g, fixed(views, 0), fixed(optionalNumber(v, "failed"), 0)};
+    if (views > 0) {
+      r.push_back(fixed(number(v, "mean_iou", w), 3));
+      r.push_back(fixed(optionalNumber(v, "median_iou"), 3));
+      r.push_back(fixed(optionalNumber(v, "min_iou"), 3));
+      r.push_back(percent(optionalNumber(v, "fraction_iou_ge_0_9"), 0) + " %");
+      r.push_back(fixed(optionalNumber(v, "mean_iou_ignoring_robot"), 3));
+      r.push_back(fixed(optionalNumber(v, "mean_ms"), 1));
+      cats.push_back(g);
+      mean.push_back(number(v, "mean_iou", w));
+      median.push_back(optionalNumber(v, "median_iou"));
+    } else {
+      for (int k = 0; k < 6; ++k) r.push_back("–");
+    }
+    t.rows.push_back(r);
+  };
+  if (in.contains("groups"))
+    for (const auto& [g, v] : object(in, "groups", where + ": inhand").items()) row(g, v, where + ": inhand.groups." + g);
+  row("all", in, where + ": inhand");
+  s.tables.push_back(t);
+  if (!cats.empty()) {
+    for (double& m : median)
+      if (std::isnan(m)) m = 0;
+    Figure fig;
+    fig.id = "segmentation_iou";
+    fig.title = "In-hand segmentation: mean and median IoU per group";
+    fig.caption = "The dissertation reports no IoU (sec. 3.1.2 shows examples, Fig. 26).";
+    fig.sources = {f.relPath(name)};
+    fig.command = "mop experiment segmentation";
+    fig.spec = figureSpec({barsPanel("", "IoU", cats, {{"mean IoU", mean}, {"median IoU", median}}, {},
+                                     std::make_pair(0.0, 1.0))},
+                          1, 1, std::max(5.0, 1.1 * static_cast<double>(cats.size()) + 2), 4.2,
+                          "Segmentation quality (IoU)");
+    s.figures.push_back(fig);
+  }
+  const std::string png = "segmentation_inhand_examples.png";
+  if (f.has(png)) {
+    f.used.insert(png);
+    cv::Mat img = cv::imread(f.path(png), cv::IMREAD_COLOR);
+    if (img.empty()) throw IoError(f.path(png), "not a readable PNG image");
+    Figure fig;
+    fig.id = "segmentation_examples";
+    fig.title = "Segmentation examples";
+    fig.thesis = "Fig. 26";
+    fig.caption = "Rows: example views (left: eye image with the expected-object boxes and the mask "
+                  "contour; right: the pixels kept), as written by the experiment.";
+    fig.sources = {f.relPath(png)};
+    fig.command = "mop experiment segmentation";
+    fig.image = img;
+    s.figures.push_back(fig);
+  } else {
+    s.skipped.push_back("Fig. 26 (segmentation examples): " + png + " not in " + f.display());
+  }
+  return s;
+}
+
+std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Json& doc) {
+  if (!doc.is_object() || !doc.contains("clouds") || !doc.contains("summary") || !doc.contains("options"))
+    return std::nullopt;
+  const std::string where = f.path(name);
+  Section s;
+  s.experiment = "eval-seg";
+  s.dir = f.rel;
+  s.title = "Table-top segmentation on labelled clouds (sec. 2.6.4): " + f.relPath(name);
+  s.provenance.push_back("written by `mop eval-seg DIR --json > " + name +
+                         "` (recognised by its fields clouds/summary/options; the command line is "
+                         "not recorded)");
+  s.provenance.push_back("clouds: " + std::to_string(array(doc, "clouds", where).size()));
+  std::vector<std::pair<std::string, const Json*>> methods = {{"mop mean shift", &object(doc, "summary", where)}};
+  if (doc.contains("peers"))
+    for (const auto& [p, v] : object(doc, "peers", where).items())
+      methods.push_back({p, &object(v, "summary", where + ": peers." + p)});
+  Table t;
+  t.id = "evalseg_table_" + fs::path(name).stem().string();
+  t.title = "Segmentation of the labelled clouds per subset";
+  t.caption = "found: objects whose best candidate has IoU ≥ 0.5; recall = found / objects; precision: "
+              "candidates matching an object; over/under: over- and under-segmented objects; ms: wall "
+              "time per cloud in that run (docs/scene.md).";
+  t.sources = {f.relPath(name)};
+  t.command = "mop eval-seg";
+  t.header = {"subset", "method", "clouds", "objects", "found", "recall", "precision", "over", "under",
+              "mean IoU", "ms/cloud"};
+  std::vector<std::string> order = {"boxes", "stacked", "occluded", "cylindrical", "other", "all"};
+  std::set<std::string> subsets;
+  for (const auto& m : methods)
+    for (const auto& [k, v] : m.second->items()) subsets.insert(k);
+  for (const auto& k : subsets)
+    if (std::find(order.begin(), order.end(), k) == order.end()) order.insert(order.end() - 1, k);
+  std::vector<std::string> cats;
+  std::vector<std::pair<std::string, std::vector<double>>> groups;
+  for (const auto& m : methods) groups.push_back({m.first, {}});
+  for (const auto& sub : order) {
+    if (!subsets.count(sub)) continue;
+    cats.push_back(sub);
+    for (std::size_t mi = 0; mi < methods.size(); ++mi) {
+      const Json& sm = *methods[mi].second;
+      if (!sm.contains(sub)) {
+        groups[mi].second.push_back(std::nan(""));
+        continue;
+      }
+      const std::string w = where + ": " + methods[mi].first + " summary." + sub;
+      const Json& v = sm.at(sub);
+      t.rows.push_back({sub, methods[mi].first, fixed(optionalNumber(v, "clouds"), 0),
+                        fixed(number(v, "objects", w), 0), fixed(number(v, "found", w), 0),
+                        fixed(number(v, "recall", w), 3), fixed(number(v, "precision", w), 3),
+                        fixed(optionalNumber(v, "over_segmented"), 0), fixed(optionalNumber(v, "under_segmented"), 0),
+                        fixed(number(v, "mean_iou", w), 3), fixed(optionalNumber(v, "ms"), 0)});
+      groups[mi].second.push_back(number(v, "mean_iou", w));
+    }
+  }
+  if (cats.empty()) throw IoError(where, "field 'summary': no subsets");
+  s.tables.push_back(t);
+  Figure fig;
+  fig.id = "evalseg_iou_" + fs::path(name).stem().string();
+  fig.title = "Table-top segmentation: mean IoU per subset and method";
+  fig.caption = "Mean over objects of the best candidate IoU; mop's mean-shift pipeline (sec. 2.6.4) "
+                "and the PCL peers of the same run. The dissertation gives no numbers for this step.";
+  fig.sources = {f.relPath(name)};
+  fig.command = "mop eval-seg";
+  fig.spec = figureSpec({barsPanel("", "mean IoU", cats, groups, {}, std::make_pair(0.0, 1.0))}, 1, 1,
+                        std::max(5.5, 1.2 * static_cast<double>(cats.size()) + 2), 4.2, "Segmentation of labelled clouds");
+  s.figures.push_back(fig);
+  return s;
+}
+
+std::optional<Section> readScenes(Folder& f, int max_images) {
+  std::vector<std::string> stems;
+  for (const auto& n : f.files) {
+    const std::string suffix = "_scene.json";
+    if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      const std::string stem = n.substr(0, n.size() - suffix.size());
+      const Json j = readJsonFile(f.path(n));
+      if (!j.is_object() || j.value("format", "") != "mop-scene-candidates") continue;  // not ours
+      f.used.insert(n);
+      stems.push_back(stem);
+    }
+  }
+  if (stems.empty()) return std::nullopt;
+  Section s;
+  s.experiment = "scene";
+  s.dir = f.rel;
+  s.title = "Table-top scenes (sec. 2.6.4): " + f.display();
+  s.provenance.push_back("written by `mop scene CLOUD --out DIR` (format mop-scene-candidates)");
+  std::vector<cv::Mat> tiles;
+  std::vector<std::string> sources, without_image;
+  const int tile_w = 320;
+  for (const auto& stem : stems) {
+    const std::string png = stem + "_scene.png";
+    if (!f.has(png)) {
+      without_image.push_back(stem);
+      continue;
+    }
+    f.used.insert(png);
+    if (static_cast<int>(tiles.size()) >= max_images) continue;
+    cv::Mat img = cv::imread(f.path(png), cv::IMREAD_COLOR);
+    if (img.empty()) throw IoError(f.path(png), "not a readable PNG image");
+    cv::Mat tile;
+    cv::resize(img, tile, cv::Size(tile_w, std::max(1, img.rows * tile_w / img.cols)), 0, 0, cv::INTER_AREA);
+    cv::Mat framed(tile.rows + 22, tile_w, CV_8UC3, cv::Scalar(255, 255, 255));
+    tile.copyTo(framed(cv::Rect(0, 22, tile.cols, tile.rows)));
+    cv::putText(framed, stem, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    tiles.push_back(framed);
+    sources.push_back(f.relPath(png));
+  }
+  if (!without_image.empty())
+    s.skipped.push_back("scene images of " + jsonScalar(Json(without_image)) +
+                        ": no <stem>_scene.png (unorganized clouds give no image)");
+  if (static_cast<int>(sources.size()) < static_cast<int>(stems.size() - without_image.size()))
+    s.skipped.push_back("scene mosaic: only the first " + std::to_string(max_images) + " of " +
+                        std::to_string(stems.size() - without_image.size()) + " images shown");
+  if (!tiles.empty()) {
+    // Mosaic: 3 tiles per row, rows padded to the tallest tile.
+    const int per_row = std::min<int>(3, static_cast<int>(tiles.size()));
+    std::vector<cv::Mat> rows;
+    for (std::size_t i = 0; i < tiles.size(); i += static_cast<std::size_t>(per_row)) {
+      int h = 0;
+      for (std::size_t k = i; k < std::min(tiles.size(), i + per_row); ++k) h = std::max(h, tiles[k].rows);
+      cv::Mat row(h, tile_w * per_row, CV_8UC3, cv::Scalar(255, 255, 255));
+      for (std::size_t k = i; k < std::min(tiles.size(), i + per_row); ++k)
+        tiles[k].copyTo(row(cv::Rect(static_cast<int>(k - i) * tile_w, 0, tile_w, tiles[k].rows)));
+      rows.push_back(row);
+    }
+    cv::Mat mosaic;
+    cv::vconcat(rows, mosaic);
+    Figure fig;
+    fig.id = "scene_mosaic" + std::string(f.rel == "." ? "" : "_" + fs::path(f.rel).filename().string());
+    fig.title = "Object candidates in table-top scenes";
+    fig.thesis = "Fig. 23";
+    fig.caption = "The annotated images of `mop scene` (boxes, and with --model the class and its "
+                  "confidence in [−1, 1]), tiled with OpenCV.";
+    fig.sources = sources;
+    fig.command = "mop scene";
+    fig.image = mosaic;
+    s.figures.push_back(fig);
+  }
+  return s;
+}
+
+}  // namespace mop::report::detail
