@@ -261,6 +261,8 @@ std::vector<ThesisItem> thesisItems() {
       {"Fig. 43", "iteration accuracy of the recognition conditions", "mop experiment active", {}},
       {"Fig. 44", "iteration entropy of the recognition conditions", "mop experiment active", {}},
       {"Fig. 45", "accuracy after the last iteration vs grasp rotation", "mop experiment rotation", {}},
+      {"Fig. 47", "recognition accuracy on the iCub's object sets", "mop experiment active --world sim --set office8|teaboxes|cups-dots", {}},
+      {"Fig. 48", "accuracy per object after the last iteration", "mop experiment active", {}},
       {"Fig. 49", "viewpoints visited during recognition trials", "mop experiment active", {}},
   };
 }

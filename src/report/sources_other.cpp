@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -81,10 +82,14 @@ std::optional<Section> readActive(Folder& f) {
     ent.push_back(e);
     rows.push_back(r);
   }
+  // The box world and the rendered boxes24 set are the simulation of sec. 3.6.1 (Fig. 43/44);
+  // the other rendered sets stand in for the real iCub sets of sec. 3.6.2 (Fig. 47).
+  const bool sim_boxes = j.value("world", "") != "sim" ||
+                         (j.contains("sim") && j["sim"].is_object() && j["sim"].value("set", "") == "boxes24");
   Figure fa;
   fa.id = "active_accuracy";
   fa.title = "Iteration accuracy";
-  fa.thesis = "Fig. 43";
+  fa.thesis = sim_boxes ? "Fig. 43" : "Fig. 47";
   fa.caption = "Fraction of trials whose decision is the held object after each view (iteration 0 = "
                "the first view), per condition: particle filter (pf) or kNN on keyframes, planned or "
                "random views, squares = boosting. " + worldText(j) + ".";
@@ -92,23 +97,23 @@ std::optional<Section> readActive(Folder& f) {
   fa.command = "mop experiment active";
   Json pa = linesPanel("", "iteration", "accuracy", acc, std::make_pair(0.0, 1.02), "lower right");
   pa["legend_columns"] = 2;
-  fa.spec = figureSpec({pa}, 1, 1, 6.8, 4.8, "Fig. 43 counterpart: iteration accuracy");
+  fa.spec = figureSpec({pa}, 1, 1, 6.8, 4.8, fa.thesis + " counterpart: iteration accuracy");
   s.figures.push_back(fa);
   Figure fe = fa;
   fe.id = "active_entropy";
   fe.title = "Iteration entropy";
-  fe.thesis = "Fig. 44";
+  fe.thesis = sim_boxes ? "Fig. 44" : "";
   fe.caption = "Mean entropy of the object distribution after each view [nats] (H = −Σ p log p), "
                "per condition. " + worldText(j) + ".";
   Json pe = linesPanel("", "iteration", "entropy [nats]", ent, std::nullopt, "upper right");
   pe["legend_columns"] = 2;
-  fe.spec = figureSpec({pe}, 1, 1, 6.8, 4.8, "Fig. 44 counterpart: iteration entropy");
+  fe.spec = figureSpec({pe}, 1, 1, 6.8, 4.8, "Iteration entropy");
   s.figures.push_back(fe);
 
   Table t;
   t.id = "active_table";
   t.title = "Accuracy after the first view and after k actions, entropy at the end";
-  t.thesis = "Fig. 43, 44";
+  t.thesis = sim_boxes ? "Fig. 43, 44" : "Fig. 47";
   t.caption = "Values of Fig. 43/44 at selected iterations.";
   t.sources = {f.relPath(name)};
   t.command = "mop experiment active";
@@ -127,52 +132,90 @@ std::optional<Section> readActive(Folder& f) {
   }
   s.tables.push_back(t);
 
-  // Fig. 49: the viewpoints visited during the trials (dot size = iteration).
+  // Per object (trials are stored object by object, trials_per_object each): Fig. 48, the
+  // accuracy after the last view per object and condition, and Fig. 49, the viewpoints visited
+  // during the planned particle-filter trials of each object (dot size = iteration).
+  std::vector<std::string> objects;
+  if (j.contains("object_names")) objects = strings(j, "object_names", where);
+  const int per_object = j.contains("trials_per_object") ? static_cast<int>(number(j, "trials_per_object", where)) : 0;
+  if (objects.empty() || per_object < 1) {
+    s.skipped.push_back("Fig. 48, 49 (per-object results): active.json has no object_names / trials_per_object");
+    return s;
+  }
+  const std::size_t K = objects.size(), T = static_cast<std::size_t>(per_object);
+  std::vector<std::pair<std::string, std::vector<double>>> per_object_acc;
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    if (rows[i].name.find("boost") != std::string::npos || !conds[i].contains("confusion")) continue;
+    const std::string w = where + ": conditions[" + std::to_string(i) + "]";
+    const auto conf = countMatrix(array(conds[i], "confusion", w), K, K, w + ".confusion");
+    std::vector<double> acc_o;
+    for (std::size_t o = 0; o < K; ++o) {
+      double row = 0;
+      for (double c : conf[o]) row += c;
+      acc_o.push_back(row > 0 ? conf[o][o] / row : std::nan(""));
+    }
+    per_object_acc.push_back({rows[i].name, acc_o});
+  }
+  if (!per_object_acc.empty()) {
+    Figure fo;
+    fo.id = "active_accuracy_per_object";
+    fo.title = "Accuracy per object after the last view";
+    fo.thesis = "Fig. 48";
+    fo.caption = "Fraction of each object's trials decided correctly after the last view (from the "
+                 "conditions' confusion matrices), conditions without boosting; the dissertation's "
+                 "Fig. 48 shows this for one object (the unmarked cup).";
+    fo.sources = {f.relPath(name)};
+    fo.command = "mop experiment active";
+    fo.spec = figureSpec({barsPanel("", "accuracy", objects, per_object_acc, {}, std::make_pair(0.0, 1.05))}, 1, 1,
+                         std::max(6.5, 0.5 * static_cast<double>(K * per_object_acc.size()) / 2 + 3), 4.4,
+                         "Accuracy per object after " + std::to_string(n_iter - 1) + " iterations");
+    fo.spec["panels"][0]["legend_columns"] = 2;
+    s.figures.push_back(fo);
+  }
   std::vector<Json> panels;
   for (std::size_t i = 0; i < conds.size(); ++i) {
-    const std::string cname = rows[i].name;
-    if (cname != "pf+planned" && cname != "pf+random") continue;
-    if (!conds[i].contains("viewpoints_deg")) continue;
+    if (rows[i].name != "pf+planned" || !conds[i].contains("viewpoints_deg")) continue;
     const std::string w = where + ": conditions[" + std::to_string(i) + "].viewpoints_deg";
     const Json& trials = array(conds[i], "viewpoints_deg", where + ": conditions[" + std::to_string(i) + "]");
-    Json xs = Json::array(), ys = Json::array(), ss = Json::array(), cs = Json::array();
-    const std::size_t shown = std::min<std::size_t>(trials.size(), 10);
-    for (std::size_t t2 = 0; t2 < shown; ++t2) {
-      if (!trials[t2].is_array()) throw IoError(w, "expected an array of [theta, phi] per trial");
-      for (std::size_t k = 0; k < trials[t2].size(); ++k) {
-        const Json& vp = trials[t2][k];
-        if (!vp.is_array() || vp.size() != 2 || !vp[0].is_number() || !vp[1].is_number())
-          throw IoError(w, "expected [theta, phi] pairs [deg]");
-        xs.push_back(vp[1].get<double>());
-        ys.push_back(vp[0].get<double>());
-        ss.push_back(8.0 + 6.0 * static_cast<double>(k));
-        cs.push_back(static_cast<double>(k));
+    if (trials.size() != K * T)
+      throw IoError(w, std::to_string(trials.size()) + " trials, expected objects × trials_per_object = " +
+                           std::to_string(K * T));
+    for (std::size_t o = 0; o < std::min<std::size_t>(K, 12); ++o) {
+      Json xs = Json::array(), ys = Json::array(), ss = Json::array(), cs = Json::array();
+      for (std::size_t t2 = o * T; t2 < (o + 1) * T; ++t2) {
+        if (!trials[t2].is_array()) throw IoError(w, "expected an array of [theta, phi] per trial");
+        for (std::size_t k = 0; k < trials[t2].size(); ++k) {
+          const Json& vp = trials[t2][k];
+          if (!vp.is_array() || vp.size() != 2 || !vp[0].is_number() || !vp[1].is_number())
+            throw IoError(w, "expected [theta, phi] pairs [deg]");
+          xs.push_back(vp[1].get<double>());
+          ys.push_back(vp[0].get<double>());
+          ss.push_back(6.0 + 6.0 * static_cast<double>(k));
+          cs.push_back(static_cast<double>(k));
+        }
       }
+      panels.push_back({{"type", "scatter"}, {"title", objects[o]}, {"xlabel", "azimuth φ [deg]"},
+                        {"ylabel", "elevation θ [deg]"}, {"x", xs}, {"y", ys}, {"sizes", ss}, {"colors", cs},
+                        {"xlim", {150, 280}}, {"ylim", {-5, 95}}});
     }
-    Json p = {{"type", "scatter"},
-              {"title", cname + " (" + std::to_string(shown) + " trials)"},
-              {"xlabel", "azimuth φ [deg]"},
-              {"ylabel", "elevation θ [deg]"},
-              {"x", xs},
-              {"y", ys},
-              {"sizes", ss},
-              {"colors", cs},
-              {"colorbar", "iteration"}};
-    panels.push_back(p);
+    if (K > 12) s.skipped.push_back("Fig. 49: viewpoints shown for the first 12 of " + std::to_string(K) + " objects");
   }
   if (!panels.empty()) {
+    const int cols = std::min<int>(4, static_cast<int>(panels.size()));
+    const int prow = (static_cast<int>(panels.size()) + cols - 1) / cols;
     Figure fv;
     fv.id = "active_viewpoints";
-    fv.title = "Viewpoints visited during recognition trials";
+    fv.title = "Viewpoints visited during the planned recognition trials";
     fv.thesis = "Fig. 49";
-    fv.caption = "Viewpoints (θ, φ) of the first 10 trials of the particle-filter conditions, dot size "
-                 "and colour = iteration; planned views versus random ones.";
+    fv.caption = "Viewpoints (azimuth φ, elevation θ) of every pf+planned trial per held object (" +
+                 std::to_string(T) + " trials each); dot size and colour grow with the iteration (first "
+                 "views smallest, dark).";
     fv.sources = {f.relPath(name)};
     fv.command = "mop experiment active";
-    fv.spec = figureSpec(panels, 1, static_cast<int>(panels.size()), 5.5 * static_cast<double>(panels.size()), 4.4);
+    fv.spec = figureSpec(panels, prow, cols, 3.6 * cols, 3.1 * prow, fv.title);
     s.figures.push_back(fv);
   } else {
-    s.skipped.push_back("Fig. 49 (viewpoints of the trials): no pf+planned / pf+random viewpoints in active.json");
+    s.skipped.push_back("Fig. 49 (viewpoints of the trials): no pf+planned viewpoints in active.json");
   }
   return s;
 }
@@ -480,6 +523,16 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
     }
   }
   if (stems.empty()) return std::nullopt;
+  // Natural order (learn3 before learn30).
+  auto key = [](const std::string& a) {
+    const auto p = a.find_first_of("0123456789");
+    long n = -1;
+    if (p != std::string::npos) n = std::strtol(a.c_str() + p, nullptr, 10);
+    return std::make_pair(a.substr(0, p), n);
+  };
+  std::sort(stems.begin(), stems.end(), [&](const std::string& a, const std::string& b) {
+    return key(a) != key(b) ? key(a) < key(b) : a < b;
+  });
   Section s;
   s.experiment = "scene";
   s.dir = f.rel;
@@ -487,7 +540,7 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
   s.provenance.push_back("written by `mop scene CLOUD --out DIR` (format mop-scene-candidates)");
   std::vector<cv::Mat> tiles;
   std::vector<std::string> sources, without_image;
-  const int tile_w = 320;
+  const int tile_w = 480;
   for (const auto& stem : stems) {
     const std::string png = stem + "_scene.png";
     if (!f.has(png)) {

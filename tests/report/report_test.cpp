@@ -76,8 +76,9 @@ void writeActive(const fs::path& d) {
   fs::create_directories(d);
   Json conds = Json::array();
   for (const std::string n : {"pf+planned", "pf+random", "knn+planned+boost"}) {
-    Json vps = Json::array();
-    vps.push_back(Json::array({Json::array({10.0, 180.0}), Json::array({40.0, 200.0}), Json::array({70.0, 250.0})}));
+    Json vps = Json::array();  // 2 objects × 8 trials, object by object
+    for (int t = 0; t < 16; ++t)
+      vps.push_back(Json::array({Json::array({10.0 + t, 180.0}), Json::array({40.0, 200.0 + t}), Json::array({70.0, 250.0})}));
     conds.push_back({{"name", n}, {"trials", 16}, {"accuracy", {0.5, 0.75, 0.94}}, {"entropy", {2.0, 1.0, 0.25}},
                      {"objects", {"box0", "box1"}}, {"confusion", {{8, 0}, {1, 7}}}, {"viewpoints_deg", vps}});
   }
@@ -199,7 +200,8 @@ TEST(Report, ActiveRotationVtmSegmentationEvalSeg) {
   for (const auto& s : r.sections) kinds.insert(s.experiment);
   EXPECT_EQ(kinds, (std::set<std::string>{"active", "rotation", "vtm", "segmentation", "eval-seg"}));
   const fs::path out = in / "report";
-  for (const char* id : {"active_accuracy", "active_entropy", "active_viewpoints", "rotation_accuracy", "vtm_confusion_p0",
+  for (const char* id : {"active_accuracy", "active_entropy", "active_viewpoints", "active_accuracy_per_object",
+                         "rotation_accuracy", "vtm_confusion_p0",
                          "vtm_confusion_p30", "vtm_accuracy_vs_rotation", "segmentation_iou", "evalseg_iou_evalseg"})
     expectPng(out / "figures" / (std::string(id) + ".png"));
   // The experiment's own example mosaic is carried over unchanged in size.
@@ -214,6 +216,15 @@ TEST(Report, ActiveRotationVtmSegmentationEvalSeg) {
   EXPECT_NE(html.find("Fig. 43"), std::string::npos);
   EXPECT_NE(html.find("Fig. 45"), std::string::npos);
   EXPECT_NE(html.find("Fig. 33"), std::string::npos);
+  // Fig. 48 data: per-object accuracy from the confusion {{8, 0}, {1, 7}} of pf+planned.
+  const Json po = mop::readJsonFile((out / "data" / "active_accuracy_per_object.json").string());
+  EXPECT_EQ(po["figure"]["panels"][0]["groups"][0]["label"], "pf+planned");
+  EXPECT_DOUBLE_EQ(po["figure"]["panels"][0]["groups"][0]["values"][1].get<double>(), 7.0 / 8.0);
+  // Fig. 49: one panel per object with its 8 trials × 3 viewpoints.
+  const Json vp = mop::readJsonFile((out / "data" / "active_viewpoints.json").string());
+  ASSERT_EQ(vp["figure"]["panels"].size(), 2u);
+  EXPECT_EQ(vp["figure"]["panels"][1]["x"].size(), 24u);
+  EXPECT_EQ(vp["figure"]["panels"][1]["title"], "box1");
   // A second run replaces the report and does not read the previous one.
   const mop::report::Report r2 = mop::report::writeReport(in.string(), out.string());
   EXPECT_EQ(r2.sections.size(), r.sections.size());
