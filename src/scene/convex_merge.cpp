@@ -7,6 +7,7 @@
 #include <nanoflann.hpp>
 #include <numeric>
 
+#include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 
@@ -25,35 +26,9 @@ void ConvexMergeOptions::validate() const {
                "ConvexMergeOptions.min_convex_fraction", min_convex_fraction, "must be in [0, 1]");
 }
 
-namespace {
-
-struct Points {
-  const std::vector<Eigen::Vector3f>* pts;
-  std::size_t kdtree_get_point_count() const { return pts->size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][static_cast<int>(d)]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const {
-    return false;
-  }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>,
-                                                 Points, 3, std::uint32_t>;
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
-
-}  // namespace
+using detail::Points;
+using detail::Tree;
+using detail::UnionFind;
 
 std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& c,
                                         const std::vector<float>& w,

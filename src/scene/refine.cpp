@@ -10,6 +10,7 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
+#include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 
@@ -65,31 +66,9 @@ void ContainerMergeOptions::validate() const {
 
 namespace {
 
-struct Points {
-  const std::vector<Eigen::Vector3f>* pts;
-  std::size_t kdtree_get_point_count() const { return pts->size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][static_cast<int>(d)]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const {
-    return false;
-  }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>,
-                                                 Points, 3, std::uint32_t>;
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
+using detail::Points;
+using detail::Tree;
+using detail::UnionFind;
 
 //! Labels renumbered 0..k-1 in order of first appearance.
 std::vector<int> dense(const std::vector<int>& labels) {
