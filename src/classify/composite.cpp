@@ -213,7 +213,10 @@ void SvmBank::evaluate(int d, const float* raw, std::vector<double>* full,
     kernels.emplace_back(gamma, (-gamma * d2.cast<double>().array()).exp().matrix());
     return kernels.back().second;
   };
-  const bool with_committee = committee && hasCommittees();
+  // Committee outputs only when every SVM of this descriptor has one (trained with `oof`).
+  const bool with_committee =
+      committee && std::all_of(ds.classes.begin(), ds.classes.end(),
+                               [](const ClassSvm& cs) { return cs.committee_members > 0; });
   if (full) full->assign(ds.classes.size(), 0.0);
   if (committee) committee->assign(with_committee ? ds.classes.size() : 0, 0.0);
   for (std::size_t c = 0; c < ds.classes.size(); ++c) {
