@@ -249,7 +249,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
                         "descriptor, PCL peers, confusion matrices, ROC/EER, learning curves, real "
                         "mOSD segments (sec. 2.6)");
   struct Args {
-    std::string dataset, features, peer_features, out, real_mosd;
+    std::string dataset, features, peer_features, out, real_mosd, descriptor_options;
     std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
     std::string curve_objects, curve_views;  // comma-separated curve points (empty = defaults)
     bool quick = false, json = false, thesis_classes = false, no_peers = false, no_curves = false;
@@ -258,6 +258,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--dataset", a->dataset, "mop dataset directory (features are extracted into OUT)");
+  cmd->add_option("--descriptor-options", a->descriptor_options,
+                  "with --dataset: descriptor options JSON passed to mop features (see mop features --help)");
   cmd->add_option("--features", a->features, "feature file written by mop features");
   cmd->add_option("--peer-features", a->peer_features,
                   "feature file with the PCL peer descriptors pcl_esf, pcl_vfh (default with "
@@ -292,6 +294,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
   cmd->callback([a, &g]() {
     if (a->dataset.empty() == a->features.empty())
       throw UsageError("give exactly one of --dataset DIR and --features FILE");
+    if (!a->descriptor_options.empty() && a->dataset.empty())
+      throw UsageError("--descriptor-options needs --dataset (a feature file records its options)");
     const std::vector<int> curve_objects = curvePoints(a->curve_objects, "--curve-objects");
     const std::vector<int> curve_views = curvePoints(a->curve_views, "--curve-views");
     std::map<std::string, std::vector<std::string>> real_classes;
@@ -305,6 +309,10 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       feat = a->out + "/features.mopfeat";
       if (!fs::exists(feat)) {
         std::vector<std::string> args = {"features", a->dataset, "--out", feat};
+        if (!a->descriptor_options.empty()) {
+          args.push_back("--descriptor-options");
+          args.push_back(a->descriptor_options);
+        }
         if (g.quiet) args.insert(args.begin(), "--quiet");
         const int rc = runMop(args);
         if (rc != 0) throw DataError(a->dataset + ": feature extraction failed (exit " + std::to_string(rc) + ")");

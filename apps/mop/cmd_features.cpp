@@ -1,6 +1,7 @@
 // mop features DATASET --out FILE: every descriptor of sec. 2.4 for every view of a mop dataset.
 // mop features --list [--json]: the descriptors with modality, dimension and bag-of-words flag.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -104,6 +105,26 @@ class DatasetViewSource : public features::ViewSource {
 
 }  // namespace
 
+Json readDescriptorOptions(const std::string& path, const features::DescriptorRegistry& registry,
+                           const std::vector<std::string>& selected) {
+  if (path.empty()) return Json::object();
+  const Json j = readJsonFile(path);
+  if (!j.is_object())
+    throw IoError(path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
+  for (const auto& [name, options] : j.items()) {
+    if (!registry.contains(name)) throw IoError(path, "unknown descriptor '" + name + "'");
+    if (std::find(selected.begin(), selected.end(), name) == selected.end())
+      throw IoError(path, "options for '" + name + "', which is not among the selected descriptors");
+    if (!options.is_object()) throw IoError(path, "'" + name + "': expected an object of option fields");
+    try {
+      (void)registry.create(name, options);
+    } catch (const InvalidArgument& e) {
+      throw IoError(path, "'" + name + "': " + e.what());
+    }
+  }
+  return j;
+}
+
 std::unique_ptr<features::ViewSource> datasetViewSource(const std::string& dir) {
   return std::make_unique<DatasetViewSource>(dir);
 }
@@ -112,7 +133,7 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = app.add_subcommand(
       "features", "compute the descriptors of sec. 2.4 for every view of a dataset, or list them");
   struct Args {
-    std::string dataset, out, descriptors;
+    std::string dataset, out, descriptors, descriptor_options;
     int threads = 0;
     bool list = false, json = false, no_resume = false;
   };
@@ -121,6 +142,9 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--out", a->out, "feature file to write (docs/formats.md, 'mop feature file')");
   cmd->add_option("--descriptors", a->descriptors,
                   "comma-separated descriptor names (default: all registered)");
+  cmd->add_option("--descriptor-options", a->descriptor_options,
+                  "JSON file {\"<descriptor>\": {<field>: value, ...}, ...}: options other than the "
+                  "defaults (fields as in --list --json); the feature file records them");
   cmd->add_option("--threads", a->threads, "worker threads (0 = one per core)")->check(CLI::Range(0, 256));
   cmd->add_flag("--no-resume", a->no_resume, "ignore an unfinished FILE.partial and start over");
   cmd->add_flag("--list", a->list, "list the descriptors instead of computing them");
@@ -147,8 +171,10 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
     if (a->dataset.empty()) throw UsageError("features: DATASET is required (or --list)");
     if (a->out.empty()) throw UsageError("features: --out FILE is required");
     std::vector<std::string> names = a->descriptors.empty() ? registry.names() : splitList(a->descriptors);
+    const Json overrides = readDescriptorOptions(a->descriptor_options, registry, names);
     std::vector<features::DescriptorInstance> selected;
-    for (const auto& n : names) selected.push_back(registry.create(n));
+    for (const auto& n : names)
+      selected.push_back(registry.create(n, overrides.contains(n) ? overrides.at(n) : Json::object()));
     const DatasetViewSource source(a->dataset);
     features::ExtractionOptions eo;
     eo.threads = a->threads;

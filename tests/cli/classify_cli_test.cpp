@@ -3,10 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "mop/core/files.hpp"
+#include "mop/classify/feature_table.hpp"
 #include "mop/core/json.hpp"
 #include "mop/io/pcd.hpp"
 #include "mop/sim/household.hpp"
@@ -131,6 +134,57 @@ TEST_F(ClassifyCli, BadInputExitsWithoutOutput) {
     EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
   }
   EXPECT_FALSE(fs::exists(out + "/summary.json"));
+}
+
+TEST_F(ClassifyCli, DescriptorOptionsAreAppliedAndRecorded) {
+  const std::string opts = dir_->path() + "/opts.json";
+  const std::string out = dir_->path() + "/opts.mopfeat";
+  mop::writeJsonFile(opts, Json{{"shape_index", {{"radius", 0.03}}}});
+  auto r = mop::test::runMop("-q features " + dataset_ + " --descriptors d2,shape_index --descriptor-options " +
+                             opts + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mop::classify::FeatureTable t = mop::classify::loadFeatureTable(out);
+  ASSERT_EQ(t.columns.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.columns[1].options.at("radius").get<double>(), 0.03);
+  EXPECT_EQ(t.columns[1].options.at("bins").get<int>(), 50);  // the other fields keep their defaults
+  EXPECT_DOUBLE_EQ(t.columns[0].options.at("max_distance").get<double>(), 0.5);  // d2 untouched
+  // The shape-index histograms differ from the defaults' (the option reached the descriptor).
+  const mop::classify::FeatureTable base = mop::classify::loadFeatureTable(features_);
+  const int si = base.columnIndex("shape_index");
+  ASSERT_GE(si, 0);
+  ASSERT_EQ(t.views.size(), base.views.size());
+  std::map<std::string, std::vector<float>> by_key;  // views are written in completion order
+  auto key = [](const mop::classify::ViewFeatures& v) {
+    return v.category + "/" + v.instance + "/" + std::to_string(v.view);
+  };
+  for (const auto& v : base.views) by_key[key(v)] = v.global[static_cast<std::size_t>(si)];
+  double diff = 0;
+  for (const auto& v : t.views) {
+    ASSERT_TRUE(by_key.count(key(v))) << key(v);
+    const std::vector<float>& a = v.global[1];
+    const std::vector<float>& b = by_key[key(v)];
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) diff += std::abs(a[i] - b[i]);
+  }
+  EXPECT_GT(diff, 1e-3);
+
+  // Bad option files: named in the error, exit 1, no feature file.
+  const std::string bad_out = dir_->path() + "/bad_opts.mopfeat";
+  for (const Json& bad : {Json{{"shap_index", {{"radius", 0.03}}}}, Json{{"shape_index", {{"radius", -1}}}},
+                          Json{{"shape_index", {{"radios", 0.03}}}}, Json{{"sc3d", {{"radius", 0.08}}}},
+                          Json::array()}) {
+    mop::writeJsonFile(opts, bad);
+    r = mop::test::runMop("-q features " + dataset_ + " --descriptors d2,shape_index --descriptor-options " +
+                          opts + " --out " + bad_out);
+    EXPECT_EQ(r.exit_code, 1) << bad.dump();
+    EXPECT_NE(r.err.find("opts.json"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(bad_out)) << bad.dump();
+  }
+  // With --features the options are already in the file.
+  r = mop::test::runMop("experiment categorization --features " + features_ + " --descriptor-options " + opts +
+                        " --out " + dir_->path() + "/bad_opts_exp");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--descriptor-options"), std::string::npos) << r.err;
 }
 
 TEST_F(ClassifyCli, RealMosdSegmentsAreClassified) {
