@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <algorithm>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -55,6 +56,14 @@ CurvatureStats centralCurvatures(const ObjectView& v, const ShapeIndexOptions& o
   return s;
 }
 
+//! The 1 cm neighbourhood of the analytic tests: noise-free surfaces, small shapes (the default
+//! radius, 5 cm, is chosen for 1 % ToF noise; see DefaultRadiusResolvesANoisyTofSphere).
+ShapeIndexOptions fineRadius() {
+  ShapeIndexOptions o;
+  o.radius = 0.01;
+  return o;
+}
+
 }  // namespace
 
 TEST(ShapeIndex, Eq3Values) {
@@ -72,7 +81,7 @@ TEST(ShapeIndex, SphereIsPlusOneOutsideMinusOneInside) {
   s.shape = SyntheticShape::kSphere;
   s.size = Eigen::Vector3d(0.08, 0.08, 0.08);
   s.T_object_in_camera = Eigen::Translation3d(0.02, -0.01, 0.5);
-  const ShapeIndexOptions o;
+  const ShapeIndexOptions o = fineRadius();
   const ObjectView outside = renderSyntheticView(s);
   const CurvatureStats cs = centralCurvatures(outside, o, 20);
   ASSERT_GT(cs.n, 100);
@@ -98,7 +107,7 @@ TEST(ShapeIndex, CylinderIsPlusHalfOutsideMinusHalfInside) {
   s.shape = SyntheticShape::kCylinder;
   s.size = Eigen::Vector3d(0.05, 0.6, 0.05);  // long: the caps are out of view
   s.T_object_in_camera = Eigen::Translation3d(0.0, 0.0, 0.5);
-  const ShapeIndexOptions o;
+  const ShapeIndexOptions o = fineRadius();
   const ObjectView outside = renderSyntheticView(s);
   const CurvatureStats cs = centralCurvatures(outside, o, 15);
   ASSERT_GT(cs.n, 100);
@@ -122,7 +131,7 @@ TEST(ShapeIndex, SaddleIsZero) {
   s.curv_x = 10.0;
   s.curv_y = -10.0;
   s.T_object_in_camera = Eigen::Translation3d(0.0, 0.0, 0.5);
-  const ShapeIndexOptions o;
+  const ShapeIndexOptions o = fineRadius();
   const ObjectView v = renderSyntheticView(s);
   const CurvatureStats cs = centralCurvatures(v, o, 10);
   ASSERT_GT(cs.n, 50);
@@ -130,6 +139,37 @@ TEST(ShapeIndex, SaddleIsZero) {
   EXPECT_NEAR(cs.k2, 10.0, 1.0);
   const auto h = ShapeIndexHistogram(o).compute(v);
   EXPECT_GT(massIn(h, -0.1, 0.1), 0.85);
+}
+
+TEST(ShapeIndex, DefaultRadiusResolvesANoisyTofSphere) {
+  // A ball of radius 10 cm 1 m in front of a 204 × 204 ToF-like camera (f = 280 px) with
+  // σ = 1 cm depth noise (1 % of the distance, sim::TofOptions::relative_noise): a 1 cm
+  // neighbourhood fits the noise, the default 5 cm one the sphere (cap, s = +1).
+  SyntheticViewOptions s;
+  s.shape = SyntheticShape::kSphere;
+  s.size = Eigen::Vector3d(0.1, 0.1, 0.1);
+  s.T_object_in_camera = Eigen::Translation3d(0.0, 0.0, 1.0);
+  s.intrinsics = mop::Intrinsics{280.0, 280.0, 101.5, 101.5, 204, 204};
+  s.depth_noise = 0.01;
+  s.seed = 5;
+  const ObjectView v = renderSyntheticView(s);
+  const ShapeIndexOptions defaults;
+  ASSERT_DOUBLE_EQ(defaults.radius, 0.05);
+  const auto h_default = ShapeIndexHistogram(defaults).compute(v);
+  const auto h_fine = ShapeIndexHistogram(fineRadius()).compute(v);
+  // Convex (s > 0) almost everywhere with the default; a coin toss with 1 cm (measured
+  // 0.94 and 0.55 for this seed).
+  EXPECT_GT(massIn(h_default, 0.0, 1.0), 0.85);
+  EXPECT_LT(massIn(h_fine, 0.0, 1.0), 0.7);
+  // Median curvatures in the central part: both positive and near 1/R = 10 /m with the default
+  // (measured 3.5 and 13.0), noise-sized with 1 cm (measured −82 and 93).
+  const CurvatureStats cd = centralCurvatures(v, defaults, 6);
+  const CurvatureStats cf = centralCurvatures(v, fineRadius(), 6);
+  ASSERT_GT(cd.n, 50);
+  ASSERT_GT(cf.n, 50);
+  EXPECT_GT(cd.k1, 0.0);
+  EXPECT_NEAR(cd.k2, 10.0, 5.0);
+  EXPECT_GT(cf.k2 - cf.k1, 50.0);
 }
 
 TEST(ShapeIndex, TiltedPlaneIsPlanar) {

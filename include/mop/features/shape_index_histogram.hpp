@@ -17,6 +17,12 @@
 //! spanning ±radius·f/z pixels (f = focal length of `ObjectView::camera`), restricted to object
 //! pixels within `radius` [m] of the point (so depth discontinuities do not leak in).
 //!
+//! Radius (the dissertation gives none): 5 cm. The turntable ToF has σ ≈ 1 cm depth noise at
+//! 1 m (±1 % of the distance, sec. 2.3) and ≈ 3.75 mm pixels; a 1 cm neighbourhood holds a few
+//! ToF pixels and its curvatures are noise (test DefaultRadiusResolvesANoisyTofSphere). Chosen
+//! on a development dataset (seed 2, not the evaluation objects): single-descriptor accuracy
+//! 16.5 / 29.9 / 29.2 / 38.3 / 28.8 % for radius 1 / 2 / 3 / 5 / 8 cm (docs/features.md).
+//!
 //! Shape index, Eq. (3) with the factor 2/π (the printed π/2 would not give the stated range
 //! [−1, 1]; see issue 4):  s = (2/π) · atan((κ2 + κ1) / (κ2 − κ1)),  κ2 ≥ κ1,
 //! evaluated as atan2 so umbilic points (κ1 = κ2) give ±1. Planar points (curvedness
@@ -32,7 +38,7 @@ namespace mop::features {
 
 struct ShapeIndexOptions {
   int bins = 50;               //!< histogram bins over [−1, 1] (Table 2: 50 dimensions)
-  double radius = 0.01;        //!< neighbourhood radius of the quadric fit [m]
+  double radius = 0.05;        //!< neighbourhood radius of the quadric fit [m] (see above)
   int sample_step = 3;         //!< shape index at every sample_step-th pixel (rows and columns)
   int window_samples = 7;      //!< neighbourhood grid per side (odd, >= 3)
   int min_neighbours = 8;      //!< fewer object neighbours → the point is skipped
