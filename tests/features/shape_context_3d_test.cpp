@@ -60,6 +60,47 @@ TEST(ShapeContext3D, ConvexSurfaceLiesBelowTheTangentPlane) {
   EXPECT_GT(below, 5 * above);
 }
 
+TEST(ShapeContext3D, DefaultsKeepANoisyTofPlaneNearTheTangentPlane) {
+  // A tilted 40 × 40 cm plane 1 m in front of a 204 × 204 ToF-like camera (f = 280 px) with
+  // σ = 1 cm depth noise (1 % of the distance, sim::TofOptions::relative_noise). With the
+  // defaults (3 cm normals, 16 cm support, 2 cm inner bin edge) the neighbours stay near the
+  // tangent plane (elevation bins 4-6, 65°-115°); with the former 1.5 cm normals, 5 cm support
+  // and 5 mm inner edge the noise spreads them.
+  SyntheticViewOptions s;
+  s.shape = SyntheticShape::kHeightField;
+  s.size = Eigen::Vector3d(0.2, 0.2, 1);
+  s.slope_x = 0.3;
+  s.slope_y = -0.2;
+  s.T_object_in_camera = Eigen::Translation3d(0.0, 0.0, 1.0);
+  s.intrinsics = mop::Intrinsics{280.0, 280.0, 101.5, 101.5, 204, 204};
+  s.depth_noise = 0.01;
+  s.seed = 3;
+  const ObjectView v = renderSyntheticView(s);
+  auto nearTangent = [&](const ShapeContext3DOptions& o) {
+    ShapeContext3DOptions q = o;
+    q.support_step = 1;  // the 204-px grid is 3x coarser than the fused 612-px one
+    q.keypoint_step = 4;
+    const cv::Mat d = ShapeContext3D(q).computeLocal(v);
+    EXPECT_GT(d.rows, 50);
+    const int R = q.radial_bins;
+    double near = 0;
+    for (int k = 0; k < d.rows; ++k)
+      for (int e = 4; e <= 6; ++e)
+        for (int r = 0; r < R; ++r) near += d.at<float>(k, e * R + r);
+    return d.rows > 0 ? near / d.rows : 0.0;
+  };
+  const ShapeContext3DOptions defaults;
+  ASSERT_DOUBLE_EQ(defaults.radius, 0.16);
+  ShapeContext3DOptions former;
+  former.radius = 0.05;
+  former.min_radius = 0.005;
+  former.normal_radius = 0.015;
+  const double near_default = nearTangent(defaults), near_former = nearTangent(former);
+  // Measured 0.89 and 0.59 for this seed.
+  EXPECT_GT(near_default, 0.8);
+  EXPECT_LT(near_former, near_default - 0.2);
+}
+
 TEST(ShapeContext3D, InvariantToRotationAndTranslationOfTheCloud) {
   const ObjectView v = renderSyntheticView(householdObjectViewOptions(2));
   const Eigen::Isometry3f T =

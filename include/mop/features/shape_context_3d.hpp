@@ -18,6 +18,9 @@
 //!   closer than min_radius join the first bin). Index = elevation_bin · radial_bins + radial_bin.
 //! - Each histogram counts neighbours (the keypoint itself excluded) and is normalised to sum 1;
 //!   keypoints with fewer than min_neighbours neighbours (or no normal) are dropped.
+//! Radii (the dissertation gives none): 3 cm normals, 16 cm support, 2 cm inner bin edge, for
+//! the σ ≈ 1 cm ToF noise at 1 m; chosen on a development dataset with no evaluation object
+//! (docs/features.md, "Why these radii").
 //! Neighbour search is a k-d tree (nanoflann) over the support points, so the result depends
 //! only on the points, not on where they sit in the image: rotating or translating the whole
 //! cloud leaves it unchanged.
@@ -31,11 +34,11 @@
 namespace mop::features {
 
 struct ShapeContext3DOptions {
-  double radius = 0.05;         //!< support radius (fixed metric value, sec. 2.4) [m]
-  double min_radius = 0.005;    //!< inner edge of the log radial bins [m] (PCL: radius / 10)
+  double radius = 0.16;         //!< support radius (fixed metric value, sec. 2.4) [m]
+  double min_radius = 0.02;     //!< inner edge of the log radial bins [m] (PCL: radius / 10)
   int elevation_bins = 11;      //!< uniform in angle over [0°, 180°]
   int radial_bins = 15;         //!< log-spaced over [min_radius, radius]
-  double normal_radius = 0.015; //!< neighbourhood of the keypoint normal [m]
+  double normal_radius = 0.03;  //!< neighbourhood of the keypoint normal [m]
   int support_step = 4;         //!< support-point grid spacing [px]
   int keypoint_step = 12;       //!< keypoint grid spacing [px]; a multiple of support_step
   int min_neighbours = 5;       //!< keypoints with fewer neighbours are dropped
