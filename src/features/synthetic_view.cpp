@@ -188,4 +188,12 @@ SyntheticViewOptions householdObjectViewOptions(std::uint64_t seed) {
   return o;
 }
 
+SyntheticViewOptions onTofGrid(SyntheticViewOptions s, double distance_m, std::uint64_t seed) {
+  s.T_object_in_camera = Eigen::Translation3d(0.0, 0.0, distance_m);
+  s.intrinsics = Intrinsics{280.0, 280.0, 101.5, 101.5, 204, 204};
+  s.depth_noise = 0.01 * distance_m;
+  s.seed = seed;
+  return s;
+}
+
 }  // namespace mop::features

@@ -71,11 +71,7 @@ TEST(ShapeContext3D, DefaultsKeepANoisyTofPlaneNearTheTangentPlane) {
   s.size = Eigen::Vector3d(0.2, 0.2, 1);
   s.slope_x = 0.3;
   s.slope_y = -0.2;
-  s.T_object_in_camera = Eigen::Translation3d(0.0, 0.0, 1.0);
-  s.intrinsics = mop::Intrinsics{280.0, 280.0, 101.5, 101.5, 204, 204};
-  s.depth_noise = 0.01;
-  s.seed = 3;
-  const ObjectView v = renderSyntheticView(s);
+  const ObjectView v = renderSyntheticView(onTofGrid(s, 1.0, 3));
   auto nearTangent = [&](const ShapeContext3DOptions& o) {
     ShapeContext3DOptions q = o;
     q.support_step = 1;  // the 204-px grid is 3x coarser than the fused 612-px one

@@ -148,11 +148,7 @@ TEST(ShapeIndex, DefaultRadiusResolvesANoisyTofSphere) {
   SyntheticViewOptions s;
   s.shape = SyntheticShape::kSphere;
   s.size = Eigen::Vector3d(0.1, 0.1, 0.1);
-  s.T_object_in_camera = Eigen::Translation3d(0.0, 0.0, 1.0);
-  s.intrinsics = mop::Intrinsics{280.0, 280.0, 101.5, 101.5, 204, 204};
-  s.depth_noise = 0.01;
-  s.seed = 5;
-  const ObjectView v = renderSyntheticView(s);
+  const ObjectView v = renderSyntheticView(onTofGrid(s, 1.0, 5));
   const ShapeIndexOptions defaults;
   ASSERT_DOUBLE_EQ(defaults.radius, 0.05);
   const auto h_default = ShapeIndexHistogram(defaults).compute(v);

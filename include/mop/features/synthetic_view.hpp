@@ -45,4 +45,9 @@ ObjectView renderSyntheticView(const SyntheticViewOptions& options);
 //! 0.55 m in front of the camera, axis tilted 20° towards it, 1 mm depth noise.
 SyntheticViewOptions householdObjectViewOptions(std::uint64_t seed = 1);
 
+//! `s` placed `distance_m` in front of the camera (translation only) and seen on the turntable
+//! ToF's grid with its noise: 204 × 204 px, f = 280 px, σ = 1 % of the distance
+//! (sim::TofOptions::relative_noise). For tests of descriptor options under ToF noise.
+SyntheticViewOptions onTofGrid(SyntheticViewOptions s, double distance_m, std::uint64_t seed);
+
 }  // namespace mop::features
