@@ -17,6 +17,8 @@ void DepthBufferOptions::validate() const {
                image_size, "must be even and >= 4");
   requireField(window >= 2 && window % 2 == 0 && window <= image_size, "DepthBufferOptions.window",
                window, "must be even, >= 2 and <= image_size");
+  requireField(std::isfinite(extent) && extent >= 0, "DepthBufferOptions.extent", extent,
+               "must be 0 (fit the object) or a side > 0 [m]");
 }
 
 cv::Mat renderDepthBuffer(const ObjectView& view, const DepthBufferOptions& options) {
@@ -49,14 +51,18 @@ cv::Mat renderDepthBuffer(const ObjectView& view, const DepthBufferOptions& opti
     lo = lo.cwiseMin(q[i]);
     hi = hi.cwiseMax(q[i]);
   }
-  const float L = std::max(hi.x() - lo.x(), hi.y() - lo.y());  // [m]
-  if (!(L > 1e-9f) || !std::isfinite(L)) return img;
+  const float fit = std::max(hi.x() - lo.x(), hi.y() - lo.y());  // [m]
+  if (!(fit > 1e-9f) || !std::isfinite(fit)) return img;
+  const bool metric = options.extent > 0;
+  const float L = metric ? static_cast<float>(options.extent) : fit;
   const float u0 = 0.5f * (lo.x() + hi.x()) - 0.5f * L, v0 = 0.5f * (lo.y() + hi.y()) - 0.5f * L;
   const float to_px = N / L, inv_depth = 1.0f / (2.0f * L);
   cv::Mat filled(N, N, CV_8U, cv::Scalar(0));
   for (const auto& p : q) {
-    const int u = std::clamp(static_cast<int>((p.x() - u0) * to_px), 0, N - 1);
-    const int v = std::clamp(static_cast<int>((p.y() - v0) * to_px), 0, N - 1);
+    const float fu = (p.x() - u0) * to_px, fv = (p.y() - v0) * to_px;
+    if (metric && (fu < 0 || fv < 0 || fu >= N || fv >= N)) continue;  // outside the square
+    const int u = std::clamp(static_cast<int>(fu), 0, N - 1);
+    const int v = std::clamp(static_cast<int>(fv), 0, N - 1);
     const float val = std::clamp(1.0f - (p.z() - lo.z()) * inv_depth, 0.0f, 1.0f);
     float& dst = img.at<float>(v, u);
     dst = std::max(dst, val);  // z-buffer: the nearest point wins
@@ -70,14 +76,15 @@ cv::Mat renderDepthBuffer(const ObjectView& view, const DepthBufferOptions& opti
 }
 
 Json DepthBufferOptions::toJson() const {
-  return {{"image_size", image_size}, {"window", window}};
+  return {{"image_size", image_size}, {"window", window}, {"extent", extent}};
 }
 
 DepthBufferOptions DepthBufferOptions::fromJson(const Json& j, const std::string& where) {
-  rejectUnknownOptions(j, {"image_size", "window"}, where);
+  rejectUnknownOptions(j, {"image_size", "window", "extent"}, where);
   DepthBufferOptions o;
   readOption(j, "image_size", o.image_size, where);
   readOption(j, "window", o.window, where);
+  readOption(j, "extent", o.extent, where);
   o.validate();
   return o;
 }

@@ -69,7 +69,9 @@ TEST(DepthBuffer, RenderingFillsTheSquareAndKeepsDepthOrder) {
   SyntheticViewOptions s;
   s.shape = SyntheticShape::kSphere;
   s.size = Eigen::Vector3d(0.1, 0.1, 0.1);
-  const cv::Mat img = renderDepthBuffer(renderSyntheticView(s));
+  DepthBufferOptions fit;
+  fit.extent = 0;  // the object fills the square
+  const cv::Mat img = renderDepthBuffer(renderSyntheticView(s), fit);
   ASSERT_EQ(img.rows, 64);
   // The sphere's centre (nearest) is brightest; its rim is half a radius deeper in 2L units.
   const float centre = img.at<float>(32, 32);
@@ -77,6 +79,34 @@ TEST(DepthBuffer, RenderingFillsTheSquareAndKeepsDepthOrder) {
   EXPECT_EQ(img.at<float>(0, 0), 0.0f);  // square corner: outside the disc
   EXPECT_GT(img.at<float>(32, 1), 0.5f);
   EXPECT_LT(img.at<float>(32, 1), 0.9f);
+}
+
+TEST(DepthBuffer, MetricExtentKeepsSizeFitExtentDoesNot) {
+  // Two spheres of radius 5 and 10 cm: scale-normalised renderings match, metric ones do not;
+  // with a 30 cm square the 10 cm ball covers 4x the pixels of the 5 cm one.
+  SyntheticViewOptions s;
+  s.shape = SyntheticShape::kSphere;
+  s.size = Eigen::Vector3d(0.05, 0.05, 0.05);
+  const ObjectView small = renderSyntheticView(s);
+  s.size = Eigen::Vector3d(0.1, 0.1, 0.1);
+  const ObjectView large = renderSyntheticView(s);
+  DepthBufferOptions fit, metric;
+  fit.extent = 0;
+  metric.extent = 0.3;
+  const auto covered = [](const cv::Mat& img) { return cv::countNonZero(img > 0); };
+  const cv::Mat fs = renderDepthBuffer(small, fit), fl = renderDepthBuffer(large, fit);
+  EXPECT_NEAR(covered(fs), covered(fl), 0.03 * covered(fl));
+  const cv::Mat ms = renderDepthBuffer(small, metric), ml = renderDepthBuffer(large, metric);
+  EXPECT_NEAR(static_cast<double>(covered(ml)) / covered(ms), 4.0, 0.4);
+  const auto a = DepthBuffer(metric).compute(small), b = DepthBuffer(metric).compute(large);
+  double l1 = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) l1 += std::abs(a[i] - b[i]);
+  EXPECT_GT(l1, 0.1);
+  // A square smaller than the object: the outside is left out, not piled up on the border.
+  metric.extent = 0.1;
+  const cv::Mat cut = renderDepthBuffer(large, metric);
+  EXPECT_GT(covered(cut), 0.9 * cut.total());
+  EXPECT_THROW(DepthBuffer(DepthBufferOptions{64, 16, -0.1}), mop::InvalidArgument);
 }
 
 TEST(DepthBuffer, DegenerateInputIsDefined) {

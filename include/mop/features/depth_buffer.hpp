@@ -7,8 +7,9 @@
 //! Rendering (documented choices, the dissertation gives none):
 //! - the object's points (finite points inside the mask) are projected orthographically along
 //!   the ray from the camera to their centroid, onto the plane perpendicular to it;
-//! - the square image of `image_size` pixels is centred on the projected bounding box and its
-//!   side is the box's larger side L [m] (the object fills the image: scale is normalised);
+//! - the square image of `image_size` pixels is centred on the projected bounding box; its side
+//!   L is `extent` (0.4 m: metric, the object keeps its size; chosen on a development dataset,
+//!   docs/features.md) or, with extent 0, the box's larger side (scale normalised);
 //! - a pixel holds the nearest point's value 1 − (depth − nearest depth) / (2 L), clipped to
 //!   [0, 1] (depth is scaled like the lateral axes, so the shape is not distorted); empty
 //!   pixels are 0; single empty pixels inside the object are filled by a 3 × 3 grey closing.
@@ -25,6 +26,10 @@ namespace mop::features {
 struct DepthBufferOptions {
   int image_size = 64;  //!< side of the rendered depth image [px] (even)
   int window = 16;      //!< side of the low-frequency window (16 × 16 = 256, Table 2) (even)
+  //! Side of the rendered square [m]; 0 = the object's larger projected side (the object fills
+  //! the image, scale normalised). With a metric side the image keeps the object's size; points
+  //! outside the square (objects larger than it) are left out.
+  double extent = 0.4;
   void validate() const;  //!< throws InvalidArgument naming the field
   Json toJson() const;  //!< every field
   //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
