@@ -10,6 +10,7 @@
 #include "cli.hpp"
 #include "dataset_views.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/json.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/features/extraction.hpp"
 #include "mop/features/registry.hpp"
@@ -103,27 +104,40 @@ class DatasetViewSource : public features::ViewSource {
   std::shared_ptr<fusion::TofToColorRegistration> fusion_;  // set for ToF + colour rigs
 };
 
-}  // namespace
-
-Json readDescriptorOptions(const std::string& path, const features::DescriptorRegistry& registry,
-                           const std::vector<std::string>& selected) {
-  if (path.empty()) return Json::object();
-  const Json j = readJsonFile(path);
-  if (!j.is_object())
-    throw IoError(path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
-  for (const auto& [name, options] : j.items()) {
-    if (!registry.contains(name)) throw IoError(path, "unknown descriptor '" + name + "'");
-    if (std::find(selected.begin(), selected.end(), name) == selected.end())
-      throw IoError(path, "options for '" + name + "', which is not among the selected descriptors");
-    if (!options.is_object()) throw IoError(path, "'" + name + "': expected an object of option fields");
-    try {
-      (void)registry.create(name, options);
-    } catch (const InvalidArgument& e) {
-      throw IoError(path, "'" + name + "': " + e.what());
+// The selected descriptors with the options of `--descriptor-options FILE` ({"<descriptor>":
+// {options}, ...}; empty path = defaults). Every problem is an IoError naming FILE, raised
+// before any view is read: unknown or unselected descriptor, not an object, invalid fields.
+std::vector<features::DescriptorInstance> createDescriptors(const features::DescriptorRegistry& registry,
+                                                            const std::vector<std::string>& names,
+                                                            const std::string& options_path) {
+  Json options = Json::object();
+  if (!options_path.empty()) {
+    options = readJsonFile(options_path);
+    if (!options.is_object())
+      throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
+    for (const auto& [name, o] : options.items()) {
+      if (!registry.contains(name)) throw IoError(options_path, "unknown descriptor '" + name + "'");
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        throw IoError(options_path, "options for '" + name + "', which is not among the selected descriptors");
+      if (!o.is_object()) throw IoError(options_path, "'" + name + "': expected an object of option fields");
     }
   }
-  return j;
+  std::vector<features::DescriptorInstance> selected;
+  for (const auto& n : names) {
+    if (!options.contains(n)) {
+      selected.push_back(registry.create(n));
+      continue;
+    }
+    try {
+      selected.push_back(registry.create(n, options.at(n)));
+    } catch (const InvalidArgument& e) {
+      throw IoError(options_path, "'" + n + "': " + e.what());
+    }
+  }
+  return selected;
 }
+
+}  // namespace
 
 std::unique_ptr<features::ViewSource> datasetViewSource(const std::string& dir) {
   return std::make_unique<DatasetViewSource>(dir);
@@ -171,10 +185,8 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
     if (a->dataset.empty()) throw UsageError("features: DATASET is required (or --list)");
     if (a->out.empty()) throw UsageError("features: --out FILE is required");
     std::vector<std::string> names = a->descriptors.empty() ? registry.names() : splitList(a->descriptors);
-    const Json overrides = readDescriptorOptions(a->descriptor_options, registry, names);
-    std::vector<features::DescriptorInstance> selected;
-    for (const auto& n : names)
-      selected.push_back(registry.create(n, overrides.contains(n) ? overrides.at(n) : Json::object()));
+    const std::vector<features::DescriptorInstance> selected =
+        createDescriptors(registry, names, a->descriptor_options);
     const DatasetViewSource source(a->dataset);
     features::ExtractionOptions eo;
     eo.threads = a->threads;
