@@ -207,16 +207,24 @@ Json figureSpec(const std::vector<Json>& panels, int rows, int cols, double widt
   return f;
 }
 
-double normalisedAccuracy(const std::vector<std::vector<double>>& counts) {
-  double sum = 0;
-  int n = 0;
+std::vector<double> perClassRecall(const std::vector<std::vector<double>>& counts) {
+  std::vector<double> recall;
   for (std::size_t i = 0; i < counts.size(); ++i) {
     double row = 0;
     for (double c : counts[i]) row += c;
-    if (row <= 0) continue;
-    sum += counts[i][i] / row;
-    ++n;
+    recall.push_back(row > 0 ? counts[i][i] / row : std::nan(""));
   }
+  return recall;
+}
+
+double normalisedAccuracy(const std::vector<std::vector<double>>& counts) {
+  double sum = 0;
+  int n = 0;
+  for (double r : perClassRecall(counts))
+    if (!std::isnan(r)) {
+      sum += r;
+      ++n;
+    }
   return n ? sum / n : std::nan("");
 }
 

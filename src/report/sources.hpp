@@ -77,6 +77,8 @@ Json barsPanel(const std::string& title, const std::string& ylabel,
                std::optional<std::pair<double, double>> ylim = {});
 Json figureSpec(const std::vector<Json>& panels, int rows, int cols, double width_in,
                 double height_in, const std::string& title = "");
+//! Recall of each row of a count matrix (diagonal / row sum); NaN for rows without samples.
+std::vector<double> perClassRecall(const std::vector<std::vector<double>>& counts);
 //! Normalised accuracy (mean recall over classes that have samples) of a count matrix.
 double normalisedAccuracy(const std::vector<std::vector<double>>& counts);
 

@@ -148,13 +148,7 @@ std::optional<Section> readActive(Folder& f) {
     if (rows[i].name.find("boost") != std::string::npos || !conds[i].contains("confusion")) continue;
     const std::string w = where + ": conditions[" + std::to_string(i) + "]";
     const auto conf = countMatrix(array(conds[i], "confusion", w), K, K, w + ".confusion");
-    std::vector<double> acc_o;
-    for (std::size_t o = 0; o < K; ++o) {
-      double row = 0;
-      for (double c : conf[o]) row += c;
-      acc_o.push_back(row > 0 ? conf[o][o] / row : std::nan(""));
-    }
-    per_object_acc.push_back({rows[i].name, acc_o});
+    per_object_acc.push_back({rows[i].name, perClassRecall(conf)});
   }
   if (!per_object_acc.empty()) {
     Figure fo;
