@@ -46,12 +46,34 @@ ObjectBox boxOf(const SyntheticInHandScene& s) {
   return b;
 }
 
+// Mean IoU and stage times of the segmentations of a benchmark loop, as counters.
+struct SegmentationStats {
+  double iou = 0, lab = 0, train = 0, cut = 0, disp = 0, ll = 0;
+  int n = 0;
+  void add(const InHandSegmentation& r, const cv::Mat& truth) {
+    iou += maskIoU(r.mask, truth);
+    lab += r.timing.lab_ms;
+    train += r.timing.train_ms;
+    cut += r.timing.cut_ms;
+    disp += r.timing.disparity_ms;
+    ll += r.timing.likelihood_ms;
+    ++n;
+  }
+  void report(benchmark::State& state, bool with_lab) const {
+    state.counters["mean_iou"] = iou / n;
+    if (with_lab) state.counters["lab_ms"] = lab / n;
+    state.counters["train_ms"] = train / n;
+    state.counters["likelihood_ms"] = ll / n;
+    state.counters["disparity_ms"] = disp / n;
+    state.counters["cut_ms"] = cut / n;
+  }
+};
+
 void runSegmenter(benchmark::State& state, const InHandSegmenterOptions& o, bool stereo) {
   const InHandSegmenter seg(o);
   const auto& sc = scenes().s;
   std::size_t i = 0;
-  double iou = 0, train = 0, cut = 0, disp = 0, ll = 0;
-  int n = 0;
+  SegmentationStats stats;
   for (auto _ : state) {
     const auto& s = sc[i++ % sc.size()];
     StereoInput st;
@@ -59,19 +81,10 @@ void runSegmenter(benchmark::State& state, const InHandSegmenterOptions& o, bool
     const InHandSegmentation r = seg.segment(s.left, s.camera, boxOf(s), st);
     benchmark::DoNotOptimize(r.mask.data);
     state.PauseTiming();
-    iou += maskIoU(r.mask, s.mask);
-    train += r.timing.train_ms;
-    cut += r.timing.cut_ms;
-    disp += r.timing.disparity_ms;
-    ll += r.timing.likelihood_ms;
-    ++n;
+    stats.add(r, s.mask);
     state.ResumeTiming();
   }
-  state.counters["mean_iou"] = iou / n;
-  state.counters["train_ms"] = train / n;
-  state.counters["likelihood_ms"] = ll / n;
-  state.counters["disparity_ms"] = disp / n;
-  state.counters["cut_ms"] = cut / n;
+  stats.report(state, false);
 }
 
 void BM_InHandSegment_Stereo(benchmark::State& state) { runSegmenter(state, {}, true); }
@@ -159,32 +172,21 @@ void runRig(benchmark::State& state, const InHandSegmenterOptions& o, bool self)
   }
   const InHandSegmenter seg(o);
   std::size_t i = 0;
-  double iou = 0, lab = 0, train = 0, cut = 0, disp = 0, ll = 0, px = 0;
-  int n = 0;
+  SegmentationStats stats;
+  double px = 0;
   for (auto _ : state) {
     const RigView& x = rv.v[i++ % rv.v.size()];
     const InHandSegmentation r =
         seg.segment(x.left, x.camera, x.box, StereoInput{x.right, {}, x.baseline}, self ? x.self : cv::Mat());
     benchmark::DoNotOptimize(r.mask.data);
     state.PauseTiming();
-    iou += maskIoU(r.mask, x.truth);
-    lab += r.timing.lab_ms;
-    train += r.timing.train_ms;
-    cut += r.timing.cut_ms;
-    disp += r.timing.disparity_ms;
-    ll += r.timing.likelihood_ms;
+    stats.add(r, x.truth);
     px += r.outer.area();
-    ++n;
     state.ResumeTiming();
   }
-  state.counters["mean_iou"] = iou / n;
+  stats.report(state, true);
   state.counters["views"] = static_cast<double>(rv.v.size());
-  state.counters["outer_px"] = px / n;
-  state.counters["lab_ms"] = lab / n;
-  state.counters["train_ms"] = train / n;
-  state.counters["likelihood_ms"] = ll / n;
-  state.counters["disparity_ms"] = disp / n;
-  state.counters["cut_ms"] = cut / n;
+  state.counters["outer_px"] = px / stats.n;
 }
 // The dissertation's pipeline (mop's defaults) on rendered views.
 void BM_Rig_Default(benchmark::State& state) { runRig(state, {}, false); }
