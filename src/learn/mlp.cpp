@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -65,6 +66,32 @@ cv::Mat balancedWeights(const FeatureMatrix& y) {
   return w;
 }
 
+//! Samples per chunk of OpenCV's RPROP loop (ann_mlp.cpp: 65536 / (2 · Σ layer sizes)).
+//! OpenCV 4.6 reads the weight of sample i of chunk k as sw[k + i] instead of sw[k · chunk + i]
+//! (RPropLoop), so sample weights are only applied correctly when all samples fit one chunk.
+int rpropChunk(const std::vector<int>& layers) {
+  int total = 0;
+  for (int l : layers) total += l;
+  return std::max(1, 65536 / (2 * total));
+}
+
+//! Class balance by replication instead of weights: the rows of the smaller class of output 0
+//! repeated round(larger / smaller) times, the others once.
+std::vector<int> replicatedRows(const FeatureMatrix& y) {
+  std::vector<int> pos, neg;
+  for (Eigen::Index i = 0; i < y.rows(); ++i) (y(i, 0) > 0 ? pos : neg).push_back(static_cast<int>(i));
+  const bool pos_small = pos.size() < neg.size();
+  const auto& small = pos_small ? pos : neg;
+  const auto& large = pos_small ? neg : pos;
+  const int k = small.empty() ? 1
+                              : std::max(1, static_cast<int>(std::lround(static_cast<double>(large.size()) /
+                                                                         static_cast<double>(small.size()))));
+  std::vector<int> rows(large);
+  for (int r = 0; r < k; ++r) rows.insert(rows.end(), small.begin(), small.end());
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
 }  // namespace
 
 Mlp Mlp::train(const FeatureMatrix& x, const FeatureMatrix& y, const MlpOptions& options) {
@@ -89,9 +116,17 @@ Mlp Mlp::train(const FeatureMatrix& x, const FeatureMatrix& y, const MlpOptions&
   net->setTrainMethod(cv::ml::ANN_MLP::RPROP);
   net->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS,
                                         options.max_iterations, options.epsilon));
-  const cv::Mat weights = options.balance_classes ? balancedWeights(y) : cv::Mat();
-  auto data = cv::ml::TrainData::create(asMat(x), cv::ml::ROW_SAMPLE, asMat(y), cv::noArray(),
-                                        cv::noArray(), weights);
+  cv::Ptr<cv::ml::TrainData> data;
+  if (options.balance_classes && x.rows() > rpropChunk(layers)) {
+    // Too many samples for OpenCV's weighted RPROP (see rpropChunk): balance by replication.
+    const std::vector<int> rows = replicatedRows(y);
+    data = cv::ml::TrainData::create(asMat(selectRows(x, rows)), cv::ml::ROW_SAMPLE,
+                                     asMat(selectRows(y, rows)));
+  } else {
+    const cv::Mat weights = options.balance_classes ? balancedWeights(y) : cv::Mat();
+    data = cv::ml::TrainData::create(asMat(x), cv::ml::ROW_SAMPLE, asMat(y), cv::noArray(),
+                                     cv::noArray(), weights);
+  }
   if (!net->train(data, cv::ml::ANN_MLP::NO_OUTPUT_SCALE))
     throw DataError("Mlp::train: OpenCV ANN_MLP training failed");
   m.impl_->net = net;

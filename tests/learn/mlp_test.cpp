@@ -42,6 +42,38 @@ TEST(Mlp, LearnsXorAndOutputsStayInMinusOneOne) {
   EXPECT_EQ(Mlp::train(x, y, o).predict(xt), p);
 }
 
+namespace {
+//! Where a balanced MLP on x ~ N(+1, 1) (1 in 14 samples, target +1) vs N(−1, 1) (target −1)
+//! crosses zero; equal class weight puts the Bayes boundary at 0 (unweighted: ln 13 / 2 = 1.28).
+float balancedCrossing(int samples, int hidden) {
+  Rng rng(5);
+  FeatureMatrix x(samples, 1), y(samples, 1);
+  for (int i = 0; i < samples; ++i) {
+    const bool p = i % 14 == 0;
+    x(i, 0) = static_cast<float>((p ? 1 : -1) + rng.normal());
+    y(i, 0) = p ? 1.0f : -1.0f;
+  }
+  MlpOptions o;
+  o.hidden = {hidden};
+  o.max_iterations = 100;
+  const Mlp m = Mlp::train(x, y, o);
+  float t = -3;
+  while (t < 3 && m.predict(&t)[0] < 0) t += 0.01f;
+  return t;
+}
+}  // namespace
+
+TEST(Mlp, ClassBalanceHoldsBeyondOpenCvsRpropChunk) {
+  // 1400 samples: one RPROP chunk for {2} (8192 samples), three for {64} (496). OpenCV 4.6
+  // misreads sample weights beyond the first chunk (the boundary drifted to 0.96, towards the
+  // unweighted 1.28); mop balances such sets by replication instead.
+  const float small_net = balancedCrossing(1400, 2), wide_net = balancedCrossing(1400, 64);
+  RecordProperty("crossing_2", std::to_string(small_net));
+  RecordProperty("crossing_64", std::to_string(wide_net));
+  EXPECT_NEAR(small_net, 0.0f, 0.25f);
+  EXPECT_NEAR(wide_net, small_net, 0.3f);
+}
+
 TEST(Mlp, StructureSelectionPrefersAHiddenLayerForXor) {
   FeatureMatrix x, y;
   xorData(160, 3, x, y);

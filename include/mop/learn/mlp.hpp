@@ -21,7 +21,9 @@ struct MlpOptions {
   int max_iterations = 300;       //!< RPROP epochs
   double epsilon = 1e-6;          //!< stop when the error changes less than this
   //! Weight samples so that positives and negatives (target > 0 / < 0) of a single-output
-  //! problem carry equal total weight (one-vs-rest inputs are 1 : n−1).
+  //! problem carry equal total weight (one-vs-rest inputs are 1 : n−1). Above OpenCV's RPROP
+  //! chunk (65536 / (2 · Σ layer sizes) samples), where OpenCV 4.6 misapplies sample weights,
+  //! the smaller class is replicated round(larger / smaller) times instead.
   bool balance_classes = true;
   // No seed: OpenCV initialises ANN_MLP weights from a fixed internal seed, so training is
   // deterministic for given data (tested).
