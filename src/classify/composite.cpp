@@ -53,6 +53,9 @@ void FusionOptions::validate() const {
   requireField(!candidates.empty(), "FusionOptions.candidates.size", 0, "must be >= 1");
   requireField(folds >= 2, "FusionOptions.folds", folds, "must be >= 2");
   requireField(threads >= 0, "FusionOptions.threads", threads, "must be >= 0");
+  requireField(bags >= 1, "FusionOptions.bags", bags, "must be >= 1");
+  requireField(bag_fraction > 0 && bag_fraction <= 1, "FusionOptions.bag_fraction", bag_fraction,
+               "must lie in (0, 1]");
   mlp.validate();
 }
 
@@ -356,6 +359,31 @@ SvmBank SvmBank::load(learn::ArchiveReader& r) {
 
 // ------------------------------------------------------------------------------ FusionLayer
 
+std::vector<int> fusionBagRows(const std::vector<int>& labels, const std::vector<int>& groups, int c,
+                         double fraction, std::uint64_t seed) {
+  std::map<int, bool> objects;  // object -> belongs to class c (sorted: deterministic)
+  for (std::size_t i = 0; i < labels.size(); ++i) objects[groups[i]] = labels[i] == c;
+  Rng rng(seed);
+  std::set<int> keep;
+  std::vector<int> pos, neg;
+  for (const auto& [o, p] : objects) {
+    (p ? pos : neg).push_back(o);
+    if (rng.uniform() < fraction) keep.insert(o);
+  }
+  auto ensure = [&](const std::vector<int>& of) {
+    if (of.empty()) return;
+    for (int o : of)
+      if (keep.count(o)) return;
+    keep.insert(of[static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(of.size()) - 1))]);
+  };
+  ensure(pos);
+  ensure(neg);
+  std::vector<int> rows;
+  for (std::size_t i = 0; i < groups.size(); ++i)
+    if (keep.count(groups[i])) rows.push_back(static_cast<int>(i));
+  return rows;
+}
+
 FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
                                const std::vector<int>& labels, const std::vector<int>& groups,
                                const std::vector<int>& descriptors, int classes,
@@ -386,7 +414,18 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
           deriveSeed(options.seed, static_cast<std::uint64_t>(c)));
       learn::MlpOptions o = options.mlp;
       o.hidden = sel.hidden;
-      f.mlps_[static_cast<std::size_t>(c)] = learn::Mlp::train(x, y, o);
+      auto& bag = f.mlps_[static_cast<std::size_t>(c)];
+      if (options.bags == 1) {
+        bag.push_back(learn::Mlp::train(x, y, o));
+      } else {
+        for (int b = 0; b < options.bags; ++b) {
+          const std::vector<int> rows = fusionBagRows(
+              labels, groups, c, options.bag_fraction,
+              deriveSeed(deriveSeed(options.seed, static_cast<std::uint64_t>(c)),
+                         static_cast<std::uint64_t>(b) + 1));
+          bag.push_back(learn::Mlp::train(learn::selectRows(x, rows), learn::selectRows(y, rows), o));
+        }
+      }
     } catch (const std::exception& e) {
 #pragma omp critical(mop_fusion_error)
       if (error.empty()) error = e.what();
@@ -402,14 +441,16 @@ std::vector<float> FusionLayer::scores(const std::vector<std::vector<double>>& s
   for (std::size_t c = 0; c < mlps_.size(); ++c) {
     for (std::size_t k = 0; k < descriptors_.size(); ++k)
       in[k] = static_cast<float>(svm.at(static_cast<std::size_t>(descriptors_[k])).at(c));
-    out[c] = mlps_[c].predict(in.data())[0];
+    float sum = 0;
+    for (const auto& m : mlps_[c]) sum += m.predict(in.data())[0];
+    out[c] = sum / static_cast<float>(mlps_[c].size());
   }
   return out;
 }
 
 std::vector<std::vector<int>> FusionLayer::structures() const {
   std::vector<std::vector<int>> s;
-  for (const auto& m : mlps_) s.push_back(m.hidden());
+  for (const auto& bag : mlps_) s.push_back(bag.front().hidden());
   return s;
 }
 
@@ -417,7 +458,10 @@ void FusionLayer::save(learn::ArchiveWriter& w) const {
   w.tag("fusion_layer");
   w.ints(descriptors_);
   w.u64(mlps_.size());
-  for (const auto& m : mlps_) m.save(w);
+  for (const auto& bag : mlps_) {
+    w.u64(bag.size());
+    for (const auto& m : bag) m.save(w);
+  }
 }
 
 FusionLayer FusionLayer::load(learn::ArchiveReader& r) {
@@ -426,7 +470,13 @@ FusionLayer FusionLayer::load(learn::ArchiveReader& r) {
   f.descriptors_ = r.ints();
   const auto n = r.u64();
   if (n > 100000) r.fail("fusion_layer: implausible class count");
-  for (std::uint64_t c = 0; c < n; ++c) f.mlps_.push_back(learn::Mlp::load(r));
+  for (std::uint64_t c = 0; c < n; ++c) {
+    const auto b = r.u64();
+    if (b < 1 || b > 10000) r.fail("fusion_layer: implausible MLP count per class");
+    std::vector<learn::Mlp> bag;
+    for (std::uint64_t i = 0; i < b; ++i) bag.push_back(learn::Mlp::load(r));
+    f.mlps_.push_back(std::move(bag));
+  }
   return f;
 }
 

@@ -217,6 +217,94 @@ TEST(Composite, ModelFileRoundTripAndVersionCheck) {
   EXPECT_THROW(m.classifier.predict("4d", {}), InvalidArgument);
 }
 
+TEST(Composite, FusionBagsKeepWholeObjectsAndEveryClass) {
+  // 5 classes x 4 objects x 3 views; object o has class o / 4.
+  std::vector<int> labels, groups;
+  for (int o = 0; o < 20; ++o)
+    for (int v = 0; v < 3; ++v) {
+      labels.push_back(o / 4);
+      groups.push_back(o);
+    }
+  double kept = 0;
+  const int trials = 400;
+  for (int s = 0; s < trials; ++s) {
+    const int c = s % 5;
+    const auto rows = fusionBagRows(labels, groups, c, 0.8, static_cast<std::uint64_t>(s));
+    EXPECT_EQ(rows, fusionBagRows(labels, groups, c, 0.8, static_cast<std::uint64_t>(s)));
+    std::map<int, int> per_object;
+    bool pos = false, neg = false;
+    for (int r : rows) {
+      ++per_object[groups[static_cast<std::size_t>(r)]];
+      (labels[static_cast<std::size_t>(r)] == c ? pos : neg) = true;
+    }
+    for (const auto& [o, n] : per_object) EXPECT_EQ(n, 3) << "object " << o << " split across bags";
+    EXPECT_TRUE(pos);
+    EXPECT_TRUE(neg);
+    kept += static_cast<double>(per_object.size()) / 20.0;
+  }
+  EXPECT_NEAR(kept / trials, 0.8, 0.03);  // plus the rare forced positive
+  EXPECT_EQ(fusionBagRows(labels, groups, 2, 1.0, 5).size(), labels.size());
+  // a tiny fraction still keeps one object of the class and one other
+  const auto few = fusionBagRows(labels, groups, 3, 1e-9, 7);
+  EXPECT_EQ(few.size(), 6u);
+}
+
+TEST(Composite, SingleMlpFusionIsOneMlpOnTheOutOfFoldOutputs) {
+  // bags = 1 is the dissertation's layer 2: per class one MLP of the chosen structure trained
+  // on all (out-of-fold) samples. Compare with an MLP trained directly on the same inputs.
+  Rng rng(11);
+  const int N = 90, classes = 3;
+  std::vector<Eigen::MatrixXd> oof(2, Eigen::MatrixXd(N, classes));
+  std::vector<int> labels, groups;
+  for (int i = 0; i < N; ++i) {
+    labels.push_back(i % classes);
+    groups.push_back(i / 3);
+    for (int k = 0; k < 2; ++k)
+      for (int c = 0; c < classes; ++c)
+        oof[static_cast<std::size_t>(k)](i, c) = (labels.back() == c ? 1.0 : -1.0) + rng.normal();
+  }
+  FusionOptions fo;
+  fo.candidates = {{4}};
+  fo.mlp.max_iterations = 50;
+  fo.bags = 1;
+  const FusionLayer f = FusionLayer::train(oof, labels, groups, {0, 1}, classes, fo);
+  FeatureMatrix x(N, 2), y(N, 1);
+  learn::MlpOptions o = fo.mlp;
+  o.hidden = {4};
+  const int c = 1;
+  for (int i = 0; i < N; ++i) {
+    x(i, 0) = static_cast<float>(oof[0](i, c));
+    x(i, 1) = static_cast<float>(oof[1](i, c));
+    y(i, 0) = labels[static_cast<std::size_t>(i)] == c ? 1.0f : -1.0f;
+  }
+  const learn::Mlp direct = learn::Mlp::train(x, y, o);
+  for (int i = 0; i < N; i += 7) {
+    const std::vector<std::vector<double>> svm = {{oof[0](i, 0), oof[0](i, 1), oof[0](i, 2)},
+                                                  {oof[1](i, 0), oof[1](i, 1), oof[1](i, 2)}};
+    EXPECT_FLOAT_EQ(f.scores(svm)[c], direct.predict(x.row(i).data())[0]);
+  }
+  // a bag of 5 answers in [-1, 1] and differs from the single MLP
+  fo.bags = 5;
+  const FusionLayer b = FusionLayer::train(oof, labels, groups, {0, 1}, classes, fo);
+  double diff = 0;
+  for (int i = 0; i < N; ++i) {
+    const std::vector<std::vector<double>> svm = {{oof[0](i, 0), oof[0](i, 1), oof[0](i, 2)},
+                                                  {oof[1](i, 0), oof[1](i, 1), oof[1](i, 2)}};
+    const auto s = b.scores(svm);
+    for (float v : s) {
+      EXPECT_GE(v, -1.0f);
+      EXPECT_LE(v, 1.0f);
+    }
+    diff += std::abs(s[c] - f.scores(svm)[c]);
+  }
+  EXPECT_GT(diff, 1e-3);
+  fo.bags = 0;
+  EXPECT_THROW(FusionLayer::train(oof, labels, groups, {0, 1}, classes, fo), InvalidArgument);
+  fo.bags = 2;
+  fo.bag_fraction = 0;
+  EXPECT_THROW(FusionLayer::train(oof, labels, groups, {0, 1}, classes, fo), InvalidArgument);
+}
+
 TEST(Composite, BadTrainingData) {
   TrainingSet ts;
   ts.class_names = {"a", "b"};

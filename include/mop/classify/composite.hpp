@@ -10,7 +10,11 @@
 //! outputs of the descriptors of a mode (4 for 2D or 3D, 8 for 2D + 3D, or any subset) and
 //! outputs a confidence in [−1, 1]; the hidden structure is chosen per class by
 //! cross-validation (sec. 2.5.2). The SVM outputs that train the MLPs are out-of-fold: each
-//! comes from an SVM trained without the object the sample belongs to.
+//! comes from an SVM trained without the object the sample belongs to. By default each class's
+//! MLP is a bag of 8 MLPs of the chosen structure, each trained on a random 80 % of the training
+//! objects, whose outputs are averaged (FusionOptions::bags; 1 = the single MLP of the
+//! dissertation): on the development dataset the single per-class MLPs were unstable (step-like
+//! outputs fitted to a few training objects) and bagging raised 2D and 3D by 2–5 points.
 //!
 //! The MLPs see at prediction time the same kind of SVM output they were trained on: per
 //! descriptor and class the k SVMs of the out-of-fold folds (each trained on (k−1)/k of the
@@ -126,12 +130,26 @@ struct FusionOptions {
   std::vector<std::vector<int>> candidates = learn::defaultMlpCandidates();
   int folds = 3;  //!< CV folds of the structure selection
   learn::MlpOptions mlp;
+  //! MLPs per class (bagging over training objects; their outputs are averaged). 1 = the
+  //! dissertation's single MLP per class, trained on all samples. More than 1: each MLP of the
+  //! chosen structure is trained on the samples of a random subset of the training objects
+  //! (each kept with probability `bag_fraction`); chosen on the development dataset
+  //! (docs/categorization.md, "Layer 2").
+  int bags = 8;
+  double bag_fraction = 0.8;
   std::uint64_t seed = 1;
   int threads = 0;  //!< OpenMP threads over classes; 0 = all
   void validate() const;
 };
 
-//! Layer 2 for one mode: per class an MLP over the class's SVM outputs of `descriptors`.
+//! Training rows of one MLP of class `c`'s bag: every training object (`groups`) is kept with
+//! probability `fraction` — whole objects, so a bag never sees part of an object — and at least
+//! one object of class `c` and one of another class are always kept. Deterministic in `seed`.
+std::vector<int> fusionBagRows(const std::vector<int>& labels, const std::vector<int>& groups,
+                               int c, double fraction, std::uint64_t seed);
+
+//! Layer 2 for one mode: per class an MLP (or a bag of MLPs) over the class's SVM outputs of
+//! `descriptors`.
 class FusionLayer {
  public:
   //! `descriptors` index the bank; `oof` as produced by SvmBank::train.
@@ -149,7 +167,7 @@ class FusionLayer {
 
  private:
   std::vector<int> descriptors_;
-  std::vector<learn::Mlp> mlps_;  // one per class
+  std::vector<std::vector<learn::Mlp>> mlps_;  // per class: the bag (size FusionOptions::bags)
 };
 
 //! One classified view.

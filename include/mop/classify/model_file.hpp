@@ -16,7 +16,7 @@
 
 namespace mop::classify {
 
-inline constexpr std::uint32_t kModelFormatVersion = 2;  // 2: SVM committees (layer 2 inputs)
+inline constexpr std::uint32_t kModelFormatVersion = 3;  // 2: SVM committees; 3: MLP bags
 inline constexpr const char* kModelMagic = "mop-model";
 
 struct ModelFile {
