@@ -15,6 +15,54 @@ namespace mop::learn {
 
 struct Mlp::Impl {
   cv::Ptr<cv::ml::ANN_MLP> net;
+  // The trained network in plain form for predicting one row without OpenCV's per-call
+  // allocations (about 2 µs per call, which a bag of MLPs per class multiplies): input
+  // standardisation, per layer (inputs + 1 bias row) × nodes, output scale, and the symmetric
+  // sigmoid's α, β (f(u) = β (1 − e^{−αu}) / (1 + e^{−αu}), applied on every layer).
+  Eigen::VectorXd in_scale, in_shift, out_scale, out_shift;
+  std::vector<Eigen::MatrixXd> layers;
+  double alpha = 1, beta = 1;
+
+  void cache(double a, double b) {
+    alpha = a;
+    beta = b;
+    const cv::Mat sizes = net->getLayerSizes();
+    const int count = static_cast<int>(sizes.total());
+    auto pairs = [](const cv::Mat& w, Eigen::VectorXd& scale, Eigen::VectorXd& shift) {
+      const int n = static_cast<int>(w.total()) / 2;
+      scale.resize(n);
+      shift.resize(n);
+      for (int j = 0; j < n; ++j) {
+        scale(j) = w.at<double>(2 * j);
+        shift(j) = w.at<double>(2 * j + 1);
+      }
+    };
+    pairs(net->getWeights(0), in_scale, in_shift);
+    pairs(net->getWeights(count), out_scale, out_shift);
+    layers.clear();
+    for (int l = 1; l < count; ++l) {
+      const cv::Mat w = net->getWeights(l);
+      Eigen::MatrixXd m(w.rows, w.cols);
+      for (int r = 0; r < w.rows; ++r)
+        for (int c = 0; c < w.cols; ++c) m(r, c) = w.at<double>(r, c);
+      layers.push_back(std::move(m));
+    }
+  }
+
+  void forward(const float* x, float* out) const {
+    Eigen::VectorXd a(in_scale.size());
+    for (Eigen::Index j = 0; j < a.size(); ++j) a(j) = static_cast<double>(x[j]) * in_scale(j) + in_shift(j);
+    for (const auto& w : layers) {
+      const Eigen::Index n = w.rows() - 1;
+      Eigen::VectorXd u = w.topRows(n).transpose() * a + w.row(n).transpose();
+      for (Eigen::Index j = 0; j < u.size(); ++j) {
+        const double e = std::exp(-alpha * u(j));
+        u(j) = std::isinf(e) ? -beta : beta * (1.0 - e) / (1.0 + e);
+      }
+      a = std::move(u);
+    }
+    for (Eigen::Index j = 0; j < a.size(); ++j) out[j] = static_cast<float>(a(j) * out_scale(j) + out_shift(j));
+  }
 };
 
 Mlp::Mlp() : impl_(std::make_unique<Impl>()) {}
@@ -44,6 +92,8 @@ void MlpOptions::validate() const {
 }
 
 namespace {
+
+constexpr double kAlpha = 1.0, kBeta = 1.0;  // SIGMOID_SYM parameters (outputs in (−1, 1))
 
 cv::Mat asMat(const FeatureMatrix& x) {
   // FeatureMatrix is row-major float: wrap without copying (callers keep x alive), then clone.
@@ -112,7 +162,7 @@ Mlp Mlp::train(const FeatureMatrix& x, const FeatureMatrix& y, const MlpOptions&
   for (int h : options.hidden) layers.push_back(h);
   layers.push_back(static_cast<int>(y.cols()));
   net->setLayerSizes(cv::Mat(layers, true));
-  net->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, 1.0, 1.0);  // outputs in (−1, 1)
+  net->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, kAlpha, kBeta);  // outputs in (−1, 1)
   net->setTrainMethod(cv::ml::ANN_MLP::RPROP);
   net->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS,
                                         options.max_iterations, options.epsilon));
@@ -130,6 +180,7 @@ Mlp Mlp::train(const FeatureMatrix& x, const FeatureMatrix& y, const MlpOptions&
   if (!net->train(data, cv::ml::ANN_MLP::NO_OUTPUT_SCALE))
     throw DataError("Mlp::train: OpenCV ANN_MLP training failed");
   m.impl_->net = net;
+  m.impl_->cache(kAlpha, kBeta);
   return m;
 }
 
@@ -147,10 +198,9 @@ int Mlp::outputs() const {
 
 std::vector<float> Mlp::predict(const float* x) const {
   if (empty()) throw DataError("Mlp::predict: untrained network");
-  const cv::Mat in(1, inputs(), CV_32F, const_cast<float*>(x));
-  cv::Mat out;
-  impl_->net->predict(in, out);
-  return std::vector<float>(out.ptr<float>(0), out.ptr<float>(0) + out.cols);
+  std::vector<float> out(static_cast<std::size_t>(impl_->out_scale.size()));
+  impl_->forward(x, out.data());
+  return out;
 }
 
 FeatureMatrix Mlp::predict(const FeatureMatrix& x) const {
@@ -188,10 +238,14 @@ Mlp Mlp::load(ArchiveReader& r) {
   if (text.empty()) return m;
   try {
     cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    const cv::FileNode node = fs["ann_mlp"];
+    if (static_cast<std::string>(node["activation_function"]) != "SIGMOID_SYM")
+      r.fail("mlp: stored network is not a symmetric-sigmoid ANN_MLP");
     auto net = cv::ml::ANN_MLP::create();
-    net->read(fs["ann_mlp"]);
+    net->read(node);
     if (!net->isTrained()) r.fail("mlp: stored network has no weights");
     m.impl_->net = net;
+    m.impl_->cache(static_cast<double>(node["f_param1"]), static_cast<double>(node["f_param2"]));
   } catch (const cv::Exception& e) {
     r.fail(std::string("mlp: cannot read the stored network: ") + e.what());
   }

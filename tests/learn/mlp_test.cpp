@@ -74,6 +74,33 @@ TEST(Mlp, ClassBalanceHoldsBeyondOpenCvsRpropChunk) {
   EXPECT_NEAR(wide_net, small_net, 0.3f);
 }
 
+TEST(Mlp, OneRowPredictionMatchesOpenCvsForwardPass) {
+  // predict(const float*) runs mop's own forward pass over the trained weights; the batch
+  // predict is OpenCV's ANN_MLP::predict. They must agree for every structure, also after a
+  // save/load round trip.
+  FeatureMatrix x, y;
+  xorData(200, 4, x, y);
+  Rng rng(9);
+  FeatureMatrix probe(50, 2);
+  for (Eigen::Index i = 0; i < probe.rows(); ++i)
+    for (int j = 0; j < 2; ++j) probe(i, j) = static_cast<float>(rng.normal(0, 2));
+  for (const std::vector<int>& hidden : {std::vector<int>{}, std::vector<int>{4}, std::vector<int>{8, 4}}) {
+    MlpOptions o;
+    o.hidden = hidden;
+    o.max_iterations = 60;
+    const Mlp m = Mlp::train(x, y, o);
+    ArchiveWriter w;
+    m.save(w);
+    ArchiveReader r(w.bytes(), "mlp");
+    const Mlp back = Mlp::load(r);
+    const FeatureMatrix cv = m.predict(probe);
+    for (Eigen::Index i = 0; i < probe.rows(); ++i) {
+      EXPECT_NEAR(m.predict(probe.row(i).data())[0], cv(i, 0), 1e-6) << "hidden " << hidden.size();
+      EXPECT_NEAR(back.predict(probe.row(i).data())[0], cv(i, 0), 1e-6);
+    }
+  }
+}
+
 TEST(Mlp, StructureSelectionPrefersAHiddenLayerForXor) {
   FeatureMatrix x, y;
   xorData(160, 3, x, y);
