@@ -584,6 +584,7 @@ Json CompositeClassifier::summary() const {
     const auto s = f.structures();
     for (std::size_t c = 0; c < s.size(); ++c) st[bank_.classNames()[c]] = s[c];
     mj["mlp_hidden"] = st;
+    mj["mlp_bags"] = f.bags();
     modes[m] = mj;
   }
   j["modes"] = modes;

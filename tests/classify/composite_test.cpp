@@ -195,6 +195,8 @@ TEST(Composite, ModelFileRoundTripAndVersionCheck) {
     }
   }
   EXPECT_EQ(modelInfo(back)["kind"], "model");
+  EXPECT_EQ(back.classifier.modes().at("2d+3d").bags(), FusionOptions{}.bags);  // the bags survive
+  EXPECT_EQ(back.classifier.summary()["modes"]["3d"]["mlp_bags"], FusionOptions{}.bags);
   // another format version → clear error naming the file
   std::string bytes = readTextFile(path);
   bytes[8 + 9] = 99;  // first byte of the version after the magic

@@ -162,6 +162,8 @@ class FusionLayer {
   const std::vector<int>& descriptors() const { return descriptors_; }
   //! Hidden structure chosen per class.
   std::vector<std::vector<int>> structures() const;
+  //! MLPs per class (FusionOptions::bags at training).
+  int bags() const { return mlps_.empty() ? 0 : static_cast<int>(mlps_.front().size()); }
   void save(learn::ArchiveWriter& w) const;
   static FusionLayer load(learn::ArchiveReader& r);
 
