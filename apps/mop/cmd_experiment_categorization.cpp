@@ -253,7 +253,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
     std::string curve_objects, curve_views;  // comma-separated curve points (empty = defaults)
     bool quick = false, json = false, thesis_classes = false, no_peers = false, no_curves = false;
-    int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50, mlp_bags = 8;
+    int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50, mlp_bags = 16;
+    double mlp_bag_fraction = 0.5;
     std::uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
@@ -280,9 +281,12 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
                   "training views per object of the Fig. 20-22 curves, e.g. 1,3,6 (default 1,2,3,4,6,9,"
                   "12,18 up to half the views; --quick: 1,3)");
   cmd->add_option("--mlp-bags", a->mlp_bags,
-                  "MLPs averaged per class in layer 2, each on 80 % of the training objects "
-                  "(default 8; 1 = the dissertation's single MLP per class)")
+                  "MLPs averaged per class in layer 2, each on a random subset of the training "
+                  "objects (default 16; 1 = the dissertation's single MLP per class)")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--mlp-bag-fraction", a->mlp_bag_fraction,
+                  "probability that a training object is in one MLP's subset (default 0.5)")
+      ->check(CLI::Range(0.01, 1.0));
   cmd->add_flag("--no-curves", a->no_curves, "skip the learning curves (Fig. 19-22)");
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
   cmd->add_option("--seed", a->seed, "seed of the splits");
@@ -340,6 +344,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     po.split.train_objects = a->train_objects;
     po.vocabulary.words = a->words;
     po.fusion.bags = a->mlp_bags;
+    po.fusion.bag_fraction = a->mlp_bag_fraction;
     if (a->thesis_classes) po.mapping = classify::ClassMapping::thesisMpiIpa();
     po.splits = a->splits > 0 ? a->splits : (a->quick ? 2 : 5);
     if (a->quick) {
@@ -393,6 +398,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     full["peer_features"] = peer_feat;
     full["quick"] = a->quick;
     full["mlp_bags"] = a->mlp_bags;
+    full["mlp_bag_fraction"] = a->mlp_bag_fraction;
     for (const auto& c : curves) full["learning_curves"][c.parameterName()] = c.toJson();
     if (!real.is_null()) full["real"] = real;
     writeJsonFile(a->out + "/categorization.json", full);

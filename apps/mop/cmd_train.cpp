@@ -48,15 +48,19 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
     std::string input, out;
     bool quick = false, json = false, thesis_classes = false;
     std::uint64_t seed = 1;
-    int words = 50, mlp_bags = 8;
+    int words = 50, mlp_bags = 16;
+    double mlp_bag_fraction = 0.5;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
       ->check(CLI::Range(2, 100000));
   cmd->add_option("--mlp-bags", a->mlp_bags,
-                  "MLPs averaged per class in layer 2, each on 80 % of the training objects "
-                  "(default 8; 1 = the dissertation's single MLP per class)")
+                  "MLPs averaged per class in layer 2, each on a random subset of the training "
+                  "objects (default 16; 1 = the dissertation's single MLP per class)")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--mlp-bag-fraction", a->mlp_bag_fraction,
+                  "probability that a training object is in one MLP's subset (default 0.5)")
+      ->check(CLI::Range(0.01, 1.0));
   cmd->add_option("INPUT", a->input, "feature file or mop dataset directory")->required();
   cmd->add_option("--out", a->out, "model file to write")->required();
   cmd->add_flag("--quick", a->quick, "coarse C/gamma grid (step 2^4), 3 grid folds: minutes instead of hours");
@@ -113,6 +117,7 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
     classify::FusionOptions fo;
     fo.seed = a->seed;
     fo.bags = a->mlp_bags;
+    fo.bag_fraction = a->mlp_bag_fraction;
     Progress progress("train: SVMs", names.size() * table.columns.size(), g.progress());
     classify::ModelFile m;
     m.columns = table.columns;
@@ -120,7 +125,9 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
     m.classifier = classify::CompositeClassifier::train(ts, modality, {}, bo, fo, &progress);
     progress.finish();
     m.training = {{"source", table.source}, {"views", views.size()}, {"objects", object_id.size()},
-                  {"quick", a->quick}, {"mlp_bags", a->mlp_bags}, {"seed", a->seed}, {"thesis_classes", a->thesis_classes}};
+                  {"quick", a->quick}, {"mlp_bags", a->mlp_bags},
+                  {"mlp_bag_fraction", a->mlp_bag_fraction}, {"seed", a->seed},
+                  {"thesis_classes", a->thesis_classes}};
     classify::saveModel(a->out, m);
     if (a->json) printJson(classify::modelInfo(classify::loadModel(a->out)));
   });

@@ -11,10 +11,10 @@
 //! outputs a confidence in [−1, 1]; the hidden structure is chosen per class by
 //! cross-validation (sec. 2.5.2). The SVM outputs that train the MLPs are out-of-fold: each
 //! comes from an SVM trained without the object the sample belongs to. By default each class's
-//! MLP is a bag of 8 MLPs of the chosen structure, each trained on a random 80 % of the training
-//! objects, whose outputs are averaged (FusionOptions::bags; 1 = the single MLP of the
+//! MLP is a bag of 16 MLPs of the chosen structure, each trained on a random half of the
+//! training objects, whose outputs are averaged (FusionOptions::bags; 1 = the single MLP of the
 //! dissertation): on the development dataset the single per-class MLPs were unstable (step-like
-//! outputs fitted to a few training objects) and bagging raised 2D and 3D by 2–5 points.
+//! outputs fitted to a few training objects) and bagging raised 2D and 3D by 5–10 points.
 //!
 //! The MLPs see at prediction time the same kind of SVM output they were trained on: per
 //! descriptor and class the k SVMs of the out-of-fold folds (each trained on (k−1)/k of the
@@ -135,8 +135,8 @@ struct FusionOptions {
   //! chosen structure is trained on the samples of a random subset of the training objects
   //! (each kept with probability `bag_fraction`); chosen on the development dataset
   //! (docs/categorization.md, "Layer 2").
-  int bags = 8;
-  double bag_fraction = 0.8;
+  int bags = 16;
+  double bag_fraction = 0.5;
   std::uint64_t seed = 1;
   int threads = 0;  //!< OpenMP threads over classes; 0 = all
   void validate() const;
