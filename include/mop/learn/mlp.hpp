@@ -4,7 +4,9 @@
 //! f(x) = (1 − e^{−x}) / (1 + e^{−x}) (ANN_MLP::SIGMOID_SYM with α = β = 1), so every output
 //! lies in [−1, 1], trained by RPROP on targets ±1 without output rescaling. Inputs are
 //! standardised by OpenCV from the training data. The number of hidden layers and nodes is
-//! chosen by cross-validation (selectMlpStructure).
+//! chosen by cross-validation (selectMlpStructure). Training and batch prediction are OpenCV's;
+//! the one-row predict runs the same forward pass on the trained weights without OpenCV's
+//! per-call allocations (tested equal to OpenCV's to 1e-6).
 
 #include <cstdint>
 #include <memory>
