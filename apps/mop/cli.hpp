@@ -29,6 +29,11 @@ struct UsageError : std::runtime_error {
 //! Items of a comma-separated option value ("a,b,,c" → a, b, c).
 std::vector<std::string> splitList(const std::string& s);
 
+//! `--mlp-bags N` and `--mlp-bag-fraction F` (layer 2's bag of MLPs per class, shared by
+//! `mop train` and `mop experiment categorization`); the help shows the values bound on entry,
+//! i.e. classify::FusionOptions' defaults.
+void addMlpBagOptions(CLI::App* cmd, int& bags, double& fraction);
+
 //! Prints JSON to stdout (one document, pretty, newline-terminated).
 void printJson(const Json& j);
 

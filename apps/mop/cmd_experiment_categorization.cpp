@@ -253,8 +253,9 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
     std::string curve_objects, curve_views;  // comma-separated curve points (empty = defaults)
     bool quick = false, json = false, thesis_classes = false, no_peers = false, no_curves = false;
-    int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50, mlp_bags = 16;
-    double mlp_bag_fraction = 0.5;
+    int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50;
+    int mlp_bags = classify::FusionOptions{}.bags;
+    double mlp_bag_fraction = classify::FusionOptions{}.bag_fraction;
     std::uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
@@ -280,13 +281,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
   cmd->add_option("--curve-views", a->curve_views,
                   "training views per object of the Fig. 20-22 curves, e.g. 1,3,6 (default 1,2,3,4,6,9,"
                   "12,18 up to half the views; --quick: 1,3)");
-  cmd->add_option("--mlp-bags", a->mlp_bags,
-                  "MLPs averaged per class in layer 2, each on a random subset of the training "
-                  "objects (default 16; 1 = the dissertation's single MLP per class)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--mlp-bag-fraction", a->mlp_bag_fraction,
-                  "probability that a training object is in one MLP's subset (default 0.5)")
-      ->check(CLI::Range(0.01, 1.0));
+  addMlpBagOptions(cmd, a->mlp_bags, a->mlp_bag_fraction);
   cmd->add_flag("--no-curves", a->no_curves, "skip the learning curves (Fig. 19-22)");
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
   cmd->add_option("--seed", a->seed, "seed of the splits");

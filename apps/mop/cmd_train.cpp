@@ -48,19 +48,13 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
     std::string input, out;
     bool quick = false, json = false, thesis_classes = false;
     std::uint64_t seed = 1;
-    int words = 50, mlp_bags = 16;
-    double mlp_bag_fraction = 0.5;
+    int words = 50, mlp_bags = classify::FusionOptions{}.bags;
+    double mlp_bag_fraction = classify::FusionOptions{}.bag_fraction;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
       ->check(CLI::Range(2, 100000));
-  cmd->add_option("--mlp-bags", a->mlp_bags,
-                  "MLPs averaged per class in layer 2, each on a random subset of the training "
-                  "objects (default 16; 1 = the dissertation's single MLP per class)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--mlp-bag-fraction", a->mlp_bag_fraction,
-                  "probability that a training object is in one MLP's subset (default 0.5)")
-      ->check(CLI::Range(0.01, 1.0));
+  addMlpBagOptions(cmd, a->mlp_bags, a->mlp_bag_fraction);
   cmd->add_option("INPUT", a->input, "feature file or mop dataset directory")->required();
   cmd->add_option("--out", a->out, "model file to write")->required();
   cmd->add_flag("--quick", a->quick, "coarse C/gamma grid (step 2^4), 3 grid folds: minutes instead of hours");
