@@ -1,6 +1,7 @@
 // Speed of the composite classifier (sec. 2.5): training on one protocol split, and prediction
 // per view excluding feature extraction (goal <= 1 ms), with the PCL peers' classifiers on the
-// same input (ESF + SVM bank argmax, VFH + 1-NN under chi-square).
+// same input (ESF + SVM bank argmax, VFH + 1-NN under chi-square), and the layer-1 grid search
+// of one descriptor on mop's shared precomputed kernel against libsvm's own RBF kernel.
 //
 //   MOP_BENCH_FEATURES=OUT/features.mopfeat MOP_BENCH_PEERS=OUT/peers.mopfeat
 //     build/bench/bench_classify --benchmark_format=json   (one command line)
@@ -25,6 +26,8 @@
 #include "mop/classify/protocol.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/learn/knn.hpp"
+#include "mop/learn/scaling.hpp"
+#include "mop/learn/svm.hpp"
 
 using namespace mop;
 using namespace mop::classify;
@@ -162,6 +165,70 @@ void BM_TrainComposite(benchmark::State& state) {
   state.counters["threads"] = 2;
 }
 
+// The C/γ grid search of every class of one descriptor (phog, the layer-1 work of one column),
+// one thread: on mop's shared precomputed kernel (one matrix per γ for all classes, C values and
+// folds) against libsvm's own RBF kernel, which every training and held-out prediction
+// evaluates anew (the same folds and grid, point by point with crossValidatedDecision).
+struct GridInput {
+  FeatureMatrix x;
+  std::vector<std::vector<bool>> positive;
+  learn::GridSearchOptions grid;
+};
+
+const GridInput& gridInput() {
+  static const GridInput in = [] {
+    Setup& s = setup();
+    GridInput g;
+    const auto k = static_cast<std::size_t>(s.table.columnIndex("phog"));
+    g.x = learn::FeatureScaler::fit(s.train.features[k]).transform(s.train.features[k]);
+    for (std::size_t c = 0; c < s.train.class_names.size(); ++c) {
+      std::vector<bool> p;
+      for (int l : s.train.labels) p.push_back(l == static_cast<int>(c));
+      g.positive.push_back(p);
+    }
+    g.grid = s.options.bank.grid;
+    g.grid.fine = false;
+    g.grid.threads = 1;
+    return g;
+  }();
+  return in;
+}
+
+void BM_GridSearchDescriptor_KernelCache(benchmark::State& state) {
+  const GridInput& in = gridInput();
+  const auto& groups = setup().train.groups;
+  for (auto _ : state) {
+    const learn::RbfKernelCache kernels(in.x);
+    for (const auto& p : in.positive) {
+      const learn::GridSearchResult r = learn::gridSearchRbf(kernels, p, groups, in.grid);
+      benchmark::DoNotOptimize(r.C);
+    }
+  }
+  state.counters["samples"] = static_cast<double>(in.x.rows());
+  state.counters["dim"] = static_cast<double>(in.x.cols());
+  state.counters["classes"] = static_cast<double>(in.positive.size());
+}
+
+void BM_GridSearchDescriptor_LibsvmRbf(benchmark::State& state) {
+  const GridInput& in = gridInput();
+  const auto& groups = setup().train.groups;
+  const learn::GridSearchOptions& g = in.grid;
+  for (auto _ : state) {
+    for (const auto& p : in.positive)
+      for (double lc = g.log2c_min; lc <= g.log2c_max + 1e-9; lc += g.log2c_step)
+        for (double lg = g.log2g_min; lg <= g.log2g_max + 1e-9; lg += g.log2g_step) {
+          learn::RbfSvmOptions o = g.svm;
+          o.C = std::exp2(lc);
+          o.gamma = std::exp2(lg);
+          const std::vector<double> d = learn::crossValidatedDecision(in.x, p, groups, o, g.folds, g.seed);
+          benchmark::DoNotOptimize(d.data());
+        }
+  }
+  state.counters["samples"] = static_cast<double>(in.x.rows());
+  state.counters["dim"] = static_cast<double>(in.x.cols());
+  state.counters["classes"] = static_cast<double>(in.positive.size());
+}
+
 void predictMode(benchmark::State& state, const std::string& mode) {
   Setup& s = setup();
   omp_set_num_threads(1);
@@ -211,6 +278,8 @@ void BM_PredictPeer_VfhKnn(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_TrainComposite)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_GridSearchDescriptor_KernelCache)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GridSearchDescriptor_LibsvmRbf)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PredictComposite_2d3d)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PredictComposite_3d)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PredictComposite_2d)->Unit(benchmark::kMicrosecond);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <set>
 
 #include "mop/core/check.hpp"
@@ -98,17 +100,26 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
   };
   std::vector<Committee> committees(oof ? static_cast<std::size_t>(n * d) : 0);
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  // Kernel matrices per descriptor, shared by its n one-vs-rest SVMs (grid, committee, final);
+  // built by the first job of the descriptor and freed after its last one.
+  std::vector<std::unique_ptr<learn::RbfKernelCache>> kernels(static_cast<std::size_t>(d));
+  std::vector<std::once_flag> kernels_built(static_cast<std::size_t>(d));
+  std::vector<int> jobs_left(static_cast<std::size_t>(d), n);
   std::string error;
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (int job = 0; job < n * d; ++job) {
+    const int k = job / n, c = job % n;
     try {
-      const int k = job / n, c = job % n;
-      const FeatureMatrix& xk = scaled[static_cast<std::size_t>(k)];
+      std::call_once(kernels_built[static_cast<std::size_t>(k)], [&] {
+        kernels[static_cast<std::size_t>(k)] =
+            std::make_unique<learn::RbfKernelCache>(scaled[static_cast<std::size_t>(k)]);
+      });
+      const learn::RbfKernelCache& kc = *kernels[static_cast<std::size_t>(k)];
       std::vector<bool> positive(data.labels.size());
       for (std::size_t i = 0; i < positive.size(); ++i) positive[i] = data.labels[i] == c;
       learn::GridSearchOptions g = options.grid;
       g.seed = deriveSeed(options.seed, static_cast<std::uint64_t>(job));
-      const learn::GridSearchResult gs = learn::gridSearchRbf(xk, positive, data.groups, g);
+      const learn::GridSearchResult gs = learn::gridSearchRbf(kc, positive, data.groups, g);
       learn::RbfSvmOptions o = options.grid.svm;
       o.C = gs.C;
       o.gamma = gs.gamma;
@@ -128,8 +139,8 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
           // A fold without both classes on its training side trains no member; its held-out
           // samples keep the out-of-fold value 0 (never an SVM that saw them).
           if (!has_pos || !has_neg) continue;
-          const learn::BinarySvm m = learn::BinarySvm::train(learn::selectRows(xk, train), pos, o);
-          const std::vector<double> h = m.decision(learn::selectRows(xk, held));
+          const learn::BinarySvm m = learn::BinarySvm::train(kc, train, pos, o);
+          const std::vector<double> h = m.decision(learn::selectRows(kc.samples(), held));
           for (std::size_t i = 0; i < held.size(); ++i)
             (*oof)[static_cast<std::size_t>(k)](held[i], c) = h[i];
           const auto& sv = m.supportIndices();
@@ -143,7 +154,9 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
                           "', class '" + data.class_names[static_cast<std::size_t>(c)] +
                           "': no out-of-fold SVM could be trained (too few objects)");
       }
-      svms[static_cast<std::size_t>(job)] = learn::BinarySvm::train(xk, positive, o);
+      std::vector<int> all(positive.size());
+      for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+      svms[static_cast<std::size_t>(job)] = learn::BinarySvm::train(kc, all, positive, o);
       bank.descriptors_[static_cast<std::size_t>(k)].classes[static_cast<std::size_t>(c)].cv_balanced_accuracy =
           gs.best.balanced_accuracy;
       if (progress) progress->advance();
@@ -151,6 +164,10 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
 #pragma omp critical(mop_bank_error)
       if (error.empty()) error = e.what();
     }
+    bool last = false;
+#pragma omp critical(mop_bank_kernels)
+    last = --jobs_left[static_cast<std::size_t>(k)] == 0;
+    if (last) kernels[static_cast<std::size_t>(k)].reset();
   }
   if (!error.empty()) throw DataError("training the SVM bank: " + error);
 

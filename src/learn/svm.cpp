@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 
 #include "libsvm_util.hpp"
@@ -56,33 +57,28 @@ void silenceLibsvm() {
   std::call_once(once, [] { svm_set_print_string_function([](const char*) {}); });
 }
 
-SvmModelPtr trainSubset(const SvmNodes& nodes, const std::vector<bool>& positive,
-                        const std::vector<int>& idx, const RbfSvmOptions& o) {
+namespace {
+
+//! libsvm C-SVC on the problem (x, y = ±1), the positive class weighted n− / n+ when balancing.
+//! Null when one class is absent. The model references the rows of `x`.
+SvmModelPtr trainProblem(std::vector<svm_node*>& x, std::vector<double>& y,
+                         const RbfSvmOptions& o, int kernel_type) {
   silenceLibsvm();
-  std::vector<double> y;
-  std::vector<svm_node*> x;
-  y.reserve(idx.size());
-  x.reserve(idx.size());
-  std::size_t npos = 0;
-  for (int i : idx) {
-    const bool p = positive[static_cast<std::size_t>(i)];
-    npos += p ? 1 : 0;
-    y.push_back(p ? 1.0 : -1.0);
-    x.push_back(nodes.row(i));
-  }
-  const std::size_t nneg = idx.size() - npos;
+  const auto npos = static_cast<std::size_t>(std::count(y.begin(), y.end(), 1.0));
+  const std::size_t nneg = y.size() - npos;
   if (npos == 0 || nneg == 0) return nullptr;
   svm_problem prob{};
-  prob.l = static_cast<int>(idx.size());
+  prob.l = static_cast<int>(y.size());
   prob.y = y.data();
   prob.x = x.data();
   int wl;
   double w;
-  const svm_parameter param =
+  svm_parameter param =
       makeParameter(o, static_cast<double>(nneg) / static_cast<double>(npos), &wl, &w);
+  param.kernel_type = kernel_type;
   if (const char* err = svm_check_parameter(&prob, &param))
     throw InvalidArgument(std::string("libsvm rejected the parameters: ") + err);
-  // svm_train copies y/x pointers it needs into the model (SV pointers into `nodes`).
+  // svm_train copies the x pointers it needs into the model (SV pointers into the caller's rows).
   SvmModelPtr m(svm_train(&prob, &param));
   // The model's param points at our weight arrays; clear them so nothing dangles.
   m->param.weight_label = nullptr;
@@ -91,13 +87,131 @@ SvmModelPtr trainSubset(const SvmNodes& nodes, const std::vector<bool>& positive
   return m;
 }
 
+}  // namespace
+
+SvmModelPtr trainSubset(const SvmNodes& nodes, const std::vector<bool>& positive,
+                        const std::vector<int>& idx, const RbfSvmOptions& o) {
+  std::vector<double> y;
+  std::vector<svm_node*> x;
+  for (int i : idx) {
+    y.push_back(positive[static_cast<std::size_t>(i)] ? 1.0 : -1.0);
+    x.push_back(nodes.row(i));
+  }
+  return trainProblem(x, y, o, RBF);
+}
+
 double orientedDecision(const svm_model* m, const svm_node* x) {
   double dec = 0;
   svm_predict_values(m, x, &dec);
   return m->label[0] == 1 ? dec : -dec;
 }
 
+//! One kernel matrix in libsvm's precomputed layout: row i is {0: i + 1} (the sample's serial
+//! number), {j + 1: K(x_i, x_j)} for every j, then the −1 terminator.
+struct PrecomputedKernel {
+  Eigen::Index n = 0;
+  std::vector<svm_node> nodes;
+  svm_node* row(Eigen::Index i) const {
+    return const_cast<svm_node*>(&nodes[static_cast<std::size_t>(i * (n + 2))]);
+  }
+  double k(Eigen::Index i, Eigen::Index j) const {
+    return nodes[static_cast<std::size_t>(i * (n + 2) + 1 + j)].value;
+  }
+};
+
+//! Trains on the samples `idx` of `K` with labels `positive[t]` for sample idx[t]. Returns null
+//! when one class is absent. The model references `K`, which must outlive it.
+SvmModelPtr trainPrecomputed(const PrecomputedKernel& K, const std::vector<int>& idx,
+                             const std::vector<bool>& positive, const RbfSvmOptions& o) {
+  std::vector<double> y;
+  std::vector<svm_node*> x;
+  for (std::size_t t = 0; t < idx.size(); ++t) {
+    y.push_back(positive[t] ? 1.0 : -1.0);
+    x.push_back(K.row(idx[t]));
+  }
+  return trainProblem(x, y, o, PRECOMPUTED);
+}
+
 }  // namespace detail
+
+// --------------------------------------------------------------------------- RbfKernelCache
+
+struct RbfKernelCache::Impl {
+  FeatureMatrix x;
+  Eigen::MatrixXd d2;  // pairwise squared distances (symmetric)
+  double budget_bytes = 0;
+  mutable std::mutex mutex;
+  struct Entry {
+    std::shared_ptr<const detail::PrecomputedKernel> kernel;
+    std::uint64_t last_use = 0;
+  };
+  mutable std::map<double, Entry> entries;
+  mutable std::uint64_t clock = 0;
+  mutable std::size_t built = 0;
+
+  double bytesPerKernel() const {
+    const auto n = static_cast<double>(x.rows());
+    return n * (n + 2) * static_cast<double>(sizeof(svm_node));
+  }
+
+  std::shared_ptr<const detail::PrecomputedKernel> kernel(double gamma) const {
+    const std::lock_guard<std::mutex> lock(mutex);
+    auto it = entries.find(gamma);
+    if (it != entries.end()) {
+      it->second.last_use = ++clock;
+      return it->second.kernel;
+    }
+    // Evict the least recently used matrices beyond the budget (holders keep theirs alive).
+    while (!entries.empty() &&
+           static_cast<double>(entries.size() + 1) * bytesPerKernel() > budget_bytes) {
+      auto lru = entries.begin();
+      for (auto e = entries.begin(); e != entries.end(); ++e)
+        if (e->second.last_use < lru->second.last_use) lru = e;
+      entries.erase(lru);
+    }
+    auto k = std::make_shared<detail::PrecomputedKernel>();
+    const Eigen::Index n = x.rows();
+    k->n = n;
+    k->nodes.resize(static_cast<std::size_t>(n * (n + 2)));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      svm_node* r = k->row(i);
+      r[0] = {0, static_cast<double>(i + 1)};
+      for (Eigen::Index j = 0; j < n; ++j)
+        r[j + 1] = {static_cast<int>(j + 1), std::exp(-gamma * d2(j, i))};
+      r[n + 1] = {-1, 0.0};
+    }
+    ++built;
+    entries[gamma] = {k, ++clock};
+    return k;
+  }
+};
+
+RbfKernelCache::RbfKernelCache(const FeatureMatrix& x, double budget_mb) : impl_(new Impl) {
+  requireField(budget_mb > 0, "RbfKernelCache.budget_mb", budget_mb, "must be > 0");
+  if (!x.allFinite()) throw DataError("RbfKernelCache: non-finite feature values");
+  impl_->x = x;
+  impl_->budget_bytes = budget_mb * 1024.0 * 1024.0;
+  const Eigen::MatrixXd xd = x.cast<double>();
+  const Eigen::VectorXd sq = xd.rowwise().squaredNorm();
+  Eigen::MatrixXd d2 = -2.0 * (xd * xd.transpose());
+  d2.colwise() += sq;
+  d2.rowwise() += sq.transpose();
+  d2 = d2.cwiseMax(0.0);
+  d2.diagonal().setZero();
+  impl_->d2 = std::move(d2);
+}
+
+RbfKernelCache::~RbfKernelCache() = default;
+
+const FeatureMatrix& RbfKernelCache::samples() const { return impl_->x; }
+Eigen::Index RbfKernelCache::rows() const { return impl_->x.rows(); }
+double RbfKernelCache::value(double gamma, Eigen::Index i, Eigen::Index j) const {
+  return impl_->kernel(gamma)->k(i, j);
+}
+std::size_t RbfKernelCache::built() const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->built;
+}
 
 void RbfSvmOptions::validate() const {
   requireField(C > 0 && std::isfinite(C), "RbfSvmOptions.C", C, "must be > 0");
@@ -120,6 +234,29 @@ void GridSearchOptions::validate() const {
   svm.validate();
 }
 
+BinarySvm BinarySvm::fromLibsvm(const svm_model* m, const FeatureMatrix& x,
+                                const std::vector<int>* rows, const RbfSvmOptions& options) {
+  BinarySvm s;
+  const bool flip = m->label[0] != 1;
+  s.c_ = options.C;
+  s.gamma_ = options.gamma;
+  s.rho_ = flip ? -m->rho[0] : m->rho[0];
+  s.sv_.resize(m->l, x.cols());
+  s.coef_.resize(static_cast<std::size_t>(m->l));
+  s.sv_index_.resize(static_cast<std::size_t>(m->l));
+  for (int i = 0; i < m->l; ++i) {
+    const int t = m->sv_indices[i] - 1;  // libsvm: 1-based training index
+    s.sv_index_[static_cast<std::size_t>(i)] = t;
+    s.sv_.row(i) = x.row(rows ? (*rows)[static_cast<std::size_t>(t)] : t);
+    s.coef_[static_cast<std::size_t>(i)] = flip ? -m->sv_coef[0][i] : m->sv_coef[0][i];
+  }
+  if (options.probability && m->probA && m->probB) {
+    s.prob_a_ = m->probA[0];
+    s.prob_b_ = flip ? -m->probB[0] : m->probB[0];
+  }
+  return s;
+}
+
 BinarySvm BinarySvm::train(const FeatureMatrix& x, const std::vector<bool>& positive,
                            const RbfSvmOptions& options) {
   options.validate();
@@ -132,26 +269,23 @@ BinarySvm BinarySvm::train(const FeatureMatrix& x, const std::vector<bool>& posi
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   detail::SvmModelPtr m = detail::trainSubset(nodes, positive, all, options);
   if (!m) throw DataError("BinarySvm::train: needs both positive and negative samples");
+  return fromLibsvm(m.get(), x, nullptr, options);
+}
 
-  BinarySvm s;
-  const bool flip = m->label[0] != 1;
-  s.c_ = options.C;
-  s.gamma_ = options.gamma;
-  s.rho_ = flip ? -m->rho[0] : m->rho[0];
-  s.sv_.resize(m->l, x.cols());
-  s.coef_.resize(static_cast<std::size_t>(m->l));
-  s.sv_index_.resize(static_cast<std::size_t>(m->l));
-  for (int i = 0; i < m->l; ++i) {
-    const int row = m->sv_indices[i] - 1;  // libsvm: 1-based training index
-    s.sv_index_[static_cast<std::size_t>(i)] = row;
-    s.sv_.row(i) = x.row(row);
-    s.coef_[static_cast<std::size_t>(i)] = flip ? -m->sv_coef[0][i] : m->sv_coef[0][i];
-  }
-  if (options.probability && m->probA && m->probB) {
-    s.prob_a_ = m->probA[0];
-    s.prob_b_ = flip ? -m->probB[0] : m->probB[0];
-  }
-  return s;
+BinarySvm BinarySvm::train(const RbfKernelCache& kernels, const std::vector<int>& rows,
+                           const std::vector<bool>& positive, const RbfSvmOptions& options) {
+  options.validate();
+  if (rows.size() != positive.size())
+    throw DataError("BinarySvm::train: " + std::to_string(rows.size()) + " rows but " +
+                    std::to_string(positive.size()) + " labels");
+  for (int r : rows)
+    if (r < 0 || r >= kernels.rows())
+      throw DataError("BinarySvm::train: row " + std::to_string(r) + " outside the " +
+                      std::to_string(kernels.rows()) + " cached samples");
+  const auto K = kernels.impl().kernel(options.gamma);
+  detail::SvmModelPtr m = detail::trainPrecomputed(*K, rows, positive, options);
+  if (!m) throw DataError("BinarySvm::train: needs both positive and negative samples");
+  return fromLibsvm(m.get(), kernels.samples(), &rows, options);
 }
 
 double BinarySvm::decision(const float* x) const {
@@ -274,6 +408,29 @@ std::vector<double> heldOut(const detail::SvmNodes& nodes, const std::vector<boo
   return out;
 }
 
+//! heldOut on a precomputed kernel: the held-out values come from the cached K(i, sv).
+std::vector<double> heldOutPrecomputed(const detail::PrecomputedKernel& K,
+                                       const std::vector<bool>& positive,
+                                       const std::vector<int>& folds, int k,
+                                       const RbfSvmOptions& o) {
+  std::vector<double> out(positive.size(), std::nan(""));
+  for (int f = 0; f < k; ++f) {
+    const std::vector<int> test = foldMembers(folds, f, true);
+    if (test.empty()) continue;
+    const std::vector<int> train = foldMembers(folds, f, false);
+    const auto m = detail::trainPrecomputed(K, train, selectElements(positive, train), o);
+    if (!m) continue;
+    const double sign = m->label[0] == 1 ? 1.0 : -1.0;
+    for (int i : test) {
+      double v = -m->rho[0];
+      for (int s = 0; s < m->l; ++s)
+        v += m->sv_coef[0][s] * K.k(i, train[static_cast<std::size_t>(m->sv_indices[s] - 1)]);
+      out[static_cast<std::size_t>(i)] = sign * v;
+    }
+  }
+  return out;
+}
+
 void score(const std::vector<double>& dec, const std::vector<bool>& positive, GridPoint& p) {
   double tp = 0, pos = 0, tn = 0, neg = 0;
   std::vector<double> s;
@@ -323,10 +480,19 @@ GridSearchResult gridSearchRbf(const FeatureMatrix& x, const std::vector<bool>& 
     throw DataError("grid search: " + std::to_string(x.rows()) + " samples but " +
                     std::to_string(positive.size()) + " labels");
   if (!x.allFinite()) throw DataError("grid search: non-finite feature values");
+  const RbfKernelCache kernels(x);
+  return gridSearchRbf(kernels, positive, groups, options);
+}
+
+GridSearchResult gridSearchRbf(const RbfKernelCache& kernels, const std::vector<bool>& positive,
+                               const std::vector<int>& groups, const GridSearchOptions& options) {
+  options.validate();
+  if (static_cast<std::size_t>(kernels.rows()) != positive.size())
+    throw DataError("grid search: " + std::to_string(kernels.rows()) + " samples but " +
+                    std::to_string(positive.size()) + " labels");
   const std::size_t npos = static_cast<std::size_t>(std::count(positive.begin(), positive.end(), true));
   if (npos == 0 || npos == positive.size())
     throw DataError("grid search: needs both positive and negative samples");
-  const detail::SvmNodes nodes(x);
   const std::vector<int> folds = makeFolds(positive, groups, options.folds, options.seed);
 
   GridSearchResult result;
@@ -344,7 +510,8 @@ GridSearchResult gridSearchRbf(const FeatureMatrix& x, const std::vector<bool>& 
       GridPoint p;
       p.log2c = grid[g].first;
       p.log2g = grid[g].second;
-      std::vector<double> dec = heldOut(nodes, positive, folds, options.folds, o);
+      std::vector<double> dec =
+          heldOutPrecomputed(*kernels.impl().kernel(o.gamma), positive, folds, options.folds, o);
       score(dec, positive, p);
       result.evaluated[base + g] = p;
       decisions[base + g] = std::move(dec);

@@ -211,6 +211,111 @@ TEST(Svm, BadInput) {
   EXPECT_THROW(FeatureScaler::fit(FeatureMatrix(0, 3)), DataError);
 }
 
+TEST(RbfKernelCache, HoldsTheRbfKernelAndBuildsEachGammaOnce) {
+  FeatureMatrix x;
+  std::vector<bool> y;
+  blobs(40, 7, 21, x, y);
+  const FeatureMatrix xs = FeatureScaler::fit(x).transform(x);
+  const RbfKernelCache k(xs);
+  EXPECT_EQ(k.rows(), 40);
+  EXPECT_EQ(k.built(), 0u);
+  for (const double gamma : {0.05, 0.7})
+    for (int i = 0; i < 40; i += 3)
+      for (int j = 0; j < 40; j += 5) {
+        double d2 = 0;
+        for (int c = 0; c < 7; ++c) {
+          const double d = static_cast<double>(xs(i, c)) - static_cast<double>(xs(j, c));
+          d2 += d * d;
+        }
+        EXPECT_NEAR(k.value(gamma, i, j), std::exp(-gamma * d2), 1e-12);
+        EXPECT_EQ(k.value(gamma, i, j), k.value(gamma, j, i));
+      }
+  EXPECT_EQ(k.value(0.7, 5, 5), 1.0);
+  EXPECT_EQ(k.built(), 2u);  // one matrix per γ, whatever the number of lookups
+  // A budget of one matrix: alternating γ rebuilds (least recently used evicted).
+  const RbfKernelCache small(xs, 40.0 * 42.0 * 16.0 / (1024.0 * 1024.0));
+  small.value(0.1, 0, 1);
+  small.value(0.2, 0, 1);
+  small.value(0.1, 0, 1);
+  EXPECT_EQ(small.built(), 3u);
+  FeatureMatrix bad = xs;
+  bad(3, 2) = std::nanf("");
+  EXPECT_THROW(RbfKernelCache{bad}, DataError);
+  EXPECT_THROW(RbfKernelCache(xs, 0.0), InvalidArgument);
+}
+
+TEST(RbfKernelCache, SvmOnTheCachedKernelIsTheRbfSvm) {
+  // libsvm on the precomputed kernel and libsvm with its own RBF kernel solve the same dual.
+  FeatureMatrix x;
+  std::vector<bool> y;
+  ring(150, 8, x, y);
+  const FeatureMatrix xs = FeatureScaler::fit(x).transform(x);
+  const RbfKernelCache k(xs);
+  RbfSvmOptions o;
+  o.C = 8;
+  o.gamma = 0.7;
+  std::vector<int> all(150), odd;  // "odd": rows i % 3 != 0 (both classes)
+  for (int i = 0; i < 150; ++i) all[static_cast<std::size_t>(i)] = i;
+  for (int i = 0; i < 150; ++i)
+    if (i % 3 != 0) odd.push_back(i);
+  const BinarySvm rbf = BinarySvm::train(xs, y, o);
+  const BinarySvm pre = BinarySvm::train(k, all, y, o);
+  EXPECT_EQ(pre.supportIndices(), rbf.supportIndices());
+  EXPECT_EQ(pre.C(), 8);
+  EXPECT_EQ(pre.gamma(), 0.7);
+  EXPECT_NEAR(pre.rho(), rbf.rho(), 1e-9);
+  for (int i = 0; i < 150; ++i) EXPECT_NEAR(pre.decision(xs.row(i).data()), rbf.decision(xs.row(i).data()), 1e-9);
+  // A subset: support indices refer to positions in `rows`, support vectors are those rows.
+  const std::vector<bool> yo = selectElements(y, odd);
+  const BinarySvm rbf_odd = BinarySvm::train(selectRows(xs, odd), yo, o);
+  const BinarySvm pre_odd = BinarySvm::train(k, odd, yo, o);
+  EXPECT_EQ(pre_odd.supportIndices(), rbf_odd.supportIndices());
+  for (int s = 0; s < pre_odd.supportVectorCount(); ++s)
+    EXPECT_TRUE(pre_odd.supportVectors().row(s).isApprox(
+        xs.row(odd[static_cast<std::size_t>(pre_odd.supportIndices()[static_cast<std::size_t>(s)])])));
+  for (int i = 0; i < 150; i += 3)
+    EXPECT_NEAR(pre_odd.decision(xs.row(i).data()), rbf_odd.decision(xs.row(i).data()), 1e-9);
+  EXPECT_THROW(BinarySvm::train(k, {0, 150}, {true, false}, o), DataError);
+  EXPECT_THROW(BinarySvm::train(k, {0, 1, 2}, {true, false}, o), DataError);
+  EXPECT_THROW(BinarySvm::train(k, {0, 2, 4}, {true, true, true}, o), DataError);
+}
+
+TEST(RbfKernelCache, GridSearchEqualsCrossValidationWithLibsvmsOwnKernel) {
+  // Every grid point's held-out decisions come from the cached kernel; crossValidatedDecision
+  // trains and predicts with libsvm's RBF kernel on the same folds.
+  FeatureMatrix x;
+  std::vector<bool> y;
+  ring(120, 12, x, y);
+  const FeatureMatrix xs = FeatureScaler::fit(x).transform(x);
+  std::vector<int> groups(120);
+  for (int i = 0; i < 120; ++i) groups[static_cast<std::size_t>(i)] = i / 4;  // 30 "objects"
+  GridSearchOptions g;
+  g.log2c_step = g.log2g_step = 4;
+  g.fine = false;
+  g.folds = 3;
+  g.seed = 5;
+  const RbfKernelCache k(xs);
+  const GridSearchResult r = gridSearchRbf(k, y, groups, g);
+  EXPECT_EQ(k.built(), 5u);  // the five γ of the coarse grid, shared by its six C values
+  RbfSvmOptions o;
+  o.C = r.C;
+  o.gamma = r.gamma;
+  const std::vector<double> cv = crossValidatedDecision(xs, y, groups, o, 3, 5);
+  for (std::size_t i = 0; i < cv.size(); ++i) EXPECT_NEAR(r.heldout_decision[i], cv[i], 1e-8);
+  for (const GridPoint& p : r.evaluated) {
+    RbfSvmOptions q;
+    q.C = std::exp2(p.log2c);
+    q.gamma = std::exp2(p.log2g);
+    EXPECT_NEAR(balancedAccuracy(crossValidatedDecision(xs, y, groups, q, 3, 5), y), p.balanced_accuracy, 1e-12)
+        << "log2 C " << p.log2c << ", log2 gamma " << p.log2g;
+  }
+  // The matrix overload builds its own cache and finds the same point.
+  const GridSearchResult again = gridSearchRbf(xs, y, groups, g);
+  EXPECT_EQ(again.C, r.C);
+  EXPECT_EQ(again.gamma, r.gamma);
+  EXPECT_THROW(gridSearchRbf(k, std::vector<bool>(119, true), groups, g), DataError);
+}
+
 TEST(Scaling, MapsTrainingRangeToMinusOnePlusOne) {
   FeatureMatrix x(3, 3);
   x << 0, 5, 2,  //

@@ -10,12 +10,16 @@
 //! evaluated from its support vectors directly (checked against libsvm's svm_predict_values in
 //! the tests), which lets a bank of SVMs trained on the same samples share kernel evaluations.
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "mop/learn/archive.hpp"
 #include "mop/learn/types.hpp"
+
+struct svm_model;  // libsvm
 
 namespace mop::learn {
 
@@ -32,6 +36,35 @@ struct RbfSvmOptions {
   void validate() const;
 };
 
+//! RBF kernel matrices of one (scaled) sample matrix, precomputed for libsvm's
+//! PRECOMPUTED kernel type. The pairwise squared distances D_ij = ‖x_i‖² + ‖x_j‖² − 2 x_i·x_j
+//! are computed once, in double, the way libsvm's own RBF kernel computes them; the kernel
+//! K = exp(−γ D) is built per γ on first use. Every SVM trained on rows of the same matrix —
+//! all classes, C values and folds of a grid search, the out-of-fold committees, the final SVMs
+//! — then looks kernel values up instead of recomputing them (each libsvm training otherwise
+//! evaluates up to n² d-dimensional kernels of its own). Thread-safe; keeps the most recently
+//! used kernel matrices within `budget_mb` (one takes 16 (n + 2) n bytes).
+class RbfKernelCache {
+ public:
+  explicit RbfKernelCache(const FeatureMatrix& x, double budget_mb = 1024);
+  ~RbfKernelCache();
+  RbfKernelCache(const RbfKernelCache&) = delete;
+  RbfKernelCache& operator=(const RbfKernelCache&) = delete;
+
+  const FeatureMatrix& samples() const;
+  Eigen::Index rows() const;
+  //! K(x_i, x_j) at γ, from the cached matrix (built if needed).
+  double value(double gamma, Eigen::Index i, Eigen::Index j) const;
+  //! Kernel matrices built so far (for tests of the sharing).
+  std::size_t built() const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 class BinarySvm {
  public:
   BinarySvm() = default;
@@ -39,6 +72,10 @@ class BinarySvm {
   //! either class is empty, InvalidArgument for bad options.
   static BinarySvm train(const FeatureMatrix& x, const std::vector<bool>& positive,
                          const RbfSvmOptions& options);
+  //! Trains on the rows `rows` of the cache's samples, with labels `positive[t]` for row
+  //! rows[t]; supportIndices() then index into `rows`. Same model as train() on those rows.
+  static BinarySvm train(const RbfKernelCache& kernels, const std::vector<int>& rows,
+                         const std::vector<bool>& positive, const RbfSvmOptions& options);
 
   //! f(x) of the header comment; `x` has dim() values.
   double decision(const float* x) const;
@@ -70,6 +107,8 @@ class BinarySvm {
   double libsvmDecision(const float* x) const;
 
  private:
+  static BinarySvm fromLibsvm(const svm_model* m, const FeatureMatrix& x,
+                              const std::vector<int>* rows, const RbfSvmOptions& options);
   FeatureMatrix sv_;
   std::vector<double> coef_;
   std::vector<int> sv_index_;
@@ -112,6 +151,10 @@ struct GridSearchResult {
 //! The score is the held-out balanced accuracy; ties go to the higher AUC, then smaller C, then
 //! smaller γ. Grid points run in parallel (OpenMP) unless called from a parallel region.
 GridSearchResult gridSearchRbf(const FeatureMatrix& x, const std::vector<bool>& positive,
+                               const std::vector<int>& groups, const GridSearchOptions& options);
+//! The same search on the samples of `kernels` (shared by the searches of every class of a
+//! one-vs-rest bank, so that each kernel matrix is computed once).
+GridSearchResult gridSearchRbf(const RbfKernelCache& kernels, const std::vector<bool>& positive,
                                const std::vector<int>& groups, const GridSearchOptions& options);
 
 //! Held-out decision values of a k-fold cross-validation with fixed parameters (out-of-fold
