@@ -1,7 +1,8 @@
 // Speed of the composite classifier (sec. 2.5): training on one protocol split, and prediction
 // per view excluding feature extraction (goal <= 1 ms), with the PCL peers' classifiers on the
 // same input (ESF + SVM bank argmax, VFH + 1-NN under chi-square), and the layer-1 grid search
-// of one descriptor on mop's shared precomputed kernel against libsvm's own RBF kernel.
+// of one descriptor on mop's shared precomputed kernel against libsvm's own RBF kernel; and the
+// bag-of-words vocabularies of one split (OpenCV kmeans), which training leaves out.
 //
 //   MOP_BENCH_FEATURES=OUT/features.mopfeat MOP_BENCH_PEERS=OUT/peers.mopfeat
 //     build/bench/bench_classify --benchmark_format=json   (one command line)
@@ -165,6 +166,28 @@ void BM_TrainComposite(benchmark::State& state) {
   state.counters["threads"] = 2;
 }
 
+// The bag-of-words vocabularies of one split (OpenCV kmeans over the training views' local
+// descriptors: SURF, self-similarity, SC3D), which every protocol split and learning-curve
+// point builds before training and BM_TrainComposite leaves out.
+void BM_BuildVocabularies(benchmark::State& state) {
+  Setup& s = setup();
+  bool any_bow = false;
+  for (const auto& c : s.table.columns) any_bow = any_bow || c.bow;
+  if (!any_bow) {
+    state.SkipWithError("the table has no bag-of-words columns: set MOP_BENCH_FEATURES to a mop feature file");
+    return;
+  }
+  std::size_t words = 0;
+  for (auto _ : state) {
+    const auto vocab = buildVocabularies(s.table, s.split.train_views, s.options.vocabulary);
+    words = 0;
+    for (const auto& v : vocab) words += static_cast<std::size_t>(v.size());
+    benchmark::DoNotOptimize(words);
+  }
+  state.counters["train_views"] = static_cast<double>(s.split.train_views.size());
+  state.counters["words"] = static_cast<double>(words);
+}
+
 // The C/γ grid search of every class of one descriptor (phog, the layer-1 work of one column),
 // one thread: on mop's shared precomputed kernel (one matrix per γ for all classes, C values and
 // folds) against libsvm's own RBF kernel, which every training and held-out prediction
@@ -278,6 +301,7 @@ void BM_PredictPeer_VfhKnn(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_TrainComposite)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_BuildVocabularies)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_GridSearchDescriptor_KernelCache)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GridSearchDescriptor_LibsvmRbf)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PredictComposite_2d3d)->Unit(benchmark::kMicrosecond);
