@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <map>
+
+#include <omp.h>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -164,12 +167,27 @@ std::vector<features::Vocabulary> buildVocabularies(const FeatureTable& table,
                                                     const std::vector<int>& train_views,
                                                     const features::VocabularyOptions& options) {
   std::vector<features::Vocabulary> vocab(table.columns.size());
-  for (std::size_t c = 0; c < table.columns.size(); ++c) {
-    if (!table.columns[c].bow) continue;
-    std::vector<cv::Mat> sets;
-    for (int v : train_views) sets.push_back(table.views[static_cast<std::size_t>(v)].local[c]);
-    vocab[c] = features::Vocabulary::build(sets, options, table.columns[c].name, table.columns[c].options);
+  std::vector<std::size_t> bow;
+  for (std::size_t c = 0; c < table.columns.size(); ++c)
+    if (table.columns[c].bow) bow.push_back(c);
+  // One vocabulary per thread: cv::kmeans runs on one core and draws from the calling thread's
+  // cv::theRNG(), which Vocabulary::build seeds, so the result does not depend on the threads.
+  std::vector<std::exception_ptr> errors(bow.size());
+  const int n = static_cast<int>(bow.size());
+  const int threads = std::max(1, std::min(n, omp_get_max_threads()));
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    const std::size_t c = bow[static_cast<std::size_t>(i)];
+    try {
+      std::vector<cv::Mat> sets;
+      for (int v : train_views) sets.push_back(table.views[static_cast<std::size_t>(v)].local[c]);
+      vocab[c] = features::Vocabulary::build(sets, options, table.columns[c].name, table.columns[c].options);
+    } catch (...) {
+      errors[static_cast<std::size_t>(i)] = std::current_exception();
+    }
   }
+  for (const auto& e : errors)  // the first failing column, as the serial loop would report it
+    if (e) std::rethrow_exception(e);
   return vocab;
 }
 

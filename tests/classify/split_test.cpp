@@ -84,3 +84,67 @@ TEST(Split, ExclusionMergingAndFailedViewsAreReported) {
   EXPECT_EQ(ClassMapping::thesisMpiIpa().apply("knives"), "silverware");
   EXPECT_EQ(ClassMapping::thesisMpiIpa().apply("phones"), "");
 }
+
+// The vocabularies of a split are built concurrently (one column per thread); each must be the
+// vocabulary that Vocabulary::build gives on its own for that column, whatever the threads, and
+// a failing column's error must come out as itself.
+TEST(Vocabularies, ConcurrentBuildEqualsEachColumnBuiltAlone) {
+  test::SyntheticTableOptions so;
+  so.objects = 3;
+  FeatureTable t = test::syntheticTable(so);
+  // Two more bag-of-words columns of other dimensions, derived from the first one.
+  t.columns.push_back(DescriptorColumn{"loc_b", "3d", true, 5, {}});
+  t.columns.push_back(DescriptorColumn{"loc_c", "3d", true, 2, {}});
+  for (auto& v : t.views) {
+    const cv::Mat& a = v.local[4];
+    cv::Mat b(a.rows, 5, CV_32F), c(a.rows, 2, CV_32F);
+    for (int r = 0; r < a.rows; ++r) {
+      for (int j = 0; j < 5; ++j) b.at<float>(r, j) = a.at<float>(r, j % 3) * static_cast<float>(j + 1);
+      c.at<float>(r, 0) = a.at<float>(r, 0) - a.at<float>(r, 1);
+      c.at<float>(r, 1) = a.at<float>(r, 2);
+    }
+    v.global.emplace_back();
+    v.global.emplace_back();
+    v.local.push_back(b);
+    v.local.push_back(c);
+    v.failed.push_back(false);
+    v.failed.push_back(false);
+  }
+  std::vector<int> views;
+  for (int i = 0; i < static_cast<int>(t.views.size()); i += 2) views.push_back(i);
+  features::VocabularyOptions vo;
+  vo.words = 6;
+  vo.attempts = 2;
+
+  const std::vector<features::Vocabulary> got = buildVocabularies(t, views, vo);
+  ASSERT_EQ(got.size(), t.columns.size());
+  int bow_columns = 0;
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    if (!t.columns[c].bow) {
+      EXPECT_TRUE(got[c].empty());
+      continue;
+    }
+    ++bow_columns;
+    std::vector<cv::Mat> sets;
+    for (int v : views) sets.push_back(t.views[static_cast<std::size_t>(v)].local[c]);
+    const features::Vocabulary alone = features::Vocabulary::build(sets, vo, t.columns[c].name);
+    ASSERT_EQ(got[c].size(), 6);
+    ASSERT_EQ(got[c].dim(), t.columns[c].dim);
+    EXPECT_EQ(got[c].descriptor(), t.columns[c].name);
+    EXPECT_EQ(cv::norm(got[c].words(), alone.words(), cv::NORM_INF), 0.0) << t.columns[c].name;
+  }
+  EXPECT_EQ(bow_columns, 3);
+  // Built again: the same words (the per-thread RNG is seeded by every build).
+  const std::vector<features::Vocabulary> again = buildVocabularies(t, views, vo);
+  for (std::size_t c = 4; c < t.columns.size(); ++c)
+    EXPECT_EQ(cv::norm(again[c].words(), got[c].words(), cv::NORM_INF), 0.0);
+
+  // More words than the local descriptors of the training views: the DataError of that column.
+  vo.words = 30;  // one training view has 20 local descriptors per column
+  try {
+    buildVocabularies(t, {0}, vo);
+    FAIL() << "expected a DataError";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("loc"), std::string::npos) << e.what();
+  }
+}
