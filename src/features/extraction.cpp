@@ -59,9 +59,16 @@ ExtractionResult extractFeatures(const ViewSource& source,
   std::mutex write_mutex;
   std::exception_ptr error;
   std::atomic<bool> failed{false};
+  // One view per thread at a time: keep OpenCV from running its own pool inside. The setting is
+  // process-wide (with OpenCV's TBB backend it rebuilds a shared arena), so it is changed here,
+  // once, before the workers start, and given back when they are done; changing it from the
+  // workers concurrently crashes.
+  struct OpenCvThreads {
+    int before = cv::getNumThreads();
+    OpenCvThreads() { cv::setNumThreads(1); }
+    ~OpenCvThreads() { cv::setNumThreads(before); }
+  } opencv_threads;
   auto worker = [&]() {
-    // One view per thread at a time: keep OpenCV from spawning its own pool inside.
-    cv::setNumThreads(1);
     while (!failed) {
       const std::size_t t = next++;
       if (t >= todo.size()) break;

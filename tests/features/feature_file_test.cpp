@@ -201,6 +201,30 @@ TEST(Extraction, AllThreadsGiveTheSameValuesAsDirectComputation) {
   EXPECT_EQ(extractFeatures(src, ds, "synthetic", path, eo, quiet).computed, 5u);
 }
 
+TEST(Extraction, ManyWorkersStartSafelyAndOpenCvThreadsAreRestored) {
+  // OpenCV's thread setting is process-wide (a TBB arena here): it must be changed once by the
+  // caller, never concurrently by the workers, and be given back afterwards.
+  const auto registry = builtinRegistry();
+  std::vector<DescriptorInstance> ds = {registry.create("color")};
+  TempDir dir("ex");
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  ExtractionOptions eo;
+  eo.threads = 8;
+  const int before = cv::getNumThreads();
+  for (int run = 0; run < 40; ++run) {
+    const std::string path = dir.path() + "/out" + std::to_string(run) + ".mopfeat";
+    EXPECT_EQ(extractFeatures(SyntheticSource(16), ds, "synthetic", path, eo, quiet).computed, 16u);
+    EXPECT_EQ(cv::getNumThreads(), before);
+  }
+  try {
+    extractFeatures(SyntheticSource(16, 3), ds, "synthetic", dir.path() + "/bad.mopfeat", eo, quiet);
+    ADD_FAILURE();
+  } catch (const DataError&) {
+  }
+  EXPECT_EQ(cv::getNumThreads(), before);
+}
+
 TEST(Extraction, AFailingViewIsNamedAndLeavesNoOutput) {
   const auto registry = builtinRegistry();
   std::vector<DescriptorInstance> ds = {registry.create("color")};
