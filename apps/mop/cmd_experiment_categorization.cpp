@@ -253,13 +253,17 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
     std::string curve_objects, curve_views;  // comma-separated curve points (empty = defaults)
     bool quick = false, json = false, thesis_classes = false, no_peers = false, no_curves = false;
-    int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50;
+    int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50, min_objects = -1;
+    DatasetViewOptions views;
     int mlp_bags = classify::FusionOptions{}.bags;
     double mlp_bag_fraction = classify::FusionOptions{}.bag_fraction;
     std::uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--dataset", a->dataset, "mop dataset directory (features are extracted into OUT)");
+  cmd->add_option("--dataset", a->dataset,
+                  "mop dataset directory or Washington RGB-D Object Dataset folder (features are "
+                  "extracted into OUT)");
+  addDatasetViewOptions(cmd, a->views);
   cmd->add_option("--descriptor-options", a->descriptor_options,
                   "with --dataset: descriptor options JSON passed to mop features (see mop features --help)");
   cmd->add_option("--features", a->features, "feature file written by mop features");
@@ -270,6 +274,10 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
   cmd->add_option("--splits", a->splits, "random splits (default 5, --quick 2)")->check(CLI::Range(1, 1000));
   cmd->add_option("--train-objects", a->train_objects, "training objects per class (default 6)")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--min-objects", a->min_objects,
+                  "exclude (and report) classes with fewer objects (default 0; 6 for a Washington "
+                  "folder, the dissertation's selection)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--curve-repetitions", a->curve_repetitions,
                   "random splits per learning-curve point (default 30, --quick 1)")
       ->check(CLI::Range(1, 1000));
@@ -312,6 +320,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       feat = a->out + "/features.mopfeat";
       if (!fs::exists(feat)) {
         std::vector<std::string> args = {"features", a->dataset, "--out", feat};
+        for (const auto& arg : datasetViewArgs(a->views)) args.push_back(arg);
         if (!a->descriptor_options.empty()) {
           args.push_back("--descriptor-options");
           args.push_back(a->descriptor_options);
@@ -323,10 +332,9 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       if (peer_feat.empty() && !a->no_peers) {
         peer_feat = a->out + "/peers.mopfeat";
         if (!fs::exists(peer_feat)) {
-          const auto source = datasetViewSource(a->dataset);
-          features::extractFeatures(*source, classify::peerDescriptors(),
-                                    fs::absolute(a->dataset).lexically_normal().string(), peer_feat, {},
-                                    g.progress());
+          const auto source = datasetViewSource(a->dataset, a->views);
+          features::extractFeatures(*source, classify::peerDescriptors(), datasetId(a->dataset, a->views),
+                                    peer_feat, {}, g.progress());
         }
       }
     }
@@ -337,6 +345,9 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     classify::ProtocolOptions po;
     po.seed = a->seed;
     po.split.train_objects = a->train_objects;
+    po.split.min_objects = a->min_objects >= 0                                  ? a->min_objects
+                           : !a->dataset.empty() && isWashingtonDataset(a->dataset) ? 6
+                                                                                     : 0;
     po.vocabulary.words = a->words;
     po.fusion.bags = a->mlp_bags;
     po.fusion.bag_fraction = a->mlp_bag_fraction;
@@ -434,6 +445,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
                          {"views", real["views"]}, {"mode", real["mode"]}};
     summary["splits"] = rep.splits;
     summary["classes"] = rep.class_names;
+    summary["excluded_classes"] = rep.excluded_classes;
     writeJsonFile(a->out + "/summary.json", summary);
     if (a->json) printJson(summary);
   });

@@ -1,4 +1,5 @@
-// mop features DATASET --out FILE: every descriptor of sec. 2.4 for every view of a mop dataset.
+// mop features DATASET --out FILE: every descriptor of sec. 2.4 for every view of a mop dataset
+// or of a Washington RGB-D Object Dataset folder (its turntable views).
 // mop features --list [--json]: the descriptors with modality, dimension and bag-of-words flag.
 
 #include <algorithm>
@@ -16,10 +17,25 @@
 #include "mop/features/registry.hpp"
 #include "mop/fusion/tof_to_color.hpp"
 #include "mop/io/dataset.hpp"
+#include "mop/io/washington.hpp"
 
 namespace mop::cli {
 
 namespace {
+
+// Organized points (CV_32FC3, NaN = missing) of a depth image registered to `camera`'s grid.
+cv::Mat backProjectDepth(const cv::Mat& depth, const PinholeCamera& camera) {
+  cv::Mat points(depth.size(), CV_32FC3, cv::Scalar::all(std::nanf("")));
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const float d = depth.at<float>(y, x);
+      if (!isValidDepth(d)) continue;
+      const Eigen::Vector3d p = camera.backProject({x, y}, d);
+      points.at<cv::Vec3f>(y, x) =
+          cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    }
+  return points;
+}
 
 // Views of a mop dataset as ObjectViews: the colour sensor's image and mask, and the depth of
 // a depth sensor registered to it (same resolution and camera) back-projected to points.
@@ -82,18 +98,10 @@ class DatasetViewSource : public features::ViewSource {
     v.color = r.color.at(color_);
     if (r.mask.count(color_)) v.mask = r.mask.at(color_);
     v.camera = r.camera(reader_.info(), color_);
-    v.points = cv::Mat(v.color.size(), CV_32FC3, cv::Scalar::all(std::nanf("")));
-    if (!depth_.empty() && r.depth.count(depth_)) {
-      const cv::Mat& z = r.depth.at(depth_);
-      for (int y = 0; y < z.rows; ++y)
-        for (int x = 0; x < z.cols; ++x) {
-          const float d = z.at<float>(y, x);
-          if (!isValidDepth(d)) continue;
-          const Eigen::Vector3d p = v.camera.backProject({x, y}, d);
-          v.points.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                   static_cast<float>(p.z()));
-        }
-    }
+    if (!depth_.empty() && r.depth.count(depth_))
+      v.points = backProjectDepth(r.depth.at(depth_), v.camera);
+    else
+      v.points = cv::Mat(v.color.size(), CV_32FC3, cv::Scalar::all(std::nanf("")));
     return v;
   }
 
@@ -102,6 +110,43 @@ class DatasetViewSource : public features::ViewSource {
   std::vector<io::ViewKey> keys_;
   std::string color_, depth_;
   std::shared_ptr<fusion::TofToColorRegistration> fusion_;  // set for ToF + colour rigs
+};
+
+// The turntable views of a Washington RGB-D Object Dataset folder (Lai et al. 2011; sec. 2.6.1
+// ran the same protocol on it): per object, equally spaced masked frames of one recording, each
+// the colour crop, its mask and the registered Kinect depth back-projected with the crop's camera.
+class WashingtonViewSource : public features::ViewSource {
+ public:
+  WashingtonViewSource(const std::string& dir, const DatasetViewOptions& o)
+      : ds_(dir), views_(ds_.turntableViews(o.washington_views, o.washington_video)) {
+    if (views_.empty())
+      throw IoError(dir, o.washington_video > 0
+                             ? "no frame of recording " + std::to_string(o.washington_video) +
+                                   " has a maskcrop.png (--washington-video)"
+                             : std::string("no frame has a maskcrop.png"));
+  }
+  std::size_t size() const override { return views_.size(); }
+  features::ViewFeatures id(std::size_t i) const override {
+    features::ViewFeatures v;
+    v.category = views_[i].key.category;
+    v.instance = views_[i].key.instance;
+    v.index = views_[i].index;
+    return v;
+  }
+  features::ObjectView load(std::size_t i) const override {
+    const RgbdFrame f = ds_.readFrame(views_[i].key);
+    features::ObjectView v;
+    v.seed = std::hash<std::string>{}(views_[i].key.stem());
+    v.color = f.color;
+    v.mask = f.mask;
+    v.camera = f.camera;
+    v.points = backProjectDepth(f.depth, f.camera);
+    return v;
+  }
+
+ private:
+  io::WashingtonDataset ds_;
+  std::vector<io::WashingtonView> views_;
 };
 
 // The selected descriptors with the options of `--descriptor-options FILE` ({"<descriptor>":
@@ -139,8 +184,39 @@ std::vector<features::DescriptorInstance> createDescriptors(const features::Desc
 
 }  // namespace
 
-std::unique_ptr<features::ViewSource> datasetViewSource(const std::string& dir) {
+void addDatasetViewOptions(CLI::App* cmd, DatasetViewOptions& o) {
+  cmd->add_option("--washington-views", o.washington_views,
+                  "Washington RGB-D folder: views per object, equally spaced masked frames of one "
+                  "recording (default 36, as the dissertation's turntable)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--washington-video", o.washington_video,
+                  "Washington RGB-D folder: the recording to take the views from (1, 2, 4; default "
+                  "0 = each object's lowest)")
+      ->check(CLI::Range(0, 1000));
+}
+
+std::vector<std::string> datasetViewArgs(const DatasetViewOptions& o) {
+  return {"--washington-views", std::to_string(o.washington_views), "--washington-video",
+          std::to_string(o.washington_video)};
+}
+
+bool isWashingtonDataset(const std::string& dir) {
+  std::error_code ec;
+  return !std::filesystem::exists(std::filesystem::path(dir) / "dataset.json", ec) &&
+         io::WashingtonDataset::looksLike(dir);
+}
+
+std::unique_ptr<features::ViewSource> datasetViewSource(const std::string& dir, const DatasetViewOptions& o) {
+  if (isWashingtonDataset(dir)) return std::make_unique<WashingtonViewSource>(dir, o);
   return std::make_unique<DatasetViewSource>(dir);
+}
+
+std::string datasetId(const std::string& dir, const DatasetViewOptions& o) {
+  std::string id = std::filesystem::absolute(dir).lexically_normal().string();
+  if (isWashingtonDataset(dir))
+    id += " (washington: " + std::to_string(o.washington_views) + " views of recording " +
+          (o.washington_video > 0 ? std::to_string(o.washington_video) : std::string("lowest")) + ")";
+  return id;
 }
 
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
@@ -148,11 +224,12 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
       "features", "compute the descriptors of sec. 2.4 for every view of a dataset, or list them");
   struct Args {
     std::string dataset, out, descriptors, descriptor_options;
+    DatasetViewOptions views;
     int threads = 0;
     bool list = false, json = false, no_resume = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("DATASET", a->dataset, "mop dataset directory");
+  cmd->add_option("DATASET", a->dataset, "mop dataset directory or Washington RGB-D Object Dataset folder");
   cmd->add_option("--out", a->out, "feature file to write (docs/formats.md, 'mop feature file')");
   cmd->add_option("--descriptors", a->descriptors,
                   "comma-separated descriptor names (default: all registered)");
@@ -160,6 +237,7 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
                   "JSON file {\"<descriptor>\": {<field>: value, ...}, ...}: options other than the "
                   "defaults (fields as in --list --json); the feature file records them");
   cmd->add_option("--threads", a->threads, "worker threads (0 = one per core)")->check(CLI::Range(0, 256));
+  addDatasetViewOptions(cmd, a->views);
   cmd->add_flag("--no-resume", a->no_resume, "ignore an unfinished FILE.partial and start over");
   cmd->add_flag("--list", a->list, "list the descriptors instead of computing them");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
@@ -187,12 +265,12 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
     std::vector<std::string> names = a->descriptors.empty() ? registry.names() : splitList(a->descriptors);
     const std::vector<features::DescriptorInstance> selected =
         createDescriptors(registry, names, a->descriptor_options);
-    const DatasetViewSource source(a->dataset);
+    const auto source = datasetViewSource(a->dataset, a->views);
     features::ExtractionOptions eo;
     eo.threads = a->threads;
     eo.resume = !a->no_resume;
-    const std::string dataset_id = std::filesystem::absolute(a->dataset).lexically_normal().string();
-    const auto r = features::extractFeatures(source, selected, dataset_id, a->out, eo, g.progress());
+    const auto r = features::extractFeatures(*source, selected, datasetId(a->dataset, a->views), a->out, eo,
+                                             g.progress());
     if (a->json) {
       printJson({{"out", a->out}, {"views", r.views}, {"computed", r.computed}, {"resumed", r.resumed},
                  {"descriptors", names}});

@@ -83,6 +83,7 @@ void SplitOptions::validate() const {
   requireField(min_test_objects >= 1, "SplitOptions.min_test_objects", min_test_objects,
                "must be >= 1 (at least one object is always tested)");
   requireField(train_views >= 0, "SplitOptions.train_views", train_views, "must be >= 0");
+  requireField(min_objects >= 0, "SplitOptions.min_objects", min_objects, "must be >= 0");
 }
 
 void ProtocolOptions::validate() const {
@@ -117,6 +118,11 @@ Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
   for (auto& [cls, objs] : objects) {
     const int n = static_cast<int>(objs.size());
     const int n_train = std::min(options.train_objects, n - options.min_test_objects);
+    if (n < options.min_objects) {
+      s.excluded_classes.push_back(cls + ": " + std::to_string(n) + " objects, fewer than the " +
+                                   std::to_string(options.min_objects) + " required");
+      continue;
+    }
     if (n_train < 1 || (n_train < options.train_objects && !options.allow_fewer)) {
       s.excluded_classes.push_back(cls + ": " + std::to_string(n) + " objects, needs at least " +
                                    std::to_string((options.allow_fewer ? 1 : options.train_objects) +

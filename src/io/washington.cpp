@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/io/image.hpp"
@@ -141,6 +142,29 @@ std::size_t WashingtonDataset::instanceCount() const {
 std::string WashingtonDataset::framePath(const WashingtonFrameKey& key,
                                          const std::string& suffix) const {
   return (fs::path(root_) / key.category / key.instance / (key.stem() + "_" + suffix)).string();
+}
+
+std::vector<WashingtonView> WashingtonDataset::turntableViews(int views, int video) const {
+  requireField(views >= 1, "WashingtonDataset::turntableViews views", views, "must be >= 1");
+  requireField(video >= 0, "WashingtonDataset::turntableViews video", video, "must be >= 0 (0 = lowest)");
+  std::vector<WashingtonView> out;
+  std::error_code ec;
+  // frames_ is sorted by category, instance, video, frame: one run per instance.
+  for (std::size_t b = 0; b < frames_.size();) {
+    std::size_t e = b;
+    while (e < frames_.size() && frames_[e].instance == frames_[b].instance &&
+           frames_[e].category == frames_[b].category)
+      ++e;
+    const int v = video > 0 ? video : frames_[b].video;
+    std::vector<std::size_t> masked;
+    for (std::size_t i = b; i < e; ++i)
+      if (frames_[i].video == v && fs::exists(framePath(frames_[i], "maskcrop.png"), ec)) masked.push_back(i);
+    const std::size_t n = masked.size(), m = std::min<std::size_t>(n, static_cast<std::size_t>(views));
+    for (std::size_t k = 0; k < m; ++k)
+      out.push_back({frames_[masked[k * n / m]], static_cast<int>(k)});
+    b = e;
+  }
+  return out;
 }
 
 RgbdFrame WashingtonDataset::readFrame(const WashingtonFrameKey& key) const {

@@ -56,16 +56,25 @@ TEST(Split, SmallClassesKeepATestObjectAndTrainingViewsSubsample) {
   EXPECT_THROW(makeSplit(t, {}, opt, 1), DataError);
 }
 
-TEST(Split, ExclusionMergingAndFailedViewsAreReported) {
+namespace {
+
+// A table of `classes` × `objects` (global descriptors only) without the views `drop` selects.
+template <class Drop>
+FeatureTable tableWithout(int classes, int objects, Drop drop) {
   test::SyntheticTableOptions so;
-  so.classes = 4;
-  so.objects = 3;
+  so.classes = classes;
+  so.objects = objects;
   so.with_bow = false;
   FeatureTable t = test::syntheticTable(so);
+  t.views.erase(std::remove_if(t.views.begin(), t.views.end(), drop), t.views.end());
+  return t;
+}
+
+}  // namespace
+
+TEST(Split, ExclusionMergingAndFailedViewsAreReported) {
   // class3 has only one object left: it cannot keep a test object and train.
-  t.views.erase(std::remove_if(t.views.begin(), t.views.end(),
-                               [](const ViewFeatures& v) { return v.category == "class3" && v.instance != "obj0"; }),
-                t.views.end());
+  FeatureTable t = tableWithout(4, 3, [](const ViewFeatures& v) { return v.category == "class3" && v.instance != "obj0"; });
   t.views[0].failed[1] = true;  // a view whose descriptor failed
   ClassMapping m;
   m.merge = {{"class1", "merged"}, {"class2", "merged"}};
@@ -83,6 +92,29 @@ TEST(Split, ExclusionMergingAndFailedViewsAreReported) {
   EXPECT_EQ(m.apply("class0"), "");
   EXPECT_EQ(ClassMapping::thesisMpiIpa().apply("knives"), "silverware");
   EXPECT_EQ(ClassMapping::thesisMpiIpa().apply("phones"), "");
+}
+
+TEST(Split, MinObjectsExcludesSmallClassesAndReportsThem) {
+  // The dissertation's Washington selection: classes with fewer than N objects are left out.
+  // class1 keeps 5 objects, class2 keeps 2.
+  const FeatureTable t = tableWithout(4, 6, [](const ViewFeatures& v) {
+    return (v.category == "class1" && v.instance == "obj5") ||
+           (v.category == "class2" && v.instance != "obj0" && v.instance != "obj1");
+  });
+  SplitOptions opt;
+  EXPECT_EQ(makeSplit(t, {}, opt, 1).class_names.size(), 4u);  // no rule: all four
+  opt.min_objects = 6;
+  const Split s = makeSplit(t, {}, opt, 1);
+  EXPECT_EQ(s.class_names, (std::vector<std::string>{"class0", "class3"}));
+  ASSERT_EQ(s.excluded_classes.size(), 2u);
+  EXPECT_NE(s.excluded_classes[0].find("class1: 5 objects"), std::string::npos) << s.excluded_classes[0];
+  EXPECT_NE(s.excluded_classes[1].find("class2: 2 objects"), std::string::npos) << s.excluded_classes[1];
+  for (int v : s.train_views) EXPECT_NE(t.views[static_cast<std::size_t>(v)].category, "class1");
+  for (int v : s.test_views) EXPECT_NE(t.views[static_cast<std::size_t>(v)].category, "class2");
+  opt.min_objects = 7;  // nothing left
+  EXPECT_THROW(makeSplit(t, {}, opt, 1), DataError);
+  opt.min_objects = -1;
+  EXPECT_THROW(makeSplit(t, {}, opt, 1), InvalidArgument);
 }
 
 // The vocabularies of a split are built concurrently (one column per thread); each must be the

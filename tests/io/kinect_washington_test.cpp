@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 
 #include "mop/core/error.hpp"
@@ -205,6 +206,44 @@ TEST(Washington, FixtureLayoutAndGeometry) {
   const std::string c = readTextFile(crop);
   writeTextAtomic(crop, c.substr(0, c.size() / 2));
   expectIoErrorNaming([&] { ds.readFrame(key); }, crop, "truncated");
+}
+
+TEST(Washington, TurntableViewsAreEquallySpacedMaskedFramesOfOneRecording) {
+  TempDir tmp;
+  const std::string root = tmp.path() + "/rgbd-dataset";
+  // bowl_1: video 1 has frames 1..40 (frame 7 without mask), video 2 has frames 1..10.
+  for (int f = 1; f <= 40; ++f) writeWashingtonFrame(root, "bowl", 1, 1, f, {0, 0}, {8, 8}, 1.0, f != 7);
+  for (int f = 1; f <= 10; ++f) writeWashingtonFrame(root, "bowl", 1, 2, f, {0, 0}, {8, 8}, 1.0, true);
+  // bowl_2 has only video 2, 3 frames; cap_1 video 1, 12 frames.
+  for (int f = 1; f <= 3; ++f) writeWashingtonFrame(root, "bowl", 2, 2, f, {0, 0}, {8, 8}, 1.0, true);
+  for (int f = 1; f <= 12; ++f) writeWashingtonFrame(root, "cap", 1, 1, f * 5, {0, 0}, {8, 8}, 1.0, true);
+  const WashingtonDataset ds(root);
+  const auto v = ds.turntableViews(6);
+  std::map<std::string, std::vector<int>> frames, videos, index;
+  for (const auto& w : v) {
+    frames[w.key.instance].push_back(w.key.frame);
+    videos[w.key.instance].push_back(w.key.video);
+    index[w.key.instance].push_back(w.index);
+  }
+  // 39 masked frames of video 1 (1..6, 8..40): positions 0, 6, 13, 19, 26, 32 of them
+  // (floor(k * 39 / 6)).
+  EXPECT_EQ(frames["bowl_1"], (std::vector<int>{1, 8, 15, 21, 28, 34}));
+  EXPECT_EQ(videos["bowl_1"], (std::vector<int>(6, 1)));
+  EXPECT_EQ(frames["bowl_2"], (std::vector<int>{1, 2, 3}));  // its lowest video, all it has
+  EXPECT_EQ(videos["bowl_2"], (std::vector<int>(3, 2)));
+  EXPECT_EQ(frames["cap_1"], (std::vector<int>{5, 15, 25, 35, 45, 55}));  // every other of 12
+  for (const auto& [inst, idx] : index) {
+    for (std::size_t k = 0; k < idx.size(); ++k) EXPECT_EQ(idx[k], static_cast<int>(k)) << inst;
+  }
+  const auto v2 = ds.turntableViews(36, 2);
+  std::map<std::string, int> count;
+  for (const auto& w : v2) {
+    EXPECT_EQ(w.key.video, 2);
+    ++count[w.key.instance];
+  }
+  EXPECT_EQ(count, (std::map<std::string, int>{{"bowl_1", 10}, {"bowl_2", 3}}));  // cap_1 has no video 2
+  EXPECT_THROW(ds.turntableViews(0), InvalidArgument);
+  EXPECT_THROW(ds.turntableViews(6, -1), InvalidArgument);
 }
 
 TEST(Washington, UnknownLayoutIsIoError) {

@@ -40,6 +40,9 @@ struct SplitOptions {
   //! Classes with fewer than train_objects + min_test_objects objects: train on fewer (the
   //! dissertation's rule) when true; otherwise they are excluded and reported.
   bool allow_fewer = true;
+  //! Classes with fewer objects than this are excluded and reported (0 = no such rule). The
+  //! dissertation's selection on the Washington RGB-D dataset: at least 6 (sec. 2.6.1).
+  int min_objects = 0;
   void validate() const;
 };
 

@@ -32,6 +32,12 @@ struct WashingtonFrameKey {
   bool operator<(const WashingtonFrameKey& o) const;
 };
 
+//! One view of the categorization protocol: a frame and its position on the turntable.
+struct WashingtonView {
+  WashingtonFrameKey key;
+  int index = 0;  //!< 0 … views−1 in turntable order (even = training, odd = test; sec. 2.6.1)
+};
+
 class WashingtonDataset {
  public:
   //! `root` is the `rgbd-dataset` directory (holding the category directories) or a directory
@@ -52,6 +58,15 @@ class WashingtonDataset {
   //! camera (cx = 320 − loc.x, cy = 240 − loc.y). IoError names the offending file.
   RgbdFrame readFrame(const WashingtonFrameKey& key) const;
   std::string framePath(const WashingtonFrameKey& key, const std::string& suffix) const;
+
+  //! The turntable views of the categorization protocol (sec. 2.6.1: 36 per object, one every
+  //! 10°): per instance, `views` frames equally spaced in frame order over one recording —
+  //! `video` (0 = the instance's lowest-numbered one, 30° elevation in the dataset) — among the
+  //! frames that have a maskcrop.png (an object without a mask cannot be cut out of its
+  //! background). An instance with fewer such frames contributes all of them; one without the
+  //! recording, none. Sorted by category, instance, index. InvalidArgument when views < 1 or
+  //! video < 0.
+  std::vector<WashingtonView> turntableViews(int views = 36, int video = 0) const;
 
  private:
   std::string root_;
