@@ -83,7 +83,7 @@ struct Setup {
   TrainingSet train;
   std::map<std::string, std::string> modality;
   std::vector<FeatureMatrix> test;
-  CompositeClassifier classifier;
+  std::unique_ptr<CompositeClassifier> trained;  // trained on first use (the prediction benchmarks)
   SvmBank esf_bank;
   learn::KnnClassifier vfh_knn;
   FeatureMatrix esf_test, vfh_test;
@@ -120,7 +120,6 @@ struct Setup {
       train.groups.push_back(split.view_object[static_cast<std::size_t>(v)]);
     }
     test = descriptorMatrices(table, split.test_views, vocab);
-    classifier = CompositeClassifier::train(train, modality, {}, options.bank, options.fusion);
     if (have_peers) {
       std::map<std::string, int> row;
       for (std::size_t i = 0; i < peers.views.size(); ++i)
@@ -151,6 +150,16 @@ struct Setup {
 Setup& setup() {
   static Setup s;
   return s;
+}
+
+// The composite classifier of the split, trained once when a prediction benchmark first needs
+// it (a run of BM_TrainComposite alone trains only inside its timed loop).
+const CompositeClassifier& trainedClassifier() {
+  Setup& s = setup();
+  if (!s.trained)
+    s.trained = std::make_unique<CompositeClassifier>(
+        CompositeClassifier::train(s.train, s.modality, {}, s.options.bank, s.options.fusion));
+  return *s.trained;
 }
 
 void BM_TrainComposite(benchmark::State& state) {
@@ -254,13 +263,14 @@ void BM_GridSearchDescriptor_LibsvmRbf(benchmark::State& state) {
 
 void predictMode(benchmark::State& state, const std::string& mode) {
   Setup& s = setup();
+  const CompositeClassifier& classifier = trainedClassifier();
   omp_set_num_threads(1);
   const Eigen::Index n = s.test[0].rows();
   Eigen::Index i = 0;
   for (auto _ : state) {
     std::vector<const float*> raw;
     for (const auto& m : s.test) raw.push_back(m.row(i).data());
-    const Prediction p = s.classifier.predict(mode, raw);
+    const Prediction p = classifier.predict(mode, raw);
     benchmark::DoNotOptimize(p.label);
     i = (i + 1) % n;
   }
