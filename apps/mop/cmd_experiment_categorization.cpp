@@ -318,7 +318,11 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     std::string feat = a->features, peer_feat = a->peer_features;
     if (!a->dataset.empty()) {
       feat = a->out + "/features.mopfeat";
-      if (!fs::exists(feat)) {
+      const std::string id = datasetId(a->dataset, a->views);
+      const std::string hint = "remove it or choose another --out";
+      if (fs::exists(feat)) {
+        requireFeaturesOf(feat, id, hint, a->descriptor_options);
+      } else {
         std::vector<std::string> args = {"features", a->dataset, "--out", feat};
         for (const auto& arg : datasetViewArgs(a->views)) args.push_back(arg);
         if (!a->descriptor_options.empty()) {
@@ -331,10 +335,11 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       }
       if (peer_feat.empty() && !a->no_peers) {
         peer_feat = a->out + "/peers.mopfeat";
-        if (!fs::exists(peer_feat)) {
+        if (fs::exists(peer_feat)) {
+          requireFeaturesOf(peer_feat, id, hint);
+        } else {
           const auto source = datasetViewSource(a->dataset, a->views);
-          features::extractFeatures(*source, classify::peerDescriptors(), datasetId(a->dataset, a->views),
-                                    peer_feat, {}, g.progress());
+          features::extractFeatures(*source, classify::peerDescriptors(), id, peer_feat, {}, g.progress());
         }
       }
     }

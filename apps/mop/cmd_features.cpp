@@ -14,6 +14,7 @@
 #include "mop/core/json.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/features/extraction.hpp"
+#include "mop/features/feature_file.hpp"
 #include "mop/features/registry.hpp"
 #include "mop/fusion/tof_to_color.hpp"
 #include "mop/io/dataset.hpp"
@@ -217,6 +218,27 @@ std::string datasetId(const std::string& dir, const DatasetViewOptions& o) {
     id += " (washington: " + std::to_string(o.washington_views) + " views of recording " +
           (o.washington_video > 0 ? std::to_string(o.washington_video) : std::string("lowest")) + ")";
   return id;
+}
+
+void requireFeaturesOf(const std::string& file, const std::string& dataset_id, const std::string& hint,
+                       const std::string& options_path) {
+  const features::FeatureFileHeader h = features::FeatureFile::readHeader(file);
+  if (h.dataset != dataset_id)
+    throw IoError(file, "was computed from '" + h.dataset + "', not from '" + dataset_id + "'; " + hint);
+  if (options_path.empty()) return;
+  const Json options = readJsonFile(options_path);
+  if (!options.is_object()) throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
+  for (const auto& [name, fields] : options.items()) {
+    const int c = h.column(name);
+    if (c < 0) throw IoError(file, "has no descriptor '" + name + "' (set in " + options_path + "); " + hint);
+    if (!fields.is_object()) throw IoError(options_path, "'" + name + "': expected an object of option fields");
+    const Json& have = h.columns[static_cast<std::size_t>(c)].options;
+    for (const auto& [field, value] : fields.items())
+      if (!have.contains(field) || have.at(field) != value)
+        throw IoError(file, "descriptor '" + name + "' has " + field + " = " +
+                                (have.contains(field) ? have.at(field).dump() : std::string("(none)")) + ", " +
+                                options_path + " asks for " + value.dump() + "; " + hint);
+  }
 }
 
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "dataset_views.hpp"
 #include "info_kinds.hpp"
 #include "mop/classify/model_file.hpp"
 #include "mop/classify/protocol.hpp"
@@ -16,13 +17,17 @@ namespace mop::cli {
 
 namespace {
 
-//! A feature file, or a dataset directory whose features are extracted first (`mop features`).
-classify::FeatureTable featuresOf(const std::string& input, const std::string& scratch_dir) {
+//! A feature file, or a dataset directory whose features are extracted first (`mop features`)
+//! into `feat` (MODEL.features.mopfeat), which a later run on the same dataset reuses.
+classify::FeatureTable featuresOf(const std::string& input, const std::string& feat, bool quiet) {
   std::error_code ec;
   if (std::filesystem::is_directory(input, ec)) {
-    const std::string feat = scratch_dir + "/features.mopfeat";
-    if (!std::filesystem::exists(feat)) {
-      const int rc = runMop({"features", input, "--out", feat});
+    if (std::filesystem::exists(feat)) {
+      requireFeaturesOf(feat, datasetId(input), "remove it to extract the features of the new dataset");
+    } else {
+      std::vector<std::string> args = {"features", input, "--out", feat};
+      if (quiet) args.insert(args.begin(), "--quiet");
+      const int rc = runMop(args);
       if (rc != 0) throw DataError(input + ": feature extraction failed (mop features exit " + std::to_string(rc) + ")");
     }
     return classify::loadFeatureTable(feat);
@@ -55,7 +60,10 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
       ->check(CLI::Range(2, 100000));
   addMlpBagOptions(cmd, a->mlp_bags, a->mlp_bag_fraction);
-  cmd->add_option("INPUT", a->input, "feature file or mop dataset directory")->required();
+  cmd->add_option("INPUT", a->input,
+                  "feature file, or a dataset directory (mop or Washington RGB-D) whose features are "
+                  "extracted into MODEL.features.mopfeat first")
+      ->required();
   cmd->add_option("--out", a->out, "model file to write")->required();
   cmd->add_flag("--quick", a->quick, "coarse C/gamma grid (step 2^4), 3 grid folds: minutes instead of hours");
   cmd->add_flag("--thesis-classes", a->thesis_classes,
@@ -63,8 +71,7 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--seed", a->seed, "seed of folds and vocabularies");
   cmd->add_flag("--json", a->json, "print the model summary as JSON");
   cmd->callback([a, &g]() {
-    const std::string scratch = std::filesystem::path(a->out).parent_path().string();
-    const classify::FeatureTable table = featuresOf(a->input, scratch.empty() ? "." : scratch);
+    const classify::FeatureTable table = featuresOf(a->input, a->out + ".features.mopfeat", g.quiet);
     table.validate();
     const classify::ClassMapping mapping =
         a->thesis_classes ? classify::ClassMapping::thesisMpiIpa() : classify::ClassMapping{};

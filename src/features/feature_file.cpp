@@ -256,6 +256,26 @@ std::string ViewFeatures::key() const {
   return category + "/" + instance + "/" + buf;
 }
 
+FeatureFileHeader FeatureFile::readHeader(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw IoError(path, "no such file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "cannot open for reading");
+  std::string prefix(16, '\0');  // magic, version, header length
+  in.read(&prefix[0], 16);
+  prefix.resize(static_cast<std::size_t>(in.gcount()));
+  std::uint32_t n = 0;
+  if (prefix.size() == 16) std::memcpy(&n, prefix.data() + 12, 4);
+  std::string rest(static_cast<std::size_t>(n) + 8, '\0');  // header JSON and its checksum
+  if (prefix.size() == 16 && prefix.compare(0, 8, std::string(kMagic, 8)) == 0 && n < (1u << 30)) {
+    in.read(&rest[0], static_cast<std::streamsize>(rest.size()));
+    rest.resize(static_cast<std::size_t>(in.gcount()));
+  } else {
+    rest.clear();
+  }
+  std::size_t pos = 0;
+  return decodeHeader(prefix + rest, pos, path);
+}
+
 FeatureFile FeatureFile::load(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw IoError(path, "no such file");
   const std::string data = slurp(path);

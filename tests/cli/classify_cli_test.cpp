@@ -187,6 +187,39 @@ TEST_F(ClassifyCli, DescriptorOptionsAreAppliedAndRecorded) {
   EXPECT_NE(r.err.find("--descriptor-options"), std::string::npos) << r.err;
 }
 
+TEST_F(ClassifyCli, KeptFeatureFilesAreReusedOnlyForTheirDatasetAndOptions) {
+  // Another path to the same views (a symbolic link) is another dataset for the feature files.
+  const std::string other = dir_->path() + "/tt_link";
+  fs::create_directory_symlink(dataset_, other);
+  const std::string out = dir_->path() + "/reuse";
+  fs::create_directories(out);
+  fs::copy_file(features_, out + "/features.mopfeat");
+  auto r = mop::test::runMop("-q experiment categorization --dataset " + other +
+                             " --quick --words 8 --train-objects 2 --no-curves --no-peers --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find(out + "/features.mopfeat"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not from '" + other), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/summary.json"));
+  // Options the kept file was not computed with.
+  const std::string opts = dir_->path() + "/reuse_opts.json";
+  mop::writeJsonFile(opts, Json{{"shape_index", {{"radius", 0.031}}}});
+  r = mop::test::runMop("-q experiment categorization --dataset " + dataset_ + " --descriptor-options " + opts +
+                        " --quick --words 8 --train-objects 2 --no-curves --no-peers --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("shape_index' has radius"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/summary.json"));
+  // mop train DATASET keeps MODEL.features.mopfeat and reuses it for the same dataset only.
+  const std::string model = dir_->path() + "/reuse.mopmodel";
+  fs::copy_file(features_, model + ".features.mopfeat");
+  r = mop::test::runMop("-q train " + other + " --quick --words 8 --out " + model);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("reuse.mopmodel.features.mopfeat"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(model));
+  r = mop::test::runMop("-q train " + dataset_ + " --quick --words 8 --out " + model + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(model));
+}
+
 TEST_F(ClassifyCli, RealMosdSegmentsAreClassified) {
   MOP_REQUIRE_SHARED_DATA();
   // DIR/<class>/*.pcd from the mOSD learn half: 0-16 boxes, 33-44 cylinders (two of each).

@@ -167,6 +167,14 @@ TEST(FeatureFile, BadFilesAreClearErrors) {
   p = write("junk", "hello world, not features");
   expectIoError([&] { FeatureFile::load(p); }, p, "not a mop feature file");
   expectIoError([&] { FeatureFile::load(dir.path() + "/missing"); }, dir.path() + "/missing", "no such file");
+  // The header alone: the same as the loaded file's, and the same errors for a broken header.
+  EXPECT_EQ(FeatureFile::readHeader(path).toJson(), FeatureFile::load(path).header().toJson());
+  EXPECT_EQ(FeatureFile::readHeader(dir.path() + "/trunc").toJson(), FeatureFile::load(path).header().toJson());
+  p = write("short", bytes.substr(0, 20));
+  expectIoError([&] { FeatureFile::readHeader(p); }, p, "truncated header");
+  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/version"); }, dir.path() + "/version", "version 9");
+  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/junk"); }, dir.path() + "/junk", "not a mop feature file");
+  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/missing"); }, dir.path() + "/missing", "no such file");
 }
 
 TEST(Extraction, AllThreadsGiveTheSameValuesAsDirectComputation) {

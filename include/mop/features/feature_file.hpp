@@ -59,6 +59,9 @@ class FeatureFile {
   //! Reads and validates FILE (magic, version, header, every record's checksum and shape, the
   //! end marker); IoError names the file and the problem.
   static FeatureFile load(const std::string& path);
+  //! Only the header of FILE (magic, version, header JSON and its checksum; the records are not
+  //! read): what a file was computed from, cheaply. IoError names the file and the problem.
+  static FeatureFileHeader readHeader(const std::string& path);
   const FeatureFileHeader& header() const { return header_; }
   //! Views sorted by key.
   const std::vector<ViewFeatures>& views() const { return views_; }
