@@ -63,6 +63,37 @@ void FusionOptions::validate() const {
 
 // ---------------------------------------------------------------------------------- SvmBank
 
+namespace {
+
+// The γ groups of a descriptor's SVMs (SvmBank::GammaGroup), from its classes and pool.
+void buildGammaGroups(SvmBank::DescriptorSvms& ds) {
+  ds.groups.clear();
+  const Eigen::Index P = ds.pool.rows();
+  for (std::size_t c = 0; c < ds.classes.size(); ++c) {
+    const auto& cs = ds.classes[c];
+    auto it = std::find_if(ds.groups.begin(), ds.groups.end(),
+                           [&](const SvmBank::GammaGroup& g) { return g.gamma == cs.gamma; });
+    if (it == ds.groups.end()) {
+      ds.groups.push_back({cs.gamma, {}, {}, {}});
+      it = ds.groups.end() - 1;
+    }
+    it->classes.push_back(static_cast<int>(c));
+  }
+  for (auto& g : ds.groups) {
+    const Eigen::Index m = static_cast<Eigen::Index>(g.classes.size());
+    g.full = Eigen::MatrixXd::Zero(P, m);
+    g.committee = Eigen::MatrixXd::Zero(P, m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const auto& cs = ds.classes[static_cast<std::size_t>(g.classes[static_cast<std::size_t>(j)])];
+      for (std::size_t i = 0; i < cs.coef.size(); ++i) g.full(cs.pool_index[i], j) += cs.coef[i];
+      for (std::size_t i = 0; i < cs.committee_coef.size(); ++i)
+        g.committee(cs.committee_pool_index[i], j) += cs.committee_coef[i];
+    }
+  }
+}
+
+}  // namespace
+
 SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
                        std::vector<Eigen::MatrixXd>* oof, Progress* progress) {
   data.validate();
@@ -207,6 +238,7 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
       }
     }
     ds.pool = learn::selectRows(scaled[static_cast<std::size_t>(k)], pool_rows);
+    buildGammaGroups(ds);
   }
   return bank;
 }
@@ -223,35 +255,33 @@ void SvmBank::evaluate(int d, const float* raw, std::vector<double>* full,
   const auto& ds = descriptors_.at(static_cast<std::size_t>(d));
   Eigen::RowVectorXf x(ds.scaler.dim());
   ds.scaler.transformRow(raw, x.data());
-  // ‖x − s‖² for every pooled support vector, shared by the classes' kernels.
-  const Eigen::VectorXf d2 = (ds.pool.rowwise() - x).rowwise().squaredNorm();
-  // exp(−γ‖x − s‖²) over the whole pool once per distinct γ (the grid has few values).
-  std::vector<std::pair<double, Eigen::VectorXd>> kernels;
-  auto kernel = [&](double gamma) -> const Eigen::VectorXd& {
-    for (const auto& kv : kernels)
-      if (kv.first == gamma) return kv.second;
-    kernels.emplace_back(gamma, (-gamma * d2.cast<double>().array()).exp().matrix());
-    return kernels.back().second;
-  };
   // Committee outputs only when every SVM of this descriptor has one (trained with `oof`).
   const bool with_committee =
       committee && std::all_of(ds.classes.begin(), ds.classes.end(),
                                [](const ClassSvm& cs) { return cs.committee_members > 0; });
   if (full) full->assign(ds.classes.size(), 0.0);
   if (committee) committee->assign(with_committee ? ds.classes.size() : 0, 0.0);
-  for (std::size_t c = 0; c < ds.classes.size(); ++c) {
-    const auto& cs = ds.classes[c];
-    const Eigen::VectorXd& K = kernel(cs.gamma);
+  if (!full && !with_committee) return;
+  // ‖x − s‖² for every pooled support vector, shared by the classes' kernels.
+  const Eigen::VectorXd d2 = (ds.pool.rowwise() - x).rowwise().squaredNorm().cast<double>();
+  Eigen::VectorXd K(d2.size()), f;
+  for (const auto& g : ds.groups) {
+    // exp(−γ‖x − s‖²) over the pool once per distinct γ (the grid has few values), then
+    // f(x) = Σ α_i y_i K(s_i, x) − ρ for all classes of the group in one product.
+    K = (-g.gamma * d2.array()).exp().matrix();
     if (full) {
-      double f = 0;
-      for (std::size_t i = 0; i < cs.coef.size(); ++i) f += cs.coef[i] * K[cs.pool_index[i]];
-      (*full)[c] = f - cs.rho;  // f(x) = Σ α_i y_i K(s_i, x) − ρ
+      f.noalias() = g.full.transpose() * K;
+      for (std::size_t j = 0; j < g.classes.size(); ++j) {
+        const auto c = static_cast<std::size_t>(g.classes[j]);
+        (*full)[c] = f[static_cast<Eigen::Index>(j)] - ds.classes[c].rho;
+      }
     }
     if (with_committee) {
-      double f = 0;
-      for (std::size_t i = 0; i < cs.committee_coef.size(); ++i)
-        f += cs.committee_coef[i] * K[cs.committee_pool_index[i]];
-      (*committee)[c] = f - cs.committee_rho;  // mean of the members' f(x)
+      f.noalias() = g.committee.transpose() * K;  // mean of the members' f(x)
+      for (std::size_t j = 0; j < g.classes.size(); ++j) {
+        const auto c = static_cast<std::size_t>(g.classes[j]);
+        (*committee)[c] = f[static_cast<Eigen::Index>(j)] - ds.classes[c].committee_rho;
+      }
     }
   }
 }
@@ -369,6 +399,7 @@ SvmBank SvmBank::load(learn::ArchiveReader& r) {
         for (int p : *idx)
           if (p < 0 || static_cast<std::uint64_t>(p) >= rows) r.fail("svm_bank: pool index out of range");
     }
+    buildGammaGroups(ds);
     b.descriptors_.push_back(std::move(ds));
   }
   return b;
@@ -568,9 +599,17 @@ Prediction CompositeClassifier::predict(const std::string& mode,
                                         const std::vector<const float*>& raw) const {
   const auto it = modes_.find(mode);
   if (it == modes_.end()) throw InvalidArgument("mode '" + mode + "' is not in the model");
-  std::vector<const float*> needed(raw.size(), nullptr);
-  for (int k : it->second.descriptors()) needed.at(static_cast<std::size_t>(k)) = raw.at(static_cast<std::size_t>(k));
-  return fuse(mode, bankDecisions(needed));
+  if (static_cast<int>(raw.size()) != bank_.descriptors())
+    throw DataError(std::to_string(raw.size()) + " descriptor vectors, the model has " +
+                    std::to_string(bank_.descriptors()));
+  // Layer 2 reads the committees only: the full SVMs are not evaluated.
+  BankDecisions svm;
+  svm.full.resize(raw.size());
+  svm.committee.resize(raw.size());
+  for (int k : it->second.descriptors())
+    if (raw[static_cast<std::size_t>(k)])
+      bank_.evaluate(k, raw[static_cast<std::size_t>(k)], nullptr, &svm.committee[static_cast<std::size_t>(k)]);
+  return fuse(mode, svm);
 }
 
 std::string CompositeClassifier::defaultMode() const {

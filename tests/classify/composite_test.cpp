@@ -136,10 +136,16 @@ TEST(Composite, CommitteeIsTheMeanOfTheOutOfFoldSvms) {
       for (Eigen::Index i = 0; i < probe.rows(); ++i)
         mean[static_cast<std::size_t>(i)] += m.decision(ps.row(i).data()) / bo.oof_folds;
     }
+    // The full SVM: trained here with libsvm on all samples with the same C and γ.
+    std::vector<bool> all_pos;
+    for (int l : ts.labels) all_pos.push_back(l == c);
+    const learn::BinarySvm whole = learn::BinarySvm::train(xs, all_pos, o);
     for (Eigen::Index i = 0; i < probe.rows(); ++i) {
       bank.evaluate(0, probe.row(i).data(), &full, &committee);
       const double ref = mean[static_cast<std::size_t>(i)];
       EXPECT_NEAR(committee[static_cast<std::size_t>(c)], ref, 1e-7 * (1 + std::abs(ref)));
+      const double ref_full = whole.decision(ps.row(i).data());
+      EXPECT_NEAR(full[static_cast<std::size_t>(c)], ref_full, 1e-7 * (1 + std::abs(ref_full)));
       EXPECT_EQ(full, bank.decisions(0, probe.row(i).data()));
     }
   }
@@ -187,6 +193,11 @@ TEST(Composite, ModelFileRoundTripAndVersionCheck) {
     for (const auto& x : test) raw.push_back(x.row(i).data());
     for (const std::string mode : {"2d", "3d", "2d+3d"}) {
       const Prediction a = m.classifier.predict(mode, raw), b = back.classifier.predict(mode, raw);
+      // predict() evaluates only the committees; the same as fusing all of the bank's outputs.
+      const Prediction f = m.classifier.fuse(mode, m.classifier.bankDecisions(raw));
+      EXPECT_EQ(a.label, f.label);
+      ASSERT_EQ(a.scores.size(), f.scores.size());
+      for (std::size_t c = 0; c < a.scores.size(); ++c) EXPECT_EQ(a.scores[c], f.scores[c]);
       EXPECT_EQ(a.label, b.label);
       EXPECT_NEAR(a.confidence, b.confidence, 1e-5);
       EXPECT_GE(a.confidence, -1.0f);
