@@ -568,17 +568,28 @@ CompositeClassifier CompositeClassifier::train(
   return cc;
 }
 
-CompositeClassifier::BankDecisions CompositeClassifier::bankDecisions(
-    const std::vector<const float*>& raw) const {
-  if (static_cast<int>(raw.size()) != bank_.descriptors())
+namespace {
+
+// The bank's outputs for the descriptors whose `raw` is not null: the committees, and the full
+// SVMs when `with_full`.
+CompositeClassifier::BankDecisions evaluateBank(const SvmBank& bank, const std::vector<const float*>& raw,
+                                                bool with_full) {
+  if (static_cast<int>(raw.size()) != bank.descriptors())
     throw DataError(std::to_string(raw.size()) + " descriptor vectors, the model has " +
-                    std::to_string(bank_.descriptors()));
-  BankDecisions out;
+                    std::to_string(bank.descriptors()));
+  CompositeClassifier::BankDecisions out;
   out.full.resize(raw.size());
   out.committee.resize(raw.size());
   for (std::size_t k = 0; k < raw.size(); ++k)
-    if (raw[k]) bank_.evaluate(static_cast<int>(k), raw[k], &out.full[k], &out.committee[k]);
+    if (raw[k]) bank.evaluate(static_cast<int>(k), raw[k], with_full ? &out.full[k] : nullptr, &out.committee[k]);
   return out;
+}
+
+}  // namespace
+
+CompositeClassifier::BankDecisions CompositeClassifier::bankDecisions(
+    const std::vector<const float*>& raw) const {
+  return evaluateBank(bank_, raw, true);
 }
 
 Prediction CompositeClassifier::fuse(const std::string& mode, const BankDecisions& svm) const {
@@ -599,17 +610,11 @@ Prediction CompositeClassifier::predict(const std::string& mode,
                                         const std::vector<const float*>& raw) const {
   const auto it = modes_.find(mode);
   if (it == modes_.end()) throw InvalidArgument("mode '" + mode + "' is not in the model");
-  if (static_cast<int>(raw.size()) != bank_.descriptors())
-    throw DataError(std::to_string(raw.size()) + " descriptor vectors, the model has " +
-                    std::to_string(bank_.descriptors()));
-  // Layer 2 reads the committees only: the full SVMs are not evaluated.
-  BankDecisions svm;
-  svm.full.resize(raw.size());
-  svm.committee.resize(raw.size());
+  std::vector<const float*> needed(raw.size(), nullptr);
   for (int k : it->second.descriptors())
-    if (raw[static_cast<std::size_t>(k)])
-      bank_.evaluate(k, raw[static_cast<std::size_t>(k)], nullptr, &svm.committee[static_cast<std::size_t>(k)]);
-  return fuse(mode, svm);
+    if (static_cast<std::size_t>(k) < raw.size()) needed[static_cast<std::size_t>(k)] = raw[static_cast<std::size_t>(k)];
+  // Layer 2 reads the committees only: the full SVMs are not evaluated (a wrong count throws).
+  return fuse(mode, evaluateBank(bank_, needed, false));
 }
 
 std::string CompositeClassifier::defaultMode() const {
