@@ -63,37 +63,6 @@ void FusionOptions::validate() const {
 
 // ---------------------------------------------------------------------------------- SvmBank
 
-namespace {
-
-// The γ groups of a descriptor's SVMs (SvmBank::GammaGroup), from its classes and pool.
-void buildGammaGroups(SvmBank::DescriptorSvms& ds) {
-  ds.groups.clear();
-  const Eigen::Index P = ds.pool.rows();
-  for (std::size_t c = 0; c < ds.classes.size(); ++c) {
-    const auto& cs = ds.classes[c];
-    auto it = std::find_if(ds.groups.begin(), ds.groups.end(),
-                           [&](const SvmBank::GammaGroup& g) { return g.gamma == cs.gamma; });
-    if (it == ds.groups.end()) {
-      ds.groups.push_back({cs.gamma, {}, {}, {}});
-      it = ds.groups.end() - 1;
-    }
-    it->classes.push_back(static_cast<int>(c));
-  }
-  for (auto& g : ds.groups) {
-    const Eigen::Index m = static_cast<Eigen::Index>(g.classes.size());
-    g.full = Eigen::MatrixXd::Zero(P, m);
-    g.committee = Eigen::MatrixXd::Zero(P, m);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      const auto& cs = ds.classes[static_cast<std::size_t>(g.classes[static_cast<std::size_t>(j)])];
-      for (std::size_t i = 0; i < cs.coef.size(); ++i) g.full(cs.pool_index[i], j) += cs.coef[i];
-      for (std::size_t i = 0; i < cs.committee_coef.size(); ++i)
-        g.committee(cs.committee_pool_index[i], j) += cs.committee_coef[i];
-    }
-  }
-}
-
-}  // namespace
-
 SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
                        std::vector<Eigen::MatrixXd>* oof, Progress* progress) {
   data.validate();
@@ -238,7 +207,6 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
       }
     }
     ds.pool = learn::selectRows(scaled[static_cast<std::size_t>(k)], pool_rows);
-    buildGammaGroups(ds);
   }
   return bank;
 }
@@ -262,27 +230,32 @@ void SvmBank::evaluate(int d, const float* raw, std::vector<double>* full,
   if (full) full->assign(ds.classes.size(), 0.0);
   if (committee) committee->assign(with_committee ? ds.classes.size() : 0, 0.0);
   if (!full && !with_committee) return;
-  // ‖x − s‖² for every pooled support vector, shared by the classes' kernels.
-  const Eigen::VectorXd d2 = (ds.pool.rowwise() - x).rowwise().squaredNorm().cast<double>();
-  Eigen::VectorXd K(d2.size()), f;
-  for (const auto& g : ds.groups) {
-    // exp(−γ‖x − s‖²) over the pool once per distinct γ (the grid has few values), then
-    // f(x) = Σ α_i y_i K(s_i, x) − ρ for all classes of the group in one product.
-    K = (-g.gamma * d2.array()).exp().matrix();
-    if (full) {
-      f.noalias() = g.full.transpose() * K;
-      for (std::size_t j = 0; j < g.classes.size(); ++j) {
-        const auto c = static_cast<std::size_t>(g.classes[j]);
-        (*full)[c] = f[static_cast<Eigen::Index>(j)] - ds.classes[c].rho;
-      }
-    }
-    if (with_committee) {
-      f.noalias() = g.committee.transpose() * K;  // mean of the members' f(x)
-      for (std::size_t j = 0; j < g.classes.size(); ++j) {
-        const auto c = static_cast<std::size_t>(g.classes[j]);
-        (*committee)[c] = f[static_cast<Eigen::Index>(j)] - ds.classes[c].committee_rho;
-      }
-    }
+  // ‖x − s‖² for every pooled support vector, shared by the classes' kernels. One row at a
+  // time: each row's reduction is vectorised (6x faster than Eigen's rowwise() over the whole
+  // pool), and the difference form keeps float's precision (‖s‖² + ‖x‖² − 2 s·x would not).
+  Eigen::ArrayXd d2(ds.pool.rows());
+  for (Eigen::Index i = 0; i < ds.pool.rows(); ++i) d2[i] = (ds.pool.row(i) - x).squaredNorm();
+  // exp(−γ‖x − s‖²) over the pool once per distinct γ (the grid has few values), then per class
+  // f(x) = Σ α_i y_i K(s_i, x) − ρ over its own support vectors.
+  std::vector<std::pair<double, Eigen::ArrayXd>> kernels;
+  const auto kernel = [&](double gamma) -> const Eigen::ArrayXd& {
+    for (const auto& k : kernels)
+      if (k.first == gamma) return k.second;
+    kernels.emplace_back(gamma, (-gamma * d2).exp());
+    return kernels.back().second;
+  };
+  const auto sum = [](const Eigen::ArrayXd& K, const std::vector<int>& index,
+                      const std::vector<double>& coef) {
+    double f = 0;
+    for (std::size_t i = 0; i < index.size(); ++i) f += coef[i] * K[index[i]];
+    return f;
+  };
+  for (std::size_t c = 0; c < ds.classes.size(); ++c) {
+    const auto& cs = ds.classes[c];
+    const Eigen::ArrayXd& K = kernel(cs.gamma);
+    if (full) (*full)[c] = sum(K, cs.pool_index, cs.coef) - cs.rho;
+    if (with_committee)  // mean of the members' f(x)
+      (*committee)[c] = sum(K, cs.committee_pool_index, cs.committee_coef) - cs.committee_rho;
   }
 }
 
@@ -399,7 +372,6 @@ SvmBank SvmBank::load(learn::ArchiveReader& r) {
         for (int p : *idx)
           if (p < 0 || static_cast<std::uint64_t>(p) >= rows) r.fail("svm_bank: pool index out of range");
     }
-    buildGammaGroups(ds);
     b.descriptors_.push_back(std::move(ds));
   }
   return b;

@@ -83,22 +83,11 @@ class SvmBank {
     double committee_rho = 0;
     int committee_members = 0;  //!< folds whose SVM could be trained
   };
-  //! The classes of one descriptor that share a γ, with dense pool × classes coefficient
-  //! matrices (α_i y_i of the full SVMs, the committees' mean α_i y_i; zero where a pooled
-  //! vector is not one of the SVM's): a prediction is one exp over the pool and one
-  //! matrix-vector product per distinct γ.
-  struct GammaGroup {
-    double gamma = 0;
-    std::vector<int> classes;
-    Eigen::MatrixXd full, committee;
-  };
   struct DescriptorSvms {
     std::string name;
     learn::FeatureScaler scaler;
     FeatureMatrix pool;           //!< scaled support vectors
     std::vector<ClassSvm> classes;
-    //! Derived from `classes` (not stored in model files): rebuilt by train() and load().
-    std::vector<GammaGroup> groups;
   };
 
   //! Trains the bank; `oof` receives per descriptor a samples × classes matrix of out-of-fold
