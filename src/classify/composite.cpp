@@ -238,6 +238,7 @@ void SvmBank::evaluate(int d, const float* raw, std::vector<double>* full,
   // exp(−γ‖x − s‖²) over the pool once per distinct γ (the grid has few values), then per class
   // f(x) = Σ α_i y_i K(s_i, x) − ρ over its own support vectors.
   std::vector<std::pair<double, Eigen::ArrayXd>> kernels;
+  kernels.reserve(ds.classes.size());  // never reallocates: the references below stay valid
   const auto kernel = [&](double gamma) -> const Eigen::ArrayXd& {
     for (const auto& k : kernels)
       if (k.first == gamma) return k.second;
