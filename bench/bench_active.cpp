@@ -34,7 +34,8 @@ Fixture& fixture(int objects) {
 
 ParticleFilterOptions filterOptions(int objects) {
   ParticleFilterOptions o;
-  o.particles = std::max(3000, 100 * objects);  // 100 hypotheses per object at scale
+  o.particles_per_object = 150;  // sec. 3.6
+  (void)objects;
   return o;
 }
 

@@ -53,6 +53,8 @@ CLI::App* synthCommand(CLI::App& app);
 // One registration function per subcommand (keep alphabetical).
 void registerClassifyCommand(CLI::App& app, const GlobalOptions& g);
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
+//! `mop active learn|recognize` (cmd_active.cpp), registered by registerExperimentActiveCommands.
+void registerActiveToolsCommand(CLI::App& app, const GlobalOptions& g);
 void registerBenchCommand(CLI::App& app, const GlobalOptions& g);
 void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions& g);
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);

@@ -2,12 +2,69 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mop/core/check.hpp"
 
 namespace mop::active {
 
+void RasterSearchOptions::validate() const {
+  requireField(rows >= 1, "RasterSearchOptions.rows", rows, "must be >= 1");
+  requireField(cols >= 1, "RasterSearchOptions.cols", cols, "must be >= 1");
+  requireField(resolution > 0, "RasterSearchOptions.resolution", resolution, "must be > 0 [rad]");
+  requireField(keep >= 1, "RasterSearchOptions.keep", keep, "must be >= 1");
+}
+
+RasterSearchResult recursiveRasterSearch(const ViewRegion& region, const RasterSearchOptions& options,
+                                         const std::function<double(const Viewpoint&)>& utility) {
+  region.validate();
+  options.validate();
+  struct Cell {
+    double theta, phi, half_theta, half_phi, utility;
+  };
+  RasterSearchResult res;
+  res.best = {0.5 * (region.theta_min + region.theta_max), 0.5 * (region.phi_min + region.phi_max)};
+  auto evaluate = [&](Cell& c) {
+    const Viewpoint v{c.theta, c.phi};
+    const double u = utility(v);
+    c.utility = std::isfinite(u) ? u : -std::numeric_limits<double>::infinity();
+    if (!std::isfinite(u)) return;
+    res.evaluated.emplace_back(v, u);
+    if (u > res.utility) {
+      res.utility = u;
+      res.best = v;
+    }
+  };
+  const double ht = 0.5 * (region.theta_max - region.theta_min) / options.rows;
+  const double hp = 0.5 * (region.phi_max - region.phi_min) / options.cols;
+  std::vector<Cell> level;
+  for (int i = 0; i < options.rows; ++i)
+    for (int j = 0; j < options.cols; ++j)
+      level.push_back({region.theta_min + (2 * i + 1) * ht, region.phi_min + (2 * j + 1) * hp, ht, hp, 0});
+  for (auto& c : level) evaluate(c);
+  while (std::max(level.front().half_theta, level.front().half_phi) > options.resolution) {
+    // Keep the most promising cells (finite utility), split each 3 × 3.
+    std::sort(level.begin(), level.end(), [](const Cell& a, const Cell& b) { return a.utility > b.utility; });
+    std::vector<Cell> next;
+    for (std::size_t n = 0; n < level.size() && n < static_cast<std::size_t>(options.keep); ++n) {
+      const Cell& c = level[n];
+      if (!std::isfinite(c.utility)) break;
+      const double t3 = c.half_theta / 3, p3 = c.half_phi / 3;
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b) {
+          Cell s{c.theta + 2 * a * t3, c.phi + 2 * b * p3, t3, p3, c.utility};
+          if (a != 0 || b != 0) evaluate(s);  // the centre was evaluated at the level above
+          next.push_back(s);
+        }
+    }
+    if (next.empty()) break;
+    level.swap(next);
+  }
+  return res;
+}
+
 void ActionPlannerOptions::validate() const {
+  raster.validate();
   requireField(candidate_step > 0, "ActionPlannerOptions.candidate_step", candidate_step, "must be > 0");
   requireField(sampled_particles >= 2, "ActionPlannerOptions.sampled_particles", sampled_particles,
                "must be >= 2");
@@ -109,7 +166,6 @@ PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint&
                                   const ViewRegion& reachable) {
   reachable.validate();
   PlannedAction best;
-  const auto grid = reachable.grid(options_.candidate_step);
   if (options_.criterion == PlanningCriterion::kRandom || filter.particles().empty()) {
     Viewpoint t = reachable.sample(rng_);
     for (int tries = 0; tries < 100 && angleBetween(t, current) < options_.min_move; ++tries)
@@ -117,17 +173,27 @@ PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint&
     best.target = t;
   } else {
     const std::vector<int> idx = sampleByWeight(filter.particles(), options_.sampled_particles, rng_);
-    best.utility = -1e300;
-    for (const Viewpoint& t : grid) {
-      if (angleBetween(t, current) < options_.min_move) continue;
+    auto utility = [&](const Viewpoint& t) {
+      if (angleBetween(t, current) < options_.min_move) return -std::numeric_limits<double>::infinity();
       const double dt = t.theta - current.theta, dp = wrapAngle(t.phi - current.phi);
-      const double u = options_.criterion == PlanningCriterion::kVariance
-                           ? varianceUtility(filter, idx, dt, dp)
-                           : entropyUtility(filter, idx, dt, dp);
-      best.candidates.emplace_back(t, u);
-      if (u > best.utility) {
-        best.utility = u;
-        best.target = t;
+      return options_.criterion == PlanningCriterion::kVariance ? varianceUtility(filter, idx, dt, dp)
+                                                                : entropyUtility(filter, idx, dt, dp);
+    };
+    if (options_.search == CandidateSearch::kRecursiveRaster) {
+      RasterSearchResult r = recursiveRasterSearch(reachable, options_.raster, utility);
+      best.candidates = std::move(r.evaluated);
+      best.target = r.best;
+      best.utility = r.utility;
+    } else {
+      best.utility = -1e300;
+      for (const Viewpoint& t : reachable.grid(options_.candidate_step)) {
+        const double u = utility(t);
+        if (!std::isfinite(u)) continue;
+        best.candidates.emplace_back(t, u);
+        if (u > best.utility) {
+          best.utility = u;
+          best.target = t;
+        }
       }
     }
     if (best.candidates.empty()) best.target = reachable.sample(rng_);

@@ -41,7 +41,8 @@ Eigen::VectorXf BoxWorld::observe(int o, const Viewpoint& v, double noise, Rng* 
   return h;
 }
 
-ObjectMemory BoxWorld::learn(int keyframes, const ViewRegion& region, std::uint64_t seed) const {
+ObjectMemory BoxWorld::learn(int keyframes, const ViewRegion& region, std::uint64_t seed,
+                             double noise) const {
   ObjectMemory m;
   for (int o = 0; o < objectCount(); ++o) {
     Rng rng(deriveSeed(seed, o));
@@ -50,7 +51,7 @@ ObjectMemory BoxWorld::learn(int keyframes, const ViewRegion& region, std::uint6
     for (int k = 0; k < keyframes; ++k) {
       Keyframe kf;
       kf.viewpoint = region.sample(rng);
-      kf.feature = observe(o, kf.viewpoint);
+      kf.feature = observe(o, kf.viewpoint, noise, &rng);
       kf.joints = Eigen::Vector2d(kf.viewpoint.theta, kf.viewpoint.phi);
       model.keyframes.push_back(kf);
     }

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <iterator>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -29,11 +30,8 @@ void VtmOptions::validate() const {
                "must be >= verifications");
 }
 
-namespace {
-// Runs fn(env, i) for i in [0, n) on OpenMP threads, each with its own environment from
-// make_env; the first exception from any thread is rethrown after the loop.
-template <typename Fn>
-void parallelWithEnvironments(const EnvironmentFactory& make_env, long n, Progress& bar, Fn fn) {
+void parallelWithEnvironments(const EnvironmentFactory& make_env, long n, Progress& bar,
+                              const std::function<void(InHandEnvironment&, long)>& fn) {
   std::exception_ptr failure;
 #pragma omp parallel
   {
@@ -58,7 +56,6 @@ void parallelWithEnvironments(const EnvironmentFactory& make_env, long n, Progre
   }
   if (failure) std::rethrow_exception(failure);
 }
-}  // namespace
 
 ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
                           const LearningOptions& options, const ProgressOptions& progress) {
@@ -106,6 +103,38 @@ std::vector<Condition> dissertationConditions(int iterations, const ParticleFilt
   return c;
 }
 
+Calibration calibrationOf(const std::vector<double>& probability, const std::vector<double>& entropy,
+                          const std::vector<bool>& correct, double entropy_threshold) {
+  if (probability.size() != entropy.size() || probability.size() != correct.size())
+    throw InvalidArgument("calibrationOf: probability, entropy and correct differ in length");
+  Calibration c;
+  c.entropy_threshold = entropy_threshold;
+  int right = 0;
+  static const double edges[] = {0.0, 0.2, 0.4, 0.6, 0.8, 0.9, 0.95, 0.99, 1.0 + 1e-12};
+  for (std::size_t b = 0; b + 1 < std::size(edges); ++b) c.reliability.push_back({edges[b], edges[b + 1], 0, 0, 0});
+  for (std::size_t i = 0; i < probability.size(); ++i) {
+    if (entropy[i] < entropy_threshold) {
+      ++c.confident_trials;
+      right += correct[i] ? 1 : 0;
+    }
+    for (auto& bin : c.reliability)
+      if (probability[i] >= bin.lo && probability[i] < bin.hi) {
+        ++bin.trials;
+        bin.mean_probability += probability[i];
+        bin.accuracy += correct[i] ? 1.0 : 0.0;
+        break;
+      }
+  }
+  c.confident_accuracy = c.confident_trials > 0 ? static_cast<double>(right) / c.confident_trials : 0.0;
+  for (auto& bin : c.reliability)
+    if (bin.trials > 0) {
+      bin.mean_probability /= bin.trials;
+      bin.accuracy /= bin.trials;
+    }
+  c.reliability.back().hi = 1.0;
+  return c;
+}
+
 std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& model,
                                                       const EnvironmentFactory& make_env,
                                                       const std::vector<Condition>& conditions,
@@ -134,6 +163,8 @@ std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& mo
     cr.accuracy.assign(steps, 0.0);
     cr.mean_entropy.assign(steps, 0.0);
     cr.confusion = Eigen::MatrixXi::Zero(K, K);
+    std::vector<double> final_p, final_h;
+    std::vector<bool> final_ok;
     for (int o = 0; o < K; ++o)
       for (int r = 0; r < T; ++r) {
         const TrialResult& tr = results[(static_cast<std::size_t>(c) * K + o) * T + r];
@@ -143,7 +174,11 @@ std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& mo
           cr.mean_entropy[s] += tr.steps[s].entropy;
           vps.push_back(tr.steps[s].viewpoint);
         }
-        cr.confusion(o, tr.steps.back().decision) += 1;
+        const TrialStep& last = tr.steps.back();
+        cr.confusion(o, last.decision) += 1;
+        final_p.push_back(last.probabilities[last.decision]);
+        final_h.push_back(last.entropy);
+        final_ok.push_back(last.decision == o);
         cr.viewpoints.push_back(std::move(vps));
         ++cr.trials;
       }
@@ -151,6 +186,7 @@ std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& mo
       cr.accuracy[s] /= cr.trials;
       cr.mean_entropy[s] /= cr.trials;
     }
+    cr.calibration = calibrationOf(final_p, final_h, final_ok);
     out.push_back(std::move(cr));
   }
   return out;
@@ -211,7 +247,16 @@ Json toJson(const ConditionResult& r, const std::vector<std::string>& names) {
   }
   return {{"name", r.name},         {"trials", r.trials},         {"accuracy", r.accuracy},
           {"entropy", r.mean_entropy}, {"objects", names},        {"confusion", conf},
-          {"viewpoints_deg", vps}};
+          {"viewpoints_deg", vps},     {"calibration", toJson(r.calibration)}};
+}
+
+Json toJson(const Calibration& c) {
+  Json bins = Json::array();
+  for (const auto& b : c.reliability)
+    bins.push_back({{"lo", b.lo}, {"hi", b.hi}, {"trials", b.trials},
+                    {"mean_probability", b.mean_probability}, {"accuracy", b.accuracy}});
+  return {{"entropy_threshold", c.entropy_threshold}, {"confident_trials", c.confident_trials},
+          {"confident_accuracy", c.confident_accuracy}, {"reliability", bins}};
 }
 
 }  // namespace mop::active

@@ -9,14 +9,18 @@
 namespace mop::active {
 
 void ParticleFilterOptions::validate() const {
-  requireField(particles >= 1, "ParticleFilterOptions.particles", particles, "must be >= 1");
+  requireField(particles_per_object >= 1, "ParticleFilterOptions.particles_per_object",
+               particles_per_object, "must be >= 1");
   requireField(motion_noise >= 0, "ParticleFilterOptions.motion_noise", motion_noise, "must be >= 0");
-  requireField(likelihood_sigma > 0, "ParticleFilterOptions.likelihood_sigma", likelihood_sigma,
-               "must be > 0");
-  requireField(likelihood_floor >= 0 && likelihood_floor < 1, "ParticleFilterOptions.likelihood_floor",
-               likelihood_floor, "must be in [0, 1)");
-  requireField(outside_likelihood >= 0 && outside_likelihood < 1,
-               "ParticleFilterOptions.outside_likelihood", outside_likelihood, "must be in [0, 1)");
+  requireField(likelihood_sigma >= 0 && std::isfinite(likelihood_sigma),
+               "ParticleFilterOptions.likelihood_sigma", likelihood_sigma,
+               "must be >= 0 (0 = learned from the object memory)");
+  requireField(tail_dof >= 0 && std::isfinite(tail_dof), "ParticleFilterOptions.tail_dof", tail_dof,
+               "must be >= 0 (0 = Gaussian)");
+  requireField(outside_distance >= 0 && std::isfinite(outside_distance),
+               "ParticleFilterOptions.outside_distance", outside_distance, "must be >= 0");
+  requireField(redraw_fraction >= 0 && redraw_fraction < 1, "ParticleFilterOptions.redraw_fraction",
+               redraw_fraction, "must be in [0, 1)");
 }
 
 double entropyOf(const Eigen::VectorXd& p) {
@@ -29,21 +33,35 @@ double entropyOf(const Eigen::VectorXd& p) {
 ParticleFilter::ParticleFilter(const ViewEstimateMap& map, const ParticleFilterOptions& options)
     : map_(map), options_(options), rng_(options.seed) {
   options_.validate();
+  sigma_ = options_.likelihood_sigma > 0 ? options_.likelihood_sigma : map_.observationSpread().rms;
+  if (!(sigma_ > 0))
+    throw InvalidArgument(
+        "ParticleFilter: the observation width cannot be learned (the object memory has no two "
+        "distinct keyframes of one object); set ParticleFilterOptions.likelihood_sigma");
+}
+
+double ParticleFilter::likelihoodOfDistance(double d) const {
+  const double r2 = d * d / (sigma_ * sigma_);
+  if (options_.tail_dof <= 0) return std::exp(-0.5 * r2);
+  const double nu = options_.tail_dof;
+  return std::pow(1.0 + r2 / nu, -0.5 * (nu + 1.0));
 }
 
 double ParticleFilter::likelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const {
-  if (!map_.inRegion(v)) return options_.outside_likelihood;
-  const double d2 = map_.squaredDistance(o, v, z);
-  const double s = options_.likelihood_sigma;
-  return std::max(std::exp(-d2 / (2 * s * s)), options_.likelihood_floor);
+  if (!map_.inRegion(v)) return likelihoodOfDistance(options_.outside_distance);
+  return likelihoodOfDistance(std::sqrt(static_cast<double>(map_.squaredDistance(o, v, z))));
+}
+
+void ParticleFilter::checkDimension(const Eigen::VectorXf& z) const {
+  if (z.size() != map_.dim())
+    throw DataError("ParticleFilter: observation has dimension " + std::to_string(z.size()) +
+                    ", the object memory " + std::to_string(map_.dim()));
 }
 
 void ParticleFilter::initialize(const Eigen::VectorXf& z0) {
-  if (z0.size() != map_.dim())
-    throw DataError("ParticleFilter: observation has dimension " + std::to_string(z0.size()) +
-                    ", the object memory " + std::to_string(map_.dim()));
+  checkDimension(z0);
   const int K = map_.objectCount();
-  const int per = std::max(1, options_.particles / K);
+  const int per = options_.particles_per_object;
   particles_.clear();
   particles_.reserve(static_cast<std::size_t>(per) * K);
   for (int k = 0; k < K; ++k)
@@ -67,38 +85,90 @@ void ParticleFilter::normalise() {
   for (auto& p : particles_) p.weight /= s;
 }
 
-void ParticleFilter::update(double dtheta, double dphi, const Eigen::VectorXf& z) {
-  if (particles_.empty()) throw DataError("ParticleFilter::update before initialize");
-  if (z.size() != map_.dim())
-    throw DataError("ParticleFilter: observation has dimension " + std::to_string(z.size()) +
-                    ", the object memory " + std::to_string(map_.dim()));
+void ParticleFilter::redraw() {
+  // The belief becomes (1 − ρ) · belief + ρ · uniform over (object, viewpoint): m particles,
+  // picked at random, are replaced by uniform draws carrying ρ/m each; the others keep their
+  // relative weights and share 1 − ρ.
+  const double rho = options_.redraw_fraction;
   const std::size_t N = particles_.size();
-  scratch_.resize(N);
-  // Prediction, Eq. (20), and weighting, Eq. (21)-(22).
+  const auto m = static_cast<std::size_t>(std::lround(rho * static_cast<double>(N)));
+  if (rho <= 0 || m == 0 || m >= N) return;
+  const int K = map_.objectCount();
+  std::vector<char> fresh(N, 0);
+  for (std::size_t n = 0; n < m; ++n) {
+    std::size_t i;
+    do i = static_cast<std::size_t>(rng_.uniformInt(0, static_cast<std::int64_t>(N) - 1));
+    while (fresh[i]);
+    fresh[i] = 1;
+  }
+  double kept = 0;
+  for (std::size_t i = 0; i < N; ++i)
+    if (!fresh[i]) kept += particles_[i].weight;
   for (std::size_t i = 0; i < N; ++i) {
     Particle& p = particles_[i];
+    if (fresh[i]) {
+      p.object = static_cast<int>(rng_.uniformInt(0, K - 1));
+      p.viewpoint = map_.region().sample(rng_);
+      p.weight = rho / static_cast<double>(m);
+    } else {
+      p.weight = kept > 0 ? p.weight * (1 - rho) / kept : (1 - rho) / static_cast<double>(N - m);
+    }
+  }
+}
+
+void ParticleFilter::update(double dtheta, double dphi, const Eigen::VectorXf& z) {
+  if (particles_.empty()) throw DataError("ParticleFilter::update before initialize");
+  checkDimension(z);
+  const std::size_t N = particles_.size();
+  // Prediction, Eq. (20).
+  for (Particle& p : particles_) {
     p.viewpoint.theta += dtheta + rng_.normal(0, options_.motion_noise);
     p.viewpoint.phi += dphi + rng_.normal(0, options_.motion_noise);
     if (p.viewpoint.theta < 0) {  // over the pole: reflect
       p.viewpoint.theta = -p.viewpoint.theta;
       p.viewpoint.phi += kPi;
     }
-    const double l = likelihood(p.object, p.viewpoint, z);
-    scratch_[i] = l;
-    p.weight *= l;
+  }
+  redraw();
+  // Weighting, Eq. (21)-(22): w̃ = w_{t-1} · p(z_t | x̃).
+  scratch_.resize(N);
+  std::vector<double> prior(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    Particle& p = particles_[i];
+    prior[i] = p.weight;
+    scratch_[i] = likelihood(p.object, p.viewpoint, z);
+    p.weight *= scratch_[i];
   }
   normalise();
-  // Resampling proportional to the current likelihood only (sec. 3.5.1), systematic scheme.
-  double lsum = 0;
-  for (double l : scratch_) lsum += l;
+  // Resampling (systematic scheme): indices ∝ the current likelihood (sec. 3.5.1) or ∝ the
+  // posterior weight (textbook SIR).
+  const bool by_posterior = options_.resampling == ResamplingScheme::kPosterior;
+  double total = 0;
+  for (std::size_t i = 0; i < N; ++i) total += by_posterior ? particles_[i].weight : scratch_[i];
+  if (!(total > 0)) return;  // no usable likelihood: keep the weighted set as it is
   std::vector<Particle> next;
   next.reserve(N);
-  const double step = lsum / N;
-  double u = rng_.uniform(0, step), c = scratch_[0];
+  const double step = total / N;
+  double u = rng_.uniform(0, step);
+  double c = by_posterior ? particles_[0].weight : scratch_[0];
   std::size_t j = 0;
   for (std::size_t i = 0; i < N; ++i) {
-    while (u > c && j + 1 < N) c += scratch_[++j];
-    next.push_back(particles_[j]);
+    while (u > c && j + 1 < N) {
+      ++j;
+      c += by_posterior ? particles_[j].weight : scratch_[j];
+    }
+    Particle p = particles_[j];
+    switch (options_.resampling) {
+      case ResamplingScheme::kCurrentLikelihood:
+        p.weight = prior[j];  // w̃_j / p(z|x̃_j): drawn ∝ p(z|x̃), so Σ w per object is the posterior
+        break;
+      case ResamplingScheme::kAsPrinted:
+        break;  // keeps w̃_j: the current view is counted by the draw and by the weight
+      case ResamplingScheme::kPosterior:
+        p.weight = 1.0;
+        break;
+    }
+    next.push_back(p);
     u += step;
   }
   particles_.swap(next);

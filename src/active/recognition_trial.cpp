@@ -20,7 +20,7 @@ TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int 
   po.seed = deriveSeed(seed, 3);
   if (!options.planned) po.criterion = PlanningCriterion::kRandom;
   ParticleFilter filter(model.map, fo);
-  KnnRecognizer knn(model.memory);
+  KnnRecognizer knn(model.memory, options.knn_k);
   ActionPlanner planner(po);
   const bool pf = options.recognizer == Recognizer::kParticleFilter;
 
@@ -41,6 +41,7 @@ TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int 
     }
     s.entropy = entropyOf(s.probabilities);
     s.probabilities.maxCoeff(&s.decision);
+    if (options.record_views) s.image = env.lastImage();
     result.steps.push_back(s);
   };
   auto observe = [&](bool first, double dt, double dp) {
@@ -57,17 +58,30 @@ TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int 
   };
 
   observe(true, 0, 0);
+  result.views = 1;
   for (int it = 0; it < options.iterations; ++it) {
+    if (options.stop_entropy > 0 && result.steps.back().entropy < options.stop_entropy) {
+      // Stopped (Algorithm 1, H_t < H_des): the decision is final.
+      TrialStep s = result.steps.back();
+      result.steps.push_back(s);
+      continue;
+    }
     const Viewpoint before = env.measuredViewpoint();
     // Planning needs a belief over viewpoints: a kNN trial that plans keeps a particle filter
     // in the background for that alone, so kNN and PF trials differ only in the recogniser.
     if (options.planned && !pf && filter.particles().empty()) filter.initialize(env.observe());
-    const Viewpoint target = planner.plan(filter, before, env.reachable()).target;
+    PlannedAction plan = planner.plan(filter, before, env.reachable());
+    const Viewpoint target = plan.target;
+    if (options.record_views) {
+      result.steps.back().utility = std::move(plan.candidates);
+      result.steps.back().target = target;
+    }
     env.moveTo(target);
     const Viewpoint after = env.measuredViewpoint();
     const double dt = after.theta - before.theta, dp = wrapAngle(after.phi - before.phi);
     if (options.planned && !pf) filter.update(dt, dp, env.observe());
     observe(false, dt, dp);
+    ++result.views;
   }
   return result;
 }

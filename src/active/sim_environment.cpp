@@ -69,6 +69,7 @@ struct SimInHandEnvironment::Impl {
   double box_edge = 0;  // [m]
   int last_pixels = 0;
   double last_iou = 0;
+  cv::Mat last_image;
 
   const sim::ViewpointJointTable& table(const SimEnvironmentOptions& o) {
     auto& t = tables[static_cast<std::size_t>(object)];
@@ -175,6 +176,7 @@ Eigen::VectorXf SimInHandEnvironment::observe() {
     impl_->last_iou = 1.0;
   }
   impl_->last_pixels = cv::countNonZero(mask);
+  impl_->last_image = view.color;
   return abHistogram(view.color, mask, options_.histogram_bins);
 }
 
@@ -195,6 +197,7 @@ Eigen::VectorXd SimInHandEnvironment::jointMin() const { return impl_->rig->geom
 Eigen::VectorXd SimInHandEnvironment::jointMax() const { return impl_->rig->geometry().arm().upperLimits(); }
 
 int SimInHandEnvironment::lastObjectPixels() const { return impl_->last_pixels; }
+cv::Mat SimInHandEnvironment::lastImage() const { return impl_->last_image; }
 double SimInHandEnvironment::lastMaskIoU() const { return impl_->last_iou; }
 
 }  // namespace mop::active

@@ -15,6 +15,66 @@ void ViewEstimateOptions::validate() const {
   region.validate();
 }
 
+namespace {
+
+// The V_est rule (sec. 3.5.1): the k keyframes nearest to v in angle, weighted by inverse
+// angular distance (an exact hit takes all the weight); keyframe `exclude` is left out.
+// Adds the interpolated feature to out[0..dim); `dist` is scratch space.
+void interpolateKeyframes(const std::vector<Keyframe>& kfs, const Viewpoint& v, int k, int exclude,
+                          int dim, std::vector<std::pair<double, int>>& dist, float* out) {
+  dist.clear();
+  for (std::size_t n = 0; n < kfs.size(); ++n)
+    if (static_cast<int>(n) != exclude) dist.emplace_back(angleBetween(v, kfs[n].viewpoint), static_cast<int>(n));
+  k = std::min<int>(k, static_cast<int>(dist.size()));
+  if (k == 0) return;
+  std::partial_sort(dist.begin(), dist.begin() + k, dist.end());
+  if (dist[0].first < 1e-9) {
+    const auto& f = kfs[dist[0].second].feature;
+    for (int d = 0; d < dim; ++d) out[d] += f[d];
+    return;
+  }
+  double wsum = 0;
+  for (int n = 0; n < k; ++n) wsum += 1.0 / dist[n].first;
+  for (int n = 0; n < k; ++n) {
+    const float w = static_cast<float>((1.0 / dist[n].first) / wsum);
+    const auto& f = kfs[dist[n].second].feature;
+    for (int d = 0; d < dim; ++d) out[d] += w * f[d];
+  }
+}
+
+}  // namespace
+
+ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k) {
+  if (k < 1) throw InvalidArgument("estimateObservationSpread: k = " + std::to_string(k) + ": must be >= 1");
+  const int dim = memory.featureDim();
+  std::vector<double> d2;
+  std::vector<std::pair<double, int>> dist;
+  std::vector<float> est(static_cast<std::size_t>(std::max(dim, 0)));
+  for (const auto& obj : memory.objects()) {
+    if (obj.keyframes.size() < 2) continue;
+    for (std::size_t i = 0; i < obj.keyframes.size(); ++i) {
+      std::fill(est.begin(), est.end(), 0.0f);
+      interpolateKeyframes(obj.keyframes, obj.keyframes[i].viewpoint, k, static_cast<int>(i), dim,
+                           dist, est.data());
+      double s = 0;
+      for (int d = 0; d < dim; ++d) {
+        const double t = est[d] - obj.keyframes[i].feature[d];
+        s += t * t;
+      }
+      d2.push_back(s);
+    }
+  }
+  ObservationSpread out;
+  out.samples = static_cast<int>(d2.size());
+  if (d2.empty()) return out;
+  double sum = 0;
+  for (double v : d2) sum += v;
+  out.rms = std::sqrt(sum / d2.size());
+  std::nth_element(d2.begin(), d2.begin() + d2.size() / 2, d2.end());
+  out.median = std::sqrt(d2[d2.size() / 2]);
+  return out;
+}
+
 ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateOptions& options)
     : options_(options) {
   options_.validate();
@@ -28,30 +88,16 @@ ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateO
 #pragma omp parallel for schedule(dynamic)
   for (int o = 0; o < objects_; ++o) {
     const auto& kfs = memory.objects()[o].keyframes;
-    const int k = std::min<int>(options_.k, static_cast<int>(kfs.size()));
-    std::vector<std::pair<double, int>> dist(kfs.size());
+    std::vector<std::pair<double, int>> dist;
     for (int i = 0; i < nt_; ++i)
       for (int j = 0; j < np_; ++j) {
         const Viewpoint v{std::min(r.theta_min + i * options_.grid_step, r.theta_max),
                           std::min(r.phi_min + j * options_.grid_step, r.phi_max)};
-        for (std::size_t n = 0; n < kfs.size(); ++n) dist[n] = {angleBetween(v, kfs[n].viewpoint), static_cast<int>(n)};
-        std::partial_sort(dist.begin(), dist.begin() + k, dist.end());
-        // Inverse-distance weights; an exact keyframe hit takes all the weight.
         float* out = &data_[((static_cast<std::size_t>(o) * nt_ + i) * np_ + j) * dim_];
-        if (dist[0].first < 1e-9) {
-          const auto& f = kfs[dist[0].second].feature;
-          std::copy(f.data(), f.data() + dim_, out);
-          continue;
-        }
-        double wsum = 0;
-        for (int n = 0; n < k; ++n) wsum += 1.0 / dist[n].first;
-        for (int n = 0; n < k; ++n) {
-          const float w = static_cast<float>((1.0 / dist[n].first) / wsum);
-          const auto& f = kfs[dist[n].second].feature;
-          for (int d = 0; d < dim_; ++d) out[d] += w * f[d];
-        }
+        interpolateKeyframes(kfs, v, options_.k, -1, dim_, dist, out);
       }
   }
+  spread_ = estimateObservationSpread(memory, options_.k);
 }
 
 int ViewEstimateMap::cellIndex(const Viewpoint& v) const {

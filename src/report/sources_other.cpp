@@ -276,7 +276,10 @@ std::optional<Section> readVtm(Folder& f) {
   if (!f.has(name)) return std::nullopt;
   const Json j = f.json(name);
   const std::string where = f.path(name);
-  const std::vector<std::string> objects = strings(j, "objects_names", where);
+  // "object_names" as in active.json; files written before the format field spelt it
+  // "objects_names".
+  const std::vector<std::string> objects =
+      strings(j, j.contains("object_names") || !j.contains("objects_names") ? "object_names" : "objects_names", where);
   const Json& offs = array(j, "offsets", where);
   if (objects.empty() || offs.empty()) throw IoError(where, "no objects or no offsets");
   Section s;

@@ -1,6 +1,7 @@
 #include "mop/sim/inhand_presets.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 #include "mop/core/error.hpp"
@@ -406,6 +407,19 @@ Json inHandPresetJson(const std::string& name) {
 
 ObjectSet loadInHandPreset(const std::string& name) {
   return objectSetFromJson(inHandPresetJson(name), "preset " + name);
+}
+
+ObjectSet loadInHandSet(const std::string& name_or_path) {
+  if (isInHandPreset(name_or_path)) return loadInHandPreset(name_or_path);
+  if (std::filesystem::exists(name_or_path)) {
+    ObjectSet s = loadObjectSet(name_or_path);  // IoError naming the file
+    if (s.spec.is_null()) s.spec = readJsonFile(name_or_path);
+    return s;
+  }
+  std::string names;
+  for (const auto& n : inHandPresetNames()) names += (names.empty() ? "" : ", ") + n;
+  throw InvalidArgument("object set '" + name_or_path + "': neither a built-in set (" + names +
+                        ") nor an existing mop-object-set JSON file");
 }
 
 }  // namespace mop::sim

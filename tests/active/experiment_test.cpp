@@ -99,3 +99,26 @@ TEST(ActiveExperiment, VtmRecognisesLearnedBoxesAndSuffersFromLargeRotation) {
   bad.verifications = 0;
   EXPECT_THROW(bad.validate(), InvalidArgument);
 }
+
+TEST(ActiveExperiment, CalibrationCountsConfidentTrialsAndBinsDecisions) {
+  // Four trials: two confident (one right), two unsure (both right).
+  const Calibration c = calibrationOf({0.999, 0.995, 0.55, 0.35}, {0.01, 0.05, 0.9, 1.2},
+                                      {true, false, true, true});
+  EXPECT_EQ(c.confident_trials, 2);
+  EXPECT_DOUBLE_EQ(c.confident_accuracy, 0.5);
+  int total = 0;
+  for (const auto& b : c.reliability) {
+    total += b.trials;
+    if (b.trials > 0) {
+      EXPECT_GE(b.mean_probability, b.lo);
+      EXPECT_LE(b.mean_probability, b.hi);
+    }
+  }
+  EXPECT_EQ(total, 4);
+  EXPECT_DOUBLE_EQ(c.reliability.back().hi, 1.0);
+  EXPECT_EQ(c.reliability.back().trials, 2);  // 0.995 and 0.999 fall in [0.99, 1]
+  EXPECT_DOUBLE_EQ(c.reliability.back().accuracy, 0.5);
+  EXPECT_THROW(calibrationOf({0.5}, {}, {true}), InvalidArgument);
+  const Json j = toJson(c);
+  EXPECT_EQ(j.at("confident_trials").get<int>(), 2);
+}

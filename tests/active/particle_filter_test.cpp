@@ -50,13 +50,13 @@ TEST(ParticleFilter, RejectsWrongDimensionsAndKeepsWeightsNormalised) {
   ParticleFilter pf(map);
   EXPECT_THROW(pf.initialize(Eigen::VectorXf::Zero(3)), DataError);
   pf.initialize(w.world.observe(0, {0.5, 3.5}));
-  EXPECT_EQ(pf.particles().size(), static_cast<std::size_t>(3000 / 24 * 24));
+  EXPECT_EQ(pf.particles().size(), static_cast<std::size_t>(150 * 24));
   pf.update(0.1, 0.0, w.world.observe(0, {0.6, 3.5}));
   double s = 0;
   for (const auto& p : pf.particles()) s += p.weight;
   EXPECT_NEAR(s, 1.0, 1e-9);
   ParticleFilterOptions bad;
-  bad.likelihood_sigma = 0;
+  bad.likelihood_sigma = -1;
   EXPECT_THROW(ParticleFilter(map, bad), InvalidArgument);
   EXPECT_DOUBLE_EQ(entropyOf(Eigen::Vector2d(0.5, 0.5)), std::log(2.0));
   EXPECT_DOUBLE_EQ(entropyOf(Eigen::Vector2d(1.0, 0.0)), 0.0);
@@ -88,4 +88,125 @@ TEST(KnnRecognizer, VotesForTheObjectWhoseKeyframesAreSeen) {
   const Eigen::VectorXd p = knn.objectProbabilities();
   EXPECT_NEAR(p.sum(), 1.0, 1e-12);
   EXPECT_GT(p.minCoeff(), 0.0);
+}
+
+TEST(ObservationSpread, LearnedWidthMatchesTheSpreadOfAWorldWithKnownNoise) {
+  // Keyframes observed with per-bin noise; the width learned by leave-one-out must match the
+  // distance between fresh observations (same noise) and V_est at their true viewpoints.
+  for (double noise : {0.02, 0.05}) {
+    const BoxWorld world(12, 6, 31);
+    const ViewRegion region;
+    const ObjectMemory memory = world.learn(150, region, 4, noise);
+    const ViewEstimateMap map(memory);
+    Rng rng(9);
+    double sum = 0;
+    const int n = 3000;
+    for (int i = 0; i < n; ++i) {
+      const int o = static_cast<int>(rng.uniformInt(0, world.objectCount() - 1));
+      const Viewpoint v = region.sample(rng);
+      const Eigen::VectorXf z = world.observe(o, v, noise, &rng);
+      sum += map.squaredDistance(o, v, z);
+    }
+    const double measured = std::sqrt(sum / n);
+    const double learned = map.observationSpread().rms;
+    EXPECT_EQ(map.observationSpread().samples, 12 * 150);
+    EXPECT_NEAR(learned / measured, 1.0, 0.25) << "noise " << noise << ": learned " << learned
+                                                << ", measured " << measured;
+    // A filter left at likelihood_sigma = 0 uses it.
+    ParticleFilter pf(map);
+    EXPECT_DOUBLE_EQ(pf.sigma(), learned);
+  }
+}
+
+TEST(ObservationSpread, GrowsWithTheNoiseOfTheWorld) {
+  const BoxWorld world(8, 6, 5);
+  double last = 0;
+  for (double noise : {0.0, 0.02, 0.05, 0.1}) {
+    const double s = estimateObservationSpread(world.learn(100, ViewRegion{}, 2, noise)).rms;
+    EXPECT_GT(s, last) << "noise " << noise;
+    last = s;
+  }
+}
+
+TEST(ParticleFilter, RecoversAnObjectWhoseParticlesWereAllLost) {
+  // The true object's hypotheses are removed by views of another object (a bad segmentation,
+  // say); then the true object is seen. Re-drawing a share of the belief brings it back; with
+  // re-drawing off it cannot come back.
+  World w;
+  const ViewEstimateMap map(w.memory);
+  const int truth = 5, other = 11;
+  for (double redraw : {0.02, 0.0}) {
+    ParticleFilterOptions o;
+    o.redraw_fraction = redraw;
+    o.seed = 3;
+    ParticleFilter pf(map, o);
+    Rng rng(4);
+    Viewpoint v = w.region.sample(rng);
+    pf.initialize(w.world.observe(other, v));
+    for (int i = 0; i < 6; ++i) pf.update(0, 0, w.world.observe(other, v));
+    int left = 0;
+    for (const auto& p : pf.particles()) left += p.object == truth ? 1 : 0;
+    if (redraw == 0) {
+      EXPECT_EQ(left, 0) << "the test needs the true object's particles gone";
+    }
+    for (int i = 0; i < 12; ++i) {
+      const Viewpoint next = w.region.sample(rng);
+      pf.update(next.theta - v.theta, wrapAngle(next.phi - v.phi), w.world.observe(truth, next, 0.01, &rng));
+      v = next;
+    }
+    if (redraw > 0) {
+      EXPECT_EQ(pf.mostProbableObject(), truth) << "P(truth) " << pf.objectProbabilities()[truth];
+    } else {
+      EXPECT_NE(pf.mostProbableObject(), truth);
+    }
+  }
+}
+
+TEST(ParticleFilter, OutsideTheRegionIsNeverMoreLikelyThanInside) {
+  World w;
+  const ViewEstimateMap map(w.memory);
+  const ParticleFilter pf(map);
+  const Eigen::VectorXf z = w.world.observe(0, {0.5, 3.5});
+  const double outside = pf.likelihood(0, {0.5, 0.0}, z);  // φ = 0 is outside 160..270°
+  Rng rng(2);
+  for (int i = 0; i < 500; ++i) {
+    const int o = static_cast<int>(rng.uniformInt(0, 23));
+    EXPECT_GE(pf.likelihood(o, w.region.sample(rng), z), outside);
+  }
+  // The heavy tail: a view far from every hypothesis still leaves likelihood ratios bounded
+  // polynomially (Student-t), far wider than a Gaussian of the same width.
+  EXPECT_GT(pf.likelihoodOfDistance(6 * pf.sigma()) / pf.likelihoodOfDistance(3 * pf.sigma()),
+            std::exp(-0.5 * (36 - 9)) * 1e4);
+}
+
+TEST(ParticleFilter, ResamplingByTheCurrentLikelihoodKeepsThePosterior) {
+  // Importance-corrected resampling (the default) estimates the same object posterior as
+  // textbook SIR; the printed algorithm (each view counted twice) is more extreme than both.
+  World w;
+  const ViewEstimateMap map(w.memory);
+  Rng rng(8);
+  const Viewpoint v = w.region.sample(rng);
+  std::vector<Eigen::VectorXf> views;
+  for (int i = 0; i < 3; ++i) views.push_back(w.world.observe(3, v, 0.03, &rng));
+  auto run = [&](ResamplingScheme s, std::uint64_t seed) {
+    ParticleFilterOptions o;
+    o.resampling = s;
+    o.redraw_fraction = 0;
+    o.particles_per_object = 2000;
+    o.motion_noise = 0;
+    o.seed = seed;
+    ParticleFilter pf(map, o);
+    pf.initialize(views[0]);
+    for (std::size_t i = 1; i < views.size(); ++i) pf.update(0, 0, views[i]);
+    return pf.objectProbabilities();
+  };
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(24), b = a, c = a;
+  for (std::uint64_t s = 1; s <= 4; ++s) {
+    a += run(ResamplingScheme::kCurrentLikelihood, s) / 4;
+    b += run(ResamplingScheme::kPosterior, s) / 4;
+    c += run(ResamplingScheme::kAsPrinted, s) / 4;
+  }
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 0.05) << a.transpose() << "\n" << b.transpose();
+  EXPECT_GT(c.maxCoeff(), a.maxCoeff());
+  EXPECT_LT(entropyOf(c), entropyOf(a));
 }

@@ -89,7 +89,7 @@ void writeActive(const fs::path& d) {
                      {{"world", "box"}, {"objects", 2}, {"offsets_deg", {-30, 0, 60}},
                       {"conditions", {{"pf+planned", {0.25, 1.0, 0.5}}, {"knn+random", {0.0, 0.5, 0.125}}}}});
   mop::writeJsonFile((d / "vtm.json").string(),
-                     {{"world", "box"}, {"objects", 2}, {"objects_names", {"box0", "box1"}},
+                     {{"world", "box"}, {"objects", 2}, {"object_names", {"box0", "box1"}},
                       {"offsets", {{{"offset_deg", 0}, {"accuracy", 0.75}, {"confusion", {{2, 0, 0}, {1, 1, 0}}}},
                                    {{"offset_deg", 30}, {"accuracy", 0.25}, {"confusion", {{1, 0, 1}, {1, 0, 1}}}}}}});
 }

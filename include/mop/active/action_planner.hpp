@@ -5,6 +5,7 @@
 //! (Eq. 25–29), or its fast surrogate, the variance of the expected observations across
 //! hypotheses (Eq. 30–32). Random exploration is the baseline of sec. 3.6.
 
+#include <functional>
 #include <vector>
 
 #include "mop/active/particle_filter.hpp"
@@ -17,10 +18,42 @@ enum class PlanningCriterion {
   kRandom,           //!< a random reachable viewpoint (the dissertation's baseline)
 };
 
+//! How the candidate target viewpoints are searched.
+enum class CandidateSearch {
+  //! Sec. 3.6: a raster of rows × cols (elevation × azimuth) cells over the reachable region,
+  //! the most promising cells split 3 × 3 recursively until actions are distinguished to
+  //! ±resolution.
+  kRecursiveRaster,
+  kGrid,  //!< a flat grid with spacing candidate_step
+};
+
+struct RasterSearchOptions {
+  int rows = 9;                      //!< elevation cells of the first raster (sec. 3.6: 9)
+  int cols = 14;                     //!< azimuth cells of the first raster (sec. 3.6: 14)
+  double resolution = deg2rad(1.0);  //!< stop when a cell's half-size is ≤ this (±1°) [rad]
+  int keep = 4;                      //!< cells refined at every level
+  void validate() const;
+};
+
+struct RasterSearchResult {
+  Viewpoint best;
+  double utility = -1e300;
+  //! every evaluated cell centre with its utility (coarse raster first)
+  std::vector<std::pair<Viewpoint, double>> evaluated;
+};
+
+//! Maximises `utility` over `region` by the recursive raster of sec. 3.6. Candidates for which
+//! `utility` returns −∞ (or NaN) are skipped; with none left, `best` is the region's centre and
+//! utility −1e300.
+RasterSearchResult recursiveRasterSearch(const ViewRegion& region, const RasterSearchOptions& options,
+                                         const std::function<double(const Viewpoint&)>& utility);
+
 struct ActionPlannerOptions {
   PlanningCriterion criterion = PlanningCriterion::kVariance;
-  double candidate_step = deg2rad(10.0);  //!< spacing of candidate target viewpoints [rad]
-  int sampled_particles = 200;  //!< M̂: particles drawn ∝ w to evaluate a candidate
+  CandidateSearch search = CandidateSearch::kRecursiveRaster;
+  RasterSearchOptions raster;
+  double candidate_step = deg2rad(10.0);  //!< kGrid: spacing of candidate target viewpoints [rad]
+  int sampled_particles = 300;  //!< M̂: particles drawn ∝ w to evaluate a candidate (sec. 3.6: 300)
   int sampled_observations = 16;  //!< M of Eq. (27) for the entropy criterion
   double alpha = 1.0;  //!< κ for pairs of hypotheses on different objects (Eq. 31)
   double beta = 0.1;   //!< κ for pairs on the same object (Eq. 31)

@@ -31,8 +31,10 @@ class BoxWorld {
   int dim() const { return palette_; }
   //! Feature of object o seen from viewpoint v, optionally with Gaussian pixel noise.
   Eigen::VectorXf observe(int o, const Viewpoint& v, double noise = 0.0, Rng* rng = nullptr) const;
-  //! An object memory from `keyframes` random viewpoints per object in `region`.
-  ObjectMemory learn(int keyframes, const ViewRegion& region, std::uint64_t seed) const;
+  //! An object memory from `keyframes` random viewpoints per object in `region`, observed with
+  //! `noise` (0: the exact features).
+  ObjectMemory learn(int keyframes, const ViewRegion& region, std::uint64_t seed,
+                     double noise = 0.0) const;
   const std::vector<BoxWorldObject>& objects() const { return objects_; }
 
  private:

@@ -21,6 +21,12 @@ namespace mop::active {
 //! Makes a fresh environment (one per worker thread; rendering contexts are not shareable).
 using EnvironmentFactory = std::function<std::unique_ptr<InHandEnvironment>()>;
 
+//! Runs fn(env, i) for i in [0, n) on OpenMP threads, each with its own environment from
+//! make_env, advancing `bar` per item; the first exception from any thread is rethrown after
+//! the loop.
+void parallelWithEnvironments(const EnvironmentFactory& make_env, long n, Progress& bar,
+                              const std::function<void(InHandEnvironment&, long)>& fn);
+
 struct LearningOptions {
   int views = 120;                   //!< exploration steps per object
   double keyframe_threshold = 0.05;  //!< feature distance that makes a new keyframe (sec. 3.2.1)
@@ -42,9 +48,32 @@ struct Condition {
 std::vector<Condition> dissertationConditions(int iterations, const ParticleFilterOptions& filter,
                                               const ActionPlannerOptions& planner);
 
+//! Reliability of the final decisions: trials grouped by the probability the recogniser gave
+//! its decided object, with the share of them that were right.
+struct ReliabilityBin {
+  double lo = 0, hi = 0;          //!< probability range [lo, hi)
+  int trials = 0;
+  double mean_probability = 0;  //!< mean probability of the decided object in the bin
+  double accuracy = 0;          //!< share of the bin's trials decided right
+};
+
+//! Calibration of a condition (docs/active.md): how often a confident decision is right.
+struct Calibration {
+  double entropy_threshold = 0.1;  //!< a trial is confident when its final H_t is below this [nats]
+  int confident_trials = 0;
+  double confident_accuracy = 0;  //!< share right among the confident trials (0 when none)
+  std::vector<ReliabilityBin> reliability;
+};
+
+//! Builds the calibration of final decisions: `probability` of the decided object, its
+//! `entropy` and whether it was `correct`, one entry per trial.
+Calibration calibrationOf(const std::vector<double>& probability, const std::vector<double>& entropy,
+                          const std::vector<bool>& correct, double entropy_threshold = 0.1);
+
 struct ConditionResult {
   std::string name;
   int trials = 0;
+  Calibration calibration;           //!< of the decisions after the last iteration
   std::vector<double> accuracy;      //!< per iteration (index 0 = first view)
   std::vector<double> mean_entropy;  //!< per iteration [nats]
   Eigen::MatrixXi confusion;         //!< true object × decision after the last iteration
@@ -83,5 +112,6 @@ VtmTrialResult runVtmTrial(const std::vector<ViewTransitionMap>& maps, InHandEnv
 
 //! Results as JSON (curves and confusion matrices with object names).
 Json toJson(const ConditionResult& r, const std::vector<std::string>& names);
+Json toJson(const Calibration& c);
 
 }  // namespace mop::active

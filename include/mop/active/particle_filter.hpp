@@ -4,6 +4,15 @@
 //! hypotheses x = (object o, viewpoint ϕ). Particles move with the viewpoint change the robot
 //! measured through proprioception (Eq. 20), are weighted by how well the expected view V_est
 //! matches the observation (Eq. 21–22), and are resampled by the current likelihood only.
+//!
+//! Beyond the printed algorithm (docs/active.md, "A filter whose confidence can be trusted"):
+//! the observation model is heavy-tailed in the feature distance and its width is learned from
+//! the object memory (leave-one-out, `estimateObservationSpread`); resampling by the current
+//! likelihood keeps the posterior exact through an importance correction (the printed algorithm
+//! multiplies the weights by p(z|x) *and* resamples by it, counting every view twice); particles
+//! outside the learned region get the worst in-region likelihood, not more; and a small share of
+//! the belief is re-drawn over all objects and viewpoints each step, so that an object whose
+//! particles were all lost can be recovered.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -14,17 +23,38 @@
 
 namespace mop::active {
 
+//! How the particles are resampled after each view.
+enum class ResamplingScheme {
+  //! Sec. 3.5.1: indices drawn ∝ the current likelihood p(z_t|x) only; each copy keeps the
+  //! weight w_{t-1} of its source, the importance correction that keeps Σ w per object equal to
+  //! the posterior of Eq. (18) (the default).
+  kCurrentLikelihood,
+  //! Algorithm 1 as printed: drawn ∝ p(z_t|x) and each copy keeps w_{t-1} · p(z_t|x), so every
+  //! observation enters twice (kept for the ablation in docs/active.md).
+  kAsPrinted,
+  //! Textbook SIR [Gordon 93]: drawn ∝ the posterior weight, weights reset to 1/N.
+  kPosterior,
+};
+
 struct ParticleFilterOptions {
-  int particles = 3000;                   //!< N, split evenly over the K objects
+  int particles_per_object = 150;         //!< N/K (sec. 3.6: "150 particles per object")
   double motion_noise = deg2rad(3.0);     //!< σ of the Gaussian of Eq. (20), per angle [rad]
-  //! Scale of the observation likelihood: p(z|x) = exp(-‖V_est[x] - z‖² / (2 σ²)). Eq. (21)
-  //! prints the squared distance itself; a likelihood must fall with that distance.
-  double likelihood_sigma = 0.08;
-  //! Likelihood floor (robustness to segmentation failures): p ← max(p, floor).
-  double likelihood_floor = 1e-4;
-  //! Likelihood of particles that left the learned part of the view sphere: low, not zero
-  //! (sec. 3.5.1: "set to low weights but not discarded entirely").
-  double outside_likelihood = 1e-3;
+  //! Width σ of the observation model [feature-distance units]; 0 = learned from the object
+  //! memory (leave-one-out spread of the keyframes around V_est, `estimateObservationSpread`).
+  double likelihood_sigma = 0;
+  //! Tail of the observation model in the feature distance d = ‖V_est[x] − z‖ (Eq. 21 prints
+  //! the squared distance itself; a likelihood must fall with it):
+  //! ν > 0: Student-t, p(z|x) = (1 + d² / (ν σ²))^(−(ν+1)/2), heavy-tailed so that one badly
+  //! segmented view cannot eliminate the true object; ν = 0: Gaussian exp(−d² / 2σ²).
+  double tail_dof = 3.0;
+  //! Particles that left the learned part of the view sphere get the likelihood of this
+  //! distance (sec. 3.5.1: "set to low weights but not discarded entirely"): √2 is the largest
+  //! distance between two normalised histograms, so outside is never favoured over inside.
+  double outside_distance = 1.4142135623730951;
+  //! Share of the belief re-drawn uniformly over all objects and viewpoints before each view
+  //! (recovery from lost hypotheses); 0 = off.
+  double redraw_fraction = 0.02;
+  ResamplingScheme resampling = ResamplingScheme::kCurrentLikelihood;
   std::uint64_t seed = 1;
   void validate() const;
 };
@@ -37,13 +67,15 @@ struct Particle {
 
 class ParticleFilter {
  public:
+  //! With options.likelihood_sigma = 0 the width is the map's learned spread
+  //! (ViewEstimateMap::observationSpread().rms).
   ParticleFilter(const ViewEstimateMap& map, const ParticleFilterOptions& options = {});
 
   //! Algorithm 1, initialisation: N/K particles per object drawn uniformly on its view sphere
   //! region, w_0 = p(z_0 | x_0).
   void initialize(const Eigen::VectorXf& z0);
-  //! One iteration: move every particle by the action (Δθ, Δφ) plus noise, weight by the new
-  //! observation, normalise, resample proportional to the current likelihood.
+  //! One iteration: move every particle by the action (Δθ, Δφ) plus noise, re-draw a share of
+  //! the belief, weight by the new observation, normalise, resample.
   void update(double dtheta, double dphi, const Eigen::VectorXf& z);
   //! Multiplies the weight of every particle of object o by factor[o] (boosting, sec. 3.5.3).
   void reweightObjects(const Eigen::VectorXd& factor);
@@ -57,13 +89,20 @@ class ParticleFilter {
   const std::vector<Particle>& particles() const { return particles_; }
   const ViewEstimateMap& map() const { return map_; }
   const ParticleFilterOptions& options() const { return options_; }
-  //! p(z | object o, viewpoint v), as used for the weights.
+  //! The width σ in use (learned or given).
+  double sigma() const { return sigma_; }
+  //! p(z | object o, viewpoint v), as used for the weights (up to a constant factor).
   double likelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const;
+  //! The observation model as a function of the feature distance d.
+  double likelihoodOfDistance(double d) const;
 
  private:
   void normalise();
+  void checkDimension(const Eigen::VectorXf& z) const;
+  void redraw();
   const ViewEstimateMap& map_;
   ParticleFilterOptions options_;
+  double sigma_ = 0;
   Rng rng_;
   std::vector<Particle> particles_;
   std::vector<double> scratch_;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "mop/active/action_planner.hpp"
@@ -37,6 +38,8 @@ class InHandEnvironment {
   virtual void moveJoints(const Eigen::VectorXd& q) = 0;
   virtual Eigen::VectorXd jointMin() const = 0;
   virtual Eigen::VectorXd jointMax() const = 0;
+  //! The image behind the last observation (BGR), for figures; empty where there is none.
+  virtual cv::Mat lastImage() const { return {}; }
 };
 
 enum class Recognizer { kParticleFilter, kKnn };
@@ -46,6 +49,12 @@ struct TrialOptions {
   bool planned = true;   //!< next-best-view planning; false = random reachable viewpoints
   bool boosting = false; //!< global appearance clusters (sec. 3.5.3)
   int iterations = 15;   //!< views after the first one
+  //! Algorithm 1's stop "until H_t < H_des" [nats]: the trial ends once the entropy falls below
+  //! it (the remaining steps repeat the final belief); 0 = always run all iterations.
+  double stop_entropy = 0;
+  int knn_k = 3;         //!< neighbours of the kNN baseline (sec. 3.6: 3)
+  //! Keep every view's image and the planner's rated candidates in the steps (for figures).
+  bool record_views = false;
   ParticleFilterOptions filter;
   ActionPlannerOptions planner;
 };
@@ -55,11 +64,17 @@ struct TrialStep {
   Eigen::VectorXd probabilities;  //!< object probabilities after it
   double entropy = 0;             //!< [nats]
   int decision = -1;              //!< most probable object
+  // With TrialOptions::record_views:
+  cv::Mat image;  //!< the eye's view (BGR)
+  //! the planner's candidates after this view (target viewpoint, utility) and its choice
+  std::vector<std::pair<Viewpoint, double>> utility;
+  Viewpoint target;
 };
 
 struct TrialResult {
   int true_object = -1;
   std::vector<TrialStep> steps;  //!< iterations + 1 entries (the first view included)
+  int views = 0;                 //!< views taken (fewer than steps with the entropy stop)
 };
 
 //! Shared per-memory state: the view estimate map and (when boosting) the appearance clusters.

@@ -66,6 +66,7 @@ class SimInHandEnvironment : public InHandEnvironment {
   void moveJoints(const Eigen::VectorXd& q) override;
   Eigen::VectorXd jointMin() const override;
   Eigen::VectorXd jointMax() const override;
+  cv::Mat lastImage() const override;
 
   //! The true viewpoint of the current configuration (in the object's hand frame) [rad].
   Viewpoint trueViewpoint() const;

@@ -18,6 +18,17 @@ struct ViewEstimateOptions {
   void validate() const;
 };
 
+//! Leave-one-out spread of an object memory: every keyframe is compared with the interpolation
+//! of its object's k nearest *other* keyframes (the V_est rule of sec. 3.5.1), pooled over all
+//! objects. It measures how far a real observation falls from the expected view: sensor and
+//! segmentation noise plus the interpolation error between keyframes.
+struct ObservationSpread {
+  double rms = 0;     //!< √(mean d²) [feature-distance units]: the learned width σ
+  double median = 0;  //!< median d
+  int samples = 0;    //!< keyframes used (objects with ≥ 2 keyframes)
+};
+ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k = 4);
+
 class ViewEstimateMap {
  public:
   ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateOptions& options = {});
@@ -31,12 +42,15 @@ class ViewEstimateMap {
   int dim() const { return dim_; }
   const ViewRegion& region() const { return options_.region; }
   bool inRegion(const Viewpoint& v) const { return options_.region.contains(v); }
+  //! estimateObservationSpread(memory, k) of the memory the map was built from.
+  const ObservationSpread& observationSpread() const { return spread_; }
 
  private:
   int cellIndex(const Viewpoint& v) const;
   ViewEstimateOptions options_;
   int objects_ = 0, dim_ = 0, nt_ = 0, np_ = 0;
   std::vector<float> data_;  // [object][theta][phi][dim]
+  ObservationSpread spread_;
 };
 
 }  // namespace mop::active

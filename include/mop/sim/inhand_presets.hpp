@@ -35,5 +35,9 @@ bool isInHandPreset(const std::string& name);
 Json inHandPresetJson(const std::string& name);
 //! Builds a preset (objectSetFromJson of inHandPresetJson).
 ObjectSet loadInHandPreset(const std::string& name);
+//! A preset by name, or else a mop-object-set JSON file (loadObjectSet, spec filled in): what
+//! every `--set NAME|FILE.json` option takes. InvalidArgument listing the presets when it is
+//! neither; IoError naming the file for a broken file.
+ObjectSet loadInHandSet(const std::string& name_or_path);
 
 }  // namespace mop::sim

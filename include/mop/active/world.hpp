@@ -1,0 +1,151 @@
+#pragma once
+//! \file world.hpp
+//! The in-hand worlds chapter 3 runs in, behind one description: the analytic box world
+//! (`kind = "box"`, BoxWorld) or the rendered iCub rig holding an object set (`kind = "sim"`,
+//! SimInHandEnvironment with a built-in preset or a mop-object-set JSON file). A world hands out
+//! environments (one per worker thread) with the object turned in the hand by a grasp offset.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mop/active/box_world.hpp"
+#include "mop/active/experiment.hpp"
+#include "mop/active/sim_environment.hpp"
+#include "mop/core/json.hpp"
+#include "mop/sim/object_set.hpp"
+
+namespace mop::active {
+
+struct WorldOptions {
+  std::string kind = "box";  //!< "box" or "sim"
+  // kind = "box"
+  int objects = 24;      //!< boxes; with "sim": at most this many objects of the set
+  int palette = 6;       //!< side colours
+  double noise = 0.01;   //!< observation noise per histogram bin
+  // kind = "sim"
+  std::string set = "office8";  //!< preset name or mop-object-set JSON file
+  bool truth_mask = false;      //!< describe the renderer's mask instead of segmenting
+  double encoder_noise_deg = 0.5;
+  std::size_t table_samples = 20000;
+  //! Reachable part of the view sphere; unset = defaultRegionOfSet (box world: sec. 3.6).
+  std::optional<ViewRegion> region;
+  std::uint64_t seed = 1;
+  void validate() const;
+};
+
+//! The reachable region the dissertation used for a set (sec. 3.6): elevation 20–90° for the
+//! sets it ran on the real robot (office8, teaboxes, brown-cups), 0–90° otherwise; azimuth
+//! 160–270°.
+ViewRegion defaultRegionOfSet(const std::string& set);
+
+class InHandWorld {
+ public:
+  //! Builds the world (the object set is loaded here: InvalidArgument for an unknown preset,
+  //! IoError naming the file for a broken set file).
+  explicit InHandWorld(const WorldOptions& options);
+  const std::string& kind() const { return options_.kind; }
+  const std::vector<std::string>& names() const { return names_; }
+  const ViewRegion& region() const { return region_; }
+  const WorldOptions& options() const { return options_; }
+  //! Environments with the object turned by `grasp_deg` about the hand's z axis.
+  EnvironmentFactory factory(double grasp_deg = 0.0) const;
+  //! {"world", "objects", "object_names", "region_deg", and "sim": {...} for the rig}.
+  Json describe() const;
+
+ private:
+  WorldOptions options_;
+  std::vector<std::string> names_;
+  ViewRegion region_;
+  std::unique_ptr<BoxWorld> box_;
+  std::shared_ptr<sim::ObjectSet> set_;
+  SimEnvironmentOptions sim_options_;
+};
+
+//! Learns every object of the world (learnObjects on its environments, the learned grasp).
+ObjectMemory learnWorld(const InHandWorld& world, const LearningOptions& options,
+                        const ProgressOptions& progress = {});
+
+// ---- The experiments of chapter 3 as library functions with typed results --------------------
+
+constexpr const char* kActiveResultFormat = "mop-active-experiment";
+constexpr const char* kRotationResultFormat = "mop-rotation-experiment";
+constexpr const char* kVtmResultFormat = "mop-vtm-experiment";
+constexpr int kExperimentResultVersion = 1;
+
+struct ActiveExperimentOptions {
+  int trials_per_object = 10;  //!< per condition (sec. 3.6: 10)
+  int iterations = 15;         //!< views after the first (sec. 3.6: 15)
+  ParticleFilterOptions filter;
+  ActionPlannerOptions planner;
+  int knn_k = 3;
+  double stop_entropy = 0;
+  //! Conditions to run (names of dissertationConditions); empty = all eight.
+  std::vector<std::string> conditions;
+  std::uint64_t seed = 5;
+  void validate() const;
+};
+
+struct ActiveExperimentResult {
+  Json world;  //!< InHandWorld::describe()
+  std::vector<std::string> names;
+  std::size_t keyframes = 0;
+  double likelihood_sigma = 0;  //!< the observation width the filter used
+  int trials_per_object = 0, iterations = 0;
+  std::vector<ConditionResult> conditions;
+  //! `active.json`: {"format": "mop-active-experiment", "version": 1, ...world, "conditions": [...]}.
+  Json toJson() const;
+};
+
+ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const ObjectMemory& memory,
+                                           const ActiveExperimentOptions& options,
+                                           const ProgressOptions& progress = {});
+
+struct RotationExperimentOptions {
+  ActiveExperimentOptions trials;  //!< conditions default to the four without boosting
+  std::vector<double> offsets_deg{-30, -15, 0, 15, 30, 45, 60};  //!< sec. 3.6.1.2, Fig. 45
+  void validate() const;
+};
+
+struct RotationExperimentResult {
+  Json world;
+  std::vector<std::string> names;
+  std::vector<double> offsets_deg;
+  //! condition name → accuracy after the last iteration, one per offset
+  std::vector<std::pair<std::string, std::vector<double>>> accuracy;
+  //! condition name → calibration per offset
+  std::vector<std::pair<std::string, std::vector<Calibration>>> calibration;
+  Json toJson() const;
+  std::string csv() const;
+};
+
+RotationExperimentResult runRotationExperiment(const InHandWorld& world, const ObjectMemory& memory,
+                                               const RotationExperimentOptions& options,
+                                               const ProgressOptions& progress = {});
+
+struct VtmExperimentOptions {
+  int trials_per_object = 10;
+  std::vector<double> offsets_deg{0, 30};  //!< sec. 3.2.5: the learned grasp and turned +30°
+  VtmOptions vtm;
+  std::uint64_t seed = 1;
+  void validate() const;
+};
+
+struct VtmExperimentResult {
+  Json world;
+  std::vector<std::string> names;
+  struct Offset {
+    double offset_deg = 0;
+    double accuracy = 0;
+    Eigen::MatrixXi confusion;  //!< objects × (objects + 1): last column "no decision"
+  };
+  std::vector<Offset> offsets;
+  Json toJson() const;
+};
+
+VtmExperimentResult runVtmExperiment(const InHandWorld& world, const ObjectMemory& memory,
+                                     const VtmExperimentOptions& options,
+                                     const ProgressOptions& progress = {});
+
+}  // namespace mop::active

@@ -1,0 +1,283 @@
+// In-hand worlds and the experiments of chapter 3 (sec. 3.2.5, 3.6) as library functions.
+
+#include "mop/active/world.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
+#include "mop/sim/inhand_presets.hpp"
+
+namespace mop::active {
+
+void WorldOptions::validate() const {
+  requireField(kind == "box" || kind == "sim", "WorldOptions.kind", kind, "must be box or sim");
+  requireField(objects >= 1, "WorldOptions.objects", objects, "must be >= 1");
+  requireField(palette >= 2, "WorldOptions.palette", palette, "must be >= 2");
+  requireField(noise >= 0 && noise <= 1, "WorldOptions.noise", noise, "must be in [0, 1]");
+  requireField(encoder_noise_deg >= 0 && encoder_noise_deg <= 10, "WorldOptions.encoder_noise_deg",
+               encoder_noise_deg, "must be in [0, 10] [deg]");
+  requireField(table_samples >= 100, "WorldOptions.table_samples", table_samples, "must be >= 100");
+  if (region) region->validate();
+}
+
+ViewRegion defaultRegionOfSet(const std::string& set) {
+  ViewRegion r;
+  if (set == "office8" || set == "teaboxes" || set == "brown-cups") r.theta_min = deg2rad(20);
+  return r;
+}
+
+InHandWorld::InHandWorld(const WorldOptions& options) : options_(options) {
+  options_.validate();
+  if (options_.kind == "box") {
+    region_ = options_.region.value_or(ViewRegion{});
+    box_ = std::make_unique<BoxWorld>(options_.objects, options_.palette, options_.seed);
+    for (int o = 0; o < options_.objects; ++o) names_.push_back("box" + std::to_string(o));
+    return;
+  }
+  set_ = std::make_shared<sim::ObjectSet>(sim::loadInHandSet(options_.set));
+  if (static_cast<int>(set_->objects.size()) > options_.objects)
+    set_->objects.resize(static_cast<std::size_t>(options_.objects));
+  for (const auto& o : set_->objects) names_.push_back(o.name);
+  region_ = options_.region.value_or(defaultRegionOfSet(set_->name));
+  sim_options_.segment = !options_.truth_mask;
+  sim_options_.encoder_noise_deg = options_.encoder_noise_deg;
+  sim_options_.table_samples = options_.table_samples;
+  sim_options_.region = region_;
+  sim_options_.validate();
+}
+
+EnvironmentFactory InHandWorld::factory(double grasp_deg) const {
+  if (box_) {
+    const BoxWorld* b = box_.get();
+    const double n = options_.noise, rad = deg2rad(grasp_deg);
+    const ViewRegion r = region_;
+    return [b, n, rad, r]() { return std::make_unique<BoxWorldEnvironment>(*b, r, n, rad); };
+  }
+  SimEnvironmentOptions o = sim_options_;
+  o.grasp_rotation_deg = Eigen::Vector3d(0, 0, grasp_deg);
+  std::shared_ptr<const sim::ObjectSet> s = set_;
+  return [s, o]() { return std::make_unique<SimInHandEnvironment>(*s, o); };
+}
+
+Json InHandWorld::describe() const {
+  Json j = {{"world", options_.kind},
+            {"objects", names_.size()},
+            {"object_names", names_},
+            {"region_deg",
+             {rad2deg(region_.theta_min), rad2deg(region_.theta_max), rad2deg(region_.phi_min),
+              rad2deg(region_.phi_max)}}};
+  if (set_)
+    j["sim"] = {{"set", set_->name}, {"segmented", sim_options_.segment},
+                {"encoder_noise_deg", sim_options_.encoder_noise_deg},
+                {"histogram_bins", sim_options_.histogram_bins}};
+  return j;
+}
+
+ObjectMemory learnWorld(const InHandWorld& world, const LearningOptions& options,
+                        const ProgressOptions& progress) {
+  LearningOptions lo = options;
+  lo.exploration.region = world.region();
+  return learnObjects(world.factory(0.0), world.names(), lo, progress);
+}
+
+namespace {
+
+Json matrixJson(const Eigen::MatrixXi& m) {
+  Json rows = Json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    Json row = Json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::vector<Condition> selectConditions(const ActiveExperimentOptions& o, bool boosting_too) {
+  std::vector<Condition> all = dissertationConditions(o.iterations, o.filter, o.planner);
+  std::vector<Condition> out;
+  for (auto& c : all) {
+    c.trial.knn_k = o.knn_k;
+    c.trial.stop_entropy = o.stop_entropy;
+    const bool wanted = o.conditions.empty()
+                            ? (boosting_too || !c.trial.boosting)
+                            : std::find(o.conditions.begin(), o.conditions.end(), c.name) != o.conditions.end();
+    if (wanted) out.push_back(c);
+  }
+  for (const auto& n : o.conditions)
+    if (std::none_of(all.begin(), all.end(), [&](const Condition& c) { return c.name == n; }))
+      throw InvalidArgument("condition '" + n + "': not one of pf|knn + planned|random [+boost]");
+  return out;
+}
+
+ViewEstimateOptions mapOptions(const InHandWorld& world) {
+  ViewEstimateOptions vo;
+  vo.region = world.region();
+  return vo;
+}
+
+}  // namespace
+
+void ActiveExperimentOptions::validate() const {
+  requireField(trials_per_object >= 1, "ActiveExperimentOptions.trials_per_object", trials_per_object,
+               "must be >= 1");
+  requireField(iterations >= 1, "ActiveExperimentOptions.iterations", iterations, "must be >= 1");
+  requireField(knn_k >= 1, "ActiveExperimentOptions.knn_k", knn_k, "must be >= 1");
+  requireField(stop_entropy >= 0, "ActiveExperimentOptions.stop_entropy", stop_entropy, "must be >= 0");
+  filter.validate();
+  planner.validate();
+}
+
+Json ActiveExperimentResult::toJson() const {
+  Json j = world;
+  j.update({{"format", kActiveResultFormat},
+            {"version", kExperimentResultVersion},
+            {"experiment", "active"},
+            {"keyframes", keyframes},
+            {"likelihood_sigma", likelihood_sigma},
+            {"trials_per_object", trials_per_object},
+            {"iterations", iterations},
+            {"conditions", Json::array()}});
+  for (const auto& c : conditions) j["conditions"].push_back(active::toJson(c, names));
+  return j;
+}
+
+ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const ObjectMemory& memory,
+                                           const ActiveExperimentOptions& options,
+                                           const ProgressOptions& progress) {
+  options.validate();
+  const RecognitionModel model(memory, mapOptions(world), {});
+  RecognitionExperimentOptions eo;
+  eo.trials_per_object = options.trials_per_object;
+  eo.seed = options.seed;
+  ActiveExperimentResult r;
+  r.world = world.describe();
+  r.names = world.names();
+  r.keyframes = memory.keyframeCount();
+  r.likelihood_sigma = options.filter.likelihood_sigma > 0 ? options.filter.likelihood_sigma
+                                                            : model.map.observationSpread().rms;
+  r.trials_per_object = options.trials_per_object;
+  r.iterations = options.iterations;
+  r.conditions = runRecognitionExperiment(model, world.factory(0.0), selectConditions(options, true), eo, progress);
+  return r;
+}
+
+void RotationExperimentOptions::validate() const {
+  trials.validate();
+  requireField(!offsets_deg.empty(), "RotationExperimentOptions.offsets_deg", "[]", "must not be empty");
+}
+
+Json RotationExperimentResult::toJson() const {
+  Json j = world;
+  Json acc = Json::object(), cal = Json::object();
+  for (const auto& [name, a] : accuracy) acc[name] = a;
+  for (const auto& [name, cs] : calibration) {
+    cal[name] = Json::array();
+    for (const auto& c : cs) cal[name].push_back(active::toJson(c));
+  }
+  j.update({{"format", kRotationResultFormat},
+            {"version", kExperimentResultVersion},
+            {"experiment", "rotation"},
+            {"offsets_deg", offsets_deg},
+            {"conditions", acc},
+            {"calibration", cal}});
+  return j;
+}
+
+std::string RotationExperimentResult::csv() const {
+  std::ostringstream s;
+  s << "offset_deg";
+  for (const auto& c : accuracy) s << "," << c.first;
+  s << "\n";
+  for (std::size_t i = 0; i < offsets_deg.size(); ++i) {
+    s << offsets_deg[i];
+    for (const auto& c : accuracy) s << "," << c.second[i];
+    s << "\n";
+  }
+  return s.str();
+}
+
+RotationExperimentResult runRotationExperiment(const InHandWorld& world, const ObjectMemory& memory,
+                                               const RotationExperimentOptions& options,
+                                               const ProgressOptions& progress) {
+  options.validate();
+  const RecognitionModel model(memory, mapOptions(world), {});
+  const std::vector<Condition> conds = selectConditions(options.trials, false);
+  RotationExperimentResult r;
+  r.world = world.describe();
+  r.names = world.names();
+  r.offsets_deg = options.offsets_deg;
+  for (const auto& c : conds) {
+    r.accuracy.push_back({c.name, {}});
+    r.calibration.push_back({c.name, {}});
+  }
+  for (double off : options.offsets_deg) {
+    RecognitionExperimentOptions eo;
+    eo.trials_per_object = options.trials.trials_per_object;
+    eo.seed = options.trials.seed;
+    const auto rs = runRecognitionExperiment(model, world.factory(off), conds, eo, progress);
+    for (std::size_t c = 0; c < rs.size(); ++c) {
+      r.accuracy[c].second.push_back(rs[c].accuracy.back());
+      r.calibration[c].second.push_back(rs[c].calibration);
+    }
+  }
+  return r;
+}
+
+void VtmExperimentOptions::validate() const {
+  requireField(trials_per_object >= 1, "VtmExperimentOptions.trials_per_object", trials_per_object,
+               "must be >= 1");
+  requireField(!offsets_deg.empty(), "VtmExperimentOptions.offsets_deg", "[]", "must not be empty");
+  vtm.validate();
+}
+
+Json VtmExperimentResult::toJson() const {
+  Json j = world;
+  Json offs = Json::array();
+  for (const auto& o : offsets)
+    offs.push_back({{"offset_deg", o.offset_deg}, {"accuracy", o.accuracy}, {"confusion", matrixJson(o.confusion)}});
+  j.update({{"format", kVtmResultFormat},
+            {"version", kExperimentResultVersion},
+            {"experiment", "vtm"},
+            {"offsets", offs}});
+  return j;
+}
+
+VtmExperimentResult runVtmExperiment(const InHandWorld& world, const ObjectMemory& memory,
+                                     const VtmExperimentOptions& options, const ProgressOptions& progress) {
+  options.validate();
+  std::vector<ViewTransitionMap> maps;
+  for (const auto& m : memory.objects()) maps.emplace_back(m);
+  VtmExperimentResult r;
+  r.world = world.describe();
+  r.names = world.names();
+  const int K = static_cast<int>(r.names.size());
+  const int T = options.trials_per_object;
+  for (double off : options.offsets_deg) {
+    std::vector<int> decision(static_cast<std::size_t>(K) * T, -1);
+    Progress bar("VTM trials, offset " + std::to_string(static_cast<int>(off)) + " deg",
+                 decision.size(), progress);
+    parallelWithEnvironments(world.factory(off), static_cast<long>(decision.size()), bar,
+                             [&](InHandEnvironment& env, long n) {
+      const int o = static_cast<int>(n / T), t = static_cast<int>(n % T);
+      decision[n] = runVtmTrial(maps, env, o, options.vtm, deriveSeed(options.seed, 1000 * o + t)).decision;
+    });
+    VtmExperimentResult::Offset res;
+    res.offset_deg = off;
+    res.confusion = Eigen::MatrixXi::Zero(K, K + 1);
+    int correct = 0;
+    for (int o = 0; o < K; ++o)
+      for (int t = 0; t < T; ++t) {
+        const int d = decision[static_cast<std::size_t>(o) * T + t];
+        res.confusion(o, d < 0 ? K : d) += 1;
+        correct += d == o ? 1 : 0;
+      }
+    res.accuracy = static_cast<double>(correct) / (K * T);
+    r.offsets.push_back(std::move(res));
+  }
+  return r;
+}
+
+}  // namespace mop::active
