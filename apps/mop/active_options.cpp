@@ -60,6 +60,8 @@ active::ParticleFilterOptions RecognizerArgs::filter() const {
   f.resampling = resampling == "printed"     ? active::ResamplingScheme::kAsPrinted
                  : resampling == "posterior" ? active::ResamplingScheme::kPosterior
                                              : active::ResamplingScheme::kCurrentLikelihood;
+  f.observation = observation == "interpolated" ? active::ObservationModel::kInterpolatedView
+                                                : active::ObservationModel::kKeyframeMixture;
   f.validate();
   return f;
 }
@@ -98,6 +100,10 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
                   "current: by the current likelihood, importance-corrected (default); printed: "
                   "Algorithm 1 as printed (each view counted twice); posterior: textbook SIR")
       ->check(CLI::IsMember({"current", "printed", "posterior"}))->capture_default_str();
+  cmd->add_option("--observation", r.observation,
+                  "mixture: compare with each keyframe near the hypothesised view (default); "
+                  "interpolated: with their interpolated average V_est (Eq. 21)")
+      ->check(CLI::IsMember({"mixture", "interpolated"}))->capture_default_str();
   cmd->add_option("--motion-noise", r.motion_noise_deg, "particle motion noise per angle [deg] (Eq. 20)")
       ->check(CLI::Range(0.0, 45.0))->capture_default_str();
   cmd->add_option("--knn-k", r.knn_k, "neighbours of the kNN baseline (sec. 3.6: 3)")

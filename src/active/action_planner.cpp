@@ -153,7 +153,7 @@ double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<
     P.setZero();
     for (int i : idx) {
       const Particle& p = f.particles()[i];
-      P[p.object] += f.likelihood(p.object, p.viewpoint.moved(dt, dp), z);
+      P[p.object] += f.interpolatedLikelihood(p.object, p.viewpoint.moved(dt, dp), z);
     }
     const double s = P.sum();
     if (s > 0) P /= s;

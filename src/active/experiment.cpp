@@ -73,7 +73,8 @@ ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<
       const Viewpoint at = env.measuredViewpoint();
       explorer.visit(at);
       const Eigen::VectorXf f = env.observe();
-      if (selector.offer(f)) m.keyframes.push_back({f, at, env.joints()});
+      // A view in which nothing was segmented describes nothing (sec. 3.2.1 keeps views).
+      if (!isEmptyObservation(f) && selector.offer(f)) m.keyframes.push_back({f, at, env.joints()});
       env.moveTo(explorer.next(at));
     }
     models[o] = std::move(m);

@@ -33,7 +33,10 @@ double entropyOf(const Eigen::VectorXd& p) {
 ParticleFilter::ParticleFilter(const ViewEstimateMap& map, const ParticleFilterOptions& options)
     : map_(map), options_(options), rng_(options.seed) {
   options_.validate();
-  sigma_ = options_.likelihood_sigma > 0 ? options_.likelihood_sigma : map_.observationSpread().rms;
+  const ObservationSpread& learned = options_.observation == ObservationModel::kKeyframeMixture
+                                         ? map_.mixtureSpread()
+                                         : map_.observationSpread();
+  sigma_ = options_.likelihood_sigma > 0 ? options_.likelihood_sigma : learned.scale(options_.tail_dof);
   if (!(sigma_ > 0))
     throw InvalidArgument(
         "ParticleFilter: the observation width cannot be learned (the object memory has no two "
@@ -47,9 +50,34 @@ double ParticleFilter::likelihoodOfDistance(double d) const {
   return std::pow(1.0 + r2 / nu, -0.5 * (nu + 1.0));
 }
 
-double ParticleFilter::likelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const {
+double ParticleFilter::interpolatedLikelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const {
   if (!map_.inRegion(v)) return likelihoodOfDistance(options_.outside_distance);
   return likelihoodOfDistance(std::sqrt(static_cast<double>(map_.squaredDistance(o, v, z))));
+}
+
+ParticleFilter::Evaluator ParticleFilter::evaluator(const Eigen::VectorXf& z) const {
+  checkDimension(z);
+  Evaluator e;
+  e.f_ = this;
+  e.z_ = &z;
+  if (options_.observation == ObservationModel::kKeyframeMixture) {
+    std::vector<float> d;
+    map_.keyframeDistances(z, d);
+    e.per_keyframe_.resize(d.size());
+    for (std::size_t k = 0; k < d.size(); ++k) e.per_keyframe_[k] = likelihoodOfDistance(d[k]);
+  }
+  return e;
+}
+
+double ParticleFilter::Evaluator::operator()(int o, const Viewpoint& v) const {
+  if (!f_->map_.inRegion(v)) return f_->likelihoodOfDistance(f_->options_.outside_distance);
+  if (f_->options_.observation == ObservationModel::kKeyframeMixture)
+    return f_->map_.mixture(o, v, per_keyframe_);
+  return f_->interpolatedLikelihood(o, v, *z_);
+}
+
+double ParticleFilter::likelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const {
+  return evaluator(z)(o, v);
 }
 
 void ParticleFilter::checkDimension(const Eigen::VectorXf& z) const {
@@ -58,8 +86,11 @@ void ParticleFilter::checkDimension(const Eigen::VectorXf& z) const {
                     ", the object memory " + std::to_string(map_.dim()));
 }
 
+bool isEmptyObservation(const Eigen::VectorXf& z) { return !(z.cwiseAbs().sum() > 0); }
+
 void ParticleFilter::initialize(const Eigen::VectorXf& z0) {
-  checkDimension(z0);
+  const Evaluator like = evaluator(z0);
+  const bool empty = isEmptyObservation(z0);
   const int K = map_.objectCount();
   const int per = options_.particles_per_object;
   particles_.clear();
@@ -69,7 +100,7 @@ void ParticleFilter::initialize(const Eigen::VectorXf& z0) {
       Particle p;
       p.object = k;
       p.viewpoint = map_.region().sample(rng_);
-      p.weight = likelihood(k, p.viewpoint, z0);
+      p.weight = empty ? 1.0 : like(k, p.viewpoint);
       particles_.push_back(p);
     }
   normalise();
@@ -118,7 +149,7 @@ void ParticleFilter::redraw() {
 
 void ParticleFilter::update(double dtheta, double dphi, const Eigen::VectorXf& z) {
   if (particles_.empty()) throw DataError("ParticleFilter::update before initialize");
-  checkDimension(z);
+  const Evaluator like = evaluator(z);
   const std::size_t N = particles_.size();
   // Prediction, Eq. (20).
   for (Particle& p : particles_) {
@@ -130,13 +161,17 @@ void ParticleFilter::update(double dtheta, double dphi, const Eigen::VectorXf& z
     }
   }
   redraw();
+  if (isEmptyObservation(z)) {  // nothing was seen (segmentation found no object): predict only
+    normalise();
+    return;
+  }
   // Weighting, Eq. (21)-(22): w̃ = w_{t-1} · p(z_t | x̃).
   scratch_.resize(N);
   std::vector<double> prior(N);
   for (std::size_t i = 0; i < N; ++i) {
     Particle& p = particles_[i];
     prior[i] = p.weight;
-    scratch_[i] = likelihood(p.object, p.viewpoint, z);
+    scratch_[i] = like(p.object, p.viewpoint);
     p.weight *= scratch_[i];
   }
   normalise();

@@ -49,8 +49,9 @@ TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int 
     if (pf) {
       if (first) filter.initialize(z);
       else filter.update(dt, dp, z);
-      if (options.boosting) filter.reweightObjects(model.clusters.objectProbabilities(z));
-    } else {
+      if (options.boosting && !isEmptyObservation(z))
+        filter.reweightObjects(model.clusters.objectProbabilities(z));
+    } else if (!isEmptyObservation(z)) {
       knn.observe(z);
       if (options.boosting) knn_boost += knn.k() * model.clusters.objectProbabilities(z);
     }

@@ -177,7 +177,9 @@ Eigen::VectorXf SimInHandEnvironment::observe() {
   }
   impl_->last_pixels = cv::countNonZero(mask);
   impl_->last_image = view.color;
-  return abHistogram(view.color, mask, options_.histogram_bins);
+  Eigen::VectorXf h = abHistogram(view.color, mask, options_.histogram_bins);
+  if (options_.sqrt_histogram) h = h.cwiseMax(0.0f).cwiseSqrt();
+  return h;
 }
 
 Eigen::VectorXd SimInHandEnvironment::joints() const { return impl_->q_reported; }

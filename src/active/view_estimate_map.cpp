@@ -12,6 +12,8 @@ void ViewEstimateOptions::validate() const {
   requireField(grid_step > 0 && grid_step < kPi, "ViewEstimateOptions.grid_step", grid_step,
                "must be in (0, pi)");
   requireField(k >= 1, "ViewEstimateOptions.k", k, "must be >= 1");
+  requireField(neighbourhood > 0 && neighbourhood < kPi, "ViewEstimateOptions.neighbourhood", neighbourhood,
+               "must be in (0, pi) [rad]");
   region.validate();
 }
 
@@ -44,6 +46,23 @@ void interpolateKeyframes(const std::vector<Keyframe>& kfs, const Viewpoint& v, 
 
 }  // namespace
 
+double ObservationSpread::scale(double nu) const {
+  if (distances.empty()) return 0;
+  if (nu <= 0) return rms;
+  // EM for the scale of a zero-centred Student-t: w_i = (ν + 1) / (ν + d_i²/σ²),
+  // σ² ← mean(w_i d_i²); started at the rms, converges monotonically.
+  double s2 = std::max(rms * rms, 1e-12);
+  for (int it = 0; it < 200; ++it) {
+    double acc = 0;
+    for (float d : distances) acc += (nu + 1) * d * d / (nu + d * d / s2);
+    const double next = std::max(acc / distances.size(), 1e-12);
+    const bool done = std::abs(next - s2) < 1e-10 * s2;
+    s2 = next;
+    if (done) break;
+  }
+  return std::sqrt(s2);
+}
+
 ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k) {
   if (k < 1) throw InvalidArgument("estimateObservationSpread: k = " + std::to_string(k) + ": must be >= 1");
   const int dim = memory.featureDim();
@@ -66,6 +85,41 @@ ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k) {
   }
   ObservationSpread out;
   out.samples = static_cast<int>(d2.size());
+  for (double v : d2) out.distances.push_back(static_cast<float>(std::sqrt(v)));
+  if (d2.empty()) return out;
+  double sum = 0;
+  for (double v : d2) sum += v;
+  out.rms = std::sqrt(sum / d2.size());
+  std::nth_element(d2.begin(), d2.begin() + d2.size() / 2, d2.end());
+  out.median = std::sqrt(d2[d2.size() / 2]);
+  return out;
+}
+
+ObservationSpread estimateMixtureSpread(const ObjectMemory& memory, double neighbourhood) {
+  if (!(neighbourhood > 0))
+    throw InvalidArgument("estimateMixtureSpread: neighbourhood must be > 0");
+  std::vector<double> d2;
+  for (const auto& obj : memory.objects()) {
+    const auto& kfs = obj.keyframes;
+    if (kfs.size() < 2) continue;
+    for (std::size_t i = 0; i < kfs.size(); ++i) {
+      double best = 1e300, nearest_angle = 1e300, nearest_d2 = 0;
+      for (std::size_t j = 0; j < kfs.size(); ++j) {
+        if (j == i) continue;
+        const double a = angleBetween(kfs[i].viewpoint, kfs[j].viewpoint);
+        const double dd = static_cast<double>((kfs[i].feature - kfs[j].feature).squaredNorm());
+        if (a <= neighbourhood) best = std::min(best, dd);
+        if (a < nearest_angle) {
+          nearest_angle = a;
+          nearest_d2 = dd;
+        }
+      }
+      d2.push_back(best < 1e300 ? best : nearest_d2);
+    }
+  }
+  ObservationSpread out;
+  out.samples = static_cast<int>(d2.size());
+  for (double v : d2) out.distances.push_back(static_cast<float>(std::sqrt(v)));
   if (d2.empty()) return out;
   double sum = 0;
   for (double v : d2) sum += v;
@@ -98,6 +152,67 @@ ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateO
       }
   }
   spread_ = estimateObservationSpread(memory, options_.k);
+
+  // Keyframe mixture.
+  const int n = static_cast<int>(memory.keyframeCount());
+  kf_features_.resize(n, dim_);
+  kf_object_.resize(static_cast<std::size_t>(n));
+  std::vector<int> first(static_cast<std::size_t>(objects_) + 1, 0);
+  int row = 0;
+  for (int o = 0; o < objects_; ++o) {
+    first[static_cast<std::size_t>(o)] = row;
+    for (const auto& kf : memory.objects()[o].keyframes) {
+      kf_features_.row(row) = kf.feature.transpose();
+      kf_object_[static_cast<std::size_t>(row)] = o;
+      ++row;
+    }
+  }
+  first[static_cast<std::size_t>(objects_)] = row;
+  kf_sqnorm_ = kf_features_.rowwise().squaredNorm();
+  const double sa = options_.neighbourhood / 2;
+  cell_start_.assign(1, 0);
+  for (int o = 0; o < objects_; ++o) {
+    const auto& kfs = memory.objects()[o].keyframes;
+    std::vector<std::pair<double, int>> dist;
+    for (int i = 0; i < nt_; ++i)
+      for (int j = 0; j < np_; ++j) {
+        const Viewpoint v{std::min(r.theta_min + i * options_.grid_step, r.theta_max),
+                          std::min(r.phi_min + j * options_.grid_step, r.phi_max)};
+        dist.clear();
+        for (std::size_t m = 0; m < kfs.size(); ++m)
+          dist.emplace_back(angleBetween(v, kfs[m].viewpoint), static_cast<int>(m));
+        std::sort(dist.begin(), dist.end());
+        std::size_t take = 0;
+        while (take < dist.size() && dist[take].first <= options_.neighbourhood) ++take;
+        take = std::max(take, std::min<std::size_t>(static_cast<std::size_t>(options_.k), dist.size()));
+        double wsum = 0;
+        const std::size_t begin = cell_kf_.size();
+        for (std::size_t m = 0; m < take; ++m) {
+          const double w = std::exp(-0.5 * dist[m].first * dist[m].first / (sa * sa)) + 1e-12;
+          cell_kf_.push_back(first[static_cast<std::size_t>(o)] + dist[m].second);
+          cell_w_.push_back(static_cast<float>(w));
+          wsum += w;
+        }
+        for (std::size_t m = begin; m < cell_w_.size(); ++m) cell_w_[m] = static_cast<float>(cell_w_[m] / wsum);
+        cell_start_.push_back(static_cast<int>(cell_kf_.size()));
+      }
+  }
+  mixture_spread_ = estimateMixtureSpread(memory, options_.neighbourhood);
+}
+
+void ViewEstimateMap::keyframeDistances(const Eigen::VectorXf& z, std::vector<float>& out) const {
+  out.resize(kf_object_.size());
+  // ‖F‖² − 2 F z + ‖z‖², clamped at 0 against rounding.
+  const Eigen::VectorXf d2 = (kf_sqnorm_ - 2.0f * (kf_features_ * z)).array() + z.squaredNorm();
+  for (Eigen::Index k = 0; k < d2.size(); ++k) out[static_cast<std::size_t>(k)] = std::sqrt(std::max(d2[k], 0.0f));
+}
+
+double ViewEstimateMap::mixture(int o, const Viewpoint& v, const std::vector<double>& f) const {
+  const int c = o * nt_ * np_ + cellIndex(v);
+  double s = 0;
+  for (int e = cell_start_[static_cast<std::size_t>(c)]; e < cell_start_[static_cast<std::size_t>(c) + 1]; ++e)
+    s += cell_w_[static_cast<std::size_t>(e)] * f[static_cast<std::size_t>(cell_kf_[static_cast<std::size_t>(e)])];
+  return s;
 }
 
 int ViewEstimateMap::cellIndex(const Viewpoint& v) const {

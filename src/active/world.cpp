@@ -72,7 +72,8 @@ Json InHandWorld::describe() const {
   if (set_)
     j["sim"] = {{"set", set_->name}, {"segmented", sim_options_.segment},
                 {"encoder_noise_deg", sim_options_.encoder_noise_deg},
-                {"histogram_bins", sim_options_.histogram_bins}};
+                {"histogram_bins", sim_options_.histogram_bins},
+                {"sqrt_histogram", sim_options_.sqrt_histogram}};
   return j;
 }
 
@@ -156,8 +157,7 @@ ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const Objec
   r.world = world.describe();
   r.names = world.names();
   r.keyframes = memory.keyframeCount();
-  r.likelihood_sigma = options.filter.likelihood_sigma > 0 ? options.filter.likelihood_sigma
-                                                            : model.map.observationSpread().rms;
+  r.likelihood_sigma = ParticleFilter(model.map, options.filter).sigma();
   r.trials_per_object = options.trials_per_object;
   r.iterations = options.iterations;
   r.conditions = runRecognitionExperiment(model, world.factory(0.0), selectConditions(options, true), eo, progress);

@@ -112,9 +112,47 @@ TEST(ObservationSpread, LearnedWidthMatchesTheSpreadOfAWorldWithKnownNoise) {
     EXPECT_EQ(map.observationSpread().samples, 12 * 150);
     EXPECT_NEAR(learned / measured, 1.0, 0.25) << "noise " << noise << ": learned " << learned
                                                 << ", measured " << measured;
-    // A filter left at likelihood_sigma = 0 uses it.
-    ParticleFilter pf(map);
-    EXPECT_DOUBLE_EQ(pf.sigma(), learned);
+    // A filter left at likelihood_sigma = 0 uses it (interpolated-view model) or the mixture's.
+    ParticleFilterOptions po;
+    po.observation = ObservationModel::kInterpolatedView;
+    po.tail_dof = 0;  // Gaussian: the width is the rms
+    EXPECT_DOUBLE_EQ(ParticleFilter(map, po).sigma(), learned);
+    EXPECT_DOUBLE_EQ(ParticleFilter(map).sigma(), map.mixtureSpread().scale(ParticleFilterOptions{}.tail_dof));
+    // The mixture's width: fresh observations against their nearest keyframe within the
+    // neighbourhood of the true viewpoint.
+    double msum = 0;
+    const double radius = ViewEstimateOptions{}.neighbourhood;
+    for (int i = 0; i < 600; ++i) {
+      const int o = static_cast<int>(rng.uniformInt(0, world.objectCount() - 1));
+      const Viewpoint v = region.sample(rng);
+      const Eigen::VectorXf z = world.observe(o, v, noise, &rng);
+      double best = 1e300;
+      for (const auto& kf : memory.objects()[o].keyframes)
+        if (angleBetween(kf.viewpoint, v) <= radius) best = std::min(best, static_cast<double>((kf.feature - z).squaredNorm()));
+      msum += best;
+    }
+    EXPECT_NEAR(map.mixtureSpread().rms / std::sqrt(msum / 600), 1.0, 0.25) << "noise " << noise;
+  }
+}
+
+TEST(ObservationSpread, StudentScaleIsRecoveredFromSamples) {
+  // |t_ν| σ0 samples (t = N / √(χ²_ν / ν)); the fitted scale must recover σ0, and the
+  // Gaussian case (ν = 0) is the rms.
+  Rng rng(21);
+  for (double nu : {2.0, 3.0, 6.0}) {
+    ObservationSpread s;
+    const double sigma0 = 0.07;
+    double sum2 = 0;
+    for (int i = 0; i < 20000; ++i) {
+      double chi2 = 0;
+      for (int k = 0; k < static_cast<int>(nu); ++k) chi2 += std::pow(rng.normal(), 2);
+      const double d = std::abs(sigma0 * rng.normal() / std::sqrt(chi2 / nu));
+      s.distances.push_back(static_cast<float>(d));
+      sum2 += d * d;
+    }
+    s.rms = std::sqrt(sum2 / s.distances.size());
+    EXPECT_NEAR(s.scale(nu) / sigma0, 1.0, 0.05) << "nu " << nu;
+    EXPECT_DOUBLE_EQ(s.scale(0), s.rms);
   }
 }
 

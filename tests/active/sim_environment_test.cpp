@@ -83,7 +83,8 @@ TEST(SimInHandEnvironment, ObservationIsTheColourOfTheSegmentedObject) {
   for (int k = 0; k < 3; ++k) {
     env.reset(k, 11 + k);
     h.push_back(env.observe());
-    EXPECT_NEAR(h.back().sum(), 1.0f, 1e-4f);
+    // √h by default: unit Euclidean norm (the histogram sums to 1).
+    EXPECT_NEAR(h.back().squaredNorm(), 1.0f, 1e-4f);
     EXPECT_GT(env.lastObjectPixels(), 200);
     EXPECT_GT(env.lastMaskIoU(), 0.7) << env.objectNames()[k];
   }

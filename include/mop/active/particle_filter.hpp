@@ -36,11 +36,22 @@ enum class ResamplingScheme {
   kPosterior,
 };
 
+//! How p(z | o, ϕ) compares an observation with what was learned (docs/active.md).
+enum class ObservationModel {
+  //! Σ_k w_k(ϕ) f(‖F_k − z‖): a mixture over the object's keyframes near ϕ (the default; on the
+  //! rendered rig the appearance at one viewpoint varies with the hand's roll).
+  kKeyframeMixture,
+  //! f(‖V_est[ϕ] − z‖), Eq. (21): the distance to the interpolated expected view.
+  kInterpolatedView,
+};
+
 struct ParticleFilterOptions {
   int particles_per_object = 150;         //!< N/K (sec. 3.6: "150 particles per object")
   double motion_noise = deg2rad(3.0);     //!< σ of the Gaussian of Eq. (20), per angle [rad]
   //! Width σ of the observation model [feature-distance units]; 0 = learned from the object
-  //! memory (leave-one-out spread of the keyframes around V_est, `estimateObservationSpread`).
+  //! memory (leave-one-out spread of the keyframes: ViewEstimateMap::mixtureSpread for the
+  //! keyframe mixture, ViewEstimateMap::observationSpread for the interpolated view), as the
+  //! maximum-likelihood scale of the observation model's own tail (ObservationSpread::scale).
   double likelihood_sigma = 0;
   //! Tail of the observation model in the feature distance d = ‖V_est[x] − z‖ (Eq. 21 prints
   //! the squared distance itself; a likelihood must fall with it):
@@ -55,6 +66,7 @@ struct ParticleFilterOptions {
   //! (recovery from lost hypotheses); 0 = off.
   double redraw_fraction = 0.02;
   ResamplingScheme resampling = ResamplingScheme::kCurrentLikelihood;
+  ObservationModel observation = ObservationModel::kKeyframeMixture;
   std::uint64_t seed = 1;
   void validate() const;
 };
@@ -67,15 +79,16 @@ struct Particle {
 
 class ParticleFilter {
  public:
-  //! With options.likelihood_sigma = 0 the width is the map's learned spread
-  //! (ViewEstimateMap::observationSpread().rms).
+  //! With options.likelihood_sigma = 0 the width is the map's learned spread of the chosen
+  //! observation model.
   ParticleFilter(const ViewEstimateMap& map, const ParticleFilterOptions& options = {});
 
   //! Algorithm 1, initialisation: N/K particles per object drawn uniformly on its view sphere
   //! region, w_0 = p(z_0 | x_0).
   void initialize(const Eigen::VectorXf& z0);
   //! One iteration: move every particle by the action (Δθ, Δφ) plus noise, re-draw a share of
-  //! the belief, weight by the new observation, normalise, resample.
+  //! the belief, weight by the new observation, normalise, resample (an empty observation only
+  //! moves the particles).
   void update(double dtheta, double dphi, const Eigen::VectorXf& z);
   //! Multiplies the weight of every particle of object o by factor[o] (boosting, sec. 3.5.3).
   void reweightObjects(const Eigen::VectorXd& factor);
@@ -93,6 +106,22 @@ class ParticleFilter {
   double sigma() const { return sigma_; }
   //! p(z | object o, viewpoint v), as used for the weights (up to a constant factor).
   double likelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const;
+  //! The likelihood of one observation for many hypotheses: prepared once per observation.
+  class Evaluator {
+   public:
+    double operator()(int o, const Viewpoint& v) const;
+
+   private:
+    friend class ParticleFilter;
+    const ParticleFilter* f_ = nullptr;
+    const Eigen::VectorXf* z_ = nullptr;
+    std::vector<double> per_keyframe_;  // f(‖F_k − z‖) for the keyframe mixture
+  };
+  //! `z` must outlive the evaluator.
+  Evaluator evaluator(const Eigen::VectorXf& z) const;
+  //! f(‖V_est[x] − z‖) with the filter's width: the planner's prediction model (interpolated
+  //! views for both the sampled observation and the hypotheses, whatever the filter's model).
+  double interpolatedLikelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const;
   //! The observation model as a function of the feature distance d.
   double likelihoodOfDistance(double d) const;
 
@@ -107,6 +136,10 @@ class ParticleFilter {
   std::vector<Particle> particles_;
   std::vector<double> scratch_;
 };
+
+//! True for an all-zero feature: the segmenter found no object pixels. The filter then only
+//! predicts (no weighting), kNN casts no votes and learning keeps no keyframe.
+bool isEmptyObservation(const Eigen::VectorXf& z);
 
 //! Shannon entropy −Σ p log p [nats] of a probability vector (zeros contribute 0).
 double entropyOf(const Eigen::VectorXd& p);

@@ -36,6 +36,10 @@ struct SimEnvironmentOptions {
   bool self_model = true;
   double inner_box_scale = 0.35;    //!< inner (object-model) box fraction (docs/segment.md)
   int histogram_bins = 10;          //!< bins per axis a*, b* (10 × 10 = 100, sec. 3.2)
+  //! Observe √h instead of the histogram h: Euclidean distances between observations become
+  //! Hellinger distances (≤ √2), which weigh a few percent of mass moved between neighbouring
+  //! bins by shading less than the plain difference does (docs/active.md, measured on office8).
+  bool sqrt_histogram = true;
   std::size_t table_samples = 20000;  //!< joint samples of each object's viewpoint table
   std::uint64_t table_seed = 11;
   //! Viewpoints reset() and moveTo() use (the band the dissertation's robot reached, sec. 3.6).
@@ -55,8 +59,9 @@ class SimInHandEnvironment : public InHandEnvironment {
   //! Puts object `object` into the hand and the arm at a random viewpoint of the region.
   void reset(int object, std::uint64_t seed) override;
   Viewpoint measuredViewpoint() const override;
-  //! Renders the current view, segments the object and returns its 100-bin histogram (sum 1;
-  //! all zero when nothing was segmented).
+  //! Renders the current view, segments the object and returns its 100-bin histogram (sum 1),
+  //! or its element-wise square root with sqrt_histogram (unit norm); all zero when nothing
+  //! was segmented.
   Eigen::VectorXf observe() override;
   void moveTo(const Viewpoint& target) override;
   ViewRegion reachable() const override { return options_.region; }

@@ -3,6 +3,13 @@
 //! V_est of sec. 3.5.1: for every object, the expected appearance at every point of a grid on
 //! its view sphere, interpolated from the k nearest keyframes with weights that fall with the
 //! angular distance. Computed once per object; lookups are O(1).
+//!
+//! Beside the interpolated view, every grid cell keeps the object's keyframes within an angular
+//! neighbourhood (with weights falling with the angle): the keyframe-mixture observation model
+//! of docs/active.md, which compares an observation with each keyframe seen near the
+//! hypothesised viewpoint instead of with their average. On the rendered rig the appearance at
+//! one viewpoint varies with the hand's roll about the gaze (shading, occlusion by the hand),
+//! so the average of neighbouring keyframes resembles none of them.
 
 #include <Eigen/Core>
 #include <vector>
@@ -15,6 +22,10 @@ struct ViewEstimateOptions {
   double grid_step = deg2rad(5.0);  //!< grid spacing in θ and φ [rad]
   int k = 4;                        //!< keyframes interpolated per grid point
   ViewRegion region;                //!< part of the sphere covered by the map
+  //! Keyframe mixture: keyframes within this angle of a cell belong to it, weighted by a
+  //! Gaussian of the angle with σ = neighbourhood / 2 [rad]; cells with fewer than k such
+  //! keyframes take the k nearest.
+  double neighbourhood = deg2rad(20.0);
   void validate() const;
 };
 
@@ -23,11 +34,18 @@ struct ViewEstimateOptions {
 //! objects. It measures how far a real observation falls from the expected view: sensor and
 //! segmentation noise plus the interpolation error between keyframes.
 struct ObservationSpread {
-  double rms = 0;     //!< √(mean d²) [feature-distance units]: the learned width σ
+  double rms = 0;     //!< √(mean d²) [feature-distance units]
   double median = 0;  //!< median d
   int samples = 0;    //!< keyframes used (objects with ≥ 2 keyframes)
+  std::vector<float> distances;  //!< the leave-one-out distances d
+  //! Maximum-likelihood scale σ of a Student-t with ν degrees of freedom fitted to the
+  //! distances (iteratively reweighted; ν = 0: Gaussian, σ = rms) — the learned width.
+  double scale(double nu) const;
 };
 ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k = 4);
+//! The same for the keyframe mixture: every keyframe against the nearest *other* keyframe of its
+//! object within `neighbourhood` (or its nearest by angle when there is none).
+ObservationSpread estimateMixtureSpread(const ObjectMemory& memory, double neighbourhood);
 
 class ViewEstimateMap {
  public:
@@ -44,13 +62,30 @@ class ViewEstimateMap {
   bool inRegion(const Viewpoint& v) const { return options_.region.contains(v); }
   //! estimateObservationSpread(memory, k) of the memory the map was built from.
   const ObservationSpread& observationSpread() const { return spread_; }
+  //! estimateMixtureSpread(memory, neighbourhood) of the memory the map was built from.
+  const ObservationSpread& mixtureSpread() const { return mixture_spread_; }
+
+  //! Keyframes of all objects, in memory order (rows), and the object of each.
+  int keyframeCount() const { return static_cast<int>(kf_object_.size()); }
+  //! Distances ‖F_k − z‖ from `z` to every keyframe, into `out` (resized).
+  void keyframeDistances(const Eigen::VectorXf& z, std::vector<float>& out) const;
+  //! Σ_k w_k(v) · f_k / Σ_k w_k(v) over the keyframes of object o near viewpoint v (v clamped
+  //! into the region), with f_k a per-keyframe value (e.g. the likelihood of ‖F_k − z‖).
+  double mixture(int o, const Viewpoint& v, const std::vector<double>& f) const;
 
  private:
   int cellIndex(const Viewpoint& v) const;
   ViewEstimateOptions options_;
   int objects_ = 0, dim_ = 0, nt_ = 0, np_ = 0;
   std::vector<float> data_;  // [object][theta][phi][dim]
-  ObservationSpread spread_;
+  ObservationSpread spread_, mixture_spread_;
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> kf_features_;
+  Eigen::VectorXf kf_sqnorm_;
+  std::vector<int> kf_object_;
+  // Keyframe mixture per cell ([object][theta][phi]): entries cell_start_[c] .. cell_start_[c+1]
+  // of cell_kf_ (global keyframe index) and cell_w_ (weights summing to 1).
+  std::vector<int> cell_start_, cell_kf_;
+  std::vector<float> cell_w_;
 };
 
 }  // namespace mop::active
