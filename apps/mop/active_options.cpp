@@ -86,8 +86,8 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
                   "raster: recursive 9 x 14 raster refined to +-1 deg (sec. 3.6); grid: flat 10 deg grid")
       ->check(CLI::IsMember({"raster", "grid"}))->capture_default_str();
   cmd->add_option("--criterion", r.criterion,
-                  "planner: variance (Eq. 30-32, the dissertation's runs) or entropy (expected "
-                  "information gain, Eq. 25-29)")
+                  "planner: entropy (expected information gain, Eq. 25-29, the default) or "
+                  "variance (Eq. 30-32, the surrogate the dissertation's runs used)")
       ->check(CLI::IsMember({"variance", "entropy"}))->capture_default_str();
   cmd->add_option("--likelihood-sigma", r.sigma,
                   "observation width; 0 = learned from the object memory (leave-one-out)")

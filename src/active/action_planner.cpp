@@ -134,27 +134,45 @@ double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<
                                      double dt, double dp) {
   // Eq. (27)-(29): expected entropy after the action, observations z_m sampled from V_est at the
   // propagated positions of particles drawn ∝ w; p(z_m|a) = 1/M. Utility = H_t − E[H_{t+1}].
+  // The same uniform numbers pick the sampled hypotheses for every candidate of one plan
+  // (common random numbers), so candidates differ by their action, not by the draw.
   const ViewEstimateMap& map = f.map();
   const int K = map.objectCount(), d = map.dim();
-  const int M = options_.sampled_observations;
-  // Observations can only be predicted by hypotheses that stay on the learned sphere.
-  std::vector<int> inside;
-  for (int i : idx)
-    if (map.inRegion(f.particles()[i].viewpoint.moved(dt, dp))) inside.push_back(i);
+  const int M = static_cast<int>(draws_.size());
+  const int n = static_cast<int>(idx.size());
+  // Expected views of the moved hypotheses (rows); those off the learned sphere predict nothing.
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> X(n, d);
+  std::vector<int> inside, object(static_cast<std::size_t>(n));
+  std::vector<char> in(static_cast<std::size_t>(n), 0);
+  for (int r = 0; r < n; ++r) {
+    const Particle& p = f.particles()[static_cast<std::size_t>(idx[static_cast<std::size_t>(r)])];
+    const Viewpoint v = p.viewpoint.moved(dt, dp);
+    object[static_cast<std::size_t>(r)] = p.object;
+    if (!map.inRegion(v)) {
+      X.row(r).setZero();
+      continue;
+    }
+    X.row(r) = Eigen::Map<const Eigen::RowVectorXf>(map.at(p.object, v), d);
+    in[static_cast<std::size_t>(r)] = 1;
+    inside.push_back(r);
+  }
   if (inside.empty()) return 0.0;
-  std::vector<int> obs(M);
-  for (int m = 0; m < M; ++m) obs[m] = inside[rng_.uniformInt(0, static_cast<int>(inside.size()) - 1)];
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Z(M, d);
+  for (int m = 0; m < M; ++m) {
+    const auto pick = std::min(static_cast<std::size_t>(draws_[static_cast<std::size_t>(m)] * inside.size()), inside.size() - 1);
+    Z.row(m) = X.row(inside[pick]);
+  }
+  // Squared distances of every sampled observation to every hypothesis: one matrix product.
+  const Eigen::VectorXf xn = X.rowwise().squaredNorm(), zn = Z.rowwise().squaredNorm();
+  const Eigen::MatrixXf D2 = ((-2.0f * (Z * X.transpose())).colwise() + zn).rowwise() + xn.transpose();
+  const double outside = f.likelihoodOfDistance(f.options().outside_distance);
   double expected = 0;
   Eigen::VectorXd P(K);
   for (int m = 0; m < M; ++m) {
-    const Particle& pm = f.particles()[obs[m]];
-    const float* zp = map.at(pm.object, pm.viewpoint.moved(dt, dp));
-    const Eigen::VectorXf z = Eigen::Map<const Eigen::VectorXf>(zp, d);
     P.setZero();
-    for (int i : idx) {
-      const Particle& p = f.particles()[i];
-      P[p.object] += f.interpolatedLikelihood(p.object, p.viewpoint.moved(dt, dp), z);
-    }
+    for (int r = 0; r < n; ++r)
+      P[object[static_cast<std::size_t>(r)]] +=
+          in[static_cast<std::size_t>(r)] ? f.likelihoodOfDistance(std::sqrt(std::max(D2(m, r), 0.0f))) : outside;
     const double s = P.sum();
     if (s > 0) P /= s;
     expected += entropyOf(P) / M;
@@ -173,6 +191,8 @@ PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint&
     best.target = t;
   } else {
     const std::vector<int> idx = sampleByWeight(filter.particles(), options_.sampled_particles, rng_);
+    draws_.resize(static_cast<std::size_t>(options_.sampled_observations));
+    for (double& u : draws_) u = rng_.uniform(0, 1);
     auto utility = [&](const Viewpoint& t) {
       if (angleBetween(t, current) < options_.min_move) return -std::numeric_limits<double>::infinity();
       const double dt = t.theta - current.theta, dp = wrapAngle(t.phi - current.phi);

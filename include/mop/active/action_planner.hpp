@@ -49,7 +49,10 @@ RasterSearchResult recursiveRasterSearch(const ViewRegion& region, const RasterS
                                          const std::function<double(const Viewpoint&)>& utility);
 
 struct ActionPlannerOptions {
-  PlanningCriterion criterion = PlanningCriterion::kVariance;
+  //! Expected information gain (Eq. 25-29), the objective of sec. 3.5.2; the dissertation ran its
+  //! evaluation with the faster variance surrogate (Eq. 30), which plans worse on the rendered
+  //! rig (docs/active.md).
+  PlanningCriterion criterion = PlanningCriterion::kExpectedEntropy;
   CandidateSearch search = CandidateSearch::kRecursiveRaster;
   RasterSearchOptions raster;
   double candidate_step = deg2rad(10.0);  //!< kGrid: spacing of candidate target viewpoints [rad]
@@ -85,6 +88,7 @@ class ActionPlanner {
                         double dp);
   ActionPlannerOptions options_;
   Rng rng_;
+  std::vector<double> draws_;  // uniform numbers picking the sampled observations of one plan
 };
 
 }  // namespace mop::active
