@@ -84,14 +84,18 @@ TEST(RecognitionTrial, BoostingAndKnnConditionsRun) {
       o.boosting = boost;
       o.iterations = 8;
       o.filter.particles_per_object = 100;
+      o.planner.criterion = PlanningCriterion::kVariance;  // the fast planner: this checks the conditions
       int correct = 0;
       BoxWorldEnvironment env(world, ViewRegion{}, 0.01);
-      for (int obj = 0; obj < 8; ++obj) {
-        const TrialResult r = runTrial(model, env, obj, o, 100 + obj);
-        for (const auto& s : r.steps) EXPECT_NEAR(s.probabilities.sum(), 1.0, 1e-9);
-        if (r.steps.back().decision == obj) ++correct;
-      }
-      EXPECT_GE(correct, 5) << "recogniser " << static_cast<int>(rec) << " boosting " << boost;
+      for (int obj = 0; obj < 8; ++obj)
+        for (int t = 0; t < 3; ++t) {
+          const TrialResult r = runTrial(model, env, obj, o, 100 + 10 * obj + t);
+          for (const auto& s : r.steps) EXPECT_NEAR(s.probabilities.sum(), 1.0, 1e-9);
+          if (r.steps.back().decision == obj) ++correct;
+        }
+      // Far above chance (3 of 24).
+      std::printf("recogniser %d boosting %d: %d/24 right\n", static_cast<int>(rec), boost, correct);
+      EXPECT_GE(correct, 14) << "recogniser " << static_cast<int>(rec) << " boosting " << boost;
     }
 }
 
