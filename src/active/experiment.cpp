@@ -74,7 +74,9 @@ ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<
       explorer.visit(at);
       const Eigen::VectorXf f = env.observe();
       // A view in which nothing was segmented describes nothing (sec. 3.2.1 keeps views).
-      if (!isEmptyObservation(f) && selector.offer(f)) m.keyframes.push_back({f, at, env.joints()});
+      const Eigen::VectorXf change = env.lastKeyframeFeature();
+      if (!isEmptyObservation(f) && selector.offer(change.size() > 0 ? change : f))
+        m.keyframes.push_back({f, at, env.joints()});
       env.moveTo(explorer.next(at));
     }
     models[o] = std::move(m);

@@ -7,6 +7,7 @@
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/active/keyframe_feature.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/features/color_histogram.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
@@ -70,6 +71,7 @@ struct SimInHandEnvironment::Impl {
   int last_pixels = 0;
   double last_iou = 0;
   cv::Mat last_image;
+  Eigen::VectorXf last_keyframe_feature;
 
   const sim::ViewpointJointTable& table(const SimEnvironmentOptions& o) {
     auto& t = tables[static_cast<std::size_t>(object)];
@@ -177,6 +179,7 @@ Eigen::VectorXf SimInHandEnvironment::observe() {
   }
   impl_->last_pixels = cv::countNonZero(mask);
   impl_->last_image = view.color;
+  impl_->last_keyframe_feature = fourierKeyframeFeature(view.color, mask);
   Eigen::VectorXf h = abHistogram(view.color, mask, options_.histogram_bins);
   if (options_.sqrt_histogram) h = h.cwiseMax(0.0f).cwiseSqrt();
   return h;
@@ -200,6 +203,7 @@ Eigen::VectorXd SimInHandEnvironment::jointMax() const { return impl_->rig->geom
 
 int SimInHandEnvironment::lastObjectPixels() const { return impl_->last_pixels; }
 cv::Mat SimInHandEnvironment::lastImage() const { return impl_->last_image; }
+Eigen::VectorXf SimInHandEnvironment::lastKeyframeFeature() const { return impl_->last_keyframe_feature; }
 double SimInHandEnvironment::lastMaskIoU() const { return impl_->last_iou; }
 
 }  // namespace mop::active

@@ -29,7 +29,11 @@ void parallelWithEnvironments(const EnvironmentFactory& make_env, long n, Progre
 
 struct LearningOptions {
   int views = 120;                   //!< exploration steps per object
-  double keyframe_threshold = 0.05;  //!< feature distance that makes a new keyframe (sec. 3.2.1)
+  //! Distance of the keyframe feature (the environment's lastKeyframeFeature(), else the
+  //! observation) to the last keyframe above which a view becomes a keyframe (sec. 3.2.1). On
+  //! the rig's unit-norm Fourier features the median step between exploration views is
+  //! 0.12–0.40 (office8, boxes24, cups-dots; docs/active.md): 0.05 keeps ~90 % of them.
+  double keyframe_threshold = 0.05;
   ExplorationOptions exploration;
   std::uint64_t seed = 3;
   void validate() const;

@@ -40,6 +40,9 @@ class InHandEnvironment {
   virtual Eigen::VectorXd jointMax() const = 0;
   //! The image behind the last observation (BGR), for figures; empty where there is none.
   virtual cv::Mat lastImage() const { return {}; }
+  //! The keyframe feature of the last observation (sec. 3.2.1: Fourier amplitudes of the
+  //! L*a*b* planes); empty where the environment has none (the observation then decides).
+  virtual Eigen::VectorXf lastKeyframeFeature() const { return {}; }
 };
 
 enum class Recognizer { kParticleFilter, kKnn };

@@ -72,6 +72,7 @@ class SimInHandEnvironment : public InHandEnvironment {
   Eigen::VectorXd jointMin() const override;
   Eigen::VectorXd jointMax() const override;
   cv::Mat lastImage() const override;
+  Eigen::VectorXf lastKeyframeFeature() const override;
 
   //! The true viewpoint of the current configuration (in the object's hand frame) [rad].
   Viewpoint trueViewpoint() const;
