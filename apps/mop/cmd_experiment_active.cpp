@@ -2,10 +2,12 @@
 // mop::active's experiment functions on the analytic box world (--world box) or the rendered
 // iCub rig (--world sim --set PRESET|FILE.json).
 
+#include <cstdio>
 #include <iostream>
 
 #include "active_options.hpp"
 #include "cli.hpp"
+#include "mop/active/speed.hpp"
 #include "mop/active/world.hpp"
 #include "mop/core/files.hpp"
 
@@ -186,6 +188,32 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
   });
 }
 
+void registerBenchActive(CLI::App& app) {
+  auto* cmd = benchCommand(app)->add_subcommand(
+      "active", "milliseconds per recognition iteration at the dissertation's settings (150 "
+                "particles per object, 300 planning particles, recursive raster to +-1 deg): filter "
+                "update, variance and expected-entropy planning, for 24, 100 and 1000 objects");
+  auto o = std::make_shared<SpeedOptions>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("--objects", o->objects, "object counts (the first gives the headline figures)")
+      ->capture_default_str();
+  cmd->add_option("--repetitions", o->repeats, "timed calls per figure (median reported)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_flag("--json", *json, "print JSON on stdout");
+  cmd->callback([o, json]() {
+    const SpeedReport r = measureSpeed(*o);
+    if (*json) {
+      printJson(r.toJson());
+      return;
+    }
+    std::printf("%8s %10s %12s %12s %10s %10s\n", "objects", "update ms", "variance ms", "entropy ms",
+                "candidates", "memory MB");
+    for (const auto& row : r.rows)
+      std::printf("%8d %10.3f %12.3f %12.3f %10d %10.1f\n", row.objects, row.update_ms,
+                  row.variance_planning_ms, row.entropy_planning_ms, row.candidates, row.memory_mb);
+  });
+}
+
 }  // namespace
 
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g) {
@@ -193,6 +221,7 @@ void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g) {
   registerRotation(app, g);
   registerVtm(app, g);
   registerActiveToolsCommand(app, g);
+  registerBenchActive(app);
 }
 
 }  // namespace mop::cli

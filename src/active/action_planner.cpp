@@ -100,33 +100,47 @@ double ActionPlanner::varianceUtility(const ParticleFilter& f, const std::vector
                                       double dt, double dp) const {
   // Eq. (30)-(32): D = Σ_i Σ_j ‖z̃_i − z̃_j‖² κ_ij, with κ = α across objects and β within one.
   // Σ over all pairs of ‖z_i − z_j‖² = 2 n Σ‖z_i‖² − 2 ‖Σ z_i‖², per group and overall.
+  // Accumulators only for the objects the sampled hypotheses are on (≤ M̂ of them, whatever K).
   const ViewEstimateMap& map = f.map();
-  const int d = map.dim(), K = map.objectCount();
+  const int d = map.dim();
   Eigen::VectorXd total = Eigen::VectorXd::Zero(d);
-  Eigen::MatrixXd per_object = Eigen::MatrixXd::Zero(d, K);
-  Eigen::VectorXd sq = Eigen::VectorXd::Zero(K);
-  Eigen::VectorXi count = Eigen::VectorXi::Zero(K);
+  std::vector<std::pair<int, int>> slots;  // (object, accumulator slot), sorted by object
+  Eigen::MatrixXd per_object(d, 0);
+  std::vector<double> sq;
+  std::vector<int> count;
   double sq_total = 0;
   for (int i : idx) {
     const Particle& p = f.particles()[i];
     const Viewpoint v = p.viewpoint.moved(dt, dp);
     // A hypothesis moved off the learned part of the sphere predicts nothing (sec. 3.5.1).
     if (!map.inRegion(v)) continue;
-    const float* z = map.at(p.object, v);
-    const Eigen::Map<const Eigen::VectorXf> zf(z, d);
+    auto it = std::lower_bound(slots.begin(), slots.end(), std::make_pair(p.object, -1));
+    int slot;
+    if (it != slots.end() && it->first == p.object) {
+      slot = it->second;
+    } else {
+      slot = static_cast<int>(sq.size());
+      slots.insert(it, {p.object, slot});
+      per_object.conservativeResize(d, slot + 1);
+      per_object.col(slot).setZero();
+      sq.push_back(0);
+      count.push_back(0);
+    }
+    const Eigen::Map<const Eigen::VectorXf> zf(map.at(p.object, v), d);
     const Eigen::VectorXd zd = zf.cast<double>();
     total += zd;
-    per_object.col(p.object) += zd;
+    per_object.col(slot) += zd;
     const double s = zd.squaredNorm();
-    sq[p.object] += s;
+    sq[static_cast<std::size_t>(slot)] += s;
     sq_total += s;
-    ++count[p.object];
+    ++count[static_cast<std::size_t>(slot)];
   }
-  const double n = static_cast<double>(count.sum());
+  double n = 0;
+  for (int c : count) n += c;
   const double all_pairs = 2 * n * sq_total - 2 * total.squaredNorm();
   double within = 0;
-  for (int k = 0; k < K; ++k)
-    if (count[k] > 1) within += 2 * count[k] * sq[k] - 2 * per_object.col(k).squaredNorm();
+  for (std::size_t k = 0; k < count.size(); ++k)
+    if (count[k] > 1) within += 2 * count[k] * sq[k] - 2 * per_object.col(static_cast<Eigen::Index>(k)).squaredNorm();
   return options_.alpha * (all_pairs - within) + options_.beta * within;
 }
 
@@ -162,9 +176,12 @@ double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<
     const auto pick = std::min(static_cast<std::size_t>(draws_[static_cast<std::size_t>(m)] * inside.size()), inside.size() - 1);
     Z.row(m) = X.row(inside[pick]);
   }
-  // Squared distances of every sampled observation to every hypothesis: one matrix product.
+  // Squared distances of every sampled observation to every hypothesis: one matrix product
+  // (lazy: a product this small must not start Eigen's OpenMP-parallel GEMM, whose thread
+  // start-up costs more than the product).
   const Eigen::VectorXf xn = X.rowwise().squaredNorm(), zn = Z.rowwise().squaredNorm();
-  const Eigen::MatrixXf D2 = ((-2.0f * (Z * X.transpose())).colwise() + zn).rowwise() + xn.transpose();
+  const Eigen::MatrixXf ZX = Z.lazyProduct(X.transpose());
+  const Eigen::MatrixXf D2 = ((-2.0f * ZX).colwise() + zn).rowwise() + xn.transpose();
   const double outside = f.likelihoodOfDistance(f.options().outside_distance);
   double expected = 0;
   Eigen::VectorXd P(K);
@@ -177,7 +194,7 @@ double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<
     if (s > 0) P /= s;
     expected += entropyOf(P) / M;
   }
-  return f.entropy() - expected;
+  return current_entropy_ - expected;
 }
 
 PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint& current,
@@ -191,6 +208,7 @@ PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint&
     best.target = t;
   } else {
     const std::vector<int> idx = sampleByWeight(filter.particles(), options_.sampled_particles, rng_);
+    current_entropy_ = filter.entropy();  // H_t of Eq. (25), once per plan
     draws_.resize(static_cast<std::size_t>(options_.sampled_observations));
     for (double& u : draws_) u = rng_.uniform(0, 1);
     auto utility = [&](const Viewpoint& t) {

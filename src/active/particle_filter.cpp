@@ -47,7 +47,9 @@ double ParticleFilter::likelihoodOfDistance(double d) const {
   const double r2 = d * d / (sigma_ * sigma_);
   if (options_.tail_dof <= 0) return std::exp(-0.5 * r2);
   const double nu = options_.tail_dof;
-  return std::pow(1.0 + r2 / nu, -0.5 * (nu + 1.0));
+  const double x = 1.0 + r2 / nu;
+  if (nu == 3.0) return 1.0 / (x * x);  // the default: (ν + 1)/2 = 2, no pow()
+  return std::pow(x, -0.5 * (nu + 1.0));
 }
 
 double ParticleFilter::interpolatedLikelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const {

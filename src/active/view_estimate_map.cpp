@@ -200,6 +200,12 @@ ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateO
   mixture_spread_ = estimateMixtureSpread(memory, options_.neighbourhood);
 }
 
+std::size_t ViewEstimateMap::memoryBytes() const {
+  return data_.size() * sizeof(float) + static_cast<std::size_t>(kf_features_.size()) * sizeof(float) +
+         static_cast<std::size_t>(kf_sqnorm_.size()) * sizeof(float) + kf_object_.size() * sizeof(int) +
+         cell_start_.size() * sizeof(int) + cell_kf_.size() * sizeof(int) + cell_w_.size() * sizeof(float);
+}
+
 void ViewEstimateMap::keyframeDistances(const Eigen::VectorXf& z, std::vector<float>& out) const {
   out.resize(kf_object_.size());
   // ‖F‖² − 2 F z + ‖z‖², clamped at 0 against rounding.

@@ -89,6 +89,7 @@ class ActionPlanner {
   ActionPlannerOptions options_;
   Rng rng_;
   std::vector<double> draws_;  // uniform numbers picking the sampled observations of one plan
+  double current_entropy_ = 0;  // H_t of the plan under way
 };
 
 }  // namespace mop::active

@@ -65,6 +65,8 @@ class ViewEstimateMap {
   //! estimateMixtureSpread(memory, neighbourhood) of the memory the map was built from.
   const ObservationSpread& mixtureSpread() const { return mixture_spread_; }
 
+  //! Bytes held by the map (expected views, keyframe copies, mixture lists).
+  std::size_t memoryBytes() const;
   //! Keyframes of all objects, in memory order (rows), and the object of each.
   int keyframeCount() const { return static_cast<int>(kf_object_.size()); }
   //! Distances ‖F_k − z‖ from `z` to every keyframe, into `out` (resized).
