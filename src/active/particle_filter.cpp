@@ -67,14 +67,19 @@ ParticleFilter::Evaluator ParticleFilter::evaluator(const Eigen::VectorXf& z) co
     map_.keyframeDistances(z, d);
     e.per_keyframe_.resize(d.size());
     for (std::size_t k = 0; k < d.size(); ++k) e.per_keyframe_[k] = likelihoodOfDistance(d[k]);
+    // Particles share cells (the more so as the filter converges): each cell's mixture once.
+    e.per_cell_.assign(static_cast<std::size_t>(map_.cells()), -1.0f);
   }
   return e;
 }
 
 double ParticleFilter::Evaluator::operator()(int o, const Viewpoint& v) const {
   if (!f_->map_.inRegion(v)) return f_->likelihoodOfDistance(f_->options_.outside_distance);
-  if (f_->options_.observation == ObservationModel::kKeyframeMixture)
-    return f_->map_.mixture(o, v, per_keyframe_);
+  if (f_->options_.observation == ObservationModel::kKeyframeMixture) {
+    const auto c = static_cast<std::size_t>(f_->map_.cellOf(o, v));
+    if (per_cell_[c] < 0) per_cell_[c] = static_cast<float>(f_->map_.mixtureOfCell(static_cast<int>(c), per_keyframe_));
+    return per_cell_[c];
+  }
   return f_->interpolatedLikelihood(o, v, *z_);
 }
 
@@ -155,8 +160,8 @@ void ParticleFilter::update(double dtheta, double dphi, const Eigen::VectorXf& z
   const std::size_t N = particles_.size();
   // Prediction, Eq. (20).
   for (Particle& p : particles_) {
-    p.viewpoint.theta += dtheta + rng_.normal(0, options_.motion_noise);
-    p.viewpoint.phi += dphi + rng_.normal(0, options_.motion_noise);
+    p.viewpoint.theta += dtheta + options_.motion_noise * normal_(rng_);
+    p.viewpoint.phi += dphi + options_.motion_noise * normal_(rng_);
     if (p.viewpoint.theta < 0) {  // over the pole: reflect
       p.viewpoint.theta = -p.viewpoint.theta;
       p.viewpoint.phi += kPi;

@@ -213,8 +213,7 @@ void ViewEstimateMap::keyframeDistances(const Eigen::VectorXf& z, std::vector<fl
   for (Eigen::Index k = 0; k < d2.size(); ++k) out[static_cast<std::size_t>(k)] = std::sqrt(std::max(d2[k], 0.0f));
 }
 
-double ViewEstimateMap::mixture(int o, const Viewpoint& v, const std::vector<double>& f) const {
-  const int c = o * nt_ * np_ + cellIndex(v);
+double ViewEstimateMap::mixtureOfCell(int c, const std::vector<double>& f) const {
   double s = 0;
   for (int e = cell_start_[static_cast<std::size_t>(c)]; e < cell_start_[static_cast<std::size_t>(c) + 1]; ++e)
     s += cell_w_[static_cast<std::size_t>(e)] * f[static_cast<std::size_t>(cell_kf_[static_cast<std::size_t>(e)])];

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "mop/active/box_world.hpp"
+#include "mop/active/gaussian_sampler.hpp"
 #include "mop/active/particle_filter.hpp"
 #include "mop/core/error.hpp"
 
@@ -247,4 +248,29 @@ TEST(ParticleFilter, ResamplingByTheCurrentLikelihoodKeepsThePosterior) {
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 0.05) << a.transpose() << "\n" << b.transpose();
   EXPECT_GT(c.maxCoeff(), a.maxCoeff());
   EXPECT_LT(entropyOf(c), entropyOf(a));
+}
+
+TEST(GaussianSampler, DrawsTheStandardNormal) {
+  // Moments and tail shares against the normal distribution's (Φ(−1) = 0.1587, Φ(−2) = 0.0228,
+  // Φ(−3) = 0.00135), over 10⁶ seeded samples.
+  const GaussianSampler g;
+  Rng rng(17);
+  const int n = 1000000;
+  double s = 0, s2 = 0, s4 = 0;
+  int beyond1 = 0, beyond2 = 0, beyond3 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = g(rng);
+    s += x;
+    s2 += x * x;
+    s4 += x * x * x * x;
+    beyond1 += std::abs(x) > 1;
+    beyond2 += std::abs(x) > 2;
+    beyond3 += std::abs(x) > 3;
+  }
+  EXPECT_NEAR(s / n, 0.0, 0.005);
+  EXPECT_NEAR(s2 / n, 1.0, 0.01);
+  EXPECT_NEAR(s4 / n, 3.0, 0.05);  // kurtosis of the normal
+  EXPECT_NEAR(beyond1 / double(n), 2 * 0.158655, 0.003);
+  EXPECT_NEAR(beyond2 / double(n), 2 * 0.0227501, 0.001);
+  EXPECT_NEAR(beyond3 / double(n), 2 * 0.0013499, 0.0003);
 }

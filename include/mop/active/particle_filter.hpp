@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "mop/active/gaussian_sampler.hpp"
 #include "mop/active/view_estimate_map.hpp"
 #include "mop/core/rng.hpp"
 
@@ -116,6 +117,7 @@ class ParticleFilter {
     const ParticleFilter* f_ = nullptr;
     const Eigen::VectorXf* z_ = nullptr;
     std::vector<double> per_keyframe_;  // f(‖F_k − z‖) for the keyframe mixture
+    mutable std::vector<float> per_cell_;  // mixture per grid cell, computed on first use (< 0: not yet)
   };
   //! `z` must outlive the evaluator.
   Evaluator evaluator(const Eigen::VectorXf& z) const;
@@ -133,6 +135,7 @@ class ParticleFilter {
   ParticleFilterOptions options_;
   double sigma_ = 0;
   Rng rng_;
+  GaussianSampler normal_;
   std::vector<Particle> particles_;
   std::vector<double> scratch_;
 };

@@ -73,7 +73,13 @@ class ViewEstimateMap {
   void keyframeDistances(const Eigen::VectorXf& z, std::vector<float>& out) const;
   //! Σ_k w_k(v) · f_k / Σ_k w_k(v) over the keyframes of object o near viewpoint v (v clamped
   //! into the region), with f_k a per-keyframe value (e.g. the likelihood of ‖F_k − z‖).
-  double mixture(int o, const Viewpoint& v, const std::vector<double>& f) const;
+  double mixture(int o, const Viewpoint& v, const std::vector<double>& f) const {
+    return mixtureOfCell(cellOf(o, v), f);
+  }
+  //! The grid cell of (o, v) over all objects (0 … cells() − 1), and the mixture of one cell.
+  int cellOf(int o, const Viewpoint& v) const { return o * nt_ * np_ + cellIndex(v); }
+  int cells() const { return objects_ * nt_ * np_; }
+  double mixtureOfCell(int cell, const std::vector<double>& f) const;
 
  private:
   int cellIndex(const Viewpoint& v) const;
