@@ -8,4 +8,6 @@ foreach(m IN LISTS MOP_MODULES)
   endif()
 endforeach()
 mop_strict_warnings(mop)
+# `mop experiment all` finds the example mesh set of the source tree.
+target_compile_definitions(mop PRIVATE MOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS mop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -56,6 +56,7 @@ void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
 //! `mop active learn|recognize` (cmd_active.cpp), registered by registerExperimentActiveCommands.
 void registerActiveToolsCommand(CLI::App& app, const GlobalOptions& g);
 void registerBenchCommand(CLI::App& app, const GlobalOptions& g);
+void registerExperimentAllCommand(CLI::App& app, const GlobalOptions& g);
 void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions& g);
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g);
 void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g);

@@ -2,6 +2,7 @@
 // (sec. 3.1, 3.3.1) holding each object of a set at sampled viewpoints or given joint
 // configurations and writes mop's dataset layout (docs/formats.md), one category per object.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -192,8 +193,19 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
                 {"joint_names", arm.jointNames()},
                 {"baseline_m", ro.geometry.baseline_m},
                 {"main_eye", "left"}};
-  const std::string inst = instanceName(a.grasp);
-  for (const auto* o : objects) info.categories.push_back({o->category, {{inst, Json::object()}}});
+  const std::string grasp_inst = instanceName(a.grasp);
+  // One category per distinct category of the set; objects that share a category (two cups of
+  // one kind, say) become instances of it named after the object.
+  std::map<std::string, int> per_category;
+  for (const auto* o : objects) ++per_category[o->category];
+  std::vector<std::string> inst_of;
+  for (const auto* o : objects) {
+    inst_of.push_back(per_category[o->category] > 1 ? o->name + "-" + grasp_inst : grasp_inst);
+    auto it = std::find_if(info.categories.begin(), info.categories.end(),
+                           [&](const io::CategorySpec& c) { return c.name == o->category; });
+    if (it == info.categories.end()) info.categories.push_back({o->category, {{inst_of.back(), Json::object()}}});
+    else it->instances.push_back({inst_of.back(), Json::object()});
+  }
   io::DatasetWriter writer(a.out, info);
 
   Progress progress("synth inhand", objects.size() * per_object, g.progress());
@@ -203,6 +215,7 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
   for (std::size_t oi = 0; oi < objects.size(); ++oi) {
     const sim::ObjectEntry& obj = *objects[oi];
     rig.setObject(obj.model);
+    const std::string& inst = inst_of[oi];
     writer.declareInstance(obj.category, {inst, {{"object", obj.name}, {"object_offset_m", rig.objectOffset()}}});
     std::unique_ptr<sim::ViewpointJointTable> table;
     for (std::size_t vi = 0; vi < per_object; ++vi) {

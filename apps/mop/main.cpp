@@ -58,6 +58,7 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerBenchCommand(app, g);
   registerDemoCommand(app, g);
   registerExperimentActiveCommands(app, g);
+  registerExperimentAllCommand(app, g);
   registerEvalSegCommand(app, g);
   registerClassifyCommand(app, g);
   registerExperimentCategorizationCommand(app, g);

@@ -76,3 +76,86 @@ TEST(ActiveCli, LearnThenRecognizeOneHeldObject) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(fs::exists(dir.path() + "/m2.json"));
 }
+
+TEST(ActiveCli, ExperimentOutputsCarryFormatVersionAndCalibration) {
+  mop::TempDir dir;
+  auto r = runMop(std::string("--quiet experiment active") + kSim +
+                  "--trials 1 --iterations 2 --views 10 --conditions pf+planned,knn+random --json --out " +
+                  dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mop::Json full = mop::readJsonFile(dir.path() + "/active.json");
+  EXPECT_EQ(full["format"], "mop-active-experiment");
+  EXPECT_EQ(full["version"].get<int>(), 1);
+  ASSERT_EQ(full["conditions"].size(), 2u);
+  for (const auto& c : full["conditions"]) {
+    const auto& cal = c["calibration"];
+    EXPECT_GE(cal["confident_trials"].get<int>(), 0);
+    EXPECT_LE(cal["confident_trials"].get<int>(), 3);
+    int binned = 0;
+    for (const auto& b : cal["reliability"]) binned += b["trials"].get<int>();
+    EXPECT_EQ(binned, 3) << c["name"];  // every trial lands in one bin
+  }
+  EXPECT_GT(full["likelihood_sigma"].get<double>(), 0.0);
+  // An unknown condition is a usage error naming it.
+  r = runMop(std::string("--quiet experiment active") + kSim + "--conditions pf+sideways --out " + dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("pf+sideways"), std::string::npos) << r.err;
+}
+
+TEST(ActiveCli, SetFileWorksInEveryChapter3CommandAndVtmWritesObjectNames) {
+  // The set of meshes read through assimp (examples/mesh-objects), two of its objects.
+  const std::string set = std::string(MOP_SOURCE_DIR) + "/examples/mesh-objects/mesh8.json";
+  ASSERT_TRUE(fs::exists(set)) << set;
+  mop::TempDir dir;
+  const std::string w = " --world sim --set " + set + " --objects 2 --table-samples 3000 ";
+  auto r = runMop("--quiet experiment vtm" + w + "--views 10 --trials 1 --offsets 0 --json --out " + dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mop::Json vtm = mop::readJsonFile(dir.path() + "/vtm.json");
+  EXPECT_EQ(vtm["format"], "mop-vtm-experiment");
+  ASSERT_EQ(vtm["object_names"].size(), 2u);
+  EXPECT_EQ(vtm["sim"]["set"], "mesh8");
+  r = runMop("--quiet active learn" + w + "--views 10 --json --out " + dir.path() + "/m.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string name = mop::Json::parse(r.out)["object_names"][0].get<std::string>();
+  r = runMop("--quiet active recognize " + dir.path() + "/m.json" + w + "--object " + name +
+             " --iterations 2 --viz " + dir.path() + "/viz --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() + "/viz/view_00.png"));
+  EXPECT_TRUE(fs::exists(dir.path() + "/viz/view_02.png"));
+  EXPECT_TRUE(fs::exists(dir.path() + "/viz/trial.json"));
+  // A set file that does not exist names itself.
+  r = runMop("--quiet experiment active --world sim --set " + dir.path() + "/none.json --out " + dir.path());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("none.json"), std::string::npos) << r.err;
+}
+
+TEST(ActiveCli, BenchActiveReportsTheInterfaceFields) {
+  const auto r = runMop("--quiet bench active --objects 4 8 --repetitions 1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mop::Json j = mop::Json::parse(r.out);
+  EXPECT_EQ(j["objects"].get<int>(), 4);
+  EXPECT_EQ(j["particles_per_object"].get<int>(), 150);
+  EXPECT_EQ(j["planning_particles"].get<int>(), 300);
+  for (const char* k : {"update_ms", "variance_planning_ms", "entropy_planning_ms"}) EXPECT_GT(j[k].get<double>(), 0.0) << k;
+  EXPECT_GT(j["candidates"].get<int>(), 9 * 14 - 1);
+  ASSERT_EQ(j["scaling"].size(), 2u);
+  EXPECT_EQ(j["scaling"][1]["objects"].get<int>(), 8);
+  EXPECT_GT(j["scaling"][1]["memory_mb"].get<double>(), j["scaling"][0]["memory_mb"].get<double>());
+}
+
+TEST(ActiveCli, ExperimentAllRunsTheChosenExperimentsResumablyAndReports) {
+  mop::TempDir dir;
+  const std::string cmd = "--quiet experiment all --quick --only vtm-brown-cups --out " + dir.path();
+  auto r = runMop(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() + "/vtm-brown-cups/vtm.json"));
+  EXPECT_TRUE(fs::exists(dir.path() + "/vtm-brown-cups/.done"));
+  EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
+  // Rerun: the finished experiment is kept, not run again.
+  const auto stamp = fs::last_write_time(dir.path() + "/vtm-brown-cups/vtm.json");
+  r = runMop(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(fs::last_write_time(dir.path() + "/vtm-brown-cups/vtm.json"), stamp);
+  r = runMop("--quiet experiment all --only nosuch --out " + dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+}

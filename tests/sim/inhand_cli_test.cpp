@@ -8,6 +8,7 @@
 #include "mop/core/files.hpp"
 #include "mop/io/dataset.hpp"
 #include "mop/sim/icub_kinematics.hpp"
+#include "mop/sim/inhand_presets.hpp"
 #include "test_support.hpp"
 
 using namespace mop;
@@ -119,4 +120,28 @@ TEST(InHandCli, RendersGivenJointConfigurations) {
   EXPECT_EQ(v.color.count("right"), 0u);
   ASSERT_EQ(v.joint_positions.size(), 10u);
   EXPECT_NEAR(v.joint_positions[6], 70 * 3.14159265358979323846 / 180, 1e-9);  // no encoder noise
+}
+
+TEST(InHandCli, ObjectsOfOneCategoryBecomeInstancesOfIt) {
+  // A set with two objects of one category (two cups of one kind): one category, two instances.
+  TempDir dir;
+  Json spec = sim::inHandPresetJson("brown-cups");
+  Json objects = Json::array();
+  for (int i = 0; i < 2; ++i) {
+    Json o = spec["objects"][static_cast<std::size_t>(i)];
+    o["category"] = "cup";
+    objects.push_back(o);
+  }
+  spec["objects"] = objects;
+  spec["name"] = "two-cups";
+  const std::string set = dir.path() + "/two.json";
+  writeJsonFile(set, spec);
+  const std::string out = dir.path() + "/out";
+  const auto r = test::runMop("-q synth inhand --set " + set + " --viewpoints 1 --table-samples 3000 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const io::DatasetReader reader(out);
+  ASSERT_EQ(reader.info().categories.size(), 1u);
+  EXPECT_EQ(reader.info().categories[0].name, "cup");
+  EXPECT_EQ(reader.info().categories[0].instances.size(), 2u);
+  EXPECT_EQ(reader.views().size(), 2u);
 }
