@@ -41,6 +41,14 @@ void printJson(const Json& j);
 //! status; `mop demo` uses it to chain the other subcommands.
 int runMop(const std::vector<std::string>& args);
 
+//! Runs `mop ARGS…` as a step of a chain (`mop demo`, `mop experiment all`): `--quiet` passed on,
+//! the exit status and seconds returned.
+struct StepRun {
+  int exit_code = 0;
+  double seconds = 0;
+};
+StepRun runMopStep(std::vector<std::string> args, const GlobalOptions& g);
+
 //! The shared `mop experiment` / `mop bench` commands: every experiment or benchmark adds its
 //! own sub-subcommand to the one returned here (created on first use), e.g.
 //! `auto* cmd = experimentCommand(app)->add_subcommand("active", "...")`.

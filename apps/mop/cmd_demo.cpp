@@ -95,13 +95,10 @@ void registerDemoCommand(CLI::App& app, const GlobalOptions& g) {
     for (const auto& s : steps) {
       ++n;
       std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title << "\n";
-      std::vector<std::string> args = s.args;
-      if (g.quiet) args.insert(args.begin(), "--quiet");
-      const auto t0 = std::chrono::steady_clock::now();
-      const int rc = runMop(args);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (rc != 0) throw Error("demo step '" + s.title + "' failed with exit status " + std::to_string(rc));
-      std::cerr << "   ok (" << sec << " s)\n";
+      const StepRun r = runMopStep(s.args, g);
+      if (r.exit_code != 0)
+        throw Error("demo step '" + s.title + "' failed with exit status " + std::to_string(r.exit_code));
+      std::cerr << "   ok (" << r.seconds << " s)\n";
     }
     std::cerr << "mop demo: " << steps.size() << " steps done; outputs in " << *out << "\n";
   });

@@ -119,22 +119,17 @@ void registerExperimentAllCommand(CLI::App& app, const GlobalOptions& g) {
         continue;
       }
       std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title << "\n";
-      std::vector<std::string> args = s.args;
-      if (g.quiet) args.insert(args.begin(), "--quiet");
-      const auto t0 = std::chrono::steady_clock::now();
-      const int rc = runMop(args);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (rc != 0)
-        throw Error("experiment all: step '" + s.name + "' failed with exit status " + std::to_string(rc) +
-                    " (rerun the command to resume from it)");
+      const StepRun r = runMopStep(s.args, g);
+      const double sec = r.seconds;
+      if (r.exit_code != 0)
+        throw Error("experiment all: step '" + s.name + "' failed with exit status " +
+                    std::to_string(r.exit_code) + " (rerun the command to resume from it)");
       fs::create_directories(done.parent_path());
       writeTextAtomic(done.string(), std::to_string(sec) + " s\n");
       std::cerr << "   ok (" << sec << " s)\n";
     }
     const std::string report_dir = (fs::path(*out) / "report").string();
-    std::vector<std::string> rep{"report", *out, "--out", report_dir};
-    if (g.quiet) rep.insert(rep.begin(), "--quiet");
-    if (runMop(rep) != 0) throw Error("experiment all: mop report " + *out + " failed");
+    if (runMopStep({"report", *out, "--out", report_dir}, g).exit_code != 0) throw Error("experiment all: mop report " + *out + " failed");
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
     std::cerr << "mop experiment all: " << steps.size() << " experiments in " << total << " s\n";
     std::cout << (fs::path(report_dir) / "report.html").string() << "\n";

@@ -1,3 +1,4 @@
+#include <chrono>
 // mop: the command-line tool. Exit status: 0 ok, 1 bad data or failed run, 2 bad usage.
 
 #include <cstdio>
@@ -72,6 +73,15 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerSceneCommand(app, g);
   registerTrainCommand(app, g);
   registerSynthInhandCommand(app, g);
+}
+
+StepRun runMopStep(std::vector<std::string> args, const GlobalOptions& g) {
+  if (g.quiet) args.insert(args.begin(), "--quiet");
+  const auto t0 = std::chrono::steady_clock::now();
+  StepRun r;
+  r.exit_code = runMop(args);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
 }
 
 int runMop(const std::vector<std::string>& args) {
