@@ -2,19 +2,13 @@
 // scene (sec. 2.6.4), labelled by a classifier model when one is given (Fig. 23).
 // mop eval-seg DIR [--json]: the scene pipeline and two PCL peers scored on labelled mOSD clouds.
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/conversions.h>
-#include <pcl/io/pcd_io.h>
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <sstream>
 
 #include "cli.hpp"
@@ -24,9 +18,9 @@
 #include "mop/features/extraction.hpp"
 #include "mop/features/registry.hpp"
 #include "mop/io/kinect.hpp"
+#include "mop/io/pcd.hpp"
 #include "mop/scene/candidate_view.hpp"
-#include "mop/scene/peers.hpp"
-#include "mop/scene/segmentation_eval.hpp"
+#include "mop/scene/evaluate_segmentation.hpp"
 #include "mop/scene/table_top.hpp"
 
 namespace mop::cli {
@@ -34,34 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using scene::TableTopOptions;
-
-// A cloud read from a PCD file, with its per-point labels when it has a 'label' field.
-struct LoadedCloud {
-  CloudXYZRGBA cloud;
-  std::vector<std::uint32_t> labels;  // empty when the file has no label field
-};
-
-LoadedCloud loadPcd(const std::string& path) {
-  requireFile(path);
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  if (reader.read(path, blob) < 0) throw IoError(path, "not a readable PCD file");
-  bool has_x = false, has_label = false;
-  for (const auto& f : blob.fields) {
-    has_x |= f.name == "x";
-    has_label |= f.name == "label";
-  }
-  if (!has_x) throw IoError(path, "PCD file has no x y z fields");
-  LoadedCloud out;
-  pcl::fromPCLPointCloud2(blob, out.cloud);
-  if (has_label) {
-    pcl::PointCloud<pcl::Label> labels;
-    pcl::fromPCLPointCloud2(blob, labels);
-    out.labels.reserve(labels.size());
-    for (const auto& l : labels.points) out.labels.push_back(l.label);
-  }
-  return out;
-}
 
 // The input of `mop scene`: a PCD cloud, or a Kinect frame (<stem>_depth.tiff, <stem>_rgb.tiff,
 // <stem>.xml; any of them or the stem names it) turned into an organized cloud. A frame carries
@@ -89,7 +55,7 @@ SceneInput loadSceneInput(const std::string& path) {
     in.stem = fs::path(io::kinectFramePaths(path).xml).stem().string();
     return in;
   }
-  in.cloud = loadPcd(path).cloud;
+  in.cloud = *io::readPcdXYZRGBA(path);
   in.stem = fs::path(path).stem().string();
   return in;
 }
@@ -214,27 +180,6 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
       ->capture_default_str();
 }
 
-Json optionsJson(const TableTopOptions& o) {
-  return {{"bandwidth", o.mean_shift.bandwidth},
-          {"kernel", scene::toString(o.mean_shift.kernel)},
-          {"bin_size", o.mean_shift.bin_size},
-          {"seed_spacing", o.mean_shift.seed_spacing},
-          {"min_points", o.min_cluster_points},
-          {"plane_threshold", o.plane.distance_threshold},
-          {"roi", {o.roi.size_x, o.roi.size_y, o.roi.min_height, o.roi.max_height}},
-          {"seed", o.plane.seed},
-          {"convex_merge", o.convex_merge.enabled},
-          {"color_tolerance", o.convex_merge.color_tolerance},
-          {"connect_radius", o.convex_merge.connect_radius},
-          {"normal_radius", o.convex_merge.normal_radius},
-          {"flat_tolerance_deg", o.convex_merge.flat_tolerance_deg},
-          {"min_convex_fraction", o.convex_merge.min_convex_fraction},
-          {"support_split", o.support_split.enabled},
-          {"support_min_height", o.support_split.min_support_height},
-          {"container_merge", o.container_merge.enabled},
-          {"container_gap", o.container_merge.bridge_radius}};
-}
-
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -316,7 +261,7 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               {"ms", ms},
               {"stage_ms", {{"plane", s.plane_ms}, {"roi", s.roi_ms}, {"cluster", s.cluster_ms},
                             {"candidates", s.candidates_ms}}},
-              {"options", optionsJson(o)}};
+              {"options", scene::toJson(o)}};
   if (classifier) {
     doc["model"] = model_path;
     doc["mode"] = classifier->mode;
@@ -356,115 +301,24 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
 // ---------------------------------------------------------------------------------------------
 // mop eval-seg
 
-int cloudNumber(const std::string& name) {
-  static const std::regex re(R"((\d+))");
-  std::smatch m;
-  return std::regex_search(name, m, re) ? std::stoi(m[1]) : -1;
-}
-
-std::vector<std::string> listClouds(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_regular_file(path, ec)) return {path};
-  requireDirectory(path);
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(path))
-    if (e.is_regular_file() && e.path().extension() == ".pcd") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end(), [](const std::string& a, const std::string& b) {
-    const std::string fa = fs::path(a).filename().string(), fb = fs::path(b).filename().string();
-    const int na = cloudNumber(fa), nb = cloudNumber(fb);
-    return na != nb ? na < nb : fa < fb;
-  });
-  if (files.empty()) throw IoError(path, "no .pcd clouds in this directory");
-  return files;
-}
-
-struct MethodTally {
-  Json clouds = Json::array();
-  std::map<std::string, scene::SegmentationScore> subsets;
-  void add(const std::string& file, const std::string& subset, const scene::SegmentationScore& s,
-           Json details = nullptr) {
-    Json j = scene::toJson(s);
-    j["file"] = file;
-    j["subset"] = subset;
-    if (!details.is_null()) j["object_details"] = std::move(details);
-    clouds.push_back(j);
-    subsets[subset] += s;
-    subsets["all"] += s;
-  }
-  Json summary() const {
-    Json j = Json::object();
-    for (const auto& [name, s] : subsets) j[name] = scene::toJson(s, true);
-    return j;
-  }
-};
-
-// Per-object verdicts (found / over / under / partial / missed) of one method on one cloud.
-Json objectDetails(const std::vector<int>& ids, const std::vector<std::vector<int>>& cand) {
-  Json d = Json::array();
-  for (const auto& m : scene::matchObjects(ids, cand)) d.push_back(scene::toJson(m));
-  return d;
-}
-
-void runEvalSeg(const std::string& path, const TableTopOptions& o, bool json, bool peers,
-                bool details, const GlobalOptions& g) {
+void runEvalSeg(const std::string& path, const scene::EvaluateSegmentationOptions& o, bool json,
+                const GlobalOptions& g) {
   o.validate();
-  const std::vector<std::string> files = listClouds(path);
-  // Load every cloud first: a file without labels is an error before any output is produced.
-  MethodTally ours, euclid, lccp;
-  Progress progress("eval-seg", files.size(), g.progress());
-  for (const std::string& file : files) {
-    const LoadedCloud in = loadPcd(file);
-    if (in.labels.empty())
-      throw IoError(file, "no 'label' field: not a labelled (mOSD) cloud");
-    const std::vector<int> ids = scene::mosdObjectIds(in.labels);
-    const std::string name = fs::path(file).filename().string();
-    const std::string subset = scene::mosdSubset(name);
-
-    auto t0 = std::chrono::steady_clock::now();
-    const scene::TableTopScene s = scene::segmentTableTop(in.cloud, o);
-    const double ms = msSince(t0);
-    std::vector<std::vector<int>> cand;
-    for (const auto& c : s.candidates) cand.push_back(c.indices);
-    scene::SegmentationScore score = scene::scoreSegmentation(ids, cand);
-    score.ms = ms;
-    ours.add(name, subset, score, details ? objectDetails(ids, cand) : Json(nullptr));
-
-    if (peers) {
-      t0 = std::chrono::steady_clock::now();
-      const auto ce = scene::pclEuclideanSegmentation(in.cloud);
-      score = scene::scoreSegmentation(ids, ce);
-      score.ms = msSince(t0);
-      euclid.add(name, subset, score, details ? objectDetails(ids, ce) : Json(nullptr));
-      t0 = std::chrono::steady_clock::now();
-      const auto cl = scene::pclLccpSegmentation(in.cloud);
-      score = scene::scoreSegmentation(ids, cl);
-      score.ms = msSince(t0);
-      lccp.add(name, subset, score, details ? objectDetails(ids, cl) : Json(nullptr));
-    }
-    progress.advance();
-  }
-  progress.finish();
-
-  Json doc = {{"clouds", ours.clouds}, {"summary", ours.summary()}, {"options", optionsJson(o)}};
-  doc["peers"] = Json::object();
-  if (peers) {
-    doc["peers"]["pcl_euclidean"] = {{"clouds", euclid.clouds}, {"summary", euclid.summary()}};
-    doc["peers"]["pcl_lccp"] = {{"clouds", lccp.clouds}, {"summary", lccp.summary()}};
-  }
+  const scene::SegmentationEvaluation e =
+      scene::evaluateSegmentation(scene::listSceneClouds(path), o, g.progress());
   if (json) {
-    printJson(doc);
+    printJson(e.toJson());
     return;
   }
-  std::vector<std::string> order = scene::mosdSubsets();
-  order.push_back("other");
+  std::vector<std::string> order = scene::sceneSubsets();
   order.push_back("all");
   std::cout << std::left << std::setw(12) << "subset" << std::setw(15) << "method" << std::right
             << std::setw(8) << "objects" << std::setw(7) << "found" << std::setw(8) << "recall"
             << std::setw(8) << "prec." << std::setw(6) << "over" << std::setw(6) << "under"
             << std::setw(8) << "mIoU" << std::setw(9) << "ms" << "\n";
-  auto row = [&](const std::string& subset, const char* method, const MethodTally& t) {
-    auto it = t.subsets.find(subset);
-    if (it == t.subsets.end()) return;
+  auto row = [&](const std::string& subset, const std::string& method, const scene::MethodEvaluation& m) {
+    auto it = m.summary.find(subset);
+    if (it == m.summary.end()) return;
     const auto& s = it->second;
     std::cout << std::left << std::setw(12) << subset << std::setw(15) << method << std::right
               << std::setw(8) << s.objects << std::setw(7) << s.found << std::fixed
@@ -474,11 +328,8 @@ void runEvalSeg(const std::string& path, const TableTopOptions& o, bool json, bo
               << std::setw(9) << s.msPerCloud() << "\n";
   };
   for (const auto& sub : order) {
-    row(sub, "mop_meanshift", ours);
-    if (peers) {
-      row(sub, "pcl_euclidean", euclid);
-      row(sub, "pcl_lccp", lccp);
-    }
+    row(sub, "mop_meanshift", e.ours);
+    for (const auto& [name, m] : e.peers) row(sub, name, m);
   }
 }
 
@@ -528,9 +379,12 @@ void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
   addSceneOptions(cmd, a->o, a->kernel);
   cmd->callback([a, &g]() {
-    TableTopOptions o = a->o;
-    o.mean_shift.kernel = scene::meanShiftKernelFromString(a->kernel);
-    runEvalSeg(a->path, o, a->json, !a->no_peers, a->details, g);
+    scene::EvaluateSegmentationOptions o;
+    o.segmentation = a->o;
+    o.segmentation.mean_shift.kernel = scene::meanShiftKernelFromString(a->kernel);
+    o.peers = !a->no_peers;
+    o.details = a->details;
+    runEvalSeg(a->path, o, a->json, g);
   });
 }
 

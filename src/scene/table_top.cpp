@@ -38,6 +38,27 @@ void TableTopOptions::validate() const {
                "must be >= 1");
 }
 
+Json toJson(const TableTopOptions& o) {
+  return {{"bandwidth", o.mean_shift.bandwidth},
+          {"kernel", toString(o.mean_shift.kernel)},
+          {"bin_size", o.mean_shift.bin_size},
+          {"seed_spacing", o.mean_shift.seed_spacing},
+          {"min_points", o.min_cluster_points},
+          {"plane_threshold", o.plane.distance_threshold},
+          {"roi", {o.roi.size_x, o.roi.size_y, o.roi.min_height, o.roi.max_height}},
+          {"seed", o.plane.seed},
+          {"convex_merge", o.convex_merge.enabled},
+          {"color_tolerance", o.convex_merge.color_tolerance},
+          {"connect_radius", o.convex_merge.connect_radius},
+          {"normal_radius", o.convex_merge.normal_radius},
+          {"flat_tolerance_deg", o.convex_merge.flat_tolerance_deg},
+          {"min_convex_fraction", o.convex_merge.min_convex_fraction},
+          {"support_split", o.support_split.enabled},
+          {"support_min_height", o.support_split.min_support_height},
+          {"container_merge", o.container_merge.enabled},
+          {"container_gap", o.container_merge.bridge_radius}};
+}
+
 namespace {
 bool finite(const PointXYZRGBA& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);

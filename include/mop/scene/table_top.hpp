@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mop/core/json.hpp"
 #include "mop/core/point_cloud.hpp"
 #include "mop/scene/convex_merge.hpp"
 #include "mop/scene/mean_shift.hpp"
@@ -55,6 +56,9 @@ struct TableTopOptions {
   //! Throws InvalidArgument naming the field and value.
   void validate() const;
 };
+
+//! The options as recorded in `mop scene --json` / `mop eval-seg --json` ("options").
+Json toJson(const TableTopOptions& o);
 
 //! One object candidate (a mean-shift mode and the points assigned to it).
 struct SceneCandidate {

@@ -1,0 +1,155 @@
+// scene::evaluateSegmentation (the protocol of `mop eval-seg`) on labelled clouds written with
+// mop's PCD writer, and the CLI's handling of files that are not PCD clouds.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "mop/core/error.hpp"
+#include "mop/core/files.hpp"
+#include "mop/core/json.hpp"
+#include "mop/io/pcd.hpp"
+#include "mop/scene/evaluate_segmentation.hpp"
+#include "test_support.hpp"
+
+using namespace mop;
+using namespace mop::scene;
+namespace fs = std::filesystem;
+
+namespace {
+
+//! A 0.8 × 0.8 m table seen from above at 1 m (camera z down onto it, tilted by 30°) with two
+//! 6 cm cubes 40 cm apart, labelled as mOSD labels them: table 1, first cube 20, second 30
+//! (its top face 31: parts of one object).
+void writeTwoCubes(const std::string& path) {
+  CloudXYZRGBA cloud;
+  std::vector<std::uint32_t> labels;
+  const Eigen::Isometry3d T(Eigen::Translation3d(0, 0, 1.0) *
+                            Eigen::AngleAxisd(M_PI - 0.5, Eigen::Vector3d::UnitX()));
+  auto add = [&](double x, double y, double z, std::uint32_t label) {
+    const Eigen::Vector3d p = T * Eigen::Vector3d(x, y, z);
+    PointXYZRGBA q;
+    q.x = static_cast<float>(p.x());
+    q.y = static_cast<float>(p.y());
+    q.z = static_cast<float>(p.z());
+    q.r = q.g = q.b = 200;
+    q.a = 255;
+    cloud.push_back(q);
+    labels.push_back(label);
+  };
+  const double step = 0.004, a = 0.06;
+  for (double x = -0.4; x < 0.4; x += step)
+    for (double y = -0.4; y < 0.4; y += step) add(x, y, 0, 1);
+  for (int k = 0; k < 2; ++k) {
+    const double cx = k == 0 ? -0.2 : 0.2;
+    const std::uint32_t side = k == 0 ? 20 : 30, top = k == 0 ? 20 : 31;
+    for (double u = 0; u < a; u += step)
+      for (double v = step; v < a; v += step) {
+        add(cx - a / 2 + u, -a / 2, v, side);
+        add(cx - a / 2 + u, a / 2, v, side);
+        add(cx - a / 2, -a / 2 + u, v, side);
+        add(cx + a / 2, -a / 2 + u, v, side);
+        add(cx - a / 2 + u, -a / 2 + v, a, top);
+      }
+  }
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  io::writePcd(path, cloud, labels);
+}
+
+}  // namespace
+
+TEST(EvaluateSegmentation, TwoSeparateCubesAreFoundAndSubsetsComeFromNames) {
+  TempDir tmp("mop_evaluate_seg");
+  writeTwoCubes(tmp.path() + "/boxes3.pcd");
+  writeTwoCubes(tmp.path() + "/learn20.pcd");
+  writeTwoCubes(tmp.path() + "/scene.pcd");
+  const std::vector<std::string> files = listSceneClouds(tmp.path());
+  ASSERT_EQ(files.size(), 3u);
+  EXPECT_EQ(fs::path(files[0]).filename(), "scene.pcd");  // numeric order: none < 3 < 20
+  EXPECT_EQ(fs::path(files[1]).filename(), "boxes3.pcd");
+  EXPECT_EQ(fs::path(files[2]).filename(), "learn20.pcd");
+
+  EvaluateSegmentationOptions o;
+  o.details = true;
+  const SegmentationEvaluation e = evaluateSegmentation(files, o);
+  ASSERT_EQ(e.ours.clouds.size(), 3u);
+  EXPECT_EQ(e.ours.clouds[0].subset, "other");
+  EXPECT_EQ(e.ours.clouds[1].subset, "boxes");
+  EXPECT_EQ(e.ours.clouds[2].subset, "stacked");
+  for (const auto& c : e.ours.clouds) {
+    EXPECT_EQ(c.score.objects, 2) << c.file;  // labels 30 and 31 are one object
+    EXPECT_EQ(c.score.found, 2) << c.file;
+    ASSERT_TRUE(c.details.has_value());
+    EXPECT_EQ(c.details->size(), 2u);
+  }
+  EXPECT_EQ(e.ours.summary.at("all").objects, 6);
+  EXPECT_EQ(e.ours.summary.at("all").clouds, 3);
+  ASSERT_EQ(e.peers.size(), 2u);
+  EXPECT_EQ(e.peers.at("pcl_euclidean").clouds.size(), 3u);
+
+  const Json j = e.toJson();
+  EXPECT_EQ(j["clouds"][1]["file"], "boxes3.pcd");
+  EXPECT_EQ(j["clouds"][0]["object_details"].size(), 2u);
+  EXPECT_TRUE(j["summary"].contains("other"));
+  EXPECT_TRUE(j["peers"].contains("pcl_lccp"));
+  EXPECT_EQ(j["options"]["bandwidth"], o.segmentation.mean_shift.bandwidth);
+
+  o.peers = false;
+  o.details = false;
+  const SegmentationEvaluation q = evaluateSegmentation({files[1]}, o);
+  EXPECT_TRUE(q.peers.empty());
+  EXPECT_FALSE(q.ours.clouds[0].details.has_value());
+  EXPECT_FALSE(q.toJson()["clouds"][0].contains("object_details"));
+}
+
+TEST(EvaluateSegmentation, SyntheticKindsAreSubsets) {
+  for (const auto& k : syntheticSceneKinds()) EXPECT_EQ(sceneSubset("/d/" + k + "12.pcd"), k);
+  EXPECT_EQ(sceneSubset("learn40.pcd"), "cylindrical");
+  EXPECT_EQ(sceneSubset("cylinders.pcd"), "other");
+  EXPECT_EQ(sceneSubset("shelves2.pcd"), "other");
+  EXPECT_EQ(sceneSubsets().back(), "other");
+}
+
+TEST(EvaluateSegmentation, BadFileFailsBeforeAnyWorkNamingIt) {
+  TempDir tmp("mop_evaluate_seg_bad");
+  writeTwoCubes(tmp.path() + "/boxes1.pcd");
+  writeTextAtomic(tmp.path() + "/boxes2.pcd", "garbage\n");
+  try {
+    evaluateSegmentation(listSceneClouds(tmp.path()));
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("boxes2.pcd"), std::string::npos) << e.what();
+  }
+  EvaluateSegmentationOptions o;
+  o.segmentation.mean_shift.bandwidth = -1;
+  EXPECT_THROW(evaluateSegmentation({tmp.path() + "/boxes1.pcd"}, o), InvalidArgument);
+  EXPECT_THROW(listSceneClouds(tmp.path() + "/missing"), IoError);
+}
+
+TEST(SceneCli, GarbageFileIsAnErrorNamingIt) {
+  TempDir tmp("mop_scene_garbage");
+  const std::string bad = tmp.path() + "/x.pcd";
+  writeTextAtomic(bad, "garbage");
+  auto r = test::runMop("scene " + bad);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("x.pcd"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = test::runMop("scene " + bad + " --json --out " + tmp.path() + "/out");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(tmp.path() + "/out"));
+  // A folder with a good labelled cloud and the garbage: exit 1, the file named, no output.
+  writeTwoCubes(tmp.path() + "/boxes1.pcd");
+  for (const char* flags : {"", " --json", " --json --no-peers"}) {
+    r = test::runMop("-q eval-seg " + tmp.path() + flags);
+    EXPECT_EQ(r.exit_code, 1) << flags << ": " << r.err;
+    EXPECT_NE(r.err.find("x.pcd"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  fs::remove(bad);
+  r = test::runMop("-q eval-seg " + tmp.path() + " --json --no-peers");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Json::parse(r.out)["clouds"][0]["found"], 2);
+}
