@@ -270,13 +270,7 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
 }  // namespace
 
 void registerSynthInhandCommand(CLI::App& app, const GlobalOptions& g) {
-  // `mop synth` is shared with the turntable rig; whoever registers first creates it.
-  CLI::App* synth = nullptr;
-  for (CLI::App* s : app.get_subcommands([](CLI::App* c) { return c->get_name() == "synth"; })) synth = s;
-  if (!synth) {
-    synth = app.add_subcommand("synth", "generate data with the simulator");
-    synth->require_subcommand(1);
-  }
+  CLI::App* synth = synthCommand(app);  // shared with the turntable and table-top rigs
   auto a = std::make_shared<SynthInhandArgs>();
   auto* cmd = synth->add_subcommand(
       "inhand", "render the iCub in-hand rig holding each object of a set (sec. 3.1, 3.3.1)");

@@ -8,6 +8,7 @@
 #include "mop/core/check.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/sim/texture.hpp"
+#include "sensor_noise.hpp"
 
 namespace mop::sim {
 
@@ -60,17 +61,6 @@ std::shared_ptr<Texture> noiseTexture(const Rgb& c, float amplitude, float scale
   return t;
 }
 
-void addColorNoise(cv::Mat& img, double sigma, std::uint64_t seed) {
-  if (sigma <= 0) return;
-  cv::Mat noise(img.size(), CV_16SC3);
-  cv::RNG rng(seed | 1);
-  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(sigma));
-  cv::Mat wide;
-  img.convertTo(wide, CV_16SC3);
-  wide += noise;
-  wide.convertTo(img, CV_8UC3);
-}
-
 cv::Mat maskOf(const cv::Mat& ids, std::int32_t id) {
   cv::Mat m;
   cv::compare(ids, cv::Scalar(id), m, cv::CMP_EQ);
@@ -84,6 +74,18 @@ std::uint64_t nameHash(const std::string& s) {
 }
 
 }  // namespace
+
+void addColorNoise(cv::Mat& img, double sigma, std::uint64_t seed) {
+  if (sigma <= 0) return;
+  cv::Mat noise(img.size(), CV_16SC3);
+  cv::RNG rng(seed | 1);
+  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(sigma));
+  cv::Mat wide;
+  img.convertTo(wide, CV_16SC3);
+  wide += noise;
+  wide.convertTo(img, CV_8UC3);
+}
+
 
 void TurntableRigOptions::validate() const {
   auto check = [](const Intrinsics& k, const std::string& name) {
