@@ -46,8 +46,8 @@ int runMop(const std::vector<std::string>& args);
 //! `auto* cmd = experimentCommand(app)->add_subcommand("active", "...")`.
 CLI::App* experimentCommand(CLI::App& app);
 CLI::App* benchCommand(CLI::App& app);
-//! The shared `mop synth` command (created on first use); `turntable` and `inhand` add their
-//! sub-subcommands to it (apps/mop/cmd_synth.cpp).
+//! The shared `mop synth` command (created on first use); `turntable`, `inhand` and `tabletop`
+//! add their sub-subcommands to it (apps/mop/cmd_synth.cpp).
 CLI::App* synthCommand(CLI::App& app);
 
 // One registration function per subcommand (keep alphabetical).
@@ -63,9 +63,11 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
 void registerInfoCommand(CLI::App& app, const GlobalOptions& g);
 void registerReportCommand(CLI::App& app, const GlobalOptions& g);
 void registerBenchRenderCommand(CLI::App& app, const GlobalOptions& g);
+void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& g);
 void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g);
 void registerSceneCommand(CLI::App& app, const GlobalOptions& g);
 void registerTrainCommand(CLI::App& app, const GlobalOptions& g);
 void registerSynthInhandCommand(CLI::App& app, const GlobalOptions& g);
+void registerSynthTabletopCommand(CLI::App& app, const GlobalOptions& g);
 
 }  // namespace mop::cli

@@ -67,10 +67,12 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerInfoCommand(app, g);
   registerReportCommand(app, g);
   registerBenchRenderCommand(app, g);
+  registerBenchSceneCommand(app, g);
   registerSynthTurntableCommand(app, g);
   registerSceneCommand(app, g);
   registerTrainCommand(app, g);
   registerSynthInhandCommand(app, g);
+  registerSynthTabletopCommand(app, g);
 }
 
 int runMop(const std::vector<std::string>& args) {
