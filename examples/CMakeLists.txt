@@ -9,3 +9,6 @@ endif()
 
 add_executable(example_project_points project_points.cpp)
 target_link_libraries(example_project_points PRIVATE mop::core)
+
+add_executable(example_kinect_statistics kinect_statistics.cpp)
+target_link_libraries(example_kinect_statistics PRIVATE mop::scene mop::sim mop::io opencv_imgproc)

@@ -15,8 +15,8 @@ void KinectOptions::validate() const {
   requireField(baseline_m > 0, "KinectOptions.baseline_m", baseline_m, "must be > 0");
   requireField(disparity_step_px >= 0, "KinectOptions.disparity_step_px", disparity_step_px, "must be >= 0");
   requireField(disparity_noise_px >= 0, "KinectOptions.disparity_noise_px", disparity_noise_px, "must be >= 0");
-  requireField(std::abs(std::abs(projector_x_m - ir_camera_x_m) - baseline_m) < 1e-9, "KinectOptions.projector_x_m",
-               projector_x_m, "must be baseline_m from ir_camera_x_m");
+  requireField(std::abs(projector_x_m) <= 0.5, "KinectOptions.projector_x_m", projector_x_m, "must be in [-0.5, 0.5]");
+  requireField(std::abs(ir_camera_x_m) <= 0.5, "KinectOptions.ir_camera_x_m", ir_camera_x_m, "must be in [-0.5, 0.5]");
   requireField(min_range_m >= 0, "KinectOptions.min_range_m", min_range_m, "must be >= 0");
   requireField(max_range_m > min_range_m, "KinectOptions.max_range_m", max_range_m, "must be > min_range_m");
   requireField(min_ir_reflectance >= 0 && min_ir_reflectance < 1, "KinectOptions.min_ir_reflectance",

@@ -99,6 +99,8 @@ TEST(Kinect, DisparityIsReportedInEighthPixelSteps) {
 TEST(Kinect, ShadowAndOcclusionBesideANearObjectHaveTheirAnalyticWidths) {
   KinectOptions o = plain();
   o.disparity_noise_px = 0;
+  o.projector_x_m = -0.05;  // the device's geometry
+  o.ir_camera_x_m = 0.025;
   // A board at 1 m over columns 200-399 in front of a wall at 2 m.
   RenderResult r = flat(2.0, o);
   r.depth.colRange(200, 400).setTo(1.0);
@@ -174,7 +176,7 @@ TEST(Kinect, SameSeedSameImageAndOptionsNameTheField) {
   bad.baseline_m = 0;
   expectField(bad, "KinectOptions.baseline_m");
   bad = o;
-  bad.projector_x_m = 0.2;
+  bad.projector_x_m = 0.7;
   expectField(bad, "KinectOptions.projector_x_m");
   bad = o;
   bad.edge_dropout = 2;

@@ -35,11 +35,14 @@ struct KinectOptions {
   //! σ of the disparity before quantisation [px]; chosen so that the residual of the floor
   //! plane at 1.2-1.8 m matches the real frames (docs/sim.md).
   double disparity_noise_px = 0.045;
-  //! Projector and IR camera positions along the colour camera's x axis [m]. Their difference
-  //! is the baseline; their signs decide on which side of a near object its shadow and the IR
-  //! occlusion fall (from the real frames: holes mostly right of near objects, docs/sim.md).
-  double projector_x_m = -0.05;
-  double ir_camera_x_m = 0.025;
+  //! Projector and IR camera positions along the colour camera's x axis [m], which decide the
+  //! side and width of the projector's shadow (f·|x_p|·(1/z_near − 1/z_far) px beside a near
+  //! surface) and of the IR camera's occlusion (0 = none). The device's geometry is x_p = −5 cm,
+  //! x_ir = +2.5 cm; the registered real frames show holes on the right of near surfaces only,
+  //! 0.31-0.39 of the 5 cm width, so the defaults are the effective values fitted to them
+  //! (docs/sim.md, "Kinect model").
+  double projector_x_m = -0.03;
+  double ir_camera_x_m = 0.0;
   double min_range_m = 0.5;   //!< nearer surfaces give no depth [m]
   double max_range_m = 5.0;   //!< farther surfaces give no depth [m]
   double min_ir_reflectance = 0.06;  //!< darker surfaces (infrared) return nothing
