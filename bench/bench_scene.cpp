@@ -57,28 +57,22 @@ void run(benchmark::State& state, F&& segment) {
   state.counters["candidates"] = static_cast<double>(n);
 }
 
-void BM_MeanShiftPipeline(benchmark::State& state) {
+void BM_Default(benchmark::State& state) {  // mean shift 6 cm + the three cues
   run(state, [](const CloudXYZRGBA& c) { return segmentTableTop(c).candidates.size(); });
 }
-void BM_MeanShiftConvexMerge(benchmark::State& state) {
-  TableTopOptions o;
-  o.convex_merge.enabled = true;
-  o.mean_shift.bandwidth = 0.06;  // the variant of docs/scene.md
+void BM_Dissertation(benchmark::State& state) {  // sec. 2.6.4 alone: mean shift 8 cm
+  const TableTopOptions o = TableTopOptions::dissertation();
   run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
 }
-void BM_MeanShiftCues(benchmark::State& state) {
-  TableTopOptions o;  // the --cues preset: convex merge + support split + container merge, 8 cm
+void BM_ConvexMerge6cm(benchmark::State& state) {  // --plain --convex-merge --bandwidth 0.06
+  TableTopOptions o = TableTopOptions::dissertation();
   o.convex_merge.enabled = true;
-  o.support_split.enabled = true;
-  o.container_merge.enabled = true;
-  run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
-}
-void BM_MeanShiftCues6cm(benchmark::State& state) {
-  TableTopOptions o;  // --cues --bandwidth 0.06
-  o.convex_merge.enabled = true;
-  o.support_split.enabled = true;
-  o.container_merge.enabled = true;
   o.mean_shift.bandwidth = 0.06;
+  run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
+}
+void BM_Cues8cm(benchmark::State& state) {  // --cues --bandwidth 0.08
+  TableTopOptions o;
+  o.mean_shift.bandwidth = 0.08;
   run(state, [&](const CloudXYZRGBA& c) { return segmentTableTop(c, o).candidates.size(); });
 }
 void BM_PclEuclidean(benchmark::State& state) {
@@ -90,10 +84,10 @@ void BM_PclLccp(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_MeanShiftPipeline)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MeanShiftConvexMerge)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MeanShiftCues)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MeanShiftCues6cm)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Default)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Dissertation)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ConvexMerge6cm)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cues8cm)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PclEuclidean)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PclLccp)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -111,7 +111,7 @@ struct CandidateClassifier {
 };
 
 // Options shared by `scene` and `eval-seg`.
-void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
+void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, bool& plain) {
   cmd->add_option("--bandwidth", o.mean_shift.bandwidth, "mean-shift bandwidth [m]")
       ->capture_default_str();
   cmd->add_option("--kernel", kernel, "mean-shift kernel: flat or gaussian")->capture_default_str();
@@ -136,7 +136,7 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
       ->capture_default_str();
   cmd->add_option("--seed", o.plane.seed, "RANSAC seed")->capture_default_str();
   cmd->add_flag("--convex-merge", o.convex_merge.enabled,
-                "beyond the dissertation: split clusters into connected fragments and re-merge "
+                "beyond the dissertation (on by default; with --plain: only this cue): split clusters into connected fragments and re-merge "
                 "them across convex boundaries (normal cue)");
   cmd->add_option("--connect-radius", o.convex_merge.connect_radius,
                   "--convex-merge: neighbour distance of voxel bins [m]")
@@ -150,6 +150,9 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
   cmd->add_option("--convex-fraction", o.convex_merge.min_convex_fraction,
                   "--convex-merge: merge when this share of the boundary is convex or flat")
       ->capture_default_str();
+  cmd->add_flag("--plain", plain,
+                "the dissertation's pipeline alone (sec. 2.6.4): mean shift at 8 cm, no cues; --bandwidth and the "
+                "cue flags given with it still apply");
   cmd->add_flag_callback(
       "--cues",
       [&o] {
@@ -157,13 +160,13 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
         o.support_split.enabled = true;
         o.container_merge.enabled = true;
       },
-      "beyond the dissertation, the best combination on mOSD (docs/scene.md): --convex-merge "
-      "--support-split --container-merge (normal cues; bandwidth unchanged)");
+      "beyond the dissertation, on by default: --convex-merge --support-split --container-merge "
+      "(normal cues; bandwidth unchanged; after --plain: the plain bandwidth with the cues)");
   cmd->add_flag("--support-split", o.support_split.enabled,
-                "beyond the dissertation: split objects standing on others at the visible top "
+                "beyond the dissertation (on by default): split objects standing on others at the visible top "
                 "face below them");
   cmd->add_flag("--container-merge", o.container_merge.enabled,
-                "beyond the dissertation: join a concave cluster (a bowl's inside) with the "
+                "beyond the dissertation (on by default): join a concave cluster (a bowl's inside) with the "
                 "cluster of the same height next to it (its outside)");
   cmd->add_option("--container-gap", o.container_merge.bridge_radius,
                   "--container-merge: largest gap between inside and outside [m]")
@@ -178,6 +181,23 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel) {
                   "--convex-merge: colour cue, concave boundaries of similar RGB (distance below "
                   "this, 0 = off) merge too")
       ->capture_default_str();
+  cmd->add_option("--color-edge", o.convex_merge.color_edge,
+                  "--convex-merge: colour edge veto, boundaries whose chromaticity differs by more than this "
+                  "(0-1.4, 0 = off) never merge")
+      ->capture_default_str();
+}
+
+// After parsing: --plain turns off the cues whose flags were not given and restores the
+// dissertation's bandwidth unless --bandwidth was given; the kernel name is parsed.
+TableTopOptions finalSceneOptions(const CLI::App* cmd, TableTopOptions o, const std::string& kernel, bool plain) {
+  o.mean_shift.kernel = scene::meanShiftKernelFromString(kernel);
+  if (!plain) return o;
+  const bool cues = cmd->count("--cues") > 0;
+  if (cmd->count("--bandwidth") == 0) o.mean_shift.bandwidth = TableTopOptions::dissertation().mean_shift.bandwidth;
+  if (!cues && cmd->count("--convex-merge") == 0) o.convex_merge.enabled = false;
+  if (!cues && cmd->count("--support-split") == 0) o.support_split.enabled = false;
+  if (!cues && cmd->count("--container-merge") == 0) o.container_merge.enabled = false;
+  return o;
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -340,7 +360,7 @@ void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
                                           "region of interest, mean-shift clustering (sec. 2.6.4)");
   struct Args {
     std::string path, out, model, mode, kernel = "flat";
-    bool json = false;
+    bool json = false, plain = false;
     TableTopOptions o;
   };
   auto a = std::make_shared<Args>();
@@ -354,10 +374,9 @@ void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
   cmd->add_option("--mode", a->mode, "--model: 2d, 3d or 2d+3d (default: the model's largest)");
   cmd->add_option("--out", a->out, "directory for the annotated image and candidates JSON");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
-  addSceneOptions(cmd, a->o, a->kernel);
-  cmd->callback([a]() {
-    TableTopOptions o = a->o;
-    o.mean_shift.kernel = scene::meanShiftKernelFromString(a->kernel);
+  addSceneOptions(cmd, a->o, a->kernel, a->plain);
+  cmd->callback([a, cmd]() {
+    const TableTopOptions o = finalSceneOptions(cmd, a->o, a->kernel, a->plain);
     runScene(a->path, o, a->json, a->out, a->model, a->mode);
   });
 }
@@ -367,7 +386,7 @@ void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g) {
       "eval-seg", "score the scene segmentation and PCL peers on labelled mOSD clouds");
   struct Args {
     std::string path, kernel = "flat";
-    bool json = false, no_peers = false, details = false;
+    bool json = false, no_peers = false, details = false, plain = false;
     TableTopOptions o;
   };
   auto a = std::make_shared<Args>();
@@ -377,11 +396,10 @@ void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g) {
                 "best IoU, coverage and pieces");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
-  addSceneOptions(cmd, a->o, a->kernel);
-  cmd->callback([a, &g]() {
+  addSceneOptions(cmd, a->o, a->kernel, a->plain);
+  cmd->callback([a, cmd, &g]() {
     scene::EvaluateSegmentationOptions o;
-    o.segmentation = a->o;
-    o.segmentation.mean_shift.kernel = scene::meanShiftKernelFromString(a->kernel);
+    o.segmentation = finalSceneOptions(cmd, a->o, a->kernel, a->plain);
     o.peers = !a->no_peers;
     o.details = a->details;
     runEvalSeg(a->path, o, a->json, g);

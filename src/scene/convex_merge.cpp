@@ -22,6 +22,8 @@ void ConvexMergeOptions::validate() const {
                "ConvexMergeOptions.flat_tolerance_deg", flat_tolerance_deg, "must be in [0, 90)");
   requireField(std::isfinite(color_tolerance) && color_tolerance >= 0,
                "ConvexMergeOptions.color_tolerance", color_tolerance, "must be >= 0");
+  requireField(std::isfinite(color_edge) && color_edge >= 0, "ConvexMergeOptions.color_edge", color_edge,
+               "must be >= 0");
   requireField(min_convex_fraction >= 0 && min_convex_fraction <= 1,
                "ConvexMergeOptions.min_convex_fraction", min_convex_fraction, "must be in [0, 1]");
 }
@@ -86,6 +88,9 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
     throw InvalidArgument("mergeConvexFragments: bin colours and centres differ in size");
   const bool colour_cue = !rgb.empty() && o.color_tolerance > 0;
   const float col2 = static_cast<float>(o.color_tolerance * o.color_tolerance);
+  const bool colour_edge = !rgb.empty() && o.color_edge > 0;
+  const float edge2 = static_cast<float>(o.color_edge * o.color_edge);
+  auto chroma = [&](std::size_t i) { return Eigen::Vector3f(rgb[i] / std::max(1.0f, rgb[i].sum())); };
   std::vector<int> out(n, 0);
   if (n == 0) return out;
   Points adaptor{&c};
@@ -127,6 +132,7 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
       const bool flat = ni.dot(nj) >= cos_flat;
       const bool convex = (ni - nj).dot(c[i] - c[j]) > 0;
       const bool same_colour = colour_cue && (rgb[i] - rgb[j]).squaredNorm() < col2;
+      if (colour_edge && (chroma(i) - chroma(j)).squaredNorm() > edge2) continue;  // veto
       if (flat || convex || same_colour) v.first += wt;
     }
 

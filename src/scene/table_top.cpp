@@ -27,6 +27,13 @@ bool RegionOfInterest::contains(const Eigen::Vector3d& p) const {
          p.z() > min_height && p.z() <= max_height;
 }
 
+TableTopOptions TableTopOptions::dissertation() {
+  TableTopOptions o;
+  o.mean_shift = MeanShiftOptions{};  // 8 cm
+  o.convex_merge.enabled = o.support_split.enabled = o.container_merge.enabled = false;
+  return o;
+}
+
 void TableTopOptions::validate() const {
   plane.validate();
   roi.validate();
@@ -53,6 +60,7 @@ Json toJson(const TableTopOptions& o) {
           {"normal_radius", o.convex_merge.normal_radius},
           {"flat_tolerance_deg", o.convex_merge.flat_tolerance_deg},
           {"min_convex_fraction", o.convex_merge.min_convex_fraction},
+          {"color_edge", o.convex_merge.color_edge},
           {"support_split", o.support_split.enabled},
           {"support_min_height", o.support_split.min_support_height},
           {"container_merge", o.container_merge.enabled},
@@ -120,7 +128,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
   if (o.convex_merge.enabled) {  // optional: fragments re-merged across convex boundaries
     const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
     std::vector<Eigen::Vector3f> rgb;
-    if (o.convex_merge.color_tolerance > 0) {  // mean colour of every bin
+    if (o.convex_merge.color_tolerance > 0 || o.convex_merge.color_edge > 0) {  // mean colour of every bin
       rgb.assign(ms.bin_centres.size(), Eigen::Vector3f::Zero());
       for (std::size_t k = 0; k < roi_index.size(); ++k) {
         const auto& p = cloud[roi_index[k]];

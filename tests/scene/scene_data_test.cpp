@@ -168,7 +168,20 @@ TEST(SceneCli, EvalSegJsonInterface) {
   const Json qo = Json::parse(q.out)["options"];
   for (const char* k : {"convex_merge", "support_split", "container_merge"})
     EXPECT_TRUE(qo[k].get<bool>()) << k;
-  EXPECT_FALSE(j["options"]["container_merge"].get<bool>());  // the default: off
+  EXPECT_TRUE(j["options"]["container_merge"].get<bool>());  // the default since issue 16: on
+  EXPECT_EQ(j["options"]["bandwidth"].get<double>(), 0.06);
+  // --plain: the dissertation's pipeline (no cues, 8 cm).
+  const auto p = test::runMop("-q eval-seg " + tmp.path() + " --json --no-peers --plain");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const Json po = Json::parse(p.out)["options"];
+  for (const char* k : {"convex_merge", "support_split", "container_merge"}) EXPECT_FALSE(po[k].get<bool>()) << k;
+  EXPECT_EQ(po["bandwidth"].get<double>(), 0.08);
+  const auto pc = test::runMop("-q eval-seg " + tmp.path() + " --json --no-peers --plain --convex-merge --bandwidth 0.07");
+  ASSERT_EQ(pc.exit_code, 0) << pc.err;
+  const Json pco = Json::parse(pc.out)["options"];
+  EXPECT_TRUE(pco["convex_merge"].get<bool>());
+  EXPECT_FALSE(pco["support_split"].get<bool>());
+  EXPECT_EQ(pco["bandwidth"].get<double>(), 0.07);
   // --details: one verdict per ground-truth object, consistent with the counts.
   const auto d = test::runMop("-q eval-seg " + tmp.path() + " --json --details --no-peers");
   ASSERT_EQ(d.exit_code, 0) << d.err;
@@ -298,12 +311,12 @@ TEST(SceneCli, KinectFrames) {
 }
 
 TEST(SceneData, CuesJoinTheBowlAndSeparateTheContainerOnTheJar) {
-  // Real Kinect data with mOSD's annotation as the independent answer: the default pipeline
+  // Real Kinect data with mOSD's annotation as the independent answer: the dissertation's pipeline
   // splits the large bowl of learn37 into inside and outside and merges learn42's container with
   // the jar it stands on; the container merge and the support split (--cues) repair them
   // without losing any other object of these clouds.
   MOP_REQUIRE_SHARED_DATA();
-  TableTopOptions cues;
+  TableTopOptions cues = TableTopOptions::dissertation();  // 8 cm
   cues.convex_merge.enabled = cues.support_split.enabled = cues.container_merge.enabled = true;
   for (const char* name : {"learn37.pcd", "learn42.pcd"}) {
     const Labelled l = loadMosd(name);
@@ -312,7 +325,7 @@ TEST(SceneData, CuesJoinTheBowlAndSeparateTheContainerOnTheJar) {
       for (const auto& c : segmentTableTop(l.cloud, o).candidates) v.push_back(c.indices);
       return v;
     };
-    const SegmentationScore plain = scoreSegmentation(l.ids, candidates({}));
+    const SegmentationScore plain = scoreSegmentation(l.ids, candidates(TableTopOptions::dissertation()));
     const SegmentationScore with = scoreSegmentation(l.ids, candidates(cues));
     EXPECT_EQ(plain.found, plain.objects - 1) << name;
     EXPECT_EQ(with.found, with.objects) << name;

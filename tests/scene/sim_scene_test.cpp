@@ -22,6 +22,7 @@
 #include "mop/sim/model.hpp"
 #include "mop/sim/object_set.hpp"
 #include "mop/sim/renderer.hpp"
+#include "mop/sim/tabletop.hpp"
 
 using namespace mop;
 
@@ -157,3 +158,64 @@ TEST(SimulatedTableTop, SameSeedGivesTheSameCandidates) {
 }
 
 }  // namespace
+
+// Issue 16: the default segmentation separates a cube standing on a box and two cylinders
+// touching side by side, on scenes rendered through the Kinect model (tabletop.hpp); the
+// rendered labels are the ground truth.
+namespace {
+
+sim::ArrangedObject primitive(const std::string& json, double x, double y, double z, double yaw = 0) {
+  sim::ArrangedObject a;
+  a.object = Json::parse(json);
+  a.T_model_in_world = Eigen::Translation3d(x, y, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  return a;
+}
+
+std::vector<scene::ObjectMatch> segmentArrangement(const sim::TableTopArrangement& a, std::uint64_t seed) {
+  sim::Renderer renderer;
+  const sim::TableTopRig rig;
+  const sim::TableTopSample s = rig.render(renderer, a, seed);
+  std::vector<std::vector<int>> candidates;
+  for (const auto& c : scene::segmentTableTop(*s.cloud).candidates) candidates.push_back(c.indices);
+  return scene::matchObjects(scene::mosdObjectIds(s.labels), candidates);
+}
+
+}  // namespace
+
+void expectEachObjectFound(const sim::TableTopArrangement& a, const std::string& what) {
+  const std::vector<scene::ObjectMatch> m = segmentArrangement(a, 5);
+  ASSERT_EQ(m.size(), a.objects.size()) << what;
+  for (const auto& o : m) {
+    std::cout << "[ sim scene ] " << what << " object " << o.id << ": best IoU " << o.best_iou << " (" << o.verdict
+              << ")\n";
+    EXPECT_GE(o.best_iou, 0.5) << what << ": " << o.verdict;
+  }
+}
+
+TEST(SimulatedTableTop, DefaultSeparatesACubeOnABox) {
+  const sim::TableTopRig rig;
+  sim::TableTopArrangement stack;
+  // A 30 × 24 × 10 cm box (model origin at its base centre) and an 8 cm cube on its top.
+  stack.objects.push_back(primitive(R"({"name":"box","category":"box","parts":[{"box":{"size":[0.3,0.24,0.1]},
+      "transform":{"translation":[0,0,0.05]},"material":{"color":[0.8,0.5,0.2]}}]})", 0, 0, 0, 0.3));
+  stack.objects.push_back(primitive(R"({"name":"cube","category":"box","parts":[{"box":{"size":[0.08,0.08,0.08]},
+      "transform":{"translation":[0,0,0.04]},"material":{"color":[0.2,0.4,0.8]}}]})", 0.02, 0.01, 0.1, 0.5));
+  stack.objects[1].on_top_of = 0;
+  stack.T_camera_in_world = rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
+  expectEachObjectFound(stack, "cube on a box");
+}
+
+// Not met yet (issue 16): two 8 cm cylinders touching side by side are one candidate (best IoU
+// 0.494 each, "under"): mean shift at 6-8 cm has one mode over both; at 4 cm it separates them
+// but the convex merge joins them again. See docs/scene.md, "Open".
+TEST(SimulatedTableTop, DISABLED_DefaultSeparatesTwoTouchingCylinders) {
+  const sim::TableTopRig rig;
+  sim::TableTopArrangement pair;
+  // Two cylinders of radius 4 cm, 8 cm apart: touching side by side, across the view.
+  for (int k = 0; k < 2; ++k)
+    pair.objects.push_back(primitive(R"({"name":"can","category":"cylinder","parts":[{"cylinder":{"radius":0.04,"height":0.13},
+        "material":{"color":[0.7,0.7,0.2]}}]})", k == 0 ? -0.04 : 0.04, 0, 0));
+  pair.objects[1].touching = 0;
+  pair.T_camera_in_world = rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
+  expectEachObjectFound(pair, "touching cylinders");
+}

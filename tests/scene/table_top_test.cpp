@@ -249,7 +249,7 @@ TEST(TableTopConvexMerge, LargeBoxSplitByMeanShiftIsJoined) {
   const Eigen::Isometry3d T = tableInCamera();
   addTable(cloud, truth, T);
   addBox(cloud, truth, 0, {-0.2, -0.15, 0}, {0.2, 0.15, 0.12}, T);
-  TableTopOptions o;
+  TableTopOptions o = TableTopOptions::dissertation();
   o.mean_shift.bandwidth = 0.04;
   o.mean_shift.seed_spacing = 0.01;
   const TableTopScene plain = segmentTableTop(cloud, o);
@@ -306,7 +306,7 @@ TEST(TableTopSupportSplit, BoxStandingOnABoxBecomesItsOwnCandidate) {
   addTable(cloud, truth, T);
   addBox(cloud, truth, 0, {-0.18, -0.18, 0}, {0.18, 0.18, 0.10}, T);
   addBox(cloud, truth, 1, {-0.06, -0.06, 0.10}, {0.06, 0.06, 0.22}, T);
-  TableTopOptions o;
+  TableTopOptions o = TableTopOptions::dissertation();
   o.convex_merge.enabled = true;
   const TableTopScene merged = segmentTableTop(cloud, o);
   EXPECT_LT(bestIou(merged, truth, 1).first, 0.5);  // without the split: one candidate for both
@@ -334,7 +334,7 @@ TEST(TableTopSupportSplit, TallBoxBesideALowBoxIsNotCut) {
   addBox(cloud, truth, 0, {-0.20, -0.10, 0}, {0.0, 0.10, 0.05}, T);
   addBox(cloud, truth, 1, {0.0, -0.05, 0}, {0.10, 0.05, 0.25}, T);
   addBox(cloud, truth, 2, {0.25, 0.2, 0}, {0.40, 0.35, 0.12}, T);
-  TableTopOptions o;
+  TableTopOptions o = TableTopOptions::dissertation();
   o.convex_merge.enabled = true;
   const TableTopScene plain = segmentTableTop(cloud, o);
   o.support_split.enabled = true;

@@ -25,6 +25,11 @@ struct ConvexMergeOptions {
   //! colours differ by less than this (Euclidean RGB distance, 0-441) still votes for merging
   //! (one object's concave parts, e.g. the inside of a bowl, share its colour).
   double color_tolerance = 0.0;
+  //! Colour edge veto (when bin colours are given and this is > 0): a boundary pair whose
+  //! chromaticities (r, g, b) / (r + g + b) differ by more than this (Euclidean, 0-1.4) never
+  //! votes for merging — two touching objects of different colours stay apart even where their
+  //! faces meet flush. Chromaticity, not RGB: the faces of one object differ in shading.
+  double color_edge = 0.0;
 
   //! Throws InvalidArgument naming the field and value.
   void validate() const;

@@ -38,21 +38,43 @@ struct RegionOfInterest {
   bool contains(const Eigen::Vector3d& p_in_table) const;
 };
 
+//! The defaults are the best general method found (docs/scene.md, "Choosing the defaults":
+//! leave-one-subset-out on mOSD learn and synthetic scenes of every kind): mean shift at 6 cm
+//! with the three cues beyond the dissertation (convex merge, support split, container merge).
+//! `dissertation()` gives the pipeline of sec. 2.6.4 alone (8 cm, no cues).
 struct TableTopOptions {
   PlaneOptions plane;
   RegionOfInterest roi;
-  MeanShiftOptions mean_shift;
-  //! Beyond the dissertation, off by default: split clusters into connected fragments and
+  MeanShiftOptions mean_shift = [] {
+    MeanShiftOptions m;
+    m.bandwidth = 0.06;  // with the cues; the dissertation's pipeline alone is best at 8 cm
+    return m;
+  }();
+  //! Beyond the dissertation, on by default: split clusters into connected fragments and
   //! re-merge fragments across convex boundaries (convex_merge.hpp).
-  ConvexMergeOptions convex_merge;
-  //! Beyond the dissertation, off by default (refine.hpp): split objects standing on others at
+  ConvexMergeOptions convex_merge = [] {
+    ConvexMergeOptions c;
+    c.enabled = true;
+    return c;
+  }();
+  //! Beyond the dissertation, on by default (refine.hpp): split objects standing on others at
   //! the visible top face below them. Applied after the convex merge.
-  SupportSplitOptions support_split;
-  //! Beyond the dissertation, off by default (refine.hpp): join a container's concave inside
+  SupportSplitOptions support_split = [] {
+    SupportSplitOptions c;
+    c.enabled = true;
+    return c;
+  }();
+  //! Beyond the dissertation, on by default (refine.hpp): join a container's concave inside
   //! with its outside across the rim. Applied after the support split.
-  ContainerMergeOptions container_merge;
+  ContainerMergeOptions container_merge = [] {
+    ContainerMergeOptions c;
+    c.enabled = true;
+    return c;
+  }();
   std::size_t min_cluster_points = 300;  //!< smaller clusters are dropped [points]
-
+  //! The dissertation's pipeline (sec. 2.6.4) alone: plane, region of interest, flat-kernel
+  //! mean shift at 8 cm, the modes as candidates (no cues).
+  static TableTopOptions dissertation();
   //! Throws InvalidArgument naming the field and value.
   void validate() const;
 };
