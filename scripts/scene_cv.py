@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """Threshold choice for the table-top segmentation (docs/scene.md, "Choosing the defaults").
 
+Each configuration is named after its flags; "meanshift-8" is the dissertation's pipeline
+(`--plain`), "cues-6" the default since issue 16.
+
 Runs `mop eval-seg DIR --json --no-peers` for every candidate configuration on every data
 folder given (the mOSD learn half and synthetic `mop synth tabletop` folders), caches the JSON
 in --work, and reports:
@@ -88,17 +91,19 @@ def main():
     def kinds(summaries):
         return [k for k in summaries if k not in ("all", "other")]
 
-    def score_all(c):  # the choice: pooled recall over learn + the dev folders
-        s = [pooled(learn[c], subsets)]
+    def score_all(c):
+        """The choice: the worst recall over the mOSD learn subsets and the dev kinds (the goals
+        are per kind), ties broken by the mean of those recalls."""
+        s = [pooled(learn[c], [k])[0] for k in subsets]
         for f in dev:
-            s.append(pooled(dev[f][c], kinds(dev[f][c])))
-        return (sum(x[0] for x in s) / len(s), sum(x[1] for x in s) / len(s))
+            s += [pooled(dev[f][c], [k])[0] for k in kinds(dev[f][c])]
+        return (min(s), sum(s) / len(s))
 
     print("\n### Every configuration (recall per subset; mean IoU in the last column)\n")
     cols = [("learn", s) for s in subsets] + [(f, k) for f in args.dev for k in kinds(dev[f][args.configs[0]])] \
         + [(f, k) for f in args.test for k in kinds(test[f][args.configs[0]])]
     header = " | ".join(("learn " if f == "learn" else ("dev " if f in dev else "test ")) + k for f, k in cols)
-    print(f"| configuration | {header} | choice score (recall, mIoU) |")
+    print(f"| configuration | {header} | choice score (worst, mean recall on learn + dev) |")
     print("|---" * (len(cols) + 2) + "|")
     for c in args.configs:
         vals = []
