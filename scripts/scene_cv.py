@@ -2,7 +2,7 @@
 """Threshold choice for the table-top segmentation (docs/scene.md, "Choosing the defaults").
 
 Each configuration is named after its flags; "meanshift-8" is the dissertation's pipeline
-(`--plain`), "cues-6" the default since issue 16.
+(`--plain`), "cues-6-flat05" the default since issue 16.
 
 Runs `mop eval-seg DIR --json --no-peers` for every candidate configuration on every data
 folder given (the mOSD learn half and synthetic `mop synth tabletop` folders), caches the JSON
@@ -30,14 +30,18 @@ CONFIGS = {
     "meanshift-6": ["--plain", "--bandwidth", "0.06"],
     "convex-6": ["--plain", "--convex-merge", "--bandwidth", "0.06"],
     "convex-8": ["--plain", "--convex-merge", "--bandwidth", "0.08"],
-    "cues-8": ["--cues", "--bandwidth", "0.08"],
-    "cues-6": ["--cues", "--bandwidth", "0.06"],
-    "cues-7": ["--cues", "--bandwidth", "0.07"],
-    "cues-6-h10": ["--cues", "--bandwidth", "0.06", "--roi-min-height", "0.01"],
-    "cues-6-edge05": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.05"],
-    "cues-6-edge08": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.08"],
-    "cues-6-edge12": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.12"],
-    "cues-8-edge08": ["--cues", "--bandwidth", "0.08", "--color-edge", "0.08"],
+    "cues-8": ["--cues", "--bandwidth", "0.08", "--color-edge", "0"],
+    "cues-6": ["--cues", "--bandwidth", "0.06", "--color-edge", "0"],
+    "cues-7": ["--cues", "--bandwidth", "0.07", "--color-edge", "0"],
+    "cues-6-h10": ["--cues", "--bandwidth", "0.06", "--roi-min-height", "0.01", "--color-edge", "0"],
+    "cues-6-veto05": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.05", "--color-edge-veto"],
+    "cues-6-veto08": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.08", "--color-edge-veto"],
+    "cues-6-veto12": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.12", "--color-edge-veto"],
+    "cues-8-veto08": ["--cues", "--bandwidth", "0.08", "--color-edge", "0.08", "--color-edge-veto"],
+    "cues-6-flat05": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.05"],
+    "cues-6-flat08": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.08"],
+    "cues-6-flat12": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.12"],
+    "cues-8-flat08": ["--cues", "--bandwidth", "0.08", "--color-edge", "0.08"],
 }
 
 

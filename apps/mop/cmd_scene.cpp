@@ -182,18 +182,23 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
                   "this, 0 = off) merge too")
       ->capture_default_str();
   cmd->add_option("--color-edge", o.convex_merge.color_edge,
-                  "--convex-merge: colour edge veto, boundaries whose chromaticity differs by more than this "
-                  "(0-1.4, 0 = off) never merge")
+                  "--convex-merge: colour edge, flat boundaries whose chromaticity differs by more than this "
+                  "(0-1.4, 0 = off) do not merge")
       ->capture_default_str();
+  cmd->add_flag("--color-edge-veto", o.convex_merge.color_edge_veto,
+                "--color-edge: convex boundaries across the colour edge do not merge either");
 }
 
 // After parsing: --plain turns off the cues whose flags were not given and restores the
-// dissertation's bandwidth unless --bandwidth was given; the kernel name is parsed.
+// dissertation's bandwidth (and no colour edge) unless --bandwidth (--color-edge) was given;
+// the kernel name is parsed.
 TableTopOptions finalSceneOptions(const CLI::App* cmd, TableTopOptions o, const std::string& kernel, bool plain) {
   o.mean_shift.kernel = scene::meanShiftKernelFromString(kernel);
   if (!plain) return o;
   const bool cues = cmd->count("--cues") > 0;
-  if (cmd->count("--bandwidth") == 0) o.mean_shift.bandwidth = TableTopOptions::dissertation().mean_shift.bandwidth;
+  const TableTopOptions d = TableTopOptions::dissertation();
+  if (cmd->count("--bandwidth") == 0) o.mean_shift.bandwidth = d.mean_shift.bandwidth;
+  if (cmd->count("--color-edge") == 0) o.convex_merge.color_edge = d.convex_merge.color_edge;
   if (!cues && cmd->count("--convex-merge") == 0) o.convex_merge.enabled = false;
   if (!cues && cmd->count("--support-split") == 0) o.support_split.enabled = false;
   if (!cues && cmd->count("--container-merge") == 0) o.container_merge.enabled = false;

@@ -132,8 +132,9 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
       const bool flat = ni.dot(nj) >= cos_flat;
       const bool convex = (ni - nj).dot(c[i] - c[j]) > 0;
       const bool same_colour = colour_cue && (rgb[i] - rgb[j]).squaredNorm() < col2;
-      if (colour_edge && (chroma(i) - chroma(j)).squaredNorm() > edge2) continue;  // veto
-      if (flat || convex || same_colour) v.first += wt;
+      const bool colour_jump = colour_edge && (chroma(i) - chroma(j)).squaredNorm() > edge2;
+      if (colour_jump && o.color_edge_veto) continue;
+      if ((flat && !colour_jump) || convex || same_colour) v.first += wt;
     }
 
   // 4. Merge fragments whose boundary is mostly convex.

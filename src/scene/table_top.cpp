@@ -30,7 +30,8 @@ bool RegionOfInterest::contains(const Eigen::Vector3d& p) const {
 TableTopOptions TableTopOptions::dissertation() {
   TableTopOptions o;
   o.mean_shift = MeanShiftOptions{};  // 8 cm
-  o.convex_merge.enabled = o.support_split.enabled = o.container_merge.enabled = false;
+  o.convex_merge = ConvexMergeOptions{};  // off, and without the colour edge when turned on
+  o.support_split.enabled = o.container_merge.enabled = false;
   return o;
 }
 
@@ -61,6 +62,7 @@ Json toJson(const TableTopOptions& o) {
           {"flat_tolerance_deg", o.convex_merge.flat_tolerance_deg},
           {"min_convex_fraction", o.convex_merge.min_convex_fraction},
           {"color_edge", o.convex_merge.color_edge},
+          {"color_edge_veto", o.convex_merge.color_edge_veto},
           {"support_split", o.support_split.enabled},
           {"support_min_height", o.support_split.min_support_height},
           {"container_merge", o.container_merge.enabled},

@@ -25,11 +25,15 @@ struct ConvexMergeOptions {
   //! colours differ by less than this (Euclidean RGB distance, 0-441) still votes for merging
   //! (one object's concave parts, e.g. the inside of a bowl, share its colour).
   double color_tolerance = 0.0;
-  //! Colour edge veto (when bin colours are given and this is > 0): a boundary pair whose
-  //! chromaticities (r, g, b) / (r + g + b) differ by more than this (Euclidean, 0-1.4) never
-  //! votes for merging — two touching objects of different colours stay apart even where their
-  //! faces meet flush. Chromaticity, not RGB: the faces of one object differ in shading.
+  //! Colour edge (when bin colours are given and this is > 0): a *flat* boundary pair whose
+  //! chromaticities (r, g, b) / (r + g + b) differ by more than this (Euclidean, 0-1.4) does not
+  //! vote for merging — two touching objects of different colours whose faces meet flush stay
+  //! apart, while convex edges (one object's faces, often printed differently) still merge.
+  //! Chromaticity, not RGB: the faces of one object differ in shading.
   double color_edge = 0.0;
+  //! Veto instead (with color_edge > 0): pairs across a colour edge never vote for merging,
+  //! convex ones included.
+  bool color_edge_veto = false;
 
   //! Throws InvalidArgument naming the field and value.
   void validate() const;

@@ -40,7 +40,8 @@ struct RegionOfInterest {
 
 //! The defaults are the best general method found (docs/scene.md, "Choosing the defaults":
 //! leave-one-subset-out on mOSD learn and synthetic scenes of every kind): mean shift at 6 cm
-//! with the three cues beyond the dissertation (convex merge, support split, container merge).
+//! with the three cues beyond the dissertation (convex merge with the colour edge on flat
+//! boundaries, support split, container merge).
 //! `dissertation()` gives the pipeline of sec. 2.6.4 alone (8 cm, no cues).
 struct TableTopOptions {
   PlaneOptions plane;
@@ -55,6 +56,7 @@ struct TableTopOptions {
   ConvexMergeOptions convex_merge = [] {
     ConvexMergeOptions c;
     c.enabled = true;
+    c.color_edge = 0.05;  // flat boundaries across a colour edge do not merge (docs/scene.md)
     return c;
   }();
   //! Beyond the dissertation, on by default (refine.hpp): split objects standing on others at
