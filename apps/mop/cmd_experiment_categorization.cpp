@@ -18,6 +18,7 @@
 #include "mop/features/extraction.hpp"
 #include "mop/features/registry.hpp"
 #include "mop/io/pcd.hpp"
+#include "mop/scene/segmentation_eval.hpp"
 
 namespace fs = std::filesystem;
 
@@ -70,17 +71,16 @@ std::vector<RealView> readRealMosd(const std::string& dir, const std::vector<std
       cv::Mat color(h, w, CV_8UC3), points(h, w, CV_32FC3);
       cv::Mat object(h, w, CV_32S, cv::Scalar(0));
       std::set<int> ids;
+      const std::vector<int> object_of = scene::mosdObjectIds(lc.labels);  // the one mOSD decoding
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
           const auto i = static_cast<std::size_t>(y * w + x);
           const auto& p = cloud[i];
           color.at<cv::Vec3b>(y, x) = cv::Vec3b(p.b, p.g, p.r);
           points.at<cv::Vec3f>(y, x) = cv::Vec3f(p.x, p.y, p.z);
-          // mOSD: labels 20-29 are the parts of object 2, 30-39 of object 3, ... (README).
-          const std::uint32_t l = lc.labels[i];
-          if (l >= 20) {
-            object.at<int>(y, x) = static_cast<int>(l / 10);
-            ids.insert(static_cast<int>(l / 10));
+          if (object_of[i] >= 1) {
+            object.at<int>(y, x) = object_of[i];
+            ids.insert(object_of[i]);
           }
         }
       for (int id : ids) {

@@ -1,6 +1,7 @@
 // mop scene CLOUD|FRAME [--model MODEL] [--json] [--out DIR]: object candidates in a table-top
 // scene (sec. 2.6.4), labelled by a classifier model when one is given (Fig. 23).
-// mop eval-seg DIR [--json]: the scene pipeline and two PCL peers scored on labelled mOSD clouds.
+// mop eval-seg DIR [--json]: the scene pipeline and two PCL peers scored on labelled clouds (mOSD,
+// mop synth tabletop) by scene::evaluateSegmentation.
 
 #include <algorithm>
 #include <chrono>
@@ -362,7 +363,8 @@ void runEvalSeg(const std::string& path, const scene::EvaluateSegmentationOption
 
 void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
   auto* cmd = app.add_subcommand("scene", "object candidates in a table-top scene: plane RANSAC, "
-                                          "region of interest, mean-shift clustering (sec. 2.6.4)");
+                                          "region of interest, mean-shift clustering (sec. 2.6.4) and, by "
+                                          "default, convex merge, support split and container merge");
   struct Args {
     std::string path, out, model, mode, kernel = "flat";
     bool json = false, plain = false;
@@ -388,7 +390,7 @@ void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
 
 void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = app.add_subcommand(
-      "eval-seg", "score the scene segmentation and PCL peers on labelled mOSD clouds");
+      "eval-seg", "score the scene segmentation and PCL peers on labelled clouds (mOSD, mop synth tabletop)");
   struct Args {
     std::string path, kernel = "flat";
     bool json = false, no_peers = false, details = false, plain = false;
