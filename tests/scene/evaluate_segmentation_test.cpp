@@ -153,3 +153,31 @@ TEST(SceneCli, GarbageFileIsAnErrorNamingIt) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Json::parse(r.out)["clouds"][0]["found"], 2);
 }
+
+TEST(SceneCli, SynthTabletopScenesAreScoredByEvalSegWithTheirKind) {
+  TempDir tmp("mop_synth_tabletop");
+  const std::string dir = tmp.path() + "/scenes";
+  auto r = test::runMop("-q synth tabletop --scenes 2 --kind cylinders --seed 3 --out " + dir + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json doc = Json::parse(r.out);
+  EXPECT_EQ(doc["format"], "mop-tabletop-dataset");
+  EXPECT_EQ(doc["kind"], "cylinders");
+  EXPECT_EQ(doc["scenes"].size(), 2u);
+  EXPECT_EQ(Json::parse(readTextFile(dir + "/dataset.json")), doc);
+  r = test::runMop("-q eval-seg " + dir + " --json --no-peers");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json e = Json::parse(r.out);
+  ASSERT_EQ(e["clouds"].size(), 2u);
+  EXPECT_EQ(e["clouds"][0]["file"], "cylinders0.pcd");
+  EXPECT_EQ(e["clouds"][0]["subset"], "cylinders");
+  std::size_t objects = 0;
+  for (const auto& s : doc["scenes"]) objects += s["objects"].size();
+  EXPECT_EQ(e["summary"]["cylinders"]["objects"].get<std::size_t>(), objects);  // every placed object is seen
+  // Bad usage: exit 2 naming the option; nothing written.
+  r = test::runMop("-q synth tabletop --scenes 1 --kind shelves --out " + tmp.path() + "/bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("shelves"), std::string::npos) << r.err;
+  r = test::runMop("-q synth tabletop --scenes 1 --sensor tof --out " + tmp.path() + "/bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(tmp.path() + "/bad"));
+}
