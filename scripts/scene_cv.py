@@ -2,7 +2,7 @@
 """Threshold choice for the table-top segmentation (docs/scene.md, "Choosing the defaults").
 
 Each configuration is named after its flags; "meanshift-8" is the dissertation's pipeline
-(`--plain`), "cues-6-flat05" the default since issue 16.
+(`--plain`), "cues-6-flat05-fp92" the default since issue 16.
 
 Runs `mop eval-seg DIR --json --no-peers` for every candidate configuration on every data
 folder given (the mOSD learn half and synthetic `mop synth tabletop` folders), caches the JSON
@@ -42,6 +42,13 @@ CONFIGS = {
     "cues-6-flat08": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.08"],
     "cues-6-flat12": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.12"],
     "cues-8-flat08": ["--cues", "--bandwidth", "0.08", "--color-edge", "0.08"],
+    "cues-6-flat05-fp92": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.05", "--footprint-split"],
+    "cues-6-flat05-fp85": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.05", "--footprint-split",
+                           "--footprint-solidity", "0.85"],
+    "cues-6-flat05-fp92-neck50": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.05", "--footprint-split",
+                                  "--footprint-neck", "0.5"],
+    "cues-6-flat05-fp92-neck60": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.05", "--footprint-split",
+                                  "--footprint-neck", "0.6"],
 }
 
 

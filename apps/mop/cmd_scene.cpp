@@ -152,8 +152,8 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
                   "--convex-merge: merge when this share of the boundary is convex or flat")
       ->capture_default_str();
   cmd->add_flag("--plain", plain,
-                "the dissertation's pipeline alone (sec. 2.6.4): mean shift at 8 cm, no cues; --bandwidth and the "
-                "cue flags given with it still apply");
+                "the dissertation's pipeline alone (sec. 2.6.4): mean shift at 8 cm, no cues, no colour edge, no "
+                "footprint split; --bandwidth and the cue flags given with it still apply");
   cmd->add_flag_callback(
       "--cues",
       [&o] {
@@ -186,6 +186,16 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
                   "--convex-merge: colour edge, flat boundaries whose chromaticity differs by more than this "
                   "(0-1.4, 0 = off) do not merge")
       ->capture_default_str();
+  cmd->add_flag("--footprint-split", o.footprint_split.enabled,
+                "beyond the dissertation (on by default): cut clusters whose top-view footprint has a neck "
+                "(objects side by side in contact)");
+  cmd->add_option("--footprint-solidity", o.footprint_split.max_solidity,
+                  "--footprint-split: only footprints whose area / convex hull area is below this")
+      ->capture_default_str();
+  cmd->add_option("--footprint-neck", o.footprint_split.neck_ratio,
+                  "--footprint-split: also cut where the footprint's width along its major axis falls below this "
+                  "share of its widest parts (0 = off)")
+      ->capture_default_str();
   cmd->add_flag("--color-edge-veto", o.convex_merge.color_edge_veto,
                 "--color-edge: convex boundaries across the colour edge do not merge either");
 }
@@ -203,6 +213,7 @@ TableTopOptions finalSceneOptions(const CLI::App* cmd, TableTopOptions o, const 
   if (!cues && cmd->count("--convex-merge") == 0) o.convex_merge.enabled = false;
   if (!cues && cmd->count("--support-split") == 0) o.support_split.enabled = false;
   if (!cues && cmd->count("--container-merge") == 0) o.container_merge.enabled = false;
+  if (cmd->count("--footprint-split") == 0) o.footprint_split.enabled = false;
   return o;
 }
 

@@ -31,7 +31,7 @@ TableTopOptions TableTopOptions::dissertation() {
   TableTopOptions o;
   o.mean_shift = MeanShiftOptions{};  // 8 cm
   o.convex_merge = ConvexMergeOptions{};  // off, and without the colour edge when turned on
-  o.support_split.enabled = o.container_merge.enabled = false;
+  o.support_split.enabled = o.container_merge.enabled = o.footprint_split.enabled = false;
   return o;
 }
 
@@ -42,6 +42,7 @@ void TableTopOptions::validate() const {
   convex_merge.validate();
   support_split.validate();
   container_merge.validate();
+  footprint_split.validate();
   requireField(min_cluster_points >= 1, "TableTopOptions.min_cluster_points", min_cluster_points,
                "must be >= 1");
 }
@@ -66,7 +67,8 @@ Json toJson(const TableTopOptions& o) {
           {"support_split", o.support_split.enabled},
           {"support_min_height", o.support_split.min_support_height},
           {"container_merge", o.container_merge.enabled},
-          {"container_gap", o.container_merge.bridge_radius}};
+          {"container_gap", o.container_merge.bridge_radius},
+          {"footprint_split", o.footprint_split.enabled}};
 }
 
 namespace {
@@ -141,7 +143,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     bin_label = mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
                                      o.convex_merge, rgb);
   }
-  if (o.support_split.enabled || o.container_merge.enabled) {  // optional, in table coordinates
+  if (o.support_split.enabled || o.container_merge.enabled || o.footprint_split.enabled) {  // optional, in table coordinates
     const std::size_t nb = ms.bin_centres.size();
     const Eigen::Affine3f T = T_camera_in_table.cast<float>();
     std::vector<Eigen::Vector3f> c_table(nb);
@@ -164,9 +166,10 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
       bin_label = mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label,
                                       o.container_merge);
     }
+    if (o.footprint_split.enabled) bin_label = splitAtFootprintNecks(c_table, bin_label, o.footprint_split);
   }
-  const bool relabelled =
-      o.convex_merge.enabled || o.support_split.enabled || o.container_merge.enabled;
+  const bool relabelled = o.convex_merge.enabled || o.support_split.enabled || o.container_merge.enabled ||
+                          o.footprint_split.enabled;
   std::vector<int> label = ms.labels;
   std::vector<Eigen::Vector3d> mode = ms.modes;
   if (relabelled) {

@@ -22,6 +22,7 @@
 #include "mop/sim/model.hpp"
 #include "mop/sim/object_set.hpp"
 #include "mop/sim/renderer.hpp"
+#include "mop/io/pcd.hpp"
 #include "mop/sim/tabletop.hpp"
 
 using namespace mop;
@@ -171,19 +172,22 @@ sim::ArrangedObject primitive(const std::string& json, double x, double y, doubl
   return a;
 }
 
-std::vector<scene::ObjectMatch> segmentArrangement(const sim::TableTopArrangement& a, std::uint64_t seed) {
+std::vector<scene::ObjectMatch> segmentArrangement(const sim::TableTopArrangement& a, std::uint64_t seed,
+                                                   const scene::TableTopOptions& options = {}) {
   sim::Renderer renderer;
   const sim::TableTopRig rig;
   const sim::TableTopSample s = rig.render(renderer, a, seed);
+  if (const char* dump = std::getenv("MOP_DUMP_PCD")) mop::io::writePcd(dump, *s.cloud, s.labels);
   std::vector<std::vector<int>> candidates;
-  for (const auto& c : scene::segmentTableTop(*s.cloud).candidates) candidates.push_back(c.indices);
+  for (const auto& c : scene::segmentTableTop(*s.cloud, options).candidates) candidates.push_back(c.indices);
   return scene::matchObjects(scene::mosdObjectIds(s.labels), candidates);
 }
 
 }  // namespace
 
-void expectEachObjectFound(const sim::TableTopArrangement& a, const std::string& what) {
-  const std::vector<scene::ObjectMatch> m = segmentArrangement(a, 5);
+void expectEachObjectFound(const sim::TableTopArrangement& a, const std::string& what,
+                           const scene::TableTopOptions& options = {}) {
+  const std::vector<scene::ObjectMatch> m = segmentArrangement(a, 5, options);
   ASSERT_EQ(m.size(), a.objects.size()) << what;
   for (const auto& o : m) {
     std::cout << "[ sim scene ] " << what << " object " << o.id << ": best IoU " << o.best_iou << " (" << o.verdict
@@ -205,10 +209,7 @@ TEST(SimulatedTableTop, DefaultSeparatesACubeOnABox) {
   expectEachObjectFound(stack, "cube on a box");
 }
 
-// Not met yet (issue 16): two 8 cm cylinders touching side by side are one candidate (best IoU
-// 0.494 each, "under"): mean shift at 6-8 cm has one mode over both; at 4 cm it separates them
-// but the convex merge joins them again. See docs/scene.md, "Open".
-TEST(SimulatedTableTop, DISABLED_DefaultSeparatesTwoTouchingCylinders) {
+sim::TableTopArrangement touchingCylinders() {
   const sim::TableTopRig rig;
   sim::TableTopArrangement pair;
   // Two cylinders of radius 4 cm, 8 cm apart: touching side by side, across the view.
@@ -217,5 +218,21 @@ TEST(SimulatedTableTop, DISABLED_DefaultSeparatesTwoTouchingCylinders) {
         "material":{"color":[0.7,0.7,0.2]}}]})", k == 0 ? -0.04 : 0.04, 0, 0));
   pair.objects[1].touching = 0;
   pair.T_camera_in_world = rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
-  expectEachObjectFound(pair, "touching cylinders");
+  return pair;
+}
+
+// Mean shift at 6-8 cm has one mode over both cylinders and no convex or colour boundary parts
+// them; seen from above their footprint (two discs) narrows to a point at the contact, where
+// the footprint split's neck cut (FootprintSplitOptions::neck_ratio) separates them.
+TEST(SimulatedTableTop, FootprintNeckSeparatesTwoTouchingCylinders) {
+  scene::TableTopOptions o;
+  o.footprint_split.neck_ratio = 0.5;
+  expectEachObjectFound(touchingCylinders(), "touching cylinders, neck cut", o);
+}
+
+// Not met by the default (issue 16): the neck cut is off by default because it costs real
+// cylinders on mOSD learn (0.974 -> 0.921, docs/scene.md); without it the two cylinders are one
+// candidate (best IoU 0.494 each, "under").
+TEST(SimulatedTableTop, DISABLED_DefaultSeparatesTwoTouchingCylinders) {
+  expectEachObjectFound(touchingCylinders(), "touching cylinders");
 }

@@ -14,6 +14,7 @@
 #include "mop/core/json.hpp"
 #include "mop/core/point_cloud.hpp"
 #include "mop/scene/convex_merge.hpp"
+#include "mop/scene/footprint_split.hpp"
 #include "mop/scene/mean_shift.hpp"
 #include "mop/scene/refine.hpp"
 #include "mop/scene/supporting_plane.hpp"
@@ -40,8 +41,8 @@ struct RegionOfInterest {
 
 //! The defaults are the best general method found (docs/scene.md, "Choosing the defaults":
 //! leave-one-subset-out on mOSD learn and synthetic scenes of every kind): mean shift at 6 cm
-//! with the three cues beyond the dissertation (convex merge with the colour edge on flat
-//! boundaries, support split, container merge).
+//! with the cues beyond the dissertation (convex merge with the colour edge on flat
+//! boundaries, support split, container merge, footprint split).
 //! `dissertation()` gives the pipeline of sec. 2.6.4 alone (8 cm, no cues).
 struct TableTopOptions {
   PlaneOptions plane;
@@ -70,6 +71,13 @@ struct TableTopOptions {
   //! with its outside across the rim. Applied after the support split.
   ContainerMergeOptions container_merge = [] {
     ContainerMergeOptions c;
+    c.enabled = true;
+    return c;
+  }();
+  //! Beyond the dissertation, on by default (footprint_split.hpp): cut clusters whose top-view
+  //! footprint has a neck (objects side by side in contact). Applied last.
+  FootprintSplitOptions footprint_split = [] {
+    FootprintSplitOptions c;
     c.enabled = true;
     return c;
   }();
