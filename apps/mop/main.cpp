@@ -69,10 +69,12 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerInfoCommand(app, g);
   registerReportCommand(app, g);
   registerBenchRenderCommand(app, g);
+  registerBenchSceneCommand(app, g);
   registerSynthTurntableCommand(app, g);
   registerSceneCommand(app, g);
   registerTrainCommand(app, g);
   registerSynthInhandCommand(app, g);
+  registerSynthTabletopCommand(app, g);
 }
 
 StepRun runMopStep(std::vector<std::string> args, const GlobalOptions& g) {

@@ -27,6 +27,14 @@ bool RegionOfInterest::contains(const Eigen::Vector3d& p) const {
          p.z() > min_height && p.z() <= max_height;
 }
 
+TableTopOptions TableTopOptions::dissertation() {
+  TableTopOptions o;
+  o.mean_shift = MeanShiftOptions{};  // 8 cm
+  o.convex_merge = ConvexMergeOptions{};  // off, and without the colour edge when turned on
+  o.support_split.enabled = o.container_merge.enabled = o.footprint_split.enabled = false;
+  return o;
+}
+
 void TableTopOptions::validate() const {
   plane.validate();
   roi.validate();
@@ -34,8 +42,33 @@ void TableTopOptions::validate() const {
   convex_merge.validate();
   support_split.validate();
   container_merge.validate();
+  footprint_split.validate();
   requireField(min_cluster_points >= 1, "TableTopOptions.min_cluster_points", min_cluster_points,
                "must be >= 1");
+}
+
+Json toJson(const TableTopOptions& o) {
+  return {{"bandwidth", o.mean_shift.bandwidth},
+          {"kernel", toString(o.mean_shift.kernel)},
+          {"bin_size", o.mean_shift.bin_size},
+          {"seed_spacing", o.mean_shift.seed_spacing},
+          {"min_points", o.min_cluster_points},
+          {"plane_threshold", o.plane.distance_threshold},
+          {"roi", {o.roi.size_x, o.roi.size_y, o.roi.min_height, o.roi.max_height}},
+          {"seed", o.plane.seed},
+          {"convex_merge", o.convex_merge.enabled},
+          {"color_tolerance", o.convex_merge.color_tolerance},
+          {"connect_radius", o.convex_merge.connect_radius},
+          {"normal_radius", o.convex_merge.normal_radius},
+          {"flat_tolerance_deg", o.convex_merge.flat_tolerance_deg},
+          {"min_convex_fraction", o.convex_merge.min_convex_fraction},
+          {"color_edge", o.convex_merge.color_edge},
+          {"color_edge_veto", o.convex_merge.color_edge_veto},
+          {"support_split", o.support_split.enabled},
+          {"support_min_height", o.support_split.min_support_height},
+          {"container_merge", o.container_merge.enabled},
+          {"container_gap", o.container_merge.bridge_radius},
+          {"footprint_split", o.footprint_split.enabled}};
 }
 
 namespace {
@@ -99,7 +132,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
   if (o.convex_merge.enabled) {  // optional: fragments re-merged across convex boundaries
     const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
     std::vector<Eigen::Vector3f> rgb;
-    if (o.convex_merge.color_tolerance > 0) {  // mean colour of every bin
+    if (o.convex_merge.color_tolerance > 0 || o.convex_merge.color_edge > 0) {  // mean colour of every bin
       rgb.assign(ms.bin_centres.size(), Eigen::Vector3f::Zero());
       for (std::size_t k = 0; k < roi_index.size(); ++k) {
         const auto& p = cloud[roi_index[k]];
@@ -110,7 +143,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     bin_label = mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
                                      o.convex_merge, rgb);
   }
-  if (o.support_split.enabled || o.container_merge.enabled) {  // optional, in table coordinates
+  if (o.support_split.enabled || o.container_merge.enabled || o.footprint_split.enabled) {  // optional, in table coordinates
     const std::size_t nb = ms.bin_centres.size();
     const Eigen::Affine3f T = T_camera_in_table.cast<float>();
     std::vector<Eigen::Vector3f> c_table(nb);
@@ -133,9 +166,10 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
       bin_label = mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label,
                                       o.container_merge);
     }
+    if (o.footprint_split.enabled) bin_label = splitAtFootprintNecks(c_table, bin_label, o.footprint_split);
   }
-  const bool relabelled =
-      o.convex_merge.enabled || o.support_split.enabled || o.container_merge.enabled;
+  const bool relabelled = o.convex_merge.enabled || o.support_split.enabled || o.container_merge.enabled ||
+                          o.footprint_split.enabled;
   std::vector<int> label = ms.labels;
   std::vector<Eigen::Vector3d> mode = ms.modes;
   if (relabelled) {
