@@ -72,6 +72,7 @@ active::ActionPlannerOptions RecognizerArgs::planner() const {
   p.search = search == "grid" ? active::CandidateSearch::kGrid : active::CandidateSearch::kRecursiveRaster;
   p.criterion = criterion == "entropy" ? active::PlanningCriterion::kExpectedEntropy
                                        : active::PlanningCriterion::kVariance;
+  p.mixture_prediction_max_keyframes = mixture_prediction;
   p.validate();
   return p;
 }
@@ -106,6 +107,10 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
       ->check(CLI::IsMember({"mixture", "interpolated"}))->capture_default_str();
   cmd->add_option("--motion-noise", r.motion_noise_deg, "particle motion noise per angle [deg] (Eq. 20)")
       ->check(CLI::Range(0.0, 45.0))->capture_default_str();
+  cmd->add_option("--mixture-prediction", r.mixture_prediction,
+                  "expected-entropy planner: predict with the keyframe mixture while the memory has at "
+                  "most this many keyframes (keeps their n x n distances); 0 = interpolated views")
+      ->check(CLI::Range(0, 20000))->capture_default_str();
   cmd->add_option("--knn-k", r.knn_k, "neighbours of the kNN baseline (sec. 3.6: 3)")
       ->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--stop-entropy", r.stop_entropy,

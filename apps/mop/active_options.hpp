@@ -23,6 +23,7 @@ struct RecognizerArgs {
   std::string search = "raster", criterion = "entropy", resampling = "current", observation = "mixture";
   double sigma = 0, tail_dof = 3, redraw = 0.02, motion_noise_deg = 3;
   int knn_k = 3;
+  int mixture_prediction = 0;
   double stop_entropy = 0;
   active::ParticleFilterOptions filter() const;
   active::ActionPlannerOptions planner() const;

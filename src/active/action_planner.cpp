@@ -72,6 +72,8 @@ void ActionPlannerOptions::validate() const {
                sampled_observations, "must be >= 1");
   requireField(alpha >= 0, "ActionPlannerOptions.alpha", alpha, "must be >= 0");
   requireField(beta >= 0, "ActionPlannerOptions.beta", beta, "must be >= 0");
+  requireField(mixture_prediction_max_keyframes >= 0, "ActionPlannerOptions.mixture_prediction_max_keyframes",
+               mixture_prediction_max_keyframes, "must be >= 0");
 }
 
 ActionPlanner::ActionPlanner(const ActionPlannerOptions& options)
@@ -144,6 +146,59 @@ double ActionPlanner::varianceUtility(const ParticleFilter& f, const std::vector
   return options_.alpha * (all_pairs - within) + options_.beta * within;
 }
 
+double ActionPlanner::mixtureEntropyUtility(const ParticleFilter& f, const std::vector<int>& idx,
+                                            double dt, double dp) {
+  // Eq. (27)-(29) with the filter's own observation model: each sampled observation z_m is a
+  // keyframe drawn from the mixture of a moved hypothesis, and every hypothesis rates it by its
+  // mixture likelihood Σ_e w_e f(‖F_e − z_m‖), from the precomputed keyframe distances.
+  const ViewEstimateMap& map = f.map();
+  const int K = map.objectCount();
+  const int M = static_cast<int>(draws_.size());
+  const std::vector<float>& D = map.keyframePairDistances();
+  const auto n_kf = static_cast<std::size_t>(map.keyframeCount());
+  std::vector<int> cell(idx.size(), -1), inside;
+  for (std::size_t r = 0; r < idx.size(); ++r) {
+    const Particle& p = f.particles()[static_cast<std::size_t>(idx[r])];
+    const Viewpoint v = p.viewpoint.moved(dt, dp);
+    if (!map.inRegion(v)) continue;
+    cell[r] = map.cellOf(p.object, v);
+    inside.push_back(static_cast<int>(r));
+  }
+  if (inside.empty()) return 0.0;
+  const double outside = f.likelihoodOfDistance(f.options().outside_distance);
+  double expected = 0;
+  Eigen::VectorXd P(K);
+  for (int m = 0; m < M; ++m) {
+    const auto pick = std::min(static_cast<std::size_t>(draws_[static_cast<std::size_t>(m)] * inside.size()), inside.size() - 1);
+    const int c = cell[static_cast<std::size_t>(inside[pick])];
+    // The keyframe of that cell's mixture at the second uniform number.
+    double u = draws2_[static_cast<std::size_t>(m)], acc = 0;
+    int k = map.entryKeyframe(map.cellBegin(c));
+    for (int e = map.cellBegin(c); e < map.cellEnd(c); ++e) {
+      acc += map.entryWeight(e);
+      k = map.entryKeyframe(e);
+      if (u <= acc) break;
+    }
+    const float* dk = &D[static_cast<std::size_t>(k) * n_kf];
+    P.setZero();
+    for (std::size_t r = 0; r < idx.size(); ++r) {
+      const int obj = f.particles()[static_cast<std::size_t>(idx[r])].object;
+      if (cell[r] < 0) {
+        P[obj] += outside;
+        continue;
+      }
+      double l = 0;
+      for (int e = map.cellBegin(cell[r]); e < map.cellEnd(cell[r]); ++e)
+        l += map.entryWeight(e) * f.likelihoodOfDistance(dk[static_cast<std::size_t>(map.entryKeyframe(e))]);
+      P[obj] += l;
+    }
+    const double s = P.sum();
+    if (s > 0) P /= s;
+    expected += entropyOf(P) / M;
+  }
+  return current_entropy_ - expected;
+}
+
 double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<int>& idx,
                                      double dt, double dp) {
   // Eq. (27)-(29): expected entropy after the action, observations z_m sampled from V_est at the
@@ -211,11 +266,15 @@ PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint&
     current_entropy_ = filter.entropy();  // H_t of Eq. (25), once per plan
     draws_.resize(static_cast<std::size_t>(options_.sampled_observations));
     for (double& u : draws_) u = rng_.uniform(0, 1);
+    draws2_.resize(draws_.size());
+    for (double& u : draws2_) u = rng_.uniform(0, 1);
+    const bool mixture = filter.options().observation == ObservationModel::kKeyframeMixture &&
+                         filter.map().keyframeCount() <= options_.mixture_prediction_max_keyframes;
     auto utility = [&](const Viewpoint& t) {
       if (angleBetween(t, current) < options_.min_move) return -std::numeric_limits<double>::infinity();
       const double dt = t.theta - current.theta, dp = wrapAngle(t.phi - current.phi);
-      return options_.criterion == PlanningCriterion::kVariance ? varianceUtility(filter, idx, dt, dp)
-                                                                : entropyUtility(filter, idx, dt, dp);
+      if (options_.criterion == PlanningCriterion::kVariance) return varianceUtility(filter, idx, dt, dp);
+      return mixture ? mixtureEntropyUtility(filter, idx, dt, dp) : entropyUtility(filter, idx, dt, dp);
     };
     if (options_.search == CandidateSearch::kRecursiveRaster) {
       RasterSearchResult r = recursiveRasterSearch(reachable, options_.raster, utility);

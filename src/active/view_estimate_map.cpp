@@ -220,6 +220,19 @@ double ViewEstimateMap::mixtureOfCell(int c, const std::vector<double>& f) const
   return s;
 }
 
+const std::vector<float>& ViewEstimateMap::keyframePairDistances() const {
+  std::call_once(pair_once_, [this] {
+    const Eigen::Index n = kf_features_.rows();
+    const Eigen::MatrixXf G = kf_features_ * kf_features_.transpose();
+    pair_distances_.resize(static_cast<std::size_t>(n * n));
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j)
+        pair_distances_[static_cast<std::size_t>(i * n + j)] =
+            std::sqrt(std::max(kf_sqnorm_[i] + kf_sqnorm_[j] - 2 * G(i, j), 0.0f));
+  });
+  return pair_distances_;
+}
+
 int ViewEstimateMap::cellIndex(const Viewpoint& v) const {
   const Viewpoint c = options_.region.clamp(v);
   const ViewRegion& r = options_.region;

@@ -92,7 +92,7 @@ cv::Mat heatmapPanel(const TrialStep& s, const ViewRegion& region) {
   };
   cv::circle(panel, pixel(s.viewpoint), 7, cv::Scalar(255, 255, 255), 2);
   if (!s.utility.empty()) cv::drawMarker(panel, pixel(s.target), cv::Scalar(0, 0, 0), cv::MARKER_CROSS, 16, 2);
-  cv::putText(panel, "utility (theta down, phi across)", {4, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+  cv::putText(panel, "utility: theta down, phi across", {4, panel.rows - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
               cv::Scalar(255, 255, 255), 1);
   return panel;
 }
@@ -100,16 +100,16 @@ cv::Mat heatmapPanel(const TrialStep& s, const ViewRegion& region) {
 cv::Mat barsPanel(const TrialStep& s, const std::vector<std::string>& names, int truth) {
   const int n = static_cast<int>(s.probabilities.size());
   const int row = std::max(10, std::min(22, (kPanel - 20) / std::max(n, 1)));
-  cv::Mat panel(std::max(kPanel, 20 + row * n), 260, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat panel(std::max(kPanel, 20 + row * n), 340, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(panel, "P(object), H = " + std::to_string(s.entropy).substr(0, 5), {4, 14},
               cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1);
   for (int k = 0; k < n; ++k) {
     const int y = 20 + k * row;
     const int w = static_cast<int>(std::lround(150 * s.probabilities[k]));
     const cv::Scalar col = k == truth ? cv::Scalar(60, 160, 60) : cv::Scalar(180, 120, 60);
-    cv::rectangle(panel, {100, y + 1}, {100 + std::max(w, 1), y + row - 2}, col, cv::FILLED);
+    cv::rectangle(panel, {180, y + 1}, {180 + std::max(w, 1), y + row - 2}, col, cv::FILLED);
     const std::string label = k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)] : std::to_string(k);
-    cv::putText(panel, label.substr(0, 14), {4, y + row - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1);
+    cv::putText(panel, label.substr(0, 26), {4, y + row - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1);
   }
   return panel;
 }

@@ -58,6 +58,11 @@ struct ActionPlannerOptions {
   double candidate_step = deg2rad(10.0);  //!< kGrid: spacing of candidate target viewpoints [rad]
   int sampled_particles = 300;  //!< M̂: particles drawn ∝ w to evaluate a candidate (sec. 3.6: 300)
   int sampled_observations = 16;  //!< M of Eq. (27) for the entropy criterion
+  //! Expected-entropy predictions from the keyframe mixture (sampled observations are keyframes
+  //! drawn from the mixture at the moved hypotheses, rated with the filter's mixture likelihood)
+  //! instead of the interpolated views; used while the memory has at most this many keyframes
+  //! (it keeps their n × n distances), 0 = never.
+  int mixture_prediction_max_keyframes = 0;
   double alpha = 1.0;  //!< κ for pairs of hypotheses on different objects (Eq. 31)
   double beta = 0.1;   //!< κ for pairs on the same object (Eq. 31)
   double min_move = deg2rad(5.0);  //!< candidates closer than this to the current view are skipped
@@ -86,9 +91,12 @@ class ActionPlanner {
                          double dp) const;
   double entropyUtility(const ParticleFilter& f, const std::vector<int>& idx, double dt,
                         double dp);
+  double mixtureEntropyUtility(const ParticleFilter& f, const std::vector<int>& idx, double dt,
+                               double dp);
   ActionPlannerOptions options_;
   Rng rng_;
   std::vector<double> draws_;  // uniform numbers picking the sampled observations of one plan
+  std::vector<double> draws2_;  // … and the keyframe of a hypothesis' mixture (mixture predictions)
   double current_entropy_ = 0;  // H_t of the plan under way
 };
 

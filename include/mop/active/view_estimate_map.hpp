@@ -12,6 +12,7 @@
 //! so the average of neighbouring keyframes resembles none of them.
 
 #include <Eigen/Core>
+#include <mutex>
 #include <vector>
 
 #include "mop/active/object_memory.hpp"
@@ -80,6 +81,14 @@ class ViewEstimateMap {
   int cellOf(int o, const Viewpoint& v) const { return o * nt_ * np_ + cellIndex(v); }
   int cells() const { return objects_ * nt_ * np_; }
   double mixtureOfCell(int cell, const std::vector<double>& f) const;
+  //! The mixture entries of one cell: keyframe indices and weights (summing to 1).
+  int cellBegin(int cell) const { return cell_start_[static_cast<std::size_t>(cell)]; }
+  int cellEnd(int cell) const { return cell_start_[static_cast<std::size_t>(cell) + 1]; }
+  int entryKeyframe(int e) const { return cell_kf_[static_cast<std::size_t>(e)]; }
+  float entryWeight(int e) const { return cell_w_[static_cast<std::size_t>(e)]; }
+  //! Distances between all pairs of keyframes (row-major n × n), computed on first use and
+  //! shared by every user of the map (thread-safe); for the planner's mixture predictions.
+  const std::vector<float>& keyframePairDistances() const;
 
  private:
   int cellIndex(const Viewpoint& v) const;
@@ -94,6 +103,8 @@ class ViewEstimateMap {
   // of cell_kf_ (global keyframe index) and cell_w_ (weights summing to 1).
   std::vector<int> cell_start_, cell_kf_;
   std::vector<float> cell_w_;
+  mutable std::once_flag pair_once_;
+  mutable std::vector<float> pair_distances_;
 };
 
 }  // namespace mop::active
