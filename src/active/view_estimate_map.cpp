@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -44,6 +45,20 @@ void interpolateKeyframes(const std::vector<Keyframe>& kfs, const Viewpoint& v, 
   }
 }
 
+// rms, median and the distances themselves from leave-one-out squared distances.
+ObservationSpread spreadOfSquaredDistances(std::vector<double> d2) {
+  ObservationSpread out;
+  out.samples = static_cast<int>(d2.size());
+  for (double v : d2) out.distances.push_back(static_cast<float>(std::sqrt(v)));
+  if (d2.empty()) return out;
+  double sum = 0;
+  for (double v : d2) sum += v;
+  out.rms = std::sqrt(sum / d2.size());
+  std::nth_element(d2.begin(), d2.begin() + d2.size() / 2, d2.end());
+  out.median = std::sqrt(d2[d2.size() / 2]);
+  return out;
+}
+
 }  // namespace
 
 double ObservationSpread::scale(double nu) const {
@@ -83,16 +98,7 @@ ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k) {
       d2.push_back(s);
     }
   }
-  ObservationSpread out;
-  out.samples = static_cast<int>(d2.size());
-  for (double v : d2) out.distances.push_back(static_cast<float>(std::sqrt(v)));
-  if (d2.empty()) return out;
-  double sum = 0;
-  for (double v : d2) sum += v;
-  out.rms = std::sqrt(sum / d2.size());
-  std::nth_element(d2.begin(), d2.begin() + d2.size() / 2, d2.end());
-  out.median = std::sqrt(d2[d2.size() / 2]);
-  return out;
+  return spreadOfSquaredDistances(std::move(d2));
 }
 
 ObservationSpread estimateMixtureSpread(const ObjectMemory& memory, double neighbourhood) {
@@ -117,16 +123,7 @@ ObservationSpread estimateMixtureSpread(const ObjectMemory& memory, double neigh
       d2.push_back(best < 1e300 ? best : nearest_d2);
     }
   }
-  ObservationSpread out;
-  out.samples = static_cast<int>(d2.size());
-  for (double v : d2) out.distances.push_back(static_cast<float>(std::sqrt(v)));
-  if (d2.empty()) return out;
-  double sum = 0;
-  for (double v : d2) sum += v;
-  out.rms = std::sqrt(sum / d2.size());
-  std::nth_element(d2.begin(), d2.begin() + d2.size() / 2, d2.end());
-  out.median = std::sqrt(d2[d2.size() / 2]);
-  return out;
+  return spreadOfSquaredDistances(std::move(d2));
 }
 
 ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateOptions& options)
