@@ -24,7 +24,9 @@ constexpr int kDim = 100, kKeyframes = 110;
 
 struct Fixture {
   explicit Fixture(int objects)
-      : world(objects, kDim, 42), memory(world.learn(kKeyframes, ViewRegion{}, 1, 0.01)), model(memory, {}, {}) {}
+      : world(objects, kDim, 42),
+        memory(world.learn(kKeyframes, ViewRegion{}, 1, 0.01)),
+        model(memory, {}, {}) {}
   BoxWorld world;
   ObjectMemory memory;
   RecognitionModel model;
@@ -76,10 +78,18 @@ void planBench(benchmark::State& state, PlanningCriterion c, CandidateSearch sea
   }
   state.counters["candidates"] = static_cast<double>(candidates);
 }
-void BM_PlanVarianceRaster(benchmark::State& s) { planBench(s, PlanningCriterion::kVariance, CandidateSearch::kRecursiveRaster); }
-void BM_PlanVarianceGrid(benchmark::State& s) { planBench(s, PlanningCriterion::kVariance, CandidateSearch::kGrid); }
-void BM_PlanEntropyRaster(benchmark::State& s) { planBench(s, PlanningCriterion::kExpectedEntropy, CandidateSearch::kRecursiveRaster); }
-void BM_PlanEntropyGrid(benchmark::State& s) { planBench(s, PlanningCriterion::kExpectedEntropy, CandidateSearch::kGrid); }
+void BM_PlanVarianceRaster(benchmark::State& s) {
+  planBench(s, PlanningCriterion::kVariance, CandidateSearch::kRecursiveRaster);
+}
+void BM_PlanVarianceGrid(benchmark::State& s) {
+  planBench(s, PlanningCriterion::kVariance, CandidateSearch::kGrid);
+}
+void BM_PlanEntropyRaster(benchmark::State& s) {
+  planBench(s, PlanningCriterion::kExpectedEntropy, CandidateSearch::kRecursiveRaster);
+}
+void BM_PlanEntropyGrid(benchmark::State& s) {
+  planBench(s, PlanningCriterion::kExpectedEntropy, CandidateSearch::kGrid);
+}
 
 void BM_Boosting(benchmark::State& state) {
   Fixture& f = fixture(static_cast<int>(state.range(0)));

@@ -29,7 +29,8 @@ const CloudXYZRGBA* cloud(int i) {
   auto& c = cache[i];
   if (!c) {
     // ../shared beside the source tree (as the tests use it).
-    const auto shared = std::filesystem::path(__FILE__).parent_path().parent_path() / ".." / "shared";
+    const auto shared =
+        std::filesystem::path(__FILE__).parent_path().parent_path() / ".." / "shared";
     if (i == 4) {  // the Kinect frame (depth + rgb TIFF, intrinsics XML)
       const std::string stem = (shared / "data/kinect-frames" / kClouds[i]).string();
       if (!std::filesystem::exists(stem + ".xml")) return nullptr;

@@ -41,7 +41,8 @@ Json statistics(const RgbdFrame& f, const sim::KinectOptions& ko) {
   std::map<int, std::vector<double>> bins;
   for (int i : plane.inliers) {
     const auto& p = (*cloud)[static_cast<std::size_t>(i)];
-    const double r = plane.coefficients.head<3>().dot(Eigen::Vector3d(p.x, p.y, p.z)) + plane.coefficients[3];
+    const double r =
+        plane.coefficients.head<3>().dot(Eigen::Vector3d(p.x, p.y, p.z)) + plane.coefficients[3];
     bins[static_cast<int>(std::floor(p.z / 0.2))].push_back(r);
   }
   Json res = Json::array();
@@ -54,7 +55,9 @@ Json statistics(const RgbdFrame& f, const sim::KinectOptions& ko) {
     std::vector<double> dev;
     for (double x : r) dev.push_back(std::abs(x - mean));
     std::nth_element(dev.begin(), dev.begin() + dev.size() / 2, dev.end());
-    res.push_back({{"z", (b + 0.5) * 0.2}, {"n", r.size()}, {"std_mm", 1000 * std::sqrt(sq / r.size())},
+    res.push_back({{"z", (b + 0.5) * 0.2},
+                   {"n", r.size()},
+                   {"std_mm", 1000 * std::sqrt(sq / r.size())},
                    {"robust_std_mm", 1000 * 1.4826 * dev[dev.size() / 2]}});
   }
   out["plane_residual"] = res;
@@ -73,7 +76,8 @@ Json statistics(const RgbdFrame& f, const sim::KinectOptions& ko) {
         Eigen::VectorXd b(P * P);
         double zsum = 0;
         for (int k = 0; k < P * P; ++k) {
-          const auto& p = (*cloud)[static_cast<std::size_t>((v0 + k / P) * f.depth.cols + u0 + k % P)];
+          const auto& p =
+              (*cloud)[static_cast<std::size_t>((v0 + k / P) * f.depth.cols + u0 + k % P)];
           A.row(k) << p.x, p.y, 1.0;
           b[k] = p.z;
           zsum += p.z;
@@ -86,7 +90,9 @@ Json statistics(const RgbdFrame& f, const sim::KinectOptions& ko) {
     for (auto& [bin, r] : patch) {
       if (r.size() < 20) continue;
       std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
-      local.push_back({{"z", (bin + 0.5) * 0.2}, {"patches", r.size()}, {"median_std_mm", 1000 * r[r.size() / 2]}});
+      local.push_back({{"z", (bin + 0.5) * 0.2},
+                       {"patches", r.size()},
+                       {"median_std_mm", 1000 * r[r.size() / 2]}});
     }
     out["local_noise"] = local;
   }
@@ -121,7 +127,8 @@ Json statistics(const RgbdFrame& f, const sim::KinectOptions& ko) {
         other_runs += static_cast<std::size_t>(w);
         continue;
       }
-      (a < b ? right_of_near : left_of_near) += static_cast<std::size_t>(w);  // a nearer: hole right of it
+      (a < b ? right_of_near : left_of_near) +=
+          static_cast<std::size_t>(w);  // a nearer: hole right of it
       const double zn = std::min(a, b), zf = std::max(a, b);
       // Against the device geometry: the projector 5 cm beside the colour camera.
       widths.push_back({w, ko.intrinsics.fx * 0.05 * (1 / zn - 1 / zf), a < b ? "right" : "left"});
@@ -138,9 +145,11 @@ Json statistics(const RgbdFrame& f, const sim::KinectOptions& ko) {
 
 //! A frame of the real frames' geometry: camera at the plane's height and tilt over a floor,
 //! a board (a laptop's lid on its base) and a box 1 m ahead.
-RgbdFrame simulatedFrame(sim::Renderer& renderer, const sim::KinectSensor& sensor, const Eigen::Vector4d& plane,
-                         std::uint64_t seed) {
-  auto model = [](const std::string& json) { return sim::objectFromJson(Json::parse(json), "stats").model; };
+RgbdFrame simulatedFrame(sim::Renderer& renderer, const sim::KinectSensor& sensor,
+                         const Eigen::Vector4d& plane, std::uint64_t seed) {
+  auto model = [](const std::string& json) {
+    return sim::objectFromJson(Json::parse(json), "stats").model;
+  };
   sim::Scene scene;
   scene.objects.push_back({model(R"({"name":"floor","parts":[{"box":{"size":[8,8,0.02]},
       "transform":{"translation":[0,0,-0.01]},"material":{"color":[0.25,0.25,0.27],"tof_reflectance":0.3,
@@ -153,11 +162,14 @@ RgbdFrame simulatedFrame(sim::Renderer& renderer, const sim::KinectSensor& senso
                            Eigen::Isometry3d(Eigen::Translation3d(-0.1, 1.0, 0)), 2});
   scene.objects.push_back({model(R"({"name":"box","parts":[{"box":{"size":[0.14,0.25,0.11]},
       "transform":{"translation":[0,0,0.055]},"material":{"color":[0.9,0.9,0.95]}}]})"),
-                           Eigen::Isometry3d(Eigen::Translation3d(0.17, 1.0, 0) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())), 3});
+                           Eigen::Isometry3d(Eigen::Translation3d(0.17, 1.0, 0) *
+                                             Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())),
+                           3});
   scene.ambient = sim::Rgb(0.4f, 0.4f, 0.4f);
   // Camera over the floor origin's −y side: height = plane distance, optical axis at the
   // plane normal's angle, looking along +y.
-  const double h = std::abs(plane[3]), c = std::abs(plane[2]) / plane.head<3>().norm();  // cos(axis, normal)
+  const double h = std::abs(plane[3]),
+               c = std::abs(plane[2]) / plane.head<3>().norm();  // cos(axis, normal)
   const double depression = M_PI / 2 - std::acos(c);
   Eigen::Matrix3d R;
   R.col(0) = Eigen::Vector3d(1, 0, 0);

@@ -20,7 +20,8 @@ void addWorldOptions(CLI::App* cmd, WorldArgs& w);
 struct RecognizerArgs {
   int particles_per_object = 150;
   int planning_particles = 300;
-  std::string search = "raster", criterion = "entropy", resampling = "current", observation = "mixture";
+  std::string search = "raster", criterion = "entropy", resampling = "current",
+              observation = "mixture";
   double sigma = 0, tail_dof = 3, redraw = 0.02, motion_noise_deg = 3;
   int knn_k = 3;
   int mixture_prediction = 0;

@@ -29,7 +29,8 @@ void registerLearn(CLI::App* group, const GlobalOptions& g) {
       "learn", "explore every object of the world (sec. 3.4) and write the object memory");
   addWorldOptions(learn, a->world);
   learn->add_option("--views", a->views, "exploration views per object")
-      ->check(CLI::Range(5, 5000))->capture_default_str();
+      ->check(CLI::Range(5, 5000))
+      ->capture_default_str();
   learn->add_option("--out", a->out, "object memory file to write (JSON)")->required();
   learn->add_flag("--json", a->json, "print a summary as JSON on stdout");
   learn->callback([a, &g]() {
@@ -45,7 +46,8 @@ void registerLearn(CLI::App* group, const GlobalOptions& g) {
     j["feature_dim"] = memory.featureDim();
     j["likelihood_sigma"] = estimateObservationSpread(memory).rms;
     for (const auto& m : memory.objects()) j["keyframes_per_object"][m.name] = m.keyframes.size();
-    if (a->json) printJson(j);
+    if (a->json)
+      printJson(j);
     else
       std::cout << "learned " << memory.size() << " objects, " << memory.keyframeCount()
                 << " keyframes -> " << a->out << "\n";
@@ -68,13 +70,17 @@ void registerRecognize(CLI::App* group) {
   addWorldOptions(rec, a->world);
   addRecognizerOptions(rec, a->rec);
   rec->add_option("--object", a->object, "the object to hold (name in the memory)")->required();
-  rec->add_option("--recognizer", a->recognizer, "pf: particle filter (sec. 3.5.1); knn: kNN on keyframes")
-      ->check(CLI::IsMember({"pf", "knn"}))->capture_default_str();
+  rec->add_option("--recognizer", a->recognizer,
+                  "pf: particle filter (sec. 3.5.1); knn: kNN on keyframes")
+      ->check(CLI::IsMember({"pf", "knn"}))
+      ->capture_default_str();
   rec->add_flag("--random", a->random, "random reachable views instead of planned ones");
   rec->add_flag("--boost", a->boost, "boosting by global appearance clusters (sec. 3.5.3)");
   rec->add_option("--iterations", a->iterations, "views after the first one")
-      ->check(CLI::Range(1, 200))->capture_default_str();
-  rec->add_option("--trial-seed", a->trial_seed, "seed of the trial (start pose, noise)")->capture_default_str();
+      ->check(CLI::Range(1, 200))
+      ->capture_default_str();
+  rec->add_option("--trial-seed", a->trial_seed, "seed of the trial (start pose, noise)")
+      ->capture_default_str();
   rec->add_option("--viz", a->viz,
                   "write one PNG per view into DIR: the eye's view, the planner's utility over the "
                   "reachable view sphere and the object probabilities (Fig. 41)");
@@ -85,7 +91,8 @@ void registerRecognize(CLI::App* group) {
     std::vector<std::string> mem_names;
     for (const auto& m : memory.objects()) mem_names.push_back(m.name);
     if (mem_names != world.names())
-      throw DataError(a->memory + ": its objects do not match the world given (learn and "
+      throw DataError(a->memory +
+                      ": its objects do not match the world given (learn and "
                       "recognize need the same --world/--set/--objects options)");
     const auto it = std::find(mem_names.begin(), mem_names.end(), a->object);
     if (it == mem_names.end()) throw UsageError("--object " + a->object + ": not in " + a->memory);
@@ -117,17 +124,20 @@ void registerRecognize(CLI::App* group) {
     for (std::size_t i = 0; i < r.steps.size(); ++i)
       std::cout << "view " << i << ": theta " << j["steps"][i]["theta_deg"].get<double>() << " phi "
                 << j["steps"][i]["phi_deg"].get<double>() << " -> "
-                << j["steps"][i]["decision"].get<std::string>() << " (entropy " << r.steps[i].entropy << ")\n";
+                << j["steps"][i]["decision"].get<std::string>() << " (entropy "
+                << r.steps[i].entropy << ")\n";
     const std::string decision = j["decision"].get<std::string>();
-    std::cout << "decision: " << decision << (decision == a->object ? " (correct)" : " (wrong)") << "\n";
+    std::cout << "decision: " << decision << (decision == a->object ? " (correct)" : " (wrong)")
+              << "\n";
   });
 }
 
 }  // namespace
 
 void registerActiveToolsCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* group = app.add_subcommand("active", "chapter 3 pieces: learn objects by exploration, "
-                                             "recognise a held object by turning it");
+  auto* group = app.add_subcommand("active",
+                                   "chapter 3 pieces: learn objects by exploration, "
+                                   "recognise a held object by turning it");
   group->require_subcommand(1);
   registerLearn(group, g);
   registerRecognize(group);

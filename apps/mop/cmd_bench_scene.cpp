@@ -45,7 +45,8 @@ Json timePerCloud(const std::vector<CloudXYZRGBA>& clouds, int repetitions, F&& 
       const double c0 = threadCpuMs();
       const auto w0 = std::chrono::steady_clock::now();
       f(c);
-      ws.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+      ws.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
       cs.push_back(threadCpuMs() - c0);
     }
     std::nth_element(cs.begin(), cs.begin() + cs.size() / 2, cs.end());
@@ -63,7 +64,8 @@ Json timePerCloud(const std::vector<CloudXYZRGBA>& clouds, int repetitions, F&& 
 void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
   auto* cmd = benchCommand(app)->add_subcommand(
       "scene",
-      "table-top segmentation speed per 640x480 cloud on one core (thread CPU time, median of the repetitions), "
+      "table-top segmentation speed per 640x480 cloud on one core (thread CPU time, median of the "
+      "repetitions), "
       "with PCL Euclidean clustering and LCCP on the same clouds");
   struct Args {
     std::vector<std::string> clouds;
@@ -72,12 +74,14 @@ void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
     bool json = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("CLOUDS", a->clouds,
-                  "PCD clouds or Kinect frames (default: mOSD learn0, learn20, learn28, learn38 and the first "
-                  "Kinect frame of --data, as bench/bench_scene.cpp)");
+  cmd->add_option(
+      "CLOUDS", a->clouds,
+      "PCD clouds or Kinect frames (default: mOSD learn0, learn20, learn28, learn38 and the first "
+      "Kinect frame of --data, as bench/bench_scene.cpp)");
   cmd->add_option("--data", a->data, "the shared data folder holding mosd/learn and kinect-frames")
       ->capture_default_str();
-  cmd->add_option("--repetitions", a->repetitions, "timed runs per cloud and method")->check(CLI::PositiveNumber);
+  cmd->add_option("--repetitions", a->repetitions, "timed runs per cloud and method")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", a->json, "print JSON on stdout");
   cmd->callback([a]() {
     std::vector<std::string> paths = a->clouds;
@@ -94,17 +98,21 @@ void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
         throw DataError(p + ": not an organized 640 x 480 cloud");
     }
     const scene::TableTopOptions defaults;
-    Json doc = {{"clouds", clouds.size()},
-                {"files", paths},
-                {"repetitions", a->repetitions},
-                {"ours", timePerCloud(clouds, a->repetitions,
-                                      [&](const CloudXYZRGBA& c) { return scene::segmentTableTop(c, defaults); })},
-                {"peers",
-                 {{"pcl_euclidean", timePerCloud(clouds, a->repetitions,
-                                                 [](const CloudXYZRGBA& c) { return scene::pclEuclideanSegmentation(c); })},
-                  {"pcl_lccp", timePerCloud(clouds, a->repetitions,
-                                            [](const CloudXYZRGBA& c) { return scene::pclLccpSegmentation(c); })}}},
-                {"options", scene::toJson(defaults)}};
+    Json doc = {
+        {"clouds", clouds.size()},
+        {"files", paths},
+        {"repetitions", a->repetitions},
+        {"ours",
+         timePerCloud(clouds, a->repetitions,
+                      [&](const CloudXYZRGBA& c) { return scene::segmentTableTop(c, defaults); })},
+        {"peers",
+         {{"pcl_euclidean",
+           timePerCloud(clouds, a->repetitions,
+                        [](const CloudXYZRGBA& c) { return scene::pclEuclideanSegmentation(c); })},
+          {"pcl_lccp",
+           timePerCloud(clouds, a->repetitions,
+                        [](const CloudXYZRGBA& c) { return scene::pclLccpSegmentation(c); })}}},
+        {"options", scene::toJson(defaults)}};
     if (a->json) {
       printJson(doc);
       return;

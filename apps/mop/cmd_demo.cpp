@@ -36,7 +36,8 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
   std::vector<DemoStep> steps;
   if (!data.empty()) {
     const std::string mosd = data + "/mosd/learn";
-    steps.push_back({"real Kinect cloud: what it holds (mOSD learn0)", {"info", mosd + "/learn0.pcd"}});
+    steps.push_back(
+        {"real Kinect cloud: what it holds (mOSD learn0)", {"info", mosd + "/learn0.pcd"}});
     steps.push_back({"real Kinect depth + RGB frame",
                      {"info", data + "/kinect-frames/frame_20121214T142255.814212_depth.tiff"}});
     steps.push_back({"table-top scene on a real cloud: plane RANSAC, ROI, mean shift (sec. 2.6.4)",
@@ -54,24 +55,28 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
   const std::string tt = out + "/turntable";
   if (quick)
     steps.push_back({"simulated turntable dataset (Table 1 classes, 1 instance, 2 views, 1/4 size)",
-                     {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "1", "--views", "2",
-                      "--scale", "0.25", "--out", tt}});
+                     {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "1", "--views",
+                      "2", "--scale", "0.25", "--out", tt}});
   else
-    steps.push_back({"simulated turntable dataset (Table 1 classes, 2 instances, 36 views, 1/2 size)",
-                     {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "2", "--views", "36",
-                      "--scale", "0.5", "--out", tt}});
+    steps.push_back(
+        {"simulated turntable dataset (Table 1 classes, 2 instances, 36 views, 1/2 size)",
+         {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "2", "--views", "36",
+          "--scale", "0.5", "--out", tt}});
   steps.push_back({"what the simulated dataset holds", {"info", tt}});
   steps.push_back({"fusion (sec. 2.3.1) + the eight descriptors of sec. 2.4 for every view",
                    {"features", tt, "--out", out + "/features.mopf"}});
-  steps.push_back({"simulated iCub holding the cups-dots set (sec. 3.2.5): eye images at sampled viewpoints",
-                   {"synth", "inhand", "--set", "cups-dots", "--viewpoints", quick ? "4" : "40", "--out",
-                    out + "/inhand"}});
+  steps.push_back(
+      {"simulated iCub holding the cups-dots set (sec. 3.2.5): eye images at sampled viewpoints",
+       {"synth", "inhand", "--set", "cups-dots", "--viewpoints", quick ? "4" : "40", "--out",
+        out + "/inhand"}});
   std::vector<std::string> seg{"experiment", "segmentation", "--out", out + "/segmentation"};
   if (quick) seg.push_back("--quick");
-  steps.push_back({"in-hand figure/ground segmentation: Lab GMMs + graph cut + disparity (sec. 3.1.2)", seg});
+  steps.push_back(
+      {"in-hand figure/ground segmentation: Lab GMMs + graph cut + disparity (sec. 3.1.2)", seg});
   std::vector<std::string> act{"experiment", "active", "--out", out + "/active"};
   if (quick) act.push_back("--quick");
-  steps.push_back({"active recognition: particle filter vs kNN, planned vs random views (sec. 3.6)", act});
+  steps.push_back(
+      {"active recognition: particle filter vs kNN, planned vs random views (sec. 3.6)", act});
   return steps;
 }
 
@@ -97,7 +102,8 @@ void registerDemoCommand(CLI::App& app, const GlobalOptions& g) {
       std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title << "\n";
       const StepRun r = runMopStep(s.args, g);
       if (r.exit_code != 0)
-        throw Error("demo step '" + s.title + "' failed with exit status " + std::to_string(r.exit_code));
+        throw Error("demo step '" + s.title + "' failed with exit status " +
+                    std::to_string(r.exit_code));
       std::cerr << "   ok (" << r.seconds << " s)\n";
     }
     std::cerr << "mop demo: " << steps.size() << " steps done; outputs in " << *out << "\n";

@@ -49,12 +49,15 @@ void addCommon(CLI::App* cmd, Common& a, bool iterations) {
   addWorldOptions(cmd, a.world);
   addRecognizerOptions(cmd, a.rec);
   cmd->add_option("--trials", a.trials, "trials per object (and condition, offset)")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   if (iterations)
     cmd->add_option("--iterations", a.iterations, "views after the first one")
-        ->check(CLI::Range(1, 200))->capture_default_str();
+        ->check(CLI::Range(1, 200))
+        ->capture_default_str();
   cmd->add_option("--views", a.views, "exploration views per object when learning")
-      ->check(CLI::Range(5, 5000))->capture_default_str();
+      ->check(CLI::Range(5, 5000))
+      ->capture_default_str();
   cmd->add_flag("--json", a.json, "print the summary as JSON on stdout");
   cmd->add_option("--out", a.out, "output directory")->required();
 }
@@ -72,14 +75,17 @@ ActiveExperimentOptions trialOptions(const Common& a) {
 
 void registerActive(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = experimentCommand(app)->add_subcommand(
-      "active", "recognition by turning the object: particle filter vs kNN, planned vs random "
-                "views, with and without boosting (sec. 3.6)");
+      "active",
+      "recognition by turning the object: particle filter vs kNN, planned vs random "
+      "views, with and without boosting (sec. 3.6)");
   auto a = std::make_shared<Common>();
   auto conditions = std::make_shared<std::string>();
   addCommon(cmd, *a, true);
-  cmd->add_option("--conditions", *conditions,
-                  "comma-separated conditions to run (default: all eight, e.g. pf+planned+boost,knn+random)");
-  cmd->add_flag("--quick", a->quick, "8 boxes or 4 rig objects, 2 trials, 8 iterations (for tests)");
+  cmd->add_option(
+      "--conditions", *conditions,
+      "comma-separated conditions to run (default: all eight, e.g. pf+planned+boost,knn+random)");
+  cmd->add_flag("--quick", a->quick,
+                "8 boxes or 4 rig objects, 2 trials, 8 iterations (for tests)");
   cmd->callback([a, conditions, &g]() {
     Common args = *a;
     if (args.quick) {
@@ -97,36 +103,45 @@ void registerActive(CLI::App& app, const GlobalOptions& g) {
     writeJsonFile(args.out + "/active.json", r.toJson());
     writeTextAtomic(args.out + "/active_accuracy.csv", curveCsv(r.conditions, false));
     writeTextAtomic(args.out + "/active_entropy.csv", curveCsv(r.conditions, true));
-    Json summary = {{"world", world.kind()}, {"objects", r.names.size()}, {"keyframes", r.keyframes},
+    Json summary = {{"world", world.kind()},
+                    {"objects", r.names.size()},
+                    {"keyframes", r.keyframes},
                     {"likelihood_sigma", r.likelihood_sigma},
-                    {"trials_per_object", r.trials_per_object}, {"iterations", r.iterations},
+                    {"trials_per_object", r.trials_per_object},
+                    {"iterations", r.iterations},
                     {"conditions", Json::object()}};
     for (const auto& c : r.conditions)
-      summary["conditions"][c.name] = {{"final_accuracy", c.accuracy.back()},
-                                       {"final_entropy", c.mean_entropy.back()},
-                                       {"accuracy", c.accuracy},
-                                       {"calibration", {{"confident_trials", c.calibration.confident_trials},
-                                                        {"confident_accuracy", c.calibration.confident_accuracy}}}};
+      summary["conditions"][c.name] = {
+          {"final_accuracy", c.accuracy.back()},
+          {"final_entropy", c.mean_entropy.back()},
+          {"accuracy", c.accuracy},
+          {"calibration",
+           {{"confident_trials", c.calibration.confident_trials},
+            {"confident_accuracy", c.calibration.confident_accuracy}}}};
     if (args.json) {
       printJson(summary);
       return;
     }
     for (const auto& c : r.conditions)
-      std::cout << c.name << ": accuracy after " << r.iterations << " iterations " << c.accuracy.back()
-                << ", entropy " << c.mean_entropy.back() << " (confident " << c.calibration.confident_trials
-                << " trials, " << c.calibration.confident_accuracy << " right)\n";
+      std::cout << c.name << ": accuracy after " << r.iterations << " iterations "
+                << c.accuracy.back() << ", entropy " << c.mean_entropy.back() << " (confident "
+                << c.calibration.confident_trials << " trials, " << c.calibration.confident_accuracy
+                << " right)\n";
   });
 }
 
 void registerRotation(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = experimentCommand(app)->add_subcommand(
-      "rotation", "sensitivity to grasp changes: the object rotated in the hand by -30..+60 deg "
-                  "after learning (sec. 3.6.1.2, Fig. 45)");
+      "rotation",
+      "sensitivity to grasp changes: the object rotated in the hand by -30..+60 deg "
+      "after learning (sec. 3.6.1.2, Fig. 45)");
   auto a = std::make_shared<Common>();
   auto offsets = std::make_shared<std::vector<double>>(RotationExperimentOptions{}.offsets_deg);
   addCommon(cmd, *a, true);
-  cmd->add_option("--offsets", *offsets, "grasp rotations about the hand's z axis [deg]")->capture_default_str();
-  cmd->add_flag("--quick", a->quick, "8 boxes or 4 rig objects, 1 trial, 6 iterations, offsets -30 0 60");
+  cmd->add_option("--offsets", *offsets, "grasp rotations about the hand's z axis [deg]")
+      ->capture_default_str();
+  cmd->add_flag("--quick", a->quick,
+                "8 boxes or 4 rig objects, 1 trial, 6 iterations, offsets -30 0 60");
   cmd->callback([a, offsets, &g]() {
     Common args = *a;
     RotationExperimentOptions ro;
@@ -146,7 +161,9 @@ void registerRotation(CLI::App& app, const GlobalOptions& g) {
     writeJsonFile(args.out + "/rotation.json", r.toJson());
     writeTextAtomic(args.out + "/rotation.csv", r.csv());
     if (args.json) {
-      Json summary = {{"world", world.kind()}, {"objects", r.names.size()}, {"offsets_deg", r.offsets_deg},
+      Json summary = {{"world", world.kind()},
+                      {"objects", r.names.size()},
+                      {"offsets_deg", r.offsets_deg},
                       {"conditions", r.toJson()["conditions"]}};
       printJson(summary);
     } else {
@@ -161,7 +178,8 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
   auto a = std::make_shared<Common>();
   auto offsets = std::make_shared<std::vector<double>>(VtmExperimentOptions{}.offsets_deg);
   addCommon(cmd, *a, false);
-  cmd->add_option("--offsets", *offsets, "grasp rotations about the hand's z axis [deg]")->capture_default_str();
+  cmd->add_option("--offsets", *offsets, "grasp rotations about the hand's z axis [deg]")
+      ->capture_default_str();
   cmd->add_flag("--quick", a->quick, "8 boxes or 4 rig objects, 2 trials");
   cmd->callback([a, offsets, &g]() {
     Common args = *a;
@@ -190,15 +208,17 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
 
 void registerBenchActive(CLI::App& app) {
   auto* cmd = benchCommand(app)->add_subcommand(
-      "active", "milliseconds per recognition iteration at the dissertation's settings (150 "
-                "particles per object, 300 planning particles, recursive raster to +-1 deg): filter "
-                "update, variance and expected-entropy planning, for 24, 100 and 1000 objects");
+      "active",
+      "milliseconds per recognition iteration at the dissertation's settings (150 "
+      "particles per object, 300 planning particles, recursive raster to +-1 deg): filter "
+      "update, variance and expected-entropy planning, for 24, 100 and 1000 objects");
   auto o = std::make_shared<SpeedOptions>();
   auto json = std::make_shared<bool>(false);
   cmd->add_option("--objects", o->objects, "object counts (the first gives the headline figures)")
       ->capture_default_str();
   cmd->add_option("--repetitions", o->repeats, "timed calls per figure (median reported)")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cmd->add_flag("--json", *json, "print JSON on stdout");
   cmd->callback([o, json]() {
     const SpeedReport r = measureSpeed(*o);
@@ -206,8 +226,8 @@ void registerBenchActive(CLI::App& app) {
       printJson(r.toJson());
       return;
     }
-    std::printf("%8s %10s %12s %12s %10s %10s\n", "objects", "update ms", "variance ms", "entropy ms",
-                "candidates", "memory MB");
+    std::printf("%8s %10s %12s %12s %10s %10s\n", "objects", "update ms", "variance ms",
+                "entropy ms", "candidates", "memory MB");
     for (const auto& row : r.rows)
       std::printf("%8d %10.3f %12.3f %12.3f %10d %10.1f\n", row.objects, row.update_ms,
                   row.variance_planning_ms, row.entropy_planning_ms, row.candidates, row.memory_mb);

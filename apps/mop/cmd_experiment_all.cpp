@@ -19,7 +19,7 @@ namespace mop::cli {
 namespace {
 
 struct Step {
-  std::string name;   //!< folder under DIR (its marker: DIR/name/.done)
+  std::string name;  //!< folder under DIR (its marker: DIR/name/.done)
   std::string title;
   std::vector<std::string> args;
 };
@@ -41,30 +41,40 @@ std::vector<Step> allSteps(const std::string& out, bool quick, const std::string
   };
   // Chapter 2.
   const std::string tt = dir("turntable");
-  s.push_back({"turntable", "simulated turntable dataset of the Table 1 classes (sec. 2.3)",
-               quick ? std::vector<std::string>{"synth", "turntable", "--preset", "mpi-ipa", "--instances", "1",
-                                                "--views", "4", "--scale", "0.25", "--out", tt}
-                     : std::vector<std::string>{"synth", "turntable", "--preset", "mpi-ipa", "--views", "36",
-                                                "--scale", "0.5", "--out", tt}});
-  add("categorization", "composite classifier, object-wise splits, peers (sec. 2.6, Table 3-4, Fig. 16-23)",
-      {"experiment", "categorization", "--dataset", tt, "--thesis-classes", "--out", dir("categorization")});
+  s.push_back(
+      {"turntable", "simulated turntable dataset of the Table 1 classes (sec. 2.3)",
+       quick ? std::vector<std::string>{"synth", "turntable", "--preset", "mpi-ipa", "--instances",
+                                        "1", "--views", "4", "--scale", "0.25", "--out", tt}
+             : std::vector<std::string>{"synth", "turntable", "--preset", "mpi-ipa", "--views",
+                                        "36", "--scale", "0.5", "--out", tt}});
+  add("categorization",
+      "composite classifier, object-wise splits, peers (sec. 2.6, Table 3-4, Fig. 16-23)",
+      {"experiment", "categorization", "--dataset", tt, "--thesis-classes", "--out",
+       dir("categorization")});
   add("segmentation", "in-hand figure/ground on the rendered rig (sec. 3.1.2)",
       {"experiment", "segmentation", "--source", "sim", "--out", dir("segmentation")});
-  // Chapter 3 on the rendered rig (sec. 3.2.5, 3.6): trials and iterations as the dissertation ran them.
+  // Chapter 3 on the rendered rig (sec. 3.2.5, 3.6): trials and iterations as the dissertation ran
+  // them.
   struct Active {
     std::string set;
     int trials, iterations;
   };
-  const std::vector<Active> sets = {{"boxes24", 10, 15}, {"cups-dots", 10, 15}, {"office8", 10, 10},
-                                    {"teaboxes", 10, 10}, {"brown-cups", 6, 15}};
+  const std::vector<Active> sets = {{"boxes24", 10, 15},
+                                    {"cups-dots", 10, 15},
+                                    {"office8", 10, 10},
+                                    {"teaboxes", 10, 10},
+                                    {"brown-cups", 6, 15}};
   for (const auto& a : sets)
-    add("active-" + a.set, "recognition by turning the object, " + a.set + " (sec. 3.6, Fig. 43-44, 47-49)",
-        {"experiment", "active", "--world", "sim", "--set", a.set, "--trials", std::to_string(a.trials),
-         "--iterations", std::to_string(a.iterations), "--out", dir("active-" + a.set)});
+    add("active-" + a.set,
+        "recognition by turning the object, " + a.set + " (sec. 3.6, Fig. 43-44, 47-49)",
+        {"experiment", "active", "--world", "sim", "--set", a.set, "--trials",
+         std::to_string(a.trials), "--iterations", std::to_string(a.iterations), "--out",
+         dir("active-" + a.set)});
   if (!mesh_set.empty())
     add("active-mesh8", "recognition by turning the object, a set of meshes read through assimp",
-        {"experiment", "active", "--world", "sim", "--set", mesh_set, "--trials", "10", "--iterations", "10",
-         "--conditions", "pf+planned+boost,pf+planned,pf+random,knn+planned,knn+random", "--out",
+        {"experiment", "active", "--world", "sim", "--set", mesh_set, "--trials", "10",
+         "--iterations", "10", "--conditions",
+         "pf+planned+boost,pf+planned,pf+random,knn+planned,knn+random", "--out",
          dir("active-mesh8")});
   add("rotation-boxes24", "grasp rotation -30..+60 deg, boxes24 (sec. 3.6.1.2, Fig. 45)",
       {"experiment", "rotation", "--world", "sim", "--set", "boxes24", "--trials", "3", "--out",
@@ -82,28 +92,35 @@ std::vector<Step> allSteps(const std::string& out, bool quick, const std::string
 
 void registerExperimentAllCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = experimentCommand(app)->add_subcommand(
-      "all", "every experiment of chapters 2 and 3 (the dissertation's sizes, or --quick), then "
-             "mop report; resumable: finished experiments are not run again");
+      "all",
+      "every experiment of chapters 2 and 3 (the dissertation's sizes, or --quick), then "
+      "mop report; resumable: finished experiments are not run again");
   auto out = std::make_shared<std::string>();
   auto quick = std::make_shared<bool>(false);
   auto mesh = std::make_shared<std::string>(sourceFile("examples/mesh-objects/mesh8.json"));
-  cmd->add_option("--out", *out, "output directory (one folder per experiment; the report in OUT/report)")->required();
-  cmd->add_flag("--quick", *quick, "every experiment at its --quick size (minutes instead of hours)");
-  cmd->add_option("--mesh-set", *mesh, "object set of meshes for the generalisation run ('' = skip)")
+  cmd->add_option("--out", *out,
+                  "output directory (one folder per experiment; the report in OUT/report)")
+      ->required();
+  cmd->add_flag("--quick", *quick,
+                "every experiment at its --quick size (minutes instead of hours)");
+  cmd->add_option("--mesh-set", *mesh,
+                  "object set of meshes for the generalisation run ('' = skip)")
       ->capture_default_str();
   auto only = std::make_shared<std::string>();
-  cmd->add_option("--only", *only,
-                  "comma-separated experiments to run (folder names: turntable, categorization, "
-                  "segmentation, active-boxes24, active-cups-dots, active-office8, active-teaboxes, "
-                  "active-brown-cups, active-mesh8, rotation-boxes24, vtm-boxes24, vtm-brown-cups; "
-                  "default: all)");
+  cmd->add_option(
+      "--only", *only,
+      "comma-separated experiments to run (folder names: turntable, categorization, "
+      "segmentation, active-boxes24, active-cups-dots, active-office8, active-teaboxes, "
+      "active-brown-cups, active-mesh8, rotation-boxes24, vtm-boxes24, vtm-brown-cups; "
+      "default: all)");
   cmd->callback([out, quick, mesh, only, &g]() {
     fs::create_directories(*out);
     std::vector<Step> steps = allSteps(*out, *quick, *mesh);
     if (!only->empty()) {
       std::vector<Step> kept;
       for (const auto& name : splitList(*only)) {
-        const auto it = std::find_if(steps.begin(), steps.end(), [&](const Step& s) { return s.name == name; });
+        const auto it =
+            std::find_if(steps.begin(), steps.end(), [&](const Step& s) { return s.name == name; });
         if (it == steps.end()) throw UsageError("--only: no experiment '" + name + "'");
         kept.push_back(*it);
       }
@@ -115,7 +132,8 @@ void registerExperimentAllCommand(CLI::App& app, const GlobalOptions& g) {
       ++n;
       const fs::path done = fs::path(*out) / s.name / ".done";
       if (fs::exists(done)) {
-        std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title << ": done earlier, kept\n";
+        std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title
+                  << ": done earlier, kept\n";
         continue;
       }
       std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title << "\n";
@@ -129,8 +147,10 @@ void registerExperimentAllCommand(CLI::App& app, const GlobalOptions& g) {
       std::cerr << "   ok (" << sec << " s)\n";
     }
     const std::string report_dir = (fs::path(*out) / "report").string();
-    if (runMopStep({"report", *out, "--out", report_dir}, g).exit_code != 0) throw Error("experiment all: mop report " + *out + " failed");
-    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+    if (runMopStep({"report", *out, "--out", report_dir}, g).exit_code != 0)
+      throw Error("experiment all: mop report " + *out + " failed");
+    const double total =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
     std::cerr << "mop experiment all: " << steps.size() << " experiments in " << total << " s\n";
     std::cout << (fs::path(report_dir) / "report.html").string() << "\n";
   });

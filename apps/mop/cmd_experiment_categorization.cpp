@@ -54,7 +54,8 @@ struct RealView {
   features::ObjectView view;
 };
 
-std::vector<RealView> readRealMosd(const std::string& dir, const std::vector<std::string>& classes) {
+std::vector<RealView> readRealMosd(const std::string& dir,
+                                   const std::vector<std::string>& classes) {
   std::vector<RealView> out;
   for (std::size_t c = 0; c < classes.size(); ++c) {
     std::vector<std::string> files;
@@ -66,7 +67,8 @@ std::vector<RealView> readRealMosd(const std::string& dir, const std::vector<std
       const io::LabelledCloud lc = io::readPcd(f);
       if (!lc.hasLabels()) throw IoError(f, "cloud has no 'label' field (expected an mOSD cloud)");
       const auto& cloud = *lc.cloud;
-      if (cloud.height <= 1) throw IoError(f, "cloud is not organized (expected a 640 x 480 mOSD cloud)");
+      if (cloud.height <= 1)
+        throw IoError(f, "cloud is not organized (expected a 640 x 480 mOSD cloud)");
       const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
       cv::Mat color(h, w, CV_8UC3), points(h, w, CV_32FC3);
       cv::Mat object(h, w, CV_32S, cv::Scalar(0));
@@ -133,11 +135,14 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
     views.push_back(static_cast<int>(i));
     ts.labels.push_back(it->second);
     ts.groups.push_back(
-        object_id.emplace(v.category + "/" + v.instance, static_cast<int>(object_id.size())).first->second);
+        object_id.emplace(v.category + "/" + v.instance, static_cast<int>(object_id.size()))
+            .first->second);
   }
   for (const auto& [cat, l] : label_of_category)
-    if (std::none_of(table.views.begin(), table.views.end(), [&](const auto& v) { return v.category == cat; }))
-      throw DataError(table.source + ": no views of category '" + cat + "' (needed by --real-classes)");
+    if (std::none_of(table.views.begin(), table.views.end(),
+                     [&](const auto& v) { return v.category == cat; }))
+      throw DataError(table.source + ": no views of category '" + cat +
+                      "' (needed by --real-classes)");
   features::VocabularyOptions vo = po.vocabulary;
   vo.seed = po.seed;
   const auto vocab = classify::buildVocabularies(table, views, vo);
@@ -154,7 +159,8 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
   std::map<std::string, std::vector<std::string>> modes = {{"3d", names3d}};
   if (!names2d.empty()) modes["2d+3d"] = all;
   ts.features = classify::descriptorMatrices(table, views, vocab);
-  Progress progress("categorization: real-mOSD SVMs", classes.size() * table.columns.size(), g.progress());
+  Progress progress("categorization: real-mOSD SVMs", classes.size() * table.columns.size(),
+                    g.progress());
   const classify::CompositeClassifier cc =
       classify::CompositeClassifier::train(ts, modality, modes, po.bank, po.fusion, &progress);
   progress.finish();
@@ -174,8 +180,10 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
     std::vector<std::vector<float>> vec(values.size());
     std::vector<const float*> raw;
     for (std::size_t k = 0; k < values.size(); ++k) {
-      if (table.columns[k].bow) vec[k] = vocab[k].histogram(values[k]);
-      else vec[k].assign(values[k].ptr<float>(0), values[k].ptr<float>(0) + values[k].cols);
+      if (table.columns[k].bow)
+        vec[k] = vocab[k].histogram(values[k]);
+      else
+        vec[k].assign(values[k].ptr<float>(0), values[k].ptr<float>(0) + values[k].cols);
       raw.push_back(vec[k].data());
     }
     Json pj = {{"view", rv.key}, {"truth", classes[static_cast<std::size_t>(rv.label)]}};
@@ -193,8 +201,10 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
   for (const auto& [m, c] : cm) {
     Json pc = Json::object();
     const auto acc = c.perClassAccuracy();
-    for (int k = 0; k < n; ++k) pc[classes[static_cast<std::size_t>(k)]] = acc[static_cast<std::size_t>(k)];
-    mj[m] = {{"accuracy", c.normalizedAccuracy()}, {"per_class", pc}, {"confusion", c.toJson(classes)}};
+    for (int k = 0; k < n; ++k)
+      pc[classes[static_cast<std::size_t>(k)]] = acc[static_cast<std::size_t>(k)];
+    mj[m] = {
+        {"accuracy", c.normalizedAccuracy()}, {"per_class", pc}, {"confusion", c.toJson(classes)}};
   }
   const std::string main_mode = modes.count("2d+3d") ? "2d+3d" : "3d";
   Json training = Json::object();
@@ -245,9 +255,10 @@ std::vector<int> curvePoints(const std::string& text, const std::string& option)
 
 void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = experimentCommand(app)->add_subcommand(
-      "categorization", "object-wise random splits, composite classifier, accuracy per mode and "
-                        "descriptor, PCL peers, confusion matrices, ROC/EER, learning curves, real "
-                        "mOSD segments (sec. 2.6)");
+      "categorization",
+      "object-wise random splits, composite classifier, accuracy per mode and "
+      "descriptor, PCL peers, confusion matrices, ROC/EER, learning curves, real "
+      "mOSD segments (sec. 2.6)");
   struct Args {
     std::string dataset, features, peer_features, out, real_mosd, descriptor_options;
     std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
@@ -264,14 +275,16 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
                   "mop dataset directory or Washington RGB-D Object Dataset folder (features are "
                   "extracted into OUT)");
   addDatasetViewOptions(cmd, a->views);
-  cmd->add_option("--descriptor-options", a->descriptor_options,
-                  "with --dataset: descriptor options JSON passed to mop features (see mop features --help)");
+  cmd->add_option(
+      "--descriptor-options", a->descriptor_options,
+      "with --dataset: descriptor options JSON passed to mop features (see mop features --help)");
   cmd->add_option("--features", a->features, "feature file written by mop features");
   cmd->add_option("--peer-features", a->peer_features,
                   "feature file with the PCL peer descriptors pcl_esf, pcl_vfh (default with "
                   "--dataset: extracted into OUT/peers.mopfeat)");
   cmd->add_option("--out", a->out, "output directory")->required();
-  cmd->add_option("--splits", a->splits, "random splits (default 5, --quick 2)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--splits", a->splits, "random splits (default 5, --quick 2)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--train-objects", a->train_objects, "training objects per class (default 6)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--min-objects", a->min_objects,
@@ -283,24 +296,28 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
       ->check(CLI::Range(2, 100000));
-  cmd->add_option("--curve-objects", a->curve_objects,
-                  "training objects per class of the Fig. 19 curve, e.g. 1,2,4,6 (default 1-10 up to "
-                  "--train-objects; --quick: 1 and --train-objects)");
-  cmd->add_option("--curve-views", a->curve_views,
-                  "training views per object of the Fig. 20-22 curves, e.g. 1,3,6 (default 1,2,3,4,6,9,"
-                  "12,18 up to half the views; --quick: 1,3)");
+  cmd->add_option(
+      "--curve-objects", a->curve_objects,
+      "training objects per class of the Fig. 19 curve, e.g. 1,2,4,6 (default 1-10 up to "
+      "--train-objects; --quick: 1 and --train-objects)");
+  cmd->add_option(
+      "--curve-views", a->curve_views,
+      "training views per object of the Fig. 20-22 curves, e.g. 1,3,6 (default 1,2,3,4,6,9,"
+      "12,18 up to half the views; --quick: 1,3)");
   addMlpBagOptions(cmd, a->mlp_bags, a->mlp_bag_fraction);
   cmd->add_flag("--no-curves", a->no_curves, "skip the learning curves (Fig. 19-22)");
   cmd->add_flag("--no-peers", a->no_peers, "skip the PCL peers");
   cmd->add_option("--seed", a->seed, "seed of the splits");
-  cmd->add_flag("--quick", a->quick, "coarse grid (2^4 steps, 3 grid folds), 2 splits, 1 repetition per curve point");
+  cmd->add_flag("--quick", a->quick,
+                "coarse grid (2^4 steps, 3 grid folds), 2 splits, 1 repetition per curve point");
   cmd->add_flag("--thesis-classes", a->thesis_classes,
                 "exclude perforators/phones, merge forks/knives/spoons (sec. 2.6.1)");
   cmd->add_option("--real-mosd", a->real_mosd,
                   "labelled mOSD clouds DIR/<class>/*.pcd: train on the synthetic views of "
                   "--real-classes, classify every labelled object (3d and 2d+3d)");
-  cmd->add_option("--real-classes", a->real_classes,
-                  "real class = synthetic categories, e.g. 'boxes=books,drink_cartons;cylinders=cans,cups'");
+  cmd->add_option(
+      "--real-classes", a->real_classes,
+      "real class = synthetic categories, e.g. 'boxes=books,drink_cartons;cylinders=cans,cups'");
   cmd->add_flag("--json", a->json, "print the summary JSON on stdout");
   cmd->callback([a, &g]() {
     if (a->dataset.empty() == a->features.empty())
@@ -312,7 +329,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     std::map<std::string, std::vector<std::string>> real_classes;
     if (!a->real_mosd.empty()) {
       real_classes = parseRealClasses(a->real_classes);
-      if (!fs::is_directory(a->real_mosd)) throw IoError(a->real_mosd, "not a directory (--real-mosd)");
+      if (!fs::is_directory(a->real_mosd))
+        throw IoError(a->real_mosd, "not a directory (--real-mosd)");
     }
     fs::create_directories(a->out);
     std::string feat = a->features, peer_feat = a->peer_features;
@@ -331,7 +349,9 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
         }
         if (g.quiet) args.insert(args.begin(), "--quiet");
         const int rc = runMop(args);
-        if (rc != 0) throw DataError(a->dataset + ": feature extraction failed (exit " + std::to_string(rc) + ")");
+        if (rc != 0)
+          throw DataError(a->dataset + ": feature extraction failed (exit " + std::to_string(rc) +
+                          ")");
       }
       if (peer_feat.empty() && !a->no_peers) {
         peer_feat = a->out + "/peers.mopfeat";
@@ -339,7 +359,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
           requireFeaturesOf(peer_feat, id, hint);
         } else {
           const auto source = datasetViewSource(a->dataset, a->views);
-          features::extractFeatures(*source, classify::peerDescriptors(), id, peer_feat, {}, g.progress());
+          features::extractFeatures(*source, classify::peerDescriptors(), id, peer_feat, {},
+                                    g.progress());
         }
       }
     }
@@ -350,9 +371,9 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     classify::ProtocolOptions po;
     po.seed = a->seed;
     po.split.train_objects = a->train_objects;
-    po.split.min_objects = a->min_objects >= 0                                  ? a->min_objects
+    po.split.min_objects = a->min_objects >= 0                                      ? a->min_objects
                            : !a->dataset.empty() && isWashingtonDataset(a->dataset) ? 6
-                                                                                     : 0;
+                                                                                    : 0;
     po.vocabulary.words = a->words;
     po.fusion.bags = a->mlp_bags;
     po.fusion.bag_fraction = a->mlp_bag_fraction;
@@ -369,7 +390,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     const std::size_t classes =
         classify::makeSplit(table, po.mapping, po.split, po.seed).class_names.size();
     Progress progress("categorization: SVMs",
-                      static_cast<std::size_t>(po.splits) * classes * table.columns.size(), g.progress());
+                      static_cast<std::size_t>(po.splits) * classes * table.columns.size(),
+                      g.progress());
     const classify::ProtocolReport rep =
         classify::runProtocol(table, po, &progress, peer_feat.empty() ? nullptr : &peers);
     progress.finish();
@@ -390,13 +412,13 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
           !curve_views.empty() ? curveValues(curve_views, (max_views + 1) / 2)
           : a->quick           ? curveValues({1, 3}, (max_views + 1) / 2)
                                : curveValues({1, 2, 3, 4, 6, 9, 12, 18}, (max_views + 1) / 2);
-      const std::size_t svms = (objects.size() + views.size()) * static_cast<std::size_t>(reps) * classes *
-                               table.columns.size();
+      const std::size_t svms = (objects.size() + views.size()) * static_cast<std::size_t>(reps) *
+                               classes * table.columns.size();
       Progress cp("categorization: learning curves", svms, g.progress());
-      curves.push_back(classify::runLearningCurve(table, po, classify::LearningCurve::Parameter::kTrainObjects,
-                                                  objects, reps, &cp));
-      curves.push_back(classify::runLearningCurve(table, po, classify::LearningCurve::Parameter::kTrainViews,
-                                                  views, reps, &cp));
+      curves.push_back(classify::runLearningCurve(
+          table, po, classify::LearningCurve::Parameter::kTrainObjects, objects, reps, &cp));
+      curves.push_back(classify::runLearningCurve(
+          table, po, classify::LearningCurve::Parameter::kTrainViews, views, reps, &cp));
       cp.finish();
     }
     Json real;
@@ -415,7 +437,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     writeJsonFile(a->out + "/categorization.json", full);
     writeTextAtomic(a->out + "/accuracy.csv", rep.accuracyCsv());
     Json confusion = Json::object();
-    auto writeConfusions = [&](const char* kind, const std::map<std::string, learn::ConfusionMatrix>& cms) {
+    auto writeConfusions = [&](const char* kind,
+                               const std::map<std::string, learn::ConfusionMatrix>& cms) {
       for (const auto& [n, cm] : cms) {
         writeTextAtomic(a->out + "/confusion_" + n + ".csv", cm.toCsv(rep.class_names));
         confusion[kind][n] = cm.toJson(rep.class_names);
@@ -438,7 +461,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     Json summary;
     summary["modes"] = Json::object();
     for (const auto& [m, acc] : rep.mode_accuracy)
-      summary["modes"][m] = {{"accuracy", acc.mean}, {"std", acc.std}, {"eer", rep.mode_roc.at(m).eer}};
+      summary["modes"][m] = {
+          {"accuracy", acc.mean}, {"std", acc.std}, {"eer", rep.mode_roc.at(m).eer}};
     summary["descriptors"] = Json::object();
     for (const auto& [d, acc] : rep.descriptor_accuracy)
       summary["descriptors"][d] = {{"accuracy", acc.mean}, {"std", acc.std}};
@@ -446,8 +470,10 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     for (const auto& [p, acc] : rep.peer_accuracy)
       summary["peers"][p] = {{"accuracy", acc.mean}, {"std", acc.std}};
     if (!real.is_null())
-      summary["real"] = {{"accuracy", real["accuracy"]}, {"per_class", real["per_class"]},
-                         {"views", real["views"]}, {"mode", real["mode"]}};
+      summary["real"] = {{"accuracy", real["accuracy"]},
+                         {"per_class", real["per_class"]},
+                         {"views", real["views"]},
+                         {"mode", real["mode"]}};
     summary["splits"] = rep.splits;
     summary["classes"] = rep.class_names;
     summary["excluded_classes"] = rep.excluded_classes;

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "cli.hpp"
-#include "mop/core/error.hpp"
 #include "mop/classify/model_file.hpp"
+#include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/features/extraction.hpp"
 #include "mop/features/registry.hpp"
@@ -68,7 +68,7 @@ SceneInput loadSceneInput(const std::string& path) {
 struct CandidateClassifier {
   classify::ModelFile model;
   std::string mode;
-  std::vector<int> used;  // model columns the mode reads
+  std::vector<int> used;                                  // model columns the mode reads
   std::vector<features::DescriptorInstance> descriptors;  // one per used column
 
   CandidateClassifier(const std::string& path, const std::string& mode_name)
@@ -137,7 +137,8 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
       ->capture_default_str();
   cmd->add_option("--seed", o.plane.seed, "RANSAC seed")->capture_default_str();
   cmd->add_flag("--convex-merge", o.convex_merge.enabled,
-                "beyond the dissertation (on by default; with --plain: only this cue): split clusters into connected fragments and re-merge "
+                "beyond the dissertation (on by default; with --plain: only this cue): split "
+                "clusters into connected fragments and re-merge "
                 "them across convex boundaries (normal cue)");
   cmd->add_option("--connect-radius", o.convex_merge.connect_radius,
                   "--convex-merge: neighbour distance of voxel bins [m]")
@@ -152,7 +153,8 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
                   "--convex-merge: merge when this share of the boundary is convex or flat")
       ->capture_default_str();
   cmd->add_flag("--plain", plain,
-                "the dissertation's pipeline alone (sec. 2.6.4): mean shift at 8 cm, no cues, no colour edge, no "
+                "the dissertation's pipeline alone (sec. 2.6.4): mean shift at 8 cm, no cues, no "
+                "colour edge, no "
                 "footprint split; --bandwidth and the cue flags given with it still apply");
   cmd->add_flag_callback(
       "--cues",
@@ -164,11 +166,13 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
       "beyond the dissertation, on by default: --convex-merge --support-split --container-merge "
       "(normal cues; bandwidth unchanged; after --plain: the plain bandwidth with the cues)");
   cmd->add_flag("--support-split", o.support_split.enabled,
-                "beyond the dissertation (on by default): split objects standing on others at the visible top "
+                "beyond the dissertation (on by default): split objects standing on others at the "
+                "visible top "
                 "face below them");
-  cmd->add_flag("--container-merge", o.container_merge.enabled,
-                "beyond the dissertation (on by default): join a concave cluster (a bowl's inside) with the "
-                "cluster of the same height next to it (its outside)");
+  cmd->add_flag(
+      "--container-merge", o.container_merge.enabled,
+      "beyond the dissertation (on by default): join a concave cluster (a bowl's inside) with the "
+      "cluster of the same height next to it (its outside)");
   cmd->add_option("--container-gap", o.container_merge.bridge_radius,
                   "--container-merge: largest gap between inside and outside [m]")
       ->capture_default_str();
@@ -183,17 +187,20 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
                   "this, 0 = off) merge too")
       ->capture_default_str();
   cmd->add_option("--color-edge", o.convex_merge.color_edge,
-                  "--convex-merge: colour edge, flat boundaries whose chromaticity differs by more than this "
+                  "--convex-merge: colour edge, flat boundaries whose chromaticity differs by more "
+                  "than this "
                   "(0-1.4, 0 = off) do not merge")
       ->capture_default_str();
-  cmd->add_flag("--footprint-split", o.footprint_split.enabled,
-                "beyond the dissertation (on by default): cut clusters whose top-view footprint has a neck "
-                "(objects side by side in contact)");
+  cmd->add_flag(
+      "--footprint-split", o.footprint_split.enabled,
+      "beyond the dissertation (on by default): cut clusters whose top-view footprint has a neck "
+      "(objects side by side in contact)");
   cmd->add_option("--footprint-solidity", o.footprint_split.max_solidity,
                   "--footprint-split: only footprints whose area / convex hull area is below this")
       ->capture_default_str();
   cmd->add_option("--footprint-neck", o.footprint_split.neck_ratio,
-                  "--footprint-split: also cut where the footprint's width along its major axis falls below this "
+                  "--footprint-split: also cut where the footprint's width along its major axis "
+                  "falls below this "
                   "share of its widest parts (0 = off)")
       ->capture_default_str();
   cmd->add_flag("--color-edge-veto", o.convex_merge.color_edge_veto,
@@ -203,7 +210,8 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
 // After parsing: --plain turns off the cues whose flags were not given and restores the
 // dissertation's bandwidth (and no colour edge) unless --bandwidth (--color-edge) was given;
 // the kernel name is parsed.
-TableTopOptions finalSceneOptions(const CLI::App* cmd, TableTopOptions o, const std::string& kernel, bool plain) {
+TableTopOptions finalSceneOptions(const CLI::App* cmd, TableTopOptions o, const std::string& kernel,
+                                  bool plain) {
   o.mean_shift.kernel = scene::meanShiftKernelFromString(kernel);
   if (!plain) return o;
   const bool cues = cmd->count("--cues") > 0;
@@ -251,7 +259,8 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
   if (classifier) {
     const auto tc = std::chrono::steady_clock::now();
     for (std::size_t k = 0; k < s.candidates.size(); ++k) {
-      const scene::CandidateView v = scene::makeCandidateView(in.cloud, *in.camera, s.candidates[k]);
+      const scene::CandidateView v =
+          scene::makeCandidateView(in.cloud, *in.camera, s.candidates[k]);
       const classify::Prediction p = classifier->classify(v, o.plane.seed + k);
       const std::string& name = classifier->className(p.label);
       std::ostringstream text;
@@ -260,7 +269,8 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
       label_json[k] = name;
       conf_json[k] = p.confidence;
       Json sc = Json::object();
-      for (std::size_t c = 0; c < p.scores.size(); ++c) sc[classifier->className(static_cast<int>(c))] = p.scores[c];
+      for (std::size_t c = 0; c < p.scores.size(); ++c)
+        sc[classifier->className(static_cast<int>(c))] = p.scores[c];
       scores_json[k] = sc;
     }
     classify_ms = msSince(tc);
@@ -274,8 +284,8 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
     Json j = {{"points", c.indices.size()},
               {"centroid", vec3(c.centroid)},
               {"mode", vec3(c.mode)},
-              {"box_in_table", {{"min", vec3(c.box_in_table.min())},
-                                {"max", vec3(c.box_in_table.max())}}},
+              {"box_in_table",
+               {{"min", vec3(c.box_in_table.min())}, {"max", vec3(c.box_in_table.max())}}},
               {"box_corners", box},
               {"label", label_json[cands.size()]},
               {"confidence", conf_json[cands.size()]}};
@@ -296,8 +306,11 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               {"roi_points", s.roi_points},
               {"message", s.message},
               {"ms", ms},
-              {"stage_ms", {{"plane", s.plane_ms}, {"roi", s.roi_ms}, {"cluster", s.cluster_ms},
-                            {"candidates", s.candidates_ms}}},
+              {"stage_ms",
+               {{"plane", s.plane_ms},
+                {"roi", s.roi_ms},
+                {"cluster", s.cluster_ms},
+                {"candidates", s.candidates_ms}}},
               {"options", scene::toJson(o)}};
   if (classifier) {
     doc["model"] = model_path;
@@ -352,17 +365,19 @@ void runEvalSeg(const std::string& path, const scene::EvaluateSegmentationOption
   std::cout << std::left << std::setw(12) << "subset" << std::setw(15) << "method" << std::right
             << std::setw(8) << "objects" << std::setw(7) << "found" << std::setw(8) << "recall"
             << std::setw(8) << "prec." << std::setw(6) << "over" << std::setw(6) << "under"
-            << std::setw(8) << "mIoU" << std::setw(9) << "ms" << "\n";
-  auto row = [&](const std::string& subset, const std::string& method, const scene::MethodEvaluation& m) {
+            << std::setw(8) << "mIoU" << std::setw(9) << "ms"
+            << "\n";
+  auto row = [&](const std::string& subset, const std::string& method,
+                 const scene::MethodEvaluation& m) {
     auto it = m.summary.find(subset);
     if (it == m.summary.end()) return;
     const auto& s = it->second;
     std::cout << std::left << std::setw(12) << subset << std::setw(15) << method << std::right
               << std::setw(8) << s.objects << std::setw(7) << s.found << std::fixed
-              << std::setprecision(3) << std::setw(8) << s.recall() << std::setw(8)
-              << s.precision() << std::setw(6) << s.over_segmented << std::setw(6)
-              << s.under_segmented << std::setw(8) << s.meanIou() << std::setprecision(1)
-              << std::setw(9) << s.msPerCloud() << "\n";
+              << std::setprecision(3) << std::setw(8) << s.recall() << std::setw(8) << s.precision()
+              << std::setw(6) << s.over_segmented << std::setw(6) << s.under_segmented
+              << std::setw(8) << s.meanIou() << std::setprecision(1) << std::setw(9)
+              << s.msPerCloud() << "\n";
   };
   for (const auto& sub : order) {
     row(sub, "mop_meanshift", e.ours);
@@ -373,9 +388,10 @@ void runEvalSeg(const std::string& path, const scene::EvaluateSegmentationOption
 }  // namespace
 
 void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
-  auto* cmd = app.add_subcommand("scene", "object candidates in a table-top scene: plane RANSAC, "
-                                          "region of interest, mean-shift clustering (sec. 2.6.4) and, by "
-                                          "default, convex merge, support split and container merge");
+  auto* cmd = app.add_subcommand("scene",
+                                 "object candidates in a table-top scene: plane RANSAC, "
+                                 "region of interest, mean-shift clustering (sec. 2.6.4) and, by "
+                                 "default, convex merge, support split and container merge");
   struct Args {
     std::string path, out, model, mode, kernel = "flat";
     bool json = false, plain = false;
@@ -401,7 +417,8 @@ void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
 
 void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = app.add_subcommand(
-      "eval-seg", "score the scene segmentation and PCL peers on labelled clouds (mOSD, mop synth tabletop)");
+      "eval-seg",
+      "score the scene segmentation and PCL peers on labelled clouds (mOSD, mop synth tabletop)");
   struct Args {
     std::string path, kernel = "flat";
     bool json = false, no_peers = false, details = false, plain = false;

@@ -22,12 +22,14 @@ namespace mop::cli {
 CLI::App* synthCommand(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
     if (sub->get_name() == "synth") return sub;
-  CLI::App* cmd = app.add_subcommand("synth", "generate data with the simulator (turntable, in-hand rig, table-top scenes)");
+  CLI::App* cmd = app.add_subcommand(
+      "synth", "generate data with the simulator (turntable, in-hand rig, table-top scenes)");
   cmd->require_subcommand(1);
   return cmd;
 }
 
-// ---- mop synth turntable -------------------------------------------------------------------------
+// ---- mop synth turntable
+// -------------------------------------------------------------------------
 
 namespace {
 
@@ -52,8 +54,10 @@ cv::Mat tileAround(const cv::Mat& img, const cv::Mat& mask, int tile) {
   const int side = static_cast<int>(std::max(box.width, box.height) * 1.15) + 2;
   const cv::Point c(box.x + box.width / 2, box.y + box.height / 2);
   cv::Mat canvas(side, side, img.type(), cv::Scalar::all(0));
-  const cv::Rect src = cv::Rect(c.x - side / 2, c.y - side / 2, side, side) & cv::Rect(0, 0, img.cols, img.rows);
-  img(src).copyTo(canvas(cv::Rect(src.x - (c.x - side / 2), src.y - (c.y - side / 2), src.width, src.height)));
+  const cv::Rect src =
+      cv::Rect(c.x - side / 2, c.y - side / 2, side, side) & cv::Rect(0, 0, img.cols, img.rows);
+  img(src).copyTo(
+      canvas(cv::Rect(src.x - (c.x - side / 2), src.y - (c.y - side / 2), src.width, src.height)));
   cv::Mat out;
   cv::resize(canvas, out, cv::Size(tile, tile), 0, 0, cv::INTER_AREA);
   return out;
@@ -68,7 +72,8 @@ cv::Mat colorizeDepth(const cv::Mat& depth, const cv::Mat& mask) {
   lo -= 0.02;
   hi += 0.05;
   cv::Mat d8;
-  depth.convertTo(d8, CV_8U, -255.0 / std::max(1e-6, hi - lo), 255.0 * hi / std::max(1e-6, hi - lo));
+  depth.convertTo(d8, CV_8U, -255.0 / std::max(1e-6, hi - lo),
+                  255.0 * hi / std::max(1e-6, hi - lo));
   cv::Mat c;
   cv::applyColorMap(d8, c, cv::COLORMAP_JET);
   c.setTo(cv::Scalar::all(0), depth <= 0);
@@ -82,8 +87,8 @@ void writeContactSheet(const std::string& dataset, const std::string& png, int k
   std::vector<cv::Mat> rows;
   for (const auto& cat : reader.info().categories) {
     cv::Mat row(tile, label_w + 2 * k * tile, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(row, cat.name, cv::Point(6, tile / 2 + 6), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1,
-                cv::LINE_AA);
+    cv::putText(row, cat.name, cv::Point(6, tile / 2 + 6), cv::FONT_HERSHEY_SIMPLEX, 0.55,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     int col = 0;
     for (const auto& inst : cat.instances) {
       if (col >= k) break;
@@ -92,13 +97,17 @@ void writeContactSheet(const std::string& dataset, const std::string& png, int k
       if (std::find(views.begin(), views.end(), key) == views.end()) continue;
       const io::ViewRecord v = reader.readView(key);
       const cv::Mat& color = v.color.begin()->second;
-      const cv::Mat cmask = v.mask.count(v.color.begin()->first) ? v.mask.at(v.color.begin()->first) : cv::Mat();
+      const cv::Mat cmask =
+          v.mask.count(v.color.begin()->first) ? v.mask.at(v.color.begin()->first) : cv::Mat();
       tileAround(color, cmask.empty() ? cv::Mat(color.size(), CV_8U, cv::Scalar(255)) : cmask, tile)
           .copyTo(row(cv::Rect(label_w + 2 * col * tile, 0, tile, tile)));
       if (!v.depth.empty()) {
         const cv::Mat& d = v.depth.begin()->second;
-        const cv::Mat dmask = v.mask.count(v.depth.begin()->first) ? v.mask.at(v.depth.begin()->first) : cv::Mat(d.size(), CV_8U, cv::Scalar(255));
-        tileAround(colorizeDepth(d, dmask), dmask, tile).copyTo(row(cv::Rect(label_w + (2 * col + 1) * tile, 0, tile, tile)));
+        const cv::Mat dmask = v.mask.count(v.depth.begin()->first)
+                                  ? v.mask.at(v.depth.begin()->first)
+                                  : cv::Mat(d.size(), CV_8U, cv::Scalar(255));
+        tileAround(colorizeDepth(d, dmask), dmask, tile)
+            .copyTo(row(cv::Rect(label_w + (2 * col + 1) * tile, 0, tile, tile)));
       }
       ++col;
     }
@@ -124,13 +133,16 @@ Json capInstances(const Json& doc, int cap) {
 }
 
 void runTurntable(const TurntableArgs& a, const GlobalOptions& g) {
-  if (a.preset.empty() == a.set_file.empty()) throw UsageError("synth turntable: give exactly one of --preset or --set");
-  if (a.out.empty() && a.dump_set.empty()) throw UsageError("synth turntable: --out DIR is required");
+  if (a.preset.empty() == a.set_file.empty())
+    throw UsageError("synth turntable: give exactly one of --preset or --set");
+  if (a.out.empty() && a.dump_set.empty())
+    throw UsageError("synth turntable: --out DIR is required");
   if (a.instances < 0) throw UsageError("synth turntable: --instances must be >= 0");
   Json doc;
   std::string base_dir;
   if (!a.preset.empty()) {
-    if (a.preset != "mpi-ipa") throw UsageError("synth turntable: unknown --preset '" + a.preset + "' (known: mpi-ipa)");
+    if (a.preset != "mpi-ipa")
+      throw UsageError("synth turntable: unknown --preset '" + a.preset + "' (known: mpi-ipa)");
     doc = sim::mpiIpaObjectSet(a.instances, a.seed);
   } else {
     doc = capInstances(readJsonFile(a.set_file), a.instances);
@@ -143,7 +155,8 @@ void runTurntable(const TurntableArgs& a, const GlobalOptions& g) {
     sim::TurntableRigOptions rig;
     rig.views = a.views;
     rig.scale = a.scale;
-    const sim::TurntableRunSummary s = sim::writeTurntableDataset(doc, base_dir, a.out, rig, a.seed, g.progress());
+    const sim::TurntableRunSummary s =
+        sim::writeTurntableDataset(doc, base_dir, a.out, rig, a.seed, g.progress());
     result = s.toJson();
     result["dataset"] = a.out;
     result["views_per_s"] = s.seconds > 0 ? s.views_written / s.seconds : 0.0;
@@ -168,22 +181,31 @@ void runTurntable(const TurntableArgs& a, const GlobalOptions& g) {
 }  // namespace
 
 void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = synthCommand(app)->add_subcommand(
-      "turntable", "render the turntable dataset of sec. 2.3 (stereo colour + time-of-flight, 36 views per object)");
+  auto* cmd = synthCommand(app)->add_subcommand("turntable",
+                                                "render the turntable dataset of sec. 2.3 (stereo "
+                                                "colour + time-of-flight, 36 views per object)");
   auto a = std::make_shared<TurntableArgs>();
-  cmd->add_option("--preset", a->preset, "built-in object library: mpi-ipa (the 18 classes of Table 1)");
-  cmd->add_option("--set", a->set_file, "object-set JSON file (docs/formats.md) instead of a preset");
-  cmd->add_option("--instances", a->instances, "at most N instances per class (0 = all, Table 1's counts)")
+  cmd->add_option("--preset", a->preset,
+                  "built-in object library: mpi-ipa (the 18 classes of Table 1)");
+  cmd->add_option("--set", a->set_file,
+                  "object-set JSON file (docs/formats.md) instead of a preset");
+  cmd->add_option("--instances", a->instances,
+                  "at most N instances per class (0 = all, Table 1's counts)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--views", a->views, "views per object, evenly spaced over 360 deg")->check(CLI::Range(1, 3600));
-  cmd->add_option("--scale", a->scale, "image size factor for every sensor (1 = 1388x1038 colour, 204x204 ToF)")
+  cmd->add_option("--views", a->views, "views per object, evenly spaced over 360 deg")
+      ->check(CLI::Range(1, 3600));
+  cmd->add_option("--scale", a->scale,
+                  "image size factor for every sensor (1 = 1388x1038 colour, 204x204 ToF)")
       ->check(CLI::Range(0.02, 4.0));
   cmd->add_option("--seed", a->seed, "random seed (object draws and sensor noise)");
-  cmd->add_option("--out", a->out, "output dataset directory (resumes when it already holds this dataset)");
+  cmd->add_option("--out", a->out,
+                  "output dataset directory (resumes when it already holds this dataset)");
   cmd->add_option("--dump-set", a->dump_set, "also write the object set as JSON to this file");
-  cmd->add_option("--contact-sheet", a->contact_sheet,
-                  "also write a PNG with view 0 (colour + ToF depth) of the first instances of every class");
-  cmd->add_option("--sheet-instances", a->sheet_instances, "instances per class on the contact sheet")
+  cmd->add_option(
+      "--contact-sheet", a->contact_sheet,
+      "also write a PNG with view 0 (colour + ToF depth) of the first instances of every class");
+  cmd->add_option("--sheet-instances", a->sheet_instances,
+                  "instances per class on the contact sheet")
       ->check(CLI::Range(1, 20));
   cmd->add_flag("--json", a->json, "print a JSON summary on stdout");
   cmd->callback([a, &g]() { runTurntable(*a, g); });

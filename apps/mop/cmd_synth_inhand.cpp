@@ -8,10 +8,9 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "cli.hpp"
 #include "mop/core/check.hpp"
@@ -54,15 +53,18 @@ std::vector<Eigen::VectorXd> readJoints(const std::string& path, std::size_t n) 
   const Json j = readJsonFile(path);
   if (j.is_object() && !j.contains("joints_deg")) throw IoError(path, "missing field 'joints_deg'");
   const Json& list = j.is_object() ? j.at("joints_deg") : j;
-  if (!list.is_array() || list.empty()) throw IoError(path, "expected a non-empty list of joint vectors [deg]");
+  if (!list.is_array() || list.empty())
+    throw IoError(path, "expected a non-empty list of joint vectors [deg]");
   std::vector<Eigen::VectorXd> qs;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const Json& row = list[i];
     if (!row.is_array() || row.size() != n)
-      throw IoError(path, "joint vector " + std::to_string(i) + ": expected " + std::to_string(n) + " numbers [deg]");
+      throw IoError(path, "joint vector " + std::to_string(i) + ": expected " + std::to_string(n) +
+                              " numbers [deg]");
     Eigen::VectorXd q(static_cast<Eigen::Index>(n));
     for (std::size_t k = 0; k < n; ++k) {
-      if (!row[k].is_number()) throw IoError(path, "joint vector " + std::to_string(i) + ": entries must be numbers");
+      if (!row[k].is_number())
+        throw IoError(path, "joint vector " + std::to_string(i) + ": entries must be numbers");
       q[static_cast<Eigen::Index>(k)] = row[k].get<double>() * kDeg;
     }
     qs.push_back(q);
@@ -99,9 +101,10 @@ void writeContactSheet(const std::string& dataset_dir, const std::string& path) 
   const int rows = static_cast<int>((order.size() + cols - 1) / cols);
   cv::Mat sheet(rows * strip_h, cols * (strip_w + 8), CV_8UC3, cv::Scalar(255, 255, 255));
   for (std::size_t i = 0; i < order.size(); ++i) {
-    const int x0 = static_cast<int>(i % cols) * (strip_w + 8), y0 = static_cast<int>(i / cols) * strip_h;
-    cv::putText(sheet, order[i], cv::Point(x0 + 4, y0 + 13), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1,
-                cv::LINE_AA);
+    const int x0 = static_cast<int>(i % cols) * (strip_w + 8),
+              y0 = static_cast<int>(i / cols) * strip_h;
+    cv::putText(sheet, order[i], cv::Point(x0 + 4, y0 + 13), cv::FONT_HERSHEY_SIMPLEX, 0.42,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     const auto& s = strips[order[i]];
     for (std::size_t k = 0; k < s.size() && k < per; ++k)
       s[k].copyTo(sheet(cv::Rect(x0 + static_cast<int>(k) * 160, y0 + 18, 160, 120)));
@@ -112,7 +115,8 @@ void writeContactSheet(const std::string& dataset_dir, const std::string& path) 
     throw IoError(path, "contact sheet must be .png or .jpg");
   writeFileAtomic(path, [&](const std::string& tmp) {
     const std::vector<int> params = {cv::IMWRITE_JPEG_QUALITY, 88};
-    if (!cv::imwrite(tmp + ext, sheet, params)) throw IoError(path, "could not write the contact sheet");
+    if (!cv::imwrite(tmp + ext, sheet, params))
+      throw IoError(path, "could not write the contact sheet");
     std::filesystem::rename(tmp + ext, tmp);
   });
 }
@@ -122,7 +126,8 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
     // The reachable part of the view sphere (sec. 3.6): uniform joint samples within the limits.
     sim::InHandGeometryOptions go;
     go.grasp_rotation_deg = Eigen::Vector3d(a.grasp.at(0), a.grasp.at(1), a.grasp.at(2));
-    const sim::ReachabilityReport r = sim::measureReachability(sim::InHandGeometry(go), a.reachability, a.seed);
+    const sim::ReachabilityReport r =
+        sim::measureReachability(sim::InHandGeometry(go), a.reachability, a.seed);
     Json j = r.toJson();
     if (!a.json) j.erase("counts");
     printJson(j);
@@ -131,14 +136,17 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
   if (a.set.empty()) throw UsageError("synth inhand: --set NAME is required");
   // Everything is checked before the first file is written.
   const bool is_file = !sim::isInHandPreset(a.set) && std::filesystem::exists(a.set);
-  if (!is_file && !sim::isInHandPreset(a.set)) sim::inHandPresetJson(a.set);  // InvalidArgument naming the presets
+  if (!is_file && !sim::isInHandPreset(a.set))
+    sim::inHandPresetJson(a.set);  // InvalidArgument naming the presets
   const Json spec = is_file ? readJsonFile(a.set) : sim::inHandPresetJson(a.set);
   const sim::ObjectSet set =
       is_file ? sim::loadObjectSet(a.set) : sim::objectSetFromJson(spec, "preset " + a.set);
   if (!a.dump_set.empty()) sim::writeObjectSet(a.dump_set, set.spec.is_null() ? spec : set.spec);
   if (a.out.empty()) {
-    if (a.dump_set.empty()) throw UsageError("synth inhand: --out DIR is required (or --dump-set FILE)");
-    if (a.json) printJson({{"set", set.name}, {"dump_set", a.dump_set}, {"objects", set.objects.size()}});
+    if (a.dump_set.empty())
+      throw UsageError("synth inhand: --out DIR is required (or --dump-set FILE)");
+    if (a.json)
+      printJson({{"set", set.name}, {"dump_set", a.dump_set}, {"objects", set.objects.size()}});
     return;
   }
   std::vector<const sim::ObjectEntry*> objects;
@@ -147,12 +155,17 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
   } else {
     for (const auto& n : splitList(a.objects)) objects.push_back(&set.find(n));
   }
-  requireField(a.grasp.size() == 3, "--grasp-rotation", a.grasp.size(), "expected three angles rx,ry,rz [deg]");
-  requireField(a.viewpoints >= 1 && a.viewpoints <= 10000, "--viewpoints", a.viewpoints, "must be in 1..10000");
-  requireField(a.theta_min >= 0 && a.theta_max <= 180 && a.theta_min < a.theta_max, "--theta-min/--theta-max",
-               std::to_string(a.theta_min) + "," + std::to_string(a.theta_max), "need 0 <= min < max <= 180");
+  requireField(a.grasp.size() == 3, "--grasp-rotation", a.grasp.size(),
+               "expected three angles rx,ry,rz [deg]");
+  requireField(a.viewpoints >= 1 && a.viewpoints <= 10000, "--viewpoints", a.viewpoints,
+               "must be in 1..10000");
+  requireField(a.theta_min >= 0 && a.theta_max <= 180 && a.theta_min < a.theta_max,
+               "--theta-min/--theta-max",
+               std::to_string(a.theta_min) + "," + std::to_string(a.theta_max),
+               "need 0 <= min < max <= 180");
   requireField(a.phi_min >= 0 && a.phi_max <= 360 && a.phi_min < a.phi_max, "--phi-min/--phi-max",
-               std::to_string(a.phi_min) + "," + std::to_string(a.phi_max), "need 0 <= min < max <= 360");
+               std::to_string(a.phi_min) + "," + std::to_string(a.phi_max),
+               "need 0 <= min < max <= 360");
 
   sim::InHandRigOptions ro;
   ro.geometry.grasp_rotation_deg = Eigen::Vector3d(a.grasp[0], a.grasp[1], a.grasp[2]);
@@ -203,8 +216,10 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
     inst_of.push_back(per_category[o->category] > 1 ? o->name + "-" + grasp_inst : grasp_inst);
     auto it = std::find_if(info.categories.begin(), info.categories.end(),
                            [&](const io::CategorySpec& c) { return c.name == o->category; });
-    if (it == info.categories.end()) info.categories.push_back({o->category, {{inst_of.back(), Json::object()}}});
-    else it->instances.push_back({inst_of.back(), Json::object()});
+    if (it == info.categories.end())
+      info.categories.push_back({o->category, {{inst_of.back(), Json::object()}}});
+    else
+      it->instances.push_back({inst_of.back(), Json::object()});
   }
   io::DatasetWriter writer(a.out, info);
 
@@ -216,7 +231,8 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
     const sim::ObjectEntry& obj = *objects[oi];
     rig.setObject(obj.model);
     const std::string& inst = inst_of[oi];
-    writer.declareInstance(obj.category, {inst, {{"object", obj.name}, {"object_offset_m", rig.objectOffset()}}});
+    writer.declareInstance(obj.category,
+                           {inst, {{"object", obj.name}, {"object_offset_m", rig.objectOffset()}}});
     std::unique_ptr<sim::ViewpointJointTable> table;
     for (std::size_t vi = 0; vi < per_object; ++vi) {
       io::ViewKey key{obj.category, inst, static_cast<int>(vi)};
@@ -241,7 +257,9 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
         err_sum += sol.error_deg;
         err_max = std::max(err_max, sol.error_deg);
         ++solved;
-        target = {{"theta_deg", targets[vi].theta_deg}, {"phi_deg", targets[vi].phi_deg}, {"error_deg", sol.error_deg}};
+        target = {{"theta_deg", targets[vi].theta_deg},
+                  {"phi_deg", targets[vi].phi_deg},
+                  {"error_deg", sol.error_deg}};
       }
       const sim::InHandView v = rig.render(q, deriveSeed(a.seed, oi * 100000 + vi));
       io::ViewRecord rec;
@@ -266,12 +284,9 @@ void runSynthInhand(const SynthInhandArgs& a, const GlobalOptions& g) {
   progress.finish();
   if (!a.contact_sheet.empty()) writeContactSheet(a.out, a.contact_sheet);
   if (a.json) {
-    Json j = {{"set", set.name},
-              {"out", a.out},
-              {"objects", objects.size()},
-              {"views_written", written},
-              {"views_skipped", skipped},
-              {"triangles", rig.triangleCount()}};
+    Json j = {{"set", set.name},           {"out", a.out},
+              {"objects", objects.size()}, {"views_written", written},
+              {"views_skipped", skipped},  {"triangles", rig.triangleCount()}};
     if (solved) {
       j["viewpoint_error_mean_deg"] = err_sum / static_cast<double>(solved);
       j["viewpoint_error_max_deg"] = err_max;
@@ -288,27 +303,34 @@ void registerSynthInhandCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = synth->add_subcommand(
       "inhand", "render the iCub in-hand rig holding each object of a set (sec. 3.1, 3.3.1)");
   cmd->add_option("--set", a->set,
-                  "object set: boxes24, cups-dots, brown-cups, teaboxes, office8, or a mop-object-set JSON file "
+                  "object set: boxes24, cups-dots, brown-cups, teaboxes, office8, or a "
+                  "mop-object-set JSON file "
                   "(required unless --reachability)");
   cmd->add_option("--objects", a->objects, "comma-separated subset of the set's objects");
-  cmd->add_option("--viewpoints", a->viewpoints, "viewpoints per object, area-uniform on the band (default 12)");
+  cmd->add_option("--viewpoints", a->viewpoints,
+                  "viewpoints per object, area-uniform on the band (default 12)");
   cmd->add_option("--theta-min", a->theta_min, "lower elevation of the band [deg] (default 0)");
   cmd->add_option("--theta-max", a->theta_max, "upper elevation of the band [deg] (default 90)");
   cmd->add_option("--phi-min", a->phi_min, "lower azimuth of the band [deg] (default 160)");
   cmd->add_option("--phi-max", a->phi_max, "upper azimuth of the band [deg] (default 270)");
-  cmd->add_option("--joints", a->joints_file,
-                  "JSON file {\"joints_deg\": [[10 angles], …]}: render these configurations instead");
+  cmd->add_option(
+      "--joints", a->joints_file,
+      "JSON file {\"joints_deg\": [[10 angles], …]}: render these configurations instead");
   cmd->add_option("--seed", a->seed, "seed of viewpoints, noise and the joint table (default 1)");
   cmd->add_option("--grasp-rotation", a->grasp, "object rotation about the hand's x,y,z axes [deg]")
       ->delimiter(',')
       ->expected(3);
-  cmd->add_option("--encoder-noise", a->encoder_noise_deg, "std. dev. of the reported joint angles [deg]");
-  cmd->add_option("--pixel-noise", a->pixel_noise, "std. dev. of the colour noise [8-bit levels] (default 2.5)");
+  cmd->add_option("--encoder-noise", a->encoder_noise_deg,
+                  "std. dev. of the reported joint angles [deg]");
+  cmd->add_option("--pixel-noise", a->pixel_noise,
+                  "std. dev. of the colour noise [8-bit levels] (default 2.5)");
   cmd->add_flag("--no-stereo", a->no_stereo, "render only the left eye");
-  cmd->add_option("--table-samples", a->table_samples, "joint samples of the viewpoint->joint table (default 20000)");
+  cmd->add_option("--table-samples", a->table_samples,
+                  "joint samples of the viewpoint->joint table (default 20000)");
   cmd->add_option("--out", a->out, "output dataset directory");
   cmd->add_option("--dump-set", a->dump_set, "write the object set as mop-object-set JSON");
-  cmd->add_option("--contact-sheet", a->contact_sheet, "also write a mosaic of the left-eye views (.png or .jpg)");
+  cmd->add_option("--contact-sheet", a->contact_sheet,
+                  "also write a mosaic of the left-eye views (.png or .jpg)");
   cmd->add_option("--reachability", a->reachability,
                   "sample N joint configurations and print the reachable part of the view sphere");
   cmd->add_flag("--json", a->json, "print a JSON summary on stdout");

@@ -19,19 +19,27 @@ void registerSynthTabletopCommand(CLI::App& app, const GlobalOptions& g) {
     bool json = false;
   };
   auto a = std::make_shared<Args>();
-  auto* cmd = synthCommand(app)->add_subcommand(
-      "tabletop",
-      "labelled table-top scenes like mOSD's (boxes, stacked boxes, occlusions, cylinders and bowls, mixed, "
-      "complex) seen by the Kinect model: DIR/<kind><n>.pcd (x y z rgb label) + dataset.json, scored by "
-      "`mop eval-seg DIR`");
-  cmd->add_option("--scenes", a->scenes, "number of scenes")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--kind", a->kind, "boxes, stacked, occluded, cylinders, mixed or complex")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "seed of the arrangements, the sensor noise and the looks")->capture_default_str();
+  auto* cmd =
+      synthCommand(app)->add_subcommand("tabletop",
+                                        "labelled table-top scenes like mOSD's (boxes, stacked "
+                                        "boxes, occlusions, cylinders and bowls, mixed, "
+                                        "complex) seen by the Kinect model: DIR/<kind><n>.pcd (x y "
+                                        "z rgb label) + dataset.json, scored by "
+                                        "`mop eval-seg DIR`");
+  cmd->add_option("--scenes", a->scenes, "number of scenes")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--kind", a->kind, "boxes, stacked, occluded, cylinders, mixed or complex")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "seed of the arrangements, the sensor noise and the looks")
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "output directory (created)")->required();
-  cmd->add_option("--sensor", a->sensor, "kinect (structured-light model, docs/sim.md) or ideal (rendered depth)")
+  cmd->add_option("--sensor", a->sensor,
+                  "kinect (structured-light model, docs/sim.md) or ideal (rendered depth)")
       ->capture_default_str();
   cmd->add_option("--set", a->set,
-                  "draw the objects from this mop-object-set JSON file instead of the built-in boxes, cylinders, "
+                  "draw the objects from this mop-object-set JSON file instead of the built-in "
+                  "boxes, cylinders, "
                   "cups and bowls");
   cmd->add_flag("--json", a->json, "print dataset.json on stdout");
   cmd->callback([a, &g]() {
@@ -41,7 +49,8 @@ void registerSynthTabletopCommand(CLI::App& app, const GlobalOptions& g) {
     } catch (const InvalidArgument& e) {
       throw UsageError(std::string("--kind: ") + e.what());
     }
-    if (a->sensor != "kinect" && a->sensor != "ideal") throw UsageError("--sensor " + a->sensor + ": kinect or ideal");
+    if (a->sensor != "kinect" && a->sensor != "ideal")
+      throw UsageError("--sensor " + a->sensor + ": kinect or ideal");
     o.ideal_sensor = a->sensor == "ideal";
     if (!a->set.empty()) {
       const Json doc = readJsonFile(a->set);
@@ -54,8 +63,8 @@ void registerSynthTabletopCommand(CLI::App& app, const GlobalOptions& g) {
       printJson(doc);
       return;
     }
-    std::cout << a->out << ": " << a->scenes << " " << a->kind << " scenes (" << a->sensor << " sensor, seed "
-              << a->seed << ")\n";
+    std::cout << a->out << ": " << a->scenes << " " << a->kind << " scenes (" << a->sensor
+              << " sensor, seed " << a->seed << ")\n";
   });
 }
 

@@ -19,10 +19,12 @@ void addMlpBagOptions(CLI::App* cmd, int& bags, double& fraction) {
   f << fraction;
   cmd->add_option("--mlp-bags", bags,
                   "MLPs averaged per class in layer 2, each on a random subset of the training "
-                  "objects (default " + std::to_string(bags) + "; 1 = the dissertation's single MLP per class)")
+                  "objects (default " +
+                      std::to_string(bags) + "; 1 = the dissertation's single MLP per class)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--mlp-bag-fraction", fraction,
-                  "probability that a training object is in one MLP's subset (default " + f.str() + ")")
+  cmd->add_option(
+         "--mlp-bag-fraction", fraction,
+         "probability that a training object is in one MLP's subset (default " + f.str() + ")")
       ->check(CLI::Range(0.01, 1.0));
 }
 
@@ -52,7 +54,8 @@ CLI::App* experimentCommand(CLI::App& app) {
   return sharedCommand(app, "experiment", "reproduce the dissertation's experiments");
 }
 CLI::App* benchCommand(CLI::App& app) {
-  return sharedCommand(app, "bench", "speed, with peer libraries on the same input in the same run");
+  return sharedCommand(app, "bench",
+                       "speed, with peer libraries on the same input in the same run");
 }
 
 void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
@@ -87,8 +90,9 @@ StepRun runMopStep(std::vector<std::string> args, const GlobalOptions& g) {
 }
 
 int runMop(const std::vector<std::string>& args) {
-  CLI::App app{"mop - multimodal object perception for robotics (colour + depth categorisation, "
-               "active in-hand recognition)"};
+  CLI::App app{
+      "mop - multimodal object perception for robotics (colour + depth categorisation, "
+      "active in-hand recognition)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("mop ") + mop::versionString());
   GlobalOptions g;

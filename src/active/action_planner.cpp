@@ -15,7 +15,8 @@ void RasterSearchOptions::validate() const {
   requireField(keep >= 1, "RasterSearchOptions.keep", keep, "must be >= 1");
 }
 
-RasterSearchResult recursiveRasterSearch(const ViewRegion& region, const RasterSearchOptions& options,
+RasterSearchResult recursiveRasterSearch(const ViewRegion& region,
+                                         const RasterSearchOptions& options,
                                          const std::function<double(const Viewpoint&)>& utility) {
   region.validate();
   options.validate();
@@ -40,11 +41,13 @@ RasterSearchResult recursiveRasterSearch(const ViewRegion& region, const RasterS
   std::vector<Cell> level;
   for (int i = 0; i < options.rows; ++i)
     for (int j = 0; j < options.cols; ++j)
-      level.push_back({region.theta_min + (2 * i + 1) * ht, region.phi_min + (2 * j + 1) * hp, ht, hp, 0});
+      level.push_back(
+          {region.theta_min + (2 * i + 1) * ht, region.phi_min + (2 * j + 1) * hp, ht, hp, 0});
   for (auto& c : level) evaluate(c);
   while (std::max(level.front().half_theta, level.front().half_phi) > options.resolution) {
     // Keep the most promising cells (finite utility), split each 3 × 3.
-    std::sort(level.begin(), level.end(), [](const Cell& a, const Cell& b) { return a.utility > b.utility; });
+    std::sort(level.begin(), level.end(),
+              [](const Cell& a, const Cell& b) { return a.utility > b.utility; });
     std::vector<Cell> next;
     for (std::size_t n = 0; n < level.size() && n < static_cast<std::size_t>(options.keep); ++n) {
       const Cell& c = level[n];
@@ -65,14 +68,16 @@ RasterSearchResult recursiveRasterSearch(const ViewRegion& region, const RasterS
 
 void ActionPlannerOptions::validate() const {
   raster.validate();
-  requireField(candidate_step > 0, "ActionPlannerOptions.candidate_step", candidate_step, "must be > 0");
+  requireField(candidate_step > 0, "ActionPlannerOptions.candidate_step", candidate_step,
+               "must be > 0");
   requireField(sampled_particles >= 2, "ActionPlannerOptions.sampled_particles", sampled_particles,
                "must be >= 2");
   requireField(sampled_observations >= 1, "ActionPlannerOptions.sampled_observations",
                sampled_observations, "must be >= 1");
   requireField(alpha >= 0, "ActionPlannerOptions.alpha", alpha, "must be >= 0");
   requireField(beta >= 0, "ActionPlannerOptions.beta", beta, "must be >= 0");
-  requireField(mixture_prediction_max_keyframes >= 0, "ActionPlannerOptions.mixture_prediction_max_keyframes",
+  requireField(mixture_prediction_max_keyframes >= 0,
+               "ActionPlannerOptions.mixture_prediction_max_keyframes",
                mixture_prediction_max_keyframes, "must be >= 0");
 }
 
@@ -142,7 +147,9 @@ double ActionPlanner::varianceUtility(const ParticleFilter& f, const std::vector
   const double all_pairs = 2 * n * sq_total - 2 * total.squaredNorm();
   double within = 0;
   for (std::size_t k = 0; k < count.size(); ++k)
-    if (count[k] > 1) within += 2 * count[k] * sq[k] - 2 * per_object.col(static_cast<Eigen::Index>(k)).squaredNorm();
+    if (count[k] > 1)
+      within +=
+          2 * count[k] * sq[k] - 2 * per_object.col(static_cast<Eigen::Index>(k)).squaredNorm();
   return options_.alpha * (all_pairs - within) + options_.beta * within;
 }
 
@@ -169,7 +176,9 @@ double ActionPlanner::mixtureEntropyUtility(const ParticleFilter& f, const std::
   double expected = 0;
   Eigen::VectorXd P(K);
   for (int m = 0; m < M; ++m) {
-    const auto pick = std::min(static_cast<std::size_t>(draws_[static_cast<std::size_t>(m)] * inside.size()), inside.size() - 1);
+    const auto pick =
+        std::min(static_cast<std::size_t>(draws_[static_cast<std::size_t>(m)] * inside.size()),
+                 inside.size() - 1);
     const int c = cell[static_cast<std::size_t>(inside[pick])];
     // The keyframe of that cell's mixture at the second uniform number.
     double u = draws2_[static_cast<std::size_t>(m)], acc = 0;
@@ -189,7 +198,8 @@ double ActionPlanner::mixtureEntropyUtility(const ParticleFilter& f, const std::
       }
       double l = 0;
       for (int e = map.cellBegin(cell[r]); e < map.cellEnd(cell[r]); ++e)
-        l += map.entryWeight(e) * f.likelihoodOfDistance(dk[static_cast<std::size_t>(map.entryKeyframe(e))]);
+        l += map.entryWeight(e) *
+             f.likelihoodOfDistance(dk[static_cast<std::size_t>(map.entryKeyframe(e))]);
       P[obj] += l;
     }
     const double s = P.sum();
@@ -228,7 +238,9 @@ double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<
   if (inside.empty()) return 0.0;
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Z(M, d);
   for (int m = 0; m < M; ++m) {
-    const auto pick = std::min(static_cast<std::size_t>(draws_[static_cast<std::size_t>(m)] * inside.size()), inside.size() - 1);
+    const auto pick =
+        std::min(static_cast<std::size_t>(draws_[static_cast<std::size_t>(m)] * inside.size()),
+                 inside.size() - 1);
     Z.row(m) = X.row(inside[pick]);
   }
   // Squared distances of every sampled observation to every hypothesis: one matrix product
@@ -244,7 +256,9 @@ double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<
     P.setZero();
     for (int r = 0; r < n; ++r)
       P[object[static_cast<std::size_t>(r)]] +=
-          in[static_cast<std::size_t>(r)] ? f.likelihoodOfDistance(std::sqrt(std::max(D2(m, r), 0.0f))) : outside;
+          in[static_cast<std::size_t>(r)]
+              ? f.likelihoodOfDistance(std::sqrt(std::max(D2(m, r), 0.0f)))
+              : outside;
     const double s = P.sum();
     if (s > 0) P /= s;
     expected += entropyOf(P) / M;
@@ -262,7 +276,8 @@ PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint&
       t = reachable.sample(rng_);
     best.target = t;
   } else {
-    const std::vector<int> idx = sampleByWeight(filter.particles(), options_.sampled_particles, rng_);
+    const std::vector<int> idx =
+        sampleByWeight(filter.particles(), options_.sampled_particles, rng_);
     current_entropy_ = filter.entropy();  // H_t of Eq. (25), once per plan
     draws_.resize(static_cast<std::size_t>(options_.sampled_observations));
     for (double& u : draws_) u = rng_.uniform(0, 1);
@@ -271,10 +286,13 @@ PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint&
     const bool mixture = filter.options().observation == ObservationModel::kKeyframeMixture &&
                          filter.map().keyframeCount() <= options_.mixture_prediction_max_keyframes;
     auto utility = [&](const Viewpoint& t) {
-      if (angleBetween(t, current) < options_.min_move) return -std::numeric_limits<double>::infinity();
+      if (angleBetween(t, current) < options_.min_move)
+        return -std::numeric_limits<double>::infinity();
       const double dt = t.theta - current.theta, dp = wrapAngle(t.phi - current.phi);
-      if (options_.criterion == PlanningCriterion::kVariance) return varianceUtility(filter, idx, dt, dp);
-      return mixture ? mixtureEntropyUtility(filter, idx, dt, dp) : entropyUtility(filter, idx, dt, dp);
+      if (options_.criterion == PlanningCriterion::kVariance)
+        return varianceUtility(filter, idx, dt, dp);
+      return mixture ? mixtureEntropyUtility(filter, idx, dt, dp)
+                     : entropyUtility(filter, idx, dt, dp);
     };
     if (options_.search == CandidateSearch::kRecursiveRaster) {
       RasterSearchResult r = recursiveRasterSearch(reachable, options_.raster, utility);

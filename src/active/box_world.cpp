@@ -7,7 +7,8 @@
 namespace mop::active {
 
 BoxWorld::BoxWorld(int objects, int palette, std::uint64_t seed) : palette_(palette) {
-  if (objects < 1 || palette < 2) throw InvalidArgument("BoxWorld: need >= 1 object and >= 2 colours");
+  if (objects < 1 || palette < 2)
+    throw InvalidArgument("BoxWorld: need >= 1 object and >= 2 colours");
   Rng rng(seed);
   for (int o = 0; o < objects; ++o) {
     BoxWorldObject b;
@@ -18,15 +19,16 @@ BoxWorld::BoxWorld(int objects, int palette, std::uint64_t seed) : palette_(pale
 
 BoxWorld::BoxWorld(std::vector<BoxWorldObject> objects, int palette)
     : objects_(std::move(objects)), palette_(palette) {
-  if (objects_.empty() || palette < 2) throw InvalidArgument("BoxWorld: need >= 1 object and >= 2 colours");
+  if (objects_.empty() || palette < 2)
+    throw InvalidArgument("BoxWorld: need >= 1 object and >= 2 colours");
   for (const auto& b : objects_)
     for (int c : b.side_colors)
       if (c < 0 || c >= palette) throw InvalidArgument("BoxWorld: colour index out of the palette");
 }
 
 Eigen::VectorXf BoxWorld::observe(int o, const Viewpoint& v, double noise, Rng* rng) const {
-  static const Eigen::Vector3d normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
-                                             {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  static const Eigen::Vector3d normals[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                             {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   const Eigen::Vector3d d = v.direction();
   Eigen::VectorXf h = Eigen::VectorXf::Zero(palette_);
   for (int s = 0; s < 6; ++s) {

@@ -24,7 +24,8 @@ void RecognitionExperimentOptions::validate() const {
 
 void VtmOptions::validate() const {
   requireField(match_threshold > 0, "VtmOptions.match_threshold", match_threshold, "must be > 0");
-  requireField(verify_threshold > 0, "VtmOptions.verify_threshold", verify_threshold, "must be > 0");
+  requireField(verify_threshold > 0, "VtmOptions.verify_threshold", verify_threshold,
+               "must be > 0");
   requireField(verifications >= 1, "VtmOptions.verifications", verifications, "must be >= 1");
   requireField(max_steps >= verifications, "VtmOptions.max_steps", max_steps,
                "must be >= verifications");
@@ -106,15 +107,17 @@ std::vector<Condition> dissertationConditions(int iterations, const ParticleFilt
   return c;
 }
 
-Calibration calibrationOf(const std::vector<double>& probability, const std::vector<double>& entropy,
-                          const std::vector<bool>& correct, double entropy_threshold) {
+Calibration calibrationOf(const std::vector<double>& probability,
+                          const std::vector<double>& entropy, const std::vector<bool>& correct,
+                          double entropy_threshold) {
   if (probability.size() != entropy.size() || probability.size() != correct.size())
     throw InvalidArgument("calibrationOf: probability, entropy and correct differ in length");
   Calibration c;
   c.entropy_threshold = entropy_threshold;
   int right = 0;
   static const double edges[] = {0.0, 0.2, 0.4, 0.6, 0.8, 0.9, 0.95, 0.99, 1.0 + 1e-12};
-  for (std::size_t b = 0; b + 1 < std::size(edges); ++b) c.reliability.push_back({edges[b], edges[b + 1], 0, 0, 0});
+  for (std::size_t b = 0; b + 1 < std::size(edges); ++b)
+    c.reliability.push_back({edges[b], edges[b + 1], 0, 0, 0});
   for (std::size_t i = 0; i < probability.size(); ++i) {
     if (entropy[i] < entropy_threshold) {
       ++c.confident_trials;
@@ -128,7 +131,8 @@ Calibration calibrationOf(const std::vector<double>& probability, const std::vec
         break;
       }
   }
-  c.confident_accuracy = c.confident_trials > 0 ? static_cast<double>(right) / c.confident_trials : 0.0;
+  c.confident_accuracy =
+      c.confident_trials > 0 ? static_cast<double>(right) / c.confident_trials : 0.0;
   for (auto& bin : c.reliability)
     if (bin.trials > 0) {
       bin.mean_probability /= bin.trials;
@@ -150,14 +154,15 @@ std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& mo
   // All trials of all conditions, each identified by (condition, object, repetition).
   std::vector<TrialResult> results(static_cast<std::size_t>(C) * K * T);
   Progress bar("recognition trials", results.size(), progress);
-  parallelWithEnvironments(make_env, static_cast<long>(results.size()), bar,
-                           [&](InHandEnvironment& env, long n) {
-    const int c = static_cast<int>(n / (K * T)), o = static_cast<int>((n / T) % K),
-              r = static_cast<int>(n % T);
-    // The same seed for every condition: conditions start from the same random view.
-    results[n] = runTrial(model, env, o, conditions[c].trial,
-                          deriveSeed(options.seed, static_cast<std::uint64_t>(o) * 1000003 + r));
-  });
+  parallelWithEnvironments(
+      make_env, static_cast<long>(results.size()), bar, [&](InHandEnvironment& env, long n) {
+        const int c = static_cast<int>(n / (K * T)), o = static_cast<int>((n / T) % K),
+                  r = static_cast<int>(n % T);
+        // The same seed for every condition: conditions start from the same random view.
+        results[n] =
+            runTrial(model, env, o, conditions[c].trial,
+                     deriveSeed(options.seed, static_cast<std::uint64_t>(o) * 1000003 + r));
+      });
   std::vector<ConditionResult> out;
   for (int c = 0; c < C; ++c) {
     ConditionResult cr;
@@ -248,18 +253,24 @@ Json toJson(const ConditionResult& r, const std::vector<std::string>& names) {
     for (const auto& v : trial) t.push_back({rad2deg(v.theta), rad2deg(v.phi)});
     vps.push_back(t);
   }
-  return {{"name", r.name},         {"trials", r.trials},         {"accuracy", r.accuracy},
-          {"entropy", r.mean_entropy}, {"objects", names},        {"confusion", conf},
-          {"viewpoints_deg", vps},     {"calibration", toJson(r.calibration)}};
+  return {{"name", r.name},         {"trials", r.trials},
+          {"accuracy", r.accuracy}, {"entropy", r.mean_entropy},
+          {"objects", names},       {"confusion", conf},
+          {"viewpoints_deg", vps},  {"calibration", toJson(r.calibration)}};
 }
 
 Json toJson(const Calibration& c) {
   Json bins = Json::array();
   for (const auto& b : c.reliability)
-    bins.push_back({{"lo", b.lo}, {"hi", b.hi}, {"trials", b.trials},
-                    {"mean_probability", b.mean_probability}, {"accuracy", b.accuracy}});
-  return {{"entropy_threshold", c.entropy_threshold}, {"confident_trials", c.confident_trials},
-          {"confident_accuracy", c.confident_accuracy}, {"reliability", bins}};
+    bins.push_back({{"lo", b.lo},
+                    {"hi", b.hi},
+                    {"trials", b.trials},
+                    {"mean_probability", b.mean_probability},
+                    {"accuracy", b.accuracy}});
+  return {{"entropy_threshold", c.entropy_threshold},
+          {"confident_trials", c.confident_trials},
+          {"confident_accuracy", c.confident_accuracy},
+          {"reliability", bins}};
 }
 
 }  // namespace mop::active

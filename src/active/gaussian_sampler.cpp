@@ -5,9 +5,9 @@
 namespace mop::active {
 
 namespace {
-constexpr double kR = 3.442619855899;           // start of the tail (128 layers)
-constexpr double kV = 9.91256303526217e-3;      // area of every layer
-constexpr double kM = 2147483648.0;             // 2^31
+constexpr double kR = 3.442619855899;       // start of the tail (128 layers)
+constexpr double kV = 9.91256303526217e-3;  // area of every layer
+constexpr double kM = 2147483648.0;         // 2^31
 }  // namespace
 
 GaussianSampler::GaussianSampler() {
@@ -45,7 +45,8 @@ double GaussianSampler::tail(Rng& rng, std::int32_t hz, std::uint32_t iz) const 
     if (fn_[iz] + rng.uniform(0, 1) * (fn_[iz - 1] - fn_[iz]) < std::exp(-0.5 * x * x)) return x;
     hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(rng.engine()() >> 32));
     iz = static_cast<std::uint32_t>(hz) & 127u;
-    if (static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz) < kn_[iz]) return hz * wn_[iz];
+    if (static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz) < kn_[iz])
+      return hz * wn_[iz];
   }
 }
 

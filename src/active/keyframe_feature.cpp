@@ -9,15 +9,16 @@ namespace mop::active {
 
 void FourierKeyframeOptions::validate() const {
   requireField(size >= 8 && size <= 512, "FourierKeyframeOptions.size", size, "must be in 8..512");
-  requireField(window >= 1 && window % 2 == 1 && window <= size, "FourierKeyframeOptions.window", window,
-               "must be odd and <= size");
+  requireField(window >= 1 && window % 2 == 1 && window <= size, "FourierKeyframeOptions.window",
+               window, "must be odd and <= size");
 }
 
 Eigen::VectorXf fourierKeyframeFeature(const cv::Mat& bgr, const cv::Mat& mask,
                                        const FourierKeyframeOptions& options) {
   options.validate();
   if (bgr.type() != CV_8UC3 || mask.type() != CV_8UC1 || bgr.size() != mask.size())
-    throw InvalidArgument("fourierKeyframeFeature: needs a CV_8UC3 image and a CV_8UC1 mask of its size");
+    throw InvalidArgument(
+        "fourierKeyframeFeature: needs a CV_8UC3 image and a CV_8UC1 mask of its size");
   const int w = options.window, half = w / 2;
   Eigen::VectorXf out = Eigen::VectorXf::Zero(3 * w * w);
   const cv::Rect box = cv::boundingRect(mask);

@@ -11,7 +11,8 @@ namespace mop::active {
 void ParticleFilterOptions::validate() const {
   requireField(particles_per_object >= 1, "ParticleFilterOptions.particles_per_object",
                particles_per_object, "must be >= 1");
-  requireField(motion_noise >= 0, "ParticleFilterOptions.motion_noise", motion_noise, "must be >= 0");
+  requireField(motion_noise >= 0, "ParticleFilterOptions.motion_noise", motion_noise,
+               "must be >= 0");
   requireField(likelihood_sigma >= 0 && std::isfinite(likelihood_sigma),
                "ParticleFilterOptions.likelihood_sigma", likelihood_sigma,
                "must be >= 0 (0 = learned from the object memory)");
@@ -36,7 +37,8 @@ ParticleFilter::ParticleFilter(const ViewEstimateMap& map, const ParticleFilterO
   const ObservationSpread& learned = options_.observation == ObservationModel::kKeyframeMixture
                                          ? map_.mixtureSpread()
                                          : map_.observationSpread();
-  sigma_ = options_.likelihood_sigma > 0 ? options_.likelihood_sigma : learned.scale(options_.tail_dof);
+  sigma_ =
+      options_.likelihood_sigma > 0 ? options_.likelihood_sigma : learned.scale(options_.tail_dof);
   if (!(sigma_ > 0))
     throw InvalidArgument(
         "ParticleFilter: the observation width cannot be learned (the object memory has no two "
@@ -52,7 +54,8 @@ double ParticleFilter::likelihoodOfDistance(double d) const {
   return std::pow(x, -0.5 * (nu + 1.0));
 }
 
-double ParticleFilter::interpolatedLikelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const {
+double ParticleFilter::interpolatedLikelihood(int o, const Viewpoint& v,
+                                              const Eigen::VectorXf& z) const {
   if (!map_.inRegion(v)) return likelihoodOfDistance(options_.outside_distance);
   return likelihoodOfDistance(std::sqrt(static_cast<double>(map_.squaredDistance(o, v, z))));
 }
@@ -77,7 +80,8 @@ double ParticleFilter::Evaluator::operator()(int o, const Viewpoint& v) const {
   if (!f_->map_.inRegion(v)) return f_->likelihoodOfDistance(f_->options_.outside_distance);
   if (f_->options_.observation == ObservationModel::kKeyframeMixture) {
     const auto c = static_cast<std::size_t>(f_->map_.cellOf(o, v));
-    if (per_cell_[c] < 0) per_cell_[c] = static_cast<float>(f_->map_.mixtureOfCell(static_cast<int>(c), per_keyframe_));
+    if (per_cell_[c] < 0)
+      per_cell_[c] = static_cast<float>(f_->map_.mixtureOfCell(static_cast<int>(c), per_keyframe_));
     return per_cell_[c];
   }
   return f_->interpolatedLikelihood(o, v, *z_);

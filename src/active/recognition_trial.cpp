@@ -35,7 +35,8 @@ TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int 
     if (pf) {
       s.probabilities = filter.objectProbabilities();
     } else {
-      Eigen::VectorXd p = knn.objectProbabilities() * static_cast<double>(knn.votesCast() + knn.objects());
+      Eigen::VectorXd p =
+          knn.objectProbabilities() * static_cast<double>(knn.votesCast() + knn.objects());
       p += knn_boost;
       s.probabilities = p / p.sum();
     }
@@ -47,8 +48,10 @@ TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int 
   auto observe = [&](bool first, double dt, double dp) {
     const Eigen::VectorXf z = env.observe();
     if (pf) {
-      if (first) filter.initialize(z);
-      else filter.update(dt, dp, z);
+      if (first)
+        filter.initialize(z);
+      else
+        filter.update(dt, dp, z);
       if (options.boosting && !isEmptyObservation(z))
         filter.reweightObjects(model.clusters.objectProbabilities(z));
     } else if (!isEmptyObservation(z)) {

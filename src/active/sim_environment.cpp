@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mop/active/keyframe_feature.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
-#include "mop/active/keyframe_feature.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/features/color_histogram.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
@@ -21,12 +21,15 @@ namespace {
 constexpr double kDegPerRad = 180.0 / kPi;
 
 sim::Viewpoint toSim(const Viewpoint& v) { return {v.theta * kDegPerRad, v.phi * kDegPerRad}; }
-Viewpoint fromSim(const sim::Viewpoint& v) { return {v.theta_deg / kDegPerRad, v.phi_deg / kDegPerRad}; }
+Viewpoint fromSim(const sim::Viewpoint& v) {
+  return {v.theta_deg / kDegPerRad, v.phi_deg / kDegPerRad};
+}
 
 }  // namespace
 
 void SimEnvironmentOptions::validate() const {
-  requireField(grasp_rotation_deg.allFinite(), "grasp_rotation_deg", "non-finite", "must be finite");
+  requireField(grasp_rotation_deg.allFinite(), "grasp_rotation_deg", "non-finite",
+               "must be finite");
   requireField(encoder_noise_deg >= 0 && encoder_noise_deg <= 10, "encoder_noise_deg",
                encoder_noise_deg, "must be in [0, 10] [deg]");
   requireField(pixel_noise_sigma >= 0, "pixel_noise_sigma", pixel_noise_sigma, "must be >= 0");
@@ -88,7 +91,8 @@ struct SimInHandEnvironment::Impl {
     q = q_new;
     q_reported = q;
     if (noise_deg > 0) {
-      for (Eigen::Index i = 0; i < q.size(); ++i) q_reported[i] += rng.normal(0.0, noise_deg / kDegPerRad);
+      for (Eigen::Index i = 0; i < q.size(); ++i)
+        q_reported[i] += rng.normal(0.0, noise_deg / kDegPerRad);
       q_reported = rig->geometry().arm().clampToLimits(q_reported);
     }
   }
@@ -118,7 +122,9 @@ SimInHandEnvironment::SimInHandEnvironment(sim::ObjectSet set, const SimEnvironm
 
 SimInHandEnvironment::~SimInHandEnvironment() = default;
 
-int SimInHandEnvironment::objectCount() const { return static_cast<int>(impl_->set.objects.size()); }
+int SimInHandEnvironment::objectCount() const {
+  return static_cast<int>(impl_->set.objects.size());
+}
 
 std::vector<std::string> SimInHandEnvironment::objectNames() const {
   std::vector<std::string> n;
@@ -140,7 +146,8 @@ void SimInHandEnvironment::reset(int object, std::uint64_t seed) {
 
 void SimInHandEnvironment::moveTo(const Viewpoint& target) {
   if (impl_->object < 0) throw DataError("SimInHandEnvironment: moveTo before reset");
-  const sim::JointSolution sol = impl_->table(options_).solve(toSim(options_.region.clamp(target)), impl_->q);
+  const sim::JointSolution sol =
+      impl_->table(options_).solve(toSim(options_.region.clamp(target)), impl_->q);
   impl_->setJoints(sol.q, options_.encoder_noise_deg);
 }
 
@@ -164,7 +171,8 @@ Eigen::VectorXf SimInHandEnvironment::observe() {
     // N's origin is the object centre (InHandRig::setObject), its axes the hand's.
     const sim::InHandState believed = impl_->rig->geometry().evaluate(impl_->q_reported);
     segment::ObjectBox box;
-    box.T_object_in_camera = view.state.main_camera.T_camera_in_world().inverse() * believed.T_N_in_root;
+    box.T_object_in_camera =
+        view.state.main_camera.T_camera_in_world().inverse() * believed.T_N_in_root;
     box.size = Eigen::Vector3d::Constant(impl_->box_edge);
     segment::StereoInput st;
     if (options_.stereo)
@@ -198,12 +206,18 @@ void SimInHandEnvironment::moveJoints(const Eigen::VectorXd& q) {
   impl_->setJoints(c, options_.encoder_noise_deg);
 }
 
-Eigen::VectorXd SimInHandEnvironment::jointMin() const { return impl_->rig->geometry().arm().lowerLimits(); }
-Eigen::VectorXd SimInHandEnvironment::jointMax() const { return impl_->rig->geometry().arm().upperLimits(); }
+Eigen::VectorXd SimInHandEnvironment::jointMin() const {
+  return impl_->rig->geometry().arm().lowerLimits();
+}
+Eigen::VectorXd SimInHandEnvironment::jointMax() const {
+  return impl_->rig->geometry().arm().upperLimits();
+}
 
 int SimInHandEnvironment::lastObjectPixels() const { return impl_->last_pixels; }
 cv::Mat SimInHandEnvironment::lastImage() const { return impl_->last_image; }
-Eigen::VectorXf SimInHandEnvironment::lastKeyframeFeature() const { return impl_->last_keyframe_feature; }
+Eigen::VectorXf SimInHandEnvironment::lastKeyframeFeature() const {
+  return impl_->last_keyframe_feature;
+}
 double SimInHandEnvironment::lastMaskIoU() const { return impl_->last_iou; }
 
 }  // namespace mop::active

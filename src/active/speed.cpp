@@ -12,9 +12,12 @@ namespace mop::active {
 void SpeedOptions::validate() const {
   requireField(!objects.empty(), "SpeedOptions.objects", "[]", "must not be empty");
   for (int k : objects) requireField(k >= 2, "SpeedOptions.objects", k, "every entry must be >= 2");
-  requireField(particles_per_object >= 1, "SpeedOptions.particles_per_object", particles_per_object, "must be >= 1");
-  requireField(planning_particles >= 2, "SpeedOptions.planning_particles", planning_particles, "must be >= 2");
-  requireField(keyframes_per_object >= 2, "SpeedOptions.keyframes_per_object", keyframes_per_object, "must be >= 2");
+  requireField(particles_per_object >= 1, "SpeedOptions.particles_per_object", particles_per_object,
+               "must be >= 1");
+  requireField(planning_particles >= 2, "SpeedOptions.planning_particles", planning_particles,
+               "must be >= 2");
+  requireField(keyframes_per_object >= 2, "SpeedOptions.keyframes_per_object", keyframes_per_object,
+               "must be >= 2");
   requireField(feature_dim >= 2, "SpeedOptions.feature_dim", feature_dim, "must be >= 2");
   requireField(repeats >= 1, "SpeedOptions.repeats", repeats, "must be >= 1");
 }
@@ -27,7 +30,8 @@ double medianMs(int repeats, Fn fn) {
   for (int r = 0; r < repeats; ++r) {
     const auto a = std::chrono::steady_clock::now();
     fn();
-    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+    t.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
   }
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
   return t[t.size() / 2];
@@ -41,9 +45,11 @@ SpeedReport measureSpeed(const SpeedOptions& options) {
   report.options = options;
   for (int K : options.objects) {
     // A box world whose sides carry one of feature_dim colours: feature_dim-bin histograms.
-    const BoxWorld world(K, options.feature_dim, deriveSeed(options.seed, static_cast<std::uint64_t>(K)));
+    const BoxWorld world(K, options.feature_dim,
+                         deriveSeed(options.seed, static_cast<std::uint64_t>(K)));
     const ViewRegion region;
-    const ObjectMemory memory = world.learn(options.keyframes_per_object, region, options.seed, 0.01);
+    const ObjectMemory memory =
+        world.learn(options.keyframes_per_object, region, options.seed, 0.01);
     const ViewEstimateMap map(memory);
     ParticleFilterOptions fo;
     fo.particles_per_object = options.particles_per_object;
@@ -54,9 +60,12 @@ SpeedReport measureSpeed(const SpeedOptions& options) {
     SpeedRow row;
     row.objects = K;
     std::vector<Eigen::VectorXf> views;
-    for (int r = 0; r < options.repeats; ++r) views.push_back(world.observe(0, start.moved(0.01 * r, 0), 0.01, &rng));
+    for (int r = 0; r < options.repeats; ++r)
+      views.push_back(world.observe(0, start.moved(0.01 * r, 0), 0.01, &rng));
     int n = 0;
-    row.update_ms = medianMs(options.repeats, [&] { pf.update(0.01, 0.0, views[static_cast<std::size_t>(n++ % options.repeats)]); });
+    row.update_ms = medianMs(options.repeats, [&] {
+      pf.update(0.01, 0.0, views[static_cast<std::size_t>(n++ % options.repeats)]);
+    });
     ActionPlannerOptions po;
     po.sampled_particles = options.planning_particles;
     po.criterion = PlanningCriterion::kVariance;
@@ -69,7 +78,9 @@ SpeedReport measureSpeed(const SpeedOptions& options) {
       ActionPlanner entropy(po);
       row.entropy_planning_ms = medianMs(options.repeats, [&] { entropy.plan(pf, start, region); });
     }
-    row.memory_mb = static_cast<double>(map.memoryBytes() + pf.particles().size() * sizeof(Particle)) / (1024.0 * 1024.0);
+    row.memory_mb =
+        static_cast<double>(map.memoryBytes() + pf.particles().size() * sizeof(Particle)) /
+        (1024.0 * 1024.0);
     report.rows.push_back(row);
   }
   return report;
@@ -79,9 +90,11 @@ Json SpeedReport::toJson() const {
   const SpeedRow& h = rows.front();
   Json scaling = Json::array();
   for (const auto& r : rows)
-    scaling.push_back({{"objects", r.objects}, {"update_ms", r.update_ms},
+    scaling.push_back({{"objects", r.objects},
+                       {"update_ms", r.update_ms},
                        {"variance_planning_ms", r.variance_planning_ms},
-                       {"entropy_planning_ms", r.entropy_planning_ms}, {"candidates", r.candidates},
+                       {"entropy_planning_ms", r.entropy_planning_ms},
+                       {"candidates", r.candidates},
                        {"memory_mb", r.memory_mb}});
   return {{"objects", h.objects},
           {"particles_per_object", options.particles_per_object},

@@ -13,8 +13,8 @@ void ViewEstimateOptions::validate() const {
   requireField(grid_step > 0 && grid_step < kPi, "ViewEstimateOptions.grid_step", grid_step,
                "must be in (0, pi)");
   requireField(k >= 1, "ViewEstimateOptions.k", k, "must be >= 1");
-  requireField(neighbourhood > 0 && neighbourhood < kPi, "ViewEstimateOptions.neighbourhood", neighbourhood,
-               "must be in (0, pi) [rad]");
+  requireField(neighbourhood > 0 && neighbourhood < kPi, "ViewEstimateOptions.neighbourhood",
+               neighbourhood, "must be in (0, pi) [rad]");
   region.validate();
 }
 
@@ -27,7 +27,8 @@ void interpolateKeyframes(const std::vector<Keyframe>& kfs, const Viewpoint& v, 
                           int dim, std::vector<std::pair<double, int>>& dist, float* out) {
   dist.clear();
   for (std::size_t n = 0; n < kfs.size(); ++n)
-    if (static_cast<int>(n) != exclude) dist.emplace_back(angleBetween(v, kfs[n].viewpoint), static_cast<int>(n));
+    if (static_cast<int>(n) != exclude)
+      dist.emplace_back(angleBetween(v, kfs[n].viewpoint), static_cast<int>(n));
   k = std::min<int>(k, static_cast<int>(dist.size()));
   if (k == 0) return;
   std::partial_sort(dist.begin(), dist.begin() + k, dist.end());
@@ -79,7 +80,8 @@ double ObservationSpread::scale(double nu) const {
 }
 
 ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k) {
-  if (k < 1) throw InvalidArgument("estimateObservationSpread: k = " + std::to_string(k) + ": must be >= 1");
+  if (k < 1)
+    throw InvalidArgument("estimateObservationSpread: k = " + std::to_string(k) + ": must be >= 1");
   const int dim = memory.featureDim();
   std::vector<double> d2;
   std::vector<std::pair<double, int>> dist;
@@ -181,7 +183,8 @@ ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateO
         std::sort(dist.begin(), dist.end());
         std::size_t take = 0;
         while (take < dist.size() && dist[take].first <= options_.neighbourhood) ++take;
-        take = std::max(take, std::min<std::size_t>(static_cast<std::size_t>(options_.k), dist.size()));
+        take = std::max(take,
+                        std::min<std::size_t>(static_cast<std::size_t>(options_.k), dist.size()));
         double wsum = 0;
         const std::size_t begin = cell_kf_.size();
         for (std::size_t m = 0; m < take; ++m) {
@@ -190,7 +193,8 @@ ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateO
           cell_w_.push_back(static_cast<float>(w));
           wsum += w;
         }
-        for (std::size_t m = begin; m < cell_w_.size(); ++m) cell_w_[m] = static_cast<float>(cell_w_[m] / wsum);
+        for (std::size_t m = begin; m < cell_w_.size(); ++m)
+          cell_w_[m] = static_cast<float>(cell_w_[m] / wsum);
         cell_start_.push_back(static_cast<int>(cell_kf_.size()));
       }
   }
@@ -198,22 +202,27 @@ ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateO
 }
 
 std::size_t ViewEstimateMap::memoryBytes() const {
-  return data_.size() * sizeof(float) + static_cast<std::size_t>(kf_features_.size()) * sizeof(float) +
-         static_cast<std::size_t>(kf_sqnorm_.size()) * sizeof(float) + kf_object_.size() * sizeof(int) +
-         cell_start_.size() * sizeof(int) + cell_kf_.size() * sizeof(int) + cell_w_.size() * sizeof(float);
+  return data_.size() * sizeof(float) +
+         static_cast<std::size_t>(kf_features_.size()) * sizeof(float) +
+         static_cast<std::size_t>(kf_sqnorm_.size()) * sizeof(float) +
+         kf_object_.size() * sizeof(int) + cell_start_.size() * sizeof(int) +
+         cell_kf_.size() * sizeof(int) + cell_w_.size() * sizeof(float);
 }
 
 void ViewEstimateMap::keyframeDistances(const Eigen::VectorXf& z, std::vector<float>& out) const {
   out.resize(kf_object_.size());
   // ‖F‖² − 2 F z + ‖z‖², clamped at 0 against rounding.
   const Eigen::VectorXf d2 = (kf_sqnorm_ - 2.0f * (kf_features_ * z)).array() + z.squaredNorm();
-  for (Eigen::Index k = 0; k < d2.size(); ++k) out[static_cast<std::size_t>(k)] = std::sqrt(std::max(d2[k], 0.0f));
+  for (Eigen::Index k = 0; k < d2.size(); ++k)
+    out[static_cast<std::size_t>(k)] = std::sqrt(std::max(d2[k], 0.0f));
 }
 
 double ViewEstimateMap::mixtureOfCell(int c, const std::vector<double>& f) const {
   double s = 0;
-  for (int e = cell_start_[static_cast<std::size_t>(c)]; e < cell_start_[static_cast<std::size_t>(c) + 1]; ++e)
-    s += cell_w_[static_cast<std::size_t>(e)] * f[static_cast<std::size_t>(cell_kf_[static_cast<std::size_t>(e)])];
+  for (int e = cell_start_[static_cast<std::size_t>(c)];
+       e < cell_start_[static_cast<std::size_t>(c) + 1]; ++e)
+    s += cell_w_[static_cast<std::size_t>(e)] *
+         f[static_cast<std::size_t>(cell_kf_[static_cast<std::size_t>(e)])];
   return s;
 }
 
@@ -233,8 +242,10 @@ const std::vector<float>& ViewEstimateMap::keyframePairDistances() const {
 int ViewEstimateMap::cellIndex(const Viewpoint& v) const {
   const Viewpoint c = options_.region.clamp(v);
   const ViewRegion& r = options_.region;
-  const int i = std::clamp(static_cast<int>(std::lround((c.theta - r.theta_min) / options_.grid_step)), 0, nt_ - 1);
-  const int j = std::clamp(static_cast<int>(std::lround((c.phi - r.phi_min) / options_.grid_step)), 0, np_ - 1);
+  const int i = std::clamp(
+      static_cast<int>(std::lround((c.theta - r.theta_min) / options_.grid_step)), 0, nt_ - 1);
+  const int j = std::clamp(static_cast<int>(std::lround((c.phi - r.phi_min) / options_.grid_step)),
+                           0, np_ - 1);
   return i * np_ + j;
 }
 

@@ -11,25 +11,36 @@
 
 namespace mop::active {
 
-Json trialJson(const TrialResult& r, const std::vector<std::string>& names, const std::string& recognizer,
-               bool planned, bool boosting) {
-  auto name = [&](int k) { return k >= 0 && k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)] : std::string(); };
+Json trialJson(const TrialResult& r, const std::vector<std::string>& names,
+               const std::string& recognizer, bool planned, bool boosting) {
+  auto name = [&](int k) {
+    return k >= 0 && k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)]
+                                                        : std::string();
+  };
   Json steps = Json::array();
   for (const auto& st : r.steps) {
     Json p = Json::object();
-    for (Eigen::Index k = 0; k < st.probabilities.size(); ++k) p[name(static_cast<int>(k))] = st.probabilities[k];
-    steps.push_back({{"theta_deg", rad2deg(st.viewpoint.theta)}, {"phi_deg", rad2deg(st.viewpoint.phi)},
-                     {"decision", name(st.decision)}, {"entropy", st.entropy}, {"probabilities", p}});
+    for (Eigen::Index k = 0; k < st.probabilities.size(); ++k)
+      p[name(static_cast<int>(k))] = st.probabilities[k];
+    steps.push_back({{"theta_deg", rad2deg(st.viewpoint.theta)},
+                     {"phi_deg", rad2deg(st.viewpoint.phi)},
+                     {"decision", name(st.decision)},
+                     {"entropy", st.entropy},
+                     {"probabilities", p}});
   }
   const std::string decision = r.steps.empty() ? "" : name(r.steps.back().decision);
-  return {{"object", name(r.true_object)}, {"decision", decision},
+  return {{"object", name(r.true_object)},
+          {"decision", decision},
           {"correct", !r.steps.empty() && r.steps.back().decision == r.true_object},
-          {"recognizer", recognizer}, {"planned", planned}, {"boosting", boosting},
-          {"views", r.views}, {"steps", steps}};
+          {"recognizer", recognizer},
+          {"planned", planned},
+          {"boosting", boosting},
+          {"views", r.views},
+          {"steps", steps}};
 }
 
-cv::Mat utilityRaster(const std::vector<std::pair<Viewpoint, double>>& candidates, const ViewRegion& region,
-                      double step) {
+cv::Mat utilityRaster(const std::vector<std::pair<Viewpoint, double>>& candidates,
+                      const ViewRegion& region, double step) {
   if (!(step > 0)) throw InvalidArgument("utilityRaster: step must be > 0");
   const int rows = static_cast<int>(std::ceil((region.theta_max - region.theta_min) / step)) + 1;
   const int cols = static_cast<int>(std::ceil((region.phi_max - region.phi_min) / step)) + 1;
@@ -77,7 +88,8 @@ cv::Mat heatmapPanel(const TrialStep& s, const ViewRegion& region) {
       for (int j = 0; j < u.cols; ++j) {
         const float v = u.at<float>(i, j);
         if (!std::isfinite(v)) continue;
-        gray.at<std::uint8_t>(i, j) = static_cast<std::uint8_t>(std::lround(255 * (v - lo) / (hi - lo)));
+        gray.at<std::uint8_t>(i, j) =
+            static_cast<std::uint8_t>(std::lround(255 * (v - lo) / (hi - lo)));
         valid.at<std::uint8_t>(i, j) = 255;
       }
     cv::Mat color;
@@ -87,13 +99,15 @@ cv::Mat heatmapPanel(const TrialStep& s, const ViewRegion& region) {
   const double scale = static_cast<double>(kPanel) / panel.rows;
   cv::resize(panel, panel, cv::Size(), scale, scale, cv::INTER_NEAREST);
   auto pixel = [&](const Viewpoint& v) {
-    return cv::Point(static_cast<int>(std::lround((wrapAngle(v.phi - region.phi_min) / step) * scale)),
-                     static_cast<int>(std::lround(((v.theta - region.theta_min) / step) * scale)));
+    return cv::Point(
+        static_cast<int>(std::lround((wrapAngle(v.phi - region.phi_min) / step) * scale)),
+        static_cast<int>(std::lround(((v.theta - region.theta_min) / step) * scale)));
   };
   cv::circle(panel, pixel(s.viewpoint), 7, cv::Scalar(255, 255, 255), 2);
-  if (!s.utility.empty()) cv::drawMarker(panel, pixel(s.target), cv::Scalar(0, 0, 0), cv::MARKER_CROSS, 16, 2);
-  cv::putText(panel, "utility: theta down, phi across", {4, panel.rows - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
-              cv::Scalar(255, 255, 255), 1);
+  if (!s.utility.empty())
+    cv::drawMarker(panel, pixel(s.target), cv::Scalar(0, 0, 0), cv::MARKER_CROSS, 16, 2);
+  cv::putText(panel, "utility: theta down, phi across", {4, panel.rows - 6},
+              cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1);
   return panel;
 }
 
@@ -108,8 +122,10 @@ cv::Mat barsPanel(const TrialStep& s, const std::vector<std::string>& names, int
     const int w = static_cast<int>(std::lround(150 * s.probabilities[k]));
     const cv::Scalar col = k == truth ? cv::Scalar(60, 160, 60) : cv::Scalar(180, 120, 60);
     cv::rectangle(panel, {180, y + 1}, {180 + std::max(w, 1), y + row - 2}, col, cv::FILLED);
-    const std::string label = k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)] : std::to_string(k);
-    cv::putText(panel, label.substr(0, 26), {4, y + row - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1);
+    const std::string label =
+        k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)] : std::to_string(k);
+    cv::putText(panel, label.substr(0, 26), {4, y + row - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
+                cv::Scalar(0, 0, 0), 1);
   }
   return panel;
 }
@@ -125,8 +141,8 @@ cv::Mat fitHeight(const cv::Mat& m, int h) {
 
 }  // namespace
 
-void writeTrialFigures(const std::string& dir, const TrialResult& r, const std::vector<std::string>& names,
-                       const ViewRegion& region) {
+void writeTrialFigures(const std::string& dir, const TrialResult& r,
+                       const std::vector<std::string>& names, const ViewRegion& region) {
   std::filesystem::create_directories(dir);
   for (std::size_t i = 0; i < r.steps.size() && i < static_cast<std::size_t>(r.views); ++i) {
     const TrialStep& s = r.steps[i];

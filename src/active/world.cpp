@@ -70,7 +70,8 @@ Json InHandWorld::describe() const {
              {rad2deg(region_.theta_min), rad2deg(region_.theta_max), rad2deg(region_.phi_min),
               rad2deg(region_.phi_max)}}};
   if (set_)
-    j["sim"] = {{"set", set_->name}, {"segmented", sim_options_.segment},
+    j["sim"] = {{"set", set_->name},
+                {"segmented", sim_options_.segment},
                 {"encoder_noise_deg", sim_options_.encoder_noise_deg},
                 {"histogram_bins", sim_options_.histogram_bins},
                 {"sqrt_histogram", sim_options_.sqrt_histogram}};
@@ -102,9 +103,9 @@ std::vector<Condition> selectConditions(const ActiveExperimentOptions& o, bool b
   for (auto& c : all) {
     c.trial.knn_k = o.knn_k;
     c.trial.stop_entropy = o.stop_entropy;
-    const bool wanted = o.conditions.empty()
-                            ? (boosting_too || !c.trial.boosting)
-                            : std::find(o.conditions.begin(), o.conditions.end(), c.name) != o.conditions.end();
+    const bool wanted = o.conditions.empty() ? (boosting_too || !c.trial.boosting)
+                                             : std::find(o.conditions.begin(), o.conditions.end(),
+                                                         c.name) != o.conditions.end();
     if (wanted) out.push_back(c);
   }
   for (const auto& n : o.conditions)
@@ -122,11 +123,12 @@ ViewEstimateOptions mapOptions(const InHandWorld& world) {
 }  // namespace
 
 void ActiveExperimentOptions::validate() const {
-  requireField(trials_per_object >= 1, "ActiveExperimentOptions.trials_per_object", trials_per_object,
-               "must be >= 1");
+  requireField(trials_per_object >= 1, "ActiveExperimentOptions.trials_per_object",
+               trials_per_object, "must be >= 1");
   requireField(iterations >= 1, "ActiveExperimentOptions.iterations", iterations, "must be >= 1");
   requireField(knn_k >= 1, "ActiveExperimentOptions.knn_k", knn_k, "must be >= 1");
-  requireField(stop_entropy >= 0, "ActiveExperimentOptions.stop_entropy", stop_entropy, "must be >= 0");
+  requireField(stop_entropy >= 0, "ActiveExperimentOptions.stop_entropy", stop_entropy,
+               "must be >= 0");
   filter.validate();
   planner.validate();
 }
@@ -160,13 +162,15 @@ ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const Objec
   r.likelihood_sigma = ParticleFilter(model.map, options.filter).sigma();
   r.trials_per_object = options.trials_per_object;
   r.iterations = options.iterations;
-  r.conditions = runRecognitionExperiment(model, world.factory(0.0), selectConditions(options, true), eo, progress);
+  r.conditions = runRecognitionExperiment(model, world.factory(0.0),
+                                          selectConditions(options, true), eo, progress);
   return r;
 }
 
 void RotationExperimentOptions::validate() const {
   trials.validate();
-  requireField(!offsets_deg.empty(), "RotationExperimentOptions.offsets_deg", "[]", "must not be empty");
+  requireField(!offsets_deg.empty(), "RotationExperimentOptions.offsets_deg", "[]",
+               "must not be empty");
 }
 
 Json RotationExperimentResult::toJson() const {
@@ -237,7 +241,9 @@ Json VtmExperimentResult::toJson() const {
   Json j = world;
   Json offs = Json::array();
   for (const auto& o : offsets)
-    offs.push_back({{"offset_deg", o.offset_deg}, {"accuracy", o.accuracy}, {"confusion", matrixJson(o.confusion)}});
+    offs.push_back({{"offset_deg", o.offset_deg},
+                    {"accuracy", o.accuracy},
+                    {"confusion", matrixJson(o.confusion)}});
   j.update({{"format", kVtmResultFormat},
             {"version", kExperimentResultVersion},
             {"experiment", "vtm"},
@@ -246,7 +252,8 @@ Json VtmExperimentResult::toJson() const {
 }
 
 VtmExperimentResult runVtmExperiment(const InHandWorld& world, const ObjectMemory& memory,
-                                     const VtmExperimentOptions& options, const ProgressOptions& progress) {
+                                     const VtmExperimentOptions& options,
+                                     const ProgressOptions& progress) {
   options.validate();
   std::vector<ViewTransitionMap> maps;
   for (const auto& m : memory.objects()) maps.emplace_back(m);
@@ -261,9 +268,11 @@ VtmExperimentResult runVtmExperiment(const InHandWorld& world, const ObjectMemor
                  decision.size(), progress);
     parallelWithEnvironments(world.factory(off), static_cast<long>(decision.size()), bar,
                              [&](InHandEnvironment& env, long n) {
-      const int o = static_cast<int>(n / T), t = static_cast<int>(n % T);
-      decision[n] = runVtmTrial(maps, env, o, options.vtm, deriveSeed(options.seed, 1000 * o + t)).decision;
-    });
+                               const int o = static_cast<int>(n / T), t = static_cast<int>(n % T);
+                               decision[n] = runVtmTrial(maps, env, o, options.vtm,
+                                                         deriveSeed(options.seed, 1000 * o + t))
+                                                 .decision;
+                             });
     VtmExperimentResult::Offset res;
     res.offset_deg = off;
     res.confusion = Eigen::MatrixXi::Zero(K, K + 1);

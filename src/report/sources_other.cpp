@@ -19,7 +19,8 @@ namespace {
 
 std::string worldText(const Json& j) {
   std::string s = "world: " + jsonScalar(j.value("world", Json("?")));
-  if (j.contains("sim") && j["sim"].is_object()) s += ", set " + jsonScalar(j["sim"].value("set", Json("?")));
+  if (j.contains("sim") && j["sim"].is_object())
+    s += ", set " + jsonScalar(j["sim"].value("set", Json("?")));
   if (j.contains("objects")) s += ", " + jsonScalar(j["objects"]) + " objects";
   return s;
 }
@@ -39,7 +40,8 @@ std::optional<Section> readActive(Folder& f) {
   const std::string where = f.path(name);
   if (!j.is_object()) throw IoError(where, "expected a JSON object");
   const std::string exp = requireJson<std::string>(j, "experiment", where);
-  if (exp != "active") throw IoError(where, "field 'experiment' is '" + exp + "', expected 'active'");
+  if (exp != "active")
+    throw IoError(where, "field 'experiment' is '" + exp + "', expected 'active'");
   const Json& conds = array(j, "conditions", where);
   if (conds.empty()) throw IoError(where, "field 'conditions': empty");
   Section s;
@@ -70,7 +72,8 @@ std::optional<Section> readActive(Folder& f) {
     r.trials = conds[i].contains("trials") ? static_cast<int>(number(conds[i], "trials", w)) : 0;
     if (r.acc.empty() || r.acc.size() != r.ent.size())
       throw IoError(w, "accuracy and entropy must be non-empty and of equal length");
-    if (n_iter != 0 && r.acc.size() != n_iter) throw IoError(w, "conditions have different iteration counts");
+    if (n_iter != 0 && r.acc.size() != n_iter)
+      throw IoError(w, "conditions have different iteration counts");
     n_iter = r.acc.size();
     Series a = conditionStyle(r.name);
     a.label = r.name;
@@ -84,15 +87,18 @@ std::optional<Section> readActive(Folder& f) {
   }
   // The box world and the rendered boxes24 set are the simulation of sec. 3.6.1 (Fig. 43/44);
   // the other rendered sets stand in for the real iCub sets of sec. 3.6.2 (Fig. 47).
-  const bool sim_boxes = j.value("world", "") != "sim" ||
-                         (j.contains("sim") && j["sim"].is_object() && j["sim"].value("set", "") == "boxes24");
+  const bool sim_boxes =
+      j.value("world", "") != "sim" ||
+      (j.contains("sim") && j["sim"].is_object() && j["sim"].value("set", "") == "boxes24");
   Figure fa;
   fa.id = "active_accuracy";
   fa.title = "Iteration accuracy";
   fa.thesis = sim_boxes ? "Fig. 43" : "Fig. 47";
-  fa.caption = "Fraction of trials whose decision is the held object after each view (iteration 0 = "
-               "the first view), per condition: particle filter (pf) or kNN on keyframes, planned or "
-               "random views, squares = boosting. " + worldText(j) + ".";
+  fa.caption =
+      "Fraction of trials whose decision is the held object after each view (iteration 0 = "
+      "the first view), per condition: particle filter (pf) or kNN on keyframes, planned or "
+      "random views, squares = boosting. " +
+      worldText(j) + ".";
   fa.sources = {f.relPath(name)};
   fa.command = "mop experiment active";
   Json pa = linesPanel("", "iteration", "accuracy", acc, std::make_pair(0.0, 1.02), "lower right");
@@ -103,8 +109,10 @@ std::optional<Section> readActive(Folder& f) {
   fe.id = "active_entropy";
   fe.title = "Iteration entropy";
   fe.thesis = sim_boxes ? "Fig. 44" : "";
-  fe.caption = "Mean entropy of the object distribution after each view [nats] (H = −Σ p log p), "
-               "per condition. " + worldText(j) + ".";
+  fe.caption =
+      "Mean entropy of the object distribution after each view [nats] (H = −Σ p log p), "
+      "per condition. " +
+      worldText(j) + ".";
   Json pe = linesPanel("", "iteration", "entropy [nats]", ent, std::nullopt, "upper right");
   pe["legend_columns"] = 2;
   fe.spec = figureSpec({pe}, 1, 1, 6.8, 4.8, "Iteration entropy");
@@ -137,15 +145,18 @@ std::optional<Section> readActive(Folder& f) {
   // during the planned particle-filter trials of each object (dot size = iteration).
   std::vector<std::string> objects;
   if (j.contains("object_names")) objects = strings(j, "object_names", where);
-  const int per_object = j.contains("trials_per_object") ? static_cast<int>(number(j, "trials_per_object", where)) : 0;
+  const int per_object =
+      j.contains("trials_per_object") ? static_cast<int>(number(j, "trials_per_object", where)) : 0;
   if (objects.empty() || per_object < 1) {
-    s.skipped.push_back("Fig. 48, 49 (per-object results): active.json has no object_names / trials_per_object");
+    s.skipped.push_back(
+        "Fig. 48, 49 (per-object results): active.json has no object_names / trials_per_object");
     return s;
   }
   const std::size_t K = objects.size(), T = static_cast<std::size_t>(per_object);
   std::vector<std::pair<std::string, std::vector<double>>> per_object_acc;
   for (std::size_t i = 0; i < conds.size(); ++i) {
-    if (rows[i].name.find("boost") != std::string::npos || !conds[i].contains("confusion")) continue;
+    if (rows[i].name.find("boost") != std::string::npos || !conds[i].contains("confusion"))
+      continue;
     const std::string w = where + ": conditions[" + std::to_string(i) + "]";
     const auto conf = countMatrix(array(conds[i], "confusion", w), K, K, w + ".confusion");
     per_object_acc.push_back({rows[i].name, perClassRecall(conf)});
@@ -155,14 +166,16 @@ std::optional<Section> readActive(Folder& f) {
     fo.id = "active_accuracy_per_object";
     fo.title = "Accuracy per object after the last view";
     fo.thesis = "Fig. 48";
-    fo.caption = "Fraction of each object's trials decided correctly after the last view (from the "
-                 "conditions' confusion matrices), conditions without boosting; the dissertation's "
-                 "Fig. 48 shows this for one object (the unmarked cup).";
+    fo.caption =
+        "Fraction of each object's trials decided correctly after the last view (from the "
+        "conditions' confusion matrices), conditions without boosting; the dissertation's "
+        "Fig. 48 shows this for one object (the unmarked cup).";
     fo.sources = {f.relPath(name)};
     fo.command = "mop experiment active";
-    fo.spec = figureSpec({barsPanel("", "accuracy", objects, per_object_acc, {}, std::make_pair(0.0, 1.05))}, 1, 1,
-                         std::max(6.5, 0.5 * static_cast<double>(K * per_object_acc.size()) / 2 + 3), 4.4,
-                         "Accuracy per object after " + std::to_string(n_iter - 1) + " iterations");
+    fo.spec = figureSpec(
+        {barsPanel("", "accuracy", objects, per_object_acc, {}, std::make_pair(0.0, 1.05))}, 1, 1,
+        std::max(6.5, 0.5 * static_cast<double>(K * per_object_acc.size()) / 2 + 3), 4.4,
+        "Accuracy per object after " + std::to_string(n_iter - 1) + " iterations");
     fo.spec["panels"][0]["legend_columns"] = 2;
     s.figures.push_back(fo);
   }
@@ -170,10 +183,12 @@ std::optional<Section> readActive(Folder& f) {
   for (std::size_t i = 0; i < conds.size(); ++i) {
     if (rows[i].name != "pf+planned" || !conds[i].contains("viewpoints_deg")) continue;
     const std::string w = where + ": conditions[" + std::to_string(i) + "].viewpoints_deg";
-    const Json& trials = array(conds[i], "viewpoints_deg", where + ": conditions[" + std::to_string(i) + "]");
+    const Json& trials =
+        array(conds[i], "viewpoints_deg", where + ": conditions[" + std::to_string(i) + "]");
     if (trials.size() != K * T)
-      throw IoError(w, std::to_string(trials.size()) + " trials, expected objects × trials_per_object = " +
-                           std::to_string(K * T));
+      throw IoError(w,
+                    std::to_string(trials.size()) +
+                        " trials, expected objects × trials_per_object = " + std::to_string(K * T));
     for (std::size_t o = 0; o < std::min<std::size_t>(K, 12); ++o) {
       Json xs = Json::array(), ys = Json::array(), ss = Json::array(), cs = Json::array();
       for (std::size_t t2 = o * T; t2 < (o + 1) * T; ++t2) {
@@ -188,11 +203,20 @@ std::optional<Section> readActive(Folder& f) {
           cs.push_back(static_cast<double>(k));
         }
       }
-      panels.push_back({{"type", "scatter"}, {"title", objects[o]}, {"xlabel", "azimuth φ [deg]"},
-                        {"ylabel", "elevation θ [deg]"}, {"x", xs}, {"y", ys}, {"sizes", ss}, {"colors", cs},
-                        {"xlim", {150, 280}}, {"ylim", {-5, 95}}});
+      panels.push_back({{"type", "scatter"},
+                        {"title", objects[o]},
+                        {"xlabel", "azimuth φ [deg]"},
+                        {"ylabel", "elevation θ [deg]"},
+                        {"x", xs},
+                        {"y", ys},
+                        {"sizes", ss},
+                        {"colors", cs},
+                        {"xlim", {150, 280}},
+                        {"ylim", {-5, 95}}});
     }
-    if (K > 12) s.skipped.push_back("Fig. 49: viewpoints shown for the first 12 of " + std::to_string(K) + " objects");
+    if (K > 12)
+      s.skipped.push_back("Fig. 49: viewpoints shown for the first 12 of " + std::to_string(K) +
+                          " objects");
   }
   if (!panels.empty()) {
     const int cols = std::min<int>(4, static_cast<int>(panels.size()));
@@ -202,14 +226,16 @@ std::optional<Section> readActive(Folder& f) {
     fv.title = "Viewpoints visited during the planned recognition trials";
     fv.thesis = "Fig. 49";
     fv.caption = "Viewpoints (azimuth φ, elevation θ) of every pf+planned trial per held object (" +
-                 std::to_string(T) + " trials each); dot size and colour grow with the iteration (first "
+                 std::to_string(T) +
+                 " trials each); dot size and colour grow with the iteration (first "
                  "views smallest, dark).";
     fv.sources = {f.relPath(name)};
     fv.command = "mop experiment active";
     fv.spec = figureSpec(panels, prow, cols, 3.6 * cols, 3.1 * prow, fv.title);
     s.figures.push_back(fv);
   } else {
-    s.skipped.push_back("Fig. 49 (viewpoints of the trials): no pf+planned viewpoints in active.json");
+    s.skipped.push_back(
+        "Fig. 49 (viewpoints of the trials): no pf+planned viewpoints in active.json");
   }
   return s;
 }
@@ -226,8 +252,9 @@ std::optional<Section> readRotation(Folder& f) {
   s.experiment = "rotation";
   s.dir = f.rel;
   s.title = "Sensitivity to grasp changes (sec. 3.6.1.2): " + f.display();
-  s.provenance.push_back("written by `mop experiment rotation` (file name rotation.json; the file "
-                         "does not record the command)");
+  s.provenance.push_back(
+      "written by `mop experiment rotation` (file name rotation.json; the file "
+      "does not record the command)");
   s.provenance.push_back(worldText(j));
   if (f.has("rotation.csv")) f.used.insert("rotation.csv");
   std::vector<Series> series;
@@ -259,11 +286,14 @@ std::optional<Section> readRotation(Folder& f) {
   fig.id = "rotation_accuracy";
   fig.title = "Accuracy after the last iteration for different amounts of object rotation";
   fig.thesis = "Fig. 45";
-  fig.caption = "The object turned in the hand about the hand's z axis by the offset after learning; "
-                "accuracy after the last view per condition. " + worldText(j) + ".";
+  fig.caption =
+      "The object turned in the hand about the hand's z axis by the offset after learning; "
+      "accuracy after the last view per condition. " +
+      worldText(j) + ".";
   fig.sources = {f.relPath(name)};
   fig.command = "mop experiment rotation";
-  Json p = linesPanel("", "grasp rotation [deg]", "accuracy", series, std::make_pair(0.0, 1.02), "lower left");
+  Json p = linesPanel("", "grasp rotation [deg]", "accuracy", series, std::make_pair(0.0, 1.02),
+                      "lower left");
   p["xticks"] = offsets;
   fig.spec = figureSpec({p}, 1, 1, 6.4, 4.6, "Fig. 45 counterpart: accuracy vs grasp rotation");
   s.figures.push_back(fig);
@@ -278,16 +308,19 @@ std::optional<Section> readVtm(Folder& f) {
   const std::string where = f.path(name);
   // "object_names" as in active.json; files written before the format field spelt it
   // "objects_names".
-  const std::vector<std::string> objects =
-      strings(j, j.contains("object_names") || !j.contains("objects_names") ? "object_names" : "objects_names", where);
+  const std::vector<std::string> objects = strings(
+      j,
+      j.contains("object_names") || !j.contains("objects_names") ? "object_names" : "objects_names",
+      where);
   const Json& offs = array(j, "offsets", where);
   if (objects.empty() || offs.empty()) throw IoError(where, "no objects or no offsets");
   Section s;
   s.experiment = "vtm";
   s.dir = f.rel;
   s.title = "View-Transition-Map recognition (sec. 3.2.5): " + f.display();
-  s.provenance.push_back("written by `mop experiment vtm` (file name vtm.json; the file does not "
-                         "record the command)");
+  s.provenance.push_back(
+      "written by `mop experiment vtm` (file name vtm.json; the file does not "
+      "record the command)");
   s.provenance.push_back(worldText(j));
   std::vector<double> xs, ys;
   Table t;
@@ -302,7 +335,8 @@ std::optional<Section> readVtm(Folder& f) {
   for (std::size_t i = 0; i < offs.size(); ++i) {
     const std::string w = where + ": offsets[" + std::to_string(i) + "]";
     const double off = number(offs[i], "offset_deg", w), acc = number(offs[i], "accuracy", w);
-    const auto conf = countMatrix(array(offs[i], "confusion", w), objects.size(), objects.size() + 1, w + ".confusion");
+    const auto conf = countMatrix(array(offs[i], "confusion", w), objects.size(),
+                                  objects.size() + 1, w + ".confusion");
     double none = 0;
     for (const auto& r : conf) none += r.back();
     xs.push_back(off);
@@ -313,12 +347,16 @@ std::optional<Section> readVtm(Folder& f) {
     std::snprintf(id, sizeof id, "vtm_confusion_%+.0f", off);
     fig.id = id;
     for (char& c : fig.id)
-      if (c == '+') c = 'p';
-      else if (c == '-') c = 'm';
+      if (c == '+')
+        c = 'p';
+      else if (c == '-')
+        c = 'm';
     fig.thesis = std::abs(off) < 1e-9 ? "Fig. 32" : (std::abs(off - 30) < 1e-9 ? "Fig. 33" : "");
     fig.title = "Confusion matrix for VTM recognition, object rotated by " + fixed(off, 0) + "°";
-    fig.caption = "Rows: the held object; columns: the decision after the trial ('(none)': no "
-                  "decision); rows normalised. Accuracy " + fixed(acc, 3) + ". " + worldText(j) + ".";
+    fig.caption =
+        "Rows: the held object; columns: the decision after the trial ('(none)': no "
+        "decision); rows normalised. Accuracy " +
+        fixed(acc, 3) + ". " + worldText(j) + ".";
     fig.sources = {f.relPath(name)};
     fig.command = "mop experiment vtm";
     const bool annotate = objects.size() <= 30;
@@ -341,15 +379,19 @@ std::optional<Section> readVtm(Folder& f) {
     fig.id = "vtm_accuracy_vs_rotation";
     fig.title = "VTM recognition performance for different amounts of object rotation";
     fig.thesis = "Fig. 34";
-    fig.caption = "Accuracy of View-Transition-Map recognition with the object turned in the hand. " + worldText(j) + ".";
+    fig.caption =
+        "Accuracy of View-Transition-Map recognition with the object turned in the hand. " +
+        worldText(j) + ".";
     fig.sources = {f.relPath(name)};
     fig.command = "mop experiment vtm";
-    Json p = linesPanel("", "grasp rotation [deg]", "accuracy", {sr}, std::make_pair(0.0, 1.02), "lower left");
+    Json p = linesPanel("", "grasp rotation [deg]", "accuracy", {sr}, std::make_pair(0.0, 1.02),
+                        "lower left");
     p["xticks"] = xs;
     fig.spec = figureSpec({p}, 1, 1, 6.0, 4.4, "Fig. 34 counterpart: VTM accuracy vs rotation");
     s.figures.push_back(fig);
   } else {
-    s.skipped.push_back("Fig. 34 (accuracy vs rotation): vtm.json has a single offset (run with --offsets)");
+    s.skipped.push_back(
+        "Fig. 34 (accuracy vs rotation): vtm.json has a single offset (run with --offsets)");
   }
   return s;
 }
@@ -360,24 +402,29 @@ std::optional<Section> readSegmentation(Folder& f) {
   const Json j = f.json(name);
   const std::string where = f.path(name);
   const std::string exp = requireJson<std::string>(j, "experiment", where);
-  if (exp != "segmentation") throw IoError(where, "field 'experiment' is '" + exp + "', expected 'segmentation'");
+  if (exp != "segmentation")
+    throw IoError(where, "field 'experiment' is '" + exp + "', expected 'segmentation'");
   const Json& in = object(j, "inhand", where);
   Section s;
   s.experiment = "segmentation";
   s.dir = f.rel;
   s.title = "In-hand figure/ground segmentation (sec. 3.1.2): " + f.display();
-  s.provenance.push_back("written by `mop experiment segmentation` (segmentation_inhand.json: experiment = segmentation)");
-  for (const char* k : {"source", "stereo", "self_model", "seed", "encoder_noise_deg", "views_replaced_object_hidden", "note"})
+  s.provenance.push_back(
+      "written by `mop experiment segmentation` (segmentation_inhand.json: experiment = "
+      "segmentation)");
+  for (const char* k : {"source", "stereo", "self_model", "seed", "encoder_noise_deg",
+                        "views_replaced_object_hidden", "note"})
     if (in.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(in[k]));
   Table t;
   t.id = "segmentation_table";
   t.title = "Mask quality against the exact mask";
-  t.caption = "IoU of the segmented mask with the true object mask per view group; mean_ms is the "
-              "wall time per image in that run (the speed figure is bench_segment's).";
+  t.caption =
+      "IoU of the segmented mask with the true object mask per view group; mean_ms is the "
+      "wall time per image in that run (the speed figure is bench_segment's).";
   t.sources = {f.relPath(name)};
   t.command = "mop experiment segmentation";
-  t.header = {"group", "views", "failed", "mean IoU", "median IoU", "min IoU", "views ≥ 0.9", "IoU w/o robot",
-              "ms/image"};
+  t.header = {"group",   "views",       "failed",        "mean IoU", "median IoU",
+              "min IoU", "views ≥ 0.9", "IoU w/o robot", "ms/image"};
   std::vector<std::string> cats;
   std::vector<double> mean, median;
   auto row = [&](const std::string& g, const Json& v, const std::string& w) {
@@ -399,7 +446,8 @@ std::optional<Section> readSegmentation(Folder& f) {
     t.rows.push_back(r);
   };
   if (in.contains("groups"))
-    for (const auto& [g, v] : object(in, "groups", where + ": inhand").items()) row(g, v, where + ": inhand.groups." + g);
+    for (const auto& [g, v] : object(in, "groups", where + ": inhand").items())
+      row(g, v, where + ": inhand.groups." + g);
   row("all", in, where + ": inhand");
   s.tables.push_back(t);
   if (!cats.empty()) {
@@ -411,8 +459,8 @@ std::optional<Section> readSegmentation(Folder& f) {
     fig.caption = "The dissertation reports no IoU (sec. 3.1.2 shows examples, Fig. 26).";
     fig.sources = {f.relPath(name)};
     fig.command = "mop experiment segmentation";
-    fig.spec = figureSpec({barsPanel("", "IoU", cats, {{"mean IoU", mean}, {"median IoU", median}}, {},
-                                     std::make_pair(0.0, 1.0))},
+    fig.spec = figureSpec({barsPanel("", "IoU", cats, {{"mean IoU", mean}, {"median IoU", median}},
+                                     {}, std::make_pair(0.0, 1.0))},
                           1, 1, std::max(5.0, 1.1 * static_cast<double>(cats.size()) + 2), 4.2,
                           "Segmentation quality (IoU)");
     s.figures.push_back(fig);
@@ -426,8 +474,9 @@ std::optional<Section> readSegmentation(Folder& f) {
     fig.id = "segmentation_examples";
     fig.title = "Segmentation examples";
     fig.thesis = "Fig. 26";
-    fig.caption = "Rows: example views (left: eye image with the expected-object boxes and the mask "
-                  "contour; right: the pixels kept), as written by the experiment.";
+    fig.caption =
+        "Rows: example views (left: eye image with the expected-object boxes and the mask "
+        "contour; right: the pixels kept), as written by the experiment.";
     fig.sources = {f.relPath(png)};
     fig.command = "mop experiment segmentation";
     fig.image = img;
@@ -439,7 +488,8 @@ std::optional<Section> readSegmentation(Folder& f) {
 }
 
 std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Json& doc) {
-  if (!doc.is_object() || !doc.contains("clouds") || !doc.contains("summary") || !doc.contains("options"))
+  if (!doc.is_object() || !doc.contains("clouds") || !doc.contains("summary") ||
+      !doc.contains("options"))
     return std::nullopt;
   const std::string where = f.path(name);
   Section s;
@@ -450,20 +500,22 @@ std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Jso
                          "` (recognised by its fields clouds/summary/options; the command line is "
                          "not recorded)");
   s.provenance.push_back("clouds: " + std::to_string(array(doc, "clouds", where).size()));
-  std::vector<std::pair<std::string, const Json*>> methods = {{"mop mean shift", &object(doc, "summary", where)}};
+  std::vector<std::pair<std::string, const Json*>> methods = {
+      {"mop mean shift", &object(doc, "summary", where)}};
   if (doc.contains("peers"))
     for (const auto& [p, v] : object(doc, "peers", where).items())
       methods.push_back({p, &object(v, "summary", where + ": peers." + p)});
   Table t;
   t.id = "evalseg_table_" + fs::path(name).stem().string();
   t.title = "Segmentation of the labelled clouds per subset";
-  t.caption = "found: objects whose best candidate has IoU ≥ 0.5; recall = found / objects; precision: "
-              "candidates matching an object; over/under: over- and under-segmented objects; ms: wall "
-              "time per cloud in that run (docs/scene.md).";
+  t.caption =
+      "found: objects whose best candidate has IoU ≥ 0.5; recall = found / objects; precision: "
+      "candidates matching an object; over/under: over- and under-segmented objects; ms: wall "
+      "time per cloud in that run (docs/scene.md).";
   t.sources = {f.relPath(name)};
   t.command = "mop eval-seg";
-  t.header = {"subset", "method", "clouds", "objects", "found", "recall", "precision", "over", "under",
-              "mean IoU", "ms/cloud"};
+  t.header = {"subset",    "method", "clouds", "objects",  "found",   "recall",
+              "precision", "over",   "under",  "mean IoU", "ms/cloud"};
   std::vector<std::string> order = {"boxes", "stacked", "occluded", "cylindrical", "other", "all"};
   std::set<std::string> subsets;
   for (const auto& m : methods)
@@ -487,7 +539,8 @@ std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Jso
       t.rows.push_back({sub, methods[mi].first, fixed(optionalNumber(v, "clouds"), 0),
                         fixed(number(v, "objects", w), 0), fixed(number(v, "found", w), 0),
                         fixed(number(v, "recall", w), 3), fixed(number(v, "precision", w), 3),
-                        fixed(optionalNumber(v, "over_segmented"), 0), fixed(optionalNumber(v, "under_segmented"), 0),
+                        fixed(optionalNumber(v, "over_segmented"), 0),
+                        fixed(optionalNumber(v, "under_segmented"), 0),
                         fixed(number(v, "mean_iou", w), 3), fixed(optionalNumber(v, "ms"), 0)});
       groups[mi].second.push_back(number(v, "mean_iou", w));
     }
@@ -497,12 +550,14 @@ std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Jso
   Figure fig;
   fig.id = "evalseg_iou_" + fs::path(name).stem().string();
   fig.title = "Table-top segmentation: mean IoU per subset and method";
-  fig.caption = "Mean over objects of the best candidate IoU; mop's mean-shift pipeline (sec. 2.6.4) "
-                "and the PCL peers of the same run. The dissertation gives no numbers for this step.";
+  fig.caption =
+      "Mean over objects of the best candidate IoU; mop's mean-shift pipeline (sec. 2.6.4) "
+      "and the PCL peers of the same run. The dissertation gives no numbers for this step.";
   fig.sources = {f.relPath(name)};
   fig.command = "mop eval-seg";
-  fig.spec = figureSpec({barsPanel("", "mean IoU", cats, groups, {}, std::make_pair(0.0, 1.0))}, 1, 1,
-                        std::max(5.5, 1.2 * static_cast<double>(cats.size()) + 2), 4.2, "Segmentation of labelled clouds");
+  fig.spec = figureSpec({barsPanel("", "mean IoU", cats, groups, {}, std::make_pair(0.0, 1.0))}, 1,
+                        1, std::max(5.5, 1.2 * static_cast<double>(cats.size()) + 2), 4.2,
+                        "Segmentation of labelled clouds");
   s.figures.push_back(fig);
   return s;
 }
@@ -511,7 +566,8 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
   std::vector<std::string> stems;
   for (const auto& n : f.files) {
     const std::string suffix = "_scene.json";
-    if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    if (n.size() > suffix.size() &&
+        n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) {
       const std::string stem = n.substr(0, n.size() - suffix.size());
       const Json j = readJsonFile(f.path(n));
       if (!j.is_object() || j.value("format", "") != "mop-scene-candidates") continue;  // not ours
@@ -549,10 +605,12 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
     cv::Mat img = cv::imread(f.path(png), cv::IMREAD_COLOR);
     if (img.empty()) throw IoError(f.path(png), "not a readable PNG image");
     cv::Mat tile;
-    cv::resize(img, tile, cv::Size(tile_w, std::max(1, img.rows * tile_w / img.cols)), 0, 0, cv::INTER_AREA);
+    cv::resize(img, tile, cv::Size(tile_w, std::max(1, img.rows * tile_w / img.cols)), 0, 0,
+               cv::INTER_AREA);
     cv::Mat framed(tile.rows + 22, tile_w, CV_8UC3, cv::Scalar(255, 255, 255));
     tile.copyTo(framed(cv::Rect(0, 22, tile.cols, tile.rows)));
-    cv::putText(framed, stem, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(framed, stem, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0),
+                1, cv::LINE_AA);
     tiles.push_back(framed);
     sources.push_back(f.relPath(png));
   }
@@ -568,7 +626,8 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
     std::vector<cv::Mat> rows;
     for (std::size_t i = 0; i < tiles.size(); i += static_cast<std::size_t>(per_row)) {
       int h = 0;
-      for (std::size_t k = i; k < std::min(tiles.size(), i + per_row); ++k) h = std::max(h, tiles[k].rows);
+      for (std::size_t k = i; k < std::min(tiles.size(), i + per_row); ++k)
+        h = std::max(h, tiles[k].rows);
       cv::Mat row(h, tile_w * per_row, CV_8UC3, cv::Scalar(255, 255, 255));
       for (std::size_t k = i; k < std::min(tiles.size(), i + per_row); ++k)
         tiles[k].copyTo(row(cv::Rect(static_cast<int>(k - i) * tile_w, 0, tile_w, tiles[k].rows)));
@@ -577,11 +636,13 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
     cv::Mat mosaic;
     cv::vconcat(rows, mosaic);
     Figure fig;
-    fig.id = "scene_mosaic" + std::string(f.rel == "." ? "" : "_" + fs::path(f.rel).filename().string());
+    fig.id =
+        "scene_mosaic" + std::string(f.rel == "." ? "" : "_" + fs::path(f.rel).filename().string());
     fig.title = "Object candidates in table-top scenes";
     fig.thesis = "Fig. 23";
-    fig.caption = "The annotated images of `mop scene` (boxes, and with --model the class and its "
-                  "confidence in [−1, 1]), tiled with OpenCV.";
+    fig.caption =
+        "The annotated images of `mop scene` (boxes, and with --model the class and its "
+        "confidence in [−1, 1]), tiled with OpenCV.";
     fig.sources = sources;
     fig.command = "mop scene";
     fig.image = mosaic;

@@ -22,8 +22,8 @@ void ConvexMergeOptions::validate() const {
                "ConvexMergeOptions.flat_tolerance_deg", flat_tolerance_deg, "must be in [0, 90)");
   requireField(std::isfinite(color_tolerance) && color_tolerance >= 0,
                "ConvexMergeOptions.color_tolerance", color_tolerance, "must be >= 0");
-  requireField(std::isfinite(color_edge) && color_edge >= 0, "ConvexMergeOptions.color_edge", color_edge,
-               "must be >= 0");
+  requireField(std::isfinite(color_edge) && color_edge >= 0, "ConvexMergeOptions.color_edge",
+               color_edge, "must be >= 0");
   requireField(min_convex_fraction >= 0 && min_convex_fraction <= 1,
                "ConvexMergeOptions.min_convex_fraction", min_convex_fraction, "must be in [0, 1]");
 }
@@ -75,10 +75,8 @@ std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& c,
 }
 
 std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
-                                      const std::vector<float>& w,
-                                      const std::vector<int>& label,
-                                      const Eigen::Vector3f& viewpoint,
-                                      const ConvexMergeOptions& o,
+                                      const std::vector<float>& w, const std::vector<int>& label,
+                                      const Eigen::Vector3f& viewpoint, const ConvexMergeOptions& o,
                                       const std::vector<Eigen::Vector3f>& rgb) {
   o.validate();
   const std::size_t n = c.size();
@@ -90,7 +88,9 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
   const float col2 = static_cast<float>(o.color_tolerance * o.color_tolerance);
   const bool colour_edge = !rgb.empty() && o.color_edge > 0;
   const float edge2 = static_cast<float>(o.color_edge * o.color_edge);
-  auto chroma = [&](std::size_t i) { return Eigen::Vector3f(rgb[i] / std::max(1.0f, rgb[i].sum())); };
+  auto chroma = [&](std::size_t i) {
+    return Eigen::Vector3f(rgb[i] / std::max(1.0f, rgb[i].sum()));
+  };
   std::vector<int> out(n, 0);
   if (n == 0) return out;
   Points adaptor{&c};
@@ -139,7 +139,8 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
 
   // 4. Merge fragments whose boundary is mostly convex.
   UnionFind merged(n);
-  for (std::size_t i = 0; i < n; ++i) merged.unite(static_cast<int>(i), frag.find(static_cast<int>(i)));
+  for (std::size_t i = 0; i < n; ++i)
+    merged.unite(static_cast<int>(i), frag.find(static_cast<int>(i)));
   for (const auto& [pair, v] : votes)
     if (v.second > 0 && v.first >= o.min_convex_fraction * v.second)
       merged.unite(pair.first, pair.second);

@@ -84,7 +84,8 @@ std::vector<std::string> listSceneClouds(const std::string& path) {
 }
 
 const std::vector<std::string>& syntheticSceneKinds() {
-  static const std::vector<std::string> k = {"boxes", "stacked", "occluded", "cylinders", "mixed", "complex"};
+  static const std::vector<std::string> k = {"boxes",     "stacked", "occluded",
+                                             "cylinders", "mixed",   "complex"};
   return k;
 }
 

@@ -1,9 +1,9 @@
 #include "mop/scene/footprint_split.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/check.hpp"
@@ -13,11 +13,14 @@ namespace mop::scene {
 
 void FootprintSplitOptions::validate() const {
   requireField(cell > 0 && cell < 0.1, "FootprintSplitOptions.cell", cell, "must be in (0, 0.1)");
-  requireField(min_defect_depth > 0, "FootprintSplitOptions.min_defect_depth", min_defect_depth, "must be > 0");
-  requireField(max_solidity > 0 && max_solidity <= 1, "FootprintSplitOptions.max_solidity", max_solidity,
-               "must be in (0, 1]");
-  requireField(neck_ratio >= 0 && neck_ratio < 1, "FootprintSplitOptions.neck_ratio", neck_ratio, "must be in [0, 1)");
-  requireField(min_part_bins >= 1, "FootprintSplitOptions.min_part_bins", min_part_bins, "must be >= 1");
+  requireField(min_defect_depth > 0, "FootprintSplitOptions.min_defect_depth", min_defect_depth,
+               "must be > 0");
+  requireField(max_solidity > 0 && max_solidity <= 1, "FootprintSplitOptions.max_solidity",
+               max_solidity, "must be in (0, 1]");
+  requireField(neck_ratio >= 0 && neck_ratio < 1, "FootprintSplitOptions.neck_ratio", neck_ratio,
+               "must be in [0, 1)");
+  requireField(min_part_bins >= 1, "FootprintSplitOptions.min_part_bins", min_part_bins,
+               "must be >= 1");
 }
 
 namespace {
@@ -27,8 +30,8 @@ namespace {
 //! position of an interior minimum narrower than `ratio` × the smaller of the widest slices on
 //! either side, with `min_bins` on both sides, or NaN. (Two touching cans: their footprint is
 //! two discs, widest at the centres, a point at the contact.)
-float neckAlongMajorAxis(const std::vector<Eigen::Vector2f>& p, float cell, float ratio, int min_bins,
-                         Eigen::Vector2f& mean, Eigen::Vector2f& axis) {
+float neckAlongMajorAxis(const std::vector<Eigen::Vector2f>& p, float cell, float ratio,
+                         int min_bins, Eigen::Vector2f& mean, Eigen::Vector2f& axis) {
   mean = Eigen::Vector2f::Zero();
   for (const auto& q : p) mean += q;
   mean /= static_cast<float>(p.size());
@@ -38,7 +41,8 @@ float neckAlongMajorAxis(const std::vector<Eigen::Vector2f>& p, float cell, floa
   axis = es.eigenvectors().col(1);
   const Eigen::Vector2f minor = es.eigenvectors().col(0);
   float t0 = 1e9f, t1 = -1e9f;
-  for (const auto& q : p) t0 = std::min(t0, (q - mean).dot(axis)), t1 = std::max(t1, (q - mean).dot(axis));
+  for (const auto& q : p)
+    t0 = std::min(t0, (q - mean).dot(axis)), t1 = std::max(t1, (q - mean).dot(axis));
   const int n = static_cast<int>((t1 - t0) / cell) + 1;
   if (n < 5) return std::numeric_limits<float>::quiet_NaN();
   std::vector<float> lo(n, 1e9f), hi(n, -1e9f);
@@ -59,7 +63,8 @@ float neckAlongMajorAxis(const std::vector<Eigen::Vector2f>& p, float cell, floa
     const float left = *std::max_element(width.begin(), width.begin() + k);
     const float right = *std::max_element(width.begin() + k + 1, width.end());
     const int after = static_cast<int>(p.size()) - before - count[k];
-    if (before < min_bins || after < min_bins || count[k] == 0) continue;  // an empty slice is sampling, not a neck
+    if (before < min_bins || after < min_bins || count[k] == 0)
+      continue;  // an empty slice is sampling, not a neck
     const float r = width[k] / std::max(1e-6f, std::min(left, right));
     if (r < best_ratio) best_ratio = r, best = k;
   }
@@ -68,7 +73,8 @@ float neckAlongMajorAxis(const std::vector<Eigen::Vector2f>& p, float cell, floa
 
 }  // namespace
 
-std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& c, const std::vector<int>& label,
+std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& c,
+                                       const std::vector<int>& label,
                                        const FootprintSplitOptions& o) {
   o.validate();
   if (c.size() != label.size())
@@ -77,15 +83,17 @@ std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& c, co
   int next = 0;
   for (int l : label) next = std::max(next, l + 1);
   std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(next));
-  for (std::size_t i = 0; i < label.size(); ++i) members[static_cast<std::size_t>(label[i])].push_back(i);
+  for (std::size_t i = 0; i < label.size(); ++i)
+    members[static_cast<std::size_t>(label[i])].push_back(i);
   for (const auto& bins : members) {
     if (static_cast<int>(bins.size()) < 2 * o.min_part_bins) continue;
     if (o.neck_ratio > 0) {  // a neck across the major axis (touching round objects)
       std::vector<Eigen::Vector2f> p;
       for (std::size_t i : bins) p.push_back(c[i].head<2>());
       Eigen::Vector2f mean, axis;
-      const float t = neckAlongMajorAxis(p, static_cast<float>(o.cell), static_cast<float>(o.neck_ratio),
-                                         o.min_part_bins, mean, axis);
+      const float t =
+          neckAlongMajorAxis(p, static_cast<float>(o.cell), static_cast<float>(o.neck_ratio),
+                             o.min_part_bins, mean, axis);
       if (std::isfinite(t)) {
         for (std::size_t i : bins)
           if ((c[i].head<2>() - mean).dot(axis) > t) out[i] = next;
@@ -100,20 +108,23 @@ std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& c, co
       x1 = std::max(x1, c[i].x()), y1 = std::max(y1, c[i].y());
     }
     const float cell = static_cast<float>(o.cell);
-    const int W = static_cast<int>((x1 - x0) / cell) + 5, H = static_cast<int>((y1 - y0) / cell) + 5;
+    const int W = static_cast<int>((x1 - x0) / cell) + 5,
+              H = static_cast<int>((y1 - y0) / cell) + 5;
     if (W * H > 400 * 400) continue;
     cv::Mat img(H, W, CV_8UC1, cv::Scalar(0));
     auto cellOf = [&](const Eigen::Vector3f& p) {
-      return cv::Point(static_cast<int>((p.x() - x0) / cell) + 2, static_cast<int>((p.y() - y0) / cell) + 2);
+      return cv::Point(static_cast<int>((p.x() - x0) / cell) + 2,
+                       static_cast<int>((p.y() - y0) / cell) + 2);
     };
     for (std::size_t i : bins) img.at<std::uint8_t>(cellOf(c[i])) = 255;
-    cv::morphologyEx(img, img, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+    cv::morphologyEx(img, img, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(img, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     if (contours.empty()) continue;
-    const auto& outline = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
-      return cv::contourArea(a) < cv::contourArea(b);
-    });
+    const auto& outline = *std::max_element(
+        contours.begin(), contours.end(),
+        [](const auto& a, const auto& b) { return cv::contourArea(a) < cv::contourArea(b); });
     if (outline.size() < 8) continue;
     std::vector<int> hull;
     cv::convexHull(outline, hull, false, false);
@@ -128,10 +139,13 @@ std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& c, co
     } catch (const cv::Exception&) {
       continue;  // self-intersecting outline: leave the cluster alone
     }
-    std::sort(defects.begin(), defects.end(), [](const cv::Vec4i& a, const cv::Vec4i& b) { return a[3] > b[3]; });
-    const double min_depth = o.min_defect_depth / o.cell * 256.0;  // convexityDefects: depth × 256 [px]
+    std::sort(defects.begin(), defects.end(),
+              [](const cv::Vec4i& a, const cv::Vec4i& b) { return a[3] > b[3]; });
+    const double min_depth =
+        o.min_defect_depth / o.cell * 256.0;  // convexityDefects: depth × 256 [px]
     if (defects.size() < 2 || defects[1][3] < min_depth) continue;
-    const cv::Point a = outline[static_cast<std::size_t>(defects[0][2])], b = outline[static_cast<std::size_t>(defects[1][2])];
+    const cv::Point a = outline[static_cast<std::size_t>(defects[0][2])],
+                    b = outline[static_cast<std::size_t>(defects[1][2])];
     // The two necks must face each other: the cut is shorter than the footprint is wide.
     const double cut = cv::norm(a - b);
     if (cut < 1.0 || cut > 0.8 * std::max(W, H)) continue;
@@ -141,7 +155,8 @@ std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& c, co
       const double cross = double(b.x - a.x) * (p.y - a.y) - double(b.y - a.y) * (p.x - a.x);
       if (cross > 0) side.push_back(i);
     }
-    if (static_cast<int>(side.size()) < o.min_part_bins || static_cast<int>(bins.size() - side.size()) < o.min_part_bins)
+    if (static_cast<int>(side.size()) < o.min_part_bins ||
+        static_cast<int>(bins.size() - side.size()) < o.min_part_bins)
       continue;
     for (std::size_t i : side) out[i] = next;
     ++next;

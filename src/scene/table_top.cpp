@@ -16,8 +16,8 @@ void RegionOfInterest::validate() const {
                "must be > 0 [m]");
   requireField(std::isfinite(min_height) && min_height >= 0, "RegionOfInterest.min_height",
                min_height, "must be >= 0 [m]");
-  requireField(std::isfinite(max_height) && max_height > min_height,
-               "RegionOfInterest.max_height", max_height, "must be > min_height [m]");
+  requireField(std::isfinite(max_height) && max_height > min_height, "RegionOfInterest.max_height",
+               max_height, "must be > min_height [m]");
   requireField(center.allFinite(), "RegionOfInterest.center", center.transpose(),
                "must be finite [m]");
 }
@@ -29,7 +29,7 @@ bool RegionOfInterest::contains(const Eigen::Vector3d& p) const {
 
 TableTopOptions TableTopOptions::dissertation() {
   TableTopOptions o;
-  o.mean_shift = MeanShiftOptions{};  // 8 cm
+  o.mean_shift = MeanShiftOptions{};      // 8 cm
   o.convex_merge = ConvexMergeOptions{};  // off, and without the colour edge when turned on
   o.support_split.enabled = o.container_merge.enabled = o.footprint_split.enabled = false;
   return o;
@@ -132,7 +132,8 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
   if (o.convex_merge.enabled) {  // optional: fragments re-merged across convex boundaries
     const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
     std::vector<Eigen::Vector3f> rgb;
-    if (o.convex_merge.color_tolerance > 0 || o.convex_merge.color_edge > 0) {  // mean colour of every bin
+    if (o.convex_merge.color_tolerance > 0 ||
+        o.convex_merge.color_edge > 0) {  // mean colour of every bin
       rgb.assign(ms.bin_centres.size(), Eigen::Vector3f::Zero());
       for (std::size_t k = 0; k < roi_index.size(); ++k) {
         const auto& p = cloud[roi_index[k]];
@@ -143,14 +144,15 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     bin_label = mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
                                      o.convex_merge, rgb);
   }
-  if (o.support_split.enabled || o.container_merge.enabled || o.footprint_split.enabled) {  // optional, in table coordinates
+  if (o.support_split.enabled || o.container_merge.enabled ||
+      o.footprint_split.enabled) {  // optional, in table coordinates
     const std::size_t nb = ms.bin_centres.size();
     const Eigen::Affine3f T = T_camera_in_table.cast<float>();
     std::vector<Eigen::Vector3f> c_table(nb);
     for (std::size_t b = 0; b < nb; ++b) c_table[b] = T * ms.bin_centres[b];
     const auto normalsInTable = [&](double radius) {
-      std::vector<Eigen::Vector3f> n_table = binNormals(
-          ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), radius);
+      std::vector<Eigen::Vector3f> n_table =
+          binNormals(ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), radius);
       for (auto& nrm : n_table) nrm = T.linear() * nrm;
       return n_table;
     };
@@ -163,13 +165,14 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     if (o.container_merge.enabled) {
       if (n_radius != o.container_merge.normal_radius)
         n_table = normalsInTable(o.container_merge.normal_radius);
-      bin_label = mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label,
-                                      o.container_merge);
+      bin_label =
+          mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label, o.container_merge);
     }
-    if (o.footprint_split.enabled) bin_label = splitAtFootprintNecks(c_table, bin_label, o.footprint_split);
+    if (o.footprint_split.enabled)
+      bin_label = splitAtFootprintNecks(c_table, bin_label, o.footprint_split);
   }
-  const bool relabelled = o.convex_merge.enabled || o.support_split.enabled || o.container_merge.enabled ||
-                          o.footprint_split.enabled;
+  const bool relabelled = o.convex_merge.enabled || o.support_split.enabled ||
+                          o.container_merge.enabled || o.footprint_split.enabled;
   std::vector<int> label = ms.labels;
   std::vector<Eigen::Vector3d> mode = ms.modes;
   if (relabelled) {

@@ -44,13 +44,14 @@ Json boxes24() {
     const char* keys[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
     for (int f = 0; f < 6; ++f) fm[keys[f]] = paint(faces6[static_cast<std::size_t>(f)]);
     // The box rests on its -z face: centre at half height.
-    return Json{{"name", name},
-                {"description", desc},
-                {"parts", Json::array({{{"name", "box"},
-                                        {"box", {{"size", size}}},
-                                        {"transform", {{"translation", Json::array({0, 0, 0.045})}}},
-                                        {"material", paint('W')},
-                                        {"face_materials", fm}}})}};
+    return Json{
+        {"name", name},
+        {"description", desc},
+        {"parts", Json::array({{{"name", "box"},
+                                {"box", {{"size", size}}},
+                                {"transform", {{"translation", Json::array({0, 0, 0.045})}}},
+                                {"material", paint('W')},
+                                {"face_materials", fm}}})}};
   };
   Json objects = Json::array();
   for (const char* t : kTriples) {
@@ -98,12 +99,16 @@ Json radialNormal(double az_deg, double sign) {
 }
 
 Json dot(const Json& pos, const Json& normal, const Json& color, double radius) {
-  return {{"shape", "dot"}, {"position", pos}, {"normal", normal}, {"radius", radius}, {"color", color}};
+  return {{"shape", "dot"},
+          {"position", pos},
+          {"normal", normal},
+          {"radius", radius},
+          {"color", color}};
 }
 
 Json tape(const Json& pos, const Json& normal, const Json& dir, const Json& color, double length,
           double width) {
-  return {{"shape", "tape"}, {"position", pos},     {"normal", normal}, {"direction", dir},
+  return {{"shape", "tape"}, {"position", pos},  {"normal", normal}, {"direction", dir},
           {"color", color},  {"length", length}, {"width", width}};
 }
 
@@ -117,18 +122,21 @@ Json cupsDots() {
     Json handle_path = Json::array();
     for (int i = 0; i <= 8; ++i) {
       const double a = -kPi / 2 + kPi * i / 8.0;
-      handle_path.push_back(Json::array({rt - 0.002 + 0.022 * std::cos(a), 0.0, 0.045 + 0.022 * std::sin(a)}));
+      handle_path.push_back(
+          Json::array({rt - 0.002 + 0.022 * std::cos(a), 0.0, 0.045 + 0.022 * std::sin(a)}));
     }
-    return Json{{"name", name},
-                {"category", name},
-                {"description", desc},
-                {"parts", Json::array({{{"name", "body"},
-                                        {"revolve", {{"profile", cupProfile(rb, rt, h, t)}, {"segments", 48}}},
-                                        {"material", white}},
-                                       {{"name", "handle"},
-                                        {"tube", {{"path", handle_path}, {"radius", 0.005}, {"segments", 12}}},
-                                        {"material", white}}})},
-                {"markers", markers}};
+    return Json{
+        {"name", name},
+        {"category", name},
+        {"description", desc},
+        {"parts",
+         Json::array({{{"name", "body"},
+                       {"revolve", {{"profile", cupProfile(rb, rt, h, t)}, {"segments", 48}}},
+                       {"material", white}},
+                      {{"name", "handle"},
+                       {"tube", {{"path", handle_path}, {"radius", 0.005}, {"segments", 12}}},
+                       {"material", white}}})},
+        {"markers", markers}};
   };
   // Outside dots on the wall at mid height; inside dots on the inner bottom or inner wall.
   const Json out_b90 = dot(wallPoint(rb, rt, h, 90, 0.04), radialNormal(90, 1), blue, rdot);
@@ -138,11 +146,13 @@ Json cupsDots() {
   const Json in_bottom_b = dot(Json::array({0.0, 0.0, t}), Json::array({0, 0, 1}), blue, rdot);
   const Json in_wall_b = dot(wallPoint(rb, rt, h, 270, 0.05, t), radialNormal(270, -1), blue, rdot);
   Json objects = Json::array();
-  objects.push_back(mug("cup_blue_side", "blue dot outside (side, 90° from the handle)", Json::array({out_b90})));
+  objects.push_back(
+      mug("cup_blue_side", "blue dot outside (side, 90° from the handle)", Json::array({out_b90})));
   objects.push_back(mug("cup_blue_side_red_inside",
                         "blue dot outside as cup_blue_side, red dot on the inside bottom",
                         Json::array({out_b90, in_bottom_r})));
-  objects.push_back(mug("cup_red_side", "red dot outside (side, 90° from the handle)", Json::array({out_r90})));
+  objects.push_back(
+      mug("cup_red_side", "red dot outside (side, 90° from the handle)", Json::array({out_r90})));
   objects.push_back(mug("cup_red_side_blue_inside",
                         "red dot outside as cup_red_side, blue dot on the inside bottom",
                         Json::array({out_r90, in_bottom_b})));
@@ -168,9 +178,10 @@ Json brownCups() {
     Json o = {{"name", name},
               {"category", name},
               {"description", desc},
-              {"parts", Json::array({{{"name", "body"},
-                                      {"revolve", {{"profile", cupProfile(rb, rt, h, t)}, {"segments", 48}}},
-                                      {"material", brown}}})}};
+              {"parts",
+               Json::array({{{"name", "body"},
+                             {"revolve", {{"profile", cupProfile(rb, rt, h, t)}, {"segments", 48}}},
+                             {"material", brown}}})}};
     if (!markers.empty()) o["markers"] = markers;
     return o;
   };
@@ -180,27 +191,32 @@ Json brownCups() {
                             yellow_green, 0.02, 0.008);
   const Json rim_in = tape(wallPoint(rb, rt, h, 90, h - 0.005, t), radialNormal(90, -1), tangent90,
                            yellow_green, 0.02, 0.008);
-  const Json side_blue = tape(wallPoint(rb, rt, h, 90, 0.04), radialNormal(90, 1), tangent90, blue, 0.02, 0.012);
-  const Json side_green =
-      tape(wallPoint(rb, rt, h, 90, 0.04), radialNormal(90, 1), tangent90, yellow_green, 0.02, 0.012);
-  const Json in_blue = tape(Json::array({0.0, 0.0, t}), Json::array({0, 0, 1}), Json::array({1, 0, 0}), blue,
-                            0.02, 0.012);
-  const Json in_green = tape(Json::array({0.0, 0.0, t}), Json::array({0, 0, 1}), Json::array({1, 0, 0}),
-                             yellow_green, 0.02, 0.012);
+  const Json side_blue =
+      tape(wallPoint(rb, rt, h, 90, 0.04), radialNormal(90, 1), tangent90, blue, 0.02, 0.012);
+  const Json side_green = tape(wallPoint(rb, rt, h, 90, 0.04), radialNormal(90, 1), tangent90,
+                               yellow_green, 0.02, 0.012);
+  const Json in_blue = tape(Json::array({0.0, 0.0, t}), Json::array({0, 0, 1}),
+                            Json::array({1, 0, 0}), blue, 0.02, 0.012);
+  const Json in_green = tape(Json::array({0.0, 0.0, t}), Json::array({0, 0, 1}),
+                             Json::array({1, 0, 0}), yellow_green, 0.02, 0.012);
   Json objects = Json::array();
-  objects.push_back(cup("normcup", "unmarked: recognisable only by rejecting the alternatives", Json::array()));
-  objects.push_back(cup("rimcup", "yellow-green tape folded over the rim", Json::array({rim_out, rim_in})));
+  objects.push_back(
+      cup("normcup", "unmarked: recognisable only by rejecting the alternatives", Json::array()));
+  objects.push_back(
+      cup("rimcup", "yellow-green tape folded over the rim", Json::array({rim_out, rim_in})));
   objects.push_back(cup("bluecup", "blue tape on the side", Json::array({side_blue})));
   objects.push_back(cup("greencup", "yellow-green tape on the side", Json::array({side_green})));
   objects.push_back(cup("inbluecup", "blue tape on the inside bottom", Json::array({in_blue})));
-  objects.push_back(cup("ingreencup", "yellow-green tape on the inside bottom", Json::array({in_green})));
-  return {{"format", kObjectSetFormatName},
-          {"version", kObjectSetFormatVersion},
-          {"name", "brown-cups"},
-          {"description",
-           "six identical brown plastic cups, five with a small coloured tape marker at one place "
-           "(rim; side in two colours; inside bottom in two cups), one unmarked (sec. 3.2.6, 3.6.2.3)"},
-          {"objects", objects}};
+  objects.push_back(
+      cup("ingreencup", "yellow-green tape on the inside bottom", Json::array({in_green})));
+  return {
+      {"format", kObjectSetFormatName},
+      {"version", kObjectSetFormatVersion},
+      {"name", "brown-cups"},
+      {"description",
+       "six identical brown plastic cups, five with a small coloured tape marker at one place "
+       "(rim; side in two colours; inside bottom in two cups), one unmarked (sec. 3.2.6, 3.6.2.3)"},
+      {"objects", objects}};
 }
 
 // ---- teaboxes --------------------------------------------------------------------------------
@@ -213,8 +229,8 @@ Json teaboxes() {
   struct Flavour {
     const char* name;
     const char* label;
-    Json c1, c2;         // illustration colours
-    double rotate_deg;   // rotation about the vertical axis
+    Json c1, c2;        // illustration colours
+    double rotate_deg;  // rotation about the vertical axis
   };
   const std::vector<Flavour> flavours = {
       {"tea_berry", "BERRY", rgb(0.60, 0.05, 0.20), rgb(0.25, 0.05, 0.35), 0.0},
@@ -223,52 +239,81 @@ Json teaboxes() {
       {"tea_orange", "ORANGE", rgb(0.95, 0.50, 0.10), rgb(0.60, 0.30, 0.10), 90.0}};
   auto face = [&](const Flavour& f, bool illustration, int seed) {
     Json layers = Json::array();
-    layers.push_back({{"type", "rect"}, {"rect", Json::array({0.0, 0.0, 1.0, 0.16})}, {"color", brand_band}});
-    layers.push_back({{"type", "rect"}, {"rect", Json::array({0.0, 0.92, 1.0, 1.0})}, {"color", brand_band}});
+    layers.push_back(
+        {{"type", "rect"}, {"rect", Json::array({0.0, 0.0, 1.0, 0.16})}, {"color", brand_band}});
+    layers.push_back(
+        {{"type", "rect"}, {"rect", Json::array({0.0, 0.92, 1.0, 1.0})}, {"color", brand_band}});
     if (illustration) {
-      layers.push_back({{"type", "ellipse"}, {"center", Json::array({0.35, 0.55})},
-                        {"radii", Json::array({0.16, 0.22})}, {"color", f.c1}});
-      layers.push_back({{"type", "ellipse"}, {"center", Json::array({0.58, 0.62})},
-                        {"radii", Json::array({0.12, 0.16})}, {"color", f.c2}});
-      layers.push_back({{"type", "ellipse"}, {"center", Json::array({0.72, 0.45})},
-                        {"radii", Json::array({0.08, 0.1})}, {"color", f.c1}});
-      layers.push_back({{"type", "text_blocks"}, {"rect", Json::array({0.08, 0.78, 0.92, 0.9})},
-                        {"color", rgb(0.2, 0.2, 0.2)}, {"lines", 2}, {"seed", seed}});
+      layers.push_back({{"type", "ellipse"},
+                        {"center", Json::array({0.35, 0.55})},
+                        {"radii", Json::array({0.16, 0.22})},
+                        {"color", f.c1}});
+      layers.push_back({{"type", "ellipse"},
+                        {"center", Json::array({0.58, 0.62})},
+                        {"radii", Json::array({0.12, 0.16})},
+                        {"color", f.c2}});
+      layers.push_back({{"type", "ellipse"},
+                        {"center", Json::array({0.72, 0.45})},
+                        {"radii", Json::array({0.08, 0.1})},
+                        {"color", f.c1}});
+      layers.push_back({{"type", "text_blocks"},
+                        {"rect", Json::array({0.08, 0.78, 0.92, 0.9})},
+                        {"color", rgb(0.2, 0.2, 0.2)},
+                        {"lines", 2},
+                        {"seed", seed}});
     } else {
-      layers.push_back({{"type", "rect"}, {"rect", Json::array({0.1, 0.3, 0.9, 0.7})}, {"color", f.c1}});
-      layers.push_back({{"type", "text_blocks"}, {"rect", Json::array({0.15, 0.75, 0.85, 0.9})},
-                        {"color", rgb(0.2, 0.2, 0.2)}, {"lines", 2}, {"seed", seed + 100}});
+      layers.push_back(
+          {{"type", "rect"}, {"rect", Json::array({0.1, 0.3, 0.9, 0.7})}, {"color", f.c1}});
+      layers.push_back({{"type", "text_blocks"},
+                        {"rect", Json::array({0.15, 0.75, 0.85, 0.9})},
+                        {"color", rgb(0.2, 0.2, 0.2)},
+                        {"lines", 2},
+                        {"seed", seed + 100}});
     }
-    layers.push_back({{"type", "text"}, {"text", f.label}, {"position", Json::array({0.1, 0.12})},
-                      {"height", 0.08}, {"color", rgb(0.95, 0.92, 0.85)}, {"thickness", 2}});
+    layers.push_back({{"type", "text"},
+                      {"text", f.label},
+                      {"position", Json::array({0.1, 0.12})},
+                      {"height", 0.08},
+                      {"color", rgb(0.95, 0.92, 0.85)},
+                      {"thickness", 2}});
     layers.push_back({{"type", "noise"}, {"amplitude", 0.05}, {"scale", 0.05}, {"seed", seed + 7}});
     return Json{{"color", rgb(1, 1, 1)},
                 {"specular", 0.05},
                 {"shininess", 10},
-                {"texture", {{"width", 256}, {"height", 256}, {"background", brand_bg}, {"layers", layers}}}};
+                {"texture",
+                 {{"width", 256}, {"height", 256}, {"background", brand_bg}, {"layers", layers}}}};
   };
   Json top_layers = Json::array({{{"type", "stripes"},
                                   {"colors", Json::array({brand_bg, brand_band})},
                                   {"count", 8},
                                   {"angle_deg", 90}}});
-  const Json top = {{"color", rgb(1, 1, 1)},
-                    {"specular", 0.05},
-                    {"texture", {{"width", 128}, {"height", 128}, {"background", brand_bg}, {"layers", top_layers}}}};
+  const Json top = {
+      {"color", rgb(1, 1, 1)},
+      {"specular", 0.05},
+      {"texture",
+       {{"width", 128}, {"height", 128}, {"background", brand_bg}, {"layers", top_layers}}}};
   Json objects = Json::array();
   int seed = 1;
   for (const Flavour& f : flavours) {
-    Json fm = {{"+y", face(f, true, seed)}, {"-y", face(f, true, seed + 1)}, {"+x", face(f, false, seed + 2)},
-               {"-x", face(f, false, seed + 3)}, {"+z", top}, {"-z", top}};
+    Json fm = {{"+y", face(f, true, seed)},
+               {"-y", face(f, true, seed + 1)},
+               {"+x", face(f, false, seed + 2)},
+               {"-x", face(f, false, seed + 3)},
+               {"+z", top},
+               {"-z", top}};
     seed += 10;
     objects.push_back(
         {{"name", f.name},
-         {"description", f.rotate_deg != 0 ? std::string("rotated 90° about the vertical axis: a small side faces where "
-                                                         "the others show their front")
-                                           : std::string("front and back show the illustration")},
+         {"description",
+          f.rotate_deg != 0
+              ? std::string("rotated 90° about the vertical axis: a small side faces where "
+                            "the others show their front")
+              : std::string("front and back show the illustration")},
          {"parts", Json::array({{{"name", "box"},
                                  {"box", {{"size", size}}},
-                                 {"transform", {{"translation", Json::array({0, 0, 0.035})},
-                                                {"rotation_deg", Json::array({0, 0, f.rotate_deg})}}},
+                                 {"transform",
+                                  {{"translation", Json::array({0, 0, 0.035})},
+                                   {"rotation_deg", Json::array({0, 0, f.rotate_deg})}}},
                                  {"material", top},
                                  {"face_materials", fm}}})}});
   }
@@ -291,23 +336,32 @@ Json office8() {
   const Json yellow = rgb(0.95, 0.82, 0.12), yellow2 = rgb(0.92, 0.78, 0.20);
   const Json blue = rgb(0.12, 0.25, 0.80), blue2 = rgb(0.15, 0.30, 0.70);
   const Json green = rgb(0.15, 0.60, 0.20), green2 = rgb(0.25, 0.55, 0.15);
-  const Json black = rgb(0.08, 0.08, 0.08), white = rgb(0.9, 0.9, 0.9), orange = rgb(0.95, 0.5, 0.08);
+  const Json black = rgb(0.08, 0.08, 0.08), white = rgb(0.9, 0.9, 0.9),
+             orange = rgb(0.95, 0.5, 0.08);
   auto tr = [](double x, double y, double z, double rx = 0, double ry = 0, double rz = 0) {
-    return Json{{"translation", Json::array({x, y, z})}, {"rotation_deg", Json::array({rx, ry, rz})}};
+    return Json{{"translation", Json::array({x, y, z})},
+                {"rotation_deg", Json::array({rx, ry, rz})}};
   };
   auto obj = [](const std::string& name, const std::string& group, const Json& parts) {
     return Json{{"name", name}, {"description", "colour subgroup: " + group}, {"parts", parts}};
   };
   Json objects = Json::array();
   // Red group: a ball and a toy car.
-  objects.push_back(obj("red_ball", "red",
-                        Json::array({{{"name", "ball"}, {"ellipsoid", {{"radii", Json::array({0.035, 0.035, 0.035})}}},
-                                      {"transform", tr(0, 0, 0.035)}, {"material", mat(red, 0.4, 60)}}})));
+  objects.push_back(
+      obj("red_ball", "red",
+          Json::array({{{"name", "ball"},
+                        {"ellipsoid", {{"radii", Json::array({0.035, 0.035, 0.035})}}},
+                        {"transform", tr(0, 0, 0.035)},
+                        {"material", mat(red, 0.4, 60)}}})));
   {
-    Json parts = Json::array({{{"name", "body"}, {"box", {{"size", Json::array({0.10, 0.045, 0.03})}}},
-                               {"transform", tr(0, 0, 0.027)}, {"material", mat(red2, 0.5, 80)}},
-                              {{"name", "cabin"}, {"box", {{"size", Json::array({0.05, 0.04, 0.025})}}},
-                               {"transform", tr(-0.005, 0, 0.054)}, {"material", mat(red2, 0.5, 80)}}});
+    Json parts = Json::array({{{"name", "body"},
+                               {"box", {{"size", Json::array({0.10, 0.045, 0.03})}}},
+                               {"transform", tr(0, 0, 0.027)},
+                               {"material", mat(red2, 0.5, 80)}},
+                              {{"name", "cabin"},
+                               {"box", {{"size", Json::array({0.05, 0.04, 0.025})}}},
+                               {"transform", tr(-0.005, 0, 0.054)},
+                               {"material", mat(red2, 0.5, 80)}}});
     for (int i = 0; i < 4; ++i) {
       const double x = i < 2 ? 0.032 : -0.032, y = (i % 2) ? 0.024 : -0.03;
       parts.push_back({{"name", "wheel" + std::to_string(i)},
@@ -318,25 +372,35 @@ Json office8() {
     objects.push_back(obj("toy_car", "red", parts));
   }
   // Yellow group: a rubber duck and a banana.
-  objects.push_back(obj("duck", "yellow",
-                        Json::array({{{"name", "body"}, {"ellipsoid", {{"radii", Json::array({0.045, 0.032, 0.028})}}},
-                                      {"transform", tr(0, 0, 0.028)}, {"material", mat(yellow, 0.3, 40)}},
-                                     {{"name", "head"}, {"ellipsoid", {{"radii", Json::array({0.02, 0.02, 0.02})}}},
-                                      {"transform", tr(0.025, 0, 0.068)}, {"material", mat(yellow, 0.3, 40)}},
-                                     {{"name", "beak"}, {"ellipsoid", {{"radii", Json::array({0.012, 0.008, 0.004})}}},
-                                      {"transform", tr(0.046, 0, 0.066)}, {"material", mat(orange)}}})));
+  objects.push_back(
+      obj("duck", "yellow",
+          Json::array({{{"name", "body"},
+                        {"ellipsoid", {{"radii", Json::array({0.045, 0.032, 0.028})}}},
+                        {"transform", tr(0, 0, 0.028)},
+                        {"material", mat(yellow, 0.3, 40)}},
+                       {{"name", "head"},
+                        {"ellipsoid", {{"radii", Json::array({0.02, 0.02, 0.02})}}},
+                        {"transform", tr(0.025, 0, 0.068)},
+                        {"material", mat(yellow, 0.3, 40)}},
+                       {{"name", "beak"},
+                        {"ellipsoid", {{"radii", Json::array({0.012, 0.008, 0.004})}}},
+                        {"transform", tr(0.046, 0, 0.066)},
+                        {"material", mat(orange)}}})));
   {
     Json path = Json::array();
     for (int i = 0; i <= 10; ++i) {
       const double a = -0.6 + 1.2 * i / 10.0;
       path.push_back(Json::array({0.09 * std::sin(a), 0.0, 0.017 + 0.09 * (1 - std::cos(a))}));
     }
-    objects.push_back(obj("banana", "yellow",
-                          Json::array({{{"name", "fruit"}, {"tube", {{"path", path}, {"radius", 0.017}, {"segments", 12}}},
-                                        {"material", mat(yellow2, 0.1, 15)}},
-                                       {{"name", "stem"}, {"cylinder", {{"radius", 0.005}, {"height", 0.015}}},
-                                        {"transform", tr(0.06, 0, 0.035, 0, 60, 0)},
-                                        {"material", mat(rgb(0.35, 0.25, 0.1))}}})));
+    objects.push_back(
+        obj("banana", "yellow",
+            Json::array({{{"name", "fruit"},
+                          {"tube", {{"path", path}, {"radius", 0.017}, {"segments", 12}}},
+                          {"material", mat(yellow2, 0.1, 15)}},
+                         {{"name", "stem"},
+                          {"cylinder", {{"radius", 0.005}, {"height", 0.015}}},
+                          {"transform", tr(0.06, 0, 0.035, 0, 60, 0)},
+                          {"material", mat(rgb(0.35, 0.25, 0.1))}}})));
   }
   // Blue group: a mug and a stapler.
   {
@@ -344,34 +408,53 @@ Json office8() {
     Json handle = Json::array();
     for (int i = 0; i <= 8; ++i) {
       const double a = -kPi / 2 + kPi * i / 8.0;
-      handle.push_back(Json::array({0.036 + 0.022 * std::cos(a), 0.0, 0.045 + 0.022 * std::sin(a)}));
+      handle.push_back(
+          Json::array({0.036 + 0.022 * std::cos(a), 0.0, 0.045 + 0.022 * std::sin(a)}));
     }
     objects.push_back(obj("blue_mug", "blue",
-                          Json::array({{{"name", "body"}, {"revolve", {{"profile", profile}}}, {"material", mat(blue, 0.4, 60)}},
-                                       {{"name", "handle"}, {"tube", {{"path", handle}, {"radius", 0.005}}},
+                          Json::array({{{"name", "body"},
+                                        {"revolve", {{"profile", profile}}},
+                                        {"material", mat(blue, 0.4, 60)}},
+                                       {{"name", "handle"},
+                                        {"tube", {{"path", handle}, {"radius", 0.005}}},
                                         {"material", mat(blue, 0.4, 60)}}})));
   }
   objects.push_back(obj("stapler", "blue",
-                        Json::array({{{"name", "base"}, {"box", {{"size", Json::array({0.12, 0.035, 0.012})}}},
-                                      {"transform", tr(0, 0, 0.006)}, {"material", mat(black, 0.2, 20)}},
-                                     {{"name", "arm"}, {"box", {{"size", Json::array({0.115, 0.032, 0.02})}}},
-                                      {"transform", tr(0.002, 0, 0.026, 0, -3, 0)}, {"material", mat(blue2, 0.5, 60)}}})));
+                        Json::array({{{"name", "base"},
+                                      {"box", {{"size", Json::array({0.12, 0.035, 0.012})}}},
+                                      {"transform", tr(0, 0, 0.006)},
+                                      {"material", mat(black, 0.2, 20)}},
+                                     {{"name", "arm"},
+                                      {"box", {{"size", Json::array({0.115, 0.032, 0.02})}}},
+                                      {"transform", tr(0.002, 0, 0.026, 0, -3, 0)},
+                                      {"material", mat(blue2, 0.5, 60)}}})));
   // Green group: a bottle and a toy frog.
-  objects.push_back(obj("green_bottle", "green",
-                        Json::array({{{"name", "bottle"},
-                                      {"revolve", {{"profile", Json::array({Json::array({0.0, 0.0}), Json::array({0.03, 0.0}),
-                                                                           Json::array({0.03, 0.08}), Json::array({0.012, 0.1}),
-                                                                           Json::array({0.012, 0.115}), Json::array({0.0, 0.115})})}}},
-                                      {"material", mat(green, 0.6, 90)}},
-                                     {{"name", "cap"}, {"cylinder", {{"radius", 0.013}, {"height", 0.012}}},
-                                      {"transform", tr(0, 0, 0.113)}, {"material", mat(white)}}})));
+  objects.push_back(obj(
+      "green_bottle", "green",
+      Json::array(
+          {{{"name", "bottle"},
+            {"revolve",
+             {{"profile", Json::array({Json::array({0.0, 0.0}), Json::array({0.03, 0.0}),
+                                       Json::array({0.03, 0.08}), Json::array({0.012, 0.1}),
+                                       Json::array({0.012, 0.115}), Json::array({0.0, 0.115})})}}},
+            {"material", mat(green, 0.6, 90)}},
+           {{"name", "cap"},
+            {"cylinder", {{"radius", 0.013}, {"height", 0.012}}},
+            {"transform", tr(0, 0, 0.113)},
+            {"material", mat(white)}}})));
   objects.push_back(obj("frog", "green",
-                        Json::array({{{"name", "body"}, {"ellipsoid", {{"radii", Json::array({0.04, 0.035, 0.025})}}},
-                                      {"transform", tr(0, 0, 0.025)}, {"material", mat(green2, 0.3, 30)}},
-                                     {{"name", "eye_l"}, {"ellipsoid", {{"radii", Json::array({0.01, 0.01, 0.01})}}},
-                                      {"transform", tr(0.025, 0.015, 0.047)}, {"material", mat(white)}},
-                                     {{"name", "eye_r"}, {"ellipsoid", {{"radii", Json::array({0.01, 0.01, 0.01})}}},
-                                      {"transform", tr(0.025, -0.015, 0.047)}, {"material", mat(white)}}})));
+                        Json::array({{{"name", "body"},
+                                      {"ellipsoid", {{"radii", Json::array({0.04, 0.035, 0.025})}}},
+                                      {"transform", tr(0, 0, 0.025)},
+                                      {"material", mat(green2, 0.3, 30)}},
+                                     {{"name", "eye_l"},
+                                      {"ellipsoid", {{"radii", Json::array({0.01, 0.01, 0.01})}}},
+                                      {"transform", tr(0.025, 0.015, 0.047)},
+                                      {"material", mat(white)}},
+                                     {{"name", "eye_r"},
+                                      {"ellipsoid", {{"radii", Json::array({0.01, 0.01, 0.01})}}},
+                                      {"transform", tr(0.025, -0.015, 0.047)},
+                                      {"material", mat(white)}}})));
   return {{"format", kObjectSetFormatName},
           {"version", kObjectSetFormatVersion},
           {"name", "office8"},

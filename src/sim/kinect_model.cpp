@@ -13,21 +13,27 @@ namespace mop::sim {
 void KinectOptions::validate() const {
   intrinsics.validate();
   requireField(baseline_m > 0, "KinectOptions.baseline_m", baseline_m, "must be > 0");
-  requireField(disparity_step_px >= 0, "KinectOptions.disparity_step_px", disparity_step_px, "must be >= 0");
-  requireField(disparity_noise_px >= 0, "KinectOptions.disparity_noise_px", disparity_noise_px, "must be >= 0");
-  requireField(std::abs(projector_x_m) <= 0.5, "KinectOptions.projector_x_m", projector_x_m, "must be in [-0.5, 0.5]");
-  requireField(std::abs(ir_camera_x_m) <= 0.5, "KinectOptions.ir_camera_x_m", ir_camera_x_m, "must be in [-0.5, 0.5]");
+  requireField(disparity_step_px >= 0, "KinectOptions.disparity_step_px", disparity_step_px,
+               "must be >= 0");
+  requireField(disparity_noise_px >= 0, "KinectOptions.disparity_noise_px", disparity_noise_px,
+               "must be >= 0");
+  requireField(std::abs(projector_x_m) <= 0.5, "KinectOptions.projector_x_m", projector_x_m,
+               "must be in [-0.5, 0.5]");
+  requireField(std::abs(ir_camera_x_m) <= 0.5, "KinectOptions.ir_camera_x_m", ir_camera_x_m,
+               "must be in [-0.5, 0.5]");
   requireField(min_range_m >= 0, "KinectOptions.min_range_m", min_range_m, "must be >= 0");
-  requireField(max_range_m > min_range_m, "KinectOptions.max_range_m", max_range_m, "must be > min_range_m");
-  requireField(min_ir_reflectance >= 0 && min_ir_reflectance < 1, "KinectOptions.min_ir_reflectance",
-               min_ir_reflectance, "must be in [0, 1)");
-  requireField(min_opacity > 0 && min_opacity <= 1, "KinectOptions.min_opacity", min_opacity, "must be in (0, 1]");
+  requireField(max_range_m > min_range_m, "KinectOptions.max_range_m", max_range_m,
+               "must be > min_range_m");
+  requireField(min_ir_reflectance >= 0 && min_ir_reflectance < 1,
+               "KinectOptions.min_ir_reflectance", min_ir_reflectance, "must be in [0, 1)");
+  requireField(min_opacity > 0 && min_opacity <= 1, "KinectOptions.min_opacity", min_opacity,
+               "must be in (0, 1]");
   requireField(max_incidence_deg > 0 && max_incidence_deg <= 90, "KinectOptions.max_incidence_deg",
                max_incidence_deg, "must be in (0, 90]");
   requireField(specular_lobe_deg >= 0 && specular_lobe_deg <= 90, "KinectOptions.specular_lobe_deg",
                specular_lobe_deg, "must be in [0, 90]");
-  requireField(min_specularity >= 0 && min_specularity <= 1, "KinectOptions.min_specularity", min_specularity,
-               "must be in [0, 1]");
+  requireField(min_specularity >= 0 && min_specularity <= 1, "KinectOptions.min_specularity",
+               min_specularity, "must be in [0, 1]");
   requireField(edge_dropout >= 0 && edge_dropout <= 1, "KinectOptions.edge_dropout", edge_dropout,
                "must be in [0, 1]");
   requireField(edge_jump_m > 0, "KinectOptions.edge_jump_m", edge_jump_m, "must be > 0");
@@ -36,7 +42,8 @@ void KinectOptions::validate() const {
                                 {"KinectOptions.border_left", border_left},
                                 {"KinectOptions.border_right", border_right}})
     requireField(v >= 0, name, v, "must be >= 0");
-  requireField(border_top + border_bottom < intrinsics.height && border_left + border_right < intrinsics.width,
+  requireField(border_top + border_bottom < intrinsics.height &&
+                   border_left + border_right < intrinsics.width,
                "KinectOptions.border_top", border_top, "borders leave no image");
   requireField(depth_unit_m >= 0, "KinectOptions.depth_unit_m", depth_unit_m, "must be >= 0");
   requireField(color_noise >= 0, "KinectOptions.color_noise", color_noise, "must be >= 0");
@@ -47,7 +54,9 @@ double kinectDisparity(double z, const KinectOptions& o) {
   return o.disparity_step_px > 0 ? std::round(d / o.disparity_step_px) * o.disparity_step_px : d;
 }
 
-double kinectDepthFromDisparity(double d, const KinectOptions& o) { return o.intrinsics.fx * o.baseline_m / d; }
+double kinectDepthFromDisparity(double d, const KinectOptions& o) {
+  return o.intrinsics.fx * o.baseline_m / d;
+}
 
 cv::Mat occludedFrom(const cv::Mat& depth, double fx, double offset) {
   if (depth.type() != CV_32FC1) throw InvalidArgument("occludedFrom: depth must be CV_32FC1");
@@ -62,7 +71,8 @@ cv::Mat occludedFrom(const cv::Mat& depth, double fx, double offset) {
     // Source at +x: its column is u − f·o/z; scan from the right keeping the smallest column
     // seen; a pixel whose column is beyond it lies behind a nearer surface. Source at −x:
     // the mirror image (u + f·|o|/z, scan from the left keeping the largest).
-    double extreme = offset > 0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+    double extreme = offset > 0 ? std::numeric_limits<double>::infinity()
+                                : -std::numeric_limits<double>::infinity();
     for (int k = 0; k < W; ++k) {
       const int u = offset > 0 ? W - 1 - k : k;
       if (!(z[u] > 0)) continue;
@@ -96,13 +106,14 @@ KinectImage KinectSensor::render(Renderer& renderer, const Scene& scene, const E
 KinectImage KinectSensor::simulate(const RenderResult& r, std::uint64_t seed) const {
   const KinectOptions& o = options_;
   const int W = o.intrinsics.width, H = o.intrinsics.height;
-  if (r.depth.type() != CV_32FC1 || r.depth.cols != W || r.depth.rows != H || r.surface.type() != CV_32FC4 ||
-      r.surface.size() != r.depth.size())
-    throw InvalidArgument("KinectSensor::simulate: needs a " + std::to_string(W) + "x" + std::to_string(H) +
-                          " rendering with depth and surface outputs");
+  if (r.depth.type() != CV_32FC1 || r.depth.cols != W || r.depth.rows != H ||
+      r.surface.type() != CV_32FC4 || r.surface.size() != r.depth.size())
+    throw InvalidArgument("KinectSensor::simulate: needs a " + std::to_string(W) + "x" +
+                          std::to_string(H) + " rendering with depth and surface outputs");
   KinectImage out;
   out.ideal_depth = r.depth.clone();
-  out.object_id = r.object_id.empty() ? cv::Mat(H, W, CV_32SC1, cv::Scalar(0)) : r.object_id.clone();
+  out.object_id =
+      r.object_id.empty() ? cv::Mat(H, W, CV_32SC1, cv::Scalar(0)) : r.object_id.clone();
   const cv::Mat shadow = occludedFrom(r.depth, o.intrinsics.fx, o.projector_x_m);
   const cv::Mat ir_hidden = occludedFrom(r.depth, o.intrinsics.fx, o.ir_camera_x_m);
   const double cos_grazing = std::cos(o.max_incidence_deg * M_PI / 180.0);
@@ -131,8 +142,10 @@ KinectImage KinectSensor::simulate(const RenderResult& r, std::uint64_t seed) co
       }
       if (edge && o.edge_dropout > 0 && rng.bernoulli(o.edge_dropout)) continue;
       // Disparity measured with noise, reported in 1/8 px steps (Khoshelham & Elberink 2012).
-      double disparity = fb / z0 + (o.disparity_noise_px > 0 ? rng.normal(0.0, o.disparity_noise_px) : 0.0);
-      if (o.disparity_step_px > 0) disparity = std::round(disparity / o.disparity_step_px) * o.disparity_step_px;
+      double disparity =
+          fb / z0 + (o.disparity_noise_px > 0 ? rng.normal(0.0, o.disparity_noise_px) : 0.0);
+      if (o.disparity_step_px > 0)
+        disparity = std::round(disparity / o.disparity_step_px) * o.disparity_step_px;
       if (!(disparity > 0)) continue;
       double zm = fb / disparity;
       if (o.depth_unit_m > 0) zm = std::round(zm / o.depth_unit_m) * o.depth_unit_m;

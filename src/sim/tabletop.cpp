@@ -24,9 +24,9 @@ constexpr std::int32_t kTableId = 1, kSurroundId = 2, kFirstObjectId = 10;
 
 const std::vector<std::pair<TableTopKind, const char*>>& kindNames() {
   static const std::vector<std::pair<TableTopKind, const char*>> k = {
-      {TableTopKind::Boxes, "boxes"},         {TableTopKind::Stacked, "stacked"},
-      {TableTopKind::Occluded, "occluded"},   {TableTopKind::Cylinders, "cylinders"},
-      {TableTopKind::Mixed, "mixed"},         {TableTopKind::Complex, "complex"}};
+      {TableTopKind::Boxes, "boxes"},       {TableTopKind::Stacked, "stacked"},
+      {TableTopKind::Occluded, "occluded"}, {TableTopKind::Cylinders, "cylinders"},
+      {TableTopKind::Mixed, "mixed"},       {TableTopKind::Complex, "complex"}};
   return k;
 }
 
@@ -35,7 +35,8 @@ Json rgbJson(const Eigen::Vector3d& c) { return Json::array({c.x(), c.y(), c.z()
 //! A saturated or neutral colour, as printed packaging and painted objects are.
 Eigen::Vector3d randomColor(Rng& rng) {
   cv::Mat hsv(1, 1, CV_32FC3,
-              cv::Scalar(rng.uniform(0, 360), rng.bernoulli(0.2) ? rng.uniform(0, 0.15) : rng.uniform(0.4, 0.95),
+              cv::Scalar(rng.uniform(0, 360),
+                         rng.bernoulli(0.2) ? rng.uniform(0, 0.15) : rng.uniform(0.4, 0.95),
                          rng.uniform(0.3, 0.95)));
   cv::Mat rgb;
   cv::cvtColor(hsv, rgb, cv::COLOR_HSV2RGB);
@@ -47,51 +48,67 @@ Json material(Rng& rng, bool printed) {
   Json m = {{"color", rgbJson(randomColor(rng))}, {"specular", rng.uniform(0.05, 0.3)}};
   if (printed) {
     Json layers = Json::array();
-    layers.push_back({{"type", "stripes"},
-                      {"colors", Json::array({rgbJson(randomColor(rng)), rgbJson(randomColor(rng))})},
-                      {"count", rng.uniformInt(2, 8)},
-                      {"angle_deg", rng.bernoulli(0.5) ? 0 : 90},
-                      {"rect", Json::array({0.0, rng.uniform(0.2, 0.5), 1.0, rng.uniform(0.6, 0.9)})}});
+    layers.push_back(
+        {{"type", "stripes"},
+         {"colors", Json::array({rgbJson(randomColor(rng)), rgbJson(randomColor(rng))})},
+         {"count", rng.uniformInt(2, 8)},
+         {"angle_deg", rng.bernoulli(0.5) ? 0 : 90},
+         {"rect", Json::array({0.0, rng.uniform(0.2, 0.5), 1.0, rng.uniform(0.6, 0.9)})}});
     layers.push_back({{"type", "text_blocks"},
                       {"rect", Json::array({0.1, 0.05, 0.9, 0.25})},
                       {"color", rgbJson(randomColor(rng))},
                       {"seed", rng.uniformInt(1, 1 << 30)}});
     m["color"] = rgbJson(Eigen::Vector3d(1, 1, 1));
-    m["texture"] = {{"width", 128}, {"height", 128}, {"background", rgbJson(randomColor(rng))}, {"layers", layers}};
+    m["texture"] = {{"width", 128},
+                    {"height", 128},
+                    {"background", rgbJson(randomColor(rng))},
+                    {"layers", layers}};
   }
   return m;
 }
 
 //! An OSD-like object: a box (packaging), a cylinder (can, jar), a cup or a bowl.
-Json builtinObject(const std::string& shape, Rng& rng, const std::string& name, double max_footprint = 1.0) {
+Json builtinObject(const std::string& shape, Rng& rng, const std::string& name,
+                   double max_footprint = 1.0) {
   Json part;
   if (shape == "box" || shape == "base") {  // a base: a large, low box that can carry another
     const bool base = shape == "base";
-    const double a = std::min(max_footprint, base ? rng.uniform(0.16, 0.3) : rng.uniform(0.06, 0.24));
-    const double b = std::min(max_footprint, base ? rng.uniform(0.12, 0.22) : rng.uniform(0.05, 0.16));
-    part = {{"box", {{"size", Json::array({a, b, base ? rng.uniform(0.05, 0.14) : rng.uniform(0.04, 0.22)})}}}};
-    part["transform"] = {{"translation", Json::array({0.0, 0.0, part["box"]["size"][2].get<double>() / 2})}};
+    const double a =
+        std::min(max_footprint, base ? rng.uniform(0.16, 0.3) : rng.uniform(0.06, 0.24));
+    const double b =
+        std::min(max_footprint, base ? rng.uniform(0.12, 0.22) : rng.uniform(0.05, 0.16));
+    part = {{"box",
+             {{"size",
+               Json::array({a, b, base ? rng.uniform(0.05, 0.14) : rng.uniform(0.04, 0.22)})}}}};
+    part["transform"] = {
+        {"translation", Json::array({0.0, 0.0, part["box"]["size"][2].get<double>() / 2})}};
     part["material"] = material(rng, rng.bernoulli(0.6));
   } else if (shape == "cylinder") {
-    part = {{"cylinder", {{"radius", std::min(max_footprint / 2, rng.uniform(0.03, 0.055))},
-                          {"height", rng.uniform(0.06, 0.2)}}}};
+    part = {{"cylinder",
+             {{"radius", std::min(max_footprint / 2, rng.uniform(0.03, 0.055))},
+              {"height", rng.uniform(0.06, 0.2)}}}};
     part["material"] = material(rng, rng.bernoulli(0.5));
   } else {  // cup or bowl: an open revolved shell
     const bool bowl = shape == "bowl";
-    const double r = std::min(max_footprint / 2, bowl ? rng.uniform(0.06, 0.11) : rng.uniform(0.035, 0.05));
+    const double r =
+        std::min(max_footprint / 2, bowl ? rng.uniform(0.06, 0.11) : rng.uniform(0.035, 0.05));
     const double h = bowl ? rng.uniform(0.045, 0.08) : rng.uniform(0.07, 0.11), w = 0.004;
     const double rb = bowl ? r * rng.uniform(0.45, 0.6) : r * rng.uniform(0.8, 0.95);
-    Json profile = Json::array({Json::array({0.0, 0.0}), Json::array({rb, 0.0}), Json::array({r, h}),
-                                Json::array({r - w, h}), Json::array({rb - w, w}), Json::array({0.0, w})});
+    Json profile =
+        Json::array({Json::array({0.0, 0.0}), Json::array({rb, 0.0}), Json::array({r, h}),
+                     Json::array({r - w, h}), Json::array({rb - w, w}), Json::array({0.0, w})});
     part = {{"revolve", {{"profile", profile}, {"segments", 48}}}};
     part["material"] = material(rng, false);
   }
-  return {{"name", name}, {"category", shape == "base" ? "box" : shape}, {"parts", Json::array({part})}};
+  return {{"name", name},
+          {"category", shape == "base" ? "box" : shape},
+          {"parts", Json::array({part})}};
 }
 
 std::string shapeOf(const Json& obj) {
   const Json& p = obj.at("parts").at(0);
-  if (obj.value("category", std::string()) == "bowl" || obj.value("category", std::string()) == "cup")
+  if (obj.value("category", std::string()) == "bowl" ||
+      obj.value("category", std::string()) == "cup")
     return obj["category"];
   if (p.contains("box")) return "box";
   if (p.contains("cylinder")) return "cylinder";
@@ -102,11 +119,14 @@ std::string shapeOf(const Json& obj) {
 //! A footprint on the table: convex polygon (table frame, metres).
 using Footprint = std::vector<cv::Point2f>;
 
-Footprint footprintOf(const std::string& shape, const Eigen::AlignedBox3d& b, const Eigen::Isometry3d& T) {
+Footprint footprintOf(const std::string& shape, const Eigen::AlignedBox3d& b,
+                      const Eigen::Isometry3d& T) {
   Footprint f;
   if (shape == "box" || shape == "other") {
-    for (const auto& [x, y] : {std::pair{b.min().x(), b.min().y()}, {b.max().x(), b.min().y()},
-                               {b.max().x(), b.max().y()}, {b.min().x(), b.max().y()}}) {
+    for (const auto& [x, y] : {std::pair{b.min().x(), b.min().y()},
+                               {b.max().x(), b.min().y()},
+                               {b.max().x(), b.max().y()},
+                               {b.min().x(), b.max().y()}}) {
       const Eigen::Vector3d p = T * Eigen::Vector3d(x, y, 0);
       f.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
     }
@@ -153,9 +173,9 @@ struct Item {
 //! How a scene of each kind is composed: objects on the table, on others, against others.
 struct Recipe {
   int table_objects = 1;
-  int stacked = 0;       // objects placed on a box
-  int touching = 0;      // of the table objects, placed against one already placed
-  int occluding = 0;     // placed in front of one already placed (towards the camera)
+  int stacked = 0;         // objects placed on a box
+  int touching = 0;        // of the table objects, placed against one already placed
+  int occluding = 0;       // placed in front of one already placed (towards the camera)
   double round_share = 0;  // probability that a table object is round
   double gap_min = 0.04;   // free space between isolated objects [m]
 };
@@ -163,7 +183,9 @@ struct Recipe {
 Recipe recipeFor(TableTopKind kind, Rng& rng) {
   Recipe r;
   switch (kind) {
-    case TableTopKind::Boxes: r.table_objects = static_cast<int>(rng.uniformInt(1, 3)); break;
+    case TableTopKind::Boxes:
+      r.table_objects = static_cast<int>(rng.uniformInt(1, 3));
+      break;
     case TableTopKind::Stacked:
       r.table_objects = static_cast<int>(rng.uniformInt(1, 3));
       r.stacked = static_cast<int>(rng.uniformInt(1, std::min(2, r.table_objects)));
@@ -207,24 +229,30 @@ std::string toString(TableTopKind kind) {
 TableTopKind tableTopKindFromString(const std::string& name) {
   for (const auto& [k, n] : kindNames())
     if (name == n) return k;
-  throw InvalidArgument("table-top kind '" + name + "': not one of boxes, stacked, occluded, cylinders, mixed, complex");
+  throw InvalidArgument("table-top kind '" + name +
+                        "': not one of boxes, stacked, occluded, cylinders, mixed, complex");
 }
 
 void TableTopRigOptions::validate() const {
   kinect.validate();
-  requireField(camera_distance_min_m > 0.3, "TableTopRigOptions.camera_distance_min_m", camera_distance_min_m,
-               "must be > 0.3");
-  requireField(camera_distance_max_m >= camera_distance_min_m, "TableTopRigOptions.camera_distance_max_m",
-               camera_distance_max_m, "must be >= camera_distance_min_m");
-  requireField(elevation_min_deg > 5 && elevation_min_deg <= elevation_max_deg && elevation_max_deg < 90,
-               "TableTopRigOptions.elevation_min_deg", elevation_min_deg, "must be in (5, elevation_max_deg], max < 90");
-  requireField(azimuth_max_deg >= 0 && azimuth_max_deg <= 90, "TableTopRigOptions.azimuth_max_deg", azimuth_max_deg,
-               "must be in [0, 90]");
-  requireField(table_size_x_m >= 0.6 && table_size_y_m >= 0.5, "TableTopRigOptions.table_size_x_m", table_size_x_m,
-               "the table must be at least 0.6 x 0.5 m");
-  requireField(table_height_m > 0, "TableTopRigOptions.table_height_m", table_height_m, "must be > 0");
+  requireField(camera_distance_min_m > 0.3, "TableTopRigOptions.camera_distance_min_m",
+               camera_distance_min_m, "must be > 0.3");
+  requireField(camera_distance_max_m >= camera_distance_min_m,
+               "TableTopRigOptions.camera_distance_max_m", camera_distance_max_m,
+               "must be >= camera_distance_min_m");
+  requireField(
+      elevation_min_deg > 5 && elevation_min_deg <= elevation_max_deg && elevation_max_deg < 90,
+      "TableTopRigOptions.elevation_min_deg", elevation_min_deg,
+      "must be in (5, elevation_max_deg], max < 90");
+  requireField(azimuth_max_deg >= 0 && azimuth_max_deg <= 90, "TableTopRigOptions.azimuth_max_deg",
+               azimuth_max_deg, "must be in [0, 90]");
+  requireField(table_size_x_m >= 0.6 && table_size_y_m >= 0.5, "TableTopRigOptions.table_size_x_m",
+               table_size_x_m, "the table must be at least 0.6 x 0.5 m");
+  requireField(table_height_m > 0, "TableTopRigOptions.table_height_m", table_height_m,
+               "must be > 0");
   if (object_set) {
-    const ObjectSet s = objectSetFromJson(*object_set, "TableTopRigOptions.object_set", object_set_dir);
+    const ObjectSet s =
+        objectSetFromJson(*object_set, "TableTopRigOptions.object_set", object_set_dir);
     if (s.objects.empty()) throw InvalidArgument("TableTopRigOptions.object_set: no objects");
   }
 }
@@ -248,10 +276,13 @@ Json TableTopSample::toJson() const {
 
 TableTopRig::TableTopRig(const TableTopRigOptions& o) : options_(o) { o.validate(); }
 
-Eigen::Isometry3d TableTopRig::cameraPose(const Eigen::Vector3d& u, const Eigen::Vector3d& target) const {
+Eigen::Isometry3d TableTopRig::cameraPose(const Eigen::Vector3d& u,
+                                          const Eigen::Vector3d& target) const {
   const TableTopRigOptions& o = options_;
-  const double dist = o.camera_distance_min_m + u.x() * (o.camera_distance_max_m - o.camera_distance_min_m);
-  const double elev = (o.elevation_min_deg + u.y() * (o.elevation_max_deg - o.elevation_min_deg)) * kDeg;
+  const double dist =
+      o.camera_distance_min_m + u.x() * (o.camera_distance_max_m - o.camera_distance_min_m);
+  const double elev =
+      (o.elevation_min_deg + u.y() * (o.elevation_max_deg - o.elevation_min_deg)) * kDeg;
   const double azim = (2 * u.z() - 1) * o.azimuth_max_deg * kDeg;
   Eigen::Matrix3d R;  // columns: camera x, y, z in the world (x right, y down, z forward)
   R.col(0) = Eigen::Vector3d(1, 0, 0);
@@ -264,12 +295,14 @@ Eigen::Isometry3d TableTopRig::cameraPose(const Eigen::Vector3d& u, const Eigen:
 }
 
 TableTopSample TableTopRig::render(Renderer& renderer, int index, std::uint64_t seed) const {
-  return render(renderer, arrange(index, seed), deriveSeed(seed, 1000 + static_cast<std::uint64_t>(index)));
+  return render(renderer, arrange(index, seed),
+                deriveSeed(seed, 1000 + static_cast<std::uint64_t>(index)));
 }
 
 TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
   const TableTopRigOptions& o = options_;
-  Rng rng(deriveSeed(seed, static_cast<std::uint64_t>(index) * 16 + static_cast<std::uint64_t>(o.kind)));
+  Rng rng(deriveSeed(seed,
+                     static_cast<std::uint64_t>(index) * 16 + static_cast<std::uint64_t>(o.kind)));
   const Recipe recipe = recipeFor(o.kind, rng);
   std::vector<Json> user;
   if (o.object_set)
@@ -281,7 +314,8 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
     Json j;
     const std::string name = "object" + std::to_string(drawn++);
     if (!user.empty()) {
-      j = user[static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(user.size()) - 1))];
+      j = user[static_cast<std::size_t>(
+          rng.uniformInt(0, static_cast<std::int64_t>(user.size()) - 1))];
     } else if (box_only || !round) {
       j = builtinObject(base ? "base" : "box", rng, name, max_footprint);
     } else {
@@ -295,12 +329,14 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
     return it;
   };
 
-  const double region_x = std::min(0.7, o.table_size_x_m - 0.3), region_y = std::min(0.45, o.table_size_y_m - 0.3);
+  const double region_x = std::min(0.7, o.table_size_x_m - 0.3),
+               region_y = std::min(0.45, o.table_size_y_m - 0.3);
   std::vector<Item> items;
   // Poses an item standing at (x, y) on a surface at height z, turned by yaw.
   auto pose = [](Item& it, double x, double y, double z, double yaw) {
     const Eigen::AlignedBox3d b = it.entry.model->bounds();
-    it.T = Eigen::Translation3d(x, y, z - b.min().z()) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+    it.T = Eigen::Translation3d(x, y, z - b.min().z()) *
+           Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
            Eigen::Translation3d(-b.center().x(), -b.center().y(), 0);
     it.footprint = footprintOf(it.shape, b, it.T);
     it.top = z + b.sizes().z();
@@ -309,7 +345,8 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
     for (std::size_t k = 0; k < items.size(); ++k) {
       if (static_cast<int>(k) == except || items[k].on >= 0) continue;
       Footprint grown = items[k].footprint;
-      const cv::Point2f c = std::accumulate(grown.begin(), grown.end(), cv::Point2f(0, 0)) * (1.0f / grown.size());
+      const cv::Point2f c =
+          std::accumulate(grown.begin(), grown.end(), cv::Point2f(0, 0)) * (1.0f / grown.size());
       for (auto& p : grown) {
         const cv::Point2f d = p - c;
         const float n = std::max(1e-6f, std::hypot(d.x, d.y));
@@ -318,7 +355,9 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
       if (overlaps(f, grown)) return false;
     }
     for (const auto& p : f)
-      if (std::abs(p.x) > o.table_size_x_m / 2 - 0.02 || std::abs(p.y) > o.table_size_y_m / 2 - 0.02) return false;
+      if (std::abs(p.x) > o.table_size_x_m / 2 - 0.02 ||
+          std::abs(p.y) > o.table_size_y_m / 2 - 0.02)
+        return false;
     return true;
   };
 
@@ -329,24 +368,27 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
       const bool base = n < recipe.stacked;  // carriers for the stacked objects below
       Item it = draw(!base && rng.bernoulli(recipe.round_share), false, 1.0, base);
       if (against && !items.empty()) {
-        const int k = static_cast<int>(rng.uniformInt(0, static_cast<std::int64_t>(items.size()) - 1));
+        const int k =
+            static_cast<int>(rng.uniformInt(0, static_cast<std::int64_t>(items.size()) - 1));
         // Same yaw as a box neighbour (faces in contact), then pushed along a direction until
         // the footprints' projections touch (+ 0-4 mm): a separating axis, no interpenetration.
         const double yaw = it.shape == "box" && items[k].shape == "box"
                                ? std::atan2(items[k].T.linear()(1, 0), items[k].T.linear()(0, 0))
                                : rng.uniform(0, M_PI);
         pose(it, 0, 0, 0, yaw);
-        const double a = yaw + (rng.bernoulli(0.5) ? 0.0 : M_PI / 2) + (rng.bernoulli(0.5) ? 0.0 : M_PI);
+        const double a =
+            yaw + (rng.bernoulli(0.5) ? 0.0 : M_PI / 2) + (rng.bernoulli(0.5) ? 0.0 : M_PI);
         const Eigen::Vector2d dir(std::cos(a), std::sin(a));
-        const double dist = support(items[k].footprint, dir) + support(it.footprint, -dir) + rng.uniform(0, 0.004);
+        const double dist =
+            support(items[k].footprint, dir) + support(it.footprint, -dir) + rng.uniform(0, 0.004);
         const Eigen::Vector2d shift = dir * dist;
         it.T.pretranslate(Eigen::Vector3d(shift.x(), shift.y(), 0));
         it.footprint = shifted(it.footprint, shift);
         if (!freeOf(it.footprint, 0.0, k)) continue;
         it.touching = k;
       } else {
-        pose(it, rng.uniform(-region_x / 2, region_x / 2), rng.uniform(-region_y / 2, region_y / 2), 0,
-             rng.uniform(0, M_PI));
+        pose(it, rng.uniform(-region_x / 2, region_x / 2), rng.uniform(-region_y / 2, region_y / 2),
+             0, rng.uniform(0, M_PI));
         if (!freeOf(it.footprint, recipe.gap_min, -1)) continue;
       }
       items.push_back(std::move(it));
@@ -356,11 +398,13 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
   // Occluders: in front of a placed object (smaller y, towards the camera), shifted sideways.
   for (int n = 0; n < recipe.occluding && !items.empty(); ++n)
     for (int attempt = 0; attempt < 60; ++attempt) {
-      const int k = static_cast<int>(rng.uniformInt(0, static_cast<std::int64_t>(items.size()) - 1));
+      const int k =
+          static_cast<int>(rng.uniformInt(0, static_cast<std::int64_t>(items.size()) - 1));
       Item it = draw(rng.bernoulli(recipe.round_share), false, 1.0);
       pose(it, 0, 0, 0, rng.uniform(0, M_PI));
       const Eigen::Vector2d dir(0, -1);
-      const double dist = support(items[k].footprint, dir) + support(it.footprint, -dir) + rng.uniform(0.02, 0.08);
+      const double dist =
+          support(items[k].footprint, dir) + support(it.footprint, -dir) + rng.uniform(0.02, 0.08);
       const Eigen::Vector3d t = items[k].T.translation();
       const Eigen::Vector2d shift(t.x() + rng.uniform(-0.05, 0.05), 0);
       Eigen::Vector2d move = shift + dir * dist;
@@ -377,7 +421,8 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
       for (std::size_t k = 0; k < items.size(); ++k)
         if (items[k].shape == "box" && items[k].top < 0.35) boxes.push_back(static_cast<int>(k));
       if (boxes.empty()) break;
-      const int k = boxes[static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(boxes.size()) - 1))];
+      const int k = boxes[static_cast<std::size_t>(
+          rng.uniformInt(0, static_cast<std::int64_t>(boxes.size()) - 1))];
       const Eigen::Vector3d s = items[k].entry.model->bounds().sizes();
       Item it = draw(false, true, 0.8 * std::min(s.x(), s.y()));
       const double base_yaw = std::atan2(items[k].T.linear()(1, 0), items[k].T.linear()(0, 0));
@@ -385,7 +430,8 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
       pose(it, c.x() + rng.uniform(-0.02, 0.02), c.y() + rng.uniform(-0.02, 0.02), items[k].top,
            base_yaw + rng.uniform(-0.1, 0.1));
       bool inside = true;
-      for (const auto& p : it.footprint) inside &= cv::pointPolygonTest(items[k].footprint, p, false) >= 0;
+      for (const auto& p : it.footprint)
+        inside &= cv::pointPolygonTest(items[k].footprint, p, false) >= 0;
       bool clear = true;  // nothing else on that box yet
       for (const auto& other : items) clear &= other.on != k;
       if (!inside || !clear) continue;
@@ -398,7 +444,8 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
   for (const auto& it : items) out.objects.push_back({it.json, it.T, it.on, it.touching});
   // The camera: above the table's near edge looking at a point near its centre.
   const Eigen::Vector3d u(rng.uniform(), rng.uniform(), rng.uniform());
-  out.T_camera_in_world = cameraPose(u, Eigen::Vector3d(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), 0.05));
+  out.T_camera_in_world =
+      cameraPose(u, Eigen::Vector3d(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), 0.05));
   return out;
 }
 
@@ -408,26 +455,39 @@ TableTopSample TableTopRig::render(Renderer& renderer, const TableTopArrangement
   Rng rng(seed);
   std::vector<ObjectEntry> entries;
   for (const auto& a : arrangement.objects)
-    entries.push_back(
-        objectFromJson(a.object, "table-top object " + a.object.value("name", std::string("?")), o.object_set_dir));
+    entries.push_back(objectFromJson(a.object,
+                                     "table-top object " + a.object.value("name", std::string("?")),
+                                     o.object_set_dir));
   // The scene: table, floor and wall (cropped later, as mOSD crops them), objects, lights.
   Scene scene;
-  auto box = [](const Eigen::Vector3d& size, const Eigen::Vector3d& centre, const Json& mat, const std::string& name) {
+  auto box = [](const Eigen::Vector3d& size, const Eigen::Vector3d& centre, const Json& mat,
+                const std::string& name) {
     Json j = {{"name", name},
-              {"parts", Json::array({{{"box", {{"size", Json::array({size.x(), size.y(), size.z()})}}},
-                                      {"transform", {{"translation", Json::array({centre.x(), centre.y(), centre.z()})}}},
-                                      {"material", mat}}})}};
+              {"parts",
+               Json::array({{{"box", {{"size", Json::array({size.x(), size.y(), size.z()})}}},
+                             {"transform",
+                              {{"translation", Json::array({centre.x(), centre.y(), centre.z()})}}},
+                             {"material", mat}}})}};
     return objectFromJson(j, name).model;
   };
-  Json wood = {{"color", rgbJson(Eigen::Vector3d(rng.uniform(0.45, 0.85), rng.uniform(0.35, 0.65), rng.uniform(0.2, 0.5)))},
-               {"texture", {{"width", 128}, {"height", 128}, {"background", "#ffffff"},
-                            {"layers", Json::array({{{"type", "noise"}, {"amplitude", 0.12}, {"scale", 0.05},
-                                                     {"seed", rng.uniformInt(1, 1 << 30)}}})}}}};
-  scene.objects.push_back({box({o.table_size_x_m, o.table_size_y_m, 0.03}, {0, 0, -0.015}, wood, "table"),
-                           Eigen::Isometry3d::Identity(), kTableId});
-  scene.objects.push_back({box({6, 6, 0.02}, {0, 0, -o.table_height_m - 0.01}, {{"color", "#807870"}}, "floor"),
-                           Eigen::Isometry3d::Identity(), kSurroundId});
-  scene.objects.push_back({box({6, 0.05, 3}, {0, o.table_size_y_m / 2 + rng.uniform(0.3, 1.5), 0}, {{"color", "#d8d4c8"}}, "wall"),
+  Json wood = {{"color", rgbJson(Eigen::Vector3d(rng.uniform(0.45, 0.85), rng.uniform(0.35, 0.65),
+                                                 rng.uniform(0.2, 0.5)))},
+               {"texture",
+                {{"width", 128},
+                 {"height", 128},
+                 {"background", "#ffffff"},
+                 {"layers", Json::array({{{"type", "noise"},
+                                          {"amplitude", 0.12},
+                                          {"scale", 0.05},
+                                          {"seed", rng.uniformInt(1, 1 << 30)}}})}}}};
+  scene.objects.push_back(
+      {box({o.table_size_x_m, o.table_size_y_m, 0.03}, {0, 0, -0.015}, wood, "table"),
+       Eigen::Isometry3d::Identity(), kTableId});
+  scene.objects.push_back(
+      {box({6, 6, 0.02}, {0, 0, -o.table_height_m - 0.01}, {{"color", "#807870"}}, "floor"),
+       Eigen::Isometry3d::Identity(), kSurroundId});
+  scene.objects.push_back({box({6, 0.05, 3}, {0, o.table_size_y_m / 2 + rng.uniform(0.3, 1.5), 0},
+                               {{"color", "#d8d4c8"}}, "wall"),
                            Eigen::Isometry3d::Identity(), kSurroundId});
   for (std::size_t k = 0; k < entries.size(); ++k)
     scene.objects.push_back({entries[k].model, arrangement.objects[k].T_model_in_world,
@@ -494,8 +554,8 @@ TableTopSample TableTopRig::render(Renderer& renderer, const TableTopArrangement
   return out;
 }
 
-Json writeTableTopDataset(const std::string& dir, const TableTopRigOptions& options, int scenes, std::uint64_t seed,
-                          const ProgressOptions& progress_options) {
+Json writeTableTopDataset(const std::string& dir, const TableTopRigOptions& options, int scenes,
+                          std::uint64_t seed, const ProgressOptions& progress_options) {
   requireField(scenes >= 1, "writeTableTopDataset: scenes", scenes, "must be >= 1");
   const TableTopRig rig(options);
   std::filesystem::create_directories(dir);
@@ -512,13 +572,15 @@ Json writeTableTopDataset(const std::string& dir, const TableTopRigOptions& opti
     progress.advance();
   }
   progress.finish();
-  Json doc = {{"format", "mop-tabletop-dataset"},
-              {"version", 1},
-              {"kind", toString(options.kind)},
-              {"seed", seed},
-              {"sensor", options.ideal_sensor ? "ideal" : "kinect"},
-              {"object_set", options.object_set ? options.object_set->value("name", std::string("user")) : "builtin"},
-              {"scenes", list}};
+  Json doc = {
+      {"format", "mop-tabletop-dataset"},
+      {"version", 1},
+      {"kind", toString(options.kind)},
+      {"seed", seed},
+      {"sensor", options.ideal_sensor ? "ideal" : "kinect"},
+      {"object_set",
+       options.object_set ? options.object_set->value("name", std::string("user")) : "builtin"},
+      {"scenes", list}};
   writeJsonFile((std::filesystem::path(dir) / "dataset.json").string(), doc);
   return doc;
 }

@@ -54,7 +54,8 @@ std::shared_ptr<Model> singlePart(const std::string& name, Mesh mesh, const Mate
   return model;
 }
 
-std::shared_ptr<Texture> noiseTexture(const Rgb& c, float amplitude, float scale, std::uint64_t seed, int size = 256) {
+std::shared_ptr<Texture> noiseTexture(const Rgb& c, float amplitude, float scale,
+                                      std::uint64_t seed, int size = 256) {
   auto t = std::make_shared<Texture>();
   t->image = cv::Mat(size, size, CV_8UC3, cv::Scalar(c[2] * 255, c[1] * 255, c[0] * 255));
   drawNoise(t->image, amplitude, scale, seed);
@@ -86,7 +87,6 @@ void addColorNoise(cv::Mat& img, double sigma, std::uint64_t seed) {
   wide.convertTo(img, CV_8UC3);
 }
 
-
 void TurntableRigOptions::validate() const {
   auto check = [](const Intrinsics& k, const std::string& name) {
     try {
@@ -97,23 +97,30 @@ void TurntableRigOptions::validate() const {
   };
   check(color_intrinsics, "color_intrinsics");
   check(tof_intrinsics, "tof_intrinsics");
-  requireField(stereo_baseline_m > 0 && stereo_baseline_m < 2, "TurntableRigOptions.stereo_baseline_m",
-               stereo_baseline_m, "must be in (0, 2) m");
+  requireField(stereo_baseline_m > 0 && stereo_baseline_m < 2,
+               "TurntableRigOptions.stereo_baseline_m", stereo_baseline_m, "must be in (0, 2) m");
   requireField(tof_translation_in_left.allFinite() && tof_translation_in_left.norm() < 1,
-               "TurntableRigOptions.tof_translation_in_left", tof_translation_in_left.norm(), "must be finite, < 1 m");
-  requireField(tof_rotation_deg_in_left.allFinite() && tof_rotation_deg_in_left.cwiseAbs().maxCoeff() < 30,
-               "TurntableRigOptions.tof_rotation_deg_in_left", tof_rotation_deg_in_left.cwiseAbs().maxCoeff(),
-               "must be finite, |angle| < 30 deg");
-  requireField(camera_distance_m > 0.2 && camera_distance_m < 5, "TurntableRigOptions.camera_distance_m",
-               camera_distance_m, "must be in (0.2, 5) m");
-  requireField(camera_height_m > -1 && camera_height_m < 3, "TurntableRigOptions.camera_height_m", camera_height_m,
-               "must be in (-1, 3) m");
-  requireField(std::isfinite(target_height_m), "TurntableRigOptions.target_height_m", target_height_m, "must be finite");
-  requireField(views >= 1 && views <= 3600, "TurntableRigOptions.views", views, "must be in 1..3600");
-  requireField(scale > 0.01 && scale <= 4, "TurntableRigOptions.scale", scale, "must be in (0.01, 4]");
-  requireField(std::lround(tof_intrinsics.width * scale) >= 8 && std::lround(color_intrinsics.height * scale) >= 8,
+               "TurntableRigOptions.tof_translation_in_left", tof_translation_in_left.norm(),
+               "must be finite, < 1 m");
+  requireField(
+      tof_rotation_deg_in_left.allFinite() && tof_rotation_deg_in_left.cwiseAbs().maxCoeff() < 30,
+      "TurntableRigOptions.tof_rotation_deg_in_left",
+      tof_rotation_deg_in_left.cwiseAbs().maxCoeff(), "must be finite, |angle| < 30 deg");
+  requireField(camera_distance_m > 0.2 && camera_distance_m < 5,
+               "TurntableRigOptions.camera_distance_m", camera_distance_m, "must be in (0.2, 5) m");
+  requireField(camera_height_m > -1 && camera_height_m < 3, "TurntableRigOptions.camera_height_m",
+               camera_height_m, "must be in (-1, 3) m");
+  requireField(std::isfinite(target_height_m), "TurntableRigOptions.target_height_m",
+               target_height_m, "must be finite");
+  requireField(views >= 1 && views <= 3600, "TurntableRigOptions.views", views,
+               "must be in 1..3600");
+  requireField(scale > 0.01 && scale <= 4, "TurntableRigOptions.scale", scale,
+               "must be in (0.01, 4]");
+  requireField(std::lround(tof_intrinsics.width * scale) >= 8 &&
+                   std::lround(color_intrinsics.height * scale) >= 8,
                "TurntableRigOptions.scale", scale, "gives images smaller than 8 pixels");
-  requireField(color_noise >= 0 && color_noise < 64, "TurntableRigOptions.color_noise", color_noise, "must be in [0, 64)");
+  requireField(color_noise >= 0 && color_noise < 64, "TurntableRigOptions.color_noise", color_noise,
+               "must be in [0, 64)");
   tof.validate();
 }
 
@@ -149,13 +156,16 @@ TurntableRig::TurntableRig(const TurntableRigOptions& options, const RendererOpt
   p.backdrop = singlePart("backdrop", makeRect(2.4f, 1.8f), wall, T_wall);
   Material stand;
   stand.diffuse = Rgb(0.12f, 0.12f, 0.13f);
-  p.stand_base = singlePart("stand_base", makeBox({0.06f, 0.05f, static_cast<float>(kStandBaseHeight)}), stand,
-                            Eigen::Isometry3d(Eigen::Translation3d(0, 0, kStandBaseHeight / 2)));
+  p.stand_base =
+      singlePart("stand_base", makeBox({0.06f, 0.05f, static_cast<float>(kStandBaseHeight)}), stand,
+                 Eigen::Isometry3d(Eigen::Translation3d(0, 0, kStandBaseHeight / 2)));
   p.stand_post = singlePart("stand_post", makeCylinder(0.004f, 1.0f, 16), stand);
   // Sensor head: left camera looks from (0, -d, h) at the target on the axis.
-  p.T_left_in_world = lookAt(Eigen::Vector3d(0, -options_.camera_distance_m, options_.camera_height_m),
-                             Eigen::Vector3d(0, 0, options_.target_height_m));
-  Eigen::Isometry3d T_right_in_left = rotationDeg({0.0, -0.3, 0.1});  // a real pair is never exactly parallel
+  p.T_left_in_world =
+      lookAt(Eigen::Vector3d(0, -options_.camera_distance_m, options_.camera_height_m),
+             Eigen::Vector3d(0, 0, options_.target_height_m));
+  Eigen::Isometry3d T_right_in_left =
+      rotationDeg({0.0, -0.3, 0.1});  // a real pair is never exactly parallel
   T_right_in_left.translation() = Eigen::Vector3d(options_.stereo_baseline_m, 0, 0);
   p.T_right_in_world = p.T_left_in_world * T_right_in_left;
   Eigen::Isometry3d T_tof_in_left = rotationDeg(options_.tof_rotation_deg_in_left);
@@ -169,7 +179,8 @@ TurntableRig::TurntableRig(const TurntableRigOptions& options, const RendererOpt
   fill.intensity = 0.3f;
   fill.color = Rgb(0.95f, 0.97f, 1.0f);
   p.lights = {key, fill};
-  p.tof = std::make_unique<TofSensor>(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion, options_.tof);
+  p.tof = std::make_unique<TofSensor>(options_.tof_intrinsics.scaled(options_.scale),
+                                      options_.tof_distortion, options_.tof);
 }
 
 TurntableRig::~TurntableRig() = default;
@@ -177,13 +188,16 @@ TurntableRig::~TurntableRig() = default;
 Renderer& TurntableRig::renderer() { return *renderer_; }
 
 PinholeCamera TurntableRig::leftCamera() const {
-  return PinholeCamera(options_.color_intrinsics.scaled(options_.scale), options_.color_distortion, props_->T_left_in_world);
+  return PinholeCamera(options_.color_intrinsics.scaled(options_.scale), options_.color_distortion,
+                       props_->T_left_in_world);
 }
 PinholeCamera TurntableRig::rightCamera() const {
-  return PinholeCamera(options_.color_intrinsics.scaled(options_.scale), options_.color_distortion, props_->T_right_in_world);
+  return PinholeCamera(options_.color_intrinsics.scaled(options_.scale), options_.color_distortion,
+                       props_->T_right_in_world);
 }
 PinholeCamera TurntableRig::tofCamera() const {
-  return PinholeCamera(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion, props_->T_tof_in_world);
+  return PinholeCamera(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion,
+                       props_->T_tof_in_world);
 }
 
 io::DatasetInfo TurntableRig::datasetInfo(const std::string& name) const {
@@ -202,10 +216,11 @@ io::DatasetInfo TurntableRig::datasetInfo(const std::string& name) const {
   info.extra = {{"generator", "mop::sim::TurntableRig"},
                 {"views_per_object", options_.views},
                 {"scale", options_.scale},
-                {"tof", {{"relative_noise", options_.tof.relative_noise},
-                         {"min_amplitude", options_.tof.min_amplitude},
-                         {"modulation_frequency_hz", options_.tof.modulation_frequency_hz},
-                         {"supersample", options_.tof.supersample}}},
+                {"tof",
+                 {{"relative_noise", options_.tof.relative_noise},
+                  {"min_amplitude", options_.tof.min_amplitude},
+                  {"modulation_frequency_hz", options_.tof.modulation_frequency_hz},
+                  {"supersample", options_.tof.supersample}}},
                 {"color_noise", options_.color_noise}};
   return info;
 }
@@ -227,7 +242,8 @@ Eigen::Isometry3d TurntableRig::restingPose(const ObjectEntry& object) const {
 }
 
 TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std::uint64_t seed) {
-  if (!object.model) throw InvalidArgument("TurntableRig::renderView: object '" + object.name + "' has no model");
+  if (!object.model)
+    throw InvalidArgument("TurntableRig::renderView: object '" + object.name + "' has no model");
   requireField(index >= 0 && index < options_.views, "TurntableRig::renderView index", index,
                "must be in 0..views-1");
   const Props& p = *props_;
@@ -255,7 +271,8 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
     m.transform(Eigen::Affine3f(Eigen::Scaling(1.0f, 1.0f, static_cast<float>(0.6 * h))));
     post->parts[0].mesh = std::make_shared<Mesh>(std::move(m));
     Eigen::Isometry3d T_post = Eigen::Isometry3d::Identity();
-    T_post.translation() = Eigen::Vector3d(0, -0.01 + 0.6 * h / std::tan(75 * M_PI / 180) + 0.012, 0);
+    T_post.translation() =
+        Eigen::Vector3d(0, -0.01 + 0.6 * h / std::tan(75 * M_PI / 180) + 0.012, 0);
     scene.objects.push_back({post, T_table_rot * T_post, kStandId});
   }
   view.triangles = scene.triangleCount();
@@ -275,19 +292,26 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
 }
 
 Json TurntableRunSummary::toJson() const {
-  return {{"objects", objects}, {"views_written", views_written}, {"views_skipped", views_skipped}, {"seconds", seconds}};
+  return {{"objects", objects},
+          {"views_written", views_written},
+          {"views_skipped", views_skipped},
+          {"seconds", seconds}};
 }
 
-TurntableRunSummary writeTurntableDataset(const Json& doc, const std::string& base_dir, const std::string& out_dir,
-                                          const TurntableRigOptions& rig_options, std::uint64_t seed,
+TurntableRunSummary writeTurntableDataset(const Json& doc, const std::string& base_dir,
+                                          const std::string& out_dir,
+                                          const TurntableRigOptions& rig_options,
+                                          std::uint64_t seed,
                                           const ProgressOptions& progress_options) {
   const auto t0 = std::chrono::steady_clock::now();
   rig_options.validate();
   // Validate the whole document (structure) before touching the output directory.
-  if (!doc.is_object() || !doc.contains("objects") || !doc["objects"].is_array() || doc["objects"].empty())
+  if (!doc.is_object() || !doc.contains("objects") || !doc["objects"].is_array() ||
+      doc["objects"].empty())
     throw IoError(base_dir.empty() ? "object set" : base_dir, "object set has no 'objects'");
   {
-    const ObjectSet check = objectSetFromJson(doc, "object set '" + doc.value("name", std::string("?")) + "'", base_dir);
+    const ObjectSet check = objectSetFromJson(
+        doc, "object set '" + doc.value("name", std::string("?")) + "'", base_dir);
     (void)check;
   }
   TurntableRig rig(rig_options);
@@ -313,7 +337,8 @@ TurntableRunSummary writeTurntableDataset(const Json& doc, const std::string& ba
   io::DatasetWriter writer(out_dir, info, write_options);
   TurntableRunSummary summary;
   const int V = rig_options.views;
-  Progress progress("turntable views", doc["objects"].size() * static_cast<std::size_t>(V), progress_options);
+  Progress progress("turntable views", doc["objects"].size() * static_cast<std::size_t>(V),
+                    progress_options);
   std::future<void> pending;
   for (const auto& oj : doc["objects"]) {
     const std::string name = oj.at("name").get<std::string>();
@@ -327,7 +352,8 @@ TurntableRunSummary writeTurntableDataset(const Json& doc, const std::string& ba
     if (todo.empty()) continue;
     const ObjectEntry object = objectFromJson(oj, "object set", base_dir);
     for (int v : todo) {
-      const std::uint64_t view_seed = deriveSeed(seed, nameHash(category + "/" + name) * 4099 + static_cast<std::uint64_t>(v));
+      const std::uint64_t view_seed =
+          deriveSeed(seed, nameHash(category + "/" + name) * 4099 + static_cast<std::uint64_t>(v));
       TurntableView tv = rig.renderView(object, v, view_seed);
       io::ViewRecord rec;
       rec.key = {category, name, v};

@@ -1,7 +1,8 @@
+#include "mop/active/experiment.hpp"
+
 #include <gtest/gtest.h>
 
 #include "mop/active/box_world.hpp"
-#include "mop/active/experiment.hpp"
 #include "mop/core/error.hpp"
 
 using namespace mop;
@@ -13,7 +14,9 @@ struct Learned {
   std::vector<std::string> names;
   ObjectMemory memory;
   EnvironmentFactory factory(double offset = 0.0) const {
-    return [this, offset]() { return std::make_unique<BoxWorldEnvironment>(world, ViewRegion{}, 0.01, offset); };
+    return [this, offset]() {
+      return std::make_unique<BoxWorldEnvironment>(world, ViewRegion{}, 0.01, offset);
+    };
   }
   Learned() {
     for (int o = 0; o < world.objectCount(); ++o) names.push_back("box" + std::to_string(o));
@@ -36,7 +39,8 @@ TEST(ActiveExperiment, ExplorationLearnsKeyframesSpreadOverTheSphere) {
     for (std::size_t i = 1; i < m.keyframes.size(); ++i)
       EXPECT_GT((m.keyframes[i].feature - m.keyframes[i - 1].feature).norm(), 0.05);
     double spread = 0;
-    for (const auto& k : m.keyframes) spread = std::max(spread, angleBetween(k.viewpoint, m.keyframes[0].viewpoint));
+    for (const auto& k : m.keyframes)
+      spread = std::max(spread, angleBetween(k.viewpoint, m.keyframes[0].viewpoint));
     EXPECT_GT(rad2deg(spread), 60.0);
   }
 }
@@ -74,8 +78,10 @@ TEST(ActiveExperiment, GraspRotationHurtsRecognition) {
   ProgressOptions quiet;
   quiet.quiet = true;
   std::vector<Condition> conds{dissertationConditions(4, {}, {})[2]};  // pf+random
-  const double acc0 = runRecognitionExperiment(model, l.factory(0.0), conds, eo, quiet)[0].accuracy.back();
-  const double acc60 = runRecognitionExperiment(model, l.factory(deg2rad(60)), conds, eo, quiet)[0].accuracy.back();
+  const double acc0 =
+      runRecognitionExperiment(model, l.factory(0.0), conds, eo, quiet)[0].accuracy.back();
+  const double acc60 =
+      runRecognitionExperiment(model, l.factory(deg2rad(60)), conds, eo, quiet)[0].accuracy.back();
   EXPECT_GT(acc0, acc60);
 }
 
@@ -102,8 +108,8 @@ TEST(ActiveExperiment, VtmRecognisesLearnedBoxesAndSuffersFromLargeRotation) {
 
 TEST(ActiveExperiment, CalibrationCountsConfidentTrialsAndBinsDecisions) {
   // Four trials: two confident (one right), two unsure (both right).
-  const Calibration c = calibrationOf({0.999, 0.995, 0.55, 0.35}, {0.01, 0.05, 0.9, 1.2},
-                                      {true, false, true, true});
+  const Calibration c =
+      calibrationOf({0.999, 0.995, 0.55, 0.35}, {0.01, 0.05, 0.9, 1.2}, {true, false, true, true});
   EXPECT_EQ(c.confident_trials, 2);
   EXPECT_DOUBLE_EQ(c.confident_accuracy, 0.5);
   int total = 0;

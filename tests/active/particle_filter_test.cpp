@@ -1,8 +1,9 @@
+#include "mop/active/particle_filter.hpp"
+
 #include <gtest/gtest.h>
 
 #include "mop/active/box_world.hpp"
 #include "mop/active/gaussian_sampler.hpp"
-#include "mop/active/particle_filter.hpp"
 #include "mop/core/error.hpp"
 
 using namespace mop;
@@ -111,14 +112,15 @@ TEST(ObservationSpread, LearnedWidthMatchesTheSpreadOfAWorldWithKnownNoise) {
     const double measured = std::sqrt(sum / n);
     const double learned = map.observationSpread().rms;
     EXPECT_EQ(map.observationSpread().samples, 12 * 150);
-    EXPECT_NEAR(learned / measured, 1.0, 0.25) << "noise " << noise << ": learned " << learned
-                                                << ", measured " << measured;
+    EXPECT_NEAR(learned / measured, 1.0, 0.25)
+        << "noise " << noise << ": learned " << learned << ", measured " << measured;
     // A filter left at likelihood_sigma = 0 uses it (interpolated-view model) or the mixture's.
     ParticleFilterOptions po;
     po.observation = ObservationModel::kInterpolatedView;
     po.tail_dof = 0;  // Gaussian: the width is the rms
     EXPECT_DOUBLE_EQ(ParticleFilter(map, po).sigma(), learned);
-    EXPECT_DOUBLE_EQ(ParticleFilter(map).sigma(), map.mixtureSpread().scale(ParticleFilterOptions{}.tail_dof));
+    EXPECT_DOUBLE_EQ(ParticleFilter(map).sigma(),
+                     map.mixtureSpread().scale(ParticleFilterOptions{}.tail_dof));
     // The mixture's width: fresh observations against their nearest keyframe within the
     // neighbourhood of the true viewpoint.
     double msum = 0;
@@ -129,7 +131,8 @@ TEST(ObservationSpread, LearnedWidthMatchesTheSpreadOfAWorldWithKnownNoise) {
       const Eigen::VectorXf z = world.observe(o, v, noise, &rng);
       double best = 1e300;
       for (const auto& kf : memory.objects()[o].keyframes)
-        if (angleBetween(kf.viewpoint, v) <= radius) best = std::min(best, static_cast<double>((kf.feature - z).squaredNorm()));
+        if (angleBetween(kf.viewpoint, v) <= radius)
+          best = std::min(best, static_cast<double>((kf.feature - z).squaredNorm()));
       msum += best;
     }
     EXPECT_NEAR(map.mixtureSpread().rms / std::sqrt(msum / 600), 1.0, 0.25) << "noise " << noise;
@@ -190,7 +193,8 @@ TEST(ParticleFilter, RecoversAnObjectWhoseParticlesWereAllLost) {
     }
     for (int i = 0; i < 12; ++i) {
       const Viewpoint next = w.region.sample(rng);
-      pf.update(next.theta - v.theta, wrapAngle(next.phi - v.phi), w.world.observe(truth, next, 0.01, &rng));
+      pf.update(next.theta - v.theta, wrapAngle(next.phi - v.phi),
+                w.world.observe(truth, next, 0.01, &rng));
       v = next;
     }
     if (redraw > 0) {

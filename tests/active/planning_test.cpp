@@ -37,7 +37,8 @@ TEST(ActionPlanner, PlannedViewsIdentifyFasterThanRandomViews) {
   random.planned = false;
   const double p_planned = meanTruthProbability(model, world, planned, 1, 11);
   const double p_random = meanTruthProbability(model, world, random, 1, 11);
-  std::printf("mean P(true object) after the first action: planned %.3f, random %.3f\n", p_planned, p_random);
+  std::printf("mean P(true object) after the first action: planned %.3f, random %.3f\n", p_planned,
+              p_random);
   EXPECT_GT(p_planned, p_random);
 }
 
@@ -67,8 +68,8 @@ TEST(ActionPlanner, EntropyCriterionPrefersTheDiscriminatingView) {
     // From x = −0.75 at the start; the learned, heavy-tailed likelihood spreads the hypotheses
     // wider than the former fixed width, so the best action is rated over more start positions
     // (measured: x = 0.68 for the variance criterion).
-    EXPECT_GT(x_component, 0.6) << "criterion " << static_cast<int>(criterion) << " target " << rad2deg(a.target.theta) << ", "
-                                << rad2deg(a.target.phi);
+    EXPECT_GT(x_component, 0.6) << "criterion " << static_cast<int>(criterion) << " target "
+                                << rad2deg(a.target.theta) << ", " << rad2deg(a.target.phi);
     EXPECT_FALSE(a.candidates.empty());
   }
 }
@@ -84,7 +85,8 @@ TEST(RecognitionTrial, BoostingAndKnnConditionsRun) {
       o.boosting = boost;
       o.iterations = 8;
       o.filter.particles_per_object = 100;
-      o.planner.criterion = PlanningCriterion::kVariance;  // the fast planner: this checks the conditions
+      o.planner.criterion =
+          PlanningCriterion::kVariance;  // the fast planner: this checks the conditions
       int correct = 0;
       BoxWorldEnvironment env(world, ViewRegion{}, 0.01);
       for (int obj = 0; obj < 8; ++obj)
@@ -94,7 +96,8 @@ TEST(RecognitionTrial, BoostingAndKnnConditionsRun) {
           if (r.steps.back().decision == obj) ++correct;
         }
       // Far above chance (3 of 24).
-      std::printf("recogniser %d boosting %d: %d/24 right\n", static_cast<int>(rec), boost, correct);
+      std::printf("recogniser %d boosting %d: %d/24 right\n", static_cast<int>(rec), boost,
+                  correct);
       EXPECT_GE(correct, 14) << "recogniser " << static_cast<int>(rec) << " boosting " << boost;
     }
 }

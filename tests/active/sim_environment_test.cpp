@@ -2,11 +2,12 @@
 // and colour-histogram observations of the segmented object, checked against the rig's own
 // ground truth (true joints, true viewpoint, rendered object mask) and colour science.
 
+#include "mop/active/sim_environment.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 
-#include "mop/active/sim_environment.hpp"
 #include "mop/core/error.hpp"
 #include "mop/sim/inhand_presets.hpp"
 
@@ -50,8 +51,8 @@ TEST(SimInHandEnvironment, WithoutEncoderNoiseMeasuredViewpointIsTheTrueOne) {
   env.reset(0, 7);
   EXPECT_LT(angleBetween(env.measuredViewpoint(), env.trueViewpoint()), 1e-9);
   EXPECT_TRUE(env.reachable().contains(env.measuredViewpoint()) ||
-              angleBetween(env.reachable().clamp(env.measuredViewpoint()), env.measuredViewpoint()) <
-                  deg2rad(5));
+              angleBetween(env.reachable().clamp(env.measuredViewpoint()),
+                           env.measuredViewpoint()) < deg2rad(5));
 }
 
 TEST(SimInHandEnvironment, ArmReachesTargetViewpointsAndEncoderNoiseStaysSmall) {

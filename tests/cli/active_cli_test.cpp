@@ -48,7 +48,8 @@ TEST(ActiveCli, LearnThenRecognizeOneHeldObject) {
   EXPECT_EQ(learned["feature_dim"].get<int>(), 100);  // 10 × 10 a*b* bins (sec. 3.2)
   const std::string name = learned["object_names"][1].get<std::string>();
 
-  r = runMop("--quiet active recognize " + mem + kSim + "--object " + name + " --iterations 4 --json");
+  r = runMop("--quiet active recognize " + mem + kSim + "--object " + name +
+             " --iterations 4 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const mop::Json t = mop::Json::parse(r.out);
   ASSERT_EQ(t["steps"].size(), 5u);
@@ -79,9 +80,10 @@ TEST(ActiveCli, LearnThenRecognizeOneHeldObject) {
 
 TEST(ActiveCli, ExperimentOutputsCarryFormatVersionAndCalibration) {
   mop::TempDir dir;
-  auto r = runMop(std::string("--quiet experiment active") + kSim +
-                  "--trials 1 --iterations 2 --views 10 --conditions pf+planned,knn+random --json --out " +
-                  dir.path());
+  auto r = runMop(
+      std::string("--quiet experiment active") + kSim +
+      "--trials 1 --iterations 2 --views 10 --conditions pf+planned,knn+random --json --out " +
+      dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const mop::Json full = mop::readJsonFile(dir.path() + "/active.json");
   EXPECT_EQ(full["format"], "mop-active-experiment");
@@ -97,7 +99,8 @@ TEST(ActiveCli, ExperimentOutputsCarryFormatVersionAndCalibration) {
   }
   EXPECT_GT(full["likelihood_sigma"].get<double>(), 0.0);
   // An unknown condition is a usage error naming it.
-  r = runMop(std::string("--quiet experiment active") + kSim + "--conditions pf+sideways --out " + dir.path());
+  r = runMop(std::string("--quiet experiment active") + kSim + "--conditions pf+sideways --out " +
+             dir.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("pf+sideways"), std::string::npos) << r.err;
 }
@@ -108,7 +111,8 @@ TEST(ActiveCli, SetFileWorksInEveryChapter3CommandAndVtmWritesObjectNames) {
   ASSERT_TRUE(fs::exists(set)) << set;
   mop::TempDir dir;
   const std::string w = " --world sim --set " + set + " --objects 2 --table-samples 3000 ";
-  auto r = runMop("--quiet experiment vtm" + w + "--views 10 --trials 1 --offsets 0 --json --out " + dir.path());
+  auto r = runMop("--quiet experiment vtm" + w + "--views 10 --trials 1 --offsets 0 --json --out " +
+                  dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const mop::Json vtm = mop::readJsonFile(dir.path() + "/vtm.json");
   EXPECT_EQ(vtm["format"], "mop-vtm-experiment");
@@ -124,7 +128,8 @@ TEST(ActiveCli, SetFileWorksInEveryChapter3CommandAndVtmWritesObjectNames) {
   EXPECT_TRUE(fs::exists(dir.path() + "/viz/view_02.png"));
   EXPECT_TRUE(fs::exists(dir.path() + "/viz/trial.json"));
   // A set file that does not exist names itself.
-  r = runMop("--quiet experiment active --world sim --set " + dir.path() + "/none.json --out " + dir.path());
+  r = runMop("--quiet experiment active --world sim --set " + dir.path() + "/none.json --out " +
+             dir.path());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("none.json"), std::string::npos) << r.err;
 }
@@ -136,7 +141,8 @@ TEST(ActiveCli, BenchActiveReportsTheInterfaceFields) {
   EXPECT_EQ(j["objects"].get<int>(), 4);
   EXPECT_EQ(j["particles_per_object"].get<int>(), 150);
   EXPECT_EQ(j["planning_particles"].get<int>(), 300);
-  for (const char* k : {"update_ms", "variance_planning_ms", "entropy_planning_ms"}) EXPECT_GT(j[k].get<double>(), 0.0) << k;
+  for (const char* k : {"update_ms", "variance_planning_ms", "entropy_planning_ms"})
+    EXPECT_GT(j[k].get<double>(), 0.0) << k;
   EXPECT_GT(j["candidates"].get<int>(), 9 * 14 - 1);
   ASSERT_EQ(j["scaling"].size(), 2u);
   EXPECT_EQ(j["scaling"][1]["objects"].get<int>(), 8);
@@ -145,7 +151,8 @@ TEST(ActiveCli, BenchActiveReportsTheInterfaceFields) {
 
 TEST(ActiveCli, ExperimentAllRunsTheChosenExperimentsResumablyAndReports) {
   mop::TempDir dir;
-  const std::string cmd = "--quiet experiment all --quick --only vtm-brown-cups --out " + dir.path();
+  const std::string cmd =
+      "--quiet experiment all --quick --only vtm-brown-cups --out " + dir.path();
   auto r = runMop(cmd);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir.path() + "/vtm-brown-cups/vtm.json"));

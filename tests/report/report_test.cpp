@@ -2,6 +2,8 @@
 // the HTML references them and shows the table values, bad input gives an error naming the
 // file and leaves no report folder behind.
 
+#include "mop/report/report.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,7 +13,6 @@
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/report/plotter.hpp"
-#include "mop/report/report.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -23,7 +24,8 @@ const std::vector<std::string> kClasses = {"binders", "bottles", "cups", "drink_
 
 Json perClass(const std::vector<double>& v) {
   Json j = Json::object();
-  for (std::size_t i = 0; i < kClasses.size(); ++i) j[kClasses[i]] = {{"accuracy", v[i]}, {"std", 0.01}};
+  for (std::size_t i = 0; i < kClasses.size(); ++i)
+    j[kClasses[i]] = {{"accuracy", v[i]}, {"std", 0.01}};
   return j;
 }
 
@@ -34,40 +36,78 @@ Json confusion(const std::vector<std::vector<double>>& counts) {
 // A categorization output as `mop experiment categorization` writes it, with known values.
 void writeCategorization(const fs::path& d) {
   fs::create_directories(d);
-  Json modes = {
-      {"2d", {{"accuracy", 0.521}, {"std", 0.107}, {"eer", 0.247}, {"auc", 0.81}, {"per_class", perClass({0.1, 0.2, 0.3, 0.4})}}},
-      {"3d", {{"accuracy", 0.625}, {"std", 0.080}, {"eer", 0.165}, {"auc", 0.88}, {"per_class", perClass({0.5, 0.6, 0.7, 0.8})}}},
-      {"2d+3d", {{"accuracy", 0.482}, {"std", 0.165}, {"eer", 0.206}, {"auc", 0.85}, {"per_class", perClass({0.9, 0.05, 0.55, 0.45})}}}};
-  Json descs = {{"phog", {{"accuracy", 0.636}, {"std", 0.024}, {"per_class", perClass({0.11, 0.22, 0.33, 0.44})}}},
-                {"d2", {{"accuracy", 0.681}, {"std", 0.063}, {"per_class", perClass({0.66, 0.77, 0.88, 0.99})}}}};
-  Json peers = {{"pcl_esf_svm", {{"accuracy", 0.723}, {"std", 0.033}, {"per_class", perClass({0.7, 0.7, 0.7, 0.8})}}}};
-  Json summary = {{"classes", kClasses}, {"splits", 5}, {"modes", Json::object()}, {"descriptors", Json::object()},
+  Json modes = {{"2d",
+                 {{"accuracy", 0.521},
+                  {"std", 0.107},
+                  {"eer", 0.247},
+                  {"auc", 0.81},
+                  {"per_class", perClass({0.1, 0.2, 0.3, 0.4})}}},
+                {"3d",
+                 {{"accuracy", 0.625},
+                  {"std", 0.080},
+                  {"eer", 0.165},
+                  {"auc", 0.88},
+                  {"per_class", perClass({0.5, 0.6, 0.7, 0.8})}}},
+                {"2d+3d",
+                 {{"accuracy", 0.482},
+                  {"std", 0.165},
+                  {"eer", 0.206},
+                  {"auc", 0.85},
+                  {"per_class", perClass({0.9, 0.05, 0.55, 0.45})}}}};
+  Json descs = {
+      {"phog",
+       {{"accuracy", 0.636}, {"std", 0.024}, {"per_class", perClass({0.11, 0.22, 0.33, 0.44})}}},
+      {"d2",
+       {{"accuracy", 0.681}, {"std", 0.063}, {"per_class", perClass({0.66, 0.77, 0.88, 0.99})}}}};
+  Json peers = {
+      {"pcl_esf_svm",
+       {{"accuracy", 0.723}, {"std", 0.033}, {"per_class", perClass({0.7, 0.7, 0.7, 0.8})}}}};
+  Json summary = {{"classes", kClasses},
+                  {"splits", 5},
+                  {"modes", Json::object()},
+                  {"descriptors", Json::object()},
                   {"peers", Json::object()}};
-  for (const auto& [m, v] : modes.items()) summary["modes"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}, {"eer", v["eer"]}};
-  for (const auto& [m, v] : descs.items()) summary["descriptors"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}};
-  for (const auto& [m, v] : peers.items()) summary["peers"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}};
+  for (const auto& [m, v] : modes.items())
+    summary["modes"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}, {"eer", v["eer"]}};
+  for (const auto& [m, v] : descs.items())
+    summary["descriptors"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}};
+  for (const auto& [m, v] : peers.items())
+    summary["peers"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}};
   mop::writeJsonFile((d / "summary.json").string(), summary);
-  Json cat = {{"experiment", "categorization"}, {"classes", kClasses}, {"splits", 5}, {"quick", true},
-              {"modes", modes}, {"descriptors", descs}, {"peers", peers}};
+  Json cat = {{"experiment", "categorization"},
+              {"classes", kClasses},
+              {"splits", 5},
+              {"quick", true},
+              {"modes", modes},
+              {"descriptors", descs},
+              {"peers", peers}};
   mop::writeJsonFile((d / "categorization.json").string(), cat);
-  const std::vector<std::vector<double>> c1 = {{8, 2, 0, 0}, {1, 9, 0, 0}, {0, 0, 10, 0}, {0, 5, 0, 5}};
-  const std::vector<std::vector<double>> c2 = {{10, 0, 0, 0}, {0, 7, 3, 0}, {0, 4, 6, 0}, {2, 0, 0, 8}};
-  mop::writeJsonFile((d / "confusion.json").string(),
-                     {{"modes", {{"2d", confusion(c1)}, {"3d", confusion(c2)}, {"2d+3d", confusion(c1)}}},
-                      {"descriptors", {{"phog", confusion(c2)}, {"d2", confusion(c1)}}},
-                      {"peers", {{"pcl_esf_svm", confusion(c2)}}}});
+  const std::vector<std::vector<double>> c1 = {
+      {8, 2, 0, 0}, {1, 9, 0, 0}, {0, 0, 10, 0}, {0, 5, 0, 5}};
+  const std::vector<std::vector<double>> c2 = {
+      {10, 0, 0, 0}, {0, 7, 3, 0}, {0, 4, 6, 0}, {2, 0, 0, 8}};
+  mop::writeJsonFile(
+      (d / "confusion.json").string(),
+      {{"modes", {{"2d", confusion(c1)}, {"3d", confusion(c2)}, {"2d+3d", confusion(c1)}}},
+       {"descriptors", {{"phog", confusion(c2)}, {"d2", confusion(c1)}}},
+       {"peers", {{"pcl_esf_svm", confusion(c2)}}}});
   Json roc = Json::object();
   for (const std::string m : {"2d", "3d", "2d+3d"})
-    roc[m] = {{"fpr", {0.0, 0.1, 0.3, 1.0}}, {"tpr", {0.0, 0.6, 0.8, 1.0}}, {"auc", 0.8}, {"eer", 0.25}};
+    roc[m] = {
+        {"fpr", {0.0, 0.1, 0.3, 1.0}}, {"tpr", {0.0, 0.6, 0.8, 1.0}}, {"auc", 0.8}, {"eer", 0.25}};
   mop::writeJsonFile((d / "roc.json").string(), roc);
   Json pts = Json::array();
   for (int v : {1, 3, 6}) {
     Json ms = Json::object();
     for (const std::string m : {"2d", "3d", "2d+3d"})
-      ms[m] = {{"accuracy", 0.1 * v}, {"std", 0.02}, {"n", 2}, {"per_class", perClass({0.1 * v, 0.05 * v, 0.08 * v, 0.12 * v})}};
+      ms[m] = {{"accuracy", 0.1 * v},
+               {"std", 0.02},
+               {"n", 2},
+               {"per_class", perClass({0.1 * v, 0.05 * v, 0.08 * v, 0.12 * v})}};
     pts.push_back({{"value", v}, {"repetitions", 2}, {"modes", ms}});
   }
-  mop::writeJsonFile((d / "curve_train_views.json").string(), {{"parameter", "train_views"}, {"classes", kClasses}, {"points", pts}});
+  mop::writeJsonFile((d / "curve_train_views.json").string(),
+                     {{"parameter", "train_views"}, {"classes", kClasses}, {"points", pts}});
   mop::writeTextAtomic((d / "accuracy.csv").string(), "kind,name,accuracy,std\n");
   mop::writeTextAtomic((d / "features.mopfeat").string(), "not read by the report");
 }
@@ -78,37 +118,61 @@ void writeActive(const fs::path& d) {
   for (const std::string n : {"pf+planned", "pf+random", "knn+planned+boost"}) {
     Json vps = Json::array();  // 2 objects × 8 trials, object by object
     for (int t = 0; t < 16; ++t)
-      vps.push_back(Json::array({Json::array({10.0 + t, 180.0}), Json::array({40.0, 200.0 + t}), Json::array({70.0, 250.0})}));
-    conds.push_back({{"name", n}, {"trials", 16}, {"accuracy", {0.5, 0.75, 0.94}}, {"entropy", {2.0, 1.0, 0.25}},
-                     {"objects", {"box0", "box1"}}, {"confusion", {{8, 0}, {1, 7}}}, {"viewpoints_deg", vps}});
+      vps.push_back(Json::array({Json::array({10.0 + t, 180.0}), Json::array({40.0, 200.0 + t}),
+                                 Json::array({70.0, 250.0})}));
+    conds.push_back({{"name", n},
+                     {"trials", 16},
+                     {"accuracy", {0.5, 0.75, 0.94}},
+                     {"entropy", {2.0, 1.0, 0.25}},
+                     {"objects", {"box0", "box1"}},
+                     {"confusion", {{8, 0}, {1, 7}}},
+                     {"viewpoints_deg", vps}});
   }
-  mop::writeJsonFile((d / "active.json").string(),
-                     {{"experiment", "active"}, {"world", "box"}, {"objects", 2}, {"object_names", {"box0", "box1"}},
-                      {"keyframes", 40}, {"trials_per_object", 8}, {"iterations", 2}, {"conditions", conds}});
-  mop::writeJsonFile((d / "rotation.json").string(),
-                     {{"world", "box"}, {"objects", 2}, {"offsets_deg", {-30, 0, 60}},
-                      {"conditions", {{"pf+planned", {0.25, 1.0, 0.5}}, {"knn+random", {0.0, 0.5, 0.125}}}}});
-  mop::writeJsonFile((d / "vtm.json").string(),
-                     {{"world", "box"}, {"objects", 2}, {"object_names", {"box0", "box1"}},
-                      {"offsets", {{{"offset_deg", 0}, {"accuracy", 0.75}, {"confusion", {{2, 0, 0}, {1, 1, 0}}}},
-                                   {{"offset_deg", 30}, {"accuracy", 0.25}, {"confusion", {{1, 0, 1}, {1, 0, 1}}}}}}});
+  mop::writeJsonFile((d / "active.json").string(), {{"experiment", "active"},
+                                                    {"world", "box"},
+                                                    {"objects", 2},
+                                                    {"object_names", {"box0", "box1"}},
+                                                    {"keyframes", 40},
+                                                    {"trials_per_object", 8},
+                                                    {"iterations", 2},
+                                                    {"conditions", conds}});
+  mop::writeJsonFile(
+      (d / "rotation.json").string(),
+      {{"world", "box"},
+       {"objects", 2},
+       {"offsets_deg", {-30, 0, 60}},
+       {"conditions", {{"pf+planned", {0.25, 1.0, 0.5}}, {"knn+random", {0.0, 0.5, 0.125}}}}});
+  mop::writeJsonFile(
+      (d / "vtm.json").string(),
+      {{"world", "box"},
+       {"objects", 2},
+       {"object_names", {"box0", "box1"}},
+       {"offsets",
+        {{{"offset_deg", 0}, {"accuracy", 0.75}, {"confusion", {{2, 0, 0}, {1, 1, 0}}}},
+         {{"offset_deg", 30}, {"accuracy", 0.25}, {"confusion", {{1, 0, 1}, {1, 0, 1}}}}}}});
 }
 
 void writeSegmentation(const fs::path& d) {
   fs::create_directories(d);
-  Json g = {{"views", 4}, {"failed", 0}, {"mean_iou", 0.9125}, {"median_iou", 0.95}, {"min_iou", 0.8},
-            {"fraction_iou_ge_0_9", 0.75}, {"mean_ms", 9.5}};
+  Json g = {{"views", 4},         {"failed", 0},    {"mean_iou", 0.9125},
+            {"median_iou", 0.95}, {"min_iou", 0.8}, {"fraction_iou_ge_0_9", 0.75},
+            {"mean_ms", 9.5}};
   Json in = g;
   in["source"] = "synthetic";
   in["groups"] = {{"synthetic-hand", g}};
-  mop::writeJsonFile((d / "segmentation_inhand.json").string(), {{"experiment", "segmentation"}, {"inhand", in}});
+  mop::writeJsonFile((d / "segmentation_inhand.json").string(),
+                     {{"experiment", "segmentation"}, {"inhand", in}});
   cv::Mat img(60, 160, CV_8UC3, cv::Scalar(0, 128, 255));
   cv::imwrite((d / "segmentation_inhand_examples.png").string(), img);
-  Json sub = {{"objects", 10}, {"found", 9}, {"candidates", 12}, {"precision", 0.75}, {"recall", 0.9},
-              {"over_segmented", 1}, {"under_segmented", 0}, {"mean_iou", 0.8125}, {"ms", 150.0}, {"clouds", 3}};
-  mop::writeJsonFile((d / "evalseg.json").string(),
-                     {{"clouds", Json::array()}, {"summary", {{"boxes", sub}, {"all", sub}}}, {"options", Json::object()},
-                      {"peers", {{"pcl_euclidean", {{"clouds", Json::array()}, {"summary", {{"all", sub}}}}}}}});
+  Json sub = {{"objects", 10}, {"found", 9},          {"candidates", 12},     {"precision", 0.75},
+              {"recall", 0.9}, {"over_segmented", 1}, {"under_segmented", 0}, {"mean_iou", 0.8125},
+              {"ms", 150.0},   {"clouds", 3}};
+  mop::writeJsonFile(
+      (d / "evalseg.json").string(),
+      {{"clouds", Json::array()},
+       {"summary", {{"boxes", sub}, {"all", sub}}},
+       {"options", Json::object()},
+       {"peers", {{"pcl_euclidean", {{"clouds", Json::array()}, {"summary", {{"all", sub}}}}}}}});
 }
 
 std::string slurp(const fs::path& p) { return mop::readTextFile(p.string()); }
@@ -125,10 +189,13 @@ void expectPng(const fs::path& p) {
   EXPECT_GT(sd[0] + sd[1] + sd[2], 5.0) << p;
 }
 
-bool haveMatplotlib() { return fs::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0; }
+bool haveMatplotlib() {
+  return fs::exists("/usr/bin/python3") &&
+         std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0;
+}
 
-#define REQUIRE_MATPLOTLIB()                                                            \
-  do {                                                                                  \
+#define REQUIRE_MATPLOTLIB()                                                             \
+  do {                                                                                   \
     if (!haveMatplotlib()) GTEST_SKIP() << "/usr/bin/python3 with matplotlib not found"; \
   } while (0)
 
@@ -149,10 +216,11 @@ TEST(Report, CategorizationFiguresTablesAndHtml) {
   ASSERT_EQ(r.sections.size(), 1u);
   EXPECT_EQ(r.sections[0].experiment, "categorization");
   EXPECT_EQ(r.sections[0].dir, "categorization");
-  for (const char* id : {"categorization_roc", "categorization_confusion_modes", "categorization_confusion_descriptors",
-                         "categorization_confusion_peers", "categorization_table3_bars",
-                         "categorization_curve_train_views", "categorization_curve_views_symmetric",
-                         "categorization_curve_views_asymmetric"})
+  for (const char* id :
+       {"categorization_roc", "categorization_confusion_modes",
+        "categorization_confusion_descriptors", "categorization_confusion_peers",
+        "categorization_table3_bars", "categorization_curve_train_views",
+        "categorization_curve_views_symmetric", "categorization_curve_views_asymmetric"})
     expectPng(out / "figures" / (std::string(id) + ".png"));
   const std::string html = slurp(out / "report.html");
   EXPECT_NE(html.find("src=\"figures/categorization_roc.png\""), std::string::npos);
@@ -174,7 +242,8 @@ TEST(Report, CategorizationFiguresTablesAndHtml) {
   const Json& s0 = roc["figure"]["panels"][0]["series"][0];
   EXPECT_EQ(s0["x"].size(), 4u);
   EXPECT_DOUBLE_EQ(s0["y"][1].get<double>(), 0.6);
-  const Json cm = mop::readJsonFile((out / "data" / "categorization_confusion_modes.json").string());
+  const Json cm =
+      mop::readJsonFile((out / "data" / "categorization_confusion_modes.json").string());
   // Panel 0 is 2D+3D (Fig. 18: combined left); row 3 = {0, 5, 0, 5} → {0, .5, 0, .5}.
   EXPECT_DOUBLE_EQ(cm["figure"]["panels"][0]["values"][3][1].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(cm["figure"]["panels"][0]["values"][0][0].get<double>(), 0.8);
@@ -184,7 +253,8 @@ TEST(Report, CategorizationFiguresTablesAndHtml) {
   EXPECT_EQ(idx["format"], "mop-report");
   bool fig16 = false;
   for (const auto& c : idx["thesis_coverage"])
-    if (c["ref"] == "Fig. 16") fig16 = c["shown_by"].size() == 1 && c["shown_by"][0] == "categorization_roc";
+    if (c["ref"] == "Fig. 16")
+      fig16 = c["shown_by"].size() == 1 && c["shown_by"][0] == "categorization_roc";
   EXPECT_TRUE(fig16);
   expectNoTemporaries(tmp.path());
 }
@@ -198,11 +268,13 @@ TEST(Report, ActiveRotationVtmSegmentationEvalSeg) {
   const mop::report::Report r = mop::report::writeReport(in.string(), (in / "report").string());
   std::set<std::string> kinds;
   for (const auto& s : r.sections) kinds.insert(s.experiment);
-  EXPECT_EQ(kinds, (std::set<std::string>{"active", "rotation", "vtm", "segmentation", "eval-seg"}));
+  EXPECT_EQ(kinds,
+            (std::set<std::string>{"active", "rotation", "vtm", "segmentation", "eval-seg"}));
   const fs::path out = in / "report";
-  for (const char* id : {"active_accuracy", "active_entropy", "active_viewpoints", "active_accuracy_per_object",
-                         "rotation_accuracy", "vtm_confusion_p0",
-                         "vtm_confusion_p30", "vtm_accuracy_vs_rotation", "segmentation_iou", "evalseg_iou_evalseg"})
+  for (const char* id :
+       {"active_accuracy", "active_entropy", "active_viewpoints", "active_accuracy_per_object",
+        "rotation_accuracy", "vtm_confusion_p0", "vtm_confusion_p30", "vtm_accuracy_vs_rotation",
+        "segmentation_iou", "evalseg_iou_evalseg"})
     expectPng(out / "figures" / (std::string(id) + ".png"));
   // The experiment's own example mosaic is carried over unchanged in size.
   const cv::Mat ex = cv::imread((out / "figures" / "segmentation_examples.png").string());
@@ -210,9 +282,9 @@ TEST(Report, ActiveRotationVtmSegmentationEvalSeg) {
   EXPECT_EQ(ex.rows, 60);
   const std::string html = slurp(out / "report.html");
   EXPECT_NE(html.find("<td>0.94</td>"), std::string::npos);  // active accuracy after the last view
-  EXPECT_NE(html.find("0.250"), std::string::npos);   // active entropy at the end / VTM accuracy
-  EXPECT_NE(html.find("0.912"), std::string::npos);   // segmentation mean IoU (0.9125 → 3 digits)
-  EXPECT_NE(html.find("0.812"), std::string::npos);   // eval-seg mean IoU
+  EXPECT_NE(html.find("0.250"), std::string::npos);  // active entropy at the end / VTM accuracy
+  EXPECT_NE(html.find("0.912"), std::string::npos);  // segmentation mean IoU (0.9125 → 3 digits)
+  EXPECT_NE(html.find("0.812"), std::string::npos);  // eval-seg mean IoU
   EXPECT_NE(html.find("Fig. 43"), std::string::npos);
   EXPECT_NE(html.find("Fig. 45"), std::string::npos);
   EXPECT_NE(html.find("Fig. 33"), std::string::npos);
@@ -249,7 +321,9 @@ TEST(Report, MalformedJsonIsAnErrorNamingTheFileAndLeavesNoReport) {
   expectNoTemporaries(tmp.path());
 
   // Well-formed JSON with a wrong field type: the error names the file and the field.
-  mop::writeJsonFile(bad, {{"experiment", "active"}, {"conditions", {{{"name", "pf"}, {"accuracy", "high"}, {"entropy", {1}}}}}});
+  mop::writeJsonFile(bad,
+                     {{"experiment", "active"},
+                      {"conditions", {{{"name", "pf"}, {"accuracy", "high"}, {"entropy", {1}}}}}});
   try {
     mop::report::collectReport(in.string());
     FAIL() << "no error";

@@ -1,6 +1,8 @@
 // scene::evaluateSegmentation (the protocol of `mop eval-seg`) on labelled clouds written with
 // mop's PCD writer, and the CLI's handling of files that are not PCD clouds.
 
+#include "mop/scene/evaluate_segmentation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,7 +12,6 @@
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/io/pcd.hpp"
-#include "mop/scene/evaluate_segmentation.hpp"
 #include "test_support.hpp"
 
 using namespace mop;
@@ -157,7 +158,8 @@ TEST(SceneCli, GarbageFileIsAnErrorNamingIt) {
 TEST(SceneCli, SynthTabletopScenesAreScoredByEvalSegWithTheirKind) {
   TempDir tmp("mop_synth_tabletop");
   const std::string dir = tmp.path() + "/scenes";
-  auto r = test::runMop("-q synth tabletop --scenes 2 --kind cylinders --seed 3 --out " + dir + " --json");
+  auto r = test::runMop("-q synth tabletop --scenes 2 --kind cylinders --seed 3 --out " + dir +
+                        " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json doc = Json::parse(r.out);
   EXPECT_EQ(doc["format"], "mop-tabletop-dataset");
@@ -172,7 +174,8 @@ TEST(SceneCli, SynthTabletopScenesAreScoredByEvalSegWithTheirKind) {
   EXPECT_EQ(e["clouds"][0]["subset"], "cylinders");
   std::size_t objects = 0;
   for (const auto& s : doc["scenes"]) objects += s["objects"].size();
-  EXPECT_EQ(e["summary"]["cylinders"]["objects"].get<std::size_t>(), objects);  // every placed object is seen
+  EXPECT_EQ(e["summary"]["cylinders"]["objects"].get<std::size_t>(),
+            objects);  // every placed object is seen
   // Bad usage: exit 2 naming the option; nothing written.
   r = test::runMop("-q synth tabletop --scenes 1 --kind shelves --out " + tmp.path() + "/bad");
   EXPECT_EQ(r.exit_code, 2);

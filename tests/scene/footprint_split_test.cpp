@@ -3,13 +3,14 @@
 // contact) and shapes that must stay whole. The neck cut is tested on a rendered scene of two
 // touching cylinders (sim_scene_test.cpp).
 
+#include "mop/scene/footprint_split.hpp"
+
 #include <gtest/gtest.h>
 
 #include <map>
 #include <set>
 
 #include "mop/core/error.hpp"
-#include "mop/scene/footprint_split.hpp"
 
 using namespace mop;
 using namespace mop::scene;
@@ -76,9 +77,9 @@ TEST(FootprintSplit, ConvexShapesStayWhole) {
   o.neck_ratio = 0.5;
   for (int shape = 0; shape < 3; ++shape) {
     Bins b;
-    if (shape == 0) b.box(-0.15f, 0.15f, -0.1f, 0.1f, 0.1f, 0);  // a large box
-    if (shape == 1) b.disc(0, 0, 0.1f, 0.06f, 0);                // a bowl's rim and inside
-    if (shape == 2) b.box(-0.03f, 0.03f, -0.2f, 0.2f, 0.05f, 0); // a long thin box
+    if (shape == 0) b.box(-0.15f, 0.15f, -0.1f, 0.1f, 0.1f, 0);   // a large box
+    if (shape == 1) b.disc(0, 0, 0.1f, 0.06f, 0);                 // a bowl's rim and inside
+    if (shape == 2) b.box(-0.03f, 0.03f, -0.2f, 0.2f, 0.05f, 0);  // a long thin box
     const std::vector<int> labels(b.c.size(), 3);
     EXPECT_EQ(splitAtFootprintNecks(b.c, labels, o), labels) << "shape " << shape;
   }
@@ -96,6 +97,7 @@ TEST(FootprintSplit, BadInput) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("FootprintSplitOptions.neck_ratio"), std::string::npos);
   }
-  EXPECT_THROW(splitAtFootprintNecks({Eigen::Vector3f::Zero()}, {}, FootprintSplitOptions{}), InvalidArgument);
+  EXPECT_THROW(splitAtFootprintNecks({Eigen::Vector3f::Zero()}, {}, FootprintSplitOptions{}),
+               InvalidArgument);
   EXPECT_TRUE(splitAtFootprintNecks({}, {}, FootprintSplitOptions{}).empty());
 }

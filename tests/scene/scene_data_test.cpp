@@ -134,9 +134,9 @@ TEST(SceneCli, SceneJsonOnMosdAndPclScenes) {
   }
   EXPECT_TRUE(fs::exists(tmp.path() + "/learn34_scene.png"));
   EXPECT_TRUE(fs::exists(tmp.path() + "/learn34_scene.json"));
-  for (const char* f : {"pcl-scenes/table_scene_mug_stereo_textured.pcd",
-                        "pcl-scenes/milk_cartoon_all_small_clorox.pcd",
-                        "pcl-scenes/milk_color.pcd"}) {
+  for (const char* f :
+       {"pcl-scenes/table_scene_mug_stereo_textured.pcd",
+        "pcl-scenes/milk_cartoon_all_small_clorox.pcd", "pcl-scenes/milk_color.pcd"}) {
     const auto s = test::runMop("scene " + test::sharedData(f) + " --json");
     EXPECT_EQ(s.exit_code, 0) << f << ": " << s.err;
     EXPECT_TRUE(Json::parse(s.out)["candidates"].is_array()) << f;
@@ -174,9 +174,11 @@ TEST(SceneCli, EvalSegJsonInterface) {
   const auto p = test::runMop("-q eval-seg " + tmp.path() + " --json --no-peers --plain");
   ASSERT_EQ(p.exit_code, 0) << p.err;
   const Json po = Json::parse(p.out)["options"];
-  for (const char* k : {"convex_merge", "support_split", "container_merge"}) EXPECT_FALSE(po[k].get<bool>()) << k;
+  for (const char* k : {"convex_merge", "support_split", "container_merge"})
+    EXPECT_FALSE(po[k].get<bool>()) << k;
   EXPECT_EQ(po["bandwidth"].get<double>(), 0.08);
-  const auto pc = test::runMop("-q eval-seg " + tmp.path() + " --json --no-peers --plain --convex-merge --bandwidth 0.07");
+  const auto pc = test::runMop("-q eval-seg " + tmp.path() +
+                               " --json --no-peers --plain --convex-merge --bandwidth 0.07");
   ASSERT_EQ(pc.exit_code, 0) << pc.err;
   const Json pco = Json::parse(pc.out)["options"];
   EXPECT_TRUE(pco["convex_merge"].get<bool>());
@@ -262,7 +264,8 @@ TEST(SceneData, BoxesProjectingOutsideTheImageAreClipped) {
   s.plane.T_table_in_camera = Eigen::Isometry3d::Identity();
   SceneCandidate far, behind;
   far.box_in_table = Eigen::AlignedBox3d(Eigen::Vector3d(50, 50, 1), Eigen::Vector3d(60, 70, 2));
-  behind.box_in_table = Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.1, -1), Eigen::Vector3d(0.1, 0.1, 1));
+  behind.box_in_table =
+      Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.1, -1), Eigen::Vector3d(0.1, 0.1, 1));
   far.indices = {0};
   behind.indices = {1};
   s.candidates = {far, behind};
@@ -325,7 +328,8 @@ TEST(SceneData, CuesJoinTheBowlAndSeparateTheContainerOnTheJar) {
       for (const auto& c : segmentTableTop(l.cloud, o).candidates) v.push_back(c.indices);
       return v;
     };
-    const SegmentationScore plain = scoreSegmentation(l.ids, candidates(TableTopOptions::dissertation()));
+    const SegmentationScore plain =
+        scoreSegmentation(l.ids, candidates(TableTopOptions::dissertation()));
     const SegmentationScore with = scoreSegmentation(l.ids, candidates(cues));
     EXPECT_EQ(plain.found, plain.objects - 1) << name;
     EXPECT_EQ(with.found, with.objects) << name;

@@ -15,6 +15,7 @@
 #include "mop/core/camera.hpp"
 #include "mop/core/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
+#include "mop/io/pcd.hpp"
 #include "mop/scene/segmentation_eval.hpp"
 #include "mop/scene/table_top.hpp"
 #include "mop/sim/household.hpp"
@@ -22,7 +23,6 @@
 #include "mop/sim/model.hpp"
 #include "mop/sim/object_set.hpp"
 #include "mop/sim/renderer.hpp"
-#include "mop/io/pcd.hpp"
 #include "mop/sim/tabletop.hpp"
 
 using namespace mop;
@@ -46,8 +46,8 @@ Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
 
 struct SimScene {
   RgbdFrame frame;
-  cv::Mat object_id;                  // CV_32SC1 rendered ids
-  std::vector<std::string> names;     // object k has render id k + 1
+  cv::Mat object_id;               // CV_32SC1 rendered ids
+  std::vector<std::string> names;  // object k has render id k + 1
 };
 
 //! A 1.4 × 1.2 m table (top at world z = 0), four library objects (instance 0 of four
@@ -78,8 +78,8 @@ SimScene renderTableScene(sim::Renderer& renderer, std::uint64_t seed) {
   const std::vector<std::string> categories = {"cans", "drink_cartons", "coffee_pots", "books"};
   const std::vector<Eigen::Vector2d> spots = {{-0.3, 0.0}, {0.0, 0.15}, {0.3, 0.0}, {0.0, -0.18}};
   for (std::size_t k = 0; k < categories.size(); ++k) {
-    const sim::ObjectEntry e =
-        sim::objectFromJson(sim::householdObject(categories[k], 0, seed), "household " + categories[k]);
+    const sim::ObjectEntry e = sim::objectFromJson(sim::householdObject(categories[k], 0, seed),
+                                                   "household " + categories[k]);
     const Eigen::AlignedBox3d b = e.model->bounds();
     // Centre the footprint on the spot, base on the table, turned by 40° per object.
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -92,7 +92,8 @@ SimScene renderTableScene(sim::Renderer& renderer, std::uint64_t seed) {
 
   const double d = 1.0, elevation = M_PI / 4;  // [m], [rad]
   const Eigen::Isometry3d T_camera_in_world =
-      lookAt(Eigen::Vector3d(0, -d * std::cos(elevation), d * std::sin(elevation)), Eigen::Vector3d::Zero());
+      lookAt(Eigen::Vector3d(0, -d * std::cos(elevation), d * std::sin(elevation)),
+             Eigen::Vector3d::Zero());
   const PinholeCamera camera(Intrinsics{}, Distortion{}, T_camera_in_world);  // 640×480, f = 525 px
   const sim::RenderResult r = renderer.render(scene, camera);
   out.frame.color = r.color;
@@ -135,11 +136,13 @@ TEST(SimulatedTableTop, EveryLibraryObjectIsFoundWithIouAboveHalf) {
   }
   const scene::SegmentationScore score = scene::scoreSegmentation(ids, candidates);
   std::cout << "[ sim scene ] found " << score.found << "/" << score.objects << ", candidates "
-            << score.candidates << ", precision " << score.precision() << ", mean IoU " << score.meanIou()
-            << "\n";
+            << score.candidates << ", precision " << score.precision() << ", mean IoU "
+            << score.meanIou() << "\n";
   EXPECT_EQ(score.found, static_cast<int>(s.names.size()));
-  EXPECT_EQ(score.correct_candidates, score.candidates) << "no spurious candidates on a clean table";
-  const Eigen::Vector3d up_in_camera = s.frame.camera.T_camera_in_world().linear().transpose() * Eigen::Vector3d::UnitZ();
+  EXPECT_EQ(score.correct_candidates, score.candidates)
+      << "no spurious candidates on a clean table";
+  const Eigen::Vector3d up_in_camera =
+      s.frame.camera.T_camera_in_world().linear().transpose() * Eigen::Vector3d::UnitZ();
   // The table is the supporting plane: normal = world z seen from the camera (oriented towards
   // it), distance = the camera's height above the table top, d sin 45° [m].
   ASSERT_TRUE(result.plane.found) << result.plane.message;
@@ -165,21 +168,25 @@ TEST(SimulatedTableTop, SameSeedGivesTheSameCandidates) {
 // rendered labels are the ground truth.
 namespace {
 
-sim::ArrangedObject primitive(const std::string& json, double x, double y, double z, double yaw = 0) {
+sim::ArrangedObject primitive(const std::string& json, double x, double y, double z,
+                              double yaw = 0) {
   sim::ArrangedObject a;
   a.object = Json::parse(json);
-  a.T_model_in_world = Eigen::Translation3d(x, y, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  a.T_model_in_world =
+      Eigen::Translation3d(x, y, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
   return a;
 }
 
-std::vector<scene::ObjectMatch> segmentArrangement(const sim::TableTopArrangement& a, std::uint64_t seed,
+std::vector<scene::ObjectMatch> segmentArrangement(const sim::TableTopArrangement& a,
+                                                   std::uint64_t seed,
                                                    const scene::TableTopOptions& options = {}) {
   sim::Renderer renderer;
   const sim::TableTopRig rig;
   const sim::TableTopSample s = rig.render(renderer, a, seed);
   if (const char* dump = std::getenv("MOP_DUMP_PCD")) mop::io::writePcd(dump, *s.cloud, s.labels);
   std::vector<std::vector<int>> candidates;
-  for (const auto& c : scene::segmentTableTop(*s.cloud, options).candidates) candidates.push_back(c.indices);
+  for (const auto& c : scene::segmentTableTop(*s.cloud, options).candidates)
+    candidates.push_back(c.indices);
   return scene::matchObjects(scene::mosdObjectIds(s.labels), candidates);
 }
 
@@ -190,8 +197,8 @@ void expectEachObjectFound(const sim::TableTopArrangement& a, const std::string&
   const std::vector<scene::ObjectMatch> m = segmentArrangement(a, 5, options);
   ASSERT_EQ(m.size(), a.objects.size()) << what;
   for (const auto& o : m) {
-    std::cout << "[ sim scene ] " << what << " object " << o.id << ": best IoU " << o.best_iou << " (" << o.verdict
-              << ")\n";
+    std::cout << "[ sim scene ] " << what << " object " << o.id << ": best IoU " << o.best_iou
+              << " (" << o.verdict << ")\n";
     EXPECT_GE(o.best_iou, 0.5) << what << ": " << o.verdict;
   }
 }
@@ -200,12 +207,17 @@ TEST(SimulatedTableTop, DefaultSeparatesACubeOnABox) {
   const sim::TableTopRig rig;
   sim::TableTopArrangement stack;
   // A 30 × 24 × 10 cm box (model origin at its base centre) and an 8 cm cube on its top.
-  stack.objects.push_back(primitive(R"({"name":"box","category":"box","parts":[{"box":{"size":[0.3,0.24,0.1]},
-      "transform":{"translation":[0,0,0.05]},"material":{"color":[0.8,0.5,0.2]}}]})", 0, 0, 0, 0.3));
-  stack.objects.push_back(primitive(R"({"name":"cube","category":"box","parts":[{"box":{"size":[0.08,0.08,0.08]},
-      "transform":{"translation":[0,0,0.04]},"material":{"color":[0.2,0.4,0.8]}}]})", 0.02, 0.01, 0.1, 0.5));
+  stack.objects.push_back(
+      primitive(R"({"name":"box","category":"box","parts":[{"box":{"size":[0.3,0.24,0.1]},
+      "transform":{"translation":[0,0,0.05]},"material":{"color":[0.8,0.5,0.2]}}]})",
+                0, 0, 0, 0.3));
+  stack.objects.push_back(
+      primitive(R"({"name":"cube","category":"box","parts":[{"box":{"size":[0.08,0.08,0.08]},
+      "transform":{"translation":[0,0,0.04]},"material":{"color":[0.2,0.4,0.8]}}]})",
+                0.02, 0.01, 0.1, 0.5));
   stack.objects[1].on_top_of = 0;
-  stack.T_camera_in_world = rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
+  stack.T_camera_in_world =
+      rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
   expectEachObjectFound(stack, "cube on a box");
 }
 
@@ -214,10 +226,13 @@ sim::TableTopArrangement touchingCylinders() {
   sim::TableTopArrangement pair;
   // Two cylinders of radius 4 cm, 8 cm apart: touching side by side, across the view.
   for (int k = 0; k < 2; ++k)
-    pair.objects.push_back(primitive(R"({"name":"can","category":"cylinder","parts":[{"cylinder":{"radius":0.04,"height":0.13},
-        "material":{"color":[0.7,0.7,0.2]}}]})", k == 0 ? -0.04 : 0.04, 0, 0));
+    pair.objects.push_back(primitive(
+        R"({"name":"can","category":"cylinder","parts":[{"cylinder":{"radius":0.04,"height":0.13},
+        "material":{"color":[0.7,0.7,0.2]}}]})",
+        k == 0 ? -0.04 : 0.04, 0, 0));
   pair.objects[1].touching = 0;
-  pair.T_camera_in_world = rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
+  pair.T_camera_in_world =
+      rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
   return pair;
 }
 

@@ -1,3 +1,5 @@
+#include "mop/scene/table_top.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/scene/table_top.hpp"
 
 using namespace mop;
 using namespace mop::scene;
@@ -32,7 +33,8 @@ ConstructedScene makeScene(int boxes = 3, bool with_table = true, double noise =
   s.T_table_in_camera = T;
   Rng rng(42);
   auto add = [&](const Eigen::Vector3d& q, int label) {
-    const Eigen::Vector3d p = T * q + noise * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+    const Eigen::Vector3d p =
+        T * q + noise * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
     PointXYZRGBA pt;
     pt.x = static_cast<float>(p.x());
     pt.y = static_cast<float>(p.y());
@@ -266,8 +268,9 @@ TEST(TableTopConvexMerge, OptionsValidate) {
   ConvexMergeOptions o;
   o.flat_tolerance_deg = 95;
   EXPECT_THROW(o.validate(), InvalidArgument);
-  EXPECT_THROW(mergeConvexFragments({Eigen::Vector3f::Zero()}, {}, {0}, Eigen::Vector3f::Zero(), {}),
-               InvalidArgument);
+  EXPECT_THROW(
+      mergeConvexFragments({Eigen::Vector3f::Zero()}, {}, {0}, Eigen::Vector3f::Zero(), {}),
+      InvalidArgument);
   EXPECT_TRUE(mergeConvexFragments({}, {}, {}, Eigen::Vector3f::Zero(), {}).empty());
 }
 
@@ -310,7 +313,7 @@ TEST(TableTopSupportSplit, BoxStandingOnABoxBecomesItsOwnCandidate) {
   o.convex_merge.enabled = true;
   const TableTopScene merged = segmentTableTop(cloud, o);
   EXPECT_LT(bestIou(merged, truth, 1).first, 0.5);  // without the split: one candidate for both
-  o.support_split.enabled = true;  // = the --cues preset
+  o.support_split.enabled = true;                   // = the --cues preset
   const TableTopScene split = segmentTableTop(cloud, o);
   ASSERT_EQ(split.candidates.size(), 2u) << split.message;
   const auto lower = bestIou(split, truth, 0), upper = bestIou(split, truth, 1);
@@ -401,7 +404,7 @@ void addBowl(Bins& b, const Eigen::Vector3f& centre, float R, int inside, int ou
       if (r2 > R * R) continue;
       const float depth = std::sqrt(R * R - r2);  // below the rim plane
       const Eigen::Vector3f p = o + Eigen::Vector3f(x, y, -depth);
-      if (y > y_in) b.add(p, o - p, inside);  // inner surface, concave
+      if (y > y_in) b.add(p, o - p, inside);                            // inner surface, concave
       if (y < y_out && p.z() <= outside_top) b.add(p, p - o, outside);  // outer surface, convex
     }
 }

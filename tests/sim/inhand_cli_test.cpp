@@ -65,8 +65,9 @@ TEST(InHandCli, BadFilesNameTheProblemAndWriteNothing) {
 TEST(InHandCli, WritesDatasetDeterministically) {
   TempDir dir;
   const std::string a = dir.path() + "/a", b = dir.path() + "/b";
-  const std::string args = "-q synth inhand --set brown-cups --objects normcup,rimcup --viewpoints 2 --seed 5 "
-                           "--table-samples 4000 --encoder-noise 0.3 --json --out ";
+  const std::string args =
+      "-q synth inhand --set brown-cups --objects normcup,rimcup --viewpoints 2 --seed 5 "
+      "--table-samples 4000 --encoder-noise 0.3 --json --out ";
   const auto ra = test::runMop(args + a), rb = test::runMop(args + b);
   ASSERT_EQ(ra.exit_code, 0) << ra.err;
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
@@ -110,8 +111,8 @@ TEST(InHandCli, RendersGivenJointConfigurations) {
   writeTextAtomic(joints, R"({"joints_deg": [[0, 0, 0, -30, 28, -3, 83, -65, -2, 0],
                                                [5, 0, 10, -40, 35, 10, 70, -40, -20, 10]]})");
   const std::string out = dir.path() + "/out";
-  const auto r = test::runMop("-q synth inhand --set office8 --objects duck --no-stereo --joints " + joints +
-                              " --out " + out);
+  const auto r = test::runMop("-q synth inhand --set office8 --objects duck --no-stereo --joints " +
+                              joints + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const io::DatasetReader reader(out);
   const auto views = reader.views();
@@ -137,7 +138,8 @@ TEST(InHandCli, ObjectsOfOneCategoryBecomeInstancesOfIt) {
   const std::string set = dir.path() + "/two.json";
   writeJsonFile(set, spec);
   const std::string out = dir.path() + "/out";
-  const auto r = test::runMop("-q synth inhand --set " + set + " --viewpoints 1 --table-samples 3000 --out " + out);
+  const auto r = test::runMop("-q synth inhand --set " + set +
+                              " --viewpoints 1 --table-samples 3000 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const io::DatasetReader reader(out);
   ASSERT_EQ(reader.info().categories.size(), 1u);

@@ -44,7 +44,8 @@ double depthStd(const cv::Mat& depth) {
 //! the 1/8 px grid, so the quantisation error is uniform over a step.
 RenderResult ramp(double z, const KinectOptions& o) {
   RenderResult r = flat(z, o);
-  for (int u = 0; u < r.depth.cols; ++u) r.depth.col(u).setTo(z * (1 + 0.05 * (u / double(r.depth.cols) - 0.5)));
+  for (int u = 0; u < r.depth.cols; ++u)
+    r.depth.col(u).setTo(z * (1 + 0.05 * (u / double(r.depth.cols) - 0.5)));
   return r;
 }
 
@@ -69,9 +70,11 @@ TEST(Kinect, DepthErrorGrowsWithTheSquareOfTheDistance) {
     const double expected = z * z / fb * sigma_d;
     EXPECT_NEAR(sd, expected, 0.1 * expected) << "z = " << z;
     measured.push_back(sd);
-    EXPECT_EQ(cv::countNonZero(k.depth > 0), o.intrinsics.width * o.intrinsics.height) << "no dropout on a wall";
+    EXPECT_EQ(cv::countNonZero(k.depth > 0), o.intrinsics.width * o.intrinsics.height)
+        << "no dropout on a wall";
   }
-  EXPECT_NEAR(measured[1] / measured[0], 4.0, 0.4);  // quadratic: twice as far, four times the error
+  EXPECT_NEAR(measured[1] / measured[0], 4.0,
+              0.4);  // quadratic: twice as far, four times the error
   EXPECT_NEAR(measured[2] / measured[1], 4.0, 0.4);
 }
 
@@ -92,7 +95,8 @@ TEST(Kinect, DisparityIsReportedInEighthPixelSteps) {
   KinectOptions q = plain();
   q.disparity_noise_px = 0;
   const KinectImage e = KinectSensor(q).simulate(flat(1.5, q), 3);
-  EXPECT_NEAR(e.depth.at<float>(100, 100), std::round(fb / kinectDisparity(1.5, q) * 1000) / 1000, 1e-6);
+  EXPECT_NEAR(e.depth.at<float>(100, 100), std::round(fb / kinectDisparity(1.5, q) * 1000) / 1000,
+              1e-6);
   EXPECT_EQ(depthStd(e.depth), 0.0);
 }
 
@@ -117,7 +121,8 @@ TEST(Kinect, ShadowAndOcclusionBesideANearObjectHaveTheirAnalyticWidths) {
   const double hidden = o.intrinsics.fx * std::abs(o.ir_camera_x_m) * 0.5;
   EXPECT_NEAR(missingRun(400, +1), shadow, 1.5);  // ± a pixel of discretisation
   EXPECT_NEAR(missingRun(199, -1), hidden, 1.5);
-  EXPECT_EQ(cv::countNonZero(k.depth.colRange(200, 400).row(v) == 0), 0) << "the board itself is seen";
+  EXPECT_EQ(cv::countNonZero(k.depth.colRange(200, 400).row(v) == 0), 0)
+      << "the board itself is seen";
   // The projector on the other side moves the shadow to the other side.
   KinectOptions m = o;
   m.projector_x_m = 0.05;
@@ -135,15 +140,16 @@ TEST(Kinect, DarkSpecularTransparentGrazingAndOutOfRangeSurfacesGiveNoDepth) {
   const KinectOptions o = plain();
   const KinectSensor sensor(o);
   RenderResult r = flat(1.2, o);
-  r.surface.rowRange(0, 50).setTo(cv::Scalar(0.02, 1.0, 0.0, 1.0));   // dark
-  r.surface.rowRange(50, 100).setTo(cv::Scalar(0.8, 0.7, 0.9, 1.0));  // specular, 45° off
-  r.surface.rowRange(100, 150).setTo(cv::Scalar(0.8, 1.0, 0.0, 0.3));  // glass
-  r.surface.rowRange(150, 200).setTo(cv::Scalar(0.8, 0.1, 0.0, 1.0));  // 84° incidence
-  r.surface.rowRange(200, 250).setTo(cv::Scalar(0.8, 0.99, 0.9, 1.0)); // specular, head-on: seen
-  r.depth.rowRange(300, 350).setTo(0.3);                              // nearer than 0.5 m
+  r.surface.rowRange(0, 50).setTo(cv::Scalar(0.02, 1.0, 0.0, 1.0));     // dark
+  r.surface.rowRange(50, 100).setTo(cv::Scalar(0.8, 0.7, 0.9, 1.0));    // specular, 45° off
+  r.surface.rowRange(100, 150).setTo(cv::Scalar(0.8, 1.0, 0.0, 0.3));   // glass
+  r.surface.rowRange(150, 200).setTo(cv::Scalar(0.8, 0.1, 0.0, 1.0));   // 84° incidence
+  r.surface.rowRange(200, 250).setTo(cv::Scalar(0.8, 0.99, 0.9, 1.0));  // specular, head-on: seen
+  r.depth.rowRange(300, 350).setTo(0.3);                                // nearer than 0.5 m
   const KinectImage k = sensor.simulate(r, 5);
   for (int band = 0; band < 4; ++band)
-    EXPECT_EQ(cv::countNonZero(k.depth.rowRange(band * 50 + 1, band * 50 + 49)), 0) << "band " << band;
+    EXPECT_EQ(cv::countNonZero(k.depth.rowRange(band * 50 + 1, band * 50 + 49)), 0)
+        << "band " << band;
   EXPECT_EQ(cv::countNonZero(k.depth.rowRange(201, 249)), 48 * 640);
   EXPECT_EQ(cv::countNonZero(k.depth.rowRange(301, 349)), 0);
   EXPECT_GT(cv::countNonZero(k.depth.rowRange(400, 480)), 79 * 640);
@@ -160,7 +166,8 @@ TEST(Kinect, SameSeedSameImageAndOptionsNameTheField) {
   const KinectSensor sensor(o);
   RenderResult r = flat(1.0, o);
   r.depth.colRange(300, 340).setTo(0.8);
-  const KinectImage a = sensor.simulate(r, 9), b = sensor.simulate(r, 9), c = sensor.simulate(r, 10);
+  const KinectImage a = sensor.simulate(r, 9), b = sensor.simulate(r, 9),
+                    c = sensor.simulate(r, 10);
   EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(a.color, b.color, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(a.depth, c.depth, cv::NORM_INF), 0.0);

@@ -2,6 +2,8 @@
 // the objects' geometry, physically plausible placement (no interpenetration, resting on the
 // table or on a box), what each kind holds, determinism, and the dataset writer.
 
+#include "mop/sim/tabletop.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +14,6 @@
 #include "mop/core/files.hpp"
 #include "mop/io/pcd.hpp"
 #include "mop/sim/object_set.hpp"
-#include "mop/sim/tabletop.hpp"
 
 using namespace mop;
 using namespace mop::sim;
@@ -26,27 +27,33 @@ std::vector<Eigen::Vector2d> footprint(const PlacedObject& o, const Eigen::Align
   std::vector<Eigen::Vector2d> f;
   if (o.shape == "box") {
     for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d c(k == 1 || k == 2 ? b.max().x() : b.min().x(), k >= 2 ? b.max().y() : b.min().y(), 0);
+      const Eigen::Vector3d c(k == 1 || k == 2 ? b.max().x() : b.min().x(),
+                              k >= 2 ? b.max().y() : b.min().y(), 0);
       f.push_back((o.T_model_in_world * c).head<2>());
     }
   } else {
     const double r = b.max().x();
     for (int k = 0; k < 32; ++k)
-      f.push_back((o.T_model_in_world * Eigen::Vector3d(r * std::cos(k * M_PI / 16), r * std::sin(k * M_PI / 16), 0)).head<2>());
+      f.push_back((o.T_model_in_world *
+                   Eigen::Vector3d(r * std::cos(k * M_PI / 16), r * std::sin(k * M_PI / 16), 0))
+                      .head<2>());
   }
   return f;
 }
 
 //! Separating-axis test for convex polygons: true when their interiors overlap by more than
 //! `tolerance` along every edge normal.
-bool interpenetrate(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, double tolerance) {
+bool interpenetrate(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b,
+                    double tolerance) {
   for (const auto* poly : {&a, &b})
     for (std::size_t i = 0; i < poly->size(); ++i) {
       const Eigen::Vector2d e = (*poly)[(i + 1) % poly->size()] - (*poly)[i];
       const Eigen::Vector2d n(-e.y(), e.x());
       double amin = 1e9, amax = -1e9, bmin = 1e9, bmax = -1e9;
-      for (const auto& p : a) amin = std::min(amin, p.dot(n.normalized())), amax = std::max(amax, p.dot(n.normalized()));
-      for (const auto& p : b) bmin = std::min(bmin, p.dot(n.normalized())), bmax = std::max(bmax, p.dot(n.normalized()));
+      for (const auto& p : a)
+        amin = std::min(amin, p.dot(n.normalized())), amax = std::max(amax, p.dot(n.normalized()));
+      for (const auto& p : b)
+        bmin = std::min(bmin, p.dot(n.normalized())), bmax = std::max(bmax, p.dot(n.normalized()));
       if (amax <= bmin + tolerance || bmax <= amin + tolerance) return false;
     }
   return true;
@@ -63,7 +70,8 @@ Checked renderKind(Renderer& renderer, TableTopKind kind, int index, std::uint64
   const TableTopRig rig(o);
   const TableTopArrangement a = rig.arrange(index, seed);
   Checked c{rig.render(renderer, a, seed), {}};
-  for (const auto& obj : a.objects) c.bounds.push_back(objectFromJson(obj.object, "test").model->bounds());
+  for (const auto& obj : a.objects)
+    c.bounds.push_back(objectFromJson(obj.object, "test").model->bounds());
   return c;
 }
 
@@ -113,7 +121,9 @@ TEST(TableTopRig, LabelsMatchRenderedIdsAndGeometryForEveryKind) {
     EXPECT_GT(table, 30000u) << name;
     std::size_t visible = 0;
     for (const auto& o : s.objects) visible += o.points > 300;
-    EXPECT_GE(visible, s.objects.size() - (kind == TableTopKind::Occluded || kind == TableTopKind::Complex ? 1 : 0))
+    EXPECT_GE(visible,
+              s.objects.size() -
+                  (kind == TableTopKind::Occluded || kind == TableTopKind::Complex ? 1 : 0))
         << name << ": objects must be in view";
   }
 }
@@ -148,20 +158,26 @@ TEST(TableTopRig, PlacementIsPhysicallyPlausibleAndKindsHoldWhatTheySay) {
         } else {
           const std::size_t j = static_cast<std::size_t>(placed[i].on_top_of);
           EXPECT_EQ(placed[j].shape, "box");
-          EXPECT_NEAR(base, (placed[j].T_model_in_world * bounds[j].max()).z(), 1e-9) << name << ": rests on its box";
+          EXPECT_NEAR(base, (placed[j].T_model_in_world * bounds[j].max()).z(), 1e-9)
+              << name << ": rests on its box";
           for (const auto& p : footprint(placed[i], bounds[i])) {
-            const Eigen::Vector3d q = placed[j].T_model_in_world.inverse() * Eigen::Vector3d(p.x(), p.y(), 0);
-            EXPECT_TRUE(bounds[j].min().x() - 1e-4 <= q.x() && q.x() <= bounds[j].max().x() + 1e-4 &&
+            const Eigen::Vector3d q =
+                placed[j].T_model_in_world.inverse() * Eigen::Vector3d(p.x(), p.y(), 0);
+            EXPECT_TRUE(bounds[j].min().x() - 1e-4 <= q.x() &&
+                        q.x() <= bounds[j].max().x() + 1e-4 &&
                         bounds[j].min().y() - 1e-4 <= q.y() && q.y() <= bounds[j].max().y() + 1e-4)
                 << name << ": overhangs its support";
           }
         }
         for (std::size_t j = 0; j < i; ++j) {
-          const bool same_level = (placed[i].on_top_of < 0) == (placed[j].on_top_of < 0) &&
-                                  (placed[i].on_top_of < 0 || placed[i].on_top_of == placed[j].on_top_of);
+          const bool same_level =
+              (placed[i].on_top_of < 0) == (placed[j].on_top_of < 0) &&
+              (placed[i].on_top_of < 0 || placed[i].on_top_of == placed[j].on_top_of);
           if (same_level) {
-            EXPECT_FALSE(interpenetrate(footprint(placed[i], bounds[i]), footprint(placed[j], bounds[j]), 1e-3))
-                << name << " scene " << index << ": objects " << i << " and " << j << " interpenetrate";
+            EXPECT_FALSE(interpenetrate(footprint(placed[i], bounds[i]),
+                                        footprint(placed[j], bounds[j]), 1e-3))
+                << name << " scene " << index << ": objects " << i << " and " << j
+                << " interpenetrate";
           }
         }
       }
@@ -179,7 +195,8 @@ TEST(TableTopRig, SameSeedSameSceneAndBadOptions) {
   TableTopRigOptions o;
   o.kind = TableTopKind::Mixed;
   const TableTopRig rig(o);
-  const TableTopSample a = rig.render(renderer, 3, 8), b = rig.render(renderer, 3, 8), c = rig.render(renderer, 4, 8);
+  const TableTopSample a = rig.render(renderer, 3, 8), b = rig.render(renderer, 3, 8),
+                       c = rig.render(renderer, 4, 8);
   EXPECT_EQ(a.labels, b.labels);
   EXPECT_EQ(a.toJson(), b.toJson());
   EXPECT_NE(a.labels, c.labels);
@@ -194,12 +211,14 @@ TEST(TableTopRig, DatasetHoldsLabelledPcdsAndItsDescription) {
   o.kind = TableTopKind::Stacked;
   const Json doc = writeTableTopDataset(tmp.path(), o, 2, 4);
   EXPECT_EQ(doc["format"], "mop-tabletop-dataset");
-  for (const char* f : {"stacked0.pcd", "stacked1.pcd", "dataset.json"}) EXPECT_TRUE(fs::exists(tmp.path() + "/" + f)) << f;
+  for (const char* f : {"stacked0.pcd", "stacked1.pcd", "dataset.json"})
+    EXPECT_TRUE(fs::exists(tmp.path() + "/" + f)) << f;
   const io::LabelledCloud c = io::readPcd(tmp.path() + "/stacked1.pcd");
   ASSERT_TRUE(c.hasLabels());
   EXPECT_EQ(c.cloud->width, 640u);
   EXPECT_EQ(c.cloud->height, 480u);
   std::set<std::uint32_t> labels(c.labels.begin(), c.labels.end());
   EXPECT_TRUE(labels.count(0) && labels.count(1) && labels.count(20));
-  EXPECT_EQ(Json::parse(readTextFile(tmp.path() + "/dataset.json"))["scenes"][1]["file"], "stacked1.pcd");
+  EXPECT_EQ(Json::parse(readTextFile(tmp.path() + "/dataset.json"))["scenes"][1]["file"],
+            "stacked1.pcd");
 }

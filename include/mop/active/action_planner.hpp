@@ -45,7 +45,8 @@ struct RasterSearchResult {
 //! Maximises `utility` over `region` by the recursive raster of sec. 3.6. Candidates for which
 //! `utility` returns −∞ (or NaN) are skipped; with none left, `best` is the region's centre and
 //! utility −1e300.
-RasterSearchResult recursiveRasterSearch(const ViewRegion& region, const RasterSearchOptions& options,
+RasterSearchResult recursiveRasterSearch(const ViewRegion& region,
+                                         const RasterSearchOptions& options,
                                          const std::function<double(const Viewpoint&)>& utility);
 
 struct ActionPlannerOptions {
@@ -63,16 +64,16 @@ struct ActionPlannerOptions {
   //! instead of the interpolated views; used while the memory has at most this many keyframes
   //! (it keeps their n × n distances), 0 = never.
   int mixture_prediction_max_keyframes = 0;
-  double alpha = 1.0;  //!< κ for pairs of hypotheses on different objects (Eq. 31)
-  double beta = 0.1;   //!< κ for pairs on the same object (Eq. 31)
+  double alpha = 1.0;              //!< κ for pairs of hypotheses on different objects (Eq. 31)
+  double beta = 0.1;               //!< κ for pairs on the same object (Eq. 31)
   double min_move = deg2rad(5.0);  //!< candidates closer than this to the current view are skipped
   std::uint64_t seed = 7;
   void validate() const;
 };
 
 struct PlannedAction {
-  Viewpoint target;    //!< measured (hand-frame) viewpoint to go to
-  double dtheta = 0;   //!< action a: target − current
+  Viewpoint target;   //!< measured (hand-frame) viewpoint to go to
+  double dtheta = 0;  //!< action a: target − current
   double dphi = 0;
   double utility = 0;  //!< expected information gain (entropy) or spread (variance)
   //! utility of every candidate, for heat maps like Fig. 40/41
@@ -89,8 +90,7 @@ class ActionPlanner {
  private:
   double varianceUtility(const ParticleFilter& f, const std::vector<int>& idx, double dt,
                          double dp) const;
-  double entropyUtility(const ParticleFilter& f, const std::vector<int>& idx, double dt,
-                        double dp);
+  double entropyUtility(const ParticleFilter& f, const std::vector<int>& idx, double dt, double dp);
   double mixtureEntropyUtility(const ParticleFilter& f, const std::vector<int>& idx, double dt,
                                double dp);
   ActionPlannerOptions options_;

@@ -62,7 +62,9 @@ class BoxWorldEnvironment : public InHandEnvironment {
   void moveTo(const Viewpoint& target) override { measured_ = reachable_.clamp(target); }
   ViewRegion reachable() const override { return reachable_; }
   //! The box world's "arm" has two joints that set the measured viewpoint directly: (θ, φ).
-  Eigen::VectorXd joints() const override { return Eigen::Vector2d(measured_.theta, measured_.phi); }
+  Eigen::VectorXd joints() const override {
+    return Eigen::Vector2d(measured_.theta, measured_.phi);
+  }
   void moveJoints(const Eigen::VectorXd& q) override { moveTo({q[0], q[1]}); }
   Eigen::VectorXd jointMin() const override {
     return Eigen::Vector2d(reachable_.theta_min, reachable_.phi_min);

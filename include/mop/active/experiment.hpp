@@ -28,7 +28,7 @@ void parallelWithEnvironments(const EnvironmentFactory& make_env, long n, Progre
                               const std::function<void(InHandEnvironment&, long)>& fn);
 
 struct LearningOptions {
-  int views = 120;                   //!< exploration steps per object
+  int views = 120;  //!< exploration steps per object
   //! Distance of the keyframe feature (the environment's lastKeyframeFeature(), else the
   //! observation) to the last keyframe above which a view becomes a keyframe (sec. 3.2.1). On
   //! the rig's unit-norm Fourier features the median step between exploration views is
@@ -55,7 +55,7 @@ std::vector<Condition> dissertationConditions(int iterations, const ParticleFilt
 //! Reliability of the final decisions: trials grouped by the probability the recogniser gave
 //! its decided object, with the share of them that were right.
 struct ReliabilityBin {
-  double lo = 0, hi = 0;          //!< probability range [lo, hi)
+  double lo = 0, hi = 0;  //!< probability range [lo, hi)
   int trials = 0;
   double mean_probability = 0;  //!< mean probability of the decided object in the bin
   double accuracy = 0;          //!< share of the bin's trials decided right
@@ -71,8 +71,9 @@ struct Calibration {
 
 //! Builds the calibration of final decisions: `probability` of the decided object, its
 //! `entropy` and whether it was `correct`, one entry per trial.
-Calibration calibrationOf(const std::vector<double>& probability, const std::vector<double>& entropy,
-                          const std::vector<bool>& correct, double entropy_threshold = 0.1);
+Calibration calibrationOf(const std::vector<double>& probability,
+                          const std::vector<double>& entropy, const std::vector<bool>& correct,
+                          double entropy_threshold = 0.1);
 
 struct ConditionResult {
   std::string name;
@@ -90,10 +91,11 @@ struct RecognitionExperimentOptions {
   void validate() const;
 };
 
-std::vector<ConditionResult> runRecognitionExperiment(
-    const RecognitionModel& model, const EnvironmentFactory& make_env,
-    const std::vector<Condition>& conditions, const RecognitionExperimentOptions& options,
-    const ProgressOptions& progress = {});
+std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& model,
+                                                      const EnvironmentFactory& make_env,
+                                                      const std::vector<Condition>& conditions,
+                                                      const RecognitionExperimentOptions& options,
+                                                      const ProgressOptions& progress = {});
 
 struct VtmOptions {
   double match_threshold = 0.25;   //!< max distance (Eq. 7) for a keyframe match
@@ -106,8 +108,8 @@ struct VtmOptions {
 };
 
 struct VtmTrialResult {
-  int decision = -1;               //!< object with the highest accumulated score (-1: none)
-  Eigen::VectorXd scores;          //!< Σ V per object (Eq. 10)
+  int decision = -1;       //!< object with the highest accumulated score (-1: none)
+  Eigen::VectorXd scores;  //!< Σ V per object (Eq. 10)
   int verified = 0, failed = 0, steps = 0;
 };
 

@@ -20,7 +20,8 @@ class GaussianSampler {
   double operator()(Rng& rng) const {
     const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(rng.engine()() >> 32));
     const std::uint32_t iz = static_cast<std::uint32_t>(hz) & 127u;
-    if (static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz) < kn_[iz]) return hz * wn_[iz];
+    if (static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz) < kn_[iz])
+      return hz * wn_[iz];
     return tail(rng, hz, iz);
   }
 

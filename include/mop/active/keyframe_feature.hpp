@@ -14,8 +14,8 @@
 namespace mop::active {
 
 struct FourierKeyframeOptions {
-  int size = 32;    //!< side of the resampled object crop [px]
-  int window = 5;   //!< odd: frequencies −w/2 … w/2 per axis are kept (5 × 5 × 3 = 75 values)
+  int size = 32;   //!< side of the resampled object crop [px]
+  int window = 5;  //!< odd: frequencies −w/2 … w/2 per axis are kept (5 × 5 × 3 = 75 values)
   void validate() const;
 };
 

@@ -47,8 +47,8 @@ enum class ObservationModel {
 };
 
 struct ParticleFilterOptions {
-  int particles_per_object = 150;         //!< N/K (sec. 3.6: "150 particles per object")
-  double motion_noise = deg2rad(3.0);     //!< σ of the Gaussian of Eq. (20), per angle [rad]
+  int particles_per_object = 150;      //!< N/K (sec. 3.6: "150 particles per object")
+  double motion_noise = deg2rad(3.0);  //!< σ of the Gaussian of Eq. (20), per angle [rad]
   //! Width σ of the observation model [feature-distance units]; 0 = learned from the object
   //! memory (leave-one-out spread of the keyframes: ViewEstimateMap::mixtureSpread for the
   //! keyframe mixture, ViewEstimateMap::observationSpread for the interpolated view), as the
@@ -117,7 +117,8 @@ class ParticleFilter {
     const ParticleFilter* f_ = nullptr;
     const Eigen::VectorXf* z_ = nullptr;
     std::vector<double> per_keyframe_;  // f(‖F_k − z‖) for the keyframe mixture
-    mutable std::vector<float> per_cell_;  // mixture per grid cell, computed on first use (< 0: not yet)
+    mutable std::vector<float>
+        per_cell_;  // mixture per grid cell, computed on first use (< 0: not yet)
   };
   //! `z` must outlive the evaluator.
   Evaluator evaluator(const Eigen::VectorXf& z) const;

@@ -49,13 +49,13 @@ enum class Recognizer { kParticleFilter, kKnn };
 
 struct TrialOptions {
   Recognizer recognizer = Recognizer::kParticleFilter;
-  bool planned = true;   //!< next-best-view planning; false = random reachable viewpoints
-  bool boosting = false; //!< global appearance clusters (sec. 3.5.3)
-  int iterations = 15;   //!< views after the first one
+  bool planned = true;    //!< next-best-view planning; false = random reachable viewpoints
+  bool boosting = false;  //!< global appearance clusters (sec. 3.5.3)
+  int iterations = 15;    //!< views after the first one
   //! Algorithm 1's stop "until H_t < H_des" [nats]: the trial ends once the entropy falls below
   //! it (the remaining steps repeat the final belief); 0 = always run all iterations.
   double stop_entropy = 0;
-  int knn_k = 3;         //!< neighbours of the kNN baseline (sec. 3.6: 3)
+  int knn_k = 3;  //!< neighbours of the kNN baseline (sec. 3.6: 3)
   //! Keep every view's image and the planner's rated candidates in the steps (for figures).
   bool record_views = false;
   ParticleFilterOptions filter;

@@ -22,20 +22,20 @@ namespace mop::active {
 struct SimEnvironmentOptions {
   //! Grasp offset (rotation about the hand axes) [deg]: the grasp-change study (sec. 3.6.1.2).
   Eigen::Vector3d grasp_rotation_deg = Eigen::Vector3d::Zero();
-  double encoder_noise_deg = 0.5;   //!< Gaussian noise of the reported joints [deg]
-  double pixel_noise_sigma = 2.5;   //!< colour noise per channel [8-bit levels]
+  double encoder_noise_deg = 0.5;  //!< Gaussian noise of the reported joints [deg]
+  double pixel_noise_sigma = 2.5;  //!< colour noise per channel [8-bit levels]
   //! true: the object pixels come from mop::segment (stereo + GMMs + graph cut); false: from
   //! the renderer's ground-truth mask (isolates recognition from segmentation errors).
   bool segment = true;
-  bool stereo = true;               //!< disparity cue of the segmenter (renders the second eye)
+  bool stereo = true;  //!< disparity cue of the segmenter (renders the second eye)
   //! Edge of the expected-object box (sec. 3.1.2) [m]; 0 = from the set: 1.15 × the largest
   //! bounding-box edge of its objects + 2 cm (the robot knows the size limit of what it holds).
   double box_size_m = 0;
   //! The robot predicts its own hand and arm at the encoder readings (InHandRig::selfMask) for
   //! the segmenter's colour models (beyond the dissertation; measured in docs/segment.md).
   bool self_model = true;
-  double inner_box_scale = 0.35;    //!< inner (object-model) box fraction (docs/segment.md)
-  int histogram_bins = 10;          //!< bins per axis a*, b* (10 × 10 = 100, sec. 3.2)
+  double inner_box_scale = 0.35;  //!< inner (object-model) box fraction (docs/segment.md)
+  int histogram_bins = 10;        //!< bins per axis a*, b* (10 × 10 = 100, sec. 3.2)
   //! Observe √h instead of the histogram h: Euclidean distances between observations become
   //! Hellinger distances (≤ √2), which weigh a few percent of mass moved between neighbouring
   //! bins by shading less than the plain difference does (docs/active.md, measured on office8).

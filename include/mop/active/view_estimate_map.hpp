@@ -35,9 +35,9 @@ struct ViewEstimateOptions {
 //! objects. It measures how far a real observation falls from the expected view: sensor and
 //! segmentation noise plus the interpolation error between keyframes.
 struct ObservationSpread {
-  double rms = 0;     //!< √(mean d²) [feature-distance units]
-  double median = 0;  //!< median d
-  int samples = 0;    //!< keyframes used (objects with ≥ 2 keyframes)
+  double rms = 0;                //!< √(mean d²) [feature-distance units]
+  double median = 0;             //!< median d
+  int samples = 0;               //!< keyframes used (objects with ≥ 2 keyframes)
   std::vector<float> distances;  //!< the leave-one-out distances d
   //! Maximum-likelihood scale σ of a Student-t with ν degrees of freedom fitted to the
   //! distances (iteratively reweighted; ν = 0: Gaussian, σ = rms) — the learned width.

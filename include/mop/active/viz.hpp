@@ -14,19 +14,19 @@ namespace mop::active {
 
 //! {"object", "decision", "correct", "recognizer", "planned", "boosting", "views", "steps": [
 //! {"theta_deg", "phi_deg", "decision", "entropy", "probabilities": {name: p}}]}.
-Json trialJson(const TrialResult& r, const std::vector<std::string>& names, const std::string& recognizer,
-               bool planned, bool boosting);
+Json trialJson(const TrialResult& r, const std::vector<std::string>& names,
+               const std::string& recognizer, bool planned, bool boosting);
 
 //! The utility of rated candidates rasterised over `region` (θ down the rows, φ across the
 //! columns, one pixel per `step`), each pixel taking its nearest candidate; NaN where there is
 //! none within 3 steps.
-cv::Mat utilityRaster(const std::vector<std::pair<Viewpoint, double>>& candidates, const ViewRegion& region,
-                      double step = deg2rad(1.0));
+cv::Mat utilityRaster(const std::vector<std::pair<Viewpoint, double>>& candidates,
+                      const ViewRegion& region, double step = deg2rad(1.0));
 
 //! Writes `view_NN.png` per step into `dir` (created): eye view (when recorded), utility heat
 //! map with the current viewpoint (white) and the chosen target (black), and bars of the object
 //! probabilities. Files are written atomically.
-void writeTrialFigures(const std::string& dir, const TrialResult& r, const std::vector<std::string>& names,
-                       const ViewRegion& region);
+void writeTrialFigures(const std::string& dir, const TrialResult& r,
+                       const std::vector<std::string>& names, const ViewRegion& region);
 
 }  // namespace mop::active

@@ -21,9 +21,9 @@ namespace mop::active {
 struct WorldOptions {
   std::string kind = "box";  //!< "box" or "sim"
   // kind = "box"
-  int objects = 24;      //!< boxes; with "sim": at most this many objects of the set
-  int palette = 6;       //!< side colours
-  double noise = 0.01;   //!< observation noise per histogram bin
+  int objects = 24;     //!< boxes; with "sim": at most this many objects of the set
+  int palette = 6;      //!< side colours
+  double noise = 0.01;  //!< observation noise per histogram bin
   // kind = "sim"
   std::string set = "office8";  //!< preset name or mop-object-set JSON file
   bool truth_mask = false;      //!< describe the renderer's mask instead of segmenting
@@ -94,7 +94,8 @@ struct ActiveExperimentResult {
   double likelihood_sigma = 0;  //!< the observation width the filter used
   int trials_per_object = 0, iterations = 0;
   std::vector<ConditionResult> conditions;
-  //! `active.json`: {"format": "mop-active-experiment", "version": 1, ...world, "conditions": [...]}.
+  //! `active.json`: {"format": "mop-active-experiment", "version": 1, ...world, "conditions":
+  //! [...]}.
   Json toJson() const;
 };
 

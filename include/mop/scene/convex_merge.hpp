@@ -16,11 +16,11 @@
 namespace mop::scene {
 
 struct ConvexMergeOptions {
-  bool enabled = false;               //!< off: the dissertation's pipeline (modes = candidates)
-  double connect_radius = 0.018;      //!< bins closer than this are neighbours [m]
-  double normal_radius = 0.025;       //!< PCA neighbourhood of a bin's normal [m]
-  double flat_tolerance_deg = 10.0;   //!< normals closer than this are a flat connection [deg]
-  double min_convex_fraction = 0.5;   //!< merge when this share of boundary pairs is convex
+  bool enabled = false;              //!< off: the dissertation's pipeline (modes = candidates)
+  double connect_radius = 0.018;     //!< bins closer than this are neighbours [m]
+  double normal_radius = 0.025;      //!< PCA neighbourhood of a bin's normal [m]
+  double flat_tolerance_deg = 10.0;  //!< normals closer than this are a flat connection [deg]
+  double min_convex_fraction = 0.5;  //!< merge when this share of boundary pairs is convex
   //! Colour cue (when bin colours are given and this is > 0): a concave boundary pair whose
   //! colours differ by less than this (Euclidean RGB distance, 0-441) still votes for merging
   //! (one object's concave parts, e.g. the inside of a bowl, share its colour).

@@ -30,9 +30,9 @@ struct EvaluateSegmentationOptions {
 
 //! One method on one cloud.
 struct CloudEvaluation {
-  std::string file;    //!< file name (no directory)
-  std::string subset;  //!< sceneSubset(file)
-  SegmentationScore score;            //!< score.ms = segmentation wall time [ms]
+  std::string file;                                 //!< file name (no directory)
+  std::string subset;                               //!< sceneSubset(file)
+  SegmentationScore score;                          //!< score.ms = segmentation wall time [ms]
   std::optional<std::vector<ObjectMatch>> details;  //!< when EvaluateSegmentationOptions::details
 };
 

@@ -15,10 +15,10 @@ namespace mop::scene {
 
 struct FootprintSplitOptions {
   bool enabled = false;
-  double cell = 0.01;           //!< raster of the footprint [m]
+  double cell = 0.01;               //!< raster of the footprint [m]
   double min_defect_depth = 0.015;  //!< both defects at least this deep [m]
-  double max_solidity = 0.92;   //!< only footprints whose area / hull area is below this
-  int min_part_bins = 20;       //!< both parts at least this many bins
+  double max_solidity = 0.92;       //!< only footprints whose area / hull area is below this
+  int min_part_bins = 20;           //!< both parts at least this many bins
   //! Also cut across the footprint's major axis where its width (slices of `cell`) falls below
   //! this share of the widest slice on either side (0 = off): two touching cans, whose discs
   //! meet at a point that the raster closes.
@@ -30,6 +30,7 @@ struct FootprintSplitOptions {
 //! New cluster label for every bin (labels of unsplit clusters are kept; split-off parts get new
 //! labels after the largest existing one). `centres_in_table`: bin centres, table frame [m].
 std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& centres_in_table,
-                                       const std::vector<int>& bin_labels, const FootprintSplitOptions& options);
+                                       const std::vector<int>& bin_labels,
+                                       const FootprintSplitOptions& options);
 
 }  // namespace mop::scene

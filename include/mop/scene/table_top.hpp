@@ -25,13 +25,13 @@ namespace mop::scene {
 //! projected on the table, y away from the camera along the table, z up). Its centre on the
 //! table is the table frame's origin (the centroid of the plane inliers) plus `center`.
 struct RegionOfInterest {
-  double size_x = 1.0;       //!< extent along table x [m] (sec. 2.6.4: 100 cm)
-  double size_y = 1.2;       //!< extent along table y [m] (sec. 2.6.4: 120 cm)
+  double size_x = 1.0;  //!< extent along table x [m] (sec. 2.6.4: 100 cm)
+  double size_y = 1.2;  //!< extent along table y [m] (sec. 2.6.4: 120 cm)
   //! Points closer to the plane than this are the table [m]. The dissertation gives no value;
   //! 5 mm keeps the low parts of objects (a bowl's inner bottom, the visible feet of occluded
   //! objects) and is better than 1 cm on every mOSD subset (docs/scene.md).
   double min_height = 0.005;
-  double max_height = 0.5;   //!< points higher above the table are ignored [m]
+  double max_height = 0.5;  //!< points higher above the table are ignored [m]
   Eigen::Vector2d center = Eigen::Vector2d::Zero();  //!< offset of the box centre on the table [m]
 
   void validate() const;
@@ -94,7 +94,7 @@ Json toJson(const TableTopOptions& o);
 
 //! One object candidate (a mean-shift mode and the points assigned to it).
 struct SceneCandidate {
-  std::vector<int> indices;  //!< into the input cloud
+  std::vector<int> indices;                            //!< into the input cloud
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  //!< mean of the points, camera frame [m]
   Eigen::Vector3d mode = Eigen::Vector3d::Zero();      //!< mean-shift mode, camera frame [m]
   Eigen::AlignedBox3d box_in_table;  //!< axis-aligned bounds in table coordinates [m]

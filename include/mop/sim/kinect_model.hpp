@@ -29,9 +29,9 @@
 namespace mop::sim {
 
 struct KinectOptions {
-  Intrinsics intrinsics;  //!< the colour (registered) camera: 640 × 480, fx = fy = 525 px
-  double baseline_m = 0.075;          //!< IR camera – projector distance [m]
-  double disparity_step_px = 0.125;   //!< reported disparity resolution (1/8 px) [px]
+  Intrinsics intrinsics;      //!< the colour (registered) camera: 640 × 480, fx = fy = 525 px
+  double baseline_m = 0.075;  //!< IR camera – projector distance [m]
+  double disparity_step_px = 0.125;  //!< reported disparity resolution (1/8 px) [px]
   //! σ of the disparity before quantisation [px]; chosen so that the residual of the floor
   //! plane at 1.2-1.8 m matches the real frames (docs/sim.md).
   double disparity_noise_px = 0.045;
@@ -43,13 +43,14 @@ struct KinectOptions {
   //! (docs/sim.md, "Kinect model").
   double projector_x_m = -0.03;
   double ir_camera_x_m = 0.0;
-  double min_range_m = 0.5;   //!< nearer surfaces give no depth [m]
-  double max_range_m = 5.0;   //!< farther surfaces give no depth [m]
+  double min_range_m = 0.5;          //!< nearer surfaces give no depth [m]
+  double max_range_m = 5.0;          //!< farther surfaces give no depth [m]
   double min_ir_reflectance = 0.06;  //!< darker surfaces (infrared) return nothing
   double min_opacity = 0.9;          //!< less opaque surfaces return nothing
   double max_incidence_deg = 80.0;   //!< more grazing views return nothing [deg]
-  double specular_lobe_deg = 15.0;   //!< specular surfaces return only within this of normal incidence [deg]
-  double min_specularity = 0.5;      //!< tof_specularity from which a surface counts as specular
+  double specular_lobe_deg =
+      15.0;  //!< specular surfaces return only within this of normal incidence [deg]
+  double min_specularity = 0.5;  //!< tof_specularity from which a surface counts as specular
   //! Probability that a pixel next to a depth edge (a jump > edge_jump_m to a 4-neighbour) is
   //! missing.
   double edge_dropout = 0.3;
@@ -64,9 +65,9 @@ struct KinectOptions {
 };
 
 struct KinectImage {
-  cv::Mat color;      //!< CV_8UC3 BGR, registered with depth
-  cv::Mat depth;      //!< CV_32FC1 z [m], 0 = missing
-  cv::Mat object_id;  //!< CV_32SC1 rendered ids (ground truth, also where depth is missing)
+  cv::Mat color;        //!< CV_8UC3 BGR, registered with depth
+  cv::Mat depth;        //!< CV_32FC1 z [m], 0 = missing
+  cv::Mat object_id;    //!< CV_32SC1 rendered ids (ground truth, also where depth is missing)
   cv::Mat ideal_depth;  //!< CV_32FC1 the rendered, noise-free depth [m] (0 = no surface)
 };
 
@@ -76,10 +77,11 @@ class KinectSensor {
   explicit KinectSensor(const KinectOptions& options = {});
   const KinectOptions& options() const { return options_; }
   //! The colour camera at pose T_camera_in_world.
-  PinholeCamera camera(const Eigen::Isometry3d& T_camera_in_world = Eigen::Isometry3d::Identity()) const;
+  PinholeCamera camera(
+      const Eigen::Isometry3d& T_camera_in_world = Eigen::Isometry3d::Identity()) const;
   //! Renders colour, depth, ids and surface attributes and simulates the sensor (seeded).
-  KinectImage render(Renderer& renderer, const Scene& scene, const Eigen::Isometry3d& T_camera_in_world,
-                     std::uint64_t seed) const;
+  KinectImage render(Renderer& renderer, const Scene& scene,
+                     const Eigen::Isometry3d& T_camera_in_world, std::uint64_t seed) const;
   //! Simulates the sensor on a rendering with depth and surface outputs at the camera's size.
   KinectImage simulate(const RenderResult& rendered, std::uint64_t seed) const;
 

@@ -36,7 +36,7 @@ struct TableTopRigOptions {
   KinectOptions kinect;
   bool ideal_sensor = false;  //!< true: rendered depth as is (no noise, no missing returns)
   double camera_distance_min_m = 0.75, camera_distance_max_m = 1.1;  //!< to the look-at point [m]
-  double elevation_min_deg = 35, elevation_max_deg = 55;            //!< above the table [deg]
+  double elevation_min_deg = 35, elevation_max_deg = 55;             //!< above the table [deg]
   double azimuth_max_deg = 20;  //!< camera turned about the table normal by up to ± this [deg]
   double table_size_x_m = 1.2, table_size_y_m = 0.9;  //!< table top [m]
   double table_height_m = 0.74;                       //!< above the floor [m]
@@ -51,21 +51,21 @@ struct TableTopRigOptions {
 //! One object in a generated scene.
 struct PlacedObject {
   std::string name;
-  std::string shape;  //!< "box", "cylinder", "bowl", "cup" or "other"
+  std::string shape;        //!< "box", "cylinder", "bowl", "cup" or "other"
   std::uint32_t label = 0;  //!< mOSD label: 20 + 10·k
   Eigen::Isometry3d T_model_in_world = Eigen::Isometry3d::Identity();  //!< table top at world z = 0
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  //!< model bounds [m]
-  int on_top_of = -1;  //!< index of the object it rests on (-1: the table)
-  int touching = -1;   //!< index of an object it was placed against (-1: none)
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();                      //!< model bounds [m]
+  int on_top_of = -1;      //!< index of the object it rests on (-1: the table)
+  int touching = -1;       //!< index of an object it was placed against (-1: none)
   std::size_t points = 0;  //!< labelled points in the cloud
 };
 
 struct TableTopSample {
-  CloudXYZRGBA::Ptr cloud;  //!< organized 640 × 480, camera frame, NaN = invalid
+  CloudXYZRGBA::Ptr cloud;            //!< organized 640 × 480, camera frame, NaN = invalid
   std::vector<std::uint32_t> labels;  //!< mOSD labels, one per point
   std::vector<PlacedObject> objects;
-  PinholeCamera camera;       //!< colour (= registered depth) camera, pose in the world
-  KinectImage image;          //!< the sensor's images (ids: 1 table, 2 floor/wall, 10 + k objects)
+  PinholeCamera camera;  //!< colour (= registered depth) camera, pose in the world
+  KinectImage image;     //!< the sensor's images (ids: 1 table, 2 floor/wall, 10 + k objects)
   //! {"objects": [{"name", "shape", "label", "size", "on_top_of", "touching", "points"}],
   //!  "camera": {"T_camera_in_world"}}
   Json toJson() const;
@@ -75,8 +75,8 @@ struct TableTopSample {
 struct ArrangedObject {
   Json object;  //!< object-set element (docs/formats.md "Object sets")
   Eigen::Isometry3d T_model_in_world = Eigen::Isometry3d::Identity();  //!< table top at world z = 0
-  int on_top_of = -1;  //!< recorded in PlacedObject
-  int touching = -1;   //!< recorded in PlacedObject
+  int on_top_of = -1;                                                  //!< recorded in PlacedObject
+  int touching = -1;                                                   //!< recorded in PlacedObject
 };
 
 //! What a scene is made of, before rendering.
@@ -93,7 +93,8 @@ class TableTopRig {
   //! The objects and camera of scene `index` (seeded), following the options' kind.
   TableTopArrangement arrange(int index, std::uint64_t seed) const;
   //! Renders an arrangement (the table, floor, wall and lights drawn from `seed`), labelled.
-  TableTopSample render(Renderer& renderer, const TableTopArrangement& arrangement, std::uint64_t seed) const;
+  TableTopSample render(Renderer& renderer, const TableTopArrangement& arrangement,
+                        std::uint64_t seed) const;
   //! render(renderer, arrange(index, seed), seed + index).
   TableTopSample render(Renderer& renderer, int index, std::uint64_t seed) const;
   //! The camera pose of the rig's random draw for a look-at point on the table: distance,
