@@ -7,8 +7,12 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
 
 #include "cli.hpp"
+#include "mop/classify/scene_labels.hpp"
 #include "mop/core/error.hpp"
 #include "mop/io/kinect.hpp"
 #include "mop/io/pcd.hpp"
@@ -28,8 +32,12 @@ double threadCpuMs() {
 }
 
 //! A PCD cloud or a Kinect frame (its .xml, stem or a TIFF of it) as an organized cloud.
-CloudXYZRGBA loadBenchCloud(const std::string& path) {
-  if (fs::path(path).extension() != ".pcd") return *toOrganizedCloud(io::readKinectFrame(path));
+CloudXYZRGBA loadBenchCloud(const std::string& path, std::optional<PinholeCamera>* camera) {
+  if (fs::path(path).extension() != ".pcd") {
+    const RgbdFrame f = io::readKinectFrame(path);
+    *camera = f.camera;
+    return *toOrganizedCloud(f);
+  }
   return *io::readPcdXYZRGBA(path);
 }
 
@@ -59,6 +67,50 @@ Json timePerCloud(const std::vector<CloudXYZRGBA>& clouds, int repetitions, F&& 
   return {{"ms_per_cloud", cpu / n}, {"wall_ms_per_cloud", wall / n}, {"ms_per_cloud_each", per}};
 }
 
+//! The whole pipeline (segmentation, camera, candidate views, descriptors, classification) per
+//! cloud on one OpenMP thread: the median over `repetitions` of each stage's wall time and of the
+//! total, averaged over the clouds.
+Json timePipeline(const std::vector<CloudXYZRGBA>& clouds,
+                  const std::vector<std::optional<PinholeCamera>>& cameras,
+                  const classify::ViewClassifier& classifier, int repetitions) {
+  const scene::TableTopOptions defaults;
+  std::map<std::string, double> stages;
+  double total = 0, cpu_total = 0;
+  Json per = Json::array();
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    const auto run = [&]() {
+      return classify::runScenePipeline(clouds[i], cameras[i], defaults, &classifier,
+                                        defaults.plane.seed, 1);
+    };
+    const auto warm = run();
+    std::map<std::string, std::vector<double>> samples;
+    std::vector<double> totals, cpus;
+    for (int r = 0; r < repetitions; ++r) {
+      const double c0 = threadCpuMs();
+      const auto res = run();
+      cpus.push_back(threadCpuMs() - c0);
+      totals.push_back(res.total_ms);
+      for (const auto& [name, ms] : res.stage_ms) samples[name].push_back(ms);
+    }
+    const auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      return v[v.size() / 2];
+    };
+    for (auto& [name, v] : samples) stages[name] += median(v) / static_cast<double>(clouds.size());
+    total += median(totals) / static_cast<double>(clouds.size());
+    cpu_total += median(cpus) / static_cast<double>(clouds.size());
+    per.push_back({{"total_ms", median(totals)}, {"candidates", warm.scene.candidates.size()}});
+  }
+  Json st = Json::object();
+  for (const auto& [name, ms] : stages) st[name] = ms;
+  return {{"total_ms", total},
+          {"cpu_ms", cpu_total},
+          {"stages", st},
+          {"threads", 1},
+          {"model", ""},
+          {"per_cloud", per}};
+}
+
 }  // namespace
 
 void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
@@ -71,6 +123,7 @@ void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
     std::vector<std::string> clouds;
     std::string data = "../shared/data";
     int repetitions = 5;
+    std::string model;
     bool json = false;
   };
   auto a = std::make_shared<Args>();
@@ -82,8 +135,14 @@ void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
       ->capture_default_str();
   cmd->add_option("--repetitions", a->repetitions, "timed runs per cloud and method")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--model", a->model,
+                  "also time the whole pipeline with this classifier model (mop train) on one "
+                  "thread: segmentation, candidate views, descriptors, classification");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
   cmd->callback([a]() {
+    // The model first: a bad model is reported before any work.
+    std::unique_ptr<classify::ViewClassifier> classifier;
+    if (!a->model.empty()) classifier = std::make_unique<classify::ViewClassifier>(a->model);
     std::vector<std::string> paths = a->clouds;
     if (paths.empty()) {
       const std::string& data = a->data;
@@ -92,8 +151,11 @@ void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
       paths.push_back(data + "/kinect-frames/frame_20121214T142255.814212.xml");
     }
     std::vector<CloudXYZRGBA> clouds;
+    std::vector<std::optional<PinholeCamera>> cameras;
     for (const auto& p : paths) {
-      clouds.push_back(loadBenchCloud(p));
+      std::optional<PinholeCamera> cam;
+      clouds.push_back(loadBenchCloud(p, &cam));
+      cameras.push_back(cam);
       if (clouds.back().width != 640 || clouds.back().height != 480)
         throw DataError(p + ": not an organized 640 x 480 cloud");
     }
@@ -113,6 +175,11 @@ void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
            timePerCloud(clouds, a->repetitions,
                         [](const CloudXYZRGBA& c) { return scene::pclLccpSegmentation(c); })}}},
         {"options", scene::toJson(defaults)}};
+    if (classifier) {
+      doc["pipeline"] = timePipeline(clouds, cameras, *classifier, a->repetitions);
+      doc["pipeline"]["model"] = a->model;
+      doc["pipeline"]["mode"] = classifier->mode();
+    }
     if (a->json) {
       printJson(doc);
       return;
@@ -121,6 +188,12 @@ void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
               << doc["ours"]["ms_per_cloud"].get<double>() << "\n  pcl_euclidean "
               << doc["peers"]["pcl_euclidean"]["ms_per_cloud"].get<double>() << "\n  pcl_lccp      "
               << doc["peers"]["pcl_lccp"]["ms_per_cloud"].get<double>() << "\n";
+    if (classifier) {
+      std::cout << "whole pipeline with " << a->model << " (one thread, wall ms per cloud): "
+                << doc["pipeline"]["total_ms"].get<double>() << "\n";
+      for (const auto& [name, ms] : doc["pipeline"]["stages"].items())
+        std::cout << "  " << name << " " << ms.get<double>() << "\n";
+    }
   });
 }
 

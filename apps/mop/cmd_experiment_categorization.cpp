@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -105,7 +106,8 @@ std::vector<RealView> readRealMosd(const std::string& dir,
 //! object; the "real" summary block plus per-view predictions.
 Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
                  const std::map<std::string, std::vector<std::string>>& real_classes,
-                 const classify::ProtocolOptions& po, const GlobalOptions& g) {
+                 const classify::ProtocolOptions& po, const GlobalOptions& g,
+                 const classify::FeatureTable* peers) {
   std::vector<std::string> classes;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.is_directory()) classes.push_back(e.path().filename().string());
@@ -164,6 +166,18 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
   const classify::CompositeClassifier cc =
       classify::CompositeClassifier::train(ts, modality, modes, po.bank, po.fusion, &progress);
   progress.finish();
+  // The ESF + SVM peer on the same synthetic views (when peer features are given).
+  std::unique_ptr<classify::SvmBank> esf_bank;
+  std::vector<features::DescriptorInstance> esf_desc;
+  if (peers && peers->columnIndex(classify::kPeerEsf) >= 0) {
+    classify::PeerOptions peer_options;
+    peer_options.svm = po.bank;
+    esf_bank = std::make_unique<classify::SvmBank>(
+        classify::trainEsfSvm(*peers, classify::peerRows(table, *peers, views), ts.labels,
+                              ts.groups, classes, peer_options, po.seed));
+    esf_desc.push_back(classify::pclEsfDescriptor());
+  }
+  learn::ConfusionMatrix esf_cm(static_cast<int>(classes.size()));
 
   // The descriptors of the feature table's configuration, for the real views.
   const auto registry = features::builtinRegistry();
@@ -174,6 +188,7 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
   std::map<std::string, learn::ConfusionMatrix> cm;
   for (const auto& [m, names] : modes) cm.emplace(m, learn::ConfusionMatrix(n));
   Json predictions = Json::array();
+  std::vector<std::vector<std::vector<float>>> real_rows(table.columns.size());  // for the gap
   Progress vp("categorization: real-mOSD views", real.size(), g.progress());
   for (const auto& rv : real) {
     const std::vector<cv::Mat> values = features::computeDescriptors(rv.view, desc);
@@ -185,6 +200,7 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
       else
         vec[k].assign(values[k].ptr<float>(0), values[k].ptr<float>(0) + values[k].cols);
       raw.push_back(vec[k].data());
+      real_rows[k].push_back(vec[k]);
     }
     Json pj = {{"view", rv.key}, {"truth", classes[static_cast<std::size_t>(rv.label)]}};
     const auto svm = cc.bankDecisions(raw);
@@ -192,6 +208,12 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
       const classify::Prediction p = cc.fuse(m, svm);
       cm.at(m).add(rv.label, p.label);
       pj[m] = {{"label", classes[static_cast<std::size_t>(p.label)]}, {"confidence", p.confidence}};
+    }
+    if (esf_bank) {
+      const cv::Mat esf = features::computeDescriptors(rv.view, esf_desc).at(0);
+      const int l = classify::esfSvmPredict(*esf_bank, esf.ptr<float>(0));
+      esf_cm.add(rv.label, l);
+      pj["pcl_esf_svm"] = {{"label", classes[static_cast<std::size_t>(l)]}};
     }
     predictions.push_back(pj);
     vp.advance();
@@ -209,7 +231,34 @@ Json runRealMosd(const classify::FeatureTable& table, const std::string& dir,
   const std::string main_mode = modes.count("2d+3d") ? "2d+3d" : "3d";
   Json training = Json::object();
   for (const auto& [cls, cats] : real_classes) training[cls] = cats;
+  // The domain gap per descriptor, without labels: MMD² between the synthetic training vectors
+  // and the real segments' vectors (the layer-1 inputs).
+  Json gap = Json::object();
+  double gap_mean = 0;
+  for (std::size_t k = 0; k < table.columns.size(); ++k) {
+    if (real_rows[k].size() < 2) continue;
+    Eigen::MatrixXf rm(static_cast<Eigen::Index>(real_rows[k].size()),
+                       static_cast<Eigen::Index>(real_rows[k][0].size()));
+    for (std::size_t i = 0; i < real_rows[k].size(); ++i)
+      for (std::size_t j = 0; j < real_rows[k][i].size(); ++j)
+        rm(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = real_rows[k][i][j];
+    const learn::Mmd m = learn::maximumMeanDiscrepancy(ts.features[k], rm);
+    gap[table.columns[k].name] = {{"mmd2", m.mmd2}, {"sigma", m.sigma}};
+    gap_mean += m.mmd2 / static_cast<double>(table.columns.size());
+  }
+  Json peer_json = Json::object();
+  if (esf_bank) {
+    Json pc = Json::object();
+    const auto acc = esf_cm.perClassAccuracy();
+    for (int k = 0; k < n; ++k)
+      pc[classes[static_cast<std::size_t>(k)]] = acc[static_cast<std::size_t>(k)];
+    peer_json["pcl_esf_svm"] = {{"accuracy", esf_cm.normalizedAccuracy()},
+                                {"per_class", pc},
+                                {"confusion", esf_cm.toJson(classes)}};
+  }
   return {{"accuracy", mj[main_mode]["accuracy"]},
+          {"peers", peer_json},
+          {"domain_gap", {{"descriptors", gap}, {"mean_mmd2", gap_mean}}},
           {"per_class", mj[main_mode]["per_class"]},
           {"views", real.size()},
           {"mode", main_mode},
@@ -422,7 +471,8 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       cp.finish();
     }
     Json real;
-    if (!a->real_mosd.empty()) real = runRealMosd(table, a->real_mosd, real_classes, po, g);
+    if (!a->real_mosd.empty()) real = runRealMosd(table, a->real_mosd, real_classes, po, g,
+                                                 peer_feat.empty() ? nullptr : &peers);
 
     // Everything is computed: write the outputs.
     Json full = rep.toJson();
@@ -473,7 +523,12 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       summary["real"] = {{"accuracy", real["accuracy"]},
                          {"per_class", real["per_class"]},
                          {"views", real["views"]},
-                         {"mode", real["mode"]}};
+                         {"mode", real["mode"]},
+                         {"peers", real["peers"]},
+                         {"domain_gap", real["domain_gap"]}};
+    if (!real.is_null())
+      for (const auto& [m, mj] : real["modes"].items())
+        summary["real"]["modes"][m] = {{"accuracy", mj["accuracy"]}, {"per_class", mj["per_class"]}};
     summary["splits"] = rep.splits;
     summary["classes"] = rep.class_names;
     summary["excluded_classes"] = rep.excluded_classes;

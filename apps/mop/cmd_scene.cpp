@@ -14,6 +14,7 @@
 
 #include "cli.hpp"
 #include "mop/classify/model_file.hpp"
+#include "mop/classify/scene_labels.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/features/extraction.hpp"
@@ -61,55 +62,14 @@ SceneInput loadSceneInput(const std::string& path) {
   return in;
 }
 
-// Labels candidates with a classifier model (mop train): every candidate becomes an object view
-// (colour crop, mask, organized points, camera), the model's descriptors of the chosen mode are
-// computed on it with the options recorded in the model, bag-of-words descriptors quantised
-// with the model's vocabularies, and the composite classifier gives label and confidence.
-struct CandidateClassifier {
-  classify::ModelFile model;
-  std::string mode;
-  std::vector<int> used;                                  // model columns the mode reads
-  std::vector<features::DescriptorInstance> descriptors;  // one per used column
-
-  CandidateClassifier(const std::string& path, const std::string& mode_name)
-      : model(classify::loadModel(path)) {
-    mode = mode_name.empty() ? model.classifier.defaultMode() : mode_name;
-    if (!model.classifier.hasMode(mode))
-      throw UsageError("--mode " + mode + ": not in the model " + path);
-    used = model.classifier.modes().at(mode).descriptors();
-    const features::DescriptorRegistry registry = features::builtinRegistry();
-    for (int k : used) {
-      const auto& col = model.columns.at(static_cast<std::size_t>(k));
-      descriptors.push_back(registry.create(col.name, col.options));
-    }
-  }
-
-  classify::Prediction classify(const scene::CandidateView& v, std::uint64_t seed) const {
-    features::ObjectView ov;
-    ov.color = v.frame.color;
-    ov.mask = v.frame.mask;
-    ov.points = v.points;
-    ov.camera = v.frame.camera;
-    ov.seed = seed;
-    const std::vector<cv::Mat> values = features::computeDescriptors(ov, descriptors);
-    std::vector<std::vector<float>> vec(model.columns.size());
-    std::vector<const float*> raw(model.columns.size(), nullptr);
-    for (std::size_t j = 0; j < used.size(); ++j) {
-      const auto k = static_cast<std::size_t>(used[j]);
-      if (model.columns[k].bow) {
-        vec[k] = model.vocabularies[k].histogram(values[j]);
-      } else {
-        const cv::Mat row = values[j].reshape(1, 1);
-        vec[k].assign(row.ptr<float>(0), row.ptr<float>(0) + row.cols);
-      }
-      raw[k] = vec[k].data();
-    }
-    return model.classifier.predict(mode, raw);
-  }
-  const std::string& className(int label) const {
-    return model.classifier.bank().classNames().at(static_cast<std::size_t>(label));
-  }
-};
+// The model of --model, with the mode checked before any work.
+std::unique_ptr<classify::ViewClassifier> loadSceneClassifier(const std::string& path,
+                                                              const std::string& mode) {
+  classify::ModelFile m = classify::loadModel(path);
+  if (!mode.empty() && !m.classifier.hasMode(mode))
+    throw UsageError("--mode " + mode + ": not in the model " + path);
+  return std::make_unique<classify::ViewClassifier>(std::move(m), mode);
+}
 
 // Options shared by `scene` and `eval-seg`.
 void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, bool& plain) {
@@ -225,9 +185,6 @@ TableTopOptions finalSceneOptions(const CLI::App* cmd, TableTopOptions o, const 
   return o;
 }
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 Json vec3(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
@@ -238,33 +195,43 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               const std::string& model_path, const std::string& mode) {
   o.validate();
   // The model first: a bad model is reported before any work or output.
-  std::unique_ptr<CandidateClassifier> classifier;
-  if (!model_path.empty()) classifier = std::make_unique<CandidateClassifier>(model_path, mode);
+  std::unique_ptr<classify::ViewClassifier> classifier;
+  if (!model_path.empty()) classifier = loadSceneClassifier(model_path, mode);
   SceneInput in = loadSceneInput(path);
-  const auto t0 = std::chrono::steady_clock::now();
-  const scene::TableTopScene s = scene::segmentTableTop(in.cloud, o);
-  const double ms = msSince(t0);
-  if (!s.message.empty()) std::cerr << "mop scene: " << path << ": " << s.message << "\n";
   const bool organized = in.cloud.height > 1;
-  if ((classifier || !out.empty()) && organized && !in.camera && !s.candidates.empty())
-    in.camera = scene::estimateCamera(in.cloud);
   if (classifier && !organized)
     throw DataError(path + ": unorganized cloud: candidates cannot become image views to classify");
+  const classify::ScenePipelineResult run =
+      classify::runScenePipeline(in.cloud, in.camera, o, classifier.get(), o.plane.seed);
+  const scene::TableTopScene& s = run.scene;
+  const double ms = run.scene.plane_ms + run.scene.roi_ms + run.scene.cluster_ms +
+                    run.scene.candidates_ms;
+  if (!s.message.empty()) std::cerr << "mop scene: " << path << ": " << s.message << "\n";
+  if (run.camera) in.camera = run.camera;
+  if (!out.empty() && organized && !in.camera && !s.candidates.empty())
+    in.camera = scene::estimateCamera(in.cloud);
 
   // Labels (Fig. 23: "class (confidence)").
   std::vector<scene::CandidateLabel> labels;
   std::vector<Json> label_json(s.candidates.size(), Json(nullptr));
-  std::vector<Json> conf_json(s.candidates.size(), Json(nullptr)), scores_json(s.candidates.size());
+  std::vector<Json> conf_json(s.candidates.size(), Json(nullptr)), scores_json(s.candidates.size()),
+      prob_json(s.candidates.size());
   double classify_ms = 0;
+  Json classify_stages = Json::object();
   if (classifier) {
-    const auto tc = std::chrono::steady_clock::now();
+    const classify::CandidateLabels& cl = run.labels;
+    classify_ms = run.stage_ms.at("camera") + cl.views_ms + cl.descriptors_ms + cl.classify_ms;
+    classify_stages = {{"camera", run.stage_ms.at("camera")},
+                       {"views", cl.views_ms},
+                       {"descriptors", cl.descriptors_ms},
+                       {"classify", cl.classify_ms}};
     for (std::size_t k = 0; k < s.candidates.size(); ++k) {
-      const scene::CandidateView v =
-          scene::makeCandidateView(in.cloud, *in.camera, s.candidates[k]);
-      const classify::Prediction p = classifier->classify(v, o.plane.seed + k);
+      const classify::Prediction& p = cl.predictions[k];
       const std::string& name = classifier->className(p.label);
       std::ostringstream text;
-      text << name << " (" << std::fixed << std::setprecision(2) << p.confidence << ")";
+      // The label's calibrated probability (Fig. 23 shows "class (confidence)").
+      text << name << " (" << std::fixed << std::setprecision(2)
+           << p.probabilities.at(static_cast<std::size_t>(p.label)) << ")";
       labels.push_back({text.str()});
       label_json[k] = name;
       conf_json[k] = p.confidence;
@@ -272,8 +239,11 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
       for (std::size_t c = 0; c < p.scores.size(); ++c)
         sc[classifier->className(static_cast<int>(c))] = p.scores[c];
       scores_json[k] = sc;
+      Json pr = Json::object();
+      for (std::size_t c = 0; c < p.probabilities.size(); ++c)
+        pr[classifier->className(static_cast<int>(c))] = p.probabilities[c];
+      prob_json[k] = pr;
     }
-    classify_ms = msSince(tc);
   }
 
   Json cands = Json::array();
@@ -289,7 +259,10 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               {"box_corners", box},
               {"label", label_json[cands.size()]},
               {"confidence", conf_json[cands.size()]}};
-    if (classifier) j["scores"] = scores_json[cands.size()];
+    if (classifier) {
+      j["scores"] = scores_json[cands.size()];
+      j["probabilities"] = prob_json[cands.size()];
+    }
     if (!c.image_box.empty())
       j["image_box"] = {c.image_box.x, c.image_box.y, c.image_box.width, c.image_box.height};
     cands.push_back(j);
@@ -314,8 +287,9 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               {"options", scene::toJson(o)}};
   if (classifier) {
     doc["model"] = model_path;
-    doc["mode"] = classifier->mode;
+    doc["mode"] = classifier->mode();
     doc["classify_ms"] = classify_ms;
+    doc["classify_stage_ms"] = classify_stages;
   }
 
   if (!out.empty()) {

@@ -3,7 +3,9 @@
 // This file owns the shared `synth` command and its `turntable` part; the in-hand rig adds its
 // own `inhand` sub-subcommand to synthCommand(app) from its own file.
 
+#include <algorithm>
 #include <filesystem>
+#include <set>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,6 +17,7 @@
 #include "mop/io/image.hpp"
 #include "mop/sim/household.hpp"
 #include "mop/sim/object_set.hpp"
+#include "mop/sim/tabletop.hpp"
 #include "mop/sim/turntable.hpp"
 
 namespace mop::cli {
@@ -44,6 +47,9 @@ struct TurntableArgs {
   std::string dump_set;
   std::string contact_sheet;
   int sheet_instances = 3;
+  std::string sensor = "tof";
+  std::string randomize;
+  std::string categories;
   bool json = false;
 };
 
@@ -103,8 +109,10 @@ void writeContactSheet(const std::string& dataset, const std::string& png, int k
           .copyTo(row(cv::Rect(label_w + 2 * col * tile, 0, tile, tile)));
       if (!v.depth.empty()) {
         const cv::Mat& d = v.depth.begin()->second;
-        const cv::Mat dmask = v.mask.count(v.depth.begin()->first)
-                                  ? v.mask.at(v.depth.begin()->first)
+        // The depth sensor's mask; a registered depth image (Kinect) shares the colour mask.
+        const cv::Mat dmask = v.mask.count(v.depth.begin()->first) ? v.mask.at(v.depth.begin()->first)
+                              : (!cmask.empty() && cmask.size() == d.size())
+                                  ? cmask
                                   : cv::Mat(d.size(), CV_8U, cv::Scalar(255));
         tileAround(colorizeDepth(d, dmask), dmask, tile)
             .copyTo(row(cv::Rect(label_w + (2 * col + 1) * tile, 0, tile, tile)));
@@ -141,20 +149,46 @@ void runTurntable(const TurntableArgs& a, const GlobalOptions& g) {
   Json doc;
   std::string base_dir;
   if (!a.preset.empty()) {
-    if (a.preset != "mpi-ipa")
-      throw UsageError("synth turntable: unknown --preset '" + a.preset + "' (known: mpi-ipa)");
-    doc = sim::mpiIpaObjectSet(a.instances, a.seed);
+    if (a.preset == "mpi-ipa")
+      doc = sim::mpiIpaObjectSet(a.instances, a.seed);
+    else if (a.preset == "shapes")
+      doc = sim::primitiveShapeObjectSet(a.instances > 0 ? a.instances : 20, a.seed);
+    else
+      throw UsageError("synth turntable: unknown --preset '" + a.preset +
+                       "' (known: mpi-ipa, shapes)");
   } else {
     doc = capInstances(readJsonFile(a.set_file), a.instances);
     base_dir = std::filesystem::path(a.set_file).parent_path().string();
     sim::objectSetFromJson(doc, a.set_file, base_dir);  // validate before any output
   }
+  if (!a.categories.empty()) {
+    // Only the listed categories (every one must exist), in document order.
+    const std::vector<std::string> wanted = splitList(a.categories);
+    Json kept = Json::array();
+    std::set<std::string> found;
+    for (const auto& o : doc["objects"]) {
+      const std::string c = o.value("category", o.value("name", std::string()));
+      if (std::find(wanted.begin(), wanted.end(), c) != wanted.end()) {
+        kept.push_back(o);
+        found.insert(c);
+      }
+    }
+    for (const auto& w : wanted)
+      if (!found.count(w)) throw UsageError("synth turntable: --categories: no category '" + w + "'");
+    doc["objects"] = kept;
+  }
+  sim::TurntableRigOptions rig;
+  rig.views = a.views;
+  rig.scale = a.scale;
+  try {
+    rig.sensor = sim::parseTurntableSensor(a.sensor);
+    rig.randomize = sim::parseTurntableRandomization(a.randomize);
+  } catch (const InvalidArgument& e) {
+    throw UsageError(std::string("synth turntable: ") + e.what());
+  }
   if (!a.dump_set.empty()) sim::writeObjectSet(a.dump_set, doc);
   Json result{{"objects", doc["objects"].size()}};
   if (!a.out.empty()) {
-    sim::TurntableRigOptions rig;
-    rig.views = a.views;
-    rig.scale = a.scale;
     const sim::TurntableRunSummary s =
         sim::writeTurntableDataset(doc, base_dir, a.out, rig, a.seed, g.progress());
     result = s.toJson();
@@ -183,10 +217,13 @@ void runTurntable(const TurntableArgs& a, const GlobalOptions& g) {
 void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = synthCommand(app)->add_subcommand("turntable",
                                                 "render the turntable dataset of sec. 2.3 (stereo "
-                                                "colour + time-of-flight, 36 views per object)");
+                                                "colour + time-of-flight, or a Kinect; 36 views "
+                                                "per object)");
   auto a = std::make_shared<TurntableArgs>();
   cmd->add_option("--preset", a->preset,
-                  "built-in object library: mpi-ipa (the 18 classes of Table 1)");
+                  "built-in object library: mpi-ipa (the 18 classes of Table 1), or shapes "
+                  "(boxes and cylinders of random size and print, --instances of each, "
+                  "default 20)");
   cmd->add_option("--set", a->set_file,
                   "object-set JSON file (docs/formats.md) instead of a preset");
   cmd->add_option("--instances", a->instances,
@@ -207,6 +244,16 @@ void registerSynthTurntableCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--sheet-instances", a->sheet_instances,
                   "instances per class on the contact sheet")
       ->check(CLI::Range(1, 20));
+  cmd->add_option("--sensor", a->sensor,
+                  "tof: stereo colour + time-of-flight (sec. 2.3); kinect: one registered "
+                  "640x480 RGB-D camera (the Kinect model of docs/sim.md), like the real mOSD data")
+      ->capture_default_str();
+  cmd->add_option("--randomize", a->randomize,
+                  "vary per view (seeded): lighting, distance, elevation, background, "
+                  "object-color, noise; comma-separated, or all / none")
+      ->capture_default_str();
+  cmd->add_option("--categories", a->categories,
+                  "render only these categories of the set (comma-separated)");
   cmd->add_flag("--json", a->json, "print a JSON summary on stdout");
   cmd->callback([a, &g]() { runTurntable(*a, g); });
 }

@@ -1,4 +1,5 @@
 mop_add_module(classify
   SOURCES composite.cpp protocol.cpp model_file.cpp feature_table.cpp peers.cpp
-  PUBLIC_DEPENDS mop::learn mop::features
+          view_classifier.cpp scene_labels.cpp
+  PUBLIC_DEPENDS mop::learn mop::features mop::scene
   PRIVATE_DEPENDS OpenMP::OpenMP_CXX)

@@ -405,6 +405,57 @@ std::vector<int> fusionBagRows(const std::vector<int>& labels, const std::vector
   return rows;
 }
 
+double fitSoftmaxTemperature(const Eigen::MatrixXd& scores, const std::vector<int>& labels) {
+  if (scores.rows() == 0 || scores.cols() < 2 ||
+      static_cast<std::size_t>(scores.rows()) != labels.size())
+    throw InvalidArgument("fitSoftmaxTemperature: needs samples x (>= 2) classes and one label each");
+  for (int l : labels)
+    if (l < 0 || l >= scores.cols())
+      throw InvalidArgument("fitSoftmaxTemperature: label " + std::to_string(l) + " out of range");
+  const auto nll = [&](double log_t) {
+    const double t = std::exp(log_t);
+    double sum = 0;
+    for (Eigen::Index i = 0; i < scores.rows(); ++i) {
+      const double m = scores.row(i).maxCoeff() / t;
+      double z = 0;
+      for (Eigen::Index c = 0; c < scores.cols(); ++c) z += std::exp(scores(i, c) / t - m);
+      sum += m + std::log(z) - scores(i, labels[static_cast<std::size_t>(i)]) / t;
+    }
+    return sum / static_cast<double>(scores.rows());
+  };
+  // The NLL is convex in 1/T; a golden-section search on log T over a wide bracket.
+  double a = std::log(0.005), b = std::log(20.0);
+  const double r = (std::sqrt(5.0) - 1) / 2;
+  double x1 = b - r * (b - a), x2 = a + r * (b - a), f1 = nll(x1), f2 = nll(x2);
+  for (int it = 0; it < 80 && b - a > 1e-6; ++it) {
+    if (f1 < f2) {
+      b = x2, x2 = x1, f2 = f1, x1 = b - r * (b - a), f1 = nll(x1);
+    } else {
+      a = x1, x1 = x2, f1 = f2, x2 = a + r * (b - a), f2 = nll(x2);
+    }
+  }
+  return std::exp((a + b) / 2);
+}
+
+std::vector<float> softmaxProbabilities(const std::vector<float>& scores, double t) {
+  std::vector<float> p(scores.size());
+  if (scores.empty()) return p;
+  const float m = *std::max_element(scores.begin(), scores.end());
+  double z = 0;
+  for (std::size_t c = 0; c < scores.size(); ++c) z += std::exp((scores[c] - m) / t);
+  for (std::size_t c = 0; c < scores.size(); ++c)
+    p[c] = static_cast<float>(std::exp((scores[c] - m) / t) / z);
+  return p;
+}
+
+Json FusionLayer::calibration() const {
+  return {{"method", calibration_method_},
+          {"temperature", temperature_},
+          {"samples", calibration_samples_},
+          {"nll_at_unit_temperature", nll_unit_},
+          {"nll_at_fitted_temperature", nll_fitted_}};
+}
+
 FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
                                const std::vector<int>& labels, const std::vector<int>& groups,
                                const std::vector<int>& descriptors, int classes,
@@ -420,6 +471,9 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
   f.mlps_.resize(static_cast<std::size_t>(classes));
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   std::string error;
+  // Scores of every training sample for calibration: out of bag where the bag allows it.
+  Eigen::MatrixXd held_out(N, classes);
+  bool all_out_of_bag = options.bags > 1;
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (int c = 0; c < classes; ++c) {
     try {
@@ -436,8 +490,12 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
       learn::MlpOptions o = options.mlp;
       o.hidden = sel.hidden;
       auto& bag = f.mlps_[static_cast<std::size_t>(c)];
+      std::vector<double> sum_out(static_cast<std::size_t>(N), 0.0), sum_all(static_cast<std::size_t>(N), 0.0);
+      std::vector<int> count_out(static_cast<std::size_t>(N), 0);
       if (options.bags == 1) {
         bag.push_back(learn::Mlp::train(x, y, o));
+        for (Eigen::Index i = 0; i < N; ++i)
+          sum_all[static_cast<std::size_t>(i)] = bag.back().predict(x.row(i).data())[0];
       } else {
         for (int b = 0; b < options.bags; ++b) {
           const std::vector<int> rows = fusionBagRows(
@@ -445,6 +503,28 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
               deriveSeed(deriveSeed(options.seed, static_cast<std::uint64_t>(c)),
                          static_cast<std::uint64_t>(b) + 1));
           bag.push_back(learn::Mlp::train(learn::selectRows(x, rows), learn::selectRows(y, rows), o));
+          std::vector<char> in_bag(static_cast<std::size_t>(N), 0);
+          for (int r : rows) in_bag[static_cast<std::size_t>(r)] = 1;
+          for (Eigen::Index i = 0; i < N; ++i) {
+            const float s = bag.back().predict(x.row(i).data())[0];
+            sum_all[static_cast<std::size_t>(i)] += s;
+            if (!in_bag[static_cast<std::size_t>(i)]) {
+              sum_out[static_cast<std::size_t>(i)] += s;
+              ++count_out[static_cast<std::size_t>(i)];
+            }
+          }
+        }
+      }
+      for (Eigen::Index i = 0; i < N; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (count_out[k] > 0) {
+          held_out(i, c) = sum_out[k] / count_out[k];
+        } else {
+          held_out(i, c) = sum_all[k] / static_cast<double>(bag.size());
+          if (options.bags > 1) {
+#pragma omp atomic write
+            all_out_of_bag = false;
+          }
         }
       }
     } catch (const std::exception& e) {
@@ -453,6 +533,25 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
     }
   }
   if (!error.empty()) throw DataError("training the fusion MLPs: " + error);
+  if (classes >= 2 && N > 0) {
+    f.temperature_ = fitSoftmaxTemperature(held_out, labels);
+    f.calibration_method_ = options.bags == 1 ? "in-sample"
+                            : all_out_of_bag  ? "out-of-bag"
+                                              : "out-of-bag (in-bag where a sample was in every bag)";
+    f.calibration_samples_ = static_cast<int>(N);
+    const auto nll = [&](double t) {
+      double sum = 0;
+      for (Eigen::Index i = 0; i < N; ++i) {
+        std::vector<float> row(static_cast<std::size_t>(classes));
+        for (int c = 0; c < classes; ++c) row[static_cast<std::size_t>(c)] = static_cast<float>(held_out(i, c));
+        const auto p = softmaxProbabilities(row, t);
+        sum -= std::log(std::max(1e-12f, p[static_cast<std::size_t>(labels[static_cast<std::size_t>(i)])]));
+      }
+      return sum / static_cast<double>(N);
+    };
+    f.nll_unit_ = nll(1.0);
+    f.nll_fitted_ = nll(f.temperature_);
+  }
   return f;
 }
 
@@ -483,6 +582,12 @@ void FusionLayer::save(learn::ArchiveWriter& w) const {
     w.u64(bag.size());
     for (const auto& m : bag) m.save(w);
   }
+  w.tag("fusion_calibration");
+  w.f64(temperature_);
+  w.str(calibration_method_);
+  w.u64(static_cast<std::uint64_t>(calibration_samples_));
+  w.f64(nll_unit_);
+  w.f64(nll_fitted_);
 }
 
 FusionLayer FusionLayer::load(learn::ArchiveReader& r) {
@@ -498,6 +603,14 @@ FusionLayer FusionLayer::load(learn::ArchiveReader& r) {
     for (std::uint64_t i = 0; i < b; ++i) bag.push_back(learn::Mlp::load(r));
     f.mlps_.push_back(std::move(bag));
   }
+  r.expect("fusion_calibration");
+  f.temperature_ = r.f64();
+  if (!(f.temperature_ > 0) || !std::isfinite(f.temperature_))
+    r.fail("fusion_calibration: temperature must be positive");
+  f.calibration_method_ = r.str();
+  f.calibration_samples_ = static_cast<int>(r.u64());
+  f.nll_unit_ = r.f64();
+  f.nll_fitted_ = r.f64();
   return f;
 }
 
@@ -576,6 +689,7 @@ Prediction CompositeClassifier::fuse(const std::string& mode, const BankDecision
   p.scores = it->second.scores(svm.committee);
   p.label = static_cast<int>(std::max_element(p.scores.begin(), p.scores.end()) - p.scores.begin());
   p.confidence = p.scores[static_cast<std::size_t>(p.label)];
+  p.probabilities = it->second.probabilities(p.scores);
   return p;
 }
 
@@ -619,6 +733,7 @@ Json CompositeClassifier::summary() const {
     for (std::size_t c = 0; c < s.size(); ++c) st[bank_.classNames()[c]] = s[c];
     mj["mlp_hidden"] = st;
     mj["mlp_bags"] = f.bags();
+    mj["calibration"] = f.calibration();
     modes[m] = mj;
   }
   j["modes"] = modes;

@@ -166,32 +166,69 @@ void PeerOptions::validate() const {
   knn.validate();
 }
 
-PeerSplitResult runPeerSplit(const FeatureTable& table, const FeatureTable& peers,
-                             const Split& split, const PeerOptions& options, std::uint64_t seed) {
-  options.validate();
+std::vector<int> peerRows(const FeatureTable& table, const FeatureTable& peers,
+                          const std::vector<int>& views) {
   std::map<std::string, int> peer_row;
   for (std::size_t i = 0; i < peers.views.size(); ++i)
     peer_row.emplace(viewKey(peers.views[i]), static_cast<int>(i));
-  auto rowsOf = [&](const std::vector<int>& views) {
-    std::vector<int> rows;
-    for (int v : views) {
-      const std::string key = viewKey(table.views[static_cast<std::size_t>(v)]);
-      const auto it = peer_row.find(key);
-      if (it == peer_row.end())
-        throw DataError(peers.source + ": no PCL peer descriptors for view " + key +
-                        " (peer features from another dataset?)");
-      rows.push_back(it->second);
-    }
-    return rows;
-  };
-  const std::vector<int> train = rowsOf(split.train_views), test = rowsOf(split.test_views);
-  auto matrix = [&](int col, const std::vector<int>& rows) {
-    FeatureMatrix m(static_cast<Eigen::Index>(rows.size()), peers.columns[static_cast<std::size_t>(col)].dim);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const auto& g = peers.views[static_cast<std::size_t>(rows[i])].global[static_cast<std::size_t>(col)];
-      for (int j = 0; j < m.cols(); ++j) m(static_cast<Eigen::Index>(i), j) = g[static_cast<std::size_t>(j)];
-    }
-    return m;
+  std::vector<int> rows;
+  for (int v : views) {
+    const std::string key = viewKey(table.views[static_cast<std::size_t>(v)]);
+    const auto it = peer_row.find(key);
+    if (it == peer_row.end())
+      throw DataError(peers.source + ": no PCL peer descriptors for view " + key +
+                      " (peer features from another dataset?)");
+    rows.push_back(it->second);
+  }
+  return rows;
+}
+
+namespace {
+
+FeatureMatrix peerMatrix(const FeatureTable& peers, int col, const std::vector<int>& rows) {
+  FeatureMatrix m(static_cast<Eigen::Index>(rows.size()),
+                  peers.columns[static_cast<std::size_t>(col)].dim);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& g =
+        peers.views[static_cast<std::size_t>(rows[i])].global[static_cast<std::size_t>(col)];
+    for (int j = 0; j < m.cols(); ++j)
+      m(static_cast<Eigen::Index>(i), j) = g[static_cast<std::size_t>(j)];
+  }
+  return m;
+}
+
+}  // namespace
+
+SvmBank trainEsfSvm(const FeatureTable& peers, const std::vector<int>& rows,
+                    const std::vector<int>& labels, const std::vector<int>& groups,
+                    const std::vector<std::string>& class_names, const PeerOptions& options,
+                    std::uint64_t seed) {
+  options.validate();
+  const int esf = peers.columnIndex(kPeerEsf);
+  if (esf < 0) throw DataError(peers.source + ": no '" + kPeerEsf + "' column");
+  TrainingSet ts;
+  ts.class_names = class_names;
+  ts.descriptor_names = {kPeerEsf};
+  ts.features = {peerMatrix(peers, esf, rows)};
+  ts.labels = labels;
+  ts.groups = groups;
+  SvmBankOptions bo = options.svm;
+  bo.seed = deriveSeed(seed, 11);
+  return SvmBank::train(ts, bo, nullptr);
+}
+
+int esfSvmPredict(const SvmBank& bank, const float* esf) {
+  const std::vector<double> d = bank.decisions(0, esf);
+  return static_cast<int>(std::max_element(d.begin(), d.end()) - d.begin());
+}
+
+PeerSplitResult runPeerSplit(const FeatureTable& table, const FeatureTable& peers,
+                             const Split& split, const PeerOptions& options, std::uint64_t seed) {
+  options.validate();
+  const std::vector<int> train = peerRows(table, peers, split.train_views),
+                         test = peerRows(table, peers, split.test_views);
+  const auto matrix = [&](int col, const std::vector<int>& rows) {
+    return peerMatrix(peers, col, rows);
   };
   std::vector<int> train_labels, train_groups, test_labels;
   for (int v : split.train_views) {
@@ -204,15 +241,8 @@ PeerSplitResult runPeerSplit(const FeatureTable& table, const FeatureTable& peer
 
   const int esf = peers.columnIndex(kPeerEsf);
   if (esf >= 0) {
-    TrainingSet ts;
-    ts.class_names = split.class_names;
-    ts.descriptor_names = {kPeerEsf};
-    ts.features = {matrix(esf, train)};
-    ts.labels = train_labels;
-    ts.groups = train_groups;
-    SvmBankOptions bo = options.svm;
-    bo.seed = deriveSeed(seed, 11);
-    const SvmBank bank = SvmBank::train(ts, bo, nullptr);
+    const SvmBank bank =
+        trainEsfSvm(peers, train, train_labels, train_groups, split.class_names, options, seed);
     const Eigen::MatrixXd dec = bank.decisions(0, matrix(esf, test));
     learn::ConfusionMatrix cm(n);
     for (Eigen::Index i = 0; i < dec.rows(); ++i) {

@@ -203,4 +203,43 @@ MeanStd meanStd(const std::vector<double>& v) {
   return r;
 }
 
+Mmd maximumMeanDiscrepancy(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, int max_rows) {
+  if (a.rows() < 2 || b.rows() < 2 || a.cols() != b.cols() || a.cols() == 0)
+    throw InvalidArgument("maximumMeanDiscrepancy: needs >= 2 rows each and the same columns");
+  const auto pick = [&](const Eigen::MatrixXf& m) {
+    const Eigen::Index n = std::min<Eigen::Index>(m.rows(), std::max(2, max_rows));
+    Eigen::MatrixXd out(n, m.cols());
+    for (Eigen::Index i = 0; i < n; ++i) out.row(i) = m.row(i * m.rows() / n).cast<double>();
+    return out;
+  };
+  const Eigen::MatrixXd x = pick(a), y = pick(b);
+  const Eigen::Index nx = x.rows(), ny = y.rows();
+  const auto sq = [](const Eigen::MatrixXd& p, Eigen::Index i, const Eigen::MatrixXd& q,
+                     Eigen::Index j) { return (p.row(i) - q.row(j)).squaredNorm(); };
+  std::vector<double> d;
+  d.reserve(static_cast<std::size_t>((nx + ny) * (nx + ny - 1) / 2));
+  Eigen::MatrixXd pooled(nx + ny, x.cols());
+  pooled << x, y;
+  for (Eigen::Index i = 0; i < pooled.rows(); ++i)
+    for (Eigen::Index j = i + 1; j < pooled.rows(); ++j) d.push_back(std::sqrt(sq(pooled, i, pooled, j)));
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  Mmd r;
+  r.sigma = std::max(1e-12, d[d.size() / 2]);
+  r.rows_a = static_cast<int>(nx);
+  r.rows_b = static_cast<int>(ny);
+  const double g = 1.0 / (2 * r.sigma * r.sigma);
+  double kxx = 0, kyy = 0, kxy = 0;
+  for (Eigen::Index i = 0; i < nx; ++i)
+    for (Eigen::Index j = 0; j < nx; ++j)
+      if (i != j) kxx += std::exp(-g * sq(x, i, x, j));
+  for (Eigen::Index i = 0; i < ny; ++i)
+    for (Eigen::Index j = 0; j < ny; ++j)
+      if (i != j) kyy += std::exp(-g * sq(y, i, y, j));
+  for (Eigen::Index i = 0; i < nx; ++i)
+    for (Eigen::Index j = 0; j < ny; ++j) kxy += std::exp(-g * sq(x, i, y, j));
+  r.mmd2 = kxx / static_cast<double>(nx * (nx - 1)) + kyy / static_cast<double>(ny * (ny - 1)) -
+           2 * kxy / static_cast<double>(nx * ny);
+  return r;
+}
+
 }  // namespace mop::learn

@@ -585,4 +585,22 @@ Json writeTableTopDataset(const std::string& dir, const TableTopRigOptions& opti
   return doc;
 }
 
+Json primitiveShapeObjectSet(int per_class, std::uint64_t seed) {
+  if (per_class < 1) throw InvalidArgument("primitiveShapeObjectSet: per_class must be >= 1");
+  Rng rng(seed);
+  Json objects = Json::array();
+  for (int k = 0; k < per_class; ++k) {
+    const std::string box = "box_" + std::to_string(k), cyl = "cylinder_" + std::to_string(k);
+    const double a = rng.uniform(0.04, 0.3), b = rng.uniform(0.04, 0.3), h = rng.uniform(0.03, 0.3);
+    Json bp = {{"box", {{"size", Json::array({a, b, h})}}},
+               {"transform", {{"translation", Json::array({0.0, 0.0, h / 2})}}}};
+    bp["material"] = material(rng, rng.bernoulli(0.6));
+    objects.push_back({{"name", box}, {"category", "box"}, {"parts", Json::array({bp})}});
+    Json cp = {{"cylinder", {{"radius", rng.uniform(0.025, 0.12)}, {"height", rng.uniform(0.04, 0.25)}}}};
+    cp["material"] = material(rng, rng.bernoulli(0.5));
+    objects.push_back({{"name", cyl}, {"category", "cylinder"}, {"parts", Json::array({cp})}});
+  }
+  return {{"format", "mop-object-set"}, {"version", 1}, {"name", "shapes"}, {"objects", objects}};
+}
+
 }  // namespace mop::sim

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <random>
+#include <sstream>
 #include <opencv2/core.hpp>
 
 #include "mop/core/check.hpp"
@@ -87,6 +89,61 @@ void addColorNoise(cv::Mat& img, double sigma, std::uint64_t seed) {
   wide.convertTo(img, CV_8UC3);
 }
 
+TurntableSensor parseTurntableSensor(const std::string& name) {
+  if (name == "tof") return TurntableSensor::kTof;
+  if (name == "kinect") return TurntableSensor::kKinect;
+  throw InvalidArgument("sensor '" + name + "': unknown (known: tof, kinect)");
+}
+
+const char* turntableSensorName(TurntableSensor s) {
+  return s == TurntableSensor::kKinect ? "kinect" : "tof";
+}
+
+std::string TurntableRandomization::list() const {
+  std::string out;
+  const auto add = [&](bool on, const char* name) {
+    if (!on) return;
+    if (!out.empty()) out += ",";
+    out += name;
+  };
+  add(lighting, "lighting");
+  add(distance, "distance");
+  add(elevation, "elevation");
+  add(background, "background");
+  add(object_color, "object-color");
+  add(noise, "noise");
+  return out;
+}
+
+TurntableRandomization parseTurntableRandomization(const std::string& list) {
+  TurntableRandomization r;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty() || item == "none") continue;
+    if (item == "all") {
+      r.lighting = r.distance = r.elevation = r.background = r.object_color = r.noise = true;
+    } else if (item == "lighting") {
+      r.lighting = true;
+    } else if (item == "distance") {
+      r.distance = true;
+    } else if (item == "elevation") {
+      r.elevation = true;
+    } else if (item == "background") {
+      r.background = true;
+    } else if (item == "object-color") {
+      r.object_color = true;
+    } else if (item == "noise") {
+      r.noise = true;
+    } else {
+      throw InvalidArgument("randomize '" + item +
+                            "': unknown (known: lighting, distance, elevation, background, "
+                            "object-color, noise, all, none)");
+    }
+  }
+  return r;
+}
+
 void TurntableRigOptions::validate() const {
   auto check = [](const Intrinsics& k, const std::string& name) {
     try {
@@ -119,6 +176,18 @@ void TurntableRigOptions::validate() const {
   requireField(std::lround(tof_intrinsics.width * scale) >= 8 &&
                    std::lround(color_intrinsics.height * scale) >= 8,
                "TurntableRigOptions.scale", scale, "gives images smaller than 8 pixels");
+  const auto& rd = randomize.distance_range_m;
+  requireField(rd[0] > 0.2 && rd[1] >= rd[0] && rd[1] < 5,
+               "TurntableRigOptions.randomize.distance_range_m", rd[0], "must be 0.2 < lo <= hi < 5");
+  const auto& re = randomize.elevation_range_deg;
+  requireField(re[0] > -30 && re[1] >= re[0] && re[1] < 85,
+               "TurntableRigOptions.randomize.elevation_range_deg", re[0],
+               "must be -30 < lo <= hi < 85");
+  const auto& rt = randomize.color_temperature_k;
+  requireField(rt[0] >= 1000 && rt[1] >= rt[0] && rt[1] <= 40000,
+               "TurntableRigOptions.randomize.color_temperature_k", rt[0],
+               "must be 1000 <= lo <= hi <= 40000");
+  if (sensor == TurntableSensor::kKinect) kinect.validate();
   requireField(color_noise >= 0 && color_noise < 64, "TurntableRigOptions.color_noise", color_noise,
                "must be in [0, 64)");
   tof.validate();
@@ -127,8 +196,12 @@ void TurntableRigOptions::validate() const {
 struct TurntableRig::Props {
   std::shared_ptr<Model> turntable, table, backdrop, stand_base, stand_post;
   Eigen::Isometry3d T_left_in_world, T_right_in_world, T_tof_in_world;
+  Eigen::Isometry3d T_right_in_left, T_tof_in_left;
   std::vector<Light> lights;
   std::unique_ptr<TofSensor> tof;
+  //! Pools for background randomisation (white noise textures, tinted per view through the
+  //! material's diffuse colour; a pool, so the renderer uploads each texture once).
+  std::vector<std::shared_ptr<Texture>> table_textures, wall_textures;
 };
 
 TurntableRig::TurntableRig(const TurntableRigOptions& options, const RendererOptions& renderer)
@@ -171,6 +244,18 @@ TurntableRig::TurntableRig(const TurntableRigOptions& options, const RendererOpt
   Eigen::Isometry3d T_tof_in_left = rotationDeg(options_.tof_rotation_deg_in_left);
   T_tof_in_left.translation() = options_.tof_translation_in_left;
   p.T_tof_in_world = p.T_left_in_world * T_tof_in_left;
+  p.T_right_in_left = T_right_in_left;
+  p.T_tof_in_left = T_tof_in_left;
+  if (options_.sensor == TurntableSensor::kKinect)  // the table top is the support plane z = 0
+    p.table = singlePart("table", makeBox({1.6f, 1.6f, 0.04f}), wood,
+                         Eigen::Isometry3d(Eigen::Translation3d(0, 0.1, -0.02)));
+  if (options_.randomize.background)
+    for (int k = 0; k < 8; ++k) {
+      p.table_textures.push_back(
+          noiseTexture(Rgb(1, 1, 1), 0.05f + 0.05f * k, 0.02f + 0.03f * k, 100 + k));
+      p.wall_textures.push_back(
+          noiseTexture(Rgb(1, 1, 1), 0.03f + 0.04f * k, 0.05f + 0.05f * k, 200 + k));
+    }
   Light key;
   key.vector = Eigen::Vector3d(0.4, 0.6, -0.7);
   key.intensity = 0.65f;
@@ -195,6 +280,11 @@ PinholeCamera TurntableRig::rightCamera() const {
   return PinholeCamera(options_.color_intrinsics.scaled(options_.scale), options_.color_distortion,
                        props_->T_right_in_world);
 }
+PinholeCamera TurntableRig::kinectCamera() const {
+  return PinholeCamera(options_.kinect.intrinsics.scaled(options_.scale), Distortion{},
+                       props_->T_left_in_world);
+}
+
 PinholeCamera TurntableRig::tofCamera() const {
   return PinholeCamera(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion,
                        props_->T_tof_in_world);
@@ -213,7 +303,19 @@ io::DatasetInfo TurntableRig::datasetInfo(const std::string& name) const {
   info.sensors = {{"left", left}, {"right", right}, {"tof", tof}};
   info.fusion_color = "left";
   info.fusion_depth = "tof";
+  if (options_.sensor == TurntableSensor::kKinect) {
+    io::SensorSpec color, depth;
+    color.camera = kinectCamera();
+    depth.kind = io::SensorKind::kDepth;
+    depth.camera = kinectCamera();
+    depth.depth_scale = 1e-3;  // the Kinect's own 16-bit millimetres
+    info.sensors = {{"kinect", color}, {"kinect_depth", depth}};
+    info.fusion_color.clear();
+    info.fusion_depth.clear();
+  }
   info.extra = {{"generator", "mop::sim::TurntableRig"},
+                {"sensor", turntableSensorName(options_.sensor)},
+                {"randomize", options_.randomize.list()},
                 {"views_per_object", options_.views},
                 {"scale", options_.scale},
                 {"tof",
@@ -241,26 +343,137 @@ Eigen::Isometry3d TurntableRig::restingPose(const ObjectEntry& object) const {
   return T;
 }
 
+namespace {
+
+//! An approximate sRGB colour of a black body at `kelvin` (piecewise fit to the Planckian
+//! locus, normalised to a maximum of 1).
+Rgb blackBodyColor(double kelvin) {
+  const double t = kelvin / 100.0;
+  const auto clamp01 = [](double v) { return std::min(1.0, std::max(0.0, v)); };
+  const double r = t <= 66 ? 1.0 : clamp01(1.2929 * std::pow(t - 60, -0.1332));
+  const double g = t <= 66 ? clamp01(0.3901 * std::log(t) - 0.6318)
+                           : clamp01(1.1298 * std::pow(t - 60, -0.0755));
+  const double b = t >= 66 ? 1.0 : t <= 19 ? 0.0 : clamp01(0.5432 * std::log(t - 10) - 1.1963);
+  const double m = std::max({r, g, b, 1e-6});
+  return Rgb(static_cast<float>(r / m), static_cast<float>(g / m), static_cast<float>(b / m));
+}
+
+//! A random colour in HSV with value in [v_lo, v_hi] and saturation up to s_hi.
+Rgb randomColor(std::mt19937_64& rng, double s_hi, double v_lo, double v_hi) {
+  std::uniform_real_distribution<double> u(0, 1);
+  const double h = 6 * u(rng), sat = s_hi * u(rng), v = v_lo + (v_hi - v_lo) * u(rng);
+  const double c = v * sat, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = v - c;
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h) % 6) {
+    case 0: r = c, g = x; break;
+    case 1: r = x, g = c; break;
+    case 2: g = c, b = x; break;
+    case 3: g = x, b = c; break;
+    case 4: r = x, b = c; break;
+    default: r = c, b = x; break;
+  }
+  return Rgb(static_cast<float>(r + m), static_cast<float>(g + m), static_cast<float>(b + m));
+}
+
+//! A copy of `model` whose parts' albedo is tinted per channel and brightened or darkened (meshes
+//! and textures shared).
+std::shared_ptr<Model> tinted(const Model& model, const Rgb& tint) {
+  auto out = std::make_shared<Model>(model);
+  for (auto& part : out->parts)
+    part.material.diffuse = part.material.diffuse.cwiseProduct(tint).cwiseMin(1.0f);
+  return out;
+}
+
+}  // namespace
+
 TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std::uint64_t seed) {
   if (!object.model)
     throw InvalidArgument("TurntableRig::renderView: object '" + object.name + "' has no model");
   requireField(index >= 0 && index < options_.views, "TurntableRig::renderView index", index,
                "must be in 0..views-1");
   const Props& p = *props_;
+  const TurntableRandomization& rz = options_.randomize;
+  // Every randomised quantity has its own stream of the view's seed, so switching one
+  // randomisation on or off leaves the others' draws unchanged (ablations compare like with like).
+  const auto stream = [&](std::uint64_t k) { return std::mt19937_64(deriveSeed(seed, 100 + k)); };
+  std::uniform_real_distribution<double> u01(0, 1);
+  const auto uniform = [&](std::mt19937_64& g, double lo, double hi) {
+    return lo + (hi - lo) * u01(g);
+  };
   TurntableView view;
   view.index = index;
   view.angle_deg = 360.0 * index / options_.views;
   const Eigen::Isometry3d T_table_rot = rotZ(view.angle_deg);
   const Eigen::Isometry3d T_rest = restingPose(object);
   view.T_object_in_world = T_table_rot * T_rest;
+
+  // The head (left colour camera, or the Kinect): fixed, or at a random distance / elevation.
+  view.T_head_in_world = p.T_left_in_world;
+  if (rz.distance || rz.elevation) {
+    const Eigen::Vector3d target(0, 0, options_.target_height_m);
+    const Eigen::Vector3d eye0(0, -options_.camera_distance_m, options_.camera_height_m);
+    double range = (eye0 - target).norm();
+    double elevation = std::atan2(eye0.z() - target.z(), options_.camera_distance_m);
+    auto gd = stream(1), ge = stream(2);
+    if (rz.distance) range = uniform(gd, rz.distance_range_m[0], rz.distance_range_m[1]);
+    if (rz.elevation)
+      elevation = uniform(ge, rz.elevation_range_deg[0], rz.elevation_range_deg[1]) * M_PI / 180;
+    const Eigen::Vector3d eye =
+        target + range * Eigen::Vector3d(0, -std::cos(elevation), std::sin(elevation));
+    view.T_head_in_world = lookAt(eye, target);
+  }
+
   Scene scene;
   scene.lights = p.lights;
   scene.ambient = Rgb(0.32f, 0.32f, 0.33f);
+  if (rz.lighting) {
+    auto g = stream(3);
+    const double az = uniform(g, 0, 2 * M_PI), el = uniform(g, 25, 80) * M_PI / 180;
+    const Rgb white = blackBodyColor(
+        uniform(g, rz.color_temperature_k[0], rz.color_temperature_k[1]));
+    Light key, fill;
+    key.vector = -Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                  std::sin(el));
+    key.intensity = static_cast<float>(uniform(g, 0.35, 0.95));
+    key.color = white;
+    const double faz = az + M_PI + uniform(g, -0.8, 0.8), fel = uniform(g, 20, 60) * M_PI / 180;
+    fill.vector = -Eigen::Vector3d(std::cos(fel) * std::cos(faz), std::cos(fel) * std::sin(faz),
+                                   std::sin(fel));
+    fill.intensity = static_cast<float>(uniform(g, 0.05, 0.4));
+    fill.color = white;
+    scene.lights = {key, fill};
+    const float amb = static_cast<float>(uniform(g, 0.18, 0.45));
+    scene.ambient = amb * white;
+  }
   scene.background.color = Rgb(0.5f, 0.5f, 0.5f);
-  scene.objects.push_back({object.model, view.T_object_in_world, kObjectId});
-  scene.objects.push_back({p.turntable, T_table_rot, kTurntableId});
-  scene.objects.push_back({p.table, Eigen::Isometry3d::Identity(), kTableId});
-  scene.objects.push_back({p.backdrop, Eigen::Isometry3d::Identity(), kBackdropId});
+  std::shared_ptr<const Model> model = object.model;
+  if (rz.object_color) {
+    auto g = stream(4);
+    const double brightness = uniform(g, 0.7, 1.3);
+    Rgb tint;
+    for (int c = 0; c < 3; ++c) tint[c] = static_cast<float>(brightness * uniform(g, 0.8, 1.2));
+    model = tinted(*object.model, tint);
+  }
+  scene.objects.push_back({model, view.T_object_in_world, kObjectId});
+  const bool kinect = options_.sensor == TurntableSensor::kKinect;
+  if (!kinect) scene.objects.push_back({p.turntable, T_table_rot, kTurntableId});
+  std::shared_ptr<const Model> table = p.table, wall = p.backdrop;
+  if (rz.background) {
+    auto g = stream(5);
+    auto t = std::make_shared<Model>(*p.table);
+    t->parts[0].material.diffuse = randomColor(g, 0.6, 0.2, 0.95);
+    t->parts[0].material.texture =
+        p.table_textures[static_cast<std::size_t>(g() % p.table_textures.size())];
+    auto w = std::make_shared<Model>(*p.backdrop);
+    w->parts[0].material.diffuse = randomColor(g, 0.5, 0.25, 0.95);
+    w->parts[0].material.texture =
+        p.wall_textures[static_cast<std::size_t>(g() % p.wall_textures.size())];
+    scene.background.color = randomColor(g, 0.3, 0.1, 0.9);
+    table = t;
+    wall = w;
+  }
+  scene.objects.push_back({table, Eigen::Isometry3d::Identity(), kTableId});
+  scene.objects.push_back({wall, Eigen::Isometry3d::Identity(), kBackdropId});
   if (object.support == "stand") {
     // Base under the lowest point (restingPose puts it at (0, -0.01, base top)); a post behind
     // the object up to 60 % of its height, where the leaning object rests against it.
@@ -276,17 +489,46 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
     scene.objects.push_back({post, T_table_rot * T_post, kStandId});
   }
   view.triangles = scene.triangleCount();
+
+  double noise_factor = 1.0, color_noise = options_.color_noise;
+  if (rz.noise) {
+    auto g = stream(6);
+    noise_factor = uniform(g, 0.6, 1.8);
+    color_noise = options_.color_noise * uniform(g, 0.5, 2.5);
+  }
+  if (kinect) {
+    KinectOptions ko = options_.kinect;
+    ko.intrinsics = ko.intrinsics.scaled(options_.scale);
+    ko.disparity_noise_px *= noise_factor;
+    ko.color_noise = color_noise;
+    const KinectSensor sensor(ko);
+    view.kinect = sensor.render(*renderer_, scene, view.T_head_in_world, deriveSeed(seed, 4));
+    view.kinect_mask = maskOf(view.kinect.object_id, kObjectId);
+    return view;
+  }
+  const Eigen::Isometry3d T_left = view.T_head_in_world;
   RenderOutputs color_out;
   color_out.depth = false;
-  const RenderResult L = renderer_->render(scene, leftCamera(), color_out);
-  const RenderResult R = renderer_->render(scene, rightCamera(), color_out);
+  const PinholeCamera left(options_.color_intrinsics.scaled(options_.scale),
+                           options_.color_distortion, T_left);
+  const PinholeCamera right(options_.color_intrinsics.scaled(options_.scale),
+                            options_.color_distortion, T_left * p.T_right_in_left);
+  const RenderResult L = renderer_->render(scene, left, color_out);
+  const RenderResult R = renderer_->render(scene, right, color_out);
   view.left = L.color;
   view.right = R.color;
-  addColorNoise(view.left, options_.color_noise, deriveSeed(seed, 1));
-  addColorNoise(view.right, options_.color_noise, deriveSeed(seed, 2));
+  addColorNoise(view.left, color_noise, deriveSeed(seed, 1));
+  addColorNoise(view.right, color_noise, deriveSeed(seed, 2));
   view.left_mask = maskOf(L.object_id, kObjectId);
   view.right_mask = maskOf(R.object_id, kObjectId);
-  view.tof = p.tof->render(*renderer_, scene, p.T_tof_in_world, deriveSeed(seed, 3));
+  if (rz.noise) {
+    TofOptions to = options_.tof;
+    to.relative_noise *= noise_factor;
+    const TofSensor tof(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion, to);
+    view.tof = tof.render(*renderer_, scene, T_left * p.T_tof_in_left, deriveSeed(seed, 3));
+  } else {
+    view.tof = p.tof->render(*renderer_, scene, T_left * p.T_tof_in_left, deriveSeed(seed, 3));
+  }
   view.tof_mask = maskOf(view.tof.object_id, kObjectId);
   return view;
 }
@@ -357,12 +599,25 @@ TurntableRunSummary writeTurntableDataset(const Json& doc, const std::string& ba
       TurntableView tv = rig.renderView(object, v, view_seed);
       io::ViewRecord rec;
       rec.key = {category, name, v};
-      rec.color["left"] = std::move(tv.left);
-      rec.color["right"] = std::move(tv.right);
-      rec.mask["left"] = std::move(tv.left_mask);
-      rec.mask["right"] = std::move(tv.right_mask);
-      rec.depth["tof"] = std::move(tv.tof.depth);
-      rec.mask["tof"] = std::move(tv.tof_mask);
+      if (rig_options.sensor == TurntableSensor::kKinect) {
+        rec.color["kinect"] = std::move(tv.kinect.color);
+        rec.mask["kinect"] = std::move(tv.kinect_mask);
+        rec.depth["kinect_depth"] = std::move(tv.kinect.depth);
+      } else {
+        rec.color["left"] = std::move(tv.left);
+        rec.color["right"] = std::move(tv.right);
+        rec.mask["left"] = std::move(tv.left_mask);
+        rec.mask["right"] = std::move(tv.right_mask);
+        rec.depth["tof"] = std::move(tv.tof.depth);
+        rec.mask["tof"] = std::move(tv.tof_mask);
+      }
+      if (rig_options.randomize.distance || rig_options.randomize.elevation) {
+        // The head moved: every sensor's pose of this view (the rig's relative calibration holds).
+        const Eigen::Isometry3d T_head_from_default =
+            tv.T_head_in_world * rig.leftCamera().T_camera_in_world().inverse();
+        for (const auto& [name, spec] : info.sensors)
+          rec.T_camera_in_world[name] = T_head_from_default * spec.camera.T_camera_in_world();
+      }
       rec.T_object_in_world = tv.T_object_in_world;
       rec.turntable_angle_deg = tv.angle_deg;
       rec.extra = {{"seed", view_seed}, {"triangles", tv.triangles}};

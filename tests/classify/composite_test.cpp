@@ -26,6 +26,20 @@ ProtocolOptions quickOptions() {
   o.vocabulary.words = 6;
   return o;
 }
+//! `n` samples of 5 standard-normal values with random labels a/b, `per_object` per object.
+TrainingSet randomLabelSet(Rng& rng, int n, int per_object) {
+  TrainingSet ts;
+  ts.class_names = {"a", "b"};
+  ts.descriptor_names = {"x"};
+  ts.features.resize(1);
+  ts.features[0].resize(n, 5);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < 5; ++j) ts.features[0](i, j) = static_cast<float>(rng.normal());
+    ts.labels.push_back(rng.bernoulli(0.5) ? 1 : 0);
+    ts.groups.push_back(i / per_object);
+  }
+  return ts;
+}
 }  // namespace
 
 TEST(Composite, FusionOfModalitiesBeatsEachModality) {
@@ -49,16 +63,7 @@ TEST(Composite, OutOfFoldOutputsComeFromSvmsThatDidNotSeeTheSample) {
   // Random labels: an RBF SVM memorises its training samples, but a held-out prediction
   // cannot beat chance. If the MLP inputs were in-sample they would look perfect.
   Rng rng(3);
-  TrainingSet ts;
-  ts.class_names = {"a", "b"};
-  ts.descriptor_names = {"x"};
-  ts.features.resize(1);
-  ts.features[0].resize(120, 5);
-  for (int i = 0; i < 120; ++i) {
-    for (int j = 0; j < 5; ++j) ts.features[0](i, j) = static_cast<float>(rng.normal());
-    ts.labels.push_back(rng.bernoulli(0.5) ? 1 : 0);
-    ts.groups.push_back(i / 6);
-  }
+  const TrainingSet ts = randomLabelSet(rng, 120, 6);
   SvmBankOptions bo;
   bo.grid.log2c_min = 10;  // force a memorising SVM: large C, narrow kernel
   bo.grid.log2c_max = 10;
@@ -203,8 +208,18 @@ TEST(Composite, ModelFileRoundTripAndVersionCheck) {
       EXPECT_GE(a.confidence, -1.0f);
       EXPECT_LE(a.confidence, 1.0f);
       EXPECT_EQ(a.scores.size(), 4u);
+      // Calibrated probabilities: a distribution over the classes, argmax = label, saved.
+      ASSERT_EQ(a.probabilities.size(), 4u);
+      float sum = 0;
+      for (float p : a.probabilities) sum += p;
+      EXPECT_NEAR(sum, 1.0f, 1e-5);
+      EXPECT_EQ(std::max_element(a.probabilities.begin(), a.probabilities.end()) -
+                    a.probabilities.begin(),
+                a.label);
+      for (std::size_t c = 0; c < 4; ++c) EXPECT_NEAR(a.probabilities[c], b.probabilities[c], 1e-5);
     }
   }
+  EXPECT_EQ(back.classifier.summary()["modes"]["2d+3d"]["calibration"]["method"], "out-of-bag");
   EXPECT_EQ(modelInfo(back)["kind"], "model");
   EXPECT_EQ(back.classifier.modes().at("2d+3d").bags(), FusionOptions{}.bags);  // the bags survive
   EXPECT_EQ(back.classifier.summary()["modes"]["3d"]["mlp_bags"], FusionOptions{}.bags);
@@ -332,4 +347,41 @@ TEST(Composite, BadTrainingData) {
   ts.features[0](0, 0) = 0;
   ts.groups = {0};
   EXPECT_THROW(ts.validate(), DataError);
+}
+
+TEST(Composite, SoftmaxTemperatureIsRecoveredFromLabelsDrawnWithIt) {
+  // Labels drawn from softmax(s / T0): the maximum-likelihood temperature is T0 (up to sampling).
+  for (const double t0 : {0.1, 0.4, 2.0}) {
+    Rng rng(static_cast<std::uint64_t>(t0 * 100));
+    Eigen::MatrixXd s(6000, 3);
+    std::vector<int> labels;
+    for (Eigen::Index i = 0; i < s.rows(); ++i) {
+      std::vector<float> row(3);
+      for (int c = 0; c < 3; ++c) row[static_cast<std::size_t>(c)] = static_cast<float>(s(i, c) = rng.uniform(-1, 1));
+      const auto p = softmaxProbabilities(row, t0);
+      const double u = rng.uniform();
+      labels.push_back(u < p[0] ? 0 : u < p[0] + p[1] ? 1 : 2);
+    }
+    EXPECT_NEAR(fitSoftmaxTemperature(s, labels), t0, 0.12 * t0) << t0;
+  }
+  EXPECT_THROW(fitSoftmaxTemperature(Eigen::MatrixXd(2, 3), {0}), InvalidArgument);
+  EXPECT_THROW(fitSoftmaxTemperature(Eigen::MatrixXd::Zero(1, 3), {5}), InvalidArgument);
+}
+
+TEST(Composite, CalibratedProbabilitiesAreUnsureOnNoise) {
+  // Random labels: nothing can be learned, so held-out probabilities must stay near chance.
+  Rng rng(11);
+  const TrainingSet ts = randomLabelSet(rng, 160, 4);
+  const ProtocolOptions po = quickOptions();
+  const CompositeClassifier cc =
+      CompositeClassifier::train(ts, {{"x", "3d"}}, {{"all", {"x"}}}, po.bank, po.fusion);
+  double max_p = 0;
+  for (int i = 0; i < 200; ++i) {
+    std::vector<float> x(5);
+    for (auto& v : x) v = static_cast<float>(rng.normal());
+    const Prediction p = cc.predict("all", {x.data()});
+    max_p += *std::max_element(p.probabilities.begin(), p.probabilities.end()) / 200.0;
+  }
+  EXPECT_LT(max_p, 0.65);
+  EXPECT_EQ(cc.modes().at("all").calibration()["method"], "out-of-bag");
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
@@ -92,4 +93,27 @@ TEST(Metrics, MeanStd) {
   EXPECT_DOUBLE_EQ(m.mean, 2.5);
   EXPECT_NEAR(m.std, std::sqrt(5.0 / 3.0), 1e-12);
   EXPECT_EQ(meanStd({7}).std, 0.0);
+}
+
+TEST(Metrics, MaximumMeanDiscrepancyGrowsWithTheShiftBetweenSamples) {
+  std::mt19937 gen(5);
+  std::normal_distribution<float> n01(0, 1);
+  const auto sample = [&](int rows, float shift) {
+    Eigen::MatrixXf m(rows, 4);
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < 4; ++j) m(i, j) = n01(gen) + (j == 0 ? shift : 0.0f);
+    return m;
+  };
+  const Eigen::MatrixXf a = sample(300, 0);
+  // One distribution: the unbiased estimate is ~0 (either sign, small).
+  EXPECT_LT(std::abs(learn::maximumMeanDiscrepancy(a, sample(300, 0)).mmd2), 0.01);
+  // Increasing shifts of one coordinate give increasing discrepancies.
+  double last = 0.01;
+  for (const float shift : {0.5f, 1.0f, 2.0f}) {
+    const double m = learn::maximumMeanDiscrepancy(a, sample(300, shift)).mmd2;
+    EXPECT_GT(m, last) << shift;
+    last = m;
+  }
+  EXPECT_THROW(learn::maximumMeanDiscrepancy(a, Eigen::MatrixXf(1, 4)), InvalidArgument);
+  EXPECT_THROW(learn::maximumMeanDiscrepancy(a, Eigen::MatrixXf(5, 3)), InvalidArgument);
 }

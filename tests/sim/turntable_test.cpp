@@ -153,3 +153,92 @@ TEST(BenchCli, RenderPrintsItsJson) {
   EXPECT_EQ(test::runMop("bench render --inhand-views 0").exit_code, 2);
   EXPECT_EQ(test::runMop("bench render --inhand-rig-views -1").exit_code, 2);
 }
+
+TEST(Turntable, KinectSensorGivesRegisteredDepthOfTheObject) {
+  TurntableRigOptions o = smallRig();
+  o.scale = 0.5;
+  o.sensor = TurntableSensor::kKinect;
+  TurntableRig rig(o);
+  const ObjectSet set = objectSetFromJson(boxSet(), "boxes");
+  const TurntableView v = rig.renderView(set.objects[0], 0, 3);
+  ASSERT_EQ(v.kinect.color.size(), cv::Size(320, 240));
+  ASSERT_EQ(v.kinect.depth.size(), cv::Size(320, 240));
+  EXPECT_TRUE(v.left.empty() && v.tof.depth.empty());
+  EXPECT_GT(cv::countNonZero(v.kinect_mask), 300);
+  // Depth on the mask, back-projected, lies on the box (0.1 × 0.08 × 0.16 m, standing at the
+  // origin of the table): within its bounds plus the Kinect's noise at ~1 m.
+  const PinholeCamera cam = rig.kinectCamera();
+  int on_box = 0, with_depth = 0;
+  for (int y = 0; y < v.kinect.depth.rows; ++y)
+    for (int x = 0; x < v.kinect.depth.cols; ++x) {
+      const float z = v.kinect.depth.at<float>(y, x);
+      if (!v.kinect_mask.at<uchar>(y, x) || z <= 0) continue;
+      ++with_depth;
+      const Eigen::Vector3d pc((x - cam.intrinsics().cx) / cam.intrinsics().fx * z,
+                               (y - cam.intrinsics().cy) / cam.intrinsics().fy * z, z);
+      const Eigen::Vector3d pw = cam.T_camera_in_world() * pc;
+      if (std::abs(pw.x()) < 0.07 && std::abs(pw.y()) < 0.06 && pw.z() > -0.01 && pw.z() < 0.17)
+        ++on_box;
+    }
+  ASSERT_GT(with_depth, 200);
+  EXPECT_GT(on_box, 0.95 * with_depth);
+  // The dataset has one registered pair and no fusion pair.
+  const io::DatasetInfo info = rig.datasetInfo("k");
+  EXPECT_TRUE(info.fusion_color.empty());
+  ASSERT_TRUE(info.sensors.count("kinect") && info.sensors.count("kinect_depth"));
+  EXPECT_EQ(info.sensors.at("kinect_depth").kind, io::SensorKind::kDepth);
+}
+
+TEST(Turntable, RandomizationVariesWhatItNamesAndIsSeeded) {
+  EXPECT_EQ(parseTurntableRandomization("all").list(),
+            "lighting,distance,elevation,background,object-color,noise");
+  EXPECT_FALSE(parseTurntableRandomization("none").any());
+  EXPECT_THROW(parseTurntableRandomization("lighting,sunshine"), InvalidArgument);
+  EXPECT_THROW(parseTurntableSensor("lidar"), InvalidArgument);
+  const ObjectSet set = objectSetFromJson(boxSet(), "boxes");
+  TurntableRigOptions base = smallRig();
+  base.sensor = TurntableSensor::kKinect;
+  base.scale = 0.5;
+  TurntableRigOptions light = base;
+  light.randomize = parseTurntableRandomization("lighting");
+  TurntableRigOptions pose = base;
+  pose.randomize = parseTurntableRandomization("distance,elevation");
+  TurntableRig r0(base), rl(light), rp(pose);
+  const TurntableView a = r0.renderView(set.objects[0], 0, 7);
+  const TurntableView l1 = rl.renderView(set.objects[0], 0, 7);
+  const TurntableView l2 = rl.renderView(set.objects[0], 0, 8);
+  const TurntableView l1again = rl.renderView(set.objects[0], 0, 7);
+  // Lighting changes colour, not geometry: the ideal depth is the fixed rig's.
+  EXPECT_EQ(cv::norm(a.kinect.ideal_depth, l1.kinect.ideal_depth, cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(a.kinect.color, l1.kinect.color, cv::NORM_L1) / a.kinect.color.total(), 2.0);
+  EXPECT_GT(cv::norm(l1.kinect.color, l2.kinect.color, cv::NORM_L1), 0);
+  EXPECT_EQ(cv::norm(l1.kinect.color, l1again.kinect.color, cv::NORM_INF), 0);  // same seed
+  // Distance/elevation move the head: another pose, the object still in view.
+  const TurntableView p1 = rp.renderView(set.objects[0], 0, 7);
+  EXPECT_FALSE(p1.T_head_in_world.isApprox(a.T_head_in_world, 1e-6));
+  EXPECT_GT(cv::countNonZero(p1.kinect_mask), 100);
+  const double range = (p1.T_head_in_world.translation() - Eigen::Vector3d(0, 0, base.target_height_m)).norm();
+  EXPECT_GE(range, pose.randomize.distance_range_m[0] - 1e-9);
+  EXPECT_LE(range, pose.randomize.distance_range_m[1] + 1e-9);
+}
+
+TEST(Turntable, MovedHeadIsStoredPerView) {
+  TempDir dir("mop_turntable_pose");
+  TurntableRigOptions o = smallRig();
+  o.sensor = TurntableSensor::kKinect;
+  o.views = 2;
+  o.randomize = parseTurntableRandomization("distance,elevation");
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  Json one = boxSet();
+  one["objects"].erase(1);
+  writeTurntableDataset(one, "", dir.path() + "/k", o, 3, quiet);
+  io::DatasetReader reader(dir.path() + "/k");
+  const io::ViewRecord r0 = reader.readView({"box", "red_box", 0});
+  const io::ViewRecord r1 = reader.readView({"box", "red_box", 1});
+  ASSERT_TRUE(r0.color.count("kinect") && r0.depth.count("kinect_depth"));
+  const PinholeCamera c0 = r0.camera(reader.info(), "kinect"), c1 = r1.camera(reader.info(), "kinect");
+  EXPECT_FALSE(c0.T_camera_in_world().isApprox(c1.T_camera_in_world(), 1e-6));
+  // Colour and depth cameras move together (registered).
+  EXPECT_TRUE(c0.T_camera_in_world().isApprox(r0.camera(reader.info(), "kinect_depth").T_camera_in_world(), 1e-9));
+}

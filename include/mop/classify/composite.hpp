@@ -125,6 +125,14 @@ class SvmBank {
   std::vector<DescriptorSvms> descriptors_;
 };
 
+//! Temperature T of the softmax p_c = exp(s_c / T) / Σ_k exp(s_k / T) that minimises the mean
+//! negative log-likelihood of `labels` under `scores` (samples × classes), searched on log T in
+//! [0.005, 20] (temperature scaling, Guo et al. 2017). InvalidArgument for empty or mismatched
+//! input.
+double fitSoftmaxTemperature(const Eigen::MatrixXd& scores, const std::vector<int>& labels);
+//! The softmax of `scores` at temperature `t` (sums to 1).
+std::vector<float> softmaxProbabilities(const std::vector<float>& scores, double t);
+
 struct FusionOptions {
   //! Candidate hidden structures; the best by per-class CV is used (sec. 2.5.2).
   std::vector<std::vector<int>> candidates = learn::defaultMlpCandidates();
@@ -164,12 +172,24 @@ class FusionLayer {
   std::vector<std::vector<int>> structures() const;
   //! MLPs per class (FusionOptions::bags at training).
   int bags() const { return mlps_.empty() ? 0 : static_cast<int>(mlps_.front().size()); }
+  //! Class probabilities of `scores` (from scores()): softmax at the layer's fitted temperature.
+  std::vector<float> probabilities(const std::vector<float>& scores) const {
+    return softmaxProbabilities(scores, temperature_);
+  }
+  //! How the probabilities were calibrated: temperature, method ("out-of-bag": on each training
+  //! sample the mean of the bag's MLPs that did not see its object; "in-sample" for a single
+  //! MLP, which is over-confident), the samples and the NLL at T = 1 and at the fitted T.
+  Json calibration() const;
   void save(learn::ArchiveWriter& w) const;
   static FusionLayer load(learn::ArchiveReader& r);
 
  private:
   std::vector<int> descriptors_;
   std::vector<std::vector<learn::Mlp>> mlps_;  // per class: the bag (size FusionOptions::bags)
+  double temperature_ = 1.0;
+  std::string calibration_method_ = "none";
+  int calibration_samples_ = 0;
+  double nll_unit_ = 0, nll_fitted_ = 0;
 };
 
 //! One classified view.
@@ -177,6 +197,8 @@ struct Prediction {
   int label = -1;                 //!< argmax of scores
   float confidence = 0;           //!< scores[label], in [−1, 1]
   std::vector<float> scores;      //!< MLP output per class
+  //! Calibrated class probabilities (softmax of `scores` at the mode's fitted temperature; sum 1).
+  std::vector<float> probabilities;
 };
 
 //! The whole classifier: a bank plus one fusion layer per mode ("2d", "3d", "2d+3d", or a

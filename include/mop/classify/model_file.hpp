@@ -16,7 +16,7 @@
 
 namespace mop::classify {
 
-inline constexpr std::uint32_t kModelFormatVersion = 3;  // 2: SVM committees; 3: MLP bags
+inline constexpr std::uint32_t kModelFormatVersion = 4;  // 2: SVM committees; 3: MLP bags; 4: calibration
 inline constexpr const char* kModelMagic = "mop-model";
 
 struct ModelFile {

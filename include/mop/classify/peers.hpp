@@ -71,4 +71,17 @@ struct PeerSplitResult {
 PeerSplitResult runPeerSplit(const FeatureTable& table, const FeatureTable& peers,
                              const Split& split, const PeerOptions& options, std::uint64_t seed);
 
+//! The ESF + SVM peer trained on rows `rows` of `peers` (column pcl_esf) with their labels and
+//! object groups: one-vs-rest RBF SVMs, the layer-1 grid search. DataError when `peers` has no
+//! pcl_esf column.
+SvmBank trainEsfSvm(const FeatureTable& peers, const std::vector<int>& rows,
+                    const std::vector<int>& labels, const std::vector<int>& groups,
+                    const std::vector<std::string>& class_names, const PeerOptions& options,
+                    std::uint64_t seed);
+//! The peer's decision on one ESF vector (640 values): argmax of the one-vs-rest decisions.
+int esfSvmPredict(const SvmBank& bank, const float* esf);
+//! Row of `table.views[view]` in `peers` (same category/instance/index), or DataError.
+std::vector<int> peerRows(const FeatureTable& table, const FeatureTable& peers,
+                          const std::vector<int>& views);
+
 }  // namespace mop::classify

@@ -74,4 +74,16 @@ struct MeanStd {
 };
 MeanStd meanStd(const std::vector<double>& values);
 
+//! Distance between two samples' distributions that needs no labels: the squared maximum mean
+//! discrepancy (Gretton et al. 2012), unbiased estimate, Gaussian kernel exp(−|x−y|² / (2σ²))
+//! with σ the median pairwise distance of the pooled rows (median heuristic). 0 in expectation
+//! when both come from one distribution; grows as they part. At most `max_rows` rows of each
+//! (evenly spaced) are used. InvalidArgument for fewer than 2 rows or mismatched columns.
+struct Mmd {
+  double mmd2 = 0;    //!< unbiased MMD²
+  double sigma = 0;   //!< kernel width used
+  int rows_a = 0, rows_b = 0;
+};
+Mmd maximumMeanDiscrepancy(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, int max_rows = 400);
+
 }  // namespace mop::learn

@@ -112,4 +112,10 @@ class TableTopRig {
 Json writeTableTopDataset(const std::string& dir, const TableTopRigOptions& options, int scenes,
                           std::uint64_t seed, const ProgressOptions& progress = {true});
 
+//! An object set of primitive shapes for shape-category training (`synth turntable --preset
+//! shapes`): `per_class` boxes (category "box": sides 4-30 cm, height 3-30 cm) and cylinders
+//! ("cylinder": radius 2.5-12 cm, height 4-25 cm), plain or with a printed texture — broad
+//! ranges of household packaging, chosen before looking at any test scene.
+Json primitiveShapeObjectSet(int per_class, std::uint64_t seed);
+
 }  // namespace mop::sim

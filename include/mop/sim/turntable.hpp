@@ -19,11 +19,43 @@
 #include "mop/core/json.hpp"
 #include "mop/core/progress.hpp"
 #include "mop/io/dataset.hpp"
+#include "mop/sim/kinect_model.hpp"
 #include "mop/sim/object_set.hpp"
 #include "mop/sim/renderer.hpp"
 #include "mop/sim/tof_model.hpp"
 
 namespace mop::sim {
+
+//! The depth sensor of the rig.
+enum class TurntableSensor {
+  kTof,     //!< the dissertation's rig: stereo colour pair + a separate ToF camera (fused later)
+  kKinect,  //!< one Kinect-like RGB-D camera, depth registered to colour (640 × 480, like mOSD)
+};
+//! "tof" / "kinect" → sensor; InvalidArgument naming the value otherwise.
+TurntableSensor parseTurntableSensor(const std::string& name);
+const char* turntableSensorName(TurntableSensor s);
+
+//! What the rig varies per view, each drawn from the view's seed (domain randomisation: what the
+//! real world varies and a fixed simulator does not). All off = the fixed rig of sec. 2.3.
+struct TurntableRandomization {
+  bool lighting = false;      //!< key/fill direction and intensity, colour temperature, ambient
+  bool distance = false;      //!< camera distance to the object [distance_range_m]
+  bool elevation = false;     //!< camera elevation above the table [elevation_range_deg]
+  bool background = false;    //!< table and backdrop colour and texture (from a pool)
+  bool object_color = false;  //!< per-view tint and brightness of the object's albedo
+  bool noise = false;         //!< colour and depth sensor noise levels
+  double distance_range_m[2] = {0.75, 1.4};    //!< camera – object-axis distance [m]
+  double elevation_range_deg[2] = {15.0, 55.0};  //!< viewing elevation [deg]
+  double color_temperature_k[2] = {2700.0, 7500.0};
+  bool any() const {
+    return lighting || distance || elevation || background || object_color || noise;
+  }
+  //! The list form, e.g. "lighting,distance" ("" when none).
+  std::string list() const;
+};
+//! Parses "lighting,distance,elevation,background,object-color,noise", "all" or "none";
+//! InvalidArgument naming an unknown item.
+TurntableRandomization parseTurntableRandomization(const std::string& list);
 
 struct TurntableRigOptions {
   //! Colour cameras (both; AVT Pike-like, ~50° horizontal field of view) at scale 1.
@@ -44,6 +76,11 @@ struct TurntableRigOptions {
   double scale = 1.0;               //!< image size factor for every sensor (1 = thesis size)
   double color_noise = 2.0;         //!< σ of additive colour sensor noise [8-bit counts]
   TofOptions tof;
+  TurntableSensor sensor = TurntableSensor::kTof;
+  //! The Kinect (sensor kKinect): camera 640 × 480 (times `scale`); the object stands on the
+  //! table itself (no turntable disc; turning the object is the same to the camera).
+  KinectOptions kinect;
+  TurntableRandomization randomize;
   void validate() const;
 };
 
@@ -56,6 +93,11 @@ struct TurntableView {
   cv::Mat left_mask, right_mask;      //!< CV_8UC1, 255 = object
   TofImage tof;                       //!< ToF depth (z, m), amplitude, ids
   cv::Mat tof_mask;                   //!< CV_8UC1, 255 = object (ground truth, centre sub-ray)
+  //! Sensor kKinect (left/right/tof empty): registered colour + depth and the object mask.
+  KinectImage kinect;
+  cv::Mat kinect_mask;
+  //! The cameras' poses of this view (they move with distance/elevation randomisation).
+  Eigen::Isometry3d T_head_in_world = Eigen::Isometry3d::Identity();
   std::size_t triangles = 0;          //!< triangles in the scene
 };
 
@@ -72,7 +114,10 @@ class TurntableRig {
   PinholeCamera leftCamera() const;
   PinholeCamera rightCamera() const;
   PinholeCamera tofCamera() const;
+  //! Sensor kKinect: the registered RGB-D camera at its default pose.
+  PinholeCamera kinectCamera() const;
   //! Sensors ("left", "right", "tof"), fusion pair (left, tof), rig "turntable"; no categories.
+  //! Sensor kKinect: "kinect" (colour) and "kinect_depth" (depth, the same camera).
   io::DatasetInfo datasetInfo(const std::string& name) const;
   //! Resting pose of an object on the turntable at angle 0 (identity, or propped up on the
   //! stand for support "stand").

@@ -1,0 +1,58 @@
+#pragma once
+//! \file scene_labels.hpp
+//! The categorisation half of the table-top pipeline (sec. 2.6.4, Fig. 23): every candidate of a
+//! segmented scene becomes an object view (colour crop, mask, organized points, camera) and is
+//! labelled by a trained model. `mop scene --model`, `mop bench scene --model` and the bindings
+//! call this.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mop/classify/view_classifier.hpp"
+#include "mop/core/camera.hpp"
+#include "mop/core/point_cloud.hpp"
+#include "mop/scene/candidate_view.hpp"
+#include "mop/scene/table_top.hpp"
+
+namespace mop::classify {
+
+struct CandidateLabels {
+  std::vector<Prediction> predictions;  //!< one per candidate, in the scene's order
+  double views_ms = 0;                  //!< building the candidate views [ms]
+  double descriptors_ms = 0;            //!< the mode's descriptors, all candidates [ms]
+  double classify_ms = 0;               //!< histograms, SVM bank, fusion, all candidates [ms]
+};
+
+//! Labels every candidate of `scene` found in the organized `cloud` seen by `camera`; candidate
+//! k's descriptor sampling is seeded with `seed + k`. DataError when the cloud is not organized.
+CandidateLabels labelCandidates(const ViewClassifier& classifier, const CloudXYZRGBA& cloud,
+                                const PinholeCamera& camera, const scene::TableTopScene& scene,
+                                std::uint64_t seed);
+
+//! The whole table-top pipeline on one frame: plane, region of interest, clustering,
+//! candidates (scene::segmentTableTop), then — given a classifier — the camera of a PCD cloud
+//! (scene::estimateCamera, when `camera` is not given), candidate views, descriptors and
+//! classification.
+struct ScenePipelineResult {
+  scene::TableTopScene scene;
+  CandidateLabels labels;               //!< empty without a classifier
+  std::optional<PinholeCamera> camera;  //!< the given or fitted camera (when one was needed)
+  //! Wall time per stage [ms]: plane, roi, cluster, candidates, camera, views, descriptors,
+  //! classify; and their sum.
+  std::map<std::string, double> stage_ms;
+  double total_ms = 0;
+};
+
+//! `classifier` may be null (segmentation only). `threads` > 0 limits OpenMP to that many
+//! threads for the call (1 = the one-core figure of the sensor-rate goal); 0 = the default.
+//! DataError when a classifier is given and the cloud is not organized (and has candidates).
+ScenePipelineResult runScenePipeline(const CloudXYZRGBA& cloud,
+                                     const std::optional<PinholeCamera>& camera,
+                                     const scene::TableTopOptions& options,
+                                     const ViewClassifier* classifier, std::uint64_t seed,
+                                     int threads = 0);
+
+}  // namespace mop::classify
