@@ -3,15 +3,22 @@
 // read with mop::io), with the PCL peers on the same clouds in the same process:
 // plane RANSAC + EuclideanClusterExtraction (PCL tutorial recipe) and LCCP on supervoxels.
 //   build/bench/bench_scene --benchmark_format=json
+// With MOP_BENCH_MODEL=MODEL (a model of `mop train`) BM_PipelineWithModel also times the whole
+// pipeline on one OpenMP thread: segmentation, candidate views, descriptors, classification
+// (classify::runScenePipeline), with the time of each stage as counters.
 // Skips (with a message) when ../shared/data is absent.
 
 #include <benchmark/benchmark.h>
 #include <pcl/io/pcd_io.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 
+#include "mop/classify/scene_labels.hpp"
 #include "mop/io/kinect.hpp"
 #include "mop/scene/peers.hpp"
 #include "mop/scene/table_top.hpp"
@@ -83,8 +90,28 @@ void BM_PclLccp(benchmark::State& state) {
   run(state, [](const CloudXYZRGBA& c) { return pclLccpSegmentation(c).size(); });
 }
 
+void BM_PipelineWithModel(benchmark::State& state) {
+  static std::unique_ptr<classify::ViewClassifier> model;
+  const char* path = std::getenv("MOP_BENCH_MODEL");
+  if (!path) {
+    state.SkipWithError("set MOP_BENCH_MODEL to a model file (mop train) to time the pipeline");
+    return;
+  }
+  if (!model) model = std::make_unique<classify::ViewClassifier>(path);
+  std::map<std::string, double> stages;
+  int runs = 0;
+  run(state, [&](const CloudXYZRGBA& c) {
+    const auto r = classify::runScenePipeline(c, std::nullopt, TableTopOptions{}, model.get(), 1, 1);
+    for (const auto& [name, ms] : r.stage_ms) stages[name] += ms;
+    ++runs;
+    return r.scene.candidates.size();
+  });
+  for (const auto& [name, ms] : stages) state.counters[name + "_ms"] = ms / std::max(1, runs);
+}
+
 }  // namespace
 
+BENCHMARK(BM_PipelineWithModel)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Dissertation)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ConvexMerge6cm)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
