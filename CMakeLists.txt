@@ -40,6 +40,16 @@ endif()
 if(MOP_BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
 endif()
+# Front ends for users' ecosystems, each built when its dependencies are found: the Python
+# module `mop` (python/, pybind11) and the ROS 1 nodes (ros/).
+option(MOP_BUILD_PYTHON "Build the Python module (needs pybind11)" ON)
+option(MOP_BUILD_ROS "Build the ROS 1 nodes (needs ros-core-dev)" ON)
+if(MOP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(MOP_BUILD_ROS)
+  add_subdirectory(ros)
+endif()
 
 # Package export: find_package(mop) after cmake --install.
 include(CMakePackageConfigHelpers)

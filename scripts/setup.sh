@@ -16,6 +16,10 @@ PACKAGES=(
   libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  # ROS 1 nodes (ros/) and their tests; Python module (python/) and its tests
+  ros-core-dev libpcl-conversions-dev librosbag-dev python3-rosbag
+  python3-sensor-msgs python3-visualization-msgs
+  python3-pybind11 pybind11-dev python3-pytest
 )
 
 missing=()

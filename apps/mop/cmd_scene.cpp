@@ -13,11 +13,9 @@
 #include <sstream>
 
 #include "cli.hpp"
-#include "mop/classify/model_file.hpp"
+#include "mop/classify/view_classifier.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/features/extraction.hpp"
-#include "mop/features/registry.hpp"
 #include "mop/io/kinect.hpp"
 #include "mop/io/pcd.hpp"
 #include "mop/scene/candidate_view.hpp"
@@ -60,56 +58,6 @@ SceneInput loadSceneInput(const std::string& path) {
   in.stem = fs::path(path).stem().string();
   return in;
 }
-
-// Labels candidates with a classifier model (mop train): every candidate becomes an object view
-// (colour crop, mask, organized points, camera), the model's descriptors of the chosen mode are
-// computed on it with the options recorded in the model, bag-of-words descriptors quantised
-// with the model's vocabularies, and the composite classifier gives label and confidence.
-struct CandidateClassifier {
-  classify::ModelFile model;
-  std::string mode;
-  std::vector<int> used;                                  // model columns the mode reads
-  std::vector<features::DescriptorInstance> descriptors;  // one per used column
-
-  CandidateClassifier(const std::string& path, const std::string& mode_name)
-      : model(classify::loadModel(path)) {
-    mode = mode_name.empty() ? model.classifier.defaultMode() : mode_name;
-    if (!model.classifier.hasMode(mode))
-      throw UsageError("--mode " + mode + ": not in the model " + path);
-    used = model.classifier.modes().at(mode).descriptors();
-    const features::DescriptorRegistry registry = features::builtinRegistry();
-    for (int k : used) {
-      const auto& col = model.columns.at(static_cast<std::size_t>(k));
-      descriptors.push_back(registry.create(col.name, col.options));
-    }
-  }
-
-  classify::Prediction classify(const scene::CandidateView& v, std::uint64_t seed) const {
-    features::ObjectView ov;
-    ov.color = v.frame.color;
-    ov.mask = v.frame.mask;
-    ov.points = v.points;
-    ov.camera = v.frame.camera;
-    ov.seed = seed;
-    const std::vector<cv::Mat> values = features::computeDescriptors(ov, descriptors);
-    std::vector<std::vector<float>> vec(model.columns.size());
-    std::vector<const float*> raw(model.columns.size(), nullptr);
-    for (std::size_t j = 0; j < used.size(); ++j) {
-      const auto k = static_cast<std::size_t>(used[j]);
-      if (model.columns[k].bow) {
-        vec[k] = model.vocabularies[k].histogram(values[j]);
-      } else {
-        const cv::Mat row = values[j].reshape(1, 1);
-        vec[k].assign(row.ptr<float>(0), row.ptr<float>(0) + row.cols);
-      }
-      raw[k] = vec[k].data();
-    }
-    return model.classifier.predict(mode, raw);
-  }
-  const std::string& className(int label) const {
-    return model.classifier.bank().classNames().at(static_cast<std::size_t>(label));
-  }
-};
 
 // Options shared by `scene` and `eval-seg`.
 void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, bool& plain) {
@@ -238,8 +186,8 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               const std::string& model_path, const std::string& mode) {
   o.validate();
   // The model first: a bad model is reported before any work or output.
-  std::unique_ptr<CandidateClassifier> classifier;
-  if (!model_path.empty()) classifier = std::make_unique<CandidateClassifier>(model_path, mode);
+  std::unique_ptr<classify::ViewClassifier> classifier;
+  if (!model_path.empty()) classifier = std::make_unique<classify::ViewClassifier>(model_path, mode);
   SceneInput in = loadSceneInput(path);
   const auto t0 = std::chrono::steady_clock::now();
   const scene::TableTopScene s = scene::segmentTableTop(in.cloud, o);
@@ -314,7 +262,7 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
               {"options", scene::toJson(o)}};
   if (classifier) {
     doc["model"] = model_path;
-    doc["mode"] = classifier->mode;
+    doc["mode"] = classifier->mode();
     doc["classify_ms"] = classify_ms;
   }
 

@@ -9,6 +9,7 @@
 #include "info_kinds.hpp"
 #include "mop/classify/model_file.hpp"
 #include "mop/classify/protocol.hpp"
+#include "mop/classify/train_model.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/version.hpp"
@@ -72,63 +73,14 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_flag("--json", a->json, "print the model summary as JSON");
   cmd->callback([a, &g]() {
     const classify::FeatureTable table = featuresOf(a->input, a->out + ".features.mopfeat", g.quiet);
-    table.validate();
-    const classify::ClassMapping mapping =
-        a->thesis_classes ? classify::ClassMapping::thesisMpiIpa() : classify::ClassMapping{};
-    std::vector<int> views;
-    std::vector<std::string> names;
-    std::map<std::string, int> label_of;
-    for (std::size_t i = 0; i < table.views.size(); ++i) {
-      const std::string c = mapping.apply(table.views[i].category);
-      if (c.empty()) continue;
-      label_of.emplace(c, 0);
-      views.push_back(static_cast<int>(i));
-    }
-    for (auto& [c, l] : label_of) {
-      l = static_cast<int>(names.size());
-      names.push_back(c);
-    }
-    if (names.size() < 2) throw DataError(a->input + ": fewer than 2 classes to train on");
-    features::VocabularyOptions vo;
-    vo.seed = a->seed;
-    vo.words = a->words;
-    const auto vocab = classify::buildVocabularies(table, views, vo);
-    classify::TrainingSet ts;
-    ts.class_names = names;
-    std::map<std::string, std::string> modality;
-    for (const auto& c : table.columns) {
-      ts.descriptor_names.push_back(c.name);
-      modality[c.name] = c.modality;
-    }
-    ts.features = classify::descriptorMatrices(table, views, vocab);
-    std::map<std::string, int> object_id;
-    for (int v : views) {
-      const auto& vf = table.views[static_cast<std::size_t>(v)];
-      ts.labels.push_back(label_of.at(mapping.apply(vf.category)));
-      ts.groups.push_back(object_id.emplace(vf.category + "/" + vf.instance, static_cast<int>(object_id.size())).first->second);
-    }
-    classify::SvmBankOptions bo;
-    bo.seed = a->seed;
-    if (a->quick) {
-      bo.grid.log2c_step = bo.grid.log2g_step = 4;
-      bo.grid.fine = false;
-      bo.grid.folds = 3;
-      bo.oof_folds = 5;  // the committee (layer 2 inputs): cheap next to the grid
-    }
-    classify::FusionOptions fo;
-    fo.seed = a->seed;
-    fo.bags = a->mlp_bags;
-    fo.bag_fraction = a->mlp_bag_fraction;
-    Progress progress("train: SVMs", names.size() * table.columns.size(), g.progress());
-    classify::ModelFile m;
-    m.columns = table.columns;
-    m.vocabularies = vocab;
-    m.classifier = classify::CompositeClassifier::train(ts, modality, {}, bo, fo, &progress);
-    progress.finish();
-    m.training = {{"source", table.source}, {"views", views.size()}, {"objects", object_id.size()},
-                  {"quick", a->quick}, {"mlp_bags", a->mlp_bags},
-                  {"mlp_bag_fraction", a->mlp_bag_fraction}, {"seed", a->seed},
-                  {"thesis_classes", a->thesis_classes}};
+    classify::TrainModelOptions o;
+    o.words = a->words;
+    o.quick = a->quick;
+    o.thesis_classes = a->thesis_classes;
+    o.mlp_bags = a->mlp_bags;
+    o.mlp_bag_fraction = a->mlp_bag_fraction;
+    o.seed = a->seed;
+    const classify::ModelFile m = classify::trainModel(table, o, g.progress());
     classify::saveModel(a->out, m);
     if (a->json) printJson(classify::modelInfo(classify::loadModel(a->out)));
   });

@@ -1,4 +1,4 @@
 mop_add_module(classify
-  SOURCES composite.cpp protocol.cpp model_file.cpp feature_table.cpp peers.cpp
+  SOURCES composite.cpp protocol.cpp model_file.cpp feature_table.cpp peers.cpp view_classifier.cpp train_model.cpp
   PUBLIC_DEPENDS mop::learn mop::features
   PRIVATE_DEPENDS OpenMP::OpenMP_CXX)

@@ -16,5 +16,10 @@ mop_add_module(learn
   SOURCES archive.cpp types.cpp scaling.cpp cross_validation.cpp svm.cpp mlp.cpp knn.cpp
           metrics.cpp
   PUBLIC_DEPENDS mop::core opencv_core
-  PRIVATE_DEPENDS "$<LINK_LIBRARY:WHOLE_ARCHIVE,mop_libsvm>" opencv_ml OpenMP::OpenMP_CXX)
+  PRIVATE_DEPENDS "$<$<NOT:$<BOOL:$<TARGET_PROPERTY:MOP_LIBSVM_SHARED>>>:$<LINK_LIBRARY:WHOLE_ARCHIVE,mop_libsvm>>"
+                  opencv_ml OpenMP::OpenMP_CXX)
+# Shared objects (the Python module) cannot take the non-PIC libsvm.a: a target with the
+# property MOP_LIBSVM_SHARED links Debian's libsvm.so instead and must list it before PCL among
+# its DT_NEEDED entries (python/CMakeLists.txt), so that its copy is found before libpcl_ml's.
+find_library(LIBSVM_SHARED_LIBRARY NAMES libsvm.so.3 libsvm.so)
 target_include_directories(mop_learn SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})

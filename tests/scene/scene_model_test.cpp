@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "mop/classify/model_file.hpp"
+#include "mop/classify/view_classifier.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/features/extraction.hpp"
@@ -29,16 +30,6 @@ CloudXYZRGBA loadCloud(const std::string& name) {
   return c;
 }
 
-features::ObjectView objectView(const CandidateView& v, std::uint64_t seed) {
-  features::ObjectView ov;
-  ov.color = v.frame.color;
-  ov.mask = v.frame.mask;
-  ov.points = v.points;
-  ov.camera = v.frame.camera;
-  ov.seed = seed;
-  return ov;
-}
-
 // Candidate views of a cloud: descriptor rows.
 std::vector<std::vector<cv::Mat>> candidateDescriptors(
     const CloudXYZRGBA& cloud, const std::vector<features::DescriptorInstance>& d) {
@@ -47,7 +38,7 @@ std::vector<std::vector<cv::Mat>> candidateDescriptors(
   std::vector<std::vector<cv::Mat>> out;
   for (std::size_t k = 0; k < s.candidates.size(); ++k)
     out.push_back(features::computeDescriptors(
-        objectView(makeCandidateView(cloud, cam, s.candidates[k]), 1 + k), d));
+        classify::toObjectView(makeCandidateView(cloud, cam, s.candidates[k]), 1 + k), d));
   return out;
 }
 
