@@ -176,3 +176,39 @@ def test_node_rejects_a_missing_model(master):
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 1
     assert "/nonexistent/model.mopmodel" in r.stdout + r.stderr
+
+
+def test_node_labels_candidates_with_a_model(start_node, bag, shared_clouds):
+    """~model: the text markers are `mop scene --model`'s "label (confidence)"."""
+    import json
+    import sys
+    import rosbag
+    import rospy
+    from sensor_msgs.msg import PointCloud2
+    from conftest import MOP, SHARED, TMP
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "python", "tests"))
+    from mosd_model import train_mosd_model
+    model, _ = train_mosd_model(os.path.join(SHARED, "data"), os.path.join(TMP, "ros_model"))
+    node = start_node(["points:=/mop_test/model_points", "_model:=" + model], name="mop_model")
+    wait_for(lambda: subscribed(node.name, "/mop_test/model_points") and connected(node.name),
+             60, "the node")
+    col = Collector(node.name)
+    pub = rospy.Publisher("/mop_test/model_points", PointCloud2, queue_size=5)
+    with rosbag.Bag(bag) as b:
+        msgs = [m for _, m, _ in b.read_messages(topics=[TOPIC])]
+    wait_for(lambda: pub.get_num_connections() > 0, 30, "the node's subscription")
+    time.sleep(0.5)
+    for i in [0, 3]:  # boxes, cylinders
+        pub.publish(msgs[i])
+        stamp = round(msgs[i].header.stamp.to_sec(), 3)
+        wait_for(lambda: stamp in col.markers, 120, "markers (node log:\n%s)" % node.output())
+        ref = json.loads(subprocess.run([MOP, "-q", "scene", shared_clouds[i], "--model", model,
+                                         "--json"], check=True, capture_output=True,
+                                        text=True).stdout)["candidates"]
+        texts = sorted((m for m in col.markers[stamp].markers if m.ns == "labels"),
+                       key=lambda m: m.id)
+        assert [t.text for t in texts] == ["%s (%.2f)" % (c["label"], c["confidence"])
+                                           for c in ref]
+    col.close()
+    assert node.stop() == 0
+    assert "mode 2d+3d" in node.output()
