@@ -15,7 +15,7 @@ endif()
 message(STATUS "mop: Python module for ${Python_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
 
 set(MOP_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR}/mop)
-pybind11_add_module(mop_python MODULE
+pybind11_add_module(mop_python MODULE NO_EXTRAS  # no LTO (pybind11 default): a shorter link
   src/module.cpp src/convert.cpp src/bind_io.cpp src/bind_scene.cpp src/bind_features.cpp
   src/bind_classify.cpp src/bind_segment.cpp src/bind_active.cpp src/bind_sim.cpp)
 set_target_properties(mop_python PROPERTIES OUTPUT_NAME _mop

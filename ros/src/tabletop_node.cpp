@@ -20,6 +20,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <iomanip>
 #include <memory>
 #include <mutex>
@@ -64,6 +65,44 @@ mop::scene::TableTopOptions optionsFromParameters(const ros::NodeHandle& pnh) {
   return mop::scene::tableTopOptionsFrom(given);
 }
 
+// PointCloud2 → PCL cloud. The usual layout (little-endian float32 x y z and a packed rgb or rgba
+// field, as Kinect drivers publish) is copied point by point; anything else goes through
+// pcl::fromROSMsg, which maps fields by name (6× slower on a 640 × 480 cloud).
+void toCloud(const sensor_msgs::PointCloud2& msg, mop::CloudXYZRGBA& cloud) {
+  int x = -1, y = -1, z = -1, rgb = -1;
+  for (const auto& f : msg.fields) {
+    const bool f32 = f.datatype == sensor_msgs::PointField::FLOAT32 && f.count == 1;
+    const bool u32 = (f.datatype == sensor_msgs::PointField::UINT32 ||
+                      f.datatype == sensor_msgs::PointField::FLOAT32) && f.count == 1;
+    if (f.name == "x" && f32) x = static_cast<int>(f.offset);
+    if (f.name == "y" && f32) y = static_cast<int>(f.offset);
+    if (f.name == "z" && f32) z = static_cast<int>(f.offset);
+    if ((f.name == "rgb" || f.name == "rgba") && u32) rgb = static_cast<int>(f.offset);
+  }
+  const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
+  const bool plain = x >= 0 && y >= 0 && z >= 0 && rgb >= 0 && !msg.is_bigendian &&
+                     msg.row_step == msg.width * msg.point_step && msg.data.size() >= n * msg.point_step;
+  if (!plain) {
+    pcl::fromROSMsg(msg, cloud);
+    return;
+  }
+  cloud.width = msg.width;
+  cloud.height = msg.height;
+  cloud.is_dense = msg.is_dense;
+  cloud.points.resize(n);
+  const std::uint8_t* d = msg.data.data();
+  for (std::size_t i = 0; i < n; ++i, d += msg.point_step) {
+    auto& p = cloud.points[i];
+    std::memcpy(&p.x, d + x, 4);
+    std::memcpy(&p.y, d + y, 4);
+    std::memcpy(&p.z, d + z, 4);
+    std::uint32_t c;
+    std::memcpy(&c, d + rgb, 4);
+    p.rgba = c | 0xff000000u;  // opaque, as mop's PCD reader gives clouds without alpha
+  }
+  cloud.header = pcl_conversions::toPCL(msg.header);
+}
+
 class TableTopNode {
  public:
   explicit TableTopNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : options_(optionsFromParameters(pnh)) {
@@ -106,7 +145,7 @@ class TableTopNode {
   void process(const sensor_msgs::PointCloud2& msg) {
     const auto t0 = Clock::now();
     mop::CloudXYZRGBA cloud;
-    pcl::fromROSMsg(msg, cloud);
+    toCloud(msg, cloud);
     const double convert_ms = msSince(t0);
     const auto t1 = Clock::now();
     const mop::scene::TableTopScene s = mop::scene::segmentTableTop(cloud, options_);
