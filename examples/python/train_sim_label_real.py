@@ -15,6 +15,7 @@ Notebook-style walk-through of the Python module (docs/python.md):
 
 import argparse
 import os
+import sys
 import time
 
 import numpy as np
@@ -61,6 +62,11 @@ def main():
     ap.add_argument("--real", nargs="*", default=["learn2.pcd", "learn9.pcd", "learn35.pcd",
                                                   "learn42.pcd"])
     a = ap.parse_args()
+    mosd = os.path.join(a.data, "mosd", "learn")
+    if not os.path.isdir(mosd):
+        print("%s not found: give the real data with --data (../shared/data)" % mosd,
+              file=sys.stderr)
+        return 77  # ctest: skipped
     os.makedirs(a.out, exist_ok=True)
     print("mop", mop.__version__)
 
@@ -100,4 +106,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
