@@ -1,5 +1,5 @@
 # ROS 1 nodes (Debian's ros-core-dev 1.16): built when roscpp, pcl_conversions and the message
-# headers are found (scripts/setup.sh installs them). mop_tabletop_node and mop_active_node land
+# headers are found (scripts/setup.sh installs them). mop_tabletop_node and mop_pcd_to_bag land
 # in <build>/ros/ and are installed with mop (bin/).
 find_package(roscpp CONFIG QUIET)
 find_package(pcl_conversions CONFIG QUIET)
