@@ -110,7 +110,8 @@ class PyEnvironment : public InHandEnvironment {
 // and releases it with the GIL held (worker threads hold no GIL of their own).
 class HeldEnvironment : public InHandEnvironment {
  public:
-  explicit HeldEnvironment(py::object o) : object_(std::move(o)), env_(object_.cast<InHandEnvironment*>()) {}
+  explicit HeldEnvironment(py::object o)
+      : object_(std::move(o)), env_(object_.cast<InHandEnvironment*>()) {}
   ~HeldEnvironment() override {
     py::gil_scoped_acquire gil;
     object_ = py::object();
@@ -175,15 +176,20 @@ auto withThreads(int threads, F fn) {
 class Recognizer {
  public:
   Recognizer(active::ObjectMemory memory, const ViewRegion& region,
-             const active::ParticleFilterOptions& filter, const active::ActionPlannerOptions& planner)
+             const active::ParticleFilterOptions& filter,
+             const active::ActionPlannerOptions& planner)
       : memory_(std::make_unique<active::ObjectMemory>(std::move(memory))), region_(region) {
     active::ViewEstimateOptions vo;
     vo.region = region;
-    model_ = std::make_unique<active::RecognitionModel>(*memory_, vo, active::AppearanceClusterOptions{});
+    model_ = std::make_unique<active::RecognitionModel>(*memory_, vo,
+                                                        active::AppearanceClusterOptions{});
     filter_ = std::make_unique<active::ParticleFilter>(model_->map, filter);
     planner_ = std::make_unique<active::ActionPlanner>(planner);
   }
-  void start(const Eigen::VectorXf& z) { filter_->initialize(z); started_ = true; }
+  void start(const Eigen::VectorXf& z) {
+    filter_->initialize(z);
+    started_ = true;
+  }
   void update(double dtheta, double dphi, const Eigen::VectorXf& z) {
     requireStarted("update");
     filter_->update(dtheta, dphi, z);
@@ -204,7 +210,8 @@ class Recognizer {
 
  private:
   void requireStarted(const char* what) const {
-    if (!started_) throw InvalidArgument(std::string("Recognizer.") + what + ": call start(z) first");
+    if (!started_)
+      throw InvalidArgument(std::string("Recognizer.") + what + ": call start(z) first");
   }
   std::unique_ptr<active::ObjectMemory> memory_;
   ViewRegion region_;
@@ -222,7 +229,8 @@ void bindActive(py::module_ m) {
       .def_readwrite("theta", &Viewpoint::theta, "elevation from the hand's z axis [rad]")
       .def_readwrite("phi", &Viewpoint::phi, "azimuth about the hand's z axis [rad]")
       .def("__repr__", [](const Viewpoint& v) {
-        return "Viewpoint(theta=" + std::to_string(v.theta) + ", phi=" + std::to_string(v.phi) + ")";
+        return "Viewpoint(theta=" + std::to_string(v.theta) + ", phi=" + std::to_string(v.phi) +
+               ")";
       });
   py::class_<ViewRegion>(m, "ViewRegion", "The reachable part of the view sphere [rad].")
       .def(py::init([](double t0, double t1, double p0, double p1) {
@@ -230,8 +238,9 @@ void bindActive(py::module_ m) {
              r.validate();
              return r;
            }),
-           py::arg("theta_min") = ViewRegion{}.theta_min, py::arg("theta_max") = ViewRegion{}.theta_max,
-           py::arg("phi_min") = ViewRegion{}.phi_min, py::arg("phi_max") = ViewRegion{}.phi_max)
+           py::arg("theta_min") = ViewRegion{}.theta_min,
+           py::arg("theta_max") = ViewRegion{}.theta_max, py::arg("phi_min") = ViewRegion{}.phi_min,
+           py::arg("phi_max") = ViewRegion{}.phi_max)
       .def_readwrite("theta_min", &ViewRegion::theta_min)
       .def_readwrite("theta_max", &ViewRegion::theta_max)
       .def_readwrite("phi_min", &ViewRegion::phi_min)
@@ -280,12 +289,14 @@ void bindActive(py::module_ m) {
       .def("move_to", &active::SimInHandEnvironment::moveTo, py::arg("target"),
            py::call_guard<py::gil_scoped_release>())
       .def("reachable", &active::SimInHandEnvironment::reachable)
-      .def("joints", [](const active::SimInHandEnvironment& e) { return vectorToArray(e.joints()); })
-      .def("move_joints",
-           [](active::SimInHandEnvironment& e, const py::object& q) {
-             e.moveJoints(vectorXdFromArray(q, "q"));
-           },
-           py::arg("q"))
+      .def("joints",
+           [](const active::SimInHandEnvironment& e) { return vectorToArray(e.joints()); })
+      .def(
+          "move_joints",
+          [](active::SimInHandEnvironment& e, const py::object& q) {
+            e.moveJoints(vectorXdFromArray(q, "q"));
+          },
+          py::arg("q"))
       .def("last_image", [](const active::SimInHandEnvironment& e) {
         const cv::Mat img = e.lastImage();
         return img.empty() ? py::object(py::none()) : py::object(colorToArray(img));
@@ -335,10 +346,15 @@ void bindActive(py::module_ m) {
              f.seed = seed;
              f.validate();
              active::ActionPlannerOptions p;
-             if (criterion == "entropy") p.criterion = active::PlanningCriterion::kExpectedEntropy;
-             else if (criterion == "variance") p.criterion = active::PlanningCriterion::kVariance;
-             else if (criterion == "random") p.criterion = active::PlanningCriterion::kRandom;
-             else throw InvalidArgument("criterion: expected entropy, variance or random, got " + criterion);
+             if (criterion == "entropy")
+               p.criterion = active::PlanningCriterion::kExpectedEntropy;
+             else if (criterion == "variance")
+               p.criterion = active::PlanningCriterion::kVariance;
+             else if (criterion == "random")
+               p.criterion = active::PlanningCriterion::kRandom;
+             else
+               throw InvalidArgument("criterion: expected entropy, variance or random, got " +
+                                     criterion);
              p.seed = seed + 6;
              p.validate();
              py::gil_scoped_release unlocked;
@@ -347,31 +363,33 @@ void bindActive(py::module_ m) {
            py::arg("memory"), py::arg("region") = ViewRegion{},
            py::arg("particles_per_object") = active::ParticleFilterOptions{}.particles_per_object,
            py::arg("seed") = 1, py::arg("criterion") = "entropy")
-      .def("start",
-           [](Recognizer& r, const py::object& z) { r.start(vectorFromArray(z, "z")); },
-           py::arg("z"), "Initialises the filter on the first observation (Eq. 19).")
-      .def("update",
-           [](Recognizer& r, double dtheta, double dphi, const py::object& z) {
-             const Eigen::VectorXf v = vectorFromArray(z, "z");
-             py::gil_scoped_release unlocked;
-             r.update(dtheta, dphi, v);
-           },
-           py::arg("dtheta"), py::arg("dphi"), py::arg("z"),
-           "One filter step: the action taken (measured viewpoint change [rad]) and the new "
-           "observation (Eq. 20-22).")
-      .def("plan",
-           [](Recognizer& r, const py::object& current) {
-             const Viewpoint v = viewpointFrom(current, "current");
-             active::PlannedAction a;
-             {
-               py::gil_scoped_release unlocked;
-               a = r.plan(v);
-             }
-             return py::dict(py::arg("target") = a.target, py::arg("dtheta") = a.dtheta,
-                             py::arg("dphi") = a.dphi, py::arg("utility") = a.utility);
-           },
-           py::arg("current"),
-           "The next viewpoint to move to (Eq. 29): dict(target, dtheta, dphi, utility).")
+      .def(
+          "start", [](Recognizer& r, const py::object& z) { r.start(vectorFromArray(z, "z")); },
+          py::arg("z"), "Initialises the filter on the first observation (Eq. 19).")
+      .def(
+          "update",
+          [](Recognizer& r, double dtheta, double dphi, const py::object& z) {
+            const Eigen::VectorXf v = vectorFromArray(z, "z");
+            py::gil_scoped_release unlocked;
+            r.update(dtheta, dphi, v);
+          },
+          py::arg("dtheta"), py::arg("dphi"), py::arg("z"),
+          "One filter step: the action taken (measured viewpoint change [rad]) and the new "
+          "observation (Eq. 20-22).")
+      .def(
+          "plan",
+          [](Recognizer& r, const py::object& current) {
+            const Viewpoint v = viewpointFrom(current, "current");
+            active::PlannedAction a;
+            {
+              py::gil_scoped_release unlocked;
+              a = r.plan(v);
+            }
+            return py::dict(py::arg("target") = a.target, py::arg("dtheta") = a.dtheta,
+                            py::arg("dphi") = a.dphi, py::arg("utility") = a.utility);
+          },
+          py::arg("current"),
+          "The next viewpoint to move to (Eq. 29): dict(target, dtheta, dphi, utility).")
       .def_property_readonly("probabilities",
                              [](const Recognizer& r) { return vectorToArray(r.probabilities()); })
       .def_property_readonly("entropy", &Recognizer::entropy)

@@ -22,7 +22,8 @@ features::ObjectView objectViewFromDict(const py::handle& obj, const std::string
   features::ObjectView v;
   v.color = colorFromArray(d["color"], what + "['color']");
   v.points = pointsFromArray(d["points"], what + "['points']");
-  if (d.contains("mask") && !d["mask"].is_none()) v.mask = maskFromArray(d["mask"], what + "['mask']");
+  if (d.contains("mask") && !d["mask"].is_none())
+    v.mask = maskFromArray(d["mask"], what + "['mask']");
   v.camera = cameraFromDict(d["camera"], what + "['camera']");
   if (d.contains("seed")) v.seed = d["seed"].cast<std::uint64_t>();
   if (v.points.size() != v.color.size() || (!v.mask.empty() && v.mask.size() != v.color.size()))

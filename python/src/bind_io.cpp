@@ -44,8 +44,7 @@ void bindIo(py::module_ m) {
           const auto l = py::array_t<std::uint32_t, py::array::c_style>::ensure(label);
           if (l.ndim() != 1 || static_cast<std::size_t>(l.shape(0)) != cloud.size())
             throw InvalidArgument("label: expected a uint32 array of shape (" +
-                                  std::to_string(cloud.size()) + ",), got a " +
-                                  describeArray(l));
+                                  std::to_string(cloud.size()) + ",), got a " + describeArray(l));
           labels.assign(l.data(), l.data() + l.shape(0));
         }
         py::gil_scoped_release unlocked;

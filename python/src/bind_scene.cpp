@@ -75,7 +75,8 @@ void bindScene(py::module_ m) {
           s = scene::segmentTableTop(cloud, o);
           if (classifier && !s.candidates.empty()) {
             if (height <= 1)
-              throw DataError("unorganized cloud: candidates cannot become image views to classify");
+              throw DataError(
+                  "unorganized cloud: candidates cannot become image views to classify");
             if (!camera) camera = scene::estimateCamera(cloud);
             for (std::size_t k = 0; k < s.candidates.size(); ++k)
               predictions.push_back(classifier->classify(
@@ -96,7 +97,8 @@ void bindScene(py::module_ m) {
           const auto corners = scene::boxCornersInCamera(c, s.plane.T_table_in_camera);
           py::array_t<double> box({py::ssize_t{8}, py::ssize_t{3}});
           for (std::size_t q = 0; q < 8; ++q)
-            for (int j = 0; j < 3; ++j) box.mutable_at(static_cast<py::ssize_t>(q), j) = corners[q][j];
+            for (int j = 0; j < 3; ++j)
+              box.mutable_at(static_cast<py::ssize_t>(q), j) = corners[q][j];
           d["box_corners"] = box;
           d["image_box"] = c.image_box.empty()
                                ? py::object(py::none())
@@ -128,12 +130,14 @@ void bindScene(py::module_ m) {
       "candidate_view",
       [](const py::object& xyz, const py::object& rgb, int width, int height,
          const py::dict& candidate, const py::object& camera_obj, int margin, std::uint64_t seed) {
-        if (height <= 1) throw InvalidArgument("candidate_view: needs an organized cloud (height > 1)");
+        if (height <= 1)
+          throw InvalidArgument("candidate_view: needs an organized cloud (height > 1)");
         const CloudXYZRGBA cloud = cloudFromArrays(xyz, rgb, width, height);
         if (!candidate.contains("points"))
           throw InvalidArgument("candidate: expected a dict of segment() with 'points'");
-        const auto idx = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(
-            candidate["points"]);
+        const auto idx =
+            py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(
+                candidate["points"]);
         if (!idx || idx.ndim() != 1)
           throw InvalidArgument("candidate['points']: expected a 1-D array of point indices");
         scene::SceneCandidate c;
@@ -141,18 +145,17 @@ void bindScene(py::module_ m) {
           const std::int64_t k = idx.at(i);
           if (k < 0 || k >= static_cast<std::int64_t>(cloud.size()))
             throw InvalidArgument("candidate['points']: index " + std::to_string(k) +
-                                  " outside the cloud of " + std::to_string(cloud.size()) + " points");
+                                  " outside the cloud of " + std::to_string(cloud.size()) +
+                                  " points");
           c.indices.push_back(static_cast<int>(k));
         }
         scene::CandidateView v;
         {
           py::gil_scoped_release unlocked;
-          const PinholeCamera camera = camera_obj.is_none()
-                                           ? scene::estimateCamera(cloud)
-                                           : [&] {
-                                               py::gil_scoped_acquire gil;
-                                               return cameraFromDict(camera_obj, "camera");
-                                             }();
+          const PinholeCamera camera = camera_obj.is_none() ? scene::estimateCamera(cloud) : [&] {
+            py::gil_scoped_acquire gil;
+            return cameraFromDict(camera_obj, "camera");
+          }();
           v = scene::makeCandidateView(cloud, camera, c, margin);
         }
         py::dict d;

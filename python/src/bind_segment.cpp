@@ -29,7 +29,8 @@ void bindSegment(py::module_ m) {
         box.validate();
         segment::StereoInput stereo;
         if (!right.is_none()) stereo = {colorFromArray(right, "right"), {}, baseline};
-        const cv::Mat self = self_mask.is_none() ? cv::Mat() : maskFromArray(self_mask, "self_mask");
+        const cv::Mat self =
+            self_mask.is_none() ? cv::Mat() : maskFromArray(self_mask, "self_mask");
         segment::InHandSegmentation r;
         {
           py::gil_scoped_release unlocked;
@@ -39,9 +40,9 @@ void bindSegment(py::module_ m) {
                         py::arg("message") = r.message, py::arg("object_pixels") = r.object_pixels,
                         py::arg("ms") = r.timing.total_ms);
       },
-      py::arg("color"), py::arg("camera"), py::arg("T_object_in_camera"),
-      py::arg("box_size"), py::arg("right") = py::none(), py::arg("baseline") = 0.0,
-      py::arg("self_mask") = py::none(), py::arg("extended") = true, py::arg("seed") = 0,
+      py::arg("color"), py::arg("camera"), py::arg("T_object_in_camera"), py::arg("box_size"),
+      py::arg("right") = py::none(), py::arg("baseline") = 0.0, py::arg("self_mask") = py::none(),
+      py::arg("extended") = true, py::arg("seed") = 0,
       "Figure/ground segmentation of a held object (sec. 3.1.2): colour image uint8 RGB "
       "[H,W,3], camera dict, the expected-object box (4x4 pose in the camera frame, 3 edges "
       "[m]), optionally the stereo partner image and baseline [m], and the robot's own pixels. "

@@ -116,8 +116,8 @@ void bindSim(py::module_ m) {
             const Eigen::VectorXd q = vectorXdFromArray(q_obj, "q");
             const auto n = static_cast<Eigen::Index>(h.rig().geometry().arm().size());
             if (q.size() != n)
-              throw InvalidArgument("q: " + std::to_string(q.size()) + " joints given, the arm has " +
-                                    std::to_string(n));
+              throw InvalidArgument("q: " + std::to_string(q.size()) +
+                                    " joints given, the arm has " + std::to_string(n));
             sim::InHandView v;
             {
               py::gil_scoped_release unlocked;
@@ -125,8 +125,8 @@ void bindSim(py::module_ m) {
             }
             py::dict d;
             d["color"] = colorToArray(v.color);
-            d["second_color"] =
-                v.second_color.empty() ? py::object(py::none()) : py::object(colorToArray(v.second_color));
+            d["second_color"] = v.second_color.empty() ? py::object(py::none())
+                                                       : py::object(colorToArray(v.second_color));
             d["depth"] = matToArray(v.depth);
             d["mask"] = matToArray(v.mask);
             d["robot_mask"] = matToArray(v.robot_mask);

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <opencv2/imgproc.hpp>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <type_traits>
 
@@ -28,9 +28,8 @@ py::array_t<T, py::array::c_style> requireArray(const py::handle& obj, const std
                           py::str(py::type::handle_of(obj)).cast<std::string>());
   const auto a = py::reinterpret_borrow<py::array>(obj);
   const char kind = a.dtype().kind();
-  const bool dtype_ok = std::is_floating_point_v<T>
-                            ? kind == 'f'
-                            : a.dtype().is(py::dtype::of<T>());
+  const bool dtype_ok =
+      std::is_floating_point_v<T> ? kind == 'f' : a.dtype().is(py::dtype::of<T>());
   bool shape_ok = dtype_ok && a.ndim() == static_cast<py::ssize_t>(shape.size());
   for (std::size_t k = 0; shape_ok && k < shape.size(); ++k)
     shape_ok = shape[k] < 0 || a.shape(static_cast<py::ssize_t>(k)) == shape[k];
@@ -39,10 +38,14 @@ py::array_t<T, py::array::c_style> requireArray(const py::handle& obj, const std
   return py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(obj);
 }
 
-template py::array_t<float, py::array::c_style> requireArray<float>(
-    const py::handle&, const std::string&, std::vector<py::ssize_t>, const std::string&);
-template py::array_t<double, py::array::c_style> requireArray<double>(
-    const py::handle&, const std::string&, std::vector<py::ssize_t>, const std::string&);
+template py::array_t<float, py::array::c_style> requireArray<float>(const py::handle&,
+                                                                    const std::string&,
+                                                                    std::vector<py::ssize_t>,
+                                                                    const std::string&);
+template py::array_t<double, py::array::c_style> requireArray<double>(const py::handle&,
+                                                                      const std::string&,
+                                                                      std::vector<py::ssize_t>,
+                                                                      const std::string&);
 template py::array_t<std::uint8_t, py::array::c_style> requireArray<std::uint8_t>(
     const py::handle&, const std::string&, std::vector<py::ssize_t>, const std::string&);
 
@@ -53,8 +56,8 @@ CloudXYZRGBA cloudFromArrays(const py::handle& xyz_obj, const py::handle& rgb_ob
                           std::to_string(height));
   const py::ssize_t n = static_cast<py::ssize_t>(width) * height;
   const std::string n_text = std::to_string(n) + " = width x height";
-  const auto xyz = requireArray<float>(xyz_obj, "xyz", {n, 3},
-                                       "float array of shape (" + n_text + ", 3)");
+  const auto xyz =
+      requireArray<float>(xyz_obj, "xyz", {n, 3}, "float array of shape (" + n_text + ", 3)");
   py::array_t<std::uint8_t, py::array::c_style> rgb;
   const bool has_rgb = !rgb_obj.is_none();
   if (has_rgb)
@@ -114,16 +117,16 @@ cv::Mat colorFromArray(const py::handle& obj, const std::string& what) {
 }
 
 cv::Mat depthFromArray(const py::handle& obj, const std::string& what) {
-  const auto a = requireArray<float>(obj, what, {-1, -1},
-                                     "float depth image [m] of shape (height, width)");
+  const auto a =
+      requireArray<float>(obj, what, {-1, -1}, "float depth image [m] of shape (height, width)");
   return cv::Mat(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)), CV_32FC1,
                  const_cast<float*>(a.data()))
       .clone();
 }
 
 cv::Mat maskFromArray(const py::handle& obj, const std::string& what) {
-  const auto a = requireArray<std::uint8_t>(obj, what, {-1, -1},
-                                            "uint8 mask of shape (height, width)");
+  const auto a =
+      requireArray<std::uint8_t>(obj, what, {-1, -1}, "uint8 mask of shape (height, width)");
   return cv::Mat(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)), CV_8UC1,
                  const_cast<std::uint8_t*>(a.data()))
       .clone();
@@ -141,12 +144,23 @@ py::array matToArray(const cv::Mat& m) {
   const cv::Mat c = m.isContinuous() ? m : m.clone();
   py::dtype dt;
   switch (c.depth()) {
-    case CV_8U: dt = py::dtype::of<std::uint8_t>(); break;
-    case CV_16U: dt = py::dtype::of<std::uint16_t>(); break;
-    case CV_32S: dt = py::dtype::of<std::int32_t>(); break;
-    case CV_32F: dt = py::dtype::of<float>(); break;
-    case CV_64F: dt = py::dtype::of<double>(); break;
-    default: throw DataError("image of an unsupported OpenCV depth " + std::to_string(c.depth()));
+    case CV_8U:
+      dt = py::dtype::of<std::uint8_t>();
+      break;
+    case CV_16U:
+      dt = py::dtype::of<std::uint16_t>();
+      break;
+    case CV_32S:
+      dt = py::dtype::of<std::int32_t>();
+      break;
+    case CV_32F:
+      dt = py::dtype::of<float>();
+      break;
+    case CV_64F:
+      dt = py::dtype::of<double>();
+      break;
+    default:
+      throw DataError("image of an unsupported OpenCV depth " + std::to_string(c.depth()));
   }
   std::vector<py::ssize_t> shape{c.rows, c.cols};
   if (c.channels() > 1) shape.push_back(c.channels());
@@ -198,7 +212,8 @@ RgbdFrame frameFromDict(const py::handle& obj, const std::string& what) {
   RgbdFrame f;
   f.color = colorFromArray(d["color"], what + "['color']");
   f.depth = depthFromArray(d["depth"], what + "['depth']");
-  if (d.contains("mask") && !d["mask"].is_none()) f.mask = maskFromArray(d["mask"], what + "['mask']");
+  if (d.contains("mask") && !d["mask"].is_none())
+    f.mask = maskFromArray(d["mask"], what + "['mask']");
   f.camera = cameraFromDict(d["camera"], what + "['camera']");
   f.validate(what);
   return f;

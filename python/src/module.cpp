@@ -13,8 +13,8 @@ namespace {
 
 // An exception class `mop.<name>` deriving from `bases` (a tuple).
 PyObject* newException(py::module_& m, const char* name, py::tuple bases, const char* doc) {
-  PyObject* e = PyErr_NewExceptionWithDoc((std::string("mop.") + name).c_str(), doc,
-                                          bases.ptr(), nullptr);
+  PyObject* e =
+      PyErr_NewExceptionWithDoc((std::string("mop.") + name).c_str(), doc, bases.ptr(), nullptr);
   if (!e) throw py::error_already_set();
   m.add_object(name, py::handle(e));
   return e;
@@ -34,13 +34,12 @@ PYBIND11_MODULE(_mop, m) {
   static PyObject* data_error =
       newException(m, "DataError", py::make_tuple(py::handle(error), py::handle(PyExc_ValueError)),
                    "Data that mop cannot use (the message says why).");
-  static PyObject* invalid =
-      newException(m, "InvalidArgument",
-                   py::make_tuple(py::handle(error), py::handle(PyExc_ValueError)),
-                   "An option or argument holds an invalid value (array shape, dtype, option).");
-  static PyObject* unavailable = newException(
-      m, "UnavailableError", py::make_tuple(py::handle(error)),
-      "A facility is missing on this machine (e.g. no EGL for the renderer).");
+  static PyObject* invalid = newException(
+      m, "InvalidArgument", py::make_tuple(py::handle(error), py::handle(PyExc_ValueError)),
+      "An option or argument holds an invalid value (array shape, dtype, option).");
+  static PyObject* unavailable =
+      newException(m, "UnavailableError", py::make_tuple(py::handle(error)),
+                   "A facility is missing on this machine (e.g. no EGL for the renderer).");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

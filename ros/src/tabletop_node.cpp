@@ -49,11 +49,15 @@ mop::scene::TableTopOptions optionsFromParameters(const ros::NodeHandle& pnh) {
     XmlRpc::XmlRpcValue v;
     if (!pnh.getParam(p.name, v)) continue;
     switch (v.getType()) {
-      case XmlRpc::XmlRpcValue::TypeBoolean: given[p.name] = static_cast<bool>(v); break;
+      case XmlRpc::XmlRpcValue::TypeBoolean:
+        given[p.name] = static_cast<bool>(v);
+        break;
       case XmlRpc::XmlRpcValue::TypeInt:
         given[p.name] = static_cast<std::int64_t>(static_cast<int>(v));
         break;
-      case XmlRpc::XmlRpcValue::TypeDouble: given[p.name] = static_cast<double>(v); break;
+      case XmlRpc::XmlRpcValue::TypeDouble:
+        given[p.name] = static_cast<double>(v);
+        break;
       case XmlRpc::XmlRpcValue::TypeString:
         given[p.name] = static_cast<std::string>(v);
         break;
@@ -73,7 +77,8 @@ void toCloud(const sensor_msgs::PointCloud2& msg, mop::CloudXYZRGBA& cloud) {
   for (const auto& f : msg.fields) {
     const bool f32 = f.datatype == sensor_msgs::PointField::FLOAT32 && f.count == 1;
     const bool u32 = (f.datatype == sensor_msgs::PointField::UINT32 ||
-                      f.datatype == sensor_msgs::PointField::FLOAT32) && f.count == 1;
+                      f.datatype == sensor_msgs::PointField::FLOAT32) &&
+                     f.count == 1;
     if (f.name == "x" && f32) x = static_cast<int>(f.offset);
     if (f.name == "y" && f32) y = static_cast<int>(f.offset);
     if (f.name == "z" && f32) z = static_cast<int>(f.offset);
@@ -81,7 +86,8 @@ void toCloud(const sensor_msgs::PointCloud2& msg, mop::CloudXYZRGBA& cloud) {
   }
   const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
   const bool plain = x >= 0 && y >= 0 && z >= 0 && rgb >= 0 && !msg.is_bigendian &&
-                     msg.row_step == msg.width * msg.point_step && msg.data.size() >= n * msg.point_step;
+                     msg.row_step == msg.width * msg.point_step &&
+                     msg.data.size() >= n * msg.point_step;
   if (!plain) {
     pcl::fromROSMsg(msg, cloud);
     return;
@@ -105,7 +111,8 @@ void toCloud(const sensor_msgs::PointCloud2& msg, mop::CloudXYZRGBA& cloud) {
 
 class TableTopNode {
  public:
-  explicit TableTopNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : options_(optionsFromParameters(pnh)) {
+  explicit TableTopNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+      : options_(optionsFromParameters(pnh)) {
     std::string model;
     pnh.param<std::string>("model", model, "");
     pnh.param<std::string>("mode", mode_, "");
@@ -113,12 +120,11 @@ class TableTopNode {
     markers_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
     candidates_ = pnh.advertise<sensor_msgs::PointCloud2>("candidates", 2);
     sub_ = nh.subscribe("points", 1, &TableTopNode::onCloud, this);
-    ROS_INFO_STREAM("mop_tabletop_node (mop " << mop::versionString() << "): subscribed to "
-                                              << sub_.getTopic() << "; options "
-                                              << mop::scene::toJson(options_).dump()
-                                              << (classifier_ ? "; model " + model + " mode " +
-                                                                    classifier_->mode()
-                                                              : std::string("; no model")));
+    ROS_INFO_STREAM("mop_tabletop_node (mop "
+                    << mop::versionString() << "): subscribed to " << sub_.getTopic()
+                    << "; options " << mop::scene::toJson(options_).dump()
+                    << (classifier_ ? "; model " + model + " mode " + classifier_->mode()
+                                    : std::string("; no model")));
   }
 
   // Processes frames until ROS shuts down (SIGINT, rosnode kill, master gone).
@@ -159,9 +165,9 @@ class TableTopNode {
         try {
           const mop::PinholeCamera camera = mop::scene::estimateCamera(cloud);
           for (std::size_t k = 0; k < s.candidates.size(); ++k) {
-            const auto p = classifier_->classify(
-                mop::scene::makeCandidateView(cloud, camera, s.candidates[k]),
-                options_.plane.seed + k);
+            const auto p =
+                classifier_->classify(mop::scene::makeCandidateView(cloud, camera, s.candidates[k]),
+                                      options_.plane.seed + k);
             std::ostringstream text;
             text << classifier_->className(p.label) << " (" << std::fixed << std::setprecision(2)
                  << p.confidence << ")";
@@ -182,11 +188,11 @@ class TableTopNode {
       dropped = dropped_;
     }
     ++frames_;
-    ROS_INFO("frame %zu (stamp %.3f): %zu candidates in %.1f ms (convert %.1f, scene %.1f, "
-             "classify %.1f, publish %.1f); %zu dropped so far%s%s",
-             frames_, msg.header.stamp.toSec(), s.candidates.size(), msSince(t0), convert_ms,
-             scene_ms, classify_ms, publish_ms, dropped, s.message.empty() ? "" : "; ",
-             s.message.c_str());
+    ROS_INFO(
+        "frame %zu (stamp %.3f): %zu candidates in %.1f ms (convert %.1f, scene %.1f, "
+        "classify %.1f, publish %.1f); %zu dropped so far%s%s",
+        frames_, msg.header.stamp.toSec(), s.candidates.size(), msSince(t0), convert_ms, scene_ms,
+        classify_ms, publish_ms, dropped, s.message.empty() ? "" : "; ", s.message.c_str());
   }
 
   void publish(const std_msgs::Header& header, const mop::CloudXYZRGBA& cloud,

@@ -11,7 +11,8 @@ namespace mop::classify {
 
 void TrainModelOptions::validate() const {
   if (words < 2) throw InvalidArgument("words: must be >= 2, got " + std::to_string(words));
-  if (mlp_bags < 1) throw InvalidArgument("mlp_bags: must be >= 1, got " + std::to_string(mlp_bags));
+  if (mlp_bags < 1)
+    throw InvalidArgument("mlp_bags: must be >= 1, got " + std::to_string(mlp_bags));
   if (!(mlp_bag_fraction > 0 && mlp_bag_fraction <= 1))
     throw InvalidArgument("mlp_bag_fraction: must be in (0, 1], got " +
                           std::to_string(mlp_bag_fraction));
@@ -74,10 +75,14 @@ ModelFile trainModel(const FeatureTable& table, const TrainModelOptions& o,
   m.vocabularies = vocab;
   m.classifier = CompositeClassifier::train(ts, modality, {}, bo, fo, &progress);
   progress.finish();
-  m.training = {{"source", table.source},     {"views", views.size()},
-                {"objects", object_id.size()}, {"quick", o.quick},
-                {"mlp_bags", o.mlp_bags},      {"mlp_bag_fraction", o.mlp_bag_fraction},
-                {"seed", o.seed},              {"thesis_classes", o.thesis_classes}};
+  m.training = {{"source", table.source},
+                {"views", views.size()},
+                {"objects", object_id.size()},
+                {"quick", o.quick},
+                {"mlp_bags", o.mlp_bags},
+                {"mlp_bag_fraction", o.mlp_bag_fraction},
+                {"seed", o.seed},
+                {"thesis_classes", o.thesis_classes}};
   return m;
 }
 

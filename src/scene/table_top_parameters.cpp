@@ -50,22 +50,22 @@ std::int64_t asNonNegative(const std::string& name, const TableTopValue& v) {
 // A real-valued field, reached through `field`.
 template <class F>
 Entry real(const std::string& name, const std::string& help, F field) {
-  return {{name, Type::kDouble, help,
-           [field](const TableTopOptions& o) {
-             return TableTopValue(static_cast<double>(field(const_cast<TableTopOptions&>(o))));
-           }},
-          [field, name](TableTopOptions& o, const TableTopValue& v) {
-            field(o) = asDouble(name, v);
-          }};
+  return {
+      {name, Type::kDouble, help,
+       [field](const TableTopOptions& o) {
+         return TableTopValue(static_cast<double>(field(const_cast<TableTopOptions&>(o))));
+       }},
+      [field, name](TableTopOptions& o, const TableTopValue& v) { field(o) = asDouble(name, v); }};
 }
 
 template <class F>
 Entry flag(const std::string& name, const std::string& help, F field) {
-  return {{name, Type::kBool, help,
-           [field](const TableTopOptions& o) {
-             return TableTopValue(static_cast<bool>(field(const_cast<TableTopOptions&>(o))));
-           }},
-          [field, name](TableTopOptions& o, const TableTopValue& v) { field(o) = asBool(name, v); }};
+  return {
+      {name, Type::kBool, help,
+       [field](const TableTopOptions& o) {
+         return TableTopValue(static_cast<bool>(field(const_cast<TableTopOptions&>(o))));
+       }},
+      [field, name](TableTopOptions& o, const TableTopValue& v) { field(o) = asBool(name, v); }};
 }
 
 const std::vector<Entry>& entries() {
@@ -73,15 +73,14 @@ const std::vector<Entry>& entries() {
     std::vector<Entry> t;
     t.push_back(real("bandwidth", "mean-shift bandwidth [m]",
                      [](TableTopOptions& o) -> double& { return o.mean_shift.bandwidth; }));
-    t.push_back({{"kernel", Type::kString, "mean-shift kernel: flat or gaussian",
-                  [](const TableTopOptions& o) {
-                    return TableTopValue(toString(o.mean_shift.kernel));
-                  }},
-                 [](TableTopOptions& o, const TableTopValue& v) {
-                   const auto* s = std::get_if<std::string>(&v);
-                   if (!s) throw InvalidArgument("kernel: expected flat or gaussian, got " + describe(v));
-                   o.mean_shift.kernel = meanShiftKernelFromString(*s);
-                 }});
+    t.push_back(
+        {{"kernel", Type::kString, "mean-shift kernel: flat or gaussian",
+          [](const TableTopOptions& o) { return TableTopValue(toString(o.mean_shift.kernel)); }},
+         [](TableTopOptions& o, const TableTopValue& v) {
+           const auto* s = std::get_if<std::string>(&v);
+           if (!s) throw InvalidArgument("kernel: expected flat or gaussian, got " + describe(v));
+           o.mean_shift.kernel = meanShiftKernelFromString(*s);
+         }});
     t.push_back(real("bin_size", "mean-shift voxel bin [m] (0 = none)",
                      [](TableTopOptions& o) -> double& { return o.mean_shift.bin_size; }));
     t.push_back(real("seed_spacing", "mean-shift seed grid [m] (0 = every bin)",
@@ -116,10 +115,12 @@ const std::vector<Entry>& entries() {
                      [](TableTopOptions& o) -> double& { return o.convex_merge.connect_radius; }));
     t.push_back(real("normal_radius", "convex merge: PCA radius of the bin normals [m]",
                      [](TableTopOptions& o) -> double& { return o.convex_merge.normal_radius; }));
-    t.push_back(real("flat_tolerance", "convex merge: normals closer than this are flat [deg]",
-                     [](TableTopOptions& o) -> double& { return o.convex_merge.flat_tolerance_deg; }));
-    t.push_back(real("convex_fraction", "convex merge: share of convex or flat boundary to merge",
-                     [](TableTopOptions& o) -> double& { return o.convex_merge.min_convex_fraction; }));
+    t.push_back(
+        real("flat_tolerance", "convex merge: normals closer than this are flat [deg]",
+             [](TableTopOptions& o) -> double& { return o.convex_merge.flat_tolerance_deg; }));
+    t.push_back(
+        real("convex_fraction", "convex merge: share of convex or flat boundary to merge",
+             [](TableTopOptions& o) -> double& { return o.convex_merge.min_convex_fraction; }));
     t.push_back({{"plain", Type::kBool, "the dissertation's pipeline alone (sec. 2.6.4)",
                   [](const TableTopOptions&) { return TableTopValue(false); }},
                  {}});
@@ -133,14 +134,15 @@ const std::vector<Entry>& entries() {
                      [](TableTopOptions& o) -> bool& { return o.support_split.enabled; }));
     t.push_back(flag("container_merge", "join a container's inside with its outside",
                      [](TableTopOptions& o) -> bool& { return o.container_merge.enabled; }));
-    t.push_back(real("container_gap", "container merge: largest gap inside-outside [m]",
-                     [](TableTopOptions& o) -> double& { return o.container_merge.bridge_radius; }));
-    t.push_back(real("container_concave", "container merge: concave share of an inside",
-                     [](TableTopOptions& o) -> double& {
-                       return o.container_merge.min_concave_fraction;
-                     }));
-    t.push_back(real("support_min_height", "support split: lowest support face [m]",
-                     [](TableTopOptions& o) -> double& { return o.support_split.min_support_height; }));
+    t.push_back(
+        real("container_gap", "container merge: largest gap inside-outside [m]",
+             [](TableTopOptions& o) -> double& { return o.container_merge.bridge_radius; }));
+    t.push_back(
+        real("container_concave", "container merge: concave share of an inside",
+             [](TableTopOptions& o) -> double& { return o.container_merge.min_concave_fraction; }));
+    t.push_back(
+        real("support_min_height", "support split: lowest support face [m]",
+             [](TableTopOptions& o) -> double& { return o.support_split.min_support_height; }));
     t.push_back(real("color_tolerance", "convex merge: colour cue distance (0 = off)",
                      [](TableTopOptions& o) -> double& { return o.convex_merge.color_tolerance; }));
     t.push_back(real("color_edge", "convex merge: chromaticity edge on flat boundaries (0 = off)",
@@ -171,10 +173,14 @@ const std::vector<TableTopParameter>& tableTopParameters() {
 
 std::string toString(TableTopParameter::Type t) {
   switch (t) {
-    case Type::kBool: return "bool";
-    case Type::kInt: return "int";
-    case Type::kDouble: return "double";
-    case Type::kString: return "string";
+    case Type::kBool:
+      return "bool";
+    case Type::kInt:
+      return "int";
+    case Type::kDouble:
+      return "double";
+    case Type::kString:
+      return "string";
   }
   return "?";
 }
