@@ -17,8 +17,6 @@
 #include "mop/classify/scene_labels.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/features/extraction.hpp"
-#include "mop/features/registry.hpp"
 #include "mop/io/kinect.hpp"
 #include "mop/io/pcd.hpp"
 #include "mop/scene/candidate_view.hpp"
