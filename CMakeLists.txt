@@ -21,7 +21,7 @@ include(MopDependencies)
 include(MopModule)
 
 # Modules, left to right along the data flow (DESIGN.md): a module links only modules before it.
-set(MOP_MODULES core io sim fusion segment scene features learn classify active report)
+set(MOP_MODULES core io sim fusion segment scene features learn classify active report bench)
 foreach(m IN LISTS MOP_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})

@@ -13,6 +13,9 @@ foreach(src IN LISTS MOP_BENCH_SOURCES)
   endforeach()
   mop_strict_warnings(${name})
 endforeach()
+if(TARGET bench_scene)
+  target_link_libraries(bench_scene PRIVATE mop_pcl_io)  # writes PCD files with pcl::io
+endif()
 if(TARGET bench_fusion)
   target_link_libraries(bench_fusion PRIVATE opencv_rgbd)  # peer: cv::rgbd::registerDepth
 endif()

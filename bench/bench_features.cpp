@@ -11,7 +11,7 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include "mop/features/feature_benchmark.hpp"
+#include "mop/bench/feature_benchmark.hpp"
 #include "mop/io/calibration.hpp"
 #include "mop/sim/household.hpp"
 #include "mop/sim/object_set.hpp"

@@ -9,7 +9,7 @@
 
 #include "mop/sim/household.hpp"
 #include "mop/sim/object_set.hpp"
-#include "mop/sim/render_bench.hpp"
+#include "mop/bench/render_bench.hpp"
 #include "mop/sim/turntable.hpp"
 
 namespace {

@@ -2,7 +2,7 @@
 # as a stand-alone project, against an installed mop: cmake -S examples -B b -Dmop_DIR=...
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.25)
-  project(mop_examples LANGUAGES C CXX)  # C: PCL's VTK config looks for MPI_C
+  project(mop_examples CXX)
   set(CMAKE_CXX_STANDARD 17)
   find_package(mop REQUIRED)
 endif()

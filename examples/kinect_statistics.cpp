@@ -17,7 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/json.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/io/image.hpp"
 #include "mop/io/kinect.hpp"

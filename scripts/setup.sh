@@ -16,6 +16,7 @@ PACKAGES=(
   libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  chromium python3-websocket  # tests/report/browser_check.py: the report in headless Chromium
 )
 
 missing=()

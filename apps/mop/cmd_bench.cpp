@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "mop/features/feature_benchmark.hpp"
+#include "mop/bench/feature_benchmark.hpp"
 #include "mop/io/calibration.hpp"
 #include "mop/sim/household.hpp"
 #include "mop/sim/object_set.hpp"

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "mop/sim/render_bench.hpp"
+#include "mop/bench/render_bench.hpp"
 
 namespace mop::cli {
 

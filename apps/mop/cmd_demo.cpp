@@ -1,13 +1,20 @@
-// mop demo [--quick] [--out DIR]: the main job. Runs the pipeline end to end on built-in
-// defaults — the real recordings in ../shared/data and the simulator — by chaining the other
-// subcommands in this process, and stops at the first step that fails.
+// mop demo [--quick] [--out DIR]: the main job. On built-in defaults it synthesises a small
+// training set, trains the composite classifier, labels the objects of real table-top scenes
+// (../shared/data; synthetic scenes when it is absent) and draws them, runs the in-hand
+// segmentation and active recognition on the rendered iCub rig, and ends with `mop report`:
+// the last line on stdout is DIR/report/report.html. Each step is another subcommand run in this
+// process (runMopStep) or one library call; the first step that fails stops the demo.
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 #include "cli.hpp"
+#include "mop/active/object_memory.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/files.hpp"
+#include "mop/scene/evaluate_segmentation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -15,9 +22,13 @@ namespace mop::cli {
 
 namespace {
 
+//! Marks a folder written by `mop demo`, so that a rerun may replace it.
+constexpr const char* kDemoMarker = ".mop-demo";
+
 struct DemoStep {
   std::string title;
-  std::vector<std::string> args;
+  std::vector<std::string> args;  //!< a mop subcommand, or
+  std::function<void()> call;     //!< a library call
 };
 
 //! ../shared/data as laid out next to a checkout (the CI and developer layout), or $MOP_DATA.
@@ -32,81 +43,190 @@ std::string findSharedData() {
   return "";
 }
 
-std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out, bool quick) {
+//! The real table-top clouds the demo labels: mOSD learn clouds of each subset (boxes, stacked
+//! boxes, occluded objects, cylinders) and the PCL scenes; only those present are used.
+std::vector<std::string> realSceneClouds(const std::string& data, bool quick) {
+  const std::vector<std::string> quick_set = {"mosd/learn/learn4.pcd", "mosd/learn/learn36.pcd",
+                                              "pcl-scenes/table_scene_mug_stereo_textured.pcd"};
+  const std::vector<std::string> full_set = {
+      "mosd/learn/learn4.pcd",  "mosd/learn/learn20.pcd",
+      "mosd/learn/learn28.pcd", "mosd/learn/learn33.pcd",
+      "mosd/learn/learn36.pcd", "mosd/learn/learn42.pcd",
+      "pcl-scenes/table_scene_mug_stereo_textured.pcd",
+      "pcl-scenes/milk_cartoon_all_small_clorox.pcd"};
+  std::vector<std::string> out;
+  for (const auto& rel : quick ? quick_set : full_set)
+    if (fs::exists(fs::path(data) / rel)) out.push_back((fs::path(data) / rel).string());
+  return out;
+}
+
+//! The mOSD clouds scored against their ground truth (all 45 in the full demo).
+std::vector<std::string> evalClouds(const std::string& data, bool quick) {
+  const fs::path learn = fs::path(data) / "mosd" / "learn";
+  if (!fs::is_directory(learn)) return {};
+  if (!quick) return scene::listSceneClouds(learn.string());
+  std::vector<std::string> out;
+  for (const char* n : {"learn4.pcd", "learn36.pcd"})
+    if (fs::exists(learn / n)) out.push_back((learn / n).string());
+  return out;
+}
+
+std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out, bool quick,
+                                const GlobalOptions& g) {
   std::vector<DemoStep> steps;
+  auto dir = [&](const std::string& n) { return (fs::path(out) / n).string(); };
+  auto run = [&](std::string title, std::vector<std::string> args) {
+    steps.push_back({std::move(title), std::move(args), {}});
+  };
+  // Chapter 2: a simulated training set, the composite classifier, its evaluation.
+  const std::string tt = dir("turntable"), feats = dir("features.mopf"),
+                    model = dir("model.mopm");
+  run(quick ? "synthesise a training set: the 18 classes of Table 1, 2 objects each, 3 views, "
+              "1/4 size (sec. 2.3)"
+            : "synthesise a training set: the 18 classes of Table 1, 3 objects each, 8 views, "
+              "1/2 size (sec. 2.3)",
+      {"synth", "turntable", "--preset", "mpi-ipa", "--instances", quick ? "2" : "3", "--views",
+       quick ? "3" : "8", "--scale", quick ? "0.25" : "0.5", "--out", tt});
+  run("fuse ToF depth into the colour view (sec. 2.3.1), compute the eight descriptors (sec. 2.4)",
+      {"features", tt, "--out", feats});
+  run("train the composite 2D+3D classifier: SVM bank + MLP fusion (sec. 2.5)",
+      {"train", feats, "--quick", "--out", model});
+  std::vector<std::string> cat = {"experiment", "categorization", "--features", feats,
+                                  "--quick", "--out", dir("categorization")};
+  if (quick) cat.push_back("--no-curves");
+  run("evaluate it on object-wise splits, with the PCL peers (sec. 2.6: Table 3-4, Fig. 16-18" +
+          std::string(quick ? ")" : ", 19-22)"),
+      cat);
+  // Real table-top scenes (or synthetic ones), labelled with the model and drawn.
+  std::vector<std::string> clouds, scored;
   if (!data.empty()) {
-    const std::string mosd = data + "/mosd/learn";
-    steps.push_back(
-        {"real Kinect cloud: what it holds (mOSD learn0)", {"info", mosd + "/learn0.pcd"}});
-    steps.push_back({"real Kinect depth + RGB frame",
-                     {"info", data + "/kinect-frames/frame_20121214T142255.814212_depth.tiff"}});
-    steps.push_back({"table-top scene on a real cloud: plane RANSAC, ROI, mean shift (sec. 2.6.4)",
-                     {"scene", mosd + "/learn33.pcd", "--out", out + "/scene-learn33"}});
-    steps.push_back({"table-top scene on the PCL mug scene",
-                     {"scene", data + "/pcl-scenes/table_scene_mug_stereo_textured.pcd", "--out",
-                      out + "/scene-mug"}});
-    if (quick)
-      steps.push_back({"segmentation scored against mOSD ground truth (one cloud, with PCL peers)",
-                       {"eval-seg", mosd + "/learn0.pcd"}});
-    else
-      steps.push_back({"segmentation scored against mOSD ground truth (45 clouds, with PCL peers)",
-                       {"eval-seg", mosd}});
+    clouds = realSceneClouds(data, quick);
+    scored = evalClouds(data, quick);
   }
-  const std::string tt = out + "/turntable";
-  if (quick)
-    steps.push_back({"simulated turntable dataset (Table 1 classes, 1 instance, 2 views, 1/4 size)",
-                     {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "1", "--views",
-                      "2", "--scale", "0.25", "--out", tt}});
-  else
-    steps.push_back(
-        {"simulated turntable dataset (Table 1 classes, 2 instances, 36 views, 1/2 size)",
-         {"synth", "turntable", "--preset", "mpi-ipa", "--instances", "2", "--views", "36",
-          "--scale", "0.5", "--out", tt}});
-  steps.push_back({"what the simulated dataset holds", {"info", tt}});
-  steps.push_back({"fusion (sec. 2.3.1) + the eight descriptors of sec. 2.4 for every view",
-                   {"features", tt, "--out", out + "/features.mopf"}});
-  steps.push_back(
-      {"simulated iCub holding the cups-dots set (sec. 3.2.5): eye images at sampled viewpoints",
-       {"synth", "inhand", "--set", "cups-dots", "--viewpoints", quick ? "4" : "40", "--out",
-        out + "/inhand"}});
-  std::vector<std::string> seg{"experiment", "segmentation", "--out", out + "/segmentation"};
+  if (clouds.empty()) {
+    const std::string tab = dir("tabletop");
+    run("no real scenes: synthesise table-top scenes seen by the Kinect model",
+        {"synth", "tabletop", "--scenes", quick ? "2" : "6", "--kind", "mixed", "--seed", "1",
+         "--out", tab});
+    for (int i = 0; i < (quick ? 2 : 6); ++i) {
+      clouds.push_back(tab + "/mixed" + std::to_string(i) + ".pcd");
+      scored.push_back(clouds.back());
+    }
+  }
+  for (const auto& c : clouds)
+    run("label the objects of " + fs::path(c).filename().string() +
+            ": plane RANSAC, ROI, mean shift, the classifier (sec. 2.6.4, Fig. 23)",
+        {"scene", c, "--model", model, "--out", dir("scenes")});
+  steps.push_back({"score the segmentation of " + std::to_string(scored.size()) +
+                       " cloud(s) against their ground truth, with the PCL peers",
+                   {},
+                   [scored, out, g]() {
+                     const scene::SegmentationEvaluation e =
+                         scene::evaluateSegmentation(scored, {}, g.progress());
+                     fs::create_directories(fs::path(out) / "eval-seg");
+                     writeJsonFile((fs::path(out) / "eval-seg" / "eval_seg.json").string(),
+                                   e.toJson());
+                   }});
+  // Chapter 3 on the rendered iCub rig.
+  std::vector<std::string> seg = {"experiment", "segmentation", "--source", "sim", "--out",
+                                  dir("segmentation")};
   if (quick) seg.push_back("--quick");
+  run("in-hand figure/ground on the rendered iCub rig: Lab GMMs + graph cut + disparity "
+      "(sec. 3.1.2, Fig. 26)",
+      seg);
+  std::vector<std::string> act = {"experiment", "active",  "--world", "sim",
+                                  "--set",      "cups-dots", "--out", dir("active")};
+  if (quick) {
+    act.push_back("--quick");
+    act.insert(act.end(), {"--conditions", "pf+planned,pf+random,knn+planned,knn+random"});
+  } else {
+    act.insert(act.end(), {"--trials", "4", "--iterations", "10"});
+  }
+  run("active recognition on the rig (cups-dots): particle filter vs kNN, planned vs random "
+      "views (sec. 3.6, Fig. 43-44, 47-49)",
+      act);
+  const std::string trial = dir("trial"), memory = dir("trial/memory.json");
+  run("learn the cups-dots objects by exploration on the rig (sec. 3.2)",
+      {"active", "learn", "--world", "sim", "--set", "cups-dots", "--views", quick ? "40" : "120",
+       "--out", memory});
   steps.push_back(
-      {"in-hand figure/ground segmentation: Lab GMMs + graph cut + disparity (sec. 3.1.2)", seg});
-  std::vector<std::string> act{"experiment", "active", "--out", out + "/active"};
-  if (quick) act.push_back("--quick");
-  steps.push_back(
-      {"active recognition: particle filter vs kNN, planned vs random views (sec. 3.6)", act});
+      {"recognise one held cup by turning it: eye view, planner utility, beliefs (Fig. 41)",
+       {},
+       [memory, trial, quick, g]() {
+         const auto mem = active::ObjectMemory::load(memory);
+         if (mem.objects().empty()) throw DataError(memory + ": no objects");
+         const std::vector<std::string> args = {
+             "active",  "recognize", memory, "--world",      "sim",
+             "--set",   "cups-dots", "--object", mem.objects().front().name,
+             "--iterations", quick ? "5" : "10", "--viz",  trial};
+         const StepRun r = runMopStep(args, g);
+         if (r.exit_code != 0)
+           throw Error("mop active recognize failed with exit status " +
+                       std::to_string(r.exit_code));
+       }});
   return steps;
 }
 
 }  // namespace
 
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = app.add_subcommand("demo", "the main job: every stage of mop on built-in defaults");
+  auto* cmd = app.add_subcommand(
+      "demo",
+      "the main job: train the classifier on simulated data, label real table-top scenes, "
+      "recognise objects in the simulated iCub's hand, and write DIR/report/report.html (its "
+      "path is the last line on stdout)");
   auto quick = std::make_shared<bool>(false);
   auto out = std::make_shared<std::string>("mop-demo");
   auto data = std::make_shared<std::string>();
-  cmd->add_flag("--quick", *quick, "small sizes so that the whole demo takes a few minutes");
-  cmd->add_option("--out", *out, "output directory")->capture_default_str();
+  cmd->add_flag("--quick", *quick, "small sizes: about two minutes instead of about twenty");
+  cmd->add_option("--out", *out,
+                  "output directory (created; a previous demo's folder is replaced, any other "
+                  "non-empty folder is an error)")
+      ->capture_default_str();
   cmd->add_option("--data", *data, "real recordings (default: ../shared/data or $MOP_DATA)");
   cmd->callback([quick, out, data, &g]() {
+    if (!data->empty() && !fs::is_directory(*data)) throw IoError(*data, "not a directory");
     const std::string d = data->empty() ? findSharedData() : *data;
     if (d.empty())
-      std::cerr << "mop demo: ../shared/data not found; the real-data steps are left out\n";
-    fs::create_directories(*out);
-    const auto steps = demoSteps(d, *out, *quick);
-    int n = 0;
-    for (const auto& s : steps) {
-      ++n;
-      std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title << "\n";
-      const StepRun r = runMopStep(s.args, g);
-      if (r.exit_code != 0)
-        throw Error("demo step '" + s.title + "' failed with exit status " +
-                    std::to_string(r.exit_code));
-      std::cerr << "   ok (" << r.seconds << " s)\n";
+      std::cerr << "mop demo: ../shared/data not found; synthetic table-top scenes instead\n";
+    const fs::path o(*out);
+    if (fs::exists(o)) {
+      if (!fs::is_directory(o)) throw IoError(*out, "exists and is not a directory");
+      if (fs::exists(o / kDemoMarker))
+        fs::remove_all(o);
+      else if (!fs::is_empty(o))
+        throw IoError(*out, "not empty and not written by mop demo (no " +
+                                std::string(kDemoMarker) + "); choose another --out");
     }
-    std::cerr << "mop demo: " << steps.size() << " steps done; outputs in " << *out << "\n";
+    fs::create_directories(o);
+    writeTextAtomic((o / kDemoMarker).string(), "written by mop demo\n");
+    const auto steps = demoSteps(d, *out, *quick, g);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = steps.size() + 1;
+    std::size_t k = 0;
+    for (const auto& s : steps) {
+      std::cerr << "== [" << ++k << "/" << n << "] " << s.title << "\n";
+      const auto t = std::chrono::steady_clock::now();
+      if (s.call) {
+        s.call();
+      } else {
+        const StepRun r = runMopStep(s.args, g);
+        if (r.exit_code != 0)
+          throw Error("demo step '" + s.title + "' failed with exit status " +
+                      std::to_string(r.exit_code));
+      }
+      std::cerr << "   ok ("
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()
+                << " s)\n";
+    }
+    const std::string report = (o / "report").string();
+    std::cerr << "== [" << n << "/" << n << "] the report: every figure and table above\n";
+    if (runMopStep({"report", *out, "--out", report}, g).exit_code != 0)
+      throw Error("demo step 'mop report " + *out + "' failed");
+    std::cerr << "mop demo: " << n << " steps done in "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s; open the report in a browser:\n";
+    std::cout << (fs::absolute(o) / "report" / "report.html").lexically_normal().string() << "\n";
   });
 }
 

@@ -8,7 +8,7 @@
 #include "cli.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/fusion/tof_to_color.hpp"
 #include "mop/io/calibration.hpp"
 #include "mop/io/image.hpp"

@@ -30,7 +30,9 @@ void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--dpi", a->options.dpi, "PNG resolution")->check(CLI::Range(30, 600))->capture_default_str();
   cmd->add_option("--python", a->options.python,
                   "Python interpreter with matplotlib (Debian's python3-matplotlib)")->capture_default_str();
-  cmd->add_flag("--json", a->json, "print the report index (report.json) on stdout");
+  cmd->add_flag("--json", a->json,
+                "print {\"figures\": n, \"tables\": n, \"html\": path} and the report index "
+                "(report.json) on stdout");
   cmd->callback([a, &g]() {
     if (!std::filesystem::is_directory(a->dir)) throw IoError(a->dir, "not a directory");
     const std::string out = a->out.empty() ? (std::filesystem::path(a->dir) / "report").string() : a->out;
@@ -45,6 +47,8 @@ void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
       Json j = r.toJson();
       j["out"] = std::filesystem::absolute(out).lexically_normal().string();
       j["html"] = (std::filesystem::absolute(out).lexically_normal() / "report.html").string();
+      j["figures"] = figures;
+      j["tables"] = tables;
       printJson(j);
     } else {
       std::cout << r.sections.size() << " experiment output(s), " << figures << " figures, " << tables

@@ -29,7 +29,9 @@ Json trialJson(const TrialResult& r, const std::vector<std::string>& names,
                      {"probabilities", p}});
   }
   const std::string decision = r.steps.empty() ? "" : name(r.steps.back().decision);
-  return {{"object", name(r.true_object)},
+  return {{"format", "mop-active-trial"},
+          {"version", 1},
+          {"object", name(r.true_object)},
           {"decision", decision},
           {"correct", !r.steps.empty() && r.steps.back().decision == r.true_object},
           {"recognizer", recognizer},

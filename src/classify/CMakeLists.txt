@@ -1,4 +1,5 @@
 mop_add_module(classify
   SOURCES composite.cpp protocol.cpp model_file.cpp feature_table.cpp peers.cpp
   PUBLIC_DEPENDS mop::learn mop::features
-  PRIVATE_DEPENDS OpenMP::OpenMP_CXX)
+  # PCL: the ESF and VFH peers (peers.cpp).
+  PRIVATE_DEPENDS OpenMP::OpenMP_CXX pcl_features pcl_filters pcl_search)

@@ -22,11 +22,9 @@ set(MOP_FEATURES_SOURCES_3D
   registry_3d.cpp
   surface_points.cpp d2_shape_distribution.cpp shape_index_histogram.cpp
   shape_context_3d.cpp depth_buffer.cpp synthetic_view.cpp
-  feature_benchmark.cpp
 )
 
 mop_add_module(features
   SOURCES ${MOP_FEATURES_SOURCES_COMMON} ${MOP_FEATURES_SOURCES_2D} ${MOP_FEATURES_SOURCES_3D}
   PUBLIC_DEPENDS mop::core opencv_core opencv_imgproc
-  # mop::fusion: the benchmark builds its fused view (feature_benchmark.cpp, fusedBenchView)
-  PRIVATE_DEPENDS OpenMP::OpenMP_CXX opencv_features2d opencv_objdetect mop::fusion)
+  PRIVATE_DEPENDS OpenMP::OpenMP_CXX opencv_features2d opencv_objdetect)

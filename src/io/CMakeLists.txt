@@ -1,4 +1,5 @@
 mop_add_module(io
-  SOURCES image.cpp calibration.cpp dataset.cpp pcd.cpp kinect.cpp washington.cpp
-  PUBLIC_DEPENDS mop::core opencv_core
-  PRIVATE_DEPENDS opencv_imgcodecs opencv_imgproc)
+  SOURCES image.cpp calibration.cpp dataset.cpp pcd.cpp point_cloud.cpp kinect.cpp washington.cpp
+  # pcl_common: the cloud types of point_cloud.hpp and pcd.hpp; libpcl_io: PCD files only.
+  PUBLIC_DEPENDS mop::core opencv_core pcl_common
+  PRIVATE_DEPENDS opencv_imgcodecs opencv_imgproc mop_pcl_io)

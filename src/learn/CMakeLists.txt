@@ -4,14 +4,7 @@
 # call PCL's copy with our structs (observed: garbage sv_indices, crash). Symbols defined in the
 # executable itself always win, so the archive's members are pulled into every binary that
 # links mop::learn.
-find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
-find_library(LIBSVM_STATIC_LIBRARY NAMES libsvm.a REQUIRED)
-if(NOT TARGET mop_libsvm)
-  add_library(mop_libsvm STATIC IMPORTED GLOBAL)
-  set_target_properties(mop_libsvm PROPERTIES
-    IMPORTED_LOCATION ${LIBSVM_STATIC_LIBRARY}
-    INTERFACE_INCLUDE_DIRECTORIES ${LIBSVM_INCLUDE_DIR})
-endif()
+# (mop_libsvm and LIBSVM_INCLUDE_DIR: cmake/MopDependencies.cmake)
 mop_add_module(learn
   SOURCES archive.cpp types.cpp scaling.cpp cross_validation.cpp svm.cpp mlp.cpp knn.cpp
           metrics.cpp

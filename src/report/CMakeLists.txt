@@ -5,7 +5,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/plot_script.inc.in
                ${CMAKE_CURRENT_BINARY_DIR}/plot_script.inc @ONLY)
 mop_add_module(report
-  SOURCES report.cpp sources_categorization.cpp sources_other.cpp html.cpp plotter.cpp
+  SOURCES report.cpp sources_categorization.cpp sources_other.cpp sources_trial.cpp html.cpp
+          plotter.cpp
   PUBLIC_DEPENDS mop::core
   PRIVATE_DEPENDS opencv_imgproc opencv_imgcodecs)
 target_include_directories(mop_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})

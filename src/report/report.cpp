@@ -266,6 +266,7 @@ std::vector<ThesisItem> thesisItems() {
       {"Fig. 32", "VTM confusion matrix, learned grasp", "mop experiment vtm", {}},
       {"Fig. 33", "VTM confusion matrix, object rotated by 30°", "mop experiment vtm", {}},
       {"Fig. 34", "VTM accuracy vs object rotation", "mop experiment vtm --offsets ...", {}},
+      {"Fig. 41", "a recognition trial: eye view, planner utility on the view sphere, object probabilities", "mop active recognize MEMORY --object NAME --viz DIR", {}},
       {"Fig. 43", "iteration accuracy of the recognition conditions", "mop experiment active", {}},
       {"Fig. 44", "iteration entropy of the recognition conditions", "mop experiment active", {}},
       {"Fig. 45", "accuracy after the last iteration vs grasp rotation", "mop experiment rotation", {}},
@@ -335,6 +336,7 @@ Report collectReport(const std::string& dir, const ReportOptions& options) {
                         detail::readSegmentation})
       if (auto s = reader(f)) found.push_back(std::move(*s));
     if (auto s = detail::readScenes(f, options.max_mosaic_images)) found.push_back(std::move(*s));
+    if (auto s = detail::readTrial(f, options.max_mosaic_images)) found.push_back(std::move(*s));
     // Other JSON files: eval-seg outputs, or reported as not recognised.
     for (const auto& n : f.files) {
       if (f.used.count(n) || fs::path(n).extension() != ".json") continue;
@@ -367,7 +369,8 @@ Report collectReport(const std::string& dir, const ReportOptions& options) {
                     std::to_string(options.max_depth) +
                     " level(s) of subfolders for categorization.json / summary.json (mop experiment "
                     "categorization), active.json, rotation.json, vtm.json, segmentation_inhand.json, "
-                    "mop eval-seg --json files and mop scene --out files)");
+                    "mop eval-seg --json files, mop scene --out files and mop active recognize --viz "
+                    "folders)");
   // Unique ids: outputs of the same kind in several folders get the folder name appended.
   std::set<std::string> ids;
   auto unique = [&ids](std::string& id, const std::string& dir) {

@@ -34,6 +34,8 @@ std::optional<Section> readRotation(Folder& f);
 std::optional<Section> readVtm(Folder& f);
 std::optional<Section> readSegmentation(Folder& f);
 std::optional<Section> readScenes(Folder& f, int max_images);
+//! `mop active recognize --viz DIR`: trial.json + view_NN.png (sources_trial.cpp).
+std::optional<Section> readTrial(Folder& f, int max_images);
 //! `doc` is a parsed JSON file of the folder; a section when it is a `mop eval-seg --json` output.
 std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Json& doc);
 
@@ -48,6 +50,16 @@ const Json& array(const Json& obj, const std::string& key, const std::string& wh
 //! A square count matrix with `n` rows and `cols` columns (IoError otherwise).
 std::vector<std::vector<double>> countMatrix(const Json& rows, std::size_t n, std::size_t cols,
                                              const std::string& where);
+
+// ---- image figures ----
+//! A PNG an experiment wrote, as CV_8UC3 (IoError naming the file when it does not decode).
+cv::Mat readImage(const std::string& path);
+//! `image` resized to `width` (aspect kept; unchanged for width <= 0) on a white band of `band`
+//! pixels with `caption` in it.
+cv::Mat captioned(const cv::Mat& image, const std::string& caption, int width, int band = 22);
+//! An image figure (no plotting data).
+Figure imageFigure(std::string id, std::string title, std::string thesis, std::string caption,
+                   std::vector<std::string> sources, std::string command, cv::Mat image);
 
 // ---- formatting ----
 std::string fixed(double v, int digits);          //!< "–" for NaN

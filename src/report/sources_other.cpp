@@ -602,16 +602,7 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
     }
     f.used.insert(png);
     if (static_cast<int>(tiles.size()) >= max_images) continue;
-    cv::Mat img = cv::imread(f.path(png), cv::IMREAD_COLOR);
-    if (img.empty()) throw IoError(f.path(png), "not a readable PNG image");
-    cv::Mat tile;
-    cv::resize(img, tile, cv::Size(tile_w, std::max(1, img.rows * tile_w / img.cols)), 0, 0,
-               cv::INTER_AREA);
-    cv::Mat framed(tile.rows + 22, tile_w, CV_8UC3, cv::Scalar(255, 255, 255));
-    tile.copyTo(framed(cv::Rect(0, 22, tile.cols, tile.rows)));
-    cv::putText(framed, stem, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0),
-                1, cv::LINE_AA);
-    tiles.push_back(framed);
+    tiles.push_back(captioned(readImage(f.path(png)), stem, tile_w));
     sources.push_back(f.relPath(png));
   }
   if (!without_image.empty())
@@ -635,20 +626,45 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
     }
     cv::Mat mosaic;
     cv::vconcat(rows, mosaic);
-    Figure fig;
-    fig.id =
-        "scene_mosaic" + std::string(f.rel == "." ? "" : "_" + fs::path(f.rel).filename().string());
-    fig.title = "Object candidates in table-top scenes";
-    fig.thesis = "Fig. 23";
-    fig.caption =
+    s.figures.push_back(imageFigure(
+        "scene_mosaic" + std::string(f.rel == "." ? "" : "_" + fs::path(f.rel).filename().string()),
+        "Object candidates in table-top scenes", "Fig. 23",
         "The annotated images of `mop scene` (boxes, and with --model the class and its "
-        "confidence in [−1, 1]), tiled with OpenCV.";
-    fig.sources = sources;
-    fig.command = "mop scene";
-    fig.image = mosaic;
-    s.figures.push_back(fig);
+        "confidence in [−1, 1]), tiled with OpenCV.",
+        sources, "mop scene", mosaic));
   }
   return s;
+}
+
+cv::Mat readImage(const std::string& path) {
+  cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+  if (img.empty()) throw IoError(path, "not a readable PNG image");
+  return img;
+}
+
+cv::Mat captioned(const cv::Mat& image, const std::string& caption, int width, int band) {
+  cv::Mat tile = image;
+  if (width > 0 && image.cols != width)
+    cv::resize(image, tile, cv::Size(width, std::max(1, image.rows * width / image.cols)), 0, 0,
+               cv::INTER_AREA);
+  cv::Mat framed(tile.rows + band, tile.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  tile.copyTo(framed(cv::Rect(0, band, tile.cols, tile.rows)));
+  cv::putText(framed, caption, cv::Point(4, band - 6), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  return framed;
+}
+
+Figure imageFigure(std::string id, std::string title, std::string thesis, std::string caption,
+                   std::vector<std::string> sources, std::string command, cv::Mat image) {
+  Figure fig;
+  fig.id = std::move(id);
+  fig.title = std::move(title);
+  fig.thesis = std::move(thesis);
+  fig.caption = std::move(caption);
+  fig.sources = std::move(sources);
+  fig.command = std::move(command);
+  fig.image = std::move(image);
+  return fig;
 }
 
 }  // namespace mop::report::detail

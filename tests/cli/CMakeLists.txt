@@ -8,6 +8,6 @@ foreach(m IN LISTS MOP_MODULES)
   endif()
 endforeach()
 mop_add_test(cli SOURCES ${MOP_CLI_TEST_SOURCES}
-  DEPENDS ${MOP_CLI_TEST_DEPENDS} opencv_imgcodecs opencv_imgproc)
+  DEPENDS ${MOP_CLI_TEST_DEPENDS} opencv_imgcodecs opencv_imgproc mop_pcl_io)
 target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_cli mop)

@@ -1,4 +1,5 @@
-// `mop demo --quick` (the README's main job) runs every step and leaves each step's output.
+// `mop demo` (the README's main job): what it refuses. The quick demo end to end is ctest
+// report.demo_quick.
 
 #include <gtest/gtest.h>
 
@@ -9,16 +10,30 @@
 
 namespace fs = std::filesystem;
 
-TEST(DemoCli, QuickDemoRunsEveryStep) {
-  MOP_REQUIRE_SHARED_DATA();
+// The quick demo itself runs as ctest report.demo_quick (tests/report/demo_quick.cmake), whose
+// report the browser test opens; here only its refusals.
+TEST(DemoCli, RefusesAForeignOutputFolderAndWritesNothing) {
   mop::TempDir dir;
-  const std::string out = dir.path() + "/demo";
-  const auto r = mop::test::runMop("demo --quick --data " + mop::test::sharedData("") + " --out " + out);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("steps done"), std::string::npos) << r.err;
-  for (const char* sub : {"scene-learn33", "scene-mug", "turntable", "inhand", "segmentation", "active"})
-    EXPECT_TRUE(fs::exists(out + "/" + sub)) << sub;
-  EXPECT_TRUE(fs::exists(out + "/active/active.json"));
+  const std::string out = dir.path() + "/mine";
+  fs::create_directories(out);
+  mop::writeTextAtomic(out + "/notes.txt", "my notes\n");
+  const auto r = mop::test::runMop("demo --quick --out " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not written by mop demo"), std::string::npos) << r.err;
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(out)) n += e.path().filename() != "notes.txt";
+  EXPECT_EQ(n, 0u);
+  EXPECT_EQ(mop::readTextFile(out + "/notes.txt"), "my notes\n");
+}
+
+TEST(DemoCli, MissingDataFolderIsAnErrorNamingIt) {
+  mop::TempDir dir;
+  const auto r = mop::test::runMop("demo --quick --data " + dir.path() + "/nothere --out " +
+                                   dir.path() + "/demo");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(dir.path() + "/nothere"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() + "/demo"));
 }
 
 TEST(DemoCli, BadUsageExitsTwo) {

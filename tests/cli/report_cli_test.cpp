@@ -33,6 +33,17 @@ TEST(ReportCli, ReportOfQuickExperimentOutputs) {
   ASSERT_EQ(j["sections"].size(), 2u);
   const std::string out = dir.path() + "/report";
   EXPECT_EQ(j["html"], fs::path(out + "/report.html").lexically_normal().string());
+  // The counts at the top are those of the index and of the files written.
+  std::size_t figures = 0, tables = 0;
+  for (const auto& s : j["sections"]) {
+    figures += s["figures"].size();
+    tables += s["tables"].size();
+  }
+  EXPECT_EQ(j["figures"].get<std::size_t>(), figures);
+  EXPECT_EQ(j["tables"].get<std::size_t>(), tables);
+  std::size_t pngs = 0;
+  for (const auto& e : fs::directory_iterator(out + "/figures")) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, figures);
   const std::string html = mop::readTextFile(out + "/report.html");
   for (const char* id : {"active_accuracy", "active_entropy", "vtm_confusion_p0", "vtm_confusion_p30",
                          "vtm_accuracy_vs_rotation"}) {

@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/error.hpp"
-#include "mop/features/feature_benchmark.hpp"
+#include "mop/bench/feature_benchmark.hpp"
 #include "mop/io/calibration.hpp"
 
 using namespace mop;

@@ -1,10 +1,19 @@
 # find_package(mop) works after cmake --install: install into a scratch prefix, then configure,
-# build and run the examples against it as an outside project would.
+# build and run, as outside projects (`project(x CXX)`, no C language), the examples and one
+# program per public target (consumer/use_<module>.cpp, each linking only mop::<module>).
 set(_prefix ${PROJECT_BINARY_DIR}/install_test/prefix)
-set(_build ${PROJECT_BINARY_DIR}/install_test/examples)
+set(_build ${PROJECT_BINARY_DIR}/install_test)
+set(_targets)
+foreach(m IN LISTS MOP_MODULES)
+  if(TARGET mop_${m})
+    list(APPEND _targets ${m})
+  endif()
+endforeach()
+string(REPLACE ";" "," _targets "${_targets}")
 add_test(NAME install.find_package
   COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${_prefix} -DEXAMPLES_BUILD=${_build}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${_prefix} -DWORK=${_build}
     -DEXAMPLES_SRC=${PROJECT_SOURCE_DIR}/examples
+    -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DTARGETS=${_targets}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(install.find_package PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(install.find_package PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -10,7 +10,7 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/io/kinect.hpp"
 #include "mop/io/washington.hpp"
 #include "test_support.hpp"

@@ -1,2 +1,16 @@
-mop_add_test(report SOURCES report_test.cpp DEPENDS mop::report opencv_imgcodecs opencv_imgproc)
+# mop::active: the trial fixture is written by its own writers (viz.hpp).
+mop_add_test(report SOURCES report_test.cpp DEPENDS mop::report mop::active opencv_imgcodecs opencv_imgproc)
 target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+# The quick demo, end to end (fixture), and its report opened in headless Chromium as a person
+# would open it: no missing image, no broken link, no console error; the screenshot is kept in
+# build/test_tmp/demo-quick/report-screenshot.png.
+set(_demo ${PROJECT_BINARY_DIR}/test_tmp/demo-quick)
+add_test(NAME report.demo_quick
+  COMMAND ${CMAKE_COMMAND} -DMOP=$<TARGET_FILE:mop> -DOUT=${_demo}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/demo_quick.cmake)
+set_tests_properties(report.demo_quick PROPERTIES TIMEOUT 900 FIXTURES_SETUP demo_quick
+  ENVIRONMENT "MOP_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+add_test(NAME report.browser
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_check.py
+          ${_demo}/report/report.html ${_demo}/report-screenshot.png)
+set_tests_properties(report.browser PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED demo_quick)

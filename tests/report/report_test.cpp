@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "mop/active/viz.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/report/plotter.hpp"
@@ -417,4 +420,80 @@ TEST(Report, OptionsAreValidated) {
   o.max_depth = -1;
   EXPECT_THROW(o.validate(), mop::InvalidArgument);
   EXPECT_NE(mop::report::plotScript().find("def render"), std::string::npos);
+}
+
+// `mop active recognize --viz DIR` output, written by mop::active's own writers (trialJson,
+// writeTrialFigures) for a constructed trial with known beliefs.
+TEST(Report, RecognitionTrialBeliefsAndViewImages) {
+  mop::TempDir dir;
+  const fs::path d = fs::path(dir.path()) / "trial";
+  const std::vector<std::string> names = {"cup_a", "cup_b", "cup_c"};
+  mop::active::TrialResult tr;
+  tr.true_object = 1;
+  const std::vector<std::vector<double>> beliefs = {{0.3, 0.4, 0.3}, {0.2, 0.7, 0.1}, {0.05, 0.9, 0.05}};
+  for (std::size_t i = 0; i < beliefs.size(); ++i) {
+    mop::active::TrialStep st;
+    st.viewpoint = {mop::active::deg2rad(30.0 + 10.0 * static_cast<double>(i)), mop::active::deg2rad(200.0)};
+    st.target = {mop::active::deg2rad(40.0 + 10.0 * static_cast<double>(i)), mop::active::deg2rad(210.0)};
+    st.probabilities = Eigen::Map<const Eigen::VectorXd>(beliefs[i].data(), 3);
+    st.entropy = 0;
+    for (double p : beliefs[i]) st.entropy -= p * std::log(p);
+    st.decision = 1;
+    st.image = cv::Mat(120, 160, CV_8UC3, cv::Scalar(40, 80, 120));
+    for (int t = 0; t <= 90; t += 10)
+      for (int f = 160; f <= 270; f += 10)
+        st.utility.push_back({{mop::active::deg2rad(t), mop::active::deg2rad(f)}, 0.01 * (t + f)});
+    tr.steps.push_back(st);
+  }
+  tr.views = 3;
+  mop::active::writeTrialFigures(d.string(), tr, names, mop::active::ViewRegion{});
+  mop::writeJsonFile((d / "trial.json").string(), mop::active::trialJson(tr, names, "pf", true, false));
+
+  const auto r = mop::report::collectReport(dir.path());
+  ASSERT_EQ(r.sections.size(), 1u);
+  const auto& s = r.sections[0];
+  EXPECT_EQ(s.experiment, "trial");
+  ASSERT_EQ(s.tables.size(), 1u);
+  ASSERT_EQ(s.tables[0].rows.size(), 3u);
+  // Row i: view, theta, phi, decision, entropy, P(held object) = beliefs[i][1].
+  for (std::size_t i = 0; i < 3; ++i) {
+    char theta[16];
+    std::snprintf(theta, sizeof theta, "%.1f", 30.0 + 10.0 * static_cast<double>(i));
+    EXPECT_EQ(s.tables[0].rows[i][1], theta);
+    EXPECT_EQ(s.tables[0].rows[i][3], "cup_b");
+    char p[16];
+    std::snprintf(p, sizeof p, "%.3f", beliefs[i][1]);
+    EXPECT_EQ(s.tables[0].rows[i][5], p);
+  }
+  ASSERT_EQ(s.figures.size(), 2u);
+  EXPECT_EQ(s.figures[0].thesis, "Fig. 41");
+  const auto& held = s.figures[0].spec["panels"][1]["series"][0]["y"];
+  ASSERT_EQ(held.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(held[i].get<double>(), beliefs[i][1]);
+  // The view images stacked: each view_NN.png plus a 20 px caption band.
+  int rows = 0;
+  for (int i = 0; i < 3; ++i) {
+    char png[32];
+    std::snprintf(png, sizeof png, "view_%02d.png", i);
+    const cv::Mat v = cv::imread((d / png).string());
+    ASSERT_FALSE(v.empty()) << png;
+    rows += v.rows + 20;
+  }
+  EXPECT_EQ(s.figures[1].image.rows, rows);
+  bool fig41 = false;
+  for (const auto& c : r.coverage)
+    if (c.ref == "Fig. 41") fig41 = !c.shown_by.empty();
+  EXPECT_TRUE(fig41);
+
+  // A trial.json without a format (an older mop) is an error naming the file.
+  Json old = mop::readJsonFile((d / "trial.json").string());
+  old.erase("format");
+  mop::writeJsonFile((d / "trial.json").string(), old);
+  try {
+    mop::report::collectReport(dir.path());
+    FAIL() << "expected IoError";
+  } catch (const mop::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find((d / "trial.json").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("format"), std::string::npos) << e.what();
+  }
 }

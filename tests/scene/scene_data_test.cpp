@@ -8,7 +8,7 @@
 
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/scene/candidate_view.hpp"
 #include "mop/scene/peers.hpp"

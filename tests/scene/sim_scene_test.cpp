@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "mop/core/camera.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/io/pcd.hpp"
 #include "mop/scene/segmentation_eval.hpp"

@@ -12,7 +12,8 @@
 
 namespace mop::active {
 
-//! {"object", "decision", "correct", "recognizer", "planned", "boosting", "views", "steps": [
+//! {"format": "mop-active-trial", "version": 1, "object", "decision", "correct", "recognizer",
+//! "planned", "boosting", "views", "steps": [
 //! {"theta_deg", "phi_deg", "decision", "entropy", "probabilities": {name: p}}]}.
 Json trialJson(const TrialResult& r, const std::vector<std::string>& names,
                const std::string& recognizer, bool planned, bool boosting);

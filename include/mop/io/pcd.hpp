@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 
 namespace mop::io {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/scene/table_top.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 
 namespace mop::scene {
 

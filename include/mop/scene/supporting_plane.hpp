@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 
 namespace mop::scene {
 

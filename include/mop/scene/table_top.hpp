@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/scene/convex_merge.hpp"
 #include "mop/scene/footprint_split.hpp"
 #include "mop/scene/mean_shift.hpp"

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/core/progress.hpp"
 #include "mop/sim/kinect_model.hpp"
 #include "mop/sim/renderer.hpp"

@@ -1,7 +1,8 @@
 #pragma once
 //! \file point_cloud.hpp
-//! Conversion between RGB-D frames and organized PCL clouds. Missing depth becomes NaN points
-//! (PCL's convention for organized clouds), and NaN points become missing depth.
+//! Conversion between RGB-D frames and organized PCL clouds (in mop::io, not mop::core, so that
+//! mop::core carries no PCL). Missing depth becomes NaN points (PCL's convention for organized
+//! clouds), and NaN points become missing depth.
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>

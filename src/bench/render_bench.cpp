@@ -1,4 +1,4 @@
-#include "mop/sim/render_bench.hpp"
+#include "mop/bench/render_bench.hpp"
 
 #include <chrono>
 #include <ctime>

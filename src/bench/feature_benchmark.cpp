@@ -1,4 +1,4 @@
-#include "mop/features/feature_benchmark.hpp"
+#include "mop/bench/feature_benchmark.hpp"
 
 #include <omp.h>
 #include <pcl/features/3dsc.h>

@@ -1,4 +1,4 @@
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 
 #include <cmath>
 #include <limits>

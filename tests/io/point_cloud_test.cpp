@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "mop/core/error.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 
 using namespace mop;
 
