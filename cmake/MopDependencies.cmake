@@ -12,8 +12,14 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # MPI, which needs the C language) and hand every target VTK's libraries. mop reads and writes
 # PCD files only, through libpcl_io itself (mop_pcl_io below); libpcl_io's own dependencies
 # are its business at run time.
+# PCL's `features` needs its header-only `2d`, whose optional VTK would still be looked for and
+# hang VTK (VTK::mpi → MPI::MPI_C) on pcl_features: VTK is kept out of this one search.
+set(_mop_disable_vtk "${CMAKE_DISABLE_FIND_PACKAGE_VTK}")
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.12 QUIET REQUIRED COMPONENTS common kdtree search sample_consensus filters
              features segmentation)
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK "${_mop_disable_vtk}")
+unset(_mop_disable_vtk)
 if(NOT TARGET mop_pcl_io)
   find_library(MOP_PCL_IO_LIBRARY NAMES pcl_io
                HINTS ${PCL_LIBRARY_DIRS} PATHS /usr/lib/x86_64-linux-gnu REQUIRED)
