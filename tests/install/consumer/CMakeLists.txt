@@ -4,6 +4,8 @@ cmake_minimum_required(VERSION 3.25)
 project(mop_consumer CXX)
 set(CMAKE_CXX_STANDARD 17)
 find_package(mop REQUIRED)
+# MOP_TARGETS: comma-separated module names (core,io,...), given by install_test.cmake.
+string(REPLACE "," ";" MOP_TARGETS "${MOP_TARGETS}")
 foreach(m IN LISTS MOP_TARGETS)
   add_executable(use_${m} use_${m}.cpp)
   target_link_libraries(use_${m} PRIVATE mop::${m})
