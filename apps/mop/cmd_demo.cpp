@@ -48,12 +48,14 @@ std::string findSharedData() {
 std::vector<std::string> realSceneClouds(const std::string& data, bool quick) {
   const std::vector<std::string> quick_set = {"mosd/learn/learn4.pcd", "mosd/learn/learn36.pcd",
                                               "pcl-scenes/table_scene_mug_stereo_textured.pcd"};
-  const std::vector<std::string> full_set = {
-      "mosd/learn/learn4.pcd",  "mosd/learn/learn20.pcd",
-      "mosd/learn/learn28.pcd", "mosd/learn/learn33.pcd",
-      "mosd/learn/learn36.pcd", "mosd/learn/learn42.pcd",
-      "pcl-scenes/table_scene_mug_stereo_textured.pcd",
-      "pcl-scenes/milk_cartoon_all_small_clorox.pcd"};
+  const std::vector<std::string> full_set = {"mosd/learn/learn4.pcd",
+                                             "mosd/learn/learn20.pcd",
+                                             "mosd/learn/learn28.pcd",
+                                             "mosd/learn/learn33.pcd",
+                                             "mosd/learn/learn36.pcd",
+                                             "mosd/learn/learn42.pcd",
+                                             "pcl-scenes/table_scene_mug_stereo_textured.pcd",
+                                             "pcl-scenes/milk_cartoon_all_small_clorox.pcd"};
   std::vector<std::string> out;
   for (const auto& rel : quick ? quick_set : full_set)
     if (fs::exists(fs::path(data) / rel)) out.push_back((fs::path(data) / rel).string());
@@ -79,8 +81,7 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
     steps.push_back({std::move(title), std::move(args), {}});
   };
   // Chapter 2: a simulated training set, the composite classifier, its evaluation.
-  const std::string tt = dir("turntable"), feats = dir("features.mopf"),
-                    model = dir("model.mopm");
+  const std::string tt = dir("turntable"), feats = dir("features.mopf"), model = dir("model.mopm");
   run(quick ? "synthesise a training set: the 18 classes of Table 1, 2 objects each, 3 views, "
               "1/4 size (sec. 2.3)"
             : "synthesise a training set: the 18 classes of Table 1, 3 objects each, 8 views, "
@@ -91,8 +92,8 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
       {"features", tt, "--out", feats});
   run("train the composite 2D+3D classifier: SVM bank + MLP fusion (sec. 2.5)",
       {"train", feats, "--quick", "--out", model});
-  std::vector<std::string> cat = {"experiment", "categorization", "--features", feats,
-                                  "--quick", "--out", dir("categorization")};
+  std::vector<std::string> cat = {"experiment", "categorization", "--features",         feats,
+                                  "--quick",    "--out",          dir("categorization")};
   if (quick) cat.push_back("--no-curves");
   run("evaluate it on object-wise splits, with the PCL peers (sec. 2.6: Table 3-4, Fig. 16-18" +
           std::string(quick ? ")" : ", 19-22)"),
@@ -128,14 +129,14 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
                                    e.toJson());
                    }});
   // Chapter 3 on the rendered iCub rig.
-  std::vector<std::string> seg = {"experiment", "segmentation", "--source", "sim", "--out",
-                                  dir("segmentation")};
+  std::vector<std::string> seg = {"experiment", "segmentation", "--source",
+                                  "sim",        "--out",        dir("segmentation")};
   if (quick) seg.push_back("--quick");
   run("in-hand figure/ground on the rendered iCub rig: Lab GMMs + graph cut + disparity "
       "(sec. 3.1.2, Fig. 26)",
       seg);
-  std::vector<std::string> act = {"experiment", "active",  "--world", "sim",
-                                  "--set",      "cups-dots", "--out", dir("active")};
+  std::vector<std::string> act = {"experiment", "active",    "--world", "sim",
+                                  "--set",      "cups-dots", "--out",   dir("active")};
   if (quick) {
     act.push_back("--quick");
     act.insert(act.end(), {"--conditions", "pf+planned,pf+random,knn+planned,knn+random"});
@@ -155,10 +156,19 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
        [memory, trial, quick, g]() {
          const auto mem = active::ObjectMemory::load(memory);
          if (mem.objects().empty()) throw DataError(memory + ": no objects");
-         const std::vector<std::string> args = {
-             "active",  "recognize", memory, "--world",      "sim",
-             "--set",   "cups-dots", "--object", mem.objects().front().name,
-             "--iterations", quick ? "5" : "10", "--viz",  trial};
+         const std::vector<std::string> args = {"active",
+                                                "recognize",
+                                                memory,
+                                                "--world",
+                                                "sim",
+                                                "--set",
+                                                "cups-dots",
+                                                "--object",
+                                                mem.objects().front().name,
+                                                "--iterations",
+                                                quick ? "5" : "10",
+                                                "--viz",
+                                                trial};
          const StepRun r = runMopStep(args, g);
          if (r.exit_code != 0)
            throw Error("mop active recognize failed with exit status " +

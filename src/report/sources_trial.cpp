@@ -39,8 +39,9 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   s.experiment = "trial";
   s.dir = f.rel;
   s.title = "One recognition trial, step by step (sec. 3.5, Fig. 41): " + f.display();
-  s.provenance.push_back("written by `mop active recognize MEMORY --object NAME --viz DIR` "
-                         "(trial.json: format mop-active-trial)");
+  s.provenance.push_back(
+      "written by `mop active recognize MEMORY --object NAME --viz DIR` "
+      "(trial.json: format mop-active-trial)");
   s.provenance.push_back("held object: " + held + "; recognizer " + recognizer +
                          (planned ? ", planned views" : ", random views") +
                          (j.value("boosting", false) ? ", boosting" : ""));
@@ -56,8 +57,9 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   t.id = "trial_steps";
   t.title = "Viewpoints and beliefs per view";
   t.thesis = "Fig. 41";
-  t.caption = "Each view's viewpoint on the sphere of the hand, the decision after it, the "
-              "entropy of the object distribution and the probability of the held object.";
+  t.caption =
+      "Each view's viewpoint on the sphere of the hand, the decision after it, the "
+      "entropy of the object distribution and the probability of the held object.";
   t.sources = {f.relPath(name)};
   t.command = "mop active recognize --viz";
   t.header = {"view", "θ [deg]", "φ [deg]", "decision", "entropy [nats]", "P(held object)"};
@@ -74,8 +76,7 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
     p_true.y.push_back(p);
     t.rows.push_back({std::to_string(i), fixed(number(steps[i], "theta_deg", w), 1),
                       fixed(number(steps[i], "phi_deg", w), 1),
-                      requireJson<std::string>(steps[i], "decision", w), fixed(h, 3),
-                      fixed(p, 3)});
+                      requireJson<std::string>(steps[i], "decision", w), fixed(h, 3), fixed(p, 3)});
   }
   s.tables.push_back(t);
 
@@ -83,15 +84,15 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   fb.id = "trial_belief";
   fb.title = "Belief over the views of one trial";
   fb.thesis = "Fig. 41";
-  fb.caption = "Entropy of the object distribution and probability of the held object (" +
-               held + ") after each view; the decision after the last view is '" +
+  fb.caption = "Entropy of the object distribution and probability of the held object (" + held +
+               ") after each view; the decision after the last view is '" +
                j.value("decision", std::string("?")) + "'.";
   fb.sources = {f.relPath(name)};
   fb.command = "mop active recognize --viz";
-  fb.spec = figureSpec({linesPanel("entropy", "view", "entropy [nats]", {entropy}),
-                        linesPanel("held object", "view", "probability", {p_true},
-                                   std::make_pair(0.0, 1.02))},
-                       1, 2, 9.0, 3.6, "Fig. 41 counterpart: belief per view");
+  fb.spec = figureSpec(
+      {linesPanel("entropy", "view", "entropy [nats]", {entropy}),
+       linesPanel("held object", "view", "probability", {p_true}, std::make_pair(0.0, 1.02))},
+      1, 2, 9.0, 3.6, "Fig. 41 counterpart: belief per view");
   s.figures.push_back(fb);
 
   // The per-view images, stacked: eye view | utility over the reachable view sphere | bars.
@@ -115,10 +116,8 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   if (missing > 0)
     s.skipped.push_back("per-view images: " + std::to_string(missing) + " of " +
                         std::to_string(steps.size()) + " view_NN.png missing");
-  if (static_cast<int>(sources.size()) + static_cast<int>(missing) <
-      static_cast<int>(steps.size()))
-    s.skipped.push_back("per-view images: only the first " + std::to_string(max_images) +
-                        " shown");
+  if (static_cast<int>(sources.size()) + static_cast<int>(missing) < static_cast<int>(steps.size()))
+    s.skipped.push_back("per-view images: only the first " + std::to_string(max_images) + " shown");
   if (!views.empty()) {
     cv::Mat stack;
     cv::vconcat(views, stack);

@@ -46,7 +46,11 @@ TEST(FeaturesCli, FusesTheSimulatedTurntableDataset) {
   // (sec. 2.3.1) and compute every descriptor for every view.
   mop::TempDir dir;
   const std::string ds = dir.path() + "/tt", out = dir.path() + "/tt.mopf";
-  ASSERT_EQ(mop::test::runMop("-q synth turntable --preset mpi-ipa --instances 1 --views 1 --scale 0.5 --out " + ds).exit_code, 0);
+  ASSERT_EQ(
+      mop::test::runMop(
+          "-q synth turntable --preset mpi-ipa --instances 1 --views 1 --scale 0.5 --out " + ds)
+          .exit_code,
+      0);
   const auto r = mop::test::runMop("features " + ds + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("18 views (18 computed"), std::string::npos) << r.err;

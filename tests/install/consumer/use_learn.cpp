@@ -9,6 +9,7 @@ int main() {
   m.add(0, 0);
   m.add(1, 1);
   m.add(1, 0);
-  std::printf("learn: overall %.3f, normalised %.3f\n", m.overallAccuracy(), m.normalizedAccuracy());
+  std::printf("learn: overall %.3f, normalised %.3f\n", m.overallAccuracy(),
+              m.normalizedAccuracy());
   return m.overallAccuracy() == 0.75 && m.normalizedAccuracy() == 0.75 ? 0 : 1;
 }
