@@ -20,6 +20,7 @@ PACKAGES=(
   ros-core-dev libpcl-conversions-dev librosbag-dev python3-rosbag
   python3-sensor-msgs python3-visualization-msgs
   python3-pybind11 pybind11-dev python3-pytest
+  chromium python3-websocket  # tests/report/browser_check.py: the report in headless Chromium
 )
 
 missing=()

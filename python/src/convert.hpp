@@ -11,7 +11,7 @@
 #include <string>
 
 #include "mop/core/camera.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
 
 namespace mop::python {

@@ -13,7 +13,7 @@
 
 #include "mop/classify/view_classifier.hpp"
 #include "mop/core/camera.hpp"
-#include "mop/core/point_cloud.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/scene/candidate_view.hpp"
 #include "mop/scene/table_top.hpp"
 
