@@ -15,6 +15,7 @@
 #include "mop/classify/protocol.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/core/rng.hpp"
 #include "mop/features/extraction.hpp"
 #include "mop/features/registry.hpp"
 #include "mop/io/pcd.hpp"
@@ -93,7 +94,7 @@ std::vector<RealView> readRealMosd(const std::string& dir,
         rv.view.points = points;
         rv.view.mask = object == id;
         rv.view.camera = PinholeCamera(Intrinsics{});  // the Kinect's 640 × 480 defaults
-        rv.view.seed = std::hash<std::string>{}(rv.key);
+        rv.view.seed = stableHash(rv.key);
         out.push_back(std::move(rv));
       }
     }

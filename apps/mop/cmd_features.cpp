@@ -12,6 +12,7 @@
 #include "dataset_views.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/json.hpp"
+#include "mop/core/rng.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/features/extraction.hpp"
 #include "mop/features/feature_file.hpp"
@@ -73,7 +74,7 @@ class DatasetViewSource : public features::ViewSource {
   features::ObjectView load(std::size_t i) const override {
     const io::ViewRecord r = reader_.readView(keys_[i]);
     features::ObjectView v;
-    v.seed = std::hash<std::string>{}(keys_[i].str());
+    v.seed = stableHash(keys_[i].str());
     if (fusion_) {
       if (!r.depth.count(depth_) || !r.color.count(color_))
         throw DataError(keys_[i].str() + ": no '" + depth_ + "' depth or '" + color_ + "' colour image");
@@ -137,7 +138,7 @@ class WashingtonViewSource : public features::ViewSource {
   features::ObjectView load(std::size_t i) const override {
     const RgbdFrame f = ds_.readFrame(views_[i].key);
     features::ObjectView v;
-    v.seed = std::hash<std::string>{}(views_[i].key.stem());
+    v.seed = stableHash(views_[i].key.stem());
     v.color = f.color;
     v.mask = f.mask;
     v.camera = f.camera;

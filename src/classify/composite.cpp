@@ -534,7 +534,7 @@ CompositeClassifier CompositeClassifier::train(
       idx.push_back(k);
     }
     FusionOptions fo = fusion_options;
-    fo.seed = deriveSeed(fusion_options.seed, std::hash<std::string>{}(mode));
+    fo.seed = deriveSeed(fusion_options.seed, stableHash(mode));
     cc.modes_.emplace(mode, FusionLayer::train(oof, data.labels, data.groups, idx,
                                                static_cast<int>(data.class_names.size()), fo));
   }

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <thread>
 
@@ -56,6 +57,10 @@ ExtractionResult extractFeatures(const ViewSource& source,
                           ? options.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<std::size_t> next{0};
+  // Views are written in index order whatever order the threads finish them in, so the file is
+  // the same bytes for any thread count, and a resumed file equals an uninterrupted one.
+  std::vector<std::optional<ViewFeatures>> done(todo.size());
+  std::size_t next_write = 0;
   std::mutex write_mutex;
   std::exception_ptr error;
   std::atomic<bool> failed{false};
@@ -77,14 +82,18 @@ ExtractionResult extractFeatures(const ViewSource& source,
       try {
         v.values = computeDescriptors(source.load(i), descriptors);
         std::lock_guard<std::mutex> lock(write_mutex);
-        writer.append(v);
+        done[t] = std::move(v);
+        for (; next_write < todo.size() && done[next_write]; ++next_write) {
+          writer.append(*done[next_write]);
+          done[next_write].reset();
+        }
       } catch (const Error& e) {
         std::lock_guard<std::mutex> lock(write_mutex);
-        if (!error) error = std::make_exception_ptr(DataError("view " + v.key() + ": " + e.what()));
+        if (!error) error = std::make_exception_ptr(DataError("view " + source.id(i).key() + ": " + e.what()));
         failed = true;
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(write_mutex);
-        if (!error) error = std::make_exception_ptr(Error("view " + v.key() + ": " + e.what()));
+        if (!error) error = std::make_exception_ptr(Error("view " + source.id(i).key() + ": " + e.what()));
         failed = true;
       }
       bar.advance();

@@ -24,6 +24,15 @@ TEST(Rng, SameSeedSameSequenceDerivedStreamsDiffer) {
   EXPECT_EQ(deriveSeed(5, 9), deriveSeed(5, 9));
 }
 
+// Published FNV-1a 64-bit test vectors (Fowler, Noll, Vo: draft-eastlake-fnv, the reference
+// implementation's test suite): the hash must not depend on the standard library.
+TEST(Rng, StableHashIsFnv1a) {
+  EXPECT_EQ(stableHash(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(stableHash("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(stableHash("foobar"), 0x85944171f73967e8ULL);
+  EXPECT_NE(stableHash("mug/1_1_1"), stableHash("mug/1_1_2"));
+}
+
 TEST(Progress, PlainLinesAndQuiet) {
   std::FILE* f = std::tmpfile();
   {

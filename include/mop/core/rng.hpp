@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string_view>
 
 namespace mop {
 
@@ -19,6 +20,18 @@ inline std::uint64_t mixSeed(std::uint64_t x) {
 //! Seed of sub-stream `stream` of `seed` (e.g. one per view, per object, per thread).
 inline std::uint64_t deriveSeed(std::uint64_t seed, std::uint64_t stream) {
   return mixSeed(seed ^ mixSeed(stream + 0x632be59bd9b4e019ULL));
+}
+
+//! 64-bit FNV-1a hash of a string: a seed derived from a name (a view key, a fusion mode). Unlike
+//! std::hash, whose values the standard leaves to the implementation, it is the same on every
+//! platform, compiler and build type, so the same seed gives byte-identical outputs everywhere.
+inline std::uint64_t stableHash(std::string_view s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
 }
 
 //! A seeded 64-bit Mersenne Twister with convenience draws.
