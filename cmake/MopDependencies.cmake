@@ -18,3 +18,5 @@ endif()
 # mop::sim: offscreen OpenGL through EGL, mesh import.
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(assimp REQUIRED)
+# mop::active: the object memory database.
+find_package(SQLite3 REQUIRED)

@@ -2,10 +2,13 @@
 // an object memory (sec. 3.4), then recognise one held object by turning it (sec. 3.5).
 
 #include <algorithm>
+#include <fstream>
 #include <iostream>
 
 #include "active_options.hpp"
 #include "cli.hpp"
+#include "info_kinds.hpp"
+#include "mop/active/memory_database.hpp"
 #include "mop/active/viz.hpp"
 #include "mop/active/world.hpp"
 #include "mop/core/error.hpp"
@@ -22,7 +25,7 @@ void registerLearn(CLI::App* group, const GlobalOptions& g) {
     WorldArgs world;
     int views = 120;
     bool json = false;
-    std::string out;
+    std::string out, memory;
   };
   auto a = std::make_shared<Args>();
   auto* learn = group->add_subcommand(
@@ -31,26 +34,64 @@ void registerLearn(CLI::App* group, const GlobalOptions& g) {
   learn->add_option("--views", a->views, "exploration views per object")
       ->check(CLI::Range(5, 5000))
       ->capture_default_str();
-  learn->add_option("--out", a->out, "object memory file to write (JSON)")->required();
+  auto* out = learn->add_option("--out", a->out, "object memory file to write (JSON, replaced)");
+  auto* db = learn->add_option(
+      "--memory", a->memory,
+      "object memory database (SQLite) to add the objects to, created when absent: each object "
+      "is committed when it is learned, objects already in it are skipped (a rerun resumes)");
+  out->excludes(db);
   learn->add_flag("--json", a->json, "print a summary as JSON on stdout");
   learn->callback([a, &g]() {
+    if (a->out.empty() == a->memory.empty())
+      throw UsageError("mop active learn: give exactly one of --out FILE.json or --memory FILE");
     const InHandWorld world(a->world.resolve());
     LearningOptions lo;
     lo.views = a->views;
     lo.seed = deriveSeed(world.options().seed, 10);
-    const ObjectMemory memory = learnWorld(world, lo, g.progress());
-    memory.save(a->out);
     Json j = world.describe();
-    j["memory"] = a->out;
+    ObjectMemory memory;
+    if (!a->memory.empty()) {
+      lo.thumbnail_size = 64;
+      MemoryDatabase db = MemoryDatabase::openForWriting(a->memory);
+      const auto learned = learnWorldInto(world, lo, db, g.progress());
+      j["learned"] = learned;
+      memory = db.load();
+      j["memory"] = a->memory;
+      j["objects_in_memory"] = memory.size();
+    } else {
+      memory = learnWorld(world, lo, g.progress());
+      memory.save(a->out);
+      j["memory"] = a->out;
+    }
     j["keyframes"] = memory.keyframeCount();
     j["feature_dim"] = memory.featureDim();
     j["likelihood_sigma"] = estimateObservationSpread(memory).rms;
     for (const auto& m : memory.objects()) j["keyframes_per_object"][m.name] = m.keyframes.size();
     if (a->json)
       printJson(j);
+    else if (!a->memory.empty())
+      std::cout << "learned " << j["learned"].size() << " objects; " << a->memory << " holds "
+                << memory.size() << " objects, " << memory.keyframeCount() << " keyframes\n";
     else
       std::cout << "learned " << memory.size() << " objects, " << memory.keyframeCount()
                 << " keyframes -> " << a->out << "\n";
+  });
+}
+
+void registerExport(CLI::App* group) {
+  struct Args {
+    std::string memory, out;
+  };
+  auto a = std::make_shared<Args>();
+  auto* ex = group->add_subcommand(
+      "export", "write an object memory (database or JSON) as the JSON export format");
+  ex->add_option("MEMORY", a->memory, "object memory written by mop active learn")->required();
+  ex->add_option("--out", a->out, "JSON file to write")->required();
+  ex->callback([a]() {
+    const ObjectMemory memory = ObjectMemory::load(a->memory);  // IoError names the file
+    memory.save(a->out);
+    std::cout << "exported " << memory.size() << " objects, " << memory.keyframeCount()
+              << " keyframes -> " << a->out << "\n";
   });
 }
 
@@ -66,7 +107,7 @@ void registerRecognize(CLI::App* group) {
   auto a = std::make_shared<Args>();
   auto* rec = group->add_subcommand(
       "recognize", "put one object into the hand and recognise it by turning it (sec. 3.5)");
-  rec->add_option("MEMORY", a->memory, "object memory written by mop active learn")->required();
+  rec->add_option("MEMORY", a->memory, "object memory written by mop active learn (database or JSON)")->required();
   addWorldOptions(rec, a->world);
   addRecognizerOptions(rec, a->rec);
   rec->add_option("--object", a->object, "the object to hold (name in the memory)")->required();
@@ -134,6 +175,41 @@ void registerRecognize(CLI::App* group) {
 
 }  // namespace
 
+bool isObjectMemoryPath(const std::string& path) {
+  if (isSqliteFile(path)) return true;
+  // A JSON export: nlohmann writes keys sorted, so "format" comes first.
+  std::ifstream in(path, std::ios::binary);
+  std::string head(256, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find("\"mop-object-memory\"") != std::string::npos;
+}
+
+Json describeObjectMemory(const std::string& path) {
+  Json j = {{"kind", "object_memory"}, {"path", path}};
+  if (isSqliteFile(path)) {
+    const MemoryDatabaseSummary s = MemoryDatabase::openForReading(path).summary();
+    j.update({{"storage", "sqlite"},
+              {"objects", s.objects},
+              {"keyframes", s.keyframes},
+              {"feature_dim", s.feature_dim},
+              {"thumbnails", s.thumbnails},
+              {"view_estimates", s.view_estimates},
+              {"clusters", s.clusters},
+              {"object_names", s.names}});
+    return j;
+  }
+  const ObjectMemory m = ObjectMemory::load(path);
+  std::vector<std::string> names;
+  for (const auto& o : m.objects()) names.push_back(o.name);
+  j.update({{"storage", "json"},
+            {"objects", m.size()},
+            {"keyframes", m.keyframeCount()},
+            {"feature_dim", m.featureDim()},
+            {"object_names", names}});
+  return j;
+}
+
 void registerActiveToolsCommand(CLI::App& app, const GlobalOptions& g) {
   auto* group = app.add_subcommand("active",
                                    "chapter 3 pieces: learn objects by exploration, "
@@ -141,6 +217,7 @@ void registerActiveToolsCommand(CLI::App& app, const GlobalOptions& g) {
   group->require_subcommand(1);
   registerLearn(group, g);
   registerRecognize(group);
+  registerExport(group);
 }
 
 }  // namespace mop::cli

@@ -25,6 +25,7 @@ std::vector<InfoKind> infoKinds() {
       {"washington_dataset", isWashingtonPath, describeWashington},
       {"cloud_directory", isCloudDirectory, describeCloudDirectory},
       {"model", isModelPath, describeModel},
+      {"object_memory", isObjectMemoryPath, describeObjectMemory},
   };
 }
 
@@ -179,7 +180,8 @@ Json describe(const std::string& path) {
                         "the Washington RGB-D layout <cat>/<cat>_<n>/<cat>_<n>_<video>_<frame>_"
                         "crop.png)");
   throw IoError(path, "unknown kind of file (expected a .pcd cloud, a Kinect *_depth.tiff / "
-                      "*_rgb.tiff / .xml frame, a dataset directory or dataset.json)");
+                      "*_rgb.tiff / .xml frame, a dataset directory or dataset.json, a model or an object "
+                      "memory)");
 }
 
 void printText(const Json& j) {

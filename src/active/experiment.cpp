@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <iterator>
+#include <mutex>
+#include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -58,6 +61,39 @@ void parallelWithEnvironments(const EnvironmentFactory& make_env, long n, Progre
   if (failure) std::rethrow_exception(failure);
 }
 
+namespace {
+
+cv::Mat thumbnailOf(const cv::Mat& image, int size) {
+  if (size <= 0 || image.empty() || image.type() != CV_8UC3) return {};
+  const double s = static_cast<double>(size) / std::max(image.cols, image.rows);
+  if (s >= 1) return image.clone();
+  cv::Mat t;
+  cv::resize(image, t, cv::Size(), s, s, cv::INTER_AREA);
+  return t;
+}
+
+ObjectModel exploreObject(InHandEnvironment& env, const std::string& name, long o,
+                          const LearningOptions& options) {
+  env.reset(static_cast<int>(o), deriveSeed(options.seed, static_cast<std::uint64_t>(o)));
+  ViewSphereExplorer explorer(options.exploration);
+  KeyframeSelector selector(options.keyframe_threshold);
+  ObjectModel m;
+  m.name = name;
+  for (int v = 0; v < options.views; ++v) {
+    const Viewpoint at = env.measuredViewpoint();
+    explorer.visit(at);
+    const Eigen::VectorXf f = env.observe();
+    // A view in which nothing was segmented describes nothing (sec. 3.2.1 keeps views).
+    const Eigen::VectorXf change = env.lastKeyframeFeature();
+    if (!isEmptyObservation(f) && selector.offer(change.size() > 0 ? change : f))
+      m.keyframes.push_back({f, at, env.joints(), thumbnailOf(env.lastImage(), options.thumbnail_size)});
+    env.moveTo(explorer.next(at));
+  }
+  return m;
+}
+
+}  // namespace
+
 ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
                           const LearningOptions& options, const ProgressOptions& progress) {
   options.validate();
@@ -65,26 +101,48 @@ ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<
   std::vector<ObjectModel> models(K);
   Progress bar("learning objects", K, progress);
   parallelWithEnvironments(make_env, K, bar, [&](InHandEnvironment& env, long o) {
-    env.reset(static_cast<int>(o), deriveSeed(options.seed, o));
-    ViewSphereExplorer explorer(options.exploration);
-    KeyframeSelector selector(options.keyframe_threshold);
-    ObjectModel m;
-    m.name = names[o];
-    for (int v = 0; v < options.views; ++v) {
-      const Viewpoint at = env.measuredViewpoint();
-      explorer.visit(at);
-      const Eigen::VectorXf f = env.observe();
-      // A view in which nothing was segmented describes nothing (sec. 3.2.1 keeps views).
-      const Eigen::VectorXf change = env.lastKeyframeFeature();
-      if (!isEmptyObservation(f) && selector.offer(change.size() > 0 ? change : f))
-        m.keyframes.push_back({f, at, env.joints()});
-      env.moveTo(explorer.next(at));
-    }
-    models[o] = std::move(m);
+    models[o] = exploreObject(env, names[o], o, options);
   });
   ObjectMemory memory;
   for (auto& m : models) memory.add(std::move(m));
   return memory;
+}
+
+void learnObjectsInOrder(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
+                         const std::vector<int>& todo, const LearningOptions& options,
+                         const std::function<void(int, ObjectModel&&)>& commit,
+                         const ProgressOptions& progress) {
+  options.validate();
+  for (int o : todo)
+    if (o < 0 || o >= static_cast<int>(names.size()))
+      throw InvalidArgument("learnObjectsInOrder: object index " + std::to_string(o) +
+                            " out of range");
+  const long n = static_cast<long>(todo.size());
+  std::vector<std::optional<ObjectModel>> done(static_cast<std::size_t>(n));
+  long next = 0;  // the first of `todo` not yet committed
+  bool failed = false;
+  std::mutex mutex;
+  Progress bar("learning objects", n, progress);
+  parallelWithEnvironments(make_env, n, bar, [&](InHandEnvironment& env, long i) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (failed) return;
+    }
+    const int o = todo[static_cast<std::size_t>(i)];
+    ObjectModel m = exploreObject(env, names[static_cast<std::size_t>(o)], o, options);
+    std::lock_guard<std::mutex> lock(mutex);
+    done[static_cast<std::size_t>(i)] = std::move(m);
+    try {
+      while (!failed && next < n && done[static_cast<std::size_t>(next)]) {
+        commit(todo[static_cast<std::size_t>(next)], std::move(*done[static_cast<std::size_t>(next)]));
+        done[static_cast<std::size_t>(next)].reset();
+        ++next;
+      }
+    } catch (...) {
+      failed = true;
+      throw;
+    }
+  });
 }
 
 std::vector<Condition> dissertationConditions(int iterations, const ParticleFilterOptions& filter,

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "mop/active/memory_database.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/json.hpp"
 
@@ -47,6 +48,7 @@ void ObjectMemory::save(const std::string& path) const {
 }
 
 ObjectMemory ObjectMemory::load(const std::string& path) {
+  if (isSqliteFile(path)) return MemoryDatabase::openForReading(path).load();
   const Json j = readJsonFile(path);
   if (requireJson<std::string>(j, "format", path) != "mop-object-memory")
     throw IoError(path, "not a mop object memory (field 'format')");

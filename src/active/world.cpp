@@ -85,6 +85,27 @@ ObjectMemory learnWorld(const InHandWorld& world, const LearningOptions& options
   return learnObjects(world.factory(0.0), world.names(), lo, progress);
 }
 
+std::vector<std::string> learnWorldInto(const InHandWorld& world, const LearningOptions& options,
+                                        MemoryDatabase& memory, const ProgressOptions& progress) {
+  LearningOptions lo = options;
+  lo.exploration.region = world.region();
+  const std::vector<std::string> have = memory.objectNames();
+  std::vector<int> todo;
+  for (std::size_t o = 0; o < world.names().size(); ++o)
+    if (std::find(have.begin(), have.end(), world.names()[o]) == have.end())
+      todo.push_back(static_cast<int>(o));
+  ViewEstimateOptions vo;
+  vo.region = world.region();
+  std::vector<std::string> learned;
+  learnObjectsInOrder(world.factory(0.0), world.names(), todo, lo,
+                      [&](int o, ObjectModel&& m) {
+                        memory.add(m, vo);
+                        learned.push_back(world.names()[static_cast<std::size_t>(o)]);
+                      },
+                      progress);
+  return learned;
+}
+
 namespace {
 
 Json matrixJson(const Eigen::MatrixXi& m) {

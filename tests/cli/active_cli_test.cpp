@@ -166,3 +166,44 @@ TEST(ActiveCli, ExperimentAllRunsTheChosenExperimentsResumablyAndReports) {
   r = runMop("--quiet experiment all --only nosuch --out " + dir.path());
   EXPECT_EQ(r.exit_code, 2);
 }
+
+TEST(ActiveCli, LearnIntoAMemoryDatabaseAddsObjectsAndExportsTheJsonForm) {
+  mop::TempDir dir;
+  const std::string db = dir.path() + "/memory.sqlite";
+  const std::string box = " --world box --views 20 ";
+  auto r = runMop("--quiet active learn" + box + "--objects 4 --json --memory " + db);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(mop::Json::parse(r.out)["learned"].size(), 4u);
+  // The interface of issue 20: kind, objects, keyframes.
+  r = runMop("info " + db + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  mop::Json info = mop::Json::parse(r.out);
+  EXPECT_EQ(info["kind"], "object_memory");
+  EXPECT_EQ(info["objects"].get<int>(), 4);
+  const int kf4 = info["keyframes"].get<int>();
+  EXPECT_GE(kf4, 4);
+  // A larger world adds only the objects the memory lacks.
+  r = runMop("--quiet active learn" + box + "--objects 6 --json --memory " + db);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mop::Json more = mop::Json::parse(r.out);
+  EXPECT_EQ(more["learned"], mop::Json({"box4", "box5"}));
+  EXPECT_EQ(more["objects_in_memory"].get<int>(), 6);
+  // Learning the six at once into JSON gives the same memory as the export, byte for byte.
+  ASSERT_EQ(runMop("--quiet active learn" + box + "--objects 6 --out " + dir.path() + "/ref.json").exit_code, 0);
+  r = runMop("active export " + db + " --out " + dir.path() + "/export.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(mop::readTextFile(dir.path() + "/export.json"), mop::readTextFile(dir.path() + "/ref.json"));
+  info = mop::Json::parse(runMop("info " + db + " --json").out);
+  EXPECT_GT(info["keyframes"].get<int>(), kf4);
+  EXPECT_EQ(info["view_estimates"].get<int>(), 6);
+  // recognize reads the database.
+  r = runMop("--quiet active recognize " + db + " --world box --objects 6 --object box3 --iterations 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Exactly one of --out and --memory; a file that is not a database is not taken over.
+  EXPECT_EQ(runMop("active learn" + box + "--objects 2").exit_code, 2);
+  mop::writeTextAtomic(dir.path() + "/notes.txt", "keep me");
+  r = runMop("--quiet active learn" + box + "--objects 2 --memory " + dir.path() + "/notes.txt");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("notes.txt"), std::string::npos) << r.err;
+  EXPECT_EQ(mop::readTextFile(dir.path() + "/notes.txt"), "keep me");
+}

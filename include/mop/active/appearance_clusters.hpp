@@ -27,6 +27,11 @@ class AppearanceClusters {
   //! P(o | z) for every object, normalised to sum 1.
   Eigen::VectorXd objectProbabilities(const Eigen::VectorXf& z) const;
   int clusterCount() const { return static_cast<int>(centers_.rows()); }
+  const Eigen::MatrixXf& centers() const { return centers_; }  //!< clusters × dim
+  //! P(c | o): clusters × objects, the share of object o's keyframes in cluster c.
+  const Eigen::MatrixXd& clusterMakeup() const { return p_c_given_o_; }
+  const Eigen::VectorXd& clusterPrior() const { return p_c_; }  //!< P(c) = |c| / |KF|
+  double distanceScale() const { return scale_; }  //!< the scale of P(c|z) in use
 
  private:
   AppearanceClusterOptions options_;

@@ -35,6 +35,9 @@ struct LearningOptions {
   //! 0.12–0.40 (office8, boxes24, cups-dots; docs/active.md): 0.05 keeps ~90 % of them.
   double keyframe_threshold = 0.05;
   ExplorationOptions exploration;
+  //! Longest side of the thumbnail kept with each keyframe [px] (the environment's
+  //! lastImage(), scaled down); 0: no thumbnails.
+  int thumbnail_size = 0;
   std::uint64_t seed = 3;
   void validate() const;
 };
@@ -43,6 +46,15 @@ struct LearningOptions {
 //! their measured viewpoints and joint states, in exploration order (usable for VTMs too).
 ObjectMemory learnObjects(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
                           const LearningOptions& options, const ProgressOptions& progress = {});
+
+//! Learns the objects `todo` (indices into `names`; object o is explored with the same seed as in
+//! learnObjects, so the result does not depend on which others are learned) and hands each one
+//! to `commit` in the order of `todo`, as soon as it and all before it are learned. `commit` is
+//! called from one thread at a time; when it throws, learning stops and the error is rethrown.
+void learnObjectsInOrder(const EnvironmentFactory& make_env, const std::vector<std::string>& names,
+                         const std::vector<int>& todo, const LearningOptions& options,
+                         const std::function<void(int, ObjectModel&&)>& commit,
+                         const ProgressOptions& progress = {});
 
 struct Condition {
   std::string name;  //!< e.g. "pf+planned+boost"

@@ -2,10 +2,13 @@
 //! \file object_memory.hpp
 //! What the robot remembers of the objects it explored (sec. 3.4): per object, keyframes with
 //! their appearance feature, the viewpoint on the view sphere and the joint configuration they
-//! were seen at. Saved as a versioned JSON file.
+//! were seen at. Kept in an SQLite database (memory_database.hpp); the versioned JSON file of
+//! save()/load() is the export format (without thumbnails). load() reads either.
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mop/active/view_sphere.hpp"
@@ -13,9 +16,17 @@
 namespace mop::active {
 
 struct Keyframe {
+  Keyframe() = default;
+  Keyframe(Eigen::VectorXf feature_, Viewpoint viewpoint_, Eigen::VectorXd joints_ = {},
+           cv::Mat thumbnail_ = {})
+      : feature(std::move(feature_)),
+        viewpoint(viewpoint_),
+        joints(std::move(joints_)),
+        thumbnail(std::move(thumbnail_)) {}
   Eigen::VectorXf feature;  //!< appearance descriptor (colour histogram in the dissertation)
   Viewpoint viewpoint;      //!< where on the object's view sphere it was seen
   Eigen::VectorXd joints;   //!< joint configuration s_i [rad] (Eq. 5); may be empty
+  cv::Mat thumbnail;        //!< small BGR image of the view (CV_8UC3); may be empty
 };
 
 struct ObjectModel {
@@ -36,6 +47,7 @@ class ObjectMemory {
   std::size_t keyframeCount() const;
 
   void save(const std::string& path) const;
+  //! Reads a JSON memory or an SQLite memory database (told apart by the file's header).
   //! Throws IoError naming the file and the problem for a wrong version or malformed content.
   static ObjectMemory load(const std::string& path);
 

@@ -12,6 +12,7 @@
 
 #include "mop/active/box_world.hpp"
 #include "mop/active/experiment.hpp"
+#include "mop/active/memory_database.hpp"
 #include "mop/active/sim_environment.hpp"
 #include "mop/core/json.hpp"
 #include "mop/sim/object_set.hpp"
@@ -66,6 +67,14 @@ class InHandWorld {
 //! Learns every object of the world (learnObjects on its environments, the learned grasp).
 ObjectMemory learnWorld(const InHandWorld& world, const LearningOptions& options,
                         const ProgressOptions& progress = {});
+
+//! Learns the objects of the world that `memory` does not hold yet and commits each one to it as
+//! soon as it is learned (in world order, one transaction per object, V_est maps on the world's
+//! region): an interrupted run leaves whole objects, and a rerun learns only the rest. Objects
+//! of the memory that are not in the world are kept. Returns the names learned by this call.
+std::vector<std::string> learnWorldInto(const InHandWorld& world, const LearningOptions& options,
+                                        MemoryDatabase& memory,
+                                        const ProgressOptions& progress = {});
 
 // ---- The experiments of chapter 3 as library functions with typed results --------------------
 
