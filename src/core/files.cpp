@@ -1,6 +1,9 @@
 #include "mop/core/files.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <atomic>
 #include <cstdlib>
@@ -21,6 +24,30 @@ std::string tempSibling(const fs::path& target) {
   s << ".tmp." << target.filename().string() << "." << ::getpid() << "." << counter++;
   return (target.parent_path() / s.str()).string();
 }
+//! Removes temporaries of `target` (".tmp.<name>.<pid>.<n>…") left by processes that no
+//! longer run (a killed writer): a rerun leaves the directory as a clean run would.
+void removeStaleTemporaries(const fs::path& target) {
+  const std::string prefix = ".tmp." + target.filename().string() + ".";
+  std::error_code ec;
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::size_t dot = rest.find('.');
+    if (dot == std::string::npos || dot == 0) continue;
+    pid_t pid = 0;
+    bool digits = true;
+    for (std::size_t i = 0; i < dot; ++i) {
+      if (rest[i] < '0' || rest[i] > '9') digits = false;
+      else pid = pid * 10 + (rest[i] - '0');
+    }
+    if (!digits || pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // still running (or not ours to know)
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);
+  }
+}
 }  // namespace
 
 void writeFileAtomic(const std::string& path,
@@ -31,6 +58,7 @@ void writeFileAtomic(const std::string& path,
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw IoError(path, "cannot create directory: " + ec.message());
   }
+  removeStaleTemporaries(target);
   // Keep the real extension last so writers that dispatch on it (OpenCV, PCL) still work.
   const std::string tmp =
       tempSibling(target) + target.extension().string();

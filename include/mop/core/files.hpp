@@ -11,6 +11,8 @@ namespace mop {
 
 //! Calls `write(tmp_path)` and renames tmp_path to `path` when it returns; on an exception the
 //! temporary file is removed and the exception propagates. Creates missing parent directories.
+//! Temporaries of `path` left by a process that no longer runs (killed while writing) are
+//! removed first.
 void writeFileAtomic(const std::string& path, const std::function<void(const std::string&)>& write);
 
 //! Writes `contents` to `path` atomically.
