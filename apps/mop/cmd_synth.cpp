@@ -121,12 +121,19 @@ void writeContactSheet(const std::string& dataset, const std::string& png, int k
 
 // Keeps at most `cap` objects per category (cap <= 0: all), in document order.
 Json capInstances(const Json& doc, int cap) {
-  if (cap <= 0) return doc;
+  // A malformed document is returned as it is: objectSetFromJson names the problem.
+  if (cap <= 0 || !doc.is_object() || !doc.contains("objects") || !doc["objects"].is_array())
+    return doc;
   Json out = doc;
   out["objects"] = Json::array();
   std::map<std::string, int> seen;
   for (const auto& o : doc["objects"]) {
-    const std::string cat = o.value("category", o.value("name", std::string()));
+    if (!o.is_object()) {
+      out["objects"].push_back(o);
+      continue;
+    }
+    const Json& category = o.contains("category") ? o["category"] : o.contains("name") ? o["name"] : Json("");
+    const std::string cat = category.is_string() ? category.get<std::string>() : category.dump();
     if (seen[cat]++ < cap) out["objects"].push_back(o);
   }
   return out;

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <filesystem>
 #include <cstring>
-#include <regex>
 #include <sstream>
 
 #include "mop/core/error.hpp"
@@ -46,23 +45,33 @@ KinectIntrinsics readKinectIntrinsics(const std::string& xml_path) {
   const std::string text = readTextFile(xml_path);
   // The file is two top-level elements <rgb> and <depth> holding numeric children; it is not a
   // well-formed XML document (two roots), so it is read element by element.
+  // Plain string search, not std::regex: libstdc++'s regex matcher recurses once per input
+  // character and overflowed the stack on a 100 kB element (fuzz/regressions/kinect/).
+  auto between = [&](const std::string& in, const std::string& name, std::string& out) {
+    const std::string open = "<" + name + ">", close = "</" + name + ">";
+    const std::size_t b = in.find(open);
+    if (b == std::string::npos) return false;
+    const std::size_t e = in.find(close, b + open.size());
+    if (e == std::string::npos) return false;
+    out = in.substr(b + open.size(), e - b - open.size());
+    return true;
+  };
   auto section = [&](const std::string& name) {
-    const std::regex re("<" + name + ">([\\s\\S]*?)</" + name + ">");
-    std::smatch m;
-    if (!std::regex_search(text, m, re))
-      throw IoError(xml_path, "missing <" + name + "> element");
-    return m[1].str();
+    std::string out;
+    if (!between(text, name, out)) throw IoError(xml_path, "missing <" + name + "> element");
+    return out;
   };
   auto number = [&](const std::string& sec, const std::string& secname, const std::string& tag) {
-    const std::regex re("<" + tag + ">\\s*([^<]*?)\\s*</" + tag + ">");
-    std::smatch m;
-    if (!std::regex_search(sec, m, re))
+    std::string s;
+    if (!between(sec, tag, s) || s.find('<') != std::string::npos)
       throw IoError(xml_path, "missing <" + tag + "> in <" + secname + ">");
-    const std::string s = m[1].str();
+    const auto first = s.find_first_not_of(" \t\r\n\f\v");
+    const auto last = s.find_last_not_of(" \t\r\n\f\v");
+    s = first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
     if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
-      throw IoError(xml_path, "<" + secname + "><" + tag + "> is not a number: '" + s + "'");
+      throw IoError(xml_path, "<" + secname + "><" + tag + "> is not a number: '" + s.substr(0, 40) + "'");
     return v;
   };
   const std::string rgb = section("rgb"), depth = section("depth");
