@@ -16,6 +16,7 @@ PACKAGES=(
   libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  clang libclang-rt-dev libomp-dev llvm
 )
 
 missing=()

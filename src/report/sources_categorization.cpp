@@ -155,8 +155,9 @@ Figure table3Bars(const Json& res, const std::string& where, const std::string& 
     for (const auto& d : *known)
       if (descs.contains(d.name)) add(d.name, descs.at(d.name), where + ": descriptors." + d.name, d.thesis_single);
   for (const auto& [d, v] : descs.items()) {
-    const bool known = std::any_of(k2d.begin(), k2d.end(), [&](const auto& x) { return d == x.name; }) ||
-                       std::any_of(k3d.begin(), k3d.end(), [&](const auto& x) { return d == x.name; });
+    const std::string& name = d;  // C++17 lambdas cannot capture structured bindings
+    const bool known = std::any_of(k2d.begin(), k2d.end(), [&](const auto& x) { return name == x.name; }) ||
+                       std::any_of(k3d.begin(), k3d.end(), [&](const auto& x) { return name == x.name; });
     if (!known) add(d, v, where + ": descriptors." + d, std::nan(""));
   }
   for (const auto& m : orderedKeys(modes, kModeOrder)) {

@@ -13,7 +13,6 @@ namespace mop::sim {
 
 namespace {
 
-constexpr float kPi = 3.14159265358979323846f;
 constexpr float kMarkerSnapTolerance = 0.01f;  // a marker may be this far off the surface [m]
 
 using MeshCache = std::map<std::string, std::vector<LoadedMeshPart>>;
