@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "mop/core/error.hpp"
@@ -63,15 +64,25 @@ PcdHeader readPcdHeader(const std::string& path) {
   bool have_width = false, have_height = false, have_points = false, have_fields = false;
   std::string line;
   std::size_t lines = 0;
+  std::set<std::string> seen_keys;
   while (true) {
     if (!std::getline(in, line))
       throw IoError(path, "not a PCD file or truncated header (no DATA line)");
     if (++lines > 1000 || line.size() > 100000)
       throw IoError(path, "not a PCD file (no DATA line in the first 1000 lines)");
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // PCL's PCDReader parses the header again on its own and crashed (null read) on headers
+    // that mop's parser took differently (fuzz/regressions/pcd/): so the header must be plain
+    // printable ASCII, and every keyword may appear once.
+    for (unsigned char c : line)
+      if ((c < 0x20 && c != '\t') || c > 0x7e)
+        throw IoError(path, "not a PCD file (header line " + std::to_string(lines) +
+                                " holds a byte that is not printable ASCII)");
     const auto w = splitWords(line);
     if (w.empty() || w[0][0] == '#') continue;
     const std::string& key = w[0];
+    if (!seen_keys.insert(key == "COLUMNS" ? "FIELDS" : key).second)
+      throw IoError(path, "bad PCD header: '" + key + "' appears twice");
     const std::vector<std::string> rest(w.begin() + 1, w.end());
     auto one = [&](std::size_t& v) {
       if (rest.size() != 1 || !parseUnsigned(rest[0], v))

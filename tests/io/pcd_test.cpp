@@ -202,6 +202,14 @@ TEST(Pcd, BadHeadersAndEmptyClouds) {
   expectIoError(f, "empty file");
   writeTextAtomic(f, "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n");
   expectIoError(f, "'x'");
+  // Headers that PCL's own parser read differently and crashed on (fuzz/regressions/pcd/):
+  // a repeated keyword, a byte outside printable ASCII.
+  writeTextAtomic(f, "VERSION 0.7\n" + head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  expectIoError(f, "'VERSION' appears twice");
+  writeTextAtomic(f, "VERSION 0.7\x0e\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  expectIoError(f, "printable ASCII");
+  writeTextAtomic(f, head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  EXPECT_EQ(readPcd(f).cloud->size(), 1u);  // the same header once, in plain ASCII, is fine
   expectIoError(dir.path() + "/missing.pcd", "no such file");
   EXPECT_THROW(writePcd(f, CloudXYZRGBA()), DataError);
 }
