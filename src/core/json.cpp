@@ -11,7 +11,9 @@ Json readJsonFile(const std::string& path) {
   const std::string text = readTextFile(path);
   try {
     return Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double's range such as 1e400
+    // (fuzz/regressions/calibration/).
     throw IoError(path, std::string("invalid JSON: ") + e.what());
   }
 }
