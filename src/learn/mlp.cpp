@@ -246,7 +246,11 @@ Mlp Mlp::load(ArchiveReader& r) {
     if (!net->isTrained()) r.fail("mlp: stored network has no weights");
     m.impl_->net = net;
     m.impl_->cache(static_cast<double>(node["f_param1"]), static_cast<double>(node["f_param2"]));
-  } catch (const cv::Exception& e) {
+  } catch (const mop::Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    // cv::Exception, and std::length_error from OpenCV's FileStorage parser on a corrupt text
+    // (fuzz/regressions/model/).
     r.fail(std::string("mlp: cannot read the stored network: ") + e.what());
   }
   return m;
