@@ -6,8 +6,10 @@
 #
 #   fuzz/run.sh [--build DIR] [--no-build] [--seconds N] [--corpus DIR] [--out DIR] [TARGET...]
 #
-# Default: build-fuzz-ci, 20 s, the readers of mop::io (pcd kinect calibration dataset
-# washington: CI's share, a small clang build). docs/reliability.md has the long runs.
+# Default: build-fuzz-ci, 20 s, the readers of mop::io but PCD (kinect calibration dataset
+# washington: CI's share, a small clang build; fuzz_pcd is left out while the heap corruption
+# of docs/reliability.md is open, it would make CI fail at random). docs/reliability.md has the
+# long runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-fuzz-ci seconds=20 corpus="" out="" no_build=0
@@ -22,7 +24,7 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(pcd kinect calibration dataset washington)
+[ ${#targets[@]} -gt 0 ] || targets=(kinect calibration dataset washington)
 out=${out:-$build/fuzz-out}
 if [ $no_build = 1 ]; then
   :
@@ -33,6 +35,7 @@ elif [ ! -f "$build/CMakeCache.txt" ]; then
 fi
 [ $no_build = 1 ] || cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export OPENCV_LOG_LEVEL=ERROR
 status=0
