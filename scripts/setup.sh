@@ -21,6 +21,8 @@ PACKAGES=(
   python3-sensor-msgs python3-visualization-msgs
   python3-pybind11 pybind11-dev python3-pytest
   chromium python3-websocket  # tests/report/browser_check.py: the report in headless Chromium
+  # clang, its sanitizer runtimes and libFuzzer: the fuzz targets and sanitizer builds (fuzz/)
+  clang libclang-rt-dev libomp-dev llvm
 )
 
 missing=()
