@@ -70,3 +70,26 @@ TEST(Json, CameraRoundTripAndErrors) {
   EXPECT_THROW(readJsonFile(dir.path() + "/broken.json"), IoError);
   EXPECT_THROW(rejectUnknownFields(Json{{"colour", 1}}, {"color"}, "set.json"), IoError);
 }
+
+// Numbers beyond the requested type are IoErrors naming the file and field, not undefined
+// behaviour in the conversion (fuzz/regressions/calibration/int-field-6e120).
+TEST(Json, RequireJsonChecksNumberRanges) {
+  const Json j = Json::parse(R"({"w": 6.4e120, "h": 640, "f": 2.0, "x": 1.5, "big": 4294967296,
+                                 "v": [1, 2e300], "ok": [0.5, -2], "s": "7"})");
+  EXPECT_EQ(requireJson<int>(j, "h", "f.json"), 640);
+  EXPECT_EQ(requireJson<int>(j, "f", "f.json"), 2);  // an integral float is fine
+  EXPECT_THROW(requireJson<int>(j, "w", "f.json"), IoError);
+  EXPECT_THROW(requireJson<int>(j, "x", "f.json"), IoError);
+  EXPECT_THROW(requireJson<int>(j, "big", "f.json"), IoError);
+  EXPECT_EQ(requireJson<std::int64_t>(j, "big", "f.json"), 4294967296LL);
+  EXPECT_THROW(requireJson<std::vector<float>>(j, "v", "f.json"), IoError);
+  EXPECT_EQ(requireJson<std::vector<double>>(j, "v", "f.json")[1], 2e300);
+  EXPECT_EQ(requireJson<std::vector<float>>(j, "ok", "f.json"), (std::vector<float>{0.5f, -2.0f}));
+  EXPECT_THROW(requireJson<int>(j, "s", "f.json"), IoError);
+  try {
+    requireJson<int>(j, "w", "f.json");
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("f.json"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("'w'"), std::string::npos);
+  }
+}
