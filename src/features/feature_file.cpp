@@ -265,8 +265,14 @@ FeatureFileHeader FeatureFile::readHeader(const std::string& path) {
   prefix.resize(static_cast<std::size_t>(in.gcount()));
   std::uint32_t n = 0;
   if (prefix.size() == 16) std::memcpy(&n, prefix.data() + 12, 4);
-  std::string rest(static_cast<std::size_t>(n) + 8, '\0');  // header JSON and its checksum
-  if (prefix.size() == 16 && prefix.compare(0, 8, std::string(kMagic, 8)) == 0 && n < (1u << 30)) {
+  // The announced header length is checked against the file before anything is allocated
+  // (a 4 GB allocation for a corrupt length; fuzz/regressions/feature_file/).
+  std::error_code ec;
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  const bool plausible = !ec && static_cast<std::uintmax_t>(n) + 8 <= file_size;
+  std::string rest;
+  if (prefix.size() == 16 && prefix.compare(0, 8, std::string(kMagic, 8)) == 0 && plausible) {
+    rest.assign(static_cast<std::size_t>(n) + 8, '\0');  // header JSON and its checksum
     in.read(&rest[0], static_cast<std::streamsize>(rest.size()));
     rest.resize(static_cast<std::size_t>(in.gcount()));
   } else {
