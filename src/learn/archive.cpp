@@ -87,6 +87,7 @@ void ArchiveReader::raw(void* p, std::size_t n) {
   if (n > buf_.size() - pos_)
     fail("truncated (needed " + std::to_string(n) + " bytes at offset " + std::to_string(pos_) +
          ", " + std::to_string(buf_.size() - pos_) + " left)");
+  if (n == 0) return;  // p may be null (an empty vector's data()): memcpy must not see it
   std::memcpy(p, buf_.data() + pos_, n);
   pos_ += n;
 }
