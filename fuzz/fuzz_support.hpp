@@ -34,6 +34,14 @@ inline const std::string& scratchDir() {
 
 //! Empties (and creates) the scratch directory; returns it.
 inline const std::string& freshScratch() {
+  struct RemoveAtExit {
+    ~RemoveAtExit() {
+      std::error_code ec;
+      fs::remove_all(scratchDir(), ec);
+    }
+  };
+  (void)scratchDir();  // constructed first, so it outlives remove_at_exit
+  static RemoveAtExit remove_at_exit;
   std::error_code ec;
   fs::remove_all(scratchDir(), ec);
   fs::create_directories(scratchDir());
