@@ -405,6 +405,20 @@ std::vector<int> fusionBagRows(const std::vector<int>& labels, const std::vector
   return rows;
 }
 
+namespace {
+//! Mean negative log-likelihood of `labels` under softmax(scores / t) (log-sum-exp, exact).
+double softmaxNll(const Eigen::MatrixXd& scores, const std::vector<int>& labels, double t) {
+  double sum = 0;
+  for (Eigen::Index i = 0; i < scores.rows(); ++i) {
+    const double m = scores.row(i).maxCoeff() / t;
+    double z = 0;
+    for (Eigen::Index c = 0; c < scores.cols(); ++c) z += std::exp(scores(i, c) / t - m);
+    sum += m + std::log(z) - scores(i, labels[static_cast<std::size_t>(i)]) / t;
+  }
+  return sum / static_cast<double>(scores.rows());
+}
+}  // namespace
+
 double fitSoftmaxTemperature(const Eigen::MatrixXd& scores, const std::vector<int>& labels) {
   if (scores.rows() == 0 || scores.cols() < 2 ||
       static_cast<std::size_t>(scores.rows()) != labels.size())
@@ -412,17 +426,7 @@ double fitSoftmaxTemperature(const Eigen::MatrixXd& scores, const std::vector<in
   for (int l : labels)
     if (l < 0 || l >= scores.cols())
       throw InvalidArgument("fitSoftmaxTemperature: label " + std::to_string(l) + " out of range");
-  const auto nll = [&](double log_t) {
-    const double t = std::exp(log_t);
-    double sum = 0;
-    for (Eigen::Index i = 0; i < scores.rows(); ++i) {
-      const double m = scores.row(i).maxCoeff() / t;
-      double z = 0;
-      for (Eigen::Index c = 0; c < scores.cols(); ++c) z += std::exp(scores(i, c) / t - m);
-      sum += m + std::log(z) - scores(i, labels[static_cast<std::size_t>(i)]) / t;
-    }
-    return sum / static_cast<double>(scores.rows());
-  };
+  const auto nll = [&](double log_t) { return softmaxNll(scores, labels, std::exp(log_t)); };
   // The NLL is convex in 1/T; a golden-section search on log T over a wide bracket.
   double a = std::log(0.005), b = std::log(20.0);
   const double r = (std::sqrt(5.0) - 1) / 2;
@@ -539,18 +543,8 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
                             : all_out_of_bag  ? "out-of-bag"
                                               : "out-of-bag (in-bag where a sample was in every bag)";
     f.calibration_samples_ = static_cast<int>(N);
-    const auto nll = [&](double t) {
-      double sum = 0;
-      for (Eigen::Index i = 0; i < N; ++i) {
-        std::vector<float> row(static_cast<std::size_t>(classes));
-        for (int c = 0; c < classes; ++c) row[static_cast<std::size_t>(c)] = static_cast<float>(held_out(i, c));
-        const auto p = softmaxProbabilities(row, t);
-        sum -= std::log(std::max(1e-12f, p[static_cast<std::size_t>(labels[static_cast<std::size_t>(i)])]));
-      }
-      return sum / static_cast<double>(N);
-    };
-    f.nll_unit_ = nll(1.0);
-    f.nll_fitted_ = nll(f.temperature_);
+    f.nll_unit_ = softmaxNll(held_out, labels, 1.0);
+    f.nll_fitted_ = softmaxNll(held_out, labels, f.temperature_);
   }
   return f;
 }
