@@ -7,9 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include "mop/bench/render_bench.hpp"
 #include "mop/sim/household.hpp"
 #include "mop/sim/object_set.hpp"
-#include "mop/bench/render_bench.hpp"
 #include "mop/sim/turntable.hpp"
 
 namespace {
@@ -23,14 +23,16 @@ void BM_InHandView(benchmark::State& state, mop::sim::RenderOutputs outputs) {
     benchmark::DoNotOptimize(r.color.data);
   }
   state.counters["triangles"] = static_cast<double>(b.scene.triangleCount());
-  state.counters["views_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["views_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_TurntableView(benchmark::State& state) {
   mop::sim::TurntableRigOptions o;
   o.scale = static_cast<double>(state.range(0)) / 100.0;
   mop::sim::TurntableRig rig(o);
-  const auto obj = mop::sim::objectFromJson(mop::sim::householdObject("coffee_pots", 0, 1), "bench");
+  const auto obj =
+      mop::sim::objectFromJson(mop::sim::householdObject("coffee_pots", 0, 1), "bench");
   std::size_t tris = rig.renderView(obj, 0, 1).triangles;
   int i = 0;
   for (auto _ : state) {
@@ -39,17 +41,26 @@ void BM_TurntableView(benchmark::State& state) {
     tris = v.triangles;
   }
   state.counters["triangles"] = static_cast<double>(tris);
-  state.counters["views_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["views_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_InHandView, color_depth_id, mop::sim::RenderOutputs{true, true, true, false})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_InHandView, color_only, mop::sim::RenderOutputs{true, false, false, false})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_InHandView, all_outputs, mop::sim::RenderOutputs{true, true, true, true})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TurntableView)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_TurntableView)
+    ->Arg(100)
+    ->Arg(50)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(5);
 
 BENCHMARK_MAIN();

@@ -101,7 +101,8 @@ void BM_PipelineWithModel(benchmark::State& state) {
   std::map<std::string, double> stages;
   int runs = 0;
   run(state, [&](const CloudXYZRGBA& c) {
-    const auto r = classify::runScenePipeline(c, std::nullopt, TableTopOptions{}, model.get(), 1, 1);
+    const auto r =
+        classify::runScenePipeline(c, std::nullopt, TableTopOptions{}, model.get(), 1, 1);
     for (const auto& [name, ms] : r.stage_ms) stages[name] += ms;
     ++runs;
     return r.scene.candidates.size();

@@ -17,10 +17,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/json.hpp"
-#include "mop/io/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/io/image.hpp"
 #include "mop/io/kinect.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/scene/supporting_plane.hpp"
 #include "mop/sim/kinect_model.hpp"
 #include "mop/sim/object_set.hpp"

@@ -7,7 +7,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const bool sqlite = size >= 16 && std::memcmp(data, "SQLite format 3", 15) == 0;
-  const std::string path = mop::fuzz::inputAsFile(sqlite ? "memory.sqlite" : "memory.json", data, size);
+  const std::string path =
+      mop::fuzz::inputAsFile(sqlite ? "memory.sqlite" : "memory.json", data, size);
   mop::fuzz::expectCleanRejection([&] { (void)mop::active::ObjectMemory::load(path); });
   if (sqlite)
     mop::fuzz::expectCleanRejection([&] {

@@ -57,7 +57,8 @@ inline std::string writeFile(const std::string& path, const std::uint8_t* data, 
 }
 
 //! The input as one file `name` in a fresh scratch directory; returns its path.
-inline std::string inputAsFile(const std::string& name, const std::uint8_t* data, std::size_t size) {
+inline std::string inputAsFile(const std::string& name, const std::uint8_t* data,
+                               std::size_t size) {
   return writeFile(freshScratch() + "/" + name, data, size);
 }
 

@@ -38,7 +38,8 @@ Bytes mutate(Bytes b, std::mt19937_64& rng) {
         break;
       case 1:  // set a byte to an interesting value
         if (!b.empty()) {
-          static const std::uint8_t v[] = {0, 1, 0x7f, 0x80, 0xff, '0', '9', '-', '"', '{', '}', ' '};
+          static const std::uint8_t v[] = {0,   1,   0x7f, 0x80, 0xff, '0',
+                                           '9', '-', '"',  '{',  '}',  ' '};
           b[pick(b.size())] = v[rng() % sizeof v];
         }
         break;
@@ -89,7 +90,8 @@ int main(int argc, char** argv) {
     std::error_code ec;
     if (fs::is_directory(a, ec)) {
       for (const auto& e : fs::directory_iterator(a))
-        if (e.is_regular_file() && e.path().filename().string()[0] != '.') files.push_back(e.path());
+        if (e.is_regular_file() && e.path().filename().string()[0] != '.')
+          files.push_back(e.path());
     } else if (fs::is_regular_file(a, ec)) {
       files.push_back(a);
     }
@@ -109,7 +111,8 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "%zu inputs ran without a bug\n", files.size());
   if (mutate_seconds <= 0) return 0;
   std::mt19937_64 rng(seed);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(mutate_seconds);
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(mutate_seconds);
   long runs = 0;
   while (std::chrono::steady_clock::now() < until) {
     const Bytes m = mutate(inputs[rng() % inputs.size()], rng);

@@ -107,7 +107,9 @@ void registerRecognize(CLI::App* group) {
   auto a = std::make_shared<Args>();
   auto* rec = group->add_subcommand(
       "recognize", "put one object into the hand and recognise it by turning it (sec. 3.5)");
-  rec->add_option("MEMORY", a->memory, "object memory written by mop active learn (database or JSON)")->required();
+  rec->add_option("MEMORY", a->memory,
+                  "object memory written by mop active learn (database or JSON)")
+      ->required();
   addWorldOptions(rec, a->world);
   addRecognizerOptions(rec, a->rec);
   rec->add_option("--object", a->object, "the object to hold (name in the memory)")->required();

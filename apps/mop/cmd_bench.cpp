@@ -19,7 +19,8 @@ namespace {
 // The benchmark's input (issue 4: one 612x612 fused view of a household object): the turntable
 // rig renders one household-library object at thesis resolution, mop::fusion registers the ToF
 // depth to the left colour image, and a 612x612 window around the object is cut out.
-features::ObjectView householdBenchView(const std::string& category, int instance, std::uint64_t seed) {
+features::ObjectView householdBenchView(const std::string& category, int instance,
+                                        std::uint64_t seed) {
   sim::TurntableRig rig;  // defaults: 1388x1038 colour, 204x204 ToF (-> 612x612 fused)
   const sim::ObjectEntry object =
       sim::objectFromJson(sim::householdObject(category, instance, seed), "bench features");
@@ -42,17 +43,19 @@ void registerBenchFeatures(CLI::App& bench, const GlobalOptions& g) {
   cmd->add_option("--repetitions", *reps, "timed runs per measurement (median reported)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", *seed, "seed of the object draw, sensor noise and D2 pairs");
-  cmd->add_option("--category", *category,
-                  "household-library class of the rendered object (Table 1 names, e.g. coffee_pots, cups)");
+  cmd->add_option(
+      "--category", *category,
+      "household-library class of the rendered object (Table 1 names, e.g. coffee_pots, cups)");
   cmd->add_option("--instance", *instance, "instance of that class")->check(CLI::NonNegativeNumber);
   cmd->callback([json, reps, seed, category, instance, &g]() {
     const features::ObjectView view = householdBenchView(*category, *instance, *seed);
     features::FeatureBenchmarkOptions o;
     o.repetitions = *reps;
     Json j = features::runFeatureBenchmark(view, o, g.progress());
-    j["view"]["source"] = "mop::sim turntable rig, household " + *category + " instance " +
-                          std::to_string(*instance) + " (seed " + std::to_string(*seed) +
-                          "), view 0, ToF 204x204 fused into colour 1388x1038, 612x612 around the object";
+    j["view"]["source"] =
+        "mop::sim turntable rig, household " + *category + " instance " +
+        std::to_string(*instance) + " (seed " + std::to_string(*seed) +
+        "), view 0, ToF 204x204 fused into colour 1388x1038, 612x612 around the object";
     if (*json) {
       printJson(j);
       return;

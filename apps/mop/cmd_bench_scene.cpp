@@ -103,12 +103,8 @@ Json timePipeline(const std::vector<CloudXYZRGBA>& clouds,
   }
   Json st = Json::object();
   for (const auto& [name, ms] : stages) st[name] = ms;
-  return {{"total_ms", total},
-          {"cpu_ms", cpu_total},
-          {"stages", st},
-          {"threads", 1},
-          {"model", ""},
-          {"per_cloud", per}};
+  return {{"total_ms", total}, {"cpu_ms", cpu_total}, {"stages", st},
+          {"threads", 1},      {"model", ""},         {"per_cloud", per}};
 }
 
 }  // namespace
@@ -189,8 +185,9 @@ void registerBenchSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
               << doc["peers"]["pcl_euclidean"]["ms_per_cloud"].get<double>() << "\n  pcl_lccp      "
               << doc["peers"]["pcl_lccp"]["ms_per_cloud"].get<double>() << "\n";
     if (classifier) {
-      std::cout << "whole pipeline with " << a->model << " (one thread, wall ms per cloud): "
-                << doc["pipeline"]["total_ms"].get<double>() << "\n";
+      std::cout << "whole pipeline with " << a->model
+                << " (one thread, wall ms per cloud): " << doc["pipeline"]["total_ms"].get<double>()
+                << "\n";
       for (const auto& [name, ms] : doc["pipeline"]["stages"].items())
         std::cout << "  " << name << " " << ms.get<double>() << "\n";
     }

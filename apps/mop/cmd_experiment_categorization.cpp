@@ -472,8 +472,9 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       cp.finish();
     }
     Json real;
-    if (!a->real_mosd.empty()) real = runRealMosd(table, a->real_mosd, real_classes, po, g,
-                                                 peer_feat.empty() ? nullptr : &peers);
+    if (!a->real_mosd.empty())
+      real = runRealMosd(table, a->real_mosd, real_classes, po, g,
+                         peer_feat.empty() ? nullptr : &peers);
 
     // Everything is computed: write the outputs.
     Json full = rep.toJson();
@@ -521,15 +522,13 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
     for (const auto& [p, acc] : rep.peer_accuracy)
       summary["peers"][p] = {{"accuracy", acc.mean}, {"std", acc.std}};
     if (!real.is_null())
-      summary["real"] = {{"accuracy", real["accuracy"]},
-                         {"per_class", real["per_class"]},
-                         {"views", real["views"]},
-                         {"mode", real["mode"]},
-                         {"peers", real["peers"]},
-                         {"domain_gap", real["domain_gap"]}};
+      summary["real"] = {{"accuracy", real["accuracy"]}, {"per_class", real["per_class"]},
+                         {"views", real["views"]},       {"mode", real["mode"]},
+                         {"peers", real["peers"]},       {"domain_gap", real["domain_gap"]}};
     if (!real.is_null())
       for (const auto& [m, mj] : real["modes"].items())
-        summary["real"]["modes"][m] = {{"accuracy", mj["accuracy"]}, {"per_class", mj["per_class"]}};
+        summary["real"]["modes"][m] = {{"accuracy", mj["accuracy"]},
+                                       {"per_class", mj["per_class"]}};
     summary["splits"] = rep.splits;
     summary["classes"] = rep.class_names;
     summary["excluded_classes"] = rep.excluded_classes;

@@ -12,8 +12,8 @@
 #include "dataset_views.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/json.hpp"
-#include "mop/core/rng.hpp"
 #include "mop/core/rgbd_frame.hpp"
+#include "mop/core/rng.hpp"
 #include "mop/features/extraction.hpp"
 #include "mop/features/feature_file.hpp"
 #include "mop/features/registry.hpp"
@@ -33,8 +33,8 @@ cv::Mat backProjectDepth(const cv::Mat& depth, const PinholeCamera& camera) {
       const float d = depth.at<float>(y, x);
       if (!isValidDepth(d)) continue;
       const Eigen::Vector3d p = camera.backProject({x, y}, d);
-      points.at<cv::Vec3f>(y, x) =
-          cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      points.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                             static_cast<float>(p.z()));
     }
   return points;
 }
@@ -53,8 +53,7 @@ class DatasetViewSource : public features::ViewSource {
     const auto& cam = info.sensors.at(color_).camera;
     for (const auto& [name, s] : info.sensors)
       if (s.kind == io::SensorKind::kDepth && s.camera.width() == cam.width() &&
-          s.camera.height() == cam.height() &&
-          s.camera.intrinsics() == cam.intrinsics() &&
+          s.camera.height() == cam.height() && s.camera.intrinsics() == cam.intrinsics() &&
           s.camera.T_camera_in_world().isApprox(cam.T_camera_in_world(), 1e-9))
         depth_ = name;
     if (depth_.empty() && !info.fusion_depth.empty()) {
@@ -77,7 +76,8 @@ class DatasetViewSource : public features::ViewSource {
     v.seed = stableHash(keys_[i].str());
     if (fusion_) {
       if (!r.depth.count(depth_) || !r.color.count(color_))
-        throw DataError(keys_[i].str() + ": no '" + depth_ + "' depth or '" + color_ + "' colour image");
+        throw DataError(keys_[i].str() + ": no '" + depth_ + "' depth or '" + color_ +
+                        "' colour image");
       const fusion::FusedView f = fusion_->fuse(r.color.at(color_), r.depth.at(depth_));
       v.color = f.color;
       v.points = f.points;
@@ -90,8 +90,10 @@ class DatasetViewSource : public features::ViewSource {
           for (int x = 0; x < v.mask.cols; ++x) {
             if (!v.mask.at<std::uint8_t>(y, x)) continue;
             const cv::Vec2f u = f.color_coords.at<cv::Vec2f>(y, x);
-            const int ux = static_cast<int>(std::lround(u[0])), uy = static_cast<int>(std::lround(u[1]));
-            const bool in = ux >= 0 && uy >= 0 && ux < m.cols && uy < m.rows && m.at<std::uint8_t>(uy, ux);
+            const int ux = static_cast<int>(std::lround(u[0])),
+                      uy = static_cast<int>(std::lround(u[1]));
+            const bool in =
+                ux >= 0 && uy >= 0 && ux < m.cols && uy < m.rows && m.at<std::uint8_t>(uy, ux);
             if (!in) v.mask.at<std::uint8_t>(y, x) = 0;
           }
       }
@@ -154,19 +156,22 @@ class WashingtonViewSource : public features::ViewSource {
 // The selected descriptors with the options of `--descriptor-options FILE` ({"<descriptor>":
 // {options}, ...}; empty path = defaults). Every problem is an IoError naming FILE, raised
 // before any view is read: unknown or unselected descriptor, not an object, invalid fields.
-std::vector<features::DescriptorInstance> createDescriptors(const features::DescriptorRegistry& registry,
-                                                            const std::vector<std::string>& names,
-                                                            const std::string& options_path) {
+std::vector<features::DescriptorInstance> createDescriptors(
+    const features::DescriptorRegistry& registry, const std::vector<std::string>& names,
+    const std::string& options_path) {
   Json options = Json::object();
   if (!options_path.empty()) {
     options = readJsonFile(options_path);
     if (!options.is_object())
       throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
     for (const auto& [name, o] : options.items()) {
-      if (!registry.contains(name)) throw IoError(options_path, "unknown descriptor '" + name + "'");
+      if (!registry.contains(name))
+        throw IoError(options_path, "unknown descriptor '" + name + "'");
       if (std::find(names.begin(), names.end(), name) == names.end())
-        throw IoError(options_path, "options for '" + name + "', which is not among the selected descriptors");
-      if (!o.is_object()) throw IoError(options_path, "'" + name + "': expected an object of option fields");
+        throw IoError(options_path,
+                      "options for '" + name + "', which is not among the selected descriptors");
+      if (!o.is_object())
+        throw IoError(options_path, "'" + name + "': expected an object of option fields");
     }
   }
   std::vector<features::DescriptorInstance> selected;
@@ -208,7 +213,8 @@ bool isWashingtonDataset(const std::string& dir) {
          io::WashingtonDataset::looksLike(dir);
 }
 
-std::unique_ptr<features::ViewSource> datasetViewSource(const std::string& dir, const DatasetViewOptions& o) {
+std::unique_ptr<features::ViewSource> datasetViewSource(const std::string& dir,
+                                                        const DatasetViewOptions& o) {
   if (isWashingtonDataset(dir)) return std::make_unique<WashingtonViewSource>(dir, o);
   return std::make_unique<DatasetViewSource>(dir);
 }
@@ -217,28 +223,35 @@ std::string datasetId(const std::string& dir, const DatasetViewOptions& o) {
   std::string id = std::filesystem::absolute(dir).lexically_normal().string();
   if (isWashingtonDataset(dir))
     id += " (washington: " + std::to_string(o.washington_views) + " views of recording " +
-          (o.washington_video > 0 ? std::to_string(o.washington_video) : std::string("lowest")) + ")";
+          (o.washington_video > 0 ? std::to_string(o.washington_video) : std::string("lowest")) +
+          ")";
   return id;
 }
 
-void requireFeaturesOf(const std::string& file, const std::string& dataset_id, const std::string& hint,
-                       const std::string& options_path) {
+void requireFeaturesOf(const std::string& file, const std::string& dataset_id,
+                       const std::string& hint, const std::string& options_path) {
   const features::FeatureFileHeader h = features::FeatureFile::readHeader(file);
   if (h.dataset != dataset_id)
-    throw IoError(file, "was computed from '" + h.dataset + "', not from '" + dataset_id + "'; " + hint);
+    throw IoError(file,
+                  "was computed from '" + h.dataset + "', not from '" + dataset_id + "'; " + hint);
   if (options_path.empty()) return;
   const Json options = readJsonFile(options_path);
-  if (!options.is_object()) throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
+  if (!options.is_object())
+    throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
   for (const auto& [name, fields] : options.items()) {
     const int c = h.column(name);
-    if (c < 0) throw IoError(file, "has no descriptor '" + name + "' (set in " + options_path + "); " + hint);
-    if (!fields.is_object()) throw IoError(options_path, "'" + name + "': expected an object of option fields");
+    if (c < 0)
+      throw IoError(file,
+                    "has no descriptor '" + name + "' (set in " + options_path + "); " + hint);
+    if (!fields.is_object())
+      throw IoError(options_path, "'" + name + "': expected an object of option fields");
     const Json& have = h.columns[static_cast<std::size_t>(c)].options;
     for (const auto& [field, value] : fields.items())
       if (!have.contains(field) || have.at(field) != value)
-        throw IoError(file, "descriptor '" + name + "' has " + field + " = " +
-                                (have.contains(field) ? have.at(field).dump() : std::string("(none)")) + ", " +
-                                options_path + " asks for " + value.dump() + "; " + hint);
+        throw IoError(file,
+                      "descriptor '" + name + "' has " + field + " = " +
+                          (have.contains(field) ? have.at(field).dump() : std::string("(none)")) +
+                          ", " + options_path + " asks for " + value.dump() + "; " + hint);
   }
 }
 
@@ -252,14 +265,17 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
     bool list = false, json = false, no_resume = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("DATASET", a->dataset, "mop dataset directory or Washington RGB-D Object Dataset folder");
+  cmd->add_option("DATASET", a->dataset,
+                  "mop dataset directory or Washington RGB-D Object Dataset folder");
   cmd->add_option("--out", a->out, "feature file to write (docs/formats.md, 'mop feature file')");
   cmd->add_option("--descriptors", a->descriptors,
                   "comma-separated descriptor names (default: all registered)");
-  cmd->add_option("--descriptor-options", a->descriptor_options,
-                  "JSON file {\"<descriptor>\": {<field>: value, ...}, ...}: options other than the "
-                  "defaults (fields as in --list --json); the feature file records them");
-  cmd->add_option("--threads", a->threads, "worker threads (0 = one per core)")->check(CLI::Range(0, 256));
+  cmd->add_option(
+      "--descriptor-options", a->descriptor_options,
+      "JSON file {\"<descriptor>\": {<field>: value, ...}, ...}: options other than the "
+      "defaults (fields as in --list --json); the feature file records them");
+  cmd->add_option("--threads", a->threads, "worker threads (0 = one per core)")
+      ->check(CLI::Range(0, 256));
   addDatasetViewOptions(cmd, a->views);
   cmd->add_flag("--no-resume", a->no_resume, "ignore an unfinished FILE.partial and start over");
   cmd->add_flag("--list", a->list, "list the descriptors instead of computing them");
@@ -270,32 +286,39 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
       Json list = Json::array();
       for (const auto& name : registry.names()) {
         const auto d = registry.create(name);
-        list.push_back({{"name", name}, {"modality", features::toString(d.modality)},
-                        {"dim", d.dim()}, {"bow", d.isBagOfWords()}, {"options", d.options}});
+        list.push_back({{"name", name},
+                        {"modality", features::toString(d.modality)},
+                        {"dim", d.dim()},
+                        {"bow", d.isBagOfWords()},
+                        {"options", d.options}});
       }
       if (a->json) {
         printJson({{"descriptors", list}});
       } else {
         for (const auto& d : list)
           std::cout << d["name"].get<std::string>() << "  " << d["modality"].get<std::string>()
-                    << "  dim " << d["dim"] << (d["bow"].get<bool>() ? "  (local, bag of words)" : "")
-                    << "\n";
+                    << "  dim " << d["dim"]
+                    << (d["bow"].get<bool>() ? "  (local, bag of words)" : "") << "\n";
       }
       return;
     }
     if (a->dataset.empty()) throw UsageError("features: DATASET is required (or --list)");
     if (a->out.empty()) throw UsageError("features: --out FILE is required");
-    std::vector<std::string> names = a->descriptors.empty() ? registry.names() : splitList(a->descriptors);
+    std::vector<std::string> names =
+        a->descriptors.empty() ? registry.names() : splitList(a->descriptors);
     const std::vector<features::DescriptorInstance> selected =
         createDescriptors(registry, names, a->descriptor_options);
     const auto source = datasetViewSource(a->dataset, a->views);
     features::ExtractionOptions eo;
     eo.threads = a->threads;
     eo.resume = !a->no_resume;
-    const auto r = features::extractFeatures(*source, selected, datasetId(a->dataset, a->views), a->out, eo,
-                                             g.progress());
+    const auto r = features::extractFeatures(*source, selected, datasetId(a->dataset, a->views),
+                                             a->out, eo, g.progress());
     if (a->json) {
-      printJson({{"out", a->out}, {"views", r.views}, {"computed", r.computed}, {"resumed", r.resumed},
+      printJson({{"out", a->out},
+                 {"views", r.views},
+                 {"computed", r.computed},
+                 {"resumed", r.resumed},
                  {"descriptors", names}});
     } else if (!g.quiet) {
       std::cerr << "features: " << r.views << " views (" << r.computed << " computed, " << r.resumed

@@ -8,11 +8,11 @@
 #include "cli.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/io/point_cloud.hpp"
 #include "mop/fusion/tof_to_color.hpp"
 #include "mop/io/calibration.hpp"
 #include "mop/io/image.hpp"
 #include "mop/io/pcd.hpp"
+#include "mop/io/point_cloud.hpp"
 
 namespace fs = std::filesystem;
 
@@ -55,7 +55,9 @@ void runFuse(const FuseArgs& a, const GlobalOptions& g) {
   const io::TofColorCalibration cal = io::readTofColorCalibration(a.calibration);
   const cv::Mat color = io::readColorImage(a.color);
   const cv::Mat depth = io::readDepthMetres(a.depth, a.depth_scale);
-  auto size = [](const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); };
+  auto size = [](const cv::Mat& m) {
+    return std::to_string(m.cols) + "x" + std::to_string(m.rows);
+  };
   auto camSize = [](const PinholeCamera& c) {
     return std::to_string(c.width()) + "x" + std::to_string(c.height());
   };
@@ -63,8 +65,8 @@ void runFuse(const FuseArgs& a, const GlobalOptions& g) {
     throw IoError(a.color, "image is " + size(color) + " but the colour camera of " +
                                a.calibration + " is " + camSize(cal.color));
   if (depth.cols != cal.tof.width() || depth.rows != cal.tof.height())
-    throw IoError(a.depth, "depth is " + size(depth) + " but the ToF camera of " +
-                               a.calibration + " is " + camSize(cal.tof));
+    throw IoError(a.depth, "depth is " + size(depth) + " but the ToF camera of " + a.calibration +
+                               " is " + camSize(cal.tof));
   fusion::TofToColorOptions o;
   o.upsample_factor = a.upsample;
   o.radial_depth = a.radial;
@@ -90,19 +92,22 @@ void runFuse(const FuseArgs& a, const GlobalOptions& g) {
     progress.advance();
     io::writePcd((tmp / "fused_cloud.pcd").string(), fusedCloud(f));
     progress.advance();
-    const Json meta = {{"format", "mop-fused-view"},
-                       {"version", 1},
-                       {"width", f.color.cols},
-                       {"height", f.color.rows},
-                       {"valid", f.validCount()},
-                       {"upsample_factor", a.upsample},
-                       {"camera", toJson(f.camera)},
-                       {"frame", "points in the colour camera frame [m]; camera.T_camera_in_world "
-                                 "= T_tof_in_color"},
-                       {"inputs", {{"color", a.color}, {"depth", a.depth},
-                                   {"calibration", a.calibration}}},
-                       {"files", {{"color", "fused_color.png"}, {"valid", "fused_valid.png"},
-                                  {"cloud", "fused_cloud.pcd"}}}};
+    const Json meta = {
+        {"format", "mop-fused-view"},
+        {"version", 1},
+        {"width", f.color.cols},
+        {"height", f.color.rows},
+        {"valid", f.validCount()},
+        {"upsample_factor", a.upsample},
+        {"camera", toJson(f.camera)},
+        {"frame",
+         "points in the colour camera frame [m]; camera.T_camera_in_world "
+         "= T_tof_in_color"},
+        {"inputs", {{"color", a.color}, {"depth", a.depth}, {"calibration", a.calibration}}},
+        {"files",
+         {{"color", "fused_color.png"},
+          {"valid", "fused_valid.png"},
+          {"cloud", "fused_cloud.pcd"}}}};
     writeJsonFile((tmp / "fused.json").string(), meta);
     progress.advance();
     if (fs::exists(out, ec)) fs::remove_all(out);
@@ -126,16 +131,16 @@ void runFuse(const FuseArgs& a, const GlobalOptions& g) {
 
 void registerFuseCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = app.add_subcommand(
-      "fuse", "register a time-of-flight depth image to a colour image (sec. 2.3.1) and write "
-              "the fused view (colour, valid mask, organized cloud in the colour camera frame)");
+      "fuse",
+      "register a time-of-flight depth image to a colour image (sec. 2.3.1) and write "
+      "the fused view (colour, valid mask, organized cloud in the colour camera frame)");
   auto a = std::make_shared<FuseArgs>();
   cmd->add_option("--color", a->color, "colour image (8-bit, the colour camera's resolution)")
       ->required();
   cmd->add_option("--depth", a->depth,
                   "ToF depth image: 16-bit counts (see --depth-scale) or 32-bit float metres")
       ->required();
-  cmd->add_option("--calibration", a->calibration,
-                  "ToF/colour calibration JSON (docs/formats.md)")
+  cmd->add_option("--calibration", a->calibration, "ToF/colour calibration JSON (docs/formats.md)")
       ->required();
   cmd->add_option("--out", a->out, "output directory (must not exist unless --force)")->required();
   cmd->add_option("--depth-scale", a->depth_scale, "metres per count of a 16-bit depth image")

@@ -45,9 +45,9 @@ bool isPcdPath(const std::string& path) { return hasExtension(path, ".pcd") && !
 
 Json describeCloud(const std::string& path) {
   const io::CloudSummary s = io::summarizePcd(path);
-  Json j = {{"kind", "cloud"},          {"path", path},
-            {"points", s.points},       {"valid_points", s.valid_points},
-            {"width", s.width},         {"height", s.height},
+  Json j = {{"kind", "cloud"},           {"path", path},
+            {"points", s.points},        {"valid_points", s.valid_points},
+            {"width", s.width},          {"height", s.height},
             {"organized", s.height > 1}, {"fields", s.fields}};
   if (s.labelled) {
     Json labels = Json::object();
@@ -107,9 +107,8 @@ Json describeMopDataset(const std::string& path) {
   }
   Json sensors = Json::object();
   for (const auto& [n, s] : info.sensors)
-    sensors[n] = {{"kind", io::toString(s.kind)},
-                  {"width", s.camera.width()},
-                  {"height", s.camera.height()}};
+    sensors[n] = {
+        {"kind", io::toString(s.kind)}, {"width", s.camera.width()}, {"height", s.camera.height()}};
   Json j = {{"kind", "mop_dataset"},
             {"path", r.directory()},
             {"version", io::kDatasetFormatVersion},
@@ -136,8 +135,8 @@ Json describeWashington(const std::string& path) {
   for (const auto& f : ds.frames()) ++frames[f.category];
   for (const auto& [c, inst] : ds.instances())
     per[c] = {{"instances", inst.size()}, {"frames", frames[c]}};
-  return {{"kind", "washington_dataset"}, {"path", ds.root()},
-          {"categories", ds.categories()}, {"per_category", per},
+  return {{"kind", "washington_dataset"},    {"path", ds.root()},
+          {"categories", ds.categories()},   {"per_category", per},
           {"instances", ds.instanceCount()}, {"frames", ds.frames().size()},
           {"views", ds.frames().size()}};
 }
@@ -163,8 +162,9 @@ Json describeCloudDirectory(const std::string& path) {
     valid += s.valid_points;
     labelled += s.labelled;
   }
-  return {{"kind", "cloud_directory"}, {"path", path},           {"clouds", files.size()},
-          {"files", files},            {"points", points},       {"valid_points", valid},
+  return {{"kind", "cloud_directory"},  {"path", path},
+          {"clouds", files.size()},     {"files", files},
+          {"points", points},           {"valid_points", valid},
           {"labelled_clouds", labelled}};
 }
 
@@ -176,12 +176,15 @@ Json describe(const std::string& path) {
   for (const auto& k : infoKinds())
     if (k.matches(path)) return k.describe(path);
   if (isDirectory(path))
-    throw IoError(path, "unknown dataset layout (neither a mop dataset with dataset.json nor "
-                        "the Washington RGB-D layout <cat>/<cat>_<n>/<cat>_<n>_<video>_<frame>_"
-                        "crop.png)");
-  throw IoError(path, "unknown kind of file (expected a .pcd cloud, a Kinect *_depth.tiff / "
-                      "*_rgb.tiff / .xml frame, a dataset directory or dataset.json, a model or an object "
-                      "memory)");
+    throw IoError(path,
+                  "unknown dataset layout (neither a mop dataset with dataset.json nor "
+                  "the Washington RGB-D layout <cat>/<cat>_<n>/<cat>_<n>_<video>_<frame>_"
+                  "crop.png)");
+  throw IoError(
+      path,
+      "unknown kind of file (expected a .pcd cloud, a Kinect *_depth.tiff / "
+      "*_rgb.tiff / .xml frame, a dataset directory or dataset.json, a model or an object "
+      "memory)");
 }
 
 void printText(const Json& j) {
@@ -198,8 +201,9 @@ void printText(const Json& j) {
 
 void registerInfoCommand(CLI::App& app, const GlobalOptions& /*g*/) {
   auto* cmd = app.add_subcommand(
-      "info", "what a cloud (.pcd), Kinect frame (*_depth.tiff), mop dataset, Washington RGB-D "
-              "dataset, model or memory holds");
+      "info",
+      "what a cloud (.pcd), Kinect frame (*_depth.tiff), mop dataset, Washington RGB-D "
+      "dataset, model or memory holds");
   auto paths = std::make_shared<std::vector<std::string>>();
   auto json = std::make_shared<bool>(false);
   cmd->add_option("PATH", *paths,

@@ -23,19 +23,26 @@ void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
     report::ReportOptions options;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("DIR", a->dir, "folder with experiment outputs (searched with its subfolders)")->required();
-  cmd->add_option("--out", a->out, "report folder (default DIR/report); replaced only if it holds a mop report");
+  cmd->add_option("DIR", a->dir, "folder with experiment outputs (searched with its subfolders)")
+      ->required();
+  cmd->add_option("--out", a->out,
+                  "report folder (default DIR/report); replaced only if it holds a mop report");
   cmd->add_option("--depth", a->options.max_depth, "subfolder levels searched below DIR")
-      ->check(CLI::Range(0, 4))->capture_default_str();
-  cmd->add_option("--dpi", a->options.dpi, "PNG resolution")->check(CLI::Range(30, 600))->capture_default_str();
+      ->check(CLI::Range(0, 4))
+      ->capture_default_str();
+  cmd->add_option("--dpi", a->options.dpi, "PNG resolution")
+      ->check(CLI::Range(30, 600))
+      ->capture_default_str();
   cmd->add_option("--python", a->options.python,
-                  "Python interpreter with matplotlib (Debian's python3-matplotlib)")->capture_default_str();
+                  "Python interpreter with matplotlib (Debian's python3-matplotlib)")
+      ->capture_default_str();
   cmd->add_flag("--json", a->json,
                 "print {\"figures\": n, \"tables\": n, \"html\": path} and the report index "
                 "(report.json) on stdout");
   cmd->callback([a, &g]() {
     if (!std::filesystem::is_directory(a->dir)) throw IoError(a->dir, "not a directory");
-    const std::string out = a->out.empty() ? (std::filesystem::path(a->dir) / "report").string() : a->out;
+    const std::string out =
+        a->out.empty() ? (std::filesystem::path(a->dir) / "report").string() : a->out;
     if (!g.quiet) std::cerr << "mop report: reading " << a->dir << ", rendering figures ...\n";
     const report::Report r = report::writeReport(a->dir, out, a->options);
     std::size_t figures = 0, tables = 0;
@@ -51,8 +58,9 @@ void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
       j["tables"] = tables;
       printJson(j);
     } else {
-      std::cout << r.sections.size() << " experiment output(s), " << figures << " figures, " << tables
-                << " tables -> " << (std::filesystem::path(out) / "report.html").string() << "\n";
+      std::cout << r.sections.size() << " experiment output(s), " << figures << " figures, "
+                << tables << " tables -> " << (std::filesystem::path(out) / "report.html").string()
+                << "\n";
     }
   });
 }

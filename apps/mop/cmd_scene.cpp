@@ -183,7 +183,6 @@ TableTopOptions finalSceneOptions(const CLI::App* cmd, TableTopOptions o, const 
   return o;
 }
 
-
 Json vec3(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 // ---------------------------------------------------------------------------------------------
@@ -202,8 +201,8 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
   const classify::ScenePipelineResult run =
       classify::runScenePipeline(in.cloud, in.camera, o, classifier.get(), o.plane.seed);
   const scene::TableTopScene& s = run.scene;
-  const double ms = run.scene.plane_ms + run.scene.roi_ms + run.scene.cluster_ms +
-                    run.scene.candidates_ms;
+  const double ms =
+      run.scene.plane_ms + run.scene.roi_ms + run.scene.cluster_ms + run.scene.candidates_ms;
   if (!s.message.empty()) std::cerr << "mop scene: " << path << ": " << s.message << "\n";
   if (run.camera) in.camera = run.camera;
   if (!out.empty() && organized && !in.camera && !s.candidates.empty())

@@ -5,10 +5,10 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <set>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "cli.hpp"
 #include "mop/core/error.hpp"
@@ -110,7 +110,8 @@ void writeContactSheet(const std::string& dataset, const std::string& png, int k
       if (!v.depth.empty()) {
         const cv::Mat& d = v.depth.begin()->second;
         // The depth sensor's mask; a registered depth image (Kinect) shares the colour mask.
-        const cv::Mat dmask = v.mask.count(v.depth.begin()->first) ? v.mask.at(v.depth.begin()->first)
+        const cv::Mat dmask = v.mask.count(v.depth.begin()->first)
+                                  ? v.mask.at(v.depth.begin()->first)
                               : (!cmask.empty() && cmask.size() == d.size())
                                   ? cmask
                                   : cv::Mat(d.size(), CV_8U, cv::Scalar(255));
@@ -140,7 +141,9 @@ Json capInstances(const Json& doc, int cap) {
       out["objects"].push_back(o);
       continue;
     }
-    const Json& category = o.contains("category") ? o["category"] : o.contains("name") ? o["name"] : Json("");
+    const Json& category = o.contains("category") ? o["category"]
+                           : o.contains("name")   ? o["name"]
+                                                  : Json("");
     const std::string cat = category.is_string() ? category.get<std::string>() : category.dump();
     if (seen[cat]++ < cap) out["objects"].push_back(o);
   }
@@ -181,7 +184,8 @@ void runTurntable(const TurntableArgs& a, const GlobalOptions& g) {
       }
     }
     for (const auto& w : wanted)
-      if (!found.count(w)) throw UsageError("synth turntable: --categories: no category '" + w + "'");
+      if (!found.count(w))
+        throw UsageError("synth turntable: --categories: no category '" + w + "'");
     doc["objects"] = kept;
   }
   sim::TurntableRigOptions rig;

@@ -24,12 +24,15 @@ classify::FeatureTable featuresOf(const std::string& input, const std::string& f
   std::error_code ec;
   if (std::filesystem::is_directory(input, ec)) {
     if (std::filesystem::exists(feat)) {
-      requireFeaturesOf(feat, datasetId(input), "remove it to extract the features of the new dataset");
+      requireFeaturesOf(feat, datasetId(input),
+                        "remove it to extract the features of the new dataset");
     } else {
       std::vector<std::string> args = {"features", input, "--out", feat};
       if (quiet) args.insert(args.begin(), "--quiet");
       const int rc = runMop(args);
-      if (rc != 0) throw DataError(input + ": feature extraction failed (mop features exit " + std::to_string(rc) + ")");
+      if (rc != 0)
+        throw DataError(input + ": feature extraction failed (mop features exit " +
+                        std::to_string(rc) + ")");
     }
     return classify::loadFeatureTable(feat);
   }
@@ -48,8 +51,10 @@ Json describeModel(const std::string& path) {
 }
 
 void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = app.add_subcommand("train", "train the composite 2D+3D classifier (sec. 2.5) on every view of a "
-                                          "feature file (mop features) or a dataset");
+  auto* cmd =
+      app.add_subcommand("train",
+                         "train the composite 2D+3D classifier (sec. 2.5) on every view of a "
+                         "feature file (mop features) or a dataset");
   struct Args {
     std::string input, out;
     bool quick = false, json = false, thesis_classes = false;
@@ -61,18 +66,22 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
       ->check(CLI::Range(2, 100000));
   addMlpBagOptions(cmd, a->mlp_bags, a->mlp_bag_fraction);
-  cmd->add_option("INPUT", a->input,
-                  "feature file, or a dataset directory (mop or Washington RGB-D) whose features are "
-                  "extracted into MODEL.features.mopfeat first")
+  cmd->add_option(
+         "INPUT", a->input,
+         "feature file, or a dataset directory (mop or Washington RGB-D) whose features are "
+         "extracted into MODEL.features.mopfeat first")
       ->required();
   cmd->add_option("--out", a->out, "model file to write")->required();
-  cmd->add_flag("--quick", a->quick, "coarse C/gamma grid (step 2^4), 3 grid folds: minutes instead of hours");
-  cmd->add_flag("--thesis-classes", a->thesis_classes,
-                "exclude perforators/phones, merge forks/knives/spoons into silverware (sec. 2.6.1)");
+  cmd->add_flag("--quick", a->quick,
+                "coarse C/gamma grid (step 2^4), 3 grid folds: minutes instead of hours");
+  cmd->add_flag(
+      "--thesis-classes", a->thesis_classes,
+      "exclude perforators/phones, merge forks/knives/spoons into silverware (sec. 2.6.1)");
   cmd->add_option("--seed", a->seed, "seed of folds and vocabularies");
   cmd->add_flag("--json", a->json, "print the model summary as JSON");
   cmd->callback([a, &g]() {
-    const classify::FeatureTable table = featuresOf(a->input, a->out + ".features.mopfeat", g.quiet);
+    const classify::FeatureTable table =
+        featuresOf(a->input, a->out + ".features.mopfeat", g.quiet);
     classify::TrainModelOptions o;
     o.words = a->words;
     o.quick = a->quick;
@@ -87,7 +96,8 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
 }
 
 void registerClassifyCommand(CLI::App& app, const GlobalOptions& /*g*/) {
-  auto* cmd = app.add_subcommand("classify", "classify every view of a feature file with a trained model");
+  auto* cmd =
+      app.add_subcommand("classify", "classify every view of a feature file with a trained model");
   struct Args {
     std::string model, mode;
     std::vector<std::string> inputs;
@@ -95,7 +105,8 @@ void registerClassifyCommand(CLI::App& app, const GlobalOptions& /*g*/) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("MODEL", a->model, "model file (mop train)")->required();
-  cmd->add_option("VIEWS", a->inputs, "feature files (mop features) whose views are classified")->required();
+  cmd->add_option("VIEWS", a->inputs, "feature files (mop features) whose views are classified")
+      ->required();
   cmd->add_option("--mode", a->mode, "2d, 3d or 2d+3d (default: the model's largest mode)");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
   cmd->callback([a]() {
@@ -118,10 +129,14 @@ void registerClassifyCommand(CLI::App& app, const GlobalOptions& /*g*/) {
         }
         const classify::Prediction p = m.classifier.predict(mode, raw);
         Json scores = Json::object();
-        for (std::size_t c = 0; c < p.scores.size(); ++c) scores[m.classifier.bank().classNames()[c]] = p.scores[c];
-        const std::string label = m.classifier.bank().classNames()[static_cast<std::size_t>(p.label)];
+        for (std::size_t c = 0; c < p.scores.size(); ++c)
+          scores[m.classifier.bank().classNames()[c]] = p.scores[c];
+        const std::string label =
+            m.classifier.bank().classNames()[static_cast<std::size_t>(p.label)];
         out.push_back({{"view", v.category + "/" + v.instance + "/" + std::to_string(v.view)},
-                       {"label", label}, {"confidence", p.confidence}, {"scores", scores}});
+                       {"label", label},
+                       {"confidence", p.confidence},
+                       {"scores", scores}});
         if (!a->json)
           std::cout << v.category << "/" << v.instance << "/" << v.view << "\t" << label << " ("
                     << p.confidence << ")\n";

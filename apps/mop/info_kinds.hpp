@@ -36,10 +36,12 @@ Json describeCloudDirectory(const std::string& path);  //!< {"kind": "cloud_dire
 
 // Defined in cmd_train.cpp (mop::classify model files).
 bool isModelPath(const std::string& path);
-Json describeModel(const std::string& path);  //!< {"kind": "model", classes, descriptors, modes, ...}
+Json describeModel(
+    const std::string& path);  //!< {"kind": "model", classes, descriptors, modes, ...}
 
 // Defined in cmd_active.cpp (mop::active object memories: SQLite database or JSON export).
 bool isObjectMemoryPath(const std::string& path);
-Json describeObjectMemory(const std::string& path);  //!< {"kind": "object_memory", objects, keyframes, ...}
+Json describeObjectMemory(
+    const std::string& path);  //!< {"kind": "object_memory", objects, keyframes, ...}
 
 }  // namespace mop::cli

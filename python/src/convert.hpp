@@ -11,8 +11,8 @@
 #include <string>
 
 #include "mop/core/camera.hpp"
-#include "mop/io/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
+#include "mop/io/point_cloud.hpp"
 
 namespace mop::python {
 

@@ -86,7 +86,8 @@ ObjectModel exploreObject(InHandEnvironment& env, const std::string& name, long 
     // A view in which nothing was segmented describes nothing (sec. 3.2.1 keeps views).
     const Eigen::VectorXf change = env.lastKeyframeFeature();
     if (!isEmptyObservation(f) && selector.offer(change.size() > 0 ? change : f))
-      m.keyframes.push_back({f, at, env.joints(), thumbnailOf(env.lastImage(), options.thumbnail_size)});
+      m.keyframes.push_back(
+          {f, at, env.joints(), thumbnailOf(env.lastImage(), options.thumbnail_size)});
     env.moveTo(explorer.next(at));
   }
   return m;
@@ -134,7 +135,8 @@ void learnObjectsInOrder(const EnvironmentFactory& make_env, const std::vector<s
     done[static_cast<std::size_t>(i)] = std::move(m);
     try {
       while (!failed && next < n && done[static_cast<std::size_t>(next)]) {
-        commit(todo[static_cast<std::size_t>(next)], std::move(*done[static_cast<std::size_t>(next)]));
+        commit(todo[static_cast<std::size_t>(next)],
+               std::move(*done[static_cast<std::size_t>(next)]));
         done[static_cast<std::size_t>(next)].reset();
         ++next;
       }

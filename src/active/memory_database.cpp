@@ -212,8 +212,8 @@ MemoryDatabase MemoryDatabase::openForWriting(const std::string& path) {
     throw IoError(path, "exists and is not an SQLite object memory; not overwritten");
   auto d = std::make_unique<Impl>();
   d->path = path;
-  if (sqlite3_open_v2(path.c_str(), &d->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
-                      nullptr) != SQLITE_OK)
+  if (sqlite3_open_v2(path.c_str(), &d->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK)
     d->fail("cannot open the object memory for writing");
   configure(*d);
   d->exec("PRAGMA journal_mode = WAL");
@@ -457,7 +457,8 @@ void MemoryDatabase::add(const ObjectModel& model, const ViewEstimateOptions& ma
       const AppearanceClusters clusters(memory, cluster_options);
       d.exec("DELETE FROM cluster_objects; DELETE FROM clusters;");
       Statement cs(d, "INSERT INTO clusters (idx, center, prior) VALUES (?, ?, ?)");
-      Statement ms(d, "INSERT INTO cluster_objects (cluster, object_id, fraction) VALUES (?, ?, ?)");
+      Statement ms(d,
+                   "INSERT INTO cluster_objects (cluster, object_id, fraction) VALUES (?, ?, ?)");
       std::vector<long long> ids;
       {
         Statement s(d, "SELECT id FROM objects ORDER BY id");

@@ -11,7 +11,8 @@ namespace mop::active {
 void ObjectMemory::add(ObjectModel model) {
   if (model.name.empty()) throw InvalidArgument("ObjectModel.name: must not be empty");
   for (const auto& o : objects_)
-    if (o.name == model.name) throw InvalidArgument("ObjectModel.name = " + model.name + ": duplicate");
+    if (o.name == model.name)
+      throw InvalidArgument("ObjectModel.name = " + model.name + ": duplicate");
   if (model.keyframes.empty())
     throw InvalidArgument("ObjectModel " + model.name + ": has no keyframes");
   for (const auto& k : model.keyframes) {
@@ -37,14 +38,16 @@ void ObjectMemory::save(const std::string& path) const {
   for (const auto& o : objects_) {
     Json kfs = Json::array();
     for (const auto& k : o.keyframes) {
-      kfs.push_back({{"feature", std::vector<float>(k.feature.data(), k.feature.data() + k.feature.size())},
-                     {"theta", k.viewpoint.theta},
-                     {"phi", k.viewpoint.phi},
-                     {"joints", std::vector<double>(k.joints.data(), k.joints.data() + k.joints.size())}});
+      kfs.push_back(
+          {{"feature", std::vector<float>(k.feature.data(), k.feature.data() + k.feature.size())},
+           {"theta", k.viewpoint.theta},
+           {"phi", k.viewpoint.phi},
+           {"joints", std::vector<double>(k.joints.data(), k.joints.data() + k.joints.size())}});
     }
     objs.push_back({{"name", o.name}, {"keyframes", kfs}});
   }
-  writeJsonFile(path, {{"format", "mop-object-memory"}, {"version", kFormatVersion}, {"objects", objs}});
+  writeJsonFile(path,
+                {{"format", "mop-object-memory"}, {"version", kFormatVersion}, {"objects", objs}});
 }
 
 ObjectMemory ObjectMemory::load(const std::string& path) {

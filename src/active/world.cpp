@@ -97,12 +97,13 @@ std::vector<std::string> learnWorldInto(const InHandWorld& world, const Learning
   ViewEstimateOptions vo;
   vo.region = world.region();
   std::vector<std::string> learned;
-  learnObjectsInOrder(world.factory(0.0), world.names(), todo, lo,
-                      [&](int o, ObjectModel&& m) {
-                        memory.add(m, vo);
-                        learned.push_back(world.names()[static_cast<std::size_t>(o)]);
-                      },
-                      progress);
+  learnObjectsInOrder(
+      world.factory(0.0), world.names(), todo, lo,
+      [&](int o, ObjectModel&& m) {
+        memory.add(m, vo);
+        learned.push_back(world.names()[static_cast<std::size_t>(o)]);
+      },
+      progress);
   return learned;
 }
 

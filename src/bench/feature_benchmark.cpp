@@ -15,11 +15,11 @@
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
-#include "mop/fusion/tof_to_color.hpp"
-#include "mop/io/calibration.hpp"
 #include "mop/features/bag_of_words.hpp"
 #include "mop/features/registry.hpp"
 #include "mop/features/shape_context_3d.hpp"
+#include "mop/fusion/tof_to_color.hpp"
+#include "mop/io/calibration.hpp"
 #include "surface_points.hpp"
 
 namespace mop::features {
@@ -30,7 +30,8 @@ void FeatureBenchmarkOptions::validate() const {
 }
 
 ObjectView fusedBenchView(const cv::Mat& color, const cv::Mat& color_mask, const cv::Mat& tof_depth,
-                          const io::TofColorCalibration& calibration, int size, std::uint64_t seed) {
+                          const io::TofColorCalibration& calibration, int size,
+                          std::uint64_t seed) {
   requireField(size >= 16, "fusedBenchView size", size, "must be >= 16 px");
   if (color_mask.type() != CV_8UC1 || color_mask.size() != color.size())
     throw DataError("fusedBenchView: the object mask must be CV_8UC1 of the colour image's size");
@@ -103,8 +104,8 @@ std::vector<BenchItem> descriptorBenchItems(const ObjectView& view) {
     VocabularyOptions vo;
     vo.words = std::min(vo.words, locals.rows);
     vo.attempts = 1;
-    auto bow = std::make_shared<BowDescriptor>(
-        d.local, Vocabulary::build({locals}, vo, name, d.options));
+    auto bow =
+        std::make_shared<BowDescriptor>(d.local, Vocabulary::build({locals}, vo, name, d.options));
     items.push_back({name, [bow](const ObjectView& v) { keep(bow->compute(v)); }});
   }
   return items;
@@ -131,9 +132,8 @@ std::vector<BenchItem> peerBenchItems(const ObjectView& view) {
       box.width = box.width / 8 * 8;
       box.height = box.height / 8 * 8;
       const cv::Mat crop = grey(box).clone();
-      auto hog = std::make_shared<cv::HOGDescriptor>(cv::Size(box.width, box.height),
-                                                     cv::Size(16, 16), cv::Size(8, 8),
-                                                     cv::Size(8, 8), 9);
+      auto hog = std::make_shared<cv::HOGDescriptor>(
+          cv::Size(box.width, box.height), cv::Size(16, 16), cv::Size(8, 8), cv::Size(8, 8), 9);
       items.push_back({"opencv_hog", [crop, hog](const ObjectView&) {
                          std::vector<float> d;
                          hog->compute(crop, d);
@@ -161,20 +161,19 @@ std::vector<BenchItem> peerBenchItems(const ObjectView& view) {
     }
     auto indices = std::make_shared<pcl::Indices>(in.keypoints.begin(), in.keypoints.end());
     const double radius = sc3d.options().radius, min_radius = sc3d.options().min_radius;
-    items.push_back({"pcl_3dsc", [surface, normals, indices, radius, min_radius](const ObjectView&) {
-                       pcl::ShapeContext3DEstimation<pcl::PointXYZ, pcl::Normal,
-                                                     pcl::ShapeContext1980>
-                           est;
-                       est.setInputCloud(surface);
-                       est.setInputNormals(normals);
-                       est.setIndices(indices);
-                       est.setRadiusSearch(radius);
-                       est.setMinimalRadius(min_radius);
-                       est.setPointDensityRadius(radius / 5.0);
-                       pcl::PointCloud<pcl::ShapeContext1980> out;
-                       est.compute(out);
-                       keep(out);
-                     }});
+    items.push_back(
+        {"pcl_3dsc", [surface, normals, indices, radius, min_radius](const ObjectView&) {
+           pcl::ShapeContext3DEstimation<pcl::PointXYZ, pcl::Normal, pcl::ShapeContext1980> est;
+           est.setInputCloud(surface);
+           est.setInputNormals(normals);
+           est.setIndices(indices);
+           est.setRadiusSearch(radius);
+           est.setMinimalRadius(min_radius);
+           est.setPointDensityRadius(radius / 5.0);
+           pcl::PointCloud<pcl::ShapeContext1980> out;
+           est.compute(out);
+           keep(out);
+         }});
   }
 
   const std::vector<Eigen::Vector3f> pts = detail::collectObjectPoints(view, 1);
@@ -254,14 +253,14 @@ Json runFeatureBenchmark(const ObjectView& view, const FeatureBenchmarkOptions& 
   j["peers"] = Json::object();
   for (const BenchItem& item : peers) {
     const ItemTiming t = timeItem(item, view, 1, options.repetitions);
-    j["peers"][item.name] = {{"ms", t.ms}, {"min_ms", t.min_ms}, {"cpu_ms", t.cpu_ms},
-                             {"threads", 1}};
+    j["peers"][item.name] = {
+        {"ms", t.ms}, {"min_ms", t.min_ms}, {"cpu_ms", t.cpu_ms}, {"threads", 1}};
     bar.advance();
   }
   bar.finish();
   std::size_t object_pixels = detail::collectObjectPoints(view, 1).size();
-  j["view"] = {{"width", view.points.cols}, {"height", view.points.rows},
-               {"object_points", object_pixels}};
+  j["view"] = {
+      {"width", view.points.cols}, {"height", view.points.rows}, {"object_points", object_pixels}};
   j["repetitions"] = options.repetitions;
   return j;
 }

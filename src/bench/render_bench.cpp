@@ -14,10 +14,12 @@ namespace mop::sim {
 
 void RenderBenchOptions::validate() const {
   requireField(inhand_views >= 1, "RenderBenchOptions.inhand_views", inhand_views, "must be >= 1");
-  requireField(inhand_rig_views >= 0, "RenderBenchOptions.inhand_rig_views", inhand_rig_views, "must be >= 0");
-  requireField(turntable_views >= 1, "RenderBenchOptions.turntable_views", turntable_views, "must be >= 1");
-  requireField(turntable_scale > 0.01 && turntable_scale <= 4, "RenderBenchOptions.turntable_scale", turntable_scale,
-               "must be in (0.01, 4]");
+  requireField(inhand_rig_views >= 0, "RenderBenchOptions.inhand_rig_views", inhand_rig_views,
+               "must be >= 0");
+  requireField(turntable_views >= 1, "RenderBenchOptions.turntable_views", turntable_views,
+               "must be >= 1");
+  requireField(turntable_scale > 0.01 && turntable_scale <= 4, "RenderBenchOptions.turntable_scale",
+               turntable_scale, "must be in (0.01, 4]");
 }
 
 InHandBenchScene makeInHandBenchScene() {
@@ -28,7 +30,8 @@ InHandBenchScene makeInHandBenchScene() {
   T_cam.linear() << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // camera x = world x, y = -z, z = +y
   b.camera = PinholeCamera(Intrinsics{257.0, 257.0, 159.5, 119.5, 320, 240}, {}, T_cam);
   Eigen::Isometry3d T_obj = Eigen::Isometry3d::Identity();
-  T_obj.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 0.3, 0).normalized()).toRotationMatrix();
+  T_obj.linear() =
+      Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 0.3, 0).normalized()).toRotationMatrix();
   T_obj.translation() = Eigen::Vector3d(0.0, 0.3, -0.04);
   b.scene.objects.push_back({cup.model, T_obj, 1});
   auto plane = [](const Eigen::Vector3f& size, const Rgb& c) {
@@ -90,7 +93,8 @@ Json measureRenderSpeed(const RenderBenchOptions& o) {
     const double c0 = cpuSeconds();
     const auto t0 = clock::now();
     std::size_t pixels = 0;
-    for (int i = 0; i < o.inhand_rig_views; ++i) pixels += rig.render(q, static_cast<std::uint64_t>(i)).object_pixels;
+    for (int i = 0; i < o.inhand_rig_views; ++i)
+      pixels += rig.render(q, static_cast<std::uint64_t>(i)).object_pixels;
     const double s = std::chrono::duration<double>(clock::now() - t0).count();
     out["inhand_rig_views_per_s"] = o.inhand_rig_views / s;
     out["inhand_rig_cpu_ms_per_view"] = 1000.0 * (cpuSeconds() - c0) / o.inhand_rig_views;
@@ -106,16 +110,20 @@ Json measureRenderSpeed(const RenderBenchOptions& o) {
     std::size_t triangles = rig.renderView(obj, 0, 1).triangles;  // warm-up
     const double c0 = cpuSeconds();
     const auto t0 = clock::now();
-    for (int i = 0; i < o.turntable_views; ++i) triangles = rig.renderView(obj, i % ro.views, i).triangles;
+    for (int i = 0; i < o.turntable_views; ++i)
+      triangles = rig.renderView(obj, i % ro.views, i).triangles;
     const double s = std::chrono::duration<double>(clock::now() - t0).count();
     out["turntable_views_per_s"] = o.turntable_views / s;
     out["turntable_cpu_ms_per_view"] = 1000.0 * (cpuSeconds() - c0) / o.turntable_views;
     out["turntable_triangles"] = triangles;
     out["turntable_scale"] = o.turntable_scale;
     out["turntable_views"] = o.turntable_views;
-    auto size = [](const PinholeCamera& c) { return std::to_string(c.width()) + "x" + std::to_string(c.height()); };
-    out["turntable_sensors"] = Json::array({"left " + size(rig.leftCamera()), "right " + size(rig.rightCamera()),
-                                            "tof " + size(rig.tofCamera()) + " (3x3 sub-rays)"});
+    auto size = [](const PinholeCamera& c) {
+      return std::to_string(c.width()) + "x" + std::to_string(c.height());
+    };
+    out["turntable_sensors"] =
+        Json::array({"left " + size(rig.leftCamera()), "right " + size(rig.rightCamera()),
+                     "tof " + size(rig.tofCamera()) + " (3x3 sub-rays)"});
   }
   return out;
 }

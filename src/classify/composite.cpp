@@ -41,7 +41,8 @@ void TrainingSet::validate() const {
     ++count[static_cast<std::size_t>(l)];
   }
   for (std::size_t c = 0; c < count.size(); ++c)
-    if (count[c] == 0) throw DataError("training set: class '" + class_names[c] + "' has no samples");
+    if (count[c] == 0)
+      throw DataError("training set: class '" + class_names[c] + "' has no samples");
   if (class_names.size() < 2) throw DataError("training set: needs at least 2 classes");
 }
 
@@ -78,7 +79,8 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
     auto& ds = bank.descriptors_[static_cast<std::size_t>(k)];
     ds.name = data.descriptor_names[static_cast<std::size_t>(k)];
     ds.scaler = learn::FeatureScaler::fit(data.features[static_cast<std::size_t>(k)]);
-    scaled[static_cast<std::size_t>(k)] = ds.scaler.transform(data.features[static_cast<std::size_t>(k)]);
+    scaled[static_cast<std::size_t>(k)] =
+        ds.scaler.transform(data.features[static_cast<std::size_t>(k)]);
     ds.classes.resize(static_cast<std::size_t>(n));
   }
   if (oof) oof->assign(static_cast<std::size_t>(d), Eigen::MatrixXd::Zero(N, n));
@@ -145,7 +147,8 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
             (*oof)[static_cast<std::size_t>(k)](held[i], c) = h[i];
           const auto& sv = m.supportIndices();
           for (std::size_t j = 0; j < sv.size(); ++j)
-            cm.coef_by_row[static_cast<std::size_t>(train[static_cast<std::size_t>(sv[j])])] += m.coefficients()[j];
+            cm.coef_by_row[static_cast<std::size_t>(train[static_cast<std::size_t>(sv[j])])] +=
+                m.coefficients()[j];
           cm.rho_sum += m.rho();
           ++cm.members;
         }
@@ -157,8 +160,9 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
       std::vector<int> all(positive.size());
       for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
       svms[static_cast<std::size_t>(job)] = learn::BinarySvm::train(kc, all, positive, o);
-      bank.descriptors_[static_cast<std::size_t>(k)].classes[static_cast<std::size_t>(c)].cv_balanced_accuracy =
-          gs.best.balanced_accuracy;
+      bank.descriptors_[static_cast<std::size_t>(k)]
+          .classes[static_cast<std::size_t>(c)]
+          .cv_balanced_accuracy = gs.best.balanced_accuracy;
       if (progress) progress->advance();
     } catch (const std::exception& e) {
 #pragma omp critical(mop_bank_error)
@@ -348,7 +352,8 @@ SvmBank SvmBank::load(learn::ArchiveReader& r) {
     ds.scaler = learn::FeatureScaler::load(r);
     const auto rows = r.u64(), cols = r.u64();
     const auto pool = r.floats();
-    if (pool.size() != rows * cols || (rows > 0 && cols != static_cast<std::uint64_t>(ds.scaler.dim())))
+    if (pool.size() != rows * cols ||
+        (rows > 0 && cols != static_cast<std::uint64_t>(ds.scaler.dim())))
       r.fail("svm_bank: support-vector pool of descriptor '" + ds.name + "' has the wrong size");
     ds.pool = Eigen::Map<const FeatureMatrix>(pool.data(), static_cast<Eigen::Index>(rows),
                                               static_cast<Eigen::Index>(cols));
@@ -371,7 +376,8 @@ SvmBank SvmBank::load(learn::ArchiveReader& r) {
         r.fail("svm_bank: index/coefficient mismatch");
       for (const auto* idx : {&cs.pool_index, &cs.committee_pool_index})
         for (int p : *idx)
-          if (p < 0 || static_cast<std::uint64_t>(p) >= rows) r.fail("svm_bank: pool index out of range");
+          if (p < 0 || static_cast<std::uint64_t>(p) >= rows)
+            r.fail("svm_bank: pool index out of range");
     }
     b.descriptors_.push_back(std::move(ds));
   }
@@ -380,8 +386,8 @@ SvmBank SvmBank::load(learn::ArchiveReader& r) {
 
 // ------------------------------------------------------------------------------ FusionLayer
 
-std::vector<int> fusionBagRows(const std::vector<int>& labels, const std::vector<int>& groups, int c,
-                         double fraction, std::uint64_t seed) {
+std::vector<int> fusionBagRows(const std::vector<int>& labels, const std::vector<int>& groups,
+                               int c, double fraction, std::uint64_t seed) {
   std::map<int, bool> objects;  // object -> belongs to class c (sorted: deterministic)
   for (std::size_t i = 0; i < labels.size(); ++i) objects[groups[i]] = labels[i] == c;
   Rng rng(seed);
@@ -395,7 +401,8 @@ std::vector<int> fusionBagRows(const std::vector<int>& labels, const std::vector
     if (of.empty()) return;
     for (int o : of)
       if (keep.count(o)) return;
-    keep.insert(of[static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(of.size()) - 1))]);
+    keep.insert(
+        of[static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(of.size()) - 1))]);
   };
   ensure(pos);
   ensure(neg);
@@ -422,7 +429,8 @@ double softmaxNll(const Eigen::MatrixXd& scores, const std::vector<int>& labels,
 double fitSoftmaxTemperature(const Eigen::MatrixXd& scores, const std::vector<int>& labels) {
   if (scores.rows() == 0 || scores.cols() < 2 ||
       static_cast<std::size_t>(scores.rows()) != labels.size())
-    throw InvalidArgument("fitSoftmaxTemperature: needs samples x (>= 2) classes and one label each");
+    throw InvalidArgument(
+        "fitSoftmaxTemperature: needs samples x (>= 2) classes and one label each");
   for (int l : labels)
     if (l < 0 || l >= scores.cols())
       throw InvalidArgument("fitSoftmaxTemperature: label " + std::to_string(l) + " out of range");
@@ -485,16 +493,18 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
       FeatureMatrix y(N, 1);
       for (Eigen::Index i = 0; i < N; ++i) {
         for (std::size_t k = 0; k < descriptors.size(); ++k)
-          x(i, static_cast<Eigen::Index>(k)) = static_cast<float>(oof[static_cast<std::size_t>(descriptors[k])](i, c));
+          x(i, static_cast<Eigen::Index>(k)) =
+              static_cast<float>(oof[static_cast<std::size_t>(descriptors[k])](i, c));
         y(i, 0) = labels[static_cast<std::size_t>(i)] == c ? 1.0f : -1.0f;
       }
-      const learn::MlpSelection sel = learn::selectMlpStructure(
-          x, y, groups, options.candidates, options.mlp, options.folds,
-          deriveSeed(options.seed, static_cast<std::uint64_t>(c)));
+      const learn::MlpSelection sel =
+          learn::selectMlpStructure(x, y, groups, options.candidates, options.mlp, options.folds,
+                                    deriveSeed(options.seed, static_cast<std::uint64_t>(c)));
       learn::MlpOptions o = options.mlp;
       o.hidden = sel.hidden;
       auto& bag = f.mlps_[static_cast<std::size_t>(c)];
-      std::vector<double> sum_out(static_cast<std::size_t>(N), 0.0), sum_all(static_cast<std::size_t>(N), 0.0);
+      std::vector<double> sum_out(static_cast<std::size_t>(N), 0.0),
+          sum_all(static_cast<std::size_t>(N), 0.0);
       std::vector<int> count_out(static_cast<std::size_t>(N), 0);
       if (options.bags == 1) {
         bag.push_back(learn::Mlp::train(x, y, o));
@@ -502,11 +512,12 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
           sum_all[static_cast<std::size_t>(i)] = bag.back().predict(x.row(i).data())[0];
       } else {
         for (int b = 0; b < options.bags; ++b) {
-          const std::vector<int> rows = fusionBagRows(
-              labels, groups, c, options.bag_fraction,
-              deriveSeed(deriveSeed(options.seed, static_cast<std::uint64_t>(c)),
-                         static_cast<std::uint64_t>(b) + 1));
-          bag.push_back(learn::Mlp::train(learn::selectRows(x, rows), learn::selectRows(y, rows), o));
+          const std::vector<int> rows =
+              fusionBagRows(labels, groups, c, options.bag_fraction,
+                            deriveSeed(deriveSeed(options.seed, static_cast<std::uint64_t>(c)),
+                                       static_cast<std::uint64_t>(b) + 1));
+          bag.push_back(
+              learn::Mlp::train(learn::selectRows(x, rows), learn::selectRows(y, rows), o));
           std::vector<char> in_bag(static_cast<std::size_t>(N), 0);
           for (int r : rows) in_bag[static_cast<std::size_t>(r)] = 1;
           for (Eigen::Index i = 0; i < N; ++i) {
@@ -540,8 +551,9 @@ FusionLayer FusionLayer::train(const std::vector<Eigen::MatrixXd>& oof,
   if (classes >= 2 && N > 0) {
     f.temperature_ = fitSoftmaxTemperature(held_out, labels);
     f.calibration_method_ = options.bags == 1 ? "in-sample"
-                            : all_out_of_bag  ? "out-of-bag"
-                                              : "out-of-bag (in-bag where a sample was in every bag)";
+                            : all_out_of_bag
+                                ? "out-of-bag"
+                                : "out-of-bag (in-bag where a sample was in every bag)";
     f.calibration_samples_ = static_cast<int>(N);
     f.nll_unit_ = softmaxNll(held_out, labels, 1.0);
     f.nll_fitted_ = softmaxNll(held_out, labels, f.temperature_);
@@ -637,7 +649,9 @@ CompositeClassifier CompositeClassifier::train(
     std::vector<int> idx;
     for (const auto& n : names) {
       const int k = cc.bank_.descriptorIndex(n);
-      if (k < 0) throw InvalidArgument("mode '" + mode + "': descriptor '" + n + "' not in the training set");
+      if (k < 0)
+        throw InvalidArgument("mode '" + mode + "': descriptor '" + n +
+                              "' not in the training set");
       idx.push_back(k);
     }
     FusionOptions fo = fusion_options;
@@ -652,7 +666,8 @@ namespace {
 
 // The bank's outputs for the descriptors whose `raw` is not null: the committees, and the full
 // SVMs when `with_full`.
-CompositeClassifier::BankDecisions evaluateBank(const SvmBank& bank, const std::vector<const float*>& raw,
+CompositeClassifier::BankDecisions evaluateBank(const SvmBank& bank,
+                                                const std::vector<const float*>& raw,
                                                 bool with_full) {
   if (static_cast<int>(raw.size()) != bank.descriptors())
     throw DataError(std::to_string(raw.size()) + " descriptor vectors, the model has " +
@@ -661,7 +676,9 @@ CompositeClassifier::BankDecisions evaluateBank(const SvmBank& bank, const std::
   out.full.resize(raw.size());
   out.committee.resize(raw.size());
   for (std::size_t k = 0; k < raw.size(); ++k)
-    if (raw[k]) bank.evaluate(static_cast<int>(k), raw[k], with_full ? &out.full[k] : nullptr, &out.committee[k]);
+    if (raw[k])
+      bank.evaluate(static_cast<int>(k), raw[k], with_full ? &out.full[k] : nullptr,
+                    &out.committee[k]);
   return out;
 }
 
@@ -693,7 +710,8 @@ Prediction CompositeClassifier::predict(const std::string& mode,
   if (it == modes_.end()) throw InvalidArgument("mode '" + mode + "' is not in the model");
   std::vector<const float*> needed(raw.size(), nullptr);
   for (int k : it->second.descriptors())
-    if (static_cast<std::size_t>(k) < raw.size()) needed[static_cast<std::size_t>(k)] = raw[static_cast<std::size_t>(k)];
+    if (static_cast<std::size_t>(k) < raw.size())
+      needed[static_cast<std::size_t>(k)] = raw[static_cast<std::size_t>(k)];
   // Layer 2 reads the committees only: the full SVMs are not evaluated (a wrong count throws).
   return fuse(mode, evaluateBank(bank_, needed, false));
 }
@@ -755,7 +773,8 @@ CompositeClassifier CompositeClassifier::load(learn::ArchiveReader& r) {
     std::string m = r.str();
     FusionLayer f = FusionLayer::load(r);
     for (int k : f.descriptors())
-      if (k < 0 || k >= cc.bank_.descriptors()) r.fail("mode '" + m + "': descriptor index out of range");
+      if (k < 0 || k >= cc.bank_.descriptors())
+        r.fail("mode '" + m + "': descriptor index out of range");
     cc.modes_.emplace(std::move(m), std::move(f));
   }
   return cc;

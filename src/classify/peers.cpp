@@ -97,7 +97,8 @@ class VfhDescriptor : public features::Descriptor {
     auto nrm = std::make_shared<pcl::PointCloud<pcl::Normal>>();
     for (std::size_t i = 0; i < down->size(); ++i) {
       const auto& n = (*normals)[i];
-      if (!std::isfinite(n.normal_x) || !std::isfinite(n.normal_y) || !std::isfinite(n.normal_z)) continue;
+      if (!std::isfinite(n.normal_x) || !std::isfinite(n.normal_y) || !std::isfinite(n.normal_z))
+        continue;
       pts->push_back((*down)[i]);
       nrm->push_back(n);
     }
@@ -131,9 +132,10 @@ Json PclVfhOptions::toJson() const {
   return {{"voxel_m", voxel_m}, {"normal_radius_m", normal_radius_m}, {"min_points", min_points}};
 }
 void PclVfhOptions::validate() const {
-  requireField(voxel_m > 0 && std::isfinite(voxel_m), "PclVfhOptions.voxel_m", voxel_m, "must be > 0");
-  requireField(normal_radius_m > 0 && std::isfinite(normal_radius_m), "PclVfhOptions.normal_radius_m",
-               normal_radius_m, "must be > 0");
+  requireField(voxel_m > 0 && std::isfinite(voxel_m), "PclVfhOptions.voxel_m", voxel_m,
+               "must be > 0");
+  requireField(normal_radius_m > 0 && std::isfinite(normal_radius_m),
+               "PclVfhOptions.normal_radius_m", normal_radius_m, "must be > 0");
   requireField(min_points >= 3, "PclVfhOptions.min_points", min_points, "must be >= 3");
 }
 
@@ -235,7 +237,8 @@ PeerSplitResult runPeerSplit(const FeatureTable& table, const FeatureTable& peer
     train_labels.push_back(split.view_label[static_cast<std::size_t>(v)]);
     train_groups.push_back(split.view_object[static_cast<std::size_t>(v)]);
   }
-  for (int v : split.test_views) test_labels.push_back(split.view_label[static_cast<std::size_t>(v)]);
+  for (int v : split.test_views)
+    test_labels.push_back(split.view_label[static_cast<std::size_t>(v)]);
   const int n = static_cast<int>(split.class_names.size());
   PeerSplitResult r;
 
@@ -254,7 +257,8 @@ PeerSplitResult runPeerSplit(const FeatureTable& table, const FeatureTable& peer
   }
   const int vfh = peers.columnIndex(kPeerVfh);
   if (vfh >= 0) {
-    const learn::KnnClassifier knn = learn::KnnClassifier::train(matrix(vfh, train), train_labels, options.knn);
+    const learn::KnnClassifier knn =
+        learn::KnnClassifier::train(matrix(vfh, train), train_labels, options.knn);
     const std::vector<int> pred = knn.predict(matrix(vfh, test));
     learn::ConfusionMatrix cm(n);
     for (std::size_t i = 0; i < pred.size(); ++i) cm.add(test_labels[i], pred[i]);

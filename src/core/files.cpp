@@ -3,9 +3,8 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <cerrno>
-
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -39,8 +38,10 @@ void removeStaleTemporaries(const fs::path& target) {
     pid_t pid = 0;
     bool digits = true;
     for (std::size_t i = 0; i < dot; ++i) {
-      if (rest[i] < '0' || rest[i] > '9') digits = false;
-      else pid = pid * 10 + (rest[i] - '0');
+      if (rest[i] < '0' || rest[i] > '9')
+        digits = false;
+      else
+        pid = pid * 10 + (rest[i] - '0');
     }
     if (!digits || pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // still running (or not ours to know)
@@ -60,8 +61,7 @@ void writeFileAtomic(const std::string& path,
   }
   removeStaleTemporaries(target);
   // Keep the real extension last so writers that dispatch on it (OpenCV, PCL) still work.
-  const std::string tmp =
-      tempSibling(target) + target.extension().string();
+  const std::string tmp = tempSibling(target) + target.extension().string();
   try {
     write(tmp);
   } catch (...) {

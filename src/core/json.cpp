@@ -18,7 +18,9 @@ Json readJsonFile(const std::string& path) {
   }
 }
 
-void writeJsonFile(const std::string& path, const Json& j) { writeTextAtomic(path, j.dump(2) + "\n"); }
+void writeJsonFile(const std::string& path, const Json& j) {
+  writeTextAtomic(path, j.dump(2) + "\n");
+}
 
 void rejectUnknownFields(const Json& obj, std::initializer_list<const char*> allowed,
                          const std::string& where) {
@@ -58,8 +60,8 @@ Eigen::Isometry3d isometryFromJson(const Json& j, const std::string& where) {
 }
 
 Json toJson(const Intrinsics& k) {
-  return {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width},
-          {"height", k.height}};
+  return {{"fx", k.fx}, {"fy", k.fy},       {"cx", k.cx},
+          {"cy", k.cy}, {"width", k.width}, {"height", k.height}};
 }
 
 Intrinsics intrinsicsFromJson(const Json& j, const std::string& where) {

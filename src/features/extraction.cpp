@@ -3,8 +3,8 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <thread>
 
 #include "mop/core/check.hpp"
@@ -13,7 +13,8 @@
 namespace mop::features {
 
 void ExtractionOptions::validate() const {
-  requireField(threads >= 0 && threads <= 256, "ExtractionOptions.threads", threads, "must be in [0, 256]");
+  requireField(threads >= 0 && threads <= 256, "ExtractionOptions.threads", threads,
+               "must be in [0, 256]");
 }
 
 FeatureFileHeader featureHeader(const std::string& dataset,
@@ -34,7 +35,8 @@ std::vector<cv::Mat> computeDescriptors(const ObjectView& view,
       values.push_back(d.local->computeLocal(view));
     } else {
       const std::vector<float> v = d.global->compute(view);
-      values.push_back(cv::Mat(1, static_cast<int>(v.size()), CV_32F, const_cast<float*>(v.data())).clone());
+      values.push_back(
+          cv::Mat(1, static_cast<int>(v.size()), CV_32F, const_cast<float*>(v.data())).clone());
     }
   }
   return values;
@@ -43,7 +45,8 @@ std::vector<cv::Mat> computeDescriptors(const ObjectView& view,
 ExtractionResult extractFeatures(const ViewSource& source,
                                  const std::vector<DescriptorInstance>& descriptors,
                                  const std::string& dataset, const std::string& out,
-                                 const ExtractionOptions& options, const ProgressOptions& progress) {
+                                 const ExtractionOptions& options,
+                                 const ProgressOptions& progress) {
   options.validate();
   if (descriptors.empty()) throw InvalidArgument("extractFeatures: no descriptors selected");
   FeatureFileWriter writer(out, featureHeader(dataset, descriptors), options.resume);
@@ -89,11 +92,14 @@ ExtractionResult extractFeatures(const ViewSource& source,
         }
       } catch (const Error& e) {
         std::lock_guard<std::mutex> lock(write_mutex);
-        if (!error) error = std::make_exception_ptr(DataError("view " + source.id(i).key() + ": " + e.what()));
+        if (!error)
+          error =
+              std::make_exception_ptr(DataError("view " + source.id(i).key() + ": " + e.what()));
         failed = true;
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(write_mutex);
-        if (!error) error = std::make_exception_ptr(Error("view " + source.id(i).key() + ": " + e.what()));
+        if (!error)
+          error = std::make_exception_ptr(Error("view " + source.id(i).key() + ": " + e.what()));
         failed = true;
       }
       bar.advance();

@@ -76,12 +76,14 @@ std::string encodeHeader(const FeatureFileHeader& h) {
 FeatureFileHeader decodeHeader(const std::string& data, std::size_t& pos, const std::string& path) {
   Cursor c{data};
   const std::string magic = c.bytes(8);
-  if (!c.ok || magic != std::string(kMagic, 8)) throw IoError(path, "not a mop feature file (bad magic)");
+  if (!c.ok || magic != std::string(kMagic, 8))
+    throw IoError(path, "not a mop feature file (bad magic)");
   const auto version = c.get<std::uint32_t>();
   if (!c.ok) throw IoError(path, "truncated header");
   if (version != static_cast<std::uint32_t>(kFeatureFileVersion))
     throw IoError(path, "feature file version " + std::to_string(version) +
-                            " (this build reads version " + std::to_string(kFeatureFileVersion) + ")");
+                            " (this build reads version " + std::to_string(kFeatureFileVersion) +
+                            ")");
   const auto n = c.get<std::uint32_t>();
   const std::string json = c.bytes(n);
   const auto sum = c.get<std::uint64_t>();
@@ -100,9 +102,11 @@ FeatureFileHeader decodeHeader(const std::string& data, std::size_t& pos, const 
 std::string encodeView(const FeatureFileHeader& h, const ViewFeatures& v) {
   if (v.values.size() != h.columns.size())
     throw DataError("feature file: view " + v.key() + " has " + std::to_string(v.values.size()) +
-                    " descriptor values, header has " + std::to_string(h.columns.size()) + " columns");
+                    " descriptor values, header has " + std::to_string(h.columns.size()) +
+                    " columns");
   std::string p;
-  const std::string key = Json{{"category", v.category}, {"instance", v.instance}, {"index", v.index}}.dump();
+  const std::string key =
+      Json{{"category", v.category}, {"instance", v.instance}, {"index", v.index}}.dump();
   put<std::uint32_t>(p, static_cast<std::uint32_t>(key.size()));
   p += key;
   for (std::size_t c = 0; c < h.columns.size(); ++c) {
@@ -116,11 +120,13 @@ std::string encodeView(const FeatureFileHeader& h, const ViewFeatures& v) {
                       std::to_string(m.type()) + "), expected " + (col.bow ? "n" : "1") + " x " +
                       std::to_string(col.dim) + " CV_32F");
     if (m.rows > 0 && !cv::checkRange(m))
-      throw DataError("feature file: view " + v.key() + ", descriptor " + col.name + ": non-finite values");
+      throw DataError("feature file: view " + v.key() + ", descriptor " + col.name +
+                      ": non-finite values");
     put<std::int32_t>(p, m.rows);
     put<std::int32_t>(p, m.rows ? m.cols : col.dim);
     const cv::Mat cont = m.isContinuous() ? m : m.clone();
-    if (m.rows) p.append(reinterpret_cast<const char*>(cont.ptr<float>(0)), cont.total() * sizeof(float));
+    if (m.rows)
+      p.append(reinterpret_cast<const char*>(cont.ptr<float>(0)), cont.total() * sizeof(float));
   }
   std::string r(kViewTag, 4);
   put<std::uint32_t>(r, static_cast<std::uint32_t>(p.size()));
@@ -208,16 +214,23 @@ std::string slurp(const std::string& path) {
 }  // namespace
 
 bool FeatureColumn::operator==(const FeatureColumn& o) const {
-  return name == o.name && modality == o.modality && bow == o.bow && dim == o.dim && options == o.options;
+  return name == o.name && modality == o.modality && bow == o.bow && dim == o.dim &&
+         options == o.options;
 }
 
 Json FeatureFileHeader::toJson() const {
   Json cols = Json::array();
   for (const auto& c : columns)
-    cols.push_back({{"name", c.name}, {"modality", toString(c.modality)}, {"bow", c.bow},
-                    {"dim", c.dim}, {"options", c.options}});
-  return {{"format", "mop-features"}, {"version", kFeatureFileVersion}, {"dataset", dataset},
-          {"descriptors", cols}, {"extra", extra}};
+    cols.push_back({{"name", c.name},
+                    {"modality", toString(c.modality)},
+                    {"bow", c.bow},
+                    {"dim", c.dim},
+                    {"options", c.options}});
+  return {{"format", "mop-features"},
+          {"version", kFeatureFileVersion},
+          {"dataset", dataset},
+          {"descriptors", cols},
+          {"extra", extra}};
 }
 
 FeatureFileHeader FeatureFileHeader::fromJson(const Json& j, const std::string& where) {
@@ -232,7 +245,8 @@ FeatureFileHeader FeatureFileHeader::fromJson(const Json& j, const std::string& 
     FeatureColumn col;
     col.name = requireJson<std::string>(c, "name", where);
     const auto mod = requireJson<std::string>(c, "modality", where);
-    if (mod != "2d" && mod != "3d") throw IoError(where, "descriptor " + col.name + ": modality '" + mod + "'");
+    if (mod != "2d" && mod != "3d")
+      throw IoError(where, "descriptor " + col.name + ": modality '" + mod + "'");
     col.modality = mod == "2d" ? Modality::k2D : Modality::k3D;
     col.bow = requireJson<bool>(c, "bow", where);
     col.dim = requireJson<int>(c, "dim", where);
@@ -328,7 +342,8 @@ int FeatureFile::requireOptions(const std::string& name, const Json& options) co
   return c;
 }
 
-FeatureFileWriter::FeatureFileWriter(const std::string& path, const FeatureFileHeader& header, bool resume)
+FeatureFileWriter::FeatureFileWriter(const std::string& path, const FeatureFileHeader& header,
+                                     bool resume)
     : path_(path), partial_(path + ".partial"), header_(header) {
   namespace fs = std::filesystem;
   const fs::path parent = fs::path(path).parent_path();
@@ -346,9 +361,11 @@ FeatureFileWriter::FeatureFileWriter(const std::string& path, const FeatureFileH
     }
     if (pos > 0) {
       if (old.toJson() != header_.toJson())
-        throw IoError(partial_, "an unfinished run with different descriptors or options exists "
-                                "(file " + old.toJson().dump() + ", now " + header_.toJson().dump() +
-                                "); remove it or run with the same options");
+        throw IoError(partial_,
+                      "an unfinished run with different descriptors or options exists "
+                      "(file " +
+                          old.toJson().dump() + ", now " + header_.toJson().dump() +
+                          "); remove it or run with the same options");
       for (;;) {
         ViewFeatures v;
         std::uint64_t count;

@@ -1,8 +1,8 @@
 #include "mop/io/kinect.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 
 #include "mop/core/error.hpp"
@@ -15,7 +15,8 @@ namespace mop::io {
 
 namespace {
 bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 }  // namespace
 
@@ -31,8 +32,9 @@ KinectFramePaths kinectFramePaths(const std::string& path) {
     if (fs::exists(path + "_depth.tiff", ec)) stem = path;
   }
   if (stem.empty())
-    throw IoError(path, "not a Kinect frame (expected <stem>_depth.tiff, <stem>_rgb.tiff or "
-                        "<stem>.xml)");
+    throw IoError(path,
+                  "not a Kinect frame (expected <stem>_depth.tiff, <stem>_rgb.tiff or "
+                  "<stem>.xml)");
   return {stem + "_depth.tiff", stem + "_rgb.tiff", stem + ".xml"};
 }
 
@@ -71,7 +73,8 @@ KinectIntrinsics readKinectIntrinsics(const std::string& xml_path) {
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
     if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
-      throw IoError(xml_path, "<" + secname + "><" + tag + "> is not a number: '" + s.substr(0, 40) + "'");
+      throw IoError(xml_path,
+                    "<" + secname + "><" + tag + "> is not a number: '" + s.substr(0, 40) + "'");
     return v;
   };
   const std::string rgb = section("rgb"), depth = section("depth");
@@ -104,8 +107,9 @@ RgbdFrame readKinectFrame(const std::string& path) {
   }
   if (k.depth_fx != k.rgb_fx || k.depth_fy != k.rgb_fy || k.depth_cx != k.rgb_cx ||
       k.depth_cy != k.rgb_cy)
-    throw IoError(p.xml, "depth and rgb intrinsics differ: the depth is not registered to the "
-                         "colour image, which this reader requires");
+    throw IoError(p.xml,
+                  "depth and rgb intrinsics differ: the depth is not registered to the "
+                  "colour image, which this reader requires");
   RgbdFrame f;
   f.color = color;
   f.depth = depthCountsToMetres(counts, k.depth_factor);

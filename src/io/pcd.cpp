@@ -131,10 +131,12 @@ PcdHeader readPcdHeader(const std::string& path) {
   if (!have_height) h.height = 1;  // PCD v0.5 files may omit HEIGHT
   if (!have_points) h.points = static_cast<std::size_t>(h.width) * h.height;
   const std::size_t nf = h.fields.size();
-  if (sizes.size() != nf) throw IoError(path, "header SIZE has " + std::to_string(sizes.size()) +
-                                                  " entries for " + std::to_string(nf) + " fields");
-  if (types.size() != nf) throw IoError(path, "header TYPE has " + std::to_string(types.size()) +
-                                                  " entries for " + std::to_string(nf) + " fields");
+  if (sizes.size() != nf)
+    throw IoError(path, "header SIZE has " + std::to_string(sizes.size()) + " entries for " +
+                            std::to_string(nf) + " fields");
+  if (types.size() != nf)
+    throw IoError(path, "header TYPE has " + std::to_string(types.size()) + " entries for " +
+                            std::to_string(nf) + " fields");
   if (!counts.empty() && counts.size() != nf)
     throw IoError(path, "header COUNT has " + std::to_string(counts.size()) + " entries for " +
                             std::to_string(nf) + " fields");
@@ -164,9 +166,11 @@ PcdHeader readPcdHeader(const std::string& path) {
   const std::size_t expect = h.points * h.pointStep();
   if (h.data == "binary") {
     if (body < expect)
-      throw IoError(path, "truncated: binary data holds " + std::to_string(body) + " bytes, the "
-                              "header announces " + std::to_string(expect) + " (" +
-                              std::to_string(h.points) + " points)");
+      throw IoError(path, "truncated: binary data holds " + std::to_string(body) +
+                              " bytes, the "
+                              "header announces " +
+                              std::to_string(expect) + " (" + std::to_string(h.points) +
+                              " points)");
   } else if (h.data == "binary_compressed") {
     if (h.points > 0) {
       std::uint32_t sz[2] = {0, 0};
@@ -176,8 +180,8 @@ PcdHeader readPcdHeader(const std::string& path) {
         throw IoError(path, "corrupt: compressed block unpacks to " + std::to_string(sz[1]) +
                                 " bytes, the header announces " + std::to_string(expect));
       if (body - 8 < sz[0])
-        throw IoError(path, "truncated: compressed block has " + std::to_string(body - 8) +
-                                " of " + std::to_string(sz[0]) + " bytes");
+        throw IoError(path, "truncated: compressed block has " + std::to_string(body - 8) + " of " +
+                                std::to_string(sz[0]) + " bytes");
       if (sz[0] == 0) throw IoError(path, "corrupt: empty compressed block");
     }
   }
@@ -218,14 +222,37 @@ const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& b, const std::str
 //! Reads element 0 of an integer/float field as uint32.
 std::uint32_t readLabel(const std::uint8_t* p, const pcl::PCLPointField& f) {
   switch (f.datatype) {
-    case pcl::PCLPointField::UINT8: return p[0];
-    case pcl::PCLPointField::INT8: return static_cast<std::uint32_t>(static_cast<std::int8_t>(p[0]));
-    case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, p, 2); return static_cast<std::uint32_t>(v); }
-    case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, p, 4); return static_cast<std::uint32_t>(v); }
-    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return static_cast<std::uint32_t>(v); }
-    default: return 0;
+    case pcl::PCLPointField::UINT8:
+      return p[0];
+    case pcl::PCLPointField::INT8:
+      return static_cast<std::uint32_t>(static_cast<std::int8_t>(p[0]));
+    case pcl::PCLPointField::UINT16: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::INT16: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return static_cast<std::uint32_t>(v);
+    }
+    case pcl::PCLPointField::UINT32: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::INT32: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return static_cast<std::uint32_t>(v);
+    }
+    case pcl::PCLPointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return static_cast<std::uint32_t>(v);
+    }
+    default:
+      return 0;
   }
 }
 

@@ -39,9 +39,9 @@ RgbdFrame fromOrganizedCloud(const CloudXYZRGBA& cloud, const PinholeCamera& cam
   if (cloud.height <= 1) throw DataError("cloud is not organized (height 1)");
   if (static_cast<int>(cloud.width) != camera.width() ||
       static_cast<int>(cloud.height) != camera.height())
-    throw DataError("cloud is " + std::to_string(cloud.width) + "x" +
-                    std::to_string(cloud.height) + " but the camera is " +
-                    std::to_string(camera.width()) + "x" + std::to_string(camera.height()));
+    throw DataError("cloud is " + std::to_string(cloud.width) + "x" + std::to_string(cloud.height) +
+                    " but the camera is " + std::to_string(camera.width()) + "x" +
+                    std::to_string(camera.height()));
   RgbdFrame f;
   f.camera = camera;
   f.color.create(cloud.height, cloud.width, CV_8UC3);

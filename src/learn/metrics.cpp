@@ -83,8 +83,9 @@ Json ConfusionMatrix::toJson(const std::vector<std::string>& names) const {
   Json acc = Json::object();
   const auto pc = perClassAccuracy();
   for (int i = 0; i < classes(); ++i)
-    acc[names[static_cast<std::size_t>(i)]] =
-        std::isnan(pc[static_cast<std::size_t>(i)]) ? Json(nullptr) : Json(pc[static_cast<std::size_t>(i)]);
+    acc[names[static_cast<std::size_t>(i)]] = std::isnan(pc[static_cast<std::size_t>(i)])
+                                                  ? Json(nullptr)
+                                                  : Json(pc[static_cast<std::size_t>(i)]);
   j["per_class_accuracy"] = acc;
   const double na = normalizedAccuracy();
   j["normalized_accuracy"] = std::isnan(na) ? Json(nullptr) : Json(na);
@@ -130,7 +131,8 @@ RocCurve rocCurve(const std::vector<double>& scores, const std::vector<bool>& po
   if (P == 0 || N == 0) throw DataError("rocCurve: needs both positive and negative samples");
   std::vector<std::size_t> order(scores.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scores[a] > scores[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return scores[a] > scores[b]; });
   RocCurve roc;
   roc.points.push_back({std::numeric_limits<double>::infinity(), 0.0, 0.0});
   double tp = 0, fp = 0;
@@ -144,8 +146,8 @@ RocCurve rocCurve(const std::vector<double>& scores, const std::vector<bool>& po
     roc.points.push_back({s, fp / N, tp / P});
   }
   for (std::size_t i = 1; i < roc.points.size(); ++i)
-    roc.auc += (roc.points[i].fpr - roc.points[i - 1].fpr) *
-               0.5 * (roc.points[i].tpr + roc.points[i - 1].tpr);
+    roc.auc += (roc.points[i].fpr - roc.points[i - 1].fpr) * 0.5 *
+               (roc.points[i].tpr + roc.points[i - 1].tpr);
   roc.eer = equalErrorRate(roc.points);
   return roc;
 }
@@ -221,7 +223,8 @@ Mmd maximumMeanDiscrepancy(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, i
   Eigen::MatrixXd pooled(nx + ny, x.cols());
   pooled << x, y;
   for (Eigen::Index i = 0; i < pooled.rows(); ++i)
-    for (Eigen::Index j = i + 1; j < pooled.rows(); ++j) d.push_back(std::sqrt(sq(pooled, i, pooled, j)));
+    for (Eigen::Index j = i + 1; j < pooled.rows(); ++j)
+      d.push_back(std::sqrt(sq(pooled, i, pooled, j)));
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
   Mmd r;
   r.sigma = std::max(1e-12, d[d.size() / 2]);

@@ -1,11 +1,10 @@
 #include "mop/learn/mlp.hpp"
 
-#include <opencv2/core.hpp>
-#include <opencv2/ml.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/ml.hpp>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -51,7 +50,8 @@ struct Mlp::Impl {
 
   void forward(const float* x, float* out) const {
     Eigen::VectorXd a(in_scale.size());
-    for (Eigen::Index j = 0; j < a.size(); ++j) a(j) = static_cast<double>(x[j]) * in_scale(j) + in_shift(j);
+    for (Eigen::Index j = 0; j < a.size(); ++j)
+      a(j) = static_cast<double>(x[j]) * in_scale(j) + in_shift(j);
     for (const auto& w : layers) {
       const Eigen::Index n = w.rows() - 1;
       Eigen::VectorXd u = w.topRows(n).transpose() * a + w.row(n).transpose();
@@ -61,7 +61,8 @@ struct Mlp::Impl {
       }
       a = std::move(u);
     }
-    for (Eigen::Index j = 0; j < a.size(); ++j) out[j] = static_cast<float>(a(j) * out_scale(j) + out_shift(j));
+    for (Eigen::Index j = 0; j < a.size(); ++j)
+      out[j] = static_cast<float>(a(j) * out_scale(j) + out_shift(j));
   }
 };
 
@@ -129,13 +130,15 @@ int rpropChunk(const std::vector<int>& layers) {
 //! repeated round(larger / smaller) times, the others once.
 std::vector<int> replicatedRows(const FeatureMatrix& y) {
   std::vector<int> pos, neg;
-  for (Eigen::Index i = 0; i < y.rows(); ++i) (y(i, 0) > 0 ? pos : neg).push_back(static_cast<int>(i));
+  for (Eigen::Index i = 0; i < y.rows(); ++i)
+    (y(i, 0) > 0 ? pos : neg).push_back(static_cast<int>(i));
   const bool pos_small = pos.size() < neg.size();
   const auto& small = pos_small ? pos : neg;
   const auto& large = pos_small ? neg : pos;
-  const int k = small.empty() ? 1
-                              : std::max(1, static_cast<int>(std::lround(static_cast<double>(large.size()) /
-                                                                         static_cast<double>(small.size()))));
+  const int k = small.empty()
+                    ? 1
+                    : std::max(1, static_cast<int>(std::lround(static_cast<double>(large.size()) /
+                                                               static_cast<double>(small.size()))));
   std::vector<int> rows(large);
   for (int r = 0; r < k; ++r) rows.insert(rows.end(), small.begin(), small.end());
   std::sort(rows.begin(), rows.end());
@@ -224,7 +227,8 @@ void Mlp::save(ArchiveWriter& w) const {
     return;
   }
   cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  fs << "ann_mlp" << "{";
+  fs << "ann_mlp"
+     << "{";
   impl_->net->write(fs);
   fs << "}";
   w.str(fs.releaseAndGetString());
@@ -269,7 +273,8 @@ MlpSelection selectMlpStructure(const FeatureMatrix& x, const FeatureMatrix& y,
   if (x.rows() != y.rows() || x.rows() == 0)
     throw DataError("selectMlpStructure: empty or mismatched training data");
   std::vector<int> labels(static_cast<std::size_t>(y.rows()));
-  for (Eigen::Index i = 0; i < y.rows(); ++i) labels[static_cast<std::size_t>(i)] = y(i, 0) > 0 ? 1 : 0;
+  for (Eigen::Index i = 0; i < y.rows(); ++i)
+    labels[static_cast<std::size_t>(i)] = y(i, 0) > 0 ? 1 : 0;
   const std::vector<int> f = groups.empty() ? stratifiedKFold(labels, folds, seed)
                                             : stratifiedGroupKFold(labels, groups, folds, seed);
   const cv::Mat w = balancedWeights(y);
@@ -288,7 +293,8 @@ MlpSelection selectMlpStructure(const FeatureMatrix& x, const FeatureMatrix& y,
       const FeatureMatrix yt = selectRows(y, test);
       const FeatureMatrix pred = m.predict(selectRows(x, test));
       for (Eigen::Index i = 0; i < yt.rows(); ++i) {
-        const double wi = base.balance_classes ? w.at<float>(test[static_cast<std::size_t>(i)]) : 1.0;
+        const double wi =
+            base.balance_classes ? w.at<float>(test[static_cast<std::size_t>(i)]) : 1.0;
         err += wi * static_cast<double>((pred.row(i) - yt.row(i)).squaredNorm()) /
                static_cast<double>(yt.cols());
         wsum += wi;
@@ -304,7 +310,8 @@ MlpSelection selectMlpStructure(const FeatureMatrix& x, const FeatureMatrix& y,
   std::size_t best = 0;
   for (std::size_t c = 1; c < candidates.size(); ++c) {
     const double d = sel.cv_error[c] - sel.cv_error[best];
-    if (d < -1e-12 || (std::abs(d) <= 1e-12 && size(candidates[c]) < size(candidates[best]))) best = c;
+    if (d < -1e-12 || (std::abs(d) <= 1e-12 && size(candidates[c]) < size(candidates[best])))
+      best = c;
   }
   sel.hidden = candidates[best];
   return sel;

@@ -24,8 +24,10 @@ namespace fs = std::filesystem;
 void ReportOptions::validate() const {
   requireField(!python.empty(), "ReportOptions.python", "\"\"", "must name an interpreter");
   requireField(dpi >= 30 && dpi <= 600, "ReportOptions.dpi", dpi, "must be in [30, 600]");
-  requireField(max_depth >= 0 && max_depth <= 4, "ReportOptions.max_depth", max_depth, "must be in [0, 4]");
-  requireField(max_mosaic_images >= 1, "ReportOptions.max_mosaic_images", max_mosaic_images, "must be >= 1");
+  requireField(max_depth >= 0 && max_depth <= 4, "ReportOptions.max_depth", max_depth,
+               "must be in [0, 4]");
+  requireField(max_mosaic_images >= 1, "ReportOptions.max_mosaic_images", max_mosaic_images,
+               "must be >= 1");
 }
 
 namespace detail {
@@ -42,7 +44,8 @@ Json Folder::json(const std::string& name) {
 double number(const Json& obj, const std::string& key, const std::string& where) {
   if (!obj.is_object() || !obj.contains(key)) throw IoError(where, "missing field '" + key + "'");
   const Json& v = obj.at(key);
-  if (!v.is_number()) throw IoError(where, "field '" + key + "': expected a number, got " + v.dump());
+  if (!v.is_number())
+    throw IoError(where, "field '" + key + "': expected a number, got " + v.dump());
   return v.get<double>();
 }
 
@@ -66,16 +69,19 @@ const Json& array(const Json& obj, const std::string& key, const std::string& wh
 std::vector<double> numbers(const Json& obj, const std::string& key, const std::string& where) {
   std::vector<double> out;
   for (const auto& v : array(obj, key, where)) {
-    if (!v.is_number()) throw IoError(where, "field '" + key + "': expected numbers, got " + v.dump());
+    if (!v.is_number())
+      throw IoError(where, "field '" + key + "': expected numbers, got " + v.dump());
     out.push_back(v.get<double>());
   }
   return out;
 }
 
-std::vector<std::string> strings(const Json& obj, const std::string& key, const std::string& where) {
+std::vector<std::string> strings(const Json& obj, const std::string& key,
+                                 const std::string& where) {
   std::vector<std::string> out;
   for (const auto& v : array(obj, key, where)) {
-    if (!v.is_string()) throw IoError(where, "field '" + key + "': expected strings, got " + v.dump());
+    if (!v.is_string())
+      throw IoError(where, "field '" + key + "': expected strings, got " + v.dump());
     out.push_back(v.get<std::string>());
   }
   return out;
@@ -89,11 +95,13 @@ std::vector<std::vector<double>> countMatrix(const Json& rows, std::size_t n, st
   std::vector<std::vector<double>> m;
   for (std::size_t i = 0; i < n; ++i) {
     if (!rows[i].is_array() || rows[i].size() != cols)
-      throw IoError(where, "row " + std::to_string(i) + ": expected " + std::to_string(cols) + " counts");
+      throw IoError(where,
+                    "row " + std::to_string(i) + ": expected " + std::to_string(cols) + " counts");
     std::vector<double> r;
     for (const auto& v : rows[i]) {
       if (!v.is_number() || v.get<double>() < 0)
-        throw IoError(where, "row " + std::to_string(i) + ": expected non-negative counts, got " + v.dump());
+        throw IoError(
+            where, "row " + std::to_string(i) + ": expected non-negative counts, got " + v.dump());
       r.push_back(v.get<double>());
     }
     m.push_back(r);
@@ -108,7 +116,9 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-std::string percent(double fraction, int digits) { return std::isnan(fraction) ? "–" : fixed(100 * fraction, digits); }
+std::string percent(double fraction, int digits) {
+  return std::isnan(fraction) ? "–" : fixed(100 * fraction, digits);
+}
 
 std::string percentPm(double mean, double sd) {
   if (std::isnan(mean)) return "–";
@@ -153,15 +163,15 @@ Json linesPanel(const std::string& title, const std::string& xlabel, const std::
     if (!s.linestyle.empty()) j["linestyle"] = s.linestyle;
     ss.push_back(j);
   }
-  Json p = {{"type", "lines"}, {"title", title}, {"xlabel", xlabel}, {"ylabel", ylabel},
-            {"series", ss},   {"legend", legend}};
+  Json p = {{"type", "lines"},  {"title", title}, {"xlabel", xlabel},
+            {"ylabel", ylabel}, {"series", ss},   {"legend", legend}};
   if (ylim) p["ylim"] = {ylim->first, ylim->second};
   return p;
 }
 
 Json confusionPanel(const std::string& title, const std::vector<std::vector<double>>& counts,
-                    const std::vector<std::string>& row_labels, const std::vector<std::string>& col_labels,
-                    bool annotate, bool colorbar) {
+                    const std::vector<std::string>& row_labels,
+                    const std::vector<std::string>& col_labels, bool annotate, bool colorbar) {
   Json values = Json::array(), text = Json::array();
   for (const auto& r : counts) {
     double sum = 0;
@@ -175,8 +185,9 @@ Json confusionPanel(const std::string& title, const std::vector<std::vector<doub
     values.push_back(vr);
     text.push_back(tr);
   }
-  Json p = {{"type", "matrix"}, {"title", title}, {"values", values}, {"row_labels", row_labels},
-            {"col_labels", col_labels}, {"vmin", 0.0}, {"vmax", 1.0}};
+  Json p = {
+      {"type", "matrix"},         {"title", title}, {"values", values}, {"row_labels", row_labels},
+      {"col_labels", col_labels}, {"vmin", 0.0},    {"vmax", 1.0}};
   if (annotate) {
     p["text"] = text;
     p["text_size"] = row_labels.size() > 16 ? 5 : (row_labels.size() <= 6 ? 10 : 7);
@@ -186,22 +197,28 @@ Json confusionPanel(const std::string& title, const std::vector<std::vector<doub
   return p;
 }
 
-Json barsPanel(const std::string& title, const std::string& ylabel, const std::vector<std::string>& categories,
+Json barsPanel(const std::string& title, const std::string& ylabel,
+               const std::vector<std::string>& categories,
                const std::vector<std::pair<std::string, std::vector<double>>>& groups,
-               const std::vector<std::vector<double>>& errors, std::optional<std::pair<double, double>> ylim) {
+               const std::vector<std::vector<double>>& errors,
+               std::optional<std::pair<double, double>> ylim) {
   Json gs = Json::array();
   for (std::size_t i = 0; i < groups.size(); ++i) {
     Json g = {{"label", groups[i].first}, {"values", vec(groups[i].second)}};
     if (i < errors.size() && !errors[i].empty()) g["errors"] = vec(errors[i]);
     gs.push_back(g);
   }
-  Json p = {{"type", "bars"}, {"title", title}, {"ylabel", ylabel}, {"categories", categories}, {"groups", gs}};
+  Json p = {{"type", "bars"},
+            {"title", title},
+            {"ylabel", ylabel},
+            {"categories", categories},
+            {"groups", gs}};
   if (ylim) p["ylim"] = {ylim->first, ylim->second};
   return p;
 }
 
-Json figureSpec(const std::vector<Json>& panels, int rows, int cols, double width_in, double height_in,
-                const std::string& title) {
+Json figureSpec(const std::vector<Json>& panels, int rows, int cols, double width_in,
+                double height_in, const std::string& title) {
   Json f = {{"panels", panels}, {"grid", {rows, cols}}, {"size", {width_in, height_in}}};
   if (!title.empty()) f["title"] = title;
   return f;
@@ -252,25 +269,55 @@ using detail::Folder;
 // The thesis's evaluation figures and tables, and the command whose output shows them.
 std::vector<ThesisItem> thesisItems() {
   return {
-      {"Table 3", "classification performance per descriptor and mode", "mop experiment categorization", {}},
+      {"Table 3",
+       "classification performance per descriptor and mode",
+       "mop experiment categorization",
+       {}},
       {"Table 4", "results by class", "mop experiment categorization", {}},
       {"Fig. 16", "ROC curves 2D, 3D, combined", "mop experiment categorization", {}},
-      {"Fig. 17", "confusion matrices of the single descriptors (SVM outputs)", "mop experiment categorization", {}},
+      {"Fig. 17",
+       "confusion matrices of the single descriptors (SVM outputs)",
+       "mop experiment categorization",
+       {}},
       {"Fig. 18", "confusion matrices combined / 3D / 2D", "mop experiment categorization", {}},
-      {"Fig. 19", "accuracy vs training objects per class", "mop experiment categorization (learning curves)", {}},
-      {"Fig. 20", "accuracy vs training views per object", "mop experiment categorization (learning curves)", {}},
-      {"Fig. 21", "views curve of two symmetrical classes (cups, bottles)", "mop experiment categorization (learning curves)", {}},
-      {"Fig. 22", "views curve of two asymmetrical classes (binders, drink cartons)", "mop experiment categorization (learning curves)", {}},
-      {"Fig. 23", "recognised object classes in table-top scenes", "mop scene CLOUD --model MODEL --out DIR", {}},
+      {"Fig. 19",
+       "accuracy vs training objects per class",
+       "mop experiment categorization (learning curves)",
+       {}},
+      {"Fig. 20",
+       "accuracy vs training views per object",
+       "mop experiment categorization (learning curves)",
+       {}},
+      {"Fig. 21",
+       "views curve of two symmetrical classes (cups, bottles)",
+       "mop experiment categorization (learning curves)",
+       {}},
+      {"Fig. 22",
+       "views curve of two asymmetrical classes (binders, drink cartons)",
+       "mop experiment categorization (learning curves)",
+       {}},
+      {"Fig. 23",
+       "recognised object classes in table-top scenes",
+       "mop scene CLOUD --model MODEL --out DIR",
+       {}},
       {"Fig. 26", "in-hand segmentation examples", "mop experiment segmentation", {}},
       {"Fig. 32", "VTM confusion matrix, learned grasp", "mop experiment vtm", {}},
       {"Fig. 33", "VTM confusion matrix, object rotated by 30°", "mop experiment vtm", {}},
       {"Fig. 34", "VTM accuracy vs object rotation", "mop experiment vtm --offsets ...", {}},
-      {"Fig. 41", "a recognition trial: eye view, planner utility on the view sphere, object probabilities", "mop active recognize MEMORY --object NAME --viz DIR", {}},
+      {"Fig. 41",
+       "a recognition trial: eye view, planner utility on the view sphere, object probabilities",
+       "mop active recognize MEMORY --object NAME --viz DIR",
+       {}},
       {"Fig. 43", "iteration accuracy of the recognition conditions", "mop experiment active", {}},
       {"Fig. 44", "iteration entropy of the recognition conditions", "mop experiment active", {}},
-      {"Fig. 45", "accuracy after the last iteration vs grasp rotation", "mop experiment rotation", {}},
-      {"Fig. 47", "recognition accuracy on the iCub's object sets", "mop experiment active --world sim --set office8|teaboxes|cups-dots", {}},
+      {"Fig. 45",
+       "accuracy after the last iteration vs grasp rotation",
+       "mop experiment rotation",
+       {}},
+      {"Fig. 47",
+       "recognition accuracy on the iCub's object sets",
+       "mop experiment active --world sim --set office8|teaboxes|cups-dots",
+       {}},
       {"Fig. 48", "accuracy per object after the last iteration", "mop experiment active", {}},
       {"Fig. 49", "viewpoints visited during recognition trials", "mop experiment active", {}},
   };
@@ -287,7 +334,8 @@ bool isReportDir(const fs::path& d) {
   }
 }
 
-void listFolders(const fs::path& root, const fs::path& d, int depth, int max_depth, std::vector<fs::path>& out) {
+void listFolders(const fs::path& root, const fs::path& d, int depth, int max_depth,
+                 std::vector<fs::path>& out) {
   out.push_back(d);
   if (depth >= max_depth) return;
   std::vector<fs::path> subs;
@@ -305,7 +353,8 @@ void listFolders(const fs::path& root, const fs::path& d, int depth, int max_dep
 
 std::string sanitize(const std::string& s) {
   std::string out;
-  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  for (char c : s)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
   return out;
 }
 
@@ -319,9 +368,11 @@ Report collectReport(const std::string& dir, const ReportOptions& options) {
   listFolders(root, root, 0, options.max_depth, folders);
   Report r;
   r.input_dir = root.string();
-  std::vector<std::string> known_json = {"categorization.json", "summary.json", "active.json", "rotation.json",
-                                         "vtm.json", "segmentation_inhand.json", "confusion.json", "roc.json",
-                                         "curve_train_objects.json", "curve_train_views.json"};
+  std::vector<std::string> known_json = {
+      "categorization.json",   "summary.json", "active.json",
+      "rotation.json",         "vtm.json",     "segmentation_inhand.json",
+      "confusion.json",        "roc.json",     "curve_train_objects.json",
+      "curve_train_views.json"};
   for (const auto& d : folders) {
     Folder f;
     f.abs = d.string();
@@ -332,8 +383,8 @@ Report collectReport(const std::string& dir, const ReportOptions& options) {
       if (e.is_regular_file(ec)) f.files.insert(e.path().filename().string());
     }
     std::vector<Section> found;
-    for (auto reader : {detail::readCategorization, detail::readActive, detail::readRotation, detail::readVtm,
-                        detail::readSegmentation})
+    for (auto reader : {detail::readCategorization, detail::readActive, detail::readRotation,
+                        detail::readVtm, detail::readSegmentation})
       if (auto s = reader(f)) found.push_back(std::move(*s));
     if (auto s = detail::readScenes(f, options.max_mosaic_images)) found.push_back(std::move(*s));
     if (auto s = detail::readTrial(f, options.max_mosaic_images)) found.push_back(std::move(*s));
@@ -359,18 +410,21 @@ Report collectReport(const std::string& dir, const ReportOptions& options) {
     for (const auto& n : f.files)
       if (!f.used.count(n)) unused.push_back(n);
     if (!unused.empty() && (!found.empty() || f.rel == "."))
-      r.skipped.push_back(f.rel + ": not used by the report (not an experiment output the report reads): " +
+      r.skipped.push_back(f.rel +
+                          ": not used by the report (not an experiment output the report reads): " +
                           detail::jsonScalar(Json(unused)));
     else if (!unused.empty())
-      r.skipped.push_back(f.rel + ": no recognised experiment output; files: " + detail::jsonScalar(Json(unused)));
+      r.skipped.push_back(
+          f.rel + ": no recognised experiment output; files: " + detail::jsonScalar(Json(unused)));
   }
   if (r.sections.empty())
-    throw DataError(root.string() + ": no experiment output found (looked in it and " +
-                    std::to_string(options.max_depth) +
-                    " level(s) of subfolders for categorization.json / summary.json (mop experiment "
-                    "categorization), active.json, rotation.json, vtm.json, segmentation_inhand.json, "
-                    "mop eval-seg --json files, mop scene --out files and mop active recognize --viz "
-                    "folders)");
+    throw DataError(
+        root.string() + ": no experiment output found (looked in it and " +
+        std::to_string(options.max_depth) +
+        " level(s) of subfolders for categorization.json / summary.json (mop experiment "
+        "categorization), active.json, rotation.json, vtm.json, segmentation_inhand.json, "
+        "mop eval-seg --json files, mop scene --out files and mop active recognize --viz "
+        "folders)");
   // Unique ids: outputs of the same kind in several folders get the folder name appended.
   std::set<std::string> ids;
   auto unique = [&ids](std::string& id, const std::string& dir) {
@@ -397,7 +451,8 @@ Report collectReport(const std::string& dir, const ReportOptions& options) {
         std::size_t pos = 0;
         while (pos < rest.size()) {
           const std::size_t comma = rest.find(',', pos);
-          std::string tok = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+          std::string tok =
+              rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
           tok.erase(0, tok.find_first_not_of(' '));
           if (tok == num) return true;
           if (comma == std::string::npos) break;
@@ -419,20 +474,37 @@ Json Report::toJson() const {
   for (const auto& s : sections) {
     Json figs = Json::array(), tabs = Json::array();
     for (const auto& f : s.figures)
-      figs.push_back({{"id", f.id}, {"title", f.title}, {"thesis", f.thesis}, {"png", "figures/" + f.id + ".png"},
+      figs.push_back({{"id", f.id},
+                      {"title", f.title},
+                      {"thesis", f.thesis},
+                      {"png", "figures/" + f.id + ".png"},
                       {"data", f.spec.is_null() ? Json(nullptr) : Json("data/" + f.id + ".json")},
-                      {"sources", f.sources}, {"command", f.command}});
+                      {"sources", f.sources},
+                      {"command", f.command}});
     for (const auto& t : s.tables)
-      tabs.push_back({{"id", t.id}, {"title", t.title}, {"thesis", t.thesis}, {"sources", t.sources},
-                      {"command", t.command}, {"header", t.header}, {"rows", t.rows}});
-    secs.push_back({{"experiment", s.experiment}, {"dir", s.dir}, {"title", s.title}, {"provenance", s.provenance},
-                    {"figures", figs}, {"tables", tabs}, {"skipped", s.skipped}});
+      tabs.push_back({{"id", t.id},
+                      {"title", t.title},
+                      {"thesis", t.thesis},
+                      {"sources", t.sources},
+                      {"command", t.command},
+                      {"header", t.header},
+                      {"rows", t.rows}});
+    secs.push_back({{"experiment", s.experiment},
+                    {"dir", s.dir},
+                    {"title", s.title},
+                    {"provenance", s.provenance},
+                    {"figures", figs},
+                    {"tables", tabs},
+                    {"skipped", s.skipped}});
   }
   j["sections"] = secs;
   j["skipped"] = skipped;
   Json cov = Json::array();
   for (const auto& c : coverage)
-    cov.push_back({{"ref", c.ref}, {"description", c.description}, {"command", c.command}, {"shown_by", c.shown_by}});
+    cov.push_back({{"ref", c.ref},
+                   {"description", c.description},
+                   {"command", c.command},
+                   {"shown_by", c.shown_by}});
   j["thesis_coverage"] = cov;
   return j;
 }
@@ -448,14 +520,17 @@ std::string uniqueSuffix() {
 void checkReplaceable(const fs::path& out) {
   std::error_code ec;
   if (!fs::exists(out, ec)) return;
-  if (!fs::is_directory(out, ec)) throw IoError(out.string(), "exists and is not a directory; not overwritten");
+  if (!fs::is_directory(out, ec))
+    throw IoError(out.string(), "exists and is not a directory; not overwritten");
   if (fs::is_empty(out, ec) || isReportDir(out)) return;
-  throw IoError(out.string(), "exists and is not a mop report directory (no report.json); not overwritten");
+  throw IoError(out.string(),
+                "exists and is not a mop report directory (no report.json); not overwritten");
 }
 
 }  // namespace
 
-Report writeReport(const std::string& dir, const std::string& out_dir, const ReportOptions& options) {
+Report writeReport(const std::string& dir, const std::string& out_dir,
+                   const ReportOptions& options) {
   options.validate();
   const fs::path out = fs::absolute(out_dir).lexically_normal();
   checkReplaceable(out);
@@ -474,17 +549,26 @@ Report writeReport(const std::string& dir, const std::string& out_dir, const Rep
           Json fj = f.spec;
           fj["file"] = png;
           writeJsonFile((tmp / "data" / (f.id + ".json")).string(),
-                        {{"format", "mop-report-figure"}, {"version", 1}, {"id", f.id}, {"title", f.title},
-                         {"thesis", f.thesis}, {"sources", f.sources}, {"command", f.command}, {"figure", fj}});
+                        {{"format", "mop-report-figure"},
+                         {"version", 1},
+                         {"id", f.id},
+                         {"title", f.title},
+                         {"thesis", f.thesis},
+                         {"sources", f.sources},
+                         {"command", f.command},
+                         {"figure", fj}});
           spec["figures"].push_back(fj);
         } else {
-          if (f.image.empty()) throw DataError("report figure " + f.id + ": neither a plot nor an image");
+          if (f.image.empty())
+            throw DataError("report figure " + f.id + ": neither a plot nor an image");
           std::vector<uchar> bytes;
-          if (!cv::imencode(".png", f.image, bytes)) throw IoError((tmp / png).string(), "could not encode PNG");
+          if (!cv::imencode(".png", f.image, bytes))
+            throw IoError((tmp / png).string(), "could not encode PNG");
           writeTextAtomic((tmp / png).string(), std::string(bytes.begin(), bytes.end()));
         }
       }
-    if (!spec["figures"].empty()) plotWithMatplotlib(spec, (tmp / "data").string(), tmp.string(), options.python);
+    if (!spec["figures"].empty())
+      plotWithMatplotlib(spec, (tmp / "data").string(), tmp.string(), options.python);
     writeJsonFile((tmp / "report.json").string(), r.toJson());
     writeTextAtomic((tmp / "report.html").string(), renderHtml(r));
     // Into place: a previous report is moved aside first and removed afterwards.

@@ -13,13 +13,15 @@ namespace mop::report::detail {
 
 //! One folder being examined.
 struct Folder {
-  std::string abs;                //!< absolute path
-  std::string rel;                //!< relative to the report's input DIR ("." = DIR)
-  std::set<std::string> files;    //!< names of the regular files in it
-  std::set<std::string> used;     //!< names a reader consumed (or accounted for)
+  std::string abs;              //!< absolute path
+  std::string rel;              //!< relative to the report's input DIR ("." = DIR)
+  std::set<std::string> files;  //!< names of the regular files in it
+  std::set<std::string> used;   //!< names a reader consumed (or accounted for)
   bool has(const std::string& name) const { return files.count(name) > 0; }
   std::string path(const std::string& name) const { return abs + "/" + name; }
-  std::string relPath(const std::string& name) const { return rel == "." ? name : rel + "/" + name; }
+  std::string relPath(const std::string& name) const {
+    return rel == "." ? name : rel + "/" + name;
+  }
   //! The folder's name for titles and messages (DIR's own name for ".").
   std::string display() const;
   //! Reads a JSON file of this folder (IoError names it) and marks it used.
@@ -62,10 +64,10 @@ Figure imageFigure(std::string id, std::string title, std::string thesis, std::s
                    std::vector<std::string> sources, std::string command, cv::Mat image);
 
 // ---- formatting ----
-std::string fixed(double v, int digits);          //!< "–" for NaN
+std::string fixed(double v, int digits);               //!< "–" for NaN
 std::string percent(double fraction, int digits = 1);  //!< 0.521 → "52.1"; "–" for NaN
-std::string percentPm(double mean, double sd);    //!< "52.1 ± 10.7"
-std::string jsonScalar(const Json& j);            //!< short text of a recorded option
+std::string percentPm(double mean, double sd);         //!< "52.1 ± 10.7"
+std::string jsonScalar(const Json& j);                 //!< short text of a recorded option
 
 // ---- figure specifications (plot.py panels) ----
 struct Series {
@@ -75,7 +77,8 @@ struct Series {
   std::string color, marker, linestyle;
 };
 Json linesPanel(const std::string& title, const std::string& xlabel, const std::string& ylabel,
-                const std::vector<Series>& series, std::optional<std::pair<double, double>> ylim = {},
+                const std::vector<Series>& series,
+                std::optional<std::pair<double, double>> ylim = {},
                 const std::string& legend = "best");
 //! Row-normalised confusion matrix panel from counts (rows: true class); cells show the
 //! row percentage when `annotate`.

@@ -21,8 +21,10 @@ struct ThesisDescriptor {
   const char* thesis_name;
   double thesis_single;
 };
-const std::vector<ThesisDescriptor> k2d = {
-    {"surf", "SURF", 42.4}, {"phog", "PHOG", 69.9}, {"selfsim", "Self-Similarity", 41.7}, {"color", "Color", 26.6}};
+const std::vector<ThesisDescriptor> k2d = {{"surf", "SURF", 42.4},
+                                           {"phog", "PHOG", 69.9},
+                                           {"selfsim", "Self-Similarity", 41.7},
+                                           {"color", "Color", 26.6}};
 const std::vector<ThesisDescriptor> k3d = {{"d2", "Shape Distributions", 25.4},
                                            {"shape_index", "Shape Index", 34.6},
                                            {"sc3d", "Shape Context 3D", 55.2},
@@ -32,13 +34,13 @@ const std::map<std::string, std::pair<double, double>> kThesisModes = {
     {"2d", {66.6, 12.0}}, {"3d", {74.6, 8.7}}, {"2d+3d", {82.8, 6.2}}};
 // Table 4 (2D only, 3D only, combined [%]) under mop's class names.
 const std::map<std::string, std::vector<double>> kThesisTable4 = {
-    {"binders", {81.9, 92.5, 94.2}},      {"books", {60.9, 90.4, 89.1}},
-    {"bottles", {36.9, 73.9, 80.8}},      {"cans", {52.2, 84.7, 62.5}},
-    {"coffee_pots", {72.8, 68.3, 80.6}},  {"cups", {76.0, 77.5, 94.6}},
-    {"plates", {98.1, 93.9, 97.5}},       {"dish_liquids", {44.8, 47.4, 62.2}},
-    {"mice", {88.9, 100.0, 98.3}},        {"pens", {54.2, 68.2, 75.3}},
-    {"scissors", {80.0, 53.3, 70.0}},     {"screens", {78.9, 84.4, 92.2}},
-    {"silverware", {75.6, 63.0, 80.8}},   {"drink_cartons", {12.2, 55.6, 81.9}}};
+    {"binders", {81.9, 92.5, 94.2}},     {"books", {60.9, 90.4, 89.1}},
+    {"bottles", {36.9, 73.9, 80.8}},     {"cans", {52.2, 84.7, 62.5}},
+    {"coffee_pots", {72.8, 68.3, 80.6}}, {"cups", {76.0, 77.5, 94.6}},
+    {"plates", {98.1, 93.9, 97.5}},      {"dish_liquids", {44.8, 47.4, 62.2}},
+    {"mice", {88.9, 100.0, 98.3}},       {"pens", {54.2, 68.2, 75.3}},
+    {"scissors", {80.0, 53.3, 70.0}},    {"screens", {78.9, 84.4, 92.2}},
+    {"silverware", {75.6, 63.0, 80.8}},  {"drink_cartons", {12.2, 55.6, 81.9}}};
 
 const std::vector<std::string> kModeOrder = {"2d", "3d", "2d+3d"};
 
@@ -87,8 +89,8 @@ Table table3(const Json& res, const std::string& where, const std::string& sourc
       "Accuracy normalised by class size (mean per-class recall), mean ± std over the random "
       "object-wise splits, in %; EER of the pooled one-vs-rest ROC (Fig. 16). 'Thesis' columns: "
       "the dissertation's MPI-IPA values (Table 3; EERs from sec. 2.6.2).";
-  t.header = {"modality", "descriptor", "single [%]", "combined [%]", "EER [%]",
-              "thesis single [%]", "thesis combined [%]", "thesis EER [%]"};
+  t.header = {"modality", "descriptor",        "single [%]",          "combined [%]",
+              "EER [%]",  "thesis single [%]", "thesis combined [%]", "thesis EER [%]"};
   const Json& modes = object(res, "modes", where);
   const Json& descs = object(res, "descriptors", where);
   std::set<std::string> listed;
@@ -100,7 +102,8 @@ Table table3(const Json& res, const std::string& where, const std::string& sourc
       if (!descs.contains(d.name)) continue;
       listed.insert(d.name);
       const Acc a = accOf(descs.at(d.name), where + ": descriptors." + d.name);
-      rows.push_back({first ? modality : "", d.name, percentPm(a.mean, a.sd), "", "", fixed(d.thesis_single, 1), "", ""});
+      rows.push_back({first ? modality : "", d.name, percentPm(a.mean, a.sd), "", "",
+                      fixed(d.thesis_single, 1), "", ""});
       first = false;
     }
     if (modes.contains(mode)) {
@@ -118,7 +121,8 @@ Table table3(const Json& res, const std::string& where, const std::string& sourc
   block("3D", k3d, "3d");
   if (modes.contains("2d+3d")) {
     const Acc a = accOf(modes.at("2d+3d"), where + ": modes.2d+3d");
-    t.rows.push_back({"2D+3D", "all", "", percentPm(a.mean, a.sd), percent(a.eer), "", "82.8", "6.2"});
+    t.rows.push_back(
+        {"2D+3D", "all", "", percentPm(a.mean, a.sd), percent(a.eer), "", "82.8", "6.2"});
   }
   for (const auto& [d, v] : descs.items()) {
     if (listed.count(d)) continue;
@@ -153,30 +157,35 @@ Figure table3Bars(const Json& res, const std::string& where, const std::string& 
   };
   for (const auto* known : {&k2d, &k3d})
     for (const auto& d : *known)
-      if (descs.contains(d.name)) add(d.name, descs.at(d.name), where + ": descriptors." + d.name, d.thesis_single);
+      if (descs.contains(d.name))
+        add(d.name, descs.at(d.name), where + ": descriptors." + d.name, d.thesis_single);
   for (const auto& [d, v] : descs.items()) {
     const std::string& name = d;  // C++17 lambdas cannot capture structured bindings
-    const bool known = std::any_of(k2d.begin(), k2d.end(), [&](const auto& x) { return name == x.name; }) ||
-                       std::any_of(k3d.begin(), k3d.end(), [&](const auto& x) { return name == x.name; });
+    const bool known =
+        std::any_of(k2d.begin(), k2d.end(), [&](const auto& x) { return name == x.name; }) ||
+        std::any_of(k3d.begin(), k3d.end(), [&](const auto& x) { return name == x.name; });
     if (!known) add(d, v, where + ": descriptors." + d, std::nan(""));
   }
   for (const auto& m : orderedKeys(modes, kModeOrder)) {
     const auto th = kThesisModes.find(m);
-    add("mode " + m, modes.at(m), where + ": modes." + m, th == kThesisModes.end() ? std::nan("") : th->second.first);
+    add("mode " + m, modes.at(m), where + ": modes." + m,
+        th == kThesisModes.end() ? std::nan("") : th->second.first);
   }
   if (res.contains("peers"))
-    for (const auto& [p, v] : object(res, "peers", where).items()) add(p, v, where + ": peers." + p, std::nan(""));
+    for (const auto& [p, v] : object(res, "peers", where).items())
+      add(p, v, where + ": peers." + p, std::nan(""));
   Figure f;
   f.id = "categorization_table3_bars";
   f.title = "Normalised accuracy per descriptor, mode and peer";
   f.thesis = "Table 3";
-  f.caption = "Table 3 as a chart: this run's mean ± std over splits (blue) beside the "
-              "dissertation's MPI-IPA values (grey; none for the PCL peers and unknown names).";
+  f.caption =
+      "Table 3 as a chart: this run's mean ± std over splits (blue) beside the "
+      "dissertation's MPI-IPA values (grey; none for the PCL peers and unknown names).";
   f.sources = {source};
   f.command = kCommand;
   f.spec = figureSpec({barsPanel("", "normalised accuracy [%]", cats,
-                                 {{"this run", ours}, {"thesis (MPI-IPA)", thesis}},
-                                 {ours_sd, {}}, std::make_pair(0.0, 100.0))},
+                                 {{"this run", ours}, {"thesis (MPI-IPA)", thesis}}, {ours_sd, {}},
+                                 std::make_pair(0.0, 100.0))},
                       1, 1, std::max(6.5, 0.55 * static_cast<double>(cats.size()) + 2), 4.8,
                       "Table 3: normalised accuracy");
   f.spec["panels"][0]["groups"][1]["color"] = "0.7";
@@ -199,9 +208,10 @@ Table table4(const Json& cat, const std::vector<std::string>& classes, const std
   t.thesis = "Table 4";
   t.sources = {source};
   t.command = kCommand;
-  t.caption = "Per-class accuracy [%], mean over splits. Of the three modes, the best is marked "
-              "green, the second yellow, the worst red (as in the dissertation). 'Thesis' columns: "
-              "Table 4 of the dissertation for the classes it has.";
+  t.caption =
+      "Per-class accuracy [%], mean over splits. Of the three modes, the best is marked "
+      "green, the second yellow, the worst red (as in the dissertation). 'Thesis' columns: "
+      "Table 4 of the dissertation for the classes it has.";
   const Json& modes = object(cat, "modes", where);
   std::vector<std::string> ms;
   for (const auto& m : kModeOrder)
@@ -214,7 +224,8 @@ Table table4(const Json& cat, const std::vector<std::string>& classes, const std
   t.header = {"class"};
   for (const auto& m : ms) t.header.push_back(modeLabel(m) + " [%]");
   t.header.push_back("best single descriptor [%]");
-  for (const char* h : {"thesis 2D [%]", "thesis 3D [%]", "thesis combined [%]"}) t.header.push_back(h);
+  for (const char* h : {"thesis 2D [%]", "thesis 3D [%]", "thesis combined [%]"})
+    t.header.push_back(h);
   for (const auto& c : classes) {
     std::vector<std::string> row = {c}, mark = {""};
     std::vector<double> vals;
@@ -227,7 +238,8 @@ Table table4(const Json& cat, const std::vector<std::string>& classes, const std
     std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < vals.size(); ++i)
       if (!std::isnan(vals[i])) idx.push_back(i);
-    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return vals[a] > vals[b]; });
+    std::sort(idx.begin(), idx.end(),
+              [&](std::size_t a, std::size_t b) { return vals[a] > vals[b]; });
     std::vector<std::string> marks(vals.size());
     if (idx.size() >= 2) {
       marks[idx.front()] = "best";
@@ -248,7 +260,8 @@ Table table4(const Json& cat, const std::vector<std::string>& classes, const std
     mark.push_back("");
     const auto th = kThesisTable4.find(c);
     for (int k = 0; k < 3; ++k) {
-      row.push_back(th == kThesisTable4.end() ? "–" : fixed(th->second[static_cast<std::size_t>(k)], 1));
+      row.push_back(th == kThesisTable4.end() ? "–"
+                                              : fixed(th->second[static_cast<std::size_t>(k)], 1));
       mark.push_back("");
     }
     t.rows.push_back(row);
@@ -265,20 +278,24 @@ Confusion confusionOf(const Json& obj, const std::string& where) {
   Confusion c;
   c.classes = strings(obj, "classes", where);
   if (c.classes.empty()) throw IoError(where, "field 'classes': empty");
-  c.counts = countMatrix(array(obj, "counts", where), c.classes.size(), c.classes.size(), where + ".counts");
+  c.counts = countMatrix(array(obj, "counts", where), c.classes.size(), c.classes.size(),
+                         where + ".counts");
   return c;
 }
 
 Json confusionPanelOf(const std::string& title, const Confusion& c, bool annotate, bool colorbar) {
   char buf[96];
-  std::snprintf(buf, sizeof buf, " (normalised accuracy %.1f %%)", 100 * normalisedAccuracy(c.counts));
+  std::snprintf(buf, sizeof buf, " (normalised accuracy %.1f %%)",
+                100 * normalisedAccuracy(c.counts));
   Json p = confusionPanel(title + buf, c.counts, c.classes, c.classes, annotate, colorbar);
   p["xlabel"] = "predicted class";
   p["ylabel"] = "true class";
   return p;
 }
 
-double panelWidth(std::size_t classes) { return std::max(4.0, 0.33 * static_cast<double>(classes) + 2.2); }
+double panelWidth(std::size_t classes) {
+  return std::max(4.0, 0.33 * static_cast<double>(classes) + 2.2);
+}
 
 void confusionFigures(Section& s, Folder& f) {
   const std::string name = "confusion.json";
@@ -311,13 +328,15 @@ void confusionFigures(Section& s, Folder& f) {
       fig.id = "categorization_confusion_modes";
       fig.title = "Confusion matrices: combined cues, 3D only, 2D only";
       fig.thesis = "Fig. 18";
-      fig.caption = "Composite classifier (MLP fusion) decisions on the test views, pooled over all "
-                    "splits; rows are the true class, each row normalised to 1; numbers are row "
-                    "percentages.";
+      fig.caption =
+          "Composite classifier (MLP fusion) decisions on the test views, pooled over all "
+          "splits; rows are the true class, each row normalised to 1; numbers are row "
+          "percentages.";
       fig.sources = {f.relPath(name)};
       fig.command = kCommand;
-      fig.spec = figureSpec(panels, 1, static_cast<int>(panels.size()),
-                            panelWidth(n) * static_cast<double>(panels.size()) + 1, panelWidth(n) - 0.3);
+      fig.spec =
+          figureSpec(panels, 1, static_cast<int>(panels.size()),
+                     panelWidth(n) * static_cast<double>(panels.size()) + 1, panelWidth(n) - 0.3);
       s.figures.push_back(fig);
     } else {
       s.skipped.push_back("Fig. 18: confusion.json has no mode matrices");
@@ -348,8 +367,9 @@ void confusionFigures(Section& s, Folder& f) {
       fig.id = "categorization_confusion_descriptors";
       fig.title = "Output of SVM classification per descriptor";
       fig.thesis = "Fig. 17";
-      fig.caption = "Each descriptor's one-vs-rest SVM bank alone (argmax of the SVM outputs), pooled "
-                    "over splits, rows normalised; 2D descriptors first (top row), then 3D.";
+      fig.caption =
+          "Each descriptor's one-vs-rest SVM bank alone (argmax of the SVM outputs), pooled "
+          "over splits, rows normalised; 2D descriptors first (top row), then 3D.";
       fig.sources = {f.relPath(name)};
       fig.command = kCommand;
       fig.spec = figureSpec(panels, rows, cols, panelWidth(n) * cols, (panelWidth(n) - 0.3) * rows);
@@ -369,12 +389,14 @@ void confusionFigures(Section& s, Folder& f) {
     Figure fig;
     fig.id = "categorization_confusion_peers";
     fig.title = "Confusion matrices of the PCL peers";
-    fig.caption = "Beyond the dissertation: PCL ESF + SVM bank and PCL VFH + 1-NN on the same splits "
-                  "(docs/categorization.md), pooled, rows normalised.";
+    fig.caption =
+        "Beyond the dissertation: PCL ESF + SVM bank and PCL VFH + 1-NN on the same splits "
+        "(docs/categorization.md), pooled, rows normalised.";
     fig.sources = {f.relPath(name)};
     fig.command = kCommand;
-    fig.spec = figureSpec(panels, 1, static_cast<int>(panels.size()),
-                          panelWidth(n) * static_cast<double>(panels.size()) + 1, panelWidth(n) - 0.3);
+    fig.spec =
+        figureSpec(panels, 1, static_cast<int>(panels.size()),
+                   panelWidth(n) * static_cast<double>(panels.size()) + 1, panelWidth(n) - 0.3);
     s.figures.push_back(fig);
   }
 }
@@ -387,14 +409,15 @@ void rocFigure(Section& s, Folder& f) {
   }
   const Json j = f.json(name);
   const std::string where = f.path(name);
-  if (!j.is_object() || j.empty()) throw IoError(where, "expected a JSON object with one ROC per mode");
+  if (!j.is_object() || j.empty())
+    throw IoError(where, "expected a JSON object with one ROC per mode");
   std::vector<Series> series;
   for (const auto& m : orderedKeys(j, kModeOrder)) {
     const std::string w = where + ": " + m;
     const auto fpr = numbers(j.at(m), "fpr", w), tpr = numbers(j.at(m), "tpr", w);
     if (fpr.size() != tpr.size() || fpr.empty())
-      throw IoError(w, "fpr and tpr must be non-empty and of equal length (" + std::to_string(fpr.size()) +
-                           " vs " + std::to_string(tpr.size()) + ")");
+      throw IoError(w, "fpr and tpr must be non-empty and of equal length (" +
+                           std::to_string(fpr.size()) + " vs " + std::to_string(tpr.size()) + ")");
     for (std::size_t i = 0; i < fpr.size(); ++i)
       if (!(fpr[i] >= 0 && fpr[i] <= 1 && tpr[i] >= 0 && tpr[i] <= 1))
         throw IoError(w, "ROC point " + std::to_string(i) + " outside [0, 1]");
@@ -433,13 +456,14 @@ void rocFigure(Section& s, Folder& f) {
   fig.id = "categorization_roc";
   fig.title = "ROC curves for both modalities separately and combined";
   fig.thesis = "Fig. 16";
-  fig.caption = "One-vs-rest ROC of every (test view, class) score of a mode, pooled over splits; "
-                "dots mark the equal-error rate. The dissertation's EERs: 2D 12.0 %, 3D 8.7 %, "
-                "combined 6.2 %.";
+  fig.caption =
+      "One-vs-rest ROC of every (test view, class) score of a mode, pooled over splits; "
+      "dots mark the equal-error rate. The dissertation's EERs: 2D 12.0 %, 3D 8.7 %, "
+      "combined 6.2 %.";
   fig.sources = {f.relPath(name)};
   fig.command = kCommand;
-  Json p = linesPanel("", "false positive rate", "true positive rate", series, std::make_pair(0.0, 1.0),
-                      "lower right");
+  Json p = linesPanel("", "false positive rate", "true positive rate", series,
+                      std::make_pair(0.0, 1.0), "lower right");
   p["xlim"] = {0.0, 1.0};
   fig.spec = figureSpec({p}, 1, 1, 6.0, 5.6, "ROC curves (one-vs-rest, pooled)");
   s.figures.push_back(fig);
@@ -451,7 +475,8 @@ struct Curve {
   std::vector<std::string> classes;
   std::vector<double> values;
   std::map<std::string, std::vector<double>> mean, sd;  // mode → per value
-  std::map<std::string, std::map<std::string, std::vector<double>>> cls_mean, cls_sd;  // mode → class
+  std::map<std::string, std::map<std::string, std::vector<double>>> cls_mean,
+      cls_sd;  // mode → class
   std::vector<int> repetitions;
 };
 
@@ -467,7 +492,8 @@ Curve curveOf(const Json& j, const std::string& where) {
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const std::string w = where + ": points[" + std::to_string(i) + "]";
     c.values.push_back(number(pts[i], "value", w));
-    c.repetitions.push_back(pts[i].contains("repetitions") ? static_cast<int>(number(pts[i], "repetitions", w)) : 0);
+    c.repetitions.push_back(
+        pts[i].contains("repetitions") ? static_cast<int>(number(pts[i], "repetitions", w)) : 0);
     const Json& ms = object(pts[i], "modes", w);
     for (const auto& m : modes) {
       const bool has = ms.contains(m);
@@ -537,9 +563,11 @@ void curveFigures(Section& s, Folder& f, const Json* cat) {
   };
   const Which which[] = {
       {"train_objects", "curve_train_objects.json", "Fig. 19", "categorization_curve_train_objects",
-       "Classification results for increasing number of training objects per class", "training objects per class"},
+       "Classification results for increasing number of training objects per class",
+       "training objects per class"},
       {"train_views", "curve_train_views.json", "Fig. 20", "categorization_curve_train_views",
-       "Classification rates for increasing number of training views per object", "training views per object"}};
+       "Classification rates for increasing number of training views per object",
+       "training views per object"}};
   for (const auto& w : which) {
     Json j;
     std::string where, source;
@@ -547,18 +575,21 @@ void curveFigures(Section& s, Folder& f, const Json* cat) {
       j = f.json(w.file);
       where = f.path(w.file);
       source = f.relPath(w.file);
-    } else if (cat && cat->contains("learning_curves") && (*cat)["learning_curves"].contains(w.parameter)) {
+    } else if (cat && cat->contains("learning_curves") &&
+               (*cat)["learning_curves"].contains(w.parameter)) {
       j = (*cat)["learning_curves"][w.parameter];
       where = f.path("categorization.json") + ": learning_curves." + w.parameter;
       source = f.relPath("categorization.json");
     } else {
-      s.skipped.push_back(std::string("learning curve ") + w.thesis + (w.parameter == std::string("train_views") ? " and Fig. 21-22" : "") +
+      s.skipped.push_back(std::string("learning curve ") + w.thesis +
+                          (w.parameter == std::string("train_views") ? " and Fig. 21-22" : "") +
                           ": " + w.file + " not in " + f.display() +
                           " (the run used --no-curves or predates the curves)");
       continue;
     }
     const Curve c = curveOf(j, where);
-    int reps = c.repetitions.empty() ? 0 : *std::min_element(c.repetitions.begin(), c.repetitions.end());
+    int reps =
+        c.repetitions.empty() ? 0 : *std::min_element(c.repetitions.begin(), c.repetitions.end());
     Figure fig;
     fig.id = w.id;
     fig.title = w.title;
@@ -567,18 +598,22 @@ void curveFigures(Section& s, Folder& f, const Json* cat) {
                   std::to_string(reps) + " random split(s) per point (the dissertation: 30).";
     fig.sources = {source};
     fig.command = kCommand;
-    Json p = linesPanel("", w.xlabel, "normalised accuracy [%]", curveSeries(c, nullptr), std::make_pair(0.0, 100.0),
-                        "lower right");
+    Json p = linesPanel("", w.xlabel, "normalised accuracy [%]", curveSeries(c, nullptr),
+                        std::make_pair(0.0, 100.0), "lower right");
     p["xticks"] = c.values;
     fig.spec = figureSpec({p}, 1, 1, 6.4, 4.6, w.thesis + std::string(": accuracy vs ") + w.xlabel);
     s.figures.push_back(fig);
     if (std::string(w.parameter) != "train_views") continue;
     // Fig. 21 (symmetrical: cups, bottles) and Fig. 22 (asymmetrical: binders, drink cartons).
-    const std::vector<std::tuple<const char*, const char*, std::vector<std::string>, const char*>> per = {
-        {"Fig. 21", "categorization_curve_views_symmetric", {"cups", "bottles"},
-         "Classification rates for two symmetrical object classes"},
-        {"Fig. 22", "categorization_curve_views_asymmetric", {"binders", "drink_cartons"},
-         "Classification rates for two asymmetrical object classes"}};
+    const std::vector<std::tuple<const char*, const char*, std::vector<std::string>, const char*>>
+        per = {{"Fig. 21",
+                "categorization_curve_views_symmetric",
+                {"cups", "bottles"},
+                "Classification rates for two symmetrical object classes"},
+               {"Fig. 22",
+                "categorization_curve_views_asymmetric",
+                {"binders", "drink_cartons"},
+                "Classification rates for two asymmetrical object classes"}};
     for (const auto& [thesis, id, classes, title] : per) {
       std::vector<Json> panels;
       std::string missing;
@@ -588,7 +623,8 @@ void curveFigures(Section& s, Folder& f, const Json* cat) {
           missing += (missing.empty() ? "" : ", ") + cls;
           continue;
         }
-        Json p2 = linesPanel(cls, w.xlabel, "accuracy [%]", series, std::make_pair(0.0, 100.0), "lower right");
+        Json p2 = linesPanel(cls, w.xlabel, "accuracy [%]", series, std::make_pair(0.0, 100.0),
+                             "lower right");
         p2["xticks"] = c.values;
         panels.push_back(p2);
       }
@@ -601,10 +637,12 @@ void curveFigures(Section& s, Folder& f, const Json* cat) {
       g.id = id;
       g.title = title;
       g.thesis = thesis;
-      g.caption = "Per-class accuracy vs training views per object, mean ± std over the repetitions.";
+      g.caption =
+          "Per-class accuracy vs training views per object, mean ± std over the repetitions.";
       g.sources = {source};
       g.command = kCommand;
-      g.spec = figureSpec(panels, 1, static_cast<int>(panels.size()), 5.2 * static_cast<double>(panels.size()), 4.2, title);
+      g.spec = figureSpec(panels, 1, static_cast<int>(panels.size()),
+                          5.2 * static_cast<double>(panels.size()), 4.2, title);
       s.figures.push_back(g);
     }
   }
@@ -618,9 +656,12 @@ void realSection(Section& s, Folder& f, const Json& cat) {
   Table t;
   t.id = "categorization_real_mosd";
   t.title = "Real mOSD segments classified by a model trained on synthetic views";
-  t.caption = "Normalised accuracy [%] per mode and per class on " + jsonScalar(real.value("views", Json())) +
-              " labelled real objects (sec. 2.6.4 runs this qualitatively; Fig. 23 shows examples). "
-              "Training categories: " + jsonScalar(real.value("training_categories", Json())) + ".";
+  t.caption =
+      "Normalised accuracy [%] per mode and per class on " +
+      jsonScalar(real.value("views", Json())) +
+      " labelled real objects (sec. 2.6.4 runs this qualitatively; Fig. 23 shows examples). "
+      "Training categories: " +
+      jsonScalar(real.value("training_categories", Json())) + ".";
   t.sources = {f.relPath("categorization.json")};
   t.command = std::string(kCommand) + " --real-mosd DIR";
   t.header = {"mode", "accuracy [%]"};
@@ -630,25 +671,29 @@ void realSection(Section& s, Folder& f, const Json& cat) {
     const std::string w = where + ".modes." + m;
     std::vector<std::string> row = {m, percent(number(modes.at(m), "accuracy", w))};
     const Json& pc = object(modes.at(m), "per_class", w);
-    for (const auto& c : classes) row.push_back(pc.contains(c) && pc.at(c).is_number() ? percent(pc.at(c).get<double>()) : "–");
+    for (const auto& c : classes)
+      row.push_back(pc.contains(c) && pc.at(c).is_number() ? percent(pc.at(c).get<double>()) : "–");
     t.rows.push_back(row);
     if (modes.at(m).contains("confusion"))
-      panels.push_back(confusionPanelOf(modeLabel(m), confusionOf(modes.at(m).at("confusion"), w + ".confusion"), true, false));
+      panels.push_back(confusionPanelOf(
+          modeLabel(m), confusionOf(modes.at(m).at("confusion"), w + ".confusion"), true, false));
   }
   s.tables.push_back(t);
   if (!panels.empty()) {
     Figure fig;
     fig.id = "categorization_real_confusion";
     fig.title = "Real mOSD segments: confusion matrices";
-    fig.caption = "Beyond the dissertation's qualitative Fig. 23: every labelled object of the real "
-                  "clouds is one test view; rows normalised.";
+    fig.caption =
+        "Beyond the dissertation's qualitative Fig. 23: every labelled object of the real "
+        "clouds is one test view; rows normalised.";
     fig.sources = {f.relPath("categorization.json")};
     fig.command = t.command;
     const double n = static_cast<double>(panels.size());
     fig.spec = figureSpec(panels, 1, static_cast<int>(panels.size()), 4.2 * n + 0.5, 3.8);
     s.figures.push_back(fig);
   } else {
-    s.skipped.push_back("real mOSD confusion matrices: categorization.json real.modes has no 'confusion'");
+    s.skipped.push_back(
+        "real mOSD confusion matrices: categorization.json real.modes has no 'confusion'");
   }
 }
 
@@ -662,7 +707,8 @@ std::optional<Section> readCategorization(Folder& f) {
     const std::string w = f.path("categorization.json");
     if (!cat.is_object()) throw IoError(w, "expected a JSON object");
     const std::string exp = requireJson<std::string>(cat, "experiment", w);
-    if (exp != "categorization") throw IoError(w, "field 'experiment' is '" + exp + "', expected 'categorization'");
+    if (exp != "categorization")
+      throw IoError(w, "field 'experiment' is '" + exp + "', expected 'categorization'");
   }
   if (f.has("summary.json")) {
     Json j = readJsonFile(f.path("summary.json"));
@@ -670,8 +716,9 @@ std::optional<Section> readCategorization(Folder& f) {
       summary = j;
       f.used.insert("summary.json");
     } else if (has_cat) {
-      throw IoError(f.path("summary.json"), "not the summary of the categorization experiment next to it "
-                                           "(no 'modes' and 'descriptors')");
+      throw IoError(f.path("summary.json"),
+                    "not the summary of the categorization experiment next to it "
+                    "(no 'modes' and 'descriptors')");
     }
   }
   if (!has_cat && summary.is_null()) return std::nullopt;
@@ -684,22 +731,26 @@ std::optional<Section> readCategorization(Folder& f) {
   const std::string res_name = summary.is_null() ? "categorization.json" : "summary.json";
   const std::string res_where = f.path(res_name);
   std::vector<std::string> classes;
-  if (res.contains("classes")) classes = strings(res, "classes", res_where);
-  else if (has_cat) classes = strings(cat, "classes", f.path("categorization.json"));
+  if (res.contains("classes"))
+    classes = strings(res, "classes", res_where);
+  else if (has_cat)
+    classes = strings(cat, "classes", f.path("categorization.json"));
   s.provenance.push_back(std::string("written by `") + kCommand + "`" +
                          (has_cat ? " (categorization.json: experiment = categorization)" : ""));
-  if (res.contains("splits")) s.provenance.push_back("random object-wise splits: " + jsonScalar(res["splits"]));
+  if (res.contains("splits"))
+    s.provenance.push_back("random object-wise splits: " + jsonScalar(res["splits"]));
   s.provenance.push_back(std::to_string(classes.size()) + " classes" +
                          (classes.empty() ? std::string() : ": " + jsonScalar(Json(classes))));
   if (has_cat) {
-    for (const char* k : {"quick", "features", "peer_features", "excluded_classes", "excluded_failed_views",
-                          "train_seconds_per_split"})
+    for (const char* k : {"quick", "features", "peer_features", "excluded_classes",
+                          "excluded_failed_views", "train_seconds_per_split"})
       if (cat.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(cat[k]));
   }
   s.tables.push_back(table3(res, res_where, f.relPath(res_name)));
   s.figures.push_back(table3Bars(res, res_where, f.relPath(res_name)));
   if (has_cat) {
-    s.tables.push_back(table4(cat, classes, f.path("categorization.json"), f.relPath("categorization.json")));
+    s.tables.push_back(
+        table4(cat, classes, f.path("categorization.json"), f.relPath("categorization.json")));
   } else {
     s.skipped.push_back("Table 4 (results by class): categorization.json not in " + f.display() +
                         " (summary.json has no per-class values)");
@@ -707,14 +758,17 @@ std::optional<Section> readCategorization(Folder& f) {
   rocFigure(s, f);
   confusionFigures(s, f);
   curveFigures(s, f, has_cat ? &cat : nullptr);
-  if (has_cat && cat.contains("real") && !cat["real"].is_null()) realSection(s, f, cat);
-  else s.skipped.push_back("real mOSD segments (sec. 2.6.4): not in this run (no --real-mosd)");
+  if (has_cat && cat.contains("real") && !cat["real"].is_null())
+    realSection(s, f, cat);
+  else
+    s.skipped.push_back("real mOSD segments (sec. 2.6.4): not in this run (no --real-mosd)");
 
   // The CSV twins of the JSON files and the feature files belong to this output.
   std::vector<std::string> twins;
   for (const auto& name : f.files) {
-    const bool twin = name == "accuracy.csv" || (name.rfind("confusion_", 0) == 0 && name.size() > 4 &&
-                                                 name.substr(name.size() - 4) == ".csv") ||
+    const bool twin = name == "accuracy.csv" ||
+                      (name.rfind("confusion_", 0) == 0 && name.size() > 4 &&
+                       name.substr(name.size() - 4) == ".csv") ||
                       (name.rfind("roc_", 0) == 0 && name.substr(name.size() - 4) == ".csv") ||
                       name == "curve_train_objects.csv" || name == "curve_train_views.csv";
     const bool feat = name == "features.mopfeat" || name == "peers.mopfeat";

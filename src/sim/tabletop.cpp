@@ -596,7 +596,8 @@ Json primitiveShapeObjectSet(int per_class, std::uint64_t seed) {
                {"transform", {{"translation", Json::array({0.0, 0.0, h / 2})}}}};
     bp["material"] = material(rng, rng.bernoulli(0.6));
     objects.push_back({{"name", box}, {"category", "box"}, {"parts", Json::array({bp})}});
-    Json cp = {{"cylinder", {{"radius", rng.uniform(0.025, 0.12)}, {"height", rng.uniform(0.04, 0.25)}}}};
+    Json cp = {
+        {"cylinder", {{"radius", rng.uniform(0.025, 0.12)}, {"height", rng.uniform(0.04, 0.25)}}}};
     cp["material"] = material(rng, rng.bernoulli(0.5));
     objects.push_back({{"name", cyl}, {"category", "cylinder"}, {"parts", Json::array({cp})}});
   }

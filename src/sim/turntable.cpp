@@ -3,9 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <opencv2/core.hpp>
 #include <random>
 #include <sstream>
-#include <opencv2/core.hpp>
 
 #include "mop/core/check.hpp"
 #include "mop/core/rng.hpp"
@@ -178,7 +178,8 @@ void TurntableRigOptions::validate() const {
                "TurntableRigOptions.scale", scale, "gives images smaller than 8 pixels");
   const auto& rd = randomize.distance_range_m;
   requireField(rd[0] > 0.2 && rd[1] >= rd[0] && rd[1] < 5,
-               "TurntableRigOptions.randomize.distance_range_m", rd[0], "must be 0.2 < lo <= hi < 5");
+               "TurntableRigOptions.randomize.distance_range_m", rd[0],
+               "must be 0.2 < lo <= hi < 5");
   const auto& re = randomize.elevation_range_deg;
   requireField(re[0] > -30 && re[1] >= re[0] && re[1] < 85,
                "TurntableRigOptions.randomize.elevation_range_deg", re[0],
@@ -365,12 +366,24 @@ Rgb randomColor(std::mt19937_64& rng, double s_hi, double v_lo, double v_hi) {
   const double c = v * sat, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = v - c;
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h) % 6) {
-    case 0: r = c, g = x; break;
-    case 1: r = x, g = c; break;
-    case 2: g = c, b = x; break;
-    case 3: g = x, b = c; break;
-    case 4: r = x, b = c; break;
-    default: r = c, b = x; break;
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
   }
   return Rgb(static_cast<float>(r + m), static_cast<float>(g + m), static_cast<float>(b + m));
 }
@@ -429,11 +442,11 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
   if (rz.lighting) {
     auto g = stream(3);
     const double az = uniform(g, 0, 2 * M_PI), el = uniform(g, 25, 80) * M_PI / 180;
-    const Rgb white = blackBodyColor(
-        uniform(g, rz.color_temperature_k[0], rz.color_temperature_k[1]));
+    const Rgb white =
+        blackBodyColor(uniform(g, rz.color_temperature_k[0], rz.color_temperature_k[1]));
     Light key, fill;
-    key.vector = -Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                  std::sin(el));
+    key.vector =
+        -Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     key.intensity = static_cast<float>(uniform(g, 0.35, 0.95));
     key.color = white;
     const double faz = az + M_PI + uniform(g, -0.8, 0.8), fel = uniform(g, 20, 60) * M_PI / 180;
@@ -524,7 +537,8 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
   if (rz.noise) {
     TofOptions to = options_.tof;
     to.relative_noise *= noise_factor;
-    const TofSensor tof(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion, to);
+    const TofSensor tof(options_.tof_intrinsics.scaled(options_.scale), options_.tof_distortion,
+                        to);
     view.tof = tof.render(*renderer_, scene, T_left * p.T_tof_in_left, deriveSeed(seed, 3));
   } else {
     view.tof = p.tof->render(*renderer_, scene, T_left * p.T_tof_in_left, deriveSeed(seed, 3));

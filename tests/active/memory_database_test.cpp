@@ -15,8 +15,8 @@
 #include "mop/active/view_estimate_map.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/core/rng.hpp"
 #include "mop/core/json.hpp"
+#include "mop/core/rng.hpp"
 
 using namespace mop;
 using namespace mop::active;
@@ -74,7 +74,8 @@ void expectSameMemory(const ObjectMemory& a, const ObjectMemory& b) {
 TEST(MemoryDatabase, RoundTripEqualsTheMemoryAndTheJsonExport) {
   TempDir dir;
   ObjectMemory memory;
-  for (int o = 0; o < 4; ++o) memory.add(randomObject("obj" + std::to_string(o), 5 + o, 24, 10 + o));
+  for (int o = 0; o < 4; ++o)
+    memory.add(randomObject("obj" + std::to_string(o), 5 + o, 24, 10 + o));
   const std::string db = dir.path() + "/m.sqlite";
   saveMemoryDatabase(memory, db);
   EXPECT_TRUE(isSqliteFile(db));

@@ -113,8 +113,8 @@ TEST(Composite, CommitteeIsTheMeanOfTheOutOfFoldSvms) {
   ASSERT_TRUE(bank.hasCommittees());
   // The bank's fold assignment (documented: object-wise, stratified, seed derived from the
   // bank's seed); recomputed independently of the bank's code path.
-  const std::vector<int> folds =
-      learn::stratifiedGroupKFold(ts.labels, ts.groups, bo.oof_folds, deriveSeed(bo.seed, 1000003ULL));
+  const std::vector<int> folds = learn::stratifiedGroupKFold(ts.labels, ts.groups, bo.oof_folds,
+                                                             deriveSeed(bo.seed, 1000003ULL));
   const auto& ds = bank.descriptor(0);
   const FeatureMatrix xs = ds.scaler.transform(ts.features[0]);
   FeatureMatrix probe(20, 3);
@@ -129,7 +129,8 @@ TEST(Composite, CommitteeIsTheMeanOfTheOutOfFoldSvms) {
     o.gamma = ds.classes[static_cast<std::size_t>(c)].gamma;
     std::vector<double> mean(static_cast<std::size_t>(probe.rows()), 0.0);
     for (int f = 0; f < bo.oof_folds; ++f) {
-      const auto train = learn::foldMembers(folds, f, false), held = learn::foldMembers(folds, f, true);
+      const auto train = learn::foldMembers(folds, f, false),
+                 held = learn::foldMembers(folds, f, true);
       std::vector<bool> pos;
       for (int r : train) pos.push_back(ts.labels[static_cast<std::size_t>(r)] == c);
       const learn::BinarySvm m = learn::BinarySvm::train(learn::selectRows(xs, train), pos, o);
@@ -357,7 +358,8 @@ TEST(Composite, SoftmaxTemperatureIsRecoveredFromLabelsDrawnWithIt) {
     std::vector<int> labels;
     for (Eigen::Index i = 0; i < s.rows(); ++i) {
       std::vector<float> row(3);
-      for (int c = 0; c < 3; ++c) row[static_cast<std::size_t>(c)] = static_cast<float>(s(i, c) = rng.uniform(-1, 1));
+      for (int c = 0; c < 3; ++c)
+        row[static_cast<std::size_t>(c)] = static_cast<float>(s(i, c) = rng.uniform(-1, 1));
       const auto p = softmaxProbabilities(row, t0);
       const double u = rng.uniform();
       labels.push_back(u < p[0] ? 0 : u < p[0] + p[1] ? 1 : 2);

@@ -189,15 +189,19 @@ TEST(ActiveCli, LearnIntoAMemoryDatabaseAddsObjectsAndExportsTheJsonForm) {
   EXPECT_EQ(more["learned"], mop::Json({"box4", "box5"}));
   EXPECT_EQ(more["objects_in_memory"].get<int>(), 6);
   // Learning the six at once into JSON gives the same memory as the export, byte for byte.
-  ASSERT_EQ(runMop("--quiet active learn" + box + "--objects 6 --out " + dir.path() + "/ref.json").exit_code, 0);
+  ASSERT_EQ(runMop("--quiet active learn" + box + "--objects 6 --out " + dir.path() + "/ref.json")
+                .exit_code,
+            0);
   r = runMop("active export " + db + " --out " + dir.path() + "/export.json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(mop::readTextFile(dir.path() + "/export.json"), mop::readTextFile(dir.path() + "/ref.json"));
+  EXPECT_EQ(mop::readTextFile(dir.path() + "/export.json"),
+            mop::readTextFile(dir.path() + "/ref.json"));
   info = mop::Json::parse(runMop("info " + db + " --json").out);
   EXPECT_GT(info["keyframes"].get<int>(), kf4);
   EXPECT_EQ(info["view_estimates"].get<int>(), 6);
   // recognize reads the database.
-  r = runMop("--quiet active recognize " + db + " --world box --objects 6 --object box3 --iterations 2 --json");
+  r = runMop("--quiet active recognize " + db +
+             " --world box --objects 6 --object box3 --iterations 2 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Exactly one of --out and --memory; a file that is not a database is not taken over.
   EXPECT_EQ(runMop("active learn" + box + "--objects 2").exit_code, 2);

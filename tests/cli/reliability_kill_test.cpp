@@ -109,8 +109,8 @@ std::vector<std::string> temporaries(const fs::path& dir) {
   if (a == b) return ::testing::AssertionSuccess();
   std::size_t i = 0;
   while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
-  return ::testing::AssertionFailure() << "sizes " << a.size() << " and " << b.size()
-                                       << ", first difference at byte " << i;
+  return ::testing::AssertionFailure()
+         << "sizes " << a.size() << " and " << b.size() << ", first difference at byte " << i;
 }
 
 ::testing::AssertionResult sameFiles(const std::map<std::string, std::string>& a,
@@ -141,9 +141,9 @@ class KillTest : public ::testing::Test {
 }  // namespace
 
 TEST_F(KillTest, SynthTurntableFeaturesAndTrain) {
-  const std::vector<std::string> synth = {"synth",   "turntable", "--preset", "mpi-ipa",
-                                          "--instances", "1",     "--views",  "3",
-                                          "--scale", "0.3",       "--seed",   "4"};
+  const std::vector<std::string> synth = {"synth",       "turntable", "--preset", "mpi-ipa",
+                                          "--instances", "1",         "--views",  "3",
+                                          "--scale",     "0.3",       "--seed",   "4"};
   auto synthTo = [&](const std::string& out) {
     auto a = synth;
     a.insert(a.end(), {"--out", out});
@@ -192,8 +192,8 @@ TEST_F(KillTest, SynthTurntableFeaturesAndTrain) {
 
   // mop train on the reference features.
   auto trainTo = [&](const std::string& out) {
-    return std::vector<std::string>{"train", path("ref.mopfeat"), "--quick", "--words", "8",
-                                    "--out", out};
+    return std::vector<std::string>{
+        "train", path("ref.mopfeat"), "--quick", "--words", "8", "--out", out};
   };
   const auto [rc_t, t_train] = runMop(trainTo(path("ref.mopmodel")));
   ASSERT_EQ(rc_t, 0);
@@ -214,8 +214,9 @@ TEST_F(KillTest, SynthTurntableFeaturesAndTrain) {
 }
 
 TEST_F(KillTest, ActiveLearnCommitsWholeObjects) {
-  const std::vector<std::string> world = {"--world", "sim", "--set", "boxes24", "--objects", "4",
-                                          "--table-samples", "2000", "--views", "12"};
+  const std::vector<std::string> world = {"--world",   "sim", "--set",           "boxes24",
+                                          "--objects", "4",   "--table-samples", "2000",
+                                          "--views",   "12"};
   auto learn = [&](const std::string& flag, const std::string& out) {
     std::vector<std::string> a{"active", "learn"};
     a.insert(a.end(), world.begin(), world.end());
@@ -241,7 +242,8 @@ TEST_F(KillTest, ActiveLearnCommitsWholeObjects) {
         EXPECT_EQ(m.objects()[o].name, ref_memory.objects()[o].name);
         ASSERT_EQ(m.objects()[o].keyframes.size(), ref_memory.objects()[o].keyframes.size());
         for (std::size_t k = 0; k < m.objects()[o].keyframes.size(); ++k)
-          EXPECT_EQ(m.objects()[o].keyframes[k].feature, ref_memory.objects()[o].keyframes[k].feature);
+          EXPECT_EQ(m.objects()[o].keyframes[k].feature,
+                    ref_memory.objects()[o].keyframes[k].feature);
       }
       const auto info = mop::test::runMop("info " + db + " --json");
       ASSERT_EQ(info.exit_code, 0) << info.err;

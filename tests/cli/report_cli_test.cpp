@@ -15,7 +15,8 @@ using mop::test::runMop;
 
 namespace {
 bool haveMatplotlib() {
-  return fs::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0;
+  return fs::exists("/usr/bin/python3") &&
+         std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0;
 }
 }  // namespace
 
@@ -42,11 +43,12 @@ TEST(ReportCli, ReportOfQuickExperimentOutputs) {
   EXPECT_EQ(j["figures"].get<std::size_t>(), figures);
   EXPECT_EQ(j["tables"].get<std::size_t>(), tables);
   std::size_t pngs = 0;
-  for (const auto& e : fs::directory_iterator(out + "/figures")) pngs += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(out + "/figures"))
+    pngs += e.path().extension() == ".png";
   EXPECT_EQ(pngs, figures);
   const std::string html = mop::readTextFile(out + "/report.html");
-  for (const char* id : {"active_accuracy", "active_entropy", "vtm_confusion_p0", "vtm_confusion_p30",
-                         "vtm_accuracy_vs_rotation"}) {
+  for (const char* id : {"active_accuracy", "active_entropy", "vtm_confusion_p0",
+                         "vtm_confusion_p30", "vtm_accuracy_vs_rotation"}) {
     const std::string png = out + "/figures/" + id + ".png";
     const cv::Mat img = cv::imread(png);
     ASSERT_FALSE(img.empty()) << png;
@@ -70,7 +72,8 @@ TEST(ReportCli, ErrorsAndUsage) {
   EXPECT_NE(r.err.find("no experiment output"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() + "/report"));
   fs::create_directories(dir.path() + "/seg");
-  mop::writeTextAtomic(dir.path() + "/seg/segmentation_inhand.json", "{\"experiment\": \"segmentation\", ");
+  mop::writeTextAtomic(dir.path() + "/seg/segmentation_inhand.json",
+                       "{\"experiment\": \"segmentation\", ");
   r = runMop("report " + dir.path() + " --out " + dir.path() + "/rep");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("segmentation_inhand.json"), std::string::npos) << r.err;

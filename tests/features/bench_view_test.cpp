@@ -8,8 +8,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "mop/core/error.hpp"
 #include "mop/bench/feature_benchmark.hpp"
+#include "mop/core/error.hpp"
 #include "mop/io/calibration.hpp"
 
 using namespace mop;
@@ -68,7 +68,8 @@ TEST(FusedBenchView, WindowPointsReprojectOntoTheirPixelsAndMaskFollowsColourMas
       // The colour pixel this point lands on decides membership (Eq. 2 with the colour camera).
       const auto uc = rig.color.project(Eigen::Vector3d(p[0], p[1], p[2]));
       ASSERT_TRUE(uc.has_value());
-      const int ux = static_cast<int>(std::lround(uc->x())), uy = static_cast<int>(std::lround(uc->y()));
+      const int ux = static_cast<int>(std::lround(uc->x())),
+                uy = static_cast<int>(std::lround(uc->y()));
       const bool in = ux >= 0 && uy >= 0 && ux < 320 && uy < 240 && c.mask.at<std::uint8_t>(uy, ux);
       EXPECT_EQ(v.mask.at<std::uint8_t>(y, x) != 0, in) << x << "," << y;
       object += in ? 1 : 0;
@@ -90,10 +91,13 @@ TEST(FusedBenchView, BadInputIsRefused) {
   cv::Mat m16;
   c.mask.convertTo(m16, CV_16UC1);
   EXPECT_THROW(features::fusedBenchView(c.color, m16, c.depth, rig, 128), DataError);
-  EXPECT_THROW(features::fusedBenchView(c.color, c.mask(cv::Rect(0, 0, 100, 100)).clone(), c.depth, rig, 128),
+  EXPECT_THROW(features::fusedBenchView(c.color, c.mask(cv::Rect(0, 0, 100, 100)).clone(), c.depth,
+                                        rig, 128),
                DataError);
   // No object pixel.
-  EXPECT_THROW(features::fusedBenchView(c.color, cv::Mat::zeros(240, 320, CV_8UC1), c.depth, rig, 128), DataError);
+  EXPECT_THROW(
+      features::fusedBenchView(c.color, cv::Mat::zeros(240, 320, CV_8UC1), c.depth, rig, 128),
+      DataError);
   // Window size below the minimum.
   EXPECT_THROW(features::fusedBenchView(c.color, c.mask, c.depth, rig, 4), InvalidArgument);
 }

@@ -10,8 +10,8 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/io/point_cloud.hpp"
 #include "mop/io/kinect.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/io/washington.hpp"
 #include "test_support.hpp"
 
@@ -179,7 +179,7 @@ TEST(Washington, FixtureLayoutAndGeometry) {
   const RgbdFrame f = ds.readFrame(key);
   EXPECT_EQ(f.width(), 40);
   EXPECT_EQ(cv::countNonZero(f.depth), 40 * 30 - 4);  // 2×2 missing corner
-  EXPECT_EQ(f.validDepthCount(), 36u * 26u);         // counted inside the mask
+  EXPECT_EQ(f.validDepthCount(), 36u * 26u);          // counted inside the mask
   EXPECT_EQ(cv::countNonZero(f.mask), 36 * 26);
   EXPECT_EQ(f.mask.at<std::uint8_t>(10, 10), 255);
   // A crop pixel (u, v) is full-frame pixel (u + 300, v + 200): x = (u + 300 − 320) z / 570.3.
@@ -212,11 +212,15 @@ TEST(Washington, TurntableViewsAreEquallySpacedMaskedFramesOfOneRecording) {
   TempDir tmp;
   const std::string root = tmp.path() + "/rgbd-dataset";
   // bowl_1: video 1 has frames 1..40 (frame 7 without mask), video 2 has frames 1..10.
-  for (int f = 1; f <= 40; ++f) writeWashingtonFrame(root, "bowl", 1, 1, f, {0, 0}, {8, 8}, 1.0, f != 7);
-  for (int f = 1; f <= 10; ++f) writeWashingtonFrame(root, "bowl", 1, 2, f, {0, 0}, {8, 8}, 1.0, true);
+  for (int f = 1; f <= 40; ++f)
+    writeWashingtonFrame(root, "bowl", 1, 1, f, {0, 0}, {8, 8}, 1.0, f != 7);
+  for (int f = 1; f <= 10; ++f)
+    writeWashingtonFrame(root, "bowl", 1, 2, f, {0, 0}, {8, 8}, 1.0, true);
   // bowl_2 has only video 2, 3 frames; cap_1 video 1, 12 frames.
-  for (int f = 1; f <= 3; ++f) writeWashingtonFrame(root, "bowl", 2, 2, f, {0, 0}, {8, 8}, 1.0, true);
-  for (int f = 1; f <= 12; ++f) writeWashingtonFrame(root, "cap", 1, 1, f * 5, {0, 0}, {8, 8}, 1.0, true);
+  for (int f = 1; f <= 3; ++f)
+    writeWashingtonFrame(root, "bowl", 2, 2, f, {0, 0}, {8, 8}, 1.0, true);
+  for (int f = 1; f <= 12; ++f)
+    writeWashingtonFrame(root, "cap", 1, 1, f * 5, {0, 0}, {8, 8}, 1.0, true);
   const WashingtonDataset ds(root);
   const auto v = ds.turntableViews(6);
   std::map<std::string, std::vector<int>> frames, videos, index;
@@ -241,7 +245,8 @@ TEST(Washington, TurntableViewsAreEquallySpacedMaskedFramesOfOneRecording) {
     EXPECT_EQ(w.key.video, 2);
     ++count[w.key.instance];
   }
-  EXPECT_EQ(count, (std::map<std::string, int>{{"bowl_1", 10}, {"bowl_2", 3}}));  // cap_1 has no video 2
+  EXPECT_EQ(count,
+            (std::map<std::string, int>{{"bowl_1", 10}, {"bowl_2", 3}}));  // cap_1 has no video 2
   EXPECT_THROW(ds.turntableViews(0), InvalidArgument);
   EXPECT_THROW(ds.turntableViews(6, -1), InvalidArgument);
 }

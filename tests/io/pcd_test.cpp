@@ -1,6 +1,8 @@
 // PCD reading: every real cloud cross-checked against PCL's own reader; truncated and corrupt
 // files give IoError naming the file.
 
+#include "mop/io/pcd.hpp"
+
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
 
@@ -10,7 +12,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/io/pcd.hpp"
 #include "test_support.hpp"
 
 using namespace mop;
@@ -132,7 +133,8 @@ TEST(Pcd, TruncatedRealCloudIsIoError) {
   // Corrupt compressed payload: LZF has no checksum, so it is either rejected or decodes to a
   // cloud of the announced size; it must never crash or return a short cloud.
   std::string corrupt = bytes;
-  for (std::size_t i = data + 100; i < corrupt.size(); i += 997) corrupt[i] = static_cast<char>(~corrupt[i]);
+  for (std::size_t i = data + 100; i < corrupt.size(); i += 997)
+    corrupt[i] = static_cast<char>(~corrupt[i]);
   writeTextAtomic(f, corrupt);
   try {
     EXPECT_EQ(readPcd(f).cloud->size(), 307200u);
@@ -145,7 +147,8 @@ TEST(Pcd, AllEncodingsRoundTripAndTruncationIsCaught) {
   TempDir dir;
   const CloudXYZRGBA c = smallCloud(16, 12);
   std::vector<std::uint32_t> labels(c.size());
-  for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<std::uint32_t>(i % 5) * 10;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    labels[i] = static_cast<std::uint32_t>(i % 5) * 10;
   const std::string comp = dir.path() + "/c.pcd";
   writePcd(comp, c, labels);
   const LabelledCloud back = readPcd(comp);
@@ -186,13 +189,13 @@ TEST(Pcd, AllEncodingsRoundTripAndTruncationIsCaught) {
 TEST(Pcd, BadHeadersAndEmptyClouds) {
   TempDir dir;
   const std::string f = dir.path() + "/bad.pcd";
-  const std::string head =
-      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
   writeTextAtomic(f, head + "WIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
   expectIoError(f, "empty cloud");
   writeTextAtomic(f, head + "WIDTH 3\nHEIGHT 2\nPOINTS 5\nDATA ascii\n");
   expectIoError(f, "POINTS 5");
-  writeTextAtomic(f, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  writeTextAtomic(
+      f, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
   expectIoError(f, "SIZE");
   writeTextAtomic(f, head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA lzma\n");
   expectIoError(f, "DATA");
@@ -200,13 +203,16 @@ TEST(Pcd, BadHeadersAndEmptyClouds) {
   expectIoError(f, "not a PCD file");
   writeTextAtomic(f, "");
   expectIoError(f, "empty file");
-  writeTextAtomic(f, "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  writeTextAtomic(
+      f, "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n");
   expectIoError(f, "'x'");
   // Headers that PCL's own parser read differently and crashed on (fuzz/regressions/pcd/):
   // a repeated keyword, a byte outside printable ASCII.
   writeTextAtomic(f, "VERSION 0.7\n" + head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
   expectIoError(f, "'VERSION' appears twice");
-  writeTextAtomic(f, "VERSION 0.7\x0e\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  writeTextAtomic(f,
+                  "VERSION 0.7\x0e\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA "
+                  "ascii\n1 2 3\n");
   expectIoError(f, "printable ASCII");
   writeTextAtomic(f, head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
   EXPECT_EQ(readPcd(f).cloud->size(), 1u);  // the same header once, in plain ASCII, is fine

@@ -1,9 +1,10 @@
+#include "mop/io/point_cloud.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "mop/core/error.hpp"
-#include "mop/io/point_cloud.hpp"
 
 using namespace mop;
 

@@ -1,3 +1,5 @@
+#include "mop/learn/metrics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/learn/metrics.hpp"
 
 using namespace mop;
 using namespace mop::learn;

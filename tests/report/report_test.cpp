@@ -430,11 +430,14 @@ TEST(Report, RecognitionTrialBeliefsAndViewImages) {
   const std::vector<std::string> names = {"cup_a", "cup_b", "cup_c"};
   mop::active::TrialResult tr;
   tr.true_object = 1;
-  const std::vector<std::vector<double>> beliefs = {{0.3, 0.4, 0.3}, {0.2, 0.7, 0.1}, {0.05, 0.9, 0.05}};
+  const std::vector<std::vector<double>> beliefs = {
+      {0.3, 0.4, 0.3}, {0.2, 0.7, 0.1}, {0.05, 0.9, 0.05}};
   for (std::size_t i = 0; i < beliefs.size(); ++i) {
     mop::active::TrialStep st;
-    st.viewpoint = {mop::active::deg2rad(30.0 + 10.0 * static_cast<double>(i)), mop::active::deg2rad(200.0)};
-    st.target = {mop::active::deg2rad(40.0 + 10.0 * static_cast<double>(i)), mop::active::deg2rad(210.0)};
+    st.viewpoint = {mop::active::deg2rad(30.0 + 10.0 * static_cast<double>(i)),
+                    mop::active::deg2rad(200.0)};
+    st.target = {mop::active::deg2rad(40.0 + 10.0 * static_cast<double>(i)),
+                 mop::active::deg2rad(210.0)};
     st.probabilities = Eigen::Map<const Eigen::VectorXd>(beliefs[i].data(), 3);
     st.entropy = 0;
     for (double p : beliefs[i]) st.entropy -= p * std::log(p);
@@ -447,7 +450,8 @@ TEST(Report, RecognitionTrialBeliefsAndViewImages) {
   }
   tr.views = 3;
   mop::active::writeTrialFigures(d.string(), tr, names, mop::active::ViewRegion{});
-  mop::writeJsonFile((d / "trial.json").string(), mop::active::trialJson(tr, names, "pf", true, false));
+  mop::writeJsonFile((d / "trial.json").string(),
+                     mop::active::trialJson(tr, names, "pf", true, false));
 
   const auto r = mop::report::collectReport(dir.path());
   ASSERT_EQ(r.sections.size(), 1u);
@@ -493,7 +497,8 @@ TEST(Report, RecognitionTrialBeliefsAndViewImages) {
     mop::report::collectReport(dir.path());
     FAIL() << "expected IoError";
   } catch (const mop::IoError& e) {
-    EXPECT_NE(std::string(e.what()).find((d / "trial.json").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find((d / "trial.json").string()), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("format"), std::string::npos) << e.what();
   }
 }

@@ -8,8 +8,8 @@
 
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
-#include "mop/io/point_cloud.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/scene/candidate_view.hpp"
 #include "mop/scene/peers.hpp"
 #include "mop/scene/segmentation_eval.hpp"

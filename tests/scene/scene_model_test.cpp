@@ -16,8 +16,8 @@
 #include "mop/features/extraction.hpp"
 #include "mop/features/registry.hpp"
 #include "mop/io/pcd.hpp"
-#include "mop/scene/segmentation_eval.hpp"
 #include "mop/scene/candidate_view.hpp"
+#include "mop/scene/segmentation_eval.hpp"
 #include "mop/scene/table_top.hpp"
 #include "test_support.hpp"
 
@@ -61,8 +61,10 @@ TEST(SceneModel, CandidatesLabelledByATrainedModel) {
                                                                {1, {33, 34, 35, 39, 40, 43}}};
   for (const auto& [label, clouds] : train)
     for (int n : clouds)
-      for (const auto& v : candidateDescriptors(loadCloud("learn" + std::to_string(n) + ".pcd"), d)) {
-        for (int k = 0; k < 2; ++k) rows[k].emplace_back(v[k].ptr<float>(0), v[k].ptr<float>(0) + v[k].cols);
+      for (const auto& v :
+           candidateDescriptors(loadCloud("learn" + std::to_string(n) + ".pcd"), d)) {
+        for (int k = 0; k < 2; ++k)
+          rows[k].emplace_back(v[k].ptr<float>(0), v[k].ptr<float>(0) + v[k].cols);
         ts.labels.push_back(label);
         ts.groups.push_back(group++);  // every candidate its own object
       }
@@ -100,8 +102,8 @@ TEST(SceneModel, CandidatesLabelledByATrainedModel) {
   int right = 0, total = 0;
   for (const auto& [truth, name] : std::vector<std::pair<std::string, std::string>>{
            {"box", "learn10.pcd"}, {"cylinder", "learn36.pcd"}}) {
-    const auto r = test::runMop("-q scene " + test::sharedData("mosd/learn/" + name) +
-                                " --model " + model + " --json --out " + tmp.path());
+    const auto r = test::runMop("-q scene " + test::sharedData("mosd/learn/" + name) + " --model " +
+                                model + " --json --out " + tmp.path());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const Json j = Json::parse(r.out);
     EXPECT_EQ(j["mode"], "2d+3d");
@@ -110,8 +112,8 @@ TEST(SceneModel, CandidatesLabelledByATrainedModel) {
     ASSERT_EQ(j["candidates"].size(), expected.size());
     for (std::size_t k = 0; k < expected.size(); ++k) {
       const Json& c = j["candidates"][k];
-      const classify::Prediction p =
-          m.classifier.predict("2d+3d", {expected[k][0].ptr<float>(0), expected[k][1].ptr<float>(0)});
+      const classify::Prediction p = m.classifier.predict(
+          "2d+3d", {expected[k][0].ptr<float>(0), expected[k][1].ptr<float>(0)});
       EXPECT_EQ(c["label"], ts.class_names[static_cast<std::size_t>(p.label)]) << name << " #" << k;
       EXPECT_NEAR(c["confidence"].get<double>(), p.confidence, 1e-5);
       EXPECT_GE(c["confidence"].get<double>(), -1.0);
@@ -135,8 +137,8 @@ TEST(SceneModel, CandidatesLabelledByATrainedModel) {
     ASSERT_TRUE(fs::exists(png));
   }
   // Informative only (9 candidates, two crude descriptors): not asserted.
-  std::cout << "held-out candidates labelled with their scene's class: " << right << " / "
-            << total << "\n";
+  std::cout << "held-out candidates labelled with their scene's class: " << right << " / " << total
+            << "\n";
 
   // Bad input: a missing or foreign model is exit 1 naming the file, nothing on stdout; an
   // unknown mode is exit 2; an unorganized cloud cannot be classified (exit 1).
@@ -184,20 +186,21 @@ TEST(SceneModel, SyntheticSceneOfKnownObjectsIsLabelledEndToEnd) {
   ]})");
   const std::string ds = tmp.path() + "/ds", feats = tmp.path() + "/f.mopfeat",
                     model = tmp.path() + "/m.mop", tt = tmp.path() + "/tt";
-  auto r = test::runMop("-q synth turntable --set " + set + " --views 8 --sensor kinect " +
-                        "--randomize lighting,distance,elevation,background,noise --seed 3 --out " +
-                        ds);
+  auto r =
+      test::runMop("-q synth turntable --set " + set + " --views 8 --sensor kinect " +
+                   "--randomize lighting,distance,elevation,background,noise --seed 3 --out " + ds);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = test::runMop("-q features " + ds + " --descriptors d2,shape_index,depth_buffer --out " +
                    feats);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = test::runMop("-q train " + feats + " --quick --mlp-bags 4 --out " + model);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = test::runMop("-q synth tabletop --scenes 3 --kind boxes --set " + set + " --seed 5 --out " + tt);
+  r = test::runMop("-q synth tabletop --scenes 3 --kind boxes --set " + set + " --seed 5 --out " +
+                   tt);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json truth = readJsonFile(tt + "/dataset.json");
-  std::map<std::string, std::string> category = {{"box_a", "box"}, {"box_b", "box"},
-                                                 {"box_c", "box"}, {"cyl_a", "cylinder"},
+  std::map<std::string, std::string> category = {{"box_a", "box"},      {"box_b", "box"},
+                                                 {"box_c", "box"},      {"cyl_a", "cylinder"},
                                                  {"cyl_b", "cylinder"}, {"cyl_c", "cylinder"}};
   int matched = 0, right = 0;
   std::vector<double> p_right, p_wrong;  // the probability of the given label
@@ -218,9 +221,9 @@ TEST(SceneModel, SyntheticSceneOfKnownObjectsIsLabelledEndToEnd) {
       ASSERT_EQ(c["points"].get<std::size_t>(), seg.candidates[k].indices.size());
       std::map<std::uint32_t, int> votes;
       for (const int i : seg.candidates[k].indices) ++votes[lc.labels[static_cast<std::size_t>(i)]];
-      const auto major = std::max_element(votes.begin(), votes.end(), [](const auto& x, const auto& y) {
-        return x.second < y.second;
-      });
+      const auto major =
+          std::max_element(votes.begin(), votes.end(),
+                           [](const auto& x, const auto& y) { return x.second < y.second; });
       if (!name_of_label.count(major->first) ||
           major->second < 0.5 * static_cast<double>(seg.candidates[k].indices.size()))
         continue;  // mostly table or background: no object to name

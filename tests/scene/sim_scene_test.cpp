@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "mop/core/camera.hpp"
-#include "mop/io/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/io/pcd.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/scene/segmentation_eval.hpp"
 #include "mop/scene/table_top.hpp"
 #include "mop/sim/household.hpp"

@@ -1,3 +1,5 @@
+#include "mop/sim/turntable.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -6,7 +8,6 @@
 #include "mop/core/files.hpp"
 #include "mop/io/dataset.hpp"
 #include "mop/sim/household.hpp"
-#include "mop/sim/turntable.hpp"
 #include "test_support.hpp"
 
 using namespace mop;
@@ -56,12 +57,14 @@ TEST(Turntable, GeometryOfTheRig) {
   // Calibration in the dataset description is the rig's extrinsic (Eq. 1).
   const io::DatasetInfo info = rig.datasetInfo("t");
   const auto calib = info.fusionCalibration();
-  EXPECT_TRUE(calib.T_tof_in_color.translation().isApprox(smallRig().tof_translation_in_left, 1e-9));
+  EXPECT_TRUE(
+      calib.T_tof_in_color.translation().isApprox(smallRig().tof_translation_in_left, 1e-9));
   // Propped-up object: its lowest point rests on the stand base, above the turntable.
   const Eigen::Isometry3d T = rig.restingPose(set.objects[1]);
   const auto b = set.objects[1].model->bounds();
   double min_z = 1e9, max_z = -1e9;
-  for (const auto& c : {b.corner(Eigen::AlignedBox3d::BottomLeftFloor), b.corner(Eigen::AlignedBox3d::TopRightCeil)}) {
+  for (const auto& c : {b.corner(Eigen::AlignedBox3d::BottomLeftFloor),
+                        b.corner(Eigen::AlignedBox3d::TopRightCeil)}) {
     min_z = std::min(min_z, (T * c).z());
     max_z = std::max(max_z, (T * c).z());
   }
@@ -95,8 +98,9 @@ TEST(Turntable, WritesResumesAndIsDeterministic) {
   // Another run with the same seed is bit-identical; another seed changes the noise.
   writeTurntableDataset(boxSet(), "", out2, smallRig(), 5, quiet);
   const io::ViewRecord other = io::DatasetReader(out2).readView({"fork", "fork_a", 1});
-  EXPECT_EQ(cv::norm(io::DatasetReader(out).readView({"fork", "fork_a", 1}).color.at("right"), other.color.at("right"),
-                     cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(io::DatasetReader(out).readView({"fork", "fork_a", 1}).color.at("right"),
+                     other.color.at("right"), cv::NORM_INF),
+            0);
 }
 
 TEST(Turntable, BadInputLeavesNothingBehind) {
@@ -116,8 +120,10 @@ TEST(Turntable, BadInputLeavesNothingBehind) {
 TEST(SynthCli, TurntablePresetAndErrors) {
   TempDir dir("mop_synth_cli");
   const std::string out = dir.path() + "/mpi";
-  auto r = test::runMop("--quiet synth turntable --preset mpi-ipa --instances 1 --views 2 --scale 0.1 --seed 3 --json --out " + out +
-                        " --dump-set " + dir.path() + "/set.json");
+  auto r = test::runMop(
+      "--quiet synth turntable --preset mpi-ipa --instances 1 --views 2 --scale 0.1 --seed 3 "
+      "--json --out " +
+      out + " --dump-set " + dir.path() + "/set.json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = Json::parse(r.out);
   EXPECT_EQ(j["categories"].size(), 18u);
@@ -125,13 +131,17 @@ TEST(SynthCli, TurntablePresetAndErrors) {
   EXPECT_EQ(io::DatasetReader(out).views().size(), 36u);
   EXPECT_TRUE(fs::exists(dir.path() + "/set.json"));
   // The dumped set reproduces the preset through --set.
-  r = test::runMop("--quiet synth turntable --set " + dir.path() + "/set.json --views 2 --scale 0.1 --seed 3 --json --out " + out);
+  r = test::runMop("--quiet synth turntable --set " + dir.path() +
+                   "/set.json --views 2 --scale 0.1 --seed 3 --json --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Json::parse(r.out)["views_skipped"], 36);
   EXPECT_EQ(test::runMop("synth turntable --preset nope --out " + dir.path() + "/n").exit_code, 2);
   EXPECT_EQ(test::runMop("synth turntable --preset mpi-ipa").exit_code, 2);
-  EXPECT_EQ(test::runMop("synth turntable --views 0 --preset mpi-ipa --out " + dir.path() + "/n").exit_code, 2);
-  r = test::runMop("synth turntable --set " + dir.path() + "/missing.json --out " + dir.path() + "/n");
+  EXPECT_EQ(test::runMop("synth turntable --views 0 --preset mpi-ipa --out " + dir.path() + "/n")
+                .exit_code,
+            2);
+  r = test::runMop("synth turntable --set " + dir.path() + "/missing.json --out " + dir.path() +
+                   "/n");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() + "/n"));
@@ -139,7 +149,9 @@ TEST(SynthCli, TurntablePresetAndErrors) {
 }
 
 TEST(BenchCli, RenderPrintsItsJson) {
-  const auto r = test::runMop("bench render --inhand-views 2 --inhand-rig-views 1 --turntable-views 1 --turntable-scale 0.1 --json");
+  const auto r = test::runMop(
+      "bench render --inhand-views 2 --inhand-rig-views 1 --turntable-views 1 --turntable-scale "
+      "0.1 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = Json::parse(r.out);
   EXPECT_GT(j["inhand_views_per_s"].get<double>(), 0);
@@ -147,7 +159,8 @@ TEST(BenchCli, RenderPrintsItsJson) {
   EXPECT_GT(j["inhand_triangles"].get<int>(), 100);
   EXPECT_GT(j["turntable_triangles"].get<int>(), 100);
   EXPECT_GT(j["inhand_rig_views_per_s"].get<double>(), 0);
-  EXPECT_GT(j["inhand_rig_triangles"].get<int>(), j["inhand_triangles"].get<int>());  // robot + environment
+  EXPECT_GT(j["inhand_rig_triangles"].get<int>(),
+            j["inhand_triangles"].get<int>());  // robot + environment
   EXPECT_GE(j["inhand_cpu_ms_per_view"].get<double>(), 0);
   EXPECT_GE(j["turntable_cpu_ms_per_view"].get<double>(), 0);
   EXPECT_EQ(test::runMop("bench render --inhand-views 0").exit_code, 2);
@@ -217,7 +230,8 @@ TEST(Turntable, RandomizationVariesWhatItNamesAndIsSeeded) {
   const TurntableView p1 = rp.renderView(set.objects[0], 0, 7);
   EXPECT_FALSE(p1.T_head_in_world.isApprox(a.T_head_in_world, 1e-6));
   EXPECT_GT(cv::countNonZero(p1.kinect_mask), 100);
-  const double range = (p1.T_head_in_world.translation() - Eigen::Vector3d(0, 0, base.target_height_m)).norm();
+  const double range =
+      (p1.T_head_in_world.translation() - Eigen::Vector3d(0, 0, base.target_height_m)).norm();
   EXPECT_GE(range, pose.randomize.distance_range_m[0] - 1e-9);
   EXPECT_LE(range, pose.randomize.distance_range_m[1] + 1e-9);
 }
@@ -237,8 +251,10 @@ TEST(Turntable, MovedHeadIsStoredPerView) {
   const io::ViewRecord r0 = reader.readView({"box", "red_box", 0});
   const io::ViewRecord r1 = reader.readView({"box", "red_box", 1});
   ASSERT_TRUE(r0.color.count("kinect") && r0.depth.count("kinect_depth"));
-  const PinholeCamera c0 = r0.camera(reader.info(), "kinect"), c1 = r1.camera(reader.info(), "kinect");
+  const PinholeCamera c0 = r0.camera(reader.info(), "kinect"),
+                      c1 = r1.camera(reader.info(), "kinect");
   EXPECT_FALSE(c0.T_camera_in_world().isApprox(c1.T_camera_in_world(), 1e-6));
   // Colour and depth cameras move together (registered).
-  EXPECT_TRUE(c0.T_camera_in_world().isApprox(r0.camera(reader.info(), "kinect_depth").T_camera_in_world(), 1e-9));
+  EXPECT_TRUE(c0.T_camera_in_world().isApprox(
+      r0.camera(reader.info(), "kinect_depth").T_camera_in_world(), 1e-9));
 }

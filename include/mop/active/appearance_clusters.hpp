@@ -11,8 +11,8 @@
 namespace mop::active {
 
 struct AppearanceClusterOptions {
-  int clusters = 20;            //!< K of the k-means
-  int attempts = 3;             //!< k-means restarts (best compactness kept)
+  int clusters = 20;  //!< K of the k-means
+  int attempts = 3;   //!< k-means restarts (best compactness kept)
   //! Scale of P(c|z) = exp(-‖c − z‖ / scale). Eq. (34) has scale 1, which only suits features
   //! whose distances are of order 1; 0 (the default) sets it to the mean distance of the
   //! keyframes to their cluster centres, so the estimator adapts to the feature's units.
@@ -31,14 +31,14 @@ class AppearanceClusters {
   //! P(c | o): clusters × objects, the share of object o's keyframes in cluster c.
   const Eigen::MatrixXd& clusterMakeup() const { return p_c_given_o_; }
   const Eigen::VectorXd& clusterPrior() const { return p_c_; }  //!< P(c) = |c| / |KF|
-  double distanceScale() const { return scale_; }  //!< the scale of P(c|z) in use
+  double distanceScale() const { return scale_; }               //!< the scale of P(c|z) in use
 
  private:
   AppearanceClusterOptions options_;
-  Eigen::MatrixXf centers_;           // clusters × dim
-  Eigen::MatrixXd p_c_given_o_;       // clusters × objects: |KF|_c,o / |KF|_o
-  Eigen::VectorXd p_c_;               // |c| / |KF|
-  double scale_ = 1.0;                // distance scale in use
+  Eigen::MatrixXf centers_;      // clusters × dim
+  Eigen::MatrixXd p_c_given_o_;  // clusters × objects: |KF|_c,o / |KF|_o
+  Eigen::VectorXd p_c_;          // |c| / |KF|
+  double scale_ = 1.0;           // distance scale in use
 };
 
 }  // namespace mop::active

@@ -41,9 +41,9 @@ struct StoredViewEstimate {
 };
 
 struct StoredClusters {
-  Eigen::MatrixXf centers;       //!< clusters × dim
-  Eigen::MatrixXd makeup;        //!< clusters × objects: P(c | o), objects in memory order
-  Eigen::VectorXd prior;         //!< P(c)
+  Eigen::MatrixXf centers;  //!< clusters × dim
+  Eigen::MatrixXd makeup;   //!< clusters × objects: P(c | o), objects in memory order
+  Eigen::VectorXd prior;    //!< P(c)
   double distance_scale = 0;
 };
 

@@ -14,7 +14,8 @@
 //!                 ours includes them);
 //!   pcl_esf     — PCL ESFEstimation on all object points (a reference global 3D descriptor);
 //!   opencv_hog  — OpenCV HOGDescriptor (8 px cells, 16 px blocks, 9 bins) with one window
-//!                 covering the object's bounding box (cropped to a multiple of 8 px) (beside phog).
+//!                 covering the object's bounding box (cropped to a multiple of 8 px) (beside
+//!                 phog).
 //! Each time is the median of `repetitions` runs after one warm-up run. Peers run with one
 //! thread (cv::setNumThreads(1); PCL's 3DSC and ESF are single-threaded).
 

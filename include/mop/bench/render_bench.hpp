@@ -21,8 +21,8 @@ struct InHandBenchScene {
 InHandBenchScene makeInHandBenchScene();
 
 struct RenderBenchOptions {
-  int inhand_views = 400;    //!< timed in-hand renders
-  int turntable_views = 6;   //!< timed turntable views
+  int inhand_views = 400;   //!< timed in-hand renders
+  int turntable_views = 6;  //!< timed turntable views
   //! Timed whole in-hand rig views (InHandRig::render: both eyes, mask, blur, noise); 0 = skip.
   int inhand_rig_views = 100;
   double turntable_scale = 1.0;

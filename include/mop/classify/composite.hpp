@@ -27,12 +27,11 @@
 //!
 //! Decision: the class whose MLP output is highest; that output is the confidence.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mop/core/json.hpp"
 #include "mop/core/progress.hpp"
@@ -86,7 +85,7 @@ class SvmBank {
   struct DescriptorSvms {
     std::string name;
     learn::FeatureScaler scaler;
-    FeatureMatrix pool;           //!< scaled support vectors
+    FeatureMatrix pool;  //!< scaled support vectors
     std::vector<ClassSvm> classes;
   };
 
@@ -111,7 +110,9 @@ class SvmBank {
   int classes() const { return static_cast<int>(class_names_.size()); }
   int descriptors() const { return static_cast<int>(descriptors_.size()); }
   const std::vector<std::string>& classNames() const { return class_names_; }
-  const DescriptorSvms& descriptor(int d) const { return descriptors_[static_cast<std::size_t>(d)]; }
+  const DescriptorSvms& descriptor(int d) const {
+    return descriptors_[static_cast<std::size_t>(d)];
+  }
   //! Index of a descriptor by name, −1 when absent.
   int descriptorIndex(const std::string& name) const;
   //! Chosen parameters and SV counts as JSON (for `mop info`).
@@ -194,9 +195,9 @@ class FusionLayer {
 
 //! One classified view.
 struct Prediction {
-  int label = -1;                 //!< argmax of scores
-  float confidence = 0;           //!< scores[label], in [−1, 1]
-  std::vector<float> scores;      //!< MLP output per class
+  int label = -1;             //!< argmax of scores
+  float confidence = 0;       //!< scores[label], in [−1, 1]
+  std::vector<float> scores;  //!< MLP output per class
   //! Calibrated class probabilities (softmax of `scores` at the mode's fitted temperature; sum 1).
   std::vector<float> probabilities;
 };

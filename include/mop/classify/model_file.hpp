@@ -16,11 +16,12 @@
 
 namespace mop::classify {
 
-inline constexpr std::uint32_t kModelFormatVersion = 4;  // 2: SVM committees; 3: MLP bags; 4: calibration
+inline constexpr std::uint32_t kModelFormatVersion =
+    4;  // 2: SVM committees; 3: MLP bags; 4: calibration
 inline constexpr const char* kModelMagic = "mop-model";
 
 struct ModelFile {
-  std::vector<DescriptorColumn> columns;          //!< bank order
+  std::vector<DescriptorColumn> columns;           //!< bank order
   std::vector<features::Vocabulary> vocabularies;  //!< per column; empty for global columns
   CompositeClassifier classifier;
   Json training = Json::object();  //!< free-form: source, views, objects, options

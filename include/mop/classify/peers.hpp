@@ -36,9 +36,9 @@ struct PclEsfOptions {
 };
 
 struct PclVfhOptions {
-  double voxel_m = 0.005;          //!< voxel-grid leaf size [m] before normals and VFH
-  double normal_radius_m = 0.02;   //!< neighbourhood radius of the normal estimation [m]
-  int min_points = 10;             //!< fewer points after the voxel grid: all-zero descriptor
+  double voxel_m = 0.005;         //!< voxel-grid leaf size [m] before normals and VFH
+  double normal_radius_m = 0.02;  //!< neighbourhood radius of the normal estimation [m]
+  int min_points = 10;            //!< fewer points after the voxel grid: all-zero descriptor
   Json toJson() const;
   void validate() const;
 };
@@ -54,8 +54,8 @@ features::DescriptorInstance pclVfhDescriptor(const PclVfhOptions& options = {})
 std::vector<features::DescriptorInstance> peerDescriptors();
 
 struct PeerOptions {
-  SvmBankOptions svm;      //!< ESF + SVM: the layer-1 grid search (the protocol's bank options)
-  learn::KnnOptions knn;   //!< VFH: 1-NN, χ² distance
+  SvmBankOptions svm;     //!< ESF + SVM: the layer-1 grid search (the protocol's bank options)
+  learn::KnnOptions knn;  //!< VFH: 1-NN, χ² distance
   void validate() const;
 };
 

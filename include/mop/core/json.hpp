@@ -41,10 +41,11 @@ T checkedNumber(const Json& v, const std::string& key, const std::string& where)
   const double d = v.get<double>();
   if constexpr (std::is_integral_v<T>) {
     const bool exact = v.is_number_integer() || std::floor(d) == d;
-    const bool in_range = v.is_number_unsigned()
-                              ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
-                              : d >= static_cast<double>(std::numeric_limits<T>::lowest()) &&
-                                    d <= static_cast<double>(std::numeric_limits<T>::max());
+    const bool in_range =
+        v.is_number_unsigned()
+            ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+            : d >= static_cast<double>(std::numeric_limits<T>::lowest()) &&
+                  d <= static_cast<double>(std::numeric_limits<T>::max());
     if (!exact || !in_range)
       throw IoError(where, "field '" + key + "': " + v.dump() + " is not an integer in range");
     return v.is_number_float() ? static_cast<T>(d) : v.get<T>();

@@ -18,9 +18,9 @@ namespace mop::io {
 //! One field of a PCD file (FIELDS/SIZE/TYPE/COUNT).
 struct PcdField {
   std::string name;
-  int size = 4;    //!< bytes per element (1, 2, 4 or 8)
+  int size = 4;     //!< bytes per element (1, 2, 4 or 8)
   char type = 'F';  //!< 'I' signed, 'U' unsigned, 'F' float
-  int count = 1;   //!< elements
+  int count = 1;    //!< elements
 };
 
 //! The parsed and validated header of a PCD file.
@@ -29,8 +29,8 @@ struct PcdHeader {
   std::vector<PcdField> fields;
   std::uint32_t width = 0, height = 0;
   std::size_t points = 0;
-  std::string data;  //!< "ascii", "binary" or "binary_compressed"
-  std::size_t data_offset = 0;  //!< byte offset of the body
+  std::string data;               //!< "ascii", "binary" or "binary_compressed"
+  std::size_t data_offset = 0;    //!< byte offset of the body
   std::size_t pointStep() const;  //!< bytes per point
   bool hasField(const std::string& name) const;
   bool organized() const { return height > 1; }
@@ -43,8 +43,9 @@ PcdHeader readPcdHeader(const std::string& path);
 
 //! A cloud with per-point labels (empty when the file has no `label` field).
 struct LabelledCloud {
-  CloudXYZRGBA::Ptr cloud;            //!< organized when the file is (NaN = invalid point)
-  std::vector<std::uint32_t> labels;  //!< one per point, row-major; mOSD: 0 invalid, 1-9 table, ≥ 20 objects
+  CloudXYZRGBA::Ptr cloud;  //!< organized when the file is (NaN = invalid point)
+  std::vector<std::uint32_t>
+      labels;  //!< one per point, row-major; mOSD: 0 invalid, 1-9 table, ≥ 20 objects
   bool hasLabels() const { return !labels.empty(); }
 };
 

@@ -4,10 +4,9 @@
 //! mean of per-class recalls, Table 3), per-class accuracy (Table 4), ROC curves and the
 //! equal-error rate (Fig. 16).
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mop/core/json.hpp"
 
@@ -80,8 +79,8 @@ MeanStd meanStd(const std::vector<double>& values);
 //! when both come from one distribution; grows as they part. At most `max_rows` rows of each
 //! (evenly spaced) are used. InvalidArgument for fewer than 2 rows or mismatched columns.
 struct Mmd {
-  double mmd2 = 0;    //!< unbiased MMD²
-  double sigma = 0;   //!< kernel width used
+  double mmd2 = 0;   //!< unbiased MMD²
+  double sigma = 0;  //!< kernel width used
   int rows_a = 0, rows_b = 0;
 };
 Mmd maximumMeanDiscrepancy(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, int max_rows = 400);

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "mop/io/point_cloud.hpp"
 #include "mop/core/rgbd_frame.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/scene/table_top.hpp"
 
 namespace mop::scene {

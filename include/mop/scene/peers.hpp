@@ -15,8 +15,8 @@ namespace mop::scene {
 //! then EuclideanClusterExtraction (2 cm tolerance, 100 – 25000 voxels). Each input point takes
 //! the cluster of its voxel.
 struct EuclideanPeerOptions {
-  double leaf_size = 0.01;          //!< [m]
-  double plane_threshold = 0.02;    //!< [m]
+  double leaf_size = 0.01;        //!< [m]
+  double plane_threshold = 0.02;  //!< [m]
   int plane_iterations = 100;
   double remaining_fraction = 0.3;  //!< stop removing planes below this fraction of voxels
   double cluster_tolerance = 0.02;  //!< [m]
@@ -41,8 +41,8 @@ struct LccpPeerOptions {
   double concavity_tolerance = 10.0;  //!< [deg]
   double smoothness_threshold = 0.1;
   bool single_camera_transform = false;
-  double plane_threshold = 0.01;           //!< [m]
-  std::size_t min_segment_points = 300;    //!< [points]
+  double plane_threshold = 0.01;         //!< [m]
+  std::size_t min_segment_points = 300;  //!< [points]
   void validate() const;
 };
 std::vector<std::vector<int>> pclLccpSegmentation(const CloudXYZRGBA& cloud,

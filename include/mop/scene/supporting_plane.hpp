@@ -27,8 +27,8 @@ struct PlaneOptions {
   //! A plane with fewer inliers than this fraction of the valid points is "no plane".
   double min_inlier_fraction = 0.05;
   std::size_t min_inliers = 300;  //!< and at least this many inliers
-  bool refine = true;             //!< least-squares refit on the inliers (PCL optimizeModelCoefficients)
-  std::uint64_t seed = 1;         //!< seeds RANSAC's sampler
+  bool refine = true;      //!< least-squares refit on the inliers (PCL optimizeModelCoefficients)
+  std::uint64_t seed = 1;  //!< seeds RANSAC's sampler
 
   //! Throws InvalidArgument naming the field and value.
   void validate() const;

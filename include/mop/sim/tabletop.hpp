@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
-#include "mop/io/point_cloud.hpp"
 #include "mop/core/progress.hpp"
+#include "mop/io/point_cloud.hpp"
 #include "mop/sim/kinect_model.hpp"
 #include "mop/sim/renderer.hpp"
 

@@ -44,7 +44,7 @@ struct TurntableRandomization {
   bool background = false;    //!< table and backdrop colour and texture (from a pool)
   bool object_color = false;  //!< per-view tint and brightness of the object's albedo
   bool noise = false;         //!< colour and depth sensor noise levels
-  double distance_range_m[2] = {0.75, 1.4};    //!< camera – object-axis distance [m]
+  double distance_range_m[2] = {0.75, 1.4};      //!< camera – object-axis distance [m]
   double elevation_range_deg[2] = {15.0, 55.0};  //!< viewing elevation [deg]
   double color_temperature_k[2] = {2700.0, 7500.0};
   bool any() const {
@@ -89,22 +89,23 @@ struct TurntableView {
   int index = 0;
   double angle_deg = 0;  //!< turntable angle [deg]
   Eigen::Isometry3d T_object_in_world = Eigen::Isometry3d::Identity();
-  cv::Mat left, right;                //!< CV_8UC3 BGR colour images
-  cv::Mat left_mask, right_mask;      //!< CV_8UC1, 255 = object
-  TofImage tof;                       //!< ToF depth (z, m), amplitude, ids
-  cv::Mat tof_mask;                   //!< CV_8UC1, 255 = object (ground truth, centre sub-ray)
+  cv::Mat left, right;            //!< CV_8UC3 BGR colour images
+  cv::Mat left_mask, right_mask;  //!< CV_8UC1, 255 = object
+  TofImage tof;                   //!< ToF depth (z, m), amplitude, ids
+  cv::Mat tof_mask;               //!< CV_8UC1, 255 = object (ground truth, centre sub-ray)
   //! Sensor kKinect (left/right/tof empty): registered colour + depth and the object mask.
   KinectImage kinect;
   cv::Mat kinect_mask;
   //! The cameras' poses of this view (they move with distance/elevation randomisation).
   Eigen::Isometry3d T_head_in_world = Eigen::Isometry3d::Identity();
-  std::size_t triangles = 0;          //!< triangles in the scene
+  std::size_t triangles = 0;  //!< triangles in the scene
 };
 
 class TurntableRig {
  public:
   //! Throws InvalidArgument for bad options, UnavailableError when there is no EGL device.
-  explicit TurntableRig(const TurntableRigOptions& options = {}, const RendererOptions& renderer = {});
+  explicit TurntableRig(const TurntableRigOptions& options = {},
+                        const RendererOptions& renderer = {});
   ~TurntableRig();
   TurntableRig(const TurntableRig&) = delete;
   TurntableRig& operator=(const TurntableRig&) = delete;
@@ -147,7 +148,8 @@ struct TurntableRunSummary {
 //! disk are skipped, so an interrupted run resumes; a view is never half-written. `base_dir`
 //! resolves relative mesh/texture files of the document.
 TurntableRunSummary writeTurntableDataset(const Json& object_set, const std::string& base_dir,
-                                          const std::string& out_dir, const TurntableRigOptions& rig,
-                                          std::uint64_t seed, const ProgressOptions& progress = {});
+                                          const std::string& out_dir,
+                                          const TurntableRigOptions& rig, std::uint64_t seed,
+                                          const ProgressOptions& progress = {});
 
 }  // namespace mop::sim
