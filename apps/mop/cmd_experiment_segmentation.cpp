@@ -60,6 +60,8 @@ struct SegArgs {
   bool near_only = false;
   double inner_depth_margin = -1;
   bool by_evidence = false;
+  bool far_background = false;
+  double edge_prior = 0;
   bool self_color = false;
   int self_margin = -1;
   double disparity_bonus = -1, far_penalty = -1, depth_margin = -1;
@@ -308,10 +310,12 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   // Flags only switch options on (they add to --extended's set, never remove from it).
   if (a.iterations > 0) opt.reestimate_iterations = a.iterations;
   if (a.object_prior != 0) opt.object_log_prior = a.object_prior;
+  if (a.edge_prior != 0) opt.edge_log_prior = a.edge_prior;
   if (a.outlier != 0) opt.background_outlier_log_density = a.outlier;
   if (a.near_only) opt.object_model_near_only = true;
   if (a.inner_depth_margin >= 0) opt.inner_depth_margin = a.inner_depth_margin;
   if (a.by_evidence) opt.component_by_evidence = true;
+  if (a.far_background) opt.background_from_far = true;
   if (a.self_color) opt.self_color_model = true;
   if (a.max_cut_nodes >= 0) opt.max_cut_nodes = a.max_cut_nodes;
   if (a.train_samples > 0) opt.max_training_samples = a.train_samples;
@@ -408,9 +412,11 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
                          {"inner_depth_margin_m", opt.inner_depth_margin},
                          {"self_color_model", opt.self_color_model},
                          {"component_by_evidence", opt.component_by_evidence},
+                         {"background_from_far", opt.background_from_far},
                          {"max_cut_nodes", opt.max_cut_nodes},
                          {"max_training_samples", opt.max_training_samples},
                          {"object_log_prior", opt.object_log_prior},
+                         {"edge_log_prior", opt.edge_log_prior},
                          {"background_outlier_log_density", opt.background_outlier_log_density},
                          {"disparity_scale", opt.disparity_scale},
                          {"matcher", opt.matcher == segment::StereoMatcher::kSemiGlobal ? "sgbm" : "bm"}};
@@ -485,7 +491,7 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
       ->capture_default_str();
   cmd->add_option("--inner-scale", a->inner_scale,
                   "inner (object-model) box edges as a fraction of the outer box (default 0.5; "
-                  "0.35 with --extended)");
+                  "0.45 with --extended)");
   cmd->add_flag("--self-model", a->self_model,
                 "--source sim: the robot predicts its own hand and arm (self mask from the encoder "
                 "readings) for the colour models (beyond the dissertation)");
@@ -498,7 +504,7 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
       ->capture_default_str();
   cmd->add_flag("--mono", a->mono, "no stereo disparity cue");
   cmd->add_flag("--extended", a->extended,
-                "start from segment::extendedOptions() (beyond the dissertation: inner box 0.35, "
+                "start from segment::extendedOptions() (beyond the dissertation: inner box 0.45, background from far pixels, "
                 "object model from the inner box's depth, body colour model, component by "
                 "evidence); the other flags still apply");
   cmd->add_option("--iterations", a->iterations,
@@ -520,6 +526,10 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
                 "train the object model only on inner-box pixels at the box's depth (stereo)");
   cmd->add_option("--inner-depth-margin", a->inner_depth_margin,
                   "with --near-object-model: margin around the inner box's depth range [m] (default 0.02)");
+  cmd->add_option("--edge-prior", a->edge_prior,
+                  "log prior [nats, <= 0] added towards the outer box's edge (0 on the inner box; default 0 = off)");
+  cmd->add_flag("--far-background", a->far_background,
+                "with stereo: box pixels that the disparity puts behind the box train the background model");
   cmd->add_flag("--component-by-evidence", a->by_evidence,
                 "keep the mask component with the most object evidence instead of the largest");
   cmd->add_flag("--self-color-model", a->self_color,
@@ -531,7 +541,7 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
   cmd->add_option("--max-cut-nodes", a->max_cut_nodes,
                   "cap on the coarse cut grid's nodes (0 = none, the default; 4096 with --extended)");
   cmd->add_option("--disparity-scale", a->disparity_scale,
-                  "match the stereo pair at this fraction of the image size (default 1; 0.5 with --extended)");
+                  "match the stereo pair at this fraction of the image size (default 1)");
   cmd->add_option("--disparity-bonus", a->disparity_bonus,
                   "nats added to log P_obj of pixels at the box's depth (default 1.5)");
   cmd->add_option("--far-penalty", a->far_penalty,

@@ -174,6 +174,8 @@ void InHandSegmenterOptions::validate() const {
                "must be in [0, 10]");
   requireField(std::isfinite(object_log_prior) && std::abs(object_log_prior) <= 20,
                "InHandSegmenterOptions.object_log_prior", object_log_prior, "must be in [-20, 20]");
+  requireField(std::isfinite(edge_log_prior) && edge_log_prior <= 0 && edge_log_prior >= -20,
+               "InHandSegmenterOptions.edge_log_prior", edge_log_prior, "must be in [-20, 0] [nats]");
   requireField(std::isfinite(background_outlier_log_density) && background_outlier_log_density <= 0,
                "InHandSegmenterOptions.background_outlier_log_density",
                background_outlier_log_density, "must be <= 0 [nats] (0 = off)");
@@ -212,8 +214,9 @@ void InHandSegmenterOptions::validate() const {
 
 InHandSegmenterOptions extendedOptions() {
   InHandSegmenterOptions o;
-  o.inner_box_scale = 0.35;
+  o.inner_box_scale = 0.45;
   o.object_model_near_only = true;
+  o.background_from_far = true;
   o.inner_depth_margin = 0.05;
   o.self_color_model = true;
   o.component_by_evidence = true;
@@ -414,6 +417,34 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
                                      body_model ? self_mask : cv::Mat());
   if (bg_samples.rows < o.min_region_pixels)  // (nearly) all of the outside is the robot
     bg_samples = sampleOutside(lab, r.outer, o.max_training_samples, rng);
+  if (stereo_cue && o.background_from_far) {
+    // Known background inside the outer box: valid disparity behind the box (background_from_far).
+    std::vector<int> far;  // row-major indices into roi
+    for (int y = 0; y < roi.height; ++y) {
+      const float* d = disp.ptr<float>(y);
+      const std::uint8_t* sm = have_self ? self_mask.ptr<std::uint8_t>(roi.y + y) + roi.x : nullptr;
+      for (int x = 0; x < roi.width; ++x)
+        if (d[x] > 0 && d[x] < d_far && !(sm && sm[x])) far.push_back(y * roi.width + x);
+    }
+    if (!far.empty()) {
+      // One uniform draw over the outside region and the far pixels: each keeps its share.
+      const double outside = std::max(1, bgr.cols * bgr.rows - roi.area());
+      const int total = std::max(bg_samples.rows, o.max_training_samples);
+      const int m_far = std::min<int>(static_cast<int>(far.size()),
+                                      static_cast<int>(std::lround(total * far.size() / (far.size() + outside))));
+      const int m_out = std::min(bg_samples.rows, total - m_far);
+      cv::Mat merged(m_out + m_far, 3, CV_32F);
+      bg_samples.rowRange(0, m_out).copyTo(merged.rowRange(0, m_out));
+      for (int i = 0; i < m_far; ++i) {
+        const int k = static_cast<int>(far.size()) <= m_far
+                          ? far[static_cast<std::size_t>(i)]
+                          : far[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(far.size()) - 1))];
+        const cv::Vec3f& p = lab.at<cv::Vec3f>(roi.y + k / roi.width, roi.x + k % roi.width);
+        for (int c = 0; c < 3; ++c) merged.at<float>(m_out + i, c) = p[c];
+      }
+      bg_samples = merged;
+    }
+  }
   cv::Mat body_samples;
   if (have_self && o.self_training_samples > 0) {
     // The robot's predicted body outside the inner box: its colours belong to the background.
@@ -519,6 +550,19 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     if (d < d_far) return -static_cast<float>(o.far_penalty);
     return 0.0f;
   };
+  // Spatial prior (edge_log_prior) at full-resolution roi coordinates (x, y).
+  const double in_x0 = r.inner.x - roi.x, in_x1 = r.inner.br().x - roi.x;
+  const double in_y0 = r.inner.y - roi.y, in_y1 = r.inner.br().y - roi.y;
+  auto edgePrior = [&](double x, double y) -> float {
+    auto frac = [](double v, double lo, double hi, double lo_edge, double hi_edge) {
+      if (v < lo) return lo > lo_edge ? (lo - v) / (lo - lo_edge) : 1.0;
+      if (v > hi) return hi_edge > hi ? (v - hi) / (hi_edge - hi) : 1.0;
+      return 0.0;
+    };
+    const double t = std::max(frac(x + 0.5, in_x0, in_x1, 0.0, roi.width),
+                              frac(y + 0.5, in_y0, in_y1, 0.0, roi.height));
+    return static_cast<float>(o.edge_log_prior * std::min(1.0, t));
+  };
   auto ratioMap = [&]() {
     ll_obj = obj_gmm.logLikelihood(lab_cut);
     ll_bg = bg_gmm.logLikelihood(lab_cut);
@@ -549,6 +593,13 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     }
     ratio = ll_obj - ll_bg;  // log P_obj − log P_bg
     if (o.object_log_prior != 0) ratio += o.object_log_prior;
+    if (o.edge_log_prior != 0) {
+      const double sx = double(roi.width) / ratio.cols, sy = double(roi.height) / ratio.rows;
+      for (int y = 0; y < ratio.rows; ++y) {
+        float* q = ratio.ptr<float>(y);
+        for (int x = 0; x < ratio.cols; ++x) q[x] += edgePrior((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5);
+      }
+    }
     if (!stereo_cue) return;
     for (int y = 0; y < ratio.rows; ++y) {
       float* q = ratio.ptr<float>(y);
@@ -703,6 +754,7 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
             lb = m + std::log(std::exp(lb - m) + std::exp(c - m));
           }
           q[x] = static_cast<float>(obj_gmm.logLikelihood(px[x]) - lb + o.object_log_prior);
+          if (o.edge_log_prior != 0) q[x] += edgePrior(x, y);
           if (d) q[x] += disparityCue(d[x]);
         }
       }

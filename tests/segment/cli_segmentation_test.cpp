@@ -1,3 +1,4 @@
+#include "mop/segment/inhand_segmenter.hpp"
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -66,7 +67,8 @@ TEST(CliExperimentSegmentation, ExtendedOptionsAndWorstPages) {
   EXPECT_EQ(sg["extended"], true);
   EXPECT_EQ(sg["object_model_near_only"], true);
   EXPECT_EQ(sg["reestimate_iterations"].get<int>(), 1);
-  EXPECT_DOUBLE_EQ(sg["inner_box_scale"].get<double>(), 0.35);
+  EXPECT_DOUBLE_EQ(sg["inner_box_scale"].get<double>(), mop::segment::extendedOptions().inner_box_scale);
+  EXPECT_EQ(sg["background_from_far"], true);
   EXPECT_TRUE(fs::exists(out + "/segmentation_inhand_worst_00.png"));  // views 1-5 of 6
   EXPECT_TRUE(fs::exists(out + "/segmentation_inhand_worst_01.png"));  // view 6
   EXPECT_FALSE(fs::exists(out + "/segmentation_inhand_worst_02.png"));

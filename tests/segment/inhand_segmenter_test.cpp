@@ -346,6 +346,67 @@ TEST(InHandSegmenterExtended, ObjectModelFromInnerBoxDepthDropsTableBehind) {
   EXPECT_GT(near, 0.9);
 }
 
+// Background from pixels behind the box: an orange surface 1 m away, seen only inside the outer
+// box, touches a red object. Neither colour model was trained on orange, which lies nearer the
+// object's red than the wall's blue-grey, so the plain cut takes it despite the far penalty;
+// with background_from_far its pixels (valid disparity behind the box) train the background
+// model and the mask is the object.
+TEST(InHandSegmenterExtended, BackgroundFromFarPixelsDropsSurfaceSeenOnlyInsideTheBox) {
+  Constructed c;
+  c.image.setTo(cv::Scalar(150, 110, 60));  // wall outside the box
+  const BoxProjection outer = projectBox(c.camera, c.box.T_object_in_camera, c.box.size);
+  const cv::Rect surface = outer.rect & cv::Rect(0, 0, 320, 120);  // upper half of the box
+  c.image(surface).setTo(cv::Scalar(40, 130, 210));
+  c.disparity(surface).setTo(c.disparityAt(1.0));
+  const cv::Rect object(145, 105, 30, 30);
+  c.image(object).setTo(cv::Scalar(40, 40, 200));
+  c.truth(object).setTo(255);
+  c.disparity(object).setTo(c.disparityAt(0.34));
+  c.addNoise(13);
+  const StereoInput st{{}, c.disparity, c.baseline};
+  InHandSegmenterOptions o;
+  o.inner_box_scale = 0.35;
+  o.object_model_near_only = true;
+  const double plain = maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
+  o.background_from_far = true;
+  const double far = maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
+  EXPECT_LT(plain, 0.5);
+  EXPECT_GT(far, 0.9);
+  // Without stereo the option has nothing to act on: the same mask as without it.
+  o.use_disparity = false;
+  const cv::Mat mono_far = InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask;
+  o.background_from_far = false;
+  EXPECT_EQ(cv::countNonZero(mono_far != InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask), 0);
+}
+
+// The spatial prior lowers the log ratio towards the outer box's edge only: 0 on the inner
+// box, the full value on the outer edge (checked on the maps' difference with and without it).
+TEST(InHandSegmenterExtended, EdgePriorIsZeroOnTheInnerBoxAndFullAtTheEdge) {
+  // One colour everywhere: both models learn it, the log ratio is noise around 0 and, with no
+  // smoothing, about half the pixels are object anywhere in the box without the prior.
+  Constructed c;
+  c.image.setTo(cv::Scalar(120, 120, 120));
+  c.addNoise(14);
+  InHandSegmenterOptions o;
+  o.cut_scale = 1.0;
+  o.use_disparity = false;
+  o.lambda = 0;
+  o.keep_largest_component = false;
+  const InHandSegmentation a = InHandSegmenter(o).segment(c.image, c.camera, c.box);
+  o.edge_log_prior = -20;
+  const InHandSegmentation b = InHandSegmenter(o).segment(c.image, c.camera, c.box);
+  ASSERT_TRUE(a.ok && b.ok);
+  // Inside the inner box the masks agree; near the outer edge nothing is object with the prior.
+  EXPECT_EQ(cv::countNonZero(a.mask(a.inner) != b.mask(b.inner)), 0);
+  cv::Mat rim = cv::Mat::zeros(c.image.size(), CV_8U);
+  rim(b.outer).setTo(255);
+  rim(cv::Rect(b.outer.x + 3, b.outer.y + 3, b.outer.width - 6, b.outer.height - 6)).setTo(0);
+  EXPECT_GT(cv::countNonZero(a.mask & rim), cv::countNonZero(rim) / 4);
+  EXPECT_EQ(cv::countNonZero(b.mask & rim), 0);
+  o.edge_log_prior = 0.5;
+  EXPECT_THROW(InHandSegmenter{o}, InvalidArgument);
+}
+
 // keepMostEvidentComponent against a direct count: of two blobs, the one with the larger
 // summed (clamped) evidence survives, even when it is the smaller one.
 TEST(InHandSegmenterExtended, MostEvidentComponentIsKept) {

@@ -104,6 +104,12 @@ struct InHandSegmenterOptions {
   //! unary [nats] (beyond the dissertation, which has none: 0). Negative: pixels neither colour
   //! model explains (a surface seen only inside the box) go to the background.
   double object_log_prior = 0.0;
+  //! Spatial prior (beyond the dissertation; 0 = off): a pixel outside the projected inner box
+  //! gets this many nats (≤ 0) added to its log ratio in proportion to how far it lies towards
+  //! the outer box's edge (0 on the inner box, the full value on the outer edge, per axis the
+  //! larger fraction). The object is held at the box centre; surfaces seen only near the box's
+  //! edge that neither colour model explains go to the background.
+  double edge_log_prior = 0.0;
   //! The background is open (beyond the dissertation): its mixture gets one more component, a
   //! uniform density of this log value over L*a*b* [nats; the L*a*b* cube 100 × 255 × 255 is
   //! ≈ e^14.7, so −14.7 is "uniform with weight 1"], so that a colour the object model explains
@@ -119,6 +125,12 @@ struct InHandSegmenterOptions {
   //! With keep_largest_component: keep the component with the largest summed log-likelihood
   //! ratio instead of the largest area (beyond the dissertation).
   bool component_by_evidence = false;
+  //! With the stereo cue: outer-box pixels whose disparity puts them clearly behind the box
+  //! (beyond its far corner + depth_margin, off the self mask) are known background and join the
+  //! background model's training set, drawn uniformly over them and the outside region together
+  //! (the set's size stays max_training_samples). Beyond the dissertation: when the box covers
+  //! most of the image, the table and wall behind the object are seen only inside it.
+  bool background_from_far = false;
 
   // Disparity cue (sec. 3.1.2): near pixels get their object probability raised.
   bool use_disparity = true;
@@ -162,7 +174,7 @@ struct InHandSegmenterOptions {
 
 //! The options beyond the dissertation that segmented the rendered iCub rig best in mop's
 //! measurements (docs/segment.md, "rendered rig"): the defaults (the dissertation's pipeline)
-//! plus inner box 0.35, object model from the 3D inner box's depth, the body colour model near
+//! plus inner box 0.45, object model from the 3D inner box's depth, background from pixels behind the box, the body colour model near
 //! the self mask and the component with the most evidence. The self-mask options act only when
 //! segment() gets a self mask, the depth ones only with stereo.
 InHandSegmenterOptions extendedOptions();
