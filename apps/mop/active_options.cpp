@@ -44,6 +44,11 @@ void addWorldOptions(CLI::App* cmd, WorldArgs& a) {
       ->capture_default_str();
   cmd->add_flag("--truth-mask", w.truth_mask,
                 "sim: describe the renderer's object mask instead of segmenting the eye image");
+  cmd->add_option("--segmenter", w.segmenter,
+                  "sim: in-hand segmenter, extended (segment::extendedOptions) or self-model "
+                  "(dissertation pipeline + self mask, inner box 0.35: the earlier rig results)")
+      ->check(CLI::IsMember({"extended", "self-model"}))
+      ->capture_default_str();
   cmd->add_option("--encoder-noise", w.encoder_noise_deg, "sim: joint encoder noise [deg]")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();

@@ -35,8 +35,8 @@ void SimEnvironmentOptions::validate() const {
   requireField(pixel_noise_sigma >= 0, "pixel_noise_sigma", pixel_noise_sigma, "must be >= 0");
   requireField(box_size_m == 0 || (box_size_m > 0 && box_size_m < 2), "box_size_m", box_size_m,
                "must be 0 (from the set) or in (0, 2) [m]");
-  requireField(inner_box_scale > 0 && inner_box_scale < 1, "inner_box_scale", inner_box_scale,
-               "must be in (0, 1)");
+  requireField(inner_box_scale >= 0 && inner_box_scale < 1, "inner_box_scale", inner_box_scale,
+               "must be 0 (the segmenter's own) or in (0, 1)");
   requireField(histogram_bins >= 2 && histogram_bins <= 64, "histogram_bins", histogram_bins,
                "must be in 2..64");
   requireField(table_samples >= 100, "table_samples", table_samples, "must be >= 100");
@@ -112,9 +112,11 @@ SimInHandEnvironment::SimInHandEnvironment(sim::ObjectSet set, const SimEnvironm
   ro.render_second_eye = options_.segment && options_.stereo;
   ro.validate();
   impl_->rig = std::make_unique<sim::InHandRig>(ro);
-  segment::InHandSegmenterOptions so;
+  segment::InHandSegmenterOptions so =
+      options_.extended_segmentation ? segment::extendedOptions() : segment::InHandSegmenterOptions{};
+  if (!options_.extended_segmentation) so.inner_box_scale = 0.35;
   so.use_disparity = options_.stereo;
-  so.inner_box_scale = options_.inner_box_scale;
+  if (options_.inner_box_scale > 0) so.inner_box_scale = options_.inner_box_scale;
   impl_->segmenter = std::make_unique<segment::InHandSegmenter>(so);
   impl_->tables.resize(impl_->set.objects.size());
   impl_->box_edge = options_.box_size_m > 0 ? options_.box_size_m : expectedBoxEdge(impl_->set);

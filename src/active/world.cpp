@@ -20,6 +20,8 @@ void WorldOptions::validate() const {
   requireField(encoder_noise_deg >= 0 && encoder_noise_deg <= 10, "WorldOptions.encoder_noise_deg",
                encoder_noise_deg, "must be in [0, 10] [deg]");
   requireField(table_samples >= 100, "WorldOptions.table_samples", table_samples, "must be >= 100");
+  requireField(segmenter == "extended" || segmenter == "self-model", "WorldOptions.segmenter",
+               segmenter, "must be extended or self-model");
   if (region) region->validate();
 }
 
@@ -43,6 +45,7 @@ InHandWorld::InHandWorld(const WorldOptions& options) : options_(options) {
   for (const auto& o : set_->objects) names_.push_back(o.name);
   region_ = options_.region.value_or(defaultRegionOfSet(set_->name));
   sim_options_.segment = !options_.truth_mask;
+  sim_options_.extended_segmentation = options_.segmenter == "extended";
   sim_options_.encoder_noise_deg = options_.encoder_noise_deg;
   sim_options_.table_samples = options_.table_samples;
   sim_options_.region = region_;
@@ -72,6 +75,7 @@ Json InHandWorld::describe() const {
   if (set_)
     j["sim"] = {{"set", set_->name},
                 {"segmented", sim_options_.segment},
+                {"segmenter", sim_options_.segment ? options_.segmenter : "truth-mask"},
                 {"encoder_noise_deg", sim_options_.encoder_noise_deg},
                 {"histogram_bins", sim_options_.histogram_bins},
                 {"sqrt_histogram", sim_options_.sqrt_histogram}};

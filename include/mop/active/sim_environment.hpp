@@ -34,7 +34,13 @@ struct SimEnvironmentOptions {
   //! The robot predicts its own hand and arm at the encoder readings (InHandRig::selfMask) for
   //! the segmenter's colour models (beyond the dissertation; measured in docs/segment.md).
   bool self_model = true;
-  double inner_box_scale = 0.35;  //!< inner (object-model) box fraction (docs/segment.md)
+  //! The segmenter: segment::extendedOptions() (true: the configuration that segmented the rig
+  //! best, docs/segment.md) or the dissertation's pipeline with the self mask and inner box 0.35
+  //! (false: the configuration of the earlier rig results).
+  bool extended_segmentation = true;
+  //! Inner (object-model) box fraction; 0 = the segmenter configuration's own (0.45 extended,
+  //! 0.35 otherwise).
+  double inner_box_scale = 0;
   int histogram_bins = 10;        //!< bins per axis a*, b* (10 × 10 = 100, sec. 3.2)
   //! Observe √h instead of the histogram h: Euclidean distances between observations become
   //! Hellinger distances (≤ √2), which weigh a few percent of mass moved between neighbouring

@@ -28,6 +28,9 @@ struct WorldOptions {
   // kind = "sim"
   std::string set = "office8";  //!< preset name or mop-object-set JSON file
   bool truth_mask = false;      //!< describe the renderer's mask instead of segmenting
+  //! The rig's segmenter: "extended" (segment::extendedOptions(), the default) or "self-model"
+  //! (the dissertation's pipeline + self mask, inner box 0.35: the earlier rig results).
+  std::string segmenter = "extended";
   double encoder_noise_deg = 0.5;
   std::size_t table_samples = 20000;
   //! Reachable part of the view sphere; unset = defaultRegionOfSet (box world: sec. 3.6).
