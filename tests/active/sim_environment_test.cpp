@@ -3,6 +3,7 @@
 // ground truth (true joints, true viewpoint, rendered object mask) and colour science.
 
 #include "mop/active/sim_environment.hpp"
+#include "mop/active/world.hpp"
 
 #include <gtest/gtest.h>
 
@@ -117,4 +118,36 @@ TEST(SimInHandEnvironment, BadUseIsAClearError) {
   bad.histogram_bins = 1;
   EXPECT_THROW(SimInHandEnvironment(boxesSubset({"box_red"}), bad), InvalidArgument);
   EXPECT_THROW(SimInHandEnvironment(sim::ObjectSet{}, quickOptions()), InvalidArgument);
+}
+
+// The default segmenter (segment::extendedOptions()) against the earlier configuration (the
+// dissertation's pipeline + self mask, inner box 0.35) on the same seeded views: masks at least
+// as good on average (docs/segment.md: 0.92 against 0.83 mean IoU over 300 rig views).
+TEST(SimInHandEnvironment, ExtendedSegmenterIsTheDefaultAndNoWorse) {
+  SimEnvironmentOptions o = quickOptions();
+  EXPECT_TRUE(o.extended_segmentation);
+  auto meanIoU = [&](bool extended) {
+    SimEnvironmentOptions x = o;
+    x.extended_segmentation = extended;
+    SimInHandEnvironment env(boxesSubset({"box_rgb", "box_gby", "box_byo"}), x);
+    double sum = 0;
+    for (int k = 0; k < 6; ++k) {
+      env.reset(k % 3, 31 + k);
+      env.observe();
+      sum += env.lastMaskIoU();
+    }
+    return sum / 6;
+  };
+  const double extended = meanIoU(true), earlier = meanIoU(false);
+  EXPECT_GE(extended, earlier - 0.02) << extended << " vs " << earlier;
+  EXPECT_GT(extended, 0.8);
+  WorldOptions w;
+  w.kind = "sim";
+  w.segmenter = "grabcut";
+  try {
+    w.validate();
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("WorldOptions.segmenter"), std::string::npos) << e.what();
+  }
 }
