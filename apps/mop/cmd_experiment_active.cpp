@@ -181,7 +181,11 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--offsets", *offsets, "grasp rotations about the hand's z axis [deg]")
       ->capture_default_str();
   cmd->add_flag("--quick", a->quick, "8 boxes or 4 rig objects, 2 trials");
-  cmd->callback([a, offsets, &g]() {
+  auto fixed = std::make_shared<bool>(false);
+  cmd->add_flag("--fixed-thresholds", *fixed,
+                "use the match/verify thresholds set on the box world (0.25, 0.15) as they are "
+                "instead of scaling them to the memory's keyframe spread");
+  cmd->callback([a, offsets, fixed, &g]() {
     Common args = *a;
     if (args.quick) {
       capQuickObjects(args.world.world);
@@ -194,6 +198,7 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
     vo.trials_per_object = args.trials;
     vo.offsets_deg = *offsets;
     vo.seed = world.options().seed;
+    vo.thresholds_from_memory = !*fixed;
     const VtmExperimentResult r = runVtmExperiment(world, memory, vo, g.progress());
     const Json j = r.toJson();
     writeJsonFile(args.out + "/vtm.json", j);

@@ -2,6 +2,8 @@
 
 #include "mop/active/world.hpp"
 
+#include "mop/active/view_estimate_map.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
@@ -273,17 +275,36 @@ Json VtmExperimentResult::toJson() const {
   j.update({{"format", kVtmResultFormat},
             {"version", kExperimentResultVersion},
             {"experiment", "vtm"},
+            {"match_threshold", match_threshold},
+            {"verify_threshold", verify_threshold},
             {"offsets", offs}});
   return j;
 }
 
+VtmOptions vtmThresholdsFromMemory(const VtmOptions& base, const ObjectMemory& memory) {
+  std::vector<float> d = estimateMixtureSpread(memory, deg2rad(20.0)).distances;
+  if (d.empty()) return base;
+  const std::size_t k = std::min(d.size() - 1, static_cast<std::size_t>(0.95 * d.size()));
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
+  const double q95 = d[k];
+  if (!(q95 > 0)) return base;
+  VtmOptions o = base;
+  o.match_threshold = base.match_threshold * q95 / kBoxWorldSpreadQ95;
+  o.verify_threshold = base.verify_threshold * q95 / kBoxWorldSpreadQ95;
+  return o;
+}
+
 VtmExperimentResult runVtmExperiment(const InHandWorld& world, const ObjectMemory& memory,
-                                     const VtmExperimentOptions& options,
+                                     const VtmExperimentOptions& options_in,
                                      const ProgressOptions& progress) {
-  options.validate();
+  options_in.validate();
+  VtmExperimentOptions options = options_in;
+  if (options.thresholds_from_memory) options.vtm = vtmThresholdsFromMemory(options.vtm, memory);
   std::vector<ViewTransitionMap> maps;
   for (const auto& m : memory.objects()) maps.emplace_back(m);
   VtmExperimentResult r;
+  r.match_threshold = options.vtm.match_threshold;
+  r.verify_threshold = options.vtm.verify_threshold;
   r.world = world.describe();
   r.names = world.names();
   const int K = static_cast<int>(r.names.size());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "mop/active/box_world.hpp"
+#include "mop/active/world.hpp"
 #include "mop/core/error.hpp"
 
 using namespace mop;
@@ -127,4 +128,25 @@ TEST(ActiveExperiment, CalibrationCountsConfidentTrialsAndBinsDecisions) {
   EXPECT_THROW(calibrationOf({0.5}, {}, {true}), InvalidArgument);
   const Json j = toJson(c);
   EXPECT_EQ(j.at("confident_trials").get<int>(), 2);
+}
+
+// VTM thresholds carried over by the memory's own spread: on a box-world memory they stay near the
+// box world's (they were set there), and a memory whose feature distances are all doubled gets
+// exactly twice the thresholds.
+TEST(ActiveExperiment, VtmThresholdsScaleWithTheMemorysSpread) {
+  const Learned l;
+  const VtmOptions base;
+  const VtmOptions box = vtmThresholdsFromMemory(base, l.memory);
+  EXPECT_NEAR(box.match_threshold / base.match_threshold, 1.0, 0.3);
+  EXPECT_DOUBLE_EQ(box.match_threshold / base.match_threshold,
+                   box.verify_threshold / base.verify_threshold);
+  ObjectMemory doubled;
+  for (ObjectModel m : l.memory.objects()) {
+    for (Keyframe& k : m.keyframes) k.feature *= 2.0f;
+    doubled.add(std::move(m));
+  }
+  const VtmOptions twice = vtmThresholdsFromMemory(base, doubled);
+  EXPECT_NEAR(twice.match_threshold, 2 * box.match_threshold, 1e-6);
+  EXPECT_NEAR(twice.verify_threshold, 2 * box.verify_threshold, 1e-6);
+  EXPECT_EQ(twice.verifications, base.verifications);  // the rest unchanged
 }

@@ -141,6 +141,9 @@ struct VtmExperimentOptions {
   int trials_per_object = 10;
   std::vector<double> offsets_deg{0, 30};  //!< sec. 3.2.5: the learned grasp and turned +30°
   VtmOptions vtm;
+  //! true: vtm.match_threshold and vtm.verify_threshold are scaled to the memory's own keyframe
+  //! spread (vtmThresholdsFromMemory); false: used as given (they were set on the box world).
+  bool thresholds_from_memory = true;
   std::uint64_t seed = 1;
   void validate() const;
 };
@@ -154,8 +157,17 @@ struct VtmExperimentResult {
     Eigen::MatrixXi confusion;  //!< objects × (objects + 1): last column "no decision"
   };
   std::vector<Offset> offsets;
+  double match_threshold = 0, verify_threshold = 0;  //!< the thresholds the trials used
   Json toJson() const;
 };
+
+//! The VTM thresholds carried over to another memory by its own spread: `base` (set on the box
+//! world, where the 95 % quantile of the leave-one-out keyframe distances — each keyframe against
+//! the nearest other keyframe of its object within 20°, estimateMixtureSpread — is
+//! kBoxWorldSpreadQ95) scaled by this memory's 95 % quantile over the box world's. Returns `base`
+//! unchanged when the memory has no two keyframes of one object.
+constexpr double kBoxWorldSpreadQ95 = 0.115;
+VtmOptions vtmThresholdsFromMemory(const VtmOptions& base, const ObjectMemory& memory);
 
 VtmExperimentResult runVtmExperiment(const InHandWorld& world, const ObjectMemory& memory,
                                      const VtmExperimentOptions& options,
