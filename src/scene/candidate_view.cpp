@@ -27,8 +27,11 @@ PinholeCamera estimateCamera(const CloudXYZRGBA& cloud, double max_rms_px) {
   requireOrganized(cloud, "estimateCamera");
   // Normal equations of u = fx·(x/z) + cx and v = fy·(y/z) + cy (two independent 2-parameter
   // linear least-squares fits).
+  // One pass: the squared residuals follow from the same sums,
+  // Σ(s·a - u)² = sᵀ(Σaaᵀ)s - 2 sᵀ(Σa u) + Σu².
   Eigen::Matrix2d Au = Eigen::Matrix2d::Zero(), Av = Eigen::Matrix2d::Zero();
   Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
+  double uu = 0, vv = 0;
   std::size_t n = 0;
   for (std::uint32_t v = 0; v < cloud.height; ++v)
     for (std::uint32_t u = 0; u < cloud.width; ++u) {
@@ -39,19 +42,15 @@ PinholeCamera estimateCamera(const CloudXYZRGBA& cloud, double max_rms_px) {
       bu += a * u;
       Av += b * b.transpose();
       bv += b * v;
+      uu += static_cast<double>(u) * u;
+      vv += static_cast<double>(v) * v;
       ++n;
     }
   if (n < 100)
     throw DataError("estimateCamera: only " + std::to_string(n) + " valid points (need 100)");
   const Eigen::Vector2d su = Au.ldlt().solve(bu), sv = Av.ldlt().solve(bv);
-  double sse = 0;
-  for (std::uint32_t v = 0; v < cloud.height; ++v)
-    for (std::uint32_t u = 0; u < cloud.width; ++u) {
-      const auto& p = cloud(u, v);
-      if (!finite(p)) continue;
-      const double du = su[0] * p.x / p.z + su[1] - u, dv = sv[0] * p.y / p.z + sv[1] - v;
-      sse += du * du + dv * dv;
-    }
+  const double sse = std::max(0.0, su.dot(Au * su) - 2 * su.dot(bu) + uu) +
+                     std::max(0.0, sv.dot(Av * sv) - 2 * sv.dot(bv) + vv);
   const double rms = std::sqrt(sse / static_cast<double>(n));
   if (!(rms <= max_rms_px) || !(su[0] > 0) || !(sv[0] > 0))
     throw DataError("estimateCamera: the points are not a pinhole projection (rms " +

@@ -1,14 +1,18 @@
 #pragma once
 //! \file cloud_index.hpp
 //! Private helpers of the scene module's cluster refinements (convex_merge.cpp, refine.cpp): a
-//! nanoflann k-d tree over a vector of points and a union-find over cluster/point indices.
+//! nanoflann k-d tree over a vector of points, fixed-radius neighbour lists of every point (a
+//! hash grid) and a union-find over cluster/point indices.
 
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <nanoflann.hpp>
 #include <numeric>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace mop::scene::detail {
@@ -25,6 +29,100 @@ struct Points {
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>,
                                                  Points, 3, std::uint32_t>;
+
+//! The neighbours of every point closer than a radius, in one flat array (CSR): `(*this)[i]`
+//! iterates the indices j of the points with squared distance < radius² (float, summed x, y, z:
+//! the test of nanoflann's radius search, so the same sets) in increasing order of j; i itself
+//! is in its list when `include_self`.
+class Neighbours {
+ public:
+  struct Range {
+    const std::uint32_t* b;
+    const std::uint32_t* e;
+    const std::uint32_t* begin() const { return b; }
+    const std::uint32_t* end() const { return e; }
+    std::size_t size() const { return static_cast<std::size_t>(e - b); }
+  };
+  Neighbours() = default;
+  Neighbours(const std::vector<Eigen::Vector3f>& p, double radius, bool include_self) {
+    const std::size_t n = p.size();
+    offset_.assign(n + 1, 0);
+    if (n == 0) return;
+    const float r2 = static_cast<float>(radius * radius);
+    // Cells of edge `radius`: a neighbour is in one of the 27 cells around a point's cell.
+    const auto coord = [&](float v) {
+      return static_cast<std::int64_t>(std::floor(static_cast<double>(v) / radius));
+    };
+    const auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+      const auto c = [](std::int64_t i) { return static_cast<std::uint64_t>((i + (1 << 20)) & 0x1FFFFF); };
+      return (c(x) << 42) | (c(y) << 21) | c(z);
+    };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> by_cell(n);
+    std::vector<std::int64_t> cx(n), cy(n), cz(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      cx[i] = coord(p[i].x());
+      cy[i] = coord(p[i].y());
+      cz[i] = coord(p[i].z());
+      by_cell[i] = {key(cx[i], cy[i], cz[i]), static_cast<std::uint32_t>(i)};
+    }
+    std::sort(by_cell.begin(), by_cell.end());  // by cell, then by index
+    std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cell;  // [b, e)
+    cell.reserve(n);
+    for (std::size_t k = 0; k < n;) {
+      std::size_t e = k + 1;
+      while (e < n && by_cell[e].first == by_cell[k].first) ++e;
+      cell.emplace(by_cell[k].first, std::make_pair(static_cast<std::uint32_t>(k),
+                                                    static_cast<std::uint32_t>(e)));
+      k = e;
+    }
+    // Per cell: the candidates of its 27 cells once, then every point of the cell against them.
+    std::vector<std::uint32_t> flat;  // the lists in cell order
+    std::vector<std::size_t> at(n), count(n);
+    std::vector<std::uint32_t> cand;
+    for (std::size_t k = 0; k < n;) {
+      const std::uint32_t first = by_cell[k].second;
+      const auto [b, e] = cell.at(by_cell[k].first);
+      cand.clear();
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto f = cell.find(key(cx[first] + dx, cy[first] + dy, cz[first] + dz));
+            if (f == cell.end()) continue;
+            for (std::uint32_t m = f->second.first; m < f->second.second; ++m)
+              cand.push_back(by_cell[m].second);
+          }
+      std::sort(cand.begin(), cand.end());
+      for (std::uint32_t m = b; m < e; ++m) {
+        const std::uint32_t i = by_cell[m].second;
+        at[i] = flat.size();
+        for (std::uint32_t j : cand) {
+          const float d0 = p[i].x() - p[j].x(), d1 = p[i].y() - p[j].y(), d2 = p[i].z() - p[j].z();
+          float d = 0;
+          d += d0 * d0;
+          d += d1 * d1;
+          d += d2 * d2;
+          if (d < r2 && (include_self || j != i)) flat.push_back(j);
+        }
+        count[i] = flat.size() - at[i];
+      }
+      k = e;
+    }
+    for (std::size_t i = 0; i < n; ++i) offset_[i + 1] = offset_[i] + count[i];
+    index_.resize(offset_[n]);
+    for (std::size_t i = 0; i < n; ++i)
+      std::copy(flat.begin() + static_cast<std::ptrdiff_t>(at[i]),
+                flat.begin() + static_cast<std::ptrdiff_t>(at[i] + count[i]),
+                index_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
+  }
+  Range operator[](std::size_t i) const {
+    return {index_.data() + offset_[i], index_.data() + offset_[i + 1]};
+  }
+  std::size_t size() const { return offset_.empty() ? 0 : offset_.size() - 1; }
+
+ private:
+  std::vector<std::size_t> offset_;
+  std::vector<std::uint32_t> index_;
+};
 
 //! Disjoint sets with path halving; a set's root is its smallest member.
 struct UnionFind {

@@ -28,8 +28,6 @@ void ConvexMergeOptions::validate() const {
                "ConvexMergeOptions.min_convex_fraction", min_convex_fraction, "must be in [0, 1]");
 }
 
-using detail::Points;
-using detail::Tree;
 using detail::UnionFind;
 
 std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& c,
@@ -41,30 +39,23 @@ std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& c,
   const std::size_t n = c.size();
   std::vector<Eigen::Vector3f> normal(n, Eigen::Vector3f::Zero());
   if (n == 0) return normal;
-  Points adaptor{&c};
-  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
-  nanoflann::SearchParams params;
-  params.sorted = false;
-  std::vector<std::pair<std::uint32_t, float>> hits;
+  const detail::Neighbours near(c, radius, true);
   // Smallest-eigenvalue direction of the weighted neighbourhood covariance, oriented towards
   // the viewpoint; zero when undetermined.
-  const float nr2 = static_cast<float>(radius * radius);
   for (std::size_t i = 0; i < n; ++i) {
-    hits.clear();
-    tree.radiusSearch(c[i].data(), nr2, hits, params);
+    const auto hits = near[i];
     if (hits.size() < 3) continue;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     double sw = 0;
-    for (const auto& h : hits) {
-      mean += w[h.first] * c[h.first].cast<double>();
-      sw += w[h.first];
+    for (std::uint32_t j : hits) {
+      mean += w[j] * c[j].cast<double>();
+      sw += w[j];
     }
     mean /= sw;
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& h : hits) {
-      const Eigen::Vector3d d = c[h.first].cast<double>() - mean;
-      cov += w[h.first] * d * d.transpose();
+    for (std::uint32_t j : hits) {
+      const Eigen::Vector3d d = c[j].cast<double>() - mean;
+      cov += w[j] * d * d.transpose();
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
     Eigen::Vector3f nrm = es.eigenvectors().col(0).cast<float>();
@@ -77,13 +68,16 @@ std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& c,
 std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
                                       const std::vector<float>& w, const std::vector<int>& label,
                                       const Eigen::Vector3f& viewpoint, const ConvexMergeOptions& o,
-                                      const std::vector<Eigen::Vector3f>& rgb) {
+                                      const std::vector<Eigen::Vector3f>& rgb,
+                                      const std::vector<Eigen::Vector3f>* normals) {
   o.validate();
   const std::size_t n = c.size();
   if (w.size() != n || label.size() != n)
     throw InvalidArgument("mergeConvexFragments: bin centres, weights and labels differ in size");
   if (!rgb.empty() && rgb.size() != n)
     throw InvalidArgument("mergeConvexFragments: bin colours and centres differ in size");
+  if (normals && normals->size() != n)
+    throw InvalidArgument("mergeConvexFragments: bin normals and centres differ in size");
   const bool colour_cue = !rgb.empty() && o.color_tolerance > 0;
   const float col2 = static_cast<float>(o.color_tolerance * o.color_tolerance);
   const bool colour_edge = !rgb.empty() && o.color_edge > 0;
@@ -93,35 +87,24 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
   };
   std::vector<int> out(n, 0);
   if (n == 0) return out;
-  Points adaptor{&c};
-  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
-  nanoflann::SearchParams params;
-  params.sorted = false;
-  std::vector<std::pair<std::uint32_t, float>> hits;
-
   // 1. Normals of the bins.
-  const std::vector<Eigen::Vector3f> normal = binNormals(c, w, viewpoint, o.normal_radius);
+  std::vector<Eigen::Vector3f> own;
+  if (!normals) own = binNormals(c, w, viewpoint, o.normal_radius);
+  const std::vector<Eigen::Vector3f>& normal = normals ? *normals : own;
 
   // 2. Fragments: connected components of each mean-shift cluster.
-  const float cr2 = static_cast<float>(o.connect_radius * o.connect_radius);
-  std::vector<std::vector<std::uint32_t>> neighbours(n);
+  const detail::Neighbours neighbours(c, o.connect_radius, false);
   UnionFind frag(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    hits.clear();
-    tree.radiusSearch(c[i].data(), cr2, hits, params);
-    for (const auto& h : hits) {
-      if (h.first <= i) continue;
-      neighbours[i].push_back(h.first);
-      if (label[h.first] == label[i]) frag.unite(static_cast<int>(i), static_cast<int>(h.first));
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t j : neighbours[i])
+      if (j > i && label[j] == label[i]) frag.unite(static_cast<int>(i), static_cast<int>(j));
 
   // 3. Votes on the boundary between adjacent fragments: convex / flat vs concave.
   const float cos_flat = static_cast<float>(std::cos(o.flat_tolerance_deg * M_PI / 180.0));
   std::map<std::pair<int, int>, std::pair<double, double>> votes;  // (convex, total) weights
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : neighbours[i]) {
+      if (j <= i) continue;
       const int fi = frag.find(static_cast<int>(i)), fj = frag.find(static_cast<int>(j));
       if (fi == fj) continue;
       auto& v = votes[{std::min(fi, fj), std::max(fi, fj)}];

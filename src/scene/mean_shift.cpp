@@ -29,6 +29,8 @@ void MeanShiftOptions::validate() const {
                "MeanShiftOptions.bin_size", bin_size, "must be in [0, bandwidth] [m]");
   requireField(std::isfinite(seed_spacing) && seed_spacing >= 0 && seed_spacing <= bandwidth,
                "MeanShiftOptions.seed_spacing", seed_spacing, "must be in [0, bandwidth] [m]");
+  requireField(std::isfinite(path_cell) && path_cell >= 0 && path_cell <= bandwidth / 4,
+               "MeanShiftOptions.path_cell", path_cell, "must be in [0, bandwidth / 4] [m]");
   requireField(max_iterations >= 1, "MeanShiftOptions.max_iterations", max_iterations,
                "must be >= 1");
   requireField(std::isfinite(convergence) && convergence > 0, "MeanShiftOptions.convergence",
@@ -52,6 +54,28 @@ struct BinCloud {
 };
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, BinCloud>,
                                                    BinCloud, 3, std::uint32_t>;
+
+//! A nanoflann result set that sums the kernel-weighted bins inside the window while the tree
+//! is searched (same bins and order as a radius search, without the list of hits).
+struct WindowSum {
+  const BinCloud& bins;
+  float radius2;
+  bool gaussian;
+  double inv_two_h2;
+  Eigen::Vector3d num = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  float worstDist() const { return radius2; }
+  bool full() const { return true; }
+  bool addPoint(float d2, std::uint32_t idx) {
+    if (d2 < radius2) {
+      const double w =
+          bins.weight[idx] * (gaussian ? std::exp(-static_cast<double>(d2) * inv_two_h2) : 1.0);
+      num += w * bins.pts[idx].cast<double>();
+      total += w;
+    }
+    return true;
+  }
+};
 
 //! Integer cell of p for a grid of edge `size`, packed into 64 bits (21 bits per axis).
 std::uint64_t cellKey(const Eigen::Vector3f& p, double size) {
@@ -136,38 +160,64 @@ MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points, const Mean
   const double inv_two_h2 = 1.0 / (2.0 * o.bandwidth * o.bandwidth);
   nanoflann::SearchParams params;
   params.sorted = false;
-  std::vector<std::pair<std::uint32_t, float>> hits;
   std::vector<Eigen::Vector3d> converged(seeds.pts.size());
   std::vector<double> support(seeds.pts.size(), 0.0);
+  // Cells of the trajectories run so far -> the seed whose trajectory passed there.
+  const bool share = o.path_cell > 0;
+  std::unordered_map<std::uint64_t, std::uint32_t> visited;
+  std::vector<std::uint64_t> path;
+  const auto cellOf = [&](const Eigen::Vector3d& x) { return cellKey(x.cast<float>(), o.path_cell); };
   for (std::size_t s = 0; s < seeds.pts.size(); ++s) {
     Eigen::Vector3d x = seeds.pts[s].cast<double>();
     double total = 0.0;
     int it = 0;
-    for (; it < o.max_iterations; ++it) {
+    int joined = -1;  // the earlier trajectory this one ran into
+    path.clear();
+    if (share) {
+      const std::uint64_t key = cellOf(x);
+      const auto f = visited.find(key);
+      if (f != visited.end())
+        joined = static_cast<int>(f->second);
+      else
+        path.push_back(key);
+    }
+    for (; joined < 0 && it < o.max_iterations; ++it) {
       const float q[3] = {static_cast<float>(x.x()), static_cast<float>(x.y()),
                           static_cast<float>(x.z())};
-      hits.clear();
-      tree.radiusSearch(q, radius2, hits, params);
-      Eigen::Vector3d num = Eigen::Vector3d::Zero();
-      total = 0.0;
-      for (const auto& [idx, d2] : hits) {
-        const double w =
-            bins.weight[idx] * (gaussian ? std::exp(-static_cast<double>(d2) * inv_two_h2) : 1.0);
-        num += w * bins.pts[idx].cast<double>();
-        total += w;
-      }
+      WindowSum window{bins, radius2, gaussian, inv_two_h2};
+      tree.findNeighbors(window, q, params);
+      total = window.total;
       if (total <= 0) break;  // empty window: the seed stays where it is
-      const Eigen::Vector3d m = num / total;
+      const Eigen::Vector3d m = window.num / total;
       const double shift = (m - x).norm();
       x = m;
       if (shift < o.convergence) {
         ++it;
         break;
       }
+      if (share) {
+        const std::uint64_t key = cellOf(x);
+        const auto f = visited.find(key);
+        if (f != visited.end()) {
+          joined = static_cast<int>(f->second);
+          ++it;
+          break;
+        }
+        if (path.empty() || path.back() != key) path.push_back(key);
+      }
     }
     r.max_iterations_used = std::max(r.max_iterations_used, it);
-    converged[s] = x;
-    support[s] = total;
+    r.iterations += static_cast<std::size_t>(it);
+    if (joined >= 0) {
+      ++r.shared;
+      converged[s] = converged[static_cast<std::size_t>(joined)];
+      support[s] = support[static_cast<std::size_t>(joined)];
+    } else {
+      converged[s] = x;
+      support[s] = total;
+    }
+    const auto owner = static_cast<std::uint32_t>(joined >= 0 ? joined : static_cast<int>(s));
+    for (std::uint64_t key : path) visited.emplace(key, owner);
   }
 
   // 4. Merge modes closer than merge_distance, keeping the one with more support.

@@ -80,24 +80,8 @@ std::vector<int> dense(const std::vector<int>& labels) {
 }
 
 //! Neighbours (j != i) of every bin closer than `radius`.
-std::vector<std::vector<std::uint32_t>> neighbourLists(const std::vector<Eigen::Vector3f>& c,
-                                                       double radius) {
-  std::vector<std::vector<std::uint32_t>> nb(c.size());
-  if (c.empty()) return nb;
-  Points adaptor{&c};
-  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
-  nanoflann::SearchParams params;
-  params.sorted = false;
-  std::vector<std::pair<std::uint32_t, float>> hits;
-  const float r2 = static_cast<float>(radius * radius);
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    hits.clear();
-    tree.radiusSearch(c[i].data(), r2, hits, params);
-    for (const auto& h : hits)
-      if (h.first != i) nb[i].push_back(h.first);
-  }
-  return nb;
+detail::Neighbours neighbourLists(const std::vector<Eigen::Vector3f>& c, double radius) {
+  return detail::Neighbours(c, radius, false);
 }
 
 void checkSizes(const char* fn, std::size_t n, std::size_t a, std::size_t b) {

@@ -39,6 +39,20 @@ bool finite(const PointXYZRGBA& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 
+//! The points of `indices` closer to the plane than `threshold`: PCL's selectWithinDistance
+//! (|n·p + d| < threshold, in float) in one tight loop, without its per-inlier error list.
+void selectInliers(const CloudXYZRGBA& cloud, const pcl::Indices& indices,
+                   const Eigen::VectorXf& coeff, double threshold, pcl::Indices& inliers) {
+  const float a = coeff[0], b = coeff[1], c = coeff[2], d = coeff[3];
+  const float t = static_cast<float>(threshold);
+  inliers.clear();
+  inliers.reserve(indices.size());
+  for (const pcl::index_t i : indices) {
+    const auto& p = cloud[static_cast<std::size_t>(i)];
+    if (std::abs(a * p.x + b * p.y + c * p.z + d) < t) inliers.push_back(i);
+  }
+}
+
 }  // namespace
 
 SupportingPlane findSupportingPlane(const CloudXYZRGBA& cloud, const PlaneOptions& o) {
@@ -74,15 +88,14 @@ SupportingPlane findSupportingPlane(const CloudXYZRGBA& cloud, const PlaneOption
     return result;
   }
   // Inliers over all valid points, then an optional least-squares refit on them.
-  model->setIndices(valid);
   pcl::Indices inliers;
-  model->selectWithinDistance(coeff, o.distance_threshold, inliers);
+  selectInliers(cloud, valid, coeff, o.distance_threshold, inliers);
   if (o.refine && inliers.size() >= 3) {
     Eigen::VectorXf refined;
     model->optimizeModelCoefficients(inliers, coeff, refined);
     if (refined.size() == 4 && refined.allFinite()) {
       coeff = refined;
-      model->selectWithinDistance(coeff, o.distance_threshold, inliers);
+      selectInliers(cloud, valid, coeff, o.distance_threshold, inliers);
     }
   }
   const double need = std::max<double>(static_cast<double>(o.min_inliers),

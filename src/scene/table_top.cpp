@@ -129,6 +129,17 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
   // 3. Mean shift in Euclidean space; every mode is a candidate.
   const MeanShiftResult ms = meanShift(roi_points, o.mean_shift);
   std::vector<int> bin_label = ms.bin_labels;  // cluster of every voxel bin
+  // Bin normals (camera frame), computed once per radius and shared by the cues.
+  std::vector<Eigen::Vector3f> camera_normals;
+  double camera_normals_radius = -1;
+  const auto normalsInCamera = [&](double radius) -> const std::vector<Eigen::Vector3f>& {
+    if (radius != camera_normals_radius) {
+      camera_normals =
+          binNormals(ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), radius);
+      camera_normals_radius = radius;
+    }
+    return camera_normals;
+  };
   if (o.convex_merge.enabled) {  // optional: fragments re-merged across convex boundaries
     const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
     std::vector<Eigen::Vector3f> rgb;
@@ -142,7 +153,8 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
       for (std::size_t b = 0; b < rgb.size(); ++b) rgb[b] /= ms.bin_weights[b];
     }
     bin_label = mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
-                                     o.convex_merge, rgb);
+                                     o.convex_merge, rgb,
+                                     &normalsInCamera(o.convex_merge.normal_radius));
   }
   if (o.support_split.enabled || o.container_merge.enabled ||
       o.footprint_split.enabled) {  // optional, in table coordinates
@@ -151,8 +163,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     std::vector<Eigen::Vector3f> c_table(nb);
     for (std::size_t b = 0; b < nb; ++b) c_table[b] = T * ms.bin_centres[b];
     const auto normalsInTable = [&](double radius) {
-      std::vector<Eigen::Vector3f> n_table =
-          binNormals(ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), radius);
+      std::vector<Eigen::Vector3f> n_table = normalsInCamera(radius);
       for (auto& nrm : n_table) nrm = T.linear() * nrm;
       return n_table;
     };

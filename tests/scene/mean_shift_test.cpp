@@ -84,6 +84,7 @@ TEST(MeanShift, TranslationInvariant) {
   MeanShiftOptions o;
   o.bin_size = 0.0;
   o.bandwidth = 0.04;
+  o.path_cell = 0;  // exact trajectories (shared ones stop on a grid that does not move along)
   const MeanShiftResult r0 = meanShift(b.points, o);
   std::vector<Eigen::Vector3f> moved = b.points;
   const Eigen::Vector3f t(0.5f, -0.25f, 0.125f);  // exactly representable: no rounding change
@@ -130,4 +131,39 @@ TEST(MeanShift, OptionsValidateNamesTheField) {
   EXPECT_THROW(o.validate(), InvalidArgument);
   EXPECT_EQ(meanShiftKernelFromString("gaussian"), MeanShiftKernel::kGaussian);
   EXPECT_THROW(meanShiftKernelFromString("box"), InvalidArgument);
+}
+
+// Shared trajectories (path_cell > 0) give the partition of the exact algorithm (path_cell = 0)
+// on well-separated blobs with far fewer mean-shift steps, and modes within a few convergence
+// tolerances of the exact ones.
+TEST(MeanShift, SharedTrajectoriesGiveTheExactPartition) {
+  const Blobs b = makeBlobs(kCentres, 2000, 0.012, 11);
+  MeanShiftOptions exact;
+  exact.bandwidth = 0.05;
+  exact.bin_size = 0.0;
+  exact.seed_spacing = 0.0;  // every point is a trajectory
+  exact.path_cell = 0;
+  MeanShiftOptions shared = exact;
+  shared.path_cell = 0.005;
+  const MeanShiftResult r0 = meanShift(b.points, exact), r1 = meanShift(b.points, shared);
+  expectRecovered(b, r0, 0.005);
+  expectRecovered(b, r1, 0.005);
+  ASSERT_EQ(r0.modes.size(), r1.modes.size());
+  EXPECT_EQ(r0.labels, r1.labels);
+  for (std::size_t m = 0; m < r0.modes.size(); ++m)
+    EXPECT_LT((r1.modes[m] - r0.modes[m]).norm(), 1e-3);
+  EXPECT_EQ(r0.shared, 0u);
+  EXPECT_GT(r1.shared, b.points.size() / 2);
+  EXPECT_LT(r1.iterations * 3, r0.iterations);
+}
+
+TEST(MeanShift, PathCellIsValidated) {
+  MeanShiftOptions o;
+  o.bandwidth = 0.04;
+  o.path_cell = 0.011;  // > bandwidth / 4
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  o.path_cell = -0.001;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  o.path_cell = 0.01;
+  EXPECT_NO_THROW(o.validate());
 }

@@ -47,12 +47,15 @@ std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& bin_
 
 //! New cluster label (0..k-1, ordered by first bin) for every bin. `bin_labels` are the
 //! mean-shift modes of the bins; `viewpoint` [m] (the camera, in the bins' frame) orients the
-//! normals. `bin_colors` (mean RGB per bin, 0-255) may be empty (no colour cue).
+//! normals. `bin_colors` (mean RGB per bin, 0-255) may be empty (no colour cue). `bin_normals`,
+//! when given, are binNormals(bin_centres, bin_weights, viewpoint, options.normal_radius)
+//! computed by the caller (the table-top pipeline shares them with the refinements).
 std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& bin_centres,
                                       const std::vector<float>& bin_weights,
                                       const std::vector<int>& bin_labels,
                                       const Eigen::Vector3f& viewpoint,
                                       const ConvexMergeOptions& options,
-                                      const std::vector<Eigen::Vector3f>& bin_colors = {});
+                                      const std::vector<Eigen::Vector3f>& bin_colors = {},
+                                      const std::vector<Eigen::Vector3f>* bin_normals = nullptr);
 
 }  // namespace mop::scene

@@ -41,6 +41,12 @@ struct MeanShiftOptions {
   double seed_spacing = 0.02;
   int max_iterations = 100;   //!< per seed
   double convergence = 1e-4;  //!< stop when a shift is shorter than this [m]
+  //! Shared trajectories: space is cut into cubic cells of this edge [m]; a trajectory that
+  //! enters a cell an earlier trajectory passed through stops there and takes that trajectory's
+  //! end point and support (the spatial-discretisation acceleration of mean shift,
+  //! Carreira-Perpiñán 2006). 0 = every trajectory runs to convergence (exact). Must be
+  //! ≤ bandwidth / 4. The 5 mm default leaves the mOSD segmentation unchanged (docs/scene.md).
+  double path_cell = 0.005;
   //! Modes closer than this are merged [m]; < 0 means bandwidth / 2 (the default).
   double merge_distance = -1.0;
 
@@ -56,6 +62,8 @@ struct MeanShiftResult {
   std::size_t bins = 0;                //!< number of voxel bins the points fell into
   std::size_t seeds = 0;               //!< number of mean-shift trajectories run
   int max_iterations_used = 0;         //!< longest trajectory [iterations]
+  std::size_t iterations = 0;          //!< mean-shift steps of all trajectories together
+  std::size_t shared = 0;              //!< trajectories stopped on an earlier one's path
   // The voxel bins mean shift ran on (for refinements that work on bins, e.g. table_top.hpp).
   std::vector<Eigen::Vector3f> bin_centres;  //!< weighted centroid of each bin [m]
   std::vector<float> bin_weights;            //!< points per bin

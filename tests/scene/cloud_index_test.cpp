@@ -1,0 +1,58 @@
+// The fixed-radius neighbour lists of the cluster refinements (src/scene/cloud_index.hpp)
+// against a brute-force search over every pair.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "../../src/scene/cloud_index.hpp"
+#include "mop/core/rng.hpp"
+
+using namespace mop;
+
+namespace {
+std::vector<Eigen::Vector3f> randomPoints(std::size_t n, std::uint64_t seed, float extent) {
+  Rng rng(seed);
+  std::vector<Eigen::Vector3f> p(n);
+  for (auto& q : p)
+    q = Eigen::Vector3f(static_cast<float>(rng.uniform(-extent, extent)),
+                        static_cast<float>(rng.uniform(-extent, extent)),
+                        static_cast<float>(rng.uniform(0.5, 0.5 + extent)));
+  return p;
+}
+}  // namespace
+
+TEST(Neighbours, EqualBruteForceRadiusSearch) {
+  for (const double radius : {0.018, 0.025, 0.04}) {
+    const auto p = randomPoints(1500, 5, 0.2f);
+    for (const bool self : {false, true}) {
+      const scene::detail::Neighbours nb(p, radius, self);
+      ASSERT_EQ(nb.size(), p.size());
+      const float r2 = static_cast<float>(radius * radius);
+      std::size_t total = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        std::vector<std::uint32_t> want;
+        for (std::size_t j = 0; j < p.size(); ++j)
+          if ((self || j != i) && (p[i] - p[j]).squaredNorm() < r2)
+            want.push_back(static_cast<std::uint32_t>(j));
+        const auto got = nb[i];
+        ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), want) << "point " << i;
+        total += want.size();
+      }
+      EXPECT_GT(total, p.size());  // the test is not vacuous
+    }
+  }
+}
+
+TEST(Neighbours, NegativeCoordinatesAndEmptyInput) {
+  const scene::detail::Neighbours none(std::vector<Eigen::Vector3f>{}, 0.02, true);
+  EXPECT_EQ(none.size(), 0u);
+  // Points straddling cell boundaries at negative coordinates.
+  const std::vector<Eigen::Vector3f> p = {
+      {-0.001f, 0, 0}, {0.001f, 0, 0}, {-0.0199f, 0, 0}, {-0.0395f, 0, 0}};
+  const scene::detail::Neighbours nb(p, 0.02, false);
+  EXPECT_EQ(std::vector<std::uint32_t>(nb[0].begin(), nb[0].end()),
+            (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(std::vector<std::uint32_t>(nb[2].begin(), nb[2].end()),
+            (std::vector<std::uint32_t>{0, 3}));
+  EXPECT_EQ(std::vector<std::uint32_t>(nb[3].begin(), nb[3].end()), (std::vector<std::uint32_t>{2}));
+}
