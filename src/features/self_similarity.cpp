@@ -115,11 +115,44 @@ SelfSimilarity::SelfSimilarity(SelfSimilarityOptions options) : options_(options
   }
   rows_.erase(std::remove_if(rows_.begin(), rows_.end(), [](const Row& r) { return r.entries.empty(); }),
               rows_.end());
+  for (auto& row : rows_) {  // the displacements each row needs (its entries' k)
+    int lo = row.entries.front().k, hi = lo;
+    bool one_parity = true;
+    for (const Entry& e : row.entries) {
+      lo = std::min(lo, e.k);
+      hi = std::max(hi, e.k);
+      one_parity = one_parity && ((e.k - row.entries.front().k) % 2 == 0);
+    }
+    // Rows through the auto-variance window (|dy| <= 1) keep every k of their range.
+    row.stride = one_parity && std::abs(row.dy) > 1 ? 2 : 1;
+    row.k0 = lo;
+    row.count = (hi - lo) / row.stride + 1;
+    for (Entry& e : row.entries) e.slot = (e.k - lo) / row.stride;
+  }
   pad_ = R + options_.patch_size / 2 + 1;
 }
 
-void SelfSimilarity::describePadded(const cv::Mat& padded, int x, int y, float* out,
+SelfSimilarity::Padded SelfSimilarity::pad(const cv::Mat& padded) const {
+  Padded p;
+  p.all = padded;
+  const int half = (padded.cols + 1) / 2;
+  p.even.create(padded.rows, half, CV_32F);
+  p.odd.create(padded.rows, half, CV_32F);
+  for (int y = 0; y < padded.rows; ++y) {
+    const float* src = padded.ptr<float>(y);
+    float* e = p.even.ptr<float>(y);
+    float* o = p.odd.ptr<float>(y);
+    for (int x = 0; x < half; ++x) {
+      e[x] = src[2 * x];
+      o[x] = 2 * x + 1 < padded.cols ? src[2 * x + 1] : 0.f;
+    }
+  }
+  return p;
+}
+
+void SelfSimilarity::describePadded(const Padded& pi, int x, int y, float* out,
                                     bool& informative, std::vector<float>& acc) const {
+  const cv::Mat& padded = pi.all;
   const int h = options_.patch_size / 2, ps = options_.patch_size, nbins = options_.dim();
   float patch[15 * 15];
   for (int i = 0; i < ps; ++i) {
@@ -129,15 +162,19 @@ void SelfSimilarity::describePadded(const cv::Mat& padded, int x, int y, float* 
   std::vector<float> min_ssd(nbins, std::numeric_limits<float>::infinity());
   float var_auto = 0.f;
   for (const Row& row : rows_) {
-    const int w = row.half_width, n = 2 * w + 1;
+    const int w = row.half_width, n = row.count;
     float* a = acc.data();
     std::fill(a, a + n, 0.f);
-    // SSD for every dx of this row at once: the inner loop runs over dx (contiguous, vectorises).
+    // SSD for every needed dx of this row at once: the inner loop runs over the row's
+    // displacements (contiguous, vectorises); stride-2 rows read the even or odd columns.
     for (int i = 0; i < ps; ++i) {
-      const float* src = padded.ptr<float>(y + row.dy - h + i) + (x - w - h);
+      const int r = y + row.dy - h + i;
+      const int first = x - w - h + row.k0;  // column of k0 for j = 0
       for (int j = 0; j < ps; ++j) {
         const float c = patch[i * ps + j];
-        const float* s = src + j;
+        const int col = first + j;
+        const float* s = row.stride == 1 ? padded.ptr<float>(r) + col
+                                         : ((col & 1) ? pi.odd : pi.even).ptr<float>(r) + (col >> 1);
         for (int k = 0; k < n; ++k) {
           const float d = c - s[k];
           a[k] += d * d;
@@ -146,9 +183,9 @@ void SelfSimilarity::describePadded(const cv::Mat& padded, int x, int y, float* 
     }
     if (row.dy >= -1 && row.dy <= 1)  // auto-variance: displacements of length <= √2
       for (int dx = -1; dx <= 1; ++dx)
-        if (dx || row.dy) var_auto = std::max(var_auto, a[w + dx]);
+        if (dx || row.dy) var_auto = std::max(var_auto, a[w + dx - row.k0]);
     for (const Entry& e : row.entries) {
-      const float v = a[e.k];
+      const float v = a[e.slot];
       if (v < min_ssd[e.bin0]) min_ssd[e.bin0] = v;
       if (v < min_ssd[e.bin1]) min_ssd[e.bin1] = v;
     }
@@ -180,7 +217,7 @@ bool SelfSimilarity::describeAt(const cv::Mat& gray, cv::Point p, float* out) co
   cv::copyMakeBorder(f, padded, pad_, pad_, pad_, pad_, cv::BORDER_REFLECT_101);
   std::vector<float> acc(2 * options_.radius + 1);
   bool informative = false;
-  describePadded(padded, p.x + pad_, p.y + pad_, out, informative, acc);
+  describePadded(pad(padded), p.x + pad_, p.y + pad_, out, informative, acc);
   return informative;
 }
 
@@ -200,13 +237,14 @@ cv::Mat SelfSimilarity::computeGray(const cv::Mat& gray, const cv::Mat& mask) co
     cv::copyMakeBorder(f, padded, pad_, pad_, pad_, pad_, cv::BORDER_CONSTANT, 0);
   const int step = options_.grid_step;
   std::vector<float> acc(2 * options_.radius + 1), d(options_.dim());
+  const Padded pi = pad(padded);
   // Grid centred in the image: offsets so the margins left and right are equal.
   const int x0 = ((gray.cols - 1) % step) / 2, y0 = ((gray.rows - 1) % step) / 2;
   for (int y = y0; y < gray.rows; y += step)
     for (int x = x0; x < gray.cols; x += step) {
       if (!mask.empty() && !mask.at<std::uint8_t>(y, x)) continue;
       bool informative = false;
-      describePadded(padded, x + pad_, y + pad_, d.data(), informative, acc);
+      describePadded(pi, x + pad_, y + pad_, d.data(), informative, acc);
       if (informative) out.push_back(cv::Mat(1, options_.dim(), CV_32F, d.data()));
     }
   return out;

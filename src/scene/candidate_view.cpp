@@ -28,13 +28,22 @@ PinholeCamera estimateCamera(const CloudXYZRGBA& cloud, double max_rms_px) {
   // Normal equations of u = fx·(x/z) + cx and v = fy·(y/z) + cy (two independent 2-parameter
   // linear least-squares fits).
   // One pass: the squared residuals follow from the same sums,
-  // Σ(s·a - u)² = sᵀ(Σaaᵀ)s - 2 sᵀ(Σa u) + Σu².
-  Eigen::Matrix2d Au = Eigen::Matrix2d::Zero(), Av = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
+  // Σ(s·a - u)² = sᵀ(Σaaᵀ)s - 2 sᵀ(Σa u) + Σu². The fit uses every 4th row and column (a
+  // pinhole projection is determined by far fewer points; 1/16 of a 640 × 480 frame is 19 200
+  // pixels), all pixels when that leaves fewer than 1000 valid points.
+  Eigen::Matrix2d Au, Av;
+  Eigen::Vector2d bu, bv;
   double uu = 0, vv = 0;
   std::size_t n = 0;
-  for (std::uint32_t v = 0; v < cloud.height; ++v)
-    for (std::uint32_t u = 0; u < cloud.width; ++u) {
+  for (std::uint32_t step = 4;; step = 1) {
+    Au.setZero();
+    Av.setZero();
+    bu.setZero();
+    bv.setZero();
+    uu = vv = 0;
+    n = 0;
+    for (std::uint32_t v = 0; v < cloud.height; v += step)
+      for (std::uint32_t u = 0; u < cloud.width; u += step) {
       const auto& p = cloud(u, v);
       if (!finite(p)) continue;
       const Eigen::Vector2d a(p.x / p.z, 1.0), b(p.y / p.z, 1.0);
@@ -42,10 +51,12 @@ PinholeCamera estimateCamera(const CloudXYZRGBA& cloud, double max_rms_px) {
       bu += a * u;
       Av += b * b.transpose();
       bv += b * v;
-      uu += static_cast<double>(u) * u;
-      vv += static_cast<double>(v) * v;
-      ++n;
-    }
+        uu += static_cast<double>(u) * u;
+        vv += static_cast<double>(v) * v;
+        ++n;
+      }
+    if (n >= 1000 || step == 1) break;
+  }
   if (n < 100)
     throw DataError("estimateCamera: only " + std::to_string(n) + " valid points (need 100)");
   const Eigen::Vector2d su = Au.ldlt().solve(bu), sv = Av.ldlt().solve(bv);

@@ -68,14 +68,23 @@ class SelfSimilarity : public LocalDescriptor {
 
  private:
   struct Entry {
-    int k;            // position in the row's accumulator (dx + half_width)
+    int k;            // position in the row (dx + half_width)
     int bin0, bin1;   // bins it counts for (bin1 == bin0 when not on an edge)
+    int slot = 0;     // position in the row's accumulator: (k - k0) / stride
   };
   struct Row {
     int dy, half_width;
     std::vector<Entry> entries;
+    // The displacements whose SSD is computed: k = k0, k0 + stride, ... (count of them);
+    // stride 2 on the rows of the even lattice beyond dense_radius.
+    int k0 = 0, stride = 1, count = 0;
   };
-  void describePadded(const cv::Mat& padded, int x, int y, float* out, bool& informative,
+  //! The padded image and its even and odd columns (rows of stride 2 read one of them).
+  struct Padded {
+    cv::Mat all, even, odd;
+  };
+  Padded pad(const cv::Mat& padded) const;
+  void describePadded(const Padded& padded, int x, int y, float* out, bool& informative,
                       std::vector<float>& acc) const;
   SelfSimilarityOptions options_;
   std::vector<Row> rows_;
