@@ -79,6 +79,7 @@ class Neighbours {
     std::vector<std::uint32_t> flat;  // the lists in cell order
     std::vector<std::size_t> at(n), count(n);
     std::vector<std::uint32_t> cand;
+    std::vector<float> qx, qy, qz, dist;  // the candidates' coordinates, contiguous
     for (std::size_t k = 0; k < n;) {
       const std::uint32_t first = by_cell[k].second;
       const auto [b, e] = cell.at(by_cell[k].first);
@@ -92,17 +93,30 @@ class Neighbours {
               cand.push_back(by_cell[m].second);
           }
       std::sort(cand.begin(), cand.end());
+      const std::size_t nc = cand.size();
+      qx.resize(nc);
+      qy.resize(nc);
+      qz.resize(nc);
+      dist.resize(nc);
+      for (std::size_t t = 0; t < nc; ++t) {
+        qx[t] = p[cand[t]].x();
+        qy[t] = p[cand[t]].y();
+        qz[t] = p[cand[t]].z();
+      }
       for (std::uint32_t m = b; m < e; ++m) {
         const std::uint32_t i = by_cell[m].second;
-        at[i] = flat.size();
-        for (std::uint32_t j : cand) {
-          const float d0 = p[i].x() - p[j].x(), d1 = p[i].y() - p[j].y(), d2 = p[i].z() - p[j].z();
+        const float px = p[i].x(), py = p[i].y(), pz = p[i].z();
+        for (std::size_t t = 0; t < nc; ++t) {  // vectorises; the same float operations
+          const float d0 = px - qx[t], d1 = py - qy[t], d2 = pz - qz[t];
           float d = 0;
           d += d0 * d0;
           d += d1 * d1;
           d += d2 * d2;
-          if (d < r2 && (include_self || j != i)) flat.push_back(j);
+          dist[t] = d;
         }
+        at[i] = flat.size();
+        for (std::size_t t = 0; t < nc; ++t)
+          if (dist[t] < r2 && (include_self || cand[t] != i)) flat.push_back(cand[t]);
         count[i] = flat.size() - at[i];
       }
       k = e;
