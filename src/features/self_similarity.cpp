@@ -33,16 +33,21 @@ void SelfSimilarityOptions::validate() const {
 }
 
 Json SelfSimilarityOptions::toJson() const {
-  return {{"patch_size", patch_size},     {"radius", radius},
-          {"angular_bins", angular_bins}, {"radial_bins", radial_bins},
-          {"inner_radius", inner_radius}, {"grid_step", grid_step},
-          {"noise_sigma", noise_sigma},   {"dense_radius", dense_radius},
+  return {{"patch_size", patch_size},
+          {"radius", radius},
+          {"angular_bins", angular_bins},
+          {"radial_bins", radial_bins},
+          {"inner_radius", inner_radius},
+          {"grid_step", grid_step},
+          {"noise_sigma", noise_sigma},
+          {"dense_radius", dense_radius},
           {"homogeneous_threshold", homogeneous_threshold}};
 }
 
 SelfSimilarityOptions SelfSimilarityOptions::fromJson(const Json& j, const std::string& where) {
-  rejectUnknownOptions(j, {"patch_size", "radius", "angular_bins", "radial_bins", "inner_radius",
-                           "grid_step", "noise_sigma", "dense_radius", "homogeneous_threshold"},
+  rejectUnknownOptions(j,
+                       {"patch_size", "radius", "angular_bins", "radial_bins", "inner_radius",
+                        "grid_step", "noise_sigma", "dense_radius", "homogeneous_threshold"},
                        where);
   SelfSimilarityOptions o;
   readOption(j, "patch_size", o.patch_size, where);
@@ -77,7 +82,8 @@ SelfSimilarity::SelfSimilarity(SelfSimilarityOptions options) : options_(options
       if (r2 > options_.dense_radius * options_.dense_radius && ((dx & 1) || (dy & 1))) continue;
       const double r = std::sqrt(static_cast<double>(r2));
       // Angle from +x towards +y (image rows down), bin 0 centred on +x.
-      const double f = std::atan2(static_cast<double>(dy), static_cast<double>(dx)) / per_angle + 0.5;
+      const double f =
+          std::atan2(static_cast<double>(dy), static_cast<double>(dx)) / per_angle + 0.5;
       const double fr = std::round(f);
       int a0, a1;
       if (std::fabs(f - fr) < 1e-9) {  // on an edge: both neighbours
@@ -113,8 +119,9 @@ SelfSimilarity::SelfSimilarity(SelfSimilarityOptions options) : options_(options
       return a.k < b.k || (a.k == b.k && a.bin0 < b.bin0);
     });
   }
-  rows_.erase(std::remove_if(rows_.begin(), rows_.end(), [](const Row& r) { return r.entries.empty(); }),
-              rows_.end());
+  rows_.erase(
+      std::remove_if(rows_.begin(), rows_.end(), [](const Row& r) { return r.entries.empty(); }),
+      rows_.end());
   for (auto& row : rows_) {  // the displacements each row needs (its entries' k)
     int lo = row.entries.front().k, hi = lo;
     bool one_parity = true;
@@ -150,8 +157,8 @@ SelfSimilarity::Padded SelfSimilarity::pad(const cv::Mat& padded) const {
   return p;
 }
 
-void SelfSimilarity::describePadded(const Padded& pi, int x, int y, float* out,
-                                    bool& informative, std::vector<float>& acc) const {
+void SelfSimilarity::describePadded(const Padded& pi, int x, int y, float* out, bool& informative,
+                                    std::vector<float>& acc) const {
   const cv::Mat& padded = pi.all;
   const int h = options_.patch_size / 2, ps = options_.patch_size, nbins = options_.dim();
   float patch[15 * 15];
@@ -173,8 +180,9 @@ void SelfSimilarity::describePadded(const Padded& pi, int x, int y, float* out,
       for (int j = 0; j < ps; ++j) {
         const float c = patch[i * ps + j];
         const int col = first + j;
-        const float* s = row.stride == 1 ? padded.ptr<float>(r) + col
-                                         : ((col & 1) ? pi.odd : pi.even).ptr<float>(r) + (col >> 1);
+        const float* s = row.stride == 1
+                             ? padded.ptr<float>(r) + col
+                             : ((col & 1) ? pi.odd : pi.even).ptr<float>(r) + (col >> 1);
         for (int k = 0; k < n; ++k) {
           const float d = c - s[k];
           a[k] += d * d;
@@ -190,7 +198,8 @@ void SelfSimilarity::describePadded(const Padded& pi, int x, int y, float* out,
       if (v < min_ssd[e.bin1]) min_ssd[e.bin1] = v;
     }
   }
-  const float var_noise = static_cast<float>(2.0 * options_.noise_sigma * options_.noise_sigma * ps * ps);
+  const float var_noise =
+      static_cast<float>(2.0 * options_.noise_sigma * options_.noise_sigma * ps * ps);
   const float inv = 1.f / std::max(var_noise, var_auto);
   float lo = 1.f, hi = 0.f;
   for (int b = 0; b < nbins; ++b) {

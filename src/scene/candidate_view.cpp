@@ -18,8 +18,8 @@ bool finite(const PointXYZRGBA& p) {
 }
 void requireOrganized(const CloudXYZRGBA& c, const char* what) {
   if (c.height <= 1 || c.width <= 1 || c.size() != std::size_t(c.width) * c.height)
-    throw DataError(std::string(what) + ": the cloud is not organized (" +
-                    std::to_string(c.width) + "x" + std::to_string(c.height) + ")");
+    throw DataError(std::string(what) + ": the cloud is not organized (" + std::to_string(c.width) +
+                    "x" + std::to_string(c.height) + ")");
 }
 }  // namespace
 
@@ -44,13 +44,13 @@ PinholeCamera estimateCamera(const CloudXYZRGBA& cloud, double max_rms_px) {
     n = 0;
     for (std::uint32_t v = 0; v < cloud.height; v += step)
       for (std::uint32_t u = 0; u < cloud.width; u += step) {
-      const auto& p = cloud(u, v);
-      if (!finite(p)) continue;
-      const Eigen::Vector2d a(p.x / p.z, 1.0), b(p.y / p.z, 1.0);
-      Au += a * a.transpose();
-      bu += a * u;
-      Av += b * b.transpose();
-      bv += b * v;
+        const auto& p = cloud(u, v);
+        if (!finite(p)) continue;
+        const Eigen::Vector2d a(p.x / p.z, 1.0), b(p.y / p.z, 1.0);
+        Au += a * a.transpose();
+        bu += a * u;
+        Av += b * b.transpose();
+        bv += b * v;
         uu += static_cast<double>(u) * u;
         vv += static_cast<double>(v) * v;
         ++n;
@@ -136,9 +136,8 @@ cv::Mat drawCandidates(const cv::Mat& color, const PinholeCamera& camera,
     throw InvalidArgument("drawCandidates: " + std::to_string(labels.size()) + " labels for " +
                           std::to_string(scene.candidates.size()) + " candidates");
   cv::Mat out = color.clone();
-  static const cv::Scalar palette[] = {{0, 200, 255}, {255, 120, 0}, {60, 220, 60},
-                                       {220, 60, 220}, {0, 80, 255},  {255, 255, 0},
-                                       {120, 0, 255},  {0, 255, 160}};
+  static const cv::Scalar palette[] = {{0, 200, 255}, {255, 120, 0}, {60, 220, 60}, {220, 60, 220},
+                                       {0, 80, 255},  {255, 255, 0}, {120, 0, 255}, {0, 255, 160}};
   const bool same_grid = camera.width() == out.cols && camera.height() == out.rows;
   for (std::size_t k = 0; k < scene.candidates.size(); ++k) {
     const SceneCandidate& c = scene.candidates[k];
@@ -166,8 +165,8 @@ cv::Mat drawCandidates(const cv::Mat& color, const PinholeCamera& camera,
       for (int bit = 1; bit < 8; bit <<= 1) {
         const int b = a | bit;
         if (b == a || !px[a] || !px[b]) continue;
-        cv::line(out, cv::Point2d(px[a]->x(), px[a]->y()), cv::Point2d(px[b]->x(), px[b]->y()),
-                 col, 2, cv::LINE_AA);
+        cv::line(out, cv::Point2d(px[a]->x(), px[a]->y()), cv::Point2d(px[b]->x(), px[b]->y()), col,
+                 2, cv::LINE_AA);
       }
     }
     std::string text = labels.empty() ? "#" + std::to_string(k) : labels[k].text;

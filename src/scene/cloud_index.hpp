@@ -5,7 +5,6 @@
 //! hash grid) and a union-find over cluster/point indices.
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -54,7 +53,9 @@ class Neighbours {
       return static_cast<std::int64_t>(std::floor(static_cast<double>(v) / radius));
     };
     const auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
-      const auto c = [](std::int64_t i) { return static_cast<std::uint64_t>((i + (1 << 20)) & 0x1FFFFF); };
+      const auto c = [](std::int64_t i) {
+        return static_cast<std::uint64_t>((i + (1 << 20)) & 0x1FFFFF);
+      };
       return (c(x) << 42) | (c(y) << 21) | c(z);
     };
     std::vector<std::pair<std::uint64_t, std::uint32_t>> by_cell(n);
@@ -71,8 +72,8 @@ class Neighbours {
     for (std::size_t k = 0; k < n;) {
       std::size_t e = k + 1;
       while (e < n && by_cell[e].first == by_cell[k].first) ++e;
-      cell.emplace(by_cell[k].first, std::make_pair(static_cast<std::uint32_t>(k),
-                                                    static_cast<std::uint32_t>(e)));
+      cell.emplace(by_cell[k].first,
+                   std::make_pair(static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(e)));
       k = e;
     }
     // Per cell: the candidates of its 27 cells once, then every point of the cell against them.

@@ -12,7 +12,9 @@
 
 namespace mop::scene {
 
-const char* toString(MeanShiftKernel k) { return k == MeanShiftKernel::kFlat ? "flat" : "gaussian"; }
+const char* toString(MeanShiftKernel k) {
+  return k == MeanShiftKernel::kFlat ? "flat" : "gaussian";
+}
 
 MeanShiftKernel meanShiftKernelFromString(const std::string& s) {
   if (s == "flat") return MeanShiftKernel::kFlat;
@@ -46,7 +48,9 @@ struct BinCloud {
   std::vector<Eigen::Vector3f> pts;
   std::vector<float> weight;
   std::size_t kdtree_get_point_count() const { return pts.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return pts[i][static_cast<int>(dim)]; }
+  float kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return pts[i][static_cast<int>(dim)];
+  }
   template <class BBox>
   bool kdtree_get_bbox(BBox&) const {
     return false;
@@ -166,7 +170,9 @@ MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points, const Mean
   const bool share = o.path_cell > 0;
   std::unordered_map<std::uint64_t, std::uint32_t> visited;
   std::vector<std::uint64_t> path;
-  const auto cellOf = [&](const Eigen::Vector3d& x) { return cellKey(x.cast<float>(), o.path_cell); };
+  const auto cellOf = [&](const Eigen::Vector3d& x) {
+    return cellKey(x.cast<float>(), o.path_cell);
+  };
   for (std::size_t s = 0; s < seeds.pts.size(); ++s) {
     Eigen::Vector3d x = seeds.pts[s].cast<double>();
     double total = 0.0;

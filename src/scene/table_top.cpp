@@ -152,9 +152,9 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
       }
       for (std::size_t b = 0; b < rgb.size(); ++b) rgb[b] /= ms.bin_weights[b];
     }
-    bin_label = mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
-                                     o.convex_merge, rgb,
-                                     &normalsInCamera(o.convex_merge.normal_radius));
+    bin_label =
+        mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint, o.convex_merge,
+                             rgb, &normalsInCamera(o.convex_merge.normal_radius));
   }
   if (o.support_split.enabled || o.container_merge.enabled ||
       o.footprint_split.enabled) {  // optional, in table coordinates

@@ -1,10 +1,11 @@
 // The fixed-radius neighbour lists of the cluster refinements (src/scene/cloud_index.hpp)
 // against a brute-force search over every pair.
+#include "../../src/scene/cloud_index.hpp"
+
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "../../src/scene/cloud_index.hpp"
 #include "mop/core/rng.hpp"
 
 using namespace mop;
@@ -54,5 +55,6 @@ TEST(Neighbours, NegativeCoordinatesAndEmptyInput) {
             (std::vector<std::uint32_t>{1, 2}));
   EXPECT_EQ(std::vector<std::uint32_t>(nb[2].begin(), nb[2].end()),
             (std::vector<std::uint32_t>{0, 3}));
-  EXPECT_EQ(std::vector<std::uint32_t>(nb[3].begin(), nb[3].end()), (std::vector<std::uint32_t>{2}));
+  EXPECT_EQ(std::vector<std::uint32_t>(nb[3].begin(), nb[3].end()),
+            (std::vector<std::uint32_t>{2}));
 }

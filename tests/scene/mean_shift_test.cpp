@@ -1,3 +1,5 @@
+#include "mop/scene/mean_shift.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/scene/mean_shift.hpp"
 
 using namespace mop;
 using namespace mop::scene;
@@ -50,8 +51,7 @@ void expectRecovered(const Blobs& b, const MeanShiftResult& r, double centre_tol
     EXPECT_LT((r.modes[mode_of_blob[k]] - b.centres[k]).norm(), centre_tol) << "blob " << k;
 }
 
-const std::vector<Eigen::Vector3d> kCentres = {
-    {0.0, 0.0, 1.0}, {0.25, 0.0, 1.1}, {0.1, -0.2, 0.9}};
+const std::vector<Eigen::Vector3d> kCentres = {{0.0, 0.0, 1.0}, {0.25, 0.0, 1.1}, {0.1, -0.2, 0.9}};
 }  // namespace
 
 TEST(MeanShift, FlatKernelFindsSeededBlobCentres) {

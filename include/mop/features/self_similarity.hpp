@@ -32,14 +32,14 @@
 namespace mop::features {
 
 struct SelfSimilarityOptions {
-  int patch_size = 5;        //!< side of the compared patches [px] (Shechtman & Irani: 5)
-  int radius = 40;           //!< radius of the correlation region [px] (Shechtman & Irani: 40)
-  int angular_bins = 13;     //!< 13 × 7 = 91 dims (Table 2)
+  int patch_size = 5;     //!< side of the compared patches [px] (Shechtman & Irani: 5)
+  int radius = 40;        //!< radius of the correlation region [px] (Shechtman & Irani: 40)
+  int angular_bins = 13;  //!< 13 × 7 = 91 dims (Table 2)
   int radial_bins = 7;
-  double inner_radius = 2.0; //!< inner edge of the logarithmic rings [px]
-  int grid_step = 10;        //!< spacing of the dense grid over the object [px]
-  double noise_sigma = 5.0;  //!< pixel noise of acceptable photometric variation [grey levels]
-  int dense_radius = 8;      //!< all displacements up to here, even lattice beyond [px]
+  double inner_radius = 2.0;  //!< inner edge of the logarithmic rings [px]
+  int grid_step = 10;         //!< spacing of the dense grid over the object [px]
+  double noise_sigma = 5.0;   //!< pixel noise of acceptable photometric variation [grey levels]
+  int dense_radius = 8;       //!< all displacements up to here, even lattice beyond [px]
   double homogeneous_threshold = 0.7;  //!< discard when min bin > this (1 = keep all)
   void validate() const;
   int dim() const { return angular_bins * radial_bins; }
@@ -68,9 +68,9 @@ class SelfSimilarity : public LocalDescriptor {
 
  private:
   struct Entry {
-    int k;            // position in the row (dx + half_width)
-    int bin0, bin1;   // bins it counts for (bin1 == bin0 when not on an edge)
-    int slot = 0;     // position in the row's accumulator: (k - k0) / stride
+    int k;           // position in the row (dx + half_width)
+    int bin0, bin1;  // bins it counts for (bin1 == bin0 when not on an edge)
+    int slot = 0;    // position in the row's accumulator: (k - k0) / stride
   };
   struct Row {
     int dy, half_width;

@@ -16,7 +16,8 @@
 namespace mop::scene {
 
 //! Intrinsics of an organized cloud, fitted by least squares to u = fx x/z + cx and
-//! v = fy y/z + cy over its valid points (PCL's Kinect clouds carry no camera). Throws DataError
+//! v = fy y/z + cy over the valid points of every 4th row and column (all of them when that gives
+//! fewer than 1000) (PCL's Kinect clouds carry no camera). Throws DataError
 //! when the cloud is not organized or has fewer than 100 valid points, or when the fit residual
 //! exceeds `max_rms_px` (the points are not a pinhole projection).
 PinholeCamera estimateCamera(const CloudXYZRGBA& organized, double max_rms_px = 1.0);

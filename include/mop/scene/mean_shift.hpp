@@ -52,7 +52,9 @@ struct MeanShiftOptions {
 
   //! Throws InvalidArgument naming the field and value.
   void validate() const;
-  double effectiveMergeDistance() const { return merge_distance < 0 ? bandwidth / 2 : merge_distance; }
+  double effectiveMergeDistance() const {
+    return merge_distance < 0 ? bandwidth / 2 : merge_distance;
+  }
 };
 
 struct MeanShiftResult {
