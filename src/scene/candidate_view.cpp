@@ -18,8 +18,8 @@ bool finite(const PointXYZRGBA& p) {
 }
 void requireOrganized(const CloudXYZRGBA& c, const char* what) {
   if (c.height <= 1 || c.width <= 1 || c.size() != std::size_t(c.width) * c.height)
-    throw DataError(std::string(what) + ": the cloud is not organized (" +
-                    std::to_string(c.width) + "x" + std::to_string(c.height) + ")");
+    throw DataError(std::string(what) + ": the cloud is not organized (" + std::to_string(c.width) +
+                    "x" + std::to_string(c.height) + ")");
 }
 }  // namespace
 
@@ -27,31 +27,41 @@ PinholeCamera estimateCamera(const CloudXYZRGBA& cloud, double max_rms_px) {
   requireOrganized(cloud, "estimateCamera");
   // Normal equations of u = fx·(x/z) + cx and v = fy·(y/z) + cy (two independent 2-parameter
   // linear least-squares fits).
-  Eigen::Matrix2d Au = Eigen::Matrix2d::Zero(), Av = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
+  // One pass: the squared residuals follow from the same sums,
+  // Σ(s·a - u)² = sᵀ(Σaaᵀ)s - 2 sᵀ(Σa u) + Σu². The fit uses every 4th row and column (a
+  // pinhole projection is determined by far fewer points; 1/16 of a 640 × 480 frame is 19 200
+  // pixels), all pixels when that leaves fewer than 1000 valid points.
+  Eigen::Matrix2d Au, Av;
+  Eigen::Vector2d bu, bv;
+  double uu = 0, vv = 0;
   std::size_t n = 0;
-  for (std::uint32_t v = 0; v < cloud.height; ++v)
-    for (std::uint32_t u = 0; u < cloud.width; ++u) {
-      const auto& p = cloud(u, v);
-      if (!finite(p)) continue;
-      const Eigen::Vector2d a(p.x / p.z, 1.0), b(p.y / p.z, 1.0);
-      Au += a * a.transpose();
-      bu += a * u;
-      Av += b * b.transpose();
-      bv += b * v;
-      ++n;
-    }
+  for (std::uint32_t step = 4;; step = 1) {
+    Au.setZero();
+    Av.setZero();
+    bu.setZero();
+    bv.setZero();
+    uu = vv = 0;
+    n = 0;
+    for (std::uint32_t v = 0; v < cloud.height; v += step)
+      for (std::uint32_t u = 0; u < cloud.width; u += step) {
+        const auto& p = cloud(u, v);
+        if (!finite(p)) continue;
+        const Eigen::Vector2d a(p.x / p.z, 1.0), b(p.y / p.z, 1.0);
+        Au += a * a.transpose();
+        bu += a * u;
+        Av += b * b.transpose();
+        bv += b * v;
+        uu += static_cast<double>(u) * u;
+        vv += static_cast<double>(v) * v;
+        ++n;
+      }
+    if (n >= 1000 || step == 1) break;
+  }
   if (n < 100)
     throw DataError("estimateCamera: only " + std::to_string(n) + " valid points (need 100)");
   const Eigen::Vector2d su = Au.ldlt().solve(bu), sv = Av.ldlt().solve(bv);
-  double sse = 0;
-  for (std::uint32_t v = 0; v < cloud.height; ++v)
-    for (std::uint32_t u = 0; u < cloud.width; ++u) {
-      const auto& p = cloud(u, v);
-      if (!finite(p)) continue;
-      const double du = su[0] * p.x / p.z + su[1] - u, dv = sv[0] * p.y / p.z + sv[1] - v;
-      sse += du * du + dv * dv;
-    }
+  const double sse = std::max(0.0, su.dot(Au * su) - 2 * su.dot(bu) + uu) +
+                     std::max(0.0, sv.dot(Av * sv) - 2 * sv.dot(bv) + vv);
   const double rms = std::sqrt(sse / static_cast<double>(n));
   if (!(rms <= max_rms_px) || !(su[0] > 0) || !(sv[0] > 0))
     throw DataError("estimateCamera: the points are not a pinhole projection (rms " +
@@ -126,9 +136,8 @@ cv::Mat drawCandidates(const cv::Mat& color, const PinholeCamera& camera,
     throw InvalidArgument("drawCandidates: " + std::to_string(labels.size()) + " labels for " +
                           std::to_string(scene.candidates.size()) + " candidates");
   cv::Mat out = color.clone();
-  static const cv::Scalar palette[] = {{0, 200, 255}, {255, 120, 0}, {60, 220, 60},
-                                       {220, 60, 220}, {0, 80, 255},  {255, 255, 0},
-                                       {120, 0, 255},  {0, 255, 160}};
+  static const cv::Scalar palette[] = {{0, 200, 255}, {255, 120, 0}, {60, 220, 60}, {220, 60, 220},
+                                       {0, 80, 255},  {255, 255, 0}, {120, 0, 255}, {0, 255, 160}};
   const bool same_grid = camera.width() == out.cols && camera.height() == out.rows;
   for (std::size_t k = 0; k < scene.candidates.size(); ++k) {
     const SceneCandidate& c = scene.candidates[k];
@@ -156,8 +165,8 @@ cv::Mat drawCandidates(const cv::Mat& color, const PinholeCamera& camera,
       for (int bit = 1; bit < 8; bit <<= 1) {
         const int b = a | bit;
         if (b == a || !px[a] || !px[b]) continue;
-        cv::line(out, cv::Point2d(px[a]->x(), px[a]->y()), cv::Point2d(px[b]->x(), px[b]->y()),
-                 col, 2, cv::LINE_AA);
+        cv::line(out, cv::Point2d(px[a]->x(), px[a]->y()), cv::Point2d(px[b]->x(), px[b]->y()), col,
+                 2, cv::LINE_AA);
       }
     }
     std::string text = labels.empty() ? "#" + std::to_string(k) : labels[k].text;
