@@ -181,11 +181,11 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--offsets", *offsets, "grasp rotations about the hand's z axis [deg]")
       ->capture_default_str();
   cmd->add_flag("--quick", a->quick, "8 boxes or 4 rig objects, 2 trials");
-  auto fixed = std::make_shared<bool>(false);
-  cmd->add_flag("--fixed-thresholds", *fixed,
-                "use the match/verify thresholds set on the box world (0.25, 0.15) as they are "
-                "instead of scaling them to the memory's keyframe spread");
-  cmd->callback([a, offsets, fixed, &g]() {
+  auto scaled = std::make_shared<bool>(false);
+  cmd->add_flag("--memory-thresholds", *scaled,
+                "scale the match/verify thresholds set on the box world (0.25, 0.15) to the "
+                "memory's keyframe spread (its 95 % leave-one-out distance over the box world's)");
+  cmd->callback([a, offsets, scaled, &g]() {
     Common args = *a;
     if (args.quick) {
       capQuickObjects(args.world.world);
@@ -198,7 +198,7 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
     vo.trials_per_object = args.trials;
     vo.offsets_deg = *offsets;
     vo.seed = world.options().seed;
-    vo.thresholds_from_memory = !*fixed;
+    vo.thresholds_from_memory = *scaled;
     const VtmExperimentResult r = runVtmExperiment(world, memory, vo, g.progress());
     const Json j = r.toJson();
     writeJsonFile(args.out + "/vtm.json", j);

@@ -111,13 +111,16 @@ TEST(ActiveCli, SetFileWorksInEveryChapter3CommandAndVtmWritesObjectNames) {
   ASSERT_TRUE(fs::exists(set)) << set;
   mop::TempDir dir;
   const std::string w = " --world sim --set " + set + " --objects 2 --table-samples 3000 ";
-  auto r = runMop("--quiet experiment vtm" + w + "--views 10 --trials 1 --offsets 0 --json --out " +
-                  dir.path());
+  auto r = runMop("--quiet experiment vtm" + w +
+                  "--views 10 --trials 1 --offsets 0 --memory-thresholds --json --out " + dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const mop::Json vtm = mop::readJsonFile(dir.path() + "/vtm.json");
   EXPECT_EQ(vtm["format"], "mop-vtm-experiment");
   ASSERT_EQ(vtm["object_names"].size(), 2u);
   EXPECT_EQ(vtm["sim"]["set"], "mesh8");
+  // --memory-thresholds: scaled to the memory's spread, recorded with the result.
+  EXPECT_GT(vtm["match_threshold"].get<double>(), vtm["verify_threshold"].get<double>());
+  EXPECT_GT(vtm["verify_threshold"].get<double>(), 0.0);
   r = runMop("--quiet active learn" + w + "--views 10 --json --out " + dir.path() + "/m.json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string name = mop::Json::parse(r.out)["object_names"][0].get<std::string>();

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "mop/active/experiment.hpp"
+
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
@@ -26,6 +28,13 @@ TEST(ReportCli, ReportOfQuickExperimentOutputs) {
   auto r = runMop("--quiet experiment active --quick --objects 4 --out " + dir.path() + "/active");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = runMop("--quiet experiment vtm --quick --objects 4 --out " + dir.path() + "/vtm");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  {
+    // By default the box world's thresholds as they are, recorded in vtm.json.
+    const mop::Json v = mop::readJsonFile(dir.path() + "/vtm/vtm.json");
+    EXPECT_DOUBLE_EQ(v["match_threshold"].get<double>(), mop::active::VtmOptions{}.match_threshold);
+    EXPECT_DOUBLE_EQ(v["verify_threshold"].get<double>(), mop::active::VtmOptions{}.verify_threshold);
+  }
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = runMop("--quiet report " + dir.path() + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -142,8 +142,9 @@ struct VtmExperimentOptions {
   std::vector<double> offsets_deg{0, 30};  //!< sec. 3.2.5: the learned grasp and turned +30°
   VtmOptions vtm;
   //! true: vtm.match_threshold and vtm.verify_threshold are scaled to the memory's own keyframe
-  //! spread (vtmThresholdsFromMemory); false: used as given (they were set on the box world).
-  bool thresholds_from_memory = true;
+  //! spread (vtmThresholdsFromMemory); false (default): used as given (set on the box world).
+  //! Measured on the rig's boxes24 (docs/active.md): scaled, worse with the learned grasp.
+  bool thresholds_from_memory = false;
   std::uint64_t seed = 1;
   void validate() const;
 };
