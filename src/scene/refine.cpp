@@ -141,15 +141,38 @@ std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
     double height;
     std::vector<int> bins;
   };
-  std::vector<Face> list;
+  std::vector<Face> pieces;
   for (auto& [root, bins] : faces) {
-    if (static_cast<int>(bins.size()) < o.min_face_bins) continue;
+    if (bins.size() < 3) continue;  // single horizontal bins: noise
     double zw = 0, sw = 0;
     for (int b : bins) {
       zw += w[b] * c[b].z();
       sw += w[b];
     }
-    list.push_back({zw / sw, std::move(bins)});
+    pieces.push_back({zw / sw, std::move(bins)});
+  }
+  // A face that an object stands on is seen in pieces (left and right of it, a ring around
+  // it): the pieces of one cluster at one height are one support face.
+  UnionFind same_face(pieces.size());
+  for (std::size_t a = 0; a < pieces.size(); ++a)
+    for (std::size_t b = a + 1; b < pieces.size(); ++b)
+      if (labels[pieces[a].bins.front()] == labels[pieces[b].bins.front()] &&
+          std::abs(pieces[a].height - pieces[b].height) <= o.face_thickness)
+        same_face.unite(static_cast<int>(a), static_cast<int>(b));
+  std::map<int, Face> grouped;
+  for (std::size_t a = 0; a < pieces.size(); ++a) {
+    Face& g = grouped[same_face.find(static_cast<int>(a))];
+    g.bins.insert(g.bins.end(), pieces[a].bins.begin(), pieces[a].bins.end());
+  }
+  std::vector<Face> list;
+  for (auto& [root, g] : grouped) {
+    if (static_cast<int>(g.bins.size()) < o.min_face_bins) continue;
+    double zw = 0, sw = 0;
+    for (int b : g.bins) {
+      zw += w[b] * c[b].z();
+      sw += w[b];
+    }
+    list.push_back({zw / sw, std::move(g.bins)});
   }
   // Highest first: a stack of three splits off its top object, then the middle one.
   std::stable_sort(list.begin(), list.end(),

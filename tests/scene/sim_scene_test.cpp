@@ -203,22 +203,44 @@ void expectEachObjectFound(const sim::TableTopArrangement& a, const std::string&
   }
 }
 
-TEST(SimulatedTableTop, DefaultSeparatesACubeOnABox) {
+// A box of `lower` size (its base centre at the world origin, turned by `lower_yaw`) with a box
+// of `upper` size standing on its top at (x, y), turned by `upper_yaw`.
+sim::TableTopArrangement boxOnBox(const Eigen::Vector3d& lower, double lower_yaw,
+                                  const Eigen::Vector3d& upper, double x, double y,
+                                  double upper_yaw) {
+  const auto box = [](const std::string& name, const Eigen::Vector3d& size,
+                      const std::string& colour) {
+    return Json{{"name", name},
+                {"category", "box"},
+                {"parts",
+                 Json::array({{{"box", {{"size", {size.x(), size.y(), size.z()}}}},
+                               {"transform", {{"translation", {0, 0, size.z() / 2}}}},
+                               {"material", {{"color", Json::parse(colour)}}}}})}}
+        .dump();
+  };
   const sim::TableTopRig rig;
   sim::TableTopArrangement stack;
-  // A 30 × 24 × 10 cm box (model origin at its base centre) and an 8 cm cube on its top.
+  stack.objects.push_back(primitive(box("lower", lower, "[0.8,0.5,0.2]"), 0, 0, 0, lower_yaw));
   stack.objects.push_back(
-      primitive(R"({"name":"box","category":"box","parts":[{"box":{"size":[0.3,0.24,0.1]},
-      "transform":{"translation":[0,0,0.05]},"material":{"color":[0.8,0.5,0.2]}}]})",
-                0, 0, 0, 0.3));
-  stack.objects.push_back(
-      primitive(R"({"name":"cube","category":"box","parts":[{"box":{"size":[0.08,0.08,0.08]},
-      "transform":{"translation":[0,0,0.04]},"material":{"color":[0.2,0.4,0.8]}}]})",
-                0.02, 0.01, 0.1, 0.5));
+      primitive(box("upper", upper, "[0.2,0.4,0.8]"), x, y, lower.z(), upper_yaw));
   stack.objects[1].on_top_of = 0;
   stack.T_camera_in_world =
       rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
-  expectEachObjectFound(stack, "cube on a box");
+  return stack;
+}
+
+TEST(SimulatedTableTop, DefaultSeparatesACubeOnABox) {
+  // A 30 × 24 × 10 cm box and an 8 cm cube on its top.
+  expectEachObjectFound(boxOnBox({0.3, 0.24, 0.1}, 0.3, {0.08, 0.08, 0.08}, 0.02, 0.01, 0.5),
+                        "cube on a box");
+}
+
+// A box standing across the middle of a long low box: the low box's top face is seen in two
+// pieces, left and right of it, neither of which lies under most of the upper box; the support
+// split takes the pieces of one cluster at one height as one face.
+TEST(SimulatedTableTop, DefaultSeparatesABoxAcrossALongBox) {
+  expectEachObjectFound(boxOnBox({0.4, 0.12, 0.08}, 0, {0.1, 0.11, 0.12}, 0.01, 0, 0),
+                        "box across a long box");
 }
 
 sim::TableTopArrangement touchingCylinders() {
