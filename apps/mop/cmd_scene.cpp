@@ -161,6 +161,10 @@ void addSceneOptions(CLI::App* cmd, TableTopOptions& o, std::string& kernel, boo
                   "falls below this "
                   "share of its widest parts (0 = off)")
       ->capture_default_str();
+  cmd->add_option("--footprint-neck-concave", o.footprint_split.neck_min_concave,
+                  "--footprint-neck: cut only where at least this share of the bin pairs across "
+                  "the cut is concave (0 = no check)")
+      ->capture_default_str();
   cmd->add_flag("--color-edge-veto", o.convex_merge.color_edge_veto,
                 "--color-edge: convex boundaries across the colour edge do not merge either");
 }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 
@@ -19,6 +20,18 @@ void FootprintSplitOptions::validate() const {
                max_solidity, "must be in (0, 1]");
   requireField(neck_ratio >= 0 && neck_ratio < 1, "FootprintSplitOptions.neck_ratio", neck_ratio,
                "must be in [0, 1)");
+  requireField(neck_min_concave >= 0 && neck_min_concave <= 1,
+               "FootprintSplitOptions.neck_min_concave", neck_min_concave, "must be in [0, 1]");
+  requireField(neck_max_part_concave > 0 && neck_max_part_concave <= 1,
+               "FootprintSplitOptions.neck_max_part_concave", neck_max_part_concave,
+               "must be in (0, 1]");
+  requireField(std::isfinite(connect_radius) && connect_radius > 0,
+               "FootprintSplitOptions.connect_radius", connect_radius, "must be > 0 [m]");
+  requireField(std::isfinite(normal_radius) && normal_radius > 0,
+               "FootprintSplitOptions.normal_radius", normal_radius, "must be > 0 [m]");
+  requireField(flat_tolerance_deg >= 0 && flat_tolerance_deg < 90,
+               "FootprintSplitOptions.flat_tolerance_deg", flat_tolerance_deg,
+               "must be in [0, 90) [deg]");
   requireField(min_part_bins >= 1, "FootprintSplitOptions.min_part_bins", min_part_bins,
                "must be >= 1");
 }
@@ -71,14 +84,62 @@ float neckAlongMajorAxis(const std::vector<Eigen::Vector2f>& p, float cell, floa
   return best < 0 ? std::numeric_limits<float>::quiet_NaN() : t0 + (best + 0.5f) * cell;
 }
 
+//! The LCCP view of a neck cut (side[k]: bin k's side of the cut): the share of concave pairs
+//! among the bin pairs closer than `radius` across the cut (`across`), and, for each side, the
+//! share of concave pairs among its own curved (non-flat) pairs (`inside[0|1]`). 0 without pairs.
+struct CutConcavity {
+  double across = 0;
+  double inside[2] = {0, 0};
+};
+CutConcavity cutConcavity(const std::vector<Eigen::Vector3f>& c,
+                          const std::vector<Eigen::Vector3f>& normal,
+                          const std::vector<std::size_t>& bins, const std::vector<char>& side,
+                          double radius, double flat_tolerance_deg) {
+  std::vector<Eigen::Vector3f> pts;
+  for (std::size_t i : bins) pts.push_back(c[i]);
+  detail::Points adaptor{&pts};
+  detail::Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  nanoflann::SearchParams params;
+  params.sorted = false;
+  std::vector<std::pair<std::uint32_t, float>> hits;
+  const float r2 = static_cast<float>(radius * radius);
+  const float cos_flat = static_cast<float>(std::cos(flat_tolerance_deg * M_PI / 180.0));
+  double concave[3] = {0, 0, 0}, total[3] = {0, 0, 0};  // side 0, side 1, across
+  for (std::size_t a = 0; a < pts.size(); ++a) {
+    hits.clear();
+    tree.radiusSearch(pts[a].data(), r2, hits, params);
+    for (const auto& h : hits) {
+      if (h.first <= a) continue;
+      const Eigen::Vector3f &na = normal[bins[a]], &nb = normal[bins[h.first]];
+      if (na.isZero() || nb.isZero()) continue;
+      const bool flat = na.dot(nb) >= cos_flat;
+      const bool is_concave = !flat && (na - nb).dot(pts[a] - pts[h.first]) < 0;
+      const int k = side[a] != side[h.first] ? 2 : side[a];
+      if (flat && k < 2) continue;  // within a side only the curved pairs tell its shape
+      total[k] += 1;
+      concave[k] += is_concave;
+    }
+  }
+  CutConcavity r;
+  r.across = total[2] > 0 ? concave[2] / total[2] : 0.0;
+  for (int k = 0; k < 2; ++k) r.inside[k] = total[k] > 0 ? concave[k] / total[k] : 0.0;
+  return r;
+}
+
 }  // namespace
 
 std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& c,
                                        const std::vector<int>& label,
-                                       const FootprintSplitOptions& o) {
+                                       const FootprintSplitOptions& o,
+                                       const std::vector<Eigen::Vector3f>& normal) {
   o.validate();
   if (c.size() != label.size())
     throw InvalidArgument("splitAtFootprintNecks: bin centres and labels differ in size");
+  const bool concave_check = o.neck_ratio > 0 && o.neck_min_concave > 0;
+  if (concave_check && normal.size() != c.size())
+    throw InvalidArgument(
+        "splitAtFootprintNecks: neck_min_concave > 0 needs a normal for every bin centre");
   std::vector<int> out = label;
   int next = 0;
   for (int l : label) next = std::max(next, l + 1);
@@ -95,10 +156,23 @@ std::vector<int> splitAtFootprintNecks(const std::vector<Eigen::Vector3f>& c,
           neckAlongMajorAxis(p, static_cast<float>(o.cell), static_cast<float>(o.neck_ratio),
                              o.min_part_bins, mean, axis);
       if (std::isfinite(t)) {
-        for (std::size_t i : bins)
-          if ((c[i].head<2>() - mean).dot(axis) > t) out[i] = next;
-        ++next;
-        continue;
+        std::vector<char> side(bins.size());
+        for (std::size_t k = 0; k < bins.size(); ++k)
+          side[k] = (c[bins[k]].head<2>() - mean).dot(axis) > t;
+        bool cut = true;
+        if (concave_check) {
+          const CutConcavity cc =
+              cutConcavity(c, normal, bins, side, o.connect_radius, o.flat_tolerance_deg);
+          // A concave crease between two convex parts, not a concave part (a cup's inside).
+          cut = cc.across >= o.neck_min_concave && cc.inside[0] < o.neck_max_part_concave &&
+                cc.inside[1] < o.neck_max_part_concave;
+        }
+        if (cut) {
+          for (std::size_t k = 0; k < bins.size(); ++k)
+            if (side[k]) out[bins[k]] = next;
+          ++next;
+          continue;
+        }
       }
     }
     // Rasterise the footprint (table x, y), closed by one cell.

@@ -68,7 +68,9 @@ Json toJson(const TableTopOptions& o) {
           {"support_min_height", o.support_split.min_support_height},
           {"container_merge", o.container_merge.enabled},
           {"container_gap", o.container_merge.bridge_radius},
-          {"footprint_split", o.footprint_split.enabled}};
+          {"footprint_split", o.footprint_split.enabled},
+          {"footprint_neck", o.footprint_split.neck_ratio},
+          {"footprint_neck_concave", o.footprint_split.neck_min_concave}};
 }
 
 namespace {
@@ -164,12 +166,19 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
     }
     if (o.container_merge.enabled) {
       if (n_radius != o.container_merge.normal_radius)
-        n_table = normalsInTable(o.container_merge.normal_radius);
+        n_table = normalsInTable(n_radius = o.container_merge.normal_radius);
       bin_label =
           mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label, o.container_merge);
     }
-    if (o.footprint_split.enabled)
-      bin_label = splitAtFootprintNecks(c_table, bin_label, o.footprint_split);
+    if (o.footprint_split.enabled) {
+      const FootprintSplitOptions& f = o.footprint_split;
+      if (f.neck_ratio > 0 && f.neck_min_concave > 0 && n_radius != f.normal_radius)
+        n_table = normalsInTable(n_radius = f.normal_radius);
+      bin_label = splitAtFootprintNecks(c_table, bin_label, f,
+                                        f.neck_ratio > 0 && f.neck_min_concave > 0
+                                            ? n_table
+                                            : std::vector<Eigen::Vector3f>{});
+    }
   }
   const bool relabelled = o.convex_merge.enabled || o.support_split.enabled ||
                           o.container_merge.enabled || o.footprint_split.enabled;

@@ -153,6 +153,9 @@ const std::vector<Entry>& entries() {
                      [](TableTopOptions& o) -> double& { return o.footprint_split.max_solidity; }));
     t.push_back(real("footprint_neck", "footprint split: neck width share (0 = off)",
                      [](TableTopOptions& o) -> double& { return o.footprint_split.neck_ratio; }));
+    t.push_back(
+        real("footprint_neck_concave", "footprint neck cut: concave share across it (0 = none)",
+             [](TableTopOptions& o) -> double& { return o.footprint_split.neck_min_concave; }));
     t.push_back(flag("color_edge_veto", "colour edge: convex boundaries across it do not merge",
                      [](TableTopOptions& o) -> bool& { return o.convex_merge.color_edge_veto; }));
     return t;

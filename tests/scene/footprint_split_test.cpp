@@ -100,4 +100,20 @@ TEST(FootprintSplit, BadInput) {
   EXPECT_THROW(splitAtFootprintNecks({Eigen::Vector3f::Zero()}, {}, FootprintSplitOptions{}),
                InvalidArgument);
   EXPECT_TRUE(splitAtFootprintNecks({}, {}, FootprintSplitOptions{}).empty());
+  o = {};
+  o.neck_min_concave = -0.1;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  o = {};
+  o.neck_max_part_concave = 0;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  // The concavity test of the neck cut needs a normal per bin.
+  o = {};
+  o.neck_ratio = 0.5;
+  o.neck_min_concave = 0.5;
+  try {
+    splitAtFootprintNecks({Eigen::Vector3f::Zero()}, {0}, o);
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("normal"), std::string::npos) << e.what();
+  }
 }

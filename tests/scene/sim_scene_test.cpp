@@ -259,17 +259,43 @@ sim::TableTopArrangement touchingCylinders() {
 }
 
 // Mean shift at 6-8 cm has one mode over both cylinders and no convex or colour boundary parts
-// them; seen from above their footprint (two discs) narrows to a point at the contact, where
-// the footprint split's neck cut (FootprintSplitOptions::neck_ratio) separates them.
+// them; seen from above their footprint (two discs) narrows to a point at the contact. The
+// footprint split's neck cut (FootprintSplitOptions::neck_ratio) cuts there; by default only
+// where the bins across the cut meet at a concave crease and neither side is itself concave
+// (neck_min_concave, neck_max_part_concave).
 TEST(SimulatedTableTop, FootprintNeckSeparatesTwoTouchingCylinders) {
   scene::TableTopOptions o;
-  o.footprint_split.neck_ratio = 0.5;
-  expectEachObjectFound(touchingCylinders(), "touching cylinders, neck cut", o);
+  o.footprint_split.neck_min_concave = 0;  // the neck alone
+  expectEachObjectFound(touchingCylinders(), "touching cylinders, neck cut alone", o);
 }
 
-// Not met by the default (issue 16): the neck cut is off by default because it costs real
-// cylinders on mOSD learn (0.974 -> 0.921, docs/scene.md); without it the two cylinders are one
-// candidate (best IoU 0.494 each, "under").
-TEST(SimulatedTableTop, DISABLED_DefaultSeparatesTwoTouchingCylinders) {
+TEST(SimulatedTableTop, DefaultSeparatesTwoTouchingCylinders) {
   expectEachObjectFound(touchingCylinders(), "touching cylinders");
+}
+
+// Generated mixed scene 0 of seed 4 (a dev scene of docs/scene.md): a cup whose inside (concave)
+// and outside meet at a neck of the footprint with concave pairs across it. The neck alone cuts
+// the cup in two; the default's concavity test (its inside is a concave part) keeps it whole.
+TEST(SimulatedTableTop, DefaultKeepsACupWhole) {
+  sim::TableTopRigOptions ro;
+  ro.kind = sim::TableTopKind::Mixed;
+  const sim::TableTopRig rig(ro);
+  sim::Renderer renderer;
+  const sim::TableTopSample s = rig.render(renderer, 0, 4);
+  int cup = -1;
+  for (const auto& o : s.objects)
+    if (o.shape == "cup") cup = static_cast<int>(o.label / 10);
+  ASSERT_GE(cup, 0) << "the scene has a cup";
+  const auto cupIou = [&](const scene::TableTopOptions& options) {
+    std::vector<std::vector<int>> candidates;
+    for (const auto& c : scene::segmentTableTop(*s.cloud, options).candidates)
+      candidates.push_back(c.indices);
+    for (const auto& m : scene::matchObjects(scene::mosdObjectIds(s.labels), candidates))
+      if (m.id == cup) return m.best_iou;
+    return 0.0;
+  };
+  scene::TableTopOptions neck_alone;
+  neck_alone.footprint_split.neck_min_concave = 0;
+  EXPECT_LT(cupIou(neck_alone), 0.5);
+  EXPECT_GE(cupIou({}), 0.5);
 }

@@ -75,10 +75,13 @@ struct TableTopOptions {
     return c;
   }();
   //! Beyond the dissertation, on by default (footprint_split.hpp): cut clusters whose top-view
-  //! footprint has a neck (objects side by side in contact). Applied last.
+  //! footprint has a neck (objects side by side in contact), with the neck cut across the major
+  //! axis where a concave crease parts two convex pieces (two touching cans). Applied last.
   FootprintSplitOptions footprint_split = [] {
     FootprintSplitOptions c;
     c.enabled = true;
+    c.neck_ratio = 0.5;
+    c.neck_min_concave = 0.5;
     return c;
   }();
   std::size_t min_cluster_points = 300;  //!< smaller clusters are dropped [points]
