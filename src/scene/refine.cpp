@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <string>
 #include <map>
 #include <nanoflann.hpp>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "cloud_index.hpp"
 #include "mop/core/check.hpp"
@@ -123,8 +123,8 @@ std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
   const float cos_h = static_cast<float>(std::cos(o.horizontal_tolerance_deg * M_PI / 180.0));
   std::vector<char> horizontal(n, 0);
   for (std::size_t i = 0; i < n; ++i)
-    horizontal[i] = !normal[i].isZero() && std::abs(normal[i].z()) >= cos_h &&
-                    c[i].z() >= o.min_support_height;
+    horizontal[i] =
+        !normal[i].isZero() && std::abs(normal[i].z()) >= cos_h && c[i].z() >= o.min_support_height;
 
   // 1. Support faces: connected horizontal bins of one cluster at one height.
   UnionFind face(n);

@@ -174,10 +174,9 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
       const FootprintSplitOptions& f = o.footprint_split;
       if (f.neck_ratio > 0 && f.neck_min_concave > 0 && n_radius != f.normal_radius)
         n_table = normalsInTable(n_radius = f.normal_radius);
-      bin_label = splitAtFootprintNecks(c_table, bin_label, f,
-                                        f.neck_ratio > 0 && f.neck_min_concave > 0
-                                            ? n_table
-                                            : std::vector<Eigen::Vector3f>{});
+      bin_label = splitAtFootprintNecks(
+          c_table, bin_label, f,
+          f.neck_ratio > 0 && f.neck_min_concave > 0 ? n_table : std::vector<Eigen::Vector3f>{});
     }
   }
   const bool relabelled = o.convex_merge.enabled || o.support_split.enabled ||

@@ -212,10 +212,9 @@ sim::TableTopArrangement boxOnBox(const Eigen::Vector3d& lower, double lower_yaw
                       const std::string& colour) {
     return Json{{"name", name},
                 {"category", "box"},
-                {"parts",
-                 Json::array({{{"box", {{"size", {size.x(), size.y(), size.z()}}}},
-                               {"transform", {{"translation", {0, 0, size.z() / 2}}}},
-                               {"material", {{"color", Json::parse(colour)}}}}})}}
+                {"parts", Json::array({{{"box", {{"size", {size.x(), size.y(), size.z()}}}},
+                                        {"transform", {{"translation", {0, 0, size.z() / 2}}}},
+                                        {"material", {{"color", Json::parse(colour)}}}}})}}
         .dump();
   };
   const sim::TableTopRig rig;
