@@ -2,7 +2,9 @@
 """Threshold choice for the table-top segmentation (docs/scene.md, "Choosing the defaults").
 
 Each configuration is named after its flags; "meanshift-8" is the dissertation's pipeline
-(`--plain`), "cues-6-flat05-fp92" the default since issue 16.
+(`--plain`), "default" the default of the current build (since issue 16's second round: the support
+split's faces in pieces and the neck cut with a concavity test; "cues-6-flat05-fp92" was the
+first round's default, whose flags today also turn the neck cut on).
 
 Runs `mop eval-seg DIR --json --no-peers` for every candidate configuration on every data
 folder given (the mOSD learn half and synthetic `mop synth tabletop` folders), caches the JSON
@@ -49,6 +51,15 @@ CONFIGS = {
                                   "--footprint-neck", "0.5"],
     "cues-6-flat05-fp92-neck60": ["--cues", "--bandwidth", "0.06", "--color-edge", "0.05", "--footprint-split",
                                   "--footprint-neck", "0.6"],
+    # Issue 16, second round (support faces in pieces, neck cut with a concavity test):
+    "default": [],
+    "default-no-neck": ["--footprint-neck", "0"],
+    "default-neck-alone": ["--footprint-neck-concave", "0"],
+    "default-neck60": ["--footprint-neck", "0.6"],
+    "default-neck50-cc30": ["--footprint-neck-concave", "0.3"],
+    "default-neck50-cc70": ["--footprint-neck-concave", "0.7"],
+    "default-8cm": ["--bandwidth", "0.08"],
+    "default-veto05": ["--color-edge-veto"],
 }
 
 
