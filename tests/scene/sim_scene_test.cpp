@@ -203,22 +203,43 @@ void expectEachObjectFound(const sim::TableTopArrangement& a, const std::string&
   }
 }
 
-TEST(SimulatedTableTop, DefaultSeparatesACubeOnABox) {
+// A box of `lower` size (its base centre at the world origin, turned by `lower_yaw`) with a box
+// of `upper` size standing on its top at (x, y), turned by `upper_yaw`.
+sim::TableTopArrangement boxOnBox(const Eigen::Vector3d& lower, double lower_yaw,
+                                  const Eigen::Vector3d& upper, double x, double y,
+                                  double upper_yaw) {
+  const auto box = [](const std::string& name, const Eigen::Vector3d& size,
+                      const std::string& colour) {
+    return Json{{"name", name},
+                {"category", "box"},
+                {"parts", Json::array({{{"box", {{"size", {size.x(), size.y(), size.z()}}}},
+                                        {"transform", {{"translation", {0, 0, size.z() / 2}}}},
+                                        {"material", {{"color", Json::parse(colour)}}}}})}}
+        .dump();
+  };
   const sim::TableTopRig rig;
   sim::TableTopArrangement stack;
-  // A 30 × 24 × 10 cm box (model origin at its base centre) and an 8 cm cube on its top.
+  stack.objects.push_back(primitive(box("lower", lower, "[0.8,0.5,0.2]"), 0, 0, 0, lower_yaw));
   stack.objects.push_back(
-      primitive(R"({"name":"box","category":"box","parts":[{"box":{"size":[0.3,0.24,0.1]},
-      "transform":{"translation":[0,0,0.05]},"material":{"color":[0.8,0.5,0.2]}}]})",
-                0, 0, 0, 0.3));
-  stack.objects.push_back(
-      primitive(R"({"name":"cube","category":"box","parts":[{"box":{"size":[0.08,0.08,0.08]},
-      "transform":{"translation":[0,0,0.04]},"material":{"color":[0.2,0.4,0.8]}}]})",
-                0.02, 0.01, 0.1, 0.5));
+      primitive(box("upper", upper, "[0.2,0.4,0.8]"), x, y, lower.z(), upper_yaw));
   stack.objects[1].on_top_of = 0;
   stack.T_camera_in_world =
       rig.cameraPose(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0, 0, 0.05));
-  expectEachObjectFound(stack, "cube on a box");
+  return stack;
+}
+
+TEST(SimulatedTableTop, DefaultSeparatesACubeOnABox) {
+  // A 30 × 24 × 10 cm box and an 8 cm cube on its top.
+  expectEachObjectFound(boxOnBox({0.3, 0.24, 0.1}, 0.3, {0.08, 0.08, 0.08}, 0.02, 0.01, 0.5),
+                        "cube on a box");
+}
+
+// A box standing across the middle of a long low box: the low box's top face is seen in two
+// pieces, left and right of it, neither of which lies under most of the upper box; the support
+// split takes the pieces of one cluster at one height as one face.
+TEST(SimulatedTableTop, DefaultSeparatesABoxAcrossALongBox) {
+  expectEachObjectFound(boxOnBox({0.4, 0.12, 0.08}, 0, {0.1, 0.11, 0.12}, 0.01, 0, 0),
+                        "box across a long box");
 }
 
 sim::TableTopArrangement touchingCylinders() {
@@ -237,17 +258,43 @@ sim::TableTopArrangement touchingCylinders() {
 }
 
 // Mean shift at 6-8 cm has one mode over both cylinders and no convex or colour boundary parts
-// them; seen from above their footprint (two discs) narrows to a point at the contact, where
-// the footprint split's neck cut (FootprintSplitOptions::neck_ratio) separates them.
+// them; seen from above their footprint (two discs) narrows to a point at the contact. The
+// footprint split's neck cut (FootprintSplitOptions::neck_ratio) cuts there; by default only
+// where the bins across the cut meet at a concave crease and neither side is itself concave
+// (neck_min_concave, neck_max_part_concave).
 TEST(SimulatedTableTop, FootprintNeckSeparatesTwoTouchingCylinders) {
   scene::TableTopOptions o;
-  o.footprint_split.neck_ratio = 0.5;
-  expectEachObjectFound(touchingCylinders(), "touching cylinders, neck cut", o);
+  o.footprint_split.neck_min_concave = 0;  // the neck alone
+  expectEachObjectFound(touchingCylinders(), "touching cylinders, neck cut alone", o);
 }
 
-// Not met by the default (issue 16): the neck cut is off by default because it costs real
-// cylinders on mOSD learn (0.974 -> 0.921, docs/scene.md); without it the two cylinders are one
-// candidate (best IoU 0.494 each, "under").
-TEST(SimulatedTableTop, DISABLED_DefaultSeparatesTwoTouchingCylinders) {
+TEST(SimulatedTableTop, DefaultSeparatesTwoTouchingCylinders) {
   expectEachObjectFound(touchingCylinders(), "touching cylinders");
+}
+
+// Generated mixed scene 0 of seed 4 (a dev scene of docs/scene.md): a cup whose inside (concave)
+// and outside meet at a neck of the footprint with concave pairs across it. The neck alone cuts
+// the cup in two; the default's concavity test (its inside is a concave part) keeps it whole.
+TEST(SimulatedTableTop, DefaultKeepsACupWhole) {
+  sim::TableTopRigOptions ro;
+  ro.kind = sim::TableTopKind::Mixed;
+  const sim::TableTopRig rig(ro);
+  sim::Renderer renderer;
+  const sim::TableTopSample s = rig.render(renderer, 0, 4);
+  int cup = -1;
+  for (const auto& o : s.objects)
+    if (o.shape == "cup") cup = static_cast<int>(o.label / 10);
+  ASSERT_GE(cup, 0) << "the scene has a cup";
+  const auto cupIou = [&](const scene::TableTopOptions& options) {
+    std::vector<std::vector<int>> candidates;
+    for (const auto& c : scene::segmentTableTop(*s.cloud, options).candidates)
+      candidates.push_back(c.indices);
+    for (const auto& m : scene::matchObjects(scene::mosdObjectIds(s.labels), candidates))
+      if (m.id == cup) return m.best_iou;
+    return 0.0;
+  };
+  scene::TableTopOptions neck_alone;
+  neck_alone.footprint_split.neck_min_concave = 0;
+  EXPECT_LT(cupIou(neck_alone), 0.5);
+  EXPECT_GE(cupIou({}), 0.5);
 }
