@@ -3,23 +3,23 @@
 // The table-top half (mOSD) is `mop eval-seg` (mop::scene).
 
 #include <algorithm>
-#include <cstdio>
 #include <array>
-#include <map>
-#include <memory>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <numeric>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "cli.hpp"
+#include "mop/active/sim_environment.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
-#include "mop/active/sim_environment.hpp"
 #include "mop/segment/synthetic_scene.hpp"
 #include "mop/sim/inhand_geometry.hpp"
 #include "mop/sim/inhand_presets.hpp"
@@ -41,10 +41,11 @@ struct SegArgs {
   double box_size = 0;  // [m]; 0 = 0.19 for synthetic, from the set's objects for sim
   bool mono = false;
   int examples = 6;
-  int worst = 0;  // views with the lowest IoU drawn to segmentation_inhand_worst_NN.png (5 per page)
+  int worst =
+      0;  // views with the lowest IoU drawn to segmentation_inhand_worst_NN.png (5 per page)
   // --source sim
-  std::string sets;                 // comma-separated preset names; empty = all five
-  double encoder_noise_deg = 0.5;   // noise of the joints the box is computed from [deg]
+  std::string sets;                // comma-separated preset names; empty = all five
+  double encoder_noise_deg = 0.5;  // noise of the joints the box is computed from [deg]
   std::size_t table_samples = 20000;
   bool self_model = false;
   double inner_scale = 0;  // 0 = the segmenter's default
@@ -75,10 +76,10 @@ struct Sample {
   PinholeCamera camera;
   double baseline = 0;
   segment::ObjectBox box;
-  std::string object;                  // sim: the held object
-  cv::Mat self_mask;                   // sim --self-model: predicted robot body
-  cv::Mat robot_truth;                 // sim: rendered robot body (for the IoU without it)
-  std::array<double, 2> viewpoint{};   // sim: true (θ, φ) [deg]
+  std::string object;                 // sim: the held object
+  cv::Mat self_mask;                  // sim --self-model: predicted robot body
+  cv::Mat robot_truth;                // sim: rendered robot body (for the IoU without it)
+  std::array<double, 2> viewpoint{};  // sim: true (θ, φ) [deg]
 };
 
 struct Scores {
@@ -104,7 +105,8 @@ Json summarize(const Scores& s) {
   j["mean_ms"] = std::accumulate(s.ms.begin(), s.ms.end(), 0.0) / double(n);
   if (!s.iou_no_robot.empty())
     j["mean_iou_ignoring_robot"] =
-        std::accumulate(s.iou_no_robot.begin(), s.iou_no_robot.end(), 0.0) / double(s.iou_no_robot.size());
+        std::accumulate(s.iou_no_robot.begin(), s.iou_no_robot.end(), 0.0) /
+        double(s.iou_no_robot.size());
   return j;
 }
 
@@ -116,7 +118,8 @@ std::vector<std::pair<std::string, segment::SyntheticInHandOptions>> syntheticGr
   nohand.hand = false;
   segment::SyntheticInHandOptions err = base;
   err.expected_offset_error = 0.025;
-  return {{"synthetic-hand", base}, {"synthetic-nohand", nohand}, {"synthetic-fk-error-2.5cm", err}};
+  return {
+      {"synthetic-hand", base}, {"synthetic-nohand", nohand}, {"synthetic-fk-error-2.5cm", err}};
 }
 
 Sample syntheticSample(const std::string& group, const segment::SyntheticInHandOptions& o,
@@ -199,7 +202,9 @@ class SimSampler {
       view = rig_->render(sol.q, deriveSeed(seed_, 1000 + v + 100000 * attempt));
       if (static_cast<int>(view.object_pixels) >= kMinVisible) break;
       ++replaced_;
-      if (attempt == 50) throw DataError("in-hand rig: object '" + set_.objects[oi].name + "' not visible in 50 viewpoints");
+      if (attempt == 50)
+        throw DataError("in-hand rig: object '" + set_.objects[oi].name +
+                        "' not visible in 50 viewpoints");
       const double c0 = std::cos(90.0 * kDeg);
       target = {std::acos(retry_rng_.uniform(c0, 1.0)) / kDeg, retry_rng_.uniform(160.0, 270.0)};
     }
@@ -214,10 +219,12 @@ class SimSampler {
     x.camera = view.state.main_camera;
     x.baseline = rig_->geometry().options().baseline_m;
     // N's origin is the object centre (InHandRig::setObject), its axes the hand's.
-    x.box.T_object_in_camera = view.state.main_camera.T_camera_in_world().inverse() * believed.T_N_in_root;
+    x.box.T_object_in_camera =
+        view.state.main_camera.T_camera_in_world().inverse() * believed.T_N_in_root;
     x.box.size = Eigen::Vector3d::Constant(box_edge_);
     x.object = set_.objects[oi].name;
-    if (a_.self_model) x.self_mask = rig_->selfMask(rig_->geometry().arm().clampToLimits(view.q_reported));
+    if (a_.self_model)
+      x.self_mask = rig_->selfMask(rig_->geometry().arm().clampToLimits(view.q_reported));
     x.robot_truth = view.robot_mask;
     x.viewpoint = {view.state.viewpoint.theta_deg, view.state.viewpoint.phi_deg};
     return x;
@@ -302,8 +309,8 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   SegArgs args = a;
   args.views = views;
 
-  segment::InHandSegmenterOptions opt = a.extended ? segment::extendedOptions()
-                                                   : segment::InHandSegmenterOptions{};
+  segment::InHandSegmenterOptions opt =
+      a.extended ? segment::extendedOptions() : segment::InHandSegmenterOptions{};
   opt.use_disparity = !a.mono;
   opt.seed = a.seed;
   if (a.inner_scale > 0) opt.inner_box_scale = a.inner_scale;
@@ -378,9 +385,15 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
       all.iou.push_back(iou);
       all.ms.push_back(r.timing.total_ms);
       if (sim_source)
-        per_view.push_back({{"group", x.group}, {"object", x.object}, {"theta_deg", x.viewpoint[0]},
-                            {"phi_deg", x.viewpoint[1]}, {"iou", iou}, {"ok", r.ok}, {"message", r.message},
-                            {"truth_pixels", cv::countNonZero(x.truth)}, {"ms", r.timing.total_ms}});
+        per_view.push_back({{"group", x.group},
+                            {"object", x.object},
+                            {"theta_deg", x.viewpoint[0]},
+                            {"phi_deg", x.viewpoint[1]},
+                            {"iou", iou},
+                            {"ok", r.ok},
+                            {"message", r.message},
+                            {"truth_pixels", cv::countNonZero(x.truth)},
+                            {"ms", r.timing.total_ms}});
       if (v < a.examples / int(group_names.size()) + 1 && int(tiles.size()) < a.examples)
         tiles.push_back(exampleTile(x, r));
       if (a.worst > 0) {
@@ -405,21 +418,22 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   inhand["seed"] = a.seed;
   inhand["image_size"] = {320, 240};
   // The segmenter's options that differ between the dissertation's pipeline and the extensions.
-  inhand["segmenter"] = {{"extended", a.extended},
-                         {"inner_box_scale", opt.inner_box_scale},
-                         {"reestimate_iterations", opt.reestimate_iterations},
-                         {"object_model_near_only", opt.object_model_near_only},
-                         {"inner_depth_margin_m", opt.inner_depth_margin},
-                         {"self_color_model", opt.self_color_model},
-                         {"component_by_evidence", opt.component_by_evidence},
-                         {"background_from_far", opt.background_from_far},
-                         {"max_cut_nodes", opt.max_cut_nodes},
-                         {"max_training_samples", opt.max_training_samples},
-                         {"object_log_prior", opt.object_log_prior},
-                         {"edge_log_prior", opt.edge_log_prior},
-                         {"background_outlier_log_density", opt.background_outlier_log_density},
-                         {"disparity_scale", opt.disparity_scale},
-                         {"matcher", opt.matcher == segment::StereoMatcher::kSemiGlobal ? "sgbm" : "bm"}};
+  inhand["segmenter"] = {
+      {"extended", a.extended},
+      {"inner_box_scale", opt.inner_box_scale},
+      {"reestimate_iterations", opt.reestimate_iterations},
+      {"object_model_near_only", opt.object_model_near_only},
+      {"inner_depth_margin_m", opt.inner_depth_margin},
+      {"self_color_model", opt.self_color_model},
+      {"component_by_evidence", opt.component_by_evidence},
+      {"background_from_far", opt.background_from_far},
+      {"max_cut_nodes", opt.max_cut_nodes},
+      {"max_training_samples", opt.max_training_samples},
+      {"object_log_prior", opt.object_log_prior},
+      {"edge_log_prior", opt.edge_log_prior},
+      {"background_outlier_log_density", opt.background_outlier_log_density},
+      {"disparity_scale", opt.disparity_scale},
+      {"matcher", opt.matcher == segment::StereoMatcher::kSemiGlobal ? "sgbm" : "bm"}};
   if (sim_source) {
     inhand["encoder_noise_deg"] = a.encoder_noise_deg;
     inhand["self_model"] = a.self_model;
@@ -481,7 +495,9 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
       "segmentation", "in-hand figure/ground segmentation (sec. 3.1.2): mean IoU and ms/image");
   auto a = std::make_shared<SegArgs>();
   cmd->add_option("--out", a->out, "output directory")->required();
-  cmd->add_option("--source", a->source, "where the views come from: synthetic (procedural ray-cast scenes) or sim (the rendered iCub rig)")
+  cmd->add_option("--source", a->source,
+                  "where the views come from: synthetic (procedural ray-cast scenes) or sim (the "
+                  "rendered iCub rig)")
       ->check(CLI::IsMember({"synthetic", "sim"}))
       ->capture_default_str();
   cmd->add_option("--sets", a->sets,
@@ -500,18 +516,22 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
       ->capture_default_str();
   cmd->add_option("--views", a->views, "views per group")->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of scenes and segmenter")->capture_default_str();
-  cmd->add_option("--box-size", a->box_size, "edge of the expected-object box [m] (default: 0.19 for synthetic; for sim 1.15 x the largest object edge of the set + 2 cm)")
+  cmd->add_option("--box-size", a->box_size,
+                  "edge of the expected-object box [m] (default: 0.19 for synthetic; for sim 1.15 "
+                  "x the largest object edge of the set + 2 cm)")
       ->capture_default_str();
   cmd->add_flag("--mono", a->mono, "no stereo disparity cue");
   cmd->add_flag("--extended", a->extended,
-                "start from segment::extendedOptions() (beyond the dissertation: inner box 0.45, background from far pixels, "
+                "start from segment::extendedOptions() (beyond the dissertation: inner box 0.45, "
+                "background from far pixels, "
                 "object model from the inner box's depth, body colour model, component by "
                 "evidence); the other flags still apply");
   cmd->add_option("--iterations", a->iterations,
                   "re-estimate both colour models from the cut and cut again this many times "
                   "(GrabCut-style, beyond the dissertation; 0 = its single pass)")
       ->capture_default_str();
-  cmd->add_option("--matcher", a->matcher, "stereo matcher: bm (cv::StereoBM) or sgbm (cv::StereoSGBM)")
+  cmd->add_option("--matcher", a->matcher,
+                  "stereo matcher: bm (cv::StereoBM) or sgbm (cv::StereoSGBM)")
       ->check(CLI::IsMember({"bm", "sgbm"}))
       ->capture_default_str();
   cmd->add_option("--object-prior", a->object_prior,
@@ -524,22 +544,28 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
       ->capture_default_str();
   cmd->add_flag("--near-object-model", a->near_only,
                 "train the object model only on inner-box pixels at the box's depth (stereo)");
-  cmd->add_option("--inner-depth-margin", a->inner_depth_margin,
-                  "with --near-object-model: margin around the inner box's depth range [m] (default 0.02)");
+  cmd->add_option(
+      "--inner-depth-margin", a->inner_depth_margin,
+      "with --near-object-model: margin around the inner box's depth range [m] (default 0.02)");
   cmd->add_option("--edge-prior", a->edge_prior,
-                  "log prior [nats, <= 0] added towards the outer box's edge (0 on the inner box; default 0 = off)");
-  cmd->add_flag("--far-background", a->far_background,
-                "with stereo: box pixels that the disparity puts behind the box train the background model");
+                  "log prior [nats, <= 0] added towards the outer box's edge (0 on the inner box; "
+                  "default 0 = off)");
+  cmd->add_flag(
+      "--far-background", a->far_background,
+      "with stereo: box pixels that the disparity puts behind the box train the background model");
   cmd->add_flag("--component-by-evidence", a->by_evidence,
                 "keep the mask component with the most object evidence instead of the largest");
-  cmd->add_flag("--self-color-model", a->self_color,
-                "with --self-model: a colour model of the robot's body, used only near its predicted pixels");
+  cmd->add_flag(
+      "--self-color-model", a->self_color,
+      "with --self-model: a colour model of the robot's body, used only near its predicted pixels");
   cmd->add_option("--self-margin", a->self_margin,
-                  "with --self-color-model: where the body model applies, px around the predicted body (default 6)");
+                  "with --self-color-model: where the body model applies, px around the predicted "
+                  "body (default 6)");
   cmd->add_option("--train-samples", a->train_samples,
                   "training pixels per colour model at most (default 200)");
-  cmd->add_option("--max-cut-nodes", a->max_cut_nodes,
-                  "cap on the coarse cut grid's nodes (0 = none, the default; 4096 with --extended)");
+  cmd->add_option(
+      "--max-cut-nodes", a->max_cut_nodes,
+      "cap on the coarse cut grid's nodes (0 = none, the default; 4096 with --extended)");
   cmd->add_option("--disparity-scale", a->disparity_scale,
                   "match the stereo pair at this fraction of the image size (default 1)");
   cmd->add_option("--disparity-bonus", a->disparity_bonus,
@@ -550,7 +576,8 @@ void registerExperimentSegmentationCommand(CLI::App& app, const GlobalOptions& g
                   "margin around the box's depth range for the disparity cue [m] (default 0.05)");
   cmd->add_option("--worst", a->worst,
                   "draw the N views with the lowest IoU (image, boxes, truth and mask outlines, "
-                  "cut-out, likelihood ratio, disparity, self mask) to segmentation_inhand_worst_NN.png (5 per page)")
+                  "cut-out, likelihood ratio, disparity, self mask) to "
+                  "segmentation_inhand_worst_NN.png (5 per page)")
       ->capture_default_str();
   cmd->add_flag("--quick", a->quick, "at most 12 views per group");
   cmd->add_flag("--json", a->json, "print JSON on stdout");

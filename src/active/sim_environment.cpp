@@ -112,8 +112,9 @@ SimInHandEnvironment::SimInHandEnvironment(sim::ObjectSet set, const SimEnvironm
   ro.render_second_eye = options_.segment && options_.stereo;
   ro.validate();
   impl_->rig = std::make_unique<sim::InHandRig>(ro);
-  segment::InHandSegmenterOptions so =
-      options_.extended_segmentation ? segment::extendedOptions() : segment::InHandSegmenterOptions{};
+  segment::InHandSegmenterOptions so = options_.extended_segmentation
+                                           ? segment::extendedOptions()
+                                           : segment::InHandSegmenterOptions{};
   if (!options_.extended_segmentation) so.inner_box_scale = 0.35;
   so.use_disparity = options_.stereo;
   if (options_.inner_box_scale > 0) so.inner_box_scale = options_.inner_box_scale;

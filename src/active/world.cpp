@@ -2,12 +2,11 @@
 
 #include "mop/active/world.hpp"
 
-#include "mop/active/view_estimate_map.hpp"
-
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
 
+#include "mop/active/view_estimate_map.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/sim/inhand_presets.hpp"

@@ -112,8 +112,8 @@ void ObjectBox::validate() const {
   if (!finiteIsometry(T_object_in_camera))
     throw InvalidArgument("ObjectBox.T_object_in_camera: must be finite");
   for (int i = 0; i < 3; ++i)
-    requireField(std::isfinite(size[i]) && size[i] > 0,
-                 "ObjectBox.size[" + std::to_string(i) + "]", size[i], "must be > 0 [m]");
+    requireField(std::isfinite(size[i]) && size[i] > 0, "ObjectBox.size[" + std::to_string(i) + "]",
+                 size[i], "must be > 0 [m]");
 }
 
 ObjectBox boxFromHandPose(const Eigen::Isometry3d& T_hand_in_camera,
@@ -165,8 +165,8 @@ void InHandSegmenterOptions::validate() const {
                "InHandSegmenterOptions.inner_box_scale", inner_box_scale, "must be in (0, 1)");
   object_gmm.validate();
   background_gmm.validate();
-  requireField(border_fallback >= 0 && border_fallback < 0.5, "InHandSegmenterOptions.border_fallback",
-               border_fallback, "must be in [0, 0.5)");
+  requireField(border_fallback >= 0 && border_fallback < 0.5,
+               "InHandSegmenterOptions.border_fallback", border_fallback, "must be in [0, 0.5)");
   requireField(self_training_samples >= 0, "InHandSegmenterOptions.self_training_samples",
                self_training_samples, "must be >= 0");
   requireField(reestimate_iterations >= 0 && reestimate_iterations <= 10,
@@ -175,7 +175,8 @@ void InHandSegmenterOptions::validate() const {
   requireField(std::isfinite(object_log_prior) && std::abs(object_log_prior) <= 20,
                "InHandSegmenterOptions.object_log_prior", object_log_prior, "must be in [-20, 20]");
   requireField(std::isfinite(edge_log_prior) && edge_log_prior <= 0 && edge_log_prior >= -20,
-               "InHandSegmenterOptions.edge_log_prior", edge_log_prior, "must be in [-20, 0] [nats]");
+               "InHandSegmenterOptions.edge_log_prior", edge_log_prior,
+               "must be in [-20, 0] [nats]");
   requireField(std::isfinite(background_outlier_log_density) && background_outlier_log_density <= 0,
                "InHandSegmenterOptions.background_outlier_log_density",
                background_outlier_log_density, "must be <= 0 [nats] (0 = off)");
@@ -204,8 +205,8 @@ void InHandSegmenterOptions::validate() const {
                refine_band, "must be in [0, 16] [px]");
   requireField(std::isfinite(disparity_bonus) && disparity_bonus >= 0,
                "InHandSegmenterOptions.disparity_bonus", disparity_bonus, "must be >= 0");
-  requireField(std::isfinite(far_penalty) && far_penalty >= 0,
-               "InHandSegmenterOptions.far_penalty", far_penalty, "must be >= 0");
+  requireField(std::isfinite(far_penalty) && far_penalty >= 0, "InHandSegmenterOptions.far_penalty",
+               far_penalty, "must be >= 0");
   requireField(std::isfinite(depth_margin) && depth_margin >= 0,
                "InHandSegmenterOptions.depth_margin", depth_margin, "must be >= 0 [m]");
   requireField(block_size >= 5 && block_size <= 51 && block_size % 2 == 1,
@@ -288,8 +289,7 @@ InHandSegmenter::InHandSegmenter(InHandSegmenterOptions options) : options_(std:
 }
 
 InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCamera& camera,
-                                            const ObjectBox& box,
-                                            const StereoInput& stereo,
+                                            const ObjectBox& box, const StereoInput& stereo,
                                             const cv::Mat& self_mask) const {
   const auto t_start = Clock::now();
   const InHandSegmenterOptions& o = options_;
@@ -341,11 +341,13 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   const cv::Rect image_rect(0, 0, bgr.cols, bgr.rows);
   int background_pixels = bgr.cols * bgr.rows - outer.rect.area();
   if (background_pixels < o.min_region_pixels * 20 && o.border_fallback > 0) {
-    const int b = std::max(2, static_cast<int>(std::lround(o.border_fallback * std::min(bgr.cols, bgr.rows))));
+    const int b = std::max(
+        2, static_cast<int>(std::lround(o.border_fallback * std::min(bgr.cols, bgr.rows))));
     r.outer = outer.rect & cv::Rect(b, b, bgr.cols - 2 * b, bgr.rows - 2 * b);
     r.inner &= r.outer;
     background_pixels = bgr.cols * bgr.rows - r.outer.area();
-    r.message = "object box exceeds the image: border strip of " + std::to_string(b) + " px is background";
+    r.message =
+        "object box exceeds the image: border strip of " + std::to_string(b) + " px is background";
   }
   if (background_pixels < o.min_region_pixels)
     return fail("only " + std::to_string(background_pixels) +
@@ -384,17 +386,21 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
         const cv::Rect img_s(0, 0, l.cols, l.rows);
         const cv::Rect roi_s =
             cv::Rect(cv::Point(int(std::floor(roi.x * f)), int(std::floor(roi.y * f))),
-                     cv::Point(int(std::ceil(roi.br().x * f)), int(std::ceil(roi.br().y * f)))) & img_s;
+                     cv::Point(int(std::ceil(roi.br().x * f)), int(std::ceil(roi.br().y * f)))) &
+            img_s;
         const int max_ds = static_cast<int>(std::ceil(d_near * f)) + 2;
         cv::Mat ds = computeDisparity(l, rr, roi_s, max_ds, o.matcher, o.block_size);
-        ds /= f;  // back to full-resolution pixels (NaN stays NaN)
+        ds /= f;         // back to full-resolution pixels (NaN stays NaN)
         cv::Mat full_s;  // the roi's region of the resized grid, resampled to the roi
-        const cv::Rect2d want(roi.x * f - roi_s.x, roi.y * f - roi_s.y, roi.width * f, roi.height * f);
+        const cv::Rect2d want(roi.x * f - roi_s.x, roi.y * f - roi_s.y, roi.width * f,
+                              roi.height * f);
         cv::Mat map_x(roi.size(), CV_32F), map_y(roi.size(), CV_32F);
         for (int y = 0; y < roi.height; ++y)
           for (int x = 0; x < roi.width; ++x) {
-            map_x.at<float>(y, x) = static_cast<float>(std::clamp(want.x + (x + 0.5) * f - 0.5, 0.0, ds.cols - 1.0));
-            map_y.at<float>(y, x) = static_cast<float>(std::clamp(want.y + (y + 0.5) * f - 0.5, 0.0, ds.rows - 1.0));
+            map_x.at<float>(y, x) =
+                static_cast<float>(std::clamp(want.x + (x + 0.5) * f - 0.5, 0.0, ds.cols - 1.0));
+            map_y.at<float>(y, x) =
+                static_cast<float>(std::clamp(want.y + (y + 0.5) * f - 0.5, 0.0, ds.rows - 1.0));
           }
         cv::remap(ds, disp, map_x, map_y, cv::INTER_NEAREST);
       } else {
@@ -413,8 +419,8 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   t0 = Clock::now();
   Rng rng(deriveSeed(o.seed, 1));
   const bool body_model = have_self && o.self_color_model;
-  cv::Mat bg_samples = sampleOutside(lab, r.outer, o.max_training_samples, rng,
-                                     body_model ? self_mask : cv::Mat());
+  cv::Mat bg_samples =
+      sampleOutside(lab, r.outer, o.max_training_samples, rng, body_model ? self_mask : cv::Mat());
   if (bg_samples.rows < o.min_region_pixels)  // (nearly) all of the outside is the robot
     bg_samples = sampleOutside(lab, r.outer, o.max_training_samples, rng);
   if (stereo_cue && o.background_from_far) {
@@ -430,15 +436,17 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       // One uniform draw over the outside region and the far pixels: each keeps its share.
       const double outside = std::max(1, bgr.cols * bgr.rows - roi.area());
       const int total = std::max(bg_samples.rows, o.max_training_samples);
-      const int m_far = std::min<int>(static_cast<int>(far.size()),
-                                      static_cast<int>(std::lround(total * far.size() / (far.size() + outside))));
+      const int m_far =
+          std::min<int>(static_cast<int>(far.size()),
+                        static_cast<int>(std::lround(total * far.size() / (far.size() + outside))));
       const int m_out = std::min(bg_samples.rows, total - m_far);
       cv::Mat merged(m_out + m_far, 3, CV_32F);
       bg_samples.rowRange(0, m_out).copyTo(merged.rowRange(0, m_out));
       for (int i = 0; i < m_far; ++i) {
         const int k = static_cast<int>(far.size()) <= m_far
                           ? far[static_cast<std::size_t>(i)]
-                          : far[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(far.size()) - 1))];
+                          : far[static_cast<std::size_t>(
+                                rng.uniformInt(0, static_cast<int>(far.size()) - 1))];
         const cv::Vec3f& p = lab.at<cv::Vec3f>(roi.y + k / roi.width, roi.x + k % roi.width);
         for (int c = 0; c < 3; ++c) merged.at<float>(m_out + i, c) = p[c];
       }
@@ -460,7 +468,8 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       for (int i = 0; i < m; ++i) {
         const cv::Point& pt = static_cast<int>(body.size()) <= o.self_training_samples
                                   ? body[static_cast<std::size_t>(i)]
-                                  : body[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(body.size()) - 1))];
+                                  : body[static_cast<std::size_t>(
+                                        rng.uniformInt(0, static_cast<int>(body.size()) - 1))];
         const cv::Vec3f& p = lab.at<cv::Vec3f>(pt);
         for (int c = 0; c < 3; ++c) extra.at<float>(i, c) = p[c];
       }
@@ -538,7 +547,8 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   cv::Mat body_zone, body_zone_cut;
   if (!body_gmm.empty()) {
     const int k = 2 * o.self_margin + 1;
-    cv::dilate(self_mask(roi), body_zone, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+    cv::dilate(self_mask(roi), body_zone,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
     body_zone_cut = body_zone;
     if (scaled) cv::resize(body_zone, body_zone_cut, cut_size, 0, 0, cv::INTER_NEAREST);
   }
@@ -597,7 +607,8 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       const double sx = double(roi.width) / ratio.cols, sy = double(roi.height) / ratio.rows;
       for (int y = 0; y < ratio.rows; ++y) {
         float* q = ratio.ptr<float>(y);
-        for (int x = 0; x < ratio.cols; ++x) q[x] += edgePrior((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5);
+        for (int x = 0; x < ratio.cols; ++x)
+          q[x] += edgePrior((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5);
       }
     }
     if (!stereo_cue) return;
@@ -691,7 +702,8 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
         for (int i = 0; i < m; ++i) {
           const int k = static_cast<int>(idx.size()) <= m
                             ? idx[static_cast<std::size_t>(i)]
-                            : idx[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(idx.size()) - 1))];
+                            : idx[static_cast<std::size_t>(
+                                  rng.uniformInt(0, static_cast<int>(idx.size()) - 1))];
           const cv::Vec3f& p = lab_cut.at<cv::Vec3f>(k / labels.cols, k % labels.cols);
           for (int c = 0; c < 3; ++c) out.at<float>(i, c) = p[c];
         }
@@ -702,7 +714,10 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       {
         cv::Mat keep(std::min(half, bg_samples.rows), 3, CV_32F);
         for (int i = 0; i < keep.rows; ++i)
-          bg_samples.row(bg_samples.rows <= half ? i : static_cast<int>(rng.uniformInt(0, bg_samples.rows - 1)))
+          bg_samples
+              .row(bg_samples.rows <= half
+                       ? i
+                       : static_cast<int>(rng.uniformInt(0, bg_samples.rows - 1)))
               .copyTo(keep.row(i));
         bg_new = keep;
         if (!bg.empty()) cv::vconcat(bg_new, draw(bg, o.max_training_samples - keep.rows), bg_new);
@@ -760,9 +775,8 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       }
       cv::Mat co_full, cb_full;
       unaries(q_full, co_full, cb_full);
-      GraphCutResult fine = graphCut(co_full, cb_full,
-                                     contrastWeights(lab_full, o.lambda, o.connectivity),
-                                     labels, band);
+      GraphCutResult fine = graphCut(
+          co_full, cb_full, contrastWeights(lab_full, o.lambda, o.connectivity), labels, band);
       labels = fine.labels;
       r.energy = fine.energy;
     }
@@ -787,7 +801,8 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
 // place in q's grid when labels is finer.
 void keepMostEvidentComponent(cv::Mat& labels, const cv::Mat& q, float cap) {
   if (labels.type() != CV_8UC1 || q.type() != CV_32FC1 || q.empty())
-    throw DataError("keepMostEvidentComponent: labels must be CV_8UC1, evidence non-empty CV_32FC1");
+    throw DataError(
+        "keepMostEvidentComponent: labels must be CV_8UC1, evidence non-empty CV_32FC1");
   cv::Mat cc;
   const int n = cv::connectedComponents(labels, cc, 8, CV_32S);
   if (n <= 2) return;

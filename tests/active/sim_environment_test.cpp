@@ -3,12 +3,12 @@
 // ground truth (true joints, true viewpoint, rendered object mask) and colour science.
 
 #include "mop/active/sim_environment.hpp"
-#include "mop/active/world.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 
+#include "mop/active/world.hpp"
 #include "mop/core/error.hpp"
 #include "mop/sim/inhand_presets.hpp"
 

@@ -111,8 +111,9 @@ TEST(ActiveCli, SetFileWorksInEveryChapter3CommandAndVtmWritesObjectNames) {
   ASSERT_TRUE(fs::exists(set)) << set;
   mop::TempDir dir;
   const std::string w = " --world sim --set " + set + " --objects 2 --table-samples 3000 ";
-  auto r = runMop("--quiet experiment vtm" + w +
-                  "--views 10 --trials 1 --offsets 0 --memory-thresholds --json --out " + dir.path());
+  auto r =
+      runMop("--quiet experiment vtm" + w +
+             "--views 10 --trials 1 --offsets 0 --memory-thresholds --json --out " + dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const mop::Json vtm = mop::readJsonFile(dir.path() + "/vtm.json");
   EXPECT_EQ(vtm["format"], "mop-vtm-experiment");

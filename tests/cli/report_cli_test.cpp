@@ -3,11 +3,10 @@
 
 #include <gtest/gtest.h>
 
-#include "mop/active/experiment.hpp"
-
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
+#include "mop/active/experiment.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "test_support.hpp"
@@ -33,7 +32,8 @@ TEST(ReportCli, ReportOfQuickExperimentOutputs) {
     // By default the box world's thresholds as they are, recorded in vtm.json.
     const mop::Json v = mop::readJsonFile(dir.path() + "/vtm/vtm.json");
     EXPECT_DOUBLE_EQ(v["match_threshold"].get<double>(), mop::active::VtmOptions{}.match_threshold);
-    EXPECT_DOUBLE_EQ(v["verify_threshold"].get<double>(), mop::active::VtmOptions{}.verify_threshold);
+    EXPECT_DOUBLE_EQ(v["verify_threshold"].get<double>(),
+                     mop::active::VtmOptions{}.verify_threshold);
   }
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = runMop("--quiet report " + dir.path() + " --json");

@@ -1,9 +1,9 @@
-#include "mop/segment/inhand_segmenter.hpp"
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "mop/core/json.hpp"
+#include "mop/segment/inhand_segmenter.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -59,15 +59,18 @@ TEST(CliExperimentSegmentation, BadUsageExitsTwoWithoutOutput) {
 // --extended and --worst: the options are recorded, the worst views drawn (5 per page).
 TEST(CliExperimentSegmentation, ExtendedOptionsAndWorstPages) {
   const std::string out = tmpDir("seg_cli_ext");
-  const auto r = runMop("--quiet experiment segmentation --views 2 --extended --iterations 1 "
-                        "--worst 6 --json --out " + out);
+  const auto r = runMop(
+      "--quiet experiment segmentation --views 2 --extended --iterations 1 "
+      "--worst 6 --json --out " +
+      out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const mop::Json j = mop::Json::parse(r.out);
   const mop::Json& sg = j["inhand"]["segmenter"];
   EXPECT_EQ(sg["extended"], true);
   EXPECT_EQ(sg["object_model_near_only"], true);
   EXPECT_EQ(sg["reestimate_iterations"].get<int>(), 1);
-  EXPECT_DOUBLE_EQ(sg["inner_box_scale"].get<double>(), mop::segment::extendedOptions().inner_box_scale);
+  EXPECT_DOUBLE_EQ(sg["inner_box_scale"].get<double>(),
+                   mop::segment::extendedOptions().inner_box_scale);
   EXPECT_EQ(sg["background_from_far"], true);
   EXPECT_TRUE(fs::exists(out + "/segmentation_inhand_worst_00.png"));  // views 1-5 of 6
   EXPECT_TRUE(fs::exists(out + "/segmentation_inhand_worst_01.png"));  // view 6
@@ -90,7 +93,8 @@ TEST(CliExperimentSegmentation, SimSourceSegmentsRenderedRigViews) {
   const std::string out = tmpDir("seg_cli_sim");
   const auto r = runMop(
       "--quiet experiment segmentation --source sim --sets boxes24,cups-dots --views 3 "
-      "--table-samples 3000 --self-model --inner-scale 0.35 --json --out " + out);
+      "--table-samples 3000 --self-model --inner-scale 0.35 --json --out " +
+      out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const mop::Json j = mop::Json::parse(r.out);
   const mop::Json& in = j["inhand"];

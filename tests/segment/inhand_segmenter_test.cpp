@@ -1,3 +1,5 @@
+#include "mop/segment/inhand_segmenter.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/error.hpp"
-#include "mop/segment/inhand_segmenter.hpp"
 #include "mop/segment/synthetic_scene.hpp"
 
 using namespace mop;
@@ -37,19 +38,20 @@ TEST(ProjectBox, AxisAlignedBoxAnalytic) {
   EXPECT_EQ(p.rect.x, static_cast<int>(std::floor(p.bounds.x + 0.5)));
   EXPECT_EQ(p.rect.br().x, static_cast<int>(std::ceil(p.bounds.br().x + 0.5)));
   // Far off to the side: in front, but nothing of it in the image.
-  const BoxProjection off =
-      projectBox(cam, Eigen::Isometry3d(Eigen::Translation3d(5, 0, 0.5)), Eigen::Vector3d(0.1, 0.1, 0.1));
+  const BoxProjection off = projectBox(cam, Eigen::Isometry3d(Eigen::Translation3d(5, 0, 0.5)),
+                                       Eigen::Vector3d(0.1, 0.1, 0.1));
   EXPECT_TRUE(off.in_front);
   EXPECT_EQ(off.rect.area(), 0);
-  const BoxProjection behind =
-      projectBox(cam, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.02)), Eigen::Vector3d(0.1, 0.1, 0.1));
+  const BoxProjection behind = projectBox(cam, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.02)),
+                                          Eigen::Vector3d(0.1, 0.1, 0.1));
   EXPECT_FALSE(behind.in_front);
 }
 
 TEST(ProjectBox, BoxFromHandPoseAddsOffsetInHandFrame) {
-  Eigen::Isometry3d T_hand = Eigen::Translation3d(0, 0, 0.4) *
-                             Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
-  const ObjectBox b = boxFromHandPose(T_hand, Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d(0.1, 0.1, 0.1));
+  Eigen::Isometry3d T_hand =
+      Eigen::Translation3d(0, 0, 0.4) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  const ObjectBox b =
+      boxFromHandPose(T_hand, Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d(0.1, 0.1, 0.1));
   // The hand's x axis is the camera's y axis after the 90° turn about z.
   EXPECT_NEAR(b.T_object_in_camera.translation().y(), 0.05, 1e-12);
   EXPECT_NEAR(b.T_object_in_camera.translation().x(), 0.0, 1e-12);
@@ -121,8 +123,8 @@ TEST(InHandSegmenter, PrecomputedDisparityIsUsed) {
   const SyntheticInHandScene s = makeSyntheticInHandScene(8);
   cv::Mat disp(s.left.size(), CV_32F, cv::Scalar(1.0f));  // far background everywhere
   const BoxProjection p = projectBox(s.camera, s.T_object_in_camera, s.object_size);
-  const float d_obj = static_cast<float>(s.camera.intrinsics().fx * s.baseline /
-                                         (0.5 * (p.z_min + p.z_max)));
+  const float d_obj =
+      static_cast<float>(s.camera.intrinsics().fx * s.baseline / (0.5 * (p.z_min + p.z_max)));
   disp.setTo(d_obj, s.mask);
   InHandSegmenterOptions opt;
   opt.keep_maps = true;
@@ -175,7 +177,8 @@ TEST(InHandSegmenter, UnusableBoxGivesEmptyMaskAndMessage) {
     EXPECT_NE(r.message.find("border strip"), std::string::npos) << r.message;
     const int b = static_cast<int>(std::lround(0.06 * std::min(s.left.cols, s.left.rows)));
     EXPECT_EQ(r.outer, cv::Rect(b, b, s.left.cols - 2 * b, s.left.rows - 2 * b));
-    EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(0, 0, s.left.cols, b))), 0);  // strip stays background
+    EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(0, 0, s.left.cols, b))),
+              0);  // strip stays background
   }
   InHandSegmenterOptions no_fallback;
   no_fallback.border_fallback = 0;
@@ -303,9 +306,7 @@ TEST(InHandSegmenterExtended, BodyColourModelSeparatesWhiteObjectFromWhiteArm) {
     const InHandSegmentation r = InHandSegmenter(o).segment(c.image, c.camera, c.box, st, c.self);
     EXPECT_TRUE(r.ok) << r.message;
     const cv::Mat q = r.object_log_likelihood - r.background_log_likelihood;
-    auto meanOver = [&](const cv::Mat& m) {
-      return cv::mean(q, m(r.outer))[0];
-    };
+    auto meanOver = [&](const cv::Mat& m) { return cv::mean(q, m(r.outer))[0]; };
     cv::Mat arm_far = c.self.clone();
     arm_far(cv::Rect(0, 0, 215, 240)).setTo(0);  // arm pixels well away from the object
     if (mask) *mask = r.mask & arm_far;
@@ -314,7 +315,7 @@ TEST(InHandSegmenterExtended, BodyColourModelSeparatesWhiteObjectFromWhiteArm) {
   cv::Mat arm_in_mask;
   const auto without = evidence(false, nullptr);
   const auto with = evidence(true, &arm_in_mask);
-  EXPECT_GT(with.first, without.first + 3.0);  // object pixels: more evidence for the object
+  EXPECT_GT(with.first, without.first + 3.0);   // object pixels: more evidence for the object
   EXPECT_LT(with.second, std::log(2.0) + 0.5);  // arm pixels: no more than colour allows
   EXPECT_EQ(cv::countNonZero(arm_in_mask), 0);
 }
@@ -339,9 +340,11 @@ TEST(InHandSegmenterExtended, ObjectModelFromInnerBoxDepthDropsTableBehind) {
   const StereoInput st{{}, c.disparity, c.baseline};
   InHandSegmenterOptions o;
   o.inner_box_scale = 0.35;
-  const double plain = maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
+  const double plain =
+      maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
   o.object_model_near_only = true;
-  const double near = maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
+  const double near =
+      maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
   EXPECT_LT(plain, 0.5);
   EXPECT_GT(near, 0.9);
 }
@@ -367,16 +370,20 @@ TEST(InHandSegmenterExtended, BackgroundFromFarPixelsDropsSurfaceSeenOnlyInsideT
   InHandSegmenterOptions o;
   o.inner_box_scale = 0.35;
   o.object_model_near_only = true;
-  const double plain = maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
+  const double plain =
+      maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
   o.background_from_far = true;
-  const double far = maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
+  const double far =
+      maskIoU(InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask, c.truth);
   EXPECT_LT(plain, 0.5);
   EXPECT_GT(far, 0.9);
   // Without stereo the option has nothing to act on: the same mask as without it.
   o.use_disparity = false;
   const cv::Mat mono_far = InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask;
   o.background_from_far = false;
-  EXPECT_EQ(cv::countNonZero(mono_far != InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask), 0);
+  EXPECT_EQ(
+      cv::countNonZero(mono_far != InHandSegmenter(o).segment(c.image, c.camera, c.box, st).mask),
+      0);
 }
 
 // The spatial prior lowers the log ratio towards the outer box's edge only: 0 on the inner
@@ -411,8 +418,8 @@ TEST(InHandSegmenterExtended, EdgePriorIsZeroOnTheInnerBoxAndFullAtTheEdge) {
 // summed (clamped) evidence survives, even when it is the smaller one.
 TEST(InHandSegmenterExtended, MostEvidentComponentIsKept) {
   cv::Mat labels = cv::Mat::zeros(40, 60, CV_8U);
-  labels(cv::Rect(2, 2, 20, 20)).setTo(1);   // large, weak evidence: 400 × 0.5 = 200
-  labels(cv::Rect(40, 10, 10, 10)).setTo(1); // small, strong: 100 × min(30, cap 5) = 500
+  labels(cv::Rect(2, 2, 20, 20)).setTo(1);       // large, weak evidence: 400 × 0.5 = 200
+  labels(cv::Rect(40, 10, 10, 10)).setTo(1);     // small, strong: 100 × min(30, cap 5) = 500
   cv::Mat ev(20, 30, CV_32F, cv::Scalar(0.5f));  // a coarser grid: 2 × 2 pixels per entry
   ev(cv::Rect(20, 5, 5, 5)).setTo(30.0f);
   cv::Mat keep = labels.clone();
@@ -464,7 +471,8 @@ TEST(InHandSegmenterExtended, CutNodeCapStaysClose) {
     const auto s = makeSyntheticInHandScene(400 + i);
     const StereoInput st{s.right, {}, s.baseline};
     a += maskIoU(InHandSegmenter().segment(s.left, s.camera, expectedBox(s), st).mask, s.mask);
-    b += maskIoU(InHandSegmenter(capped).segment(s.left, s.camera, expectedBox(s), st).mask, s.mask);
+    b +=
+        maskIoU(InHandSegmenter(capped).segment(s.left, s.camera, expectedBox(s), st).mask, s.mask);
   }
   EXPECT_GT(b / 3, a / 3 - 0.05);
 }

@@ -41,7 +41,7 @@ struct SimEnvironmentOptions {
   //! Inner (object-model) box fraction; 0 = the segmenter configuration's own (0.45 extended,
   //! 0.35 otherwise).
   double inner_box_scale = 0;
-  int histogram_bins = 10;        //!< bins per axis a*, b* (10 × 10 = 100, sec. 3.2)
+  int histogram_bins = 10;  //!< bins per axis a*, b* (10 × 10 = 100, sec. 3.2)
   //! Observe √h instead of the histogram h: Euclidean distances between observations become
   //! Hellinger distances (≤ √2), which weigh a few percent of mass moved between neighbouring
   //! bins by shading less than the plain difference does (docs/active.md, measured on office8).

@@ -41,9 +41,9 @@ ObjectBox boxFromHandPose(const Eigen::Isometry3d& T_hand_in_camera,
 
 //! Where a box lands in an image.
 struct BoxProjection {
-  bool in_front = false;  //!< all eight corners have z > 0 in the camera frame
-  cv::Rect2d bounds;      //!< bounding rectangle of the projected corners [px], unclipped
-  cv::Rect rect;          //!< pixels covered by `bounds`, clipped to the image (may be empty)
+  bool in_front = false;        //!< all eight corners have z > 0 in the camera frame
+  cv::Rect2d bounds;            //!< bounding rectangle of the projected corners [px], unclipped
+  cv::Rect rect;                //!< pixels covered by `bounds`, clipped to the image (may be empty)
   double z_min = 0, z_max = 0;  //!< depth range of the corners [m]
 };
 
@@ -174,17 +174,17 @@ struct InHandSegmenterOptions {
 
 //! The options beyond the dissertation that segmented the rendered iCub rig best in mop's
 //! measurements (docs/segment.md, "rendered rig"): the defaults (the dissertation's pipeline)
-//! plus inner box 0.45, object model from the 3D inner box's depth, background from pixels behind the box, the body colour model near
-//! the self mask and the component with the most evidence. The self-mask options act only when
-//! segment() gets a self mask, the depth ones only with stereo.
+//! plus inner box 0.45, object model from the 3D inner box's depth, background from pixels behind
+//! the box, the body colour model near the self mask and the component with the most evidence. The
+//! self-mask options act only when segment() gets a self mask, the depth ones only with stereo.
 InHandSegmenterOptions extendedOptions();
 
 //! Optional second eye. The pair must be rectified with the right camera displaced by
 //! `baseline` along +x of the left camera and the same intrinsics (a point at depth z [m]
 //! appears d = fx · baseline / z pixels further left in the right image).
 struct StereoInput {
-  cv::Mat right;      //!< CV_8UC3 BGR right-eye image, the size of the left image; or empty
-  cv::Mat disparity;  //!< or a precomputed CV_32FC1 left-image disparity [px] (≤ 0/NaN invalid)
+  cv::Mat right;        //!< CV_8UC3 BGR right-eye image, the size of the left image; or empty
+  cv::Mat disparity;    //!< or a precomputed CV_32FC1 left-image disparity [px] (≤ 0/NaN invalid)
   double baseline = 0;  //!< [m]
   bool empty() const { return right.empty() && disparity.empty(); }
 };
@@ -202,8 +202,7 @@ struct InHandSegmentation {
   //! before the disparity cue) and the disparity over `outer` [px] (empty without stereo).
   cv::Mat object_log_likelihood, background_log_likelihood, disparity;
   struct Timing {
-    double lab_ms = 0, train_ms = 0, likelihood_ms = 0, disparity_ms = 0, cut_ms = 0,
-           total_ms = 0;
+    double lab_ms = 0, train_ms = 0, likelihood_ms = 0, disparity_ms = 0, cut_ms = 0, total_ms = 0;
   } timing;  //!< wall-clock per stage [ms]
 };
 
@@ -223,9 +222,8 @@ class InHandSegmenter {
   //! constraints: predicted body pixels do not train the object model, and those outside the
   //! inner box train the background model too (up to self_training_samples). Body pixels that
   //! the object occludes are still free to be labelled object by the cut.
-  InHandSegmentation segment(const cv::Mat& bgr, const PinholeCamera& camera,
-                             const ObjectBox& box, const StereoInput& stereo = {},
-                             const cv::Mat& self_mask = {}) const;
+  InHandSegmentation segment(const cv::Mat& bgr, const PinholeCamera& camera, const ObjectBox& box,
+                             const StereoInput& stereo = {}, const cv::Mat& self_mask = {}) const;
 
  private:
   InHandSegmenterOptions options_;
