@@ -281,7 +281,8 @@ Json VtmExperimentResult::toJson() const {
 }
 
 VtmOptions vtmThresholdsFromMemory(const VtmOptions& base, const ObjectMemory& memory) {
-  std::vector<float> d = estimateMixtureSpread(memory, deg2rad(20.0)).distances;
+  std::vector<float> d =
+      estimateMixtureSpread(memory, ViewEstimateOptions{}.neighbourhood).distances;
   if (d.empty()) return base;
   const std::size_t k = std::min(d.size() - 1, static_cast<std::size_t>(0.95 * d.size()));
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());

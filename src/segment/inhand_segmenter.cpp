@@ -40,6 +40,23 @@ cv::Mat sampleRect(const cv::Mat& lab, const cv::Rect& rect, int max_samples, Rn
   return s;
 }
 
+// Up to `m` L*a*b* training samples (m × 3 CV_32F) from the pixels listed in `idx`: all of them
+// in order when there are no more than m, else m drawn uniformly with replacement. `pixelOf`
+// maps an entry of idx to its cv::Vec3f pixel.
+template <class Index, class PixelOf>
+cv::Mat drawSamples(const std::vector<Index>& idx, int m, Rng& rng, PixelOf pixelOf) {
+  const int n = static_cast<int>(idx.size());
+  m = std::min(m, n);
+  cv::Mat s(m, 3, CV_32F);
+  for (int i = 0; i < m; ++i) {
+    const Index& k = n <= m ? idx[static_cast<std::size_t>(i)]
+                            : idx[static_cast<std::size_t>(rng.uniformInt(0, n - 1))];
+    const cv::Vec3f& p = pixelOf(k);
+    for (int c = 0; c < 3; ++c) s.at<float>(i, c) = p[c];
+  }
+  return s;
+}
+
 // Samples from the image minus `hole` (the background region of Fig. 26).
 // Pixels where `exclude` (CV_8UC1, optional) is non-zero are not drawn (redrawn up to 8 times,
 // skipped when the region is enumerated).
@@ -440,17 +457,17 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
           std::min<int>(static_cast<int>(far.size()),
                         static_cast<int>(std::lround(total * far.size() / (far.size() + outside))));
       const int m_out = std::min(bg_samples.rows, total - m_far);
-      cv::Mat merged(m_out + m_far, 3, CV_32F);
-      bg_samples.rowRange(0, m_out).copyTo(merged.rowRange(0, m_out));
-      for (int i = 0; i < m_far; ++i) {
-        const int k = static_cast<int>(far.size()) <= m_far
-                          ? far[static_cast<std::size_t>(i)]
-                          : far[static_cast<std::size_t>(
-                                rng.uniformInt(0, static_cast<int>(far.size()) - 1))];
-        const cv::Vec3f& p = lab.at<cv::Vec3f>(roi.y + k / roi.width, roi.x + k % roi.width);
-        for (int c = 0; c < 3; ++c) merged.at<float>(m_out + i, c) = p[c];
+      if (m_far > 0) {
+        cv::Mat merged;
+        cv::vconcat(bg_samples.rowRange(0, m_out),
+                    drawSamples(far, m_far, rng,
+                                [&](int k) {
+                                  return lab.at<cv::Vec3f>(roi.y + k / roi.width,
+                                                           roi.x + k % roi.width);
+                                }),
+                    merged);
+        bg_samples = merged;
       }
-      bg_samples = merged;
     }
   }
   cv::Mat body_samples;
@@ -462,17 +479,9 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       for (int x = 0; x < self_mask.cols; ++x)
         if (m[x] && !r.inner.contains(cv::Point(x, y))) body.emplace_back(x, y);
     }
-    const int m = std::min<int>(static_cast<int>(body.size()), o.self_training_samples);
-    if (m > 0) {
-      cv::Mat extra(m, 3, CV_32F);
-      for (int i = 0; i < m; ++i) {
-        const cv::Point& pt = static_cast<int>(body.size()) <= o.self_training_samples
-                                  ? body[static_cast<std::size_t>(i)]
-                                  : body[static_cast<std::size_t>(
-                                        rng.uniformInt(0, static_cast<int>(body.size()) - 1))];
-        const cv::Vec3f& p = lab.at<cv::Vec3f>(pt);
-        for (int c = 0; c < 3; ++c) extra.at<float>(i, c) = p[c];
-      }
+    const cv::Mat extra = drawSamples(body, o.self_training_samples, rng,
+                                      [&](const cv::Point& pt) { return lab.at<cv::Vec3f>(pt); });
+    if (extra.rows > 0) {
       if (body_model)
         body_samples = extra;
       else
@@ -503,18 +512,10 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
         if (near_only && d >= d_inner_far && d <= d_inner_near) near.push_back(keep.back());
       }
     if (near_only && static_cast<int>(near.size()) >= o.min_region_pixels) keep.swap(near);
-    if (static_cast<int>(keep.size()) >= o.min_region_pixels) {
-      const int m = std::min<int>(static_cast<int>(keep.size()), o.max_training_samples);
-      obj_samples.create(m, 3, CV_32F);
-      for (int i = 0; i < m; ++i) {
-        const int k = static_cast<int>(keep.size()) <= o.max_training_samples
-                          ? keep[i]
-                          : keep[rng.uniformInt(0, static_cast<int>(keep.size()) - 1)];
-        const cv::Vec3f& p =
-            lab.at<cv::Vec3f>(r.inner.y + k / r.inner.width, r.inner.x + k % r.inner.width);
-        for (int c = 0; c < 3; ++c) obj_samples.at<float>(i, c) = p[c];
-      }
-    }
+    if (static_cast<int>(keep.size()) >= o.min_region_pixels)
+      obj_samples = drawSamples(keep, o.max_training_samples, rng, [&](int k) {
+        return lab.at<cv::Vec3f>(r.inner.y + k / r.inner.width, r.inner.x + k % r.inner.width);
+      });
   }
   if (obj_samples.empty()) obj_samples = sampleRect(lab, r.inner, o.max_training_samples, rng);
   ColorGmm bg_gmm = ColorGmm::train(bg_samples, o.background_gmm, deriveSeed(o.seed, 2));
@@ -697,17 +698,9 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       }
       if (static_cast<int>(fg.size()) < o.min_region_pixels) break;  // nothing left to learn
       auto draw = [&](const std::vector<int>& idx, int m) {
-        m = std::min<int>(m, static_cast<int>(idx.size()));
-        cv::Mat out(m, 3, CV_32F);
-        for (int i = 0; i < m; ++i) {
-          const int k = static_cast<int>(idx.size()) <= m
-                            ? idx[static_cast<std::size_t>(i)]
-                            : idx[static_cast<std::size_t>(
-                                  rng.uniformInt(0, static_cast<int>(idx.size()) - 1))];
-          const cv::Vec3f& p = lab_cut.at<cv::Vec3f>(k / labels.cols, k % labels.cols);
-          for (int c = 0; c < 3; ++c) out.at<float>(i, c) = p[c];
-        }
-        return out;
+        return drawSamples(idx, m, rng, [&](int k) {
+          return lab_cut.at<cv::Vec3f>(k / labels.cols, k % labels.cols);
+        });
       };
       const int half = o.max_training_samples / 2;
       cv::Mat bg_new;
