@@ -166,26 +166,37 @@ def test_bad_options_name_the_option():
 
 
 def test_long_calls_release_the_gil():
-    """While segment() runs in a thread, Python code in the main thread keeps running."""
+    """While segment() runs in a thread, Python code in the main thread keeps running.
+
+    The worker repeats the call until 0.1 s of call time has accumulated and records each call's
+    [start, end]; the main thread timestamps its ticks. A call that held the GIL would leave at
+    most one or two ticks inside its interval (the switch before the call starts), whatever the
+    machine's speed; released, the main thread ticks about once per millisecond of call time.
+    """
     c = mop.io.read_pcd(data("mosd", "learn", "learn28.pcd"))
     done = threading.Event()
-    result = {}
+    calls = []
+    counts = []
 
     def work():
-        t0 = time.perf_counter()
-        result["n"] = len(mop.scene.segment(c["xyz"], c["rgb"], 640, 480))
-        result["s"] = time.perf_counter() - t0
+        total = 0.0
+        while total < 0.1 and len(calls) < 50:
+            s = time.perf_counter()
+            counts.append(len(mop.scene.segment(c["xyz"], c["rgb"], 640, 480)))
+            e = time.perf_counter()
+            calls.append((s, e))
+            total += e - s
         done.set()
 
     t = threading.Thread(target=work)
-    ticks = 0
+    stamps = []
     t.start()
-    t0 = time.perf_counter()
     while not done.is_set():
-        ticks += 1
+        stamps.append(time.perf_counter())
         time.sleep(0.001)
     t.join()
-    elapsed = time.perf_counter() - t0
-    assert result["n"] > 0
-    # with the GIL held for the whole call, the loop could not tick during it (1-2 ticks)
-    assert elapsed > 0.02 and ticks >= 10, (ticks, elapsed)
+    assert counts and min(counts) > 0
+    call_ms = sum(e - s for s, e in calls) * 1000.0
+    inside = sum(1 for x in stamps for s, e in calls if s < x < e)
+    held_bound = 2 * len(calls)
+    assert inside > max(held_bound, 0.25 * call_ms), (inside, len(calls), call_ms)
