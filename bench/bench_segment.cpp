@@ -11,13 +11,13 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "mop/active/sim_environment.hpp"
+#include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/segment/color_gmm.hpp"
 #include "mop/segment/graph_cut.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
 #include "mop/segment/synthetic_scene.hpp"
-#include "mop/active/sim_environment.hpp"
-#include "mop/core/error.hpp"
 #include "mop/sim/inhand_geometry.hpp"
 #include "mop/sim/inhand_presets.hpp"
 #include "mop/sim/inhand_rig.hpp"
@@ -176,8 +176,8 @@ void runRig(benchmark::State& state, const InHandSegmenterOptions& o, bool self)
   double px = 0;
   for (auto _ : state) {
     const RigView& x = rv.v[i++ % rv.v.size()];
-    const InHandSegmentation r =
-        seg.segment(x.left, x.camera, x.box, StereoInput{x.right, {}, x.baseline}, self ? x.self : cv::Mat());
+    const InHandSegmentation r = seg.segment(
+        x.left, x.camera, x.box, StereoInput{x.right, {}, x.baseline}, self ? x.self : cv::Mat());
     benchmark::DoNotOptimize(r.mask.data);
     state.PauseTiming();
     stats.add(r, x.truth);
@@ -203,18 +203,21 @@ void BM_Rig_Extended(benchmark::State& state) {
   runRig(state, o, true);
 }
 
-// EM training alone (cv::ml::EM), K components, full (0) or diagonal (1) covariance, on
-// `samples` L*a*b* pixels: args K, samples, diagonal.
+// EM training alone, K components, full (0) or diagonal (1) covariance, on `samples` L*a*b*
+// pixels, by mop's EM (trainer 0) or the peer cv::ml::EM (trainer 1) on the same samples and
+// seed: args K, samples, diagonal, trainer.
 void BM_GmmTrain(benchmark::State& state) {
   const int k = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
   const auto& s = scenes().s[0];
   const cv::Mat lab = bgrToLab(s.left).reshape(1, s.left.rows * s.left.cols);
   Rng rng(1);
   cv::Mat samples(n, 3, CV_32F);
-  for (int i = 0; i < n; ++i) lab.row(static_cast<int>(rng.uniformInt(0, lab.rows - 1))).copyTo(samples.row(i));
+  for (int i = 0; i < n; ++i)
+    lab.row(static_cast<int>(rng.uniformInt(0, lab.rows - 1))).copyTo(samples.row(i));
   ColorGmmOptions o;
   o.components = k;
   if (state.range(2)) o.covariance = CovarianceShape::kDiagonal;
+  if (state.range(3)) o.trainer = GmmTrainer::kOpenCv;
   for (auto _ : state) benchmark::DoNotOptimize(ColorGmm::train(samples, o, 3).components());
 }
 
@@ -278,8 +281,18 @@ BENCHMARK(BM_Rig_Default)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Rig_SelfModel)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Rig_Extended)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GmmTrain)
-    ->Args({3, 200, 0})->Args({5, 200, 0})->Args({3, 200, 1})->Args({5, 200, 1})
-    ->Args({5, 1000, 0})->Args({5, 2000, 0})
+    ->Args({3, 200, 0, 0})
+    ->Args({3, 200, 0, 1})
+    ->Args({5, 200, 0, 0})
+    ->Args({5, 200, 0, 1})
+    ->Args({3, 200, 1, 0})
+    ->Args({3, 200, 1, 1})
+    ->Args({5, 200, 1, 0})
+    ->Args({5, 200, 1, 1})
+    ->Args({5, 1000, 0, 0})
+    ->Args({5, 1000, 0, 1})
+    ->Args({5, 2000, 0, 0})
+    ->Args({5, 2000, 0, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GmmLikelihood)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GraphCut)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);

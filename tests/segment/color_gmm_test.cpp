@@ -1,3 +1,5 @@
+#include "mop/segment/color_gmm.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -7,7 +9,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/segment/color_gmm.hpp"
 
 using namespace mop;
 using namespace mop::segment;
@@ -45,8 +46,8 @@ TEST(ColorGmm, LogLikelihoodMatchesEquationFour) {
       for (int k = 0; k < 3; ++k) c(r, k) = S(r, k);
     return c;
   };
-  const ColorGmm g = ColorGmm::fromParameters({0.3, 0.7}, {cv::Vec3d(50, 10, -5), cv::Vec3d(30, -20, 40)},
-                                              {toCv(S1), toCv(S2)});
+  const ColorGmm g = ColorGmm::fromParameters(
+      {0.3, 0.7}, {cv::Vec3d(50, 10, -5), cv::Vec3d(30, -20, 40)}, {toCv(S1), toCv(S2)});
   Rng rng(3);
   cv::Mat img(4, 5, CV_32FC3);
   for (int i = 0; i < 20; ++i) {
@@ -102,6 +103,50 @@ TEST(ColorGmm, AgreesWithOpenCvEmPrediction) {
   }
 }
 
+// mop's EM and cv::ml::EM (the peer) start from the same k-means++ partition and run the same
+// steps: on seeded mixtures, for full and diagonal covariances and several K and seeds, they
+// must give the same weights, means and covariances up to rounding, and so the same
+// likelihoods. (Spherical components are left out: OpenCV 4.6 counts log σ² once in log|Σ_k|
+// instead of three times, so its E step weighs spherical components differently.)
+TEST(ColorGmm, MopEmMatchesOpenCvEm) {
+  Rng rng(31);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(2, -1, 1).normalized()).matrix();
+  std::vector<cv::Mat> parts = {gaussianSamples(rng, 90, {60, 5, 5}, {6, 3, 2}, R),
+                                gaussianSamples(rng, 60, {30, -20, 30}, {4, 5, 3}, R),
+                                gaussianSamples(rng, 50, {45, 10, -15}, {9, 2, 4}, R)};
+  cv::Mat data;
+  cv::vconcat(parts, data);
+  int compared = 0;
+  for (CovarianceShape shape : {CovarianceShape::kFull, CovarianceShape::kDiagonal})
+    for (int k : {2, 3, 5})
+      for (std::uint64_t seed : {1u, 2u, 3u}) {
+        ColorGmmOptions a;
+        a.components = k;
+        a.covariance = shape;
+        a.min_variance = 0;
+        ColorGmmOptions b = a;
+        b.trainer = GmmTrainer::kOpenCv;
+        SCOPED_TRACE("shape " + std::to_string(static_cast<int>(shape)) + " K " +
+                     std::to_string(k) + " seed " + std::to_string(seed));
+        const ColorGmm ours = ColorGmm::train(data, a, seed), peer = ColorGmm::train(data, b, seed);
+        ASSERT_EQ(ours.components(), peer.components()) << "K " << k << " seed " << seed;
+        for (int c = 0; c < ours.components(); ++c) {
+          EXPECT_NEAR(ours.weight(c), peer.weight(c), 1e-6);
+          for (int d = 0; d < 3; ++d) EXPECT_NEAR(ours.mean(c)[d], peer.mean(c)[d], 1e-5);
+          for (int r = 0; r < 3; ++r)
+            for (int d = 0; d < 3; ++d)
+              EXPECT_NEAR(ours.covariance(c)(r, d), peer.covariance(c)(r, d),
+                          1e-5 * (1 + std::abs(peer.covariance(c)(r, d))));
+        }
+        for (int i = 0; i < data.rows; i += 17) {
+          const cv::Vec3f x(data.at<float>(i, 0), data.at<float>(i, 1), data.at<float>(i, 2));
+          EXPECT_NEAR(ours.logLikelihood(x), peer.logLikelihood(x), 1e-6);
+        }
+        ++compared;
+      }
+  EXPECT_EQ(compared, 18);
+}
+
 // Two constructed colour distributions (a reddish object, a greyish-blue background): the
 // per-pixel likelihood ratio of models trained on each separates held-out samples almost as
 // well as the true densities do (Bayes classifier).
@@ -149,10 +194,10 @@ TEST(ColorGmm, SeparatesTwoColourDistributions) {
     auto ln = [&](const Eigen::Vector3d& mu, const Eigen::Vector3d& sd) {
       return std::exp(logNormal(x, mu, sd.cwiseAbs2().asDiagonal().toDenseMatrix()));
     };
-    if (obj)
-      return std::log(0.6 * ln({55, 45, 30}, {8, 6, 6}) + 0.4 * ln({70, 20, 60}, {8, 6, 6}));
-    return std::log((ln({40, 0, -10}, {10, 4, 5}) + ln({75, 2, 5}, {10, 4, 5}) +
-                     ln({55, 10, 15}, {10, 4, 5})) / 3);
+    if (obj) return std::log(0.6 * ln({55, 45, 30}, {8, 6, 6}) + 0.4 * ln({70, 20, 60}, {8, 6, 6}));
+    return std::log(
+        (ln({40, 0, -10}, {10, 4, 5}) + ln({75, 2, 5}, {10, 4, 5}) + ln({55, 10, 15}, {10, 4, 5})) /
+        3);
   };
   for (int i = 0; i < 2000; ++i) {
     const bool obj = i % 2 == 0;

@@ -1,7 +1,7 @@
 #pragma once
 //! \file color_gmm.hpp
-//! A Gaussian mixture over CIE L*a*b* colours, trained with OpenCV's EM (cv::ml::EM) and
-//! evaluated per pixel with Eq. (4), sec. 3.1.2. One model is trained per image and region
+//! A Gaussian mixture over CIE L*a*b* colours, trained by EM and evaluated per pixel with
+//! Eq. (4), sec. 3.1.2. One model is trained per image and region
 //! (object or background) because the robot's camera moves.
 
 #include <cstdint>
@@ -17,13 +17,25 @@ enum class CovarianceShape {
   kSpherical  //!< σ_k² I
 };
 
+//! Which EM trains the mixture. Both start from the same k-means++ partition (cv::kmeans, 10
+//! attempts of 10 iterations, as cv::ml::EM does) and run the same E and M steps with the same
+//! stopping rule, so they give the same model up to rounding (tests/segment/color_gmm_test.cpp
+//! checks this for full and diagonal Σ); mop's own loop works on 3-vectors in place, where
+//! cv::ml::EM allocates matrices per sample and step: on 200 samples, K = 5, 0.45 ms against
+//! 5.6 ms (full Σ) and 1.9 ms (diagonal) for cv::ml::EM (bench/bench_segment.cpp BM_GmmTrain).
+enum class GmmTrainer {
+  kMop,    //!< mop's EM over 3-vectors (default)
+  kOpenCv  //!< cv::ml::EM, the peer
+};
+
 struct ColorGmmOptions {
   //! K, the number of normal distributions N_k(μ, Σ) (sec. 3.1.2 does not state K; 5 is the
   //! common choice for colour GMMs in graph-cut segmentation).
   int components = 5;
   CovarianceShape covariance = CovarianceShape::kFull;
-  int max_iterations = 10;   //!< EM iterations at most
-  double epsilon = 1e-3;     //!< EM stops when the log-likelihood gain drops below this
+  GmmTrainer trainer = GmmTrainer::kMop;
+  int max_iterations = 10;  //!< EM iterations at most
+  double epsilon = 1e-3;    //!< EM stops when the log-likelihood gain < epsilon·|log-likelihood|
   //! Added to the diagonal of every Σ_k after EM [(L*a*b* unit)²]: keeps flat colour regions
   //! (one colour, tiny variance) from producing unbounded likelihoods.
   double min_variance = 4.0;
@@ -37,12 +49,12 @@ class ColorGmm {
  public:
   ColorGmm() = default;
 
-  //! Trains on `samples` (N×3 CV_32F or CV_64F, one L*a*b* colour per row) with cv::ml::EM.
+  //! Trains on `samples` (N×3 CV_32F or CV_64F, one L*a*b* colour per row) by EM
+  //! (options.trainer).
   //! K is reduced to N when there are fewer samples than components. `seed` fixes EM's
   //! k-means initialisation (same seed and samples → same model). Throws DataError for
   //! N = 0 or non-finite samples, InvalidArgument for bad options.
-  static ColorGmm train(const cv::Mat& samples, const ColorGmmOptions& options,
-                        std::uint64_t seed);
+  static ColorGmm train(const cv::Mat& samples, const ColorGmmOptions& options, std::uint64_t seed);
 
   //! Builds a model from explicit parameters (weights sum to 1, covariances 3×3 positive
   //! definite). Throws InvalidArgument otherwise.
