@@ -64,34 +64,6 @@ void addWorldOptions(CLI::App* cmd, WorldArgs& a) {
       ->capture_default_str();
 }
 
-active::ParticleFilterOptions RecognizerArgs::filter() const {
-  active::ParticleFilterOptions f;
-  f.particles_per_object = particles_per_object;
-  f.likelihood_sigma = sigma;
-  f.tail_dof = tail_dof;
-  f.redraw_fraction = redraw;
-  f.motion_noise = active::deg2rad(motion_noise_deg);
-  f.resampling = resampling == "printed"     ? active::ResamplingScheme::kAsPrinted
-                 : resampling == "posterior" ? active::ResamplingScheme::kPosterior
-                                             : active::ResamplingScheme::kCurrentLikelihood;
-  f.observation = observation == "interpolated" ? active::ObservationModel::kInterpolatedView
-                                                : active::ObservationModel::kKeyframeMixture;
-  f.validate();
-  return f;
-}
-
-active::ActionPlannerOptions RecognizerArgs::planner() const {
-  active::ActionPlannerOptions p;
-  p.sampled_particles = planning_particles;
-  p.search =
-      search == "grid" ? active::CandidateSearch::kGrid : active::CandidateSearch::kRecursiveRaster;
-  p.criterion = criterion == "entropy" ? active::PlanningCriterion::kExpectedEntropy
-                                       : active::PlanningCriterion::kVariance;
-  p.mixture_prediction_max_keyframes = mixture_prediction;
-  p.validate();
-  return p;
-}
-
 void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
   cmd->add_option("--particles-per-object", r.particles_per_object,
                   "particle filter: particles per object (sec. 3.6: 150)")

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "mop/active/recognizer_settings.hpp"
 #include "mop/active/world.hpp"
 
 namespace mop::cli {
@@ -17,18 +18,7 @@ struct WorldArgs {
 };
 void addWorldOptions(CLI::App* cmd, WorldArgs& w);
 
-struct RecognizerArgs {
-  int particles_per_object = 150;
-  int planning_particles = 300;
-  std::string search = "raster", criterion = "entropy", resampling = "current",
-              observation = "mixture";
-  double sigma = 0, tail_dof = 3, redraw = 0.02, motion_noise_deg = 3;
-  int knn_k = 3;
-  int mixture_prediction = 0;
-  double stop_entropy = 0;
-  active::ParticleFilterOptions filter() const;
-  active::ActionPlannerOptions planner() const;
-};
+using RecognizerArgs = active::RecognizerSettings;
 void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r);
 
 //! --quick: fewer objects (rendering makes the sim world the slow one) and exploration views.

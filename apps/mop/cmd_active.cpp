@@ -143,15 +143,7 @@ void registerRecognize(CLI::App* group) {
     ViewEstimateOptions vo;
     vo.region = world.region();
     const RecognitionModel model(memory, vo, {});
-    TrialOptions to;
-    to.recognizer = a->recognizer == "knn" ? Recognizer::kKnn : Recognizer::kParticleFilter;
-    to.planned = !a->random;
-    to.boosting = a->boost;
-    to.iterations = a->iterations;
-    to.filter = a->rec.filter();
-    to.planner = a->rec.planner();
-    to.knn_k = a->rec.knn_k;
-    to.stop_entropy = a->rec.stop_entropy;
+    TrialOptions to = a->rec.trial(a->recognizer, !a->random, a->boost, a->iterations);
     to.record_views = !a->viz.empty();
     const auto env = world.factory(0.0)();
     const TrialResult r = runTrial(model, *env, object, to, a->trial_seed);

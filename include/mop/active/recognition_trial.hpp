@@ -89,6 +89,49 @@ struct RecognitionModel {
   AppearanceClusters clusters;
 };
 
+//! One recognition in steps (sec. 3.5, Algorithm 1), driven by the caller (runTrial, a robot, the
+//! ROS node): observe() each view with the viewpoint the robot measured there, plan() the next
+//! one. The recogniser, boosting and the planner are those of TrialOptions; the filter and the
+//! planner are seeded from `seed` as runTrial seeds them (deriveSeed(seed, 2) and (seed, 3)), so
+//! a session fed a trial's observations reproduces the trial. The model must outlive it.
+class RecognitionSession {
+ public:
+  RecognitionSession(const RecognitionModel& model, const TrialOptions& options,
+                     std::uint64_t seed);
+  //! Starts a new object: the next observe() initialises the belief (seeds restart).
+  void reset();
+  //! One view: the feature z observed at the measured viewpoint v. The first view after
+  //! construction or reset() initialises the belief (Eq. 19); every later one moves it by the
+  //! measured change of viewpoint since the previous view and weights it by z (Eq. 20-22).
+  //! `planning_z`: what a planned kNN session's background filter sees of the view (runTrial
+  //! takes a second image; null = z). Returns the step (viewpoint, probabilities, entropy,
+  //! decision).
+  TrialStep observe(const Eigen::VectorXf& z, const Viewpoint& v,
+                    const Eigen::VectorXf* planning_z = nullptr);
+  //! The next viewpoint to turn the object to, from the last observed one, within `reachable`
+  //! (a random reachable one with TrialOptions::planned = false). DataError before observe().
+  PlannedAction plan(const ViewRegion& reachable);
+  //! Views observed since the start or reset().
+  int views() const { return views_; }
+  const TrialStep& last() const;
+  const TrialOptions& options() const { return options_; }
+  //! True when planned kNN: runTrial gives its background filter an image of its own.
+  bool needsPlanningObservation() const;
+
+ private:
+  const RecognitionModel& model_;
+  TrialOptions options_;
+  std::uint64_t seed_;
+  std::unique_ptr<ParticleFilter> filter_;
+  std::unique_ptr<KnnRecognizer> knn_;
+  std::unique_ptr<ActionPlanner> planner_;
+  // kNN boosting: the cluster estimate P(o|z) of every view adds soft votes (k per view, the
+  // weight of the view's k nearest-keyframe votes).
+  Eigen::VectorXd knn_boost_;
+  int views_ = 0;
+  TrialStep last_;
+};
+
 TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int object,
                      const TrialOptions& options, std::uint64_t seed);
 
