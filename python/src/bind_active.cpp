@@ -16,7 +16,9 @@
 #include "mop/active/recognition_trial.hpp"
 #include "mop/active/sim_environment.hpp"
 #include "mop/active/view_estimate_map.hpp"
+#include "mop/active/world.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/rng.hpp"
 #include "mop/sim/inhand_presets.hpp"
 
 namespace mop::python {
@@ -260,17 +262,26 @@ void bindActive(py::module_ m) {
       m, "SimEnvironment",
       "The rendered in-hand environment: the simulated iCub holds an object of a set, the "
       "observation is the a*b* histogram of the segmented object pixels (sec. 3.2).")
-      .def(py::init([](const std::string& set, bool segment, double encoder_noise_deg) {
+      .def(py::init([](const std::string& set, bool segment, double encoder_noise_deg, int objects,
+                       const std::optional<ViewRegion>& region) {
              active::SimEnvironmentOptions o;
              o.segment = segment;
              o.encoder_noise_deg = encoder_noise_deg;
+             o.region = region.value_or(active::defaultRegionOfSet(set));
              o.validate();
+             if (objects < 0) throw InvalidArgument("objects: must be >= 0 (0 = all of the set)");
              sim::ObjectSet s = sim::loadInHandSet(set);
+             if (objects > 0 && static_cast<std::size_t>(objects) < s.objects.size())
+               s.objects.resize(static_cast<std::size_t>(objects));
              py::gil_scoped_release unlocked;
              return std::make_unique<active::SimInHandEnvironment>(std::move(s), o);
            }),
            py::arg("set") = "office8", py::arg("segment") = true,
-           py::arg("encoder_noise_deg") = 0.5)
+           py::arg("encoder_noise_deg") = 0.5, py::arg("objects") = 0,
+           py::arg("region") = py::none(),
+           "The rig holding the objects of `set` (the first `objects` of them, 0 = all; as `mop "
+           "active --world sim --set SET --objects N`), reaching `region` (None = the set's "
+           "default, as the CLI's).")
       .def("object_count", &active::SimInHandEnvironment::objectCount)
       .def("object_names", &active::SimInHandEnvironment::objectNames)
       .def("reset", &active::SimInHandEnvironment::reset, py::arg("object"), py::arg("seed"),
@@ -297,10 +308,20 @@ void bindActive(py::module_ m) {
             e.moveJoints(vectorXdFromArray(q, "q"));
           },
           py::arg("q"))
-      .def("last_image", [](const active::SimInHandEnvironment& e) {
-        const cv::Mat img = e.lastImage();
-        return img.empty() ? py::object(py::none()) : py::object(colorToArray(img));
-      });
+      .def("last_image",
+           [](const active::SimInHandEnvironment& e) {
+             const cv::Mat img = e.lastImage();
+             return img.empty() ? py::object(py::none()) : py::object(colorToArray(img));
+           })
+      .def(
+          "last_mask",
+          [](const active::SimInHandEnvironment& e) {
+            const cv::Mat m = e.lastMask();
+            return m.empty() ? py::object(py::none()) : py::object(matToArray(m));
+          },
+          "The object mask of the last observation (uint8 [H, W], 255 = object), or None.")
+      .def("object_offset", &active::SimInHandEnvironment::objectOffset,
+           "Distance from the palm to the held object's centre along the hand's z axis [m].");
 
   py::class_<active::ObjectMemory>(m, "ObjectMemory", "Learned keyframes of every object.")
       .def_static("load", &active::ObjectMemory::load, py::arg("path"))
@@ -395,6 +416,10 @@ void bindActive(py::module_ m) {
       .def_property_readonly("entropy", &Recognizer::entropy)
       .def_property_readonly("decision", &Recognizer::decision)
       .def_property_readonly("names", &Recognizer::names);
+
+  m.def("derive_seed", &deriveSeed, py::arg("seed"), py::arg("stream"),
+        "The library's independent seed streams (runTrial puts the object into the hand with "
+        "derive_seed(seed, 1)).");
 
   m.def(
       "run_trial",

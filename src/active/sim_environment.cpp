@@ -60,6 +60,17 @@ Eigen::VectorXf abHistogram(const cv::Mat& bgr, const cv::Mat& mask, int bins) {
   return Eigen::Map<const Eigen::VectorXf>(h.data(), static_cast<Eigen::Index>(h.size()));
 }
 
+Eigen::VectorXf inHandObservation(const cv::Mat& bgr, const cv::Mat& mask, int bins,
+                                  bool sqrt_histogram) {
+  Eigen::VectorXf h = abHistogram(bgr, mask, bins);
+  if (sqrt_histogram) h = h.cwiseMax(0.0f).cwiseSqrt();
+  return h;
+}
+
+Viewpoint rigViewpoint(const sim::InHandGeometry& geometry, const Eigen::VectorXd& q) {
+  return fromSim(geometry.evaluate(q).viewpoint);
+}
+
 struct SimInHandEnvironment::Impl {
   sim::ObjectSet set;
   std::unique_ptr<sim::InHandRig> rig;
@@ -73,7 +84,7 @@ struct SimInHandEnvironment::Impl {
   double box_edge = 0;  // [m]
   int last_pixels = 0;
   double last_iou = 0;
-  cv::Mat last_image;
+  cv::Mat last_image, last_mask;
   Eigen::VectorXf last_keyframe_feature;
 
   const sim::ViewpointJointTable& table(const SimEnvironmentOptions& o) {
@@ -156,7 +167,7 @@ void SimInHandEnvironment::moveTo(const Viewpoint& target) {
 
 Viewpoint SimInHandEnvironment::measuredViewpoint() const {
   if (impl_->object < 0) throw DataError("SimInHandEnvironment: no object in the hand");
-  return fromSim(impl_->rig->geometry().evaluate(impl_->q_reported).viewpoint);
+  return rigViewpoint(impl_->rig->geometry(), impl_->q_reported);
 }
 
 Viewpoint SimInHandEnvironment::trueViewpoint() const {
@@ -190,10 +201,9 @@ Eigen::VectorXf SimInHandEnvironment::observe() {
   }
   impl_->last_pixels = cv::countNonZero(mask);
   impl_->last_image = view.color;
+  impl_->last_mask = mask;
   impl_->last_keyframe_feature = fourierKeyframeFeature(view.color, mask);
-  Eigen::VectorXf h = abHistogram(view.color, mask, options_.histogram_bins);
-  if (options_.sqrt_histogram) h = h.cwiseMax(0.0f).cwiseSqrt();
-  return h;
+  return inHandObservation(view.color, mask, options_.histogram_bins, options_.sqrt_histogram);
 }
 
 Eigen::VectorXd SimInHandEnvironment::joints() const { return impl_->q_reported; }
@@ -222,5 +232,10 @@ Eigen::VectorXf SimInHandEnvironment::lastKeyframeFeature() const {
   return impl_->last_keyframe_feature;
 }
 double SimInHandEnvironment::lastMaskIoU() const { return impl_->last_iou; }
+cv::Mat SimInHandEnvironment::lastMask() const { return impl_->last_mask; }
+double SimInHandEnvironment::objectOffset() const {
+  if (impl_->object < 0) throw DataError("SimInHandEnvironment: no object in the hand");
+  return impl_->rig->objectOffset();
+}
 
 }  // namespace mop::active

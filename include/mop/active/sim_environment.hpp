@@ -17,6 +17,10 @@
 #include "mop/active/recognition_trial.hpp"
 #include "mop/sim/object_set.hpp"
 
+namespace mop::sim {
+class InHandGeometry;
+}
+
 namespace mop::active {
 
 struct SimEnvironmentOptions {
@@ -79,6 +83,12 @@ class SimInHandEnvironment : public InHandEnvironment {
   Eigen::VectorXd jointMax() const override;
   cv::Mat lastImage() const override;
   Eigen::VectorXf lastKeyframeFeature() const override;
+  //! The object mask (CV_8UC1, 255 = object) the last observation was described by: the
+  //! segmenter's, or the renderer's with segment = false. Empty before the first observation.
+  cv::Mat lastMask() const;
+  //! Distance from the palm to the held object's centre along the hand's z axis [m] (the rig's
+  //! InHandGeometryOptions::object_offset_m for the object in the hand).
+  double objectOffset() const;
 
   //! The true viewpoint of the current configuration (in the object's hand frame) [rad].
   Viewpoint trueViewpoint() const;
@@ -104,5 +114,14 @@ double expectedBoxEdge(const sim::ObjectSet& set);
 //! L*a*b*, bins × bins over a*, b* ∈ [-110, 110]), normalised to sum 1 (all zero for an
 //! empty mask). Shared by the rendered environment and the learning of real recordings.
 Eigen::VectorXf abHistogram(const cv::Mat& bgr, const cv::Mat& mask, int bins);
+
+//! The observation of the rendered environment from an eye image (BGR) and the object mask:
+//! abHistogram with `bins`, or its element-wise square root with `sqrt_histogram` (unit norm).
+Eigen::VectorXf inHandObservation(const cv::Mat& bgr, const cv::Mat& mask, int bins,
+                                  bool sqrt_histogram);
+
+//! The viewpoint (Eq. 11-12) [rad] the rig's kinematics give for the joints q [rad]: what the
+//! robot measures from its encoder readings (InvalidArgument naming a joint outside its limits).
+Viewpoint rigViewpoint(const sim::InHandGeometry& geometry, const Eigen::VectorXd& q);
 
 }  // namespace mop::active
