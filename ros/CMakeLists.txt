@@ -1,5 +1,5 @@
 # ROS 1 nodes (Debian's ros-core-dev 1.16): built when roscpp, pcl_conversions and the message
-# headers are found (scripts/setup.sh installs them). mop_tabletop_node and mop_pcd_to_bag land
+# headers are found (scripts/setup.sh installs them). mop_tabletop_node, mop_active_node and mop_pcd_to_bag land
 # in <build>/ros/ and are installed with mop (bin/).
 find_package(roscpp CONFIG QUIET)
 find_package(pcl_conversions CONFIG QUIET)
@@ -23,6 +23,12 @@ target_link_libraries(mop_tabletop_node PRIVATE mop::scene mop::classify mop_ros
 mop_strict_warnings(mop_tabletop_node)
 install(TARGETS mop_tabletop_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# Active recognition of a held object (std_srvs comes with ros-core-dev).
+add_executable(mop_active_node src/active_node.cpp)
+target_link_libraries(mop_active_node PRIVATE mop::active mop::sim mop_roscpp)
+mop_strict_warnings(mop_active_node)
+install(TARGETS mop_active_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 # Recorded clouds into a bag (Python: rosbag and the mop module), next to the nodes.
 configure_file(scripts/mop_pcd_to_bag ${CMAKE_CURRENT_BINARY_DIR}/mop_pcd_to_bag COPYONLY)
 install(PROGRAMS scripts/mop_pcd_to_bag DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -32,16 +38,22 @@ install(PROGRAMS scripts/mop_pcd_to_bag DESTINATION ${CMAKE_INSTALL_BINDIR})
 # written with the Python module, so the tests need it).
 if(MOP_BUILD_TESTS AND TARGET mop_python)
   execute_process(COMMAND /usr/bin/python3 -c
-                  "import rospy, rosbag, sensor_msgs.msg, visualization_msgs.msg, pytest"
+                  "import rospy, rosbag, sensor_msgs.msg, visualization_msgs.msg, geometry_msgs.msg, std_srvs.srv, pytest"
                   RESULT_VARIABLE _mop_rospy OUTPUT_QUIET ERROR_QUIET)
   if(_mop_rospy EQUAL 0)
-    add_test(NAME ros.tabletop
-      COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    set_tests_properties(ros.tabletop PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOP_ROS_BIN=${CMAKE_CURRENT_BINARY_DIR};MOP_CLI=$<TARGET_FILE:mop>;MOP_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp"
-      TIMEOUT 900 RUN_SERIAL TRUE)
+    # ros.tabletop: the real clouds from a bag; ros.active: mop_active_node driven by the
+    # rendered rig against `mop active recognize`.
+    foreach(_node tabletop active)
+      add_test(NAME ros.${_node}
+        COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${_node}_node.py)
+      set_tests_properties(ros.${_node} PROPERTIES
+        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOP_ROS_BIN=${CMAKE_CURRENT_BINARY_DIR};MOP_CLI=$<TARGET_FILE:mop>;MOP_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp"
+        TIMEOUT 900 RUN_SERIAL TRUE)
+    endforeach()
   else()
     message(STATUS "mop: ROS tests not registered (python3-rospy, python3-rosbag, "
-                   "python3-sensor-msgs, python3-visualization-msgs or python3-pytest missing)")
+                   "python3-sensor-msgs, python3-visualization-msgs, python3-geometry-msgs, "
+                   "python3-std-srvs or python3-pytest missing)")
   endif()
 endif()

@@ -18,7 +18,7 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy
   # ROS 1 nodes (ros/) and their tests; Python module (python/) and its tests
   ros-core-dev libpcl-conversions-dev librosbag-dev python3-rosbag
-  python3-sensor-msgs python3-visualization-msgs
+  python3-sensor-msgs python3-visualization-msgs python3-geometry-msgs python3-std-srvs
   python3-pybind11 pybind11-dev python3-pytest
   chromium python3-websocket  # tests/report/browser_check.py: the report in headless Chromium
   # clang, its sanitizer runtimes and libFuzzer: the fuzz targets and sanitizer builds (fuzz/)

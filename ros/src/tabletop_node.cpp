@@ -33,6 +33,7 @@
 #include "mop/scene/candidate_view.hpp"
 #include "mop/scene/table_top.hpp"
 #include "mop/scene/table_top_parameters.hpp"
+#include "node_main.hpp"
 
 namespace {
 
@@ -289,21 +290,12 @@ class TableTopNode {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "mop_tabletop_node");
-  ros::NodeHandle nh, pnh("~");
-  try {
-    TableTopNode node(nh, pnh);
-    ros::AsyncSpinner spinner(1);
-    spinner.start();
-    node.run();
-    spinner.stop();
-  } catch (const mop::InvalidArgument& e) {
-    ROS_FATAL("mop_tabletop_node: %s", e.what());
-    return 2;
-  } catch (const mop::Error& e) {
-    ROS_FATAL("mop_tabletop_node: %s", e.what());
-    return 1;
-  }
-  ros::shutdown();
-  return 0;
+  return mop::ros_nodes::nodeMain(argc, argv, "mop_tabletop_node",
+                                  [](ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+                                    TableTopNode node(nh, pnh);
+                                    ros::AsyncSpinner spinner(1);
+                                    spinner.start();
+                                    node.run();
+                                    spinner.stop();
+                                  });
 }

@@ -90,12 +90,13 @@ def master():
 
 
 class Node:
-    """mop_tabletop_node started as a user would: by path, with __master:= and remappings."""
+    """A mop node (mop_tabletop_node, mop_active_node) started as a user would: by path, with
+    __master:= and remappings."""
 
-    def __init__(self, port, args, name):
+    def __init__(self, port, args, name, exe="mop_tabletop_node"):
         self.log_path = os.path.join(TMP, "%s_%d.log" % (name, port))
         self.log = open(self.log_path, "w")
-        exe = os.path.join(BIN, "mop_tabletop_node")
+        exe = os.path.join(BIN, exe)
         self.proc = subprocess.Popen([exe, "__master:=http://127.0.0.1:%d" % port,
                                       "__name:=" + name] + args,
                                      env=clean_env(), stdout=self.log, stderr=subprocess.STDOUT)
@@ -124,8 +125,8 @@ class Node:
 def start_node(master):
     nodes = []
 
-    def start(args=(), name="mop_tabletop_node"):
-        n = Node(master, list(args), name)
+    def start(args=(), name="mop_tabletop_node", exe="mop_tabletop_node"):
+        n = Node(master, list(args), name, exe)
         nodes.append(n)
         return n
 
