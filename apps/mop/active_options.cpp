@@ -94,6 +94,11 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
   cmd->add_option("--redraw", r.redraw, "share of the belief re-drawn over all objects each view")
       ->check(CLI::Range(0.0, 0.5))
       ->capture_default_str();
+  cmd->add_option("--outside-margin", r.outside_margin_deg,
+                  "hypotheses up to this far outside the learned region are rated by its edge "
+                  "instead of the outside likelihood [deg]; 0 = all outside get it")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
   cmd->add_option("--resampling", r.resampling,
                   "current: by the current likelihood, importance-corrected (default); printed: "
                   "Algorithm 1 as printed (each view counted twice); posterior: textbook SIR")

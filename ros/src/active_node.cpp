@@ -70,7 +70,8 @@ RecognizerSettings settingsFromParameters(const ros::NodeHandle& pnh) {
   for (const auto& [name, v] : {std::pair{"likelihood_sigma", &s.sigma},
                                 {"tail_dof", &s.tail_dof},
                                 {"redraw", &s.redraw},
-                                {"motion_noise", &s.motion_noise_deg}})
+                                {"motion_noise", &s.motion_noise_deg},
+                                {"outside_margin", &s.outside_margin_deg}})
     readParam(pnh, name, *v);
   for (const auto& [name, v] : {std::pair{"planner_search", &s.search},
                                 {"criterion", &s.criterion},

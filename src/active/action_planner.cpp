@@ -120,7 +120,7 @@ double ActionPlanner::varianceUtility(const ParticleFilter& f, const std::vector
     const Particle& p = f.particles()[i];
     const Viewpoint v = p.viewpoint.moved(dt, dp);
     // A hypothesis moved off the learned part of the sphere predicts nothing (sec. 3.5.1).
-    if (!map.inRegion(v)) continue;
+    if (!f.rates(v)) continue;
     auto it = std::lower_bound(slots.begin(), slots.end(), std::make_pair(p.object, -1));
     int slot;
     if (it != slots.end() && it->first == p.object) {
@@ -167,7 +167,7 @@ double ActionPlanner::mixtureEntropyUtility(const ParticleFilter& f, const std::
   for (std::size_t r = 0; r < idx.size(); ++r) {
     const Particle& p = f.particles()[static_cast<std::size_t>(idx[r])];
     const Viewpoint v = p.viewpoint.moved(dt, dp);
-    if (!map.inRegion(v)) continue;
+    if (!f.rates(v)) continue;
     cell[r] = map.cellOf(p.object, v);
     inside.push_back(static_cast<int>(r));
   }
@@ -227,7 +227,7 @@ double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<
     const Particle& p = f.particles()[static_cast<std::size_t>(idx[static_cast<std::size_t>(r)])];
     const Viewpoint v = p.viewpoint.moved(dt, dp);
     object[static_cast<std::size_t>(r)] = p.object;
-    if (!map.inRegion(v)) {
+    if (!f.rates(v)) {
       X.row(r).setZero();
       continue;
     }

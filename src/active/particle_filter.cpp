@@ -20,6 +20,8 @@ void ParticleFilterOptions::validate() const {
                "must be >= 0 (0 = Gaussian)");
   requireField(outside_distance >= 0 && std::isfinite(outside_distance),
                "ParticleFilterOptions.outside_distance", outside_distance, "must be >= 0");
+  requireField(outside_margin >= 0 && outside_margin <= kPi, "ParticleFilterOptions.outside_margin",
+               outside_margin, "must be in [0, pi]");
   requireField(redraw_fraction >= 0 && redraw_fraction < 1, "ParticleFilterOptions.redraw_fraction",
                redraw_fraction, "must be in [0, 1)");
 }
@@ -34,6 +36,7 @@ double entropyOf(const Eigen::VectorXd& p) {
 ParticleFilter::ParticleFilter(const ViewEstimateMap& map, const ParticleFilterOptions& options)
     : map_(map), options_(options), rng_(options.seed) {
   options_.validate();
+  rated_ = map_.region().grown(options_.outside_margin);
   const ObservationSpread& learned = options_.observation == ObservationModel::kKeyframeMixture
                                          ? map_.mixtureSpread()
                                          : map_.observationSpread();
@@ -56,7 +59,7 @@ double ParticleFilter::likelihoodOfDistance(double d) const {
 
 double ParticleFilter::interpolatedLikelihood(int o, const Viewpoint& v,
                                               const Eigen::VectorXf& z) const {
-  if (!map_.inRegion(v)) return likelihoodOfDistance(options_.outside_distance);
+  if (!rates(v)) return likelihoodOfDistance(options_.outside_distance);
   return likelihoodOfDistance(std::sqrt(static_cast<double>(map_.squaredDistance(o, v, z))));
 }
 
@@ -77,7 +80,7 @@ ParticleFilter::Evaluator ParticleFilter::evaluator(const Eigen::VectorXf& z) co
 }
 
 double ParticleFilter::Evaluator::operator()(int o, const Viewpoint& v) const {
-  if (!f_->map_.inRegion(v)) return f_->likelihoodOfDistance(f_->options_.outside_distance);
+  if (!f_->rates(v)) return f_->likelihoodOfDistance(f_->options_.outside_distance);
   if (f_->options_.observation == ObservationModel::kKeyframeMixture) {
     const auto c = static_cast<std::size_t>(f_->map_.cellOf(o, v));
     if (per_cell_[c] < 0)

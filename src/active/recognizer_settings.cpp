@@ -14,6 +14,7 @@ ParticleFilterOptions RecognizerSettings::filter() const {
   f.likelihood_sigma = sigma;
   f.tail_dof = tail_dof;
   f.redraw_fraction = redraw;
+  f.outside_margin = deg2rad(outside_margin_deg);
   f.motion_noise = deg2rad(motion_noise_deg);
   f.resampling = resampling == "printed"     ? ResamplingScheme::kAsPrinted
                  : resampling == "posterior" ? ResamplingScheme::kPosterior

@@ -60,6 +60,17 @@ std::vector<Viewpoint> ViewRegion::grid(double step) const {
   return g;
 }
 
+ViewRegion ViewRegion::grown(double margin) const {
+  ViewRegion g = *this;
+  if (!(margin > 0)) return g;
+  g.theta_min = std::max(0.0, theta_min - margin);
+  g.theta_max = std::min(kPi, theta_max + margin);
+  const double extra = std::min(margin, std::max(0.0, (2 * kPi - (phi_max - phi_min)) / 2));
+  g.phi_min = phi_min - extra;
+  g.phi_max = phi_max + extra;
+  return g;
+}
+
 Viewpoint ViewRegion::clamp(const Viewpoint& v) const {
   Viewpoint c = v;
   c.theta = std::clamp(v.theta, theta_min, theta_max);

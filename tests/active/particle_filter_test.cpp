@@ -222,6 +222,50 @@ TEST(ParticleFilter, OutsideTheRegionIsNeverMoreLikelyThanInside) {
             std::exp(-0.5 * (36 - 9)) * 1e4);
 }
 
+TEST(ViewRegion, GrownWidensEverySideWithinTheSphere) {
+  const ViewRegion r;  // θ 0…90°, φ 160…270°
+  const ViewRegion g = r.grown(deg2rad(20));
+  EXPECT_DOUBLE_EQ(g.theta_min, 0.0);  // θ cannot go below the pole
+  EXPECT_NEAR(g.theta_max, deg2rad(110), 1e-12);
+  EXPECT_NEAR(g.phi_min, deg2rad(140), 1e-12);
+  EXPECT_NEAR(g.phi_max, deg2rad(290), 1e-12);
+  EXPECT_TRUE(g.contains({deg2rad(100), deg2rad(285)}));
+  EXPECT_FALSE(g.contains({deg2rad(100), deg2rad(295)}));
+  // A φ span near 2π grows only up to the full circle.
+  ViewRegion wide;
+  wide.phi_min = 0;
+  wide.phi_max = deg2rad(350);
+  const ViewRegion gw = wide.grown(deg2rad(20));
+  EXPECT_NEAR(gw.phi_max - gw.phi_min, 2 * kPi, 1e-12);
+  EXPECT_EQ(r.grown(0).phi_min, r.phi_min);
+}
+
+// With outside_margin, a hypothesis just outside the learned region is rated as the nearest
+// edge of the region (the map clamps), one farther out still gets outside_distance; without it
+// both get outside_distance.
+TEST(ParticleFilter, OutsideMarginRatesNearHypothesesByTheEdge) {
+  World w;
+  const ViewEstimateMap map(w.memory);
+  ParticleFilterOptions o;
+  o.outside_margin = deg2rad(20);
+  const ParticleFilter near_edge(map, o), plain(map);
+  const Eigen::VectorXf z = w.world.observe(3, {0.6, deg2rad(165)});
+  const Viewpoint just_out{0.6, deg2rad(150)}, edge{0.6, deg2rad(160)}, far_out{0.6, deg2rad(100)};
+  const double floor = plain.likelihoodOfDistance(o.outside_distance);
+  EXPECT_TRUE(near_edge.rates(just_out));
+  EXPECT_FALSE(near_edge.rates(far_out));
+  EXPECT_FALSE(plain.rates(just_out));
+  for (int obj = 0; obj < 24; ++obj) {
+    EXPECT_DOUBLE_EQ(near_edge.likelihood(obj, just_out, z), near_edge.likelihood(obj, edge, z));
+    EXPECT_DOUBLE_EQ(near_edge.likelihood(obj, far_out, z), floor);
+    EXPECT_DOUBLE_EQ(plain.likelihood(obj, just_out, z), floor);
+  }
+  // The true object, seen near the edge, is more likely there than the floor.
+  EXPECT_GT(near_edge.likelihood(3, just_out, z), 10 * floor);
+  o.outside_margin = -1;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+}
+
 TEST(ParticleFilter, ResamplingByTheCurrentLikelihoodKeepsThePosterior) {
   // Importance-corrected resampling (the default) estimates the same object posterior as
   // textbook SIR; the printed algorithm (each view counted twice) is more extreme than both.

@@ -63,6 +63,10 @@ struct ParticleFilterOptions {
   //! distance (sec. 3.5.1: "set to low weights but not discarded entirely"): √2 is the largest
   //! distance between two normalised histograms, so outside is never favoured over inside.
   double outside_distance = 1.4142135623730951;
+  //! Hypotheses at most this far [rad] outside the learned region are rated by the region's
+  //! nearest edge (the appearance there continued) instead of outside_distance; 0 = every
+  //! hypothesis outside gets outside_distance.
+  double outside_margin = 0;
   //! Share of the belief re-drawn uniformly over all objects and viewpoints before each view
   //! (recovery from lost hypotheses); 0 = off.
   double redraw_fraction = 0.02;
@@ -105,6 +109,9 @@ class ParticleFilter {
   const ParticleFilterOptions& options() const { return options_; }
   //! The width σ in use (learned or given).
   double sigma() const { return sigma_; }
+  //! Whether a hypothesis at v is rated against the memory (inside the learned region widened
+  //! by outside_margin); otherwise it gets likelihoodOfDistance(outside_distance).
+  bool rates(const Viewpoint& v) const { return rated_.contains(v); }
   //! p(z | object o, viewpoint v), as used for the weights (up to a constant factor).
   double likelihood(int o, const Viewpoint& v, const Eigen::VectorXf& z) const;
   //! The likelihood of one observation for many hypotheses: prepared once per observation.
@@ -134,6 +141,7 @@ class ParticleFilter {
   void redraw();
   const ViewEstimateMap& map_;
   ParticleFilterOptions options_;
+  ViewRegion rated_;  // the map's region grown by options_.outside_margin
   double sigma_ = 0;
   Rng rng_;
   GaussianSampler normal_;

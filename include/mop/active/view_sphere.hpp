@@ -49,6 +49,8 @@ struct ViewRegion {
   std::vector<Viewpoint> grid(double step) const;
   //! Clamps a viewpoint into the region.
   Viewpoint clamp(const Viewpoint& v) const;
+  //! The region widened by `margin` [rad] on every side (θ kept in [0, π], φ span at most 2π).
+  ViewRegion grown(double margin) const;
 };
 
 }  // namespace mop::active
