@@ -49,12 +49,16 @@ struct StepRun {
 };
 StepRun runMopStep(std::vector<std::string> args, const GlobalOptions& g);
 
+//! The top-level command `name` (its help text is in the table of apps/mop/app.cpp, shared with
+//! the front's --help); std::logic_error for a name not in the table.
+CLI::App* topCommand(CLI::App& app, const std::string& name);
+
 //! The shared `mop experiment` / `mop bench` commands: every experiment or benchmark adds its
-//! own sub-subcommand to the one returned here (created on first use), e.g.
+//! own sub-subcommand to the one returned here, e.g.
 //! `auto* cmd = experimentCommand(app)->add_subcommand("active", "...")`.
 CLI::App* experimentCommand(CLI::App& app);
 CLI::App* benchCommand(CLI::App& app);
-//! The shared `mop synth` command (created on first use); `turntable`, `inhand` and `tabletop`
+//! The shared `mop synth` command; `turntable`, `inhand` and `tabletop`
 //! add their sub-subcommands to it (apps/mop/cmd_synth.cpp).
 CLI::App* synthCommand(CLI::App& app);
 

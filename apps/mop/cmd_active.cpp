@@ -177,16 +177,6 @@ void registerRecognize(CLI::App* group) {
 
 }  // namespace
 
-bool isObjectMemoryPath(const std::string& path) {
-  if (isSqliteFile(path)) return true;
-  // A JSON export: nlohmann writes keys sorted, so "format" comes first.
-  std::ifstream in(path, std::ios::binary);
-  std::string head(256, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  return head.find("\"mop-object-memory\"") != std::string::npos;
-}
-
 Json describeObjectMemory(const std::string& path) {
   Json j = {{"kind", "object_memory"}, {"path", path}};
   if (isSqliteFile(path)) {
@@ -213,10 +203,7 @@ Json describeObjectMemory(const std::string& path) {
 }
 
 void registerActiveToolsCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* group = app.add_subcommand("active",
-                                   "chapter 3 pieces: learn objects by exploration, "
-                                   "recognise a held object by turning it");
-  group->require_subcommand(1);
+  auto* group = topCommand(app, "active");
   registerLearn(group, g);
   registerRecognize(group);
   registerExport(group);

@@ -180,11 +180,7 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
 }  // namespace
 
 void registerDemoCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = app.add_subcommand(
-      "demo",
-      "the main job: train the classifier on simulated data, label real table-top scenes, "
-      "recognise objects in the simulated iCub's hand, and write DIR/report/report.html (its "
-      "path is the last line on stdout)");
+  auto* cmd = topCommand(app, "demo");
   auto quick = std::make_shared<bool>(false);
   auto out = std::make_shared<std::string>("mop-demo");
   auto data = std::make_shared<std::string>();

@@ -256,8 +256,7 @@ void requireFeaturesOf(const std::string& file, const std::string& dataset_id,
 }
 
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = app.add_subcommand(
-      "features", "compute the descriptors of sec. 2.4 for every view of a dataset, or list them");
+  auto* cmd = topCommand(app, "features");
   struct Args {
     std::string dataset, out, descriptors, descriptor_options;
     DatasetViewOptions views;

@@ -130,10 +130,7 @@ void runFuse(const FuseArgs& a, const GlobalOptions& g) {
 }  // namespace
 
 void registerFuseCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = app.add_subcommand(
-      "fuse",
-      "register a time-of-flight depth image to a colour image (sec. 2.3.1) and write "
-      "the fused view (colour, valid mask, organized cloud in the colour camera frame)");
+  auto* cmd = topCommand(app, "fuse");
   auto a = std::make_shared<FuseArgs>();
   cmd->add_option("--color", a->color, "colour image (8-bit, the colour camera's resolution)")
       ->required();

@@ -1,11 +1,19 @@
 // mop info PATH [--json]: what a cloud, frame, dataset, model or memory holds.
+//
+// Built into both the `mop` front and mop-full: the matchers of every kind and the describers of
+// the light kinds (clouds, Washington layouts) are here; the describers that read images or
+// load a model or memory are in info_full_kinds.cpp, cmd_train.cpp and cmd_active.cpp (mop-full
+// only); the front's versions of those hand the command to mop-full (front.cpp).
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "cli.hpp"
 #include "info_kinds.hpp"
+#include "mop/active/memory_database.hpp"
+#include "mop/classify/model_file.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/io/dataset.hpp"
@@ -64,64 +72,9 @@ bool isKinectFramePath(const std::string& path) {
   return fs::exists(io::kinectFramePaths(path).depth, ec);
 }
 
-Json describeKinectFrame(const std::string& path) {
-  const io::KinectFramePaths p = io::kinectFramePaths(path);
-  const RgbdFrame f = io::readKinectFrame(path);
-  const io::KinectIntrinsics k = io::readKinectIntrinsics(p.xml);
-  double zmin = 0, zmax = 0;
-  cv::Mat valid = f.depth > 0;
-  if (cv::countNonZero(valid) > 0) cv::minMaxLoc(f.depth, &zmin, &zmax, nullptr, nullptr, valid);
-  const Intrinsics& in = f.camera.intrinsics();
-  return {{"kind", "rgbd_frame"},
-          {"path", path},
-          {"depth_file", p.depth},
-          {"color_file", p.rgb},
-          {"intrinsics_file", p.xml},
-          {"width", f.width()},
-          {"height", f.height()},
-          {"valid_depth", f.validDepthCount()},
-          {"depth_min_m", zmin},
-          {"depth_max_m", zmax},
-          {"depth_factor", k.depth_factor},
-          {"fx", in.fx},
-          {"fy", in.fy},
-          {"cx", in.cx},
-          {"cy", in.cy}};
-}
-
 bool isMopDatasetPath(const std::string& path) {
   if (fs::path(path).filename() == io::kDatasetIndexName) return true;
   return isDirectory(path) && io::DatasetReader::looksLikeDataset(path);
-}
-
-Json describeMopDataset(const std::string& path) {
-  const io::DatasetReader r(path);
-  const io::DatasetInfo& info = r.info();
-  const auto views = r.views();
-  std::map<std::string, std::size_t> per_cat;
-  for (const auto& v : views) ++per_cat[v.category];
-  Json cats = Json::array(), per = Json::object();
-  for (const auto& c : info.categories) {
-    cats.push_back(c.name);
-    per[c.name] = {{"instances", c.instances.size()}, {"views", per_cat[c.name]}};
-  }
-  Json sensors = Json::object();
-  for (const auto& [n, s] : info.sensors)
-    sensors[n] = {
-        {"kind", io::toString(s.kind)}, {"width", s.camera.width()}, {"height", s.camera.height()}};
-  Json j = {{"kind", "mop_dataset"},
-            {"path", r.directory()},
-            {"version", io::kDatasetFormatVersion},
-            {"name", info.name},
-            {"rig", info.rig},
-            {"categories", cats},
-            {"per_category", per},
-            {"instances", info.instanceCount()},
-            {"views", views.size()},
-            {"sensors", sensors}};
-  if (!info.fusion_color.empty())
-    j["fusion"] = {{"color", info.fusion_color}, {"depth", info.fusion_depth}};
-  return j;
 }
 
 bool isWashingtonPath(const std::string& path) {
@@ -168,6 +121,18 @@ Json describeCloudDirectory(const std::string& path) {
           {"labelled_clouds", labelled}};
 }
 
+bool isModelPath(const std::string& path) { return classify::looksLikeModel(path); }
+
+bool isObjectMemoryPath(const std::string& path) {
+  if (active::isSqliteFile(path)) return true;
+  // A JSON export: nlohmann writes keys sorted, so "format" comes first.
+  std::ifstream in(path, std::ios::binary);
+  std::string head(256, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find("\"mop-object-memory\"") != std::string::npos;
+}
+
 namespace {
 
 Json describe(const std::string& path) {
@@ -200,10 +165,7 @@ void printText(const Json& j) {
 }  // namespace
 
 void registerInfoCommand(CLI::App& app, const GlobalOptions& /*g*/) {
-  auto* cmd = app.add_subcommand(
-      "info",
-      "what a cloud (.pcd), Kinect frame (*_depth.tiff), mop dataset, Washington RGB-D "
-      "dataset, model or memory holds");
+  auto* cmd = topCommand(app, "info");
   auto paths = std::make_shared<std::vector<std::string>>();
   auto json = std::make_shared<bool>(false);
   cmd->add_option("PATH", *paths,

@@ -11,12 +11,7 @@
 namespace mop::cli {
 
 void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = app.add_subcommand(
-      "report",
-      "figures + report.html from experiment outputs: finds the outputs of mop experiment "
-      "categorization|active|rotation|vtm|segmentation, mop eval-seg --json and mop scene --out in "
-      "DIR and its subfolders, draws the dissertation's figures (Table 3/4, Fig. 16-22, 26, 32-34, "
-      "43-45, 49) with Debian's python3 + matplotlib and writes OUTDIR/report.html");
+  auto* cmd = topCommand(app, "report");
   struct Args {
     std::string dir, out;
     bool json = false;

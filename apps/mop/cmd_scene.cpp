@@ -363,10 +363,7 @@ void runEvalSeg(const std::string& path, const scene::EvaluateSegmentationOption
 }  // namespace
 
 void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
-  auto* cmd = app.add_subcommand("scene",
-                                 "object candidates in a table-top scene: plane RANSAC, "
-                                 "region of interest, mean-shift clustering (sec. 2.6.4) and, by "
-                                 "default, convex merge, support split and container merge");
+  auto* cmd = topCommand(app, "scene");
   struct Args {
     std::string path, out, model, mode, kernel = "flat";
     bool json = false, plain = false;
@@ -391,9 +388,7 @@ void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
 }
 
 void registerEvalSegCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd = app.add_subcommand(
-      "eval-seg",
-      "score the scene segmentation and PCL peers on labelled clouds (mOSD, mop synth tabletop)");
+  auto* cmd = topCommand(app, "eval-seg");
   struct Args {
     std::string path, kernel = "flat";
     bool json = false, no_peers = false, details = false, plain = false;

@@ -22,14 +22,7 @@
 
 namespace mop::cli {
 
-CLI::App* synthCommand(CLI::App& app) {
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
-    if (sub->get_name() == "synth") return sub;
-  CLI::App* cmd = app.add_subcommand(
-      "synth", "generate data with the simulator (turntable, in-hand rig, table-top scenes)");
-  cmd->require_subcommand(1);
-  return cmd;
-}
+CLI::App* synthCommand(CLI::App& app) { return topCommand(app, "synth"); }
 
 // ---- mop synth turntable
 // -------------------------------------------------------------------------

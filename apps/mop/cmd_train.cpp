@@ -41,8 +41,6 @@ classify::FeatureTable featuresOf(const std::string& input, const std::string& f
 
 }  // namespace
 
-bool isModelPath(const std::string& path) { return classify::looksLikeModel(path); }
-
 Json describeModel(const std::string& path) {
   Json j = classify::modelInfo(classify::loadModel(path));
   j["kind"] = "model";
@@ -51,10 +49,7 @@ Json describeModel(const std::string& path) {
 }
 
 void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
-  auto* cmd =
-      app.add_subcommand("train",
-                         "train the composite 2D+3D classifier (sec. 2.5) on every view of a "
-                         "feature file (mop features) or a dataset");
+  auto* cmd = topCommand(app, "train");
   struct Args {
     std::string input, out;
     bool quick = false, json = false, thesis_classes = false;
@@ -96,8 +91,7 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
 }
 
 void registerClassifyCommand(CLI::App& app, const GlobalOptions& /*g*/) {
-  auto* cmd =
-      app.add_subcommand("classify", "classify every view of a feature file with a trained model");
+  auto* cmd = topCommand(app, "classify");
   struct Args {
     std::string model, mode;
     std::vector<std::string> inputs;

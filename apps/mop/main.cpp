@@ -1,19 +1,18 @@
-#include <chrono>
-// mop: the command-line tool. Exit status: 0 ok, 1 bad data or failed run, 2 bad usage.
+// mop-full: the command-line tool with every command (the `mop` front, front.cpp, executes it
+// for everything but --help, --version and the light kinds of `mop info`). Exit status: 0 ok, 1
+// bad data or failed run, 2 bad usage.
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "app.hpp"
 #include "cli.hpp"
-#include "mop/core/error.hpp"
-#include "mop/core/version.hpp"
 
 namespace mop::cli {
-void printJson(const Json& j) { std::cout << j.dump(2) << std::endl; }
-
 void addMlpBagOptions(CLI::App* cmd, int& bags, double& fraction) {
   std::ostringstream f;
   f << fraction;
@@ -40,23 +39,8 @@ std::vector<std::string> splitList(const std::string& s) {
 
 namespace mop::cli {
 
-namespace {
-CLI::App* sharedCommand(CLI::App& app, const std::string& name, const std::string& help) {
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
-    if (sub->get_name() == name) return sub;
-  CLI::App* cmd = app.add_subcommand(name, help);
-  cmd->require_subcommand(1);
-  return cmd;
-}
-}  // namespace
-
-CLI::App* experimentCommand(CLI::App& app) {
-  return sharedCommand(app, "experiment", "reproduce the dissertation's experiments");
-}
-CLI::App* benchCommand(CLI::App& app) {
-  return sharedCommand(app, "bench",
-                       "speed, with peer libraries on the same input in the same run");
-}
+CLI::App* experimentCommand(CLI::App& app) { return topCommand(app, "experiment"); }
+CLI::App* benchCommand(CLI::App& app) { return topCommand(app, "bench"); }
 
 void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerBenchCommand(app, g);
@@ -90,41 +74,10 @@ StepRun runMopStep(std::vector<std::string> args, const GlobalOptions& g) {
 }
 
 int runMop(const std::vector<std::string>& args) {
-  CLI::App app{
-      "mop - multimodal object perception for robotics (colour + depth categorisation, "
-      "active in-hand recognition)"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("mop ") + mop::versionString());
   GlobalOptions g;
-  app.add_flag("-q,--quiet", g.quiet, "no progress output on stderr");
-  registerAllCommands(app, g);
-
-  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
-  try {
-    app.parse(reversed);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  } catch (const UsageError& e) {
-    std::cerr << "mop: " << e.what() << "\n";
-    return 2;
-  } catch (const mop::InvalidArgument& e) {
-    std::cerr << "mop: invalid argument: " << e.what() << "\n";
-    return 2;
-  } catch (const mop::Error& e) {
-    std::cerr << "mop: error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "mop: error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  const std::unique_ptr<CLI::App> app = makeRootApp(g);
+  registerAllCommands(*app, g);
+  return parseAndRun(*app, args);
 }
 
 }  // namespace mop::cli

@@ -16,13 +16,6 @@ namespace mop::active {
 
 namespace fs = std::filesystem;
 
-bool isSqliteFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[16] = {};
-  if (!in.read(magic, 16)) return false;
-  return std::memcmp(magic, "SQLite format 3\0", 16) == 0;
-}
-
 namespace {
 
 // Schema version 1. Features are float32, joints and clusters float64, all little-endian blobs.

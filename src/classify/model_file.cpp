@@ -71,17 +71,6 @@ ModelFile loadModel(const std::string& path) {
   return m;
 }
 
-bool looksLikeModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::uint64_t n = 0;
-  in.read(reinterpret_cast<char*>(&n), sizeof n);
-  if (!in || n != std::string(kModelMagic).size()) return false;
-  std::string magic(n, '\0');
-  in.read(magic.data(), static_cast<std::streamsize>(n));
-  return in && magic == kModelMagic;
-}
-
 Json modelInfo(const ModelFile& m) {
   Json j = m.classifier.summary();
   j["kind"] = "model";

@@ -23,7 +23,6 @@ namespace mop::io {
 
 namespace {
 
-constexpr const char* kDatasetFormat = "mop-dataset";
 constexpr const char* kViewFormat = "mop-view";
 constexpr const char* kViewFile = "view.json";
 
@@ -303,32 +302,16 @@ PinholeCamera ViewRecord::camera(const DatasetInfo& info, const std::string& sen
 // ---------------------------------------------------------------------------------------------
 // DatasetReader
 
-namespace {
-std::string indexPath(const std::string& dir) { return (fs::path(dir) / kDatasetIndexName).string(); }
-}  // namespace
-
 DatasetReader::DatasetReader(const std::string& path) {
   fs::path p(path);
   if (p.filename() == kDatasetIndexName) p = p.parent_path();
   dir_ = p.empty() ? std::string(".") : p.string();
   requireDirectory(dir_);
-  const std::string index = indexPath(dir_);
+  const std::string index = datasetIndexPath(dir_);
   std::error_code ec;
   if (!fs::exists(index, ec))
     throw IoError(dir_, std::string("not a mop dataset (no ") + kDatasetIndexName + ")");
   info_ = datasetInfoFromJson(readJsonFile(index), index);
-}
-
-bool DatasetReader::looksLikeDataset(const std::string& dir) {
-  std::error_code ec;
-  const std::string index = indexPath(dir);
-  if (!fs::is_regular_file(index, ec)) return false;
-  try {
-    const Json j = readJsonFile(index);
-    return j.is_object() && j.value("format", std::string()) == kDatasetFormat;
-  } catch (const Error&) {
-    return false;
-  }
 }
 
 std::vector<ViewKey> DatasetReader::views() const {
@@ -457,7 +440,7 @@ DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info,
     : dir_(dir), info_(info), options_(options) {
   options_.validate();
   info_.validate();
-  const std::string index = indexPath(dir_);
+  const std::string index = datasetIndexPath(dir_);
   std::error_code ec;
   if (fs::exists(index, ec)) {
     const DatasetInfo existing = datasetInfoFromJson(readJsonFile(index), index);
@@ -501,7 +484,7 @@ DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info,
   writeIndexLocked();
 }
 
-void DatasetWriter::writeIndexLocked() { writeJsonFile(indexPath(dir_), toJson(info_)); }
+void DatasetWriter::writeIndexLocked() { writeJsonFile(datasetIndexPath(dir_), toJson(info_)); }
 
 bool DatasetWriter::hasView(const ViewKey& key) const {
   std::error_code ec;

@@ -10,4 +10,6 @@ endforeach()
 mop_add_test(cli SOURCES ${MOP_CLI_TEST_SOURCES}
   DEPENDS ${MOP_CLI_TEST_DEPENDS} opencv_imgcodecs opencv_imgproc mop_pcl_io)
 target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-add_dependencies(test_cli mop)
+add_dependencies(test_cli mop mop-full)
+# front_test.cpp compares the front with mop-full.
+target_compile_definitions(test_cli PRIVATE MOP_CLI_FULL_PATH="$<TARGET_FILE:mop-full>")

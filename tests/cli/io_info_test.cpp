@@ -9,6 +9,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli_fixtures.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/io/dataset.hpp"
@@ -133,12 +134,7 @@ TEST(CliInfo, EveryKinectFileMatchesOpenCv) {
 
 TEST(CliInfo, MopDatasetAndWashingtonLayout) {
   TempDir tmp;
-  io::DatasetInfo info;
-  info.name = "cli";
-  info.rig = "inhand";
-  io::SensorSpec eye;
-  eye.camera = PinholeCamera({50, 50, 7.5, 5.5, 16, 12});
-  info.sensors["eye"] = eye;
+  const io::DatasetInfo info = test::tinyEyeDatasetInfo("cli");
   {
     io::DatasetWriter w(tmp.path() + "/ds", info);
     for (int i = 0; i < 3; ++i) {

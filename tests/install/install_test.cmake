@@ -12,6 +12,26 @@ set(examples_build ${WORK}/examples)
 set(consumer_build ${WORK}/consumer)
 file(REMOVE_RECURSE ${PREFIX} ${examples_build} ${consumer_build})
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX})
+# The installed `mop`: the front answers --help and `info` on a cloud itself and executes
+# libexec/mop/mop-full for the rest (a command's --help, a dataset).
+if(NOT EXISTS ${PREFIX}/libexec/mop/mop-full OR EXISTS ${PREFIX}/bin/mop-full)
+  message(FATAL_ERROR "expected ${PREFIX}/bin/mop and ${PREFIX}/libexec/mop/mop-full")
+endif()
+file(WRITE ${WORK}/one.pcd
+  "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+  "POINTS 1\nDATA ascii\n1 2 3\n")
+run(${PREFIX}/bin/mop --help)
+run(${PREFIX}/bin/mop scene --help)
+execute_process(COMMAND ${PREFIX}/bin/mop info --json ${WORK}/one.pcd
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "\"points\": 1")
+  message(FATAL_ERROR "installed mop info on a cloud: exit ${rc}, ${out}")
+endif()
+file(WRITE ${WORK}/ds/dataset.json "{\"format\": \"mop-dataset\", \"version\": 1}")
+execute_process(COMMAND ${PREFIX}/bin/mop info ${WORK}/ds RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "missing field 'name'")
+  message(FATAL_ERROR "installed mop info on a bad dataset (mop-full's answer): exit ${rc}, ${err}")
+endif()
 # A consumer that does not enable C: configuring must not need it (PCL's VTK/MPI config does).
 foreach(src IN ITEMS EXAMPLES CONSUMER)
   file(READ ${${src}_SRC}/CMakeLists.txt text)

@@ -27,16 +27,15 @@ struct CommandResult {
   std::string err;  //!< stderr
 };
 
-//! Runs `mop <args>` (args are passed to /bin/sh, quote as needed) and captures both streams.
-inline CommandResult runMop(const std::string& args) {
+//! Runs `BINARY <args>` (args are passed to /bin/sh, quote as needed) and captures both streams.
+inline CommandResult runBinary(const std::string& binary, const std::string& args) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path();
   static int counter = 0;
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const std::string out = (dir / ("mop_out_" + tag)).string();
   const std::string err = (dir / ("mop_err_" + tag)).string();
-  const std::string cmd =
-      std::string(MOP_CLI_PATH) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const std::string cmd = binary + " " + args + " >" + out + " 2>" + err + " </dev/null";
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -56,5 +55,8 @@ inline CommandResult runMop(const std::string& args) {
   fs::remove(err);
   return r;
 }
+
+//! Runs `mop <args>` (the front users run; it executes mop-full for most commands).
+inline CommandResult runMop(const std::string& args) { return runBinary(MOP_CLI_PATH, args); }
 
 }  // namespace mop::test

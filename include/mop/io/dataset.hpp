@@ -32,6 +32,10 @@ namespace mop::io {
 inline constexpr int kDatasetFormatVersion = 1;
 //! File name of the index in a dataset directory.
 inline constexpr const char* kDatasetIndexName = "dataset.json";
+//! The "format" field of dataset.json.
+inline constexpr const char* kDatasetFormat = "mop-dataset";
+//! DIR/dataset.json.
+std::string datasetIndexPath(const std::string& dir);
 
 enum class SensorKind { kColor, kDepth };
 const char* toString(SensorKind k);
