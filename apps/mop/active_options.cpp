@@ -99,6 +99,11 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
                   "instead of the outside likelihood [deg]; 0 = all outside get it")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
+  cmd->add_option("--revisit-angle", r.revisit_deg,
+                  "planner: skip candidate views closer than this to a view already seen in the "
+                  "trial [deg]; 0 = off (the dissertation's planner)")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
   cmd->add_option("--resampling", r.resampling,
                   "current: by the current likelihood, importance-corrected (default); printed: "
                   "Algorithm 1 as printed (each view counted twice); posterior: textbook SIR")

@@ -71,7 +71,8 @@ RecognizerSettings settingsFromParameters(const ros::NodeHandle& pnh) {
                                 {"tail_dof", &s.tail_dof},
                                 {"redraw", &s.redraw},
                                 {"motion_noise", &s.motion_noise_deg},
-                                {"outside_margin", &s.outside_margin_deg}})
+                                {"outside_margin", &s.outside_margin_deg},
+                                {"revisit_angle", &s.revisit_deg}})
     readParam(pnh, name, *v);
   for (const auto& [name, v] : {std::pair{"planner_search", &s.search},
                                 {"criterion", &s.criterion},

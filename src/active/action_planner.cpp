@@ -79,6 +79,8 @@ void ActionPlannerOptions::validate() const {
   requireField(mixture_prediction_max_keyframes >= 0,
                "ActionPlannerOptions.mixture_prediction_max_keyframes",
                mixture_prediction_max_keyframes, "must be >= 0");
+  requireField(revisit_angle >= 0 && revisit_angle <= kPi, "ActionPlannerOptions.revisit_angle",
+               revisit_angle, "must be in [0, pi]");
 }
 
 ActionPlanner::ActionPlanner(const ActionPlannerOptions& options)
@@ -267,7 +269,8 @@ double ActionPlanner::entropyUtility(const ParticleFilter& f, const std::vector<
 }
 
 PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint& current,
-                                  const ViewRegion& reachable) {
+                                  const ViewRegion& reachable,
+                                  const std::vector<Viewpoint>& visited) {
   reachable.validate();
   PlannedAction best;
   if (options_.criterion == PlanningCriterion::kRandom || filter.particles().empty()) {
@@ -288,6 +291,10 @@ PlannedAction ActionPlanner::plan(const ParticleFilter& filter, const Viewpoint&
     auto utility = [&](const Viewpoint& t) {
       if (angleBetween(t, current) < options_.min_move)
         return -std::numeric_limits<double>::infinity();
+      if (options_.revisit_angle > 0)
+        for (const Viewpoint& s : visited)
+          if (angleBetween(t, s) < options_.revisit_angle)
+            return -std::numeric_limits<double>::infinity();
       const double dt = t.theta - current.theta, dp = wrapAngle(t.phi - current.phi);
       if (options_.criterion == PlanningCriterion::kVariance)
         return varianceUtility(filter, idx, dt, dp);

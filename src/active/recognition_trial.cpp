@@ -26,6 +26,7 @@ void RecognitionSession::reset() {
   knn_boost_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model_.memory.size()));
   views_ = 0;
   last_ = TrialStep{};
+  visited_.clear();
 }
 
 bool RecognitionSession::needsPlanningObservation() const {
@@ -75,12 +76,13 @@ TrialStep RecognitionSession::observe(const Eigen::VectorXf& z, const Viewpoint&
   s.probabilities.maxCoeff(&s.decision);
   ++views_;
   last_ = s;
+  visited_.push_back(v);
   return s;
 }
 
 PlannedAction RecognitionSession::plan(const ViewRegion& reachable) {
   if (views_ == 0) throw DataError("RecognitionSession::plan: observe a view first");
-  return planner_->plan(*filter_, last_.viewpoint, reachable);
+  return planner_->plan(*filter_, last_.viewpoint, reachable, visited_);
 }
 
 TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int object,

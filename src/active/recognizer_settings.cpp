@@ -31,6 +31,7 @@ ActionPlannerOptions RecognizerSettings::planner() const {
   requireField(criterion == "entropy" || criterion == "variance", "criterion", criterion,
                "must be entropy or variance");
   ActionPlannerOptions p;
+  p.revisit_angle = deg2rad(revisit_deg);
   p.sampled_particles = planning_particles;
   p.search = search == "grid" ? CandidateSearch::kGrid : CandidateSearch::kRecursiveRaster;
   p.criterion =

@@ -24,6 +24,31 @@ double meanTruthProbability(const RecognitionModel& model, const BoxWorld& world
   }
   return sum / world.objectCount();
 }
+
+// Two boxes identical except for the +x side, learned over a region that covers it.
+struct TwoBoxWorld {
+  static std::vector<BoxWorldObject> objects() {
+    std::vector<BoxWorldObject> objs(2);
+    objs[0].side_colors = {1, 0, 0, 0, 0, 0};
+    objs[1].side_colors = {2, 0, 0, 0, 0, 0};
+    return objs;
+  }
+  static ViewRegion wideRegion() {
+    ViewRegion r;
+    r.phi_min = deg2rad(-90);
+    r.phi_max = deg2rad(180);
+    return r;
+  }
+  static ViewEstimateOptions mapOptions() {
+    ViewEstimateOptions vo;
+    vo.region = wideRegion();
+    return vo;
+  }
+  BoxWorld world{objects(), 3};
+  ViewRegion region = wideRegion();
+  ObjectMemory memory = world.learn(150, region, 2);
+  ViewEstimateMap map{memory, mapOptions()};
+};
 }  // namespace
 
 TEST(ActionPlanner, PlannedViewsIdentifyFasterThanRandomViews) {
@@ -45,17 +70,10 @@ TEST(ActionPlanner, PlannedViewsIdentifyFasterThanRandomViews) {
 TEST(ActionPlanner, EntropyCriterionPrefersTheDiscriminatingView) {
   // Two boxes identical except for the +x side; the planner must send the camera towards +x
   // (φ = 0 in the hand frame, reachable region covering it).
-  std::vector<BoxWorldObject> objs(2);
-  objs[0].side_colors = {1, 0, 0, 0, 0, 0};
-  objs[1].side_colors = {2, 0, 0, 0, 0, 0};
-  const BoxWorld world(objs, 3);
-  ViewRegion region;
-  region.phi_min = deg2rad(-90);
-  region.phi_max = deg2rad(180);
-  ViewEstimateOptions vo;
-  vo.region = region;
-  const ObjectMemory memory = world.learn(150, region, 2);
-  const ViewEstimateMap map(memory, vo);
+  const TwoBoxWorld t;
+  const BoxWorld& world = t.world;
+  const ViewRegion& region = t.region;
+  const ViewEstimateMap& map = t.map;
   for (auto criterion : {PlanningCriterion::kExpectedEntropy, PlanningCriterion::kVariance}) {
     ParticleFilter pf(map);
     const Viewpoint start{deg2rad(60), deg2rad(150)};  // sees -x, +y, +z: both look alike
@@ -72,6 +90,31 @@ TEST(ActionPlanner, EntropyCriterionPrefersTheDiscriminatingView) {
                                 << rad2deg(a.target.theta) << ", " << rad2deg(a.target.phi);
     EXPECT_FALSE(a.candidates.empty());
   }
+}
+
+// revisit_angle: the planner never returns within the angle of a view already seen; the
+// discriminating +x view of the two-box world, once visited, is not chosen again, and every
+// rated candidate keeps the distance.
+TEST(ActionPlanner, RevisitAngleSkipsViewsAlreadySeen) {
+  const TwoBoxWorld t;
+  const BoxWorld& world = t.world;
+  const ViewRegion& region = t.region;
+  ParticleFilter pf(t.map);
+  const Viewpoint start{deg2rad(60), deg2rad(150)};
+  pf.initialize(world.observe(0, start));
+  ActionPlannerOptions po;
+  const PlannedAction free_choice = ActionPlanner(po).plan(pf, start, region);
+  po.revisit_angle = deg2rad(30);
+  const std::vector<Viewpoint> visited = {start, free_choice.target};
+  const PlannedAction a = ActionPlanner(po).plan(pf, start, region, visited);
+  for (const Viewpoint& s : visited) EXPECT_GE(angleBetween(a.target, s), po.revisit_angle);
+  for (const auto& [c, u] : a.candidates)
+    for (const Viewpoint& s : visited) EXPECT_GE(angleBetween(c, s), po.revisit_angle);
+  // Without a visited list the option changes nothing.
+  const PlannedAction same = ActionPlanner(po).plan(pf, start, region);
+  EXPECT_NEAR(angleBetween(same.target, free_choice.target), 0.0, 1e-9);
+  po.revisit_angle = -0.1;
+  EXPECT_THROW(po.validate(), InvalidArgument);
 }
 
 TEST(RecognitionTrial, BoostingAndKnnConditionsRun) {

@@ -67,6 +67,12 @@ struct ActionPlannerOptions {
   double alpha = 1.0;              //!< κ for pairs of hypotheses on different objects (Eq. 31)
   double beta = 0.1;               //!< κ for pairs on the same object (Eq. 31)
   double min_move = deg2rad(5.0);  //!< candidates closer than this to the current view are skipped
+  //! Candidates closer than this [rad] to a viewpoint already visited in the trial are skipped:
+  //! the filter takes every view's feature noise as independent, so a view seen again would be
+  //! counted as new evidence although it repeats the same segmentation and appearance (docs/
+  //! active.md, "Round 13: revisits"); 0 = off. 20° chosen over {0, 20°} on boxes24, cups-dots
+  //! and mesh8 (seed 1; better or equal on each) and confirmed on seed 2.
+  double revisit_angle = deg2rad(20.0);
   std::uint64_t seed = 7;
   void validate() const;
 };
@@ -83,9 +89,10 @@ struct PlannedAction {
 class ActionPlanner {
  public:
   explicit ActionPlanner(const ActionPlannerOptions& options = {});
-  //! Plans from the robot's current measured viewpoint within the reachable region.
+  //! Plans from the robot's current measured viewpoint within the reachable region; `visited`
+  //! are the measured viewpoints of the trial's earlier views (for revisit_angle).
   PlannedAction plan(const ParticleFilter& filter, const Viewpoint& current,
-                     const ViewRegion& reachable);
+                     const ViewRegion& reachable, const std::vector<Viewpoint>& visited = {});
 
  private:
   double varianceUtility(const ParticleFilter& f, const std::vector<int>& idx, double dt,

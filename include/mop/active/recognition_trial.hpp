@@ -130,6 +130,7 @@ class RecognitionSession {
   Eigen::VectorXd knn_boost_;
   int views_ = 0;
   TrialStep last_;
+  std::vector<Viewpoint> visited_;  // measured viewpoints of the views so far
 };
 
 TrialResult runTrial(const RecognitionModel& model, InHandEnvironment& env, int object,

@@ -20,6 +20,7 @@ struct RecognizerSettings {
   std::string observation = "mixture";  //!< mixture | interpolated
   double sigma = 0, tail_dof = 3, redraw = 0.02, motion_noise_deg = 3;
   double outside_margin_deg = 0;  //!< ParticleFilterOptions::outside_margin [deg]
+  double revisit_deg = 20;        //!< ActionPlannerOptions::revisit_angle [deg]
   int knn_k = 3;
   int mixture_prediction = 0;
   double stop_entropy = 0;
