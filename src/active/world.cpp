@@ -167,6 +167,8 @@ Json ActiveExperimentResult::toJson() const {
             {"experiment", "active"},
             {"keyframes", keyframes},
             {"likelihood_sigma", likelihood_sigma},
+            {"revisit_angle_deg", revisit_angle_deg},
+            {"outside_margin_deg", outside_margin_deg},
             {"trials_per_object", trials_per_object},
             {"iterations", iterations},
             {"conditions", Json::array()}});
@@ -187,6 +189,8 @@ ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const Objec
   r.names = world.names();
   r.keyframes = memory.keyframeCount();
   r.likelihood_sigma = ParticleFilter(model.map, options.filter).sigma();
+  r.revisit_angle_deg = rad2deg(options.planner.revisit_angle);
+  r.outside_margin_deg = rad2deg(options.filter.outside_margin);
   r.trials_per_object = options.trials_per_object;
   r.iterations = options.iterations;
   r.conditions = runRecognitionExperiment(model, world.factory(0.0),

@@ -104,6 +104,8 @@ struct ActiveExperimentResult {
   std::vector<std::string> names;
   std::size_t keyframes = 0;
   double likelihood_sigma = 0;  //!< the observation width the filter used
+  double revisit_angle_deg = 0;   //!< ActionPlannerOptions::revisit_angle in use [deg]
+  double outside_margin_deg = 0;  //!< ParticleFilterOptions::outside_margin in use [deg]
   int trials_per_object = 0, iterations = 0;
   std::vector<ConditionResult> conditions;
   //! `active.json`: {"format": "mop-active-experiment", "version": 1, ...world, "conditions":
