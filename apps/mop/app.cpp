@@ -23,7 +23,7 @@ const std::vector<TopCommand>& topCommands() {
       {"bench", "speed, with peer libraries on the same input in the same run", true},
       {"demo",
        "the main job: train the classifier on simulated data, label real table-top scenes, "
-       "recognise objects in the simulated iCub's hand, and write DIR/report/report.html (its path "
+       "recognise objects in the simulated iCub's hand, and write DIR/report.html (its path "
        "is the last line on stdout)",
        false},
       {"experiment", "reproduce the dissertation's experiments", true},

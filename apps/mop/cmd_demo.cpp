@@ -2,7 +2,8 @@
 // training set, trains the composite classifier, labels the objects of real table-top scenes
 // (../shared/data; synthetic scenes when it is absent) and draws them, runs the in-hand
 // segmentation and active recognition on the rendered iCub rig, and ends with `mop report`:
-// the last line on stdout is DIR/report/report.html. Each step is another subcommand run in this
+// the report is DIR/report/ and its page DIR/report.html (figures linked into report/), the last
+// line on stdout. Each step is another subcommand run in this
 // process (runMopStep) or one library call; the first step that fails stops the demo.
 
 #include <chrono>
@@ -227,12 +228,13 @@ void registerDemoCommand(CLI::App& app, const GlobalOptions& g) {
     }
     const std::string report = (o / "report").string();
     std::cerr << "== [" << n << "/" << n << "] the report: every figure and table above\n";
-    if (runMopStep({"report", *out, "--out", report}, g).exit_code != 0)
+    const std::string page = (o / "report.html").string();
+    if (runMopStep({"report", *out, "--out", report, "--page", page}, g).exit_code != 0)
       throw Error("demo step 'mop report " + *out + "' failed");
     std::cerr << "mop demo: " << n << " steps done in "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
               << " s; open the report in a browser:\n";
-    std::cout << (fs::absolute(o) / "report" / "report.html").lexically_normal().string() << "\n";
+    std::cout << fs::absolute(page).lexically_normal().string() << "\n";
   });
 }
 

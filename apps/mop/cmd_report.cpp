@@ -1,5 +1,5 @@
-// mop report DIR [--out OUTDIR] [--json]: figures + report.html from experiment outputs
-// (mop::report; docs/report.md).
+// mop report DIR [--out OUTDIR] [--page PAGE] [--json]: figures + report.html from experiment
+// outputs (mop::report; docs/report.md).
 
 #include <filesystem>
 #include <iostream>
@@ -13,7 +13,7 @@ namespace mop::cli {
 void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = topCommand(app, "report");
   struct Args {
-    std::string dir, out;
+    std::string dir, out, page;
     bool json = false;
     report::ReportOptions options;
   };
@@ -31,6 +31,9 @@ void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--python", a->options.python,
                   "Python interpreter with matplotlib (Debian's python3-matplotlib)")
       ->capture_default_str();
+  cmd->add_option("--page", a->page,
+                  "also write the report's page here (e.g. DIR/report.html), its figures linked "
+                  "into the report folder");
   cmd->add_flag("--json", a->json,
                 "print {\"figures\": n, \"tables\": n, \"html\": path} and the report index "
                 "(report.json) on stdout");
@@ -40,6 +43,7 @@ void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
         a->out.empty() ? (std::filesystem::path(a->dir) / "report").string() : a->out;
     if (!g.quiet) std::cerr << "mop report: reading " << a->dir << ", rendering figures ...\n";
     const report::Report r = report::writeReport(a->dir, out, a->options);
+    if (!a->page.empty()) report::writeReportPage(r, out, a->page);
     std::size_t figures = 0, tables = 0;
     for (const auto& s : r.sections) {
       figures += s.figures.size();

@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <ctime>
+#include <filesystem>
 #include <sstream>
 
+#include "mop/core/files.hpp"
 #include "mop/core/version.hpp"
 #include "mop/report/report.hpp"
 
@@ -16,11 +18,20 @@ std::string esc(const std::string& s) {
   o.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -74,20 +85,23 @@ figcaption { font-size: 0.9em; color: #333; max-width: 1000px; }
 
 }  // namespace
 
-std::string renderHtml(const Report& r) {
+std::string renderHtml(const Report& r, const std::string& asset_prefix) {
+  const std::string pre = esc(asset_prefix);
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>mop report: "
     << esc(r.input_dir) << "</title>\n<style>" << kStyle << "</style></head><body>\n";
-  h << "<h1>mop report</h1>\n<p>Experiment outputs in <code>" << esc(r.input_dir) << "</code>; generated "
-    << nowUtc() << " by <code>mop report</code> (mop " << esc(versionString())
+  h << "<h1>mop report</h1>\n<p>Experiment outputs in <code>" << esc(r.input_dir)
+    << "</code>; generated " << nowUtc() << " by <code>mop report</code> (mop "
+    << esc(versionString())
     << "). Figures are PNGs in <code>figures/</code>; the data each one is drawn from is in "
        "<code>data/&lt;id&gt;.json</code> (re-render all with <code>/usr/bin/python3 data/plot.py "
        "data/figures.json .</code>); <code>report.json</code> indexes everything.</p>\n";
 
   h << "<h2>Contents</h2>\n<ul>\n";
   for (std::size_t i = 0; i < r.sections.size(); ++i)
-    h << "<li><a href=\"#s" << i << "\">" << esc(r.sections[i].title) << "</a> (" << r.sections[i].figures.size()
-      << " figures, " << r.sections[i].tables.size() << " tables)</li>\n";
+    h << "<li><a href=\"#s" << i << "\">" << esc(r.sections[i].title) << "</a> ("
+      << r.sections[i].figures.size() << " figures, " << r.sections[i].tables.size()
+      << " tables)</li>\n";
   h << "<li><a href=\"#coverage\">Thesis figures and tables: where they are</a></li>\n";
   if (!r.skipped.empty()) h << "<li><a href=\"#files\">Files not used</a></li>\n";
   h << "</ul>\n";
@@ -110,21 +124,27 @@ std::string renderHtml(const Report& r) {
         for (std::size_t ci = 0; ci < t.rows[ri].size(); ++ci) {
           std::string cls;
           if (ri < t.marks.size() && ci < t.marks[ri].size()) cls = t.marks[ri][ci];
-          h << (cls.empty() ? "<td>" : "<td class=\"" + cls + "\">") << esc(t.rows[ri][ci]) << "</td>";
+          h << (cls.empty() ? "<td>" : "<td class=\"" + cls + "\">") << esc(t.rows[ri][ci])
+            << "</td>";
         }
         h << "</tr>\n";
       }
-      h << "</table>\n<p class=\"prov\">Data: " << joinSources(t.sources) << ", written by <code>" << esc(t.command)
-        << "</code>.</p>\n";
+      h << "</table>\n<p class=\"prov\">Data: " << joinSources(t.sources) << ", written by <code>"
+        << esc(t.command) << "</code>.</p>\n";
     }
     for (const auto& f : s.figures) {
-      h << "<figure id=\"" << esc(f.id) << "\"><img src=\"figures/" << esc(f.id) << ".png\" alt=\"" << esc(f.title)
-        << "\">\n<figcaption>";
-      if (!f.thesis.empty()) h << "<span class=\"thesis\">Thesis " << esc(f.thesis) << " counterpart.</span> ";
-      else h << "<span class=\"thesis\">No thesis figure.</span> ";
-      h << "<b>" << esc(f.title) << ".</b> " << escCode(f.caption) << "<br>Data: " << joinSources(f.sources)
-        << ", written by <code>" << esc(f.command) << "</code>";
-      if (!f.spec.is_null()) h << "; plotting data: <a href=\"data/" << esc(f.id) << ".json\">data/" << esc(f.id) << ".json</a>";
+      h << "<figure id=\"" << esc(f.id) << "\"><img src=\"" << pre << "figures/" << esc(f.id)
+        << ".png\" alt=\"" << esc(f.title) << "\">\n<figcaption>";
+      if (!f.thesis.empty())
+        h << "<span class=\"thesis\">Thesis " << esc(f.thesis) << " counterpart.</span> ";
+      else
+        h << "<span class=\"thesis\">No thesis figure.</span> ";
+      h << "<b>" << esc(f.title) << ".</b> " << escCode(f.caption)
+        << "<br>Data: " << joinSources(f.sources) << ", written by <code>" << esc(f.command)
+        << "</code>";
+      if (!f.spec.is_null())
+        h << "; plotting data: <a href=\"" << pre << "data/" << esc(f.id) << ".json\">data/"
+          << esc(f.id) << ".json</a>";
       h << ".</figcaption></figure>\n";
     }
     if (!s.skipped.empty()) {
@@ -134,13 +154,15 @@ std::string renderHtml(const Report& r) {
     }
   }
 
-  h << "<h2 id=\"coverage\">Thesis figures and tables: where they are</h2>\n<table><tr><th>thesis</th>"
+  h << "<h2 id=\"coverage\">Thesis figures and tables: where they "
+       "are</h2>\n<table><tr><th>thesis</th>"
        "<th>content</th><th>in this report</th><th>command that makes the data</th></tr>\n";
   for (const auto& c : r.coverage) {
     h << "<tr><td>" << esc(c.ref) << "</td><td>" << esc(c.description) << "</td><td>";
     if (c.shown_by.empty()) h << "<span class=\"skipped\">not in these outputs</span>";
     for (std::size_t k = 0; k < c.shown_by.size(); ++k)
-      h << (k ? ", " : "") << "<a href=\"#" << esc(c.shown_by[k]) << "\">" << esc(c.shown_by[k]) << "</a>";
+      h << (k ? ", " : "") << "<a href=\"#" << esc(c.shown_by[k]) << "\">" << esc(c.shown_by[k])
+        << "</a>";
     h << "</td><td><code>" << esc(c.command) << "</code></td></tr>\n";
   }
   h << "</table>\n";
@@ -151,6 +173,19 @@ std::string renderHtml(const Report& r) {
   }
   h << "</body></html>\n";
   return h.str();
+}
+
+void writeReportPage(const Report& report, const std::string& out_dir,
+                     const std::string& page_path) {
+  namespace fs = std::filesystem;
+  const fs::path page = fs::absolute(page_path).lexically_normal();
+  const fs::path out = fs::absolute(out_dir).lexically_normal();
+  std::string prefix = out.lexically_relative(page.parent_path()).generic_string();
+  if (prefix.empty() || prefix == ".")
+    prefix.clear();
+  else
+    prefix += "/";
+  writeTextAtomic(page.string(), renderHtml(report, prefix));
 }
 
 }  // namespace mop::report

@@ -12,5 +12,5 @@ set_tests_properties(report.demo_quick PROPERTIES TIMEOUT 900 FIXTURES_SETUP dem
   ENVIRONMENT "MOP_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
 add_test(NAME report.browser
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_check.py
-          ${_demo}/report/report.html ${_demo}/report-screenshot.png)
+          ${_demo}/report.html ${_demo}/report-screenshot.png)
 set_tests_properties(report.browser PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED demo_quick)

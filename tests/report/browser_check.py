@@ -165,7 +165,16 @@ def check(report, screenshot, chromium, timeout):
                     problems.append(f"broken link: {href} ({target} does not exist)")
             elif parsed.scheme not in ("http", "https", "mailto"):
                 problems.append(f"link of unexpected scheme: {href}")
+        # The index sits beside the page, or in the report folder its figures are linked into
+        # (a page such as mop demo's DIR/report.html beside DIR/report/).
         index = base / "report.json"
+        for i in info["imgs"]:
+            src = i["src"] or ""
+            at = src.find("figures/")
+            if not index.exists() and at >= 0:
+                folder = base / urllib.parse.unquote(src[:at])  # src as written: relative
+                if (folder / "report.json").exists():
+                    index = folder / "report.json"
         if index.exists():
             j = json.loads(index.read_text())
             n = sum(len(s.get("figures", [])) for s in j.get("sections", []))

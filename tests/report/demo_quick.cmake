@@ -1,5 +1,6 @@
 # `mop demo --quick --out DIR` as the README's user runs it (ctest report.demo_quick): exit 0,
-# the last stdout line is DIR/report/report.html, and the report holds the figures the demo
+# the last stdout line is DIR/report.html (the page of the report in DIR/report/, its figures
+# linked there), and the report holds the figures the demo
 # promises, each naming its thesis counterpart. The browser test (report.browser) then opens it.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${MOP} demo --quick --out ${OUT} RESULT_VARIABLE rc
@@ -10,8 +11,11 @@ endif()
 string(STRIP "${out}" out)
 string(REGEX REPLACE ".*\n" "" last "${out}")
 cmake_path(ABSOLUTE_PATH OUT NORMALIZE OUTPUT_VARIABLE abs_out)
-if(NOT last STREQUAL "${abs_out}/report/report.html")
-  message(FATAL_ERROR "last stdout line is '${last}', expected ${abs_out}/report/report.html")
+if(NOT last STREQUAL "${abs_out}/report.html")
+  message(FATAL_ERROR "last stdout line is '${last}', expected ${abs_out}/report.html")
+endif()
+if(NOT EXISTS "${abs_out}/report/report.html")
+  message(FATAL_ERROR "${abs_out}/report/report.html: missing")
 endif()
 if(NOT EXISTS "${last}")
   message(FATAL_ERROR "${last}: missing")

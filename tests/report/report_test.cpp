@@ -373,6 +373,36 @@ TEST(Report, UnknownFilesAreListedNotSilentlyDropped) {
   EXPECT_NE(mop::report::renderHtml(r).find("notes.txt"), std::string::npos);
 }
 
+// writeReportPage: a copy of the page one folder above the report (the demo's DIR/report.html)
+// whose every image and data link resolves from where the page is.
+TEST(Report, PageOutsideTheReportFolderLinksIntoIt) {
+  REQUIRE_MATPLOTLIB();
+  mop::TempDir tmp("report_page");
+  const fs::path in = fs::path(tmp.path()) / "in", out = in / "report";
+  writeCategorization(in / "categorization");
+  const mop::report::Report r = mop::report::writeReport(in.string(), out.string());
+  const fs::path page = in / "report.html";
+  mop::report::writeReportPage(r, out.string(), page.string());
+  const std::string html = slurp(page);
+  int links = 0;
+  for (const std::string attr : {"src=\"", "href=\""}) {
+    for (std::size_t at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
+      const std::size_t b = at + attr.size(), e = html.find('"', b);
+      const std::string url = html.substr(b, e - b);
+      if (url.empty() || url[0] == '#') continue;  // in-page anchors
+      ++links;
+      EXPECT_EQ(url.rfind("report/", 0), 0u) << url;
+      EXPECT_TRUE(fs::exists(in / url)) << url << " does not resolve from " << page;
+    }
+  }
+  EXPECT_GT(links, 8);
+  // The report's own page keeps its links relative to its folder.
+  EXPECT_NE(slurp(out / "report.html").find("src=\"figures/categorization_roc.png\""),
+            std::string::npos);
+  // A page path that is a folder cannot be written.
+  EXPECT_THROW(mop::report::writeReportPage(r, out.string(), out.string()), mop::Error);
+}
+
 TEST(Report, ExistingForeignOutputFolderIsNotOverwritten) {
   mop::TempDir tmp("report_foreign");
   const fs::path in = fs::path(tmp.path()) / "in", out = fs::path(tmp.path()) / "out";

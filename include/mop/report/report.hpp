@@ -90,8 +90,15 @@ struct Report {
 //! when nothing is recognised. Writes nothing.
 Report collectReport(const std::string& dir, const ReportOptions& options = {});
 
-//! The HTML page (figures referenced as figures/<id>.png, plotting data as data/<id>.json).
-std::string renderHtml(const Report& report);
+//! The HTML page (figures referenced as figures/<id>.png, plotting data as data/<id>.json;
+//! `asset_prefix` before both, e.g. "report/" for a page one folder above the report).
+std::string renderHtml(const Report& report, const std::string& asset_prefix = "");
+
+//! Writes (atomically) a copy of the report's page at `page_path`, its figure and data links
+//! pointing into `out_dir` (relative to the page's folder), so a page outside the report folder
+//! shows the same report. IoError when it cannot be written.
+void writeReportPage(const Report& report, const std::string& out_dir,
+                     const std::string& page_path);
 
 //! collectReport + rendering: writes `out_dir`/{report.html, report.json, figures/, data/}
 //! into a temporary sibling folder and renames it into place at the end, so a failure leaves
