@@ -129,9 +129,10 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
                      writeJsonFile((fs::path(out) / "eval-seg" / "eval_seg.json").string(),
                                    e.toJson());
                    }});
-  // Chapter 3 on the rendered iCub rig.
-  std::vector<std::string> seg = {"experiment", "segmentation", "--source",
-                                  "sim",        "--out",        dir("segmentation")};
+  // Chapter 3 on the rendered iCub rig, segmented as the rig's recognition segments
+  // (segment::extendedOptions with the robot's self mask; docs/segment.md).
+  std::vector<std::string> seg = {"experiment",   "segmentation", "--source", "sim",
+                                  "--self-model", "--extended",   "--out",    dir("segmentation")};
   if (quick) seg.push_back("--quick");
   run("in-hand figure/ground on the rendered iCub rig: Lab GMMs + graph cut + disparity "
       "(sec. 3.1.2, Fig. 26)",
