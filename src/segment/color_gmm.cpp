@@ -255,6 +255,33 @@ bool trainEmMop(const cv::Mat& data, int K, const ColorGmmOptions& o, std::uint6
   return ll > -std::numeric_limits<double>::max() / 10000.0;
 }
 
+// cv::ml::EM (the peer): every component's weight, mean and covariance as trained.
+bool trainEmOpenCv(const cv::Mat& data, int K, const ColorGmmOptions& o, std::uint64_t seed,
+                   std::vector<double>& weights, std::vector<cv::Vec3d>& means,
+                   std::vector<cv::Matx33d>& covs) {
+  auto em = cv::ml::EM::create();
+  em->setClustersNumber(K);
+  em->setCovarianceMatrixType(emCovType(o.covariance));
+  em->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
+                                       o.max_iterations, o.epsilon));
+  {
+    ScopedCvRng rng(seed);
+    if (!em->trainEM(data, cv::noArray(), cv::noArray(), cv::noArray())) return false;
+  }
+  const cv::Mat w = em->getWeights();
+  const cv::Mat m = em->getMeans();
+  std::vector<cv::Mat> c;
+  em->getCovs(c);
+  for (int i = 0; i < K; ++i) {
+    weights.push_back(w.at<double>(0, i));
+    means.emplace_back(m.at<double>(i, 0), m.at<double>(i, 1), m.at<double>(i, 2));
+    cv::Matx33d ci;
+    c[i].convertTo(cv::Mat(3, 3, CV_64F, ci.val), CV_64F);
+    covs.push_back(ci);
+  }
+  return true;
+}
+
 }  // namespace
 
 void ColorGmmOptions::validate() const {
@@ -328,51 +355,22 @@ ColorGmm ColorGmm::train(const cv::Mat& samples, const ColorGmmOptions& options,
   std::vector<cv::Vec3d> means;
   std::vector<cv::Matx33d> covs;
   bool trained = false;
-  if (k > 1 && options.trainer == GmmTrainer::kMop) {
+  if (k > 1) {
     try {
-      trained = trainEmMop(data, k, options, seed, weights, means, covs);
-    } catch (const cv::Exception&) {
-      trained = false;  // k-means could not form k clusters
-    }
-    if (trained) {
-      // Drop components EM emptied (as for cv::ml::EM below).
-      std::size_t w = 0;
-      for (std::size_t i = 0; i < weights.size(); ++i)
-        if (weights[i] > 0) {
-          weights[w] = weights[i], means[w] = means[i], covs[w] = covs[i];
-          ++w;
-        }
-      weights.resize(w), means.resize(w), covs.resize(w);
-    } else {
-      weights.clear(), means.clear(), covs.clear();
-    }
-  } else if (k > 1) {
-    auto em = cv::ml::EM::create();
-    em->setClustersNumber(k);
-    em->setCovarianceMatrixType(emCovType(options.covariance));
-    em->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
-                                         options.max_iterations, options.epsilon));
-    try {
-      ScopedCvRng rng(seed);
-      trained = em->trainEM(data, cv::noArray(), cv::noArray(), cv::noArray());
+      trained = options.trainer == GmmTrainer::kMop
+                    ? trainEmMop(data, k, options, seed, weights, means, covs)
+                    : trainEmOpenCv(data, k, options, seed, weights, means, covs);
     } catch (const cv::Exception&) {
       trained = false;  // e.g. k-means could not form k distinct clusters
     }
-    if (trained) {
-      const cv::Mat w = em->getWeights();
-      const cv::Mat m = em->getMeans();
-      std::vector<cv::Mat> c;
-      em->getCovs(c);
-      for (int i = 0; i < k; ++i) {
-        const double wi = w.at<double>(0, i);
-        if (!(wi > 0)) continue;  // a component EM emptied
-        weights.push_back(wi);
-        means.emplace_back(m.at<double>(i, 0), m.at<double>(i, 1), m.at<double>(i, 2));
-        cv::Matx33d ci;
-        c[i].convertTo(cv::Mat(3, 3, CV_64F, ci.val), CV_64F);
-        covs.push_back(ci);
+    // Drop the components EM emptied.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; trained && i < weights.size(); ++i)
+      if (weights[i] > 0) {
+        weights[kept] = weights[i], means[kept] = means[i], covs[kept] = covs[i];
+        ++kept;
       }
-    }
+    weights.resize(kept), means.resize(kept), covs.resize(kept);
   }
   if (!trained || weights.empty()) {
     // One component (K = 1 requested, a single sample, or samples so degenerate that EM's
