@@ -9,7 +9,11 @@ namespace mop::classify {
 
 namespace {
 Json columnJson(const DescriptorColumn& c) {
-  return {{"name", c.name}, {"modality", c.modality}, {"bow", c.bow}, {"dim", c.dim}, {"options", c.options}};
+  return {{"name", c.name},
+          {"modality", c.modality},
+          {"bow", c.bow},
+          {"dim", c.dim},
+          {"options", c.options}};
 }
 }  // namespace
 
@@ -20,7 +24,8 @@ void saveModel(const std::string& path, const ModelFile& m) {
   header["columns"] = Json::array();
   for (const auto& c : m.columns) header["columns"].push_back(columnJson(c));
   header["vocabularies"] = Json::array();
-  for (const auto& v : m.vocabularies) header["vocabularies"].push_back(v.empty() ? Json(nullptr) : v.toJson());
+  for (const auto& v : m.vocabularies)
+    header["vocabularies"].push_back(v.empty() ? Json(nullptr) : v.toJson());
   header["training"] = m.training;
   header["mop_version"] = versionString();
   learn::ArchiveWriter w;
@@ -51,7 +56,8 @@ ModelFile loadModel(const std::string& path) {
       m.columns.push_back(col);
     }
     for (const auto& v : h.at("vocabularies"))
-      m.vocabularies.push_back(v.is_null() ? features::Vocabulary() : features::Vocabulary::fromJson(v, path));
+      m.vocabularies.push_back(v.is_null() ? features::Vocabulary()
+                                           : features::Vocabulary::fromJson(v, path));
     m.training = h.value("training", Json::object());
     m.mop_version = h.value("mop_version", std::string());
   } catch (const nlohmann::json::exception& e) {
@@ -85,16 +91,19 @@ Json modelInfo(const ModelFile& m) {
 }
 
 void requireCompatibleColumns(const std::vector<DescriptorColumn>& model,
-                              const std::vector<DescriptorColumn>& feats, const std::string& where) {
+                              const std::vector<DescriptorColumn>& feats,
+                              const std::string& where) {
   for (const auto& mc : model) {
     const DescriptorColumn* f = nullptr;
     for (const auto& fc : feats)
       if (fc.name == mc.name) f = &fc;
-    if (!f) throw DataError(where + ": descriptor '" + mc.name + "' required by the model is missing");
+    if (!f)
+      throw DataError(where + ": descriptor '" + mc.name + "' required by the model is missing");
     if (f->bow != mc.bow || f->dim != mc.dim)
-      throw DataError(where + ": descriptor '" + mc.name + "' has dimension " + std::to_string(f->dim) +
-                      (f->bow ? " (local)" : "") + ", the model expects " + std::to_string(mc.dim) +
-                      (mc.bow ? " (local)" : "") + " — another descriptor configuration");
+      throw DataError(where + ": descriptor '" + mc.name + "' has dimension " +
+                      std::to_string(f->dim) + (f->bow ? " (local)" : "") + ", the model expects " +
+                      std::to_string(mc.dim) + (mc.bow ? " (local)" : "") +
+                      " — another descriptor configuration");
     if (f->options != mc.options)
       throw DataError(where + ": descriptor '" + mc.name + "' was computed with options " +
                       f->options.dump() + ", the model was trained with " + mc.options.dump() +

@@ -133,7 +133,8 @@ const char* toString(SensorKind k) { return k == SensorKind::kColor ? "color" : 
 // DatasetInfo
 
 void DatasetInfo::validate() const {
-  requireField(!sensors.empty(), "DatasetInfo.sensors", sensors.size(), "needs at least one sensor");
+  requireField(!sensors.empty(), "DatasetInfo.sensors", sensors.size(),
+               "needs at least one sensor");
   for (const auto& [name, s] : sensors) {
     requireName("DatasetInfo.sensors name", name);
     s.camera.intrinsics().validate();
@@ -147,8 +148,7 @@ void DatasetInfo::validate() const {
   if (!fusion_color.empty()) {
     auto c = sensors.find(fusion_color);
     requireField(c != sensors.end() && c->second.kind == SensorKind::kColor,
-                 "DatasetInfo.fusion_color", "'" + fusion_color + "'",
-                 "must name a colour sensor");
+                 "DatasetInfo.fusion_color", "'" + fusion_color + "'", "must name a colour sensor");
     auto d = sensors.find(fusion_depth);
     requireField(d != sensors.end() && d->second.kind == SensorKind::kDepth,
                  "DatasetInfo.fusion_depth", "'" + fusion_depth + "'", "must name a depth sensor");
@@ -220,9 +220,8 @@ DatasetInfo datasetInfoFromJson(const Json& j, const std::string& where) {
     throw IoError(where, "unsupported dataset version " + std::to_string(version) +
                              " (this mop reads version " + std::to_string(kDatasetFormatVersion) +
                              ")");
-  rejectUnknownFields(j, {"format", "version", "name", "rig", "sensors", "fusion", "categories",
-                          "extra"},
-                      where);
+  rejectUnknownFields(
+      j, {"format", "version", "name", "rig", "sensors", "fusion", "categories", "extra"}, where);
   DatasetInfo info;
   info.name = requireJson<std::string>(j, "name", where);
   info.rig = requireJson<std::string>(j, "rig", where);
@@ -344,10 +343,11 @@ ViewRecord DatasetReader::readView(const ViewKey& key) const {
   const int version = requireJson<int>(j, "version", vpath);
   if (version != kDatasetFormatVersion)
     throw IoError(vpath, "unsupported view version " + std::to_string(version));
-  rejectUnknownFields(j, {"format", "version", "category", "instance", "index", "images",
-                          "T_object_in_world", "turntable_angle_deg", "T_camera_in_world",
-                          "joint_positions", "extra"},
-                      vpath);
+  rejectUnknownFields(
+      j,
+      {"format", "version", "category", "instance", "index", "images", "T_object_in_world",
+       "turntable_angle_deg", "T_camera_in_world", "joint_positions", "extra"},
+      vpath);
   ViewRecord v;
   v.key.category = requireJson<std::string>(j, "category", vpath);
   v.key.instance = requireJson<std::string>(j, "instance", vpath);
@@ -360,8 +360,7 @@ ViewRecord DatasetReader::readView(const ViewKey& key) const {
   for (auto it = images.begin(); it != images.end(); ++it) {
     const std::string& sensor = it.key();
     auto s = info_.sensors.find(sensor);
-    if (s == info_.sensors.end())
-      throw IoError(vpath, "images of unknown sensor '" + sensor + "'");
+    if (s == info_.sensors.end()) throw IoError(vpath, "images of unknown sensor '" + sensor + "'");
     const PinholeCamera& cam = s->second.camera;
     const std::string iw = vpath + " (images of '" + sensor + "')";
     rejectUnknownFields(it.value(), {"color", "depth", "mask"}, iw);
@@ -379,16 +378,14 @@ ViewRecord DatasetReader::readView(const ViewKey& key) const {
       }
     };
     if (it.value().contains("color")) {
-      if (s->second.kind != SensorKind::kColor)
-        throw IoError(iw, "colour image for depth sensor");
+      if (s->second.kind != SensorKind::kColor) throw IoError(iw, "colour image for depth sensor");
       const std::string f = file("color");
       cv::Mat m = readColorImage(f);
       checkSize(m, f);
       v.color[sensor] = m;
     }
     if (it.value().contains("depth")) {
-      if (s->second.kind != SensorKind::kDepth)
-        throw IoError(iw, "depth image for colour sensor");
+      if (s->second.kind != SensorKind::kDepth) throw IoError(iw, "depth image for colour sensor");
       const std::string f = file("depth");
       cv::Mat m = readDepth16(f);
       checkSize(m, f);
@@ -402,7 +399,8 @@ ViewRecord DatasetReader::readView(const ViewKey& key) const {
     }
   }
   if (j.contains("T_object_in_world"))
-    v.T_object_in_world = isometryFromJson(j.at("T_object_in_world"), vpath + " (T_object_in_world)");
+    v.T_object_in_world =
+        isometryFromJson(j.at("T_object_in_world"), vpath + " (T_object_in_world)");
   if (j.contains("turntable_angle_deg")) {
     const double a = requireJson<double>(j, "turntable_angle_deg", vpath);
     if (!std::isfinite(a)) throw IoError(vpath, "field 'turntable_angle_deg' is not finite");
@@ -421,7 +419,8 @@ ViewRecord DatasetReader::readView(const ViewKey& key) const {
   if (j.contains("joint_positions")) {
     v.joint_positions = requireJson<std::vector<double>>(j, "joint_positions", vpath);
     for (double q : v.joint_positions)
-      if (!std::isfinite(q)) throw IoError(vpath, "field 'joint_positions' holds a non-finite value");
+      if (!std::isfinite(q))
+        throw IoError(vpath, "field 'joint_positions' holds a non-finite value");
   }
   if (j.contains("extra")) v.extra = j.at("extra");
   return v;
@@ -431,8 +430,8 @@ ViewRecord DatasetReader::readView(const ViewKey& key) const {
 // DatasetWriter
 
 void DatasetWriterOptions::validate() const {
-  requireField(png_compression >= 0 && png_compression <= 9,
-               "DatasetWriterOptions.png_compression", png_compression, "must be in 0..9");
+  requireField(png_compression >= 0 && png_compression <= 9, "DatasetWriterOptions.png_compression",
+               png_compression, "must be in 0..9");
 }
 
 DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info,
@@ -449,8 +448,9 @@ DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info,
     for (const auto& [n, s] : info_.sensors) b[n] = sensorToJson(s);
     if (a != b || existing.fusion_color != info_.fusion_color ||
         existing.fusion_depth != info_.fusion_depth || existing.rig != info_.rig)
-      throw IoError(index, "existing dataset has different sensors, fusion pair or rig; "
-                           "refusing to add views to it");
+      throw IoError(index,
+                    "existing dataset has different sensors, fusion pair or rig; "
+                    "refusing to add views to it");
     // Merge: keep what is on disk, add what `info` declares on top.
     DatasetInfo merged = existing;
     for (const auto& c : info_.categories)
@@ -558,7 +558,7 @@ void DatasetWriter::writeView(const ViewRecord& v) {
   for (const auto& [n, m] : v.color) images[n]["color"] = imageFile(n, "color");
   for (const auto& [n, m] : v.depth) images[n]["depth"] = imageFile(n, "depth");
   for (const auto& [n, m] : v.mask) images[n]["mask"] = imageFile(n, "mask");
-  Json j = {{"format", kViewFormat},  {"version", kDatasetFormatVersion},
+  Json j = {{"format", kViewFormat},    {"version", kDatasetFormatVersion},
             {"category", key.category}, {"instance", key.instance},
             {"index", key.index},       {"images", images},
             {"extra", v.extra}};

@@ -99,9 +99,10 @@ WashingtonDataset::WashingtonDataset(const std::string& dir) {
   root_ = resolveRoot(dir);
   Scan s = scan(root_);
   if (s.frames.empty())
-    throw IoError(dir, "unknown dataset layout: no Washington RGB-D frames "
-                       "(<cat>/<cat>_<n>/<cat>_<n>_<video>_<frame>_crop.png) and no mop "
-                       "dataset.json");
+    throw IoError(dir,
+                  "unknown dataset layout: no Washington RGB-D frames "
+                  "(<cat>/<cat>_<n>/<cat>_<n>_<video>_<frame>_crop.png) and no mop "
+                  "dataset.json");
   instances_ = std::move(s.instances);
   frames_ = std::move(s.frames);
 }
@@ -145,7 +146,8 @@ std::string WashingtonDataset::framePath(const WashingtonFrameKey& key,
 
 std::vector<WashingtonView> WashingtonDataset::turntableViews(int views, int video) const {
   requireField(views >= 1, "WashingtonDataset::turntableViews views", views, "must be >= 1");
-  requireField(video >= 0, "WashingtonDataset::turntableViews video", video, "must be >= 0 (0 = lowest)");
+  requireField(video >= 0, "WashingtonDataset::turntableViews video", video,
+               "must be >= 0 (0 = lowest)");
   std::vector<WashingtonView> out;
   std::error_code ec;
   // frames_ is sorted by category, instance, video, frame: one run per instance.
@@ -157,8 +159,10 @@ std::vector<WashingtonView> WashingtonDataset::turntableViews(int views, int vid
     const int v = video > 0 ? video : frames_[b].video;
     std::vector<std::size_t> masked;
     for (std::size_t i = b; i < e; ++i)
-      if (frames_[i].video == v && fs::exists(framePath(frames_[i], "maskcrop.png"), ec)) masked.push_back(i);
-    const std::size_t n = masked.size(), m = std::min<std::size_t>(n, static_cast<std::size_t>(views));
+      if (frames_[i].video == v && fs::exists(framePath(frames_[i], "maskcrop.png"), ec))
+        masked.push_back(i);
+    const std::size_t n = masked.size(),
+                      m = std::min<std::size_t>(n, static_cast<std::size_t>(views));
     for (std::size_t k = 0; k < m; ++k)
       out.push_back({frames_[masked[k * n / m]], static_cast<int>(k)});
     b = e;

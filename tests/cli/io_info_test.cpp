@@ -68,29 +68,29 @@ TEST(CliInfo, EveryRealCloudMatchesPcl) {
   ASSERT_EQ(infos.size(), files.size());
   std::size_t n = 0;
   for (std::size_t i = 0; i < files.size(); ++i) {
-      const std::string& f = files[i];
-      SCOPED_TRACE(f);
-      const Json& j = infos[i];
-      pcl::PointCloud<pcl::PointXYZRGBL> peer;
-      ASSERT_EQ(pcl::io::loadPCDFile(f, peer), 0);
-      std::size_t finite = 0;
-      std::map<std::string, std::size_t> labels;
-      for (const auto& p : peer.points) {
-        finite += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-        ++labels[std::to_string(p.label)];
-      }
-      EXPECT_EQ(j.at("kind"), "cloud");
-      EXPECT_EQ(j.at("points").get<std::size_t>(), peer.size());
-      EXPECT_EQ(j.at("valid_points").get<std::size_t>(), finite);
-      EXPECT_EQ(j.at("width").get<std::uint32_t>(), peer.width);
-      EXPECT_EQ(j.at("height").get<std::uint32_t>(), peer.height);
-      EXPECT_TRUE(j.at("fields").is_array());
-      const bool labelled = f.find("mosd") != std::string::npos;
-      ASSERT_EQ(j.contains("labels"), labelled);
-      if (labelled) {
-        EXPECT_EQ(j.at("labels").get<decltype(labels)>(), labels);
-      }
-      ++n;
+    const std::string& f = files[i];
+    SCOPED_TRACE(f);
+    const Json& j = infos[i];
+    pcl::PointCloud<pcl::PointXYZRGBL> peer;
+    ASSERT_EQ(pcl::io::loadPCDFile(f, peer), 0);
+    std::size_t finite = 0;
+    std::map<std::string, std::size_t> labels;
+    for (const auto& p : peer.points) {
+      finite += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+      ++labels[std::to_string(p.label)];
+    }
+    EXPECT_EQ(j.at("kind"), "cloud");
+    EXPECT_EQ(j.at("points").get<std::size_t>(), peer.size());
+    EXPECT_EQ(j.at("valid_points").get<std::size_t>(), finite);
+    EXPECT_EQ(j.at("width").get<std::uint32_t>(), peer.width);
+    EXPECT_EQ(j.at("height").get<std::uint32_t>(), peer.height);
+    EXPECT_TRUE(j.at("fields").is_array());
+    const bool labelled = f.find("mosd") != std::string::npos;
+    ASSERT_EQ(j.contains("labels"), labelled);
+    if (labelled) {
+      EXPECT_EQ(j.at("labels").get<decltype(labels)>(), labels);
+    }
+    ++n;
   }
   EXPECT_EQ(n, 48u);
   const Json dir = infoJson(test::sharedData("mosd/learn"));

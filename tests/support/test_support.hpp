@@ -15,9 +15,9 @@ inline std::string sharedData(const std::string& rel) { return sharedDir() + "/d
 inline bool haveSharedData() { return std::filesystem::exists(sharedDir() + "/data"); }
 
 //! Skips the current test with a message when ../shared/data is absent.
-#define MOP_REQUIRE_SHARED_DATA()                                               \
-  do {                                                                          \
-    if (!::mop::test::haveSharedData())                                         \
+#define MOP_REQUIRE_SHARED_DATA()                                                                  \
+  do {                                                                                             \
+    if (!::mop::test::haveSharedData())                                                            \
       GTEST_SKIP() << "../shared/data not found next to the source tree; skipping real-data test"; \
   } while (0)
 

@@ -103,7 +103,7 @@ struct ActiveExperimentResult {
   Json world;  //!< InHandWorld::describe()
   std::vector<std::string> names;
   std::size_t keyframes = 0;
-  double likelihood_sigma = 0;  //!< the observation width the filter used
+  double likelihood_sigma = 0;    //!< the observation width the filter used
   double revisit_angle_deg = 0;   //!< ActionPlannerOptions::revisit_angle in use [deg]
   double outside_margin_deg = 0;  //!< ParticleFilterOptions::outside_margin in use [deg]
   int trials_per_object = 0, iterations = 0;

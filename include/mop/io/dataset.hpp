@@ -61,8 +61,8 @@ struct CategorySpec {
 
 //! Everything in dataset.json.
 struct DatasetInfo {
-  std::string name;                          //!< free text
-  std::string rig;                           //!< "turntable", "inhand", or another free word
+  std::string name;                           //!< free text
+  std::string rig;                            //!< "turntable", "inhand", or another free word
   std::map<std::string, SensorSpec> sensors;  //!< by sensor name (e.g. "left", "right", "tof")
   //! Sensor pair used for ToF→colour fusion (sec. 2.3.1), empty when the rig has none.
   std::string fusion_color, fusion_depth;
@@ -126,7 +126,7 @@ class DatasetReader {
 };
 
 struct DatasetWriterOptions {
-  int png_compression = 3;  //!< 0 (fast, large) … 9 (slow, small)
+  int png_compression = 3;       //!< 0 (fast, large) … 9 (slow, small)
   bool overwrite_views = false;  //!< replace existing views instead of refusing
   void validate() const;
 };
@@ -139,8 +139,7 @@ class DatasetWriter {
   //! Creates `dir` with `info` (sensors, categories declared so far), or, when `dir` already
   //! holds a dataset, checks that its sensors equal `info`'s and merges the categories and
   //! instances. Stale temporary view directories of dead processes are removed.
-  DatasetWriter(const std::string& dir, const DatasetInfo& info,
-                DatasetWriterOptions options = {});
+  DatasetWriter(const std::string& dir, const DatasetInfo& info, DatasetWriterOptions options = {});
   const DatasetInfo& info() const { return info_; }
   //! True when the view is complete on disk.
   bool hasView(const ViewKey& key) const;

@@ -20,8 +20,8 @@ struct ReportOptions {
   //! Interpreter that runs the embedded plotting script; Debian's, which has python3-matplotlib
   //! (a pyenv `python3` on PATH usually has no matplotlib).
   std::string python = "/usr/bin/python3";
-  int dpi = 110;       //!< PNG resolution [dots per inch]
-  int max_depth = 1;   //!< subfolder levels searched below DIR (0: DIR only)
+  int dpi = 110;      //!< PNG resolution [dots per inch]
+  int max_depth = 1;  //!< subfolder levels searched below DIR (0: DIR only)
   //! At most this many `mop scene` images in the scene mosaic (Fig. 23 counterpart).
   int max_mosaic_images = 12;
   void validate() const;
@@ -29,12 +29,12 @@ struct ReportOptions {
 
 //! One figure of the report.
 struct Figure {
-  std::string id;       //!< file stem: figures/<id>.png, data/<id>.json (unique in a report)
+  std::string id;  //!< file stem: figures/<id>.png, data/<id>.json (unique in a report)
   std::string title;
-  std::string thesis;   //!< the dissertation's counterpart, e.g. "Fig. 16" ("" = none)
-  std::string caption;  //!< what is shown, how it was computed
+  std::string thesis;                //!< the dissertation's counterpart, e.g. "Fig. 16" ("" = none)
+  std::string caption;               //!< what is shown, how it was computed
   std::vector<std::string> sources;  //!< data files, relative to the report's input DIR
-  std::string command;  //!< the command that wrote the data
+  std::string command;               //!< the command that wrote the data
   //! Plot specification with its data (panels of type lines, matrix, bars, scatter; see
   //! src/report/plot.py); null for image figures.
   Json spec;
@@ -68,9 +68,9 @@ struct Section {
 
 //! A thesis figure or table and where the report shows it.
 struct ThesisItem {
-  std::string ref;          //!< "Fig. 16", "Table 3"
+  std::string ref;  //!< "Fig. 16", "Table 3"
   std::string description;
-  std::string command;      //!< the mop command whose output it needs
+  std::string command;                //!< the mop command whose output it needs
   std::vector<std::string> shown_by;  //!< figure/table ids of this report ("" when absent)
 };
 
