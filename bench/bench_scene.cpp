@@ -20,6 +20,7 @@
 
 #include "mop/classify/scene_labels.hpp"
 #include "mop/io/kinect.hpp"
+#include "mop/io/pcd.hpp"
 #include "mop/scene/peers.hpp"
 #include "mop/scene/table_top.hpp"
 
@@ -112,6 +113,33 @@ void BM_PipelineWithModel(benchmark::State& state) {
 
 }  // namespace
 
+// Reading a labelled mOSD cloud (binary_compressed, 307 200 points): mop's validated decoder
+// (io::readPcd: header checks, LZF, labels) beside PCL's PCDReader on the same file.
+std::string mosdPath(int i) {
+  const auto shared = std::filesystem::path(__FILE__).parent_path().parent_path() / ".." / "shared";
+  return (shared / "data/mosd/learn" / kClouds[i]).string();
+}
+
+void BM_ReadPcd(benchmark::State& state) {
+  const std::string path = mosdPath(static_cast<int>(state.range(0)));
+  if (!std::filesystem::exists(path)) return state.SkipWithError("../shared/data/mosd not found");
+  state.SetLabel(kClouds[state.range(0)]);
+  for (auto _ : state) benchmark::DoNotOptimize(io::readPcd(path).cloud->size());
+}
+
+void BM_PclReadPcd(benchmark::State& state) {
+  const std::string path = mosdPath(static_cast<int>(state.range(0)));
+  if (!std::filesystem::exists(path)) return state.SkipWithError("../shared/data/mosd not found");
+  state.SetLabel(kClouds[state.range(0)]);
+  for (auto _ : state) {
+    pcl::PointCloud<pcl::PointXYZRGBL> c;
+    pcl::io::loadPCDFile(path, c);
+    benchmark::DoNotOptimize(c.size());
+  }
+}
+
+BENCHMARK(BM_ReadPcd)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclReadPcd)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PipelineWithModel)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Default)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Dissertation)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);

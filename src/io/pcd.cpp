@@ -1,12 +1,18 @@
 #include "mop/io/pcd.hpp"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
+#include <limits>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -71,9 +77,9 @@ PcdHeader readPcdHeader(const std::string& path) {
     if (++lines > 1000 || line.size() > 100000)
       throw IoError(path, "not a PCD file (no DATA line in the first 1000 lines)");
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    // PCL's PCDReader parses the header again on its own and crashed (null read) on headers
-    // that mop's parser took differently (fuzz/regressions/pcd/): so the header must be plain
-    // printable ASCII, and every keyword may appear once.
+    // The header must be plain printable ASCII, and every keyword may appear once (PCL's
+    // PCDReader, used for the body before, crashed on headers that mop's parser took
+    // differently: fuzz/regressions/pcd/).
     for (unsigned char c : line)
       if ((c < 0x20 && c != '\t') || c > 0x7e)
         throw IoError(path, "not a PCD file (header line " + std::to_string(lines) +
@@ -190,28 +196,225 @@ PcdHeader readPcdHeader(const std::string& path) {
 
 namespace {
 
-//! Reads the file into a PCLPointCloud2 after validation; PCL's own failures become IoError.
-pcl::PCLPointCloud2 readBlob(const std::string& path, PcdHeader& h) {
-  h = readPcdHeader(path);
-  pcl::PCLPointCloud2 blob;
-  if (h.points == 0) throw IoError(path, "empty cloud (0 points)");
-  pcl::PCDReader reader;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int rc = -1;
-  try {
-    rc = reader.read(path, blob, origin, orientation, version);
-  } catch (const std::exception& e) {
-    throw IoError(path, std::string("PCL cannot read the cloud: ") + e.what());
+//! LZF decompression (liblzf's format: a control byte < 32 starts a literal run of ctrl + 1
+//! bytes; otherwise a back reference of length (ctrl >> 5) + 2, extended by a byte when that
+//! is 7 + 2, at distance ((ctrl & 31) << 8) + next byte + 1). Every read and write is checked;
+//! returns the number of bytes written, or -1 on corrupt input.
+long lzfDecompress(const std::uint8_t* in, std::size_t in_len, std::uint8_t* out,
+                   std::size_t out_len) {
+  const std::uint8_t* ip = in;
+  const std::uint8_t* const in_end = in + in_len;
+  std::uint8_t* op = out;
+  std::uint8_t* const out_end = out + out_len;
+  while (ip < in_end) {
+    const unsigned ctrl = *ip++;
+    if (ctrl < 32) {
+      const std::size_t len = ctrl + 1;
+      if (static_cast<std::size_t>(in_end - ip) < len ||
+          static_cast<std::size_t>(out_end - op) < len)
+        return -1;
+      std::memcpy(op, ip, len);
+      op += len;
+      ip += len;
+    } else {
+      std::size_t len = ctrl >> 5;
+      if (len == 7) {
+        if (ip >= in_end) return -1;
+        len += *ip++;
+      }
+      if (ip >= in_end) return -1;
+      const std::size_t dist = ((static_cast<std::size_t>(ctrl & 0x1f) << 8) | *ip++) + 1;
+      len += 2;
+      if (dist > static_cast<std::size_t>(op - out) || static_cast<std::size_t>(out_end - op) < len)
+        return -1;
+      const std::uint8_t* ref = op - dist;
+      for (std::size_t k = 0; k < len; ++k) *op++ = *ref++;  // may overlap: byte by byte
+    }
   }
-  if (rc < 0) throw IoError(path, "PCL cannot read the cloud (corrupt data)");
-  if (static_cast<std::size_t>(blob.width) * blob.height != h.points ||
-      blob.data.size() < h.points * static_cast<std::size_t>(blob.point_step))
-    throw IoError(path, "corrupt: PCL read " + std::to_string(blob.width * blob.height) +
-                            " points, the header announces " + std::to_string(h.points));
+  return static_cast<long>(op - out);
+}
+
+//! The low `size` bytes of `bits` in PCD's byte order (little endian): two's complement
+//! truncation of an integer already checked to fit.
+void storeLittleEndian(std::uint8_t* dst, int size, std::uint64_t bits) {
+  for (int k = 0; k < size; ++k) dst[k] = static_cast<std::uint8_t>(bits >> (8 * k));
+}
+
+//! Parses one ASCII value of `f` into `dst` (f.size bytes); false when it is not a number of
+//! that type or out of its range.
+bool parseAsciiValue(const std::string& tok, const PcdField& f, std::uint8_t* dst) {
+  const char* b = tok.c_str();
+  char* e = nullptr;
+  errno = 0;
+  if (f.type == 'F') {
+    if (f.size == 4) {
+      const float x = std::strtof(b, &e);  // accepts nan, inf
+      if (e == b || *e != '\0' || (errno == ERANGE && std::isinf(x))) return false;
+      std::memcpy(dst, &x, 4);
+    } else {
+      const double v = std::strtod(b, &e);
+      if (e == b || *e != '\0' || (errno == ERANGE && std::isinf(v))) return false;
+      std::memcpy(dst, &v, 8);
+    }
+    return true;
+  }
+  if (f.type == 'I') {
+    const long long v = std::strtoll(b, &e, 10);
+    if (e == b || *e != '\0' || errno == ERANGE) return false;
+    const long long lo =
+        f.size == 8 ? std::numeric_limits<long long>::min() : -(1LL << (8 * f.size - 1));
+    const long long hi =
+        f.size == 8 ? std::numeric_limits<long long>::max() : (1LL << (8 * f.size - 1)) - 1;
+    if (v < lo || v > hi) return false;
+    storeLittleEndian(dst, f.size, static_cast<std::uint64_t>(v));
+    return true;
+  }
+  if (tok[0] == '-') return false;
+  const unsigned long long v = std::strtoull(b, &e, 10);
+  if (e == b || *e != '\0' || errno == ERANGE) return false;
+  if (f.size < 8 && v > (1ULL << (8 * f.size)) - 1) return false;
+  storeLittleEndian(dst, f.size, v);
+  return true;
+}
+
+//! The bytes after the header, read in one call into a buffer of the file's size.
+std::vector<char> readBody(const std::string& path, const PcdHeader& h) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw IoError(path, "cannot open for reading");
+  const std::streamoff end = in.tellg();
+  const std::size_t size = end > static_cast<std::streamoff>(h.data_offset)
+                               ? static_cast<std::size_t>(end) - h.data_offset
+                               : 0;
+  std::vector<char> body(size);
+  in.seekg(static_cast<std::streamoff>(h.data_offset));
+  if (size > 0 && !in.read(body.data(), static_cast<std::streamsize>(size)))
+    throw IoError(path, "cannot read the data after the header");
+  return body;
+}
+
+//! Decodes the body of a validated header into point-interleaved bytes (h.points × step).
+std::vector<std::uint8_t> decodeBody(const std::string& path, const PcdHeader& h) {
+  const std::size_t step = h.pointStep();
+  const std::size_t n = h.points;
+  std::vector<std::uint8_t> data(n * step);
+  const std::vector<char> body = readBody(path, h);
+  if (h.data == "binary") {
+    if (body.size() < data.size())
+      throw IoError(path, "truncated: binary data holds " + std::to_string(body.size()) +
+                              " bytes, the header announces " + std::to_string(data.size()));
+    std::memcpy(data.data(), body.data(), data.size());
+  } else if (h.data == "binary_compressed") {
+    std::uint32_t sz[2] = {0, 0};
+    if (body.size() < 8) throw IoError(path, "truncated: binary_compressed block header missing");
+    std::memcpy(sz, body.data(), 8);
+    if (sz[1] != data.size() || body.size() - 8 < sz[0] || sz[0] == 0)
+      throw IoError(path, "corrupt binary_compressed block sizes");
+    // Not zero-filled (6 MB for a Kinect cloud): every byte is written or the block rejected.
+    std::unique_ptr<std::uint8_t[]> soa(new std::uint8_t[data.size()]);
+    const long got = lzfDecompress(reinterpret_cast<const std::uint8_t*>(body.data()) + 8, sz[0],
+                                   soa.get(), data.size());
+    if (got < 0 || static_cast<std::size_t>(got) != data.size())
+      throw IoError(path, "corrupt: the compressed block does not unpack to the " +
+                              std::to_string(data.size()) + " bytes the header announces");
+    // The block holds the fields one after another (all points' x, then all y, ...).
+    std::size_t src = 0, offset = 0;
+    for (const auto& f : h.fields) {
+      const std::size_t fb = static_cast<std::size_t>(f.size) * f.count;
+      for (std::size_t i = 0; i < n; ++i)
+        std::memcpy(&data[i * step + offset], &soa[src + i * fb], fb);
+      src += fb * n;
+      offset += fb;
+    }
+  } else {  // ascii: one point per non-empty line, its fields' elements separated by blanks
+    std::size_t elems = 0;
+    for (const auto& f : h.fields) elems += static_cast<std::size_t>(f.count);
+    std::istringstream lines(std::string(body.begin(), body.end()));
+    std::string line;
+    std::size_t i = 0, line_no = 0;
+    std::vector<std::string> tok;
+    while (i < n && std::getline(lines, line)) {
+      ++line_no;
+      tok = splitWords(line);
+      if (tok.empty()) continue;
+      if (tok.size() != elems)
+        throw IoError(path, "corrupt: ASCII point " + std::to_string(i) + " (body line " +
+                                std::to_string(line_no) + ") has " + std::to_string(tok.size()) +
+                                " values, the header announces " + std::to_string(elems));
+      std::uint8_t* dst = &data[i * step];
+      std::size_t t = 0;
+      for (const auto& f : h.fields)
+        for (int c = 0; c < f.count; ++c, ++t, dst += f.size)
+          if (!parseAsciiValue(tok[t], f, dst))
+            throw IoError(path, "corrupt: ASCII point " + std::to_string(i) + ", field '" + f.name +
+                                    "': '" + tok[t].substr(0, 40) + "' is not a value of its type");
+      ++i;
+    }
+    if (i < n)
+      throw IoError(path, "truncated: ASCII data holds " + std::to_string(i) +
+                              " points, the header announces " + std::to_string(n));
+  }
+  return data;
+}
+
+}  // namespace
+
+//! The file as a PCLPointCloud2, decoded by mop rather than PCL's PCDReader (fuzzing PCL's
+//! reader corrupted the heap inside uninstrumented code, docs/reliability.md; here every byte
+//! is read under the sanitizers): fields at consecutive offsets as in the file, is_dense false
+//! when any float element is not finite (PCL's rule).
+pcl::PCLPointCloud2 readPcdBlob(const std::string& path, PcdHeader& h) {
+  h = readPcdHeader(path);
+  if (h.points == 0) throw IoError(path, "empty cloud (0 points)");
+  pcl::PCLPointCloud2 blob;
+  std::uint32_t offset = 0;
+  for (const auto& f : h.fields) {
+    pcl::PCLPointField pf;
+    pf.name = f.name;
+    pf.offset = offset;
+    const int type = pcl::getFieldType(f.size, f.type);
+    if (type < 0) throw IoError(path, "field '" + f.name + "': unsupported type");
+    pf.datatype = static_cast<std::uint8_t>(type);
+    pf.count = static_cast<pcl::uindex_t>(f.count);
+    blob.fields.push_back(pf);
+    offset += static_cast<std::uint32_t>(f.size * f.count);
+  }
+  blob.width = h.width;
+  blob.height = h.height;
+  blob.point_step = offset;
+  blob.row_step = offset * h.width;
+  blob.is_bigendian = false;
+  blob.data = decodeBody(path, h);
+  blob.is_dense = true;
+  for (std::size_t j = 0; j < h.fields.size() && blob.is_dense; ++j) {
+    const PcdField& f = h.fields[j];
+    if (f.type != 'F') continue;
+    for (std::size_t i = 0; i < h.points && blob.is_dense; ++i)
+      for (int c = 0; c < f.count; ++c) {
+        const std::uint8_t* p =
+            &blob.data[i * offset + blob.fields[j].offset + static_cast<std::size_t>(c) * f.size];
+        double v;
+        if (f.size == 4) {
+          float x;
+          std::memcpy(&x, p, 4);
+          v = x;
+        } else {
+          std::memcpy(&v, p, 8);
+        }
+        if (!std::isfinite(v)) {
+          blob.is_dense = false;
+          break;
+        }
+      }
+  }
   return blob;
 }
+
+pcl::PCLPointCloud2 readPcdBlob(const std::string& path) {
+  PcdHeader h;
+  return readPcdBlob(path, h);
+}
+
+namespace {
 
 const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& b, const std::string& n) {
   for (const auto& f : b.fields)
@@ -280,7 +483,7 @@ void requireXYZ(const PcdHeader& h, const std::string& path) {
 
 LabelledCloud readPcd(const std::string& path) {
   PcdHeader h;
-  const pcl::PCLPointCloud2 blob = readBlob(path, h);
+  const pcl::PCLPointCloud2 blob = readPcdBlob(path, h);
   requireXYZ(h, path);
   LabelledCloud out;
   out.cloud = std::make_shared<CloudXYZRGBA>();
@@ -312,7 +515,7 @@ CloudXYZRGBA::Ptr readPcdXYZRGBA(const std::string& path) { return readPcd(path)
 
 CloudSummary summarizePcd(const std::string& path) {
   PcdHeader h;
-  const pcl::PCLPointCloud2 blob = readBlob(path, h);
+  const pcl::PCLPointCloud2 blob = readPcdBlob(path, h);
   requireXYZ(h, path);
   CloudSummary s;
   s.points = h.points;

@@ -4,11 +4,14 @@
 #include "mop/io/pcd.hpp"
 
 #include <gtest/gtest.h>
+#include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
@@ -218,4 +221,168 @@ TEST(Pcd, BadHeadersAndEmptyClouds) {
   EXPECT_EQ(readPcd(f).cloud->size(), 1u);  // the same header once, in plain ASCII, is fine
   expectIoError(dir.path() + "/missing.pcd", "no such file");
   EXPECT_THROW(writePcd(f, CloudXYZRGBA()), DataError);
+}
+
+namespace {
+
+//! PCL's PCDReader on the same file (the peer): fields, geometry, bytes and density must match.
+void expectSameBlobAsPcl(const std::string& f) {
+  SCOPED_TRACE(f);
+  const pcl::PCLPointCloud2 ours = readPcdBlob(f);
+  pcl::PCLPointCloud2 peer;
+  pcl::PCDReader reader;
+  ASSERT_EQ(reader.read(f, peer), 0);
+  ASSERT_EQ(ours.fields.size(), peer.fields.size());
+  for (std::size_t j = 0; j < peer.fields.size(); ++j) {
+    EXPECT_EQ(ours.fields[j].name, peer.fields[j].name);
+    EXPECT_EQ(ours.fields[j].offset, peer.fields[j].offset);
+    EXPECT_EQ(ours.fields[j].datatype, peer.fields[j].datatype);
+    EXPECT_EQ(ours.fields[j].count, peer.fields[j].count);
+  }
+  EXPECT_EQ(ours.width, peer.width);
+  EXPECT_EQ(ours.height, peer.height);
+  EXPECT_EQ(ours.point_step, peer.point_step);
+  EXPECT_EQ(ours.row_step, peer.row_step);
+  EXPECT_EQ(ours.is_dense, peer.is_dense);
+  ASSERT_EQ(ours.data.size(), peer.data.size());
+  EXPECT_TRUE(ours.data == peer.data) << "decoded bytes differ from PCL's";
+}
+
+//! A cloud with a field of every PCD type (and one of COUNT 3), seeded values, some NaN.
+pcl::PCLPointCloud2 everyTypeBlob(std::uint32_t w, std::uint32_t h, unsigned seed, bool nan) {
+  pcl::PCLPointCloud2 b;
+  const std::vector<std::pair<std::string, std::uint8_t>> types = {
+      {"x", pcl::PCLPointField::FLOAT32},  {"y", pcl::PCLPointField::FLOAT32},
+      {"z", pcl::PCLPointField::FLOAT32},  {"i8", pcl::PCLPointField::INT8},
+      {"u8", pcl::PCLPointField::UINT8},   {"i16", pcl::PCLPointField::INT16},
+      {"u16", pcl::PCLPointField::UINT16}, {"i32", pcl::PCLPointField::INT32},
+      {"u32", pcl::PCLPointField::UINT32}, {"f64", pcl::PCLPointField::FLOAT64},
+      {"n3", pcl::PCLPointField::FLOAT32}};
+  std::uint32_t off = 0;
+  for (const auto& [name, t] : types) {
+    pcl::PCLPointField f;
+    f.name = name;
+    f.offset = off;
+    f.datatype = t;
+    f.count = name == "n3" ? 3 : 1;
+    off += f.count * pcl::getFieldSize(t);
+    b.fields.push_back(f);
+  }
+  b.width = w;
+  b.height = h;
+  b.point_step = off;
+  b.row_step = off * w;
+  b.is_dense = !nan;
+  b.data.resize(static_cast<std::size_t>(off) * w * h);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> uf(-5.f, 5.f);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i) {
+    std::uint8_t* p = &b.data[i * off];
+    for (const auto& f : b.fields)
+      for (std::uint32_t c = 0; c < f.count; ++c) {
+        std::uint8_t* q = p + f.offset + c * pcl::getFieldSize(f.datatype);
+        if (f.datatype == pcl::PCLPointField::FLOAT32) {
+          float v = uf(rng);
+          if (nan && i % 7 == 3 && f.name == "z") v = std::numeric_limits<float>::quiet_NaN();
+          std::memcpy(q, &v, 4);
+        } else if (f.datatype == pcl::PCLPointField::FLOAT64) {
+          const double v = uf(rng) * 1e3;
+          std::memcpy(q, &v, 8);
+        } else {
+          // integers over their whole range, extremes included
+          const std::uint64_t r = rng() | (static_cast<std::uint64_t>(rng()) << 32);
+          std::memcpy(q, &r, pcl::getFieldSize(f.datatype));
+        }
+      }
+  }
+  return b;
+}
+
+}  // namespace
+
+TEST(Pcd, DecoderGivesPclReadersBytesOnRealClouds) {
+  MOP_REQUIRE_SHARED_DATA();
+  for (const auto& f : realClouds()) expectSameBlobAsPcl(f);
+}
+
+TEST(Pcd, DecoderGivesPclReadersBytesForEveryTypeAndEncoding) {
+  TempDir dir;
+  pcl::PCDWriter w;
+  const Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+  const Eigen::Quaternionf orient = Eigen::Quaternionf::Identity();
+  for (unsigned seed : {1u, 2u, 3u})
+    for (bool nan : {false, true}) {
+      const auto b = everyTypeBlob(9 + seed, seed, seed, nan);
+      const std::string base = dir.path() + "/s" + std::to_string(seed) + (nan ? "n" : "d");
+      ASSERT_EQ(w.writeASCII(base + "_a.pcd", b, origin, orient, 10), 0);
+      ASSERT_EQ(w.writeBinary(base + "_b.pcd", b, origin, orient), 0);
+      ASSERT_EQ(w.writeBinaryCompressed(base + "_c.pcd", b, origin, orient), 0);
+      for (const char* e : {"_a.pcd", "_b.pcd", "_c.pcd"}) {
+        expectSameBlobAsPcl(base + e);
+        EXPECT_EQ(readPcdBlob(base + e).is_dense, !nan);
+      }
+      // binary and compressed hold the written bytes exactly
+      EXPECT_TRUE(readPcdBlob(base + "_b.pcd").data == b.data);
+      EXPECT_TRUE(readPcdBlob(base + "_c.pcd").data == b.data);
+    }
+}
+
+TEST(Pcd, LzfBlockDecodesByTheFormatAndRejectsBadReferences) {
+  TempDir dir;
+  const std::string f = dir.path() + "/lzf.pcd";
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z v\nSIZE 4 4 4 1\nTYPE F F F U\nCOUNT 1 1 1 9\nWIDTH 1\n"
+      "HEIGHT 1\nPOINTS 1\nDATA binary_compressed\n";
+  auto block = [](const std::string& lzf, std::uint32_t raw) {
+    std::uint32_t sz[2] = {static_cast<std::uint32_t>(lzf.size()), raw};
+    return std::string(reinterpret_cast<const char*>(sz), 8) + lzf;
+  };
+  // 12 literal bytes (x, y, z = 0), then literal "abc" and a back reference of length 6 at
+  // distance 3: "abcabcabc". Literal run: control byte n - 1; reference: ((len - 2) << 5) |
+  // ((dist - 1) >> 8), then (dist - 1) & 255.
+  std::string lzf = std::string(1, '\x0b') + std::string(12, '\0') +
+                    "\x02"
+                    "abc" +
+                    "\x80\x02";
+  writeTextAtomic(f, head + block(lzf, 21));
+  const auto b = readPcdBlob(f);
+  ASSERT_EQ(b.data.size(), 21u);
+  EXPECT_EQ(std::string(b.data.begin() + 12, b.data.end()), "abcabcabc");
+  // A reference reaching before the start of the output, a run past the end of the block,
+  // and a block that unpacks to fewer bytes than announced: each an IoError naming the file.
+  const std::vector<std::string> bad = {std::string(1, '\x0b') + std::string(12, '\0') +
+                                            "\x02"
+                                            "abc" +
+                                            "\x80\x20",
+                                        std::string(1, '\x0b') + std::string(12, '\0') +
+                                            "\x1f"
+                                            "abc",
+                                        std::string(1, '\x0b') + std::string(12, '\0') +
+                                            "\x02"
+                                            "abc" +
+                                            "\x20\x02"};
+  for (const auto& x : bad) {
+    writeTextAtomic(f, head + block(x, 21));
+    expectIoError(f, "corrupt");
+  }
+}
+
+TEST(Pcd, AsciiValuesOutsideTheirTypeAreRejected) {
+  TempDir dir;
+  const std::string f = dir.path() + "/v.pcd";
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z v\nSIZE 4 4 4 1\nTYPE F F F U\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
+      "DATA ascii\n";
+  writeTextAtomic(f, head + "1 2 3 255\n");
+  EXPECT_EQ(readPcdBlob(f).data[12], 255);
+  for (const char* v : {"256", "-1", "1.5", "abc", "0x10"}) {
+    writeTextAtomic(f, head + "1 2 3 " + v + "\n");
+    expectIoError(f, "field 'v'");
+  }
+  writeTextAtomic(f, head + "1 2 3\n");
+  expectIoError(f, "has 3 values");
+  writeTextAtomic(f, head + "1e39 2 3 4\n");
+  expectIoError(f, "field 'x'");
+  writeTextAtomic(f, head + "nan 2 3 4\n");
+  EXPECT_FALSE(readPcdBlob(f).is_dense);
 }

@@ -1,10 +1,12 @@
 #pragma once
 //! \file pcd.hpp
 //! PCD point clouds (PCL's format, v0.5–0.7, ascii / binary / binary_compressed), including the
-//! labelled mOSD clouds (`label x y z rgba`). Files are read with PCL's PCDReader, but only
-//! after mop has validated the header and checked that the file holds all the data the header
-//! announces: a truncated or corrupt file is an IoError naming the file, never a crash or a
-//! silently short cloud.
+//! labelled mOSD clouds (`label x y z rgba`). mop validates the header, checks that the file
+//! holds all the data the header announces and decodes the body itself (PCL's PCDReader is
+//! the peer its tests compare with): a truncated or corrupt file is an IoError naming the
+//! file, never a crash or a silently short cloud.
+
+#include <pcl/PCLPointCloud2.h>
 
 #include <cstdint>
 #include <map>
@@ -42,6 +44,13 @@ struct PcdHeader {
 PcdHeader readPcdHeader(const std::string& path);
 
 //! A cloud with per-point labels (empty when the file has no `label` field).
+//! The whole file decoded by mop (ascii, binary, binary_compressed) into PCL's generic cloud:
+//! one field per header field at consecutive offsets, as PCL's PCDReader gives it. Throws
+//! IoError naming the file on anything the header does not announce exactly. The second form
+//! also returns the validated header.
+pcl::PCLPointCloud2 readPcdBlob(const std::string& path);
+pcl::PCLPointCloud2 readPcdBlob(const std::string& path, PcdHeader& header);
+
 struct LabelledCloud {
   CloudXYZRGBA::Ptr cloud;  //!< organized when the file is (NaN = invalid point)
   std::vector<std::uint32_t>
