@@ -31,6 +31,9 @@ function(mop_add_test name)
     MOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MOP_CLI_PATH="$<TARGET_FILE:mop>")
   mop_strict_warnings(test_${name})
+  if(MOP_SANITIZE STREQUAL "thread")
+    target_sources(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/tsan_suppressions.cpp)
+  endif()
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp")
 endfunction()

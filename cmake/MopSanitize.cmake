@@ -23,3 +23,30 @@ if(_mop_san_flags)
   add_compile_options(${_mop_san_flags} -fno-omit-frame-pointer -g)
   add_link_options(${_mop_san_flags})
 endif()
+# For the tests that reach mop from outside: a consumer project linking the installed libraries
+# needs the same runtime (MOP_SANITIZER_LINK_FLAGS), and Python, itself not sanitised, must load
+# the runtime first to import the sanitised module (MOP_SANITIZER_PRELOAD for LD_PRELOAD; leak
+# checking off there, as the interpreter keeps its objects to the end).
+string(REPLACE ";" " " MOP_SANITIZER_LINK_FLAGS "${_mop_san_flags}")
+set(MOP_SANITIZER_PRELOAD "")
+if(_mop_san_flags AND NOT MOP_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  if(MOP_SANITIZE STREQUAL "thread")
+    set(_mop_rt libtsan.so)
+  else()
+    set(_mop_rt libasan.so)
+  endif()
+  # GCC links its runtimes as shared libraries, so the module needs them preloaded (clang's
+  # static runtimes would need -shared-libasan: not supported here).
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${_mop_rt}
+                  OUTPUT_VARIABLE _mop_rt_path OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(MOP_SANITIZER_PRELOAD "LD_PRELOAD=${_mop_rt_path};ASAN_OPTIONS=detect_leaks=0")
+endif()
+
+# GCC 12 with -fsanitize=address reports -Wmaybe-uninitialized inside libstdc++'s <regex>
+# (std::function in _State, a false positive; -Werror makes it fatal). The files that use
+# <regex> call this on themselves; the flags of every other file stay as in the normal build.
+function(mop_sanitizer_regex_workaround)
+  if(_mop_san_flags AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  endif()
+endfunction()

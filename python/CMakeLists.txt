@@ -49,7 +49,7 @@ if(MOP_BUILD_TESTS)
     add_test(NAME python.pytest
       COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python.pytest PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MOP_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;MOP_CLI=$<TARGET_FILE:mop>;MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp"
+      ENVIRONMENT "${MOP_SANITIZER_PRELOAD};PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MOP_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;MOP_CLI=$<TARGET_FILE:mop>;MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp"
       TIMEOUT 900)
     # The example of docs/python.md, small: trains on simulated scenes, labels real clouds.
     add_test(NAME python.example
@@ -57,7 +57,7 @@ if(MOP_BUILD_TESTS)
               --data ${PROJECT_SOURCE_DIR}/../shared/data --out ${PROJECT_BINARY_DIR}/test_tmp/py-example
               --scenes 3)
     set_tests_properties(python.example PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
+      ENVIRONMENT "${MOP_SANITIZER_PRELOAD};PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
       PASS_REGULAR_EXPRESSION "real candidates labelled right: [0-9]+ of [0-9]+"
       SKIP_RETURN_CODE 77 TIMEOUT 600)
   else()

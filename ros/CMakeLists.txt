@@ -48,7 +48,7 @@ if(MOP_BUILD_TESTS AND TARGET mop_python)
         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${_node}_node.py)
       set_tests_properties(ros.${_node} PROPERTIES
-        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOP_ROS_BIN=${CMAKE_CURRENT_BINARY_DIR};MOP_CLI=$<TARGET_FILE:mop>;MOP_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp"
+        ENVIRONMENT "${MOP_SANITIZER_PRELOAD};PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOP_ROS_BIN=${CMAKE_CURRENT_BINARY_DIR};MOP_CLI=$<TARGET_FILE:mop>;MOP_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp"
         TIMEOUT 900 RUN_SERIAL TRUE)
     endforeach()
   else()

@@ -91,7 +91,8 @@ PcdHeader readPcdHeader(const std::string& path) {
       throw IoError(path, "bad PCD header: '" + key + "' appears twice");
     const std::vector<std::string> rest(w.begin() + 1, w.end());
     auto one = [&](std::size_t& v) {
-      if (rest.size() != 1 || !parseUnsigned(rest[0], v))
+      if (rest.size() != 1 || !parseUnsigned(rest[0], v) ||
+          v > std::numeric_limits<std::uint32_t>::max())
         throw IoError(path, "bad " + key + " line in header: '" + line + "'");
     };
     if (key == "VERSION") {
@@ -169,7 +170,18 @@ PcdHeader readPcdHeader(const std::string& path) {
 
   // The body must hold everything the header announces.
   const std::size_t body = file_size - h.data_offset;
+  if (h.pointStep() > 0 && h.points > std::numeric_limits<std::size_t>::max() / 2 / h.pointStep())
+    throw IoError(path, "header announces " + std::to_string(h.points) + " points, too many");
   const std::size_t expect = h.points * h.pointStep();
+  if (h.data == "ascii") {
+    // Every point is a line of at least one character per value, blank-separated.
+    std::size_t elems = 0;
+    for (const auto& f : h.fields) elems += static_cast<std::size_t>(f.count);
+    if (h.points > 0 && body + 1 < h.points * 2 * elems)
+      throw IoError(path, "truncated: ASCII data holds " + std::to_string(body) +
+                              " bytes, too few for the " + std::to_string(h.points) +
+                              " points the header announces");
+  }
   if (h.data == "binary") {
     if (body < expect)
       throw IoError(path, "truncated: binary data holds " + std::to_string(body) +
@@ -189,6 +201,12 @@ PcdHeader readPcdHeader(const std::string& path) {
         throw IoError(path, "truncated: compressed block has " + std::to_string(body - 8) + " of " +
                                 std::to_string(sz[0]) + " bytes");
       if (sz[0] == 0) throw IoError(path, "corrupt: empty compressed block");
+      // LZF's densest code is 3 bytes for 264 (a long back reference): no block unpacks to
+      // more than 88 times its size, so a larger claim is corrupt (and is not allocated).
+      if (sz[1] > 88ull * sz[0] + 32)
+        throw IoError(path, "corrupt: a compressed block of " + std::to_string(sz[0]) +
+                                " bytes cannot unpack to the " + std::to_string(sz[1]) +
+                                " bytes the header announces");
     }
   }
   return h;

@@ -7,3 +7,4 @@ mop_add_module(scene
   PUBLIC_DEPENDS mop::core mop::io opencv_core
   PRIVATE_DEPENDS opencv_imgproc opencv_imgcodecs pcl_sample_consensus pcl_filters pcl_search
                   pcl_kdtree pcl_segmentation)
+mop_sanitizer_regex_workaround(segmentation_eval.cpp evaluate_segmentation.cpp)

@@ -13,3 +13,4 @@ target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_cli mop mop-full)
 # front_test.cpp compares the front with mop-full.
 target_compile_definitions(test_cli PRIVATE MOP_CLI_FULL_PATH="$<TARGET_FILE:mop-full>")
+mop_sanitizer_regex_workaround(front_test.cpp)

@@ -15,5 +15,6 @@ add_test(NAME install.find_package
     -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${_prefix} -DWORK=${_build}
     -DEXAMPLES_SRC=${PROJECT_SOURCE_DIR}/examples
     -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DTARGETS=${_targets}
+    "-DLINK_FLAGS=${MOP_SANITIZER_LINK_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install.find_package PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -379,10 +379,29 @@ TEST(Pcd, AsciiValuesOutsideTheirTypeAreRejected) {
     writeTextAtomic(f, head + "1 2 3 " + v + "\n");
     expectIoError(f, "field 'v'");
   }
-  writeTextAtomic(f, head + "1 2 3\n");
+  writeTextAtomic(f, head + "1 2 3         \n");
   expectIoError(f, "has 3 values");
   writeTextAtomic(f, head + "1e39 2 3 4\n");
   expectIoError(f, "field 'x'");
   writeTextAtomic(f, head + "nan 2 3 4\n");
   EXPECT_FALSE(readPcdBlob(f).is_dense);
+}
+
+TEST(Pcd, SizesThatCannotBeRealAreRejectedBeforeAllocating) {
+  TempDir dir;
+  const std::string f = dir.path() + "/big.pcd";
+  const std::string fields = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  // HEIGHT beyond 32 bits (found by fuzz_pcd: it wrapped and announced 8.6e9 points).
+  writeTextAtomic(f, fields + "WIDTH 2\nHEIGHT 42949672952\nDATA ascii\n0 0 1\n0 1 1\n");
+  expectIoError(f, "bad HEIGHT line");
+  // ASCII: a million points cannot fit in a few bytes.
+  writeTextAtomic(f, fields + "WIDTH 1000000\nHEIGHT 1\nDATA ascii\n0 0 1\n");
+  expectIoError(f, "too few for the 1000000 points");
+  // binary_compressed: a 5-byte block cannot unpack to 12 MB (LZF expands at most 88 times).
+  std::uint32_t sz[2] = {5, 12000000};
+  writeTextAtomic(f, fields + "WIDTH 1000000\nHEIGHT 1\nDATA binary_compressed\n" +
+                         std::string(reinterpret_cast<const char*>(sz), 8) +
+                         "\x04"
+                         "abcde");
+  expectIoError(f, "cannot unpack");
 }
