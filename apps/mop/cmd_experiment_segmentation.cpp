@@ -3,27 +3,17 @@
 // The table-top half (mOSD) is `mop eval-seg` (mop::scene).
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <numeric>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "cli.hpp"
-#include "mop/active/sim_environment.hpp"
+#include "mop/active/segmentation_source.hpp"
 #include "mop/core/check.hpp"
-#include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/core/rng.hpp"
-#include "mop/segment/inhand_segmenter.hpp"
-#include "mop/segment/synthetic_scene.hpp"
-#include "mop/sim/inhand_geometry.hpp"
-#include "mop/sim/inhand_presets.hpp"
-#include "mop/sim/inhand_rig.hpp"
+#include "mop/scene/candidate_view.hpp"
+#include "mop/segment/inhand_experiment.hpp"
 
 namespace fs = std::filesystem;
 
@@ -68,253 +58,14 @@ struct SegArgs {
   double disparity_bonus = -1, far_penalty = -1, depth_margin = -1;
 };
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-struct Sample {
-  std::string group;
-  cv::Mat left, right, truth;
-  PinholeCamera camera;
-  double baseline = 0;
-  segment::ObjectBox box;
-  std::string object;                 // sim: the held object
-  cv::Mat self_mask;                  // sim --self-model: predicted robot body
-  cv::Mat robot_truth;                // sim: rendered robot body (for the IoU without it)
-  std::array<double, 2> viewpoint{};  // sim: true (θ, φ) [deg]
-};
-
-struct Scores {
-  std::vector<double> iou, ms;
-  std::vector<double> iou_no_robot;  // sim: IoU with the robot's own pixels left out of both masks
-  int failed = 0;
-};
-
-Json summarize(const Scores& s) {
-  Json j;
-  const std::size_t n = s.iou.size();
-  j["views"] = n;
-  j["failed"] = s.failed;
-  if (n == 0) return j;
-  std::vector<double> sorted = s.iou;
-  std::sort(sorted.begin(), sorted.end());
-  j["mean_iou"] = std::accumulate(s.iou.begin(), s.iou.end(), 0.0) / double(n);
-  j["median_iou"] = sorted[n / 2];
-  j["min_iou"] = sorted.front();
-  j["fraction_iou_ge_0_9"] =
-      double(std::count_if(s.iou.begin(), s.iou.end(), [](double v) { return v >= 0.9; })) /
-      double(n);
-  j["mean_ms"] = std::accumulate(s.ms.begin(), s.ms.end(), 0.0) / double(n);
-  if (!s.iou_no_robot.empty())
-    j["mean_iou_ignoring_robot"] =
-        std::accumulate(s.iou_no_robot.begin(), s.iou_no_robot.end(), 0.0) /
-        double(s.iou_no_robot.size());
-  return j;
-}
-
-// Procedural scenes (mop::segment::makeSyntheticInHandScene) in three groups: the default
-// scene (grey hand below the object, 1 cm forward-kinematics error), no hand, 2.5 cm error.
-std::vector<std::pair<std::string, segment::SyntheticInHandOptions>> syntheticGroups() {
-  segment::SyntheticInHandOptions base;
-  segment::SyntheticInHandOptions nohand = base;
-  nohand.hand = false;
-  segment::SyntheticInHandOptions err = base;
-  err.expected_offset_error = 0.025;
-  return {
-      {"synthetic-hand", base}, {"synthetic-nohand", nohand}, {"synthetic-fk-error-2.5cm", err}};
-}
-
-Sample syntheticSample(const std::string& group, const segment::SyntheticInHandOptions& o,
-                       std::uint64_t seed, double box_size) {
-  const segment::SyntheticInHandScene s = segment::makeSyntheticInHandScene(seed, o);
-  Sample x;
-  x.group = group;
-  x.left = s.left;
-  x.right = s.right;
-  x.truth = s.mask;
-  x.camera = s.camera;
-  x.baseline = s.baseline;
-  x.box.T_object_in_camera = s.T_expected_in_camera;
-  x.box.size = Eigen::Vector3d::Constant(box_size);
-  return x;
-}
-
-// The rendered in-hand rig (mop::sim::InHandRig): for each preset, its objects in turn in the
-// robot's hand, at viewpoints drawn area-uniformly from the band the dissertation's robot
-// reached (θ 0–90°, φ 160–270°, sec. 3.6) and turned into joints by the viewpoint table
-// (Eq. 13-14). The expected-object box comes from forward kinematics of the *reported* joints
-// (encoder noise), as on the robot; the ground truth is the rig's visible-object mask.
-class SimSampler {
- public:
-  SimSampler(const SegArgs& a, bool stereo) : a_(a) {
-    sim::InHandRigOptions ro;
-    ro.encoder_noise_deg = a.encoder_noise_deg;
-    ro.render_second_eye = stereo;
-    ro.validate();
-    rig_ = std::make_unique<sim::InHandRig>(ro);  // UnavailableError without EGL
-  }
-
-  static std::vector<std::string> groups(const std::string& sets) {
-    if (sets.empty()) return sim::inHandPresetNames();
-    const std::vector<std::string> out = splitList(sets);
-    for (const auto& n : out)
-      if (!sim::isInHandPreset(n)) sim::inHandPresetJson(n);  // throws, listing the names
-    requireField(!out.empty(), "--sets", sets, "names no in-hand preset");
-    return out;
-  }
-
-  //! Views of one preset: object `v % objects` at the v-th viewpoint.
-  void beginGroup(const std::string& preset, std::uint64_t seed) {
-    preset_ = preset;
-    set_ = sim::loadInHandPreset(preset);
-    seed_ = seed;
-    current_ = static_cast<std::size_t>(-1);
-    Rng rng(deriveSeed(seed, 0x5e9));
-    targets_.clear();
-    const double c0 = std::cos(90.0 * kDeg), c1 = std::cos(0.0 * kDeg);
-    for (int i = 0; i < a_.views; ++i)
-      targets_.push_back({std::acos(rng.uniform(c0, c1)) / kDeg, rng.uniform(160.0, 270.0)});
-    box_edge_ = a_.box_size > 0 ? a_.box_size : active::expectedBoxEdge(set_);  // unless --box-size
-    tables_.clear();
-    tables_.resize(set_.objects.size());
-  }
-
-  int replacedViews() const { return replaced_; }
-
-  Sample sample(int v) {
-    const std::size_t oi = static_cast<std::size_t>(v) % set_.objects.size();
-    if (oi != current_) {
-      rig_->setObject(set_.objects[oi].model);
-      current_ = oi;
-    }
-    if (!tables_[oi]) {  // one table per object: its palm offset depends on the object
-      sim::ViewpointTableOptions to;
-      to.samples = a_.table_samples;
-      to.seed = deriveSeed(seed_, 0x7ab);
-      tables_[oi] = std::make_unique<sim::ViewpointJointTable>(rig_->geometry(), to);
-    }
-    const sim::ViewpointJointTable& table = *tables_[oi];
-    // A configuration can put the hand behind the table top or the palm between eye and object;
-    // such views (fewer than kMinVisible object pixels) are replaced by a fresh viewpoint.
-    constexpr int kMinVisible = 200;
-    sim::Viewpoint target = targets_[static_cast<std::size_t>(v)];
-    sim::InHandView view;
-    for (int attempt = 0;; ++attempt) {
-      const sim::JointSolution sol = table.solve(target);
-      view = rig_->render(sol.q, deriveSeed(seed_, 1000 + v + 100000 * attempt));
-      if (static_cast<int>(view.object_pixels) >= kMinVisible) break;
-      ++replaced_;
-      if (attempt == 50)
-        throw DataError("in-hand rig: object '" + set_.objects[oi].name +
-                        "' not visible in 50 viewpoints");
-      const double c0 = std::cos(90.0 * kDeg);
-      target = {std::acos(retry_rng_.uniform(c0, 1.0)) / kDeg, retry_rng_.uniform(160.0, 270.0)};
-    }
-    // Encoder noise may push a reading just past a limit; the robot's FK would still use it.
-    const sim::InHandState believed =
-        rig_->geometry().evaluate(rig_->geometry().arm().clampToLimits(view.q_reported));
-    Sample x;
-    x.group = "sim-" + preset_;
-    x.left = view.color;
-    x.right = view.second_color;
-    x.truth = view.mask;
-    x.camera = view.state.main_camera;
-    x.baseline = rig_->geometry().options().baseline_m;
-    // N's origin is the object centre (InHandRig::setObject), its axes the hand's.
-    x.box.T_object_in_camera =
-        view.state.main_camera.T_camera_in_world().inverse() * believed.T_N_in_root;
-    x.box.size = Eigen::Vector3d::Constant(box_edge_);
-    x.object = set_.objects[oi].name;
-    if (a_.self_model)
-      x.self_mask = rig_->selfMask(rig_->geometry().arm().clampToLimits(view.q_reported));
-    x.robot_truth = view.robot_mask;
-    x.viewpoint = {view.state.viewpoint.theta_deg, view.state.viewpoint.phi_deg};
-    return x;
-  }
-
- private:
-  const SegArgs& a_;
-  std::unique_ptr<sim::InHandRig> rig_;
-  std::vector<std::unique_ptr<sim::ViewpointJointTable>> tables_;
-  sim::ObjectSet set_;
-  std::string preset_;
-  std::uint64_t seed_ = 0;
-  double box_edge_ = 0;
-  int replaced_ = 0;
-  Rng retry_rng_{0x4e7};
-  std::size_t current_ = static_cast<std::size_t>(-1);
-  std::vector<sim::Viewpoint> targets_;
-};
-
-// Fig. 26-style example: image with both boxes, ground truth and mask outlines.
-cv::Mat exampleTile(const Sample& x, const segment::InHandSegmentation& r) {
-  cv::Mat vis = x.left.clone();
-  cv::rectangle(vis, r.outer, cv::Scalar(0, 255, 0));
-  cv::rectangle(vis, r.inner, cv::Scalar(0, 0, 255));
-  std::vector<std::vector<cv::Point>> c;
-  cv::findContours(x.truth.clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  cv::drawContours(vis, c, -1, cv::Scalar(255, 255, 0), 1);
-  c.clear();
-  cv::findContours(r.mask.clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  cv::drawContours(vis, c, -1, cv::Scalar(255, 0, 255), 1);
-  cv::Mat cut = cv::Mat::zeros(x.left.size(), x.left.type());
-  x.left.copyTo(cut, r.mask);
-  cv::Mat tile;
-  cv::hconcat(vis, cut, tile);
-  return tile;
-}
-
-// Diagnostic tile of one view: the example tile, then log P_obj − log P_bg before the
-// disparity cue (grey, 128 = 0, ±8 nats full scale), the disparity over the outer box, and the
-// predicted self mask (blue) with the true robot pixels (red).
-cv::Mat diagnosticTile(const Sample& x, const segment::InHandSegmentation& r, double iou) {
-  cv::Mat tile = exampleTile(x, r);
-  cv::Mat ratio(x.left.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-  cv::Mat disp(x.left.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-  if (!r.object_log_likelihood.empty() && r.outer.area() > 0) {
-    cv::Mat q = r.object_log_likelihood - r.background_log_likelihood, q8, up;
-    q.convertTo(q8, CV_8U, 16.0, 128.0);
-    cv::resize(q8, up, r.outer.size(), 0, 0, cv::INTER_NEAREST);
-    cv::cvtColor(up, ratio(r.outer), cv::COLOR_GRAY2BGR);
-  }
-  if (!r.disparity.empty()) {
-    cv::Mat d = r.disparity.clone(), d8;
-    cv::patchNaNs(d, 0.0);
-    double mx = 1;
-    cv::minMaxLoc(d, nullptr, &mx);
-    d.convertTo(d8, CV_8U, 255.0 / std::max(1.0, mx));
-    cv::cvtColor(d8, disp(r.outer), cv::COLOR_GRAY2BGR);
-  }
-  cv::Mat self(x.left.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-  if (!x.self_mask.empty()) self.setTo(cv::Scalar(255, 0, 0), x.self_mask);
-  if (!x.robot_truth.empty()) {
-    std::vector<cv::Mat> ch;
-    cv::split(self, ch);
-    ch[2].setTo(255, x.robot_truth);
-    cv::merge(ch, self);
-  }
-  cv::Mat out;
-  cv::hconcat(std::vector<cv::Mat>{tile, ratio, disp, self}, out);
-  cv::putText(out, x.group + " " + x.object + " IoU " + std::to_string(iou).substr(0, 5),
-              cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 255, 255), 1);
-  return out;
-}
-
-void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
-  requireField(a.views >= 1, "--views", a.views, "must be >= 1");
-  requireField(a.box_size == 0 || (a.box_size > 0 && a.box_size < 2), "--box-size", a.box_size,
-               "must be 0 (default) or in (0, 2) [m]");
-  requireField(a.encoder_noise_deg >= 0 && a.encoder_noise_deg <= 10, "--encoder-noise",
-               a.encoder_noise_deg, "must be in [0, 10] [deg]");
-  requireField(a.table_samples >= 100, "--table-samples", a.table_samples, "must be >= 100");
-  const int views = a.quick ? std::min(a.views, 12) : a.views;
-  SegArgs args = a;
-  args.views = views;
-
+// The segmenter's options from the flags: --extended picks the base, the other flags only
+// switch options on (they add to --extended's set, never remove from it).
+segment::InHandSegmenterOptions segmenterOptions(const SegArgs& a) {
   segment::InHandSegmenterOptions opt =
       a.extended ? segment::extendedOptions() : segment::InHandSegmenterOptions{};
   opt.use_disparity = !a.mono;
   opt.seed = a.seed;
   if (a.inner_scale > 0) opt.inner_box_scale = a.inner_scale;
-  // Flags only switch options on (they add to --extended's set, never remove from it).
   if (a.iterations > 0) opt.reestimate_iterations = a.iterations;
   if (a.object_prior != 0) opt.object_log_prior = a.object_prior;
   if (a.edge_prior != 0) opt.edge_log_prior = a.edge_prior;
@@ -332,159 +83,59 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   if (a.disparity_bonus >= 0) opt.disparity_bonus = a.disparity_bonus;
   if (a.far_penalty >= 0) opt.far_penalty = a.far_penalty;
   if (a.depth_margin >= 0) opt.depth_margin = a.depth_margin;
-  opt.keep_maps = a.worst > 0;  // maps for the diagnostic tiles; the masks do not change
-  opt.validate();
-  const segment::InHandSegmenter seg(opt);
+  return opt;
+}
+
+// --source sim: the rendered rig (mop::active), else the procedural scenes (mop::segment).
+std::unique_ptr<segment::InHandSampleSource> sampleSource(const SegArgs& a) {
+  if (a.source != "sim") return std::make_unique<segment::SyntheticInHandSource>(a.box_size);
+  active::RigInHandSourceOptions o;
+  o.sets = splitList(a.sets);
+  requireField(a.sets.empty() || !o.sets.empty(), "--sets", a.sets, "names no in-hand preset");
+  o.box_size_m = a.box_size;
+  o.encoder_noise_deg = a.encoder_noise_deg;
+  o.table_samples = a.table_samples;
+  o.stereo = !a.mono;
+  o.self_model = a.self_model;
+  return std::make_unique<active::RigInHandSource>(o);
+}
+
+void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
+  requireField(a.views >= 1, "--views", a.views, "must be >= 1");
+  requireField(a.box_size == 0 || (a.box_size > 0 && a.box_size < 2), "--box-size", a.box_size,
+               "must be 0 (default) or in (0, 2) [m]");
+  requireField(a.encoder_noise_deg >= 0 && a.encoder_noise_deg <= 10, "--encoder-noise",
+               a.encoder_noise_deg, "must be in [0, 10] [deg]");
+  requireField(a.table_samples >= 100, "--table-samples", a.table_samples, "must be >= 100");
   requireField(a.worst >= 0 && a.worst <= 100, "--worst", a.worst, "must be in [0, 100]");
-  std::vector<std::pair<double, cv::Mat>> worst;  // (IoU, diagnostic tile), the lowest IoUs
-  const bool sim_source = a.source == "sim";
-  std::vector<std::string> group_names;
-  std::vector<std::pair<std::string, segment::SyntheticInHandOptions>> synthetic;
-  std::unique_ptr<SimSampler> sampler;
-  if (sim_source) {
-    group_names = SimSampler::groups(a.sets);
-    sampler = std::make_unique<SimSampler>(args, !a.mono);
-  } else {
-    synthetic = syntheticGroups();
-    for (const auto& gr : synthetic) group_names.push_back(gr.first);
-  }
+  segment::InHandExperimentOptions o;
+  o.views = a.quick ? std::min(a.views, 12) : a.views;
+  o.seed = a.seed;
+  o.segmenter = segmenterOptions(a);
+  o.extended = a.extended;
+  o.examples = a.examples;
+  o.worst = a.worst;
+  o.validate();
+  const std::unique_ptr<segment::InHandSampleSource> source = sampleSource(a);
   fs::create_directories(a.out);
+  const segment::InHandExperimentResult r = segment::runInHandExperiment(o, *source, g.progress());
 
-  std::map<std::string, Scores> by_group;
-  Scores all;
-  std::vector<cv::Mat> tiles;
-  Json per_view = Json::array();
-  std::map<std::string, double> box_edges;
-  Progress progress("segmentation (in-hand, " + a.source + ")", group_names.size() * views,
-                    g.progress());
-  for (std::size_t gi = 0; gi < group_names.size(); ++gi) {
-    if (sim_source) sampler->beginGroup(group_names[gi], deriveSeed(a.seed, gi));
-    for (int v = 0; v < views; ++v) {
-      const Sample x = sim_source ? sampler->sample(v)
-                                  : syntheticSample(synthetic[gi].first, synthetic[gi].second,
-                                                    deriveSeed(a.seed, gi * 100000 + v),
-                                                    a.box_size > 0 ? a.box_size : 0.19);
-      segment::StereoInput st;
-      if (!a.mono) st = segment::StereoInput{x.right, {}, x.baseline};
-      const segment::InHandSegmentation r = seg.segment(x.left, x.camera, x.box, st, x.self_mask);
-      Scores& gs = by_group[x.group];
-      box_edges[x.group] = x.box.size.x();
-      if (!r.ok) {
-        ++gs.failed;
-        ++all.failed;
-      }
-      const double iou = segment::maskIoU(r.mask, x.truth);
-      gs.iou.push_back(iou);
-      if (!x.robot_truth.empty()) {
-        const cv::Mat keep = x.robot_truth == 0;
-        const double iou_nr = segment::maskIoU(r.mask & keep, x.truth & keep);
-        gs.iou_no_robot.push_back(iou_nr);
-        all.iou_no_robot.push_back(iou_nr);
-      }
-      gs.ms.push_back(r.timing.total_ms);
-      all.iou.push_back(iou);
-      all.ms.push_back(r.timing.total_ms);
-      if (sim_source)
-        per_view.push_back({{"group", x.group},
-                            {"object", x.object},
-                            {"theta_deg", x.viewpoint[0]},
-                            {"phi_deg", x.viewpoint[1]},
-                            {"iou", iou},
-                            {"ok", r.ok},
-                            {"message", r.message},
-                            {"truth_pixels", cv::countNonZero(x.truth)},
-                            {"ms", r.timing.total_ms}});
-      if (v < a.examples / int(group_names.size()) + 1 && int(tiles.size()) < a.examples)
-        tiles.push_back(exampleTile(x, r));
-      if (a.worst > 0) {
-        auto top = std::max_element(worst.begin(), worst.end(),
-                                    [](const auto& p, const auto& q) { return p.first < q.first; });
-        if (int(worst.size()) < a.worst)
-          worst.emplace_back(iou, diagnosticTile(x, r, iou));
-        else if (iou < top->first)
-          *top = {iou, diagnosticTile(x, r, iou)};
-      }
-      progress.advance();
-    }
-  }
-  progress.finish();
-
-  Json j;
-  j["experiment"] = "segmentation";
-  Json inhand = summarize(all);
-  inhand["source"] = a.source;
-  inhand["stereo"] = !a.mono;
-  inhand["box_size_m"] = box_edges;
-  inhand["seed"] = a.seed;
-  inhand["image_size"] = {320, 240};
-  // The segmenter's options that differ between the dissertation's pipeline and the extensions.
-  inhand["segmenter"] = {
-      {"extended", a.extended},
-      {"inner_box_scale", opt.inner_box_scale},
-      {"reestimate_iterations", opt.reestimate_iterations},
-      {"object_model_near_only", opt.object_model_near_only},
-      {"inner_depth_margin_m", opt.inner_depth_margin},
-      {"self_color_model", opt.self_color_model},
-      {"component_by_evidence", opt.component_by_evidence},
-      {"background_from_far", opt.background_from_far},
-      {"max_cut_nodes", opt.max_cut_nodes},
-      {"max_training_samples", opt.max_training_samples},
-      {"object_log_prior", opt.object_log_prior},
-      {"edge_log_prior", opt.edge_log_prior},
-      {"background_outlier_log_density", opt.background_outlier_log_density},
-      {"disparity_scale", opt.disparity_scale},
-      {"matcher", opt.matcher == segment::StereoMatcher::kSemiGlobal ? "sgbm" : "bm"}};
-  if (sim_source) {
-    inhand["encoder_noise_deg"] = a.encoder_noise_deg;
-    inhand["self_model"] = a.self_model;
-    inhand["views_replaced_object_hidden"] = sampler->replacedViews();
-    inhand["viewpoint_band_deg"] = {{"theta", {0, 90}}, {"phi", {160, 270}}};
-    inhand["note"] =
-        "sim: the rendered in-hand rig (mop::sim::InHandRig: table, wall, robot arm and hand), "
-        "box from forward kinematics of the noisy reported joints; mean_ms is wall-clock per "
-        "image in this run (speed: bench_segment)";
-    inhand["views_detail"] = per_view;
-  } else {
-    inhand["note"] =
-        "synthetic: procedural ray-cast scenes (mop::segment::makeSyntheticInHandScene); "
-        "mean_ms is wall-clock per image in this run (speed: bench_segment)";
-  }
-  for (const auto& [name, s] : by_group) inhand["groups"][name] = summarize(s);
-  j["inhand"] = inhand;
+  const Json j = r.toJson();
   writeJsonFile((fs::path(a.out) / "segmentation_inhand.json").string(), j);
-  if (!tiles.empty()) {
-    cv::Mat mosaic;
-    cv::vconcat(tiles, mosaic);
-    const std::string png = (fs::path(a.out) / "segmentation_inhand_examples.png").string();
-    std::vector<uchar> bytes;
-    if (!cv::imencode(".png", mosaic, bytes)) throw IoError(png, "could not encode PNG");
-    writeTextAtomic(png, std::string(bytes.begin(), bytes.end()));
-  }
-  if (!worst.empty()) {
-    std::sort(worst.begin(), worst.end(),
-              [](const auto& p, const auto& q) { return p.first < q.first; });
-    constexpr std::size_t kPerPage = 5;  // views per PNG (pages stay viewable)
-    for (std::size_t page = 0; page * kPerPage < worst.size(); ++page) {
-      std::vector<cv::Mat> rows;
-      for (std::size_t i = page * kPerPage; i < std::min(worst.size(), (page + 1) * kPerPage); ++i)
-        rows.push_back(worst[i].second);
-      cv::Mat mosaic;
-      cv::vconcat(rows, mosaic);
-      char name[64];
-      std::snprintf(name, sizeof name, "segmentation_inhand_worst_%02zu.png", page);
-      const std::string png = (fs::path(a.out) / name).string();
-      std::vector<uchar> bytes;
-      if (!cv::imencode(".png", mosaic, bytes)) throw IoError(png, "could not encode PNG");
-      writeTextAtomic(png, std::string(bytes.begin(), bytes.end()));
-    }
+  if (!r.examples.empty())
+    scene::writePngAtomic((fs::path(a.out) / "segmentation_inhand_examples.png").string(),
+                          r.examples);
+  for (std::size_t page = 0; page < r.worst_pages.size(); ++page) {
+    char name[64];
+    std::snprintf(name, sizeof name, "segmentation_inhand_worst_%02zu.png", page);
+    scene::writePngAtomic((fs::path(a.out) / name).string(), r.worst_pages[page]);
   }
   if (a.json) {
     printJson(j);
   } else {
-    std::cout << "in-hand segmentation (" << a.source << ", " << all.iou.size()
-              << " views): mean IoU " << inhand.value("mean_iou", 0.0) << ", median "
-              << inhand.value("median_iou", 0.0) << ", " << inhand.value("mean_ms", 0.0)
-              << " ms/image; results in " << a.out << "\n";
+    std::cout << "in-hand segmentation (" << a.source << ", " << r.all.views
+              << " views): mean IoU " << r.all.mean_iou << ", median " << r.all.median_iou
+              << ", " << r.all.mean_ms << " ms/image; results in " << a.out << "\n";
   }
 }
 

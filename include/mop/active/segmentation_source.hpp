@@ -1,0 +1,50 @@
+#pragma once
+//! \file segmentation_source.hpp
+//! The rendered iCub rig as a view source of the in-hand segmentation experiment
+//! (segment::runInHandExperiment, `mop experiment segmentation --source sim`).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mop/segment/inhand_experiment.hpp"
+
+namespace mop::active {
+
+struct RigInHandSourceOptions {
+  //! In-hand presets (sim::inHandPresetNames), one group each; empty = all of them.
+  std::vector<std::string> sets;
+  double box_size_m = 0;  //!< edge of the expected-object box; 0 = expectedBoxEdge of the set
+  double encoder_noise_deg = 0.5;  //!< noise of the joint readings the box is computed from
+  std::size_t table_samples = 20000;  //!< joint samples of each viewpoint table
+  bool stereo = true;                 //!< render the second eye
+  bool self_model = false;  //!< the samples carry the robot's predicted self mask
+  //! InvalidArgument naming the field (an unknown preset: the message lists the names).
+  void validate() const;
+};
+
+//! For each preset, its objects in turn in the robot's hand (view v holds object v mod N), at
+//! viewpoints drawn area-uniformly from the band the dissertation's robot reached (θ 0–90°,
+//! φ 160–270°, sec. 3.6) and turned into joints by a viewpoint table per object (Eq. 13-14). The
+//! expected-object box comes from forward kinematics of the *reported* joints (encoder noise),
+//! as on the robot; the truth is the rig's visible-object mask. A view with fewer than 200 object
+//! pixels (hand behind the table top, palm between eye and object) is replaced by a fresh
+//! viewpoint (DataError after 50 tries). Groups are named "sim-PRESET".
+class RigInHandSource : public segment::InHandSampleSource {
+ public:
+  //! Validates the options, then creates the renderer (UnavailableError without EGL).
+  explicit RigInHandSource(const RigInHandSourceOptions& options);
+  ~RigInHandSource() override;
+  std::string name() const override { return "sim"; }
+  std::vector<std::string> groups() const override;
+  void beginGroup(std::size_t group, std::uint64_t seed, int views) override;
+  segment::InHandSample sample(int v) override;
+  std::string note() const override;
+  std::optional<segment::RenderedSourceInfo> rendered() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mop::active
