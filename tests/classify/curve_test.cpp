@@ -8,16 +8,7 @@ using namespace mop;
 using namespace mop::classify;
 
 namespace {
-ProtocolOptions quickOptions() {
-  ProtocolOptions o;
-  o.bank.grid.log2c_step = o.bank.grid.log2g_step = 4;
-  o.bank.grid.fine = false;
-  o.bank.grid.folds = 3;
-  o.bank.oof_folds = 3;
-  o.fusion.candidates = {{4}};
-  o.fusion.mlp.max_iterations = 200;
-  return o;
-}
+ProtocolOptions quickOptions() { return test::quickProtocolOptions(); }
 }  // namespace
 
 TEST(LearningCurve, MoreTrainingObjectsHelpWhenObjectsVaryWithinAClass) {

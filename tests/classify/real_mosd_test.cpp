@@ -176,14 +176,7 @@ TEST(RunRealMosd, TrainedOnTheRealViewsItRecognisesThem) {
   RealMosdOptions o;
   o.dir = d.path();
   o.classes = {{"boxes", {"box-like"}}, {"cylinders", {"cylinder-like"}}};
-  ProtocolOptions po;
-  po.bank.grid.log2c_step = po.bank.grid.log2g_step = 4;
-  po.bank.grid.fine = false;
-  po.bank.grid.folds = 3;
-  po.bank.oof_folds = 3;
-  po.fusion.candidates = {{4}};
-  po.fusion.mlp.max_iterations = 200;
-  const RealMosdResult r = runRealMosd(table, o, po, nullptr, {true});
+  const RealMosdResult r = runRealMosd(table, o, test::quickProtocolOptions(), nullptr, {true});
 
   EXPECT_EQ(r.classes, (std::vector<std::string>{"boxes", "cylinders"}));
   EXPECT_EQ(r.mode, "2d+3d");  // a 2D descriptor is there

@@ -4,6 +4,7 @@
 // variation) and per-view noise, plus one bag-of-words column of local descriptors.
 
 #include "mop/classify/feature_table.hpp"
+#include "mop/classify/protocol.hpp"
 #include "mop/core/rng.hpp"
 
 namespace mop::test {
@@ -68,6 +69,18 @@ inline classify::FeatureTable syntheticTable(const SyntheticTableOptions& o) {
       }
     }
   return t;
+}
+
+// A coarse, fast protocol for the tests (coarse grid, 3 folds, one small MLP candidate).
+inline classify::ProtocolOptions quickProtocolOptions() {
+  classify::ProtocolOptions o;
+  o.bank.grid.log2c_step = o.bank.grid.log2g_step = 4;
+  o.bank.grid.fine = false;
+  o.bank.grid.folds = 3;
+  o.bank.oof_folds = 3;
+  o.fusion.candidates = {{4}};
+  o.fusion.mlp.max_iterations = 200;
+  return o;
 }
 
 }  // namespace mop::test
