@@ -187,8 +187,6 @@ TableTopOptions finalSceneOptions(const CLI::App* cmd, TableTopOptions o, const 
   return o;
 }
 
-Json vec3(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
-
 // ---------------------------------------------------------------------------------------------
 // mop scene
 
@@ -214,84 +212,8 @@ void runScene(const std::string& path, const TableTopOptions& o, bool json, cons
 
   // Labels (Fig. 23: "class (confidence)").
   std::vector<scene::CandidateLabel> labels;
-  std::vector<Json> label_json(s.candidates.size(), Json(nullptr));
-  std::vector<Json> conf_json(s.candidates.size(), Json(nullptr)), scores_json(s.candidates.size()),
-      prob_json(s.candidates.size());
-  double classify_ms = 0;
-  Json classify_stages = Json::object();
-  if (classifier) {
-    const classify::CandidateLabels& cl = run.labels;
-    classify_ms = run.stage_ms.at("camera") + cl.views_ms + cl.descriptors_ms + cl.classify_ms;
-    classify_stages = {{"camera", run.stage_ms.at("camera")},
-                       {"views", cl.views_ms},
-                       {"descriptors", cl.descriptors_ms},
-                       {"classify", cl.classify_ms}};
-    for (std::size_t k = 0; k < s.candidates.size(); ++k) {
-      const classify::Prediction& p = cl.predictions[k];
-      const std::string& name = classifier->className(p.label);
-      std::ostringstream text;
-      // The label's calibrated probability (Fig. 23 shows "class (confidence)").
-      text << name << " (" << std::fixed << std::setprecision(2)
-           << p.probabilities.at(static_cast<std::size_t>(p.label)) << ")";
-      labels.push_back({text.str()});
-      label_json[k] = name;
-      conf_json[k] = p.confidence;
-      Json sc = Json::object();
-      for (std::size_t c = 0; c < p.scores.size(); ++c)
-        sc[classifier->className(static_cast<int>(c))] = p.scores[c];
-      scores_json[k] = sc;
-      Json pr = Json::object();
-      for (std::size_t c = 0; c < p.probabilities.size(); ++c)
-        pr[classifier->className(static_cast<int>(c))] = p.probabilities[c];
-      prob_json[k] = pr;
-    }
-  }
-
-  Json cands = Json::array();
-  for (const auto& c : s.candidates) {
-    const auto corners = scene::boxCornersInCamera(c, s.plane.T_table_in_camera);
-    Json box = Json::array();
-    for (const auto& q : corners) box.push_back(vec3(q));
-    Json j = {{"points", c.indices.size()},
-              {"centroid", vec3(c.centroid)},
-              {"mode", vec3(c.mode)},
-              {"box_in_table",
-               {{"min", vec3(c.box_in_table.min())}, {"max", vec3(c.box_in_table.max())}}},
-              {"box_corners", box},
-              {"label", label_json[cands.size()]},
-              {"confidence", conf_json[cands.size()]}};
-    if (classifier) {
-      j["scores"] = scores_json[cands.size()];
-      j["probabilities"] = prob_json[cands.size()];
-    }
-    if (!c.image_box.empty())
-      j["image_box"] = {c.image_box.x, c.image_box.y, c.image_box.width, c.image_box.height};
-    cands.push_back(j);
-  }
-  Json doc = {{"format", "mop-scene-candidates"},
-              {"version", 1},
-              {"file", path},
-              {"candidates", cands},
-              {"plane_found", s.plane.found},
-              {"plane", s.plane.found ? Json(std::vector<double>(s.plane.coefficients.data(),
-                                                                 s.plane.coefficients.data() + 4))
-                                      : Json(nullptr)},
-              {"valid_points", s.valid_points},
-              {"roi_points", s.roi_points},
-              {"message", s.message},
-              {"ms", ms},
-              {"stage_ms",
-               {{"plane", s.plane_ms},
-                {"roi", s.roi_ms},
-                {"cluster", s.cluster_ms},
-                {"candidates", s.candidates_ms}}},
-              {"options", scene::toJson(o)}};
-  if (classifier) {
-    doc["model"] = model_path;
-    doc["mode"] = classifier->mode();
-    doc["classify_ms"] = classify_ms;
-    doc["classify_stage_ms"] = classify_stages;
-  }
+  if (classifier) labels = classify::candidateLabelTexts(run.labels, *classifier);
+  Json doc = classify::sceneCandidatesJson(run, o, path, classifier.get(), model_path);
 
   if (!out.empty()) {
     if (!organized) {

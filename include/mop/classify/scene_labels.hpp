@@ -13,6 +13,7 @@
 
 #include "mop/classify/view_classifier.hpp"
 #include "mop/core/camera.hpp"
+#include "mop/core/json.hpp"
 #include "mop/io/point_cloud.hpp"
 #include "mop/scene/candidate_view.hpp"
 #include "mop/scene/table_top.hpp"
@@ -54,5 +55,21 @@ ScenePipelineResult runScenePipeline(const CloudXYZRGBA& cloud,
                                      const scene::TableTopOptions& options,
                                      const ViewClassifier* classifier, std::uint64_t seed,
                                      int threads = 0);
+
+//! Fig. 23's text per candidate: "class (p)" with p the calibrated probability of the label, two
+//! decimals; one per prediction of `labels`.
+std::vector<scene::CandidateLabel> candidateLabelTexts(const CandidateLabels& labels,
+                                                       const ViewClassifier& classifier);
+
+//! The `mop scene` document of a run on `file`: {"format": "mop-scene-candidates", "version": 1,
+//! "file", "candidates": [{"points", "centroid", "mode", "box_in_table": {"min", "max"},
+//! "box_corners" (camera frame), "label", "confidence" (null without a classifier), with a
+//! classifier "scores" and "probabilities" by class name, and "image_box" [x, y, w, h] for
+//! organized clouds}], "plane_found", "plane" (null when not found), "valid_points",
+//! "roi_points", "message", "ms" (the segmentation stages), "stage_ms", "options", and with a
+//! classifier "model" (`model_path`), "mode", "classify_ms", "classify_stage_ms"}.
+Json sceneCandidatesJson(const ScenePipelineResult& run, const scene::TableTopOptions& options,
+                         const std::string& file, const ViewClassifier* classifier = nullptr,
+                         const std::string& model_path = "");
 
 }  // namespace mop::classify
