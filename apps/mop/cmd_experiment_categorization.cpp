@@ -167,7 +167,7 @@ std::string featureFiles(const CatArgs& a, const GlobalOptions& g, std::string& 
       if (fs::exists(peer_feat)) {
         requireFeaturesOf(peer_feat, id, hint);
       } else {
-        const auto source = datasetViewSource(a.dataset, a.views);
+        const auto source = datasetViews(a.dataset, a.views);
         features::extractFeatures(*source, classify::peerDescriptors(), id, peer_feat, {},
                                   g.progress());
       }

@@ -1,0 +1,37 @@
+#pragma once
+//! \file dataset_views.hpp
+//! The object views of a dataset as feature extraction reads them (`mop features`, the PCL
+//! peers of `mop experiment categorization`): a mop dataset (dataset.json; the colour sensor's
+//! image and mask with a registered depth sensor's points, or a ToF + colour rig fused first,
+//! sec. 2.3.1) or a Washington RGB-D Object Dataset folder (its turntable views). In
+//! mop::classify because the views come from mop::io readers and mop::fusion, which
+//! mop::features does not link.
+
+#include <memory>
+#include <string>
+
+#include "mop/features/extraction.hpp"
+
+namespace mop::classify {
+
+//! How views are taken from a Washington RGB-D folder (io::WashingtonDataset::turntableViews).
+struct DatasetViewOptions {
+  int washington_views = 36;  //!< views per object, equally spaced over one recording
+  int washington_video = 0;   //!< recording (1, 2, 4); 0 = each instance's lowest
+};
+
+//! True when `dir` is a Washington RGB-D folder (and not a mop dataset).
+bool isWashingtonDataset(const std::string& dir);
+
+//! The views of `dir`, in the dataset's order (mop dataset: its view keys; Washington: per
+//! object, equally spaced masked frames). A view's seed is the stable hash of its key. IoError
+//! naming `dir` when it is neither a readable mop dataset with a colour sensor nor a Washington
+//! folder with masked frames.
+std::unique_ptr<features::ViewSource> datasetViews(const std::string& dir,
+                                                   const DatasetViewOptions& options = {});
+
+//! The dataset field of the feature files written from `dir`: its absolute path, plus the view
+//! selection for a Washington folder (so that a file is never resumed with other views).
+std::string datasetId(const std::string& dir, const DatasetViewOptions& options = {});
+
+}  // namespace mop::classify
