@@ -181,7 +181,7 @@ classify::ProtocolOptions protocolOptions(const CatArgs& a) {
   classify::ProtocolOptions po;
   po.seed = a.seed;
   po.split.train_objects = a.train_objects;
-  po.split.min_objects = a.min_objects >= 0                                    ? a.min_objects
+  po.split.min_objects = a.min_objects >= 0                                     ? a.min_objects
                          : !a.dataset.empty() && isWashingtonDataset(a.dataset) ? 6
                                                                                 : 0;
   po.vocabulary.words = a.words;

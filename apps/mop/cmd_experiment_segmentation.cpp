@@ -133,9 +133,9 @@ void runSegmentationExperiment(const SegArgs& a, const GlobalOptions& g) {
   if (a.json) {
     printJson(j);
   } else {
-    std::cout << "in-hand segmentation (" << a.source << ", " << r.all.views
-              << " views): mean IoU " << r.all.mean_iou << ", median " << r.all.median_iou
-              << ", " << r.all.mean_ms << " ms/image; results in " << a.out << "\n";
+    std::cout << "in-hand segmentation (" << a.source << ", " << r.all.views << " views): mean IoU "
+              << r.all.mean_iou << ", median " << r.all.median_iou << ", " << r.all.mean_ms
+              << " ms/image; results in " << a.out << "\n";
   }
 }
 

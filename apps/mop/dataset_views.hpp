@@ -26,7 +26,7 @@ std::vector<std::string> datasetViewArgs(const DatasetViewOptions& options);
 //! `file` when its dataset field is not `dataset_id`, or when `options_path` (a
 //! --descriptor-options file; empty = none) sets an option the file's columns do not have or
 //! have with another value (`hint` says what to do instead).
-void requireFeaturesOf(const std::string& file, const std::string& dataset_id, const std::string& hint,
-                       const std::string& options_path = "");
+void requireFeaturesOf(const std::string& file, const std::string& dataset_id,
+                       const std::string& hint, const std::string& options_path = "");
 
 }  // namespace mop::cli

@@ -176,9 +176,9 @@ RealMosdResult runRealMosd(const FeatureTable& table, const RealMosdOptions& opt
   if (peers && peers->columnIndex(kPeerEsf) >= 0) {
     PeerOptions peer_options;
     peer_options.svm = po.bank;
-    esf_bank = std::make_unique<SvmBank>(trainEsfSvm(*peers, peerRows(table, *peers, views),
-                                                     ts.labels, ts.groups, classes, peer_options,
-                                                     po.seed));
+    esf_bank =
+        std::make_unique<SvmBank>(trainEsfSvm(*peers, peerRows(table, *peers, views), ts.labels,
+                                              ts.groups, classes, peer_options, po.seed));
     esf_desc.push_back(pclEsfDescriptor());
   }
 
@@ -241,7 +241,8 @@ Json confusionJson(const learn::ConfusionMatrix& c, const std::vector<std::strin
   Json pc = Json::object();
   const auto acc = c.perClassAccuracy();
   for (std::size_t k = 0; k < classes.size(); ++k) pc[classes[k]] = acc[k];
-  return {{"accuracy", c.normalizedAccuracy()}, {"per_class", pc}, {"confusion", c.toJson(classes)}};
+  return {
+      {"accuracy", c.normalizedAccuracy()}, {"per_class", pc}, {"confusion", c.toJson(classes)}};
 }
 }  // namespace
 

@@ -75,9 +75,8 @@ InHandSummary summarize(const InHandScores& s) {
       double(n);
   r.mean_ms = std::accumulate(s.ms.begin(), s.ms.end(), 0.0) / double(n);
   if (!s.iou_no_robot.empty())
-    r.mean_iou_ignoring_robot =
-        std::accumulate(s.iou_no_robot.begin(), s.iou_no_robot.end(), 0.0) /
-        double(s.iou_no_robot.size());
+    r.mean_iou_ignoring_robot = std::accumulate(s.iou_no_robot.begin(), s.iou_no_robot.end(), 0.0) /
+                                double(s.iou_no_robot.size());
   return r;
 }
 

@@ -45,7 +45,10 @@ TEST(LearningCurve, ViewsCurveIsSeededAndRejectsBadValues) {
   const auto b = runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {1, 6}, 1);
   EXPECT_EQ(a.toJson(), b.toJson());
   EXPECT_EQ(a.parameterName(), "train_views");
-  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {}, 1), InvalidArgument);
-  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {0}, 1), InvalidArgument);
-  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainObjects, {1}, 0), InvalidArgument);
+  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {}, 1),
+               InvalidArgument);
+  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {0}, 1),
+               InvalidArgument);
+  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainObjects, {1}, 0),
+               InvalidArgument);
 }

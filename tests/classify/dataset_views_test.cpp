@@ -40,7 +40,8 @@ void writeDataset(const std::string& dir) {
   info.sensors["rgb"] = {io::SensorKind::kColor, cam, 1e-4};
   info.sensors["depth"] = {io::SensorKind::kDepth, cam, 1e-4};
   io::DatasetWriter w(dir, info);
-  for (const auto& [inst, i] : std::vector<std::pair<std::string, int>>{{"b", 1}, {"a", 0}, {"a", 1}}) {
+  for (const auto& [inst, i] :
+       std::vector<std::pair<std::string, int>>{{"b", 1}, {"a", 0}, {"a", 1}}) {
     io::ViewRecord v;
     v.key = {"boxes", inst, i};
     v.color["rgb"] = cv::Mat(kH, kW, CV_8UC3, cv::Scalar(10 * i, inst == "a" ? 50 : 90, 200));

@@ -34,8 +34,7 @@ std::uint32_t labelAt(int x, int y, int second) {
   return second ? static_cast<std::uint32_t>(10 * second) : 1;
 }
 
-void writeCloud(const std::string& path, int second, bool organized = true,
-                bool labels = true) {
+void writeCloud(const std::string& path, int second, bool organized = true, bool labels = true) {
   CloudXYZRGBA c;
   c.width = organized ? kW : kW * kH;
   c.height = organized ? kH : 1;
@@ -80,7 +79,8 @@ TEST(ReadRealMosd, OneViewPerObjectWithItsPixels) {
       for (int x = 0; x < kW; ++x) {
         const bool in = ids[i] == 2 ? (x >= 2 && x < 5) : x >= 5;
         EXPECT_EQ(v[i].view.mask.at<uchar>(y, x) != 0, in) << keys[i] << " " << x << "," << y;
-        EXPECT_EQ(v[i].view.color.at<cv::Vec3b>(y, x), cv::Vec3b(200, uchar(10 * y), uchar(10 * x)));
+        EXPECT_EQ(v[i].view.color.at<cv::Vec3b>(y, x),
+                  cv::Vec3b(200, uchar(10 * y), uchar(10 * x)));
         EXPECT_FLOAT_EQ(v[i].view.points.at<cv::Vec3f>(y, x)[0], 0.01f * float(x));
       }
   }
@@ -142,7 +142,7 @@ TEST(RunRealMosd, TrainedOnTheRealViewsItRecognisesThem) {
   MOP_REQUIRE_SHARED_DATA();
   TempDir d;
   const std::map<std::string, std::vector<int>> clouds = {{"boxes", {0, 1}},
-                                                         {"cylinders", {33, 34}}};
+                                                          {"cylinders", {33, 34}}};
   for (const auto& [cls, ids] : clouds) {
     fs::create_directories(d.path() + "/" + cls);
     for (int id : ids) {

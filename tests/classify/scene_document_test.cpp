@@ -16,12 +16,13 @@ ScenePipelineResult handMadeRun() {
   scene::TableTopScene& s = r.scene;
   s.plane.found = true;
   s.plane.coefficients = Eigen::Vector4d(0, -1, 0, 0.5);
-  s.plane.T_table_in_camera = Eigen::Translation3d(0, 0.5, 1) *
-                              Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitZ());
+  s.plane.T_table_in_camera =
+      Eigen::Translation3d(0, 0.5, 1) * Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitZ());
   scene::SceneCandidate a;
   a.indices.resize(42);
   a.centroid = Eigen::Vector3d(0.1, 0.2, 1.1);
-  a.box_in_table = Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.2, 0), Eigen::Vector3d(0.1, 0.2, 0.3));
+  a.box_in_table =
+      Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.2, 0), Eigen::Vector3d(0.1, 0.2, 0.3));
   a.image_box = cv::Rect(3, 4, 5, 6);
   scene::SceneCandidate b = a;
   b.indices.resize(7);

@@ -11,8 +11,8 @@ namespace mop::test {
 
 struct SyntheticTableOptions {
   int classes = 4;
-  int objects = 4;    // per class
-  int views = 12;     // per object
+  int objects = 4;  // per class
+  int views = 12;   // per object
   int dim = 6;
   double object_spread = 0.3;
   double view_noise = 0.35;
@@ -60,7 +60,8 @@ inline classify::FeatureTable syntheticTable(const SyntheticTableOptions& o) {
           cv::Mat loc(20, 3, CV_32F);
           for (int r = 0; r < loc.rows; ++r)
             for (int j = 0; j < 3; ++j)
-              loc.at<float>(r, j) = static_cast<float>((j == c / 2 ? 2.0 : 0.0) + rng.normal(0, 0.5));
+              loc.at<float>(r, j) =
+                  static_cast<float>((j == c / 2 ? 2.0 : 0.0) + rng.normal(0, 0.5));
           vf.global.emplace_back();
           vf.local.push_back(loc);
           vf.failed.push_back(false);

@@ -15,10 +15,10 @@ struct RigInHandSourceOptions {
   //! In-hand presets (sim::inHandPresetNames), one group each; empty = all of them.
   std::vector<std::string> sets;
   double box_size_m = 0;  //!< edge of the expected-object box; 0 = expectedBoxEdge of the set
-  double encoder_noise_deg = 0.5;  //!< noise of the joint readings the box is computed from
+  double encoder_noise_deg = 0.5;     //!< noise of the joint readings the box is computed from
   std::size_t table_samples = 20000;  //!< joint samples of each viewpoint table
   bool stereo = true;                 //!< render the second eye
-  bool self_model = false;  //!< the samples carry the robot's predicted self mask
+  bool self_model = false;            //!< the samples carry the robot's predicted self mask
   //! InvalidArgument naming the field (an unknown preset: the message lists the names).
   void validate() const;
 };
