@@ -8,16 +8,7 @@ using namespace mop;
 using namespace mop::classify;
 
 namespace {
-ProtocolOptions quickOptions() {
-  ProtocolOptions o;
-  o.bank.grid.log2c_step = o.bank.grid.log2g_step = 4;
-  o.bank.grid.fine = false;
-  o.bank.grid.folds = 3;
-  o.bank.oof_folds = 3;
-  o.fusion.candidates = {{4}};
-  o.fusion.mlp.max_iterations = 200;
-  return o;
-}
+ProtocolOptions quickOptions() { return test::quickProtocolOptions(); }
 }  // namespace
 
 TEST(LearningCurve, MoreTrainingObjectsHelpWhenObjectsVaryWithinAClass) {
@@ -54,7 +45,10 @@ TEST(LearningCurve, ViewsCurveIsSeededAndRejectsBadValues) {
   const auto b = runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {1, 6}, 1);
   EXPECT_EQ(a.toJson(), b.toJson());
   EXPECT_EQ(a.parameterName(), "train_views");
-  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {}, 1), InvalidArgument);
-  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {0}, 1), InvalidArgument);
-  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainObjects, {1}, 0), InvalidArgument);
+  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {}, 1),
+               InvalidArgument);
+  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainViews, {0}, 1),
+               InvalidArgument);
+  EXPECT_THROW(runLearningCurve(t, o, LearningCurve::Parameter::kTrainObjects, {1}, 0),
+               InvalidArgument);
 }

@@ -4,14 +4,15 @@
 // variation) and per-view noise, plus one bag-of-words column of local descriptors.
 
 #include "mop/classify/feature_table.hpp"
+#include "mop/classify/protocol.hpp"
 #include "mop/core/rng.hpp"
 
 namespace mop::test {
 
 struct SyntheticTableOptions {
   int classes = 4;
-  int objects = 4;    // per class
-  int views = 12;     // per object
+  int objects = 4;  // per class
+  int views = 12;   // per object
   int dim = 6;
   double object_spread = 0.3;
   double view_noise = 0.35;
@@ -59,7 +60,8 @@ inline classify::FeatureTable syntheticTable(const SyntheticTableOptions& o) {
           cv::Mat loc(20, 3, CV_32F);
           for (int r = 0; r < loc.rows; ++r)
             for (int j = 0; j < 3; ++j)
-              loc.at<float>(r, j) = static_cast<float>((j == c / 2 ? 2.0 : 0.0) + rng.normal(0, 0.5));
+              loc.at<float>(r, j) =
+                  static_cast<float>((j == c / 2 ? 2.0 : 0.0) + rng.normal(0, 0.5));
           vf.global.emplace_back();
           vf.local.push_back(loc);
           vf.failed.push_back(false);
@@ -68,6 +70,18 @@ inline classify::FeatureTable syntheticTable(const SyntheticTableOptions& o) {
       }
     }
   return t;
+}
+
+// A coarse, fast protocol for the tests (coarse grid, 3 folds, one small MLP candidate).
+inline classify::ProtocolOptions quickProtocolOptions() {
+  classify::ProtocolOptions o;
+  o.bank.grid.log2c_step = o.bank.grid.log2g_step = 4;
+  o.bank.grid.fine = false;
+  o.bank.grid.folds = 3;
+  o.bank.oof_folds = 3;
+  o.fusion.candidates = {{4}};
+  o.fusion.mlp.max_iterations = 200;
+  return o;
 }
 
 }  // namespace mop::test
