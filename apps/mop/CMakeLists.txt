@@ -35,3 +35,8 @@ add_dependencies(mop mop-full)  # building or testing `mop` gives a working `mop
 
 install(TARGETS mop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS mop-full RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/mop)
+# ThreadSanitizer builds: the CLI gets the test executables' TSan defaults (tests run it).
+if(MOP_SANITIZE STREQUAL "thread")
+  target_sources(mop-full PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/tsan_suppressions.cpp)
+  target_sources(mop PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/tsan_suppressions.cpp)
+endif()

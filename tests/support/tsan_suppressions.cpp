@@ -1,5 +1,5 @@
 // ThreadSanitizer's built-in options and suppressions for the test executables of a
-// -DMOP_SANITIZE=thread build (docs/reliability.md).
+// -DMOP_SANITIZE=thread build and the CLI they run (docs/reliability.md).
 //  - ignore_noninstrumented_modules: LLVM's OpenMP runtime (libomp) synchronises its threads
 //    in code TSan does not see; its Archer tool asks for this option so that the runtime's own
 //    accesses are not reported (a race between libomp's mutex init and lock, seen here).
