@@ -6,10 +6,8 @@
 #
 #   fuzz/run.sh [--build DIR] [--no-build] [--seconds N] [--corpus DIR] [--out DIR] [TARGET...]
 #
-# Default: build-fuzz-ci, 20 s, the readers of mop::io but PCD (kinect calibration dataset
-# washington: CI's share, a small clang build; fuzz_pcd is left out while the heap corruption
-# of docs/reliability.md is open, it would make CI fail at random). docs/reliability.md has the
-# long runs.
+# Default: build-fuzz-ci, 20 s, the readers of mop::io (pcd kinect calibration dataset
+# washington: CI's share, a small clang build). docs/reliability.md has the long runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-fuzz-ci seconds=20 corpus="" out="" no_build=0
@@ -24,7 +22,7 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(kinect calibration dataset washington)
+[ ${#targets[@]} -gt 0 ] || targets=(pcd kinect calibration dataset washington)
 out=${out:-$build/fuzz-out}
 if [ $no_build = 1 ]; then
   :

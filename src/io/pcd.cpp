@@ -441,7 +441,8 @@ const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& b, const std::str
 }
 
 //! Reads element 0 of an integer/float field as uint32.
-std::uint32_t readLabel(const std::uint8_t* p, const pcl::PCLPointField& f) {
+std::uint32_t readLabel(const std::uint8_t* p, const pcl::PCLPointField& f,
+                        const std::string& path) {
   switch (f.datatype) {
     case pcl::PCLPointField::UINT8:
       return p[0];
@@ -470,6 +471,9 @@ std::uint32_t readLabel(const std::uint8_t* p, const pcl::PCLPointField& f) {
     case pcl::PCLPointField::FLOAT32: {
       float v;
       std::memcpy(&v, p, 4);
+      // A float label must be a label (found by fuzz_pcd: 4.29e9 cast to uint32 is UB).
+      if (!(v >= 0.f && v < 4294967296.f))
+        throw IoError(path, "field 'label' holds " + std::to_string(v) + ", not a label");
       return static_cast<std::uint32_t>(v);
     }
     default:
@@ -485,7 +489,7 @@ std::vector<std::uint32_t> labelsOf(const pcl::PCLPointCloud2& b, const std::str
   const std::size_t n = static_cast<std::size_t>(b.width) * b.height;
   std::vector<std::uint32_t> labels(n);
   for (std::size_t i = 0; i < n; ++i)
-    labels[i] = readLabel(&b.data[i * b.point_step + f->offset], *f);
+    labels[i] = readLabel(&b.data[i * b.point_step + f->offset], *f, path);
   return labels;
 }
 

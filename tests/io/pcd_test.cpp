@@ -405,3 +405,18 @@ TEST(Pcd, SizesThatCannotBeRealAreRejectedBeforeAllocating) {
                          "abcde");
   expectIoError(f, "cannot unpack");
 }
+
+TEST(Pcd, FloatLabelsMustBeLabels) {
+  TempDir dir;
+  const std::string f = dir.path() + "/l.pcd";
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n"
+      "DATA ascii\n";
+  writeTextAtomic(f, head + "0 0 1 3\n0 1 1 20\n");
+  EXPECT_EQ(readPcd(f).labels, (std::vector<std::uint32_t>{3, 20}));
+  // found by fuzz_pcd: a float beyond uint32 (UB to convert), and the other non-labels
+  for (const char* bad : {"4294967295", "-1", "nan", "inf"}) {
+    writeTextAtomic(f, head + "0 0 1 3\n0 1 1 " + bad + "\n");
+    expectIoError(f, "not a label");
+  }
+}
