@@ -100,11 +100,13 @@ RealTraining realTraining(const FeatureTable& table, const std::vector<std::stri
         object_id.emplace(v.category + "/" + v.instance, static_cast<int>(object_id.size()))
             .first->second);
   }
-  for (const auto& [cat, l] : label_of_category)
+  for (const auto& entry : label_of_category) {
+    const std::string& cat = entry.first;  // not a structured binding: lambdas capture it (C++17)
     if (std::none_of(table.views.begin(), table.views.end(),
                      [&](const auto& v) { return v.category == cat; }))
       throw DataError(table.source + ": no views of category '" + cat +
                       "' (needed by --real-classes)");
+  }
   t.objects = object_id.size();
   return t;
 }
