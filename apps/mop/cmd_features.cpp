@@ -17,46 +17,6 @@
 
 namespace mop::cli {
 
-namespace {
-
-// The selected descriptors with the options of `--descriptor-options FILE` ({"<descriptor>":
-// {options}, ...}; empty path = defaults). Every problem is an IoError naming FILE, raised
-// before any view is read: unknown or unselected descriptor, not an object, invalid fields.
-std::vector<features::DescriptorInstance> createDescriptors(
-    const features::DescriptorRegistry& registry, const std::vector<std::string>& names,
-    const std::string& options_path) {
-  Json options = Json::object();
-  if (!options_path.empty()) {
-    options = readJsonFile(options_path);
-    if (!options.is_object())
-      throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
-    for (const auto& [name, o] : options.items()) {
-      if (!registry.contains(name))
-        throw IoError(options_path, "unknown descriptor '" + name + "'");
-      if (std::find(names.begin(), names.end(), name) == names.end())
-        throw IoError(options_path,
-                      "options for '" + name + "', which is not among the selected descriptors");
-      if (!o.is_object())
-        throw IoError(options_path, "'" + name + "': expected an object of option fields");
-    }
-  }
-  std::vector<features::DescriptorInstance> selected;
-  for (const auto& n : names) {
-    if (!options.contains(n)) {
-      selected.push_back(registry.create(n));
-      continue;
-    }
-    try {
-      selected.push_back(registry.create(n, options.at(n)));
-    } catch (const InvalidArgument& e) {
-      throw IoError(options_path, "'" + n + "': " + e.what());
-    }
-  }
-  return selected;
-}
-
-}  // namespace
-
 void addDatasetViewOptions(CLI::App* cmd, DatasetViewOptions& o) {
   cmd->add_option("--washington-views", o.washington_views,
                   "Washington RGB-D folder: views per object, equally spaced masked frames of one "
@@ -71,33 +31,6 @@ void addDatasetViewOptions(CLI::App* cmd, DatasetViewOptions& o) {
 std::vector<std::string> datasetViewArgs(const DatasetViewOptions& o) {
   return {"--washington-views", std::to_string(o.washington_views), "--washington-video",
           std::to_string(o.washington_video)};
-}
-
-void requireFeaturesOf(const std::string& file, const std::string& dataset_id,
-                       const std::string& hint, const std::string& options_path) {
-  const features::FeatureFileHeader h = features::FeatureFile::readHeader(file);
-  if (h.dataset != dataset_id)
-    throw IoError(file,
-                  "was computed from '" + h.dataset + "', not from '" + dataset_id + "'; " + hint);
-  if (options_path.empty()) return;
-  const Json options = readJsonFile(options_path);
-  if (!options.is_object())
-    throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
-  for (const auto& [name, fields] : options.items()) {
-    const int c = h.column(name);
-    if (c < 0)
-      throw IoError(file,
-                    "has no descriptor '" + name + "' (set in " + options_path + "); " + hint);
-    if (!fields.is_object())
-      throw IoError(options_path, "'" + name + "': expected an object of option fields");
-    const Json& have = h.columns[static_cast<std::size_t>(c)].options;
-    for (const auto& [field, value] : fields.items())
-      if (!have.contains(field) || have.at(field) != value)
-        throw IoError(file,
-                      "descriptor '" + name + "' has " + field + " = " +
-                          (have.contains(field) ? have.at(field).dump() : std::string("(none)")) +
-                          ", " + options_path + " asks for " + value.dump() + "; " + hint);
-  }
 }
 
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
@@ -151,7 +84,7 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
     std::vector<std::string> names =
         a->descriptors.empty() ? registry.names() : splitList(a->descriptors);
     const std::vector<features::DescriptorInstance> selected =
-        createDescriptors(registry, names, a->descriptor_options);
+        features::createDescriptors(registry, names, a->descriptor_options);
     const auto source = datasetViews(a->dataset, a->views);
     features::ExtractionOptions eo;
     eo.threads = a->threads;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mop/classify/dataset_views.hpp"
+#include "mop/features/feature_file.hpp"
 
 namespace mop::cli {
 
@@ -22,11 +23,6 @@ void addDatasetViewOptions(CLI::App* cmd, DatasetViewOptions& options);
 //! The same options as command-line arguments (to pass them on to `mop features`).
 std::vector<std::string> datasetViewArgs(const DatasetViewOptions& options);
 
-//! A feature file kept from an earlier run is reused only for the same input: IoError naming
-//! `file` when its dataset field is not `dataset_id`, or when `options_path` (a
-//! --descriptor-options file; empty = none) sets an option the file's columns do not have or
-//! have with another value (`hint` says what to do instead).
-void requireFeaturesOf(const std::string& file, const std::string& dataset_id,
-                       const std::string& hint, const std::string& options_path = "");
+using features::requireFeaturesOf;
 
 }  // namespace mop::cli

@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "mop/core/error.hpp"
+#include "mop/core/files.hpp"
 
 namespace mop::features {
 
@@ -420,6 +421,33 @@ void FeatureFileWriter::finish() {
   std::filesystem::rename(partial_, path_, ec);
   if (ec) throw IoError(path_, "cannot rename " + partial_ + ": " + ec.message());
   finished_ = true;
+}
+
+void requireFeaturesOf(const std::string& file, const std::string& dataset_id,
+                       const std::string& hint, const std::string& options_path) {
+  const FeatureFileHeader h = FeatureFile::readHeader(file);
+  if (h.dataset != dataset_id)
+    throw IoError(file,
+                  "was computed from '" + h.dataset + "', not from '" + dataset_id + "'; " + hint);
+  if (options_path.empty()) return;
+  const Json options = readJsonFile(options_path);
+  if (!options.is_object())
+    throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
+  for (const auto& [name, fields] : options.items()) {
+    const int c = h.column(name);
+    if (c < 0)
+      throw IoError(file,
+                    "has no descriptor '" + name + "' (set in " + options_path + "); " + hint);
+    if (!fields.is_object())
+      throw IoError(options_path, "'" + name + "': expected an object of option fields");
+    const Json& have = h.columns[static_cast<std::size_t>(c)].options;
+    for (const auto& [field, value] : fields.items())
+      if (!have.contains(field) || have.at(field) != value)
+        throw IoError(file,
+                      "descriptor '" + name + "' has " + field + " = " +
+                          (have.contains(field) ? have.at(field).dump() : std::string("(none)")) +
+                          ", " + options_path + " asks for " + value.dump() + "; " + hint);
+  }
 }
 
 }  // namespace mop::features

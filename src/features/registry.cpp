@@ -1,8 +1,10 @@
 #include "mop/features/registry.hpp"
 
+#include <algorithm>
 #include <set>
 
 #include "mop/core/error.hpp"
+#include "mop/core/files.hpp"
 #include "mop/features/options_json.hpp"
 
 namespace mop::features {
@@ -62,6 +64,39 @@ DescriptorRegistry builtinRegistry() {
   register2dDescriptors(r);
   register3dDescriptors(r);
   return r;
+}
+
+std::vector<DescriptorInstance> createDescriptors(const DescriptorRegistry& registry,
+                                                  const std::vector<std::string>& names,
+                                                  const std::string& options_path) {
+  Json options = Json::object();
+  if (!options_path.empty()) {
+    options = readJsonFile(options_path);
+    if (!options.is_object())
+      throw IoError(options_path, "expected a JSON object {\"<descriptor>\": {options}, ...}");
+    for (const auto& [name, o] : options.items()) {
+      if (!registry.contains(name))
+        throw IoError(options_path, "unknown descriptor '" + name + "'");
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        throw IoError(options_path,
+                      "options for '" + name + "', which is not among the selected descriptors");
+      if (!o.is_object())
+        throw IoError(options_path, "'" + name + "': expected an object of option fields");
+    }
+  }
+  std::vector<DescriptorInstance> selected;
+  for (const auto& n : names) {
+    if (!options.contains(n)) {
+      selected.push_back(registry.create(n));
+      continue;
+    }
+    try {
+      selected.push_back(registry.create(n, options.at(n)));
+    } catch (const InvalidArgument& e) {
+      throw IoError(options_path, "'" + n + "': " + e.what());
+    }
+  }
+  return selected;
 }
 
 }  // namespace mop::features

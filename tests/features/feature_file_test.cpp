@@ -1,13 +1,15 @@
+#include "mop/features/feature_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/features/extraction.hpp"
-#include "mop/features/feature_file.hpp"
 #include "mop/io/dataset.hpp"
 #include "test_support.hpp"
 #include "texture_support.hpp"
@@ -38,7 +40,8 @@ ViewFeatures view(const std::string& inst, int index, float base, int locals) {
   return v;
 }
 
-void expectIoError(const std::function<void()>& f, const std::string& path, const std::string& needle) {
+void expectIoError(const std::function<void()>& f, const std::string& path,
+                   const std::string& needle) {
   try {
     f();
     ADD_FAILURE() << "no error; expected " << needle;
@@ -129,7 +132,8 @@ TEST(FeatureFile, ResumeKeepsCompleteRecordsAndCutsATornOne) {
   }
   FeatureFileHeader other = twoColumns();
   other.columns[0].options["a"] = 2;
-  expectIoError([&] { FeatureFileWriter w(path + "2", other); }, path + "2.partial", "different descriptors");
+  expectIoError([&] { FeatureFileWriter w(path + "2", other); }, path + "2.partial",
+                "different descriptors");
   FeatureFileWriter fresh(path + "2", other, /*resume=*/false);
   EXPECT_EQ(fresh.resumed(), 0u);
 }
@@ -166,15 +170,20 @@ TEST(FeatureFile, BadFilesAreClearErrors) {
   expectIoError([&] { FeatureFile::load(p); }, p, "version 9");
   p = write("junk", "hello world, not features");
   expectIoError([&] { FeatureFile::load(p); }, p, "not a mop feature file");
-  expectIoError([&] { FeatureFile::load(dir.path() + "/missing"); }, dir.path() + "/missing", "no such file");
+  expectIoError([&] { FeatureFile::load(dir.path() + "/missing"); }, dir.path() + "/missing",
+                "no such file");
   // The header alone: the same as the loaded file's, and the same errors for a broken header.
   EXPECT_EQ(FeatureFile::readHeader(path).toJson(), FeatureFile::load(path).header().toJson());
-  EXPECT_EQ(FeatureFile::readHeader(dir.path() + "/trunc").toJson(), FeatureFile::load(path).header().toJson());
+  EXPECT_EQ(FeatureFile::readHeader(dir.path() + "/trunc").toJson(),
+            FeatureFile::load(path).header().toJson());
   p = write("short", bytes.substr(0, 20));
   expectIoError([&] { FeatureFile::readHeader(p); }, p, "truncated header");
-  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/version"); }, dir.path() + "/version", "version 9");
-  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/junk"); }, dir.path() + "/junk", "not a mop feature file");
-  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/missing"); }, dir.path() + "/missing", "no such file");
+  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/version"); }, dir.path() + "/version",
+                "version 9");
+  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/junk"); }, dir.path() + "/junk",
+                "not a mop feature file");
+  expectIoError([&] { FeatureFile::readHeader(dir.path() + "/missing"); }, dir.path() + "/missing",
+                "no such file");
 }
 
 TEST(Extraction, AllThreadsGiveTheSameValuesAsDirectComputation) {
@@ -226,7 +235,8 @@ TEST(Extraction, ManyWorkersStartSafelyAndOpenCvThreadsAreRestored) {
     EXPECT_EQ(cv::getNumThreads(), before);
   }
   try {
-    extractFeatures(SyntheticSource(16, 3), ds, "synthetic", dir.path() + "/bad.mopfeat", eo, quiet);
+    extractFeatures(SyntheticSource(16, 3), ds, "synthetic", dir.path() + "/bad.mopfeat", eo,
+                    quiet);
     ADD_FAILURE();
   } catch (const DataError&) {
   }
@@ -299,7 +309,8 @@ TEST(FeaturesCli, ExtractsADatasetAndRejectsBadInput) {
     }
   }
   const std::string out = dir.path() + "/f.mopfeat";
-  auto r = test::runMop("--quiet features " + ds + " --out " + out + " --descriptors surf,color --json");
+  auto r =
+      test::runMop("--quiet features " + ds + " --out " + out + " --descriptors surf,color --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Json::parse(r.out).at("views"), 2);
   const FeatureFile f = FeatureFile::load(out);
@@ -316,4 +327,38 @@ TEST(FeaturesCli, ExtractsADatasetAndRejectsBadInput) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("sift"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir.path() + "/y.mopfeat"));
+}
+
+// requireFeaturesOf: a kept file is reused only for its own dataset and the options it was
+// computed with (fields it has with the same value).
+TEST(RequireFeaturesOf, SameDatasetAndOptionsOnly) {
+  TempDir dir("ff");
+  const std::string path = dir.path() + "/f.mopfeat";
+  {
+    FeatureFileWriter w(path, twoColumns());
+    w.append(view("a", 0, 1.0f, 2));
+    w.finish();
+  }
+  EXPECT_NO_THROW(requireFeaturesOf(path, "synthetic", "hint"));
+  auto expectIoError = [](const std::function<void()>& f, const std::vector<std::string>& words) {
+    try {
+      f();
+      FAIL() << "accepted";
+    } catch (const IoError& e) {
+      for (const auto& w : words)
+        EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
+    }
+  };
+  expectIoError([&] { requireFeaturesOf(path, "other", "remove it"); },
+                {path, "'synthetic'", "'other'", "remove it"});
+  const std::string same = dir.path() + "/same.json", differ = dir.path() + "/differ.json",
+                    absent = dir.path() + "/absent.json";
+  writeJsonFile(same, {{"g", {{"a", 1}}}, {"l", {{"b", true}}}});
+  writeJsonFile(differ, {{"g", {{"a", 2}}}});
+  writeJsonFile(absent, {{"x", {{"a", 1}}}});
+  EXPECT_NO_THROW(requireFeaturesOf(path, "synthetic", "hint", same));
+  expectIoError([&] { requireFeaturesOf(path, "synthetic", "hint", differ); },
+                {path, "'g' has a = 1", "asks for 2"});
+  expectIoError([&] { requireFeaturesOf(path, "synthetic", "hint", absent); },
+                {path, "no descriptor 'x'"});
 }

@@ -103,4 +103,11 @@ class FeatureFileWriter {
   bool finished_ = false;
 };
 
+//! A feature file kept from an earlier run is reused only for the same input: IoError naming
+//! `file` when its dataset field is not `dataset_id`, or when `options_path` (a descriptor
+//! options file as createDescriptors reads; empty = none) sets an option the file's columns do
+//! not have or have with another value (`hint` says what to do instead).
+void requireFeaturesOf(const std::string& file, const std::string& dataset_id,
+                       const std::string& hint, const std::string& options_path = "");
+
 }  // namespace mop::features

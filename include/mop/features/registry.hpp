@@ -30,8 +30,8 @@ struct DescriptorInstance {
   //! The complete options (every field, defaults filled in), as the descriptor's toJson()
   //! writes them; the feature file records this to detect mismatches on load.
   Json options = Json::object();
-  std::shared_ptr<const Descriptor> global;     //!< set for global descriptors
-  std::shared_ptr<const LocalDescriptor> local; //!< set for bag-of-words descriptors
+  std::shared_ptr<const Descriptor> global;      //!< set for global descriptors
+  std::shared_ptr<const LocalDescriptor> local;  //!< set for bag-of-words descriptors
 
   bool isBagOfWords() const { return local != nullptr; }
   //! Length of one vector: the global dimension, or the local dimension for bag of words
@@ -56,6 +56,13 @@ class DescriptorRegistry {
  private:
   std::vector<std::pair<std::string, DescriptorFactory>> entries_;
 };
+
+//! The descriptors `names` made by `registry` with the options of the JSON file `options_path`
+//! ({"<descriptor>": {options}, ...}; empty path = defaults). Every problem is an IoError naming
+//! the file: unknown or unselected descriptor, not an object, invalid fields.
+std::vector<DescriptorInstance> createDescriptors(const DescriptorRegistry& registry,
+                                                  const std::vector<std::string>& names,
+                                                  const std::string& options_path);
 
 //! Registers surf, phog, selfsim, color (src/features/registry_2d.cpp).
 void register2dDescriptors(DescriptorRegistry& registry);
