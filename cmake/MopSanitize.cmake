@@ -23,6 +23,15 @@ if(_mop_san_flags)
   add_compile_options(${_mop_san_flags} -fno-omit-frame-pointer -g)
   add_link_options(${_mop_san_flags})
 endif()
+# Under -fsanitize=address Eigen stops trusting malloc's 16-byte alignment and stores the raw
+# pointer before each block ("handmade" aligned malloc); PCL, built without it, uses plain
+# malloc/free. A vector that PCL's library code sizes and mop's code frees (RANSAC's
+# optimizeModelCoefficients output, say) is then freed the wrong way: heap-buffer-overflow in
+# handmade_aligned_free (the first ASan run of the suite, docs/reliability.md). mop's code
+# follows PCL's choice; the malloc in the same process serves both.
+if(MOP_FUZZ OR (MOP_SANITIZE AND NOT MOP_SANITIZE STREQUAL "thread"))
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 # For the tests that reach mop from outside: a consumer project linking the installed libraries
 # needs the same runtime (MOP_SANITIZER_LINK_FLAGS), and Python, itself not sanitised, must load
 # the runtime first to import the sanitised module (MOP_SANITIZER_PRELOAD for LD_PRELOAD; leak
