@@ -3,6 +3,7 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
 #include <pcl/conversions.h>
+#include <pcl/io/lzf.h>
 #include <pcl/io/pcd_io.h>
 
 #include <cerrno>
@@ -10,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <memory>
 #include <set>
@@ -214,44 +214,6 @@ PcdHeader readPcdHeader(const std::string& path) {
 
 namespace {
 
-//! LZF decompression (liblzf's format: a control byte < 32 starts a literal run of ctrl + 1
-//! bytes; otherwise a back reference of length (ctrl >> 5) + 2, extended by a byte when that
-//! is 7 + 2, at distance ((ctrl & 31) << 8) + next byte + 1). Every read and write is checked;
-//! returns the number of bytes written, or -1 on corrupt input.
-long lzfDecompress(const std::uint8_t* in, std::size_t in_len, std::uint8_t* out,
-                   std::size_t out_len) {
-  const std::uint8_t* ip = in;
-  const std::uint8_t* const in_end = in + in_len;
-  std::uint8_t* op = out;
-  std::uint8_t* const out_end = out + out_len;
-  while (ip < in_end) {
-    const unsigned ctrl = *ip++;
-    if (ctrl < 32) {
-      const std::size_t len = ctrl + 1;
-      if (static_cast<std::size_t>(in_end - ip) < len ||
-          static_cast<std::size_t>(out_end - op) < len)
-        return -1;
-      std::memcpy(op, ip, len);
-      op += len;
-      ip += len;
-    } else {
-      std::size_t len = ctrl >> 5;
-      if (len == 7) {
-        if (ip >= in_end) return -1;
-        len += *ip++;
-      }
-      if (ip >= in_end) return -1;
-      const std::size_t dist = ((static_cast<std::size_t>(ctrl & 0x1f) << 8) | *ip++) + 1;
-      len += 2;
-      if (dist > static_cast<std::size_t>(op - out) || static_cast<std::size_t>(out_end - op) < len)
-        return -1;
-      const std::uint8_t* ref = op - dist;
-      for (std::size_t k = 0; k < len; ++k) *op++ = *ref++;  // may overlap: byte by byte
-    }
-  }
-  return static_cast<long>(op - out);
-}
-
 //! The low `size` bytes of `bits` in PCD's byte order (little endian): two's complement
 //! truncation of an integer already checked to fit.
 void storeLittleEndian(std::uint8_t* dst, int size, std::uint64_t bits) {
@@ -329,9 +291,10 @@ std::vector<std::uint8_t> decodeBody(const std::string& path, const PcdHeader& h
       throw IoError(path, "corrupt binary_compressed block sizes");
     // Not zero-filled (6 MB for a Kinect cloud): every byte is written or the block rejected.
     std::unique_ptr<std::uint8_t[]> soa(new std::uint8_t[data.size()]);
-    const long got = lzfDecompress(reinterpret_cast<const std::uint8_t*>(body.data()) + 8, sz[0],
-                                   soa.get(), data.size());
-    if (got < 0 || static_cast<std::size_t>(got) != data.size())
+    // PCL's liblzf decoder checks every reference and run against both buffers (0 on error).
+    const unsigned got =
+        pcl::lzfDecompress(body.data() + 8, sz[0], soa.get(), static_cast<unsigned>(data.size()));
+    if (got != data.size())
       throw IoError(path, "corrupt: the compressed block does not unpack to the " +
                               std::to_string(data.size()) + " bytes the header announces");
     // The block holds the fields one after another (all points' x, then all y, ...).
@@ -377,9 +340,10 @@ std::vector<std::uint8_t> decodeBody(const std::string& path, const PcdHeader& h
 }  // namespace
 
 //! The file as a PCLPointCloud2, decoded by mop rather than PCL's PCDReader (fuzzing PCL's
-//! reader corrupted the heap inside uninstrumented code, docs/reliability.md; here every byte
-//! is read under the sanitizers): fields at consecutive offsets as in the file, is_dense false
-//! when any float element is not finite (PCL's rule).
+//! reader corrupted the heap inside uninstrumented code, docs/reliability.md; here all but the
+//! LZF block, which PCL's checked decoder unpacks, is read under the sanitizers): fields at
+//! consecutive offsets as in the file, is_dense false when any float element is not finite (PCL's
+//! rule).
 pcl::PCLPointCloud2 readPcdBlob(const std::string& path, PcdHeader& h) {
   h = readPcdHeader(path);
   if (h.points == 0) throw IoError(path, "empty cloud (0 points)");
