@@ -6,6 +6,7 @@
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/sim/inhand_dataset.hpp"
 #include "mop/sim/inhand_geometry.hpp"
 #include "mop/sim/inhand_presets.hpp"
 #include "mop/sim/inhand_rig.hpp"
@@ -13,15 +14,12 @@
 namespace mop::active {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr segment::RenderedSourceInfo kBand;  // the viewpoint band's defaults
 
 // A viewpoint drawn area-uniformly from the band.
 sim::Viewpoint drawViewpoint(Rng& rng) {
-  const double c0 = std::cos(kBand.theta_band_deg[1] * kDeg),
-               c1 = std::cos(kBand.theta_band_deg[0] * kDeg);
-  return {std::acos(rng.uniform(c0, c1)) / kDeg,
-          rng.uniform(kBand.phi_band_deg[0], kBand.phi_band_deg[1])};
+  return sim::sampleViewpoint(rng, {kBand.theta_band_deg[0], kBand.theta_band_deg[1],
+                                    kBand.phi_band_deg[0], kBand.phi_band_deg[1]});
 }
 }  // namespace
 
