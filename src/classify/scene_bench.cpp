@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <memory>
 #include <optional>
 
@@ -12,17 +11,13 @@
 #include "mop/classify/view_classifier.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
-#include "mop/io/kinect.hpp"
-#include "mop/io/pcd.hpp"
-#include "mop/io/point_cloud.hpp"
+#include "mop/io/scene_input.hpp"
 #include "mop/scene/peers.hpp"
 #include "mop/scene/table_top.hpp"
 
 namespace mop::classify {
 
 namespace {
-
-namespace fs = std::filesystem;
 
 double threadCpuMs() {
   timespec t{};
@@ -33,16 +28,6 @@ double threadCpuMs() {
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   return v[v.size() / 2];
-}
-
-//! A PCD cloud or a Kinect frame (its .xml, stem or a TIFF of it) as an organized cloud.
-CloudXYZRGBA loadBenchCloud(const std::string& path, std::optional<PinholeCamera>* camera) {
-  if (fs::path(path).extension() != ".pcd") {
-    const RgbdFrame f = io::readKinectFrame(path);
-    *camera = f.camera;
-    return *toOrganizedCloud(f);
-  }
-  return *io::readPcdXYZRGBA(path);
 }
 
 //! Median over `repetitions` runs of `f` on every cloud (after one warm-up run), averaged over
@@ -152,9 +137,9 @@ SceneBenchResult benchScene(const SceneBenchOptions& o) {
   std::vector<CloudXYZRGBA> clouds;
   std::vector<std::optional<PinholeCamera>> cameras;
   for (const auto& p : r.files) {
-    std::optional<PinholeCamera> cam;
-    clouds.push_back(loadBenchCloud(p, &cam));
-    cameras.push_back(cam);
+    io::SceneInput in = io::readSceneInput(p);
+    clouds.push_back(std::move(in.cloud));
+    cameras.push_back(in.camera);
     if (clouds.back().width != 640 || clouds.back().height != 480)
       throw DataError(p + ": not an organized 640 x 480 cloud");
   }

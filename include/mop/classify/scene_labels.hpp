@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "mop/core/camera.hpp"
 #include "mop/core/json.hpp"
 #include "mop/io/point_cloud.hpp"
+#include "mop/io/scene_input.hpp"
 #include "mop/scene/candidate_view.hpp"
 #include "mop/scene/table_top.hpp"
 
@@ -71,5 +73,34 @@ std::vector<scene::CandidateLabel> candidateLabelTexts(const CandidateLabels& la
 Json sceneCandidatesJson(const ScenePipelineResult& run, const scene::TableTopOptions& options,
                          const std::string& file, const ViewClassifier* classifier = nullptr,
                          const std::string& model_path = "");
+
+//! A classifier model for scene labelling: the model file with `mode` (empty: the model's
+//! largest) checked before any work; InvalidArgument when the model has no such mode.
+std::unique_ptr<ViewClassifier> loadSceneClassifier(const std::string& model_path,
+                                                    const std::string& mode = "");
+
+//! `mop scene FILE`: what to run on it and where to write.
+struct SceneFileOptions {
+  scene::TableTopOptions segmentation;
+  std::string model;    //!< classifier model labelling every candidate (empty: none)
+  std::string mode;     //!< the model's mode (empty: its largest)
+  std::string out_dir;  //!< annotated image <stem>_scene.png and <stem>_scene.json (empty: none)
+};
+
+struct SceneFileResult {
+  io::SceneInput input;  //!< the cloud read (camera: the given, fitted or estimated one)
+  ScenePipelineResult run;
+  std::vector<scene::CandidateLabel> labels;  //!< Fig. 23's texts, with a model
+  Json document;               //!< sceneCandidatesJson, plus "image" when one was written
+  double segmentation_ms = 0;  //!< plane + roi + cluster + candidates
+  //! What the user should know (the pipeline's message; no image for an unorganized cloud).
+  std::vector<std::string> notes;
+};
+
+//! Reads a cloud or Kinect frame (io::readSceneInput), segments it, labels the candidates with
+//! the model and, given `out_dir`, draws them on the colour image (organized clouds) and writes
+//! the image and the document. The options and the model are checked before any work; a model
+//! with an unorganized cloud is a DataError.
+SceneFileResult labelSceneFile(const std::string& path, const SceneFileOptions& options);
 
 }  // namespace mop::classify
