@@ -190,10 +190,7 @@ classify::ProtocolOptions protocolOptions(const CatArgs& a) {
   if (a.thesis_classes) po.mapping = classify::ClassMapping::thesisMpiIpa();
   po.splits = a.splits > 0 ? a.splits : (a.quick ? 2 : 5);
   if (a.quick) {
-    po.bank.grid.log2c_step = po.bank.grid.log2g_step = 4;
-    po.bank.grid.fine = false;
-    po.bank.grid.folds = 3;
-    po.bank.oof_folds = 5;  // the committee (layer 2 inputs): cheap next to the grid
+    po.bank = classify::SvmBankOptions::quick();
     po.fusion.candidates = {{4}, {8}};
     po.fusion.mlp.max_iterations = 200;
   }

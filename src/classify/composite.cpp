@@ -52,6 +52,15 @@ void SvmBankOptions::validate() const {
   requireField(threads >= 0, "SvmBankOptions.threads", threads, "must be >= 0");
 }
 
+SvmBankOptions SvmBankOptions::quick() {
+  SvmBankOptions o;
+  o.grid.log2c_step = o.grid.log2g_step = 4;
+  o.grid.fine = false;
+  o.grid.folds = 3;
+  o.oof_folds = 5;  // the committee (layer 2 inputs): cheap next to the grid
+  return o;
+}
+
 void FusionOptions::validate() const {
   requireField(!candidates.empty(), "FusionOptions.candidates.size", 0, "must be >= 1");
   requireField(folds >= 2, "FusionOptions.folds", folds, "must be >= 2");

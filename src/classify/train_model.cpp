@@ -57,14 +57,8 @@ ModelFile trainModel(const FeatureTable& table, const TrainModelOptions& o,
         object_id.emplace(vf.category + "/" + vf.instance, static_cast<int>(object_id.size()))
             .first->second);
   }
-  SvmBankOptions bo;
+  SvmBankOptions bo = o.quick ? SvmBankOptions::quick() : SvmBankOptions();
   bo.seed = o.seed;
-  if (o.quick) {
-    bo.grid.log2c_step = bo.grid.log2g_step = 4;
-    bo.grid.fine = false;
-    bo.grid.folds = 3;
-    bo.oof_folds = 5;  // the committee (layer 2 inputs): cheap next to the grid
-  }
   FusionOptions fo;
   fo.seed = o.seed;
   fo.bags = o.mlp_bags;

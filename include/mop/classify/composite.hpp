@@ -64,6 +64,9 @@ struct SvmBankOptions {
   std::uint64_t seed = 1;
   int threads = 0;  //!< OpenMP threads over (descriptor, class) pairs; 0 = all
   void validate() const;
+  //! `--quick` (mop train, mop experiment categorization): a coarse grid (log2 steps of 4, no
+  //! fine stage, 3 folds) and 5 out-of-fold folds for the committee.
+  static SvmBankOptions quick();
 };
 
 //! Layer 1: n × d one-vs-rest RBF SVMs. Per descriptor the support vectors of all classes are
