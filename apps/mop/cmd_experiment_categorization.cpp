@@ -12,6 +12,7 @@
 
 #include "cli.hpp"
 #include "dataset_views.hpp"
+#include "mop/classify/categorization_experiment.hpp"
 #include "mop/classify/peers.hpp"
 #include "mop/classify/protocol.hpp"
 #include "mop/classify/real_mosd.hpp"
@@ -42,14 +43,6 @@ std::map<std::string, std::vector<std::string>> parseRealClasses(const std::stri
       if (!c.empty()) cats.push_back(c);
   }
   if (out.size() < 2) throw UsageError("--real-classes: needs at least 2 classes, got '" + s + "'");
-  return out;
-}
-
-std::vector<int> curveValues(const std::vector<int>& candidates, int max_value) {
-  std::vector<int> out;
-  for (int v : candidates)
-    if (v >= 1 && v <= max_value && (out.empty() || out.back() != v)) out.push_back(v);
-  if (out.empty()) out.push_back(std::max(1, max_value));
   return out;
 }
 
@@ -197,99 +190,24 @@ classify::ProtocolOptions protocolOptions(const CatArgs& a) {
   return po;
 }
 
-// Learning curves (Fig. 19-22): accuracy vs training objects per class and views per object.
-std::vector<classify::LearningCurve> learningCurves(const CatArgs& a,
-                                                    const classify::FeatureTable& table,
-                                                    const classify::ProtocolOptions& po,
-                                                    std::size_t classes, const GlobalOptions& g) {
-  const std::vector<int> curve_objects = curvePoints(a.curve_objects, "--curve-objects");
-  const std::vector<int> curve_views = curvePoints(a.curve_views, "--curve-views");
-  const int reps = a.curve_repetitions > 0 ? a.curve_repetitions : (a.quick ? 1 : 30);
-  std::map<std::string, int> views_per_object;
-  for (const auto& v : table.views) ++views_per_object[v.category + "/" + v.instance];
-  int max_views = 0;
-  for (const auto& [o, n] : views_per_object) max_views = std::max(max_views, n);
-  const std::vector<int> objects =
-      !curve_objects.empty() ? curveValues(curve_objects, a.train_objects)
-      : a.quick              ? curveValues({1, a.train_objects}, a.train_objects)
-                             : curveValues({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, a.train_objects);
-  const std::vector<int> views =
-      !curve_views.empty() ? curveValues(curve_views, (max_views + 1) / 2)
-      : a.quick            ? curveValues({1, 3}, (max_views + 1) / 2)
-                           : curveValues({1, 2, 3, 4, 6, 9, 12, 18}, (max_views + 1) / 2);
-  const std::size_t svms = (objects.size() + views.size()) * static_cast<std::size_t>(reps) *
-                           classes * table.columns.size();
-  Progress cp("categorization: learning curves", svms, g.progress());
-  std::vector<classify::LearningCurve> curves;
-  curves.push_back(classify::runLearningCurve(
-      table, po, classify::LearningCurve::Parameter::kTrainObjects, objects, reps, &cp));
-  curves.push_back(classify::runLearningCurve(
-      table, po, classify::LearningCurve::Parameter::kTrainViews, views, reps, &cp));
-  cp.finish();
-  return curves;
-}
-
-// The CSV and JSON files beside categorization.json: confusions, ROC curves, learning curves.
-void writeTables(const std::string& out, const classify::ProtocolReport& rep,
-                 const std::vector<classify::LearningCurve>& curves) {
-  writeTextAtomic(out + "/accuracy.csv", rep.accuracyCsv());
-  Json confusion = Json::object();
-  auto writeConfusions = [&](const char* kind,
-                             const std::map<std::string, learn::ConfusionMatrix>& cms) {
-    for (const auto& [n, cm] : cms) {
-      writeTextAtomic(out + "/confusion_" + n + ".csv", cm.toCsv(rep.class_names));
-      confusion[kind][n] = cm.toJson(rep.class_names);
-    }
-  };
-  writeConfusions("modes", rep.mode_confusion);
-  writeConfusions("descriptors", rep.descriptor_confusion);
-  writeConfusions("peers", rep.peer_confusion);
-  writeJsonFile(out + "/confusion.json", confusion);
-  Json roc = Json::object();
-  for (const auto& [m, r] : rep.mode_roc) {
-    writeTextAtomic(out + "/roc_" + m + ".csv", r.toCsv());
-    roc[m] = r.toJson();
-  }
-  writeJsonFile(out + "/roc.json", roc);
-  for (const auto& c : curves) {
-    writeTextAtomic(out + "/curve_" + c.parameterName() + ".csv", c.toCsv());
-    writeJsonFile(out + "/curve_" + c.parameterName() + ".json", c.toJson());
-  }
-}
-
-// summary.json (and --json's output): accuracy ± std per mode, descriptor and peer.
-Json summaryJson(const classify::ProtocolReport& rep,
-                 const std::optional<classify::RealMosdResult>& real) {
-  Json summary;
-  summary["modes"] = Json::object();
-  for (const auto& [m, acc] : rep.mode_accuracy)
-    summary["modes"][m] = {
-        {"accuracy", acc.mean}, {"std", acc.std}, {"eer", rep.mode_roc.at(m).eer}};
-  summary["descriptors"] = Json::object();
-  for (const auto& [d, acc] : rep.descriptor_accuracy)
-    summary["descriptors"][d] = {{"accuracy", acc.mean}, {"std", acc.std}};
-  summary["peers"] = Json::object();
-  for (const auto& [p, acc] : rep.peer_accuracy)
-    summary["peers"][p] = {{"accuracy", acc.mean}, {"std", acc.std}};
-  if (real) summary["real"] = real->summaryJson();
-  summary["splits"] = rep.splits;
-  summary["classes"] = rep.class_names;
-  summary["excluded_classes"] = rep.excluded_classes;
-  return summary;
-}
-
 void runCategorization(const CatArgs& a, const GlobalOptions& g) {
   if (a.dataset.empty() == a.features.empty())
     throw UsageError("give exactly one of --dataset DIR and --features FILE");
   if (!a.descriptor_options.empty() && a.dataset.empty())
     throw UsageError("--descriptor-options needs --dataset (a feature file records its options)");
-  curvePoints(a.curve_objects, "--curve-objects");  // usage errors before any work
-  curvePoints(a.curve_views, "--curve-views");
-  classify::RealMosdOptions ro;
+  classify::CategorizationExperimentOptions eo;
+  // Usage errors before any work.
+  eo.curve_objects = curvePoints(a.curve_objects, "--curve-objects");
+  eo.curve_views = curvePoints(a.curve_views, "--curve-views");
+  eo.curve_repetitions = a.curve_repetitions;
+  eo.curves = !a.no_curves;
+  eo.quick = a.quick;
   if (!a.real_mosd.empty()) {
+    classify::RealMosdOptions ro;
     ro.dir = a.real_mosd;
     ro.classes = parseRealClasses(a.real_classes);
     ro.validate();
+    eo.real = ro;
   }
   fs::create_directories(a.out);
   std::string peer_feat;
@@ -297,35 +215,16 @@ void runCategorization(const CatArgs& a, const GlobalOptions& g) {
   const classify::FeatureTable table = classify::loadFeatureTable(feat);
   classify::FeatureTable peers;
   if (!peer_feat.empty()) peers = classify::loadFeatureTable(peer_feat);
-  const classify::FeatureTable* peer_table = peer_feat.empty() ? nullptr : &peers;
-  const classify::ProtocolOptions po = protocolOptions(a);
-  const std::size_t classes =
-      classify::makeSplit(table, po.mapping, po.split, po.seed).class_names.size();
-  Progress progress("categorization: SVMs",
-                    static_cast<std::size_t>(po.splits) * classes * table.columns.size(),
-                    g.progress());
-  const classify::ProtocolReport rep = classify::runProtocol(table, po, &progress, peer_table);
-  progress.finish();
-  std::vector<classify::LearningCurve> curves;
-  if (!a.no_curves) curves = learningCurves(a, table, po, classes, g);
-  std::optional<classify::RealMosdResult> real;
-  if (!a.real_mosd.empty()) real = classify::runRealMosd(table, ro, po, peer_table, g.progress());
-
+  eo.protocol = protocolOptions(a);
+  const classify::CategorizationExperimentResult r = classify::runCategorizationExperiment(
+      table, eo, peer_feat.empty() ? nullptr : &peers, g.progress());
   // Everything is computed: write the outputs.
-  Json full = rep.toJson();
-  full["experiment"] = "categorization";
-  full["features"] = feat;
-  full["peer_features"] = peer_feat;
-  full["quick"] = a.quick;
-  full["mlp_bags"] = a.mlp_bags;
-  full["mlp_bag_fraction"] = a.mlp_bag_fraction;
-  for (const auto& c : curves) full["learning_curves"][c.parameterName()] = c.toJson();
-  if (real) full["real"] = real->toJson();
-  writeJsonFile(a.out + "/categorization.json", full);
-  writeTables(a.out, rep, curves);
-  const Json summary = summaryJson(rep, real);
-  writeJsonFile(a.out + "/summary.json", summary);
-  if (a.json) printJson(summary);
+  r.write(a.out, {{"features", feat},
+                  {"peer_features", peer_feat},
+                  {"quick", a.quick},
+                  {"mlp_bags", a.mlp_bags},
+                  {"mlp_bag_fraction", a.mlp_bag_fraction}});
+  if (a.json) printJson(r.summaryJson());
 }
 
 }  // namespace
