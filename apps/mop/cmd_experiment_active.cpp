@@ -17,19 +17,6 @@ namespace {
 
 using namespace mop::active;
 
-std::string curveCsv(const std::vector<ConditionResult>& rs, bool entropy) {
-  std::string s = "iteration";
-  for (const auto& r : rs) s += "," + r.name;
-  s += "\n";
-  const std::size_t n = rs.empty() ? 0 : rs[0].accuracy.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    s += std::to_string(i);
-    for (const auto& r : rs) s += "," + std::to_string(entropy ? r.mean_entropy[i] : r.accuracy[i]);
-    s += "\n";
-  }
-  return s;
-}
-
 struct Common {
   WorldArgs world;
   RecognizerArgs rec;
@@ -101,23 +88,9 @@ void registerActive(CLI::App& app, const GlobalOptions& g) {
     eo.seed = deriveSeed(world.options().seed, 20);
     const ActiveExperimentResult r = runActiveExperiment(world, memory, eo, g.progress());
     writeJsonFile(args.out + "/active.json", r.toJson());
-    writeTextAtomic(args.out + "/active_accuracy.csv", curveCsv(r.conditions, false));
-    writeTextAtomic(args.out + "/active_entropy.csv", curveCsv(r.conditions, true));
-    Json summary = {{"world", world.kind()},
-                    {"objects", r.names.size()},
-                    {"keyframes", r.keyframes},
-                    {"likelihood_sigma", r.likelihood_sigma},
-                    {"trials_per_object", r.trials_per_object},
-                    {"iterations", r.iterations},
-                    {"conditions", Json::object()}};
-    for (const auto& c : r.conditions)
-      summary["conditions"][c.name] = {
-          {"final_accuracy", c.accuracy.back()},
-          {"final_entropy", c.mean_entropy.back()},
-          {"accuracy", c.accuracy},
-          {"calibration",
-           {{"confident_trials", c.calibration.confident_trials},
-            {"confident_accuracy", c.calibration.confident_accuracy}}}};
+    writeTextAtomic(args.out + "/active_accuracy.csv", r.curveCsv(false));
+    writeTextAtomic(args.out + "/active_entropy.csv", r.curveCsv(true));
+    const Json summary = r.summaryJson(world.kind());
     if (args.json) {
       printJson(summary);
       return;

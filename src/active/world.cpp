@@ -176,6 +176,38 @@ Json ActiveExperimentResult::toJson() const {
   return j;
 }
 
+std::string ActiveExperimentResult::curveCsv(bool entropy) const {
+  std::string s = "iteration";
+  for (const auto& r : conditions) s += "," + r.name;
+  s += "\n";
+  const std::size_t n = conditions.empty() ? 0 : conditions[0].accuracy.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    s += std::to_string(i);
+    for (const auto& r : conditions)
+      s += "," + std::to_string(entropy ? r.mean_entropy[i] : r.accuracy[i]);
+    s += "\n";
+  }
+  return s;
+}
+
+Json ActiveExperimentResult::summaryJson(const std::string& world_kind) const {
+  Json summary = {{"world", world_kind},
+                  {"objects", names.size()},
+                  {"keyframes", keyframes},
+                  {"likelihood_sigma", likelihood_sigma},
+                  {"trials_per_object", trials_per_object},
+                  {"iterations", iterations},
+                  {"conditions", Json::object()}};
+  for (const auto& c : conditions)
+    summary["conditions"][c.name] = {{"final_accuracy", c.accuracy.back()},
+                                     {"final_entropy", c.mean_entropy.back()},
+                                     {"accuracy", c.accuracy},
+                                     {"calibration",
+                                      {{"confident_trials", c.calibration.confident_trials},
+                                       {"confident_accuracy", c.calibration.confident_accuracy}}}};
+  return summary;
+}
+
 ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const ObjectMemory& memory,
                                            const ActiveExperimentOptions& options,
                                            const ProgressOptions& progress) {

@@ -111,6 +111,13 @@ struct ActiveExperimentResult {
   //! `active.json`: {"format": "mop-active-experiment", "version": 1, ...world, "conditions":
   //! [...]}.
   Json toJson() const;
+  //! `active_accuracy.csv` (entropy false) / `active_entropy.csv`: a row per iteration
+  //! ("iteration", then one column per condition).
+  std::string curveCsv(bool entropy) const;
+  //! The command's summary: {"world": `world_kind`, "objects", "keyframes", "likelihood_sigma",
+  //! "trials_per_object", "iterations", "conditions": {name: {"final_accuracy",
+  //! "final_entropy", "accuracy", "calibration": {"confident_trials", "confident_accuracy"}}}}.
+  Json summaryJson(const std::string& world_kind) const;
 };
 
 ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const ObjectMemory& memory,
