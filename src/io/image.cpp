@@ -125,11 +125,16 @@ cv::Mat depthMetresToCounts(const cv::Mat& depth_m, double metres_per_count) {
 }
 
 void writeImageAtomic(const std::string& path, const cv::Mat& image, int png_compression) {
+  writeImageAtomic(path, image, std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, png_compression});
+}
+
+void writeImageAtomic(const std::string& path, const cv::Mat& image,
+                      const std::vector<int>& params) {
   if (image.empty()) throw DataError(path + ": refusing to write an empty image");
   writeFileAtomic(path, [&](const std::string& tmp) {
     bool ok = false;
     try {
-      ok = cv::imwrite(tmp, image, {cv::IMWRITE_PNG_COMPRESSION, png_compression});
+      ok = cv::imwrite(tmp, image, params);
     } catch (const cv::Exception& e) {
       throw IoError(path, std::string("cannot encode image: ") + e.what());
     }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
@@ -9,6 +10,7 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/io/image.hpp"
 
 namespace mop::scene {
 
@@ -182,14 +184,9 @@ cv::Mat drawCandidates(const cv::Mat& color, const PinholeCamera& camera,
 }
 
 void writePngAtomic(const std::string& path, const cv::Mat& image) {
-  std::vector<uchar> png;
-  if (image.empty() || !cv::imencode(".png", image, png))
-    throw IoError(path, "could not encode the image as PNG");
-  writeFileAtomic(path, [&](const std::string& tmp) {
-    std::ofstream f(tmp, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    if (!f) throw IoError(path, "write failed");
-  });
+  if (std::filesystem::path(path).extension() != ".png")
+    throw IoError(path, "not a .png file name");
+  io::writeImageAtomic(path, image, std::vector<int>{});  // OpenCV's default PNG settings
 }
 
 }  // namespace mop::scene

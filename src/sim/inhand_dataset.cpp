@@ -13,6 +13,7 @@
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/io/dataset.hpp"
+#include "mop/io/image.hpp"
 #include "mop/sim/icub_kinematics.hpp"
 #include "mop/sim/inhand_geometry.hpp"
 
@@ -252,7 +253,6 @@ void checkContactSheetPath(const std::string& path) {
 void writeInHandContactSheet(const std::string& dataset_dir, const std::string& path) {
   // Format from the extension (.png, .jpg), checked before the dataset is read.
   checkContactSheetPath(path);
-  const std::string ext = std::filesystem::path(path).extension().string();
   const io::DatasetReader reader(dataset_dir);
   std::map<std::string, std::vector<cv::Mat>> strips;
   std::vector<std::string> order;
@@ -282,12 +282,7 @@ void writeInHandContactSheet(const std::string& dataset_dir, const std::string& 
     for (std::size_t k = 0; k < strip.size() && k < per; ++k)
       strip[k].copyTo(sheet(cv::Rect(x0 + static_cast<int>(k) * 160, y0 + 18, 160, 120)));
   }
-  writeFileAtomic(path, [&](const std::string& tmp) {
-    const std::vector<int> params = {cv::IMWRITE_JPEG_QUALITY, 88};
-    if (!cv::imwrite(tmp + ext, sheet, params))
-      throw IoError(path, "could not write the contact sheet");
-    std::filesystem::rename(tmp + ext, tmp);
-  });
+  io::writeImageAtomic(path, sheet, std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 88});
 }
 
 }  // namespace mop::sim

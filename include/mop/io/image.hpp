@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 namespace mop::io {
 
@@ -33,5 +34,9 @@ cv::Mat depthMetresToCounts(const cv::Mat& depth_m, double metres_per_count);
 //! Writes any image OpenCV can encode for the path's extension, atomically. PNG is written
 //! with compression level `png_compression` (0-9).
 void writeImageAtomic(const std::string& path, const cv::Mat& image, int png_compression = 3);
+//! The same with OpenCV's encoder parameters as given (cv::imwrite's `params`; empty: the
+//! encoder's defaults, e.g. PNG level 1 with the RLE strategy, JPEG quality 95).
+void writeImageAtomic(const std::string& path, const cv::Mat& image,
+                      const std::vector<int>& params);
 
 }  // namespace mop::io
