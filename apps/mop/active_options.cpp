@@ -127,6 +127,11 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
   cmd->add_option("--knn-k", r.knn_k, "neighbours of the kNN baseline (sec. 3.6: 3)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  cmd->add_option("--boost-views", r.boost_views,
+                  "boosting: apply the appearance clusters to the first N views only (0 = every "
+                  "view, sec. 3.5.3)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   cmd->add_option(
          "--stop-entropy", r.stop_entropy,
          "stop a trial once the entropy is below this [nats] (Algorithm 1's H_des); 0 = never")

@@ -57,6 +57,7 @@ ActiveExperimentOptions trialOptions(const Common& a) {
   o.planner = a.rec.planner();
   o.knn_k = a.rec.knn_k;
   o.stop_entropy = a.rec.stop_entropy;
+  o.boost_views = a.rec.boost_views;
   return o;
 }
 

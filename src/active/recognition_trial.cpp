@@ -29,6 +29,10 @@ void RecognitionSession::reset() {
   visited_.clear();
 }
 
+bool RecognitionSession::boostsThisView() const {
+  return options_.boosting && (options_.boost_views <= 0 || views_ < options_.boost_views);
+}
+
 bool RecognitionSession::needsPlanningObservation() const {
   return options_.planned && options_.recognizer == Recognizer::kKnn;
 }
@@ -50,7 +54,7 @@ TrialStep RecognitionSession::observe(const Eigen::VectorXf& z, const Viewpoint&
       filter_->initialize(z);
     else
       filter_->update(dt, dp, z);
-    if (options_.boosting && !isEmptyObservation(z))
+    if (boostsThisView() && !isEmptyObservation(z))
       filter_->reweightObjects(model_.clusters.objectProbabilities(z));
     s.probabilities = filter_->objectProbabilities();
   } else {
@@ -65,7 +69,7 @@ TrialStep RecognitionSession::observe(const Eigen::VectorXf& z, const Viewpoint&
     }
     if (!isEmptyObservation(z)) {
       knn_->observe(z);
-      if (options_.boosting) knn_boost_ += knn_->k() * model_.clusters.objectProbabilities(z);
+      if (boostsThisView()) knn_boost_ += knn_->k() * model_.clusters.objectProbabilities(z);
     }
     Eigen::VectorXd p =
         knn_->objectProbabilities() * static_cast<double>(knn_->votesCast() + knn_->objects());

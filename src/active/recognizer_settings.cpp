@@ -47,6 +47,7 @@ TrialOptions RecognizerSettings::trial(const std::string& recognizer, bool plann
                "must be pf or knn");
   requireField(knn_k >= 1, "knn_k", knn_k, "must be >= 1");
   requireField(stop_entropy >= 0, "stop_entropy", stop_entropy, "must be >= 0");
+  requireField(boost_views >= 0, "boost_views", boost_views, "must be >= 0 (0: every view)");
   TrialOptions to;
   to.recognizer = recognizer == "knn" ? Recognizer::kKnn : Recognizer::kParticleFilter;
   to.planned = planned;
@@ -56,6 +57,7 @@ TrialOptions RecognizerSettings::trial(const std::string& recognizer, bool plann
   to.planner = planner();
   to.knn_k = knn_k;
   to.stop_entropy = stop_entropy;
+  to.boost_views = boost_views;
   return to;
 }
 

@@ -130,6 +130,7 @@ std::vector<Condition> selectConditions(const ActiveExperimentOptions& o, bool b
   for (auto& c : all) {
     c.trial.knn_k = o.knn_k;
     c.trial.stop_entropy = o.stop_entropy;
+    c.trial.boost_views = o.boost_views;
     const bool wanted = o.conditions.empty() ? (boosting_too || !c.trial.boosting)
                                              : std::find(o.conditions.begin(), o.conditions.end(),
                                                          c.name) != o.conditions.end();
@@ -154,6 +155,8 @@ void ActiveExperimentOptions::validate() const {
                trials_per_object, "must be >= 1");
   requireField(iterations >= 1, "ActiveExperimentOptions.iterations", iterations, "must be >= 1");
   requireField(knn_k >= 1, "ActiveExperimentOptions.knn_k", knn_k, "must be >= 1");
+  requireField(boost_views >= 0, "ActiveExperimentOptions.boost_views", boost_views,
+               "must be >= 0 (0: every view)");
   requireField(stop_entropy >= 0, "ActiveExperimentOptions.stop_entropy", stop_entropy,
                "must be >= 0");
   filter.validate();

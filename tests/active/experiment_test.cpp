@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "mop/active/box_world.hpp"
+#include "mop/active/recognizer_settings.hpp"
 #include "mop/active/world.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/rng.hpp"
 
 using namespace mop;
 using namespace mop::active;
@@ -149,4 +151,47 @@ TEST(ActiveExperiment, VtmThresholdsScaleWithTheMemorysSpread) {
   EXPECT_NEAR(twice.match_threshold, 2 * box.match_threshold, 1e-6);
   EXPECT_NEAR(twice.verify_threshold, 2 * box.verify_threshold, 1e-6);
   EXPECT_EQ(twice.verifications, base.verifications);  // the rest unchanged
+}
+
+TEST(ActiveExperiment, BoostViewsLimitsTheClusterEvidenceToTheFirstViews) {
+  const Learned l;
+  const RecognitionModel model(l.memory, {}, {});
+  const int n = static_cast<int>(l.memory.size());
+  TrialOptions plain;
+  plain.recognizer = Recognizer::kKnn;
+  plain.planned = false;
+  plain.knn_k = 3;
+  TrialOptions every = plain, first = plain;
+  every.boosting = first.boosting = true;
+  first.boost_views = 1;
+  RecognitionSession a(model, plain, 7), b(model, every, 7), c(model, first, 7);
+  BoxWorldEnvironment env(l.world, ViewRegion{}, 0.01, 0.0);
+  env.reset(4, 3);
+  Eigen::VectorXd cluster_sum = Eigen::VectorXd::Zero(n), cluster_first;
+  const int views = 4;
+  Rng rng(5);
+  for (int t = 0; t < views; ++t) {
+    if (t > 0) env.moveTo(env.reachable().sample(rng));
+    const Eigen::VectorXf z = env.observe();
+    const Eigen::VectorXd pz = model.clusters.objectProbabilities(z);
+    cluster_sum += pz;
+    if (t == 0) cluster_first = pz;
+    a.observe(z, env.measuredViewpoint());
+    b.observe(z, env.measuredViewpoint());
+    c.observe(z, env.measuredViewpoint());
+  }
+  // kNN with boosting adds k · P(o|z) per boosted view to the vote counts (one prior vote per
+  // object, k votes per view): every view with boost_views = 0, the first one only with 1.
+  const double votes = views * plain.knn_k + n;
+  const Eigen::VectorXd base = a.last().probabilities * votes;
+  const Eigen::VectorXd want_every =
+      (base + plain.knn_k * cluster_sum) / (votes + plain.knn_k * views);
+  const Eigen::VectorXd want_first = (base + plain.knn_k * cluster_first) / (votes + plain.knn_k);
+  EXPECT_LT((b.last().probabilities - want_every).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((c.last().probabilities - want_first).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT((b.last().probabilities - c.last().probabilities).cwiseAbs().maxCoeff(), 1e-6);
+  // A negative count is refused where the settings are read.
+  RecognizerSettings s;
+  s.boost_views = -1;
+  EXPECT_THROW(s.trial("pf", true, true, 5), InvalidArgument);
 }

@@ -51,6 +51,10 @@ struct TrialOptions {
   Recognizer recognizer = Recognizer::kParticleFilter;
   bool planned = true;    //!< next-best-view planning; false = random reachable viewpoints
   bool boosting = false;  //!< global appearance clusters (sec. 3.5.3)
+  //! Boost only the first `boost_views` views (0 = every view, as sec. 3.5.3 reads). The
+  //! clusters' P(o|z) comes from the same view as the filter's likelihood, so boosting every
+  //! view counts each view twice (docs/active.md, "Boosting counts each view twice").
+  int boost_views = 0;
   int iterations = 15;    //!< views after the first one
   //! Algorithm 1's stop "until H_t < H_des" [nats]: the trial ends once the entropy falls below
   //! it (the remaining steps repeat the final belief); 0 = always run all iterations.
@@ -119,6 +123,7 @@ class RecognitionSession {
   bool needsPlanningObservation() const;
 
  private:
+  bool boostsThisView() const;  // boosting on and within TrialOptions::boost_views
   const RecognitionModel& model_;
   TrialOptions options_;
   std::uint64_t seed_;

@@ -24,6 +24,7 @@ struct RecognizerSettings {
   int knn_k = 3;
   int mixture_prediction = 0;
   double stop_entropy = 0;
+  int boost_views = 0;  //!< TrialOptions::boost_views
   //! InvalidArgument naming the field for an unknown name or a value out of range.
   ParticleFilterOptions filter() const;
   ActionPlannerOptions planner() const;

@@ -93,6 +93,7 @@ struct ActiveExperimentOptions {
   ActionPlannerOptions planner;
   int knn_k = 3;
   double stop_entropy = 0;
+  int boost_views = 0;  //!< TrialOptions::boost_views
   //! Conditions to run (names of dissertationConditions); empty = all eight.
   std::vector<std::string> conditions;
   std::uint64_t seed = 5;
