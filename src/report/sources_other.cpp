@@ -33,39 +33,21 @@ std::vector<double> iota(std::size_t n) {
 
 }  // namespace
 
-std::optional<Section> readActive(Folder& f) {
-  const std::string name = "active.json";
-  if (!f.has(name)) return std::nullopt;
-  const Json j = f.json(name);
-  const std::string where = f.path(name);
-  if (!j.is_object()) throw IoError(where, "expected a JSON object");
-  const std::string exp = requireJson<std::string>(j, "experiment", where);
-  if (exp != "active")
-    throw IoError(where, "field 'experiment' is '" + exp + "', expected 'active'");
-  const Json& conds = array(j, "conditions", where);
-  if (conds.empty()) throw IoError(where, "field 'conditions': empty");
-  Section s;
-  s.experiment = "active";
-  s.dir = f.rel;
-  s.title = "Active in-hand recognition (chapter 3, sec. 3.6.1): " + f.display();
-  s.provenance.push_back("written by `mop experiment active` (active.json: experiment = active)");
-  s.provenance.push_back(worldText(j));
-  for (const char* k : {"keyframes", "trials_per_object", "iterations"})
-    if (j.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(j[k]));
-  for (const char* csv : {"active_accuracy.csv", "active_entropy.csv"})
-    if (f.has(csv)) f.used.insert(csv);
+namespace {
 
-  std::vector<Series> acc, ent;
+// One condition of active.json: its curves and trial count.
+struct ActiveRow {
+  std::string name;
+  std::vector<double> acc, ent;
+  int trials = 0;
+};
+
+std::vector<ActiveRow> readActiveRows(const Json& conds, const std::string& where) {
+  std::vector<ActiveRow> rows;
   std::size_t n_iter = 0;
-  struct Row {
-    std::string name;
-    std::vector<double> acc, ent;
-    int trials;
-  };
-  std::vector<Row> rows;
   for (std::size_t i = 0; i < conds.size(); ++i) {
     const std::string w = where + ": conditions[" + std::to_string(i) + "]";
-    Row r;
+    ActiveRow r;
     r.name = requireJson<std::string>(conds[i], "name", w);
     r.acc = numbers(conds[i], "accuracy", w);
     r.ent = numbers(conds[i], "entropy", w);
@@ -75,21 +57,25 @@ std::optional<Section> readActive(Folder& f) {
     if (n_iter != 0 && r.acc.size() != n_iter)
       throw IoError(w, "conditions have different iteration counts");
     n_iter = r.acc.size();
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// Fig. 43/44 (or 47): accuracy and entropy per iteration and condition.
+void addActiveCurves(Section& s, const Folder& f, const std::string& name, const Json& j,
+                     const std::vector<ActiveRow>& rows, bool sim_boxes) {
+  std::vector<Series> acc, ent;
+  for (const auto& r : rows) {
     Series a = conditionStyle(r.name);
     a.label = r.name;
-    a.x = iota(n_iter);
+    a.x = iota(r.acc.size());
     a.y = r.acc;
     acc.push_back(a);
     Series e = a;
     e.y = r.ent;
     ent.push_back(e);
-    rows.push_back(r);
   }
-  // The box world and the rendered boxes24 set are the simulation of sec. 3.6.1 (Fig. 43/44);
-  // the other rendered sets stand in for the real iCub sets of sec. 3.6.2 (Fig. 47).
-  const bool sim_boxes =
-      j.value("world", "") != "sim" ||
-      (j.contains("sim") && j["sim"].is_object() && j["sim"].value("set", "") == "boxes24");
   Figure fa;
   fa.id = "active_accuracy";
   fa.title = "Iteration accuracy";
@@ -117,7 +103,12 @@ std::optional<Section> readActive(Folder& f) {
   pe["legend_columns"] = 2;
   fe.spec = figureSpec({pe}, 1, 1, 6.8, 4.8, "Iteration entropy");
   s.figures.push_back(fe);
+}
 
+// The values of the curves at selected iterations.
+void addActiveTable(Section& s, const Folder& f, const std::string& name,
+                    const std::vector<ActiveRow>& rows, bool sim_boxes) {
+  const std::size_t n_iter = rows.front().acc.size();
   Table t;
   t.id = "active_table";
   t.title = "Accuracy after the first view and after k actions, entropy at the end";
@@ -139,10 +130,149 @@ std::optional<Section> readActive(Folder& f) {
     t.rows.push_back(row);
   }
   s.tables.push_back(t);
+}
 
-  // Per object (trials are stored object by object, trials_per_object each): Fig. 48, the
-  // accuracy after the last view per object and condition, and Fig. 49, the viewpoints visited
-  // during the planned particle-filter trials of each object (dot size = iteration).
+// Fig. 48: the accuracy after the last view per object and condition (without boosting), from
+// the conditions' confusion matrices.
+void addActivePerObject(Section& s, const Folder& f, const std::string& name, const Json& conds,
+                        const std::vector<ActiveRow>& rows,
+                        const std::vector<std::string>& objects) {
+  const std::string where = f.path(name);
+  const std::size_t K = objects.size(), n_iter = rows.front().acc.size();
+  std::vector<std::pair<std::string, std::vector<double>>> per_object_acc;
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    if (rows[i].name.find("boost") != std::string::npos || !conds[i].contains("confusion"))
+      continue;
+    const std::string w = where + ": conditions[" + std::to_string(i) + "]";
+    const auto conf = countMatrix(array(conds[i], "confusion", w), K, K, w + ".confusion");
+    per_object_acc.push_back({rows[i].name, perClassRecall(conf)});
+  }
+  if (per_object_acc.empty()) return;
+  Figure fo;
+  fo.id = "active_accuracy_per_object";
+  fo.title = "Accuracy per object after the last view";
+  fo.thesis = "Fig. 48";
+  fo.caption =
+      "Fraction of each object's trials decided correctly after the last view (from the "
+      "conditions' confusion matrices), conditions without boosting; the dissertation's "
+      "Fig. 48 shows this for one object (the unmarked cup).";
+  fo.sources = {f.relPath(name)};
+  fo.command = "mop experiment active";
+  fo.spec = figureSpec(
+      {barsPanel("", "accuracy", objects, per_object_acc, {}, std::make_pair(0.0, 1.05))}, 1, 1,
+      std::max(6.5, 0.5 * static_cast<double>(K * per_object_acc.size()) / 2 + 3), 4.4,
+      "Accuracy per object after " + std::to_string(n_iter - 1) + " iterations");
+  fo.spec["panels"][0]["legend_columns"] = 2;
+  s.figures.push_back(fo);
+}
+
+// One scatter panel per object (the first 12): the viewpoints of its pf+planned trials.
+std::vector<Json> activeViewpointPanels(Section& s, const Json& trials, const std::string& w,
+                                        const std::vector<std::string>& objects, std::size_t T) {
+  const std::size_t K = objects.size();
+  if (trials.size() != K * T)
+    throw IoError(w,
+                  std::to_string(trials.size()) +
+                      " trials, expected objects × trials_per_object = " + std::to_string(K * T));
+  std::vector<Json> panels;
+  for (std::size_t o = 0; o < std::min<std::size_t>(K, 12); ++o) {
+    Json xs = Json::array(), ys = Json::array(), ss = Json::array(), cs = Json::array();
+    for (std::size_t t2 = o * T; t2 < (o + 1) * T; ++t2) {
+      if (!trials[t2].is_array()) throw IoError(w, "expected an array of [theta, phi] per trial");
+      for (std::size_t k = 0; k < trials[t2].size(); ++k) {
+        const Json& vp = trials[t2][k];
+        if (!vp.is_array() || vp.size() != 2 || !vp[0].is_number() || !vp[1].is_number())
+          throw IoError(w, "expected [theta, phi] pairs [deg]");
+        xs.push_back(vp[1].get<double>());
+        ys.push_back(vp[0].get<double>());
+        ss.push_back(6.0 + 6.0 * static_cast<double>(k));
+        cs.push_back(static_cast<double>(k));
+      }
+    }
+    panels.push_back({{"type", "scatter"},
+                      {"title", objects[o]},
+                      {"xlabel", "azimuth φ [deg]"},
+                      {"ylabel", "elevation θ [deg]"},
+                      {"x", xs},
+                      {"y", ys},
+                      {"sizes", ss},
+                      {"colors", cs},
+                      {"xlim", {150, 280}},
+                      {"ylim", {-5, 95}}});
+  }
+  if (K > 12)
+    s.skipped.push_back("Fig. 49: viewpoints shown for the first 12 of " + std::to_string(K) +
+                        " objects");
+  return panels;
+}
+
+// Fig. 49: the viewpoints visited during the planned particle-filter trials of each object
+// (dot size = iteration).
+void addActiveViewpoints(Section& s, const Folder& f, const std::string& name, const Json& conds,
+                         const std::vector<ActiveRow>& rows,
+                         const std::vector<std::string>& objects, std::size_t T) {
+  const std::string where = f.path(name);
+  std::vector<Json> panels;
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    if (rows[i].name != "pf+planned" || !conds[i].contains("viewpoints_deg")) continue;
+    const std::string c = where + ": conditions[" + std::to_string(i) + "]";
+    for (auto& p : activeViewpointPanels(s, array(conds[i], "viewpoints_deg", c),
+                                         c + ".viewpoints_deg", objects, T))
+      panels.push_back(std::move(p));
+  }
+  if (panels.empty()) {
+    s.skipped.push_back(
+        "Fig. 49 (viewpoints of the trials): no pf+planned viewpoints in active.json");
+    return;
+  }
+  const int cols = std::min<int>(4, static_cast<int>(panels.size()));
+  const int prow = (static_cast<int>(panels.size()) + cols - 1) / cols;
+  Figure fv;
+  fv.id = "active_viewpoints";
+  fv.title = "Viewpoints visited during the planned recognition trials";
+  fv.thesis = "Fig. 49";
+  fv.caption = "Viewpoints (azimuth φ, elevation θ) of every pf+planned trial per held object (" +
+               std::to_string(T) +
+               " trials each); dot size and colour grow with the iteration (first "
+               "views smallest, dark).";
+  fv.sources = {f.relPath(name)};
+  fv.command = "mop experiment active";
+  fv.spec = figureSpec(panels, prow, cols, 3.6 * cols, 3.1 * prow, fv.title);
+  s.figures.push_back(fv);
+}
+
+}  // namespace
+
+std::optional<Section> readActive(Folder& f) {
+  const std::string name = "active.json";
+  if (!f.has(name)) return std::nullopt;
+  const Json j = f.json(name);
+  const std::string where = f.path(name);
+  if (!j.is_object()) throw IoError(where, "expected a JSON object");
+  const std::string exp = requireJson<std::string>(j, "experiment", where);
+  if (exp != "active")
+    throw IoError(where, "field 'experiment' is '" + exp + "', expected 'active'");
+  const Json& conds = array(j, "conditions", where);
+  if (conds.empty()) throw IoError(where, "field 'conditions': empty");
+  Section s;
+  s.experiment = "active";
+  s.dir = f.rel;
+  s.title = "Active in-hand recognition (chapter 3, sec. 3.6.1): " + f.display();
+  s.provenance.push_back("written by `mop experiment active` (active.json: experiment = active)");
+  s.provenance.push_back(worldText(j));
+  for (const char* k : {"keyframes", "trials_per_object", "iterations"})
+    if (j.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(j[k]));
+  for (const char* csv : {"active_accuracy.csv", "active_entropy.csv"})
+    if (f.has(csv)) f.used.insert(csv);
+  const std::vector<ActiveRow> rows = readActiveRows(conds, where);
+  // The box world and the rendered boxes24 set are the simulation of sec. 3.6.1 (Fig. 43/44);
+  // the other rendered sets stand in for the real iCub sets of sec. 3.6.2 (Fig. 47).
+  const bool sim_boxes =
+      j.value("world", "") != "sim" ||
+      (j.contains("sim") && j["sim"].is_object() && j["sim"].value("set", "") == "boxes24");
+  addActiveCurves(s, f, name, j, rows, sim_boxes);
+  addActiveTable(s, f, name, rows, sim_boxes);
+  // Per object (trials are stored object by object, trials_per_object each): Fig. 48, 49.
   std::vector<std::string> objects;
   if (j.contains("object_names")) objects = strings(j, "object_names", where);
   const int per_object =
@@ -152,91 +282,8 @@ std::optional<Section> readActive(Folder& f) {
         "Fig. 48, 49 (per-object results): active.json has no object_names / trials_per_object");
     return s;
   }
-  const std::size_t K = objects.size(), T = static_cast<std::size_t>(per_object);
-  std::vector<std::pair<std::string, std::vector<double>>> per_object_acc;
-  for (std::size_t i = 0; i < conds.size(); ++i) {
-    if (rows[i].name.find("boost") != std::string::npos || !conds[i].contains("confusion"))
-      continue;
-    const std::string w = where + ": conditions[" + std::to_string(i) + "]";
-    const auto conf = countMatrix(array(conds[i], "confusion", w), K, K, w + ".confusion");
-    per_object_acc.push_back({rows[i].name, perClassRecall(conf)});
-  }
-  if (!per_object_acc.empty()) {
-    Figure fo;
-    fo.id = "active_accuracy_per_object";
-    fo.title = "Accuracy per object after the last view";
-    fo.thesis = "Fig. 48";
-    fo.caption =
-        "Fraction of each object's trials decided correctly after the last view (from the "
-        "conditions' confusion matrices), conditions without boosting; the dissertation's "
-        "Fig. 48 shows this for one object (the unmarked cup).";
-    fo.sources = {f.relPath(name)};
-    fo.command = "mop experiment active";
-    fo.spec = figureSpec(
-        {barsPanel("", "accuracy", objects, per_object_acc, {}, std::make_pair(0.0, 1.05))}, 1, 1,
-        std::max(6.5, 0.5 * static_cast<double>(K * per_object_acc.size()) / 2 + 3), 4.4,
-        "Accuracy per object after " + std::to_string(n_iter - 1) + " iterations");
-    fo.spec["panels"][0]["legend_columns"] = 2;
-    s.figures.push_back(fo);
-  }
-  std::vector<Json> panels;
-  for (std::size_t i = 0; i < conds.size(); ++i) {
-    if (rows[i].name != "pf+planned" || !conds[i].contains("viewpoints_deg")) continue;
-    const std::string w = where + ": conditions[" + std::to_string(i) + "].viewpoints_deg";
-    const Json& trials =
-        array(conds[i], "viewpoints_deg", where + ": conditions[" + std::to_string(i) + "]");
-    if (trials.size() != K * T)
-      throw IoError(w,
-                    std::to_string(trials.size()) +
-                        " trials, expected objects × trials_per_object = " + std::to_string(K * T));
-    for (std::size_t o = 0; o < std::min<std::size_t>(K, 12); ++o) {
-      Json xs = Json::array(), ys = Json::array(), ss = Json::array(), cs = Json::array();
-      for (std::size_t t2 = o * T; t2 < (o + 1) * T; ++t2) {
-        if (!trials[t2].is_array()) throw IoError(w, "expected an array of [theta, phi] per trial");
-        for (std::size_t k = 0; k < trials[t2].size(); ++k) {
-          const Json& vp = trials[t2][k];
-          if (!vp.is_array() || vp.size() != 2 || !vp[0].is_number() || !vp[1].is_number())
-            throw IoError(w, "expected [theta, phi] pairs [deg]");
-          xs.push_back(vp[1].get<double>());
-          ys.push_back(vp[0].get<double>());
-          ss.push_back(6.0 + 6.0 * static_cast<double>(k));
-          cs.push_back(static_cast<double>(k));
-        }
-      }
-      panels.push_back({{"type", "scatter"},
-                        {"title", objects[o]},
-                        {"xlabel", "azimuth φ [deg]"},
-                        {"ylabel", "elevation θ [deg]"},
-                        {"x", xs},
-                        {"y", ys},
-                        {"sizes", ss},
-                        {"colors", cs},
-                        {"xlim", {150, 280}},
-                        {"ylim", {-5, 95}}});
-    }
-    if (K > 12)
-      s.skipped.push_back("Fig. 49: viewpoints shown for the first 12 of " + std::to_string(K) +
-                          " objects");
-  }
-  if (!panels.empty()) {
-    const int cols = std::min<int>(4, static_cast<int>(panels.size()));
-    const int prow = (static_cast<int>(panels.size()) + cols - 1) / cols;
-    Figure fv;
-    fv.id = "active_viewpoints";
-    fv.title = "Viewpoints visited during the planned recognition trials";
-    fv.thesis = "Fig. 49";
-    fv.caption = "Viewpoints (azimuth φ, elevation θ) of every pf+planned trial per held object (" +
-                 std::to_string(T) +
-                 " trials each); dot size and colour grow with the iteration (first "
-                 "views smallest, dark).";
-    fv.sources = {f.relPath(name)};
-    fv.command = "mop experiment active";
-    fv.spec = figureSpec(panels, prow, cols, 3.6 * cols, 3.1 * prow, fv.title);
-    s.figures.push_back(fv);
-  } else {
-    s.skipped.push_back(
-        "Fig. 49 (viewpoints of the trials): no pf+planned viewpoints in active.json");
-  }
+  addActivePerObject(s, f, name, conds, rows, objects);
+  addActiveViewpoints(s, f, name, conds, rows, objects, static_cast<std::size_t>(per_object));
   return s;
 }
 
