@@ -65,7 +65,8 @@ RecognizerSettings settingsFromParameters(const ros::NodeHandle& pnh) {
   for (const auto& [name, v] : {std::pair{"particles_per_object", &s.particles_per_object},
                                 {"planning_particles", &s.planning_particles},
                                 {"mixture_prediction", &s.mixture_prediction},
-                                {"knn_k", &s.knn_k}})
+                                {"knn_k", &s.knn_k},
+                                {"boost_views", &s.boost_views}})
     readParam(pnh, name, *v);
   for (const auto& [name, v] : {std::pair{"likelihood_sigma", &s.sigma},
                                 {"tail_dof", &s.tail_dof},
