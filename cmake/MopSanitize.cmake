@@ -19,6 +19,18 @@ if(MOP_FUZZ)
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+# Sanitised code runs several times slower (the quick demo: about 4 min in Release, over 15 min
+# under ASan on a loaded 2-core machine): tests' own time limits are scaled by this factor.
+if(_mop_san_flags)
+  set(MOP_TEST_TIMEOUT_SCALE 4)
+else()
+  set(MOP_TEST_TIMEOUT_SCALE 1)
+endif()
+#! mop_test_timeout(OUT SECONDS): OUT = SECONDS × MOP_TEST_TIMEOUT_SCALE.
+function(mop_test_timeout out seconds)
+  math(EXPR _t "${seconds} * ${MOP_TEST_TIMEOUT_SCALE}")
+  set(${out} ${_t} PARENT_SCOPE)
+endfunction()
 if(_mop_san_flags)
   add_compile_options(${_mop_san_flags} -fno-omit-frame-pointer -g)
   add_link_options(${_mop_san_flags})

@@ -48,18 +48,20 @@ if(MOP_BUILD_TESTS)
   if(_mop_pytest EQUAL 0)
     add_test(NAME python.pytest
       COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    mop_test_timeout(_mop_timeout_900 900)
     set_tests_properties(python.pytest PROPERTIES
       ENVIRONMENT "${MOP_SANITIZER_PRELOAD};PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MOP_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;MOP_CLI=$<TARGET_FILE:mop>;MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp"
-      TIMEOUT 900)
+      TIMEOUT ${_mop_timeout_900})
     # The example of docs/python.md, small: trains on simulated scenes, labels real clouds.
     add_test(NAME python.example
       COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/train_sim_label_real.py
               --data ${PROJECT_SOURCE_DIR}/../shared/data --out ${PROJECT_BINARY_DIR}/test_tmp/py-example
               --scenes 3)
+    mop_test_timeout(_mop_timeout_600 600)
     set_tests_properties(python.example PROPERTIES
       ENVIRONMENT "${MOP_SANITIZER_PRELOAD};PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
       PASS_REGULAR_EXPRESSION "real candidates labelled right: [0-9]+ of [0-9]+"
-      SKIP_RETURN_CODE 77 TIMEOUT 600)
+      SKIP_RETURN_CODE 77 TIMEOUT ${_mop_timeout_600})
   else()
     message(STATUS "mop: Python tests not registered (python3-pytest or numpy missing)")
   endif()

@@ -47,9 +47,10 @@ if(MOP_BUILD_TESTS AND TARGET mop_python)
       add_test(NAME ros.${_node}
         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
                 ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${_node}_node.py)
+      mop_test_timeout(_mop_timeout_900 900)
       set_tests_properties(ros.${_node} PROPERTIES
         ENVIRONMENT "${MOP_SANITIZER_PRELOAD};PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOP_ROS_BIN=${CMAKE_CURRENT_BINARY_DIR};MOP_CLI=$<TARGET_FILE:mop>;MOP_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;MOP_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp"
-        TIMEOUT 900 RUN_SERIAL TRUE)
+        TIMEOUT ${_mop_timeout_900} RUN_SERIAL TRUE)
     endforeach()
   else()
     message(STATUS "mop: ROS tests not registered (python3-rospy, python3-rosbag, "

@@ -17,4 +17,5 @@ add_test(NAME install.find_package
     -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DTARGETS=${_targets}
     "-DLINK_FLAGS=${MOP_SANITIZER_LINK_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(install.find_package PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+mop_test_timeout(_mop_timeout_900 900)
+set_tests_properties(install.find_package PROPERTIES TIMEOUT ${_mop_timeout_900} RUN_SERIAL TRUE)

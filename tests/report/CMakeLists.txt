@@ -8,9 +8,11 @@ set(_demo ${PROJECT_BINARY_DIR}/test_tmp/demo-quick)
 add_test(NAME report.demo_quick
   COMMAND ${CMAKE_COMMAND} -DMOP=$<TARGET_FILE:mop> -DOUT=${_demo}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/demo_quick.cmake)
-set_tests_properties(report.demo_quick PROPERTIES TIMEOUT 900 FIXTURES_SETUP demo_quick
+mop_test_timeout(_mop_timeout_900 900)
+set_tests_properties(report.demo_quick PROPERTIES TIMEOUT ${_mop_timeout_900} FIXTURES_SETUP demo_quick
   ENVIRONMENT "MOP_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
 add_test(NAME report.browser
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_check.py
           ${_demo}/report.html ${_demo}/report-screenshot.png)
-set_tests_properties(report.browser PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED demo_quick)
+mop_test_timeout(_mop_timeout_300 300)
+set_tests_properties(report.browser PROPERTIES TIMEOUT ${_mop_timeout_300} FIXTURES_REQUIRED demo_quick)
