@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/check.hpp"
+#include "mop/core/lab_tables.hpp"
 #include "mop/core/error.hpp"
 
 namespace mop::active {
@@ -26,6 +27,7 @@ Eigen::VectorXf fourierKeyframeFeature(const cv::Mat& bgr, const cv::Mat& mask,
   cv::Mat lab;
   cv::Mat crop;
   bgr(box).convertTo(crop, CV_32FC3, 1.0 / 255.0);
+  prepareLabConversion();
   cv::cvtColor(crop, lab, cv::COLOR_BGR2Lab);  // L ∈ [0, 100], a, b ∈ about [−127, 127]
   const cv::Mat m = mask(box);
   const cv::Scalar mean = cv::mean(lab, m);

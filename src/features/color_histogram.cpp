@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/check.hpp"
+#include "mop/core/lab_tables.hpp"
 #include "mop/features/options_json.hpp"
 #include "object_image.hpp"
 
@@ -49,6 +50,7 @@ std::vector<float> ColorHistogram::compute(const ObjectView& view) const {
   if (roi.empty()) return h;
   cv::Mat bgr, lab;
   view.color(roi).convertTo(bgr, CV_32FC3, 1.0 / 255.0);
+  prepareLabConversion();
   cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);  // float: L ∈ [0, 100], a*, b* unscaled
   const cv::Mat mask = view.mask.empty() ? cv::Mat() : view.mask(roi);
   const float scale = static_cast<float>(options_.bins / (options_.ab_max - options_.ab_min));

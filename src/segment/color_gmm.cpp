@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mop/core/check.hpp"
+#include "mop/core/lab_tables.hpp"
 #include "mop/core/error.hpp"
 
 namespace mop::segment {
@@ -477,6 +478,7 @@ cv::Mat bgrToLab(const cv::Mat& bgr) {
                     std::to_string(bgr.type()) + ", " + std::to_string(bgr.cols) + "×" +
                     std::to_string(bgr.rows) + ")");
   cv::Mat lab8;
+  prepareLabConversion();
   cv::cvtColor(bgr, lab8, cv::COLOR_BGR2Lab);
   // OpenCV's 8-bit Lab: L·255/100, a + 128, b + 128.
   cv::Mat lab(bgr.size(), CV_32FC3);
