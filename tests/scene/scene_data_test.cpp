@@ -187,7 +187,8 @@ TEST(SceneCli, EvalSegJsonInterface) {
   // --details: one verdict per ground-truth object, consistent with the counts.
   const auto d = test::runMop("-q eval-seg " + tmp.path() + " --json --details --no-peers");
   ASSERT_EQ(d.exit_code, 0) << d.err;
-  for (const auto& c : Json::parse(d.out)["clouds"]) {
+  const Json details = Json::parse(d.out);  // the loop must not range over a temporary's member
+  for (const auto& c : details["clouds"]) {
     ASSERT_EQ(c["object_details"].size(), c["objects"].get<std::size_t>());
     int found = 0;
     for (const auto& o : c["object_details"]) found += o["verdict"] == "found";
