@@ -47,7 +47,8 @@ endif()
 # For the tests that reach mop from outside: a consumer project linking the installed libraries
 # needs the same runtime (MOP_SANITIZER_LINK_FLAGS), and Python, itself not sanitised, must load
 # the runtime first to import the sanitised module (MOP_SANITIZER_PRELOAD for LD_PRELOAD; leak
-# checking off there, as the interpreter keeps its objects to the end).
+# checking off there, as the interpreter keeps its objects to the end, and PCL's C++14/C++17
+# new/delete pairs allowed, as in the suite's own ASAN_OPTIONS: docs/reliability.md).
 string(REPLACE ";" " " MOP_SANITIZER_LINK_FLAGS "${_mop_san_flags}")
 set(MOP_SANITIZER_PRELOAD "")
 if(_mop_san_flags AND NOT MOP_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -60,7 +61,8 @@ if(_mop_san_flags AND NOT MOP_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # static runtimes would need -shared-libasan: not supported here).
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${_mop_rt}
                   OUTPUT_VARIABLE _mop_rt_path OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(MOP_SANITIZER_PRELOAD "LD_PRELOAD=${_mop_rt_path};ASAN_OPTIONS=detect_leaks=0")
+  set(MOP_SANITIZER_PRELOAD
+      "LD_PRELOAD=${_mop_rt_path};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()
 
 # GCC 12 with -fsanitize=address reports -Wmaybe-uninitialized inside libstdc++'s <regex>
