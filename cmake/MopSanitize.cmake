@@ -61,8 +61,13 @@ if(_mop_san_flags AND NOT MOP_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # static runtimes would need -shared-libasan: not supported here).
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${_mop_rt}
                   OUTPUT_VARIABLE _mop_rt_path OUTPUT_STRIP_TRAILING_WHITESPACE)
+  # libstdc++ right after the runtime: Python does not link it, and without it loaded at start
+  # ASan's __cxa_throw interceptor finds no real __cxa_throw and aborts at the module's first
+  # exception ("CHECK failed: asan_interceptors.cpp:320").
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE _mop_stdcxx_path OUTPUT_STRIP_TRAILING_WHITESPACE)
   set(MOP_SANITIZER_PRELOAD
-      "LD_PRELOAD=${_mop_rt_path};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
+      "LD_PRELOAD=${_mop_rt_path}:${_mop_stdcxx_path};ASAN_OPTIONS=detect_leaks=0:alloc_dealloc_mismatch=0")
 endif()
 
 # GCC 12 with -fsanitize=address reports -Wmaybe-uninitialized inside libstdc++'s <regex>
