@@ -3,8 +3,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/check.hpp"
-#include "mop/core/lab_tables.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/lab_tables.hpp"
 
 namespace mop::active {
 

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "mop/core/check.hpp"
-#include "mop/core/lab_tables.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/lab_tables.hpp"
 
 namespace mop::segment {
 

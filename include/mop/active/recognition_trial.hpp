@@ -55,7 +55,7 @@ struct TrialOptions {
   //! clusters' P(o|z) comes from the same view as the filter's likelihood, so boosting every
   //! view counts each view twice (docs/active.md, "Boosting counts each view twice").
   int boost_views = 0;
-  int iterations = 15;    //!< views after the first one
+  int iterations = 15;  //!< views after the first one
   //! Algorithm 1's stop "until H_t < H_des" [nats]: the trial ends once the entropy falls below
   //! it (the remaining steps repeat the final belief); 0 = always run all iterations.
   double stop_entropy = 0;
