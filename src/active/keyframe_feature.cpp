@@ -27,8 +27,7 @@ Eigen::VectorXf fourierKeyframeFeature(const cv::Mat& bgr, const cv::Mat& mask,
   cv::Mat lab;
   cv::Mat crop;
   bgr(box).convertTo(crop, CV_32FC3, 1.0 / 255.0);
-  prepareLabConversion();
-  cv::cvtColor(crop, lab, cv::COLOR_BGR2Lab);  // L ∈ [0, 100], a, b ∈ about [−127, 127]
+  cvtBgrToLab(crop, lab);  // L ∈ [0, 100], a, b ∈ about [−127, 127]
   const cv::Mat m = mask(box);
   const cv::Scalar mean = cv::mean(lab, m);
   cv::Mat filled(lab.size(), lab.type(), mean);

@@ -50,8 +50,7 @@ std::vector<float> ColorHistogram::compute(const ObjectView& view) const {
   if (roi.empty()) return h;
   cv::Mat bgr, lab;
   view.color(roi).convertTo(bgr, CV_32FC3, 1.0 / 255.0);
-  prepareLabConversion();
-  cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);  // float: L ∈ [0, 100], a*, b* unscaled
+  cvtBgrToLab(bgr, lab);  // float: L ∈ [0, 100], a*, b* unscaled
   const cv::Mat mask = view.mask.empty() ? cv::Mat() : view.mask(roi);
   const float scale = static_cast<float>(options_.bins / (options_.ab_max - options_.ab_min));
   const float lo = static_cast<float>(options_.ab_min);

@@ -478,8 +478,7 @@ cv::Mat bgrToLab(const cv::Mat& bgr) {
                     std::to_string(bgr.type()) + ", " + std::to_string(bgr.cols) + "×" +
                     std::to_string(bgr.rows) + ")");
   cv::Mat lab8;
-  prepareLabConversion();
-  cv::cvtColor(bgr, lab8, cv::COLOR_BGR2Lab);
+  cvtBgrToLab(bgr, lab8);
   // OpenCV's 8-bit Lab: L·255/100, a + 128, b + 128.
   cv::Mat lab(bgr.size(), CV_32FC3);
   for (int r = 0; r < bgr.rows; ++r) {
