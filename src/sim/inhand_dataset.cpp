@@ -167,12 +167,7 @@ InHandDatasetSummary writeInHandDataset(const ObjectSet& set, const Json& spec,
     for (const auto& n : o.objects) objects.push_back(&set.find(n));
   }
   const DhChain arm = icubTorsoRightArm();
-  for (const auto& q : o.joints) {
-    if (q.size() != static_cast<Eigen::Index>(arm.size()))
-      throw InvalidArgument("InHandDatasetOptions.joints: expected " + std::to_string(arm.size()) +
-                            " angles per configuration, got " + std::to_string(q.size()));
-    arm.checkLimits(q);  // names the joint outside its limits
-  }
+  for (const auto& q : o.joints) arm.checkLimits(q);  // the size, then each joint's limits
   InHandRig rig(o.rig);  // UnavailableError without EGL, before any output
 
   // Target viewpoints: area-uniform on the band, the same for every object.
@@ -256,7 +251,9 @@ void writeInHandContactSheet(const std::string& dataset_dir, const std::string& 
   const io::DatasetReader reader(dataset_dir);
   std::map<std::string, std::vector<cv::Mat>> strips;
   std::vector<std::string> order;
+  constexpr std::size_t kShown = 6;  // views per category on the sheet
   for (const io::ViewKey& key : reader.views()) {
+    if (strips.count(key.category) && strips[key.category].size() >= kShown) continue;
     const io::ViewRecord v = reader.readView(key);
     auto it = v.color.find("left");
     if (it == v.color.end()) continue;
@@ -268,7 +265,7 @@ void writeInHandContactSheet(const std::string& dataset_dir, const std::string& 
   if (order.empty()) throw DataError(dataset_dir + ": no views for a contact sheet");
   std::size_t per = 0;
   for (const auto& [n, strip] : strips) per = std::max(per, strip.size());
-  per = std::min<std::size_t>(per, 6);
+  per = std::min(per, kShown);
   const int strip_w = static_cast<int>(per) * 160, strip_h = 120 + 18;
   const int cols = order.size() > 8 ? 2 : 1;
   const int rows = static_cast<int>((order.size() + cols - 1) / cols);
