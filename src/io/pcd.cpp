@@ -27,6 +27,12 @@ std::size_t PcdHeader::pointStep() const {
   return s;
 }
 
+std::size_t PcdHeader::valuesPerPoint() const {
+  std::size_t n = 0;
+  for (const auto& f : fields) n += static_cast<std::size_t>(f.count);
+  return n;
+}
+
 bool PcdHeader::hasField(const std::string& n) const {
   for (const auto& f : fields)
     if (f.name == n) return true;
@@ -175,9 +181,7 @@ PcdHeader readPcdHeader(const std::string& path) {
   const std::size_t expect = h.points * h.pointStep();
   if (h.data == "ascii") {
     // Every point is a line of at least one character per value, blank-separated.
-    std::size_t elems = 0;
-    for (const auto& f : h.fields) elems += static_cast<std::size_t>(f.count);
-    if (h.points > 0 && body + 1 < h.points * 2 * elems)
+    if (h.points > 0 && body + 1 < h.points * 2 * h.valuesPerPoint())
       throw IoError(path, "truncated: ASCII data holds " + std::to_string(body) +
                               " bytes, too few for the " + std::to_string(h.points) +
                               " points the header announces");
@@ -307,15 +311,17 @@ std::vector<std::uint8_t> decodeBody(const std::string& path, const PcdHeader& h
       offset += fb;
     }
   } else {  // ascii: one point per non-empty line, its fields' elements separated by blanks
-    std::size_t elems = 0;
-    for (const auto& f : h.fields) elems += static_cast<std::size_t>(f.count);
-    std::istringstream lines(std::string(body.begin(), body.end()));
-    std::string line;
-    std::size_t i = 0, line_no = 0;
+    const std::size_t elems = h.valuesPerPoint();
+    std::size_t i = 0, line_no = 0, at = 0;
     std::vector<std::string> tok;
-    while (i < n && std::getline(lines, line)) {
+    while (i < n && at < body.size()) {  // the lines of the buffer, without copying it
+      const char* start = body.data() + at;
+      const void* nl = std::memchr(start, '\n', body.size() - at);
+      const std::size_t len =
+          nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - start) : body.size() - at;
+      at += len + 1;
       ++line_no;
-      tok = splitWords(line);
+      tok = splitWords(std::string(start, len));
       if (tok.empty()) continue;
       if (tok.size() != elems)
         throw IoError(path, "corrupt: ASCII point " + std::to_string(i) + " (body line " +

@@ -31,9 +31,10 @@ struct PcdHeader {
   std::vector<PcdField> fields;
   std::uint32_t width = 0, height = 0;
   std::size_t points = 0;
-  std::string data;               //!< "ascii", "binary" or "binary_compressed"
-  std::size_t data_offset = 0;    //!< byte offset of the body
-  std::size_t pointStep() const;  //!< bytes per point
+  std::string data;                    //!< "ascii", "binary" or "binary_compressed"
+  std::size_t data_offset = 0;         //!< byte offset of the body
+  std::size_t pointStep() const;       //!< bytes per point
+  std::size_t valuesPerPoint() const;  //!< elements per point (the sum of the fields' COUNTs)
   bool hasField(const std::string& name) const;
   bool organized() const { return height > 1; }
 };
