@@ -14,11 +14,20 @@ using namespace mop;
 using namespace mop::classify;
 namespace fs = std::filesystem;
 
-TEST(SceneFile, SegmentsDrawsAndWritesTheDocument) {
-  MOP_REQUIRE_SHARED_DATA();
+namespace {
+// Each test: a scratch folder with the output directory inside (not created yet).
+class SceneFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    MOP_REQUIRE_SHARED_DATA();
+    o.out_dir = dir.path() + "/out";
+  }
   TempDir dir;
   SceneFileOptions o;
-  o.out_dir = dir.path() + "/out";
+};
+}  // namespace
+
+TEST_F(SceneFile, SegmentsDrawsAndWritesTheDocument) {
   const std::string cloud = test::sharedData("mosd/learn/learn20.pcd");
   const SceneFileResult r = labelSceneFile(cloud, o);
   EXPECT_TRUE(r.labels.empty());  // no model
@@ -36,11 +45,7 @@ TEST(SceneFile, SegmentsDrawsAndWritesTheDocument) {
   EXPECT_EQ(readJsonFile(json), r.document);
 }
 
-TEST(SceneFile, UnorganizedCloudsGetANoteAndBadInputNoOutput) {
-  MOP_REQUIRE_SHARED_DATA();
-  TempDir dir;
-  SceneFileOptions o;
-  o.out_dir = dir.path() + "/out";
+TEST_F(SceneFile, UnorganizedCloudsGetANoteAndBadInputNoOutput) {
   const std::string cloud = test::sharedData("pcl-scenes/milk_color.pcd");
   const SceneFileResult r = labelSceneFile(cloud, o);
   ASSERT_FALSE(r.notes.empty());
