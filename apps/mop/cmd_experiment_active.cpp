@@ -98,9 +98,9 @@ void registerActive(CLI::App& app, const GlobalOptions& g) {
     }
     for (const auto& c : r.conditions)
       std::cout << c.name << ": accuracy after " << r.iterations << " iterations "
-                << c.accuracy.back() << ", entropy " << c.mean_entropy.back() << " (confident "
-                << c.calibration.confident_trials << " trials, " << c.calibration.confident_accuracy
-                << " right)\n";
+                << c.accuracy.back() << ", entropy " << c.mean_entropy.back() << ", log loss "
+                << c.log_loss.back() << " (confident " << c.calibration.confident_trials
+                << " trials, " << c.calibration.confident_accuracy << " right)\n";
   });
 }
 

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
@@ -167,6 +168,8 @@ std::vector<Condition> dissertationConditions(int iterations, const ParticleFilt
   return c;
 }
 
+double trueObjectLogLoss(double p_true) { return -std::log(std::max(p_true, kLogLossFloor)); }
+
 Calibration calibrationOf(const std::vector<double>& probability,
                           const std::vector<double>& entropy, const std::vector<bool>& correct,
                           double entropy_threshold) {
@@ -230,6 +233,7 @@ std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& mo
     const int steps = conditions[c].trial.iterations + 1;
     cr.accuracy.assign(steps, 0.0);
     cr.mean_entropy.assign(steps, 0.0);
+    cr.log_loss.assign(steps, 0.0);
     cr.confusion = Eigen::MatrixXi::Zero(K, K);
     std::vector<double> final_p, final_h;
     std::vector<bool> final_ok;
@@ -240,6 +244,7 @@ std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& mo
         for (int s = 0; s < steps; ++s) {
           cr.accuracy[s] += tr.steps[s].decision == o ? 1.0 : 0.0;
           cr.mean_entropy[s] += tr.steps[s].entropy;
+          cr.log_loss[s] += trueObjectLogLoss(tr.steps[s].probabilities[o]);
           vps.push_back(tr.steps[s].viewpoint);
         }
         const TrialStep& last = tr.steps.back();
@@ -253,6 +258,7 @@ std::vector<ConditionResult> runRecognitionExperiment(const RecognitionModel& mo
     for (int s = 0; s < steps; ++s) {
       cr.accuracy[s] /= cr.trials;
       cr.mean_entropy[s] /= cr.trials;
+      cr.log_loss[s] /= cr.trials;
     }
     cr.calibration = calibrationOf(final_p, final_h, final_ok);
     out.push_back(std::move(cr));
@@ -313,10 +319,15 @@ Json toJson(const ConditionResult& r, const std::vector<std::string>& names) {
     for (const auto& v : trial) t.push_back({rad2deg(v.theta), rad2deg(v.phi)});
     vps.push_back(t);
   }
-  return {{"name", r.name},         {"trials", r.trials},
-          {"accuracy", r.accuracy}, {"entropy", r.mean_entropy},
-          {"objects", names},       {"confusion", conf},
-          {"viewpoints_deg", vps},  {"calibration", toJson(r.calibration)}};
+  return {{"name", r.name},
+          {"trials", r.trials},
+          {"accuracy", r.accuracy},
+          {"entropy", r.mean_entropy},
+          {"log_loss", r.log_loss},
+          {"objects", names},
+          {"confusion", conf},
+          {"viewpoints_deg", vps},
+          {"calibration", toJson(r.calibration)}};
 }
 
 Json toJson(const Calibration& c) {

@@ -204,6 +204,7 @@ Json ActiveExperimentResult::summaryJson(const std::string& world_kind) const {
   for (const auto& c : conditions)
     summary["conditions"][c.name] = {{"final_accuracy", c.accuracy.back()},
                                      {"final_entropy", c.mean_entropy.back()},
+                                     {"final_log_loss", c.log_loss.back()},
                                      {"accuracy", c.accuracy},
                                      {"calibration",
                                       {{"confident_trials", c.calibration.confident_trials},

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mop/active/box_world.hpp"
 #include "mop/active/recognizer_settings.hpp"
 #include "mop/active/world.hpp"
@@ -64,11 +66,19 @@ TEST(ActiveExperiment, ConditionsReportCurvesAndConfusion) {
     EXPECT_EQ(r.accuracy.size(), 7u);
     EXPECT_EQ(r.confusion.sum(), 20);
     EXPECT_NEAR(r.confusion.diagonal().sum() / 20.0, r.accuracy.back(), 1e-12);
+    ASSERT_EQ(r.log_loss.size(), 7u);
+    for (double v : r.log_loss) {
+      EXPECT_GE(v, 0.0);
+      EXPECT_LE(v, -std::log(kLogLossFloor) + 1e-12);
+    }
   }
-  // The particle filter with planning identifies (nearly) every box after six actions.
+  // The particle filter with planning identifies (nearly) every box after six actions, and
+  // gives the true object far more than the uniform prior's 1/10 (log loss ln 10 = 2.3 nats).
   EXPECT_GE(rs[0].accuracy.back(), 0.9) << rs[0].name;
+  EXPECT_LT(rs[0].log_loss.back(), 0.5 * std::log(10.0)) << rs[0].name;
   const Json j = toJson(rs[0], l.names);
   EXPECT_EQ(j["confusion"].size(), 10u);
+  EXPECT_EQ(j["log_loss"].size(), 7u);
 }
 
 TEST(ActiveExperiment, GraspRotationHurtsRecognition) {
@@ -107,6 +117,13 @@ TEST(ActiveExperiment, VtmRecognisesLearnedBoxesAndSuffersFromLargeRotation) {
   VtmOptions bad;
   bad.verifications = 0;
   EXPECT_THROW(bad.validate(), InvalidArgument);
+}
+
+TEST(ActiveExperiment, LogLossIsTheNegativeLogOfTheTrueObjectsProbabilityWithAFloor) {
+  EXPECT_DOUBLE_EQ(trueObjectLogLoss(1.0), 0.0);
+  EXPECT_DOUBLE_EQ(trueObjectLogLoss(0.5), std::log(2.0));
+  EXPECT_DOUBLE_EQ(trueObjectLogLoss(0.0), -std::log(1e-4));
+  EXPECT_DOUBLE_EQ(trueObjectLogLoss(1e-9), trueObjectLogLoss(0.0));
 }
 
 TEST(ActiveExperiment, CalibrationCountsConfidentTrialsAndBinsDecisions) {

@@ -87,13 +87,22 @@ Calibration calibrationOf(const std::vector<double>& probability,
                           const std::vector<double>& entropy, const std::vector<bool>& correct,
                           double entropy_threshold = 0.1);
 
+//! Probability floor of ConditionResult::log_loss: a trial that gives the true object no
+//! probability at all costs -ln(1e-4) = 9.2 nats, not infinity.
+inline constexpr double kLogLossFloor = 1e-4;
+//! -ln max(p_true, kLogLossFloor).
+double trueObjectLogLoss(double p_true);
+
 struct ConditionResult {
   std::string name;
   int trials = 0;
   Calibration calibration;           //!< of the decisions after the last iteration
   std::vector<double> accuracy;      //!< per iteration (index 0 = first view)
   std::vector<double> mean_entropy;  //!< per iteration [nats]
-  Eigen::MatrixXi confusion;         //!< true object × decision after the last iteration
+  //! per iteration: mean of -ln max(P(true object), kLogLossFloor), the log loss (a proper
+  //! scoring rule: it rewards being right and penalises being sure of the wrong object) [nats]
+  std::vector<double> log_loss;
+  Eigen::MatrixXi confusion;  //!< true object × decision after the last iteration
   std::vector<std::vector<Viewpoint>> viewpoints;  //!< visited viewpoints of each trial
 };
 

@@ -117,7 +117,8 @@ struct ActiveExperimentResult {
   std::string curveCsv(bool entropy) const;
   //! The command's summary: {"world": `world_kind`, "objects", "keyframes", "likelihood_sigma",
   //! "trials_per_object", "iterations", "conditions": {name: {"final_accuracy",
-  //! "final_entropy", "accuracy", "calibration": {"confident_trials", "confident_accuracy"}}}}.
+  //! "final_entropy", "final_log_loss", "accuracy", "calibration": {"confident_trials",
+  //! "confident_accuracy"}}}}.
   Json summaryJson(const std::string& world_kind) const;
 };
 
