@@ -11,6 +11,7 @@
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/segment/inhand_stages.hpp"
 
 namespace mop::segment {
 
@@ -305,11 +306,10 @@ InHandSegmenter::InHandSegmenter(InHandSegmenterOptions options) : options_(std:
   options_.validate();
 }
 
-InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCamera& camera,
-                                            const ObjectBox& box, const StereoInput& stereo,
-                                            const cv::Mat& self_mask) const {
-  const auto t_start = Clock::now();
-  const InHandSegmenterOptions& o = options_;
+namespace {
+
+void checkSegmentInputs(const cv::Mat& bgr, const PinholeCamera& camera, const ObjectBox& box,
+                        const StereoInput& stereo, const cv::Mat& self_mask) {
   if (bgr.empty() || bgr.type() != CV_8UC3)
     throw DataError("InHandSegmenter: image must be a non-empty CV_8UC3 BGR image (got " +
                     std::to_string(bgr.cols) + "×" + std::to_string(bgr.rows) + ", type " +
@@ -324,152 +324,359 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     throw DataError("InHandSegmenter: right image must be CV_8UC3 of the left image's size");
   if (have_disp && (stereo.disparity.type() != CV_32FC1 || stereo.disparity.size() != bgr.size()))
     throw DataError("InHandSegmenter: disparity must be CV_32FC1 of the image size");
-  const bool have_self = !self_mask.empty();
-  if (have_self && (self_mask.type() != CV_8UC1 || self_mask.size() != bgr.size()))
+  if (!self_mask.empty() && (self_mask.type() != CV_8UC1 || self_mask.size() != bgr.size()))
     throw DataError("InHandSegmenter: self mask must be CV_8UC1 of the image size");
   if ((have_right || have_disp) && !(std::isfinite(stereo.baseline) && stereo.baseline > 0))
     throw DataError("InHandSegmenter: stereo baseline = " + std::to_string(stereo.baseline) +
                     " [m]: must be > 0");
+}
 
-  InHandSegmentation r;
-  r.mask = cv::Mat::zeros(bgr.size(), CV_8U);
-  auto fail = [&](const std::string& why) {
-    r.ok = false;
-    r.message = why;
-    r.timing.total_ms = msSince(t_start);
-    return r;
+// Disparity over `roi` matched on both eyes resized by disparity_scale (disparities shrink with
+// them), then brought back to the roi's size and full-resolution pixel units.
+cv::Mat scaledDisparity(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
+                        double d_near, const InHandSegmenterOptions& o) {
+  const double f = o.disparity_scale;
+  cv::Mat l, rr;
+  cv::resize(left, l, cv::Size(), f, f, cv::INTER_AREA);
+  cv::resize(right, rr, cv::Size(), f, f, cv::INTER_AREA);
+  const cv::Rect img_s(0, 0, l.cols, l.rows);
+  const cv::Rect roi_s =
+      cv::Rect(cv::Point(int(std::floor(roi.x * f)), int(std::floor(roi.y * f))),
+               cv::Point(int(std::ceil(roi.br().x * f)), int(std::ceil(roi.br().y * f)))) &
+      img_s;
+  const int max_ds = static_cast<int>(std::ceil(d_near * f)) + 2;
+  cv::Mat ds = computeDisparity(l, rr, roi_s, max_ds, o.matcher, o.block_size);
+  ds /= f;  // back to full-resolution pixels (NaN stays NaN)
+  // The roi's region of the resized grid, resampled to the roi.
+  const cv::Rect2d want(roi.x * f - roi_s.x, roi.y * f - roi_s.y, roi.width * f, roi.height * f);
+  cv::Mat map_x(roi.size(), CV_32F), map_y(roi.size(), CV_32F);
+  for (int y = 0; y < roi.height; ++y)
+    for (int x = 0; x < roi.width; ++x) {
+      map_x.at<float>(y, x) =
+          static_cast<float>(std::clamp(want.x + (x + 0.5) * f - 0.5, 0.0, ds.cols - 1.0));
+      map_y.at<float>(y, x) =
+          static_cast<float>(std::clamp(want.y + (y + 0.5) * f - 0.5, 0.0, ds.rows - 1.0));
+    }
+  cv::Mat disp;
+  cv::remap(ds, disp, map_x, map_y, cv::INTER_NEAREST);
+  return disp;
+}
+
+// Known background inside the outer box (background_from_far): pixels with a valid disparity
+// behind the box, not on the predicted body, merged into `bg` by one uniform draw over the
+// outside region and the far pixels (each keeps its share).
+cv::Mat withFarBackground(const cv::Mat& lab, const cv::Rect& roi, const BoxDisparity& disp,
+                          const cv::Mat& self_mask, cv::Mat bg, const InHandSegmenterOptions& o,
+                          Rng& rng) {
+  std::vector<int> far;  // row-major indices into roi
+  for (int y = 0; y < roi.height; ++y) {
+    const float* d = disp.map.ptr<float>(y);
+    const std::uint8_t* sm =
+        self_mask.empty() ? nullptr : self_mask.ptr<std::uint8_t>(roi.y + y) + roi.x;
+    for (int x = 0; x < roi.width; ++x)
+      if (d[x] > 0 && d[x] < disp.d_far && !(sm && sm[x])) far.push_back(y * roi.width + x);
+  }
+  if (far.empty()) return bg;
+  const double outside = std::max(1, lab.cols * lab.rows - roi.area());
+  const int total = std::max(bg.rows, o.max_training_samples);
+  const int m_far =
+      std::min<int>(static_cast<int>(far.size()),
+                    static_cast<int>(std::lround(total * far.size() / (far.size() + outside))));
+  const int m_out = std::min(bg.rows, total - m_far);
+  if (m_far <= 0) return bg;
+  cv::Mat merged;
+  cv::vconcat(bg.rowRange(0, m_out),
+              drawSamples(far, m_far, rng,
+                          [&](int k) {
+                            return lab.at<cv::Vec3f>(roi.y + k / roi.width, roi.x + k % roi.width);
+                          }),
+              merged);
+  return merged;
+}
+
+// The object model's training pixels: the inner box without the predicted body and (with the
+// stereo cue and exclude_far_from_object_model) without pixels behind the box; with
+// object_model_near_only, only those at the inner box's depth when there are enough of them.
+cv::Mat objectSamples(const cv::Mat& lab, const InHandRegions& g, const BoxDisparity& disp,
+                      const cv::Mat& self_mask, const InHandSegmenterOptions& o, Rng& rng) {
+  const bool have_self = !self_mask.empty();
+  const bool drop_far = disp.used && o.exclude_far_from_object_model;
+  const bool near_only = disp.used && o.object_model_near_only;
+  const cv::Rect& roi = g.outer;
+  const cv::Rect& in = g.inner;
+  cv::Mat samples;
+  if (drop_far || have_self || near_only) {
+    std::vector<int> keep, near;  // indices into the inner box, row-major
+    keep.reserve(in.area());
+    for (int y = 0; y < in.height; ++y)
+      for (int x = 0; x < in.width; ++x) {
+        float d = 0;
+        if (disp.used) d = disp.map.at<float>(in.y - roi.y + y, in.x - roi.x + x);
+        if (drop_far && d > 0 && d < disp.d_far) continue;  // behind the box
+        if (have_self && self_mask.at<std::uint8_t>(in.y + y, in.x + x)) continue;
+        keep.push_back(y * in.width + x);
+        if (near_only && d >= disp.d_inner_far && d <= disp.d_inner_near)
+          near.push_back(keep.back());
+      }
+    if (near_only && static_cast<int>(near.size()) >= o.min_region_pixels) keep.swap(near);
+    if (static_cast<int>(keep.size()) >= o.min_region_pixels)
+      samples = drawSamples(keep, o.max_training_samples, rng, [&](int k) {
+        return lab.at<cv::Vec3f>(in.y + k / in.width, in.x + k % in.width);
+      });
+  }
+  if (samples.empty()) samples = sampleRect(lab, in, o.max_training_samples, rng);
+  return samples;
+}
+
+// log(e^a + e^b) − log 2, the log of an equal mixture of two densities.
+float logHalfSum(float a, float b) {
+  const float m = std::max(a, b);
+  return m + std::log(0.5f * std::exp(a - m) + 0.5f * std::exp(b - m));
+}
+
+// The graph cut's unary costs from the clamped log-likelihood ratio `q`; the outer box's edges
+// that lie inside the image (`hard_edge`: left, top, right, bottom) forced to background.
+struct Unaries {
+  cv::Mat object, background;
+};
+Unaries cutUnaries(const cv::Mat& q_map, float cap, const bool hard_edge[4], bool force_edges) {
+  Unaries u;
+  u.object.create(q_map.size(), CV_32F);
+  u.background.create(q_map.size(), CV_32F);
+  for (int y = 0; y < q_map.rows; ++y) {
+    const float* q = q_map.ptr<float>(y);
+    float* co = u.object.ptr<float>(y);
+    float* cb = u.background.ptr<float>(y);
+    for (int x = 0; x < q_map.cols; ++x) {
+      const float v = std::clamp(q[x], -cap, cap);
+      co[x] = v < 0 ? -v : 0.0f;  // −log P_obj + log P_bg when positive
+      cb[x] = v > 0 ? v : 0.0f;
+    }
+  }
+  if (!force_edges) return u;
+  const float hard = 1e4f;
+  const int W = q_map.cols, H = q_map.rows;
+  for (int y = 0; y < H; ++y) {
+    if (hard_edge[0]) u.object.at<float>(y, 0) = hard;
+    if (hard_edge[2]) u.object.at<float>(y, W - 1) = hard;
+  }
+  for (int x = 0; x < W; ++x) {
+    if (hard_edge[1]) u.object.at<float>(0, x) = hard;
+    if (hard_edge[3]) u.object.at<float>(H - 1, x) = hard;
+  }
+  return u;
+}
+
+// One segmentation's cut state, carried through the stages after the colour models.
+struct CutRun {
+  const InHandSegmenterOptions& o;
+  const InHandRegions& regions;
+  const BoxDisparity& disp;
+  const cv::Mat& self_mask;
+  const InHandCutGrid& grid;
+  const InHandEvidence& evidence;
+  InHandColorModels& models;
+  Rng& rng;
+  InHandSegmentation::Timing& timing;
+  InHandEvidenceMaps maps;
+  PairwiseWeights weights;
+  bool hard_edge[4] = {false, false, false, false};
+  cv::Mat labels;  // CV_8U, the cut grid (full resolution after refine())
+  double energy = 0;
+
+  float cap() const { return static_cast<float>(o.max_unary); }
+  // The component kept: the largest, or the one with the most evidence for the object.
+  void keepComponent() {
+    if (o.component_by_evidence)
+      keepMostEvidentComponent(labels, maps.ratio, cap());
+    else
+      keepLargestComponent(labels);
+  }
+  void cut() {
+    const Unaries u = cutUnaries(maps.ratio, cap(), hard_edge, o.outer_edge_is_background);
+    GraphCutResult c = graphCut(u.object, u.background, weights);
+    energy = c.energy;
+    labels = c.labels;
+  }
+  bool reestimate(int it, const cv::Mat& self_cut);
+  void refine();
+};
+
+// Iterated re-estimation (GrabCut-style, beyond the dissertation): both models are trained
+// again from the current labelling of the outer box and the box is cut again. The object model
+// learns the pixels labelled object (minus predicted body pixels and pixels the stereo puts
+// behind the box); the background model half from its first training set (outside the box,
+// body), half from the pixels inside the box labelled background — which teaches it the table
+// and wall that a box larger than the object encloses. Returns false, without a cut, when too
+// few pixels are labelled object.
+bool CutRun::reestimate(int it, const cv::Mat& self_cut) {
+  auto t0 = Clock::now();
+  if (o.keep_largest_component) keepComponent();
+  const bool drop_far = disp.used && o.exclude_far_from_object_model;
+  std::vector<int> fg, bg;  // row-major indices into the cut grid
+  for (int y = 0; y < labels.rows; ++y) {
+    const std::uint8_t* l = labels.ptr<std::uint8_t>(y);
+    const float* d = disp.used ? grid.disparity.ptr<float>(y) : nullptr;
+    const std::uint8_t* sm = self_cut.empty() ? nullptr : self_cut.ptr<std::uint8_t>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (!l[x]) {
+        bg.push_back(y * labels.cols + x);
+        continue;
+      }
+      if (sm && sm[x]) continue;
+      if (drop_far && d[x] > 0 && d[x] < disp.d_far) continue;
+      fg.push_back(y * labels.cols + x);
+    }
+  }
+  if (static_cast<int>(fg.size()) < o.min_region_pixels) return false;  // nothing left to learn
+  auto draw = [&](const std::vector<int>& idx, int m) {
+    return drawSamples(idx, m, rng, [&](int k) {
+      return grid.lab.at<cv::Vec3f>(k / labels.cols, k % labels.cols);
+    });
   };
+  const cv::Mat& first = models.background_samples;
+  const int half = o.max_training_samples / 2;
+  cv::Mat bg_new(std::min(half, first.rows), 3, CV_32F);
+  for (int i = 0; i < bg_new.rows; ++i)
+    first.row(first.rows <= half ? i : static_cast<int>(rng.uniformInt(0, first.rows - 1)))
+        .copyTo(bg_new.row(i));
+  if (!bg.empty()) cv::vconcat(bg_new, draw(bg, o.max_training_samples - bg_new.rows), bg_new);
+  models.background = ColorGmm::train(bg_new, o.background_gmm, deriveSeed(o.seed, 10 + 2 * it));
+  models.object = ColorGmm::train(draw(fg, o.max_training_samples), o.object_gmm,
+                                  deriveSeed(o.seed, 11 + 2 * it));
+  timing.train_ms += msSince(t0);
+  t0 = Clock::now();
+  maps = evidence.maps(models, grid);
+  timing.likelihood_ms += msSince(t0);
+  t0 = Clock::now();
+  cut();
+  timing.cut_ms += msSince(t0);
+  return true;
+}
 
-  // Outer and inner boxes (Fig. 26, left).
-  const BoxProjection outer = projectBox(camera, box.T_object_in_camera, box.size);
-  if (!outer.in_front) return fail("object box is (partly) behind the camera");
-  r.outer = outer.rect;
-  if (outer.rect.area() == 0) return fail("object box projects outside the image");
-  const BoxProjection inner =
-      projectBox(camera, box.T_object_in_camera, box.size * o.inner_box_scale);
-  r.inner = inner.rect & outer.rect;
-  if (r.inner.area() < o.min_region_pixels)
-    return fail("inner (object) box covers " + std::to_string(r.inner.area()) +
+// Coarse-to-fine: the coarse labels brought to full resolution and, with refine_band, the cut
+// solved again at full resolution in a band around the coarse boundary (every other pixel
+// keeps its coarse label).
+void CutRun::refine() {
+  const cv::Rect& roi = regions.outer;
+  cv::Mat up;
+  cv::resize(labels, up, roi.size(), 0, 0, cv::INTER_NEAREST);
+  labels = up;
+  if (o.refine_band <= 0) return;
+  const cv::Mat k = cv::getStructuringElement(
+      cv::MORPH_RECT, cv::Size(2 * o.refine_band + 1, 2 * o.refine_band + 1));
+  cv::Mat grown, shrunk;
+  cv::dilate(labels, grown, k);
+  cv::erode(labels, shrunk, k);
+  const cv::Mat band = grown != shrunk;
+  cv::Mat q_full(roi.size(), CV_32F, cv::Scalar(0));
+  for (int y = 0; y < roi.height; ++y) {
+    const std::uint8_t* bm = band.ptr<std::uint8_t>(y);
+    const cv::Vec3f* px = grid.lab_full.ptr<cv::Vec3f>(y);
+    float* q = q_full.ptr<float>(y);
+    const float* d = disp.used ? disp.map.ptr<float>(y) : nullptr;
+    for (int x = 0; x < roi.width; ++x) {
+      if (!bm[x]) continue;
+      double lb = models.background.logLikelihood(px[x]);
+      if (!models.body.empty() && grid.body_zone_full.at<std::uint8_t>(y, x)) {
+        const double h = models.body.logLikelihood(px[x]), m = std::max(lb, h);
+        lb = m + std::log(0.5 * std::exp(lb - m) + 0.5 * std::exp(h - m));
+      }
+      if (o.background_outlier_log_density < 0) {
+        const double c = o.background_outlier_log_density, m = std::max(lb, c);
+        lb = m + std::log(std::exp(lb - m) + std::exp(c - m));
+      }
+      q[x] = static_cast<float>(models.object.logLikelihood(px[x]) - lb + o.object_log_prior);
+      if (o.edge_log_prior != 0) q[x] += evidence.edgePrior(x, y);
+      if (d) q[x] += evidence.disparityCue(d[x]);
+    }
+  }
+  const Unaries u = cutUnaries(q_full, cap(), hard_edge, o.outer_edge_is_background);
+  GraphCutResult fine =
+      graphCut(u.object, u.background, contrastWeights(grid.lab_full, o.lambda, o.connectivity),
+               labels, band);
+  labels = fine.labels;
+  energy = fine.energy;
+}
+
+}  // namespace
+
+InHandRegions findInHandRegions(const PinholeCamera& camera, const ObjectBox& box,
+                                const InHandSegmenterOptions& o) {
+  InHandRegions g;
+  g.outer_box = projectBox(camera, box.T_object_in_camera, box.size);
+  if (!g.outer_box.in_front) {
+    g.failure = "object box is (partly) behind the camera";
+    return g;
+  }
+  g.outer = g.outer_box.rect;
+  if (g.outer.area() == 0) {
+    g.failure = "object box projects outside the image";
+    return g;
+  }
+  g.inner_box = projectBox(camera, box.T_object_in_camera, box.size * o.inner_box_scale);
+  g.inner = g.inner_box.rect & g.outer;
+  if (g.inner.area() < o.min_region_pixels) {
+    g.failure = "inner (object) box covers " + std::to_string(g.inner.area()) +
                 " pixels in the image, fewer than min_region_pixels = " +
-                std::to_string(o.min_region_pixels));
+                std::to_string(o.min_region_pixels);
+    return g;
+  }
   // An object held close to the eye: the box covers (nearly) the whole image. The gaze keeps
   // the object in the image centre, so a strip along the image border is background instead
   // (beyond the dissertation; border_fallback = 0 fails as before).
-  const cv::Rect image_rect(0, 0, bgr.cols, bgr.rows);
-  int background_pixels = bgr.cols * bgr.rows - outer.rect.area();
-  if (background_pixels < o.min_region_pixels * 20 && o.border_fallback > 0) {
-    const int b = std::max(
-        2, static_cast<int>(std::lround(o.border_fallback * std::min(bgr.cols, bgr.rows))));
-    r.outer = outer.rect & cv::Rect(b, b, bgr.cols - 2 * b, bgr.rows - 2 * b);
-    r.inner &= r.outer;
-    background_pixels = bgr.cols * bgr.rows - r.outer.area();
-    r.message =
+  const int W = camera.width(), H = camera.height();
+  g.background_pixels = W * H - g.outer.area();
+  if (g.background_pixels < o.min_region_pixels * 20 && o.border_fallback > 0) {
+    const int b = std::max(2, static_cast<int>(std::lround(o.border_fallback * std::min(W, H))));
+    g.outer = g.outer_box.rect & cv::Rect(b, b, W - 2 * b, H - 2 * b);
+    g.inner &= g.outer;
+    g.background_pixels = W * H - g.outer.area();
+    g.note =
         "object box exceeds the image: border strip of " + std::to_string(b) + " px is background";
   }
-  if (background_pixels < o.min_region_pixels)
-    return fail("only " + std::to_string(background_pixels) +
+  if (g.background_pixels < o.min_region_pixels)
+    g.failure = "only " + std::to_string(g.background_pixels) +
                 " pixels lie outside the object box, fewer than min_region_pixels = " +
-                std::to_string(o.min_region_pixels));
+                std::to_string(o.min_region_pixels);
+  return g;
+}
 
-  // L*a*b* pixels: all of the outer box, and the background samples.
-  auto t0 = Clock::now();
-  const cv::Mat lab = bgrToLab(bgr);
-  r.timing.lab_ms = msSince(t0);
+BoxDisparity boxDisparity(const cv::Mat& bgr, const StereoInput& stereo,
+                          const PinholeCamera& camera, const InHandRegions& g,
+                          const InHandSegmenterOptions& o) {
+  BoxDisparity b;
+  if (!o.use_disparity || stereo.empty()) return b;
+  b.used = true;
+  const cv::Rect& roi = g.outer;
+  const double fx = camera.intrinsics().fx;
+  const double z_near = std::max(1e-3, g.outer_box.z_min - o.depth_margin);
+  const double z_far = g.outer_box.z_max + o.depth_margin;
+  b.d_near = fx * stereo.baseline / z_near;  // largest disparity inside the box [px]
+  b.d_far = fx * stereo.baseline / z_far;
+  b.d_inner_near = fx * stereo.baseline / std::max(1e-3, g.inner_box.z_min - o.inner_depth_margin);
+  b.d_inner_far = fx * stereo.baseline / (g.inner_box.z_max + o.inner_depth_margin);
+  if (!stereo.disparity.empty())
+    b.map = stereo.disparity(roi).clone();
+  else if (o.disparity_scale < 1.0)
+    b.map = scaledDisparity(bgr, stereo.right, roi, b.d_near, o);
+  else
+    b.map = computeDisparity(bgr, stereo.right, roi, static_cast<int>(std::ceil(b.d_near)) + 2,
+                             o.matcher, o.block_size);
+  return b;
+}
 
-  // Disparity over the outer box (sec. 3.1.2): the box's depth range [z_near, z_far] maps
-  // to the disparity interval [d_far, d_near] of "near" pixels.
-  t0 = Clock::now();
-  const cv::Rect roi = r.outer;
-  const bool stereo_cue = o.use_disparity && (have_right || have_disp);
-  cv::Mat disp;  // CV_32F over roi, NaN = invalid
-  double d_near = 0, d_far = 0;
-  if (stereo_cue) {
-    const double fx = camera.intrinsics().fx;
-    const double z_near = std::max(1e-3, outer.z_min - o.depth_margin);
-    const double z_far = outer.z_max + o.depth_margin;
-    d_near = fx * stereo.baseline / z_near;  // largest disparity inside the box [px]
-    d_far = fx * stereo.baseline / z_far;
-    if (have_disp) {
-      disp = stereo.disparity(roi).clone();
-    } else {
-      const int max_d = static_cast<int>(std::ceil(d_near)) + 2;
-      if (o.disparity_scale < 1.0) {
-        // Matched on both eyes resized by disparity_scale (disparities shrink with them),
-        // then brought back to the roi's size and pixel units.
-        const double f = o.disparity_scale;
-        cv::Mat l, rr;
-        cv::resize(bgr, l, cv::Size(), f, f, cv::INTER_AREA);
-        cv::resize(stereo.right, rr, cv::Size(), f, f, cv::INTER_AREA);
-        const cv::Rect img_s(0, 0, l.cols, l.rows);
-        const cv::Rect roi_s =
-            cv::Rect(cv::Point(int(std::floor(roi.x * f)), int(std::floor(roi.y * f))),
-                     cv::Point(int(std::ceil(roi.br().x * f)), int(std::ceil(roi.br().y * f)))) &
-            img_s;
-        const int max_ds = static_cast<int>(std::ceil(d_near * f)) + 2;
-        cv::Mat ds = computeDisparity(l, rr, roi_s, max_ds, o.matcher, o.block_size);
-        ds /= f;         // back to full-resolution pixels (NaN stays NaN)
-        cv::Mat full_s;  // the roi's region of the resized grid, resampled to the roi
-        const cv::Rect2d want(roi.x * f - roi_s.x, roi.y * f - roi_s.y, roi.width * f,
-                              roi.height * f);
-        cv::Mat map_x(roi.size(), CV_32F), map_y(roi.size(), CV_32F);
-        for (int y = 0; y < roi.height; ++y)
-          for (int x = 0; x < roi.width; ++x) {
-            map_x.at<float>(y, x) =
-                static_cast<float>(std::clamp(want.x + (x + 0.5) * f - 0.5, 0.0, ds.cols - 1.0));
-            map_y.at<float>(y, x) =
-                static_cast<float>(std::clamp(want.y + (y + 0.5) * f - 0.5, 0.0, ds.rows - 1.0));
-          }
-        cv::remap(ds, disp, map_x, map_y, cv::INTER_NEAREST);
-      } else {
-        disp = computeDisparity(bgr, stereo.right, roi, max_d, o.matcher, o.block_size);
-      }
-    }
-    if (o.keep_maps) r.disparity = disp.clone();
-  } else if (have_right || have_disp) {
-    r.message = "disparity given but use_disparity is off";
-  }
-  r.timing.disparity_ms = msSince(t0);
-
-  // Per-image GMMs, trained on seeded random subsets of each region. With the stereo cue and
-  // exclude_far_from_object_model, inner-box pixels that the disparity puts behind the box are
-  // left out of the object model's training set.
-  t0 = Clock::now();
-  Rng rng(deriveSeed(o.seed, 1));
+InHandColorModels trainInHandColorModels(const cv::Mat& lab, const InHandRegions& g,
+                                         const BoxDisparity& disp, const cv::Mat& self_mask,
+                                         const InHandSegmenterOptions& o, Rng& rng) {
+  const bool have_self = !self_mask.empty();
   const bool body_model = have_self && o.self_color_model;
-  cv::Mat bg_samples =
-      sampleOutside(lab, r.outer, o.max_training_samples, rng, body_model ? self_mask : cv::Mat());
-  if (bg_samples.rows < o.min_region_pixels)  // (nearly) all of the outside is the robot
-    bg_samples = sampleOutside(lab, r.outer, o.max_training_samples, rng);
-  if (stereo_cue && o.background_from_far) {
-    // Known background inside the outer box: valid disparity behind the box (background_from_far).
-    std::vector<int> far;  // row-major indices into roi
-    for (int y = 0; y < roi.height; ++y) {
-      const float* d = disp.ptr<float>(y);
-      const std::uint8_t* sm = have_self ? self_mask.ptr<std::uint8_t>(roi.y + y) + roi.x : nullptr;
-      for (int x = 0; x < roi.width; ++x)
-        if (d[x] > 0 && d[x] < d_far && !(sm && sm[x])) far.push_back(y * roi.width + x);
-    }
-    if (!far.empty()) {
-      // One uniform draw over the outside region and the far pixels: each keeps its share.
-      const double outside = std::max(1, bgr.cols * bgr.rows - roi.area());
-      const int total = std::max(bg_samples.rows, o.max_training_samples);
-      const int m_far =
-          std::min<int>(static_cast<int>(far.size()),
-                        static_cast<int>(std::lround(total * far.size() / (far.size() + outside))));
-      const int m_out = std::min(bg_samples.rows, total - m_far);
-      if (m_far > 0) {
-        cv::Mat merged;
-        cv::vconcat(bg_samples.rowRange(0, m_out),
-                    drawSamples(far, m_far, rng,
-                                [&](int k) {
-                                  return lab.at<cv::Vec3f>(roi.y + k / roi.width,
-                                                           roi.x + k % roi.width);
-                                }),
-                    merged);
-        bg_samples = merged;
-      }
-    }
-  }
+  cv::Mat bg =
+      sampleOutside(lab, g.outer, o.max_training_samples, rng, body_model ? self_mask : cv::Mat());
+  if (bg.rows < o.min_region_pixels)  // (nearly) all of the outside is the robot
+    bg = sampleOutside(lab, g.outer, o.max_training_samples, rng);
+  if (disp.used && o.background_from_far)
+    bg = withFarBackground(lab, g.outer, disp, self_mask, bg, o, rng);
   cv::Mat body_samples;
   if (have_self && o.self_training_samples > 0) {
     // The robot's predicted body outside the inner box: its colours belong to the background.
@@ -477,7 +684,7 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
     for (int y = 0; y < self_mask.rows; ++y) {
       const std::uint8_t* m = self_mask.ptr<std::uint8_t>(y);
       for (int x = 0; x < self_mask.cols; ++x)
-        if (m[x] && !r.inner.contains(cv::Point(x, y))) body.emplace_back(x, y);
+        if (m[x] && !g.inner.contains(cv::Point(x, y))) body.emplace_back(x, y);
     }
     const cv::Mat extra = drawSamples(body, o.self_training_samples, rng,
                                       [&](const cv::Point& pt) { return lab.at<cv::Vec3f>(pt); });
@@ -485,302 +692,198 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
       if (body_model)
         body_samples = extra;
       else
-        cv::vconcat(bg_samples, extra, bg_samples);
+        cv::vconcat(bg, extra, bg);
     }
   }
-  cv::Mat obj_samples;
-  const bool drop_far = stereo_cue && o.exclude_far_from_object_model;
-  const bool near_only = stereo_cue && o.object_model_near_only;
-  // The inner box's own depth range, widened by inner_depth_margin: pixels in its projection
-  // but in front of or behind it are not inside the 3D inner box.
-  double d_inner_near = 0, d_inner_far = 0;
-  if (near_only) {
-    const double fx = camera.intrinsics().fx;
-    d_inner_near = fx * stereo.baseline / std::max(1e-3, inner.z_min - o.inner_depth_margin);
-    d_inner_far = fx * stereo.baseline / (inner.z_max + o.inner_depth_margin);
-  }
-  if (drop_far || have_self || near_only) {
-    std::vector<int> keep, near;  // indices into r.inner, row-major
-    keep.reserve(r.inner.area());
-    for (int y = 0; y < r.inner.height; ++y)
-      for (int x = 0; x < r.inner.width; ++x) {
-        float d = 0;
-        if (stereo_cue) d = disp.at<float>(r.inner.y - roi.y + y, r.inner.x - roi.x + x);
-        if (drop_far && d > 0 && d < d_far) continue;  // behind the box
-        if (have_self && self_mask.at<std::uint8_t>(r.inner.y + y, r.inner.x + x)) continue;
-        keep.push_back(y * r.inner.width + x);
-        if (near_only && d >= d_inner_far && d <= d_inner_near) near.push_back(keep.back());
-      }
-    if (near_only && static_cast<int>(near.size()) >= o.min_region_pixels) keep.swap(near);
-    if (static_cast<int>(keep.size()) >= o.min_region_pixels)
-      obj_samples = drawSamples(keep, o.max_training_samples, rng, [&](int k) {
-        return lab.at<cv::Vec3f>(r.inner.y + k / r.inner.width, r.inner.x + k % r.inner.width);
-      });
-  }
-  if (obj_samples.empty()) obj_samples = sampleRect(lab, r.inner, o.max_training_samples, rng);
-  ColorGmm bg_gmm = ColorGmm::train(bg_samples, o.background_gmm, deriveSeed(o.seed, 2));
-  ColorGmm obj_gmm = ColorGmm::train(obj_samples, o.object_gmm, deriveSeed(o.seed, 3));
+  const cv::Mat obj = objectSamples(lab, g, disp, self_mask, o, rng);
+  InHandColorModels m;
+  m.background = ColorGmm::train(bg, o.background_gmm, deriveSeed(o.seed, 2));
+  m.object = ColorGmm::train(obj, o.object_gmm, deriveSeed(o.seed, 3));
   // The robot's own colour model (self_color_model): trained on its predicted body pixels,
   // it explains background only near where the body is predicted.
-  ColorGmm body_gmm;
   if (body_samples.rows >= o.min_region_pixels)
-    body_gmm = ColorGmm::train(body_samples, o.object_gmm, deriveSeed(o.seed, 4));
+    m.body = ColorGmm::train(body_samples, o.object_gmm, deriveSeed(o.seed, 4));
+  m.background_samples = bg;
+  return m;
+}
+
+InHandCutGrid makeInHandCutGrid(const cv::Mat& lab, const cv::Rect& roi, const BoxDisparity& disp,
+                                const cv::Mat& self_mask, bool body_model,
+                                const InHandSegmenterOptions& o) {
+  InHandCutGrid g;
+  g.lab_full = lab(roi).clone();  // continuous memory for the per-pixel loops
+  g.scale = o.cut_scale;
+  if (o.max_cut_nodes > 0 && g.scale * g.scale * roi.area() > o.max_cut_nodes)
+    g.scale = std::sqrt(double(o.max_cut_nodes) / roi.area());
+  g.size = roi.size();
+  g.lab = g.lab_full;
+  g.disparity = disp.map;
+  if (g.scaled()) {
+    g.size = cv::Size(std::max(1, int(std::lround(roi.width * g.scale))),
+                      std::max(1, int(std::lround(roi.height * g.scale))));
+    cv::resize(g.lab_full, g.lab, g.size, 0, 0, cv::INTER_AREA);
+    if (disp.used) cv::resize(disp.map, g.disparity, g.size, 0, 0, cv::INTER_NEAREST);
+  }
+  if (body_model) {
+    // Where the body model applies: the predicted body dilated by self_margin (forward-
+    // kinematics error).
+    const int k = 2 * o.self_margin + 1;
+    cv::dilate(self_mask(roi), g.body_zone_full,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+    g.body_zone = g.body_zone_full;
+    if (g.scaled()) cv::resize(g.body_zone_full, g.body_zone, g.size, 0, 0, cv::INTER_NEAREST);
+  }
+  return g;
+}
+
+InHandEvidence::InHandEvidence(const InHandRegions& regions, const BoxDisparity& disparity,
+                               const InHandSegmenterOptions& options)
+    : o_(options),
+      outer_(regions.outer),
+      inner_(regions.inner),
+      d_near_(disparity.d_near),
+      d_far_(disparity.d_far),
+      stereo_(disparity.used) {}
+
+float InHandEvidence::disparityCue(float d) const {
+  if (!(d > 0)) return 0.0f;  // invalid disparity: no cue
+  if (d >= d_far_ && d <= d_near_) return static_cast<float>(o_.disparity_bonus);
+  if (d < d_far_) return -static_cast<float>(o_.far_penalty);
+  return 0.0f;
+}
+
+float InHandEvidence::edgePrior(double x, double y) const {
+  const double in_x0 = inner_.x - outer_.x, in_x1 = inner_.br().x - outer_.x;
+  const double in_y0 = inner_.y - outer_.y, in_y1 = inner_.br().y - outer_.y;
+  auto frac = [](double v, double lo, double hi, double lo_edge, double hi_edge) {
+    if (v < lo) return lo > lo_edge ? (lo - v) / (lo - lo_edge) : 1.0;
+    if (v > hi) return hi_edge > hi ? (v - hi) / (hi_edge - hi) : 1.0;
+    return 0.0;
+  };
+  const double t = std::max(frac(x + 0.5, in_x0, in_x1, 0.0, outer_.width),
+                            frac(y + 0.5, in_y0, in_y1, 0.0, outer_.height));
+  return static_cast<float>(o_.edge_log_prior * std::min(1.0, t));
+}
+
+InHandEvidenceMaps InHandEvidence::maps(const InHandColorModels& models,
+                                        const InHandCutGrid& grid) const {
+  InHandEvidenceMaps e;
+  e.object_ll = models.object.logLikelihood(grid.lab);
+  e.background_ll = models.background.logLikelihood(grid.lab);
+  cv::Mat& ll_bg = e.background_ll;
+  if (!models.body.empty()) {
+    // Near the predicted body the background is the scene or the robot (equal weights).
+    const cv::Mat ll_body = models.body.logLikelihood(grid.lab);
+    for (int y = 0; y < ll_bg.rows; ++y) {
+      float* b = ll_bg.ptr<float>(y);
+      const float* h = ll_body.ptr<float>(y);
+      const std::uint8_t* z = grid.body_zone.ptr<std::uint8_t>(y);
+      for (int x = 0; x < ll_bg.cols; ++x)
+        if (z[x]) b[x] = logHalfSum(b[x], h[x]);
+    }
+  }
+  if (o_.background_outlier_log_density < 0) {
+    // log(p_bg + e^c) in log-sum-exp form.
+    const float c = static_cast<float>(o_.background_outlier_log_density);
+    for (int y = 0; y < ll_bg.rows; ++y) {
+      float* b = ll_bg.ptr<float>(y);
+      for (int x = 0; x < ll_bg.cols; ++x) {
+        const float m = std::max(b[x], c);
+        b[x] = m + std::log(std::exp(b[x] - m) + std::exp(c - m));
+      }
+    }
+  }
+  cv::Mat& ratio = e.ratio;
+  ratio = e.object_ll - ll_bg;  // log P_obj − log P_bg
+  if (o_.object_log_prior != 0) ratio += o_.object_log_prior;
+  if (o_.edge_log_prior != 0) {
+    const double sx = double(outer_.width) / ratio.cols, sy = double(outer_.height) / ratio.rows;
+    for (int y = 0; y < ratio.rows; ++y) {
+      float* q = ratio.ptr<float>(y);
+      for (int x = 0; x < ratio.cols; ++x)
+        q[x] += edgePrior((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5);
+    }
+  }
+  if (!stereo_) return e;
+  for (int y = 0; y < ratio.rows; ++y) {
+    float* q = ratio.ptr<float>(y);
+    const float* d = grid.disparity.ptr<float>(y);
+    for (int x = 0; x < ratio.cols; ++x) q[x] += disparityCue(d[x]);
+  }
+  return e;
+}
+
+InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCamera& camera,
+                                            const ObjectBox& box, const StereoInput& stereo,
+                                            const cv::Mat& self_mask) const {
+  const auto t_start = Clock::now();
+  const InHandSegmenterOptions& o = options_;
+  checkSegmentInputs(bgr, camera, box, stereo, self_mask);
+  InHandSegmentation r;
+  r.mask = cv::Mat::zeros(bgr.size(), CV_8U);
+  const InHandRegions regions = findInHandRegions(camera, box, o);
+  r.outer = regions.outer;
+  r.inner = regions.inner;
+  r.message = regions.note;
+  if (!regions.ok()) {
+    r.ok = false;
+    r.message = regions.failure;
+    r.timing.total_ms = msSince(t_start);
+    return r;
+  }
+  const cv::Rect& roi = regions.outer;
+
+  auto t0 = Clock::now();
+  const cv::Mat lab = bgrToLab(bgr);
+  r.timing.lab_ms = msSince(t0);
+
+  t0 = Clock::now();
+  const BoxDisparity disp = boxDisparity(bgr, stereo, camera, regions, o);
+  if (disp.used && o.keep_maps) r.disparity = disp.map.clone();
+  if (!disp.used && !stereo.empty()) r.message = "disparity given but use_disparity is off";
+  r.timing.disparity_ms = msSince(t0);
+
+  t0 = Clock::now();
+  Rng rng(deriveSeed(o.seed, 1));
+  InHandColorModels models = trainInHandColorModels(lab, regions, disp, self_mask, o, rng);
   r.timing.train_ms = msSince(t0);
 
   // Likelihood maps over the outer box, Eq. (4), at the (coarse) cut resolution.
   t0 = Clock::now();
-  const cv::Mat lab_full = lab(roi).clone();  // continuous memory for the per-pixel loops
-  double cut_scale = o.cut_scale;
-  if (o.max_cut_nodes > 0 && cut_scale * cut_scale * roi.area() > o.max_cut_nodes)
-    cut_scale = std::sqrt(double(o.max_cut_nodes) / roi.area());
-  const bool scaled = cut_scale < 1.0;
-  cv::Size cut_size = roi.size();
-  cv::Mat lab_cut = lab_full, disp_cut = disp;
-  if (scaled) {
-    cut_size = cv::Size(std::max(1, int(std::lround(roi.width * cut_scale))),
-                        std::max(1, int(std::lround(roi.height * cut_scale))));
-    cv::resize(lab_full, lab_cut, cut_size, 0, 0, cv::INTER_AREA);
-    if (stereo_cue) cv::resize(disp, disp_cut, cut_size, 0, 0, cv::INTER_NEAREST);
-  }
-  cv::Mat ll_obj, ll_bg, ratio;
-  // Where the body model applies: the predicted body dilated by self_margin (forward-kinematics
-  // error), at full and at cut resolution.
-  cv::Mat body_zone, body_zone_cut;
-  if (!body_gmm.empty()) {
-    const int k = 2 * o.self_margin + 1;
-    cv::dilate(self_mask(roi), body_zone,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
-    body_zone_cut = body_zone;
-    if (scaled) cv::resize(body_zone, body_zone_cut, cut_size, 0, 0, cv::INTER_NEAREST);
-  }
-  // Disparity cue: raise the object log-likelihood of near pixels (and, with far_penalty,
-  // lower it for pixels clearly behind the box).
-  auto disparityCue = [&](float d) -> float {
-    if (!(d > 0)) return 0.0f;  // invalid disparity: no cue
-    if (d >= d_far && d <= d_near) return static_cast<float>(o.disparity_bonus);
-    if (d < d_far) return -static_cast<float>(o.far_penalty);
-    return 0.0f;
-  };
-  // Spatial prior (edge_log_prior) at full-resolution roi coordinates (x, y).
-  const double in_x0 = r.inner.x - roi.x, in_x1 = r.inner.br().x - roi.x;
-  const double in_y0 = r.inner.y - roi.y, in_y1 = r.inner.br().y - roi.y;
-  auto edgePrior = [&](double x, double y) -> float {
-    auto frac = [](double v, double lo, double hi, double lo_edge, double hi_edge) {
-      if (v < lo) return lo > lo_edge ? (lo - v) / (lo - lo_edge) : 1.0;
-      if (v > hi) return hi_edge > hi ? (v - hi) / (hi_edge - hi) : 1.0;
-      return 0.0;
-    };
-    const double t = std::max(frac(x + 0.5, in_x0, in_x1, 0.0, roi.width),
-                              frac(y + 0.5, in_y0, in_y1, 0.0, roi.height));
-    return static_cast<float>(o.edge_log_prior * std::min(1.0, t));
-  };
-  auto ratioMap = [&]() {
-    ll_obj = obj_gmm.logLikelihood(lab_cut);
-    ll_bg = bg_gmm.logLikelihood(lab_cut);
-    if (!body_gmm.empty()) {
-      // Near the predicted body the background is the scene or the robot (equal weights).
-      const cv::Mat ll_body = body_gmm.logLikelihood(lab_cut);
-      for (int y = 0; y < ll_bg.rows; ++y) {
-        float* b = ll_bg.ptr<float>(y);
-        const float* h = ll_body.ptr<float>(y);
-        const std::uint8_t* z = body_zone_cut.ptr<std::uint8_t>(y);
-        for (int x = 0; x < ll_bg.cols; ++x) {
-          if (!z[x]) continue;
-          const float m = std::max(b[x], h[x]);
-          b[x] = m + std::log(0.5f * std::exp(b[x] - m) + 0.5f * std::exp(h[x] - m));
-        }
-      }
-    }
-    if (o.background_outlier_log_density < 0) {
-      // log(p_bg + e^c) in log-sum-exp form.
-      const float c = static_cast<float>(o.background_outlier_log_density);
-      for (int y = 0; y < ll_bg.rows; ++y) {
-        float* b = ll_bg.ptr<float>(y);
-        for (int x = 0; x < ll_bg.cols; ++x) {
-          const float m = std::max(b[x], c);
-          b[x] = m + std::log(std::exp(b[x] - m) + std::exp(c - m));
-        }
-      }
-    }
-    ratio = ll_obj - ll_bg;  // log P_obj − log P_bg
-    if (o.object_log_prior != 0) ratio += o.object_log_prior;
-    if (o.edge_log_prior != 0) {
-      const double sx = double(roi.width) / ratio.cols, sy = double(roi.height) / ratio.rows;
-      for (int y = 0; y < ratio.rows; ++y) {
-        float* q = ratio.ptr<float>(y);
-        for (int x = 0; x < ratio.cols; ++x)
-          q[x] += edgePrior((x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5);
-      }
-    }
-    if (!stereo_cue) return;
-    for (int y = 0; y < ratio.rows; ++y) {
-      float* q = ratio.ptr<float>(y);
-      const float* d = disp_cut.ptr<float>(y);
-      for (int x = 0; x < ratio.cols; ++x) q[x] += disparityCue(d[x]);
-    }
-  };
-  ratioMap();
+  const InHandCutGrid grid = makeInHandCutGrid(lab, roi, disp, self_mask, !models.body.empty(), o);
+  const InHandEvidence evidence(regions, disp, o);
+  CutRun run{o, regions, disp, self_mask, grid, evidence, models, rng, r.timing, {}, {}, {}, {}, 0};
+  run.maps = evidence.maps(models, grid);
   // Kept for keep_maps: the maps of the first (dissertation) pass.
-  const cv::Mat ll_obj_first = ll_obj, ll_bg_first = ll_bg;
+  const InHandEvidenceMaps first = run.maps;
   r.timing.likelihood_ms = msSince(t0);
 
-  // Unary costs from the clamped log-likelihood ratio; outer-box edge forced to background.
   t0 = Clock::now();
-  const float cap = static_cast<float>(o.max_unary);
-  const bool edge_left = roi.x > 0, edge_top = roi.y > 0;
-  const bool edge_right = roi.br().x < bgr.cols, edge_bottom = roi.br().y < bgr.rows;
-  auto unaries = [&](const cv::Mat& q_map, cv::Mat& cost_obj, cv::Mat& cost_bg) {
-    cost_obj.create(q_map.size(), CV_32F);
-    cost_bg.create(q_map.size(), CV_32F);
-    for (int y = 0; y < q_map.rows; ++y) {
-      const float* q = q_map.ptr<float>(y);
-      float* co = cost_obj.ptr<float>(y);
-      float* cb = cost_bg.ptr<float>(y);
-      for (int x = 0; x < q_map.cols; ++x) {
-        const float v = std::clamp(q[x], -cap, cap);
-        co[x] = v < 0 ? -v : 0.0f;  // −log P_obj + log P_bg when positive
-        cb[x] = v > 0 ? v : 0.0f;
-      }
-    }
-    if (!o.outer_edge_is_background) return;
-    const float hard = 1e4f;
-    const int W = q_map.cols, H = q_map.rows;
-    for (int y = 0; y < H; ++y) {
-      if (edge_left) cost_obj.at<float>(y, 0) = hard;
-      if (edge_right) cost_obj.at<float>(y, W - 1) = hard;
-    }
-    for (int x = 0; x < W; ++x) {
-      if (edge_top) cost_obj.at<float>(0, x) = hard;
-      if (edge_bottom) cost_obj.at<float>(H - 1, x) = hard;
-    }
-  };
-  // The component kept: the largest, or the one with the most evidence for the object.
-  auto keepComponent = [&](cv::Mat& l) {
-    if (o.component_by_evidence)
-      keepMostEvidentComponent(l, ratio, cap);
-    else
-      keepLargestComponent(l);
-  };
-  const PairwiseWeights weights_cut = contrastWeights(lab_cut, o.lambda, o.connectivity);
-  cv::Mat cost_obj, cost_bg;
-  unaries(ratio, cost_obj, cost_bg);
-  GraphCutResult cut = graphCut(cost_obj, cost_bg, weights_cut);
-  r.energy = cut.energy;
-  cv::Mat labels = cut.labels;
+  run.hard_edge[0] = roi.x > 0;
+  run.hard_edge[1] = roi.y > 0;
+  run.hard_edge[2] = roi.br().x < bgr.cols;
+  run.hard_edge[3] = roi.br().y < bgr.rows;
+  run.weights = contrastWeights(grid.lab, o.lambda, o.connectivity);
+  run.cut();
   r.timing.cut_ms = msSince(t0);
 
-  // Iterated re-estimation (GrabCut-style, beyond the dissertation): both models are trained
-  // again from the current labelling of the outer box and the box is cut again. The object
-  // model learns the pixels labelled object (minus predicted body pixels and pixels the stereo
-  // puts behind the box); the background model half from its first training set (outside the
-  // box, body), half from the pixels inside the box labelled background — which teaches it the
-  // table and wall that a box larger than the object encloses.
   if (o.reestimate_iterations > 0) {
     cv::Mat self_cut;
-    if (have_self) cv::resize(self_mask(roi), self_cut, cut_size, 0, 0, cv::INTER_NEAREST);
-    for (int it = 0; it < o.reestimate_iterations; ++it) {
-      t0 = Clock::now();
-      if (o.keep_largest_component) keepComponent(labels);
-      std::vector<int> fg, bg;  // row-major indices into the cut grid
-      for (int y = 0; y < labels.rows; ++y) {
-        const std::uint8_t* l = labels.ptr<std::uint8_t>(y);
-        const float* d = stereo_cue ? disp_cut.ptr<float>(y) : nullptr;
-        const std::uint8_t* sm = have_self ? self_cut.ptr<std::uint8_t>(y) : nullptr;
-        for (int x = 0; x < labels.cols; ++x) {
-          if (!l[x]) {
-            bg.push_back(y * labels.cols + x);
-            continue;
-          }
-          if (sm && sm[x]) continue;
-          if (drop_far && d[x] > 0 && d[x] < d_far) continue;
-          fg.push_back(y * labels.cols + x);
-        }
-      }
-      if (static_cast<int>(fg.size()) < o.min_region_pixels) break;  // nothing left to learn
-      auto draw = [&](const std::vector<int>& idx, int m) {
-        return drawSamples(idx, m, rng, [&](int k) {
-          return lab_cut.at<cv::Vec3f>(k / labels.cols, k % labels.cols);
-        });
-      };
-      const int half = o.max_training_samples / 2;
-      cv::Mat bg_new;
-      {
-        cv::Mat keep(std::min(half, bg_samples.rows), 3, CV_32F);
-        for (int i = 0; i < keep.rows; ++i)
-          bg_samples
-              .row(bg_samples.rows <= half
-                       ? i
-                       : static_cast<int>(rng.uniformInt(0, bg_samples.rows - 1)))
-              .copyTo(keep.row(i));
-        bg_new = keep;
-        if (!bg.empty()) cv::vconcat(bg_new, draw(bg, o.max_training_samples - keep.rows), bg_new);
-      }
-      bg_gmm = ColorGmm::train(bg_new, o.background_gmm, deriveSeed(o.seed, 10 + 2 * it));
-      obj_gmm = ColorGmm::train(draw(fg, o.max_training_samples), o.object_gmm,
-                                deriveSeed(o.seed, 11 + 2 * it));
-      r.timing.train_ms += msSince(t0);
-      t0 = Clock::now();
-      ratioMap();
-      r.timing.likelihood_ms += msSince(t0);
-      t0 = Clock::now();
-      unaries(ratio, cost_obj, cost_bg);
-      cut = graphCut(cost_obj, cost_bg, weights_cut);
-      r.energy = cut.energy;
-      labels = cut.labels;
-      r.timing.cut_ms += msSince(t0);
+    if (!self_mask.empty())
+      cv::resize(self_mask(roi), self_cut, grid.size, 0, 0, cv::INTER_NEAREST);
+    for (int it = 0; it < o.reestimate_iterations && run.reestimate(it, self_cut); ++it) {
     }
   }
   t0 = Clock::now();
-  if (scaled) {
-    cv::Mat up;
-    cv::resize(labels, up, roi.size(), 0, 0, cv::INTER_NEAREST);
-    labels = up;
-    if (o.refine_band > 0) {
-      // Coarse-to-fine: re-solve at full resolution in a band around the coarse boundary,
-      // every other pixel keeping its coarse label.
-      const cv::Mat k = cv::getStructuringElement(
-          cv::MORPH_RECT, cv::Size(2 * o.refine_band + 1, 2 * o.refine_band + 1));
-      cv::Mat grown, shrunk;
-      cv::dilate(labels, grown, k);
-      cv::erode(labels, shrunk, k);
-      const cv::Mat band = grown != shrunk;
-      cv::Mat q_full(roi.size(), CV_32F, cv::Scalar(0));
-      for (int y = 0; y < roi.height; ++y) {
-        const std::uint8_t* bm = band.ptr<std::uint8_t>(y);
-        const cv::Vec3f* px = lab_full.ptr<cv::Vec3f>(y);
-        float* q = q_full.ptr<float>(y);
-        const float* d = stereo_cue ? disp.ptr<float>(y) : nullptr;
-        for (int x = 0; x < roi.width; ++x) {
-          if (!bm[x]) continue;
-          double lb = bg_gmm.logLikelihood(px[x]);
-          if (!body_gmm.empty() && body_zone.at<std::uint8_t>(y, x)) {
-            const double h = body_gmm.logLikelihood(px[x]), m = std::max(lb, h);
-            lb = m + std::log(0.5 * std::exp(lb - m) + 0.5 * std::exp(h - m));
-          }
-          if (o.background_outlier_log_density < 0) {
-            const double c = o.background_outlier_log_density, m = std::max(lb, c);
-            lb = m + std::log(std::exp(lb - m) + std::exp(c - m));
-          }
-          q[x] = static_cast<float>(obj_gmm.logLikelihood(px[x]) - lb + o.object_log_prior);
-          if (o.edge_log_prior != 0) q[x] += edgePrior(x, y);
-          if (d) q[x] += disparityCue(d[x]);
-        }
-      }
-      cv::Mat co_full, cb_full;
-      unaries(q_full, co_full, cb_full);
-      GraphCutResult fine = graphCut(
-          co_full, cb_full, contrastWeights(lab_full, o.lambda, o.connectivity), labels, band);
-      labels = fine.labels;
-      r.energy = fine.energy;
-    }
-  }
-  if (o.keep_largest_component) keepComponent(labels);
-  r.mask(roi).setTo(255, labels);
+  if (grid.scaled()) run.refine();
+  if (o.keep_largest_component) run.keepComponent();
+  r.mask(roi).setTo(255, run.labels);
+  r.energy = run.energy;
   r.timing.cut_ms += msSince(t0);
 
   if (o.keep_maps) {
-    r.object_log_likelihood = ll_obj_first;
-    r.background_log_likelihood = ll_bg_first;
+    r.object_log_likelihood = first.object_ll;
+    r.background_log_likelihood = first.background_ll;
   }
   r.object_pixels = cv::countNonZero(r.mask);
   r.ok = true;
