@@ -73,6 +73,89 @@ void FusionOptions::validate() const {
 
 // ---------------------------------------------------------------------------------- SvmBank
 
+namespace {
+
+// A committee (one per descriptor and class): coefficient per training row (summed over its
+// members), the members' ρ summed, and how many members it has.
+struct Committee {
+  std::vector<double> coef_by_row;
+  double rho_sum = 0;
+  int members = 0;
+};
+
+// The out-of-fold committee of one one-vs-rest SVM: member f is trained with `o` on the rows
+// outside fold f and writes its decision values on fold f into column `c` of `oof`. A fold
+// without both classes on its training side trains no member; its held-out samples keep the
+// out-of-fold value 0 (never an SVM that saw them).
+Committee trainCommittee(const learn::RbfKernelCache& kc, const std::vector<bool>& positive,
+                         const std::vector<int>& folds, int n_folds, const learn::RbfSvmOptions& o,
+                         int c, Eigen::MatrixXd& oof) {
+  Committee cm;
+  cm.coef_by_row.assign(positive.size(), 0.0);
+  for (int f = 0; f < n_folds; ++f) {
+    const std::vector<int> held = learn::foldMembers(folds, f, true);
+    const std::vector<int> train = learn::foldMembers(folds, f, false);
+    if (held.empty() || train.empty()) continue;
+    std::vector<bool> pos;
+    bool has_pos = false, has_neg = false;
+    for (int r : train) {
+      pos.push_back(positive[static_cast<std::size_t>(r)]);
+      (pos.back() ? has_pos : has_neg) = true;
+    }
+    if (!has_pos || !has_neg) continue;
+    const learn::BinarySvm m = learn::BinarySvm::train(kc, train, pos, o);
+    const std::vector<double> h = m.decision(learn::selectRows(kc.samples(), held));
+    for (std::size_t i = 0; i < held.size(); ++i) oof(held[i], c) = h[i];
+    const auto& sv = m.supportIndices();
+    for (std::size_t j = 0; j < sv.size(); ++j)
+      cm.coef_by_row[static_cast<std::size_t>(train[static_cast<std::size_t>(sv[j])])] +=
+          m.coefficients()[j];
+    cm.rho_sum += m.rho();
+    ++cm.members;
+  }
+  return cm;
+}
+
+// Fills descriptor `ds`'s class SVMs from the full SVMs `svms[c]` and (when not empty) the
+// committees, pooling their support vectors: they are rows of the same scaled matrix `scaled`.
+void poolSupportVectors(SvmBank::DescriptorSvms& ds, const learn::BinarySvm* svms,
+                        const Committee* committees, const FeatureMatrix& scaled) {
+  const auto N = static_cast<std::size_t>(scaled.rows());
+  std::vector<int> row_to_pool(N, -1);
+  std::vector<int> pool_rows;
+  auto pooled = [&](int r) {
+    if (row_to_pool[static_cast<std::size_t>(r)] < 0) {
+      row_to_pool[static_cast<std::size_t>(r)] = static_cast<int>(pool_rows.size());
+      pool_rows.push_back(r);
+    }
+    return row_to_pool[static_cast<std::size_t>(r)];
+  };
+  for (std::size_t c = 0; c < ds.classes.size(); ++c) {
+    const auto& s = svms[c];
+    auto& cs = ds.classes[c];
+    cs.coef = s.coefficients();
+    cs.rho = s.rho();
+    cs.C = s.C();
+    cs.gamma = s.gamma();
+    cs.pool_index.clear();
+    for (int r : s.supportIndices()) cs.pool_index.push_back(pooled(r));
+    cs.committee_pool_index.clear();
+    cs.committee_coef.clear();
+    if (!committees) continue;
+    const Committee& cm = committees[c];
+    for (std::size_t r = 0; r < N; ++r)
+      if (cm.coef_by_row[r] != 0.0) {
+        cs.committee_pool_index.push_back(pooled(static_cast<int>(r)));
+        cs.committee_coef.push_back(cm.coef_by_row[r] / cm.members);
+      }
+    cs.committee_rho = cm.rho_sum / cm.members;
+    cs.committee_members = cm.members;
+  }
+  ds.pool = learn::selectRows(scaled, pool_rows);
+}
+
+}  // namespace
+
 SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
                        std::vector<Eigen::MatrixXd>* oof, Progress* progress) {
   data.validate();
@@ -103,12 +186,6 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
                                         deriveSeed(options.seed, 1000003ULL));
 
   std::vector<learn::BinarySvm> svms(static_cast<std::size_t>(n * d));
-  // Committee per job: coefficient per training row (summed over members), ρ sum, members.
-  struct Committee {
-    std::vector<double> coef_by_row;
-    double rho_sum = 0;
-    int members = 0;
-  };
   std::vector<Committee> committees(oof ? static_cast<std::size_t>(n * d) : 0);
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   // Kernel matrices per descriptor, shared by its n one-vs-rest SVMs (grid, committee, final);
@@ -135,33 +212,9 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
       o.C = gs.C;
       o.gamma = gs.gamma;
       if (oof) {
-        Committee& cm = committees[static_cast<std::size_t>(job)];
-        cm.coef_by_row.assign(static_cast<std::size_t>(N), 0.0);
-        for (int f = 0; f < options.oof_folds; ++f) {
-          const std::vector<int> held = learn::foldMembers(folds, f, true);
-          const std::vector<int> train = learn::foldMembers(folds, f, false);
-          if (held.empty() || train.empty()) continue;
-          std::vector<bool> pos;
-          bool has_pos = false, has_neg = false;
-          for (int r : train) {
-            pos.push_back(positive[static_cast<std::size_t>(r)]);
-            (pos.back() ? has_pos : has_neg) = true;
-          }
-          // A fold without both classes on its training side trains no member; its held-out
-          // samples keep the out-of-fold value 0 (never an SVM that saw them).
-          if (!has_pos || !has_neg) continue;
-          const learn::BinarySvm m = learn::BinarySvm::train(kc, train, pos, o);
-          const std::vector<double> h = m.decision(learn::selectRows(kc.samples(), held));
-          for (std::size_t i = 0; i < held.size(); ++i)
-            (*oof)[static_cast<std::size_t>(k)](held[i], c) = h[i];
-          const auto& sv = m.supportIndices();
-          for (std::size_t j = 0; j < sv.size(); ++j)
-            cm.coef_by_row[static_cast<std::size_t>(train[static_cast<std::size_t>(sv[j])])] +=
-                m.coefficients()[j];
-          cm.rho_sum += m.rho();
-          ++cm.members;
-        }
-        if (cm.members == 0)
+        committees[static_cast<std::size_t>(job)] = trainCommittee(
+            kc, positive, folds, options.oof_folds, o, c, (*oof)[static_cast<std::size_t>(k)]);
+        if (committees[static_cast<std::size_t>(job)].members == 0)
           throw DataError("descriptor '" + data.descriptor_names[static_cast<std::size_t>(k)] +
                           "', class '" + data.class_names[static_cast<std::size_t>(c)] +
                           "': no out-of-fold SVM could be trained (too few objects)");
@@ -184,43 +237,11 @@ SvmBank SvmBank::train(const TrainingSet& data, const SvmBankOptions& options,
   }
   if (!error.empty()) throw DataError("training the SVM bank: " + error);
 
-  // Pool the support vectors of each descriptor (they are rows of the same scaled matrix), those
-  // of the full SVMs and of the committees.
-  for (int k = 0; k < d; ++k) {
-    auto& ds = bank.descriptors_[static_cast<std::size_t>(k)];
-    std::vector<int> row_to_pool(static_cast<std::size_t>(N), -1);
-    std::vector<int> pool_rows;
-    auto pooled = [&](int r) {
-      if (row_to_pool[static_cast<std::size_t>(r)] < 0) {
-        row_to_pool[static_cast<std::size_t>(r)] = static_cast<int>(pool_rows.size());
-        pool_rows.push_back(r);
-      }
-      return row_to_pool[static_cast<std::size_t>(r)];
-    };
-    for (int c = 0; c < n; ++c) {
-      const auto& s = svms[static_cast<std::size_t>(k * n + c)];
-      auto& cs = ds.classes[static_cast<std::size_t>(c)];
-      cs.coef = s.coefficients();
-      cs.rho = s.rho();
-      cs.C = s.C();
-      cs.gamma = s.gamma();
-      cs.pool_index.clear();
-      for (int r : s.supportIndices()) cs.pool_index.push_back(pooled(r));
-      cs.committee_pool_index.clear();
-      cs.committee_coef.clear();
-      if (oof) {
-        const Committee& cm = committees[static_cast<std::size_t>(k * n + c)];
-        for (Eigen::Index r = 0; r < N; ++r)
-          if (cm.coef_by_row[static_cast<std::size_t>(r)] != 0.0) {
-            cs.committee_pool_index.push_back(pooled(static_cast<int>(r)));
-            cs.committee_coef.push_back(cm.coef_by_row[static_cast<std::size_t>(r)] / cm.members);
-          }
-        cs.committee_rho = cm.rho_sum / cm.members;
-        cs.committee_members = cm.members;
-      }
-    }
-    ds.pool = learn::selectRows(scaled[static_cast<std::size_t>(k)], pool_rows);
-  }
+  for (int k = 0; k < d; ++k)
+    poolSupportVectors(bank.descriptors_[static_cast<std::size_t>(k)],
+                       &svms[static_cast<std::size_t>(k * n)],
+                       oof ? &committees[static_cast<std::size_t>(k * n)] : nullptr,
+                       scaled[static_cast<std::size_t>(k)]);
   return bank;
 }
 
