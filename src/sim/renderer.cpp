@@ -629,6 +629,29 @@ struct Renderer::Impl {
     return *dmaps.back();
   }
 
+  // One render pass of `scene` with the ideal pinhole `k` (renderIdeal), in its stages.
+  struct Frame {  // per-pass uniforms
+    Eigen::Matrix4f P;
+    float lv[16] = {0}, lc[12] = {0};  // light vectors (w = 0 directional, 1 point) and colours
+    std::string light_types;           // 'D' or 'P' per light: part of the program variant
+    Eigen::Vector3f ambient;
+    const RenderOutputs* out = nullptr;
+    const ShadingProgram* current = nullptr;  // the program in use
+  };
+  struct Draw {
+    const Part* part;
+    Eigen::Matrix4f part_to_cam;
+    Eigen::Matrix3f normal_to_cam;
+    std::int32_t id;
+    double z;
+  };
+  void clearTargets(const Scene& scene, const Intrinsics& k, const RenderOutputs& out);
+  void drawBackgroundImage(const Scene& scene);
+  Frame frameUniforms(const Scene& scene, const Intrinsics& k, const Eigen::Isometry3d& T_world_in_camera,
+                      const RenderOutputs& out) const;
+  const ShadingProgram& use(Frame& f, bool texture, int markers);
+  void drawPart(Frame& f, const Draw& d);
+  RenderResult readBack(const Intrinsics& k, const RenderOutputs& out);
   RenderResult renderIdeal(const Scene& scene, const Intrinsics& k, const Eigen::Isometry3d& T_world_in_camera,
                            const RenderOutputs& out);
 };
@@ -650,8 +673,7 @@ Renderer::~Renderer() {
 
 std::string Renderer::description() const { return impl_->desc; }
 
-RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k,
-                                         const Eigen::Isometry3d& T_world_in_camera, const RenderOutputs& out) {
+void Renderer::Impl::clearTargets(const Scene& scene, const Intrinsics& k, const RenderOutputs& out) {
   ensureFramebuffer(k.width, k.height);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glViewport(0, 0, k.width, k.height);
@@ -669,168 +691,123 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
   if (out.object_id) glClearBufferiv(GL_COLOR, 2, izero);
   if (out.surface) glClearBufferfv(GL_COLOR, 3, zero);
   glClearBufferfv(GL_DEPTH, 0, &one);
+}
 
-  if (!scene.background.image.empty() && out.color) {
-    const GLenum only0[4] = {GL_COLOR_ATTACHMENT0, GL_NONE, GL_NONE, GL_NONE};
-    glDrawBuffers(4, only0);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_BLEND);
-    glUseProgram(bg_prog);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, bg_tex);
-    // Texture row 0 (the image's top row) maps to window row 0, which is image row 0.
-    uploadImage(scene.background.image, "Renderer: background");
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glUniform1i(u_bg_texture, 0);
-    glBindVertexArray(bg_vao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  }
-  const GLenum none = GL_NONE;
-  const GLenum sel[4] = {out.color ? GLenum(GL_COLOR_ATTACHMENT0) : none, out.depth ? GLenum(GL_COLOR_ATTACHMENT1) : none,
-                         out.object_id ? GLenum(GL_COLOR_ATTACHMENT2) : none,
-                         out.surface ? GLenum(GL_COLOR_ATTACHMENT3) : none};
-  glDrawBuffers(4, sel);
+void Renderer::Impl::drawBackgroundImage(const Scene& scene) {
+  const GLenum only0[4] = {GL_COLOR_ATTACHMENT0, GL_NONE, GL_NONE, GL_NONE};
+  glDrawBuffers(4, only0);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glUseProgram(bg_prog);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, bg_tex);
+  // Texture row 0 (the image's top row) maps to window row 0, which is image row 0.
+  uploadImage(scene.background.image, "Renderer: background");
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glUniform1i(u_bg_texture, 0);
+  glBindVertexArray(bg_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
 
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glFrontFace(GL_CW);  // the projection keeps image rows top-down, which mirrors the winding
-  const Eigen::Matrix4f P = projectionMatrix(k, opt.near_m, opt.far_m).cast<float>();
+Renderer::Impl::Frame Renderer::Impl::frameUniforms(const Scene& scene, const Intrinsics& k,
+                                                    const Eigen::Isometry3d& T_world_in_camera,
+                                                    const RenderOutputs& out) const {
+  Frame f;
+  f.P = projectionMatrix(k, opt.near_m, opt.far_m).cast<float>();
+  f.ambient = Eigen::Vector3f(scene.ambient[0], scene.ambient[1], scene.ambient[2]);
+  f.out = &out;
   const int nl = std::min<int>(kMaxLights, static_cast<int>(scene.lights.size()));
   if (static_cast<int>(scene.lights.size()) > kMaxLights)
     throw InvalidArgument("Scene.lights: " + std::to_string(scene.lights.size()) + " lights, at most " +
                           std::to_string(kMaxLights));
-  float lv[16] = {0}, lc[12] = {0};
-  std::string light_types;
   const Eigen::Matrix3d R = T_world_in_camera.linear();
   for (int i = 0; i < nl; ++i) {
     const Light& L = scene.lights[i];
     Eigen::Vector3d v;
     if (L.type == Light::Type::Directional) {
       v = -(R * L.vector).normalized();  // towards the light
-      lv[4 * i + 3] = 0;
-      light_types += 'D';
+      f.lv[4 * i + 3] = 0;
+      f.light_types += 'D';
     } else {
       v = T_world_in_camera * L.vector;
-      lv[4 * i + 3] = 1;
-      light_types += 'P';
+      f.lv[4 * i + 3] = 1;
+      f.light_types += 'P';
     }
     for (int c = 0; c < 3; ++c) {
-      lv[4 * i + c] = static_cast<float>(v[c]);
-      lc[3 * i + c] = L.color[c] * L.intensity;
+      f.lv[4 * i + c] = static_cast<float>(v[c]);
+      f.lc[3 * i + c] = L.color[c] * L.intensity;
     }
   }
-  glActiveTexture(GL_TEXTURE0);
-  ++frame;
-  // The variant for a part (its texture and marker count); per-frame uniforms are set the first
-  // time a variant is used in this pass.
-  const ShadingProgram* current = nullptr;
-  auto use = [&](bool texture, int markers) -> const ShadingProgram& {
-    ShadingProgram& S = program(variantDefines(out, light_types, texture, markers));
-    if (&S != current) {
-      glUseProgram(S.prog);
-      current = &S;
-    }
-    if (S.frame != frame) {
-      glUniformMatrix4fv(S.u_proj, 1, GL_FALSE, P.data());
-      glUniform4fv(S.u_light_vec, kMaxLights, lv);
-      glUniform3fv(S.u_light_color, kMaxLights, lc);
-      glUniform3f(S.u_ambient, scene.ambient[0], scene.ambient[1], scene.ambient[2]);
-      glUniform1i(S.u_texture, 0);
-      S.frame = frame;
-    }
-    return S;
-  };
+  return f;
+}
 
-  struct Draw {
-    const Part* part;
-    Eigen::Matrix4f part_to_cam;
-    Eigen::Matrix3f normal_to_cam;
-    std::int32_t id;
-    double z;
-  };
-  std::vector<Draw> opaque, transparent;
-  for (const auto& obj : scene.objects) {
-    if (!obj.model) throw InvalidArgument("Scene.objects: an object has no model");
-    if (obj.id <= 0) throw InvalidArgument("SceneObject.id = " + std::to_string(obj.id) + ": must be > 0");
-    for (const auto& part : obj.model->parts) {
-      if (!part.mesh || part.mesh->empty()) continue;
-      const Eigen::Isometry3d T = T_world_in_camera * obj.T_model_in_world * part.T_part_in_model;
-      Draw d{&part, T.matrix().cast<float>(), T.linear().cast<float>(), obj.id, 0};
-      if (part.material.opacity < 1.0f) {
-        const Eigen::Vector3f c = part.mesh->bounds().center();
-        d.z = (T * c.cast<double>()).z();
-        transparent.push_back(d);
-      } else {
-        opaque.push_back(d);
-      }
-    }
+// The variant for a part (its texture and marker count); per-frame uniforms are set the first
+// time a variant is used in this pass.
+const ShadingProgram& Renderer::Impl::use(Frame& f, bool texture, int markers) {
+  ShadingProgram& S = program(variantDefines(*f.out, f.light_types, texture, markers));
+  if (&S != f.current) {
+    glUseProgram(S.prog);
+    f.current = &S;
   }
-  auto drawPart = [&](const Draw& d) {
-    const Part& part = *d.part;
-    const Material& m = part.material;
-    const GpuMesh& g = gpuMesh(part.mesh);
-    const int nm = static_cast<int>(part.markers.size());
-    if (nm > kMaxMarkersPerPart)
-      throw InvalidArgument("Part '" + part.name + "': " + std::to_string(nm) + " markers, at most " +
-                            std::to_string(kMaxMarkersPerPart));
-    const ShadingProgram& S = use(m.texture != nullptr, nm);
-    glUniformMatrix4fv(S.u_part_to_cam, 1, GL_FALSE, d.part_to_cam.data());
-    glUniformMatrix3fv(S.u_normal_to_cam, 1, GL_FALSE, d.normal_to_cam.data());
-    glUniform3f(S.u_diffuse, m.diffuse[0], m.diffuse[1], m.diffuse[2]);
-    glUniform3f(S.u_specular, m.specular[0], m.specular[1], m.specular[2]);
-    glUniform1f(S.u_shininess, m.shininess);
-    glUniform1f(S.u_opacity, m.opacity);
-    glUniform1f(S.u_tof_reflectance, m.tof_reflectance);
-    glUniform1f(S.u_tof_specularity, m.tof_specularity);
-    glUniform1i(S.u_id, d.id);
-    if (m.texture) glBindTexture(GL_TEXTURE_2D, gpuTexture(m.texture));
-    float mp[32] = {0}, mn[32] = {0}, md[32] = {0}, mc[24] = {0};
-    for (int i = 0; i < nm; ++i) {
-      const Marker& mk = part.markers[i];
-      const bool tape = mk.shape == Marker::Shape::Tape;
-      for (int c = 0; c < 3; ++c) {
-        mp[4 * i + c] = mk.position[c];
-        mn[4 * i + c] = mk.normal[c];
-        md[4 * i + c] = mk.direction[c];
-        mc[3 * i + c] = mk.color[c];
-      }
-      mp[4 * i + 3] = tape ? mk.length / 2 : mk.radius;
-      mn[4 * i + 3] = tape ? mk.width / 2 : 0;
-      md[4 * i + 3] = tape ? 1.0f : 0.0f;
-    }
-    if (nm > 0) {
-      glUniform4fv(S.u_marker_pos, kMaxMarkersPerPart, mp);
-      glUniform4fv(S.u_marker_nrm, kMaxMarkersPerPart, mn);
-      glUniform4fv(S.u_marker_dir, kMaxMarkersPerPart, md);
-      glUniform3fv(S.u_marker_color, kMaxMarkersPerPart, mc);
-    }
-    glBindVertexArray(g.vao);
-    glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
-  };
-  glDisable(GL_BLEND);
-  glDisable(GL_CULL_FACE);
-  for (const auto& d : opaque) drawPart(d);
-  if (!transparent.empty()) {
-    // Far to near; per part back faces first, then front faces (Eq.-free standard alpha blending).
-    std::stable_sort(transparent.begin(), transparent.end(), [](const Draw& a, const Draw& b) { return a.z > b.z; });
-    glEnablei(GL_BLEND, 0);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glEnable(GL_CULL_FACE);
-    for (const auto& d : transparent) {
-      glCullFace(GL_FRONT);
-      drawPart(d);
-      glCullFace(GL_BACK);
-      drawPart(d);
-    }
-    glDisable(GL_CULL_FACE);
-    glDisablei(GL_BLEND, 0);
+  if (S.frame != frame) {
+    glUniformMatrix4fv(S.u_proj, 1, GL_FALSE, f.P.data());
+    glUniform4fv(S.u_light_vec, kMaxLights, f.lv);
+    glUniform3fv(S.u_light_color, kMaxLights, f.lc);
+    glUniform3f(S.u_ambient, f.ambient[0], f.ambient[1], f.ambient[2]);
+    glUniform1i(S.u_texture, 0);
+    S.frame = frame;
   }
-  glBindVertexArray(0);
+  return S;
+}
 
+void Renderer::Impl::drawPart(Frame& f, const Draw& d) {
+  const Part& part = *d.part;
+  const Material& m = part.material;
+  const GpuMesh& g = gpuMesh(part.mesh);
+  const int nm = static_cast<int>(part.markers.size());
+  if (nm > kMaxMarkersPerPart)
+    throw InvalidArgument("Part '" + part.name + "': " + std::to_string(nm) + " markers, at most " +
+                          std::to_string(kMaxMarkersPerPart));
+  const ShadingProgram& S = use(f, m.texture != nullptr, nm);
+  glUniformMatrix4fv(S.u_part_to_cam, 1, GL_FALSE, d.part_to_cam.data());
+  glUniformMatrix3fv(S.u_normal_to_cam, 1, GL_FALSE, d.normal_to_cam.data());
+  glUniform3f(S.u_diffuse, m.diffuse[0], m.diffuse[1], m.diffuse[2]);
+  glUniform3f(S.u_specular, m.specular[0], m.specular[1], m.specular[2]);
+  glUniform1f(S.u_shininess, m.shininess);
+  glUniform1f(S.u_opacity, m.opacity);
+  glUniform1f(S.u_tof_reflectance, m.tof_reflectance);
+  glUniform1f(S.u_tof_specularity, m.tof_specularity);
+  glUniform1i(S.u_id, d.id);
+  if (m.texture) glBindTexture(GL_TEXTURE_2D, gpuTexture(m.texture));
+  float mp[32] = {0}, mn[32] = {0}, md[32] = {0}, mc[24] = {0};
+  for (int i = 0; i < nm; ++i) {
+    const Marker& mk = part.markers[i];
+    const bool tape = mk.shape == Marker::Shape::Tape;
+    for (int c = 0; c < 3; ++c) {
+      mp[4 * i + c] = mk.position[c];
+      mn[4 * i + c] = mk.normal[c];
+      md[4 * i + c] = mk.direction[c];
+      mc[3 * i + c] = mk.color[c];
+    }
+    mp[4 * i + 3] = tape ? mk.length / 2 : mk.radius;
+    mn[4 * i + 3] = tape ? mk.width / 2 : 0;
+    md[4 * i + 3] = tape ? 1.0f : 0.0f;
+  }
+  if (nm > 0) {
+    glUniform4fv(S.u_marker_pos, kMaxMarkersPerPart, mp);
+    glUniform4fv(S.u_marker_nrm, kMaxMarkersPerPart, mn);
+    glUniform4fv(S.u_marker_dir, kMaxMarkersPerPart, md);
+    glUniform3fv(S.u_marker_color, kMaxMarkersPerPart, mc);
+  }
+  glBindVertexArray(g.vao);
+  glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+}
+
+RenderResult Renderer::Impl::readBack(const Intrinsics& k, const RenderOutputs& out) {
   RenderResult r;
   const int W = k.width, H = k.height;
   if (out.color) {
@@ -859,6 +836,62 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
   const GLenum err = glGetError();
   if (err != GL_NO_ERROR) throw UnavailableError("Renderer: OpenGL error " + std::to_string(err));
   return r;
+}
+
+RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k,
+                                         const Eigen::Isometry3d& T_world_in_camera, const RenderOutputs& out) {
+  clearTargets(scene, k, out);
+  if (!scene.background.image.empty() && out.color) drawBackgroundImage(scene);
+  const GLenum none = GL_NONE;
+  const GLenum sel[4] = {out.color ? GLenum(GL_COLOR_ATTACHMENT0) : none, out.depth ? GLenum(GL_COLOR_ATTACHMENT1) : none,
+                         out.object_id ? GLenum(GL_COLOR_ATTACHMENT2) : none,
+                         out.surface ? GLenum(GL_COLOR_ATTACHMENT3) : none};
+  glDrawBuffers(4, sel);
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glFrontFace(GL_CW);  // the projection keeps image rows top-down, which mirrors the winding
+  Frame f = frameUniforms(scene, k, T_world_in_camera, out);
+  glActiveTexture(GL_TEXTURE0);
+  ++frame;
+
+  std::vector<Draw> opaque, transparent;
+  for (const auto& obj : scene.objects) {
+    if (!obj.model) throw InvalidArgument("Scene.objects: an object has no model");
+    if (obj.id <= 0) throw InvalidArgument("SceneObject.id = " + std::to_string(obj.id) + ": must be > 0");
+    for (const auto& part : obj.model->parts) {
+      if (!part.mesh || part.mesh->empty()) continue;
+      const Eigen::Isometry3d T = T_world_in_camera * obj.T_model_in_world * part.T_part_in_model;
+      Draw d{&part, T.matrix().cast<float>(), T.linear().cast<float>(), obj.id, 0};
+      if (part.material.opacity < 1.0f) {
+        const Eigen::Vector3f c = part.mesh->bounds().center();
+        d.z = (T * c.cast<double>()).z();
+        transparent.push_back(d);
+      } else {
+        opaque.push_back(d);
+      }
+    }
+  }
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  for (const auto& d : opaque) drawPart(f, d);
+  if (!transparent.empty()) {
+    // Far to near; per part back faces first, then front faces (Eq.-free standard alpha blending).
+    std::stable_sort(transparent.begin(), transparent.end(), [](const Draw& a, const Draw& b) { return a.z > b.z; });
+    glEnablei(GL_BLEND, 0);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glEnable(GL_CULL_FACE);
+    for (const auto& d : transparent) {
+      glCullFace(GL_FRONT);
+      drawPart(f, d);
+      glCullFace(GL_BACK);
+      drawPart(f, d);
+    }
+    glDisable(GL_CULL_FACE);
+    glDisablei(GL_BLEND, 0);
+  }
+  glBindVertexArray(0);
+  return readBack(k, out);
 }
 
 RenderResult Renderer::render(const Scene& scene, const PinholeCamera& camera, const RenderOutputs& outputs) {
