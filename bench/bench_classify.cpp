@@ -38,11 +38,13 @@ namespace {
 FeatureTable syntheticRealisticTable() {
   // Dimensions of the view-level vectors: bag-of-words columns are 50-word histograms.
   const std::vector<std::pair<std::string, std::pair<std::string, int>>> cols = {
-      {"surf", {"2d", 50}}, {"phog", {"2d", 150}}, {"selfsim", {"2d", 50}}, {"color", {"2d", 225}},
-      {"d2", {"3d", 64}},   {"shape_index", {"3d", 50}}, {"sc3d", {"3d", 50}}, {"depth_buffer", {"3d", 256}}};
+      {"surf", {"2d", 50}},   {"phog", {"2d", 150}},        {"selfsim", {"2d", 50}},
+      {"color", {"2d", 225}}, {"d2", {"3d", 64}},           {"shape_index", {"3d", 50}},
+      {"sc3d", {"3d", 50}},   {"depth_buffer", {"3d", 256}}};
   FeatureTable t;
   t.source = "synthetic (Table 2 dimensions)";
-  for (const auto& [n, md] : cols) t.columns.push_back(DescriptorColumn{n, md.first, false, md.second, {}});
+  for (const auto& [n, md] : cols)
+    t.columns.push_back(DescriptorColumn{n, md.first, false, md.second, {}});
   Rng rng(7);
   const int classes = 14, objects = 7, views = 12;
   for (int c = 0; c < classes; ++c) {
@@ -123,15 +125,19 @@ struct Setup {
     if (have_peers) {
       std::map<std::string, int> row;
       for (std::size_t i = 0; i < peers.views.size(); ++i)
-        row[peers.views[i].category + "/" + peers.views[i].instance + "/" + std::to_string(peers.views[i].view)] =
-            static_cast<int>(i);
+        row[peers.views[i].category + "/" + peers.views[i].instance + "/" +
+            std::to_string(peers.views[i].view)] = static_cast<int>(i);
       auto mat = [&](const std::vector<int>& views, int col) {
-        FeatureMatrix m(static_cast<Eigen::Index>(views.size()), peers.columns[static_cast<std::size_t>(col)].dim);
+        FeatureMatrix m(static_cast<Eigen::Index>(views.size()),
+                        peers.columns[static_cast<std::size_t>(col)].dim);
         for (std::size_t i = 0; i < views.size(); ++i) {
           const auto& tv = table.views[static_cast<std::size_t>(views[i])];
-          const auto& g = peers.views[static_cast<std::size_t>(
-              row.at(tv.category + "/" + tv.instance + "/" + std::to_string(tv.view)))].global[static_cast<std::size_t>(col)];
-          for (int j = 0; j < m.cols(); ++j) m(static_cast<Eigen::Index>(i), j) = g[static_cast<std::size_t>(j)];
+          const auto& g = peers
+                              .views[static_cast<std::size_t>(row.at(
+                                  tv.category + "/" + tv.instance + "/" + std::to_string(tv.view)))]
+                              .global[static_cast<std::size_t>(col)];
+          for (int j = 0; j < m.cols(); ++j)
+            m(static_cast<Eigen::Index>(i), j) = g[static_cast<std::size_t>(j)];
         }
         return m;
       };
@@ -141,7 +147,8 @@ struct Setup {
       ts.features = {mat(split.train_views, esf)};
       esf_bank = SvmBank::train(ts, options.bank, nullptr);
       esf_test = mat(split.test_views, esf);
-      vfh_knn = learn::KnnClassifier::train(mat(split.train_views, vfh), train.labels, options.peer_knn);
+      vfh_knn =
+          learn::KnnClassifier::train(mat(split.train_views, vfh), train.labels, options.peer_knn);
       vfh_test = mat(split.test_views, vfh);
     }
   }
@@ -171,7 +178,8 @@ void BM_TrainComposite(benchmark::State& state) {
   }
   state.counters["train_views"] = static_cast<double>(s.train.samples());
   state.counters["classes"] = static_cast<double>(s.train.class_names.size());
-  state.counters["svms"] = static_cast<double>(s.train.class_names.size() * s.train.features.size());
+  state.counters["svms"] =
+      static_cast<double>(s.train.class_names.size() * s.train.features.size());
   state.counters["threads"] = 2;
 }
 
@@ -183,7 +191,8 @@ void BM_BuildVocabularies(benchmark::State& state) {
   bool any_bow = false;
   for (const auto& c : s.table.columns) any_bow = any_bow || c.bow;
   if (!any_bow) {
-    state.SkipWithError("the table has no bag-of-words columns: set MOP_BENCH_FEATURES to a mop feature file");
+    state.SkipWithError(
+        "the table has no bag-of-words columns: set MOP_BENCH_FEATURES to a mop feature file");
     return;
   }
   std::size_t words = 0;
@@ -252,7 +261,8 @@ void BM_GridSearchDescriptor_LibsvmRbf(benchmark::State& state) {
           learn::RbfSvmOptions o = g.svm;
           o.C = std::exp2(lc);
           o.gamma = std::exp2(lg);
-          const std::vector<double> d = learn::crossValidatedDecision(in.x, p, groups, o, g.folds, g.seed);
+          const std::vector<double> d =
+              learn::crossValidatedDecision(in.x, p, groups, o, g.folds, g.seed);
           benchmark::DoNotOptimize(d.data());
         }
   }

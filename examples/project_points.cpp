@@ -15,9 +15,9 @@ int main() {
     const auto pixel = camera.project(p_in_camera);
     if (!pixel) return 1;
     const Eigen::Vector3d back = camera.backProject(*pixel, p_in_camera.z());
-    std::printf("(%.2f, %.2f, %.2f) -> pixel (%.3f, %.3f) -> (%.2f, %.2f, %.2f)\n",
-                p_in_camera.x(), p_in_camera.y(), p_in_camera.z(), pixel->x(), pixel->y(),
-                back.x(), back.y(), back.z());
+    std::printf("(%.2f, %.2f, %.2f) -> pixel (%.3f, %.3f) -> (%.2f, %.2f, %.2f)\n", p_in_camera.x(),
+                p_in_camera.y(), p_in_camera.z(), pixel->x(), pixel->y(), back.x(), back.y(),
+                back.z());
     if ((back - p_in_camera).norm() > 1e-9) ++failures;
   }
   return failures == 0 ? 0 : 1;

@@ -23,6 +23,7 @@ PACKAGES=(
   chromium python3-websocket  # tests/report/browser_check.py: the report in headless Chromium
   # clang, its sanitizer runtimes and libFuzzer: the fuzz targets and sanitizer builds (fuzz/)
   clang libclang-rt-dev libomp-dev llvm
+  clang-format  # tests: format.check (cmake/CheckFormat.cmake)
 )
 
 missing=()

@@ -36,7 +36,8 @@ AppearanceClusters::AppearanceClusters(const ObjectMemory& memory,
   cv::RNG saved = cv::theRNG();
   cv::theRNG().state = options_.seed ? options_.seed : 1;
   cv::Mat labels, centers;
-  cv::kmeans(samples, K, labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-5),
+  cv::kmeans(samples, K, labels,
+             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-5),
              options_.attempts, cv::KMEANS_PP_CENTERS, centers);
   cv::theRNG() = saved;
   centers_.resize(K, d);
@@ -72,14 +73,15 @@ Eigen::VectorXd AppearanceClusters::objectProbabilities(const Eigen::VectorXf& z
   // Eq. (34): P(c|z) = exp(-‖c − z‖); Eq. (33): P(o|c) ∝ P(c|o) P(o) / P(c) weighted by P(c|z);
   // Eq. (35): summed over clusters and normalised (P(o) is constant).
   Eigen::VectorXd pcz(K);
-  for (int c = 0; c < K; ++c)
-    pcz[c] = std::exp(-(centers_.row(c).transpose() - z).norm() / scale_);
+  for (int c = 0; c < K; ++c) pcz[c] = std::exp(-(centers_.row(c).transpose() - z).norm() / scale_);
   Eigen::VectorXd po = Eigen::VectorXd::Zero(p_c_given_o_.cols());
   for (int c = 0; c < K; ++c)
     if (p_c_[c] > 0) po += p_c_given_o_.row(c).transpose() * (pcz[c] / p_c_[c]);
   const double s = po.sum();
-  if (s > 0) po /= s;
-  else po.setConstant(1.0 / po.size());
+  if (s > 0)
+    po /= s;
+  else
+    po.setConstant(1.0 / po.size());
   return po;
 }
 

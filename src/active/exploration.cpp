@@ -9,7 +9,8 @@ namespace mop::active {
 void ExplorationOptions::validate() const {
   requireField(alpha >= 0 && alpha <= 1, "ExplorationOptions.alpha", alpha, "must be in [0, 1]");
   requireField(field_of_view > 0, "ExplorationOptions.field_of_view", field_of_view, "must be > 0");
-  requireField(candidate_step > 0, "ExplorationOptions.candidate_step", candidate_step, "must be > 0");
+  requireField(candidate_step > 0, "ExplorationOptions.candidate_step", candidate_step,
+               "must be > 0");
   region.validate();
 }
 
@@ -29,7 +30,8 @@ Viewpoint ViewSphereExplorer::next(const Viewpoint& current) const {
   double best = 1e300;
   Viewpoint target = current;
   for (const auto& c : candidates_) {
-    const double e = options_.alpha * seenness(c) + (1 - options_.alpha) * angleBetween(c, current) / kPi;
+    const double e =
+        options_.alpha * seenness(c) + (1 - options_.alpha) * angleBetween(c, current) / kPi;
     if (e < best) {
       best = e;
       target = c;

@@ -9,7 +9,8 @@ FeatureTable featureTableFromFile(const features::FeatureFile& file, const std::
   FeatureTable t;
   t.source = where;
   for (const auto& c : file.header().columns)
-    t.columns.push_back(DescriptorColumn{c.name, features::toString(c.modality), c.bow, c.dim, c.options});
+    t.columns.push_back(
+        DescriptorColumn{c.name, features::toString(c.modality), c.bow, c.dim, c.options});
   for (const auto& v : file.views()) {
     ViewFeatures vf;
     vf.category = v.category;
@@ -17,7 +18,8 @@ FeatureTable featureTableFromFile(const features::FeatureFile& file, const std::
     vf.view = v.index;
     if (v.values.size() != t.columns.size())
       throw IoError(where, "view " + v.key() + ": " + std::to_string(v.values.size()) +
-                               " descriptor values for " + std::to_string(t.columns.size()) + " columns");
+                               " descriptor values for " + std::to_string(t.columns.size()) +
+                               " columns");
     for (std::size_t c = 0; c < t.columns.size(); ++c) {
       const cv::Mat& m = v.values[c];
       if (t.columns[c].bow) {
@@ -25,8 +27,8 @@ FeatureTable featureTableFromFile(const features::FeatureFile& file, const std::
         vf.local.push_back(m);
       } else {
         if (m.rows != 1 || m.cols != t.columns[c].dim || m.type() != CV_32F)
-          throw IoError(where, "view " + v.key() + ": descriptor '" + t.columns[c].name + "' is not 1 × " +
-                                   std::to_string(t.columns[c].dim));
+          throw IoError(where, "view " + v.key() + ": descriptor '" + t.columns[c].name +
+                                   "' is not 1 × " + std::to_string(t.columns[c].dim));
         vf.global.emplace_back(m.ptr<float>(0), m.ptr<float>(0) + m.cols);
         vf.local.emplace_back();
       }

@@ -1,17 +1,17 @@
 #include "mop/classify/protocol.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <map>
 
-#include <omp.h>
-
+#include "mop/classify/peers.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/classify/peers.hpp"
 
 namespace mop::classify {
 
@@ -32,7 +32,8 @@ std::uint64_t nameHash(const std::string& s) {
 void FeatureTable::validate() const {
   if (columns.empty()) throw DataError(source + ": no descriptors");
   for (const auto& v : views) {
-    const std::string where = source + ": view " + v.category + "/" + v.instance + "/" + std::to_string(v.view);
+    const std::string where =
+        source + ": view " + v.category + "/" + v.instance + "/" + std::to_string(v.view);
     if (v.global.size() != columns.size() || v.local.size() != columns.size() ||
         v.failed.size() != columns.size())
       throw DataError(where + ": descriptor count differs from the table's " +
@@ -51,7 +52,8 @@ void FeatureTable::validate() const {
           throw DataError(where + ": '" + col.name + "' has " + std::to_string(v.global[c].size()) +
                           " values, the table declares " + std::to_string(col.dim));
         for (float x : v.global[c])
-          if (!std::isfinite(x)) throw DataError(where + ": '" + col.name + "' has non-finite values");
+          if (!std::isfinite(x))
+            throw DataError(where + ": '" + col.name + "' has non-finite values");
       }
     }
   }
@@ -95,8 +97,8 @@ void ProtocolOptions::validate() const {
   peer_knn.validate();
 }
 
-Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
-                const SplitOptions& options, std::uint64_t seed) {
+Split makeSplit(const FeatureTable& table, const ClassMapping& mapping, const SplitOptions& options,
+                std::uint64_t seed) {
   options.validate();
   Split s;
   const std::size_t V = table.views.size();
@@ -124,9 +126,10 @@ Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
       continue;
     }
     if (n_train < 1 || (n_train < options.train_objects && !options.allow_fewer)) {
-      s.excluded_classes.push_back(cls + ": " + std::to_string(n) + " objects, needs at least " +
-                                   std::to_string((options.allow_fewer ? 1 : options.train_objects) +
-                                                  options.min_test_objects));
+      s.excluded_classes.push_back(
+          cls + ": " + std::to_string(n) + " objects, needs at least " +
+          std::to_string((options.allow_fewer ? 1 : options.train_objects) +
+                         options.min_test_objects));
       continue;
     }
     const int label = static_cast<int>(s.class_names.size());
@@ -142,7 +145,8 @@ Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
       const int id = object_id.emplace(key, static_cast<int>(object_id.size())).first->second;
       std::vector<int> views = objs[key];
       std::sort(views.begin(), views.end(), [&](int a, int b) {
-        return table.views[static_cast<std::size_t>(a)].view < table.views[static_cast<std::size_t>(b)].view;
+        return table.views[static_cast<std::size_t>(a)].view <
+               table.views[static_cast<std::size_t>(b)].view;
       });
       // Alternate turntable steps: even positions train, odd positions test (one every 20°
       // each when the object has 36 views 10° apart).
@@ -151,7 +155,8 @@ Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
       if (train && options.train_views > 0 && options.train_views < static_cast<int>(side.size())) {
         std::vector<int> sub;
         const int m = static_cast<int>(side.size());
-        for (int k = 0; k < options.train_views; ++k) sub.push_back(side[static_cast<std::size_t>(k * m / options.train_views)]);
+        for (int k = 0; k < options.train_views; ++k)
+          sub.push_back(side[static_cast<std::size_t>(k * m / options.train_views)]);
         side = sub;
       }
       for (int v : side) {
@@ -187,7 +192,8 @@ std::vector<features::Vocabulary> buildVocabularies(const FeatureTable& table,
     try {
       std::vector<cv::Mat> sets;
       for (int v : train_views) sets.push_back(table.views[static_cast<std::size_t>(v)].local[c]);
-      vocab[c] = features::Vocabulary::build(sets, options, table.columns[c].name, table.columns[c].options);
+      vocab[c] = features::Vocabulary::build(sets, options, table.columns[c].name,
+                                             table.columns[c].options);
     } catch (...) {
       errors[static_cast<std::size_t>(i)] = std::current_exception();
     }
@@ -210,7 +216,8 @@ std::vector<FeatureMatrix> descriptorMatrices(const FeatureTable& table,
     for (std::size_t i = 0; i < views.size(); ++i) {
       const auto& v = table.views[static_cast<std::size_t>(views[i])];
       const std::vector<float> h = bow ? vocab[c].histogram(v.local[c]) : v.global[c];
-      for (int j = 0; j < dim; ++j) out[c](static_cast<Eigen::Index>(i), j) = h[static_cast<std::size_t>(j)];
+      for (int j = 0; j < dim; ++j)
+        out[c](static_cast<Eigen::Index>(i), j) = h[static_cast<std::size_t>(j)];
     }
   }
   return out;
@@ -268,7 +275,8 @@ SplitResult runSplit(const FeatureTable& table, const Split& split, const Protoc
     for (const auto& [m, f] : cc.modes()) {
       const Prediction p = cc.fuse(m, svm);
       r.mode.at(m).add(truth, p.label);
-      for (int c = 0; c < n; ++c) r.mode_scores[m](static_cast<Eigen::Index>(i), c) = p.scores[static_cast<std::size_t>(c)];
+      for (int c = 0; c < n; ++c)
+        r.mode_scores[m](static_cast<Eigen::Index>(i), c) = p.scores[static_cast<std::size_t>(c)];
     }
   }
   return r;
@@ -292,8 +300,10 @@ struct AccuracyCollector {
       for (std::size_t c = 0; c < pc.size(); ++c)
         if (!std::isnan(pc[c])) per_class[name][class_names[c]].push_back(pc[c]);
       auto it = pooled.find(name);
-      if (it == pooled.end()) pooled.emplace(name, cm);
-      else it->second.merge(cm);
+      if (it == pooled.end())
+        pooled.emplace(name, cm);
+      else
+        it->second.merge(cm);
     }
   }
   void finish(std::map<std::string, learn::MeanStd>& acc,
@@ -306,7 +316,9 @@ struct AccuracyCollector {
   }
 };
 
-Json meanStdJson(const learn::MeanStd& m) { return {{"accuracy", m.mean}, {"std", m.std}, {"n", m.n}}; }
+Json meanStdJson(const learn::MeanStd& m) {
+  return {{"accuracy", m.mean}, {"std", m.std}, {"n", m.n}};
+}
 
 Json perClassJson(const std::map<std::string, learn::MeanStd>& pc) {
   Json j = Json::object();
@@ -411,7 +423,8 @@ std::string ProtocolReport::accuracyCsv() const {
   auto rows = [&](const char* kind, const std::map<std::string, learn::MeanStd>& acc,
                   const std::map<std::string, std::map<std::string, learn::MeanStd>>& pcs) {
     for (const auto& [n, a] : acc) {
-      out += std::string(kind) + "," + n + "," + std::to_string(a.mean) + "," + std::to_string(a.std);
+      out +=
+          std::string(kind) + "," + n + "," + std::to_string(a.mean) + "," + std::to_string(a.std);
       const auto pc = pcs.find(n);
       for (const auto& c : class_names) {
         out += ",";
@@ -474,16 +487,20 @@ LearningCurve runLearningCurve(const FeatureTable& table, const ProtocolOptions&
   for (int value : values) {
     requireField(value >= 1, "LearningCurve.value", value, "must be >= 1");
     ProtocolOptions o = options;
-    if (parameter == LearningCurve::Parameter::kTrainObjects) o.split.train_objects = value;
-    else o.split.train_views = value;
+    if (parameter == LearningCurve::Parameter::kTrainObjects)
+      o.split.train_objects = value;
+    else
+      o.split.train_views = value;
     AccuracyCollector acc;
     for (int r = 0; r < repetitions; ++r) {
       // Seeds differ from the main protocol's and between values and repetitions.
       const std::uint64_t seed = deriveSeed(
-          options.seed, 0x10000ULL * (parameter == LearningCurve::Parameter::kTrainObjects ? 1 : 2) +
-                            0x100ULL * static_cast<std::uint64_t>(value) + static_cast<std::uint64_t>(r));
+          options.seed,
+          0x10000ULL * (parameter == LearningCurve::Parameter::kTrainObjects ? 1 : 2) +
+              0x100ULL * static_cast<std::uint64_t>(value) + static_cast<std::uint64_t>(r));
       const Split split = makeSplit(table, o.mapping, o.split, seed);
-      if (curve.class_names.empty()) curve.class_names = split.class_names;
+      if (curve.class_names.empty())
+        curve.class_names = split.class_names;
       else if (split.class_names != curve.class_names)
         throw DataError(table.source + ": learning-curve splits disagree on the classes");
       acc.add(runSplit(table, split, o, seed, progress).mode, curve.class_names);

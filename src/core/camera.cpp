@@ -82,7 +82,8 @@ std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& p) 
                          intrinsics_.fy * xd.y() + intrinsics_.cy);
 }
 
-std::optional<Eigen::Vector2d> PinholeCamera::projectWorld(const Eigen::Vector3d& p_in_world) const {
+std::optional<Eigen::Vector2d> PinholeCamera::projectWorld(
+    const Eigen::Vector3d& p_in_world) const {
   return project(T_camera_in_world_.inverse() * p_in_world);
 }
 

@@ -8,8 +8,8 @@ namespace mop {
 
 Progress::Progress(std::string label, std::size_t total, ProgressOptions options)
     : label_(std::move(label)), total_(total), options_(options) {
-  bar_ = options_.bar == 1 || (options_.bar == -1 && options_.stream &&
-                               isatty(fileno(options_.stream)));
+  bar_ = options_.bar == 1 ||
+         (options_.bar == -1 && options_.stream && isatty(fileno(options_.stream)));
   start_ = last_print_ = std::chrono::steady_clock::now();
 }
 

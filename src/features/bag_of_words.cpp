@@ -25,8 +25,8 @@ void VocabularyOptions::validate() const {
 }
 
 Json VocabularyOptions::toJson() const {
-  return {{"words", words},          {"max_samples", max_samples}, {"max_iterations", max_iterations},
-          {"epsilon", epsilon},      {"attempts", attempts},       {"seed", seed}};
+  return {{"words", words},     {"max_samples", max_samples}, {"max_iterations", max_iterations},
+          {"epsilon", epsilon}, {"attempts", attempts},       {"seed", seed}};
 }
 
 VocabularyOptions VocabularyOptions::fromJson(const Json& j, const std::string& where) {
@@ -50,11 +50,13 @@ Vocabulary::Vocabulary(const cv::Mat& words, std::string descriptor, Json descri
   if (!cv::checkRange(words)) throw InvalidArgument("Vocabulary words: non-finite values");
   words_ = words.clone();
   norms2_.resize(words_.rows);
-  for (int k = 0; k < words_.rows; ++k) norms2_[k] = static_cast<float>(words_.row(k).dot(words_.row(k)));
+  for (int k = 0; k < words_.rows; ++k)
+    norms2_[k] = static_cast<float>(words_.row(k).dot(words_.row(k)));
 }
 
-Vocabulary Vocabulary::build(const std::vector<cv::Mat>& local_sets, const VocabularyOptions& options,
-                             const std::string& descriptor, const Json& descriptor_options) {
+Vocabulary Vocabulary::build(const std::vector<cv::Mat>& local_sets,
+                             const VocabularyOptions& options, const std::string& descriptor,
+                             const Json& descriptor_options) {
   options.validate();
   int dim = -1;
   std::vector<std::pair<int, int>> rows;  // (set, row) of every local descriptor
@@ -80,7 +82,8 @@ Vocabulary Vocabulary::build(const std::vector<cv::Mat>& local_sets, const Vocab
   const std::size_t n = std::min<std::size_t>(rows.size(), options.max_samples);
   if (n < rows.size()) {
     for (std::size_t i = 0; i < n; ++i)
-      std::swap(rows[i], rows[i + static_cast<std::size_t>(rng.uniformInt(0, rows.size() - 1 - i))]);
+      std::swap(rows[i],
+                rows[i + static_cast<std::size_t>(rng.uniformInt(0, rows.size() - 1 - i))]);
     rows.resize(n);
     std::sort(rows.begin(), rows.end());
   }
@@ -155,9 +158,13 @@ Json Vocabulary::toJson() const {
     const float* p = words_.ptr<float>(k);
     w.push_back(std::vector<float>(p, p + words_.cols));
   }
-  return {{"format", "mop-vocabulary"}, {"version", kFormatVersion}, {"descriptor", descriptor_},
-          {"descriptor_options", descriptor_options_}, {"words", words_.rows},
-          {"dim", words_.cols}, {"data", w}};
+  return {{"format", "mop-vocabulary"},
+          {"version", kFormatVersion},
+          {"descriptor", descriptor_},
+          {"descriptor_options", descriptor_options_},
+          {"words", words_.rows},
+          {"dim", words_.cols},
+          {"data", w}};
 }
 
 Vocabulary Vocabulary::fromJson(const Json& j, const std::string& where) {
@@ -168,8 +175,8 @@ Vocabulary Vocabulary::fromJson(const Json& j, const std::string& where) {
   if (version != kFormatVersion)
     throw IoError(where, "vocabulary format version " + std::to_string(version) +
                              " (this build reads version " + std::to_string(kFormatVersion) + ")");
-  rejectUnknownFields(j, {"format", "version", "descriptor", "descriptor_options", "words", "dim", "data"},
-                      where);
+  rejectUnknownFields(
+      j, {"format", "version", "descriptor", "descriptor_options", "words", "dim", "data"}, where);
   const auto descriptor = requireJson<std::string>(j, "descriptor", where);
   const int k = requireJson<int>(j, "words", where);
   const int d = requireJson<int>(j, "dim", where);
@@ -182,7 +189,8 @@ Vocabulary Vocabulary::fromJson(const Json& j, const std::string& where) {
   for (int r = 0; r < k; ++r) {
     if (static_cast<int>(data[r].size()) != d)
       throw IoError(where, "vocabulary row " + std::to_string(r) + " has " +
-                               std::to_string(data[r].size()) + " values, expected " + std::to_string(d));
+                               std::to_string(data[r].size()) + " values, expected " +
+                               std::to_string(d));
     for (int c = 0; c < d; ++c) {
       if (!std::isfinite(data[r][c])) throw IoError(where, "vocabulary has non-finite values");
       w.at<float>(r, c) = data[r][c];
@@ -202,11 +210,12 @@ Vocabulary Vocabulary::load(const std::string& path) { return fromJson(readJsonF
 BowDescriptor::BowDescriptor(std::shared_ptr<const LocalDescriptor> local, Vocabulary vocabulary)
     : local_(std::move(local)), vocabulary_(std::move(vocabulary)) {
   if (!local_) throw InvalidArgument("BowDescriptor: null local descriptor");
-  if (vocabulary_.empty()) throw InvalidArgument("BowDescriptor(" + local_->name() + "): empty vocabulary");
+  if (vocabulary_.empty())
+    throw InvalidArgument("BowDescriptor(" + local_->name() + "): empty vocabulary");
   if (vocabulary_.dim() != local_->localDim())
-    throw InvalidArgument("BowDescriptor(" + local_->name() + "): vocabulary dim = " +
-                          std::to_string(vocabulary_.dim()) + ", local descriptor dim " +
-                          std::to_string(local_->localDim()));
+    throw InvalidArgument("BowDescriptor(" + local_->name() +
+                          "): vocabulary dim = " + std::to_string(vocabulary_.dim()) +
+                          ", local descriptor dim " + std::to_string(local_->localDim()));
   if (!vocabulary_.descriptor().empty() && vocabulary_.descriptor() != local_->name())
     throw InvalidArgument("BowDescriptor(" + local_->name() + "): vocabulary descriptor = '" +
                           vocabulary_.descriptor() + "'");

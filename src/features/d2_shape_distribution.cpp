@@ -7,8 +7,8 @@
 #include <random>
 
 #include "mop/core/check.hpp"
-#include "mop/features/options_json.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/features/options_json.hpp"
 #include "surface_points.hpp"
 
 namespace mop::features {
@@ -73,7 +73,8 @@ std::vector<float> D2ShapeDistribution::compute(const ObjectView& view) const {
       }
     }
 #pragma omp critical
-    for (int b = 0; b < bins; ++b) counts[static_cast<std::size_t>(b)] += local[static_cast<std::size_t>(b)];
+    for (int b = 0; b < bins; ++b)
+      counts[static_cast<std::size_t>(b)] += local[static_cast<std::size_t>(b)];
   }
 
   std::int64_t total = 0;

@@ -13,8 +13,8 @@
 namespace mop::features {
 
 void DepthBufferOptions::validate() const {
-  requireField(image_size >= 4 && image_size % 2 == 0, "DepthBufferOptions.image_size",
-               image_size, "must be even and >= 4");
+  requireField(image_size >= 4 && image_size % 2 == 0, "DepthBufferOptions.image_size", image_size,
+               "must be even and >= 4");
   requireField(window >= 2 && window % 2 == 0 && window <= image_size, "DepthBufferOptions.window",
                window, "must be even, >= 2 and <= image_size");
   requireField(std::isfinite(extent) && extent >= 0, "DepthBufferOptions.extent", extent,

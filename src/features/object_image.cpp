@@ -25,8 +25,9 @@ GrayObject grayObject(const ObjectView& view, int margin) {
   const cv::Rect box = maskBox(view);
   if (box.empty()) return g;
   const cv::Rect image(0, 0, view.color.cols, view.color.rows);
-  g.roi = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
-          image;
+  g.roi =
+      cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
+      image;
   cv::cvtColor(view.color(g.roi), g.gray, cv::COLOR_BGR2GRAY);
   if (view.mask.empty()) {
     g.mask = cv::Mat(g.roi.size(), CV_8UC1, cv::Scalar(255));

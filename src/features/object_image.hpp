@@ -19,9 +19,9 @@ void checkColorView(const ObjectView& view, const std::string& who);
 cv::Rect maskBox(const ObjectView& view);
 
 struct GrayObject {
-  cv::Rect roi;   //!< crop rectangle in the view's pixel grid
-  cv::Mat gray;   //!< CV_8UC1 crop of the grey image, 0 outside the mask
-  cv::Mat mask;   //!< CV_8UC1 crop of the mask (all 255 when the view has none)
+  cv::Rect roi;  //!< crop rectangle in the view's pixel grid
+  cv::Mat gray;  //!< CV_8UC1 crop of the grey image, 0 outside the mask
+  cv::Mat mask;  //!< CV_8UC1 crop of the mask (all 255 when the view has none)
 };
 
 //! The masked grey object cropped to maskBox() grown by `margin` px (clipped to the image).

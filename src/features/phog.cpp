@@ -24,12 +24,13 @@ void PhogOptions::validate() const {
 }
 
 Json PhogOptions::toJson() const {
-  return {{"levels", levels}, {"bins", bins}, {"angle_range", angle_range}, {"canny", canny},
-          {"canny_low", canny_low}, {"canny_high", canny_high}};
+  return {{"levels", levels}, {"bins", bins},           {"angle_range", angle_range},
+          {"canny", canny},   {"canny_low", canny_low}, {"canny_high", canny_high}};
 }
 
 PhogOptions PhogOptions::fromJson(const Json& j, const std::string& where) {
-  rejectUnknownOptions(j, {"levels", "bins", "angle_range", "canny", "canny_low", "canny_high"}, where);
+  rejectUnknownOptions(j, {"levels", "bins", "angle_range", "canny", "canny_low", "canny_high"},
+                       where);
   PhogOptions o;
   readOption(j, "levels", o.levels, where);
   readOption(j, "bins", o.bins, where);

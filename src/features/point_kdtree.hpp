@@ -26,7 +26,9 @@ class PointKdTree {
     std::size_t kdtree_get_point_count() const { return pts.size(); }
     float kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
     template <class BBox>
-    bool kdtree_get_bbox(BBox&) const { return false; }
+    bool kdtree_get_bbox(BBox&) const {
+      return false;
+    }
   };
   template <typename Visit>
   struct Callback {

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "mop/core/check.hpp"
-#include "mop/features/options_json.hpp"
 #include "mop/core/error.hpp"
+#include "mop/features/options_json.hpp"
 #include "point_kdtree.hpp"
 #include "surface_points.hpp"
 
@@ -33,11 +33,21 @@ void ShapeContext3DOptions::validate() const {
 }
 
 Json ShapeContext3DOptions::toJson() const {
-  return {{"radius", radius}, {"min_radius", min_radius}, {"elevation_bins", elevation_bins}, {"radial_bins", radial_bins}, {"normal_radius", normal_radius}, {"support_step", support_step}, {"keypoint_step", keypoint_step}, {"min_neighbours", min_neighbours}};
+  return {{"radius", radius},
+          {"min_radius", min_radius},
+          {"elevation_bins", elevation_bins},
+          {"radial_bins", radial_bins},
+          {"normal_radius", normal_radius},
+          {"support_step", support_step},
+          {"keypoint_step", keypoint_step},
+          {"min_neighbours", min_neighbours}};
 }
 
 ShapeContext3DOptions ShapeContext3DOptions::fromJson(const Json& j, const std::string& where) {
-  rejectUnknownOptions(j, {"radius", "min_radius", "elevation_bins", "radial_bins", "normal_radius", "support_step", "keypoint_step", "min_neighbours"}, where);
+  rejectUnknownOptions(j,
+                       {"radius", "min_radius", "elevation_bins", "radial_bins", "normal_radius",
+                        "support_step", "keypoint_step", "min_neighbours"},
+                       where);
   ShapeContext3DOptions o;
   readOption(j, "radius", o.radius, where);
   readOption(j, "min_radius", o.min_radius, where);
@@ -65,7 +75,8 @@ void prepareWith(const ObjectView& view, const ShapeContext3DOptions& o,
   std::vector<int> candidates;
   for (std::size_t i = 0; i < pixels.size(); ++i) {
     const int r = pixels[i] / cols, c = pixels[i] % cols;
-    if (r % o.keypoint_step == 0 && c % o.keypoint_step == 0) candidates.push_back(static_cast<int>(i));
+    if (r % o.keypoint_step == 0 && c % o.keypoint_step == 0)
+      candidates.push_back(static_cast<int>(i));
   }
   const int n = static_cast<int>(candidates.size());
   std::vector<Eigen::Vector3f> normals(static_cast<std::size_t>(n));
@@ -74,7 +85,8 @@ void prepareWith(const ObjectView& view, const ShapeContext3DOptions& o,
   const std::vector<Eigen::Vector3f>& pts = in.support;
 #pragma omp parallel for schedule(dynamic, 8)
   for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3f& p = pts[static_cast<std::size_t>(candidates[static_cast<std::size_t>(k)])];
+    const Eigen::Vector3f& p =
+        pts[static_cast<std::size_t>(candidates[static_cast<std::size_t>(k)])];
     // Covariance about the keypoint-relative mean (relative coordinates keep float precise).
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
@@ -126,12 +138,13 @@ cv::Mat describeWith(const ShapeContext3DInput& in, const ShapeContext3DOptions&
   const std::vector<Eigen::Vector3f>& pts = in.support;
 #pragma omp parallel for schedule(dynamic, 8)
   for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3f p = pts[static_cast<std::size_t>(in.keypoints[static_cast<std::size_t>(k)])];
+    const Eigen::Vector3f p =
+        pts[static_cast<std::size_t>(in.keypoints[static_cast<std::size_t>(k)])];
     const Eigen::Vector3f nrm = in.normals[static_cast<std::size_t>(k)];
     float* h = hist.ptr<float>(k);
     int count = 0;
     tree.forEachInRadius(p, radius, [&](std::size_t j, float d2) {
-      if (!(d2 > 0.0f)) return;  // the keypoint itself (and duplicates)
+      if (!(d2 > 0.0f)) return;                             // the keypoint itself (and duplicates)
       const float c = nrm.dot(pts[j] - p) / std::sqrt(d2);  // cos θ
       int eb = 0;
       for (float e : cos_edges) eb += (c <= e);

@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "mop/core/check.hpp"
-#include "mop/features/options_json.hpp"
 #include "mop/core/error.hpp"
+#include "mop/features/options_json.hpp"
 #include "surface_points.hpp"
 
 namespace mop::features {
@@ -18,8 +18,8 @@ void ShapeIndexOptions::validate() const {
   requireField(std::isfinite(radius) && radius > 0, "ShapeIndexOptions.radius", radius,
                "must be a finite distance > 0 [m]");
   requireField(sample_step >= 1, "ShapeIndexOptions.sample_step", sample_step, "must be >= 1");
-  requireField(window_samples >= 3 && window_samples % 2 == 1,
-               "ShapeIndexOptions.window_samples", window_samples, "must be odd and >= 3");
+  requireField(window_samples >= 3 && window_samples % 2 == 1, "ShapeIndexOptions.window_samples",
+               window_samples, "must be odd and >= 3");
   requireField(min_neighbours >= 6, "ShapeIndexOptions.min_neighbours", min_neighbours,
                "must be >= 6 (a quadric has 6 coefficients)");
   requireField(std::isfinite(min_curvedness) && min_curvedness >= 0,
@@ -46,8 +46,8 @@ float focalLength(const ObjectView& view) {
 }
 
 //! Principal curvatures at pixel (r, c) from the quadric fit; false when the fit is not possible.
-bool fitAt(const ObjectView& view, const ShapeIndexOptions& o, float focal, int r, int c,
-           float& k1, float& k2) {
+bool fitAt(const ObjectView& view, const ShapeIndexOptions& o, float focal, int r, int c, float& k1,
+           float& k2) {
   const cv::Vec3f P = view.points.at<cv::Vec3f>(r, c);
   const float z = P[2];
   if (!(z > 0)) return false;
@@ -108,7 +108,7 @@ bool fitAt(const ObjectView& view, const ShapeIndexOptions& o, float focal, int 
   const double L = hxx / W, M = hxy / W, N = hyy / W;
   const double det = E * G - F * F;
   const double H = (E * N - 2 * F * M + G * L) / (2 * det);  // mean curvature
-  const double K = (L * N - M * M) / det;                     // Gaussian curvature
+  const double K = (L * N - M * M) / det;                    // Gaussian curvature
   const double disc = std::sqrt(std::max(0.0, H * H - K));
   const double scale = inv_rad;  // back to [1/m]
   k1 = static_cast<float>((H - disc) * scale);
@@ -138,11 +138,18 @@ cv::Mat principalCurvatures(const ObjectView& view, const ShapeIndexOptions& opt
 }
 
 Json ShapeIndexOptions::toJson() const {
-  return {{"bins", bins}, {"radius", radius}, {"sample_step", sample_step}, {"window_samples", window_samples}, {"min_neighbours", min_neighbours}, {"min_curvedness", min_curvedness}};
+  return {{"bins", bins},
+          {"radius", radius},
+          {"sample_step", sample_step},
+          {"window_samples", window_samples},
+          {"min_neighbours", min_neighbours},
+          {"min_curvedness", min_curvedness}};
 }
 
 ShapeIndexOptions ShapeIndexOptions::fromJson(const Json& j, const std::string& where) {
-  rejectUnknownOptions(j, {"bins", "radius", "sample_step", "window_samples", "min_neighbours", "min_curvedness"}, where);
+  rejectUnknownOptions(
+      j, {"bins", "radius", "sample_step", "window_samples", "min_neighbours", "min_curvedness"},
+      where);
   ShapeIndexOptions o;
   readOption(j, "bins", o.bins, where);
   readOption(j, "radius", o.radius, where);

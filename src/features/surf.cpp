@@ -32,7 +32,8 @@ Json SurfOptions::toJson() const {
 
 SurfOptions SurfOptions::fromJson(const Json& j, const std::string& where) {
   rejectUnknownOptions(
-      j, {"hessian_threshold", "octaves", "initial_step", "upright", "max_keypoints", "margin"}, where);
+      j, {"hessian_threshold", "octaves", "initial_step", "upright", "max_keypoints", "margin"},
+      where);
   SurfOptions o;
   readOption(j, "hessian_threshold", o.hessian_threshold, where);
   readOption(j, "octaves", o.octaves, where);
@@ -53,7 +54,7 @@ constexpr float kInv255 = 1.0f / 255.0f;
 struct Integral {
   cv::Mat sum;
   const int* data = nullptr;
-  int stride = 0;  // ints per row
+  int stride = 0;             // ints per row
   int width = 0, height = 0;  // of the image
 
   explicit Integral(const cv::Mat& gray) {
@@ -84,8 +85,10 @@ struct Integral {
       dx = static_cast<float>(box(y - h, x, y + h, x + h) - box(y - h, x - h, y + h, x));
       dy = static_cast<float>(box(y, x - h, y + h, x + h) - box(y - h, x - h, y, x + h));
     } else {
-      dx = static_cast<float>(boxClipped(y - h, x, y + h, x + h) - boxClipped(y - h, x - h, y + h, x));
-      dy = static_cast<float>(boxClipped(y, x - h, y + h, x + h) - boxClipped(y - h, x - h, y, x + h));
+      dx = static_cast<float>(boxClipped(y - h, x, y + h, x + h) -
+                              boxClipped(y - h, x - h, y + h, x));
+      dy = static_cast<float>(boxClipped(y, x - h, y + h, x + h) -
+                              boxClipped(y - h, x - h, y, x + h));
     }
   }
 };
@@ -124,11 +127,11 @@ void computeLayer(const Integral& I, Layer& layer) {
     for (int sx = layer.x0; sx <= layer.x1; ++sx) {
       const int c = sx * step;
       // D_yy: lobes stacked along y, each l rows × (2l − 1) columns; weights +1 −2 +1.
-      const int dyy = I.box(r - b, c - l + 1, r + b + 1, c + l) -
-                      3 * I.box(r - m, c - l + 1, r + m + 1, c + l);
+      const int dyy =
+          I.box(r - b, c - l + 1, r + b + 1, c + l) - 3 * I.box(r - m, c - l + 1, r + m + 1, c + l);
       // D_xx: the transpose.
-      const int dxx = I.box(r - l + 1, c - b, r + l, c + b + 1) -
-                      3 * I.box(r - l + 1, c - m, r + l, c + m + 1);
+      const int dxx =
+          I.box(r - l + 1, c - b, r + l, c + b + 1) - 3 * I.box(r - l + 1, c - m, r + l, c + m + 1);
       // D_xy: four l × l quadrants around the centre pixel's row and column.
       const int dxy = I.box(r - l, c - l, r, c) + I.box(r + 1, c + 1, r + l + 1, c + l + 1) -
                       I.box(r - l, c + 1, r, c + l + 1) - I.box(r + 1, c - l, r + l + 1, c);
@@ -152,10 +155,10 @@ bool interpolate(const Layer& lo, const Layer& mid, const Layer& hi, int sx, int
   const float dss = hi.at(sx, sy) + lo.at(sx, sy) - 2 * v;
   const float dxy = 0.25f * (mid.at(sx + 1, sy + 1) - mid.at(sx - 1, sy + 1) -
                              mid.at(sx + 1, sy - 1) + mid.at(sx - 1, sy - 1));
-  const float dxs = 0.25f * (hi.at(sx + 1, sy) - hi.at(sx - 1, sy) - lo.at(sx + 1, sy) +
-                             lo.at(sx - 1, sy));
-  const float dys = 0.25f * (hi.at(sx, sy + 1) - hi.at(sx, sy - 1) - lo.at(sx, sy + 1) +
-                             lo.at(sx, sy - 1));
+  const float dxs =
+      0.25f * (hi.at(sx + 1, sy) - hi.at(sx - 1, sy) - lo.at(sx + 1, sy) + lo.at(sx - 1, sy));
+  const float dys =
+      0.25f * (hi.at(sx, sy + 1) - hi.at(sx, sy - 1) - lo.at(sx, sy + 1) + lo.at(sx, sy - 1));
   const cv::Matx33f H(dxx, dxy, dxs, dxy, dyy, dys, dxs, dys, dss);
   cv::Vec3f x;
   if (!cv::solve(H, cv::Vec3f(-dx, -dy, -ds), x, cv::DECOMP_LU)) return false;
@@ -202,7 +205,8 @@ float dominantOrientation(const Integral& I, const SurfKeypoint& kp) {
     resp[n++] = {std::atan2(dy, dx), dx, dy};
   }
   if (n == 0) return 0.f;
-  std::sort(resp.begin(), resp.begin() + n, [](const R& a, const R& b) { return a.angle < b.angle; });
+  std::sort(resp.begin(), resp.begin() + n,
+            [](const R& a, const R& b) { return a.angle < b.angle; });
   // Sliding window of π/3 over the circle: each start sample, the window [a, a + π/3).
   constexpr float kWindow = static_cast<float>(CV_PI / 3.0);
   constexpr float kTwoPi = static_cast<float>(2 * CV_PI);
@@ -283,7 +287,8 @@ void describeOne(const Integral& I, const SurfKeypoint& kp, float* out) {
 }
 
 void checkGray(const cv::Mat& gray) {
-  if (gray.type() != CV_8UC1) throw DataError("SURF: expected a CV_8UC1 image (type " + std::to_string(gray.type()) + ")");
+  if (gray.type() != CV_8UC1)
+    throw DataError("SURF: expected a CV_8UC1 image (type " + std::to_string(gray.type()) + ")");
 }
 
 }  // namespace
@@ -334,8 +339,9 @@ std::vector<SurfKeypoint> Surf::detect(const cv::Mat& gray) const {
     }
   }
   if (options_.max_keypoints > 0 && static_cast<int>(kps.size()) > options_.max_keypoints) {
-    std::stable_sort(kps.begin(), kps.end(),
-                     [](const SurfKeypoint& a, const SurfKeypoint& b) { return a.response > b.response; });
+    std::stable_sort(kps.begin(), kps.end(), [](const SurfKeypoint& a, const SurfKeypoint& b) {
+      return a.response > b.response;
+    });
     kps.resize(options_.max_keypoints);
   }
   return kps;

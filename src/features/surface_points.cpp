@@ -25,7 +25,8 @@ std::vector<Eigen::Vector3f> collectObjectPoints(const ObjectView& view, int ste
   std::vector<Eigen::Vector3f> out;
   if (pixels) pixels->clear();
   const int rows = view.points.rows, cols = view.points.cols;
-  out.reserve(static_cast<std::size_t>(rows / step + 1) * static_cast<std::size_t>(cols / step + 1));
+  out.reserve(static_cast<std::size_t>(rows / step + 1) *
+              static_cast<std::size_t>(cols / step + 1));
   for (int r = 0; r < rows; r += step) {
     const cv::Vec3f* p = view.points.ptr<cv::Vec3f>(r);
     const uchar* m = view.mask.empty() ? nullptr : view.mask.ptr<uchar>(r);

@@ -15,8 +15,8 @@ void SyntheticViewOptions::validate() const {
                size.transpose(), "must be finite and > 0 [m]");
   requireField(std::isfinite(curv_x) && std::isfinite(curv_y), "SyntheticViewOptions.curv_x/y",
                curv_x, "must be finite");
-  requireField(std::isfinite(slope_x) && std::isfinite(slope_y),
-               "SyntheticViewOptions.slope_x/y", slope_x, "must be finite");
+  requireField(std::isfinite(slope_x) && std::isfinite(slope_y), "SyntheticViewOptions.slope_x/y",
+               slope_x, "must be finite");
   requireField(depth_noise >= 0 && std::isfinite(depth_noise), "SyntheticViewOptions.depth_noise",
                depth_noise, "must be finite and >= 0 [m]");
   requireField(texture_cell > 0 && std::isfinite(texture_cell), "SyntheticViewOptions.texture_cell",
@@ -163,9 +163,9 @@ ObjectView renderSyntheticView(const SyntheticViewOptions& o) {
       }
       const Eigen::Vector3d p_obj = org + h.t * d;
       const Eigen::Vector3d p_cam = (h.t + o.depth_noise * n_draw) * ray;
-      v.points.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(p_cam.x()),
-                                               static_cast<float>(p_cam.y()),
-                                               static_cast<float>(p_cam.z()));
+      v.points.at<cv::Vec3f>(r, c) =
+          cv::Vec3f(static_cast<float>(p_cam.x()), static_cast<float>(p_cam.y()),
+                    static_cast<float>(p_cam.z()));
       v.mask.at<uchar>(r, c) = 255;
       const Eigen::Vector3d n_cam = o.T_object_in_camera.linear() * h.normal;
       const double shade = 0.35 + 0.65 * std::abs(n_cam.dot(light));

@@ -28,8 +28,8 @@ TofColorCalibration tofColorCalibrationFromJson(const Json& j, const std::string
   TofColorCalibration c;
   c.color = cameraFromJson(requireJson<Json>(j, "color", where), where + " (color)");
   c.tof = cameraFromJson(requireJson<Json>(j, "tof", where), where + " (tof)");
-  c.T_tof_in_color = isometryFromJson(requireJson<Json>(j, "T_tof_in_color", where),
-                                      where + " (T_tof_in_color)");
+  c.T_tof_in_color =
+      isometryFromJson(requireJson<Json>(j, "T_tof_in_color", where), where + " (T_tof_in_color)");
   return c;
 }
 

@@ -17,14 +17,16 @@ std::vector<int> kFold(int n, int k, std::uint64_t seed) {
   Rng rng(seed);
   std::shuffle(order.begin(), order.end(), rng.engine());
   std::vector<int> folds(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) folds[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = i % k;
+  for (int i = 0; i < n; ++i)
+    folds[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = i % k;
   return folds;
 }
 
 std::vector<int> stratifiedKFold(const std::vector<int>& labels, int k, std::uint64_t seed) {
   requireField(k >= 1, "stratifiedKFold.k", k, "must be >= 1");
   std::map<int, std::vector<int>> by_label;
-  for (std::size_t i = 0; i < labels.size(); ++i) by_label[labels[i]].push_back(static_cast<int>(i));
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    by_label[labels[i]].push_back(static_cast<int>(i));
   std::vector<int> folds(labels.size(), 0);
   Rng rng(seed);
   int next = 0;  // continue the round-robin across labels so fold sizes stay balanced
@@ -38,15 +40,16 @@ std::vector<int> stratifiedKFold(const std::vector<int>& labels, int k, std::uin
 std::vector<int> stratifiedGroupKFold(const std::vector<int>& labels,
                                       const std::vector<int>& groups, int k, std::uint64_t seed) {
   requireField(k >= 1, "stratifiedGroupKFold.k", k, "must be >= 1");
-  requireField(groups.size() == labels.size(), "stratifiedGroupKFold.groups.size",
-               groups.size(), "must equal labels.size() = " + std::to_string(labels.size()));
+  requireField(groups.size() == labels.size(), "stratifiedGroupKFold.groups.size", groups.size(),
+               "must equal labels.size() = " + std::to_string(labels.size()));
   // label -> group -> samples (a group with several labels goes with its first label)
   std::map<int, int> group_label;
   for (std::size_t i = 0; i < labels.size(); ++i) group_label.emplace(groups[i], labels[i]);
   std::map<int, std::vector<int>> label_groups;
   for (auto& [g, l] : group_label) label_groups[l].push_back(g);
   std::map<int, std::vector<int>> group_samples;
-  for (std::size_t i = 0; i < labels.size(); ++i) group_samples[groups[i]].push_back(static_cast<int>(i));
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    group_samples[groups[i]].push_back(static_cast<int>(i));
 
   std::vector<int> folds(labels.size(), 0);
   Rng rng(seed);

@@ -1,10 +1,9 @@
 #include "mop/learn/knn.hpp"
 
-#include <opencv2/core.hpp>
-
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <opencv2/core.hpp>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -56,7 +55,8 @@ int KnnClassifier::predict(const float* x) const {
   if (x_.rows() == 0) throw DataError("KnnClassifier::predict: untrained classifier");
   std::vector<double> dist(static_cast<std::size_t>(x_.rows()));
   if (options_.distance == KnnDistance::kChiSquare) {
-    for (Eigen::Index i = 0; i < x_.rows(); ++i) dist[static_cast<std::size_t>(i)] = distance(x, x_.row(i).data());
+    for (Eigen::Index i = 0; i < x_.rows(); ++i)
+      dist[static_cast<std::size_t>(i)] = distance(x, x_.row(i).data());
   } else {
     const cv::Mat q(1, static_cast<int>(x_.cols()), CV_32F, const_cast<float*>(x));
     const cv::Mat train(static_cast<int>(x_.rows()), static_cast<int>(x_.cols()), CV_32F,
@@ -74,7 +74,8 @@ int KnnClassifier::predict(const float* x) const {
            (dist[static_cast<std::size_t>(a)] == dist[static_cast<std::size_t>(b)] && a < b);
   });
   std::map<int, int> votes;
-  for (int i = 0; i < k; ++i) ++votes[labels_[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]];
+  for (int i = 0; i < k; ++i)
+    ++votes[labels_[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]];
   int best_votes = 0;
   for (auto& [l, v] : votes) best_votes = std::max(best_votes, v);
   // Tie: the tied label whose member is nearest (order is sorted by distance).
@@ -87,10 +88,11 @@ int KnnClassifier::predict(const float* x) const {
 
 std::vector<int> KnnClassifier::predict(const FeatureMatrix& x) const {
   if (x.cols() != x_.cols())
-    throw DataError("KnnClassifier: " + std::to_string(x.cols()) + "-dimensional input, trained on " +
-                    std::to_string(x_.cols()));
+    throw DataError("KnnClassifier: " + std::to_string(x.cols()) +
+                    "-dimensional input, trained on " + std::to_string(x_.cols()));
   std::vector<int> out(static_cast<std::size_t>(x.rows()));
-  for (Eigen::Index i = 0; i < x.rows(); ++i) out[static_cast<std::size_t>(i)] = predict(x.row(i).data());
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    out[static_cast<std::size_t>(i)] = predict(x.row(i).data());
   return out;
 }
 

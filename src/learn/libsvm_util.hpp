@@ -19,7 +19,9 @@ using SvmModelPtr = std::unique_ptr<svm_model, SvmModelDeleter>;
 class SvmNodes {
  public:
   explicit SvmNodes(const FeatureMatrix& x);
-  svm_node* row(int i) const { return const_cast<svm_node*>(&nodes_[start_[static_cast<std::size_t>(i)]]); }
+  svm_node* row(int i) const {
+    return const_cast<svm_node*>(&nodes_[start_[static_cast<std::size_t>(i)]]);
+  }
   int rows() const { return static_cast<int>(start_.size()); }
 
  private:

@@ -61,8 +61,8 @@ namespace {
 
 //! libsvm C-SVC on the problem (x, y = ±1), the positive class weighted n− / n+ when balancing.
 //! Null when one class is absent. The model references the rows of `x`.
-SvmModelPtr trainProblem(std::vector<svm_node*>& x, std::vector<double>& y,
-                         const RbfSvmOptions& o, int kernel_type) {
+SvmModelPtr trainProblem(std::vector<svm_node*>& x, std::vector<double>& y, const RbfSvmOptions& o,
+                         int kernel_type) {
   silenceLibsvm();
   const auto npos = static_cast<std::size_t>(std::count(y.begin(), y.end(), 1.0));
   const std::size_t nneg = y.size() - npos;
@@ -303,7 +303,8 @@ std::vector<double> BinarySvm::decision(const FeatureMatrix& x) const {
     throw DataError("BinarySvm: " + std::to_string(x.cols()) + "-dimensional input, model has " +
                     std::to_string(sv_.cols()));
   std::vector<double> out(static_cast<std::size_t>(x.rows()));
-  for (Eigen::Index i = 0; i < x.rows(); ++i) out[static_cast<std::size_t>(i)] = decision(x.row(i).data());
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    out[static_cast<std::size_t>(i)] = decision(x.row(i).data());
   return out;
 }
 
@@ -383,8 +384,8 @@ BinarySvm BinarySvm::load(ArchiveReader& r) {
 
 namespace {
 
-std::vector<int> makeFolds(const std::vector<bool>& positive, const std::vector<int>& groups,
-                           int k, std::uint64_t seed) {
+std::vector<int> makeFolds(const std::vector<bool>& positive, const std::vector<int>& groups, int k,
+                           std::uint64_t seed) {
   std::vector<int> labels(positive.size());
   for (std::size_t i = 0; i < positive.size(); ++i) labels[i] = positive[i] ? 1 : 0;
   if (groups.empty()) return stratifiedKFold(labels, k, seed);
@@ -403,7 +404,8 @@ std::vector<double> heldOut(const detail::SvmNodes& nodes, const std::vector<boo
     if (test.empty()) continue;
     const auto m = detail::trainSubset(nodes, positive, foldMembers(folds, f, false), o);
     if (!m) continue;
-    for (int i : test) out[static_cast<std::size_t>(i)] = detail::orientedDecision(m.get(), nodes.row(i));
+    for (int i : test)
+      out[static_cast<std::size_t>(i)] = detail::orientedDecision(m.get(), nodes.row(i));
   }
   return out;
 }
@@ -490,7 +492,8 @@ GridSearchResult gridSearchRbf(const RbfKernelCache& kernels, const std::vector<
   if (static_cast<std::size_t>(kernels.rows()) != positive.size())
     throw DataError("grid search: " + std::to_string(kernels.rows()) + " samples but " +
                     std::to_string(positive.size()) + " labels");
-  const std::size_t npos = static_cast<std::size_t>(std::count(positive.begin(), positive.end(), true));
+  const std::size_t npos =
+      static_cast<std::size_t>(std::count(positive.begin(), positive.end(), true));
   if (npos == 0 || npos == positive.size())
     throw DataError("grid search: needs both positive and negative samples");
   const std::vector<int> folds = makeFolds(positive, groups, options.folds, options.seed);
@@ -520,7 +523,8 @@ GridSearchResult gridSearchRbf(const RbfKernelCache& kernels, const std::vector<
 
   std::vector<std::pair<double, double>> coarse;
   for (double c : range(options.log2c_min, options.log2c_max, options.log2c_step))
-    for (double g : range(options.log2g_min, options.log2g_max, options.log2g_step)) coarse.push_back({c, g});
+    for (double g : range(options.log2g_min, options.log2g_max, options.log2g_step))
+      coarse.push_back({c, g});
   evaluate(coarse);
   auto bestIndex = [&] {
     std::size_t b = 0;

@@ -35,8 +35,8 @@ void LccpPeerOptions::validate() const {
                "must be > 0 [m]");
   requireField(seed_resolution > voxel_resolution, "LccpPeerOptions.seed_resolution",
                seed_resolution, "must be > voxel_resolution [m]");
-  requireField(concavity_tolerance >= 0, "LccpPeerOptions.concavity_tolerance",
-               concavity_tolerance, "must be >= 0 [deg]");
+  requireField(concavity_tolerance >= 0, "LccpPeerOptions.concavity_tolerance", concavity_tolerance,
+               "must be >= 0 [deg]");
   requireField(plane_threshold > 0, "LccpPeerOptions.plane_threshold", plane_threshold,
                "must be > 0 [m]");
 }

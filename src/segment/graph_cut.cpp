@@ -1,7 +1,8 @@
 #include "mop/segment/graph_cut.hpp"
 
-#include <cmath>
 #include <maxflow.h>
+
+#include <cmath>
 #include <string>
 
 #include "mop/core/check.hpp"
@@ -25,10 +26,14 @@ constexpr Dir kDirs[4] = {{1, 0}, {0, 1}, {1, 1}, {-1, 1}};
 
 const cv::Mat& dirMap(const PairwiseWeights& w, int d) {
   switch (d) {
-    case 0: return w.right;
-    case 1: return w.down;
-    case 2: return w.down_right;
-    default: return w.down_left;
+    case 0:
+      return w.right;
+    case 1:
+      return w.down;
+    case 2:
+      return w.down_right;
+    default:
+      return w.down_left;
   }
 }
 
@@ -204,9 +209,15 @@ GraphCutResult graphCut(const cv::Mat& cost_object, const cv::Mat& cost_backgrou
           g.add_edge(a, b, w[x], w[x]);
         } else if (a >= 0) {
           // Neighbour fixed: disagreeing with it costs w, a terminal term of the free node.
-          if (lb[x + dir.dx]) g.add_tweights(a, w[x], 0); else g.add_tweights(a, 0, w[x]);
+          if (lb[x + dir.dx])
+            g.add_tweights(a, w[x], 0);
+          else
+            g.add_tweights(a, 0, w[x]);
         } else if (b >= 0) {
-          if (la[x]) g.add_tweights(b, w[x], 0); else g.add_tweights(b, 0, w[x]);
+          if (la[x])
+            g.add_tweights(b, w[x], 0);
+          else
+            g.add_tweights(b, 0, w[x]);
         }
       }
     }

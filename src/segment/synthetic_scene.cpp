@@ -11,11 +11,10 @@ namespace mop::segment {
 
 namespace {
 
-
 // Ray / oriented-box intersection (slab method). Returns t of entry and the hit face (0..5).
 bool rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                   const Eigen::Isometry3d& T_cam_in_box, const Eigen::Vector3d& size,
-                   double& t_hit, int& face, Eigen::Vector3d& local) {
+            const Eigen::Isometry3d& T_cam_in_box, const Eigen::Vector3d& size, double& t_hit,
+            int& face, Eigen::Vector3d& local) {
   const Eigen::Vector3d lo = T_cam_in_box * o, ld = T_cam_in_box.linear() * d;
   double t0 = 0, t1 = std::numeric_limits<double>::infinity();
   int f = -1;
@@ -46,31 +45,38 @@ bool rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 }
 
 cv::Vec3d hsvToBgr(double h, double s, double v) {
-  const double c = v * s, hp = std::fmod(h / 60.0, 6.0), x = c * (1 - std::abs(std::fmod(hp, 2) - 1));
+  const double c = v * s, hp = std::fmod(h / 60.0, 6.0),
+               x = c * (1 - std::abs(std::fmod(hp, 2) - 1));
   double r = 0, g = 0, b = 0;
-  if (hp < 1) r = c, g = x;
-  else if (hp < 2) r = x, g = c;
-  else if (hp < 3) g = c, b = x;
-  else if (hp < 4) g = x, b = c;
-  else if (hp < 5) r = x, b = c;
-  else r = c, b = x;
+  if (hp < 1)
+    r = c, g = x;
+  else if (hp < 2)
+    r = x, g = c;
+  else if (hp < 3)
+    g = c, b = x;
+  else if (hp < 4)
+    g = x, b = c;
+  else if (hp < 5)
+    r = x, b = c;
+  else
+    r = c, b = x;
   const double m = v - c;
   return cv::Vec3d(255 * (b + m), 255 * (g + m), 255 * (r + m));
 }
 
-
 }  // namespace
 
-SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed, const SyntheticInHandOptions& opt) {
+SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed,
+                                              const SyntheticInHandOptions& opt) {
   Rng rng(seed);
   SyntheticInHandScene s;
-  Intrinsics k{opt.fx, opt.fx, (opt.width - 1) / 2.0, (opt.height - 1) / 2.0, opt.width,
-               opt.height};
+  Intrinsics k{opt.fx,    opt.fx,    (opt.width - 1) / 2.0, (opt.height - 1) / 2.0,
+               opt.width, opt.height};
   s.camera = PinholeCamera(k);
 
   // The held object: a box 5–10 cm per side, 30–40 cm in front of the eye, random attitude.
-  s.object_size = Eigen::Vector3d(rng.uniform(0.05, 0.10), rng.uniform(0.05, 0.10),
-                                  rng.uniform(0.05, 0.10));
+  s.object_size =
+      Eigen::Vector3d(rng.uniform(0.05, 0.10), rng.uniform(0.05, 0.10), rng.uniform(0.05, 0.10));
   const Eigen::Vector3d centre(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02),
                                rng.uniform(0.30, 0.40));
   Eigen::Quaterniond qr(rng.normal(), rng.normal(), rng.normal(), rng.normal());
@@ -89,10 +95,10 @@ SyntheticInHandScene makeSyntheticInHandScene(std::uint64_t seed, const Syntheti
   std::vector<Face> faces(6);
   const double base_hue = rng.uniform(0, 360);
   for (auto& f : faces) {
-    f.a = hsvToBgr(std::fmod(base_hue + rng.uniform(-40, 40) + 360, 360),
-                           rng.uniform(0.6, 0.9), rng.uniform(0.6, 0.95));
-    f.b = hsvToBgr(std::fmod(base_hue + rng.uniform(-60, 60) + 360, 360),
-                           rng.uniform(0.3, 0.9), rng.uniform(0.3, 0.9));
+    f.a = hsvToBgr(std::fmod(base_hue + rng.uniform(-40, 40) + 360, 360), rng.uniform(0.6, 0.9),
+                   rng.uniform(0.6, 0.95));
+    f.b = hsvToBgr(std::fmod(base_hue + rng.uniform(-60, 60) + 360, 360), rng.uniform(0.3, 0.9),
+                   rng.uniform(0.3, 0.9));
     f.period = rng.uniform(0.01, 0.03);
     f.angle = rng.uniform(0, M_PI);
   }

@@ -60,7 +60,9 @@ DhChain::DhChain(const Eigen::Isometry3d& T_base_in_root, std::vector<DhLink> li
   }
 }
 
-DhChain DhChain::fromJsonFile(const std::string& path) { return fromJson(readJsonFile(path), path); }
+DhChain DhChain::fromJsonFile(const std::string& path) {
+  return fromJson(readJsonFile(path), path);
+}
 
 DhChain DhChain::fromJson(const Json& j, const std::string& where) {
   if (!j.is_object()) throw IoError(where, "expected a JSON object");
@@ -90,8 +92,12 @@ DhChain DhChain::fromJson(const Json& j, const std::string& where) {
 Json DhChain::toJson() const {
   Json links = Json::array();
   for (const DhLink& l : links_)
-    links.push_back({{"name", l.name}, {"a", l.a}, {"d", l.d}, {"alpha", l.alpha},
-                     {"offset", l.offset}, {"min_deg", l.min_rad / kDeg},
+    links.push_back({{"name", l.name},
+                     {"a", l.a},
+                     {"d", l.d},
+                     {"alpha", l.alpha},
+                     {"offset", l.offset},
+                     {"min_deg", l.min_rad / kDeg},
                      {"max_deg", l.max_rad / kDeg}});
   return {{"torso_base_H0", mop::toJson(T_base_in_root_)}, {"links", links}};
 }
@@ -211,15 +217,14 @@ DhChain icubTorsoEye(Eye eye) {
   // chain's (it ends at the neck base); the eye-tilt link carries the ±34 mm half baseline.
   const double h = kPi / 2;
   const double eye_d = eye == Eye::kLeft ? -0.034 : 0.034;
-  return DhChain(icubRootToDhBase(),
-                 {link("torso_pitch", 0.032, 0.0, h, 0.0, -22.0, 84.0),
-                  link("torso_roll", 0.0, -0.0055, h, -h, -39.0, 39.0),
-                  link("torso_yaw", 0.00231, -0.1933, -h, -h, -59.0, 59.0),
-                  link("neck_pitch", 0.033, 0.0, h, h, -40.0, 30.0),
-                  link("neck_roll", 0.0, 0.001, -h, -h, -70.0, 60.0),
-                  link("neck_yaw", -0.054, 0.0825, -h, h, -55.0, 55.0),
-                  link("eyes_tilt", 0.0, eye_d, -h, 0.0, -35.0, 15.0),
-                  link("eye_version", 0.0, 0.0, h, -h, -50.0, 50.0)});
+  return DhChain(icubRootToDhBase(), {link("torso_pitch", 0.032, 0.0, h, 0.0, -22.0, 84.0),
+                                      link("torso_roll", 0.0, -0.0055, h, -h, -39.0, 39.0),
+                                      link("torso_yaw", 0.00231, -0.1933, -h, -h, -59.0, 59.0),
+                                      link("neck_pitch", 0.033, 0.0, h, h, -40.0, 30.0),
+                                      link("neck_roll", 0.0, 0.001, -h, -h, -70.0, 60.0),
+                                      link("neck_yaw", -0.054, 0.0825, -h, h, -55.0, 55.0),
+                                      link("eyes_tilt", 0.0, eye_d, -h, 0.0, -35.0, 15.0),
+                                      link("eye_version", 0.0, 0.0, h, -h, -50.0, 50.0)});
 }
 
 }  // namespace mop::sim

@@ -1,9 +1,8 @@
 #include "mop/sim/inhand_geometry.hpp"
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <nanoflann.hpp>
 #include <numeric>
 
 #include "mop/core/check.hpp"
@@ -127,12 +126,11 @@ InHandState InHandGeometry::evaluate(const Eigen::VectorXd& q) const {
   T_second.translation() += side * options_.baseline_m * T_main.linear().col(0);
   s.second_camera = PinholeCamera(options_.intrinsics, {}, T_second);
 
-  s.viewpoint = viewpointOf(s.T_N_in_root, s.eye_in_root);           // Eq. (11)-(12)
+  s.viewpoint = viewpointOf(s.T_N_in_root, s.eye_in_root);  // Eq. (11)-(12)
   s.object_viewpoint = viewpointOf(s.T_object_in_root, s.eye_in_root);
   const Eigen::Vector3d to_obj = obj - s.eye_in_root;
   s.view_distance_m = to_obj.norm();
-  s.gaze_offset_deg =
-      std::acos(std::min(1.0, std::max(-1.0, to_obj.normalized().dot(fwd)))) / kDeg;
+  s.gaze_offset_deg = std::acos(std::min(1.0, std::max(-1.0, to_obj.normalized().dot(fwd)))) / kDeg;
   s.front_clearance_m = (obj - s.T_head_in_root.translation()).dot(fwd);
   s.visible = s.view_distance_m >= options_.min_view_distance_m &&
               s.view_distance_m <= options_.max_view_distance_m &&
@@ -157,8 +155,8 @@ void ViewpointTableOptions::validate() const {
   requireField(w_phi > 0 && std::isfinite(w_phi), "ViewpointTableOptions.w_phi", w_phi,
                "must be > 0");
   requireField(w_q >= 0 && std::isfinite(w_q), "ViewpointTableOptions.w_q", w_q, "must be >= 0");
-  requireField(refine_iterations >= 0, "ViewpointTableOptions.refine_iterations",
-               refine_iterations, "must be >= 0");
+  requireField(refine_iterations >= 0, "ViewpointTableOptions.refine_iterations", refine_iterations,
+               "must be >= 0");
   requireField(tolerance_deg > 0, "ViewpointTableOptions.tolerance_deg", tolerance_deg,
                "must be > 0");
 }
@@ -175,8 +173,8 @@ struct ViewpointJointTable::Impl {
   bool kdtree_get_bbox(B&) const {
     return false;
   }
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Impl>,
-                                                   Impl, 3>;
+  using Tree =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Impl>, Impl, 3>;
   std::unique_ptr<Tree> tree;
 };
 
@@ -197,7 +195,8 @@ ViewpointJointTable::ViewpointJointTable(const InHandGeometry& geometry,
   if (impl_->q.empty())
     throw DataError("viewpoint table: none of " + std::to_string(options_.samples) +
                     " sampled joint configurations shows the object");
-  impl_->tree = std::make_unique<Impl::Tree>(3, *impl_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  impl_->tree =
+      std::make_unique<Impl::Tree>(3, *impl_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   impl_->tree->buildIndex();
 }
 
@@ -206,8 +205,12 @@ ViewpointJointTable::ViewpointJointTable(ViewpointJointTable&&) noexcept = defau
 ViewpointJointTable& ViewpointJointTable::operator=(ViewpointJointTable&&) noexcept = default;
 
 std::size_t ViewpointJointTable::size() const { return impl_->q.size(); }
-const Eigen::VectorXd& ViewpointJointTable::sampleJoints(std::size_t i) const { return impl_->q.at(i); }
-const Viewpoint& ViewpointJointTable::sampleViewpoint(std::size_t i) const { return impl_->vp.at(i); }
+const Eigen::VectorXd& ViewpointJointTable::sampleJoints(std::size_t i) const {
+  return impl_->q.at(i);
+}
+const Viewpoint& ViewpointJointTable::sampleViewpoint(std::size_t i) const {
+  return impl_->vp.at(i);
+}
 
 JointSolution ViewpointJointTable::solve(const Viewpoint& target,
                                          const Eigen::VectorXd& q_current) const {
@@ -302,7 +305,8 @@ ReachabilityReport measureReachability(const InHandGeometry& geometry, std::size
   r.bin_deg = bin_deg;
   const int nt = static_cast<int>(std::ceil(180.0 / bin_deg));
   const int np = static_cast<int>(std::ceil(360.0 / bin_deg));
-  r.counts.assign(static_cast<std::size_t>(nt), std::vector<std::size_t>(static_cast<std::size_t>(np), 0));
+  r.counts.assign(static_cast<std::size_t>(nt),
+                  std::vector<std::size_t>(static_cast<std::size_t>(np), 0));
   Rng rng(deriveSeed(seed, 0x4eac4));
   std::vector<double> upper_phis;
   r.theta_min_deg = 180;

@@ -1,9 +1,8 @@
 #include "mop/sim/inhand_rig.hpp"
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <cmath>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -62,7 +61,9 @@ Eigen::Isometry3d along(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 std::shared_ptr<const Texture> woodTexture() {
   auto t = std::make_shared<Texture>();
   t->image = cv::Mat(256, 256, CV_8UC3, cv::Scalar(60, 110, 160));
-  drawStripes(t->image, {Rgb(0.62f, 0.43f, 0.25f), Rgb(0.55f, 0.37f, 0.21f), Rgb(0.66f, 0.47f, 0.28f)}, 23, 3.0f);
+  drawStripes(t->image,
+              {Rgb(0.62f, 0.43f, 0.25f), Rgb(0.55f, 0.37f, 0.21f), Rgb(0.66f, 0.47f, 0.28f)}, 23,
+              3.0f);
   drawNoise(t->image, 0.12f, 0.03f, 11);
   return t;
 }
@@ -79,7 +80,8 @@ std::shared_ptr<const Texture> wallTexture() {
   drawEllipse(t->image, 0.5f, 0.35f, 0.05f, 0.06f, Rgb(0.55f, 0.15f, 0.12f));
   drawRect(t->image, {0.66f, 0.12f, 0.92f, 0.40f}, Rgb(0.55f, 0.42f, 0.30f));
   drawTextBlocks(t->image, {0.68f, 0.15f, 0.90f, 0.37f}, Rgb(0.95f, 0.95f, 0.95f), 5, 9);
-  drawStripes(t->image, {Rgb(0.72f, 0.70f, 0.64f), Rgb(0.78f, 0.76f, 0.70f)}, 4, 90.0f, {0, 0.62f, 1, 1});
+  drawStripes(t->image, {Rgb(0.72f, 0.70f, 0.64f), Rgb(0.78f, 0.76f, 0.70f)}, 4, 90.0f,
+              {0, 0.62f, 1, 1});
   return t;
 }
 
@@ -91,13 +93,15 @@ Eigen::Vector3d rotatedHalfExtent(const Eigen::Matrix3d& R, const Eigen::Vector3
 
 void InHandRigOptions::validate() const {
   geometry.validate();
-  requireField(palm_gap_m >= 0 && palm_gap_m < 0.1, "InHandRigOptions.palm_gap_m", palm_gap_m, "must be in [0, 0.1) m");
-  requireField(pixel_noise_sigma >= 0 && pixel_noise_sigma < 100, "InHandRigOptions.pixel_noise_sigma",
-               pixel_noise_sigma, "must be in [0, 100) levels");
-  requireField(blur_sigma_px >= 0 && blur_sigma_px < 10, "InHandRigOptions.blur_sigma_px", blur_sigma_px,
-               "must be in [0, 10) px");
-  requireField(encoder_noise_deg >= 0 && encoder_noise_deg < 20, "InHandRigOptions.encoder_noise_deg",
-               encoder_noise_deg, "must be in [0, 20) deg");
+  requireField(palm_gap_m >= 0 && palm_gap_m < 0.1, "InHandRigOptions.palm_gap_m", palm_gap_m,
+               "must be in [0, 0.1) m");
+  requireField(pixel_noise_sigma >= 0 && pixel_noise_sigma < 100,
+               "InHandRigOptions.pixel_noise_sigma", pixel_noise_sigma,
+               "must be in [0, 100) levels");
+  requireField(blur_sigma_px >= 0 && blur_sigma_px < 10, "InHandRigOptions.blur_sigma_px",
+               blur_sigma_px, "must be in [0, 10) px");
+  requireField(encoder_noise_deg >= 0 && encoder_noise_deg < 20,
+               "InHandRigOptions.encoder_noise_deg", encoder_noise_deg, "must be in [0, 20) deg");
 }
 
 struct InHandRig::Impl {
@@ -110,7 +114,8 @@ struct InHandRig::Impl {
   Eigen::Isometry3d T_head0_in_root = Eigen::Isometry3d::Identity();
 };
 
-InHandRig::InHandRig(const InHandRigOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
+InHandRig::InHandRig(const InHandRigOptions& options)
+    : options_(options), impl_(std::make_unique<Impl>()) {
   options_.validate();
   geometry_ = std::make_unique<InHandGeometry>(options_.geometry);
   impl_->renderer = std::make_unique<Renderer>();
@@ -122,15 +127,22 @@ InHandRig::InHandRig(const InHandRigOptions& options) : options_(options), impl_
   const auto P0 = arm.linkPoses(arm.midRange());
   const double upper = (P0[6].translation() - P0[5].translation()).norm();
   const double fore = (P0[9].translation() - P0[7].translation()).norm();
-  impl_->upper_arm = single("upper_arm", part("upper_arm", makeCylinder(0.028f, static_cast<float>(upper), 24), cover));
-  impl_->forearm = single("forearm", part("forearm", makeCylinder(0.024f, static_cast<float>(fore), 24), cover));
-  impl_->shoulder = single("shoulder", part("shoulder", makeEllipsoid(Eigen::Vector3f::Constant(0.034f), 20, 10), cover));
-  impl_->elbow = single("elbow", part("elbow", makeEllipsoid(Eigen::Vector3f::Constant(0.029f), 20, 10), cover));
+  impl_->upper_arm = single(
+      "upper_arm", part("upper_arm", makeCylinder(0.028f, static_cast<float>(upper), 24), cover));
+  impl_->forearm =
+      single("forearm", part("forearm", makeCylinder(0.024f, static_cast<float>(fore), 24), cover));
+  impl_->shoulder =
+      single("shoulder",
+             part("shoulder", makeEllipsoid(Eigen::Vector3f::Constant(0.034f), 20, 10), cover));
+  impl_->elbow = single(
+      "elbow", part("elbow", makeEllipsoid(Eigen::Vector3f::Constant(0.029f), 20, 10), cover));
   // Torso at zero torso joints, in the root frame (x behind, y right, z up).
   auto torso = std::make_shared<Model>();
   torso->name = "torso";
-  torso->parts.push_back(part("chest", makeBox(Eigen::Vector3f(0.10f, 0.17f, 0.20f)), cover, at(0.0, 0.0, 0.14)));
-  torso->parts.push_back(part("waist", makeBox(Eigen::Vector3f(0.09f, 0.13f, 0.08f)), skin, at(0.0, 0.0, 0.01)));
+  torso->parts.push_back(
+      part("chest", makeBox(Eigen::Vector3f(0.10f, 0.17f, 0.20f)), cover, at(0.0, 0.0, 0.14)));
+  torso->parts.push_back(
+      part("waist", makeBox(Eigen::Vector3f(0.09f, 0.13f, 0.08f)), skin, at(0.0, 0.0, 0.01)));
   torso->parts.push_back(part("neck", makeCylinder(0.025f, 0.07f, 20), skin, at(0.0, 0.0, 0.24)));
   impl_->torso = torso;
   {
@@ -143,14 +155,17 @@ InHandRig::InHandRig(const InHandRigOptions& options) : options_(options), impl_
     env->name = "environment";
     Material wood = plastic(Rgb(1, 1, 1), 0.12f, 20.0f);
     wood.texture = woodTexture();
-    env->parts.push_back(part("table", makeBox(Eigen::Vector3f(0.8f, 1.4f, 0.03f)), wood, at(-0.58, 0.0, -0.145)));
+    env->parts.push_back(
+        part("table", makeBox(Eigen::Vector3f(0.8f, 1.4f, 0.03f)), wood, at(-0.58, 0.0, -0.145)));
     Material wall = plastic(Rgb(1, 1, 1), 0.02f, 5.0f);
     wall.texture = wallTexture();
-    env->parts.push_back(part("front_wall", makeBox(Eigen::Vector3f(0.02f, 4.0f, 2.6f)), wall, at(-1.6, 0.0, 0.4)));
+    env->parts.push_back(
+        part("front_wall", makeBox(Eigen::Vector3f(0.02f, 4.0f, 2.6f)), wall, at(-1.6, 0.0, 0.4)));
     Material side = plastic(Rgb(0.70f, 0.74f, 0.78f), 0.02f, 5.0f);
-    env->parts.push_back(part("side_wall", makeBox(Eigen::Vector3f(3.2f, 0.02f, 2.6f)), side, at(-0.4, 1.6, 0.4)));
-    env->parts.push_back(part("floor", makeBox(Eigen::Vector3f(3.2f, 4.0f, 0.02f)), plastic(Rgb(0.35f, 0.33f, 0.30f)),
-                              at(-0.4, 0.0, -0.75)));
+    env->parts.push_back(
+        part("side_wall", makeBox(Eigen::Vector3f(3.2f, 0.02f, 2.6f)), side, at(-0.4, 1.6, 0.4)));
+    env->parts.push_back(part("floor", makeBox(Eigen::Vector3f(3.2f, 4.0f, 0.02f)),
+                              plastic(Rgb(0.35f, 0.33f, 0.30f)), at(-0.4, 0.0, -0.75)));
     impl_->environment = env;
   }
 }
@@ -177,20 +192,23 @@ void InHandRig::setObject(std::shared_ptr<const Model> model) {
   const Material skin = plastic(Rgb(0.22f, 0.22f, 0.24f), 0.1f, 12.0f);
   auto hand = std::make_shared<Model>();
   hand->name = "hand";
-  hand->parts.push_back(part("palm", makeBox(Eigen::Vector3f(0.09f, 0.055f, 0.022f)), skin, at(-0.0175, 0.0, -0.011)));
-  hand->parts.push_back(part("wrist", makeCylinder(0.022f, 0.03f, 20), skin,
-                             along(Eigen::Vector3d(-0.0625, 0, -0.016), Eigen::Vector3d(-0.0925, 0, -0.016))));
+  hand->parts.push_back(part("palm", makeBox(Eigen::Vector3f(0.09f, 0.055f, 0.022f)), skin,
+                             at(-0.0175, 0.0, -0.011)));
+  hand->parts.push_back(
+      part("wrist", makeCylinder(0.022f, 0.03f, 20), skin,
+           along(Eigen::Vector3d(-0.0625, 0, -0.016), Eigen::Vector3d(-0.0925, 0, -0.016))));
   const double x_edge = std::max(0.0275, hN.x() + 0.002);
   const double reach = std::min(0.045, std::max(0.015, 0.7 * 2.0 * hN.z()));
   const double ys[4] = {0.0195, 0.0065, -0.0065, -0.0195};
   for (int f = 0; f < 4; ++f) {
     const double len = x_edge + 0.006 - 0.0275;
-    hand->parts.push_back(part("finger" + std::to_string(f) + "_base",
-                               makeBox(Eigen::Vector3f(static_cast<float>(len + 0.006), 0.0115f, 0.012f)), skin,
-                               at(0.0275 + len / 2, ys[f], -0.006)));
+    hand->parts.push_back(
+        part("finger" + std::to_string(f) + "_base",
+             makeBox(Eigen::Vector3f(static_cast<float>(len + 0.006), 0.0115f, 0.012f)), skin,
+             at(0.0275 + len / 2, ys[f], -0.006)));
     hand->parts.push_back(part("finger" + std::to_string(f) + "_tip",
-                               makeBox(Eigen::Vector3f(0.011f, 0.0115f, static_cast<float>(reach))), skin,
-                               at(x_edge + 0.0115, ys[f], reach / 2 - 0.006)));
+                               makeBox(Eigen::Vector3f(0.011f, 0.0115f, static_cast<float>(reach))),
+                               skin, at(x_edge + 0.0115, ys[f], reach / 2 - 0.006)));
   }
   const double y_thumb = -std::max(0.0335, hN.y() + 0.008);
   hand->parts.push_back(part("thumb", makeBox(Eigen::Vector3f(0.014f, 0.013f, 0.024f)), skin,
@@ -200,10 +218,12 @@ void InHandRig::setObject(std::shared_ptr<const Model> model) {
 
 std::size_t InHandRig::triangleCount() const {
   std::size_t n = 0;
-  for (const auto& m : {std::shared_ptr<const Model>(impl_->object), std::shared_ptr<const Model>(impl_->hand),
-                        std::shared_ptr<const Model>(impl_->upper_arm), std::shared_ptr<const Model>(impl_->forearm),
-                        std::shared_ptr<const Model>(impl_->shoulder), std::shared_ptr<const Model>(impl_->elbow),
-                        std::shared_ptr<const Model>(impl_->torso), std::shared_ptr<const Model>(impl_->environment)})
+  for (const auto& m :
+       {std::shared_ptr<const Model>(impl_->object), std::shared_ptr<const Model>(impl_->hand),
+        std::shared_ptr<const Model>(impl_->upper_arm),
+        std::shared_ptr<const Model>(impl_->forearm), std::shared_ptr<const Model>(impl_->shoulder),
+        std::shared_ptr<const Model>(impl_->elbow), std::shared_ptr<const Model>(impl_->torso),
+        std::shared_ptr<const Model>(impl_->environment)})
     if (m) n += m->triangleCount();
   return n;
 }
@@ -211,13 +231,18 @@ std::size_t InHandRig::triangleCount() const {
 void InHandRig::addRobot(Scene& scene, const InHandState& s) const {
   const auto& P = s.link_poses;
   scene.objects.push_back({impl_->hand, s.T_palm_in_root, kRobotId});
-  scene.objects.push_back({impl_->upper_arm, along(P[5].translation(), P[6].translation()), kRobotId});
-  scene.objects.push_back({impl_->forearm, along(P[7].translation(), P[9].translation()), kRobotId});
-  scene.objects.push_back({impl_->shoulder, at(P[4].translation().x(), P[4].translation().y(), P[4].translation().z()),
-                           kRobotId});
-  scene.objects.push_back({impl_->elbow, at(P[6].translation().x(), P[6].translation().y(), P[6].translation().z()),
-                           kRobotId});
-  scene.objects.push_back({impl_->torso, s.T_head_in_root * impl_->T_head0_in_root.inverse(), kRobotId});
+  scene.objects.push_back(
+      {impl_->upper_arm, along(P[5].translation(), P[6].translation()), kRobotId});
+  scene.objects.push_back(
+      {impl_->forearm, along(P[7].translation(), P[9].translation()), kRobotId});
+  scene.objects.push_back(
+      {impl_->shoulder, at(P[4].translation().x(), P[4].translation().y(), P[4].translation().z()),
+       kRobotId});
+  scene.objects.push_back(
+      {impl_->elbow, at(P[6].translation().x(), P[6].translation().y(), P[6].translation().z()),
+       kRobotId});
+  scene.objects.push_back(
+      {impl_->torso, s.T_head_in_root * impl_->T_head0_in_root.inverse(), kRobotId});
 }
 
 cv::Mat InHandRig::selfMask(const Eigen::VectorXd& q) {
@@ -249,11 +274,13 @@ InHandView InHandRig::render(const Eigen::VectorXd& q, std::uint64_t seed) {
   Scene scene;
   scene.objects.push_back({impl_->object, v.T_model_in_root, kObjectId});
   if (options_.draw_robot) addRobot(scene, s);
-  if (impl_->environment) scene.objects.push_back({impl_->environment, Eigen::Isometry3d::Identity(), kEnvironmentId});
+  if (impl_->environment)
+    scene.objects.push_back({impl_->environment, Eigen::Isometry3d::Identity(), kEnvironmentId});
   // Ceiling light from above and behind the robot plus a weaker fill from its left.
   scene.lights.clear();
   Light key;
-  key.vector = Eigen::Vector3d(-0.6, 0.25, -1.0);  // travels forward and down: lit from behind the robot
+  key.vector =
+      Eigen::Vector3d(-0.6, 0.25, -1.0);  // travels forward and down: lit from behind the robot
   key.intensity = 0.75f;
   Light fill;
   fill.vector = Eigen::Vector3d(0.3, 1.0, -0.3);
@@ -288,7 +315,8 @@ InHandView InHandRig::render(const Eigen::VectorXd& q, std::uint64_t seed) {
       img = clean.clone();
     if (options_.pixel_noise_sigma > 0) {
       cv::Mat n(img.size(), CV_16SC3);
-      noise.fill(n, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(options_.pixel_noise_sigma));
+      noise.fill(n, cv::RNG::NORMAL, cv::Scalar::all(0),
+                 cv::Scalar::all(options_.pixel_noise_sigma));
       cv::Mat sum;
       img.convertTo(sum, CV_16SC3);
       sum += n;
@@ -308,7 +336,8 @@ InHandView InHandRig::render(const Eigen::VectorXd& q, std::uint64_t seed) {
   Rng enc(deriveSeed(seed, 0xe4c0d));
   v.q_reported = q;
   if (options_.encoder_noise_deg > 0)
-    for (Eigen::Index i = 0; i < q.size(); ++i) v.q_reported[i] += enc.normal(0.0, options_.encoder_noise_deg * kDeg);
+    for (Eigen::Index i = 0; i < q.size(); ++i)
+      v.q_reported[i] += enc.normal(0.0, options_.encoder_noise_deg * kDeg);
   v.reported_viewpoint = viewpointFromGaze(geometry_->gazeInHand(v.q_reported));
   return v;
 }
@@ -319,7 +348,9 @@ Json InHandView::extraJson(const DhChain& arm) const {
     for (Eigen::Index i = 0; i < x.size(); ++i) a.push_back(x[i] / kDeg);
     return a;
   };
-  auto vp = [](const Viewpoint& p) { return Json{{"theta_deg", p.theta_deg}, {"phi_deg", p.phi_deg}}; };
+  auto vp = [](const Viewpoint& p) {
+    return Json{{"theta_deg", p.theta_deg}, {"phi_deg", p.phi_deg}};
+  };
   return {{"joint_names", arm.jointNames()},
           {"joints_deg", degs(q)},
           {"joints_reported_deg", degs(q_reported)},
@@ -328,7 +359,8 @@ Json InHandView::extraJson(const DhChain& arm) const {
           {"object_viewpoint", vp(state.object_viewpoint)},
           {"T_palm_in_world", mop::toJson(state.T_palm_in_root)},
           {"T_hand_N_in_world", mop::toJson(state.T_N_in_root)},
-          {"eye_in_world", Json::array({state.eye_in_root.x(), state.eye_in_root.y(), state.eye_in_root.z()})},
+          {"eye_in_world",
+           Json::array({state.eye_in_root.x(), state.eye_in_root.y(), state.eye_in_root.z()})},
           {"view_distance_m", state.view_distance_m},
           {"object_pixels", object_pixels}};
 }

@@ -32,7 +32,7 @@ Viewpoint viewpointFromGaze(const Eigen::Vector3d& G_in_N) {
                "must be finite and non-zero");
   const Eigen::Vector3d G = G_in_N.normalized();
   Viewpoint v;
-  v.theta_deg = std::acos(clampUnit(G.z())) * kRad2Deg;            // Eq. (11)
+  v.theta_deg = std::acos(clampUnit(G.z())) * kRad2Deg;  // Eq. (11)
   // Eq. (12), |φ|; at the poles (G ∥ N_z) the azimuth is undefined and reported as 0.
   if (std::hypot(G.x(), G.y()) < 1e-12) return v;
   const double phi = std::acos(clampUnit(G.dot(tiltedHandX(G))));

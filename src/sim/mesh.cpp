@@ -10,7 +10,9 @@ namespace mop::sim {
 namespace {
 constexpr float kPi = 3.14159265358979323846f;
 
-float cross2(const Eigen::Vector2f& a, const Eigen::Vector2f& b) { return a.x() * b.y() - a.y() * b.x(); }
+float cross2(const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 // Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, sec. 5.1.5).
 Eigen::Vector3f closestOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
@@ -50,7 +52,8 @@ std::vector<VertexNormals> polylineNormals(const std::vector<Eigen::Vector2f>& s
   for (std::size_t i = 0; i < n_points; ++i) {
     const bool has_prev = closed || i > 0;
     const bool has_next = closed || i + 1 < n_points;
-    const Eigen::Vector2f prev = has_prev ? seg_normals[(i + n_seg - 1) % n_seg] : Eigen::Vector2f::Zero();
+    const Eigen::Vector2f prev =
+        has_prev ? seg_normals[(i + n_seg - 1) % n_seg] : Eigen::Vector2f::Zero();
     const Eigen::Vector2f next = has_next ? seg_normals[i % n_seg] : Eigen::Vector2f::Zero();
     if (!has_prev) {
       v[i] = {next, next, true};
@@ -98,7 +101,8 @@ void Mesh::transform(const Eigen::Affine3f& T) {
   for (auto& p : positions) p = T * p;
   for (auto& n : normals) n = (N * n).normalized();
   if (T.linear().determinant() < 0)  // mirrored: keep triangles counter-clockwise outside
-    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) std::swap(indices[t + 1], indices[t + 2]);
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
+      std::swap(indices[t + 1], indices[t + 2]);
 }
 
 void Mesh::validate(const std::string& what) const {
@@ -137,10 +141,12 @@ SurfacePoint closestSurfacePoint(const Mesh& mesh, const Eigen::Vector3f& p) {
 }
 
 Mesh makeBoxFace(const Eigen::Vector3f& size, int face) {
-  if (face < 0 || face > 5) throw InvalidArgument("makeBoxFace: face = " + std::to_string(face) + ": must be 0..5");
+  if (face < 0 || face > 5)
+    throw InvalidArgument("makeBoxFace: face = " + std::to_string(face) + ": must be 0..5");
   static const int kNormalAxis[6] = {0, 0, 1, 1, 2, 2};
   // In-plane axes (t1, t2) with t1 × t2 = n; side faces have t2 = +z so textures stand upright.
-  const Eigen::Vector3f X = Eigen::Vector3f::UnitX(), Y = Eigen::Vector3f::UnitY(), Z = Eigen::Vector3f::UnitZ();
+  const Eigen::Vector3f X = Eigen::Vector3f::UnitX(), Y = Eigen::Vector3f::UnitY(),
+                        Z = Eigen::Vector3f::UnitZ();
   const Eigen::Vector3f t1s[6] = {Y, -Y, -X, X, X, X};
   const Eigen::Vector3f t2s[6] = {Z, Z, Z, Z, Y, -Y};
   const Eigen::Vector3f n = t1s[face].cross(t2s[face]);
@@ -176,12 +182,17 @@ Mesh makeRect(float width, float height) {
   return m;
 }
 
-Mesh makeRevolution(const std::vector<Eigen::Vector2f>& profile_in, int segments, float crease_deg) {
-  if (segments < 3) throw InvalidArgument("makeRevolution: segments = " + std::to_string(segments) + ": must be >= 3");
+Mesh makeRevolution(const std::vector<Eigen::Vector2f>& profile_in, int segments,
+                    float crease_deg) {
+  if (segments < 3)
+    throw InvalidArgument("makeRevolution: segments = " + std::to_string(segments) +
+                          ": must be >= 3");
   const auto profile = dedupe(profile_in, false);
-  if (profile.size() < 2) throw DataError("makeRevolution: profile needs at least 2 distinct points");
+  if (profile.size() < 2)
+    throw DataError("makeRevolution: profile needs at least 2 distinct points");
   for (const auto& p : profile)
-    if (p.x() < 0 || !p.allFinite()) throw DataError("makeRevolution: profile radius must be >= 0 and finite");
+    if (p.x() < 0 || !p.allFinite())
+      throw DataError("makeRevolution: profile radius must be >= 0 and finite");
   std::vector<Eigen::Vector2f> seg_n;
   std::vector<float> arc{0};
   for (std::size_t i = 0; i + 1 < profile.size(); ++i) {
@@ -239,7 +250,9 @@ float polygonArea(const std::vector<Eigen::Vector2f>& poly) {
 }
 
 std::vector<std::uint32_t> triangulatePolygon(const std::vector<Eigen::Vector2f>& poly) {
-  if (poly.size() < 3) throw DataError("triangulatePolygon: need at least 3 points, got " + std::to_string(poly.size()));
+  if (poly.size() < 3)
+    throw DataError("triangulatePolygon: need at least 3 points, got " +
+                    std::to_string(poly.size()));
   std::vector<std::uint32_t> idx(poly.size());
   for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::uint32_t>(i);
   if (polygonArea(poly) < 0) std::reverse(idx.begin(), idx.end());
@@ -277,15 +290,18 @@ std::vector<std::uint32_t> triangulatePolygon(const std::vector<Eigen::Vector2f>
       throw DataError("triangulatePolygon: outline is self-intersecting (no ear found with " +
                       std::to_string(idx.size()) + " vertices left)");
   }
-  if (idx.size() == 3 && std::abs(cross2(poly[idx[1]] - poly[idx[0]], poly[idx[2]] - poly[idx[1]])) > 1e-12f)
+  if (idx.size() == 3 &&
+      std::abs(cross2(poly[idx[1]] - poly[idx[0]], poly[idx[2]] - poly[idx[1]])) > 1e-12f)
     tris.insert(tris.end(), {idx[0], idx[1], idx[2]});
   return tris;
 }
 
 Mesh makeExtrusion(const std::vector<Eigen::Vector2f>& outline_in, float height) {
   auto outline = dedupe(outline_in, true);
-  if (outline.size() < 3) throw DataError("makeExtrusion: outline needs at least 3 distinct points");
-  if (!(height > 0)) throw InvalidArgument("makeExtrusion: height = " + std::to_string(height) + ": must be > 0");
+  if (outline.size() < 3)
+    throw DataError("makeExtrusion: outline needs at least 3 distinct points");
+  if (!(height > 0))
+    throw InvalidArgument("makeExtrusion: height = " + std::to_string(height) + ": must be > 0");
   if (polygonArea(outline) < 0) std::reverse(outline.begin(), outline.end());
   const std::size_t n = outline.size();
   std::vector<Eigen::Vector2f> seg_n;
@@ -350,11 +366,13 @@ Mesh makeTube(const std::vector<Eigen::Vector3f>& path_in, float radius, int seg
   for (const auto& p : path_in)
     if (path.empty() || (p - path.back()).norm() > 1e-7f) path.push_back(p);
   if (path.size() < 2) throw DataError("makeTube: path needs at least 2 distinct points");
-  if (!(radius > 0)) throw InvalidArgument("makeTube: radius = " + std::to_string(radius) + ": must be > 0");
+  if (!(radius > 0))
+    throw InvalidArgument("makeTube: radius = " + std::to_string(radius) + ": must be > 0");
   const std::size_t n = path.size();
   std::vector<Eigen::Vector3f> tang(n);
   std::vector<float> arc{0};
-  for (std::size_t i = 0; i + 1 < n; ++i) arc.push_back(arc.back() + (path[i + 1] - path[i]).norm());
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    arc.push_back(arc.back() + (path[i + 1] - path[i]).norm());
   for (std::size_t i = 0; i < n; ++i) {
     Eigen::Vector3f t = Eigen::Vector3f::Zero();
     if (i > 0) t += (path[i] - path[i - 1]).normalized();
@@ -411,7 +429,8 @@ Mesh makeTube(const std::vector<Eigen::Vector3f>& path_in, float radius, int seg
   return m;
 }
 
-std::vector<Eigen::Vector2f> roundedRectOutline(float width, float height, float radius, int corner_segments) {
+std::vector<Eigen::Vector2f> roundedRectOutline(float width, float height, float radius,
+                                                int corner_segments) {
   radius = std::clamp(radius, 0.0f, std::min(width, height) / 2 * 0.999f);
   std::vector<Eigen::Vector2f> out;
   const float hx = width / 2 - radius, hy = height / 2 - radius;

@@ -1,14 +1,14 @@
 #include "mop/sim/mesh_io.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <algorithm>
 #include <sstream>
 
 #include "mop/core/error.hpp"
@@ -21,7 +21,8 @@ Rgb toRgb(const aiColor4D& c) {
   return Rgb(std::clamp(c.r, 0.0f, 1.0f), std::clamp(c.g, 0.0f, 1.0f), std::clamp(c.b, 0.0f, 1.0f));
 }
 
-std::shared_ptr<Texture> loadTexture(const aiScene* scene, const aiMaterial* mat, const std::string& mesh_path) {
+std::shared_ptr<Texture> loadTexture(const aiScene* scene, const aiMaterial* mat,
+                                     const std::string& mesh_path) {
   for (aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
     if (mat->GetTextureCount(type) == 0) continue;
     aiString rel;
@@ -32,11 +33,13 @@ std::shared_ptr<Texture> loadTexture(const aiScene* scene, const aiMaterial* mat
         const cv::Mat buf(1, static_cast<int>(emb->mWidth), CV_8UC1, emb->pcData);
         tex->image = cv::imdecode(buf, cv::IMREAD_COLOR);
       } else {  // raw BGRA texels
-        cv::Mat bgra(static_cast<int>(emb->mHeight), static_cast<int>(emb->mWidth), CV_8UC4, emb->pcData);
+        cv::Mat bgra(static_cast<int>(emb->mHeight), static_cast<int>(emb->mWidth), CV_8UC4,
+                     emb->pcData);
         cv::cvtColor(bgra, tex->image, cv::COLOR_BGRA2BGR);
       }
       if (tex->image.empty())
-        throw IoError(mesh_path, std::string("cannot decode embedded texture '") + rel.C_Str() + "'");
+        throw IoError(mesh_path,
+                      std::string("cannot decode embedded texture '") + rel.C_Str() + "'");
       return tex;
     }
     std::string name = rel.C_Str();
@@ -46,7 +49,8 @@ std::shared_ptr<Texture> loadTexture(const aiScene* scene, const aiMaterial* mat
     if (!std::filesystem::is_regular_file(file, ec))
       throw IoError(mesh_path, "texture '" + name + "' not found (looked for " + file + ")");
     tex->image = cv::imread(file, cv::IMREAD_COLOR);
-    if (tex->image.empty()) throw IoError(file, "cannot decode texture image (referenced by " + mesh_path + ")");
+    if (tex->image.empty())
+      throw IoError(file, "cannot decode texture image (referenced by " + mesh_path + ")");
     return tex;
   }
   return nullptr;
@@ -56,7 +60,8 @@ std::shared_ptr<Texture> loadTexture(const aiScene* scene, const aiMaterial* mat
 std::vector<LoadedMeshPart> loadMeshFile(const std::string& path, const Eigen::Vector3f& scale) {
   requireFile(path);
   Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
                 aiProcess_FlipUVs | aiProcess_PreTransformVertices | aiProcess_SortByPType);
@@ -70,10 +75,12 @@ std::vector<LoadedMeshPart> loadMeshFile(const std::string& path, const Eigen::V
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       const aiVector3D& p = am->mVertices[v];
       mesh->positions.emplace_back(p.x * scale.x(), p.y * scale.y(), p.z * scale.z());
-      Eigen::Vector3f n = am->mNormals ? Eigen::Vector3f(am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z)
-                                       : Eigen::Vector3f::UnitZ();
+      Eigen::Vector3f n =
+          am->mNormals ? Eigen::Vector3f(am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z)
+                       : Eigen::Vector3f::UnitZ();
       n = n.cwiseQuotient(scale);  // normals transform with the inverse scale
-      mesh->normals.push_back(n.norm() > 0 && n.allFinite() ? n.normalized() : Eigen::Vector3f::UnitZ());
+      mesh->normals.push_back(n.norm() > 0 && n.allFinite() ? n.normalized()
+                                                            : Eigen::Vector3f::UnitZ());
       if (am->mTextureCoords[0])
         mesh->uvs.emplace_back(am->mTextureCoords[0][v].x, am->mTextureCoords[0][v].y);
       else
@@ -102,14 +109,16 @@ std::vector<LoadedMeshPart> loadMeshFile(const std::string& path, const Eigen::V
       if (aiGetMaterialColor(mat, AI_MATKEY_BASE_COLOR, &c) == AI_SUCCESS ||
           aiGetMaterialColor(mat, AI_MATKEY_COLOR_DIFFUSE, &c) == AI_SUCCESS)
         part.material.diffuse = toRgb(c);
-      if (aiGetMaterialColor(mat, AI_MATKEY_COLOR_SPECULAR, &c) == AI_SUCCESS) part.material.specular = toRgb(c);
+      if (aiGetMaterialColor(mat, AI_MATKEY_COLOR_SPECULAR, &c) == AI_SUCCESS)
+        part.material.specular = toRgb(c);
       float f = 0;
       if (aiGetMaterialFloat(mat, AI_MATKEY_SHININESS, &f) == AI_SUCCESS && f >= 1)
         part.material.shininess = std::min(f, 10000.0f);
       if (aiGetMaterialFloat(mat, AI_MATKEY_OPACITY, &f) == AI_SUCCESS && f > 0 && f <= 1)
         part.material.opacity = f;
       part.material.texture = loadTexture(scene, mat, path);
-      if (part.material.texture) part.material.diffuse = part.material.diffuse.cwiseMax(Rgb(0, 0, 0));
+      if (part.material.texture)
+        part.material.diffuse = part.material.diffuse.cwiseMax(Rgb(0, 0, 0));
     }
     parts.push_back(std::move(part));
   }

@@ -7,11 +7,11 @@
 #include <GL/glext.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
-#include <map>
 #include <unordered_map>
 
 #include "mop/core/check.hpp"
@@ -190,7 +190,8 @@ GLuint compileShader(GLenum type, const char* src, const std::string& prefix = "
 }
 
 GLuint linkProgram(const char* vs, const char* fs, const std::string& fs_prefix = "") {
-  GLuint v = compileShader(GL_VERTEX_SHADER, vs), f = compileShader(GL_FRAGMENT_SHADER, fs, fs_prefix);
+  GLuint v = compileShader(GL_VERTEX_SHADER, vs),
+         f = compileShader(GL_FRAGMENT_SHADER, fs, fs_prefix);
   GLuint p = glCreateProgram();
   glAttachShader(p, v);
   glAttachShader(p, f);
@@ -232,8 +233,8 @@ struct GpuTexture {
 struct DistortionMap {
   Intrinsics k;
   Distortion d;
-  Intrinsics ideal;   // enlarged canvas
-  cv::Mat map_x, map_y;  // CV_32FC1, source coordinates for cv::remap
+  Intrinsics ideal;          // enlarged canvas
+  cv::Mat map_x, map_y;      // CV_32FC1, source coordinates for cv::remap
   std::vector<int> nearest;  // source index per output pixel, -1 outside
 };
 
@@ -260,7 +261,8 @@ Eigen::Matrix4d projectionMatrix(const Intrinsics& k, double n, double f) {
 }
 
 void RendererOptions::validate() const {
-  requireField(device >= -1, "RendererOptions.device", device, "must be -1 (auto) or a device index");
+  requireField(device >= -1, "RendererOptions.device", device,
+               "must be -1 (auto) or a device index");
   requireField(near_m > 0, "RendererOptions.near_m", near_m, "must be > 0");
   requireField(far_m > near_m, "RendererOptions.far_m", far_m, "must be > near_m");
 }
@@ -278,7 +280,7 @@ struct Renderer::Impl {
   EGLContext ctx = EGL_NO_CONTEXT;
   std::string desc;
   std::map<std::string, ShadingProgram> programs;  // by variant macros, compiled on first use
-  std::uint64_t frame = 0;                          // render passes so far
+  std::uint64_t frame = 0;                         // render passes so far
   GLuint bg_prog = 0, bg_vao = 0, bg_tex = 0;
   GLuint fbo = 0, rb_depth = 0, att[4] = {0, 0, 0, 0};
   int fb_w = 0, fb_h = 0;
@@ -313,16 +315,20 @@ struct Renderer::Impl {
     EGLConfig cfg = nullptr;
     if (exts.find("EGL_KHR_no_config_context") == std::string::npos &&
         exts.find("EGL_MESA_configless_context") == std::string::npos) {
-      const EGLint attrs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                              EGL_NONE};
+      const EGLint attrs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
+                              EGL_OPENGL_BIT, EGL_NONE};
       EGLint n = 0;
       if (!eglChooseConfig(d, attrs, &cfg, 1, &n) || n < 1) {
         why = "no OpenGL-capable EGL config";
         return false;
       }
     }
-    const EGLint cattrs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                             EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+    const EGLint cattrs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                             3,
+                             EGL_CONTEXT_MINOR_VERSION,
+                             3,
+                             EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                             EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                              EGL_NONE};
     EGLContext c = eglCreateContext(d, cfg, EGL_NO_CONTEXT, cattrs);
     if (c == EGL_NO_CONTEXT) {
@@ -341,16 +347,17 @@ struct Renderer::Impl {
 
   void createContext() {
     std::vector<std::string> tried;
-    auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-    auto getPlatformDisplay =
-        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    auto queryDevices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (queryDevices && getPlatformDisplay) {
       EGLDeviceEXT devs[16];
       EGLint n = 0;
       if (!queryDevices(16, devs, &n)) n = 0;
       if (opt.device >= 0 && opt.device >= n)
-        throw UnavailableError("Renderer: EGL device " + std::to_string(opt.device) + " requested but " +
-                               std::to_string(n) + " EGL device(s) found");
+        throw UnavailableError("Renderer: EGL device " + std::to_string(opt.device) +
+                               " requested but " + std::to_string(n) + " EGL device(s) found");
       for (EGLint i = 0; i < n; ++i) {
         if (opt.device >= 0 && i != opt.device) continue;
         std::string why;
@@ -363,7 +370,8 @@ struct Renderer::Impl {
     }
     if (opt.device < 0 && getPlatformDisplay) {
       std::string why;
-      if (tryDisplay(getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr), why))
+      if (tryDisplay(
+              getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr), why))
         return;
       tried.push_back("surfaceless platform: " + why);
     }
@@ -379,7 +387,8 @@ struct Renderer::Impl {
     d << "OpenGL " << reinterpret_cast<const char*>(glGetString(GL_VERSION)) << " / "
       << reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     desc = d.str();
-    program(variantDefines(RenderOutputs{}, "", false, 0));  // fails early when GLSL does not compile
+    program(
+        variantDefines(RenderOutputs{}, "", false, 0));  // fails early when GLSL does not compile
     bg_prog = linkProgram(kBackgroundVertexShader, kBackgroundFragmentShader);
     u_bg_texture = glGetUniformLocation(bg_prog, "u_texture");
     glGenVertexArrays(1, &bg_vao);
@@ -390,8 +399,8 @@ struct Renderer::Impl {
   }
 
   //! The macros of one shader variant; `light_types` holds one 'P' (point) or 'D' per light.
-  static std::string variantDefines(const RenderOutputs& out, const std::string& light_types, bool texture,
-                                    int markers) {
+  static std::string variantDefines(const RenderOutputs& out, const std::string& light_types,
+                                    bool texture, int markers) {
     std::string d;
     d += std::string("#define OUT_COLOR ") + (out.color ? "1" : "0") + "\n";
     d += std::string("#define OUT_DEPTH ") + (out.depth ? "1" : "0") + "\n";
@@ -401,7 +410,8 @@ struct Renderer::Impl {
     d += "#define NUM_MARKERS " + std::to_string(markers) + "\n";
     d += "#define NUM_LIGHTS " + std::to_string(light_types.size()) + "\n";
     d += "#define LIGHT_IS_POINT ";
-    for (std::size_t i = 0; i < light_types.size(); ++i) d += std::string(i ? ", " : "") + (light_types[i] == 'P' ? "true" : "false");
+    for (std::size_t i = 0; i < light_types.size(); ++i)
+      d += std::string(i ? ", " : "") + (light_types[i] == 'P' ? "true" : "false");
     d += "\n";
     return d;
   }
@@ -472,7 +482,8 @@ struct Renderer::Impl {
     const GLenum type[4] = {GL_UNSIGNED_BYTE, GL_FLOAT, GL_INT, GL_FLOAT};
     for (int i = 0; i < 4; ++i) {
       glBindTexture(GL_TEXTURE_2D, att[i]);
-      glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal[i]), w, h, 0, format[i], type[i], nullptr);
+      glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal[i]), w, h, 0, format[i], type[i],
+                   nullptr);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, att[i], 0);
@@ -483,7 +494,8 @@ struct Renderer::Impl {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_depth);
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
-      throw UnavailableError("Renderer: offscreen framebuffer incomplete (status " + std::to_string(status) + ")");
+      throw UnavailableError("Renderer: offscreen framebuffer incomplete (status " +
+                             std::to_string(status) + ")");
     fb_w = w;
     fb_h = h;
   }
@@ -517,15 +529,18 @@ struct Renderer::Impl {
                  interleaved.data(), GL_STATIC_DRAW);
     glGenBuffers(1, &g.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(std::uint32_t)),
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(std::uint32_t)),
                  mesh->indices.data(), GL_STATIC_DRAW);
     const GLsizei stride = 8 * sizeof(float);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(3 * sizeof(float)));
     glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(6 * sizeof(float)));
     glBindVertexArray(0);
     g.count = static_cast<GLsizei>(mesh->indices.size());
     return meshes[mesh.get()] = g;
@@ -647,13 +662,13 @@ struct Renderer::Impl {
   };
   void clearTargets(const Scene& scene, const Intrinsics& k, const RenderOutputs& out);
   void drawBackgroundImage(const Scene& scene);
-  Frame frameUniforms(const Scene& scene, const Intrinsics& k, const Eigen::Isometry3d& T_world_in_camera,
-                      const RenderOutputs& out) const;
+  Frame frameUniforms(const Scene& scene, const Intrinsics& k,
+                      const Eigen::Isometry3d& T_world_in_camera, const RenderOutputs& out) const;
   const ShadingProgram& use(Frame& f, bool texture, int markers);
   void drawPart(Frame& f, const Draw& d);
   RenderResult readBack(const Intrinsics& k, const RenderOutputs& out);
-  RenderResult renderIdeal(const Scene& scene, const Intrinsics& k, const Eigen::Isometry3d& T_world_in_camera,
-                           const RenderOutputs& out);
+  RenderResult renderIdeal(const Scene& scene, const Intrinsics& k,
+                           const Eigen::Isometry3d& T_world_in_camera, const RenderOutputs& out);
 };
 
 Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -673,13 +688,16 @@ Renderer::~Renderer() {
 
 std::string Renderer::description() const { return impl_->desc; }
 
-void Renderer::Impl::clearTargets(const Scene& scene, const Intrinsics& k, const RenderOutputs& out) {
+void Renderer::Impl::clearTargets(const Scene& scene, const Intrinsics& k,
+                                  const RenderOutputs& out) {
   ensureFramebuffer(k.width, k.height);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glViewport(0, 0, k.width, k.height);
-  const GLenum all[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
+  const GLenum all[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                         GL_COLOR_ATTACHMENT3};
   glDrawBuffers(4, all);
-  const float bg[4] = {scene.background.color[0], scene.background.color[1], scene.background.color[2], 1.0f};
+  const float bg[4] = {scene.background.color[0], scene.background.color[1],
+                       scene.background.color[2], 1.0f};
   const float zero[4] = {0, 0, 0, 0};
   const GLint izero[4] = {0, 0, 0, 0};
   const float one = 1.0f;
@@ -722,8 +740,8 @@ Renderer::Impl::Frame Renderer::Impl::frameUniforms(const Scene& scene, const In
   f.out = &out;
   const int nl = std::min<int>(kMaxLights, static_cast<int>(scene.lights.size()));
   if (static_cast<int>(scene.lights.size()) > kMaxLights)
-    throw InvalidArgument("Scene.lights: " + std::to_string(scene.lights.size()) + " lights, at most " +
-                          std::to_string(kMaxLights));
+    throw InvalidArgument("Scene.lights: " + std::to_string(scene.lights.size()) +
+                          " lights, at most " + std::to_string(kMaxLights));
   const Eigen::Matrix3d R = T_world_in_camera.linear();
   for (int i = 0; i < nl; ++i) {
     const Light& L = scene.lights[i];
@@ -839,11 +857,13 @@ RenderResult Renderer::Impl::readBack(const Intrinsics& k, const RenderOutputs& 
 }
 
 RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k,
-                                         const Eigen::Isometry3d& T_world_in_camera, const RenderOutputs& out) {
+                                         const Eigen::Isometry3d& T_world_in_camera,
+                                         const RenderOutputs& out) {
   clearTargets(scene, k, out);
   if (!scene.background.image.empty() && out.color) drawBackgroundImage(scene);
   const GLenum none = GL_NONE;
-  const GLenum sel[4] = {out.color ? GLenum(GL_COLOR_ATTACHMENT0) : none, out.depth ? GLenum(GL_COLOR_ATTACHMENT1) : none,
+  const GLenum sel[4] = {out.color ? GLenum(GL_COLOR_ATTACHMENT0) : none,
+                         out.depth ? GLenum(GL_COLOR_ATTACHMENT1) : none,
                          out.object_id ? GLenum(GL_COLOR_ATTACHMENT2) : none,
                          out.surface ? GLenum(GL_COLOR_ATTACHMENT3) : none};
   glDrawBuffers(4, sel);
@@ -858,7 +878,8 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
   std::vector<Draw> opaque, transparent;
   for (const auto& obj : scene.objects) {
     if (!obj.model) throw InvalidArgument("Scene.objects: an object has no model");
-    if (obj.id <= 0) throw InvalidArgument("SceneObject.id = " + std::to_string(obj.id) + ": must be > 0");
+    if (obj.id <= 0)
+      throw InvalidArgument("SceneObject.id = " + std::to_string(obj.id) + ": must be > 0");
     for (const auto& part : obj.model->parts) {
       if (!part.mesh || part.mesh->empty()) continue;
       const Eigen::Isometry3d T = T_world_in_camera * obj.T_model_in_world * part.T_part_in_model;
@@ -877,7 +898,8 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
   for (const auto& d : opaque) drawPart(f, d);
   if (!transparent.empty()) {
     // Far to near; per part back faces first, then front faces (Eq.-free standard alpha blending).
-    std::stable_sort(transparent.begin(), transparent.end(), [](const Draw& a, const Draw& b) { return a.z > b.z; });
+    std::stable_sort(transparent.begin(), transparent.end(),
+                     [](const Draw& a, const Draw& b) { return a.z > b.z; });
     glEnablei(GL_BLEND, 0);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glEnable(GL_CULL_FACE);
@@ -894,12 +916,14 @@ RenderResult Renderer::Impl::renderIdeal(const Scene& scene, const Intrinsics& k
   return readBack(k, out);
 }
 
-RenderResult Renderer::render(const Scene& scene, const PinholeCamera& camera, const RenderOutputs& outputs) {
+RenderResult Renderer::render(const Scene& scene, const PinholeCamera& camera,
+                              const RenderOutputs& outputs) {
   camera.intrinsics().validate();
   impl_->makeCurrent();
   impl_->pruneCaches();
   const Eigen::Isometry3d T_world_in_camera = camera.T_camera_in_world().inverse();
-  if (camera.distortion().isZero()) return impl_->renderIdeal(scene, camera.intrinsics(), T_world_in_camera, outputs);
+  if (camera.distortion().isZero())
+    return impl_->renderIdeal(scene, camera.intrinsics(), T_world_in_camera, outputs);
   const DistortionMap& dm = impl_->distortionMap(camera.intrinsics(), camera.distortion());
   RenderResult ideal = impl_->renderIdeal(scene, dm.ideal, T_world_in_camera, outputs);
   RenderResult r;
@@ -926,7 +950,9 @@ RenderResult Renderer::render(const Scene& scene, const PinholeCamera& camera, c
       copy(cv::Vec4f{});
     else
       for (std::size_t i = 0; i < dm.nearest.size(); ++i)
-        if (dm.nearest[i] >= 0) std::memcpy(dst.data + i * es, src.data + static_cast<std::size_t>(dm.nearest[i]) * es, es);
+        if (dm.nearest[i] >= 0)
+          std::memcpy(dst.data + i * es, src.data + static_cast<std::size_t>(dm.nearest[i]) * es,
+                      es);
   };
   gather(ideal.depth, r.depth);
   gather(ideal.object_id, r.object_id);

@@ -21,7 +21,8 @@ TEST(ObjectMemory, SaveLoadRoundTripAndErrors) {
   ASSERT_EQ(back.size(), 3u);
   EXPECT_EQ(back.keyframeCount(), 30u);
   EXPECT_TRUE(back.objects()[1].keyframes[4].feature.isApprox(m.objects()[1].keyframes[4].feature));
-  std::ofstream(dir.path() + "/v9.json") << R"({"format": "mop-object-memory", "version": 9, "objects": []})";
+  std::ofstream(dir.path() + "/v9.json")
+      << R"({"format": "mop-object-memory", "version": 9, "objects": []})";
   try {
     ObjectMemory::load(dir.path() + "/v9.json");
     FAIL();
@@ -69,19 +70,23 @@ TEST(ViewTransitionMap, TransitionsEqualJointDifferences) {
 TEST(ViewTransitionMap, QueryRespectsJointLimits) {
   ObjectModel m{"obj", {}};
   for (int i = 0; i < 5; ++i)
-    m.keyframes.push_back({Eigen::VectorXf::Constant(2, static_cast<float>(i)), {}, Eigen::VectorXd::Constant(1, i * 0.1)});
+    m.keyframes.push_back({Eigen::VectorXf::Constant(2, static_cast<float>(i)),
+                           {},
+                           Eigen::VectorXd::Constant(1, i * 0.1)});
   std::vector<ViewTransitionMap> maps{ViewTransitionMap(m)};
   JointLimits lim{Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 0.25)};
   Rng rng(1);
   // At keyframe 1 (q = 0.1) only keyframes 0 and 2 are reachable within [0, 0.25].
   for (int trial = 0; trial < 20; ++trial) {
-    const auto q = queryVtm(maps, m.keyframes[1].feature, Eigen::VectorXd::Constant(1, 0.1), lim, 0.5, 0.0, rng);
+    const auto q = queryVtm(maps, m.keyframes[1].feature, Eigen::VectorXd::Constant(1, 0.1), lim,
+                            0.5, 0.0, rng);
     ASSERT_TRUE(q.has_value());
     EXPECT_EQ(q->matched, 1);
     EXPECT_TRUE(q->target == 0 || q->target == 2);
     EXPECT_TRUE(lim.contains(Eigen::VectorXd::Constant(1, 0.1) + q->motion));
   }
-  EXPECT_FALSE(queryVtm(maps, Eigen::Vector2f(100, 100), Eigen::VectorXd::Constant(1, 0.1), lim, 0.5, 0, rng));
+  EXPECT_FALSE(queryVtm(maps, Eigen::Vector2f(100, 100), Eigen::VectorXd::Constant(1, 0.1), lim,
+                        0.5, 0, rng));
   EXPECT_GT(vtmScore(0.0, 0.1, 1.0), vtmScore(0.0, 0.5, 1.0));
 }
 

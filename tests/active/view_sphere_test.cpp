@@ -1,9 +1,10 @@
+#include "mop/active/view_sphere.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "mop/active/exploration.hpp"
-#include "mop/active/view_sphere.hpp"
 #include "mop/active/viewpoint_joint_map.hpp"
 #include "mop/core/error.hpp"
 

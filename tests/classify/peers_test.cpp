@@ -1,8 +1,9 @@
+#include "mop/classify/peers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "mop/classify/peers.hpp"
 #include "mop/classify/protocol.hpp"
 #include "mop/core/error.hpp"
 #include "mop/learn/knn.hpp"
@@ -116,8 +117,9 @@ FeatureTable peerTableOf(const FeatureTable& t) {
     std::vector<float> esf(static_cast<std::size_t>(2 * dim));
     for (auto& x : esf) x = static_cast<float>(rng.normal());
     std::vector<float> vfh;
-    for (int k = 0; k < 4; ++k) vfh.insert(vfh.end(), v.global[static_cast<std::size_t>(k)].begin(),
-                                           v.global[static_cast<std::size_t>(k)].end());
+    for (int k = 0; k < 4; ++k)
+      vfh.insert(vfh.end(), v.global[static_cast<std::size_t>(k)].begin(),
+                 v.global[static_cast<std::size_t>(k)].end());
     // χ² needs non-negative histograms: shift.
     for (auto& x : vfh) x += 10.0f;
     pv.global = {esf, vfh};
@@ -171,14 +173,17 @@ TEST(Peers, RunOnTheProtocolsSplitsAndMatchWhatTheirDescriptorsSeparate) {
   // A peer table without one of the split's views: DataError naming the view.
   FeatureTable missing = peers;
   const auto& v0 = t.views[static_cast<std::size_t>(split.test_views[0])];
-  missing.views.erase(std::remove_if(missing.views.begin(), missing.views.end(), [&](const ViewFeatures& v) {
-                        return v.category == v0.category && v.instance == v0.instance && v.view == v0.view;
-                      }),
+  missing.views.erase(std::remove_if(missing.views.begin(), missing.views.end(),
+                                     [&](const ViewFeatures& v) {
+                                       return v.category == v0.category &&
+                                              v.instance == v0.instance && v.view == v0.view;
+                                     }),
                       missing.views.end());
   try {
     runPeerSplit(t, missing, split, quickPeerOptions(), 4);
     FAIL() << "expected DataError";
   } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find(v0.category + "/" + v0.instance), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(v0.category + "/" + v0.instance), std::string::npos)
+        << e.what();
   }
 }

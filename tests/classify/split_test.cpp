@@ -25,14 +25,17 @@ TEST(Split, NoObjectOnBothSidesAndViewsAlternate) {
     EXPECT_EQ(s.test_views.size(), 8u * 18u);
     std::set<int> train_v(s.train_views.begin(), s.train_views.end());
     for (int v : s.test_views) EXPECT_EQ(train_v.count(v), 0u);
-    for (int v : s.train_views) EXPECT_EQ(t.views[static_cast<std::size_t>(v)].view % 2, 0);  // 0°, 20°, ...
-    for (int v : s.test_views) EXPECT_EQ(t.views[static_cast<std::size_t>(v)].view % 2, 1);   // 10°, 30°, ...
+    for (int v : s.train_views)
+      EXPECT_EQ(t.views[static_cast<std::size_t>(v)].view % 2, 0);  // 0°, 20°, ...
+    for (int v : s.test_views)
+      EXPECT_EQ(t.views[static_cast<std::size_t>(v)].view % 2, 1);  // 10°, 30°, ...
     for (int v : s.train_views) {
       const auto& vf = t.views[static_cast<std::size_t>(v)];
       EXPECT_TRUE(s.train_objects.count(vf.category + "/" + vf.instance));
     }
   }
-  const Split a = makeSplit(t, {}, opt, 5), b = makeSplit(t, {}, opt, 5), c = makeSplit(t, {}, opt, 6);
+  const Split a = makeSplit(t, {}, opt, 5), b = makeSplit(t, {}, opt, 5),
+              c = makeSplit(t, {}, opt, 6);
   EXPECT_EQ(a.train_objects, b.train_objects);
   EXPECT_NE(a.train_objects, c.train_objects);
 }
@@ -74,7 +77,8 @@ FeatureTable tableWithout(int classes, int objects, Drop drop) {
 
 TEST(Split, ExclusionMergingAndFailedViewsAreReported) {
   // class3 has only one object left: it cannot keep a test object and train.
-  FeatureTable t = tableWithout(4, 3, [](const ViewFeatures& v) { return v.category == "class3" && v.instance != "obj0"; });
+  FeatureTable t = tableWithout(
+      4, 3, [](const ViewFeatures& v) { return v.category == "class3" && v.instance != "obj0"; });
   t.views[0].failed[1] = true;  // a view whose descriptor failed
   ClassMapping m;
   m.merge = {{"class1", "merged"}, {"class2", "merged"}};
@@ -107,8 +111,10 @@ TEST(Split, MinObjectsExcludesSmallClassesAndReportsThem) {
   const Split s = makeSplit(t, {}, opt, 1);
   EXPECT_EQ(s.class_names, (std::vector<std::string>{"class0", "class3"}));
   ASSERT_EQ(s.excluded_classes.size(), 2u);
-  EXPECT_NE(s.excluded_classes[0].find("class1: 5 objects"), std::string::npos) << s.excluded_classes[0];
-  EXPECT_NE(s.excluded_classes[1].find("class2: 2 objects"), std::string::npos) << s.excluded_classes[1];
+  EXPECT_NE(s.excluded_classes[0].find("class1: 5 objects"), std::string::npos)
+      << s.excluded_classes[0];
+  EXPECT_NE(s.excluded_classes[1].find("class2: 2 objects"), std::string::npos)
+      << s.excluded_classes[1];
   for (int v : s.train_views) EXPECT_NE(t.views[static_cast<std::size_t>(v)].category, "class1");
   for (int v : s.test_views) EXPECT_NE(t.views[static_cast<std::size_t>(v)].category, "class2");
   opt.min_objects = 7;  // nothing left
@@ -131,7 +137,8 @@ TEST(Vocabularies, ConcurrentBuildEqualsEachColumnBuiltAlone) {
     const cv::Mat& a = v.local[4];
     cv::Mat b(a.rows, 5, CV_32F), c(a.rows, 2, CV_32F);
     for (int r = 0; r < a.rows; ++r) {
-      for (int j = 0; j < 5; ++j) b.at<float>(r, j) = a.at<float>(r, j % 3) * static_cast<float>(j + 1);
+      for (int j = 0; j < 5; ++j)
+        b.at<float>(r, j) = a.at<float>(r, j % 3) * static_cast<float>(j + 1);
       c.at<float>(r, 0) = a.at<float>(r, 0) - a.at<float>(r, 1);
       c.at<float>(r, 1) = a.at<float>(r, 2);
     }

@@ -8,8 +8,8 @@
 #include <map>
 #include <set>
 
-#include "mop/core/files.hpp"
 #include "mop/classify/feature_table.hpp"
+#include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/io/pcd.hpp"
 #include "mop/sim/household.hpp"
@@ -34,7 +34,8 @@ class ClassifyCli : public ::testing::Test {
     mop::writeJsonFile(dir_->path() + "/set.json", set);
     dataset_ = dir_->path() + "/tt";
     features_ = dir_->path() + "/tt.mopfeat";
-    const auto s = mop::test::runMop("-q synth turntable --set " + dir_->path() + "/set.json --views 4 --scale 0.5 --out " + dataset_);
+    const auto s = mop::test::runMop("-q synth turntable --set " + dir_->path() +
+                                     "/set.json --views 4 --scale 0.5 --out " + dataset_);
     ASSERT_EQ(s.exit_code, 0) << s.err;
     const auto f = mop::test::runMop("-q features " + dataset_ + " --out " + features_);
     ASSERT_EQ(f.exit_code, 0) << f.err;
@@ -86,13 +87,14 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
   fs::create_directories(out);
   fs::copy_file(features_, out + "/features.mopfeat");  // reused: no second extraction
   const auto r = mop::test::runMop("-q experiment categorization --dataset " + dataset_ +
-                                   " --quick --words 8 --train-objects 2 --curve-objects 2 --out " + out +
-                                   " --json");
+                                   " --quick --words 8 --train-objects 2 --curve-objects 2 --out " +
+                                   out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = Json::parse(r.out);
   for (const char* m : {"2d", "3d", "2d+3d"}) {
     ASSERT_TRUE(s["modes"].contains(m)) << m;
-    for (const char* k : {"accuracy", "std", "eer"}) EXPECT_TRUE(s["modes"][m].contains(k)) << m << k;
+    for (const char* k : {"accuracy", "std", "eer"})
+      EXPECT_TRUE(s["modes"][m].contains(k)) << m << k;
     const double a = s["modes"][m]["accuracy"];
     EXPECT_GE(a, 0.0);
     EXPECT_LE(a, 1.0);
@@ -100,10 +102,10 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
   EXPECT_EQ(s["descriptors"].size(), 8u);
   for (const char* p : {"pcl_esf_svm", "pcl_vfh_knn"}) ASSERT_TRUE(s["peers"].contains(p)) << r.out;
   EXPECT_EQ(s["splits"], 2);
-  for (const char* f : {"summary.json", "categorization.json", "accuracy.csv", "confusion.json",
-                        "confusion_2d+3d.csv", "confusion_surf.csv", "confusion_pcl_vfh_knn.csv",
-                        "roc.json", "roc_3d.csv", "curve_train_objects.csv", "curve_train_views.json",
-                        "peers.mopfeat"})
+  for (const char* f :
+       {"summary.json", "categorization.json", "accuracy.csv", "confusion.json",
+        "confusion_2d+3d.csv", "confusion_surf.csv", "confusion_pcl_vfh_knn.csv", "roc.json",
+        "roc_3d.csv", "curve_train_objects.csv", "curve_train_views.json", "peers.mopfeat"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   const Json full = mop::readJsonFile(out + "/categorization.json");
   // --curve-objects 2: one point (the --quick default would be 1 and 2 objects)
@@ -114,7 +116,8 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
 
 TEST_F(ClassifyCli, BadInputExitsWithoutOutput) {
   const std::string out = dir_->path() + "/bad";
-  auto r = mop::test::runMop("experiment categorization --features " + dir_->path() + "/nope.mopfeat --out " + out);
+  auto r = mop::test::runMop("experiment categorization --features " + dir_->path() +
+                             "/nope.mopfeat --out " + out);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("nope.mopfeat"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out + "/summary.json"));
@@ -128,7 +131,8 @@ TEST_F(ClassifyCli, BadInputExitsWithoutOutput) {
                         " --real-mosd " + dir_->path() + " --real-classes boxes");
   EXPECT_EQ(r.exit_code, 2);
   for (const char* bad : {"--curve-objects 3,2", "--curve-views x", "--curve-objects 0"}) {
-    r = mop::test::runMop("experiment categorization --features " + features_ + " --out " + out + " " + bad);
+    r = mop::test::runMop("experiment categorization --features " + features_ + " --out " + out +
+                          " " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad;
     const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
     EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
@@ -140,13 +144,15 @@ TEST_F(ClassifyCli, DescriptorOptionsAreAppliedAndRecorded) {
   const std::string opts = dir_->path() + "/opts.json";
   const std::string out = dir_->path() + "/opts.mopfeat";
   mop::writeJsonFile(opts, Json{{"shape_index", {{"radius", 0.03}}}});
-  auto r = mop::test::runMop("-q features " + dataset_ + " --descriptors d2,shape_index --descriptor-options " +
-                             opts + " --out " + out);
+  auto r = mop::test::runMop("-q features " + dataset_ +
+                             " --descriptors d2,shape_index --descriptor-options " + opts +
+                             " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const mop::classify::FeatureTable t = mop::classify::loadFeatureTable(out);
   ASSERT_EQ(t.columns.size(), 2u);
   EXPECT_DOUBLE_EQ(t.columns[1].options.at("radius").get<double>(), 0.03);
-  EXPECT_EQ(t.columns[1].options.at("bins").get<int>(), 50);  // the other fields keep their defaults
+  EXPECT_EQ(t.columns[1].options.at("bins").get<int>(),
+            50);  // the other fields keep their defaults
   EXPECT_DOUBLE_EQ(t.columns[0].options.at("max_distance").get<double>(), 0.5);  // d2 untouched
   // The shape-index histograms differ from the defaults' (the option reached the descriptor).
   const mop::classify::FeatureTable base = mop::classify::loadFeatureTable(features_);
@@ -170,19 +176,22 @@ TEST_F(ClassifyCli, DescriptorOptionsAreAppliedAndRecorded) {
 
   // Bad option files: named in the error, exit 1, no feature file.
   const std::string bad_out = dir_->path() + "/bad_opts.mopfeat";
-  for (const Json& bad : {Json{{"shap_index", {{"radius", 0.03}}}}, Json{{"shape_index", {{"radius", -1}}}},
-                          Json{{"shape_index", {{"radios", 0.03}}}}, Json{{"sc3d", {{"radius", 0.08}}}},
-                          Json::array()}) {
+  for (const Json& bad :
+       {Json{{"shap_index", {{"radius", 0.03}}}}, Json{{"shape_index", {{"radius", -1}}}},
+        Json{{"shape_index", {{"radios", 0.03}}}}, Json{{"sc3d", {{"radius", 0.08}}}},
+        Json::array()}) {
     mop::writeJsonFile(opts, bad);
-    r = mop::test::runMop("-q features " + dataset_ + " --descriptors d2,shape_index --descriptor-options " +
-                          opts + " --out " + bad_out);
+    r = mop::test::runMop("-q features " + dataset_ +
+                          " --descriptors d2,shape_index --descriptor-options " + opts + " --out " +
+                          bad_out);
     EXPECT_EQ(r.exit_code, 1) << bad.dump();
     EXPECT_NE(r.err.find("opts.json"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(bad_out)) << bad.dump();
   }
   // With --features the options are already in the file.
-  r = mop::test::runMop("experiment categorization --features " + features_ + " --descriptor-options " + opts +
-                        " --out " + dir_->path() + "/bad_opts_exp");
+  r = mop::test::runMop("experiment categorization --features " + features_ +
+                        " --descriptor-options " + opts + " --out " + dir_->path() +
+                        "/bad_opts_exp");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--descriptor-options"), std::string::npos) << r.err;
 }
@@ -194,8 +203,9 @@ TEST_F(ClassifyCli, KeptFeatureFilesAreReusedOnlyForTheirDatasetAndOptions) {
   const std::string out = dir_->path() + "/reuse";
   fs::create_directories(out);
   fs::copy_file(features_, out + "/features.mopfeat");
-  auto r = mop::test::runMop("-q experiment categorization --dataset " + other +
-                             " --quick --words 8 --train-objects 2 --no-curves --no-peers --out " + out);
+  auto r =
+      mop::test::runMop("-q experiment categorization --dataset " + other +
+                        " --quick --words 8 --train-objects 2 --no-curves --no-peers --out " + out);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find(out + "/features.mopfeat"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("not from '" + other), std::string::npos) << r.err;
@@ -203,7 +213,8 @@ TEST_F(ClassifyCli, KeptFeatureFilesAreReusedOnlyForTheirDatasetAndOptions) {
   // Options the kept file was not computed with.
   const std::string opts = dir_->path() + "/reuse_opts.json";
   mop::writeJsonFile(opts, Json{{"shape_index", {{"radius", 0.031}}}});
-  r = mop::test::runMop("-q experiment categorization --dataset " + dataset_ + " --descriptor-options " + opts +
+  r = mop::test::runMop("-q experiment categorization --dataset " + dataset_ +
+                        " --descriptor-options " + opts +
                         " --quick --words 8 --train-objects 2 --no-curves --no-peers --out " + out);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("shape_index' has radius"), std::string::npos) << r.err;
@@ -225,10 +236,12 @@ TEST_F(ClassifyCli, RealMosdSegmentsAreClassified) {
   // DIR/<class>/*.pcd from the mOSD learn half: 0-16 boxes, 33-44 cylinders (two of each).
   const std::string real = dir_->path() + "/real";
   std::size_t objects = 0;
-  for (const auto& [cls, ids] : std::map<std::string, std::vector<int>>{{"boxes", {0, 1}}, {"cylinders", {33, 34}}}) {
+  for (const auto& [cls, ids] :
+       std::map<std::string, std::vector<int>>{{"boxes", {0, 1}}, {"cylinders", {33, 34}}}) {
     fs::create_directories(real + "/" + cls);
     for (int id : ids) {
-      const std::string src = mop::test::sharedData("mosd/learn/learn" + std::to_string(id) + ".pcd");
+      const std::string src =
+          mop::test::sharedData("mosd/learn/learn" + std::to_string(id) + ".pcd");
       fs::create_symlink(src, real + "/" + cls + "/learn" + std::to_string(id) + ".pcd");
       std::set<std::uint32_t> obj;  // objects = labels ≥ 20 merged by label / 10 (mOSD README)
       for (const auto& [l, n] : mop::io::summarizePcd(src).labels)
@@ -237,9 +250,10 @@ TEST_F(ClassifyCli, RealMosdSegmentsAreClassified) {
     }
   }
   const std::string out = dir_->path() + "/real-out";
-  const auto r = mop::test::runMop("-q experiment categorization --features " + features_ +
-                                   " --quick --words 8 --splits 1 --train-objects 2 --no-curves --no-peers --real-mosd " +
-                                   real + " --real-classes 'boxes=books;cylinders=cans,cups' --out " + out + " --json");
+  const auto r = mop::test::runMop(
+      "-q experiment categorization --features " + features_ +
+      " --quick --words 8 --splits 1 --train-objects 2 --no-curves --no-peers --real-mosd " + real +
+      " --real-classes 'boxes=books;cylinders=cans,cups' --out " + out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = Json::parse(r.out);
   ASSERT_TRUE(s.contains("real")) << r.out;

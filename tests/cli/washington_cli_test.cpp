@@ -24,7 +24,7 @@ using mop::Json;
 
 namespace {
 
-constexpr int kCrop = 64;        // crop size [px]
+constexpr int kCrop = 64;         // crop size [px]
 constexpr double kFocal = 570.3;  // the dataset's focal length [px]
 constexpr double kZ0 = 0.8;       // distance of the object's front [m]
 
@@ -36,17 +36,20 @@ void writeFrame(const std::string& root, const std::string& cat, int inst, int f
   const std::string stem = (dir / (instance + "_1_" + std::to_string(frame))).string();
   const double r = (0.03 + 0.002 * inst);  // object half-size [m]
   const double angle = 2 * M_PI * frame / frames;
-  cv::Mat depth(kCrop, kCrop, CV_16UC1, cv::Scalar(static_cast<int>(std::lround((kZ0 + 0.3) * 1000))));
+  cv::Mat depth(kCrop, kCrop, CV_16UC1,
+                cv::Scalar(static_cast<int>(std::lround((kZ0 + 0.3) * 1000))));
   cv::Mat mask = cv::Mat::zeros(kCrop, kCrop, CV_8UC1);
   for (int v = 0; v < kCrop; ++v)
     for (int u = 0; u < kCrop; ++u) {
-      const double x = (u - kCrop / 2 + 0.5) * kZ0 / kFocal, y = (v - kCrop / 2 + 0.5) * kZ0 / kFocal;
+      const double x = (u - kCrop / 2 + 0.5) * kZ0 / kFocal,
+                   y = (v - kCrop / 2 + 0.5) * kZ0 / kFocal;
       double z = 0;
       if (cat == "ball" && x * x + y * y < r * r) {
         z = kZ0 + r - std::sqrt(r * r - x * x - y * y);
       } else if (cat == "box") {
         // A square face turned about the view axis, tilted 30° about its own x axis.
-        const double xr = std::cos(angle) * x + std::sin(angle) * y, yr = -std::sin(angle) * x + std::cos(angle) * y;
+        const double xr = std::cos(angle) * x + std::sin(angle) * y,
+                     yr = -std::sin(angle) * x + std::cos(angle) * y;
         if (std::abs(xr) < r && std::abs(yr) < r) z = kZ0 + 0.577 * yr + 0.03;
       } else if (cat == "can" && std::abs(x) < 0.7 * r && std::abs(y) < 1.3 * r) {
         const double rc = 0.7 * r;
@@ -99,7 +102,8 @@ std::string WashingtonCli::root_;
 
 TEST_F(WashingtonCli, FeaturesOfTheTurntableViews) {
   const std::string out = dir_->path() + "/w.mopfeat";
-  const auto r = mop::test::runMop("-q features " + dir_->path() + " --washington-views 6 --out " + out + " --json");
+  const auto r = mop::test::runMop("-q features " + dir_->path() + " --washington-views 6 --out " +
+                                   out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Json::parse(r.out)["views"], 21 * 6);
   const mop::classify::FeatureTable t = mop::classify::loadFeatureTable(out);
@@ -109,7 +113,8 @@ TEST_F(WashingtonCli, FeaturesOfTheTurntableViews) {
   std::map<std::string, std::set<int>> index;
   for (const auto& v : t.views) {
     index[v.category + "/" + v.instance].insert(v.view);
-    for (bool failed : v.failed) EXPECT_FALSE(failed) << v.category << "/" << v.instance << " " << v.view;
+    for (bool failed : v.failed)
+      EXPECT_FALSE(failed) << v.category << "/" << v.instance << " " << v.view;
   }
   EXPECT_EQ(index.size(), 21u);
   for (const auto& [o, idx] : index) EXPECT_EQ(idx, (std::set<int>{0, 1, 2, 3, 4, 5})) << o;
@@ -118,21 +123,24 @@ TEST_F(WashingtonCli, FeaturesOfTheTurntableViews) {
 
 TEST_F(WashingtonCli, ExperimentKeepsClassesWithSixObjects) {
   const std::string out = dir_->path() + "/exp";
-  const auto r = mop::test::runMop("-q experiment categorization --dataset " + root_ +
-                                   " --washington-views 6 --quick --splits 2 --words 8 --no-curves --out " +
-                                   out + " --json");
+  const auto r = mop::test::runMop(
+      "-q experiment categorization --dataset " + root_ +
+      " --washington-views 6 --quick --splits 2 --words 8 --no-curves --out " + out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json s = Json::parse(r.out);
   EXPECT_EQ(s["classes"], (Json{"ball", "box", "can"}));
   ASSERT_EQ(s["excluded_classes"].size(), 1u);
-  EXPECT_NE(s["excluded_classes"][0].get<std::string>().find("plate: 3 objects"), std::string::npos) << s;
+  EXPECT_NE(s["excluded_classes"][0].get<std::string>().find("plate: 3 objects"), std::string::npos)
+      << s;
   for (const char* p : {"pcl_esf_svm", "pcl_vfh_knn"}) EXPECT_TRUE(s["peers"].contains(p)) << p;
   // The three shapes differ in 3D: well above chance (1/3) on 5 + 1 objects.
   EXPECT_GT(s["modes"]["3d"]["accuracy"].get<double>(), 0.6) << s["modes"];
   // --min-objects 0 keeps the plates (2 training objects, 1 test object).
-  const auto all = mop::test::runMop("-q experiment categorization --features " + out +
-                                     "/features.mopfeat --min-objects 0 --quick --splits 1 --words 8 "
-                                     "--no-curves --no-peers --out " + dir_->path() + "/exp_all --json");
+  const auto all =
+      mop::test::runMop("-q experiment categorization --features " + out +
+                        "/features.mopfeat --min-objects 0 --quick --splits 1 --words 8 "
+                        "--no-curves --no-peers --out " +
+                        dir_->path() + "/exp_all --json");
   ASSERT_EQ(all.exit_code, 0) << all.err;
   EXPECT_EQ(Json::parse(all.out)["classes"].size(), 4u);
 }

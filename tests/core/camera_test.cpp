@@ -1,8 +1,9 @@
+#include "mop/core/camera.hpp"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/calib3d.hpp>
 
-#include "mop/core/camera.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
 

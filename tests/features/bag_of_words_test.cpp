@@ -1,3 +1,5 @@
+#include "mop/features/bag_of_words.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -6,7 +8,6 @@
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/features/bag_of_words.hpp"
 
 using namespace mop;
 using namespace mop::features;
@@ -14,8 +15,8 @@ using namespace mop::features;
 namespace {
 
 // Views whose local descriptors come from `clusters` well separated Gaussian blobs in R^d.
-std::vector<cv::Mat> clusteredViews(int views, int per_view, int clusters, int d, std::uint64_t seed,
-                                    cv::Mat* centres_out = nullptr) {
+std::vector<cv::Mat> clusteredViews(int views, int per_view, int clusters, int d,
+                                    std::uint64_t seed, cv::Mat* centres_out = nullptr) {
   Rng rng(seed);
   cv::Mat centres(clusters, d, CV_32F);
   for (int c = 0; c < clusters; ++c)
@@ -111,7 +112,8 @@ TEST(Vocabulary, BadTrainingDataIsRejected) {
   VocabularyOptions o;
   o.words = 50;
   EXPECT_THROW(Vocabulary::build(clusteredViews(1, 10, 2, 4, 1), o, "test"), DataError);
-  std::vector<cv::Mat> mixed = {cv::Mat(60, 4, CV_32F, cv::Scalar(1)), cv::Mat(60, 5, CV_32F, cv::Scalar(1))};
+  std::vector<cv::Mat> mixed = {cv::Mat(60, 4, CV_32F, cv::Scalar(1)),
+                                cv::Mat(60, 5, CV_32F, cv::Scalar(1))};
   EXPECT_THROW(Vocabulary::build(mixed, o, "test"), DataError);
   o.words = 0;
   EXPECT_THROW(o.validate(), InvalidArgument);
@@ -180,7 +182,8 @@ TEST(BowDescriptor, AdaptsLocalDescriptorAndChecksDims) {
   const auto h = bow.compute(ObjectView{});
   EXPECT_NEAR(h[0], 2.f / 3.f, 1e-6);
   EXPECT_NEAR(h[1], 1.f / 3.f, 1e-6);
-  EXPECT_THROW(BowDescriptor(std::make_shared<ConstantLocal>(), Vocabulary(cv::Mat(2, 3, CV_32F, cv::Scalar(0)), "const")),
+  EXPECT_THROW(BowDescriptor(std::make_shared<ConstantLocal>(),
+                             Vocabulary(cv::Mat(2, 3, CV_32F, cv::Scalar(0)), "const")),
                InvalidArgument);
   EXPECT_THROW(BowDescriptor(std::make_shared<ConstantLocal>(), Vocabulary(words, "other")),
                InvalidArgument);

@@ -43,7 +43,8 @@ TEST(BenchFeaturesCli, JsonLayout) {
 }
 
 TEST(BenchFeaturesCli, UnknownCategoryIsBadUsage) {
-  const auto r = mop::test::runMop("--quiet bench features --json --repetitions 1 --category nosuchclass");
+  const auto r =
+      mop::test::runMop("--quiet bench features --json --repetitions 1 --category nosuchclass");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty());
   EXPECT_NE(r.err.find("nosuchclass"), std::string::npos) << r.err;

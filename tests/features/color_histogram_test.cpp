@@ -1,9 +1,10 @@
+#include "mop/features/color_histogram.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "mop/core/error.hpp"
-#include "mop/features/color_histogram.hpp"
 
 using namespace mop;
 using namespace mop::features;
@@ -19,7 +20,9 @@ void analyticLab(double r8, double g8, double b8, double& L, double& a, double& 
   const double X = 0.4124564 * R + 0.3575761 * G + 0.1804375 * B;
   const double Y = 0.2126729 * R + 0.7151522 * G + 0.0721750 * B;
   const double Z = 0.0193339 * R + 0.1191920 * G + 0.9503041 * B;
-  auto f = [](double t) { return t > 216.0 / 24389.0 ? std::cbrt(t) : (24389.0 / 27.0 * t + 16) / 116; };
+  auto f = [](double t) {
+    return t > 216.0 / 24389.0 ? std::cbrt(t) : (24389.0 / 27.0 * t + 16) / 116;
+  };
   const double fx = f(X / 0.950456), fy = f(Y), fz = f(Z / 1.088754);
   L = 116 * fy - 16;
   a = 500 * (fx - fy);
@@ -30,7 +33,7 @@ void analyticLab(double r8, double g8, double b8, double& L, double& a, double& 
 TEST(ColorHistogram, FlatColourPeaksInItsAnalyticBin) {
   ColorHistogram h;
   ASSERT_EQ(h.dim(), 225);
-  const std::vector<cv::Vec3b> colours = {{30, 40, 200}, {200, 60, 20}, {40, 180, 60},
+  const std::vector<cv::Vec3b> colours = {{30, 40, 200},   {200, 60, 20},  {40, 180, 60},
                                           {128, 128, 128}, {20, 220, 240}, {180, 40, 160}};
   for (const auto& bgr : colours) {
     ObjectView v;

@@ -1,9 +1,10 @@
+#include "mop/features/phog.hpp"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/error.hpp"
-#include "mop/features/phog.hpp"
 #include "texture_support.hpp"
 
 using namespace mop;

@@ -12,8 +12,10 @@ using namespace mop::features;
 
 TEST(Registry3d, Knows3dDescriptorsWithTable2Dims) {
   const auto r = builtinRegistry();
-  const std::vector<std::tuple<std::string, int, bool>> expected = {
-      {"d2", 64, false}, {"shape_index", 50, false}, {"sc3d", 165, true}, {"depth_buffer", 256, false}};
+  const std::vector<std::tuple<std::string, int, bool>> expected = {{"d2", 64, false},
+                                                                    {"shape_index", 50, false},
+                                                                    {"sc3d", 165, true},
+                                                                    {"depth_buffer", 256, false}};
   for (const auto& [name, dim, bow] : expected) {
     ASSERT_TRUE(r.contains(name)) << name;
     const auto d = r.create(name);

@@ -1,9 +1,10 @@
+#include "mop/features/self_similarity.hpp"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "mop/core/error.hpp"
-#include "mop/features/self_similarity.hpp"
 #include "mop/core/rng.hpp"
 #include "texture_support.hpp"
 
@@ -11,7 +12,8 @@ using namespace mop;
 using namespace mop::features;
 
 namespace {
-std::vector<float> at(const SelfSimilarity& s, const cv::Mat& g, cv::Point p, bool* informative = nullptr) {
+std::vector<float> at(const SelfSimilarity& s, const cv::Mat& g, cv::Point p,
+                      bool* informative = nullptr) {
   std::vector<float> d(s.localDim());
   const bool inf = s.describeAt(g, p, d.data());
   if (informative) *informative = inf;

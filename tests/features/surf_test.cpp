@@ -1,3 +1,5 @@
+#include "mop/features/surf.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/features/registry.hpp"
-#include "mop/features/surf.hpp"
 #include "texture_support.hpp"
 
 using namespace mop;
@@ -90,12 +91,14 @@ TEST(Surf, GaussianBlobIsDetectedAtItsCentreAndScale) {
     for (int y = 0; y < 200; ++y)
       for (int x = 0; x < 200; ++x)
         img.at<float>(y, x) = static_cast<float>(
-            40 + 180 * std::exp(-((x - 100.3) * (x - 100.3) + (y - 99.6) * (y - 99.6)) / (2 * sigma * sigma)));
+            40 + 180 * std::exp(-((x - 100.3) * (x - 100.3) + (y - 99.6) * (y - 99.6)) /
+                                (2 * sigma * sigma)));
     cv::Mat g;
     img.convertTo(g, CV_8U);
     const auto kps = Surf().detect(g);
     ASSERT_FALSE(kps.empty()) << sigma;
-    const auto best = *std::max_element(kps.begin(), kps.end(), [](auto& a, auto& b) { return a.response < b.response; });
+    const auto best = *std::max_element(kps.begin(), kps.end(),
+                                        [](auto& a, auto& b) { return a.response < b.response; });
     EXPECT_NEAR(best.x, 100.3, 0.5) << sigma;
     EXPECT_NEAR(best.y, 99.6, 0.5) << sigma;
     ratios.push_back(best.scale / sigma);
@@ -143,7 +146,9 @@ TEST(Surf, KeypointsRepeatableUnder2xScaling) {
   std::vector<SurfKeypoint> ka, kb;
   const cv::Mat da = surf.detectAndDescribe(a, &ka), db = surf.detectAndDescribe(b, &kb);
   // Pixel centres: x_b = (x_a + 0.5) / 2 - 0.5.
-  const MapFn map = [](cv::Point2f p) { return cv::Point2f((p.x + 0.5f) / 2 - 0.5f, (p.y + 0.5f) / 2 - 0.5f); };
+  const MapFn map = [](cv::Point2f p) {
+    return cv::Point2f((p.x + 0.5f) / 2 - 0.5f, (p.y + 0.5f) / 2 - 0.5f);
+  };
   // Only keypoints whose halved scale the detector can find in b (smallest s = 2.0 px).
   const Repeat rep = repeatability(ka, kb, map, 0.5f, b.size(), 2.2f);
   ASSERT_GT(rep.considered, 30);

@@ -1,6 +1,8 @@
 // ToF → colour registration (sec. 2.3.1, Eq. 1-2): synthetic scenes with known geometry, a
 // cross-check against OpenCV's cv::rgbd::registerDepth and cv::projectPoints, bad input.
 
+#include "mop/fusion/tof_to_color.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/fusion/tof_to_color.hpp"
 
 using namespace mop;
 using namespace mop::fusion;
@@ -134,15 +135,15 @@ TEST(TofToColor, SyntheticPlaneLandsOnTheRightColourPixel) {
         worst_plane = std::max(worst_plane, std::abs(plane.n.dot(X) - plane.d));
         const cv::Mat o = projectWithOpenCv(cal, X);
         const cv::Vec2f cc = f.color_coords.at<cv::Vec2f>(q);
-        worst_px = std::max({worst_px, std::abs(cc[0] - o.at<double>(0)),
-                             std::abs(cc[1] - o.at<double>(1))});
+        worst_px = std::max(
+            {worst_px, std::abs(cc[0] - o.at<double>(0)), std::abs(cc[1] - o.at<double>(1))});
       }
     EXPECT_LT(worst_plane, 1e-5);
     EXPECT_LT(worst_px, 1e-3);
     EXPECT_GT(f.validCount(), 204u * 204u * 9 / 10);
     // The fused camera describes the grid: its rays through the pixels hit the fused points.
-    const Eigen::Vector3d p_tof = f.camera.T_camera_in_world().inverse() *
-                                  Eigen::Vector3d(P[0], P[1], P[2]);
+    const Eigen::Vector3d p_tof =
+        f.camera.T_camera_in_world().inverse() * Eigen::Vector3d(P[0], P[1], P[2]);
     const auto px = f.camera.project(p_tof);
     ASSERT_TRUE(px.has_value());
     EXPECT_NEAR(px->x(), at.x, 1e-3);
@@ -157,7 +158,8 @@ TEST(TofToColor, RadialDepthIsConvertedAlongTheRay) {
   cv::Mat r = z.clone();
   for (int v = 0; v < r.rows; ++v)
     for (int u = 0; u < r.cols; ++u)
-      r.at<float>(v, u) = static_cast<float>(z.at<float>(v, u) * cal.tof.backProject({u, v}, 1.0).norm());
+      r.at<float>(v, u) =
+          static_cast<float>(z.at<float>(v, u) * cal.tof.backProject({u, v}, 1.0).norm());
   TofToColorOptions o;
   o.radial_depth = true;
   o.upsample_factor = 1;
@@ -228,13 +230,13 @@ TEST(TofToColor, AgreesWithOpenCvRegisterDepth) {
           ++occluded;
       }
     EXPECT_GT(checked, f.validCount() * 99 / 100);
-    EXPECT_GT(agree, checked * 97 / 100) << "agree " << agree << " occluded " << occluded
-                                          << " of " << checked;
+    EXPECT_GT(agree, checked * 97 / 100)
+        << "agree " << agree << " occluded " << occluded << " of " << checked;
     // Pixels where OpenCV holds a farther surface: only where float rounding of a projection at
     // a half-pixel boundary sends the two implementations to neighbouring colour pixels on the
     // sphere's silhouette.
-    EXPECT_LE(checked - agree - occluded, checked / 5000) << "agree " << agree << " occluded "
-                                                           << occluded << " of " << checked;
+    EXPECT_LE(checked - agree - occluded, checked / 5000)
+        << "agree " << agree << " occluded " << occluded << " of " << checked;
   }
 }
 

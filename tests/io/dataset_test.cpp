@@ -1,5 +1,7 @@
 // mop dataset layout: round trips for both rigs, atomic/resumable writing, validation on load.
 
+#include "mop/io/dataset.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,7 +11,6 @@
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/io/dataset.hpp"
 #include "mop/io/image.hpp"
 
 using namespace mop;
@@ -33,12 +34,12 @@ DatasetInfo turntableInfo() {
   SensorSpec left, right, tof;
   left.camera = PinholeCamera({120, 121, 39.5, 29.5, 80, 60}, {0.05, -0.01, 0.001, 0.0, 0.0},
                               pose(0.1, {1, 0, 0}, {0.0, -0.3, -0.8}));
-  right.camera = PinholeCamera({120, 121, 39.5, 29.5, 80, 60}, {},
-                               pose(0.1, {1, 0, 0}, {0.1, -0.3, -0.8}));
+  right.camera =
+      PinholeCamera({120, 121, 39.5, 29.5, 80, 60}, {}, pose(0.1, {1, 0, 0}, {0.1, -0.3, -0.8}));
   tof.kind = SensorKind::kDepth;
   tof.depth_scale = 1e-4;
-  tof.camera = PinholeCamera({40, 40, 16.5, 16.5, 34, 34}, {},
-                             pose(0.1, {1, 0, 0}, {0.05, -0.32, -0.8}));
+  tof.camera =
+      PinholeCamera({40, 40, 16.5, 16.5, 34, 34}, {}, pose(0.1, {1, 0, 0}, {0.05, -0.32, -0.8}));
   info.sensors = {{"left", left}, {"right", right}, {"tof", tof}};
   info.fusion_color = "left";
   info.fusion_depth = "tof";
@@ -127,7 +128,8 @@ TEST(Dataset, TurntableRoundTrip) {
   const TofColorCalibration cal = r.info().fusionCalibration();
   const Eigen::Vector3d p_tof(0.02, -0.01, 0.9);
   const Eigen::Vector3d p_world = info.sensors.at("tof").camera.T_camera_in_world() * p_tof;
-  const Eigen::Vector3d p_col = info.sensors.at("left").camera.T_camera_in_world().inverse() * p_world;
+  const Eigen::Vector3d p_col =
+      info.sensors.at("left").camera.T_camera_in_world().inverse() * p_world;
   EXPECT_LT((cal.T_tof_in_color * p_tof - p_col).norm(), 1e-12);
   EXPECT_DOUBLE_EQ(cal.color.distortion().k1, 0.05);
 }
@@ -154,8 +156,8 @@ TEST(Dataset, InHandViewsWithJointStateAndCameraPose) {
   const ViewRecord b = r.readView(r.views().at(0));
   EXPECT_EQ(b.key.index, 12);
   EXPECT_EQ(b.joint_positions, v.joint_positions);
-  EXPECT_TRUE(b.camera(r.info(), "eye").T_camera_in_world().isApprox(v.T_camera_in_world["eye"],
-                                                                     1e-12));
+  EXPECT_TRUE(
+      b.camera(r.info(), "eye").T_camera_in_world().isApprox(v.T_camera_in_world["eye"], 1e-12));
   EXPECT_EQ(b.extra, v.extra);
   EXPECT_TRUE(b.depth.empty());
 }

@@ -1,10 +1,11 @@
+#include "mop/learn/cross_validation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <map>
 #include <set>
 
 #include "mop/core/error.hpp"
-#include "mop/learn/cross_validation.hpp"
 
 using namespace mop;
 using namespace mop::learn;

@@ -1,7 +1,8 @@
+#include "mop/learn/knn.hpp"
+
 #include <gtest/gtest.h>
 
 #include "mop/core/error.hpp"
-#include "mop/learn/knn.hpp"
 
 using namespace mop;
 using namespace mop::learn;

@@ -1,8 +1,9 @@
+#include "mop/learn/mlp.hpp"
+
 #include <gtest/gtest.h>
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/learn/mlp.hpp"
 
 using namespace mop;
 using namespace mop::learn;
@@ -84,7 +85,8 @@ TEST(Mlp, OneRowPredictionMatchesOpenCvsForwardPass) {
   FeatureMatrix probe(50, 2);
   for (Eigen::Index i = 0; i < probe.rows(); ++i)
     for (int j = 0; j < 2; ++j) probe(i, j) = static_cast<float>(rng.normal(0, 2));
-  for (const std::vector<int>& hidden : {std::vector<int>{}, std::vector<int>{4}, std::vector<int>{8, 4}}) {
+  for (const std::vector<int>& hidden :
+       {std::vector<int>{}, std::vector<int>{4}, std::vector<int>{8, 4}}) {
     MlpOptions o;
     o.hidden = hidden;
     o.max_iterations = 60;

@@ -1,3 +1,5 @@
+#include "mop/learn/svm.hpp"
+
 #include <gtest/gtest.h>
 #include <libsvm/svm.h>
 
@@ -7,7 +9,6 @@
 #include "mop/core/files.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/learn/scaling.hpp"
-#include "mop/learn/svm.hpp"
 
 using namespace mop;
 using namespace mop::learn;
@@ -158,7 +159,8 @@ TEST(Svm, SaveLoadRoundTripAndProbability) {
   std::vector<bool> y;
   blobs(90, 4, 9, x, y);
   // overlap the classes a little so Platt scaling has something to fit
-  for (int i = 0; i < 10; ++i) y[static_cast<std::size_t>(i * 7)] = !y[static_cast<std::size_t>(i * 7)];
+  for (int i = 0; i < 10; ++i)
+    y[static_cast<std::size_t>(i * 7)] = !y[static_cast<std::size_t>(i * 7)];
   RbfSvmOptions o;
   o.probability = true;
   const FeatureMatrix xs = FeatureScaler::fit(x).transform(x);
@@ -264,15 +266,16 @@ TEST(RbfKernelCache, SvmOnTheCachedKernelIsTheRbfSvm) {
   EXPECT_EQ(pre.C(), 8);
   EXPECT_EQ(pre.gamma(), 0.7);
   EXPECT_NEAR(pre.rho(), rbf.rho(), 1e-9);
-  for (int i = 0; i < 150; ++i) EXPECT_NEAR(pre.decision(xs.row(i).data()), rbf.decision(xs.row(i).data()), 1e-9);
+  for (int i = 0; i < 150; ++i)
+    EXPECT_NEAR(pre.decision(xs.row(i).data()), rbf.decision(xs.row(i).data()), 1e-9);
   // A subset: support indices refer to positions in `rows`, support vectors are those rows.
   const std::vector<bool> yo = selectElements(y, odd);
   const BinarySvm rbf_odd = BinarySvm::train(selectRows(xs, odd), yo, o);
   const BinarySvm pre_odd = BinarySvm::train(k, odd, yo, o);
   EXPECT_EQ(pre_odd.supportIndices(), rbf_odd.supportIndices());
   for (int s = 0; s < pre_odd.supportVectorCount(); ++s)
-    EXPECT_TRUE(pre_odd.supportVectors().row(s).isApprox(
-        xs.row(odd[static_cast<std::size_t>(pre_odd.supportIndices()[static_cast<std::size_t>(s)])])));
+    EXPECT_TRUE(pre_odd.supportVectors().row(s).isApprox(xs.row(
+        odd[static_cast<std::size_t>(pre_odd.supportIndices()[static_cast<std::size_t>(s)])])));
   for (int i = 0; i < 150; i += 3)
     EXPECT_NEAR(pre_odd.decision(xs.row(i).data()), rbf_odd.decision(xs.row(i).data()), 1e-9);
   EXPECT_THROW(BinarySvm::train(k, {0, 150}, {true, false}, o), DataError);
@@ -306,7 +309,8 @@ TEST(RbfKernelCache, GridSearchEqualsCrossValidationWithLibsvmsOwnKernel) {
     RbfSvmOptions q;
     q.C = std::exp2(p.log2c);
     q.gamma = std::exp2(p.log2g);
-    EXPECT_NEAR(balancedAccuracy(crossValidatedDecision(xs, y, groups, q, 3, 5), y), p.balanced_accuracy, 1e-12)
+    EXPECT_NEAR(balancedAccuracy(crossValidatedDecision(xs, y, groups, q, 3, 5), y),
+                p.balanced_accuracy, 1e-12)
         << "log2 C " << p.log2c << ", log2 gamma " << p.log2g;
   }
   // The matrix overload builds its own cache and finds the same point.

@@ -1,7 +1,8 @@
+#include "mop/scene/segmentation_eval.hpp"
+
 #include <gtest/gtest.h>
 
 #include "mop/core/error.hpp"
-#include "mop/scene/segmentation_eval.hpp"
 
 using namespace mop;
 using namespace mop::scene;
@@ -105,10 +106,10 @@ TEST(SegmentationEval, ObjectVerdicts) {
   EXPECT_DOUBLE_EQ(m[1].covered, 0.0);
   // Objects 2 and 3 plus 20 table points in one candidate: IoU 20/50 and 10/50, under.
   m = matchObjects(ids(), {[] {
-                      auto r = range(0, 40);
-                      r.push_back(41);
-                      return r;
-                    }()});
+                     auto r = range(0, 40);
+                     r.push_back(41);
+                     return r;
+                   }()});
   EXPECT_EQ(m[0].verdict, "under");
   EXPECT_EQ(m[0].merged_with, std::vector<int>{3});
   EXPECT_EQ(m[1].merged_with, std::vector<int>{2});

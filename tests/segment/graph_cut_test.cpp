@@ -1,3 +1,5 @@
+#include "mop/segment/graph_cut.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
-#include "mop/segment/graph_cut.hpp"
 
 using namespace mop;
 using namespace mop::segment;
@@ -96,8 +97,10 @@ TEST(GraphCut, FixedPixelsMatchBruteForce) {
       const bool lab = rng.bernoulli(0.5);
       free.at<uchar>(i / W, i % W) = is_free;
       fixed.at<uchar>(i / W, i % W) = lab;
-      if (is_free) free_bits |= 1u << i;
-      else if (lab) fixed_bits |= 1u << i;
+      if (is_free)
+        free_bits |= 1u << i;
+      else if (lab)
+        fixed_bits |= 1u << i;
     }
     double best = std::numeric_limits<double>::infinity();
     for (unsigned b = 0; b < (1u << (H * W)); ++b) {
@@ -151,8 +154,8 @@ TEST(GraphCut, SmoothingRemovesIsolatedNoise) {
     for (int x = 0; x < W; ++x) {
       const bool obj = x >= 10;
       truth.at<uchar>(y, x) = obj;
-      double d = obj ? -1.0 : 1.0;          // log-ratio cost of "object"
-      if (rng.bernoulli(0.1)) d = -d;        // 10% flipped pixels
+      double d = obj ? -1.0 : 1.0;     // log-ratio cost of "object"
+      if (rng.bernoulli(0.1)) d = -d;  // 10% flipped pixels
       co.at<float>(y, x) = static_cast<float>(d > 0 ? d : 0);
       cb.at<float>(y, x) = static_cast<float>(d < 0 ? -d : 0);
     }

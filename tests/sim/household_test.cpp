@@ -1,10 +1,11 @@
+#include "mop/sim/household.hpp"
+
 #include <gtest/gtest.h>
 
 #include <map>
 #include <set>
 
 #include "mop/core/error.hpp"
-#include "mop/sim/household.hpp"
 #include "mop/sim/object_set.hpp"
 
 using namespace mop;
@@ -14,15 +15,18 @@ TEST(Household, Table1InstanceCounts) {
   const auto cats = mpiIpaCategories();
   ASSERT_EQ(cats.size(), 18u);
   const std::map<std::string, int> table1 = {
-      {"Books", 11}, {"Bottles", 10}, {"Binders", 10}, {"Cans", 10},       {"Coffee pots", 10}, {"Cups", 14},
-      {"Plates", 10}, {"Dish liquids", 9}, {"Drink cartons", 9}, {"Forks", 9}, {"Knives", 10},     {"Pens", 11},
-      {"Perforators", 4}, {"Phones", 3}, {"Scissors", 5},  {"Screens", 10}, {"Spoons", 10},     {"Mice", 8}};
+      {"Books", 11},        {"Bottles", 10}, {"Binders", 10}, {"Cans", 10},
+      {"Coffee pots", 10},  {"Cups", 14},    {"Plates", 10},  {"Dish liquids", 9},
+      {"Drink cartons", 9}, {"Forks", 9},    {"Knives", 10},  {"Pens", 11},
+      {"Perforators", 4},   {"Phones", 3},   {"Scissors", 5}, {"Screens", 10},
+      {"Spoons", 10},       {"Mice", 8}};
   int total = 0;
   for (const auto& c : cats) {
     ASSERT_TRUE(table1.count(c.label)) << c.label;
     EXPECT_EQ(c.count, table1.at(c.label)) << c.label;
     total += c.count;
-    EXPECT_EQ(c.on_stand, c.name == "forks" || c.name == "knives" || c.name == "spoons" || c.name == "scissors");
+    EXPECT_EQ(c.on_stand, c.name == "forks" || c.name == "knives" || c.name == "spoons" ||
+                              c.name == "scissors");
   }
   EXPECT_EQ(total, 163);
   const Json doc = mpiIpaObjectSet(0, 1);
@@ -46,7 +50,8 @@ TEST(Household, EveryInstanceBuildsAndClassesVary) {
       min_h = std::min(min_h, b.sizes().maxCoeff());
       max_h = std::max(max_h, b.sizes().maxCoeff());
       const Rgb c = o->model->parts[0].material.diffuse;
-      colours.insert(std::to_string(int(c[0] * 20)) + "," + std::to_string(int(c[1] * 20)) + "," + std::to_string(int(c[2] * 20)));
+      colours.insert(std::to_string(int(c[0] * 20)) + "," + std::to_string(int(c[1] * 20)) + "," +
+                     std::to_string(int(c[2] * 20)));
     }
     // Proportions vary within a class and no class has a single colour.
     EXPECT_GT(max_h / min_h, 1.05) << cat;
@@ -61,7 +66,8 @@ TEST(Household, ConfusablePairsOverlapInSize) {
       const ObjectEntry e = objectFromJson(householdObject(cat, i, 3), cat);
       h.push_back(e.model->bounds().sizes().z());
     }
-    return std::make_pair(*std::min_element(h.begin(), h.end()), *std::max_element(h.begin(), h.end()));
+    return std::make_pair(*std::min_element(h.begin(), h.end()),
+                          *std::max_element(h.begin(), h.end()));
   };
   auto overlap = [](std::pair<double, double> a, std::pair<double, double> b) {
     return std::min(a.second, b.second) > std::max(a.first, b.first);

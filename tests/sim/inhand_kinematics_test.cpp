@@ -35,9 +35,10 @@ TEST(IcubKinematics, DhLinkMatchesComposedPrimitives) {
   l.alpha = 0.7;
   l.offset = -1.2;
   for (double q : {0.0, 0.3, -2.0}) {
-    const Eigen::Isometry3d expect = Eigen::Isometry3d(Eigen::AngleAxisd(q + l.offset, Eigen::Vector3d::UnitZ())) *
-                                     Eigen::Translation3d(0, 0, l.d) * Eigen::Translation3d(l.a, 0, 0) *
-                                     Eigen::AngleAxisd(l.alpha, Eigen::Vector3d::UnitX());
+    const Eigen::Isometry3d expect =
+        Eigen::Isometry3d(Eigen::AngleAxisd(q + l.offset, Eigen::Vector3d::UnitZ())) *
+        Eigen::Translation3d(0, 0, l.d) * Eigen::Translation3d(l.a, 0, 0) *
+        Eigen::AngleAxisd(l.alpha, Eigen::Vector3d::UnitX());
     EXPECT_TRUE(l.transform(q).isApprox(expect, 1e-12)) << "q=" << q;
   }
 }
@@ -56,7 +57,8 @@ TEST(IcubKinematics, ForwardKinematicsMatchesIndependentComputation) {
   {
     Case c;
     c.q = deg({0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
-    c.origins = {{0.017069, 0.006047, 0.175300}, {-0.025817, 0.110116, 0.023020},
+    c.origins = {{0.017069, 0.006047, 0.175300},
+                 {-0.025817, 0.110116, 0.023020},
                  {-0.010817, 0.094116, -0.176780}};
     c.R_palm << 0, 1, 0, 0, 0, -1, -1, 0, 0;
     cases.push_back(c);
@@ -64,19 +66,21 @@ TEST(IcubKinematics, ForwardKinematicsMatchesIndependentComputation) {
   {
     Case c;
     c.q = deg({0, 0, 0, -40, 30, 20, 80, 0, -30, 0});
-    c.origins = {{0.017069, 0.006047, 0.175300}, {-0.123574, 0.157557, 0.083380},
+    c.origins = {{0.017069, 0.006047, 0.175300},
+                 {-0.123574, 0.157557, 0.083380},
                  {-0.300464, 0.136124, 0.175841}};
-    c.R_palm << -0.724669, -0.527670, -0.443191, 0.263607, 0.381954, -0.885789, 0.636683,
-        -0.758733, -0.137693;
+    c.R_palm << -0.724669, -0.527670, -0.443191, 0.263607, 0.381954, -0.885789, 0.636683, -0.758733,
+        -0.137693;
     cases.push_back(c);
   }
   {
     Case c;
     c.q = deg({10, -5, 20, -30, 40, 10, 50, 20, -10, 10});
-    c.origins = {{-0.012871, 0.010461, 0.175361}, {-0.045375, 0.213577, 0.056968},
+    c.origins = {{-0.012871, 0.010461, 0.175361},
+                 {-0.045375, 0.213577, 0.056968},
                  {-0.198599, 0.329974, -0.006110}};
-    c.R_palm << -0.666734, 0.660690, -0.344897, 0.726390, 0.472485, -0.499114, -0.166802,
-        -0.583306, -0.794941;
+    c.R_palm << -0.666734, 0.660690, -0.344897, 0.726390, 0.472485, -0.499114, -0.166802, -0.583306,
+        -0.794941;
     cases.push_back(c);
   }
   for (const Case& c : cases) {

@@ -1,6 +1,8 @@
 // The dissertation's in-hand object sets (sec. 3.2.5, 3.2.6, 3.5.2, 3.6.2) as built-in presets:
 // the properties the dissertation states are checked on the preset data itself.
 
+#include "mop/sim/inhand_presets.hpp"
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -8,7 +10,6 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/sim/inhand_presets.hpp"
 #include "mop/sim/object_set.hpp"
 
 using namespace mop;
@@ -18,7 +19,8 @@ namespace {
 
 std::string colorKey(const Json& c) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f", c[0].get<double>(), c[1].get<double>(), c[2].get<double>());
+  std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f", c[0].get<double>(), c[1].get<double>(),
+                c[2].get<double>());
   return buf;
 }
 
@@ -49,8 +51,8 @@ std::string markerSetKey(const std::vector<MarkerInfo>& ms) {
   std::multiset<std::string> keys;
   for (const auto& m : ms) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f|%.2f,%.2f,%.2f|%.2f,%.2f,%.2f", m.p.x(), m.p.y(), m.p.z(),
-                  m.n.x(), m.n.y(), m.n.z(), m.color.x(), m.color.y(), m.color.z());
+    std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f|%.2f,%.2f,%.2f|%.2f,%.2f,%.2f", m.p.x(), m.p.y(),
+                  m.p.z(), m.n.x(), m.n.y(), m.n.z(), m.color.x(), m.color.y(), m.color.z());
     keys.insert(buf);
   }
   std::string s;
@@ -111,7 +113,8 @@ TEST(InHandPresets, Boxes24SidesAreAmbiguousCombinationsAreNot) {
   const std::string white = colorKey(doc["objects"][0]["parts"][0]["material"]["color"]);
   // A side as seen by the camera: its shape (which axis; the three face shapes differ) and colour.
   const Json size = doc["objects"][0]["parts"][0]["box"]["size"];
-  const std::set<double> dims = {size[0].get<double>(), size[1].get<double>(), size[2].get<double>()};
+  const std::set<double> dims = {size[0].get<double>(), size[1].get<double>(),
+                                 size[2].get<double>()};
   EXPECT_EQ(dims.size(), 3u) << "face shapes must differ so the axis of a side is visible";
   std::map<std::string, std::set<std::string>> boxes_with_side;  // "axis|colour" → boxes
   std::set<std::multiset<std::string>> combos;
@@ -160,7 +163,8 @@ TEST(InHandPresets, CupsDotsDifferOnlyInside) {
     ASSERT_FALSE(ms.empty()) << o.name;
     std::vector<MarkerInfo> out, in;
     for (const auto& m : ms) {
-      const bool blue = m.color.z() > 0.5f && m.color.x() < 0.3f, red = m.color.x() > 0.5f && m.color.z() < 0.3f;
+      const bool blue =
+          m.color.z() > 0.5f && m.color.x()<0.3f, red = m.color.x()> 0.5f && m.color.z() < 0.3f;
       EXPECT_TRUE(blue || red) << o.name << ": dots are blue or red";
       (isInside(m) ? in : out).push_back(m);
     }
@@ -186,7 +190,8 @@ TEST(InHandPresets, BrownCupsIdenticalButForOneMarker) {
   std::set<std::string> side_colours, floor_colours;
   for (std::size_t i = 0; i < set.objects.size(); ++i) {
     const auto& o = set.objects[i];
-    EXPECT_EQ(doc["objects"][i]["parts"], doc["objects"][0]["parts"]) << o.name << ": identical cups";
+    EXPECT_EQ(doc["objects"][i]["parts"], doc["objects"][0]["parts"])
+        << o.name << ": identical cups";
     const auto ms = modelMarkers(*o.model);
     if (ms.empty()) {
       ++unmarked;
@@ -277,6 +282,7 @@ TEST(InHandPresets, Office8SubgroupsShareColours) {
     double bd = 1e9;
     for (std::size_t j = 0; j < mean.size(); ++j)
       if (j != i && (mean[j] - mean[i]).norm() < bd) bd = (mean[j] - mean[i]).norm(), best = j;
-    EXPECT_EQ(group[best], group[i]) << set.objects[i].name << " nearest " << set.objects[best].name;
+    EXPECT_EQ(group[best], group[i])
+        << set.objects[i].name << " nearest " << set.objects[best].name;
   }
 }

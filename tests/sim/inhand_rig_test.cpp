@@ -1,14 +1,14 @@
 // The rendered in-hand rig (sec. 3.1, 3.3.1): eye images, mask, depth, joint state, noise.
 
+#include "mop/sim/inhand_rig.hpp"
+
 #include <gtest/gtest.h>
 
-#include <opencv2/core.hpp>
-
 #include <cmath>
+#include <opencv2/core.hpp>
 
 #include "mop/core/error.hpp"
 #include "mop/sim/inhand_presets.hpp"
-#include "mop/sim/inhand_rig.hpp"
 #include "mop/sim/object_set.hpp"
 #include "sim_test_util.hpp"
 
@@ -19,10 +19,11 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::shared_ptr<const Model> boxModel(const Eigen::Vector3d& size) {
-  const Json obj = {{"name", "testbox"},
-                    {"parts", Json::array({{{"box", {{"size", Json::array({size.x(), size.y(), size.z()})}}},
-                                            {"transform", {{"translation", Json::array({0, 0, size.z() / 2})}}},
-                                            {"material", {{"color", Json::array({0.9, 0.2, 0.2})}}}}})}};
+  const Json obj = {
+      {"name", "testbox"},
+      {"parts", Json::array({{{"box", {{"size", Json::array({size.x(), size.y(), size.z()})}}},
+                              {"transform", {{"translation", Json::array({0, 0, size.z() / 2})}}},
+                              {"material", {{"color", Json::array({0.9, 0.2, 0.2})}}}}})}};
   return objectFromJson(obj, "test").model;
 }
 }  // namespace

@@ -1,5 +1,7 @@
 // Viewpoint of the held object, Eq. (11)-(12), sec. 3.3.1, and the in-hand rig geometry.
 
+#include "mop/sim/inhand_viewpoint.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/sim/inhand_geometry.hpp"
-#include "mop/sim/inhand_viewpoint.hpp"
 
 using namespace mop;
 using namespace mop::sim;
@@ -55,7 +56,8 @@ TEST(InHandViewpoint, TiltedAxisGivesAzimuth) {
   // projection).
   Rng rng(3);
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d G = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+    const Eigen::Vector3d G =
+        Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
     const Eigen::Vector3d Nx2 = tiltedHandX(G);
     EXPECT_NEAR(Nx2.norm(), 1.0, 1e-12);
     const double az = std::atan2(G.y(), G.x());
@@ -91,7 +93,8 @@ TEST(InHandViewpoint, PoseInvariance) {
     EXPECT_LT(wrapDiff(v.phi_deg, w.phi_deg), 1e-7);
     const double alpha = 25.0;
     Eigen::Isometry3d T_rot = T_N;
-    T_rot.linear() = T_N.linear() * Eigen::AngleAxisd(alpha * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T_rot.linear() =
+        T_N.linear() * Eigen::AngleAxisd(alpha * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Viewpoint r = viewpointOf(T_rot, eye);
     EXPECT_NEAR(r.theta_deg, v.theta_deg, 1e-8);
     EXPECT_LT(wrapDiff(r.phi_deg, v.phi_deg - alpha), 1e-7);
@@ -138,9 +141,10 @@ TEST(InHandGeometry, GraspRotationShiftsObjectAzimuth) {
   EXPECT_NEAR(a.viewpoint.phi_deg, b.viewpoint.phi_deg, 1e-9);
   // The object frame is rotated by +30° about N_z relative to the plain grasp.
   const Eigen::Matrix3d rel = a.T_object_in_root.linear().transpose() * b.T_object_in_root.linear();
-  const Eigen::Matrix3d expect = plain.R_object_in_N().transpose() *
-                                 Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                                 plain.R_object_in_N();
+  const Eigen::Matrix3d expect =
+      plain.R_object_in_N().transpose() *
+      Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      plain.R_object_in_N();
   EXPECT_TRUE(rel.isApprox(expect, 1e-9));
   InHandGeometryOptions bad;
   bad.grasp_rotation_deg = Eigen::Vector3d(0, 0, 400);
@@ -160,7 +164,8 @@ TEST(InHandGeometry, ViewpointTableReachesRequestedViewpoints) {
   int good = 0;
   const int n = 20;
   for (int i = 0; i < n; ++i) {
-    const std::size_t k = static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(table.size()) - 1));
+    const std::size_t k =
+        static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(table.size()) - 1));
     Viewpoint t = table.sampleViewpoint(k);
     t.theta_deg = std::min(175.0, std::max(5.0, t.theta_deg + rng.uniform(-4, 4)));
     t.phi_deg = std::fmod(t.phi_deg + rng.uniform(-4, 4) + 360.0, 360.0);
@@ -174,7 +179,8 @@ TEST(InHandGeometry, ViewpointTableReachesRequestedViewpoints) {
 
 TEST(InHandGeometry, ReachabilityIsConsistentAndSeeded) {
   const InHandGeometry geo;
-  const ReachabilityReport a = measureReachability(geo, 3000, 4), b = measureReachability(geo, 3000, 4);
+  const ReachabilityReport a = measureReachability(geo, 3000, 4),
+                           b = measureReachability(geo, 3000, 4);
   std::size_t sum = 0;
   for (const auto& row : a.counts)
     for (std::size_t c : row) sum += c;

@@ -1,7 +1,8 @@
+#include "mop/sim/mesh.hpp"
+
 #include <gtest/gtest.h>
 
 #include "mop/core/error.hpp"
-#include "mop/sim/mesh.hpp"
 
 using namespace mop;
 using namespace mop::sim;
@@ -11,7 +12,8 @@ namespace {
 double volume(const Mesh& m) {
   double v = 0;
   for (std::size_t t = 0; t < m.indices.size(); t += 3) {
-    const Eigen::Vector3d a = m.positions[m.indices[t]].cast<double>(), b = m.positions[m.indices[t + 1]].cast<double>(),
+    const Eigen::Vector3d a = m.positions[m.indices[t]].cast<double>(),
+                          b = m.positions[m.indices[t + 1]].cast<double>(),
                           c = m.positions[m.indices[t + 2]].cast<double>();
     v += a.dot(b.cross(c)) / 6;
   }
@@ -22,9 +24,11 @@ int windingDisagreements(const Mesh& m) {
   int bad = 0;
   for (std::size_t t = 0; t < m.indices.size(); t += 3) {
     const auto& a = m.positions[m.indices[t]];
-    const Eigen::Vector3f n = (m.positions[m.indices[t + 1]] - a).cross(m.positions[m.indices[t + 2]] - a);
+    const Eigen::Vector3f n =
+        (m.positions[m.indices[t + 1]] - a).cross(m.positions[m.indices[t + 2]] - a);
     if (n.norm() < 1e-12f) continue;
-    const Eigen::Vector3f vn = m.normals[m.indices[t]] + m.normals[m.indices[t + 1]] + m.normals[m.indices[t + 2]];
+    const Eigen::Vector3f vn =
+        m.normals[m.indices[t]] + m.normals[m.indices[t + 1]] + m.normals[m.indices[t + 2]];
     if (n.dot(vn) <= 0) ++bad;
   }
   return bad;
@@ -37,7 +41,8 @@ TEST(Mesh, BoxVolumeAndWinding) {
   EXPECT_EQ(m.triangleCount(), 12u);
   EXPECT_NEAR(volume(m), 0.006, 1e-9);
   EXPECT_EQ(windingDisagreements(m), 0);
-  EXPECT_TRUE(m.bounds().isApprox(Eigen::AlignedBox3f(Eigen::Vector3f(-0.05f, -0.1f, -0.15f), Eigen::Vector3f(0.05f, 0.1f, 0.15f))));
+  EXPECT_TRUE(m.bounds().isApprox(Eigen::AlignedBox3f(Eigen::Vector3f(-0.05f, -0.1f, -0.15f),
+                                                      Eigen::Vector3f(0.05f, 0.1f, 0.15f))));
 }
 
 TEST(Mesh, CylinderVolumeConvergesToAnalytic) {
@@ -49,7 +54,8 @@ TEST(Mesh, CylinderVolumeConvergesToAnalytic) {
 
 TEST(Mesh, RevolvedCupShellHasWallVolume) {
   // Cup: outer radius 0.04, inner 0.037, height 0.1, bottom 0.004 thick.
-  const Mesh m = makeRevolution({{0, 0}, {0.04f, 0}, {0.04f, 0.1f}, {0.037f, 0.1f}, {0.037f, 0.004f}, {0, 0.004f}}, 256);
+  const Mesh m = makeRevolution(
+      {{0, 0}, {0.04f, 0}, {0.04f, 0.1f}, {0.037f, 0.1f}, {0.037f, 0.004f}, {0, 0.004f}}, 256);
   const double expect = M_PI * 0.04 * 0.04 * 0.1 - M_PI * 0.037 * 0.037 * 0.096;
   EXPECT_NEAR(volume(m), expect, 2e-3 * expect);
   EXPECT_EQ(windingDisagreements(m), 0);
@@ -57,13 +63,15 @@ TEST(Mesh, RevolvedCupShellHasWallVolume) {
 
 TEST(Mesh, EllipsoidVolume) {
   const Mesh m = makeEllipsoid({0.03f, 0.05f, 0.02f}, 128, 64);
-  EXPECT_NEAR(volume(m), 4.0 / 3 * M_PI * 0.03 * 0.05 * 0.02, 2e-3 * 4.0 / 3 * M_PI * 0.03 * 0.05 * 0.02);
+  EXPECT_NEAR(volume(m), 4.0 / 3 * M_PI * 0.03 * 0.05 * 0.02,
+              2e-3 * 4.0 / 3 * M_PI * 0.03 * 0.05 * 0.02);
   EXPECT_EQ(windingDisagreements(m), 0);
 }
 
 TEST(Mesh, ConcaveExtrusionVolumeIsAreaTimesHeight) {
   // An L shape (concave), clockwise on purpose.
-  const std::vector<Eigen::Vector2f> L = {{0, 0}, {0, 0.2f}, {0.05f, 0.2f}, {0.05f, 0.05f}, {0.1f, 0.05f}, {0.1f, 0}};
+  const std::vector<Eigen::Vector2f> L = {{0, 0},         {0, 0.2f},     {0.05f, 0.2f},
+                                          {0.05f, 0.05f}, {0.1f, 0.05f}, {0.1f, 0}};
   EXPECT_NEAR(std::abs(polygonArea(L)), 0.0125, 1e-7);
   const Mesh m = makeExtrusion(L, 0.03f);
   m.validate();

@@ -1,3 +1,5 @@
+#include "mop/sim/object_set.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,7 +9,6 @@
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/sim/mesh_io.hpp"
-#include "mop/sim/object_set.hpp"
 #include "mop/sim/renderer.hpp"
 #include "mop/sim/texture.hpp"
 
@@ -67,7 +68,7 @@ TEST(ObjectSet, BuildsPrimitivesFaceMaterialsAndMarkers) {
   ASSERT_EQ(set.objects.size(), 2u);
   EXPECT_EQ(set.categories(), (std::vector<std::string>{"box", "cup"}));
   const Model& box = *set.find("box1").model;
-  ASSERT_EQ(box.parts.size(), 6u);  // one per face
+  ASSERT_EQ(box.parts.size(), 6u);                                    // one per face
   EXPECT_TRUE(box.parts[0].material.diffuse.isApprox(Rgb(0, 1, 0)));  // +x
   EXPECT_TRUE(box.parts[2].material.diffuse.isApprox(Rgb(1, 0, 0)));  // +y: default material
   EXPECT_TRUE(box.parts[5].material.diffuse.isApprox(Rgb(0, 0, 1)));  // -z
@@ -79,16 +80,19 @@ TEST(ObjectSet, BuildsPrimitivesFaceMaterialsAndMarkers) {
   const Model& cup = *set.find("cup").model;
   ASSERT_EQ(cup.parts.size(), 7u);
   ASSERT_EQ(cup.parts[0].markers.size(), 2u);
-  EXPECT_TRUE(cup.parts[0].markers[0].normal.isApprox(Eigen::Vector3f::UnitZ(), 1e-4f));  // inside bottom faces up
-  EXPECT_GT(cup.parts[0].markers[1].normal.x(), 0.9f);                                   // tape on the outer wall
-  EXPECT_NEAR(std::abs(cup.parts[0].markers[1].direction.z()), 0.0f, 1e-4f);              // horizontal by default
+  EXPECT_TRUE(cup.parts[0].markers[0].normal.isApprox(Eigen::Vector3f::UnitZ(),
+                                                      1e-4f));  // inside bottom faces up
+  EXPECT_GT(cup.parts[0].markers[1].normal.x(), 0.9f);          // tape on the outer wall
+  EXPECT_NEAR(std::abs(cup.parts[0].markers[1].direction.z()), 0.0f,
+              1e-4f);  // horizontal by default
   ASSERT_TRUE(cup.parts[0].material.texture);
   EXPECT_EQ(cup.parts[0].material.texture->image.cols, 64);
   EXPECT_THROW(set.find("nothing"), InvalidArgument);
 }
 
 TEST(ObjectSet, ProceduralTexturesAreSeeded) {
-  const Json spec = Json::parse(R"({"width": 64, "height": 64, "layers": [{"type": "noise", "seed": 5},
+  const Json spec =
+      Json::parse(R"({"width": 64, "height": 64, "layers": [{"type": "noise", "seed": 5},
                                    {"type": "text_blocks", "lines": 4, "seed": 9}]})");
   const auto a = textureFromJson(spec, "t", ""), b = textureFromJson(spec, "t", "");
   EXPECT_EQ(cv::norm(a->image, b->image, cv::NORM_INF), 0);
@@ -104,14 +108,18 @@ TEST(ObjectSet, LoadsMeshFilesInSeveralFormats) {
   cv::imwrite(d + "/tex.png", cv::Mat(8, 8, CV_8UC3, cv::Scalar(0, 255, 0)));
   writeText(d + "/quad.mtl", "newmtl m\nKd 1 0.5 0.25\nmap_Kd tex.png\n");
   writeText(d + "/quad.obj",
-            "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl m\n"
+            "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 "
+            "1\nusemtl m\n"
             "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
   // OFF tetrahedron
-  writeText(d + "/tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  writeText(d + "/tet.off",
+            "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
   // ASCII PLY triangle
   writeText(d + "/tri.ply",
-            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+            "float z\n"
+            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 "
+            "0\n3 0 1 2\n");
   // glTF 2.0 triangle, buffer as a data URI (3 float3 positions + 3 uint16 indices + 2 pad bytes)
   {
     std::vector<unsigned char> bin(3 * 12 + 8, 0);
@@ -122,16 +130,19 @@ TEST(ObjectSet, LoadsMeshFilesInSeveralFormats) {
     static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string enc;
     for (std::size_t i = 0; i < bin.size(); i += 3) {
-      const unsigned v = (bin[i] << 16) | ((i + 1 < bin.size() ? bin[i + 1] : 0) << 8) | (i + 2 < bin.size() ? bin[i + 2] : 0);
+      const unsigned v = (bin[i] << 16) | ((i + 1 < bin.size() ? bin[i + 1] : 0) << 8) |
+                         (i + 2 < bin.size() ? bin[i + 2] : 0);
       enc += b64[(v >> 18) & 63];
       enc += b64[(v >> 12) & 63];
       enc += i + 1 < bin.size() ? b64[(v >> 6) & 63] : '=';
       enc += i + 2 < bin.size() ? b64[v & 63] : '=';
     }
-    writeText(d + "/tri.gltf", R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "scene": 0,
+    writeText(d + "/tri.gltf",
+              R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "scene": 0,
       "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
       "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.4, 0.6, 1.0]}}],
-      "buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,)" + enc + R"("}],
+      "buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,)" +
+                  enc + R"("}],
       "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
                     {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}]})");
@@ -166,7 +177,8 @@ TEST(ObjectSet, LoadsMeshFilesInSeveralFormats) {
 
   // Through an object set, relative to the set's directory; OBJ round trip via writeObj.
   Json doc = minimalSet();
-  doc["objects"][0]["parts"].push_back(Json::parse(R"({"mesh": {"file": "tet.off", "scale": 0.05}})"));
+  doc["objects"][0]["parts"].push_back(
+      Json::parse(R"({"mesh": {"file": "tet.off", "scale": 0.05}})"));
   writeObjectSet(d + "/set.json", doc);
   const ObjectSet set = loadObjectSet(d + "/set.json");
   EXPECT_EQ(set.objects[0].model->parts.size(), 2u);
@@ -203,7 +215,8 @@ TEST(ObjectSet, BadInputNamesObjectFileAndField) {
   }
   {  // a mesh that exists but references a missing texture
     writeText(d + "/m.mtl", "newmtl m\nmap_Kd gone.png\n");
-    writeText(d + "/m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n");
+    writeText(d + "/m.obj",
+              "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n");
     Json j = minimalSet();
     j["objects"][0]["parts"].push_back({{"mesh", {{"file", "m.obj"}}}});
     const std::string m = expectIoError(j, d);
@@ -259,7 +272,8 @@ TEST(ObjectSet, BadInputNamesObjectFileAndField) {
 
 TEST(ObjectSet, PrimitiveScale) {
   Json doc = minimalSet();
-  doc["objects"][0]["parts"].push_back(Json::parse(R"({"cylinder": {"radius": 0.04, "height": 0.1}, "scale": [1, 0.5, 2]})"));
+  doc["objects"][0]["parts"].push_back(
+      Json::parse(R"({"cylinder": {"radius": 0.04, "height": 0.1}, "scale": [1, 0.5, 2]})"));
   const ObjectSet set = objectSetFromJson(doc, "s.json");
   const auto b = set.objects[0].model->parts[1].mesh->bounds();
   EXPECT_NEAR(b.max().x(), 0.04f, 1e-6f);

@@ -13,7 +13,8 @@ using namespace mop::sim;
 
 namespace {
 
-std::shared_ptr<Model> boxModel(const Eigen::Vector3f& size, const Rgb& color = Rgb(0.8f, 0.2f, 0.1f)) {
+std::shared_ptr<Model> boxModel(const Eigen::Vector3f& size,
+                                const Rgb& color = Rgb(0.8f, 0.2f, 0.1f)) {
   auto m = std::make_shared<Model>();
   m->name = "box";
   Part p;
@@ -41,8 +42,9 @@ struct BoxCheck {
   double max_depth_err = 0;
 };
 
-BoxCheck checkBox(const RenderResult& r, const PinholeCamera& cam, const Eigen::Isometry3d& T_box_in_camera,
-                  const Eigen::Vector3d& size, double margin, int id) {
+BoxCheck checkBox(const RenderResult& r, const PinholeCamera& cam,
+                  const Eigen::Isometry3d& T_box_in_camera, const Eigen::Vector3d& size,
+                  double margin, int id) {
   BoxCheck c;
   for (int v = 0; v < cam.height(); ++v)
     for (int u = 0; u < cam.width(); ++u) {
@@ -50,7 +52,9 @@ BoxCheck checkBox(const RenderResult& r, const PinholeCamera& cam, const Eigen::
       bool robust = true;
       for (double du : {-margin, margin})
         for (double dv : {-margin, margin})
-          if (test::boxDepth(cam, T_box_in_camera, size, u + du, v + dv).has_value() != z.has_value()) robust = false;
+          if (test::boxDepth(cam, T_box_in_camera, size, u + du, v + dv).has_value() !=
+              z.has_value())
+            robust = false;
       if (!robust) continue;
       ++c.compared;
       const bool rendered = r.object_id.at<int>(v, u) == id;
@@ -73,7 +77,8 @@ TEST(Projection, MatchesPinholeModelIncludingPrincipalPoint) {
   const Intrinsics k{300, 310, 150.3, 90.7, 320, 240};
   const Eigen::Matrix4d P = projectionMatrix(k, 0.01, 10);
   const PinholeCamera cam(k);
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.1, -0.2, 1.5), Eigen::Vector3d(-0.3, 0.25, 0.7)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.1, -0.2, 1.5), Eigen::Vector3d(-0.3, 0.25, 0.7)}) {
     const Eigen::Vector4d c = P * p.homogeneous();
     const double xn = c.x() / c.w(), yn = c.y() / c.w(), zn = c.z() / c.w();
     // window coordinates -> pixel-centre coordinates (row 0 at the top, no flip)
@@ -91,7 +96,8 @@ TEST(Renderer, BoxOfKnownSizeHasAnalyticDepthAndSilhouette) {
   const Intrinsics k{300, 310, 150.3, 110.7, 320, 240};
   const Eigen::Vector3d size(0.10, 0.20, 0.30);
   for (const auto& T_box_in_camera :
-       {pose(0, 0, 0, {0.0, 0.0, 1.0}), pose(25, -35, 10, {0.05, -0.03, 0.9}), pose(-60, 15, 80, {-0.1, 0.05, 1.3})}) {
+       {pose(0, 0, 0, {0.0, 0.0, 1.0}), pose(25, -35, 10, {0.05, -0.03, 0.9}),
+        pose(-60, 15, 80, {-0.1, 0.05, 1.3})}) {
     Scene scene;
     scene.objects.push_back({boxModel(size.cast<float>()), T_box_in_camera, 7});
     // Put the camera somewhere in the world: the result must only depend on the relative pose.
@@ -115,7 +121,8 @@ TEST(Renderer, FrontFaceDepthIsExactlyTheFaceDistance) {
   Scene scene;
   scene.objects.push_back({boxModel({0.1f, 0.1f, 0.2f}), pose(0, 0, 0, {0, 0, 1.0}), 1});
   const RenderResult r = renderer.render(scene, PinholeCamera(k));
-  // Front face at z = 1 - 0.1 = 0.9 m; it spans 500 * 0.05 / 0.9 = 27.8 px either side of the centre.
+  // Front face at z = 1 - 0.1 = 0.9 m; it spans 500 * 0.05 / 0.9 = 27.8 px either side of the
+  // centre.
   EXPECT_NEAR(r.depth.at<float>(120, 160), 0.9f, 1e-5f);
   int count = 0;
   for (int v = 0; v < 240; ++v)
@@ -153,9 +160,9 @@ TEST(Renderer, TextureIsUprightAndNotMirrored) {
   Renderer renderer;
   auto tex = std::make_shared<Texture>();
   tex->image = cv::Mat(64, 64, CV_8UC3, cv::Scalar(0, 0, 0));
-  tex->image(cv::Rect(0, 0, 32, 32)).setTo(cv::Scalar(0, 0, 255));    // top-left red
-  tex->image(cv::Rect(32, 0, 32, 32)).setTo(cv::Scalar(0, 255, 0));   // top-right green
-  tex->image(cv::Rect(0, 32, 32, 32)).setTo(cv::Scalar(255, 0, 0));   // bottom-left blue
+  tex->image(cv::Rect(0, 0, 32, 32)).setTo(cv::Scalar(0, 0, 255));   // top-left red
+  tex->image(cv::Rect(32, 0, 32, 32)).setTo(cv::Scalar(0, 255, 0));  // top-right green
+  tex->image(cv::Rect(0, 32, 32, 32)).setTo(cv::Scalar(255, 0, 0));  // bottom-left blue
   tex->image(cv::Rect(32, 32, 32, 32)).setTo(cv::Scalar(255, 255, 255));
   auto m = std::make_shared<Model>();
   Part p;
@@ -169,7 +176,8 @@ TEST(Renderer, TextureIsUprightAndNotMirrored) {
   scene.ambient = Rgb(1, 1, 1);
   // Rx(180°): the rect's normal +z faces the camera and its +y points up in the image.
   scene.objects.push_back({m, pose(180, 0, 0, {0, 0, 1}), 1});
-  const RenderResult r = renderer.render(scene, PinholeCamera(Intrinsics{400, 400, 159.5, 119.5, 320, 240}));
+  const RenderResult r =
+      renderer.render(scene, PinholeCamera(Intrinsics{400, 400, 159.5, 119.5, 320, 240}));
   auto at = [&](int u, int v) { return r.color.at<cv::Vec3b>(v, u); };
   EXPECT_EQ(at(140, 100), cv::Vec3b(0, 0, 255));
   EXPECT_EQ(at(180, 100), cv::Vec3b(0, 255, 0));
@@ -203,9 +211,11 @@ TEST(Renderer, MarkersFollowTheSurfaceAndDoNotShowThroughWalls) {
   const PinholeCamera cam(Intrinsics{400, 400, 159.5, 119.5, 320, 240});
   const RenderResult r = renderer.render(scene, cam);
   const Eigen::Vector2d c = *cam.project(Eigen::Vector3d(0.04, 0, 0.9));
-  EXPECT_EQ(r.color.at<cv::Vec3b>(static_cast<int>(c.y()), static_cast<int>(c.x())), cv::Vec3b(0, 0, 255));
+  EXPECT_EQ(r.color.at<cv::Vec3b>(static_cast<int>(c.y()), static_cast<int>(c.x())),
+            cv::Vec3b(0, 0, 255));
   const Eigen::Vector2d o = *cam.project(Eigen::Vector3d(-0.04, 0, 0.9));
-  EXPECT_EQ(r.color.at<cv::Vec3b>(static_cast<int>(o.y()), static_cast<int>(o.x())), cv::Vec3b(255, 255, 255));
+  EXPECT_EQ(r.color.at<cv::Vec3b>(static_cast<int>(o.y()), static_cast<int>(o.x())),
+            cv::Vec3b(255, 255, 255));
   // Footprint: radius 0.02 m at 0.9 m -> 8.9 px; count red pixels ~ pi r^2 = 248
   int red = 0;
   for (int v = 0; v < 240; ++v)
@@ -218,7 +228,8 @@ TEST(Renderer, SameInputGivesBitIdenticalImages) {
   const Intrinsics k{300, 300, 160, 120, 320, 240};
   Scene scene;
   scene.objects.push_back({boxModel({0.1f, 0.15f, 0.2f}), pose(30, 40, 50, {0, 0, 0.8}), 1});
-  scene.objects.push_back({boxModel({0.05f, 0.05f, 0.05f}, Rgb(0.1f, 0.9f, 0.3f)), pose(5, 6, 7, {0.1, 0.05, 0.6}), 2});
+  scene.objects.push_back(
+      {boxModel({0.05f, 0.05f, 0.05f}, Rgb(0.1f, 0.9f, 0.3f)), pose(5, 6, 7, {0.1, 0.05, 0.6}), 2});
   RenderResult a, b;
   {
     Renderer r1;
@@ -240,10 +251,12 @@ TEST(Renderer, OcclusionAndTransparency) {
   auto glass = boxModel({0.1f, 0.1f, 0.02f}, Rgb(0.2f, 0.2f, 1.0f));
   std::const_pointer_cast<Model>(glass)->parts[0].material.opacity = 0.3f;
   scene.background.color = Rgb(1, 1, 0);
-  scene.objects.push_back({boxModel({0.3f, 0.3f, 0.02f}), pose(0, 0, 0, {0, 0, 1.0}), 1});   // back wall
-  scene.objects.push_back({glass, pose(0, 0, 0, {0, 0, 0.8}), 2});                         // glass in front
-  const RenderResult r = renderer.render(scene, PinholeCamera(Intrinsics{300, 300, 159.5, 119.5, 320, 240}),
-                                         RenderOutputs{true, true, true, true});
+  scene.objects.push_back(
+      {boxModel({0.3f, 0.3f, 0.02f}), pose(0, 0, 0, {0, 0, 1.0}), 1});  // back wall
+  scene.objects.push_back({glass, pose(0, 0, 0, {0, 0, 0.8}), 2});      // glass in front
+  const RenderResult r =
+      renderer.render(scene, PinholeCamera(Intrinsics{300, 300, 159.5, 119.5, 320, 240}),
+                      RenderOutputs{true, true, true, true});
   EXPECT_EQ(r.object_id.at<int>(120, 160), 2);
   EXPECT_NEAR(r.depth.at<float>(120, 160), 0.79f, 1e-5f);
   EXPECT_NEAR(r.surface.at<cv::Vec4f>(120, 160)[3], 0.3f, 1e-3f);  // opacity seen by the ToF model
@@ -251,7 +264,8 @@ TEST(Renderer, OcclusionAndTransparency) {
   // The wall behind shows through: colour differs from rendering the glass alone over background.
   Scene alone = scene;
   alone.objects.erase(alone.objects.begin());
-  const RenderResult g = renderer.render(alone, PinholeCamera(Intrinsics{300, 300, 159.5, 119.5, 320, 240}));
+  const RenderResult g =
+      renderer.render(alone, PinholeCamera(Intrinsics{300, 300, 159.5, 119.5, 320, 240}));
   EXPECT_GT(cv::norm(r.color.at<cv::Vec3b>(120, 160), g.color.at<cv::Vec3b>(120, 160)), 20);
   EXPECT_EQ(r.object_id.at<int>(120, 130), 1);
 }
@@ -261,7 +275,8 @@ TEST(Renderer, BackgroundImageIsUpright) {
   Scene scene;
   scene.background.image = cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 0));
   scene.background.image(cv::Rect(0, 0, 10, 5)).setTo(cv::Scalar(0, 0, 255));  // top half red
-  const RenderResult r = renderer.render(scene, PinholeCamera(Intrinsics{100, 100, 49.5, 49.5, 100, 100}));
+  const RenderResult r =
+      renderer.render(scene, PinholeCamera(Intrinsics{100, 100, 49.5, 49.5, 100, 100}));
   EXPECT_EQ(r.color.at<cv::Vec3b>(5, 50), cv::Vec3b(0, 0, 255));
   EXPECT_EQ(r.color.at<cv::Vec3b>(95, 50), cv::Vec3b(0, 0, 0));
 }

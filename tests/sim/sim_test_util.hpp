@@ -11,8 +11,10 @@ namespace mop::test {
 
 //! Distance t along the ray o + t d to an axis-aligned box centred on the origin with full edge
 //! lengths `size` (slab method), or nullopt.
-inline std::optional<double> rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& size) {
-  double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+inline std::optional<double> rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                    const Eigen::Vector3d& size) {
+  double t0 = -std::numeric_limits<double>::infinity(),
+         t1 = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
     const double h = size[a] / 2;
     if (std::abs(d[a]) < 1e-15) {
@@ -30,7 +32,8 @@ inline std::optional<double> rayBox(const Eigen::Vector3d& o, const Eigen::Vecto
 
 //! Camera-frame z of the box surface seen through image point (u, v), or nullopt; the box is
 //! posed by T_box_in_camera. Uses camera.ray() so lens distortion is accounted for.
-inline std::optional<double> boxDepth(const PinholeCamera& cam, const Eigen::Isometry3d& T_box_in_camera,
+inline std::optional<double> boxDepth(const PinholeCamera& cam,
+                                      const Eigen::Isometry3d& T_box_in_camera,
                                       const Eigen::Vector3d& size, double u, double v) {
   const Eigen::Vector3d r = cam.ray(Eigen::Vector2d(u, v));
   const Eigen::Vector3d d = r / r.z();  // z = 1 so t is the camera z

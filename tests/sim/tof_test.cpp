@@ -112,9 +112,9 @@ TEST(Tof, MissingReturnsOnDarkTransparentAndObliqueSpecularSurfaces) {
   EXPECT_EQ(validCount(glass, 0), 0);
   Material mirror = white();
   mirror.tof_specularity = 0.98f;
-  EXPECT_EQ(validCount(mirror, 40), 0);        // oblique: the mirror sends the light away
+  EXPECT_EQ(validCount(mirror, 40), 0);   // oblique: the mirror sends the light away
   EXPECT_GT(validCount(mirror, 0), 500);  // within the 12° lobe around normal incidence (~900 px)
-  Material ir_dark = white();                  // visible white, infrared black
+  Material ir_dark = white();             // visible white, infrared black
   ir_dark.tof_reflectance = 0.01f;
   EXPECT_EQ(validCount(ir_dark, 0), 0);
   EXPECT_EQ(validCount(white(), 0), 64 * 64);
@@ -132,7 +132,8 @@ TEST(Tof, FlyingPixelsOnlyAtDepthEdges) {
   p.mesh = std::make_shared<Mesh>(makeBox({0.2f, 0.2f, 0.1f}));
   p.material = white();
   box->parts.push_back(p);
-  scene.objects.push_back({box, Eigen::Isometry3d(Eigen::Translation3d(0.013, 0.007, 0.65)), 1});  // front at 0.6 m
+  scene.objects.push_back(
+      {box, Eigen::Isometry3d(Eigen::Translation3d(0.013, 0.007, 0.65)), 1});  // front at 0.6 m
   const TofImage t = renderTof(renderer, scene, kTof, o, 5);
   int mixed = 0, far_from_edge = 0;
   // Box front face x in [-0.087, 0.113] m at z = 0.6 -> u = 80 x / 0.6 + 31.5
@@ -143,8 +144,10 @@ TEST(Tof, FlyingPixelsOnlyAtDepthEdges) {
       const float z = t.depth.at<float>(v, u);
       if (z > 0.61f && z < 1.19f) {
         ++mixed;
-        const double du = std::min(std::abs(u - u0), std::abs(u - u1)), dv = std::min(std::abs(v - v0), std::abs(v - v1));
-        const bool near_edge = (du < 1.0 && v > v0 - 1 && v < v1 + 1) || (dv < 1.0 && u > u0 - 1 && u < u1 + 1);
+        const double du = std::min(std::abs(u - u0), std::abs(u - u1)),
+                     dv = std::min(std::abs(v - v0), std::abs(v - v1));
+        const bool near_edge =
+            (du < 1.0 && v > v0 - 1 && v < v1 + 1) || (dv < 1.0 && u > u0 - 1 && u < u1 + 1);
         if (!near_edge) ++far_from_edge;
       }
     }
@@ -159,7 +162,8 @@ TEST(Tof, SeededAndDeterministic) {
   Renderer renderer;
   Scene scene;
   scene.objects.push_back({plate(4, 4, white()), facing(1.0, 20), 1});
-  const TofImage a = renderTof(renderer, scene, kTof, {}, 7), b = renderTof(renderer, scene, kTof, {}, 7),
+  const TofImage a = renderTof(renderer, scene, kTof, {}, 7),
+                 b = renderTof(renderer, scene, kTof, {}, 7),
                  c = renderTof(renderer, scene, kTof, {}, 8);
   EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0);
   EXPECT_GT(cv::norm(a.depth, c.depth, cv::NORM_INF), 0);

@@ -12,9 +12,9 @@ namespace mop::active {
 struct ExplorationOptions {
   //! α of Eq. (16): high = coarse, fast exploration; low = careful, slow.
   double alpha = 0.7;
-  double field_of_view = deg2rad(30.0);   //!< fov of Eq. (17) [rad]
-  double candidate_step = deg2rad(5.0);   //!< spacing of candidate viewpoints [rad]
-  ViewRegion region;                      //!< where the arm can bring the object
+  double field_of_view = deg2rad(30.0);  //!< fov of Eq. (17) [rad]
+  double candidate_step = deg2rad(5.0);  //!< spacing of candidate viewpoints [rad]
+  ViewRegion region;                     //!< where the arm can bring the object
   void validate() const;
 };
 

@@ -54,11 +54,11 @@ struct JointLimits {
 
 //! One verification step of the recognition process (sec. 3.2.4.1).
 struct VtmQuery {
-  int object = -1;           //!< candidate object (index into the maps)
-  int matched = -1;          //!< KF'_c
-  int target = -1;           //!< KF'_t
-  double match_distance = 0; //!< d(KF_c, KF'_c)
-  Eigen::VectorXd motion;    //!< T_{c,t}, to add to the current joint state (Eq. 9)
+  int object = -1;            //!< candidate object (index into the maps)
+  int matched = -1;           //!< KF'_c
+  int target = -1;            //!< KF'_t
+  double match_distance = 0;  //!< d(KF_c, KF'_c)
+  Eigen::VectorXd motion;     //!< T_{c,t}, to add to the current joint state (Eq. 9)
 };
 
 //! Finds the best-matching keyframe over all objects' maps and picks a random transition from

@@ -13,9 +13,9 @@
 namespace mop::active {
 
 struct ViewpointJointMapOptions {
-  int neighbours = 8;   //!< N of Eq. (13), pre-selected by viewpoint (approximate NN)
-  double w_view = 1.0;  //!< w_Φ of Eq. (14) [1/rad]
-  double w_joint = 0.0; //!< w_q of Eq. (14): penalises large joint changes [1/rad]
+  int neighbours = 8;    //!< N of Eq. (13), pre-selected by viewpoint (approximate NN)
+  double w_view = 1.0;   //!< w_Φ of Eq. (14) [1/rad]
+  double w_joint = 0.0;  //!< w_q of Eq. (14): penalises large joint changes [1/rad]
   void validate() const;
 };
 

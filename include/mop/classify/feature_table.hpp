@@ -5,28 +5,27 @@
 //! descriptor sets, so that vocabularies can be built from the training objects of each split.
 
 #include <cmath>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "mop/core/json.hpp"
 
 namespace mop::classify {
 
 struct DescriptorColumn {
-  std::string name;             //!< surf, phog, selfsim, color, d2, shape_index, sc3d, depth_buffer, ...
-  std::string modality = "2d";  //!< "2d" or "3d"
-  bool bow = false;             //!< local descriptor quantised by a bag of words
-  int dim = 0;                  //!< global dimension, or local dimension for bow
+  std::string name;  //!< surf, phog, selfsim, color, d2, shape_index, sc3d, depth_buffer, ...
+  std::string modality = "2d";    //!< "2d" or "3d"
+  bool bow = false;               //!< local descriptor quantised by a bag of words
+  int dim = 0;                    //!< global dimension, or local dimension for bow
   Json options = Json::object();  //!< the descriptor's options (recorded in models)
 };
 
 struct ViewFeatures {
   std::string category;
-  std::string instance;      //!< object name, unique within its category
-  int view = 0;              //!< view index within the object (turntable step)
-  double angle_deg = std::nan("");  //!< turntable angle when known
+  std::string instance;                    //!< object name, unique within its category
+  int view = 0;                            //!< view index within the object (turntable step)
+  double angle_deg = std::nan("");         //!< turntable angle when known
   std::vector<std::vector<float>> global;  //!< per column; empty for bow columns
   std::vector<cv::Mat> local;              //!< per column; n × dim CV_32F for bow columns
   //! Per column: extraction failed for this view (the view is then excluded, and reported).

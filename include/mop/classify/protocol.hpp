@@ -14,16 +14,16 @@
 
 #include "mop/classify/composite.hpp"
 #include "mop/classify/feature_table.hpp"
-#include "mop/learn/knn.hpp"
 #include "mop/features/bag_of_words.hpp"
+#include "mop/learn/knn.hpp"
 #include "mop/learn/metrics.hpp"
 
 namespace mop::classify {
 
 //! Which classes take part and under which name.
 struct ClassMapping {
-  std::set<std::string> exclude;               //!< categories left out
-  std::map<std::string, std::string> merge;    //!< category → merged class name
+  std::set<std::string> exclude;             //!< categories left out
+  std::map<std::string, std::string> merge;  //!< category → merged class name
   //! The dissertation's choice for MPI-IPA (sec. 2.6.1, footnote 4): perforators and phones
   //! excluded; forks, knives and spoons merged into silverware.
   static ClassMapping thesisMpiIpa();
@@ -54,13 +54,13 @@ struct Split {
   std::vector<int> view_object;          //!< per table view: object id (category/instance)
   std::set<std::string> train_objects, test_objects;  //!< "category/instance"
   std::vector<std::string> excluded_classes;          //!< with the reason
-  int excluded_failed_views = 0;  //!< views dropped because a descriptor failed
+  int excluded_failed_views = 0;                      //!< views dropped because a descriptor failed
 };
 
 //! Draws a split. Objects are assigned per class at random with `seed`; views: even positions
 //! (by view index) for training objects, odd positions for test objects.
-Split makeSplit(const FeatureTable& table, const ClassMapping& mapping,
-                const SplitOptions& options, std::uint64_t seed);
+Split makeSplit(const FeatureTable& table, const ClassMapping& mapping, const SplitOptions& options,
+                std::uint64_t seed);
 
 struct ProtocolOptions {
   SplitOptions split;
@@ -70,7 +70,7 @@ struct ProtocolOptions {
   SvmBankOptions bank;
   FusionOptions fusion;
   features::VocabularyOptions vocabulary;  //!< 50 words (sec. 2.4)
-  learn::KnnOptions peer_knn;  //!< the VFH peer: 1-NN under χ² (peers.hpp)
+  learn::KnnOptions peer_knn;              //!< the VFH peer: 1-NN under χ² (peers.hpp)
   void validate() const;
 };
 
@@ -92,9 +92,9 @@ std::vector<features::Vocabulary> buildVocabularies(const FeatureTable& table,
 
 //! Per column the views × dim matrix of `views`; bag-of-words columns become histograms over
 //! `vocabularies`.
-std::vector<FeatureMatrix> descriptorMatrices(const FeatureTable& table,
-                                              const std::vector<int>& views,
-                                              const std::vector<features::Vocabulary>& vocabularies);
+std::vector<FeatureMatrix> descriptorMatrices(
+    const FeatureTable& table, const std::vector<int>& views,
+    const std::vector<features::Vocabulary>& vocabularies);
 
 //! Trains on one split and scores its test views.
 SplitResult runSplit(const FeatureTable& table, const Split& split, const ProtocolOptions& options,
@@ -106,9 +106,10 @@ struct ProtocolReport {
   std::vector<std::string> class_names;
   std::map<std::string, learn::MeanStd> mode_accuracy, descriptor_accuracy, peer_accuracy;
   //! name → class → mean ± std over splits of the class's accuracy (Table 4).
-  std::map<std::string, std::map<std::string, learn::MeanStd>> mode_per_class,
-      descriptor_per_class, peer_per_class;
-  std::map<std::string, learn::ConfusionMatrix> mode_confusion, descriptor_confusion, peer_confusion;
+  std::map<std::string, std::map<std::string, learn::MeanStd>> mode_per_class, descriptor_per_class,
+      peer_per_class;
+  std::map<std::string, learn::ConfusionMatrix> mode_confusion, descriptor_confusion,
+      peer_confusion;
   std::map<std::string, learn::RocCurve> mode_roc;
   std::vector<std::string> excluded_classes;
   int excluded_failed_views = 0;

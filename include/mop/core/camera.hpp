@@ -48,7 +48,9 @@ class PinholeCamera {
   const Intrinsics& intrinsics() const { return intrinsics_; }
   const Distortion& distortion() const { return distortion_; }
   const Eigen::Isometry3d& T_camera_in_world() const { return T_camera_in_world_; }
-  void setPose(const Eigen::Isometry3d& T_camera_in_world) { T_camera_in_world_ = T_camera_in_world; }
+  void setPose(const Eigen::Isometry3d& T_camera_in_world) {
+    T_camera_in_world_ = T_camera_in_world;
+  }
   int width() const { return intrinsics_.width; }
   int height() const { return intrinsics_.height; }
 

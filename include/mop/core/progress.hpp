@@ -12,7 +12,7 @@
 namespace mop {
 
 struct ProgressOptions {
-  bool quiet = false;        //!< print nothing
+  bool quiet = false;  //!< print nothing
   std::FILE* stream = stderr;
   //! -1: detect (bar when the stream is a terminal); 0: plain lines; 1: bar.
   int bar = -1;

@@ -16,13 +16,13 @@
 namespace mop::features {
 
 struct VocabularyOptions {
-  int words = 50;               //!< k, the vocabulary size (sec. 2.4)
-  int max_samples = 40000;      //!< cap on the local descriptors clustered (uniform sample)
-  int max_iterations = 100;     //!< k-means iterations per attempt
-  double epsilon = 1e-4;        //!< k-means stops when centres move less than this
-  int attempts = 3;             //!< k-means restarts (k-means++ seeding); best compactness wins
-  std::uint64_t seed = 1;       //!< seeds the sample and k-means (same seed → same vocabulary)
-  void validate() const;        //!< InvalidArgument naming the field
+  int words = 50;            //!< k, the vocabulary size (sec. 2.4)
+  int max_samples = 40000;   //!< cap on the local descriptors clustered (uniform sample)
+  int max_iterations = 100;  //!< k-means iterations per attempt
+  double epsilon = 1e-4;     //!< k-means stops when centres move less than this
+  int attempts = 3;          //!< k-means restarts (k-means++ seeding); best compactness wins
+  std::uint64_t seed = 1;    //!< seeds the sample and k-means (same seed → same vocabulary)
+  void validate() const;     //!< InvalidArgument naming the field
   Json toJson() const;
   static VocabularyOptions fromJson(const Json& j, const std::string& where = "VocabularyOptions");
 };
@@ -33,14 +33,16 @@ class Vocabulary {
  public:
   Vocabulary() = default;
   //! `words` is k × d CV_32F (copied), k ≥ 1, all finite.
-  Vocabulary(const cv::Mat& words, std::string descriptor, Json descriptor_options = Json::object());
+  Vocabulary(const cv::Mat& words, std::string descriptor,
+             Json descriptor_options = Json::object());
 
   //! k-means over (a seeded sample of at most max_samples of) the rows of every matrix in
   //! `local_sets` (one matrix per training view, n_i × d CV_32F, n_i may be 0). Throws DataError
   //! when there are fewer rows than words or the dimensions differ. OpenCV's global RNG, which
   //! cv::kmeans draws from, is seeded from options.seed and restored afterwards.
   static Vocabulary build(const std::vector<cv::Mat>& local_sets, const VocabularyOptions& options,
-                          const std::string& descriptor, const Json& descriptor_options = Json::object());
+                          const std::string& descriptor,
+                          const Json& descriptor_options = Json::object());
 
   int size() const { return words_.rows; }  //!< k
   int dim() const { return words_.cols; }   //!< d

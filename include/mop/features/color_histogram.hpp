@@ -11,10 +11,10 @@
 namespace mop::features {
 
 struct ColorHistogramOptions {
-  int bins = 15;          //!< bins per axis (a*, b*); 15 × 15 = 225 dims (Table 2)
-  double ab_min = -110.0; //!< lower edge of the a* and b* range; values below go to bin 0
-  double ab_max = 110.0;  //!< upper edge; values above go to the last bin. [-110, 110] holds
-                          //!< the whole sRGB gamut (a* ∈ [-86, 98], b* ∈ [-108, 95])
+  int bins = 15;           //!< bins per axis (a*, b*); 15 × 15 = 225 dims (Table 2)
+  double ab_min = -110.0;  //!< lower edge of the a* and b* range; values below go to bin 0
+  double ab_max = 110.0;   //!< upper edge; values above go to the last bin. [-110, 110] holds
+                           //!< the whole sRGB gamut (a* ∈ [-86, 98], b* ∈ [-108, 95])
   void validate() const;
   Json toJson() const;
   static ColorHistogramOptions fromJson(const Json& j, const std::string& where = "color");

@@ -22,11 +22,11 @@
 namespace mop::features {
 
 struct D2Options {
-  int bins = 64;                   //!< histogram bins (Table 2: 64 dimensions)
-  double max_distance = 0.5;       //!< upper end of the histogram range [m]
-  int num_pairs = 1 << 17;         //!< random point pairs drawn per view
-  void validate() const;           //!< throws InvalidArgument naming the field
-  Json toJson() const;  //!< every field
+  int bins = 64;              //!< histogram bins (Table 2: 64 dimensions)
+  double max_distance = 0.5;  //!< upper end of the histogram range [m]
+  int num_pairs = 1 << 17;    //!< random point pairs drawn per view
+  void validate() const;      //!< throws InvalidArgument naming the field
+  Json toJson() const;        //!< every field
   //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
   //! InvalidArgument naming the field.
   static D2Options fromJson(const Json& j, const std::string& where = "d2");

@@ -31,7 +31,7 @@ struct DepthBufferOptions {
   //! outside the square (objects larger than it) are left out.
   double extent = 0.4;
   void validate() const;  //!< throws InvalidArgument naming the field
-  Json toJson() const;  //!< every field
+  Json toJson() const;    //!< every field
   //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
   //! InvalidArgument naming the field.
   static DepthBufferOptions fromJson(const Json& j, const std::string& where = "depth_buffer");

@@ -26,8 +26,8 @@ class ViewSource {
 };
 
 struct ExtractionOptions {
-  int threads = 0;      //!< worker threads; 0 = std::thread::hardware_concurrency()
-  bool resume = true;   //!< keep complete views of an earlier interrupted run
+  int threads = 0;     //!< worker threads; 0 = std::thread::hardware_concurrency()
+  bool resume = true;  //!< keep complete views of an earlier interrupted run
   void validate() const;
 };
 
@@ -40,9 +40,9 @@ std::vector<cv::Mat> computeDescriptors(const ObjectView& view,
                                         const std::vector<DescriptorInstance>& descriptors);
 
 struct ExtractionResult {
-  std::size_t views = 0;    //!< views in the file
-  std::size_t computed = 0; //!< computed in this run
-  std::size_t resumed = 0;  //!< kept from an interrupted run
+  std::size_t views = 0;     //!< views in the file
+  std::size_t computed = 0;  //!< computed in this run
+  std::size_t resumed = 0;   //!< kept from an interrupted run
 };
 
 //! Writes `out` (atomically: FILE.partial, renamed when complete). The first error from any

@@ -19,8 +19,8 @@ void readOption(const Json& obj, const char* key, T& value, const std::string& w
   try {
     value = obj.at(key).get<T>();
   } catch (const nlohmann::json::exception& e) {
-    throw InvalidArgument(where + "." + key + " = " + obj.at(key).dump() +
-                          ": wrong type (" + e.what() + ")");
+    throw InvalidArgument(where + "." + key + " = " + obj.at(key).dump() + ": wrong type (" +
+                          e.what() + ")");
   }
 }
 

@@ -23,11 +23,11 @@
 namespace mop::features {
 
 struct PhogOptions {
-  int levels = 2;             //!< pyramid levels 0..levels−1 (cells Σ 4^l)
-  int bins = 30;              //!< orientation bins over angle_range
-  double angle_range = 180.0; //!< 180 = unsigned orientation, 360 = signed [deg]
-  bool canny = true;          //!< count only Canny edge pixels (Bosch et al.)
-  double canny_low = 50.0;    //!< Canny hysteresis thresholds (Sobel 3×3 on 0..255 grey)
+  int levels = 2;              //!< pyramid levels 0..levels−1 (cells Σ 4^l)
+  int bins = 30;               //!< orientation bins over angle_range
+  double angle_range = 180.0;  //!< 180 = unsigned orientation, 360 = signed [deg]
+  bool canny = true;           //!< count only Canny edge pixels (Bosch et al.)
+  double canny_low = 50.0;     //!< Canny hysteresis thresholds (Sobel 3×3 on 0..255 grey)
   double canny_high = 150.0;
   void validate() const;
   Json toJson() const;

@@ -43,7 +43,7 @@ struct ShapeContext3DOptions {
   int keypoint_step = 12;       //!< keypoint grid spacing [px]; a multiple of support_step
   int min_neighbours = 5;       //!< keypoints with fewer neighbours are dropped
   void validate() const;        //!< throws InvalidArgument naming the field
-  Json toJson() const;  //!< every field
+  Json toJson() const;          //!< every field
   //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
   //! InvalidArgument naming the field.
   static ShapeContext3DOptions fromJson(const Json& j, const std::string& where = "sc3d");
@@ -51,9 +51,9 @@ struct ShapeContext3DOptions {
 
 //! The points SC3D works on, exposed so peers (PCL's 3DSC) can be run on identical input.
 struct ShapeContext3DInput {
-  std::vector<Eigen::Vector3f> support;   //!< support points (camera frame) [m]
-  std::vector<int> keypoints;             //!< indices into `support`
-  std::vector<Eigen::Vector3f> normals;   //!< unit normal per keypoint, towards the camera
+  std::vector<Eigen::Vector3f> support;  //!< support points (camera frame) [m]
+  std::vector<int> keypoints;            //!< indices into `support`
+  std::vector<Eigen::Vector3f> normals;  //!< unit normal per keypoint, towards the camera
 };
 
 class ShapeContext3D : public LocalDescriptor {

@@ -37,14 +37,14 @@
 namespace mop::features {
 
 struct ShapeIndexOptions {
-  int bins = 50;               //!< histogram bins over [−1, 1] (Table 2: 50 dimensions)
-  double radius = 0.05;        //!< neighbourhood radius of the quadric fit [m] (see above)
-  int sample_step = 3;         //!< shape index at every sample_step-th pixel (rows and columns)
-  int window_samples = 7;      //!< neighbourhood grid per side (odd, >= 3)
-  int min_neighbours = 8;      //!< fewer object neighbours → the point is skipped
-  double min_curvedness = 1.0; //!< points with curvedness below this are planar [1/m]
-  void validate() const;       //!< throws InvalidArgument naming the field
-  Json toJson() const;  //!< every field
+  int bins = 50;                //!< histogram bins over [−1, 1] (Table 2: 50 dimensions)
+  double radius = 0.05;         //!< neighbourhood radius of the quadric fit [m] (see above)
+  int sample_step = 3;          //!< shape index at every sample_step-th pixel (rows and columns)
+  int window_samples = 7;       //!< neighbourhood grid per side (odd, >= 3)
+  int min_neighbours = 8;       //!< fewer object neighbours → the point is skipped
+  double min_curvedness = 1.0;  //!< points with curvedness below this are planar [1/m]
+  void validate() const;        //!< throws InvalidArgument naming the field
+  Json toJson() const;          //!< every field
   //! Missing fields keep their defaults; unknown fields, wrong types and invalid values throw
   //! InvalidArgument naming the field.
   static ShapeIndexOptions fromJson(const Json& j, const std::string& where = "shape_index");

@@ -42,11 +42,11 @@ struct SurfOptions {
 };
 
 struct SurfKeypoint {
-  float x = 0, y = 0;       //!< position [px] in the image given to detect()
-  float scale = 0;          //!< s = 1.2·L/9 [px]
-  float response = 0;       //!< det(H) (intensities in [0, 1])
-  float orientation = 0;    //!< dominant orientation [rad], 0 when upright
-  int laplacian = 0;        //!< sign of the trace of H (+1 dark blob, −1 bright blob)
+  float x = 0, y = 0;     //!< position [px] in the image given to detect()
+  float scale = 0;        //!< s = 1.2·L/9 [px]
+  float response = 0;     //!< det(H) (intensities in [0, 1])
+  float orientation = 0;  //!< dominant orientation [rad], 0 when upright
+  int laplacian = 0;      //!< sign of the trace of H (+1 dark blob, −1 bright blob)
 };
 
 class Surf : public LocalDescriptor {
@@ -64,7 +64,8 @@ class Surf : public LocalDescriptor {
   //! Keypoints whose orientation is set here are updated in place.
   cv::Mat describe(const cv::Mat& gray, std::vector<SurfKeypoint>& keypoints) const;
   //! detect + describe on a CV_8UC1 image.
-  cv::Mat detectAndDescribe(const cv::Mat& gray, std::vector<SurfKeypoint>* keypoints = nullptr) const;
+  cv::Mat detectAndDescribe(const cv::Mat& gray,
+                            std::vector<SurfKeypoint>* keypoints = nullptr) const;
   const SurfOptions& options() const { return options_; }
 
  private:

@@ -31,10 +31,10 @@ struct SyntheticViewOptions {
   bool inside = false;
   //! 612 × 612 pixels, focal length 840 px (≈ 40° field of view, the fused view of sec. 2.3.1).
   Intrinsics intrinsics{840.0, 840.0, 305.5, 305.5, 612, 612};
-  double depth_noise = 0.0;  //!< std of Gaussian noise added along each ray [m]
+  double depth_noise = 0.0;    //!< std of Gaussian noise added along each ray [m]
   double texture_cell = 0.02;  //!< size of the texture's random-colour cells [m]
-  std::uint64_t seed = 0;    //!< texture colours, noise, and ObjectView::seed
-  void validate() const;     //!< throws InvalidArgument naming the field
+  std::uint64_t seed = 0;      //!< texture colours, noise, and ObjectView::seed
+  void validate() const;       //!< throws InvalidArgument naming the field
 };
 
 //! Colour (shaded texture; grey background), mask (255 where a ray hits) and organized points

@@ -35,9 +35,9 @@ struct TofToColorOptions {
 
 //! One fused view on the upsampled ToF grid (612×612 for the dissertation's 204×204 PMD camera).
 struct FusedView {
-  cv::Mat color;   //!< CV_8UC3 BGR sampled from the colour image; black where invalid
-  cv::Mat points;  //!< CV_32FC3 x y z [m] in the colour camera frame; NaN where invalid
-  cv::Mat valid;   //!< CV_8UC1 255 = valid depth that projects into the colour image
+  cv::Mat color;         //!< CV_8UC3 BGR sampled from the colour image; black where invalid
+  cv::Mat points;        //!< CV_32FC3 x y z [m] in the colour camera frame; NaN where invalid
+  cv::Mat valid;         //!< CV_8UC1 255 = valid depth that projects into the colour image
   cv::Mat color_coords;  //!< CV_32FC2 u_col (x, y) [px] in the colour image; NaN where invalid
   //! The upsampled ToF camera; its pose T_camera_in_world is T_tof_in_color, i.e. "world" is
   //! the colour camera frame in which `points` are expressed.

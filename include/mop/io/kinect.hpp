@@ -27,7 +27,7 @@ bool looksLikeKinectFrame(const std::string& path);
 
 //! Contents of the intrinsics XML (its width/height are not in the file: 0 until known).
 struct KinectIntrinsics {
-  double rgb_fx = 0, rgb_fy = 0, rgb_cx = 0, rgb_cy = 0;        //!< [px]
+  double rgb_fx = 0, rgb_fy = 0, rgb_cx = 0, rgb_cy = 0;          //!< [px]
   double depth_fx = 0, depth_fy = 0, depth_cx = 0, depth_cy = 0;  //!< [px]
   double depth_factor = 0.001;  //!< metres per depth count (z_multiplication_factor)
 };

@@ -64,8 +64,8 @@ class Mlp {
 std::vector<std::vector<int>> defaultMlpCandidates();
 
 struct MlpSelection {
-  std::vector<int> hidden;          //!< the chosen structure
-  std::vector<double> cv_error;     //!< weighted held-out MSE per candidate
+  std::vector<int> hidden;       //!< the chosen structure
+  std::vector<double> cv_error;  //!< weighted held-out MSE per candidate
   std::vector<std::vector<int>> candidates;
 };
 

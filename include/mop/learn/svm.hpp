@@ -121,13 +121,13 @@ class BinarySvm {
 struct GridSearchOptions {
   double log2c_min = -5, log2c_max = 15, log2c_step = 2;
   double log2g_min = -15, log2g_max = 3, log2g_step = 2;
-  bool fine = true;           //!< refine around the best coarse point
-  double fine_step = 0.5;     //!< step of the fine grid [log2 units]
-  double fine_radius = 1.0;   //!< half-width of the fine grid [log2 units]
-  int folds = 5;              //!< k of the k-fold cross-validation
-  std::uint64_t seed = 1;     //!< fold assignment
-  int threads = 0;            //!< OpenMP threads over grid points (0 = all available)
-  RbfSvmOptions svm;          //!< everything but C and γ
+  bool fine = true;          //!< refine around the best coarse point
+  double fine_step = 0.5;    //!< step of the fine grid [log2 units]
+  double fine_radius = 1.0;  //!< half-width of the fine grid [log2 units]
+  int folds = 5;             //!< k of the k-fold cross-validation
+  std::uint64_t seed = 1;    //!< fold assignment
+  int threads = 0;           //!< OpenMP threads over grid points (0 = all available)
+  RbfSvmOptions svm;         //!< everything but C and γ
   void validate() const;
 };
 
@@ -139,7 +139,7 @@ struct GridPoint {
 };
 
 struct GridSearchResult {
-  double C = 1, gamma = 1;   //!< the chosen parameters
+  double C = 1, gamma = 1;  //!< the chosen parameters
   GridPoint best;
   std::vector<GridPoint> evaluated;  //!< coarse then fine points, in evaluation order
   //! Held-out decision values at the chosen point (one per sample).

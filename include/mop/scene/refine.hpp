@@ -20,12 +20,12 @@ struct SupportSplitOptions {
   //! Horizontal faces lower than this are no support (a bowl's inner bottom, table noise) [m].
   double min_support_height = 0.03;
   double horizontal_tolerance_deg = 20.0;  //!< bin normal within this of the table normal [deg]
-  double face_thickness = 0.01;   //!< height spread of one face [m]
-  double connect_radius = 0.018;  //!< bins closer than this are neighbours [m]
-  double normal_radius = 0.025;   //!< PCA radius of the bin normals (convex_merge.hpp) [m]
-  double clearance = 0.015;       //!< the upper part starts this high above the face [m]
-  int min_face_bins = 8;          //!< smallest support face [bins] (1 cm² each at 1 cm bins)
-  int min_part_bins = 20;         //!< smallest upper part split off [bins]
+  double face_thickness = 0.01;            //!< height spread of one face [m]
+  double connect_radius = 0.018;           //!< bins closer than this are neighbours [m]
+  double normal_radius = 0.025;            //!< PCA radius of the bin normals (convex_merge.hpp) [m]
+  double clearance = 0.015;                //!< the upper part starts this high above the face [m]
+  int min_face_bins = 8;             //!< smallest support face [bins] (1 cm² each at 1 cm bins)
+  int min_part_bins = 20;            //!< smallest upper part split off [bins]
   double min_inside_fraction = 0.5;  //!< share of the upper part's footprint over the face
 
   //! Throws InvalidArgument naming the field and value.

@@ -60,13 +60,14 @@ SegmentationScore scoreSegmentation(const std::vector<int>& object_ids,
 
 //! Per ground-truth object: how the candidates cover it (for failure analysis).
 struct ObjectMatch {
-  int id = 0;                   //!< object id (label / 10 for mOSD)
-  std::size_t points = 0;       //!< ground-truth points
-  double best_iou = 0.0;        //!< IoU of the best-overlap candidate
-  int best_candidate = -1;      //!< its index (-1 when no candidate overlaps)
-  double covered = 0.0;         //!< share of the object's points inside any candidate
-  int pieces = 0;               //!< candidates holding >= 10 % of the object
-  std::vector<int> merged_with; //!< other objects with >= 50 % of their points in the best candidate
+  int id = 0;               //!< object id (label / 10 for mOSD)
+  std::size_t points = 0;   //!< ground-truth points
+  double best_iou = 0.0;    //!< IoU of the best-overlap candidate
+  int best_candidate = -1;  //!< its index (-1 when no candidate overlaps)
+  double covered = 0.0;     //!< share of the object's points inside any candidate
+  int pieces = 0;           //!< candidates holding >= 10 % of the object
+  std::vector<int>
+      merged_with;  //!< other objects with >= 50 % of their points in the best candidate
   //! "found", "over" (split into >= 2 pieces), "under" (merged with other objects), "partial"
   //! (one piece, too small or with extra points), "missed" (< 10 % covered).
   std::string verdict;

@@ -34,9 +34,9 @@ struct PairwiseWeights {
 PairwiseWeights contrastWeights(const cv::Mat& image, double lambda, Connectivity connectivity);
 
 struct GraphCutResult {
-  cv::Mat labels;       //!< CV_8UC1, 1 = object (source side), 0 = background
-  double energy = 0;    //!< E(labels), recomputed in double precision
-  double flow = 0;      //!< value of the max-flow libmaxflow reports
+  cv::Mat labels;     //!< CV_8UC1, 1 = object (source side), 0 = background
+  double energy = 0;  //!< E(labels), recomputed in double precision
+  double flow = 0;    //!< value of the max-flow libmaxflow reports
 };
 
 //! Minimises E(x) above exactly (it is submodular since w_pq ≥ 0). cost_object and

@@ -26,10 +26,10 @@ struct SyntheticInHandScene {
 };
 
 struct SyntheticInHandOptions {
-  int width = 320, height = 240;  //!< [px]
-  double fx = 257.0;              //!< focal length [px] (about the iCub eyes at 320×240)
-  bool hand = true;               //!< a grey slab touching the object from below
-  double noise_sigma = 3.0;       //!< pixel noise [8-bit levels]
+  int width = 320, height = 240;        //!< [px]
+  double fx = 257.0;                    //!< focal length [px] (about the iCub eyes at 320×240)
+  bool hand = true;                     //!< a grey slab touching the object from below
+  double noise_sigma = 3.0;             //!< pixel noise [8-bit levels]
   double expected_offset_error = 0.01;  //!< σ of the expected-centre error per axis [m]
 };
 

@@ -50,21 +50,21 @@ struct InHandGeometryOptions {
 
 //! Everything the rig knows about one joint configuration.
 struct InHandState {
-  Eigen::VectorXd q;                             //!< torso + arm joints [rad]
-  std::vector<Eigen::Isometry3d> link_poses;     //!< DhChain::linkPoses (H0 then 10 links)
-  Eigen::Isometry3d T_palm_in_root;              //!< DH palm frame (last arm link)
-  Eigen::Isometry3d T_N_in_root;                 //!< hand frame N of Eq. (11)-(12), origin at the object
-  Eigen::Isometry3d T_object_in_root;            //!< object frame (N with the grasp rotation)
-  Eigen::Isometry3d T_head_in_root;              //!< neck base (torso top, head chain frame 3)
-  Eigen::Vector3d eye_in_root;                   //!< main eye centre [m]
-  PinholeCamera main_camera;                     //!< main eye, looking at the object
-  PinholeCamera second_camera;                   //!< stereo partner, rectified parallel
-  Viewpoint viewpoint;                           //!< Eq. (11)-(12) in the hand frame N
-  Viewpoint object_viewpoint;                    //!< same in the object frame (ground truth)
-  double view_distance_m = 0;                    //!< eye ↔ object centre [m]
-  double gaze_offset_deg = 0;                    //!< object direction vs. head forward [deg]
-  double front_clearance_m = 0;                  //!< object in front of the chest plane [m]
-  bool visible = false;                          //!< all visibility conditions hold
+  Eigen::VectorXd q;                          //!< torso + arm joints [rad]
+  std::vector<Eigen::Isometry3d> link_poses;  //!< DhChain::linkPoses (H0 then 10 links)
+  Eigen::Isometry3d T_palm_in_root;           //!< DH palm frame (last arm link)
+  Eigen::Isometry3d T_N_in_root;       //!< hand frame N of Eq. (11)-(12), origin at the object
+  Eigen::Isometry3d T_object_in_root;  //!< object frame (N with the grasp rotation)
+  Eigen::Isometry3d T_head_in_root;    //!< neck base (torso top, head chain frame 3)
+  Eigen::Vector3d eye_in_root;         //!< main eye centre [m]
+  PinholeCamera main_camera;           //!< main eye, looking at the object
+  PinholeCamera second_camera;         //!< stereo partner, rectified parallel
+  Viewpoint viewpoint;                 //!< Eq. (11)-(12) in the hand frame N
+  Viewpoint object_viewpoint;          //!< same in the object frame (ground truth)
+  double view_distance_m = 0;          //!< eye ↔ object centre [m]
+  double gaze_offset_deg = 0;          //!< object direction vs. head forward [deg]
+  double front_clearance_m = 0;        //!< object in front of the chest plane [m]
+  bool visible = false;                //!< all visibility conditions hold
 };
 
 class InHandGeometry {
@@ -98,19 +98,19 @@ class InHandGeometry {
 struct ViewpointTableOptions {
   std::size_t samples = 20000;  //!< random joint configurations tried
   std::uint64_t seed = 1;
-  std::size_t neighbours = 4;   //!< N of Eq. (13)
-  double w_phi = 1.0;           //!< w_Φ of Eq. (14) [1/deg]
-  double w_q = 0.0;             //!< w_q of Eq. (14) [1/rad], relative to `q_current`
-  int refine_iterations = 30;   //!< damped-least-squares steps after the average (0 = none)
-  double tolerance_deg = 0.5;   //!< stop refining below this viewpoint error [deg]
+  std::size_t neighbours = 4;  //!< N of Eq. (13)
+  double w_phi = 1.0;          //!< w_Φ of Eq. (14) [1/deg]
+  double w_q = 0.0;            //!< w_q of Eq. (14) [1/rad], relative to `q_current`
+  int refine_iterations = 30;  //!< damped-least-squares steps after the average (0 = none)
+  double tolerance_deg = 0.5;  //!< stop refining below this viewpoint error [deg]
   void validate() const;
 };
 
 struct JointSolution {
-  Eigen::VectorXd q;          //!< joint vector [rad], within limits
-  Viewpoint achieved;         //!< viewpoint reached by q
-  double error_deg = 0;       //!< Φ⟨achieved, target⟩ [deg]
-  bool visible = false;       //!< object visible at q
+  Eigen::VectorXd q;     //!< joint vector [rad], within limits
+  Viewpoint achieved;    //!< viewpoint reached by q
+  double error_deg = 0;  //!< Φ⟨achieved, target⟩ [deg]
+  bool visible = false;  //!< object visible at q
 };
 
 class ViewpointJointTable {
@@ -136,8 +136,8 @@ class ViewpointJointTable {
 
 //! The part of the view sphere the rig reaches (sec. 3.6): visible samples binned on θ × φ.
 struct ReachabilityReport {
-  std::size_t samples = 0;          //!< joint configurations drawn
-  std::size_t visible = 0;          //!< of which the object was visible
+  std::size_t samples = 0;  //!< joint configurations drawn
+  std::size_t visible = 0;  //!< of which the object was visible
   double bin_deg = 10.0;
   //! counts[θ bin][φ bin] over [0°,180°] × [0°,360°)
   std::vector<std::vector<std::size_t>> counts;

@@ -36,17 +36,17 @@ struct InHandRigOptions {
 
 //! One rendered in-hand view.
 struct InHandView {
-  cv::Mat color;         //!< main eye, CV_8UC3 BGR, with noise
-  cv::Mat second_color;  //!< stereo partner (empty unless render_second_eye)
-  cv::Mat depth;         //!< main eye, CV_32FC1 z [m], ground truth; 0 = nothing
-  cv::Mat mask;          //!< main eye, CV_8UC1, 255 = held object (visible pixels)
-  cv::Mat robot_mask;    //!< main eye, CV_8UC1, 255 = the robot's own body (visible pixels)
-  Eigen::VectorXd q;           //!< commanded (true) joints [rad]
-  Eigen::VectorXd q_reported;  //!< encoder readings [rad] (q plus encoder noise)
-  InHandState state;           //!< geometry at q (cameras, frames, true viewpoint)
+  cv::Mat color;                 //!< main eye, CV_8UC3 BGR, with noise
+  cv::Mat second_color;          //!< stereo partner (empty unless render_second_eye)
+  cv::Mat depth;                 //!< main eye, CV_32FC1 z [m], ground truth; 0 = nothing
+  cv::Mat mask;                  //!< main eye, CV_8UC1, 255 = held object (visible pixels)
+  cv::Mat robot_mask;            //!< main eye, CV_8UC1, 255 = the robot's own body (visible pixels)
+  Eigen::VectorXd q;             //!< commanded (true) joints [rad]
+  Eigen::VectorXd q_reported;    //!< encoder readings [rad] (q plus encoder noise)
+  InHandState state;             //!< geometry at q (cameras, frames, true viewpoint)
   Viewpoint reported_viewpoint;  //!< Eq. (11)-(12) from q_reported (what the robot believes)
   Eigen::Isometry3d T_model_in_root = Eigen::Isometry3d::Identity();  //!< object model pose
-  std::size_t object_pixels = 0;  //!< mask area [px]
+  std::size_t object_pixels = 0;                                      //!< mask area [px]
   //! Per-view metadata for the dataset's view.json "extra" (viewpoints in degrees, joints in
   //! degrees with names, grasp, frames).
   Json extraJson(const DhChain& arm) const;

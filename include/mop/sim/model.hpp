@@ -20,14 +20,14 @@ using Rgb = Eigen::Vector3f;
 
 //! A texture image, shared between parts. The renderer uploads it once per Renderer.
 struct Texture {
-  cv::Mat image;  //!< CV_8UC3, BGR (OpenCV order); row 0 is texture coordinate v = 0
+  cv::Mat image;       //!< CV_8UC3, BGR (OpenCV order); row 0 is texture coordinate v = 0
   bool repeat = true;  //!< wrap coordinates outside [0, 1] (else clamp to the edge)
 };
 
 //! Surface appearance: Blinn–Phong terms for the colour cameras plus what the time-of-flight
 //! model needs (infrared reflectance, specularity, transparency).
 struct Material {
-  Rgb diffuse{0.7f, 0.7f, 0.7f};  //!< diffuse albedo (multiplied by the texture)
+  Rgb diffuse{0.7f, 0.7f, 0.7f};   //!< diffuse albedo (multiplied by the texture)
   Rgb specular{0.1f, 0.1f, 0.1f};  //!< specular colour
   float shininess = 20.0f;         //!< Blinn–Phong exponent
   float opacity = 1.0f;            //!< 1 opaque, < 1 alpha-blended (glass, clear plastic)
@@ -49,12 +49,12 @@ struct Material {
 struct Marker {
   enum class Shape { Dot, Tape };
   Shape shape = Shape::Dot;
-  Eigen::Vector3f position = Eigen::Vector3f::Zero();  //!< centre on the surface, part frame [m]
-  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();   //!< outward surface normal there (unit)
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();    //!< centre on the surface, part frame [m]
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();     //!< outward surface normal there (unit)
   Eigen::Vector3f direction = Eigen::Vector3f::UnitX();  //!< tape: long axis (tangent, unit)
-  float radius = 0.005f;  //!< dot radius [m]
-  float length = 0.02f;   //!< tape length along `direction` [m]
-  float width = 0.01f;    //!< tape width [m]
+  float radius = 0.005f;                                 //!< dot radius [m]
+  float length = 0.02f;                                  //!< tape length along `direction` [m]
+  float width = 0.01f;                                   //!< tape width [m]
   Rgb color{0.0f, 0.0f, 1.0f};
   void validate(const std::string& where = "Marker") const;
 };

@@ -46,11 +46,13 @@ struct ObjectSet {
 ObjectSet loadObjectSet(const std::string& path);
 
 //! Builds a set from a JSON document; `where` names it in errors (a path or "preset NAME").
-ObjectSet objectSetFromJson(const Json& doc, const std::string& where, const std::string& base_dir = "");
+ObjectSet objectSetFromJson(const Json& doc, const std::string& where,
+                            const std::string& base_dir = "");
 
 //! Builds one object (an element of "objects") — used by generators that emit objects one at a
 //! time. `where` prefixes errors.
-ObjectEntry objectFromJson(const Json& obj, const std::string& where, const std::string& base_dir = "");
+ObjectEntry objectFromJson(const Json& obj, const std::string& where,
+                           const std::string& base_dir = "");
 
 //! Writes `spec` (a complete object-set document) atomically after checking that it builds.
 void writeObjectSet(const std::string& path, const Json& spec);

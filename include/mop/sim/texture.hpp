@@ -26,16 +26,18 @@ void drawStripes(cv::Mat& img, const std::vector<Rgb>& colors, int count, float 
                  const UvRect& rect = {});
 //! Multiplicative value noise (smooth, feature size `scale` × image width): each pixel times
 //! 1 + amplitude × n with n in [-1, 1].
-void drawNoise(cv::Mat& img, float amplitude, float scale, std::uint64_t seed, const UvRect& rect = {});
+void drawNoise(cv::Mat& img, float amplitude, float scale, std::uint64_t seed,
+               const UvRect& rect = {});
 void drawRect(cv::Mat& img, const UvRect& rect, const Rgb& color);
 void drawEllipse(cv::Mat& img, float cu, float cv, float ru, float rv, const Rgb& color);
 void drawChecker(cv::Mat& img, int nu, int nv, const Rgb& a, const Rgb& b, const UvRect& rect = {});
 //! Rows of word-like dark blocks of random lengths, like printed text seen from afar.
-void drawTextBlocks(cv::Mat& img, const UvRect& rect, const Rgb& color, int lines, std::uint64_t seed);
+void drawTextBlocks(cv::Mat& img, const UvRect& rect, const Rgb& color, int lines,
+                    std::uint64_t seed);
 //! Real glyphs (OpenCV Hershey font); (u, v) is the left end of the baseline, `height` the cap
 //! height as a fraction of the image height.
-void drawText(cv::Mat& img, const std::string& text, float u, float v, float height, const Rgb& color,
-              int thickness = 2);
+void drawText(cv::Mat& img, const std::string& text, float u, float v, float height,
+              const Rgb& color, int thickness = 2);
 
 //! Builds a texture from its JSON description (docs/formats.md, "Object sets"): either
 //! {"file": ...} or {"width", "height", "background", "layers": [...]}. Files are relative to

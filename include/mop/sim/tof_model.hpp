@@ -20,16 +20,18 @@
 namespace mop::sim {
 
 struct TofOptions {
-  double relative_noise = 0.01;           //!< σ of the radial distance / distance (±1 %, sec. 2.3)
+  double relative_noise = 0.01;  //!< σ of the radial distance / distance (±1 %, sec. 2.3)
   double modulation_frequency_hz = 20e6;  //!< CamCube 2.0 default: 7.5 m unambiguous range
   //! Minimum return amplitude (relative to a white Lambertian surface at reference_distance_m,
   //! normal incidence = 1) for a valid measurement; below it the pixel is missing.
   double min_amplitude = 0.04;
-  double reference_distance_m = 1.0;  //!< distance at which amplitude 1 = white, normal incidence [m]
-  double amplitude_jitter = 0.1;      //!< relative per-pixel amplitude noise (soft missing threshold)
-  double min_opacity = 0.9;           //!< surfaces less opaque than this give no return
-  double specular_lobe_deg = 12.0;    //!< mirror returns only within this angle of normal incidence [deg]
-  int supersample = 3;                //!< sub-rays per pixel along each axis (odd: centre = pixel centre)
+  double reference_distance_m =
+      1.0;                        //!< distance at which amplitude 1 = white, normal incidence [m]
+  double amplitude_jitter = 0.1;  //!< relative per-pixel amplitude noise (soft missing threshold)
+  double min_opacity = 0.9;       //!< surfaces less opaque than this give no return
+  double specular_lobe_deg =
+      12.0;             //!< mirror returns only within this angle of normal incidence [deg]
+  int supersample = 3;  //!< sub-rays per pixel along each axis (odd: centre = pixel centre)
   void validate() const;
 };
 
@@ -43,13 +45,15 @@ struct TofImage {
 //! for rendering many views quickly. The free functions below build one per call.
 class TofSensor {
  public:
-  TofSensor(const Intrinsics& intrinsics, const Distortion& distortion, const TofOptions& options = {});
+  TofSensor(const Intrinsics& intrinsics, const Distortion& distortion,
+            const TofOptions& options = {});
   const TofOptions& options() const { return options_; }
   //! Native-resolution camera at pose T_camera_in_world.
-  PinholeCamera camera(const Eigen::Isometry3d& T_camera_in_world = Eigen::Isometry3d::Identity()) const;
+  PinholeCamera camera(
+      const Eigen::Isometry3d& T_camera_in_world = Eigen::Isometry3d::Identity()) const;
   //! Renders the `supersample`² sub-rays with `renderer` and simulates the sensor.
-  TofImage render(Renderer& renderer, const Scene& scene, const Eigen::Isometry3d& T_camera_in_world,
-                  std::uint64_t seed) const;
+  TofImage render(Renderer& renderer, const Scene& scene,
+                  const Eigen::Isometry3d& T_camera_in_world, std::uint64_t seed) const;
   //! Simulates the sensor from a rendering with depth + surface outputs at the supersampled size.
   TofImage simulate(const RenderResult& supersampled, std::uint64_t seed) const;
 
@@ -64,11 +68,11 @@ class TofSensor {
 //! Turns a supersampled rendering (depth + surface outputs at `camera.intrinsics().scaled(
 //! supersample)`) into a ToF image for `camera` (native resolution, no distortion applied —
 //! render the distorted ToF camera with Renderer and the distortion is in the sub-rays).
-TofImage simulateTof(const RenderResult& supersampled, const PinholeCamera& camera, const TofOptions& options,
-                     std::uint64_t seed);
+TofImage simulateTof(const RenderResult& supersampled, const PinholeCamera& camera,
+                     const TofOptions& options, std::uint64_t seed);
 
 //! Renders `scene` with the ToF camera `camera` (its pose and intrinsics) and simulates it.
-TofImage renderTof(Renderer& renderer, const Scene& scene, const PinholeCamera& camera, const TofOptions& options,
-                   std::uint64_t seed);
+TofImage renderTof(Renderer& renderer, const Scene& scene, const PinholeCamera& camera,
+                   const TofOptions& options, std::uint64_t seed);
 
 }  // namespace mop::sim
