@@ -62,18 +62,19 @@ bool parseUnsigned(const std::string& s, std::size_t& out) {
 
 }  // namespace
 
-PcdHeader readPcdHeader(const std::string& path) {
-  requireFile(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path, "cannot open for reading");
-  in.seekg(0, std::ios::end);
-  const std::size_t file_size = static_cast<std::size_t>(in.tellg());
-  in.seekg(0);
-  if (file_size == 0) throw IoError(path, "empty file");
+namespace {
 
+// The header's lines up to DATA, as written: the fields' SIZE, TYPE and COUNT entries are kept
+// as text until every line is read.
+struct HeaderLines {
   PcdHeader h;
   std::vector<std::string> sizes, types, counts;
   bool have_width = false, have_height = false, have_points = false, have_fields = false;
+};
+
+HeaderLines readHeaderLines(std::istream& in, const std::string& path) {
+  HeaderLines r;
+  PcdHeader& h = r.h;
   std::string line;
   std::size_t lines = 0;
   std::set<std::string> seen_keys;
@@ -104,27 +105,27 @@ PcdHeader readPcdHeader(const std::string& path) {
     if (key == "VERSION") {
       h.version = rest.empty() ? "" : rest[0];
     } else if (key == "FIELDS" || key == "COLUMNS") {
-      have_fields = true;
+      r.have_fields = true;
       for (const auto& n : rest) h.fields.push_back({n, 4, 'F', 1});
     } else if (key == "SIZE") {
-      sizes = rest;
+      r.sizes = rest;
     } else if (key == "TYPE") {
-      types = rest;
+      r.types = rest;
     } else if (key == "COUNT") {
-      counts = rest;
+      r.counts = rest;
     } else if (key == "WIDTH") {
       std::size_t v;
       one(v);
       h.width = static_cast<std::uint32_t>(v);
-      have_width = true;
+      r.have_width = true;
     } else if (key == "HEIGHT") {
       std::size_t v;
       one(v);
       h.height = static_cast<std::uint32_t>(v);
-      have_height = true;
+      r.have_height = true;
     } else if (key == "POINTS") {
       one(h.points);
-      have_points = true;
+      r.have_points = true;
     } else if (key == "VIEWPOINT") {
       if (rest.size() != 7) throw IoError(path, "bad VIEWPOINT line in header (need 7 numbers)");
     } else if (key == "DATA") {
@@ -133,49 +134,57 @@ PcdHeader readPcdHeader(const std::string& path) {
         throw IoError(path, "bad DATA line in header: '" + line +
                                 "' (expected ascii, binary or binary_compressed)");
       h.data = rest[0];
-      break;
+      return r;
     } else {
       throw IoError(path, "not a PCD file (unknown header line '" + line.substr(0, 60) + "')");
     }
   }
-  h.data_offset = static_cast<std::size_t>(in.tellg());
-  if (!have_fields || h.fields.empty()) throw IoError(path, "header has no FIELDS");
-  if (!have_width) throw IoError(path, "header has no WIDTH");
-  if (!have_height) h.height = 1;  // PCD v0.5 files may omit HEIGHT
-  if (!have_points) h.points = static_cast<std::size_t>(h.width) * h.height;
+}
+
+// The fields' sizes, types and counts from the header's entries, and the point count checked
+// against WIDTH × HEIGHT.
+void checkFields(HeaderLines& r, const std::string& path) {
+  PcdHeader& h = r.h;
+  if (!r.have_fields || h.fields.empty()) throw IoError(path, "header has no FIELDS");
+  if (!r.have_width) throw IoError(path, "header has no WIDTH");
+  if (!r.have_height) h.height = 1;  // PCD v0.5 files may omit HEIGHT
+  if (!r.have_points) h.points = static_cast<std::size_t>(h.width) * h.height;
   const std::size_t nf = h.fields.size();
-  if (sizes.size() != nf)
-    throw IoError(path, "header SIZE has " + std::to_string(sizes.size()) + " entries for " +
+  if (r.sizes.size() != nf)
+    throw IoError(path, "header SIZE has " + std::to_string(r.sizes.size()) + " entries for " +
                             std::to_string(nf) + " fields");
-  if (types.size() != nf)
-    throw IoError(path, "header TYPE has " + std::to_string(types.size()) + " entries for " +
+  if (r.types.size() != nf)
+    throw IoError(path, "header TYPE has " + std::to_string(r.types.size()) + " entries for " +
                             std::to_string(nf) + " fields");
-  if (!counts.empty() && counts.size() != nf)
-    throw IoError(path, "header COUNT has " + std::to_string(counts.size()) + " entries for " +
+  if (!r.counts.empty() && r.counts.size() != nf)
+    throw IoError(path, "header COUNT has " + std::to_string(r.counts.size()) + " entries for " +
                             std::to_string(nf) + " fields");
   for (std::size_t i = 0; i < nf; ++i) {
     PcdField& f = h.fields[i];
     std::size_t v;
-    if (!parseUnsigned(sizes[i], v) || (v != 1 && v != 2 && v != 4 && v != 8))
-      throw IoError(path, "field '" + f.name + "': bad SIZE '" + sizes[i] + "'");
+    if (!parseUnsigned(r.sizes[i], v) || (v != 1 && v != 2 && v != 4 && v != 8))
+      throw IoError(path, "field '" + f.name + "': bad SIZE '" + r.sizes[i] + "'");
     f.size = static_cast<int>(v);
-    if (types[i].size() != 1 || std::string("IUF").find(types[i][0]) == std::string::npos)
-      throw IoError(path, "field '" + f.name + "': bad TYPE '" + types[i] + "'");
-    f.type = types[i][0];
+    if (r.types[i].size() != 1 || std::string("IUF").find(r.types[i][0]) == std::string::npos)
+      throw IoError(path, "field '" + f.name + "': bad TYPE '" + r.types[i] + "'");
+    f.type = r.types[i][0];
     if (f.type == 'F' && f.size != 4 && f.size != 8)
-      throw IoError(path, "field '" + f.name + "': float of size " + sizes[i]);
-    if (!counts.empty()) {
-      if (!parseUnsigned(counts[i], v) || v == 0 || v > 100000)
-        throw IoError(path, "field '" + f.name + "': bad COUNT '" + counts[i] + "'");
+      throw IoError(path, "field '" + f.name + "': float of size " + r.sizes[i]);
+    if (!r.counts.empty()) {
+      if (!parseUnsigned(r.counts[i], v) || v == 0 || v > 100000)
+        throw IoError(path, "field '" + f.name + "': bad COUNT '" + r.counts[i] + "'");
       f.count = static_cast<int>(v);
     }
   }
   if (static_cast<std::size_t>(h.width) * h.height != h.points)
     throw IoError(path, "header says WIDTH " + std::to_string(h.width) + " × HEIGHT " +
                             std::to_string(h.height) + " but POINTS " + std::to_string(h.points));
+}
 
-  // The body must hold everything the header announces.
-  const std::size_t body = file_size - h.data_offset;
+// The body (`body` bytes after the header, `in` positioned at its start) must hold everything
+// the header announces.
+void checkBodySize(const PcdHeader& h, std::istream& in, std::size_t body,
+                   const std::string& path) {
   if (h.pointStep() > 0 && h.points > std::numeric_limits<std::size_t>::max() / 2 / h.pointStep())
     throw IoError(path, "header announces " + std::to_string(h.points) + " points, too many");
   const std::size_t expect = h.points * h.pointStep();
@@ -185,35 +194,48 @@ PcdHeader readPcdHeader(const std::string& path) {
       throw IoError(path, "truncated: ASCII data holds " + std::to_string(body) +
                               " bytes, too few for the " + std::to_string(h.points) +
                               " points the header announces");
-  }
-  if (h.data == "binary") {
+  } else if (h.data == "binary") {
     if (body < expect)
       throw IoError(path, "truncated: binary data holds " + std::to_string(body) +
                               " bytes, the "
                               "header announces " +
                               std::to_string(expect) + " (" + std::to_string(h.points) +
                               " points)");
-  } else if (h.data == "binary_compressed") {
-    if (h.points > 0) {
-      std::uint32_t sz[2] = {0, 0};
-      if (body < 8 || !in.read(reinterpret_cast<char*>(sz), 8))
-        throw IoError(path, "truncated: binary_compressed block header missing");
-      if (sz[1] != expect)
-        throw IoError(path, "corrupt: compressed block unpacks to " + std::to_string(sz[1]) +
-                                " bytes, the header announces " + std::to_string(expect));
-      if (body - 8 < sz[0])
-        throw IoError(path, "truncated: compressed block has " + std::to_string(body - 8) + " of " +
-                                std::to_string(sz[0]) + " bytes");
-      if (sz[0] == 0) throw IoError(path, "corrupt: empty compressed block");
-      // LZF's densest code is 3 bytes for 264 (a long back reference): no block unpacks to
-      // more than 88 times its size, so a larger claim is corrupt (and is not allocated).
-      if (sz[1] > 88ull * sz[0] + 32)
-        throw IoError(path, "corrupt: a compressed block of " + std::to_string(sz[0]) +
-                                " bytes cannot unpack to the " + std::to_string(sz[1]) +
-                                " bytes the header announces");
-    }
+  } else if (h.data == "binary_compressed" && h.points > 0) {
+    std::uint32_t sz[2] = {0, 0};
+    if (body < 8 || !in.read(reinterpret_cast<char*>(sz), 8))
+      throw IoError(path, "truncated: binary_compressed block header missing");
+    if (sz[1] != expect)
+      throw IoError(path, "corrupt: compressed block unpacks to " + std::to_string(sz[1]) +
+                              " bytes, the header announces " + std::to_string(expect));
+    if (body - 8 < sz[0])
+      throw IoError(path, "truncated: compressed block has " + std::to_string(body - 8) + " of " +
+                              std::to_string(sz[0]) + " bytes");
+    if (sz[0] == 0) throw IoError(path, "corrupt: empty compressed block");
+    // LZF's densest code is 3 bytes for 264 (a long back reference): no block unpacks to
+    // more than 88 times its size, so a larger claim is corrupt (and is not allocated).
+    if (sz[1] > 88ull * sz[0] + 32)
+      throw IoError(path, "corrupt: a compressed block of " + std::to_string(sz[0]) +
+                              " bytes cannot unpack to the " + std::to_string(sz[1]) +
+                              " bytes the header announces");
   }
-  return h;
+}
+
+}  // namespace
+
+PcdHeader readPcdHeader(const std::string& path) {
+  requireFile(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "cannot open for reading");
+  in.seekg(0, std::ios::end);
+  const std::size_t file_size = static_cast<std::size_t>(in.tellg());
+  in.seekg(0);
+  if (file_size == 0) throw IoError(path, "empty file");
+  HeaderLines r = readHeaderLines(in, path);
+  r.h.data_offset = static_cast<std::size_t>(in.tellg());
+  checkFields(r, path);
+  checkBodySize(r.h, in, file_size - r.h.data_offset, path);
+  return r.h;
 }
 
 namespace {

@@ -10,6 +10,47 @@
 
 namespace mop::report::detail {
 
+namespace {
+
+// The per-view images of a trial (view_NN.png beside trial.json), stacked: eye view | utility
+// over the reachable view sphere | bars; at most `max_images`, the others noted as skipped.
+void addTrialViews(Folder& f, std::size_t steps, int max_images, Section& s) {
+  std::vector<cv::Mat> views;
+  std::vector<std::string> sources;
+  std::size_t missing = 0;
+  for (std::size_t i = 0; i < steps; ++i) {
+    char png[32];
+    std::snprintf(png, sizeof png, "view_%02zu.png", i);
+    if (!f.has(png)) {
+      ++missing;
+      continue;
+    }
+    f.used.insert(png);
+    if (static_cast<int>(views.size()) >= max_images) continue;
+    // All views at the first one's width, each under a caption band.
+    views.push_back(captioned(readImage(f.path(png)), "view " + std::to_string(i),
+                              views.empty() ? 0 : views.front().cols, 20));
+    sources.push_back(f.relPath(png));
+  }
+  if (missing > 0)
+    s.skipped.push_back("per-view images: " + std::to_string(missing) + " of " +
+                        std::to_string(steps) + " view_NN.png missing");
+  if (static_cast<int>(sources.size()) + static_cast<int>(missing) < static_cast<int>(steps))
+    s.skipped.push_back("per-view images: only the first " + std::to_string(max_images) + " shown");
+  if (views.empty()) return;
+  cv::Mat stack;
+  cv::vconcat(views, stack);
+  s.figures.push_back(imageFigure(
+      "trial_views", "Eye view, planner utility on the view sphere, object probabilities",
+      "Fig. 41",
+      "Per view: the eye's image; the planner's expected utility over the reachable view "
+      "sphere (θ down, φ across; white = current viewpoint, black = chosen next one); the "
+      "object probabilities (green = the held object). Drawn by mop::active::writeTrialFigures.",
+      sources, "mop active recognize --viz", stack));
+}
+
+}  // namespace
+
 std::optional<Section> readTrial(Folder& f, int max_images) {
   const std::string name = "trial.json";
   if (!f.has(name)) return std::nullopt;
@@ -95,40 +136,7 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
       1, 2, 9.0, 3.6, "Fig. 41 counterpart: belief per view");
   s.figures.push_back(fb);
 
-  // The per-view images, stacked: eye view | utility over the reachable view sphere | bars.
-  std::vector<cv::Mat> views;
-  std::vector<std::string> sources;
-  std::size_t missing = 0;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    char png[32];
-    std::snprintf(png, sizeof png, "view_%02zu.png", i);
-    if (!f.has(png)) {
-      ++missing;
-      continue;
-    }
-    f.used.insert(png);
-    if (static_cast<int>(views.size()) >= max_images) continue;
-    // All views at the first one's width, each under a caption band.
-    views.push_back(captioned(readImage(f.path(png)), "view " + std::to_string(i),
-                              views.empty() ? 0 : views.front().cols, 20));
-    sources.push_back(f.relPath(png));
-  }
-  if (missing > 0)
-    s.skipped.push_back("per-view images: " + std::to_string(missing) + " of " +
-                        std::to_string(steps.size()) + " view_NN.png missing");
-  if (static_cast<int>(sources.size()) + static_cast<int>(missing) < static_cast<int>(steps.size()))
-    s.skipped.push_back("per-view images: only the first " + std::to_string(max_images) + " shown");
-  if (!views.empty()) {
-    cv::Mat stack;
-    cv::vconcat(views, stack);
-    s.figures.push_back(imageFigure(
-        "trial_views", "Eye view, planner utility on the view sphere, object probabilities",
-        "Fig. 41",
-        "Per view: the eye's image; the planner's expected utility over the reachable view "
-        "sphere (θ down, φ across; white = current viewpoint, black = chosen next one); the "
-        "object probabilities (green = the held object). Drawn by mop::active::writeTrialFigures.",
-        sources, "mop active recognize --viz", stack));
-  }
+  addTrialViews(f, steps.size(), max_images, s);
   return s;
 }
 

@@ -129,33 +129,20 @@ std::vector<int> groupIntoCells(const std::vector<Eigen::Vector3f>& pts,
 
 }  // namespace
 
-MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points, const MeanShiftOptions& o) {
-  o.validate();
-  MeanShiftResult r;
-  if (points.empty()) return r;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (!points[i].allFinite())
-      throw DataError("meanShift: point " + std::to_string(i) + " is not finite");
+namespace {
 
-  // 1. Bin the points; mean shift runs on weighted bin centroids.
-  BinCloud bins;
-  const std::vector<float> unit(points.size(), 1.0f);
-  const std::vector<int> bin_of_point = groupIntoCells(points, unit, o.bin_size, bins);
-  r.bins = bins.pts.size();
+// Where mean shift from every seed converges, and the kernel mass there (step 3).
+struct ClimbedSeeds {
+  std::vector<Eigen::Vector3d> converged;
+  std::vector<double> support;
+};
 
-  // 2. Seeds: the bins themselves or centroids of a coarser grid over the bins.
-  BinCloud seeds;
-  std::vector<int> seed_of_bin;
-  if (o.seed_spacing > o.bin_size) {
-    seed_of_bin = groupIntoCells(bins.pts, bins.weight, o.seed_spacing, seeds);
-  } else {
-    seeds = bins;
-    seed_of_bin.resize(bins.pts.size());
-    std::iota(seed_of_bin.begin(), seed_of_bin.end(), 0);
-  }
-  r.seeds = seeds.pts.size();
-
-  // 3. Mean-shift iterations from every seed: x <- sum_i w_i K(x - x_i) x_i / sum_i w_i K(..).
+// Mean-shift iterations from every seed over the weighted bins:
+// x <- sum_i w_i K(x - x_i) x_i / sum_i w_i K(..). With path_cell, a trajectory that enters a
+// cell an earlier one passed through ends there with the earlier one's mode. Counts the
+// iterations in `r`.
+ClimbedSeeds climbFromSeeds(const BinCloud& bins, const BinCloud& seeds, const MeanShiftOptions& o,
+                            MeanShiftResult& r) {
   KdTree tree(3, bins, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const bool gaussian = o.kernel == MeanShiftKernel::kGaussian;
@@ -164,8 +151,11 @@ MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points, const Mean
   const double inv_two_h2 = 1.0 / (2.0 * o.bandwidth * o.bandwidth);
   nanoflann::SearchParams params;
   params.sorted = false;
-  std::vector<Eigen::Vector3d> converged(seeds.pts.size());
-  std::vector<double> support(seeds.pts.size(), 0.0);
+  ClimbedSeeds c;
+  std::vector<Eigen::Vector3d>& converged = c.converged;
+  std::vector<double>& support = c.support;
+  converged.resize(seeds.pts.size());
+  support.assign(seeds.pts.size(), 0.0);
   // Cells of the trajectories run so far -> the seed whose trajectory passed there.
   const bool share = o.path_cell > 0;
   std::unordered_map<std::uint64_t, std::uint32_t> visited;
@@ -226,26 +216,68 @@ MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points, const Mean
     for (std::uint64_t key : path) visited.emplace(key, owner);
   }
 
-  // 4. Merge modes closer than merge_distance, keeping the one with more support.
-  std::vector<std::size_t> order(seeds.pts.size());
+  return c;
+}
+
+// Merges the converged seeds into modes closer than merge_distance, the seed with more support
+// first (step 4); returns the mode of every seed.
+std::vector<int> mergeModes(const ClimbedSeeds& c, const MeanShiftOptions& o,
+                            std::vector<Eigen::Vector3d>& modes) {
+  const std::vector<Eigen::Vector3d>& converged = c.converged;
+  const std::vector<double>& support = c.support;
+  std::vector<std::size_t> order(converged.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return support[a] > support[b]; });
   const double merge2 = o.effectiveMergeDistance() * o.effectiveMergeDistance();
-  std::vector<int> mode_of_seed(seeds.pts.size(), -1);
+  std::vector<int> mode_of_seed(converged.size(), -1);
   for (std::size_t s : order) {
     int found = -1;
-    for (std::size_t m = 0; m < r.modes.size(); ++m)
-      if ((r.modes[m] - converged[s]).squaredNorm() <= merge2) {
+    for (std::size_t m = 0; m < modes.size(); ++m)
+      if ((modes[m] - converged[s]).squaredNorm() <= merge2) {
         found = static_cast<int>(m);
         break;
       }
     if (found < 0) {
-      found = static_cast<int>(r.modes.size());
-      r.modes.push_back(converged[s]);
+      found = static_cast<int>(modes.size());
+      modes.push_back(converged[s]);
     }
     mode_of_seed[s] = found;
   }
+  return mode_of_seed;
+}
+
+}  // namespace
+
+MeanShiftResult meanShift(const std::vector<Eigen::Vector3f>& points, const MeanShiftOptions& o) {
+  o.validate();
+  MeanShiftResult r;
+  if (points.empty()) return r;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!points[i].allFinite())
+      throw DataError("meanShift: point " + std::to_string(i) + " is not finite");
+
+  // 1. Bin the points; mean shift runs on weighted bin centroids.
+  BinCloud bins;
+  const std::vector<float> unit(points.size(), 1.0f);
+  const std::vector<int> bin_of_point = groupIntoCells(points, unit, o.bin_size, bins);
+  r.bins = bins.pts.size();
+
+  // 2. Seeds: the bins themselves or centroids of a coarser grid over the bins.
+  BinCloud seeds;
+  std::vector<int> seed_of_bin;
+  if (o.seed_spacing > o.bin_size) {
+    seed_of_bin = groupIntoCells(bins.pts, bins.weight, o.seed_spacing, seeds);
+  } else {
+    seeds = bins;
+    seed_of_bin.resize(bins.pts.size());
+    std::iota(seed_of_bin.begin(), seed_of_bin.end(), 0);
+  }
+  r.seeds = seeds.pts.size();
+
+  // 3. Mean-shift iterations from every seed; 4. modes closer than merge_distance merged.
+  const ClimbedSeeds climbed = climbFromSeeds(bins, seeds, o, r);
+  const std::vector<int> mode_of_seed = mergeModes(climbed, o, r.modes);
 
   // 5. Bins and points inherit the mode of their seed.
   r.bin_labels.resize(bins.pts.size());

@@ -86,6 +86,140 @@ double msSince(Clock::time_point& t) {
 }
 }  // namespace
 
+namespace {
+
+// The cloud's points above the plane and inside the region of interest (table coordinates):
+// their indices and camera-frame positions; `above` counts every point above the plane.
+void pointsInRegion(const CloudXYZRGBA& cloud, const Eigen::Isometry3d& T_camera_in_table,
+                    const RegionOfInterest& roi, std::vector<int>& index,
+                    std::vector<Eigen::Vector3f>& points, std::size_t& above) {
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
+    if (!finite(p)) continue;
+    const Eigen::Vector3d q = T_camera_in_table * p.getVector3fMap().cast<double>();
+    if (q.z() <= roi.min_height) continue;
+    ++above;
+    if (!roi.contains(q)) continue;
+    index.push_back(static_cast<int>(i));
+    points.push_back(p.getVector3fMap());
+  }
+}
+
+// The cluster of every voxel bin after the optional cues beyond mean shift: convex fragments
+// merged (camera frame), then support faces split, container parts merged and footprints split
+// at their necks (table frame). Bin normals are computed once per radius and shared.
+std::vector<int> refinedBinLabels(const CloudXYZRGBA& cloud, const MeanShiftResult& ms,
+                                  const std::vector<int>& roi_index,
+                                  const Eigen::Isometry3d& T_camera_in_table,
+                                  const TableTopOptions& o) {
+  std::vector<int> bin_label = ms.bin_labels;
+  std::vector<Eigen::Vector3f> camera_normals;
+  double camera_normals_radius = -1;
+  const auto normalsInCamera = [&](double radius) -> const std::vector<Eigen::Vector3f>& {
+    if (radius != camera_normals_radius) {
+      camera_normals =
+          binNormals(ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), radius);
+      camera_normals_radius = radius;
+    }
+    return camera_normals;
+  };
+  if (o.convex_merge.enabled) {
+    const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
+    std::vector<Eigen::Vector3f> rgb;
+    if (o.convex_merge.color_tolerance > 0 ||
+        o.convex_merge.color_edge > 0) {  // mean colour of every bin
+      rgb.assign(ms.bin_centres.size(), Eigen::Vector3f::Zero());
+      for (std::size_t k = 0; k < roi_index.size(); ++k) {
+        const auto& p = cloud[roi_index[k]];
+        rgb[ms.bin_of_point[k]] += Eigen::Vector3f(p.r, p.g, p.b);
+      }
+      for (std::size_t b = 0; b < rgb.size(); ++b) rgb[b] /= ms.bin_weights[b];
+    }
+    bin_label =
+        mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint, o.convex_merge,
+                             rgb, &normalsInCamera(o.convex_merge.normal_radius));
+  }
+  if (!o.support_split.enabled && !o.container_merge.enabled && !o.footprint_split.enabled)
+    return bin_label;
+  const std::size_t nb = ms.bin_centres.size();
+  const Eigen::Affine3f T = T_camera_in_table.cast<float>();
+  std::vector<Eigen::Vector3f> c_table(nb);
+  for (std::size_t b = 0; b < nb; ++b) c_table[b] = T * ms.bin_centres[b];
+  const auto normalsInTable = [&](double radius) {
+    std::vector<Eigen::Vector3f> n_table = normalsInCamera(radius);
+    for (auto& nrm : n_table) nrm = T.linear() * nrm;
+    return n_table;
+  };
+  std::vector<Eigen::Vector3f> n_table;
+  double n_radius = -1;
+  if (o.support_split.enabled) {
+    n_table = normalsInTable(n_radius = o.support_split.normal_radius);
+    bin_label = splitAtSupportFaces(c_table, n_table, ms.bin_weights, bin_label, o.support_split);
+  }
+  if (o.container_merge.enabled) {
+    if (n_radius != o.container_merge.normal_radius)
+      n_table = normalsInTable(n_radius = o.container_merge.normal_radius);
+    bin_label = mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label, o.container_merge);
+  }
+  if (o.footprint_split.enabled) {
+    const FootprintSplitOptions& f = o.footprint_split;
+    if (f.neck_ratio > 0 && f.neck_min_concave > 0 && n_radius != f.normal_radius)
+      n_table = normalsInTable(n_radius = f.normal_radius);
+    bin_label = splitAtFootprintNecks(
+        c_table, bin_label, f,
+        f.neck_ratio > 0 && f.neck_min_concave > 0 ? n_table : std::vector<Eigen::Vector3f>{});
+  }
+  return bin_label;
+}
+
+// Point labels and cluster modes after the bins were relabelled: a merged cluster's mode is the
+// point-weighted mean of the modes of its points.
+void relabelPoints(const MeanShiftResult& ms, const std::vector<int>& bin_label,
+                   std::vector<int>& label, std::vector<Eigen::Vector3d>& mode) {
+  int k = 0;
+  for (int m : bin_label) k = std::max(k, m + 1);
+  std::vector<Eigen::Vector3d> sum(k, Eigen::Vector3d::Zero());
+  std::vector<double> cnt(k, 0);
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    const int m = bin_label[ms.bin_of_point[i]];
+    sum[m] += ms.modes[label[i]];
+    cnt[m] += 1;
+    label[i] = m;
+  }
+  mode.assign(k, Eigen::Vector3d::Zero());
+  for (int m = 0; m < k; ++m)
+    if (cnt[m] > 0) mode[m] = sum[m] / cnt[m];
+}
+
+// A candidate from a cluster's point indices: centroid, box in table coordinates and, for an
+// organised cloud, the image rectangle.
+SceneCandidate candidateOf(const CloudXYZRGBA& cloud, std::vector<int> indices,
+                           const Eigen::Vector3d& mode,
+                           const Eigen::Isometry3d& T_camera_in_table) {
+  const bool organized = cloud.height > 1;
+  SceneCandidate c;
+  c.indices = std::move(indices);
+  c.mode = mode;
+  int u0 = 1 << 30, v0 = 1 << 30, u1 = -1, v1 = -1;
+  for (int i : c.indices) {
+    const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
+    c.centroid += p;
+    c.box_in_table.extend(T_camera_in_table * p);
+    if (organized) {
+      const int u = i % static_cast<int>(cloud.width), v = i / static_cast<int>(cloud.width);
+      u0 = std::min(u0, u);
+      v0 = std::min(v0, v);
+      u1 = std::max(u1, u);
+      v1 = std::max(v1, v);
+    }
+  }
+  c.centroid /= static_cast<double>(c.indices.size());
+  if (organized) c.image_box = cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1);
+  return c;
+}
+
+}  // namespace
+
 TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& o) {
   o.validate();
   TableTopScene s;
@@ -107,16 +241,7 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
   const Eigen::Isometry3d T_camera_in_table = s.plane.T_table_in_camera.inverse();
   std::vector<int> roi_index;
   std::vector<Eigen::Vector3f> roi_points;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const auto& p = cloud[i];
-    if (!finite(p)) continue;
-    const Eigen::Vector3d q = T_camera_in_table * p.getVector3fMap().cast<double>();
-    if (q.z() <= o.roi.min_height) continue;
-    ++s.above_table_points;
-    if (!o.roi.contains(q)) continue;
-    roi_index.push_back(static_cast<int>(i));
-    roi_points.push_back(p.getVector3fMap());
-  }
+  pointsInRegion(cloud, T_camera_in_table, o.roi, roi_index, roi_points, s.above_table_points);
   s.roi_points = roi_points.size();
   s.roi_ms = msSince(t);
   if (s.above_table_points == 0) {
@@ -128,88 +253,13 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
                 " points above the table, none inside the box)";
     return s;
   }
-  // 3. Mean shift in Euclidean space; every mode is a candidate.
+  // 3. Mean shift in Euclidean space; every mode is a candidate (after the optional cues).
   const MeanShiftResult ms = meanShift(roi_points, o.mean_shift);
-  std::vector<int> bin_label = ms.bin_labels;  // cluster of every voxel bin
-  // Bin normals (camera frame), computed once per radius and shared by the cues.
-  std::vector<Eigen::Vector3f> camera_normals;
-  double camera_normals_radius = -1;
-  const auto normalsInCamera = [&](double radius) -> const std::vector<Eigen::Vector3f>& {
-    if (radius != camera_normals_radius) {
-      camera_normals =
-          binNormals(ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), radius);
-      camera_normals_radius = radius;
-    }
-    return camera_normals;
-  };
-  if (o.convex_merge.enabled) {  // optional: fragments re-merged across convex boundaries
-    const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
-    std::vector<Eigen::Vector3f> rgb;
-    if (o.convex_merge.color_tolerance > 0 ||
-        o.convex_merge.color_edge > 0) {  // mean colour of every bin
-      rgb.assign(ms.bin_centres.size(), Eigen::Vector3f::Zero());
-      for (std::size_t k = 0; k < roi_index.size(); ++k) {
-        const auto& p = cloud[roi_index[k]];
-        rgb[ms.bin_of_point[k]] += Eigen::Vector3f(p.r, p.g, p.b);
-      }
-      for (std::size_t b = 0; b < rgb.size(); ++b) rgb[b] /= ms.bin_weights[b];
-    }
-    bin_label =
-        mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint, o.convex_merge,
-                             rgb, &normalsInCamera(o.convex_merge.normal_radius));
-  }
-  if (o.support_split.enabled || o.container_merge.enabled ||
-      o.footprint_split.enabled) {  // optional, in table coordinates
-    const std::size_t nb = ms.bin_centres.size();
-    const Eigen::Affine3f T = T_camera_in_table.cast<float>();
-    std::vector<Eigen::Vector3f> c_table(nb);
-    for (std::size_t b = 0; b < nb; ++b) c_table[b] = T * ms.bin_centres[b];
-    const auto normalsInTable = [&](double radius) {
-      std::vector<Eigen::Vector3f> n_table = normalsInCamera(radius);
-      for (auto& nrm : n_table) nrm = T.linear() * nrm;
-      return n_table;
-    };
-    std::vector<Eigen::Vector3f> n_table;
-    double n_radius = -1;
-    if (o.support_split.enabled) {
-      n_table = normalsInTable(n_radius = o.support_split.normal_radius);
-      bin_label = splitAtSupportFaces(c_table, n_table, ms.bin_weights, bin_label, o.support_split);
-    }
-    if (o.container_merge.enabled) {
-      if (n_radius != o.container_merge.normal_radius)
-        n_table = normalsInTable(n_radius = o.container_merge.normal_radius);
-      bin_label =
-          mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label, o.container_merge);
-    }
-    if (o.footprint_split.enabled) {
-      const FootprintSplitOptions& f = o.footprint_split;
-      if (f.neck_ratio > 0 && f.neck_min_concave > 0 && n_radius != f.normal_radius)
-        n_table = normalsInTable(n_radius = f.normal_radius);
-      bin_label = splitAtFootprintNecks(
-          c_table, bin_label, f,
-          f.neck_ratio > 0 && f.neck_min_concave > 0 ? n_table : std::vector<Eigen::Vector3f>{});
-    }
-  }
-  const bool relabelled = o.convex_merge.enabled || o.support_split.enabled ||
-                          o.container_merge.enabled || o.footprint_split.enabled;
   std::vector<int> label = ms.labels;
   std::vector<Eigen::Vector3d> mode = ms.modes;
-  if (relabelled) {
-    int k = 0;
-    for (int m : bin_label) k = std::max(k, m + 1);
-    // A merged cluster's mode: the point-weighted mean of the modes of its points.
-    std::vector<Eigen::Vector3d> sum(k, Eigen::Vector3d::Zero());
-    std::vector<double> cnt(k, 0);
-    for (std::size_t i = 0; i < label.size(); ++i) {
-      const int m = bin_label[ms.bin_of_point[i]];
-      sum[m] += ms.modes[label[i]];
-      cnt[m] += 1;
-      label[i] = m;
-    }
-    mode.assign(k, Eigen::Vector3d::Zero());
-    for (int m = 0; m < k; ++m)
-      if (cnt[m] > 0) mode[m] = sum[m] / cnt[m];
-  }
+  if (o.convex_merge.enabled || o.support_split.enabled || o.container_merge.enabled ||
+      o.footprint_split.enabled)
+    relabelPoints(ms, refinedBinLabels(cloud, ms, roi_index, T_camera_in_table, o), label, mode);
   s.clusters = mode.size();
   std::vector<std::vector<int>> members(mode.size());
   for (std::size_t k = 0; k < roi_index.size(); ++k) members[label[k]].push_back(roi_index[k]);
@@ -217,32 +267,14 @@ TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& 
   for (const auto& m : members) empty += m.empty();
   s.clusters -= empty;
   s.cluster_ms = msSince(t);
-  const bool organized = cloud.height > 1;
+  // 4. Candidates: the clusters with enough points, largest first.
   for (std::size_t m = 0; m < members.size(); ++m) {
     if (members[m].empty()) continue;
     if (members[m].size() < o.min_cluster_points) {
       ++s.dropped_clusters;
       continue;
     }
-    SceneCandidate c;
-    c.indices = std::move(members[m]);
-    c.mode = mode[m];
-    int u0 = 1 << 30, v0 = 1 << 30, u1 = -1, v1 = -1;
-    for (int i : c.indices) {
-      const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
-      c.centroid += p;
-      c.box_in_table.extend(T_camera_in_table * p);
-      if (organized) {
-        const int u = i % static_cast<int>(cloud.width), v = i / static_cast<int>(cloud.width);
-        u0 = std::min(u0, u);
-        v0 = std::min(v0, v);
-        u1 = std::max(u1, u);
-        v1 = std::max(v1, v);
-      }
-    }
-    c.centroid /= static_cast<double>(c.indices.size());
-    if (organized) c.image_box = cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1);
-    s.candidates.push_back(std::move(c));
+    s.candidates.push_back(candidateOf(cloud, std::move(members[m]), mode[m], T_camera_in_table));
   }
   std::stable_sort(s.candidates.begin(), s.candidates.end(),
                    [](const SceneCandidate& a, const SceneCandidate& b) {

@@ -328,133 +328,151 @@ Json teaboxes() {
 
 // ---- office8 ---------------------------------------------------------------------------------
 
-Json office8() {
-  auto mat = [](const Json& c, double spec = 0.15, double shin = 25) {
-    return Json{{"color", c}, {"specular", spec}, {"shininess", shin}};
-  };
+// The office8 set (sec. 3.6.2.1, Fig. 46), one colour subgroup per function.
+struct Office8 {
   const Json red = rgb(0.80, 0.10, 0.08), red2 = rgb(0.75, 0.12, 0.15);
   const Json yellow = rgb(0.95, 0.82, 0.12), yellow2 = rgb(0.92, 0.78, 0.20);
   const Json blue = rgb(0.12, 0.25, 0.80), blue2 = rgb(0.15, 0.30, 0.70);
   const Json green = rgb(0.15, 0.60, 0.20), green2 = rgb(0.25, 0.55, 0.15);
   const Json black = rgb(0.08, 0.08, 0.08), white = rgb(0.9, 0.9, 0.9),
              orange = rgb(0.95, 0.5, 0.08);
-  auto tr = [](double x, double y, double z, double rx = 0, double ry = 0, double rz = 0) {
+  static Json mat(const Json& c, double spec = 0.15, double shin = 25) {
+    return Json{{"color", c}, {"specular", spec}, {"shininess", shin}};
+  }
+  static Json tr(double x, double y, double z, double rx = 0, double ry = 0, double rz = 0) {
     return Json{{"translation", Json::array({x, y, z})},
                 {"rotation_deg", Json::array({rx, ry, rz})}};
-  };
-  auto obj = [](const std::string& name, const std::string& group, const Json& parts) {
+  }
+  static Json obj(const std::string& name, const std::string& group, const Json& parts) {
     return Json{{"name", name}, {"description", "colour subgroup: " + group}, {"parts", parts}};
-  };
-  Json objects = Json::array();
+  }
   // Red group: a ball and a toy car.
-  objects.push_back(
-      obj("red_ball", "red",
-          Json::array({{{"name", "ball"},
-                        {"ellipsoid", {{"radii", Json::array({0.035, 0.035, 0.035})}}},
-                        {"transform", tr(0, 0, 0.035)},
-                        {"material", mat(red, 0.4, 60)}}})));
-  {
-    Json parts = Json::array({{{"name", "body"},
-                               {"box", {{"size", Json::array({0.10, 0.045, 0.03})}}},
-                               {"transform", tr(0, 0, 0.027)},
-                               {"material", mat(red2, 0.5, 80)}},
-                              {{"name", "cabin"},
-                               {"box", {{"size", Json::array({0.05, 0.04, 0.025})}}},
-                               {"transform", tr(-0.005, 0, 0.054)},
-                               {"material", mat(red2, 0.5, 80)}}});
-    for (int i = 0; i < 4; ++i) {
-      const double x = i < 2 ? 0.032 : -0.032, y = (i % 2) ? 0.024 : -0.03;
-      parts.push_back({{"name", "wheel" + std::to_string(i)},
-                       {"cylinder", {{"radius", 0.012}, {"height", 0.006}, {"segments", 20}}},
-                       {"transform", tr(x, y, 0.012, -90, 0, 0)},
-                       {"material", mat(black, 0.1, 10)}});
+  void redGroup(Json& objects) const {
+    objects.push_back(
+        obj("red_ball", "red",
+            Json::array({{{"name", "ball"},
+                          {"ellipsoid", {{"radii", Json::array({0.035, 0.035, 0.035})}}},
+                          {"transform", tr(0, 0, 0.035)},
+                          {"material", mat(red, 0.4, 60)}}})));
+    {
+      Json parts = Json::array({{{"name", "body"},
+                                 {"box", {{"size", Json::array({0.10, 0.045, 0.03})}}},
+                                 {"transform", tr(0, 0, 0.027)},
+                                 {"material", mat(red2, 0.5, 80)}},
+                                {{"name", "cabin"},
+                                 {"box", {{"size", Json::array({0.05, 0.04, 0.025})}}},
+                                 {"transform", tr(-0.005, 0, 0.054)},
+                                 {"material", mat(red2, 0.5, 80)}}});
+      for (int i = 0; i < 4; ++i) {
+        const double x = i < 2 ? 0.032 : -0.032, y = (i % 2) ? 0.024 : -0.03;
+        parts.push_back({{"name", "wheel" + std::to_string(i)},
+                         {"cylinder", {{"radius", 0.012}, {"height", 0.006}, {"segments", 20}}},
+                         {"transform", tr(x, y, 0.012, -90, 0, 0)},
+                         {"material", mat(black, 0.1, 10)}});
+      }
+      objects.push_back(obj("toy_car", "red", parts));
     }
-    objects.push_back(obj("toy_car", "red", parts));
   }
   // Yellow group: a rubber duck and a banana.
-  objects.push_back(
-      obj("duck", "yellow",
-          Json::array({{{"name", "body"},
-                        {"ellipsoid", {{"radii", Json::array({0.045, 0.032, 0.028})}}},
-                        {"transform", tr(0, 0, 0.028)},
-                        {"material", mat(yellow, 0.3, 40)}},
-                       {{"name", "head"},
-                        {"ellipsoid", {{"radii", Json::array({0.02, 0.02, 0.02})}}},
-                        {"transform", tr(0.025, 0, 0.068)},
-                        {"material", mat(yellow, 0.3, 40)}},
-                       {{"name", "beak"},
-                        {"ellipsoid", {{"radii", Json::array({0.012, 0.008, 0.004})}}},
-                        {"transform", tr(0.046, 0, 0.066)},
-                        {"material", mat(orange)}}})));
-  {
-    Json path = Json::array();
-    for (int i = 0; i <= 10; ++i) {
-      const double a = -0.6 + 1.2 * i / 10.0;
-      path.push_back(Json::array({0.09 * std::sin(a), 0.0, 0.017 + 0.09 * (1 - std::cos(a))}));
-    }
+  void yellowGroup(Json& objects) const {
     objects.push_back(
-        obj("banana", "yellow",
-            Json::array({{{"name", "fruit"},
-                          {"tube", {{"path", path}, {"radius", 0.017}, {"segments", 12}}},
-                          {"material", mat(yellow2, 0.1, 15)}},
-                         {{"name", "stem"},
-                          {"cylinder", {{"radius", 0.005}, {"height", 0.015}}},
-                          {"transform", tr(0.06, 0, 0.035, 0, 60, 0)},
-                          {"material", mat(rgb(0.35, 0.25, 0.1))}}})));
+        obj("duck", "yellow",
+            Json::array({{{"name", "body"},
+                          {"ellipsoid", {{"radii", Json::array({0.045, 0.032, 0.028})}}},
+                          {"transform", tr(0, 0, 0.028)},
+                          {"material", mat(yellow, 0.3, 40)}},
+                         {{"name", "head"},
+                          {"ellipsoid", {{"radii", Json::array({0.02, 0.02, 0.02})}}},
+                          {"transform", tr(0.025, 0, 0.068)},
+                          {"material", mat(yellow, 0.3, 40)}},
+                         {{"name", "beak"},
+                          {"ellipsoid", {{"radii", Json::array({0.012, 0.008, 0.004})}}},
+                          {"transform", tr(0.046, 0, 0.066)},
+                          {"material", mat(orange)}}})));
+    {
+      Json path = Json::array();
+      for (int i = 0; i <= 10; ++i) {
+        const double a = -0.6 + 1.2 * i / 10.0;
+        path.push_back(Json::array({0.09 * std::sin(a), 0.0, 0.017 + 0.09 * (1 - std::cos(a))}));
+      }
+      objects.push_back(
+          obj("banana", "yellow",
+              Json::array({{{"name", "fruit"},
+                            {"tube", {{"path", path}, {"radius", 0.017}, {"segments", 12}}},
+                            {"material", mat(yellow2, 0.1, 15)}},
+                           {{"name", "stem"},
+                            {"cylinder", {{"radius", 0.005}, {"height", 0.015}}},
+                            {"transform", tr(0.06, 0, 0.035, 0, 60, 0)},
+                            {"material", mat(rgb(0.35, 0.25, 0.1))}}})));
+    }
   }
   // Blue group: a mug and a stapler.
-  {
-    Json profile = cupProfile(0.035, 0.038, 0.09, 0.004);
-    Json handle = Json::array();
-    for (int i = 0; i <= 8; ++i) {
-      const double a = -kPi / 2 + kPi * i / 8.0;
-      handle.push_back(
-          Json::array({0.036 + 0.022 * std::cos(a), 0.0, 0.045 + 0.022 * std::sin(a)}));
+  void blueGroup(Json& objects) const {
+    {
+      Json profile = cupProfile(0.035, 0.038, 0.09, 0.004);
+      Json handle = Json::array();
+      for (int i = 0; i <= 8; ++i) {
+        const double a = -kPi / 2 + kPi * i / 8.0;
+        handle.push_back(
+            Json::array({0.036 + 0.022 * std::cos(a), 0.0, 0.045 + 0.022 * std::sin(a)}));
+      }
+      objects.push_back(obj("blue_mug", "blue",
+                            Json::array({{{"name", "body"},
+                                          {"revolve", {{"profile", profile}}},
+                                          {"material", mat(blue, 0.4, 60)}},
+                                         {{"name", "handle"},
+                                          {"tube", {{"path", handle}, {"radius", 0.005}}},
+                                          {"material", mat(blue, 0.4, 60)}}})));
     }
-    objects.push_back(obj("blue_mug", "blue",
-                          Json::array({{{"name", "body"},
-                                        {"revolve", {{"profile", profile}}},
-                                        {"material", mat(blue, 0.4, 60)}},
-                                       {{"name", "handle"},
-                                        {"tube", {{"path", handle}, {"radius", 0.005}}},
-                                        {"material", mat(blue, 0.4, 60)}}})));
+    objects.push_back(obj("stapler", "blue",
+                          Json::array({{{"name", "base"},
+                                        {"box", {{"size", Json::array({0.12, 0.035, 0.012})}}},
+                                        {"transform", tr(0, 0, 0.006)},
+                                        {"material", mat(black, 0.2, 20)}},
+                                       {{"name", "arm"},
+                                        {"box", {{"size", Json::array({0.115, 0.032, 0.02})}}},
+                                        {"transform", tr(0.002, 0, 0.026, 0, -3, 0)},
+                                        {"material", mat(blue2, 0.5, 60)}}})));
   }
-  objects.push_back(obj("stapler", "blue",
-                        Json::array({{{"name", "base"},
-                                      {"box", {{"size", Json::array({0.12, 0.035, 0.012})}}},
-                                      {"transform", tr(0, 0, 0.006)},
-                                      {"material", mat(black, 0.2, 20)}},
-                                     {{"name", "arm"},
-                                      {"box", {{"size", Json::array({0.115, 0.032, 0.02})}}},
-                                      {"transform", tr(0.002, 0, 0.026, 0, -3, 0)},
-                                      {"material", mat(blue2, 0.5, 60)}}})));
   // Green group: a bottle and a toy frog.
-  objects.push_back(obj(
-      "green_bottle", "green",
-      Json::array(
-          {{{"name", "bottle"},
-            {"revolve",
-             {{"profile", Json::array({Json::array({0.0, 0.0}), Json::array({0.03, 0.0}),
-                                       Json::array({0.03, 0.08}), Json::array({0.012, 0.1}),
-                                       Json::array({0.012, 0.115}), Json::array({0.0, 0.115})})}}},
-            {"material", mat(green, 0.6, 90)}},
-           {{"name", "cap"},
-            {"cylinder", {{"radius", 0.013}, {"height", 0.012}}},
-            {"transform", tr(0, 0, 0.113)},
-            {"material", mat(white)}}})));
-  objects.push_back(obj("frog", "green",
-                        Json::array({{{"name", "body"},
-                                      {"ellipsoid", {{"radii", Json::array({0.04, 0.035, 0.025})}}},
-                                      {"transform", tr(0, 0, 0.025)},
-                                      {"material", mat(green2, 0.3, 30)}},
-                                     {{"name", "eye_l"},
-                                      {"ellipsoid", {{"radii", Json::array({0.01, 0.01, 0.01})}}},
-                                      {"transform", tr(0.025, 0.015, 0.047)},
-                                      {"material", mat(white)}},
-                                     {{"name", "eye_r"},
-                                      {"ellipsoid", {{"radii", Json::array({0.01, 0.01, 0.01})}}},
-                                      {"transform", tr(0.025, -0.015, 0.047)},
-                                      {"material", mat(white)}}})));
+  void greenGroup(Json& objects) const {
+    objects.push_back(obj(
+        "green_bottle", "green",
+        Json::array({{{"name", "bottle"},
+                      {"revolve",
+                       {{"profile",
+                         Json::array({Json::array({0.0, 0.0}), Json::array({0.03, 0.0}),
+                                      Json::array({0.03, 0.08}), Json::array({0.012, 0.1}),
+                                      Json::array({0.012, 0.115}), Json::array({0.0, 0.115})})}}},
+                      {"material", mat(green, 0.6, 90)}},
+                     {{"name", "cap"},
+                      {"cylinder", {{"radius", 0.013}, {"height", 0.012}}},
+                      {"transform", tr(0, 0, 0.113)},
+                      {"material", mat(white)}}})));
+    objects.push_back(
+        obj("frog", "green",
+            Json::array({{{"name", "body"},
+                          {"ellipsoid", {{"radii", Json::array({0.04, 0.035, 0.025})}}},
+                          {"transform", tr(0, 0, 0.025)},
+                          {"material", mat(green2, 0.3, 30)}},
+                         {{"name", "eye_l"},
+                          {"ellipsoid", {{"radii", Json::array({0.01, 0.01, 0.01})}}},
+                          {"transform", tr(0.025, 0.015, 0.047)},
+                          {"material", mat(white)}},
+                         {{"name", "eye_r"},
+                          {"ellipsoid", {{"radii", Json::array({0.01, 0.01, 0.01})}}},
+                          {"transform", tr(0.025, -0.015, 0.047)},
+                          {"material", mat(white)}}})));
+  }
+};
+
+Json office8() {
+  const Office8 set;
+  Json objects = Json::array();
+  set.redGroup(objects);
+  set.yellowGroup(objects);
+  set.blueGroup(objects);
+  set.greenGroup(objects);
   return {{"format", kObjectSetFormatName},
           {"version", kObjectSetFormatVersion},
           {"name", "office8"},

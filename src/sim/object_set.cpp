@@ -276,6 +276,111 @@ std::shared_ptr<Mesh> primitiveFromJson(const std::string& kind, const Json& g,
   return mesh;
 }
 
+// The parts of a mesh file (`pj["mesh"]`: file relative to base_dir, optional scale), loaded
+// once per file and scale; each gets `material` when the part has one, else its own.
+void meshParts(const Json& pj, const std::string& where, const std::string& base_dir,
+               MeshCache& cache, const std::string& name, const Eigen::Isometry3d& T,
+               bool has_material, const Material& material, Model& model) {
+  const Json& g = pj["mesh"];
+  const std::string gw = where + ".mesh";
+  if (!g.is_object()) throw IoError(gw, "expected {\"file\": ..., \"scale\": ...}");
+  rejectUnknownFields(g, {"file", "scale"}, gw);
+  const std::string rel = requireJson<std::string>(g, "file", gw);
+  const std::filesystem::path rp(rel);
+  const std::string file =
+      rp.is_absolute() || base_dir.empty() ? rel : (std::filesystem::path(base_dir) / rp).string();
+  Eigen::Vector3f scale = Eigen::Vector3f::Ones();
+  if (g.contains("scale")) {
+    if (g["scale"].is_number())
+      scale.setConstant(g["scale"].get<float>());
+    else
+      scale = vec3(g["scale"], gw + ".scale");
+    if (!(scale.cwiseAbs().minCoeff() > 0)) throw IoError(gw, "field 'scale' must be non-zero");
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw IoError(file, "mesh file not found (" + gw + ".file)");
+  std::ostringstream key;
+  key << file << "|" << scale.x() << "," << scale.y() << "," << scale.z();
+  auto it = cache.find(key.str());
+  if (it == cache.end()) it = cache.emplace(key.str(), loadMeshFile(file, scale)).first;
+  for (const auto& lp : it->second) {
+    Part p;
+    p.name = name + "/" + lp.name;
+    p.mesh = lp.mesh;
+    p.material = has_material ? material : lp.material;
+    p.T_part_in_model = T;
+    model.parts.push_back(std::move(p));
+  }
+}
+
+// A box with a material per face (`face_materials`): six parts.
+void boxFaceParts(const Json& pj, const std::string& where, const std::string& base_dir,
+                  const std::string& name, const Eigen::Isometry3d& T, const Material& material,
+                  Model& model) {
+  const Json& fm = pj["face_materials"];
+  const std::string fw = where + ".face_materials";
+  rejectUnknownFields(fm, {"+x", "-x", "+y", "-y", "+z", "-z"}, fw);
+  const Json& g = pj["box"];
+  rejectUnknownFields(g, {"size"}, where + ".box");
+  const Eigen::Vector3f s = vec3(g, "size", where + ".box");
+  if (s.minCoeff() <= 0) throw IoError(where + ".box", "field 'size': every edge must be > 0");
+  const char* faces[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  for (int f = 0; f < 6; ++f) {
+    Part p;
+    p.name = name + "/" + faces[f];
+    p.mesh = std::make_shared<Mesh>(makeBoxFace(s, f));
+    p.material = fm.contains(faces[f])
+                     ? materialFromJson(fm[faces[f]], fw + "." + faces[f], base_dir)
+                     : material;
+    p.T_part_in_model = T;
+    model.parts.push_back(std::move(p));
+  }
+}
+
+// A primitive part (box, cylinder, …), optionally scaled per axis.
+void primitivePart(const Json& pj, const std::string& where, const std::string& kind,
+                   const std::string& name, const Eigen::Isometry3d& T, const Material& material,
+                   Model& model) {
+  Part p;
+  p.name = name;
+  auto mesh = primitiveFromJson(kind, pj[kind], where + "." + kind);
+  if (pj.contains("scale")) {  // per-axis scale of a primitive (e.g. an oval bottle from a revolve)
+    const Eigen::Vector3f s = vec3(pj["scale"], where + ".scale");
+    if (!(s.minCoeff() > 0)) throw IoError(where, "field 'scale': every factor must be > 0");
+    mesh->transform(Eigen::Affine3f(Eigen::Scaling(s)));
+  }
+  p.mesh = mesh;
+  p.material = material;
+  p.T_part_in_model = T;
+  model.parts.push_back(std::move(p));
+}
+
+// The part's `markers`, in the part frame; with several sub-parts (box faces, multi-mesh files,
+// from index `first` on) the closest one takes each.
+void attachPartMarkers(const Json& pj, const std::string& where, std::size_t first, Model& model) {
+  const Json& mk = pj["markers"];
+  if (!mk.is_array()) throw IoError(where, "field 'markers': expected an array");
+  for (std::size_t i = 0; i < mk.size(); ++i) {
+    const MarkerSpec s =
+        markerFromJson(mk[i], where + ".markers[" + std::to_string(i) + "]", false);
+    // In the part frame; with several sub-parts (box faces, multi-mesh files) the closest one
+    // takes it.
+    std::size_t best = first;
+    float best_d = std::numeric_limits<float>::infinity();
+    for (std::size_t k = first; k < model.parts.size(); ++k) {
+      const float d = closestSurfacePoint(*model.parts[k].mesh, s.marker.position).distance;
+      if (d < best_d) best_d = d, best = k;
+    }
+    Part& target = model.parts[best];
+    target.markers.push_back(
+        attachMarker(s, target, s.marker.position, Eigen::Matrix3f::Identity()));
+    if (static_cast<int>(target.markers.size()) > kMaxMarkersPerPart)
+      throw IoError(s.where, "more than " + std::to_string(kMaxMarkersPerPart) +
+                                 " markers on part '" + target.name + "'");
+  }
+}
+
 void partsFromJson(const Json& pj, const std::string& where, const std::string& base_dir,
                    MeshCache& cache, Model& model) {
   rejectUnknownFields(
@@ -309,95 +414,13 @@ void partsFromJson(const Json& pj, const std::string& where, const std::string& 
     throw IoError(
         where,
         "'scale' is for primitives (a mesh has its own 'scale'; scale a box through its size)");
-  if (kind == "mesh") {
-    const Json& g = pj["mesh"];
-    const std::string gw = where + ".mesh";
-    if (!g.is_object()) throw IoError(gw, "expected {\"file\": ..., \"scale\": ...}");
-    rejectUnknownFields(g, {"file", "scale"}, gw);
-    const std::string rel = requireJson<std::string>(g, "file", gw);
-    const std::filesystem::path rp(rel);
-    const std::string file = rp.is_absolute() || base_dir.empty()
-                                 ? rel
-                                 : (std::filesystem::path(base_dir) / rp).string();
-    Eigen::Vector3f scale = Eigen::Vector3f::Ones();
-    if (g.contains("scale")) {
-      if (g["scale"].is_number())
-        scale.setConstant(g["scale"].get<float>());
-      else
-        scale = vec3(g["scale"], gw + ".scale");
-      if (!(scale.cwiseAbs().minCoeff() > 0)) throw IoError(gw, "field 'scale' must be non-zero");
-    }
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec))
-      throw IoError(file, "mesh file not found (" + gw + ".file)");
-    std::ostringstream key;
-    key << file << "|" << scale.x() << "," << scale.y() << "," << scale.z();
-    auto it = cache.find(key.str());
-    if (it == cache.end()) it = cache.emplace(key.str(), loadMeshFile(file, scale)).first;
-    for (const auto& lp : it->second) {
-      Part p;
-      p.name = name + "/" + lp.name;
-      p.mesh = lp.mesh;
-      p.material = has_material ? material : lp.material;
-      p.T_part_in_model = T;
-      model.parts.push_back(std::move(p));
-    }
-  } else if (kind == "box" && pj.contains("face_materials")) {
-    const Json& fm = pj["face_materials"];
-    const std::string fw = where + ".face_materials";
-    rejectUnknownFields(fm, {"+x", "-x", "+y", "-y", "+z", "-z"}, fw);
-    const Json& g = pj["box"];
-    rejectUnknownFields(g, {"size"}, where + ".box");
-    const Eigen::Vector3f s = vec3(g, "size", where + ".box");
-    if (s.minCoeff() <= 0) throw IoError(where + ".box", "field 'size': every edge must be > 0");
-    const char* faces[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
-    for (int f = 0; f < 6; ++f) {
-      Part p;
-      p.name = name + "/" + faces[f];
-      p.mesh = std::make_shared<Mesh>(makeBoxFace(s, f));
-      p.material = fm.contains(faces[f])
-                       ? materialFromJson(fm[faces[f]], fw + "." + faces[f], base_dir)
-                       : material;
-      p.T_part_in_model = T;
-      model.parts.push_back(std::move(p));
-    }
-  } else {
-    Part p;
-    p.name = name;
-    auto mesh = primitiveFromJson(kind, pj[kind], where + "." + kind);
-    if (pj.contains(
-            "scale")) {  // per-axis scale of a primitive (e.g. an oval bottle from a revolve)
-      const Eigen::Vector3f s = vec3(pj["scale"], where + ".scale");
-      if (!(s.minCoeff() > 0)) throw IoError(where, "field 'scale': every factor must be > 0");
-      mesh->transform(Eigen::Affine3f(Eigen::Scaling(s)));
-    }
-    p.mesh = mesh;
-    p.material = material;
-    p.T_part_in_model = T;
-    model.parts.push_back(std::move(p));
-  }
-  if (pj.contains("markers")) {
-    const Json& mk = pj["markers"];
-    if (!mk.is_array()) throw IoError(where, "field 'markers': expected an array");
-    for (std::size_t i = 0; i < mk.size(); ++i) {
-      const MarkerSpec s =
-          markerFromJson(mk[i], where + ".markers[" + std::to_string(i) + "]", false);
-      // In the part frame; with several sub-parts (box faces, multi-mesh files) the closest one
-      // takes it.
-      std::size_t best = first;
-      float best_d = std::numeric_limits<float>::infinity();
-      for (std::size_t k = first; k < model.parts.size(); ++k) {
-        const float d = closestSurfacePoint(*model.parts[k].mesh, s.marker.position).distance;
-        if (d < best_d) best_d = d, best = k;
-      }
-      Part& target = model.parts[best];
-      target.markers.push_back(
-          attachMarker(s, target, s.marker.position, Eigen::Matrix3f::Identity()));
-      if (static_cast<int>(target.markers.size()) > kMaxMarkersPerPart)
-        throw IoError(s.where, "more than " + std::to_string(kMaxMarkersPerPart) +
-                                   " markers on part '" + target.name + "'");
-    }
-  }
+  if (kind == "mesh")
+    meshParts(pj, where, base_dir, cache, name, T, has_material, material, model);
+  else if (kind == "box" && pj.contains("face_materials"))
+    boxFaceParts(pj, where, base_dir, name, T, material, model);
+  else
+    primitivePart(pj, where, kind, name, T, material, model);
+  if (pj.contains("markers")) attachPartMarkers(pj, where, first, model);
 }
 
 }  // namespace

@@ -299,18 +299,21 @@ TableTopSample TableTopRig::render(Renderer& renderer, int index, std::uint64_t 
                 deriveSeed(seed, 1000 + static_cast<std::uint64_t>(index)));
 }
 
-TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
-  const TableTopRigOptions& o = options_;
-  Rng rng(deriveSeed(seed,
-                     static_cast<std::uint64_t>(index) * 16 + static_cast<std::uint64_t>(o.kind)));
-  const Recipe recipe = recipeFor(o.kind, rng);
-  std::vector<Json> user;
-  if (o.object_set)
-    for (const auto& j : o.object_set->at("objects")) user.push_back(j);
+namespace {
+
+// One arrangement being built (TableTopRig::arrange): the items placed so far, drawn and posed
+// with one random stream in a fixed order (the arrangement depends only on the seed).
+struct Placer {
+  const TableTopRigOptions& o;
+  Rng& rng;
+  const Recipe& recipe;
+  std::vector<Json> user;  // the user's object set, if any
+  std::vector<Item> items;
+  int drawn = 0;
+  double region_x = 0, region_y = 0;
 
   // Draws an object: from the user's set (a random one), or a built-in one of the wanted shape.
-  int drawn = 0;
-  auto draw = [&](bool round, bool box_only, double max_footprint, bool base = false) {
+  Item draw(bool round, bool box_only, double max_footprint, bool base = false) {
     Json j;
     const std::string name = "object" + std::to_string(drawn++);
     if (!user.empty()) {
@@ -327,21 +330,19 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
     it.entry = objectFromJson(j, "table-top object " + j.value("name", name), o.object_set_dir);
     it.shape = shapeOf(j);
     return it;
-  };
-
-  const double region_x = std::min(0.7, o.table_size_x_m - 0.3),
-               region_y = std::min(0.45, o.table_size_y_m - 0.3);
-  std::vector<Item> items;
+  }
   // Poses an item standing at (x, y) on a surface at height z, turned by yaw.
-  auto pose = [](Item& it, double x, double y, double z, double yaw) {
+  static void pose(Item& it, double x, double y, double z, double yaw) {
     const Eigen::AlignedBox3d b = it.entry.model->bounds();
     it.T = Eigen::Translation3d(x, y, z - b.min().z()) *
            Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
            Eigen::Translation3d(-b.center().x(), -b.center().y(), 0);
     it.footprint = footprintOf(it.shape, b, it.T);
     it.top = z + b.sizes().z();
-  };
-  auto freeOf = [&](const Footprint& f, double gap, int except) {
+  }
+  // Whether footprint `f` keeps `gap` from every item standing on the table (but `except`) and
+  // stays 2 cm inside the table's edge.
+  bool freeOf(const Footprint& f, double gap, int except) const {
     for (std::size_t k = 0; k < items.size(); ++k) {
       if (static_cast<int>(k) == except || items[k].on >= 0) continue;
       Footprint grown = items[k].footprint;
@@ -359,9 +360,14 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
           std::abs(p.y) > o.table_size_y_m / 2 - 0.02)
         return false;
     return true;
-  };
+  }
+  void placeOnTable();
+  void placeOccluders();
+  void placeStacked();
+};
 
-  // Objects on the table: isolated ones first, then some against an already placed one.
+// Objects on the table: isolated ones first, then some against an already placed one.
+void Placer::placeOnTable() {
   for (int n = 0; n < recipe.table_objects; ++n) {
     const bool against = n > 0 && n >= recipe.table_objects - recipe.touching;
     for (int attempt = 0; attempt < 60; ++attempt) {
@@ -395,7 +401,10 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
       break;
     }
   }
-  // Occluders: in front of a placed object (smaller y, towards the camera), shifted sideways.
+}
+
+// Occluders: in front of a placed object (smaller y, towards the camera), shifted sideways.
+void Placer::placeOccluders() {
   for (int n = 0; n < recipe.occluding && !items.empty(); ++n)
     for (int attempt = 0; attempt < 60; ++attempt) {
       const int k =
@@ -414,7 +423,10 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
       items.push_back(std::move(it));
       break;
     }
-  // Stacked: a smaller box whose footprint lies inside the top face of a box.
+}
+
+// Stacked: a smaller box whose footprint lies inside the top face of a box.
+void Placer::placeStacked() {
   for (int n = 0; n < recipe.stacked; ++n)
     for (int attempt = 0; attempt < 60; ++attempt) {
       std::vector<int> boxes;
@@ -439,9 +451,26 @@ TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
       items.push_back(std::move(it));
       break;
     }
+}
+
+}  // namespace
+
+TableTopArrangement TableTopRig::arrange(int index, std::uint64_t seed) const {
+  const TableTopRigOptions& o = options_;
+  Rng rng(deriveSeed(seed,
+                     static_cast<std::uint64_t>(index) * 16 + static_cast<std::uint64_t>(o.kind)));
+  const Recipe recipe = recipeFor(o.kind, rng);
+  Placer placer{o, rng, recipe, {}, {}, 0, 0, 0};
+  if (o.object_set)
+    for (const auto& j : o.object_set->at("objects")) placer.user.push_back(j);
+  placer.region_x = std::min(0.7, o.table_size_x_m - 0.3);
+  placer.region_y = std::min(0.45, o.table_size_y_m - 0.3);
+  placer.placeOnTable();
+  placer.placeOccluders();
+  placer.placeStacked();
 
   TableTopArrangement out;
-  for (const auto& it : items) out.objects.push_back({it.json, it.T, it.on, it.touching});
+  for (const auto& it : placer.items) out.objects.push_back({it.json, it.T, it.on, it.touching});
   // The camera: above the table's near edge looking at a point near its centre.
   const Eigen::Vector3d u(rng.uniform(), rng.uniform(), rng.uniform());
   out.T_camera_in_world =

@@ -399,43 +399,44 @@ std::shared_ptr<Model> tinted(const Model& model, const Rgb& tint) {
 
 }  // namespace
 
-TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std::uint64_t seed) {
-  if (!object.model)
-    throw InvalidArgument("TurntableRig::renderView: object '" + object.name + "' has no model");
-  requireField(index >= 0 && index < options_.views, "TurntableRig::renderView index", index,
-               "must be in 0..views-1");
+namespace {
+
+// Every randomised quantity has its own stream of the view's seed, so switching one
+// randomisation on or off leaves the others' draws unchanged (ablations compare like with like).
+std::mt19937_64 viewStream(std::uint64_t seed, std::uint64_t k) {
+  return std::mt19937_64(deriveSeed(seed, 100 + k));
+}
+double uniformIn(std::mt19937_64& g, double lo, double hi) {
+  std::uniform_real_distribution<double> u01(0, 1);
+  return lo + (hi - lo) * u01(g);
+}
+
+}  // namespace
+
+Eigen::Isometry3d TurntableRig::headPose(std::uint64_t seed) const {
+  const TurntableRandomization& rz = options_.randomize;
+  if (!rz.distance && !rz.elevation) return props_->T_left_in_world;
+  const Eigen::Vector3d target(0, 0, options_.target_height_m);
+  const Eigen::Vector3d eye0(0, -options_.camera_distance_m, options_.camera_height_m);
+  double range = (eye0 - target).norm();
+  double elevation = std::atan2(eye0.z() - target.z(), options_.camera_distance_m);
+  auto gd = viewStream(seed, 1), ge = viewStream(seed, 2);
+  if (rz.distance) range = uniformIn(gd, rz.distance_range_m[0], rz.distance_range_m[1]);
+  if (rz.elevation)
+    elevation = uniformIn(ge, rz.elevation_range_deg[0], rz.elevation_range_deg[1]) * M_PI / 180;
+  const Eigen::Vector3d eye =
+      target + range * Eigen::Vector3d(0, -std::cos(elevation), std::sin(elevation));
+  return lookAt(eye, target);
+}
+
+Scene TurntableRig::sceneOf(const ObjectEntry& object, const Eigen::Isometry3d& T_object_in_world,
+                            const Eigen::Isometry3d& T_table_rot, std::uint64_t seed) const {
   const Props& p = *props_;
   const TurntableRandomization& rz = options_.randomize;
-  // Every randomised quantity has its own stream of the view's seed, so switching one
-  // randomisation on or off leaves the others' draws unchanged (ablations compare like with like).
-  const auto stream = [&](std::uint64_t k) { return std::mt19937_64(deriveSeed(seed, 100 + k)); };
-  std::uniform_real_distribution<double> u01(0, 1);
-  const auto uniform = [&](std::mt19937_64& g, double lo, double hi) {
-    return lo + (hi - lo) * u01(g);
+  const auto stream = [&](std::uint64_t k) { return viewStream(seed, k); };
+  const auto uniform = [](std::mt19937_64& g, double lo, double hi) {
+    return uniformIn(g, lo, hi);
   };
-  TurntableView view;
-  view.index = index;
-  view.angle_deg = 360.0 * index / options_.views;
-  const Eigen::Isometry3d T_table_rot = rotZ(view.angle_deg);
-  const Eigen::Isometry3d T_rest = restingPose(object);
-  view.T_object_in_world = T_table_rot * T_rest;
-
-  // The head (left colour camera, or the Kinect): fixed, or at a random distance / elevation.
-  view.T_head_in_world = p.T_left_in_world;
-  if (rz.distance || rz.elevation) {
-    const Eigen::Vector3d target(0, 0, options_.target_height_m);
-    const Eigen::Vector3d eye0(0, -options_.camera_distance_m, options_.camera_height_m);
-    double range = (eye0 - target).norm();
-    double elevation = std::atan2(eye0.z() - target.z(), options_.camera_distance_m);
-    auto gd = stream(1), ge = stream(2);
-    if (rz.distance) range = uniform(gd, rz.distance_range_m[0], rz.distance_range_m[1]);
-    if (rz.elevation)
-      elevation = uniform(ge, rz.elevation_range_deg[0], rz.elevation_range_deg[1]) * M_PI / 180;
-    const Eigen::Vector3d eye =
-        target + range * Eigen::Vector3d(0, -std::cos(elevation), std::sin(elevation));
-    view.T_head_in_world = lookAt(eye, target);
-  }
-
   Scene scene;
   scene.lights = p.lights;
   scene.ambient = Rgb(0.32f, 0.32f, 0.33f);
@@ -467,7 +468,7 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
     for (int c = 0; c < 3; ++c) tint[c] = static_cast<float>(brightness * uniform(g, 0.8, 1.2));
     model = tinted(*object.model, tint);
   }
-  scene.objects.push_back({model, view.T_object_in_world, kObjectId});
+  scene.objects.push_back({model, T_object_in_world, kObjectId});
   const bool kinect = options_.sensor == TurntableSensor::kKinect;
   if (!kinect) scene.objects.push_back({p.turntable, T_table_rot, kTurntableId});
   std::shared_ptr<const Model> table = p.table, wall = p.backdrop;
@@ -501,6 +502,29 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
         Eigen::Vector3d(0, -0.01 + 0.6 * h / std::tan(75 * M_PI / 180) + 0.012, 0);
     scene.objects.push_back({post, T_table_rot * T_post, kStandId});
   }
+  return scene;
+}
+
+TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std::uint64_t seed) {
+  if (!object.model)
+    throw InvalidArgument("TurntableRig::renderView: object '" + object.name + "' has no model");
+  requireField(index >= 0 && index < options_.views, "TurntableRig::renderView index", index,
+               "must be in 0..views-1");
+  const Props& p = *props_;
+  const TurntableRandomization& rz = options_.randomize;
+  const auto stream = [&](std::uint64_t k) { return viewStream(seed, k); };
+  const auto uniform = [](std::mt19937_64& g, double lo, double hi) {
+    return uniformIn(g, lo, hi);
+  };
+  TurntableView view;
+  view.index = index;
+  view.angle_deg = 360.0 * index / options_.views;
+  const Eigen::Isometry3d T_table_rot = rotZ(view.angle_deg);
+  const Eigen::Isometry3d T_rest = restingPose(object);
+  view.T_object_in_world = T_table_rot * T_rest;
+  view.T_head_in_world = headPose(seed);
+  const Scene scene = sceneOf(object, view.T_object_in_world, T_table_rot, seed);
+  const bool kinect = options_.sensor == TurntableSensor::kKinect;
   view.triangles = scene.triangleCount();
 
   double noise_factor = 1.0, color_noise = options_.color_noise;

@@ -129,6 +129,13 @@ class TurntableRig {
 
  private:
   struct Props;
+  //! The head (left colour camera, or the Kinect): fixed, or at the view's random distance and
+  //! elevation.
+  Eigen::Isometry3d headPose(std::uint64_t seed) const;
+  //! The scene of one view: lights (randomised with `randomize.lighting`), the object (tinted
+  //! with `object_color`), turntable, table and wall (`background`), and the stand.
+  Scene sceneOf(const ObjectEntry& object, const Eigen::Isometry3d& T_object_in_world,
+                const Eigen::Isometry3d& T_table_rot, std::uint64_t seed) const;
   TurntableRigOptions options_;
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<Props> props_;
