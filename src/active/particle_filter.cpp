@@ -53,7 +53,11 @@ double ParticleFilter::likelihoodOfDistance(double d) const {
   if (options_.tail_dof <= 0) return std::exp(-0.5 * r2);
   const double nu = options_.tail_dof;
   const double x = 1.0 + r2 / nu;
-  if (nu == 3.0) return 1.0 / (x * x);  // the default: (ν + 1)/2 = 2, no pow()
+  // x^(−(ν+1)/2) without pow() for the tails the planner's inner loop meets most: the default
+  // ν = 1.5 (exponent 1.25), Cauchy ν = 1 and ν = 3.
+  if (nu == 1.5) return 1.0 / (x * std::sqrt(std::sqrt(x)));
+  if (nu == 1.0) return 1.0 / x;
+  if (nu == 3.0) return 1.0 / (x * x);
   return std::pow(x, -0.5 * (nu + 1.0));
 }
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "mop/active/box_world.hpp"
 #include "mop/active/gaussian_sampler.hpp"
 #include "mop/core/error.hpp"
@@ -220,6 +223,24 @@ TEST(ParticleFilter, OutsideTheRegionIsNeverMoreLikelyThanInside) {
   // polynomially (Student-t), far wider than a Gaussian of the same width.
   EXPECT_GT(pf.likelihoodOfDistance(6 * pf.sigma()) / pf.likelihoodOfDistance(3 * pf.sigma()),
             std::exp(-0.5 * (36 - 9)) * 1e4);
+}
+
+TEST(ParticleFilter, StudentTLikelihoodMatchesItsDensityForEveryTail) {
+  // (1 + d²/(νσ²))^(−(ν+1)/2), the Student-t kernel, for the tails with their own code path
+  // (1, 1.5, 3) and others; ν = 0 is the Gaussian exp(−d²/(2σ²)).
+  World w;
+  const ViewEstimateMap map(w.memory);
+  for (double nu : {0.0, 1.0, 1.5, 2.0, 3.0, 7.5}) {
+    ParticleFilterOptions o;
+    o.tail_dof = nu;
+    const ParticleFilter pf(map, o);
+    const double s = pf.sigma();
+    for (double d : {0.0, 0.3 * s, s, 2.5 * s, 10 * s}) {
+      const double expect = nu > 0 ? std::pow(1 + d * d / (nu * s * s), -0.5 * (nu + 1))
+                                   : std::exp(-0.5 * d * d / (s * s));
+      EXPECT_NEAR(pf.likelihoodOfDistance(d), expect, 1e-12 * std::max(1.0, expect)) << nu;
+    }
+  }
 }
 
 TEST(ViewRegion, GrownWidensEverySideWithinTheSphere) {

@@ -58,7 +58,9 @@ struct ParticleFilterOptions {
   //! the squared distance itself; a likelihood must fall with it):
   //! ν > 0: Student-t, p(z|x) = (1 + d² / (ν σ²))^(−(ν+1)/2), heavy-tailed so that one badly
   //! segmented view cannot eliminate the true object; ν = 0: Gaussian exp(−d² / 2σ²).
-  double tail_dof = 3.0;
+  //! ν = 1.5 was chosen with redraw_fraction by the log loss of the true object on the
+  //! rendered rig's development sets (mesh8, office8; docs/active.md, round 16).
+  double tail_dof = 1.5;
   //! Particles that left the learned part of the view sphere get the likelihood of this
   //! distance (sec. 3.5.1: "set to low weights but not discarded entirely"): √2 is the largest
   //! distance between two normalised histograms, so outside is never favoured over inside.
@@ -68,8 +70,8 @@ struct ParticleFilterOptions {
   //! hypothesis outside gets outside_distance.
   double outside_margin = 0;
   //! Share of the belief re-drawn uniformly over all objects and viewpoints before each view
-  //! (recovery from lost hypotheses); 0 = off.
-  double redraw_fraction = 0.02;
+  //! (recovery from lost hypotheses); 0 = off. Chosen with tail_dof (docs/active.md).
+  double redraw_fraction = 0.05;
   ResamplingScheme resampling = ResamplingScheme::kCurrentLikelihood;
   ObservationModel observation = ObservationModel::kKeyframeMixture;
   std::uint64_t seed = 1;

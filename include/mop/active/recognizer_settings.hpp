@@ -18,7 +18,10 @@ struct RecognizerSettings {
   std::string criterion = "entropy";    //!< entropy | variance
   std::string resampling = "current";   //!< current | printed | posterior
   std::string observation = "mixture";  //!< mixture | interpolated
-  double sigma = 0, tail_dof = 3, redraw = 0.02, motion_noise_deg = 3;
+  double sigma = 0;
+  double tail_dof = ParticleFilterOptions{}.tail_dof,
+         redraw = ParticleFilterOptions{}.redraw_fraction;
+  double motion_noise_deg = 3;
   double outside_margin_deg = 0;  //!< ParticleFilterOptions::outside_margin [deg]
   double revisit_deg = 20;        //!< ActionPlannerOptions::revisit_angle [deg]
   int knn_k = 3;
