@@ -108,25 +108,16 @@ void registerClassifyCommand(CLI::App& app, const GlobalOptions& /*g*/) {
     const std::string mode = a->mode.empty() ? m.classifier.defaultMode() : a->mode;
     if (!m.classifier.hasMode(mode)) throw UsageError("--mode " + mode + ": not in the model");
     Json out = Json::array();
+    const auto& classes = m.classifier.bank().classNames();
     for (const auto& in : a->inputs) {
       const classify::FeatureTable t = classify::loadFeatureTable(in);
-      classify::requireCompatibleColumns(m.columns, t.columns, in);
-      std::vector<int> col_of;  // model column -> table column
-      for (const auto& c : m.columns) col_of.push_back(t.columnIndex(c.name));
-      for (const auto& v : t.views) {
-        std::vector<std::vector<float>> values(m.columns.size());
-        std::vector<const float*> raw;
-        for (std::size_t k = 0; k < m.columns.size(); ++k) {
-          const auto tc = static_cast<std::size_t>(col_of[k]);
-          values[k] = m.columns[k].bow ? m.vocabularies[k].histogram(v.local[tc]) : v.global[tc];
-          raw.push_back(values[k].data());
-        }
-        const classify::Prediction p = m.classifier.predict(mode, raw);
+      const std::vector<classify::Prediction> ps = classify::classifyTable(m, t, mode, in);
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const auto& v = t.views[i];
+        const classify::Prediction& p = ps[i];
         Json scores = Json::object();
-        for (std::size_t c = 0; c < p.scores.size(); ++c)
-          scores[m.classifier.bank().classNames()[c]] = p.scores[c];
-        const std::string label =
-            m.classifier.bank().classNames()[static_cast<std::size_t>(p.label)];
+        for (std::size_t c = 0; c < p.scores.size(); ++c) scores[classes[c]] = p.scores[c];
+        const std::string label = classes[static_cast<std::size_t>(p.label)];
         out.push_back({{"view", v.category + "/" + v.instance + "/" + std::to_string(v.view)},
                        {"label", label},
                        {"confidence", p.confidence},

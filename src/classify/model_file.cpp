@@ -111,4 +111,25 @@ void requireCompatibleColumns(const std::vector<DescriptorColumn>& model,
   }
 }
 
+std::vector<Prediction> classifyTable(const ModelFile& m, const FeatureTable& t,
+                                      const std::string& mode, const std::string& where) {
+  if (!m.classifier.hasMode(mode)) throw InvalidArgument("mode '" + mode + "' is not in the model");
+  requireCompatibleColumns(m.columns, t.columns, where);
+  std::vector<int> col_of;  // model column -> table column
+  for (const auto& c : m.columns) col_of.push_back(t.columnIndex(c.name));
+  std::vector<Prediction> out;
+  out.reserve(t.views.size());
+  std::vector<std::vector<float>> values(m.columns.size());
+  std::vector<const float*> raw(m.columns.size());
+  for (const auto& v : t.views) {
+    for (std::size_t k = 0; k < m.columns.size(); ++k) {
+      const auto tc = static_cast<std::size_t>(col_of[k]);
+      values[k] = m.columns[k].bow ? m.vocabularies[k].histogram(v.local[tc]) : v.global[tc];
+      raw[k] = values[k].data();
+    }
+    out.push_back(m.classifier.predict(mode, raw));
+  }
+  return out;
+}
+
 }  // namespace mop::classify

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "mop/classify/model_file.hpp"
 #include "mop/classify/protocol.hpp"
 #include "mop/core/error.hpp"
@@ -244,6 +246,37 @@ TEST(Composite, ModelFileRoundTripAndVersionCheck) {
   EXPECT_THROW(requireCompatibleColumns(m.columns, other, "f.feat"), DataError);
   EXPECT_NO_THROW(requireCompatibleColumns(m.columns, t.columns, "f.feat"));
   EXPECT_THROW(m.classifier.predict("4d", {}), InvalidArgument);
+  // classifyTable: every view of a table, the same as predicting its descriptor rows directly
+  // (the table's columns in reverse order: matched by name, not position).
+  FeatureTable shuffled = t;
+  std::reverse(shuffled.columns.begin(), shuffled.columns.end());
+  for (auto& v : shuffled.views) {
+    std::reverse(v.global.begin(), v.global.end());
+    std::reverse(v.local.begin(), v.local.end());
+  }
+  const std::vector<Prediction> all = classifyTable(m, shuffled, "2d+3d", "shuffled.mopfeat");
+  ASSERT_EQ(all.size(), t.views.size());
+  std::vector<int> every(t.views.size());
+  for (std::size_t i = 0; i < every.size(); ++i) every[i] = static_cast<int>(i);
+  const auto rows = descriptorMatrices(t, every, m.vocabularies);
+  for (std::size_t i = 0; i < all.size(); i += 7) {
+    std::vector<const float*> raw;
+    for (const auto& x : rows) raw.push_back(x.row(static_cast<Eigen::Index>(i)).data());
+    const Prediction direct = m.classifier.predict("2d+3d", raw);
+    EXPECT_EQ(all[i].label, direct.label) << i;
+    EXPECT_FLOAT_EQ(all[i].confidence, direct.confidence) << i;
+  }
+  EXPECT_THROW(classifyTable(m, t, "4d", "f.feat"), InvalidArgument);
+  other = t.columns;
+  other[0].dim = 7;
+  FeatureTable bad = t;
+  bad.columns = other;
+  try {
+    classifyTable(m, bad, "2d+3d", "bad.mopfeat");
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.mopfeat"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Composite, FusionBagsKeepWholeObjectsAndEveryClass) {

@@ -42,4 +42,11 @@ void requireCompatibleColumns(const std::vector<DescriptorColumn>& model,
                               const std::vector<DescriptorColumn>& features,
                               const std::string& where);
 
+//! Classifies every view of a feature table (`mop classify`): each view's descriptor columns are
+//! matched to the model's by name (bag-of-words columns through the model's vocabulary) and
+//! fused in `mode`. One prediction per view of `table`, in its order. Throws what
+//! requireCompatibleColumns throws (naming `where`) and InvalidArgument for an unknown mode.
+std::vector<Prediction> classifyTable(const ModelFile& model, const FeatureTable& table,
+                                      const std::string& mode, const std::string& where);
+
 }  // namespace mop::classify
