@@ -39,8 +39,16 @@ namespace {
 struct ActiveRow {
   std::string name;
   std::vector<double> acc, ent;
+  std::vector<double> log_loss;  //!< per iteration; empty in files written before it existed
   int trials = 0;
 };
+
+// Whether every condition has its log loss (files written before round 16 have none).
+bool haveLogLoss(const std::vector<ActiveRow>& rows) {
+  for (const auto& r : rows)
+    if (r.log_loss.empty()) return false;
+  return !rows.empty();
+}
 
 std::vector<ActiveRow> readActiveRows(const Json& conds, const std::string& where) {
   std::vector<ActiveRow> rows;
@@ -54,6 +62,11 @@ std::vector<ActiveRow> readActiveRows(const Json& conds, const std::string& wher
     r.trials = conds[i].contains("trials") ? static_cast<int>(number(conds[i], "trials", w)) : 0;
     if (r.acc.empty() || r.acc.size() != r.ent.size())
       throw IoError(w, "accuracy and entropy must be non-empty and of equal length");
+    if (conds[i].contains("log_loss")) {
+      r.log_loss = numbers(conds[i], "log_loss", w);
+      if (r.log_loss.size() != r.acc.size())
+        throw IoError(w, "log_loss must have one value per iteration, as accuracy");
+    }
     if (n_iter != 0 && r.acc.size() != n_iter)
       throw IoError(w, "conditions have different iteration counts");
     n_iter = r.acc.size();
@@ -103,6 +116,21 @@ void addActiveCurves(Section& s, const Folder& f, const std::string& name, const
   pe["legend_columns"] = 2;
   fe.spec = figureSpec({pe}, 1, 1, 6.8, 4.8, "Iteration entropy");
   s.figures.push_back(fe);
+  if (!haveLogLoss(rows)) return;
+  std::vector<Series> ll = acc;
+  for (std::size_t i = 0; i < rows.size(); ++i) ll[i].y = rows[i].log_loss;
+  Figure fl = fa;
+  fl.id = "active_log_loss";
+  fl.title = "Iteration log loss";
+  fl.thesis = "";
+  fl.caption =
+      "Mean log loss of the held object after each view, −ln max(P(held object), 10⁻⁴) [nats], "
+      "per condition: low only when the recogniser is right and sure (docs/active.md). " +
+      worldText(j) + ".";
+  Json pl = linesPanel("", "iteration", "log loss [nats]", ll, std::nullopt, "upper right");
+  pl["legend_columns"] = 2;
+  fl.spec = figureSpec({pl}, 1, 1, 6.8, 4.8, "Iteration log loss");
+  s.figures.push_back(fl);
 }
 
 // The values of the curves at selected iterations.
@@ -123,10 +151,13 @@ void addActiveTable(Section& s, const Folder& f, const std::string& name,
   t.header = {"condition", "trials"};
   for (auto k : its) t.header.push_back("acc. @" + std::to_string(k));
   t.header.push_back("entropy @" + std::to_string(n_iter - 1) + " [nats]");
+  const bool ll = haveLogLoss(rows);
+  if (ll) t.header.push_back("log loss @" + std::to_string(n_iter - 1) + " [nats]");
   for (const auto& r : rows) {
     std::vector<std::string> row = {r.name, std::to_string(r.trials)};
     for (auto k : its) row.push_back(fixed(r.acc[k], 2));
     row.push_back(fixed(r.ent.back(), 3));
+    if (ll) row.push_back(fixed(r.log_loss.back(), 3));
     t.rows.push_back(row);
   }
   s.tables.push_back(t);

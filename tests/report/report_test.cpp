@@ -127,6 +127,7 @@ void writeActive(const fs::path& d) {
                      {"trials", 16},
                      {"accuracy", {0.5, 0.75, 0.94}},
                      {"entropy", {2.0, 1.0, 0.25}},
+                     {"log_loss", {1.5, 0.75, 0.123}},
                      {"objects", {"box0", "box1"}},
                      {"confusion", {{8, 0}, {1, 7}}},
                      {"viewpoints_deg", vps}});
@@ -275,9 +276,9 @@ TEST(Report, ActiveRotationVtmSegmentationEvalSeg) {
             (std::set<std::string>{"active", "rotation", "vtm", "segmentation", "eval-seg"}));
   const fs::path out = in / "report";
   for (const char* id :
-       {"active_accuracy", "active_entropy", "active_viewpoints", "active_accuracy_per_object",
-        "rotation_accuracy", "vtm_confusion_p0", "vtm_confusion_p30", "vtm_accuracy_vs_rotation",
-        "segmentation_iou", "evalseg_iou_evalseg"})
+       {"active_accuracy", "active_entropy", "active_log_loss", "active_viewpoints",
+        "active_accuracy_per_object", "rotation_accuracy", "vtm_confusion_p0", "vtm_confusion_p30",
+        "vtm_accuracy_vs_rotation", "segmentation_iou", "evalseg_iou_evalseg"})
     expectPng(out / "figures" / (std::string(id) + ".png"));
   // The experiment's own example mosaic is carried over unchanged in size.
   const cv::Mat ex = cv::imread((out / "figures" / "segmentation_examples.png").string());
@@ -286,6 +287,7 @@ TEST(Report, ActiveRotationVtmSegmentationEvalSeg) {
   const std::string html = slurp(out / "report.html");
   EXPECT_NE(html.find("<td>0.94</td>"), std::string::npos);  // active accuracy after the last view
   EXPECT_NE(html.find("0.250"), std::string::npos);  // active entropy at the end / VTM accuracy
+  EXPECT_NE(html.find("<td>0.123</td>"), std::string::npos);  // active log loss at the end
   EXPECT_NE(html.find("0.912"), std::string::npos);  // segmentation mean IoU (0.9125 → 3 digits)
   EXPECT_NE(html.find("0.812"), std::string::npos);  // eval-seg mean IoU
   EXPECT_NE(html.find("Fig. 43"), std::string::npos);
