@@ -104,33 +104,32 @@ void addActiveCurves(Section& s, const Folder& f, const std::string& name, const
   pa["legend_columns"] = 2;
   fa.spec = figureSpec({pa}, 1, 1, 6.8, 4.8, fa.thesis + " counterpart: iteration accuracy");
   s.figures.push_back(fa);
-  Figure fe = fa;
-  fe.id = "active_entropy";
-  fe.title = "Iteration entropy";
-  fe.thesis = sim_boxes ? "Fig. 44" : "";
-  fe.caption =
-      "Mean entropy of the object distribution after each view [nats] (H = −Σ p log p), "
-      "per condition. " +
-      worldText(j) + ".";
-  Json pe = linesPanel("", "iteration", "entropy [nats]", ent, std::nullopt, "upper right");
-  pe["legend_columns"] = 2;
-  fe.spec = figureSpec({pe}, 1, 1, 6.8, 4.8, "Iteration entropy");
-  s.figures.push_back(fe);
+  // A curve per condition, falling with the views (entropy, log loss): legend upper right.
+  auto falling = [&](const std::string& id, const std::string& title, const std::string& thesis,
+                     const std::string& caption, const std::string& ylabel,
+                     const std::vector<Series>& series) {
+    Figure fg = fa;
+    fg.id = id;
+    fg.title = title;
+    fg.thesis = thesis;
+    fg.caption = caption + " " + worldText(j) + ".";
+    Json p = linesPanel("", "iteration", ylabel, series, std::nullopt, "upper right");
+    p["legend_columns"] = 2;
+    fg.spec = figureSpec({p}, 1, 1, 6.8, 4.8, title);
+    s.figures.push_back(fg);
+  };
+  falling("active_entropy", "Iteration entropy", sim_boxes ? "Fig. 44" : "",
+          "Mean entropy of the object distribution after each view [nats] (H = −Σ p log p), "
+          "per condition.",
+          "entropy [nats]", ent);
   if (!haveLogLoss(rows)) return;
   std::vector<Series> ll = acc;
   for (std::size_t i = 0; i < rows.size(); ++i) ll[i].y = rows[i].log_loss;
-  Figure fl = fa;
-  fl.id = "active_log_loss";
-  fl.title = "Iteration log loss";
-  fl.thesis = "";
-  fl.caption =
-      "Mean log loss of the held object after each view, −ln max(P(held object), 10⁻⁴) [nats], "
-      "per condition: low only when the recogniser is right and sure (docs/active.md). " +
-      worldText(j) + ".";
-  Json pl = linesPanel("", "iteration", "log loss [nats]", ll, std::nullopt, "upper right");
-  pl["legend_columns"] = 2;
-  fl.spec = figureSpec({pl}, 1, 1, 6.8, 4.8, "Iteration log loss");
-  s.figures.push_back(fl);
+  falling("active_log_loss", "Iteration log loss", "",
+          "Mean log loss of the held object after each view, −ln max(P(held object), 10⁻⁴) "
+          "[nats], per condition: low only when the recogniser is right and sure "
+          "(docs/active.md).",
+          "log loss [nats]", ll);
 }
 
 // The values of the curves at selected iterations.
