@@ -472,7 +472,6 @@ struct CutRun {
   const InHandSegmenterOptions& o;
   const InHandRegions& regions;
   const BoxDisparity& disp;
-  const cv::Mat& self_mask;
   const InHandCutGrid& grid;
   const InHandEvidence& evidence;
   InHandColorModels& models;
@@ -483,6 +482,7 @@ struct CutRun {
   bool hard_edge[4] = {false, false, false, false};
   cv::Mat labels;  // CV_8U, the cut grid (full resolution after refine())
   double energy = 0;
+  cv::Mat self_cut;  // the predicted body at the cut's resolution (empty without a self mask)
 
   float cap() const { return static_cast<float>(o.max_unary); }
   // The component kept: the largest, or the one with the most evidence for the object.
@@ -498,7 +498,7 @@ struct CutRun {
     energy = c.energy;
     labels = c.labels;
   }
-  bool reestimate(int it, const cv::Mat& self_cut);
+  bool reestimate(int it);
   void refine();
 };
 
@@ -509,7 +509,7 @@ struct CutRun {
 // body), half from the pixels inside the box labelled background — which teaches it the table
 // and wall that a box larger than the object encloses. Returns false, without a cut, when too
 // few pixels are labelled object.
-bool CutRun::reestimate(int it, const cv::Mat& self_cut) {
+bool CutRun::reestimate(int it) {
   auto t0 = Clock::now();
   if (o.keep_largest_component) keepComponent();
   const bool drop_far = disp.used && o.exclude_far_from_object_model;
@@ -852,7 +852,7 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   t0 = Clock::now();
   const InHandCutGrid grid = makeInHandCutGrid(lab, roi, disp, self_mask, !models.body.empty(), o);
   const InHandEvidence evidence(regions, disp, o);
-  CutRun run{o, regions, disp, self_mask, grid, evidence, models, rng, r.timing, {}, {}, {}, {}, 0};
+  CutRun run{o, regions, disp, grid, evidence, models, rng, r.timing, {}, {}, {}, {}, 0, {}};
   run.maps = evidence.maps(models, grid);
   // Kept for keep_maps: the maps of the first (dissertation) pass.
   const InHandEvidenceMaps first = run.maps;
@@ -868,10 +868,9 @@ InHandSegmentation InHandSegmenter::segment(const cv::Mat& bgr, const PinholeCam
   r.timing.cut_ms = msSince(t0);
 
   if (o.reestimate_iterations > 0) {
-    cv::Mat self_cut;
     if (!self_mask.empty())
-      cv::resize(self_mask(roi), self_cut, grid.size, 0, 0, cv::INTER_NEAREST);
-    for (int it = 0; it < o.reestimate_iterations && run.reestimate(it, self_cut); ++it) {
+      cv::resize(self_mask(roi), run.self_cut, grid.size, 0, 0, cv::INTER_NEAREST);
+    for (int it = 0; it < o.reestimate_iterations && run.reestimate(it); ++it) {
     }
   }
   t0 = Clock::now();

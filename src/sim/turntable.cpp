@@ -433,39 +433,35 @@ Scene TurntableRig::sceneOf(const ObjectEntry& object, const Eigen::Isometry3d& 
                             const Eigen::Isometry3d& T_table_rot, std::uint64_t seed) const {
   const Props& p = *props_;
   const TurntableRandomization& rz = options_.randomize;
-  const auto stream = [&](std::uint64_t k) { return viewStream(seed, k); };
-  const auto uniform = [](std::mt19937_64& g, double lo, double hi) {
-    return uniformIn(g, lo, hi);
-  };
   Scene scene;
   scene.lights = p.lights;
   scene.ambient = Rgb(0.32f, 0.32f, 0.33f);
   if (rz.lighting) {
-    auto g = stream(3);
-    const double az = uniform(g, 0, 2 * M_PI), el = uniform(g, 25, 80) * M_PI / 180;
+    auto g = viewStream(seed, 3);
+    const double az = uniformIn(g, 0, 2 * M_PI), el = uniformIn(g, 25, 80) * M_PI / 180;
     const Rgb white =
-        blackBodyColor(uniform(g, rz.color_temperature_k[0], rz.color_temperature_k[1]));
+        blackBodyColor(uniformIn(g, rz.color_temperature_k[0], rz.color_temperature_k[1]));
     Light key, fill;
     key.vector =
         -Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-    key.intensity = static_cast<float>(uniform(g, 0.35, 0.95));
+    key.intensity = static_cast<float>(uniformIn(g, 0.35, 0.95));
     key.color = white;
-    const double faz = az + M_PI + uniform(g, -0.8, 0.8), fel = uniform(g, 20, 60) * M_PI / 180;
+    const double faz = az + M_PI + uniformIn(g, -0.8, 0.8), fel = uniformIn(g, 20, 60) * M_PI / 180;
     fill.vector = -Eigen::Vector3d(std::cos(fel) * std::cos(faz), std::cos(fel) * std::sin(faz),
                                    std::sin(fel));
-    fill.intensity = static_cast<float>(uniform(g, 0.05, 0.4));
+    fill.intensity = static_cast<float>(uniformIn(g, 0.05, 0.4));
     fill.color = white;
     scene.lights = {key, fill};
-    const float amb = static_cast<float>(uniform(g, 0.18, 0.45));
+    const float amb = static_cast<float>(uniformIn(g, 0.18, 0.45));
     scene.ambient = amb * white;
   }
   scene.background.color = Rgb(0.5f, 0.5f, 0.5f);
   std::shared_ptr<const Model> model = object.model;
   if (rz.object_color) {
-    auto g = stream(4);
-    const double brightness = uniform(g, 0.7, 1.3);
+    auto g = viewStream(seed, 4);
+    const double brightness = uniformIn(g, 0.7, 1.3);
     Rgb tint;
-    for (int c = 0; c < 3; ++c) tint[c] = static_cast<float>(brightness * uniform(g, 0.8, 1.2));
+    for (int c = 0; c < 3; ++c) tint[c] = static_cast<float>(brightness * uniformIn(g, 0.8, 1.2));
     model = tinted(*object.model, tint);
   }
   scene.objects.push_back({model, T_object_in_world, kObjectId});
@@ -473,7 +469,7 @@ Scene TurntableRig::sceneOf(const ObjectEntry& object, const Eigen::Isometry3d& 
   if (!kinect) scene.objects.push_back({p.turntable, T_table_rot, kTurntableId});
   std::shared_ptr<const Model> table = p.table, wall = p.backdrop;
   if (rz.background) {
-    auto g = stream(5);
+    auto g = viewStream(seed, 5);
     auto t = std::make_shared<Model>(*p.table);
     t->parts[0].material.diffuse = randomColor(g, 0.6, 0.2, 0.95);
     t->parts[0].material.texture =
@@ -512,10 +508,6 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
                "must be in 0..views-1");
   const Props& p = *props_;
   const TurntableRandomization& rz = options_.randomize;
-  const auto stream = [&](std::uint64_t k) { return viewStream(seed, k); };
-  const auto uniform = [](std::mt19937_64& g, double lo, double hi) {
-    return uniformIn(g, lo, hi);
-  };
   TurntableView view;
   view.index = index;
   view.angle_deg = 360.0 * index / options_.views;
@@ -529,9 +521,9 @@ TurntableView TurntableRig::renderView(const ObjectEntry& object, int index, std
 
   double noise_factor = 1.0, color_noise = options_.color_noise;
   if (rz.noise) {
-    auto g = stream(6);
-    noise_factor = uniform(g, 0.6, 1.8);
-    color_noise = options_.color_noise * uniform(g, 0.5, 2.5);
+    auto g = viewStream(seed, 6);
+    noise_factor = uniformIn(g, 0.6, 1.8);
+    color_noise = options_.color_noise * uniformIn(g, 0.5, 2.5);
   }
   if (kinect) {
     KinectOptions ko = options_.kinect;
