@@ -1,6 +1,9 @@
 #include "active_options.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <map>
+#include <string>
 
 #include "cli.hpp"
 
@@ -88,8 +91,19 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
   cmd->add_option("--tail-dof", r.tail_dof,
-                  "observation model tail: Student-t degrees of freedom; 0 = Gaussian")
-      ->check(CLI::Range(0.0, 1000.0))
+                  "observation model tail: Student-t degrees of freedom; 0 = Gaussian; learned = "
+                  "the most likely of 0.5 ... 30 and Gaussian on the memory's leave-one-out "
+                  "distances")
+      ->transform(CLI::Transformer(std::map<std::string, std::string>{{"learned", "-1"}}))
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            char* end = nullptr;
+            const double nu = std::strtod(v.c_str(), &end);
+            const bool ok =
+                end != v.c_str() && *end == '\0' && (nu == -1 || (nu >= 0 && nu <= 1000));
+            return ok ? "" : "must be a number in [0, 1000] or learned";
+          },
+          "NU|learned"))
       ->capture_default_str();
   cmd->add_option("--redraw", r.redraw, "share of the belief re-drawn over all objects each view")
       ->check(CLI::Range(0.0, 0.5))

@@ -16,8 +16,9 @@ void ParticleFilterOptions::validate() const {
   requireField(likelihood_sigma >= 0 && std::isfinite(likelihood_sigma),
                "ParticleFilterOptions.likelihood_sigma", likelihood_sigma,
                "must be >= 0 (0 = learned from the object memory)");
-  requireField(tail_dof >= 0 && std::isfinite(tail_dof), "ParticleFilterOptions.tail_dof", tail_dof,
-               "must be >= 0 (0 = Gaussian)");
+  requireField((tail_dof >= 0 && std::isfinite(tail_dof)) || tail_dof == kLearnedTailDof,
+               "ParticleFilterOptions.tail_dof", tail_dof,
+               "must be >= 0 (0 = Gaussian) or kLearnedTailDof (-1)");
   requireField(outside_distance >= 0 && std::isfinite(outside_distance),
                "ParticleFilterOptions.outside_distance", outside_distance, "must be >= 0");
   requireField(outside_margin >= 0 && outside_margin <= kPi, "ParticleFilterOptions.outside_margin",
@@ -40,8 +41,13 @@ ParticleFilter::ParticleFilter(const ViewEstimateMap& map, const ParticleFilterO
   const ObservationSpread& learned = options_.observation == ObservationModel::kKeyframeMixture
                                          ? map_.mixtureSpread()
                                          : map_.observationSpread();
-  sigma_ =
-      options_.likelihood_sigma > 0 ? options_.likelihood_sigma : learned.scale(options_.tail_dof);
+  const bool learn_tail = options_.tail_dof == ParticleFilterOptions::kLearnedTailDof;
+  if (learn_tail && learned.distances.empty())
+    throw InvalidArgument(
+        "ParticleFilter: the observation tail cannot be learned (the object memory has no two "
+        "distinct keyframes of one object); set ParticleFilterOptions.tail_dof >= 0");
+  nu_ = learn_tail ? learned.fitTailDof(defaultTailDofCandidates()) : options_.tail_dof;
+  sigma_ = options_.likelihood_sigma > 0 ? options_.likelihood_sigma : learned.scale(nu_);
   if (!(sigma_ > 0))
     throw InvalidArgument(
         "ParticleFilter: the observation width cannot be learned (the object memory has no two "
@@ -50,8 +56,8 @@ ParticleFilter::ParticleFilter(const ViewEstimateMap& map, const ParticleFilterO
 
 double ParticleFilter::likelihoodOfDistance(double d) const {
   const double r2 = d * d / (sigma_ * sigma_);
-  if (options_.tail_dof <= 0) return std::exp(-0.5 * r2);
-  const double nu = options_.tail_dof;
+  if (nu_ <= 0) return std::exp(-0.5 * r2);
+  const double nu = nu_;
   const double x = 1.0 + r2 / nu;
   // x^(−(ν+1)/2) without pow() for the tails the planner's inner loop meets most: the default
   // ν = 1.5 (exponent 1.25), Cauchy ν = 1 and ν = 3.

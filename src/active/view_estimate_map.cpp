@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "mop/core/check.hpp"
@@ -77,6 +78,48 @@ double ObservationSpread::scale(double nu) const {
     if (done) break;
   }
   return std::sqrt(s2);
+}
+
+double ObservationSpread::logLikelihood(double nu, double sigma) const {
+  if (!(sigma > 0)) throw InvalidArgument("ObservationSpread::logLikelihood: sigma must be > 0");
+  const double n = static_cast<double>(distances.size());
+  double sum = 0;
+  if (nu <= 0) {
+    // half-normal: 2 / (σ √(2π)) exp(−d² / 2σ²)
+    for (float d : distances) sum += static_cast<double>(d) * d;
+    return n * (std::log(2.0) - std::log(sigma) - 0.5 * std::log(2 * kPi)) -
+           0.5 * sum / (sigma * sigma);
+  }
+  // half-t: 2 Γ((ν+1)/2) / (Γ(ν/2) √(νπ) σ) (1 + d² / (ν σ²))^(−(ν+1)/2)
+  for (float d : distances) sum += std::log1p(static_cast<double>(d) * d / (nu * sigma * sigma));
+  const double norm = std::log(2.0) + std::lgamma(0.5 * (nu + 1)) - std::lgamma(0.5 * nu) -
+                      0.5 * std::log(nu * kPi) - std::log(sigma);
+  return n * norm - 0.5 * (nu + 1) * sum;
+}
+
+double ObservationSpread::fitTailDof(const std::vector<double>& candidates) const {
+  if (distances.empty())
+    throw InvalidArgument("ObservationSpread::fitTailDof: no leave-one-out distances");
+  if (candidates.empty()) throw InvalidArgument("ObservationSpread::fitTailDof: no candidates");
+  double best = candidates.front(), best_ll = -std::numeric_limits<double>::infinity();
+  for (double nu : candidates) {
+    if (!(nu >= 0) || !std::isfinite(nu))
+      throw InvalidArgument("ObservationSpread::fitTailDof: candidate nu = " + std::to_string(nu) +
+                            ": must be >= 0 and finite");
+    const double s = scale(nu);
+    if (!(s > 0)) continue;
+    const double ll = logLikelihood(nu, s);
+    if (ll > best_ll) {
+      best_ll = ll;
+      best = nu;
+    }
+  }
+  return best;
+}
+
+const std::vector<double>& defaultTailDofCandidates() {
+  static const std::vector<double> c{0.5, 1, 1.5, 2, 3, 5, 10, 30, 0};
+  return c;
 }
 
 ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k) {

@@ -170,6 +170,7 @@ Json ActiveExperimentResult::toJson() const {
             {"experiment", "active"},
             {"keyframes", keyframes},
             {"likelihood_sigma", likelihood_sigma},
+            {"tail_dof", tail_dof},
             {"revisit_angle_deg", revisit_angle_deg},
             {"outside_margin_deg", outside_margin_deg},
             {"trials_per_object", trials_per_object},
@@ -194,13 +195,10 @@ std::string ActiveExperimentResult::curveCsv(bool entropy) const {
 }
 
 Json ActiveExperimentResult::summaryJson(const std::string& world_kind) const {
-  Json summary = {{"world", world_kind},
-                  {"objects", names.size()},
-                  {"keyframes", keyframes},
-                  {"likelihood_sigma", likelihood_sigma},
-                  {"trials_per_object", trials_per_object},
-                  {"iterations", iterations},
-                  {"conditions", Json::object()}};
+  Json summary = {{"world", world_kind},      {"objects", names.size()},
+                  {"keyframes", keyframes},   {"likelihood_sigma", likelihood_sigma},
+                  {"tail_dof", tail_dof},     {"trials_per_object", trials_per_object},
+                  {"iterations", iterations}, {"conditions", Json::object()}};
   for (const auto& c : conditions)
     summary["conditions"][c.name] = {{"final_accuracy", c.accuracy.back()},
                                      {"final_entropy", c.mean_entropy.back()},
@@ -224,7 +222,9 @@ ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const Objec
   r.world = world.describe();
   r.names = world.names();
   r.keyframes = memory.keyframeCount();
-  r.likelihood_sigma = ParticleFilter(model.map, options.filter).sigma();
+  const ParticleFilter probe(model.map, options.filter);
+  r.likelihood_sigma = probe.sigma();
+  r.tail_dof = probe.tailDof();
   r.revisit_angle_deg = rad2deg(options.planner.revisit_angle);
   r.outside_margin_deg = rad2deg(options.filter.outside_margin);
   r.trials_per_object = options.trials_per_object;

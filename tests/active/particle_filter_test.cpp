@@ -163,6 +163,76 @@ TEST(ObservationSpread, StudentScaleIsRecoveredFromSamples) {
   }
 }
 
+namespace {
+// n samples of |t_ν| σ0 (t = N / √(χ²_ν / ν), integer ν), or of |N| σ0 for ν = 0.
+ObservationSpread halfStudentSamples(Rng& rng, int nu, double sigma0, int n) {
+  ObservationSpread s;
+  for (int i = 0; i < n; ++i) {
+    double chi2 = 0;
+    for (int k = 0; k < nu; ++k) chi2 += std::pow(rng.normal(), 2);
+    const double t = nu > 0 ? rng.normal() / std::sqrt(chi2 / nu) : rng.normal();
+    s.distances.push_back(static_cast<float>(std::abs(sigma0 * t)));
+  }
+  return s;
+}
+}  // namespace
+
+TEST(ObservationSpread, LogLikelihoodIsANormalisedDensityOverTheDistance) {
+  // exp(logLikelihood) of a single distance, integrated over d in [0, ∞), is 1 for every tail.
+  ObservationSpread one;
+  one.distances = {0.0f};
+  const double sigma = 0.2;
+  for (double nu : {0.0, 0.5, 1.0, 1.5, 3.0, 30.0}) {
+    // d = σ tan(u) maps [0, π/2) onto [0, ∞); dd = σ / cos²(u) du.
+    double integral = 0;
+    const int steps = 200000;
+    for (int i = 0; i < steps; ++i) {
+      const double u = (i + 0.5) * (kPi / 2) / steps;
+      one.distances[0] = static_cast<float>(sigma * std::tan(u));
+      if (!std::isfinite(one.distances[0])) continue;
+      integral += std::exp(one.logLikelihood(nu, sigma)) * sigma / std::pow(std::cos(u), 2) *
+                  (kPi / 2) / steps;
+    }
+    EXPECT_NEAR(integral, 1.0, 2e-3) << "nu " << nu;
+  }
+  EXPECT_THROW(one.logLikelihood(1.0, 0.0), InvalidArgument);
+}
+
+TEST(ObservationSpread, FittedTailIsTheTailOfTheSamples) {
+  // Distances drawn from a half-Student-t (ν = 1, 3) or a half-normal: the profile-likelihood
+  // fit over the default candidates names the tail they were drawn with; the scale is that
+  // tail's maximum-likelihood scale.
+  Rng rng(33);
+  const auto& candidates = defaultTailDofCandidates();
+  for (int nu : {1, 3}) {
+    const ObservationSpread s = halfStudentSamples(rng, nu, 0.05, 20000);
+    EXPECT_EQ(s.fitTailDof(candidates), static_cast<double>(nu)) << "nu " << nu;
+  }
+  const ObservationSpread g = halfStudentSamples(rng, 0, 0.05, 20000);
+  const double fitted = g.fitTailDof(candidates);
+  EXPECT_TRUE(fitted == 0 || fitted >= 30) << fitted;
+  ObservationSpread empty;
+  EXPECT_THROW(empty.fitTailDof(candidates), InvalidArgument);
+  EXPECT_THROW(g.fitTailDof({}), InvalidArgument);
+  EXPECT_THROW(g.fitTailDof({-2.0}), InvalidArgument);
+}
+
+TEST(ParticleFilter, LearnedTailIsTheFitOnTheMemorysOwnDistances) {
+  World w;
+  const ViewEstimateMap map(w.memory);
+  ParticleFilterOptions o;
+  o.tail_dof = ParticleFilterOptions::kLearnedTailDof;
+  const ParticleFilter pf(map, o);
+  const double nu = map.mixtureSpread().fitTailDof(defaultTailDofCandidates());
+  EXPECT_EQ(pf.tailDof(), nu);
+  EXPECT_DOUBLE_EQ(pf.sigma(), map.mixtureSpread().scale(nu));
+  // A given tail is used as given.
+  o.tail_dof = 7.5;
+  EXPECT_EQ(ParticleFilter(map, o).tailDof(), 7.5);
+  o.tail_dof = -2;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+}
+
 TEST(ObservationSpread, GrowsWithTheNoiseOfTheWorld) {
   const BoxWorld world(8, 6, 5);
   double last = 0;

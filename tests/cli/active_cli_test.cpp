@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "mop/active/view_estimate_map.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "test_support.hpp"
@@ -98,6 +100,26 @@ TEST(ActiveCli, ExperimentOutputsCarryFormatVersionAndCalibration) {
     EXPECT_EQ(binned, 3) << c["name"];  // every trial lands in one bin
   }
   EXPECT_GT(full["likelihood_sigma"].get<double>(), 0.0);
+  EXPECT_EQ(full["tail_dof"].get<double>(), 1.5);  // the default tail
+  // --tail-dof learned: the tail fitted on the memory, one of the candidates, recorded.
+  r = runMop(std::string("--quiet experiment active") + kSim +
+             "--trials 1 --iterations 1 --views 10 --conditions pf+random --tail-dof learned "
+             "--json --out " +
+             dir.path() + "/learned");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double nu = mop::readJsonFile(dir.path() + "/learned/active.json")["tail_dof"];
+  EXPECT_NE(std::find(mop::active::defaultTailDofCandidates().begin(),
+                      mop::active::defaultTailDofCandidates().end(), nu),
+            mop::active::defaultTailDofCandidates().end())
+      << nu;
+  EXPECT_EQ(mop::Json::parse(r.out)["tail_dof"].get<double>(), nu);
+  for (const char* bad : {"-3", "many"}) {
+    r = runMop(std::string("--quiet experiment active") + kSim + "--tail-dof " + bad + " --out " +
+               dir.path() + "/bad");
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--tail-dof"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.path() + "/bad/active.json"));
+  }
   // An unknown condition is a usage error naming it.
   r = runMop(std::string("--quiet experiment active") + kSim + "--conditions pf+sideways --out " +
              dir.path());

@@ -60,7 +60,10 @@ struct ParticleFilterOptions {
   //! segmented view cannot eliminate the true object; ν = 0: Gaussian exp(−d² / 2σ²).
   //! ν = 1.5 was chosen with redraw_fraction by the log loss of the true object on the
   //! rendered rig's development sets (mesh8, office8; docs/active.md, round 16).
+  //! ν = kLearnedTailDof: the ν of largest likelihood on the same leave-one-out distances the
+  //! width is learned from (ObservationSpread::fitTailDof over defaultTailDofCandidates()).
   double tail_dof = 1.5;
+  static constexpr double kLearnedTailDof = -1;
   //! Particles that left the learned part of the view sphere get the likelihood of this
   //! distance (sec. 3.5.1: "set to low weights but not discarded entirely"): √2 is the largest
   //! distance between two normalised histograms, so outside is never favoured over inside.
@@ -111,6 +114,8 @@ class ParticleFilter {
   const ParticleFilterOptions& options() const { return options_; }
   //! The width σ in use (learned or given).
   double sigma() const { return sigma_; }
+  //! The tail ν in use (given, or learned when options().tail_dof = kLearnedTailDof; 0 = Gaussian).
+  double tailDof() const { return nu_; }
   //! Whether a hypothesis at v is rated against the memory (inside the learned region widened
   //! by outside_margin); otherwise it gets likelihoodOfDistance(outside_distance).
   bool rates(const Viewpoint& v) const { return rated_.contains(v); }
@@ -145,6 +150,7 @@ class ParticleFilter {
   ParticleFilterOptions options_;
   ViewRegion rated_;  // the map's region grown by options_.outside_margin
   double sigma_ = 0;
+  double nu_ = 0;
   Rng rng_;
   GaussianSampler normal_;
   std::vector<Particle> particles_;

@@ -42,7 +42,16 @@ struct ObservationSpread {
   //! Maximum-likelihood scale σ of a Student-t with ν degrees of freedom fitted to the
   //! distances (iteratively reweighted; ν = 0: Gaussian, σ = rms) — the learned width.
   double scale(double nu) const;
+  //! Log-likelihood of the distances under the observation model's own family as a density
+  //! over d ≥ 0: half-Student-t with ν degrees of freedom and scale σ (ν = 0: half-normal).
+  double logLikelihood(double nu, double sigma) const;
+  //! The tail ν of largest profile likelihood (each candidate with its own scale(ν)) among
+  //! `candidates` (0 = Gaussian); the first of equals. Throws InvalidArgument when there are no
+  //! distances or no candidates.
+  double fitTailDof(const std::vector<double>& candidates) const;
 };
+//! The tails fitTailDof chooses among by default (0 = Gaussian).
+const std::vector<double>& defaultTailDofCandidates();
 ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k = 4);
 //! The same for the keyframe mixture: every keyframe against the nearest *other* keyframe of its
 //! object within `neighbourhood` (or its nearest by angle when there is none).

@@ -105,6 +105,7 @@ struct ActiveExperimentResult {
   std::vector<std::string> names;
   std::size_t keyframes = 0;
   double likelihood_sigma = 0;    //!< the observation width the filter used
+  double tail_dof = 0;            //!< the observation tail ν the filter used (0 = Gaussian)
   double revisit_angle_deg = 0;   //!< ActionPlannerOptions::revisit_angle in use [deg]
   double outside_margin_deg = 0;  //!< ParticleFilterOptions::outside_margin in use [deg]
   int trials_per_object = 0, iterations = 0;
@@ -116,7 +117,7 @@ struct ActiveExperimentResult {
   //! ("iteration", then one column per condition).
   std::string curveCsv(bool entropy) const;
   //! The command's summary: {"world": `world_kind`, "objects", "keyframes", "likelihood_sigma",
-  //! "trials_per_object", "iterations", "conditions": {name: {"final_accuracy",
+  //! "tail_dof", "trials_per_object", "iterations", "conditions": {name: {"final_accuracy",
   //! "final_entropy", "final_log_loss", "accuracy", "calibration": {"confident_trials",
   //! "confident_accuracy"}}}}.
   Json summaryJson(const std::string& world_kind) const;
