@@ -92,8 +92,7 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
       ->capture_default_str();
   cmd->add_option("--tail-dof", r.tail_dof,
                   "observation model tail: Student-t degrees of freedom; 0 = Gaussian; learned = "
-                  "the most likely of 0.5 ... 30 and Gaussian on the memory's leave-one-out "
-                  "distances")
+                  "half the most likely of 0.5 ... 30 on the memory's leave-one-out distances")
       ->transform(CLI::Transformer(std::map<std::string, std::string>{{"learned", "-1"}}))
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {

@@ -19,6 +19,8 @@ void ParticleFilterOptions::validate() const {
   requireField((tail_dof >= 0 && std::isfinite(tail_dof)) || tail_dof == kLearnedTailDof,
                "ParticleFilterOptions.tail_dof", tail_dof,
                "must be >= 0 (0 = Gaussian) or kLearnedTailDof (-1)");
+  requireField(learned_tail_scale > 0 && std::isfinite(learned_tail_scale),
+               "ParticleFilterOptions.learned_tail_scale", learned_tail_scale, "must be > 0");
   requireField(outside_distance >= 0 && std::isfinite(outside_distance),
                "ParticleFilterOptions.outside_distance", outside_distance, "must be >= 0");
   requireField(outside_margin >= 0 && outside_margin <= kPi, "ParticleFilterOptions.outside_margin",
@@ -46,7 +48,14 @@ ParticleFilter::ParticleFilter(const ViewEstimateMap& map, const ParticleFilterO
     throw InvalidArgument(
         "ParticleFilter: the observation tail cannot be learned (the object memory has no two "
         "distinct keyframes of one object); set ParticleFilterOptions.tail_dof >= 0");
-  nu_ = learn_tail ? learned.fitTailDof(defaultTailDofCandidates()) : options_.tail_dof;
+  if (learn_tail) {
+    std::vector<double> finite;
+    for (double nu : defaultTailDofCandidates())
+      if (nu > 0) finite.push_back(nu);
+    nu_ = options_.learned_tail_scale * learned.fitTailDof(finite);
+  } else {
+    nu_ = options_.tail_dof;
+  }
   sigma_ = options_.likelihood_sigma > 0 ? options_.likelihood_sigma : learned.scale(nu_);
   if (!(sigma_ > 0))
     throw InvalidArgument(

@@ -223,13 +223,20 @@ TEST(ParticleFilter, LearnedTailIsTheFitOnTheMemorysOwnDistances) {
   ParticleFilterOptions o;
   o.tail_dof = ParticleFilterOptions::kLearnedTailDof;
   const ParticleFilter pf(map, o);
-  const double nu = map.mixtureSpread().fitTailDof(defaultTailDofCandidates());
+  std::vector<double> finite;
+  for (double c : defaultTailDofCandidates())
+    if (c > 0) finite.push_back(c);
+  const double nu = o.learned_tail_scale * map.mixtureSpread().fitTailDof(finite);
   EXPECT_EQ(pf.tailDof(), nu);
+  EXPECT_GT(nu, 0.0);  // never Gaussian
   EXPECT_DOUBLE_EQ(pf.sigma(), map.mixtureSpread().scale(nu));
   // A given tail is used as given.
   o.tail_dof = 7.5;
   EXPECT_EQ(ParticleFilter(map, o).tailDof(), 7.5);
   o.tail_dof = -2;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  o.tail_dof = ParticleFilterOptions::kLearnedTailDof;
+  o.learned_tail_scale = 0;
   EXPECT_THROW(o.validate(), InvalidArgument);
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "mop/active/particle_filter.hpp"
 #include "mop/active/view_estimate_map.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
@@ -108,9 +109,10 @@ TEST(ActiveCli, ExperimentOutputsCarryFormatVersionAndCalibration) {
              dir.path() + "/learned");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double nu = mop::readJsonFile(dir.path() + "/learned/active.json")["tail_dof"];
-  EXPECT_NE(std::find(mop::active::defaultTailDofCandidates().begin(),
-                      mop::active::defaultTailDofCandidates().end(), nu),
-            mop::active::defaultTailDofCandidates().end())
+  const auto& fits = mop::active::defaultTailDofCandidates();
+  const double scale = mop::active::ParticleFilterOptions{}.learned_tail_scale;
+  EXPECT_TRUE(nu > 0 && std::any_of(fits.begin(), fits.end(),
+                                    [&](double c) { return std::abs(scale * c - nu) < 1e-12; }))
       << nu;
   EXPECT_EQ(mop::Json::parse(r.out)["tail_dof"].get<double>(), nu);
   for (const char* bad : {"-3", "many"}) {

@@ -60,10 +60,15 @@ struct ParticleFilterOptions {
   //! segmented view cannot eliminate the true object; ν = 0: Gaussian exp(−d² / 2σ²).
   //! ν = 1.5 was chosen with redraw_fraction by the log loss of the true object on the
   //! rendered rig's development sets (mesh8, office8; docs/active.md, round 16).
-  //! ν = kLearnedTailDof: the ν of largest likelihood on the same leave-one-out distances the
-  //! width is learned from (ObservationSpread::fitTailDof over defaultTailDofCandidates()).
+  //! ν = kLearnedTailDof: learned_tail_scale × the ν of largest likelihood on the same
+  //! leave-one-out distances the width is learned from (ObservationSpread::fitTailDof over the
+  //! finite defaultTailDofCandidates()).
   double tail_dof = 1.5;
   static constexpr double kLearnedTailDof = -1;
+  //! The learned tail is this much heavier than the memory's own: recognition views meet
+  //! grasps and segmentations the leave-one-out distances between keyframes do not. 0.5: on the
+  //! development sets the fit gives ν = 3 and the cross-validated ν is 1.5 (docs/active.md).
+  double learned_tail_scale = 0.5;
   //! Particles that left the learned part of the view sphere get the likelihood of this
   //! distance (sec. 3.5.1: "set to low weights but not discarded entirely"): √2 is the largest
   //! distance between two normalised histograms, so outside is never favoured over inside.
