@@ -103,7 +103,9 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
             return ok ? "" : "must be a number in [0, 1000] or learned";
           },
           "NU|learned"))
-      ->capture_default_str();
+      ->default_str(r.tail_dof == active::ParticleFilterOptions::kLearnedTailDof
+                        ? "learned"
+                        : std::to_string(r.tail_dof));
   cmd->add_option("--redraw", r.redraw, "share of the belief re-drawn over all objects each view")
       ->check(CLI::Range(0.0, 0.5))
       ->capture_default_str();

@@ -68,9 +68,11 @@ double ParticleFilter::likelihoodOfDistance(double d) const {
   if (nu_ <= 0) return std::exp(-0.5 * r2);
   const double nu = nu_;
   const double x = 1.0 + r2 / nu;
-  // x^(−(ν+1)/2) without pow() for the tails the planner's inner loop meets most: the default
-  // ν = 1.5 (exponent 1.25), Cauchy ν = 1 and ν = 3.
+  // x^(−(ν+1)/2) without pow() for the tails the planner's inner loop meets most: the learned
+  // tails of the presets (ν = 1.5, 2.5, 5: exponents 1.25, 1.75, 3), Cauchy ν = 1 and ν = 3.
   if (nu == 1.5) return 1.0 / (x * std::sqrt(std::sqrt(x)));
+  if (nu == 2.5) return 1.0 / (x * std::sqrt(x) * std::sqrt(std::sqrt(x)));
+  if (nu == 5.0) return 1.0 / (x * x * x);
   if (nu == 1.0) return 1.0 / x;
   if (nu == 3.0) return 1.0 / (x * x);
   return std::pow(x, -0.5 * (nu + 1.0));

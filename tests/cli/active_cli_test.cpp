@@ -101,7 +101,6 @@ TEST(ActiveCli, ExperimentOutputsCarryFormatVersionAndCalibration) {
     EXPECT_EQ(binned, 3) << c["name"];  // every trial lands in one bin
   }
   EXPECT_GT(full["likelihood_sigma"].get<double>(), 0.0);
-  EXPECT_EQ(full["tail_dof"].get<double>(), 1.5);  // the default tail
   // --tail-dof learned: the tail fitted on the memory, one of the candidates, recorded.
   r = runMop(std::string("--quiet experiment active") + kSim +
              "--trials 1 --iterations 1 --views 10 --conditions pf+random --tail-dof learned "
@@ -115,6 +114,14 @@ TEST(ActiveCli, ExperimentOutputsCarryFormatVersionAndCalibration) {
                                     [&](double c) { return std::abs(scale * c - nu) < 1e-12; }))
       << nu;
   EXPECT_EQ(mop::Json::parse(r.out)["tail_dof"].get<double>(), nu);
+  EXPECT_EQ(full["tail_dof"].get<double>(), nu);  // learned is the default
+  // A given tail is used as given.
+  r = runMop(std::string("--quiet experiment active") + kSim +
+             "--trials 1 --iterations 1 --views 10 --conditions pf+random --tail-dof 1.5 --json "
+             "--out " +
+             dir.path() + "/fixed");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(mop::Json::parse(r.out)["tail_dof"].get<double>(), 1.5);
   for (const char* bad : {"-3", "many"}) {
     r = runMop(std::string("--quiet experiment active") + kSim + "--tail-dof " + bad + " --out " +
                dir.path() + "/bad");

@@ -58,12 +58,11 @@ struct ParticleFilterOptions {
   //! the squared distance itself; a likelihood must fall with it):
   //! ν > 0: Student-t, p(z|x) = (1 + d² / (ν σ²))^(−(ν+1)/2), heavy-tailed so that one badly
   //! segmented view cannot eliminate the true object; ν = 0: Gaussian exp(−d² / 2σ²).
-  //! ν = 1.5 was chosen with redraw_fraction by the log loss of the true object on the
-  //! rendered rig's development sets (mesh8, office8; docs/active.md, round 16).
-  //! ν = kLearnedTailDof: learned_tail_scale × the ν of largest likelihood on the same
-  //! leave-one-out distances the width is learned from (ObservationSpread::fitTailDof over the
-  //! finite defaultTailDofCandidates()).
-  double tail_dof = 1.5;
+  //! ν = kLearnedTailDof (the default): learned_tail_scale × the ν of largest likelihood on the
+  //! same leave-one-out distances the width is learned from (ObservationSpread::fitTailDof over
+  //! the finite defaultTailDofCandidates()). Chosen over the fixed ν = 1.5 of round 16 by the
+  //! pooled log loss of the true object on fresh seeds (docs/active.md, round 17).
+  double tail_dof = kLearnedTailDof;
   static constexpr double kLearnedTailDof = -1;
   //! The learned tail is this much heavier than the memory's own: recognition views meet
   //! grasps and segmentations the leave-one-out distances between keyframes do not. 0.5: on the
