@@ -69,10 +69,15 @@ double ParticleFilter::likelihoodOfDistance(double d) const {
   const double nu = nu_;
   const double x = 1.0 + r2 / nu;
   // x^(−(ν+1)/2) without pow() for the tails the planner's inner loop meets most: the learned
-  // tails of the presets (ν = 1.5, 2.5, 5: exponents 1.25, 1.75, 3), Cauchy ν = 1 and ν = 3.
+  // tails of the presets (ν = 1.5, 2.5, 5: exponents 1.25, 1.75, 3; 15, the box world's), Cauchy
+  // ν = 1 and ν = 3.
   if (nu == 1.5) return 1.0 / (x * std::sqrt(std::sqrt(x)));
   if (nu == 2.5) return 1.0 / (x * std::sqrt(x) * std::sqrt(std::sqrt(x)));
   if (nu == 5.0) return 1.0 / (x * x * x);
+  if (nu == 15.0) {  // half the lightest fitted tail (30): exponent 8
+    const double x2 = x * x, x4 = x2 * x2;
+    return 1.0 / (x4 * x4);
+  }
   if (nu == 1.0) return 1.0 / x;
   if (nu == 3.0) return 1.0 / (x * x);
   return std::pow(x, -0.5 * (nu + 1.0));

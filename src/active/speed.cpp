@@ -59,6 +59,7 @@ SpeedReport measureSpeed(const SpeedOptions& options) {
     pf.initialize(world.observe(0, start, 0.01, &rng));
     SpeedRow row;
     row.objects = K;
+    row.tail_dof = pf.tailDof();
     std::vector<Eigen::VectorXf> views;
     for (int r = 0; r < options.repeats; ++r)
       views.push_back(world.observe(0, start.moved(0.01 * r, 0), 0.01, &rng));
@@ -95,7 +96,8 @@ Json SpeedReport::toJson() const {
                        {"variance_planning_ms", r.variance_planning_ms},
                        {"entropy_planning_ms", r.entropy_planning_ms},
                        {"candidates", r.candidates},
-                       {"memory_mb", r.memory_mb}});
+                       {"memory_mb", r.memory_mb},
+                       {"tail_dof", r.tail_dof}});
   return {{"objects", h.objects},
           {"particles_per_object", options.particles_per_object},
           {"planning_particles", options.planning_particles},
@@ -105,6 +107,7 @@ Json SpeedReport::toJson() const {
           {"variance_planning_ms", h.variance_planning_ms},
           {"entropy_planning_ms", h.entropy_planning_ms},
           {"candidates", h.candidates},
+          {"tail_dof", h.tail_dof},
           {"search", "recursive raster 9 x 14, refined to +-1 deg"},
           {"scaling", scaling}};
 }

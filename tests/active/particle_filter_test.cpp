@@ -304,10 +304,10 @@ TEST(ParticleFilter, OutsideTheRegionIsNeverMoreLikelyThanInside) {
 
 TEST(ParticleFilter, StudentTLikelihoodMatchesItsDensityForEveryTail) {
   // (1 + d²/(νσ²))^(−(ν+1)/2), the Student-t kernel, for the tails with their own code path
-  // (1, 1.5, 2.5, 3, 5) and others; ν = 0 is the Gaussian exp(−d²/(2σ²)).
+  // (1, 1.5, 2.5, 3, 5, 15) and others; ν = 0 is the Gaussian exp(−d²/(2σ²)).
   World w;
   const ViewEstimateMap map(w.memory);
-  for (double nu : {0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 5.0, 7.5}) {
+  for (double nu : {0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 5.0, 7.5, 15.0}) {
     ParticleFilterOptions o;
     o.tail_dof = nu;
     const ParticleFilter pf(map, o);

@@ -182,6 +182,8 @@ TEST(ActiveCli, BenchActiveReportsTheInterfaceFields) {
   ASSERT_EQ(j["scaling"].size(), 2u);
   EXPECT_EQ(j["scaling"][1]["objects"].get<int>(), 8);
   EXPECT_GT(j["scaling"][1]["memory_mb"].get<double>(), j["scaling"][0]["memory_mb"].get<double>());
+  EXPECT_GT(j["tail_dof"].get<double>(), 0.0);  // the learned tail is never Gaussian
+  EXPECT_EQ(j["tail_dof"], j["scaling"][0]["tail_dof"]);
 }
 
 TEST(ActiveCli, ExperimentAllRunsTheChosenExperimentsResumablyAndReports) {

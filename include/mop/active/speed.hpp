@@ -33,6 +33,7 @@ struct SpeedRow {
   double entropy_planning_ms = 0;  //!< 0 when not timed
   int candidates = 0;              //!< candidate actions rated per plan
   double memory_mb = 0;            //!< view estimate map + keyframes + particles
+  double tail_dof = 0;             //!< the observation tail ν the filter learned (0 = Gaussian)
 };
 
 struct SpeedReport {
