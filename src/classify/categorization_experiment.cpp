@@ -87,6 +87,8 @@ CategorizationExperimentResult runCategorizationExperiment(
 
 Json CategorizationExperimentResult::toJson(const Json& provenance) const {
   Json full = report.toJson();
+  full["format"] = kCategorizationResultFormat;
+  full["version"] = kCategorizationResultVersion;
   full["experiment"] = "categorization";
   for (auto it = provenance.begin(); it != provenance.end(); ++it) full[it.key()] = it.value();
   for (const auto& c : curves) full["learning_curves"][c.parameterName()] = c.toJson();

@@ -42,6 +42,11 @@ std::optional<Section> readTrial(Folder& f, int max_images);
 std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Json& doc);
 
 // ---- checked access (IoError names the file and the field) ----
+//! Checks that `j` is an object with {"format": format, "version": 1}; a file without a format
+//! field (written by an older mop) or with another format or version is an IoError naming
+//! `where` and saying which command writes the current format (`writer`).
+void requireFormat(const Json& j, const std::string& format, const std::string& where,
+                   const std::string& writer);
 double number(const Json& obj, const std::string& key, const std::string& where);
 //! number or null (NaN for null / absent).
 double optionalNumber(const Json& obj, const std::string& key);

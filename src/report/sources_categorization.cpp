@@ -705,7 +705,8 @@ std::optional<Section> readCategorization(Folder& f) {
   if (has_cat) {
     cat = f.json("categorization.json");
     const std::string w = f.path("categorization.json");
-    if (!cat.is_object()) throw IoError(w, "expected a JSON object");
+    requireFormat(cat, "mop-categorization-experiment", w,
+                  "mop experiment categorization --out DIR");
     const std::string exp = requireJson<std::string>(cat, "experiment", w);
     if (exp != "categorization")
       throw IoError(w, "field 'experiment' is '" + exp + "', expected 'categorization'");

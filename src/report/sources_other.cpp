@@ -278,7 +278,7 @@ std::optional<Section> readActive(Folder& f) {
   if (!f.has(name)) return std::nullopt;
   const Json j = f.json(name);
   const std::string where = f.path(name);
-  if (!j.is_object()) throw IoError(where, "expected a JSON object");
+  requireFormat(j, "mop-active-experiment", where, "mop experiment active --out DIR");
   const std::string exp = requireJson<std::string>(j, "experiment", where);
   if (exp != "active")
     throw IoError(where, "field 'experiment' is '" + exp + "', expected 'active'");
@@ -322,6 +322,7 @@ std::optional<Section> readRotation(Folder& f) {
   if (!f.has(name)) return std::nullopt;
   const Json j = f.json(name);
   const std::string where = f.path(name);
+  requireFormat(j, "mop-rotation-experiment", where, "mop experiment rotation --out DIR");
   const std::vector<double> offsets = numbers(j, "offsets_deg", where);
   const Json& conds = object(j, "conditions", where);
   if (offsets.empty() || conds.empty()) throw IoError(where, "no offsets or no conditions");
@@ -383,12 +384,8 @@ std::optional<Section> readVtm(Folder& f) {
   if (!f.has(name)) return std::nullopt;
   const Json j = f.json(name);
   const std::string where = f.path(name);
-  // "object_names" as in active.json; files written before the format field spelt it
-  // "objects_names".
-  const std::vector<std::string> objects = strings(
-      j,
-      j.contains("object_names") || !j.contains("objects_names") ? "object_names" : "objects_names",
-      where);
+  requireFormat(j, "mop-vtm-experiment", where, "mop experiment vtm --out DIR");
+  const std::vector<std::string> objects = strings(j, "object_names", where);
   const Json& offs = array(j, "offsets", where);
   if (objects.empty() || offs.empty()) throw IoError(where, "no objects or no offsets");
   Section s;
@@ -478,6 +475,7 @@ std::optional<Section> readSegmentation(Folder& f) {
   if (!f.has(name)) return std::nullopt;
   const Json j = f.json(name);
   const std::string where = f.path(name);
+  requireFormat(j, "mop-segmentation-experiment", where, "mop experiment segmentation --out DIR");
   const std::string exp = requireJson<std::string>(j, "experiment", where);
   if (exp != "segmentation")
     throw IoError(where, "field 'experiment' is '" + exp + "', expected 'segmentation'");

@@ -66,10 +66,7 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   }
   if (j.value("format", "") != "mop-active-trial") return std::nullopt;
   f.used.insert(name);
-  const int version = static_cast<int>(number(j, "version", where));
-  if (version != 1)
-    throw IoError(where, "format mop-active-trial version " + std::to_string(version) +
-                             " is not supported (this mop reads version 1)");
+  requireFormat(j, "mop-active-trial", where, "mop active recognize --viz DIR");
   const std::string held = requireJson<std::string>(j, "object", where);
   const std::string recognizer = requireJson<std::string>(j, "recognizer", where);
   const bool planned = requireJson<bool>(j, "planned", where);

@@ -60,6 +60,8 @@ TEST(CategorizationExperiment, RunsTheProtocolAndCurvesAndWritesEveryFile) {
   r.write(dir.path(), {{"features", "table.mopfeat"}});
   const Json full = readJsonFile(dir.path() + "/categorization.json");
   EXPECT_EQ(full.at("experiment"), "categorization");
+  EXPECT_EQ(full.at("format"), kCategorizationResultFormat);
+  EXPECT_EQ(full.at("version").get<int>(), 1);
   EXPECT_EQ(full.at("features"), "table.mopfeat");
   EXPECT_TRUE(full.at("learning_curves").contains("train_views"));
   EXPECT_EQ(readJsonFile(dir.path() + "/summary.json"), summary);

@@ -77,7 +77,9 @@ void writeCategorization(const fs::path& d) {
   for (const auto& [m, v] : peers.items())
     summary["peers"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}};
   mop::writeJsonFile((d / "summary.json").string(), summary);
-  Json cat = {{"experiment", "categorization"},
+  Json cat = {{"format", "mop-categorization-experiment"},
+              {"version", 1},
+              {"experiment", "categorization"},
               {"classes", kClasses},
               {"splits", 5},
               {"quick", true},
@@ -132,7 +134,9 @@ void writeActive(const fs::path& d) {
                      {"confusion", {{8, 0}, {1, 7}}},
                      {"viewpoints_deg", vps}});
   }
-  mop::writeJsonFile((d / "active.json").string(), {{"experiment", "active"},
+  mop::writeJsonFile((d / "active.json").string(), {{"format", "mop-active-experiment"},
+                                                    {"version", 1},
+                                                    {"experiment", "active"},
                                                     {"world", "box"},
                                                     {"objects", 2},
                                                     {"object_names", {"box0", "box1"}},
@@ -142,13 +146,17 @@ void writeActive(const fs::path& d) {
                                                     {"conditions", conds}});
   mop::writeJsonFile(
       (d / "rotation.json").string(),
-      {{"world", "box"},
+      {{"format", "mop-rotation-experiment"},
+       {"version", 1},
+       {"world", "box"},
        {"objects", 2},
        {"offsets_deg", {-30, 0, 60}},
        {"conditions", {{"pf+planned", {0.25, 1.0, 0.5}}, {"knn+random", {0.0, 0.5, 0.125}}}}});
   mop::writeJsonFile(
       (d / "vtm.json").string(),
-      {{"world", "box"},
+      {{"format", "mop-vtm-experiment"},
+       {"version", 1},
+       {"world", "box"},
        {"objects", 2},
        {"object_names", {"box0", "box1"}},
        {"offsets",
@@ -165,7 +173,10 @@ void writeSegmentation(const fs::path& d) {
   in["source"] = "synthetic";
   in["groups"] = {{"synthetic-hand", g}};
   mop::writeJsonFile((d / "segmentation_inhand.json").string(),
-                     {{"experiment", "segmentation"}, {"inhand", in}});
+                     {{"format", "mop-segmentation-experiment"},
+                      {"version", 1},
+                      {"experiment", "segmentation"},
+                      {"inhand", in}});
   cv::Mat img(60, 160, CV_8UC3, cv::Scalar(0, 128, 255));
   cv::imwrite((d / "segmentation_inhand_examples.png").string(), img);
   Json sub = {{"objects", 10}, {"found", 9},          {"candidates", 12},     {"precision", 0.75},
@@ -308,6 +319,48 @@ TEST(Report, ActiveRotationVtmSegmentationEvalSeg) {
   expectNoTemporaries(in);
 }
 
+TEST(Report, ResultsWithoutTheirFormatOrVersionAreErrorsNamingTheFile) {
+  // Each experiment result the report reads: without "format" (an older mop), with another
+  // format, with another version — an IoError naming the file; no report is written.
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"categorization/categorization.json", "mop experiment categorization"},
+      {"active/active.json", "mop experiment active"},
+      {"active/rotation.json", "mop experiment rotation"},
+      {"active/vtm.json", "mop experiment vtm"},
+      {"segmentation/segmentation_inhand.json", "mop experiment segmentation"}};
+  for (const auto& [file, writer] : files) {
+    for (int variant = 0; variant < 3; ++variant) {
+      mop::TempDir tmp("report_format");
+      const fs::path in = fs::path(tmp.path()) / "in", out = fs::path(tmp.path()) / "out";
+      writeCategorization(in / "categorization");
+      writeActive(in / "active");
+      writeSegmentation(in / "segmentation");
+      ASSERT_NO_THROW(mop::report::collectReport(in.string())) << file;
+      const std::string path = (in / file).string();
+      Json j = mop::readJsonFile(path);
+      if (variant == 0) j.erase("format");
+      if (variant == 1) j["format"] = "mop-something-else";
+      if (variant == 2) j["version"] = 2;
+      mop::writeJsonFile(path, j);
+      try {
+        mop::report::writeReport(in.string(), out.string());
+        ADD_FAILURE() << file << " variant " << variant << ": no error";
+      } catch (const mop::IoError& e) {
+        EXPECT_NE(e.path().find(fs::path(file).filename().string()), std::string::npos) << e.what();
+        const std::string what = e.what();
+        if (variant == 0) {
+          EXPECT_NE(what.find("older mop"), std::string::npos) << what;
+          EXPECT_NE(what.find(writer), std::string::npos) << what;
+        }
+        if (variant == 2) {
+          EXPECT_NE(what.find("version 2"), std::string::npos) << what;
+        }
+      }
+      EXPECT_FALSE(fs::exists(out)) << file;
+    }
+  }
+}
+
 TEST(Report, MalformedJsonIsAnErrorNamingTheFileAndLeavesNoReport) {
   mop::TempDir tmp("report_bad");
   const fs::path in = fs::path(tmp.path()) / "in", out = fs::path(tmp.path()) / "out";
@@ -327,7 +380,9 @@ TEST(Report, MalformedJsonIsAnErrorNamingTheFileAndLeavesNoReport) {
 
   // Well-formed JSON with a wrong field type: the error names the file and the field.
   mop::writeJsonFile(bad,
-                     {{"experiment", "active"},
+                     {{"format", "mop-active-experiment"},
+                      {"version", 1},
+                      {"experiment", "active"},
                       {"conditions", {{{"name", "pf"}, {"accuracy", "high"}, {"entropy", {1}}}}}});
   try {
     mop::report::collectReport(in.string());

@@ -16,6 +16,10 @@
 
 namespace mop::classify {
 
+//! categorization.json's "format" and "version" (read back by `mop report`).
+constexpr const char* kCategorizationResultFormat = "mop-categorization-experiment";
+constexpr int kCategorizationResultVersion = 1;
+
 struct CategorizationExperimentOptions {
   ProtocolOptions protocol;
   bool curves = true;  //!< the learning curves (Fig. 19-22)
@@ -33,7 +37,8 @@ struct CategorizationExperimentResult {
   ProtocolReport report;
   std::vector<LearningCurve> curves;  //!< train_objects, train_views (empty without curves)
   std::optional<RealMosdResult> real;
-  //! categorization.json: the report, {"experiment": "categorization"}, "learning_curves" by
+  //! categorization.json: the report, {"format": kCategorizationResultFormat, "version": 1,
+  //! "experiment": "categorization"}, "learning_curves" by
   //! parameter name, "real"; `provenance`'s fields (feature files, options) are added.
   Json toJson(const Json& provenance = Json::object()) const;
   //! summary.json (and `--json`'s output): accuracy ± std (and EER) per mode, descriptor and
