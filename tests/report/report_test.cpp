@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "mop/active/viz.hpp"
+#include "mop/active/world.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/report/plotter.hpp"
@@ -117,51 +118,50 @@ void writeCategorization(const fs::path& d) {
   mop::writeTextAtomic((d / "features.mopfeat").string(), "not read by the report");
 }
 
+// `mop experiment active|rotation|vtm` outputs, written by mop::active's own result types.
 void writeActive(const fs::path& d) {
+  using mop::active::deg2rad;
   fs::create_directories(d);
-  Json conds = Json::array();
+  const Json world = {{"world", "box"}, {"objects", 2}, {"object_names", {"box0", "box1"}}};
+  const std::vector<std::string> names = {"box0", "box1"};
+  mop::active::ActiveExperimentResult a;
+  a.world = world;
+  a.names = names;
+  a.keyframes = 40;
+  a.trials_per_object = 8;
+  a.iterations = 2;
   for (const std::string n : {"pf+planned", "pf+random", "knn+planned+boost"}) {
-    Json vps = Json::array();  // 2 objects × 8 trials, object by object
-    for (int t = 0; t < 16; ++t)
-      vps.push_back(Json::array({Json::array({10.0 + t, 180.0}), Json::array({40.0, 200.0 + t}),
-                                 Json::array({70.0, 250.0})}));
-    conds.push_back({{"name", n},
-                     {"trials", 16},
-                     {"accuracy", {0.5, 0.75, 0.94}},
-                     {"entropy", {2.0, 1.0, 0.25}},
-                     {"log_loss", {1.5, 0.75, 0.123}},
-                     {"objects", {"box0", "box1"}},
-                     {"confusion", {{8, 0}, {1, 7}}},
-                     {"viewpoints_deg", vps}});
+    mop::active::ConditionResult c;
+    c.name = n;
+    c.trials = 16;
+    c.accuracy = {0.5, 0.75, 0.94};
+    c.mean_entropy = {2.0, 1.0, 0.25};
+    c.log_loss = {1.5, 0.75, 0.123};
+    c.confusion = Eigen::MatrixXi(2, 2);
+    c.confusion << 8, 0, 1, 7;
+    for (int t = 0; t < 16; ++t)  // 2 objects × 8 trials, object by object
+      c.viewpoints.push_back({{deg2rad(10.0 + t), deg2rad(180.0)},
+                              {deg2rad(40.0), deg2rad(200.0 + t)},
+                              {deg2rad(70.0), deg2rad(250.0)}});
+    a.conditions.push_back(c);
   }
-  mop::writeJsonFile((d / "active.json").string(), {{"format", "mop-active-experiment"},
-                                                    {"version", 1},
-                                                    {"experiment", "active"},
-                                                    {"world", "box"},
-                                                    {"objects", 2},
-                                                    {"object_names", {"box0", "box1"}},
-                                                    {"keyframes", 40},
-                                                    {"trials_per_object", 8},
-                                                    {"iterations", 2},
-                                                    {"conditions", conds}});
-  mop::writeJsonFile(
-      (d / "rotation.json").string(),
-      {{"format", "mop-rotation-experiment"},
-       {"version", 1},
-       {"world", "box"},
-       {"objects", 2},
-       {"offsets_deg", {-30, 0, 60}},
-       {"conditions", {{"pf+planned", {0.25, 1.0, 0.5}}, {"knn+random", {0.0, 0.5, 0.125}}}}});
-  mop::writeJsonFile(
-      (d / "vtm.json").string(),
-      {{"format", "mop-vtm-experiment"},
-       {"version", 1},
-       {"world", "box"},
-       {"objects", 2},
-       {"object_names", {"box0", "box1"}},
-       {"offsets",
-        {{{"offset_deg", 0}, {"accuracy", 0.75}, {"confusion", {{2, 0, 0}, {1, 1, 0}}}},
-         {{"offset_deg", 30}, {"accuracy", 0.25}, {"confusion", {{1, 0, 1}, {1, 0, 1}}}}}}});
+  mop::writeJsonFile((d / "active.json").string(), a.toJson());
+  mop::active::RotationExperimentResult r;
+  r.world = world;
+  r.names = names;
+  r.offsets_deg = {-30, 0, 60};
+  r.accuracy = {{"pf+planned", {0.25, 1.0, 0.5}}, {"knn+random", {0.0, 0.5, 0.125}}};
+  mop::writeJsonFile((d / "rotation.json").string(), r.toJson());
+  mop::active::VtmExperimentResult v;
+  v.world = world;
+  v.names = names;
+  v.match_threshold = 0.25;
+  v.verify_threshold = 0.15;
+  Eigen::MatrixXi c0(2, 3), c30(2, 3);
+  c0 << 2, 0, 0, 1, 1, 0;
+  c30 << 1, 0, 1, 1, 0, 1;
+  v.offsets = {{0, 0.75, c0}, {30, 0.25, c30}};
+  mop::writeJsonFile((d / "vtm.json").string(), v.toJson());
 }
 
 void writeSegmentation(const fs::path& d) {
