@@ -17,6 +17,7 @@
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/report/plotter.hpp"
+#include "mop/segment/inhand_experiment.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -166,17 +167,20 @@ void writeActive(const fs::path& d) {
 
 void writeSegmentation(const fs::path& d) {
   fs::create_directories(d);
-  Json g = {{"views", 4},         {"failed", 0},    {"mean_iou", 0.9125},
-            {"median_iou", 0.95}, {"min_iou", 0.8}, {"fraction_iou_ge_0_9", 0.75},
-            {"mean_ms", 9.5}};
-  Json in = g;
-  in["source"] = "synthetic";
-  in["groups"] = {{"synthetic-hand", g}};
-  mop::writeJsonFile((d / "segmentation_inhand.json").string(),
-                     {{"format", "mop-segmentation-experiment"},
-                      {"version", 1},
-                      {"experiment", "segmentation"},
-                      {"inhand", in}});
+  // `mop experiment segmentation`'s result type writes it.
+  mop::segment::InHandSummary g;
+  g.views = 4;
+  g.failed = 0;
+  g.mean_iou = 0.9125;
+  g.median_iou = 0.95;
+  g.min_iou = 0.8;
+  g.fraction_iou_ge_0_9 = 0.75;
+  g.mean_ms = 9.5;
+  mop::segment::InHandExperimentResult seg;
+  seg.source = "synthetic";
+  seg.all = g;
+  seg.groups = {{"synthetic-hand", g}};
+  mop::writeJsonFile((d / "segmentation_inhand.json").string(), seg.toJson());
   cv::Mat img(60, 160, CV_8UC3, cv::Scalar(0, 128, 255));
   cv::imwrite((d / "segmentation_inhand_examples.png").string(), img);
   Json sub = {{"objects", 10}, {"found", 9},          {"candidates", 12},     {"precision", 0.75},
