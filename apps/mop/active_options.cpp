@@ -1,7 +1,6 @@
 #include "active_options.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <map>
 #include <string>
 
@@ -94,15 +93,7 @@ void addRecognizerOptions(CLI::App* cmd, RecognizerArgs& r) {
                   "observation model tail: Student-t degrees of freedom; 0 = Gaussian; learned = "
                   "half the most likely of 0.5 ... 30 on the memory's leave-one-out distances")
       ->transform(CLI::Transformer(std::map<std::string, std::string>{{"learned", "-1"}}))
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            char* end = nullptr;
-            const double nu = std::strtod(v.c_str(), &end);
-            const bool ok =
-                end != v.c_str() && *end == '\0' && (nu == -1 || (nu >= 0 && nu <= 1000));
-            return ok ? "" : "must be a number in [0, 1000] or learned";
-          },
-          "NU|learned"))
+      ->check(CLI::Range(0.0, 1000.0) | CLI::IsMember({"-1"}))  // after the transform
       ->default_str(r.tail_dof == active::ParticleFilterOptions::kLearnedTailDof
                         ? "learned"
                         : std::to_string(r.tail_dof));

@@ -43,18 +43,13 @@ ParticleFilter::ParticleFilter(const ViewEstimateMap& map, const ParticleFilterO
   const ObservationSpread& learned = options_.observation == ObservationModel::kKeyframeMixture
                                          ? map_.mixtureSpread()
                                          : map_.observationSpread();
-  const bool learn_tail = options_.tail_dof == ParticleFilterOptions::kLearnedTailDof;
-  if (learn_tail && learned.distances.empty())
-    throw InvalidArgument(
-        "ParticleFilter: the observation tail cannot be learned (the object memory has no two "
-        "distinct keyframes of one object); set ParticleFilterOptions.tail_dof >= 0");
-  if (learn_tail) {
-    std::vector<double> finite;
-    for (double nu : defaultTailDofCandidates())
-      if (nu > 0) finite.push_back(nu);
-    nu_ = options_.learned_tail_scale * learned.fitTailDof(finite);
-  } else {
-    nu_ = options_.tail_dof;
+  nu_ = options_.tail_dof;
+  if (nu_ == ParticleFilterOptions::kLearnedTailDof) {
+    if (learned.distances.empty())
+      throw InvalidArgument(
+          "ParticleFilter: the observation tail cannot be learned (the object memory has no two "
+          "distinct keyframes of one object); set ParticleFilterOptions.tail_dof >= 0");
+    nu_ = options_.learned_tail_scale * learned.fitTailDof(defaultTailDofCandidates());
   }
   sigma_ = options_.likelihood_sigma > 0 ? options_.likelihood_sigma : learned.scale(nu_);
   if (!(sigma_ > 0))

@@ -118,7 +118,7 @@ double ObservationSpread::fitTailDof(const std::vector<double>& candidates) cons
 }
 
 const std::vector<double>& defaultTailDofCandidates() {
-  static const std::vector<double> c{0.5, 1, 1.5, 2, 3, 5, 10, 30, 0};
+  static const std::vector<double> c{0.5, 1, 1.5, 2, 3, 5, 10, 30};
   return c;
 }
 

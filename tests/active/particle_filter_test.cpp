@@ -200,8 +200,8 @@ TEST(ObservationSpread, LogLikelihoodIsANormalisedDensityOverTheDistance) {
 
 TEST(ObservationSpread, FittedTailIsTheTailOfTheSamples) {
   // Distances drawn from a half-Student-t (ν = 1, 3) or a half-normal: the profile-likelihood
-  // fit over the default candidates names the tail they were drawn with; the scale is that
-  // tail's maximum-likelihood scale.
+  // fit over the default candidates names the tail they were drawn with (for the half-normal the
+  // lightest candidate, 30).
   Rng rng(33);
   const auto& candidates = defaultTailDofCandidates();
   for (int nu : {1, 3}) {
@@ -223,10 +223,8 @@ TEST(ParticleFilter, LearnedTailIsTheFitOnTheMemorysOwnDistances) {
   ParticleFilterOptions o;
   o.tail_dof = ParticleFilterOptions::kLearnedTailDof;
   const ParticleFilter pf(map, o);
-  std::vector<double> finite;
-  for (double c : defaultTailDofCandidates())
-    if (c > 0) finite.push_back(c);
-  const double nu = o.learned_tail_scale * map.mixtureSpread().fitTailDof(finite);
+  const double nu =
+      o.learned_tail_scale * map.mixtureSpread().fitTailDof(defaultTailDofCandidates());
   EXPECT_EQ(pf.tailDof(), nu);
   EXPECT_GT(nu, 0.0);  // never Gaussian
   EXPECT_DOUBLE_EQ(pf.sigma(), map.mixtureSpread().scale(nu));

@@ -60,7 +60,7 @@ struct ParticleFilterOptions {
   //! segmented view cannot eliminate the true object; ν = 0: Gaussian exp(−d² / 2σ²).
   //! ν = kLearnedTailDof (the default): learned_tail_scale × the ν of largest likelihood on the
   //! same leave-one-out distances the width is learned from (ObservationSpread::fitTailDof over
-  //! the finite defaultTailDofCandidates()). Chosen over the fixed ν = 1.5 of round 16 by the
+  //! defaultTailDofCandidates()). Chosen over the fixed ν = 1.5 of round 16 by the
   //! pooled log loss of the true object on fresh seeds (docs/active.md, round 17).
   double tail_dof = kLearnedTailDof;
   static constexpr double kLearnedTailDof = -1;

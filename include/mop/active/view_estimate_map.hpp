@@ -50,7 +50,8 @@ struct ObservationSpread {
   //! distances or no candidates.
   double fitTailDof(const std::vector<double>& candidates) const;
 };
-//! The tails fitTailDof chooses among by default (0 = Gaussian).
+//! The tails the filter's learned tail chooses among: 0.5 … 30 (never Gaussian, whose light tail
+//! lets one bad view eliminate the true object).
 const std::vector<double>& defaultTailDofCandidates();
 ObservationSpread estimateObservationSpread(const ObjectMemory& memory, int k = 4);
 //! The same for the keyframe mixture: every keyframe against the nearest *other* keyframe of its
