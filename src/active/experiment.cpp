@@ -307,12 +307,7 @@ VtmTrialResult runVtmTrial(const std::vector<ViewTransitionMap>& maps, InHandEnv
 }
 
 Json toJson(const ConditionResult& r, const std::vector<std::string>& names) {
-  Json conf = Json::array();
-  for (int i = 0; i < r.confusion.rows(); ++i) {
-    Json row = Json::array();
-    for (int j = 0; j < r.confusion.cols(); ++j) row.push_back(r.confusion(i, j));
-    conf.push_back(row);
-  }
+  const Json conf = mop::toJson(r.confusion);
   Json vps = Json::array();
   for (const auto& trial : r.viewpoints) {
     Json t = Json::array();
@@ -342,6 +337,60 @@ Json toJson(const Calibration& c) {
           {"confident_trials", c.confident_trials},
           {"confident_accuracy", c.confident_accuracy},
           {"reliability", bins}};
+}
+
+Calibration calibrationFromJson(const Json& j, const std::string& where) {
+  Calibration c;
+  c.entropy_threshold = requireJson<double>(j, "entropy_threshold", where);
+  c.confident_trials = requireJson<int>(j, "confident_trials", where);
+  c.confident_accuracy = requireJson<double>(j, "confident_accuracy", where);
+  if (!j.contains("reliability") || !j.at("reliability").is_array())
+    throw IoError(where, "field 'reliability': expected an array of bins");
+  const Json& bins = j.at("reliability");
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    const std::string w = where + ".reliability[" + std::to_string(i) + "]";
+    ReliabilityBin b;
+    b.lo = requireJson<double>(bins[i], "lo", w);
+    b.hi = requireJson<double>(bins[i], "hi", w);
+    b.trials = requireJson<int>(bins[i], "trials", w);
+    b.mean_probability = requireJson<double>(bins[i], "mean_probability", w);
+    b.accuracy = requireJson<double>(bins[i], "accuracy", w);
+    c.reliability.push_back(b);
+  }
+  return c;
+}
+
+ConditionResult conditionResultFromJson(const Json& j, std::size_t objects,
+                                        const std::string& where) {
+  ConditionResult r;
+  r.name = requireJson<std::string>(j, "name", where);
+  r.trials = requireJson<int>(j, "trials", where);
+  r.accuracy = requireJson<std::vector<double>>(j, "accuracy", where);
+  r.mean_entropy = requireJson<std::vector<double>>(j, "entropy", where);
+  r.log_loss = requireJson<std::vector<double>>(j, "log_loss", where);
+  if (r.accuracy.empty() || r.mean_entropy.size() != r.accuracy.size() ||
+      r.log_loss.size() != r.accuracy.size())
+    throw IoError(where,
+                  "accuracy, entropy and log_loss must be non-empty, one value per "
+                  "iteration each");
+  if (!j.contains("confusion")) throw IoError(where, "missing field 'confusion'");
+  const auto k = static_cast<Eigen::Index>(objects);
+  r.confusion = countMatrixFromJson(j.at("confusion"), k, k, where + ".confusion");
+  if (!j.contains("viewpoints_deg") || !j.at("viewpoints_deg").is_array())
+    throw IoError(where, "field 'viewpoints_deg': expected an array per trial");
+  for (const Json& trial : j.at("viewpoints_deg")) {
+    if (!trial.is_array()) throw IoError(where, "viewpoints_deg: expected an array per trial");
+    std::vector<Viewpoint> vps;
+    for (const Json& vp : trial) {
+      if (!vp.is_array() || vp.size() != 2 || !vp[0].is_number() || !vp[1].is_number())
+        throw IoError(where, "viewpoints_deg: expected [theta, phi] pairs [deg]");
+      vps.push_back({deg2rad(vp[0].get<double>()), deg2rad(vp[1].get<double>())});
+    }
+    r.viewpoints.push_back(std::move(vps));
+  }
+  if (!j.contains("calibration")) throw IoError(where, "missing field 'calibration'");
+  r.calibration = calibrationFromJson(j.at("calibration"), where + ".calibration");
+  return r;
 }
 
 }  // namespace mop::active

@@ -11,34 +11,79 @@
 
 namespace mop::active {
 
-Json trialJson(const TrialResult& r, const std::vector<std::string>& names,
-               const std::string& recognizer, bool planned, bool boosting) {
+TrialRecord trialRecord(const TrialResult& r, const std::vector<std::string>& names,
+                        const std::string& recognizer, bool planned, bool boosting) {
   auto name = [&](int k) {
     return k >= 0 && k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)]
                                                         : std::string();
   };
-  Json steps = Json::array();
+  TrialRecord t;
   for (const auto& st : r.steps) {
-    Json p = Json::object();
+    TrialRecord::Step s;
+    s.theta_deg = rad2deg(st.viewpoint.theta);
+    s.phi_deg = rad2deg(st.viewpoint.phi);
+    s.decision = name(st.decision);
+    s.entropy = st.entropy;
     for (Eigen::Index k = 0; k < st.probabilities.size(); ++k)
-      p[name(static_cast<int>(k))] = st.probabilities[k];
-    steps.push_back({{"theta_deg", rad2deg(st.viewpoint.theta)},
-                     {"phi_deg", rad2deg(st.viewpoint.phi)},
-                     {"decision", name(st.decision)},
-                     {"entropy", st.entropy},
-                     {"probabilities", p}});
+      s.probabilities[name(static_cast<int>(k))] = st.probabilities[k];
+    t.steps.push_back(std::move(s));
   }
-  const std::string decision = r.steps.empty() ? "" : name(r.steps.back().decision);
-  return {{"format", "mop-active-trial"},
-          {"version", 1},
-          {"object", name(r.true_object)},
-          {"decision", decision},
-          {"correct", !r.steps.empty() && r.steps.back().decision == r.true_object},
-          {"recognizer", recognizer},
-          {"planned", planned},
-          {"boosting", boosting},
-          {"views", r.views},
-          {"steps", steps}};
+  t.object = name(r.true_object);
+  t.decision = r.steps.empty() ? "" : name(r.steps.back().decision);
+  t.correct = !r.steps.empty() && r.steps.back().decision == r.true_object;
+  t.recognizer = recognizer;
+  t.planned = planned;
+  t.boosting = boosting;
+  t.views = r.views;
+  return t;
+}
+
+Json trialJson(const TrialResult& r, const std::vector<std::string>& names,
+               const std::string& recognizer, bool planned, bool boosting) {
+  return trialRecord(r, names, recognizer, planned, boosting).toJson();
+}
+
+Json TrialRecord::toJson() const {
+  Json js = Json::array();
+  for (const Step& st : steps)
+    js.push_back({{"theta_deg", st.theta_deg},
+                  {"phi_deg", st.phi_deg},
+                  {"decision", st.decision},
+                  {"entropy", st.entropy},
+                  {"probabilities", st.probabilities}});
+  return {{"format", kTrialFormat}, {"version", kTrialVersion},
+          {"object", object},       {"decision", decision},
+          {"correct", correct},     {"recognizer", recognizer},
+          {"planned", planned},     {"boosting", boosting},
+          {"views", views},         {"steps", js}};
+}
+
+TrialRecord TrialRecord::fromJson(const Json& j, const std::string& where) {
+  requireResultFormat(j, kTrialFormat, kTrialVersion, where, "mop active recognize --viz DIR");
+  TrialRecord t;
+  t.object = requireJson<std::string>(j, "object", where);
+  t.decision = requireJson<std::string>(j, "decision", where);
+  t.correct = requireJson<bool>(j, "correct", where);
+  t.recognizer = requireJson<std::string>(j, "recognizer", where);
+  t.planned = requireJson<bool>(j, "planned", where);
+  t.boosting = requireJson<bool>(j, "boosting", where);
+  t.views = requireJson<int>(j, "views", where);
+  if (!j.contains("steps") || !j.at("steps").is_array() || j.at("steps").empty())
+    throw IoError(where, "field 'steps': expected a non-empty array");
+  const Json& steps = j.at("steps");
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const std::string w = where + ": steps[" + std::to_string(i) + "]";
+    Step s;
+    s.theta_deg = requireJson<double>(steps[i], "theta_deg", w);
+    s.phi_deg = requireJson<double>(steps[i], "phi_deg", w);
+    s.decision = requireJson<std::string>(steps[i], "decision", w);
+    s.entropy = requireJson<double>(steps[i], "entropy", w);
+    s.probabilities = requireJson<std::map<std::string, double>>(steps[i], "probabilities", w);
+    if (!s.probabilities.count(t.object))
+      throw IoError(w, "field 'probabilities' has no entry for the held object '" + t.object + "'");
+    t.steps.push_back(std::move(s));
+  }
+  return t;
 }
 
 cv::Mat utilityRaster(const std::vector<std::pair<Viewpoint, double>>& candidates,

@@ -114,14 +114,26 @@ std::vector<std::string> learnWorldInto(const InHandWorld& world, const Learning
 
 namespace {
 
-Json matrixJson(const Eigen::MatrixXi& m) {
-  Json rows = Json::array();
-  for (int i = 0; i < m.rows(); ++i) {
-    Json row = Json::array();
-    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
+// The world's description inside a result document: every field but the result's own, with the
+// object names it must carry.
+Json worldOf(const Json& j, std::initializer_list<const char*> result_fields,
+             std::vector<std::string>& names, const std::string& where) {
+  Json world = j;
+  for (const char* k : result_fields) world.erase(k);
+  requireJson<std::string>(world, "world", where);
+  names = requireJson<std::vector<std::string>>(world, "object_names", where);
+  if (names.empty()) throw IoError(where, "field 'object_names': no objects");
+  return world;
+}
+
+// The format, version and experiment name of a result document of `mop experiment <expected>`.
+void requireExperiment(const Json& j, const char* format, const std::string& expected,
+                       const std::string& where) {
+  requireResultFormat(j, format, kExperimentResultVersion, where,
+                      "mop experiment " + expected + " --out DIR");
+  const std::string exp = requireJson<std::string>(j, "experiment", where);
+  if (exp != expected)
+    throw IoError(where, "field 'experiment' is '" + exp + "', expected '" + expected + "'");
 }
 
 std::vector<Condition> selectConditions(const ActiveExperimentOptions& o, bool boosting_too) {
@@ -178,6 +190,40 @@ Json ActiveExperimentResult::toJson() const {
             {"conditions", Json::array()}});
   for (const auto& c : conditions) j["conditions"].push_back(active::toJson(c, names));
   return j;
+}
+
+ActiveExperimentResult ActiveExperimentResult::fromJson(const Json& j, const std::string& where) {
+  requireExperiment(j, kActiveResultFormat, "active", where);
+  ActiveExperimentResult r;
+  r.world = worldOf(
+      j,
+      {"format", "version", "experiment", "keyframes", "likelihood_sigma", "tail_dof",
+       "revisit_angle_deg", "outside_margin_deg", "trials_per_object", "iterations", "conditions"},
+      r.names, where);
+  r.keyframes = requireJson<std::size_t>(j, "keyframes", where);
+  r.likelihood_sigma = requireJson<double>(j, "likelihood_sigma", where);
+  r.tail_dof = requireJson<double>(j, "tail_dof", where);
+  r.revisit_angle_deg = requireJson<double>(j, "revisit_angle_deg", where);
+  r.outside_margin_deg = requireJson<double>(j, "outside_margin_deg", where);
+  r.trials_per_object = requireJson<int>(j, "trials_per_object", where);
+  r.iterations = requireJson<int>(j, "iterations", where);
+  if (r.trials_per_object < 1) throw IoError(where, "field 'trials_per_object': must be >= 1");
+  if (!j.contains("conditions") || !j.at("conditions").is_array() || j.at("conditions").empty())
+    throw IoError(where, "field 'conditions': expected a non-empty array");
+  const Json& conds = j.at("conditions");
+  const std::size_t trials = r.names.size() * static_cast<std::size_t>(r.trials_per_object);
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    const std::string w = where + ": conditions[" + std::to_string(i) + "]";
+    r.conditions.push_back(conditionResultFromJson(conds[i], r.names.size(), w));
+    const ConditionResult& c = r.conditions.back();
+    if (c.accuracy.size() != r.conditions.front().accuracy.size())
+      throw IoError(w, "conditions have different iteration counts");
+    if (c.viewpoints.size() != trials)
+      throw IoError(w, std::to_string(c.viewpoints.size()) +
+                           " trials of viewpoints, expected objects × trials_per_object = " +
+                           std::to_string(trials));
+  }
+  return r;
 }
 
 std::string ActiveExperimentResult::curveCsv(bool entropy) const {
@@ -257,6 +303,40 @@ Json RotationExperimentResult::toJson() const {
   return j;
 }
 
+RotationExperimentResult RotationExperimentResult::fromJson(const Json& j,
+                                                            const std::string& where) {
+  requireExperiment(j, kRotationResultFormat, "rotation", where);
+  RotationExperimentResult r;
+  r.world =
+      worldOf(j, {"format", "version", "experiment", "offsets_deg", "conditions", "calibration"},
+              r.names, where);
+  r.offsets_deg = requireJson<std::vector<double>>(j, "offsets_deg", where);
+  if (!j.contains("conditions") || !j.at("conditions").is_object() || j.at("conditions").empty())
+    throw IoError(where, "field 'conditions': expected a non-empty object");
+  if (r.offsets_deg.empty()) throw IoError(where, "field 'offsets_deg': no offsets");
+  const Json& cal = j.contains("calibration") ? j.at("calibration") : Json::object();
+  if (!cal.is_object()) throw IoError(where, "field 'calibration': expected an object");
+  for (const auto& [name, v] : j.at("conditions").items()) {
+    const std::string w = where + ": conditions." + name;
+    std::vector<double> acc = requireJson<std::vector<double>>(j.at("conditions"), name, where);
+    if (acc.size() != r.offsets_deg.size())
+      throw IoError(
+          w, "expected " + std::to_string(r.offsets_deg.size()) + " accuracies (one per offset)");
+    r.accuracy.push_back({name, std::move(acc)});
+    std::vector<Calibration> cs;
+    if (cal.contains(name)) {
+      const Json& a = cal.at(name);
+      if (!a.is_array() || a.size() != r.offsets_deg.size())
+        throw IoError(where + ": calibration." + name, "expected one calibration per offset");
+      for (std::size_t i = 0; i < a.size(); ++i)
+        cs.push_back(calibrationFromJson(
+            a[i], where + ": calibration." + name + "[" + std::to_string(i) + "]"));
+    }
+    r.calibration.push_back({name, std::move(cs)});
+  }
+  return r;
+}
+
 std::string RotationExperimentResult::csv() const {
   std::ostringstream s;
   s << "offset_deg";
@@ -310,7 +390,7 @@ Json VtmExperimentResult::toJson() const {
   for (const auto& o : offsets)
     offs.push_back({{"offset_deg", o.offset_deg},
                     {"accuracy", o.accuracy},
-                    {"confusion", matrixJson(o.confusion)}});
+                    {"confusion", mop::toJson(o.confusion)}});
   j.update({{"format", kVtmResultFormat},
             {"version", kExperimentResultVersion},
             {"experiment", "vtm"},
@@ -318,6 +398,30 @@ Json VtmExperimentResult::toJson() const {
             {"verify_threshold", verify_threshold},
             {"offsets", offs}});
   return j;
+}
+
+VtmExperimentResult VtmExperimentResult::fromJson(const Json& j, const std::string& where) {
+  requireExperiment(j, kVtmResultFormat, "vtm", where);
+  VtmExperimentResult r;
+  r.world = worldOf(
+      j, {"format", "version", "experiment", "match_threshold", "verify_threshold", "offsets"},
+      r.names, where);
+  r.match_threshold = requireJson<double>(j, "match_threshold", where);
+  r.verify_threshold = requireJson<double>(j, "verify_threshold", where);
+  if (!j.contains("offsets") || !j.at("offsets").is_array() || j.at("offsets").empty())
+    throw IoError(where, "field 'offsets': expected a non-empty array");
+  const auto k = static_cast<Eigen::Index>(r.names.size());
+  const Json& offs = j.at("offsets");
+  for (std::size_t i = 0; i < offs.size(); ++i) {
+    const std::string w = where + ": offsets[" + std::to_string(i) + "]";
+    Offset o;
+    o.offset_deg = requireJson<double>(offs[i], "offset_deg", w);
+    o.accuracy = requireJson<double>(offs[i], "accuracy", w);
+    if (!offs[i].contains("confusion")) throw IoError(w, "missing field 'confusion'");
+    o.confusion = countMatrixFromJson(offs[i].at("confusion"), k, k + 1, w + ".confusion");
+    r.offsets.push_back(std::move(o));
+  }
+  return r;
 }
 
 VtmOptions vtmThresholdsFromMemory(const VtmOptions& base, const ObjectMemory& memory) {

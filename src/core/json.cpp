@@ -22,12 +22,60 @@ void writeJsonFile(const std::string& path, const Json& j) {
   writeTextAtomic(path, j.dump(2) + "\n");
 }
 
+void requireResultFormat(const Json& j, const std::string& format, int version,
+                         const std::string& where, const std::string& writer) {
+  if (!j.is_object()) throw IoError(where, "expected a JSON object");
+  if (!j.contains("format"))
+    throw IoError(where, "no 'format' field: written by an older mop; rerun `" + writer +
+                             "` to write it as format " + format + ", version " +
+                             std::to_string(version));
+  const Json& f = j.at("format");
+  if (!f.is_string() || f.get<std::string>() != format)
+    throw IoError(where, "field 'format' is " + f.dump() + ", expected \"" + format + "\"");
+  const int found = requireJson<int>(j, "version", where);
+  if (found != version)
+    throw IoError(where, "format " + format + " version " + std::to_string(found) +
+                             " is not supported (this mop reads version " +
+                             std::to_string(version) + ")");
+}
+
 void rejectUnknownFields(const Json& obj, std::initializer_list<const char*> allowed,
                          const std::string& where) {
   if (!obj.is_object()) throw IoError(where, "expected a JSON object");
   std::set<std::string> ok(allowed.begin(), allowed.end());
   for (auto it = obj.begin(); it != obj.end(); ++it)
     if (!ok.count(it.key())) throw IoError(where, "unknown field '" + it.key() + "'");
+}
+
+Json toJson(const Eigen::MatrixXi& counts) {
+  Json rows = Json::array();
+  for (Eigen::Index i = 0; i < counts.rows(); ++i) {
+    Json row = Json::array();
+    for (Eigen::Index j = 0; j < counts.cols(); ++j) row.push_back(counts(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+Eigen::MatrixXi countMatrixFromJson(const Json& j, Eigen::Index rows, Eigen::Index cols,
+                                    const std::string& where) {
+  if (!j.is_array() || static_cast<Eigen::Index>(j.size()) != rows)
+    throw IoError(where, "expected " + std::to_string(rows) + " rows of counts");
+  Eigen::MatrixXi m(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const Json& row = j[static_cast<std::size_t>(i)];
+    const std::string w = where + "[" + std::to_string(i) + "]";
+    if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols)
+      throw IoError(w, "expected " + std::to_string(cols) + " counts");
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const Json& e = row[static_cast<std::size_t>(c)];
+      if (!e.is_number()) throw IoError(w, "expected counts (numbers), got " + e.dump());
+      const int v = detail::checkedNumber<int>(e, "count", w);
+      if (v < 0) throw IoError(w, "counts must be >= 0, got " + std::to_string(v));
+      m(i, c) = v;
+    }
+  }
+  return m;
 }
 
 Json toJson(const Eigen::Isometry3d& T) {

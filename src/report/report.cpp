@@ -43,17 +43,7 @@ Json Folder::json(const std::string& name) {
 
 void requireFormat(const Json& j, const std::string& format, const std::string& where,
                    const std::string& writer) {
-  if (!j.is_object()) throw IoError(where, "expected a JSON object");
-  if (!j.contains("format"))
-    throw IoError(where, "no 'format' field: written by an older mop; rerun `" + writer +
-                             "` to write it as format " + format + ", version 1");
-  const Json& f = j.at("format");
-  if (!f.is_string() || f.get<std::string>() != format)
-    throw IoError(where, "field 'format' is " + f.dump() + ", expected \"" + format + "\"");
-  const int version = static_cast<int>(number(j, "version", where));
-  if (version != 1)
-    throw IoError(where, "format " + format + " version " + std::to_string(version) +
-                             " is not supported (this mop reads version 1)");
+  requireResultFormat(j, format, 1, where, writer);
 }
 
 double number(const Json& obj, const std::string& key, const std::string& where) {

@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mop/active/world.hpp"
+#include "mop/segment/inhand_experiment.hpp"
 #include "sources.hpp"
 
 namespace mop::report::detail {
@@ -35,59 +37,32 @@ std::vector<double> iota(std::size_t n) {
 
 namespace {
 
-// One condition of active.json: its curves and trial count.
-struct ActiveRow {
-  std::string name;
-  std::vector<double> acc, ent;
-  std::vector<double> log_loss;  //!< per iteration; empty in files written before it existed
-  int trials = 0;
-};
+using active::ActiveExperimentResult;
+using active::ConditionResult;
 
-// Whether every condition has its log loss (files written before round 16 have none).
-bool haveLogLoss(const std::vector<ActiveRow>& rows) {
-  for (const auto& r : rows)
-    if (r.log_loss.empty()) return false;
-  return !rows.empty();
+std::vector<std::vector<double>> counts(const Eigen::MatrixXi& m) {
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(m.rows()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out[static_cast<std::size_t>(i)].push_back(m(i, j));
+  return out;
 }
 
-std::vector<ActiveRow> readActiveRows(const Json& conds, const std::string& where) {
-  std::vector<ActiveRow> rows;
-  std::size_t n_iter = 0;
-  for (std::size_t i = 0; i < conds.size(); ++i) {
-    const std::string w = where + ": conditions[" + std::to_string(i) + "]";
-    ActiveRow r;
-    r.name = requireJson<std::string>(conds[i], "name", w);
-    r.acc = numbers(conds[i], "accuracy", w);
-    r.ent = numbers(conds[i], "entropy", w);
-    r.trials = conds[i].contains("trials") ? static_cast<int>(number(conds[i], "trials", w)) : 0;
-    if (r.acc.empty() || r.acc.size() != r.ent.size())
-      throw IoError(w, "accuracy and entropy must be non-empty and of equal length");
-    if (conds[i].contains("log_loss")) {
-      r.log_loss = numbers(conds[i], "log_loss", w);
-      if (r.log_loss.size() != r.acc.size())
-        throw IoError(w, "log_loss must have one value per iteration, as accuracy");
-    }
-    if (n_iter != 0 && r.acc.size() != n_iter)
-      throw IoError(w, "conditions have different iteration counts");
-    n_iter = r.acc.size();
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-// Fig. 43/44 (or 47): accuracy and entropy per iteration and condition.
-void addActiveCurves(Section& s, const Folder& f, const std::string& name, const Json& j,
-                     const std::vector<ActiveRow>& rows, bool sim_boxes) {
-  std::vector<Series> acc, ent;
-  for (const auto& r : rows) {
-    Series a = conditionStyle(r.name);
-    a.label = r.name;
-    a.x = iota(r.acc.size());
-    a.y = r.acc;
+// Fig. 43/44 (or 47): accuracy, entropy and log loss per iteration and condition.
+void addActiveCurves(Section& s, const Folder& f, const std::string& name,
+                     const ActiveExperimentResult& r, bool sim_boxes) {
+  std::vector<Series> acc, ent, ll;
+  for (const ConditionResult& c : r.conditions) {
+    Series a = conditionStyle(c.name);
+    a.label = c.name;
+    a.x = iota(c.accuracy.size());
+    a.y = c.accuracy;
     acc.push_back(a);
     Series e = a;
-    e.y = r.ent;
+    e.y = c.mean_entropy;
     ent.push_back(e);
+    Series l = a;
+    l.y = c.log_loss;
+    ll.push_back(l);
   }
   Figure fa;
   fa.id = "active_accuracy";
@@ -97,7 +72,7 @@ void addActiveCurves(Section& s, const Folder& f, const std::string& name, const
       "Fraction of trials whose decision is the held object after each view (iteration 0 = "
       "the first view), per condition: particle filter (pf) or kNN on keyframes, planned or "
       "random views, squares = boosting. " +
-      worldText(j) + ".";
+      worldText(r.world) + ".";
   fa.sources = {f.relPath(name)};
   fa.command = "mop experiment active";
   Json pa = linesPanel("", "iteration", "accuracy", acc, std::make_pair(0.0, 1.02), "lower right");
@@ -112,7 +87,7 @@ void addActiveCurves(Section& s, const Folder& f, const std::string& name, const
     fg.id = id;
     fg.title = title;
     fg.thesis = thesis;
-    fg.caption = caption + " " + worldText(j) + ".";
+    fg.caption = caption + " " + worldText(r.world) + ".";
     Json p = linesPanel("", "iteration", ylabel, series, std::nullopt, "upper right");
     p["legend_columns"] = 2;
     fg.spec = figureSpec({p}, 1, 1, 6.8, 4.8, title);
@@ -122,9 +97,6 @@ void addActiveCurves(Section& s, const Folder& f, const std::string& name, const
           "Mean entropy of the object distribution after each view [nats] (H = −Σ p log p), "
           "per condition.",
           "entropy [nats]", ent);
-  if (!haveLogLoss(rows)) return;
-  std::vector<Series> ll = acc;
-  for (std::size_t i = 0; i < rows.size(); ++i) ll[i].y = rows[i].log_loss;
   falling("active_log_loss", "Iteration log loss", "",
           "Mean log loss of the held object after each view, −ln max(P(held object), 10⁻⁴) "
           "[nats], per condition: low only when the recogniser is right and sure "
@@ -134,8 +106,8 @@ void addActiveCurves(Section& s, const Folder& f, const std::string& name, const
 
 // The values of the curves at selected iterations.
 void addActiveTable(Section& s, const Folder& f, const std::string& name,
-                    const std::vector<ActiveRow>& rows, bool sim_boxes) {
-  const std::size_t n_iter = rows.front().acc.size();
+                    const ActiveExperimentResult& r, bool sim_boxes) {
+  const std::size_t n_iter = r.conditions.front().accuracy.size();
   Table t;
   t.id = "active_table";
   t.title = "Accuracy after the first view and after k actions, entropy at the end";
@@ -150,13 +122,12 @@ void addActiveTable(Section& s, const Folder& f, const std::string& name,
   t.header = {"condition", "trials"};
   for (auto k : its) t.header.push_back("acc. @" + std::to_string(k));
   t.header.push_back("entropy @" + std::to_string(n_iter - 1) + " [nats]");
-  const bool ll = haveLogLoss(rows);
-  if (ll) t.header.push_back("log loss @" + std::to_string(n_iter - 1) + " [nats]");
-  for (const auto& r : rows) {
-    std::vector<std::string> row = {r.name, std::to_string(r.trials)};
-    for (auto k : its) row.push_back(fixed(r.acc[k], 2));
-    row.push_back(fixed(r.ent.back(), 3));
-    if (ll) row.push_back(fixed(r.log_loss.back(), 3));
+  t.header.push_back("log loss @" + std::to_string(n_iter - 1) + " [nats]");
+  for (const ConditionResult& c : r.conditions) {
+    std::vector<std::string> row = {c.name, std::to_string(c.trials)};
+    for (auto k : its) row.push_back(fixed(c.accuracy[k], 2));
+    row.push_back(fixed(c.mean_entropy.back(), 3));
+    row.push_back(fixed(c.log_loss.back(), 3));
     t.rows.push_back(row);
   }
   s.tables.push_back(t);
@@ -164,19 +135,13 @@ void addActiveTable(Section& s, const Folder& f, const std::string& name,
 
 // Fig. 48: the accuracy after the last view per object and condition (without boosting), from
 // the conditions' confusion matrices.
-void addActivePerObject(Section& s, const Folder& f, const std::string& name, const Json& conds,
-                        const std::vector<ActiveRow>& rows,
-                        const std::vector<std::string>& objects) {
-  const std::string where = f.path(name);
-  const std::size_t K = objects.size(), n_iter = rows.front().acc.size();
+void addActivePerObject(Section& s, const Folder& f, const std::string& name,
+                        const ActiveExperimentResult& r) {
+  const std::size_t K = r.names.size(), n_iter = r.conditions.front().accuracy.size();
   std::vector<std::pair<std::string, std::vector<double>>> per_object_acc;
-  for (std::size_t i = 0; i < conds.size(); ++i) {
-    if (rows[i].name.find("boost") != std::string::npos || !conds[i].contains("confusion"))
-      continue;
-    const std::string w = where + ": conditions[" + std::to_string(i) + "]";
-    const auto conf = countMatrix(array(conds[i], "confusion", w), K, K, w + ".confusion");
-    per_object_acc.push_back({rows[i].name, perClassRecall(conf)});
-  }
+  for (const ConditionResult& c : r.conditions)
+    if (c.name.find("boost") == std::string::npos)
+      per_object_acc.push_back({c.name, perClassRecall(counts(c.confusion))});
   if (per_object_acc.empty()) return;
   Figure fo;
   fo.id = "active_accuracy_per_object";
@@ -189,36 +154,29 @@ void addActivePerObject(Section& s, const Folder& f, const std::string& name, co
   fo.sources = {f.relPath(name)};
   fo.command = "mop experiment active";
   fo.spec = figureSpec(
-      {barsPanel("", "accuracy", objects, per_object_acc, {}, std::make_pair(0.0, 1.05))}, 1, 1,
+      {barsPanel("", "accuracy", r.names, per_object_acc, {}, std::make_pair(0.0, 1.05))}, 1, 1,
       std::max(6.5, 0.5 * static_cast<double>(K * per_object_acc.size()) / 2 + 3), 4.4,
       "Accuracy per object after " + std::to_string(n_iter - 1) + " iterations");
   fo.spec["panels"][0]["legend_columns"] = 2;
   s.figures.push_back(fo);
 }
 
-// One scatter panel per object (the first 12): the viewpoints of its pf+planned trials.
-std::vector<Json> activeViewpointPanels(Section& s, const Json& trials, const std::string& w,
+// One scatter panel per object (the first 12): the viewpoints of its trials (trials are stored
+// object by object, `T` each).
+std::vector<Json> activeViewpointPanels(Section& s, const ConditionResult& c,
                                         const std::vector<std::string>& objects, std::size_t T) {
   const std::size_t K = objects.size();
-  if (trials.size() != K * T)
-    throw IoError(w,
-                  std::to_string(trials.size()) +
-                      " trials, expected objects × trials_per_object = " + std::to_string(K * T));
   std::vector<Json> panels;
   for (std::size_t o = 0; o < std::min<std::size_t>(K, 12); ++o) {
     Json xs = Json::array(), ys = Json::array(), ss = Json::array(), cs = Json::array();
-    for (std::size_t t2 = o * T; t2 < (o + 1) * T; ++t2) {
-      if (!trials[t2].is_array()) throw IoError(w, "expected an array of [theta, phi] per trial");
-      for (std::size_t k = 0; k < trials[t2].size(); ++k) {
-        const Json& vp = trials[t2][k];
-        if (!vp.is_array() || vp.size() != 2 || !vp[0].is_number() || !vp[1].is_number())
-          throw IoError(w, "expected [theta, phi] pairs [deg]");
-        xs.push_back(vp[1].get<double>());
-        ys.push_back(vp[0].get<double>());
+    for (std::size_t t2 = o * T; t2 < (o + 1) * T; ++t2)
+      for (std::size_t k = 0; k < c.viewpoints[t2].size(); ++k) {
+        const active::Viewpoint& vp = c.viewpoints[t2][k];
+        xs.push_back(active::rad2deg(vp.phi));
+        ys.push_back(active::rad2deg(vp.theta));
         ss.push_back(6.0 + 6.0 * static_cast<double>(k));
         cs.push_back(static_cast<double>(k));
       }
-    }
     panels.push_back({{"type", "scatter"},
                       {"title", objects[o]},
                       {"xlabel", "azimuth φ [deg]"},
@@ -238,21 +196,17 @@ std::vector<Json> activeViewpointPanels(Section& s, const Json& trials, const st
 
 // Fig. 49: the viewpoints visited during the planned particle-filter trials of each object
 // (dot size = iteration).
-void addActiveViewpoints(Section& s, const Folder& f, const std::string& name, const Json& conds,
-                         const std::vector<ActiveRow>& rows,
-                         const std::vector<std::string>& objects, std::size_t T) {
-  const std::string where = f.path(name);
+void addActiveViewpoints(Section& s, const Folder& f, const std::string& name,
+                         const ActiveExperimentResult& r) {
+  const auto T = static_cast<std::size_t>(r.trials_per_object);
   std::vector<Json> panels;
-  for (std::size_t i = 0; i < conds.size(); ++i) {
-    if (rows[i].name != "pf+planned" || !conds[i].contains("viewpoints_deg")) continue;
-    const std::string c = where + ": conditions[" + std::to_string(i) + "]";
-    for (auto& p : activeViewpointPanels(s, array(conds[i], "viewpoints_deg", c),
-                                         c + ".viewpoints_deg", objects, T))
-      panels.push_back(std::move(p));
+  for (const ConditionResult& c : r.conditions) {
+    if (c.name != "pf+planned") continue;
+    for (auto& p : activeViewpointPanels(s, c, r.names, T)) panels.push_back(std::move(p));
   }
   if (panels.empty()) {
     s.skipped.push_back(
-        "Fig. 49 (viewpoints of the trials): no pf+planned viewpoints in active.json");
+        "Fig. 49 (viewpoints of the trials): no pf+planned condition in active.json");
     return;
   }
   const int cols = std::min<int>(4, static_cast<int>(panels.size()));
@@ -276,56 +230,36 @@ void addActiveViewpoints(Section& s, const Folder& f, const std::string& name, c
 std::optional<Section> readActive(Folder& f) {
   const std::string name = "active.json";
   if (!f.has(name)) return std::nullopt;
-  const Json j = f.json(name);
-  const std::string where = f.path(name);
-  requireFormat(j, "mop-active-experiment", where, "mop experiment active --out DIR");
-  const std::string exp = requireJson<std::string>(j, "experiment", where);
-  if (exp != "active")
-    throw IoError(where, "field 'experiment' is '" + exp + "', expected 'active'");
-  const Json& conds = array(j, "conditions", where);
-  if (conds.empty()) throw IoError(where, "field 'conditions': empty");
+  const auto r = ActiveExperimentResult::fromJson(f.json(name), f.path(name));
   Section s;
   s.experiment = "active";
   s.dir = f.rel;
   s.title = "Active in-hand recognition (chapter 3, sec. 3.6.1): " + f.display();
   s.provenance.push_back("written by `mop experiment active` (active.json: experiment = active)");
-  s.provenance.push_back(worldText(j));
-  for (const char* k : {"keyframes", "trials_per_object", "iterations"})
-    if (j.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(j[k]));
+  s.provenance.push_back(worldText(r.world));
+  s.provenance.push_back("keyframes: " + std::to_string(r.keyframes));
+  s.provenance.push_back("trials_per_object: " + std::to_string(r.trials_per_object));
+  s.provenance.push_back("iterations: " + std::to_string(r.iterations));
   for (const char* csv : {"active_accuracy.csv", "active_entropy.csv"})
     if (f.has(csv)) f.used.insert(csv);
-  const std::vector<ActiveRow> rows = readActiveRows(conds, where);
   // The box world and the rendered boxes24 set are the simulation of sec. 3.6.1 (Fig. 43/44);
   // the other rendered sets stand in for the real iCub sets of sec. 3.6.2 (Fig. 47).
+  const Json& w = r.world;
   const bool sim_boxes =
-      j.value("world", "") != "sim" ||
-      (j.contains("sim") && j["sim"].is_object() && j["sim"].value("set", "") == "boxes24");
-  addActiveCurves(s, f, name, j, rows, sim_boxes);
-  addActiveTable(s, f, name, rows, sim_boxes);
-  // Per object (trials are stored object by object, trials_per_object each): Fig. 48, 49.
-  std::vector<std::string> objects;
-  if (j.contains("object_names")) objects = strings(j, "object_names", where);
-  const int per_object =
-      j.contains("trials_per_object") ? static_cast<int>(number(j, "trials_per_object", where)) : 0;
-  if (objects.empty() || per_object < 1) {
-    s.skipped.push_back(
-        "Fig. 48, 49 (per-object results): active.json has no object_names / trials_per_object");
-    return s;
-  }
-  addActivePerObject(s, f, name, conds, rows, objects);
-  addActiveViewpoints(s, f, name, conds, rows, objects, static_cast<std::size_t>(per_object));
+      w.value("world", "") != "sim" ||
+      (w.contains("sim") && w["sim"].is_object() && w["sim"].value("set", "") == "boxes24");
+  addActiveCurves(s, f, name, r, sim_boxes);
+  addActiveTable(s, f, name, r, sim_boxes);
+  addActivePerObject(s, f, name, r);   // Fig. 48
+  addActiveViewpoints(s, f, name, r);  // Fig. 49
   return s;
 }
 
 std::optional<Section> readRotation(Folder& f) {
   const std::string name = "rotation.json";
   if (!f.has(name)) return std::nullopt;
-  const Json j = f.json(name);
-  const std::string where = f.path(name);
-  requireFormat(j, "mop-rotation-experiment", where, "mop experiment rotation --out DIR");
-  const std::vector<double> offsets = numbers(j, "offsets_deg", where);
-  const Json& conds = object(j, "conditions", where);
-  if (offsets.empty() || conds.empty()) throw IoError(where, "no offsets or no conditions");
+  const auto r = active::RotationExperimentResult::fromJson(f.json(name), f.path(name));
+  const std::vector<double>& offsets = r.offsets_deg;
   Section s;
   s.experiment = "rotation";
   s.dir = f.rel;
@@ -333,7 +267,7 @@ std::optional<Section> readRotation(Folder& f) {
   s.provenance.push_back(
       "written by `mop experiment rotation` (file name rotation.json; the file "
       "does not record the command)");
-  s.provenance.push_back(worldText(j));
+  s.provenance.push_back(worldText(r.world));
   if (f.has("rotation.csv")) f.used.insert("rotation.csv");
   std::vector<Series> series;
   Table t;
@@ -344,19 +278,13 @@ std::optional<Section> readRotation(Folder& f) {
   t.command = "mop experiment rotation";
   t.header = {"condition"};
   for (double o : offsets) t.header.push_back(fixed(o, 0) + "°");
-  for (const auto& [c, v] : conds.items()) {
-    if (!v.is_array() || v.size() != offsets.size())
-      throw IoError(where, "conditions." + c + ": expected " + std::to_string(offsets.size()) +
-                               " accuracies (one per offset)");
+  for (const auto& [c, v] : r.accuracy) {
     Series sr = conditionStyle(c);
     sr.label = c;
     sr.x = offsets;
+    sr.y = v;
     std::vector<std::string> row = {c};
-    for (const auto& a : v) {
-      if (!a.is_number()) throw IoError(where, "conditions." + c + ": expected numbers");
-      sr.y.push_back(a.get<double>());
-      row.push_back(fixed(a.get<double>(), 2));
-    }
+    for (double a : v) row.push_back(fixed(a, 2));
     series.push_back(sr);
     t.rows.push_back(row);
   }
@@ -367,7 +295,7 @@ std::optional<Section> readRotation(Folder& f) {
   fig.caption =
       "The object turned in the hand about the hand's z axis by the offset after learning; "
       "accuracy after the last view per condition. " +
-      worldText(j) + ".";
+      worldText(r.world) + ".";
   fig.sources = {f.relPath(name)};
   fig.command = "mop experiment rotation";
   Json p = linesPanel("", "grasp rotation [deg]", "accuracy", series, std::make_pair(0.0, 1.02),
@@ -382,12 +310,9 @@ std::optional<Section> readRotation(Folder& f) {
 std::optional<Section> readVtm(Folder& f) {
   const std::string name = "vtm.json";
   if (!f.has(name)) return std::nullopt;
-  const Json j = f.json(name);
-  const std::string where = f.path(name);
-  requireFormat(j, "mop-vtm-experiment", where, "mop experiment vtm --out DIR");
-  const std::vector<std::string> objects = strings(j, "object_names", where);
-  const Json& offs = array(j, "offsets", where);
-  if (objects.empty() || offs.empty()) throw IoError(where, "no objects or no offsets");
+  const auto r = active::VtmExperimentResult::fromJson(f.json(name), f.path(name));
+  const std::vector<std::string>& objects = r.names;
+  const Json& j = r.world;
   Section s;
   s.experiment = "vtm";
   s.dir = f.rel;
@@ -406,11 +331,9 @@ std::optional<Section> readVtm(Folder& f) {
   t.header = {"grasp rotation [deg]", "accuracy", "trials without decision"};
   std::vector<std::string> cols = objects;
   cols.push_back("(none)");
-  for (std::size_t i = 0; i < offs.size(); ++i) {
-    const std::string w = where + ": offsets[" + std::to_string(i) + "]";
-    const double off = number(offs[i], "offset_deg", w), acc = number(offs[i], "accuracy", w);
-    const auto conf = countMatrix(array(offs[i], "confusion", w), objects.size(),
-                                  objects.size() + 1, w + ".confusion");
+  for (const auto& o : r.offsets) {
+    const double off = o.offset_deg, acc = o.accuracy;
+    const auto conf = counts(o.confusion);
     double none = 0;
     for (const auto& r : conf) none += r.back();
     xs.push_back(off);
@@ -473,13 +396,7 @@ std::optional<Section> readVtm(Folder& f) {
 std::optional<Section> readSegmentation(Folder& f) {
   const std::string name = "segmentation_inhand.json";
   if (!f.has(name)) return std::nullopt;
-  const Json j = f.json(name);
-  const std::string where = f.path(name);
-  requireFormat(j, "mop-segmentation-experiment", where, "mop experiment segmentation --out DIR");
-  const std::string exp = requireJson<std::string>(j, "experiment", where);
-  if (exp != "segmentation")
-    throw IoError(where, "field 'experiment' is '" + exp + "', expected 'segmentation'");
-  const Json& in = object(j, "inhand", where);
+  const auto r = segment::InHandExperimentResult::fromJson(f.json(name), f.path(name));
   Section s;
   s.experiment = "segmentation";
   s.dir = f.rel;
@@ -487,9 +404,18 @@ std::optional<Section> readSegmentation(Folder& f) {
   s.provenance.push_back(
       "written by `mop experiment segmentation` (segmentation_inhand.json: experiment = "
       "segmentation)");
-  for (const char* k : {"source", "stereo", "self_model", "seed", "encoder_noise_deg",
-                        "views_replaced_object_hidden", "note"})
-    if (in.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(in[k]));
+  s.provenance.push_back("source: " + r.source);
+  s.provenance.push_back(std::string("stereo: ") + (r.segmenter.use_disparity ? "true" : "false"));
+  if (r.rendered)
+    s.provenance.push_back(std::string("self_model: ") +
+                           (r.rendered->self_model ? "true" : "false"));
+  s.provenance.push_back("seed: " + std::to_string(r.seed));
+  if (r.rendered) {
+    s.provenance.push_back("encoder_noise_deg: " + jsonScalar(r.rendered->encoder_noise_deg));
+    s.provenance.push_back("views_replaced_object_hidden: " +
+                           std::to_string(r.rendered->views_replaced));
+  }
+  s.provenance.push_back("note: " + r.note);
   Table t;
   t.id = "segmentation_table";
   t.title = "Mask quality against the exact mask";
@@ -502,32 +428,27 @@ std::optional<Section> readSegmentation(Folder& f) {
               "min IoU", "views ≥ 0.9", "IoU w/o robot", "ms/image"};
   std::vector<std::string> cats;
   std::vector<double> mean, median;
-  auto row = [&](const std::string& g, const Json& v, const std::string& w) {
-    const double views = number(v, "views", w);
-    std::vector<std::string> r = {g, fixed(views, 0), fixed(optionalNumber(v, "failed"), 0)};
-    if (views > 0) {
-      r.push_back(fixed(number(v, "mean_iou", w), 3));
-      r.push_back(fixed(optionalNumber(v, "median_iou"), 3));
-      r.push_back(fixed(optionalNumber(v, "min_iou"), 3));
-      r.push_back(percent(optionalNumber(v, "fraction_iou_ge_0_9"), 0) + " %");
-      r.push_back(fixed(optionalNumber(v, "mean_iou_ignoring_robot"), 3));
-      r.push_back(fixed(optionalNumber(v, "mean_ms"), 1));
+  auto row = [&](const std::string& g, const segment::InHandSummary& v) {
+    std::vector<std::string> cells = {g, std::to_string(v.views), std::to_string(v.failed)};
+    if (v.views > 0) {
+      cells.push_back(fixed(v.mean_iou, 3));
+      cells.push_back(fixed(v.median_iou, 3));
+      cells.push_back(fixed(v.min_iou, 3));
+      cells.push_back(percent(v.fraction_iou_ge_0_9, 0) + " %");
+      cells.push_back(fixed(v.mean_iou_ignoring_robot.value_or(std::nan("")), 3));
+      cells.push_back(fixed(v.mean_ms, 1));
       cats.push_back(g);
-      mean.push_back(number(v, "mean_iou", w));
-      median.push_back(optionalNumber(v, "median_iou"));
+      mean.push_back(v.mean_iou);
+      median.push_back(v.median_iou);
     } else {
-      for (int k = 0; k < 6; ++k) r.push_back("–");
+      for (int k = 0; k < 6; ++k) cells.push_back("–");
     }
-    t.rows.push_back(r);
+    t.rows.push_back(cells);
   };
-  if (in.contains("groups"))
-    for (const auto& [g, v] : object(in, "groups", where + ": inhand").items())
-      row(g, v, where + ": inhand.groups." + g);
-  row("all", in, where + ": inhand");
+  for (const auto& [g, v] : r.groups) row(g, v);
+  row("all", r.all);
   s.tables.push_back(t);
   if (!cats.empty()) {
-    for (double& m : median)
-      if (std::isnan(m)) m = 0;
     Figure fig;
     fig.id = "segmentation_iou";
     fig.title = "In-hand segmentation: mean and median IoU per group";

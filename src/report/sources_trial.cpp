@@ -6,6 +6,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "mop/active/viz.hpp"
 #include "sources.hpp"
 
 namespace mop::report::detail {
@@ -66,13 +67,8 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   }
   if (j.value("format", "") != "mop-active-trial") return std::nullopt;
   f.used.insert(name);
-  requireFormat(j, "mop-active-trial", where, "mop active recognize --viz DIR");
-  const std::string held = requireJson<std::string>(j, "object", where);
-  const std::string recognizer = requireJson<std::string>(j, "recognizer", where);
-  const bool planned = requireJson<bool>(j, "planned", where);
-  const Json& steps = array(j, "steps", where);
-  if (steps.empty()) throw IoError(where, "field 'steps': empty");
-
+  const auto r = active::TrialRecord::fromJson(j, where);
+  const std::string& held = r.object;
   Section s;
   s.experiment = "trial";
   s.dir = f.rel;
@@ -80,9 +76,9 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   s.provenance.push_back(
       "written by `mop active recognize MEMORY --object NAME --viz DIR` "
       "(trial.json: format mop-active-trial)");
-  s.provenance.push_back("held object: " + held + "; recognizer " + recognizer +
-                         (planned ? ", planned views" : ", random views") +
-                         (j.value("boosting", false) ? ", boosting" : ""));
+  s.provenance.push_back("held object: " + held + "; recognizer " + r.recognizer +
+                         (r.planned ? ", planned views" : ", random views") +
+                         (r.boosting ? ", boosting" : ""));
 
   Series entropy, p_true;
   entropy.label = "entropy H [nats]";
@@ -101,20 +97,15 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   t.sources = {f.relPath(name)};
   t.command = "mop active recognize --viz";
   t.header = {"view", "θ [deg]", "φ [deg]", "decision", "entropy [nats]", "P(held object)"};
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    const std::string w = where + ": steps[" + std::to_string(i) + "]";
-    const double h = number(steps[i], "entropy", w);
-    const Json& probs = object(steps[i], "probabilities", w);
-    if (!probs.contains(held))
-      throw IoError(w, "field 'probabilities' has no entry for the held object '" + held + "'");
-    const double p = number(probs, held, w);
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    const active::TrialRecord::Step& st = r.steps[i];
+    const double h = st.entropy, p = st.probabilities.at(held);
     entropy.x.push_back(static_cast<double>(i));
     entropy.y.push_back(h);
     p_true.x.push_back(static_cast<double>(i));
     p_true.y.push_back(p);
-    t.rows.push_back({std::to_string(i), fixed(number(steps[i], "theta_deg", w), 1),
-                      fixed(number(steps[i], "phi_deg", w), 1),
-                      requireJson<std::string>(steps[i], "decision", w), fixed(h, 3), fixed(p, 3)});
+    t.rows.push_back({std::to_string(i), fixed(st.theta_deg, 1), fixed(st.phi_deg, 1), st.decision,
+                      fixed(h, 3), fixed(p, 3)});
   }
   s.tables.push_back(t);
 
@@ -123,8 +114,7 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
   fb.title = "Belief over the views of one trial";
   fb.thesis = "Fig. 41";
   fb.caption = "Entropy of the object distribution and probability of the held object (" + held +
-               ") after each view; the decision after the last view is '" +
-               j.value("decision", std::string("?")) + "'.";
+               ") after each view; the decision after the last view is '" + r.decision + "'.";
   fb.sources = {f.relPath(name)};
   fb.command = "mop active recognize --viz";
   fb.spec = figureSpec(
@@ -133,7 +123,7 @@ std::optional<Section> readTrial(Folder& f, int max_images) {
       1, 2, 9.0, 3.6, "Fig. 41 counterpart: belief per view");
   s.figures.push_back(fb);
 
-  addTrialViews(f, steps.size(), max_images, s);
+  addTrialViews(f, r.steps.size(), max_images, s);
   return s;
 }
 

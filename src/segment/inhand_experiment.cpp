@@ -94,6 +94,21 @@ Json InHandSummary::toJson() const {
   return j;
 }
 
+InHandSummary InHandSummary::fromJson(const Json& j, const std::string& where) {
+  InHandSummary s;
+  s.views = requireJson<std::size_t>(j, "views", where);
+  s.failed = requireJson<int>(j, "failed", where);
+  if (s.views == 0) return s;
+  s.mean_iou = requireJson<double>(j, "mean_iou", where);
+  s.median_iou = requireJson<double>(j, "median_iou", where);
+  s.min_iou = requireJson<double>(j, "min_iou", where);
+  s.fraction_iou_ge_0_9 = requireJson<double>(j, "fraction_iou_ge_0_9", where);
+  s.mean_ms = requireJson<double>(j, "mean_ms", where);
+  if (j.contains("mean_iou_ignoring_robot"))
+    s.mean_iou_ignoring_robot = requireJson<double>(j, "mean_iou_ignoring_robot", where);
+  return s;
+}
+
 // ---- Tiles ----------------------------------------------------------------------------------
 
 namespace {
@@ -312,6 +327,84 @@ Json InHandExperimentResult::toJson() const {
           {"version", kInHandExperimentVersion},
           {"experiment", "segmentation"},
           {"inhand", inhand}};
+}
+
+InHandExperimentResult InHandExperimentResult::fromJson(const Json& j, const std::string& where) {
+  requireResultFormat(j, kInHandExperimentFormat, kInHandExperimentVersion, where,
+                      "mop experiment segmentation --out DIR");
+  const std::string exp = requireJson<std::string>(j, "experiment", where);
+  if (exp != "segmentation")
+    throw IoError(where, "field 'experiment' is '" + exp + "', expected 'segmentation'");
+  if (!j.contains("inhand") || !j.at("inhand").is_object())
+    throw IoError(where, "field 'inhand': expected an object");
+  const Json& in = j.at("inhand");
+  const std::string w = where + ": inhand";
+  InHandExperimentResult r;
+  r.all = InHandSummary::fromJson(in, w);
+  r.source = requireJson<std::string>(in, "source", w);
+  r.note = requireJson<std::string>(in, "note", w);
+  r.seed = requireJson<std::uint64_t>(in, "seed", w);
+  r.box_size_m = requireJson<std::map<std::string, double>>(in, "box_size_m", w);
+  r.segmenter.use_disparity = requireJson<bool>(in, "stereo", w);
+  if (!in.contains("segmenter")) throw IoError(w, "missing field 'segmenter'");
+  const Json& so = in.at("segmenter");
+  const std::string ws = w + ".segmenter";
+  InHandSegmenterOptions& o = r.segmenter;
+  r.extended = requireJson<bool>(so, "extended", ws);
+  o.inner_box_scale = requireJson<double>(so, "inner_box_scale", ws);
+  o.reestimate_iterations = requireJson<int>(so, "reestimate_iterations", ws);
+  o.object_model_near_only = requireJson<bool>(so, "object_model_near_only", ws);
+  o.inner_depth_margin = requireJson<double>(so, "inner_depth_margin_m", ws);
+  o.self_color_model = requireJson<bool>(so, "self_color_model", ws);
+  o.component_by_evidence = requireJson<bool>(so, "component_by_evidence", ws);
+  o.background_from_far = requireJson<bool>(so, "background_from_far", ws);
+  o.max_cut_nodes = requireJson<int>(so, "max_cut_nodes", ws);
+  o.max_training_samples = requireJson<int>(so, "max_training_samples", ws);
+  o.object_log_prior = requireJson<double>(so, "object_log_prior", ws);
+  o.edge_log_prior = requireJson<double>(so, "edge_log_prior", ws);
+  o.background_outlier_log_density = requireJson<double>(so, "background_outlier_log_density", ws);
+  o.disparity_scale = requireJson<double>(so, "disparity_scale", ws);
+  const std::string matcher = requireJson<std::string>(so, "matcher", ws);
+  if (matcher != "sgbm" && matcher != "bm")
+    throw IoError(ws, "field 'matcher': '" + matcher + "', expected sgbm or bm");
+  o.matcher = matcher == "sgbm" ? StereoMatcher::kSemiGlobal : StereoMatcher::kBlockMatching;
+  if (in.contains("groups")) {
+    if (!in.at("groups").is_object()) throw IoError(w, "field 'groups': expected an object");
+    for (const auto& [name, g] : in.at("groups").items())
+      r.groups[name] = InHandSummary::fromJson(g, w + ".groups." + name);
+  }
+  if (in.contains("views_detail")) {
+    RenderedSourceInfo info;
+    info.encoder_noise_deg = requireJson<double>(in, "encoder_noise_deg", w);
+    info.self_model = requireJson<bool>(in, "self_model", w);
+    info.views_replaced = requireJson<int>(in, "views_replaced_object_hidden", w);
+    if (!in.contains("viewpoint_band_deg")) throw IoError(w, "missing field 'viewpoint_band_deg'");
+    const Json& band = in.at("viewpoint_band_deg");
+    const auto theta = requireJson<std::vector<int>>(band, "theta", w + ".viewpoint_band_deg");
+    const auto phi = requireJson<std::vector<int>>(band, "phi", w + ".viewpoint_band_deg");
+    if (theta.size() != 2 || phi.size() != 2)
+      throw IoError(w + ".viewpoint_band_deg", "expected [lo, hi] for theta and phi");
+    info.theta_band_deg = {theta[0], theta[1]};
+    info.phi_band_deg = {phi[0], phi[1]};
+    r.rendered = info;
+    const Json& detail = in.at("views_detail");
+    if (!detail.is_array()) throw IoError(w, "field 'views_detail': expected an array");
+    for (std::size_t i = 0; i < detail.size(); ++i) {
+      const std::string wv = w + ".views_detail[" + std::to_string(i) + "]";
+      InHandViewScore v;
+      v.group = requireJson<std::string>(detail[i], "group", wv);
+      v.object = requireJson<std::string>(detail[i], "object", wv);
+      v.viewpoint_deg = {requireJson<double>(detail[i], "theta_deg", wv),
+                         requireJson<double>(detail[i], "phi_deg", wv)};
+      v.iou = requireJson<double>(detail[i], "iou", wv);
+      v.ok = requireJson<bool>(detail[i], "ok", wv);
+      v.message = requireJson<std::string>(detail[i], "message", wv);
+      v.truth_pixels = requireJson<int>(detail[i], "truth_pixels", wv);
+      v.ms = requireJson<double>(detail[i], "ms", wv);
+      r.views.push_back(std::move(v));
+    }
+  }
+  return r;
 }
 
 }  // namespace mop::segment

@@ -383,11 +383,10 @@ TEST(Report, MalformedJsonIsAnErrorNamingTheFileAndLeavesNoReport) {
   expectNoTemporaries(tmp.path());
 
   // Well-formed JSON with a wrong field type: the error names the file and the field.
-  mop::writeJsonFile(bad,
-                     {{"format", "mop-active-experiment"},
-                      {"version", 1},
-                      {"experiment", "active"},
-                      {"conditions", {{{"name", "pf"}, {"accuracy", "high"}, {"entropy", {1}}}}}});
+  writeActive(in / "active");
+  Json a = mop::readJsonFile(bad);
+  a["conditions"][0]["accuracy"] = "high";
+  mop::writeJsonFile(bad, a);
   try {
     mop::report::collectReport(in.string());
     FAIL() << "no error";
@@ -543,6 +542,18 @@ TEST(Report, RecognitionTrialBeliefsAndViewImages) {
   mop::active::writeTrialFigures(d.string(), tr, names, mop::active::ViewRegion{});
   mop::writeJsonFile((d / "trial.json").string(),
                      mop::active::trialJson(tr, names, "pf", true, false));
+
+  // The record reads back to the same document; steps without the held object are refused.
+  const Json tj = mop::active::trialJson(tr, names, "pf", true, false);
+  const auto rec = mop::active::TrialRecord::fromJson(tj, "trial.json");
+  EXPECT_EQ(rec.toJson(), tj);
+  EXPECT_EQ(rec.object, "cup_b");
+  EXPECT_TRUE(rec.correct);
+  ASSERT_EQ(rec.steps.size(), 3u);
+  EXPECT_DOUBLE_EQ(rec.steps[2].probabilities.at("cup_b"), 0.9);
+  Json no_held = tj;
+  no_held["steps"][1]["probabilities"].erase("cup_b");
+  EXPECT_THROW(mop::active::TrialRecord::fromJson(no_held, "trial.json"), mop::IoError);
 
   const auto r = mop::report::collectReport(dir.path());
   ASSERT_EQ(r.sections.size(), 1u);

@@ -223,6 +223,41 @@ TEST(InHandExperiment, JsonNamesItsFormatAndCarriesTheResult) {
   EXPECT_EQ(k["views_replaced_object_hidden"], 3);
   EXPECT_EQ(k["viewpoint_band_deg"], Json::parse(R"({"theta": [0, 90], "phi": [160, 270]})"));
   EXPECT_EQ(k["views_detail"][5]["group"], "synthetic-fk-error-2.5cm");
+
+  // fromJson reads both documents back to the same documents, without the images.
+  const InHandExperimentResult back = InHandExperimentResult::fromJson(j, "seg.json");
+  EXPECT_EQ(back.toJson(), j);
+  EXPECT_EQ(back.groups.size(), 3u);
+  EXPECT_DOUBLE_EQ(back.all.mean_iou, r.all.mean_iou);
+  EXPECT_EQ(back.extended, true);
+  EXPECT_FALSE(back.rendered.has_value());
+  const Json kd = runInHandExperiment(smallRun(2), rendered, {true}).toJson();
+  const InHandExperimentResult kb = InHandExperimentResult::fromJson(kd, "seg.json");
+  EXPECT_EQ(kb.toJson(), kd);
+  ASSERT_TRUE(kb.rendered.has_value());
+  EXPECT_EQ(kb.rendered->views_replaced, 3);
+  EXPECT_EQ(kb.views.size(), 6u);
+  // An older file (no format), another version and a broken field are errors naming the file.
+  for (const auto& [field, value] :
+       std::vector<std::pair<std::string, Json>>{{"format", nullptr}, {"version", 2}}) {
+    Json bad = j;
+    if (value.is_null())
+      bad.erase(field);
+    else
+      bad[field] = value;
+    try {
+      InHandExperimentResult::fromJson(bad, "seg.json");
+      ADD_FAILURE() << field << " accepted";
+    } catch (const IoError& e) {
+      EXPECT_EQ(e.path(), "seg.json");
+    }
+  }
+  Json bad = j;
+  bad["inhand"]["segmenter"]["matcher"] = "laser";
+  EXPECT_THROW(InHandExperimentResult::fromJson(bad, "seg.json"), IoError);
+  bad = j;
+  bad["inhand"]["groups"]["synthetic-hand"].erase("mean_iou");
+  EXPECT_THROW(InHandExperimentResult::fromJson(bad, "seg.json"), IoError);
 }
 
 TEST(InHandExperiment, BadOptionsNameTheField) {

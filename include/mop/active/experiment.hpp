@@ -140,5 +140,11 @@ VtmTrialResult runVtmTrial(const std::vector<ViewTransitionMap>& maps, InHandEnv
 //! Results as JSON (curves and confusion matrices with object names).
 Json toJson(const ConditionResult& r, const std::vector<std::string>& names);
 Json toJson(const Calibration& c);
+//! The inverse of toJson(ConditionResult): a condition of `objects` objects (a square confusion
+//! matrix, per-iteration curves of one length, [θ, φ] viewpoints in degrees); IoError naming
+//! `where` and the field otherwise.
+ConditionResult conditionResultFromJson(const Json& j, std::size_t objects,
+                                        const std::string& where);
+Calibration calibrationFromJson(const Json& j, const std::string& where);
 
 }  // namespace mop::active

@@ -4,6 +4,7 @@
 //! iteration, the eye's view, a heat map of the planner's expected utility over the reachable
 //! view sphere, and the object probabilities.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,9 +13,36 @@
 
 namespace mop::active {
 
-//! {"format": "mop-active-trial", "version": 1, "object", "decision", "correct", "recognizer",
-//! "planned", "boosting", "views", "steps": [
-//! {"theta_deg", "phi_deg", "decision", "entropy", "probabilities": {name: p}}]}.
+constexpr const char* kTrialFormat = "mop-active-trial";
+constexpr int kTrialVersion = 1;
+
+//! One trial as `trial.json` records it: objects by name, viewpoints in degrees.
+struct TrialRecord {
+  std::string object, decision;  //!< the held object; the decision after the last view
+  bool correct = false;
+  std::string recognizer;  //!< "pf" or "knn"
+  bool planned = false, boosting = false;
+  int views = 0;
+  struct Step {
+    double theta_deg = 0, phi_deg = 0;
+    std::string decision;
+    double entropy = 0;                           //!< [nats]
+    std::map<std::string, double> probabilities;  //!< object name → p
+  };
+  std::vector<Step> steps;
+  //! {"format": "mop-active-trial", "version": 1, "object", "decision", "correct", "recognizer",
+  //! "planned", "boosting", "views", "steps": [
+  //! {"theta_deg", "phi_deg", "decision", "entropy", "probabilities": {name: p}}]}.
+  Json toJson() const;
+  //! Reads toJson()'s document back; IoError naming `where` for another format or version (an
+  //! older file says which command rewrites it) and for a malformed field, among them steps
+  //! without a probability for the held object.
+  static TrialRecord fromJson(const Json& j, const std::string& where);
+};
+
+TrialRecord trialRecord(const TrialResult& r, const std::vector<std::string>& names,
+                        const std::string& recognizer, bool planned, bool boosting);
+//! trialRecord(...).toJson().
 Json trialJson(const TrialResult& r, const std::vector<std::string>& names,
                const std::string& recognizer, bool planned, bool boosting);
 

@@ -113,6 +113,9 @@ struct ActiveExperimentResult {
   //! `active.json`: {"format": "mop-active-experiment", "version": 1, ...world, "conditions":
   //! [...]}.
   Json toJson() const;
+  //! Reads toJson()'s document back (`mop report`); IoError naming `where` for another format or
+  //! version (an older file says which command rewrites it) and for a malformed field.
+  static ActiveExperimentResult fromJson(const Json& j, const std::string& where);
   //! `active_accuracy.csv` (entropy false) / `active_entropy.csv`: a row per iteration
   //! ("iteration", then one column per condition).
   std::string curveCsv(bool entropy) const;
@@ -142,6 +145,8 @@ struct RotationExperimentResult {
   //! condition name → calibration per offset
   std::vector<std::pair<std::string, std::vector<Calibration>>> calibration;
   Json toJson() const;
+  //! Reads toJson()'s document back; IoError naming `where` (as ActiveExperimentResult::fromJson).
+  static RotationExperimentResult fromJson(const Json& j, const std::string& where);
   std::string csv() const;
 };
 
@@ -172,6 +177,8 @@ struct VtmExperimentResult {
   std::vector<Offset> offsets;
   double match_threshold = 0, verify_threshold = 0;  //!< the thresholds the trials used
   Json toJson() const;
+  //! Reads toJson()'s document back; IoError naming `where` (as ActiveExperimentResult::fromJson).
+  static VtmExperimentResult fromJson(const Json& j, const std::string& where);
 };
 
 //! The VTM thresholds carried over to another memory by its own spread: `base` (set on the box

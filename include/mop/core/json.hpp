@@ -83,10 +83,23 @@ T requireJson(const Json& obj, const std::string& key, const std::string& where)
   }
 }
 
+//! Checks that `j` is a result file of `format` at `version`: an object with {"format": format,
+//! "version": version}. A file without a format field (written by an older mop), with another
+//! format or another version is an IoError naming `where`; for a missing field it says which
+//! command writes the current format (`writer`).
+void requireResultFormat(const Json& j, const std::string& format, int version,
+                         const std::string& where, const std::string& writer);
+
 //! Rejects fields not in `allowed` (typos in hand-written files): IoError naming the field.
 void rejectUnknownFields(const Json& obj, std::initializer_list<const char*> allowed,
                          const std::string& where);
 
+//! A count matrix as nested rows ([[...], ...]).
+Json toJson(const Eigen::MatrixXi& counts);
+//! A `rows` × `cols` matrix of non-negative integer counts written by toJson (IoError naming
+//! `where` and the row otherwise).
+Eigen::MatrixXi countMatrixFromJson(const Json& j, Eigen::Index rows, Eigen::Index cols,
+                                    const std::string& where);
 Json toJson(const Eigen::Isometry3d& T);  //!< 4×4 row-major nested array
 Eigen::Isometry3d isometryFromJson(const Json& j, const std::string& where);
 Json toJson(const Intrinsics& k);

@@ -101,6 +101,7 @@ struct InHandSummary {
   //! {"views", "failed", and with views: "mean_iou", "median_iou" (the upper median),
   //! "min_iou", "fraction_iou_ge_0_9", "mean_ms", "mean_iou_ignoring_robot"}.
   Json toJson() const;
+  static InHandSummary fromJson(const Json& j, const std::string& where);
 };
 
 InHandSummary summarize(const InHandScores& scores);
@@ -149,6 +150,10 @@ struct InHandExperimentResult {
   //! rendered sources "encoder_noise_deg", "self_model", "views_replaced_object_hidden",
   //! "viewpoint_band_deg", "views_detail"}}.
   Json toJson() const;
+  //! Reads toJson()'s document back (`mop report`): the recorded segmenter options over the
+  //! defaults, no images. IoError naming `where` for another format or version (an older file
+  //! says which command rewrites it) and for a malformed field.
+  static InHandExperimentResult fromJson(const Json& j, const std::string& where);
 };
 
 //! Runs `options.views` views of every group of `source` through one InHandSegmenter.
