@@ -18,8 +18,6 @@ namespace mop::active {
 
 namespace {
 
-constexpr double kDegPerRad = 180.0 / kPi;
-
 sim::Viewpoint toSim(const Viewpoint& v) { return {v.theta * kDegPerRad, v.phi * kDegPerRad}; }
 Viewpoint fromSim(const sim::Viewpoint& v) {
   return {v.theta_deg / kDegPerRad, v.phi_deg / kDegPerRad};

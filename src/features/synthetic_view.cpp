@@ -6,6 +6,7 @@
 #include <random>
 
 #include "mop/core/check.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 
 namespace mop::features {
@@ -182,7 +183,7 @@ SyntheticViewOptions householdObjectViewOptions(std::uint64_t seed) {
   o.shape = SyntheticShape::kCylinder;
   o.size = Eigen::Vector3d(0.05, 0.20, 0.05);
   o.T_object_in_camera = Eigen::Translation3d(0.0, 0.0, 0.55) *
-                         Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitX());
+                         Eigen::AngleAxisd(deg2rad(20.0), Eigen::Vector3d::UnitX());
   o.depth_noise = 0.001;
   o.seed = seed;
   return o;

@@ -10,6 +10,7 @@
 #include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/geometry.hpp"
 
 namespace mop::scene {
 
@@ -100,7 +101,7 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
       if (j > i && label[j] == label[i]) frag.unite(static_cast<int>(i), static_cast<int>(j));
 
   // 3. Votes on the boundary between adjacent fragments: convex / flat vs concave.
-  const float cos_flat = static_cast<float>(std::cos(o.flat_tolerance_deg * M_PI / 180.0));
+  const float cos_flat = static_cast<float>(std::cos(deg2rad(o.flat_tolerance_deg)));
   std::map<std::pair<int, int>, std::pair<double, double>> votes;  // (convex, total) weights
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : neighbours[i]) {

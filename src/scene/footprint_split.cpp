@@ -9,6 +9,7 @@
 #include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/geometry.hpp"
 
 namespace mop::scene {
 
@@ -104,7 +105,7 @@ CutConcavity cutConcavity(const std::vector<Eigen::Vector3f>& c,
   params.sorted = false;
   std::vector<std::pair<std::uint32_t, float>> hits;
   const float r2 = static_cast<float>(radius * radius);
-  const float cos_flat = static_cast<float>(std::cos(flat_tolerance_deg * M_PI / 180.0));
+  const float cos_flat = static_cast<float>(std::cos(deg2rad(flat_tolerance_deg)));
   double concave[3] = {0, 0, 0}, total[3] = {0, 0, 0};  // side 0, side 1, across
   for (std::size_t a = 0; a < pts.size(); ++a) {
     hits.clear();

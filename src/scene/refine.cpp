@@ -13,6 +13,7 @@
 #include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/geometry.hpp"
 
 namespace mop::scene {
 
@@ -104,7 +105,7 @@ std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
   std::vector<int> out = labels;
   if (n == 0) return out;
   const auto nb = neighbourLists(c, o.connect_radius);
-  const float cos_h = static_cast<float>(std::cos(o.horizontal_tolerance_deg * M_PI / 180.0));
+  const float cos_h = static_cast<float>(std::cos(deg2rad(o.horizontal_tolerance_deg)));
   std::vector<char> horizontal(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     horizontal[i] =
@@ -236,7 +237,7 @@ std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
     ysum[l[i]] += w[i] * c[i].y();
   }
   // 1. Curvature sign of every cluster: concave vs convex non-flat neighbour pairs.
-  const float cos_flat = static_cast<float>(std::cos(o.flat_tolerance_deg * M_PI / 180.0));
+  const float cos_flat = static_cast<float>(std::cos(deg2rad(o.flat_tolerance_deg)));
   const auto near = neighbourLists(c, o.connect_radius);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : near[i]) {

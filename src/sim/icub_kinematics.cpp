@@ -5,13 +5,13 @@
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 
 namespace mop::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = kRadPerDeg;
 
 DhLink link(const char* name, double a, double d, double alpha, double offset, double min_deg,
             double max_deg) {

@@ -12,6 +12,7 @@
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/io/dataset.hpp"
 #include "mop/io/image.hpp"
 #include "mop/sim/icub_kinematics.hpp"
@@ -20,7 +21,7 @@
 namespace mop::sim {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = kRadPerDeg;
 }  // namespace
 
 void ViewBand::validate() const {

@@ -7,13 +7,13 @@
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 
 namespace mop::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = kRadPerDeg;
 
 Eigen::Matrix3d graspRotation(const Eigen::Vector3d& deg) {
   // Rotations about the hand's x, then y, then z axis (fixed axes of N).
@@ -21,22 +21,6 @@ Eigen::Matrix3d graspRotation(const Eigen::Vector3d& deg) {
           Eigen::AngleAxisd(deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(deg.x() * kDeg, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
-}
-
-//! Camera at `eye` looking at `target` with image up along `up` (camera: x right, y down, z fwd).
-Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                         const Eigen::Vector3d& up) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  Eigen::Vector3d x = (-up).cross(z);
-  if (x.norm() < 1e-9) x = z.unitOrthogonal();
-  x.normalize();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
 }
 
 constexpr int kHeadFrame = 3;  // head chain: H0, torso pitch, roll, yaw → neck base

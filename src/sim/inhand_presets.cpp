@@ -5,12 +5,11 @@
 #include <map>
 
 #include "mop/core/error.hpp"
+#include "mop/core/geometry.hpp"
 
 namespace mop::sim {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Json rgb(double r, double g, double b) { return Json::array({r, g, b}); }
 

@@ -6,6 +6,7 @@
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/sim/mesh.hpp"
 #include "mop/sim/renderer.hpp"
@@ -14,8 +15,7 @@
 namespace mop::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = kRadPerDeg;
 constexpr std::int32_t kObjectId = 1, kRobotId = 2, kEnvironmentId = 3;
 
 Material plastic(const Rgb& c, float spec = 0.15f, float shin = 25.0f) {

@@ -4,12 +4,12 @@
 #include <cmath>
 
 #include "mop/core/check.hpp"
+#include "mop/core/geometry.hpp"
 
 namespace mop::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRad2Deg = 180.0 / kPi;
+constexpr double kRad2Deg = kDegPerRad;
 double clampUnit(double x) { return std::min(1.0, std::max(-1.0, x)); }
 }  // namespace
 

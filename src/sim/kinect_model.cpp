@@ -5,6 +5,7 @@
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 #include "sensor_noise.hpp"
 
@@ -116,8 +117,8 @@ KinectImage KinectSensor::simulate(const RenderResult& r, std::uint64_t seed) co
       r.object_id.empty() ? cv::Mat(H, W, CV_32SC1, cv::Scalar(0)) : r.object_id.clone();
   const cv::Mat shadow = occludedFrom(r.depth, o.intrinsics.fx, o.projector_x_m);
   const cv::Mat ir_hidden = occludedFrom(r.depth, o.intrinsics.fx, o.ir_camera_x_m);
-  const double cos_grazing = std::cos(o.max_incidence_deg * M_PI / 180.0);
-  const double cos_lobe = std::cos(o.specular_lobe_deg * M_PI / 180.0);
+  const double cos_grazing = std::cos(deg2rad(o.max_incidence_deg));
+  const double cos_lobe = std::cos(deg2rad(o.specular_lobe_deg));
   const double fb = o.intrinsics.fx * o.baseline_m;  // disparity × depth [px·m]
   Rng rng(seed);
   out.depth = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));

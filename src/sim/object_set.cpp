@@ -6,6 +6,7 @@
 #include <set>
 
 #include "mop/core/files.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/sim/mesh_io.hpp"
 #include "mop/sim/texture.hpp"
 
@@ -93,7 +94,7 @@ Eigen::Isometry3d transformFromJson(const Json& j, const std::string& where) {
     T.translation() = vec3(j["translation"], where + ".translation").cast<double>();
   if (j.contains("rotation_deg")) {
     const Eigen::Vector3d r =
-        vec3(j["rotation_deg"], where + ".rotation_deg").cast<double>() * M_PI / 180.0;
+        vec3(j["rotation_deg"], where + ".rotation_deg").cast<double>() * kPi / 180.0;
     // R = Rz · Ry · Rx: rotate about x first, then y, then z (fixed axes).
     T.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
                   Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *

@@ -9,6 +9,7 @@
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/io/pcd.hpp"
@@ -19,7 +20,7 @@ namespace mop::sim {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kRadPerDeg;
 constexpr std::int32_t kTableId = 1, kSurroundId = 2, kFirstObjectId = 10;
 
 const std::vector<std::pair<TableTopKind, const char*>>& kindNames() {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mop/core/check.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 
 namespace mop::sim {
@@ -60,7 +61,7 @@ TofImage TofSensor::simulate(const RenderResult& ss, std::uint64_t seed) const {
     throw DataError("simulateTof: expected a " + std::to_string(W * S) + "x" +
                     std::to_string(H * S) + " rendering with depth and surface outputs");
   const double k = 4.0 * M_PI * o.modulation_frequency_hz / kSpeedOfLight;  // phase per metre
-  const double cos_lobe = std::cos(o.specular_lobe_deg * M_PI / 180.0);
+  const double cos_lobe = std::cos(deg2rad(o.specular_lobe_deg));
   TofImage out;
   out.depth = cv::Mat::zeros(H, W, CV_32FC1);
   out.amplitude = cv::Mat::zeros(H, W, CV_32FC1);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "mop/core/check.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/sim/texture.hpp"
 #include "sensor_noise.hpp"
@@ -21,27 +22,14 @@ constexpr double kStandBaseHeight = 0.02;  // [m]
 
 Eigen::Isometry3d rotationDeg(const Eigen::Vector3d& r) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = (Eigen::AngleAxisd(r.z() * M_PI / 180, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(r.y() * M_PI / 180, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(r.x() * M_PI / 180, Eigen::Vector3d::UnitX()))
+  T.linear() = (Eigen::AngleAxisd(r.z() * kPi / 180, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(r.y() * kPi / 180, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(r.x() * kPi / 180, Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
   return T;
 }
 
 Eigen::Isometry3d rotZ(double deg) { return rotationDeg({0, 0, deg}); }
-
-//! Camera pose looking from `eye` at `target` with world z up (camera x right, y down, z forward).
-Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
-}
 
 std::shared_ptr<Model> singlePart(const std::string& name, Mesh mesh, const Material& m,
                                   const Eigen::Isometry3d& T = Eigen::Isometry3d::Identity()) {
@@ -423,7 +411,7 @@ Eigen::Isometry3d TurntableRig::headPose(std::uint64_t seed) const {
   auto gd = viewStream(seed, 1), ge = viewStream(seed, 2);
   if (rz.distance) range = uniformIn(gd, rz.distance_range_m[0], rz.distance_range_m[1]);
   if (rz.elevation)
-    elevation = uniformIn(ge, rz.elevation_range_deg[0], rz.elevation_range_deg[1]) * M_PI / 180;
+    elevation = uniformIn(ge, rz.elevation_range_deg[0], rz.elevation_range_deg[1]) * kPi / 180;
   const Eigen::Vector3d eye =
       target + range * Eigen::Vector3d(0, -std::cos(elevation), std::sin(elevation));
   return lookAt(eye, target);
@@ -438,7 +426,7 @@ Scene TurntableRig::sceneOf(const ObjectEntry& object, const Eigen::Isometry3d& 
   scene.ambient = Rgb(0.32f, 0.32f, 0.33f);
   if (rz.lighting) {
     auto g = viewStream(seed, 3);
-    const double az = uniformIn(g, 0, 2 * M_PI), el = uniformIn(g, 25, 80) * M_PI / 180;
+    const double az = uniformIn(g, 0, 2 * kPi), el = uniformIn(g, 25, 80) * kPi / 180;
     const Rgb white =
         blackBodyColor(uniformIn(g, rz.color_temperature_k[0], rz.color_temperature_k[1]));
     Light key, fill;
@@ -446,7 +434,7 @@ Scene TurntableRig::sceneOf(const ObjectEntry& object, const Eigen::Isometry3d& 
         -Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     key.intensity = static_cast<float>(uniformIn(g, 0.35, 0.95));
     key.color = white;
-    const double faz = az + M_PI + uniformIn(g, -0.8, 0.8), fel = uniformIn(g, 20, 60) * M_PI / 180;
+    const double faz = az + kPi + uniformIn(g, -0.8, 0.8), fel = uniformIn(g, 20, 60) * kPi / 180;
     fill.vector = -Eigen::Vector3d(std::cos(fel) * std::cos(faz), std::cos(fel) * std::sin(faz),
                                    std::sin(fel));
     fill.intensity = static_cast<float>(uniformIn(g, 0.05, 0.4));
@@ -487,7 +475,7 @@ Scene TurntableRig::sceneOf(const ObjectEntry& object, const Eigen::Isometry3d& 
   if (object.support == "stand") {
     // Base under the lowest point (restingPose puts it at (0, -0.01, base top)); a post behind
     // the object up to 60 % of its height, where the leaning object rests against it.
-    const double h = object.model->bounds().sizes().x() * std::sin(75 * M_PI / 180);
+    const double h = object.model->bounds().sizes().x() * std::sin(75 * kPi / 180);
     scene.objects.push_back({p.stand_base, T_table_rot, kStandId});
     auto post = std::make_shared<Model>(*p.stand_post);
     Mesh m = *post->parts[0].mesh;
@@ -495,7 +483,7 @@ Scene TurntableRig::sceneOf(const ObjectEntry& object, const Eigen::Isometry3d& 
     post->parts[0].mesh = std::make_shared<Mesh>(std::move(m));
     Eigen::Isometry3d T_post = Eigen::Isometry3d::Identity();
     T_post.translation() =
-        Eigen::Vector3d(0, -0.01 + 0.6 * h / std::tan(75 * M_PI / 180) + 0.012, 0);
+        Eigen::Vector3d(0, -0.01 + 0.6 * h / std::tan(75 * kPi / 180) + 0.012, 0);
     scene.objects.push_back({post, T_table_rot * T_post, kStandId});
   }
   return scene;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mop/core/camera.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/io/pcd.hpp"
 #include "mop/io/point_cloud.hpp"
@@ -30,19 +31,6 @@ using namespace mop;
 namespace {
 
 constexpr std::int32_t kTableId = 100;  // render id of the table (not an object)
-
-//! Camera pose looking from `eye` at `target`, world z up (camera x right, y down, z forward).
-Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
-}
 
 struct SimScene {
   RgbdFrame frame;

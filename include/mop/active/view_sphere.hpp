@@ -7,13 +7,15 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 
 namespace mop::active {
 
-constexpr double kPi = 3.14159265358979323846;
-inline double deg2rad(double d) { return d * kPi / 180.0; }
-inline double rad2deg(double r) { return r * 180.0 / kPi; }
+// π and the conversions are core's (mop/core/geometry.hpp), also reachable as mop::active::….
+using mop::deg2rad;
+using mop::kPi;
+using mop::rad2deg;
 
 struct Viewpoint {
   double theta = 0;  //!< elevation from the hand's z axis [rad], 0..π
