@@ -11,6 +11,7 @@
 #include "mop/core/error.hpp"
 #include "mop/features/options_json.hpp"
 #include "object_image.hpp"
+#include "self_similarity_kernel.hpp"
 
 namespace mop::features {
 
@@ -75,7 +76,7 @@ SelfSimilarity::SelfSimilarity(SelfSimilarityOptions options) : options_(options
   };
   for (int dy = -R; dy <= R; ++dy) {
     const int w = static_cast<int>(std::floor(std::sqrt(static_cast<double>(R * R - dy * dy))));
-    Row row{dy, w, {}};
+    Row row{dy, w, {}, {}};
     for (int dx = -w; dx <= w; ++dx) {
       const int r2 = dx * dx + dy * dy;
       if (r2 == 0) continue;
@@ -135,6 +136,21 @@ SelfSimilarity::SelfSimilarity(SelfSimilarityOptions options) : options_(options
     row.k0 = lo;
     row.count = (hi - lo) / row.stride + 1;
     for (Entry& e : row.entries) e.slot = (e.k - lo) / row.stride;
+    // Runs of consecutive slots that count for the same bin (an entry on an angular edge is in
+    // two runs, one per bin): the minimum over a run, then one update of the bin's minimum.
+    std::vector<std::pair<int, int>> bin_slot;
+    for (const Entry& e : row.entries) {
+      bin_slot.emplace_back(e.bin0, e.slot);
+      if (e.bin1 != e.bin0) bin_slot.emplace_back(e.bin1, e.slot);
+    }
+    std::sort(bin_slot.begin(), bin_slot.end());
+    bin_slot.erase(std::unique(bin_slot.begin(), bin_slot.end()), bin_slot.end());
+    for (const auto& [bin, slot] : bin_slot) {
+      if (!row.runs.empty() && row.runs.back().bin == bin && row.runs.back().end == slot)
+        ++row.runs.back().end;
+      else
+        row.runs.push_back({slot, slot + 1, bin});
+    }
   }
   pad_ = R + options_.patch_size / 2 + 1;
 }
@@ -142,6 +158,9 @@ SelfSimilarity::SelfSimilarity(SelfSimilarityOptions options) : options_(options
 SelfSimilarity::Padded SelfSimilarity::pad(const cv::Mat& padded) const {
   Padded p;
   p.all = padded;
+  // Σ of squares over the patch-sized window whose top-left corner is each pixel.
+  const int ps = options_.patch_size;
+  cv::sqrBoxFilter(padded, p.window_sq, CV_32F, cv::Size(ps, ps), cv::Point(0, 0), false);
   const int half = (padded.cols + 1) / 2;
   p.even.create(padded.rows, half, CV_32F);
   p.odd.create(padded.rows, half, CV_32F);
@@ -162,40 +181,45 @@ void SelfSimilarity::describePadded(const Padded& pi, int x, int y, float* out, 
   const cv::Mat& padded = pi.all;
   const int h = options_.patch_size / 2, ps = options_.patch_size, nbins = options_.dim();
   float patch[15 * 15];
+  float patch_sq = 0.f;  // Σ patch²
   for (int i = 0; i < ps; ++i) {
     const float* src = padded.ptr<float>(y - h + i) + (x - h);
-    for (int j = 0; j < ps; ++j) patch[i * ps + j] = src[j];
+    for (int j = 0; j < ps; ++j) {
+      patch[i * ps + j] = src[j];
+      patch_sq += src[j] * src[j];
+    }
   }
   std::vector<float> min_ssd(nbins, std::numeric_limits<float>::infinity());
   float var_auto = 0.f;
+  const float* taps[15 * 15];
   for (const Row& row : rows_) {
     const int w = row.half_width, n = row.count;
     float* a = acc.data();
-    std::fill(a, a + n, 0.f);
-    // SSD for every needed dx of this row at once: the inner loop runs over the row's
-    // displacements (contiguous, vectorises); stride-2 rows read the even or odd columns.
+    // SSD = Σ patch² + Σ window² − 2 Σ patch·window for every needed dx of this row at once
+    // (exact, see self_similarity_kernel.hpp); stride-2 rows read the even or odd columns.
+    const int first = x - w - h + row.k0;  // column of k0 for j = 0
     for (int i = 0; i < ps; ++i) {
       const int r = y + row.dy - h + i;
-      const int first = x - w - h + row.k0;  // column of k0 for j = 0
-      for (int j = 0; j < ps; ++j) {
-        const float c = patch[i * ps + j];
-        const int col = first + j;
-        const float* s = row.stride == 1
-                             ? padded.ptr<float>(r) + col
-                             : ((col & 1) ? pi.odd : pi.even).ptr<float>(r) + (col >> 1);
-        for (int k = 0; k < n; ++k) {
-          const float d = c - s[k];
-          a[k] += d * d;
-        }
+      const float** t = taps + i * ps;
+      if (row.stride == 1) {
+        const float* s = padded.ptr<float>(r) + first;
+        for (int j = 0; j < ps; ++j) t[j] = s + j;
+      } else {  // column first + j is (first + j) / 2 of the even or odd columns
+        const float* same = ((first & 1) ? pi.odd : pi.even).ptr<float>(r) + (first >> 1);
+        const float* other = ((first & 1) ? pi.even : pi.odd).ptr<float>(r) + ((first + 1) >> 1);
+        for (int j = 0; j < ps; ++j) t[j] = (j & 1) ? other + (j >> 1) : same + (j >> 1);
       }
     }
+    detail::correlateWindows(patch, taps, ps * ps, n, a);
+    const float* window_sq = pi.window_sq.ptr<float>(y + row.dy - h) + first;
+    for (int k = 0; k < n; ++k) a[k] = (patch_sq + window_sq[k * row.stride]) - 2.f * a[k];
     if (row.dy >= -1 && row.dy <= 1)  // auto-variance: displacements of length <= √2
       for (int dx = -1; dx <= 1; ++dx)
         if (dx || row.dy) var_auto = std::max(var_auto, a[w + dx - row.k0]);
-    for (const Entry& e : row.entries) {
-      const float v = a[e.slot];
-      if (v < min_ssd[e.bin0]) min_ssd[e.bin0] = v;
-      if (v < min_ssd[e.bin1]) min_ssd[e.bin1] = v;
+    for (const Run& run : row.runs) {
+      float v = a[run.begin];
+      for (int k = run.begin + 1; k < run.end; ++k) v = std::min(v, a[k]);
+      if (v < min_ssd[run.bin]) min_ssd[run.bin] = v;
     }
   }
   const float var_noise =

@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "../../src/features/self_similarity_kernel.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
 #include "texture_support.hpp"
@@ -120,4 +121,40 @@ TEST(SelfSimilarity, DenseGridInsideTheMask) {
   o.patch_size = 4;
   EXPECT_THROW(SelfSimilarity{o}, InvalidArgument);
   EXPECT_THROW(s.computeGray(cv::Mat(10, 10, CV_32F)), DataError);
+}
+
+TEST(SelfSimilarity, WindowCorrelationGivesTheDirectSsdExactly) {
+  // The blocked correlation against the straightforward sums, on seeded random grey values:
+  // the same correlations, and Σ patch² + Σ window² − 2·correlation equal to the directly
+  // summed SSD, bit for bit (every term is an integer below 2^24).
+  Rng rng(17);
+  constexpr int kPs = 5, kTaps = kPs * kPs, kCols = 140;
+  std::vector<float> image(kPs * kCols);
+  for (float& v : image) v = static_cast<float>(rng.uniformInt(0, 255));
+  for (int n : {0, 1, 3, 4, 5, 15, 16, 17, 33, 81, 100}) {
+    float patch[kTaps];
+    float patch_sq = 0.f;
+    for (float& c : patch) {
+      c = static_cast<float>(rng.uniformInt(0, 255));
+      patch_sq += c * c;
+    }
+    const int first = static_cast<int>(rng.uniformInt(0, kCols - kPs - n));
+    const float* taps[kTaps];
+    for (int i = 0; i < kPs; ++i)
+      for (int j = 0; j < kPs; ++j) taps[i * kPs + j] = &image[i * kCols + first + j];
+    std::vector<float> out(n + 1, -1.f);
+    mop::features::detail::correlateWindows(patch, taps, kTaps, n, out.data());
+    EXPECT_EQ(out[n], -1.f) << "wrote past n = " << n;
+    for (int k = 0; k < n; ++k) {
+      float corr = 0.f, ssd = 0.f, window_sq = 0.f;
+      for (int t = 0; t < kTaps; ++t) {
+        const float s = taps[t][k], d = patch[t] - s;
+        corr += patch[t] * s;
+        ssd += d * d;
+        window_sq += s * s;
+      }
+      EXPECT_EQ(out[k], corr) << "n = " << n << ", k = " << k;
+      EXPECT_EQ((patch_sq + window_sq) - 2.f * out[k], ssd) << "n = " << n << ", k = " << k;
+    }
+  }
 }

@@ -72,16 +72,21 @@ class SelfSimilarity : public LocalDescriptor {
     int bin0, bin1;  // bins it counts for (bin1 == bin0 when not on an edge)
     int slot = 0;    // position in the row's accumulator: (k - k0) / stride
   };
+  struct Run {
+    int begin, end, bin;  // slots [begin, end) all count for `bin`
+  };
   struct Row {
     int dy, half_width;
     std::vector<Entry> entries;
+    std::vector<Run> runs;  // the entries' slots grouped by bin
     // The displacements whose SSD is computed: k = k0, k0 + stride, ... (count of them);
     // stride 2 on the rows of the even lattice beyond dense_radius.
     int k0 = 0, stride = 1, count = 0;
   };
-  //! The padded image and its even and odd columns (rows of stride 2 read one of them).
+  //! The padded image, its even and odd columns (rows of stride 2 read one of them) and the
+  //! sums of squares over the patch-sized window at each top-left corner.
   struct Padded {
-    cv::Mat all, even, odd;
+    cv::Mat all, even, odd, window_sq;
   };
   Padded pad(const cv::Mat& padded) const;
   void describePadded(const Padded& padded, int x, int y, float* out, bool& informative,
