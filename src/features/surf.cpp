@@ -11,6 +11,7 @@
 #include "mop/core/error.hpp"
 #include "mop/features/options_json.hpp"
 #include "object_image.hpp"
+#include "surf_layers.hpp"
 
 namespace mop::features {
 
@@ -47,100 +48,12 @@ SurfOptions SurfOptions::fromJson(const Json& j, const std::string& where) {
 
 namespace {
 
+using detail::computeLayer;
+using detail::Integral;
+using detail::Layer;
+using detail::subsampleLayer;
+
 constexpr int kIntervals = 4;  // filter sizes per octave (Bay: 4)
-constexpr float kInv255 = 1.0f / 255.0f;
-
-// Integral image (rows+1 × cols+1, CV_32S) with box sums.
-struct Integral {
-  cv::Mat sum;
-  const int* data = nullptr;
-  int stride = 0;             // ints per row
-  int width = 0, height = 0;  // of the image
-
-  explicit Integral(const cv::Mat& gray) {
-    cv::integral(gray, sum, CV_32S);
-    data = sum.ptr<int>(0);
-    stride = static_cast<int>(sum.step1());
-    width = gray.cols;
-    height = gray.rows;
-  }
-  // Sum over rows [r0, r1), cols [c0, c1) (no bounds check).
-  int box(int r0, int c0, int r1, int c1) const {
-    return data[r1 * stride + c1] - data[r0 * stride + c1] - data[r1 * stride + c0] +
-           data[r0 * stride + c0];
-  }
-  // Same, with the rectangle clipped to the image.
-  int boxClipped(int r0, int c0, int r1, int c1) const {
-    r0 = std::clamp(r0, 0, height);
-    r1 = std::clamp(r1, 0, height);
-    c0 = std::clamp(c0, 0, width);
-    c1 = std::clamp(c1, 0, width);
-    if (r1 <= r0 || c1 <= c0) return 0;
-    return box(r0, c0, r1, c1);
-  }
-  // Haar wavelet responses of side `k` (even) centred at pixel (x, y): right − left, bottom − top.
-  void haar(int x, int y, int k, float& dx, float& dy) const {
-    const int h = k / 2;
-    if (x - h >= 0 && y - h >= 0 && x + h <= width && y + h <= height) {
-      dx = static_cast<float>(box(y - h, x, y + h, x + h) - box(y - h, x - h, y + h, x));
-      dy = static_cast<float>(box(y, x - h, y + h, x + h) - box(y - h, x - h, y, x + h));
-    } else {
-      dx = static_cast<float>(boxClipped(y - h, x, y + h, x + h) -
-                              boxClipped(y - h, x - h, y + h, x));
-      dy = static_cast<float>(boxClipped(y, x - h, y + h, x + h) -
-                              boxClipped(y - h, x - h, y, x + h));
-    }
-  }
-};
-
-// One response map: det(H) sampled every `step` px for filter size `L`; 0 where it does not fit.
-struct Layer {
-  int L = 0, step = 1, nx = 0, ny = 0;
-  int x0 = 0, x1 = -1, y0 = 0, y1 = -1;  // valid sample range (inclusive)
-  std::vector<float> det;
-  std::vector<signed char> lap;  // sign of the trace
-  float at(int sx, int sy) const { return det[static_cast<std::size_t>(sy) * nx + sx]; }
-};
-
-void computeLayer(const Integral& I, Layer& layer) {
-  const int L = layer.L, l = L / 3, b = (L - 1) / 2, step = layer.step;
-  layer.nx = (I.width + step - 1) / step;
-  layer.ny = (I.height + step - 1) / step;
-  layer.det.assign(static_cast<std::size_t>(layer.nx) * layer.ny, 0.f);
-  layer.lap.assign(layer.det.size(), 0);
-  layer.x0 = (b + step - 1) / step;
-  layer.y0 = layer.x0;
-  layer.x1 = (I.width - 1 - b) / step;
-  layer.y1 = (I.height - 1 - b) / step;
-  if (I.width - 1 - b < 0 || I.height - 1 - b < 0) {
-    layer.x1 = layer.x0 - 1;
-    layer.y1 = layer.y0 - 1;
-    return;
-  }
-  // Bay eq. (4): box responses normalised by the filter area, intensities in [0, 1].
-  const float norm = kInv255 / static_cast<float>(L * L);
-  const int m = (l - 1) / 2;  // half height of the middle lobe
-  for (int sy = layer.y0; sy <= layer.y1; ++sy) {
-    const int r = sy * step;
-    float* out = &layer.det[static_cast<std::size_t>(sy) * layer.nx];
-    signed char* lap = &layer.lap[static_cast<std::size_t>(sy) * layer.nx];
-    for (int sx = layer.x0; sx <= layer.x1; ++sx) {
-      const int c = sx * step;
-      // D_yy: lobes stacked along y, each l rows × (2l − 1) columns; weights +1 −2 +1.
-      const int dyy =
-          I.box(r - b, c - l + 1, r + b + 1, c + l) - 3 * I.box(r - m, c - l + 1, r + m + 1, c + l);
-      // D_xx: the transpose.
-      const int dxx =
-          I.box(r - l + 1, c - b, r + l, c + b + 1) - 3 * I.box(r - l + 1, c - m, r + l, c + m + 1);
-      // D_xy: four l × l quadrants around the centre pixel's row and column.
-      const int dxy = I.box(r - l, c - l, r, c) + I.box(r + 1, c + 1, r + l + 1, c + l + 1) -
-                      I.box(r - l, c + 1, r, c + l + 1) - I.box(r + 1, c - l, r + l + 1, c);
-      const float fxx = dxx * norm, fyy = dyy * norm, fxy = dxy * norm;
-      out[sx] = fxx * fyy - 0.81f * fxy * fxy;  // Bay eq. (3) with w = 0.9
-      lap[sx] = (fxx + fyy) >= 0 ? 1 : -1;
-    }
-  }
-}
 
 int filterSize(int octave, int interval) { return 3 * ((1 << (octave + 1)) * (interval + 1) + 1); }
 
@@ -305,7 +218,18 @@ std::vector<SurfKeypoint> Surf::detect(const cv::Mat& gray) const {
   for (int o = 0; o < options_.octaves; ++o) {
     const int step = options_.initial_step << o;
     if (filterSize(o, kIntervals - 1) > std::min(gray.cols, gray.rows)) break;
-    for (int i = 0; i < kIntervals; ++i) {
+    // Octave o's two smallest filter sizes are octave o − 1's second and fourth, at twice the
+    // step: taken from those layers instead of recomputed.
+    int first_new = 0;
+    if (o > 0) {
+      std::array<Layer, 2> shared;
+      subsampleLayer(I, layers[1], shared[0]);
+      subsampleLayer(I, layers[3], shared[1]);
+      layers[0] = std::move(shared[0]);
+      layers[1] = std::move(shared[1]);
+      first_new = 2;
+    }
+    for (int i = first_new; i < kIntervals; ++i) {
       layers[i].L = filterSize(o, i);
       layers[i].step = step;
       computeLayer(I, layers[i]);

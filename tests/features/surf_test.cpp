@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "../../src/features/surf_layers.hpp"
 #include "mop/core/error.hpp"
 #include "mop/features/registry.hpp"
 #include "texture_support.hpp"
@@ -216,4 +217,52 @@ TEST(Surf, UprightHasZeroOrientationAndOptionsValidate) {
   const auto reg = builtinRegistry().create("surf");
   EXPECT_TRUE(reg.isBagOfWords());
   EXPECT_EQ(reg.dim(), 64);
+}
+
+TEST(Surf, ResponseLayersEqualTheStraightforwardBoxSums) {
+  // computeLayer (corner pointers per row, vectorised at step 1) and subsampleLayer (a filter
+  // size shared by two octaves) against Bay's box filters summed one sample at a time, on a
+  // seeded random image: identical responses and Laplacian signs.
+  cv::Mat gray(83, 97, CV_8U);
+  cv::RNG(18).fill(gray, cv::RNG::UNIFORM, 0, 256);
+  const mop::features::detail::Integral I(gray);
+  for (const int L : {9, 15, 21, 27, 39, 51, 75, 99})
+    for (const int step : {1, 2, 4}) {
+      mop::features::detail::Layer fast;
+      fast.L = L;
+      fast.step = step;
+      mop::features::detail::computeLayer(I, fast);
+      const int l = L / 3, b = (L - 1) / 2, m = (l - 1) / 2;
+      const float norm = (1.0f / 255.0f) / static_cast<float>(L * L);
+      for (int sy = 0; sy < fast.ny; ++sy)
+        for (int sx = 0; sx < fast.nx; ++sx) {
+          const int r = sy * step, c = sx * step;
+          float det = 0.f;
+          signed char lap = 0;
+          if (r >= b && c >= b && r + b < gray.rows && c + b < gray.cols) {
+            const int dyy = I.box(r - b, c - l + 1, r + b + 1, c + l) -
+                            3 * I.box(r - m, c - l + 1, r + m + 1, c + l);
+            const int dxx = I.box(r - l + 1, c - b, r + l, c + b + 1) -
+                            3 * I.box(r - l + 1, c - m, r + l, c + m + 1);
+            const int dxy = I.box(r - l, c - l, r, c) + I.box(r + 1, c + 1, r + l + 1, c + l + 1) -
+                            I.box(r - l, c + 1, r, c + l + 1) - I.box(r + 1, c - l, r + l + 1, c);
+            const float fxx = dxx * norm, fyy = dyy * norm, fxy = dxy * norm;
+            det = fxx * fyy - 0.81f * fxy * fxy;
+            lap = (fxx + fyy) >= 0 ? 1 : -1;
+          }
+          ASSERT_EQ(fast.at(sx, sy), det)
+              << "L " << L << " step " << step << " at " << sx << ", " << sy;
+          ASSERT_EQ(fast.lap[static_cast<std::size_t>(sy) * fast.nx + sx], lap);
+        }
+      mop::features::detail::Layer coarse;
+      mop::features::detail::subsampleLayer(I, fast, coarse);
+      mop::features::detail::Layer direct;
+      direct.L = L;
+      direct.step = 2 * step;
+      mop::features::detail::computeLayer(I, direct);
+      EXPECT_EQ(coarse.det, direct.det) << "L " << L << " step " << step;
+      EXPECT_EQ(coarse.lap, direct.lap) << "L " << L << " step " << step;
+      EXPECT_EQ(coarse.x1, direct.x1);
+      EXPECT_EQ(coarse.y1, direct.y1);
+    }
 }
