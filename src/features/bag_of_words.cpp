@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -52,6 +53,12 @@ Vocabulary::Vocabulary(const cv::Mat& words, std::string descriptor, Json descri
   norms2_.resize(words_.rows);
   for (int k = 0; k < words_.rows; ++k)
     norms2_[k] = static_cast<float>(words_.row(k).dot(words_.row(k)));
+  // Blocks of 4 words interleaved by dimension (zero words pad the last block).
+  const int d = words_.cols, blocks = (words_.rows + 3) / 4;
+  interleaved_.assign(static_cast<std::size_t>(blocks) * d * 4, 0.f);
+  for (int k = 0; k < words_.rows; ++k)
+    for (int i = 0; i < d; ++i)
+      interleaved_[(static_cast<std::size_t>(k / 4) * d + i) * 4 + k % 4] = words_.at<float>(k, i);
 }
 
 Vocabulary Vocabulary::build(const std::vector<cv::Mat>& local_sets,
@@ -114,18 +121,24 @@ Vocabulary Vocabulary::build(const std::vector<cv::Mat>& local_sets,
 }
 
 int Vocabulary::nearest(const float* x) const {
-  // argmin_k |x - w_k|² = argmin_k (|w_k|² - 2 w_k·x); the dot products vectorise.
-  const int d = words_.cols;
+  // argmin_k |x - w_k|² = argmin_k (|w_k|² - 2 w_k·x). Four words per vector lane group: each
+  // lane sums its word's products in dimension order with a separate multiply and add, so every
+  // dot product is rounded exactly as the one-word-at-a-time loop rounds it.
+  const int d = words_.cols, k_max = words_.rows;
   int best = 0;
   float best_v = std::numeric_limits<float>::infinity();
-  for (int k = 0; k < words_.rows; ++k) {
-    const float* w = words_.ptr<float>(k);
-    float dot = 0.f;
-    for (int i = 0; i < d; ++i) dot += w[i] * x[i];
-    const float v = norms2_[k] - 2.f * dot;
-    if (v < best_v) {
-      best_v = v;
-      best = k;
+  float dots[4];
+  for (int k0 = 0; k0 < k_max; k0 += 4) {
+    const float* w = &interleaved_[static_cast<std::size_t>(k0 / 4) * d * 4];
+    cv::v_float32x4 acc = cv::v_setzero_f32();
+    for (int i = 0; i < d; ++i) acc = acc + cv::v_load(w + 4 * i) * cv::v_setall_f32(x[i]);
+    cv::v_store(dots, acc);
+    for (int j = 0; j < 4 && k0 + j < k_max; ++j) {
+      const float v = norms2_[k0 + j] - 2.f * dots[j];
+      if (v < best_v) {
+        best_v = v;
+        best = k0 + j;
+      }
     }
   }
   return best;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <opencv2/core.hpp>
 
 #include "mop/core/error.hpp"
@@ -187,4 +188,37 @@ TEST(BowDescriptor, AdaptsLocalDescriptorAndChecksDims) {
                InvalidArgument);
   EXPECT_THROW(BowDescriptor(std::make_shared<ConstantLocal>(), Vocabulary(words, "other")),
                InvalidArgument);
+}
+
+TEST(Vocabulary, NearestEqualsTheOneWordAtATimeLoop) {
+  // The blocked nearest-word search against the straightforward loop over the words (the same
+  // formula |w|² − 2 w·x, one product sum per word in dimension order): the same index on
+  // seeded random words and queries, for vocabulary sizes that do and do not fill the blocks
+  // of four, and for duplicate words (ties go to the lower index).
+  Rng rng(18);
+  for (const auto& [k, d] : {std::pair{1, 64}, {3, 64}, {4, 91}, {7, 91}, {50, 64}, {201, 91}}) {
+    cv::Mat words(k, d, CV_32F);
+    for (int r = 0; r < k; ++r)
+      for (int i = 0; i < d; ++i) words.at<float>(r, i) = static_cast<float>(rng.uniform(-1, 1));
+    if (k > 2) words.row(0).copyTo(words.row(k - 1));  // a tie with the first word
+    const Vocabulary v(words, "test");
+    for (int q = 0; q < 200; ++q) {
+      std::vector<float> x(d);
+      for (float& e : x) e = static_cast<float>(rng.uniform(-1, 1));
+      if (q == 0) words.row(0).copyTo(cv::Mat(1, d, CV_32F, x.data()));
+      int best = 0;
+      float best_v = std::numeric_limits<float>::infinity();
+      for (int r = 0; r < k; ++r) {
+        const float* w = words.ptr<float>(r);
+        float dot = 0.f;
+        for (int i = 0; i < d; ++i) dot += w[i] * x[i];
+        const float value = static_cast<float>(words.row(r).dot(words.row(r))) - 2.f * dot;
+        if (value < best_v) {
+          best_v = value;
+          best = r;
+        }
+      }
+      EXPECT_EQ(v.nearest(x.data()), best) << "k = " << k << ", d = " << d << ", query " << q;
+    }
+  }
 }

@@ -71,6 +71,8 @@ class Vocabulary {
  private:
   cv::Mat words_;              // k × d CV_32F, continuous
   std::vector<float> norms2_;  // |w|² per word
+  // words_ in blocks of 4 words, dimension-major within a block: [block][dim][word % 4]
+  std::vector<float> interleaved_;
   std::string descriptor_;
   Json descriptor_options_ = Json::object();
 };
