@@ -85,59 +85,118 @@ CategorizationExperimentResult runCategorizationExperiment(
   return r;
 }
 
-Json CategorizationExperimentResult::toJson(const Json& provenance) const {
+Json CategorizationExperimentResult::toJson(const Json& extra) const {
   Json full = report.toJson();
   full["format"] = kCategorizationResultFormat;
   full["version"] = kCategorizationResultVersion;
   full["experiment"] = "categorization";
-  for (auto it = provenance.begin(); it != provenance.end(); ++it) full[it.key()] = it.value();
+  for (const Json* p : {&provenance, &extra})
+    for (auto it = p->begin(); it != p->end(); ++it) full[it.key()] = it.value();
   for (const auto& c : curves) full["learning_curves"][c.parameterName()] = c.toJson();
   if (real) full["real"] = real->toJson();
   return full;
 }
 
-Json CategorizationExperimentResult::summaryJson() const {
-  const ProtocolReport& rep = report;
+CategorizationExperimentResult CategorizationExperimentResult::fromJson(const Json& j,
+                                                                        const std::string& where) {
+  requireResultFormat(j, kCategorizationResultFormat, kCategorizationResultVersion, where,
+                      "mop experiment categorization --out DIR");
+  const std::string exp = requireJson<std::string>(j, "experiment", where);
+  if (exp != "categorization")
+    throw IoError(where, "field 'experiment' is '" + exp + "', expected 'categorization'");
+  CategorizationExperimentResult r;
+  r.report = ProtocolReport::fromJson(j, where);
+  if (j.contains("learning_curves")) {
+    const Json& lc = j.at("learning_curves");
+    if (!lc.is_object()) throw IoError(where, "field 'learning_curves': expected an object");
+    for (const auto& [name, c] : lc.items()) {
+      const std::string w = where + ": learning_curves." + name;
+      r.curves.push_back(LearningCurve::fromJson(c, w));
+      if (r.curves.back().parameterName() != name)
+        throw IoError(w, "field 'parameter' is '" + r.curves.back().parameterName() +
+                             "', expected '" + name + "'");
+    }
+  }
+  if (j.contains("real") && !j.at("real").is_null())
+    r.real = RealMosdResult::fromJson(j.at("real"), where + ": real");
+  const Json own = r.toJson();
+  for (const auto& [k, v] : j.items())
+    if (!own.contains(k)) r.provenance[k] = v;
+  return r;
+}
+
+CategorizationSummary CategorizationExperimentResult::summary() const {
+  CategorizationSummary s;
+  s.modes = report.mode_accuracy;
+  for (const auto& [m, acc] : report.mode_accuracy) s.mode_eer[m] = report.mode_roc.at(m).eer;
+  s.descriptors = report.descriptor_accuracy;
+  s.peers = report.peer_accuracy;
+  if (real) s.real = real->summaryJson();
+  s.splits = report.splits;
+  s.classes = report.class_names;
+  s.excluded_classes = report.excluded_classes;
+  return s;
+}
+
+Json CategorizationSummary::toJson() const {
   Json summary;
   summary["modes"] = Json::object();
-  for (const auto& [m, acc] : rep.mode_accuracy)
-    summary["modes"][m] = {
-        {"accuracy", acc.mean}, {"std", acc.std}, {"eer", rep.mode_roc.at(m).eer}};
+  for (const auto& [m, acc] : modes)
+    summary["modes"][m] = {{"accuracy", acc.mean}, {"std", acc.std}, {"eer", mode_eer.at(m)}};
   summary["descriptors"] = Json::object();
-  for (const auto& [d, acc] : rep.descriptor_accuracy)
+  for (const auto& [d, acc] : descriptors)
     summary["descriptors"][d] = {{"accuracy", acc.mean}, {"std", acc.std}};
   summary["peers"] = Json::object();
-  for (const auto& [p, acc] : rep.peer_accuracy)
+  for (const auto& [p, acc] : peers)
     summary["peers"][p] = {{"accuracy", acc.mean}, {"std", acc.std}};
-  if (real) summary["real"] = real->summaryJson();
-  summary["splits"] = rep.splits;
-  summary["classes"] = rep.class_names;
-  summary["excluded_classes"] = rep.excluded_classes;
+  if (!real.is_null()) summary["real"] = real;
+  summary["splits"] = splits;
+  summary["classes"] = classes;
+  summary["excluded_classes"] = excluded_classes;
   return summary;
 }
 
-void CategorizationExperimentResult::write(const std::string& out, const Json& provenance) const {
-  const ProtocolReport& rep = report;
-  writeJsonFile(out + "/categorization.json", toJson(provenance));
-  writeTextAtomic(out + "/accuracy.csv", rep.accuracyCsv());
-  Json confusion = Json::object();
-  auto writeConfusions = [&](const char* kind,
-                             const std::map<std::string, learn::ConfusionMatrix>& cms) {
-    for (const auto& [n, cm] : cms) {
-      writeTextAtomic(out + "/confusion_" + n + ".csv", cm.toCsv(rep.class_names));
-      confusion[kind][n] = cm.toJson(rep.class_names);
+bool CategorizationSummary::recognizes(const Json& j) {
+  return j.is_object() && j.contains("modes") && j.contains("descriptors");
+}
+
+CategorizationSummary CategorizationSummary::fromJson(const Json& j, const std::string& where) {
+  if (!recognizes(j))
+    throw IoError(where, "not a categorization summary (no 'modes' and 'descriptors')");
+  CategorizationSummary s;
+  auto named = [&](const char* key, std::map<std::string, learn::MeanStd>& out) {
+    if (!j.at(key).is_object())
+      throw IoError(where, "field '" + std::string(key) + "': expected an object");
+    for (const auto& [name, v] : j.at(key).items()) {
+      const std::string w = where + ": " + key + "." + name;
+      out[name].mean = requireNumberOrNull(v, "accuracy", w);
+      out[name].std = requireNumberOrNull(v, "std", w);
+      if (std::string(key) == "modes") s.mode_eer[name] = requireNumberOrNull(v, "eer", w);
     }
   };
-  writeConfusions("modes", rep.mode_confusion);
-  writeConfusions("descriptors", rep.descriptor_confusion);
-  writeConfusions("peers", rep.peer_confusion);
-  writeJsonFile(out + "/confusion.json", confusion);
-  Json roc = Json::object();
-  for (const auto& [m, rc] : rep.mode_roc) {
-    writeTextAtomic(out + "/roc_" + m + ".csv", rc.toCsv());
-    roc[m] = rc.toJson();
-  }
-  writeJsonFile(out + "/roc.json", roc);
+  named("modes", s.modes);
+  named("descriptors", s.descriptors);
+  if (!j.contains("peers")) throw IoError(where, "missing field 'peers'");
+  named("peers", s.peers);
+  if (j.contains("real")) s.real = j.at("real");
+  s.splits = requireJson<int>(j, "splits", where);
+  s.classes = requireJson<std::vector<std::string>>(j, "classes", where);
+  if (j.contains("excluded_classes"))
+    s.excluded_classes = requireJson<std::vector<std::string>>(j, "excluded_classes", where);
+  return s;
+}
+
+void CategorizationExperimentResult::write(const std::string& out, const Json& extra) const {
+  const ProtocolReport& rep = report;
+  writeJsonFile(out + "/categorization.json", toJson(extra));
+  writeTextAtomic(out + "/accuracy.csv", rep.accuracyCsv());
+  const ProtocolConfusions confusions = rep.confusions();
+  for (const auto* cms : {&confusions.modes, &confusions.descriptors, &confusions.peers})
+    for (const auto& [n, cm] : *cms)
+      writeTextAtomic(out + "/confusion_" + n + ".csv", cm.toCsv(rep.class_names));
+  writeJsonFile(out + "/confusion.json", confusions.toJson());
+  for (const auto& [m, rc] : rep.mode_roc) writeTextAtomic(out + "/roc_" + m + ".csv", rc.toCsv());
+  writeJsonFile(out + "/roc.json", rep.rocJson());
   for (const auto& c : curves) {
     writeTextAtomic(out + "/curve_" + c.parameterName() + ".csv", c.toCsv());
     writeJsonFile(out + "/curve_" + c.parameterName() + ".json", c.toJson());

@@ -326,6 +326,39 @@ Json perClassJson(const std::map<std::string, learn::MeanStd>& pc) {
   return j;
 }
 
+learn::MeanStd meanStdFromJson(const Json& j, const std::string& where) {
+  learn::MeanStd m;
+  m.mean = requireNumberOrNull(j, "accuracy", where);
+  m.std = requireNumberOrNull(j, "std", where);
+  m.n = requireJson<int>(j, "n", where);
+  return m;
+}
+
+std::map<std::string, learn::MeanStd> perClassFromJson(const Json& j, const std::string& where) {
+  if (!j.is_object()) throw IoError(where, "expected an object of classes");
+  std::map<std::string, learn::MeanStd> pc;
+  for (const auto& [c, v] : j.items()) {
+    learn::MeanStd& m = pc[c];
+    m.mean = requireNumberOrNull(v, "accuracy", where + "." + c);
+    m.std = requireNumberOrNull(v, "std", where + "." + c);
+  }
+  return pc;
+}
+
+// obj[key]: name → mean ± std with an optional "per_class" (meanStdJson + perClassJson);
+// `prefix` + key + "." + name names a malformed entry.
+void namedFromJson(const Json& obj, const std::string& key, const std::string& prefix,
+                   std::map<std::string, learn::MeanStd>& acc,
+                   std::map<std::string, std::map<std::string, learn::MeanStd>>& pcs) {
+  if (!obj.is_object() || !obj.contains(key) || !obj.at(key).is_object())
+    throw IoError(prefix + key, "expected an object");
+  for (const auto& [name, v] : obj.at(key).items()) {
+    const std::string w = prefix + key + "." + name;
+    acc[name] = meanStdFromJson(v, w);
+    if (v.contains("per_class")) pcs[name] = perClassFromJson(v.at("per_class"), w + ".per_class");
+  }
+}
+
 }  // namespace
 
 ProtocolReport runProtocol(const FeatureTable& table, const ProtocolOptions& options,
@@ -416,6 +449,80 @@ Json ProtocolReport::toJson() const {
   return j;
 }
 
+ProtocolReport ProtocolReport::fromJson(const Json& j, const std::string& where) {
+  if (!j.is_object()) throw IoError(where, "expected a JSON object");
+  ProtocolReport r;
+  r.class_names = requireJson<std::vector<std::string>>(j, "classes", where);
+  const std::string prefix = where + ": ";
+  namedFromJson(j, "modes", prefix, r.mode_accuracy, r.mode_per_class);
+  for (const auto& [m, v] : j.at("modes").items()) {
+    if (!v.contains("eer") && !v.contains("auc")) continue;  // a mode without its ROC
+    learn::RocCurve& roc = r.mode_roc[m];
+    roc.eer = requireNumberOrNull(v, "eer", prefix + "modes." + m);
+    roc.auc = requireNumberOrNull(v, "auc", prefix + "modes." + m);
+  }
+  namedFromJson(j, "descriptors", prefix, r.descriptor_accuracy, r.descriptor_per_class);
+  namedFromJson(j, "peers", prefix, r.peer_accuracy, r.peer_per_class);
+  r.splits = requireJson<int>(j, "splits", where);
+  r.excluded_classes = requireJson<std::vector<std::string>>(j, "excluded_classes", where);
+  r.excluded_failed_views = requireJson<int>(j, "excluded_failed_views", where);
+  r.train_seconds_mean = requireJson<double>(j, "train_seconds_per_split", where);
+  return r;
+}
+
+ProtocolConfusions ProtocolReport::confusions() const {
+  return {class_names, mode_confusion, descriptor_confusion, peer_confusion};
+}
+
+namespace {
+const char* const kConfusionKinds[] = {"modes", "descriptors", "peers"};
+}  // namespace
+
+Json ProtocolConfusions::toJson() const {
+  Json j = Json::object();
+  const std::map<std::string, learn::ConfusionMatrix>* kinds[] = {&modes, &descriptors, &peers};
+  for (int k = 0; k < 3; ++k)
+    for (const auto& [n, cm] : *kinds[k]) j[kConfusionKinds[k]][n] = cm.toJson(class_names);
+  return j;
+}
+
+ProtocolConfusions ProtocolConfusions::fromJson(const Json& j, const std::string& where) {
+  if (!j.is_object()) throw IoError(where, "expected a JSON object");
+  ProtocolConfusions c;
+  std::map<std::string, learn::ConfusionMatrix>* kinds[] = {&c.modes, &c.descriptors, &c.peers};
+  bool first = true;
+  for (int k = 0; k < 3; ++k) {
+    const std::string kind = kConfusionKinds[k];
+    if (!j.contains(kind)) continue;
+    if (!j.at(kind).is_object()) throw IoError(where, "field '" + kind + "': expected an object");
+    for (const auto& [name, v] : j.at(kind).items()) {
+      const std::string w = where + ": " + kind + "." + name;
+      if (first) {
+        c.class_names = requireJson<std::vector<std::string>>(v, "classes", w);
+        if (c.class_names.empty()) throw IoError(w, "field 'classes': empty");
+        first = false;
+      }
+      kinds[k]->emplace(name, learn::ConfusionMatrix::fromJson(v, c.class_names, w));
+    }
+  }
+  return c;
+}
+
+Json ProtocolReport::rocJson() const {
+  Json roc = Json::object();
+  for (const auto& [m, rc] : mode_roc) roc[m] = rc.toJson();
+  return roc;
+}
+
+std::map<std::string, learn::RocCurve> ProtocolReport::rocFromJson(const Json& j,
+                                                                   const std::string& where) {
+  if (!j.is_object() || j.empty())
+    throw IoError(where, "expected a JSON object with one ROC per mode");
+  std::map<std::string, learn::RocCurve> out;
+  for (const auto& [m, v] : j.items()) out[m] = learn::RocCurve::fromJson(v, where + ": " + m);
+  return out;
+}
+
 std::string ProtocolReport::accuracyCsv() const {
   std::string out = "kind,name,accuracy,std";
   for (const auto& c : class_names) out += "," + c;
@@ -458,6 +565,32 @@ Json LearningCurve::toJson() const {
     pts.push_back({{"value", p.value}, {"repetitions", p.repetitions}, {"modes", modes}});
   }
   return {{"parameter", parameterName()}, {"classes", class_names}, {"points", pts}};
+}
+
+LearningCurve LearningCurve::fromJson(const Json& j, const std::string& where) {
+  LearningCurve c;
+  const auto parameter = requireJson<std::string>(j, "parameter", where);
+  if (parameter == "train_objects")
+    c.parameter = Parameter::kTrainObjects;
+  else if (parameter == "train_views")
+    c.parameter = Parameter::kTrainViews;
+  else
+    throw IoError(where,
+                  "field 'parameter': '" + parameter + "', expected train_objects or train_views");
+  c.class_names = requireJson<std::vector<std::string>>(j, "classes", where);
+  if (!j.contains("points") || !j.at("points").is_array())
+    throw IoError(where, "field 'points': expected an array");
+  const Json& pts = j.at("points");
+  if (pts.empty()) throw IoError(where, "field 'points': empty");
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const std::string w = where + ": points[" + std::to_string(i) + "]";
+    Point p;
+    p.value = requireJson<int>(pts[i], "value", w);
+    p.repetitions = requireJson<int>(pts[i], "repetitions", w);
+    namedFromJson(pts[i], "modes", w + ".", p.mode_accuracy, p.mode_per_class);
+    c.points.push_back(std::move(p));
+  }
+  return c;
 }
 
 std::string LearningCurve::toCsv() const {

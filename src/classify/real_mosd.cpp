@@ -246,7 +246,82 @@ Json confusionJson(const learn::ConfusionMatrix& c, const std::vector<std::strin
   return {
       {"accuracy", c.normalizedAccuracy()}, {"per_class", pc}, {"confusion", c.toJson(classes)}};
 }
+
+// The derived "accuracy" and "per_class" of `j` agree with the confusion `c`.
+void requireAccuracies(const Json& j, const learn::ConfusionMatrix& c,
+                       const std::vector<std::string>& classes, const std::string& where) {
+  requireDerivedNumber(j, "accuracy", c.normalizedAccuracy(), where);
+  if (!j.contains("per_class") || !j.at("per_class").is_object())
+    throw IoError(where, "field 'per_class': expected an object");
+  const auto acc = c.perClassAccuracy();
+  for (std::size_t k = 0; k < classes.size(); ++k)
+    requireDerivedNumber(j.at("per_class"), classes[k], acc[k], where + ".per_class");
+}
+
+// confusionJson's document back.
+learn::ConfusionMatrix confusionFromJson(const Json& j, const std::vector<std::string>& classes,
+                                         const std::string& where) {
+  if (!j.is_object() || !j.contains("confusion")) throw IoError(where, "missing field 'confusion'");
+  const auto c = learn::ConfusionMatrix::fromJson(j.at("confusion"), classes, where + ".confusion");
+  requireAccuracies(j, c, classes, where);
+  return c;
+}
+
+const Json& objectField(const Json& j, const std::string& key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || !j.at(key).is_object())
+    throw IoError(where, "field '" + key + "': expected an object");
+  return j.at(key);
+}
+
 }  // namespace
+
+RealMosdResult RealMosdResult::fromJson(const Json& j, const std::string& where) {
+  RealMosdResult r;
+  r.classes = requireJson<std::vector<std::string>>(j, "classes", where);
+  r.training_categories =
+      requireJson<std::map<std::string, std::vector<std::string>>>(j, "training_categories", where);
+  r.mode = requireJson<std::string>(j, "mode", where);
+  for (const auto& [m, v] : objectField(j, "modes", where).items())
+    r.modes.emplace(m, confusionFromJson(v, r.classes, where + ".modes." + m));
+  if (!r.modes.count(r.mode))
+    throw IoError(where, "field 'mode': '" + r.mode + "' is not one of the modes");
+  requireAccuracies(j, r.modes.at(r.mode), r.classes, where);
+  const Json& peers = objectField(j, "peers", where);
+  rejectUnknownFields(peers, {"pcl_esf_svm"}, where + ".peers");
+  if (peers.contains("pcl_esf_svm"))
+    r.esf_svm = confusionFromJson(peers.at("pcl_esf_svm"), r.classes, where + ".peers.pcl_esf_svm");
+  const Json& gap = objectField(j, "domain_gap", where);
+  for (const auto& [name, g] : objectField(gap, "descriptors", where + ".domain_gap").items()) {
+    const std::string w = where + ".domain_gap.descriptors." + name;
+    learn::Mmd& m = r.domain_gap[name];
+    m.mmd2 = requireNumberOrNull(g, "mmd2", w);
+    m.sigma = requireNumberOrNull(g, "sigma", w);
+  }
+  r.mean_mmd2 = requireNumberOrNull(gap, "mean_mmd2", where + ".domain_gap");
+  r.training_views = requireJson<std::size_t>(j, "training_views", where);
+  r.training_objects = requireJson<std::size_t>(j, "training_objects", where);
+  r.excluded_failed_training_views = requireJson<int>(j, "excluded_failed_training_views", where);
+  if (!j.contains("predictions") || !j.at("predictions").is_array())
+    throw IoError(where, "field 'predictions': expected an array");
+  const Json& pj = j.at("predictions");
+  for (std::size_t i = 0; i < pj.size(); ++i) {
+    const std::string w = where + ".predictions[" + std::to_string(i) + "]";
+    RealMosdPrediction p;
+    p.view = requireJson<std::string>(pj[i], "view", w);
+    p.truth = requireJson<std::string>(pj[i], "truth", w);
+    for (const auto& [m, c] : r.modes) {
+      const Json& lc = objectField(pj[i], m, w);
+      p.modes[m] = {requireJson<std::string>(lc, "label", w + "." + m),
+                    requireNumberOrNull(lc, "confidence", w + "." + m)};
+    }
+    if (pj[i].contains("pcl_esf_svm"))
+      p.esf_svm = requireJson<std::string>(objectField(pj[i], "pcl_esf_svm", w), "label",
+                                           w + ".pcl_esf_svm");
+    r.predictions.push_back(std::move(p));
+  }
+  requireDerivedNumber(j, "views", static_cast<double>(r.predictions.size()), where);
+  return r;
+}
 
 Json RealMosdResult::toJson() const {
   Json mj = Json::object();

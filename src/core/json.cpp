@@ -39,6 +39,25 @@ void requireResultFormat(const Json& j, const std::string& format, int version,
                              std::to_string(version) + ")");
 }
 
+double requireNumberOrNull(const Json& obj, const std::string& key, const std::string& where) {
+  if (!obj.is_object() || !obj.contains(key)) throw IoError(where, "missing field '" + key + "'");
+  const Json& v = obj.at(key);
+  if (v.is_null()) return std::nan("");
+  if (!v.is_number())
+    throw IoError(where, "field '" + key + "': expected a number or null, got " + v.dump());
+  return v.get<double>();
+}
+
+void requireDerivedNumber(const Json& obj, const std::string& key, double expected,
+                          const std::string& where) {
+  const double v = requireNumberOrNull(obj, key, where);
+  const bool same = std::isnan(v) ? std::isnan(expected) : std::abs(v - expected) <= 1e-9;
+  if (!same)
+    throw IoError(where, "field '" + key + "': " + obj.at(key).dump() +
+                             " disagrees with the value derived from the other fields (" +
+                             Json(expected).dump() + ")");
+}
+
 void rejectUnknownFields(const Json& obj, std::initializer_list<const char*> allowed,
                          const std::string& where) {
   if (!obj.is_object()) throw IoError(where, "expected a JSON object");

@@ -92,6 +92,39 @@ Json ConfusionMatrix::toJson(const std::vector<std::string>& names) const {
   return j;
 }
 
+ConfusionMatrix ConfusionMatrix::fromJson(const Json& j, const std::vector<std::string>& names,
+                                          const std::string& where) {
+  const auto classes = requireJson<std::vector<std::string>>(j, "classes", where);
+  if (classes != names)
+    throw IoError(where,
+                  "field 'classes': " + Json(classes).dump() + ", expected " + Json(names).dump());
+  const auto n = static_cast<Eigen::Index>(names.size());
+  if (!j.contains("counts") || !j.at("counts").is_array() ||
+      static_cast<Eigen::Index>(j.at("counts").size()) != n)
+    throw IoError(where, "field 'counts': expected " + std::to_string(n) + " rows");
+  ConfusionMatrix cm(static_cast<int>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Json& row = j.at("counts")[static_cast<std::size_t>(i)];
+    const std::string w = where + ".counts[" + std::to_string(i) + "]";
+    if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != n)
+      throw IoError(w, "expected " + std::to_string(n) + " counts");
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Json& v = row[static_cast<std::size_t>(k)];
+      if (!v.is_number() || !(v.get<double>() >= 0))
+        throw IoError(w, "expected non-negative counts, got " + v.dump());
+      cm.counts_(i, k) = v.get<double>();
+    }
+  }
+  if (!j.contains("per_class_accuracy") || !j.at("per_class_accuracy").is_object())
+    throw IoError(where, "field 'per_class_accuracy': expected an object");
+  const auto pc = cm.perClassAccuracy();
+  for (std::size_t c = 0; c < names.size(); ++c)
+    requireDerivedNumber(j.at("per_class_accuracy"), names[c], pc[c],
+                         where + ".per_class_accuracy");
+  requireDerivedNumber(j, "normalized_accuracy", cm.normalizedAccuracy(), where);
+  return cm;
+}
+
 std::string ConfusionMatrix::toCsv(const std::vector<std::string>& names) const {
   std::ostringstream s;
   s << "true\\predicted";
@@ -179,6 +212,24 @@ Json RocCurve::toJson() const {
   j["auc"] = auc;
   j["eer"] = std::isnan(eer) ? Json(nullptr) : Json(eer);
   return j;
+}
+
+RocCurve RocCurve::fromJson(const Json& j, const std::string& where) {
+  const auto fpr = requireJson<std::vector<double>>(j, "fpr", where);
+  const auto tpr = requireJson<std::vector<double>>(j, "tpr", where);
+  if (fpr.size() != tpr.size() || fpr.empty())
+    throw IoError(where, "fpr and tpr must be non-empty and of equal length (" +
+                             std::to_string(fpr.size()) + " vs " + std::to_string(tpr.size()) +
+                             ")");
+  RocCurve roc;
+  for (std::size_t i = 0; i < fpr.size(); ++i) {
+    if (!(fpr[i] >= 0 && fpr[i] <= 1 && tpr[i] >= 0 && tpr[i] <= 1))
+      throw IoError(where, "ROC point " + std::to_string(i) + " outside [0, 1]");
+    roc.points.push_back({std::nan(""), fpr[i], tpr[i]});
+  }
+  roc.auc = requireNumberOrNull(j, "auc", where);
+  roc.eer = requireNumberOrNull(j, "eer", where);
+  return roc;
 }
 
 std::string RocCurve::toCsv() const {

@@ -198,6 +198,7 @@ TEST(RunRealMosd, TrainedOnTheRealViewsItRecognisesThem) {
   EXPECT_DOUBLE_EQ(j["accuracy"].get<double>(), r.modes.at("2d+3d").normalizedAccuracy());
   EXPECT_EQ(j["views"], real.size());
   EXPECT_EQ(j["predictions"].size(), real.size());
+  EXPECT_EQ(RealMosdResult::fromJson(j, "real").toJson(), j);  // reads back to itself
   EXPECT_FALSE(r.summaryJson().contains("predictions"));
   EXPECT_EQ(r.summaryJson()["modes"].size(), 2u);
 }

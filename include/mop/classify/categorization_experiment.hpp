@@ -5,6 +5,7 @@
 //! curves of Fig. 19-22, and optionally real mOSD segments classified by a model trained on the
 //! synthetic views; and the files it writes.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,20 +34,48 @@ struct CategorizationExperimentOptions {
   void validate() const;
 };
 
+//! summary.json (and `--json`'s output), read back by `mop report` for Table 3. It has no format
+//! field: scripts read it as it is.
+struct CategorizationSummary {
+  //! Mean ± std per mode, descriptor and peer ("n" is not in summary.json and reads as 0).
+  std::map<std::string, learn::MeanStd> modes, descriptors, peers;
+  std::map<std::string, double> mode_eer;  //!< per mode
+  Json real;                               //!< RealMosdResult::summaryJson(), or null
+  int splits = 0;
+  std::vector<std::string> classes, excluded_classes;
+  //! {"modes": {mode: {"accuracy", "std", "eer"}}, "descriptors" and "peers": {name:
+  //! {"accuracy", "std"}}, "real" (with a real run), "splits", "classes", "excluded_classes"}.
+  Json toJson() const;
+  //! Whether `j` has summary.json's shape (an object with "modes" and "descriptors"): how a
+  //! summary.json is told from other files without a format field.
+  static bool recognizes(const Json& j);
+  //! Reads toJson()'s document back ("real" as it stands); "excluded_classes" may be absent (a
+  //! summary written before 2026-12-17). IoError naming `where` and the field otherwise.
+  static CategorizationSummary fromJson(const Json& j, const std::string& where);
+};
+
 struct CategorizationExperimentResult {
   ProtocolReport report;
   std::vector<LearningCurve> curves;  //!< train_objects, train_views (empty without curves)
   std::optional<RealMosdResult> real;
+  //! Fields a writer adds to categorization.json (the CLI: feature files and options), an
+  //! object; fromJson keeps every top-level field that is not the result's here.
+  Json provenance = Json::object();
   //! categorization.json: the report, {"format": kCategorizationResultFormat, "version": 1,
   //! "experiment": "categorization"}, "learning_curves" by
-  //! parameter name, "real"; `provenance`'s fields (feature files, options) are added.
-  Json toJson(const Json& provenance = Json::object()) const;
-  //! summary.json (and `--json`'s output): accuracy ± std (and EER) per mode, descriptor and
-  //! peer; "real"; "splits", "classes", "excluded_classes".
-  Json summaryJson() const;
+  //! parameter name, "real"; the fields of `provenance` and then of `extra` are added.
+  Json toJson(const Json& extra = Json::object()) const;
+  //! Reads toJson()'s document back: the report without its confusion matrices and ROC points
+  //! (confusion.json and roc.json: ProtocolConfusions::fromJson, ProtocolReport::rocFromJson),
+  //! the curves, the real run and the provenance. IoError naming `where` for another format or
+  //! version (an older file says which command rewrites it) and for a malformed field.
+  static CategorizationExperimentResult fromJson(const Json& j, const std::string& where);
+  //! What summary.json holds.
+  CategorizationSummary summary() const;
+  Json summaryJson() const { return summary().toJson(); }
   //! Writes categorization.json, summary.json, accuracy.csv, confusion_<name>.csv,
   //! confusion.json, roc_<mode>.csv, roc.json, curve_<parameter>.csv/.json into `out_dir`.
-  void write(const std::string& out_dir, const Json& provenance = Json::object()) const;
+  void write(const std::string& out_dir, const Json& extra = Json::object()) const;
 };
 
 //! The curve points of `candidates` that a table allows: values in [1, max_value], repeats

@@ -100,6 +100,19 @@ std::vector<FeatureMatrix> descriptorMatrices(
 SplitResult runSplit(const FeatureTable& table, const Split& split, const ProtocolOptions& options,
                      std::uint64_t seed, Progress* progress = nullptr);
 
+//! The pooled confusion matrices of a ProtocolReport, as confusion.json holds them.
+struct ProtocolConfusions {
+  std::vector<std::string> class_names;  //!< every matrix is over these
+  std::map<std::string, learn::ConfusionMatrix> modes, descriptors, peers;
+  //! {"modes"|"descriptors"|"peers": {name: ConfusionMatrix::toJson}}; a kind without matrices
+  //! is left out.
+  Json toJson() const;
+  //! Reads toJson()'s document back (a kind left out reads as none); the classes are those of
+  //! the first matrix. IoError naming `where` and the matrix for a broken matrix, one over other
+  //! classes, or no matrix at all.
+  static ProtocolConfusions fromJson(const Json& j, const std::string& where);
+};
+
 //! Aggregate over splits: mean ± std of the normalised accuracy per mode, descriptor and PCL
 //! peer (overall and per class), pooled confusion matrices, ROC curves and EERs.
 struct ProtocolReport {
@@ -115,7 +128,24 @@ struct ProtocolReport {
   int excluded_failed_views = 0;
   int splits = 0;
   double train_seconds_mean = 0;
+  //! categorization.json's body: {"modes": {mode: {"accuracy", "std", "n", "eer", "auc",
+  //! "per_class": {class: {"accuracy", "std"}}}}, "descriptors" and "peers" (the same without
+  //! "eer" and "auc"), "classes", "splits", "excluded_classes", "excluded_failed_views",
+  //! "train_seconds_per_split"}. Not the confusion matrices (confusions()) nor the ROC points
+  //! (rocJson()), which go to files of their own.
   Json toJson() const;
+  //! Reads toJson()'s fields back: the confusion maps stay empty and mode_roc holds each mode's
+  //! EER and AUC without points (confusion.json and roc.json have them: ProtocolConfusions,
+  //! rocFromJson). The per-class "n" is not written and reads as 0. IoError naming `where` and
+  //! the field for a missing or malformed field.
+  static ProtocolReport fromJson(const Json& j, const std::string& where);
+  //! The pooled confusion matrices with class_names (confusion.json).
+  ProtocolConfusions confusions() const;
+  //! roc.json: {mode: RocCurve::toJson} of mode_roc.
+  Json rocJson() const;
+  //! Reads rocJson()'s document back: at least one mode (IoError naming `where` and the mode).
+  static std::map<std::string, learn::RocCurve> rocFromJson(const Json& j,
+                                                            const std::string& where);
   //! Table 3/4 shapes as CSV: one row per name (modes, descriptors, peers), columns overall
   //! mean, std, then the per-class means.
   std::string accuracyCsv() const;
@@ -140,7 +170,12 @@ struct LearningCurve {
   std::vector<std::string> class_names;
   std::vector<Point> points;
   std::string parameterName() const;  //!< "train_objects" or "train_views"
+  //! {"parameter", "classes", "points": [{"value", "repetitions", "modes": {mode: {"accuracy",
+  //! "std", "n", "per_class": {class: {"accuracy", "std"}}}}}]} (curve_<parameter>.json).
   Json toJson() const;
+  //! Reads toJson()'s document back (the per-class "n" is not written and reads as 0); IoError
+  //! naming `where` and the field for an unknown parameter, no points or a malformed field.
+  static LearningCurve fromJson(const Json& j, const std::string& where);
   //! Long format: parameter value, mode, class ("all" = normalised accuracy), mean, std, n.
   std::string toCsv() const;
 };

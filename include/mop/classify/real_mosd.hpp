@@ -64,7 +64,12 @@ struct RealMosdResult {
   //! "mode", "modes": {mode: {"accuracy", "per_class", "confusion"}}, "peers", "domain_gap":
   //! {"descriptors", "mean_mmd2"}, "classes", "training_categories", "training_views",
   //! "training_objects", "excluded_failed_training_views", "predictions"}.
+  //! The Mmd's row counts are not written.
   Json toJson() const;
+  //! Reads toJson()'s document back (the domain gaps' row counts 0). The accuracies, per-class
+  //! values and "views" are derived from the confusions and predictions and must agree with
+  //! them. IoError naming `where` and the field for a missing, malformed or disagreeing field.
+  static RealMosdResult fromJson(const Json& j, const std::string& where);
   //! summary.json's "real": the same without predictions, confusions and training counts.
   Json summaryJson() const;
 };

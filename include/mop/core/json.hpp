@@ -90,6 +90,14 @@ T requireJson(const Json& obj, const std::string& key, const std::string& where)
 void requireResultFormat(const Json& j, const std::string& format, int version,
                          const std::string& where, const std::string& writer);
 
+//! A number field that may be null: nlohmann writes NaN (and ±inf) as null, so null reads as
+//! NaN. IoError naming `where` when the field is missing or neither a number nor null.
+double requireNumberOrNull(const Json& obj, const std::string& key, const std::string& where);
+//! Checks a field a writer derives from others (an accuracy from counts): it must hold
+//! `expected` within 1e-9 (null for NaN); IoError naming `where` and both values otherwise.
+void requireDerivedNumber(const Json& obj, const std::string& key, double expected,
+                          const std::string& where);
+
 //! Rejects fields not in `allowed` (typos in hand-written files): IoError naming the field.
 void rejectUnknownFields(const Json& obj, std::initializer_list<const char*> allowed,
                          const std::string& where);

@@ -31,7 +31,14 @@ class ConfusionMatrix {
   //! Rows divided by their sums (zero rows stay zero).
   Eigen::MatrixXd rowNormalized() const;
   const Eigen::MatrixXd& counts() const { return counts_; }
+  //! {"classes", "counts" (rows: true class), "per_class_accuracy", "normalized_accuracy" (null
+  //! for NaN)}.
   Json toJson(const std::vector<std::string>& class_names) const;
+  //! Reads toJson()'s document back: a matrix over `class_names` (its "classes" must be them) of
+  //! non-negative counts; the accuracies are derived from the counts and must agree with them.
+  //! IoError naming `where` and the field otherwise.
+  static ConfusionMatrix fromJson(const Json& j, const std::vector<std::string>& class_names,
+                                  const std::string& where);
   //! CSV with a header row of predicted names and one row per true class (counts).
   std::string toCsv(const std::vector<std::string>& class_names) const;
 
@@ -50,7 +57,11 @@ struct RocCurve {
   std::vector<RocPoint> points;  //!< from (0,0) (threshold +inf) to (1,1), one per distinct score
   double auc = 0;                //!< trapezoidal area
   double eer = 0;                //!< equal-error rate (FPR = 1 − TPR), linearly interpolated
+  //! {"fpr", "tpr", "auc", "eer" (null for NaN)}; the thresholds are only in toCsv().
   Json toJson() const;
+  //! Reads toJson()'s document back, the thresholds NaN (not in it). IoError naming `where` for
+  //! fpr and tpr of different or zero length, a point outside [0, 1] or a missing field.
+  static RocCurve fromJson(const Json& j, const std::string& where);
   std::string toCsv() const;
 };
 
