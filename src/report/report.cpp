@@ -41,11 +41,6 @@ Json Folder::json(const std::string& name) {
   return readJsonFile(path(name));
 }
 
-void requireFormat(const Json& j, const std::string& format, const std::string& where,
-                   const std::string& writer) {
-  requireResultFormat(j, format, 1, where, writer);
-}
-
 double number(const Json& obj, const std::string& key, const std::string& where) {
   if (!obj.is_object() || !obj.contains(key)) throw IoError(where, "missing field '" + key + "'");
   const Json& v = obj.at(key);
@@ -69,49 +64,6 @@ const Json& array(const Json& obj, const std::string& key, const std::string& wh
   if (!obj.is_object() || !obj.contains(key)) throw IoError(where, "missing field '" + key + "'");
   if (!obj.at(key).is_array()) throw IoError(where, "field '" + key + "': expected an array");
   return obj.at(key);
-}
-
-std::vector<double> numbers(const Json& obj, const std::string& key, const std::string& where) {
-  std::vector<double> out;
-  for (const auto& v : array(obj, key, where)) {
-    if (!v.is_number())
-      throw IoError(where, "field '" + key + "': expected numbers, got " + v.dump());
-    out.push_back(v.get<double>());
-  }
-  return out;
-}
-
-std::vector<std::string> strings(const Json& obj, const std::string& key,
-                                 const std::string& where) {
-  std::vector<std::string> out;
-  for (const auto& v : array(obj, key, where)) {
-    if (!v.is_string())
-      throw IoError(where, "field '" + key + "': expected strings, got " + v.dump());
-    out.push_back(v.get<std::string>());
-  }
-  return out;
-}
-
-std::vector<std::vector<double>> countMatrix(const Json& rows, std::size_t n, std::size_t cols,
-                                             const std::string& where) {
-  if (!rows.is_array() || rows.size() != n)
-    throw IoError(where, "expected " + std::to_string(n) + " rows, got " +
-                             (rows.is_array() ? std::to_string(rows.size()) : rows.type_name()));
-  std::vector<std::vector<double>> m;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!rows[i].is_array() || rows[i].size() != cols)
-      throw IoError(where,
-                    "row " + std::to_string(i) + ": expected " + std::to_string(cols) + " counts");
-    std::vector<double> r;
-    for (const auto& v : rows[i]) {
-      if (!v.is_number() || v.get<double>() < 0)
-        throw IoError(
-            where, "row " + std::to_string(i) + ": expected non-negative counts, got " + v.dump());
-      r.push_back(v.get<double>());
-    }
-    m.push_back(r);
-  }
-  return m;
 }
 
 std::string fixed(double v, int digits) {

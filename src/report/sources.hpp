@@ -42,21 +42,11 @@ std::optional<Section> readTrial(Folder& f, int max_images);
 std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Json& doc);
 
 // ---- checked access (IoError names the file and the field) ----
-//! Checks that `j` is an object with {"format": format, "version": 1}; a file without a format
-//! field (written by an older mop) or with another format or version is an IoError naming
-//! `where` and saying which command writes the current format (`writer`).
-void requireFormat(const Json& j, const std::string& format, const std::string& where,
-                   const std::string& writer);
 double number(const Json& obj, const std::string& key, const std::string& where);
 //! number or null (NaN for null / absent).
 double optionalNumber(const Json& obj, const std::string& key);
-std::vector<double> numbers(const Json& obj, const std::string& key, const std::string& where);
-std::vector<std::string> strings(const Json& obj, const std::string& key, const std::string& where);
 const Json& object(const Json& obj, const std::string& key, const std::string& where);
 const Json& array(const Json& obj, const std::string& key, const std::string& where);
-//! A square count matrix with `n` rows and `cols` columns (IoError otherwise).
-std::vector<std::vector<double>> countMatrix(const Json& rows, std::size_t n, std::size_t cols,
-                                             const std::string& where);
 
 // ---- image figures ----
 //! A PNG an experiment wrote, as CV_8UC3 (IoError naming the file when it does not decode).

@@ -6,11 +6,19 @@
 #include <cmath>
 #include <map>
 
+#include "mop/classify/categorization_experiment.hpp"
 #include "sources.hpp"
 
 namespace mop::report::detail {
 
 namespace {
+
+using classify::CategorizationExperimentResult;
+using classify::CategorizationSummary;
+using classify::LearningCurve;
+using classify::ProtocolConfusions;
+using classify::RealMosdResult;
+using MeanStdMap = std::map<std::string, learn::MeanStd>;
 
 const char* kCommand = "mop experiment categorization";
 
@@ -57,12 +65,13 @@ std::string modeColor(const std::string& m) {
   return "";
 }
 
-// Modes of a results object in the thesis order first, then any others.
-std::vector<std::string> orderedKeys(const Json& obj, const std::vector<std::string>& first) {
+// The names of a map in the thesis order first, then any others.
+template <typename Map>
+std::vector<std::string> orderedKeys(const Map& map, const std::vector<std::string>& first) {
   std::vector<std::string> out;
   for (const auto& k : first)
-    if (obj.contains(k)) out.push_back(k);
-  for (const auto& [k, v] : obj.items())
+    if (map.count(k)) out.push_back(k);
+  for (const auto& [k, v] : map)
     if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
   return out;
 }
@@ -70,15 +79,13 @@ std::vector<std::string> orderedKeys(const Json& obj, const std::vector<std::str
 struct Acc {
   double mean = std::nan(""), sd = std::nan(""), eer = std::nan("");
 };
-Acc accOf(const Json& obj, const std::string& where) {
-  Acc a;
-  a.mean = number(obj, "accuracy", where);
-  a.sd = optionalNumber(obj, "std");
-  a.eer = optionalNumber(obj, "eer");
-  return a;
+Acc accOf(const learn::MeanStd& m, double eer = std::nan("")) { return {m.mean, m.std, eer}; }
+Acc modeAcc(const CategorizationSummary& res, const std::string& m) {
+  const auto eer = res.mode_eer.find(m);
+  return accOf(res.modes.at(m), eer == res.mode_eer.end() ? std::nan("") : eer->second);
 }
 
-Table table3(const Json& res, const std::string& where, const std::string& source) {
+Table table3(const CategorizationSummary& res, const std::string& source) {
   Table t;
   t.id = "categorization_table3";
   t.title = "Classification performance: normalised accuracy per descriptor and per mode";
@@ -91,23 +98,23 @@ Table table3(const Json& res, const std::string& where, const std::string& sourc
       "the dissertation's MPI-IPA values (Table 3; EERs from sec. 2.6.2).";
   t.header = {"modality", "descriptor",        "single [%]",          "combined [%]",
               "EER [%]",  "thesis single [%]", "thesis combined [%]", "thesis EER [%]"};
-  const Json& modes = object(res, "modes", where);
-  const Json& descs = object(res, "descriptors", where);
+  const MeanStdMap& modes = res.modes;
+  const MeanStdMap& descs = res.descriptors;
   std::set<std::string> listed;
   auto block = [&](const std::string& modality, const std::vector<ThesisDescriptor>& known,
                    const std::string& mode) {
     bool first = true;
     std::vector<std::vector<std::string>> rows;
     for (const auto& d : known) {
-      if (!descs.contains(d.name)) continue;
+      if (!descs.count(d.name)) continue;
       listed.insert(d.name);
-      const Acc a = accOf(descs.at(d.name), where + ": descriptors." + d.name);
+      const Acc a = accOf(descs.at(d.name));
       rows.push_back({first ? modality : "", d.name, percentPm(a.mean, a.sd), "", "",
                       fixed(d.thesis_single, 1), "", ""});
       first = false;
     }
-    if (modes.contains(mode)) {
-      const Acc a = accOf(modes.at(mode), where + ": modes." + mode);
+    if (modes.count(mode)) {
+      const Acc a = modeAcc(res, mode);
       const auto th = kThesisModes.at(mode);
       if (rows.empty()) rows.push_back({modality, "", "", "", "", "", "", ""});
       rows[0][3] = percentPm(a.mean, a.sd);
@@ -119,37 +126,34 @@ Table table3(const Json& res, const std::string& where, const std::string& sourc
   };
   block("2D", k2d, "2d");
   block("3D", k3d, "3d");
-  if (modes.contains("2d+3d")) {
-    const Acc a = accOf(modes.at("2d+3d"), where + ": modes.2d+3d");
+  if (modes.count("2d+3d")) {
+    const Acc a = modeAcc(res, "2d+3d");
     t.rows.push_back(
         {"2D+3D", "all", "", percentPm(a.mean, a.sd), percent(a.eer), "", "82.8", "6.2"});
   }
-  for (const auto& [d, v] : descs.items()) {
+  for (const auto& [d, v] : descs) {
     if (listed.count(d)) continue;
-    const Acc a = accOf(v, where + ": descriptors." + d);
+    const Acc a = accOf(v);
     t.rows.push_back({"other", d, percentPm(a.mean, a.sd), "", "", "", "", ""});
   }
-  for (const auto& [m, v] : modes.items()) {
+  for (const auto& [m, v] : modes) {
     if (kThesisModes.count(m)) continue;
-    const Acc a = accOf(v, where + ": modes." + m);
+    const Acc a = modeAcc(res, m);
     t.rows.push_back({"mode", m, "", percentPm(a.mean, a.sd), percent(a.eer), "", "", ""});
   }
-  if (res.contains("peers"))
-    for (const auto& [p, v] : object(res, "peers", where).items()) {
-      const Acc a = accOf(v, where + ": peers." + p);
-      t.rows.push_back({"peer", p, percentPm(a.mean, a.sd), "", "", "", "", ""});
-    }
+  for (const auto& [p, v] : res.peers) {
+    const Acc a = accOf(v);
+    t.rows.push_back({"peer", p, percentPm(a.mean, a.sd), "", "", "", "", ""});
+  }
   return t;
 }
 
 // Table 3 as bars, next to the dissertation's values.
-Figure table3Bars(const Json& res, const std::string& where, const std::string& source) {
-  const Json& modes = object(res, "modes", where);
-  const Json& descs = object(res, "descriptors", where);
+Figure table3Bars(const CategorizationSummary& res, const std::string& source) {
+  const MeanStdMap& descs = res.descriptors;
   std::vector<std::string> cats;
   std::vector<double> ours, ours_sd, thesis;
-  auto add = [&](const std::string& label, const Json& obj, const std::string& w, double th) {
-    const Acc a = accOf(obj, w);
+  auto add = [&](const std::string& label, const Acc& a, double th) {
     cats.push_back(label);
     ours.push_back(100 * a.mean);
     ours_sd.push_back(std::isnan(a.sd) ? 0.0 : 100 * a.sd);
@@ -157,23 +161,19 @@ Figure table3Bars(const Json& res, const std::string& where, const std::string& 
   };
   for (const auto* known : {&k2d, &k3d})
     for (const auto& d : *known)
-      if (descs.contains(d.name))
-        add(d.name, descs.at(d.name), where + ": descriptors." + d.name, d.thesis_single);
-  for (const auto& [d, v] : descs.items()) {
+      if (descs.count(d.name)) add(d.name, accOf(descs.at(d.name)), d.thesis_single);
+  for (const auto& [d, v] : descs) {
     const std::string& name = d;  // C++17 lambdas cannot capture structured bindings
     const bool known =
         std::any_of(k2d.begin(), k2d.end(), [&](const auto& x) { return name == x.name; }) ||
         std::any_of(k3d.begin(), k3d.end(), [&](const auto& x) { return name == x.name; });
-    if (!known) add(d, v, where + ": descriptors." + d, std::nan(""));
+    if (!known) add(d, accOf(v), std::nan(""));
   }
-  for (const auto& m : orderedKeys(modes, kModeOrder)) {
+  for (const auto& m : orderedKeys(res.modes, kModeOrder)) {
     const auto th = kThesisModes.find(m);
-    add("mode " + m, modes.at(m), where + ": modes." + m,
-        th == kThesisModes.end() ? std::nan("") : th->second.first);
+    add("mode " + m, modeAcc(res, m), th == kThesisModes.end() ? std::nan("") : th->second.first);
   }
-  if (res.contains("peers"))
-    for (const auto& [p, v] : object(res, "peers", where).items())
-      add(p, v, where + ": peers." + p, std::nan(""));
+  for (const auto& [p, v] : res.peers) add(p, accOf(v), std::nan(""));
   Figure f;
   f.id = "categorization_table3_bars";
   f.title = "Normalised accuracy per descriptor, mode and peer";
@@ -192,15 +192,22 @@ Figure table3Bars(const Json& res, const std::string& where, const std::string& 
   return f;
 }
 
-// Per-class accuracy of a results object: name → class → mean.
-std::map<std::string, double> perClass(const Json& obj, const std::string& where) {
+// The per-class values of `name` (none when the writer had none: every class without samples).
+const MeanStdMap& perClassOf(const std::map<std::string, MeanStdMap>& pcs,
+                             const std::string& name) {
+  static const MeanStdMap kNone;
+  const auto it = pcs.find(name);
+  return it == pcs.end() ? kNone : it->second;
+}
+
+// Per-class accuracy: class → mean.
+std::map<std::string, double> perClass(const MeanStdMap& pc) {
   std::map<std::string, double> out;
-  for (const auto& [c, v] : object(obj, "per_class", where).items())
-    out[c] = number(v, "accuracy", where + ".per_class." + c);
+  for (const auto& [c, v] : pc) out[c] = v.mean;
   return out;
 }
 
-Table table4(const Json& cat, const std::vector<std::string>& classes, const std::string& where,
+Table table4(const classify::ProtocolReport& rep, const std::vector<std::string>& classes,
              const std::string& source) {
   Table t;
   t.id = "categorization_table4";
@@ -212,15 +219,13 @@ Table table4(const Json& cat, const std::vector<std::string>& classes, const std
       "Per-class accuracy [%], mean over splits. Of the three modes, the best is marked "
       "green, the second yellow, the worst red (as in the dissertation). 'Thesis' columns: "
       "Table 4 of the dissertation for the classes it has.";
-  const Json& modes = object(cat, "modes", where);
   std::vector<std::string> ms;
   for (const auto& m : kModeOrder)
-    if (modes.contains(m)) ms.push_back(m);
+    if (rep.mode_accuracy.count(m)) ms.push_back(m);
   std::map<std::string, std::map<std::string, double>> mode_pc, desc_pc;
-  for (const auto& m : ms) mode_pc[m] = perClass(modes.at(m), where + ": modes." + m);
-  if (cat.contains("descriptors"))
-    for (const auto& [d, v] : object(cat, "descriptors", where).items())
-      desc_pc[d] = perClass(v, where + ": descriptors." + d);
+  for (const auto& m : ms) mode_pc[m] = perClass(perClassOf(rep.mode_per_class, m));
+  for (const auto& [d, v] : rep.descriptor_accuracy)
+    desc_pc[d] = perClass(perClassOf(rep.descriptor_per_class, d));
   t.header = {"class"};
   for (const auto& m : ms) t.header.push_back(modeLabel(m) + " [%]");
   t.header.push_back("best single descriptor [%]");
@@ -274,12 +279,13 @@ struct Confusion {
   std::vector<std::string> classes;
   std::vector<std::vector<double>> counts;
 };
-Confusion confusionOf(const Json& obj, const std::string& where) {
+Confusion confusionOf(const learn::ConfusionMatrix& m, const std::vector<std::string>& classes) {
   Confusion c;
-  c.classes = strings(obj, "classes", where);
-  if (c.classes.empty()) throw IoError(where, "field 'classes': empty");
-  c.counts = countMatrix(array(obj, "counts", where), c.classes.size(), c.classes.size(),
-                         where + ".counts");
+  c.classes = classes;
+  c.counts.resize(static_cast<std::size_t>(m.classes()));
+  for (int i = 0; i < m.classes(); ++i)
+    for (int k = 0; k < m.classes(); ++k)
+      c.counts[static_cast<std::size_t>(i)].push_back(m.count(i, k));
   return c;
 }
 
@@ -303,25 +309,22 @@ void confusionFigures(Section& s, Folder& f) {
     s.skipped.push_back("confusion matrices (Fig. 17, 18): confusion.json not in " + f.display());
     return;
   }
-  const Json j = f.json(name);
-  const std::string where = f.path(name);
-  if (!j.is_object()) throw IoError(where, "expected a JSON object");
+  const ProtocolConfusions j = ProtocolConfusions::fromJson(f.json(name), f.path(name));
+  const std::vector<std::string>& classes = j.class_names;
   // Fig. 18: the modes, combined cues left, 3D middle, 2D right.
-  if (j.contains("modes")) {
-    const Json& modes = object(j, "modes", where);
+  {
+    const auto& modes = j.modes;
     std::vector<Json> panels;
     std::size_t n = 0;
     for (const auto& m : {std::string("2d+3d"), std::string("3d"), std::string("2d")}) {
-      if (!modes.contains(m)) continue;
-      const Confusion c = confusionOf(modes.at(m), where + ": modes." + m);
+      if (!modes.count(m)) continue;
+      const Confusion c = confusionOf(modes.at(m), classes);
       n = c.classes.size();
       panels.push_back(confusionPanelOf(modeLabel(m), c, true, false));
     }
-    for (const auto& [m, v] : modes.items())
-      if (m != "2d" && m != "3d" && m != "2d+3d") {
-        const Confusion c = confusionOf(v, where + ": modes." + m);
-        panels.push_back(confusionPanelOf(m, c, true, false));
-      }
+    for (const auto& [m, v] : modes)
+      if (m != "2d" && m != "3d" && m != "2d+3d")
+        panels.push_back(confusionPanelOf(m, confusionOf(v, classes), true, false));
     if (!panels.empty()) {
       panels.back()["colorbar"] = "fraction of the true class";
       Figure fig;
@@ -341,23 +344,21 @@ void confusionFigures(Section& s, Folder& f) {
     } else {
       s.skipped.push_back("Fig. 18: confusion.json has no mode matrices");
     }
-  } else {
-    s.skipped.push_back("Fig. 18: confusion.json has no 'modes'");
   }
   // Fig. 17: single descriptors (their SVM bank's argmax), 2D top row, 3D bottom row.
-  if (j.contains("descriptors")) {
-    const Json& d = object(j, "descriptors", where);
+  if (!j.descriptors.empty()) {
+    const auto& d = j.descriptors;
     std::vector<std::string> names;
     for (const auto* known : {&k2d, &k3d})
       for (const auto& x : *known)
-        if (d.contains(x.name)) names.push_back(x.name);
-    for (const auto& [k, v] : d.items())
+        if (d.count(x.name)) names.push_back(x.name);
+    for (const auto& [k, v] : d)
       if (std::find(names.begin(), names.end(), k) == names.end()) names.push_back(k);
-    if (!names.empty()) {
+    {
       std::vector<Json> panels;
       std::size_t n = 0;
       for (const auto& k : names) {
-        const Confusion c = confusionOf(d.at(k), where + ": descriptors." + k);
+        const Confusion c = confusionOf(d.at(k), classes);
         n = c.classes.size();
         panels.push_back(confusionPanelOf(k, c, false, false));
       }
@@ -376,13 +377,13 @@ void confusionFigures(Section& s, Folder& f) {
       s.figures.push_back(fig);
     }
   } else {
-    s.skipped.push_back("Fig. 17: confusion.json has no 'descriptors'");
+    s.skipped.push_back("Fig. 17: confusion.json has no descriptor matrices");
   }
-  if (j.contains("peers") && !object(j, "peers", where).empty()) {
+  if (!j.peers.empty()) {
     std::vector<Json> panels;
     std::size_t n = 0;
-    for (const auto& [k, v] : object(j, "peers", where).items()) {
-      const Confusion c = confusionOf(v, where + ": peers." + k);
+    for (const auto& [k, v] : j.peers) {
+      const Confusion c = confusionOf(v, classes);
       n = c.classes.size();
       panels.push_back(confusionPanelOf(k, c, true, false));
     }
@@ -407,25 +408,17 @@ void rocFigure(Section& s, Folder& f) {
     s.skipped.push_back("ROC curves (Fig. 16): roc.json not in " + f.display());
     return;
   }
-  const Json j = f.json(name);
-  const std::string where = f.path(name);
-  if (!j.is_object() || j.empty())
-    throw IoError(where, "expected a JSON object with one ROC per mode");
+  const auto roc = classify::ProtocolReport::rocFromJson(f.json(name), f.path(name));
   std::vector<Series> series;
-  for (const auto& m : orderedKeys(j, kModeOrder)) {
-    const std::string w = where + ": " + m;
-    const auto fpr = numbers(j.at(m), "fpr", w), tpr = numbers(j.at(m), "tpr", w);
-    if (fpr.size() != tpr.size() || fpr.empty())
-      throw IoError(w, "fpr and tpr must be non-empty and of equal length (" +
-                           std::to_string(fpr.size()) + " vs " + std::to_string(tpr.size()) + ")");
-    for (std::size_t i = 0; i < fpr.size(); ++i)
-      if (!(fpr[i] >= 0 && fpr[i] <= 1 && tpr[i] >= 0 && tpr[i] <= 1))
-        throw IoError(w, "ROC point " + std::to_string(i) + " outside [0, 1]");
-    const double auc = optionalNumber(j.at(m), "auc"), eer = optionalNumber(j.at(m), "eer");
+  for (const auto& m : orderedKeys(roc, kModeOrder)) {
+    const learn::RocCurve& rc = roc.at(m);
+    const double auc = rc.auc, eer = rc.eer;
     Series c;
     c.label = modeLabel(m) + " (AUC " + fixed(auc, 3) + ", EER " + percent(eer) + " %)";
-    c.x = fpr;
-    c.y = tpr;
+    for (const learn::RocPoint& p : rc.points) {
+      c.x.push_back(p.fpr);
+      c.y.push_back(p.tpr);
+    }
     c.color = modeColor(m);
     series.push_back(c);
     if (!std::isnan(eer)) {
@@ -480,40 +473,39 @@ struct Curve {
   std::vector<int> repetitions;
 };
 
-Curve curveOf(const Json& j, const std::string& where) {
+Curve curveOf(const LearningCurve& lc) {
   Curve c;
-  c.parameter = requireJson<std::string>(j, "parameter", where);
-  if (j.contains("classes")) c.classes = strings(j, "classes", where);
-  const Json& pts = array(j, "points", where);
-  if (pts.empty()) throw IoError(where, "field 'points': empty");
+  c.parameter = lc.parameterName();
+  c.classes = lc.class_names;
+  const std::size_t n = lc.points.size();
   std::set<std::string> modes;
-  for (const auto& p : pts)
-    for (const auto& [m, v] : object(p, "modes", where + ": points").items()) modes.insert(m);
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const std::string w = where + ": points[" + std::to_string(i) + "]";
-    c.values.push_back(number(pts[i], "value", w));
-    c.repetitions.push_back(
-        pts[i].contains("repetitions") ? static_cast<int>(number(pts[i], "repetitions", w)) : 0);
-    const Json& ms = object(pts[i], "modes", w);
+  for (const auto& p : lc.points)
+    for (const auto& [m, v] : p.mode_accuracy) modes.insert(m);
+  for (std::size_t i = 0; i < n; ++i) {
+    const LearningCurve::Point& p = lc.points[i];
+    c.values.push_back(p.value);
+    c.repetitions.push_back(p.repetitions);
     for (const auto& m : modes) {
-      const bool has = ms.contains(m);
-      c.mean[m].push_back(has ? number(ms.at(m), "accuracy", w + "." + m) : std::nan(""));
-      c.sd[m].push_back(has ? optionalNumber(ms.at(m), "std") : std::nan(""));
-      if (has && ms.at(m).contains("per_class"))
-        for (const auto& [cls, v] : object(ms.at(m), "per_class", w + "." + m).items()) {
+      const auto a = p.mode_accuracy.find(m);
+      const bool has = a != p.mode_accuracy.end();
+      c.mean[m].push_back(has ? a->second.mean : std::nan(""));
+      c.sd[m].push_back(has ? a->second.std : std::nan(""));
+      const auto pc = p.mode_per_class.find(m);
+      if (has && pc != p.mode_per_class.end())
+        for (const auto& [cls, v] : pc->second) {
           auto& cm = c.cls_mean[m][cls];
           auto& cs = c.cls_sd[m][cls];
           cm.resize(i, std::nan(""));
           cs.resize(i, std::nan(""));
-          cm.push_back(number(v, "accuracy", w + "." + m + ".per_class." + cls));
-          cs.push_back(optionalNumber(v, "std"));
+          cm.push_back(v.mean);
+          cs.push_back(v.std);
         }
     }
   }
   for (auto& [m, cl] : c.cls_mean)
-    for (auto& [cls, v] : cl) v.resize(pts.size(), std::nan(""));
+    for (auto& [cls, v] : cl) v.resize(n, std::nan(""));
   for (auto& [m, cl] : c.cls_sd)
-    for (auto& [cls, v] : cl) v.resize(pts.size(), std::nan(""));
+    for (auto& [cls, v] : cl) v.resize(n, std::nan(""));
   return c;
 }
 
@@ -552,7 +544,7 @@ std::vector<Series> curveSeries(const Curve& c, const std::string* cls) {
   return out;
 }
 
-void curveFigures(Section& s, Folder& f, const Json* cat) {
+void curveFigures(Section& s, Folder& f, const CategorizationExperimentResult* cat) {
   struct Which {
     const char* parameter;
     const char* file;
@@ -569,25 +561,24 @@ void curveFigures(Section& s, Folder& f, const Json* cat) {
        "Classification rates for increasing number of training views per object",
        "training views per object"}};
   for (const auto& w : which) {
-    Json j;
-    std::string where, source;
+    std::optional<LearningCurve> lc;
+    std::string source;
     if (f.has(w.file)) {
-      j = f.json(w.file);
-      where = f.path(w.file);
+      lc = LearningCurve::fromJson(f.json(w.file), f.path(w.file));
       source = f.relPath(w.file);
-    } else if (cat && cat->contains("learning_curves") &&
-               (*cat)["learning_curves"].contains(w.parameter)) {
-      j = (*cat)["learning_curves"][w.parameter];
-      where = f.path("categorization.json") + ": learning_curves." + w.parameter;
+    } else if (cat) {
+      for (const LearningCurve& k : cat->curves)
+        if (k.parameterName() == w.parameter) lc = k;
       source = f.relPath("categorization.json");
-    } else {
+    }
+    if (!lc) {
       s.skipped.push_back(std::string("learning curve ") + w.thesis +
                           (w.parameter == std::string("train_views") ? " and Fig. 21-22" : "") +
                           ": " + w.file + " not in " + f.display() +
                           " (the run used --no-curves or predates the curves)");
       continue;
     }
-    const Curve c = curveOf(j, where);
+    const Curve c = curveOf(*lc);
     int reps =
         c.repetitions.empty() ? 0 : *std::min_element(c.repetitions.begin(), c.repetitions.end());
     Figure fig;
@@ -648,119 +639,100 @@ void curveFigures(Section& s, Folder& f, const Json* cat) {
   }
 }
 
-void realSection(Section& s, Folder& f, const Json& cat) {
-  const std::string where = f.path("categorization.json") + ": real";
-  const Json& real = cat.at("real");
-  const std::vector<std::string> classes = strings(real, "classes", where);
-  const Json& modes = object(real, "modes", where);
+void realSection(Section& s, Folder& f, const RealMosdResult& real) {
+  const std::vector<std::string>& classes = real.classes;
   Table t;
   t.id = "categorization_real_mosd";
   t.title = "Real mOSD segments classified by a model trained on synthetic views";
   t.caption =
       "Normalised accuracy [%] per mode and per class on " +
-      jsonScalar(real.value("views", Json())) +
+      jsonScalar(Json(real.predictions.size())) +
       " labelled real objects (sec. 2.6.4 runs this qualitatively; Fig. 23 shows examples). "
       "Training categories: " +
-      jsonScalar(real.value("training_categories", Json())) + ".";
+      jsonScalar(Json(real.training_categories)) + ".";
   t.sources = {f.relPath("categorization.json")};
   t.command = std::string(kCommand) + " --real-mosd DIR";
   t.header = {"mode", "accuracy [%]"};
   for (const auto& c : classes) t.header.push_back(c + " [%]");
   std::vector<Json> panels;
-  for (const auto& m : orderedKeys(modes, {"2d+3d", "3d", "2d"})) {
-    const std::string w = where + ".modes." + m;
-    std::vector<std::string> row = {m, percent(number(modes.at(m), "accuracy", w))};
-    const Json& pc = object(modes.at(m), "per_class", w);
-    for (const auto& c : classes)
-      row.push_back(pc.contains(c) && pc.at(c).is_number() ? percent(pc.at(c).get<double>()) : "–");
+  for (const auto& m : orderedKeys(real.modes, {"2d+3d", "3d", "2d"})) {
+    const learn::ConfusionMatrix& cm = real.modes.at(m);
+    std::vector<std::string> row = {m, percent(cm.normalizedAccuracy())};
+    for (double a : cm.perClassAccuracy()) row.push_back(std::isnan(a) ? "–" : percent(a));
     t.rows.push_back(row);
-    if (modes.at(m).contains("confusion"))
-      panels.push_back(confusionPanelOf(
-          modeLabel(m), confusionOf(modes.at(m).at("confusion"), w + ".confusion"), true, false));
+    panels.push_back(confusionPanelOf(modeLabel(m), confusionOf(cm, classes), true, false));
   }
   s.tables.push_back(t);
-  if (!panels.empty()) {
-    Figure fig;
-    fig.id = "categorization_real_confusion";
-    fig.title = "Real mOSD segments: confusion matrices";
-    fig.caption =
-        "Beyond the dissertation's qualitative Fig. 23: every labelled object of the real "
-        "clouds is one test view; rows normalised.";
-    fig.sources = {f.relPath("categorization.json")};
-    fig.command = t.command;
-    const double n = static_cast<double>(panels.size());
-    fig.spec = figureSpec(panels, 1, static_cast<int>(panels.size()), 4.2 * n + 0.5, 3.8);
-    s.figures.push_back(fig);
-  } else {
-    s.skipped.push_back(
-        "real mOSD confusion matrices: categorization.json real.modes has no 'confusion'");
-  }
+  Figure fig;
+  fig.id = "categorization_real_confusion";
+  fig.title = "Real mOSD segments: confusion matrices";
+  fig.caption =
+      "Beyond the dissertation's qualitative Fig. 23: every labelled object of the real "
+      "clouds is one test view; rows normalised.";
+  fig.sources = {f.relPath("categorization.json")};
+  fig.command = t.command;
+  const double n = static_cast<double>(panels.size());
+  fig.spec = figureSpec(panels, 1, static_cast<int>(panels.size()), 4.2 * n + 0.5, 3.8);
+  s.figures.push_back(fig);
 }
 
 }  // namespace
 
 std::optional<Section> readCategorization(Folder& f) {
-  Json summary, cat;
-  const bool has_cat = f.has("categorization.json");
-  if (has_cat) {
-    cat = f.json("categorization.json");
-    const std::string w = f.path("categorization.json");
-    requireFormat(cat, "mop-categorization-experiment", w,
-                  "mop experiment categorization --out DIR");
-    const std::string exp = requireJson<std::string>(cat, "experiment", w);
-    if (exp != "categorization")
-      throw IoError(w, "field 'experiment' is '" + exp + "', expected 'categorization'");
-  }
+  std::optional<CategorizationExperimentResult> cat;
+  std::optional<CategorizationSummary> summary;
+  if (f.has("categorization.json"))
+    cat = CategorizationExperimentResult::fromJson(f.json("categorization.json"),
+                                                   f.path("categorization.json"));
   if (f.has("summary.json")) {
-    Json j = readJsonFile(f.path("summary.json"));
-    if (j.is_object() && j.contains("modes") && j.contains("descriptors")) {
-      summary = j;
+    const Json j = readJsonFile(f.path("summary.json"));
+    if (CategorizationSummary::recognizes(j)) {
+      summary = CategorizationSummary::fromJson(j, f.path("summary.json"));
       f.used.insert("summary.json");
-    } else if (has_cat) {
+    } else if (cat) {
       throw IoError(f.path("summary.json"),
                     "not the summary of the categorization experiment next to it "
                     "(no 'modes' and 'descriptors')");
     }
   }
-  if (!has_cat && summary.is_null()) return std::nullopt;
+  if (!cat && !summary) return std::nullopt;
 
   Section s;
   s.experiment = "categorization";
   s.dir = f.rel;
   s.title = "Categorization (chapter 2, sec. 2.6): " + f.display();
-  const Json& res = summary.is_null() ? cat : summary;
-  const std::string res_name = summary.is_null() ? "categorization.json" : "summary.json";
-  const std::string res_where = f.path(res_name);
-  std::vector<std::string> classes;
-  if (res.contains("classes"))
-    classes = strings(res, "classes", res_where);
-  else if (has_cat)
-    classes = strings(cat, "classes", f.path("categorization.json"));
+  // Table 3 from summary.json when it is there (its source), else from categorization.json.
+  const CategorizationSummary res = summary ? *summary : cat->summary();
+  const std::string res_name = summary ? "summary.json" : "categorization.json";
+  const std::vector<std::string>& classes = res.classes;
   s.provenance.push_back(std::string("written by `") + kCommand + "`" +
-                         (has_cat ? " (categorization.json: experiment = categorization)" : ""));
-  if (res.contains("splits"))
-    s.provenance.push_back("random object-wise splits: " + jsonScalar(res["splits"]));
+                         (cat ? " (categorization.json: experiment = categorization)" : ""));
+  s.provenance.push_back("random object-wise splits: " + jsonScalar(Json(res.splits)));
   s.provenance.push_back(std::to_string(classes.size()) + " classes" +
                          (classes.empty() ? std::string() : ": " + jsonScalar(Json(classes))));
-  if (has_cat) {
-    for (const char* k : {"quick", "features", "peer_features", "excluded_classes",
-                          "excluded_failed_views", "train_seconds_per_split"})
-      if (cat.contains(k)) s.provenance.push_back(std::string(k) + ": " + jsonScalar(cat[k]));
+  if (cat) {
+    // The writer's provenance (recorded options), then the report's exclusions and timing.
+    for (const char* k : {"quick", "features", "peer_features"})
+      if (cat->provenance.contains(k))
+        s.provenance.push_back(std::string(k) + ": " + jsonScalar(cat->provenance[k]));
+    const classify::ProtocolReport& rep = cat->report;
+    s.provenance.push_back("excluded_classes: " + jsonScalar(Json(rep.excluded_classes)));
+    s.provenance.push_back("excluded_failed_views: " + jsonScalar(Json(rep.excluded_failed_views)));
+    s.provenance.push_back("train_seconds_per_split: " + jsonScalar(Json(rep.train_seconds_mean)));
   }
-  s.tables.push_back(table3(res, res_where, f.relPath(res_name)));
-  s.figures.push_back(table3Bars(res, res_where, f.relPath(res_name)));
-  if (has_cat) {
-    s.tables.push_back(
-        table4(cat, classes, f.path("categorization.json"), f.relPath("categorization.json")));
+  s.tables.push_back(table3(res, f.relPath(res_name)));
+  s.figures.push_back(table3Bars(res, f.relPath(res_name)));
+  if (cat) {
+    s.tables.push_back(table4(cat->report, classes, f.relPath("categorization.json")));
   } else {
     s.skipped.push_back("Table 4 (results by class): categorization.json not in " + f.display() +
                         " (summary.json has no per-class values)");
   }
   rocFigure(s, f);
   confusionFigures(s, f);
-  curveFigures(s, f, has_cat ? &cat : nullptr);
-  if (has_cat && cat.contains("real") && !cat["real"].is_null())
-    realSection(s, f, cat);
+  curveFigures(s, f, cat ? &*cat : nullptr);
+  if (cat && cat->real)
+    realSection(s, f, *cat->real);
   else
     s.skipped.push_back("real mOSD segments (sec. 2.6.4): not in this run (no --real-mosd)");
 

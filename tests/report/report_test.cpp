@@ -14,6 +14,7 @@
 
 #include "mop/active/viz.hpp"
 #include "mop/active/world.hpp"
+#include "mop/classify/categorization_experiment.hpp"
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/report/plotter.hpp"
@@ -27,95 +28,72 @@ namespace {
 
 const std::vector<std::string> kClasses = {"binders", "bottles", "cups", "drink_cartons"};
 
-Json perClass(const std::vector<double>& v) {
-  Json j = Json::object();
-  for (std::size_t i = 0; i < kClasses.size(); ++i)
-    j[kClasses[i]] = {{"accuracy", v[i]}, {"std", 0.01}};
-  return j;
+std::map<std::string, mop::learn::MeanStd> perClass(const std::vector<double>& v) {
+  std::map<std::string, mop::learn::MeanStd> pc;
+  for (std::size_t i = 0; i < kClasses.size(); ++i) pc[kClasses[i]] = {v[i], 0.01, 0};
+  return pc;
 }
 
-Json confusion(const std::vector<std::vector<double>>& counts) {
-  return {{"classes", kClasses}, {"counts", counts}};
+mop::learn::ConfusionMatrix confusion(const std::vector<std::vector<double>>& counts) {
+  mop::learn::ConfusionMatrix cm(static_cast<int>(kClasses.size()));
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    for (std::size_t k = 0; k < counts[i].size(); ++k)
+      cm.add(static_cast<int>(i), static_cast<int>(k), counts[i][k]);
+  return cm;
 }
 
-// A categorization output as `mop experiment categorization` writes it, with known values.
+// A categorization output with known values, written by `mop experiment categorization`'s own
+// result type (categorization.json, summary.json, confusion.json, roc.json, the CSV twins) and
+// a train_views learning curve only.
 void writeCategorization(const fs::path& d) {
+  using mop::learn::MeanStd;
   fs::create_directories(d);
-  Json modes = {{"2d",
-                 {{"accuracy", 0.521},
-                  {"std", 0.107},
-                  {"eer", 0.247},
-                  {"auc", 0.81},
-                  {"per_class", perClass({0.1, 0.2, 0.3, 0.4})}}},
-                {"3d",
-                 {{"accuracy", 0.625},
-                  {"std", 0.080},
-                  {"eer", 0.165},
-                  {"auc", 0.88},
-                  {"per_class", perClass({0.5, 0.6, 0.7, 0.8})}}},
-                {"2d+3d",
-                 {{"accuracy", 0.482},
-                  {"std", 0.165},
-                  {"eer", 0.206},
-                  {"auc", 0.85},
-                  {"per_class", perClass({0.9, 0.05, 0.55, 0.45})}}}};
-  Json descs = {
-      {"phog",
-       {{"accuracy", 0.636}, {"std", 0.024}, {"per_class", perClass({0.11, 0.22, 0.33, 0.44})}}},
-      {"d2",
-       {{"accuracy", 0.681}, {"std", 0.063}, {"per_class", perClass({0.66, 0.77, 0.88, 0.99})}}}};
-  Json peers = {
-      {"pcl_esf_svm",
-       {{"accuracy", 0.723}, {"std", 0.033}, {"per_class", perClass({0.7, 0.7, 0.7, 0.8})}}}};
-  Json summary = {{"classes", kClasses},
-                  {"splits", 5},
-                  {"modes", Json::object()},
-                  {"descriptors", Json::object()},
-                  {"peers", Json::object()}};
-  for (const auto& [m, v] : modes.items())
-    summary["modes"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}, {"eer", v["eer"]}};
-  for (const auto& [m, v] : descs.items())
-    summary["descriptors"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}};
-  for (const auto& [m, v] : peers.items())
-    summary["peers"][m] = {{"accuracy", v["accuracy"]}, {"std", v["std"]}};
-  mop::writeJsonFile((d / "summary.json").string(), summary);
-  Json cat = {{"format", "mop-categorization-experiment"},
-              {"version", 1},
-              {"experiment", "categorization"},
-              {"classes", kClasses},
-              {"splits", 5},
-              {"quick", true},
-              {"modes", modes},
-              {"descriptors", descs},
-              {"peers", peers}};
-  mop::writeJsonFile((d / "categorization.json").string(), cat);
-  const std::vector<std::vector<double>> c1 = {
-      {8, 2, 0, 0}, {1, 9, 0, 0}, {0, 0, 10, 0}, {0, 5, 0, 5}};
-  const std::vector<std::vector<double>> c2 = {
-      {10, 0, 0, 0}, {0, 7, 3, 0}, {0, 4, 6, 0}, {2, 0, 0, 8}};
-  mop::writeJsonFile(
-      (d / "confusion.json").string(),
-      {{"modes", {{"2d", confusion(c1)}, {"3d", confusion(c2)}, {"2d+3d", confusion(c1)}}},
-       {"descriptors", {{"phog", confusion(c2)}, {"d2", confusion(c1)}}},
-       {"peers", {{"pcl_esf_svm", confusion(c2)}}}});
-  Json roc = Json::object();
-  for (const std::string m : {"2d", "3d", "2d+3d"})
-    roc[m] = {
-        {"fpr", {0.0, 0.1, 0.3, 1.0}}, {"tpr", {0.0, 0.6, 0.8, 1.0}}, {"auc", 0.8}, {"eer", 0.25}};
-  mop::writeJsonFile((d / "roc.json").string(), roc);
-  Json pts = Json::array();
-  for (int v : {1, 3, 6}) {
-    Json ms = Json::object();
-    for (const std::string m : {"2d", "3d", "2d+3d"})
-      ms[m] = {{"accuracy", 0.1 * v},
-               {"std", 0.02},
-               {"n", 2},
-               {"per_class", perClass({0.1 * v, 0.05 * v, 0.08 * v, 0.12 * v})}};
-    pts.push_back({{"value", v}, {"repetitions", 2}, {"modes", ms}});
+  mop::classify::CategorizationExperimentResult cat;
+  mop::classify::ProtocolReport& rep = cat.report;
+  rep.class_names = kClasses;
+  rep.splits = 5;
+  struct Mode {
+    std::string name;
+    MeanStd acc;
+    double eer, auc;
+    std::vector<double> per_class;
+  };
+  for (const Mode& m : {Mode{"2d", {0.521, 0.107, 5}, 0.247, 0.81, {0.1, 0.2, 0.3, 0.4}},
+                        Mode{"3d", {0.625, 0.080, 5}, 0.165, 0.88, {0.5, 0.6, 0.7, 0.8}},
+                        Mode{"2d+3d", {0.482, 0.165, 5}, 0.206, 0.85, {0.9, 0.05, 0.55, 0.45}}}) {
+    rep.mode_accuracy[m.name] = m.acc;
+    rep.mode_per_class[m.name] = perClass(m.per_class);
+    mop::learn::RocCurve roc;
+    roc.points = {{HUGE_VAL, 0.0, 0.0}, {0.9, 0.1, 0.6}, {0.5, 0.3, 0.8}, {0.1, 1.0, 1.0}};
+    roc.eer = m.eer;
+    roc.auc = m.auc;
+    rep.mode_roc[m.name] = roc;
   }
-  mop::writeJsonFile((d / "curve_train_views.json").string(),
-                     {{"parameter", "train_views"}, {"classes", kClasses}, {"points", pts}});
-  mop::writeTextAtomic((d / "accuracy.csv").string(), "kind,name,accuracy,std\n");
+  rep.descriptor_accuracy = {{"phog", {0.636, 0.024, 5}}, {"d2", {0.681, 0.063, 5}}};
+  rep.descriptor_per_class = {{"phog", perClass({0.11, 0.22, 0.33, 0.44})},
+                              {"d2", perClass({0.66, 0.77, 0.88, 0.99})}};
+  rep.peer_accuracy = {{"pcl_esf_svm", {0.723, 0.033, 5}}};
+  rep.peer_per_class = {{"pcl_esf_svm", perClass({0.7, 0.7, 0.7, 0.8})}};
+  const auto c1 = confusion({{8, 2, 0, 0}, {1, 9, 0, 0}, {0, 0, 10, 0}, {0, 5, 0, 5}});
+  const auto c2 = confusion({{10, 0, 0, 0}, {0, 7, 3, 0}, {0, 4, 6, 0}, {2, 0, 0, 8}});
+  rep.mode_confusion = {{"2d", c1}, {"3d", c2}, {"2d+3d", c1}};
+  rep.descriptor_confusion = {{"phog", c2}, {"d2", c1}};
+  rep.peer_confusion = {{"pcl_esf_svm", c2}};
+  mop::classify::LearningCurve curve;
+  curve.parameter = mop::classify::LearningCurve::Parameter::kTrainViews;
+  curve.class_names = kClasses;
+  for (int v : {1, 3, 6}) {
+    mop::classify::LearningCurve::Point p;
+    p.value = v;
+    p.repetitions = 2;
+    for (const std::string m : {"2d", "3d", "2d+3d"}) {
+      p.mode_accuracy[m] = {0.1 * v, 0.02, 2};
+      p.mode_per_class[m] = perClass({0.1 * v, 0.05 * v, 0.08 * v, 0.12 * v});
+    }
+    curve.points.push_back(p);
+  }
+  cat.curves = {curve};
+  cat.write(d.string(), {{"quick", true}});
   mop::writeTextAtomic((d / "features.mopfeat").string(), "not read by the report");
 }
 
@@ -276,6 +254,52 @@ TEST(Report, CategorizationFiguresTablesAndHtml) {
       fig16 = c["shown_by"].size() == 1 && c["shown_by"][0] == "categorization_roc";
   EXPECT_TRUE(fig16);
   expectNoTemporaries(tmp.path());
+}
+
+TEST(Report, CategorizationSummaryAloneGivesTable3) {
+  // A folder with only summary.json (scripts keep just it): Table 3 and its chart from it, the
+  // rest named as skipped; a summary.json of another shape next to categorization.json is an
+  // error naming it.
+  mop::TempDir tmp("report_summary");
+  const fs::path full = fs::path(tmp.path()) / "full", in = fs::path(tmp.path()) / "in";
+  writeCategorization(full);
+  fs::create_directories(in / "cat");
+  fs::copy_file(full / "summary.json", in / "cat" / "summary.json");
+  const mop::report::Report r = mop::report::collectReport(in.string());
+  ASSERT_EQ(r.sections.size(), 1u);
+  const auto& s = r.sections[0];
+  ASSERT_EQ(s.tables.size(), 1u);
+  EXPECT_EQ(s.tables[0].id, "categorization_table3");
+  EXPECT_EQ(s.tables[0].sources, std::vector<std::string>{"cat/summary.json"});
+  bool row3d = false;
+  for (const auto& row : s.tables[0].rows)
+    row3d = row3d || (row[0] == "3D" && row[3] == "62.5 ± 8.0" && row[4] == "16.5");
+  EXPECT_TRUE(row3d);
+  ASSERT_EQ(s.figures.size(), 1u);
+  EXPECT_EQ(s.figures[0].id, "categorization_table3_bars");
+  std::string skipped;
+  for (const auto& k : s.skipped) skipped += k + "\n";
+  for (const char* what : {"Table 4", "Fig. 16", "Fig. 17, 18", "Fig. 19", "Fig. 20", "real mOSD"})
+    EXPECT_NE(skipped.find(what), std::string::npos) << what << " in\n" << skipped;
+
+  fs::copy_file(full / "categorization.json", in / "cat" / "categorization.json");
+  mop::writeJsonFile((in / "cat" / "summary.json").string(), Json{{"modes", 1}});
+  try {
+    mop::report::collectReport(in.string());
+    FAIL() << "no error";
+  } catch (const mop::IoError& e) {
+    EXPECT_NE(e.path().find("summary.json"), std::string::npos) << e.what();
+  }
+  // A summary with a malformed value is an error naming the file and the entry.
+  Json bad = mop::readJsonFile((full / "summary.json").string());
+  bad["descriptors"]["phog"]["accuracy"] = "high";
+  mop::writeJsonFile((in / "cat" / "summary.json").string(), bad);
+  try {
+    mop::report::collectReport(in.string());
+    FAIL() << "no error";
+  } catch (const mop::IoError& e) {
+    EXPECT_NE(e.path().find("summary.json: descriptors.phog"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Report, ActiveRotationVtmSegmentationEvalSeg) {
