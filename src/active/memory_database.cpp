@@ -179,18 +179,55 @@ MemoryDatabase::MemoryDatabase(MemoryDatabase&&) noexcept = default;
 MemoryDatabase& MemoryDatabase::operator=(MemoryDatabase&&) noexcept = default;
 MemoryDatabase::~MemoryDatabase() = default;
 
-MemoryDatabase MemoryDatabase::openForReading(const std::string& path) {
-  requireFile(path);
-  if (!isSqliteFile(path)) throw IoError(path, "not an SQLite object memory (no SQLite header)");
-  auto d = std::make_unique<Impl>();
+namespace {
+
+std::unique_ptr<MemoryDatabase::Impl> openReadOnly(const std::string& path) {
+  auto d = std::make_unique<MemoryDatabase::Impl>();
   d->path = path;
   if (sqlite3_open_v2(path.c_str(), &d->db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
     d->fail("cannot open the object memory");
   configure(*d);
-  // A quick structural check so that a damaged file is reported here, not halfway through.
-  {
-    Statement s(*d, "PRAGMA quick_check");
-    if (!s.step() || s.text(0) != "ok") d->fail("corrupt database (" + s.text(0) + ")");
+  return d;
+}
+
+// A quick structural check so that a damaged file is reported here, not halfway through.
+void quickCheck(MemoryDatabase::Impl& d) {
+  Statement s(d, "PRAGMA quick_check");
+  if (!s.step() || s.text(0) != "ok") d.fail("corrupt database (" + s.text(0) + ")");
+}
+
+// The journal of a writer that was killed: a WAL whose index must be rebuilt
+// (SQLITE_READONLY_RECOVERY) or a hot rollback journal, left while the database switched to WAL
+// (SQLITE_READONLY_ROLLBACK). Only a connection that may write can recover either; one that
+// reads the schema does it: the committed transactions stay, the unfinished one is dropped.
+bool recoverWal(const std::string& path) {
+  sqlite3* db = nullptr;
+  const bool opened =
+      sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK;
+  bool ok = false;
+  if (opened) {
+    sqlite3_busy_timeout(db, 30000);
+    ok = sqlite3_exec(db, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) ==
+         SQLITE_OK;
+  }
+  sqlite3_close(db);
+  return ok;
+}
+
+}  // namespace
+
+MemoryDatabase MemoryDatabase::openForReading(const std::string& path) {
+  requireFile(path);
+  if (!isSqliteFile(path)) throw IoError(path, "not an SQLite object memory (no SQLite header)");
+  std::unique_ptr<Impl> d = openReadOnly(path);
+  try {
+    quickCheck(*d);
+  } catch (const IoError&) {
+    const int code = sqlite3_extended_errcode(d->db);
+    if ((code != SQLITE_READONLY_RECOVERY && code != SQLITE_READONLY_ROLLBACK) || !recoverWal(path))
+      throw;
+    d = openReadOnly(path);
+    quickCheck(*d);
   }
   checkFormat(*d);
   return MemoryDatabase(std::move(d), path);

@@ -5,8 +5,12 @@
 #include "mop/active/memory_database.hpp"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -185,6 +189,41 @@ TEST(MemoryDatabase, ReadersSeeWholeObjectsWhileAnotherConnectionWrites) {
   EXPECT_TRUE(ok);
   EXPECT_GE(reads, 1u);
   EXPECT_EQ(MemoryDatabase::openForReading(path).load().size(), kObjects + 1u);
+}
+
+// A writer killed in the middle of a transaction leaves a hot rollback journal, which only a
+// connection that may write can roll back: a read-only open then fails with
+// SQLITE_READONLY_ROLLBACK ("attempt to write a readonly database", seen in
+// KillTest.ActiveLearnCommitsWholeObjects). Here a child process deletes the memory's meta rows
+// in rollback-journal mode and exits without committing or closing; reading must still work and
+// give the memory as it was committed.
+TEST(MemoryDatabase, ReadsTheMemoryOfAWriterThatWasKilled) {
+  TempDir dir;
+  const std::string path = dir.path() + "/m.sqlite";
+  {
+    MemoryDatabase writer = MemoryDatabase::openForWriting(path);
+    writer.add(randomObject("first", 4, 16, 7));
+    writer.add(randomObject("second", 5, 16, 8));
+  }
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    sqlite3* db = nullptr;
+    bool ok = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK;
+    for (const char* sql : {"PRAGMA journal_mode = DELETE", "PRAGMA cache_size = 1",
+                            "BEGIN IMMEDIATE", "DELETE FROM meta", "DELETE FROM keyframes"})
+      ok = ok && sqlite3_exec(db, sql, nullptr, nullptr, nullptr) == SQLITE_OK;
+    std::_Exit(ok ? 0 : 3);  // no COMMIT, no close: the journal stays hot
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "child status " << status;
+  ASSERT_TRUE(fs::exists(path + "-journal"));
+  const MemoryDatabase reader = MemoryDatabase::openForReading(path);
+  const ObjectMemory m = reader.load();
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m.objects()[1].name, "second");
+  EXPECT_EQ(m.objects()[1].keyframes.size(), 5u);
 }
 
 TEST(MemoryDatabase, DamagedFilesAreErrorsNamingTheFile) {
