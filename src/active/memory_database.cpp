@@ -200,7 +200,7 @@ void quickCheck(MemoryDatabase::Impl& d) {
 // (SQLITE_READONLY_RECOVERY) or a hot rollback journal, left while the database switched to WAL
 // (SQLITE_READONLY_ROLLBACK). Only a connection that may write can recover either; one that
 // reads the schema does it: the committed transactions stay, the unfinished one is dropped.
-bool recoverWal(const std::string& path) {
+bool recoverJournal(const std::string& path) {
   sqlite3* db = nullptr;
   const bool opened =
       sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK;
@@ -224,7 +224,8 @@ MemoryDatabase MemoryDatabase::openForReading(const std::string& path) {
     quickCheck(*d);
   } catch (const IoError&) {
     const int code = sqlite3_extended_errcode(d->db);
-    if ((code != SQLITE_READONLY_RECOVERY && code != SQLITE_READONLY_ROLLBACK) || !recoverWal(path))
+    if ((code != SQLITE_READONLY_RECOVERY && code != SQLITE_READONLY_ROLLBACK) ||
+        !recoverJournal(path))
       throw;
     d = openReadOnly(path);
     quickCheck(*d);

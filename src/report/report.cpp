@@ -181,6 +181,14 @@ Json figureSpec(const std::vector<Json>& panels, int rows, int cols, double widt
   return f;
 }
 
+std::vector<std::vector<double>> countRows(const Eigen::MatrixXd& counts) {
+  std::vector<std::vector<double>> rows(static_cast<std::size_t>(counts.rows()));
+  for (Eigen::Index i = 0; i < counts.rows(); ++i)
+    for (Eigen::Index j = 0; j < counts.cols(); ++j)
+      rows[static_cast<std::size_t>(i)].push_back(counts(i, j));
+  return rows;
+}
+
 std::vector<double> perClassRecall(const std::vector<std::vector<double>>& counts) {
   std::vector<double> recall;
   for (std::size_t i = 0; i < counts.size(); ++i) {

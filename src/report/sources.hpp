@@ -2,6 +2,7 @@
 // Internal to mop::report: the readers of the experiment outputs (one per experiment) and the
 // helpers that turn data into figure specifications (the panel format of plot.py).
 
+#include <Eigen/Core>
 #include <optional>
 #include <set>
 #include <string>
@@ -87,6 +88,8 @@ Json barsPanel(const std::string& title, const std::string& ylabel,
                std::optional<std::pair<double, double>> ylim = {});
 Json figureSpec(const std::vector<Json>& panels, int rows, int cols, double width_in,
                 double height_in, const std::string& title = "");
+//! The rows of a count matrix, as the panels and the recall helpers take them.
+std::vector<std::vector<double>> countRows(const Eigen::MatrixXd& counts);
 //! Recall of each row of a count matrix (diagonal / row sum); NaN for rows without samples.
 std::vector<double> perClassRecall(const std::vector<std::vector<double>>& counts);
 //! Normalised accuracy (mean recall over classes that have samples) of a count matrix.

@@ -280,13 +280,7 @@ struct Confusion {
   std::vector<std::vector<double>> counts;
 };
 Confusion confusionOf(const learn::ConfusionMatrix& m, const std::vector<std::string>& classes) {
-  Confusion c;
-  c.classes = classes;
-  c.counts.resize(static_cast<std::size_t>(m.classes()));
-  for (int i = 0; i < m.classes(); ++i)
-    for (int k = 0; k < m.classes(); ++k)
-      c.counts[static_cast<std::size_t>(i)].push_back(m.count(i, k));
-  return c;
+  return {classes, countRows(m.counts())};
 }
 
 Json confusionPanelOf(const std::string& title, const Confusion& c, bool annotate, bool colorbar) {

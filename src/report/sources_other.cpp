@@ -40,13 +40,6 @@ namespace {
 using active::ActiveExperimentResult;
 using active::ConditionResult;
 
-std::vector<std::vector<double>> counts(const Eigen::MatrixXi& m) {
-  std::vector<std::vector<double>> out(static_cast<std::size_t>(m.rows()));
-  for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) out[static_cast<std::size_t>(i)].push_back(m(i, j));
-  return out;
-}
-
 // Fig. 43/44 (or 47): accuracy, entropy and log loss per iteration and condition.
 void addActiveCurves(Section& s, const Folder& f, const std::string& name,
                      const ActiveExperimentResult& r, bool sim_boxes) {
@@ -141,7 +134,7 @@ void addActivePerObject(Section& s, const Folder& f, const std::string& name,
   std::vector<std::pair<std::string, std::vector<double>>> per_object_acc;
   for (const ConditionResult& c : r.conditions)
     if (c.name.find("boost") == std::string::npos)
-      per_object_acc.push_back({c.name, perClassRecall(counts(c.confusion))});
+      per_object_acc.push_back({c.name, perClassRecall(countRows(c.confusion.cast<double>()))});
   if (per_object_acc.empty()) return;
   Figure fo;
   fo.id = "active_accuracy_per_object";
@@ -333,7 +326,7 @@ std::optional<Section> readVtm(Folder& f) {
   cols.push_back("(none)");
   for (const auto& o : r.offsets) {
     const double off = o.offset_deg, acc = o.accuracy;
-    const auto conf = counts(o.confusion);
+    const auto conf = countRows(o.confusion.cast<double>());
     double none = 0;
     for (const auto& r : conf) none += r.back();
     xs.push_back(off);

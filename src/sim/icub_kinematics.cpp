@@ -11,7 +11,6 @@
 namespace mop::sim {
 
 namespace {
-constexpr double kDeg = kRadPerDeg;
 
 DhLink link(const char* name, double a, double d, double alpha, double offset, double min_deg,
             double max_deg) {
@@ -21,14 +20,14 @@ DhLink link(const char* name, double a, double d, double alpha, double offset, d
   l.d = d;
   l.alpha = alpha;
   l.offset = offset;
-  l.min_rad = min_deg * kDeg;
-  l.max_rad = max_deg * kDeg;
+  l.min_rad = min_deg * kRadPerDeg;
+  l.max_rad = max_deg * kRadPerDeg;
   return l;
 }
 
 std::string fmtDeg(double rad) {
   std::ostringstream s;
-  s << rad / kDeg;
+  s << rad / kRadPerDeg;
   return s.str();
 }
 }  // namespace
@@ -81,8 +80,8 @@ DhChain DhChain::fromJson(const Json& j, const std::string& where) {
     l.d = requireJson<double>(lj, "d", w);
     l.alpha = requireJson<double>(lj, "alpha", w);
     l.offset = requireJson<double>(lj, "offset", w);
-    l.min_rad = requireJson<double>(lj, "min_deg", w) * kDeg;
-    l.max_rad = requireJson<double>(lj, "max_deg", w) * kDeg;
+    l.min_rad = requireJson<double>(lj, "min_deg", w) * kRadPerDeg;
+    l.max_rad = requireJson<double>(lj, "max_deg", w) * kRadPerDeg;
     if (!(l.min_rad <= l.max_rad)) throw IoError(w, "min_deg > max_deg");
     links.push_back(l);
   }
@@ -97,8 +96,8 @@ Json DhChain::toJson() const {
                      {"d", l.d},
                      {"alpha", l.alpha},
                      {"offset", l.offset},
-                     {"min_deg", l.min_rad / kDeg},
-                     {"max_deg", l.max_rad / kDeg}});
+                     {"min_deg", l.min_rad / kRadPerDeg},
+                     {"max_deg", l.max_rad / kRadPerDeg}});
   return {{"torso_base_H0", mop::toJson(T_base_in_root_)}, {"links", links}};
 }
 
@@ -202,10 +201,10 @@ DhChain icubTorsoRightArm() {
   return DhChain(icubRootToDhBase(),
                  {link("torso_pitch", 0.032, 0.0, h, 0.0, -22.0, 84.0),
                   link("torso_roll", 0.0, -0.0055, h, -h, -39.0, 39.0),
-                  link("torso_yaw", -0.0233647, -0.1433, h, -105.0 * kDeg, -59.0, 59.0),
+                  link("torso_yaw", -0.0233647, -0.1433, h, -105.0 * kRadPerDeg, -59.0, 59.0),
                   link("shoulder_pitch", 0.0, -0.10774, h, -h, -95.5, 5.0),
                   link("shoulder_roll", 0.0, 0.0, -h, -h, 0.0, 160.8),
-                  link("shoulder_yaw", -0.015, -0.15228, -h, -105.0 * kDeg, -37.0, 90.0),
+                  link("shoulder_yaw", -0.015, -0.15228, -h, -105.0 * kRadPerDeg, -37.0, 90.0),
                   link("elbow", 0.015, 0.0, h, 0.0, 5.5, 106.0),
                   link("wrist_prosup", 0.0, -0.1373, h, -h, -90.0, 90.0),
                   link("wrist_pitch", 0.0, 0.0, h, h, -90.0, 0.0),

@@ -20,10 +20,6 @@
 
 namespace mop::sim {
 
-namespace {
-constexpr double kDeg = kRadPerDeg;
-}  // namespace
-
 void ViewBand::validate() const {
   requireField(theta_min_deg >= 0 && theta_max_deg <= 180 && theta_min_deg < theta_max_deg,
                "ViewBand.theta_min_deg/theta_max_deg",
@@ -36,9 +32,11 @@ void ViewBand::validate() const {
 }
 
 Viewpoint sampleViewpoint(Rng& rng, const ViewBand& band) {
-  const double c0 = std::cos(band.theta_max_deg * kDeg), c1 = std::cos(band.theta_min_deg * kDeg);
+  const double c0 = std::cos(band.theta_max_deg * kRadPerDeg),
+               c1 = std::cos(band.theta_min_deg * kRadPerDeg);
   // Braced initialisation evaluates left to right: θ's draw comes first.
-  return {std::acos(rng.uniform(c0, c1)) / kDeg, rng.uniform(band.phi_min_deg, band.phi_max_deg)};
+  return {std::acos(rng.uniform(c0, c1)) / kRadPerDeg,
+          rng.uniform(band.phi_min_deg, band.phi_max_deg)};
 }
 
 void InHandDatasetOptions::validate() const {
@@ -80,7 +78,7 @@ std::vector<Eigen::VectorXd> readJointConfigurations(const std::string& path, st
     for (std::size_t k = 0; k < n; ++k) {
       if (!row[k].is_number())
         throw IoError(path, "joint vector " + std::to_string(i) + ": entries must be numbers");
-      q[static_cast<Eigen::Index>(k)] = row[k].get<double>() * kDeg;
+      q[static_cast<Eigen::Index>(k)] = row[k].get<double>() * kRadPerDeg;
     }
     qs.push_back(q);
   }

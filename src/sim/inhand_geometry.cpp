@@ -13,13 +13,12 @@
 namespace mop::sim {
 
 namespace {
-constexpr double kDeg = kRadPerDeg;
 
 Eigen::Matrix3d graspRotation(const Eigen::Vector3d& deg) {
   // Rotations about the hand's x, then y, then z axis (fixed axes of N).
-  return (Eigen::AngleAxisd(deg.z() * kDeg, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(deg.x() * kDeg, Eigen::Vector3d::UnitX()))
+  return (Eigen::AngleAxisd(deg.z() * kRadPerDeg, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(deg.y() * kRadPerDeg, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(deg.x() * kRadPerDeg, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
 
@@ -114,7 +113,8 @@ InHandState InHandGeometry::evaluate(const Eigen::VectorXd& q) const {
   s.object_viewpoint = viewpointOf(s.T_object_in_root, s.eye_in_root);
   const Eigen::Vector3d to_obj = obj - s.eye_in_root;
   s.view_distance_m = to_obj.norm();
-  s.gaze_offset_deg = std::acos(std::min(1.0, std::max(-1.0, to_obj.normalized().dot(fwd)))) / kDeg;
+  s.gaze_offset_deg =
+      std::acos(std::min(1.0, std::max(-1.0, to_obj.normalized().dot(fwd)))) / kRadPerDeg;
   s.front_clearance_m = (obj - s.T_head_in_root.translation()).dot(fwd);
   s.visible = s.view_distance_m >= options_.min_view_distance_m &&
               s.view_distance_m <= options_.max_view_distance_m &&
@@ -128,7 +128,7 @@ Eigen::VectorXd InHandGeometry::homePose() const {
   // palm faces the eyes (checked by the tests: visible, θ < 45°).
   Eigen::VectorXd q(kIcubArmJoints);
   q << 0, 0, 0, -30, 28, -3, 83, -65, -2, 0;
-  return q * kDeg;
+  return q * kRadPerDeg;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -222,7 +222,7 @@ JointSolution ViewpointJointTable::solve(const Viewpoint& target,
   q = arm.clampToLimits(q);
 
   auto errorDeg = [&](const Eigen::VectorXd& qq) {
-    return std::acos(std::min(1.0, std::max(-1.0, geometry_.gazeInHand(qq).dot(g)))) / kDeg;
+    return std::acos(std::min(1.0, std::max(-1.0, geometry_.gazeInHand(qq).dot(g)))) / kRadPerDeg;
   };
   // The average of neighbours may be worse than the best neighbour; start from the better one.
   const Eigen::VectorXd& best = impl_->q[idx[0]];

@@ -15,7 +15,6 @@
 namespace mop::sim {
 
 namespace {
-constexpr double kDeg = kRadPerDeg;
 constexpr std::int32_t kObjectId = 1, kRobotId = 2, kEnvironmentId = 3;
 
 Material plastic(const Rgb& c, float spec = 0.15f, float shin = 25.0f) {
@@ -337,7 +336,7 @@ InHandView InHandRig::render(const Eigen::VectorXd& q, std::uint64_t seed) {
   v.q_reported = q;
   if (options_.encoder_noise_deg > 0)
     for (Eigen::Index i = 0; i < q.size(); ++i)
-      v.q_reported[i] += enc.normal(0.0, options_.encoder_noise_deg * kDeg);
+      v.q_reported[i] += enc.normal(0.0, options_.encoder_noise_deg * kRadPerDeg);
   v.reported_viewpoint = viewpointFromGaze(geometry_->gazeInHand(v.q_reported));
   return v;
 }
@@ -345,7 +344,7 @@ InHandView InHandRig::render(const Eigen::VectorXd& q, std::uint64_t seed) {
 Json InHandView::extraJson(const DhChain& arm) const {
   auto degs = [](const Eigen::VectorXd& x) {
     Json a = Json::array();
-    for (Eigen::Index i = 0; i < x.size(); ++i) a.push_back(x[i] / kDeg);
+    for (Eigen::Index i = 0; i < x.size(); ++i) a.push_back(x[i] / kRadPerDeg);
     return a;
   };
   auto vp = [](const Viewpoint& p) {

@@ -9,7 +9,6 @@
 namespace mop::sim {
 
 namespace {
-constexpr double kRad2Deg = kDegPerRad;
 double clampUnit(double x) { return std::min(1.0, std::max(-1.0, x)); }
 }  // namespace
 
@@ -32,11 +31,11 @@ Viewpoint viewpointFromGaze(const Eigen::Vector3d& G_in_N) {
                "must be finite and non-zero");
   const Eigen::Vector3d G = G_in_N.normalized();
   Viewpoint v;
-  v.theta_deg = std::acos(clampUnit(G.z())) * kRad2Deg;  // Eq. (11)
+  v.theta_deg = std::acos(clampUnit(G.z())) * kDegPerRad;  // Eq. (11)
   // Eq. (12), |φ|; at the poles (G ∥ N_z) the azimuth is undefined and reported as 0.
   if (std::hypot(G.x(), G.y()) < 1e-12) return v;
   const double phi = std::acos(clampUnit(G.dot(tiltedHandX(G))));
-  v.phi_deg = phi * kRad2Deg;
+  v.phi_deg = phi * kDegPerRad;
   if (G.y() < 0.0 && v.phi_deg > 0.0) v.phi_deg = 360.0 - v.phi_deg;  // side of N_x
   if (v.phi_deg >= 360.0) v.phi_deg -= 360.0;
   return v;
@@ -48,12 +47,12 @@ Viewpoint viewpointOf(const Eigen::Isometry3d& T_N_in_root, const Eigen::Vector3
 }
 
 Eigen::Vector3d gazeFromViewpoint(const Viewpoint& v) {
-  const double th = v.theta_deg / kRad2Deg, ph = v.phi_deg / kRad2Deg;
+  const double th = v.theta_deg / kDegPerRad, ph = v.phi_deg / kDegPerRad;
   return {std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
 }
 
 double viewpointAngleDeg(const Viewpoint& a, const Viewpoint& b) {
-  return std::acos(clampUnit(gazeFromViewpoint(a).dot(gazeFromViewpoint(b)))) * kRad2Deg;
+  return std::acos(clampUnit(gazeFromViewpoint(a).dot(gazeFromViewpoint(b)))) * kDegPerRad;
 }
 
 }  // namespace mop::sim

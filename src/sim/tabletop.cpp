@@ -20,7 +20,6 @@ namespace mop::sim {
 
 namespace {
 
-constexpr double kDeg = kRadPerDeg;
 constexpr std::int32_t kTableId = 1, kSurroundId = 2, kFirstObjectId = 10;
 
 const std::vector<std::pair<TableTopKind, const char*>>& kindNames() {
@@ -283,8 +282,8 @@ Eigen::Isometry3d TableTopRig::cameraPose(const Eigen::Vector3d& u,
   const double dist =
       o.camera_distance_min_m + u.x() * (o.camera_distance_max_m - o.camera_distance_min_m);
   const double elev =
-      (o.elevation_min_deg + u.y() * (o.elevation_max_deg - o.elevation_min_deg)) * kDeg;
-  const double azim = (2 * u.z() - 1) * o.azimuth_max_deg * kDeg;
+      (o.elevation_min_deg + u.y() * (o.elevation_max_deg - o.elevation_min_deg)) * kRadPerDeg;
+  const double azim = (2 * u.z() - 1) * o.azimuth_max_deg * kRadPerDeg;
   Eigen::Matrix3d R;  // columns: camera x, y, z in the world (x right, y down, z forward)
   R.col(0) = Eigen::Vector3d(1, 0, 0);
   R.col(2) = Eigen::Vector3d(0, std::cos(elev), -std::sin(elev));
