@@ -41,31 +41,6 @@ Json Folder::json(const std::string& name) {
   return readJsonFile(path(name));
 }
 
-double number(const Json& obj, const std::string& key, const std::string& where) {
-  if (!obj.is_object() || !obj.contains(key)) throw IoError(where, "missing field '" + key + "'");
-  const Json& v = obj.at(key);
-  if (!v.is_number())
-    throw IoError(where, "field '" + key + "': expected a number, got " + v.dump());
-  return v.get<double>();
-}
-
-double optionalNumber(const Json& obj, const std::string& key) {
-  if (!obj.is_object() || !obj.contains(key) || !obj.at(key).is_number()) return std::nan("");
-  return obj.at(key).get<double>();
-}
-
-const Json& object(const Json& obj, const std::string& key, const std::string& where) {
-  if (!obj.is_object() || !obj.contains(key)) throw IoError(where, "missing field '" + key + "'");
-  if (!obj.at(key).is_object()) throw IoError(where, "field '" + key + "': expected an object");
-  return obj.at(key);
-}
-
-const Json& array(const Json& obj, const std::string& key, const std::string& where) {
-  if (!obj.is_object() || !obj.contains(key)) throw IoError(where, "missing field '" + key + "'");
-  if (!obj.at(key).is_array()) throw IoError(where, "field '" + key + "': expected an array");
-  return obj.at(key);
-}
-
 std::string fixed(double v, int digits) {
   if (std::isnan(v)) return "–";
   char buf[64];

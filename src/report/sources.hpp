@@ -39,15 +39,9 @@ std::optional<Section> readSegmentation(Folder& f);
 std::optional<Section> readScenes(Folder& f, int max_images);
 //! `mop active recognize --viz DIR`: trial.json + view_NN.png (sources_trial.cpp).
 std::optional<Section> readTrial(Folder& f, int max_images);
-//! `doc` is a parsed JSON file of the folder; a section when it is a `mop eval-seg --json` output.
+//! `doc` is a parsed JSON file of the folder; a section when it is a `mop eval-seg --json` output
+//! (read by scene::SegmentationEvaluation::fromJson).
 std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Json& doc);
-
-// ---- checked access (IoError names the file and the field) ----
-double number(const Json& obj, const std::string& key, const std::string& where);
-//! number or null (NaN for null / absent).
-double optionalNumber(const Json& obj, const std::string& key);
-const Json& object(const Json& obj, const std::string& key, const std::string& where);
-const Json& array(const Json& obj, const std::string& key, const std::string& where);
 
 // ---- image figures ----
 //! A PNG an experiment wrote, as CV_8UC3 (IoError naming the file when it does not decode).

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/active/world.hpp"
+#include "mop/scene/evaluate_segmentation.hpp"
 #include "mop/segment/inhand_experiment.hpp"
 #include "sources.hpp"
 
@@ -477,23 +478,26 @@ std::optional<Section> readSegmentation(Folder& f) {
 }
 
 std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Json& doc) {
-  if (!doc.is_object() || !doc.contains("clouds") || !doc.contains("summary") ||
-      !doc.contains("options"))
-    return std::nullopt;
+  // Ours by its format; a document of the eval-seg shape without it (an older mop, or another
+  // format) is refused by the reader, naming the file.
+  const bool ours = doc.is_object() &&
+                    doc.value("format", "") == std::string(scene::kSegmentationEvaluationFormat);
+  const bool shape = doc.is_object() && doc.contains("clouds") && doc.contains("summary") &&
+                     doc.contains("options");
+  if (!ours && !shape) return std::nullopt;
   const std::string where = f.path(name);
+  const scene::SegmentationEvaluation e = scene::SegmentationEvaluation::fromJson(doc, where);
   Section s;
   s.experiment = "eval-seg";
   s.dir = f.rel;
   s.title = "Table-top segmentation on labelled clouds (sec. 2.6.4): " + f.relPath(name);
-  s.provenance.push_back("written by `mop eval-seg DIR --json > " + name +
-                         "` (recognised by its fields clouds/summary/options; the command line is "
-                         "not recorded)");
-  s.provenance.push_back("clouds: " + std::to_string(array(doc, "clouds", where).size()));
-  std::vector<std::pair<std::string, const Json*>> methods = {
-      {"mop mean shift", &object(doc, "summary", where)}};
-  if (doc.contains("peers"))
-    for (const auto& [p, v] : object(doc, "peers", where).items())
-      methods.push_back({p, &object(v, "summary", where + ": peers." + p)});
+  s.provenance.push_back("written by `mop eval-seg DIR --json > " + name + "` (format " +
+                         scene::kSegmentationEvaluationFormat +
+                         "; the command line is not recorded)");
+  s.provenance.push_back("clouds: " + std::to_string(e.ours.clouds.size()));
+  std::vector<std::pair<std::string, const scene::MethodEvaluation*>> methods = {
+      {"mop mean shift", &e.ours}};
+  for (const auto& [p, m] : e.peers) methods.push_back({p, &m});
   Table t;
   t.id = "evalseg_table_" + fs::path(name).stem().string();
   t.title = "Segmentation of the labelled clouds per subset";
@@ -508,7 +512,7 @@ std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Jso
   std::vector<std::string> order = {"boxes", "stacked", "occluded", "cylindrical", "other", "all"};
   std::set<std::string> subsets;
   for (const auto& m : methods)
-    for (const auto& [k, v] : m.second->items()) subsets.insert(k);
+    for (const auto& [k, v] : m.second->summary) subsets.insert(k);
   for (const auto& k : subsets)
     if (std::find(order.begin(), order.end(), k) == order.end()) order.insert(order.end() - 1, k);
   std::vector<std::string> cats;
@@ -518,20 +522,18 @@ std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Jso
     if (!subsets.count(sub)) continue;
     cats.push_back(sub);
     for (std::size_t mi = 0; mi < methods.size(); ++mi) {
-      const Json& sm = *methods[mi].second;
-      if (!sm.contains(sub)) {
+      const auto& sm = methods[mi].second->summary;
+      const auto it = sm.find(sub);
+      if (it == sm.end()) {
         groups[mi].second.push_back(std::nan(""));
         continue;
       }
-      const std::string w = where + ": " + methods[mi].first + " summary." + sub;
-      const Json& v = sm.at(sub);
-      t.rows.push_back({sub, methods[mi].first, fixed(optionalNumber(v, "clouds"), 0),
-                        fixed(number(v, "objects", w), 0), fixed(number(v, "found", w), 0),
-                        fixed(number(v, "recall", w), 3), fixed(number(v, "precision", w), 3),
-                        fixed(optionalNumber(v, "over_segmented"), 0),
-                        fixed(optionalNumber(v, "under_segmented"), 0),
-                        fixed(number(v, "mean_iou", w), 3), fixed(optionalNumber(v, "ms"), 0)});
-      groups[mi].second.push_back(number(v, "mean_iou", w));
+      const scene::SegmentationScore& v = it->second;
+      t.rows.push_back({sub, methods[mi].first, fixed(v.clouds, 0), fixed(v.objects, 0),
+                        fixed(v.found, 0), fixed(v.recall(), 3), fixed(v.precision(), 3),
+                        fixed(v.over_segmented, 0), fixed(v.under_segmented, 0),
+                        fixed(v.meanIou(), 3), fixed(v.msPerCloud(), 0)});
+      groups[mi].second.push_back(v.meanIou());
     }
   }
   if (cats.empty()) throw IoError(where, "field 'summary': no subsets");

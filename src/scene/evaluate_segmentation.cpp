@@ -45,12 +45,54 @@ Json MethodEvaluation::toJson() const {
   return {{"clouds", cl}, {"summary", sum}};
 }
 
+MethodEvaluation MethodEvaluation::fromJson(const Json& j, const std::string& where) {
+  MethodEvaluation m;
+  const Json& cl = requireJson<Json>(j, "clouds", where);
+  if (!cl.is_array()) throw IoError(where, "field 'clouds': expected an array");
+  for (std::size_t i = 0; i < cl.size(); ++i) {
+    const std::string w = where + ": clouds[" + std::to_string(i) + "]";
+    CloudEvaluation c;
+    c.file = requireJson<std::string>(cl[i], "file", w);
+    c.subset = requireJson<std::string>(cl[i], "subset", w);
+    c.score = segmentationScoreFromJson(cl[i], w);
+    if (cl[i].contains("object_details")) {
+      const Json& d = cl[i].at("object_details");
+      if (!d.is_array()) throw IoError(w, "field 'object_details': expected an array");
+      c.details.emplace();
+      for (std::size_t k = 0; k < d.size(); ++k)
+        c.details->push_back(
+            objectMatchFromJson(d[k], w + ": object_details[" + std::to_string(k) + "]"));
+    }
+    m.clouds.push_back(std::move(c));
+  }
+  const Json& sum = requireJson<Json>(j, "summary", where);
+  if (!sum.is_object()) throw IoError(where, "field 'summary': expected an object");
+  for (const auto& [name, v] : sum.items())
+    m.summary[name] = segmentationScoreFromJson(v, where + ": summary." + name);
+  return m;
+}
+
 Json SegmentationEvaluation::toJson() const {
   Json doc = ours.toJson();
+  doc["format"] = kSegmentationEvaluationFormat;
+  doc["version"] = kSegmentationEvaluationVersion;
   doc["options"] = scene::toJson(options);
   doc["peers"] = Json::object();
   for (const auto& [name, m] : peers) doc["peers"][name] = m.toJson();
   return doc;
+}
+
+SegmentationEvaluation SegmentationEvaluation::fromJson(const Json& j, const std::string& file) {
+  requireResultFormat(j, kSegmentationEvaluationFormat, kSegmentationEvaluationVersion, file,
+                      "mop eval-seg DIR --json");
+  SegmentationEvaluation e;
+  e.ours = MethodEvaluation::fromJson(j, file);
+  e.options = tableTopOptionsFromJson(requireJson<Json>(j, "options", file), file + ": options");
+  const Json& peers = requireJson<Json>(j, "peers", file);
+  if (!peers.is_object()) throw IoError(file, "field 'peers': expected an object");
+  for (const auto& [name, m] : peers.items())
+    e.peers[name] = MethodEvaluation::fromJson(m, file + ": peers." + name);
+  return e;
 }
 
 namespace {

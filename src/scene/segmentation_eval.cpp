@@ -158,18 +158,61 @@ Json toJson(const ObjectMatch& m) {
           {"verdict", m.verdict}};
 }
 
+ObjectMatch objectMatchFromJson(const Json& j, const std::string& where) {
+  ObjectMatch m;
+  m.id = requireJson<int>(j, "id", where);
+  m.points = requireJson<std::size_t>(j, "points", where);
+  m.best_iou = requireJson<double>(j, "best_iou", where);
+  m.covered = requireJson<double>(j, "covered", where);
+  m.pieces = requireJson<int>(j, "pieces", where);
+  m.merged_with = requireJson<std::vector<int>>(j, "merged_with", where);
+  m.verdict = requireJson<std::string>(j, "verdict", where);
+  return m;
+}
+
 Json toJson(const SegmentationScore& s, bool with_clouds) {
   Json j = {{"objects", s.objects},
             {"found", s.found},
             {"candidates", s.candidates},
+            {"correct_candidates", s.correct_candidates},
             {"precision", s.precision()},
             {"recall", s.recall()},
             {"over_segmented", s.over_segmented},
             {"under_segmented", s.under_segmented},
+            {"sum_iou", s.sum_iou},
             {"mean_iou", s.meanIou()},
             {"ms", s.msPerCloud()}};
   if (with_clouds) j["clouds"] = s.clouds;
   return j;
+}
+
+SegmentationScore segmentationScoreFromJson(const Json& j, const std::string& where) {
+  SegmentationScore s;
+  auto count = [&](const char* key) {
+    const int v = requireJson<int>(j, key, where);
+    if (v < 0) throw IoError(where, std::string("field '") + key + "': must be >= 0");
+    return v;
+  };
+  s.objects = count("objects");
+  s.found = count("found");
+  s.candidates = count("candidates");
+  s.correct_candidates = count("correct_candidates");
+  s.over_segmented = count("over_segmented");
+  s.under_segmented = count("under_segmented");
+  if (s.found > s.objects) throw IoError(where, "field 'found': more than 'objects'");
+  if (s.correct_candidates > s.candidates)
+    throw IoError(where, "field 'correct_candidates': more than 'candidates'");
+  s.sum_iou = requireJson<double>(j, "sum_iou", where);
+  if (!(s.sum_iou >= 0 && s.sum_iou <= s.objects + 1e-9))
+    throw IoError(where, "field 'sum_iou': must be in [0, objects]");
+  s.clouds = j.contains("clouds") ? count("clouds") : 1;
+  const double ms = requireJson<double>(j, "ms", where);
+  if (!(ms >= 0)) throw IoError(where, "field 'ms': must be >= 0");
+  s.ms = ms * s.clouds;
+  requireDerivedNumber(j, "precision", s.precision(), where);
+  requireDerivedNumber(j, "recall", s.recall(), where);
+  requireDerivedNumber(j, "mean_iou", s.meanIou(), where);
+  return s;
 }
 
 }  // namespace mop::scene

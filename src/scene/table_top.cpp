@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "mop/core/check.hpp"
+#include "mop/core/error.hpp"
 
 namespace mop::scene {
 
@@ -71,6 +72,43 @@ Json toJson(const TableTopOptions& o) {
           {"footprint_split", o.footprint_split.enabled},
           {"footprint_neck", o.footprint_split.neck_ratio},
           {"footprint_neck_concave", o.footprint_split.neck_min_concave}};
+}
+
+TableTopOptions tableTopOptionsFromJson(const Json& j, const std::string& where) {
+  TableTopOptions o;
+  o.mean_shift.bandwidth = requireJson<double>(j, "bandwidth", where);
+  try {
+    o.mean_shift.kernel = meanShiftKernelFromString(requireJson<std::string>(j, "kernel", where));
+  } catch (const InvalidArgument& e) {
+    throw IoError(where, std::string("field 'kernel': ") + e.what());
+  }
+  o.mean_shift.bin_size = requireJson<double>(j, "bin_size", where);
+  o.mean_shift.seed_spacing = requireJson<double>(j, "seed_spacing", where);
+  o.min_cluster_points = requireJson<std::size_t>(j, "min_points", where);
+  o.plane.distance_threshold = requireJson<double>(j, "plane_threshold", where);
+  const auto roi = requireJson<std::vector<double>>(j, "roi", where);
+  if (roi.size() != 4) throw IoError(where, "field 'roi': expected 4 numbers");
+  o.roi.size_x = roi[0];
+  o.roi.size_y = roi[1];
+  o.roi.min_height = roi[2];
+  o.roi.max_height = roi[3];
+  o.plane.seed = requireJson<std::uint64_t>(j, "seed", where);
+  o.convex_merge.enabled = requireJson<bool>(j, "convex_merge", where);
+  o.convex_merge.color_tolerance = requireJson<double>(j, "color_tolerance", where);
+  o.convex_merge.connect_radius = requireJson<double>(j, "connect_radius", where);
+  o.convex_merge.normal_radius = requireJson<double>(j, "normal_radius", where);
+  o.convex_merge.flat_tolerance_deg = requireJson<double>(j, "flat_tolerance_deg", where);
+  o.convex_merge.min_convex_fraction = requireJson<double>(j, "min_convex_fraction", where);
+  o.convex_merge.color_edge = requireJson<double>(j, "color_edge", where);
+  o.convex_merge.color_edge_veto = requireJson<bool>(j, "color_edge_veto", where);
+  o.support_split.enabled = requireJson<bool>(j, "support_split", where);
+  o.support_split.min_support_height = requireJson<double>(j, "support_min_height", where);
+  o.container_merge.enabled = requireJson<bool>(j, "container_merge", where);
+  o.container_merge.bridge_radius = requireJson<double>(j, "container_gap", where);
+  o.footprint_split.enabled = requireJson<bool>(j, "footprint_split", where);
+  o.footprint_split.neck_ratio = requireJson<double>(j, "footprint_neck", where);
+  o.footprint_split.neck_min_concave = requireJson<double>(j, "footprint_neck_concave", where);
+  return o;
 }
 
 namespace {

@@ -18,6 +18,7 @@
 #include "mop/core/files.hpp"
 #include "mop/core/json.hpp"
 #include "mop/report/plotter.hpp"
+#include "mop/scene/evaluate_segmentation.hpp"
 #include "mop/segment/inhand_experiment.hpp"
 #include "test_support.hpp"
 
@@ -161,15 +162,20 @@ void writeSegmentation(const fs::path& d) {
   mop::writeJsonFile((d / "segmentation_inhand.json").string(), seg.toJson());
   cv::Mat img(60, 160, CV_8UC3, cv::Scalar(0, 128, 255));
   cv::imwrite((d / "segmentation_inhand_examples.png").string(), img);
-  Json sub = {{"objects", 10}, {"found", 9},          {"candidates", 12},     {"precision", 0.75},
-              {"recall", 0.9}, {"over_segmented", 1}, {"under_segmented", 0}, {"mean_iou", 0.8125},
-              {"ms", 150.0},   {"clouds", 3}};
-  mop::writeJsonFile(
-      (d / "evalseg.json").string(),
-      {{"clouds", Json::array()},
-       {"summary", {{"boxes", sub}, {"all", sub}}},
-       {"options", Json::object()},
-       {"peers", {{"pcl_euclidean", {{"clouds", Json::array()}, {"summary", {{"all", sub}}}}}}}});
+  // `mop eval-seg --json`'s document, by its result type.
+  mop::scene::SegmentationScore sub;
+  sub.objects = 10;
+  sub.found = 9;
+  sub.candidates = 12;
+  sub.correct_candidates = 9;  // precision 0.75
+  sub.over_segmented = 1;
+  sub.sum_iou = 8.125;  // mean IoU 0.8125
+  sub.ms = 450;
+  sub.clouds = 3;  // 150 ms per cloud
+  mop::scene::SegmentationEvaluation ev;
+  ev.ours.summary = {{"boxes", sub}, {"all", sub}};
+  ev.peers["pcl_euclidean"].summary = {{"all", sub}};
+  mop::writeJsonFile((d / "evalseg.json").string(), ev.toJson());
 }
 
 std::string slurp(const fs::path& p) { return mop::readTextFile(p.string()); }
@@ -355,7 +361,8 @@ TEST(Report, ResultsWithoutTheirFormatOrVersionAreErrorsNamingTheFile) {
       {"active/active.json", "mop experiment active"},
       {"active/rotation.json", "mop experiment rotation"},
       {"active/vtm.json", "mop experiment vtm"},
-      {"segmentation/segmentation_inhand.json", "mop experiment segmentation"}};
+      {"segmentation/segmentation_inhand.json", "mop experiment segmentation"},
+      {"segmentation/evalseg.json", "mop eval-seg"}};
   for (const auto& [file, writer] : files) {
     for (int variant = 0; variant < 3; ++variant) {
       mop::TempDir tmp("report_format");

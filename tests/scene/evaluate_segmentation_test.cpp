@@ -105,6 +105,76 @@ TEST(EvaluateSegmentation, TwoSeparateCubesAreFoundAndSubsetsComeFromNames) {
   EXPECT_FALSE(q.toJson()["clouds"][0].contains("object_details"));
 }
 
+// The document names its format and is read back by the type that writes it: toJson → fromJson
+// → toJson is the same document (through text, too), and what cannot be the writer's output is
+// refused with the file and the field named.
+TEST(EvaluateSegmentation, DocumentNamesItsFormatAndReadsBack) {
+  TempDir tmp("mop_evaluate_seg_json");
+  writeTwoCubes(tmp.path() + "/boxes3.pcd");
+  writeTwoCubes(tmp.path() + "/learn40.pcd");
+  EvaluateSegmentationOptions o;
+  o.details = true;
+  o.segmentation.footprint_split.enabled = false;  // a non-default option must survive
+  o.segmentation.mean_shift.kernel = MeanShiftKernel::kGaussian;
+  const SegmentationEvaluation e = evaluateSegmentation(listSceneClouds(tmp.path()), o);
+  const Json j = e.toJson();
+  EXPECT_EQ(j["format"], kSegmentationEvaluationFormat);
+  EXPECT_EQ(j["version"], 1);
+  const SegmentationEvaluation r = SegmentationEvaluation::fromJson(j, "e.json");
+  EXPECT_EQ(r.toJson(), j);
+  EXPECT_EQ(SegmentationEvaluation::fromJson(Json::parse(j.dump()), "e.json").toJson().dump(),
+            j.dump());
+  // The typed values, not only the document: counts, sums, times and options.
+  const SegmentationScore& all = r.ours.summary.at("all");
+  EXPECT_EQ(all.clouds, 2);
+  EXPECT_EQ(all.objects, e.ours.summary.at("all").objects);
+  EXPECT_EQ(all.correct_candidates, e.ours.summary.at("all").correct_candidates);
+  EXPECT_DOUBLE_EQ(all.sum_iou, e.ours.summary.at("all").sum_iou);
+  EXPECT_NEAR(all.ms, e.ours.summary.at("all").ms, 1e-9 * (1 + all.ms));
+  EXPECT_EQ(r.ours.clouds[1].subset, "cylindrical");
+  ASSERT_TRUE(r.ours.clouds[0].details.has_value());
+  EXPECT_EQ(r.ours.clouds[0].details->at(0).verdict, e.ours.clouds[0].details->at(0).verdict);
+  EXPECT_FALSE(r.options.footprint_split.enabled);
+  EXPECT_EQ(r.options.mean_shift.kernel, MeanShiftKernel::kGaussian);
+  EXPECT_EQ(r.peers.size(), 2u);
+  EXPECT_EQ(r.peers.at("pcl_lccp").clouds.size(), 2u);
+
+  auto refused = [&](Json bad, const std::string& needle) {
+    try {
+      SegmentationEvaluation::fromJson(bad, "bad.json");
+      ADD_FAILURE() << "accepted: " << needle;
+    } catch (const IoError& err) {
+      const std::string m = err.what();
+      EXPECT_NE(m.find("bad.json"), std::string::npos) << m;
+      EXPECT_NE(m.find(needle), std::string::npos) << m;
+    }
+  };
+  Json bad = j;
+  bad.erase("format");  // a file of the mop before version 1
+  refused(bad, "mop eval-seg DIR --json");
+  bad = j;
+  bad["version"] = 2;
+  refused(bad, "version");
+  bad = j;
+  bad["summary"]["all"]["precision"] = 0.123;  // disagrees with its counts
+  refused(bad, "precision");
+  bad = j;
+  bad["clouds"][0].erase("sum_iou");
+  refused(bad, "sum_iou");
+  bad = j;
+  bad["clouds"][1]["found"] = 7;  // more found than objects
+  refused(bad, "found");
+  bad = j;
+  bad["peers"]["pcl_lccp"]["summary"]["all"]["objects"] = -1;
+  refused(bad, "peers.pcl_lccp: summary.all");
+  bad = j;
+  bad["options"]["kernel"] = "box";
+  refused(bad, "kernel");
+  bad = j;
+  bad["clouds"][0]["object_details"][1].erase("verdict");
+  refused(bad, "object_details[1]");
+}
+
 TEST(EvaluateSegmentation, SyntheticKindsAreSubsets) {
   for (const auto& k : syntheticSceneKinds()) EXPECT_EQ(sceneSubset("/d/" + k + "12.pcd"), k);
   EXPECT_EQ(sceneSubset("learn40.pcd"), "cylindrical");

@@ -43,14 +43,26 @@ struct MethodEvaluation {
   void add(CloudEvaluation c);
   //! {"clouds": [...], "summary": {...}}
   Json toJson() const;
+  //! The inverse of toJson. The summary is read as written (it is not recomputed from the
+  //! clouds); IoError naming `where` and the field path.
+  static MethodEvaluation fromJson(const Json& j, const std::string& where);
 };
+
+//! The format of the `mop eval-seg --json` document (version kSegmentationEvaluationVersion).
+inline constexpr const char* kSegmentationEvaluationFormat = "mop-segmentation-evaluation";
+inline constexpr int kSegmentationEvaluationVersion = 1;
 
 struct SegmentationEvaluation {
   MethodEvaluation ours;
   std::map<std::string, MethodEvaluation> peers;  //!< "pcl_euclidean", "pcl_lccp" (when run)
   TableTopOptions options;
-  //! The `mop eval-seg --json` document: {"clouds", "summary", "peers", "options"}.
+  //! The `mop eval-seg --json` document: {"format": kSegmentationEvaluationFormat, "version",
+  //! "clouds", "summary", "peers", "options"}.
   Json toJson() const;
+  //! The inverse of toJson, for the document of `file` (named in every error): format and
+  //! version through core's requireResultFormat (a file without them, written before version 1,
+  //! is an IoError saying so), then every method, cloud and summary entry.
+  static SegmentationEvaluation fromJson(const Json& j, const std::string& file);
 };
 
 //! The labelled clouds to evaluate: `path` itself when it is a file, else the .pcd files of

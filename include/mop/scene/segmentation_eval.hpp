@@ -76,9 +76,17 @@ std::vector<ObjectMatch> matchObjects(const std::vector<int>& object_ids,
                                       const std::vector<std::vector<int>>& candidates,
                                       double iou_threshold = 0.5);
 Json toJson(const ObjectMatch& m);
+//! The inverse of toJson(ObjectMatch); IoError naming `where` and the field.
+ObjectMatch objectMatchFromJson(const Json& j, const std::string& where);
 
-//! {"objects", "found", "candidates", "precision", "recall", "over_segmented",
-//!  "under_segmented", "mean_iou", "ms"} (+ "clouds" when `with_clouds`). ms is per cloud.
+//! {"objects", "found", "candidates", "correct_candidates", "precision", "recall",
+//!  "over_segmented", "under_segmented", "sum_iou", "mean_iou", "ms"} (+ "clouds" when
+//!  `with_clouds`). ms is per cloud; precision, recall and mean_iou are derived from the counts
+//!  and sum_iou.
 Json toJson(const SegmentationScore& s, bool with_clouds = false);
+//! The inverse of toJson(SegmentationScore): the counts and sum_iou as written, clouds = 1 when
+//! the field is absent (one cloud's score), ms = the per-cloud time × clouds. The derived
+//! ratios must agree with the counts (requireDerivedNumber); IoError naming `where` otherwise.
+SegmentationScore segmentationScoreFromJson(const Json& j, const std::string& where);
 
 }  // namespace mop::scene

@@ -94,6 +94,10 @@ struct TableTopOptions {
 
 //! The options as recorded in `mop scene --json` / `mop eval-seg --json` ("options").
 Json toJson(const TableTopOptions& o);
+//! The inverse of toJson: the recorded fields over the defaults (the region's centre, the
+//! plane's iterations and the other fields toJson does not record keep their defaults). Every
+//! field toJson writes is required; IoError naming `where` and the field otherwise.
+TableTopOptions tableTopOptionsFromJson(const Json& j, const std::string& where);
 
 //! One object candidate (a mean-shift mode and the points assigned to it).
 struct SceneCandidate {
