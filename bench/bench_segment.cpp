@@ -127,7 +127,9 @@ struct RigViews {
     sim::InHandRigOptions ro;
     ro.encoder_noise_deg = 0.5;
     sim::InHandRig rig(ro);
-    const std::vector<sim::Viewpoint> targets = {{30, 190}, {55, 220}, {70, 250}, {80, 175}};
+    const std::vector<sim::Viewpoint> targets = {
+        sim::Viewpoint::fromDegrees(30, 190), sim::Viewpoint::fromDegrees(55, 220),
+        sim::Viewpoint::fromDegrees(70, 250), sim::Viewpoint::fromDegrees(80, 175)};
     int k = 0;
     for (const std::string& preset : sim::inHandPresetNames()) {
       const sim::ObjectSet set = sim::loadInHandPreset(preset);

@@ -25,11 +25,6 @@ py::array isometryToArray(const Eigen::Isometry3d& T) {
   return a;
 }
 
-// sim's viewpoints are in degrees, mop.active's (and the Python module's) in radians.
-active::Viewpoint radians(const sim::Viewpoint& v) {
-  return {active::deg2rad(v.theta_deg), active::deg2rad(v.phi_deg)};
-}
-
 // The in-hand rig holding one object of a set at a time.
 class InHandRigHandle {
  public:
@@ -132,8 +127,8 @@ void bindSim(py::module_ m) {
             d["robot_mask"] = matToArray(v.robot_mask);
             d["q"] = vectorToArray(v.q);
             d["q_reported"] = vectorToArray(v.q_reported);
-            d["viewpoint"] = radians(v.state.viewpoint);
-            d["reported_viewpoint"] = radians(v.reported_viewpoint);
+            d["viewpoint"] = v.state.viewpoint;
+            d["reported_viewpoint"] = v.reported_viewpoint;
             d["visible"] = v.state.visible;
             d["camera"] = cameraToDict(v.state.main_camera);
             d["T_camera_in_root"] = isometryToArray(v.state.main_camera.T_camera_in_world());

@@ -124,7 +124,7 @@ segment::InHandSample RigInHandSource::sample(int v) {
   x.object = m.set.objects[oi].name;
   if (m.o.self_model) x.self_mask = m.rig->selfMask(q_believed);
   x.robot_truth = view.robot_mask;
-  x.viewpoint = {view.state.viewpoint.theta_deg, view.state.viewpoint.phi_deg};
+  x.viewpoint = {view.state.viewpoint.thetaDeg(), view.state.viewpoint.phiDeg()};
   return x;
 }
 

@@ -16,15 +16,6 @@
 
 namespace mop::active {
 
-namespace {
-
-sim::Viewpoint toSim(const Viewpoint& v) { return {v.theta * kDegPerRad, v.phi * kDegPerRad}; }
-Viewpoint fromSim(const sim::Viewpoint& v) {
-  return {v.theta_deg / kDegPerRad, v.phi_deg / kDegPerRad};
-}
-
-}  // namespace
-
 void SimEnvironmentOptions::validate() const {
   requireField(grasp_rotation_deg.allFinite(), "grasp_rotation_deg", "non-finite",
                "must be finite");
@@ -66,7 +57,7 @@ Eigen::VectorXf inHandObservation(const cv::Mat& bgr, const cv::Mat& mask, int b
 }
 
 Viewpoint rigViewpoint(const sim::InHandGeometry& geometry, const Eigen::VectorXd& q) {
-  return fromSim(geometry.evaluate(q).viewpoint);
+  return geometry.evaluate(q).viewpoint;
 }
 
 struct SimInHandEnvironment::Impl {
@@ -159,7 +150,7 @@ void SimInHandEnvironment::reset(int object, std::uint64_t seed) {
 void SimInHandEnvironment::moveTo(const Viewpoint& target) {
   if (impl_->object < 0) throw DataError("SimInHandEnvironment: moveTo before reset");
   const sim::JointSolution sol =
-      impl_->table(options_).solve(toSim(options_.region.clamp(target)), impl_->q);
+      impl_->table(options_).solve(options_.region.clamp(target), impl_->q);
   impl_->setJoints(sol.q, options_.encoder_noise_deg);
 }
 
@@ -170,7 +161,7 @@ Viewpoint SimInHandEnvironment::measuredViewpoint() const {
 
 Viewpoint SimInHandEnvironment::trueViewpoint() const {
   if (impl_->object < 0) throw DataError("SimInHandEnvironment: no object in the hand");
-  return fromSim(impl_->rig->geometry().evaluate(impl_->q).viewpoint);
+  return impl_->rig->geometry().evaluate(impl_->q).viewpoint;
 }
 
 Eigen::VectorXf SimInHandEnvironment::observe() {

@@ -7,22 +7,6 @@
 
 namespace mop::active {
 
-Eigen::Vector3d Viewpoint::direction() const {
-  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
-}
-
-Viewpoint Viewpoint::fromDirection(const Eigen::Vector3d& d) {
-  const Eigen::Vector3d u = d.normalized();
-  return {std::acos(std::clamp(u.z(), -1.0, 1.0)), std::atan2(u.y(), u.x())};
-}
-
-double angleBetween(const Viewpoint& a, const Viewpoint& b) {
-  // Spherical law of cosines in a numerically stable form (haversine).
-  const double s1 = std::sin((b.theta - a.theta) / 2), s2 = std::sin((b.phi - a.phi) / 2);
-  const double h = s1 * s1 + std::sin(a.theta) * std::sin(b.theta) * s2 * s2;
-  return 2 * std::asin(std::sqrt(std::clamp(h, 0.0, 1.0)));
-}
-
 double wrapAngle(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
   if (a <= 0) a += 2 * kPi;
@@ -46,8 +30,7 @@ bool ViewRegion::contains(const Viewpoint& v) const {
 }
 
 Viewpoint ViewRegion::sample(Rng& rng) const {
-  const double c = rng.uniform(std::cos(theta_max), std::cos(theta_min));
-  return {std::acos(std::clamp(c, -1.0, 1.0)), rng.uniform(phi_min, phi_max)};
+  return sampleViewBand(rng, theta_min, theta_max, phi_min, phi_max);
 }
 
 std::vector<Viewpoint> ViewRegion::grid(double step) const {

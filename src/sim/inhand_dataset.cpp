@@ -32,11 +32,8 @@ void ViewBand::validate() const {
 }
 
 Viewpoint sampleViewpoint(Rng& rng, const ViewBand& band) {
-  const double c0 = std::cos(band.theta_max_deg * kRadPerDeg),
-               c1 = std::cos(band.theta_min_deg * kRadPerDeg);
-  // Braced initialisation evaluates left to right: θ's draw comes first.
-  return {std::acos(rng.uniform(c0, c1)) / kRadPerDeg,
-          rng.uniform(band.phi_min_deg, band.phi_max_deg)};
+  return sampleViewBand(rng, band.theta_min_deg * kRadPerDeg, band.theta_max_deg * kRadPerDeg,
+                        band.phi_min_deg * kRadPerDeg, band.phi_max_deg * kRadPerDeg);
 }
 
 void InHandDatasetOptions::validate() const {
@@ -218,8 +215,8 @@ InHandDatasetSummary writeInHandDataset(const ObjectSet& set, const Json& spec,
         err_sum += sol.error_deg;
         s.viewpoint_error_max_deg = std::max(s.viewpoint_error_max_deg, sol.error_deg);
         ++s.viewpoints_solved;
-        target = {{"theta_deg", targets[vi].theta_deg},
-                  {"phi_deg", targets[vi].phi_deg},
+        target = {{"theta_deg", targets[vi].thetaDeg()},
+                  {"phi_deg", targets[vi].phiDeg()},
                   {"error_deg", sol.error_deg}};
       }
       const InHandView v = rig.render(q, deriveSeed(o.seed, oi * 100000 + vi));

@@ -300,12 +300,12 @@ ReachabilityReport measureReachability(const InHandGeometry& geometry, std::size
     if (!s.visible) continue;
     ++r.visible;
     const Viewpoint& v = s.viewpoint;
-    const int ti = std::min(nt - 1, static_cast<int>(v.theta_deg / bin_deg));
-    const int pi = std::min(np - 1, static_cast<int>(v.phi_deg / bin_deg));
+    const int ti = std::min(nt - 1, static_cast<int>(v.thetaDeg() / bin_deg));
+    const int pi = std::min(np - 1, static_cast<int>(v.phiDeg() / bin_deg));
     ++r.counts[static_cast<std::size_t>(ti)][static_cast<std::size_t>(pi)];
-    r.theta_min_deg = std::min(r.theta_min_deg, v.theta_deg);
-    r.theta_max_deg = std::max(r.theta_max_deg, v.theta_deg);
-    if (v.theta_deg <= 90.0) upper_phis.push_back(v.phi_deg);
+    r.theta_min_deg = std::min(r.theta_min_deg, v.thetaDeg());
+    r.theta_max_deg = std::max(r.theta_max_deg, v.thetaDeg());
+    if (v.thetaDeg() <= 90.0) upper_phis.push_back(v.phiDeg());
   }
   if (r.visible == 0) r.theta_min_deg = r.theta_max_deg = 0;
   r.upper_hemisphere_fraction =

@@ -348,7 +348,7 @@ Json InHandView::extraJson(const DhChain& arm) const {
     return a;
   };
   auto vp = [](const Viewpoint& p) {
-    return Json{{"theta_deg", p.theta_deg}, {"phi_deg", p.phi_deg}};
+    return Json{{"theta_deg", p.thetaDeg()}, {"phi_deg", p.phiDeg()}};
   };
   return {{"joint_names", arm.jointNames()},
           {"joints_deg", degs(q)},

@@ -31,13 +31,12 @@ Viewpoint viewpointFromGaze(const Eigen::Vector3d& G_in_N) {
                "must be finite and non-zero");
   const Eigen::Vector3d G = G_in_N.normalized();
   Viewpoint v;
-  v.theta_deg = std::acos(clampUnit(G.z())) * kDegPerRad;  // Eq. (11)
+  v.theta = std::acos(clampUnit(G.z()));  // Eq. (11)
   // Eq. (12), |φ|; at the poles (G ∥ N_z) the azimuth is undefined and reported as 0.
   if (std::hypot(G.x(), G.y()) < 1e-12) return v;
-  const double phi = std::acos(clampUnit(G.dot(tiltedHandX(G))));
-  v.phi_deg = phi * kDegPerRad;
-  if (G.y() < 0.0 && v.phi_deg > 0.0) v.phi_deg = 360.0 - v.phi_deg;  // side of N_x
-  if (v.phi_deg >= 360.0) v.phi_deg -= 360.0;
+  v.phi = std::acos(clampUnit(G.dot(tiltedHandX(G))));
+  if (G.y() < 0.0 && v.phi > 0.0) v.phi = 2 * kPi - v.phi;  // side of N_x
+  if (v.phi >= 2 * kPi) v.phi -= 2 * kPi;
   return v;
 }
 
@@ -46,10 +45,7 @@ Viewpoint viewpointOf(const Eigen::Isometry3d& T_N_in_root, const Eigen::Vector3
   return viewpointFromGaze(T_N_in_root.linear().transpose() * G_in_root);
 }
 
-Eigen::Vector3d gazeFromViewpoint(const Viewpoint& v) {
-  const double th = v.theta_deg / kDegPerRad, ph = v.phi_deg / kDegPerRad;
-  return {std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
-}
+Eigen::Vector3d gazeFromViewpoint(const Viewpoint& v) { return v.direction(); }
 
 double viewpointAngleDeg(const Viewpoint& a, const Viewpoint& b) {
   return std::acos(clampUnit(gazeFromViewpoint(a).dot(gazeFromViewpoint(b)))) * kDegPerRad;

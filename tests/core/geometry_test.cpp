@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "mop/core/rng.hpp"
+#include "mop/core/viewpoint.hpp"
 
 namespace {
 
@@ -62,4 +63,42 @@ TEST(Geometry, LookAtAlongTheUpAxisStillGivesARotation) {
       mop::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::UnitY());
   expectRotation(T.linear());
   EXPECT_LT((T.linear().col(1) - Eigen::Vector3d(0, -1, 0)).norm(), 1e-12);
+}
+
+// The one viewpoint type: degrees in and out are the radians scaled, the direction is the unit
+// gaze of Eq. (11)-(12) and inverts through fromDirection, and the band sampler is area-uniform
+// (E[cos θ] = the band's mean of cos θ, the share below an elevation its area share).
+TEST(Viewpoint, UnitsDirectionAndBandSampling) {
+  const mop::Viewpoint v = mop::Viewpoint::fromDegrees(60, 200);
+  EXPECT_NEAR(v.theta, mop::kPi / 3, 1e-15);
+  EXPECT_NEAR(v.thetaDeg(), 60, 1e-12);
+  EXPECT_NEAR(v.phiDeg(), 200, 1e-12);
+  const Eigen::Vector3d d = v.direction();
+  EXPECT_NEAR(d.norm(), 1, 1e-15);
+  EXPECT_NEAR(d.z(), 0.5, 1e-15);  // cos 60°
+  EXPECT_NEAR(std::atan2(d.y(), d.x()), (200 - 360) * mop::kRadPerDeg, 1e-12);
+  const mop::Viewpoint back = mop::Viewpoint::fromDirection(3.0 * d);
+  EXPECT_NEAR(back.theta, v.theta, 1e-12);
+  EXPECT_LT(mop::angleBetween(back, v), 1e-12);
+  EXPECT_NEAR(
+      mop::angleBetween(mop::Viewpoint::fromDegrees(0, 0), mop::Viewpoint::fromDegrees(90, 123)),
+      mop::kPi / 2, 1e-12);
+  mop::Rng rng(4);
+  const double t0 = 20 * mop::kRadPerDeg, t1 = 90 * mop::kRadPerDeg;
+  const double p0 = 160 * mop::kRadPerDeg, p1 = 270 * mop::kRadPerDeg;
+  const int n = 40000;
+  double sum_cos = 0;
+  int below_60 = 0;
+  for (int i = 0; i < n; ++i) {
+    const mop::Viewpoint s = mop::sampleViewBand(rng, t0, t1, p0, p1);
+    ASSERT_GE(s.theta, t0 - 1e-12);
+    ASSERT_LE(s.theta, t1 + 1e-12);
+    ASSERT_GE(s.phi, p0);
+    ASSERT_LE(s.phi, p1);
+    sum_cos += std::cos(s.theta);
+    below_60 += s.theta < mop::kPi / 3;
+  }
+  const double c0 = std::cos(t1), c1 = std::cos(t0);
+  EXPECT_NEAR(sum_cos / n, (c0 + c1) / 2, 0.005);
+  EXPECT_NEAR(double(below_60) / n, (c1 - 0.5) / (c1 - c0), 0.01);
 }

@@ -19,8 +19,7 @@ using namespace mop::sim;
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = kRadPerDeg;  // core's π / 180
 
 ObjectSet preset(const std::string& name) {
   return objectSetFromJson(inHandPresetJson(name), "preset " + name);
@@ -51,13 +50,13 @@ TEST(InHandDataset, SampledViewpointsAreAreaUniformOnTheBand) {
   int below_50 = 0;
   for (int i = 0; i < n; ++i) {
     const Viewpoint v = sampleViewpoint(rng, band);
-    ASSERT_GE(v.theta_deg, band.theta_min_deg - 1e-9);
-    ASSERT_LE(v.theta_deg, band.theta_max_deg + 1e-9);
-    ASSERT_GE(v.phi_deg, band.phi_min_deg);
-    ASSERT_LT(v.phi_deg, band.phi_max_deg);
-    sum_cos += std::cos(v.theta_deg * kDeg);
-    sum_phi += v.phi_deg;
-    below_50 += v.theta_deg < 50;
+    ASSERT_GE(v.thetaDeg(), band.theta_min_deg - 1e-9);
+    ASSERT_LE(v.thetaDeg(), band.theta_max_deg + 1e-9);
+    ASSERT_GE(v.phiDeg(), band.phi_min_deg);
+    ASSERT_LT(v.phiDeg(), band.phi_max_deg);
+    sum_cos += std::cos(v.thetaDeg() * kDeg);
+    sum_phi += v.phiDeg();
+    below_50 += v.thetaDeg() < 50;
   }
   // Area-uniform: cos θ is uniform on [cos 80°, cos 20°], so its mean is the midpoint and the
   // share of the band below 50° is its share of the area.

@@ -8,6 +8,7 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/sim/icub_kinematics.hpp"
 #include "test_support.hpp"
@@ -16,8 +17,7 @@ using namespace mop;
 using namespace mop::sim;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = kRadPerDeg;  // core's π / 180
 
 Eigen::VectorXd deg(std::initializer_list<double> v) {
   Eigen::VectorXd q(static_cast<Eigen::Index>(v.size()));

@@ -14,8 +14,7 @@ using namespace mop;
 using namespace mop::sim;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = kRadPerDeg;  // core's π / 180
 
 Eigen::Matrix3d randomRotation(Rng& rng) {
   Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
@@ -44,8 +43,8 @@ TEST(InHandViewpoint, ConstructedFrames) {
                                          {{0, 0, -1}, 180, 0},
                                          {{0, -s, -s}, 135, 270}}) {
     const Viewpoint v = viewpointFromGaze(c.G);
-    EXPECT_NEAR(v.theta_deg, c.theta, 1e-9) << c.G.transpose();
-    EXPECT_NEAR(v.phi_deg, c.phi, 1e-9) << c.G.transpose();
+    EXPECT_NEAR(v.thetaDeg(), c.theta, 1e-9) << c.G.transpose();
+    EXPECT_NEAR(v.phiDeg(), c.phi, 1e-9) << c.G.transpose();
   }
   EXPECT_THROW(viewpointFromGaze(Eigen::Vector3d::Zero()), InvalidArgument);
 }
@@ -64,12 +63,12 @@ TEST(InHandViewpoint, TiltedAxisGivesAzimuth) {
     EXPECT_NEAR(G.dot(Nx2), std::cos(az), 1e-12);
     // Eq. (11): θ = acos(G · N_z) directly.
     const Viewpoint v = viewpointFromGaze(G);
-    EXPECT_NEAR(v.theta_deg, std::acos(G.z()) / kDeg, 1e-9);
+    EXPECT_NEAR(v.thetaDeg(), std::acos(G.z()) / kDeg, 1e-9);
     double az_deg = az / kDeg;
     if (az_deg < 0) az_deg += 360;
-    EXPECT_LT(wrapDiff(v.phi_deg, az_deg), 1e-7);
-    EXPECT_GE(v.phi_deg, 0.0);
-    EXPECT_LT(v.phi_deg, 360.0);
+    EXPECT_LT(wrapDiff(v.phiDeg(), az_deg), 1e-7);
+    EXPECT_GE(v.phiDeg(), 0.0);
+    EXPECT_LT(v.phiDeg(), 360.0);
     // Inverse mapping.
     EXPECT_LT((gazeFromViewpoint(v) - G).norm(), 1e-9);
   }
@@ -89,18 +88,20 @@ TEST(InHandViewpoint, PoseInvariance) {
     M.linear() = randomRotation(rng);
     M.translation() = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
     const Viewpoint w = viewpointOf(M * T_N, M * eye);
-    EXPECT_NEAR(v.theta_deg, w.theta_deg, 1e-8);
-    EXPECT_LT(wrapDiff(v.phi_deg, w.phi_deg), 1e-7);
+    EXPECT_NEAR(v.thetaDeg(), w.thetaDeg(), 1e-8);
+    EXPECT_LT(wrapDiff(v.phiDeg(), w.phiDeg()), 1e-7);
     const double alpha = 25.0;
     Eigen::Isometry3d T_rot = T_N;
     T_rot.linear() =
         T_N.linear() * Eigen::AngleAxisd(alpha * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Viewpoint r = viewpointOf(T_rot, eye);
-    EXPECT_NEAR(r.theta_deg, v.theta_deg, 1e-8);
-    EXPECT_LT(wrapDiff(r.phi_deg, v.phi_deg - alpha), 1e-7);
+    EXPECT_NEAR(r.thetaDeg(), v.thetaDeg(), 1e-8);
+    EXPECT_LT(wrapDiff(r.phiDeg(), v.phiDeg() - alpha), 1e-7);
   }
-  EXPECT_NEAR(viewpointAngleDeg({0, 0}, {90, 123}), 90.0, 1e-9);
-  EXPECT_NEAR(viewpointAngleDeg({90, 170}, {90, 200}), 30.0, 1e-9);
+  EXPECT_NEAR(viewpointAngleDeg(Viewpoint::fromDegrees(0, 0), Viewpoint::fromDegrees(90, 123)),
+              90.0, 1e-9);
+  EXPECT_NEAR(viewpointAngleDeg(Viewpoint::fromDegrees(90, 170), Viewpoint::fromDegrees(90, 200)),
+              30.0, 1e-9);
 }
 
 TEST(InHandGeometry, HomePoseShowsThePalm) {
@@ -108,7 +109,7 @@ TEST(InHandGeometry, HomePoseShowsThePalm) {
   const InHandState s = geo.evaluate(geo.homePose());
   EXPECT_TRUE(s.visible) << "distance " << s.view_distance_m << " gaze offset " << s.gaze_offset_deg
                          << " clearance " << s.front_clearance_m;
-  EXPECT_LT(s.viewpoint.theta_deg, 60.0);
+  EXPECT_LT(s.viewpoint.thetaDeg(), 60.0);
   // The main camera looks at the object: its centre projects to the principal point.
   const auto px = s.main_camera.projectWorld(s.T_N_in_root.translation());
   ASSERT_TRUE(px.has_value());
@@ -116,7 +117,7 @@ TEST(InHandGeometry, HomePoseShowsThePalm) {
   EXPECT_NEAR(px->y(), geo.options().intrinsics.cy, 1e-6);
   // The viewpoint is Eq. (11)-(12) with the eye as seen from N.
   const Viewpoint v = viewpointOf(s.T_N_in_root, s.eye_in_root);
-  EXPECT_NEAR(v.theta_deg, s.viewpoint.theta_deg, 1e-12);
+  EXPECT_NEAR(v.thetaDeg(), s.viewpoint.thetaDeg(), 1e-12);
   // Stereo partner: same orientation, shifted by the baseline along x; disparity = f B / Z.
   EXPECT_TRUE(s.second_camera.T_camera_in_world().linear().isApprox(
       s.main_camera.T_camera_in_world().linear(), 1e-12));
@@ -137,8 +138,8 @@ TEST(InHandGeometry, GraspRotationShiftsObjectAzimuth) {
   const Eigen::VectorXd q = plain.homePose();
   const InHandState a = plain.evaluate(q), b = rotated.evaluate(q);
   // The robot's own viewpoint (hand frame) does not know about the grasp.
-  EXPECT_NEAR(a.viewpoint.theta_deg, b.viewpoint.theta_deg, 1e-9);
-  EXPECT_NEAR(a.viewpoint.phi_deg, b.viewpoint.phi_deg, 1e-9);
+  EXPECT_NEAR(a.viewpoint.thetaDeg(), b.viewpoint.thetaDeg(), 1e-9);
+  EXPECT_NEAR(a.viewpoint.phiDeg(), b.viewpoint.phiDeg(), 1e-9);
   // The object frame is rotated by +30° about N_z relative to the plain grasp.
   const Eigen::Matrix3d rel = a.T_object_in_root.linear().transpose() * b.T_object_in_root.linear();
   const Eigen::Matrix3d expect =
@@ -167,8 +168,9 @@ TEST(InHandGeometry, ViewpointTableReachesRequestedViewpoints) {
     const std::size_t k =
         static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(table.size()) - 1));
     Viewpoint t = table.sampleViewpoint(k);
-    t.theta_deg = std::min(175.0, std::max(5.0, t.theta_deg + rng.uniform(-4, 4)));
-    t.phi_deg = std::fmod(t.phi_deg + rng.uniform(-4, 4) + 360.0, 360.0);
+    const double theta_deg = std::min(175.0, std::max(5.0, t.thetaDeg() + rng.uniform(-4, 4)));
+    const double phi_deg = std::fmod(t.phiDeg() + rng.uniform(-4, 4) + 360.0, 360.0);
+    t = Viewpoint::fromDegrees(theta_deg, phi_deg);
     const JointSolution sol = table.solve(t);
     EXPECT_TRUE(geo.arm().withinLimits(sol.q));
     EXPECT_NEAR(viewpointAngleDeg(geo.evaluate(sol.q).viewpoint, t), sol.error_deg, 1e-9);

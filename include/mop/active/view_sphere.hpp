@@ -2,13 +2,15 @@
 //! \file view_sphere.hpp
 //! The view sphere of a held object (sec. 3.3.1, Fig. 38). A viewpoint ϕ = (θ, φ): elevation
 //! θ = acos(G·N_z) (Eq. 11) and azimuth φ = acos(G·N'_x) (Eq. 12), with G the gaze vector and
-//! N the hand frame. Angles are in radians throughout the API.
+//! N the hand frame (mop::Viewpoint, mop/core/viewpoint.hpp). Angles are in radians throughout
+//! the API.
 
 #include <Eigen/Core>
 #include <vector>
 
 #include "mop/core/geometry.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/core/viewpoint.hpp"
 
 namespace mop::active {
 
@@ -17,19 +19,9 @@ using mop::deg2rad;
 using mop::kPi;
 using mop::rad2deg;
 
-struct Viewpoint {
-  double theta = 0;  //!< elevation from the hand's z axis [rad], 0..π
-  double phi = 0;    //!< azimuth about the hand's z axis [rad]
-
-  //! Unit direction in the hand frame: (sinθ cosφ, sinθ sinφ, cosθ).
-  Eigen::Vector3d direction() const;
-  static Viewpoint fromDirection(const Eigen::Vector3d& d);
-  //! Viewpoint shifted by an action (Δθ, Δφ) in angle coordinates (Eq. 20 without noise).
-  Viewpoint moved(double dtheta, double dphi) const { return {theta + dtheta, phi + dphi}; }
-};
-
-//! Φ⟨a, b⟩: the angle between the two viewing directions [rad] (Eq. 14, 16, 17).
-double angleBetween(const Viewpoint& a, const Viewpoint& b);
+// The viewpoint type and Φ⟨a, b⟩ are core's (mop/core/viewpoint.hpp), shared with mop::sim.
+using mop::angleBetween;
+using mop::Viewpoint;
 
 //! Wraps an angle to (-π, π].
 double wrapAngle(double a);

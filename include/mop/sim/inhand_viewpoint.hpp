@@ -17,13 +17,14 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "mop/core/viewpoint.hpp"
+
 namespace mop::sim {
 
-//! A position on the view sphere of the held object.
-struct Viewpoint {
-  double theta_deg = 0.0;  //!< elevation θ [deg], 0 = looking along -N_z onto the object
-  double phi_deg = 0.0;    //!< azimuth φ [deg] in [0, 360), measured from N_x towards N_y
-};
+//! A position on the view sphere of the held object: core's one viewpoint type, in radians
+//! (thetaDeg()/phiDeg() and Viewpoint::fromDegrees for degrees). The rig's viewpoints have
+//! θ ∈ [0, π] and φ ∈ [0, 2π).
+using mop::Viewpoint;
 
 //! N'_x of Eq. (12): N_x tilted with the N_x × N_y plane so that the plane contains G.
 //! `G_in_N` is the unit gaze vector in hand-frame coordinates. For G parallel to ±N_z (θ = 0°
@@ -37,7 +38,7 @@ Viewpoint viewpointFromGaze(const Eigen::Vector3d& G_in_N);
 //! same (e.g. root) frame. G points from N's origin to the eye.
 Viewpoint viewpointOf(const Eigen::Isometry3d& T_N_in_root, const Eigen::Vector3d& eye_in_root);
 
-//! The unit gaze vector in N for a viewpoint (inverse of viewpointFromGaze).
+//! The unit gaze vector in N for a viewpoint (inverse of viewpointFromGaze): v.direction().
 Eigen::Vector3d gazeFromViewpoint(const Viewpoint& v);
 
 //! Φ⟨·,·⟩ of Eq. (14), (16)-(17): the angle between the gaze vectors of two viewpoints [deg].
