@@ -17,7 +17,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 set(_mop_disable_vtk "${CMAKE_DISABLE_FIND_PACKAGE_VTK}")
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.12 QUIET REQUIRED COMPONENTS common kdtree search sample_consensus filters
-             features segmentation)
+             octree features)
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK "${_mop_disable_vtk}")
 unset(_mop_disable_vtk)
 if(NOT TARGET mop_pcl_io)

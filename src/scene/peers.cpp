@@ -7,11 +7,51 @@
 #include <pcl/segmentation/lccp_segmentation.h>
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
-
+// The peers' templates are instantiated here from PCL's implementation headers instead of being
+// taken from libpcl_segmentation: that library needs libpcl_ml, whose libsvm copy clashes with
+// mop::learn's, and no mop binary loads either (docs/architecture.md, "Links").
 #include <cmath>
+#include <cstdint>
 #include <map>
+#include <pcl/segmentation/impl/extract_clusters.hpp>
+#include <pcl/segmentation/impl/lccp_segmentation.hpp>
+#include <pcl/segmentation/impl/sac_segmentation.hpp>
+#include <pcl/segmentation/impl/supervoxel_clustering.hpp>
 
 #include "mop/core/check.hpp"
+
+// supervoxel_clustering.hpp declares, for coloured points, specialisations of the voxel data's
+// accumulation that libpcl_segmentation defines. Ours: a voxel's data is the mean position and
+// the mean colour (0-255 per channel, as voxelDataDistance expects) of its points.
+namespace pcl {
+namespace octree {
+using MopVoxelData = pcl::SupervoxelClustering<pcl::PointXYZRGBA>::VoxelData;
+template <>
+void OctreePointCloudAdjacencyContainer<pcl::PointXYZRGBA, MopVoxelData>::addPoint(
+    const pcl::PointXYZRGBA& p) {
+  ++num_points_;
+  data_.xyz_ += p.getVector3fMap();
+  data_.rgb_ +=
+      Eigen::Vector3f(static_cast<float>(p.r), static_cast<float>(p.g), static_cast<float>(p.b));
+}
+template <>
+void OctreePointCloudAdjacencyContainer<pcl::PointXYZRGBA, MopVoxelData>::computeData() {
+  const float n = static_cast<float>(num_points_);
+  data_.xyz_ /= n;
+  data_.rgb_ /= n;
+}
+}  // namespace octree
+template <>
+void SupervoxelClustering<pcl::PointXYZRGBA>::VoxelData::getPoint(pcl::PointXYZRGBA& p) const {
+  p.x = xyz_[0];
+  p.y = xyz_[1];
+  p.z = xyz_[2];
+  p.r = static_cast<std::uint8_t>(rgb_[0]);
+  p.g = static_cast<std::uint8_t>(rgb_[1]);
+  p.b = static_cast<std::uint8_t>(rgb_[2]);
+  p.a = 255;
+}
+}  // namespace pcl
 
 namespace mop::scene {
 
