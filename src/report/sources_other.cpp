@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mop/active/world.hpp"
+#include "mop/classify/scene_labels.hpp"
 #include "mop/scene/evaluate_segmentation.hpp"
 #include "mop/segment/inhand_experiment.hpp"
 #include "sources.hpp"
@@ -555,13 +556,16 @@ std::optional<Section> readEvalSeg(Folder& f, const std::string& name, const Jso
 
 std::optional<Section> readScenes(Folder& f, int max_images) {
   std::vector<std::string> stems;
+  std::map<std::string, classify::SceneDocument> docs;
   for (const auto& n : f.files) {
     const std::string suffix = "_scene.json";
     if (n.size() > suffix.size() &&
         n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) {
       const std::string stem = n.substr(0, n.size() - suffix.size());
       const Json j = readJsonFile(f.path(n));
-      if (!j.is_object() || j.value("format", "") != "mop-scene-candidates") continue;  // not ours
+      if (!j.is_object() || j.value("format", "") != std::string(classify::kSceneDocumentFormat))
+        continue;  // not ours
+      docs.emplace(stem, classify::SceneDocument::fromJson(j, f.path(n)));
       f.used.insert(n);
       stems.push_back(stem);
     }
@@ -582,6 +586,30 @@ std::optional<Section> readScenes(Folder& f, int max_images) {
   s.dir = f.rel;
   s.title = "Table-top scenes (sec. 2.6.4): " + f.display();
   s.provenance.push_back("written by `mop scene CLOUD --out DIR` (format mop-scene-candidates)");
+  Table t;
+  t.id = "scene_candidates" +
+         std::string(f.rel == "." ? "" : "_" + fs::path(f.rel).filename().string());
+  t.title = "Object candidates per scene";
+  t.caption =
+      "Candidates of the table-top pipeline (sec. 2.6.4) per cloud: points of each candidate "
+      "and, with --model, its class and calibrated probability.";
+  t.command = "mop scene";
+  t.header = {"scene", "plane", "candidates", "points", "labels (p)", "ms"};
+  for (const auto& stem : stems) {
+    const classify::SceneDocument& d = docs.at(stem);
+    t.sources.push_back(f.relPath(stem + "_scene.json"));
+    std::string points, labels;
+    for (const auto& c : d.candidates) {
+      points += (points.empty() ? "" : ", ") + std::to_string(c.points);
+      if (c.label)
+        labels += (labels.empty() ? "" : ", ") + *c.label + " (" +
+                  fixed(c.probabilities.at(*c.label), 2) + ")";
+    }
+    t.rows.push_back({stem, d.plane_found ? "found" : "none", std::to_string(d.candidates.size()),
+                      points.empty() ? "–" : points, labels.empty() ? "–" : labels,
+                      fixed(d.ms + d.classify_ms, 0)});
+  }
+  s.tables.push_back(t);
   std::vector<cv::Mat> tiles;
   std::vector<std::string> sources, without_image;
   const int tile_w = 480;

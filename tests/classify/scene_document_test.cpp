@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 
 #include "mop/classify/scene_labels.hpp"
+#include "mop/core/error.hpp"
+#include "test_support.hpp"
 
 using namespace mop;
 using namespace mop::classify;
@@ -73,4 +75,62 @@ TEST(SceneCandidatesJson, DescribesTheSceneInCameraCoordinates) {
   ScenePipelineResult none = run;
   none.scene.plane.found = false;
   EXPECT_TRUE(sceneCandidatesJson(none, o, "x.pcd")["plane"].is_null());
+}
+
+// The document is read back by its type: toJson → fromJson → toJson is the same document (also
+// through text, where the float scores come back exactly), with and without a classifier's
+// fields; what the writer cannot produce is refused naming the file and the field.
+TEST(SceneCandidatesJson, DocumentReadsBackThroughItsType) {
+  scene::TableTopOptions o;
+  o.mean_shift.bandwidth = 0.07;
+  const Json plain = sceneCandidatesJson(handMadeRun(), o, "cloud.pcd");
+  const SceneDocument d = SceneDocument::fromJson(plain, "cloud_scene.json");
+  EXPECT_EQ(d.toJson(), plain);
+  EXPECT_EQ(d.candidates.size(), 2u);
+  EXPECT_FALSE(d.candidates[0].label.has_value());
+  ASSERT_TRUE(d.candidates[0].image_box.has_value());
+  EXPECT_EQ((*d.candidates[0].image_box)[3], 6);
+  EXPECT_DOUBLE_EQ(d.options.mean_shift.bandwidth, 0.07);
+  EXPECT_DOUBLE_EQ(d.stage_ms.at("cluster"), 3.0);
+
+  // A labelled document (the fields a classifier adds), built through the type.
+  SceneDocument l = d;
+  l.model = "m.mop";
+  l.mode = "2d+3d";
+  l.classify_ms = 12.5;
+  l.classify_stage_ms = {{"camera", 0.5}, {"views", 1}, {"descriptors", 10}, {"classify", 1}};
+  l.candidates[0].label = "cups";
+  l.candidates[0].confidence = 0.3f;
+  l.candidates[0].scores = {{"cups", 0.3f}, {"plates", -0.7f}};
+  l.candidates[0].probabilities = {{"cups", 0.8f}, {"plates", 0.2f}};
+  l.candidates[1] = l.candidates[0];
+  const Json lj = l.toJson();
+  EXPECT_EQ(SceneDocument::fromJson(Json::parse(lj.dump()), "x").toJson().dump(), lj.dump());
+  EXPECT_EQ(SceneDocument::fromJson(lj, "x").candidates[1].probabilities.at("cups"), 0.8f);
+
+  auto refused = [](const Json& bad, const std::string& needle) {
+    mop::test::expectRefusal([&] { SceneDocument::fromJson(bad, "bad_scene.json"); },
+                             "bad_scene.json", needle);
+  };
+  Json bad = plain;
+  bad.erase("format");
+  refused(bad, "mop scene CLOUD --out DIR");
+  bad = plain;
+  bad["version"] = 2;
+  refused(bad, "version");
+  bad = plain;
+  bad["candidates"][1]["box_corners"].erase(0);
+  refused(bad, "candidates[1]");
+  bad = plain;
+  bad["candidates"][0]["confidence"] = 0.5;  // a confidence without a label
+  refused(bad, "confidence");
+  bad = lj;
+  bad["candidates"][0]["probabilities"].erase("cups");  // the label has no probability
+  refused(bad, "label");
+  bad = lj;
+  bad.erase("classify_ms");
+  refused(bad, "classify_ms");
+  bad = plain;
+  bad["plane"] = Json::array({1, 2});
+  refused(bad, "plane");
 }

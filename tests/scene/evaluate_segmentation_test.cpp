@@ -139,15 +139,9 @@ TEST(EvaluateSegmentation, DocumentNamesItsFormatAndReadsBack) {
   EXPECT_EQ(r.peers.size(), 2u);
   EXPECT_EQ(r.peers.at("pcl_lccp").clouds.size(), 2u);
 
-  auto refused = [&](Json bad, const std::string& needle) {
-    try {
-      SegmentationEvaluation::fromJson(bad, "bad.json");
-      ADD_FAILURE() << "accepted: " << needle;
-    } catch (const IoError& err) {
-      const std::string m = err.what();
-      EXPECT_NE(m.find("bad.json"), std::string::npos) << m;
-      EXPECT_NE(m.find(needle), std::string::npos) << m;
-    }
+  auto refused = [](const Json& bad, const std::string& needle) {
+    mop::test::expectRefusal([&] { SegmentationEvaluation::fromJson(bad, "bad.json"); }, "bad.json",
+                             needle);
   };
   Json bad = j;
   bad.erase("format");  // a file of the mop before version 1

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <string>
 
+#include "mop/core/error.hpp"
+
 namespace mop::test {
 
 //! ../shared next to the source tree (CI lays it beside the clone).
@@ -58,5 +60,19 @@ inline CommandResult runBinary(const std::string& binary, const std::string& arg
 
 //! Runs `mop <args>` (the front users run; it executes mop-full for most commands).
 inline CommandResult runMop(const std::string& args) { return runBinary(MOP_CLI_PATH, args); }
+
+//! Expects `read()` to refuse its input with an mop::IoError whose message names `file` and
+//! holds `needle` (a result reader's refusal names the file and the field).
+template <typename Read>
+void expectRefusal(Read&& read, const std::string& file, const std::string& needle) {
+  try {
+    read();
+    ADD_FAILURE() << "accepted; expected an error naming " << needle;
+  } catch (const IoError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file), std::string::npos) << m;
+    EXPECT_NE(m.find(needle), std::string::npos) << m;
+  }
+}
 
 }  // namespace mop::test

@@ -5,6 +5,7 @@
 //! labelled by a trained model. `mop scene --model`, `mop bench scene --model` and the bindings
 //! call this.
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -63,13 +64,55 @@ ScenePipelineResult runScenePipeline(const CloudXYZRGBA& cloud,
 std::vector<scene::CandidateLabel> candidateLabelTexts(const CandidateLabels& labels,
                                                        const ViewClassifier& classifier);
 
-//! The `mop scene` document of a run on `file`: {"format": "mop-scene-candidates", "version": 1,
-//! "file", "candidates": [{"points", "centroid", "mode", "box_in_table": {"min", "max"},
-//! "box_corners" (camera frame), "label", "confidence" (null without a classifier), with a
-//! classifier "scores" and "probabilities" by class name, and "image_box" [x, y, w, h] for
-//! organized clouds}], "plane_found", "plane" (null when not found), "valid_points",
-//! "roi_points", "message", "ms" (the segmentation stages), "stage_ms", "options", and with a
-//! classifier "model" (`model_path`), "mode", "classify_ms", "classify_stage_ms"}.
+//! One candidate of the `mop scene` document.
+struct SceneCandidateRecord {
+  std::size_t points = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero(), mode = Eigen::Vector3d::Zero();
+  Eigen::Vector3d box_min = Eigen::Vector3d::Zero(),
+                  box_max = Eigen::Vector3d::Zero();  //!< table frame
+  std::vector<Eigen::Vector3d> box_corners;           //!< the box's 8 corners, camera frame
+  std::optional<std::string> label;                   //!< null without a classifier
+  std::optional<float> confidence;                    //!< the label's score in [−1, 1]
+  std::map<std::string, float> scores;                //!< by class name (with a classifier)
+  std::map<std::string, float> probabilities;   //!< by class name, summing to 1 (with a classifier)
+  std::optional<std::array<int, 4>> image_box;  //!< [x, y, w, h] (organized clouds)
+};
+
+//! The `mop scene` document of a run on one cloud (format "mop-scene-candidates", version 1;
+//! docs/formats.md): written by `mop scene --json` / `--out`, read back by `mop report`.
+struct SceneDocument {
+  std::string file;
+  std::vector<SceneCandidateRecord> candidates;
+  bool plane_found = false;
+  Eigen::Vector4d plane = Eigen::Vector4d::Zero();  //!< n·p + d = 0 (when found; null otherwise)
+  std::size_t valid_points = 0, roi_points = 0;
+  std::string message;                     //!< why there are no candidates
+  double ms = 0;                           //!< the segmentation stages
+  std::map<std::string, double> stage_ms;  //!< plane, roi, cluster, candidates
+  scene::TableTopOptions options;          //!< as recorded (scene::tableTopOptionsFromJson)
+  // With a classifier:
+  std::optional<std::string> model;  //!< the model file
+  std::string mode;
+  double classify_ms = 0;
+  std::map<std::string, double> classify_stage_ms;  //!< camera, views, descriptors, classify
+
+  //! The document of a run on `file`; `classifier` may be null (segmentation only).
+  static SceneDocument of(const ScenePipelineResult& run, const scene::TableTopOptions& options,
+                          const std::string& file, const ViewClassifier* classifier = nullptr,
+                          const std::string& model_path = "");
+  //! {"format": "mop-scene-candidates", "version": 1, "file", "candidates": [{"points",
+  //! "centroid", "mode", "box_in_table": {"min", "max"}, "box_corners", "label", "confidence",
+  //! with a classifier "scores" and "probabilities", and "image_box" when known}], "plane_found",
+  //! "plane" (null when not found), "valid_points", "roi_points", "message", "ms", "stage_ms",
+  //! "options", and with a classifier "model", "mode", "classify_ms", "classify_stage_ms"}.
+  Json toJson() const;
+  //! The inverse of toJson; format and version through core's requireResultFormat, IoError
+  //! naming `where` and the field path otherwise.
+  static SceneDocument fromJson(const Json& j, const std::string& where);
+};
+inline constexpr const char* kSceneDocumentFormat = "mop-scene-candidates";
+
+//! SceneDocument::of(run, options, file, classifier, model_path).toJson().
 Json sceneCandidatesJson(const ScenePipelineResult& run, const scene::TableTopOptions& options,
                          const std::string& file, const ViewClassifier* classifier = nullptr,
                          const std::string& model_path = "");
