@@ -111,16 +111,7 @@ struct Setup {
     split = makeSplit(table, options.mapping, options.split, deriveSeed(options.seed, 0));
     features::VocabularyOptions vo = options.vocabulary;
     const auto vocab = buildVocabularies(table, split.train_views, vo);
-    train.class_names = split.class_names;
-    for (const auto& c : table.columns) {
-      train.descriptor_names.push_back(c.name);
-      modality[c.name] = c.modality;
-    }
-    train.features = descriptorMatrices(table, split.train_views, vocab);
-    for (int v : split.train_views) {
-      train.labels.push_back(split.view_label[static_cast<std::size_t>(v)]);
-      train.groups.push_back(split.view_object[static_cast<std::size_t>(v)]);
-    }
+    train = splitTrainingSet(table, split, vocab, &modality);
     test = descriptorMatrices(table, split.test_views, vocab);
     if (have_peers) {
       std::map<std::string, int> row;
@@ -291,31 +282,33 @@ void BM_PredictComposite_2d3d(benchmark::State& state) { predictMode(state, "2d+
 void BM_PredictComposite_3d(benchmark::State& state) { predictMode(state, "3d"); }
 void BM_PredictComposite_2d(benchmark::State& state) { predictMode(state, "2d"); }
 
-void BM_PredictPeer_EsfSvm(benchmark::State& state) {
-  Setup& s = setup();
-  if (!s.have_peers) {
+// One peer prediction per iteration, cycling through the peer's test rows; skipped without
+// MOP_BENCH_PEERS.
+template <typename Predict>
+void predictPeer(benchmark::State& state, const FeatureMatrix& rows, Predict predict) {
+  if (!setup().have_peers) {
     state.SkipWithError("set MOP_BENCH_PEERS to a peers.mopfeat");
     return;
   }
   Eigen::Index i = 0;
   for (auto _ : state) {
-    const auto d = s.esf_bank.decisions(0, s.esf_test.row(i).data());
-    benchmark::DoNotOptimize(d.data());
-    i = (i + 1) % s.esf_test.rows();
+    predict(rows.row(i).data());
+    i = (i + 1) % rows.rows();
   }
+}
+
+void BM_PredictPeer_EsfSvm(benchmark::State& state) {
+  Setup& s = setup();
+  predictPeer(state, s.esf_test, [&](const float* x) {
+    const auto d = s.esf_bank.decisions(0, x);
+    benchmark::DoNotOptimize(d.data());
+  });
 }
 
 void BM_PredictPeer_VfhKnn(benchmark::State& state) {
   Setup& s = setup();
-  if (!s.have_peers) {
-    state.SkipWithError("set MOP_BENCH_PEERS to a peers.mopfeat");
-    return;
-  }
-  Eigen::Index i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(s.vfh_knn.predict(s.vfh_test.row(i).data()));
-    i = (i + 1) % s.vfh_test.rows();
-  }
+  predictPeer(state, s.vfh_test,
+              [&](const float* x) { benchmark::DoNotOptimize(s.vfh_knn.predict(x)); });
 }
 
 }  // namespace

@@ -21,6 +21,12 @@ void ViewEstimateOptions::validate() const {
 
 namespace {
 
+// The viewpoint of grid cell (i, j) of the region at `step`, the last row and column on the
+// region's border.
+Viewpoint gridCell(const ViewRegion& r, double step, int i, int j) {
+  return {std::min(r.theta_min + i * step, r.theta_max), std::min(r.phi_min + j * step, r.phi_max)};
+}
+
 // The V_est rule (sec. 3.5.1): the k keyframes nearest to v in angle, weighted by inverse
 // angular distance (an exact hit takes all the weight); keyframe `exclude` is left out.
 // Adds the interpolated feature to out[0..dim); `dist` is scratch space.
@@ -187,8 +193,7 @@ ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateO
     std::vector<std::pair<double, int>> dist;
     for (int i = 0; i < nt_; ++i)
       for (int j = 0; j < np_; ++j) {
-        const Viewpoint v{std::min(r.theta_min + i * options_.grid_step, r.theta_max),
-                          std::min(r.phi_min + j * options_.grid_step, r.phi_max)};
+        const Viewpoint v = gridCell(r, options_.grid_step, i, j);
         float* out = &data_[((static_cast<std::size_t>(o) * nt_ + i) * np_ + j) * dim_];
         interpolateKeyframes(kfs, v, options_.k, -1, dim_, dist, out);
       }
@@ -218,8 +223,7 @@ ViewEstimateMap::ViewEstimateMap(const ObjectMemory& memory, const ViewEstimateO
     std::vector<std::pair<double, int>> dist;
     for (int i = 0; i < nt_; ++i)
       for (int j = 0; j < np_; ++j) {
-        const Viewpoint v{std::min(r.theta_min + i * options_.grid_step, r.theta_max),
-                          std::min(r.phi_min + j * options_.grid_step, r.phi_max)};
+        const Viewpoint v = gridCell(r, options_.grid_step, i, j);
         dist.clear();
         for (std::size_t m = 0; m < kfs.size(); ++m)
           dist.emplace_back(angleBetween(v, kfs[m].viewpoint), static_cast<int>(m));

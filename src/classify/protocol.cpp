@@ -225,6 +225,33 @@ std::vector<FeatureMatrix> descriptorMatrices(const FeatureTable& table,
 
 // -------------------------------------------------------------------------------- one split
 
+std::map<std::string, std::string> setTableDescriptors(
+    TrainingSet& ts, const FeatureTable& table, const std::vector<int>& views,
+    const std::vector<features::Vocabulary>& vocabularies) {
+  std::map<std::string, std::string> modality;
+  ts.descriptor_names.clear();
+  for (const auto& c : table.columns) {
+    ts.descriptor_names.push_back(c.name);
+    modality[c.name] = c.modality;
+  }
+  ts.features = descriptorMatrices(table, views, vocabularies);
+  return modality;
+}
+
+TrainingSet splitTrainingSet(const FeatureTable& table, const Split& split,
+                             const std::vector<features::Vocabulary>& vocabularies,
+                             std::map<std::string, std::string>* modality) {
+  TrainingSet ts;
+  ts.class_names = split.class_names;
+  auto m = setTableDescriptors(ts, table, split.train_views, vocabularies);
+  if (modality) *modality = std::move(m);
+  for (int v : split.train_views) {
+    ts.labels.push_back(split.view_label[static_cast<std::size_t>(v)]);
+    ts.groups.push_back(split.view_object[static_cast<std::size_t>(v)]);
+  }
+  return ts;
+}
+
 SplitResult runSplit(const FeatureTable& table, const Split& split, const ProtocolOptions& options,
                      std::uint64_t seed, Progress* progress) {
   options.validate();
@@ -232,18 +259,8 @@ SplitResult runSplit(const FeatureTable& table, const Split& split, const Protoc
   features::VocabularyOptions vo = options.vocabulary;
   vo.seed = deriveSeed(seed, 77);
   const auto vocab = buildVocabularies(table, split.train_views, vo);
-  TrainingSet ts;
-  ts.class_names = split.class_names;
   std::map<std::string, std::string> modality;
-  for (const auto& c : table.columns) {
-    ts.descriptor_names.push_back(c.name);
-    modality[c.name] = c.modality;
-  }
-  ts.features = descriptorMatrices(table, split.train_views, vocab);
-  for (int v : split.train_views) {
-    ts.labels.push_back(split.view_label[static_cast<std::size_t>(v)]);
-    ts.groups.push_back(split.view_object[static_cast<std::size_t>(v)]);
-  }
+  const TrainingSet ts = splitTrainingSet(table, split, vocab, &modality);
   SvmBankOptions bo = options.bank;
   bo.seed = deriveSeed(seed, 1);
   FusionOptions fo = options.fusion;

@@ -154,19 +154,14 @@ RealMosdResult runRealMosd(const FeatureTable& table, const RealMosdOptions& opt
   features::VocabularyOptions vo = po.vocabulary;
   vo.seed = po.seed;
   const auto vocab = buildVocabularies(table, views, vo);
-  std::map<std::string, std::string> modality;
   std::vector<std::string> names2d, names3d;
-  for (const auto& c : table.columns) {
-    ts.descriptor_names.push_back(c.name);
-    modality[c.name] = c.modality;
-    (c.modality == "2d" ? names2d : names3d).push_back(c.name);
-  }
+  for (const auto& c : table.columns) (c.modality == "2d" ? names2d : names3d).push_back(c.name);
   if (names3d.empty()) throw DataError(table.source + ": no 3D descriptors for --real-mosd");
   std::vector<std::string> all = names2d;
   all.insert(all.end(), names3d.begin(), names3d.end());
   std::map<std::string, std::vector<std::string>> modes = {{"3d", names3d}};
   if (!names2d.empty()) modes["2d+3d"] = all;
-  ts.features = descriptorMatrices(table, views, vocab);
+  const std::map<std::string, std::string> modality = setTableDescriptors(ts, table, views, vocab);
   Progress progress("categorization: real-mOSD SVMs", classes.size() * table.columns.size(),
                     progress_options);
   const CompositeClassifier cc =

@@ -43,12 +43,7 @@ ModelFile trainModel(const FeatureTable& table, const TrainModelOptions& o,
   const auto vocab = buildVocabularies(table, views, vo);
   TrainingSet ts;
   ts.class_names = names;
-  std::map<std::string, std::string> modality;
-  for (const auto& c : table.columns) {
-    ts.descriptor_names.push_back(c.name);
-    modality[c.name] = c.modality;
-  }
-  ts.features = descriptorMatrices(table, views, vocab);
+  const std::map<std::string, std::string> modality = setTableDescriptors(ts, table, views, vocab);
   std::map<std::string, int> object_id;
   for (int v : views) {
     const auto& vf = table.views[static_cast<std::size_t>(v)];

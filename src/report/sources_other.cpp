@@ -459,8 +459,7 @@ std::optional<Section> readSegmentation(Folder& f) {
   const std::string png = "segmentation_inhand_examples.png";
   if (f.has(png)) {
     f.used.insert(png);
-    cv::Mat img = cv::imread(f.path(png), cv::IMREAD_COLOR);
-    if (img.empty()) throw IoError(f.path(png), "not a readable PNG image");
+    const cv::Mat img = readImage(f.path(png));
     Figure fig;
     fig.id = "segmentation_examples";
     fig.title = "Segmentation examples";

@@ -168,6 +168,16 @@ std::string eglErrorString(EGLint e) {
   return s.str();
 }
 
+// A failed compile or link: OpenGL's log of `object` in an UnavailableError, the object deleted.
+template <typename GetLog, typename Delete>
+void requireGlStatus(GLint ok, GLuint object, GetLog get_log, Delete remove, const char* what) {
+  if (ok) return;
+  char log[4096];
+  get_log(object, sizeof log, nullptr, log);
+  remove(object);
+  throw UnavailableError(std::string(what) + log);
+}
+
 GLuint compileShader(GLenum type, const char* src, const std::string& prefix = "") {
   GLuint s = glCreateShader(type);
   const std::string head = "#version 330 core\n" + prefix;
@@ -180,12 +190,7 @@ GLuint compileShader(GLenum type, const char* src, const std::string& prefix = "
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    throw UnavailableError(std::string("OpenGL shader compilation failed: ") + log);
-  }
+  requireGlStatus(ok, s, glGetShaderInfoLog, glDeleteShader, "OpenGL shader compilation failed: ");
   return s;
 }
 
@@ -200,12 +205,7 @@ GLuint linkProgram(const char* vs, const char* fs, const std::string& fs_prefix 
   glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    glDeleteProgram(p);
-    throw UnavailableError(std::string("OpenGL program link failed: ") + log);
-  }
+  requireGlStatus(ok, p, glGetProgramInfoLog, glDeleteProgram, "OpenGL program link failed: ");
   return p;
 }
 

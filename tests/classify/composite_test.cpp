@@ -173,18 +173,8 @@ TEST(Composite, ModelFileRoundTripAndVersionCheck) {
   const ProtocolOptions po = quickOptions();
   const Split split = makeSplit(t, {}, po.split, 1);
   const auto vocab = buildVocabularies(t, split.train_views, po.vocabulary);
-  TrainingSet ts;
-  ts.class_names = split.class_names;
   std::map<std::string, std::string> modality;
-  for (const auto& c : t.columns) {
-    ts.descriptor_names.push_back(c.name);
-    modality[c.name] = c.modality;
-  }
-  ts.features = descriptorMatrices(t, split.train_views, vocab);
-  for (int v : split.train_views) {
-    ts.labels.push_back(split.view_label[static_cast<std::size_t>(v)]);
-    ts.groups.push_back(split.view_object[static_cast<std::size_t>(v)]);
-  }
+  const TrainingSet ts = splitTrainingSet(t, split, vocab, &modality);
   ModelFile m;
   m.columns = t.columns;
   m.vocabularies = vocab;

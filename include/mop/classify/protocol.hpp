@@ -96,6 +96,20 @@ std::vector<FeatureMatrix> descriptorMatrices(
     const FeatureTable& table, const std::vector<int>& views,
     const std::vector<features::Vocabulary>& vocabularies);
 
+//! Sets `ts.descriptor_names` to the table's columns and `ts.features` to the matrices of `views`
+//! (descriptorMatrices); returns each column's modality by name (for CompositeClassifier::train).
+//! Labels and groups are the caller's.
+std::map<std::string, std::string> setTableDescriptors(
+    TrainingSet& ts, const FeatureTable& table, const std::vector<int>& views,
+    const std::vector<features::Vocabulary>& vocabularies);
+
+//! The training set of a split: its classes, the training views' descriptors
+//! (setTableDescriptors), their labels and their objects as groups. `modality`, when given,
+//! receives the columns' modalities.
+TrainingSet splitTrainingSet(const FeatureTable& table, const Split& split,
+                             const std::vector<features::Vocabulary>& vocabularies,
+                             std::map<std::string, std::string>* modality = nullptr);
+
 //! Trains on one split and scores its test views.
 SplitResult runSplit(const FeatureTable& table, const Split& split, const ProtocolOptions& options,
                      std::uint64_t seed, Progress* progress = nullptr);
