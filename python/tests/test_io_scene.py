@@ -171,7 +171,8 @@ def test_long_calls_release_the_gil():
     The worker repeats the call until 0.1 s of call time has accumulated and records each call's
     [start, end]; the main thread timestamps its ticks. A call that held the GIL would leave at
     most one or two ticks inside its interval (the switch before the call starts), whatever the
-    machine's speed; released, the main thread ticks about once per millisecond of call time.
+    machine's speed; released, the main thread ticks about once per millisecond of call time
+    (fewer on a loaded machine).
     """
     c = mop.io.read_pcd(data("mosd", "learn", "learn28.pcd"))
     done = threading.Event()
@@ -199,4 +200,7 @@ def test_long_calls_release_the_gil():
     call_ms = sum(e - s for s, e in calls) * 1000.0
     inside = sum(1 for x in stamps for s, e in calls if s < x < e)
     held_bound = 2 * len(calls)
-    assert inside > max(held_bound, 0.25 * call_ms), (inside, len(calls), call_ms)
+    # Released, the main thread ticks about once per millisecond on an idle machine and several
+    # times fewer when other processes share the cores (19 ticks in a 108 ms call at load 4.4),
+    # still far above what a held GIL leaves.
+    assert inside > max(held_bound + 5, 0.05 * call_ms), (inside, len(calls), call_ms)
