@@ -8,6 +8,7 @@
 #include "mop/core/error.hpp"
 #include "mop/features/options_json.hpp"
 #include "point_kdtree.hpp"
+#include "shape_context_bins.hpp"
 #include "surface_points.hpp"
 
 namespace mop::features {
@@ -117,46 +118,57 @@ void prepareWith(const ObjectView& view, const ShapeContext3DOptions& o,
   }
 }
 
-cv::Mat describeWith(const ShapeContext3DInput& in, const ShapeContext3DOptions& o,
-                     const detail::PointKdTree& tree) {
+cv::Mat describeWith(const ShapeContext3DInput& in, const ShapeContext3DOptions& o) {
   const int E = o.elevation_bins, R = o.radial_bins, dim = E * R;
-  // Elevation θ ∈ [0, π] falls in bin floor(θ E / π): count the edges k π / E (k = 1..E−1)
-  // with cos θ <= cos(k π / E), which needs no acos.
-  std::vector<float> cos_edges;
-  for (int k = 1; k < E; ++k) cos_edges.push_back(static_cast<float>(std::cos(k * M_PI / E)));
-  // Radial edges r_j = exp(log r_min + j/R · log(radius / r_min)), j = 1..R−1, squared.
-  std::vector<float> r2_edges;
-  const double lmin = std::log(o.min_radius), lmax = std::log(o.radius);
-  for (int j = 1; j < R; ++j) {
-    const double r = std::exp(lmin + (lmax - lmin) * j / R);
-    r2_edges.push_back(static_cast<float>(r * r));
-  }
+  // Elevation θ ∈ [0, π] falls in bin floor(θ E / π): the count of the edges k π / E
+  // (k = 1..E−1) with cos θ <= cos(k π / E), which needs no acos; radial edges
+  // r_j = exp(log r_min + j/R · log(radius / r_min)), j = 1..R−1, compared squared. Both counts
+  // by lookup table (shape_context_bins.hpp: the same bins as counting every edge).
+  const detail::ShapeContextBins bins(E, R, o.min_radius, o.radius);
   const int n = static_cast<int>(in.keypoints.size());
   cv::Mat hist(n, dim, CV_32F, cv::Scalar(0));
   std::vector<int> counts(static_cast<std::size_t>(n), 0);
   const float radius = static_cast<float>(o.radius);
+  const float radius2 = radius * radius;
   const std::vector<Eigen::Vector3f>& pts = in.support;
-#pragma omp parallel for schedule(dynamic, 8)
-  for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3f p =
-        pts[static_cast<std::size_t>(in.keypoints[static_cast<std::size_t>(k)])];
-    const Eigen::Vector3f nrm = in.normals[static_cast<std::size_t>(k)];
-    float* h = hist.ptr<float>(k);
-    int count = 0;
-    tree.forEachInRadius(p, radius, [&](std::size_t j, float d2) {
-      if (!(d2 > 0.0f)) return;                             // the keypoint itself (and duplicates)
-      const float c = nrm.dot(pts[j] - p) / std::sqrt(d2);  // cos θ
-      int eb = 0;
-      for (float e : cos_edges) eb += (c <= e);
-      int rb = 0;
-      for (float e : r2_edges) rb += (d2 >= e);
-      h[eb * R + rb] += 1.0f;
-      ++count;
-    });
-    counts[static_cast<std::size_t>(k)] = count;
-    if (count > 0) {
-      const float inv = 1.0f / static_cast<float>(count);
-      for (int b = 0; b < dim; ++b) h[b] *= inv;
+  // The support is mostly one object no larger than a few radii, so most support points are
+  // neighbours of every keypoint: every point is tested (squared distances of a contiguous
+  // copy of the coordinates, a loop the compiler vectorises) instead of searching a k-d tree.
+  // The test is the k-d tree's (float d² = dx² + dy² + dz² < radius²), so the same neighbours.
+  const std::size_t m = pts.size();
+  std::vector<float> xs(m), ys(m), zs(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    xs[j] = pts[j].x();
+    ys[j] = pts[j].y();
+    zs[j] = pts[j].z();
+  }
+#pragma omp parallel
+  {
+    std::vector<float> d2s(m);
+#pragma omp for schedule(dynamic, 8)
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3f p =
+          pts[static_cast<std::size_t>(in.keypoints[static_cast<std::size_t>(k)])];
+      const Eigen::Vector3f nrm = in.normals[static_cast<std::size_t>(k)];
+      const float px = p.x(), py = p.y(), pz = p.z();
+      for (std::size_t j = 0; j < m; ++j) {
+        const float dx = px - xs[j], dy = py - ys[j], dz = pz - zs[j];
+        d2s[j] = dx * dx + dy * dy + dz * dz;
+      }
+      float* h = hist.ptr<float>(k);
+      int count = 0;
+      for (std::size_t j = 0; j < m; ++j) {
+        const float d2 = d2s[j];
+        if (!(d2 < radius2) || !(d2 > 0.0f)) continue;        // outside; the keypoint itself
+        const float c = nrm.dot(pts[j] - p) / std::sqrt(d2);  // cos θ
+        h[bins.elevation(c) * R + bins.radial(d2)] += 1.0f;
+        ++count;
+      }
+      counts[static_cast<std::size_t>(k)] = count;
+      if (count > 0) {
+        const float inv = 1.0f / static_cast<float>(count);
+        for (int b = 0; b < dim; ++b) h[b] *= inv;
+      }
     }
   }
   cv::Mat out(0, dim, CV_32F);
@@ -187,8 +199,7 @@ cv::Mat ShapeContext3D::describe(const ShapeContext3DInput& input) const {
       throw DataError("sc3d: keypoint index " + std::to_string(k) + " outside the " +
                       std::to_string(input.support.size()) + " support points");
   if (input.keypoints.empty()) return cv::Mat(0, localDim(), CV_32F);
-  const detail::PointKdTree tree(input.support);
-  return describeWith(input, options_, tree);
+  return describeWith(input, options_);
 }
 
 cv::Mat ShapeContext3D::computeLocal(const ObjectView& view) const {
@@ -197,10 +208,10 @@ cv::Mat ShapeContext3D::computeLocal(const ObjectView& view) const {
   ShapeContext3DInput in;
   in.support = detail::collectObjectPoints(view, options_.support_step, &pixels);
   if (in.support.size() < 3) return cv::Mat(0, localDim(), CV_32F);
-  const detail::PointKdTree tree(in.support);  // one tree for normals and histograms
+  const detail::PointKdTree tree(in.support);  // the normals' neighbours
   prepareWith(view, options_, pixels, tree, in);
   if (in.keypoints.empty()) return cv::Mat(0, localDim(), CV_32F);
-  return describeWith(in, options_, tree);
+  return describeWith(in, options_);
 }
 
 }  // namespace mop::features

@@ -32,7 +32,8 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<fl
 //! The neighbours of every point closer than a radius, in one flat array (CSR): `(*this)[i]`
 //! iterates the indices j of the points with squared distance < radius² (float, summed x, y, z:
 //! the test of nanoflann's radius search, so the same sets) in increasing order of j; i itself
-//! is in its list when `include_self`.
+//! is in its list when `include_self`. With `only`, the lists of the points i with only[i] == 0
+//! are left empty (their neighbours are not searched; they still appear in the other lists).
 class Neighbours {
  public:
   struct Range {
@@ -43,7 +44,8 @@ class Neighbours {
     std::size_t size() const { return static_cast<std::size_t>(e - b); }
   };
   Neighbours() = default;
-  Neighbours(const std::vector<Eigen::Vector3f>& p, double radius, bool include_self) {
+  Neighbours(const std::vector<Eigen::Vector3f>& p, double radius, bool include_self,
+             const std::vector<char>* only = nullptr) {
     const std::size_t n = p.size();
     offset_.assign(n + 1, 0);
     if (n == 0) return;
@@ -84,6 +86,16 @@ class Neighbours {
     for (std::size_t k = 0; k < n;) {
       const std::uint32_t first = by_cell[k].second;
       const auto [b, e] = cell.at(by_cell[k].first);
+      if (only) {  // a cell without a selected point: nothing to search
+        bool any = false;
+        for (std::uint32_t m = b; m < e && !any; ++m) any = (*only)[by_cell[m].second] != 0;
+        if (!any) {
+          for (std::uint32_t m = b; m < e; ++m)
+            at[by_cell[m].second] = count[by_cell[m].second] = 0;
+          k = e;
+          continue;
+        }
+      }
       cand.clear();
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
@@ -106,6 +118,10 @@ class Neighbours {
       }
       for (std::uint32_t m = b; m < e; ++m) {
         const std::uint32_t i = by_cell[m].second;
+        if (only && !(*only)[i]) {
+          at[i] = count[i] = 0;
+          continue;
+        }
         const float px = p[i].x(), py = p[i].y(), pz = p[i].z();
         for (std::size_t t = 0; t < nc; ++t) {  // vectorises; the same float operations
           const float d0 = px - qx[t], d1 = py - qy[t], d2 = pz - qz[t];

@@ -245,18 +245,25 @@ std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
       if (normal[i].dot(normal[j]) >= cos_flat) continue;
       ((normal[i] - normal[j]).dot(c[i] - c[j]) < 0 ? concave : convex)[l[i]] += 1;
     }
-  // 2. Bin pairs across the gap between clusters.
-  const auto bridge = neighbourLists(c, o.bridge_radius);
+  // 2. Bin pairs across the gap between clusters, counted from the bins of the clusters that
+  // can be an inside (curved, concave, large enough): the only pairs (a, b) looked up below.
+  std::vector<char> inside(static_cast<std::size_t>(k), 0);
+  for (int a = 0; a < k; ++a) {
+    const double curved = concave[a] + convex[a];
+    inside[a] = !(size[a] < o.min_points || curved < o.min_curved_pairs ||
+                  concave[a] < o.min_concave_fraction * curved);
+  }
+  UnionFind merged(static_cast<std::size_t>(k));
+  if (std::find(inside.begin(), inside.end(), 1) == inside.end()) return l;  // nothing merges
+  std::vector<char> from(n, 0);
+  for (std::size_t i = 0; i < n; ++i) from[i] = inside[l[i]];
+  const detail::Neighbours bridge(c, o.bridge_radius, false, &from);
   std::map<std::pair<int, int>, int> across;
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : bridge[i])
-      if (l[j] != l[i]) ++across[{l[i], l[j]}];  // both orders: (inside, outside) lookups
-  UnionFind merged(static_cast<std::size_t>(k));
+      if (l[j] != l[i]) ++across[{l[i], l[j]}];
   for (int a = 0; a < k; ++a) {
-    const double curved = concave[a] + convex[a];
-    if (size[a] < o.min_points || curved < o.min_curved_pairs ||
-        concave[a] < o.min_concave_fraction * curved)
-      continue;
+    if (!inside[a]) continue;
     int best = -1, best_pairs = o.min_bridge_pairs - 1;
     for (const auto& [ab, count] : across) {
       if (ab.first != a || size[ab.second] < o.min_points) continue;

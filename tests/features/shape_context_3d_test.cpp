@@ -4,7 +4,11 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <tuple>
+#include <vector>
 
+#include "../../src/features/shape_context_bins.hpp"
 #include "mop/core/error.hpp"
 #include "mop/features/synthetic_view.hpp"
 
@@ -158,4 +162,105 @@ TEST(ShapeContext3D, DegenerateInputIsDefined) {
   o = {};
   o.min_radius = o.radius;
   EXPECT_THROW(o.validate(), mop::InvalidArgument);
+}
+
+// The table lookup of the bins gives the direct edge counts: on seeded random values, on every
+// edge and its float neighbours, and outside the ranges.
+TEST(ShapeContext3D, TableBinsEqualTheDirectEdgeCounts) {
+  for (const auto& [E, R, rmin, rmax] :
+       {std::tuple{11, 15, 0.02, 0.16}, std::tuple{3, 4, 0.01, 0.3}, std::tuple{1, 1, 0.02, 0.16},
+        std::tuple{40, 60, 0.001, 0.5}}) {
+    const detail::ShapeContextBins bins(E, R, rmin, rmax);
+    std::mt19937 gen(7 + E);
+    std::uniform_real_distribution<float> cos_u(-1.001f, 1.001f);
+    std::uniform_real_distribution<float> d2_u(0.0f, 1.2f * bins.maxR2());
+    int elevation_hist[64] = {}, radial_hist[64] = {};
+    for (int i = 0; i < 200000; ++i) {
+      const float c = cos_u(gen), d2 = d2_u(gen);
+      const int eb = bins.elevation(c), rb = bins.radial(d2);
+      ASSERT_EQ(eb, bins.directElevation(c)) << "c = " << c;
+      ASSERT_EQ(rb, bins.directRadial(d2)) << "d2 = " << d2;
+      ASSERT_GE(eb, 0);
+      ASSERT_LT(eb, E);
+      ASSERT_GE(rb, 0);
+      ASSERT_LT(rb, R);
+      ++elevation_hist[eb];
+      ++radial_hist[rb];
+    }
+    for (int b = 0; b < E; ++b) EXPECT_GT(elevation_hist[b], 0) << "elevation bin " << b;
+    std::vector<float> values = {-1.0f, 1.0f, 0.0f, -2.0f, 2.0f, bins.maxR2(), 1e-12f};
+    for (float e : bins.cosEdges())
+      for (float v : {e, std::nextafter(e, 2.0f), std::nextafter(e, -2.0f)}) values.push_back(v);
+    for (float e : bins.r2Edges())
+      for (float v : {e, std::nextafter(e, 2.0f), std::nextafter(e, 0.0f)}) values.push_back(v);
+    for (float v : values) {
+      if (std::abs(v) < 1e6f) {
+        EXPECT_EQ(bins.elevation(v), bins.directElevation(v)) << v;
+      }
+      if (v >= 0 && v < 1e6f) {
+        EXPECT_EQ(bins.radial(v), bins.directRadial(v)) << v;
+      }
+    }
+    // The direct count at a few known values: c = 1 is bin 0, c = -1 the last; d² just
+    // below the first squared edge is bin 0, at the largest squared edge the last bin.
+    EXPECT_EQ(bins.elevation(1.0f), 0);
+    EXPECT_EQ(bins.elevation(-1.0f), E - 1);
+    EXPECT_EQ(bins.radial(0.0f), 0);
+    if (R > 1) {
+      EXPECT_EQ(bins.radial(bins.r2Edges()[static_cast<std::size_t>(R - 2)]), R - 1);
+    }
+  }
+}
+
+// describe() equals the straightforward shape context: every support point against every
+// keypoint, d² summed as the k-d tree sums it, bins by counting the edges — bit for bit, on
+// seeded random supports (some points beyond the radius, duplicates of keypoints, which are
+// skipped).
+TEST(ShapeContext3D, DescribeEqualsTheStraightforwardHistograms) {
+  ShapeContext3DOptions o;
+  const ShapeContext3D sc(o);
+  const detail::ShapeContextBins bins(o.elevation_bins, o.radial_bins, o.min_radius, o.radius);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    std::mt19937 gen(seed);
+    std::uniform_real_distribution<float> u(-0.2f, 0.2f), z(0.8f, 1.1f), g(-1.0f, 1.0f);
+    ShapeContext3DInput in;
+    const int m = 300 + 200 * static_cast<int>(seed);
+    for (int j = 0; j < m; ++j) in.support.emplace_back(u(gen), u(gen), z(gen));
+    for (int j = 0; j < 20; ++j) in.support.push_back(in.support[static_cast<std::size_t>(j)]);
+    for (int k = 0; k < 60; ++k) {
+      in.keypoints.push_back(static_cast<int>(gen() % in.support.size()));
+      in.normals.push_back(Eigen::Vector3f(g(gen), g(gen), g(gen)).normalized());
+    }
+    // A keypoint far from the others: fewer than min_neighbours neighbours, dropped.
+    in.support.emplace_back(5.0f, 5.0f, 5.0f);
+    in.keypoints.push_back(static_cast<int>(in.support.size() - 1));
+    in.normals.emplace_back(0.0f, 0.0f, -1.0f);
+
+    const float r2 = static_cast<float>(o.radius) * static_cast<float>(o.radius);
+    cv::Mat expected(0, sc.localDim(), CV_32F);
+    for (std::size_t k = 0; k < in.keypoints.size(); ++k) {
+      const Eigen::Vector3f p = in.support[static_cast<std::size_t>(in.keypoints[k])];
+      std::vector<float> h(static_cast<std::size_t>(sc.localDim()), 0.0f);
+      int count = 0;
+      for (const Eigen::Vector3f& q : in.support) {
+        float d2 = 0;
+        for (int d = 0; d < 3; ++d) d2 += (p[d] - q[d]) * (p[d] - q[d]);
+        if (!(d2 < r2) || !(d2 > 0)) continue;
+        const float c = in.normals[k].dot(q - p) / std::sqrt(d2);
+        h[static_cast<std::size_t>(bins.directElevation(c) * o.radial_bins +
+                                   bins.directRadial(d2))] += 1.0f;
+        ++count;
+      }
+      if (count < o.min_neighbours) continue;
+      for (float& v : h) v *= 1.0f / static_cast<float>(count);
+      expected.push_back(cv::Mat(1, sc.localDim(), CV_32F, h.data()).clone());
+    }
+    const cv::Mat got = sc.describe(in);
+    ASSERT_EQ(got.rows, static_cast<int>(in.keypoints.size()) - 1);  // the far one dropped
+    ASSERT_EQ(got.rows, expected.rows);
+    EXPECT_EQ(cv::norm(got, expected, cv::NORM_INF), 0.0) << "seed " << seed;
+    double mass = 0;
+    for (int b = 0; b < got.cols; ++b) mass += got.at<float>(0, b);
+    EXPECT_NEAR(mass, 1.0, 1e-5);
+  }
 }

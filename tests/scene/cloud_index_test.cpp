@@ -58,3 +58,27 @@ TEST(Neighbours, NegativeCoordinatesAndEmptyInput) {
   EXPECT_EQ(std::vector<std::uint32_t>(nb[3].begin(), nb[3].end()),
             (std::vector<std::uint32_t>{2}));
 }
+
+TEST(Neighbours, SelectedPointsGetTheFullListsTheOthersNone) {
+  const auto p = randomPoints(1200, 9, 0.15f);
+  std::vector<char> only(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); i += 7) only[i] = 1;
+  for (std::size_t i = 300; i < 340; ++i) only[i] = 1;  // a run of selected points
+  for (const bool self : {false, true}) {
+    const scene::detail::Neighbours all(p, 0.04, self), some(p, 0.04, self, &only);
+    ASSERT_EQ(some.size(), p.size());
+    std::size_t listed = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto a = all[i], s = some[i];
+      if (only[i]) {
+        EXPECT_EQ(std::vector<std::uint32_t>(s.begin(), s.end()),
+                  std::vector<std::uint32_t>(a.begin(), a.end()))
+            << "point " << i;
+        listed += s.size();
+      } else {
+        EXPECT_EQ(s.size(), 0u) << "point " << i;
+      }
+    }
+    EXPECT_GT(listed, 200u);
+  }
+}

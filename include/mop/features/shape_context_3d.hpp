@@ -21,9 +21,9 @@
 //! Radii (the dissertation gives none): 3 cm normals, 16 cm support, 2 cm inner bin edge, for
 //! the σ ≈ 1 cm ToF noise at 1 m; chosen on a development dataset with no evaluation object
 //! (docs/features.md, "Why these radii").
-//! Neighbour search is a k-d tree (nanoflann) over the support points, so the result depends
-//! only on the points, not on where they sit in the image: rotating or translating the whole
-//! cloud leaves it unchanged.
+//! Neighbours are found in 3D (a k-d tree over the support points for the normals, a test of
+//! every support point for the histograms), so the result depends only on the points, not on
+//! where they sit in the image: rotating or translating the whole cloud leaves it unchanged.
 
 #include <Eigen/Core>
 #include <vector>
