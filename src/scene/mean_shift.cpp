@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <nanoflann.hpp>
+#include <limits>
 #include <numeric>
+#include <opencv2/core/hal/intrin.hpp>
 #include <unordered_map>
 
 #include "mop/core/check.hpp"
@@ -43,42 +44,172 @@ void MeanShiftOptions::validate() const {
 
 namespace {
 
-//! Weighted 3D points in the layout nanoflann's adaptor interface expects.
+//! Weighted 3D points.
 struct BinCloud {
   std::vector<Eigen::Vector3f> pts;
   std::vector<float> weight;
-  std::size_t kdtree_get_point_count() const { return pts.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const {
-    return pts[i][static_cast<int>(dim)];
-  }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
 };
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, BinCloud>,
-                                                   BinCloud, 3, std::uint32_t>;
 
-//! A nanoflann result set that sums the kernel-weighted bins inside the window while the tree
-//! is searched (same bins and order as a radius search, without the list of hits).
-struct WindowSum {
-  const BinCloud& bins;
-  float radius2;
-  bool gaussian;
-  double inv_two_h2;
-  Eigen::Vector3d num = Eigen::Vector3d::Zero();
-  double total = 0.0;
-  float worstDist() const { return radius2; }
-  bool full() const { return true; }
-  bool addPoint(float d2, std::uint32_t idx) {
-    if (d2 < radius2) {
-      const double w =
-          bins.weight[idx] * (gaussian ? std::exp(-static_cast<double>(d2) * inv_two_h2) : 1.0);
-      num += w * bins.pts[idx].cast<double>();
-      total += w;
+//! The bins sorted into a dense grid of cubic cells over their bounding box (coordinates and
+//! weights contiguous per cell, cells in x, y, z order with z fastest), for the window sums of
+//! mean shift: the cells a ball meets are visited as one contiguous run of bins per (x, y)
+//! column, and every bin of the run is tested with the float test of a k-d tree radius search,
+//! d² = dx² + dy² + dz² < radius², so a window holds the same bins as before (when it was a
+//! nanoflann k-d tree); only the order in which they are summed differs.
+class BinGrid {
+ public:
+  BinGrid(const BinCloud& bins, double cell) {
+    const std::size_t n = bins.pts.size();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d hi = -lo;
+    for (const auto& p : bins.pts) {
+      lo = lo.cwiseMin(p.cast<double>());
+      hi = hi.cwiseMax(p.cast<double>());
     }
-    return true;
+    // Cells of edge `cell`, coarser when the box would need far more cells than there are bins.
+    cell_ = cell;
+    const double budget = 64.0 * static_cast<double>(n) + 4096.0;
+    for (;;) {
+      const Eigen::Vector3d span = (hi - lo) / cell_;
+      if ((span.x() + 1) * (span.y() + 1) * (span.z() + 1) <= budget) break;
+      cell_ *= 2;
+    }
+    origin_ = lo;
+    inv_cell_ = 1.0 / cell_;
+    for (int d = 0; d < 3; ++d)
+      dims_[d] = static_cast<int>(std::floor((hi[d] - lo[d]) / cell_)) + 1;
+    const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+    std::vector<std::uint32_t> id(n);
+    start_.assign(cells + 1, 0);
+    for (std::size_t b = 0; b < n; ++b) {
+      int c[3];
+      for (int d = 0; d < 3; ++d) c[d] = clampCell(bins.pts[b][d], d);
+      id[b] = static_cast<std::uint32_t>(index(c[0], c[1], c[2]));
+      ++start_[id[b] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    std::vector<std::uint32_t> at(start_.begin(), start_.end() - 1);
+    x_.resize(n);
+    y_.resize(n);
+    z_.resize(n);
+    w_.resize(n);
+    for (std::size_t b = 0; b < n; ++b) {  // stable: bins of a cell in index order
+      const std::uint32_t k = at[id[b]]++;
+      x_[k] = bins.pts[b].x();
+      y_[k] = bins.pts[b].y();
+      z_[k] = bins.pts[b].z();
+      w_[k] = bins.weight[b];
+    }
+    // The flat kernel's terms w p (exact in double: a float times a point count).
+    wx_.resize(n);
+    wy_.resize(n);
+    wz_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      wx_[k] = w_[k] * static_cast<double>(x_[k]);
+      wy_[k] = w_[k] * static_cast<double>(y_[k]);
+      wz_[k] = w_[k] * static_cast<double>(z_[k]);
+    }
   }
+
+  //! Σ w K(q - p) p and Σ w K(q - p) over the bins with float d² < radius2, K = 1 (flat) or
+  //! exp(-d² / (2 h²)) (Gaussian, inv_two_h2 = 1 / (2 h²)).
+  void windowSum(const Eigen::Vector3d& x, double radius, float radius2, bool gaussian,
+                 double inv_two_h2, Eigen::Vector3d& num, double& total) const {
+    const float q[3] = {static_cast<float>(x.x()), static_cast<float>(x.y()),
+                        static_cast<float>(x.z())};
+    // Visit every cell that may hold a bin passing the float test: a margin above the radius
+    // covers the rounding of d² and of the cell bounds.
+    const double r = radius * (1 + 1e-5) + 1e-9;
+    const double qx = q[0], qy = q[1], qz = q[2];
+    const int x0 = clampCell(qx - r, 0), x1 = clampCell(qx + r, 0);
+    const int y0 = clampCell(qy - r, 1), y1 = clampCell(qy + r, 1);
+    const cv::v_float32x4 qx4 = cv::v_setall_f32(q[0]), qy4 = cv::v_setall_f32(q[1]),
+                          qz4 = cv::v_setall_f32(q[2]), r2x4 = cv::v_setall_f32(radius2);
+    double sx = 0, sy = 0, sz = 0, sw = 0;
+    for (int cx = x0; cx <= x1; ++cx) {
+      const double dx = gap(qx, cx, 0);
+      for (int cy = y0; cy <= y1; ++cy) {
+        const double dy = gap(qy, cy, 1);
+        const double rest = r * r - dx * dx - dy * dy;
+        if (rest < 0) continue;  // the column misses the ball
+        const double h = std::sqrt(rest);
+        const int z0 = clampCell(qz - h, 2), z1 = clampCell(qz + h, 2);
+        const std::uint32_t b = start_[index(cx, cy, z0)], e = start_[index(cx, cy, z1) + 1];
+        if (gaussian) {
+          for (std::uint32_t k = b; k < e; ++k) {
+            const float d2 = squaredDistance(q, k);
+            if (!(d2 < radius2)) continue;
+            const double w = w_[k] * std::exp(-static_cast<double>(d2) * inv_two_h2);
+            sx += w * static_cast<double>(x_[k]);
+            sy += w * static_cast<double>(y_[k]);
+            sz += w * static_cast<double>(z_[k]);
+            sw += w;
+          }
+          continue;
+        }
+        // Four bins at a time (the same float operations as the scalar test, lane by lane);
+        // the bins inside are added in index order.
+        const auto add = [&](std::uint32_t k) {
+          sx += wx_[k];
+          sy += wy_[k];
+          sz += wz_[k];
+          sw += w_[k];
+        };
+        std::uint32_t k = b;
+        for (; k + 4 <= e; k += 4) {
+          const cv::v_float32x4 ex = qx4 - cv::v_load(x_.data() + k);
+          const cv::v_float32x4 ey = qy4 - cv::v_load(y_.data() + k);
+          const cv::v_float32x4 ez = qz4 - cv::v_load(z_.data() + k);
+          const cv::v_float32x4 d2 = ex * ex + ey * ey + ez * ez;
+          int inside = cv::v_signmask(d2 < r2x4);
+          while (inside) {
+            const int lane = __builtin_ctz(static_cast<unsigned>(inside));
+            add(k + static_cast<std::uint32_t>(lane));
+            inside &= inside - 1;
+          }
+        }
+        for (; k < e; ++k)
+          if (squaredDistance(q, k) < radius2) add(k);
+      }
+    }
+    num = Eigen::Vector3d(sx, sy, sz);
+    total = sw;
+  }
+
+ private:
+  //! d² = dx² + dy² + dz², summed as nanoflann's L2_Simple_Adaptor sums it.
+  float squaredDistance(const float* q, std::uint32_t k) const {
+    const float ex = q[0] - x_[k], ey = q[1] - y_[k], ez = q[2] - z_[k];
+    float d = 0;
+    d += ex * ex;
+    d += ey * ey;
+    d += ez * ez;
+    return d;
+  }
+  //! floor((v - origin) / cell) clamped to the grid (truncation is floor for t > 0).
+  int clampCell(double v, int d) const {
+    const double t = (v - origin_[d]) * inv_cell_;
+    if (!(t > 0)) return 0;
+    if (t >= dims_[d] - 1) return dims_[d] - 1;
+    return static_cast<int>(t);
+  }
+  std::size_t index(int cx, int cy, int cz) const {
+    return (static_cast<std::size_t>(cx) * static_cast<std::size_t>(dims_[1]) +
+            static_cast<std::size_t>(cy)) *
+               static_cast<std::size_t>(dims_[2]) +
+           static_cast<std::size_t>(cz);
+  }
+  //! Distance from v to the slab of cell c along axis d (0 inside).
+  double gap(double v, int c, int d) const {
+    const double a = origin_[d] + c * cell_, b = a + cell_;
+    return v < a ? a - v : (v > b ? v - b : 0.0);
+  }
+  double cell_ = 0, inv_cell_ = 0;
+  Eigen::Vector3d origin_;
+  int dims_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_;
+  std::vector<float> x_, y_, z_;
+  std::vector<double> w_, wx_, wy_, wz_;
 };
 
 //! Integer cell of p for a grid of edge `size`, packed into 64 bits (21 bits per axis).
@@ -103,20 +234,51 @@ std::vector<int> groupIntoCells(const std::vector<Eigen::Vector3f>& pts,
     std::iota(group.begin(), group.end(), 0);
     return group;
   }
-  std::unordered_map<std::uint64_t, int> index;
-  index.reserve(pts.size());
   std::vector<Eigen::Vector3d> sum;
   std::vector<double> wsum;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto [it, inserted] = index.emplace(cellKey(pts[i], size), static_cast<int>(sum.size()));
-    if (inserted) {
+  const auto add = [&](std::size_t i, int& slot) {  // point i into the group in `slot`
+    if (slot < 0) {
+      slot = static_cast<int>(sum.size());
       sum.emplace_back(Eigen::Vector3d::Zero());
       wsum.push_back(0.0);
     }
-    const int g = it->second;
+    const int g = slot;
     sum[g] += static_cast<double>(w[i]) * pts[i].cast<double>();
     wsum[g] += w[i];
     group[i] = g;
+  };
+  // The integer cells of the points (as cellKey computes them); a dense table of the cells'
+  // groups over their bounding box when it is not much larger than the input, else a hash map.
+  const std::size_t n = pts.size();
+  std::vector<std::int64_t> cell(3 * n);
+  std::int64_t lo[3], hi[3];
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = std::numeric_limits<std::int64_t>::max();
+    hi[d] = std::numeric_limits<std::int64_t>::min();
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) {
+      const auto c = static_cast<std::int64_t>(std::floor(static_cast<double>(pts[i][d]) / size));
+      cell[3 * i + static_cast<std::size_t>(d)] = c;
+      lo[d] = std::min(lo[d], c);
+      hi[d] = std::max(hi[d], c);
+    }
+  double cells = 1;
+  for (int d = 0; d < 3; ++d) cells *= static_cast<double>(hi[d] - lo[d] + 1);
+  if (cells <= 16.0 * static_cast<double>(n) + 65536.0 && hi[0] - lo[0] < (1 << 20) &&
+      hi[1] - lo[1] < (1 << 20) && hi[2] - lo[2] < (1 << 20)) {
+    const std::int64_t ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+    std::vector<int> slot(static_cast<std::size_t>(cells), -1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int64_t* c = &cell[3 * i];
+      add(i, slot[static_cast<std::size_t>(((c[0] - lo[0]) * ny + (c[1] - lo[1])) * nz +
+                                           (c[2] - lo[2]))]);
+    }
+  } else {
+    std::unordered_map<std::uint64_t, int> index;
+    index.reserve(n);
+    for (std::size_t i = 0; i < n; ++i)
+      add(i, index.emplace(cellKey(pts[i], size), -1).first->second);
   }
   out.pts.resize(sum.size());
   out.weight.resize(sum.size());
@@ -143,14 +305,11 @@ struct ClimbedSeeds {
 // iterations in `r`.
 ClimbedSeeds climbFromSeeds(const BinCloud& bins, const BinCloud& seeds, const MeanShiftOptions& o,
                             MeanShiftResult& r) {
-  KdTree tree(3, bins, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
   const bool gaussian = o.kernel == MeanShiftKernel::kGaussian;
   const double radius = gaussian ? o.gaussian_support * o.bandwidth : o.bandwidth;
   const float radius2 = static_cast<float>(radius * radius);
   const double inv_two_h2 = 1.0 / (2.0 * o.bandwidth * o.bandwidth);
-  nanoflann::SearchParams params;
-  params.sorted = false;
+  const BinGrid grid(bins, std::max(o.bin_size, radius / 2));
   ClimbedSeeds c;
   std::vector<Eigen::Vector3d>& converged = c.converged;
   std::vector<double>& support = c.support;
@@ -178,13 +337,10 @@ ClimbedSeeds climbFromSeeds(const BinCloud& bins, const BinCloud& seeds, const M
         path.push_back(key);
     }
     for (; joined < 0 && it < o.max_iterations; ++it) {
-      const float q[3] = {static_cast<float>(x.x()), static_cast<float>(x.y()),
-                          static_cast<float>(x.z())};
-      WindowSum window{bins, radius2, gaussian, inv_two_h2};
-      tree.findNeighbors(window, q, params);
-      total = window.total;
+      Eigen::Vector3d num;
+      grid.windowSum(x, radius, radius2, gaussian, inv_two_h2, num, total);
       if (total <= 0) break;  // empty window: the seed stays where it is
-      const Eigen::Vector3d m = window.num / total;
+      const Eigen::Vector3d m = num / total;
       const double shift = (m - x).norm();
       x = m;
       if (shift < o.convergence) {

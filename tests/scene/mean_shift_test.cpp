@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <numeric>
 #include <set>
+#include <tuple>
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
@@ -166,4 +170,163 @@ TEST(MeanShift, PathCellIsValidated) {
   EXPECT_THROW(o.validate(), InvalidArgument);
   o.path_cell = 0.01;
   EXPECT_NO_THROW(o.validate());
+}
+
+namespace {
+// The straightforward mean shift the grid search replaces: bins and seeds grouped through a
+// map keyed by cell, every window summed over every bin in index order (the float test
+// d² < h² of a k-d tree radius search), shared trajectories and mode merging as documented.
+MeanShiftResult straightforwardMeanShift(const std::vector<Eigen::Vector3f>& pts,
+                                         const MeanShiftOptions& o) {
+  using Key = std::tuple<long long, long long, long long>;
+  const auto key = [](const Eigen::Vector3f& p, double size) {
+    return Key{static_cast<long long>(std::floor(static_cast<double>(p.x()) / size)),
+               static_cast<long long>(std::floor(static_cast<double>(p.y()) / size)),
+               static_cast<long long>(std::floor(static_cast<double>(p.z()) / size))};
+  };
+  const auto group = [&](const std::vector<Eigen::Vector3f>& p, const std::vector<double>& w,
+                         double size, std::vector<Eigen::Vector3f>& c, std::vector<double>& cw) {
+    std::map<Key, int> id;
+    std::vector<Eigen::Vector3d> sum;
+    std::vector<int> g(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto it = id.emplace(key(p[i], size), static_cast<int>(sum.size())).first;
+      if (it->second == static_cast<int>(sum.size())) {
+        sum.emplace_back(Eigen::Vector3d::Zero());
+        cw.push_back(0);
+      }
+      sum[it->second] += w[i] * p[i].cast<double>();
+      cw[it->second] += w[i];
+      g[i] = it->second;
+    }
+    for (std::size_t k = 0; k < sum.size(); ++k) c.push_back((sum[k] / cw[k]).cast<float>());
+    return g;
+  };
+  std::vector<Eigen::Vector3f> bins, seeds;
+  std::vector<double> bw, sw;
+  const std::vector<int> bin_of =
+      group(pts, std::vector<double>(pts.size(), 1.0), o.bin_size, bins, bw);
+  const std::vector<int> seed_of = group(bins, bw, o.seed_spacing, seeds, sw);
+  const double radius =
+      o.kernel == MeanShiftKernel::kGaussian ? o.gaussian_support * o.bandwidth : o.bandwidth;
+  const float r2 = static_cast<float>(radius * radius);
+  std::map<Key, int> visited;
+  std::vector<Eigen::Vector3d> end(seeds.size());
+  std::vector<double> support(seeds.size());
+  MeanShiftResult r;
+  for (std::size_t s = 0; s < seeds.size(); ++s) {
+    Eigen::Vector3d x = seeds[s].cast<double>();
+    double total = 0;
+    int joined = -1, it = 0;
+    std::vector<Key> path;
+    const auto f0 = visited.find(key(x.cast<float>(), o.path_cell));
+    if (f0 != visited.end())
+      joined = f0->second;
+    else
+      path.push_back(key(x.cast<float>(), o.path_cell));
+    for (; joined < 0 && it < o.max_iterations; ++it) {
+      Eigen::Vector3d num = Eigen::Vector3d::Zero();
+      total = 0;
+      const Eigen::Vector3f q = x.cast<float>();
+      for (std::size_t b = 0; b < bins.size(); ++b) {
+        float d2 = 0;
+        for (int d = 0; d < 3; ++d) d2 += (q[d] - bins[b][d]) * (q[d] - bins[b][d]);
+        if (!(d2 < r2)) continue;
+        const double w =
+            bw[b] * (o.kernel == MeanShiftKernel::kGaussian
+                         ? std::exp(-static_cast<double>(d2) / (2.0 * o.bandwidth * o.bandwidth))
+                         : 1.0);
+        num += w * bins[b].cast<double>();
+        total += w;
+      }
+      if (total <= 0) break;
+      const Eigen::Vector3d previous = x;
+      x = num / total;
+      ++it;
+      if ((x - previous).norm() < o.convergence) break;
+      const Key k = key(x.cast<float>(), o.path_cell);
+      const auto f = visited.find(k);
+      if (f != visited.end()) {
+        joined = f->second;
+        break;
+      }
+      if (path.empty() || path.back() != k) path.push_back(k);
+      --it;  // counted by the loop
+    }
+    r.iterations += static_cast<std::size_t>(it);
+    end[s] = joined >= 0 ? end[static_cast<std::size_t>(joined)] : x;
+    support[s] = joined >= 0 ? support[static_cast<std::size_t>(joined)] : total;
+    r.shared += joined >= 0;
+    for (const Key& k : path) visited.emplace(k, joined >= 0 ? joined : static_cast<int>(s));
+  }
+  std::vector<std::size_t> order(seeds.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return support[a] > support[b]; });
+  std::vector<int> mode_of(seeds.size());
+  const double merge2 = o.effectiveMergeDistance() * o.effectiveMergeDistance();
+  for (std::size_t s : order) {
+    int m = 0;
+    while (m < static_cast<int>(r.modes.size()) && (r.modes[m] - end[s]).squaredNorm() > merge2)
+      ++m;
+    if (m == static_cast<int>(r.modes.size())) r.modes.push_back(end[s]);
+    mode_of[s] = m;
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) r.labels.push_back(mode_of[seed_of[bin_of[i]]]);
+  return r;
+}
+}  // namespace
+
+// The grid-searched windows give the straightforward mean shift: the same partition, the same
+// trajectories and, with the flat kernel, the same modes bit for bit (coordinates away from 0,
+// where the window sums of counts times float coordinates are exact in double in any order);
+// the Gaussian kernel's weighted sums agree to rounding.
+TEST(MeanShift, GridWindowsEqualTheStraightforwardMeanShift) {
+  const std::vector<Eigen::Vector3d> centres = {
+      {0.30, 0.40, 0.80}, {0.42, 0.40, 0.82}, {0.70, 0.55, 0.90}, {0.35, 0.75, 1.10}};
+  for (const std::uint64_t seed : {3u, 4u}) {
+    Blobs b = makeBlobs(centres, 700, 0.03, seed);
+    Rng rng(seed + 10);
+    for (int i = 0; i < 600; ++i)  // clutter between the blobs
+      b.points.emplace_back(static_cast<float>(rng.uniform(0.25, 0.8)),
+                            static_cast<float>(rng.uniform(0.3, 0.8)),
+                            static_cast<float>(rng.uniform(0.75, 1.15)));
+    for (const bool gaussian : {false, true})
+      for (const double bandwidth : {0.06, 0.08}) {
+        MeanShiftOptions o;
+        o.bandwidth = bandwidth;
+        if (gaussian) {
+          o.kernel = MeanShiftKernel::kGaussian;
+          o.bandwidth = bandwidth / 2;
+        }
+        const MeanShiftResult got = meanShift(b.points, o);
+        const MeanShiftResult want = straightforwardMeanShift(b.points, o);
+        ASSERT_EQ(got.modes.size(), want.modes.size());
+        EXPECT_GT(got.modes.size(), 1u);
+        EXPECT_EQ(got.labels, want.labels);
+        EXPECT_EQ(got.iterations, want.iterations);
+        EXPECT_EQ(got.shared, want.shared);
+        EXPECT_GT(got.shared, 0u);
+        for (std::size_t m = 0; m < got.modes.size(); ++m) {
+          if (gaussian) {
+            EXPECT_LT((got.modes[m] - want.modes[m]).norm(), 1e-12);
+          } else {
+            EXPECT_EQ(got.modes[m], want.modes[m]) << "mode " << m;
+          }
+        }
+      }
+  }
+}
+
+// Points far apart (a sparse bounding box): the grid coarsens and still gives the
+// straightforward result.
+TEST(MeanShift, GridWindowsOnASparseBoundingBox) {
+  Blobs b = makeBlobs({{0.5, 0.5, 1.0}, {300.0, 0.5, 1.0}, {0.5, -200.0, 80.0}}, 300, 0.02, 8);
+  const MeanShiftResult got = meanShift(b.points);
+  const MeanShiftResult want = straightforwardMeanShift(b.points, MeanShiftOptions{});
+  ASSERT_EQ(got.modes.size(), 3u);
+  ASSERT_EQ(want.modes.size(), 3u);
+  EXPECT_EQ(got.labels, want.labels);
+  for (std::size_t m = 0; m < 3; ++m) EXPECT_EQ(got.modes[m], want.modes[m]);
+  expectRecovered(b, got, 0.01);
 }

@@ -8,7 +8,9 @@
 //! the voxel centroids weighted by their point counts, which for the flat kernel equals mean
 //! shift on the points up to the voxel quantisation. Seeds are the bins themselves (exact basins
 //! of attraction) or the centroids of a coarser seed grid (`seed_spacing`), whose bins inherit
-//! the seed's mode. Neighbourhoods come from a k-d tree (nanoflann). Converged modes closer than
+//! the seed's mode. Windows are summed from a dense grid of cells over the bins (each (x, y)
+//! column of cells the ball meets read as one run; the same bins as a k-d tree radius search,
+//! whose float test d² < h² decides). Converged modes closer than
 //! `merge_distance` are merged (the mode with more support is kept). Deterministic: no random
 //! choices.
 
