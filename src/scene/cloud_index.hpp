@@ -132,9 +132,16 @@ class Neighbours {
           dist[t] = d;
         }
         at[i] = flat.size();
-        for (std::size_t t = 0; t < nc; ++t)
-          if (dist[t] < r2 && (include_self || cand[t] != i)) flat.push_back(cand[t]);
-        count[i] = flat.size() - at[i];
+        flat.resize(at[i] + nc);  // every candidate written, the kept ones advance the end
+        std::uint32_t* out = flat.data() + at[i];
+        std::size_t kept = 0;
+        for (std::size_t t = 0; t < nc; ++t) {
+          out[kept] = cand[t];
+          kept += static_cast<std::size_t>(dist[t] < r2) &
+                  static_cast<std::size_t>(include_self || cand[t] != i);
+        }
+        flat.resize(at[i] + kept);
+        count[i] = kept;
       }
       k = e;
     }
@@ -144,6 +151,28 @@ class Neighbours {
       std::copy(flat.begin() + static_cast<std::ptrdiff_t>(at[i]),
                 flat.begin() + static_cast<std::ptrdiff_t>(at[i] + count[i]),
                 index_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
+  }
+  //! The lists of a smaller radius from those of a larger one over the same points (`wider`:
+  //! Neighbours(p, R, any) with R >= radius): each pair's d² recomputed as the search computes
+  //! it and kept when < radius², so the same lists as Neighbours(p, radius, include_self).
+  Neighbours(const Neighbours& wider, const std::vector<Eigen::Vector3f>& p, double radius,
+             bool include_self) {
+    const std::size_t n = p.size();
+    offset_.assign(n + 1, 0);
+    const float r2 = static_cast<float>(radius * radius);
+    index_.reserve(wider.index_.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      const float px = p[i].x(), py = p[i].y(), pz = p[i].z();
+      for (std::uint32_t j : wider[i]) {
+        const float d0 = px - p[j].x(), d1 = py - p[j].y(), d2 = pz - p[j].z();
+        float d = 0;
+        d += d0 * d0;
+        d += d1 * d1;
+        d += d2 * d2;
+        if (d < r2 && (include_self || j != i)) index_.push_back(j);
+      }
+      offset_[i + 1] = index_.size();
+    }
   }
   Range operator[](std::size_t i) const {
     return {index_.data() + offset_[i], index_.data() + offset_[i + 1]};

@@ -6,7 +6,9 @@
 #include <map>
 #include <nanoflann.hpp>
 #include <numeric>
+#include <optional>
 
+#include "bin_lists.hpp"
 #include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -34,13 +36,29 @@ using detail::UnionFind;
 std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& c,
                                         const std::vector<float>& w,
                                         const Eigen::Vector3f& viewpoint, double radius) {
+  return detail::binNormals(c, w, viewpoint, radius, nullptr);
+}
+
+std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
+                                      const std::vector<float>& w, const std::vector<int>& label,
+                                      const Eigen::Vector3f& viewpoint, const ConvexMergeOptions& o,
+                                      const std::vector<Eigen::Vector3f>& rgb,
+                                      const std::vector<Eigen::Vector3f>* normals) {
+  return detail::mergeConvexFragments(c, w, label, viewpoint, o, rgb, normals, nullptr);
+}
+
+std::vector<Eigen::Vector3f> detail::binNormals(const std::vector<Eigen::Vector3f>& c,
+                                                const std::vector<float>& w,
+                                                const Eigen::Vector3f& viewpoint, double radius,
+                                                const Neighbours* lists) {
   requireField(std::isfinite(radius) && radius > 0, "binNormals radius", radius, "must be > 0 [m]");
   if (w.size() != c.size())
     throw InvalidArgument("binNormals: bin centres and weights differ in size");
   const std::size_t n = c.size();
   std::vector<Eigen::Vector3f> normal(n, Eigen::Vector3f::Zero());
   if (n == 0) return normal;
-  const detail::Neighbours near(c, radius, true);
+  std::optional<Neighbours> own;
+  const Neighbours& near = lists ? *lists : own.emplace(c, radius, true);
   // Smallest-eigenvalue direction of the weighted neighbourhood covariance, oriented towards
   // the viewpoint; zero when undetermined.
   for (std::size_t i = 0; i < n; ++i) {
@@ -66,11 +84,11 @@ std::vector<Eigen::Vector3f> binNormals(const std::vector<Eigen::Vector3f>& c,
   return normal;
 }
 
-std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
-                                      const std::vector<float>& w, const std::vector<int>& label,
-                                      const Eigen::Vector3f& viewpoint, const ConvexMergeOptions& o,
-                                      const std::vector<Eigen::Vector3f>& rgb,
-                                      const std::vector<Eigen::Vector3f>* normals) {
+std::vector<int> detail::mergeConvexFragments(
+    const std::vector<Eigen::Vector3f>& c, const std::vector<float>& w,
+    const std::vector<int>& label, const Eigen::Vector3f& viewpoint, const ConvexMergeOptions& o,
+    const std::vector<Eigen::Vector3f>& rgb, const std::vector<Eigen::Vector3f>* normals,
+    const Neighbours* lists) {
   o.validate();
   const std::size_t n = c.size();
   if (w.size() != n || label.size() != n)
@@ -90,11 +108,12 @@ std::vector<int> mergeConvexFragments(const std::vector<Eigen::Vector3f>& c,
   if (n == 0) return out;
   // 1. Normals of the bins.
   std::vector<Eigen::Vector3f> own;
-  if (!normals) own = binNormals(c, w, viewpoint, o.normal_radius);
+  if (!normals) own = scene::binNormals(c, w, viewpoint, o.normal_radius);
   const std::vector<Eigen::Vector3f>& normal = normals ? *normals : own;
 
   // 2. Fragments: connected components of each mean-shift cluster.
-  const detail::Neighbours neighbours(c, o.connect_radius, false);
+  std::optional<Neighbours> own_lists;
+  const Neighbours& neighbours = lists ? *lists : own_lists.emplace(c, o.connect_radius, false);
   UnionFind frag(n);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : neighbours[i])

@@ -8,8 +8,10 @@
 #include <nanoflann.hpp>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
 
+#include "bin_lists.hpp"
 #include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -80,11 +82,6 @@ std::vector<int> dense(const std::vector<int>& labels) {
   return out;
 }
 
-//! Neighbours (j != i) of every bin closer than `radius`.
-detail::Neighbours neighbourLists(const std::vector<Eigen::Vector3f>& c, double radius) {
-  return detail::Neighbours(c, radius, false);
-}
-
 void checkSizes(const char* fn, std::size_t n, std::size_t a, std::size_t b) {
   if (a != n || b != n)
     throw InvalidArgument(std::string(fn) + ": per-bin inputs differ in size (" +
@@ -98,13 +95,30 @@ std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
                                      const std::vector<Eigen::Vector3f>& normal,
                                      const std::vector<float>& w, const std::vector<int>& labels,
                                      const SupportSplitOptions& o) {
+  return detail::splitAtSupportFaces(c, normal, w, labels, o, nullptr);
+}
+
+std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
+                                     const std::vector<Eigen::Vector3f>& normal,
+                                     const std::vector<float>& w, const std::vector<int>& labels,
+                                     const ContainerMergeOptions& o) {
+  return detail::mergeContainerParts(c, normal, w, labels, o, nullptr);
+}
+
+std::vector<int> detail::splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
+                                             const std::vector<Eigen::Vector3f>& normal,
+                                             const std::vector<float>& w,
+                                             const std::vector<int>& labels,
+                                             const SupportSplitOptions& o,
+                                             const Neighbours* lists) {
   o.validate();
   const std::size_t n = c.size();
   checkSizes("splitAtSupportFaces", n, normal.size(), w.size());
   checkSizes("splitAtSupportFaces", n, labels.size(), n);
   std::vector<int> out = labels;
   if (n == 0) return out;
-  const auto nb = neighbourLists(c, o.connect_radius);
+  std::optional<Neighbours> own;
+  const Neighbours& nb = lists ? *lists : own.emplace(c, o.connect_radius, false);
   const float cos_h = static_cast<float>(std::cos(deg2rad(o.horizontal_tolerance_deg)));
   std::vector<char> horizontal(n, 0);
   for (std::size_t i = 0; i < n; ++i)
@@ -214,10 +228,13 @@ std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
   return dense(out);
 }
 
-std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
-                                     const std::vector<Eigen::Vector3f>& normal,
-                                     const std::vector<float>& w, const std::vector<int>& labels,
-                                     const ContainerMergeOptions& o) {
+using Vectors = std::vector<Eigen::Vector3f>;
+
+std::vector<int> detail::mergeContainerParts(const Vectors& c, const Vectors& normal,
+                                             const std::vector<float>& w,
+                                             const std::vector<int>& labels,
+                                             const ContainerMergeOptions& o,
+                                             const Neighbours* lists) {
   o.validate();
   const std::size_t n = c.size();
   checkSizes("mergeContainerParts", n, normal.size(), w.size());
@@ -238,7 +255,8 @@ std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
   }
   // 1. Curvature sign of every cluster: concave vs convex non-flat neighbour pairs.
   const float cos_flat = static_cast<float>(std::cos(deg2rad(o.flat_tolerance_deg)));
-  const auto near = neighbourLists(c, o.connect_radius);
+  std::optional<Neighbours> own;
+  const Neighbours& near = lists ? *lists : own.emplace(c, o.connect_radius, false);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : near[i]) {
       if (j <= i || l[j] != l[i] || normal[i].isZero() || normal[j].isZero()) continue;

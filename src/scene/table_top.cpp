@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
+#include "bin_lists.hpp"
 #include "mop/core/check.hpp"
 
 namespace mop::scene {
@@ -113,18 +115,23 @@ std::vector<int> refinedBinLabels(const CloudXYZRGBA& cloud, const MeanShiftResu
                                   const Eigen::Isometry3d& T_camera_in_table,
                                   const TableTopOptions& o) {
   std::vector<int> bin_label = ms.bin_labels;
+  // Neighbour lists are built once per frame and radius: the camera frame's at the normal
+  // radius (the normals; the convex merge's smaller radius filtered from them), the table
+  // frame's at the connect radius (support split and container merge).
+  const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
+  std::optional<detail::Neighbours> camera_lists;
   std::vector<Eigen::Vector3f> camera_normals;
   double camera_normals_radius = -1;
   const auto normalsInCamera = [&](double radius) -> const std::vector<Eigen::Vector3f>& {
     if (radius != camera_normals_radius) {
+      camera_lists.emplace(ms.bin_centres, radius, true);
       camera_normals =
-          binNormals(ms.bin_centres, ms.bin_weights, cloud.sensor_origin_.head<3>(), radius);
+          detail::binNormals(ms.bin_centres, ms.bin_weights, viewpoint, radius, &*camera_lists);
       camera_normals_radius = radius;
     }
     return camera_normals;
   };
   if (o.convex_merge.enabled) {
-    const Eigen::Vector3f viewpoint = cloud.sensor_origin_.head<3>();
     std::vector<Eigen::Vector3f> rgb;
     if (o.convex_merge.color_tolerance > 0 ||
         o.convex_merge.color_edge > 0) {  // mean colour of every bin
@@ -135,9 +142,13 @@ std::vector<int> refinedBinLabels(const CloudXYZRGBA& cloud, const MeanShiftResu
       }
       for (std::size_t b = 0; b < rgb.size(); ++b) rgb[b] /= ms.bin_weights[b];
     }
+    const std::vector<Eigen::Vector3f>& normals = normalsInCamera(o.convex_merge.normal_radius);
+    std::optional<detail::Neighbours> connect;
+    if (o.convex_merge.connect_radius <= camera_normals_radius)
+      connect.emplace(*camera_lists, ms.bin_centres, o.convex_merge.connect_radius, false);
     bin_label =
-        mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint, o.convex_merge,
-                             rgb, &normalsInCamera(o.convex_merge.normal_radius));
+        detail::mergeConvexFragments(ms.bin_centres, ms.bin_weights, bin_label, viewpoint,
+                                     o.convex_merge, rgb, &normals, connect ? &*connect : nullptr);
   }
   if (!o.support_split.enabled && !o.container_merge.enabled && !o.footprint_split.enabled)
     return bin_label;
@@ -150,16 +161,29 @@ std::vector<int> refinedBinLabels(const CloudXYZRGBA& cloud, const MeanShiftResu
     for (auto& nrm : n_table) nrm = T.linear() * nrm;
     return n_table;
   };
+  std::optional<detail::Neighbours> table_lists;
+  double table_lists_radius = -1;
+  const auto listsInTable = [&](double radius) -> const detail::Neighbours* {
+    if (radius != table_lists_radius) {
+      table_lists.emplace(c_table, radius, false);
+      table_lists_radius = radius;
+    }
+    return &*table_lists;
+  };
   std::vector<Eigen::Vector3f> n_table;
   double n_radius = -1;
   if (o.support_split.enabled) {
     n_table = normalsInTable(n_radius = o.support_split.normal_radius);
-    bin_label = splitAtSupportFaces(c_table, n_table, ms.bin_weights, bin_label, o.support_split);
+    bin_label =
+        detail::splitAtSupportFaces(c_table, n_table, ms.bin_weights, bin_label, o.support_split,
+                                    listsInTable(o.support_split.connect_radius));
   }
   if (o.container_merge.enabled) {
     if (n_radius != o.container_merge.normal_radius)
       n_table = normalsInTable(n_radius = o.container_merge.normal_radius);
-    bin_label = mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label, o.container_merge);
+    bin_label =
+        detail::mergeContainerParts(c_table, n_table, ms.bin_weights, bin_label, o.container_merge,
+                                    listsInTable(o.container_merge.connect_radius));
   }
   if (o.footprint_split.enabled) {
     const FootprintSplitOptions& f = o.footprint_split;

@@ -82,3 +82,21 @@ TEST(Neighbours, SelectedPointsGetTheFullListsTheOthersNone) {
     EXPECT_GT(listed, 200u);
   }
 }
+
+TEST(Neighbours, FilteredFromALargerRadiusEqualTheDirectLists) {
+  const auto p = randomPoints(1500, 11, 0.2f);
+  const scene::detail::Neighbours wide(p, 0.025, true);
+  for (const double radius : {0.025, 0.018, 0.01})
+    for (const bool self : {false, true}) {
+      const scene::detail::Neighbours direct(p, radius, self), filtered(wide, p, radius, self);
+      ASSERT_EQ(filtered.size(), p.size());
+      std::size_t total = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        ASSERT_EQ(std::vector<std::uint32_t>(filtered[i].begin(), filtered[i].end()),
+                  std::vector<std::uint32_t>(direct[i].begin(), direct[i].end()))
+            << "point " << i << ", radius " << radius;
+        total += direct[i].size();
+      }
+      EXPECT_GT(total, self ? p.size() : 0u);
+    }
+}
