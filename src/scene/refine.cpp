@@ -8,8 +8,10 @@
 #include <nanoflann.hpp>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
 
+#include "bin_lists.hpp"
 #include "cloud_index.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -80,11 +82,6 @@ std::vector<int> dense(const std::vector<int>& labels) {
   return out;
 }
 
-//! Neighbours (j != i) of every bin closer than `radius`.
-detail::Neighbours neighbourLists(const std::vector<Eigen::Vector3f>& c, double radius) {
-  return detail::Neighbours(c, radius, false);
-}
-
 void checkSizes(const char* fn, std::size_t n, std::size_t a, std::size_t b) {
   if (a != n || b != n)
     throw InvalidArgument(std::string(fn) + ": per-bin inputs differ in size (" +
@@ -98,13 +95,30 @@ std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
                                      const std::vector<Eigen::Vector3f>& normal,
                                      const std::vector<float>& w, const std::vector<int>& labels,
                                      const SupportSplitOptions& o) {
+  return detail::splitAtSupportFaces(c, normal, w, labels, o, nullptr);
+}
+
+std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
+                                     const std::vector<Eigen::Vector3f>& normal,
+                                     const std::vector<float>& w, const std::vector<int>& labels,
+                                     const ContainerMergeOptions& o) {
+  return detail::mergeContainerParts(c, normal, w, labels, o, nullptr);
+}
+
+std::vector<int> detail::splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
+                                             const std::vector<Eigen::Vector3f>& normal,
+                                             const std::vector<float>& w,
+                                             const std::vector<int>& labels,
+                                             const SupportSplitOptions& o,
+                                             const Neighbours* lists) {
   o.validate();
   const std::size_t n = c.size();
   checkSizes("splitAtSupportFaces", n, normal.size(), w.size());
   checkSizes("splitAtSupportFaces", n, labels.size(), n);
   std::vector<int> out = labels;
   if (n == 0) return out;
-  const auto nb = neighbourLists(c, o.connect_radius);
+  std::optional<Neighbours> own;
+  const Neighbours& nb = lists ? *lists : own.emplace(c, o.connect_radius, false);
   const float cos_h = static_cast<float>(std::cos(deg2rad(o.horizontal_tolerance_deg)));
   std::vector<char> horizontal(n, 0);
   for (std::size_t i = 0; i < n; ++i)
@@ -214,10 +228,13 @@ std::vector<int> splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
   return dense(out);
 }
 
-std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
-                                     const std::vector<Eigen::Vector3f>& normal,
-                                     const std::vector<float>& w, const std::vector<int>& labels,
-                                     const ContainerMergeOptions& o) {
+using Vectors = std::vector<Eigen::Vector3f>;
+
+std::vector<int> detail::mergeContainerParts(const Vectors& c, const Vectors& normal,
+                                             const std::vector<float>& w,
+                                             const std::vector<int>& labels,
+                                             const ContainerMergeOptions& o,
+                                             const Neighbours* lists) {
   o.validate();
   const std::size_t n = c.size();
   checkSizes("mergeContainerParts", n, normal.size(), w.size());
@@ -238,25 +255,33 @@ std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
   }
   // 1. Curvature sign of every cluster: concave vs convex non-flat neighbour pairs.
   const float cos_flat = static_cast<float>(std::cos(deg2rad(o.flat_tolerance_deg)));
-  const auto near = neighbourLists(c, o.connect_radius);
+  std::optional<Neighbours> own;
+  const Neighbours& near = lists ? *lists : own.emplace(c, o.connect_radius, false);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : near[i]) {
       if (j <= i || l[j] != l[i] || normal[i].isZero() || normal[j].isZero()) continue;
       if (normal[i].dot(normal[j]) >= cos_flat) continue;
       ((normal[i] - normal[j]).dot(c[i] - c[j]) < 0 ? concave : convex)[l[i]] += 1;
     }
-  // 2. Bin pairs across the gap between clusters.
-  const auto bridge = neighbourLists(c, o.bridge_radius);
+  // 2. Bin pairs across the gap between clusters, counted from the bins of the clusters that
+  // can be an inside (curved, concave, large enough): the only pairs (a, b) looked up below.
+  std::vector<char> inside(static_cast<std::size_t>(k), 0);
+  for (int a = 0; a < k; ++a) {
+    const double curved = concave[a] + convex[a];
+    inside[a] = !(size[a] < o.min_points || curved < o.min_curved_pairs ||
+                  concave[a] < o.min_concave_fraction * curved);
+  }
+  UnionFind merged(static_cast<std::size_t>(k));
+  if (std::find(inside.begin(), inside.end(), 1) == inside.end()) return l;  // nothing merges
+  std::vector<char> from(n, 0);
+  for (std::size_t i = 0; i < n; ++i) from[i] = inside[l[i]];
+  const detail::Neighbours bridge(c, o.bridge_radius, false, &from);
   std::map<std::pair<int, int>, int> across;
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : bridge[i])
-      if (l[j] != l[i]) ++across[{l[i], l[j]}];  // both orders: (inside, outside) lookups
-  UnionFind merged(static_cast<std::size_t>(k));
+      if (l[j] != l[i]) ++across[{l[i], l[j]}];
   for (int a = 0; a < k; ++a) {
-    const double curved = concave[a] + convex[a];
-    if (size[a] < o.min_points || curved < o.min_curved_pairs ||
-        concave[a] < o.min_concave_fraction * curved)
-      continue;
+    if (!inside[a]) continue;
     int best = -1, best_pairs = o.min_bridge_pairs - 1;
     for (const auto& [ab, count] : across) {
       if (ab.first != a || size[ab.second] < o.min_points) continue;

@@ -58,3 +58,45 @@ TEST(Neighbours, NegativeCoordinatesAndEmptyInput) {
   EXPECT_EQ(std::vector<std::uint32_t>(nb[3].begin(), nb[3].end()),
             (std::vector<std::uint32_t>{2}));
 }
+
+TEST(Neighbours, SelectedPointsGetTheFullListsTheOthersNone) {
+  const auto p = randomPoints(1200, 9, 0.15f);
+  std::vector<char> only(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); i += 7) only[i] = 1;
+  for (std::size_t i = 300; i < 340; ++i) only[i] = 1;  // a run of selected points
+  for (const bool self : {false, true}) {
+    const scene::detail::Neighbours all(p, 0.04, self), some(p, 0.04, self, &only);
+    ASSERT_EQ(some.size(), p.size());
+    std::size_t listed = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto a = all[i], s = some[i];
+      if (only[i]) {
+        EXPECT_EQ(std::vector<std::uint32_t>(s.begin(), s.end()),
+                  std::vector<std::uint32_t>(a.begin(), a.end()))
+            << "point " << i;
+        listed += s.size();
+      } else {
+        EXPECT_EQ(s.size(), 0u) << "point " << i;
+      }
+    }
+    EXPECT_GT(listed, 200u);
+  }
+}
+
+TEST(Neighbours, FilteredFromALargerRadiusEqualTheDirectLists) {
+  const auto p = randomPoints(1500, 11, 0.2f);
+  const scene::detail::Neighbours wide(p, 0.025, true);
+  for (const double radius : {0.025, 0.018, 0.01})
+    for (const bool self : {false, true}) {
+      const scene::detail::Neighbours direct(p, radius, self), filtered(wide, p, radius, self);
+      ASSERT_EQ(filtered.size(), p.size());
+      std::size_t total = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        ASSERT_EQ(std::vector<std::uint32_t>(filtered[i].begin(), filtered[i].end()),
+                  std::vector<std::uint32_t>(direct[i].begin(), direct[i].end()))
+            << "point " << i << ", radius " << radius;
+        total += direct[i].size();
+      }
+      EXPECT_GT(total, self ? p.size() : 0u);
+    }
+}
