@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/core/progress.hpp"
 
 namespace mop::cli {
@@ -27,12 +28,7 @@ struct UsageError : std::runtime_error {
 };
 
 //! Items of a comma-separated option value ("a,b,,c" → a, b, c).
-std::vector<std::string> splitList(const std::string& s);
-
-//! `--mlp-bags N` and `--mlp-bag-fraction F` (layer 2's bag of MLPs per class, shared by
-//! `mop train` and `mop experiment categorization`); the help shows the values bound on entry,
-//! i.e. classify::FusionOptions' defaults.
-void addMlpBagOptions(CLI::App* cmd, int& bags, double& fraction);
+using options::splitList;
 
 //! Prints JSON to stdout (one document, pretty, newline-terminated).
 void printJson(const Json& j);

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "bind_options.hpp"
 #include "cli.hpp"
 #include "dataset_views.hpp"
 #include "mop/classify/categorization_experiment.hpp"
@@ -26,64 +27,23 @@ namespace mop::cli {
 
 namespace {
 
-//! "boxes=books,drink_cartons;cylinders=cans" → real class → synthetic categories.
-std::map<std::string, std::vector<std::string>> parseRealClasses(const std::string& s) {
-  std::map<std::string, std::vector<std::string>> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ';')) {
-    if (item.empty()) continue;
-    const auto eq = item.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
-      throw UsageError("--real-classes: '" + item + "' is not CLASS=CATEGORY[,CATEGORY...]");
-    std::stringstream cs(item.substr(eq + 1));
-    std::string c;
-    auto& cats = out[item.substr(0, eq)];
-    while (std::getline(cs, c, ','))
-      if (!c.empty()) cats.push_back(c);
-  }
-  if (out.size() < 2) throw UsageError("--real-classes: needs at least 2 classes, got '" + s + "'");
-  return out;
-}
-
-//! Parses a comma-separated list of positive, increasing integers (empty = none given).
-std::vector<int> curvePoints(const std::string& text, const std::string& option) {
-  std::vector<int> out;
-  if (text.empty()) return out;
-  for (const std::string& item : splitList(text)) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || v < 1)
-      throw UsageError(option + ": '" + item + "' is not a positive integer");
-    if (!out.empty() && v <= out.back()) throw UsageError(option + ": values must increase");
-    out.push_back(v);
-  }
-  if (out.empty()) throw UsageError(option + ": no values");
-  return out;
-}
-
 struct CatArgs {
   std::string dataset, features, peer_features, out, real_mosd, descriptor_options;
   std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
   std::string curve_objects, curve_views;  // comma-separated curve points (empty = defaults)
-  bool quick = false, json = false, thesis_classes = false, no_peers = false, no_curves = false;
-  int splits = 0, train_objects = 6, curve_repetitions = 0, words = 50, min_objects = -1;
+  bool quick = false, json = false, no_peers = false, no_curves = false;
+  int curve_repetitions = 0;
   DatasetViewOptions views;
-  int mlp_bags = classify::FusionOptions{}.bags;
-  double mlp_bag_fraction = classify::FusionOptions{}.bag_fraction;
-  std::uint64_t seed = 1;
+  classify::ProtocolOptions protocol;  // --splits, --train-objects, --min-objects
+  classify::TrainModelOptions model;   // the classifier's flags, as mop train's
+  BoundOptions<classify::ProtocolOptions> protocol_flags;
 };
 
 void addCategorizationOptions(CLI::App* cmd, CatArgs& a) {
   cmd->add_option("--dataset", a.dataset,
                   "mop dataset directory or Washington RGB-D Object Dataset folder (features are "
                   "extracted into OUT)");
-  addDatasetViewOptions(cmd, a.views);
+  bindOptions(cmd, a.views);
   cmd->add_option(
       "--descriptor-options", a.descriptor_options,
       "with --dataset: descriptor options JSON passed to mop features (see mop features --help)");
@@ -92,19 +52,11 @@ void addCategorizationOptions(CLI::App* cmd, CatArgs& a) {
                   "feature file with the PCL peer descriptors pcl_esf, pcl_vfh (default with "
                   "--dataset: extracted into OUT/peers.mopfeat)");
   cmd->add_option("--out", a.out, "output directory")->required();
-  cmd->add_option("--splits", a.splits, "random splits (default 5, --quick 2)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--train-objects", a.train_objects, "training objects per class (default 6)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--min-objects", a.min_objects,
-                  "exclude (and report) classes with fewer objects (default 0; 6 for a Washington "
-                  "folder, the dissertation's selection)")
-      ->check(CLI::Range(0, 100000));
+  a.protocol_flags = bindOptions(cmd, a.protocol);
+  bindOptions(cmd, a.model, {"quick"});
   cmd->add_option("--curve-repetitions", a.curve_repetitions,
                   "random splits per learning-curve point (default 30, --quick 1)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--words", a.words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
-      ->check(CLI::Range(2, 100000));
   cmd->add_option(
       "--curve-objects", a.curve_objects,
       "training objects per class of the Fig. 19 curve, e.g. 1,2,4,6 (default 1-10 up to "
@@ -113,14 +65,10 @@ void addCategorizationOptions(CLI::App* cmd, CatArgs& a) {
       "--curve-views", a.curve_views,
       "training views per object of the Fig. 20-22 curves, e.g. 1,3,6 (default 1,2,3,4,6,9,"
       "12,18 up to half the views; --quick: 1,3)");
-  addMlpBagOptions(cmd, a.mlp_bags, a.mlp_bag_fraction);
   cmd->add_flag("--no-curves", a.no_curves, "skip the learning curves (Fig. 19-22)");
   cmd->add_flag("--no-peers", a.no_peers, "skip the PCL peers");
-  cmd->add_option("--seed", a.seed, "seed of the splits");
   cmd->add_flag("--quick", a.quick,
                 "coarse grid (2^4 steps, 3 grid folds), 2 splits, 1 repetition per curve point");
-  cmd->add_flag("--thesis-classes", a.thesis_classes,
-                "exclude perforators/phones, merge forks/knives/spoons (sec. 2.6.1)");
   cmd->add_option("--real-mosd", a.real_mosd,
                   "labelled mOSD clouds DIR/<class>/*.pcd: train on the synthetic views of "
                   "--real-classes, classify every labelled object (3d and 2d+3d)");
@@ -144,7 +92,7 @@ std::string featureFiles(const CatArgs& a, const GlobalOptions& g, std::string& 
       requireFeaturesOf(feat, id, hint, a.descriptor_options);
     } else {
       std::vector<std::string> args = {"features", a.dataset, "--out", feat};
-      for (const auto& arg : datasetViewArgs(a.views)) args.push_back(arg);
+      for (const auto& arg : options::commandLine(a.views)) args.push_back(arg);
       if (!a.descriptor_options.empty()) {
         args.push_back("--descriptor-options");
         args.push_back(a.descriptor_options);
@@ -171,22 +119,13 @@ std::string featureFiles(const CatArgs& a, const GlobalOptions& g, std::string& 
 }
 
 classify::ProtocolOptions protocolOptions(const CatArgs& a) {
-  classify::ProtocolOptions po;
-  po.seed = a.seed;
-  po.split.train_objects = a.train_objects;
-  po.split.min_objects = a.min_objects >= 0                                     ? a.min_objects
-                         : !a.dataset.empty() && isWashingtonDataset(a.dataset) ? 6
-                                                                                : 0;
-  po.vocabulary.words = a.words;
-  po.fusion.bags = a.mlp_bags;
-  po.fusion.bag_fraction = a.mlp_bag_fraction;
-  if (a.thesis_classes) po.mapping = classify::ClassMapping::thesisMpiIpa();
-  po.splits = a.splits > 0 ? a.splits : (a.quick ? 2 : 5);
-  if (a.quick) {
-    po.bank = classify::SvmBankOptions::quick();
-    po.fusion.candidates = {{4}, {8}};
-    po.fusion.mlp.max_iterations = 200;
-  }
+  classify::TrainModelOptions m = a.model;
+  m.quick = a.quick;
+  classify::ProtocolOptions po = classify::withModelOptions(a.protocol, m);
+  if (!a.protocol_flags.given("min-objects") && !a.dataset.empty() &&
+      isWashingtonDataset(a.dataset))
+    po.split.min_objects = 6;
+  if (!a.protocol_flags.given("splits")) po.splits = a.quick ? 2 : 5;
   return po;
 }
 
@@ -197,15 +136,15 @@ void runCategorization(const CatArgs& a, const GlobalOptions& g) {
     throw UsageError("--descriptor-options needs --dataset (a feature file records its options)");
   classify::CategorizationExperimentOptions eo;
   // Usage errors before any work.
-  eo.curve_objects = curvePoints(a.curve_objects, "--curve-objects");
-  eo.curve_views = curvePoints(a.curve_views, "--curve-views");
+  eo.curve_objects = options::parseIncreasingInts(a.curve_objects, "--curve-objects");
+  eo.curve_views = options::parseIncreasingInts(a.curve_views, "--curve-views");
   eo.curve_repetitions = a.curve_repetitions;
   eo.curves = !a.no_curves;
   eo.quick = a.quick;
   if (!a.real_mosd.empty()) {
     classify::RealMosdOptions ro;
     ro.dir = a.real_mosd;
-    ro.classes = parseRealClasses(a.real_classes);
+    ro.classes = classify::parseRealClasses(a.real_classes);
     ro.validate();
     eo.real = ro;
   }
@@ -222,8 +161,8 @@ void runCategorization(const CatArgs& a, const GlobalOptions& g) {
   r.write(a.out, {{"features", feat},
                   {"peer_features", peer_feat},
                   {"quick", a.quick},
-                  {"mlp_bags", a.mlp_bags},
-                  {"mlp_bag_fraction", a.mlp_bag_fraction}});
+                  {"mlp_bags", a.model.mlp_bags},
+                  {"mlp_bag_fraction", a.model.mlp_bag_fraction}});
   if (a.json) printJson(r.summaryJson());
 }
 

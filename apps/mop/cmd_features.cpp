@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "bind_options.hpp"
 #include "cli.hpp"
 #include "dataset_views.hpp"
 #include "mop/core/error.hpp"
@@ -16,22 +17,6 @@
 #include "mop/features/registry.hpp"
 
 namespace mop::cli {
-
-void addDatasetViewOptions(CLI::App* cmd, DatasetViewOptions& o) {
-  cmd->add_option("--washington-views", o.washington_views,
-                  "Washington RGB-D folder: views per object, equally spaced masked frames of one "
-                  "recording (default 36, as the dissertation's turntable)")
-      ->check(CLI::Range(1, 100000));
-  cmd->add_option("--washington-video", o.washington_video,
-                  "Washington RGB-D folder: the recording to take the views from (1, 2, 4; default "
-                  "0 = each object's lowest)")
-      ->check(CLI::Range(0, 1000));
-}
-
-std::vector<std::string> datasetViewArgs(const DatasetViewOptions& o) {
-  return {"--washington-views", std::to_string(o.washington_views), "--washington-video",
-          std::to_string(o.washington_video)};
-}
 
 void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = topCommand(app, "features");
@@ -53,7 +38,7 @@ void registerFeaturesCommand(CLI::App& app, const GlobalOptions& g) {
       "defaults (fields as in --list --json); the feature file records them");
   cmd->add_option("--threads", a->threads, "worker threads (0 = one per core)")
       ->check(CLI::Range(0, 256));
-  addDatasetViewOptions(cmd, a->views);
+  bindOptions(cmd, a->views);
   cmd->add_flag("--no-resume", a->no_resume, "ignore an unfinished FILE.partial and start over");
   cmd->add_flag("--list", a->list, "list the descriptors instead of computing them");
   cmd->add_flag("--json", a->json, "print JSON on stdout");

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "bind_options.hpp"
 #include "cli.hpp"
 #include "dataset_views.hpp"
 #include "info_kinds.hpp"
@@ -52,39 +53,22 @@ void registerTrainCommand(CLI::App& app, const GlobalOptions& g) {
   auto* cmd = topCommand(app, "train");
   struct Args {
     std::string input, out;
-    bool quick = false, json = false, thesis_classes = false;
-    std::uint64_t seed = 1;
-    int words = 50, mlp_bags = classify::FusionOptions{}.bags;
-    double mlp_bag_fraction = classify::FusionOptions{}.bag_fraction;
+    bool json = false;
+    classify::TrainModelOptions options;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--words", a->words, "bag-of-words vocabulary size (default 50, sec. 2.4)")
-      ->check(CLI::Range(2, 100000));
-  addMlpBagOptions(cmd, a->mlp_bags, a->mlp_bag_fraction);
   cmd->add_option(
          "INPUT", a->input,
          "feature file, or a dataset directory (mop or Washington RGB-D) whose features are "
          "extracted into MODEL.features.mopfeat first")
       ->required();
   cmd->add_option("--out", a->out, "model file to write")->required();
-  cmd->add_flag("--quick", a->quick,
-                "coarse C/gamma grid (step 2^4), 3 grid folds: minutes instead of hours");
-  cmd->add_flag(
-      "--thesis-classes", a->thesis_classes,
-      "exclude perforators/phones, merge forks/knives/spoons into silverware (sec. 2.6.1)");
-  cmd->add_option("--seed", a->seed, "seed of folds and vocabularies");
+  bindOptions(cmd, a->options);
   cmd->add_flag("--json", a->json, "print the model summary as JSON");
   cmd->callback([a, &g]() {
     const classify::FeatureTable table =
         featuresOf(a->input, a->out + ".features.mopfeat", g.quiet);
-    classify::TrainModelOptions o;
-    o.words = a->words;
-    o.quick = a->quick;
-    o.thesis_classes = a->thesis_classes;
-    o.mlp_bags = a->mlp_bags;
-    o.mlp_bag_fraction = a->mlp_bag_fraction;
-    o.seed = a->seed;
-    const classify::ModelFile m = classify::trainModel(table, o, g.progress());
+    const classify::ModelFile m = classify::trainModel(table, a->options, g.progress());
     classify::saveModel(a->out, m);
     if (a->json) printJson(classify::modelInfo(classify::loadModel(a->out)));
   });

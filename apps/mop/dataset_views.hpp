@@ -3,7 +3,6 @@
 // `mop features`, `mop train DATASET`, `mop experiment categorization --dataset`), defined in
 // cmd_features.cpp.
 
-#include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,11 +16,6 @@ using classify::datasetId;
 using classify::DatasetViewOptions;
 using classify::datasetViews;
 using classify::isWashingtonDataset;
-
-//! Adds --washington-views and --washington-video to `cmd`.
-void addDatasetViewOptions(CLI::App* cmd, DatasetViewOptions& options);
-//! The same options as command-line arguments (to pass them on to `mop features`).
-std::vector<std::string> datasetViewArgs(const DatasetViewOptions& options);
 
 using features::requireFeaturesOf;
 

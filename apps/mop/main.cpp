@@ -13,31 +13,6 @@
 #include "cli.hpp"
 
 namespace mop::cli {
-void addMlpBagOptions(CLI::App* cmd, int& bags, double& fraction) {
-  std::ostringstream f;
-  f << fraction;
-  cmd->add_option("--mlp-bags", bags,
-                  "MLPs averaged per class in layer 2, each on a random subset of the training "
-                  "objects (default " +
-                      std::to_string(bags) + "; 1 = the dissertation's single MLP per class)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option(
-         "--mlp-bag-fraction", fraction,
-         "probability that a training object is in one MLP's subset (default " + f.str() + ")")
-      ->check(CLI::Range(0.01, 1.0));
-}
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-}  // namespace mop::cli
-
-namespace mop::cli {
 
 CLI::App* experimentCommand(CLI::App& app) { return topCommand(app, "experiment"); }
 CLI::App* benchCommand(CLI::App& app) { return topCommand(app, "bench"); }

@@ -88,6 +88,20 @@ void SplitOptions::validate() const {
   requireField(min_objects >= 0, "SplitOptions.min_objects", min_objects, "must be >= 0");
 }
 
+ProtocolOptions withModelOptions(ProtocolOptions po, const TrainModelOptions& m) {
+  po.seed = m.seed;
+  po.vocabulary.words = m.words;
+  po.fusion.bags = m.mlp_bags;
+  po.fusion.bag_fraction = m.mlp_bag_fraction;
+  if (m.thesis_classes) po.mapping = ClassMapping::thesisMpiIpa();
+  if (m.quick) {
+    po.bank = SvmBankOptions::quick();
+    po.fusion.candidates = {{4}, {8}};
+    po.fusion.mlp.max_iterations = 200;
+  }
+  return po;
+}
+
 void ProtocolOptions::validate() const {
   split.validate();
   requireField(splits >= 1, "ProtocolOptions.splits", splits, "must be >= 1");

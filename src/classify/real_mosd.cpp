@@ -4,10 +4,12 @@
 #include <filesystem>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include "mop/classify/peers.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/options.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/features/extraction.hpp"
 #include "mop/features/registry.hpp"
@@ -17,6 +19,23 @@
 namespace fs = std::filesystem;
 
 namespace mop::classify {
+
+std::map<std::string, std::vector<std::string>> parseRealClasses(const std::string& s) {
+  std::map<std::string, std::vector<std::string>> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ';')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      throw InvalidArgument("--real-classes: '" + item + "' is not CLASS=CATEGORY[,CATEGORY...]");
+    auto& cats = out[item.substr(0, eq)];
+    for (const std::string& c : options::splitList(item.substr(eq + 1))) cats.push_back(c);
+  }
+  if (out.size() < 2)
+    throw InvalidArgument("--real-classes: needs at least 2 classes, got '" + s + "'");
+  return out;
+}
 
 void RealMosdOptions::validate() const {
   if (!fs::is_directory(dir)) throw IoError(dir, "not a directory (--real-mosd)");

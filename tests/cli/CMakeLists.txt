@@ -14,3 +14,7 @@ add_dependencies(test_cli mop mop-full)
 # front_test.cpp compares the front with mop-full.
 target_compile_definitions(test_cli PRIVATE MOP_CLI_FULL_PATH="$<TARGET_FILE:mop-full>")
 mop_sanitizer_regex_workaround(front_test.cpp)
+# options_bind_test.cpp tests apps/mop/bind_options.hpp (header-only) directly.
+find_package(CLI11 REQUIRED)
+target_link_libraries(test_cli PRIVATE CLI11::CLI11)
+target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps/mop)

@@ -21,6 +21,27 @@ struct RigInHandSourceOptions {
   bool self_model = false;            //!< the samples carry the robot's predicted self mask
   //! InvalidArgument naming the field (an unknown preset: the message lists the names).
   void validate() const;
+
+  //! The flags of `mop experiment segmentation --source sim` (`sets` and `stereo` have their
+  //! own: `--sets` a comma-separated list, `--mono`).
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.encoder_noise_deg,
+      field("--encoder-noise",
+            "rendered rig: noise of the joint readings the box is computed from [deg]")
+          .range(0, 10));
+    v(o.self_model, field("--self-model",
+                          "rendered rig: the robot predicts its own hand and arm "
+                          "(self mask from the encoder readings) for the colour "
+                          "models (beyond the dissertation)"));
+    v(o.table_samples,
+      field("--table-samples", "rendered rig: joint samples of the viewpoint table").atLeast(100));
+    v(o.box_size_m,
+      field("--box-size",
+            "edge of the expected-object box [m], 0 = the default: 0.19 for synthetic; for sim "
+            "1.15 x the largest object edge of the set + 2 cm"));
+  }
 };
 
 //! For each preset, its objects in turn in the robot's hand (view v holds object v mod N), at

@@ -15,6 +15,7 @@
 #include "mop/active/memory_database.hpp"
 #include "mop/active/sim_environment.hpp"
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/sim/object_set.hpp"
 
 namespace mop::active {
@@ -37,6 +38,39 @@ struct WorldOptions {
   std::optional<ViewRegion> region;
   std::uint64_t seed = 1;
   void validate() const;
+
+  //! The fields as `mop experiment active|rotation|vtm` and `mop active` take them (`region` has
+  //! no scalar flag: the CLI's `--region` takes it in degrees).
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.kind,
+      field("--world",
+            "box: analytic coloured boxes; sim: the rendered iCub rig holding an object set")
+          .oneOf({"box", "sim"}));
+    v(o.objects,
+      field("--objects", "box: number of boxes; sim: at most this many objects of the set")
+          .range(2, 2000));
+    v(o.palette, field("--palette", "box: number of side colours").range(2, 64));
+    v(o.noise,
+      field("--noise", "box: observation noise (std. dev. per histogram bin)").range(0.0, 1.0));
+    v(o.set, field("--set",
+                   "sim: object set, a preset (boxes24, cups-dots, brown-cups, teaboxes, office8) "
+                   "or a mop-object-set JSON file"));
+    v(o.truth_mask,
+      field("--truth-mask",
+            "sim: describe the renderer's object mask instead of segmenting the eye image"));
+    v(o.segmenter,
+      field("--segmenter",
+            "sim: in-hand segmenter, extended (segment::extendedOptions) or self-model "
+            "(dissertation pipeline + self mask, inner box 0.35: the earlier rig results)")
+          .oneOf({"extended", "self-model"}));
+    v(o.encoder_noise_deg,
+      field("--encoder-noise", "sim: joint encoder noise [deg]").range(0.0, 10.0));
+    v(o.table_samples,
+      field("--table-samples", "sim: joint samples of each viewpoint table").range(100, 10000000));
+    v(o.seed, field("--seed", "seed of the world, the learning and the trials"));
+  }
 };
 
 //! The reachable region the dissertation used for a set (sec. 3.6): elevation 20–90° for the

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "mop/core/options.hpp"
 #include "mop/features/extraction.hpp"
 
 namespace mop::classify {
@@ -18,6 +19,20 @@ namespace mop::classify {
 struct DatasetViewOptions {
   int washington_views = 36;  //!< views per object, equally spaced over one recording
   int washington_video = 0;   //!< recording (1, 2, 4); 0 = each instance's lowest
+
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.washington_views, field("--washington-views",
+                                "Washington RGB-D folder: views per object, equally spaced "
+                                "masked frames of one recording (36 as the dissertation's "
+                                "turntable)")
+                              .range(1, 100000));
+    v(o.washington_video, field("--washington-video",
+                                "Washington RGB-D folder: the recording to take the views from "
+                                "(1, 2, 4; 0 = each object's lowest)")
+                              .range(0, 1000));
+  }
 };
 
 //! True when `dir` is a Washington RGB-D folder (and not a mop dataset).

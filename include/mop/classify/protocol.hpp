@@ -14,6 +14,7 @@
 
 #include "mop/classify/composite.hpp"
 #include "mop/classify/feature_table.hpp"
+#include "mop/classify/train_model.hpp"
 #include "mop/features/bag_of_words.hpp"
 #include "mop/learn/knn.hpp"
 #include "mop/learn/metrics.hpp"
@@ -72,7 +73,25 @@ struct ProtocolOptions {
   features::VocabularyOptions vocabulary;  //!< 50 words (sec. 2.4)
   learn::KnnOptions peer_knn;              //!< the VFH peer: 1-NN under χ² (peers.hpp)
   void validate() const;
+
+  //! The protocol's own flags (`mop experiment categorization`); the classifier's are
+  //! TrainModelOptions' (withModelOptions).
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.splits, field("--splits", "random splits (--quick: 2 unless given)").range(1, 1000));
+    v(o.split.train_objects, field("--train-objects", "training objects per class").range(1, 1000));
+    v(o.split.min_objects, field("--min-objects",
+                                 "exclude (and report) classes with fewer objects (6 unless given "
+                                 "for a Washington folder, the dissertation's selection)")
+                               .range(0, 100000));
+  }
 };
+
+//! `base` with the classifier options of `mop train`: vocabulary size, layer 2's MLP bags, the
+//! seed, the class mapping (thesis_classes) and, with `quick`, the coarse SVM grid
+//! (SvmBankOptions::quick()), hidden structures {4} and {8} and at most 200 MLP iterations.
+ProtocolOptions withModelOptions(ProtocolOptions base, const TrainModelOptions& model);
 
 //! Results of one split.
 struct SplitResult {

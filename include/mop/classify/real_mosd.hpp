@@ -30,6 +30,10 @@ struct RealMosdOptions {
   void validate() const;
 };
 
+//! "boxes=books,drink_cartons;cylinders=cans" → real class → synthetic categories
+//! (`--real-classes`); InvalidArgument for an item without CLASS=CATEGORY or fewer than 2 classes.
+std::map<std::string, std::vector<std::string>> parseRealClasses(const std::string& text);
+
 //! One labelled object of an mOSD cloud as a fused object view (the Kinect's registered colour
 //! and points share one 640 × 480 pixel grid).
 struct RealView {

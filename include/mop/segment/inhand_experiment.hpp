@@ -126,6 +126,19 @@ struct InHandExperimentOptions {
   int examples = 6;       //!< example tiles (Fig. 26) at most
   int worst = 0;          //!< diagnostic tiles of the views with the lowest IoU, 0..100
   void validate() const;
+
+  //! The flags of `mop experiment segmentation` (the segmenter's are its own).
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.views, field("--views", "views per group").atLeast(1));
+    v(o.seed, field("--seed", "seed of scenes and segmenter"));
+    v(o.worst, field("--worst",
+                     "draw the N views with the lowest IoU (image, boxes, truth and mask outlines, "
+                     "cut-out, likelihood ratio, disparity, self mask) to "
+                     "segmentation_inhand_worst_NN.png (5 per page)")
+                   .range(0, 100));
+  }
 };
 
 struct InHandExperimentResult {

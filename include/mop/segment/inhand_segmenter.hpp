@@ -17,6 +17,7 @@
 #include <string>
 
 #include "mop/core/camera.hpp"
+#include "mop/core/options.hpp"
 #include "mop/segment/color_gmm.hpp"
 #include "mop/segment/graph_cut.hpp"
 
@@ -170,6 +171,66 @@ struct InHandSegmenterOptions {
 
   //! Throws InvalidArgument naming the field and its value.
   void validate() const;
+
+  //! The options a user sets by flag (`mop experiment segmentation`); validate() checks them.
+  //! Where extendedOptions() differs from the default, the help says so.
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.inner_box_scale, field("--inner-scale",
+                               "inner (object-model) box edges as a fraction of "
+                               "the outer box (0.45 in extendedOptions())"));
+    v(o.reestimate_iterations,
+      field("--iterations",
+            "re-estimate both colour models from the cut and cut again this many times "
+            "(GrabCut-style, beyond the dissertation; 0 = its single pass)"));
+    v(o.matcher, field("--matcher", "stereo matcher: bm (cv::StereoBM) or sgbm (cv::StereoSGBM)"),
+      options::Names<StereoMatcher>{{"bm", StereoMatcher::kBlockMatching},
+                                    {"sgbm", StereoMatcher::kSemiGlobal}});
+    v(o.object_log_prior,
+      field("--object-prior",
+            "log P(object) - log P(background) added to every box pixel's unary [nats] "
+            "(beyond the dissertation; 0 = none)"));
+    v(o.background_outlier_log_density,
+      field("--bg-outlier",
+            "log density of a uniform outlier component added to the background model [nats], "
+            "e.g. -16 (beyond the dissertation; 0 = off)"));
+    v(o.object_model_near_only,
+      field("--near-object-model",
+            "train the object model only on inner-box pixels at the box's depth (stereo)"));
+    v(o.inner_depth_margin,
+      field("--inner-depth-margin",
+            "with --near-object-model: margin around the inner box's depth range [m] (0.05 in "
+            "extendedOptions())"));
+    v(o.edge_log_prior,
+      field("--edge-prior",
+            "log prior [nats, <= 0] added towards the outer box's edge (0 on the inner box; 0 = "
+            "off)"));
+    v(o.background_from_far, field("--far-background",
+                                   "with stereo: box pixels that the disparity puts behind the box "
+                                   "train the background model"));
+    v(o.component_by_evidence,
+      field("--component-by-evidence",
+            "keep the mask component with the most object evidence instead of the largest"));
+    v(o.self_color_model, field("--self-color-model",
+                                "with a self mask: a colour model of the robot's body, used only "
+                                "near its predicted pixels"));
+    v(o.self_margin, field("--self-margin",
+                           "with --self-color-model: where the body model "
+                           "applies, px around the predicted body"));
+    v(o.max_training_samples, field("--train-samples", "training pixels per colour model at most"));
+    v(o.max_cut_nodes, field("--max-cut-nodes",
+                             "cap on the coarse cut grid's nodes (0 = none; "
+                             "4096 in extendedOptions())"));
+    v(o.disparity_scale,
+      field("--disparity-scale", "match the stereo pair at this fraction of the image size"));
+    v(o.disparity_bonus,
+      field("--disparity-bonus", "nats added to log P_obj of pixels at the box's depth"));
+    v(o.far_penalty,
+      field("--far-penalty", "nats subtracted from log P_obj of pixels behind the box"));
+    v(o.depth_margin,
+      field("--depth-margin", "margin around the box's depth range for the disparity cue [m]"));
+  }
 };
 
 //! The options beyond the dissertation that segmented the rendered iCub rig best in mop's

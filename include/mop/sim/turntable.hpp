@@ -17,6 +17,7 @@
 
 #include "mop/core/camera.hpp"
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/core/progress.hpp"
 #include "mop/io/dataset.hpp"
 #include "mop/sim/kinect_model.hpp"
@@ -82,6 +83,24 @@ struct TurntableRigOptions {
   KinectOptions kinect;
   TurntableRandomization randomize;
   void validate() const;
+
+  //! The flags of `mop synth turntable` (`randomize` is parsed from `--randomize LIST`).
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.views, field("--views", "views per object, evenly spaced over 360 deg").range(1, 3600));
+    v(o.scale, field("--scale",
+                     "image size factor for every sensor (1 = 1388x1038 colour, "
+                     "204x204 ToF)")
+                   .range(0.02, 4.0));
+    v(o.sensor,
+      field("--sensor",
+            "tof: stereo colour + time-of-flight (sec. 2.3); kinect: one registered "
+            "640x480 RGB-D camera (the Kinect model of docs/sim.md), like the real "
+            "mOSD data"),
+      options::Names<TurntableSensor>{{"tof", TurntableSensor::kTof},
+                                      {"kinect", TurntableSensor::kKinect}});
+  }
 };
 
 //! One view of the rig.

@@ -1,0 +1,57 @@
+#pragma once
+//! \file turntable_set.hpp
+//! What `mop synth turntable` renders and the contact sheet it draws: the object set of a preset
+//! or a file, at most N instances per category and only the categories asked for.
+
+#include <cstdint>
+#include <string>
+
+#include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
+
+namespace mop::sim {
+
+struct TurntableSetOptions {
+  std::string preset;      //!< "mpi-ipa" or "shapes"; or
+  std::string set_file;    //!< an object-set JSON file (docs/formats.md)
+  int instances = 0;       //!< per category at most (0 = all; shapes: 0 = 20)
+  std::string categories;  //!< comma-separated categories to keep (empty = all)
+
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.preset, field("--preset",
+                      "built-in object library: mpi-ipa (the 18 classes of Table 1), "
+                      "or shapes (boxes and cylinders of random size and print, "
+                      "--instances of each, default 20)"));
+    v(o.set_file, field("--set", "object-set JSON file (docs/formats.md) instead of a preset"));
+    v(o.instances,
+      field("--instances", "at most N instances per class (0 = all, Table 1's counts)").atLeast(0));
+    v(o.categories,
+      field("--categories", "render only these categories of the set (comma-separated)"));
+  }
+};
+
+//! An object-set document and the folder its relative mesh and texture paths start from.
+struct TurntableSet {
+  Json doc;
+  std::string base_dir;
+  //! {"categories": [in document order], "instances_per_category": {category: n}}.
+  Json categoryCounts() const;
+};
+
+//! The set the options name, validated (sim::objectSetFromJson) before any output.
+//! InvalidArgument for an unknown preset, neither or both of preset and file, and a category
+//! that is not in the set; IoError naming a set file that is missing or malformed.
+TurntableSet turntableSet(const TurntableSetOptions& options, std::uint64_t seed);
+
+//! Keeps at most `cap` objects per category (cap <= 0: all), in document order; a malformed
+//! document is returned as it is (objectSetFromJson names the problem).
+Json capInstancesPerCategory(const Json& doc, int cap);
+
+//! A PNG with one row per category of a turntable dataset: its name, then (colour, depth) of
+//! view 0 for up to `instances` instances, cropped around the object's mask.
+void writeTurntableContactSheet(const std::string& dataset_dir, const std::string& png,
+                                int instances);
+
+}  // namespace mop::sim
