@@ -23,14 +23,7 @@ using mop::features::BenchItem;
 using mop::features::ObjectView;
 
 const ObjectView& benchView() {
-  static const ObjectView view = [] {
-    mop::sim::TurntableRig rig;  // thesis resolution: 1388x1038 colour, 204x204 ToF
-    const auto object =
-        mop::sim::objectFromJson(mop::sim::householdObject("coffee_pots", 0, 1), "bench");
-    const mop::sim::TurntableView tv = rig.renderView(object, 0, 1);
-    return mop::features::fusedBenchView(tv.left, tv.left_mask, tv.tof.depth,
-                                         rig.datasetInfo("bench").fusionCalibration(), 612, 1);
-  }();
+  static const ObjectView view = mop::features::householdBenchView("coffee_pots", 0, 1);
   return view;
 }
 

@@ -59,7 +59,7 @@ CLI::Validator rangeOf(const options::Field& f) {
   const M lo = std::isfinite(f.min) ? static_cast<M>(f.min) : std::numeric_limits<M>::lowest();
   const M hi = std::isfinite(f.max) ? static_cast<M>(f.max) : std::numeric_limits<M>::max();
   if (std::isfinite(f.max)) return CLI::Range(lo, hi);
-  if (f.min == 0) return CLI::NonNegativeNumber;
+  if (f.min == 0) return f.min_exclusive ? CLI::PositiveNumber : CLI::NonNegativeNumber;
   // A lower bound only: "[lo, ∞)", shown as such.
   return CLI::Validator(
       [lo](std::string& s) {
@@ -96,6 +96,7 @@ struct Binder {
         if (f.hasRange()) o->check(rangeOf<M>(f));
       if (!f.choices.empty()) o->check(CLI::IsMember(f.choices));
     }
+    if (f.is_required) o->required();
     bound.flags.push_back(o);
   }
 

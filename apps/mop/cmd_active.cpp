@@ -147,52 +147,22 @@ void registerRecognize(CLI::App* group) {
     to.record_views = !a->viz.empty();
     const auto env = world.factory(0.0)();
     const TrialResult r = runTrial(model, *env, object, to, a->trial_seed);
-    const Json j = trialJson(r, mem_names, a->recognizer, !a->random, a->boost);
+    const TrialRecord record = trialRecord(r, mem_names, a->recognizer, !a->random, a->boost);
+    const Json j = record.toJson();
     if (!a->viz.empty()) {
       writeTrialFigures(a->viz, r, mem_names, world.region());
       writeJsonFile(a->viz + "/trial.json", j);
     }
-    if (a->json) {
+    if (a->json)
       printJson(j);
-      return;
-    }
-    for (std::size_t i = 0; i < r.steps.size(); ++i)
-      std::cout << "view " << i << ": theta " << j["steps"][i]["theta_deg"].get<double>() << " phi "
-                << j["steps"][i]["phi_deg"].get<double>() << " -> "
-                << j["steps"][i]["decision"].get<std::string>() << " (entropy "
-                << r.steps[i].entropy << ")\n";
-    const std::string decision = j["decision"].get<std::string>();
-    std::cout << "decision: " << decision << (decision == a->object ? " (correct)" : " (wrong)")
-              << "\n";
+    else
+      std::cout << record.summaryText();
   });
 }
 
 }  // namespace
 
-Json describeObjectMemory(const std::string& path) {
-  Json j = {{"kind", "object_memory"}, {"path", path}};
-  if (isSqliteFile(path)) {
-    const MemoryDatabaseSummary s = MemoryDatabase::openForReading(path).summary();
-    j.update({{"storage", "sqlite"},
-              {"objects", s.objects},
-              {"keyframes", s.keyframes},
-              {"feature_dim", s.feature_dim},
-              {"thumbnails", s.thumbnails},
-              {"view_estimates", s.view_estimates},
-              {"clusters", s.clusters},
-              {"object_names", s.names}});
-    return j;
-  }
-  const ObjectMemory m = ObjectMemory::load(path);
-  std::vector<std::string> names;
-  for (const auto& o : m.objects()) names.push_back(o.name);
-  j.update({{"storage", "json"},
-            {"objects", m.size()},
-            {"keyframes", m.keyframeCount()},
-            {"feature_dim", m.featureDim()},
-            {"object_names", names}});
-  return j;
-}
+Json describeObjectMemory(const std::string& path) { return describeMemoryFile(path); }
 
 void registerActiveToolsCommand(CLI::App& app, const GlobalOptions& g) {
   auto* group = topCommand(app, "active");

@@ -2,10 +2,10 @@
 // mop::active's experiment functions on the analytic box world (--world box) or the rendered
 // iCub rig (--world sim --set PRESET|FILE.json).
 
-#include <cstdio>
 #include <iostream>
 
 #include "active_options.hpp"
+#include "bind_options.hpp"
 #include "cli.hpp"
 #include "mop/active/speed.hpp"
 #include "mop/active/world.hpp"
@@ -50,15 +50,7 @@ void addCommon(CLI::App* cmd, Common& a, bool iterations) {
 }
 
 ActiveExperimentOptions trialOptions(const Common& a) {
-  ActiveExperimentOptions o;
-  o.trials_per_object = a.trials;
-  o.iterations = a.iterations;
-  o.filter = a.rec.filter();
-  o.planner = a.rec.planner();
-  o.knn_k = a.rec.knn_k;
-  o.stop_entropy = a.rec.stop_entropy;
-  o.boost_views = a.rec.boost_views;
-  return o;
+  return experimentOptions(a.rec, a.trials, a.iterations);
 }
 
 void registerActive(CLI::App& app, const GlobalOptions& g) {
@@ -91,16 +83,10 @@ void registerActive(CLI::App& app, const GlobalOptions& g) {
     writeJsonFile(args.out + "/active.json", r.toJson());
     writeTextAtomic(args.out + "/active_accuracy.csv", r.curveCsv(false));
     writeTextAtomic(args.out + "/active_entropy.csv", r.curveCsv(true));
-    const Json summary = r.summaryJson(world.kind());
-    if (args.json) {
-      printJson(summary);
-      return;
-    }
-    for (const auto& c : r.conditions)
-      std::cout << c.name << ": accuracy after " << r.iterations << " iterations "
-                << c.accuracy.back() << ", entropy " << c.mean_entropy.back() << ", log loss "
-                << c.log_loss.back() << " (confident " << c.calibration.confident_trials
-                << " trials, " << c.calibration.confident_accuracy << " right)\n";
+    if (args.json)
+      printJson(r.summaryJson(world.kind()));
+    else
+      std::cout << r.summaryText();
   });
 }
 
@@ -134,15 +120,10 @@ void registerRotation(CLI::App& app, const GlobalOptions& g) {
     const RotationExperimentResult r = runRotationExperiment(world, memory, ro, g.progress());
     writeJsonFile(args.out + "/rotation.json", r.toJson());
     writeTextAtomic(args.out + "/rotation.csv", r.csv());
-    if (args.json) {
-      Json summary = {{"world", world.kind()},
-                      {"objects", r.names.size()},
-                      {"offsets_deg", r.offsets_deg},
-                      {"conditions", r.toJson()["conditions"]}};
-      printJson(summary);
-    } else {
+    if (args.json)
+      printJson(r.summaryJson(world.kind()));
+    else
       std::cout << r.csv();
-    }
   });
 }
 
@@ -176,12 +157,10 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
     const VtmExperimentResult r = runVtmExperiment(world, memory, vo, g.progress());
     const Json j = r.toJson();
     writeJsonFile(args.out + "/vtm.json", j);
-    if (args.json) {
+    if (args.json)
       printJson(j);
-      return;
-    }
-    for (const auto& o : r.offsets)
-      std::cout << "offset " << o.offset_deg << " deg: accuracy " << o.accuracy << "\n";
+    else
+      std::cout << r.summaryText();
   });
 }
 
@@ -193,23 +172,14 @@ void registerBenchActive(CLI::App& app) {
       "update, variance and expected-entropy planning, for 24, 100 and 1000 objects");
   auto o = std::make_shared<SpeedOptions>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("--objects", o->objects, "object counts (the first gives the headline figures)")
-      ->capture_default_str();
-  cmd->add_option("--repetitions", o->repeats, "timed calls per figure (median reported)")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  bindOptions(cmd, *o);
   cmd->add_flag("--json", *json, "print JSON on stdout");
   cmd->callback([o, json]() {
     const SpeedReport r = measureSpeed(*o);
-    if (*json) {
+    if (*json)
       printJson(r.toJson());
-      return;
-    }
-    std::printf("%8s %10s %12s %12s %10s %10s\n", "objects", "update ms", "variance ms",
-                "entropy ms", "candidates", "memory MB");
-    for (const auto& row : r.rows)
-      std::printf("%8d %10.3f %12.3f %12.3f %10d %10.1f\n", row.objects, row.update_ms,
-                  row.variance_planning_ms, row.entropy_planning_ms, row.candidates, row.memory_mb);
+    else
+      std::cout << r.table();
   });
 }
 

@@ -1,13 +1,12 @@
 // mop info PATH [--json]: what a cloud, frame, dataset, model or memory holds.
 //
-// Built into both the `mop` front and mop-full: the matchers of every kind and the describers of
-// the light kinds (clouds, Washington layouts) are here; the describers that read images or
-// load a model or memory are in info_full_kinds.cpp, cmd_train.cpp and cmd_active.cpp (mop-full
-// only); the front's versions of those hand the command to mop-full (front.cpp).
+// Built into both the `mop` front and mop-full: the kinds in dispatch order, the matchers of the
+// model and memory files and the printing. The io kinds are mop::io's (mop/io/describe.hpp); the
+// describers that read images or load a model or memory are mop-full's (info_full_kinds.cpp,
+// cmd_train.cpp, cmd_active.cpp); the front's versions of those hand the command to mop-full
+// (front.cpp).
 
-#include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "cli.hpp"
@@ -16,10 +15,7 @@
 #include "mop/classify/model_file.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
-#include "mop/io/dataset.hpp"
-#include "mop/io/kinect.hpp"
-#include "mop/io/pcd.hpp"
-#include "mop/io/washington.hpp"
+#include "mop/io/describe.hpp"
 
 namespace fs = std::filesystem;
 
@@ -27,111 +23,19 @@ namespace mop::cli {
 
 std::vector<InfoKind> infoKinds() {
   return {
-      {"cloud", isPcdPath, describeCloud},
-      {"rgbd_frame", isKinectFramePath, describeKinectFrame},
-      {"mop_dataset", isMopDatasetPath, describeMopDataset},
-      {"washington_dataset", isWashingtonPath, describeWashington},
-      {"cloud_directory", isCloudDirectory, describeCloudDirectory},
+      {"cloud", io::isPcdPath, io::describeCloud},
+      {"rgbd_frame", io::isKinectFramePath, describeKinectFrame},
+      {"mop_dataset", io::isMopDatasetPath, describeMopDataset},
+      {"washington_dataset", io::isWashingtonPath, io::describeWashington},
+      {"cloud_directory", io::isCloudDirectory, io::describeCloudDirectory},
       {"model", isModelPath, describeModel},
       {"object_memory", isObjectMemoryPath, describeObjectMemory},
   };
 }
 
-namespace {
-bool hasExtension(const std::string& path, const char* ext) {
-  std::string e = fs::path(path).extension().string();
-  for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e == ext;
-}
-bool isDirectory(const std::string& path) {
-  std::error_code ec;
-  return fs::is_directory(path, ec);
-}
-}  // namespace
-
-bool isPcdPath(const std::string& path) { return hasExtension(path, ".pcd") && !isDirectory(path); }
-
-Json describeCloud(const std::string& path) {
-  const io::CloudSummary s = io::summarizePcd(path);
-  Json j = {{"kind", "cloud"},           {"path", path},
-            {"points", s.points},        {"valid_points", s.valid_points},
-            {"width", s.width},          {"height", s.height},
-            {"organized", s.height > 1}, {"fields", s.fields}};
-  if (s.labelled) {
-    Json labels = Json::object();
-    for (const auto& [l, n] : s.labels) labels[std::to_string(l)] = n;
-    j["labels"] = labels;
-  }
-  return j;
-}
-
-bool isKinectFramePath(const std::string& path) {
-  if (io::looksLikeKinectFrame(path)) return true;
-  if (!hasExtension(path, ".xml")) return false;
-  std::error_code ec;
-  return fs::exists(io::kinectFramePaths(path).depth, ec);
-}
-
-bool isMopDatasetPath(const std::string& path) {
-  if (fs::path(path).filename() == io::kDatasetIndexName) return true;
-  return isDirectory(path) && io::DatasetReader::looksLikeDataset(path);
-}
-
-bool isWashingtonPath(const std::string& path) {
-  return isDirectory(path) && io::WashingtonDataset::looksLike(path);
-}
-
-Json describeWashington(const std::string& path) {
-  const io::WashingtonDataset ds(path);
-  Json per = Json::object();
-  std::map<std::string, std::size_t> frames;
-  for (const auto& f : ds.frames()) ++frames[f.category];
-  for (const auto& [c, inst] : ds.instances())
-    per[c] = {{"instances", inst.size()}, {"frames", frames[c]}};
-  return {{"kind", "washington_dataset"},    {"path", ds.root()},
-          {"categories", ds.categories()},   {"per_category", per},
-          {"instances", ds.instanceCount()}, {"frames", ds.frames().size()},
-          {"views", ds.frames().size()}};
-}
-
-bool isCloudDirectory(const std::string& path) {
-  if (!isDirectory(path)) return false;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(path, ec))
-    if (isPcdPath(e.path().string())) return true;
-  return false;
-}
-
-Json describeCloudDirectory(const std::string& path) {
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(path, ec))
-    if (isPcdPath(e.path().string())) files.push_back(e.path().filename().string());
-  std::sort(files.begin(), files.end());
-  std::size_t points = 0, valid = 0, labelled = 0;
-  for (const auto& f : files) {
-    const io::CloudSummary s = io::summarizePcd((fs::path(path) / f).string());
-    points += s.points;
-    valid += s.valid_points;
-    labelled += s.labelled;
-  }
-  return {{"kind", "cloud_directory"},  {"path", path},
-          {"clouds", files.size()},     {"files", files},
-          {"points", points},           {"valid_points", valid},
-          {"labelled_clouds", labelled}};
-}
-
 bool isModelPath(const std::string& path) { return classify::looksLikeModel(path); }
 
-bool isObjectMemoryPath(const std::string& path) {
-  if (active::isSqliteFile(path)) return true;
-  // A JSON export: nlohmann writes keys sorted, so "format" comes first.
-  std::ifstream in(path, std::ios::binary);
-  std::string head(256, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  return head.find("\"mop-object-memory\"") != std::string::npos;
-}
+bool isObjectMemoryPath(const std::string& path) { return active::looksLikeObjectMemory(path); }
 
 namespace {
 
@@ -140,7 +44,7 @@ Json describe(const std::string& path) {
   if (!fs::exists(path, ec)) throw IoError(path, "no such file or directory");
   for (const auto& k : infoKinds())
     if (k.matches(path)) return k.describe(path);
-  if (isDirectory(path))
+  if (fs::is_directory(path, ec))
     throw IoError(path,
                   "unknown dataset layout (neither a mop dataset with dataset.json nor "
                   "the Washington RGB-D layout <cat>/<cat>_<n>/<cat>_<n>_<video>_<frame>_"

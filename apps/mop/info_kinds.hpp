@@ -22,17 +22,9 @@ struct InfoKind {
 //! All kinds in dispatch order: the first whose matches() is true describes the path.
 std::vector<InfoKind> infoKinds();
 
-// Kinds defined in cmd_info.cpp (mop::io formats).
-bool isPcdPath(const std::string& path);
-Json describeCloud(const std::string& path);  //!< {"kind": "cloud", "points", ...}
-bool isKinectFramePath(const std::string& path);
-Json describeKinectFrame(const std::string& path);  //!< {"kind": "rgbd_frame", ...}
-bool isMopDatasetPath(const std::string& path);
-Json describeMopDataset(const std::string& path);  //!< {"kind": "mop_dataset", ...}
-bool isWashingtonPath(const std::string& path);
-Json describeWashington(const std::string& path);  //!< {"kind": "washington_dataset", ...}
-bool isCloudDirectory(const std::string& path);
-Json describeCloudDirectory(const std::string& path);  //!< {"kind": "cloud_directory", ...}
+// mop::io's describers that read images (info_full_kinds.cpp; the front hands them to mop-full).
+Json describeKinectFrame(const std::string& path);  //!< io::describeKinectFrame
+Json describeMopDataset(const std::string& path);   //!< io::describeMopDataset
 
 // Defined in cmd_train.cpp (mop::classify model files).
 bool isModelPath(const std::string& path);

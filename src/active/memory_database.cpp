@@ -542,4 +542,29 @@ void saveMemoryDatabase(const ObjectMemory& memory, const std::string& path,
   });
 }
 
+Json describeMemoryFile(const std::string& path) {
+  Json j = {{"kind", "object_memory"}, {"path", path}};
+  if (isSqliteFile(path)) {
+    const MemoryDatabaseSummary s = MemoryDatabase::openForReading(path).summary();
+    j.update({{"storage", "sqlite"},
+              {"objects", s.objects},
+              {"keyframes", s.keyframes},
+              {"feature_dim", s.feature_dim},
+              {"thumbnails", s.thumbnails},
+              {"view_estimates", s.view_estimates},
+              {"clusters", s.clusters},
+              {"object_names", s.names}});
+    return j;
+  }
+  const ObjectMemory m = ObjectMemory::load(path);
+  std::vector<std::string> names;
+  for (const auto& o : m.objects()) names.push_back(o.name);
+  j.update({{"storage", "json"},
+            {"objects", m.size()},
+            {"keyframes", m.keyframeCount()},
+            {"feature_dim", m.featureDim()},
+            {"object_names", names}});
+  return j;
+}
+
 }  // namespace mop::active

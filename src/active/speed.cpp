@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "mop/active/action_planner.hpp"
 #include "mop/active/box_world.hpp"
@@ -85,6 +86,21 @@ SpeedReport measureSpeed(const SpeedOptions& options) {
     report.rows.push_back(row);
   }
   return report;
+}
+
+std::string SpeedReport::table() const {
+  std::string out;
+  char line[160];
+  std::snprintf(line, sizeof line, "%8s %10s %12s %12s %10s %10s\n", "objects", "update ms",
+                "variance ms", "entropy ms", "candidates", "memory MB");
+  out += line;
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "%8d %10.3f %12.3f %12.3f %10d %10.1f\n", r.objects,
+                  r.update_ms, r.variance_planning_ms, r.entropy_planning_ms, r.candidates,
+                  r.memory_mb);
+    out += line;
+  }
+  return out;
 }
 
 Json SpeedReport::toJson() const {

@@ -5,11 +5,21 @@
 #include <filesystem>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "mop/core/error.hpp"
 #include "mop/io/image.hpp"
 
 namespace mop::active {
+
+std::string TrialRecord::summaryText() const {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    s << "view " << i << ": theta " << steps[i].theta_deg << " phi " << steps[i].phi_deg << " -> "
+      << steps[i].decision << " (entropy " << steps[i].entropy << ")\n";
+  s << "decision: " << decision << (decision == object ? " (correct)" : " (wrong)") << "\n";
+  return s.str();
+}
 
 TrialRecord trialRecord(const TrialResult& r, const std::vector<std::string>& names,
                         const std::string& recognizer, bool planned, bool boosting) {

@@ -256,6 +256,42 @@ Json ActiveExperimentResult::summaryJson(const std::string& world_kind) const {
   return summary;
 }
 
+std::string ActiveExperimentResult::summaryText() const {
+  std::ostringstream s;
+  for (const auto& c : conditions)
+    s << c.name << ": accuracy after " << iterations << " iterations " << c.accuracy.back()
+      << ", entropy " << c.mean_entropy.back() << ", log loss " << c.log_loss.back()
+      << " (confident " << c.calibration.confident_trials << " trials, "
+      << c.calibration.confident_accuracy << " right)\n";
+  return s.str();
+}
+
+ActiveExperimentOptions experimentOptions(const RecognizerSettings& r, int trials, int iterations) {
+  ActiveExperimentOptions o;
+  o.trials_per_object = trials;
+  o.iterations = iterations;
+  o.filter = r.filter();
+  o.planner = r.planner();
+  o.knn_k = r.knn_k;
+  o.stop_entropy = r.stop_entropy;
+  o.boost_views = r.boost_views;
+  return o;
+}
+
+Json RotationExperimentResult::summaryJson(const std::string& world_kind) const {
+  return {{"world", world_kind},
+          {"objects", names.size()},
+          {"offsets_deg", offsets_deg},
+          {"conditions", toJson()["conditions"]}};
+}
+
+std::string VtmExperimentResult::summaryText() const {
+  std::ostringstream s;
+  for (const auto& o : offsets)
+    s << "offset " << o.offset_deg << " deg: accuracy " << o.accuracy << "\n";
+  return s.str();
+}
+
 ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const ObjectMemory& memory,
                                            const ActiveExperimentOptions& options,
                                            const ProgressOptions& progress) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
@@ -20,6 +21,9 @@
 #include "mop/features/shape_context_3d.hpp"
 #include "mop/fusion/tof_to_color.hpp"
 #include "mop/io/calibration.hpp"
+#include "mop/sim/household.hpp"
+#include "mop/sim/object_set.hpp"
+#include "mop/sim/turntable.hpp"
 #include "surface_points.hpp"
 
 namespace mop::features {
@@ -263,6 +267,32 @@ Json runFeatureBenchmark(const ObjectView& view, const FeatureBenchmarkOptions& 
       {"width", view.points.cols}, {"height", view.points.rows}, {"object_points", object_pixels}};
   j["repetitions"] = options.repetitions;
   return j;
+}
+
+ObjectView householdBenchView(const std::string& category, int instance, std::uint64_t seed) {
+  sim::TurntableRig rig;  // defaults: 1388x1038 colour, 204x204 ToF (-> 612x612 fused)
+  const sim::ObjectEntry object =
+      sim::objectFromJson(sim::householdObject(category, instance, seed), "bench features");
+  const sim::TurntableView tv = rig.renderView(object, 0, seed);
+  return fusedBenchView(tv.left, tv.left_mask, tv.tof.depth,
+                        rig.datasetInfo("bench").fusionCalibration(), 612, seed);
+}
+
+std::string featureBenchmarkTable(const Json& j) {
+  std::string out;
+  char line[128];
+  auto add = [&](int n) { out.append(line, static_cast<std::size_t>(std::max(0, n))); };
+  add(std::snprintf(line, sizeof line, "%-14s %10s %10s\n", "descriptor", "ms 1 core",
+                    "ms 2 cores"));
+  for (const auto& [name, t] : j["descriptors"].items())
+    add(std::snprintf(line, sizeof line, "%-14s %10.2f %10.2f\n", name.c_str(),
+                      t["ms_1core"].get<double>(), t["ms_2core"].get<double>()));
+  add(std::snprintf(line, sizeof line, "%-14s %10.2f %10.2f\n", "total",
+                    j["total_ms_1core"].get<double>(), j["total_ms_2core"].get<double>()));
+  add(std::snprintf(line, sizeof line, "\n%-14s %10s\n", "peer", "ms"));
+  for (const auto& [name, t] : j["peers"].items())
+    add(std::snprintf(line, sizeof line, "%-14s %10.2f\n", name.c_str(), t["ms"].get<double>()));
+  return out;
 }
 
 }  // namespace mop::features

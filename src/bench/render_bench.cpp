@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <sstream>
 
 #include "mop/core/check.hpp"
 #include "mop/sim/household.hpp"
@@ -126,6 +127,24 @@ Json measureRenderSpeed(const RenderBenchOptions& o) {
                      "tof " + size(rig.tofCamera()) + " (3x3 sub-rays)"});
   }
   return out;
+}
+
+std::string renderSpeedText(const Json& r) {
+  std::ostringstream s;
+  s << "renderer: " << r["renderer"].get<std::string>() << "\n"
+    << "in-hand " << r["inhand_width"] << "x" << r["inhand_height"] << ": "
+    << r["inhand_views_per_s"].get<double>() << " views/s, "
+    << r["inhand_cpu_ms_per_view"].get<double>() << " CPU ms/view (" << r["inhand_triangles"]
+    << " triangles)\n";
+  if (r.contains("inhand_rig_views_per_s"))
+    s << "in-hand rig (stereo + mask + noise): " << r["inhand_rig_views_per_s"].get<double>()
+      << " views/s, " << r["inhand_rig_cpu_ms_per_view"].get<double>() << " CPU ms/view ("
+      << r["inhand_rig_triangles"] << " triangles)\n";
+  s << "turntable (scale " << r["turntable_scale"]
+    << "): " << r["turntable_views_per_s"].get<double>() << " views/s, "
+    << r["turntable_cpu_ms_per_view"].get<double>() << " CPU ms/view (" << r["turntable_triangles"]
+    << " triangles)\n";
+  return s.str();
 }
 
 }  // namespace mop::sim

@@ -10,12 +10,17 @@
 #include "demo_options.hpp"
 #include "mop/active/recognizer_settings.hpp"
 #include "mop/active/segmentation_source.hpp"
+#include "mop/active/speed.hpp"
 #include "mop/active/world.hpp"
+#include "mop/bench/render_bench.hpp"
 #include "mop/classify/dataset_views.hpp"
 #include "mop/classify/protocol.hpp"
 #include "mop/classify/train_model.hpp"
+#include "mop/core/error.hpp"
+#include "mop/fusion/fused_view_file.hpp"
 #include "mop/segment/inhand_experiment.hpp"
 #include "mop/segment/inhand_segmenter.hpp"
+#include "mop/sim/inhand_dataset.hpp"
 #include "mop/sim/turntable.hpp"
 #include "mop/sim/turntable_set.hpp"
 
@@ -143,6 +148,43 @@ TEST(BindOptions, TheLibrarysDescribedOptionsBindCleanly) {
   expectBindsCleanly<mop::classify::TrainModelOptions>("TrainModelOptions");
   expectBindsCleanly<mop::classify::ProtocolOptions>("ProtocolOptions");
   expectBindsCleanly<mop::classify::DatasetViewOptions>("DatasetViewOptions");
+  expectBindsCleanly<mop::active::SpeedOptions>("SpeedOptions");
+  expectBindsCleanly<mop::sim::InHandDatasetOptions>("InHandDatasetOptions");
+  expectBindsCleanly<mop::sim::RenderBenchOptions>("RenderBenchOptions");
 }
 
 }  // namespace
+
+// `mop fuse`'s inputs are required: binding them asks for them, checkFields names the first.
+TEST(BindOptions, RequiredFieldsMustBeGiven) {
+  mop::fusion::FuseFilesOptions o;
+  CLI::App app;
+  const auto bound = mop::cli::bindOptions(&app, o);
+  EXPECT_EQ(bound.flags.size(), mop::options::fieldsOf<mop::fusion::FuseFilesOptions>().size());
+  try {
+    parse(app, {"--depth", "d.png"});
+    ADD_FAILURE() << "parsed without --color";
+  } catch (const CLI::RequiredError& e) {
+    EXPECT_NE(std::string(e.what()).find("--color"), std::string::npos) << e.what();
+  }
+  try {
+    mop::options::checkFields(o);
+    ADD_FAILURE() << "checkFields passed without --color";
+  } catch (const mop::InvalidArgument& e) {
+    EXPECT_EQ(std::string(e.what()), "--color is required");
+  }
+  CLI::App app2;
+  mop::fusion::FuseFilesOptions given;
+  mop::cli::bindOptions(&app2, given);
+  parse(app2, {"--color", "c.png", "--depth", "d.png", "--calibration", "cal.json", "--upsample",
+               "2", "--depth-scale", "0.5"});
+  EXPECT_EQ(given.fusion.upsample_factor, 2);
+  EXPECT_DOUBLE_EQ(given.depth_scale, 0.5);
+  EXPECT_NO_THROW(mop::options::checkFields(given));
+  CLI::App app3;
+  mop::fusion::FuseFilesOptions zero;
+  mop::cli::bindOptions(&app3, zero);
+  EXPECT_THROW(
+      parse(app3, {"--color", "c", "--depth", "d", "--calibration", "k", "--depth-scale", "0"}),
+      CLI::ValidationError);  // positive()
+}

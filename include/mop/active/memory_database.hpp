@@ -18,11 +18,15 @@
 #include "mop/active/appearance_clusters.hpp"
 #include "mop/active/object_memory.hpp"
 #include "mop/active/view_estimate_map.hpp"
+#include "mop/core/json.hpp"
 
 namespace mop::active {
 
 //! True when the file starts with SQLite's header ("SQLite format 3\0").
 bool isSqliteFile(const std::string& path);
+//! An object memory by its first bytes: a database, or a JSON export (its "mop-object-memory"
+//! format name within the first 256 bytes). Cheap; the file is not validated.
+bool looksLikeObjectMemory(const std::string& path);
 
 //! What a memory database holds, without loading the features.
 struct MemoryDatabaseSummary {
@@ -90,5 +94,11 @@ class MemoryDatabase {
 void saveMemoryDatabase(const ObjectMemory& memory, const std::string& path,
                         const ViewEstimateOptions& map_options = {},
                         const AppearanceClusterOptions& cluster_options = {});
+
+//! What `mop info` prints for an object memory, a database or a JSON export: {"kind":
+//! "object_memory", "path", "storage" ("sqlite" | "json"), "objects", "keyframes",
+//! "feature_dim", "object_names"} and, for a database, its thumbnail, view-estimate and cluster
+//! counts. IoError naming the file when it cannot be read.
+Json describeMemoryFile(const std::string& path);
 
 }  // namespace mop::active

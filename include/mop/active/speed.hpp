@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 
 namespace mop::active {
 
@@ -24,6 +25,14 @@ struct SpeedOptions {
   int entropy_max_objects = 1000;
   std::uint64_t seed = 42;
   void validate() const;
+
+  //! The flags of `mop bench active`.
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.objects, field("--objects", "object counts (the first gives the headline figures)"));
+    v(o.repeats, field("--repetitions", "timed calls per figure (median reported)").range(1, 1000));
+  }
 };
 
 struct SpeedRow {
@@ -42,6 +51,9 @@ struct SpeedReport {
   //! {"objects", "particles_per_object", "planning_particles", "update_ms",
   //! "variance_planning_ms", "entropy_planning_ms", "candidates", "scaling": [...]}.
   Json toJson() const;
+  //! A table with a row per object count (update, variance and entropy planning ms,
+  //! candidates, memory MB).
+  std::string table() const;
 };
 
 SpeedReport measureSpeed(const SpeedOptions& options = {});

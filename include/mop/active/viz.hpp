@@ -38,6 +38,9 @@ struct TrialRecord {
   //! older file says which command rewrites it) and for a malformed field, among them steps
   //! without a probability for the held object.
   static TrialRecord fromJson(const Json& j, const std::string& where);
+  //! `mop active recognize`'s text: a line per view (viewpoint, decision, entropy), then the
+  //! decision and whether it is right.
+  std::string summaryText() const;
 };
 
 TrialRecord trialRecord(const TrialResult& r, const std::vector<std::string>& names,

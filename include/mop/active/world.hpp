@@ -13,6 +13,7 @@
 #include "mop/active/box_world.hpp"
 #include "mop/active/experiment.hpp"
 #include "mop/active/memory_database.hpp"
+#include "mop/active/recognizer_settings.hpp"
 #include "mop/active/sim_environment.hpp"
 #include "mop/core/json.hpp"
 #include "mop/core/options.hpp"
@@ -158,11 +159,18 @@ struct ActiveExperimentResult {
   //! "final_entropy", "final_log_loss", "accuracy", "calibration": {"confident_trials",
   //! "confident_accuracy"}}}}.
   Json summaryJson(const std::string& world_kind) const;
+  //! The command's text summary: a line per condition with its final accuracy, entropy, log
+  //! loss and calibration.
+  std::string summaryText() const;
 };
 
 ActiveExperimentResult runActiveExperiment(const InHandWorld& world, const ObjectMemory& memory,
                                            const ActiveExperimentOptions& options,
                                            const ProgressOptions& progress = {});
+
+//! The trials' options from the recogniser's settings (filter, planner, kNN, stopping, boosting).
+ActiveExperimentOptions experimentOptions(const RecognizerSettings& settings, int trials_per_object,
+                                          int iterations);
 
 struct RotationExperimentOptions {
   ActiveExperimentOptions trials;  //!< conditions default to the four without boosting
@@ -182,6 +190,8 @@ struct RotationExperimentResult {
   //! Reads toJson()'s document back; IoError naming `where` (as ActiveExperimentResult::fromJson).
   static RotationExperimentResult fromJson(const Json& j, const std::string& where);
   std::string csv() const;
+  //! The command's summary: {"world": `world_kind`, "objects", "offsets_deg", "conditions"}.
+  Json summaryJson(const std::string& world_kind) const;
 };
 
 RotationExperimentResult runRotationExperiment(const InHandWorld& world, const ObjectMemory& memory,
@@ -213,6 +223,8 @@ struct VtmExperimentResult {
   Json toJson() const;
   //! Reads toJson()'s document back; IoError naming `where` (as ActiveExperimentResult::fromJson).
   static VtmExperimentResult fromJson(const Json& j, const std::string& where);
+  //! The command's text summary: "offset D deg: accuracy A" per offset.
+  std::string summaryText() const;
 };
 
 //! The VTM thresholds carried over to another memory by its own spread: `base` (set on the box

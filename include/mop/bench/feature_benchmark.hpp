@@ -77,4 +77,12 @@ ItemTiming timeItem(const BenchItem& item, const ObjectView& view, int threads, 
 Json runFeatureBenchmark(const ObjectView& view, const FeatureBenchmarkOptions& options = {},
                          const ProgressOptions& progress = {});
 
+//! The benchmark's view (issue 4): the turntable rig renders household-library object
+//! `category`/`instance` at thesis resolution, mop::fusion registers its ToF depth to the left
+//! colour image and fusedBenchView cuts 612 × 612 around the object.
+ObjectView householdBenchView(const std::string& category, int instance, std::uint64_t seed);
+
+//! `mop bench features`' table: ms on 1 and 2 cores per descriptor and in total, then the peers.
+std::string featureBenchmarkTable(const Json& result);
+
 }  // namespace mop::features

@@ -6,8 +6,10 @@
 //! time-of-flight camera with its 3×3 sub-rays), with the triangle counts.
 
 #include <memory>
+#include <string>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/sim/renderer.hpp"
 
 namespace mop::sim {
@@ -27,6 +29,21 @@ struct RenderBenchOptions {
   int inhand_rig_views = 100;
   double turntable_scale = 1.0;
   void validate() const;
+
+  //! The flags of `mop bench render`.
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.inhand_views, field("--inhand-views", "timed in-hand renders").positive());
+    v(o.inhand_rig_views, field("--inhand-rig-views",
+                                "timed whole in-hand rig views (both eyes, "
+                                "mask, noise); 0 = skip")
+                              .atLeast(0));
+    v(o.turntable_views, field("--turntable-views", "timed turntable views").positive());
+    v(o.turntable_scale,
+      field("--turntable-scale", "image size factor of the turntable sensors (1 = thesis)")
+          .range(0.02, 4.0));
+  }
 };
 
 //! Runs the measurements (after one untimed warm-up each) and returns
@@ -36,5 +53,8 @@ struct RenderBenchOptions {
 //!  "turntable_triangles", "turntable_scale", "renderer"}. `*_cpu_ms_per_view` is process CPU
 //! time (all threads) per view: on a shared machine views/s depend on the load, CPU time much less.
 Json measureRenderSpeed(const RenderBenchOptions& options = {});
+
+//! `mop bench render`'s text: views/s, CPU ms per view and triangles of each measurement.
+std::string renderSpeedText(const Json& result);
 
 }  // namespace mop::sim

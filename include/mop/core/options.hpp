@@ -41,6 +41,8 @@ struct Field {
   double min = -std::numeric_limits<double>::infinity();  //!< closed range when finite
   double max = std::numeric_limits<double>::infinity();
   std::vector<std::string> choices;  //!< a string field's allowed values (empty = any)
+  bool min_exclusive = false;        //!< the range is (min, max]: positive()
+  bool is_required = false;          //!< a front end must ask for it (a string left empty)
 
   Field& range(double lo, double hi) {
     min = lo;
@@ -49,6 +51,16 @@ struct Field {
   }
   Field& atLeast(double lo) {
     min = lo;
+    return *this;
+  }
+  //! > 0.
+  Field& positive() {
+    min = 0;
+    min_exclusive = true;
+    return *this;
+  }
+  Field& required() {
+    is_required = true;
     return *this;
   }
   Field& oneOf(std::vector<std::string> values) {
@@ -112,6 +124,7 @@ struct RangeChecker {
         throw InvalidArgument(f.longFlag() + " = " + text(value) + ": must be in [" + text(f.min) +
                               ", " + text(f.max) + "]");
     } else if constexpr (std::is_same_v<M, std::string>) {
+      if (f.is_required && value.empty()) throw InvalidArgument(f.longFlag() + " is required");
       if (f.choices.empty()) return;
       for (const auto& c : f.choices)
         if (c == value) return;

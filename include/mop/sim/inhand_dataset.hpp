@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/core/progress.hpp"
 #include "mop/core/rng.hpp"
 #include "mop/sim/inhand_rig.hpp"
@@ -42,6 +43,24 @@ struct InHandDatasetOptions {
   InHandRigOptions rig;               //!< grasp rotation, encoder and pixel noise, second eye
   std::size_t table_samples = 20000;  //!< joint samples of the viewpoint → joint table
   void validate() const;
+
+  //! The flags of `mop synth inhand` (`objects`, `joints` and the grasp rotation have their own).
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.viewpoints,
+      field("--viewpoints", "viewpoints per object, area-uniform on the band").range(1, 10000));
+    v(o.band.theta_min_deg, field("--theta-min", "lower elevation of the band [deg]"));
+    v(o.band.theta_max_deg, field("--theta-max", "upper elevation of the band [deg]"));
+    v(o.band.phi_min_deg, field("--phi-min", "lower azimuth of the band [deg]"));
+    v(o.band.phi_max_deg, field("--phi-max", "upper azimuth of the band [deg]"));
+    v(o.seed, field("--seed", "seed of viewpoints, noise and the joint table"));
+    v(o.rig.encoder_noise_deg,
+      field("--encoder-noise", "std. dev. of the reported joint angles [deg]"));
+    v(o.rig.pixel_noise_sigma,
+      field("--pixel-noise", "std. dev. of the colour noise [8-bit levels]"));
+    v(o.table_samples, field("--table-samples", "joint samples of the viewpoint->joint table"));
+  }
 };
 
 struct InHandDatasetSummary {
