@@ -127,10 +127,6 @@ Eigen::Vector3d vec3From(const Json& j, const std::string& key, const std::strin
   if (v.size() != 3) throw IoError(where, "field '" + key + "': expected 3 numbers");
   return {v[0], v[1], v[2]};
 }
-std::map<std::string, double> msMap(const Json& j, const std::string& key,
-                                    const std::string& where) {
-  return requireJson<std::map<std::string, double>>(j, key, where);
-}
 }  // namespace
 
 SceneDocument SceneDocument::fromJson(const Json& j, const std::string& where) {
@@ -149,13 +145,11 @@ SceneDocument SceneDocument::fromJson(const Json& j, const std::string& where) {
     const Json& box = requireJson<Json>(c, "box_in_table", w);
     r.box_min = vec3From(box, "min", w + ": box_in_table");
     r.box_max = vec3From(box, "max", w + ": box_in_table");
-    const Json& corners = requireJson<Json>(c, "box_corners", w);
-    if (!corners.is_array() || corners.size() != 8)
-      throw IoError(w, "field 'box_corners': expected 8 corners");
-    for (std::size_t i = 0; i < 8; ++i) {
-      const Json one = {{"corner", corners[i]}};
-      r.box_corners.push_back(
-          vec3From(one, "corner", w + ": box_corners[" + std::to_string(i) + "]"));
+    const auto corners = requireJson<std::vector<std::vector<double>>>(c, "box_corners", w);
+    if (corners.size() != 8) throw IoError(w, "field 'box_corners': expected 8 corners");
+    for (const auto& q : corners) {
+      if (q.size() != 3) throw IoError(w, "field 'box_corners': expected 3 numbers per corner");
+      r.box_corners.emplace_back(q[0], q[1], q[2]);
     }
     const Json& label = requireJson<Json>(c, "label", w);
     const Json& confidence = requireJson<Json>(c, "confidence", w);
@@ -186,14 +180,14 @@ SceneDocument SceneDocument::fromJson(const Json& j, const std::string& where) {
   d.roi_points = requireJson<std::size_t>(j, "roi_points", where);
   d.message = requireJson<std::string>(j, "message", where);
   d.ms = requireJson<double>(j, "ms", where);
-  d.stage_ms = msMap(j, "stage_ms", where);
+  d.stage_ms = requireJson<std::map<std::string, double>>(j, "stage_ms", where);
   d.options =
       scene::tableTopOptionsFromJson(requireJson<Json>(j, "options", where), where + ": options");
   if (j.contains("model")) {
     d.model = requireJson<std::string>(j, "model", where);
     d.mode = requireJson<std::string>(j, "mode", where);
     d.classify_ms = requireJson<double>(j, "classify_ms", where);
-    d.classify_stage_ms = msMap(j, "classify_stage_ms", where);
+    d.classify_stage_ms = requireJson<std::map<std::string, double>>(j, "classify_stage_ms", where);
   }
   return d;
 }
