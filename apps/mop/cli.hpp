@@ -3,6 +3,7 @@
 // and registers itself from main.cpp through a register<Name>Command function declared below.
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,13 +38,20 @@ void printJson(const Json& j);
 //! status; `mop demo` uses it to chain the other subcommands.
 int runMop(const std::vector<std::string>& args);
 
-//! Runs `mop ARGS…` as a step of a chain (`mop demo`, `mop experiment all`): `--quiet` passed on,
-//! the exit status and seconds returned.
-struct StepRun {
-  int exit_code = 0;
-  double seconds = 0;
+//! One step of a chain (`mop demo`, `mop experiment all`): a mop subcommand or a library call.
+struct ChainStep {
+  std::string name;  //!< `experiment all`: the step's folder under OUT (marker OUT/name/.done)
+  std::string title;
+  std::vector<std::string> args;  //!< `mop ARGS…`, run in this process with --quiet passed on
+  std::function<void()> call;     //!< or a library call
 };
-StepRun runMopStep(std::vector<std::string> args, const GlobalOptions& g);
+
+//! Runs the steps in order, each announced on stderr ("== [k/n] title", then its seconds; n is
+//! at least `shown_total`); the first that fails throws an Error naming it. With `done_dir`, a
+//! step whose marker DIR/name/.done exists is kept, and one that finishes gets the marker (its
+//! seconds). Returns the seconds of the whole chain.
+double runChain(const std::vector<ChainStep>& steps, const GlobalOptions& g,
+                const std::string& done_dir = "", std::size_t shown_total = 0);
 
 //! The top-level command `name` (its help text is in the table of apps/mop/app.cpp, shared with
 //! the front's --help); std::logic_error for a name not in the table.

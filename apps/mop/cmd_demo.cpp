@@ -6,13 +6,12 @@
 // line on stdout. Each step is another subcommand run in this
 // process (runMopStep) or one library call; the first step that fails stops the demo.
 
-#include <chrono>
 #include <filesystem>
-#include <functional>
 #include <iostream>
 
 #include "cli.hpp"
 #include "mop/active/object_memory.hpp"
+#include "mop/active/runs.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
 #include "mop/scene/evaluate_segmentation.hpp"
@@ -25,12 +24,6 @@ namespace {
 
 //! Marks a folder written by `mop demo`, so that a rerun may replace it.
 constexpr const char* kDemoMarker = ".mop-demo";
-
-struct DemoStep {
-  std::string title;
-  std::vector<std::string> args;  //!< a mop subcommand, or
-  std::function<void()> call;     //!< a library call
-};
 
 //! ../shared/data as laid out next to a checkout (the CI and developer layout), or $MOP_DATA.
 std::string findSharedData() {
@@ -47,19 +40,14 @@ std::string findSharedData() {
 //! The real table-top clouds the demo labels: mOSD learn clouds of each subset (boxes, stacked
 //! boxes, occluded objects, cylinders) and the PCL scenes; only those present are used.
 std::vector<std::string> realSceneClouds(const std::string& data, bool quick) {
-  const std::vector<std::string> quick_set = {"mosd/learn/learn4.pcd", "mosd/learn/learn36.pcd",
-                                              "pcl-scenes/table_scene_mug_stereo_textured.pcd"};
-  const std::vector<std::string> full_set = {"mosd/learn/learn4.pcd",
-                                             "mosd/learn/learn20.pcd",
-                                             "mosd/learn/learn28.pcd",
-                                             "mosd/learn/learn33.pcd",
-                                             "mosd/learn/learn36.pcd",
-                                             "mosd/learn/learn42.pcd",
-                                             "pcl-scenes/table_scene_mug_stereo_textured.pcd",
-                                             "pcl-scenes/milk_cartoon_all_small_clorox.pcd"};
+  std::vector<std::string> rel;
+  for (int n : quick ? std::vector<int>{4, 36} : std::vector<int>{4, 20, 28, 33, 36, 42})
+    rel.push_back("mosd/learn/learn" + std::to_string(n) + ".pcd");
+  rel.push_back("pcl-scenes/table_scene_mug_stereo_textured.pcd");
+  if (!quick) rel.push_back("pcl-scenes/milk_cartoon_all_small_clorox.pcd");
   std::vector<std::string> out;
-  for (const auto& rel : quick ? quick_set : full_set)
-    if (fs::exists(fs::path(data) / rel)) out.push_back((fs::path(data) / rel).string());
+  for (const auto& r : rel)
+    if (fs::exists(fs::path(data) / r)) out.push_back((fs::path(data) / r).string());
   return out;
 }
 
@@ -74,12 +62,12 @@ std::vector<std::string> evalClouds(const std::string& data, bool quick) {
   return out;
 }
 
-std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out, bool quick,
-                                const GlobalOptions& g) {
-  std::vector<DemoStep> steps;
+std::vector<ChainStep> demoSteps(const std::string& data, const std::string& out, bool quick,
+                                 const GlobalOptions& g) {
+  std::vector<ChainStep> steps;
   auto dir = [&](const std::string& n) { return (fs::path(out) / n).string(); };
   auto run = [&](std::string title, std::vector<std::string> args) {
-    steps.push_back({std::move(title), std::move(args), {}});
+    steps.push_back({"", std::move(title), std::move(args), {}});
   };
   // Chapter 2: a simulated training set, the composite classifier, its evaluation.
   const std::string tt = dir("turntable"), feats = dir("features.mopf"), model = dir("model.mopm");
@@ -119,7 +107,8 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
     run("label the objects of " + fs::path(c).filename().string() +
             ": plane RANSAC, ROI, mean shift, the classifier (sec. 2.6.4, Fig. 23)",
         {"scene", c, "--model", model, "--out", dir("scenes")});
-  steps.push_back({"score the segmentation of " + std::to_string(scored.size()) +
+  steps.push_back({"",
+                   "score the segmentation of " + std::to_string(scored.size()) +
                        " cloud(s) against their ground truth, with the PCL peers",
                    {},
                    [scored, out, g]() {
@@ -152,30 +141,22 @@ std::vector<DemoStep> demoSteps(const std::string& data, const std::string& out,
   run("learn the cups-dots objects by exploration on the rig (sec. 3.2)",
       {"active", "learn", "--world", "sim", "--set", "cups-dots", "--views", quick ? "40" : "120",
        "--out", memory});
-  steps.push_back(
-      {"recognise one held cup by turning it: eye view, planner utility, beliefs (Fig. 41)",
-       {},
-       [memory, trial, quick, g]() {
-         const auto mem = active::ObjectMemory::load(memory);
-         if (mem.objects().empty()) throw DataError(memory + ": no objects");
-         const std::vector<std::string> args = {"active",
-                                                "recognize",
-                                                memory,
-                                                "--world",
-                                                "sim",
-                                                "--set",
-                                                "cups-dots",
-                                                "--object",
-                                                mem.objects().front().name,
-                                                "--iterations",
-                                                quick ? "5" : "10",
-                                                "--viz",
-                                                trial};
-         const StepRun r = runMopStep(args, g);
-         if (r.exit_code != 0)
-           throw Error("mop active recognize failed with exit status " +
-                       std::to_string(r.exit_code));
-       }});
+  steps.push_back({"",
+                   "recognise one held cup by turning it: eye view, planner utility, beliefs "
+                   "(Fig. 41)",
+                   {},
+                   [memory, trial, quick]() {
+                     active::RecognizeRun r;
+                     r.world.kind = "sim";
+                     r.world.set = "cups-dots";
+                     r.memory = memory;
+                     const auto mem = active::ObjectMemory::load(memory);
+                     if (mem.objects().empty()) throw DataError(memory + ": no objects");
+                     r.object = mem.objects().front().name;
+                     r.iterations = quick ? 5 : 10;
+                     r.viz = trial;
+                     active::runRecognize(r);
+                   }});
   return steps;
 }
 
@@ -208,32 +189,14 @@ void registerDemoCommand(CLI::App& app, const GlobalOptions& g) {
     }
     fs::create_directories(o);
     writeTextAtomic((o / kDemoMarker).string(), "written by mop demo\n");
-    const auto steps = demoSteps(d, *out, *quick, g);
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::size_t n = steps.size() + 1;
-    std::size_t k = 0;
-    for (const auto& s : steps) {
-      std::cerr << "== [" << ++k << "/" << n << "] " << s.title << "\n";
-      const auto t = std::chrono::steady_clock::now();
-      if (s.call) {
-        s.call();
-      } else {
-        const StepRun r = runMopStep(s.args, g);
-        if (r.exit_code != 0)
-          throw Error("demo step '" + s.title + "' failed with exit status " +
-                      std::to_string(r.exit_code));
-      }
-      std::cerr << "   ok ("
-                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()
-                << " s)\n";
-    }
-    const std::string report = (o / "report").string();
-    std::cerr << "== [" << n << "/" << n << "] the report: every figure and table above\n";
-    const std::string page = (o / "report.html").string();
-    if (runMopStep({"report", *out, "--out", report, "--page", page}, g).exit_code != 0)
-      throw Error("demo step 'mop report " + *out + "' failed");
-    std::cerr << "mop demo: " << n << " steps done in "
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+    std::vector<ChainStep> steps = demoSteps(d, *out, *quick, g);
+    const std::string report = (o / "report").string(), page = (o / "report.html").string();
+    steps.push_back({"",
+                     "the report: every figure and table above",
+                     {"report", *out, "--out", report, "--page", page},
+                     {}});
+    const double seconds = runChain(steps, g);
+    std::cerr << "mop demo: " << steps.size() << " steps done in " << seconds
               << " s; open the report in a browser:\n";
     std::cout << fs::absolute(page).lexically_normal().string() << "\n";
   });

@@ -4,25 +4,16 @@
 // fails stops the run, and rerunning the command resumes from it.
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 
 #include "cli.hpp"
-#include "mop/core/error.hpp"
-#include "mop/core/files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace mop::cli {
 
 namespace {
-
-struct Step {
-  std::string name;  //!< folder under DIR (its marker: DIR/name/.done)
-  std::string title;
-  std::vector<std::string> args;
-};
 
 std::string sourceFile(const std::string& rel) {
 #ifdef MOP_SOURCE_DIR
@@ -32,21 +23,23 @@ std::string sourceFile(const std::string& rel) {
   return fs::exists(rel) ? rel : "";
 }
 
-std::vector<Step> allSteps(const std::string& out, bool quick, const std::string& mesh_set) {
-  std::vector<Step> s;
+std::vector<ChainStep> allSteps(const std::string& out, bool quick, const std::string& mesh_set) {
+  std::vector<ChainStep> s;
   auto dir = [&](const std::string& n) { return out + "/" + n; };
   auto add = [&](std::string name, std::string title, std::vector<std::string> args) {
     if (quick) args.push_back("--quick");
-    s.push_back({std::move(name), std::move(title), std::move(args)});
+    s.push_back({std::move(name), std::move(title), std::move(args), {}});
   };
   // Chapter 2.
   const std::string tt = dir("turntable");
   s.push_back(
-      {"turntable", "simulated turntable dataset of the Table 1 classes (sec. 2.3)",
+      {"turntable",
+       "simulated turntable dataset of the Table 1 classes (sec. 2.3)",
        quick ? std::vector<std::string>{"synth", "turntable", "--preset", "mpi-ipa", "--instances",
                                         "1", "--views", "4", "--scale", "0.25", "--out", tt}
              : std::vector<std::string>{"synth", "turntable", "--preset", "mpi-ipa", "--views",
-                                        "36", "--scale", "0.5", "--out", tt}});
+                                        "36", "--scale", "0.5", "--out", tt},
+       {}});
   add("categorization",
       "composite classifier, object-wise splits, peers (sec. 2.6, Table 3-4, Fig. 16-23)",
       {"experiment", "categorization", "--dataset", tt, "--thesis-classes", "--out",
@@ -115,42 +108,20 @@ void registerExperimentAllCommand(CLI::App& app, const GlobalOptions& g) {
       "default: all)");
   cmd->callback([out, quick, mesh, only, &g]() {
     fs::create_directories(*out);
-    std::vector<Step> steps = allSteps(*out, *quick, *mesh);
+    std::vector<ChainStep> steps = allSteps(*out, *quick, *mesh);
     if (!only->empty()) {
-      std::vector<Step> kept;
+      std::vector<ChainStep> kept;
       for (const auto& name : splitList(*only)) {
-        const auto it =
-            std::find_if(steps.begin(), steps.end(), [&](const Step& s) { return s.name == name; });
+        const auto it = std::find_if(steps.begin(), steps.end(),
+                                     [&](const ChainStep& s) { return s.name == name; });
         if (it == steps.end()) throw UsageError("--only: no experiment '" + name + "'");
         kept.push_back(*it);
       }
       steps = kept;
     }
-    const auto t_all = std::chrono::steady_clock::now();
-    int n = 0;
-    for (const auto& s : steps) {
-      ++n;
-      const fs::path done = fs::path(*out) / s.name / ".done";
-      if (fs::exists(done)) {
-        std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title
-                  << ": done earlier, kept\n";
-        continue;
-      }
-      std::cerr << "== [" << n << "/" << steps.size() << "] " << s.title << "\n";
-      const StepRun r = runMopStep(s.args, g);
-      const double sec = r.seconds;
-      if (r.exit_code != 0)
-        throw Error("experiment all: step '" + s.name + "' failed with exit status " +
-                    std::to_string(r.exit_code) + " (rerun the command to resume from it)");
-      fs::create_directories(done.parent_path());
-      writeTextAtomic(done.string(), std::to_string(sec) + " s\n");
-      std::cerr << "   ok (" << sec << " s)\n";
-    }
+    const double total = runChain(steps, g, *out);
     const std::string report_dir = (fs::path(*out) / "report").string();
-    if (runMopStep({"report", *out, "--out", report_dir}, g).exit_code != 0)
-      throw Error("experiment all: mop report " + *out + " failed");
-    const double total =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+    runChain({{"", "the report", {"report", *out, "--out", report_dir}, {}}}, g);
     std::cerr << "mop experiment all: " << steps.size() << " experiments in " << total << " s\n";
     std::cout << (fs::path(report_dir) / "report.html").string() << "\n";
   });

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "bind_options.hpp"
 #include "cli.hpp"
 #include "mop/core/error.hpp"
 #include "mop/report/report.hpp"
@@ -22,15 +23,7 @@ void registerReportCommand(CLI::App& app, const GlobalOptions& g) {
       ->required();
   cmd->add_option("--out", a->out,
                   "report folder (default DIR/report); replaced only if it holds a mop report");
-  cmd->add_option("--depth", a->options.max_depth, "subfolder levels searched below DIR")
-      ->check(CLI::Range(0, 4))
-      ->capture_default_str();
-  cmd->add_option("--dpi", a->options.dpi, "PNG resolution")
-      ->check(CLI::Range(30, 600))
-      ->capture_default_str();
-  cmd->add_option("--python", a->options.python,
-                  "Python interpreter with matplotlib (Debian's python3-matplotlib)")
-      ->capture_default_str();
+  bindOptions(cmd, a->options);
   cmd->add_option("--page", a->page,
                   "also write the report's page here (e.g. DIR/report.html), its figures linked "
                   "into the report folder");

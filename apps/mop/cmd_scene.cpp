@@ -2,7 +2,6 @@
 // scene (sec. 2.6.4), labelled by a classifier model when one is given (Fig. 23); the work is
 // classify::labelSceneFile.
 
-#include <iomanip>
 #include <iostream>
 #include <memory>
 
@@ -13,8 +12,6 @@
 namespace mop::cli {
 namespace {
 
-using scene::TableTopOptions;
-
 void runScene(const std::string& path, const classify::SceneFileOptions& o, bool json) {
   const classify::SceneFileResult r = classify::labelSceneFile(path, o);
   for (const auto& note : r.notes) std::cerr << "mop scene: " << note << "\n";
@@ -22,18 +19,7 @@ void runScene(const std::string& path, const classify::SceneFileOptions& o, bool
     printJson(r.document);
     return;
   }
-  const scene::TableTopScene& s = r.run.scene;
-  std::cout << path << ": " << s.candidates.size() << " candidates (" << std::fixed
-            << std::setprecision(1) << r.segmentation_ms << " ms)\n";
-  for (std::size_t k = 0; k < s.candidates.size(); ++k) {
-    const auto& c = s.candidates[k];
-    std::cout << "  #" << k << "  " << std::setw(6) << c.indices.size() << " points  centroid ["
-              << std::setprecision(3) << c.centroid.x() << ", " << c.centroid.y() << ", "
-              << c.centroid.z() << "] m  size " << c.box_in_table.sizes().x() << " x "
-              << c.box_in_table.sizes().y() << " x " << c.box_in_table.sizes().z() << " m";
-    if (!r.labels.empty()) std::cout << "  " << r.labels[k].text;
-    std::cout << "\n";
-  }
+  std::cout << r.summaryText(path);
 }
 
 }  // namespace
@@ -41,9 +27,9 @@ void runScene(const std::string& path, const classify::SceneFileOptions& o, bool
 void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
   auto* cmd = topCommand(app, "scene");
   struct Args {
-    std::string path, out, model, mode, kernel = "flat";
-    bool json = false, plain = false;
-    TableTopOptions o;
+    std::string path, out, model, mode;
+    bool json = false;
+    SceneFlags scene;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("CLOUD", a->path,
@@ -56,10 +42,10 @@ void registerSceneCommand(CLI::App& app, const GlobalOptions& /*g*/) {
   cmd->add_option("--mode", a->mode, "--model: 2d, 3d or 2d+3d (default: the model's largest)");
   cmd->add_option("--out", a->out, "directory for the annotated image and candidates JSON");
   cmd->add_flag("--json", a->json, "print JSON on stdout");
-  addSceneOptions(cmd, a->o, a->kernel, a->plain);
-  cmd->callback([a, cmd]() {
+  addSceneOptions(cmd, a->scene);
+  cmd->callback([a]() {
     classify::SceneFileOptions o;
-    o.segmentation = finalSceneOptions(cmd, a->o, a->kernel, a->plain);
+    o.segmentation = a->scene.resolve();
     o.model = a->model;
     o.mode = a->mode;
     o.out_dir = a->out;

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "bind_options.hpp"
 #include "cli.hpp"
-#include "mop/core/error.hpp"
 #include "mop/sim/object_set.hpp"
 #include "mop/sim/tabletop.hpp"
 
@@ -14,7 +14,8 @@ namespace mop::cli {
 void registerSynthTabletopCommand(CLI::App& app, const GlobalOptions& g) {
   struct Args {
     int scenes = 10;
-    std::string kind = "boxes", sensor = "kinect", out, set;
+    sim::TableTopRigOptions rig;
+    std::string out, set;
     std::uint64_t seed = 1;
     bool json = false;
   };
@@ -29,29 +30,17 @@ void registerSynthTabletopCommand(CLI::App& app, const GlobalOptions& g) {
   cmd->add_option("--scenes", a->scenes, "number of scenes")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--kind", a->kind, "boxes, stacked, occluded, cylinders, mixed or complex")
-      ->capture_default_str();
+  bindOptions(cmd, a->rig);
   cmd->add_option("--seed", a->seed, "seed of the arrangements, the sensor noise and the looks")
       ->capture_default_str();
   cmd->add_option("--out", a->out, "output directory (created)")->required();
-  cmd->add_option("--sensor", a->sensor,
-                  "kinect (structured-light model, docs/sim.md) or ideal (rendered depth)")
-      ->capture_default_str();
   cmd->add_option("--set", a->set,
                   "draw the objects from this mop-object-set JSON file instead of the built-in "
                   "boxes, cylinders, "
                   "cups and bowls");
   cmd->add_flag("--json", a->json, "print dataset.json on stdout");
   cmd->callback([a, &g]() {
-    sim::TableTopRigOptions o;
-    try {
-      o.kind = sim::tableTopKindFromString(a->kind);
-    } catch (const InvalidArgument& e) {
-      throw UsageError(std::string("--kind: ") + e.what());
-    }
-    if (a->sensor != "kinect" && a->sensor != "ideal")
-      throw UsageError("--sensor " + a->sensor + ": kinect or ideal");
-    o.ideal_sensor = a->sensor == "ideal";
+    sim::TableTopRigOptions o = a->rig;
     if (!a->set.empty()) {
       const Json doc = readJsonFile(a->set);
       o.object_set_dir = std::filesystem::path(a->set).parent_path().string();
@@ -63,8 +52,8 @@ void registerSynthTabletopCommand(CLI::App& app, const GlobalOptions& g) {
       printJson(doc);
       return;
     }
-    std::cout << a->out << ": " << a->scenes << " " << a->kind << " scenes (" << a->sensor
-              << " sensor, seed " << a->seed << ")\n";
+    std::cout << a->out << ": " << a->scenes << " " << sim::toString(o.kind) << " scenes ("
+              << (o.ideal_sensor ? "ideal" : "kinect") << " sensor, seed " << a->seed << ")\n";
   });
 }
 

@@ -2,15 +2,17 @@
 // for everything but --help, --version and the light kinds of `mop info`). Exit status: 0 ok, 1
 // bad data or failed run, 2 bad usage.
 
+#include <algorithm>
 #include <chrono>
-#include <cstdio>
+#include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app.hpp"
 #include "cli.hpp"
+#include "mop/core/error.hpp"
+#include "mop/core/files.hpp"
 
 namespace mop::cli {
 
@@ -39,13 +41,43 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerSynthTabletopCommand(app, g);
 }
 
-StepRun runMopStep(std::vector<std::string> args, const GlobalOptions& g) {
-  if (g.quiet) args.insert(args.begin(), "--quiet");
-  const auto t0 = std::chrono::steady_clock::now();
-  StepRun r;
-  r.exit_code = runMop(args);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return r;
+double runChain(const std::vector<ChainStep>& steps, const GlobalOptions& g,
+                const std::string& done_dir, std::size_t shown_total) {
+  namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  const auto t_all = Clock::now();
+  const std::size_t n = std::max(shown_total, steps.size());
+  std::size_t k = 0;
+  for (const ChainStep& s : steps) {
+    std::cerr << "== [" << ++k << "/" << n << "] " << s.title;
+    const fs::path done = fs::path(done_dir) / s.name / ".done";
+    if (!done_dir.empty() && fs::exists(done)) {
+      std::cerr << ": done earlier, kept\n";
+      continue;
+    }
+    std::cerr << "\n";
+    const auto t = Clock::now();
+    if (s.call) {
+      s.call();
+    } else {
+      std::vector<std::string> args = s.args;
+      if (g.quiet) args.insert(args.begin(), "--quiet");
+      if (const int rc = runMop(args); rc != 0)
+        throw Error("step '" + (s.name.empty() ? s.title : s.name) + "' failed with exit status " +
+                    std::to_string(rc) +
+                    (done_dir.empty() ? "" : " (rerun the command to resume from it)"));
+    }
+    const double sec = seconds(t);
+    if (!done_dir.empty()) {
+      fs::create_directories(done.parent_path());
+      writeTextAtomic(done.string(), std::to_string(sec) + " s\n");
+    }
+    std::cerr << "   ok (" << sec << " s)\n";
+  }
+  return seconds(t_all);
 }
 
 int runMop(const std::vector<std::string>& args) {

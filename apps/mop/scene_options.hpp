@@ -1,22 +1,36 @@
 #pragma once
-// The table-top segmentation options shared by `mop scene` and `mop eval-seg`
-// (scene::TableTopOptions as command-line flags).
+// The table-top segmentation flags shared by `mop scene` and `mop eval-seg`: the fields of
+// scene::TableTopOptions (described in mop/scene/table_top.hpp) plus --plain and --cues.
 
 #include <CLI/CLI.hpp>
-#include <string>
 
+#include "bind_options.hpp"
 #include "mop/scene/table_top.hpp"
 
 namespace mop::cli {
 
-//! Adds the segmentation flags to `cmd`, writing into `o`; `kernel` and `plain` are finished by
-//! finalSceneOptions after parsing.
-void addSceneOptions(CLI::App* cmd, scene::TableTopOptions& o, std::string& kernel, bool& plain);
+struct SceneFlags {
+  scene::TableTopOptions options;
+  bool plain = false, cues = false;
+  BoundOptions<scene::TableTopOptions> bound;
 
-//! After parsing: --plain turns off the cues whose flags were not given and restores the
-//! dissertation's bandwidth (and no colour edge) unless --bandwidth (--color-edge) was given;
-//! the kernel name is parsed.
-scene::TableTopOptions finalSceneOptions(const CLI::App* cmd, scene::TableTopOptions o,
-                                         const std::string& kernel, bool plain);
+  //! After parsing: the options with --plain and --cues applied (scene::applyPlainAndCues).
+  scene::TableTopOptions resolve() const {
+    return scene::applyPlainAndCues(options, plain, cues,
+                                    [this](const std::string& n) { return bound.given(n); });
+  }
+};
+
+inline void addSceneOptions(CLI::App* cmd, SceneFlags& f) {
+  f.bound = bindOptions(cmd, f.options);
+  cmd->add_flag("--plain", f.plain,
+                "the dissertation's pipeline alone (sec. 2.6.4): mean shift at 8 cm, no cues, no "
+                "colour edge, no footprint split; --bandwidth and the cue flags given with it "
+                "still apply");
+  cmd->add_flag("--cues", f.cues,
+                "beyond the dissertation, on by default: --convex-merge --support-split "
+                "--container-merge (normal cues; bandwidth unchanged; after --plain: the plain "
+                "bandwidth with the cues)");
+}
 
 }  // namespace mop::cli

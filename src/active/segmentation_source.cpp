@@ -1,11 +1,16 @@
 #include "mop/active/segmentation_source.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
 #include "mop/active/sim_environment.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/json.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/io/image.hpp"
 #include "mop/sim/inhand_dataset.hpp"
 #include "mop/sim/inhand_geometry.hpp"
 #include "mop/sim/inhand_presets.hpp"
@@ -139,6 +144,46 @@ std::optional<segment::RenderedSourceInfo> RigInHandSource::rendered() const {
   r.encoder_noise_deg = impl_->o.encoder_noise_deg;
   r.self_model = impl_->o.self_model;
   r.views_replaced = impl_->replaced;
+  return r;
+}
+
+segment::InHandExperimentResult runSegmentationRun(const SegmentationRun& run,
+                                                   const ProgressOptions& progress) {
+  namespace fs = std::filesystem;
+  requireField(run.rig.box_size_m == 0 || (run.rig.box_size_m > 0 && run.rig.box_size_m < 2),
+               "--box-size", run.rig.box_size_m, "must be 0 (default) or in (0, 2) [m]");
+  segment::InHandExperimentOptions o = run.experiment;
+  if (run.quick) o.views = std::min(o.views, 12);
+  o.segmenter.use_disparity = !run.mono;
+  o.segmenter.seed = o.seed;
+  o.extended = run.extended;
+  o.validate();
+  std::unique_ptr<segment::InHandSampleSource> source;
+  if (run.source == "sim") {
+    RigInHandSourceOptions ro = run.rig;
+    ro.sets = options::splitList(run.sets);
+    requireField(run.sets.empty() || !ro.sets.empty(), "--sets", run.sets,
+                 "names no in-hand preset");
+    ro.stereo = !run.mono;
+    source = std::make_unique<RigInHandSource>(ro);
+  } else if (run.source == "synthetic") {
+    source = std::make_unique<segment::SyntheticInHandSource>(run.rig.box_size_m);
+  } else {
+    throw InvalidArgument("--source " + run.source + ": expected synthetic or sim");
+  }
+  if (run.out.empty()) throw InvalidArgument("--out: an output directory is required");
+  fs::create_directories(run.out);
+  const segment::InHandExperimentResult r = segment::runInHandExperiment(o, *source, progress);
+  const fs::path out(run.out);
+  writeJsonFile((out / "segmentation_inhand.json").string(), r.toJson());
+  if (!r.examples.empty())
+    io::writeImageAtomic((out / "segmentation_inhand_examples.png").string(), r.examples,
+                         std::vector<int>{});
+  for (std::size_t page = 0; page < r.worst_pages.size(); ++page) {
+    char name[64];
+    std::snprintf(name, sizeof name, "segmentation_inhand_worst_%02zu.png", page);
+    io::writeImageAtomic((out / name).string(), r.worst_pages[page], std::vector<int>{});
+  }
   return r;
 }
 

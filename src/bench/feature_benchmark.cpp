@@ -269,6 +269,16 @@ Json runFeatureBenchmark(const ObjectView& view, const FeatureBenchmarkOptions& 
   return j;
 }
 
+Json runHouseholdBenchmark(const HouseholdBenchRun& run, const ProgressOptions& progress) {
+  const ObjectView view = householdBenchView(run.category, run.instance, run.seed);
+  Json j = runFeatureBenchmark(view, run.benchmark, progress);
+  j["view"]["source"] = "mop::sim turntable rig, household " + run.category + " instance " +
+                        std::to_string(run.instance) + " (seed " + std::to_string(run.seed) +
+                        "), view 0, ToF 204x204 fused into colour 1388x1038, 612x612 around the "
+                        "object";
+  return j;
+}
+
 ObjectView householdBenchView(const std::string& category, int instance, std::uint64_t seed) {
   sim::TurntableRig rig;  // defaults: 1388x1038 colour, 204x204 ToF (-> 612x612 fused)
   const sim::ObjectEntry object =

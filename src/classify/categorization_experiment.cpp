@@ -1,11 +1,14 @@
 #include "mop/classify/categorization_experiment.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 
+#include "mop/classify/peers.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/features/feature_file.hpp"
 
 namespace mop::classify {
 
@@ -202,6 +205,80 @@ void CategorizationExperimentResult::write(const std::string& out, const Json& e
     writeJsonFile(out + "/curve_" + c.parameterName() + ".json", c.toJson());
   }
   writeJsonFile(out + "/summary.json", summaryJson());
+}
+
+namespace {
+
+// The feature files to evaluate: as given, or extracted from the dataset into `out` (kept files
+// reused when they are of the same dataset and options); the peers' "" with no_peers.
+std::pair<std::string, std::string> featureFiles(const CategorizationRun& run,
+                                                 const ProgressOptions& progress) {
+  std::string feat = run.features, peer_feat = run.peer_features;
+  if (!run.dataset.empty()) {
+    feat = run.out + "/features.mopfeat";
+    const std::string id = datasetId(run.dataset, run.views);
+    const std::string hint = "remove it or choose another --out";
+    if (std::filesystem::exists(feat))
+      features::requireFeaturesOf(feat, id, hint, run.descriptor_options);
+    else
+      extractDatasetFeatures(run.dataset, run.views, {}, run.descriptor_options, feat, {},
+                             progress);
+    if (peer_feat.empty() && !run.no_peers) {
+      peer_feat = run.out + "/peers.mopfeat";
+      if (std::filesystem::exists(peer_feat))
+        features::requireFeaturesOf(peer_feat, id, hint);
+      else
+        features::extractFeatures(*datasetViews(run.dataset, run.views), peerDescriptors(), id,
+                                  peer_feat, {}, progress);
+    }
+  }
+  if (run.no_peers) peer_feat.clear();
+  return {feat, peer_feat};
+}
+
+}  // namespace
+
+CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run,
+                                                    const ProgressOptions& progress) {
+  if (run.dataset.empty() == run.features.empty())
+    throw InvalidArgument("give exactly one of --dataset DIR and --features FILE");
+  if (!run.descriptor_options.empty() && run.dataset.empty())
+    throw InvalidArgument(
+        "--descriptor-options needs --dataset (a feature file records its options)");
+  CategorizationExperimentOptions eo;
+  eo.curve_objects = options::parseIncreasingInts(run.curve_objects, "--curve-objects");
+  eo.curve_views = options::parseIncreasingInts(run.curve_views, "--curve-views");
+  eo.curve_repetitions = run.curve_repetitions;
+  eo.curves = !run.no_curves;
+  eo.quick = run.quick;
+  if (!run.real_mosd.empty()) {
+    RealMosdOptions ro;
+    ro.dir = run.real_mosd;
+    ro.classes = parseRealClasses(run.real_classes);
+    ro.validate();
+    eo.real = ro;
+  }
+  TrainModelOptions m = run.model;
+  m.quick = run.quick;
+  eo.protocol = withModelOptions(run.protocol, m);
+  if (!run.min_objects_given && !run.dataset.empty() && isWashingtonDataset(run.dataset))
+    eo.protocol.split.min_objects = 6;
+  if (!run.splits_given) eo.protocol.splits = run.quick ? 2 : 5;
+
+  std::filesystem::create_directories(run.out);
+  const auto [feat, peer_feat] = featureFiles(run, progress);
+  const FeatureTable table = loadFeatureTable(feat);
+  FeatureTable peers;
+  if (!peer_feat.empty()) peers = loadFeatureTable(peer_feat);
+  const CategorizationExperimentResult r =
+      runCategorizationExperiment(table, eo, peer_feat.empty() ? nullptr : &peers, progress);
+  // Everything is computed: write the outputs.
+  r.write(run.out, {{"features", feat},
+                    {"peer_features", peer_feat},
+                    {"quick", run.quick},
+                    {"mlp_bags", run.model.mlp_bags},
+                    {"mlp_bag_fraction", run.model.mlp_bag_fraction}});
+  return r;
 }
 
 }  // namespace mop::classify

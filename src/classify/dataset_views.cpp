@@ -6,6 +6,8 @@
 #include "mop/core/error.hpp"
 #include "mop/core/rgbd_frame.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/features/feature_file.hpp"
+#include "mop/features/registry.hpp"
 #include "mop/fusion/tof_to_color.hpp"
 #include "mop/io/dataset.hpp"
 #include "mop/io/washington.hpp"
@@ -163,6 +165,33 @@ std::string datasetId(const std::string& dir, const DatasetViewOptions& o) {
           (o.washington_video > 0 ? std::to_string(o.washington_video) : std::string("lowest")) +
           ")";
   return id;
+}
+
+features::ExtractionResult extractDatasetFeatures(const std::string& dataset,
+                                                  const DatasetViewOptions& views,
+                                                  const std::vector<std::string>& descriptors,
+                                                  const std::string& descriptor_options,
+                                                  const std::string& out,
+                                                  const features::ExtractionOptions& options,
+                                                  const ProgressOptions& progress) {
+  const features::DescriptorRegistry registry = features::builtinRegistry();
+  const std::vector<features::DescriptorInstance> selected = features::createDescriptors(
+      registry, descriptors.empty() ? registry.names() : descriptors, descriptor_options);
+  const auto source = datasetViews(dataset, views);
+  return features::extractFeatures(*source, selected, datasetId(dataset, views), out, options,
+                                   progress);
+}
+
+FeatureTable featuresOfInput(const std::string& input, const std::string& cache,
+                             const ProgressOptions& progress) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(input, ec)) return loadFeatureTable(input);
+  if (std::filesystem::exists(cache))
+    features::requireFeaturesOf(cache, datasetId(input),
+                                "remove it to extract the features of the new dataset");
+  else
+    extractDatasetFeatures(input, {}, {}, "", cache, {}, progress);
+  return loadFeatureTable(cache);
 }
 
 }  // namespace mop::classify

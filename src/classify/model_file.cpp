@@ -132,4 +132,26 @@ std::vector<Prediction> classifyTable(const ModelFile& m, const FeatureTable& t,
   return out;
 }
 
+Json classifyFeatureFiles(const ModelFile& m, const std::vector<std::string>& files,
+                          const std::string& mode_given) {
+  const std::string mode = mode_given.empty() ? m.classifier.defaultMode() : mode_given;
+  if (!m.classifier.hasMode(mode)) throw InvalidArgument("--mode " + mode + ": not in the model");
+  const auto& classes = m.classifier.bank().classNames();
+  Json views = Json::array();
+  for (const auto& file : files) {
+    const FeatureTable t = loadFeatureTable(file);
+    const std::vector<Prediction> ps = classifyTable(m, t, mode, file);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const ViewFeatures& v = t.views[i];
+      Json scores = Json::object();
+      for (std::size_t c = 0; c < ps[i].scores.size(); ++c) scores[classes[c]] = ps[i].scores[c];
+      views.push_back({{"view", v.category + "/" + v.instance + "/" + std::to_string(v.view)},
+                       {"label", classes[static_cast<std::size_t>(ps[i].label)]},
+                       {"confidence", ps[i].confidence},
+                       {"scores", scores}});
+    }
+  }
+  return {{"mode", mode}, {"views", views}};
+}
+
 }  // namespace mop::classify

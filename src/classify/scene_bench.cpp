@@ -6,6 +6,7 @@
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "mop/classify/scene_labels.hpp"
 #include "mop/classify/view_classifier.hpp"
@@ -115,6 +116,19 @@ Json PipelineTiming::toJson() const {
     per.push_back({{"total_ms", c.total_ms}, {"candidates", c.candidates}});
   return {{"total_ms", total_ms}, {"cpu_ms", cpu_ms}, {"stages", stages}, {"threads", 1},
           {"model", model},       {"mode", mode},     {"per_cloud", per}};
+}
+
+std::string SceneBenchResult::summaryText() const {
+  std::ostringstream out;
+  out << files.size() << " clouds, ms per cloud on one core (CPU):\n  mop (default) " << ours.cpu_ms
+      << "\n  pcl_euclidean " << peers.at("pcl_euclidean").cpu_ms << "\n  pcl_lccp      "
+      << peers.at("pcl_lccp").cpu_ms << "\n";
+  if (has_pipeline) {
+    out << "whole pipeline with " << pipeline.model
+        << " (one thread, wall ms per cloud): " << pipeline.total_ms << "\n";
+    for (const auto& [name, ms] : pipeline.stage_ms) out << "  " << name << " " << ms << "\n";
+  }
+  return out.str();
 }
 
 Json SceneBenchResult::toJson() const {

@@ -2,6 +2,8 @@
 // write).
 
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 
 #include "mop/classify/model_file.hpp"
 #include "mop/classify/scene_labels.hpp"
@@ -59,6 +61,23 @@ SceneFileResult labelSceneFile(const std::string& path, const SceneFileOptions& 
     }
   }
   return r;
+}
+
+std::string SceneFileResult::summaryText(const std::string& path) const {
+  const scene::TableTopScene& s = run.scene;
+  std::ostringstream out;
+  out << path << ": " << s.candidates.size() << " candidates (" << std::fixed
+      << std::setprecision(1) << segmentation_ms << " ms)\n";
+  for (std::size_t k = 0; k < s.candidates.size(); ++k) {
+    const auto& c = s.candidates[k];
+    out << "  #" << k << "  " << std::setw(6) << c.indices.size() << " points  centroid ["
+        << std::setprecision(3) << c.centroid.x() << ", " << c.centroid.y() << ", "
+        << c.centroid.z() << "] m  size " << c.box_in_table.sizes().x() << " x "
+        << c.box_in_table.sizes().y() << " x " << c.box_in_table.sizes().z() << " m";
+    if (!labels.empty()) out << "  " << labels[k].text;
+    out << "\n";
+  }
+  return out.str();
 }
 
 }  // namespace mop::classify

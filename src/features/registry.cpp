@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <sstream>
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
@@ -64,6 +65,27 @@ DescriptorRegistry builtinRegistry() {
   register2dDescriptors(r);
   register3dDescriptors(r);
   return r;
+}
+
+Json describeDescriptors(const DescriptorRegistry& registry) {
+  Json list = Json::array();
+  for (const auto& name : registry.names()) {
+    const DescriptorInstance d = registry.create(name);
+    list.push_back({{"name", name},
+                    {"modality", toString(d.modality)},
+                    {"dim", d.dim()},
+                    {"bow", d.isBagOfWords()},
+                    {"options", d.options}});
+  }
+  return list;
+}
+
+std::string describeDescriptorsText(const DescriptorRegistry& registry) {
+  std::ostringstream s;
+  for (const auto& d : describeDescriptors(registry))
+    s << d["name"].get<std::string>() << "  " << d["modality"].get<std::string>() << "  dim "
+      << d["dim"] << (d["bow"].get<bool>() ? "  (local, bag of words)" : "") << "\n";
+  return s.str();
 }
 
 std::vector<DescriptorInstance> createDescriptors(const DescriptorRegistry& registry,

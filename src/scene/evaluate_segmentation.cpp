@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <iomanip>
 #include <regex>
+#include <sstream>
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
@@ -70,6 +72,32 @@ MethodEvaluation MethodEvaluation::fromJson(const Json& j, const std::string& wh
   for (const auto& [name, v] : sum.items())
     m.summary[name] = segmentationScoreFromJson(v, where + ": summary." + name);
   return m;
+}
+
+std::string SegmentationEvaluation::summaryText() const {
+  std::vector<std::string> order = sceneSubsets();
+  order.push_back("all");
+  std::ostringstream out;
+  out << std::left << std::setw(12) << "subset" << std::setw(15) << "method" << std::right
+      << std::setw(8) << "objects" << std::setw(7) << "found" << std::setw(8) << "recall"
+      << std::setw(8) << "prec." << std::setw(6) << "over" << std::setw(6) << "under"
+      << std::setw(8) << "mIoU" << std::setw(9) << "ms"
+      << "\n";
+  auto row = [&](const std::string& subset, const std::string& method, const MethodEvaluation& m) {
+    auto it = m.summary.find(subset);
+    if (it == m.summary.end()) return;
+    const auto& s = it->second;
+    out << std::left << std::setw(12) << subset << std::setw(15) << method << std::right
+        << std::setw(8) << s.objects << std::setw(7) << s.found << std::fixed
+        << std::setprecision(3) << std::setw(8) << s.recall() << std::setw(8) << s.precision()
+        << std::setw(6) << s.over_segmented << std::setw(6) << s.under_segmented << std::setw(8)
+        << s.meanIou() << std::setprecision(1) << std::setw(9) << s.msPerCloud() << "\n";
+  };
+  for (const auto& sub : order) {
+    row(sub, "mop_meanshift", ours);
+    for (const auto& [name, m] : peers) row(sub, name, m);
+  }
+  return out.str();
 }
 
 Json SegmentationEvaluation::toJson() const {

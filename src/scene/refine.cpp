@@ -105,6 +105,19 @@ std::vector<int> mergeContainerParts(const std::vector<Eigen::Vector3f>& c,
   return detail::mergeContainerParts(c, normal, w, labels, o, nullptr);
 }
 
+namespace {
+// The weight-averaged height of the bins [m].
+double weightedHeight(const std::vector<int>& bins, const std::vector<Eigen::Vector3f>& c,
+                      const std::vector<float>& w) {
+  double zw = 0, sw = 0;
+  for (int b : bins) {
+    zw += w[b] * c[b].z();
+    sw += w[b];
+  }
+  return zw / sw;
+}
+}  // namespace
+
 std::vector<int> detail::splitAtSupportFaces(const std::vector<Eigen::Vector3f>& c,
                                              const std::vector<Eigen::Vector3f>& normal,
                                              const std::vector<float>& w,
@@ -143,12 +156,7 @@ std::vector<int> detail::splitAtSupportFaces(const std::vector<Eigen::Vector3f>&
   std::vector<Face> pieces;
   for (auto& [root, bins] : faces) {
     if (bins.size() < 3) continue;  // single horizontal bins: noise
-    double zw = 0, sw = 0;
-    for (int b : bins) {
-      zw += w[b] * c[b].z();
-      sw += w[b];
-    }
-    pieces.push_back({zw / sw, std::move(bins)});
+    pieces.push_back({weightedHeight(bins, c, w), std::move(bins)});
   }
   // A face that an object stands on is seen in pieces (left and right of it, a ring around
   // it): the pieces of one cluster at one height are one support face.
@@ -166,12 +174,7 @@ std::vector<int> detail::splitAtSupportFaces(const std::vector<Eigen::Vector3f>&
   std::vector<Face> list;
   for (auto& [root, g] : grouped) {
     if (static_cast<int>(g.bins.size()) < o.min_face_bins) continue;
-    double zw = 0, sw = 0;
-    for (int b : g.bins) {
-      zw += w[b] * c[b].z();
-      sw += w[b];
-    }
-    list.push_back({zw / sw, std::move(g.bins)});
+    list.push_back({weightedHeight(g.bins, c, w), std::move(g.bins)});
   }
   // Highest first: a stack of three splits off its top object, then the middle one.
   std::stable_sort(list.begin(), list.end(),

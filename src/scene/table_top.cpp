@@ -38,6 +38,21 @@ TableTopOptions TableTopOptions::dissertation() {
   return o;
 }
 
+TableTopOptions applyPlainAndCues(TableTopOptions o, bool plain, bool cues,
+                                  const std::function<bool(const std::string&)>& given) {
+  if (plain) {
+    const TableTopOptions d = TableTopOptions::dissertation();
+    if (!given("bandwidth")) o.mean_shift.bandwidth = d.mean_shift.bandwidth;
+    if (!given("color-edge")) o.convex_merge.color_edge = d.convex_merge.color_edge;
+    if (!cues && !given("convex-merge")) o.convex_merge.enabled = false;
+    if (!cues && !given("support-split")) o.support_split.enabled = false;
+    if (!cues && !given("container-merge")) o.container_merge.enabled = false;
+    if (!given("footprint-split")) o.footprint_split.enabled = false;
+  }
+  if (cues) o.convex_merge.enabled = o.support_split.enabled = o.container_merge.enabled = true;
+  return o;
+}
+
 void TableTopOptions::validate() const {
   plane.validate();
   roi.validate();

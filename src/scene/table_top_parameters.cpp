@@ -1,7 +1,9 @@
 #include "mop/scene/table_top_parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "mop/core/error.hpp"
 
@@ -47,118 +49,112 @@ std::int64_t asNonNegative(const std::string& name, const TableTopValue& v) {
   return i;
 }
 
-// A real-valued field, reached through `field`.
-template <class F>
-Entry real(const std::string& name, const std::string& help, F field) {
-  return {
-      {name, Type::kDouble, help,
-       [field](const TableTopOptions& o) {
-         return TableTopValue(static_cast<double>(field(const_cast<TableTopOptions&>(o))));
-       }},
-      [field, name](TableTopOptions& o, const TableTopValue& v) { field(o) = asDouble(name, v); }};
+// "--roi-min-height" → "roi_min_height".
+std::string parameterName(const options::Field& f) {
+  std::string n = f.name();
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
 }
 
-template <class F>
-Entry flag(const std::string& name, const std::string& help, F field) {
-  return {
-      {name, Type::kBool, help,
-       [field](const TableTopOptions& o) {
-         return TableTopValue(static_cast<bool>(field(const_cast<TableTopOptions&>(o))));
-       }},
-      [field, name](TableTopOptions& o, const TableTopValue& v) { field(o) = asBool(name, v); }};
-}
+// The value of the `want`-th described field of the options visited.
+struct FieldGetter {
+  std::size_t want, i = 0;
+  TableTopValue out;
+  template <class M>
+  void operator()(const M& m, const options::Field&) {
+    if (i++ != want) return;
+    if constexpr (std::is_same_v<M, bool>)
+      out = m;
+    else if constexpr (std::is_integral_v<M>)
+      out = static_cast<std::int64_t>(m);
+    else
+      out = static_cast<double>(m);
+  }
+  template <class E>
+  void operator()(const E& m, const options::Field&, const options::Names<E>& names) {
+    if (i++ != want) return;
+    for (const auto& [n, e] : names)
+      if (e == m) out = n;
+  }
+};
+
+// Sets the `want`-th described field of the options visited from `value`.
+struct FieldSetter {
+  std::size_t want;
+  const TableTopValue& value;
+  std::size_t i = 0;
+  template <class M>
+  void operator()(M& m, const options::Field& f) {
+    if (i++ != want) return;
+    const std::string name = parameterName(f);
+    if constexpr (std::is_same_v<M, bool>)
+      m = asBool(name, value);
+    else if constexpr (std::is_integral_v<M> && std::is_unsigned_v<M>)
+      m = static_cast<M>(asNonNegative(name, value));
+    else if constexpr (std::is_integral_v<M>)
+      m = static_cast<M>(asInt(name, value));
+    else
+      m = asDouble(name, value);
+  }
+  template <class E>
+  void operator()(E& m, const options::Field& f, const options::Names<E>& names) {
+    if (i++ != want) return;
+    std::string known;
+    for (const auto& [n, e] : names) {
+      if (const auto* s = std::get_if<std::string>(&value); s && *s == n) {
+        m = e;
+        return;
+      }
+      known += (known.empty() ? "" : " or ") + n;
+    }
+    throw InvalidArgument(parameterName(f) + ": expected " + known + ", got " + describe(value));
+  }
+};
+
+// One entry per described field of TableTopOptions, in order.
+struct Lister {
+  std::vector<Entry> entries;
+  template <class M, class... Names>
+  void operator()(const M&, const options::Field& f, const Names&...) {
+    const std::size_t index = entries.size();
+    Type type = Type::kDouble;
+    if constexpr (sizeof...(Names) > 0)
+      type = Type::kString;
+    else if constexpr (std::is_same_v<M, bool>)
+      type = Type::kBool;
+    else if constexpr (std::is_integral_v<M>)
+      type = Type::kInt;
+    entries.push_back({{parameterName(f), type, f.help,
+                        [index](const TableTopOptions& o) {
+                          FieldGetter g{index, 0, {}};
+                          options::forEachField(o, g);
+                          return g.out;
+                        }},
+                       [index](TableTopOptions& o, const TableTopValue& v) {
+                         FieldSetter s{index, v, 0};
+                         options::forEachField(o, s);
+                       }});
+  }
+};
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> table = [] {
-    std::vector<Entry> t;
-    t.push_back(real("bandwidth", "mean-shift bandwidth [m]",
-                     [](TableTopOptions& o) -> double& { return o.mean_shift.bandwidth; }));
-    t.push_back(
-        {{"kernel", Type::kString, "mean-shift kernel: flat or gaussian",
-          [](const TableTopOptions& o) { return TableTopValue(toString(o.mean_shift.kernel)); }},
-         [](TableTopOptions& o, const TableTopValue& v) {
-           const auto* s = std::get_if<std::string>(&v);
-           if (!s) throw InvalidArgument("kernel: expected flat or gaussian, got " + describe(v));
-           o.mean_shift.kernel = meanShiftKernelFromString(*s);
-         }});
-    t.push_back(real("bin_size", "mean-shift voxel bin [m] (0 = none)",
-                     [](TableTopOptions& o) -> double& { return o.mean_shift.bin_size; }));
-    t.push_back(real("seed_spacing", "mean-shift seed grid [m] (0 = every bin)",
-                     [](TableTopOptions& o) -> double& { return o.mean_shift.seed_spacing; }));
-    t.push_back({{"min_points", Type::kInt, "drop clusters with fewer points",
-                  [](const TableTopOptions& o) {
-                    return TableTopValue(static_cast<std::int64_t>(o.min_cluster_points));
-                  }},
-                 [](TableTopOptions& o, const TableTopValue& v) {
-                   o.min_cluster_points = static_cast<std::size_t>(asNonNegative("min_points", v));
-                 }});
-    t.push_back(real("plane_threshold", "RANSAC inlier distance [m]",
-                     [](TableTopOptions& o) -> double& { return o.plane.distance_threshold; }));
-    t.push_back(real("roi_x", "region of interest along the table x [m]",
-                     [](TableTopOptions& o) -> double& { return o.roi.size_x; }));
-    t.push_back(real("roi_y", "region of interest along the table y [m]",
-                     [](TableTopOptions& o) -> double& { return o.roi.size_y; }));
-    t.push_back(real("roi_min_height", "lowest point above the table [m]",
-                     [](TableTopOptions& o) -> double& { return o.roi.min_height; }));
-    t.push_back(real("roi_height", "region of interest height [m]",
-                     [](TableTopOptions& o) -> double& { return o.roi.max_height; }));
-    t.push_back({{"seed", Type::kInt, "RANSAC seed",
-                  [](const TableTopOptions& o) {
-                    return TableTopValue(static_cast<std::int64_t>(o.plane.seed));
-                  }},
-                 [](TableTopOptions& o, const TableTopValue& v) {
-                   o.plane.seed = static_cast<std::uint64_t>(asNonNegative("seed", v));
-                 }});
-    t.push_back(flag("convex_merge", "re-merge connected fragments across convex boundaries",
-                     [](TableTopOptions& o) -> bool& { return o.convex_merge.enabled; }));
-    t.push_back(real("connect_radius", "convex merge: neighbour distance of voxel bins [m]",
-                     [](TableTopOptions& o) -> double& { return o.convex_merge.connect_radius; }));
-    t.push_back(real("normal_radius", "convex merge: PCA radius of the bin normals [m]",
-                     [](TableTopOptions& o) -> double& { return o.convex_merge.normal_radius; }));
-    t.push_back(
-        real("flat_tolerance", "convex merge: normals closer than this are flat [deg]",
-             [](TableTopOptions& o) -> double& { return o.convex_merge.flat_tolerance_deg; }));
-    t.push_back(
-        real("convex_fraction", "convex merge: share of convex or flat boundary to merge",
-             [](TableTopOptions& o) -> double& { return o.convex_merge.min_convex_fraction; }));
-    t.push_back({{"plain", Type::kBool, "the dissertation's pipeline alone (sec. 2.6.4)",
-                  [](const TableTopOptions&) { return TableTopValue(false); }},
-                 {}});
-    t.push_back({{"cues", Type::kBool, "convex merge, support split and container merge",
-                  [](const TableTopOptions& o) {
-                    return TableTopValue(o.convex_merge.enabled && o.support_split.enabled &&
-                                         o.container_merge.enabled);
-                  }},
-                 {}});
-    t.push_back(flag("support_split", "split objects standing on others",
-                     [](TableTopOptions& o) -> bool& { return o.support_split.enabled; }));
-    t.push_back(flag("container_merge", "join a container's inside with its outside",
-                     [](TableTopOptions& o) -> bool& { return o.container_merge.enabled; }));
-    t.push_back(
-        real("container_gap", "container merge: largest gap inside-outside [m]",
-             [](TableTopOptions& o) -> double& { return o.container_merge.bridge_radius; }));
-    t.push_back(
-        real("container_concave", "container merge: concave share of an inside",
-             [](TableTopOptions& o) -> double& { return o.container_merge.min_concave_fraction; }));
-    t.push_back(
-        real("support_min_height", "support split: lowest support face [m]",
-             [](TableTopOptions& o) -> double& { return o.support_split.min_support_height; }));
-    t.push_back(real("color_tolerance", "convex merge: colour cue distance (0 = off)",
-                     [](TableTopOptions& o) -> double& { return o.convex_merge.color_tolerance; }));
-    t.push_back(real("color_edge", "convex merge: chromaticity edge on flat boundaries (0 = off)",
-                     [](TableTopOptions& o) -> double& { return o.convex_merge.color_edge; }));
-    t.push_back(flag("footprint_split", "cut clusters whose top-view footprint has a neck",
-                     [](TableTopOptions& o) -> bool& { return o.footprint_split.enabled; }));
-    t.push_back(real("footprint_solidity", "footprint split: largest area / hull area",
-                     [](TableTopOptions& o) -> double& { return o.footprint_split.max_solidity; }));
-    t.push_back(real("footprint_neck", "footprint split: neck width share (0 = off)",
-                     [](TableTopOptions& o) -> double& { return o.footprint_split.neck_ratio; }));
-    t.push_back(
-        real("footprint_neck_concave", "footprint neck cut: concave share across it (0 = none)",
-             [](TableTopOptions& o) -> double& { return o.footprint_split.neck_min_concave; }));
-    t.push_back(flag("color_edge_veto", "colour edge: convex boundaries across it do not merge",
-                     [](TableTopOptions& o) -> bool& { return o.convex_merge.color_edge_veto; }));
-    return t;
+    Lister l;
+    const TableTopOptions defaults;
+    options::forEachField(defaults, l);
+    l.entries.push_back({{"plain", Type::kBool,
+                          "the dissertation's pipeline alone (sec. 2.6.4): mean shift at 8 cm, "
+                          "no cues, no colour edge, no footprint split",
+                          [](const TableTopOptions&) { return TableTopValue(false); }},
+                         {}});
+    l.entries.push_back({{"cues", Type::kBool, "convex merge, support split and container merge",
+                          [](const TableTopOptions& o) {
+                            return TableTopValue(o.convex_merge.enabled &&
+                                                 o.support_split.enabled &&
+                                                 o.container_merge.enabled);
+                          }},
+                         {}});
+    return l.entries;
   }();
   return table;
 }
@@ -208,21 +204,12 @@ TableTopOptions tableTopOptionsFrom(const std::map<std::string, TableTopValue>& 
       entry->set(o, value);
     }
   }
-  // As finalSceneOptions of `mop scene`: --plain, then --cues.
-  if (plain) {
-    const TableTopOptions d = TableTopOptions::dissertation();
-    if (!given.count("bandwidth")) o.mean_shift.bandwidth = d.mean_shift.bandwidth;
-    if (!given.count("color_edge")) o.convex_merge.color_edge = d.convex_merge.color_edge;
-    if (!cues && !given.count("convex_merge")) o.convex_merge.enabled = false;
-    if (!cues && !given.count("support_split")) o.support_split.enabled = false;
-    if (!cues && !given.count("container_merge")) o.container_merge.enabled = false;
-    if (!given.count("footprint_split")) o.footprint_split.enabled = false;
-  }
-  if (cues) {
-    o.convex_merge.enabled = true;
-    o.support_split.enabled = true;
-    o.container_merge.enabled = true;
-  }
+  // As `mop scene --plain --cues`; the names given are the flags' with '_' for '-'.
+  o = applyPlainAndCues(o, plain, cues, [&given](const std::string& flag) {
+    std::string n = flag;
+    std::replace(n.begin(), n.end(), '-', '_');
+    return given.count(n) > 0;
+  });
   o.validate();
   return o;
 }

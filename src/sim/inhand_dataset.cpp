@@ -17,6 +17,7 @@
 #include "mop/io/image.hpp"
 #include "mop/sim/icub_kinematics.hpp"
 #include "mop/sim/inhand_geometry.hpp"
+#include "mop/sim/inhand_presets.hpp"
 
 namespace mop::sim {
 
@@ -276,6 +277,40 @@ void writeInHandContactSheet(const std::string& dataset_dir, const std::string& 
       strip[k].copyTo(sheet(cv::Rect(x0 + static_cast<int>(k) * 160, y0 + 18, 160, 120)));
   }
   io::writeImageAtomic(path, sheet, std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 88});
+}
+
+InHandRunResult runInHand(const InHandRun& run, const ProgressOptions& progress) {
+  InHandRunResult result;
+  if (run.reachability > 0) {
+    InHandGeometryOptions go;
+    go.grasp_rotation_deg = run.grasp_deg;
+    result.reachability =
+        measureReachability(InHandGeometry(go), run.reachability, run.options.seed);
+    if (run.out.empty() && run.dump_set.empty()) return result;
+  }
+  if (run.set.empty()) throw InvalidArgument("synth inhand: --set NAME is required");
+  if (run.out.empty() && run.dump_set.empty())
+    throw InvalidArgument("synth inhand: --out DIR is required (or --dump-set FILE)");
+  const ObjectSet set = loadInHandSet(run.set);
+  InHandDatasetOptions o = run.options;
+  o.objects = options::splitList(run.objects);
+  o.rig.geometry.grasp_rotation_deg = run.grasp_deg;
+  o.rig.render_second_eye = run.stereo;
+  if (!run.out.empty()) {
+    o.validate();
+    if (!run.contact_sheet.empty()) checkContactSheetPath(run.contact_sheet);
+    if (!run.joints_file.empty())
+      o.joints = readJointConfigurations(run.joints_file, icubTorsoRightArm().size());
+  }
+  if (!run.dump_set.empty()) writeObjectSet(run.dump_set, set.spec);
+  if (run.out.empty()) {
+    result.summary = {
+        {"set", set.name}, {"dump_set", run.dump_set}, {"objects", set.objects.size()}};
+    return result;
+  }
+  result.summary = writeInHandDataset(set, set.spec, run.out, o, progress).toJson();
+  if (!run.contact_sheet.empty()) writeInHandContactSheet(run.out, run.contact_sheet);
+  return result;
 }
 
 }  // namespace mop::sim

@@ -165,4 +165,35 @@ void writeTurntableContactSheet(const std::string& dataset, const std::string& p
   io::writeImageAtomic(png, sheet, 6);
 }
 
+Json runTurntable(const TurntableRun& given, const ProgressOptions& progress) {
+  TurntableRun run = given;
+  if (run.out.empty() && run.dump_set.empty())
+    throw InvalidArgument("synth turntable: --out DIR is required");
+  if (!run.contact_sheet.empty() && run.out.empty())
+    throw InvalidArgument("synth turntable: --contact-sheet needs --out");
+  TurntableSet set;
+  try {
+    set = turntableSet(run.set, run.seed);
+    run.rig.randomize = parseTurntableRandomization(run.randomize);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("synth turntable: ") + e.what());
+  }
+  if (!run.dump_set.empty()) writeObjectSet(run.dump_set, set.doc);
+  Json result{{"objects", set.doc["objects"].size()}};
+  if (!run.out.empty()) {
+    const TurntableRunSummary s =
+        writeTurntableDataset(set.doc, set.base_dir, run.out, run.rig, run.seed, progress);
+    result = s.toJson();
+    result["dataset"] = run.out;
+    result["views_per_s"] = s.seconds > 0 ? s.views_written / s.seconds : 0.0;
+    result.update(set.categoryCounts());
+  }
+  if (!run.dump_set.empty()) result["object_set"] = run.dump_set;
+  if (!run.contact_sheet.empty()) {
+    writeTurntableContactSheet(run.out, run.contact_sheet, run.sheet_instances);
+    result["contact_sheet"] = run.contact_sheet;
+  }
+  return result;
+}
+
 }  // namespace mop::sim

@@ -5,9 +5,14 @@
 #include "mop/active/segmentation_source.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "mop/active/sim_environment.hpp"
 #include "mop/core/error.hpp"
+#include "mop/core/json.hpp"
 #include "mop/sim/inhand_presets.hpp"
 
 using namespace mop;
@@ -94,4 +99,34 @@ TEST(RigInHandSource, EveryPresetByDefaultAndBadOptionsBeforeRendering) {
   o.sets.clear();
   o.box_size_m = 0;
   EXPECT_EQ(RigInHandSource(o).groups(), sim::inHandPresetNames());
+}
+
+// `mop experiment segmentation` as a call: a bad run is refused before the folder exists; a run
+// writes the document it returns, at the --quick size.
+TEST(SegmentationRun, RefusesBeforeWritingAndWritesWhatItReturns) {
+  namespace fs = std::filesystem;
+  const fs::path out =
+      fs::temp_directory_path() / ("mop_segmentation_run_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  SegmentationRun run;
+  run.out = out.string();
+  run.rig.box_size_m = 3;
+  EXPECT_THROW(runSegmentationRun(run), InvalidArgument);
+  run.rig.box_size_m = 0;
+  run.source = "kinect";
+  EXPECT_THROW(runSegmentationRun(run), InvalidArgument);
+  EXPECT_FALSE(fs::exists(out));
+
+  run.source = "synthetic";
+  run.quick = true;
+  run.experiment.views = 40;
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  const segment::InHandExperimentResult r = runSegmentationRun(run, quiet);
+  EXPECT_EQ(r.source, "synthetic");
+  for (const auto& [group, summary] : r.groups) EXPECT_LE(summary.views, 12u) << group;
+  std::ifstream in(out / "segmentation_inhand.json");
+  EXPECT_EQ(Json::parse(in), r.toJson());
+  EXPECT_TRUE(fs::exists(out / "segmentation_inhand_examples.png"));
+  fs::remove_all(out);
 }

@@ -84,3 +84,35 @@ TEST(CategorizationExperiment, BadCurveOptionsAreRejectedBeforeAnyWork) {
   o.curve_repetitions = -1;
   EXPECT_THROW(runCategorizationExperiment(t, o), InvalidArgument);
 }
+
+// The whole command (runCategorizationRun) refuses what it cannot run before any work: nothing
+// is extracted or written.
+TEST(CategorizationRun, RefusesBadRunsBeforeAnyWork) {
+  TempDir dir;
+  const std::string out = dir.path() + "/out";
+  auto refused = [&out](CategorizationRun run, const std::string& needle) {
+    run.out = out;
+    try {
+      runCategorizationRun(run);
+      ADD_FAILURE() << "accepted; expected an error naming " << needle;
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(out)) << needle;
+  };
+  CategorizationRun run;
+  refused(run, "exactly one of --dataset");
+  run.dataset = dir.path();
+  run.features = dir.path() + "/f.mopfeat";
+  refused(run, "exactly one of --dataset");
+  run.dataset.clear();
+  run.descriptor_options = dir.path() + "/o.json";
+  refused(run, "--descriptor-options needs --dataset");
+  run.descriptor_options.clear();
+  run.curve_objects = "2,1";
+  refused(run, "--curve-objects");
+  run.curve_objects.clear();
+  run.real_mosd = dir.path();
+  run.real_classes = "boxes";
+  refused(run, "--real-classes");
+}

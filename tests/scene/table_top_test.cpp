@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -9,6 +10,7 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/scene/table_top_parameters.hpp"
 
 using namespace mop;
 using namespace mop::scene;
@@ -487,4 +489,73 @@ TEST(ContainerMerge, BadInput) {
   EXPECT_THROW(mergeContainerParts(one, {}, {1.f}, {0}, {}), InvalidArgument);
   EXPECT_THROW(mergeContainerParts(one, one, {1.f, 2.f}, {0}, {}), InvalidArgument);
   EXPECT_TRUE(mergeContainerParts({}, {}, {}, {}, {}).empty());
+}
+
+// The key/value options of the Python module and the ROS node are TableTopOptions' own field
+// descriptions (the flags of `mop scene`): every name is a flag with '_' for '-', each value set
+// is the value read back, and plain/cues act as applyPlainAndCues.
+TEST(TableTopParameters, AreTheDescribedFieldsByName) {
+  std::vector<std::string> flag_names;
+  for (const options::Field& f : options::fieldsOf<TableTopOptions>()) {
+    std::string n = f.name();
+    std::replace(n.begin(), n.end(), '-', '_');
+    flag_names.push_back(n);
+  }
+  const TableTopOptions defaults;
+  std::vector<std::string> names;
+  for (const auto& p : tableTopParameters()) names.push_back(p.name);
+  ASSERT_EQ(names.size(), flag_names.size() + 2);
+  EXPECT_TRUE(std::equal(flag_names.begin(), flag_names.end(), names.begin()));
+  EXPECT_EQ(names[names.size() - 2], "plain");
+  EXPECT_EQ(names.back(), "cues");
+
+  for (const auto& p : tableTopParameters()) {
+    if (p.name == "plain" || p.name == "cues") continue;
+    TableTopValue changed;
+    switch (p.type) {
+      case TableTopParameter::Type::kBool:
+        changed = !std::get<bool>(p.get(defaults));
+        break;
+      case TableTopParameter::Type::kInt:
+        changed = std::get<std::int64_t>(p.get(defaults)) + 7;
+        break;
+      case TableTopParameter::Type::kDouble:
+        changed = std::get<double>(p.get(defaults)) * 0.5 + 0.001;
+        break;
+      case TableTopParameter::Type::kString:
+        changed =
+            std::string(std::get<std::string>(p.get(defaults)) == "flat" ? "gaussian" : "flat");
+        break;
+    }
+    TableTopOptions o;
+    try {
+      o = tableTopOptionsFrom({{p.name, changed}});
+    } catch (const InvalidArgument&) {
+      continue;  // the changed value is outside the field's range (validate()); covered below
+    }
+    EXPECT_EQ(p.get(o), changed) << p.name;
+    for (const auto& q : tableTopParameters()) {
+      if (q.name == p.name || q.name == "cues") continue;
+      EXPECT_EQ(q.get(o), q.get(defaults)) << q.name;
+    }
+  }
+  EXPECT_EQ(toJson(tableTopOptionsFrom({{"plain", true}})),
+            toJson(TableTopOptions::dissertation()));
+  const TableTopOptions plain_cues =
+      tableTopOptionsFrom({{"plain", true}, {"cues", true}, {"bandwidth", 0.07}});
+  EXPECT_DOUBLE_EQ(plain_cues.mean_shift.bandwidth, 0.07);
+  EXPECT_TRUE(plain_cues.convex_merge.enabled && plain_cues.support_split.enabled &&
+              plain_cues.container_merge.enabled);
+  EXPECT_FALSE(plain_cues.footprint_split.enabled);
+  EXPECT_EQ(plain_cues.convex_merge.color_edge,
+            TableTopOptions::dissertation().convex_merge.color_edge);
+  for (const auto& [name, bad] : std::vector<std::pair<std::string, TableTopValue>>{
+           {"kernel", std::string("box")}, {"min_points", std::int64_t{-1}}}) {
+    try {
+      tableTopOptionsFrom({{name, bad}});
+      ADD_FAILURE() << name << " accepted";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
 }

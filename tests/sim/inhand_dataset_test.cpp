@@ -170,3 +170,38 @@ TEST(InHandDataset, JointFilesAreReadInDegreesAndCheckedRowByRow) {
   }
   EXPECT_EQ(graspInstanceName(Eigen::Vector3d(0, -15.4, 30)), "grasp_x0_y-15_z30");
 }
+
+// `mop synth inhand` as a call (runInHand): what it needs, the reachability alone, a dump alone.
+TEST(InHandRun, RefusesWithoutSetOrOutputAndDumpsWithoutRendering) {
+  TempDir dir;
+  InHandRun run;
+  run.out = dir.path() + "/out";
+  EXPECT_THROW(runInHand(run), InvalidArgument);  // no set
+  run.set = "boxes24";
+  run.out.clear();
+  EXPECT_THROW(runInHand(run), InvalidArgument);  // nowhere to write
+  run.set = "boxes25";
+  run.dump_set = dir.path() + "/set.json";
+  try {
+    runInHand(run);
+    ADD_FAILURE() << "unknown set accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("boxes24"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(run.dump_set));
+
+  run.set = "boxes24";
+  const InHandRunResult dumped = runInHand(run);
+  EXPECT_FALSE(dumped.reachability.has_value());
+  EXPECT_EQ(dumped.summary["objects"], 24);
+  EXPECT_EQ(loadInHandSet(run.dump_set).objects.size(), 24u);
+
+  InHandRun reach;
+  reach.reachability = 200;
+  const InHandRunResult r = runInHand(reach);  // no set needed for the reachability alone
+  ASSERT_TRUE(r.reachability.has_value());
+  EXPECT_TRUE(r.summary.is_null());
+  EXPECT_EQ(r.reachability->toJson(),
+            measureReachability(InHandGeometry(InHandGeometryOptions{}), 200, reach.options.seed)
+                .toJson());
+}

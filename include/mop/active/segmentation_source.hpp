@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "mop/core/options.hpp"
+#include "mop/core/progress.hpp"
 #include "mop/segment/inhand_experiment.hpp"
 
 namespace mop::active {
@@ -67,5 +69,37 @@ class RigInHandSource : public segment::InHandSampleSource {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+//! `mop experiment segmentation` as one call: the views of the procedural scenes
+//! (`source` "synthetic") or of the rendered rig ("sim"), segmented and scored by
+//! segment::runInHandExperiment, and its files written into `out`: segmentation_inhand.json, the
+//! Fig. 26 examples (segmentation_inhand_examples.png) and the worst-view pages
+//! (segmentation_inhand_worst_NN.png).
+struct SegmentationRun {
+  std::string out;                   //!< output folder (created)
+  std::string source = "synthetic";  //!< synthetic | sim
+  std::string sets;                  //!< sim: comma-separated presets ("" = all five)
+  bool quick = false;                //!< at most 12 views per group
+  bool mono = false;                 //!< no stereo disparity cue
+  bool extended = false;             //!< recorded: the segmenter started from extendedOptions()
+  segment::InHandExperimentOptions experiment;  //!< views, seed, worst; its segmenter is used
+  RigInHandSourceOptions rig;                   //!< the rig's (and --box-size for both)
+
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.out, field("--out", "output directory").required());
+    v(o.source, field("--source",
+                      "where the views come from: synthetic (procedural ray-cast scenes) or sim "
+                      "(the rendered iCub rig)")
+                    .oneOf({"synthetic", "sim"}));
+    v(o.sets, field("--sets", "--source sim: comma-separated in-hand presets (default: all five)"));
+    v(o.mono, field("--mono", "no stereo disparity cue"));
+    v(o.quick, field("--quick", "at most 12 views per group"));
+  }
+};
+
+segment::InHandExperimentResult runSegmentationRun(const SegmentationRun& run,
+                                                   const ProgressOptions& progress = {});
 
 }  // namespace mop::active

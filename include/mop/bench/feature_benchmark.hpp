@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/core/progress.hpp"
 #include "mop/features/descriptor.hpp"
 
@@ -84,5 +85,26 @@ ObjectView householdBenchView(const std::string& category, int instance, std::ui
 
 //! `mop bench features`' table: ms on 1 and 2 cores per descriptor and in total, then the peers.
 std::string featureBenchmarkTable(const Json& result);
+
+//! `mop bench features` as one call: the household object's view (householdBenchView), then
+//! runFeatureBenchmark on it, its "view.source" saying what was rendered.
+struct HouseholdBenchRun {
+  FeatureBenchmarkOptions benchmark;
+  std::uint64_t seed = 1;
+  std::string category = "coffee_pots";
+  int instance = 0;
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.benchmark.repetitions,
+      field("--repetitions", "timed runs per measurement (median reported)").atLeast(1));
+    v(o.seed, field("--seed", "seed of the object draw, sensor noise and D2 pairs"));
+    v(o.category, field("--category",
+                        "household-library class of the rendered object (Table 1 names, e.g. "
+                        "coffee_pots, cups)"));
+    v(o.instance, field("--instance", "instance of that class").atLeast(0));
+  }
+};
+Json runHouseholdBenchmark(const HouseholdBenchRun& run, const ProgressOptions& progress = {});
 
 }  // namespace mop::features

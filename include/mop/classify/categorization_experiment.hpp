@@ -10,9 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "mop/classify/dataset_views.hpp"
 #include "mop/classify/protocol.hpp"
 #include "mop/classify/real_mosd.hpp"
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/core/progress.hpp"
 
 namespace mop::classify {
@@ -87,5 +89,72 @@ std::vector<int> learningCurvePoints(const std::vector<int>& candidates, int max
 CategorizationExperimentResult runCategorizationExperiment(
     const FeatureTable& table, const CategorizationExperimentOptions& options,
     const FeatureTable* peers = nullptr, const ProgressOptions& progress = {});
+
+//! `mop experiment categorization` as one call: the feature files (given, or extracted from a
+//! dataset into `out`, kept files reused when they are of the same dataset and options), the
+//! protocol with its --quick and dataset defaults, and every output written into `out`.
+struct CategorizationRun {
+  std::string dataset;             //!< mop dataset or Washington folder (exactly one of these two)
+  std::string features;            //!< feature file written by `mop features`
+  std::string peer_features;       //!< the PCL peers' features (default with a dataset: extracted)
+  std::string out;                 //!< output folder (created)
+  std::string descriptor_options;  //!< with a dataset: descriptor options JSON file
+  std::string real_mosd;           //!< labelled mOSD clouds DIR/<class>/*.pcd ("" = none)
+  std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
+  std::string curve_objects, curve_views;  //!< comma-separated curve points ("" = defaults)
+  int curve_repetitions = 0;               //!< 0 = the default (30, --quick 1)
+  bool quick = false, no_peers = false, no_curves = false;
+  DatasetViewOptions views;
+  ProtocolOptions protocol;  //!< --splits, --train-objects, --min-objects, …
+  TrainModelOptions model;   //!< the classifier's options, as `mop train`'s (its quick unused)
+  //! Whether the user chose the splits / the minimum objects per class; otherwise 5 splits (2
+  //! with quick) and, on a Washington folder, 6 objects per class.
+  bool splits_given = false, min_objects_given = false;
+
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.dataset, field("--dataset",
+                       "mop dataset directory or Washington RGB-D Object Dataset folder "
+                       "(features are extracted into OUT)"));
+    v(o.descriptor_options,
+      field("--descriptor-options",
+            "with --dataset: descriptor options JSON passed to mop features (see mop features "
+            "--help)"));
+    v(o.features, field("--features", "feature file written by mop features"));
+    v(o.peer_features, field("--peer-features",
+                             "feature file with the PCL peer descriptors pcl_esf, pcl_vfh "
+                             "(default with --dataset: extracted into OUT/peers.mopfeat)"));
+    v(o.out, field("--out", "output directory").required());
+    v(o.curve_repetitions,
+      field("--curve-repetitions", "random splits per learning-curve point (default 30, --quick 1)")
+          .range(1, 1000));
+    v(o.curve_objects,
+      field("--curve-objects",
+            "training objects per class of the Fig. 19 curve, e.g. 1,2,4,6 (default 1-10 up to "
+            "--train-objects; --quick: 1 and --train-objects)"));
+    v(o.curve_views,
+      field("--curve-views",
+            "training views per object of the Fig. 20-22 curves, e.g. 1,3,6 (default "
+            "1,2,3,4,6,9,12,18 up to half the views; --quick: 1,3)"));
+    v(o.no_curves, field("--no-curves", "skip the learning curves (Fig. 19-22)"));
+    v(o.no_peers, field("--no-peers", "skip the PCL peers"));
+    v(o.quick, field("--quick",
+                     "coarse grid (2^4 steps, 3 grid folds), 2 splits, 1 repetition per curve "
+                     "point"));
+    v(o.real_mosd, field("--real-mosd",
+                         "labelled mOSD clouds DIR/<class>/*.pcd: train on the synthetic views "
+                         "of --real-classes, classify every labelled object (3d and 2d+3d)"));
+    v(o.real_classes, field("--real-classes",
+                            "real class = synthetic categories, e.g. "
+                            "'boxes=books,drink_cartons;cylinders=cans,cups'"));
+  }
+};
+
+//! Checks the run (InvalidArgument: not exactly one of dataset and features, descriptor options
+//! without a dataset, bad curve points or real classes) before any work, then extracts what is
+//! missing, runs runCategorizationExperiment and writes the result into `out`.
+CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run,
+                                                    const ProgressOptions& progress = {});
 
 }  // namespace mop::classify

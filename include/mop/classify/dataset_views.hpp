@@ -9,7 +9,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "mop/classify/feature_table.hpp"
 #include "mop/core/options.hpp"
 #include "mop/features/extraction.hpp"
 
@@ -48,5 +50,23 @@ std::unique_ptr<features::ViewSource> datasetViews(const std::string& dir,
 //! The dataset field of the feature files written from `dir`: its absolute path, plus the view
 //! selection for a Washington folder (so that a file is never resumed with other views).
 std::string datasetId(const std::string& dir, const DatasetViewOptions& options = {});
+
+//! `mop features DATASET --out OUT`: the descriptors named (empty = every built-in one, Table 2
+//! order) with the options of the JSON file `descriptor_options` ("" = defaults;
+//! features::createDescriptors), computed for every view of the dataset into the feature file
+//! `out` (features::extractFeatures, the dataset recorded as datasetId).
+features::ExtractionResult extractDatasetFeatures(const std::string& dataset,
+                                                  const DatasetViewOptions& views,
+                                                  const std::vector<std::string>& descriptors,
+                                                  const std::string& descriptor_options,
+                                                  const std::string& out,
+                                                  const features::ExtractionOptions& options = {},
+                                                  const ProgressOptions& progress = {});
+
+//! The features `mop train INPUT` trains on: INPUT itself when it is a feature file; for a dataset
+//! directory, its features extracted into `cache` (every built-in descriptor, defaults), or
+//! `cache` reused when it holds that dataset's features already (IoError naming it otherwise).
+FeatureTable featuresOfInput(const std::string& input, const std::string& cache,
+                             const ProgressOptions& progress = {});
 
 }  // namespace mop::classify

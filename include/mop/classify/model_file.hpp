@@ -49,4 +49,11 @@ void requireCompatibleColumns(const std::vector<DescriptorColumn>& model,
 std::vector<Prediction> classifyTable(const ModelFile& model, const FeatureTable& table,
                                       const std::string& mode, const std::string& where);
 
+//! `mop classify MODEL FILES…`: every view of each feature file classified in `mode` ("" = the
+//! model's largest): {"mode", "views": [{"view": "category/instance/index", "label",
+//! "confidence", "scores": {class: score}}]}. InvalidArgument naming a mode not in the model;
+//! what loadFeatureTable and classifyTable throw (naming the file).
+Json classifyFeatureFiles(const ModelFile& model, const std::vector<std::string>& files,
+                          const std::string& mode = "");
+
 }  // namespace mop::classify

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 
 namespace mop::classify {
 
@@ -24,6 +25,17 @@ struct SceneBenchOptions {
   int repetitions = 5;                  //!< timed runs per cloud and method, >= 1
   std::string model;                    //!< also time the whole pipeline with this model
   void validate() const;
+
+  //! The flags of `mop bench scene` (`clouds` are its positional arguments).
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.data, field("--data", "the shared data folder holding mosd/learn and kinect-frames"));
+    v(o.repetitions, field("--repetitions", "timed runs per cloud and method").atLeast(1));
+    v(o.model, field("--model",
+                     "also time the whole pipeline with this classifier model (mop train) on one "
+                     "thread: segmentation, candidate views, descriptors, classification"));
+  }
 };
 
 //! mOSD learn0, learn20, learn28, learn38 and the first Kinect frame under `data`.
@@ -65,6 +77,8 @@ struct SceneBenchResult {
   //! {"clouds", "files", "repetitions", "ours", "peers", "options"[, "pipeline"]}
   //! (docs/scene.md, "mop bench scene").
   Json toJson() const;
+  //! `mop bench scene`'s text: ms per cloud of mop and the peers, then the pipeline's stages.
+  std::string summaryText() const;
 };
 
 //! Loads the model (a bad one is reported before any work) and the clouds (IoError / DataError

@@ -138,6 +138,9 @@ struct SceneFileResult {
   double segmentation_ms = 0;  //!< plane + roi + cluster + candidates
   //! What the user should know (the pipeline's message; no image for an unorganized cloud).
   std::vector<std::string> notes;
+  //! `mop scene`'s text: "PATH: N candidates (ms)", then a line per candidate (points,
+  //! centroid, size in table coordinates, and the label text with a model).
+  std::string summaryText(const std::string& path) const;
 };
 
 //! Reads a cloud or Kinect frame (io::readSceneInput), segments it, labels the candidates with

@@ -64,6 +64,12 @@ std::vector<DescriptorInstance> createDescriptors(const DescriptorRegistry& regi
                                                   const std::vector<std::string>& names,
                                                   const std::string& options_path);
 
+//! `mop features --list --json`: [{"name", "modality", "dim", "bow", "options"}, ...] in the
+//! registry's order, the options complete (every field with its default).
+Json describeDescriptors(const DescriptorRegistry& registry);
+//! `mop features --list`: one line per descriptor (name, modality, dimension, bag of words).
+std::string describeDescriptorsText(const DescriptorRegistry& registry);
+
 //! Registers surf, phog, selfsim, color (src/features/registry_2d.cpp).
 void register2dDescriptors(DescriptorRegistry& registry);
 //! Registers d2, shape_index, sc3d, depth_buffer (src/features/registry_3d.cpp).

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 
 namespace mop::report {
 
@@ -25,6 +26,16 @@ struct ReportOptions {
   //! At most this many `mop scene` images in the scene mosaic (Fig. 23 counterpart).
   int max_mosaic_images = 12;
   void validate() const;
+
+  //! The flags of `mop report`.
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.max_depth, field("--depth", "subfolder levels searched below DIR").range(0, 4));
+    v(o.dpi, field("--dpi", "PNG resolution").range(30, 600));
+    v(o.python,
+      field("--python", "Python interpreter with matplotlib (Debian's python3-matplotlib)"));
+  }
 };
 
 //! One figure of the report.

@@ -63,6 +63,9 @@ struct SegmentationEvaluation {
   //! version through core's requireResultFormat (a file without them, written before version 1,
   //! is an IoError saying so), then every method, cloud and summary entry.
   static SegmentationEvaluation fromJson(const Json& j, const std::string& file);
+  //! `mop eval-seg`'s table: a row per subset (sceneSubsets(), then "all") and method (ours,
+  //! then the peers) with objects, found, recall, precision, over, under, mean IoU and ms.
+  std::string summaryText() const;
 };
 
 //! The labelled clouds to evaluate: `path` itself when it is a file, else the .pcd files of

@@ -7,11 +7,13 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/io/point_cloud.hpp"
 #include "mop/scene/convex_merge.hpp"
 #include "mop/scene/footprint_split.hpp"
@@ -90,7 +92,93 @@ struct TableTopOptions {
   static TableTopOptions dissertation();
   //! Throws InvalidArgument naming the field and value.
   void validate() const;
+
+  //! The flags of `mop scene` and `mop eval-seg`, in their --help order; the Python module and
+  //! the ROS node take the same names (table_top_parameters.hpp). `--plain` and `--cues` are not
+  //! fields: applyPlainAndCues.
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.mean_shift.bandwidth, field("--bandwidth", "mean-shift bandwidth [m]"));
+    v(o.mean_shift.kernel, field("--kernel", "mean-shift kernel: flat or gaussian"),
+      options::Names<MeanShiftKernel>{{"flat", MeanShiftKernel::kFlat},
+                                      {"gaussian", MeanShiftKernel::kGaussian}});
+    v(o.mean_shift.bin_size, field("--bin-size", "mean-shift voxel bin [m] (0 = none)"));
+    v(o.mean_shift.seed_spacing,
+      field("--seed-spacing", "mean-shift seed grid [m] (0 = every bin)"));
+    v(o.min_cluster_points, field("--min-points", "drop clusters with fewer points"));
+    v(o.plane.distance_threshold, field("--plane-threshold", "RANSAC inlier distance [m]"));
+    v(o.roi.size_x, field("--roi-x", "region of interest along the table x [m]"));
+    v(o.roi.size_y, field("--roi-y", "region of interest along the table y [m]"));
+    v(o.roi.min_height, field("--roi-min-height",
+                              "lowest point above the table [m] (default changed from 1 cm to "
+                              "5 mm: higher recall on mOSD, docs/scene.md)"));
+    v(o.roi.max_height, field("--roi-height", "region of interest height [m]"));
+    v(o.plane.seed, field("--seed", "RANSAC seed"));
+    v(o.convex_merge.enabled,
+      field("--convex-merge",
+            "beyond the dissertation (on by default; with --plain: only this cue): split clusters "
+            "into connected fragments and re-merge them across convex boundaries (normal cue)"));
+    v(o.convex_merge.connect_radius,
+      field("--connect-radius", "--convex-merge: neighbour distance of voxel bins [m]"));
+    v(o.convex_merge.normal_radius,
+      field("--normal-radius", "--convex-merge: PCA radius of the bin normals [m]"));
+    v(o.convex_merge.flat_tolerance_deg,
+      field("--flat-tolerance", "--convex-merge: normals closer than this count as flat [deg]"));
+    v(o.convex_merge.min_convex_fraction,
+      field("--convex-fraction",
+            "--convex-merge: merge when this share of the boundary is convex or flat"));
+    v(o.support_split.enabled,
+      field("--support-split",
+            "beyond the dissertation (on by default): split objects standing on others at the "
+            "visible top face below them"));
+    v(o.container_merge.enabled,
+      field("--container-merge",
+            "beyond the dissertation (on by default): join a concave cluster (a bowl's inside) "
+            "with the cluster of the same height next to it (its outside)"));
+    v(o.container_merge.bridge_radius,
+      field("--container-gap", "--container-merge: largest gap between inside and outside [m]"));
+    v(o.container_merge.min_concave_fraction,
+      field("--container-concave",
+            "--container-merge: concave share of the curved surface of an inside"));
+    v(o.support_split.min_support_height,
+      field("--support-min-height", "--support-split: lowest support face above the table [m]"));
+    v(o.convex_merge.color_tolerance,
+      field("--color-tolerance",
+            "--convex-merge: colour cue, concave boundaries of similar RGB (distance below this, "
+            "0 = off) merge too"));
+    v(o.convex_merge.color_edge,
+      field("--color-edge",
+            "--convex-merge: colour edge, flat boundaries whose chromaticity differs by more than "
+            "this (0-1.4, 0 = off) do not merge"));
+    v(o.footprint_split.enabled,
+      field("--footprint-split",
+            "beyond the dissertation (on by default): cut clusters whose top-view footprint has "
+            "a neck (objects side by side in contact)"));
+    v(o.footprint_split.max_solidity,
+      field("--footprint-solidity",
+            "--footprint-split: only footprints whose area / convex hull area is below this"));
+    v(o.footprint_split.neck_ratio,
+      field("--footprint-neck",
+            "--footprint-split: also cut where the footprint's width along its major axis falls "
+            "below this share of its widest parts (0 = off)"));
+    v(o.footprint_split.neck_min_concave,
+      field("--footprint-neck-concave",
+            "--footprint-neck: cut only where at least this share of the bin pairs across the cut "
+            "is concave (0 = no check)"));
+    v(o.convex_merge.color_edge_veto,
+      field("--color-edge-veto",
+            "--color-edge: convex boundaries across the colour edge do not merge either"));
+  }
 };
+
+//! `--plain` and `--cues` of `mop scene` on options parsed from the fields: `plain` gives the
+//! dissertation's pipeline alone (sec. 2.6.4), restoring its bandwidth and colour edge unless
+//! those were given and turning off the cues whose flags were not given (all of them stay on with
+//! `cues`); `cues` turns on the convex merge, the support split and the container merge.
+//! `given(name)` says whether a field was set (its flag's name without dashes: "bandwidth").
+TableTopOptions applyPlainAndCues(TableTopOptions o, bool plain, bool cues,
+                                  const std::function<bool(const std::string&)>& given);
 
 //! The options as recorded in `mop scene --json` / `mop eval-seg --json` ("options").
 Json toJson(const TableTopOptions& o);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "mop/core/options.hpp"
 #include "mop/core/progress.hpp"
 #include "mop/core/rng.hpp"
+#include "mop/sim/inhand_geometry.hpp"
 #include "mop/sim/inhand_rig.hpp"
 #include "mop/sim/inhand_viewpoint.hpp"
 #include "mop/sim/object_set.hpp"
@@ -101,5 +103,51 @@ void checkContactSheetPath(const std::string& path);
 //! A mosaic of the left-eye views of a dataset: one labelled strip of up to six views per
 //! category, written atomically as .png or .jpg (IoError for another extension).
 void writeInHandContactSheet(const std::string& dataset_dir, const std::string& path);
+
+//! `mop synth inhand` as one call. Everything is checked before the first file is written.
+struct InHandRun {
+  InHandDatasetOptions options;  //!< viewpoints, band, seed, noise, table samples (objects,
+                                 //!< grasp, stereo and joints come from the fields below)
+  std::string set;               //!< preset name or mop-object-set JSON file
+  std::string objects;           //!< comma-separated subset of the set's objects ("" = all)
+  std::string joints_file;       //!< JSON {"joints_deg": [[10 angles], …]} to render instead
+  std::string out;               //!< dataset folder ("" = none: --dump-set or --reachability)
+  std::string dump_set;          //!< also write the object set as mop-object-set JSON
+  std::string contact_sheet;     //!< also write a mosaic of the left-eye views
+  Eigen::Vector3d grasp_deg = Eigen::Vector3d::Zero();  //!< about the hand's x, y, z [deg]
+  bool stereo = true;                                   //!< render the second eye
+  std::size_t reachability = 0;  //!< > 0: sample this many joint configurations first
+
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.set, field("--set",
+                   "object set: boxes24, cups-dots, brown-cups, teaboxes, office8, or a "
+                   "mop-object-set JSON file (required unless --reachability)"));
+    v(o.objects, field("--objects", "comma-separated subset of the set's objects"));
+    v(o.joints_file, field("--joints",
+                           "JSON file {\"joints_deg\": [[10 angles], …]}: render these "
+                           "configurations instead"));
+    v(o.out, field("--out", "output dataset directory"));
+    v(o.dump_set, field("--dump-set", "write the object set as mop-object-set JSON"));
+    v(o.contact_sheet,
+      field("--contact-sheet", "also write a mosaic of the left-eye views (.png or .jpg)"));
+    v(o.reachability,
+      field("--reachability",
+            "sample N joint configurations and print the reachable part of the view sphere"));
+  }
+};
+
+struct InHandRunResult {
+  //! With `reachability`: the reachable part of the view sphere (sec. 3.6).
+  std::optional<ReachabilityReport> reachability;
+  //! The dataset written (with `out`), or {"set", "dump_set", "objects"} for a dump alone; null
+  //! when only the reachability was asked for.
+  Json summary;
+};
+
+//! Measures the reachability (when asked), then writes the dump and the dataset (when asked).
+//! InvalidArgument: no set (unless only the reachability), neither `out` nor `dump_set`.
+InHandRunResult runInHand(const InHandRun& run, const ProgressOptions& progress = {});
 
 }  // namespace mop::sim

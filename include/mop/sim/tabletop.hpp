@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "mop/core/json.hpp"
+#include "mop/core/options.hpp"
 #include "mop/core/progress.hpp"
 #include "mop/io/point_cloud.hpp"
 #include "mop/sim/kinect_model.hpp"
@@ -46,6 +47,22 @@ struct TableTopRigOptions {
   std::optional<Json> object_set;
   std::string object_set_dir;  //!< directory that the set's mesh and texture files are relative to
   void validate() const;
+
+  //! The flags of `mop synth tabletop` (the scene layout; the rest keeps its defaults).
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.kind, field("--kind", "boxes, stacked, occluded, cylinders, mixed or complex"),
+      options::Names<TableTopKind>{{"boxes", TableTopKind::Boxes},
+                                   {"stacked", TableTopKind::Stacked},
+                                   {"occluded", TableTopKind::Occluded},
+                                   {"cylinders", TableTopKind::Cylinders},
+                                   {"mixed", TableTopKind::Mixed},
+                                   {"complex", TableTopKind::Complex}});
+    v(o.ideal_sensor,
+      field("--sensor", "kinect (structured-light model, docs/sim.md) or ideal (rendered depth)"),
+      options::Names<bool>{{"kinect", false}, {"ideal", true}});
+  }
 };
 
 //! One object in a generated scene.

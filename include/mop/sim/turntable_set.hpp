@@ -8,6 +8,8 @@
 
 #include "mop/core/json.hpp"
 #include "mop/core/options.hpp"
+#include "mop/core/progress.hpp"
+#include "mop/sim/turntable.hpp"
 
 namespace mop::sim {
 
@@ -53,5 +55,42 @@ Json capInstancesPerCategory(const Json& doc, int cap);
 //! view 0 for up to `instances` instances, cropped around the object's mask.
 void writeTurntableContactSheet(const std::string& dataset_dir, const std::string& png,
                                 int instances);
+
+//! `mop synth turntable` as one call: the set (turntableSet), then the dump, the dataset and the
+//! contact sheet asked for. Every option is checked before the first file is written.
+struct TurntableRun {
+  TurntableSetOptions set;
+  TurntableRigOptions rig;  //!< its `randomize` comes from the `randomize` list below
+  std::uint64_t seed = 1;
+  std::string out;            //!< dataset folder (resumed when it holds this dataset)
+  std::string dump_set;       //!< also write the object set as JSON
+  std::string contact_sheet;  //!< also write view 0 of the first instances of every class
+  std::string randomize;      //!< parseTurntableRandomization's list ("" = none)
+  int sheet_instances = 3;
+
+  template <class Self, class V>
+  static void describeFields(Self& o, V& v) {
+    using options::field;
+    v(o.seed, field("--seed", "random seed (object draws and sensor noise)"));
+    v(o.out,
+      field("--out", "output dataset directory (resumes when it already holds this dataset)"));
+    v(o.dump_set, field("--dump-set", "also write the object set as JSON to this file"));
+    v(o.contact_sheet,
+      field("--contact-sheet",
+            "also write a PNG with view 0 (colour + ToF depth) of the first instances of every "
+            "class"));
+    v(o.sheet_instances,
+      field("--sheet-instances", "instances per class on the contact sheet").range(1, 20));
+    v(o.randomize, field("--randomize",
+                         "vary per view (seeded): lighting, distance, elevation, background, "
+                         "object-color, noise; comma-separated, or all / none"));
+  }
+};
+
+//! The summary: {"objects"} for a dump alone; with `out` the dataset's TurntableRunSummary plus
+//! "dataset", "views_per_s" and the views per category; "object_set" and "contact_sheet" when
+//! written. InvalidArgument (the message starting "synth turntable: ") for neither out nor dump,
+//! a contact sheet without out, a bad set or randomisation list.
+Json runTurntable(const TurntableRun& run, const ProgressOptions& progress = {});
 
 }  // namespace mop::sim
