@@ -3,7 +3,6 @@
 // and registers itself from main.cpp through a register<Name>Command function declared below.
 
 #include <CLI/CLI.hpp>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,24 +33,8 @@ using options::splitList;
 //! Prints JSON to stdout (one document, pretty, newline-terminated).
 void printJson(const Json& j);
 
-//! Runs `mop ARGS…` in this process (a fresh command tree each call) and returns its exit
-//! status; `mop demo` uses it to chain the other subcommands.
+//! Runs `mop ARGS…` in this process (a fresh command tree) and returns its exit status.
 int runMop(const std::vector<std::string>& args);
-
-//! One step of a chain (`mop demo`, `mop experiment all`): a mop subcommand or a library call.
-struct ChainStep {
-  std::string name;  //!< `experiment all`: the step's folder under OUT (marker OUT/name/.done)
-  std::string title;
-  std::vector<std::string> args;  //!< `mop ARGS…`, run in this process with --quiet passed on
-  std::function<void()> call;     //!< or a library call
-};
-
-//! Runs the steps in order, each announced on stderr ("== [k/n] title", then its seconds; n is
-//! at least `shown_total`); the first that fails throws an Error naming it. With `done_dir`, a
-//! step whose marker DIR/name/.done exists is kept, and one that finishes gets the marker (its
-//! seconds). Returns the seconds of the whole chain.
-double runChain(const std::vector<ChainStep>& steps, const GlobalOptions& g,
-                const std::string& done_dir = "", std::size_t shown_total = 0);
 
 //! The top-level command `name` (its help text is in the table of apps/mop/app.cpp, shared with
 //! the front's --help); std::logic_error for a name not in the table.

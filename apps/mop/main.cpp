@@ -2,17 +2,11 @@
 // for everything but --help, --version and the light kinds of `mop info`). Exit status: 0 ok, 1
 // bad data or failed run, 2 bad usage.
 
-#include <algorithm>
-#include <chrono>
-#include <filesystem>
-#include <iostream>
 #include <string>
 #include <vector>
 
 #include "app.hpp"
 #include "cli.hpp"
-#include "mop/core/error.hpp"
-#include "mop/core/files.hpp"
 
 namespace mop::cli {
 
@@ -39,45 +33,6 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerTrainCommand(app, g);
   registerSynthInhandCommand(app, g);
   registerSynthTabletopCommand(app, g);
-}
-
-double runChain(const std::vector<ChainStep>& steps, const GlobalOptions& g,
-                const std::string& done_dir, std::size_t shown_total) {
-  namespace fs = std::filesystem;
-  using Clock = std::chrono::steady_clock;
-  const auto seconds = [](Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-  };
-  const auto t_all = Clock::now();
-  const std::size_t n = std::max(shown_total, steps.size());
-  std::size_t k = 0;
-  for (const ChainStep& s : steps) {
-    std::cerr << "== [" << ++k << "/" << n << "] " << s.title;
-    const fs::path done = fs::path(done_dir) / s.name / ".done";
-    if (!done_dir.empty() && fs::exists(done)) {
-      std::cerr << ": done earlier, kept\n";
-      continue;
-    }
-    std::cerr << "\n";
-    const auto t = Clock::now();
-    if (s.call) {
-      s.call();
-    } else {
-      std::vector<std::string> args = s.args;
-      if (g.quiet) args.insert(args.begin(), "--quiet");
-      if (const int rc = runMop(args); rc != 0)
-        throw Error("step '" + (s.name.empty() ? s.title : s.name) + "' failed with exit status " +
-                    std::to_string(rc) +
-                    (done_dir.empty() ? "" : " (rerun the command to resume from it)"));
-    }
-    const double sec = seconds(t);
-    if (!done_dir.empty()) {
-      fs::create_directories(done.parent_path());
-      writeTextAtomic(done.string(), std::to_string(sec) + " s\n");
-    }
-    std::cerr << "   ok (" << sec << " s)\n";
-  }
-  return seconds(t_all);
 }
 
 int runMop(const std::vector<std::string>& args) {

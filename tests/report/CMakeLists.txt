@@ -1,6 +1,6 @@
 # mop::active, mop::classify, mop::scene, mop::segment: the fixtures are written by the
 # experiments' own result types (the trial by viz.hpp).
-mop_add_test(report SOURCES report_test.cpp DEPENDS mop::report mop::active mop::classify
+mop_add_test(report SOURCES report_test.cpp runs_test.cpp DEPENDS mop::report mop::active mop::classify
   mop::scene mop::segment opencv_imgcodecs opencv_imgproc)
 target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 # The quick demo, end to end (fixture), and its report opened in headless Chromium as a person
