@@ -52,7 +52,7 @@ CLI::App* synthCommand(CLI::App& app);
 // One registration function per subcommand (keep alphabetical).
 void registerClassifyCommand(CLI::App& app, const GlobalOptions& g);
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g);
-//! `mop active learn|recognize` (cmd_active.cpp), registered by registerExperimentActiveCommands.
+//! `mop active learn|recognize|export` (cmd_active.cpp).
 void registerActiveToolsCommand(CLI::App& app, const GlobalOptions& g);
 void registerBenchCommand(CLI::App& app, const GlobalOptions& g);
 void registerExperimentAllCommand(CLI::App& app, const GlobalOptions& g);

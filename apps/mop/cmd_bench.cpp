@@ -1,11 +1,12 @@
 // mop bench features|… [--json]: speed, with peers in the same run.
 // `bench` is one command with one sub-subcommand per benchmark; each adds itself in
-// registerBenchCommand below (features here; render and active live in their own modules).
+// registerBenchCommand below (features and active here; render and scene in their own files).
 
 #include <iostream>
 
 #include "bind_options.hpp"
 #include "cli.hpp"
+#include "mop/active/speed.hpp"
 #include "mop/bench/feature_benchmark.hpp"
 
 namespace mop::cli {
@@ -30,10 +31,30 @@ void registerBenchFeatures(CLI::App& bench, const GlobalOptions& g) {
   });
 }
 
+void registerBenchActive(CLI::App& bench) {
+  auto* cmd = bench.add_subcommand(
+      "active",
+      "milliseconds per recognition iteration at the dissertation's settings (150 "
+      "particles per object, 300 planning particles, recursive raster to +-1 deg): filter "
+      "update, variance and expected-entropy planning, for 24, 100 and 1000 objects");
+  auto o = std::make_shared<active::SpeedOptions>();
+  auto json = std::make_shared<bool>(false);
+  bindOptions(cmd, *o);
+  cmd->add_flag("--json", *json, "print JSON on stdout");
+  cmd->callback([o, json]() {
+    const active::SpeedReport r = active::measureSpeed(*o);
+    if (*json)
+      printJson(r.toJson());
+    else
+      std::cout << r.table();
+  });
+}
+
 }  // namespace
 
 void registerBenchCommand(CLI::App& app, const GlobalOptions& g) {
   registerBenchFeatures(*benchCommand(app), g);
+  registerBenchActive(*benchCommand(app));
 }
 
 }  // namespace mop::cli

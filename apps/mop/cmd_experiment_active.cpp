@@ -8,7 +8,6 @@
 #include "bind_options.hpp"
 #include "cli.hpp"
 #include "mop/active/runs.hpp"
-#include "mop/active/speed.hpp"
 
 namespace mop::cli {
 
@@ -91,33 +90,12 @@ void registerVtm(CLI::App& app, const GlobalOptions& g) {
   });
 }
 
-void registerBenchActive(CLI::App& app) {
-  auto* cmd = benchCommand(app)->add_subcommand(
-      "active",
-      "milliseconds per recognition iteration at the dissertation's settings (150 "
-      "particles per object, 300 planning particles, recursive raster to +-1 deg): filter "
-      "update, variance and expected-entropy planning, for 24, 100 and 1000 objects");
-  auto o = std::make_shared<SpeedOptions>();
-  auto json = std::make_shared<bool>(false);
-  bindOptions(cmd, *o);
-  cmd->add_flag("--json", *json, "print JSON on stdout");
-  cmd->callback([o, json]() {
-    const SpeedReport r = measureSpeed(*o);
-    if (*json)
-      printJson(r.toJson());
-    else
-      std::cout << r.table();
-  });
-}
-
 }  // namespace
 
 void registerExperimentActiveCommands(CLI::App& app, const GlobalOptions& g) {
   registerActive(app, g);
   registerRotation(app, g);
   registerVtm(app, g);
-  registerActiveToolsCommand(app, g);
-  registerBenchActive(app);
 }
 
 }  // namespace mop::cli

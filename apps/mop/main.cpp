@@ -17,6 +17,7 @@ void registerAllCommands(CLI::App& app, const GlobalOptions& g) {
   registerBenchCommand(app, g);
   registerDemoCommand(app, g);
   registerExperimentActiveCommands(app, g);
+  registerActiveToolsCommand(app, g);
   registerExperimentAllCommand(app, g);
   registerEvalSegCommand(app, g);
   registerClassifyCommand(app, g);
