@@ -12,9 +12,11 @@
 namespace mop::active {
 namespace {
 
-// The run with its --quick caps on the world and the exploration (the experiment's own caps on
-// trials and iterations are applied by the caller).
-ExperimentRun quickened(ExperimentRun run) {
+// The run checked (an output folder is needed, before any work) with its --quick caps on the
+// world and the exploration (the experiment's own caps on trials and iterations are applied by
+// the caller).
+ExperimentRun prepared(ExperimentRun run) {
+  if (run.out.empty()) throw InvalidArgument("--out: an output directory is required");
   if (!run.quick) return run;
   const bool sim = run.world.kind == "sim";
   run.world.objects = std::min(run.world.objects, sim ? 4 : 8);
@@ -22,16 +24,21 @@ ExperimentRun quickened(ExperimentRun run) {
   return run;
 }
 
-ObjectMemory learnFor(const InHandWorld& world, const ExperimentRun& run,
-                      const ProgressOptions& progress) {
+// Exploration with `views` per object, seeded from the world's seed (stream 10).
+LearningOptions learningOptions(const InHandWorld& world, int views) {
   LearningOptions lo;
-  lo.views = run.views;
+  lo.views = views;
   lo.seed = deriveSeed(world.options().seed, 10);
-  return learnWorld(world, lo, progress);
+  return lo;
 }
 
-std::string inOut(const ExperimentRun& run, const std::string& name) {
-  if (run.out.empty()) throw InvalidArgument("--out: an output directory is required");
+ObjectMemory learnFor(const InHandWorld& world, const ExperimentRun& run,
+                      const ProgressOptions& progress) {
+  return learnWorld(world, learningOptions(world, run.views), progress);
+}
+
+// The output folder, created, and the path of `name` in it.
+std::string outputIn(const ExperimentRun& run, const std::string& name) {
   std::filesystem::create_directories(run.out);
   return (std::filesystem::path(run.out) / name).string();
 }
@@ -41,7 +48,7 @@ std::string inOut(const ExperimentRun& run, const std::string& name) {
 ActiveExperimentResult runActiveExperimentRun(const ExperimentRun& given,
                                               const std::vector<std::string>& conditions,
                                               const ProgressOptions& progress) {
-  ExperimentRun run = quickened(given);
+  ExperimentRun run = prepared(given);
   if (run.quick) {
     run.trials = std::min(run.trials, 2);
     run.iterations = std::min(run.iterations, 8);
@@ -52,16 +59,16 @@ ActiveExperimentResult runActiveExperimentRun(const ExperimentRun& given,
   eo.conditions = conditions;
   eo.seed = deriveSeed(world.options().seed, 20);
   const ActiveExperimentResult r = runActiveExperiment(world, memory, eo, progress);
-  writeJsonFile(inOut(run, "active.json"), r.toJson());
-  writeTextAtomic(inOut(run, "active_accuracy.csv"), r.curveCsv(false));
-  writeTextAtomic(inOut(run, "active_entropy.csv"), r.curveCsv(true));
+  writeJsonFile(outputIn(run, "active.json"), r.toJson());
+  writeTextAtomic(outputIn(run, "active_accuracy.csv"), r.curveCsv(false));
+  writeTextAtomic(outputIn(run, "active_entropy.csv"), r.curveCsv(true));
   return r;
 }
 
 RotationExperimentResult runRotationExperimentRun(const ExperimentRun& given,
                                                   const std::vector<double>& offsets_deg,
                                                   const ProgressOptions& progress) {
-  ExperimentRun run = quickened(given);
+  ExperimentRun run = prepared(given);
   RotationExperimentOptions ro;
   ro.offsets_deg = offsets_deg;
   if (run.quick) {
@@ -74,8 +81,8 @@ RotationExperimentResult runRotationExperimentRun(const ExperimentRun& given,
   ro.trials = experimentOptions(run.recognizer, run.trials, run.iterations);
   ro.trials.seed = deriveSeed(world.options().seed, 30);
   const RotationExperimentResult r = runRotationExperiment(world, memory, ro, progress);
-  writeJsonFile(inOut(run, "rotation.json"), r.toJson());
-  writeTextAtomic(inOut(run, "rotation.csv"), r.csv());
+  writeJsonFile(outputIn(run, "rotation.json"), r.toJson());
+  writeTextAtomic(outputIn(run, "rotation.csv"), r.csv());
   return r;
 }
 
@@ -83,7 +90,7 @@ VtmExperimentResult runVtmExperimentRun(const ExperimentRun& given,
                                         const std::vector<double>& offsets_deg,
                                         bool thresholds_from_memory,
                                         const ProgressOptions& progress) {
-  ExperimentRun run = quickened(given);
+  ExperimentRun run = prepared(given);
   if (run.quick) run.trials = 2;
   const InHandWorld world(run.world);
   const ObjectMemory memory = learnFor(world, run, progress);
@@ -93,7 +100,7 @@ VtmExperimentResult runVtmExperimentRun(const ExperimentRun& given,
   vo.seed = world.options().seed;
   vo.thresholds_from_memory = thresholds_from_memory;
   const VtmExperimentResult r = runVtmExperiment(world, memory, vo, progress);
-  writeJsonFile(inOut(run, "vtm.json"), r.toJson());
+  writeJsonFile(outputIn(run, "vtm.json"), r.toJson());
   return r;
 }
 
@@ -101,9 +108,7 @@ Json runLearn(const LearnRun& run, const ProgressOptions& progress) {
   if (run.out.empty() == run.memory.empty())
     throw InvalidArgument("mop active learn: give exactly one of --out FILE.json or --memory FILE");
   const InHandWorld world(run.world);
-  LearningOptions lo;
-  lo.views = run.views;
-  lo.seed = deriveSeed(world.options().seed, 10);
+  LearningOptions lo = learningOptions(world, run.views);
   Json j = world.describe();
   ObjectMemory memory;
   if (!run.memory.empty()) {

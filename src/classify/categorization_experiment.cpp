@@ -218,11 +218,7 @@ std::pair<std::string, std::string> featureFiles(const CategorizationRun& run,
     feat = run.out + "/features.mopfeat";
     const std::string id = datasetId(run.dataset, run.views);
     const std::string hint = "remove it or choose another --out";
-    if (std::filesystem::exists(feat))
-      features::requireFeaturesOf(feat, id, hint, run.descriptor_options);
-    else
-      extractDatasetFeatures(run.dataset, run.views, {}, run.descriptor_options, feat, {},
-                             progress);
+    reuseOrExtractFeatures(run.dataset, run.views, run.descriptor_options, feat, hint, progress);
     if (peer_feat.empty() && !run.no_peers) {
       peer_feat = run.out + "/peers.mopfeat";
       if (std::filesystem::exists(peer_feat))

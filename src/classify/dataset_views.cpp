@@ -182,15 +182,21 @@ features::ExtractionResult extractDatasetFeatures(const std::string& dataset,
                                    progress);
 }
 
+void reuseOrExtractFeatures(const std::string& dataset, const DatasetViewOptions& views,
+                            const std::string& descriptor_options, const std::string& file,
+                            const std::string& hint, const ProgressOptions& progress) {
+  if (std::filesystem::exists(file))
+    features::requireFeaturesOf(file, datasetId(dataset, views), hint, descriptor_options);
+  else
+    extractDatasetFeatures(dataset, views, {}, descriptor_options, file, {}, progress);
+}
+
 FeatureTable featuresOfInput(const std::string& input, const std::string& cache,
                              const ProgressOptions& progress) {
   std::error_code ec;
   if (!std::filesystem::is_directory(input, ec)) return loadFeatureTable(input);
-  if (std::filesystem::exists(cache))
-    features::requireFeaturesOf(cache, datasetId(input),
-                                "remove it to extract the features of the new dataset");
-  else
-    extractDatasetFeatures(input, {}, {}, "", cache, {}, progress);
+  reuseOrExtractFeatures(input, {}, "", cache,
+                         "remove it to extract the features of the new dataset", progress);
   return loadFeatureTable(cache);
 }
 

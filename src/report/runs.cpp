@@ -72,11 +72,18 @@ void synthTurntable(const std::string& out, int instances, int views, double sca
   sim::runTurntable(t, progress);
 }
 
+//! `--world sim --set SET`: the rendered rig holding the set.
+active::WorldOptions rigWorld(const std::string& set) {
+  active::WorldOptions w;
+  w.kind = "sim";
+  w.set = set;
+  return w;
+}
+
 //! `mop experiment active|rotation|vtm --world sim --set SET`'s run.
 active::ExperimentRun rigRun(const std::string& set, const std::string& out, bool quick) {
   active::ExperimentRun r;
-  r.world.kind = "sim";
-  r.world.set = set;
+  r.world = rigWorld(set);
   r.quick = quick;
   r.out = out;
   return r;
@@ -127,16 +134,14 @@ void addRigSteps(std::vector<ChainStep>& steps, const std::string& out, bool qui
   const std::string trial = in(out, "trial"), memory = in(out, "trial/memory.json");
   step("learn the cups-dots objects by exploration on the rig (sec. 3.2)", [=] {
     active::LearnRun l;
-    l.world.kind = "sim";
-    l.world.set = "cups-dots";
+    l.world = rigWorld("cups-dots");
     l.views = quick ? 40 : 120;
     l.out = memory;
     active::runLearn(l, p);
   });
   step("recognise one held cup by turning it: eye view, planner utility, beliefs (Fig. 41)", [=] {
     active::RecognizeRun r;
-    r.world.kind = "sim";
-    r.world.set = "cups-dots";
+    r.world = rigWorld("cups-dots");
     r.memory = memory;
     const auto mem = active::ObjectMemory::load(memory);
     if (mem.objects().empty()) throw DataError(memory + ": no objects");

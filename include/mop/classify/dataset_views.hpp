@@ -63,6 +63,13 @@ features::ExtractionResult extractDatasetFeatures(const std::string& dataset,
                                                   const features::ExtractionOptions& options = {},
                                                   const ProgressOptions& progress = {});
 
+//! The dataset's features in the feature file `file`: reused when the file holds them already
+//! (features::requireFeaturesOf with `descriptor_options`; IoError naming it and saying `hint`
+//! otherwise), else extracted into it by extractDatasetFeatures (every built-in descriptor).
+void reuseOrExtractFeatures(const std::string& dataset, const DatasetViewOptions& views,
+                            const std::string& descriptor_options, const std::string& file,
+                            const std::string& hint, const ProgressOptions& progress = {});
+
 //! The features `mop train INPUT` trains on: INPUT itself when it is a feature file; for a dataset
 //! directory, its features extracted into `cache` (every built-in descriptor, defaults), or
 //! `cache` reused when it holds that dataset's features already (IoError naming it otherwise).
