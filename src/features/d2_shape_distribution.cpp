@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "mop/core/check.hpp"
 #include "mop/core/rng.hpp"
@@ -45,11 +44,13 @@ std::vector<float> D2ShapeDistribution::compute(const ObjectView& view) const {
   std::vector<float> hist(static_cast<std::size_t>(bins), 0.0f);
   if (pts.size() < 2) return hist;
 
-  // Pairs are drawn in fixed-size chunks, chunk k from its own stream deriveSeed(seed, k), so
-  // the histogram does not depend on how chunks are spread over threads.
-  constexpr int kChunk = 4096;
+  // Pair s is drawn from the counter-based SplitMix64 stream of the view's seed: its 64 random
+  // bits are mixSeed(key + s·γ) (the SplitMix64 output for state key + s·γ), so the histogram does
+  // not depend on how pairs are spread over threads, and a pair costs one hash instead of a
+  // Mersenne-Twister step (whose state refills were 5 % of the scene pipeline's time).
+  constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
+  const std::uint64_t key = deriveSeed(view.seed, 0);
   const int num_pairs = options_.num_pairs;
-  const int chunks = (num_pairs + kChunk - 1) / kChunk;
   const std::uint64_t n = pts.size();
   const float scale = static_cast<float>(bins / options_.max_distance);  // [bins / m]
   std::vector<std::int64_t> counts(static_cast<std::size_t>(bins), 0);
@@ -58,19 +59,15 @@ std::vector<float> D2ShapeDistribution::compute(const ObjectView& view) const {
   {
     std::vector<std::int64_t> local(static_cast<std::size_t>(bins), 0);
 #pragma omp for schedule(static)
-    for (int k = 0; k < chunks; ++k) {
-      std::mt19937_64 gen(deriveSeed(view.seed, static_cast<std::uint64_t>(k)));
-      const int m = std::min(kChunk, num_pairs - k * kChunk);
-      for (int s = 0; s < m; ++s) {
-        const std::uint64_t r = gen();
-        // Two indices in [0, n) from the two 32-bit halves (multiply-shift; bias < n / 2^32).
-        const std::size_t i = static_cast<std::size_t>(((r & 0xffffffffULL) * n) >> 32);
-        const std::size_t j = static_cast<std::size_t>(((r >> 32) * n) >> 32);
-        if (i == j) continue;
-        const float d = (pts[i] - pts[j]).norm();  // [m]
-        const int b = std::min(static_cast<int>(d * scale), bins - 1);
-        ++local[static_cast<std::size_t>(b)];
-      }
+    for (int s = 0; s < num_pairs; ++s) {
+      const std::uint64_t r = mixSeed(key + static_cast<std::uint64_t>(s) * kGamma);
+      // Two indices in [0, n) from the two 32-bit halves (multiply-shift; bias < n / 2^32).
+      const std::size_t i = static_cast<std::size_t>(((r & 0xffffffffULL) * n) >> 32);
+      const std::size_t j = static_cast<std::size_t>(((r >> 32) * n) >> 32);
+      if (i == j) continue;
+      const float d = (pts[i] - pts[j]).norm();  // [m]
+      const int b = std::min(static_cast<int>(d * scale), bins - 1);
+      ++local[static_cast<std::size_t>(b)];
     }
 #pragma omp critical
     for (int b = 0; b < bins; ++b)

@@ -64,19 +64,22 @@ std::vector<Eigen::Vector3f> detail::binNormals(const std::vector<Eigen::Vector3
   for (std::size_t i = 0; i < n; ++i) {
     const auto hits = near[i];
     if (hits.size() < 3) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    // One pass over the neighbours, relative to bin i (the offsets are centimetres, so the
+    // second moments in double keep their precision), and the closed-form 3 × 3 eigensolver.
+    const Eigen::Vector3d ci = c[i].cast<double>();
+    Eigen::Vector3d s1 = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d s2 = Eigen::Matrix3d::Zero();
     double sw = 0;
     for (std::uint32_t j : hits) {
-      mean += w[j] * c[j].cast<double>();
+      const Eigen::Vector3d d = c[j].cast<double>() - ci;
+      s1 += w[j] * d;
+      s2.noalias() += w[j] * d * d.transpose();
       sw += w[j];
     }
-    mean /= sw;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::uint32_t j : hits) {
-      const Eigen::Vector3d d = c[j].cast<double>() - mean;
-      cov += w[j] * d * d.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    const Eigen::Vector3d mean = s1 / sw;
+    const Eigen::Matrix3d cov = s2 / sw - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(cov);
     Eigen::Vector3f nrm = es.eigenvectors().col(0).cast<float>();
     if (nrm.dot(viewpoint - c[i]) < 0) nrm = -nrm;
     normal[i] = nrm;
