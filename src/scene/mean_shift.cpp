@@ -126,6 +126,8 @@ class BinGrid {
     const cv::v_float32x4 qx4 = cv::v_setall_f32(q[0]), qy4 = cv::v_setall_f32(q[1]),
                           qz4 = cv::v_setall_f32(q[2]), r2x4 = cv::v_setall_f32(radius2);
     double sx = 0, sy = 0, sz = 0, sw = 0;
+    const cv::v_float32x4 one4 = cv::v_setall_f32(1.f), zero4 = cv::v_setzero_f32();
+    cv::v_float64x2 ax = cv::v_setzero_f64(), ay = ax, az = ax, aw = ax;
     for (int cx = x0; cx <= x1; ++cx) {
       const double dx = gap(qx, cx, 0);
       for (int cy = y0; cy <= y1; ++cy) {
@@ -147,31 +149,39 @@ class BinGrid {
           }
           continue;
         }
-        // Four bins at a time (the same float operations as the scalar test, lane by lane);
-        // the bins inside are added in index order.
-        const auto add = [&](std::uint32_t k) {
-          sx += wx_[k];
-          sy += wy_[k];
-          sz += wz_[k];
-          sw += w_[k];
-        };
+        // Four bins at a time (the same float operations as the scalar test, lane by lane),
+        // summed branch-free: every bin's terms times its 0/1 test, in double lane pairs.
         std::uint32_t k = b;
         for (; k + 4 <= e; k += 4) {
           const cv::v_float32x4 ex = qx4 - cv::v_load(x_.data() + k);
           const cv::v_float32x4 ey = qy4 - cv::v_load(y_.data() + k);
           const cv::v_float32x4 ez = qz4 - cv::v_load(z_.data() + k);
           const cv::v_float32x4 d2 = ex * ex + ey * ey + ez * ez;
-          int inside = cv::v_signmask(d2 < r2x4);
-          while (inside) {
-            const int lane = __builtin_ctz(static_cast<unsigned>(inside));
-            add(k + static_cast<std::uint32_t>(lane));
-            inside &= inside - 1;
-          }
+          const cv::v_float32x4 in = cv::v_select(d2 < r2x4, one4, zero4);
+          const cv::v_float64x2 lo = cv::v_cvt_f64(in), hi = cv::v_cvt_f64_high(in);
+          ax = ax + lo * cv::v_load(wx_.data() + k) + hi * cv::v_load(wx_.data() + k + 2);
+          ay = ay + lo * cv::v_load(wy_.data() + k) + hi * cv::v_load(wy_.data() + k + 2);
+          az = az + lo * cv::v_load(wz_.data() + k) + hi * cv::v_load(wz_.data() + k + 2);
+          aw = aw + lo * cv::v_load(w_.data() + k) + hi * cv::v_load(w_.data() + k + 2);
         }
         for (; k < e; ++k)
-          if (squaredDistance(q, k) < radius2) add(k);
+          if (squaredDistance(q, k) < radius2) {
+            sx += wx_[k];
+            sy += wy_[k];
+            sz += wz_[k];
+            sw += w_[k];
+          }
       }
     }
+    const auto total2 = [](const cv::v_float64x2& v) {
+      double t[2];
+      cv::v_store(t, v);
+      return t[0] + t[1];
+    };
+    sx += total2(ax);
+    sy += total2(ay);
+    sz += total2(az);
+    sw += total2(aw);
     num = Eigen::Vector3d(sx, sy, sz);
     total = sw;
   }

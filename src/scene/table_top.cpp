@@ -218,7 +218,13 @@ std::vector<int> refinedBinLabels(const CloudXYZRGBA& cloud, const MeanShiftResu
   double table_lists_radius = -1;
   const auto listsInTable = [&](double radius) -> const detail::Neighbours* {
     if (radius != table_lists_radius) {
-      table_lists.emplace(c_table, radius, false);
+      // The table frame is the camera frame moved rigidly, so the camera lists of a wider
+      // radius hold every table-frame pair closer than `radius` (the margin covers float
+      // rounding); filtering them gives the lists a search in the table frame would build.
+      if (camera_lists && radius < camera_normals_radius * (1 - 1e-3))
+        table_lists.emplace(*camera_lists, c_table, radius, false);
+      else
+        table_lists.emplace(c_table, radius, false);
       table_lists_radius = radius;
     }
     return &*table_lists;
