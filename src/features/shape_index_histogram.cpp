@@ -1,7 +1,5 @@
 #include "mop/features/shape_index_histogram.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -87,22 +85,42 @@ bool fitAt(const ObjectView& view, const ShapeIndexOptions& o, float focal, int 
     }
   }
   if (count < o.min_neighbours) return false;
-  Eigen::Matrix<double, 6, 6> A;
-  Eigen::Matrix<double, 6, 1> rhs;
-  for (int a = 0; a < 6; ++a) {
-    rhs(a) = t[a];
-    for (int b = a; b < 6; ++b) A(a, b) = A(b, a) = s[a][b];
+  // Solve the (symmetric, positive semi-definite) normal equations by an unpivoted LDLᵀ in
+  // double; a layout whose pivots collapse (D_min ≤ 1e-9 · |D|_max) is degenerate.
+  double lo[6][6], D[6], q[6];
+  for (int j = 0; j < 6; ++j) {
+    double dj = s[j][j];
+    for (int k = 0; k < j; ++k) dj -= lo[j][k] * lo[j][k] * D[k];
+    D[j] = dj;
+    if (!(dj > 0)) return false;
+    for (int i = j + 1; i < 6; ++i) {
+      double v = s[j][i];  // A(i, j) from the upper triangle
+      for (int k = 0; k < j; ++k) v -= lo[i][k] * lo[j][k] * D[k];
+      lo[i][j] = v / dj;
+    }
   }
-  Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(A);
-  if (ldlt.info() != Eigen::Success) return false;
-  const auto D = ldlt.vectorD();
-  if (!(D.minCoeff() > 1e-9 * D.cwiseAbs().maxCoeff())) return false;  // degenerate layout
-  const Eigen::Matrix<double, 6, 1> q = ldlt.solve(rhs);
+  double d_max = 0, d_min = D[0];
+  for (double dj : D) {
+    d_max = std::max(d_max, dj);
+    d_min = std::min(d_min, dj);
+  }
+  if (!(d_min > 1e-9 * d_max)) return false;  // degenerate layout
+  for (int i = 0; i < 6; ++i) {               // L y = t, then y / D, then Lᵀ q = y
+    double v = t[i];
+    for (int k = 0; k < i; ++k) v -= lo[i][k] * q[k];
+    q[i] = v;
+  }
+  for (int i = 0; i < 6; ++i) q[i] /= D[i];
+  for (int i = 5; i >= 0; --i) {
+    double v = q[i];
+    for (int k = i + 1; k < 6; ++k) v -= lo[k][i] * q[k];
+    q[i] = v;
+  }
 
   // Curvatures of the graph z = h(x, y) at the origin (Monge patch). Derivatives in scaled
   // coordinates: slopes are unchanged, second derivatives scale by 1/radius.
-  const double hx = q(3), hy = q(4);
-  const double hxx = 2.0 * q(0), hxy = q(1), hyy = 2.0 * q(2);
+  const double hx = q[3], hy = q[4];
+  const double hxx = 2.0 * q[0], hxy = q[1], hyy = 2.0 * q[2];
   const double E = 1 + hx * hx, F = hx * hy, G = 1 + hy * hy;
   const double W = std::sqrt(1 + hx * hx + hy * hy);
   const double L = hxx / W, M = hxy / W, N = hyy / W;

@@ -4,6 +4,8 @@
 #include <pcl/sample_consensus/sac_model_plane.h>
 
 #include <cmath>
+#include <opencv2/core/hal/intrin.hpp>
+#include <vector>
 
 #include "mop/core/check.hpp"
 
@@ -25,14 +27,50 @@ void PlaneOptions::validate() const {
 namespace {
 
 //! PCL's plane model with its sampler seeded from our seed (PCL otherwise uses a fixed seed or
-//! the clock).
+//! the clock), and RANSAC's hypothesis scoring over a contiguous copy of the sample: PCL's
+//! countWithinDistance, compiled without SSE4.1, reads each point through its index and 32-byte
+//! record and takes a 4-vector dot product per point (a third of the plane stage on a Kinect
+//! frame); here four points at a time from x, y, z arrays, the same test |n·p + d| < threshold.
 class SeededPlaneModel : public pcl::SampleConsensusModelPlane<PointXYZRGBA> {
  public:
   SeededPlaneModel(const CloudXYZRGBA::ConstPtr& cloud, const pcl::Indices& indices,
                    std::uint64_t seed)
       : pcl::SampleConsensusModelPlane<PointXYZRGBA>(cloud, indices) {
     rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
+    x_.reserve(indices.size());
+    y_.reserve(indices.size());
+    z_.reserve(indices.size());
+    for (const pcl::index_t i : indices) {
+      const auto& p = (*cloud)[static_cast<std::size_t>(i)];
+      x_.push_back(p.x);
+      y_.push_back(p.y);
+      z_.push_back(p.z);
+    }
   }
+
+  std::size_t countWithinDistance(const Eigen::VectorXf& coeff, double threshold) const override {
+    if (!isModelValid(coeff)) return 0;
+    const float a = coeff[0], b = coeff[1], c = coeff[2], d = coeff[3];
+    const float t = static_cast<float>(threshold);
+    const std::size_t n = x_.size();
+    const cv::v_float32x4 a4 = cv::v_setall_f32(a), b4 = cv::v_setall_f32(b),
+                          c4 = cv::v_setall_f32(c), d4 = cv::v_setall_f32(d),
+                          t4 = cv::v_setall_f32(t);
+    cv::v_int32x4 count = cv::v_setzero_s32();
+    std::size_t k = 0;
+    for (; k + 4 <= n; k += 4) {
+      const cv::v_float32x4 dist =
+          cv::v_abs(a4 * cv::v_load(x_.data() + k) + b4 * cv::v_load(y_.data() + k) +
+                    c4 * cv::v_load(z_.data() + k) + d4);
+      count = count - cv::v_reinterpret_as_s32(dist < t4);  // a true lane is −1
+    }
+    std::size_t inside = static_cast<std::size_t>(cv::v_reduce_sum(count));
+    for (; k < n; ++k) inside += std::abs(a * x_[k] + b * y_[k] + c * z_[k] + d) < t;
+    return inside;
+  }
+
+ private:
+  std::vector<float> x_, y_, z_;
 };
 
 bool finite(const PointXYZRGBA& p) {

@@ -131,7 +131,7 @@ TEST(SelfSimilarity, WindowCorrelationGivesTheDirectSsdExactly) {
   constexpr int kPs = 5, kTaps = kPs * kPs, kCols = 140;
   std::vector<float> image(kPs * kCols);
   for (float& v : image) v = static_cast<float>(rng.uniformInt(0, 255));
-  for (int n : {0, 1, 3, 4, 5, 15, 16, 17, 33, 81, 100}) {
+  for (int n : {0, 1, 3, 4, 5, 7, 8, 9, 15, 16, 17, 31, 32, 33, 40, 81, 100}) {
     float patch[kTaps];
     float patch_sq = 0.f;
     for (float& c : patch) {
@@ -142,19 +142,31 @@ TEST(SelfSimilarity, WindowCorrelationGivesTheDirectSsdExactly) {
     const float* taps[kTaps];
     for (int i = 0; i < kPs; ++i)
       for (int j = 0; j < kPs; ++j) taps[i * kPs + j] = &image[i * kCols + first + j];
-    std::vector<float> out(n + 1, -1.f);
-    mop::features::detail::correlateWindows(patch, taps, kTaps, n, out.data());
-    EXPECT_EQ(out[n], -1.f) << "wrote past n = " << n;
-    for (int k = 0; k < n; ++k) {
-      float corr = 0.f, ssd = 0.f, window_sq = 0.f;
-      for (int t = 0; t < kTaps; ++t) {
-        const float s = taps[t][k], d = patch[t] - s;
-        corr += patch[t] * s;
-        ssd += d * d;
-        window_sq += s * s;
+    // Every variant this machine can run: the portable one, and the AVX2 one when the CPU has it.
+    std::vector<std::vector<float>> outs;
+    outs.emplace_back(n + 1, -1.f);
+    mop::features::detail::correlateWindowsPortable(patch, taps, kTaps, n, outs.back().data());
+#if MOP_HAVE_AVX2_VARIANTS
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+      outs.emplace_back(n + 1, -1.f);
+      mop::features::detail::correlateWindowsAvx2(patch, taps, kTaps, n, outs.back().data());
+    }
+#endif
+    outs.emplace_back(n + 1, -1.f);  // the dispatching entry point
+    mop::features::detail::correlateWindows(patch, taps, kTaps, n, outs.back().data());
+    for (const std::vector<float>& out : outs) {
+      EXPECT_EQ(out[n], -1.f) << "wrote past n = " << n;
+      for (int k = 0; k < n; ++k) {
+        float corr = 0.f, ssd = 0.f, window_sq = 0.f;
+        for (int t = 0; t < kTaps; ++t) {
+          const float s = taps[t][k], d = patch[t] - s;
+          corr += patch[t] * s;
+          ssd += d * d;
+          window_sq += s * s;
+        }
+        EXPECT_EQ(out[k], corr) << "n = " << n << ", k = " << k;
+        EXPECT_EQ((patch_sq + window_sq) - 2.f * out[k], ssd) << "n = " << n << ", k = " << k;
       }
-      EXPECT_EQ(out[k], corr) << "n = " << n << ", k = " << k;
-      EXPECT_EQ((patch_sq + window_sq) - 2.f * out[k], ssd) << "n = " << n << ", k = " << k;
     }
   }
 }
