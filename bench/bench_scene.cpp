@@ -105,6 +105,7 @@ void BM_PipelineWithModel(benchmark::State& state) {
     const auto r =
         classify::runScenePipeline(c, std::nullopt, TableTopOptions{}, model.get(), 1, 1);
     for (const auto& [name, ms] : r.stage_ms) stages[name] += ms;
+    for (const auto& [name, ms] : r.labels.descriptor_ms) stages["d_" + name] += ms;
     ++runs;
     return r.scene.candidates.size();
   });

@@ -70,7 +70,7 @@ PipelineTiming timePipeline(const std::vector<CloudXYZRGBA>& clouds,
       return runScenePipeline(clouds[i], cameras[i], defaults, &classifier, defaults.plane.seed, 1);
     };
     const auto warm = run();
-    std::map<std::string, std::vector<double>> samples;
+    std::map<std::string, std::vector<double>> samples, descriptor_samples;
     std::vector<double> totals, cpus;
     for (int r = 0; r < repetitions; ++r) {
       const double c0 = threadCpuMs();
@@ -78,11 +78,21 @@ PipelineTiming timePipeline(const std::vector<CloudXYZRGBA>& clouds,
       cpus.push_back(threadCpuMs() - c0);
       totals.push_back(res.total_ms);
       for (const auto& [name, ms] : res.stage_ms) samples[name].push_back(ms);
+      for (const auto& [name, ms] : res.labels.descriptor_ms)
+        descriptor_samples[name].push_back(ms);
     }
-    for (auto& [name, v] : samples) t.stage_ms[name] += median(v) / n;
+    PipelineTiming::Cloud cloud{median(totals), warm.scene.candidates.size(), {}, {}};
+    for (auto& [name, v] : samples) {
+      cloud.stage_ms[name] = median(v);
+      t.stage_ms[name] += median(v) / n;
+    }
+    for (auto& [name, v] : descriptor_samples) {
+      cloud.descriptor_ms[name] = median(v);
+      t.descriptor_ms[name] += median(v) / n;
+    }
     t.total_ms += median(totals) / n;
     t.cpu_ms += median(cpus) / n;
-    t.per_cloud.push_back({median(totals), warm.scene.candidates.size()});
+    t.per_cloud.push_back(std::move(cloud));
   }
   return t;
 }
@@ -109,13 +119,25 @@ Json CloudTiming::toJson() const {
 }
 
 Json PipelineTiming::toJson() const {
-  Json stages = Json::object();
-  for (const auto& [name, ms] : stage_ms) stages[name] = ms;
+  const auto object = [](const std::map<std::string, double>& m) {
+    Json o = Json::object();
+    for (const auto& [name, ms] : m) o[name] = ms;
+    return o;
+  };
   Json per = Json::array();
   for (const auto& c : per_cloud)
-    per.push_back({{"total_ms", c.total_ms}, {"candidates", c.candidates}});
-  return {{"total_ms", total_ms}, {"cpu_ms", cpu_ms}, {"stages", stages}, {"threads", 1},
-          {"model", model},       {"mode", mode},     {"per_cloud", per}};
+    per.push_back({{"total_ms", c.total_ms},
+                   {"candidates", c.candidates},
+                   {"stages", object(c.stage_ms)},
+                   {"descriptors", object(c.descriptor_ms)}});
+  return {{"total_ms", total_ms},
+          {"cpu_ms", cpu_ms},
+          {"stages", object(stage_ms)},
+          {"descriptors", object(descriptor_ms)},
+          {"threads", 1},
+          {"model", model},
+          {"mode", mode},
+          {"per_cloud", per}};
 }
 
 std::string SceneBenchResult::summaryText() const {

@@ -22,6 +22,7 @@ CandidateLabels labelCandidates(const ViewClassifier& classifier, const CloudXYZ
     ViewClassifier::Timing t;
     out.predictions.push_back(classifier.classify(v, seed + k, &t));
     out.descriptors_ms += t.descriptors_ms;
+    for (const auto& [name, ms] : t.descriptor_ms) out.descriptor_ms[name] += ms;
     out.classify_ms += t.classify_ms;
   }
   return out;

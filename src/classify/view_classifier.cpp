@@ -31,7 +31,9 @@ void ViewClassifier::init(const std::string& where) {
 
 Prediction ViewClassifier::classify(const features::ObjectView& view, Timing* timing) const {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<cv::Mat> values = features::computeDescriptors(view, descriptors_);
+  std::vector<double> each_ms;
+  const std::vector<cv::Mat> values =
+      features::computeDescriptors(view, descriptors_, timing ? &each_ms : nullptr);
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<std::vector<float>> vec(model_.columns.size());
   std::vector<const float*> raw(model_.columns.size(), nullptr);
@@ -48,6 +50,9 @@ Prediction ViewClassifier::classify(const features::ObjectView& view, Timing* ti
   Prediction p = model_.classifier.predict(mode_, raw);
   if (timing) {
     timing->descriptors_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    timing->descriptor_ms.clear();
+    for (std::size_t j = 0; j < each_ms.size(); ++j)
+      timing->descriptor_ms[descriptors_[j].name] = each_ms[j];
     timing->classify_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   }

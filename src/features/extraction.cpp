@@ -1,6 +1,7 @@
 #include "mop/features/extraction.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <exception>
 #include <mutex>
 #include <opencv2/core.hpp>
@@ -27,10 +28,13 @@ FeatureFileHeader featureHeader(const std::string& dataset,
 }
 
 std::vector<cv::Mat> computeDescriptors(const ObjectView& view,
-                                        const std::vector<DescriptorInstance>& descriptors) {
+                                        const std::vector<DescriptorInstance>& descriptors,
+                                        std::vector<double>* ms) {
   std::vector<cv::Mat> values;
   values.reserve(descriptors.size());
+  if (ms) ms->clear();
   for (const auto& d : descriptors) {
+    const auto t0 = std::chrono::steady_clock::now();
     if (d.local) {
       values.push_back(d.local->computeLocal(view));
     } else {
@@ -38,6 +42,9 @@ std::vector<cv::Mat> computeDescriptors(const ObjectView& view,
       values.push_back(
           cv::Mat(1, static_cast<int>(v.size()), CV_32F, const_cast<float*>(v.data())).clone());
     }
+    if (ms)
+      ms->push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   return values;
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/hal/intrin.hpp>
 
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
@@ -144,24 +145,40 @@ cv::Mat describeWith(const ShapeContext3DInput& in, const ShapeContext3DOptions&
   }
 #pragma omp parallel
   {
-    std::vector<float> d2s(m);
+    std::vector<float> d2s(m), cs(m);
 #pragma omp for schedule(dynamic, 8)
     for (int k = 0; k < n; ++k) {
       const Eigen::Vector3f p =
           pts[static_cast<std::size_t>(in.keypoints[static_cast<std::size_t>(k)])];
       const Eigen::Vector3f nrm = in.normals[static_cast<std::size_t>(k)];
       const float px = p.x(), py = p.y(), pz = p.z();
-      for (std::size_t j = 0; j < m; ++j) {
+      // d² and cos θ = n·(q − p) / |q − p| of every support point, four at a time: the same
+      // float operations in the same order as one point at a time (sqrt and division are
+      // correctly rounded either way), so the same bins.
+      const cv::v_float32x4 px4 = cv::v_setall_f32(px), py4 = cv::v_setall_f32(py),
+                            pz4 = cv::v_setall_f32(pz), nx4 = cv::v_setall_f32(nrm.x()),
+                            ny4 = cv::v_setall_f32(nrm.y()), nz4 = cv::v_setall_f32(nrm.z());
+      std::size_t j = 0;
+      for (; j + 4 <= m; j += 4) {
+        const cv::v_float32x4 x = cv::v_load(xs.data() + j), y = cv::v_load(ys.data() + j),
+                              z = cv::v_load(zs.data() + j);
+        const cv::v_float32x4 dx = px4 - x, dy = py4 - y, dz = pz4 - z;
+        const cv::v_float32x4 d2 = dx * dx + dy * dy + dz * dz;
+        cv::v_store(d2s.data() + j, d2);
+        const cv::v_float32x4 dot = nx4 * (x - px4) + ny4 * (y - py4) + nz4 * (z - pz4);
+        cv::v_store(cs.data() + j, dot / cv::v_sqrt(d2));
+      }
+      for (; j < m; ++j) {
         const float dx = px - xs[j], dy = py - ys[j], dz = pz - zs[j];
         d2s[j] = dx * dx + dy * dy + dz * dz;
+        cs[j] = nrm.dot(pts[j] - p) / std::sqrt(d2s[j]);
       }
       float* h = hist.ptr<float>(k);
       int count = 0;
-      for (std::size_t j = 0; j < m; ++j) {
+      for (j = 0; j < m; ++j) {
         const float d2 = d2s[j];
-        if (!(d2 < radius2) || !(d2 > 0.0f)) continue;        // outside; the keypoint itself
-        const float c = nrm.dot(pts[j] - p) / std::sqrt(d2);  // cos θ
-        h[bins.elevation(c) * R + bins.radial(d2)] += 1.0f;
+        if (!(d2 < radius2) || !(d2 > 0.0f)) continue;  // outside; the keypoint itself
+        h[bins.elevation(cs[j]) * R + bins.radial(d2)] += 1.0f;
         ++count;
       }
       counts[static_cast<std::size_t>(k)] = count;

@@ -265,6 +265,22 @@ TEST(SceneModel, SyntheticSceneOfKnownObjectsIsLabelledEndToEnd) {
   EXPECT_LE(stage_sum, 1.05 * b["total_ms"].get<double>() + 0.5);
   EXPECT_EQ(b["per_cloud"][0]["candidates"].get<std::size_t>(),
             Json::parse(test::runMop("-q scene " + scene0 + " --json").out)["candidates"].size());
+  // The descriptors stage split by descriptor: one entry per descriptor of the model (d2,
+  // shape_index, depth_buffer above), each part of the stage (their sum within the stage's time,
+  // which also holds the loop around them); one cloud, so the per-cloud figures are the averaged
+  // ones.
+  const Json& per = b["per_cloud"][0];
+  double descriptor_sum = 0;
+  for (const char* d : {"d2", "shape_index", "depth_buffer"}) {
+    ASSERT_TRUE(b["descriptors"].contains(d)) << d;
+    EXPECT_GT(b["descriptors"][d].get<double>(), 0.0) << d;
+    EXPECT_DOUBLE_EQ(per["descriptors"][d].get<double>(), b["descriptors"][d].get<double>()) << d;
+    descriptor_sum += b["descriptors"][d].get<double>();
+  }
+  EXPECT_EQ(b["descriptors"].size(), 3u);
+  EXPECT_LE(descriptor_sum, b["stages"]["descriptors"].get<double>() * 1.0001 + 1e-3);
+  for (const char* st : {"plane", "cluster", "descriptors"})
+    EXPECT_DOUBLE_EQ(per["stages"][st].get<double>(), b["stages"][st].get<double>()) << st;
   r = test::runMop("-q bench scene " + scene0 + " --model " + tmp.path() + "/missing.mop --json");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("missing.mop"), std::string::npos) << r.err;

@@ -55,14 +55,19 @@ struct PipelineTiming {
   double total_ms = 0;                     //!< wall time of the pipeline's own clock
   double cpu_ms = 0;                       //!< thread CPU time
   std::map<std::string, double> stage_ms;  //!< per stage (plane, roi, cluster, …)
+  //! The "descriptors" stage split by descriptor (all candidates of a cloud) [ms].
+  std::map<std::string, double> descriptor_ms;
   struct Cloud {
     double total_ms = 0;
     std::size_t candidates = 0;
+    std::map<std::string, double> stage_ms;       //!< this cloud's stages (medians)
+    std::map<std::string, double> descriptor_ms;  //!< this cloud's descriptors (medians)
   };
   std::vector<Cloud> per_cloud;
   std::string model;  //!< the model file
   std::string mode;   //!< its descriptor mode (2d, 3d, 2d+3d)
-  //! {"total_ms", "cpu_ms", "stages", "threads": 1, "model", "mode", "per_cloud"}.
+  //! {"total_ms", "cpu_ms", "stages", "descriptors", "threads": 1, "model", "mode",
+  //! "per_cloud": [{"total_ms", "candidates", "stages", "descriptors"}]}.
   Json toJson() const;
 };
 

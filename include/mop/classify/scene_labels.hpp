@@ -28,6 +28,7 @@ struct CandidateLabels {
   double views_ms = 0;                  //!< building the candidate views [ms]
   double descriptors_ms = 0;            //!< the mode's descriptors, all candidates [ms]
   double classify_ms = 0;               //!< histograms, SVM bank, fusion, all candidates [ms]
+  std::map<std::string, double> descriptor_ms;  //!< each descriptor, all candidates [ms]
 };
 
 //! Labels every candidate of `scene` found in the organized `cloud` seen by `camera`; candidate

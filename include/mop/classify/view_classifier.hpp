@@ -8,6 +8,7 @@
 //! mOSD segments and rendered views.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,9 @@ class ViewClassifier {
 
   //! Where one classify() call spent its time [ms, wall].
   struct Timing {
-    double descriptors_ms = 0;  //!< the mode's descriptors on the view
-    double classify_ms = 0;     //!< bag-of-words histograms, SVM bank and fusion
+    double descriptors_ms = 0;                    //!< the mode's descriptors on the view
+    double classify_ms = 0;                       //!< bag-of-words histograms, SVM bank and fusion
+    std::map<std::string, double> descriptor_ms;  //!< each descriptor of the mode [ms]
   };
   Prediction classify(const features::ObjectView& view, Timing* timing = nullptr) const;
   //! A table-top candidate: classify(toObjectView(view, seed)).

@@ -35,9 +35,11 @@ struct ExtractionOptions {
 FeatureFileHeader featureHeader(const std::string& dataset,
                                 const std::vector<DescriptorInstance>& descriptors);
 
-//! One view's values, in the order of `descriptors` (1 × dim global, n × dim local).
+//! One view's values, in the order of `descriptors` (1 × dim global, n × dim local). With
+//! `ms`, also each descriptor's wall time [ms], in the same order.
 std::vector<cv::Mat> computeDescriptors(const ObjectView& view,
-                                        const std::vector<DescriptorInstance>& descriptors);
+                                        const std::vector<DescriptorInstance>& descriptors,
+                                        std::vector<double>* ms = nullptr);
 
 struct ExtractionResult {
   std::size_t views = 0;     //!< views in the file
