@@ -117,6 +117,7 @@ inline void computeLayer(const Integral& I, Layer& layer) {
   const float norm = kInv255 / static_cast<float>(L * L);
   const int m = (l - 1) / 2;  // half height of the middle lobe
   const int c_first = layer.x0 * step, n = layer.x1 - layer.x0 + 1;
+  std::vector<float> trace(static_cast<std::size_t>(std::max(n, 0)));  // fxx + fyy of a row
   for (int sy = layer.y0; sy <= layer.y1; ++sy) {
     const int r = sy * step;
     float* out = &layer.det[static_cast<std::size_t>(sy) * layer.nx + layer.x0];
@@ -134,18 +135,21 @@ inline void computeLayer(const Integral& I, Layer& layer) {
     const Integral::Corners q1 = I.corners(r + 1, c_first + 1, r + l + 1, c_first + l + 1);
     const Integral::Corners q2 = I.corners(r - l, c_first + 1, r, c_first + l + 1);
     const Integral::Corners q3 = I.corners(r + 1, c_first - l, r + l + 1, c_first);
+    // The trace goes to a float row first: a loop that also stored the 1-byte signs did not
+    // vectorise (GCC 12: no vector type for the mixed 4- and 1-byte stores).
     const auto sample = [&](int x, int i) {  // x = column offset of sample i
       const int dyy = yy_all.sum(x) - 3 * yy_mid.sum(x);
       const int dxx = xx_all.sum(x) - 3 * xx_mid.sum(x);
       const int dxy = q0.sum(x) + q1.sum(x) - q2.sum(x) - q3.sum(x);
       const float fxx = dxx * norm, fyy = dyy * norm, fxy = dxy * norm;
       out[i] = fxx * fyy - 0.81f * fxy * fxy;  // Bay eq. (3) with w = 0.9
-      lap[i] = (fxx + fyy) >= 0 ? 1 : -1;
+      trace[static_cast<std::size_t>(i)] = fxx + fyy;
     };
     if (step == 1)  // contiguous columns: the loop vectorises
       for (int i = 0; i < n; ++i) sample(i, i);
     else
       for (int i = 0; i < n; ++i) sample(i * step, i);
+    for (int i = 0; i < n; ++i) lap[i] = trace[static_cast<std::size_t>(i)] >= 0 ? 1 : -1;
   }
 }
 
