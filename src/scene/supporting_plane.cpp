@@ -100,6 +100,7 @@ SupportingPlane findSupportingPlane(const CloudXYZRGBA& cloud, const PlaneOption
   valid.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i)
     if (finite(cloud[i])) valid.push_back(static_cast<pcl::index_t>(i));
+  result.valid_points = valid.size();
   if (valid.size() < 3) {
     result.message = "cloud has no valid points (" + std::to_string(valid.size()) + " finite)";
     return result;

@@ -306,16 +306,15 @@ SceneCandidate candidateOf(const CloudXYZRGBA& cloud, std::vector<int> indices,
 TableTopScene segmentTableTop(const CloudXYZRGBA& cloud, const TableTopOptions& o) {
   o.validate();
   TableTopScene s;
-  for (const auto& p : cloud.points)
-    if (finite(p)) ++s.valid_points;
+  auto t = Clock::now();
+  // 1. Supporting plane (RANSAC); it counts the valid points on the way.
+  s.plane = findSupportingPlane(cloud, o.plane);
+  s.plane_ms = msSince(t);
+  s.valid_points = s.plane.valid_points;
   if (s.valid_points == 0) {
     s.message = "cloud has no valid points";
     return s;
   }
-  auto t = Clock::now();
-  // 1. Supporting plane (RANSAC).
-  s.plane = findSupportingPlane(cloud, o.plane);
-  s.plane_ms = msSince(t);
   if (!s.plane.found) {
     s.message = s.plane.message;
     return s;

@@ -43,7 +43,8 @@ struct SupportingPlane {
   //! Table frame: origin = inlier centroid projected onto the plane, z = plane normal (towards
   //! the camera), x = the camera's x axis projected onto the plane, y = z × x.
   Eigen::Isometry3d T_table_in_camera = Eigen::Isometry3d::Identity();
-  std::string message;  //!< why no plane was found (empty when found)
+  std::string message;           //!< why no plane was found (empty when found)
+  std::size_t valid_points = 0;  //!< finite points of the cloud (found or not)
 
   //! Signed distance of a cloud-frame point to the plane [m] (positive above the table).
   double signedDistance(const Eigen::Vector3d& p) const {
