@@ -219,7 +219,7 @@ void SelfSimilarity::describePadded(const Padded& pi, int x, int y, float* out, 
     for (const Run& run : row.runs) {
       float v = a[run.begin];
       for (int k = run.begin + 1; k < run.end; ++k) v = std::min(v, a[k]);
-      if (v < min_ssd[run.bin]) min_ssd[run.bin] = v;
+      min_ssd[run.bin] = std::min(min_ssd[run.bin], v);  // no branch: its outcome is data
     }
   }
   const float var_noise =
