@@ -123,23 +123,41 @@ Vocabulary Vocabulary::build(const std::vector<cv::Mat>& local_sets,
 int Vocabulary::nearest(const float* x) const {
   // argmin_k |x - w_k|² = argmin_k (|w_k|² - 2 w_k·x). Four words per vector lane group: each
   // lane sums its word's products in dimension order with a separate multiply and add, so every
-  // dot product is rounded exactly as the one-word-at-a-time loop rounds it.
-  const int d = words_.cols, k_max = words_.rows;
+  // dot product is rounded exactly as the one-word-at-a-time loop rounds it. Two groups at a
+  // time, so two independent sums are in flight (one alone waited on its own additions).
+  const int d = words_.cols, k_max = words_.rows, groups = (k_max + 3) / 4;
   int best = 0;
   float best_v = std::numeric_limits<float>::infinity();
-  float dots[4];
-  for (int k0 = 0; k0 < k_max; k0 += 4) {
-    const float* w = &interleaved_[static_cast<std::size_t>(k0 / 4) * d * 4];
-    cv::v_float32x4 acc = cv::v_setzero_f32();
-    for (int i = 0; i < d; ++i) acc = acc + cv::v_load(w + 4 * i) * cv::v_setall_f32(x[i]);
-    cv::v_store(dots, acc);
-    for (int j = 0; j < 4 && k0 + j < k_max; ++j) {
-      const float v = norms2_[k0 + j] - 2.f * dots[j];
+  float dots[8];
+  const auto consider = [&](int k0, const float* dot, int count) {
+    for (int j = 0; j < count && k0 + j < k_max; ++j) {
+      const float v = norms2_[k0 + j] - 2.f * dot[j];
       if (v < best_v) {
         best_v = v;
         best = k0 + j;
       }
     }
+  };
+  int g = 0;
+  for (; g + 2 <= groups; g += 2) {
+    const float* w0 = &interleaved_[static_cast<std::size_t>(g) * d * 4];
+    const float* w1 = w0 + static_cast<std::size_t>(d) * 4;
+    cv::v_float32x4 acc0 = cv::v_setzero_f32(), acc1 = acc0;
+    for (int i = 0; i < d; ++i) {
+      const cv::v_float32x4 xi = cv::v_setall_f32(x[i]);
+      acc0 = acc0 + cv::v_load(w0 + 4 * i) * xi;
+      acc1 = acc1 + cv::v_load(w1 + 4 * i) * xi;
+    }
+    cv::v_store(dots, acc0);
+    cv::v_store(dots + 4, acc1);
+    consider(4 * g, dots, 8);
+  }
+  if (g < groups) {
+    const float* w = &interleaved_[static_cast<std::size_t>(g) * d * 4];
+    cv::v_float32x4 acc = cv::v_setzero_f32();
+    for (int i = 0; i < d; ++i) acc = acc + cv::v_load(w + 4 * i) * cv::v_setall_f32(x[i]);
+    cv::v_store(dots, acc);
+    consider(4 * g, dots, 4);
   }
   return best;
 }

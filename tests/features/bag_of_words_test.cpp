@@ -194,9 +194,10 @@ TEST(Vocabulary, NearestEqualsTheOneWordAtATimeLoop) {
   // The blocked nearest-word search against the straightforward loop over the words (the same
   // formula |w|² − 2 w·x, one product sum per word in dimension order): the same index on
   // seeded random words and queries, for vocabulary sizes that do and do not fill the blocks
-  // of four, and for duplicate words (ties go to the lower index).
+  // of four and the pairs of blocks, and for duplicate words (ties go to the lower index).
   Rng rng(18);
-  for (const auto& [k, d] : {std::pair{1, 64}, {3, 64}, {4, 91}, {7, 91}, {50, 64}, {201, 91}}) {
+  for (const auto& [k, d] :
+       {std::pair{1, 64}, {3, 64}, {4, 91}, {7, 91}, {8, 64}, {12, 50}, {50, 64}, {201, 91}}) {
     cv::Mat words(k, d, CV_32F);
     for (int r = 0; r < k; ++r)
       for (int i = 0; i < d; ++i) words.at<float>(r, i) = static_cast<float>(rng.uniform(-1, 1));
