@@ -123,6 +123,9 @@ class BinGrid {
     const double qx = q[0], qy = q[1], qz = q[2];
     const int x0 = clampCell(qx - r, 0), x1 = clampCell(qx + r, 0);
     const int y0 = clampCell(qy - r, 1), y1 = clampCell(qy + r, 1);
+    // Every column's run covers the ball's whole z range: testing the few extra bins costs less
+    // than the square root per column that would shorten the run (it sat on the loop's path).
+    const int z0 = clampCell(qz - r, 2), z1 = clampCell(qz + r, 2);
     const cv::v_float32x4 qx4 = cv::v_setall_f32(q[0]), qy4 = cv::v_setall_f32(q[1]),
                           qz4 = cv::v_setall_f32(q[2]), r2x4 = cv::v_setall_f32(radius2);
     double sx = 0, sy = 0, sz = 0, sw = 0;
@@ -132,10 +135,7 @@ class BinGrid {
       const double dx = gap(qx, cx, 0);
       for (int cy = y0; cy <= y1; ++cy) {
         const double dy = gap(qy, cy, 1);
-        const double rest = r * r - dx * dx - dy * dy;
-        if (rest < 0) continue;  // the column misses the ball
-        const double h = std::sqrt(rest);
-        const int z0 = clampCell(qz - h, 2), z1 = clampCell(qz + h, 2);
+        if (dx * dx + dy * dy > r * r) continue;  // the column misses the ball
         const std::uint32_t b = start_[index(cx, cy, z0)], e = start_[index(cx, cy, z1) + 1];
         if (gaussian) {
           for (std::uint32_t k = b; k < e; ++k) {
@@ -164,13 +164,13 @@ class BinGrid {
           az = az + lo * cv::v_load(wz_.data() + k) + hi * cv::v_load(wz_.data() + k + 2);
           aw = aw + lo * cv::v_load(w_.data() + k) + hi * cv::v_load(w_.data() + k + 2);
         }
-        for (; k < e; ++k)
-          if (squaredDistance(q, k) < radius2) {
-            sx += wx_[k];
-            sy += wy_[k];
-            sz += wz_[k];
-            sw += w_[k];
-          }
+        for (; k < e; ++k) {  // the last 0-3 bins, also without a branch (+0 is exact)
+          const double in = squaredDistance(q, k) < radius2 ? 1.0 : 0.0;
+          sx += in * wx_[k];
+          sy += in * wy_[k];
+          sz += in * wz_[k];
+          sw += in * w_[k];
+        }
       }
     }
     const auto total2 = [](const cv::v_float64x2& v) {
