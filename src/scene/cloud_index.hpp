@@ -69,15 +69,47 @@ class Neighbours {
       by_cell[i] = {key(cx[i], cy[i], cz[i]), static_cast<std::uint32_t>(i)};
     }
     std::sort(by_cell.begin(), by_cell.end());  // by cell, then by index
-    std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cell;  // [b, e)
-    cell.reserve(n);
+    // Each occupied cell's run [b, e) of by_cell: in a dense table over the cells' bounding box
+    // when it is not much larger than the input (a lookup is an index), else in a hash map.
+    using Run = std::pair<std::uint32_t, std::uint32_t>;
+    std::int64_t lo[3], hi[3];
+    lo[0] = *std::min_element(cx.begin(), cx.end());
+    hi[0] = *std::max_element(cx.begin(), cx.end());
+    lo[1] = *std::min_element(cy.begin(), cy.end());
+    hi[1] = *std::max_element(cy.begin(), cy.end());
+    lo[2] = *std::min_element(cz.begin(), cz.end());
+    hi[2] = *std::max_element(cz.begin(), cz.end());
+    const std::int64_t ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+    const double box =
+        static_cast<double>(hi[0] - lo[0] + 1) * static_cast<double>(ny) * static_cast<double>(nz);
+    const bool dense = box <= 16.0 * static_cast<double>(n) + 65536.0;
+    std::vector<Run> table(dense ? static_cast<std::size_t>(box) : 0, Run{0, 0});
+    std::unordered_map<std::uint64_t, Run> cell;  // when not dense
+    const auto slot = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+      return static_cast<std::size_t>(((x - lo[0]) * ny + (y - lo[1])) * nz + (z - lo[2]));
+    };
+    if (!dense) cell.reserve(n);
     for (std::size_t k = 0; k < n;) {
       std::size_t e = k + 1;
       while (e < n && by_cell[e].first == by_cell[k].first) ++e;
-      cell.emplace(by_cell[k].first,
-                   std::make_pair(static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(e)));
+      const Run run{static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(e)};
+      const std::uint32_t i = by_cell[k].second;
+      if (dense)
+        table[slot(cx[i], cy[i], cz[i])] = run;
+      else
+        cell.emplace(by_cell[k].first, run);
       k = e;
     }
+    const auto find = [&](std::int64_t x, std::int64_t y, std::int64_t z) -> const Run* {
+      if (!dense) {
+        const auto f = cell.find(key(x, y, z));
+        return f == cell.end() ? nullptr : &f->second;
+      }
+      if (x < lo[0] || x > hi[0] || y < lo[1] || y > hi[1] || z < lo[2] || z > hi[2])
+        return nullptr;
+      const Run& r = table[slot(x, y, z)];
+      return r.second > r.first ? &r : nullptr;
+    };
     // Per cell: the candidates of its 27 cells once, then every point of the cell against them.
     std::vector<std::uint32_t> flat;  // the lists in cell order
     std::vector<std::size_t> at(n), count(n);
@@ -85,7 +117,7 @@ class Neighbours {
     std::vector<float> qx, qy, qz, dist;  // the candidates' coordinates, contiguous
     for (std::size_t k = 0; k < n;) {
       const std::uint32_t first = by_cell[k].second;
-      const auto [b, e] = cell.at(by_cell[k].first);
+      const auto [b, e] = *find(cx[first], cy[first], cz[first]);
       if (only) {  // a cell without a selected point: nothing to search
         bool any = false;
         for (std::uint32_t m = b; m < e && !any; ++m) any = (*only)[by_cell[m].second] != 0;
@@ -100,10 +132,9 @@ class Neighbours {
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz) {
-            const auto f = cell.find(key(cx[first] + dx, cy[first] + dy, cz[first] + dz));
-            if (f == cell.end()) continue;
-            for (std::uint32_t m = f->second.first; m < f->second.second; ++m)
-              cand.push_back(by_cell[m].second);
+            const Run* f = find(cx[first] + dx, cy[first] + dy, cz[first] + dz);
+            if (!f) continue;
+            for (std::uint32_t m = f->first; m < f->second; ++m) cand.push_back(by_cell[m].second);
           }
       std::sort(cand.begin(), cand.end());
       const std::size_t nc = cand.size();
