@@ -52,10 +52,10 @@ struct BinCloud {
 
 //! The bins sorted into a dense grid of cubic cells over their bounding box (coordinates and
 //! weights contiguous per cell, cells in x, y, z order with z fastest), for the window sums of
-//! mean shift: the cells a ball meets are visited as one contiguous run of bins per (x, y)
-//! column, and every bin of the run is tested with the float test of a k-d tree radius search,
-//! d² = dx² + dy² + dz² < radius², so a window holds the same bins as before (when it was a
-//! nanoflann k-d tree); only the order in which they are summed differs.
+//! mean shift: the cells around a ball are visited as one contiguous run of bins per x slab
+//! (its (y, z) box of cells), and every bin of the run is tested with the float test of a k-d tree
+//! radius search, d² = dx² + dy² + dz² < radius², so a window holds the same bins as before (when
+//! it was a nanoflann k-d tree); only the order in which they are summed differs.
 class BinGrid {
  public:
   BinGrid(const BinCloud& bins, double cell) {
@@ -123,8 +123,10 @@ class BinGrid {
     const double qx = q[0], qy = q[1], qz = q[2];
     const int x0 = clampCell(qx - r, 0), x1 = clampCell(qx + r, 0);
     const int y0 = clampCell(qy - r, 1), y1 = clampCell(qy + r, 1);
-    // Every column's run covers the ball's whole z range: testing the few extra bins costs less
-    // than the square root per column that would shorten the run (it sat on the loop's path).
+    // One run of bins per x slab of cells: from cell (cx, y0, z0) to cell (cx, y1, z1), i.e. the
+    // ball's (y, z) box and the cells between its columns. Testing the extra bins (they fail the
+    // distance test and add 0) costs less than cutting the run per column: the per-column
+    // bookkeeping (and before that a square root per column) sat on the loop's critical path.
     const int z0 = clampCell(qz - r, 2), z1 = clampCell(qz + r, 2);
     const cv::v_float32x4 qx4 = cv::v_setall_f32(q[0]), qy4 = cv::v_setall_f32(q[1]),
                           qz4 = cv::v_setall_f32(q[2]), r2x4 = cv::v_setall_f32(radius2);
@@ -132,45 +134,41 @@ class BinGrid {
     const cv::v_float32x4 one4 = cv::v_setall_f32(1.f), zero4 = cv::v_setzero_f32();
     cv::v_float64x2 ax = cv::v_setzero_f64(), ay = ax, az = ax, aw = ax;
     for (int cx = x0; cx <= x1; ++cx) {
-      const double dx = gap(qx, cx, 0);
-      for (int cy = y0; cy <= y1; ++cy) {
-        const double dy = gap(qy, cy, 1);
-        if (dx * dx + dy * dy > r * r) continue;  // the column misses the ball
-        const std::uint32_t b = start_[index(cx, cy, z0)], e = start_[index(cx, cy, z1) + 1];
-        if (gaussian) {
-          for (std::uint32_t k = b; k < e; ++k) {
-            const float d2 = squaredDistance(q, k);
-            if (!(d2 < radius2)) continue;
-            const double w = w_[k] * std::exp(-static_cast<double>(d2) * inv_two_h2);
-            sx += w * static_cast<double>(x_[k]);
-            sy += w * static_cast<double>(y_[k]);
-            sz += w * static_cast<double>(z_[k]);
-            sw += w;
-          }
-          continue;
+      if (gap(qx, cx, 0) > r) continue;  // the slab misses the ball
+      const std::uint32_t b = start_[index(cx, y0, z0)], e = start_[index(cx, y1, z1) + 1];
+      if (gaussian) {
+        for (std::uint32_t k = b; k < e; ++k) {
+          const float d2 = squaredDistance(q, k);
+          if (!(d2 < radius2)) continue;
+          const double w = w_[k] * std::exp(-static_cast<double>(d2) * inv_two_h2);
+          sx += w * static_cast<double>(x_[k]);
+          sy += w * static_cast<double>(y_[k]);
+          sz += w * static_cast<double>(z_[k]);
+          sw += w;
         }
-        // Four bins at a time (the same float operations as the scalar test, lane by lane),
-        // summed branch-free: every bin's terms times its 0/1 test, in double lane pairs.
-        std::uint32_t k = b;
-        for (; k + 4 <= e; k += 4) {
-          const cv::v_float32x4 ex = qx4 - cv::v_load(x_.data() + k);
-          const cv::v_float32x4 ey = qy4 - cv::v_load(y_.data() + k);
-          const cv::v_float32x4 ez = qz4 - cv::v_load(z_.data() + k);
-          const cv::v_float32x4 d2 = ex * ex + ey * ey + ez * ez;
-          const cv::v_float32x4 in = cv::v_select(d2 < r2x4, one4, zero4);
-          const cv::v_float64x2 lo = cv::v_cvt_f64(in), hi = cv::v_cvt_f64_high(in);
-          ax = ax + lo * cv::v_load(wx_.data() + k) + hi * cv::v_load(wx_.data() + k + 2);
-          ay = ay + lo * cv::v_load(wy_.data() + k) + hi * cv::v_load(wy_.data() + k + 2);
-          az = az + lo * cv::v_load(wz_.data() + k) + hi * cv::v_load(wz_.data() + k + 2);
-          aw = aw + lo * cv::v_load(w_.data() + k) + hi * cv::v_load(w_.data() + k + 2);
-        }
-        for (; k < e; ++k) {  // the last 0-3 bins, also without a branch (+0 is exact)
-          const double in = squaredDistance(q, k) < radius2 ? 1.0 : 0.0;
-          sx += in * wx_[k];
-          sy += in * wy_[k];
-          sz += in * wz_[k];
-          sw += in * w_[k];
-        }
+        continue;
+      }
+      // Four bins at a time (the same float operations as the scalar test, lane by lane),
+      // summed branch-free: every bin's terms times its 0/1 test, in double lane pairs.
+      std::uint32_t k = b;
+      for (; k + 4 <= e; k += 4) {
+        const cv::v_float32x4 ex = qx4 - cv::v_load(x_.data() + k);
+        const cv::v_float32x4 ey = qy4 - cv::v_load(y_.data() + k);
+        const cv::v_float32x4 ez = qz4 - cv::v_load(z_.data() + k);
+        const cv::v_float32x4 d2 = ex * ex + ey * ey + ez * ez;
+        const cv::v_float32x4 in = cv::v_select(d2 < r2x4, one4, zero4);
+        const cv::v_float64x2 lo = cv::v_cvt_f64(in), hi = cv::v_cvt_f64_high(in);
+        ax = ax + lo * cv::v_load(wx_.data() + k) + hi * cv::v_load(wx_.data() + k + 2);
+        ay = ay + lo * cv::v_load(wy_.data() + k) + hi * cv::v_load(wy_.data() + k + 2);
+        az = az + lo * cv::v_load(wz_.data() + k) + hi * cv::v_load(wz_.data() + k + 2);
+        aw = aw + lo * cv::v_load(w_.data() + k) + hi * cv::v_load(w_.data() + k + 2);
+      }
+      for (; k < e; ++k) {  // the last 0-3 bins, also without a branch (+0 is exact)
+        const double in = squaredDistance(q, k) < radius2 ? 1.0 : 0.0;
+        sx += in * wx_[k];
+        sy += in * wy_[k];
+        sz += in * wz_[k];
+        sw += in * w_[k];
       }
     }
     const auto total2 = [](const cv::v_float64x2& v) {
