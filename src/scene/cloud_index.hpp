@@ -82,7 +82,7 @@ class Neighbours {
     const std::int64_t ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
     const double box =
         static_cast<double>(hi[0] - lo[0] + 1) * static_cast<double>(ny) * static_cast<double>(nz);
-    const bool dense = box <= 16.0 * static_cast<double>(n) + 65536.0;
+    const bool dense = box <= 4.0 * static_cast<double>(n) + 65536.0;  // ≤ 32 bytes per point
     std::vector<Run> table(dense ? static_cast<std::size_t>(box) : 0, Run{0, 0});
     std::unordered_map<std::uint64_t, Run> cell;  // when not dense
     const auto slot = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
