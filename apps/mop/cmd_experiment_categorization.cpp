@@ -16,7 +16,7 @@ void registerExperimentCategorizationCommand(CLI::App& app, const GlobalOptions&
       "categorization",
       "object-wise random splits, composite classifier, accuracy per mode and "
       "descriptor, PCL peers, confusion matrices, ROC/EER, learning curves, real "
-      "mOSD segments (sec. 2.6)");
+      "mOSD segments (sec. 2.6); an interrupted run resumes from OUT/checkpoint when rerun");
   struct Args {
     classify::CategorizationRun run;
     BoundOptions<classify::ProtocolOptions> protocol;

@@ -1,13 +1,17 @@
 #include "mop/classify/categorization_experiment.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 #include "mop/classify/peers.hpp"
 #include "mop/core/check.hpp"
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/core/rng.hpp"
 #include "mop/features/feature_file.hpp"
 
 namespace mop::classify {
@@ -21,10 +25,108 @@ void requireIncreasing(const std::vector<int>& v, const std::string& field) {
   }
 }
 
+// The phases kept in CategorizationExperimentOptions::checkpoint_dir: DIR/NAME.json holds
+// {"format", "key", "phase": <the phase's document>}.
+class Checkpoint {
+ public:
+  Checkpoint(const CategorizationExperimentOptions& o, const ProgressOptions& progress)
+      : dir_(o.checkpoint_dir), key_(o.checkpoint_key), progress_(progress) {
+    if (!dir_.empty()) std::filesystem::create_directories(dir_);
+  }
+  // The kept phase `name` read by `read`, or nullopt (no checkpoint, no file, another key, or a
+  // file that does not read: said on the progress stream).
+  template <class T, class Read>
+  std::optional<T> load(const std::string& name, Read read) const {
+    const std::string path = this->path(name);
+    if (dir_.empty() || !std::filesystem::exists(path)) return std::nullopt;
+    try {
+      const Json j = readJsonFile(path);
+      if (requireJson<std::string>(j, "format", path) != kFormat ||
+          requireJson<std::string>(j, "key", path) != key_) {
+        say(path + ": of other inputs or options, recomputed");
+        return std::nullopt;
+      }
+      if (!j.contains("phase")) throw IoError(path, "missing field 'phase'");
+      std::optional<T> out = read(j.at("phase"), path);
+      say(path + ": kept");
+      return out;
+    } catch (const Error& e) {
+      say(std::string(e.what()) + "; recomputed");
+      return std::nullopt;
+    }
+  }
+  void save(const std::string& name, const Json& phase) const {
+    if (dir_.empty()) return;
+    writeJsonFile(path(name), Json{{"format", kFormat}, {"key", key_}, {"phase", phase}});
+  }
+  bool enabled() const { return !dir_.empty(); }
+
+ private:
+  static constexpr const char* kFormat = "mop-categorization-checkpoint-1";
+  std::string path(const std::string& name) const { return dir_ + "/" + name + ".json"; }
+  void say(const std::string& line) const {
+    if (!progress_.quiet && progress_.stream)
+      std::fprintf(progress_.stream, "categorization: checkpoint %s\n", line.c_str());
+  }
+  std::string dir_, key_;
+  ProgressOptions progress_;
+};
+
+// The protocol report with everything write() draws from: its JSON, the pooled confusions, the
+// ROC points and their thresholds (roc_<mode>.csv's first column; not in roc.json, and the first
+// is +inf, which JSON lacks: non-finite values are written as strings).
+Json reportCheckpoint(const ProtocolReport& r) {
+  Json thresholds = Json::object();
+  for (const auto& [m, roc] : r.mode_roc) {
+    Json& t = thresholds[m] = Json::array();
+    for (const auto& p : roc.points)
+      t.push_back(std::isfinite(p.threshold) ? Json(p.threshold)
+                  : std::isnan(p.threshold)  ? Json("nan")
+                                             : Json(p.threshold > 0 ? "inf" : "-inf"));
+  }
+  return {{"report", r.toJson()},
+          {"confusions", r.confusions().toJson()},
+          {"roc", r.rocJson()},
+          {"roc_thresholds", thresholds}};
+}
+
+double thresholdFromJson(const Json& v, const std::string& where) {
+  if (v.is_number()) return v.get<double>();
+  if (v == "inf") return std::numeric_limits<double>::infinity();
+  if (v == "-inf") return -std::numeric_limits<double>::infinity();
+  if (v == "nan") return std::numeric_limits<double>::quiet_NaN();
+  throw IoError(where, "a threshold is neither a number nor inf, -inf or nan");
+}
+
+ProtocolReport reportFromCheckpoint(const Json& j, const std::string& where) {
+  for (const char* k : {"report", "confusions", "roc", "roc_thresholds"})
+    if (!j.contains(k)) throw IoError(where, "missing field 'phase." + std::string(k) + "'");
+  ProtocolReport r = ProtocolReport::fromJson(j.at("report"), where + ": report");
+  if (!j.at("confusions").empty()) {
+    const ProtocolConfusions c =
+        ProtocolConfusions::fromJson(j.at("confusions"), where + ": confusions");
+    if (c.class_names != r.class_names)
+      throw IoError(where, "the confusions are over other classes than the report");
+    r.mode_confusion = c.modes;
+    r.descriptor_confusion = c.descriptors;
+    r.peer_confusion = c.peers;
+    r.mode_roc = ProtocolReport::rocFromJson(j.at("roc"), where + ": roc");
+    for (auto& [m, roc] : r.mode_roc) {
+      const std::string w = where + ": roc_thresholds." + m;
+      const Json& t = j.at("roc_thresholds").contains(m) ? j.at("roc_thresholds").at(m) : Json();
+      if (!t.is_array() || t.size() != roc.points.size())
+        throw IoError(w, "expected one threshold per ROC point");
+      for (std::size_t i = 0; i < t.size(); ++i)
+        roc.points[i].threshold = thresholdFromJson(t[i], w);
+    }
+  }
+  return r;
+}
+
 // Learning curves (Fig. 19-22): accuracy vs training objects per class and views per object.
 std::vector<LearningCurve> learningCurves(const FeatureTable& table,
                                           const CategorizationExperimentOptions& o,
-                                          std::size_t classes,
+                                          std::size_t classes, const Checkpoint& checkpoint,
                                           const ProgressOptions& progress_options) {
   const ProtocolOptions& po = o.protocol;
   const int train_objects = po.split.train_objects;
@@ -45,10 +147,21 @@ std::vector<LearningCurve> learningCurves(const FeatureTable& table,
                            classes * table.columns.size();
   Progress cp("categorization: learning curves", svms, progress_options);
   std::vector<LearningCurve> curves;
-  curves.push_back(
-      runLearningCurve(table, po, LearningCurve::Parameter::kTrainObjects, objects, reps, &cp));
-  curves.push_back(
-      runLearningCurve(table, po, LearningCurve::Parameter::kTrainViews, views, reps, &cp));
+  using P = LearningCurve::Parameter;
+  for (const auto& [parameter, values] :
+       {std::pair{P::kTrainObjects, objects}, std::pair{P::kTrainViews, views}}) {
+    const std::string name =
+        std::string("curve_") + (parameter == P::kTrainObjects ? "train_objects" : "train_views");
+    const std::optional<LearningCurve> kept =
+        checkpoint.load<LearningCurve>(name, [](const Json& j, const std::string& where) {
+          return std::optional<LearningCurve>(LearningCurve::fromJson(j, where));
+        });
+    LearningCurveResume resume;
+    if (kept) resume.kept = &*kept;
+    if (checkpoint.enabled())
+      resume.after_point = [&](const LearningCurve& c) { checkpoint.save(name, c.toJson()); };
+    curves.push_back(runLearningCurve(table, po, parameter, values, reps, &cp, resume));
+  }
   cp.finish();
   return curves;
 }
@@ -60,6 +173,11 @@ void CategorizationExperimentOptions::validate() const {
   requireIncreasing(curve_views, "CategorizationExperimentOptions.curve_views");
   requireField(curve_repetitions >= 0, "CategorizationExperimentOptions.curve_repetitions",
                curve_repetitions, "must be >= 0 (0: the default)");
+  if (!checkpoint_dir.empty() && checkpoint_key.empty())
+    throw InvalidArgument(
+        "CategorizationExperimentOptions.checkpoint_key: empty (required with "
+        "checkpoint_dir '" +
+        checkpoint_dir + "')");
   if (real) real->validate();
 }
 
@@ -78,13 +196,30 @@ CategorizationExperimentResult runCategorizationExperiment(
   const ProtocolOptions& po = o.protocol;
   const std::size_t classes = makeSplit(table, po.mapping, po.split, po.seed).class_names.size();
   CategorizationExperimentResult r;
-  Progress progress("categorization: SVMs",
-                    static_cast<std::size_t>(po.splits) * classes * table.columns.size(),
-                    progress_options);
-  r.report = runProtocol(table, po, &progress, peers);
-  progress.finish();
-  if (o.curves) r.curves = learningCurves(table, o, classes, progress_options);
-  if (o.real) r.real = runRealMosd(table, *o.real, po, peers, progress_options);
+  const Checkpoint checkpoint(o, progress_options);
+  if (auto kept =
+          checkpoint.load<ProtocolReport>("protocol", [](const Json& j, const std::string& where) {
+            return std::optional<ProtocolReport>(reportFromCheckpoint(j, where));
+          })) {
+    r.report = std::move(*kept);
+  } else {
+    Progress progress("categorization: SVMs",
+                      static_cast<std::size_t>(po.splits) * classes * table.columns.size(),
+                      progress_options);
+    r.report = runProtocol(table, po, &progress, peers);
+    progress.finish();
+    checkpoint.save("protocol", reportCheckpoint(r.report));
+  }
+  if (o.curves) r.curves = learningCurves(table, o, classes, checkpoint, progress_options);
+  if (o.real) {
+    r.real = checkpoint.load<RealMosdResult>("real", [](const Json& j, const std::string& where) {
+      return std::optional<RealMosdResult>(RealMosdResult::fromJson(j, where));
+    });
+    if (!r.real) {
+      r.real = runRealMosd(table, *o.real, po, peers, progress_options);
+      checkpoint.save("real", r.real->toJson());
+    }
+  }
   return r;
 }
 
@@ -234,6 +369,26 @@ std::pair<std::string, std::string> featureFiles(const CategorizationRun& run,
 
 }  // namespace
 
+std::string categorizationCheckpointKey(const CategorizationRun& run, const std::string& features,
+                                        const std::string& peer_features) {
+  CategorizationRun r = run;
+  r.out.clear();
+  std::string text;
+  auto add = [&](const std::vector<std::string>& args) {
+    for (const auto& a : args) text += a + '\n';
+  };
+  add(options::commandLine(r));
+  add(options::commandLine(r.views));
+  add(options::commandLine(r.protocol));
+  add(options::commandLine(r.model));
+  text += std::to_string(r.splits_given) + std::to_string(r.min_objects_given) + '\n';
+  for (const std::string& f : {features, peer_features})
+    if (!f.empty()) text += f + ':' + std::to_string(stableHash(readTextFile(f))) + '\n';
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(stableHash(text)));
+  return hex;
+}
+
 CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run,
                                                     const ProgressOptions& progress) {
   if (run.dataset.empty() == run.features.empty())
@@ -266,14 +421,17 @@ CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run
   const FeatureTable table = loadFeatureTable(feat);
   FeatureTable peers;
   if (!peer_feat.empty()) peers = loadFeatureTable(peer_feat);
+  eo.checkpoint_dir = run.out + "/checkpoint";
+  eo.checkpoint_key = categorizationCheckpointKey(run, feat, peer_feat);
   const CategorizationExperimentResult r =
       runCategorizationExperiment(table, eo, peer_feat.empty() ? nullptr : &peers, progress);
-  // Everything is computed: write the outputs.
+  // Everything is computed: write the outputs, then drop the checkpoint.
   r.write(run.out, {{"features", feat},
                     {"peer_features", peer_feat},
                     {"quick", run.quick},
                     {"mlp_bags", run.model.mlp_bags},
                     {"mlp_bag_fraction", run.model.mlp_bag_fraction}});
+  std::filesystem::remove_all(eo.checkpoint_dir);
   return r;
 }
 

@@ -353,7 +353,7 @@ Json meanStdJson(const learn::MeanStd& m) {
 
 Json perClassJson(const std::map<std::string, learn::MeanStd>& pc) {
   Json j = Json::object();
-  for (const auto& [c, m] : pc) j[c] = {{"accuracy", m.mean}, {"std", m.std}};
+  for (const auto& [c, m] : pc) j[c] = {{"accuracy", m.mean}, {"std", m.std}, {"n", m.n}};
   return j;
 }
 
@@ -372,6 +372,7 @@ std::map<std::string, learn::MeanStd> perClassFromJson(const Json& j, const std:
     learn::MeanStd& m = pc[c];
     m.mean = requireNumberOrNull(v, "accuracy", where + "." + c);
     m.std = requireNumberOrNull(v, "std", where + "." + c);
+    if (v.contains("n")) m.n = requireJson<int>(v, "n", where + "." + c);  // since 2026-12-25
   }
   return pc;
 }
@@ -641,7 +642,8 @@ std::string LearningCurve::toCsv() const {
 
 LearningCurve runLearningCurve(const FeatureTable& table, const ProtocolOptions& options,
                                LearningCurve::Parameter parameter, const std::vector<int>& values,
-                               int repetitions, Progress* progress) {
+                               int repetitions, Progress* progress,
+                               const LearningCurveResume& resume) {
   options.validate();
   table.validate();
   requireField(!values.empty(), "LearningCurve.values.size", 0, "must be >= 1");
@@ -650,6 +652,26 @@ LearningCurve runLearningCurve(const FeatureTable& table, const ProtocolOptions&
   curve.parameter = parameter;
   for (int value : values) {
     requireField(value >= 1, "LearningCurve.value", value, "must be >= 1");
+    if (resume.kept && resume.kept->parameter == parameter) {
+      const auto& kp = resume.kept->points;
+      const auto it = std::find_if(kp.begin(), kp.end(), [&](const LearningCurve::Point& p) {
+        return p.value == value && p.repetitions == repetitions;
+      });
+      if (it != kp.end()) {
+        if (curve.class_names.empty())
+          curve.class_names = resume.kept->class_names;
+        else if (resume.kept->class_names != curve.class_names)
+          throw DataError(table.source + ": a kept learning-curve point disagrees on the classes");
+        curve.points.push_back(*it);
+        if (progress) {
+          // The fits the point stands for: one per split, class and column.
+          progress->advance(static_cast<std::size_t>(repetitions) * curve.class_names.size() *
+                            table.columns.size());
+        }
+        if (resume.after_point) resume.after_point(curve);
+        continue;
+      }
+    }
     ProtocolOptions o = options;
     if (parameter == LearningCurve::Parameter::kTrainObjects)
       o.split.train_objects = value;
@@ -674,6 +696,7 @@ LearningCurve runLearningCurve(const FeatureTable& table, const ProtocolOptions&
     p.repetitions = repetitions;
     acc.finish(p.mode_accuracy, p.mode_per_class, nullptr);
     curve.points.push_back(std::move(p));
+    if (resume.after_point) resume.after_point(curve);
   }
   return curve;
 }

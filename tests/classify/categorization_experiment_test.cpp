@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
@@ -15,6 +17,17 @@ using namespace mop;
 using namespace mop::classify;
 namespace fs = std::filesystem;
 
+namespace {
+// 3 classes × 3 objects × 6 views.
+FeatureTable threeByThreeTable() {
+  test::SyntheticTableOptions so;
+  so.classes = 3;
+  so.objects = 3;
+  so.views = 6;
+  return test::syntheticTable(so);
+}
+}  // namespace
+
 TEST(CategorizationExperiment, CurvePointsAreClippedToTheTable) {
   EXPECT_EQ(learningCurvePoints({1, 2, 3, 4, 6}, 3), (std::vector<int>{1, 2, 3}));
   EXPECT_EQ(learningCurvePoints({5, 8}, 3), (std::vector<int>{3}));
@@ -22,11 +35,7 @@ TEST(CategorizationExperiment, CurvePointsAreClippedToTheTable) {
 }
 
 TEST(CategorizationExperiment, RunsTheProtocolAndCurvesAndWritesEveryFile) {
-  test::SyntheticTableOptions so;
-  so.classes = 3;
-  so.objects = 3;
-  so.views = 6;
-  const FeatureTable t = test::syntheticTable(so);
+  const FeatureTable t = threeByThreeTable();
   CategorizationExperimentOptions o;
   o.protocol = test::quickProtocolOptions();
   o.protocol.splits = 2;
@@ -115,4 +124,124 @@ TEST(CategorizationRun, RefusesBadRunsBeforeAnyWork) {
   run.real_mosd = dir.path();
   run.real_classes = "boxes";
   refused(run, "--real-classes");
+}
+
+namespace {
+
+CategorizationExperimentOptions checkpointedOptions(const std::string& dir) {
+  CategorizationExperimentOptions o;
+  o.protocol = test::quickProtocolOptions();
+  o.protocol.splits = 2;
+  o.protocol.split.train_objects = 2;
+  o.curve_objects = {1, 2};
+  o.curve_views = {1, 2, 3};
+  o.curve_repetitions = 2;
+  o.checkpoint_dir = dir;
+  o.checkpoint_key = "key-1";
+  return o;
+}
+
+std::map<std::string, std::string> filesOf(const std::string& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    out[e.path().filename().string()] = readTextFile(e.path().string());
+  return out;
+}
+
+}  // namespace
+
+// An experiment interrupted after its protocol and in the middle of a curve resumes from its
+// checkpoint: every written file is byte-identical with the uninterrupted run's (the protocol's
+// training time included, which only the kept phase can reproduce).
+TEST(CategorizationExperiment, AResumedRunWritesTheSameBytes) {
+  const FeatureTable t = threeByThreeTable();
+  TempDir dir;
+  const std::string ck = dir.path() + "/checkpoint";
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  const CategorizationExperimentOptions o = checkpointedOptions(ck);
+  const CategorizationExperimentResult a = runCategorizationExperiment(t, o, nullptr, quiet);
+  a.write(dir.path() + "/a");
+  for (const char* f : {"protocol.json", "curve_train_objects.json", "curve_train_views.json"})
+    ASSERT_TRUE(fs::exists(ck + "/" + f)) << f;
+
+  // The interruption: the views curve not started, the objects curve after its first point.
+  fs::remove(ck + "/curve_train_views.json");
+  Json objects = readJsonFile(ck + "/curve_train_objects.json");
+  ASSERT_EQ(objects["phase"]["points"].size(), 2u);
+  objects["phase"]["points"].erase(1);
+  writeJsonFile(ck + "/curve_train_objects.json", objects);
+  const CategorizationExperimentResult b = runCategorizationExperiment(t, o, nullptr, quiet);
+  b.write(dir.path() + "/b");
+  const auto fa = filesOf(dir.path() + "/a"), fb = filesOf(dir.path() + "/b");
+  ASSERT_EQ(fa.size(), fb.size());
+  for (const auto& [name, bytes] : fa) EXPECT_TRUE(fb.at(name) == bytes) << name;
+  EXPECT_EQ(readJsonFile(ck + "/curve_train_objects.json")["phase"]["points"].size(), 2u);
+}
+
+// A kept phase is read, not recomputed (a planted value comes out); one of another key or one
+// that does not read is recomputed, with a line naming the file.
+TEST(CategorizationExperiment, KeptPhasesAreReadAndStaleOnesRecomputed) {
+  const FeatureTable t = test::syntheticTable({});
+  TempDir dir;
+  const std::string ck = dir.path() + "/checkpoint";
+  CategorizationExperimentOptions o = checkpointedOptions(ck);
+  o.curves = false;
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  const double computed =
+      runCategorizationExperiment(t, o, nullptr, quiet).report.mode_accuracy.at("2d+3d").mean;
+  Json kept = readJsonFile(ck + "/protocol.json");
+  kept["phase"]["report"]["modes"]["2d+3d"]["accuracy"] = 0.125;
+  writeJsonFile(ck + "/protocol.json", kept);
+  EXPECT_EQ(runCategorizationExperiment(t, o, nullptr, quiet).report.mode_accuracy.at("2d+3d").mean,
+            0.125);
+
+  o.checkpoint_key = "key-2";  // other inputs or options
+  EXPECT_EQ(runCategorizationExperiment(t, o, nullptr, quiet).report.mode_accuracy.at("2d+3d").mean,
+            computed);
+  EXPECT_EQ(readJsonFile(ck + "/protocol.json")["key"], "key-2");  // replaced
+
+  writeTextAtomic(ck + "/protocol.json", "{\"format\": ");  // unreadable
+  std::FILE* log = std::tmpfile();
+  ASSERT_NE(log, nullptr);
+  ProgressOptions logged;
+  logged.stream = log;
+  logged.bar = 0;
+  EXPECT_EQ(
+      runCategorizationExperiment(t, o, nullptr, logged).report.mode_accuracy.at("2d+3d").mean,
+      computed);
+  std::rewind(log);
+  std::string text(4096, '\0');
+  text.resize(std::fread(text.data(), 1, text.size(), log));
+  std::fclose(log);
+  EXPECT_NE(text.find("protocol.json"), std::string::npos) << text;
+  EXPECT_NE(text.find("recomputed"), std::string::npos) << text;
+
+  o.checkpoint_key.clear();
+  EXPECT_THROW(runCategorizationExperiment(t, o, nullptr, quiet), InvalidArgument);
+}
+
+// The key of runCategorizationRun's checkpoint follows the feature files' bytes and the options,
+// not the output folder.
+TEST(CategorizationRun, CheckpointKeyFollowsInputsAndOptions) {
+  TempDir dir;
+  const std::string f = dir.path() + "/f.mopfeat";
+  writeTextAtomic(f, "features, version 1");
+  CategorizationRun run;
+  run.features = f;
+  run.out = dir.path() + "/out";
+  const std::string key = categorizationCheckpointKey(run, f, "");
+  EXPECT_EQ(key.size(), 16u);
+  CategorizationRun moved = run;
+  moved.out = dir.path() + "/elsewhere";
+  EXPECT_EQ(categorizationCheckpointKey(moved, f, ""), key);
+  CategorizationRun other = run;
+  other.protocol.splits = 7;
+  EXPECT_NE(categorizationCheckpointKey(other, f, ""), key);
+  other = run;
+  other.curve_repetitions = 3;
+  EXPECT_NE(categorizationCheckpointKey(other, f, ""), key);
+  writeTextAtomic(f, "features, version 2");
+  EXPECT_NE(categorizationCheckpointKey(run, f, ""), key);
 }

@@ -199,6 +199,8 @@ TEST(RunRealMosd, TrainedOnTheRealViewsItRecognisesThem) {
   EXPECT_EQ(j["views"], real.size());
   EXPECT_EQ(j["predictions"].size(), real.size());
   EXPECT_EQ(RealMosdResult::fromJson(j, "real").toJson(), j);  // reads back to itself
+  // …and to the same summary (a resumed experiment writes both from the kept "real" phase).
+  EXPECT_EQ(RealMosdResult::fromJson(j, "real").summaryJson(), r.summaryJson());
   EXPECT_FALSE(r.summaryJson().contains("predictions"));
   EXPECT_EQ(r.summaryJson()["modes"].size(), 2u);
 }

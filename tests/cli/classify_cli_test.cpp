@@ -112,6 +112,7 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
   ASSERT_EQ(full["learning_curves"]["train_objects"]["points"].size(), 1u);
   EXPECT_EQ(full["learning_curves"]["train_objects"]["points"][0]["value"], 2);
   EXPECT_TRUE(full["modes"]["2d"]["per_class"].contains("cans"));
+  EXPECT_FALSE(fs::exists(out + "/checkpoint"));  // removed once the outputs are written
 }
 
 TEST_F(ClassifyCli, BadInputExitsWithoutOutput) {

@@ -33,6 +33,17 @@ struct CategorizationExperimentOptions {
   int curve_repetitions = 0;            //!< random splits per curve point; 0: 30, or 1 with `quick`
   bool quick = false;                   //!< the quick curve defaults above
   std::optional<RealMosdOptions> real;  //!< classify the real mOSD segments too
+  //! Where the finished phases are kept ("" = nowhere): protocol.json (the 5-split protocol),
+  //! curve_<parameter>.json (each learning curve, saved after every point) and real.json. A rerun
+  //! with the same `checkpoint_key` takes them from there instead of recomputing them, so an
+  //! interrupted experiment resumes at the last finished phase or curve point and its outputs are
+  //! byte-identical with an uninterrupted run's. A file with another key (other inputs or
+  //! options) or one that does not read is recomputed and replaced, with a line on the progress
+  //! stream. The caller removes the folder when the outputs are written.
+  std::string checkpoint_dir;
+  //! Identifies the inputs and options of the run (runCategorizationRun: a hash of the feature
+  //! files and the command line); required with checkpoint_dir.
+  std::string checkpoint_key;
   void validate() const;
 };
 
@@ -153,7 +164,15 @@ struct CategorizationRun {
 
 //! Checks the run (InvalidArgument: not exactly one of dataset and features, descriptor options
 //! without a dataset, bad curve points or real classes) before any work, then extracts what is
-//! missing, runs runCategorizationExperiment and writes the result into `out`.
+//! missing, runs runCategorizationExperiment with its checkpoint in `out`/checkpoint (keyed by
+//! categorizationCheckpointKey), writes the result into `out` and removes the checkpoint.
+//! An interrupted run resumes: rerun it with the same arguments.
+//! The checkpoint key of a run: a 64-bit FNV-1a hash, in hex, of the feature files' bytes and of
+//! every option of `run` that changes the result (not `out`). The version of mop is not part of
+//! it: a run resumed by another build mixes phases computed by both.
+std::string categorizationCheckpointKey(const CategorizationRun& run, const std::string& features,
+                                        const std::string& peer_features);
+
 CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run,
                                                     const ProgressOptions& progress = {});
 

@@ -7,6 +7,7 @@
 //! overall for every single descriptor and for 2D / 3D / 2D+3D, confusion matrices, ROC + EER.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -204,20 +205,33 @@ struct LearningCurve {
   std::vector<Point> points;
   std::string parameterName() const;  //!< "train_objects" or "train_views"
   //! {"parameter", "classes", "points": [{"value", "repetitions", "modes": {mode: {"accuracy",
-  //! "std", "n", "per_class": {class: {"accuracy", "std"}}}}}]} (curve_<parameter>.json).
+  //! "std", "n", "per_class": {class: {"accuracy", "std", "n"}}}}}]} (curve_<parameter>.json).
   Json toJson() const;
-  //! Reads toJson()'s document back (the per-class "n" is not written and reads as 0); IoError
-  //! naming `where` and the field for an unknown parameter, no points or a malformed field.
+  //! Reads toJson()'s document back, every field (a per-class "n" absent in a file written
+  //! before 2026-12-25 reads as 0); IoError naming `where` and the field for an unknown
+  //! parameter, no points or a malformed field.
   static LearningCurve fromJson(const Json& j, const std::string& where);
   //! Long format: parameter value, mode, class ("all" = normalised accuracy), mean, std, n.
   std::string toCsv() const;
 };
 
+//! A learning curve computed point by point can be resumed: `kept` holds points of an earlier,
+//! interrupted run of the same table and options (a value with the same repetitions is taken
+//! from it, not recomputed, its fits counted on `progress`), and `after_point` is called with the
+//! curve so far after each point, to save it. Each point's splits are seeded by its value and
+//! repetition only, so a resumed curve equals an uninterrupted one.
+struct LearningCurveResume {
+  const LearningCurve* kept = nullptr;
+  std::function<void(const LearningCurve&)> after_point;
+};
+
 //! Runs `repetitions` seeded random splits per value (objects: SplitOptions::train_objects, the
 //! test side keeps at least one object; views: SplitOptions::train_views with the other split
-//! options as given). InvalidArgument for an empty value list or values < 1.
+//! options as given). InvalidArgument for an empty value list or values < 1; DataError when a
+//! kept point is over other classes than the table's splits.
 LearningCurve runLearningCurve(const FeatureTable& table, const ProtocolOptions& options,
                                LearningCurve::Parameter parameter, const std::vector<int>& values,
-                               int repetitions, Progress* progress = nullptr);
+                               int repetitions, Progress* progress = nullptr,
+                               const LearningCurveResume& resume = {});
 
 }  // namespace mop::classify
