@@ -1,5 +1,6 @@
-// Kill tests (docs/reliability.md): `mop synth turntable`, `mop features`, `mop train` and
-// `mop active learn --memory` are killed with SIGKILL at random moments (three seeds each).
+// Kill tests (docs/reliability.md): `mop synth turntable`, `mop features`, `mop train`,
+// `mop active learn --memory` and `mop experiment categorization` are killed with SIGKILL at
+// random moments (three seeds each).
 // Afterwards every file they left must be readable by mop's own readers (or be absent), a rerun
 // must finish the work, and its outputs must be byte-identical to those of a run that was never
 // interrupted (which also checks that the same seed gives the same bytes). An object memory must
@@ -254,4 +255,58 @@ TEST_F(KillTest, ActiveLearnCommitsWholeObjects) {
     EXPECT_TRUE(sameBytes(mop::readTextFile(path("export.json")), ref)) << "kill at " << t << " s";
   }
   EXPECT_GE(killed, 2) << "run took " << t_learn << " s";
+}
+
+// `mop experiment categorization` keeps its finished phases in OUT/checkpoint: killed at any
+// moment and rerun, it writes the outputs of an uninterrupted run (the protocol's training time
+// aside when the kill came before the protocol was kept: it is measured again) and removes the
+// checkpoint.
+TEST_F(KillTest, CategorizationExperimentResumesFromItsCheckpoint) {
+  ASSERT_EQ(runMop({"synth", "turntable", "--preset", "shapes", "--instances", "3", "--views", "4",
+                    "--scale", "0.3", "--seed", "4", "--out", path("ds")})
+                .first,
+            0);
+  ASSERT_EQ(runMop({"features", path("ds"), "--out", path("f.mopfeat")}).first, 0);
+  auto experimentTo = [&](const std::string& out) {
+    return std::vector<std::string>{
+        "experiment", "categorization", "--features", path("f.mopfeat"),
+        "--quick",    "--words",        "8",          "--train-objects",
+        "2",          "--splits",       "8",          "--curve-repetitions",
+        "40",         "--out",          out};
+  };
+  // The files compared: all, with categorization.json's measured training time left out.
+  auto outputs = [](const std::string& dir) {
+    auto files = snapshot(dir);
+    mop::Json j = mop::Json::parse(files.at("categorization.json"));
+    j.erase("train_seconds_per_split");
+    files["categorization.json"] = j.dump();
+    return files;
+  };
+  const auto [rc, t_run] = runMop(experimentTo(path("ref")));
+  ASSERT_EQ(rc, 0);
+  const auto ref = outputs(path("ref"));
+  ASSERT_FALSE(fs::exists(path("ref/checkpoint")));
+  int killed = 0, resumed = 0;
+  for (double t : killMoments(t_run)) {
+    const std::string out = path("exp");
+    fs::remove_all(out);
+    killed += runAndKill(experimentTo(out), t);
+    const std::string kept = out + "/checkpoint/protocol.json";
+    mop::Json kept_seconds;  // the kept protocol's training time, which the rerun must write
+    if (fs::exists(kept)) {
+      ASSERT_NO_THROW(kept_seconds =
+                          mop::readJsonFile(kept)["phase"]["report"]["train_seconds_per_split"]);
+      ++resumed;
+    }
+    ASSERT_EQ(runMop(experimentTo(out)).first, 0) << "rerun after a kill at " << t << " s";
+    EXPECT_TRUE(sameFiles(outputs(out), ref)) << "kill at " << t << " s";
+    if (!kept_seconds.is_null()) {
+      EXPECT_EQ(mop::readJsonFile(out + "/categorization.json")["train_seconds_per_split"],
+                kept_seconds);
+    }
+    EXPECT_FALSE(fs::exists(out + "/checkpoint"));
+    EXPECT_TRUE(temporaries(out).empty()) << temporaries(out)[0];
+  }
+  EXPECT_GE(killed, 2) << "run took " << t_run << " s";
+  EXPECT_GE(resumed, 1) << "no kill came after the protocol phase (run took " << t_run << " s)";
 }
