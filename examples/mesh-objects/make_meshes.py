@@ -558,37 +558,48 @@ OBJECTS = [
 ]
 
 
+def check_object(name, surfaces):
+    """Checks every part and the whole object (triangle budget, size range, resting plane);
+    returns (volume in mm^3, triangles, bounding-box size)."""
+    vol = sum(check_surface(s, name) for s in surfaces)
+    ntri = sum(len(s.tris) for s in surfaces)
+    pts = np.vstack([np.array(s.pos) for s in surfaces])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    size = hi - lo
+    if ntri > MAX_TRIANGLES:
+        raise SystemExit(f"{name}: {ntri} triangles (at most {MAX_TRIANGLES})")
+    if not SIZE_RANGE_MM[0] <= size.max() <= SIZE_RANGE_MM[1]:
+        raise SystemExit(f"{name}: largest bounding-box edge {size.max():.1f} mm")
+    if abs(lo[2]) > 1e-6:
+        raise SystemExit(f"{name}: does not rest on z = 0 (min z {lo[2]:.3f} mm)")
+    return vol, ntri, size
+
+
 def main():
     summary = []
     objects_json = []
     for name, build, desc in OBJECTS:
         surfaces = build()
-        vol = sum(check_surface(s, name) for s in surfaces)
-        ntri = sum(len(s.tris) for s in surfaces)
-        pts = np.vstack([np.array(s.pos) for s in surfaces])
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        size = hi - lo
-        if ntri > MAX_TRIANGLES:
-            raise SystemExit(f"{name}: {ntri} triangles (at most {MAX_TRIANGLES})")
-        if not SIZE_RANGE_MM[0] <= size.max() <= SIZE_RANGE_MM[1]:
-            raise SystemExit(f"{name}: largest bounding-box edge {size.max():.1f} mm")
-        if abs(lo[2]) > 1e-6:
-            raise SystemExit(f"{name}: does not rest on z = 0 (min z {lo[2]:.3f} mm)")
+        _, ntri, size = check_object(name, surfaces)
         mats = write_object(name, surfaces)
         summary.append(f"{name:11s} {ntri:5d} triangles  {size[0]:5.1f} x {size[1]:5.1f} x "
                        f"{size[2]:5.1f} mm  parts: {', '.join(mats)}")
         objects_json.append({"name": name, "category": name, "description": desc,
                              "parts": [{"name": name, "mesh": {"file": name + ".obj", "scale": 0.001}}]})
-    doc = {
-        "format": "mop-object-set", "version": 1, "name": SET_NAME,
-        "description": "eight hand-sized objects from OBJ meshes (examples/mesh-objects/make_meshes.py) "
-                       "in four colour pairs - donut/teapot, rocket/capsule, pear/star, die/die_marked - "
-                       "whose identity shows only from some viewpoints",
-        "objects": objects_json,
-    }
-    write_atomic(os.path.join(OUT_DIR, SET_NAME + ".json"), json.dumps(doc, indent=2) + "\n")
+    write_set(SET_NAME,
+              "eight hand-sized objects from OBJ meshes (examples/mesh-objects/make_meshes.py) "
+              "in four colour pairs - donut/teapot, rocket/capsule, pear/star, die/die_marked - "
+              "whose identity shows only from some viewpoints",
+              objects_json, summary)
+
+
+def write_set(set_name, description, objects_json, summary):
+    """Writes OUT_DIR/<set_name>.json (a mop-object-set) and prints the objects' summary."""
+    doc = {"format": "mop-object-set", "version": 1, "name": set_name,
+           "description": description, "objects": objects_json}
+    write_atomic(os.path.join(OUT_DIR, set_name + ".json"), json.dumps(doc, indent=2) + "\n")
     print("\n".join(summary))
-    print(f"wrote {len(OBJECTS)} OBJ/MTL pairs and {SET_NAME}.json to {OUT_DIR}", file=sys.stderr)
+    print(f"wrote {len(objects_json)} OBJ/MTL pairs and {set_name}.json to {OUT_DIR}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -136,6 +136,25 @@ TEST(ActiveCli, ExperimentOutputsCarryFormatVersionAndCalibration) {
   EXPECT_NE(r.err.find("pf+sideways"), std::string::npos) << r.err;
 }
 
+// The two example sets of meshes (mesh8, and heldout8, which nothing was tuned on) load through
+// assimp and every object is seen in the simulated hand.
+TEST(ActiveCli, ExampleMeshSetsRenderEveryObjectInTheHand) {
+  for (const auto& [folder, name] :
+       {std::pair{"mesh-objects", "mesh8"}, std::pair{"mesh-objects-heldout", "heldout8"}}) {
+    const std::string set =
+        std::string(MOP_SOURCE_DIR) + "/examples/" + folder + "/" + name + ".json";
+    mop::TempDir dir;
+    const auto r = runMop("--quiet synth inhand --set " + set +
+                          " --viewpoints 1 --theta-min 0 --json --out " + dir.path() + "/ds");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const mop::Json j = mop::Json::parse(r.out);
+    EXPECT_EQ(j["set"], name);
+    EXPECT_EQ(j["objects"], 8);
+    EXPECT_EQ(j["views_written"], 8) << name;
+    EXPECT_EQ(j["views_skipped"], 0) << name;
+  }
+}
+
 TEST(ActiveCli, SetFileWorksInEveryChapter3CommandAndVtmWritesObjectNames) {
   // The set of meshes read through assimp (examples/mesh-objects), two of its objects.
   const std::string set = std::string(MOP_SOURCE_DIR) + "/examples/mesh-objects/mesh8.json";
