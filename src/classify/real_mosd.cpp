@@ -207,6 +207,7 @@ RealMosdResult runRealMosd(const FeatureTable& table, const RealMosdOptions& opt
   r.excluded_failed_training_views = training.failed;
   const int n = static_cast<int>(classes.size());
   for (const auto& [m, names] : modes) r.modes.emplace(m, learn::ConfusionMatrix(n));
+  for (const auto& c : table.columns) r.descriptors.emplace(c.name, learn::ConfusionMatrix(n));
   if (esf_bank) r.esf_svm.emplace(n);
 
   // The descriptors of the feature table's configuration, for the real views.
@@ -232,6 +233,11 @@ RealMosdResult runRealMosd(const FeatureTable& table, const RealMosdOptions& opt
     pr.view = rv.key;
     pr.truth = classes[static_cast<std::size_t>(rv.label)];
     const auto svm = cc.bankDecisions(raw);
+    for (int d = 0; d < cc.bank().descriptors(); ++d) {
+      const std::vector<double>& v = svm.full[static_cast<std::size_t>(d)];
+      const auto best = std::max_element(v.begin(), v.end()) - v.begin();
+      r.descriptors.at(cc.bank().descriptor(d).name).add(rv.label, static_cast<int>(best));
+    }
     for (const auto& [m, names] : modes) {
       const Prediction p = cc.fuse(m, svm);
       r.modes.at(m).add(rv.label, p.label);
@@ -300,6 +306,9 @@ RealMosdResult RealMosdResult::fromJson(const Json& j, const std::string& where)
   if (!r.modes.count(r.mode))
     throw IoError(where, "field 'mode': '" + r.mode + "' is not one of the modes");
   requireAccuracies(j, r.modes.at(r.mode), r.classes, where);
+  if (j.contains("descriptors"))  // since 2026-12-25
+    for (const auto& [d, v] : objectField(j, "descriptors", where).items())
+      r.descriptors.emplace(d, confusionFromJson(v, r.classes, where + ".descriptors." + d));
   const Json& peers = objectField(j, "peers", where);
   rejectUnknownFields(peers, {"pcl_esf_svm"}, where + ".peers");
   if (peers.contains("pcl_esf_svm"))
@@ -340,6 +349,8 @@ RealMosdResult RealMosdResult::fromJson(const Json& j, const std::string& where)
 Json RealMosdResult::toJson() const {
   Json mj = Json::object();
   for (const auto& [m, c] : modes) mj[m] = confusionJson(c, classes);
+  Json dj = Json::object();
+  for (const auto& [d, c] : descriptors) dj[d] = confusionJson(c, classes);
   Json training = Json::object();
   for (const auto& [cls, cats] : training_categories) training[cls] = cats;
   Json gap = Json::object();
@@ -360,6 +371,7 @@ Json RealMosdResult::toJson() const {
           {"views", predictions.size()},
           {"mode", mode},
           {"modes", mj},
+          {"descriptors", dj},
           {"classes", classes},
           {"training_categories", training},
           {"training_views", training_views},
@@ -375,6 +387,9 @@ Json RealMosdResult::summaryJson() const {
             {"peers", real["peers"]},       {"domain_gap", real["domain_gap"]}};
   for (const auto& [m, mj] : real["modes"].items())
     s["modes"][m] = {{"accuracy", mj["accuracy"]}, {"per_class", mj["per_class"]}};
+  s["descriptors"] = Json::object();
+  for (const auto& [d, dj] : real["descriptors"].items())
+    s["descriptors"][d] = {{"accuracy", dj["accuracy"]}, {"per_class", dj["per_class"]}};
   return s;
 }
 

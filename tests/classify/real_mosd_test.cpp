@@ -193,6 +193,10 @@ TEST(RunRealMosd, TrainedOnTheRealViewsItRecognisesThem) {
   for (const auto& [m, cm] : r.modes)
     for (int c = 0; c < 2; ++c) EXPECT_DOUBLE_EQ(cm.support(c), per_class[c]) << m;
   EXPECT_GE(r.modes.at("2d+3d").normalizedAccuracy(), 0.75);
+  // Each descriptor alone, over the same views.
+  ASSERT_EQ(r.descriptors.size(), 2u);
+  for (const char* d : {"color", "d2"})
+    for (int c = 0; c < 2; ++c) EXPECT_DOUBLE_EQ(r.descriptors.at(d).support(c), per_class[c]) << d;
   EXPECT_EQ(r.domain_gap.size(), 2u);
   const Json j = r.toJson();
   EXPECT_DOUBLE_EQ(j["accuracy"].get<double>(), r.modes.at("2d+3d").normalizedAccuracy());
@@ -203,4 +207,6 @@ TEST(RunRealMosd, TrainedOnTheRealViewsItRecognisesThem) {
   EXPECT_EQ(RealMosdResult::fromJson(j, "real").summaryJson(), r.summaryJson());
   EXPECT_FALSE(r.summaryJson().contains("predictions"));
   EXPECT_EQ(r.summaryJson()["modes"].size(), 2u);
+  EXPECT_DOUBLE_EQ(r.summaryJson()["descriptors"]["d2"]["accuracy"].get<double>(),
+                   r.descriptors.at("d2").normalizedAccuracy());
 }

@@ -81,6 +81,10 @@ RealMosdResult realResult() {
     if (m == "3d") cm.add(1, 0);
     r.modes.emplace(m, cm);
   }
+  learn::ConfusionMatrix d2(3);
+  d2.add(0, 0);
+  d2.add(1, 0);
+  r.descriptors.emplace("d2", d2);
   r.esf_svm.emplace(3);
   r.esf_svm->add(0, 1);
   r.esf_svm->add(1, 1);
@@ -213,6 +217,12 @@ TEST(ResultJson, RealMosdResultRoundTrips) {
   ASSERT_TRUE(back.esf_svm.has_value());
   EXPECT_EQ(back.esf_svm->counts(), r.esf_svm->counts());
   EXPECT_DOUBLE_EQ(back.domain_gap.at("d2").sigma, 0.7);
+  ASSERT_EQ(back.descriptors.count("d2"), 1u);
+  EXPECT_EQ(back.descriptors.at("d2").counts(), r.descriptors.at("d2").counts());
+  // A file written before the per-descriptor results reads with none.
+  Json older = j;
+  older.erase("descriptors");
+  EXPECT_TRUE(RealMosdResult::fromJson(older, "real").descriptors.empty());
   ASSERT_EQ(back.predictions.size(), 4u);
   EXPECT_TRUE(back.predictions[0].esf_svm.empty());
   EXPECT_EQ(back.predictions[3].esf_svm, "cylinders");

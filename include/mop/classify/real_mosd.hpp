@@ -59,13 +59,16 @@ struct RealMosdResult {
   std::string mode;  //!< the main mode: "2d+3d" when there are 2D descriptors, else "3d"
   std::map<std::string, learn::ConfusionMatrix> modes;
   std::optional<learn::ConfusionMatrix> esf_svm;  //!< the ESF + SVM peer
-  std::map<std::string, learn::Mmd> domain_gap;   //!< per descriptor (at least 2 real views)
-  double mean_mmd2 = 0;                           //!< sum over descriptors / their number
+  //! Each descriptor alone (its SVMs' largest decision value), a diagnostic beside the modes.
+  std::map<std::string, learn::ConfusionMatrix> descriptors;
+  std::map<std::string, learn::Mmd> domain_gap;  //!< per descriptor (at least 2 real views)
+  double mean_mmd2 = 0;                          //!< sum over descriptors / their number
   std::size_t training_views = 0, training_objects = 0;
   int excluded_failed_training_views = 0;
   std::vector<RealMosdPrediction> predictions;  //!< one per real view
   //! categorization.json's "real": {"accuracy", "per_class" (of the main mode), "views",
-  //! "mode", "modes": {mode: {"accuracy", "per_class", "confusion"}}, "peers", "domain_gap":
+  //! "mode", "modes": {mode: {"accuracy", "per_class", "confusion"}}, "descriptors" (the same
+  //! per descriptor; absent in files written before 2026-12-25), "peers", "domain_gap":
   //! {"descriptors", "mean_mmd2"}, "classes", "training_categories", "training_views",
   //! "training_objects", "excluded_failed_training_views", "predictions"}.
   //! The Mmd's row counts are not written.
@@ -74,7 +77,8 @@ struct RealMosdResult {
   //! values and "views" are derived from the confusions and predictions and must agree with
   //! them. IoError naming `where` and the field for a missing, malformed or disagreeing field.
   static RealMosdResult fromJson(const Json& j, const std::string& where);
-  //! summary.json's "real": the same without predictions, confusions and training counts.
+  //! summary.json's "real": the same without predictions, confusions and training counts (per
+  //! descriptor: "accuracy" and "per_class").
   Json summaryJson() const;
 };
 
