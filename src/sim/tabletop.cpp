@@ -614,12 +614,135 @@ Json writeTableTopDataset(const std::string& dir, const TableTopRigOptions& opti
   return doc;
 }
 
-Json primitiveShapeObjectSet(int per_class, std::uint64_t seed) {
+namespace {
+
+Json profileJson(const std::vector<std::array<double, 2>>& pts) {
+  Json a = Json::array();
+  for (const auto& p : pts) a.push_back(Json::array({p[0], p[1]}));
+  return a;
+}
+
+Json revolvePart(const std::vector<std::array<double, 2>>& profile, Json mat) {
+  return {{"revolve", {{"profile", profileJson(profile)}, {"segments", 48}}},
+          {"material", std::move(mat)}};
+}
+
+// One object of the "cylinder" (round) class, variant `kind`: 0 a closed cylinder (radius
+// 2.5-12 cm, height 4-25 cm: cans, jars, tins), 1 an open cup or mug (a handle half the time),
+// 2 an open bowl (curved wall, flaring), 3 two closed cylinders stacked.
+Json roundObject(Rng& rng, int kind) {
+  Json parts = Json::array();
+  if (kind == 0) {
+    Json p = {
+        {"cylinder", {{"radius", rng.uniform(0.025, 0.12)}, {"height", rng.uniform(0.04, 0.25)}}}};
+    p["material"] = material(rng, rng.bernoulli(0.5));
+    parts.push_back(p);
+  } else if (kind == 1) {
+    const double rb = rng.uniform(0.025, 0.05), rt = rb * rng.uniform(1.0, 1.3),
+                 h = rng.uniform(0.06, 0.14), wall = rng.uniform(0.0025, 0.005);
+    parts.push_back(revolvePart(
+        {{0, 0}, {rb, 0}, {rt, h}, {rt - wall, h}, {rb - wall, wall * 1.5}, {0, wall * 1.5}},
+        material(rng, rng.bernoulli(0.5))));
+    if (rng.bernoulli(0.5)) {
+      const double reach = rng.uniform(0.018, 0.03), z0 = 0.8 * h, z1 = 0.3 * h;
+      Json path = Json::array();
+      for (int i = 0; i <= 10; ++i) {
+        const double t = i / 10.0, z = z0 + (z1 - z0) * t;
+        const double r = rb + (rt - rb) * z / h - wall / 2 + reach * std::sin(t * M_PI);
+        path.push_back(Json::array({r, 0.0, z}));
+      }
+      parts.push_back(
+          {{"tube", {{"path", path}, {"radius", rng.uniform(0.004, 0.007)}, {"segments", 12}}},
+           {"material", material(rng, false)}});
+    }
+  } else if (kind == 2) {
+    const double R = rng.uniform(0.05, 0.12), h = R * rng.uniform(0.35, 0.8),
+                 rb = R * rng.uniform(0.35, 0.6), wall = rng.uniform(0.003, 0.006);
+    // Outer wall from the foot to the rim along a quarter ellipse, then the inner wall back.
+    std::vector<std::array<double, 2>> prof = {{0, 0}};
+    const int n = 8;
+    for (int i = 0; i <= n; ++i) {
+      const double a = 0.5 * M_PI * i / n;
+      prof.push_back({rb + (R - rb) * std::sin(a), h * (1 - std::cos(a))});
+    }
+    for (int i = n; i >= 0; --i) {
+      const double a = 0.5 * M_PI * i / n;
+      prof.push_back({std::max(0.0, rb + (R - rb) * std::sin(a) - wall),
+                      wall + (h - wall) * (1 - std::cos(a))});
+    }
+    prof.push_back({0, wall});
+    parts.push_back(revolvePart(prof, material(rng, rng.bernoulli(0.5))));
+  } else {
+    const double r0 = rng.uniform(0.03, 0.1), h0 = rng.uniform(0.03, 0.12);
+    const double r1 = r0 * rng.uniform(0.8, 1.0), h1 = rng.uniform(0.03, 0.12);
+    Json a = {{"cylinder", {{"radius", r0}, {"height", h0}}}};
+    a["material"] = material(rng, rng.bernoulli(0.5));
+    Json b = {{"cylinder", {{"radius", r1}, {"height", h1}}},
+              {"transform", {{"translation", Json::array({0.0, 0.0, h0})}}}};
+    b["material"] = material(rng, rng.bernoulli(0.5));
+    parts.push_back(a);
+    parts.push_back(b);
+  }
+  return parts;
+}
+
+Json boxPart(double a, double b, double h, double x, double y, double z0, Json mat,
+             double rz_deg = 0) {
+  Json t = {{"translation", Json::array({x, y, z0 + h / 2})}};
+  if (rz_deg != 0) t["rotation_deg"] = Json::array({0.0, 0.0, rz_deg});
+  return {{"box", {{"size", Json::array({a, b, h})}}}, {"transform", t}, {"material", mat}};
+}
+
+// One object of the "box" class, variant `kind` (the same four-way variety as roundObject's): 0
+// a closed box (sides 4-30 cm, height 3-30 cm), 1 an open box or tray (walls, no top), 2 two
+// closed boxes stacked, 3 a box with a lid a little wider than the box.
+Json boxObject(Rng& rng, int kind) {
+  Json parts = Json::array();
+  if (kind == 0) {
+    const double a = rng.uniform(0.04, 0.3), b = rng.uniform(0.04, 0.3), h = rng.uniform(0.03, 0.3);
+    parts.push_back(boxPart(a, b, h, 0, 0, 0, material(rng, rng.bernoulli(0.5))));
+  } else if (kind == 1) {
+    const double a = rng.uniform(0.08, 0.3), b = rng.uniform(0.08, 0.3),
+                 h = rng.uniform(0.04, 0.15), t = rng.uniform(0.004, 0.01);
+    const Json mat = material(rng, rng.bernoulli(0.5));
+    parts.push_back(boxPart(a, b, t, 0, 0, 0, mat));  // bottom
+    for (int s : {-1, 1}) {
+      parts.push_back(boxPart(a, t, h, 0, s * (b - t) / 2, 0, mat));
+      parts.push_back(boxPart(t, b - 2 * t, h, s * (a - t) / 2, 0, 0, mat));
+    }
+  } else if (kind == 2) {
+    const double a0 = rng.uniform(0.06, 0.3), b0 = rng.uniform(0.06, 0.3),
+                 h0 = rng.uniform(0.03, 0.15);
+    const double a1 = a0 * rng.uniform(0.6, 1.0), b1 = b0 * rng.uniform(0.6, 1.0),
+                 h1 = rng.uniform(0.03, 0.15), rz = rng.uniform(-20.0, 20.0);
+    parts.push_back(boxPart(a0, b0, h0, 0, 0, 0, material(rng, rng.bernoulli(0.5))));
+    parts.push_back(boxPart(a1, b1, h1, 0, 0, h0, material(rng, rng.bernoulli(0.5)), rz));
+  } else {
+    const double a = rng.uniform(0.06, 0.3), b = rng.uniform(0.06, 0.3), h = rng.uniform(0.04, 0.2),
+                 e = rng.uniform(0.002, 0.006), lid = rng.uniform(0.01, 0.04);
+    const Json body = material(rng, rng.bernoulli(0.5));
+    parts.push_back(boxPart(a, b, h, 0, 0, 0, body));
+    parts.push_back(boxPart(a + 2 * e, b + 2 * e, lid, 0, 0, h - lid + 0.002,
+                            rng.bernoulli(0.5) ? body : material(rng, rng.bernoulli(0.5))));
+  }
+  return parts;
+}
+
+}  // namespace
+
+Json primitiveShapeObjectSet(int per_class, std::uint64_t seed, bool varied) {
   if (per_class < 1) throw InvalidArgument("primitiveShapeObjectSet: per_class must be >= 1");
   Rng rng(seed);
   Json objects = Json::array();
   for (int k = 0; k < per_class; ++k) {
     const std::string box = "box_" + std::to_string(k), cyl = "cylinder_" + std::to_string(k);
+    if (varied) {
+      objects.push_back({{"name", box}, {"category", "box"}, {"parts", boxObject(rng, k % 4)}});
+      objects.push_back(
+          {{"name", cyl}, {"category", "cylinder"}, {"parts", roundObject(rng, k % 4)}});
+      continue;
+    }
+    // The closed boxes and cylinders only.
     const double a = rng.uniform(0.04, 0.3), b = rng.uniform(0.04, 0.3), h = rng.uniform(0.03, 0.3);
     Json bp = {{"box", {{"size", Json::array({a, b, h})}}},
                {"transform", {{"translation", Json::array({0.0, 0.0, h / 2})}}}};
@@ -630,7 +753,10 @@ Json primitiveShapeObjectSet(int per_class, std::uint64_t seed) {
     cp["material"] = material(rng, rng.bernoulli(0.5));
     objects.push_back({{"name", cyl}, {"category", "cylinder"}, {"parts", Json::array({cp})}});
   }
-  return {{"format", "mop-object-set"}, {"version", 1}, {"name", "shapes"}, {"objects", objects}};
+  return {{"format", "mop-object-set"},
+          {"version", 1},
+          {"name", varied ? "shapes-varied" : "shapes"},
+          {"objects", objects}};
 }
 
 }  // namespace mop::sim

@@ -96,10 +96,12 @@ TurntableSet turntableSet(const TurntableSetOptions& o, std::uint64_t seed) {
   if (!o.preset.empty()) {
     if (o.preset == "mpi-ipa")
       s.doc = mpiIpaObjectSet(o.instances, seed);
-    else if (o.preset == "shapes")
-      s.doc = primitiveShapeObjectSet(o.instances > 0 ? o.instances : 20, seed);
+    else if (o.preset == "shapes" || o.preset == "shapes-varied")
+      s.doc = primitiveShapeObjectSet(o.instances > 0 ? o.instances : 20, seed,
+                                      o.preset == "shapes-varied");
     else
-      throw InvalidArgument("unknown --preset '" + o.preset + "' (known: mpi-ipa, shapes)");
+      throw InvalidArgument("unknown --preset '" + o.preset +
+                            "' (known: mpi-ipa, shapes, shapes-varied)");
   } else {
     s.doc = capInstancesPerCategory(readJsonFile(o.set_file), o.instances);
     s.base_dir = std::filesystem::path(o.set_file).parent_path().string();

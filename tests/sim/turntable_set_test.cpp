@@ -10,6 +10,8 @@
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
+#include "mop/sim/model.hpp"
+#include "mop/sim/object_set.hpp"
 #include "mop/sim/turntable.hpp"
 #include "test_support.hpp"
 
@@ -99,4 +101,107 @@ TEST(TurntableSet, ContactSheetHasARowPerCategory) {
   EXPECT_EQ(sheet.rows, 2 * 128);            // categories a and b
   EXPECT_EQ(sheet.cols, 150 + 2 * 2 * 128);  // label + (colour, depth) × 2 instances
   EXPECT_THROW(writeTurntableContactSheet(dir.path() + "/none", png, 1), Error);
+}
+
+// `--preset shapes-varied`: a box class that takes turns through closed boxes, open boxes,
+// stacked pairs and lidded boxes, and a round class through closed cylinders, open cups or mugs,
+// open bowls and stacked pairs; every object builds, sits on z = 0 and has the size its kind was
+// drawn in. `--preset shapes` is the set of closed boxes and cylinders.
+TEST(TurntableSet, ShapesPresetsRoundClassKinds) {
+  TurntableSetOptions o;
+  o.preset = "shapes-varied";
+  o.instances = 8;
+  const TurntableSet s = turntableSet(o, 3);
+  EXPECT_EQ(s.doc["name"], "shapes-varied");
+  EXPECT_EQ(turntableSet(o, 3).doc, s.doc);  // seeded
+  const ObjectSet set = objectSetFromJson(s.doc, "shapes");
+  ASSERT_EQ(set.objects.size(), 16u);
+  int k = 0, kb = 0;
+  for (std::size_t i = 0; i < set.objects.size(); ++i) {
+    const ObjectEntry& e = set.objects[i];
+    const Eigen::AlignedBox3d b = e.model->bounds();
+    EXPECT_NEAR(b.min().z(), 0.0, 1e-6) << e.name;
+    const Json& parts = s.doc["objects"][i]["parts"];
+    for (const Json& p : parts)
+      EXPECT_TRUE(p.contains(e.category == "box" ? "box" : "cylinder") || p.contains("revolve") ||
+                  p.contains("tube"))
+          << e.name;
+    if (e.category == "box") {
+      auto size = [&](std::size_t p, int axis) {
+        return parts[p]["box"]["size"][axis].get<double>();
+      };
+      switch (kb++ % 4) {
+        case 0:  // closed box
+          EXPECT_EQ(parts.size(), 1u) << e.name;
+          break;
+        case 1:  // open box: a bottom and four walls, as high as the object
+          ASSERT_EQ(parts.size(), 5u) << e.name;
+          EXPECT_NEAR(size(1, 2), b.sizes().z(), 1e-6) << e.name;
+          break;
+        case 2:  // two boxes, the second on the first
+          ASSERT_EQ(parts.size(), 2u) << e.name;
+          EXPECT_NEAR(b.sizes().z(), size(0, 2) + size(1, 2), 1e-6) << e.name;
+          break;
+        case 3:  // a box with a wider lid
+          ASSERT_EQ(parts.size(), 2u) << e.name;
+          EXPECT_GT(size(1, 0), size(0, 0)) << e.name;
+          EXPECT_GT(size(1, 1), size(0, 1)) << e.name;
+          break;
+      }
+      continue;
+    }
+    ASSERT_EQ(e.category, "cylinder");
+    const double radius = b.sizes().x() / 2, height = b.sizes().z();
+    switch (k++ % 4) {
+      case 0:  // closed cylinder
+        ASSERT_EQ(parts.size(), 1u) << e.name;
+        EXPECT_TRUE(parts[0].contains("cylinder")) << e.name;
+        EXPECT_GE(radius, 0.025 - 1e-6);
+        EXPECT_LE(radius, 0.12 + 1e-6);
+        break;
+      case 1:  // cup or mug: an open revolved body, a handle (tube) or not
+        EXPECT_TRUE(parts[0].contains("revolve")) << e.name;
+        EXPECT_LE(parts.size(), 2u);
+        if (parts.size() == 2) {
+          EXPECT_TRUE(parts[1].contains("tube")) << e.name;
+        }
+        EXPECT_GE(height, 0.06 - 1e-6);
+        EXPECT_LE(height, 0.14 + 1e-6);
+        break;
+      case 2:  // bowl: wider than high
+        ASSERT_EQ(parts.size(), 1u) << e.name;
+        EXPECT_TRUE(parts[0].contains("revolve")) << e.name;
+        EXPECT_GT(radius, height) << e.name;
+        break;
+      case 3:  // two cylinders, the second on the first
+        ASSERT_EQ(parts.size(), 2u) << e.name;
+        EXPECT_TRUE(parts[0].contains("cylinder") && parts[1].contains("cylinder")) << e.name;
+        EXPECT_NEAR(height,
+                    parts[0]["cylinder"]["height"].get<double>() +
+                        parts[1]["cylinder"]["height"].get<double>(),
+                    1e-6)
+            << e.name;
+        break;
+    }
+  }
+  EXPECT_EQ(k, 8);
+  EXPECT_EQ(kb, 8);
+
+  o.preset = "shapes";
+  const TurntableSet solid = turntableSet(o, 3);
+  EXPECT_EQ(solid.doc["name"], "shapes");
+  for (const Json& obj : solid.doc["objects"]) {
+    if (obj["category"] != "cylinder") continue;
+    ASSERT_EQ(obj["parts"].size(), 1u);
+    const Json& c = obj["parts"][0]["cylinder"];
+    EXPECT_GE(c["radius"].get<double>(), 0.025);
+    EXPECT_LE(c["height"].get<double>(), 0.25);
+  }
+  o.preset = "spheres";
+  try {
+    turntableSet(o, 3);
+    ADD_FAILURE() << "unknown preset accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("shapes-varied"), std::string::npos) << e.what();
+  }
 }

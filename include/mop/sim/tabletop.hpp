@@ -129,10 +129,15 @@ class TableTopRig {
 Json writeTableTopDataset(const std::string& dir, const TableTopRigOptions& options, int scenes,
                           std::uint64_t seed, const ProgressOptions& progress = {true});
 
-//! An object set of primitive shapes for shape-category training (`synth turntable --preset
-//! shapes`): `per_class` boxes (category "box": sides 4-30 cm, height 3-30 cm) and cylinders
-//! ("cylinder": radius 2.5-12 cm, height 4-25 cm), plain or with a printed texture — broad
-//! ranges of household packaging, chosen before looking at any test scene.
-Json primitiveShapeObjectSet(int per_class, std::uint64_t seed);
+//! An object set of primitive shapes for shape-category training: `per_class` boxes (category
+//! "box") and round objects (category "cylinder"), plain or with a printed texture.
+//! `--preset shapes` (`varied` false): closed boxes (sides 4-30 cm, height 3-30 cm) and closed
+//! cylinders (radius 2.5-12 cm, height 4-25 cm), ranges chosen before looking at any test scene.
+//! `--preset shapes-varied` (true, since 2026-12-25): each class takes turns through four kinds,
+//! closed, open, stacked and a fourth (boxes: with a wider lid; round: bowls, the open kind being
+//! cups and mugs), every kind printed with probability 0.5; made after seeing that the real
+//! "Cylindric Objects" of the mOSD learn half are mostly bowls, cups and tins
+//! (docs/categorization.md, "Varied shape classes").
+Json primitiveShapeObjectSet(int per_class, std::uint64_t seed, bool varied = false);
 
 }  // namespace mop::sim

@@ -14,7 +14,7 @@
 namespace mop::sim {
 
 struct TurntableSetOptions {
-  std::string preset;      //!< "mpi-ipa" or "shapes"; or
+  std::string preset;      //!< "mpi-ipa", "shapes" or "shapes-varied"; or
   std::string set_file;    //!< an object-set JSON file (docs/formats.md)
   int instances = 0;       //!< per category at most (0 = all; shapes: 0 = 20)
   std::string categories;  //!< comma-separated categories to keep (empty = all)
@@ -24,8 +24,9 @@ struct TurntableSetOptions {
     using options::field;
     v(o.preset, field("--preset",
                       "built-in object library: mpi-ipa (the 18 classes of Table 1), "
-                      "or shapes (boxes and cylinders of random size and print, "
-                      "--instances of each, default 20)"));
+                      "shapes (boxes and cylinders of random size and print, --instances of "
+                      "each, default 20), or shapes-varied (the same classes, each taking turns "
+                      "through closed, open and stacked kinds: lidded boxes, cups, bowls)"));
     v(o.set_file, field("--set", "object-set JSON file (docs/formats.md) instead of a preset"));
     v(o.instances,
       field("--instances", "at most N instances per class (0 = all, Table 1's counts)").atLeast(0));
