@@ -1,6 +1,7 @@
 #include "mop/classify/categorization_experiment.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,8 +26,20 @@ void requireIncreasing(const std::vector<int>& v, const std::string& field) {
   }
 }
 
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// A phase read back from the checkpoint and the compute time it had taken.
+template <class T>
+struct Kept {
+  T value;
+  double seconds = 0;  // 0 in a checkpoint written before 2026-12-25 (no "seconds")
+};
+
 // The phases kept in CategorizationExperimentOptions::checkpoint_dir: DIR/NAME.json holds
-// {"format", "key", "phase": <the phase's document>}.
+// {"format", "key", "seconds" (compute time of the phase so far), "phase": <its document>}.
 class Checkpoint {
  public:
   Checkpoint(const CategorizationExperimentOptions& o, const ProgressOptions& progress)
@@ -36,7 +49,7 @@ class Checkpoint {
   // The kept phase `name` read by `read`, or nullopt (no checkpoint, no file, another key, or a
   // file that does not read: said on the progress stream).
   template <class T, class Read>
-  std::optional<T> load(const std::string& name, Read read) const {
+  std::optional<Kept<T>> load(const std::string& name, Read read) const {
     const std::string path = this->path(name);
     if (dir_.empty() || !std::filesystem::exists(path)) return std::nullopt;
     try {
@@ -47,7 +60,8 @@ class Checkpoint {
         return std::nullopt;
       }
       if (!j.contains("phase")) throw IoError(path, "missing field 'phase'");
-      std::optional<T> out = read(j.at("phase"), path);
+      Kept<T> out{read(j.at("phase"), path), 0};
+      if (j.contains("seconds")) out.seconds = requireJson<double>(j, "seconds", path);
       say(path + ": kept");
       return out;
     } catch (const Error& e) {
@@ -55,9 +69,10 @@ class Checkpoint {
       return std::nullopt;
     }
   }
-  void save(const std::string& name, const Json& phase) const {
+  void save(const std::string& name, const Json& phase, double seconds) const {
     if (dir_.empty()) return;
-    writeJsonFile(path(name), Json{{"format", kFormat}, {"key", key_}, {"phase", phase}});
+    writeJsonFile(path(name),
+                  Json{{"format", kFormat}, {"key", key_}, {"seconds", seconds}, {"phase", phase}});
   }
   bool enabled() const { return !dir_.empty(); }
 
@@ -127,6 +142,7 @@ ProtocolReport reportFromCheckpoint(const Json& j, const std::string& where) {
 std::vector<LearningCurve> learningCurves(const FeatureTable& table,
                                           const CategorizationExperimentOptions& o,
                                           std::size_t classes, const Checkpoint& checkpoint,
+                                          std::map<std::string, PhaseTime>& timing,
                                           const ProgressOptions& progress_options) {
   const ProtocolOptions& po = o.protocol;
   const int train_objects = po.split.train_objects;
@@ -152,15 +168,19 @@ std::vector<LearningCurve> learningCurves(const FeatureTable& table,
        {std::pair{P::kTrainObjects, objects}, std::pair{P::kTrainViews, views}}) {
     const std::string name =
         std::string("curve_") + (parameter == P::kTrainObjects ? "train_objects" : "train_views");
-    const std::optional<LearningCurve> kept =
-        checkpoint.load<LearningCurve>(name, [](const Json& j, const std::string& where) {
-          return std::optional<LearningCurve>(LearningCurve::fromJson(j, where));
-        });
+    const auto kept = checkpoint.load<LearningCurve>(
+        name,
+        [](const Json& j, const std::string& where) { return LearningCurve::fromJson(j, where); });
+    const auto t0 = Clock::now();
+    const double kept_seconds = kept ? kept->seconds : 0;
     LearningCurveResume resume;
-    if (kept) resume.kept = &*kept;
+    if (kept) resume.kept = &kept->value;
     if (checkpoint.enabled())
-      resume.after_point = [&](const LearningCurve& c) { checkpoint.save(name, c.toJson()); };
+      resume.after_point = [&](const LearningCurve& c) {
+        checkpoint.save(name, c.toJson(), kept_seconds + secondsSince(t0));
+      };
     curves.push_back(runLearningCurve(table, po, parameter, values, reps, &cp, resume));
+    timing[name] = {kept_seconds + secondsSince(t0), kept.has_value()};
   }
   cp.finish();
   return curves;
@@ -197,27 +217,30 @@ CategorizationExperimentResult runCategorizationExperiment(
   const std::size_t classes = makeSplit(table, po.mapping, po.split, po.seed).class_names.size();
   CategorizationExperimentResult r;
   const Checkpoint checkpoint(o, progress_options);
-  if (auto kept =
-          checkpoint.load<ProtocolReport>("protocol", [](const Json& j, const std::string& where) {
-            return std::optional<ProtocolReport>(reportFromCheckpoint(j, where));
-          })) {
-    r.report = std::move(*kept);
+  if (auto kept = checkpoint.load<ProtocolReport>("protocol", reportFromCheckpoint)) {
+    r.report = std::move(kept->value);
+    r.timing["protocol"] = {kept->seconds, true};
   } else {
+    const auto t0 = Clock::now();
     Progress progress("categorization: SVMs",
                       static_cast<std::size_t>(po.splits) * classes * table.columns.size(),
                       progress_options);
     r.report = runProtocol(table, po, &progress, peers);
     progress.finish();
-    checkpoint.save("protocol", reportCheckpoint(r.report));
+    r.timing["protocol"] = {secondsSince(t0), false};
+    checkpoint.save("protocol", reportCheckpoint(r.report), r.timing["protocol"].seconds);
   }
-  if (o.curves) r.curves = learningCurves(table, o, classes, checkpoint, progress_options);
+  if (o.curves)
+    r.curves = learningCurves(table, o, classes, checkpoint, r.timing, progress_options);
   if (o.real) {
-    r.real = checkpoint.load<RealMosdResult>("real", [](const Json& j, const std::string& where) {
-      return std::optional<RealMosdResult>(RealMosdResult::fromJson(j, where));
-    });
-    if (!r.real) {
+    if (auto kept = checkpoint.load<RealMosdResult>("real", RealMosdResult::fromJson)) {
+      r.real = std::move(kept->value);
+      r.timing["real"] = {kept->seconds, true};
+    } else {
+      const auto t0 = Clock::now();
       r.real = runRealMosd(table, *o.real, po, peers, progress_options);
-      checkpoint.save("real", r.real->toJson());
+      r.timing["real"] = {secondsSince(t0), false};
+      checkpoint.save("real", r.real->toJson(), r.timing["real"].seconds);
     }
   }
   return r;
@@ -339,7 +362,18 @@ void CategorizationExperimentResult::write(const std::string& out, const Json& e
     writeTextAtomic(out + "/curve_" + c.parameterName() + ".csv", c.toCsv());
     writeJsonFile(out + "/curve_" + c.parameterName() + ".json", c.toJson());
   }
+  writeJsonFile(out + "/timing.json", timingJson());
   writeJsonFile(out + "/summary.json", summaryJson());
+}
+
+Json CategorizationExperimentResult::timingJson() const {
+  Json phases = Json::object();
+  double total = 0;
+  for (const auto& [name, t] : timing) {
+    phases[name] = {{"seconds", t.seconds}, {"kept", t.kept}};
+    total += t.seconds;
+  }
+  return {{"phases", phases}, {"total_seconds", total}};
 }
 
 namespace {

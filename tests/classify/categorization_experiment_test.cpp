@@ -151,8 +151,8 @@ std::map<std::string, std::string> filesOf(const std::string& dir) {
 }  // namespace
 
 // An experiment interrupted after its protocol and in the middle of a curve resumes from its
-// checkpoint: every written file is byte-identical with the uninterrupted run's (the protocol's
-// training time included, which only the kept phase can reproduce).
+// checkpoint: every written file but timing.json is byte-identical with the uninterrupted run's
+// (the protocol's training time per split included, which only the kept phase can reproduce).
 TEST(CategorizationExperiment, AResumedRunWritesTheSameBytes) {
   const FeatureTable t = threeByThreeTable();
   TempDir dir;
@@ -173,8 +173,20 @@ TEST(CategorizationExperiment, AResumedRunWritesTheSameBytes) {
   writeJsonFile(ck + "/curve_train_objects.json", objects);
   const CategorizationExperimentResult b = runCategorizationExperiment(t, o, nullptr, quiet);
   b.write(dir.path() + "/b");
-  const auto fa = filesOf(dir.path() + "/a"), fb = filesOf(dir.path() + "/b");
+  auto fa = filesOf(dir.path() + "/a"), fb = filesOf(dir.path() + "/b");
   ASSERT_EQ(fa.size(), fb.size());
+  // timing.json holds measured times: the kept protocol's is carried over, the curves were
+  // partly kept and partly measured again.
+  const Json ta = Json::parse(fa.at("timing.json")), tb = Json::parse(fb.at("timing.json"));
+  EXPECT_EQ(tb["phases"]["protocol"],
+            (Json{{"seconds", a.timing.at("protocol").seconds}, {"kept", true}}));
+  EXPECT_FALSE(ta["phases"]["protocol"]["kept"].get<bool>());
+  EXPECT_TRUE(tb["phases"]["curve_train_objects"]["kept"].get<bool>());
+  EXPECT_FALSE(tb["phases"]["curve_train_views"]["kept"].get<bool>());
+  EXPECT_GT(tb["phases"]["curve_train_views"]["seconds"].get<double>(), 0.0);
+  EXPECT_GE(tb["total_seconds"].get<double>(), tb["phases"]["protocol"]["seconds"].get<double>());
+  fa.erase("timing.json");
+  fb.erase("timing.json");
   for (const auto& [name, bytes] : fa) EXPECT_TRUE(fb.at(name) == bytes) << name;
   EXPECT_EQ(readJsonFile(ck + "/curve_train_objects.json")["phase"]["points"].size(), 2u);
 }
@@ -193,9 +205,12 @@ TEST(CategorizationExperiment, KeptPhasesAreReadAndStaleOnesRecomputed) {
       runCategorizationExperiment(t, o, nullptr, quiet).report.mode_accuracy.at("2d+3d").mean;
   Json kept = readJsonFile(ck + "/protocol.json");
   kept["phase"]["report"]["modes"]["2d+3d"]["accuracy"] = 0.125;
+  kept.erase("seconds");  // as the first checkpoints (2026-12-25 morning) were written
   writeJsonFile(ck + "/protocol.json", kept);
-  EXPECT_EQ(runCategorizationExperiment(t, o, nullptr, quiet).report.mode_accuracy.at("2d+3d").mean,
-            0.125);
+  const CategorizationExperimentResult planted = runCategorizationExperiment(t, o, nullptr, quiet);
+  EXPECT_EQ(planted.report.mode_accuracy.at("2d+3d").mean, 0.125);
+  EXPECT_TRUE(planted.timing.at("protocol").kept);
+  EXPECT_EQ(planted.timing.at("protocol").seconds, 0.0);  // not recorded then
 
   o.checkpoint_key = "key-2";  // other inputs or options
   EXPECT_EQ(runCategorizationExperiment(t, o, nullptr, quiet).report.mode_accuracy.at("2d+3d").mean,

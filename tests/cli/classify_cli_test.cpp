@@ -102,10 +102,10 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
   EXPECT_EQ(s["descriptors"].size(), 8u);
   for (const char* p : {"pcl_esf_svm", "pcl_vfh_knn"}) ASSERT_TRUE(s["peers"].contains(p)) << r.out;
   EXPECT_EQ(s["splits"], 2);
-  for (const char* f :
-       {"summary.json", "categorization.json", "accuracy.csv", "confusion.json",
-        "confusion_2d+3d.csv", "confusion_surf.csv", "confusion_pcl_vfh_knn.csv", "roc.json",
-        "roc_3d.csv", "curve_train_objects.csv", "curve_train_views.json", "peers.mopfeat"})
+  for (const char* f : {"summary.json", "categorization.json", "accuracy.csv", "confusion.json",
+                        "confusion_2d+3d.csv", "confusion_surf.csv", "confusion_pcl_vfh_knn.csv",
+                        "roc.json", "roc_3d.csv", "curve_train_objects.csv",
+                        "curve_train_views.json", "peers.mopfeat", "timing.json"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   const Json full = mop::readJsonFile(out + "/categorization.json");
   // --curve-objects 2: one point (the --quick default would be 1 and 2 objects)

@@ -274,9 +274,11 @@ TEST_F(KillTest, CategorizationExperimentResumesFromItsCheckpoint) {
         "2",          "--splits",       "8",          "--curve-repetitions",
         "40",         "--out",          out};
   };
-  // The files compared: all, with categorization.json's measured training time left out.
+  // The files compared: all, with the measured times (timing.json, categorization.json's
+  // training time per split) left out.
   auto outputs = [](const std::string& dir) {
     auto files = snapshot(dir);
+    files.erase("timing.json");
     mop::Json j = mop::Json::parse(files.at("categorization.json"));
     j.erase("train_seconds_per_split");
     files["categorization.json"] = j.dump();

@@ -67,8 +67,20 @@ struct CategorizationSummary {
   static CategorizationSummary fromJson(const Json& j, const std::string& where);
 };
 
+//! The compute time of one phase of the experiment.
+struct PhaseTime {
+  double seconds = 0;  //!< measured; a kept phase's as its checkpoint recorded it
+  bool kept = false;   //!< taken wholly or partly from an earlier run's checkpoint
+};
+
 struct CategorizationExperimentResult {
   ProtocolReport report;
+  //! "protocol", "curve_train_objects", "curve_train_views", "real": the time each took, summed
+  //! over the runs that computed it (the only outputs that differ between a resumed and an
+  //! uninterrupted run; timing.json, not in toJson()).
+  std::map<std::string, PhaseTime> timing;
+  //! timing.json: {"phases": {name: {"seconds", "kept"}}, "total_seconds"}.
+  Json timingJson() const;
   std::vector<LearningCurve> curves;  //!< train_objects, train_views (empty without curves)
   std::optional<RealMosdResult> real;
   //! Fields a writer adds to categorization.json (the CLI: feature files and options), an
@@ -87,7 +99,8 @@ struct CategorizationExperimentResult {
   CategorizationSummary summary() const;
   Json summaryJson() const { return summary().toJson(); }
   //! Writes categorization.json, summary.json, accuracy.csv, confusion_<name>.csv,
-  //! confusion.json, roc_<mode>.csv, roc.json, curve_<parameter>.csv/.json into `out_dir`.
+  //! confusion.json, roc_<mode>.csv, roc.json, curve_<parameter>.csv/.json and timing.json into
+  //! `out_dir`.
   void write(const std::string& out_dir, const Json& extra = Json::object()) const;
 };
 
