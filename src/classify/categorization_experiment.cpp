@@ -366,6 +366,18 @@ void CategorizationExperimentResult::write(const std::string& out, const Json& e
   writeJsonFile(out + "/summary.json", summaryJson());
 }
 
+std::map<std::string, PhaseTime> CategorizationExperimentResult::timingFromJson(
+    const Json& j, const std::string& where) {
+  if (!j.is_object() || !j.contains("phases") || !j.at("phases").is_object())
+    throw IoError(where, "field 'phases': expected an object");
+  std::map<std::string, PhaseTime> out;
+  for (const auto& [name, v] : j.at("phases").items()) {
+    const std::string w = where + ": phases." + name;
+    out[name] = {requireJson<double>(v, "seconds", w), requireJson<bool>(v, "kept", w)};
+  }
+  return out;
+}
+
 Json CategorizationExperimentResult::timingJson() const {
   Json phases = Json::object();
   double total = 0;

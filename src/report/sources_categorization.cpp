@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "mop/classify/categorization_experiment.hpp"
@@ -713,6 +714,23 @@ std::optional<Section> readCategorization(Folder& f) {
     s.provenance.push_back("excluded_classes: " + jsonScalar(Json(rep.excluded_classes)));
     s.provenance.push_back("excluded_failed_views: " + jsonScalar(Json(rep.excluded_failed_views)));
     s.provenance.push_back("train_seconds_per_split: " + jsonScalar(Json(rep.train_seconds_mean)));
+  }
+  if (f.has("timing.json")) {
+    // Each phase's compute time, summed over the runs that computed it (a resumed run's too).
+    const auto timing = CategorizationExperimentResult::timingFromJson(f.json("timing.json"),
+                                                                       f.path("timing.json"));
+    std::string line = "compute time [s] (timing.json):";
+    double total = 0;
+    for (const auto& [name, t] : timing) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " %s %.1f%s,", name.c_str(), t.seconds,
+                    t.kept ? " (partly kept from an earlier run)" : "");
+      line += buf;
+      total += t.seconds;
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " total %.1f", total);
+    s.provenance.push_back(line + buf);
   }
   s.tables.push_back(table3(res, f.relPath(res_name)));
   s.figures.push_back(table3Bars(res, f.relPath(res_name)));

@@ -94,6 +94,7 @@ void writeCategorization(const fs::path& d) {
     curve.points.push_back(p);
   }
   cat.curves = {curve};
+  cat.timing = {{"protocol", {12.5, true}}, {"curve_train_views", {3.25, false}}};
   cat.write(d.string(), {{"quick", true}});
   mop::writeTextAtomic((d / "features.mopfeat").string(), "not read by the report");
 }
@@ -240,6 +241,13 @@ TEST(Report, CategorizationFiguresTablesAndHtml) {
   // The absent Fig. 19 curve is an explicit skipped line, the unused file is listed.
   EXPECT_NE(html.find("skipped: learning curve Fig. 19"), std::string::npos);
   EXPECT_NE(html.find("skipped: real mOSD"), std::string::npos);
+  // timing.json is read: each phase's compute time, not an unused file.
+  EXPECT_NE(html.find("compute time [s] (timing.json): curve_train_views 3.2, protocol 12.5 "
+                      "(partly kept from an earlier run), total 15.8"),
+            std::string::npos);
+  EXPECT_EQ(html.find("not used by the report (not an experiment output the report reads): "
+                      "timing.json"),
+            std::string::npos);
   // The plotting data is kept: the ROC points and the row-normalised confusion matrix.
   const Json roc = mop::readJsonFile((out / "data" / "categorization_roc.json").string());
   const Json& s0 = roc["figure"]["panels"][0]["series"][0];
@@ -431,6 +439,19 @@ TEST(Report, MalformedJsonIsAnErrorNamingTheFileAndLeavesNoReport) {
   c["modes"]["2d"]["counts"].erase(0);
   mop::writeJsonFile((in / "categorization" / "confusion.json").string(), c);
   EXPECT_THROW(mop::report::collectReport(in.string()), mop::IoError);
+  // A phase time that is not a number: timing.json and the field are named.
+  writeCategorization(in / "categorization");
+  const std::string timing = (in / "categorization" / "timing.json").string();
+  Json t = mop::readJsonFile(timing);
+  t["phases"]["protocol"]["seconds"] = "long";
+  mop::writeJsonFile(timing, t);
+  try {
+    mop::report::collectReport(in.string());
+    FAIL() << "no error";
+  } catch (const mop::IoError& e) {
+    EXPECT_NE(e.path().find("timing.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("seconds"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Report, EmptyOrUnrecognisedDirectoryIsAnError) {

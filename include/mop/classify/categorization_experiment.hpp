@@ -81,6 +81,8 @@ struct CategorizationExperimentResult {
   std::map<std::string, PhaseTime> timing;
   //! timing.json: {"phases": {name: {"seconds", "kept"}}, "total_seconds"}.
   Json timingJson() const;
+  //! Reads timingJson()'s document back; IoError naming `where` and the field otherwise.
+  static std::map<std::string, PhaseTime> timingFromJson(const Json& j, const std::string& where);
   std::vector<LearningCurve> curves;  //!< train_objects, train_views (empty without curves)
   std::optional<RealMosdResult> real;
   //! Fields a writer adds to categorization.json (the CLI: feature files and options), an
