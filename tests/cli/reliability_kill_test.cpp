@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -284,10 +285,17 @@ TEST_F(KillTest, CategorizationExperimentResumesFromItsCheckpoint) {
     files["categorization.json"] = j.dump();
     return files;
   };
-  const auto [rc, t_run] = runMop(experimentTo(path("ref")));
+  const auto [rc, t_ref] = runMop(experimentTo(path("ref")));
   ASSERT_EQ(rc, 0);
   const auto ref = outputs(path("ref"));
   ASSERT_FALSE(fs::exists(path("ref/checkpoint")));
+  // The run is short (≈ 1.5 s idle), so one slow reference under load would put the later kills
+  // after the end: the kill moments follow the faster of two uninterrupted runs (the second one
+  // must write the same files, too).
+  const auto [rc2, t_again] = runMop(experimentTo(path("ref2")));
+  ASSERT_EQ(rc2, 0);
+  EXPECT_TRUE(sameFiles(outputs(path("ref2")), ref));
+  const double t_run = std::min(t_ref, t_again);
   int killed = 0, resumed = 0;
   for (double t : killMoments(t_run)) {
     const std::string out = path("exp");
