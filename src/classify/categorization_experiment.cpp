@@ -75,6 +75,21 @@ class Checkpoint {
                   Json{{"format", kFormat}, {"key", key_}, {"seconds", seconds}, {"phase", phase}});
   }
   bool enabled() const { return !dir_.empty(); }
+  // The kept phase `name`, or `compute()`'s value saved as `toJson` writes it; `time` receives
+  // the phase's compute time either way.
+  template <class T, class Read, class Compute, class ToJson>
+  T keptOrComputed(const std::string& name, Read read, Compute compute, ToJson toJson,
+                   PhaseTime& time) const {
+    if (auto kept = load<T>(name, read)) {
+      time = {kept->seconds, true};
+      return std::move(kept->value);
+    }
+    const auto t0 = Clock::now();
+    T value = compute();
+    time = {secondsSince(t0), false};
+    save(name, toJson(value), time.seconds);
+    return value;
+  }
 
  private:
   static constexpr const char* kFormat = "mop-categorization-checkpoint-1";
@@ -168,9 +183,7 @@ std::vector<LearningCurve> learningCurves(const FeatureTable& table,
        {std::pair{P::kTrainObjects, objects}, std::pair{P::kTrainViews, views}}) {
     const std::string name =
         std::string("curve_") + (parameter == P::kTrainObjects ? "train_objects" : "train_views");
-    const auto kept = checkpoint.load<LearningCurve>(
-        name,
-        [](const Json& j, const std::string& where) { return LearningCurve::fromJson(j, where); });
+    const auto kept = checkpoint.load<LearningCurve>(name, LearningCurve::fromJson);
     const auto t0 = Clock::now();
     const double kept_seconds = kept ? kept->seconds : 0;
     LearningCurveResume resume;
@@ -217,32 +230,24 @@ CategorizationExperimentResult runCategorizationExperiment(
   const std::size_t classes = makeSplit(table, po.mapping, po.split, po.seed).class_names.size();
   CategorizationExperimentResult r;
   const Checkpoint checkpoint(o, progress_options);
-  if (auto kept = checkpoint.load<ProtocolReport>("protocol", reportFromCheckpoint)) {
-    r.report = std::move(kept->value);
-    r.timing["protocol"] = {kept->seconds, true};
-  } else {
-    const auto t0 = Clock::now();
-    Progress progress("categorization: SVMs",
-                      static_cast<std::size_t>(po.splits) * classes * table.columns.size(),
-                      progress_options);
-    r.report = runProtocol(table, po, &progress, peers);
-    progress.finish();
-    r.timing["protocol"] = {secondsSince(t0), false};
-    checkpoint.save("protocol", reportCheckpoint(r.report), r.timing["protocol"].seconds);
-  }
+  r.report = checkpoint.keptOrComputed<ProtocolReport>(
+      "protocol", reportFromCheckpoint,
+      [&] {
+        Progress progress("categorization: SVMs",
+                          static_cast<std::size_t>(po.splits) * classes * table.columns.size(),
+                          progress_options);
+        ProtocolReport rep = runProtocol(table, po, &progress, peers);
+        progress.finish();
+        return rep;
+      },
+      reportCheckpoint, r.timing["protocol"]);
   if (o.curves)
     r.curves = learningCurves(table, o, classes, checkpoint, r.timing, progress_options);
-  if (o.real) {
-    if (auto kept = checkpoint.load<RealMosdResult>("real", RealMosdResult::fromJson)) {
-      r.real = std::move(kept->value);
-      r.timing["real"] = {kept->seconds, true};
-    } else {
-      const auto t0 = Clock::now();
-      r.real = runRealMosd(table, *o.real, po, peers, progress_options);
-      r.timing["real"] = {secondsSince(t0), false};
-      checkpoint.save("real", r.real->toJson(), r.timing["real"].seconds);
-    }
-  }
+  if (o.real)
+    r.real = checkpoint.keptOrComputed<RealMosdResult>(
+        "real", RealMosdResult::fromJson,
+        [&] { return runRealMosd(table, *o.real, po, peers, progress_options); },
+        [](const RealMosdResult& m) { return m.toJson(); }, r.timing["real"]);
   return r;
 }
 

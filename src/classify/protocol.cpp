@@ -668,8 +668,7 @@ LearningCurve runLearningCurve(const FeatureTable& table, const ProtocolOptions&
           progress->advance(static_cast<std::size_t>(repetitions) * curve.class_names.size() *
                             table.columns.size());
         }
-        if (resume.after_point) resume.after_point(curve);
-        continue;
+        continue;  // already saved: after_point is for new points
       }
     }
     ProtocolOptions o = options;

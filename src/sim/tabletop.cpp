@@ -616,15 +616,8 @@ Json writeTableTopDataset(const std::string& dir, const TableTopRigOptions& opti
 
 namespace {
 
-Json profileJson(const std::vector<std::array<double, 2>>& pts) {
-  Json a = Json::array();
-  for (const auto& p : pts) a.push_back(Json::array({p[0], p[1]}));
-  return a;
-}
-
 Json revolvePart(const std::vector<std::array<double, 2>>& profile, Json mat) {
-  return {{"revolve", {{"profile", profileJson(profile)}, {"segments", 48}}},
-          {"material", std::move(mat)}};
+  return {{"revolve", {{"profile", profile}, {"segments", 48}}}, {"material", std::move(mat)}};
 }
 
 // One object of the "cylinder" (round) class, variant `kind`: 0 a closed cylinder (radius
@@ -748,10 +741,7 @@ Json primitiveShapeObjectSet(int per_class, std::uint64_t seed, bool varied) {
                {"transform", {{"translation", Json::array({0.0, 0.0, h / 2})}}}};
     bp["material"] = material(rng, rng.bernoulli(0.6));
     objects.push_back({{"name", box}, {"category", "box"}, {"parts", Json::array({bp})}});
-    Json cp = {
-        {"cylinder", {{"radius", rng.uniform(0.025, 0.12)}, {"height", rng.uniform(0.04, 0.25)}}}};
-    cp["material"] = material(rng, rng.bernoulli(0.5));
-    objects.push_back({{"name", cyl}, {"category", "cylinder"}, {"parts", Json::array({cp})}});
+    objects.push_back({{"name", cyl}, {"category", "cylinder"}, {"parts", roundObject(rng, 0)}});
   }
   return {{"format", "mop-object-set"},
           {"version", 1},

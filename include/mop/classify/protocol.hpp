@@ -218,8 +218,8 @@ struct LearningCurve {
 //! A learning curve computed point by point can be resumed: `kept` holds points of an earlier,
 //! interrupted run of the same table and options (a value with the same repetitions is taken
 //! from it, not recomputed, its fits counted on `progress`), and `after_point` is called with the
-//! curve so far after each point, to save it. Each point's splits are seeded by its value and
-//! repetition only, so a resumed curve equals an uninterrupted one.
+//! curve so far after each newly computed point, to save it. Each point's splits are seeded by its
+//! value and repetition only, so a resumed curve equals an uninterrupted one.
 struct LearningCurveResume {
   const LearningCurve* kept = nullptr;
   std::function<void(const LearningCurve&)> after_point;
