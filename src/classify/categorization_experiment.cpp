@@ -43,7 +43,11 @@ struct Kept {
 class Checkpoint {
  public:
   Checkpoint(const CategorizationExperimentOptions& o, const ProgressOptions& progress)
-      : dir_(o.checkpoint_dir), key_(o.checkpoint_key), progress_(progress) {
+      : dir_(o.checkpoint_dir),
+        key_(o.checkpoint_key),
+        phase_keys_(o.checkpoint_phase_keys),
+        accepted_(o.checkpoint_accepted_keys),
+        progress_(progress) {
     if (!dir_.empty()) std::filesystem::create_directories(dir_);
   }
   // The kept phase `name` read by `read`, or nullopt (no checkpoint, no file, another key, or a
@@ -54,8 +58,10 @@ class Checkpoint {
     if (dir_.empty() || !std::filesystem::exists(path)) return std::nullopt;
     try {
       const Json j = readJsonFile(path);
+      const std::string key = requireJson<std::string>(j, "key", path);
+      const auto also = accepted_.find(phaseOf(name));
       if (requireJson<std::string>(j, "format", path) != kFormat ||
-          requireJson<std::string>(j, "key", path) != key_) {
+          (key != keyOf(name) && (also == accepted_.end() || key != also->second))) {
         say(path + ": of other inputs or options, recomputed");
         return std::nullopt;
       }
@@ -71,8 +77,9 @@ class Checkpoint {
   }
   void save(const std::string& name, const Json& phase, double seconds) const {
     if (dir_.empty()) return;
-    writeJsonFile(path(name),
-                  Json{{"format", kFormat}, {"key", key_}, {"seconds", seconds}, {"phase", phase}});
+    writeJsonFile(
+        path(name),
+        Json{{"format", kFormat}, {"key", keyOf(name)}, {"seconds", seconds}, {"phase", phase}});
   }
   bool enabled() const { return !dir_.empty(); }
   // The kept phase `name`, or `compute()`'s value saved as `toJson` writes it; `time` receives
@@ -94,11 +101,20 @@ class Checkpoint {
  private:
   static constexpr const char* kFormat = "mop-categorization-checkpoint-1";
   std::string path(const std::string& name) const { return dir_ + "/" + name + ".json"; }
+  // The phase a checkpoint file belongs to: both curves share the key "curves".
+  static std::string phaseOf(const std::string& name) {
+    return name.rfind("curve_", 0) == 0 ? "curves" : name;
+  }
+  const std::string& keyOf(const std::string& name) const {
+    const auto it = phase_keys_.find(phaseOf(name));
+    return it == phase_keys_.end() ? key_ : it->second;
+  }
   void say(const std::string& line) const {
     if (!progress_.quiet && progress_.stream)
       std::fprintf(progress_.stream, "categorization: checkpoint %s\n", line.c_str());
   }
   std::string dir_, key_;
+  std::map<std::string, std::string> phase_keys_, accepted_;
   ProgressOptions progress_;
 };
 
@@ -159,7 +175,8 @@ std::vector<LearningCurve> learningCurves(const FeatureTable& table,
                                           std::size_t classes, const Checkpoint& checkpoint,
                                           std::map<std::string, PhaseTime>& timing,
                                           const ProgressOptions& progress_options) {
-  const ProtocolOptions& po = o.protocol;
+  ProtocolOptions po = o.protocol;
+  if (o.curve_quick_grid) po.bank.grid = SvmBankOptions::quick().grid;
   const int train_objects = po.split.train_objects;
   const int reps = o.curve_repetitions > 0 ? o.curve_repetitions : (o.quick ? 1 : 30);
   std::map<std::string, int> views_per_object;
@@ -420,24 +437,61 @@ std::pair<std::string, std::string> featureFiles(const CategorizationRun& run,
 
 }  // namespace
 
-std::string categorizationCheckpointKey(const CategorizationRun& run, const std::string& features,
-                                        const std::string& peer_features) {
+namespace {
+// The text a checkpoint key hashes: `run`'s command line without the flags in `leave_out` (each
+// with its value, or alone for a switch), its sub-options, and the feature files' bytes.
+std::string checkpointKeyText(const CategorizationRun& run, const std::string& features,
+                              const std::string& peer_features,
+                              const std::vector<std::string>& leave_out) {
   CategorizationRun r = run;
   r.out.clear();
   std::string text;
   auto add = [&](const std::vector<std::string>& args) {
     for (const auto& a : args) text += a + '\n';
   };
-  add(options::commandLine(r));
+  std::vector<std::string> own = options::commandLine(r), kept;
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    if (std::find(leave_out.begin(), leave_out.end(), own[i]) == leave_out.end()) {
+      kept.push_back(own[i]);
+      continue;
+    }
+    // A flag followed by its value (not by the next flag) takes the value with it.
+    if (i + 1 < own.size() && own[i + 1].rfind("--", 0) != 0) ++i;
+  }
+  add(kept);
   add(options::commandLine(r.views));
   add(options::commandLine(r.protocol));
   add(options::commandLine(r.model));
   text += std::to_string(r.splits_given) + std::to_string(r.min_objects_given) + '\n';
   for (const std::string& f : {features, peer_features})
     if (!f.empty()) text += f + ':' + std::to_string(stableHash(readTextFile(f))) + '\n';
+  return text;
+}
+
+std::string hexHash(const std::string& text) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(stableHash(text)));
   return hex;
+}
+}  // namespace
+
+std::string categorizationCheckpointKey(const CategorizationRun& run, const std::string& features,
+                                        const std::string& peer_features) {
+  return hexHash(checkpointKeyText(run, features, peer_features, {"--curve-grid"}));
+}
+
+std::map<std::string, std::string> categorizationPhaseKeys(const CategorizationRun& run,
+                                                           const std::string& features,
+                                                           const std::string& peer_features) {
+  const std::vector<std::string> curves = {"--curve-grid", "--curve-repetitions", "--curve-objects",
+                                           "--curve-views", "--no-curves"};
+  const std::vector<std::string> real = {"--real-mosd", "--real-classes"};
+  std::vector<std::string> both = curves;
+  both.insert(both.end(), real.begin(), real.end());
+  const std::string base = checkpointKeyText(run, features, peer_features, both);
+  return {{"protocol", hexHash("protocol\n" + base)},
+          {"curves", hexHash("curves\n" + checkpointKeyText(run, features, peer_features, real))},
+          {"real", hexHash("real\n" + checkpointKeyText(run, features, peer_features, curves))}};
 }
 
 CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run,
@@ -452,6 +506,7 @@ CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run
   eo.curve_views = options::parseIncreasingInts(run.curve_views, "--curve-views");
   eo.curve_repetitions = run.curve_repetitions;
   eo.curves = !run.no_curves;
+  eo.curve_quick_grid = !run.curve_full_grid;
   eo.quick = run.quick;
   if (!run.real_mosd.empty()) {
     RealMosdOptions ro;
@@ -473,7 +528,13 @@ CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run
   FeatureTable peers;
   if (!peer_feat.empty()) peers = loadFeatureTable(peer_feat);
   eo.checkpoint_dir = run.out + "/checkpoint";
-  eo.checkpoint_key = categorizationCheckpointKey(run, feat, peer_feat);
+  eo.checkpoint_phase_keys = categorizationPhaseKeys(run, feat, peer_feat);
+  eo.checkpoint_key = eo.checkpoint_phase_keys.at("protocol");
+  // Checkpoints written before per-phase keys (keyed over every option but --curve-grid) still
+  // hold for the protocol and the real data, and for the curves when they were of the full grid.
+  const std::string before = categorizationCheckpointKey(run, feat, peer_feat);
+  eo.checkpoint_accepted_keys = {{"protocol", before}, {"real", before}};
+  if (run.curve_full_grid) eo.checkpoint_accepted_keys["curves"] = before;
   const CategorizationExperimentResult r =
       runCategorizationExperiment(table, eo, peer_feat.empty() ? nullptr : &peers, progress);
   // Everything is computed: write the outputs, then drop the checkpoint.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "mop/core/error.hpp"
 #include "mop/core/files.hpp"
@@ -237,15 +238,24 @@ TEST(CategorizationExperiment, KeptPhasesAreReadAndStaleOnesRecomputed) {
   EXPECT_THROW(runCategorizationExperiment(t, o, nullptr, quiet), InvalidArgument);
 }
 
+namespace {
+// A run over the feature file `dir`/f.mopfeat (written with "features, version 1"), into
+// `dir`/out.
+CategorizationRun keyedRun(const TempDir& dir) {
+  writeTextAtomic(dir.path() + "/f.mopfeat", "features, version 1");
+  CategorizationRun run;
+  run.features = dir.path() + "/f.mopfeat";
+  run.out = dir.path() + "/out";
+  return run;
+}
+}  // namespace
+
 // The key of runCategorizationRun's checkpoint follows the feature files' bytes and the options,
 // not the output folder.
 TEST(CategorizationRun, CheckpointKeyFollowsInputsAndOptions) {
   TempDir dir;
-  const std::string f = dir.path() + "/f.mopfeat";
-  writeTextAtomic(f, "features, version 1");
-  CategorizationRun run;
-  run.features = f;
-  run.out = dir.path() + "/out";
+  const CategorizationRun run = keyedRun(dir);
+  const std::string f = run.features;
   const std::string key = categorizationCheckpointKey(run, f, "");
   EXPECT_EQ(key.size(), 16u);
   CategorizationRun moved = run;
@@ -259,4 +269,132 @@ TEST(CategorizationRun, CheckpointKeyFollowsInputsAndOptions) {
   EXPECT_NE(categorizationCheckpointKey(other, f, ""), key);
   writeTextAtomic(f, "features, version 2");
   EXPECT_NE(categorizationCheckpointKey(run, f, ""), key);
+}
+
+// Each phase's key covers what that phase depends on: the curves' and the real data's options
+// leave the protocol's key alone; the key of the checkpoints written before per-phase keys
+// (categorizationCheckpointKey) ignores --curve-grid, which did not exist then.
+TEST(CategorizationRun, PhaseKeysFollowWhatEachPhaseDependsOn) {
+  TempDir dir;
+  const CategorizationRun run = keyedRun(dir);
+  const std::string f = run.features;
+  const auto keys = categorizationPhaseKeys(run, f, "");
+  ASSERT_EQ(keys.size(), 3u);
+  EXPECT_NE(keys.at("protocol"), keys.at("curves"));
+  EXPECT_NE(keys.at("protocol"), keys.at("real"));
+  const auto changed = [&](const CategorizationRun& other) {
+    std::set<std::string> out;
+    for (const auto& [phase, key] : categorizationPhaseKeys(other, f, ""))
+      if (key != keys.at(phase)) out.insert(phase);
+    return out;
+  };
+  using Phases = std::set<std::string>;
+  CategorizationRun other = run;
+  other.out = dir.path() + "/elsewhere";
+  EXPECT_EQ(changed(other), Phases{});
+  other = run;
+  other.curve_repetitions = 3;
+  EXPECT_EQ(changed(other), Phases{"curves"});
+  other = run;
+  other.curve_views = "1,3";
+  EXPECT_EQ(changed(other), Phases{"curves"});
+  other = run;
+  other.curve_full_grid = true;
+  EXPECT_EQ(changed(other), Phases{"curves"});
+  EXPECT_EQ(categorizationCheckpointKey(other, f, ""), categorizationCheckpointKey(run, f, ""));
+  other = run;
+  other.real_classes = "boxes=books;cylinders=cans";
+  EXPECT_EQ(changed(other), Phases{"real"});
+  other = run;
+  other.protocol.splits = 7;
+  EXPECT_EQ(changed(other), (Phases{"protocol", "curves", "real"}));
+  other = run;
+  other.model.words = 20;
+  EXPECT_EQ(changed(other), (Phases{"protocol", "curves", "real"}));
+  writeTextAtomic(f, "features, version 2");
+  EXPECT_EQ(changed(run), (Phases{"protocol", "curves", "real"}));
+}
+
+// A checkpoint file is read under its phase's key or the accepted older key, and a phase
+// without a key of its own uses checkpoint_key.
+TEST(CategorizationExperiment, PhaseKeysAndAcceptedKeysDecideWhatIsKept) {
+  const FeatureTable t = test::syntheticTable({});
+  TempDir dir;
+  const std::string ck = dir.path() + "/checkpoint";
+  CategorizationExperimentOptions o = checkpointedOptions(ck);
+  o.curve_objects = {1};
+  o.curve_views = {1};
+  o.curve_repetitions = 1;
+  o.checkpoint_phase_keys = {{"protocol", "p-1"}, {"curves", "c-1"}};
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  runCategorizationExperiment(t, o, nullptr, quiet);
+  EXPECT_EQ(readJsonFile(ck + "/protocol.json")["key"], "p-1");
+  EXPECT_EQ(readJsonFile(ck + "/curve_train_objects.json")["key"], "c-1");
+  EXPECT_EQ(readJsonFile(ck + "/curve_train_views.json")["key"], "c-1");
+
+  // Planted values show what is read: the curves' key changes, the protocol's does not.
+  Json p = readJsonFile(ck + "/protocol.json");
+  p["phase"]["report"]["modes"]["2d+3d"]["accuracy"] = 0.125;
+  writeJsonFile(ck + "/protocol.json", p);
+  Json c = readJsonFile(ck + "/curve_train_views.json");
+  c["phase"]["points"][0]["modes"]["2d+3d"]["accuracy"] = 0.25;
+  writeJsonFile(ck + "/curve_train_views.json", c);
+  o.checkpoint_phase_keys["curves"] = "c-2";
+  CategorizationExperimentResult r = runCategorizationExperiment(t, o, nullptr, quiet);
+  EXPECT_EQ(r.report.mode_accuracy.at("2d+3d").mean, 0.125);
+  ASSERT_EQ(r.curves.size(), 2u);
+  EXPECT_NE(r.curves[1].points[0].mode_accuracy.at("2d+3d").mean, 0.25);
+  EXPECT_EQ(readJsonFile(ck + "/curve_train_views.json")["key"], "c-2");
+
+  // An older key is accepted for the phases it is given for, and not written.
+  c = readJsonFile(ck + "/curve_train_views.json");
+  c["key"] = "all-0";
+  c["phase"]["points"][0]["modes"]["2d+3d"]["accuracy"] = 0.25;
+  writeJsonFile(ck + "/curve_train_views.json", c);
+  p = readJsonFile(ck + "/protocol.json");
+  p["key"] = "all-0";
+  writeJsonFile(ck + "/protocol.json", p);
+  o.checkpoint_accepted_keys = {{"protocol", "all-0"}};
+  r = runCategorizationExperiment(t, o, nullptr, quiet);
+  EXPECT_EQ(r.report.mode_accuracy.at("2d+3d").mean, 0.125);
+  EXPECT_NE(r.curves[1].points[0].mode_accuracy.at("2d+3d").mean, 0.25);  // not for the curves
+  c["key"] = "all-0";
+  writeJsonFile(ck + "/curve_train_views.json", c);
+  o.checkpoint_accepted_keys["curves"] = "all-0";
+  r = runCategorizationExperiment(t, o, nullptr, quiet);
+  EXPECT_EQ(r.curves[1].points[0].mode_accuracy.at("2d+3d").mean, 0.25);
+  EXPECT_EQ(readJsonFile(ck + "/protocol.json")["key"], "all-0");  // kept as it was
+}
+
+// --curve-grid quick: the curves' SVMs are searched on the quick grid, the protocol's are not.
+TEST(CategorizationExperiment, CurvesOnTheQuickGridAreTheCurvesOfTheQuickBank) {
+  const FeatureTable t = threeByThreeTable();
+  CategorizationExperimentOptions o;
+  o.protocol = test::quickProtocolOptions();
+  o.protocol.bank.grid = learn::GridSearchOptions{};  // the full grid for the protocol
+  o.protocol.bank.grid.folds = 3;
+  o.protocol.splits = 1;
+  o.protocol.split.train_objects = 2;
+  o.curve_objects = {2};
+  o.curve_views = {3};
+  o.curve_repetitions = 1;
+  o.curve_quick_grid = true;
+  ProgressOptions quiet;
+  quiet.quiet = true;
+  const CategorizationExperimentResult r = runCategorizationExperiment(t, o, nullptr, quiet);
+  ProtocolOptions quick = o.protocol;
+  quick.bank.grid = SvmBankOptions::quick().grid;
+  using P = LearningCurve::Parameter;
+  const LearningCurve objects = runLearningCurve(t, quick, P::kTrainObjects, {2}, 1);
+  const LearningCurve views = runLearningCurve(t, quick, P::kTrainViews, {3}, 1);
+  ASSERT_EQ(r.curves.size(), 2u);
+  EXPECT_EQ(r.curves[0].toJson(), objects.toJson());
+  EXPECT_EQ(r.curves[1].toJson(), views.toJson());
+  // The protocol stayed on its own grid: the same as the protocol alone.
+  const ProtocolReport alone = runProtocol(t, o.protocol);
+  for (const auto& [mode, acc] : alone.mode_accuracy)
+    EXPECT_DOUBLE_EQ(r.report.mode_accuracy.at(mode).mean, acc.mean) << mode;
+  for (const auto& [d, acc] : alone.descriptor_accuracy)
+    EXPECT_DOUBLE_EQ(r.report.descriptor_accuracy.at(d).mean, acc.mean) << d;
 }

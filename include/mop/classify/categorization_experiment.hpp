@@ -30,8 +30,13 @@ struct CategorizationExperimentOptions {
   //! >= 1; values beyond what the table has are dropped). Empty: the defaults, {1, …, 10} objects
   //! and {1, 2, 3, 4, 6, 9, 12, 18} views, or {1, train_objects} and {1, 3} with `quick`.
   std::vector<int> curve_objects, curve_views;
-  int curve_repetitions = 0;            //!< random splits per curve point; 0: 30, or 1 with `quick`
-  bool quick = false;                   //!< the quick curve defaults above
+  int curve_repetitions = 0;  //!< random splits per curve point; 0: 30, or 1 with `quick`
+  bool quick = false;         //!< the quick curve defaults above
+  //! The curves' SVMs searched on SvmBankOptions::quick()'s grid (log2 steps of 4, no fine
+  //! stage, 3 folds) instead of the protocol's; the committees and layer 2 stay the protocol's.
+  //! About 7× fewer SVM trainings per curve point (`mop experiment categorization`'s default,
+  //! `--curve-grid quick`; docs/categorization.md, "Learning curves").
+  bool curve_quick_grid = false;
   std::optional<RealMosdOptions> real;  //!< classify the real mOSD segments too
   //! Where the finished phases are kept ("" = nowhere): protocol.json (the 5-split protocol),
   //! curve_<parameter>.json (each learning curve, saved after every point) and real.json. A rerun
@@ -42,8 +47,15 @@ struct CategorizationExperimentOptions {
   //! stream. The caller removes the folder when the outputs are written.
   std::string checkpoint_dir;
   //! Identifies the inputs and options of the run (runCategorizationRun: a hash of the feature
-  //! files and the command line); required with checkpoint_dir.
+  //! files and the command line); required with checkpoint_dir. Written with, and required of,
+  //! every phase that has no key of its own in checkpoint_phase_keys.
   std::string checkpoint_key;
+  //! Per phase ("protocol", "curves" for both curves, "real"): the key that identifies only what
+  //! that phase depends on, so that changing the curves' options keeps the protocol.
+  std::map<std::string, std::string> checkpoint_phase_keys;
+  //! Per phase: one more key accepted when reading (not written): a checkpoint of an earlier
+  //! mop, keyed over every option, that is still valid for the phase.
+  std::map<std::string, std::string> checkpoint_accepted_keys;
   void validate() const;
 };
 
@@ -129,6 +141,7 @@ struct CategorizationRun {
   std::string real_classes = "boxes=books,drink_cartons;cylinders=cans,cups";
   std::string curve_objects, curve_views;  //!< comma-separated curve points ("" = defaults)
   int curve_repetitions = 0;               //!< 0 = the default (30, --quick 1)
+  bool curve_full_grid = false;            //!< --curve-grid full: the protocol's grid
   bool quick = false, no_peers = false, no_curves = false;
   DatasetViewOptions views;
   ProtocolOptions protocol;  //!< --splits, --train-objects, --min-objects, …
@@ -163,6 +176,11 @@ struct CategorizationRun {
       field("--curve-views",
             "training views per object of the Fig. 20-22 curves, e.g. 1,3,6 (default "
             "1,2,3,4,6,9,12,18 up to half the views; --quick: 1,3)"));
+    v(o.curve_full_grid,
+      field("--curve-grid",
+            "SVM grid of the learning curves: quick (log2 steps of 4, 3 folds: about 7x "
+            "fewer SVMs) or full (the protocol's)"),
+      options::Names<bool>{{"quick", false}, {"full", true}});
     v(o.no_curves, field("--no-curves", "skip the learning curves (Fig. 19-22)"));
     v(o.no_peers, field("--no-peers", "skip the PCL peers"));
     v(o.quick, field("--quick",
@@ -184,9 +202,17 @@ struct CategorizationRun {
 //! An interrupted run resumes: rerun it with the same arguments.
 //! The checkpoint key of a run: a 64-bit FNV-1a hash, in hex, of the feature files' bytes and of
 //! every option of `run` that changes the result (not `out`). The version of mop is not part of
-//! it: a run resumed by another build mixes phases computed by both.
+//! it: a run resumed by another build mixes phases computed by both. `--curve-grid` is left out:
+//! this is the key mop wrote before that option and before per-phase keys (session 22), and it
+//! is accepted for the phases it still describes (categorizationPhaseKeys).
 std::string categorizationCheckpointKey(const CategorizationRun& run, const std::string& features,
                                         const std::string& peer_features);
+//! Per phase, the key over what the phase depends on: "protocol" (the inputs and every option but
+//! the curves' and the real data's), "curves" (those and the curves' options), "real" (those and
+//! the real data's options). Same hash and inputs as categorizationCheckpointKey.
+std::map<std::string, std::string> categorizationPhaseKeys(const CategorizationRun& run,
+                                                           const std::string& features,
+                                                           const std::string& peer_features);
 
 CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run,
                                                     const ProgressOptions& progress = {});
