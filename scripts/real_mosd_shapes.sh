@@ -3,12 +3,14 @@
 # docs/categorization.md ("Round objects"). Renders PRESET (default shapes) with the Kinect model
 # and every randomisation, runs the 2-split quick protocol on it, and classifies the 76 labelled
 # real objects of the mOSD learn half (boxes: learn0-16, cylindric objects: learn33-44) with a
-# model trained only on the synthetic views; prints one line of results.
+# model trained only on the synthetic views; prints one line of results. INSTANCES (per class)
+# defaults to 160: 320 objects did better than 40 or 80 on every seed (docs/categorization.md, "Larger
+# synthetic training sets").
 # MOP (default: mop on PATH) is the binary; SHARED (default: ../shared beside the repository) the
 # shared data folder.
 set -euo pipefail
 [ $# -ge 1 ] || { echo "usage: $0 OUT [PRESET INSTANCES VIEWS SEED]" >&2; exit 2; }
-OUT=$1 PRESET=${2:-shapes} INST=${3:-20} VIEWS=${4:-12} SEED=${5:-1}
+OUT=$1 PRESET=${2:-shapes} INST=${3:-160} VIEWS=${4:-12} SEED=${5:-1}
 MOP=${MOP:-mop}
 SHARED=${SHARED:-$(cd "$(dirname "$0")/../.." && pwd)/shared}
 LEARN=$SHARED/data/mosd/learn
