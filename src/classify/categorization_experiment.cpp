@@ -541,6 +541,7 @@ CategorizationExperimentResult runCategorizationRun(const CategorizationRun& run
   r.write(run.out, {{"features", feat},
                     {"peer_features", peer_feat},
                     {"quick", run.quick},
+                    {"curve_grid", run.curve_full_grid ? "full" : "quick"},
                     {"mlp_bags", run.model.mlp_bags},
                     {"mlp_bag_fraction", run.model.mlp_bag_fraction}});
   std::filesystem::remove_all(eo.checkpoint_dir);

@@ -707,7 +707,7 @@ std::optional<Section> readCategorization(Folder& f) {
                          (classes.empty() ? std::string() : ": " + jsonScalar(Json(classes))));
   if (cat) {
     // The writer's provenance (recorded options), then the report's exclusions and timing.
-    for (const char* k : {"quick", "features", "peer_features"})
+    for (const char* k : {"quick", "curve_grid", "features", "peer_features"})
       if (cat->provenance.contains(k))
         s.provenance.push_back(std::string(k) + ": " + jsonScalar(cat->provenance[k]));
     const classify::ProtocolReport& rep = cat->report;

@@ -111,6 +111,7 @@ TEST_F(ClassifyCli, QuickExperimentWritesEveryTableCurveAndThePeers) {
   // --curve-objects 2: one point (the --quick default would be 1 and 2 objects)
   ASSERT_EQ(full["learning_curves"]["train_objects"]["points"].size(), 1u);
   EXPECT_EQ(full["learning_curves"]["train_objects"]["points"][0]["value"], 2);
+  EXPECT_EQ(full["curve_grid"], "quick");  // the curves' SVM grid, the default
   EXPECT_TRUE(full["modes"]["2d"]["per_class"].contains("cans"));
   EXPECT_FALSE(fs::exists(out + "/checkpoint"));  // removed once the outputs are written
 }
